@@ -1,0 +1,95 @@
+# SPDX-License-Identifier: MIT
+cmake_minimum_required(VERSION 3.20)
+project(glossprint VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 17)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GP_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(GP_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(GP_BUILD_TESTS "Build the tests" ON)
+set(GP_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "The shared test data (real HDR photographs, damaged files)")
+
+include(GNUInstallDirs)
+find_package(PkgConfig REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS C)
+find_package(OpenEXR 3.1 CONFIG REQUIRED)
+pkg_check_modules(TIFF REQUIRED IMPORTED_TARGET libtiff-4)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+pkg_check_modules(WEBP REQUIRED IMPORTED_TARGET libwebp libwebpmux libwebpdemux)
+
+# POSIX functions (mkstemp, fdopen, strcasecmp) under -std=c17.
+add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
+set(GP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
+if(GP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+file(GLOB GP_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
+add_library(gp_objects OBJECT ${GP_LIB_SOURCES})
+target_compile_options(gp_objects PRIVATE ${GP_WARNINGS} -fvisibility=hidden)
+target_compile_definitions(gp_objects PRIVATE GP_BUILDING_LIBRARY)
+target_include_directories(gp_objects PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+set(GP_DEPS OpenEXR::OpenEXRCore PkgConfig::TIFF PkgConfig::PNG PkgConfig::WEBP
+    OpenMP::OpenMP_C m)
+target_link_libraries(gp_objects PUBLIC ${GP_DEPS})
+
+add_library(glossprint_static STATIC $<TARGET_OBJECTS:gp_objects>)
+add_library(glossprint_shared SHARED $<TARGET_OBJECTS:gp_objects>)
+foreach(t glossprint_static glossprint_shared)
+  set_target_properties(${t} PROPERTIES OUTPUT_NAME glossprint)
+  target_include_directories(${t} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(${t} PUBLIC ${GP_DEPS})
+endforeach()
+set_target_properties(glossprint_shared PROPERTIES VERSION ${PROJECT_VERSION}
+                      SOVERSION ${PROJECT_VERSION_MAJOR})
+add_library(glossprint::glossprint ALIAS glossprint_shared)
+
+file(GLOB GP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.c)
+add_executable(glossprint ${GP_CLI_SOURCES})
+target_compile_options(glossprint PRIVATE ${GP_WARNINGS})
+target_include_directories(glossprint PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
+                           ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+# The command links the static library: it uses a few gp__ helpers (atomic output, TIFF).
+target_link_libraries(glossprint PRIVATE glossprint_static)
+
+install(TARGETS glossprint glossprint_static glossprint_shared EXPORT glossprintTargets
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES include/glossprint.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/glossprint DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT glossprintTargets NAMESPACE glossprint::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/glossprint)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/glossprintConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/glossprintConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/glossprint)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/glossprintConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/glossprintConfig.cmake
+        ${CMAKE_CURRENT_BINARY_DIR}/glossprintConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/glossprint)
+configure_file(cmake/glossprint.pc.in ${CMAKE_CURRENT_BINARY_DIR}/glossprint.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/glossprint.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+install(FILES docs/glossprint.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 OPTIONAL)
+
+if(GP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+  add_subdirectory(fuzz)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,10 @@
+# SPDX-License-Identifier: MIT
+# Benchmarks: bench/bench_<name>.c, built but never run by ctest (see bench/RESULTS.md).
+file(GLOB GP_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.c)
+foreach(src ${GP_BENCH_SOURCES})
+  get_filename_component(exe ${src} NAME_WE)
+  add_executable(${exe} ${src})
+  target_include_directories(${exe} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_link_libraries(${exe} PRIVATE glossprint_static)
+  target_compile_definitions(${exe} PRIVATE GP_DATA_DIR="${GP_DATA_DIR}")
+endforeach()

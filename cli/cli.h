@@ -1,0 +1,44 @@
+/* SPDX-License-Identifier: MIT */
+/* What the subcommands of the glossprint command share. */
+#ifndef GP_CLI_H
+#define GP_CLI_H
+
+#include "glossprint.h"
+
+#include <stdbool.h>
+
+/* Exit codes (DESIGN.md): 0 success, 1 usage error, 2 bad input, 3 I/O or resource failure. */
+enum { CLI_OK = 0, CLI_USAGE = 1, CLI_BAD_INPUT = 2, CLI_IO = 3 };
+
+/* Each subcommand: argv[0] is the subcommand's name. Returns the exit code. */
+int cmd_info(int argc, char **argv);
+int cmd_convert(int argc, char **argv);
+int cmd_gamut(int argc, char **argv);
+int cmd_print(int argc, char **argv);
+int cmd_eval(int argc, char **argv);
+int cmd_render(int argc, char **argv);
+int cmd_report(int argc, char **argv);
+
+/* Options every subcommand shares. */
+typedef struct cli_common {
+    bool quiet;  /* --quiet: no warnings, notes or progress */
+    int threads; /* --threads N; 0: default */
+} cli_common;
+
+/* A context whose messages go to stderr as "glossprint: ..." lines (warnings and notes unless
+ * quiet) and whose progress shows a bar when stderr is a terminal. NULL on failure (reported). */
+gp_ctx *cli_ctx_create(const cli_common *common);
+/* The exit code for a library status (the one place the mapping lives). */
+int cli_exit_code(gp_status status);
+/* Prints "glossprint CMD: message" and a hint to use --help; returns CLI_USAGE. */
+int cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Prints "glossprint: message" for an error outside the library and returns `code`. */
+int cli_error(int code, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+/* Parses a whole string as a finite number in [lo, hi]; false if it is not one. */
+bool cli_parse_double(const char *s, double lo, double hi, double *out);
+/* Parses a whole string as an integer in [lo, hi]; false if it is not one. */
+bool cli_parse_int(const char *s, long lo, long hi, long *out);
+/* True if a and b name the same existing file (so an output would overwrite an input). */
+bool cli_same_file(const char *a, const char *b);
+
+#endif /* GP_CLI_H */

@@ -1,0 +1,162 @@
+/* SPDX-License-Identifier: MIT */
+/* Shared by the subcommands: the context with stderr reporting, exit codes, number parsing. */
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* What the message and progress callbacks of the command need. */
+typedef struct cli_reporter {
+    bool quiet;
+    bool tty;
+    bool bar_shown;
+} cli_reporter;
+
+/* The command is one process with one context at a time, so its reporter can be static. */
+static cli_reporter reporter;
+
+static void
+clear_bar(void)
+{
+    if (reporter.bar_shown) {
+        fputs("\r\033[K", stderr);
+        reporter.bar_shown = false;
+    }
+}
+
+static void
+on_message(void *user, gp_log_level level, gp_status status, const char *message)
+{
+    cli_reporter *r = user;
+    (void)status;
+    if (level != GP_LOG_ERROR && r->quiet)
+        return;
+    clear_bar();
+    const char *prefix =
+        level == GP_LOG_ERROR ? "" : (level == GP_LOG_WARNING ? "warning: " : "note: ");
+    /* Errors are printed by the subcommand once it gives up, so that each is one line. */
+    if (level != GP_LOG_ERROR)
+        fprintf(stderr, "glossprint: %s%s\n", prefix, message);
+}
+
+static int
+on_progress(void *user, const char *stage, uint64_t done, uint64_t total)
+{
+    cli_reporter *r = user;
+    if (r->quiet || !r->tty || total == 0)
+        return 0;
+    int width = 30, filled = (int)((double)done / (double)total * width);
+    fprintf(stderr, "\r%-10s [%.*s%*s] %3d%%", stage, filled, "##############################",
+            width - filled, "", (int)(100.0 * (double)done / (double)total));
+    reporter.bar_shown = true;
+    if (done >= total)
+        clear_bar();
+    return 0;
+}
+
+gp_ctx *
+cli_ctx_create(const cli_common *common)
+{
+    reporter.quiet = common && common->quiet;
+    reporter.tty = isatty(STDERR_FILENO) != 0;
+    gp_ctx_config config = GP_CTX_CONFIG_INIT;
+    config.message = on_message;
+    config.message_user = &reporter;
+    config.progress = on_progress;
+    config.progress_user = &reporter;
+    config.threads = common ? common->threads : 0;
+    gp_ctx *ctx = NULL;
+    if (gp_ctx_create(&config, &ctx) != GP_OK) {
+        fprintf(stderr, "glossprint: cannot create a context (out of memory)\n");
+        return NULL;
+    }
+    return ctx;
+}
+
+int
+cli_exit_code(gp_status status)
+{
+    switch (status) {
+    case GP_OK:
+        return CLI_OK;
+    case GP_ERR_INVALID_ARG:
+        return CLI_USAGE;
+    case GP_ERR_BAD_INPUT:
+    case GP_ERR_UNSUPPORTED:
+    case GP_ERR_LIMIT:
+        return CLI_BAD_INPUT;
+    default:
+        return CLI_IO;
+    }
+}
+
+int
+cli_usage_error(const char *cmd, const char *fmt, ...)
+{
+    va_list ap;
+    clear_bar();
+    fprintf(stderr, "glossprint %s: ", cmd);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fprintf(stderr, " (see 'glossprint %s --help')\n", cmd);
+    return CLI_USAGE;
+}
+
+int
+cli_error(int code, const char *fmt, ...)
+{
+    va_list ap;
+    clear_bar();
+    fputs("glossprint: ", stderr);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+    return code;
+}
+
+bool
+cli_parse_double(const char *s, double lo, double hi, double *out)
+{
+    if (!s || !*s)
+        return false;
+    char *end;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (*end || errno || !isfinite(v) || v < lo || v > hi)
+        return false;
+    *out = v;
+    return true;
+}
+
+bool
+cli_parse_int(const char *s, long lo, long hi, long *out)
+{
+    if (!s || !*s)
+        return false;
+    char *end;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (*end || errno || v < lo || v > hi)
+        return false;
+    *out = v;
+    return true;
+}
+
+bool
+cli_same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    if (strcmp(a, "-") == 0 || strcmp(b, "-") == 0)
+        return false;
+    if (stat(a, &sa) != 0 || stat(b, &sb) != 0)
+        return false;
+    return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}

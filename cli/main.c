@@ -1,0 +1,55 @@
+/* SPDX-License-Identifier: MIT */
+/* The glossprint command: finds the subcommand and runs it. */
+#include "cli.h"
+
+#include <stdio.h>
+#include <string.h>
+
+static const struct {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *summary;
+} commands[] = {
+    {"info", cmd_info, "describe HDR images (format, size, luminance, dynamic range)"},
+    {"convert", cmd_convert, "convert an image between EXR, HDR, PFM, PNG and TIFF"},
+    {"gamut", cmd_gamut, "make, inspect, plot and tabulate ink gamuts"},
+    {"print", cmd_print, "optimize an ink map that prints an HDR image"},
+    {"eval", cmd_eval, "score an ink map against an HDR image"},
+    {"render", cmd_render, "simulate how a print looks under moving light"},
+    {"report", cmd_report, "write a self-contained HTML report with a live viewer"},
+};
+
+static void
+usage(FILE *fp)
+{
+    fprintf(fp, "usage: glossprint [--version] [--help] COMMAND [ARGS]\n\n"
+                "Prints high-dynamic-range images with glossy inks on a metallic substrate, so\n"
+                "that turning the print sweeps through the image's exposures.\n\ncommands:\n");
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        fprintf(fp, "  %-8s  %s\n", commands[i].name, commands[i].summary);
+    fprintf(fp, "\n'glossprint COMMAND --help' describes each command.\n"
+                "Exit codes: 0 success, 1 usage error, 2 bad input, 3 I/O or resource failure.\n");
+}
+
+int
+main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return CLI_USAGE;
+    }
+    if (strcmp(argv[1], "--version") == 0 || strcmp(argv[1], "-V") == 0) {
+        printf("glossprint %s\n", gp_version_string());
+        return CLI_OK;
+    }
+    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0 ||
+        strcmp(argv[1], "help") == 0) {
+        usage(stdout);
+        return CLI_OK;
+    }
+    for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
+        if (strcmp(argv[1], commands[i].name) == 0)
+            return commands[i].run(argc - 1, argv + 1);
+    fprintf(stderr, "glossprint: unknown command '%s' (see 'glossprint --help')\n", argv[1]);
+    return CLI_USAGE;
+}

@@ -1,0 +1,135 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Images: linear Rec.709 (D65) float RGB, read from and written to HDR and display formats.
+ * Included by glossprint.h; do not include on its own.
+ */
+#ifndef GLOSSPRINT_IMAGE_H
+#define GLOSSPRINT_IMAGE_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** An RGB float image in linear Rec.709 primaries, D65 white, rows top to bottom. */
+typedef struct gp_image gp_image;
+
+/** The file formats of the image layer. */
+typedef enum gp_format {
+    GP_FORMAT_UNKNOWN = 0,
+    GP_FORMAT_OPENEXR, /**< .exr: read and written through the OpenEXR library */
+    GP_FORMAT_RGBE,    /**< .hdr, .pic: Radiance RGBE */
+    GP_FORMAT_PFM,     /**< .pfm: portable float map */
+    GP_FORMAT_PNG,     /**< .png: written only, sRGB 8 or 16 bits */
+    GP_FORMAT_TIFF     /**< .tif, .tiff: written only by gp_image_write, 8 or 16 bits */
+} gp_format;
+
+/** What a reader found in the file, beyond the pixels. */
+typedef struct gp_image_info {
+    gp_format format;
+    char channels[128];       /**< the channels read, e.g. "R,G,B" or "Y,RY,BY" */
+    char pixel_type[32];      /**< e.g. "half", "float", "uint", "rgbe", "float32" */
+    char compression[32];     /**< e.g. "dwab", "rle", "none" */
+    int has_chromaticities;   /**< 1 if the file declared primaries (EXR chromaticities, PRIMARIES=)
+                               */
+    float chromaticities[8];  /**< red x,y, green x,y, blue x,y, white x,y as declared */
+    uint64_t repaired_nan;    /**< NaN samples set to 0 */
+    uint64_t repaired_posinf; /**< +Inf samples set to the largest finite value of the channel */
+    uint64_t repaired_negative; /**< negative samples (and -Inf) set to 0 */
+    char note[256];             /**< e.g. which part of a multi-part file was read; may be "" */
+} gp_image_info;
+
+/** Summary statistics of an image's luminance Y = Rec.709 weights of linear RGB. */
+typedef struct gp_image_stats {
+    double key;           /**< exp(mean(log(1e-5 + Y))) over all pixels (Dong 2012, Sec. 3.3) */
+    double y_max;         /**< largest Y */
+    double y_min_nonzero; /**< smallest Y > 0; 0 if none */
+    double range_stops;   /**< log2(y_max / y_min_nonzero); 0 if no pixel is > 0 */
+    double mean_rgb[3];   /**< mean of each channel */
+} gp_image_stats;
+
+/** Options for gp_image_write. Initialize with GP_WRITE_OPTIONS_INIT. */
+typedef struct gp_write_options {
+    size_t size;           /**< sizeof(gp_write_options) */
+    gp_format format;      /**< GP_FORMAT_UNKNOWN: from the path's extension (required for "-") */
+    double exposure_stops; /**< multiply by 2^exposure_stops before writing */
+    int bits;              /**< PNG and TIFF: 8 or 16; 0: 8 */
+    int exr_half;          /**< OpenEXR: 1 for half channels, 0 for float */
+} gp_write_options;
+
+#define GP_WRITE_OPTIONS_INIT                                                                      \
+    {                                                                                              \
+        sizeof(gp_write_options), GP_FORMAT_UNKNOWN, 0.0, 0, 0                                     \
+    }
+
+/**
+ * Creates a black image of width x height pixels. Checks the size against the context's limits
+ * (GP_ERR_LIMIT) before allocating. Owned: gp_image_destroy.
+ */
+GP_API gp_status gp_image_create(gp_ctx *ctx, int32_t width, int32_t height, gp_image **out);
+/** Destroys an image. NULL is a no-op. */
+GP_API void gp_image_destroy(gp_image *image);
+
+GP_API int32_t gp_image_width(const gp_image *image);
+GP_API int32_t gp_image_height(const gp_image *image);
+/** The pixels: width*height*3 floats, RGB interleaved, rows top to bottom. Borrowed. */
+GP_API float *gp_image_pixels(gp_image *image);
+GP_API const float *gp_image_pixels_const(const gp_image *image);
+/** What the reader found; zeroed for images made by gp_image_create. Borrowed. */
+GP_API const gp_image_info *gp_image_get_info(const gp_image *image);
+
+/** The name of a format: "openexr", "radiance", "pfm", "png", "tiff" or "unknown". Borrowed. */
+GP_API const char *gp_format_name(gp_format format);
+/** The format a path's extension names (case-insensitive), GP_FORMAT_UNKNOWN if none. */
+GP_API gp_format gp_format_from_path(const char *path);
+
+/**
+ * Reads an HDR image from `path` ("-": standard input). The format is recognized by content:
+ * OpenEXR, Radiance RGBE, PFM. Pixels are converted to linear Rec.709; NaN, +Inf and negative
+ * values are repaired, counted in the info, and reported in one warning.
+ * Errors: GP_ERR_IO (cannot open or read), GP_ERR_BAD_INPUT (malformed),
+ * GP_ERR_UNSUPPORTED (unknown format: the message lists the supported ones), GP_ERR_LIMIT,
+ * GP_ERR_NOMEM. Owned: gp_image_destroy.
+ */
+GP_API gp_status gp_image_read(gp_ctx *ctx, const char *path, gp_image **out);
+
+/**
+ * Reads an HDR image from memory; `name` is used in messages only. `data` is borrowed for the
+ * call. Same errors as gp_image_read.
+ */
+GP_API gp_status gp_image_read_memory(gp_ctx *ctx, const char *name, const void *data, size_t size,
+                                      gp_image **out);
+
+/**
+ * Writes an image to `path` ("-": standard output, where options->format must be set). The
+ * file is written beside the target under a temporary name and renamed into place, so a failed
+ * call leaves no file and the target untouched. `options` may be NULL for the defaults.
+ * PNG: the sRGB curve and sRGB chunk, values clamped to [0, 1] after the exposure. TIFF: the
+ * sRGB curve, 3 samples, Deflate. OpenEXR: linear, ZIP compression, float or half.
+ * RGBE: run-length encoded. PFM: little-endian colour.
+ */
+GP_API gp_status gp_image_write(gp_ctx *ctx, const gp_image *image, const char *path,
+                                const gp_write_options *options);
+
+/** Luminance statistics of the image (see gp_image_stats). */
+GP_API gp_status gp_image_compute_stats(const gp_image *image, gp_image_stats *out);
+
+/** The Rec.709 luminance of a linear RGB colour. */
+GP_API double gp_luminance(const float rgb[3]);
+
+/** The sRGB transfer function of a linear value in [0, 1] (IEC 61966-2-1). */
+GP_API float gp_srgb_encode(float linear);
+/** The inverse sRGB transfer function. */
+GP_API float gp_srgb_decode(float encoded);
+
+/**
+ * Resamples `src` to width x height by area averaging (shrink) or bilinear interpolation
+ * (enlarge). Owned: gp_image_destroy.
+ */
+GP_API gp_status gp_image_resize(gp_ctx *ctx, const gp_image *src, int32_t width, int32_t height,
+                                 gp_image **out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* GLOSSPRINT_IMAGE_H */

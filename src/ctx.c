@@ -1,0 +1,230 @@
+/* SPDX-License-Identifier: MIT */
+/* The context: configuration, allocator, messages and progress. The only state there is. */
+#include "internal.h"
+
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#define DEFAULT_MAX_PIXELS (UINT64_C(1) << 31)
+#define DEFAULT_MAX_SIDE (INT32_C(1) << 24)
+#define DEFAULT_MAX_ALLOC (UINT64_C(1) << 36)
+#define DEFAULT_MAX_FILE (UINT64_C(1) << 34)
+
+static void *
+default_alloc(void *user, size_t size)
+{
+    (void)user;
+    return malloc(size);
+}
+
+static void
+default_free(void *user, void *ptr)
+{
+    (void)user;
+    free(ptr);
+}
+
+static void
+send_message(gp_ctx *ctx, gp_log_level level, gp_status status, const char *path, const char *fmt,
+             va_list ap)
+{
+    char text[GP_MESSAGE_MAX];
+    char line[GP_MESSAGE_MAX + 512];
+    vsnprintf(text, sizeof text, fmt, ap);
+    if (path && path[0])
+        snprintf(line, sizeof line, "%s: %s", path, text);
+    else
+        snprintf(line, sizeof line, "%s", text);
+    /* One line, always: a reason quoted from a file must not break the message in two. */
+    for (char *c = line; *c; c++)
+        if (*c == '\n' || *c == '\r')
+            *c = ' ';
+    if (level == GP_LOG_ERROR) {
+        ctx->last_status = status;
+        size_t len = strlen(line);
+        if (len >= sizeof ctx->last_error)
+            len = sizeof ctx->last_error - 1;
+        memcpy(ctx->last_error, line, len);
+        ctx->last_error[len] = '\0';
+    }
+    if (ctx->config.message)
+        ctx->config.message(ctx->config.message_user, level, status, line);
+}
+
+gp_status
+gp__fail(gp_ctx *ctx, gp_status status, const char *path, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    send_message(ctx, GP_LOG_ERROR, status, path, fmt, ap);
+    va_end(ap);
+    return status;
+}
+
+void
+gp__warn(gp_ctx *ctx, const char *path, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    send_message(ctx, GP_LOG_WARNING, GP_OK, path, fmt, ap);
+    va_end(ap);
+}
+
+void
+gp__note(gp_ctx *ctx, const char *path, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    send_message(ctx, GP_LOG_INFO, GP_OK, path, fmt, ap);
+    va_end(ap);
+}
+
+gp_status
+gp__progress(gp_ctx *ctx, const char *stage, uint64_t done, uint64_t total)
+{
+    if (!ctx->config.progress)
+        return GP_OK;
+    if (ctx->config.progress(ctx->config.progress_user, stage, done, total) != 0)
+        return gp__fail(ctx, GP_ERR_CANCELLED, NULL, "%s: cancelled", stage);
+    return GP_OK;
+}
+
+void *
+gp__alloc(gp_ctx *ctx, size_t n)
+{
+    if (n == 0) {
+        gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "internal: allocation of 0 bytes");
+        return NULL;
+    }
+    if ((uint64_t)n > ctx->config.max_alloc_bytes) {
+        gp__fail(ctx, GP_ERR_LIMIT, NULL, "allocation of %zu bytes exceeds the limit of %llu", n,
+                 (unsigned long long)ctx->config.max_alloc_bytes);
+        return NULL;
+    }
+    void *p = ctx->config.alloc(ctx->config.alloc_user, n);
+    if (!p)
+        gp__fail(ctx, GP_ERR_NOMEM, NULL, "out of memory allocating %zu bytes", n);
+    return p;
+}
+
+void *
+gp__alloc_array(gp_ctx *ctx, size_t count, size_t size)
+{
+    size_t n;
+    if (!gp__size_mul(count, size, &n)) {
+        gp__fail(ctx, GP_ERR_LIMIT, NULL, "allocation of %zu x %zu bytes overflows", count, size);
+        return NULL;
+    }
+    return gp__alloc(ctx, n);
+}
+
+void *
+gp__calloc_array(gp_ctx *ctx, size_t count, size_t size)
+{
+    void *p = gp__alloc_array(ctx, count, size);
+    if (p)
+        memset(p, 0, count * size);
+    return p;
+}
+
+void
+gp__free(gp_ctx *ctx, void *ptr)
+{
+    if (ptr)
+        ctx->config.free(ctx->config.alloc_user, ptr);
+}
+
+char *
+gp__strdup(gp_ctx *ctx, const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *copy = gp__alloc(ctx, n);
+    if (copy)
+        memcpy(copy, s, n);
+    return copy;
+}
+
+int
+gp__threads(const gp_ctx *ctx)
+{
+    if (ctx->config.threads > 0)
+        return ctx->config.threads;
+#ifdef _OPENMP
+    return omp_get_max_threads();
+#else
+    return 1;
+#endif
+}
+
+gp_status
+gp_ctx_create(const gp_ctx_config *config, gp_ctx **out)
+{
+    if (!out)
+        return GP_ERR_INVALID_ARG;
+    *out = NULL;
+    gp_ctx_config c = GP_CTX_CONFIG_INIT;
+    if (config) {
+        /* Read only the fields the caller's struct has (its size says how many). */
+        if (config->size < offsetof(gp_ctx_config, threads) + sizeof(int32_t) ||
+            config->size > sizeof(gp_ctx_config))
+            return GP_ERR_INVALID_ARG;
+        memcpy(&c, config, config->size);
+        c.size = sizeof c;
+    }
+    if ((c.alloc == NULL) != (c.free == NULL) || c.threads < 0 || c.max_width < 0 ||
+        c.max_height < 0)
+        return GP_ERR_INVALID_ARG;
+    if (!c.alloc) {
+        c.alloc = default_alloc;
+        c.free = default_free;
+    }
+    if (c.max_pixels == 0)
+        c.max_pixels = DEFAULT_MAX_PIXELS;
+    if (c.max_width == 0)
+        c.max_width = DEFAULT_MAX_SIDE;
+    if (c.max_height == 0)
+        c.max_height = DEFAULT_MAX_SIDE;
+    if (c.max_alloc_bytes == 0)
+        c.max_alloc_bytes = DEFAULT_MAX_ALLOC;
+    if (c.max_file_bytes == 0)
+        c.max_file_bytes = DEFAULT_MAX_FILE;
+    gp_ctx *ctx = c.alloc(c.alloc_user, sizeof *ctx);
+    if (!ctx)
+        return GP_ERR_NOMEM;
+    memset(ctx, 0, sizeof *ctx);
+    ctx->config = c;
+    *out = ctx;
+    return GP_OK;
+}
+
+void
+gp_ctx_destroy(gp_ctx *ctx)
+{
+    if (ctx)
+        ctx->config.free(ctx->config.alloc_user, ctx);
+}
+
+const char *
+gp_ctx_last_error(const gp_ctx *ctx)
+{
+    return ctx ? ctx->last_error : "";
+}
+
+gp_status
+gp_ctx_last_status(const gp_ctx *ctx)
+{
+    return ctx ? ctx->last_status : GP_ERR_INVALID_ARG;
+}
+
+void
+gp_ctx_clear_error(gp_ctx *ctx)
+{
+    if (ctx) {
+        ctx->last_status = GP_OK;
+        ctx->last_error[0] = '\0';
+    }
+}

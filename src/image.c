@@ -1,0 +1,245 @@
+/* SPDX-License-Identifier: MIT */
+/* The image: creation under limits, repair of non-finite pixels, statistics, resizing. */
+#include "internal.h"
+
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+gp_status
+gp__image_check_size(gp_ctx *ctx, const char *path, int64_t width, int64_t height)
+{
+    const gp_ctx_config *c = &ctx->config;
+    if (width <= 0 || height <= 0)
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "invalid image size %lldx%lld",
+                        (long long)width, (long long)height);
+    if (width > c->max_width)
+        return gp__fail(ctx, GP_ERR_LIMIT, path, "width %lld exceeds the limit of %d",
+                        (long long)width, (int)c->max_width);
+    if (height > c->max_height)
+        return gp__fail(ctx, GP_ERR_LIMIT, path, "height %lld exceeds the limit of %d",
+                        (long long)height, (int)c->max_height);
+    /* Both sides are below 2^31, so the product fits in 64 bits. */
+    uint64_t pixels = (uint64_t)width * (uint64_t)height;
+    if (pixels > c->max_pixels)
+        return gp__fail(ctx, GP_ERR_LIMIT, path,
+                        "%lldx%lld is %llu pixels, more than the limit of %llu", (long long)width,
+                        (long long)height, (unsigned long long)pixels,
+                        (unsigned long long)c->max_pixels);
+    size_t bytes;
+    if (!gp__size_mul3((size_t)width, (size_t)height, 3 * sizeof(float), &bytes))
+        return gp__fail(ctx, GP_ERR_LIMIT, path, "%lldx%lld pixels overflow memory sizes",
+                        (long long)width, (long long)height);
+    return GP_OK;
+}
+
+gp_status
+gp__image_new(gp_ctx *ctx, const char *path, int64_t width, int64_t height, gp_image **out)
+{
+    *out = NULL;
+    gp_status st = gp__image_check_size(ctx, path, width, height);
+    if (st != GP_OK)
+        return st;
+    gp_image *img = gp__alloc(ctx, sizeof *img);
+    if (!img)
+        return ctx->last_status;
+    memset(img, 0, sizeof *img);
+    img->ctx = ctx;
+    img->width = (int32_t)width;
+    img->height = (int32_t)height;
+    img->rgb = gp__calloc_array(ctx, (size_t)width * (size_t)height, 3 * sizeof(float));
+    if (!img->rgb) {
+        gp__free(ctx, img);
+        return ctx->last_status;
+    }
+    *out = img;
+    return GP_OK;
+}
+
+gp_status
+gp_image_create(gp_ctx *ctx, int32_t width, int32_t height, gp_image **out)
+{
+    if (!out)
+        return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_image_create: out is NULL")
+                   : GP_ERR_INVALID_ARG;
+    *out = NULL;
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    if (width <= 0 || height <= 0)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_image_create: invalid size %dx%d",
+                        (int)width, (int)height);
+    return gp__image_new(ctx, NULL, width, height, out);
+}
+
+void
+gp_image_destroy(gp_image *image)
+{
+    if (!image)
+        return;
+    gp_ctx *ctx = image->ctx;
+    gp__free(ctx, image->rgb);
+    gp__free(ctx, image);
+}
+
+int32_t
+gp_image_width(const gp_image *image)
+{
+    return image->width;
+}
+
+int32_t
+gp_image_height(const gp_image *image)
+{
+    return image->height;
+}
+
+float *
+gp_image_pixels(gp_image *image)
+{
+    return image->rgb;
+}
+
+const float *
+gp_image_pixels_const(const gp_image *image)
+{
+    return image->rgb;
+}
+
+const gp_image_info *
+gp_image_get_info(const gp_image *image)
+{
+    return &image->info;
+}
+
+void
+gp__image_repair(gp_image *image, const char *path)
+{
+    size_t n = (size_t)image->width * (size_t)image->height;
+    float *p = image->rgb;
+    float channel_max[3] = {0.0f, 0.0f, 0.0f};
+    uint64_t nan = 0, posinf = 0, negative = 0;
+    for (size_t i = 0; i < n * 3; i++) {
+        float v = p[i];
+        if (isfinite(v) && v > channel_max[i % 3])
+            channel_max[i % 3] = v;
+    }
+    for (size_t i = 0; i < n * 3; i++) {
+        float v = p[i];
+        if (isnan(v)) {
+            p[i] = 0.0f;
+            nan++;
+        } else if (isinf(v) && v > 0) {
+            p[i] = channel_max[i % 3];
+            posinf++;
+        } else if (v < 0) {
+            p[i] = 0.0f;
+            negative++;
+        }
+    }
+    image->info.repaired_nan += nan;
+    image->info.repaired_posinf += posinf;
+    image->info.repaired_negative += negative;
+    if (nan || posinf || negative)
+        gp__warn(image->ctx, path, "repaired %llu NaN, %llu +Inf and %llu negative samples",
+                 (unsigned long long)nan, (unsigned long long)posinf, (unsigned long long)negative);
+}
+
+double
+gp_luminance(const float rgb[3])
+{
+    return 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2];
+}
+
+gp_status
+gp_image_compute_stats(const gp_image *image, gp_image_stats *out)
+{
+    if (!image || !out)
+        return GP_ERR_INVALID_ARG;
+    size_t n = (size_t)image->width * (size_t)image->height;
+    double log_sum = 0, ymax = 0, ymin = HUGE_VAL, sum[3] = {0, 0, 0};
+    const float *p = image->rgb;
+    for (size_t i = 0; i < n; i++) {
+        double y = gp_luminance(p + 3 * i);
+        log_sum += log(1e-5 + (y > 0 ? y : 0));
+        if (y > ymax)
+            ymax = y;
+        if (y > 0 && y < ymin)
+            ymin = y;
+        for (int c = 0; c < 3; c++)
+            sum[c] += p[3 * i + (size_t)c];
+    }
+    out->key = exp(log_sum / (double)n);
+    out->y_max = ymax;
+    out->y_min_nonzero = ymin == HUGE_VAL ? 0 : ymin;
+    out->range_stops = ymin == HUGE_VAL ? 0 : log2(ymax / ymin);
+    for (int c = 0; c < 3; c++)
+        out->mean_rgb[c] = sum[c] / (double)n;
+    return GP_OK;
+}
+
+/* Area-average weight of source interval [a, b) against destination cell edges. */
+static void
+resize_axis(int32_t src_n, int32_t dst_n, int32_t i, double *lo, double *hi)
+{
+    double scale = (double)src_n / (double)dst_n;
+    *lo = i * scale;
+    *hi = (i + 1) * scale;
+}
+
+gp_status
+gp_image_resize(gp_ctx *ctx, const gp_image *src, int32_t width, int32_t height, gp_image **out)
+{
+    if (!ctx || !src || !out || width <= 0 || height <= 0)
+        return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_image_resize: bad arguments")
+                   : GP_ERR_INVALID_ARG;
+    gp_image *dst;
+    gp_status st = gp__image_new(ctx, NULL, width, height, &dst);
+    if (st != GP_OK)
+        return st;
+    const int32_t sw = src->width, sh = src->height;
+#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
+    for (int32_t y = 0; y < height; y++) {
+        for (int32_t x = 0; x < width; x++) {
+            double acc[3] = {0, 0, 0}, wsum = 0;
+            double x0, x1, y0, y1;
+            resize_axis(sw, width, x, &x0, &x1);
+            resize_axis(sh, height, y, &y0, &y1);
+            if (x1 - x0 < 1.0 || y1 - y0 < 1.0) {
+                /* Enlarging: bilinear on pixel centres. */
+                double fx = (x + 0.5) * sw / (double)width - 0.5;
+                double fy = (y + 0.5) * sh / (double)height - 0.5;
+                fx = fx < 0 ? 0 : (fx > sw - 1 ? sw - 1 : fx);
+                fy = fy < 0 ? 0 : (fy > sh - 1 ? sh - 1 : fy);
+                int32_t ix = (int32_t)fx, iy = (int32_t)fy;
+                int32_t ix1 = ix + 1 < sw ? ix + 1 : ix, iy1 = iy + 1 < sh ? iy + 1 : iy;
+                double tx = fx - ix, ty = fy - iy;
+                for (int c = 0; c < 3; c++) {
+                    const float *r0 = src->rgb + ((size_t)iy * (size_t)sw) * 3;
+                    const float *r1 = src->rgb + ((size_t)iy1 * (size_t)sw) * 3;
+                    double top = r0[(size_t)ix * 3 + (size_t)c] * (1 - tx) +
+                                 r0[(size_t)ix1 * 3 + (size_t)c] * tx;
+                    double bot = r1[(size_t)ix * 3 + (size_t)c] * (1 - tx) +
+                                 r1[(size_t)ix1 * 3 + (size_t)c] * tx;
+                    acc[c] = top * (1 - ty) + bot * ty;
+                }
+                wsum = 1;
+            } else {
+                for (int32_t sy = (int32_t)y0; sy < sh && sy < y1; sy++) {
+                    double wy = fmin(y1, sy + 1) - fmax(y0, sy);
+                    for (int32_t sx = (int32_t)x0; sx < sw && sx < x1; sx++) {
+                        double wgt = wy * (fmin(x1, sx + 1) - fmax(x0, sx));
+                        const float *p = src->rgb + ((size_t)sy * (size_t)sw + (size_t)sx) * 3;
+                        for (int c = 0; c < 3; c++)
+                            acc[c] += wgt * p[c];
+                        wsum += wgt;
+                    }
+                }
+            }
+            float *d = dst->rgb + ((size_t)y * (size_t)width + (size_t)x) * 3;
+            for (int c = 0; c < 3; c++)
+                d[c] = (float)(acc[c] / wsum);
+        }
+    }
+    *out = dst;
+    return GP_OK;
+}

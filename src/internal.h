@@ -1,0 +1,146 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Declarations shared by the library's files; never installed. Names with a gp__ prefix are
+ * private to the library but used across its files.
+ */
+#ifndef GP_INTERNAL_H
+#define GP_INTERNAL_H
+
+#include "glossprint.h"
+#include "checked.h"
+
+#include <stdbool.h>
+#include <stdio.h>
+
+#if defined(__GNUC__) || defined(__clang__)
+#define GP_PRINTF(fmt_index, first_arg) __attribute__((format(printf, fmt_index, first_arg)))
+#else
+#define GP_PRINTF(fmt_index, first_arg)
+#endif
+
+#define GP_MESSAGE_MAX 1024
+
+/* What a context holds: its configuration with defaults filled in and its last error. */
+struct gp_ctx {
+    gp_ctx_config config;
+    gp_status last_status;
+    char last_error[GP_MESSAGE_MAX];
+};
+
+/* ---- messages (ctx.c) ---- */
+
+/* Formats "path: reason" (or just the reason for a NULL path), stores it as the last error,
+ * sends it to the callback and returns `status`, so an error site reports and returns at once. */
+gp_status gp__fail(gp_ctx *ctx, gp_status status, const char *path, const char *fmt, ...)
+    GP_PRINTF(4, 5);
+/* Sends a warning "path: reason" to the callback; does not touch the last error. */
+void gp__warn(gp_ctx *ctx, const char *path, const char *fmt, ...) GP_PRINTF(3, 4);
+/* Sends a note "path: reason" to the callback. */
+void gp__note(gp_ctx *ctx, const char *path, const char *fmt, ...) GP_PRINTF(3, 4);
+/* Reports progress; returns GP_ERR_CANCELLED (already reported) if the callback asks to stop. */
+gp_status gp__progress(gp_ctx *ctx, const char *stage, uint64_t done, uint64_t total);
+
+/* ---- memory (ctx.c) ---- */
+
+/* Allocates n bytes through the context's allocator; NULL (reported as GP_ERR_NOMEM, or
+ * GP_ERR_LIMIT above the cap) for 0, above the cap, or on failure. */
+void *gp__alloc(gp_ctx *ctx, size_t n);
+/* As gp__alloc for count * size bytes, checked for overflow. */
+void *gp__alloc_array(gp_ctx *ctx, size_t count, size_t size);
+/* As gp__alloc_array, zero-filled. */
+void *gp__calloc_array(gp_ctx *ctx, size_t count, size_t size);
+/* Frees memory from gp__alloc*; NULL is a no-op. */
+void gp__free(gp_ctx *ctx, void *ptr);
+/* Copies a string into the context's memory; NULL on failure (reported). */
+char *gp__strdup(gp_ctx *ctx, const char *s);
+/* The number of threads to use for parallel work (>= 1). */
+int gp__threads(const gp_ctx *ctx);
+
+/* ---- images (image.c) ---- */
+
+struct gp_image {
+    gp_ctx *ctx;
+    int32_t width;
+    int32_t height;
+    float *rgb; /* width * height * 3 */
+    gp_image_info info;
+};
+
+/* Checks width x height against the context's limits; reports GP_ERR_LIMIT or BAD_INPUT
+ * naming `path`. */
+gp_status gp__image_check_size(gp_ctx *ctx, const char *path, int64_t width, int64_t height);
+/* As gp_image_create, with `path` named in any error. */
+gp_status gp__image_new(gp_ctx *ctx, const char *path, int64_t width, int64_t height,
+                        gp_image **out);
+/* Repairs NaN, +Inf and negative samples, counts them in the info and warns once. */
+void gp__image_repair(gp_image *image, const char *path);
+/* Converts pixels from the RGB space of `chromaticities` (rx ry gx gy bx by wx wy) to linear
+ * Rec.709 D65 with Bradford adaptation. Returns BAD_INPUT for degenerate primaries. */
+gp_status gp__image_convert_primaries(gp_image *image, const char *path,
+                                      const float chromaticities[8]);
+/* Converts CIE XYZ pixels to linear Rec.709 (D65). */
+void gp__image_xyz_to_rec709(gp_image *image);
+/* The 3x3 matrix from the RGB space of `chromaticities` to XYZ; false if degenerate. */
+bool gp__rgb_to_xyz_matrix(const float chromaticities[8], double m[3][3]);
+
+/* ---- readers: each decodes a whole file held in memory; `path` names it in messages ---- */
+
+bool gp__exr_sniff(const uint8_t *data, size_t size);
+bool gp__rgbe_sniff(const uint8_t *data, size_t size);
+bool gp__pfm_sniff(const uint8_t *data, size_t size);
+gp_status gp__exr_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size,
+                         gp_image **out);
+gp_status gp__rgbe_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size,
+                          gp_image **out);
+gp_status gp__pfm_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size,
+                         gp_image **out);
+
+/* Reads a whole file ("-": standard input) into memory, up to the context's max_file_bytes. */
+gp_status gp__file_read_all(gp_ctx *ctx, const char *path, uint8_t **data, size_t *size);
+
+/* ---- atomic output (atomic.c) ---- */
+
+/* A file being written under a temporary name beside its final path. */
+typedef struct gp__atomic {
+    char *final_path; /* NULL for standard output */
+    char *tmp_path;   /* the temporary file, in the final path's directory (or /tmp for "-") */
+    FILE *fp;         /* open for writing on tmp_path */
+} gp__atomic;
+
+/* Creates the temporary file for `path` ("-": standard output). */
+gp_status gp__atomic_begin(gp_ctx *ctx, const char *path, gp__atomic *out);
+/* Closes the temporary file and renames it into place (or copies it to standard output). On
+ * failure the temporary file is removed and the final path is untouched. Always releases. */
+gp_status gp__atomic_commit(gp_ctx *ctx, gp__atomic *a);
+/* Closes and removes the temporary file. Safe on a zeroed or released gp__atomic. */
+void gp__atomic_abort(gp_ctx *ctx, gp__atomic *a);
+
+/* ---- writers: each writes to an open FILE (the atomic temporary); `path` names it ---- */
+
+gp_status gp__exr_write(gp_ctx *ctx, const gp_image *image, const char *path, const char *tmp_path,
+                        double scale, int half);
+gp_status gp__rgbe_write(gp_ctx *ctx, const gp_image *image, const char *path, FILE *fp,
+                         double scale);
+gp_status gp__pfm_write(gp_ctx *ctx, const gp_image *image, const char *path, FILE *fp,
+                        double scale);
+gp_status gp__png_write(gp_ctx *ctx, const char *path, FILE *fp, int32_t width, int32_t height,
+                        int samples, int bits, const void *pixels);
+
+/* Samples for TIFF: 8 or 16 bits, `samples` 3 or 4 (the 4th an extra, unassociated sample). */
+typedef struct gp__tiff_layout {
+    int32_t width;
+    int32_t height;
+    int samples;
+    int bits;
+    int lzw; /* 0: Deflate, 1: LZW */
+} gp__tiff_layout;
+gp_status gp__tiff_write(gp_ctx *ctx, const char *path, const char *tmp_path,
+                         const gp__tiff_layout *layout, const void *pixels);
+/* Reads an 8- or 16-bit, 3- or 4-sample contiguous TIFF as 16-bit samples (8-bit values are
+ * scaled by 257). *pixels is owned by the caller (gp__free). */
+gp_status gp__tiff_read(gp_ctx *ctx, const char *path, gp__tiff_layout *layout, uint16_t **pixels);
+
+/* Encodes linear float RGB (3 per pixel) as sRGB 8- or 16-bit samples after `scale`. */
+void gp__encode_srgb(const float *rgb, size_t pixels, double scale, int bits, void *out);
+
+#endif /* GP_INTERNAL_H */

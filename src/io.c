@@ -1,0 +1,237 @@
+/* SPDX-License-Identifier: MIT */
+/* Reading and writing images: whole-file input, sniffing by content, dispatch by format. */
+#include "internal.h"
+
+#include <errno.h>
+#include <string.h>
+#include <strings.h>
+#include <sys/stat.h>
+#include <math.h>
+
+const char *
+gp_format_name(gp_format format)
+{
+    switch (format) {
+    case GP_FORMAT_OPENEXR:
+        return "openexr";
+    case GP_FORMAT_RGBE:
+        return "radiance";
+    case GP_FORMAT_PFM:
+        return "pfm";
+    case GP_FORMAT_PNG:
+        return "png";
+    case GP_FORMAT_TIFF:
+        return "tiff";
+    case GP_FORMAT_UNKNOWN:
+        break;
+    }
+    return "unknown";
+}
+
+gp_format
+gp_format_from_path(const char *path)
+{
+    const char *dot = path ? strrchr(path, '.') : NULL;
+    if (!dot || strchr(dot, '/'))
+        return GP_FORMAT_UNKNOWN;
+    static const struct {
+        const char *ext;
+        gp_format format;
+    } table[] = {{".exr", GP_FORMAT_OPENEXR}, {".hdr", GP_FORMAT_RGBE}, {".pic", GP_FORMAT_RGBE},
+                 {".rgbe", GP_FORMAT_RGBE},   {".pfm", GP_FORMAT_PFM},  {".png", GP_FORMAT_PNG},
+                 {".tif", GP_FORMAT_TIFF},    {".tiff", GP_FORMAT_TIFF}};
+    for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
+        if (strcasecmp(dot, table[i].ext) == 0)
+            return table[i].format;
+    return GP_FORMAT_UNKNOWN;
+}
+
+gp_status
+gp__file_read_all(gp_ctx *ctx, const char *path, uint8_t **data, size_t *size)
+{
+    *data = NULL;
+    *size = 0;
+    bool from_stdin = strcmp(path, "-") == 0;
+    FILE *fp = from_stdin ? stdin : fopen(path, "rb");
+    if (!fp)
+        return gp__fail(ctx, GP_ERR_IO, path, "cannot open: %s", strerror(errno));
+    struct stat sb;
+    if (fstat(fileno(fp), &sb) == 0 && S_ISDIR(sb.st_mode)) {
+        fclose(fp);
+        return gp__fail(ctx, GP_ERR_IO, path, "is a directory");
+    }
+    size_t cap = 1 << 16, len = 0;
+    if (!from_stdin && S_ISREG(sb.st_mode) && sb.st_size > 0)
+        cap = (size_t)sb.st_size + 1;
+    if ((uint64_t)cap > ctx->config.max_file_bytes + 1) {
+        if (!from_stdin)
+            fclose(fp);
+        return gp__fail(ctx, GP_ERR_LIMIT, path, "file of %llu bytes exceeds the limit of %llu",
+                        (unsigned long long)sb.st_size,
+                        (unsigned long long)ctx->config.max_file_bytes);
+    }
+    uint8_t *buf = gp__alloc(ctx, cap);
+    gp_status st = buf ? GP_OK : ctx->last_status;
+    while (st == GP_OK) {
+        if (len == cap) {
+            size_t ncap;
+            if (!gp__size_mul(cap, 2, &ncap) || (uint64_t)len >= ctx->config.max_file_bytes) {
+                st = gp__fail(ctx, GP_ERR_LIMIT, path, "input exceeds the limit of %llu bytes",
+                              (unsigned long long)ctx->config.max_file_bytes);
+                break;
+            }
+            uint8_t *nbuf = gp__alloc(ctx, ncap);
+            if (!nbuf) {
+                st = ctx->last_status;
+                break;
+            }
+            memcpy(nbuf, buf, len);
+            gp__free(ctx, buf);
+            buf = nbuf;
+            cap = ncap;
+        }
+        size_t got = fread(buf + len, 1, cap - len, fp);
+        len += got;
+        if (got == 0) {
+            if (ferror(fp))
+                st = gp__fail(ctx, GP_ERR_IO, path, "cannot read: %s", strerror(errno));
+            break;
+        }
+    }
+    if (!from_stdin)
+        fclose(fp);
+    if (st != GP_OK) {
+        gp__free(ctx, buf);
+        return st;
+    }
+    if (len == 0) {
+        gp__free(ctx, buf);
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "file is empty");
+    }
+    *data = buf;
+    *size = len;
+    return GP_OK;
+}
+
+gp_status
+gp_image_read_memory(gp_ctx *ctx, const char *name, const void *data, size_t size, gp_image **out)
+{
+    if (!out)
+        return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, name, "gp_image_read: out is NULL")
+                   : GP_ERR_INVALID_ARG;
+    *out = NULL;
+    if (!ctx || (!data && size))
+        return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, name, "gp_image_read: data is NULL")
+                   : GP_ERR_INVALID_ARG;
+    const char *path = name ? name : "(memory)";
+    const uint8_t *bytes = data;
+    if (size == 0)
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "file is empty");
+    if (gp__exr_sniff(bytes, size))
+        return gp__exr_decode(ctx, path, bytes, size, out);
+    if (gp__pfm_sniff(bytes, size))
+        return gp__pfm_decode(ctx, path, bytes, size, out);
+    if (gp__rgbe_sniff(bytes, size))
+        return gp__rgbe_decode(ctx, path, bytes, size, out);
+    return gp__fail(ctx, GP_ERR_UNSUPPORTED, path,
+                    "unknown image format (supported: OpenEXR .exr, Radiance RGBE .hdr/.pic, "
+                    "PFM .pfm)");
+}
+
+gp_status
+gp_image_read(gp_ctx *ctx, const char *path, gp_image **out)
+{
+    if (out)
+        *out = NULL;
+    if (!ctx || !path || !out)
+        return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_image_read: bad arguments")
+                   : GP_ERR_INVALID_ARG;
+    uint8_t *data;
+    size_t size;
+    gp_status st = gp__file_read_all(ctx, path, &data, &size);
+    if (st != GP_OK)
+        return st;
+    st = gp_image_read_memory(ctx, path, data, size, out);
+    gp__free(ctx, data);
+    return st;
+}
+
+static gp_status
+write_display(gp_ctx *ctx, const gp_image *image, const char *path, gp__atomic *a, gp_format format,
+              double scale, int bits)
+{
+    size_t n = (size_t)image->width * (size_t)image->height;
+    void *pixels = gp__alloc_array(ctx, n, (size_t)(3 * (bits / 8)));
+    if (!pixels)
+        return ctx->last_status;
+    gp__encode_srgb(image->rgb, n, scale, bits, pixels);
+    gp_status st;
+    if (format == GP_FORMAT_PNG) {
+        st = gp__png_write(ctx, path, a->fp, image->width, image->height, 3, bits, pixels);
+    } else {
+        gp__tiff_layout layout = {image->width, image->height, 3, bits, 0};
+        st = gp__tiff_write(ctx, path, a->tmp_path, &layout, pixels);
+    }
+    gp__free(ctx, pixels);
+    return st;
+}
+
+gp_status
+gp_image_write(gp_ctx *ctx, const gp_image *image, const char *path,
+               const gp_write_options *options)
+{
+    if (!ctx || !image || !path)
+        return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_image_write: bad arguments")
+                   : GP_ERR_INVALID_ARG;
+    gp_write_options o = GP_WRITE_OPTIONS_INIT;
+    if (options) {
+        if (options->size < sizeof(gp_write_options))
+            return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_write_options: bad size");
+        o = *options;
+    }
+    gp_format format = o.format != GP_FORMAT_UNKNOWN ? o.format : gp_format_from_path(path);
+    if (format == GP_FORMAT_UNKNOWN)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path,
+                        "cannot tell the output format from the name (use .exr, .hdr, .pfm, "
+                        ".png or .tif)");
+    int bits = o.bits == 0 ? 8 : o.bits;
+    if ((format == GP_FORMAT_PNG || format == GP_FORMAT_TIFF) && bits != 8 && bits != 16)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "bits must be 8 or 16, not %d", bits);
+    if (!isfinite(o.exposure_stops) || fabs(o.exposure_stops) > 200)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "exposure %g stops is out of range",
+                        o.exposure_stops);
+    double scale = exp2(o.exposure_stops);
+    gp__atomic a;
+    gp_status st = gp__atomic_begin(ctx, path, &a);
+    if (st != GP_OK)
+        return st;
+    switch (format) {
+    case GP_FORMAT_OPENEXR:
+        /* The OpenEXR library writes by path, so the stream is closed first. */
+        fclose(a.fp);
+        a.fp = NULL;
+        st = gp__exr_write(ctx, image, path, a.tmp_path, scale, o.exr_half);
+        break;
+    case GP_FORMAT_RGBE:
+        st = gp__rgbe_write(ctx, image, path, a.fp, scale);
+        break;
+    case GP_FORMAT_PFM:
+        st = gp__pfm_write(ctx, image, path, a.fp, scale);
+        break;
+    case GP_FORMAT_TIFF:
+        fclose(a.fp);
+        a.fp = NULL;
+        st = write_display(ctx, image, path, &a, format, scale, bits);
+        break;
+    case GP_FORMAT_PNG:
+        st = write_display(ctx, image, path, &a, format, scale, bits);
+        break;
+    case GP_FORMAT_UNKNOWN:
+        break;
+    }
+    if (st != GP_OK) {
+        gp__atomic_abort(ctx, &a);
+        return st;
+    }
+    return gp__atomic_commit(ctx, &a);
+}

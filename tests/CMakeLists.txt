@@ -1,0 +1,29 @@
+# SPDX-License-Identifier: MIT
+# Every tests/test_<module>.c is one executable; every GP_TEST(case) in it is one ctest,
+# named gp.<module>.<case>, so `ctest -R gamut` runs one module.
+add_library(gp_testlib STATIC gptest.c)
+target_include_directories(gp_testlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(gp_testlib PUBLIC glossprint_static)
+target_compile_options(gp_testlib PRIVATE ${GP_WARNINGS})
+target_compile_definitions(gp_testlib PUBLIC
+  GP_DATA_DIR="${GP_DATA_DIR}"
+  GP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  GP_CLI_PATH="$<TARGET_FILE:glossprint>")
+
+file(GLOB GP_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+foreach(src ${GP_TEST_SOURCES})
+  get_filename_component(exe ${src} NAME_WE)
+  string(REGEX REPLACE "^test_" "" module ${exe})
+  add_executable(${exe} ${src})
+  target_link_libraries(${exe} PRIVATE gp_testlib)
+  target_compile_options(${exe} PRIVATE ${GP_WARNINGS})
+  add_dependencies(${exe} glossprint)
+  file(STRINGS ${src} case_lines REGEX "^GP_TEST\\([a-z0-9_]+\\)")
+  foreach(line ${case_lines})
+    string(REGEX REPLACE "^GP_TEST\\(([a-z0-9_]+)\\).*" "\\1" case ${line})
+    add_test(NAME gp.${module}.${case} COMMAND ${exe} ${case}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(gp.${module}.${case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1500)
+  endforeach()
+endforeach()

@@ -1,0 +1,156 @@
+/* SPDX-License-Identifier: MIT */
+/* The context, status codes, allocation limits and messages. */
+#include "gptest.h"
+#include "internal.h"
+
+#include <math.h>
+#include <string.h>
+
+GP_TEST(status_names)
+{
+    GPT_CHECK(strcmp(gp_status_name(GP_OK), "GP_OK") == 0);
+    GPT_CHECK(strcmp(gp_status_name(GP_ERR_BAD_INPUT), "GP_ERR_BAD_INPUT") == 0);
+    GPT_CHECK(strcmp(gp_status_name(GP_ERR_CANCELLED), "GP_ERR_CANCELLED") == 0);
+    GPT_CHECK(strcmp(gp_status_name(-1), "GP_ERR_UNKNOWN") == 0);
+    GPT_CHECK(strcmp(gp_status_name(GP_STATUS_COUNT), "GP_ERR_UNKNOWN") == 0);
+    GPT_CHECK(strcmp(gp_status_message(GP_ERR_NOMEM), "out of memory") == 0);
+}
+
+GP_TEST(version)
+{
+    GPT_CHECK(gp_version() == GP_VERSION_NUMBER);
+    GPT_CHECK(strcmp(gp_version_string(), GP_VERSION_STRING) == 0);
+}
+
+GP_TEST(ctx_config)
+{
+    gp_ctx *ctx = (gp_ctx *)1;
+    gp_ctx_config config = GP_CTX_CONFIG_INIT;
+    config.size = 4;
+    GPT_CHECK(gp_ctx_create(&config, &ctx) == GP_ERR_INVALID_ARG);
+    GPT_CHECK(ctx == NULL);
+    config = (gp_ctx_config)GP_CTX_CONFIG_INIT;
+    config.threads = -1;
+    GPT_CHECK(gp_ctx_create(&config, &ctx) == GP_ERR_INVALID_ARG);
+    GPT_CHECK(gp_ctx_create(NULL, NULL) == GP_ERR_INVALID_ARG);
+    GPT_OK(gp_ctx_create(NULL, &ctx));
+    GPT_CHECK(strcmp(gp_ctx_last_error(ctx), "") == 0);
+    gp_ctx_destroy(ctx);
+    gp_ctx_destroy(NULL);
+}
+
+GP_TEST(fail_message)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_status st = gp__fail(ctx, GP_ERR_BAD_INPUT, "a.hdr", "scanline %d: bad\nrun", 3);
+    GPT_CHECK(st == GP_ERR_BAD_INPUT);
+    GPT_CHECK_MSG(strcmp(gp_ctx_last_error(ctx), "a.hdr: scanline 3: bad run") == 0, "%s",
+                  gp_ctx_last_error(ctx));
+    GPT_CHECK(gp_ctx_last_status(ctx) == GP_ERR_BAD_INPUT);
+    GPT_CHECK(strcmp(gpt_last_message(), "a.hdr: scanline 3: bad run") == 0);
+    gp_ctx_clear_error(ctx);
+    GPT_CHECK(gp_ctx_last_status(ctx) == GP_OK);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(alloc_limits)
+{
+    gp_ctx *ctx = gpt_ctx();
+    GPT_CHECK(gp__alloc(ctx, 0) == NULL);
+    GPT_CHECK(gp__alloc_array(ctx, SIZE_MAX / 2, 4) == NULL);
+    GPT_CHECK(gp_ctx_last_status(ctx) == GP_ERR_LIMIT);
+    GPT_CHECK(gp__alloc(ctx, (size_t)1 << 40) == NULL);
+    GPT_CHECK(gp_ctx_last_status(ctx) == GP_ERR_LIMIT);
+    gpt_fail_allocation(1);
+    GPT_CHECK(gp__alloc(ctx, 16) == NULL);
+    GPT_CHECK(gp_ctx_last_status(ctx) == GP_ERR_NOMEM);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(image_limits)
+{
+    gp_ctx_config config = GP_CTX_CONFIG_INIT;
+    config.max_pixels = 100;
+    gp_ctx *ctx;
+    GPT_OK(gp_ctx_create(&config, &ctx));
+    gp_image *img = (gp_image *)1;
+    GPT_CHECK(gp_image_create(ctx, 11, 10, &img) == GP_ERR_LIMIT);
+    GPT_CHECK(img == NULL);
+    GPT_CHECK_MSG(strstr(gp_ctx_last_error(ctx), "limit of 100") != NULL, "%s",
+                  gp_ctx_last_error(ctx));
+    GPT_CHECK(gp_image_create(ctx, 0, 10, &img) == GP_ERR_INVALID_ARG);
+    GPT_OK(gp_image_create(ctx, 10, 10, &img));
+    GPT_CHECK(gp_image_width(img) == 10 && gp_image_height(img) == 10);
+    gp_image_destroy(img);
+    gp_ctx_destroy(ctx);
+}
+
+GP_TEST(repair_and_stats)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img;
+    GPT_OK(gp_image_create(ctx, 2, 2, &img));
+    float *p = gp_image_pixels(img);
+    const float v[12] = {1, 2, 3, NAN, INFINITY, -1, 0.5f, 4, 0, 0, 0, 0};
+    memcpy(p, v, sizeof v);
+    gp__image_repair(img, "x.exr");
+    const gp_image_info *info = gp_image_get_info(img);
+    GPT_CHECK(info->repaired_nan == 1 && info->repaired_posinf == 1 &&
+              info->repaired_negative == 1);
+    GPT_CHECK(p[3] == 0 && p[4] == 4 && p[5] == 0);
+    GPT_CHECK_MSG(strstr(gpt_last_warning(), "x.exr: repaired 1 NaN") != NULL, "%s",
+                  gpt_last_warning());
+    gp_image_stats s;
+    GPT_OK(gp_image_compute_stats(img, &s));
+    GPT_NEAR(s.y_max, 0.2126 * 0.5 + 0.7152 * 4, 1e-6);
+    GPT_NEAR(s.y_min_nonzero, 0.2126 * 1 + 0.7152 * 2 + 0.0722 * 3, 1e-6);
+    GPT_NEAR(s.mean_rgb[0], 1.5 / 4, 1e-7);
+    GPT_CHECK(s.key > 0 && s.key < s.y_max);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(srgb_curve)
+{
+    GPT_NEAR(gp_srgb_encode(0.0031308f), 0.04045, 1e-5);
+    GPT_NEAR(gp_srgb_encode(0.5f), 0.735357, 1e-5);
+    GPT_NEAR(gp_srgb_decode(gp_srgb_encode(0.2f)), 0.2, 1e-6);
+    GPT_CHECK(gp_srgb_encode(NAN) == 0.0f && gp_srgb_encode(7.0f) == 1.0f);
+}
+
+GP_TEST(primaries_identity)
+{
+    double m[3][3];
+    const float rec709[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
+    GPT_CHECK(gp__rgb_to_xyz_matrix(rec709, m));
+    /* The known Rec.709 to XYZ matrix (IEC 61966-2-1). */
+    GPT_NEAR(m[0][0], 0.4124, 2e-4);
+    GPT_NEAR(m[1][1], 0.7152, 2e-4);
+    GPT_NEAR(m[2][2], 0.9505, 2e-4);
+    const float degenerate[8] = {0.3f, 0.3f, 0.3f, 0.3f, 0.3f, 0.3f, 0.3127f, 0.3290f};
+    GPT_CHECK(!gp__rgb_to_xyz_matrix(degenerate, m));
+}
+
+GP_TEST(resize)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img, *small, *big;
+    GPT_OK(gp_image_create(ctx, 4, 2, &img));
+    float *p = gp_image_pixels(img);
+    for (int i = 0; i < 24; i++)
+        p[i] = (float)(i / 3);
+    GPT_OK(gp_image_resize(ctx, img, 2, 1, &small));
+    GPT_NEAR(gp_image_pixels(small)[0], (0 + 1 + 4 + 5) / 4.0, 1e-6);
+    GPT_OK(gp_image_resize(ctx, img, 8, 4, &big));
+    GPT_CHECK(gp_image_width(big) == 8);
+    GPT_NEAR(gp_image_pixels(big)[0], 0.0, 1e-6);
+    gp_image_destroy(img);
+    gp_image_destroy(small);
+    gp_image_destroy(big);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST_MAIN(GPT_CASE(status_names), GPT_CASE(version), GPT_CASE(ctx_config),
+             GPT_CASE(fail_message), GPT_CASE(alloc_limits), GPT_CASE(image_limits),
+             GPT_CASE(repair_and_stats), GPT_CASE(srgb_curve), GPT_CASE(primaries_identity),
+             GPT_CASE(resize))
