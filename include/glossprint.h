@@ -147,5 +147,7 @@ GP_API void gp_ctx_clear_error(gp_ctx *ctx);
 #endif
 
 #include "glossprint/image.h"
+#include "glossprint/gamut.h"
+#include "glossprint/viewing.h"
 
 #endif /* GLOSSPRINT_H */

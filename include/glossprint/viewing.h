@@ -1,0 +1,96 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Viewing conditions (Dong 2012, Sec. 3.2) and the appearance table: how every gamut sample
+ * looks in every frame. Included by glossprint.h; do not include on its own.
+ */
+#ifndef GLOSSPRINT_VIEWING_H
+#define GLOSSPRINT_VIEWING_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** How the frames sweep: the light moves (print fixed) or the print turns (light fixed). */
+typedef enum gp_scenario { GP_SCENARIO_LIGHT = 0, GP_SCENARIO_TILT = 1 } gp_scenario;
+
+/** How appearances are scaled into [0, 1]. */
+typedef enum gp_normalize {
+    GP_NORMALIZE_GLOBAL = 0, /**< by the largest value of any sample, frame and channel */
+    GP_NORMALIZE_FRAME = 1   /**< by the largest value of any sample and channel per frame */
+} gp_normalize;
+
+/**
+ * A viewing. Angles are signed polar angles in degrees in the plane of light, view and normal,
+ * from the print's normal, positive on the viewer's side. Initialize with GP_VIEWING_INIT.
+ */
+typedef struct gp_viewing_config {
+    size_t size;                /**< sizeof(gp_viewing_config) */
+    gp_scenario scenario;       /**< default GP_SCENARIO_LIGHT */
+    int frames;                 /**< T, 1..256; default 20 */
+    double view_angle_deg;      /**< light: the view's angle; default 45 */
+    double separation_deg;      /**< tilt: angle between light and view; default 45 */
+    double half_angle_min_deg;  /**< first frame's half angle; default 0 */
+    double half_angle_max_deg;  /**< last frame's half angle; default 45 */
+    double light_rgb[3];        /**< directional light's irradiance colour; default white */
+    double ambient_ratio;       /**< ambient radiance L / irradiance E; default 0.01 */
+    double ambient_rgb[3];      /**< ambient colour; default white */
+    const char *probe_path;     /**< a lat-long HDR light probe as the ambient; NULL: none */
+    double probe_rotate_deg;    /**< the probe's azimuth offset */
+    gp_normalize normalize;     /**< default GP_NORMALIZE_GLOBAL */
+} gp_viewing_config;
+
+#define GP_VIEWING_INIT                                                                            \
+    {                                                                                              \
+        sizeof(gp_viewing_config), GP_SCENARIO_LIGHT, 20, 45.0, 45.0, 0.0, 45.0, {1, 1, 1}, 0.01,  \
+            {1, 1, 1}, NULL, 0.0, GP_NORMALIZE_GLOBAL                                              \
+    }
+
+typedef struct gp_viewing gp_viewing;
+
+/**
+ * Validates a viewing and loads its probe. Settings that make no sense are GP_ERR_INVALID_ARG
+ * naming the setting and the frame (a light below the horizon in frame 7, T = 0, ...); a probe
+ * that cannot be read or is not 2:1 is that error of the image layer or GP_ERR_BAD_INPUT.
+ * `config` is copied (the probe path too). Owned: gp_viewing_destroy.
+ */
+GP_API gp_status gp_viewing_create(gp_ctx *ctx, const gp_viewing_config *config,
+                                   gp_viewing **out);
+GP_API void gp_viewing_destroy(gp_viewing *viewing);
+/** The configuration (probe_path points at the viewing's own copy). Borrowed. */
+GP_API const gp_viewing_config *gp_viewing_get_config(const gp_viewing *viewing);
+GP_API int gp_viewing_frames(const gp_viewing *viewing);
+/** Frame t's half angle in degrees. */
+GP_API double gp_viewing_half_angle_deg(const gp_viewing *viewing, int t);
+/** Frame t's light and view polar angles in the print's frame, in degrees. */
+GP_API void gp_viewing_angles_deg(const gp_viewing *viewing, int t, double *theta_light,
+                                  double *theta_view);
+
+/** The appearance of every gamut sample in every frame of a viewing. */
+typedef struct gp_appearance gp_appearance;
+
+/**
+ * Computes the appearance table A[k][t][ch] (normalized, see gp_normalize) in the separable
+ * form I = rho_d D(t) + rho_s S(alpha, t). Owned: gp_appearance_destroy. Neither `gamut` nor
+ * `viewing` needs to outlive the result.
+ */
+GP_API gp_status gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut,
+                                       const gp_viewing *viewing, gp_appearance **out);
+GP_API void gp_appearance_destroy(gp_appearance *appearance);
+GP_API size_t gp_appearance_samples(const gp_appearance *appearance);
+GP_API int gp_appearance_frames(const gp_appearance *appearance);
+/** The table: samples * frames * 3 floats, index (k * frames + t) * 3 + ch. Borrowed. */
+GP_API const float *gp_appearance_table(const gp_appearance *appearance);
+/** The divisor that normalized frame t (the same for every frame under GLOBAL). */
+GP_API double gp_appearance_normalizer(const gp_appearance *appearance, int t);
+/**
+ * The normalized appearance of any BRDF under the table's viewing, frames * 3 floats into
+ * `out`, with the same divisors as the table.
+ */
+GP_API void gp_appearance_of_ward(const gp_appearance *appearance, const gp_ward *ward,
+                                  float *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* GLOSSPRINT_VIEWING_H */
