@@ -6,6 +6,7 @@
 #include "glossprint.h"
 
 #include <stdbool.h>
+#include <stdio.h>
 
 /* Exit codes (DESIGN.md): 0 success, 1 usage error, 2 bad input, 3 I/O or resource failure. */
 enum { CLI_OK = 0, CLI_USAGE = 1, CLI_BAD_INPUT = 2, CLI_IO = 3 };
@@ -38,6 +39,8 @@ int cli_error(int code, const char *fmt, ...) __attribute__((format(printf, 2, 3
 bool cli_parse_double(const char *s, double lo, double hi, double *out);
 /* Parses a whole string as an integer in [lo, hi]; false if it is not one. */
 bool cli_parse_int(const char *s, long lo, long hi, long *out);
+/* Writes `s` as a JSON string literal, escaped. */
+void cli_json_string(FILE *fp, const char *s);
 /* True if a and b name the same existing file (so an output would overwrite an input). */
 bool cli_same_file(const char *a, const char *b);
 

@@ -1,21 +1,170 @@
 /* SPDX-License-Identifier: MIT */
-/* TIFF (placeholder). */
+/* TIFF through libtiff: 8/16-bit RGB or RGB plus one extra sample (the white ink), read and
+ * written with per-handle error handlers so libtiff never prints (libtiff >= 4.5). */
 #include "internal.h"
+
+#include <string.h>
+#include <tiffio.h>
+
+/* Where libtiff's messages for one open file go. */
+typedef struct tiff_sink {
+    gp_ctx *ctx;
+    const char *path;
+    char reason[512];
+} tiff_sink;
+
+static int
+on_tiff_error(TIFF *tif, void *user, const char *module, const char *fmt, va_list ap)
+{
+    (void)tif;
+    (void)module;
+    tiff_sink *sink = user;
+    if (!sink->reason[0])
+        vsnprintf(sink->reason, sizeof sink->reason, fmt, ap);
+    return 1;
+}
+
+static int
+on_tiff_warning(TIFF *tif, void *user, const char *module, const char *fmt, va_list ap)
+{
+    (void)tif;
+    (void)module;
+    (void)user;
+    (void)fmt;
+    (void)ap;
+    return 1; /* unknown tags and the like: not worth a message */
+}
+
+static TIFF *
+open_tiff(tiff_sink *sink, const char *file, const char *mode)
+{
+    TIFFOpenOptions *opts = TIFFOpenOptionsAlloc();
+    if (!opts)
+        return NULL;
+    TIFFOpenOptionsSetErrorHandlerExtR(opts, on_tiff_error, sink);
+    TIFFOpenOptionsSetWarningHandlerExtR(opts, on_tiff_warning, sink);
+    TIFF *tif = TIFFOpenExt(file, mode, opts);
+    TIFFOpenOptionsFree(opts);
+    return tif;
+}
 
 gp_status
 gp__tiff_write(gp_ctx *ctx, const char *path, const char *tmp_path, const gp__tiff_layout *layout,
                const void *pixels)
 {
-    (void)tmp_path;
-    (void)layout;
-    (void)pixels;
-    return gp__fail(ctx, GP_ERR_UNSUPPORTED, path, "TIFF writing is not built yet");
+    const int spp = layout->samples, bits = layout->bits;
+    if ((spp != 3 && spp != 4) || (bits != 8 && bits != 16) || layout->width <= 0 ||
+        layout->height <= 0)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "TIFF: unsupported layout");
+    size_t row_bytes, total;
+    if (!gp__size_mul3((size_t)layout->width, (size_t)spp, (size_t)(bits / 8), &row_bytes) ||
+        !gp__size_mul(row_bytes, (size_t)layout->height, &total))
+        return gp__fail(ctx, GP_ERR_LIMIT, path, "TIFF: image size overflows");
+    /* Classic TIFF offsets are 32-bit; leave room for compression overhead and tags. */
+    const char *mode = total > (size_t)3 << 30 ? "w8" : "w";
+    tiff_sink sink = {ctx, path, ""};
+    TIFF *tif = open_tiff(&sink, tmp_path, mode);
+    if (!tif)
+        return gp__fail(ctx, GP_ERR_IO, path, "TIFF: cannot create: %s",
+                        sink.reason[0] ? sink.reason : "unknown error");
+    uint32_t rows_per_strip = (uint32_t)(65536 / row_bytes > 0 ? 65536 / row_bytes : 1);
+    int ok = TIFFSetField(tif, TIFFTAG_IMAGEWIDTH, (uint32_t)layout->width) &&
+             TIFFSetField(tif, TIFFTAG_IMAGELENGTH, (uint32_t)layout->height) &&
+             TIFFSetField(tif, TIFFTAG_SAMPLESPERPIXEL, (uint16_t)spp) &&
+             TIFFSetField(tif, TIFFTAG_BITSPERSAMPLE, (uint16_t)bits) &&
+             TIFFSetField(tif, TIFFTAG_SAMPLEFORMAT, SAMPLEFORMAT_UINT) &&
+             TIFFSetField(tif, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_RGB) &&
+             TIFFSetField(tif, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG) &&
+             TIFFSetField(tif, TIFFTAG_ORIENTATION, ORIENTATION_TOPLEFT) &&
+             TIFFSetField(tif, TIFFTAG_COMPRESSION,
+                          layout->lzw ? COMPRESSION_LZW : COMPRESSION_ADOBE_DEFLATE) &&
+             TIFFSetField(tif, TIFFTAG_PREDICTOR, PREDICTOR_HORIZONTAL) &&
+             TIFFSetField(tif, TIFFTAG_ROWSPERSTRIP, rows_per_strip) &&
+             TIFFSetField(tif, TIFFTAG_SOFTWARE, "glossprint " GP_VERSION_STRING);
+    if (ok && spp == 4) {
+        /* The white ink is not alpha: an unspecified extra sample keeps viewers honest. */
+        uint16_t extra = EXTRASAMPLE_UNSPECIFIED;
+        ok = TIFFSetField(tif, TIFFTAG_EXTRASAMPLES, (uint16_t)1, &extra);
+    }
+    const uint8_t *bytes = pixels;
+    for (int32_t y = 0; ok && y < layout->height; y++)
+        ok = TIFFWriteScanline(tif, (void *)(uintptr_t)(bytes + (size_t)y * row_bytes), (uint32_t)y,
+                               0) == 1;
+    if (ok)
+        ok = TIFFWriteDirectory(tif) == 1;
+    TIFFClose(tif);
+    if (!ok)
+        return gp__fail(ctx, GP_ERR_IO, path, "TIFF: cannot write: %s",
+                        sink.reason[0] ? sink.reason : "unknown error");
+    return GP_OK;
 }
 
 gp_status
 gp__tiff_read(gp_ctx *ctx, const char *path, gp__tiff_layout *layout, uint16_t **pixels)
 {
-    (void)layout;
     *pixels = NULL;
-    return gp__fail(ctx, GP_ERR_UNSUPPORTED, path, "TIFF reading is not built yet");
+    memset(layout, 0, sizeof *layout);
+    tiff_sink sink = {ctx, path, ""};
+    TIFF *tif = open_tiff(&sink, path, "r");
+    if (!tif)
+        return gp__fail(ctx, sink.reason[0] ? GP_ERR_BAD_INPUT : GP_ERR_IO, path,
+                        "cannot open as TIFF: %s", sink.reason[0] ? sink.reason : "unknown error");
+    uint32_t w = 0, h = 0;
+    uint16_t spp = 0, bits = 0, planar = PLANARCONFIG_CONTIG, format = SAMPLEFORMAT_UINT;
+    TIFFGetField(tif, TIFFTAG_IMAGEWIDTH, &w);
+    TIFFGetField(tif, TIFFTAG_IMAGELENGTH, &h);
+    TIFFGetFieldDefaulted(tif, TIFFTAG_SAMPLESPERPIXEL, &spp);
+    TIFFGetFieldDefaulted(tif, TIFFTAG_BITSPERSAMPLE, &bits);
+    TIFFGetFieldDefaulted(tif, TIFFTAG_PLANARCONFIG, &planar);
+    TIFFGetFieldDefaulted(tif, TIFFTAG_SAMPLEFORMAT, &format);
+    gp_status st = GP_OK;
+    if ((spp != 3 && spp != 4) || (bits != 8 && bits != 16) || format != SAMPLEFORMAT_UINT ||
+        planar != PLANARCONFIG_CONTIG)
+        st = gp__fail(ctx, GP_ERR_UNSUPPORTED, path,
+                      "TIFF with %u samples of %u bits (format %u, planar %u): an ink map "
+                      "needs 3 or 4 contiguous unsigned samples of 8 or 16 bits",
+                      spp, bits, format, planar);
+    if (st == GP_OK)
+        st = gp__image_check_size(ctx, path, w, h);
+    size_t row_bytes = 0, count = 0;
+    if (st == GP_OK &&
+        (!gp__size_mul3(w, spp, (size_t)bits / 8, &row_bytes) || !gp__size_mul3(w, h, spp, &count)))
+        st = gp__fail(ctx, GP_ERR_LIMIT, path, "TIFF: image size overflows");
+    if (st == GP_OK && (tmsize_t)row_bytes != TIFFScanlineSize(tif))
+        st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "TIFF: inconsistent scanline size");
+    uint16_t *out = NULL;
+    uint8_t *row = NULL;
+    if (st == GP_OK) {
+        out = gp__alloc_array(ctx, count, sizeof *out);
+        row = out ? gp__alloc(ctx, row_bytes) : NULL;
+        if (!row)
+            st = ctx->last_status;
+    }
+    for (uint32_t y = 0; st == GP_OK && y < h; y++) {
+        if (TIFFReadScanline(tif, row, y, 0) != 1) {
+            st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "TIFF: cannot read row %u: %s", y,
+                          sink.reason[0] ? sink.reason : "unknown error");
+            break;
+        }
+        uint16_t *dst = out + (size_t)y * w * spp;
+        size_t n = (size_t)w * spp;
+        if (bits == 8) {
+            for (size_t i = 0; i < n; i++)
+                dst[i] = (uint16_t)(row[i] * 257u);
+        } else {
+            memcpy(dst, row, n * 2);
+        }
+    }
+    TIFFClose(tif);
+    gp__free(ctx, row);
+    if (st != GP_OK) {
+        gp__free(ctx, out);
+        return st;
+    }
+    layout->width = (int32_t)w;
+    layout->height = (int32_t)h;
+    layout->samples = spp;
+    layout->bits = bits;
+    *pixels = out;
+    return GP_OK;
 }
