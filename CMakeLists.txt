@@ -65,7 +65,8 @@ target_include_directories(glossprint PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
 # The command links the static library: it uses a few gp__ helpers (atomic output, TIFF).
 target_link_libraries(glossprint PRIVATE glossprint_static)
 
-install(TARGETS glossprint glossprint_static glossprint_shared EXPORT glossprintTargets
+install(TARGETS glossprint RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS glossprint_static glossprint_shared EXPORT glossprintTargets
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
@@ -82,6 +83,8 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/glossprintConfigVer
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/glossprintConfig.cmake
         ${CMAKE_CURRENT_BINARY_DIR}/glossprintConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/glossprint)
+file(RELATIVE_PATH GP_PC_TO_PREFIX
+     "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
 configure_file(cmake/glossprint.pc.in ${CMAKE_CURRENT_BINARY_DIR}/glossprint.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/glossprint.pc
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -27,3 +27,7 @@ foreach(src ${GP_TEST_SOURCES})
     set_tests_properties(gp.${module}.${case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1500)
   endforeach()
 endforeach()
+
+# The installed library, used through pkg-config and through find_package(glossprint).
+add_test(NAME gp.install.consumers
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${CMAKE_BINARY_DIR})

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.20)
+project(glossprint_consumer C)
+find_package(glossprint 0.1 CONFIG REQUIRED)
+add_executable(consumer consumer.c)
+target_link_libraries(consumer PRIVATE glossprint::glossprint)
