@@ -86,10 +86,18 @@ gp__tiff_write(gp_ctx *ctx, const char *path, const char *tmp_path, const gp__ti
         uint16_t extra = EXTRASAMPLE_UNSPECIFIED;
         ok = TIFFSetField(tif, TIFFTAG_EXTRASAMPLES, (uint16_t)1, &extra);
     }
+    /* libtiff's predictor differences the row in place, so it gets a copy, not our pixels. */
+    uint8_t *row = ok ? gp__alloc(ctx, row_bytes) : NULL;
+    if (!row) {
+        TIFFClose(tif);
+        return ok ? ctx->last_status : gp__fail(ctx, GP_ERR_IO, path, "TIFF: cannot set tags");
+    }
     const uint8_t *bytes = pixels;
-    for (int32_t y = 0; ok && y < layout->height; y++)
-        ok = TIFFWriteScanline(tif, (void *)(uintptr_t)(bytes + (size_t)y * row_bytes), (uint32_t)y,
-                               0) == 1;
+    for (int32_t y = 0; ok && y < layout->height; y++) {
+        memcpy(row, bytes + (size_t)y * row_bytes, row_bytes);
+        ok = TIFFWriteScanline(tif, row, (uint32_t)y, 0) == 1;
+    }
+    gp__free(ctx, row);
     if (ok)
         ok = TIFFWriteDirectory(tif) == 1;
     TIFFClose(tif);

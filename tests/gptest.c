@@ -261,7 +261,9 @@ gpt_cli(const char *args)
     char *cmd = malloc(n);
     if (!cmd)
         gpt_abort();
-    snprintf(cmd, n, "%s %s >'%s' 2>'%s' </dev/null", GP_CLI_PATH, args, out_path, err_path);
+    /* Standard input is closed off unless the arguments redirect it themselves. */
+    snprintf(cmd, n, "%s %s >'%s' 2>'%s' %s", GP_CLI_PATH, args, out_path, err_path,
+             strchr(args, '<') ? "" : "</dev/null");
     int rc = system(cmd);
     free(cmd);
     free(cli_out);
