@@ -31,3 +31,8 @@ endforeach()
 # The installed library, used through pkg-config and through find_package(glossprint).
 add_test(NAME gp.install.consumers
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${CMAKE_BINARY_DIR})
+
+# No global mutable state in the library.
+add_test(NAME gp.core.no_global_state
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_no_globals.sh
+                 $<TARGET_FILE:glossprint_static>)
