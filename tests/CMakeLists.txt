@@ -29,8 +29,12 @@ foreach(src ${GP_TEST_SOURCES})
 endforeach()
 
 # The installed library, used through pkg-config and through find_package(glossprint).
+if(GP_SANITIZE)
+  set(GP_CONSUMER_FLAGS "-fsanitize=address,undefined")
+endif()
 add_test(NAME gp.install.consumers
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${CMAKE_BINARY_DIR})
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${CMAKE_BINARY_DIR}
+                 "${GP_CONSUMER_FLAGS}")
 
 # No global mutable state in the library.
 add_test(NAME gp.core.no_global_state
