@@ -40,7 +40,7 @@ target_compile_definitions(gp_objects PRIVATE GP_BUILDING_LIBRARY)
 target_include_directories(gp_objects PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-set(GP_DEPS OpenEXR::OpenEXRCore PkgConfig::TIFF PkgConfig::PNG PkgConfig::WEBP
+set(GP_DEPS OpenEXR::OpenEXRCore OpenEXR::OpenEXR PkgConfig::TIFF PkgConfig::PNG PkgConfig::WEBP
     OpenMP::OpenMP_C m)
 target_link_libraries(gp_objects PUBLIC ${GP_DEPS})
 
