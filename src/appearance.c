@@ -1,0 +1,359 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The appearance table A[k][t][ch]: how every gamut sample looks in every frame (Dong 2012,
+ * Eq. 2), in the separable form of DESIGN.md "Rendering". Per frame and channel
+ *
+ *   I = E cos(theta_l) (rho_d / pi + rho_s lobe(alpha; l, v))      the directional light
+ *     + rho_d D(t) / pi + rho_s S(alpha, t)                         the ambient
+ *
+ * where D is the cosine-weighted integral of the ambient (pi L for a uniform one) and S the
+ * integral of the lobe times the ambient (L times the lobe's albedo for a uniform one). S is
+ * tabulated once per frame on nodes uniform in log(alpha) over the gamut's roughness and
+ * interpolated, so the table costs one exponential per sample, frame and channel.
+ */
+#include "internal.h"
+
+#include <math.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+#define MAX_FRAMES 256
+/* Node spacing in log(alpha): S varies slowly enough that linear interpolation over 3% steps
+ * is exact to well under 0.1% (tests/test_appearance.c checks against brute force). */
+#define LOG_STEP 0.03
+#define MAX_NODES 256
+/* Stratified samples (n x n) of the lobe's albedo under uniform ambient. */
+#define ALBEDO_SAMPLES 64
+
+struct gp_appearance {
+    gp_ctx *ctx;
+    size_t samples;
+    int frames;
+    float *table; /* samples * frames * 3 */
+    double norm[MAX_FRAMES];
+    /* the frames' geometry and lighting */
+    double l[MAX_FRAMES][3], v[MAX_FRAMES][3];
+    double tilt[MAX_FRAMES];
+    double e_cos[MAX_FRAMES][3];   /* directional irradiance on the print, E cos(theta_l) */
+    double lobe_g[MAX_FRAMES];     /* 1 / (4 pi sqrt(cos ti cos to)) */
+    double lobe_tan2[MAX_FRAMES];  /* tan^2 of the frame's half angle */
+    double diffuse[MAX_FRAMES][3]; /* D(t) */
+    double ambient[3];             /* uniform ambient radiance (no probe) */
+    gp__probe *probe;              /* a copy, or NULL */
+    /* S over alpha: node i at alpha = exp(log_a0 + i * log_step) */
+    int nodes;
+    double log_a0, log_step;
+    double *spec; /* nodes * 3 * frames: S(node, ch, t) */
+    /* per channel and frame, what raw_frames multiplies rho_d and the lobe by */
+    double coef_d[3][MAX_FRAMES]; /* (E cos(theta_l) + D(t)) / pi */
+    double coef_l[3][MAX_FRAMES]; /* E cos(theta_l) */
+};
+
+/* S(alpha, t) computed directly, for one frame. */
+static void
+spec_exact(const gp_appearance *a, double alpha, int t, double out[3])
+{
+    if (a->probe) {
+        gp__probe_specular(a->probe, alpha, a->v[t], a->tilt[t], out);
+        return;
+    }
+    double h = gp__ward_lobe_albedo(alpha, a->v[t], ALBEDO_SAMPLES);
+    for (int c = 0; c < 3; c++)
+        out[c] = a->ambient[c] * h;
+}
+
+/* The frame whose ambient geometry (view and tilt) frame t repeats, or t itself. */
+static int
+same_ambient_as(const gp_appearance *a, int t)
+{
+    for (int u = 0; u < t; u++)
+        if (a->tilt[u] == a->tilt[t] && a->v[u][0] == a->v[t][0] && a->v[u][2] == a->v[t][2])
+            return u;
+    return t;
+}
+
+static gp_status
+build_spec_table(gp_ctx *ctx, gp_appearance *a, double alpha_min, double alpha_max)
+{
+    double lo = log(alpha_min), hi = log(alpha_max);
+    if (hi - lo < 1e-6) {
+        lo -= 1e-3;
+        hi += 1e-3;
+    }
+    int nodes = (int)ceil((hi - lo) / LOG_STEP) + 1;
+    if (nodes > MAX_NODES)
+        nodes = MAX_NODES;
+    a->nodes = nodes;
+    a->log_a0 = lo;
+    a->log_step = (hi - lo) / (nodes - 1);
+    a->spec = gp__alloc_array(ctx, (size_t)nodes * (size_t)a->frames, 3 * sizeof(double));
+    if (!a->spec)
+        return ctx->last_status;
+    int source[MAX_FRAMES], distinct = 0, which[MAX_FRAMES];
+    for (int t = 0; t < a->frames; t++) {
+        source[t] = same_ambient_as(a, t);
+        if (source[t] == t)
+            which[distinct++] = t;
+    }
+    const long jobs = (long)nodes * distinct;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(gp__threads(ctx))
+    for (long job = 0; job < jobs; job++) {
+        int i = (int)(job / distinct), t = which[job % distinct];
+        double s[3];
+        spec_exact(a, exp(a->log_a0 + i * a->log_step), t, s);
+        for (int ch = 0; ch < 3; ch++)
+            a->spec[((size_t)i * 3 + (size_t)ch) * (size_t)a->frames + (size_t)t] = s[ch];
+    }
+    for (int i = 0; i < nodes; i++)
+        for (int ch = 0; ch < 3; ch++) {
+            double *row = a->spec + ((size_t)i * 3 + (size_t)ch) * (size_t)a->frames;
+            for (int t = 0; t < a->frames; t++)
+                row[t] = row[source[t]];
+        }
+    return GP_OK;
+}
+
+/* The un-normalized appearance of channel ch of a BRDF in every frame, into out[t * stride].
+ * `spec_direct` (frames values for this channel) replaces the node table when given. */
+static void
+raw_frames(const gp_appearance *a, double rho_d, double rho_s, double alpha, int ch,
+           const double *spec_direct, float *out, size_t stride, double *frame_max)
+{
+    const int frames = a->frames;
+    double s[MAX_FRAMES];
+    if (spec_direct) {
+        memcpy(s, spec_direct, (size_t)frames * sizeof(double));
+    } else {
+        double x = (log(alpha) - a->log_a0) / a->log_step;
+        if (x < 0)
+            x = 0;
+        if (x > a->nodes - 1)
+            x = a->nodes - 1;
+        int i = (int)x;
+        if (i > a->nodes - 2)
+            i = a->nodes - 2;
+        double f = x - i;
+        const double *s0 = a->spec + ((size_t)i * 3 + (size_t)ch) * (size_t)frames;
+        const double *s1 = s0 + 3 * (size_t)frames;
+        for (int t = 0; t < frames; t++)
+            s[t] = s0[t] + (s1[t] - s0[t]) * f;
+    }
+    const double inv_a2 = 1 / (alpha * alpha);
+    const double *cd = a->coef_d[ch], *cl = a->coef_l[ch];
+    for (int t = 0; t < frames; t++) {
+        /* Below e^-80 the lobe adds nothing a float can hold. A float exponential is as
+         * exact as the float table and several times cheaper than a double one. */
+        double x = a->lobe_tan2[t] * inv_a2;
+        double lobe = x < 80 ? a->lobe_g[t] * (double)expf((float)-x) * inv_a2 : 0;
+        double v = rho_d * cd[t] + rho_s * (cl[t] * lobe + s[t]);
+        out[(size_t)t * stride] = (float)v;
+        if (frame_max && v > frame_max[t])
+            frame_max[t] = v;
+    }
+}
+
+static gp_status
+setup_frames(gp_ctx *ctx, gp_appearance *a, const gp_viewing *viewing)
+{
+    const gp_viewing_config *c = gp_viewing_get_config(viewing);
+    for (int t = 0; t < a->frames; t++) {
+        double tl, tv;
+        gp_viewing_angles_deg(viewing, t, &tl, &tv);
+        tl *= PI / 180;
+        tv *= PI / 180;
+        a->l[t][0] = sin(tl);
+        a->l[t][1] = 0;
+        a->l[t][2] = cos(tl);
+        a->v[t][0] = sin(tv);
+        a->v[t][1] = 0;
+        a->v[t][2] = cos(tv);
+        a->tilt[t] = gp__viewing_tilt(viewing, t);
+        for (int ch = 0; ch < 3; ch++)
+            a->e_cos[t][ch] = c->light_rgb[ch] * a->l[t][2];
+        double ci = a->l[t][2], co = a->v[t][2];
+        a->lobe_g[t] = ci > 0 && co > 0 ? 1 / (4 * PI * sqrt(ci * co)) : 0;
+        /* In the plane the half vector's polar angle is the mean of the two angles. */
+        double th = 0.5 * (tl + tv);
+        a->lobe_tan2[t] = tan(th) * tan(th);
+    }
+    const gp__probe *probe = gp__viewing_probe(viewing);
+    if (!probe) {
+        for (int ch = 0; ch < 3; ch++)
+            a->ambient[ch] = c->ambient_ratio * c->ambient_rgb[ch];
+        for (int t = 0; t < a->frames; t++)
+            for (int ch = 0; ch < 3; ch++)
+                a->diffuse[t][ch] = PI * a->ambient[ch];
+    } else {
+        gp_status st = gp__probe_copy(ctx, probe, &a->probe);
+        if (st == GP_OK)
+            st = gp__probe_diffuse(a->probe, a->tilt, a->frames, a->diffuse);
+        if (st != GP_OK)
+            return st;
+    }
+    for (int t = 0; t < a->frames; t++)
+        for (int ch = 0; ch < 3; ch++) {
+            a->coef_d[ch][t] = (a->e_cos[t][ch] + a->diffuse[t][ch]) / PI;
+            a->coef_l[ch][t] = a->e_cos[t][ch];
+        }
+    return GP_OK;
+}
+
+gp_status
+gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing,
+                      gp_appearance **out)
+{
+    if (out)
+        *out = NULL;
+    if (!ctx || !gamut || !viewing || !out)
+        return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_appearance_compute: bad arguments")
+                   : GP_ERR_INVALID_ARG;
+    gp_appearance *a = gp__alloc(ctx, sizeof *a);
+    if (!a)
+        return ctx->last_status;
+    memset(a, 0, sizeof *a);
+    a->ctx = ctx;
+    a->samples = gp_gamut_sample_count(gamut);
+    a->frames = gp_viewing_frames(viewing);
+    const gp_ward *w = gp_gamut_samples_const(gamut);
+    double amin = HUGE_VAL, amax = 0;
+    for (size_t k = 0; k < a->samples; k++)
+        for (int ch = 0; ch < 3; ch++) {
+            double x = w[k].alpha[ch];
+            if (!(x > 0) || !isfinite(x)) {
+                gp_appearance_destroy(a);
+                return gp__fail(ctx, GP_ERR_INVALID_ARG, "gamut",
+                                "sample %zu has roughness %g (must be > 0)", k, x);
+            }
+            amin = x < amin ? x : amin;
+            amax = x > amax ? x : amax;
+        }
+    gp_status st = setup_frames(ctx, a, viewing);
+    if (st == GP_OK)
+        st = build_spec_table(ctx, a, amin, amax);
+    if (st == GP_OK) {
+        a->table = gp__alloc_array(ctx, a->samples, (size_t)a->frames * 3 * sizeof(float));
+        if (!a->table)
+            st = ctx->last_status;
+    }
+    if (st != GP_OK) {
+        gp_appearance_destroy(a);
+        return st;
+    }
+    const long n = (long)a->samples;
+    const int frames = a->frames;
+    double frame_max[MAX_FRAMES];
+    for (int t = 0; t < frames; t++)
+        frame_max[t] = 0;
+#pragma omp parallel num_threads(gp__threads(ctx))
+    {
+        double local[MAX_FRAMES];
+        for (int t = 0; t < frames; t++)
+            local[t] = 0;
+#pragma omp for schedule(static)
+        for (long k = 0; k < n; k++) {
+            float *row = a->table + (size_t)k * (size_t)frames * 3;
+            for (int ch = 0; ch < 3; ch++)
+                raw_frames(a, w[k].rho_d[ch], w[k].rho_s[ch], w[k].alpha[ch], ch, NULL, row + ch, 3,
+                           local);
+        }
+#pragma omp critical
+        for (int t = 0; t < frames; t++)
+            if (local[t] > frame_max[t])
+                frame_max[t] = local[t];
+    }
+    /* Dong 2012, Sec. 3.3: normalize by the largest radiance the gamut can reach. */
+    double global = 0;
+    for (int t = 0; t < frames; t++)
+        global = frame_max[t] > global ? frame_max[t] : global;
+    const gp_viewing_config *c = gp_viewing_get_config(viewing);
+    for (int t = 0; t < frames; t++) {
+        a->norm[t] = c->normalize == GP_NORMALIZE_FRAME ? frame_max[t] : global;
+        if (!(a->norm[t] > 0) || !isfinite(a->norm[t])) {
+            gp_appearance_destroy(a);
+            return gp__fail(ctx, GP_ERR_INVALID_ARG, "viewing",
+                            "frame %d: no gamut sample reflects any light (largest value %g), so "
+                            "the table cannot be normalized",
+                            t, frame_max[t]);
+        }
+    }
+    float inv[MAX_FRAMES];
+    for (int t = 0; t < frames; t++)
+        inv[t] = (float)(1.0 / a->norm[t]);
+#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
+    for (long k = 0; k < n; k++) {
+        float *row = a->table + (size_t)k * (size_t)frames * 3;
+        for (int t = 0; t < frames; t++)
+            for (int ch = 0; ch < 3; ch++)
+                row[t * 3 + ch] *= inv[t];
+    }
+    *out = a;
+    return GP_OK;
+}
+
+void
+gp_appearance_destroy(gp_appearance *appearance)
+{
+    if (!appearance)
+        return;
+    gp_ctx *ctx = appearance->ctx;
+    gp__free(ctx, appearance->table);
+    gp__free(ctx, appearance->spec);
+    gp__probe_destroy(appearance->probe);
+    gp__free(ctx, appearance);
+}
+
+size_t
+gp_appearance_samples(const gp_appearance *appearance)
+{
+    return appearance->samples;
+}
+
+int
+gp_appearance_frames(const gp_appearance *appearance)
+{
+    return appearance->frames;
+}
+
+const float *
+gp_appearance_table(const gp_appearance *appearance)
+{
+    return appearance->table;
+}
+
+double
+gp_appearance_normalizer(const gp_appearance *appearance, int t)
+{
+    if (t < 0 || t >= appearance->frames)
+        return NAN;
+    return appearance->norm[t];
+}
+
+void
+gp_appearance_of_ward(const gp_appearance *appearance, const gp_ward *ward, float *out)
+{
+    const gp_appearance *a = appearance;
+    double *direct = NULL;
+    for (int ch = 0; ch < 3; ch++) {
+        double al = ward->alpha[ch];
+        if (!(al > 0) || !isfinite(al)) {
+            for (int t = 0; t < a->frames; t++)
+                out[t * 3 + ch] = NAN;
+            continue;
+        }
+        double x = (log(al) - a->log_a0) / a->log_step;
+        /* Inside the nodes: the table's interpolation, so a sample gives its own row back.
+         * Outside: S computed directly rather than clamped. */
+        bool inside = x >= -1e-9 && x <= a->nodes - 1 + 1e-9;
+        double s[MAX_FRAMES];
+        if (!inside)
+            for (int t = 0; t < a->frames; t++) {
+                double s3[3];
+                spec_exact(a, al, t, s3);
+                s[t] = s3[ch];
+            }
+        direct = inside ? NULL : s;
+        raw_frames(a, ward->rho_d[ch], ward->rho_s[ch], al, ch, direct, out + ch, 3, NULL);
+        for (int t = 0; t < a->frames; t++)
+            out[t * 3 + ch] = (float)(out[t * 3 + ch] / a->norm[t]);
+    }
+}
