@@ -2,6 +2,10 @@
 # One fuzz target per parser: fuzz/fuzz_<parser>.c defines LLVMFuzzerTestOneInput. With
 # GP_FUZZ=ON (clang) each links libFuzzer; otherwise each links standalone_main.c, which
 # replays fuzz/corpus/<parser>/ under ctest (gp.fuzz.<parser>).
+if(GP_FUZZ)
+  # The parsers live in the library: without coverage instrumentation there libFuzzer is blind.
+  target_compile_options(gp_objects PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+endif()
 file(GLOB GP_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.c)
 foreach(src ${GP_FUZZ_SOURCES})
   get_filename_component(exe ${src} NAME_WE)

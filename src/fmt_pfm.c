@@ -1,27 +1,201 @@
 /* SPDX-License-Identifier: MIT */
-/* PFM (placeholder until the reader lands). */
+/*
+ * PFM, the portable float map: sniffing, decoding a whole file held in memory, and the writer.
+ *
+ * A PFM file is "PF" (three channels) or "Pf" (one), whitespace, the width, whitespace, the
+ * height, whitespace, a scale whose sign gives the byte order (negative: little-endian), one
+ * whitespace byte, then width * height * channels IEEE floats, rows from the bottom up.
+ * The scale's magnitude is ignored, as pfstools, ImageMagick and Netpbm ignore it.
+ *
+ * Policy: the header is strict (positive decimal sizes, a finite non-zero scale; "#" comments
+ * before a field are skipped, as Netpbm's and ImageMagick's readers skip them);
+ * a file shorter than its pixels is rejected; bytes after the pixels are ignored with a
+ * warning (the header fixes the pixel count, so they cannot be pixels, and a writer that pads
+ * or a file with something appended still reads). One tolerance: a "\r\n" after the scale, as
+ * Windows writers leave, when the file's size shows that both bytes are header.
+ */
 #include "internal.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Longest header token accepted and quoted. */
+#define PFM_TOKEN_MAX 32
+
+static bool
+is_space(uint8_t c)
+{
+    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
+}
+
+/* Skips whitespace and comments and reads the next token into tok; false at the end of the
+ * data. ImageMagick writes the comment it keeps from its input ("#?RADIANCE" for a .hdr) as a
+ * Netpbm-style "#" line in the header, and reads such lines itself. */
+static bool
+next_token(gp__reader *r, char tok[PFM_TOKEN_MAX + 4])
+{
+    while (gp__reader_left(r) > 0 && (is_space(r->data[r->pos]) || r->data[r->pos] == '#')) {
+        if (r->data[r->pos] == '#') {
+            const uint8_t *nl = memchr(r->data + r->pos, '\n', gp__reader_left(r));
+            r->pos = nl ? (size_t)(nl - r->data) : r->size;
+        } else {
+            r->pos++;
+        }
+    }
+    size_t n = 0;
+    while (gp__reader_left(r) > 0 && !is_space(r->data[r->pos])) {
+        uint8_t c = r->data[r->pos++];
+        if (n < PFM_TOKEN_MAX)
+            tok[n] = (c >= 0x20 && c < 0x7f) ? (char)c : '?';
+        else if (n == PFM_TOKEN_MAX)
+            memcpy(tok + n, "...", 3);
+        n++;
+    }
+    tok[n <= PFM_TOKEN_MAX ? n : PFM_TOKEN_MAX + 3] = '\0';
+    return n > 0;
+}
+
+/* Parses a positive decimal size of at most 12 digits. */
+static bool
+parse_size(const char *tok, int64_t *out)
+{
+    int64_t v = 0;
+    size_t n = 0;
+    for (; tok[n]; n++) {
+        if (tok[n] < '0' || tok[n] > '9' || n == 12)
+            return false;
+        v = v * 10 + (tok[n] - '0');
+    }
+    *out = v;
+    return n > 0;
+}
+
+static float
+load_float(const uint8_t *p, bool little)
+{
+    uint32_t u =
+        little ? (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24
+               : (uint32_t)p[3] | (uint32_t)p[2] << 8 | (uint32_t)p[1] << 16 | (uint32_t)p[0] << 24;
+    float f;
+    memcpy(&f, &u, sizeof f);
+    return f;
+}
+
+static void
+store_float_le(float f, uint8_t *p)
+{
+    uint32_t u;
+    memcpy(&u, &f, sizeof u);
+    p[0] = (uint8_t)u;
+    p[1] = (uint8_t)(u >> 8);
+    p[2] = (uint8_t)(u >> 16);
+    p[3] = (uint8_t)(u >> 24);
+}
 
 bool
 gp__pfm_sniff(const uint8_t *data, size_t size)
 {
-    return size >= 2 && data[0] == 'P' && (data[1] == 'F' || data[1] == 'f');
+    return size >= 3 && data[0] == 'P' && (data[1] == 'F' || data[1] == 'f') && is_space(data[2]);
 }
 
 gp_status
 gp__pfm_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size, gp_image **out)
 {
-    (void)data;
-    (void)size;
     *out = NULL;
-    return gp__fail(ctx, GP_ERR_UNSUPPORTED, path, "PFM reading is not built yet");
+    gp__reader r = {data, size, 0};
+    const uint8_t *magic = gp__reader_take(&r, 2);
+    if (!magic || magic[0] != 'P' || (magic[1] != 'F' && magic[1] != 'f'))
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "not a PFM file (no PF or Pf)");
+    const int channels = magic[1] == 'F' ? 3 : 1;
+    char tok[3][PFM_TOKEN_MAX + 4];
+    static const char *const what[3] = {"width", "height", "scale"};
+    for (int k = 0; k < 3; k++)
+        if (!next_token(&r, tok[k]))
+            return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "truncated in the header: no %s", what[k]);
+    int64_t w, h;
+    if (!parse_size(tok[0], &w))
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
+                        "bad width '%s' (a positive decimal number is needed)", tok[0]);
+    if (!parse_size(tok[1], &h))
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
+                        "bad height '%s' (a positive decimal number is needed)", tok[1]);
+    char *end;
+    double scale = strtod(tok[2], &end);
+    if (end == tok[2] || *end != '\0' || !isfinite(scale) || scale == 0)
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
+                        "bad scale '%s' (a finite non-zero number is needed)", tok[2]);
+    /* The token ended at one whitespace byte (or the end); the pixels start right after it. */
+    if (!gp__reader_take(&r, 1))
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "truncated after the header: no pixel data");
+    gp_status st = gp__image_check_size(ctx, path, w, h);
+    if (st != GP_OK)
+        return st;
+    size_t need;
+    if (!gp__size_mul3((size_t)w * (size_t)h, (size_t)channels, 4, &need))
+        return gp__fail(ctx, GP_ERR_LIMIT, path, "%lldx%lld pixels overflow memory sizes",
+                        (long long)w, (long long)h);
+    if (r.data[r.pos - 1] == '\r' && gp__reader_left(&r) == need + 1 && r.data[r.pos] == '\n')
+        r.pos++;
+    size_t left = gp__reader_left(&r);
+    if (left < need)
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
+                        "truncated: %lldx%lld pixels need %zu bytes of data, %zu present",
+                        (long long)w, (long long)h, need, left);
+    gp_image *img;
+    st = gp__image_new(ctx, path, w, h, &img);
+    if (st != GP_OK)
+        return st;
+    const bool little = scale < 0;
+    const uint8_t *pix = gp__reader_take(&r, need);
+    const size_t row_bytes = (size_t)w * (size_t)channels * 4;
+#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
+    for (int64_t y = 0; y < h; y++) {
+        /* Rows are stored from the bottom up. */
+        const uint8_t *src = pix + (size_t)(h - 1 - y) * row_bytes;
+        float *dst = img->rgb + (size_t)y * (size_t)w * 3;
+        for (int64_t x = 0; x < w; x++) {
+            if (channels == 3) {
+                for (int c = 0; c < 3; c++)
+                    dst[3 * x + c] = load_float(src + 12 * x + 4 * c, little);
+            } else {
+                float v = load_float(src + 4 * x, little);
+                dst[3 * x] = dst[3 * x + 1] = dst[3 * x + 2] = v;
+            }
+        }
+    }
+    if (gp__reader_left(&r) > 0)
+        gp__warn(ctx, path, "ignored %zu bytes after the pixel data", gp__reader_left(&r));
+    gp_image_info *info = &img->info;
+    info->format = GP_FORMAT_PFM;
+    snprintf(info->channels, sizeof info->channels, "%s", channels == 3 ? "R,G,B" : "Y");
+    snprintf(info->pixel_type, sizeof info->pixel_type, "float32");
+    snprintf(info->compression, sizeof info->compression, "none");
+    snprintf(info->note, sizeof info->note, "%s-endian", little ? "little" : "big");
+    gp__image_repair(img, path);
+    *out = img;
+    return GP_OK;
 }
 
 gp_status
 gp__pfm_write(gp_ctx *ctx, const gp_image *image, const char *path, FILE *fp, double scale)
 {
-    (void)image;
-    (void)fp;
-    (void)scale;
-    return gp__fail(ctx, GP_ERR_UNSUPPORTED, path, "PFM writing is not built yet");
+    const int32_t w = image->width, h = image->height;
+    uint8_t *row = gp__alloc_array(ctx, (size_t)w, 12);
+    if (!row)
+        return ctx->last_status;
+    gp_status st = GP_OK;
+    /* A negative scale says little-endian; 1.0 is the scale every reader assumes anyway. */
+    if (fprintf(fp, "PF\n%d %d\n-1.0\n", (int)w, (int)h) < 0)
+        st = gp__fail(ctx, GP_ERR_IO, path, "cannot write the header");
+    const float s = (float)scale;
+    for (int32_t y = h - 1; y >= 0 && st == GP_OK; y--) {
+        const float *src = image->rgb + (size_t)y * (size_t)w * 3;
+        for (size_t i = 0; i < (size_t)w * 3; i++)
+            store_float_le(src[i] * s, row + 4 * i);
+        if (fwrite(row, 12, (size_t)w, fp) != (size_t)w)
+            st = gp__fail(ctx, GP_ERR_IO, path, "cannot write row %d", (int)y);
+    }
+    gp__free(ctx, row);
+    return st;
 }
