@@ -143,6 +143,59 @@ gp_status gp__tiff_read(gp_ctx *ctx, const char *path, gp__tiff_layout *layout, 
 /* Encodes linear float RGB (3 per pixel) as sRGB 8- or 16-bit samples after `scale`. */
 void gp__encode_srgb(const float *rgb, size_t pixels, double scale, int bits, void *out);
 
+/* ---- Ward BRDF integrals (ward.c) ---- */
+
+/* The specular lobe of the isotropic Ward BRDF without rho_s, for unit l and v about the
+ * normal (0, 0, 1): exp(-tan^2(th)/a^2) / (4 pi a^2 sqrt(cos(ti) cos(to))); 0 below. */
+double gp__ward_lobe(double alpha, const double l[3], const double v[3]);
+/* One importance sample of the lobe from (u1, u2) in (0, 1]: sets l and the weight
+ * lobe * cos(theta_l) / pdf(l); false (weight 0) if l falls below the surface. */
+bool gp__ward_sample(double alpha, const double v[3], double u1, double u2, double l[3],
+                     double *weight);
+/* The directional-hemispherical albedo of the lobe (rho_s = 1) seen from v: the integral of
+ * lobe * cos(theta_l) over the hemisphere, by n x n stratified importance samples. */
+double gp__ward_lobe_albedo(double alpha, const double v[3], int n);
+
+/* ---- light probes (probe.c) ---- */
+
+/* A lat-long light probe, scaled, with its brightest pixels kept apart: they are summed
+ * exactly, the rest is importance-sampled through the Ward lobe (docs: viewing in
+ * include/glossprint/viewing.h). World frame: z is the probe's zenith (the print's normal
+ * before it turns), x the viewer's side. */
+typedef struct gp__probe {
+    gp_ctx *ctx;
+    int32_t width, height;
+    float *rgb;          /* width * height * 3 radiance, after the scale */
+    uint8_t *is_bright;  /* width * height: 1 where the pixel is in `bright` */
+    float *bright;       /* bright_count * 6: world direction, radiance * solid angle */
+    size_t bright_count;
+    double rotate;       /* azimuth offset, radians */
+} gp__probe;
+
+/* Reads a probe (any format of gp_image_read, 2:1), rotates it by rotate_deg in azimuth and
+ * scales it so that its mean luminance over the sphere is 1, times scale[ch]. */
+gp_status gp__probe_load(gp_ctx *ctx, const char *path, double rotate_deg, const double scale[3],
+                         gp__probe **out);
+gp_status gp__probe_copy(gp_ctx *ctx, const gp__probe *src, gp__probe **out);
+void gp__probe_destroy(gp__probe *probe);
+/* The radiance seen along a world direction (unit), nearest pixel. */
+void gp__probe_lookup(const gp__probe *probe, const double dir[3], float rgb[3]);
+/* For each of `count` print tilts (radians; the print's normal is (sin t, 0, cos t) in the
+ * world), the cosine-weighted integral of the probe over the print's hemisphere. */
+gp_status gp__probe_diffuse(const gp__probe *probe, const double *tilt, int count,
+                            double (*out)[3]);
+/* The integral of lobe(alpha; l, v) cos(theta_l) L(l) over the print's hemisphere, v in the
+ * print's frame, the print tilted by `tilt` radians: S(alpha, t) of DESIGN.md. */
+void gp__probe_specular(const gp__probe *probe, double alpha, const double v[3], double tilt,
+                        double out[3]);
+
+/* ---- viewing (viewing.c) ---- */
+
+/* The viewing's probe (NULL if none). Borrowed. */
+const gp__probe *gp__viewing_probe(const gp_viewing *viewing);
+/* How far the print has turned in frame t (radians; 0 in the light scenario). */
+double gp__viewing_tilt(const gp_viewing *viewing, int t);
+
 /* ---- a bounds-checked byte reader over a file in memory (fmt_rgbe.c, fmt_pfm.c) ---- */
 
 /* A parser's cursor: it asks for N bytes before fetching them, so no header can make it read
