@@ -1,0 +1,211 @@
+/* SPDX-License-Identifier: MIT */
+/* Viewing conditions: the frames' geometry of both scenarios and every setting that makes no
+ * sense, named with its frame. */
+#include "gptest.h"
+#include "internal.h"
+
+#include <math.h>
+#include <string.h>
+
+static void
+expect_invalid(const gp_viewing_config *c, const char *a, const char *b)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_viewing *vw = (gp_viewing *)1;
+    gp_status st = gp_viewing_create(ctx, c, &vw);
+    GPT_CHECK_MSG(st == GP_ERR_INVALID_ARG, "status %s, expected GP_ERR_INVALID_ARG for '%s'",
+                  gp_status_name(st), a);
+    GPT_CHECK(vw == NULL);
+    const char *msg = gp_ctx_last_error(ctx);
+    GPT_CHECK_MSG(strstr(msg, a) != NULL, "'%s' lacks '%s'", msg, a);
+    if (b)
+        GPT_CHECK_MSG(strstr(msg, b) != NULL, "'%s' lacks '%s'", msg, b);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(light_scenario)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_viewing_config c = GP_VIEWING_INIT;
+    gp_viewing *vw;
+    GPT_OK(gp_viewing_create(ctx, &c, &vw));
+    GPT_CHECK(gp_viewing_frames(vw) == 20);
+    for (int t = 0; t < 20; t++) {
+        double th = 45.0 * t / 19, l, v;
+        GPT_NEAR(gp_viewing_half_angle_deg(vw, t), th, 1e-12);
+        gp_viewing_angles_deg(vw, t, &l, &v);
+        GPT_NEAR(v, 45, 1e-12);
+        GPT_NEAR(l, 2 * th - 45, 1e-12);
+        /* the half angle is the mean of the two polar angles in the plane */
+        GPT_NEAR((l + v) / 2, th, 1e-12);
+        GPT_CHECK(gp__viewing_tilt(vw, t) == 0);
+    }
+    double l0;
+    gp_viewing_angles_deg(vw, 0, &l0, NULL);
+    GPT_NEAR(l0, -45, 1e-12); /* frame 0 is the mirror direction */
+    GPT_CHECK(isnan(gp_viewing_half_angle_deg(vw, 20)));
+    gp_viewing_destroy(vw);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(tilt_scenario)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_viewing_config c = GP_VIEWING_INIT;
+    c.scenario = GP_SCENARIO_TILT;
+    c.separation_deg = 50;
+    c.frames = 11;
+    c.half_angle_min_deg = 5;
+    c.half_angle_max_deg = 25;
+    gp_viewing *vw;
+    GPT_OK(gp_viewing_create(ctx, &c, &vw));
+    for (int t = 0; t < 11; t++) {
+        double th = 5 + 2.0 * t, l, v;
+        GPT_NEAR(gp_viewing_half_angle_deg(vw, t), th, 1e-12);
+        gp_viewing_angles_deg(vw, t, &l, &v);
+        GPT_NEAR(v, 25 - th, 1e-12);
+        GPT_NEAR(l, -(25 + th), 1e-12);
+        GPT_NEAR(v - l, 50, 1e-12); /* light and view stay 50 degrees apart */
+        GPT_NEAR(gp__viewing_tilt(vw, t), th * 3.14159265358979323846 / 180, 1e-12);
+    }
+    gp_viewing_destroy(vw);
+    /* One frame: the first half angle. */
+    c.frames = 1;
+    c.half_angle_max_deg = 5;
+    GPT_OK(gp_viewing_create(ctx, &c, &vw));
+    GPT_NEAR(gp_viewing_half_angle_deg(vw, 0), 5, 1e-12);
+    gp_viewing_destroy(vw);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(bad_settings)
+{
+    gp_viewing_config c = GP_VIEWING_INIT;
+    c.frames = 0;
+    expect_invalid(&c, "frames is 0", NULL);
+    c.frames = 257;
+    expect_invalid(&c, "frames is 257", NULL);
+    c = (gp_viewing_config)GP_VIEWING_INIT;
+    c.view_angle_deg = 10;
+    c.half_angle_max_deg = 60;
+    /* light at 2 th - 10 >= 90 from th = 50, first reached in frame 16 (th = 50.5) */
+    expect_invalid(&c, "frame 16 (half angle", "view_angle_deg 10, half_angle_max_deg 60");
+    c = (gp_viewing_config)GP_VIEWING_INIT;
+    c.view_angle_deg = 90;
+    expect_invalid(&c, "view_angle_deg 90", NULL);
+    c = (gp_viewing_config)GP_VIEWING_INIT;
+    c.scenario = GP_SCENARIO_TILT;
+    c.separation_deg = 120;
+    /* light at -(60 + th): below the horizon from th = 30, frame 13 (th = 30.79) */
+    expect_invalid(&c, "frame 13", "separation_deg 120");
+    c.separation_deg = 180;
+    expect_invalid(&c, "separation_deg 180", NULL);
+    c = (gp_viewing_config)GP_VIEWING_INIT;
+    c.half_angle_max_deg = 0;
+    expect_invalid(&c, "half_angle_max_deg 0 is not above half_angle_min_deg 0", NULL);
+    c.half_angle_max_deg = NAN;
+    expect_invalid(&c, "half_angle_max_deg", NULL);
+    c = (gp_viewing_config)GP_VIEWING_INIT;
+    c.light_rgb[1] = -1;
+    expect_invalid(&c, "light_rgb (1, -1, 1)", NULL);
+    c = (gp_viewing_config)GP_VIEWING_INIT;
+    c.ambient_ratio = -0.5;
+    expect_invalid(&c, "ambient_ratio -0.5", NULL);
+    c = (gp_viewing_config)GP_VIEWING_INIT;
+    c.ambient_rgb[2] = INFINITY;
+    expect_invalid(&c, "ambient_rgb", NULL);
+    c = (gp_viewing_config)GP_VIEWING_INIT;
+    c.light_rgb[0] = c.light_rgb[1] = c.light_rgb[2] = 0;
+    c.ambient_ratio = 0;
+    expect_invalid(&c, "nothing lights the print", NULL);
+    c = (gp_viewing_config)GP_VIEWING_INIT;
+    c.normalize = (gp_normalize)7;
+    expect_invalid(&c, "normalize 7", NULL);
+    c = (gp_viewing_config)GP_VIEWING_INIT;
+    c.scenario = (gp_scenario)3;
+    expect_invalid(&c, "scenario 3", NULL);
+    c = (gp_viewing_config)GP_VIEWING_INIT;
+    c.size = 8;
+    expect_invalid(&c, "gp_viewing_config.size", NULL);
+}
+
+GP_TEST(probe_errors)
+{
+    gp_ctx *ctx = gpt_ctx();
+    /* not 2:1 */
+    gp_image *img;
+    GPT_OK(gp_image_create(ctx, 8, 8, &img));
+    for (int i = 0; i < 8 * 8 * 3; i++)
+        gp_image_pixels(img)[i] = 1;
+    const char *square = gpt_tmp("square.pfm");
+    GPT_OK(gp_image_write(ctx, img, square, NULL));
+    gp_image_destroy(img);
+    gp_viewing_config c = GP_VIEWING_INIT;
+    c.probe_path = square;
+    gp_viewing *vw;
+    GPT_CHECK(gp_viewing_create(ctx, &c, &vw) == GP_ERR_BAD_INPUT);
+    GPT_CHECK(strstr(gp_ctx_last_error(ctx), "square.pfm: probe is 8x8") != NULL);
+    /* black */
+    GPT_OK(gp_image_create(ctx, 8, 4, &img));
+    const char *black = gpt_tmp("black.pfm");
+    GPT_OK(gp_image_write(ctx, img, black, NULL));
+    gp_image_destroy(img);
+    c.probe_path = black;
+    GPT_CHECK(gp_viewing_create(ctx, &c, &vw) == GP_ERR_BAD_INPUT);
+    GPT_CHECK(strstr(gp_ctx_last_error(ctx), "black.pfm: probe is black") != NULL);
+    /* missing */
+    c.probe_path = gpt_tmp("none.exr");
+    GPT_CHECK(gp_viewing_create(ctx, &c, &vw) == GP_ERR_IO);
+    GPT_CHECK(strstr(gp_ctx_last_error(ctx), "none.exr") != NULL);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(probe_path_copied)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img;
+    GPT_OK(gp_image_create(ctx, 16, 8, &img));
+    for (int i = 0; i < 16 * 8 * 3; i++)
+        gp_image_pixels(img)[i] = (float)(i % 7);
+    char path[1024];
+    snprintf(path, sizeof path, "%s", gpt_tmp("probe.pfm"));
+    GPT_OK(gp_image_write(ctx, img, path, NULL));
+    gp_image_destroy(img);
+    gp_viewing_config c = GP_VIEWING_INIT;
+    c.probe_path = path;
+    gp_viewing *vw;
+    GPT_OK(gp_viewing_create(ctx, &c, &vw));
+    char saved[1024];
+    snprintf(saved, sizeof saved, "%s", path);
+    path[0] = 'X';
+    GPT_CHECK(strcmp(gp_viewing_get_config(vw)->probe_path, saved) == 0);
+    /* Scaled to a mean luminance of ambient_ratio over the sphere. */
+    const gp__probe *p = gp__viewing_probe(vw);
+    GPT_REQUIRE(p != NULL);
+    double mean = 0;
+    for (int j = 0; j < 8; j++) {
+        double omega =
+            2 * 3.14159265358979323846 / 16 *
+            (cos(3.14159265358979323846 * j / 8) - cos(3.14159265358979323846 * (j + 1) / 8));
+        for (int i = 0; i < 16; i++)
+            mean += gp_luminance(p->rgb + 3 * (j * 16 + i)) * omega;
+    }
+    GPT_NEAR(mean / (4 * 3.14159265358979323846), 0.01, 1e-7);
+    gp_viewing_destroy(vw);
+    /* allocation failures: each fails cleanly */
+    c.probe_path = saved;
+    for (long n = 1; n < 30; n++) {
+        gpt_fail_allocation(n);
+        gp_viewing *v2 = NULL;
+        gp_status st = gp_viewing_create(ctx, &c, &v2);
+        gpt_fail_allocation(0);
+        GPT_CHECK(st == GP_OK || st == GP_ERR_NOMEM);
+        gp_viewing_destroy(v2);
+        if (st == GP_OK)
+            break;
+    }
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST_MAIN(GPT_CASE(light_scenario), GPT_CASE(tilt_scenario), GPT_CASE(bad_settings),
+             GPT_CASE(probe_errors), GPT_CASE(probe_path_copied))
