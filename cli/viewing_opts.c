@@ -1,0 +1,181 @@
+/* SPDX-License-Identifier: MIT */
+/* The viewing options shared by the subcommands: each one into a gp_viewing_config field. */
+#include "viewing_opts.h"
+
+#include "cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char help[] =
+    "  --scenario light|tilt    light: the light moves around the fixed print (default);\n"
+    "                           tilt: the print turns under a fixed light and view\n"
+    "  --frames T               number of frames, 1 to 256 (default 20)\n"
+    "  --view-angle DEG         light scenario: the view's angle from the normal (default 45)\n"
+    "  --separation DEG         tilt scenario: angle between light and view (default 45)\n"
+    "  --half-angle-min DEG     the first frame's half angle (default 0, the mirror)\n"
+    "  --half-angle-max DEG     the last frame's half angle (default 45)\n"
+    "  --light-color R,G,B      the directional light's colour (default 1,1,1)\n"
+    "  --ambient-ratio X        ambient radiance / light irradiance (default 0.01)\n"
+    "  --ambient-color R,G,B    the ambient's colour (default 1,1,1)\n"
+    "  --probe FILE             a lat-long HDR light probe (2:1) as the ambient; it turns\n"
+    "                           with the print in the tilt scenario\n"
+    "  --probe-rotate DEG       the probe's azimuth offset (default 0)\n"
+    "  --normalize global|frame scale by the gamut's largest value over all frames (default)\n"
+    "                           or per frame\n";
+
+const char *
+cli_viewing_help(void)
+{
+    return help;
+}
+
+/* Parses "R,G,B" (three finite numbers >= 0). */
+static bool
+parse_rgb(const char *s, double out[3])
+{
+    const char *p = s;
+    for (int i = 0; i < 3; i++) {
+        char *end;
+        errno = 0;
+        double v = strtod(p, &end);
+        if (end == p || errno || !isfinite(v) || v < 0)
+            return false;
+        out[i] = v;
+        p = end;
+        if (i < 2) {
+            if (*p != ',')
+                return false;
+            p++;
+        }
+    }
+    return *p == '\0';
+}
+
+cli_viewing_result
+cli_viewing_option(gp_viewing_config *c, const char *cmd, const char *name, const char *value)
+{
+    static const char *const names[] = {"--scenario",    "--frames",         "--view-angle",
+                                        "--separation",  "--half-angle-min", "--half-angle-max",
+                                        "--light-color", "--ambient-ratio",  "--ambient-color",
+                                        "--probe",       "--probe-rotate",   "--normalize"};
+    int which = -1;
+    for (int i = 0; i < (int)(sizeof names / sizeof names[0]); i++)
+        if (strcmp(name, names[i]) == 0)
+            which = i;
+    if (which < 0)
+        return CLI_VIEWING_NOT_MINE;
+    if (!value) {
+        cli_usage_error(cmd, "%s needs a value", name);
+        return CLI_VIEWING_ERROR;
+    }
+    double x;
+    long n;
+    switch (which) {
+    case 0:
+        if (strcmp(value, "light") == 0)
+            c->scenario = GP_SCENARIO_LIGHT;
+        else if (strcmp(value, "tilt") == 0)
+            c->scenario = GP_SCENARIO_TILT;
+        else
+            goto bad;
+        break;
+    case 1:
+        if (!cli_parse_int(value, 1, 256, &n))
+            goto bad;
+        c->frames = (int)n;
+        break;
+    case 2:
+        if (!cli_parse_double(value, -89.999, 89.999, &x))
+            goto bad;
+        c->view_angle_deg = x;
+        break;
+    case 3:
+        if (!cli_parse_double(value, 0, 179.999, &x))
+            goto bad;
+        c->separation_deg = x;
+        break;
+    case 4:
+    case 5:
+        if (!cli_parse_double(value, -89.999, 89.999, &x))
+            goto bad;
+        if (which == 4)
+            c->half_angle_min_deg = x;
+        else
+            c->half_angle_max_deg = x;
+        break;
+    case 6:
+        if (!parse_rgb(value, c->light_rgb))
+            goto bad;
+        break;
+    case 7:
+        if (!cli_parse_double(value, 0, 1e6, &x))
+            goto bad;
+        c->ambient_ratio = x;
+        break;
+    case 8:
+        if (!parse_rgb(value, c->ambient_rgb))
+            goto bad;
+        break;
+    case 9:
+        if (!*value)
+            goto bad;
+        c->probe_path = value;
+        break;
+    case 10:
+        if (!cli_parse_double(value, -1e6, 1e6, &x))
+            goto bad;
+        c->probe_rotate_deg = x;
+        break;
+    case 11:
+        if (strcmp(value, "global") == 0)
+            c->normalize = GP_NORMALIZE_GLOBAL;
+        else if (strcmp(value, "frame") == 0)
+            c->normalize = GP_NORMALIZE_FRAME;
+        else
+            goto bad;
+        break;
+    default:
+        break;
+    }
+    return CLI_VIEWING_HANDLED;
+bad : {
+    static const char *const want[] = {"light or tilt",
+                                       "an integer from 1 to 256",
+                                       "degrees in (-90, 90)",
+                                       "degrees in [0, 180)",
+                                       "degrees in (-90, 90)",
+                                       "degrees in (-90, 90)",
+                                       "R,G,B (numbers >= 0)",
+                                       "a number >= 0",
+                                       "R,G,B (numbers >= 0)",
+                                       "a file",
+                                       "degrees",
+                                       "global or frame"};
+    cli_usage_error(cmd, "%s '%s': expected %s", name, value, want[which]);
+    return CLI_VIEWING_ERROR;
+}
+}
+
+cli_viewing_result
+cli_viewing_parse(gp_viewing_config *config, const char *cmd, int argc, char **argv, int *i)
+{
+    const char *arg = argv[*i];
+    const char *eq = strncmp(arg, "--", 2) == 0 ? strchr(arg, '=') : NULL;
+    if (eq) {
+        char name[64];
+        size_t len = (size_t)(eq - arg);
+        if (len >= sizeof name)
+            return CLI_VIEWING_NOT_MINE;
+        memcpy(name, arg, len);
+        name[len] = '\0';
+        return cli_viewing_option(config, cmd, name, eq + 1);
+    }
+    const char *value = *i + 1 < argc ? argv[*i + 1] : NULL;
+    cli_viewing_result r = cli_viewing_option(config, cmd, arg, value);
+    if (r == CLI_VIEWING_HANDLED)
+        (*i)++;
+    return r;
+}
