@@ -912,7 +912,8 @@ decode_open(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, gp_im
             if (sel.index[k] >= 0 && ch->entries[sel.index[k]].pixel_type != EXR_PIXEL_HALF)
                 wide = true;
         if (dwa && wide)
-            note_append(&info, "DWA float channels decoded at half precision");
+            note_append(&info, "float channels read at half precision (DWA keeps lossy "
+                               "channels as half)");
         else if (sel.model == MODEL_YC)
             yc_to_rgb(ctx, &t, chroma);
         else if (sel.model == MODEL_Y)
