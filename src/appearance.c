@@ -15,12 +15,15 @@
 
 #include <math.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #define PI 3.14159265358979323846
 #define MAX_FRAMES 256
-/* Node spacing in log(alpha): S varies slowly enough that linear interpolation over 3% steps
- * is exact to well under 0.1% (tests/test_appearance.c checks against brute force). */
-#define LOG_STEP 0.03
+/* Node spacing in log(alpha): S varies slowly enough that linear interpolation over 5% steps
+ * is exact to about 0.1% (tests/test_appearance.c checks against brute force). */
+#define LOG_STEP 0.05
 #define MAX_NODES 256
 /* Stratified samples (n x n) of the lobe's albedo under uniform ambient. */
 #define ALBEDO_SAMPLES 64
@@ -44,7 +47,7 @@ struct gp_appearance {
     int nodes;
     double log_a0, log_step;
     double *spec; /* nodes * 3 * frames: S(node, ch, t) */
-    /* per channel and frame, what raw_frames multiplies rho_d and the lobe by */
+    /* per channel and frame, what rho_d and the lobe are multiplied by */
     double coef_d[3][MAX_FRAMES]; /* (E cos(theta_l) + D(t)) / pi */
     double coef_l[3][MAX_FRAMES]; /* E cos(theta_l) */
 };
@@ -113,16 +116,15 @@ build_spec_table(gp_ctx *ctx, gp_appearance *a, double alpha_min, double alpha_m
     return GP_OK;
 }
 
-/* The un-normalized appearance of channel ch of a BRDF in every frame, into out[t * stride].
- * `spec_direct` (frames values for this channel) replaces the node table when given. */
+/* What rho_s multiplies in every frame for a lobe of roughness alpha in channel ch:
+ * E cos(theta_l) lobe(alpha; l, v) + S(alpha, t). `spec_direct` (frames values) replaces the
+ * node table's S when given. */
 static void
-raw_frames(const gp_appearance *a, double rho_d, double rho_s, double alpha, int ch,
-           const double *spec_direct, float *out, size_t stride, double *frame_max)
+spec_frames(const gp_appearance *a, double alpha, int ch, const double *spec_direct, double *m)
 {
     const int frames = a->frames;
-    double s[MAX_FRAMES];
     if (spec_direct) {
-        memcpy(s, spec_direct, (size_t)frames * sizeof(double));
+        memcpy(m, spec_direct, (size_t)frames * sizeof(double));
     } else {
         double x = (log(alpha) - a->log_a0) / a->log_step;
         if (x < 0)
@@ -136,20 +138,56 @@ raw_frames(const gp_appearance *a, double rho_d, double rho_s, double alpha, int
         const double *s0 = a->spec + ((size_t)i * 3 + (size_t)ch) * (size_t)frames;
         const double *s1 = s0 + 3 * (size_t)frames;
         for (int t = 0; t < frames; t++)
-            s[t] = s0[t] + (s1[t] - s0[t]) * f;
+            m[t] = s0[t] + (s1[t] - s0[t]) * f;
     }
     const double inv_a2 = 1 / (alpha * alpha);
-    const double *cd = a->coef_d[ch], *cl = a->coef_l[ch];
+    const double *cl = a->coef_l[ch];
     for (int t = 0; t < frames; t++) {
         /* Below e^-80 the lobe adds nothing a float can hold. A float exponential is as
          * exact as the float table and several times cheaper than a double one. */
         double x = a->lobe_tan2[t] * inv_a2;
-        double lobe = x < 80 ? a->lobe_g[t] * (double)expf((float)-x) * inv_a2 : 0;
-        double v = rho_d * cd[t] + rho_s * (cl[t] * lobe + s[t]);
+        if (x < 80)
+            m[t] += cl[t] * a->lobe_g[t] * (double)expf((float)-x) * inv_a2;
+    }
+}
+
+/* The un-normalized appearance of channel ch in every frame, into out[t * stride], from the
+ * multipliers of spec_frames. */
+static void
+combine_frames(const gp_appearance *a, double rho_d, double rho_s, int ch, const double *m,
+               float *out, size_t stride, double *frame_max)
+{
+    const double *cd = a->coef_d[ch];
+    for (int t = 0; t < a->frames; t++) {
+        double v = rho_d * cd[t] + rho_s * m[t];
         out[(size_t)t * stride] = (float)v;
         if (frame_max && v > frame_max[t])
             frame_max[t] = v;
     }
+}
+
+/* A small direct-mapped cache of spec_frames per thread: gamuts repeat their roughness (the
+ * virtual press's depends on the white level only), and a hit saves every exponential. */
+#define CACHE_SLOTS 256
+typedef struct spec_cache {
+    uint32_t key[CACHE_SLOTS]; /* the float's bits, 0 for an empty slot (alpha > 0) */
+    uint8_t ch[CACHE_SLOTS];
+    double *m; /* CACHE_SLOTS * frames */
+} spec_cache;
+
+static const double *
+cached_spec(const gp_appearance *a, spec_cache *c, float alpha, int ch)
+{
+    uint32_t bits;
+    memcpy(&bits, &alpha, sizeof bits);
+    uint32_t slot = ((bits * 2654435761u) >> 24 ^ (uint32_t)ch * 97u) & (CACHE_SLOTS - 1);
+    double *m = c->m + (size_t)slot * (size_t)a->frames;
+    if (c->key[slot] != bits || c->ch[slot] != ch) {
+        spec_frames(a, alpha, ch, NULL, m);
+        c->key[slot] = bits;
+        c->ch[slot] = (uint8_t)ch;
+    }
+    return m;
 }
 
 static gp_status
@@ -185,10 +223,23 @@ setup_frames(gp_ctx *ctx, gp_appearance *a, const gp_viewing *viewing)
                 a->diffuse[t][ch] = PI * a->ambient[ch];
     } else {
         gp_status st = gp__probe_copy(ctx, probe, &a->probe);
+        /* D(t) depends on the tilt only: once per distinct tilt (one in the light scenario). */
+        double tilts[MAX_FRAMES], d[MAX_FRAMES][3];
+        int which[MAX_FRAMES], distinct = 0;
+        for (int t = 0; t < a->frames; t++) {
+            int u = 0;
+            while (u < distinct && tilts[u] != a->tilt[t])
+                u++;
+            if (u == distinct)
+                tilts[distinct++] = a->tilt[t];
+            which[t] = u;
+        }
         if (st == GP_OK)
-            st = gp__probe_diffuse(a->probe, a->tilt, a->frames, a->diffuse);
+            st = gp__probe_diffuse(a->probe, tilts, distinct, d);
         if (st != GP_OK)
             return st;
+        for (int t = 0; t < a->frames; t++)
+            memcpy(a->diffuse[t], d[which[t]], sizeof d[0]);
     }
     for (int t = 0; t < a->frames; t++)
         for (int ch = 0; ch < 3; ch++) {
@@ -244,23 +295,42 @@ gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *view
     double frame_max[MAX_FRAMES];
     for (int t = 0; t < frames; t++)
         frame_max[t] = 0;
-#pragma omp parallel num_threads(gp__threads(ctx))
+    const int threads = gp__threads(ctx);
+    spec_cache *caches = gp__calloc_array(ctx, (size_t)threads, sizeof *caches);
+    double *cache_m = caches ? gp__alloc_array(ctx, (size_t)threads * CACHE_SLOTS * (size_t)frames,
+                                               sizeof(double))
+                             : NULL;
+    if (!cache_m) {
+        gp__free(ctx, caches);
+        gp_appearance_destroy(a);
+        return ctx->last_status;
+    }
+    for (int i = 0; i < threads; i++)
+        caches[i].m = cache_m + (size_t)i * CACHE_SLOTS * (size_t)frames;
+#pragma omp parallel num_threads(threads)
     {
         double local[MAX_FRAMES];
         for (int t = 0; t < frames; t++)
             local[t] = 0;
+        int me = 0;
+#ifdef _OPENMP
+        me = omp_get_thread_num();
+#endif
+        spec_cache *cache = &caches[me < threads ? me : 0];
 #pragma omp for schedule(static)
         for (long k = 0; k < n; k++) {
             float *row = a->table + (size_t)k * (size_t)frames * 3;
             for (int ch = 0; ch < 3; ch++)
-                raw_frames(a, w[k].rho_d[ch], w[k].rho_s[ch], w[k].alpha[ch], ch, NULL, row + ch, 3,
-                           local);
+                combine_frames(a, w[k].rho_d[ch], w[k].rho_s[ch], ch,
+                               cached_spec(a, cache, w[k].alpha[ch], ch), row + ch, 3, local);
         }
 #pragma omp critical
         for (int t = 0; t < frames; t++)
             if (local[t] > frame_max[t])
                 frame_max[t] = local[t];
     }
+    gp__free(ctx, cache_m);
+    gp__free(ctx, caches);
     /* Dong 2012, Sec. 3.3: normalize by the largest radiance the gamut can reach. */
     double global = 0;
     for (int t = 0; t < frames; t++)
@@ -352,7 +422,9 @@ gp_appearance_of_ward(const gp_appearance *appearance, const gp_ward *ward, floa
                 s[t] = s3[ch];
             }
         direct = inside ? NULL : s;
-        raw_frames(a, ward->rho_d[ch], ward->rho_s[ch], al, ch, direct, out + ch, 3, NULL);
+        double m[MAX_FRAMES];
+        spec_frames(a, al, ch, direct, m);
+        combine_frames(a, ward->rho_d[ch], ward->rho_s[ch], ch, m, out + ch, 3, NULL);
         for (int t = 0; t < a->frames; t++)
             out[t * 3 + ch] = (float)(out[t * 3 + ch] / a->norm[t]);
     }

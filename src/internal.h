@@ -170,6 +170,8 @@ typedef struct gp__probe {
     float *bright;       /* bright_count * 6: world direction, radiance * solid angle */
     size_t bright_count;
     double rotate;       /* azimuth offset, radians */
+    double rotate_turns; /* the same in turns */
+    double *row_cos;     /* height + 1: cos of each row's upper edge's polar angle */
 } gp__probe;
 
 /* Reads a probe (any format of gp_image_read, 2:1), rotates it by rotate_deg in azimuth and

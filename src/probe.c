@@ -53,18 +53,23 @@ row_solid_angle(const gp__probe *p, int32_t j)
 static size_t
 pixel_index(const gp__probe *p, const double d[3])
 {
-    double z = d[2] > 1 ? 1 : (d[2] < -1 ? -1 : d[2]);
-    double theta = acos(z);
-    double u = (atan2(d[1], d[0]) - p->rotate) / (2 * PI) + 0.5;
+    /* The row by bisection on the rows' upper edges' cosines (exact, and cheaper than acos);
+     * the column from a float atan2, whose error (1e-7 rad) is far below a pixel. */
+    const double *edge = p->row_cos;
+    int32_t lo = 0, hi = p->height - 1; /* the row j with edge[j + 1] < z <= edge[j] */
+    while (lo < hi) {
+        int32_t mid = (lo + hi + 1) / 2;
+        if (d[2] <= edge[mid])
+            lo = mid;
+        else
+            hi = mid - 1;
+    }
+    double u = (double)atan2f((float)d[1], (float)d[0]) * (0.5 / PI) - p->rotate_turns + 0.5;
     u -= floor(u);
-    int32_t i = (int32_t)(u * p->width), j = (int32_t)(theta / PI * p->height);
+    int32_t i = (int32_t)(u * p->width);
     if (i >= p->width)
         i = p->width - 1;
-    if (j >= p->height)
-        j = p->height - 1;
-    if (j < 0)
-        j = 0;
-    return (size_t)j * (size_t)p->width + (size_t)i;
+    return (size_t)lo * (size_t)p->width + (size_t)i;
 }
 
 void
@@ -76,6 +81,7 @@ gp__probe_destroy(gp__probe *probe)
     gp__free(ctx, probe->rgb);
     gp__free(ctx, probe->is_bright);
     gp__free(ctx, probe->bright);
+    gp__free(ctx, probe->row_cos);
     gp__free(ctx, probe);
 }
 
@@ -96,10 +102,13 @@ probe_alloc(gp_ctx *ctx, int32_t width, int32_t height, size_t bright_count, gp_
     p->bright = p->is_bright
                     ? gp__alloc_array(ctx, bright_count ? bright_count : 1, 6 * sizeof(float))
                     : NULL;
-    if (!p->bright) {
+    p->row_cos = p->bright ? gp__alloc_array(ctx, (size_t)height + 1, sizeof(double)) : NULL;
+    if (!p->row_cos) {
         gp__probe_destroy(p);
         return ctx->last_status;
     }
+    for (int32_t j = 0; j <= height; j++)
+        p->row_cos[j] = cos(PI * j / height);
     *out = p;
     return GP_OK;
 }
@@ -118,6 +127,7 @@ gp__probe_copy(gp_ctx *ctx, const gp__probe *src, gp__probe **out)
         memcpy(p->bright, src->bright, src->bright_count * 6 * sizeof(float));
     p->bright_count = src->bright_count;
     p->rotate = src->rotate;
+    p->rotate_turns = src->rotate_turns;
     return GP_OK;
 }
 
@@ -166,6 +176,7 @@ gp__probe_load(gp_ctx *ctx, const char *path, double rotate_deg, const double sc
         return st;
     }
     p->rotate = rotate_deg * PI / 180;
+    p->rotate_turns = rotate_deg / 360;
     /* Mean luminance over the sphere, each pixel weighted by its solid angle. */
     double mean = 0;
     for (int32_t j = 0; j < h; j++) {

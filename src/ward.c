@@ -54,23 +54,38 @@ double
 gp__ward_lobe_albedo(double alpha, const double v[3], int n)
 {
     /* A view in the x-z plane makes the integrand symmetric in phi, so half the azimuths with
-     * twice the strata in u1 give the same estimate with better stratification. */
-    int n1 = 2 * n, n2 = n / 2 > 0 ? n / 2 : 1;
-    double sum = 0, l[3], w;
+     * twice the strata in u1 give the same estimate with better stratification. The strata
+     * are those of gp__ward_sample, with its logarithm and trigonometry hoisted out of the
+     * inner loop: the appearance table calls this once per roughness node and frame. */
     bool in_plane = fabs(v[1]) < 1e-12;
-    if (!in_plane) {
-        n1 = n;
-        n2 = n;
+    int n1 = in_plane ? 2 * n : n, n2 = in_plane ? (n / 2 > 0 ? n / 2 : 1) : n;
+    double span = in_plane ? 0.5 : 1.0;
+    double cphi[512], sphi[512];
+    if (n2 > 512)
+        n2 = 512;
+    for (int j = 0; j < n2; j++) {
+        double phi = 2.0 * PI * (j + 0.5) / n2 * span;
+        cphi[j] = cos(phi);
+        sphi[j] = sin(phi);
     }
+    double sum = 0;
     for (int i = 0; i < n1; i++) {
-        double u1 = (i + 0.5) / n1;
+        double tan2 = -alpha * alpha * log((i + 0.5) / n1);
+        double cos_h = 1.0 / sqrt(1.0 + tan2), sin_h = sqrt(tan2) * cos_h;
+        double c3 = cos_h * cos_h * cos_h;
+        double row = 0;
         for (int j = 0; j < n2; j++) {
-            double u2 = (j + 0.5) / n2 * (in_plane ? 0.5 : 1.0);
-            if (gp__ward_sample(alpha, v, u1, u2, l, &w))
-                sum += w;
+            double vh = sin_h * (v[0] * cphi[j] + v[1] * sphi[j]) + v[2] * cos_h;
+            if (vh <= 0)
+                continue;
+            double lz = 2.0 * vh * cos_h - v[2];
+            if (lz <= 0)
+                continue;
+            row += vh * sqrt(lz);
         }
+        sum += row * c3;
     }
-    return sum / ((double)n1 * (double)n2);
+    return v[2] > 0 ? sum / sqrt(v[2]) / ((double)n1 * (double)n2) : 0;
 }
 
 double
