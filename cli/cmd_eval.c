@@ -1,11 +1,192 @@
 /* SPDX-License-Identifier: MIT */
-/* glossprint eval (placeholder until its issue lands). */
+/* glossprint eval: score any ink map against an HDR image under a gamut and a viewing. */
 #include "cli.h"
+#include "viewing_opts.h"
+
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#define CMD "eval"
+
+static const char usage_text[] =
+    "usage: glossprint eval INKS.tif --hdr IN [options]\n"
+    "\n"
+    "Scores an ink map (ours, another tool's, a conventional print of a tone-mapped picture)\n"
+    "against the HDR image IN: the realized appearance of every pixel's ink in every frame,\n"
+    "against the targets at exposures fitted to that ink map alone (the exact least-squares\n"
+    "fit with the clamp) or given with --exposures. Writes the same report JSON as print\n"
+    "(to standard output unless --report).\n"
+    "\n"
+    "options:\n"
+    "  --hdr IN                the HDR image, required\n"
+    "  --exposures FILE.json   a report (its \"exposures\") or a JSON array, one per frame\n"
+    "  --resize                scale IN to the ink map's size when they differ\n"
+    "  --report FILE           where the report JSON goes (default: standard output)\n"
+    "  --gamut FILE.csv        a measured gamut (default: the virtual press, 16 levels)\n"
+    "  --quiet, --threads N    no notes; threads for parallel work\n"
+    "viewing options:\n";
+
+typedef struct eval_args {
+    cli_common common;
+    const char *inkmap, *hdr, *exposures, *report, *gamut;
+    bool resize;
+    gp_viewing_config viewing;
+} eval_args;
+
+static void
+usage(FILE *fp)
+{
+    fputs(usage_text, fp);
+    fputs(cli_viewing_help(), fp);
+}
+
+static int
+fail(gp_ctx *ctx, gp_status st)
+{
+    cli_error(cli_exit_code(st), "%s", gp_ctx_last_error(ctx));
+    return cli_exit_code(st);
+}
+
+static double
+seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int
+parse_args(int argc, char **argv, eval_args *a)
+{
+    for (int i = 1; i < argc; i++) {
+        const char *arg = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+        long n;
+        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+            usage(stdout);
+            return CLI_OK;
+        }
+        cli_viewing_result r = cli_viewing_parse(&a->viewing, CMD, argc, argv, &i);
+        if (r == CLI_VIEWING_ERROR)
+            return CLI_USAGE;
+        if (r == CLI_VIEWING_HANDLED)
+            continue;
+        const char **slot = strcmp(arg, "--hdr") == 0         ? &a->hdr
+                            : strcmp(arg, "--exposures") == 0 ? &a->exposures
+                            : strcmp(arg, "--report") == 0    ? &a->report
+                            : strcmp(arg, "--gamut") == 0     ? &a->gamut
+                                                              : NULL;
+        if (slot) {
+            if (!val)
+                return cli_usage_error(CMD, "%s needs a file", arg);
+            *slot = argv[++i];
+        } else if (strcmp(arg, "--resize") == 0) {
+            a->resize = true;
+        } else if (strcmp(arg, "--quiet") == 0 || strcmp(arg, "-q") == 0) {
+            a->common.quiet = true;
+        } else if (strcmp(arg, "--threads") == 0) {
+            if (!cli_parse_int(val, 1, 1024, &n))
+                return cli_usage_error(CMD, "--threads needs a number from 1 to 1024");
+            a->common.threads = (int)n;
+            i++;
+        } else if (arg[0] == '-' && arg[1] != '\0') {
+            return cli_usage_error(CMD, "unknown option '%s'", arg);
+        } else if (!a->inkmap) {
+            a->inkmap = arg;
+        } else {
+            return cli_usage_error(CMD, "unexpected argument '%s'", arg);
+        }
+    }
+    if (!a->inkmap)
+        return cli_usage_error(CMD, "needs an ink map");
+    if (!a->hdr)
+        return cli_usage_error(CMD, "needs --hdr IN");
+    if (a->report) {
+        const char *inputs[4] = {a->inkmap, a->hdr, a->exposures, a->gamut};
+        for (int k = 0; k < 4; k++)
+            if (inputs[k] && cli_same_file(inputs[k], a->report))
+                return cli_usage_error(CMD, "the report %s would overwrite the input %s", a->report,
+                                       inputs[k]);
+    }
+    return -1;
+}
 
 int
 cmd_eval(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_error(CLI_USAGE, "eval: not available yet");
+    eval_args a;
+    memset(&a, 0, sizeof a);
+    a.viewing = (gp_viewing_config)GP_VIEWING_INIT;
+    int rc = parse_args(argc, argv, &a);
+    if (rc >= 0)
+        return rc;
+    gp_ctx *ctx = cli_ctx_create(&a.common);
+    if (!ctx)
+        return CLI_IO;
+    gp_image *image = NULL, *resized = NULL;
+    gp_inkmap *inks = NULL;
+    gp_gamut *gamut = NULL;
+    gp_viewing *viewing = NULL;
+    gp_appearance *app = NULL;
+    gp_solution *sol = NULL;
+    double exposures[256];
+    int nexp = 0;
+    double t0 = seconds();
+    gp_status st = gp_inkmap_read(ctx, a.inkmap, &inks);
+    if (st == GP_OK)
+        st = gp_image_read(ctx, a.hdr, &image);
+    if (st == GP_OK && a.exposures)
+        st = gp_report_read_exposures(ctx, a.exposures, exposures, 256, &nexp);
+    if (st == GP_OK && (gp_image_width(image) != gp_inkmap_width(inks) ||
+                        gp_image_height(image) != gp_inkmap_height(inks))) {
+        if (!a.resize) {
+            rc = cli_error(CLI_BAD_INPUT,
+                           "%s: the ink map is %dx%d and %s is %dx%d: sizes differ (--resize "
+                           "scales the image to the ink map)",
+                           a.inkmap, (int)gp_inkmap_width(inks), (int)gp_inkmap_height(inks), a.hdr,
+                           (int)gp_image_width(image), (int)gp_image_height(image));
+            goto done;
+        }
+        st = gp_image_resize(ctx, image, gp_inkmap_width(inks), gp_inkmap_height(inks), &resized);
+    }
+    double t1 = seconds();
+    if (st == GP_OK)
+        st =
+            a.gamut ? gp_gamut_load(ctx, a.gamut, &gamut) : gp_gamut_virtual(ctx, NULL, 16, &gamut);
+    if (st == GP_OK)
+        st = gp_viewing_create(ctx, &a.viewing, &viewing);
+    if (st == GP_OK && a.exposures && nexp != gp_viewing_frames(viewing)) {
+        rc = cli_error(CLI_BAD_INPUT, "%s: %d exposures for %d frames", a.exposures, nexp,
+                       gp_viewing_frames(viewing));
+        goto done;
+    }
+    if (st == GP_OK)
+        st = gp_appearance_compute(ctx, gamut, viewing, &app);
+    double t2 = seconds();
+    const gp_image *scored = resized ? resized : image;
+    if (st == GP_OK)
+        st = gp_evaluate(ctx, scored, gamut, app, inks, a.exposures ? exposures : NULL, &sol);
+    if (st == GP_OK) {
+        gp_report_source src = GP_REPORT_SOURCE_INIT;
+        src.input_path = a.hdr;
+        src.image = scored;
+        src.gamut_path = a.gamut;
+        src.gamut = gamut;
+        src.viewing = viewing;
+        src.inkmap_path = a.inkmap;
+        src.read_s = t1 - t0;
+        src.appearance_s = t2 - t1;
+        st = gp_report_write(ctx, a.report ? a.report : "-", &src, sol);
+    }
+    rc = st == GP_OK ? CLI_OK : fail(ctx, st);
+done:
+    gp_solution_destroy(sol);
+    gp_appearance_destroy(app);
+    gp_viewing_destroy(viewing);
+    gp_gamut_destroy(gamut);
+    gp_inkmap_destroy(inks);
+    gp_image_destroy(resized);
+    gp_image_destroy(image);
+    gp_ctx_destroy(ctx);
+    return rc;
 }

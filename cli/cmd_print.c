@@ -1,11 +1,260 @@
 /* SPDX-License-Identifier: MIT */
-/* glossprint print (placeholder until its issue lands). */
+/* glossprint print: optimize the ink map that prints an HDR image (issue 4). */
 #include "cli.h"
+#include "viewing_opts.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define CMD "print"
+
+static const char usage_text[] =
+    "usage: glossprint print IN -o INKS.tif [options]\n"
+    "\n"
+    "Optimizes the exposure of every frame and the ink of every pixel so that the print of\n"
+    "IN (OpenEXR, Radiance or PFM) sweeps through the image's exposures as the light moves or\n"
+    "the print turns (Dong et al. 2012, section 3.3). Writes the ink map (8-bit TIFF: r, g, b\n"
+    "and white ink) and a report JSON (exposures, measures, timings).\n"
+    "\n"
+    "options:\n"
+    "  -o, --output FILE       the ink map (.tif), required\n"
+    "  --report FILE           the report JSON (default: beside the ink map, .json)\n"
+    "  --gamut FILE.csv        a measured gamut (default: the virtual press, 16 levels)\n"
+    "  --method default|paper  ours (default) or the paper's method as written\n"
+    "  --iterations N          at most N ink+exposure iterations (default 10)\n"
+    "  --exact                 solve every distinct pixel colour (default: a table over\n"
+    "                          log-RGB, --bin stops wide)\n"
+    "  --bin STOPS             the table's cell width in stops (default 0.25)\n"
+    "  --init minmax|percentile  the initial exposures: darkest/brightest pixel (default) or\n"
+    "                          percentiles of the luminance\n"
+    "  --percentile P          the percentile rule's P, 0 < P < 50 (default 1)\n"
+    "  --neighbours M          nearest gamut samples per ink (default 5)\n"
+    "  --quiet, --threads N    no progress or notes; threads for parallel work\n"
+    "viewing options:\n";
+
+typedef struct print_args {
+    cli_common common;
+    const char *input, *output, *report, *gamut;
+    gp_viewing_config viewing;
+    gp_optimize_config opt;
+} print_args;
+
+static void
+usage(FILE *fp)
+{
+    fputs(usage_text, fp);
+    fputs(cli_viewing_help(), fp);
+}
+
+static int
+fail(gp_ctx *ctx, gp_status st)
+{
+    cli_error(cli_exit_code(st), "%s", gp_ctx_last_error(ctx));
+    return cli_exit_code(st);
+}
+
+static double
+seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Parses the command line; returns -1 to go on, else an exit code. */
+static int
+parse_args(int argc, char **argv, print_args *a)
+{
+    for (int i = 1; i < argc; i++) {
+        const char *arg = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+        long n;
+        double d;
+        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+            usage(stdout);
+            return CLI_OK;
+        }
+        cli_viewing_result r = cli_viewing_parse(&a->viewing, CMD, argc, argv, &i);
+        if (r == CLI_VIEWING_ERROR)
+            return CLI_USAGE;
+        if (r == CLI_VIEWING_HANDLED)
+            continue;
+        if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
+            if (!val)
+                return cli_usage_error(CMD, "%s needs a file", arg);
+            a->output = argv[++i];
+        } else if (strcmp(arg, "--report") == 0) {
+            if (!val)
+                return cli_usage_error(CMD, "--report needs a file");
+            a->report = argv[++i];
+        } else if (strcmp(arg, "--gamut") == 0) {
+            if (!val)
+                return cli_usage_error(CMD, "--gamut needs a CSV file");
+            a->gamut = argv[++i];
+        } else if (strcmp(arg, "--method") == 0) {
+            if (val && strcmp(val, "paper") == 0)
+                a->opt.method = GP_METHOD_PAPER;
+            else if (val && strcmp(val, "default") == 0)
+                a->opt.method = GP_METHOD_DEFAULT;
+            else
+                return cli_usage_error(CMD, "--method '%s': expected default or paper",
+                                       val ? val : "");
+            i++;
+        } else if (strcmp(arg, "--iterations") == 0) {
+            if (!cli_parse_int(val, 1, 1000, &n))
+                return cli_usage_error(CMD, "--iterations '%s': expected an integer from 1 to 1000",
+                                       val ? val : "");
+            a->opt.iterations = (int)n;
+            i++;
+        } else if (strcmp(arg, "--exact") == 0) {
+            a->opt.exact = 1;
+        } else if (strcmp(arg, "--bin") == 0) {
+            if (!cli_parse_double(val, 1e-3, 2, &d))
+                return cli_usage_error(CMD, "--bin '%s': expected stops from 0.001 to 2",
+                                       val ? val : "");
+            a->opt.bin_stops = d;
+            i++;
+        } else if (strcmp(arg, "--init") == 0) {
+            if (val && strcmp(val, "minmax") == 0)
+                a->opt.init = GP_INIT_MINMAX;
+            else if (val && strcmp(val, "percentile") == 0)
+                a->opt.init = GP_INIT_PERCENTILE;
+            else
+                return cli_usage_error(CMD, "--init '%s': expected minmax or percentile",
+                                       val ? val : "");
+            i++;
+        } else if (strcmp(arg, "--percentile") == 0) {
+            if (!cli_parse_double(val, 0, 50, &d) || d <= 0 || d >= 50)
+                return cli_usage_error(CMD, "--percentile '%s': expected a number in (0, 50)",
+                                       val ? val : "");
+            a->opt.percentile = d;
+            a->opt.init = GP_INIT_PERCENTILE;
+            i++;
+        } else if (strcmp(arg, "--neighbours") == 0 || strcmp(arg, "--neighbors") == 0) {
+            if (!cli_parse_int(val, 1, 16, &n))
+                return cli_usage_error(CMD, "%s '%s': expected an integer from 1 to 16", arg,
+                                       val ? val : "");
+            a->opt.neighbours = (int)n;
+            i++;
+        } else if (strcmp(arg, "--quiet") == 0 || strcmp(arg, "-q") == 0) {
+            a->common.quiet = true;
+        } else if (strcmp(arg, "--threads") == 0) {
+            if (!cli_parse_int(val, 1, 1024, &n))
+                return cli_usage_error(CMD, "--threads needs a number from 1 to 1024");
+            a->common.threads = (int)n;
+            i++;
+        } else if (arg[0] == '-' && arg[1] != '\0') {
+            return cli_usage_error(CMD, "unknown option '%s'", arg);
+        } else if (!a->input) {
+            a->input = arg;
+        } else {
+            return cli_usage_error(CMD, "unexpected argument '%s'", arg);
+        }
+    }
+    if (!a->input)
+        return cli_usage_error(CMD, "needs an HDR image");
+    if (!a->output)
+        return cli_usage_error(CMD, "needs -o INKS.tif");
+    if (cli_same_file(a->input, a->output))
+        return cli_usage_error(CMD, "the output %s would overwrite the input", a->output);
+    if (a->report && (cli_same_file(a->input, a->report) || strcmp(a->report, a->output) == 0 ||
+                      cli_same_file(a->output, a->report)))
+        return cli_usage_error(CMD, "the report %s would overwrite the input or the ink map",
+                               a->report);
+    if (a->gamut &&
+        (cli_same_file(a->gamut, a->output) || (a->report && cli_same_file(a->gamut, a->report))))
+        return cli_usage_error(CMD, "an output would overwrite the gamut %s", a->gamut);
+    return -1;
+}
+
+/* The report beside the ink map: INKS.tif -> INKS.json. NULL for standard output. */
+static char *
+default_report(const char *output)
+{
+    if (strcmp(output, "-") == 0)
+        return NULL;
+    size_t len = strlen(output);
+    const char *dot = strrchr(output, '.'), *slash = strrchr(output, '/');
+    if (dot && (!slash || dot > slash) && dot != output)
+        len = (size_t)(dot - output);
+    char *p = malloc(len + sizeof ".json");
+    if (!p)
+        return NULL;
+    memcpy(p, output, len);
+    memcpy(p + len, ".json", sizeof ".json");
+    return p;
+}
 
 int
 cmd_print(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_error(CLI_USAGE, "print: not available yet");
+    print_args a;
+    memset(&a, 0, sizeof a);
+    a.viewing = (gp_viewing_config)GP_VIEWING_INIT;
+    a.opt = (gp_optimize_config)GP_OPTIMIZE_INIT;
+    int rc = parse_args(argc, argv, &a);
+    if (rc >= 0)
+        return rc;
+    char *report = a.report ? NULL : default_report(a.output);
+    const char *report_path = a.report ? a.report : report;
+    if (report_path &&
+        (cli_same_file(a.input, report_path) || (a.gamut && cli_same_file(a.gamut, report_path)))) {
+        free(report);
+        return cli_usage_error(CMD, "the report %s would overwrite an input", report_path);
+    }
+    gp_ctx *ctx = cli_ctx_create(&a.common);
+    if (!ctx) {
+        free(report);
+        return CLI_IO;
+    }
+    gp_image *image = NULL;
+    gp_gamut *gamut = NULL;
+    gp_viewing *viewing = NULL;
+    gp_appearance *app = NULL;
+    gp_solution *sol = NULL;
+    double t0 = seconds();
+    gp_status st = gp_image_read(ctx, a.input, &image);
+    double t1 = seconds();
+    if (st == GP_OK)
+        st =
+            a.gamut ? gp_gamut_load(ctx, a.gamut, &gamut) : gp_gamut_virtual(ctx, NULL, 16, &gamut);
+    if (st == GP_OK)
+        st = gp_viewing_create(ctx, &a.viewing, &viewing);
+    if (st == GP_OK)
+        st = gp_appearance_compute(ctx, gamut, viewing, &app);
+    double t2 = seconds();
+    if (st == GP_OK)
+        st = gp_optimize(ctx, image, gamut, app, &a.opt, &sol);
+    if (st == GP_OK)
+        st = gp_inkmap_write(ctx, gp_solution_inkmap(sol), a.output);
+    if (st == GP_OK && report_path) {
+        gp_report_source src = GP_REPORT_SOURCE_INIT;
+        src.input_path = a.input;
+        src.image = image;
+        src.gamut_path = a.gamut;
+        src.gamut = gamut;
+        src.viewing = viewing;
+        src.inkmap_path = a.output;
+        src.read_s = t1 - t0;
+        src.appearance_s = t2 - t1;
+        st = gp_report_write(ctx, report_path, &src, sol);
+    }
+    if (st == GP_OK && !a.common.quiet) {
+        const gp_metrics *m = gp_solution_metrics(sol);
+        fprintf(stderr,
+                "glossprint: %s: rmse %.4f, exposure span %.2f of %.2f stops, inversions "
+                "%.4f, %d iterations, %.2f s\n",
+                a.output, m->rmse, m->exposure_span_stops, m->image_range_stops, m->inversion_rate,
+                gp_solution_iteration_count(sol), seconds() - t0);
+    }
+    rc = st == GP_OK ? CLI_OK : fail(ctx, st);
+    gp_solution_destroy(sol);
+    gp_appearance_destroy(app);
+    gp_viewing_destroy(viewing);
+    gp_gamut_destroy(gamut);
+    gp_image_destroy(image);
+    gp_ctx_destroy(ctx);
+    free(report);
+    return rc;
 }

@@ -149,5 +149,7 @@ GP_API void gp_ctx_clear_error(gp_ctx *ctx);
 #include "glossprint/image.h"
 #include "glossprint/gamut.h"
 #include "glossprint/viewing.h"
+#include "glossprint/inkmap.h"
+#include "glossprint/optimize.h"
 
 #endif /* GLOSSPRINT_H */

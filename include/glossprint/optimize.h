@@ -1,0 +1,200 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The optimization (Dong 2012, Sec. 3.3): the exposure of every frame and the ink of every pixel
+ * that make the print's realized appearance match the HDR image at those exposures; the measures
+ * of any ink map against an HDR image; and the report JSON. Included by glossprint.h; do not
+ * include on its own.
+ *
+ * Every error here is that of the ink that is really printed: the 8-bit ink of the ink map,
+ * whose appearance is the multilinear blend of the 16 surrounding gamut samples' appearances
+ * (gp_gamut_blend), never of an intermediate, unquantized combination.
+ */
+#ifndef GLOSSPRINT_OPTIMIZE_H
+#define GLOSSPRINT_OPTIMIZE_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Which optimization runs. */
+typedef enum gp_method {
+    /** Ours (docs/method.md): the end exposures held, a monotone schedule between them, affine
+     * (sum-to-one) seeds refined by box-constrained Levenberg-Marquardt on the realized
+     * multilinear model, the exact least-squares exposure fit with the clamp. */
+    GP_METHOD_DEFAULT = 0,
+    /** The paper as written: M nearest samples, least-squares weights, the weighted ink clamped
+     * into the gamut, the exposure step of Eq. 7, until Eq. 1 no longer falls. */
+    GP_METHOD_PAPER = 1
+} gp_method;
+
+/** How the initial exposures are chosen (Dong 2012, Sec. 3.3, "Initialization"). */
+typedef enum gp_init_rule {
+    /** The darkest non-zero pixel maps to 0.1 in the first frame, the brightest to 0.9 in the
+     * last, evenly spread in stops between (the paper). */
+    GP_INIT_MINMAX = 0,
+    /** As MINMAX with the P-th and (100-P)-th luminance percentiles of the non-zero pixels in
+     * place of the extremes: a few hot or noisy pixels no longer set the span. */
+    GP_INIT_PERCENTILE = 1
+} gp_init_rule;
+
+/** Settings of gp_optimize. Initialize with GP_OPTIMIZE_INIT. */
+typedef struct gp_optimize_config {
+    size_t size;       /**< sizeof(gp_optimize_config) */
+    gp_method method;  /**< default GP_METHOD_DEFAULT */
+    int iterations;    /**< cap on ink+exposure iterations, 1..1000; default 10 */
+    int exact;         /**< 1: solve every distinct pixel colour; 0 (default): a table over
+                            log-RGB with cells of bin_stops (DESIGN.md, "Speed") */
+    gp_init_rule init; /**< default GP_INIT_MINMAX */
+    double percentile; /**< GP_INIT_PERCENTILE's P, in (0, 50); default 1 */
+    int neighbours;    /**< M nearest samples, 1..16; default 5 (the paper) */
+    double bin_stops;  /**< the table's cell width in stops per channel, (0, 2]; default 1/4 */
+} gp_optimize_config;
+
+#define GP_OPTIMIZE_INIT                                                                           \
+    {                                                                                              \
+        sizeof(gp_optimize_config), GP_METHOD_DEFAULT, 10, 0, GP_INIT_MINMAX, 1.0, 5, 0.25         \
+    }
+
+/** The measures of DESIGN.md. */
+typedef struct gp_metrics {
+    int frames;                 /**< T */
+    double rmse;                /**< over all pixels, frames and channels (Eq. 1 as RMS) */
+    double rmse_per_frame[256]; /**< the same per frame, [0, frames) */
+    double exposure_span_stops; /**< s(0) - s(T-1) */
+    double image_range_stops;   /**< log2(Ymax / smallest Y > 0); 0 for a black image */
+    double inversion_rate;      /**< 4-neighbour pairs whose HDR luminances differ by more
+                                     than 5% and whose print luminance order is the opposite,
+                                     over all frames, as a fraction of those pairs */
+} gp_metrics;
+
+/** Wall-clock seconds of the stages of gp_optimize or gp_evaluate. */
+typedef struct gp_timing {
+    double setup;    /**< key, initial exposures, the colour table, the nearest-neighbour index */
+    double ink;      /**< all ink steps */
+    double exposure; /**< all exposure steps (and objectives) */
+    double inkmap;   /**< filling the ink map from the solved colours */
+    double metrics;  /**< the final measures on every pixel */
+    double total;    /**< the whole call */
+} gp_timing;
+
+/** One iteration of the optimization, after its ink and exposure steps. */
+typedef struct gp_iteration {
+    double objective;        /**< Eq. 1: the sum of squared errors over pixels, frames and
+                                  channels (on the colour table's cells in the fast path) */
+    double rmse;             /**< sqrt(objective / (pixels * frames * 3)) */
+    const double *exposures; /**< frames values, in stops. Borrowed from the solution. */
+} gp_iteration;
+
+/** The result of gp_optimize or gp_evaluate: an ink map, exposures, measures. */
+typedef struct gp_solution gp_solution;
+
+/**
+ * Optimizes the ink map and the exposures of `image` for a gamut and its appearance table under
+ * a viewing (gp_appearance_compute of the same gamut). `config` NULL: the defaults. Progress is
+ * reported once per iteration (stage "optimize"); a cancel gives GP_ERR_CANCELLED. The final
+ * measures are computed on every pixel's printed ink against its own target.
+ * Errors: GP_ERR_INVALID_ARG (bad config, a table of another gamut), GP_ERR_LIMIT, GP_ERR_NOMEM,
+ * GP_ERR_CANCELLED. Owned: gp_solution_destroy. Not thread-safe on one context.
+ */
+GP_API gp_status gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
+                             const gp_appearance *appearance, const gp_optimize_config *config,
+                             gp_solution **out);
+
+/**
+ * Scores an ink map against `image` (same size) under a gamut and appearance table: the
+ * exposures are `exposures` (frames values, copied) or, if NULL, fitted to the ink map alone by
+ * the exact least-squares fit with the clamp, frame by frame. The solution has no iterations
+ * and a copy of the ink map. Errors: GP_ERR_INVALID_ARG (sizes differ, non-finite exposures),
+ * GP_ERR_NOMEM. Owned: gp_solution_destroy.
+ */
+GP_API gp_status gp_evaluate(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
+                             const gp_appearance *appearance, const gp_inkmap *inkmap,
+                             const double *exposures, gp_solution **out);
+
+GP_API void gp_solution_destroy(gp_solution *solution);
+/** The ink map. Borrowed. */
+GP_API const gp_inkmap *gp_solution_inkmap(const gp_solution *solution);
+/** The number of frames T. */
+GP_API int gp_solution_frames(const gp_solution *solution);
+/** The final exposures s(t) in stops, T values. Borrowed. */
+GP_API const double *gp_solution_exposures(const gp_solution *solution);
+/** The key of the image, exp(mean log(1e-5 + Y)) (Dong 2012, Eq. 3). */
+GP_API double gp_solution_key(const gp_solution *solution);
+/** The measures of the final ink map. Borrowed. */
+GP_API const gp_metrics *gp_solution_metrics(const gp_solution *solution);
+/** The stage timings. Borrowed. */
+GP_API const gp_timing *gp_solution_timing(const gp_solution *solution);
+/** The method's name: "default", "paper" or "eval". Borrowed (static). */
+GP_API const char *gp_solution_method(const gp_solution *solution);
+/** The configuration gp_optimize ran with (GP_OPTIMIZE_INIT for gp_evaluate). Borrowed. */
+GP_API const gp_optimize_config *gp_solution_config(const gp_solution *solution);
+/** 1 if gp_evaluate was given exposures, 0 if it fitted them or for gp_optimize. */
+GP_API int gp_solution_exposures_given(const gp_solution *solution);
+/** The number of iterations run (0 for gp_evaluate). */
+GP_API int gp_solution_iteration_count(const gp_solution *solution);
+/** Iteration i, 0-based; GP_ERR_INVALID_ARG if out of range. */
+GP_API gp_status gp_solution_iteration(const gp_solution *solution, int i, gp_iteration *out);
+/** The index of the iteration whose state was kept (the lowest objective); -1 if none. */
+GP_API int gp_solution_best_iteration(const gp_solution *solution);
+
+/**
+ * The initial exposures (see gp_init_rule) and the key of `image`, frames values into
+ * `exposures`. An image with no pixel above 0 gets 0 stops everywhere (with a warning).
+ * Errors: GP_ERR_INVALID_ARG.
+ */
+GP_API gp_status gp_exposures_initial(gp_ctx *ctx, const gp_image *image, int frames,
+                                      gp_init_rule rule, double percentile, double *exposures,
+                                      double *key);
+
+/**
+ * The measures of an ink map against `image` at the given exposures (gp_solution_metrics of
+ * gp_evaluate holds the same). Errors: GP_ERR_INVALID_ARG, GP_ERR_NOMEM.
+ */
+GP_API gp_status gp_metrics_compute(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
+                                    const gp_appearance *appearance, const gp_inkmap *inkmap,
+                                    const double *exposures, gp_metrics *out);
+
+/** What the report says about where the solution came from. Initialize with
+ * GP_REPORT_SOURCE_INIT. Every pointer is borrowed for the call. */
+typedef struct gp_report_source {
+    size_t size;               /**< sizeof(gp_report_source) */
+    const char *input_path;    /**< the HDR image's path */
+    const gp_image *image;     /**< the image optimized (after any resize) */
+    const char *gamut_path;    /**< the gamut's CSV; NULL: the virtual press */
+    const gp_gamut *gamut;     /**< the gamut */
+    const gp_viewing *viewing; /**< the viewing */
+    const char *inkmap_path;   /**< the ink map written or scored; may be NULL */
+    double read_s;             /**< seconds spent reading inputs (reported under timing_s) */
+    double appearance_s;       /**< seconds spent on the gamut and the appearance table */
+} gp_report_source;
+
+#define GP_REPORT_SOURCE_INIT                                                                      \
+    {                                                                                              \
+        sizeof(gp_report_source), NULL, NULL, NULL, NULL, NULL, NULL, 0.0, 0.0                     \
+    }
+
+/**
+ * Writes the report JSON, atomically ("-": standard output). Its top level has exactly the keys
+ * input (path, width, height, key, image_range_stops), gamut, viewing, method, iterations
+ * (objective, rmse, exposures each), exposures, metrics (rmse, rmse_per_frame,
+ * exposure_span_stops, inversion_rate) and timing_s (per stage and total). Numbers are written
+ * with 17 significant digits, so they read back exactly; no NaN is ever written.
+ * Errors: GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_NOMEM.
+ */
+GP_API gp_status gp_report_write(gp_ctx *ctx, const char *path, const gp_report_source *source,
+                                 const gp_solution *solution);
+
+/**
+ * Reads exposures from a JSON file: a report's top-level "exposures" array, or a bare array of
+ * numbers. Up to `max` values go into `exposures`; *count gets the number found.
+ * Errors: GP_ERR_IO, GP_ERR_BAD_INPUT (not JSON, no such array, a non-finite or non-number
+ * value, more than max values; the message names the file and what was wrong).
+ */
+GP_API gp_status gp_report_read_exposures(gp_ctx *ctx, const char *path, double *exposures, int max,
+                                          int *count);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* GLOSSPRINT_OPTIMIZE_H */

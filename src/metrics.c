@@ -1,0 +1,432 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * What is really printed and how far it is from the target: the realized appearance of any ink
+ * (the multilinear blend of the 16 surrounding gamut samples' rows of the appearance table,
+ * DESIGN.md "The model"), the exact least-squares exposure fit with the clamp, and the measures
+ * of DESIGN.md ("Measures") of an ink map against an HDR image.
+ */
+#include "optimize_internal.h"
+
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+/* Two HDR luminances are in a definite order when they differ by more than this fraction of
+ * the larger (DESIGN.md, inversion_rate). */
+#define ORDER_THRESHOLD 0.05
+
+/* The distinct inks of an ink map: ink (packed r | g << 8 | b << 16 | w << 24) -> id. */
+typedef struct ink_table {
+    uint32_t *key;
+    uint32_t *id; /* UINT32_MAX: empty */
+    size_t mask, used;
+    uint32_t *inks; /* used packed inks, by id */
+    size_t capacity;
+} ink_table;
+
+static uint32_t
+pack(const uint8_t *c)
+{
+    return (uint32_t)c[0] | (uint32_t)c[1] << 8 | (uint32_t)c[2] << 16 | (uint32_t)c[3] << 24;
+}
+
+static size_t
+ink_hash(uint32_t k)
+{
+    uint64_t h = (uint64_t)k * 0x9E3779B97F4A7C15ull;
+    return (size_t)(h ^ (h >> 29));
+}
+
+static void
+ink_table_free(gp_ctx *ctx, ink_table *t)
+{
+    gp__free(ctx, t->key);
+    gp__free(ctx, t->id);
+    gp__free(ctx, t->inks);
+    memset(t, 0, sizeof *t);
+}
+
+static gp_status
+ink_table_init(gp_ctx *ctx, ink_table *t, size_t slots)
+{
+    memset(t, 0, sizeof *t);
+    t->key = gp__alloc_array(ctx, slots, sizeof(uint32_t));
+    t->id = gp__alloc_array(ctx, slots, sizeof(uint32_t));
+    t->inks = gp__alloc_array(ctx, slots / 2, sizeof(uint32_t));
+    if (!t->key || !t->id || !t->inks) {
+        ink_table_free(ctx, t);
+        return ctx->last_status;
+    }
+    for (size_t i = 0; i < slots; i++)
+        t->id[i] = UINT32_MAX;
+    t->mask = slots - 1;
+    t->capacity = slots / 2;
+    return GP_OK;
+}
+
+static uint32_t ink_table_find(gp_ctx *ctx, ink_table *t, uint32_t k);
+
+static gp_status
+ink_table_grow(gp_ctx *ctx, ink_table *t)
+{
+    ink_table n;
+    gp_status st = ink_table_init(ctx, &n, (t->mask + 1) * 2);
+    if (st != GP_OK)
+        return st;
+    for (size_t i = 0; i < t->used; i++)
+        ink_table_find(ctx, &n, t->inks[i]);
+    ink_table_free(ctx, t);
+    *t = n;
+    return GP_OK;
+}
+
+/* The id of an ink, inserting it if new; UINT32_MAX on failure (reported). */
+static uint32_t
+ink_table_find(gp_ctx *ctx, ink_table *t, uint32_t k)
+{
+    size_t j = ink_hash(k) & t->mask;
+    while (t->id[j] != UINT32_MAX) {
+        if (t->key[j] == k)
+            return t->id[j];
+        j = (j + 1) & t->mask;
+    }
+    if (t->used + 1 > t->capacity) {
+        if (ink_table_grow(ctx, t) != GP_OK)
+            return UINT32_MAX;
+        return ink_table_find(ctx, t, k);
+    }
+    t->key[j] = k;
+    t->id[j] = (uint32_t)t->used;
+    t->inks[t->used] = k;
+    return (uint32_t)t->used++;
+}
+
+static int
+find_cell(const float *level, int count, float v, float *f, float *df)
+{
+    int lo = 0, hi = count - 2;
+    while (lo < hi) {
+        int mid = (lo + hi + 1) / 2;
+        if (level[mid] <= v)
+            lo = mid;
+        else
+            hi = mid - 1;
+    }
+    float span = level[lo + 1] - level[lo];
+    *f = (v - level[lo]) / span;
+    *df = 1.0f / span;
+    return lo;
+}
+
+gp_status
+gp__model_init(gp_ctx *ctx, const gp_gamut *gamut, const gp_appearance *appearance,
+               gp__model *model)
+{
+    memset(model, 0, sizeof *model);
+    if (!gamut || !appearance)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "no gamut or no appearance table");
+    const gp_gamut_levels *lv = gp_gamut_get_levels(gamut);
+    size_t samples = gp_gamut_sample_count(gamut);
+    if (gp_appearance_samples(appearance) != samples)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
+                        "the appearance table has %zu samples, the gamut %zu: not its table",
+                        gp_appearance_samples(appearance), samples);
+    int frames = gp_appearance_frames(appearance);
+    if (frames < 1 || frames > GP__MAX_FRAMES)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "%d frames (limit 1..%d)", frames,
+                        GP__MAX_FRAMES);
+    model->table = gp_appearance_table(appearance);
+    model->samples = samples;
+    model->frames = frames;
+    model->dims = 3 * frames;
+    size_t stride = 1;
+    for (int c = 3; c >= 0; c--) {
+        model->count[c] = lv->count[c];
+        model->level[c] = lv->value[c];
+        model->stride[c] = stride;
+        stride *= (size_t)lv->count[c];
+        model->lo[c] = lv->value[c][0];
+        model->hi[c] = lv->value[c][lv->count[c] - 1];
+        double qlo = ceil((double)model->lo[c]), qhi = floor((double)model->hi[c]);
+        model->qlo[c] = qlo < 0 ? 0 : (int)qlo;
+        model->qhi[c] = qhi > 255 ? 255 : (int)qhi;
+        if (model->qlo[c] > model->qhi[c])
+            return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
+                            "ink channel %d spans %g..%g: no 8-bit value inside", c,
+                            (double)model->lo[c], (double)model->hi[c]);
+    }
+    return GP_OK;
+}
+
+void
+gp__model_eval(const gp__model *m, const float ink[4], float *out, float *jac)
+{
+    int dims = m->dims, cell[4];
+    float f[4], df[4];
+    for (int c = 0; c < 4; c++) {
+        float v = ink[c] < m->lo[c] ? m->lo[c] : (ink[c] > m->hi[c] ? m->hi[c] : ink[c]);
+        cell[c] = find_cell(m->level[c], m->count[c], v, &f[c], &df[c]);
+    }
+    size_t base = 0;
+    for (int c = 0; c < 4; c++)
+        base += (size_t)cell[c] * m->stride[c];
+    memset(out, 0, (size_t)dims * sizeof(float));
+    if (jac)
+        memset(jac, 0, 4 * (size_t)dims * sizeof(float));
+    for (int corner = 0; corner < 16; corner++) {
+        float w = 1, g[4];
+        size_t k = base;
+        for (int c = 0; c < 4; c++) {
+            int bit = (corner >> (3 - c)) & 1;
+            w *= bit ? f[c] : 1 - f[c];
+            k += bit ? m->stride[c] : 0;
+        }
+        if (!jac && w == 0)
+            continue;
+        const float *row = m->table + k * (size_t)dims;
+        for (int d = 0; d < dims; d++)
+            out[d] += w * row[d];
+        if (!jac)
+            continue;
+        for (int c = 0; c < 4; c++) {
+            /* d w / d ink_c: the other three factors times +-1 / (cell width) */
+            float p = (corner >> (3 - c)) & 1 ? df[c] : -df[c];
+            for (int o = 0; o < 4; o++)
+                if (o != c)
+                    p *= (corner >> (3 - o)) & 1 ? f[o] : 1 - f[o];
+            g[c] = p;
+        }
+        for (int c = 0; c < 4; c++) {
+            float *jc = jac + (size_t)c * (size_t)dims;
+            for (int d = 0; d < dims; d++)
+                jc[d] += g[c] * row[d];
+        }
+    }
+}
+
+void
+gp__model_eval_u8(const gp__model *m, const uint8_t ink[4], float *out)
+{
+    float v[4] = {ink[0], ink[1], ink[2], ink[3]};
+    gp__model_eval(m, v, out, NULL);
+}
+
+double
+gp__exposure_fit(size_t n, const uint32_t *order, const float *h, const double *w, const float *a,
+                 double smin, double smax)
+{
+    double umin = exp2(smin), umax = exp2(smax);
+    if (n == 0)
+        return smin > 0 ? smin : (smax < 0 ? smax : 0.0);
+    double saa = 0, sah = 0, shh = 0, clamped = 0;
+    for (size_t i = 0; i < n; i++) {
+        uint32_t j = order[i];
+        double wi = w ? w[j / 3] : 1, hi = h[j], ai = a[j];
+        saa += wi * ai * ai;
+        sah += wi * ai * hi;
+        shh += wi * hi * hi;
+    }
+    double best_cost = DBL_MAX, best_u = umin;
+    /* With the k samples of largest h clamped (u h >= 1), the cost is the quadratic
+     * clamped + saa - 2 u sah + u^2 shh on u in [1 / h_(k-1), 1 / h_k]: try each piece's
+     * minimizer, clamped into the piece and the bounds. */
+    for (size_t k = 0; k <= n; k++) {
+        double lo = k == 0 ? 0 : 1.0 / (double)h[order[k - 1]];
+        double hi = k == n ? DBL_MAX : 1.0 / (double)h[order[k]];
+        lo = lo > umin ? lo : umin;
+        hi = hi < umax ? hi : umax;
+        if (lo <= hi) {
+            double u = shh > 0 ? sah / shh : lo;
+            u = u < lo ? lo : (u > hi ? hi : u);
+            double cost = clamped + saa - 2 * u * sah + u * u * shh;
+            if (cost < best_cost) {
+                best_cost = cost;
+                best_u = u;
+            }
+        }
+        if (k < n) {
+            uint32_t j = order[k];
+            double wi = w ? w[j / 3] : 1, hj = h[j], aj = a[j];
+            clamped += wi * (aj - 1) * (aj - 1);
+            saa -= wi * aj * aj;
+            sah -= wi * aj * hj;
+            shh -= wi * hj * hj;
+            if (shh < 0)
+                shh = 0;
+        }
+    }
+    return log2(best_u);
+}
+
+gp_status
+gp__inkmap_appearance(gp_ctx *ctx, const gp__model *m, const gp_inkmap *inkmap, uint32_t **pixel,
+                      float **real, size_t *count)
+{
+    *pixel = NULL;
+    *real = NULL;
+    *count = 0;
+    size_t n = (size_t)inkmap->width * (size_t)inkmap->height;
+    int dims = m->dims;
+    ink_table tab;
+    size_t slots = 1024;
+    while (slots < 2 * n && slots < ((size_t)1 << 20))
+        slots *= 2;
+    uint32_t *pix = gp__alloc_array(ctx, n, sizeof(uint32_t));
+    gp_status st = pix ? ink_table_init(ctx, &tab, slots) : ctx->last_status;
+    if (st != GP_OK) {
+        gp__free(ctx, pix);
+        return st;
+    }
+    uint32_t last_key = 0, last_id = UINT32_MAX;
+    for (size_t i = 0; i < n && st == GP_OK; i++) {
+        uint32_t k = pack(inkmap->data + i * 4);
+        if (last_id == UINT32_MAX || k != last_key) {
+            last_id = ink_table_find(ctx, &tab, k);
+            last_key = k;
+            if (last_id == UINT32_MAX)
+                st = ctx->last_status;
+        }
+        pix[i] = last_id;
+    }
+    size_t inks = tab.used;
+    float *a = st == GP_OK ? gp__alloc_array(ctx, inks, (size_t)dims * sizeof(float)) : NULL;
+    if (st == GP_OK && !a)
+        st = ctx->last_status;
+    if (st != GP_OK) {
+        gp__free(ctx, pix);
+        ink_table_free(ctx, &tab);
+        return st;
+    }
+    int64_t ninks = (int64_t)inks;
+#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
+    for (int64_t i = 0; i < ninks; i++) {
+        uint32_t k = tab.inks[i];
+        uint8_t c[4] = {(uint8_t)(k & 255), (uint8_t)(k >> 8 & 255), (uint8_t)(k >> 16 & 255),
+                        (uint8_t)(k >> 24)};
+        gp__model_eval_u8(m, c, a + (size_t)i * (size_t)dims);
+    }
+    ink_table_free(ctx, &tab);
+    *pixel = pix;
+    *real = a;
+    *count = inks;
+    return GP_OK;
+}
+
+gp_status
+gp_metrics_compute(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
+                   const gp_appearance *appearance, const gp_inkmap *inkmap,
+                   const double *exposures, gp_metrics *out)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    if (!image || !inkmap || !exposures || !out)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_metrics_compute: bad arguments");
+    if (image->width != inkmap->width || image->height != inkmap->height)
+        return gp__fail(
+            ctx, GP_ERR_INVALID_ARG, NULL, "the ink map is %dx%d and the image %dx%d: sizes differ",
+            (int)inkmap->width, (int)inkmap->height, (int)image->width, (int)image->height);
+    gp__model m;
+    gp_status st = gp__model_init(ctx, gamut, appearance, &m);
+    if (st != GP_OK)
+        return st;
+    int frames = m.frames, dims = m.dims;
+    for (int t = 0; t < frames; t++)
+        if (!isfinite(exposures[t]) || fabs(exposures[t]) > GP__EXPOSURE_LIMIT)
+            return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
+                            "exposure of frame %d is %g (limit +-%g stops)", t, exposures[t],
+                            GP__EXPOSURE_LIMIT);
+    gp_image_stats stats;
+    st = gp_image_compute_stats(image, &stats);
+    if (st != GP_OK)
+        return gp__fail(ctx, st, NULL, "cannot compute the image's statistics");
+    size_t n = (size_t)image->width * (size_t)image->height, inks;
+    uint32_t *pix;
+    float *real;
+    st = gp__inkmap_appearance(ctx, &m, inkmap, &pix, &real, &inks);
+    if (st != GP_OK)
+        return st;
+    float *lum = gp__alloc_array(ctx, inks, (size_t)frames * sizeof(float));
+    if (!lum) {
+        gp__free(ctx, real);
+        gp__free(ctx, pix);
+        return ctx->last_status;
+    }
+    for (size_t i = 0; i < inks; i++)
+        for (int t = 0; t < frames; t++)
+            lum[i * (size_t)frames + (size_t)t] =
+                (float)gp_luminance(real + i * (size_t)dims + (size_t)t * 3);
+
+    double u[GP__MAX_FRAMES], sq[GP__MAX_FRAMES];
+    for (int t = 0; t < frames; t++) {
+        u[t] = exp2(exposures[t]) / stats.key;
+        sq[t] = 0;
+    }
+    uint64_t pairs = 0, inverted = 0;
+    int32_t width = image->width, height = image->height;
+    const float *rgb = image->rgb;
+#pragma omp parallel num_threads(gp__threads(ctx))
+    {
+        double local[GP__MAX_FRAMES];
+        memset(local, 0, sizeof local);
+        uint64_t lp = 0, li = 0;
+#pragma omp for schedule(static)
+        for (int32_t y = 0; y < height; y++) {
+            for (int32_t x = 0; x < width; x++) {
+                size_t i = (size_t)y * (size_t)width + (size_t)x;
+                const float *p = rgb + i * 3;
+                const float *a = real + (size_t)pix[i] * (size_t)dims;
+                for (int t = 0; t < frames; t++) {
+                    double e = 0;
+                    for (int c = 0; c < 3; c++) {
+                        double v = u[t] * (double)p[c];
+                        double d = (double)a[t * 3 + c] - (v < 1 ? v : 1);
+                        e += d * d;
+                    }
+                    local[t] += e;
+                }
+                /* the pairs to the right and below: each 4-neighbour pair once */
+                double ya = gp_luminance(p);
+                const float *la = lum + (size_t)pix[i] * (size_t)frames;
+                for (int dir = 0; dir < 2; dir++) {
+                    if ((dir == 0 && x + 1 >= width) || (dir == 1 && y + 1 >= height))
+                        continue;
+                    size_t j = dir == 0 ? i + 1 : i + (size_t)width;
+                    double yb = gp_luminance(rgb + j * 3);
+                    double big = ya > yb ? ya : yb;
+                    if (!(fabs(ya - yb) > ORDER_THRESHOLD * big))
+                        continue;
+                    lp++;
+                    if (pix[j] == pix[i])
+                        continue;
+                    const float *lb = lum + (size_t)pix[j] * (size_t)frames;
+                    for (int t = 0; t < frames; t++)
+                        if ((ya > yb && la[t] < lb[t]) || (ya < yb && la[t] > lb[t]))
+                            li++;
+                }
+            }
+        }
+#pragma omp critical
+        {
+            for (int t = 0; t < frames; t++)
+                sq[t] += local[t];
+            pairs += lp;
+            inverted += li;
+        }
+    }
+    gp__free(ctx, real);
+    gp__free(ctx, lum);
+    gp__free(ctx, pix);
+
+    memset(out, 0, sizeof *out);
+    out->frames = frames;
+    double total = 0;
+    for (int t = 0; t < frames; t++) {
+        total += sq[t];
+        out->rmse_per_frame[t] = sqrt(sq[t] / (3.0 * (double)n));
+    }
+    out->rmse = sqrt(total / (3.0 * (double)n * (double)frames));
+    out->exposure_span_stops = exposures[0] - exposures[frames - 1];
+    out->image_range_stops = stats.range_stops;
+    out->inversion_rate = pairs ? (double)inverted / ((double)pairs * (double)frames) : 0.0;
+    return GP_OK;
+}

@@ -1,0 +1,836 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The optimization driver (Dong 2012, Sec. 3.3: ink step, exposure step, until Eq. 1 no longer
+ * falls) and our default method (docs/method.md): the two end exposures held and a monotone
+ * schedule between them (DESIGN.md, "Known pitfalls"), each ink seeded by affine (sum-to-one)
+ * weights of its M nearest samples and refined by box-constrained Levenberg-Marquardt on the
+ * realized multilinear model, rounded to the best 8-bit neighbour, and the exact least-squares
+ * exposure fit with the clamp. Also gp_evaluate and the solution's accessors.
+ */
+#include "optimize_internal.h"
+
+#include <float.h>
+#include <math.h>
+#include <string.h>
+#include <time.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+/* Levenberg-Marquardt: iterations per seed, and the step (ink units) that counts as converged. */
+#define LM_ITERATIONS 12
+#define LM_MIN_STEP 1e-3
+/* Our method stops when an iteration lowers Eq. 1 by less than this fraction. */
+#define CONVERGED 1e-3
+/* The 8-bit roundings of a continuous ink that are evaluated exactly (of the 16 around it,
+ * ranked by the linearized error). */
+#define ROUNDINGS_EXACT 2
+/* Levels per channel of the sub-grid our seeds are searched in (exhaustively). */
+#define COARSE_LEVELS 6
+
+double
+gp__seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double
+sq_error(const float *a, const float *y, int dims)
+{
+    double e = 0;
+    for (int d = 0; d < dims; d++) {
+        double v = (double)a[d] - (double)y[d];
+        e += v * v;
+    }
+    return e;
+}
+
+double
+gp__job_objective(const gp__job *job, const double *s)
+{
+    const gp__colors *col = &job->colors;
+    int frames = job->frames, dims = job->dims;
+    double u[GP__MAX_FRAMES], total = 0;
+    for (int t = 0; t < frames; t++)
+        u[t] = exp2(s[t]);
+    int64_t count = (int64_t)col->count;
+#pragma omp parallel for schedule(static) reduction(+ : total) num_threads(gp__threads(job->ctx))
+    for (int64_t ci = 0; ci < count; ci++) {
+        size_t c = (size_t)ci;
+        float y[3 * GP__MAX_FRAMES];
+        gp__targets(col->h + c * 3, u, frames, y);
+        total += col->weight[c] * sq_error(job->real + c * (size_t)dims, y, dims);
+    }
+    return total;
+}
+
+/* Solves the n x n system (n <= 4) a x = b by Cholesky; false if a is not positive definite. */
+static bool
+cholesky_solve(int n, double a[16], const double *b, double *x)
+{
+    double l[16] = {0};
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j <= i; j++) {
+            double s = a[i * 4 + j];
+            for (int k = 0; k < j; k++)
+                s -= l[i * 4 + k] * l[j * 4 + k];
+            if (i == j) {
+                if (!(s > 0))
+                    return false;
+                l[i * 4 + i] = sqrt(s);
+            } else {
+                l[i * 4 + j] = s / l[j * 4 + j];
+            }
+        }
+    double z[4];
+    for (int i = 0; i < n; i++) {
+        double s = b[i];
+        for (int k = 0; k < i; k++)
+            s -= l[i * 4 + k] * z[k];
+        z[i] = s / l[i * 4 + i];
+    }
+    for (int i = n - 1; i >= 0; i--) {
+        double s = z[i];
+        for (int k = i + 1; k < n; k++)
+            s -= l[k * 4 + i] * x[k];
+        x[i] = s / l[i * 4 + i];
+    }
+    return true;
+}
+
+/* What one colour's refinement works with (per thread). */
+typedef struct lm_state {
+    float c[4];
+    float a[3 * GP__MAX_FRAMES];
+    float jac[4 * 3 * GP__MAX_FRAMES];
+    double err;
+} lm_state;
+
+static float
+clampf(float v, float lo, float hi)
+{
+    return v < lo ? lo : (v > hi ? hi : v);
+}
+
+/* Box-constrained Levenberg-Marquardt on the realized multilinear model from st->c: 4
+ * unknowns, 3T residuals. Inks on a bound whose gradient points outward are held there
+ * (a projected step would only stall against the wall). */
+static void
+refine(const gp__model *m, const float *y, lm_state *st, lm_state *tmp)
+{
+    int dims = m->dims;
+    gp__model_eval(m, st->c, st->a, st->jac);
+    st->err = sq_error(st->a, y, dims);
+    double lambda = 1e-4;
+    for (int it = 0; it < LM_ITERATIONS && st->err > 0; it++) {
+        double g[4] = {0}, h[16] = {0};
+        for (int i = 0; i < 4; i++) {
+            const float *ji = st->jac + (size_t)i * (size_t)dims;
+            for (int d = 0; d < dims; d++)
+                g[i] += (double)ji[d] * ((double)st->a[d] - (double)y[d]);
+            for (int j = 0; j <= i; j++) {
+                const float *jj = st->jac + (size_t)j * (size_t)dims;
+                double s = 0;
+                for (int d = 0; d < dims; d++)
+                    s += (double)ji[d] * (double)jj[d];
+                h[i * 4 + j] = h[j * 4 + i] = s;
+            }
+        }
+        int free_idx[4], nf = 0;
+        for (int i = 0; i < 4; i++) {
+            bool at_lo = st->c[i] <= m->lo[i] && g[i] > 0;
+            bool at_hi = st->c[i] >= m->hi[i] && g[i] < 0;
+            if (!at_lo && !at_hi && h[i * 4 + i] > 0)
+                free_idx[nf++] = i;
+        }
+        if (nf == 0)
+            break;
+        double a[16], b[4], x[4];
+        for (int i = 0; i < nf; i++) {
+            b[i] = -g[free_idx[i]];
+            for (int j = 0; j < nf; j++)
+                a[i * 4 + j] = h[free_idx[i] * 4 + free_idx[j]];
+            a[i * 4 + i] *= 1 + lambda;
+        }
+        if (!cholesky_solve(nf, a, b, x)) {
+            lambda *= 10;
+            continue;
+        }
+        memcpy(tmp->c, st->c, sizeof st->c);
+        double step = 0;
+        for (int i = 0; i < nf; i++) {
+            int k = free_idx[i];
+            tmp->c[k] = clampf(st->c[k] + (float)x[i], m->lo[k], m->hi[k]);
+            double dk = fabs((double)tmp->c[k] - (double)st->c[k]);
+            step = dk > step ? dk : step;
+        }
+        if (step < LM_MIN_STEP)
+            break;
+        gp__model_eval(m, tmp->c, tmp->a, tmp->jac);
+        tmp->err = sq_error(tmp->a, y, dims);
+        if (tmp->err < st->err) {
+            double gain = st->err - tmp->err;
+            memcpy(st->c, tmp->c, sizeof st->c);
+            memcpy(st->a, tmp->a, (size_t)dims * sizeof(float));
+            memcpy(st->jac, tmp->jac, 4 * (size_t)dims * sizeof(float));
+            st->err = tmp->err;
+            lambda = lambda * 0.2 > 1e-7 ? lambda * 0.2 : 1e-7;
+            if (gain < 1e-9 * (st->err + 1e-12))
+                break;
+        } else {
+            lambda *= 8;
+            if (lambda > 1e6)
+                break;
+        }
+    }
+}
+
+/* The 8-bit ink printed for a continuous optimum: of the up to 16 roundings down or up per
+ * channel, the best few by the linearized error are evaluated exactly on the model. */
+static double
+round_ink(const gp__model *m, const float *y, const lm_state *st, uint8_t q[4], float *a,
+          float *scratch)
+{
+    int dims = m->dims, lo[4], hi[4];
+    for (int i = 0; i < 4; i++) {
+        int f = (int)floorf(st->c[i]);
+        f = f < m->qlo[i] ? m->qlo[i] : (f > m->qhi[i] ? m->qhi[i] : f);
+        lo[i] = f;
+        hi[i] = f + 1 <= m->qhi[i] ? f + 1 : f;
+    }
+    double pred[16];
+    int cand[16], nc = 0;
+    for (int corner = 0; corner < 16; corner++) {
+        int v[4];
+        bool dup = false;
+        for (int i = 0; i < 4; i++) {
+            int bit = (corner >> i) & 1;
+            if (bit && hi[i] == lo[i])
+                dup = true;
+            v[i] = bit ? hi[i] : lo[i];
+        }
+        if (dup)
+            continue;
+        double e = 0;
+        float dq[4];
+        for (int i = 0; i < 4; i++)
+            dq[i] = (float)v[i] - st->c[i];
+        for (int d = 0; d < dims; d++) {
+            float r = st->a[d] - y[d];
+            for (int i = 0; i < 4; i++)
+                r += st->jac[(size_t)i * (size_t)dims + (size_t)d] * dq[i];
+            e += (double)r * (double)r;
+        }
+        int j = nc++;
+        while (j > 0 && pred[j - 1] > e) {
+            pred[j] = pred[j - 1];
+            cand[j] = cand[j - 1];
+            j--;
+        }
+        pred[j] = e;
+        cand[j] = corner;
+    }
+    double best = DBL_MAX;
+    for (int k = 0; k < nc && k < ROUNDINGS_EXACT; k++) {
+        uint8_t v[4];
+        for (int i = 0; i < 4; i++)
+            v[i] = (uint8_t)((cand[k] >> i) & 1 ? hi[i] : lo[i]);
+        gp__model_eval_u8(m, v, scratch);
+        double e = sq_error(scratch, y, dims);
+        if (e < best) {
+            best = e;
+            memcpy(q, v, 4);
+            memcpy(a, scratch, (size_t)dims * sizeof(float));
+        }
+    }
+    return best;
+}
+
+/* The sub-grid of at most COARSE_LEVELS levels per channel (ends included) whose samples are
+ * searched exhaustively for our seeds: a global start for the refinement at a fraction of the
+ * cost of an exact nearest-neighbour search over all samples (measured: docs/method.md). */
+static gp_status
+coarse_build(gp__job *job)
+{
+    const gp__model *m = &job->model;
+    int pick[4][COARSE_LEVELS], np[4];
+    size_t total = 1;
+    for (int c = 0; c < 4; c++) {
+        np[c] = m->count[c] < COARSE_LEVELS ? m->count[c] : COARSE_LEVELS;
+        for (int j = 0; j < np[c]; j++)
+            pick[c][j] = (int)lround((double)j * (m->count[c] - 1) / (np[c] - 1));
+        total *= (size_t)np[c];
+    }
+    job->coarse = gp__alloc_array(job->ctx, total, (size_t)m->dims * sizeof(float));
+    job->coarse_idx = gp__alloc_array(job->ctx, total, sizeof(uint32_t));
+    if (!job->coarse || !job->coarse_idx)
+        return job->ctx->last_status;
+    size_t n = 0;
+    for (int a = 0; a < np[0]; a++)
+        for (int b = 0; b < np[1]; b++)
+            for (int c = 0; c < np[2]; c++)
+                for (int d = 0; d < np[3]; d++) {
+                    size_t k =
+                        (size_t)pick[0][a] * m->stride[0] + (size_t)pick[1][b] * m->stride[1] +
+                        (size_t)pick[2][c] * m->stride[2] + (size_t)pick[3][d] * m->stride[3];
+                    job->coarse_idx[n] = (uint32_t)k;
+                    memcpy(job->coarse + n * (size_t)m->dims, m->table + k * (size_t)m->dims,
+                           (size_t)m->dims * sizeof(float));
+                    n++;
+                }
+    job->coarse_count = n;
+    return GP_OK;
+}
+
+/* The k nearest sub-grid samples to y by exhaustive search, nearest first. */
+static int
+coarse_nearest(const gp__job *job, const float *y, int k, uint32_t *idx)
+{
+    int dims = job->dims, n = 0;
+    float d2[GP__MAX_NEIGHBOURS];
+    for (size_t i = 0; i < job->coarse_count; i++) {
+        const float *row = job->coarse + i * (size_t)dims;
+        float lim = n < k ? FLT_MAX : d2[n - 1], e = 0;
+        for (int d = 0; d < dims; d++) {
+            float v = row[d] - y[d];
+            e += v * v;
+        }
+        if (e >= lim)
+            continue;
+        int j = n < k ? n++ : k - 1;
+        while (j > 0 && d2[j - 1] > e) {
+            d2[j] = d2[j - 1];
+            idx[j] = idx[j - 1];
+            j--;
+        }
+        d2[j] = e;
+        idx[j] = job->coarse_idx[i];
+    }
+    return n;
+}
+
+/* Our ink step for every colour: seeds (affine weights of the M nearest sub-grid samples and
+ * the nearest one itself on the first iteration; the previous ink after), refined, rounded, and
+ * never worse than the ink the colour already had. */
+static gp_status
+default_ink_step(gp__job *job)
+{
+    const gp__model *m = &job->model;
+    int dims = m->dims, M = job->neighbours;
+    bool seed = job->iteration == 0;
+    int64_t count = (int64_t)job->colors.count;
+    double u[GP__MAX_FRAMES];
+    for (int t = 0; t < job->frames; t++)
+        u[t] = exp2(job->s[t]);
+    gp_status st = GP_OK;
+    lm_state *states = gp__alloc_array(job->ctx, (size_t)gp__threads(job->ctx), 3 * sizeof *states);
+    if (!states)
+        return job->ctx->last_status;
+#pragma omp parallel num_threads(gp__threads(job->ctx))
+    {
+#ifdef _OPENMP
+        int tid = omp_get_thread_num();
+#else
+        int tid = 0;
+#endif
+        lm_state *cur = &states[tid * 3], *tmp = &states[tid * 3 + 1], *best = &states[tid * 3 + 2];
+#pragma omp for schedule(dynamic, 32)
+        for (int64_t ci = 0; ci < count; ci++) {
+            size_t c = (size_t)ci;
+            float y[3 * GP__MAX_FRAMES], a[3 * GP__MAX_FRAMES], scratch[3 * GP__MAX_FRAMES];
+            gp__targets(job->colors.h + c * 3, u, job->frames, y);
+            float seeds[2][4];
+            int ns = 0;
+            if (seed) {
+                uint32_t idx[GP__MAX_NEIGHBOURS] = {0};
+                int found = coarse_nearest(job, y, M, idx);
+                double B[(GP__MAX_NEIGHBOURS - 1) * 3 * GP__MAX_FRAMES], r[3 * GP__MAX_FRAMES];
+                double z[GP__MAX_NEIGHBOURS], ik[GP__MAX_NEIGHBOURS][4];
+                const float *a1 = m->table + (size_t)idx[0] * (size_t)dims;
+                /* sum-to-one weights: w_1 = 1 - sum z_k, the others z_k, fitted on the
+                 * differences to the nearest sample (DESIGN.md: unconstrained weights scale
+                 * the ink instead of interpolating it) */
+                for (int k = 1; k < found; k++) {
+                    const float *ak = m->table + (size_t)idx[k] * (size_t)dims;
+                    for (int d = 0; d < dims; d++)
+                        B[(size_t)(k - 1) * (size_t)dims + (size_t)d] =
+                            (double)ak[d] - (double)a1[d];
+                }
+                for (int d = 0; d < dims; d++)
+                    r[d] = (double)y[d] - (double)a1[d];
+                if (found > 1)
+                    gp__lstsq(found - 1, dims, B, r, z);
+                for (int k = 0; k < found; k++)
+                    for (int i = 0; i < 4; i++)
+                        ik[k][i] = m->level[i][(idx[k] / m->stride[i]) % (size_t)m->count[i]];
+                double w1 = 1;
+                for (int k = 1; k < found; k++)
+                    w1 -= z[k - 1];
+                for (int i = 0; i < 4; i++) {
+                    double v = w1 * ik[0][i];
+                    for (int k = 1; k < found; k++)
+                        v += z[k - 1] * ik[k][i];
+                    seeds[0][i] =
+                        clampf(isfinite(v) ? (float)v : (float)ik[0][i], m->lo[i], m->hi[i]);
+                    seeds[1][i] = (float)ik[0][i];
+                }
+                ns = 2;
+            } else {
+                memcpy(seeds[0], job->ink + c * 4, sizeof seeds[0]);
+                ns = 1;
+            }
+            best->err = DBL_MAX;
+            for (int k = 0; k < ns; k++) {
+                memcpy(cur->c, seeds[k], sizeof cur->c);
+                refine(m, y, cur, tmp);
+                if (cur->err < best->err) {
+                    lm_state *sw = best;
+                    best = cur;
+                    cur = sw;
+                }
+            }
+            uint8_t q[4] = {0, 0, 0, 0};
+            double e = round_ink(m, y, best, q, a, scratch);
+            float *real = job->real + c * (size_t)dims;
+            if (!seed && sq_error(real, y, dims) <= e) {
+                /* the ink it had is still better after rounding: keep it */
+            } else {
+                memcpy(job->q + c * 4, q, 4);
+                memcpy(real, a, (size_t)dims * sizeof(float));
+            }
+            memcpy(job->ink + c * 4, best->c, sizeof best->c);
+        }
+    }
+    gp__free(job->ctx, states);
+    return st;
+}
+
+/* Pool-adjacent-violators: the non-increasing sequence nearest to v[0..n) in least squares. */
+static void
+isotonic_decreasing(double *v, int n)
+{
+    double val[GP__MAX_FRAMES], wt[GP__MAX_FRAMES];
+    int len[GP__MAX_FRAMES], nb = 0;
+    for (int i = 0; i < n; i++) {
+        val[nb] = v[i];
+        wt[nb] = 1;
+        len[nb] = 1;
+        nb++;
+        while (nb > 1 && val[nb - 2] < val[nb - 1]) {
+            double w = wt[nb - 2] + wt[nb - 1];
+            val[nb - 2] = (val[nb - 2] * wt[nb - 2] + val[nb - 1] * wt[nb - 1]) / w;
+            wt[nb - 2] = w;
+            len[nb - 2] += len[nb - 1];
+            nb--;
+        }
+    }
+    for (int b = 0, i = 0; b < nb; b++)
+        for (int k = 0; k < len[b]; k++)
+            v[i++] = val[b];
+}
+
+/* Our exposure step: the exact least-squares fit with the clamp per frame, the two ends held,
+ * the schedule made monotone between them, kept only if Eq. 1 does not rise. */
+static void
+default_exposure_step(gp__job *job)
+{
+    int frames = job->frames, dims = job->dims;
+    const gp__colors *col = &job->colors;
+    double fit[GP__MAX_FRAMES];
+    for (int t = 0; t < frames; t++) {
+        for (size_t c = 0; c < col->count; c++)
+            for (int ch = 0; ch < 3; ch++)
+                job->scratch[c * 3 + (size_t)ch] =
+                    job->real[c * (size_t)dims + (size_t)t * 3 + (size_t)ch];
+        fit[t] = gp__exposure_fit(job->order_n, job->order, col->h, col->weight, job->scratch,
+                                  -GP__EXPOSURE_LIMIT, GP__EXPOSURE_LIMIT);
+    }
+    double s[GP__MAX_FRAMES];
+    double first = job->s_init[0], last = job->s_init[frames - 1];
+    double sign = first >= last ? 1 : -1, lo = first < last ? first : last,
+           hi = first < last ? last : first;
+    for (int t = 0; t < frames; t++)
+        s[t] = sign * fit[t];
+    if (frames > 2)
+        isotonic_decreasing(s + 1, frames - 2);
+    for (int t = 0; t < frames; t++) {
+        s[t] *= sign;
+        s[t] = s[t] < lo ? lo : (s[t] > hi ? hi : s[t]);
+    }
+    s[0] = first;
+    s[frames - 1] = last;
+    if (gp__job_objective(job, s) <= gp__job_objective(job, job->s))
+        memcpy(job->s, s, (size_t)frames * sizeof(double));
+}
+
+static void
+job_free(gp__job *job)
+{
+    gp_ctx *ctx = job->ctx;
+    gp__colors_free(ctx, &job->colors);
+    gp__nn_destroy(job->nn);
+    gp__free(ctx, job->ink);
+    gp__free(ctx, job->q);
+    gp__free(ctx, job->real);
+    gp__free(ctx, job->order);
+    gp__free(ctx, job->scratch);
+    gp__free(ctx, job->coarse);
+    gp__free(ctx, job->coarse_idx);
+    memset(job, 0, sizeof *job);
+}
+
+static gp_status
+solution_new(gp_ctx *ctx, int frames, int cap, gp_solution **out)
+{
+    gp_solution *s = gp__alloc(ctx, sizeof *s);
+    if (!s)
+        return ctx->last_status;
+    memset(s, 0, sizeof *s);
+    s->ctx = ctx;
+    s->frames = frames;
+    s->best = -1;
+    s->config = (gp_optimize_config)GP_OPTIMIZE_INIT;
+    if (cap > 0) {
+        s->iter_objective = gp__alloc_array(ctx, (size_t)cap, sizeof(double));
+        s->iter_rmse = gp__alloc_array(ctx, (size_t)cap, sizeof(double));
+        s->iter_exposures = gp__alloc_array(ctx, (size_t)cap, (size_t)frames * sizeof(double));
+        if (!s->iter_objective || !s->iter_rmse || !s->iter_exposures) {
+            gp_solution_destroy(s);
+            return ctx->last_status;
+        }
+    }
+    *out = s;
+    return GP_OK;
+}
+
+static gp_status
+check_config(gp_ctx *ctx, const gp_optimize_config *c)
+{
+    if (c->size < sizeof(gp_optimize_config))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_optimize_config: bad size %zu", c->size);
+    if (c->method != GP_METHOD_DEFAULT && c->method != GP_METHOD_PAPER)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "unknown method %d", (int)c->method);
+    if (c->iterations < 1 || c->iterations > 1000)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "iterations %d (limit 1..1000)",
+                        c->iterations);
+    if (c->neighbours < 1 || c->neighbours > GP__MAX_NEIGHBOURS)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "neighbours %d (limit 1..%d)", c->neighbours,
+                        GP__MAX_NEIGHBOURS);
+    if (!c->exact && !(c->bin_stops > 0 && c->bin_stops <= 2))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "bin_stops %g (limit (0, 2])", c->bin_stops);
+    return GP_OK;
+}
+
+gp_status
+gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
+            const gp_appearance *appearance, const gp_optimize_config *config, gp_solution **out)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    if (!out || !image || !gamut || !appearance)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_optimize: bad arguments");
+    *out = NULL;
+    double t_start = gp__seconds();
+    gp_optimize_config cfg = GP_OPTIMIZE_INIT;
+    if (config)
+        cfg = *config;
+    gp_status st = check_config(ctx, &cfg);
+    if (st != GP_OK)
+        return st;
+    gp__job job;
+    memset(&job, 0, sizeof job);
+    job.ctx = ctx;
+    st = gp__model_init(ctx, gamut, appearance, &job.model);
+    if (st != GP_OK)
+        return st;
+    job.frames = job.model.frames;
+    job.dims = job.model.dims;
+    job.neighbours = cfg.neighbours;
+    gp_solution *sol = NULL;
+    st = solution_new(ctx, job.frames, cfg.iterations, &sol);
+    if (st != GP_OK)
+        return st;
+    sol->method = cfg.method == GP_METHOD_PAPER ? "paper" : "default";
+    sol->config = cfg;
+    st = gp_exposures_initial(ctx, image, job.frames, cfg.init, cfg.percentile, job.s_init,
+                              &job.key);
+    if (st == GP_OK)
+        st = gp__colors_build(ctx, image, job.key, cfg.exact ? 0.0 : cfg.bin_stops, &job.colors);
+    if (st == GP_OK)
+        st = gp__colors_order(ctx, &job.colors, &job.order, &job.order_n);
+    if (st == GP_OK)
+        st = cfg.method == GP_METHOD_PAPER
+                 ? gp__nn_build(ctx, job.model.table, job.model.samples, job.dims, &job.nn)
+                 : coarse_build(&job);
+    size_t count = job.colors.count;
+    if (st == GP_OK) {
+        job.ink = gp__alloc_array(ctx, count, 4 * sizeof(float));
+        job.q = gp__alloc_array(ctx, count, 4);
+        job.real = gp__alloc_array(ctx, count, (size_t)job.dims * sizeof(float));
+        job.scratch = gp__alloc_array(ctx, count, 3 * sizeof(float));
+        if (!job.ink || !job.q || !job.real || !job.scratch)
+            st = ctx->last_status;
+    }
+    uint8_t *best_q = st == GP_OK ? gp__alloc_array(ctx, count, 4) : NULL;
+    if (st == GP_OK && !best_q)
+        st = ctx->last_status;
+    memcpy(job.s, job.s_init, sizeof job.s);
+    double best_s[GP__MAX_FRAMES];
+    memcpy(best_s, job.s_init, sizeof best_s);
+    double t_setup = gp__seconds();
+    sol->timing.setup = t_setup - t_start;
+    sol->key = job.key;
+    double best_obj = DBL_MAX, prev_obj = DBL_MAX;
+    double norm = 3.0 * (double)job.colors.pixels * (double)job.frames;
+    for (int it = 0; st == GP_OK && it < cfg.iterations; it++) {
+        job.iteration = it;
+        double t0 = gp__seconds();
+        st = cfg.method == GP_METHOD_PAPER ? gp__paper_ink_step(&job) : default_ink_step(&job);
+        if (st != GP_OK)
+            break;
+        double t1 = gp__seconds();
+        if (cfg.method == GP_METHOD_PAPER)
+            gp__paper_exposure_step(&job);
+        else
+            default_exposure_step(&job);
+        double obj = gp__job_objective(&job, job.s);
+        double t2 = gp__seconds();
+        sol->timing.ink += t1 - t0;
+        sol->timing.exposure += t2 - t1;
+        sol->iter_objective[it] = obj;
+        sol->iter_rmse[it] = sqrt(obj / norm);
+        memcpy(sol->iter_exposures + (size_t)it * (size_t)job.frames, job.s,
+               (size_t)job.frames * sizeof(double));
+        sol->iter_count = it + 1;
+        if (obj < best_obj) {
+            best_obj = obj;
+            sol->best = it;
+            memcpy(best_q, job.q, count * 4);
+            memcpy(best_s, job.s, sizeof best_s);
+        }
+        st = gp__progress(ctx, "optimize", (uint64_t)it + 1, (uint64_t)cfg.iterations);
+        if (st != GP_OK)
+            break;
+        /* Eq. 1 no longer falls: the paper stops at the first rise; ours (whose steps never
+         * raise it) when the fall is negligible */
+        if (cfg.method == GP_METHOD_PAPER ? obj >= prev_obj : obj >= prev_obj * (1 - CONVERGED))
+            break;
+        prev_obj = obj;
+    }
+    if (st == GP_OK) {
+        double t0 = gp__seconds();
+        st = gp_inkmap_create(ctx, image->width, image->height, &sol->inkmap);
+        if (st == GP_OK) {
+            int64_t n = (int64_t)job.colors.pixels;
+            uint8_t *d = sol->inkmap->data;
+            const uint32_t *pix = job.colors.pixel;
+#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
+            for (int64_t i = 0; i < n; i++)
+                memcpy(d + (size_t)i * 4, best_q + (size_t)pix[i] * 4, 4);
+        }
+        memcpy(sol->exposures, best_s, (size_t)job.frames * sizeof(double));
+        double t1 = gp__seconds();
+        sol->timing.inkmap = t1 - t0;
+    }
+    gp__free(ctx, best_q);
+    job_free(&job);
+    if (st == GP_OK) {
+        double t0 = gp__seconds();
+        st = gp_metrics_compute(ctx, image, gamut, appearance, sol->inkmap, sol->exposures,
+                                &sol->metrics);
+        sol->timing.metrics = gp__seconds() - t0;
+    }
+    if (st != GP_OK) {
+        gp_solution_destroy(sol);
+        return st;
+    }
+    sol->timing.total = gp__seconds() - t_start;
+    *out = sol;
+    return GP_OK;
+}
+
+gp_status
+gp_evaluate(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
+            const gp_appearance *appearance, const gp_inkmap *inkmap, const double *exposures,
+            gp_solution **out)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    if (!out || !image || !gamut || !appearance || !inkmap)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_evaluate: bad arguments");
+    *out = NULL;
+    double t_start = gp__seconds();
+    if (image->width != inkmap->width || image->height != inkmap->height)
+        return gp__fail(
+            ctx, GP_ERR_INVALID_ARG, NULL, "the ink map is %dx%d and the image %dx%d: sizes differ",
+            (int)inkmap->width, (int)inkmap->height, (int)image->width, (int)image->height);
+    gp__model m;
+    gp_status st = gp__model_init(ctx, gamut, appearance, &m);
+    if (st != GP_OK)
+        return st;
+    gp_solution *sol = NULL;
+    st = solution_new(ctx, m.frames, 0, &sol);
+    if (st != GP_OK)
+        return st;
+    sol->method = "eval";
+    gp_image_stats stats;
+    st = gp_image_compute_stats(image, &stats);
+    if (st != GP_OK) {
+        gp_solution_destroy(sol);
+        return gp__fail(ctx, st, NULL, "cannot compute the image's statistics");
+    }
+    sol->key = stats.key;
+    if (exposures) {
+        for (int t = 0; t < m.frames; t++)
+            if (!isfinite(exposures[t]) || fabs(exposures[t]) > GP__EXPOSURE_LIMIT) {
+                gp_solution_destroy(sol);
+                return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
+                                "exposure of frame %d is %g (limit +-%g stops)", t, exposures[t],
+                                GP__EXPOSURE_LIMIT);
+            }
+        memcpy(sol->exposures, exposures, (size_t)m.frames * sizeof(double));
+        sol->exposures_given = 1;
+    } else {
+        /* the exact fit per frame over every pixel's own ink and colour */
+        size_t n = (size_t)image->width * (size_t)image->height, inks;
+        gp__colors px;
+        memset(&px, 0, sizeof px);
+        px.count = n;
+        px.h = gp__alloc_array(ctx, n, 3 * sizeof(float));
+        float *a = gp__alloc_array(ctx, n, 3 * sizeof(float));
+        uint32_t *pix = NULL, *order = NULL;
+        float *real = NULL;
+        size_t order_n = 0;
+        st = px.h && a ? GP_OK : ctx->last_status;
+        if (st == GP_OK) {
+            for (size_t i = 0; i < 3 * n; i++)
+                px.h[i] = (float)((double)image->rgb[i] / stats.key);
+            st = gp__colors_order(ctx, &px, &order, &order_n);
+        }
+        if (st == GP_OK)
+            st = gp__inkmap_appearance(ctx, &m, inkmap, &pix, &real, &inks);
+        for (int t = 0; st == GP_OK && t < m.frames; t++) {
+            for (size_t i = 0; i < n; i++)
+                for (int ch = 0; ch < 3; ch++)
+                    a[i * 3 + (size_t)ch] =
+                        real[(size_t)pix[i] * (size_t)m.dims + (size_t)t * 3 + (size_t)ch];
+            sol->exposures[t] = gp__exposure_fit(order_n, order, px.h, NULL, a, -GP__EXPOSURE_LIMIT,
+                                                 GP__EXPOSURE_LIMIT);
+        }
+        gp__free(ctx, px.h);
+        gp__free(ctx, a);
+        gp__free(ctx, pix);
+        gp__free(ctx, order);
+        gp__free(ctx, real);
+    }
+    sol->timing.exposure = gp__seconds() - t_start;
+    if (st == GP_OK)
+        st = gp_inkmap_create(ctx, inkmap->width, inkmap->height, &sol->inkmap);
+    if (st == GP_OK) {
+        memcpy(sol->inkmap->data, inkmap->data, (size_t)inkmap->width * (size_t)inkmap->height * 4);
+        double t0 = gp__seconds();
+        st = gp_metrics_compute(ctx, image, gamut, appearance, sol->inkmap, sol->exposures,
+                                &sol->metrics);
+        sol->timing.metrics = gp__seconds() - t0;
+    }
+    if (st != GP_OK) {
+        gp_solution_destroy(sol);
+        return st;
+    }
+    sol->timing.total = gp__seconds() - t_start;
+    *out = sol;
+    return GP_OK;
+}
+
+void
+gp_solution_destroy(gp_solution *solution)
+{
+    if (!solution)
+        return;
+    gp_ctx *ctx = solution->ctx;
+    gp_inkmap_destroy(solution->inkmap);
+    gp__free(ctx, solution->iter_objective);
+    gp__free(ctx, solution->iter_rmse);
+    gp__free(ctx, solution->iter_exposures);
+    gp__free(ctx, solution);
+}
+
+const gp_inkmap *
+gp_solution_inkmap(const gp_solution *solution)
+{
+    return solution->inkmap;
+}
+
+int
+gp_solution_frames(const gp_solution *solution)
+{
+    return solution->frames;
+}
+
+const double *
+gp_solution_exposures(const gp_solution *solution)
+{
+    return solution->exposures;
+}
+
+double
+gp_solution_key(const gp_solution *solution)
+{
+    return solution->key;
+}
+
+const gp_metrics *
+gp_solution_metrics(const gp_solution *solution)
+{
+    return &solution->metrics;
+}
+
+const gp_timing *
+gp_solution_timing(const gp_solution *solution)
+{
+    return &solution->timing;
+}
+
+const char *
+gp_solution_method(const gp_solution *solution)
+{
+    return solution->method;
+}
+
+const gp_optimize_config *
+gp_solution_config(const gp_solution *solution)
+{
+    return &solution->config;
+}
+
+int
+gp_solution_exposures_given(const gp_solution *solution)
+{
+    return solution->exposures_given;
+}
+
+int
+gp_solution_iteration_count(const gp_solution *solution)
+{
+    return solution->iter_count;
+}
+
+gp_status
+gp_solution_iteration(const gp_solution *solution, int i, gp_iteration *out)
+{
+    if (i < 0 || i >= solution->iter_count)
+        return gp__fail(solution->ctx, GP_ERR_INVALID_ARG, NULL,
+                        "iteration %d of %d does not exist", i, solution->iter_count);
+    out->objective = solution->iter_objective[i];
+    out->rmse = solution->iter_rmse[i];
+    out->exposures = solution->iter_exposures + (size_t)i * (size_t)solution->frames;
+    return GP_OK;
+}
+
+int
+gp_solution_best_iteration(const gp_solution *solution)
+{
+    return solution->best;
+}

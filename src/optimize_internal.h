@@ -1,0 +1,150 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Declarations shared by the optimization's files (targets.c, nearest.c, metrics.c,
+ * optimize.c, optimize_paper.c, report.c, inkmap.c); never installed.
+ */
+#ifndef GP_OPTIMIZE_INTERNAL_H
+#define GP_OPTIMIZE_INTERNAL_H
+
+#include "internal.h"
+
+#define GP__MAX_FRAMES 256
+#define GP__MAX_NEIGHBOURS 16
+/* Exposures are kept in [-GP__EXPOSURE_LIMIT, GP__EXPOSURE_LIMIT] stops: beyond it 2^s leaves
+ * the range where a target can be told apart from 0 or 1 in float. */
+#define GP__EXPOSURE_LIMIT 100.0
+
+struct gp_inkmap {
+    gp_ctx *ctx;
+    int32_t width;
+    int32_t height;
+    uint8_t *data; /* width * height * 4 */
+};
+
+/* ---- the realized model (metrics.c) ---- */
+
+/* An appearance table over its gamut's grid: how any ink, between samples too, looks. */
+typedef struct gp__model {
+    const float *table; /* samples * dims, index k * dims + t * 3 + ch */
+    size_t samples;
+    int frames;
+    int dims; /* 3 T */
+    int count[4];
+    const float *level[4];
+    size_t stride[4];
+    float lo[4], hi[4]; /* the ink box of the grid */
+    int qlo[4], qhi[4]; /* the 8-bit inks inside it */
+} gp__model;
+
+gp_status gp__model_init(gp_ctx *ctx, const gp_gamut *gamut, const gp_appearance *appearance,
+                         gp__model *model);
+/* The appearance of a (clamped) ink: the multilinear blend of the 16 surrounding samples'
+ * rows, dims floats into out; with jac != NULL also d out / d ink, jac[i * dims + d]. */
+void gp__model_eval(const gp__model *model, const float ink[4], float *out, float *jac);
+void gp__model_eval_u8(const gp__model *model, const uint8_t ink[4], float *out);
+
+/* The distinct inks of an ink map and their appearance: pixel[i] indexes real (count * dims). */
+gp_status gp__inkmap_appearance(gp_ctx *ctx, const gp__model *model, const gp_inkmap *inkmap,
+                                uint32_t **pixel, float **real, size_t *count);
+
+/* The exact least-squares exposure of one frame with the clamp (docs/method.md): minimizes
+ * sum_i w_i (a_i - min(u h_i, 1))^2 over u = 2^s, s in [smin, smax]. `order` lists the n
+ * samples with h > 0 by decreasing h; w may be NULL (all 1). Returns s. */
+double gp__exposure_fit(size_t n, const uint32_t *order, const float *h, const double *w,
+                        const float *a, double smin, double smax);
+
+/* ---- targets and the colour table (targets.c) ---- */
+
+/* The targets of Eq. 3 for one colour: y[t * 3 + ch] = min(u[t] h[ch], 1), h = I_h / key. */
+void gp__targets(const float h[3], const double *u, int frames, float *y);
+
+/* The colours the optimization solves: each pixel maps to one. */
+typedef struct gp__colors {
+    size_t count;
+    size_t pixels;
+    float *h;        /* count * 3: I_h / key, the mean over the colour's pixels */
+    double *weight;  /* count: pixels per colour */
+    uint32_t *pixel; /* pixels: the colour of each pixel */
+} gp__colors;
+
+/* bin_stops 0: one colour per distinct pixel value (exact); else the cells of a table over
+ * log2-RGB, bin_stops wide per channel, each pixel in its nearest cell. */
+gp_status gp__colors_build(gp_ctx *ctx, const gp_image *image, double key, double bin_stops,
+                           gp__colors *out);
+void gp__colors_free(gp_ctx *ctx, gp__colors *colors);
+/* The n samples (colour * 3 + ch) with h > 0 by decreasing h, for gp__exposure_fit. */
+gp_status gp__colors_order(gp_ctx *ctx, const gp__colors *colors, uint32_t **order, size_t *n);
+
+/* ---- nearest neighbours (nearest.c) ---- */
+
+typedef struct gp__nn gp__nn;
+/* An exact k-nearest-neighbour index over `count` points of `dims` floats (copied). */
+gp_status gp__nn_build(gp_ctx *ctx, const float *points, size_t count, int dims, gp__nn **out);
+void gp__nn_destroy(gp__nn *nn);
+/* The k (<= GP__MAX_NEIGHBOURS) nearest points to q by Euclidean distance, nearest first;
+ * returns how many were found (min(k, count)). Thread-safe. */
+int gp__nn_query(const gp__nn *nn, const float *q, int k, uint32_t *idx, double *d2);
+
+/* ---- least squares (optimize_paper.c) ---- */
+
+/* Solves min |B x - y|^2 for n <= 16 columns b_j (each of m floats, column j at B + j * m),
+ * through the normal equations and a pseudo-inverse (eigenvalues below 1e-12 of the largest
+ * are dropped), so a rank-deficient system (T = 1, equal samples) still gets the
+ * minimum-norm solution. */
+void gp__lstsq(int n, int m, const double *B, const double *y, double *x);
+/* The eigen-decomposition of a symmetric n x n matrix (row-major, overwritten: its diagonal
+ * ends as the eigenvalues) by cyclic Jacobi rotations; v gets the eigenvectors as columns. */
+void gp__eigen_sym(int n, double *a, double *v);
+
+/* ---- the solution and the iteration (optimize.c) ---- */
+
+struct gp_solution {
+    gp_ctx *ctx;
+    gp_inkmap *inkmap;
+    int frames;
+    double exposures[GP__MAX_FRAMES];
+    double key;
+    gp_metrics metrics;
+    gp_timing timing;
+    const char *method;
+    gp_optimize_config config;
+    int exposures_given;
+    int iter_count;
+    int best;
+    double *iter_objective; /* iterations cap */
+    double *iter_rmse;
+    double *iter_exposures; /* cap * frames */
+};
+
+/* What one optimization works on. */
+typedef struct gp__job {
+    gp_ctx *ctx;
+    gp__model model;
+    gp__colors colors;
+    gp__nn *nn;
+    int frames, dims, neighbours;
+    double key;
+    double s[GP__MAX_FRAMES];      /* current exposures */
+    double s_init[GP__MAX_FRAMES]; /* the initial ones */
+    float *ink;                    /* colours * 4: continuous inks (ours) */
+    uint8_t *q;                    /* colours * 4: the printed inks */
+    float *real;                   /* colours * dims: the printed inks' appearance */
+    uint32_t *order;               /* samples by decreasing h (gp__colors_order) */
+    size_t order_n;
+    float *scratch;       /* colours * 3 floats for the exposure fits */
+    float *coarse;        /* coarse_count * dims: a sub-grid's appearance (ours) */
+    uint32_t *coarse_idx; /* its samples */
+    size_t coarse_count;
+    int iteration; /* 0-based, of the step running */
+} gp__job;
+
+/* Eq. 1 on the colours: sum over colours (weighted by pixels), frames and channels. */
+double gp__job_objective(const gp__job *job, const double *s);
+/* The paper's ink step and its exposure step (Eq. 7). */
+gp_status gp__paper_ink_step(gp__job *job);
+void gp__paper_exposure_step(gp__job *job);
+
+/* Seconds on a monotonic clock. */
+double gp__seconds(void);
+
+#endif /* GP_OPTIMIZE_INTERNAL_H */

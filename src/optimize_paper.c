@@ -1,0 +1,186 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The paper's method as written (Dong 2012, Sec. 3.3), so that it can be measured: the ink
+ * step (the M nearest gamut samples by appearance over the 3T values, least-squares weights,
+ * the weighted ink clamped into the gamut, Eq. 5) and the exposure step (Eq. 7). The ink is
+ * then rounded to the 8 bits that are printed, and every error is that of the printed ink.
+ * Also the small least-squares solver both methods use.
+ */
+#include "optimize_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+/* Eigenvalues of the normal matrix below this fraction of the largest are dropped. */
+#define PINV_TOLERANCE 1e-12
+#define JACOBI_SWEEPS 60
+
+void
+gp__eigen_sym(int n, double *a, double *v)
+{
+    for (int i = 0; i < n; i++)
+        for (int j = 0; j < n; j++)
+            v[i * n + j] = i == j;
+    for (int sweep = 0; sweep < JACOBI_SWEEPS; sweep++) {
+        double off = 0, diag = 0;
+        for (int i = 0; i < n; i++) {
+            diag += a[i * n + i] * a[i * n + i];
+            for (int j = i + 1; j < n; j++)
+                off += a[i * n + j] * a[i * n + j];
+        }
+        if (off <= 1e-30 * diag || off == 0)
+            break;
+        for (int p = 0; p < n; p++)
+            for (int q = p + 1; q < n; q++) {
+                double apq = a[p * n + q];
+                if (apq == 0)
+                    continue;
+                double theta = (a[q * n + q] - a[p * n + p]) / (2 * apq);
+                double t = (theta >= 0 ? 1 : -1) / (fabs(theta) + sqrt(theta * theta + 1));
+                double c = 1 / sqrt(t * t + 1), s = t * c;
+                for (int k = 0; k < n; k++) {
+                    double akp = a[k * n + p], akq = a[k * n + q];
+                    a[k * n + p] = c * akp - s * akq;
+                    a[k * n + q] = s * akp + c * akq;
+                }
+                for (int k = 0; k < n; k++) {
+                    double apk = a[p * n + k], aqk = a[q * n + k];
+                    a[p * n + k] = c * apk - s * aqk;
+                    a[q * n + k] = s * apk + c * aqk;
+                }
+                for (int k = 0; k < n; k++) {
+                    double vkp = v[k * n + p], vkq = v[k * n + q];
+                    v[k * n + p] = c * vkp - s * vkq;
+                    v[k * n + q] = s * vkp + c * vkq;
+                }
+            }
+    }
+}
+
+void
+gp__lstsq(int n, int m, const double *B, const double *y, double *x)
+{
+    double h[GP__MAX_NEIGHBOURS * GP__MAX_NEIGHBOURS], v[GP__MAX_NEIGHBOURS * GP__MAX_NEIGHBOURS];
+    double g[GP__MAX_NEIGHBOURS];
+    for (int i = 0; i < n; i++) {
+        const double *bi = B + (size_t)i * (size_t)m;
+        double gi = 0;
+        for (int d = 0; d < m; d++)
+            gi += bi[d] * y[d];
+        g[i] = gi;
+        for (int j = i; j < n; j++) {
+            const double *bj = B + (size_t)j * (size_t)m;
+            double s = 0;
+            for (int d = 0; d < m; d++)
+                s += bi[d] * bj[d];
+            h[i * n + j] = h[j * n + i] = s;
+        }
+    }
+    gp__eigen_sym(n, h, v);
+    double lmax = 0;
+    for (int i = 0; i < n; i++)
+        lmax = h[i * n + i] > lmax ? h[i * n + i] : lmax;
+    for (int i = 0; i < n; i++)
+        x[i] = 0;
+    if (!(lmax > 0))
+        return;
+    for (int e = 0; e < n; e++) {
+        double l = h[e * n + e];
+        if (!(l > PINV_TOLERANCE * lmax))
+            continue;
+        double proj = 0;
+        for (int i = 0; i < n; i++)
+            proj += v[i * n + e] * g[i];
+        proj /= l;
+        for (int i = 0; i < n; i++)
+            x[i] += v[i * n + e] * proj;
+    }
+}
+
+/* The ink values of gamut sample k (k = ((ir nG + ig) nB + ib) nW + iw). */
+static void
+sample_ink(const gp__model *m, size_t k, double ink[4])
+{
+    for (int c = 0; c < 4; c++)
+        ink[c] = m->level[c][(k / m->stride[c]) % (size_t)m->count[c]];
+}
+
+gp_status
+gp__paper_ink_step(gp__job *job)
+{
+    const gp__model *m = &job->model;
+    int dims = m->dims, M = job->neighbours;
+    int64_t count = (int64_t)job->colors.count;
+    double u[GP__MAX_FRAMES];
+    for (int t = 0; t < job->frames; t++)
+        u[t] = exp2(job->s[t]);
+#pragma omp parallel for schedule(dynamic, 64) num_threads(gp__threads(job->ctx))
+    for (int64_t ci = 0; ci < count; ci++) {
+        size_t c = (size_t)ci;
+        float y[3 * GP__MAX_FRAMES];
+        double yd[3 * GP__MAX_FRAMES], B[GP__MAX_NEIGHBOURS * 3 * GP__MAX_FRAMES];
+        double w[GP__MAX_NEIGHBOURS];
+        uint32_t idx[GP__MAX_NEIGHBOURS];
+        gp__targets(job->colors.h + c * 3, u, job->frames, y);
+        int found = gp__nn_query(job->nn, y, M, idx, NULL);
+        for (int d = 0; d < dims; d++)
+            yd[d] = y[d];
+        for (int k = 0; k < found; k++) {
+            const float *row = m->table + (size_t)idx[k] * (size_t)dims;
+            for (int d = 0; d < dims; d++)
+                B[(size_t)k * (size_t)dims + (size_t)d] = row[d];
+        }
+        /* Eq. 5: unconstrained least-squares weights of the M samples' appearances */
+        gp__lstsq(found, dims, B, yd, w);
+        double ink[4] = {0, 0, 0, 0}, ik[4];
+        for (int k = 0; k < found; k++) {
+            sample_ink(m, idx[k], ik);
+            for (int i = 0; i < 4; i++)
+                ink[i] += w[k] * ik[i];
+        }
+        uint8_t *q = job->q + c * 4;
+        for (int i = 0; i < 4; i++) {
+            /* "the closest ink combination in the gamut": the box of the grid, then the
+             * nearest 8-bit value that is printed */
+            double v = ink[i] < m->lo[i] ? m->lo[i] : (ink[i] > m->hi[i] ? m->hi[i] : ink[i]);
+            if (!isfinite(ink[i]))
+                v = m->lo[i];
+            double r = floor(v + 0.5);
+            r = r < m->qlo[i] ? m->qlo[i] : (r > m->qhi[i] ? m->qhi[i] : r);
+            q[i] = (uint8_t)r;
+            job->ink[c * 4 + (size_t)i] = (float)r;
+        }
+        gp__model_eval_u8(m, q, job->real + c * (size_t)dims);
+    }
+    return GP_OK;
+}
+
+void
+gp__paper_exposure_step(gp__job *job)
+{
+    const gp__colors *col = &job->colors;
+    int dims = job->model.dims;
+    for (int t = 0; t < job->frames; t++) {
+        /* Eq. 7 as the paper solves it: s'(t) = (1/N) sum_x I_r Iw / I_h over the samples
+         * with I_h > 0 (I_h = 0 has no ratio), s = log2 s'. */
+        double num = 0, den = 0;
+        for (size_t c = 0; c < col->count; c++) {
+            const float *a = job->real + c * (size_t)dims + (size_t)t * 3;
+            for (int ch = 0; ch < 3; ch++) {
+                double h = col->h[c * 3 + (size_t)ch];
+                if (h > 0) {
+                    num += col->weight[c] * (double)a[ch] / h;
+                    den += col->weight[c];
+                }
+            }
+        }
+        double sp = den > 0 ? num / den : 0;
+        /* a print that is black in this frame has no exposure: keep the one it had */
+        if (sp > 0 && isfinite(sp)) {
+            double s = log2(sp);
+            job->s[t] = s > GP__EXPOSURE_LIMIT
+                            ? GP__EXPOSURE_LIMIT
+                            : (s < -GP__EXPOSURE_LIMIT ? -GP__EXPOSURE_LIMIT : s);
+        }
+    }
+}

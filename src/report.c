@@ -1,0 +1,319 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The report JSON beside an ink map (issue 4; DESIGN.md, "Formats"): where the solution came
+ * from, every iteration, the exposures, the measures and the timings. Written by a small writer
+ * (escaped strings, 17 significant digits so numbers read back exactly, never NaN), read back
+ * (the exposures, for glossprint eval --exposures) through json-c.
+ */
+#include "optimize_internal.h"
+
+#include <json-c/json.h>
+#include <math.h>
+#include <string.h>
+
+/* The writer's state: the file and whether the next value needs a comma before it. */
+typedef struct writer {
+    FILE *fp;
+    int depth;
+    bool comma[32];
+} writer;
+
+static void
+indent(writer *w)
+{
+    fputc('\n', w->fp);
+    for (int i = 0; i < w->depth; i++)
+        fputs("  ", w->fp);
+}
+
+static void
+put_string(writer *w, const char *s)
+{
+    fputc('"', w->fp);
+    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+        if (*p == '"' || *p == '\\')
+            fprintf(w->fp, "\\%c", *p);
+        else if (*p == '\n')
+            fputs("\\n", w->fp);
+        else if (*p == '\t')
+            fputs("\\t", w->fp);
+        else if (*p < 0x20 || *p == 0x7f)
+            fprintf(w->fp, "\\u%04x", *p);
+        else
+            fputc(*p, w->fp);
+    }
+    fputc('"', w->fp);
+}
+
+/* Starts a value: the comma, the line break and the key (NULL inside an array). */
+static void
+begin_value(writer *w, const char *key, bool newline)
+{
+    if (w->comma[w->depth])
+        fputc(',', w->fp);
+    w->comma[w->depth] = true;
+    if (newline)
+        indent(w);
+    else if (w->comma[w->depth] && key == NULL)
+        fputc(' ', w->fp);
+    if (key) {
+        put_string(w, key);
+        fputs(": ", w->fp);
+    }
+}
+
+static void
+open_block(writer *w, const char *key, char c)
+{
+    begin_value(w, key, true);
+    fputc(c, w->fp);
+    w->depth++;
+    w->comma[w->depth] = false;
+}
+
+static void
+close_block(writer *w, char c)
+{
+    bool had = w->comma[w->depth];
+    w->depth--;
+    if (had)
+        indent(w);
+    fputc(c, w->fp);
+}
+
+static void
+put_number(writer *w, const char *key, double v)
+{
+    begin_value(w, key, key != NULL);
+    if (isfinite(v))
+        fprintf(w->fp, "%.17g", v);
+    else
+        fputs("null", w->fp); /* JSON has no NaN or infinity */
+}
+
+static void
+put_int(writer *w, const char *key, long long v)
+{
+    begin_value(w, key, key != NULL);
+    fprintf(w->fp, "%lld", v);
+}
+
+static void
+put_text(writer *w, const char *key, const char *s)
+{
+    begin_value(w, key, true);
+    if (s)
+        put_string(w, s);
+    else
+        fputs("null", w->fp);
+}
+
+static void
+put_bool(writer *w, const char *key, bool v)
+{
+    begin_value(w, key, true);
+    fputs(v ? "true" : "false", w->fp);
+}
+
+/* An array of numbers on one line. */
+static void
+put_array(writer *w, const char *key, const double *v, int n)
+{
+    begin_value(w, key, true);
+    fputc('[', w->fp);
+    for (int i = 0; i < n; i++)
+        fprintf(w->fp, i ? ", %.17g" : "%.17g", isfinite(v[i]) ? v[i] : 0.0);
+    fputc(']', w->fp);
+}
+
+static void
+write_report(writer *w, const gp_report_source *src, const gp_solution *sol)
+{
+    const gp_metrics *m = &sol->metrics;
+    const gp_timing *t = &sol->timing;
+    int frames = sol->frames;
+    fputc('{', w->fp);
+    w->depth = 1;
+    w->comma[1] = false;
+
+    open_block(w, "input", '{');
+    put_text(w, "path", src->input_path);
+    put_int(w, "width", src->image ? gp_image_width(src->image) : sol->inkmap->width);
+    put_int(w, "height", src->image ? gp_image_height(src->image) : sol->inkmap->height);
+    put_number(w, "key", sol->key);
+    put_number(w, "image_range_stops", m->image_range_stops);
+    close_block(w, '}');
+
+    open_block(w, "gamut", '{');
+    put_text(w, "source", src->gamut_path ? "csv" : "virtual press");
+    put_text(w, "path", src->gamut_path);
+    if (src->gamut) {
+        const gp_gamut_levels *lv = gp_gamut_get_levels(src->gamut);
+        double counts[4] = {lv->count[0], lv->count[1], lv->count[2], lv->count[3]};
+        put_array(w, "levels", counts, 4);
+        put_int(w, "samples", (long long)gp_gamut_sample_count(src->gamut));
+    }
+    close_block(w, '}');
+
+    open_block(w, "viewing", '{');
+    if (src->viewing) {
+        const gp_viewing_config *v = gp_viewing_get_config(src->viewing);
+        put_text(w, "scenario", v->scenario == GP_SCENARIO_TILT ? "tilt" : "light");
+        put_int(w, "frames", v->frames);
+        put_number(w, "view_angle_deg", v->view_angle_deg);
+        put_number(w, "separation_deg", v->separation_deg);
+        put_number(w, "half_angle_min_deg", v->half_angle_min_deg);
+        put_number(w, "half_angle_max_deg", v->half_angle_max_deg);
+        put_array(w, "light_rgb", v->light_rgb, 3);
+        put_number(w, "ambient_ratio", v->ambient_ratio);
+        put_array(w, "ambient_rgb", v->ambient_rgb, 3);
+        put_text(w, "probe", v->probe_path);
+        put_number(w, "probe_rotate_deg", v->probe_rotate_deg);
+        put_text(w, "normalize", v->normalize == GP_NORMALIZE_FRAME ? "frame" : "global");
+        double half[GP__MAX_FRAMES];
+        int nf = gp_viewing_frames(src->viewing);
+        nf = nf > GP__MAX_FRAMES ? GP__MAX_FRAMES : nf;
+        for (int i = 0; i < nf; i++)
+            half[i] = gp_viewing_half_angle_deg(src->viewing, i);
+        put_array(w, "half_angles_deg", half, nf);
+    } else {
+        put_int(w, "frames", frames);
+    }
+    close_block(w, '}');
+
+    open_block(w, "method", '{');
+    put_text(w, "name", sol->method);
+    if (strcmp(sol->method, "eval") == 0) {
+        put_text(w, "exposures", sol->exposures_given ? "given" : "fitted");
+        put_text(w, "inkmap", src->inkmap_path);
+    } else {
+        const gp_optimize_config *c = &sol->config;
+        put_bool(w, "exact", c->exact != 0);
+        put_number(w, "bin_stops", c->exact ? 0.0 : c->bin_stops);
+        put_text(w, "init", c->init == GP_INIT_PERCENTILE ? "percentile" : "minmax");
+        put_number(w, "percentile", c->percentile);
+        put_int(w, "neighbours", c->neighbours);
+        put_int(w, "iterations_cap", c->iterations);
+        put_int(w, "best_iteration", sol->best);
+    }
+    close_block(w, '}');
+
+    open_block(w, "iterations", '[');
+    for (int i = 0; i < sol->iter_count; i++) {
+        open_block(w, NULL, '{');
+        put_number(w, "objective", sol->iter_objective[i]);
+        put_number(w, "rmse", sol->iter_rmse[i]);
+        put_array(w, "exposures", sol->iter_exposures + (size_t)i * (size_t)frames, frames);
+        close_block(w, '}');
+    }
+    close_block(w, ']');
+
+    put_array(w, "exposures", sol->exposures, frames);
+
+    open_block(w, "metrics", '{');
+    put_number(w, "rmse", m->rmse);
+    put_array(w, "rmse_per_frame", m->rmse_per_frame, frames);
+    put_number(w, "exposure_span_stops", m->exposure_span_stops);
+    put_number(w, "image_range_stops", m->image_range_stops);
+    put_number(w, "inversion_rate", m->inversion_rate);
+    close_block(w, '}');
+
+    open_block(w, "timing_s", '{');
+    put_number(w, "read", src->read_s);
+    put_number(w, "appearance", src->appearance_s);
+    put_number(w, "setup", t->setup);
+    put_number(w, "ink", t->ink);
+    put_number(w, "exposure", t->exposure);
+    put_number(w, "inkmap", t->inkmap);
+    put_number(w, "metrics", t->metrics);
+    put_number(w, "total", src->read_s + src->appearance_s + t->total);
+    close_block(w, '}');
+
+    w->depth = 0;
+    fputs("\n}\n", w->fp);
+}
+
+gp_status
+gp_report_write(gp_ctx *ctx, const char *path, const gp_report_source *source,
+                const gp_solution *solution)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    if (!path || !source || !solution || source->size < sizeof(gp_report_source))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_report_write: bad arguments");
+    gp__atomic a;
+    gp_status st = gp__atomic_begin(ctx, path, &a);
+    if (st != GP_OK)
+        return st;
+    writer w;
+    memset(&w, 0, sizeof w);
+    w.fp = a.fp;
+    write_report(&w, source, solution);
+    return gp__atomic_commit(ctx, &a);
+}
+
+gp_status
+gp_report_read_exposures(gp_ctx *ctx, const char *path, double *exposures, int max, int *count)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    if (!path || !exposures || !count || max < 1)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_report_read_exposures: bad arguments");
+    *count = 0;
+    uint8_t *data;
+    size_t size;
+    gp_status st = gp__file_read_all(ctx, path, &data, &size);
+    if (st != GP_OK)
+        return st;
+    if (size > INT32_MAX - 1) {
+        gp__free(ctx, data);
+        return gp__fail(ctx, GP_ERR_LIMIT, path, "%zu bytes is too large for a report", size);
+    }
+    json_tokener *tok = json_tokener_new();
+    if (!tok) {
+        gp__free(ctx, data);
+        return gp__fail(ctx, GP_ERR_NOMEM, path, "cannot create a JSON parser");
+    }
+    json_object *root = json_tokener_parse_ex(tok, (const char *)data, (int)size);
+    enum json_tokener_error jerr = json_tokener_get_error(tok);
+    size_t consumed = json_tokener_get_parse_end(tok);
+    json_tokener_free(tok);
+    gp__free(ctx, data);
+    if (!root || jerr != json_tokener_success) {
+        json_object_put(root);
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "not JSON: %s at byte %zu",
+                        json_tokener_error_desc(jerr), consumed);
+    }
+    json_object *arr = root;
+    if (json_object_is_type(root, json_type_object) &&
+        !json_object_object_get_ex(root, "exposures", &arr)) {
+        json_object_put(root);
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "no \"exposures\" array in the report");
+    }
+    if (!json_object_is_type(arr, json_type_array)) {
+        json_object_put(root);
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "\"exposures\" is not an array of numbers");
+    }
+    size_t n = json_object_array_length(arr);
+    if (n == 0 || n > (size_t)max) {
+        json_object_put(root);
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "%zu exposures (expected 1..%d)", n, max);
+    }
+    for (size_t i = 0; i < n; i++) {
+        json_object *v = json_object_array_get_idx(arr, i);
+        if (!json_object_is_type(v, json_type_double) && !json_object_is_type(v, json_type_int)) {
+            json_object_put(root);
+            return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "exposure %zu is not a number", i);
+        }
+        double d = json_object_get_double(v);
+        if (!isfinite(d) || fabs(d) > GP__EXPOSURE_LIMIT) {
+            json_object_put(root);
+            return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "exposure %zu is %g (limit +-%g stops)", i,
+                            d, GP__EXPOSURE_LIMIT);
+        }
+        exposures[i] = d;
+    }
+    json_object_put(root);
+    *count = (int)n;
+    return GP_OK;
+}
