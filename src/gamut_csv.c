@@ -220,6 +220,56 @@ parse_row(gp_ctx *ctx, const char *path, size_t lineno, const char *line, size_t
     return GP_OK;
 }
 
+static int
+compare_size(const void *a, const void *b)
+{
+    size_t x = *(const size_t *)a, y = *(const size_t *)b;
+    return (x > y) - (x < y);
+}
+
+/* The grid index of a row's ink. */
+static size_t
+row_index(const csv_row *row, const gp_gamut_levels *levels)
+{
+    size_t k = 0;
+    for (int c = 0; c < 4; c++)
+        k = k * (size_t)levels->count[c] +
+            (size_t)level_index(levels->value[c], levels->count[c], (float)row->v[c]);
+    return k;
+}
+
+/* Names the first combination no row has, for a grid too large to allocate: sorts the rows'
+ * grid indices and finds the first gap. Always fails (BAD_INPUT, or NOMEM). */
+static gp_status
+name_hole(gp_ctx *ctx, const char *path, const csv_row *rows, size_t nrows,
+          const gp_gamut_levels *levels, size_t grid)
+{
+    size_t *k = gp__alloc_array(ctx, nrows, sizeof *k);
+    if (!k)
+        return ctx->last_status;
+    for (size_t i = 0; i < nrows; i++)
+        k[i] = row_index(&rows[i], levels);
+    qsort(k, nrows, sizeof *k, compare_size);
+    size_t missing = 0;
+    for (size_t i = 0; i < nrows && k[i] <= missing; i++)
+        if (k[i] == missing)
+            missing++;
+    gp__free(ctx, k);
+    float ink[4];
+    size_t rest = missing;
+    for (int c = 3; c >= 0; c--) {
+        size_t n = (size_t)levels->count[c];
+        ink[c] = levels->value[c][rest % n];
+        rest /= n;
+    }
+    return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
+                    "hole in the grid: no row for r=%g g=%g b=%g w=%g (the %d x %d x %d x %d "
+                    "levels need %zu rows, the file has %zu)",
+                    (double)ink[0], (double)ink[1], (double)ink[2], (double)ink[3],
+                    levels->count[0], levels->count[1], levels->count[2], levels->count[3], grid,
+                    nrows);
+}
+
 /* Parses the whole file held in `text` (NUL-terminated at text[size]). */
 static gp_status
 parse(gp_ctx *ctx, const char *path, char *text, size_t size, gp_gamut **out)
@@ -288,15 +338,10 @@ parse(gp_ctx *ctx, const char *path, char *text, size_t size, gp_gamut **out)
         memcpy(levels.value[c], sets[c].value, (size_t)sets[c].count * sizeof(float));
         grid *= (size_t)sets[c].count; /* at most 256^4, fits size_t */
     }
-    if (st == GP_OK && nrows < grid) {
+    if (st == GP_OK && nrows < grid && grid > (size_t)1 << 26)
         /* Before the grid is allocated: a file a few rows long must not ask for 2^32 samples.
-         * The missing combination is named below once the rows are placed. */
-        if (grid > (size_t)1 << 26)
-            st = gp__fail(ctx, GP_ERR_BAD_INPUT, path,
-                          "the rows' ink values span a grid of %zu combinations but only %zu rows "
-                          "are given (a hole in the grid)",
-                          grid, nrows);
-    }
+         * Smaller grids have their hole named once the rows are placed. */
+        st = name_hole(ctx, path, rows, nrows, &levels, grid);
     if (st == GP_OK)
         st = gp_gamut_create(ctx, &levels, &g);
     size_t *owner = NULL; /* the row (1-based) that filled each sample, for duplicates */
@@ -307,10 +352,7 @@ parse(gp_ctx *ctx, const char *path, char *text, size_t size, gp_gamut **out)
     }
     for (size_t i = 0; i < nrows && st == GP_OK; i++) {
         const csv_row *row = &rows[i];
-        size_t k = 0;
-        for (int c = 0; c < 4; c++)
-            k = k * (size_t)levels.count[c] +
-                (size_t)level_index(levels.value[c], levels.count[c], (float)row->v[c]);
+        size_t k = row_index(row, &levels);
         if (owner[k]) {
             st = gp__fail(ctx, GP_ERR_BAD_INPUT, path,
                           "line %zu: duplicate ink r=%g g=%g b=%g w=%g (first on line %zu)",

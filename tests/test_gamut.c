@@ -252,6 +252,16 @@ GP_TEST(csv_defects)
                 (i >> 1) & 1 ? 255 : 0, i & 1 ? 255 : 0);
     fclose(fp);
     expect_bad(one, "ink w has only 1 level");
+    /* a few hundred rows spanning a grid of 71 million: the hole is named without allocating
+     * the grid */
+    const char *huge = gpt_tmp("huge.csv");
+    fp = fopen(huge, "w");
+    GPT_REQUIRE(fp != NULL);
+    fputs(header, fp);
+    for (int i = 0; i < 256; i++)
+        fprintf(fp, "%d,%d,%d,%d,0.1,0.2,0.3,0.5,0.5,0.5,0.05,0.06,0.07\n", i, i, i % 33, i % 33);
+    fclose(fp);
+    expect_bad(huge, "hole in the grid: no row for r=0 g=0 b=0 w=1 (the 256 x 256 x 33 x 33");
     /* I/O errors are not bad input */
     gp_ctx *ctx = gpt_ctx();
     gp_gamut *g;

@@ -38,7 +38,7 @@ albedo_quadrature(double alpha, const double v[3])
 {
     double r[3] = {-v[0], -v[1], v[2]};
     double a[3] = {r[2], 0, -r[0]}, b[3] = {0, 1, 0};
-    const int ns = 3000, nb = 720;
+    const int ns = 1500, nb = 360;
     double sum = 0;
     for (int i = 0; i < ns; i++) {
         double s = (i + 0.5) / ns, psi = PI * s * s, dpsi = 2 * PI * s / ns;
