@@ -307,8 +307,25 @@ half_to_float(uint16_t h)
  * core has already checked the header and the chunk table, and chosen the same channels.
  */
 static gp_status
-decode_rgba_interface(gp_ctx *ctx, const char *path, const exr_stream *s, const exr_target *t)
+decode_rgba_interface(gp_ctx *ctx, const char *path, exr_stream *s, const exr_target *t)
 {
+    /* The C++ reader trusts headers more than the core does: a fuzzed header that the core
+     * tolerated made it allocate 1.7 GB for a 600-byte file. Only strictly valid headers go. */
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.error_handler_fn = on_error;
+    init.user_data = s;
+    init.read_fn = on_read;
+    init.size_fn = on_size;
+    init.max_image_width = ctx->config.max_width;
+    init.max_image_height = ctx->config.max_height;
+    init.flags = EXR_CONTEXT_FLAG_STRICT_HEADER;
+    exr_context_t strict = NULL;
+    s->has_error = 0;
+    exr_result_t rv = exr_start_read(&strict, path, &init);
+    if (strict)
+        exr_finish(&strict);
+    if (rv != EXR_ERR_SUCCESS)
+        return fail_exr(ctx, path, s, rv, "header not strictly valid, as DWA decoding needs");
     const char *dir = getenv("TMPDIR");
     char tmp[4096];
     snprintf(tmp, sizeof tmp, "%s/glossprint-exr-XXXXXX", dir && dir[0] ? dir : "/tmp");
