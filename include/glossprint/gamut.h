@@ -94,12 +94,19 @@ typedef struct gp_press_params {
 
 /** Fills `params` with the defaults of DESIGN.md. */
 GP_API void gp_press_params_default(gp_press_params *params);
-/** Reads "name = value" lines over the defaults (docs/virtual-press.md). */
+/**
+ * Reads "name = value" lines over `params` (filled by gp_press_params_default first; "#"
+ * starts a comment; three-valued parameters take one or three numbers), as docs/virtual-press.md
+ * lists them. `params` is changed only on success. Errors: GP_ERR_IO, GP_ERR_BAD_INPUT (an
+ * unknown name, a bad number or a value out of range, with its line), GP_ERR_INVALID_ARG.
+ */
 GP_API gp_status gp_press_params_load(gp_ctx *ctx, const char *path, gp_press_params *params);
 
 /**
  * The virtual press: a gamut of `levels` evenly spaced levels per channel (2..256; the paper's
  * 16 gives 65,536 samples) computed from the physical model. `params` NULL: the defaults.
+ * Errors: GP_ERR_INVALID_ARG (levels or a parameter out of range), GP_ERR_LIMIT (too many
+ * samples for the allocation limit: 256 levels are 2^32 samples), GP_ERR_NOMEM.
  * Owned: gp_gamut_destroy.
  */
 GP_API gp_status gp_gamut_virtual(gp_ctx *ctx, const gp_press_params *params, int levels,

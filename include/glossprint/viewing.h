@@ -31,11 +31,19 @@ typedef struct gp_viewing_config {
     double separation_deg;      /**< tilt: angle between light and view; default 45 */
     double half_angle_min_deg;  /**< first frame's half angle; default 0 */
     double half_angle_max_deg;  /**< last frame's half angle; default 45 */
-    double light_rgb[3];        /**< directional light's irradiance colour; default white */
+    double light_rgb[3];        /**< directional light's irradiance E (perpendicular to the
+                                     light), per channel, >= 0; default white (1, 1, 1) */
     double ambient_ratio;       /**< ambient radiance L / irradiance E; default 0.01 */
     double ambient_rgb[3];      /**< ambient colour; default white */
-    const char *probe_path;     /**< a lat-long HDR light probe as the ambient; NULL: none */
-    double probe_rotate_deg;    /**< the probe's azimuth offset */
+    const char *probe_path;     /**< a lat-long HDR light probe as the ambient; NULL: none.
+                                     It replaces the uniform ambient: scaled so that its mean
+                                     luminance over the sphere is ambient_ratio, times
+                                     ambient_rgb per channel. Its top row is the zenith, the
+                                     print's normal before it turns; its centre column looks
+                                     toward the viewer's side; it is piecewise constant over
+                                     its pixels. In the tilt scenario it turns with the print. */
+    double probe_rotate_deg;    /**< the probe's azimuth offset in degrees (turns the probe
+                                     about the zenith) */
     gp_normalize normalize;     /**< default GP_NORMALIZE_GLOBAL */
 } gp_viewing_config;
 
@@ -70,7 +78,11 @@ typedef struct gp_appearance gp_appearance;
 
 /**
  * Computes the appearance table A[k][t][ch] (normalized, see gp_normalize) in the separable
- * form I = rho_d D(t) + rho_s S(alpha, t). Owned: gp_appearance_destroy. Neither `gamut` nor
+ * form I = rho_d D(t) + rho_s S(alpha, t): per frame, the directional light gives
+ * E cos(theta_l) brdf(l, v); the ambient gives rho_d D(t) / pi + rho_s S(alpha, t), with D and
+ * S integrated once per frame (S on a table over log(alpha), interpolated). Errors:
+ * GP_ERR_INVALID_ARG (a roughness <= 0; no sample reflects any light in some frame, so nothing
+ * can be normalized), GP_ERR_NOMEM. Owned: gp_appearance_destroy. Neither `gamut` nor
  * `viewing` needs to outlive the result.
  */
 GP_API gp_status gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut,
@@ -84,7 +96,10 @@ GP_API const float *gp_appearance_table(const gp_appearance *appearance);
 GP_API double gp_appearance_normalizer(const gp_appearance *appearance, int t);
 /**
  * The normalized appearance of any BRDF under the table's viewing, frames * 3 floats into
- * `out`, with the same divisors as the table.
+ * `out` (index t * 3 + ch), with the same divisors as the table: a gamut sample gives its own
+ * row back, and a BRDF brighter than the gamut gives values above 1 (nothing is clamped). A
+ * roughness outside the table's range is integrated directly, not clamped; a channel with
+ * roughness <= 0 is NaN. Reads the appearance only: safe from several threads at once.
  */
 GP_API void gp_appearance_of_ward(const gp_appearance *appearance, const gp_ward *ward,
                                   float *out);
