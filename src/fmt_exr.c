@@ -530,8 +530,9 @@ decode_chunks(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s,
             if (rv != EXR_ERR_SUCCESS) {
 #pragma omp critical(gp_exr_fail)
                 if (failed_chunk < 0) {
-                    failed_chunk = i;
                     failed_rv = rv;
+#pragma omp atomic write
+                    failed_chunk = i;
                 }
             }
         }
