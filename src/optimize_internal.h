@@ -88,7 +88,7 @@ int gp__nn_query(const gp__nn *nn, const float *q, int k, uint32_t *idx, double 
 /* ---- least squares (optimize_paper.c) ---- */
 
 /* Solves min |B x - y|^2 for n <= 16 columns b_j (each of m floats, column j at B + j * m),
- * through the normal equations and a pseudo-inverse (eigenvalues below 1e-12 of the largest
+ * through the normal equations and a pseudo-inverse (eigenvalues below 1e-10 of the largest
  * are dropped), so a rank-deficient system (T = 1, equal samples) still gets the
  * minimum-norm solution. */
 void gp__lstsq(int n, int m, const double *B, const double *y, double *x);

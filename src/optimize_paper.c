@@ -11,8 +11,11 @@
 #include <math.h>
 #include <string.h>
 
-/* Eigenvalues of the normal matrix below this fraction of the largest are dropped. */
-#define PINV_TOLERANCE 1e-12
+/* Eigenvalues of the normal matrix below this fraction of the largest are dropped (singular
+ * values below 1e-5 of the largest): the 5 nearest samples are often linearly dependent (most
+ * pixels of a real photograph on a 6-level gamut give ratios below 1e-15, measured), and then
+ * the least-squares weights are the minimum-norm ones. */
+#define PINV_TOLERANCE 1e-10
 #define JACOBI_SWEEPS 60
 
 void

@@ -1,0 +1,737 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The optimization: the paper's method against a plain per-pixel implementation written here,
+ * our method against the paper's on real photographs, the fast colour table against the exact
+ * solve, the nearest-neighbour index against brute force, the realized model against
+ * gp_gamut_blend, the exposure fit against a dense scan, odd inputs and failures.
+ */
+#include "gptest.h"
+#include "optimize_internal.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* A real photograph from the shared data, shrunk to width x height. */
+static gp_image *
+real_image(gp_ctx *ctx, const char *name, int width, int height)
+{
+    char rel[64];
+    snprintf(rel, sizeof rel, "hdri/%s.exr", name);
+    gp_image *full, *small;
+    GPT_OK(gp_image_read(ctx, gpt_data(rel), &full));
+    GPT_OK(gp_image_resize(ctx, full, width, height, &small));
+    gp_image_destroy(full);
+    return small;
+}
+
+/* A gamut of the virtual press and its table under the default viewing with `frames`. */
+static void
+setup(gp_ctx *ctx, int levels, int frames, gp_gamut **g, gp_appearance **a)
+{
+    GPT_OK(gp_gamut_virtual(ctx, NULL, levels, g));
+    gp_viewing_config vc = GP_VIEWING_INIT;
+    vc.frames = frames;
+    gp_viewing *v;
+    GPT_OK(gp_viewing_create(ctx, &vc, &v));
+    GPT_OK(gp_appearance_compute(ctx, *g, v, a));
+    gp_viewing_destroy(v);
+}
+
+static gp_solution *
+run(gp_ctx *ctx, const gp_image *img, const gp_gamut *g, const gp_appearance *a, gp_method m,
+    int exact, int iterations)
+{
+    gp_optimize_config c = GP_OPTIMIZE_INIT;
+    c.method = m;
+    c.exact = exact;
+    c.iterations = iterations;
+    gp_solution *s = NULL;
+    GPT_OK(gp_optimize(ctx, img, g, a, &c, &s));
+    return s;
+}
+
+/* ---- the reference: the paper's method written out pixel by pixel, in double ---- */
+
+/* The minimum-norm least-squares solution of min |B x - y| (B: n columns of m values) by the
+ * one-sided Jacobi SVD of B, singular values below 1e-5 of the largest dropped: the definition
+ * of the paper's weights when the 5 nearest samples are linearly dependent, computed here a
+ * different way than the library (which diagonalizes the normal equations). */
+static void
+svd_lstsq(int n, int m, const double *B, const double *y, double *x)
+{
+    double U[5 * 60], V[25];
+    memcpy(U, B, sizeof(double) * (size_t)(n * m));
+    for (int i = 0; i < n * n; i++)
+        V[i] = (i % (n + 1)) == 0;
+    for (int sweep = 0; sweep < 80; sweep++) {
+        double off = 0;
+        for (int p = 0; p < n; p++)
+            for (int q = p + 1; q < n; q++) {
+                double a = 0, b = 0, c = 0;
+                for (int d = 0; d < m; d++) {
+                    a += U[p * m + d] * U[p * m + d];
+                    b += U[q * m + d] * U[q * m + d];
+                    c += U[p * m + d] * U[q * m + d];
+                }
+                if (c == 0 || fabs(c) <= 1e-300)
+                    continue;
+                off = fmax(off, fabs(c) / sqrt(a * b + 1e-300));
+                double zeta = (b - a) / (2 * c);
+                double t = (zeta >= 0 ? 1 : -1) / (fabs(zeta) + sqrt(1 + zeta * zeta));
+                double cs = 1 / sqrt(1 + t * t), sn = cs * t;
+                for (int d = 0; d < m; d++) {
+                    double up = U[p * m + d], uq = U[q * m + d];
+                    U[p * m + d] = cs * up - sn * uq;
+                    U[q * m + d] = sn * up + cs * uq;
+                }
+                for (int d = 0; d < n; d++) {
+                    double vp = V[d * n + p], vq = V[d * n + q];
+                    V[d * n + p] = cs * vp - sn * vq;
+                    V[d * n + q] = sn * vp + cs * vq;
+                }
+            }
+        if (off < 1e-15)
+            break;
+    }
+    double sig[5], smax = 0;
+    for (int j = 0; j < n; j++) {
+        double s2 = 0;
+        for (int d = 0; d < m; d++)
+            s2 += U[j * m + d] * U[j * m + d];
+        sig[j] = sqrt(s2);
+        smax = fmax(smax, sig[j]);
+    }
+    for (int i = 0; i < n; i++)
+        x[i] = 0;
+    for (int j = 0; j < n; j++) {
+        if (!(sig[j] > 1e-5 * smax))
+            continue;
+        double uy = 0;
+        for (int d = 0; d < m; d++)
+            uy += U[j * m + d] * y[d];
+        uy /= sig[j] * sig[j]; /* U's column is u_j sigma_j */
+        for (int i = 0; i < n; i++)
+            x[i] += V[i * n + j] * uy;
+    }
+}
+
+/* The realized appearance of an 8-bit ink through gp_gamut_blend and the table. */
+static void
+realize(const gp_gamut *g, const gp_appearance *app, const uint8_t q[4], double *out)
+{
+    int dims = 3 * gp_appearance_frames(app);
+    float ink[4] = {q[0], q[1], q[2], q[3]};
+    gp_blend b;
+    gp_gamut_blend(g, ink, &b);
+    const float *tab = gp_appearance_table(app);
+    for (int d = 0; d < dims; d++)
+        out[d] = 0;
+    for (int j = 0; j < b.count; j++)
+        for (int d = 0; d < dims; d++)
+            out[d] += (double)b.weight[j] * tab[(size_t)b.index[j] * (size_t)dims + (size_t)d];
+}
+
+typedef struct reference {
+    double s[GP__MAX_FRAMES];
+    double rmse;
+    uint8_t *q;
+} reference;
+
+static void
+paper_reference(const gp_image *img, const gp_gamut *g, const gp_appearance *app, int cap,
+                reference *out)
+{
+    int frames = gp_appearance_frames(app), dims = 3 * frames;
+    size_t K = gp_appearance_samples(app);
+    const float *tab = gp_appearance_table(app);
+    const gp_gamut_levels *lv = gp_gamut_get_levels(g);
+    size_t n = (size_t)gp_image_width(img) * (size_t)gp_image_height(img);
+    const float *px = gp_image_pixels_const(img);
+    gp_image_stats st;
+    GPT_OK(gp_image_compute_stats(img, &st));
+    double key = st.key, s[GP__MAX_FRAMES], best_s[GP__MAX_FRAMES];
+    double s_min = log2(0.1 * key / st.y_min_nonzero), s_max = log2(0.9 * key / st.y_max);
+    for (int t = 0; t < frames; t++)
+        s[t] = s_min + (double)t / (frames - 1) * (s_max - s_min);
+    uint8_t *q = calloc(n, 4), *best_q = calloc(n, 4);
+    double *real = calloc(n * (size_t)dims, sizeof(double));
+    GPT_REQUIRE(q && best_q && real);
+    double prev = DBL_MAX, best = DBL_MAX;
+    for (int it = 0; it < cap; it++) {
+        for (size_t x = 0; x < n; x++) {
+            double y[3 * GP__MAX_FRAMES];
+            for (int t = 0; t < frames; t++)
+                for (int c = 0; c < 3; c++)
+                    y[t * 3 + c] = fmin(exp2(s[t]) * px[x * 3 + (size_t)c] / key, 1.0);
+            /* the 5 nearest samples, brute force (ties: the lower index) */
+            size_t nb[5];
+            double nd[5];
+            int found = 0;
+            for (size_t k = 0; k < K; k++) {
+                double d2 = 0;
+                for (int d = 0; d < dims; d++) {
+                    double v = tab[k * (size_t)dims + (size_t)d] - y[d];
+                    d2 += v * v;
+                }
+                if (found == 5 && d2 >= nd[4])
+                    continue;
+                int j = found < 5 ? found++ : 4;
+                while (j > 0 && nd[j - 1] > d2) {
+                    nd[j] = nd[j - 1];
+                    nb[j] = nb[j - 1];
+                    j--;
+                }
+                nd[j] = d2;
+                nb[j] = k;
+            }
+            double B[5 * 60], w[5];
+            for (int i = 0; i < 5; i++)
+                for (int d = 0; d < dims; d++)
+                    B[i * dims + d] = tab[nb[i] * (size_t)dims + (size_t)d];
+            svd_lstsq(5, dims, B, y, w);
+            for (int c = 0; c < 4; c++) {
+                double v = 0;
+                for (int i = 0; i < 5; i++) {
+                    float ink[4];
+                    gp_gamut_sample_ink(g, nb[i], ink);
+                    v += w[i] * ink[c];
+                }
+                double lo = lv->value[c][0], hi = lv->value[c][lv->count[c] - 1];
+                v = fmin(fmax(v, lo), hi);
+                q[x * 4 + (size_t)c] = (uint8_t)floor(v + 0.5);
+            }
+            realize(g, app, q + x * 4, real + x * (size_t)dims);
+        }
+        /* Eq. 7 */
+        for (int t = 0; t < frames; t++) {
+            double sum = 0, cnt = 0;
+            for (size_t x = 0; x < n; x++)
+                for (int c = 0; c < 3; c++) {
+                    double h = px[x * 3 + (size_t)c] / key;
+                    if (h > 0) {
+                        sum += real[x * (size_t)dims + (size_t)t * 3 + (size_t)c] / h;
+                        cnt += 1;
+                    }
+                }
+            if (cnt > 0 && sum > 0)
+                s[t] = log2(sum / cnt);
+        }
+        double obj = 0;
+        for (size_t x = 0; x < n; x++)
+            for (int t = 0; t < frames; t++)
+                for (int c = 0; c < 3; c++) {
+                    double v = real[x * (size_t)dims + (size_t)t * 3 + (size_t)c] -
+                               fmin(exp2(s[t]) * px[x * 3 + (size_t)c] / key, 1.0);
+                    obj += v * v;
+                }
+        if (obj < best) {
+            best = obj;
+            memcpy(best_q, q, n * 4);
+            memcpy(best_s, s, sizeof s);
+        }
+        if (obj >= prev)
+            break;
+        prev = obj;
+    }
+    /* the measure on the kept state */
+    double sq = 0;
+    for (size_t x = 0; x < n; x++) {
+        double a[3 * GP__MAX_FRAMES];
+        realize(g, app, best_q + x * 4, a);
+        for (int t = 0; t < frames; t++)
+            for (int c = 0; c < 3; c++) {
+                double v = a[t * 3 + c] - fmin(exp2(best_s[t]) * px[x * 3 + (size_t)c] / key, 1.0);
+                sq += v * v;
+            }
+    }
+    out->rmse = sqrt(sq / (3.0 * (double)n * frames));
+    memcpy(out->s, best_s, sizeof best_s);
+    out->q = best_q;
+    free(q);
+    free(real);
+}
+
+GP_TEST(paper_matches_reference)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img = real_image(ctx, "courtyard", 24, 12);
+    gp_gamut *g;
+    gp_appearance *a;
+    setup(ctx, 6, 20, &g, &a);
+    gp_solution *s = run(ctx, img, g, a, GP_METHOD_PAPER, 1, 8);
+    reference ref;
+    paper_reference(img, g, a, 8, &ref);
+    const double *e = gp_solution_exposures(s);
+    for (int t = 0; t < 20; t++)
+        GPT_NEAR(e[t], ref.s[t], 1e-6);
+    GPT_NEAR(gp_solution_metrics(s)->rmse, ref.rmse, 1e-6);
+    const uint8_t *q = gp_inkmap_data_const(gp_solution_inkmap(s));
+    size_t same = 0, n = 24 * 12;
+    for (size_t i = 0; i < n * 4; i++)
+        same += q[i] == ref.q[i];
+    GPT_CHECK_MSG(same == n * 4, "%zu of %zu ink values equal", same, n * 4);
+    GPT_CHECK(gp_solution_iteration_count(s) >= 2);
+    free(ref.q);
+    gp_solution_destroy(s);
+    gp_appearance_destroy(a);
+    gp_gamut_destroy(g);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(nearest_recall)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img = real_image(ctx, "forest", 64, 32);
+    gp_gamut *g;
+    gp_appearance *a;
+    setup(ctx, 16, 20, &g, &a);
+    int dims = 60;
+    size_t K = gp_appearance_samples(a);
+    const float *tab = gp_appearance_table(a);
+    gp__nn *nn;
+    GPT_OK(gp__nn_build(ctx, tab, K, dims, &nn));
+    double s[20], key;
+    GPT_OK(gp_exposures_initial(ctx, img, 20, GP_INIT_MINMAX, 1, s, &key));
+    double u[20];
+    const float *px = gp_image_pixels_const(img);
+    int hits = 0, total = 0;
+    for (int shift = 0; shift < 2; shift++) {
+        /* the initial targets, and darker ones as the paper's iteration makes them */
+        for (int t = 0; t < 20; t++)
+            u[t] = exp2(s[t] - 2.0 * shift);
+        for (int q = 0; q < 100; q++) {
+            size_t x = (size_t)q * 20 + 7;
+            float h[3], y[60];
+            for (int c = 0; c < 3; c++)
+                h[c] = (float)(px[x * 3 + (size_t)c] / key);
+            gp__targets(h, u, 20, y);
+            uint32_t idx[5];
+            GPT_REQUIRE(gp__nn_query(nn, y, 5, idx, NULL) == 5);
+            double bd[5];
+            uint32_t bi[5];
+            int nf = 0;
+            for (size_t k = 0; k < K; k++) {
+                double d2 = 0;
+                for (int d = 0; d < dims; d++) {
+                    double v = (double)tab[k * 60 + (size_t)d] - y[d];
+                    d2 += v * v;
+                }
+                if (nf == 5 && d2 >= bd[4])
+                    continue;
+                int j = nf < 5 ? nf++ : 4;
+                while (j > 0 && bd[j - 1] > d2) {
+                    bd[j] = bd[j - 1];
+                    bi[j] = bi[j - 1];
+                    j--;
+                }
+                bd[j] = d2;
+                bi[j] = (uint32_t)k;
+            }
+            for (int i = 0; i < 5; i++) {
+                bool in = false;
+                for (int j = 0; j < 5; j++)
+                    in = in || idx[j] == bi[i];
+                hits += in;
+                total++;
+            }
+        }
+    }
+    double recall = (double)hits / total;
+    GPT_CHECK_MSG(recall >= 0.99, "recall@5 %.4f", recall);
+    gp__nn_destroy(nn);
+    gp_appearance_destroy(a);
+    gp_gamut_destroy(g);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(default_beats_paper)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_gamut *g;
+    gp_appearance *a;
+    setup(ctx, 16, 20, &g, &a);
+    const char *names[3] = {"city", "forest", "night"};
+    for (int i = 0; i < 3; i++) {
+        gp_image *img = real_image(ctx, names[i], 96, 48);
+        gp_solution *ours = run(ctx, img, g, a, GP_METHOD_DEFAULT, 0, 10);
+        gp_solution *paper = run(ctx, img, g, a, GP_METHOD_PAPER, 0, 10);
+        const gp_metrics *mo = gp_solution_metrics(ours), *mp = gp_solution_metrics(paper);
+        GPT_CHECK_MSG(mo->rmse < mp->rmse, "%s: rmse %g vs the paper's %g", names[i], mo->rmse,
+                      mp->rmse);
+        GPT_CHECK_MSG(mo->exposure_span_stops >= mp->exposure_span_stops,
+                      "%s: span %g vs the paper's %g", names[i], mo->exposure_span_stops,
+                      mp->exposure_span_stops);
+        GPT_CHECK_MSG(mo->inversion_rate <= mp->inversion_rate,
+                      "%s: inversions %g vs the paper's %g", names[i], mo->inversion_rate,
+                      mp->inversion_rate);
+        /* our schedule: the ends held, monotone between */
+        double s0[20];
+        GPT_OK(gp_exposures_initial(ctx, img, 20, GP_INIT_MINMAX, 1, s0, NULL));
+        const double *e = gp_solution_exposures(ours);
+        GPT_NEAR(e[0], s0[0], 1e-12);
+        GPT_NEAR(e[19], s0[19], 1e-12);
+        for (int t = 1; t < 20; t++)
+            GPT_CHECK(e[t] <= e[t - 1]);
+        /* Eq. 1 never rises under our steps */
+        for (int k = 1; k < gp_solution_iteration_count(ours); k++) {
+            gp_iteration p, c;
+            GPT_OK(gp_solution_iteration(ours, k - 1, &p));
+            GPT_OK(gp_solution_iteration(ours, k, &c));
+            GPT_CHECK(c.objective <= p.objective);
+        }
+        gp_solution_destroy(ours);
+        gp_solution_destroy(paper);
+        gp_image_destroy(img);
+    }
+    gp_appearance_destroy(a);
+    gp_gamut_destroy(g);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(fast_matches_exact)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_gamut *g;
+    gp_appearance *a;
+    setup(ctx, 16, 20, &g, &a);
+    const char *names[3] = {"courtyard", "sunset", "interior"};
+    for (int i = 0; i < 3; i++) {
+        gp_image *img = real_image(ctx, names[i], 96, 48);
+        gp_solution *exact = run(ctx, img, g, a, GP_METHOD_DEFAULT, 1, 10);
+        gp_solution *fast = run(ctx, img, g, a, GP_METHOD_DEFAULT, 0, 10);
+        double re = gp_solution_metrics(exact)->rmse, rf = gp_solution_metrics(fast)->rmse;
+        GPT_CHECK_MSG(fabs(rf - re) <= 0.01 * re, "%s: fast rmse %g, exact %g", names[i], rf, re);
+        gp_solution_destroy(exact);
+        gp_solution_destroy(fast);
+        gp_image_destroy(img);
+    }
+    gp_appearance_destroy(a);
+    gp_gamut_destroy(g);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(model_matches_blend)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_gamut *g;
+    gp_appearance *a;
+    setup(ctx, 5, 4, &g, &a);
+    gp__model m;
+    GPT_OK(gp__model_init(ctx, g, a, &m));
+    srand(7);
+    for (int trial = 0; trial < 200; trial++) {
+        float ink[4];
+        uint8_t q[4];
+        for (int c = 0; c < 4; c++) {
+            q[c] = (uint8_t)(rand() % 256);
+            ink[c] = q[c];
+        }
+        float out[12], jac[48];
+        double ref[12];
+        gp__model_eval(&m, ink, out, jac);
+        realize(g, a, q, ref);
+        for (int d = 0; d < 12; d++)
+            GPT_NEAR(out[d], ref[d], 1e-5);
+        /* the Jacobian against central differences inside the cell */
+        for (int c = 0; c < 4; c++) {
+            float lo[4], hi[4], ol[12], oh[12];
+            memcpy(lo, ink, sizeof lo);
+            memcpy(hi, ink, sizeof hi);
+            float base = fminf(floorf(ink[c] / 63.75f), 3.0f) * 63.75f;
+            float mid = base + 30.0f;
+            lo[c] = mid - 0.5f;
+            hi[c] = mid + 0.5f;
+            gp__model_eval(&m, lo, ol, NULL);
+            gp__model_eval(&m, hi, oh, NULL);
+            float mc[4];
+            memcpy(mc, ink, sizeof mc);
+            mc[c] = mid;
+            float o2[12], j2[48];
+            gp__model_eval(&m, mc, o2, j2);
+            for (int d = 0; d < 12; d++)
+                GPT_NEAR(j2[c * 12 + d], oh[d] - ol[d], 1e-4);
+        }
+    }
+    gp_appearance_destroy(a);
+    gp_gamut_destroy(g);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(exposure_fit_exact)
+{
+    srand(11);
+    enum { N = 300 };
+    float h[N], av[N];
+    double w[N / 3];
+    uint32_t order[N];
+    size_t n = 0;
+    for (int i = 0; i < N; i++) {
+        h[i] = (i % 17 == 0) ? 0.0f : (float)exp2((rand() % 2000) / 100.0 - 12);
+        av[i] = (float)(rand() % 1000) / 1000.0f;
+    }
+    for (int i = 0; i < N / 3; i++)
+        w[i] = 1 + rand() % 5;
+    for (int i = 0; i < N; i++)
+        if (h[i] > 0)
+            order[n++] = (uint32_t)i;
+    /* by decreasing h */
+    for (size_t i = 1; i < n; i++)
+        for (size_t j = i; j > 0 && h[order[j - 1]] < h[order[j]]; j--) {
+            uint32_t t = order[j];
+            order[j] = order[j - 1];
+            order[j - 1] = t;
+        }
+    double s = gp__exposure_fit(n, order, h, w, av, -40, 40);
+    GPT_REQUIRE(isfinite(s));
+    double fit_cost = 0, scan_best = DBL_MAX;
+    for (int i = 0; i < N; i++) {
+        double v = av[i] - fmin(exp2(s) * h[i], 1.0);
+        fit_cost += w[i / 3] * v * v;
+    }
+    for (double x = -20; x <= 20; x += 0.002) {
+        double c = 0;
+        for (int i = 0; i < N; i++) {
+            double v = av[i] - fmin(exp2(x) * h[i], 1.0);
+            c += w[i / 3] * v * v;
+        }
+        scan_best = c < scan_best ? c : scan_best;
+    }
+    GPT_CHECK_MSG(fit_cost <= scan_best + 1e-9 * scan_best, "fit %.12g, dense scan %.12g", fit_cost,
+                  scan_best);
+    /* the bounds hold */
+    double sb = gp__exposure_fit(n, order, h, w, av, s + 1, s + 2);
+    GPT_NEAR(sb, s + 1, 1e-12);
+}
+
+/* A solution's measures are finite and in range. */
+static void
+check_sound(const gp_solution *s)
+{
+    const gp_metrics *m = gp_solution_metrics(s);
+    GPT_CHECK(isfinite(m->rmse) && m->rmse >= 0 && m->rmse <= 1);
+    GPT_CHECK(isfinite(m->exposure_span_stops));
+    GPT_CHECK(isfinite(m->inversion_rate) && m->inversion_rate >= 0 && m->inversion_rate <= 1);
+    for (int t = 0; t < gp_solution_frames(s); t++) {
+        GPT_CHECK(isfinite(gp_solution_exposures(s)[t]));
+        GPT_CHECK(isfinite(m->rmse_per_frame[t]));
+    }
+}
+
+/* Both methods, fast and exact, on an odd input. */
+static void
+odd(gp_ctx *ctx, const gp_image *img, int levels, int frames)
+{
+    gp_gamut *g;
+    gp_appearance *a;
+    setup(ctx, levels, frames, &g, &a);
+    for (int m = 0; m < 2; m++)
+        for (int exact = 0; exact < 2; exact++) {
+            gp_solution *s = run(ctx, img, g, a, m ? GP_METHOD_PAPER : GP_METHOD_DEFAULT, exact, 4);
+            check_sound(s);
+            gp_solution_destroy(s);
+        }
+    gp_appearance_destroy(a);
+    gp_gamut_destroy(g);
+}
+
+GP_TEST(odd_black)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img;
+    GPT_OK(gp_image_create(ctx, 8, 6, &img));
+    odd(ctx, img, 4, 20);
+    GPT_CHECK(strstr(gpt_last_warning(), "no pixel above 0") != NULL);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(odd_single_pixel)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img;
+    GPT_OK(gp_image_create(ctx, 1, 1, &img));
+    float *p = gp_image_pixels(img);
+    p[0] = 3.0f;
+    p[1] = 0.5f;
+    p[2] = 0.01f;
+    odd(ctx, img, 4, 20);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(odd_constant)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img;
+    GPT_OK(gp_image_create(ctx, 7, 5, &img));
+    float *p = gp_image_pixels(img);
+    for (int i = 0; i < 7 * 5 * 3; i++)
+        p[i] = 0.25f;
+    odd(ctx, img, 4, 20);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(odd_two_levels)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img = real_image(ctx, "studio", 32, 16);
+    odd(ctx, img, 2, 20);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(odd_one_frame)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img = real_image(ctx, "sunrise", 32, 16);
+    odd(ctx, img, 6, 1);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(bad_arguments)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img;
+    GPT_OK(gp_image_create(ctx, 4, 4, &img));
+    gp_gamut *g, *g2;
+    gp_appearance *a, *a2;
+    setup(ctx, 3, 5, &g, &a);
+    setup(ctx, 4, 5, &g2, &a2);
+    gp_solution *s = (gp_solution *)1;
+    gp_optimize_config c = GP_OPTIMIZE_INIT;
+    c.iterations = 0;
+    GPT_CHECK(gp_optimize(ctx, img, g, a, &c, &s) == GP_ERR_INVALID_ARG);
+    GPT_CHECK(s == NULL);
+    GPT_CHECK(strstr(gp_ctx_last_error(ctx), "iterations 0") != NULL);
+    c = (gp_optimize_config)GP_OPTIMIZE_INIT;
+    c.size = 8;
+    GPT_CHECK(gp_optimize(ctx, img, g, a, &c, &s) == GP_ERR_INVALID_ARG);
+    c = (gp_optimize_config)GP_OPTIMIZE_INIT;
+    c.neighbours = 17;
+    GPT_CHECK(gp_optimize(ctx, img, g, a, &c, &s) == GP_ERR_INVALID_ARG);
+    c = (gp_optimize_config)GP_OPTIMIZE_INIT;
+    c.bin_stops = 0;
+    GPT_CHECK(gp_optimize(ctx, img, g, a, &c, &s) == GP_ERR_INVALID_ARG);
+    /* a table of another gamut */
+    GPT_CHECK(gp_optimize(ctx, img, g, a2, NULL, &s) == GP_ERR_INVALID_ARG);
+    GPT_CHECK(strstr(gp_ctx_last_error(ctx), "not its table") != NULL);
+    GPT_CHECK(gp_optimize(ctx, NULL, g, a, NULL, &s) == GP_ERR_INVALID_ARG);
+    double e[5];
+    GPT_CHECK(gp_exposures_initial(ctx, img, 0, GP_INIT_MINMAX, 1, e, NULL) == GP_ERR_INVALID_ARG);
+    GPT_CHECK(gp_exposures_initial(ctx, img, 5, GP_INIT_PERCENTILE, 50, e, NULL) ==
+              GP_ERR_INVALID_ARG);
+    gp_appearance_destroy(a);
+    gp_gamut_destroy(g);
+    gp_appearance_destroy(a2);
+    gp_gamut_destroy(g2);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(initial_exposures)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img;
+    GPT_OK(gp_image_create(ctx, 100, 1, &img));
+    float *p = gp_image_pixels(img);
+    /* luminances 2^-10 .. 2^10 in grey, one hot pixel at 2^20 */
+    for (int i = 0; i < 100; i++)
+        for (int c = 0; c < 3; c++)
+            p[i * 3 + c] = (float)exp2(-10 + 20.0 * i / 98);
+    for (int c = 0; c < 3; c++)
+        p[99 * 3 + c] = (float)exp2(20);
+    double e[5], key;
+    GPT_OK(gp_exposures_initial(ctx, img, 5, GP_INIT_MINMAX, 1, e, &key));
+    GPT_NEAR(e[0], log2(0.1 * key / exp2(-10)), 1e-4);
+    GPT_NEAR(e[4], log2(0.9 * key / exp2(20)), 1e-4);
+    GPT_NEAR(e[2], 0.5 * (e[0] + e[4]), 1e-9);
+    double ep[5];
+    GPT_OK(gp_exposures_initial(ctx, img, 5, GP_INIT_PERCENTILE, 2, ep, NULL));
+    /* the hot pixel no longer sets the bright end */
+    GPT_CHECK(ep[4] > e[4] + 5);
+    GPT_CHECK(ep[0] - ep[4] < e[0] - e[4]);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+static int
+cancel_at_two(void *user, const char *stage, uint64_t done, uint64_t total)
+{
+    (void)stage;
+    (void)total;
+    *(int *)user += 1;
+    return done >= 2;
+}
+
+GP_TEST(cancel)
+{
+    int calls = 0;
+    gp_ctx_config cc = GP_CTX_CONFIG_INIT;
+    cc.progress = cancel_at_two;
+    cc.progress_user = &calls;
+    gp_ctx *ctx;
+    GPT_OK(gp_ctx_create(&cc, &ctx));
+    gp_image *img = real_image(ctx, "city", 32, 16);
+    gp_gamut *g;
+    gp_appearance *a;
+    setup(ctx, 4, 10, &g, &a);
+    gp_optimize_config c = GP_OPTIMIZE_INIT;
+    c.method = GP_METHOD_PAPER;
+    gp_solution *s = NULL;
+    gp_status st = gp_optimize(ctx, img, g, a, &c, &s);
+    GPT_CHECK(calls >= 1);
+    if (calls >= 2) {
+        GPT_CHECK(st == GP_ERR_CANCELLED);
+        GPT_CHECK(s == NULL);
+    }
+    gp_solution_destroy(s);
+    gp_appearance_destroy(a);
+    gp_gamut_destroy(g);
+    gp_image_destroy(img);
+    gp_ctx_destroy(ctx);
+}
+
+GP_TEST(allocation_failures)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img = real_image(ctx, "night", 12, 6);
+    gp_gamut *g;
+    gp_appearance *a;
+    setup(ctx, 3, 4, &g, &a);
+    for (int m = 0; m < 2; m++) {
+        bool done = false;
+        for (long n = 1; n < 500 && !done; n++) {
+            gp_optimize_config c = GP_OPTIMIZE_INIT;
+            c.method = m ? GP_METHOD_PAPER : GP_METHOD_DEFAULT;
+            gp_solution *s = NULL;
+            gpt_fail_allocation(n);
+            gp_status st = gp_optimize(ctx, img, g, a, &c, &s);
+            gpt_fail_allocation(0);
+            if (st == GP_OK) {
+                done = true;
+                gp_solution_destroy(s);
+            } else {
+                GPT_CHECK_MSG(st == GP_ERR_NOMEM, "allocation %ld: %s", n, gp_status_name(st));
+                GPT_CHECK(s == NULL);
+            }
+        }
+        GPT_CHECK(done);
+    }
+    gp_appearance_destroy(a);
+    gp_gamut_destroy(g);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST_MAIN(GPT_CASE(paper_matches_reference), GPT_CASE(nearest_recall),
+             GPT_CASE(default_beats_paper), GPT_CASE(fast_matches_exact),
+             GPT_CASE(model_matches_blend), GPT_CASE(exposure_fit_exact), GPT_CASE(odd_black),
+             GPT_CASE(odd_single_pixel), GPT_CASE(odd_constant), GPT_CASE(odd_two_levels),
+             GPT_CASE(odd_one_frame), GPT_CASE(bad_arguments), GPT_CASE(initial_exposures),
+             GPT_CASE(cancel), GPT_CASE(allocation_failures))
