@@ -44,6 +44,16 @@ target_include_directories(gp_objects PUBLIC
 set(GP_DEPS OpenEXR::OpenEXRCore OpenEXR::OpenEXR PkgConfig::TIFF PkgConfig::PNG PkgConfig::WEBP PkgConfig::JSONC
     OpenMP::OpenMP_C m)
 target_link_libraries(gp_objects PUBLIC ${GP_DEPS})
+# The report's WebGL viewer (src/viewer.js) is compiled into the library as a C array.
+set(GP_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_command(OUTPUT ${GP_GEN_DIR}/viewer_js.h
+  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/src/viewer.js
+          -DOUT=${GP_GEN_DIR}/viewer_js.h -DNAME=viewer_js
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/viewer.js ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
+  COMMENT "Embedding the report's viewer")
+target_sources(gp_objects PRIVATE ${GP_GEN_DIR}/viewer_js.h)
+target_include_directories(gp_objects PRIVATE ${GP_GEN_DIR})
 
 add_library(glossprint_static STATIC $<TARGET_OBJECTS:gp_objects>)
 add_library(glossprint_shared SHARED $<TARGET_OBJECTS:gp_objects>)

@@ -151,5 +151,6 @@ GP_API void gp_ctx_clear_error(gp_ctx *ctx);
 #include "glossprint/viewing.h"
 #include "glossprint/inkmap.h"
 #include "glossprint/optimize.h"
+#include "glossprint/render.h"
 
 #endif /* GLOSSPRINT_H */

@@ -1,0 +1,453 @@
+// SPDX-License-Identifier: MIT
+// The report's live viewer: WebGL2 renders the print from its ink map and its gamut at any half
+// angle of the viewing's sweep, with the model of the C renderer (src/render.c, src/viewer.c):
+//   pass 1, per gamut sample k:  A_k(h) = rho_d,k D(h) + rho_s,k S(alpha_k, h)   per channel,
+//           D and S tabulated by the C code over a dense sweep of h (S over log alpha) and
+//           interpolated linearly, as gp__viewer_eval does;
+//   pass 2, per pixel:           the 16-sample multilinear blend of the pixel's ink over the
+//           gamut grid (gp_gamut_blend), times 2^exposure, sRGB-encoded.
+// Embedded verbatim into every report by gp_report_html_write; it fetches nothing. The page
+// exposes window.glossprintViewer for scripted use (the browser tests drive it).
+(function () {
+  'use strict';
+
+  const root = document.getElementById('gp-viewer');
+  const status = document.getElementById('gp-viewer-status');
+  const api = { ready: null, error: null };
+  window.glossprintViewer = api;
+
+  function fail(message) {
+    api.error = message;
+    if (status) status.textContent = 'The live viewer is not available: ' + message;
+    if (root) root.classList.add('gp-viewer-failed');
+  }
+
+  function bytesOf(b64) {
+    const bin = atob(b64);
+    const out = new Uint8Array(bin.length);
+    for (let i = 0; i < bin.length; i++) out[i] = bin.charCodeAt(i);
+    return out;
+  }
+
+  // Float32 arrays are embedded little-endian, the byte order of every WebGL platform.
+  function floatsOf(b64) {
+    const bytes = bytesOf(b64);
+    return new Float32Array(bytes.buffer, bytes.byteOffset, bytes.length >> 2);
+  }
+
+  const VERTEX = `#version 300 es
+in vec2 aPos;
+void main() { gl_Position = vec4(aPos, 0.0, 1.0); }`;
+
+  // One gamut sample's appearance at the current half angle (pass 1), the shader twin of
+  // gp__viewer_eval: linear interpolation of S between nodes uniform in log(alpha).
+  const APPEARANCE = `
+uniform highp sampler2D uRhoD;
+uniform highp sampler2D uRhoS;
+uniform highp sampler2D uAlpha;
+uniform highp sampler2D uSpec;
+uniform vec3 uDiffuse;
+uniform float uLogA0;
+uniform float uLogStep;
+uniform int uAlphas;
+uniform int uRowWidth;
+float specAt(float alpha, int ch) {
+  float x = clamp((log(alpha) - uLogA0) / uLogStep, 0.0, float(uAlphas - 1));
+  int i = min(int(x), uAlphas - 2);
+  float u = x - float(i);
+  float s0 = texelFetch(uSpec, ivec2(i, 0), 0)[ch];
+  float s1 = texelFetch(uSpec, ivec2(i + 1, 0), 0)[ch];
+  return s0 * (1.0 - u) + s1 * u;
+}
+vec3 sampleAppearance(int k) {
+  ivec2 p = ivec2(k % uRowWidth, k / uRowWidth);
+  vec3 rd = texelFetch(uRhoD, p, 0).rgb;
+  vec3 rs = texelFetch(uRhoS, p, 0).rgb;
+  vec3 al = texelFetch(uAlpha, p, 0).rgb;
+  vec3 s = vec3(specAt(al.r, 0), specAt(al.g, 1), specAt(al.b, 2));
+  return rd * uDiffuse + rs * s;
+}`;
+
+  const PASS1 = `#version 300 es
+precision highp float;
+precision highp int;
+${APPEARANCE}
+out vec4 outColor;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  outColor = vec4(sampleAppearance(p.y * uRowWidth + p.x), 1.0);
+}`;
+
+  // Pass 2. With TWO_PASS the samples' appearances come from pass 1's float texture; without
+  // (no renderable float textures) each pixel evaluates its 16 samples itself.
+  function pass2Source(twoPass) {
+    return `#version 300 es
+precision highp float;
+precision highp int;
+${twoPass ? '#define TWO_PASS 1' : ''}
+${twoPass ? 'uniform highp sampler2D uAppear;\nuniform int uRowWidth;' : APPEARANCE}
+uniform highp usampler2D uInks;
+uniform highp sampler2D uLocate;
+uniform ivec4 uCounts;
+uniform int uHeight;
+uniform float uGain;
+out vec4 outColor;
+vec3 appearanceOf(int k) {
+#ifdef TWO_PASS
+  return texelFetch(uAppear, ivec2(k % uRowWidth, k / uRowWidth), 0).rgb;
+#else
+  return sampleAppearance(k);
+#endif
+}
+float srgb(float v) {
+  if (!(v > 0.0)) return 0.0;
+  if (v >= 1.0) return 1.0;
+  if (v <= 0.0031308) return 12.92 * v;
+  return 1.055 * pow(v, 1.0 / 2.4) - 0.055;
+}
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  p.y = uHeight - 1 - p.y; // image rows run top to bottom, the canvas's bottom to top
+  uvec4 ink = texelFetch(uInks, p, 0);
+  ivec4 base;
+  vec4 t;
+  for (int c = 0; c < 4; c++) {
+    vec2 l = texelFetch(uLocate, ivec2(int(ink[c]), c), 0).rg;
+    base[c] = int(l.x + 0.5);
+    t[c] = l.y;
+  }
+  vec3 acc = vec3(0.0);
+  for (int a = 0; a < 2; a++)
+    for (int b = 0; b < 2; b++)
+      for (int c = 0; c < 2; c++)
+        for (int d = 0; d < 2; d++) {
+          float w = (a == 0 ? 1.0 - t.x : t.x) * (b == 0 ? 1.0 - t.y : t.y) *
+                    (c == 0 ? 1.0 - t.z : t.z) * (d == 0 ? 1.0 - t.w : t.w);
+          if (w == 0.0) continue;
+          int k = (((base.x + a) * uCounts.y + base.y + b) * uCounts.z + base.z + c) * uCounts.w +
+                  base.w + d;
+          acc += w * appearanceOf(k);
+        }
+  vec3 v = acc * uGain;
+  outColor = vec4(srgb(v.r), srgb(v.g), srgb(v.b), 1.0);
+}`;
+  }
+
+  function compile(gl, type, source) {
+    const s = gl.createShader(type);
+    gl.shaderSource(s, source);
+    gl.compileShader(s);
+    if (!gl.getShaderParameter(s, gl.COMPILE_STATUS))
+      throw new Error('shader: ' + gl.getShaderInfoLog(s));
+    return s;
+  }
+
+  function program(gl, fragment) {
+    const p = gl.createProgram();
+    gl.attachShader(p, compile(gl, gl.VERTEX_SHADER, VERTEX));
+    gl.attachShader(p, compile(gl, gl.FRAGMENT_SHADER, fragment));
+    gl.bindAttribLocation(p, 0, 'aPos');
+    gl.linkProgram(p);
+    if (!gl.getProgramParameter(p, gl.LINK_STATUS))
+      throw new Error('program: ' + gl.getProgramInfoLog(p));
+    const uniforms = {};
+    const n = gl.getProgramParameter(p, gl.ACTIVE_UNIFORMS);
+    for (let i = 0; i < n; i++) {
+      const name = gl.getActiveUniform(p, i).name;
+      uniforms[name] = gl.getUniformLocation(p, name);
+    }
+    return { p, u: uniforms };
+  }
+
+  function texture(gl, internal, format, type, width, height, data) {
+    const t = gl.createTexture();
+    gl.bindTexture(gl.TEXTURE_2D, t);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_S, gl.CLAMP_TO_EDGE);
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_WRAP_T, gl.CLAMP_TO_EDGE);
+    gl.texImage2D(gl.TEXTURE_2D, 0, internal, width, height, 0, format, type, data);
+    return t;
+  }
+
+  // The cell of each 8-bit ink value on each axis, as gamut.c's locate(): base index and the
+  // weight of the next level, clamped into the grid.
+  function locateTable(levels) {
+    const out = new Float32Array(256 * 4 * 2);
+    for (let c = 0; c < 4; c++) {
+      const v = levels[c], n = v.length;
+      for (let x = 0; x < 256; x++) {
+        let i = 0, t = 0;
+        if (!(x > v[0])) { i = 0; t = 0; }
+        else if (x >= v[n - 1]) { i = n - 2; t = 1; }
+        else {
+          let lo = 0, hi = n - 1;
+          while (hi - lo > 1) { const mid = (lo + hi) >> 1; if (v[mid] <= x) lo = mid; else hi = mid; }
+          i = lo;
+          t = (x - v[lo]) / (v[lo + 1] - v[lo]);
+        }
+        out[(c * 256 + x) * 2] = i;
+        out[(c * 256 + x) * 2 + 1] = t;
+      }
+    }
+    return out;
+  }
+
+  function start() {
+    const dataNode = document.getElementById('gp-viewer-data');
+    const canvas = document.getElementById('gp-canvas');
+    if (!dataNode || !canvas) throw new Error('the report has no viewer data');
+    const d = JSON.parse(dataNode.textContent);
+    canvas.width = d.width;
+    canvas.height = d.height;
+    const gl = canvas.getContext('webgl2', {
+      alpha: false, antialias: false, depth: false, premultipliedAlpha: false,
+      preserveDrawingBuffer: true
+    });
+    if (!gl) throw new Error('this browser has no WebGL2');
+    const twoPass = !!gl.getExtension('EXT_color_buffer_float');
+
+    const K = d.samples, rowWidth = Math.min(K, 1024), rows = Math.ceil(K / rowWidth);
+    const maxTex = gl.getParameter(gl.MAX_TEXTURE_SIZE);
+    if (rows > maxTex || d.width > maxTex || d.height > maxTex)
+      throw new Error('the gamut or the ink map is too large for this GPU');
+    // Ward parameters, rho_d rgb, rho_s rgb, alpha rgb per sample, into three RGBA32F textures.
+    const params = floatsOf(d.params);
+    const planes = [0, 1, 2].map(() => new Float32Array(rowWidth * rows * 4));
+    for (let k = 0; k < K; k++)
+      for (let q = 0; q < 3; q++)
+        for (let ch = 0; ch < 3; ch++) planes[q][k * 4 + ch] = params[k * 9 + q * 3 + ch];
+    for (let k = K; k < rowWidth * rows; k++) planes[2][k * 4] = planes[2][k * 4 + 1] = planes[2][k * 4 + 2] = 1;
+    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
+    gl.pixelStorei(gl.UNPACK_COLORSPACE_CONVERSION_WEBGL, gl.NONE);
+    const tRhoD = texture(gl, gl.RGBA32F, gl.RGBA, gl.FLOAT, rowWidth, rows, planes[0]);
+    const tRhoS = texture(gl, gl.RGBA32F, gl.RGBA, gl.FLOAT, rowWidth, rows, planes[1]);
+    const tAlpha = texture(gl, gl.RGBA32F, gl.RGBA, gl.FLOAT, rowWidth, rows, planes[2]);
+    const tInks = texture(gl, gl.RGBA8UI, gl.RGBA_INTEGER, gl.UNSIGNED_BYTE, d.width, d.height,
+                          bytesOf(d.inks));
+    const tLocate = texture(gl, gl.RG32F, gl.RG, gl.FLOAT, 256, 4, locateTable(d.levels));
+    const A = d.alphas, F = d.frames;
+    const diffuse = floatsOf(d.diffuse), spec = floatsOf(d.spec);
+    const specRow = new Float32Array(A * 4);
+    const tSpec = texture(gl, gl.RGBA32F, gl.RGBA, gl.FLOAT, A, 1, specRow);
+
+    let tAppear = null, fbo = null, p1 = null;
+    if (twoPass) {
+      tAppear = texture(gl, gl.RGBA32F, gl.RGBA, gl.FLOAT, rowWidth, rows, null);
+      fbo = gl.createFramebuffer();
+      gl.bindFramebuffer(gl.FRAMEBUFFER, fbo);
+      gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, tAppear, 0);
+      if (gl.checkFramebufferStatus(gl.FRAMEBUFFER) !== gl.FRAMEBUFFER_COMPLETE)
+        throw new Error('float render targets are incomplete');
+      gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      p1 = program(gl, PASS1);
+    }
+    const p2 = program(gl, pass2Source(twoPass));
+
+    const quad = gl.createBuffer();
+    gl.bindBuffer(gl.ARRAY_BUFFER, quad);
+    gl.bufferData(gl.ARRAY_BUFFER, new Float32Array([-1, -1, 1, -1, -1, 1, 1, 1]), gl.STATIC_DRAW);
+    const vao = gl.createVertexArray();
+    gl.bindVertexArray(vao);
+    gl.enableVertexAttribArray(0);
+    gl.vertexAttribPointer(0, 2, gl.FLOAT, false, 0, 0);
+
+    function bindAppearance(prog, unit) {
+      const u = prog.u;
+      const tex = [[tRhoD, 'uRhoD'], [tRhoS, 'uRhoS'], [tAlpha, 'uAlpha'], [tSpec, 'uSpec']];
+      tex.forEach(([t, name], i) => {
+        gl.activeTexture(gl.TEXTURE0 + unit + i);
+        gl.bindTexture(gl.TEXTURE_2D, t);
+        gl.uniform1i(u[name], unit + i);
+      });
+      gl.uniform3fv(u.uDiffuse, state.diffuse);
+      gl.uniform1f(u.uLogA0, d.log_a0);
+      gl.uniform1f(u.uLogStep, d.log_step);
+      gl.uniform1i(u.uAlphas, A);
+      gl.uniform1i(u.uRowWidth, rowWidth);
+    }
+
+    const hMin = d.h0, hMax = d.h0 + (F - 1) * d.step;
+    const state = { h: hMin, stops: 0, diffuse: new Float32Array(3) };
+
+    // D and S at h: linear between the two dense frames around it (exact on a dense frame).
+    function tablesAt(h) {
+      let x = d.step > 0 ? (h - d.h0) / d.step : 0;
+      x = Math.min(Math.max(x, 0), F - 1);
+      const f = Math.min(Math.floor(x), Math.max(F - 2, 0));
+      const u = F > 1 ? x - f : 0, f1 = Math.min(f + 1, F - 1);
+      for (let ch = 0; ch < 3; ch++)
+        state.diffuse[ch] = diffuse[f * 3 + ch] * (1 - u) + diffuse[f1 * 3 + ch] * u;
+      for (let i = 0; i < A; i++)
+        for (let ch = 0; ch < 3; ch++)
+          specRow[i * 4 + ch] = spec[(f * A + i) * 3 + ch] * (1 - u) + spec[(f1 * A + i) * 3 + ch] * u;
+      gl.bindTexture(gl.TEXTURE_2D, tSpec);
+      gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, A, 1, gl.RGBA, gl.FLOAT, specRow);
+      return { f, u, f1 };
+    }
+
+    function draw() {
+      const at = tablesAt(state.h);
+      gl.bindVertexArray(vao);
+      if (twoPass) {
+        gl.bindFramebuffer(gl.FRAMEBUFFER, fbo);
+        gl.viewport(0, 0, rowWidth, rows);
+        gl.useProgram(p1.p);
+        bindAppearance(p1, 0);
+        gl.drawArrays(gl.TRIANGLE_STRIP, 0, 4);
+        gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+      }
+      gl.viewport(0, 0, d.width, d.height);
+      gl.useProgram(p2.p);
+      const u = p2.u;
+      let unit = 0;
+      if (twoPass) {
+        gl.activeTexture(gl.TEXTURE0);
+        gl.bindTexture(gl.TEXTURE_2D, tAppear);
+        gl.uniform1i(u.uAppear, 0);
+        gl.uniform1i(u.uRowWidth, rowWidth);
+        unit = 1;
+      } else {
+        bindAppearance(p2, 0);
+        unit = 4;
+      }
+      gl.activeTexture(gl.TEXTURE0 + unit);
+      gl.bindTexture(gl.TEXTURE_2D, tInks);
+      gl.uniform1i(u.uInks, unit);
+      gl.activeTexture(gl.TEXTURE0 + unit + 1);
+      gl.bindTexture(gl.TEXTURE_2D, tLocate);
+      gl.uniform1i(u.uLocate, unit + 1);
+      gl.uniform4i(u.uCounts, d.levels[0].length, d.levels[1].length, d.levels[2].length,
+                   d.levels[3].length);
+      gl.uniform1i(u.uHeight, d.height);
+      gl.uniform1f(u.uGain, Math.pow(2, state.stops));
+      gl.drawArrays(gl.TRIANGLE_STRIP, 0, 4);
+      showGeometry(at);
+    }
+
+    // ---- the controls ----
+    const slider = document.getElementById('gp-half-angle');
+    const exposure = document.getElementById('gp-exposure');
+    const readout = document.getElementById('gp-readout');
+    const play = document.getElementById('gp-play');
+    const light = document.getElementById('gp-diagram-light');
+    const view = document.getElementById('gp-diagram-view');
+    const print = document.getElementById('gp-diagram-print');
+    const STEPS = 1000;
+
+    function lerpAngle(arr, at) { return arr[at.f] * (1 - at.u) + arr[at.f1] * at.u; }
+    function ray(el, deg, tilt) {
+      if (!el) return;
+      const r = (deg + tilt) * Math.PI / 180;
+      el.setAttribute('x2', (60 + 48 * Math.sin(r)).toFixed(1));
+      el.setAttribute('y2', (64 - 48 * Math.cos(r)).toFixed(1));
+    }
+    function showGeometry(at) {
+      const tl = lerpAngle(d.light_deg, at), tv = lerpAngle(d.view_deg, at);
+      // In the print's frame the print is level. On screen the world stays put: in the tilt
+      // scenario the print's normal turns by the half angle (light and view stay fixed).
+      const tilt = d.scenario === 'tilt' ? state.h : 0;
+      ray(light, tl, tilt);
+      ray(view, tv, tilt);
+      if (print) print.setAttribute('transform', `rotate(${(tilt).toFixed(2)} 60 64)`);
+      if (readout)
+        readout.textContent = `half angle ${state.h.toFixed(2)}\u00b0 \u00b7 light ${tl.toFixed(1)}\u00b0 \u00b7 view ${tv.toFixed(1)}\u00b0 \u00b7 exposure ${state.stops >= 0 ? '+' : ''}${state.stops.toFixed(1)} stops`;
+    }
+
+    function setHalfAngle(h) {
+      state.h = Math.min(Math.max(h, hMin), hMax);
+      if (slider) slider.value = String(Math.round(hMax > hMin ? (state.h - hMin) / (hMax - hMin) * STEPS : 0));
+      draw();
+    }
+    if (slider) {
+      slider.min = '0';
+      slider.max = String(STEPS);
+      slider.step = '1';
+      slider.addEventListener('input', () =>
+        setHalfAngleQuiet(hMin + (hMax - hMin) * Number(slider.value) / STEPS));
+    }
+    function setHalfAngleQuiet(h) { state.h = Math.min(Math.max(h, hMin), hMax); draw(); }
+    if (exposure)
+      exposure.addEventListener('input', () => { state.stops = Number(exposure.value); draw(); });
+
+    // Dragging across the print moves the light (or tilts the print) through the sweep.
+    let dragX = null, dragH = 0;
+    canvas.addEventListener('pointerdown', (e) => {
+      dragX = e.clientX; dragH = state.h; canvas.setPointerCapture(e.pointerId);
+    });
+    canvas.addEventListener('pointermove', (e) => {
+      if (dragX === null) return;
+      const w = canvas.getBoundingClientRect().width || d.width;
+      setHalfAngle(dragH + (e.clientX - dragX) / w * (hMax - hMin));
+    });
+    const endDrag = () => { dragX = null; };
+    canvas.addEventListener('pointerup', endDrag);
+    canvas.addEventListener('pointercancel', endDrag);
+
+    let playing = false, dir = 1, last = 0;
+    function tick(now) {
+      if (!playing) return;
+      const dt = last ? (now - last) / 1000 : 0;
+      last = now;
+      let h = state.h + dir * dt * (hMax - hMin) / 3; // one way in 3 s
+      if (h >= hMax) { h = hMax; dir = -1; }
+      if (h <= hMin) { h = hMin; dir = 1; }
+      setHalfAngle(h);
+      requestAnimationFrame(tick);
+    }
+    if (play)
+      play.addEventListener('click', () => {
+        playing = !playing;
+        play.textContent = playing ? 'Pause' : 'Play';
+        last = 0;
+        if (playing) requestAnimationFrame(tick);
+      });
+
+    // ---- the scripting interface ----
+    api.twoPass = twoPass;
+    api.renderer = gl.getParameter(gl.RENDERER);
+    api.range = [hMin, hMax];
+    api.frames = d.viewing_half_angles;
+    api.setHalfAngle = setHalfAngle;
+    api.setExposure = (stops) => { state.stops = stops; draw(); };
+    api.halfAngle = () => state.h;
+    // The canvas's pixels, RGBA, rows top to bottom like the PNGs of glossprint render.
+    api.readPixels = () => {
+      const w = d.width, h = d.height, px = new Uint8Array(w * h * 4), out = new Uint8Array(w * h * 4);
+      gl.readPixels(0, 0, w, h, gl.RGBA, gl.UNSIGNED_BYTE, px);
+      for (let y = 0; y < h; y++) out.set(px.subarray((h - 1 - y) * w * 4, (h - y) * w * 4), y * w * 4);
+      return { width: w, height: h, data: out };
+    };
+    // Frames per second over n frames of requestAnimationFrame, each at a new half angle; and
+    // the time of a draw alone, waited for with a one-pixel read.
+    api.frameRate = (n) => new Promise((resolve) => {
+      let i = 0, t0 = 0;
+      const one = new Uint8Array(4);
+      function step(now) {
+        if (i === 0) t0 = now;
+        if (i === n) {
+          const fps = n * 1000 / (now - t0);
+          const s = performance.now();
+          for (let j = 0; j < 10; j++) { setHalfAngle(hMin + (hMax - hMin) * j / 9); gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, one); }
+          resolve({ fps, drawMs: (performance.now() - s) / 10, frames: n });
+          return;
+        }
+        setHalfAngle(hMin + (hMax - hMin) * (0.5 + 0.5 * Math.sin(i / 10)));
+        i++;
+        requestAnimationFrame(step);
+      }
+      requestAnimationFrame(step);
+    });
+    setHalfAngle(hMin);
+    if (status) status.textContent = '';
+    return api;
+  }
+
+  api.ready = new Promise((resolve) => {
+    const go = () => {
+      try { resolve(start()); } catch (e) { fail(e.message); resolve(api); }
+    };
+    if (document.readyState === 'loading') document.addEventListener('DOMContentLoaded', go);
+    else go();
+  });
+})();
