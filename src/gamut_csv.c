@@ -411,6 +411,29 @@ parse(gp_ctx *ctx, const char *path, char *text, size_t size, gp_gamut **out)
 }
 
 gp_status
+gp__gamut_parse(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size, gp_gamut **out)
+{
+    *out = NULL;
+    /* The parser cuts lines in place and wants a terminator: work on a copy. */
+    size_t n;
+    if (!gp__size_add(size, 1, &n))
+        return gp__fail(ctx, GP_ERR_LIMIT, path, "file too large");
+    char *text = gp__alloc(ctx, n);
+    if (!text)
+        return ctx->last_status;
+    if (size)
+        memcpy(text, data, size);
+    text[size] = '\0';
+    gp_status st;
+    if (memchr(text, '\0', size))
+        st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "not a text file (contains NUL bytes)");
+    else
+        st = parse(ctx, path, text, size, out);
+    gp__free(ctx, text);
+    return st;
+}
+
+gp_status
 gp_gamut_load(gp_ctx *ctx, const char *path, gp_gamut **out)
 {
     if (out)
@@ -423,21 +446,8 @@ gp_gamut_load(gp_ctx *ctx, const char *path, gp_gamut **out)
     gp_status st = gp__file_read_all(ctx, path, &data, &size);
     if (st != GP_OK)
         return st;
-    /* gp__file_read_all leaves at least one spare byte only for regular files; copy to be
-     * sure of the terminator. */
-    char *text = gp__alloc(ctx, size + 1);
-    if (!text) {
-        gp__free(ctx, data);
-        return ctx->last_status;
-    }
-    memcpy(text, data, size);
-    text[size] = '\0';
+    st = gp__gamut_parse(ctx, path, data, size, out);
     gp__free(ctx, data);
-    if (memchr(text, '\0', size))
-        st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "not a text file (contains NUL bytes)");
-    else
-        st = parse(ctx, path, text, size, out);
-    gp__free(ctx, text);
     return st;
 }
 

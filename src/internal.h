@@ -156,6 +156,13 @@ bool gp__ward_sample(double alpha, const double v[3], double u1, double u2, doub
  * lobe * cos(theta_l) over the hemisphere, by n x n stratified importance samples. */
 double gp__ward_lobe_albedo(double alpha, const double v[3], int n);
 
+/* ---- gamut CSV (gamut_csv.c) ---- */
+
+/* Parses a gamut CSV held in memory (borrowed for the call); `path` names it in messages.
+ * What gp_gamut_load does after reading the file; the fuzz target's entry point. */
+gp_status gp__gamut_parse(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size,
+                          gp_gamut **out);
+
 /* ---- light probes (probe.c) ---- */
 
 /* A lat-long light probe, scaled, with its brightest pixels kept apart: they are summed
