@@ -5,6 +5,8 @@
  */
 #include "optimize_internal.h"
 
+#include <errno.h>
+#include <stdio.h>
 #include <string.h>
 
 gp_status
@@ -72,6 +74,11 @@ gp_inkmap_read(gp_ctx *ctx, const char *path, gp_inkmap **out)
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_inkmap_read: bad arguments")
                    : GP_ERR_INVALID_ARG;
     *out = NULL;
+    /* libtiff reports a missing file as a format error: tell the two apart first */
+    FILE *probe = fopen(path, "rb");
+    if (!probe)
+        return gp__fail(ctx, GP_ERR_IO, path, "cannot open: %s", strerror(errno));
+    fclose(probe);
     gp__tiff_layout layout;
     uint16_t *px = NULL;
     gp_status st = gp__tiff_read(ctx, path, &layout, &px);

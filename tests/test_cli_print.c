@@ -1,0 +1,157 @@
+/* SPDX-License-Identifier: MIT */
+/* glossprint print and eval end to end: outputs, the report, eval reproducing print, errors. */
+#include "gptest.h"
+
+#include <json-c/json.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+/* A real photograph shrunk to w x h, written as PFM in the case's folder. */
+static const char *
+small_hdr(const char *name, int w, int h)
+{
+    gp_ctx *ctx = gpt_ctx();
+    char rel[64];
+    snprintf(rel, sizeof rel, "hdri/%s.exr", name);
+    gp_image *full, *small;
+    GPT_OK(gp_image_read(ctx, gpt_data(rel), &full));
+    GPT_OK(gp_image_resize(ctx, full, w, h, &small));
+    static char path[1024];
+    snprintf(path, sizeof path, "%s", gpt_tmp("in.pfm"));
+    GPT_OK(gp_image_write(ctx, small, path, NULL));
+    gp_image_destroy(full);
+    gp_image_destroy(small);
+    gpt_ctx_destroy(ctx);
+    return path;
+}
+
+static json_object *
+load_json(const char *path)
+{
+    json_object *o = json_object_from_file(path);
+    GPT_REQUIRE(o != NULL);
+    return o;
+}
+
+static double
+get_number(json_object *root, const char *section, const char *key)
+{
+    json_object *s, *v;
+    GPT_REQUIRE(json_object_object_get_ex(root, section, &s));
+    GPT_REQUIRE(json_object_object_get_ex(s, key, &v));
+    return json_object_get_double(v);
+}
+
+GP_TEST(print_and_eval)
+{
+    const char *in = small_hdr("courtyard", 48, 24);
+    char cmd[4096];
+    const char *inks = gpt_tmp("inks.tif");
+    snprintf(cmd, sizeof cmd, "print '%s' -o '%s' --iterations 4 --frames 8 --quiet", in, inks);
+    GPT_CHECK_MSG(gpt_cli(cmd) == 0, "%s", gpt_cli_stderr());
+    GPT_CHECK(strcmp(gpt_cli_stderr(), "") == 0);
+    GPT_REQUIRE(gpt_file_exists(inks));
+    const char *report = gpt_tmp("inks.json");
+    GPT_REQUIRE(gpt_file_exists(report));
+    json_object *r = load_json(report);
+    GPT_CHECK(json_object_object_length(r) == 8);
+    double rmse = get_number(r, "metrics", "rmse");
+    double inv = get_number(r, "metrics", "inversion_rate");
+    GPT_CHECK(rmse > 0 && rmse < 1);
+    GPT_CHECK(get_number(r, "input", "width") == 48);
+    /* eval with print's exposures reproduces print's measures */
+    const char *ev = gpt_tmp("eval.json");
+    snprintf(cmd, sizeof cmd, "eval '%s' --hdr '%s' --frames 8 --exposures '%s' --report '%s'",
+             inks, in, report, ev);
+    GPT_CHECK_MSG(gpt_cli(cmd) == 0, "%s", gpt_cli_stderr());
+    json_object *e = load_json(ev);
+    GPT_NEAR(get_number(e, "metrics", "rmse"), rmse, 1e-12);
+    GPT_NEAR(get_number(e, "metrics", "inversion_rate"), inv, 1e-12);
+    json_object_put(e);
+    /* with fitted exposures, to standard output: no worse */
+    snprintf(cmd, sizeof cmd, "eval '%s' --hdr '%s' --frames 8", inks, in);
+    GPT_CHECK(gpt_cli(cmd) == 0);
+    e = json_tokener_parse(gpt_cli_stdout());
+    GPT_REQUIRE(e != NULL);
+    GPT_CHECK(get_number(e, "metrics", "rmse") <= rmse + 1e-12);
+    json_object_put(e);
+    json_object_put(r);
+    /* the paper's method, its own report name */
+    const char *inks2 = gpt_tmp("paper.tif"), *rep2 = gpt_tmp("paper-report.json");
+    snprintf(cmd, sizeof cmd,
+             "print '%s' -o '%s' --method paper --iterations 3 --frames 8 --exact --report '%s'",
+             in, inks2, rep2);
+    GPT_CHECK_MSG(gpt_cli(cmd) == 0, "%s", gpt_cli_stderr());
+    r = load_json(rep2);
+    json_object *m, *name;
+    GPT_REQUIRE(json_object_object_get_ex(r, "method", &m));
+    GPT_REQUIRE(json_object_object_get_ex(m, "name", &name));
+    GPT_CHECK(strcmp(json_object_get_string(name), "paper") == 0);
+    json_object_put(r);
+}
+
+GP_TEST(refuses_to_overwrite_input)
+{
+    const char *in = small_hdr("night", 16, 8);
+    struct stat before, after;
+    GPT_REQUIRE(stat(in, &before) == 0);
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd, "print '%s' -o '%s'", in, in);
+    GPT_CHECK(gpt_cli(cmd) == 1);
+    GPT_CHECK(strstr(gpt_cli_stderr(), "overwrite") != NULL);
+    snprintf(cmd, sizeof cmd, "print '%s' -o '%s' --report '%s'", in, gpt_tmp("x.tif"), in);
+    GPT_CHECK(gpt_cli(cmd) == 1);
+    GPT_REQUIRE(stat(in, &after) == 0);
+    GPT_CHECK(before.st_size == after.st_size && before.st_mtime == after.st_mtime);
+    GPT_CHECK(!gpt_file_exists(gpt_tmp("x.tif")));
+}
+
+GP_TEST(errors)
+{
+    char cmd[2048];
+    GPT_CHECK(gpt_cli("print") == 1);
+    GPT_CHECK(gpt_cli("print --help") == 0);
+    GPT_CHECK(strstr(gpt_cli_stdout(), "--method") != NULL);
+    GPT_CHECK(gpt_cli("eval --help") == 0);
+    snprintf(cmd, sizeof cmd, "print '%s' -o '%s'", gpt_tmp("missing.exr"), gpt_tmp("o.tif"));
+    GPT_CHECK(gpt_cli(cmd) == 3);
+    GPT_CHECK(strstr(gpt_cli_stderr(), "missing.exr") != NULL);
+    GPT_CHECK(!gpt_file_exists(gpt_tmp("o.tif")));
+    const char *in = small_hdr("sunset", 16, 8);
+    snprintf(cmd, sizeof cmd, "print '%s' -o '%s' --method best", in, gpt_tmp("o.tif"));
+    GPT_CHECK(gpt_cli(cmd) == 1);
+    snprintf(cmd, sizeof cmd, "print '%s' -o '%s' --iterations 0", in, gpt_tmp("o.tif"));
+    GPT_CHECK(gpt_cli(cmd) == 1);
+    snprintf(cmd, sizeof cmd, "print '%s' -o '%s' --frames 0", in, gpt_tmp("o.tif"));
+    GPT_CHECK(gpt_cli(cmd) == 1);
+    /* eval: sizes differ without --resize, then with it */
+    const char *inks = gpt_tmp("inks.tif");
+    snprintf(cmd, sizeof cmd, "print '%s' -o '%s' --iterations 2 --frames 4 -q", in, inks);
+    GPT_REQUIRE(gpt_cli(cmd) == 0);
+    const char *big = gpt_tmp("big.pfm");
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *a, *b;
+    GPT_OK(gp_image_read(ctx, in, &a));
+    GPT_OK(gp_image_resize(ctx, a, 32, 16, &b));
+    GPT_OK(gp_image_write(ctx, b, big, NULL));
+    gp_image_destroy(a);
+    gp_image_destroy(b);
+    gpt_ctx_destroy(ctx);
+    snprintf(cmd, sizeof cmd, "eval '%s' --hdr '%s' --frames 4", inks, big);
+    GPT_CHECK(gpt_cli(cmd) == 2);
+    GPT_CHECK(strstr(gpt_cli_stderr(), "sizes differ") != NULL);
+    snprintf(cmd, sizeof cmd, "eval '%s' --hdr '%s' --frames 4 --resize", inks, big);
+    GPT_CHECK(gpt_cli(cmd) == 0);
+    /* exposures for another number of frames */
+    snprintf(cmd, sizeof cmd, "eval '%s' --hdr '%s' --frames 5 --exposures '%s'", inks, in,
+             gpt_tmp("inks.json"));
+    GPT_CHECK(gpt_cli(cmd) == 2);
+    GPT_CHECK(strstr(gpt_cli_stderr(), "4 exposures for 5 frames") != NULL);
+    snprintf(cmd, sizeof cmd, "eval '%s' --hdr '%s'", gpt_tmp("nope.tif"), in);
+    GPT_CHECK(gpt_cli(cmd) == 3);
+    GPT_CHECK(strstr(gpt_cli_stderr(), "nope.tif") != NULL);
+}
+
+GP_TEST_MAIN(GPT_CASE(print_and_eval), GPT_CASE(refuses_to_overwrite_input), GPT_CASE(errors))
