@@ -317,7 +317,9 @@ gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *view
         me = omp_get_thread_num();
 #endif
         spec_cache *cache = &caches[me < threads ? me : 0];
-#pragma omp for schedule(static)
+        /* Chunks rather than halves: on a shared machine a thread that loses its core does
+         * not hold up the others. */
+#pragma omp for schedule(dynamic, 1024)
         for (long k = 0; k < n; k++) {
             float *row = a->table + (size_t)k * (size_t)frames * 3;
             for (int ch = 0; ch < 3; ch++)
@@ -338,7 +340,14 @@ gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *view
     const gp_viewing_config *c = gp_viewing_get_config(viewing);
     for (int t = 0; t < frames; t++) {
         a->norm[t] = c->normalize == GP_NORMALIZE_FRAME ? frame_max[t] : global;
-        if (!(a->norm[t] > 0) || !isfinite(a->norm[t])) {
+        if (!isfinite(a->norm[t])) {
+            gp_appearance_destroy(a);
+            return gp__fail(ctx, GP_ERR_INVALID_ARG, "gamut",
+                            "frame %d: a sample's appearance is not finite (a roughness of %g is "
+                            "too sharp for floating point)",
+                            t, amin);
+        }
+        if (!(a->norm[t] > 0)) {
             gp_appearance_destroy(a);
             return gp__fail(ctx, GP_ERR_INVALID_ARG, "viewing",
                             "frame %d: no gamut sample reflects any light (largest value %g), so "
@@ -349,7 +358,7 @@ gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *view
     float inv[MAX_FRAMES];
     for (int t = 0; t < frames; t++)
         inv[t] = (float)(1.0 / a->norm[t]);
-#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
+#pragma omp parallel for schedule(dynamic, 1024) num_threads(gp__threads(ctx))
     for (long k = 0; k < n; k++) {
         float *row = a->table + (size_t)k * (size_t)frames * 3;
         for (int t = 0; t < frames; t++)
