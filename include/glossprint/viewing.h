@@ -41,7 +41,9 @@ typedef struct gp_viewing_config {
                                      ambient_rgb per channel. Its top row is the zenith, the
                                      print's normal before it turns; its centre column looks
                                      toward the viewer's side; it is piecewise constant over
-                                     its pixels. In the tilt scenario it turns with the print. */
+                                     its pixels. It is fixed in the room: in the tilt scenario
+                                     the print turns under it, so relative to the print it
+                                     turns by the frame's half angle. */
     double probe_rotate_deg;    /**< the probe's azimuth offset in degrees (turns the probe
                                      about the zenith) */
     gp_normalize normalize;     /**< default GP_NORMALIZE_GLOBAL */
