@@ -5,12 +5,41 @@
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 static bool
 is_stdout(const char *path)
 {
     return strcmp(path, "-") == 0;
+}
+
+/* The process's umask, read without changing it: umask(2) can only be read by setting it,
+ * which would race with other threads of a host program. Linux reports it in /proc. */
+static mode_t
+current_umask(void)
+{
+    FILE *fp = fopen("/proc/self/status", "r");
+    unsigned int mask = 022;
+    char line[256];
+    while (fp && fgets(line, sizeof line, fp))
+        if (sscanf(line, "Umask: %o", &mask) == 1)
+            break;
+    if (fp)
+        fclose(fp);
+    return (mode_t)mask;
+}
+
+/* mkstemp makes the file 0600; give it the mode a plainly created file would have, or the mode
+ * of the file it replaces. */
+static void
+set_final_mode(int fd, const char *final_path)
+{
+    struct stat sb;
+    mode_t mode = (mode_t)(0666 & ~current_umask());
+    if (final_path && stat(final_path, &sb) == 0)
+        mode = sb.st_mode & 07777;
+    (void)fchmod(fd, mode);
 }
 
 gp_status
@@ -41,6 +70,7 @@ gp__atomic_begin(gp_ctx *ctx, const char *path, gp__atomic *out)
         return gp__fail(ctx, GP_ERR_IO, path, "cannot create a temporary file beside it: %s",
                         strerror(e));
     }
+    set_final_mode(fd, out->final_path);
     out->fp = fdopen(fd, "wb");
     if (!out->fp) {
         int e = errno;

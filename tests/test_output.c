@@ -177,6 +177,24 @@ GP_TEST(write_failure_leaves_nothing)
     gpt_ctx_destroy(ctx);
 }
 
+GP_TEST(written_file_mode)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img = gradient(ctx, 2, 2);
+    const char *path = gpt_tmp("mode.pfm");
+    mode_t old = umask(022);
+    GPT_OK(gp_image_write(ctx, img, path, NULL));
+    struct stat sb;
+    GPT_CHECK(stat(path, &sb) == 0 && (sb.st_mode & 0777) == 0644);
+    /* A file that is replaced keeps its mode. */
+    chmod(path, 0640);
+    GPT_OK(gp_image_write(ctx, img, path, NULL));
+    GPT_CHECK(stat(path, &sb) == 0 && (sb.st_mode & 0777) == 0640);
+    umask(old);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST(write_options_checked)
 {
     gp_ctx *ctx = gpt_ctx();
@@ -198,4 +216,4 @@ GP_TEST(write_options_checked)
 
 GP_TEST_MAIN(GPT_CASE(png_8bit), GPT_CASE(png_16bit_has_srgb_chunk), GPT_CASE(tiff_roundtrip),
              GPT_CASE(tiff_read_rejects_non_tiff), GPT_CASE(write_failure_leaves_nothing),
-             GPT_CASE(write_options_checked))
+             GPT_CASE(write_options_checked), GPT_CASE(written_file_mode))
