@@ -20,8 +20,8 @@ static const char help[] =
     "  --light-color R,G,B      the directional light's colour (default 1,1,1)\n"
     "  --ambient-ratio X        ambient radiance / light irradiance (default 0.01)\n"
     "  --ambient-color R,G,B    the ambient's colour (default 1,1,1)\n"
-    "  --probe FILE             a lat-long HDR light probe (2:1) as the ambient; it turns\n"
-    "                           with the print in the tilt scenario\n"
+    "  --probe FILE             a lat-long HDR light probe (2:1, zenith at the top) as the\n"
+    "                           ambient, fixed in the room while the print turns (tilt)\n"
     "  --probe-rotate DEG       the probe's azimuth offset (default 0)\n"
     "  --normalize global|frame scale by the gamut's largest value over all frames (default)\n"
     "                           or per frame\n";
