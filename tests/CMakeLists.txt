@@ -19,6 +19,8 @@ foreach(src ${GP_TEST_SOURCES})
   target_link_libraries(${exe} PRIVATE gp_testlib)
   target_compile_options(${exe} PRIVATE ${GP_WARNINGS})
   add_dependencies(${exe} glossprint)
+  # A new case in the file must re-run CMake to be registered.
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${src})
   file(STRINGS ${src} case_lines REGEX "^GP_TEST\\([a-z0-9_]+\\)")
   foreach(line ${case_lines})
     string(REGEX REPLACE "^GP_TEST\\(([a-z0-9_]+)\\).*" "\\1" case ${line})
@@ -40,3 +42,16 @@ add_test(NAME gp.install.consumers
 add_test(NAME gp.core.no_global_state
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_no_globals.sh
                  $<TARGET_FILE:glossprint_static>)
+
+# The report's WebGL viewer in a real browser: headless Chromium (Debian's chromium) driven by
+# playwright-core (npm ci in tests/browser). Skipped when either is missing, failed under CI=true.
+find_program(GP_NODE node)
+if(GP_NODE)
+  add_test(NAME gp.browser.viewer
+           COMMAND ${GP_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer.test.mjs
+                   $<TARGET_FILE:glossprint>)
+else()
+  add_test(NAME gp.browser.viewer
+           COMMAND sh -c "echo 'node is missing (apt-get install nodejs npm)'; [ \"$CI\" = true ] && exit 1; exit 77")
+endif()
+set_tests_properties(gp.browser.viewer PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
