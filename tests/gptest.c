@@ -254,6 +254,12 @@ slurp(const char *path)
 int
 gpt_cli(const char *args)
 {
+    return gpt_cli_timed(0, args);
+}
+
+int
+gpt_cli_timed(int seconds, const char *args)
+{
     char out_path[1100], err_path[1100];
     snprintf(out_path, sizeof out_path, "%s.stdout", gpt_tmpdir());
     snprintf(err_path, sizeof err_path, "%s.stderr", gpt_tmpdir());
@@ -262,7 +268,14 @@ gpt_cli(const char *args)
     if (!cmd)
         gpt_abort();
     /* Standard input is closed off unless the arguments redirect it themselves. */
-    snprintf(cmd, n, "%s %s >'%s' 2>'%s' %s", GP_CLI_PATH, args, out_path, err_path,
+    char limit[32] = "";
+    if (seconds > 0)
+        snprintf(limit, sizeof limit, "timeout -s KILL %d ", seconds);
+    n += sizeof limit;
+    cmd = realloc(cmd, n);
+    if (!cmd)
+        gpt_abort();
+    snprintf(cmd, n, "%s%s %s >'%s' 2>'%s' %s", limit, GP_CLI_PATH, args, out_path, err_path,
              strchr(args, '<') ? "" : "</dev/null");
     int rc = system(cmd);
     free(cmd);

@@ -99,6 +99,8 @@ const char *gpt_tmp(const char *name);
 /* Runs the glossprint command with `args` (a shell-quoted string) and returns its exit code;
  * its standard output and error are kept in the buffers returned below. */
 int gpt_cli(const char *args);
+/* As gpt_cli, killed after `seconds` (0: no limit); a killed run returns -1. */
+int gpt_cli_timed(int seconds, const char *args);
 const char *gpt_cli_stdout(void);
 const char *gpt_cli_stderr(void);
 

@@ -2,6 +2,7 @@
 /* The command itself, info and convert: exit codes, one-line errors, outputs. */
 #include "gptest.h"
 
+#include <dirent.h>
 #include <string.h>
 
 #define BUNDLED GP_SOURCE_DIR "/data/courtyard.exr"
@@ -130,6 +131,39 @@ GP_TEST(convert_to_stdout)
     GPT_CHECK(gpt_cli("convert " BUNDLED " -") == 1);
 }
 
+/* Every damaged file: exit 2 with one line naming the file, or exit 0 with a summary; never a
+ * crash, a hang (10 s each) or a sanitizer report (which would exit otherwise). */
+GP_TEST(damaged_files)
+{
+    const char *dir = gpt_data("openexr-images/Damaged");
+    char dirpath[1024];
+    snprintf(dirpath, sizeof dirpath, "%s", dir);
+    DIR *d = opendir(dirpath);
+    GPT_REQUIRE(d != NULL);
+    struct dirent *e;
+    int read_ok = 0, rejected = 0;
+    while ((e = readdir(d)) != NULL) {
+        if (e->d_name[0] == '.' || strstr(e->d_name, ".rst"))
+            continue;
+        char args[2400];
+        snprintf(args, sizeof args, "info --json '%s/%s'", dirpath, e->d_name);
+        int rc = gpt_cli_timed(10, args);
+        if (rc == 0) {
+            read_ok++;
+            GPT_CHECK_MSG(strstr(gpt_cli_stdout(), "\"width\":") != NULL, "%s", e->d_name);
+        } else {
+            rejected++;
+            GPT_CHECK_MSG(rc == 2, "%s: exit %d: %s", e->d_name, rc, gpt_cli_stderr());
+            GPT_CHECK_MSG(count_lines(gpt_cli_stderr()) == 1, "%s: %s", e->d_name,
+                          gpt_cli_stderr());
+            GPT_CHECK_MSG(strstr(gpt_cli_stderr(), e->d_name) != NULL, "%s", gpt_cli_stderr());
+        }
+    }
+    closedir(d);
+    fprintf(stderr, "damaged files: %d read, %d rejected\n", read_ok, rejected);
+    GPT_CHECK(read_ok + rejected == 185);
+}
+
 GP_TEST_MAIN(GPT_CASE(version_and_help), GPT_CASE(info_text_and_json), GPT_CASE(info_errors),
              GPT_CASE(convert_all_formats), GPT_CASE(convert_errors_leave_nothing),
-             GPT_CASE(convert_to_stdout))
+             GPT_CASE(convert_to_stdout), GPT_CASE(damaged_files))
