@@ -268,9 +268,8 @@ gp__inkmap_appearance(gp_ctx *ctx, const gp__model *m, const gp_inkmap *inkmap, 
     size_t n = (size_t)inkmap->width * (size_t)inkmap->height;
     int dims = m->dims;
     ink_table tab;
-    size_t slots = 1024;
-    while (slots < 2 * n && slots < ((size_t)1 << 20))
-        slots *= 2;
+    /* small first: the fast path has a few thousand colours; the table doubles as needed */
+    size_t slots = 4096;
     uint32_t *pix = gp__alloc_array(ctx, n, sizeof(uint32_t));
     gp_status st = pix ? ink_table_init(ctx, &tab, slots) : ctx->last_status;
     if (st != GP_OK) {
@@ -356,9 +355,10 @@ gp_metrics_compute(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
             lum[i * (size_t)frames + (size_t)t] =
                 (float)gp_luminance(real + i * (size_t)dims + (size_t)t * 3);
 
-    double u[GP__MAX_FRAMES], sq[GP__MAX_FRAMES];
+    double sq[GP__MAX_FRAMES];
+    float uf[GP__MAX_FRAMES];
     for (int t = 0; t < frames; t++) {
-        u[t] = exp2(exposures[t]) / stats.key;
+        uf[t] = (float)(exp2(exposures[t]) / stats.key);
         sq[t] = 0;
     }
     uint64_t pairs = 0, inverted = 0;
@@ -375,14 +375,15 @@ gp_metrics_compute(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
                 size_t i = (size_t)y * (size_t)width + (size_t)x;
                 const float *p = rgb + i * 3;
                 const float *a = real + (size_t)pix[i] * (size_t)dims;
+                /* in float per pixel (vectorized), summed in double over pixels */
                 for (int t = 0; t < frames; t++) {
-                    double e = 0;
+                    float e = 0;
                     for (int c = 0; c < 3; c++) {
-                        double v = u[t] * (double)p[c];
-                        double d = (double)a[t * 3 + c] - (v < 1 ? v : 1);
+                        float v = uf[t] * p[c];
+                        float d = a[t * 3 + c] - (v < 1.0f ? v : 1.0f);
                         e += d * d;
                     }
-                    local[t] += e;
+                    local[t] += (double)e;
                 }
                 /* the pairs to the right and below: each 4-neighbour pair once */
                 double ya = gp_luminance(p);

@@ -25,6 +25,15 @@
 /* The 8-bit roundings of a continuous ink that are evaluated exactly (of the 16 around it,
  * ranked by the linearized error). */
 #define ROUNDINGS_EXACT 2
+/* Our exposure step's search for the shift of the whole schedule, in stops. */
+#define SHIFT_RANGE 3.0
+#define SHIFT_STEP 0.5
+#define GOLDEN_STEPS 10
+/* The ends move at most this far from the initial rule's (stops): the darkest pixel stays at
+ * 0.1 / 4 or more in the first frame, the brightest at 0.9 / 4 or more in the last. */
+#define MAX_SHIFT 2.0
+/* Below this many colours a parallel region costs more than it saves. */
+#define PARALLEL_MIN 8192
 /* Levels per channel of the sub-grid our seeds are searched in (exhaustively). */
 #define COARSE_LEVELS 6
 
@@ -56,7 +65,8 @@ gp__job_objective(const gp__job *job, const double *s)
     for (int t = 0; t < frames; t++)
         u[t] = exp2(s[t]);
     int64_t count = (int64_t)col->count;
-#pragma omp parallel for schedule(static) reduction(+ : total) num_threads(gp__threads(job->ctx))
+#pragma omp parallel for schedule(static) reduction(+ : total) num_threads(gp__threads(job->ctx)) \
+    if (count > PARALLEL_MIN)
     for (int64_t ci = 0; ci < count; ci++) {
         size_t c = (size_t)ci;
         float y[3 * GP__MAX_FRAMES];
@@ -431,8 +441,29 @@ isotonic_decreasing(double *v, int n)
             v[i++] = val[b];
 }
 
-/* Our exposure step: the exact least-squares fit with the clamp per frame, the two ends held,
- * the schedule made monotone between them, kept only if Eq. 1 does not rise. */
+/* The schedule with ends (first, last): the interior frames' fitted exposures made monotone
+ * (pool-adjacent-violators) and clamped between the ends. */
+static void
+schedule(int frames, const double *fit, double first, double last, double *s)
+{
+    double sign = first >= last ? 1 : -1, lo = first < last ? first : last,
+           hi = first < last ? last : first;
+    for (int t = 0; t < frames; t++)
+        s[t] = sign * fit[t];
+    if (frames > 2)
+        isotonic_decreasing(s + 1, frames - 2);
+    for (int t = 0; t < frames; t++) {
+        s[t] *= sign;
+        s[t] = s[t] < lo ? lo : (s[t] > hi ? hi : s[t]);
+    }
+    s[0] = first;
+    s[frames - 1] = last;
+}
+
+/* Our exposure step: the exact least-squares fit with the clamp per frame, the schedule made
+ * monotone between its two ends, and the ends moved together (the span s(0) - s(T-1) stays
+ * the initial one) by the shift that lowers Eq. 1 most, within MAX_SHIFT of the initial ends:
+ * a grid of shifts, then a golden-section refinement. Kept only if Eq. 1 does not rise. */
 static void
 default_exposure_step(gp__job *job)
 {
@@ -447,22 +478,58 @@ default_exposure_step(gp__job *job)
         fit[t] = gp__exposure_fit(job->order_n, job->order, col->h, col->weight, job->scratch,
                                   -GP__EXPOSURE_LIMIT, GP__EXPOSURE_LIMIT);
     }
-    double s[GP__MAX_FRAMES];
-    double first = job->s_init[0], last = job->s_init[frames - 1];
-    double sign = first >= last ? 1 : -1, lo = first < last ? first : last,
-           hi = first < last ? last : first;
-    for (int t = 0; t < frames; t++)
-        s[t] = sign * fit[t];
-    if (frames > 2)
-        isotonic_decreasing(s + 1, frames - 2);
-    for (int t = 0; t < frames; t++) {
-        s[t] *= sign;
-        s[t] = s[t] < lo ? lo : (s[t] > hi ? hi : s[t]);
+    double first = job->s[0], last = job->s[frames - 1];
+    double hi_end = first > last ? first : last, lo_end = first > last ? last : first;
+    double s[GP__MAX_FRAMES], best_s[GP__MAX_FRAMES];
+    double best = gp__job_objective(job, job->s), best_shift = 0;
+    memcpy(best_s, job->s, (size_t)frames * sizeof(double));
+    for (int pass = 0; pass < 2; pass++) {
+        /* pass 0: shifts of -SHIFT_RANGE..SHIFT_RANGE stops; pass 1: golden section around
+         * the best one */
+        double a = best_shift - SHIFT_STEP, b = best_shift + SHIFT_STEP;
+        int steps = pass == 0 ? 2 * (int)(SHIFT_RANGE / SHIFT_STEP) + 1 : GOLDEN_STEPS;
+        double g = 0.5 * (sqrt(5.0) - 1), x1 = b - g * (b - a), x2 = a + g * (b - a), f1 = 0,
+               f2 = 0;
+        for (int k = 0; k < steps; k++) {
+            double d;
+            if (pass == 0)
+                d = -SHIFT_RANGE + SHIFT_STEP * k;
+            else
+                d = k == 0 ? x1 : (k == 1 ? x2 : (f1 < f2 ? x1 : x2));
+            double total = first + d - job->s_init[0];
+            if (hi_end + d > GP__EXPOSURE_LIMIT || lo_end + d < -GP__EXPOSURE_LIMIT ||
+                fabs(total) > MAX_SHIFT)
+                continue;
+            schedule(frames, fit, first + d, last + d, s);
+            double f = gp__job_objective(job, s);
+            if (f < best) {
+                best = f;
+                best_shift = d;
+                memcpy(best_s, s, (size_t)frames * sizeof(double));
+            }
+            if (pass == 1) {
+                if (k == 0)
+                    f1 = f;
+                else if (k == 1)
+                    f2 = f;
+                else if (d == x1) {
+                    /* f(x1) < f(x2) was known: the minimum is in [a, x2] */
+                    b = x2;
+                    x2 = x1;
+                    f2 = f;
+                    x1 = b - g * (b - a);
+                    f1 = DBL_MAX;
+                } else {
+                    a = x1;
+                    x1 = x2;
+                    f1 = f;
+                    x2 = a + g * (b - a);
+                    f2 = DBL_MAX;
+                }
+            }
+        }
     }
-    s[0] = first;
-    s[frames - 1] = last;
-    if (gp__job_objective(job, s) <= gp__job_objective(job, job->s))
-        memcpy(job->s, s, (size_t)frames * sizeof(double));
+    memcpy(job->s, best_s, (size_t)frames * sizeof(double));
 }
 
 static void

@@ -213,9 +213,8 @@ gp__colors_build(gp_ctx *ctx, const gp_image *image, double key, double bin_stop
     memset(out, 0, sizeof *out);
     size_t n = (size_t)image->width * (size_t)image->height;
     double inv_bin = bin_stops > 0 ? 1.0 / bin_stops : 0.0;
-    size_t slots = 1024;
-    while (slots < 2 * n && slots < ((size_t)1 << 22))
-        slots *= 2;
+    /* small first: the fast path has a few thousand colours; the table doubles as needed */
+    size_t slots = 4096;
     table t;
     memset(&t, 0, sizeof t);
     int32_t *keys = gp__alloc_array(ctx, KEY_BLOCK, 3 * sizeof(int32_t));

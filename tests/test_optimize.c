@@ -368,12 +368,13 @@ GP_TEST(default_beats_paper)
         GPT_CHECK_MSG(mo->inversion_rate <= mp->inversion_rate,
                       "%s: inversions %g vs the paper's %g", names[i], mo->inversion_rate,
                       mp->inversion_rate);
-        /* our schedule: the ends held, monotone between */
+        /* our schedule: the initial span kept, the ends within 2 stops of the initial ones,
+         * monotone between */
         double s0[20];
         GPT_OK(gp_exposures_initial(ctx, img, 20, GP_INIT_MINMAX, 1, s0, NULL));
         const double *e = gp_solution_exposures(ours);
-        GPT_NEAR(e[0], s0[0], 1e-12);
-        GPT_NEAR(e[19], s0[19], 1e-12);
+        GPT_NEAR(e[0] - e[19], s0[0] - s0[19], 1e-9);
+        GPT_CHECK(fabs(e[0] - s0[0]) <= 2 + 1e-9);
         for (int t = 1; t < 20; t++)
             GPT_CHECK(e[t] <= e[t - 1]);
         /* Eq. 1 never rises under our steps */
