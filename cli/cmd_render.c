@@ -1,11 +1,390 @@
 /* SPDX-License-Identifier: MIT */
-/* glossprint render (placeholder until its issue lands). */
+/* glossprint render: the simulated print as images, a frame sequence, an animated WebP or a
+ * contact sheet, alone or side by side with the target exposures (issue 5). */
 #include "cli.h"
+#include "render_setup.h"
+#include "viewing_opts.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#define CMD "render"
+#define MAX_OUTPUTS 16
+
+static const char usage_text[] =
+    "usage: glossprint render INKS.tif -o OUT [-o OUT ...] [options]\n"
+    "\n"
+    "Simulates the print of an ink map: every pixel's appearance is the blend of the gamut\n"
+    "samples around its ink (the ink really printed), under the print's viewing or any other.\n"
+    "Like the paper's photographs every frame has one fixed exposure, the appearance's\n"
+    "normalization (1 is the brightest the gamut can be); --auto-exposure exposes each frame\n"
+    "by itself. The print's report JSON (INKS.json beside the ink map, from glossprint print)\n"
+    "gives the viewing, the gamut and the exposures; options override them.\n"
+    "\n"
+    "OUT by its extension (repeat -o for several):\n"
+    "  .png .tif         one frame, sRGB\n"
+    "  .exr .hdr .pfm    one frame, linear: the normalized appearance itself\n"
+    "  .webp             every frame, an animated WebP that sweeps forth and back\n"
+    "  NAME%03d.png      a printf pattern (%d with optional width): every frame, numbered by\n"
+    "                    frame, in the pattern's format\n"
+    "\n"
+    "options:\n"
+    "  -o, --output OUT        an output, as above (at least one, or --contact-sheet)\n"
+    "  --frame T               render only frame T of the viewing (one-frame outputs: default 0)\n"
+    "  --half-angle DEG        render only this half angle, any angle, on the print's scale\n"
+    "  --contact-sheet FILE    every frame in a grid, labelled with its half angle (PNG, sRGB)\n"
+    "  --columns N             the contact sheet's columns (default: about square)\n"
+    "  --tile-width W          the contact sheet's tile width in pixels (default 192)\n"
+    "  --side-by-side IN       each frame shows IN at the frame's target exposure, the print,\n"
+    "                          and their difference in false colour with a scale bar\n"
+    "  --diff-max X            the difference at the top of the scale (default 0.25)\n"
+    "  --exposures FILE.json   the targets' exposures (default: the report JSON's; without\n"
+    "                          one, the initial schedule)\n"
+    "  --resize                scale IN to the ink map's size when they differ\n"
+    "  --auto-exposure         expose every frame by itself (PNG, TIFF, WebP, contact sheet)\n"
+    "  --fps N                 the WebP's frames per second (default 10)\n"
+    "  --quality Q             the WebP's lossy quality, 0 to 100 (default 90)\n"
+    "  --lossless              a lossless WebP\n"
+    "  --json FILE             the print's report JSON (default: INKS.json, if it exists)\n"
+    "  --gamut FILE.csv        a measured gamut (default: the report's, or the virtual press)\n"
+    "  --quiet, --threads N    no notes; threads for parallel work\n"
+    "viewing options (over the report's):\n";
+
+typedef enum out_kind { OUT_IMAGE, OUT_SEQUENCE, OUT_WEBP } out_kind;
+
+typedef struct render_args {
+    cli_common common;
+    cli_setup_args setup;
+    const char *outputs[MAX_OUTPUTS];
+    int noutputs;
+    const char *contact;
+    long frame;        /* -1: all */
+    double half_angle; /* NAN: none */
+    bool has_half_angle;
+    long columns, tile_width, fps;
+    double quality, diff_max;
+    bool lossless, auto_exposure;
+} render_args;
+
+static void
+usage(FILE *fp)
+{
+    fputs(usage_text, fp);
+    fputs(cli_viewing_help(), fp);
+}
+
+/* A frame-sequence pattern has exactly one %d, with an optional zero flag and width. */
+static bool
+is_pattern(const char *path)
+{
+    return strchr(path, '%') != NULL;
+}
+
+static bool
+valid_pattern(const char *path)
+{
+    int conversions = 0;
+    for (const char *p = path; *p; p++) {
+        if (*p != '%')
+            continue;
+        p++;
+        while (*p >= '0' && *p <= '9')
+            p++;
+        if (*p != 'd')
+            return false;
+        conversions++;
+    }
+    return conversions == 1;
+}
+
+static out_kind
+kind_of(const char *path)
+{
+    if (is_pattern(path))
+        return OUT_SEQUENCE;
+    const char *dot = strrchr(path, '.');
+    if (dot && strcasecmp(dot, ".webp") == 0)
+        return OUT_WEBP;
+    return OUT_IMAGE;
+}
+
+static bool
+linear_format(gp_format f)
+{
+    return f == GP_FORMAT_OPENEXR || f == GP_FORMAT_RGBE || f == GP_FORMAT_PFM;
+}
+
+static int
+parse_args(int argc, char **argv, render_args *a)
+{
+    for (int i = 1; i < argc; i++) {
+        const char *arg = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+            usage(stdout);
+            return CLI_OK;
+        }
+        int r = cli_setup_parse(&a->setup, CMD, argc, argv, &i);
+        if (r < 0)
+            return CLI_USAGE;
+        if (r > 0)
+            continue;
+        if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
+            if (!val || !*val)
+                return cli_usage_error(CMD, "%s needs a file", arg);
+            if (a->noutputs == MAX_OUTPUTS)
+                return cli_usage_error(CMD, "at most %d outputs", MAX_OUTPUTS);
+            a->outputs[a->noutputs++] = argv[++i];
+        } else if (strcmp(arg, "--contact-sheet") == 0 || strcmp(arg, "--side-by-side") == 0) {
+            if (!val || !*val)
+                return cli_usage_error(CMD, "%s needs a file", arg);
+            if (arg[2] == 'c')
+                a->contact = argv[++i];
+            else
+                a->setup.hdr = argv[++i];
+        } else if (strcmp(arg, "--frame") == 0) {
+            if (!cli_parse_int(val, 0, 255, &a->frame))
+                return cli_usage_error(CMD, "--frame needs a frame number from 0 to 255");
+            i++;
+        } else if (strcmp(arg, "--half-angle") == 0) {
+            if (!cli_parse_double(val, -89.999, 89.999, &a->half_angle))
+                return cli_usage_error(CMD, "--half-angle needs degrees in (-90, 90)");
+            a->has_half_angle = true;
+            i++;
+        } else if (strcmp(arg, "--columns") == 0 || strcmp(arg, "--tile-width") == 0 ||
+                   strcmp(arg, "--fps") == 0) {
+            long *slot = arg[2] == 'c' ? &a->columns : (arg[2] == 't' ? &a->tile_width : &a->fps);
+            long hi = arg[2] == 'c' ? 256 : (arg[2] == 't' ? 16384 : 1000);
+            if (!cli_parse_int(val, 1, hi, slot))
+                return cli_usage_error(CMD, "%s needs a number from 1 to %ld", arg, hi);
+            i++;
+        } else if (strcmp(arg, "--quality") == 0) {
+            if (!cli_parse_double(val, 0, 100, &a->quality))
+                return cli_usage_error(CMD, "--quality needs a number from 0 to 100");
+            i++;
+        } else if (strcmp(arg, "--diff-max") == 0) {
+            if (!cli_parse_double(val, 1e-6, 1e6, &a->diff_max))
+                return cli_usage_error(CMD, "--diff-max needs a number > 0");
+            i++;
+        } else if (strcmp(arg, "--lossless") == 0) {
+            a->lossless = true;
+        } else if (strcmp(arg, "--auto-exposure") == 0) {
+            a->auto_exposure = true;
+        } else if (strcmp(arg, "--quiet") == 0 || strcmp(arg, "-q") == 0) {
+            a->common.quiet = true;
+        } else if (strcmp(arg, "--threads") == 0) {
+            long n;
+            if (!cli_parse_int(val, 1, 1024, &n))
+                return cli_usage_error(CMD, "--threads needs a number from 1 to 1024");
+            a->common.threads = (int)n;
+            i++;
+        } else if (arg[0] == '-' && arg[1] != '\0') {
+            return cli_usage_error(CMD, "unknown option '%s'", arg);
+        } else if (!a->setup.inkmap) {
+            a->setup.inkmap = arg;
+        } else {
+            return cli_usage_error(CMD, "unexpected argument '%s'", arg);
+        }
+    }
+    if (!a->setup.inkmap)
+        return cli_usage_error(CMD, "needs an ink map");
+    if (a->noutputs == 0 && !a->contact)
+        return cli_usage_error(CMD, "needs an output (-o OUT or --contact-sheet FILE)");
+    if (a->frame >= 0 && a->has_half_angle)
+        return cli_usage_error(CMD, "--frame and --half-angle exclude each other");
+    for (int k = 0; k <= a->noutputs; k++) {
+        const char *out = k < a->noutputs ? a->outputs[k] : a->contact;
+        if (!out)
+            continue;
+        if (k < a->noutputs && kind_of(out) == OUT_SEQUENCE && !valid_pattern(out))
+            return cli_usage_error(
+                CMD, "'%s': a frame pattern needs exactly one %%d (e.g. f%%03d.png)", out);
+        if (k < a->noutputs && kind_of(out) != OUT_WEBP) {
+            char probe[4200];
+            snprintf(probe, sizeof probe, "%s", out);
+            if (gp_format_from_path(probe) == GP_FORMAT_UNKNOWN)
+                return cli_usage_error(CMD,
+                                       "cannot tell the format of '%s' (use .png, .tif, .exr, "
+                                       ".hdr, .pfm or .webp)",
+                                       out);
+        }
+        if (k == a->noutputs && gp_format_from_path(out) != GP_FORMAT_PNG)
+            return cli_usage_error(CMD, "the contact sheet '%s' must be a .png", out);
+        const char *inputs[5] = {a->setup.inkmap, a->setup.hdr, a->setup.json, a->setup.gamut,
+                                 a->setup.exposures};
+        for (int j = 0; j < 5; j++)
+            if (inputs[j] && (cli_same_file(inputs[j], out) || strcmp(inputs[j], out) == 0))
+                return cli_usage_error(CMD, "the output '%s' would overwrite an input", out);
+    }
+    return -1;
+}
+
+/* The frames to show: the print's (possibly one), or one at any half angle. */
+typedef struct frames {
+    int count;
+    int index[256];       /* the viewing's frame number of each, for names */
+    double half[256];     /* its half angle */
+    gp_image *print[256]; /* the simulated print, linear */
+    gp_image *shown[256]; /* what the outputs show: the print or the composition */
+    double stops[256];    /* the exposure of `shown` in the display outputs */
+} frames;
+
+static gp_status
+render_frames(gp_ctx *ctx, const render_args *a, const cli_setup *s, frames *f)
+{
+    const int T = gp_viewing_frames(s->viewing);
+    gp_status st = GP_OK;
+    if (a->has_half_angle) {
+        /* A one-frame viewing at that half angle, on the print's scale (gp_render_gain). */
+        gp_viewing_config one = s->viewing_config;
+        one.frames = 1;
+        one.half_angle_min_deg = one.half_angle_max_deg = a->half_angle;
+        gp_viewing *vw = NULL;
+        gp_appearance *ap = NULL;
+        st = gp_viewing_create(ctx, &one, &vw);
+        if (st == GP_OK)
+            st = gp_appearance_compute(ctx, s->gamut, vw, &ap);
+        if (st == GP_OK)
+            st = gp_render_frame(ctx, s->gamut, ap, s->inkmap, 0,
+                                 gp_render_gain(ap, 0, s->appearance, one.normalize), &f->print[0]);
+        gp_appearance_destroy(ap);
+        gp_viewing_destroy(vw);
+        f->count = 1;
+        f->index[0] = 0;
+        f->half[0] = a->half_angle;
+    } else if (a->frame >= 0) {
+        f->count = 1;
+        f->index[0] = (int)a->frame;
+        f->half[0] = gp_viewing_half_angle_deg(s->viewing, (int)a->frame);
+        st = gp_render_frame(ctx, s->gamut, s->appearance, s->inkmap, (int)a->frame, 1.0,
+                             &f->print[0]);
+    } else {
+        f->count = T;
+        for (int t = 0; t < T; t++) {
+            f->index[t] = t;
+            f->half[t] = gp_viewing_half_angle_deg(s->viewing, t);
+        }
+        st = gp_render_frames(ctx, s->gamut, s->appearance, s->inkmap, NULL, f->print);
+    }
+    for (int i = 0; st == GP_OK && i < f->count; i++) {
+        double stops = a->auto_exposure ? gp_render_auto_exposure(f->print[i]) : 0;
+        if (!s->hdr) {
+            f->stops[i] = stops;
+            continue;
+        }
+        gp_image *target = NULL;
+        st = gp_render_target(ctx, s->hdr, s->key, cli_setup_exposure_at(s, f->half[i]), &target);
+        if (st == GP_OK) {
+            gp_compose_options o = GP_COMPOSE_INIT;
+            o.diff_max = a->diff_max;
+            o.print_stops = stops;
+            st = gp_render_compose(ctx, target, f->print[i], &o, &f->shown[i]);
+        }
+        gp_image_destroy(target);
+        f->stops[i] = 0;
+    }
+    return st;
+}
+
+static const gp_image *
+shown(const frames *f, int i)
+{
+    return f->shown[i] ? f->shown[i] : f->print[i];
+}
+
+static gp_status
+write_outputs(gp_ctx *ctx, const render_args *a, const frames *f)
+{
+    const gp_image *list[256];
+    for (int i = 0; i < f->count; i++)
+        list[i] = shown(f, i);
+    gp_status st = GP_OK;
+    for (int k = 0; st == GP_OK && k < a->noutputs; k++) {
+        const char *out = a->outputs[k];
+        gp_write_options wo = GP_WRITE_OPTIONS_INIT;
+        switch (kind_of(out)) {
+        case OUT_IMAGE:
+            wo.exposure_stops = linear_format(gp_format_from_path(out)) ? 0 : f->stops[0];
+            st = gp_image_write(ctx, list[0], out, &wo);
+            break;
+        case OUT_SEQUENCE:
+            for (int i = 0; st == GP_OK && i < f->count; i++) {
+                char path[4200];
+                /* The pattern was checked to hold exactly one %d. */
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+                snprintf(path, sizeof path, out, f->index[i]);
+#pragma GCC diagnostic pop
+                wo.exposure_stops = linear_format(gp_format_from_path(path)) ? 0 : f->stops[i];
+                st = gp_image_write(ctx, list[i], path, &wo);
+            }
+            break;
+        case OUT_WEBP: {
+            gp_animation_options ao = GP_ANIMATION_INIT;
+            ao.frame_ms = (int)(1000 / (a->fps ? a->fps : 10));
+            ao.lossless = a->lossless;
+            ao.quality = (float)a->quality;
+            ao.exposure_stops = f->stops;
+            st = gp_animation_write(ctx, list, f->count, out, &ao);
+            break;
+        }
+        }
+    }
+    if (st == GP_OK && a->contact) {
+        gp_image *sheet = NULL;
+        st = gp_render_contact_sheet(ctx, list, f->count, f->half, f->stops, (int)a->columns,
+                                     (int32_t)a->tile_width, &sheet);
+        if (st == GP_OK)
+            st = gp_image_write(ctx, sheet, a->contact, NULL);
+        gp_image_destroy(sheet);
+    }
+    return st;
+}
 
 int
 cmd_render(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_error(CLI_USAGE, "render: not available yet");
+    render_args a;
+    memset(&a, 0, sizeof a);
+    a.frame = -1;
+    a.quality = 90;
+    a.diff_max = 0.25;
+    int rc = parse_args(argc, argv, &a);
+    if (rc >= 0)
+        return rc;
+    gp_ctx *ctx = cli_ctx_create(&a.common);
+    if (!ctx)
+        return CLI_IO;
+    cli_setup s;
+    rc = cli_setup_load(ctx, CMD, &a.setup, argc, argv, false, &s);
+    if (rc != CLI_OK) {
+        gp_ctx_destroy(ctx);
+        return rc;
+    }
+    const int T = gp_viewing_frames(s.viewing);
+    frames *f = calloc(1, sizeof *f);
+    if (!f) {
+        rc = cli_error(CLI_IO, "out of memory");
+    } else if (a.frame >= T) {
+        rc = cli_usage_error(CMD, "--frame %ld: the viewing has frames 0 to %d", a.frame, T - 1);
+    } else {
+        if (s.hdr && !s.have_exposures && !a.common.quiet)
+            fprintf(stderr, "glossprint: note: no exposures given: the targets use the initial "
+                            "schedule\n");
+        gp_status st = render_frames(ctx, &a, &s, f);
+        if (st == GP_OK)
+            st = write_outputs(ctx, &a, f);
+        if (st != GP_OK)
+            rc = cli_error(cli_exit_code(st), "%s", gp_ctx_last_error(ctx));
+    }
+    if (f)
+        for (int i = 0; i < f->count; i++) {
+            gp_image_destroy(f->print[i]);
+            gp_image_destroy(f->shown[i]);
+        }
+    free(f);
+    cli_setup_free(&s);
+    gp_ctx_destroy(ctx);
+    return rc;
 }

@@ -1,11 +1,149 @@
 /* SPDX-License-Identifier: MIT */
-/* glossprint report (placeholder until its issue lands). */
+/* glossprint report: one self-contained HTML file about a print, with a live WebGL viewer
+ * (issue 5). */
 #include "cli.h"
+#include "render_setup.h"
+#include "viewing_opts.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#define CMD "report"
+
+static const char usage_text[] =
+    "usage: glossprint report INKS.tif -o REPORT.html [options]\n"
+    "\n"
+    "Writes one self-contained HTML file (everything embedded, nothing fetched) that a print\n"
+    "shop can send to a client: the input as a tone-mapped thumbnail, the ink map's channels,\n"
+    "the gamut, the viewing and the measures; plots of the exposure schedule, the error per\n"
+    "frame, the appearance of a few pixels against their targets and the gamut; and a live\n"
+    "viewer (WebGL2) that renders the print as the light moves or the print turns, with the\n"
+    "model of glossprint render. The print's report JSON (INKS.json beside the ink map) gives\n"
+    "the viewing, the gamut, the exposures and the input; options override them.\n"
+    "\n"
+    "options:\n"
+    "  -o, --output FILE       the report (.html), required\n"
+    "  --hdr IN                the HDR image (default: the report JSON's input, if present)\n"
+    "  --exposures FILE.json   the print's exposures (default: the report JSON's)\n"
+    "  --resize                scale IN to the ink map's size when they differ\n"
+    "  --title TEXT            the report's title (default: the ink map's name)\n"
+    "  --viewer-max N          the viewer's longest side in pixels (default 1024)\n"
+    "  --json FILE             the print's report JSON (default: INKS.json, if it exists)\n"
+    "  --gamut FILE.csv        a measured gamut (default: the report's, or the virtual press)\n"
+    "  --quiet, --threads N    no notes; threads for parallel work\n"
+    "viewing options (over the report's):\n";
+
+typedef struct report_args {
+    cli_common common;
+    cli_setup_args setup;
+    const char *output, *title;
+    long viewer_max;
+} report_args;
+
+static void
+usage(FILE *fp)
+{
+    fputs(usage_text, fp);
+    fputs(cli_viewing_help(), fp);
+}
+
+static int
+parse_args(int argc, char **argv, report_args *a)
+{
+    for (int i = 1; i < argc; i++) {
+        const char *arg = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+            usage(stdout);
+            return CLI_OK;
+        }
+        int r = cli_setup_parse(&a->setup, CMD, argc, argv, &i);
+        if (r < 0)
+            return CLI_USAGE;
+        if (r > 0)
+            continue;
+        if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0 || strcmp(arg, "--hdr") == 0 ||
+            strcmp(arg, "--title") == 0) {
+            if (!val || !*val)
+                return cli_usage_error(CMD, "%s needs a value", arg);
+            const char **slot =
+                arg[2] == 'h' ? &a->setup.hdr : (arg[2] == 't' ? &a->title : &a->output);
+            *slot = argv[++i];
+        } else if (strcmp(arg, "--viewer-max") == 0) {
+            if (!cli_parse_int(val, 16, 8192, &a->viewer_max))
+                return cli_usage_error(CMD, "--viewer-max needs a number from 16 to 8192");
+            i++;
+        } else if (strcmp(arg, "--quiet") == 0 || strcmp(arg, "-q") == 0) {
+            a->common.quiet = true;
+        } else if (strcmp(arg, "--threads") == 0) {
+            long n;
+            if (!cli_parse_int(val, 1, 1024, &n))
+                return cli_usage_error(CMD, "--threads needs a number from 1 to 1024");
+            a->common.threads = (int)n;
+            i++;
+        } else if (arg[0] == '-' && arg[1] != '\0') {
+            return cli_usage_error(CMD, "unknown option '%s'", arg);
+        } else if (!a->setup.inkmap) {
+            a->setup.inkmap = arg;
+        } else {
+            return cli_usage_error(CMD, "unexpected argument '%s'", arg);
+        }
+    }
+    if (!a->setup.inkmap)
+        return cli_usage_error(CMD, "needs an ink map");
+    if (!a->output)
+        return cli_usage_error(CMD, "needs -o REPORT.html");
+    const char *inputs[5] = {a->setup.inkmap, a->setup.hdr, a->setup.json, a->setup.gamut,
+                             a->setup.exposures};
+    for (int j = 0; j < 5; j++)
+        if (inputs[j] && (cli_same_file(inputs[j], a->output) || strcmp(inputs[j], a->output) == 0))
+            return cli_usage_error(CMD, "the report '%s' would overwrite an input", a->output);
+    return -1;
+}
 
 int
 cmd_report(int argc, char **argv)
 {
-    (void)argc;
-    (void)argv;
-    return cli_error(CLI_USAGE, "report: not available yet");
+    report_args a;
+    memset(&a, 0, sizeof a);
+    int rc = parse_args(argc, argv, &a);
+    if (rc >= 0)
+        return rc;
+    gp_ctx *ctx = cli_ctx_create(&a.common);
+    if (!ctx)
+        return CLI_IO;
+    cli_setup s;
+    rc = cli_setup_load(ctx, CMD, &a.setup, argc, argv, true, &s);
+    if (rc != CLI_OK) {
+        gp_ctx_destroy(ctx);
+        return rc;
+    }
+    gp_metrics metrics;
+    gp_status st = GP_OK;
+    if (s.hdr && s.have_exposures)
+        st = gp_metrics_compute(ctx, s.hdr, s.gamut, s.appearance, s.inkmap, s.exposures, &metrics);
+    if (st == GP_OK) {
+        const char *slash = strrchr(a.setup.inkmap, '/');
+        gp_report_html_source src = GP_REPORT_HTML_INIT;
+        src.title = a.title ? a.title : (slash ? slash + 1 : a.setup.inkmap);
+        src.inkmap_path = a.setup.inkmap;
+        src.inkmap = s.inkmap;
+        src.gamut_name = s.gamut_name;
+        src.gamut = s.gamut;
+        src.viewing = s.viewing;
+        src.appearance = s.appearance;
+        src.hdr_path = s.hdr_path;
+        src.hdr = s.hdr;
+        src.key = s.key;
+        src.exposures = s.have_exposures ? s.exposures : NULL;
+        src.initial_exposures = s.have_initial ? s.initial : NULL;
+        src.metrics = s.hdr && s.have_exposures ? &metrics : NULL;
+        src.report_json = s.json_text;
+        src.viewer_max = (int32_t)a.viewer_max;
+        st = gp_report_html_write(ctx, a.output, &src);
+    }
+    if (st != GP_OK)
+        rc = cli_error(cli_exit_code(st), "%s", gp_ctx_last_error(ctx));
+    cli_setup_free(&s);
+    gp_ctx_destroy(ctx);
+    return rc;
 }

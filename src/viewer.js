@@ -78,37 +78,19 @@ void main() {
   outColor = vec4(sampleAppearance(p.y * uRowWidth + p.x), 1.0);
 }`;
 
-  // Pass 2. With TWO_PASS the samples' appearances come from pass 1's float texture; without
-  // (no renderable float textures) each pixel evaluates its 16 samples itself.
-  function pass2Source(twoPass) {
-    return `#version 300 es
-precision highp float;
-precision highp int;
-${twoPass ? '#define TWO_PASS 1' : ''}
+  // The multilinear blend of an ink over the gamut grid (gp_gamut_blend): with TWO_PASS the
+  // samples' appearances come from pass 1's float texture, without (no renderable float
+  // textures) each blend evaluates its 16 samples itself.
+  function blendSource(twoPass) {
+    return `
 ${twoPass ? 'uniform highp sampler2D uAppear;\nuniform int uRowWidth;' : APPEARANCE}
-uniform highp usampler2D uInks;
 uniform highp sampler2D uLocate;
 uniform ivec4 uCounts;
-uniform int uHeight;
-uniform float uGain;
-out vec4 outColor;
 vec3 appearanceOf(int k) {
-#ifdef TWO_PASS
-  return texelFetch(uAppear, ivec2(k % uRowWidth, k / uRowWidth), 0).rgb;
-#else
-  return sampleAppearance(k);
-#endif
+${twoPass ? '  return texelFetch(uAppear, ivec2(k % uRowWidth, k / uRowWidth), 0).rgb;'
+          : '  return sampleAppearance(k);'}
 }
-float srgb(float v) {
-  if (!(v > 0.0)) return 0.0;
-  if (v >= 1.0) return 1.0;
-  if (v <= 0.0031308) return 12.92 * v;
-  return 1.055 * pow(v, 1.0 / 2.4) - 0.055;
-}
-void main() {
-  ivec2 p = ivec2(gl_FragCoord.xy);
-  p.y = uHeight - 1 - p.y; // image rows run top to bottom, the canvas's bottom to top
-  uvec4 ink = texelFetch(uInks, p, 0);
+vec3 blendInk(uvec4 ink) {
   ivec4 base;
   vec4 t;
   for (int c = 0; c < 4; c++) {
@@ -128,10 +110,71 @@ void main() {
                   base.w + d;
           acc += w * appearanceOf(k);
         }
-  vec3 v = acc * uGain;
-  outColor = vec4(srgb(v.r), srgb(v.g), srgb(v.b), 1.0);
+  return acc;
 }`;
   }
+
+  const SRGB = `
+uniform float uGain;
+uniform int uHeight;
+float srgb(float v) {
+  if (!(v > 0.0)) return 0.0;
+  if (v >= 1.0) return 1.0;
+  if (v <= 0.0031308) return 12.92 * v;
+  return 1.055 * pow(v, 1.0 / 2.4) - 0.055;
+}
+vec4 shown(vec3 v) {
+  v *= uGain;
+  return vec4(srgb(v.r), srgb(v.g), srgb(v.b), 1.0);
+}
+ivec2 imagePixel() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  p.y = uHeight - 1 - p.y; // image rows run top to bottom, the canvas's bottom to top
+  return p;
+}`;
+
+  // Pass 2: each distinct ink of the ink map, blended once (prints repeat their inks, so this
+  // is far less work than blending every pixel). When the inks touch fewer samples than the
+  // gamut has, they evaluate their samples themselves and pass 1 is skipped.
+  function passInks(samplesPass) {
+    return `#version 300 es
+precision highp float;
+precision highp int;
+${blendSource(samplesPass)}
+uniform highp usampler2D uInkList;
+uniform int uInkRow;
+out vec4 outColor;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  outColor = vec4(blendInk(texelFetch(uInkList, p, 0)), 1.0);
+}`;
+  }
+
+  // Pass 3: every pixel shows its ink's appearance.
+  const PASS_SHOW = `#version 300 es
+precision highp float;
+precision highp int;
+${SRGB}
+uniform highp usampler2D uIndex;
+uniform highp sampler2D uInkAppear;
+uniform int uInkRow;
+out vec4 outColor;
+void main() {
+  int u = int(texelFetch(uIndex, imagePixel(), 0).r);
+  outColor = shown(texelFetch(uInkAppear, ivec2(u % uInkRow, u / uInkRow), 0).rgb);
+}`;
+
+  // Without float render targets: one pass, every pixel blends its own ink.
+  const PASS_SINGLE = `#version 300 es
+precision highp float;
+precision highp int;
+${blendSource(false)}
+${SRGB}
+uniform highp usampler2D uInks;
+out vec4 outColor;
+void main() {
+  outColor = shown(blendInk(texelFetch(uInks, imagePixel(), 0)));
+}`;
 
   function compile(gl, type, source) {
     const s = gl.createShader(type);
@@ -205,7 +248,9 @@ void main() {
       preserveDrawingBuffer: true
     });
     if (!gl) throw new Error('this browser has no WebGL2');
-    const twoPass = !!gl.getExtension('EXT_color_buffer_float');
+    // '#single-pass' in the address forces the fallback for GPUs without float render targets.
+    const twoPass = !!gl.getExtension('EXT_color_buffer_float') &&
+                    !/single-pass/.test(window.location.hash);
 
     const K = d.samples, rowWidth = Math.min(K, 1024), rows = Math.ceil(K / rowWidth);
     const maxTex = gl.getParameter(gl.MAX_TEXTURE_SIZE);
@@ -223,26 +268,59 @@ void main() {
     const tRhoD = texture(gl, gl.RGBA32F, gl.RGBA, gl.FLOAT, rowWidth, rows, planes[0]);
     const tRhoS = texture(gl, gl.RGBA32F, gl.RGBA, gl.FLOAT, rowWidth, rows, planes[1]);
     const tAlpha = texture(gl, gl.RGBA32F, gl.RGBA, gl.FLOAT, rowWidth, rows, planes[2]);
-    const tInks = texture(gl, gl.RGBA8UI, gl.RGBA_INTEGER, gl.UNSIGNED_BYTE, d.width, d.height,
-                          bytesOf(d.inks));
+    const inkBytes = bytesOf(d.inks);
+    const tInks = twoPass ? null : texture(gl, gl.RGBA8UI, gl.RGBA_INTEGER, gl.UNSIGNED_BYTE,
+                                           d.width, d.height, inkBytes);
+    // The distinct inks of the ink map, and each pixel's index among them.
+    let tInkList = null, tIndex = null, inkRow = 1, inkRows = 1, distinct = 0;
+    if (twoPass) {
+      const words = new Uint32Array(inkBytes.buffer, inkBytes.byteOffset, d.width * d.height);
+      const index = new Uint32Array(words.length), seen = new Map(), list = [];
+      for (let i = 0; i < words.length; i++) {
+        let u = seen.get(words[i]);
+        if (u === undefined) { u = list.length; seen.set(words[i], u); list.push(words[i]); }
+        index[i] = u;
+      }
+      distinct = list.length;
+      inkRow = Math.min(distinct, 1024);
+      inkRows = Math.ceil(distinct / inkRow);
+      if (inkRows > maxTex) throw new Error('the ink map has too many distinct inks for this GPU');
+      const padded = new Uint32Array(inkRow * inkRows);
+      padded.set(list);
+      tInkList = texture(gl, gl.RGBA8UI, gl.RGBA_INTEGER, gl.UNSIGNED_BYTE, inkRow, inkRows,
+                         new Uint8Array(padded.buffer));
+      tIndex = texture(gl, gl.R32UI, gl.RED_INTEGER, gl.UNSIGNED_INT, d.width, d.height, index);
+    }
     const tLocate = texture(gl, gl.RG32F, gl.RG, gl.FLOAT, 256, 4, locateTable(d.levels));
     const A = d.alphas, F = d.frames;
     const diffuse = floatsOf(d.diffuse), spec = floatsOf(d.spec);
     const specRow = new Float32Array(A * 4);
     const tSpec = texture(gl, gl.RGBA32F, gl.RGBA, gl.FLOAT, A, 1, specRow);
 
-    let tAppear = null, fbo = null, p1 = null;
-    if (twoPass) {
-      tAppear = texture(gl, gl.RGBA32F, gl.RGBA, gl.FLOAT, rowWidth, rows, null);
-      fbo = gl.createFramebuffer();
-      gl.bindFramebuffer(gl.FRAMEBUFFER, fbo);
-      gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, tAppear, 0);
-      if (gl.checkFramebufferStatus(gl.FRAMEBUFFER) !== gl.FRAMEBUFFER_COMPLETE)
-        throw new Error('float render targets are incomplete');
+    // Float render targets: the samples' appearances (pass 1) and the inks' (pass 2).
+    function target(width, height) {
+      const t = texture(gl, gl.RGBA32F, gl.RGBA, gl.FLOAT, width, height, null);
+      const fb = gl.createFramebuffer();
+      gl.bindFramebuffer(gl.FRAMEBUFFER, fb);
+      gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, t, 0);
+      const ok = gl.checkFramebufferStatus(gl.FRAMEBUFFER) === gl.FRAMEBUFFER_COMPLETE;
       gl.bindFramebuffer(gl.FRAMEBUFFER, null);
-      p1 = program(gl, PASS1);
+      if (!ok) throw new Error('float render targets are incomplete');
+      return { t, fb };
     }
-    const p2 = program(gl, pass2Source(twoPass));
+    let pSamples = null, pInks = null, pShow = null, pSingle = null, tgSamples = null, tgInks = null;
+    const samplesPass = twoPass && distinct * 16 >= K;
+    if (twoPass) {
+      if (samplesPass) {
+        tgSamples = target(rowWidth, rows);
+        pSamples = program(gl, PASS1);
+      }
+      tgInks = target(inkRow, inkRows);
+      pInks = program(gl, passInks(samplesPass));
+      pShow = program(gl, PASS_SHOW);
+    } else {
+      pSingle = program(gl, PASS_SINGLE);
+    }
 
     const quad = gl.createBuffer();
     gl.bindBuffer(gl.ARRAY_BUFFER, quad);
@@ -286,42 +364,63 @@ void main() {
       return { f, u, f1 };
     }
 
+    function bind(prog, unit, name, t) {
+      gl.activeTexture(gl.TEXTURE0 + unit);
+      gl.bindTexture(gl.TEXTURE_2D, t);
+      gl.uniform1i(prog.u[name], unit);
+    }
+    function bindBlend(prog, unit) {
+      bind(prog, unit, 'uLocate', tLocate);
+      gl.uniform4i(prog.u.uCounts, d.levels[0].length, d.levels[1].length, d.levels[2].length,
+                   d.levels[3].length);
+    }
+    function bindShow(prog) {
+      gl.uniform1i(prog.u.uHeight, d.height);
+      gl.uniform1f(prog.u.uGain, Math.pow(2, state.stops));
+    }
+
     function draw() {
       const at = tablesAt(state.h);
       gl.bindVertexArray(vao);
       if (twoPass) {
-        gl.bindFramebuffer(gl.FRAMEBUFFER, fbo);
-        gl.viewport(0, 0, rowWidth, rows);
-        gl.useProgram(p1.p);
-        bindAppearance(p1, 0);
+        if (samplesPass) {
+          gl.bindFramebuffer(gl.FRAMEBUFFER, tgSamples.fb);
+          gl.viewport(0, 0, rowWidth, rows);
+          gl.useProgram(pSamples.p);
+          bindAppearance(pSamples, 0);
+          gl.drawArrays(gl.TRIANGLE_STRIP, 0, 4);
+        }
+        gl.bindFramebuffer(gl.FRAMEBUFFER, tgInks.fb);
+        gl.viewport(0, 0, inkRow, inkRows);
+        gl.useProgram(pInks.p);
+        if (samplesPass) {
+          bind(pInks, 0, 'uAppear', tgSamples.t);
+          gl.uniform1i(pInks.u.uRowWidth, rowWidth);
+        } else {
+          bindAppearance(pInks, 4);
+        }
+        bindBlend(pInks, 1);
+        bind(pInks, 2, 'uInkList', tInkList);
+        gl.uniform1i(pInks.u.uInkRow, inkRow);
         gl.drawArrays(gl.TRIANGLE_STRIP, 0, 4);
+
         gl.bindFramebuffer(gl.FRAMEBUFFER, null);
-      }
-      gl.viewport(0, 0, d.width, d.height);
-      gl.useProgram(p2.p);
-      const u = p2.u;
-      let unit = 0;
-      if (twoPass) {
-        gl.activeTexture(gl.TEXTURE0);
-        gl.bindTexture(gl.TEXTURE_2D, tAppear);
-        gl.uniform1i(u.uAppear, 0);
-        gl.uniform1i(u.uRowWidth, rowWidth);
-        unit = 1;
+        gl.viewport(0, 0, d.width, d.height);
+        gl.useProgram(pShow.p);
+        bind(pShow, 0, 'uIndex', tIndex);
+        bind(pShow, 1, 'uInkAppear', tgInks.t);
+        gl.uniform1i(pShow.u.uInkRow, inkRow);
+        bindShow(pShow);
+        gl.drawArrays(gl.TRIANGLE_STRIP, 0, 4);
       } else {
-        bindAppearance(p2, 0);
-        unit = 4;
+        gl.viewport(0, 0, d.width, d.height);
+        gl.useProgram(pSingle.p);
+        bindAppearance(pSingle, 0);
+        bindBlend(pSingle, 4);
+        bind(pSingle, 5, 'uInks', tInks);
+        bindShow(pSingle);
+        gl.drawArrays(gl.TRIANGLE_STRIP, 0, 4);
       }
-      gl.activeTexture(gl.TEXTURE0 + unit);
-      gl.bindTexture(gl.TEXTURE_2D, tInks);
-      gl.uniform1i(u.uInks, unit);
-      gl.activeTexture(gl.TEXTURE0 + unit + 1);
-      gl.bindTexture(gl.TEXTURE_2D, tLocate);
-      gl.uniform1i(u.uLocate, unit + 1);
-      gl.uniform4i(u.uCounts, d.levels[0].length, d.levels[1].length, d.levels[2].length,
-                   d.levels[3].length);
-      gl.uniform1i(u.uHeight, d.height);
-      gl.uniform1f(u.uGain, Math.pow(2, state.stops));
-      gl.drawArrays(gl.TRIANGLE_STRIP, 0, 4);
       showGeometry(at);
     }
 
@@ -405,6 +504,8 @@ void main() {
 
     // ---- the scripting interface ----
     api.twoPass = twoPass;
+    api.distinctInks = distinct;
+    api.samplesPass = samplesPass;
     api.renderer = gl.getParameter(gl.RENDERER);
     api.range = [hMin, hMax];
     api.frames = d.viewing_half_angles;

@@ -816,10 +816,222 @@ GP_TEST(report_html_errors)
     teardown(&f);
 }
 
+/* ---- the commands ---- */
+
+/* The numbers of a JSON array `key` in a report's text, up to max; returns the count. */
+static int
+json_array(const char *text, const char *key, double *out, int max)
+{
+    char pat[64];
+    snprintf(pat, sizeof pat, "\"%s\":", key);
+    const char *p = strstr(text, pat);
+    if (!p)
+        return -1;
+    p = strchr(p, '[');
+    int n = 0;
+    while (p && *p != ']' && n < max) {
+        char *end;
+        double v = strtod(p + 1, &end);
+        if (end == p + 1)
+            break;
+        out[n++] = v;
+        p = end;
+        while (*p == ' ' || *p == '\n')
+            p++;
+    }
+    return n;
+}
+
+/* A small print made by `glossprint print`: the ramp image, a 6-level gamut, 8 frames. Fills
+ * the paths of the image, the gamut and the ink map (its report is beside it). */
+static void
+make_print(char *hdr, char *gamut, char *inks, size_t n)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img = ramp_image(ctx, 40, 12);
+    snprintf(hdr, n, "%s", gpt_tmp("ramp.exr"));
+    GPT_OK(gp_image_write(ctx, img, hdr, NULL));
+    gp_gamut *g;
+    GPT_OK(gp_gamut_virtual(ctx, NULL, LEVELS, &g));
+    snprintf(gamut, n, "%s", gpt_tmp("gamut.csv"));
+    GPT_OK(gp_gamut_save(ctx, g, gamut));
+    snprintf(inks, n, "%s", gpt_tmp("print.tif"));
+    char args[4096];
+    snprintf(args, sizeof args, "print '%s' -o '%s' --gamut '%s' --frames 8 --iterations 3 -q", hdr,
+             inks, gamut);
+    GPT_REQUIRE(gpt_cli(args) == 0);
+    gp_gamut_destroy(g);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+/* Every frame rendered by the command, read back as EXR, against the targets at the print's
+ * exposures, gives the rmse per frame that `print` and `eval` report. */
+GP_TEST(cli_render_reproduces_eval)
+{
+    char hdr[1024], gamut[1024], inks[1024], args[4096];
+    make_print(hdr, gamut, inks, sizeof hdr);
+    const char *json = gpt_tmp("print.json");
+    char *text = read_text(json);
+    double exposures[8], printed[8], evaluated[8], key;
+    int nexp = 0;
+    gp_ctx *rc = gpt_ctx();
+    GPT_OK(gp_report_read_exposures(rc, json, exposures, 8, &nexp));
+    gpt_ctx_destroy(rc);
+    GPT_REQUIRE(nexp == 8);
+    GPT_REQUIRE(json_array(text, "rmse_per_frame", printed, 8) == 8);
+    free(text);
+    snprintf(args, sizeof args, "eval '%s' --hdr '%s' --gamut '%s' --frames 8 --exposures '%s'",
+             inks, hdr, gamut, json);
+    GPT_REQUIRE(gpt_cli(args) == 0);
+    GPT_REQUIRE(json_array(gpt_cli_stdout(), "rmse_per_frame", evaluated, 8) == 8);
+    /* The ink map and the report JSON give the viewing (8 frames) and the gamut. */
+    snprintf(args, sizeof args, "render '%s' -o '%s/f%%02d.exr'", inks, gpt_tmpdir());
+    GPT_REQUIRE(gpt_cli(args) == 0);
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img;
+    GPT_OK(gp_image_read(ctx, hdr, &img));
+    double initial[8];
+    GPT_OK(gp_exposures_initial(ctx, img, 8, GP_INIT_MINMAX, 1, initial, &key));
+    for (int t = 0; t < 8; t++) {
+        char name[32];
+        snprintf(name, sizeof name, "f%02d.exr", t);
+        gp_image *frame, *target;
+        GPT_OK(gp_image_read(ctx, gpt_tmp(name), &frame));
+        GPT_OK(gp_render_target(ctx, img, key, exposures[t], &target));
+        const float *a = gp_image_pixels_const(frame), *b = gp_image_pixels_const(target);
+        double sse = 0;
+        for (size_t i = 0; i < 40 * 12 * 3; i++)
+            sse += ((double)a[i] - b[i]) * ((double)a[i] - b[i]);
+        double rmse = sqrt(sse / (40 * 12 * 3));
+        GPT_CHECK_MSG(fabs(rmse - evaluated[t]) <= 1e-6 + 1e-5 * rmse,
+                      "frame %d: render %.9g, eval %.9g", t, rmse, evaluated[t]);
+        GPT_CHECK_MSG(fabs(rmse - printed[t]) <= 1e-6 + 1e-5 * rmse,
+                      "frame %d: render %.9g, print %.9g", t, rmse, printed[t]);
+        gp_image_destroy(frame);
+        gp_image_destroy(target);
+    }
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(cli_render_outputs)
+{
+    char hdr[1024], gamut[1024], inks[1024], args[8192];
+    make_print(hdr, gamut, inks, sizeof hdr);
+    const char *dir = gpt_tmpdir();
+    snprintf(args, sizeof args,
+             "render '%s' -o '%s/sweep.webp' --lossless --fps 25 --contact-sheet '%s/sheet.png' "
+             "--tile-width 20 -o '%s/p%%d.png'",
+             inks, dir, dir, dir);
+    GPT_REQUIRE(gpt_cli(args) == 0);
+    int n, w, h, loops, last_ms;
+    read_webp(gpt_tmp("sweep.webp"), &n, &w, &h, &loops, &last_ms, NULL);
+    /* 2 * 8 - 2 steps of 40 ms; identical neighbours (dark frames far from the mirror, at
+     * 8 bits) are merged into longer frames by libwebp (the library's test counts exactly). */
+    GPT_CHECK_MSG(n >= 2 && n <= 14, "%d frames", n);
+    GPT_CHECK(w == 40 && h == 12 && last_ms == 14 * 40);
+    for (int t = 0; t < 8; t++) {
+        char name[32];
+        snprintf(name, sizeof name, "p%d.png", t);
+        GPT_CHECK_MSG(gpt_file_exists(gpt_tmp(name)), "%s", name);
+    }
+    GPT_CHECK(!gpt_file_exists(gpt_tmp("p8.png")));
+    GPT_CHECK(gpt_file_exists(gpt_tmp("sheet.png")));
+    /* Side by side at a half angle, with the report's exposures. */
+    snprintf(args, sizeof args,
+             "render '%s' --side-by-side '%s' --half-angle 10 -o '%s/sbs.exr' --diff-max 0.5", inks,
+             hdr, dir);
+    GPT_REQUIRE(gpt_cli(args) == 0);
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img;
+    GPT_OK(gp_image_read(ctx, gpt_tmp("sbs.exr"), &img));
+    /* Three 40-wide panels with gaps of 2: the compose layout. */
+    GPT_CHECK(gp_image_width(img) == 2 + 3 * 42);
+    GPT_CHECK(gp_image_height(img) == 2 + 12 + 2 + 4 + 2 + 5 + 2);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+    /* --auto-exposure brightens the dark frames far from the mirror. */
+    snprintf(args, sizeof args, "render '%s' --frame 7 -o '%s/dark.exr'", inks, dir);
+    GPT_REQUIRE(gpt_cli(args) == 0);
+    snprintf(args, sizeof args, "render '%s' --frame 7 --auto-exposure -o '%s/auto.png'", inks,
+             dir);
+    GPT_REQUIRE(gpt_cli(args) == 0);
+}
+
+GP_TEST(cli_render_errors)
+{
+    char args[4096];
+    GPT_CHECK(gpt_cli("render") == 1);
+    GPT_CHECK(gpt_cli("render /nonexistent/inks.tif -o x.png") == 3);
+    GPT_CHECK(strstr(gpt_cli_stderr(), "/nonexistent/inks.tif") != NULL);
+    char hdr[1024], gamut[1024], inks[1024];
+    make_print(hdr, gamut, inks, sizeof hdr);
+    const char *dir = gpt_tmpdir();
+    snprintf(args, sizeof args, "render '%s'", inks);
+    GPT_CHECK(gpt_cli(args) == 1); /* no output */
+    snprintf(args, sizeof args, "render '%s' -o '%s/f%%d%%d.png'", inks, dir);
+    GPT_CHECK(gpt_cli(args) == 1);
+    snprintf(args, sizeof args, "render '%s' -o '%s/x.jpg'", inks, dir);
+    GPT_CHECK(gpt_cli(args) == 1);
+    snprintf(args, sizeof args, "render '%s' -o '%s/x.png' --frame 8", inks, dir);
+    GPT_CHECK(gpt_cli(args) == 1);
+    GPT_CHECK(strstr(gpt_cli_stderr(), "frames 0 to 7") != NULL);
+    snprintf(args, sizeof args, "render '%s' -o '%s'", inks, inks);
+    GPT_CHECK(gpt_cli(args) == 1);
+    snprintf(args, sizeof args, "render '%s' -o '%s/x.png' --frame 1 --half-angle 3", inks, dir);
+    GPT_CHECK(gpt_cli(args) == 1);
+    /* An image of another size. */
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img = ramp_image(ctx, 30, 12);
+    const char *other = gpt_tmp("other.exr");
+    GPT_OK(gp_image_write(ctx, img, other, NULL));
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+    snprintf(args, sizeof args, "render '%s' --side-by-side '%s' -o '%s/x.png'", inks, other, dir);
+    GPT_CHECK(gpt_cli(args) == 2);
+    GPT_CHECK(strstr(gpt_cli_stderr(), "sizes differ") != NULL);
+    GPT_CHECK(!gpt_file_exists(gpt_tmp("x.png")));
+    snprintf(args, sizeof args, "render '%s' --side-by-side '%s' --resize -o '%s/x.png' -q", inks,
+             other, dir);
+    GPT_CHECK(gpt_cli(args) == 0);
+    /* A report JSON that is not one. */
+    const char *junk = gpt_tmp("junk.json");
+    gpt_write_file(junk, "[1, 2", 5);
+    snprintf(args, sizeof args, "render '%s' --json '%s' -o '%s/y.png'", inks, junk, dir);
+    GPT_CHECK(gpt_cli(args) == 2);
+    GPT_CHECK(strstr(gpt_cli_stderr(), "junk.json") != NULL);
+}
+
+GP_TEST(cli_report)
+{
+    char hdr[1024], gamut[1024], inks[1024], args[4096];
+    make_print(hdr, gamut, inks, sizeof hdr);
+    const char *out = gpt_tmp("report.html");
+    /* The image comes from the report JSON's input. */
+    snprintf(args, sizeof args, "report '%s' -o '%s' --title 'A ramp'", inks, out);
+    GPT_REQUIRE(gpt_cli(args) == 0);
+    char *html = read_text(out);
+    GPT_CHECK(strstr(html, "<title>A ramp</title>") != NULL);
+    GPT_CHECK(count_of(html, "<svg class=\"plot\"") == 5);
+    GPT_CHECK(strstr(html, "Report JSON") != NULL);
+    GPT_CHECK(strstr(html, "\"frames\":") != NULL);
+    free(html);
+    snprintf(args, sizeof args, "report '%s'", inks);
+    GPT_CHECK(gpt_cli(args) == 1);
+    snprintf(args, sizeof args, "report '%s' -o '%s/r.html' --hdr /nonexistent.exr", inks,
+             gpt_tmpdir());
+    GPT_CHECK(gpt_cli(args) == 3);
+    GPT_CHECK(strstr(gpt_cli_stderr(), "/nonexistent.exr") != NULL);
+    GPT_CHECK(!gpt_file_exists(gpt_tmp("r.html")));
+}
+
 GP_TEST_MAIN(GPT_CASE(uniform_inkmap_equals_table), GPT_CASE(frame_and_frames_agree),
              GPT_CASE(half_angle_on_print_scale), GPT_CASE(render_reproduces_rmse_per_frame),
              GPT_CASE(target_is_eq3), GPT_CASE(bad_arguments), GPT_CASE(allocation_failures),
              GPT_CASE(auto_exposure), GPT_CASE(false_colour_scale), GPT_CASE(compose_layout),
              GPT_CASE(contact_sheet_layout), GPT_CASE(webp_frames_and_size), GPT_CASE(webp_errors),
              GPT_CASE(viewer_tables_match_table), GPT_CASE(viewer_tables_with_probe),
-             GPT_CASE(report_html_self_contained), GPT_CASE(report_html_errors))
+             GPT_CASE(report_html_self_contained), GPT_CASE(report_html_errors),
+             GPT_CASE(cli_render_reproduces_eval), GPT_CASE(cli_render_outputs),
+             GPT_CASE(cli_render_errors), GPT_CASE(cli_report))

@@ -1,0 +1,376 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * What render and report share: they look at a print that `glossprint print` made, so its
+ * report JSON (beside the ink map by default) supplies the viewing, the gamut, the exposures and
+ * the input, and the command line overrides any of them.
+ */
+#include "render_setup.h"
+#include "viewing_opts.h"
+
+#include <errno.h>
+#include <json-c/json.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+static bool
+file_exists(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0 && S_ISREG(sb.st_mode);
+}
+
+static char *
+dup_string(const char *s)
+{
+    size_t n = strlen(s) + 1;
+    char *p = malloc(n);
+    if (p)
+        memcpy(p, s, n);
+    return p;
+}
+
+/* INKS.tif -> INKS.json, as `print` names its report. */
+static char *
+json_beside(const char *inkmap)
+{
+    size_t len = strlen(inkmap);
+    const char *dot = strrchr(inkmap, '.'), *slash = strrchr(inkmap, '/');
+    if (dot && (!slash || dot > slash) && dot != inkmap)
+        len = (size_t)(dot - inkmap);
+    char *p = malloc(len + sizeof ".json");
+    if (p) {
+        memcpy(p, inkmap, len);
+        memcpy(p + len, ".json", sizeof ".json");
+    }
+    return p;
+}
+
+static char *
+read_text(const char *path, int *err)
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp) {
+        *err = errno;
+        return NULL;
+    }
+    size_t cap = 65536, len = 0;
+    char *buf = malloc(cap + 1);
+    while (buf) {
+        size_t got = fread(buf + len, 1, cap - len, fp);
+        len += got;
+        if (len < cap)
+            break;
+        char *nbuf = cap < ((size_t)1 << 28) ? realloc(buf, cap * 2 + 1) : NULL;
+        if (!nbuf) {
+            free(buf);
+            buf = NULL;
+            break;
+        }
+        buf = nbuf;
+        cap *= 2;
+    }
+    *err = buf && ferror(fp) ? EIO : (buf ? 0 : ENOMEM);
+    fclose(fp);
+    if (buf && *err) {
+        free(buf);
+        return NULL;
+    }
+    if (buf)
+        buf[len] = '\0';
+    return buf;
+}
+
+static bool
+get_number(json_object *o, const char *key, double *out)
+{
+    json_object *v;
+    if (!json_object_object_get_ex(o, key, &v) ||
+        (!json_object_is_type(v, json_type_double) && !json_object_is_type(v, json_type_int)))
+        return false;
+    *out = json_object_get_double(v);
+    return isfinite(*out);
+}
+
+static const char *
+get_string(json_object *o, const char *key)
+{
+    json_object *v;
+    if (!json_object_object_get_ex(o, key, &v) || !json_object_is_type(v, json_type_string))
+        return NULL;
+    return json_object_get_string(v);
+}
+
+static bool
+get_rgb(json_object *o, const char *key, double out[3])
+{
+    json_object *v;
+    if (!json_object_object_get_ex(o, key, &v) || !json_object_is_type(v, json_type_array) ||
+        json_object_array_length(v) != 3)
+        return false;
+    for (size_t i = 0; i < 3; i++) {
+        json_object *e = json_object_array_get_idx(v, i);
+        if (!json_object_is_type(e, json_type_double) && !json_object_is_type(e, json_type_int))
+            return false;
+        out[i] = json_object_get_double(e);
+    }
+    return true;
+}
+
+/* The report's viewing, over the defaults; a field it lacks keeps its default. */
+static void
+viewing_from_json(json_object *vw, cli_setup *s)
+{
+    gp_viewing_config *c = &s->viewing_config;
+    double x;
+    const char *t = get_string(vw, "scenario");
+    if (t)
+        c->scenario = strcmp(t, "tilt") == 0 ? GP_SCENARIO_TILT : GP_SCENARIO_LIGHT;
+    if (get_number(vw, "frames", &x) && x >= 1 && x <= 256)
+        c->frames = (int)x;
+    if (get_number(vw, "view_angle_deg", &x))
+        c->view_angle_deg = x;
+    if (get_number(vw, "separation_deg", &x))
+        c->separation_deg = x;
+    if (get_number(vw, "half_angle_min_deg", &x))
+        c->half_angle_min_deg = x;
+    if (get_number(vw, "half_angle_max_deg", &x))
+        c->half_angle_max_deg = x;
+    get_rgb(vw, "light_rgb", c->light_rgb);
+    if (get_number(vw, "ambient_ratio", &x))
+        c->ambient_ratio = x;
+    get_rgb(vw, "ambient_rgb", c->ambient_rgb);
+    if (get_number(vw, "probe_rotate_deg", &x))
+        c->probe_rotate_deg = x;
+    t = get_string(vw, "probe");
+    if (t) {
+        s->probe_path = dup_string(t);
+        c->probe_path = s->probe_path;
+    }
+    t = get_string(vw, "normalize");
+    if (t)
+        c->normalize = strcmp(t, "frame") == 0 ? GP_NORMALIZE_FRAME : GP_NORMALIZE_GLOBAL;
+}
+
+int
+cli_setup_parse(cli_setup_args *a, const char *cmd, int argc, char **argv, int *i)
+{
+    const char *arg = argv[*i], *val = *i + 1 < argc ? argv[*i + 1] : NULL;
+    gp_viewing_config scratch = GP_VIEWING_INIT;
+    int at = *i;
+    cli_viewing_result r = cli_viewing_parse(&scratch, cmd, argc, argv, i);
+    if (r == CLI_VIEWING_ERROR)
+        return -1;
+    if (r == CLI_VIEWING_HANDLED) {
+        if (a->viewing_argc == CLI_SETUP_MAX_VIEWING_ARGS) {
+            cli_usage_error(cmd, "too many viewing options");
+            return -1;
+        }
+        a->viewing_argi[a->viewing_argc++] = at;
+        return 1;
+    }
+    const char **slot = strcmp(arg, "--json") == 0        ? &a->json
+                        : strcmp(arg, "--gamut") == 0     ? &a->gamut
+                        : strcmp(arg, "--exposures") == 0 ? &a->exposures
+                                                          : NULL;
+    if (slot) {
+        if (!val || !*val) {
+            cli_usage_error(cmd, "%s needs a file", arg);
+            return -1;
+        }
+        *slot = val;
+        (*i)++;
+        return 1;
+    }
+    if (strcmp(arg, "--resize") == 0) {
+        a->resize = true;
+        return 1;
+    }
+    return 0;
+}
+
+/* Reads the report JSON: the viewing, the gamut's path or levels, the input, the init rule. */
+static int
+load_json(const char *cmd, const char *path, cli_setup *s, char **gamut_path, int *levels,
+          char **input_path)
+{
+    int err;
+    s->json_text = read_text(path, &err);
+    if (!s->json_text)
+        return cli_error(CLI_IO, "%s: cannot read: %s", path, strerror(err));
+    enum json_tokener_error jerr;
+    json_object *root = json_tokener_parse_verbose(s->json_text, &jerr);
+    if (!root || !json_object_is_type(root, json_type_object)) {
+        json_object_put(root);
+        return cli_error(CLI_BAD_INPUT, "%s: not a report JSON (%s)", path,
+                         root ? "not an object" : json_tokener_error_desc(jerr));
+    }
+    (void)cmd;
+    json_object *o;
+    if (json_object_object_get_ex(root, "viewing", &o) && json_object_is_type(o, json_type_object))
+        viewing_from_json(o, s);
+    if (json_object_object_get_ex(root, "gamut", &o) && json_object_is_type(o, json_type_object)) {
+        const char *g = get_string(o, "path");
+        if (g)
+            *gamut_path = dup_string(g);
+        json_object *lv;
+        if (json_object_object_get_ex(o, "levels", &lv) &&
+            json_object_is_type(lv, json_type_array) && json_object_array_length(lv) == 4) {
+            int n0 = json_object_get_int(json_object_array_get_idx(lv, 0));
+            bool same = true;
+            for (size_t i = 1; i < 4; i++)
+                same = same && json_object_get_int(json_object_array_get_idx(lv, i)) == n0;
+            if (same && n0 >= 2 && n0 <= 256)
+                *levels = n0;
+        }
+    }
+    if (json_object_object_get_ex(root, "input", &o) && json_object_is_type(o, json_type_object)) {
+        const char *in = get_string(o, "path");
+        if (in)
+            *input_path = dup_string(in);
+    }
+    if (json_object_object_get_ex(root, "method", &o) && json_object_is_type(o, json_type_object)) {
+        const char *init = get_string(o, "init");
+        double p;
+        if (init && strcmp(init, "percentile") == 0)
+            s->init_rule = GP_INIT_PERCENTILE;
+        if (get_number(o, "percentile", &p) && p > 0 && p < 50)
+            s->init_percentile = p;
+    }
+    json_object_put(root);
+    return CLI_OK;
+}
+
+static int
+failed(gp_ctx *ctx, gp_status st)
+{
+    return cli_error(cli_exit_code(st), "%s", gp_ctx_last_error(ctx));
+}
+
+int
+cli_setup_load(gp_ctx *ctx, const char *cmd, const cli_setup_args *a, int argc, char **argv,
+               bool want_hdr_default, cli_setup *s)
+{
+    memset(s, 0, sizeof *s);
+    s->viewing_config = (gp_viewing_config)GP_VIEWING_INIT;
+    s->init_rule = GP_INIT_MINMAX;
+    s->init_percentile = 1.0;
+    gp_status st = gp_inkmap_read(ctx, a->inkmap, &s->inkmap);
+    if (st != GP_OK)
+        return failed(ctx, st);
+    char *beside = a->json ? NULL : json_beside(a->inkmap);
+    const char *json = a->json ? a->json : (beside && file_exists(beside) ? beside : NULL);
+    char *json_gamut = NULL, *json_input = NULL;
+    int json_levels = 16, rc = CLI_OK;
+    if (json) {
+        s->json_path = dup_string(json);
+        rc = load_json(cmd, json, s, &json_gamut, &json_levels, &json_input);
+    }
+    free(beside);
+    /* The command line's viewing options win over the report's. */
+    for (int k = 0; rc == CLI_OK && k < a->viewing_argc; k++) {
+        int i = a->viewing_argi[k];
+        if (cli_viewing_parse(&s->viewing_config, cmd, argc, argv, &i) != CLI_VIEWING_HANDLED)
+            rc = CLI_USAGE;
+    }
+    if (rc == CLI_OK) {
+        const char *g = a->gamut ? a->gamut : json_gamut;
+        st = g ? gp_gamut_load(ctx, g, &s->gamut)
+               : gp_gamut_virtual(ctx, NULL, json_levels, &s->gamut);
+        if (g)
+            snprintf(s->gamut_name, sizeof s->gamut_name, "%s", g);
+        else
+            snprintf(s->gamut_name, sizeof s->gamut_name, "virtual press, %d levels", json_levels);
+        if (st == GP_OK)
+            st = gp_viewing_create(ctx, &s->viewing_config, &s->viewing);
+        if (st == GP_OK)
+            st = gp_appearance_compute(ctx, s->gamut, s->viewing, &s->appearance);
+        if (st != GP_OK)
+            rc = failed(ctx, st);
+    }
+    const char *hdr = a->hdr;
+    if (rc == CLI_OK && !hdr && want_hdr_default && json_input && file_exists(json_input))
+        hdr = json_input;
+    gp_image *image = NULL;
+    if (rc == CLI_OK && hdr) {
+        s->hdr_path = dup_string(hdr);
+        st = gp_image_read(ctx, hdr, &image);
+        const int32_t w = gp_inkmap_width(s->inkmap), h = gp_inkmap_height(s->inkmap);
+        if (st == GP_OK && (gp_image_width(image) != w || gp_image_height(image) != h)) {
+            if (a->resize) {
+                st = gp_image_resize(ctx, image, w, h, &s->hdr);
+            } else {
+                rc = cli_error(CLI_BAD_INPUT,
+                               "%s: the ink map is %dx%d and %s is %dx%d: sizes differ (--resize "
+                               "scales the image to the ink map)",
+                               a->inkmap, (int)w, (int)h, hdr, (int)gp_image_width(image),
+                               (int)gp_image_height(image));
+            }
+            gp_image_destroy(image);
+        } else if (st == GP_OK) {
+            s->hdr = image;
+        }
+        if (st == GP_OK && rc == CLI_OK)
+            st = gp_exposures_initial(ctx, s->hdr, gp_viewing_frames(s->viewing), s->init_rule,
+                                      s->init_percentile, s->initial, &s->key);
+        if (st == GP_OK)
+            s->have_initial = rc == CLI_OK;
+        else if (rc == CLI_OK)
+            rc = failed(ctx, st);
+    }
+    const int T = s->viewing ? gp_viewing_frames(s->viewing) : 0;
+    const char *exp_path = a->exposures ? a->exposures : s->json_path;
+    if (rc == CLI_OK && exp_path) {
+        int n = 0;
+        st = gp_report_read_exposures(ctx, exp_path, s->exposures, 256, &n);
+        if (st != GP_OK)
+            rc = failed(ctx, st);
+        else if (n != T && !a->exposures)
+            s->have_exposures = false; /* the report's frames are not these: no targets */
+        else if (n != T)
+            rc = cli_error(CLI_BAD_INPUT, "%s: %d exposures for the viewing's %d frames", exp_path,
+                           n, T);
+        else
+            s->have_exposures = true;
+    }
+    free(json_gamut);
+    free(json_input);
+    if (rc != CLI_OK)
+        cli_setup_free(s);
+    return rc;
+}
+
+void
+cli_setup_free(cli_setup *s)
+{
+    gp_image_destroy(s->hdr);
+    gp_appearance_destroy(s->appearance);
+    gp_viewing_destroy(s->viewing);
+    gp_gamut_destroy(s->gamut);
+    gp_inkmap_destroy(s->inkmap);
+    free(s->json_path);
+    free(s->json_text);
+    free(s->hdr_path);
+    free(s->probe_path);
+    memset(s, 0, sizeof *s);
+}
+
+double
+cli_setup_exposure_at(const cli_setup *s, double h)
+{
+    const double *e = s->have_exposures ? s->exposures : s->initial;
+    const int T = gp_viewing_frames(s->viewing);
+    if (T == 1)
+        return e[0];
+    double h0 = gp_viewing_half_angle_deg(s->viewing, 0);
+    double h1 = gp_viewing_half_angle_deg(s->viewing, T - 1);
+    double x = (h - h0) / (h1 - h0) * (T - 1);
+    if (x <= 0)
+        return e[0];
+    if (x >= T - 1)
+        return e[T - 1];
+    int i = (int)x;
+    double u = x - i;
+    return e[i] * (1 - u) + e[i + 1] * u;
+}
