@@ -1,11 +1,12 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * The optimization driver (Dong 2012, Sec. 3.3: ink step, exposure step, until Eq. 1 no longer
- * falls) and our default method (docs/method.md): the two end exposures held and a monotone
- * schedule between them (DESIGN.md, "Known pitfalls"), each ink seeded by affine (sum-to-one)
- * weights of its M nearest samples and refined by box-constrained Levenberg-Marquardt on the
- * realized multilinear model, rounded to the best 8-bit neighbour, and the exact least-squares
- * exposure fit with the clamp. Also gp_evaluate and the solution's accessors.
+ * falls) and our default method (docs/method.md): a monotone exposure schedule that keeps its
+ * initial span, its ends moving only together (DESIGN.md, "Known pitfalls"), each ink seeded by
+ * affine (sum-to-one) weights of its M nearest sub-grid samples and refined by box-constrained
+ * Levenberg-Marquardt on the realized multilinear model, rounded to the best 8-bit neighbour, and
+ * the exact least-squares exposure fit with the clamp. Also gp_evaluate and the solution's
+ * accessors.
  */
 #include "optimize_internal.h"
 

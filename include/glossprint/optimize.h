@@ -18,9 +18,10 @@ extern "C" {
 
 /** Which optimization runs. */
 typedef enum gp_method {
-    /** Ours (docs/method.md): the end exposures held, a monotone schedule between them, affine
-     * (sum-to-one) seeds refined by box-constrained Levenberg-Marquardt on the realized
-     * multilinear model, the exact least-squares exposure fit with the clamp. */
+    /** Ours (docs/method.md): a monotone schedule that keeps the initial span (its ends move
+     * only together, at most 2 stops), the exact least-squares exposure fit with the clamp,
+     * affine (sum-to-one) seeds refined by box-constrained Levenberg-Marquardt on the realized
+     * multilinear model and rounded to the best 8-bit neighbour. */
     GP_METHOD_DEFAULT = 0,
     /** The paper as written: M nearest samples, least-squares weights, the weighted ink clamped
      * into the gamut, the exposure step of Eq. 7, until Eq. 1 no longer falls. */
