@@ -19,6 +19,8 @@
 /* The compositions' ground and text, linear. */
 #define GROUND 0.03f
 #define INK_TEXT 0.85f
+/* Entries of the false-colour table of gp_render_compose. */
+#define FALSE_COLOUR_STEPS 1024
 
 /* ---- arguments ---- */
 
@@ -347,6 +349,10 @@ gp_render_compose(gp_ctx *ctx, const gp_image *target, const gp_image *print,
     paste(img, target, gap, gap, 1.0);
     paste(img, print, gap + (w + gap), gap, exp2(o.print_stops));
     const int32_t dx = gap + 2 * (w + gap);
+    /* The scale tabulated once: three powf per pixel would cost more than the rest. */
+    float lut[FALSE_COLOUR_STEPS + 1][3];
+    for (int i = 0; i <= FALSE_COLOUR_STEPS; i++)
+        gp_render_false_colour((double)i / FALSE_COLOUR_STEPS, lut[i]);
 #pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
     for (int32_t y = 0; y < h; y++)
         for (int32_t x = 0; x < w; x++) {
@@ -357,7 +363,12 @@ gp_render_compose(gp_ctx *ctx, const gp_image *target, const gp_image *print,
                 e += d * d;
             }
             float *q = img->rgb + ((size_t)(gap + y) * (size_t)width + (size_t)(dx + x)) * 3;
-            gp_render_false_colour(sqrt(e / 3) / o.diff_max, q);
+            double u = sqrt(e / 3) / o.diff_max * FALSE_COLOUR_STEPS;
+            u = u < 0 ? 0 : (u > FALSE_COLOUR_STEPS ? FALSE_COLOUR_STEPS : u);
+            int i = (int)u < FALSE_COLOUR_STEPS ? (int)u : FALSE_COLOUR_STEPS - 1;
+            float f = (float)(u - i);
+            for (int ch = 0; ch < 3; ch++)
+                q[ch] = lut[i][ch] * (1 - f) + lut[i + 1][ch] * f;
         }
     /* The scale bar under the difference: 0 at the left, diff_max at the right. */
     const int32_t by = gap + h + gap;
