@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The main job on the bundled real HDR photograph (data/courtyard.exr, CC0): builds glossprint
-# and writes its results into out/.
+# The main job on the bundled real HDR photograph (data/courtyard.exr, CC0): builds glossprint,
+# prints the photograph and writes the ink map, its report, previews and an HTML report to out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
@@ -8,8 +8,21 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)" --target glossprint
 mkdir -p out
 gp=./build/glossprint
-$gp info data/courtyard.exr | tee out/courtyard-info.txt
-$gp info --json data/courtyard.exr > out/courtyard-info.json
-$gp convert data/courtyard.exr out/courtyard.png
+in=data/courtyard.exr
+
+$gp info "$in" | tee out/courtyard-info.txt
+# The ink map the press prints (8-bit TIFF r, g, b, white) and its report JSON.
+$gp print "$in" -o out/courtyard-inks.tif --report out/courtyard-inks.json
+# The same measures, scored from the ink map alone.
+$gp eval out/courtyard-inks.tif --hdr "$in" --report out/courtyard-eval.json
+# What the print looks like: an animated sweep, every frame on one sheet, and target / print /
+# difference side by side at the mirror frame and half-way.
+$gp render out/courtyard-inks.tif -o out/courtyard-sweep.webp \
+  --contact-sheet out/courtyard-frames.png
+$gp render out/courtyard-inks.tif --side-by-side "$in" --frame 0 -o out/courtyard-side-0.png
+$gp render out/courtyard-inks.tif --side-by-side "$in" --frame 10 -o out/courtyard-side-10.png
+# One self-contained HTML report with a live viewer, for the client.
+$gp report out/courtyard-inks.tif --hdr "$in" -o out/courtyard-report.html
+
 echo "example: results in out/"
 ls -l out
