@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages glossprint needs to build, test and run, when any is missing.
-# Runs as root (or through sudo when it is available).
+# Runs as root (or through sudo when it is available). GP_WITH_BROWSER=1 adds what the browser
+# test of the HTML report needs: Debian's chromium, and Node.js with npm unless a node is on PATH.
 set -euo pipefail
 
 packages=(
@@ -9,7 +10,9 @@ packages=(
   pfstools imagemagick
 )
 if [ "${GP_WITH_BROWSER:-0}" = 1 ]; then
-  packages+=(chromium nodejs npm)
+  packages+=(chromium)
+  command -v node >/dev/null 2>&1 || packages+=(nodejs)
+  command -v npm >/dev/null 2>&1 || packages+=(npm)
 fi
 
 missing=()

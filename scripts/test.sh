@@ -3,7 +3,11 @@
 # The shared test data is expected at ../shared/data (override with GP_DATA_DIR).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/install-deps.sh
+GP_WITH_BROWSER=1 ./scripts/install-deps.sh
+# playwright-core for the browser test, at the version the lock file pins.
+if [ ! -d tests/browser/node_modules/playwright-core ]; then
+  (cd tests/browser && npm ci --no-audit --no-fund --loglevel=error)
+fi
 
 build=build
 flags=(-DCMAKE_BUILD_TYPE=Release)
