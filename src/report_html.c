@@ -590,37 +590,120 @@ json_doubles(FILE *fp, const char *key, const double *v, size_t n)
     fputc(']', fp);
 }
 
-/* The viewer's data: the ink map (nearest-pixel subsampled to at most `max` a side), the
- * gamut's grid and Ward parameters, and the tables of viewer.c. */
-static gp_status
-write_viewer_data(gp_ctx *ctx, FILE *fp, const gp_report_html_source *src,
-                  const gp__viewer_tables *vt, int32_t max)
+/* What the viewer is sent of the ink map: its distinct inks, each pixel's index among them,
+ * and the gamut samples their blends use. A print repeats its inks (the bundled photograph's
+ * 1024 x 512 print has 588, blending 75 of the 65,536 samples), so this is far smaller than
+ * the raw map and the whole gamut. */
+typedef struct viewer_inks {
+    int32_t width, height, subsample;
+    uint32_t *list; /* distinct inks, r | g << 8 | b << 16 | w << 24 (RGBA bytes, LE) */
+    size_t distinct;
+    uint32_t *index; /* width * height */
+    uint32_t *ids;   /* the samples used, ascending */
+    size_t used;
+} viewer_inks;
+
+static void
+viewer_inks_free(gp_ctx *ctx, viewer_inks *v)
 {
+    gp__free(ctx, v->list);
+    gp__free(ctx, v->index);
+    gp__free(ctx, v->ids);
+    memset(v, 0, sizeof *v);
+}
+
+static gp_status
+viewer_inks_make(gp_ctx *ctx, const gp_report_html_source *src, int32_t max, viewer_inks *v)
+{
+    memset(v, 0, sizeof *v);
     const int32_t w = gp_inkmap_width(src->inkmap), h = gp_inkmap_height(src->inkmap);
     int32_t f = 1;
     while ((w + f - 1) / f > max || (h + f - 1) / f > max)
         f++;
-    const int32_t vw = (w + f - 1) / f, vh = (h + f - 1) / f;
-    const size_t K = gp_gamut_sample_count(src->gamut);
-    uint8_t *inks = gp__alloc_array(ctx, (size_t)vw * (size_t)vh, 4);
-    float *params = gp__alloc_array(ctx, K, 9 * sizeof(float));
-    if (!inks || !params) {
-        gp__free(ctx, inks);
+    v->subsample = f;
+    v->width = (w + f - 1) / f;
+    v->height = (h + f - 1) / f;
+    const size_t npx = (size_t)v->width * (size_t)v->height, K = gp_gamut_sample_count(src->gamut);
+    size_t slots = 64;
+    while (slots < 2 * npx)
+        slots *= 2;
+    v->list = gp__alloc_array(ctx, npx, sizeof(uint32_t));
+    v->index = gp__alloc_array(ctx, npx, sizeof(uint32_t));
+    uint32_t *keys = gp__alloc_array(ctx, slots, sizeof(uint32_t));
+    uint32_t *ids = gp__alloc_array(ctx, slots, sizeof(uint32_t));
+    uint8_t *used = gp__calloc_array(ctx, K, 1);
+    gp_status st = v->list && v->index && keys && ids && used ? GP_OK : ctx->last_status;
+    if (st == GP_OK) {
+        for (size_t i = 0; i < slots; i++)
+            ids[i] = UINT32_MAX;
+        const uint8_t *inks = gp_inkmap_data_const(src->inkmap);
+        for (size_t i = 0; i < npx; i++) {
+            size_t x = i % (size_t)v->width, y = i / (size_t)v->width;
+            const uint8_t *c = inks + (y * (size_t)f * (size_t)w + x * (size_t)f) * 4;
+            uint32_t key =
+                (uint32_t)c[0] | (uint32_t)c[1] << 8 | (uint32_t)c[2] << 16 | (uint32_t)c[3] << 24;
+            size_t at = (size_t)((key * 2654435761u) & (uint32_t)(slots - 1));
+            while (ids[at] != UINT32_MAX && keys[at] != key)
+                at = (at + 1) & (slots - 1);
+            if (ids[at] == UINT32_MAX) {
+                keys[at] = key;
+                ids[at] = (uint32_t)v->distinct;
+                v->list[v->distinct++] = key;
+                float ink[4] = {c[0], c[1], c[2], c[3]};
+                gp_blend b;
+                gp_gamut_blend(src->gamut, ink, &b);
+                for (int j = 0; j < b.count; j++)
+                    used[b.index[j]] = 1;
+            }
+            v->index[i] = ids[at];
+        }
+        for (size_t k = 0; k < K; k++)
+            v->used += used[k];
+        v->ids = gp__alloc_array(ctx, v->used, sizeof(uint32_t));
+        if (!v->ids)
+            st = ctx->last_status;
+        for (size_t k = 0, n = 0; st == GP_OK && k < K; k++)
+            if (used[k])
+                v->ids[n++] = (uint32_t)k;
+    }
+    gp__free(ctx, keys);
+    gp__free(ctx, ids);
+    gp__free(ctx, used);
+    if (st != GP_OK)
+        viewer_inks_free(ctx, v);
+    return st;
+}
+
+/* The viewer's data: the ink map as above (nearest-pixel subsampled to at most `max` a side),
+ * the gamut's grid, the Ward parameters of the samples used, and viewer.c's tables. */
+static gp_status
+write_viewer_data(gp_ctx *ctx, FILE *fp, const gp_report_html_source *src,
+                  const gp__viewer_tables *vt, int32_t max)
+{
+    viewer_inks v;
+    gp_status st = viewer_inks_make(ctx, src, max, &v);
+    if (st != GP_OK)
+        return st;
+    const size_t npx = (size_t)v.width * (size_t)v.height;
+    const bool narrow = v.distinct <= 65536;
+    float *params = gp__alloc_array(ctx, v.used, 9 * sizeof(float));
+    uint16_t *index16 = narrow ? gp__alloc_array(ctx, npx, sizeof(uint16_t)) : NULL;
+    if (!params || (narrow && !index16)) {
         gp__free(ctx, params);
+        gp__free(ctx, index16);
+        viewer_inks_free(ctx, &v);
         return ctx->last_status;
     }
-    const uint8_t *src_inks = gp_inkmap_data_const(src->inkmap);
-    for (int32_t y = 0; y < vh; y++)
-        for (int32_t x = 0; x < vw; x++)
-            memcpy(inks + ((size_t)y * (size_t)vw + (size_t)x) * 4,
-                   src_inks + ((size_t)y * (size_t)f * (size_t)w + (size_t)x * (size_t)f) * 4, 4);
     const gp_ward *ws = gp_gamut_samples_const(src->gamut);
-    for (size_t k = 0; k < K; k++)
+    for (size_t n = 0; n < v.used; n++)
         for (int ch = 0; ch < 3; ch++) {
-            params[k * 9 + (size_t)ch] = ws[k].rho_d[ch];
-            params[k * 9 + 3 + (size_t)ch] = ws[k].rho_s[ch];
-            params[k * 9 + 6 + (size_t)ch] = ws[k].alpha[ch];
+            const gp_ward *wk = &ws[v.ids[n]];
+            params[n * 9 + (size_t)ch] = wk->rho_d[ch];
+            params[n * 9 + 3 + (size_t)ch] = wk->rho_s[ch];
+            params[n * 9 + 6 + (size_t)ch] = wk->alpha[ch];
         }
+    for (size_t i = 0; narrow && i < npx; i++)
+        index16[i] = (uint16_t)v.index[i];
     const gp_viewing_config *c = gp_viewing_get_config(src->viewing);
     const int T = gp_viewing_frames(src->viewing);
     fprintf(fp,
@@ -628,8 +711,9 @@ write_viewer_data(gp_ctx *ctx, FILE *fp, const gp_report_html_source *src,
             "\"subsample\":%d,\"scenario\":\"%s\",\"samples\":%zu,\"frames\":%d,"
             "\"per_frame\":%d,\"h0\":%.17g,\"step\":%.17g,\"alphas\":%d,\"log_a0\":%.17g,"
             "\"log_step\":%.17g,\"levels\":[",
-            vw, vh, f, c->scenario == GP_SCENARIO_TILT ? "tilt" : "light", K, vt->frames,
-            vt->per_frame, vt->h0_deg, vt->step_deg, vt->alphas, vt->log_a0, vt->log_step);
+            v.width, v.height, v.subsample, c->scenario == GP_SCENARIO_TILT ? "tilt" : "light",
+            gp_gamut_sample_count(src->gamut), vt->frames, vt->per_frame, vt->h0_deg, vt->step_deg,
+            vt->alphas, vt->log_a0, vt->log_step);
     const gp_gamut_levels *lv = gp_gamut_get_levels(src->gamut);
     for (int ch = 0; ch < 4; ch++) {
         fputs(ch ? ",[" : "[", fp);
@@ -646,12 +730,21 @@ write_viewer_data(gp_ctx *ctx, FILE *fp, const gp_report_html_source *src,
     json_doubles(fp, "view_deg", vt->view_deg, (size_t)vt->frames);
     json_floats(fp, "diffuse", vt->diffuse, (size_t)vt->frames * 3);
     json_floats(fp, "spec", vt->spec, (size_t)vt->frames * (size_t)vt->alphas * 3);
-    json_floats(fp, "params", params, K * 9);
-    fputs(",\"inks\":\"", fp);
-    gp__base64_write(fp, inks, (size_t)vw * (size_t)vh * 4);
+    fprintf(fp, ",\"used\":%zu,\"sample_ids\":\"", v.used);
+    gp__base64_write(fp, v.ids, v.used * sizeof(uint32_t));
+    fputc('"', fp);
+    json_floats(fp, "params", params, v.used * 9);
+    fprintf(fp, ",\"distinct\":%zu,\"ink_list\":\"", v.distinct);
+    gp__base64_write(fp, v.list, v.distinct * sizeof(uint32_t));
+    fprintf(fp, "\",\"index_bytes\":%d,\"ink_index\":\"", narrow ? 2 : 4);
+    if (narrow)
+        gp__base64_write(fp, index16, npx * sizeof(uint16_t));
+    else
+        gp__base64_write(fp, v.index, npx * sizeof(uint32_t));
     fputs("\"}</script>\n", fp);
-    gp__free(ctx, inks);
     gp__free(ctx, params);
+    gp__free(ctx, index16);
+    viewer_inks_free(ctx, &v);
     return GP_OK;
 }
 

@@ -256,32 +256,29 @@ void main() {
     const maxTex = gl.getParameter(gl.MAX_TEXTURE_SIZE);
     if (rows > maxTex || d.width > maxTex || d.height > maxTex)
       throw new Error('the gamut or the ink map is too large for this GPU');
-    // Ward parameters, rho_d rgb, rho_s rgb, alpha rgb per sample, into three RGBA32F textures.
-    const params = floatsOf(d.params);
+    // Ward parameters, rho_d rgb, rho_s rgb, alpha rgb, of the samples the ink map's blends
+    // use (the only ones embedded), into three RGBA32F textures; the others stay black.
+    const params = floatsOf(d.params), idBytes = bytesOf(d.sample_ids);
+    const ids = new Uint32Array(idBytes.buffer, idBytes.byteOffset, d.used);
     const planes = [0, 1, 2].map(() => new Float32Array(rowWidth * rows * 4));
-    for (let k = 0; k < K; k++)
+    planes[2].fill(1);
+    for (let n = 0; n < d.used; n++)
       for (let q = 0; q < 3; q++)
-        for (let ch = 0; ch < 3; ch++) planes[q][k * 4 + ch] = params[k * 9 + q * 3 + ch];
-    for (let k = K; k < rowWidth * rows; k++) planes[2][k * 4] = planes[2][k * 4 + 1] = planes[2][k * 4 + 2] = 1;
+        for (let ch = 0; ch < 3; ch++) planes[q][ids[n] * 4 + ch] = params[n * 9 + q * 3 + ch];
     gl.pixelStorei(gl.UNPACK_ALIGNMENT, 1);
     gl.pixelStorei(gl.UNPACK_COLORSPACE_CONVERSION_WEBGL, gl.NONE);
     const tRhoD = texture(gl, gl.RGBA32F, gl.RGBA, gl.FLOAT, rowWidth, rows, planes[0]);
     const tRhoS = texture(gl, gl.RGBA32F, gl.RGBA, gl.FLOAT, rowWidth, rows, planes[1]);
     const tAlpha = texture(gl, gl.RGBA32F, gl.RGBA, gl.FLOAT, rowWidth, rows, planes[2]);
-    const inkBytes = bytesOf(d.inks);
-    const tInks = twoPass ? null : texture(gl, gl.RGBA8UI, gl.RGBA_INTEGER, gl.UNSIGNED_BYTE,
-                                           d.width, d.height, inkBytes);
-    // The distinct inks of the ink map, and each pixel's index among them.
-    let tInkList = null, tIndex = null, inkRow = 1, inkRows = 1, distinct = 0;
+    // The distinct inks of the ink map (RGBA bytes) and each pixel's index among them.
+    const listBytes = bytesOf(d.ink_list), indexBytes = bytesOf(d.ink_index);
+    const distinct = d.distinct, npx = d.width * d.height;
+    const list = new Uint32Array(listBytes.buffer, listBytes.byteOffset, distinct);
+    const index = d.index_bytes === 2
+      ? Uint32Array.from(new Uint16Array(indexBytes.buffer, indexBytes.byteOffset, npx))
+      : new Uint32Array(indexBytes.buffer, indexBytes.byteOffset, npx);
+    let tInks = null, tInkList = null, tIndex = null, inkRow = 1, inkRows = 1;
     if (twoPass) {
-      const words = new Uint32Array(inkBytes.buffer, inkBytes.byteOffset, d.width * d.height);
-      const index = new Uint32Array(words.length), seen = new Map(), list = [];
-      for (let i = 0; i < words.length; i++) {
-        let u = seen.get(words[i]);
-        if (u === undefined) { u = list.length; seen.set(words[i], u); list.push(words[i]); }
-        index[i] = u;
-      }
-      distinct = list.length;
       inkRow = Math.min(distinct, 1024);
       inkRows = Math.ceil(distinct / inkRow);
       if (inkRows > maxTex) throw new Error('the ink map has too many distinct inks for this GPU');
@@ -290,6 +287,11 @@ void main() {
       tInkList = texture(gl, gl.RGBA8UI, gl.RGBA_INTEGER, gl.UNSIGNED_BYTE, inkRow, inkRows,
                          new Uint8Array(padded.buffer));
       tIndex = texture(gl, gl.R32UI, gl.RED_INTEGER, gl.UNSIGNED_INT, d.width, d.height, index);
+    } else {
+      const words = new Uint32Array(npx);
+      for (let i = 0; i < npx; i++) words[i] = list[index[i]];
+      tInks = texture(gl, gl.RGBA8UI, gl.RGBA_INTEGER, gl.UNSIGNED_BYTE, d.width, d.height,
+                      new Uint8Array(words.buffer));
     }
     const tLocate = texture(gl, gl.RG32F, gl.RG, gl.FLOAT, 256, 4, locateTable(d.levels));
     const A = d.alphas, F = d.frames;
