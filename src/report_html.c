@@ -365,8 +365,8 @@ plot_pixel_curves(FILE *fp, const gp_report_html_source *src, const double *angl
             target[t] = gp_luminance(v);
         }
         realized_curve(src, pick[q][0], pick[q][1], real);
-        snprintf(names[2 * q], sizeof names[0], "pixel %d (%d, %d) print", q + 1, pick[q][0],
-                 pick[q][1]);
+        static const char *const which[3] = {"dark", "middle", "bright"};
+        snprintf(names[2 * q], sizeof names[0], "pixel %d (%s)", q + 1, which[q]);
         s[2 * q] = (gp__series){names[2 * q], palette[q], 0, 0, T, angles, real};
         s[2 * q + 1] = (gp__series){NULL, palette[q], 1, 0, T, angles, target};
     }

@@ -77,7 +77,10 @@ auto_range(const gp__plot *p, bool x_axis, double *lo, double *hi)
         a -= d;
         b += d;
     }
-    if (!x_axis) {
+    bool dots = false;
+    for (int s = 0; s < p->nseries; s++)
+        dots = dots || p->series[s].points;
+    if (!x_axis || dots) { /* dots on the frame's edge would be cut in half */
         double pad = (b - a) * 0.05;
         a -= pad;
         b += pad;
