@@ -24,8 +24,13 @@
 /* Our method stops when an iteration lowers Eq. 1 by less than this fraction. */
 #define CONVERGED 1e-3
 /* The 8-bit roundings of a continuous ink that are evaluated exactly (of the 16 around it,
- * ranked by the linearized error). */
-#define ROUNDINGS_EXACT 2
+ * ranked by the linearized error): all of them, since the best two by the linearized error
+ * left twice the inversions on city.exr (docs/method.md, "Inversions"). */
+#define ROUNDINGS_EXACT 16
+/* The weight of the luminance error beside Eq. 1 in the refinement and the rounding (not in
+ * any reported error): it ranks inks that Eq. 1 finds nearly equal by how well they keep the
+ * image's luminance, so neighbours keep their order (measured, docs/method.md). */
+#define LUMA_WEIGHT 30.0
 /* Our exposure step's search for the shift of the whole schedule, in stops. */
 #define SHIFT_RANGE 3.0
 #define SHIFT_STEP 0.5
@@ -37,6 +42,10 @@
 #define PARALLEL_MIN 8192
 /* Levels per channel of the sub-grid our seeds are searched in (exhaustively). */
 #define COARSE_LEVELS 6
+/* Colours whose targets agree to half this in every frame and channel share one solve and one
+ * ink (docs/method.md, "Inversions"); at most TARGET_STEP / 2 of target error, below the
+ * 1/255 of an 8-bit ink step. */
+#define TARGET_STEP (1.0f / 512)
 
 double
 gp__seconds(void)
@@ -125,6 +134,32 @@ clampf(float v, float lo, float hi)
     return v < lo ? lo : (v > hi ? hi : v);
 }
 
+static double
+luma3(const float *v)
+{
+    return 0.2126 * (double)v[0] + 0.7152 * (double)v[1] + 0.0722 * (double)v[2];
+}
+
+/* The squared error of the luminance alone, over the frames (Rec. 709 weights). */
+static double
+luma_error(const float *a, const float *y, int dims)
+{
+    double e = 0;
+    for (int d = 0; d < dims; d += 3) {
+        double v = luma3(a + d) - luma3(y + d);
+        e += v * v;
+    }
+    return e;
+}
+
+/* What the refinement and the rounding minimize: Eq. 1 of one colour plus the luminance error
+ * weighted by LUMA_WEIGHT (docs/method.md, "Inversions"). */
+static double
+lm_error(const float *a, const float *y, int dims)
+{
+    return sq_error(a, y, dims) + LUMA_WEIGHT * luma_error(a, y, dims);
+}
+
 /* Box-constrained Levenberg-Marquardt on the realized multilinear model from st->c: 4
  * unknowns, 3T residuals. Inks on a bound whose gradient points outward are held there
  * (a projected step would only stall against the wall). */
@@ -133,7 +168,7 @@ refine(const gp__model *m, const float *y, lm_state *st, lm_state *tmp)
 {
     int dims = m->dims;
     gp__model_eval(m, st->c, st->a, st->jac);
-    st->err = sq_error(st->a, y, dims);
+    st->err = lm_error(st->a, y, dims);
     double lambda = 1e-4;
     for (int it = 0; it < LM_ITERATIONS && st->err > 0; it++) {
         double g[4] = {0}, h[16] = {0};
@@ -147,6 +182,19 @@ refine(const gp__model *m, const float *y, lm_state *st, lm_state *tmp)
                 for (int d = 0; d < dims; d++)
                     s += (double)ji[d] * (double)jj[d];
                 h[i * 4 + j] = h[j * 4 + i] = s;
+            }
+        }
+        if (LUMA_WEIGHT > 0) {
+            /* the luminance residuals, LUMA_WEIGHT * (L(a) - L(y))^2 per frame */
+            for (int d = 0; d < dims; d += 3) {
+                double r = luma3(st->a + d) - luma3(y + d), jl[4];
+                for (int i = 0; i < 4; i++)
+                    jl[i] = luma3(st->jac + (size_t)i * (size_t)dims + (size_t)d);
+                for (int i = 0; i < 4; i++) {
+                    g[i] += LUMA_WEIGHT * jl[i] * r;
+                    for (int j = 0; j < 4; j++)
+                        h[i * 4 + j] += LUMA_WEIGHT * jl[i] * jl[j];
+                }
             }
         }
         int free_idx[4], nf = 0;
@@ -180,7 +228,7 @@ refine(const gp__model *m, const float *y, lm_state *st, lm_state *tmp)
         if (step < LM_MIN_STEP)
             break;
         gp__model_eval(m, tmp->c, tmp->a, tmp->jac);
-        tmp->err = sq_error(tmp->a, y, dims);
+        tmp->err = lm_error(tmp->a, y, dims);
         if (tmp->err < st->err) {
             double gain = st->err - tmp->err;
             memcpy(st->c, tmp->c, sizeof st->c);
@@ -249,14 +297,14 @@ round_ink(const gp__model *m, const float *y, const lm_state *st, uint8_t q[4], 
         for (int i = 0; i < 4; i++)
             v[i] = (uint8_t)((cand[k] >> i) & 1 ? hi[i] : lo[i]);
         gp__model_eval_u8(m, v, scratch);
-        double e = sq_error(scratch, y, dims);
+        double e = lm_error(scratch, y, dims);
         if (e < best) {
             best = e;
             memcpy(q, v, 4);
             memcpy(a, scratch, (size_t)dims * sizeof(float));
         }
     }
-    return best;
+    return sq_error(a, y, dims);
 }
 
 /* The sub-grid of at most COARSE_LEVELS levels per channel (ends included) whose samples are
@@ -322,23 +370,99 @@ coarse_nearest(const gp__job *job, const float *y, int k, uint32_t *idx)
     return n;
 }
 
-/* Our ink step for every colour: seeds (affine weights of the M nearest sub-grid samples and
- * the nearest one itself on the first iteration; the previous ink after), refined, rounded, and
- * never worse than the ink the colour already had. */
+/* The quantized targets of one colour (steps of TARGET_STEP) and their hash. */
+static uint64_t
+target_key(const float *y, int dims, uint16_t *qy)
+{
+    uint64_t h = 0xcbf29ce484222325ull;
+    for (int d = 0; d < dims; d++) {
+        qy[d] = (uint16_t)lrintf(y[d] * (1.0f / TARGET_STEP));
+        h = (h ^ qy[d]) * 0x100000001b3ull;
+    }
+    return h ^ (h >> 31);
+}
+
+/* Groups the colours whose targets agree to TARGET_STEP/2 in every frame and channel (a clipped
+ * frame, or targets below what any ink can show): group[] lists the representatives, next[]
+ * links each group's members from its representative (UINT32_MAX ends a list). Returns the
+ * number of groups, or SIZE_MAX on allocation failure (reported). */
+static size_t
+group_targets(gp__job *job, const double *u, uint32_t *group, uint32_t *next)
+{
+    size_t count = job->colors.count, slots = 16;
+    int dims = job->dims;
+    while (slots < 2 * count)
+        slots *= 2;
+    uint32_t *slot = gp__alloc_array(job->ctx, slots, sizeof(uint32_t));
+    uint32_t *tail = gp__alloc_array(job->ctx, count, sizeof(uint32_t));
+    uint64_t *keys = gp__alloc_array(job->ctx, count, sizeof(uint64_t));
+    uint16_t *qy = gp__alloc_array(job->ctx, count, (size_t)dims * sizeof(uint16_t));
+    size_t groups = SIZE_MAX;
+    if (slot && tail && keys && qy) {
+        groups = 0;
+        for (size_t i = 0; i < slots; i++)
+            slot[i] = UINT32_MAX;
+        for (size_t c = 0; c < count; c++) {
+            float y[3 * GP__MAX_FRAMES];
+            uint16_t *q = qy + c * (size_t)dims;
+            gp__targets(job->colors.h + c * 3, u, job->frames, y);
+            keys[c] = target_key(y, dims, q);
+            next[c] = UINT32_MAX;
+            size_t j = (size_t)keys[c] & (slots - 1);
+            while (slot[j] != UINT32_MAX) {
+                uint32_t r = slot[j];
+                if (keys[r] == keys[c] &&
+                    memcmp(qy + (size_t)r * (size_t)dims, q, (size_t)dims * sizeof *q) == 0)
+                    break;
+                j = (j + 1) & (slots - 1);
+            }
+            if (slot[j] == UINT32_MAX) {
+                slot[j] = (uint32_t)c;
+                tail[c] = (uint32_t)c;
+                group[groups++] = (uint32_t)c;
+            } else {
+                uint32_t r = slot[j];
+                next[tail[r]] = (uint32_t)c;
+                tail[r] = (uint32_t)c;
+            }
+        }
+    }
+    gp__free(job->ctx, slot);
+    gp__free(job->ctx, tail);
+    gp__free(job->ctx, keys);
+    gp__free(job->ctx, qy);
+    return groups;
+}
+
+/* Our ink step, once per group of colours with equal targets (group_targets) on the group's
+ * pixel-weighted mean target (for one ink, the group's Eq. 1 is its error to that mean plus a
+ * constant): seeds (affine weights of the M nearest sub-grid samples and the nearest one itself
+ * on the first iteration; the previous ink after), refined, rounded, and never worse for the
+ * group than the inks its colours already had. Colours whose targets are equal get one ink:
+ * left to separate solves, near-equal inks of a flat valley land in any order and invert the
+ * print's luminance order between neighbours (docs/method.md, "Inversions"). */
 static gp_status
 default_ink_step(gp__job *job)
 {
     const gp__model *m = &job->model;
     int dims = m->dims, M = job->neighbours;
     bool seed = job->iteration == 0;
-    int64_t count = (int64_t)job->colors.count;
+    size_t count = job->colors.count;
     double u[GP__MAX_FRAMES];
     for (int t = 0; t < job->frames; t++)
         u[t] = exp2(job->s[t]);
     gp_status st = GP_OK;
     lm_state *states = gp__alloc_array(job->ctx, (size_t)gp__threads(job->ctx), 3 * sizeof *states);
-    if (!states)
+    uint32_t *group = gp__alloc_array(job->ctx, count, sizeof(uint32_t));
+    uint32_t *next = gp__alloc_array(job->ctx, count, sizeof(uint32_t));
+    size_t ngroups = states && group && next ? group_targets(job, u, group, next) : SIZE_MAX;
+    if (ngroups == SIZE_MAX) {
+        gp__free(job->ctx, states);
+        gp__free(job->ctx, group);
+        gp__free(job->ctx, next);
         return job->ctx->last_status;
+    }
+    int64_t gcount = (int64_t)ngroups;
 #pragma omp parallel num_threads(gp__threads(job->ctx))
     {
 #ifdef _OPENMP
@@ -348,10 +472,19 @@ default_ink_step(gp__job *job)
 #endif
         lm_state *cur = &states[tid * 3], *tmp = &states[tid * 3 + 1], *best = &states[tid * 3 + 2];
 #pragma omp for schedule(dynamic, 32)
-        for (int64_t ci = 0; ci < count; ci++) {
-            size_t c = (size_t)ci;
+        for (int64_t gi = 0; gi < gcount; gi++) {
+            size_t c = group[gi];
             float y[3 * GP__MAX_FRAMES], a[3 * GP__MAX_FRAMES], scratch[3 * GP__MAX_FRAMES];
-            gp__targets(job->colors.h + c * 3, u, job->frames, y);
+            double ysum[3 * GP__MAX_FRAMES] = {0}, wsum = 0;
+            for (uint32_t k = (uint32_t)c; k != UINT32_MAX; k = next[k]) {
+                double w = job->colors.weight[k];
+                gp__targets(job->colors.h + (size_t)k * 3, u, job->frames, y);
+                for (int d = 0; d < dims; d++)
+                    ysum[d] += w * (double)y[d];
+                wsum += w;
+            }
+            for (int d = 0; d < dims; d++)
+                y[d] = (float)(ysum[d] / wsum);
             float seeds[2][4];
             int ns = 0;
             if (seed) {
@@ -403,18 +536,31 @@ default_ink_step(gp__job *job)
                 }
             }
             uint8_t q[4] = {0, 0, 0, 0};
-            double e = round_ink(m, y, best, q, a, scratch);
-            float *real = job->real + c * (size_t)dims;
-            if (!seed && sq_error(real, y, dims) <= e) {
-                /* the ink it had is still better after rounding: keep it */
-            } else {
-                memcpy(job->q + c * 4, q, 4);
-                memcpy(real, a, (size_t)dims * sizeof(float));
+            round_ink(m, y, best, q, a, scratch);
+            bool take = seed;
+            if (!seed) {
+                /* the group's Eq. 1 with the new ink against the inks its colours had */
+                double e_new = 0, e_old = 0;
+                for (uint32_t k = (uint32_t)c; k != UINT32_MAX; k = next[k]) {
+                    double w = job->colors.weight[k];
+                    gp__targets(job->colors.h + (size_t)k * 3, u, job->frames, scratch);
+                    e_new += w * sq_error(a, scratch, dims);
+                    e_old += w * sq_error(job->real + (size_t)k * (size_t)dims, scratch, dims);
+                }
+                take = e_new < e_old;
             }
-            memcpy(job->ink + c * 4, best->c, sizeof best->c);
+            for (uint32_t k = (uint32_t)c; k != UINT32_MAX; k = next[k]) {
+                if (take) {
+                    memcpy(job->q + (size_t)k * 4, q, 4);
+                    memcpy(job->real + (size_t)k * (size_t)dims, a, (size_t)dims * sizeof(float));
+                }
+                memcpy(job->ink + (size_t)k * 4, best->c, sizeof best->c);
+            }
         }
     }
     gp__free(job->ctx, states);
+    gp__free(job->ctx, group);
+    gp__free(job->ctx, next);
     return st;
 }
 

@@ -393,6 +393,54 @@ GP_TEST(default_beats_paper)
     gpt_ctx_destroy(ctx);
 }
 
+/* The issue's criterion where it is judged: full-size photographs (no resampling, which
+ * smooths the image and changes which neighbours differ by more than 5%), the CLI's default
+ * gamut and viewing, both methods with their default settings. Ours must have the lower rmse,
+ * a span at least as large and an inversion rate no higher on each of three photographs
+ * (docs/method.md, "Ours vs the paper's at full size", has all eight). */
+GP_TEST(default_beats_paper_full_size)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_gamut *g;
+    gp_appearance *a;
+    setup(ctx, 16, 20, &g, &a);
+    const char *names[3] = {"night", "studio", "sunset"};
+    for (int i = 0; i < 3; i++) {
+        char rel[64];
+        snprintf(rel, sizeof rel, "hdri/%s.exr", names[i]);
+        gp_image *img;
+        GPT_OK(gp_image_read(ctx, gpt_data(rel), &img));
+        gp_solution *ours = NULL, *paper = NULL;
+        gp_optimize_config c = GP_OPTIMIZE_INIT;
+        GPT_OK(gp_optimize(ctx, img, g, a, &c, &ours));
+        c.method = GP_METHOD_PAPER;
+        GPT_OK(gp_optimize(ctx, img, g, a, &c, &paper));
+        const gp_metrics *mo = gp_solution_metrics(ours), *mp = gp_solution_metrics(paper);
+        GPT_CHECK_MSG(mo->rmse < mp->rmse, "%s: rmse %g vs the paper's %g", names[i], mo->rmse,
+                      mp->rmse);
+        GPT_CHECK_MSG(mo->exposure_span_stops >= mp->exposure_span_stops,
+                      "%s: span %g vs the paper's %g", names[i], mo->exposure_span_stops,
+                      mp->exposure_span_stops);
+        GPT_CHECK_MSG(mo->inversion_rate <= mp->inversion_rate,
+                      "%s: inversions %g vs the paper's %g", names[i], mo->inversion_rate,
+                      mp->inversion_rate);
+        /* the measures are those of the printed 8-bit inks: re-evaluating the ink map with
+         * the same exposures gives the same numbers */
+        gp_solution *ev = NULL;
+        GPT_OK(gp_evaluate(ctx, img, g, a, gp_solution_inkmap(ours), gp_solution_exposures(ours),
+                           &ev));
+        GPT_NEAR(gp_solution_metrics(ev)->rmse, mo->rmse, 1e-12);
+        GPT_NEAR(gp_solution_metrics(ev)->inversion_rate, mo->inversion_rate, 1e-12);
+        gp_solution_destroy(ev);
+        gp_solution_destroy(ours);
+        gp_solution_destroy(paper);
+        gp_image_destroy(img);
+    }
+    gp_appearance_destroy(a);
+    gp_gamut_destroy(g);
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST(fast_matches_exact)
 {
     gp_ctx *ctx = gpt_ctx();
@@ -731,8 +779,9 @@ GP_TEST(allocation_failures)
 }
 
 GP_TEST_MAIN(GPT_CASE(paper_matches_reference), GPT_CASE(nearest_recall),
-             GPT_CASE(default_beats_paper), GPT_CASE(fast_matches_exact),
-             GPT_CASE(model_matches_blend), GPT_CASE(exposure_fit_exact), GPT_CASE(odd_black),
-             GPT_CASE(odd_single_pixel), GPT_CASE(odd_constant), GPT_CASE(odd_two_levels),
-             GPT_CASE(odd_one_frame), GPT_CASE(bad_arguments), GPT_CASE(initial_exposures),
-             GPT_CASE(cancel), GPT_CASE(allocation_failures))
+             GPT_CASE(default_beats_paper), GPT_CASE(default_beats_paper_full_size),
+             GPT_CASE(fast_matches_exact), GPT_CASE(model_matches_blend),
+             GPT_CASE(exposure_fit_exact), GPT_CASE(odd_black), GPT_CASE(odd_single_pixel),
+             GPT_CASE(odd_constant), GPT_CASE(odd_two_levels), GPT_CASE(odd_one_frame),
+             GPT_CASE(bad_arguments), GPT_CASE(initial_exposures), GPT_CASE(cancel),
+             GPT_CASE(allocation_failures))
