@@ -31,6 +31,13 @@ typedef struct cli_common {
 gp_ctx *cli_ctx_create(const cli_common *common);
 /* The exit code for a library status (the one place the mapping lives). */
 int cli_exit_code(gp_status status);
+/* Parses a shared option at argv[*i] (--quiet/-q, --threads N) into `common`: 1 if it was one
+ * (*i moved past its value), 0 if not, -1 on a usage error already printed for `cmd`. */
+int cli_common_option(cli_common *common, const char *cmd, int argc, char **argv, int *i);
+/* Prints the context's last error as one line and returns the status's exit code. */
+int cli_fail(gp_ctx *ctx, gp_status status);
+/* A monotonic clock in seconds, for the timings of reports. */
+double cli_seconds(void);
 /* Prints "glossprint CMD: message" and a hint to use --help; returns CLI_USAGE. */
 int cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* Prints "glossprint: message" for an error outside the library and returns `code`. */

@@ -42,26 +42,11 @@ usage(FILE *fp)
 }
 
 static int
-fail(gp_ctx *ctx, gp_status st)
-{
-    cli_error(cli_exit_code(st), "%s", gp_ctx_last_error(ctx));
-    return cli_exit_code(st);
-}
-
-static double
-seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int
 parse_args(int argc, char **argv, eval_args *a)
 {
     for (int i = 1; i < argc; i++) {
+        int shared;
         const char *arg = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-        long n;
         if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
             usage(stdout);
             return CLI_OK;
@@ -82,13 +67,9 @@ parse_args(int argc, char **argv, eval_args *a)
             *slot = argv[++i];
         } else if (strcmp(arg, "--resize") == 0) {
             a->resize = true;
-        } else if (strcmp(arg, "--quiet") == 0 || strcmp(arg, "-q") == 0) {
-            a->common.quiet = true;
-        } else if (strcmp(arg, "--threads") == 0) {
-            if (!cli_parse_int(val, 1, 1024, &n))
-                return cli_usage_error(CMD, "--threads needs a number from 1 to 1024");
-            a->common.threads = (int)n;
-            i++;
+        } else if ((shared = cli_common_option(&a->common, CMD, argc, argv, &i)) != 0) {
+            if (shared < 0)
+                return CLI_USAGE;
         } else if (arg[0] == '-' && arg[1] != '\0') {
             return cli_usage_error(CMD, "unknown option '%s'", arg);
         } else if (!a->inkmap) {
@@ -131,7 +112,7 @@ cmd_eval(int argc, char **argv)
     gp_solution *sol = NULL;
     double exposures[256];
     int nexp = 0;
-    double t0 = seconds();
+    double t0 = cli_seconds();
     gp_status st = gp_inkmap_read(ctx, a.inkmap, &inks);
     if (st == GP_OK)
         st = gp_image_read(ctx, a.hdr, &image);
@@ -149,7 +130,7 @@ cmd_eval(int argc, char **argv)
         }
         st = gp_image_resize(ctx, image, gp_inkmap_width(inks), gp_inkmap_height(inks), &resized);
     }
-    double t1 = seconds();
+    double t1 = cli_seconds();
     if (st == GP_OK)
         st =
             a.gamut ? gp_gamut_load(ctx, a.gamut, &gamut) : gp_gamut_virtual(ctx, NULL, 16, &gamut);
@@ -162,7 +143,7 @@ cmd_eval(int argc, char **argv)
     }
     if (st == GP_OK)
         st = gp_appearance_compute(ctx, gamut, viewing, &app);
-    double t2 = seconds();
+    double t2 = cli_seconds();
     const gp_image *scored = resized ? resized : image;
     if (st == GP_OK)
         st = gp_evaluate(ctx, scored, gamut, app, inks, a.exposures ? exposures : NULL, &sol);
@@ -178,7 +159,7 @@ cmd_eval(int argc, char **argv)
         src.appearance_s = t2 - t1;
         st = gp_report_write(ctx, a.report ? a.report : "-", &src, sol);
     }
-    rc = st == GP_OK ? CLI_OK : fail(ctx, st);
+    rc = st == GP_OK ? CLI_OK : cli_fail(ctx, st);
 done:
     gp_solution_destroy(sol);
     gp_appearance_destroy(app);

@@ -57,13 +57,6 @@ typedef struct gamut_args {
 } gamut_args;
 
 /* Reports the context's last error as one line and returns its exit code. */
-static int
-fail(gp_ctx *ctx, gp_status st)
-{
-    cli_error(cli_exit_code(st), "%s", gp_ctx_last_error(ctx));
-    return cli_exit_code(st);
-}
-
 /* Parses argv[2..] of `glossprint gamut SUB ...`; returns -1 to go on, else an exit code. */
 static int
 parse_args(const char *sub, int argc, char **argv, gamut_args *a)
@@ -75,6 +68,7 @@ parse_args(const char *sub, int argc, char **argv, gamut_args *a)
     a->height = 400;
     bool takes_viewing = strcmp(sub, "plot") == 0 || strcmp(sub, "appearance") == 0;
     for (int i = 2; i < argc; i++) {
+        int shared;
         const char *arg = argv[i];
         const char *next = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
@@ -93,14 +87,9 @@ parse_args(const char *sub, int argc, char **argv, gamut_args *a)
                 return cli_usage_error(CMD, "%s needs a file", arg);
             a->output = next;
             i++;
-        } else if (strcmp(arg, "--quiet") == 0 || strcmp(arg, "-q") == 0) {
-            a->common.quiet = true;
-        } else if (strcmp(arg, "--threads") == 0) {
-            long n;
-            if (!next || !cli_parse_int(next, 1, 1024, &n))
-                return cli_usage_error(CMD, "--threads needs a number from 1 to 1024");
-            a->common.threads = (int)n;
-            i++;
+        } else if ((shared = cli_common_option(&a->common, CMD, argc, argv, &i)) != 0) {
+            if (shared < 0)
+                return CLI_USAGE;
         } else if (strcmp(sub, "virtual") == 0 && strcmp(arg, "--levels") == 0) {
             long n;
             if (!next || !cli_parse_int(next, 2, 256, &n))
@@ -158,7 +147,7 @@ run_virtual(gp_ctx *ctx, const gamut_args *a)
     if (st == GP_OK)
         st = gp_gamut_save(ctx, g, a->output);
     gp_gamut_destroy(g);
-    return st == GP_OK ? CLI_OK : fail(ctx, st);
+    return st == GP_OK ? CLI_OK : cli_fail(ctx, st);
 }
 
 /* Writes s as a JSON string. */
@@ -184,7 +173,7 @@ run_info(gp_ctx *ctx, const gamut_args *a)
     gp_gamut *g;
     gp_status st = gp_gamut_load(ctx, a->input, &g);
     if (st != GP_OK)
-        return fail(ctx, st);
+        return cli_fail(ctx, st);
     static const char *const inks = "rgbw";
     static const char *const params[9] = {"rd_r", "rd_g",    "rd_b",    "rs_r",   "rs_g",
                                           "rs_b", "alpha_r", "alpha_g", "alpha_b"};
@@ -293,7 +282,7 @@ run_appearance(gp_ctx *ctx, const gamut_args *a)
     gp_appearance_destroy(app);
     gp_viewing_destroy(vw);
     gp_gamut_destroy(g);
-    return st == GP_OK ? CLI_OK : fail(ctx, st);
+    return st == GP_OK ? CLI_OK : cli_fail(ctx, st);
 }
 
 /* The plot's row of an appearance value: 0 at the top (value 1). */
@@ -395,7 +384,7 @@ run_plot(gp_ctx *ctx, const gamut_args *a)
     gp_appearance_destroy(app);
     gp_viewing_destroy(vw);
     gp_gamut_destroy(g);
-    return st == GP_OK ? CLI_OK : fail(ctx, st);
+    return st == GP_OK ? CLI_OK : cli_fail(ctx, st);
 }
 
 int

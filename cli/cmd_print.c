@@ -48,26 +48,12 @@ usage(FILE *fp)
     fputs(cli_viewing_help(), fp);
 }
 
-static int
-fail(gp_ctx *ctx, gp_status st)
-{
-    cli_error(cli_exit_code(st), "%s", gp_ctx_last_error(ctx));
-    return cli_exit_code(st);
-}
-
-static double
-seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* Parses the command line; returns -1 to go on, else an exit code. */
 static int
 parse_args(int argc, char **argv, print_args *a)
 {
     for (int i = 1; i < argc; i++) {
+        int shared;
         const char *arg = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
         long n;
         double d;
@@ -137,13 +123,9 @@ parse_args(int argc, char **argv, print_args *a)
                                        val ? val : "");
             a->opt.neighbours = (int)n;
             i++;
-        } else if (strcmp(arg, "--quiet") == 0 || strcmp(arg, "-q") == 0) {
-            a->common.quiet = true;
-        } else if (strcmp(arg, "--threads") == 0) {
-            if (!cli_parse_int(val, 1, 1024, &n))
-                return cli_usage_error(CMD, "--threads needs a number from 1 to 1024");
-            a->common.threads = (int)n;
-            i++;
+        } else if ((shared = cli_common_option(&a->common, CMD, argc, argv, &i)) != 0) {
+            if (shared < 0)
+                return CLI_USAGE;
         } else if (arg[0] == '-' && arg[1] != '\0') {
             return cli_usage_error(CMD, "unknown option '%s'", arg);
         } else if (!a->input) {
@@ -213,9 +195,9 @@ cmd_print(int argc, char **argv)
     gp_viewing *viewing = NULL;
     gp_appearance *app = NULL;
     gp_solution *sol = NULL;
-    double t0 = seconds();
+    double t0 = cli_seconds();
     gp_status st = gp_image_read(ctx, a.input, &image);
-    double t1 = seconds();
+    double t1 = cli_seconds();
     if (st == GP_OK)
         st =
             a.gamut ? gp_gamut_load(ctx, a.gamut, &gamut) : gp_gamut_virtual(ctx, NULL, 16, &gamut);
@@ -223,7 +205,7 @@ cmd_print(int argc, char **argv)
         st = gp_viewing_create(ctx, &a.viewing, &viewing);
     if (st == GP_OK)
         st = gp_appearance_compute(ctx, gamut, viewing, &app);
-    double t2 = seconds();
+    double t2 = cli_seconds();
     if (st == GP_OK)
         st = gp_optimize(ctx, image, gamut, app, &a.opt, &sol);
     if (st == GP_OK)
@@ -246,9 +228,9 @@ cmd_print(int argc, char **argv)
                 "glossprint: %s: rmse %.4f, exposure span %.2f of %.2f stops, inversions "
                 "%.4f, %d iterations, %.2f s\n",
                 a.output, m->rmse, m->exposure_span_stops, m->image_range_stops, m->inversion_rate,
-                gp_solution_iteration_count(sol), seconds() - t0);
+                gp_solution_iteration_count(sol), cli_seconds() - t0);
     }
-    rc = st == GP_OK ? CLI_OK : fail(ctx, st);
+    rc = st == GP_OK ? CLI_OK : cli_fail(ctx, st);
     gp_solution_destroy(sol);
     gp_appearance_destroy(app);
     gp_viewing_destroy(viewing);

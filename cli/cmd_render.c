@@ -120,6 +120,7 @@ static int
 parse_args(int argc, char **argv, render_args *a)
 {
     for (int i = 1; i < argc; i++) {
+        int shared;
         const char *arg = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
         if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
             usage(stdout);
@@ -171,14 +172,9 @@ parse_args(int argc, char **argv, render_args *a)
             a->lossless = true;
         } else if (strcmp(arg, "--auto-exposure") == 0) {
             a->auto_exposure = true;
-        } else if (strcmp(arg, "--quiet") == 0 || strcmp(arg, "-q") == 0) {
-            a->common.quiet = true;
-        } else if (strcmp(arg, "--threads") == 0) {
-            long n;
-            if (!cli_parse_int(val, 1, 1024, &n))
-                return cli_usage_error(CMD, "--threads needs a number from 1 to 1024");
-            a->common.threads = (int)n;
-            i++;
+        } else if ((shared = cli_common_option(&a->common, CMD, argc, argv, &i)) != 0) {
+            if (shared < 0)
+                return CLI_USAGE;
         } else if (arg[0] == '-' && arg[1] != '\0') {
             return cli_usage_error(CMD, "unknown option '%s'", arg);
         } else if (!a->setup.inkmap) {

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 /* What the message and progress callbacks of the command need. */
@@ -174,4 +175,38 @@ cli_json_string(FILE *fp, const char *s)
             fputc(*c, fp);
     }
     fputc('"', fp);
+}
+
+int
+cli_common_option(cli_common *common, const char *cmd, int argc, char **argv, int *i)
+{
+    const char *arg = argv[*i];
+    if (strcmp(arg, "--quiet") == 0 || strcmp(arg, "-q") == 0) {
+        common->quiet = true;
+        return 1;
+    }
+    if (strcmp(arg, "--threads") != 0)
+        return 0;
+    long n;
+    if (*i + 1 >= argc || !cli_parse_int(argv[*i + 1], 1, 1024, &n)) {
+        cli_usage_error(cmd, "--threads needs a number from 1 to 1024");
+        return -1;
+    }
+    common->threads = (int)n;
+    (*i)++;
+    return 1;
+}
+
+int
+cli_fail(gp_ctx *ctx, gp_status status)
+{
+    return cli_error(cli_exit_code(status), "%s", gp_ctx_last_error(ctx));
+}
+
+double
+cli_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
