@@ -172,9 +172,9 @@ gp_status gp__gamut_parse(gp_ctx *ctx, const char *path, const uint8_t *data, si
 typedef struct gp__probe {
     gp_ctx *ctx;
     int32_t width, height;
-    float *rgb;          /* width * height * 3 radiance, after the scale */
-    uint8_t *is_bright;  /* width * height: 1 where the pixel is in `bright` */
-    float *bright;       /* bright_count * 6: world direction, radiance * solid angle */
+    float *rgb;         /* width * height * 3 radiance, after the scale */
+    uint8_t *is_bright; /* width * height: 1 where the pixel is in `bright` */
+    float *bright;      /* bright_count * 6: world direction, radiance * solid angle */
     size_t bright_count;
     double rotate;       /* azimuth offset, radians */
     double rotate_turns; /* the same in turns */

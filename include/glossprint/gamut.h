@@ -30,8 +30,8 @@ typedef struct gp_gamut gp_gamut;
 
 /** The levels of each ink channel, strictly increasing, in 0..255. */
 typedef struct gp_gamut_levels {
-    int count[4];          /**< 2..256 levels for r, g, b, w */
-    float value[4][256];   /**< value[c][0..count[c]-1] */
+    int count[4];        /**< 2..256 levels for r, g, b, w */
+    float value[4][256]; /**< value[c][0..count[c]-1] */
 } gp_gamut_levels;
 
 /**
@@ -81,15 +81,15 @@ GP_API gp_status gp_gamut_save(gp_ctx *ctx, const gp_gamut *gamut, const char *p
 
 /** The physical parameters of the virtual press (docs/virtual-press.md gives the sources). */
 typedef struct gp_press_params {
-    size_t size;                 /**< sizeof(gp_press_params) */
-    double substrate_rho_s[3];   /**< metal's specular reflectance */
-    double substrate_rho_d;      /**< metal's diffuse reflectance */
-    double substrate_alpha;      /**< metal's roughness */
-    double density[3][3];        /**< reflection densities, rows C, M, Y; columns R, G, B */
-    double surface_reflection;   /**< colourless reflection of an inked surface (Fresnel) */
-    double white_rho_d;          /**< full-coverage white ink's diffuse reflectance */
-    double white_rho_s;          /**< residual specular of full white ink */
-    double white_alpha;          /**< roughness of white ink's lobe */
+    size_t size;               /**< sizeof(gp_press_params) */
+    double substrate_rho_s[3]; /**< metal's specular reflectance */
+    double substrate_rho_d;    /**< metal's diffuse reflectance */
+    double substrate_alpha;    /**< metal's roughness */
+    double density[3][3];      /**< reflection densities, rows C, M, Y; columns R, G, B */
+    double surface_reflection; /**< colourless reflection of an inked surface (Fresnel) */
+    double white_rho_d;        /**< full-coverage white ink's diffuse reflectance */
+    double white_rho_s;        /**< residual specular of full white ink */
+    double white_alpha;        /**< roughness of white ink's lobe */
 } gp_press_params;
 
 /** Fills `params` with the defaults of DESIGN.md. */

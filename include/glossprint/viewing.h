@@ -24,29 +24,29 @@ typedef enum gp_normalize {
  * from the print's normal, positive on the viewer's side. Initialize with GP_VIEWING_INIT.
  */
 typedef struct gp_viewing_config {
-    size_t size;                /**< sizeof(gp_viewing_config) */
-    gp_scenario scenario;       /**< default GP_SCENARIO_LIGHT */
-    int frames;                 /**< T, 1..256; default 20 */
-    double view_angle_deg;      /**< light: the view's angle; default 45 */
-    double separation_deg;      /**< tilt: angle between light and view; default 45 */
-    double half_angle_min_deg;  /**< first frame's half angle; default 0 */
-    double half_angle_max_deg;  /**< last frame's half angle; default 45 */
-    double light_rgb[3];        /**< directional light's irradiance E (perpendicular to the
-                                     light), per channel, >= 0; default white (1, 1, 1) */
-    double ambient_ratio;       /**< ambient radiance L / irradiance E; default 0.01 */
-    double ambient_rgb[3];      /**< ambient colour; default white */
-    const char *probe_path;     /**< a lat-long HDR light probe as the ambient; NULL: none.
-                                     It replaces the uniform ambient: scaled so that its mean
-                                     luminance over the sphere is ambient_ratio, times
-                                     ambient_rgb per channel. Its top row is the zenith, the
-                                     print's normal before it turns; its centre column looks
-                                     toward the viewer's side; it is piecewise constant over
-                                     its pixels. It is fixed in the room: in the tilt scenario
-                                     the print turns under it, so relative to the print it
-                                     turns by the frame's half angle. */
-    double probe_rotate_deg;    /**< the probe's azimuth offset in degrees (turns the probe
-                                     about the zenith) */
-    gp_normalize normalize;     /**< default GP_NORMALIZE_GLOBAL */
+    size_t size;               /**< sizeof(gp_viewing_config) */
+    gp_scenario scenario;      /**< default GP_SCENARIO_LIGHT */
+    int frames;                /**< T, 1..256; default 20 */
+    double view_angle_deg;     /**< light: the view's angle; default 45 */
+    double separation_deg;     /**< tilt: angle between light and view; default 45 */
+    double half_angle_min_deg; /**< first frame's half angle; default 0 */
+    double half_angle_max_deg; /**< last frame's half angle; default 45 */
+    double light_rgb[3];       /**< directional light's irradiance E (perpendicular to the
+                                    light), per channel, >= 0; default white (1, 1, 1) */
+    double ambient_ratio;      /**< ambient radiance L / irradiance E; default 0.01 */
+    double ambient_rgb[3];     /**< ambient colour; default white */
+    const char *probe_path;    /**< a lat-long HDR light probe as the ambient; NULL: none.
+                                    It replaces the uniform ambient: scaled so that its mean
+                                    luminance over the sphere is ambient_ratio, times
+                                    ambient_rgb per channel. Its top row is the zenith, the
+                                    print's normal before it turns; its centre column looks
+                                    toward the viewer's side; it is piecewise constant over
+                                    its pixels. It is fixed in the room: in the tilt scenario
+                                    the print turns under it, so relative to the print it
+                                    turns by the frame's half angle. */
+    double probe_rotate_deg;   /**< the probe's azimuth offset in degrees (turns the probe
+                                    about the zenith) */
+    gp_normalize normalize;    /**< default GP_NORMALIZE_GLOBAL */
 } gp_viewing_config;
 
 #define GP_VIEWING_INIT                                                                            \
@@ -63,8 +63,7 @@ typedef struct gp_viewing gp_viewing;
  * that cannot be read or is not 2:1 is that error of the image layer or GP_ERR_BAD_INPUT.
  * `config` is copied (the probe path too). Owned: gp_viewing_destroy.
  */
-GP_API gp_status gp_viewing_create(gp_ctx *ctx, const gp_viewing_config *config,
-                                   gp_viewing **out);
+GP_API gp_status gp_viewing_create(gp_ctx *ctx, const gp_viewing_config *config, gp_viewing **out);
 GP_API void gp_viewing_destroy(gp_viewing *viewing);
 /** The configuration (probe_path points at the viewing's own copy). Borrowed. */
 GP_API const gp_viewing_config *gp_viewing_get_config(const gp_viewing *viewing);
@@ -103,8 +102,7 @@ GP_API double gp_appearance_normalizer(const gp_appearance *appearance, int t);
  * roughness outside the table's range is integrated directly, not clamped; a channel with
  * roughness <= 0 is NaN. Reads the appearance only: safe from several threads at once.
  */
-GP_API void gp_appearance_of_ward(const gp_appearance *appearance, const gp_ward *ward,
-                                  float *out);
+GP_API void gp_appearance_of_ward(const gp_appearance *appearance, const gp_ward *ward, float *out);
 
 #ifdef __cplusplus
 }
