@@ -5,7 +5,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config clang libclang-rt-14-dev libomp-dev
+  build-essential cmake pkg-config clang clang-format libclang-rt-14-dev libomp-dev
   libopenexr-dev libtiff-dev libpng-dev libwebp-dev libjson-c-dev
   pfstools imagemagick
 )

@@ -55,3 +55,10 @@ else()
            COMMAND sh -c "echo 'node is missing (apt-get install nodejs npm)'; [ \"$CI\" = true ] && exit 1; exit 77")
 endif()
 set_tests_properties(gp.browser.viewer PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+
+# Formatting by the repository's .clang-format.
+find_program(GP_CLANG_FORMAT clang-format)
+if(GP_CLANG_FORMAT)
+  add_test(NAME gp.style.clang_format
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${CMAKE_SOURCE_DIR})
+endif()
