@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config clang clang-format libclang-rt-14-dev libomp-dev
-  libopenexr-dev libtiff-dev libpng-dev libwebp-dev libjson-c-dev
+  libopenexr-dev openexr libtiff-dev libpng-dev libwebp-dev libjson-c-dev
   pfstools imagemagick
 )
 if [ "${GP_WITH_BROWSER:-0}" = 1 ]; then

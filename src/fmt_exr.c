@@ -703,8 +703,12 @@ read_geometry(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int
         t->tile_h = (int32_t)th;
         if (mode != EXR_TILE_ONE_LEVEL) {
             char text[96];
-            snprintf(text, sizeof text, "%s with %dx%d levels: read the top level",
-                     mode == EXR_TILE_MIPMAP_LEVELS ? "mip-map" : "rip-map", (int)nlx, (int)nly);
+            /* A mip-map's levels shrink both sides at once; a rip-map's each side apart. */
+            if (mode == EXR_TILE_MIPMAP_LEVELS)
+                snprintf(text, sizeof text, "mip-map with %d levels: read the top level", (int)nlx);
+            else
+                snprintf(text, sizeof text, "rip-map with %dx%d levels: read the top level",
+                         (int)nlx, (int)nly);
             note_append(info, text);
         }
         *chunks = ((t->width + tw - 1) / tw) * ((t->height + th - 1) / th);
