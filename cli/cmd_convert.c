@@ -48,7 +48,7 @@ cmd_convert(int argc, char **argv)
     int opt;
     optind = 1;
     opterr = 0;
-    while ((opt = getopt_long(argc, argv, "+e:b:Hf:qh", options, NULL)) != -1) {
+    while ((opt = getopt_long(argc, argv, "e:b:Hf:qh", options, NULL)) != -1) {
         switch (opt) {
         case 'e':
             if (!cli_parse_double(optarg, -100, 100, &wo.exposure_stops))

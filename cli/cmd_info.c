@@ -95,7 +95,7 @@ cmd_info(int argc, char **argv)
     int opt;
     optind = 1;
     opterr = 0;
-    while ((opt = getopt_long(argc, argv, "+jqh", options, NULL)) != -1) {
+    while ((opt = getopt_long(argc, argv, "jqh", options, NULL)) != -1) {
         switch (opt) {
         case 'j':
             json = true;
