@@ -5,8 +5,10 @@
  * initial span, its ends moving only together (DESIGN.md, "Known pitfalls"), each ink seeded by
  * affine (sum-to-one) weights of its M nearest sub-grid samples and refined by box-constrained
  * Levenberg-Marquardt on the realized multilinear model, rounded to the best 8-bit neighbour, and
- * the exact least-squares exposure fit with the clamp. Also gp_evaluate and the solution's
- * accessors.
+ * the exact least-squares exposure fit with the clamp; colours with equal targets solved once,
+ * the luminance error weighed beside Eq. 1, and near-equal neighbours' inks shared at the end, so
+ * that neighbours keep the image's luminance order (docs/method.md, "Inversions"). Also
+ * gp_evaluate and the solution's accessors.
  */
 #include "optimize_internal.h"
 
@@ -46,6 +48,10 @@
  * ink (docs/method.md, "Inversions"); at most TARGET_STEP / 2 of target error, below the
  * 1/255 of an 8-bit ink step. */
 #define TARGET_STEP (1.0f / 512)
+/* The final ink sharing (share_inks): how many darker colours a colour may take its ink from,
+ * and how much more Eq. 1 (relative) it may cost that colour (measured: docs/method.md). */
+#define SHARE_WINDOW 32
+#define SHARE_TOLERANCE 0.02
 
 double
 gp__seconds(void)
@@ -564,6 +570,77 @@ default_ink_step(gp__job *job)
     return st;
 }
 
+/* Colour indices sorted by increasing key (a merge sort: re-entrant, stable). */
+static void
+sort_by_key(uint32_t *idx, uint32_t *tmp, size_t n, const float *key)
+{
+    if (n < 2)
+        return;
+    size_t m = n / 2;
+    sort_by_key(idx, tmp, m, key);
+    sort_by_key(idx + m, tmp, n - m, key);
+    size_t i = 0, j = m, o = 0;
+    while (i < m && j < n)
+        tmp[o++] = key[idx[j]] < key[idx[i]] ? idx[j++] : idx[i++];
+    while (i < m)
+        tmp[o++] = idx[i++];
+    while (j < n)
+        tmp[o++] = idx[j++];
+    memcpy(idx, tmp, n * sizeof *idx);
+}
+
+/* The final ink sharing (docs/method.md, "Inversions"): in order of HDR luminance, a colour
+ * takes the ink of one of the SHARE_WINDOW colours just darker than it when that ink's Eq. 1
+ * for it is within SHARE_TOLERANCE (relative) of its own ink's; neighbours that the error can
+ * hardly tell apart then print one ink (a tie) instead of two in an arbitrary order. */
+static gp_status
+share_inks(gp__job *job, uint8_t *q, const double *s)
+{
+    size_t count = job->colors.count;
+    int dims = job->dims;
+    uint32_t *idx = gp__alloc_array(job->ctx, count, sizeof(uint32_t));
+    uint32_t *tmp = gp__alloc_array(job->ctx, count, sizeof(uint32_t));
+    float *key = gp__alloc_array(job->ctx, count, sizeof(float));
+    gp_status st = idx && tmp && key ? GP_OK : job->ctx->last_status;
+    if (st == GP_OK) {
+        double u[GP__MAX_FRAMES];
+        for (int t = 0; t < job->frames; t++)
+            u[t] = exp2(s[t]);
+        for (size_t c = 0; c < count; c++) {
+            idx[c] = (uint32_t)c;
+            key[c] = (float)gp_luminance(job->colors.h + c * 3);
+        }
+        sort_by_key(idx, tmp, count, key);
+        for (size_t r = 1; r < count; r++) {
+            size_t c = idx[r];
+            float y[3 * GP__MAX_FRAMES], a[3 * GP__MAX_FRAMES];
+            gp__targets(job->colors.h + c * 3, u, job->frames, y);
+            gp__model_eval_u8(&job->model, q + c * 4, a);
+            double own = sq_error(a, y, dims), best = own * (1 + SHARE_TOLERANCE) + 1e-12;
+            size_t pick = SIZE_MAX;
+            for (size_t k = r > SHARE_WINDOW ? r - SHARE_WINDOW : 0; k < r; k++) {
+                const uint8_t *qk = q + (size_t)idx[k] * 4;
+                if (memcmp(qk, q + c * 4, 4) == 0) {
+                    pick = SIZE_MAX;
+                    break;
+                }
+                gp__model_eval_u8(&job->model, qk, a);
+                double e = sq_error(a, y, dims);
+                if (e <= best) {
+                    best = e;
+                    pick = idx[k];
+                }
+            }
+            if (pick != SIZE_MAX)
+                memcpy(q + c * 4, q + pick * 4, 4);
+        }
+    }
+    gp__free(job->ctx, idx);
+    gp__free(job->ctx, tmp);
+    gp__free(job->ctx, key);
+    return st;
+}
+
 /* Pool-adjacent-violators: the non-increasing sequence nearest to v[0..n) in least squares. */
 static void
 isotonic_decreasing(double *v, int n)
@@ -833,6 +910,8 @@ gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
             break;
         prev_obj = obj;
     }
+    if (st == GP_OK && cfg.method != GP_METHOD_PAPER)
+        st = share_inks(&job, best_q, best_s);
     if (st == GP_OK) {
         double t0 = gp__seconds();
         st = gp_inkmap_create(ctx, image->width, image->height, &sol->inkmap);

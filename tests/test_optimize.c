@@ -404,7 +404,7 @@ GP_TEST(default_beats_paper_full_size)
     gp_gamut *g;
     gp_appearance *a;
     setup(ctx, 16, 20, &g, &a);
-    const char *names[3] = {"night", "studio", "sunset"};
+    const char *names[3] = {"city", "night", "studio"};
     for (int i = 0; i < 3; i++) {
         char rel[64];
         snprintf(rel, sizeof rel, "hdri/%s.exr", names[i]);
