@@ -441,6 +441,58 @@ GP_TEST(default_beats_paper_full_size)
     gpt_ctx_destroy(ctx);
 }
 
+/* inversion_rate (DESIGN.md): of the 4-neighbour pairs whose HDR luminances differ by more
+ * than 5%, the fraction of (pair, frame) whose print luminance order is strictly opposite; a
+ * tie in the print is no contradiction. Two pixels, the expected count derived here from the
+ * realized luminances of the two inks, frame by frame. */
+GP_TEST(inversions_strict)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_gamut *g;
+    gp_appearance *a;
+    setup(ctx, 6, 4, &g, &a);
+    gp__model m;
+    GPT_OK(gp__model_init(ctx, g, a, &m));
+    gp_image *img;
+    GPT_OK(gp_image_create(ctx, 2, 1, &img));
+    float *px = gp_image_pixels(img);
+    for (int c = 0; c < 3; c++) {
+        px[c] = 0.1f;
+        px[3 + c] = 0.2f; /* the right pixel is the brighter */
+    }
+    gp_inkmap *im;
+    GPT_OK(gp_inkmap_create(ctx, 2, 1, &im));
+    uint8_t *d = gp_inkmap_data(im);
+    const uint8_t inks[3][4] = {{255, 255, 255, 0}, {255, 255, 255, 255}, {40, 200, 90, 128}};
+    double s[4] = {2, 1, 0, -1};
+    int inverted_cases = 0;
+    for (int left = 0; left < 3; left++)
+        for (int right = 0; right < 3; right++) {
+            memcpy(d, inks[left], 4);
+            memcpy(d + 4, inks[right], 4);
+            float la[12], lb[12];
+            gp__model_eval_u8(&m, inks[left], la);
+            gp__model_eval_u8(&m, inks[right], lb);
+            int expect = 0;
+            for (int t = 0; t < 4; t++)
+                expect += gp_luminance(la + 3 * t) > gp_luminance(lb + 3 * t);
+            gp_solution *ev = NULL;
+            GPT_OK(gp_evaluate(ctx, img, g, a, im, s, &ev));
+            double rate = gp_solution_metrics(ev)->inversion_rate;
+            GPT_NEAR(rate, expect / 4.0, 1e-12);
+            inverted_cases += expect > 0;
+            if (left == right)
+                GPT_CHECK(rate == 0); /* the same ink: a tie in every frame */
+            gp_solution_destroy(ev);
+        }
+    GPT_CHECK(inverted_cases > 0); /* the pairs tried include real inversions */
+    gp_inkmap_destroy(im);
+    gp_image_destroy(img);
+    gp_appearance_destroy(a);
+    gp_gamut_destroy(g);
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST(fast_matches_exact)
 {
     gp_ctx *ctx = gpt_ctx();
@@ -780,8 +832,8 @@ GP_TEST(allocation_failures)
 
 GP_TEST_MAIN(GPT_CASE(paper_matches_reference), GPT_CASE(nearest_recall),
              GPT_CASE(default_beats_paper), GPT_CASE(default_beats_paper_full_size),
-             GPT_CASE(fast_matches_exact), GPT_CASE(model_matches_blend),
-             GPT_CASE(exposure_fit_exact), GPT_CASE(odd_black), GPT_CASE(odd_single_pixel),
-             GPT_CASE(odd_constant), GPT_CASE(odd_two_levels), GPT_CASE(odd_one_frame),
-             GPT_CASE(bad_arguments), GPT_CASE(initial_exposures), GPT_CASE(cancel),
-             GPT_CASE(allocation_failures))
+             GPT_CASE(inversions_strict), GPT_CASE(fast_matches_exact),
+             GPT_CASE(model_matches_blend), GPT_CASE(exposure_fit_exact), GPT_CASE(odd_black),
+             GPT_CASE(odd_single_pixel), GPT_CASE(odd_constant), GPT_CASE(odd_two_levels),
+             GPT_CASE(odd_one_frame), GPT_CASE(bad_arguments), GPT_CASE(initial_exposures),
+             GPT_CASE(cancel), GPT_CASE(allocation_failures))
