@@ -203,7 +203,7 @@ embed(const gp__nn *nn, const float *x, double *e)
     e[pcs] = total > proj ? sqrt(total - proj) : 0;
 }
 
-static double
+static bool
 bound_ok(double bound, double lim)
 {
     return bound * (1 - BOUND_SLACK) - 1e-12 <= lim;

@@ -332,3 +332,15 @@ gpt_dir_count(const char *dir)
     closedir(d);
     return n;
 }
+
+gp_image *
+gpt_real_image(gp_ctx *ctx, const char *name, int width, int height)
+{
+    char rel[256];
+    snprintf(rel, sizeof rel, "hdri/%s.exr", name);
+    gp_image *full, *small;
+    GPT_OK(gp_image_read(ctx, gpt_data(rel), &full));
+    GPT_OK(gp_image_resize(ctx, full, width, height, &small));
+    gp_image_destroy(full);
+    return small;
+}

@@ -91,6 +91,9 @@ const char *gpt_last_warning(void);
 /* The path of a file in the shared data folder; skips the case (fails under CI=true) if the
  * folder is missing. Borrowed: valid until the next call. */
 const char *gpt_data(const char *relative);
+/* The real photograph hdri/NAME.exr of the shared data, resampled to width x height (skips as
+ * gpt_data does when the data is missing). Owned: gp_image_destroy. */
+gp_image *gpt_real_image(gp_ctx *ctx, const char *name, int width, int height);
 /* A fresh, empty temporary directory for this case, removed at exit. */
 const char *gpt_tmpdir(void);
 /* A path in gpt_tmpdir(). Borrowed: valid until the next call (rotates among 8 buffers). */

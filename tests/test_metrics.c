@@ -10,18 +10,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-static gp_image *
-real_image(gp_ctx *ctx, const char *name, int width, int height)
-{
-    char rel[64];
-    snprintf(rel, sizeof rel, "hdri/%s.exr", name);
-    gp_image *full, *small;
-    GPT_OK(gp_image_read(ctx, gpt_data(rel), &full));
-    GPT_OK(gp_image_resize(ctx, full, width, height, &small));
-    gp_image_destroy(full);
-    return small;
-}
-
 static void
 setup(gp_ctx *ctx, int levels, int frames, gp_gamut **g, gp_viewing **v, gp_appearance **a)
 {
@@ -70,7 +58,7 @@ lum(double r, double g, double b)
 GP_TEST(measures_match_definition)
 {
     gp_ctx *ctx = gpt_ctx();
-    gp_image *img = real_image(ctx, "interior", 40, 20);
+    gp_image *img = gpt_real_image(ctx, "interior", 40, 20);
     gp_gamut *g;
     gp_viewing *v;
     gp_appearance *a;
@@ -142,7 +130,7 @@ GP_TEST(measures_match_definition)
 GP_TEST(evaluate_fit_is_optimal)
 {
     gp_ctx *ctx = gpt_ctx();
-    gp_image *img = real_image(ctx, "sunset", 48, 24);
+    gp_image *img = gpt_real_image(ctx, "sunset", 48, 24);
     gp_gamut *g;
     gp_viewing *v;
     gp_appearance *a;
@@ -234,7 +222,7 @@ slurp(const char *path)
 GP_TEST(report_round_trip)
 {
     gp_ctx *ctx = gpt_ctx();
-    gp_image *img = real_image(ctx, "city", 32, 16);
+    gp_image *img = gpt_real_image(ctx, "city", 32, 16);
     gp_gamut *g;
     gp_viewing *v;
     gp_appearance *a;

@@ -13,19 +13,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* A real photograph from the shared data, shrunk to width x height. */
-static gp_image *
-real_image(gp_ctx *ctx, const char *name, int width, int height)
-{
-    char rel[64];
-    snprintf(rel, sizeof rel, "hdri/%s.exr", name);
-    gp_image *full, *small;
-    GPT_OK(gp_image_read(ctx, gpt_data(rel), &full));
-    GPT_OK(gp_image_resize(ctx, full, width, height, &small));
-    gp_image_destroy(full);
-    return small;
-}
-
 /* A gamut of the virtual press and its table under the default viewing with `frames`. */
 static void
 setup(gp_ctx *ctx, int levels, int frames, gp_gamut **g, gp_appearance **a)
@@ -256,7 +243,7 @@ paper_reference(const gp_image *img, const gp_gamut *g, const gp_appearance *app
 GP_TEST(paper_matches_reference)
 {
     gp_ctx *ctx = gpt_ctx();
-    gp_image *img = real_image(ctx, "courtyard", 24, 12);
+    gp_image *img = gpt_real_image(ctx, "courtyard", 24, 12);
     gp_gamut *g;
     gp_appearance *a;
     setup(ctx, 6, 20, &g, &a);
@@ -284,7 +271,7 @@ GP_TEST(paper_matches_reference)
 GP_TEST(nearest_recall)
 {
     gp_ctx *ctx = gpt_ctx();
-    gp_image *img = real_image(ctx, "forest", 64, 32);
+    gp_image *img = gpt_real_image(ctx, "forest", 64, 32);
     gp_gamut *g;
     gp_appearance *a;
     setup(ctx, 16, 20, &g, &a);
@@ -356,7 +343,7 @@ GP_TEST(default_beats_paper)
     setup(ctx, 16, 20, &g, &a);
     const char *names[3] = {"city", "forest", "night"};
     for (int i = 0; i < 3; i++) {
-        gp_image *img = real_image(ctx, names[i], 96, 48);
+        gp_image *img = gpt_real_image(ctx, names[i], 96, 48);
         gp_solution *ours = run(ctx, img, g, a, GP_METHOD_DEFAULT, 0, 10);
         gp_solution *paper = run(ctx, img, g, a, GP_METHOD_PAPER, 0, 10);
         const gp_metrics *mo = gp_solution_metrics(ours), *mp = gp_solution_metrics(paper);
@@ -501,7 +488,7 @@ GP_TEST(fast_matches_exact)
     setup(ctx, 16, 20, &g, &a);
     const char *names[3] = {"courtyard", "sunset", "interior"};
     for (int i = 0; i < 3; i++) {
-        gp_image *img = real_image(ctx, names[i], 96, 48);
+        gp_image *img = gpt_real_image(ctx, names[i], 96, 48);
         gp_solution *exact = run(ctx, img, g, a, GP_METHOD_DEFAULT, 1, 10);
         gp_solution *fast = run(ctx, img, g, a, GP_METHOD_DEFAULT, 0, 10);
         double re = gp_solution_metrics(exact)->rmse, rf = gp_solution_metrics(fast)->rmse;
@@ -680,7 +667,7 @@ GP_TEST(odd_constant)
 GP_TEST(odd_two_levels)
 {
     gp_ctx *ctx = gpt_ctx();
-    gp_image *img = real_image(ctx, "studio", 32, 16);
+    gp_image *img = gpt_real_image(ctx, "studio", 32, 16);
     odd(ctx, img, 2, 20);
     gp_image_destroy(img);
     gpt_ctx_destroy(ctx);
@@ -689,7 +676,7 @@ GP_TEST(odd_two_levels)
 GP_TEST(odd_one_frame)
 {
     gp_ctx *ctx = gpt_ctx();
-    gp_image *img = real_image(ctx, "sunrise", 32, 16);
+    gp_image *img = gpt_real_image(ctx, "sunrise", 32, 16);
     odd(ctx, img, 6, 1);
     gp_image_destroy(img);
     gpt_ctx_destroy(ctx);
@@ -778,7 +765,7 @@ GP_TEST(cancel)
     cc.progress_user = &calls;
     gp_ctx *ctx;
     GPT_OK(gp_ctx_create(&cc, &ctx));
-    gp_image *img = real_image(ctx, "city", 32, 16);
+    gp_image *img = gpt_real_image(ctx, "city", 32, 16);
     gp_gamut *g;
     gp_appearance *a;
     setup(ctx, 4, 10, &g, &a);
@@ -801,7 +788,7 @@ GP_TEST(cancel)
 GP_TEST(allocation_failures)
 {
     gp_ctx *ctx = gpt_ctx();
-    gp_image *img = real_image(ctx, "night", 12, 6);
+    gp_image *img = gpt_real_image(ctx, "night", 12, 6);
     gp_gamut *g;
     gp_appearance *a;
     setup(ctx, 3, 4, &g, &a);
