@@ -30,7 +30,7 @@ random_inks(gp_ctx *ctx, int w, int h, unsigned seed)
     srand(seed);
     for (int i = 0; i < w * h; i++)
         for (int c = 0; c < 4; c++)
-            d[i * 4 + c] = (i % 5 == 0 && i > 0) ? d[(i - 1) * 4 + c] : (uint8_t)(rand() % 256);
+            d[i * 4 + c] = (uint8_t)((i % 5 == 0 && i > 0) ? d[(i - 1) * 4 + c] : rand() % 256);
     return m;
 }
 
