@@ -4,7 +4,7 @@
  * (scanline and tiled parts, half/float/uint channels, every compression, RGB, luminance/chroma
  * and luminance-only pixels, the chromaticities attribute, the first RGB part or default view
  * of multi-part and multi-view files, the top level of mip- and rip-maps) and writing RGB
- * half or float with ZIP compression.
+ * half or float with ZIP compression (fmt_exr_write.c).
  *
  * The library is never trusted with more than it needs: the chunk table is read and checked
  * against the file's size before the image is allocated, every chunk's geometry is checked
@@ -12,6 +12,7 @@
  * (its default handler prints to stderr).
  */
 #include "internal.h"
+#include "exr_stream.h"
 
 #include <openexr.h>
 /* OpenEXR's C interface to its C++ RGBA reader: the only decoder of DWAA/DWAB in 3.1. */
@@ -39,15 +40,6 @@
 /* Tile sides the library accepts; real files use 16 to 1024. */
 #define MAX_TILE_SIDE 65536
 
-/* What the library's callbacks reach through its user-data pointer: the bytes, and the first
- * error message it sent since the last reset. */
-typedef struct exr_stream {
-    const uint8_t *data;
-    size_t size;
-    int has_error;
-    char error[512];
-} exr_stream;
-
 /* Which channels of which part are read, and how. */
 typedef enum pixel_model { MODEL_RGB, MODEL_YC, MODEL_Y } pixel_model;
 
@@ -73,8 +65,8 @@ typedef struct exr_target {
 
 /* ---- library callbacks ---- */
 
-static void
-on_error(exr_const_context_t e, exr_result_t code, const char *msg)
+void
+gp__exr_on_error(exr_const_context_t e, exr_result_t code, const char *msg)
 {
     void *user = NULL;
     if (!e || exr_get_user_data(e, &user) != EXR_ERR_SUCCESS || !user)
@@ -133,9 +125,8 @@ map_result(exr_result_t rv)
     }
 }
 
-/* Reports a failed library call: what we were doing, then the library's own reason. */
-static gp_status
-fail_exr(gp_ctx *ctx, const char *path, exr_stream *s, exr_result_t rv, const char *doing)
+gp_status
+gp__exr_fail(gp_ctx *ctx, const char *path, exr_stream *s, exr_result_t rv, const char *doing)
 {
     const char *why = s->has_error ? s->error : exr_get_default_error_message(rv);
     return gp__fail(ctx, map_result(rv), path, "%s: %s (%s)", doing, why,
@@ -312,7 +303,7 @@ decode_rgba_interface(gp_ctx *ctx, const char *path, exr_stream *s, const exr_ta
     /* The C++ reader trusts headers more than the core does: a fuzzed header that the core
      * tolerated made it allocate 1.7 GB for a 600-byte file. Only strictly valid headers go. */
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.error_handler_fn = on_error;
+    init.error_handler_fn = gp__exr_on_error;
     init.user_data = s;
     init.read_fn = on_read;
     init.size_fn = on_size;
@@ -325,7 +316,7 @@ decode_rgba_interface(gp_ctx *ctx, const char *path, exr_stream *s, const exr_ta
     if (strict)
         exr_finish(&strict);
     if (rv != EXR_ERR_SUCCESS)
-        return fail_exr(ctx, path, s, rv, "header not strictly valid, as DWA decoding needs");
+        return gp__exr_fail(ctx, path, s, rv, "header not strictly valid, as DWA decoding needs");
     const char *dir = getenv("TMPDIR");
     char tmp[4096];
     snprintf(tmp, sizeof tmp, "%s/glossprint-exr-XXXXXX", dir && dir[0] ? dir : "/tmp");
@@ -465,7 +456,7 @@ read_chunk_infos(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, 
         if (rv != EXR_ERR_SUCCESS) {
             char doing[64];
             snprintf(doing, sizeof doing, "chunk %lld of %lld", (long long)i, (long long)count);
-            return fail_exr(ctx, path, s, rv, doing);
+            return gp__exr_fail(ctx, path, s, rv, doing);
         }
         int64_t x0, y0;
         if (!chunk_origin(t, &infos[i], &x0, &y0))
@@ -543,7 +534,7 @@ decode_chunks(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s,
         char doing[80];
         snprintf(doing, sizeof doing, "cannot decode chunk %lld of %lld", (long long)failed_chunk,
                  (long long)count);
-        return fail_exr(ctx, path, s, failed_rv, doing);
+        return gp__exr_fail(ctx, path, s, failed_rv, doing);
     }
     return GP_OK;
 }
@@ -657,7 +648,7 @@ read_geometry(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int
     exr_attr_box2i_t dw, disp;
     exr_result_t rv = exr_get_data_window(e, part, &dw);
     if (rv != EXR_ERR_SUCCESS)
-        return fail_exr(ctx, path, s, rv, "no data window");
+        return gp__exr_fail(ctx, path, s, rv, "no data window");
     t->min_x = dw.min.x;
     t->min_y = dw.min.y;
     t->width = (int64_t)dw.max.x - dw.min.x + 1;
@@ -679,7 +670,7 @@ read_geometry(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int
     exr_storage_t storage;
     rv = exr_get_storage(e, part, &storage);
     if (rv != EXR_ERR_SUCCESS)
-        return fail_exr(ctx, path, s, rv, "no storage type");
+        return gp__exr_fail(ctx, path, s, rv, "no storage type");
     t->tiled = storage == EXR_STORAGE_TILED;
     if (t->tiled) {
         uint32_t tw, th;
@@ -692,7 +683,7 @@ read_geometry(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int
         if (rv == EXR_ERR_SUCCESS)
             rv = exr_get_tile_levels(e, part, &nlx, &nly);
         if (rv != EXR_ERR_SUCCESS)
-            return fail_exr(ctx, path, s, rv, "bad tile description");
+            return gp__exr_fail(ctx, path, s, rv, "bad tile description");
         if (tw == 0 || th == 0 || tw > MAX_TILE_SIDE || th > MAX_TILE_SIDE || lw != t->width ||
             lh != t->height)
             return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
@@ -716,7 +707,7 @@ read_geometry(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int
         int32_t lpc = 0;
         rv = exr_get_scanlines_per_chunk(e, part, &lpc);
         if (rv != EXR_ERR_SUCCESS)
-            return fail_exr(ctx, path, s, rv, "bad compression");
+            return gp__exr_fail(ctx, path, s, rv, "bad compression");
         if (lpc < 1 || lpc > 256)
             return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "%d scanlines per chunk", (int)lpc);
         t->lines_per_chunk = lpc;
@@ -725,7 +716,7 @@ read_geometry(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int
     int32_t declared = 0;
     rv = exr_get_chunk_count(e, part, &declared);
     if (rv != EXR_ERR_SUCCESS)
-        return fail_exr(ctx, path, s, rv, "no chunk count");
+        return gp__exr_fail(ctx, path, s, rv, "no chunk count");
     if (declared < *chunks)
         return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
                         "%d chunks declared, but the top level needs %lld", (int)declared,
@@ -826,7 +817,7 @@ choose_part(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int p
         exr_storage_t storage;
         exr_result_t rv = exr_get_storage(e, p, &storage);
         if (rv != EXR_ERR_SUCCESS)
-            return fail_exr(ctx, path, s, rv, "no storage type");
+            return gp__exr_fail(ctx, path, s, rv, "no storage type");
         if (storage == EXR_STORAGE_DEEP_SCANLINE || storage == EXR_STORAGE_DEEP_TILED) {
             deep++;
             continue;
@@ -836,7 +827,7 @@ choose_part(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int p
         const exr_attr_chlist_t *ch = NULL;
         rv = exr_get_channels(e, p, &ch);
         if (rv != EXR_ERR_SUCCESS || !ch)
-            return fail_exr(ctx, path, s, rv, "no channel list");
+            return gp__exr_fail(ctx, path, s, rv, "no channel list");
         memset(sel, 0, sizeof *sel);
         sel->part = p;
         if (select_channels(e, p, ch, sel, view, view_size)) {
@@ -861,7 +852,7 @@ decode_open(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, gp_im
     int parts = 0;
     exr_result_t rv = exr_get_count(e, &parts);
     if (rv != EXR_ERR_SUCCESS || parts < 1)
-        return fail_exr(ctx, path, s, rv ? rv : EXR_ERR_FILE_BAD_HEADER, "no parts");
+        return gp__exr_fail(ctx, path, s, rv ? rv : EXR_ERR_FILE_BAD_HEADER, "no parts");
     exr_selection sel;
     const exr_attr_chlist_t *ch = NULL;
     char view[64];
@@ -960,7 +951,7 @@ static exr_context_initializer_t
 initializer(gp_ctx *ctx, exr_stream *s)
 {
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.error_handler_fn = on_error;
+    init.error_handler_fn = gp__exr_on_error;
     init.user_data = s;
     init.read_fn = on_read;
     init.size_fn = on_size;
@@ -989,106 +980,10 @@ gp__exr_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size, 
     exr_result_t rv = exr_start_read(&e, path, &init);
     gp_status st;
     if (rv != EXR_ERR_SUCCESS)
-        st = fail_exr(ctx, path, &s, rv, "not a readable OpenEXR file");
+        st = gp__exr_fail(ctx, path, &s, rv, "not a readable OpenEXR file");
     else
         st = decode_open(ctx, path, e, &s, out);
     if (e)
         exr_finish(&e);
-    return st;
-}
-
-/* Encodes the scaled image as scanline chunks (single-threaded: the library writes chunks in
- * order unless given a yield function). */
-static gp_status
-write_chunks(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int part,
-             const float *rgb, int32_t width, int32_t height)
-{
-    int32_t lpc = 1;
-    exr_result_t rv = exr_get_scanlines_per_chunk(e, part, &lpc);
-    exr_encode_pipeline_t enc = EXR_ENCODE_PIPELINE_INITIALIZER;
-    int ready = 0;
-    const size_t row = (size_t)width * 3 * sizeof(float);
-    for (int32_t y = 0; rv == EXR_ERR_SUCCESS && y < height; y += lpc) {
-        exr_chunk_info_t ci;
-        rv = exr_write_scanline_chunk_info(e, part, y, &ci);
-        if (rv != EXR_ERR_SUCCESS)
-            break;
-        rv = ready ? exr_encoding_update(e, part, &ci, &enc)
-                   : exr_encoding_initialize(e, part, &ci, &enc);
-        if (rv != EXR_ERR_SUCCESS)
-            break;
-        ready = 1;
-        for (int c = 0; c < enc.channel_count; c++) {
-            exr_coding_channel_info_t *ch = &enc.channels[c];
-            /* Channels are stored sorted by name: B, G, R. */
-            int k = ch->channel_name[0] == 'R' ? 0 : ch->channel_name[0] == 'G' ? 1 : 2;
-            ch->user_bytes_per_element = 4;
-            ch->user_data_type = EXR_PIXEL_FLOAT;
-            ch->user_pixel_stride = 3 * (int32_t)sizeof(float);
-            ch->user_line_stride = (int32_t)row;
-            ch->encode_from_ptr =
-                (const uint8_t *)(rgb + (size_t)y * (size_t)width * 3 + (size_t)k);
-        }
-        rv = exr_encoding_choose_default_routines(e, part, &enc);
-        if (rv == EXR_ERR_SUCCESS)
-            rv = exr_encoding_run(e, part, &enc);
-    }
-    if (ready)
-        exr_encoding_destroy(e, &enc);
-    if (rv != EXR_ERR_SUCCESS)
-        return fail_exr(ctx, path, s, rv, "cannot write pixels");
-    return GP_OK;
-}
-
-gp_status
-gp__exr_write(gp_ctx *ctx, const gp_image *image, const char *path, const char *tmp_path,
-              double scale, int half)
-{
-    const size_t n = (size_t)image->width * (size_t)image->height * 3;
-    const float *rgb = image->rgb;
-    float *scaled = NULL;
-    if (scale != 1.0) {
-        scaled = gp__alloc_array(ctx, n, sizeof(float));
-        if (!scaled)
-            return ctx->last_status;
-        const float f = (float)scale;
-        for (size_t i = 0; i < n; i++)
-            scaled[i] = image->rgb[i] * f;
-        rgb = scaled;
-    }
-    exr_stream s = {NULL, 0, 0, ""};
-    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.error_handler_fn = on_error;
-    init.user_data = &s;
-    exr_context_t e = NULL;
-    int part = 0;
-    exr_result_t rv = exr_start_write(&e, tmp_path, EXR_WRITE_FILE_DIRECTLY, &init);
-    if (rv == EXR_ERR_SUCCESS)
-        rv = exr_add_part(e, NULL, EXR_STORAGE_SCANLINE, &part);
-    if (rv == EXR_ERR_SUCCESS)
-        rv = exr_initialize_required_attr_simple(e, part, image->width, image->height,
-                                                 EXR_COMPRESSION_ZIP);
-    exr_pixel_type_t type = half ? EXR_PIXEL_HALF : EXR_PIXEL_FLOAT;
-    static const char *const names[3] = {"B", "G", "R"};
-    for (int c = 0; c < 3 && rv == EXR_ERR_SUCCESS; c++)
-        rv = exr_add_channel(e, part, names[c], type, EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1);
-    if (rv == EXR_ERR_SUCCESS) {
-        /* Our pixels are linear Rec.709 (D65); saying so lets readers convert correctly. */
-        exr_attr_chromaticities_t c = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
-        rv = exr_attr_set_chromaticities(e, part, "chromaticities", &c);
-    }
-    if (rv == EXR_ERR_SUCCESS)
-        rv = exr_write_header(e);
-    gp_status st = GP_OK;
-    if (rv != EXR_ERR_SUCCESS)
-        st = fail_exr(ctx, path, &s, rv, "cannot start the OpenEXR file");
-    else
-        st = write_chunks(ctx, path, e, &s, part, rgb, image->width, image->height);
-    if (e) {
-        rv = exr_finish(&e);
-        if (st == GP_OK && rv != EXR_ERR_SUCCESS)
-            st = fail_exr(ctx, path, &s, rv, "cannot finish the OpenEXR file");
-    }
-    gp__free(ctx, scaled);
     return st;
 }
