@@ -391,8 +391,10 @@ GP_TEST(default_beats_paper_full_size)
     gp_gamut *g;
     gp_appearance *a;
     setup(ctx, 16, 20, &g, &a);
-    const char *names[3] = {"city", "night", "studio"};
-    for (int i = 0; i < 3; i++) {
+    /* sunrise: its inversion rate was within a fifth of the paper's before the order repair
+     * (docs/method.md, "Inversions") */
+    const char *names[4] = {"city", "night", "studio", "sunrise"};
+    for (int i = 0; i < 4; i++) {
         char rel[64];
         snprintf(rel, sizeof rel, "hdri/%s.exr", names[i]);
         gp_image *img;
