@@ -11,10 +11,6 @@
 #include <math.h>
 #include <string.h>
 
-/* Two HDR luminances are in a definite order when they differ by more than this fraction of
- * the larger (DESIGN.md, inversion_rate). */
-#define ORDER_THRESHOLD 0.05
-
 /* The distinct inks of an ink map: ink (packed r | g << 8 | b << 16 | w << 24) -> id. */
 typedef struct ink_table {
     uint32_t *key;
@@ -394,7 +390,7 @@ gp_metrics_compute(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
                     size_t j = dir == 0 ? i + 1 : i + (size_t)width;
                     double yb = gp_luminance(rgb + j * 3);
                     double big = ya > yb ? ya : yb;
-                    if (!(fabs(ya - yb) > ORDER_THRESHOLD * big))
+                    if (!(fabs(ya - yb) > GP__ORDER_THRESHOLD * big))
                         continue;
                     lp++;
                     if (pix[j] == pix[i])

@@ -60,7 +60,6 @@
 #define REPAIR_TOLERANCE 0.1
 #define REPAIR_STEPS 4
 #define REPAIR_SWEEPS 3
-#define ORDER_THRESHOLD 0.05
 
 double
 gp__seconds(void)
@@ -744,7 +743,7 @@ order_cost(const float *l, const order_edge *e, size_t ne, const float *lum, int
 
 /* The order repair (docs/method.md, "Inversions"): a local search on exactly what
  * inversion_rate counts. The pairs of colours that are 4-neighbours in the image with HDR
- * luminances more than ORDER_THRESHOLD apart are the relations (weighted by pixel pairs); the
+ * luminances more than GP__ORDER_THRESHOLD apart are the relations (weighted by pixel pairs); the
  * colours are visited by increasing HDR luminance, REPAIR_SWEEPS times, and each takes, among
  * its current 8-bit ink, single-channel steps of 1, 2, 4 and 8 from it and its neighbours'
  * inks, the one whose realized luminances contradict the fewest (pixel pair, frame)s against
@@ -788,7 +787,7 @@ repair_order(gp__job *job, const gp_image *image, uint8_t *q, const double *s)
                 size_t j = dir == 0 ? i + 1 : i + (size_t)width;
                 double ya = cur[x], yb = dir == 0 ? cur[x + 1] : nxt[x];
                 double big = ya > yb ? ya : yb;
-                if (pix[i] == pix[j] || !(fabs(ya - yb) > ORDER_THRESHOLD * big))
+                if (pix[i] == pix[j] || !(fabs(ya - yb) > GP__ORDER_THRESHOLD * big))
                     continue;
                 uint32_t d = ya < yb ? pix[i] : pix[j], b = ya < yb ? pix[j] : pix[i];
                 st = pair_table_add(ctx, &pt, (uint64_t)d << 32 | b);

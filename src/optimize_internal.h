@@ -9,6 +9,9 @@
 #include "internal.h"
 
 #define GP__MAX_FRAMES 256
+/* Two HDR luminances are in a definite order when they differ by more than this fraction of
+ * the larger (DESIGN.md, inversion_rate): metrics.c counts such pairs, optimize.c repairs them. */
+#define GP__ORDER_THRESHOLD 0.05
 #define GP__MAX_NEIGHBOURS 16
 /* Exposures are kept in [-GP__EXPOSURE_LIMIT, GP__EXPOSURE_LIMIT] stops: beyond it 2^s leaves
  * the range where a target can be told apart from 0 or 1 in float. */
