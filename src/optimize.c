@@ -6,9 +6,8 @@
  * affine (sum-to-one) weights of its M nearest sub-grid samples and refined by box-constrained
  * Levenberg-Marquardt on the realized multilinear model, rounded to the best 8-bit neighbour, and
  * the exact least-squares exposure fit with the clamp; colours with equal targets solved once,
- * the luminance error weighed beside Eq. 1, near-equal neighbours' inks shared at the end and a
- * local search on the luminance order of image-neighbour colours, so that neighbours keep the
- * image's luminance order (docs/method.md, "Inversions"). Also
+ * the luminance error weighed beside Eq. 1, and, at the end, the order passes of
+ * optimize_order.c (docs/method.md, "Inversions"). Also
  * gp_evaluate and the solution's accessors.
  */
 #include "optimize_internal.h"
@@ -49,17 +48,6 @@
  * ink (docs/method.md, "Inversions"); at most TARGET_STEP / 2 of target error, below the
  * 1/255 of an 8-bit ink step. */
 #define TARGET_STEP (1.0f / 512)
-/* The final ink sharing (share_inks): how many darker colours a colour may take its ink from,
- * and how much more Eq. 1 (relative) it may cost that colour (measured: docs/method.md). */
-#define SHARE_WINDOW 32
-#define SHARE_TOLERANCE 0.02
-/* The order repair (repair_order): how much more Eq. 1 (relative) a colour may pay to keep the
- * luminance order of its image neighbours, the 8-bit steps it tries (1, 2, 4, 8 per channel,
- * both ways), how many passes over the colours, and which pixel pairs count (those of
- * inversion_rate, src/metrics.c). Measured: docs/method.md, "Inversions". */
-#define REPAIR_TOLERANCE 0.1
-#define REPAIR_STEPS 4
-#define REPAIR_SWEEPS 3
 
 double
 gp__seconds(void)
@@ -67,17 +55,6 @@ gp__seconds(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static double
-sq_error(const float *a, const float *y, int dims)
-{
-    double e = 0;
-    for (int d = 0; d < dims; d++) {
-        double v = (double)a[d] - (double)y[d];
-        e += v * v;
-    }
-    return e;
 }
 
 double
@@ -95,7 +72,7 @@ gp__job_objective(const gp__job *job, const double *s)
         size_t c = (size_t)ci;
         float y[3 * GP__MAX_FRAMES];
         gp__targets(col->h + c * 3, u, frames, y);
-        total += col->weight[c] * sq_error(job->real + c * (size_t)dims, y, dims);
+        total += col->weight[c] * gp__sq_error(job->real + c * (size_t)dims, y, dims);
     }
     return total;
 }
@@ -171,7 +148,7 @@ luma_error(const float *a, const float *y, int dims)
 static double
 lm_error(const float *a, const float *y, int dims)
 {
-    return sq_error(a, y, dims) + LUMA_WEIGHT * luma_error(a, y, dims);
+    return gp__sq_error(a, y, dims) + LUMA_WEIGHT * luma_error(a, y, dims);
 }
 
 /* Box-constrained Levenberg-Marquardt on the realized multilinear model from st->c: 4
@@ -318,7 +295,7 @@ round_ink(const gp__model *m, const float *y, const lm_state *st, uint8_t q[4], 
             memcpy(a, scratch, (size_t)dims * sizeof(float));
         }
     }
-    return sq_error(a, y, dims);
+    return gp__sq_error(a, y, dims);
 }
 
 /* The sub-grid of at most COARSE_LEVELS levels per channel (ends included) whose samples are
@@ -558,8 +535,8 @@ default_ink_step(gp__job *job)
                 for (uint32_t k = (uint32_t)c; k != UINT32_MAX; k = next[k]) {
                     double w = job->colors.weight[k];
                     gp__targets(job->colors.h + (size_t)k * 3, u, job->frames, scratch);
-                    e_new += w * sq_error(a, scratch, dims);
-                    e_old += w * sq_error(job->real + (size_t)k * (size_t)dims, scratch, dims);
+                    e_new += w * gp__sq_error(a, scratch, dims);
+                    e_old += w * gp__sq_error(job->real + (size_t)k * (size_t)dims, scratch, dims);
                 }
                 take = e_new < e_old;
             }
@@ -575,332 +552,6 @@ default_ink_step(gp__job *job)
     gp__free(job->ctx, states);
     gp__free(job->ctx, group);
     gp__free(job->ctx, next);
-    return st;
-}
-
-/* Colour indices sorted by increasing key (a merge sort: re-entrant, stable). */
-static void
-sort_by_key(uint32_t *idx, uint32_t *tmp, size_t n, const float *key)
-{
-    if (n < 2)
-        return;
-    size_t m = n / 2;
-    sort_by_key(idx, tmp, m, key);
-    sort_by_key(idx + m, tmp, n - m, key);
-    size_t i = 0, j = m, o = 0;
-    while (i < m && j < n)
-        tmp[o++] = key[idx[j]] < key[idx[i]] ? idx[j++] : idx[i++];
-    while (i < m)
-        tmp[o++] = idx[i++];
-    while (j < n)
-        tmp[o++] = idx[j++];
-    memcpy(idx, tmp, n * sizeof *idx);
-}
-
-/* The final ink sharing (docs/method.md, "Inversions"): in order of HDR luminance, a colour
- * takes the ink of one of the SHARE_WINDOW colours just darker than it when that ink's Eq. 1
- * for it is within SHARE_TOLERANCE (relative) of its own ink's; neighbours that the error can
- * hardly tell apart then print one ink (a tie) instead of two in an arbitrary order. */
-static gp_status
-share_inks(gp__job *job, uint8_t *q, const double *s)
-{
-    size_t count = job->colors.count;
-    int dims = job->dims;
-    uint32_t *idx = gp__alloc_array(job->ctx, count, sizeof(uint32_t));
-    uint32_t *tmp = gp__alloc_array(job->ctx, count, sizeof(uint32_t));
-    float *key = gp__alloc_array(job->ctx, count, sizeof(float));
-    gp_status st = idx && tmp && key ? GP_OK : job->ctx->last_status;
-    if (st == GP_OK) {
-        double u[GP__MAX_FRAMES];
-        for (int t = 0; t < job->frames; t++)
-            u[t] = exp2(s[t]);
-        for (size_t c = 0; c < count; c++) {
-            idx[c] = (uint32_t)c;
-            key[c] = (float)gp_luminance(job->colors.h + c * 3);
-        }
-        sort_by_key(idx, tmp, count, key);
-        for (size_t r = 1; r < count; r++) {
-            size_t c = idx[r];
-            float y[3 * GP__MAX_FRAMES], a[3 * GP__MAX_FRAMES];
-            gp__targets(job->colors.h + c * 3, u, job->frames, y);
-            gp__model_eval_u8(&job->model, q + c * 4, a);
-            double own = sq_error(a, y, dims), best = own * (1 + SHARE_TOLERANCE) + 1e-12;
-            size_t pick = SIZE_MAX;
-            for (size_t k = r > SHARE_WINDOW ? r - SHARE_WINDOW : 0; k < r; k++) {
-                const uint8_t *qk = q + (size_t)idx[k] * 4;
-                if (memcmp(qk, q + c * 4, 4) == 0) {
-                    pick = SIZE_MAX;
-                    break;
-                }
-                gp__model_eval_u8(&job->model, qk, a);
-                double e = sq_error(a, y, dims);
-                if (e <= best) {
-                    best = e;
-                    pick = idx[k];
-                }
-            }
-            if (pick != SIZE_MAX)
-                memcpy(q + c * 4, q + pick * 4, 4);
-        }
-    }
-    gp__free(job->ctx, idx);
-    gp__free(job->ctx, tmp);
-    gp__free(job->ctx, key);
-    return st;
-}
-
-/* Colour pairs adjacent in the image (an open-addressing table): key = darker << 32 | brighter
- * (by the pixels' HDR luminance), value = how many 4-neighbour pixel pairs. */
-typedef struct pair_table {
-    uint64_t *key; /* UINT64_MAX: empty */
-    uint32_t *n;
-    size_t mask, used;
-} pair_table;
-
-static size_t
-pair_hash(uint64_t k)
-{
-    uint64_t h = k * 0x9E3779B97F4A7C15ull;
-    return (size_t)(h ^ (h >> 31));
-}
-
-static gp_status
-pair_table_init(gp_ctx *ctx, pair_table *t, size_t slots)
-{
-    t->key = gp__alloc_array(ctx, slots, sizeof(uint64_t));
-    t->n = gp__alloc_array(ctx, slots, sizeof(uint32_t));
-    if (!t->key || !t->n) {
-        gp__free(ctx, t->key);
-        gp__free(ctx, t->n);
-        return ctx->last_status;
-    }
-    for (size_t i = 0; i < slots; i++)
-        t->key[i] = UINT64_MAX;
-    t->mask = slots - 1;
-    t->used = 0;
-    return GP_OK;
-}
-
-static void
-pair_table_put(pair_table *t, uint64_t k, uint32_t n)
-{
-    size_t i = pair_hash(k) & t->mask;
-    while (t->key[i] != UINT64_MAX && t->key[i] != k)
-        i = (i + 1) & t->mask;
-    if (t->key[i] == UINT64_MAX) {
-        t->key[i] = k;
-        t->n[i] = 0;
-        t->used++;
-    }
-    t->n[i] += n;
-}
-
-static gp_status
-pair_table_add(gp_ctx *ctx, pair_table *t, uint64_t k)
-{
-    if ((t->used + 1) * 2 > t->mask + 1) {
-        pair_table g = {0};
-        size_t slots;
-        if (!gp__size_mul(t->mask + 1, 2, &slots))
-            return gp__fail(ctx, GP_ERR_LIMIT, NULL, "too many adjacent colour pairs (%zu)",
-                            t->used);
-        gp_status st = pair_table_init(ctx, &g, slots);
-        if (st != GP_OK)
-            return st;
-        for (size_t i = 0; i <= t->mask; i++)
-            if (t->key[i] != UINT64_MAX)
-                pair_table_put(&g, t->key[i], t->n[i]);
-        gp__free(ctx, t->key);
-        gp__free(ctx, t->n);
-        *t = g;
-    }
-    pair_table_put(t, k, 1);
-    return GP_OK;
-}
-
-/* One order relation of a colour: `other` should print darker (sign +1) or brighter (-1). */
-typedef struct order_edge {
-    uint32_t other;
-    int32_t sign;
-    double weight;
-} order_edge;
-
-/* The (pixel pair, frame)s in which a colour printing luminances l[t] contradicts its relations
- * to the colours' current inks (luminances lum). */
-static double
-order_cost(const float *l, const order_edge *e, size_t ne, const float *lum, int frames)
-{
-    double cost = 0;
-    for (size_t k = 0; k < ne; k++) {
-        const float *lo = lum + (size_t)e[k].other * (size_t)frames;
-        int bad = 0;
-        for (int t = 0; t < frames; t++)
-            bad += e[k].sign > 0 ? l[t] < lo[t] : l[t] > lo[t];
-        cost += e[k].weight * bad;
-    }
-    return cost;
-}
-
-/* The order repair (docs/method.md, "Inversions"): a local search on exactly what
- * inversion_rate counts. The pairs of colours that are 4-neighbours in the image with HDR
- * luminances more than GP__ORDER_THRESHOLD apart are the relations (weighted by pixel pairs); the
- * colours are visited by increasing HDR luminance, REPAIR_SWEEPS times, and each takes, among
- * its current 8-bit ink, single-channel steps of 1, 2, 4 and 8 from it and its neighbours'
- * inks, the one whose realized luminances contradict the fewest (pixel pair, frame)s against
- * its neighbours' current inks, the lowest Eq. 1 among equals, never more than
- * REPAIR_TOLERANCE (relative) above the Eq. 1 of its ink before the repair. A move is taken
- * only if it lowers the count (or, at an equal count, the colour's Eq. 1), so the inversion
- * count never rises. (A greedy version that looked only at darker, already visited neighbours
- * raised the count twenty-fold: a colour brightened for its darker neighbours inverted against
- * its brighter ones.) */
-static gp_status
-repair_order(gp__job *job, const gp_image *image, uint8_t *q, const double *s)
-{
-    gp_ctx *ctx = job->ctx;
-    size_t count = job->colors.count;
-    int frames = job->frames, dims = job->dims;
-    const uint32_t *pix = job->colors.pixel;
-    int32_t width = image->width, height = image->height;
-    pair_table pt = {0};
-    gp_status st = pair_table_init(ctx, &pt, 1u << 12);
-    if (st != GP_OK)
-        return st;
-    double *plum = gp__alloc_array(ctx, (size_t)width, sizeof(double) * 2);
-    if (!plum)
-        st = ctx->last_status;
-    /* pixel luminances of two rows, as inversion_rate computes them */
-    for (int32_t y = 0; st == GP_OK && y < height; y++) {
-        double *cur = plum + (size_t)(y & 1) * (size_t)width;
-        double *nxt = plum + (size_t)((y + 1) & 1) * (size_t)width;
-        if (y == 0)
-            for (int32_t x = 0; x < width; x++)
-                cur[x] = gp_luminance(image->rgb + (size_t)x * 3);
-        if (y + 1 < height)
-            for (int32_t x = 0; x < width; x++)
-                nxt[x] =
-                    gp_luminance(image->rgb + ((size_t)(y + 1) * (size_t)width + (size_t)x) * 3);
-        for (int32_t x = 0; st == GP_OK && x < width; x++) {
-            size_t i = (size_t)y * (size_t)width + (size_t)x;
-            for (int dir = 0; dir < 2 && st == GP_OK; dir++) {
-                if ((dir == 0 && x + 1 >= width) || (dir == 1 && y + 1 >= height))
-                    continue;
-                size_t j = dir == 0 ? i + 1 : i + (size_t)width;
-                double ya = cur[x], yb = dir == 0 ? cur[x + 1] : nxt[x];
-                double big = ya > yb ? ya : yb;
-                if (pix[i] == pix[j] || !(fabs(ya - yb) > GP__ORDER_THRESHOLD * big))
-                    continue;
-                uint32_t d = ya < yb ? pix[i] : pix[j], b = ya < yb ? pix[j] : pix[i];
-                st = pair_table_add(ctx, &pt, (uint64_t)d << 32 | b);
-            }
-        }
-    }
-    gp__free(ctx, plum);
-    size_t *start = NULL;
-    order_edge *edge = NULL;
-    uint32_t *idx = NULL, *tmp = NULL;
-    float *key = NULL, *lum = NULL;
-    uint8_t *q0 = NULL;
-    if (st == GP_OK) {
-        start = gp__calloc_array(ctx, count + 1, sizeof(size_t));
-        edge = gp__alloc_array(ctx, pt.used * 2 + 1, sizeof(order_edge));
-        idx = gp__alloc_array(ctx, count, sizeof(uint32_t));
-        tmp = gp__alloc_array(ctx, count, sizeof(uint32_t));
-        key = gp__alloc_array(ctx, count, sizeof(float));
-        lum = gp__alloc_array(ctx, count, (size_t)frames * sizeof(float));
-        q0 = gp__alloc_array(ctx, count, 4);
-        if (!start || !edge || !idx || !tmp || !key || !lum || !q0)
-            st = ctx->last_status;
-    }
-    if (st == GP_OK) {
-        /* the relations of each colour, both ends of every pair */
-        for (size_t i = 0; i <= pt.mask; i++)
-            if (pt.key[i] != UINT64_MAX) {
-                start[(size_t)(pt.key[i] >> 32) + 1]++;
-                start[(size_t)(pt.key[i] & 0xFFFFFFFFu) + 1]++;
-            }
-        for (size_t c = 0; c < count; c++)
-            start[c + 1] += start[c];
-        for (size_t i = 0; i <= pt.mask; i++)
-            if (pt.key[i] != UINT64_MAX) {
-                uint32_t d = (uint32_t)(pt.key[i] >> 32), b = (uint32_t)(pt.key[i] & 0xFFFFFFFFu);
-                edge[start[d]++] = (order_edge){b, -1, (double)pt.n[i]};
-                edge[start[b]++] = (order_edge){d, 1, (double)pt.n[i]};
-            }
-        for (size_t c = count; c > 0; c--)
-            start[c] = start[c - 1];
-        start[0] = 0;
-        float a[3 * GP__MAX_FRAMES];
-        for (size_t c = 0; c < count; c++) {
-            idx[c] = (uint32_t)c;
-            key[c] = (float)gp_luminance(job->colors.h + c * 3);
-            gp__model_eval_u8(&job->model, q + c * 4, a);
-            for (int t = 0; t < frames; t++)
-                lum[c * (size_t)frames + (size_t)t] = (float)gp_luminance(a + t * 3);
-        }
-        sort_by_key(idx, tmp, count, key);
-        memcpy(q0, q, count * 4); /* the tolerance is against the inks before the repair */
-        double u[GP__MAX_FRAMES];
-        for (int t = 0; t < frames; t++)
-            u[t] = exp2(s[t]);
-        const gp__model *m = &job->model;
-        for (size_t r = 0; r < count * REPAIR_SWEEPS; r++) {
-            size_t c = idx[r % count];
-            const order_edge *e = edge + start[c];
-            size_t ne = start[c + 1] - start[c];
-            float *lc = lum + c * (size_t)frames;
-            double cost = order_cost(lc, e, ne, lum, frames);
-            if (cost == 0)
-                continue;
-            float y[3 * GP__MAX_FRAMES], l[GP__MAX_FRAMES];
-            gp__targets(job->colors.h + c * 3, u, frames, y);
-            gp__model_eval_u8(m, q0 + c * 4, a);
-            double limit = sq_error(a, y, dims) * (1 + REPAIR_TOLERANCE) + 1e-12;
-            gp__model_eval_u8(m, q + c * 4, a);
-            double best_cost = cost, best_err = sq_error(a, y, dims);
-            uint8_t best[4], cand[4];
-            memcpy(best, q + c * 4, 4);
-            size_t steps = 4 * 2 * REPAIR_STEPS;
-            for (size_t k = 0; k < steps + ne; k++) {
-                if (k < steps) {
-                    int ch = (int)(k / (2 * REPAIR_STEPS)), sgn = k % 2 ? -1 : 1;
-                    int v = q[c * 4 + (size_t)ch] + sgn * (1 << ((k / 2) % REPAIR_STEPS));
-                    if (v < m->qlo[ch] || v > m->qhi[ch])
-                        continue;
-                    memcpy(cand, q + c * 4, 4);
-                    cand[ch] = (uint8_t)v;
-                } else {
-                    memcpy(cand, q + (size_t)e[k - steps].other * 4, 4);
-                }
-                gp__model_eval_u8(m, cand, a);
-                double err = sq_error(a, y, dims);
-                if (err > limit)
-                    continue;
-                for (int t = 0; t < frames; t++)
-                    l[t] = (float)gp_luminance(a + t * 3);
-                double cc = order_cost(l, e, ne, lum, frames);
-                if (cc < best_cost || (cc == best_cost && err < best_err)) {
-                    best_cost = cc;
-                    best_err = err;
-                    memcpy(best, cand, 4);
-                }
-            }
-            if (memcmp(best, q + c * 4, 4) != 0) {
-                memcpy(q + c * 4, best, 4);
-                gp__model_eval_u8(m, best, a);
-                for (int t = 0; t < frames; t++)
-                    lc[t] = (float)gp_luminance(a + t * 3);
-            }
-        }
-    }
-    gp__free(ctx, pt.key);
-    gp__free(ctx, pt.n);
-    gp__free(ctx, start);
-    gp__free(ctx, edge);
-    gp__free(ctx, idx);
-    gp__free(ctx, tmp);
-    gp__free(ctx, key);
-    gp__free(ctx, lum);
-    gp__free(ctx, q0);
     return st;
 }
 
@@ -1174,9 +825,9 @@ gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
         prev_obj = obj;
     }
     if (st == GP_OK && cfg.method != GP_METHOD_PAPER)
-        st = share_inks(&job, best_q, best_s);
+        st = gp__share_inks(&job, best_q, best_s);
     if (st == GP_OK && cfg.method != GP_METHOD_PAPER)
-        st = repair_order(&job, image, best_q, best_s);
+        st = gp__repair_order(&job, image, best_q, best_s);
     if (st == GP_OK) {
         double t0 = gp__seconds();
         st = gp_inkmap_create(ctx, image->width, image->height, &sol->inkmap);

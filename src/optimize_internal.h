@@ -150,4 +150,22 @@ void gp__paper_exposure_step(gp__job *job);
 /* Seconds on a monotonic clock. */
 double gp__seconds(void);
 
+/* The squared distance of two appearance vectors of `dims` values (Eq. 1 of one colour). */
+static inline double
+gp__sq_error(const float *a, const float *y, int dims)
+{
+    double e = 0;
+    for (int d = 0; d < dims; d++) {
+        double v = (double)a[d] - (double)y[d];
+        e += v * v;
+    }
+    return e;
+}
+
+/* optimize_order.c: after the last iteration, colours take a just-darker colour's ink when it
+ * costs them little (q: the colours' 8-bit inks, s: the exposures)... */
+gp_status gp__share_inks(gp__job *job, uint8_t *q, const double *s);
+/* ...then a local search keeps the HDR luminance order of image-neighbour colours. */
+gp_status gp__repair_order(gp__job *job, const gp_image *image, uint8_t *q, const double *s);
+
 #endif /* GP_OPTIMIZE_INTERNAL_H */
