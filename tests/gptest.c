@@ -344,3 +344,18 @@ gpt_real_image(gp_ctx *ctx, const char *name, int width, int height)
     gp_image_destroy(full);
     return small;
 }
+
+void
+gpt_realize(const gp_gamut *g, const gp_appearance *app, const uint8_t q[4], double *out)
+{
+    int dims = 3 * gp_appearance_frames(app);
+    float ink[4] = {q[0], q[1], q[2], q[3]};
+    gp_blend b;
+    gp_gamut_blend(g, ink, &b);
+    const float *tab = gp_appearance_table(app);
+    for (int d = 0; d < dims; d++)
+        out[d] = 0;
+    for (int j = 0; j < b.count; j++)
+        for (int d = 0; d < dims; d++)
+            out[d] += (double)b.weight[j] * tab[(size_t)b.index[j] * (size_t)dims + (size_t)d];
+}

@@ -94,6 +94,9 @@ const char *gpt_data(const char *relative);
 /* The real photograph hdri/NAME.exr of the shared data, resampled to width x height (skips as
  * gpt_data does when the data is missing). Owned: gp_image_destroy. */
 gp_image *gpt_real_image(gp_ctx *ctx, const char *name, int width, int height);
+/* The realized appearance (frames * 3 values) of an 8-bit ink: gp_gamut_blend's weights on the
+ * table's rows, summed here in double, independently of the optimizer's own model. */
+void gpt_realize(const gp_gamut *g, const gp_appearance *app, const uint8_t q[4], double *out);
 /* A fresh, empty temporary directory for this case, removed at exit. */
 const char *gpt_tmpdir(void);
 /* A path in gpt_tmpdir(). Borrowed: valid until the next call (rotates among 8 buffers). */

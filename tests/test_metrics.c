@@ -34,21 +34,6 @@ random_inks(gp_ctx *ctx, int w, int h, unsigned seed)
     return m;
 }
 
-static void
-realize(const gp_gamut *g, const gp_appearance *app, const uint8_t q[4], double *out)
-{
-    int dims = 3 * gp_appearance_frames(app);
-    float ink[4] = {q[0], q[1], q[2], q[3]};
-    gp_blend b;
-    gp_gamut_blend(g, ink, &b);
-    const float *tab = gp_appearance_table(app);
-    for (int d = 0; d < dims; d++)
-        out[d] = 0;
-    for (int j = 0; j < b.count; j++)
-        for (int d = 0; d < dims; d++)
-            out[d] += (double)b.weight[j] * tab[(size_t)b.index[j] * (size_t)dims + (size_t)d];
-}
-
 static double
 lum(double r, double g, double b)
 {
@@ -76,7 +61,7 @@ GP_TEST(measures_match_definition)
     GPT_REQUIRE(real);
     double frame_sq[6] = {0}, total = 0;
     for (int i = 0; i < n; i++) {
-        realize(g, a, q + i * 4, real + i * 18);
+        gpt_realize(g, a, q + i * 4, real + i * 18);
         for (int t = 0; t < 6; t++)
             for (int c = 0; c < 3; c++) {
                 double target = fmin(exp2(s[t]) * px[i * 3 + c] / st.key, 1);

@@ -104,22 +104,6 @@ svd_lstsq(int n, int m, const double *B, const double *y, double *x)
     }
 }
 
-/* The realized appearance of an 8-bit ink through gp_gamut_blend and the table. */
-static void
-realize(const gp_gamut *g, const gp_appearance *app, const uint8_t q[4], double *out)
-{
-    int dims = 3 * gp_appearance_frames(app);
-    float ink[4] = {q[0], q[1], q[2], q[3]};
-    gp_blend b;
-    gp_gamut_blend(g, ink, &b);
-    const float *tab = gp_appearance_table(app);
-    for (int d = 0; d < dims; d++)
-        out[d] = 0;
-    for (int j = 0; j < b.count; j++)
-        for (int d = 0; d < dims; d++)
-            out[d] += (double)b.weight[j] * tab[(size_t)b.index[j] * (size_t)dims + (size_t)d];
-}
-
 typedef struct reference {
     double s[GP__MAX_FRAMES];
     double rmse;
@@ -189,7 +173,7 @@ paper_reference(const gp_image *img, const gp_gamut *g, const gp_appearance *app
                 v = fmin(fmax(v, lo), hi);
                 q[x * 4 + (size_t)c] = (uint8_t)floor(v + 0.5);
             }
-            realize(g, app, q + x * 4, real + x * (size_t)dims);
+            gpt_realize(g, app, q + x * 4, real + x * (size_t)dims);
         }
         /* Eq. 7 */
         for (int t = 0; t < frames; t++) {
@@ -226,7 +210,7 @@ paper_reference(const gp_image *img, const gp_gamut *g, const gp_appearance *app
     double sq = 0;
     for (size_t x = 0; x < n; x++) {
         double a[3 * GP__MAX_FRAMES];
-        realize(g, app, best_q + x * 4, a);
+        gpt_realize(g, app, best_q + x * 4, a);
         for (int t = 0; t < frames; t++)
             for (int c = 0; c < 3; c++) {
                 double v = a[t * 3 + c] - fmin(exp2(best_s[t]) * px[x * 3 + (size_t)c] / key, 1.0);
@@ -335,6 +319,20 @@ GP_TEST(nearest_recall)
     gpt_ctx_destroy(ctx);
 }
 
+/* The issue's criterion: ours has the lower rmse, a span at least as large and an inversion
+ * rate no higher than the paper's method on the same image, gamut and viewing. */
+static void
+check_beats(const char *name, const gp_solution *ours, const gp_solution *paper)
+{
+    const gp_metrics *mo = gp_solution_metrics(ours), *mp = gp_solution_metrics(paper);
+    GPT_CHECK_MSG(mo->rmse < mp->rmse, "%s: rmse %g vs the paper's %g", name, mo->rmse, mp->rmse);
+    GPT_CHECK_MSG(mo->exposure_span_stops >= mp->exposure_span_stops,
+                  "%s: span %g vs the paper's %g", name, mo->exposure_span_stops,
+                  mp->exposure_span_stops);
+    GPT_CHECK_MSG(mo->inversion_rate <= mp->inversion_rate, "%s: inversions %g vs the paper's %g",
+                  name, mo->inversion_rate, mp->inversion_rate);
+}
+
 GP_TEST(default_beats_paper)
 {
     gp_ctx *ctx = gpt_ctx();
@@ -346,15 +344,7 @@ GP_TEST(default_beats_paper)
         gp_image *img = gpt_real_image(ctx, names[i], 96, 48);
         gp_solution *ours = run(ctx, img, g, a, GP_METHOD_DEFAULT, 0, 10);
         gp_solution *paper = run(ctx, img, g, a, GP_METHOD_PAPER, 0, 10);
-        const gp_metrics *mo = gp_solution_metrics(ours), *mp = gp_solution_metrics(paper);
-        GPT_CHECK_MSG(mo->rmse < mp->rmse, "%s: rmse %g vs the paper's %g", names[i], mo->rmse,
-                      mp->rmse);
-        GPT_CHECK_MSG(mo->exposure_span_stops >= mp->exposure_span_stops,
-                      "%s: span %g vs the paper's %g", names[i], mo->exposure_span_stops,
-                      mp->exposure_span_stops);
-        GPT_CHECK_MSG(mo->inversion_rate <= mp->inversion_rate,
-                      "%s: inversions %g vs the paper's %g", names[i], mo->inversion_rate,
-                      mp->inversion_rate);
+        check_beats(names[i], ours, paper);
         /* our schedule: the initial span kept, the ends within 2 stops of the initial ones,
          * monotone between */
         double s0[20];
@@ -404,15 +394,8 @@ GP_TEST(default_beats_paper_full_size)
         GPT_OK(gp_optimize(ctx, img, g, a, &c, &ours));
         c.method = GP_METHOD_PAPER;
         GPT_OK(gp_optimize(ctx, img, g, a, &c, &paper));
-        const gp_metrics *mo = gp_solution_metrics(ours), *mp = gp_solution_metrics(paper);
-        GPT_CHECK_MSG(mo->rmse < mp->rmse, "%s: rmse %g vs the paper's %g", names[i], mo->rmse,
-                      mp->rmse);
-        GPT_CHECK_MSG(mo->exposure_span_stops >= mp->exposure_span_stops,
-                      "%s: span %g vs the paper's %g", names[i], mo->exposure_span_stops,
-                      mp->exposure_span_stops);
-        GPT_CHECK_MSG(mo->inversion_rate <= mp->inversion_rate,
-                      "%s: inversions %g vs the paper's %g", names[i], mo->inversion_rate,
-                      mp->inversion_rate);
+        check_beats(names[i], ours, paper);
+        const gp_metrics *mo = gp_solution_metrics(ours);
         /* the measures are those of the printed 8-bit inks: re-evaluating the ink map with
          * the same exposures gives the same numbers */
         gp_solution *ev = NULL;
@@ -523,7 +506,7 @@ GP_TEST(model_matches_blend)
         float out[12], jac[48];
         double ref[12];
         gp__model_eval(&m, ink, out, jac);
-        realize(g, a, q, ref);
+        gpt_realize(g, a, q, ref);
         for (int d = 0; d < 12; d++)
             GPT_NEAR(out[d], ref[d], 1e-5);
         /* the Jacobian against central differences inside the cell */
