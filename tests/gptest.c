@@ -359,3 +359,17 @@ gpt_realize(const gp_gamut *g, const gp_appearance *app, const uint8_t q[4], dou
         for (int d = 0; d < dims; d++)
             out[d] += (double)b.weight[j] * tab[(size_t)b.index[j] * (size_t)dims + (size_t)d];
 }
+
+void
+gpt_put(gpt_buf *b, const void *p, size_t n)
+{
+    GPT_REQUIRE(b->len + n <= sizeof b->data);
+    memcpy(b->data + b->len, p, n);
+    b->len += n;
+}
+
+void
+gpt_put_str(gpt_buf *b, const char *s)
+{
+    gpt_put(b, s, strlen(s));
+}

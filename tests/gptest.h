@@ -10,6 +10,7 @@
 
 #include <stdbool.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <math.h>
 #include <stdio.h>
 
@@ -109,6 +110,16 @@ int gpt_cli(const char *args);
 int gpt_cli_timed(int seconds, const char *args);
 const char *gpt_cli_stdout(void);
 const char *gpt_cli_stderr(void);
+
+/* A file being built in memory by a test (keep them static: they are large). */
+typedef struct gpt_buf {
+    uint8_t data[1 << 19];
+    size_t len;
+} gpt_buf;
+/* Appends n bytes; fails the case if the buffer would overflow. */
+void gpt_put(gpt_buf *b, const void *p, size_t n);
+/* Appends a string without its terminator. */
+void gpt_put_str(gpt_buf *b, const char *s);
 
 /* Writes `size` bytes to `path`; fails the case on error. */
 void gpt_write_file(const char *path, const void *data, size_t size);

@@ -15,36 +15,16 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* A file being built in memory. */
-typedef struct buf {
-    uint8_t data[1 << 19];
-    size_t len;
-} buf;
-
-static buf file;
+static gpt_buf file;
 
 static void
-put(buf *b, const void *p, size_t n)
-{
-    GPT_REQUIRE(b->len + n <= sizeof b->data);
-    memcpy(b->data + b->len, p, n);
-    b->len += n;
-}
-
-static void
-put_str(buf *b, const char *s)
-{
-    put(b, s, strlen(s));
-}
-
-static void
-put_bytes(buf *b, int n, ...)
+put_bytes(gpt_buf *b, int n, ...)
 {
     va_list ap;
     va_start(ap, n);
     for (int i = 0; i < n; i++) {
         uint8_t c = (uint8_t)va_arg(ap, int);
-        put(b, &c, 1);
+        gpt_put(b, &c, 1);
     }
     va_end(ap);
 }
@@ -83,7 +63,7 @@ expect(gp_ctx *ctx, const char *name, const void *data, size_t size, gp_status s
 }
 
 static void
-expect_buf(gp_ctx *ctx, const char *name, const buf *b, gp_status status, const char *reason,
+expect_buf(gp_ctx *ctx, const char *name, const gpt_buf *b, gp_status status, const char *reason,
            long max_allocs)
 {
     expect(ctx, name, b->data, b->len, status, reason, max_allocs);
@@ -98,7 +78,7 @@ static const size_t header_line_end[4] = {11, 26, 49, 62};
 /* A new-style RLE scanline of 10 pixels, each component one literal: 4 + 4 * 11 bytes. */
 #define SCAN_BYTES 48
 static void
-put_scanline(buf *b, int seed)
+put_scanline(gpt_buf *b, int seed)
 {
     put_bytes(b, 4, 2, 2, 0, 10);
     for (int c = 0; c < 4; c++) {
@@ -110,10 +90,10 @@ put_scanline(buf *b, int seed)
 
 /* The good file: HEADER, "-Y 3 +X 10", three scanlines. */
 static void
-good_rgbe(buf *b)
+good_rgbe(gpt_buf *b)
 {
     b->len = 0;
-    put_str(b, HEADER "-Y 3 +X 10\n");
+    gpt_put_str(b, HEADER "-Y 3 +X 10\n");
     for (int s = 0; s < 3; s++)
         put_scanline(b, s);
 }
@@ -171,12 +151,12 @@ GP_TEST(rgbe_truncated)
 
 /* A file with HEADER, the resolution string `res` and the three good scanlines. */
 static void
-with_resolution(buf *b, const char *res)
+with_resolution(gpt_buf *b, const char *res)
 {
     b->len = 0;
-    put_str(b, HEADER);
-    put_str(b, res);
-    put_str(b, "\n");
+    gpt_put_str(b, HEADER);
+    gpt_put_str(b, res);
+    gpt_put_str(b, "\n");
     for (int s = 0; s < 3; s++)
         put_scanline(b, s);
 }
@@ -252,22 +232,22 @@ GP_TEST(rgbe_header)
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         file.len = 0;
-        put_str(&file, "#?RADIANCE\n");
-        put_str(&file, cases[k].line);
-        put_str(&file, "\n\n-Y 3 +X 10\n");
+        gpt_put_str(&file, "#?RADIANCE\n");
+        gpt_put_str(&file, cases[k].line);
+        gpt_put_str(&file, "\n\n-Y 3 +X 10\n");
         for (int s = 0; s < 3; s++)
             put_scanline(&file, s);
         expect_buf(ctx, cases[k].name, &file, cases[k].status, cases[k].reason, -1);
     }
     /* No blank line: the resolution string, or the pixels, straight after the header. */
     file.len = 0;
-    put_str(&file, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n-Y 3 +X 10\n");
+    gpt_put_str(&file, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n-Y 3 +X 10\n");
     for (int s = 0; s < 3; s++)
         put_scanline(&file, s);
     expect_buf(ctx, "no_blank_res.hdr", &file, GP_ERR_BAD_INPUT,
                "no blank line after the header (line 3 is the resolution string '-Y 3 +X 10')", 1);
     file.len = 0;
-    put_str(&file, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n");
+    gpt_put_str(&file, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n");
     for (int s = 0; s < 3; s++)
         put_scanline(&file, s);
     expect_buf(ctx, "no_blank_binary.hdr", &file, GP_ERR_BAD_INPUT,
@@ -282,12 +262,12 @@ GP_TEST(rgbe_header)
 
 /* The header of a file of `scanlines` scanlines of `width`; the caller adds the pixels. */
 static void
-rle_file(buf *b, int width, int scanlines)
+rle_file(gpt_buf *b, int width, int scanlines)
 {
     char res[64];
     b->len = 0;
     snprintf(res, sizeof res, "#?RADIANCE\n\n-Y %d +X %d\n", scanlines, width);
-    put_str(b, res);
+    gpt_put_str(b, res);
 }
 
 /* Pads the file with bytes the decoder never reaches, so that it passes the up-front size
@@ -296,7 +276,7 @@ static void
 expect_run(gp_ctx *ctx, const char *name, const char *reason)
 {
     static const uint8_t pad[8] = {0};
-    put(&file, pad, sizeof pad);
+    gpt_put(&file, pad, sizeof pad);
     expect_buf(ctx, name, &file, GP_ERR_BAD_INPUT, reason, -1);
 }
 
@@ -370,10 +350,10 @@ GP_TEST(rgbe_runs)
 /* ---- PFM ---- */
 
 static void
-pfm_file(buf *b, const char *header, size_t data_bytes)
+pfm_file(gpt_buf *b, const char *header, size_t data_bytes)
 {
     b->len = 0;
-    put_str(b, header);
+    gpt_put_str(b, header);
     for (size_t i = 0; i < data_bytes; i++)
         put_bytes(b, 1, (int)(i % 7) * 9);
 }

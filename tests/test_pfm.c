@@ -11,40 +11,20 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* A file being built in memory. */
-typedef struct buf {
-    uint8_t data[1 << 14];
-    size_t len;
-} buf;
-
-static void
-put(buf *b, const void *p, size_t n)
-{
-    GPT_REQUIRE(b->len + n <= sizeof b->data);
-    memcpy(b->data + b->len, p, n);
-    b->len += n;
-}
-
-static void
-put_str(buf *b, const char *s)
-{
-    put(b, s, strlen(s));
-}
-
 /* Appends a float in the given byte order, independently of the host's. */
 static void
-put_float(buf *b, float f, bool little)
+put_float(gpt_buf *b, float f, bool little)
 {
     uint32_t u;
     memcpy(&u, &f, 4);
     uint8_t p[4];
     for (int k = 0; k < 4; k++)
         p[little ? k : 3 - k] = (uint8_t)(u >> (8 * k));
-    put(b, p, 4);
+    gpt_put(b, p, 4);
 }
 
 static gp_status
-read_buf(gp_ctx *ctx, const buf *b, const char *name, gp_image **img)
+read_buf(gp_ctx *ctx, const gpt_buf *b, const char *name, gp_image **img)
 {
     const char *path = gpt_tmp(name);
     gpt_write_file(path, b->data, b->len);
@@ -140,9 +120,9 @@ GP_TEST(byte_orders_and_rows)
 {
     gp_ctx *ctx = gpt_ctx();
     for (int le = 0; le < 2; le++) {
-        static buf b;
+        static gpt_buf b;
         b.len = 0;
-        put_str(&b, le ? "PF\n2 2\n-1.0\n" : "PF\n2 2\n1.0\n");
+        gpt_put_str(&b, le ? "PF\n2 2\n-1.0\n" : "PF\n2 2\n1.0\n");
         /* Stored order: bottom-left, bottom-right, top-left, top-right. */
         const float stored[4][3] = {{1, 2, 3}, {4, 5, 6}, {7, 8, 9}, {1.5f, 1e-20f, 3e30f}};
         for (int i = 0; i < 4; i++)
@@ -167,9 +147,9 @@ GP_TEST(grey_and_header_forms)
                                         "Pf\n3 1\n-1.0\r\n"};
     gp_ctx *ctx = gpt_ctx();
     for (int k = 0; k < 4; k++) {
-        static buf b;
+        static gpt_buf b;
         b.len = 0;
-        put_str(&b, heads[k]);
+        gpt_put_str(&b, heads[k]);
         for (int x = 0; x < 3; x++)
             put_float(&b, 0.25f * (float)(x + 1), true);
         gp_image *img;
@@ -186,12 +166,12 @@ GP_TEST(grey_and_header_forms)
 /* Bytes after the pixels are ignored, with a warning that says how many. */
 GP_TEST(trailing_bytes_warn)
 {
-    static buf b;
+    static gpt_buf b;
     b.len = 0;
-    put_str(&b, "PF\n1 1\n-1\n");
+    gpt_put_str(&b, "PF\n1 1\n-1\n");
     for (int c = 0; c < 3; c++)
         put_float(&b, 2.0f, true);
-    put_str(&b, "\nextra");
+    gpt_put_str(&b, "\nextra");
     gp_ctx *ctx = gpt_ctx();
     gp_image *img;
     GPT_OK(read_buf(ctx, &b, "trail.pfm", &img));
@@ -205,9 +185,9 @@ GP_TEST(trailing_bytes_warn)
 /* NaN, +Inf, -Inf and negatives are repaired and counted. */
 GP_TEST(repairs)
 {
-    static buf b;
+    static gpt_buf b;
     b.len = 0;
-    put_str(&b, "PF\n2 1\n-1\n");
+    gpt_put_str(&b, "PF\n2 1\n-1\n");
     const float v[6] = {NAN, 5.0f, -2.0f, INFINITY, -INFINITY, 1.0f};
     for (int i = 0; i < 6; i++)
         put_float(&b, v[i], true);

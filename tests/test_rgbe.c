@@ -15,31 +15,11 @@
 
 /* ---- helpers ---- */
 
-/* A file being built in memory. */
-typedef struct buf {
-    uint8_t data[1 << 16];
-    size_t len;
-} buf;
-
 static void
-put(buf *b, const void *p, size_t n)
-{
-    GPT_REQUIRE(b->len + n <= sizeof b->data);
-    memcpy(b->data + b->len, p, n);
-    b->len += n;
-}
-
-static void
-put_str(buf *b, const char *s)
-{
-    put(b, s, strlen(s));
-}
-
-static void
-put4(buf *b, int r, int g, int bl, int e)
+put4(gpt_buf *b, int r, int g, int bl, int e)
 {
     uint8_t p[4] = {(uint8_t)r, (uint8_t)g, (uint8_t)bl, (uint8_t)e};
-    put(b, p, 4);
+    gpt_put(b, p, 4);
 }
 
 /* The value Radiance decodes for mantissa m and exponent byte e: (m + 0.5) * 2^(e - 136). */
@@ -52,7 +32,7 @@ rgbe_value(int m, int e)
 /* An independent float -> RGBE encoder for building files: round the largest component's
  * mantissa down, as Radiance's setcolr does. */
 static void
-put_float(buf *b, double r, double g, double bl)
+put_float(gpt_buf *b, double r, double g, double bl)
 {
     double d = fmax(r, fmax(g, bl));
     if (d <= 1e-32) {
@@ -67,7 +47,7 @@ put_float(buf *b, double r, double g, double bl)
 
 /* Writes b to a temporary file and reads it with gp_image_read. */
 static gp_status
-read_buf(gp_ctx *ctx, const buf *b, const char *name, gp_image **img)
+read_buf(gp_ctx *ctx, const gpt_buf *b, const char *name, gp_image **img)
 {
     const char *path = gpt_tmp(name);
     gpt_write_file(path, b->data, b->len);
@@ -368,11 +348,11 @@ GP_TEST(orientations)
                   {"-X 3 -Y 2", "CFBEAD"}, {"-X 3 +Y 2", "FCEBDA"}};
     gp_ctx *ctx = gpt_ctx();
     for (int k = 0; k < 8; k++) {
-        static buf b;
+        static gpt_buf b;
         b.len = 0;
-        put_str(&b, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n");
-        put_str(&b, cases[k].res);
-        put_str(&b, "\n");
+        gpt_put_str(&b, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n");
+        gpt_put_str(&b, cases[k].res);
+        gpt_put_str(&b, "\n");
         /* Letter L is the pixel with red mantissa 130 + 10 * (L - 'A'). */
         for (int i = 0; i < 6; i++)
             put4(&b, 130 + 10 * (cases[k].order[i] - 'A'), 0, 0, 129);
@@ -397,9 +377,9 @@ GP_TEST(orientations)
  * flat and starts with a pixel that begins 2 2 (blue >= 128), which is not a new-RLE marker. */
 GP_TEST(old_rle)
 {
-    static buf b;
+    static gpt_buf b;
     b.len = 0;
-    put_str(&b, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 300\n");
+    gpt_put_str(&b, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 300\n");
     put4(&b, 200, 100, 50, 130);
     put4(&b, 1, 1, 1, 43);
     put4(&b, 1, 1, 1, 1);
@@ -428,17 +408,17 @@ GP_TEST(old_rle)
  * then a literal of 5, exponent a run of 8; then a scanline with a run of 5 and a literal 3. */
 GP_TEST(new_rle)
 {
-    static buf b;
+    static gpt_buf b;
     b.len = 0;
-    put_str(&b, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 8\n");
+    gpt_put_str(&b, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 8\n");
     const uint8_t line0[] = {2,   2,   0,  8,                      /* marker */
                              136, 200,                             /* red */
                              8,   10,  20, 30, 40, 50, 60, 70, 80, /* green */
                              131, 7,   5,  1,  2,  3,  4,  5,      /* blue */
                              136, 129};                            /* exp */
     const uint8_t line1[] = {2, 2, 0, 8, 133, 255, 3, 1, 2, 3, 136, 128, 136, 0, 136, 130};
-    put(&b, line0, sizeof line0);
-    put(&b, line1, sizeof line1);
+    gpt_put(&b, line0, sizeof line0);
+    gpt_put(&b, line1, sizeof line1);
     gp_ctx *ctx = gpt_ctx();
     gp_image *img;
     GPT_OK(read_buf(ctx, &b, "new.hdr", &img));
@@ -459,9 +439,9 @@ GP_TEST(new_rle)
  * matrix columns) read as linear Rec.709 (1,1,1), (1,0,0), (0,1,0), (0,0,1). */
 GP_TEST(xyze)
 {
-    static buf b;
+    static gpt_buf b;
     b.len = 0;
-    put_str(&b, "#?RADIANCE\nFORMAT=32-bit_rle_xyze\n\n-Y 1 +X 4\n");
+    gpt_put_str(&b, "#?RADIANCE\nFORMAT=32-bit_rle_xyze\n\n-Y 1 +X 4\n");
     put_float(&b, 0.9505, 1.0, 1.0890);
     put_float(&b, 0.4124, 0.2126, 0.0193);
     put_float(&b, 0.3576, 0.7152, 0.1192);
@@ -481,10 +461,10 @@ GP_TEST(xyze)
 /* EXPOSURE= and COLORCORR= accumulate (products) and the pixels are divided by them. */
 GP_TEST(exposure_colorcorr)
 {
-    static buf b;
+    static gpt_buf b;
     b.len = 0;
-    put_str(&b, "#?RADIANCE\nEXPOSURE=2\nFORMAT=32-bit_rle_rgbe\nCOLORCORR=1 2 4\n"
-                "EXPOSURE= 4.0\nCOLORCORR= 0.5 1 1\n\n-Y 1 +X 2\n");
+    gpt_put_str(&b, "#?RADIANCE\nEXPOSURE=2\nFORMAT=32-bit_rle_rgbe\nCOLORCORR=1 2 4\n"
+                    "EXPOSURE= 4.0\nCOLORCORR= 0.5 1 1\n\n-Y 1 +X 2\n");
     put4(&b, 128, 128, 128, 136);
     put4(&b, 200, 100, 0, 140);
     gp_ctx *ctx = gpt_ctx();
@@ -505,12 +485,12 @@ GP_TEST(exposure_colorcorr)
  * change nothing; all zeros mean none. */
 GP_TEST(primaries)
 {
-    static buf b;
+    static gpt_buf b;
     gp_ctx *ctx = gpt_ctx();
     gp_image *img;
     b.len = 0;
-    put_str(&b, "#?RADIANCE\nPRIMARIES=0.708 0.292 0.170 0.797 0.131 0.046 0.3127 0.3290\n"
-                "FORMAT=32-bit_rle_rgbe\n\n-Y 1 +X 2\n");
+    gpt_put_str(&b, "#?RADIANCE\nPRIMARIES=0.708 0.292 0.170 0.797 0.131 0.046 0.3127 0.3290\n"
+                    "FORMAT=32-bit_rle_rgbe\n\n-Y 1 +X 2\n");
     put4(&b, 128, 0, 0, 129); /* red of 1.0039 */
     put4(&b, 0, 128, 0, 129);
     GPT_OK(read_buf(ctx, &b, "p2020.hdr", &img));
@@ -529,9 +509,9 @@ GP_TEST(primaries)
 
     for (int k = 0; k < 2; k++) {
         b.len = 0;
-        put_str(&b, k == 0 ? "#?RADIANCE\nPRIMARIES=0.640 0.330 0.300 0.600 0.150 0.060 "
-                             "0.3127 0.3290\n\n-Y 1 +X 1\n"
-                           : "#?RADIANCE\nGAMMA=1\nPRIMARIES=0 0 0 0 0 0 0 0\n\n-Y 1 +X 1\n");
+        gpt_put_str(&b, k == 0 ? "#?RADIANCE\nPRIMARIES=0.640 0.330 0.300 0.600 0.150 0.060 "
+                                 "0.3127 0.3290\n\n-Y 1 +X 1\n"
+                               : "#?RADIANCE\nGAMMA=1\nPRIMARIES=0 0 0 0 0 0 0 0\n\n-Y 1 +X 1\n");
         put4(&b, 128, 64, 32, 129);
         GPT_OK(read_buf(ctx, &b, "p709.hdr", &img));
         GPT_CHECK(gp_image_get_info(img)->has_chromaticities == (k == 0));
@@ -558,10 +538,10 @@ GP_TEST(header_lines)
     };
     gp_ctx *ctx = gpt_ctx();
     for (int k = 0; k < 4; k++) {
-        static buf b;
+        static gpt_buf b;
         b.len = 0;
-        put_str(&b, headers[k]);
-        put_str(&b, "-Y 1 +X 2\n");
+        gpt_put_str(&b, headers[k]);
+        gpt_put_str(&b, "-Y 1 +X 2\n");
         put4(&b, 128, 64, 32, 130);
         put4(&b, 255, 255, 255, 120);
         gp_image *img;
