@@ -46,6 +46,9 @@ int cli_error(int code, const char *fmt, ...) __attribute__((format(printf, 2, 3
 bool cli_parse_double(const char *s, double lo, double hi, double *out);
 /* Parses a whole string as an integer in [lo, hi]; false if it is not one. */
 bool cli_parse_int(const char *s, long lo, long hi, long *out);
+/* The first of n inputs (NULL entries skipped) that writing `output` would overwrite: the same
+ * existing file, or the same path; NULL if none or if `output` is "-". */
+const char *cli_overwritten_input(const char *output, const char *const *inputs, int n);
 /* Writes `s` as a JSON string literal, escaped. */
 void cli_json_string(FILE *fp, const char *s);
 /* True if a and b name the same existing file (so an output would overwrite an input). */

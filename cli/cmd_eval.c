@@ -84,10 +84,10 @@ parse_args(int argc, char **argv, eval_args *a)
         return cli_usage_error(CMD, "needs --hdr IN");
     if (a->report) {
         const char *inputs[4] = {a->inkmap, a->hdr, a->exposures, a->gamut};
-        for (int k = 0; k < 4; k++)
-            if (inputs[k] && cli_same_file(inputs[k], a->report))
-                return cli_usage_error(CMD, "the report %s would overwrite the input %s", a->report,
-                                       inputs[k]);
+        const char *hit = cli_overwritten_input(a->report, inputs, 4);
+        if (hit)
+            return cli_usage_error(CMD, "the report %s would overwrite the input %s", a->report,
+                                   hit);
     }
     return -1;
 }

@@ -138,15 +138,10 @@ parse_args(int argc, char **argv, print_args *a)
         return cli_usage_error(CMD, "needs an HDR image");
     if (!a->output)
         return cli_usage_error(CMD, "needs -o INKS.tif");
-    if (cli_same_file(a->input, a->output))
-        return cli_usage_error(CMD, "the output %s would overwrite the input", a->output);
-    if (a->report && (cli_same_file(a->input, a->report) || strcmp(a->report, a->output) == 0 ||
-                      cli_same_file(a->output, a->report)))
-        return cli_usage_error(CMD, "the report %s would overwrite the input or the ink map",
-                               a->report);
-    if (a->gamut &&
-        (cli_same_file(a->gamut, a->output) || (a->report && cli_same_file(a->gamut, a->report))))
-        return cli_usage_error(CMD, "an output would overwrite the gamut %s", a->gamut);
+    const char *inputs[2] = {a->input, a->gamut};
+    const char *hit = cli_overwritten_input(a->output, inputs, 2);
+    if (hit)
+        return cli_usage_error(CMD, "the output %s would overwrite the input %s", a->output, hit);
     return -1;
 }
 
@@ -180,10 +175,12 @@ cmd_print(int argc, char **argv)
         return rc;
     char *report = a.report ? NULL : default_report(a.output);
     const char *report_path = a.report ? a.report : report;
-    if (report_path &&
-        (cli_same_file(a.input, report_path) || (a.gamut && cli_same_file(a.gamut, report_path)))) {
+    /* Checked once the default report path is known: it may not replace an input or the map. */
+    const char *taken[3] = {a.input, a.gamut, a.output};
+    const char *hit = report_path ? cli_overwritten_input(report_path, taken, 3) : NULL;
+    if (hit) {
         free(report);
-        return cli_usage_error(CMD, "the report %s would overwrite an input", report_path);
+        return cli_usage_error(CMD, "the report %s would overwrite %s", report_path, hit);
     }
     gp_ctx *ctx = cli_ctx_create(&a.common);
     if (!ctx) {

@@ -209,9 +209,8 @@ parse_args(int argc, char **argv, render_args *a)
             return cli_usage_error(CMD, "the contact sheet '%s' must be a .png", out);
         const char *inputs[5] = {a->setup.inkmap, a->setup.hdr, a->setup.json, a->setup.gamut,
                                  a->setup.exposures};
-        for (int j = 0; j < 5; j++)
-            if (inputs[j] && (cli_same_file(inputs[j], out) || strcmp(inputs[j], out) == 0))
-                return cli_usage_error(CMD, "the output '%s' would overwrite an input", out);
+        if (cli_overwritten_input(out, inputs, 5))
+            return cli_usage_error(CMD, "the output '%s' would overwrite an input", out);
     }
     return -1;
 }

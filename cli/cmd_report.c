@@ -90,9 +90,8 @@ parse_args(int argc, char **argv, report_args *a)
         return cli_usage_error(CMD, "needs -o REPORT.html");
     const char *inputs[5] = {a->setup.inkmap, a->setup.hdr, a->setup.json, a->setup.gamut,
                              a->setup.exposures};
-    for (int j = 0; j < 5; j++)
-        if (inputs[j] && (cli_same_file(inputs[j], a->output) || strcmp(inputs[j], a->output) == 0))
-            return cli_usage_error(CMD, "the report '%s' would overwrite an input", a->output);
+    if (cli_overwritten_input(a->output, inputs, 5))
+        return cli_usage_error(CMD, "the report '%s' would overwrite an input", a->output);
     return -1;
 }
 

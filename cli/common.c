@@ -210,3 +210,14 @@ cli_seconds(void)
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
+
+const char *
+cli_overwritten_input(const char *output, const char *const *inputs, int n)
+{
+    if (strcmp(output, "-") == 0) /* standard output replaces no file */
+        return NULL;
+    for (int k = 0; k < n; k++)
+        if (inputs[k] && (strcmp(inputs[k], output) == 0 || cli_same_file(inputs[k], output)))
+            return inputs[k];
+    return NULL;
+}
