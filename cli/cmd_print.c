@@ -27,9 +27,11 @@ static const char usage_text[] =
     "  --exact                 solve every distinct pixel colour (default: a table over\n"
     "                          log-RGB, --bin stops wide)\n"
     "  --bin STOPS             the table's cell width in stops (default 0.25)\n"
-    "  --init minmax|percentile  the initial exposures: darkest/brightest pixel (default) or\n"
+    "  --init sweep|minmax|percentile  the exposures: the sweep a viewer sees, held by our\n"
+    "                          method (default; docs/seen.md); the darkest/brightest pixel\n"
+    "                          at 0.1/0.9 (the paper's, default of --method paper); or\n"
     "                          percentiles of the luminance\n"
-    "  --percentile P          the percentile rule's P, 0 < P < 50 (default 1)\n"
+    "  --percentile P          the sweep and percentile rules' P, 0 < P < 50 (default 1)\n"
     "  --neighbours M          nearest gamut samples per ink (default 5)\n"
     "  --quiet, --threads N    no progress or notes; threads for parallel work\n"
     "viewing options:\n";
@@ -52,6 +54,7 @@ usage(FILE *fp)
 static int
 parse_args(int argc, char **argv, print_args *a)
 {
+    bool init_given = false;
     for (int i = 1; i < argc; i++) {
         int shared;
         const char *arg = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
@@ -102,12 +105,15 @@ parse_args(int argc, char **argv, print_args *a)
             a->opt.bin_stops = d;
             i++;
         } else if (strcmp(arg, "--init") == 0) {
-            if (val && strcmp(val, "minmax") == 0)
+            init_given = true;
+            if (val && strcmp(val, "sweep") == 0)
+                a->opt.init = GP_INIT_SWEEP;
+            else if (val && strcmp(val, "minmax") == 0)
                 a->opt.init = GP_INIT_MINMAX;
             else if (val && strcmp(val, "percentile") == 0)
                 a->opt.init = GP_INIT_PERCENTILE;
             else
-                return cli_usage_error(CMD, "--init '%s': expected minmax or percentile",
+                return cli_usage_error(CMD, "--init '%s': expected sweep, minmax or percentile",
                                        val ? val : "");
             i++;
         } else if (strcmp(arg, "--percentile") == 0) {
@@ -115,7 +121,6 @@ parse_args(int argc, char **argv, print_args *a)
                 return cli_usage_error(CMD, "--percentile '%s': expected a number in (0, 50)",
                                        val ? val : "");
             a->opt.percentile = d;
-            a->opt.init = GP_INIT_PERCENTILE;
             i++;
         } else if (strcmp(arg, "--neighbours") == 0 || strcmp(arg, "--neighbors") == 0) {
             if (!cli_parse_int(val, 1, 16, &n))
@@ -134,6 +139,9 @@ parse_args(int argc, char **argv, print_args *a)
             return cli_usage_error(CMD, "unexpected argument '%s'", arg);
         }
     }
+    /* the paper's method as written starts from the paper's exposures */
+    if (a->opt.method == GP_METHOD_PAPER && !init_given)
+        a->opt.init = GP_INIT_MINMAX;
     if (!a->input)
         return cli_usage_error(CMD, "needs an HDR image");
     if (!a->output)

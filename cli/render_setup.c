@@ -149,8 +149,8 @@ viewing_from_json(json_object *vw, cli_setup *s)
         c->probe_path = s->probe_path;
     }
     t = get_string(vw, "normalize");
-    if (t)
-        c->normalize = strcmp(t, "frame") == 0 ? GP_NORMALIZE_FRAME : GP_NORMALIZE_GLOBAL;
+    if (t && !gp_normalize_parse(t, &c->normalize))
+        c->normalize = GP_NORMALIZE_GLOBAL;
 }
 
 int

@@ -23,8 +23,10 @@ static const char help[] =
     "  --probe FILE             a lat-long HDR light probe (2:1, zenith at the top) as the\n"
     "                           ambient, fixed in the room while the print turns (tilt)\n"
     "  --probe-rotate DEG       the probe's azimuth offset (default 0)\n"
-    "  --normalize global|frame scale by the gamut's largest value over all frames (default)\n"
-    "                           or per frame\n";
+    "  --normalize white|global|frame  what the viewer adapts to: per frame the print's\n"
+    "                           white, brighter inks clipping as glare (default); the\n"
+    "                           gamut's largest value over all frames (one fixed camera\n"
+    "                           exposure, the paper's); or per frame\n";
 
 const char *
 cli_viewing_help(void)
@@ -130,11 +132,7 @@ cli_viewing_option(gp_viewing_config *c, const char *cmd, const char *name, cons
         c->probe_rotate_deg = x;
         break;
     case 11:
-        if (strcmp(value, "global") == 0)
-            c->normalize = GP_NORMALIZE_GLOBAL;
-        else if (strcmp(value, "frame") == 0)
-            c->normalize = GP_NORMALIZE_FRAME;
-        else
+        if (!gp_normalize_parse(value, &c->normalize))
             goto bad;
         break;
     default:

@@ -333,13 +333,17 @@ gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *view
     }
     gp__free(ctx, cache_m);
     gp__free(ctx, caches);
-    /* Dong 2012, Sec. 3.3: normalize by the largest radiance the gamut can reach. */
+    /* Dong 2012, Sec. 3.3: normalize by the largest radiance the gamut can reach; or, as a
+     * viewer adapts, per frame by the white's luminance (docs/seen.md). */
     double global = 0;
     for (int t = 0; t < frames; t++)
         global = frame_max[t] > global ? frame_max[t] : global;
     const gp_viewing_config *c = gp_viewing_get_config(viewing);
+    const float *white = a->table + gp__gamut_white_sample(gamut) * (size_t)frames * 3;
     for (int t = 0; t < frames; t++) {
         a->norm[t] = c->normalize == GP_NORMALIZE_FRAME ? frame_max[t] : global;
+        if (c->normalize == GP_NORMALIZE_WHITE)
+            a->norm[t] = gp_luminance(white + t * 3);
         if (!isfinite(a->norm[t])) {
             gp_appearance_destroy(a);
             return gp__fail(ctx, GP_ERR_INVALID_ARG, "gamut",

@@ -119,6 +119,12 @@ gp_gamut_sample_ink(const gp_gamut *gamut, size_t k, float ink[4])
     }
 }
 
+size_t
+gp__gamut_white_sample(const gp_gamut *gamut)
+{
+    return gp_gamut_sample_count(gamut) - 1;
+}
+
 /* The cell [i, i+1] of one axis holding x (clamped into the levels) and the weight of i+1. */
 static void
 locate(const float *value, int n, float x, int *i, double *t)

@@ -156,6 +156,12 @@ bool gp__ward_sample(double alpha, const double v[3], double u1, double u2, doub
  * lobe * cos(theta_l) over the hemisphere, by n x n stratified importance samples. */
 double gp__ward_lobe_albedo(double alpha, const double v[3], int n);
 
+/* ---- gamut (gamut.c) ---- */
+
+/* The gamut's white: the sample with the highest level of every ink, that is the most white ink
+ * and no colour ink (r = g = b at their top: C = M = Y = 0). Levels rise, so it is the last. */
+size_t gp__gamut_white_sample(const gp_gamut *gamut);
+
 /* ---- gamut CSV (gamut_csv.c) ---- */
 
 /* Parses a gamut CSV held in memory (borrowed for the call); `path` names it in messages.

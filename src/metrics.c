@@ -198,6 +198,14 @@ gp__model_eval(const gp__model *m, const float ink[4], float *out, float *jac)
                 jc[d] += g[c] * row[d];
         }
     }
+    /* The display clips at 1 (glare, docs/seen.md): there the ink's appearance no longer
+     * changes with the ink. */
+    for (int d = 0; d < dims; d++)
+        if (out[d] > 1.0f) {
+            out[d] = 1.0f;
+            for (int c = 0; jac && c < 4; c++)
+                jac[(size_t)c * (size_t)dims + (size_t)d] = 0;
+        }
 }
 
 void
@@ -410,11 +418,16 @@ gp_metrics_compute(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
             inverted += li;
         }
     }
+    gp_seen seen;
+    st = gp__seen_compute(ctx, image, stats.key, exposures, pix, real, inks, frames, &seen);
     gp__free(ctx, real);
     gp__free(ctx, lum);
     gp__free(ctx, pix);
+    if (st != GP_OK)
+        return st;
 
     memset(out, 0, sizeof *out);
+    out->seen = seen;
     out->frames = frames;
     double total = 0;
     for (int t = 0; t < frames; t++) {

@@ -798,7 +798,7 @@ gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
         double t1 = gp__seconds();
         if (cfg.method == GP_METHOD_PAPER)
             gp__paper_exposure_step(&job);
-        else
+        else if (cfg.init != GP_INIT_SWEEP)
             default_exposure_step(&job);
         double obj = gp__job_objective(&job, job.s);
         double t2 = gp__seconds();

@@ -56,6 +56,16 @@ gp_status gp__inkmap_appearance(gp_ctx *ctx, const gp__model *model, const gp_in
 double gp__exposure_fit(size_t n, const uint32_t *order, const float *h, const double *w,
                         const float *a, double smin, double smax);
 
+/* ---- the print as seen (seen.c) ---- */
+
+/* The measures of gp_seen for an ink map given as pix (pixel -> ink id) and real (inks * 3T:
+ * the inks' realized appearances), at exposures s(t), for an image of key `key`. */
+gp_status gp__seen_compute(gp_ctx *ctx, const gp_image *image, double key, const double *exposures,
+                           const uint32_t *pix, const float *real, size_t inks, int frames,
+                           gp_seen *out);
+/* distinct_exposures and monotone of a schedule. */
+void gp__seen_schedule(const double *s, int frames, gp_seen *out);
+
 /* ---- targets and the colour table (targets.c) ---- */
 
 /* The targets of Eq. 3 for one colour: y[t * 3 + ch] = min(u[t] h[ch], 1), h = I_h / key. */

@@ -92,8 +92,11 @@ render_into(const gp_gamut *gamut, const gp_appearance *appearance, const gp_ink
                 if (!out[t])
                     continue;
                 double g = gains ? gains[t] : 1.0;
-                for (int ch = 0; ch < 3; ch++)
-                    out[t][p * 3 + (size_t)ch] = (float)(g * acc[(size_t)t * 3 + (size_t)ch]);
+                /* the display clips at 1 (glare), before any exposure of the render */
+                for (int ch = 0; ch < 3; ch++) {
+                    double v = acc[(size_t)t * 3 + (size_t)ch];
+                    out[t][p * 3 + (size_t)ch] = (float)(g * (v < 1 ? v : 1));
+                }
             }
         }
     }
@@ -244,7 +247,7 @@ double
 gp_render_gain(const gp_appearance *appearance, int t, const gp_appearance *reference,
                gp_normalize normalize)
 {
-    if (normalize == GP_NORMALIZE_FRAME)
+    if (normalize != GP_NORMALIZE_GLOBAL)
         return 1.0;
     double ref = gp_appearance_normalizer(reference, 0);
     return ref > 0 ? gp_appearance_normalizer(appearance, t) / ref : 1.0;

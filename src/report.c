@@ -169,7 +169,7 @@ write_report(writer *w, const gp_report_source *src, const gp_solution *sol)
         put_array(w, "ambient_rgb", v->ambient_rgb, 3);
         put_text(w, "probe", v->probe_path);
         put_number(w, "probe_rotate_deg", v->probe_rotate_deg);
-        put_text(w, "normalize", v->normalize == GP_NORMALIZE_FRAME ? "frame" : "global");
+        put_text(w, "normalize", gp_normalize_name(v->normalize));
         double half[GP__MAX_FRAMES];
         int nf = gp_viewing_frames(src->viewing);
         nf = nf > GP__MAX_FRAMES ? GP__MAX_FRAMES : nf;
@@ -211,6 +211,22 @@ write_report(writer *w, const gp_report_source *src, const gp_solution *sol)
     put_array(w, "exposures", sol->exposures, frames);
 
     open_block(w, "metrics", '{');
+    const gp_seen *seen = &m->seen;
+    open_block(w, "seen", '{');
+    put_number(w, "median_ssim", seen->median_ssim);
+    put_number(w, "median_de2000", seen->median_de2000);
+    put_number(w, "coverage", seen->coverage);
+    put_int(w, "informative_frames", seen->informative_frames);
+    put_int(w, "distinct_exposures", seen->distinct_exposures);
+    put_bool(w, "monotone", seen->monotone != 0);
+    put_array(w, "ssim_per_frame", seen->ssim_per_frame, frames);
+    put_array(w, "de2000_per_frame", seen->de2000_per_frame, frames);
+    put_array(w, "gain_stops_per_frame", seen->gain_stops_per_frame, frames);
+    double informative[GP__MAX_FRAMES];
+    for (int f = 0; f < frames; f++)
+        informative[f] = seen->informative_per_frame[f];
+    put_array(w, "informative_per_frame", informative, frames);
+    close_block(w, '}');
     put_number(w, "rmse", m->rmse);
     put_array(w, "rmse_per_frame", m->rmse_per_frame, frames);
     put_number(w, "exposure_span_stops", m->exposure_span_stops);

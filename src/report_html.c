@@ -546,7 +546,9 @@ write_viewing_table(FILE *fp, const gp_report_html_source *src)
     row(fp, "normalization", "%s",
         c->normalize == GP_NORMALIZE_GLOBAL
             ? "global: one exposure for every frame (the paper's photographs)"
-            : "per frame");
+            : (c->normalize == GP_NORMALIZE_WHITE
+                   ? "white: per frame the print's white, brighter inks clip as glare"
+                   : "per frame"));
     fputs("</table>\n", fp);
 }
 

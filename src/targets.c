@@ -308,6 +308,30 @@ gp__colors_order(gp_ctx *ctx, const gp__colors *colors, uint32_t **order, size_t
     return GP_OK;
 }
 
+static double
+tunable(const char *name, double v)
+{
+    const char *e = getenv(name);
+    return e ? atof(e) : v;
+}
+
+/* The sweep (docs/seen.md): the dark percentile at SWEEP_DARK in the first frame, the bright one
+ * at SWEEP_LIGHT in the last, the span between kept within [SWEEP_MIN_STEP (T - 1),
+ * SWEEP_MAX_SPAN] stops about its middle, so that every frame is its own exposure and the press
+ * is not asked for more than it can show. */
+static void
+sweep_ends(double key, double ylo, double yhi, int frames, double *first, double *last)
+{
+    double dark = tunable("GP_SWEEP_DARK", 0.1), light = tunable("GP_SWEEP_LIGHT", 0.9);
+    double min_step = tunable("GP_SWEEP_MIN_STEP", 0.3), max_span = tunable("GP_SWEEP_MAX", 8);
+    double f = log2(dark * key / ylo), l = log2(light * key / yhi);
+    double span = f - l, mid = 0.5 * (f + l);
+    double lo = min_step * (frames - 1), hi = max_span > lo ? max_span : lo;
+    span = span < lo ? lo : (span > hi ? hi : span);
+    *first = mid + 0.5 * span;
+    *last = mid - 0.5 * span;
+}
+
 gp_status
 gp_exposures_initial(gp_ctx *ctx, const gp_image *image, int frames, gp_init_rule rule,
                      double percentile, double *exposures, double *key)
@@ -318,10 +342,10 @@ gp_exposures_initial(gp_ctx *ctx, const gp_image *image, int frames, gp_init_rul
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
                         "gp_exposures_initial: bad arguments (frames %d, limit 1..%d)", frames,
                         GP__MAX_FRAMES);
-    if (rule != GP_INIT_MINMAX && rule != GP_INIT_PERCENTILE)
+    if (rule != GP_INIT_MINMAX && rule != GP_INIT_PERCENTILE && rule != GP_INIT_SWEEP)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "unknown initial-exposure rule %d",
                         (int)rule);
-    if (rule == GP_INIT_PERCENTILE && !(percentile > 0 && percentile < 50))
+    if (rule != GP_INIT_MINMAX && !(percentile > 0 && percentile < 50))
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "percentile %g is outside (0, 50)",
                         percentile);
     gp_image_stats stats;
@@ -337,7 +361,7 @@ gp_exposures_initial(gp_ctx *ctx, const gp_image *image, int frames, gp_init_rul
         return GP_OK;
     }
     double ymin = stats.y_min_nonzero, ymax = stats.y_max;
-    if (rule == GP_INIT_PERCENTILE && ymax > ymin) {
+    if (rule != GP_INIT_MINMAX && ymax > ymin) {
         uint64_t *hist = gp__calloc_array(ctx, PERCENTILE_BINS, sizeof(uint64_t));
         if (!hist)
             return ctx->last_status;
@@ -367,6 +391,8 @@ gp_exposures_initial(gp_ctx *ctx, const gp_image *image, int frames, gp_init_rul
      * the dark end. The ends are held exactly: s(t) = s_min + t / (T - 1) (s_max - s_min)
      * (the paper's t / T would never reach s_max); one frame gets their mean. */
     double s_first = log2(0.1 * stats.key / ymin), s_last = log2(0.9 * stats.key / ymax);
+    if (rule == GP_INIT_SWEEP)
+        sweep_ends(stats.key, ymin, ymax, frames, &s_first, &s_last);
     for (int t = 0; t < frames; t++) {
         double f = frames > 1 ? (double)t / (double)(frames - 1) : 0.5;
         double s = s_first + f * (s_last - s_first);

@@ -127,9 +127,17 @@ fill_chunk(gp_ctx *ctx, const gp_gamut *gamut, const gp_gamut *pg, const gp_view
                     raw_s[((size_t)(f0 + t) * (size_t)vt->alphas + (size_t)i) * 3 + (size_t)ch] =
                         raw[t * 3 + ch];
         }
-        /* Per-frame normalization divides each half angle by the largest value any real
-         * sample reaches there, as gp_appearance_compute does for a frame of its own. */
-        if (fmax) {
+        /* Per-frame normalization divides each half angle by the white's luminance or the
+         * largest value any real sample reaches there, as gp_appearance_compute does for a
+         * frame of its own. */
+        if (fmax && base->normalize == GP_NORMALIZE_WHITE) {
+            const gp_ward *white = gp_gamut_samples_const(gamut) + gp__gamut_white_sample(gamut);
+            raw_of_ward(ap, white, scratch, raw);
+            for (int t = 0; t < n; t++) {
+                float v[3] = {(float)raw[t * 3], (float)raw[t * 3 + 1], (float)raw[t * 3 + 2]};
+                fmax[f0 + t] = gp_luminance(v);
+            }
+        } else if (fmax) {
             const gp_ward *ws = gp_gamut_samples_const(gamut);
             for (size_t k = 0; k < gp_gamut_sample_count(gamut); k++) {
                 raw_of_ward(ap, &ws[k], scratch, raw);
@@ -196,7 +204,7 @@ gp__viewer_tables_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *
     out->log_step = (hi - lo) / (out->alphas - 1);
     const size_t F = (size_t)out->frames, A = (size_t)out->alphas;
     const gp_viewing_config *base = gp_viewing_get_config(viewing);
-    const bool per_frame = base->normalize == GP_NORMALIZE_FRAME;
+    const bool per_frame = base->normalize != GP_NORMALIZE_GLOBAL;
     double *raw_d = gp__alloc_array(ctx, F, 3 * sizeof(double));
     double *raw_s = gp__alloc_array(ctx, F * A, 3 * sizeof(double));
     double *fmax = per_frame ? gp__calloc_array(ctx, F, sizeof(double)) : NULL;

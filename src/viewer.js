@@ -124,6 +124,7 @@ float srgb(float v) {
   return 1.055 * pow(v, 1.0 / 2.4) - 0.055;
 }
 vec4 shown(vec3 v) {
+  v = min(v, vec3(1.0)); // the display clips at 1 (glare), before the viewer's exposure
   v *= uGain;
   return vec4(srgb(v.r), srgb(v.g), srgb(v.b), 1.0);
 }

@@ -77,9 +77,9 @@ check_config(gp_ctx *ctx, const gp_viewing_config *c)
                         c->ambient_rgb[1], c->ambient_rgb[2]);
     if (!isfinite(c->probe_rotate_deg))
         return gp__fail(ctx, GP_ERR_INVALID_ARG, who, "probe_rotate_deg must be finite");
-    if (c->normalize != GP_NORMALIZE_GLOBAL && c->normalize != GP_NORMALIZE_FRAME)
-        return gp__fail(ctx, GP_ERR_INVALID_ARG, who, "normalize %d is neither global nor frame",
-                        (int)c->normalize);
+    if (!gp_normalize_name(c->normalize))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, who,
+                        "normalize %d is none of global, frame and white", (int)c->normalize);
     double light = c->light_rgb[0] + c->light_rgb[1] + c->light_rgb[2];
     double ambient = c->ambient_ratio * (c->ambient_rgb[0] + c->ambient_rgb[1] + c->ambient_rgb[2]);
     if (!(light > 0) && !(ambient > 0))
@@ -227,4 +227,30 @@ double
 gp__viewing_tilt(const gp_viewing *viewing, int t)
 {
     return viewing->tilt_deg[t] * PI / 180;
+}
+
+const char *
+gp_normalize_name(gp_normalize normalize)
+{
+    switch (normalize) {
+    case GP_NORMALIZE_GLOBAL:
+        return "global";
+    case GP_NORMALIZE_FRAME:
+        return "frame";
+    case GP_NORMALIZE_WHITE:
+        return "white";
+    }
+    return NULL;
+}
+
+int
+gp_normalize_parse(const char *name, gp_normalize *out)
+{
+    const gp_normalize all[] = {GP_NORMALIZE_GLOBAL, GP_NORMALIZE_FRAME, GP_NORMALIZE_WHITE};
+    for (size_t i = 0; name && i < sizeof all / sizeof all[0]; i++)
+        if (strcmp(name, gp_normalize_name(all[i])) == 0) {
+            *out = all[i];
+            return 1;
+        }
+    return 0;
 }

@@ -35,7 +35,12 @@ typedef enum gp_init_rule {
     GP_INIT_MINMAX = 0,
     /** As MINMAX with the P-th and (100-P)-th luminance percentiles of the non-zero pixels in
      * place of the extremes: a few hot or noisy pixels no longer set the span. */
-    GP_INIT_PERCENTILE = 1
+    GP_INIT_PERCENTILE = 1,
+    /** The sweep a viewer sees (docs/seen.md), the default: as PERCENTILE, with the span kept
+     * between 0.3 stops a frame and 8 stops about its middle, so that every frame shows its own
+     * exposure and none asks the press for more than it shows. Our method then holds this
+     * schedule: its iterations refine the inks. */
+    GP_INIT_SWEEP = 2
 } gp_init_rule;
 
 /** Settings of gp_optimize. Initialize with GP_OPTIMIZE_INIT. */
@@ -45,7 +50,7 @@ typedef struct gp_optimize_config {
     int iterations;    /**< cap on ink+exposure iterations, 1..1000; default 10 */
     int exact;         /**< 1: solve every distinct pixel colour; 0 (default): a table over
                             log-RGB with cells of bin_stops (DESIGN.md, "Speed") */
-    gp_init_rule init; /**< default GP_INIT_MINMAX */
+    gp_init_rule init; /**< default GP_INIT_SWEEP */
     double percentile; /**< GP_INIT_PERCENTILE's P, in (0, 50); default 1 */
     int neighbours;    /**< M nearest samples, 1..16; default 5 (the paper) */
     double bin_stops;  /**< the table's cell width in stops per channel, (0, 2]; default 1/4 */
@@ -53,10 +58,33 @@ typedef struct gp_optimize_config {
 
 #define GP_OPTIMIZE_INIT                                                                           \
     {                                                                                              \
-        sizeof(gp_optimize_config), GP_METHOD_DEFAULT, 10, 0, GP_INIT_MINMAX, 1.0, 5, 0.25         \
+        sizeof(gp_optimize_config), GP_METHOD_DEFAULT, 10, 0, GP_INIT_SWEEP, 1.0, 5, 0.25          \
     }
 
-/** The measures of DESIGN.md. */
+/**
+ * The print as a viewer sees it, frame by frame (docs/seen.md). Each frame's simulated print is
+ * adapted by one gain (the least-squares gain to the frame's target, capped so that at most 1%
+ * of the print's pixels pass display white) and compared with the target (Eq. 3) as displayed:
+ * the sRGB encoding of the clamped linear values. A print equal to its targets up to one scale
+ * per frame scores SSIM 1, CIEDE2000 0.
+ */
+typedef struct gp_seen {
+    double ssim_per_frame[256];       /**< SSIM of the display luminance (Wang et al. 2004:
+                                           Gaussian window sigma 1.5, K1 0.01, K2 0.03) */
+    double de2000_per_frame[256];     /**< mean CIEDE2000 (Sharma et al. 2005) of CIELAB (D65) */
+    double gain_stops_per_frame[256]; /**< the viewer's gain, log2 */
+    int informative_per_frame[256];   /**< 1: at least 5% of the target's pixels have a display
+                                           luminance strictly between 0.04 and 0.96 */
+    int informative_frames;           /**< how many frames are informative */
+    int distinct_exposures;           /**< 1 + consecutive frames >= 0.25 stop apart */
+    int monotone;                     /**< 1: the exposures strictly fall (or rise) throughout */
+    double coverage;      /**< share of pixels some informative frame shows well: the target's
+                               display luminance in [0.1, 0.9] and the local SSIM >= 0.8 */
+    double median_ssim;   /**< median of ssim_per_frame over the informative frames (0: none) */
+    double median_de2000; /**< the same for de2000_per_frame */
+} gp_seen;
+
+/** The measures of a print: Eq. 1 and its kin, and the print as seen. */
 typedef struct gp_metrics {
     int frames;                 /**< T */
     double rmse;                /**< over all pixels, frames and channels (Eq. 1 as RMS) */
@@ -66,6 +94,7 @@ typedef struct gp_metrics {
     double inversion_rate;      /**< 4-neighbour pairs whose HDR luminances differ by more
                                      than 5% and whose print luminance order is the opposite,
                                      over all frames, as a fraction of those pairs */
+    gp_seen seen;               /**< the print as a viewer sees it: the headline measures */
 } gp_metrics;
 
 /** Wall-clock seconds of the stages of gp_optimize or gp_evaluate. */

@@ -24,8 +24,9 @@ extern "C" {
 
 /**
  * Simulates frame `t` of `appearance` (0 <= t < gp_appearance_frames): every pixel of the ink
- * map becomes `gain` times the blend of its ink's rows of the table, linear RGB in the table's
- * normalized units (1 is the normalizer's value; see gp_render_gain). `appearance` must be
+ * map becomes `gain` times the blend of its ink's rows of the table, clipped at 1 (the display's
+ * white: glare) before the gain, linear RGB in the table's normalized units (1 is the
+ * normalizer's value; see gp_render_gain). `appearance` must be
  * computed from `gamut`. Errors: GP_ERR_INVALID_ARG (NULL, t out of range, a non-finite or
  * negative gain, a table of another gamut), GP_ERR_LIMIT, GP_ERR_NOMEM. Owned:
  * gp_image_destroy. Runs on the context's threads.
@@ -49,8 +50,8 @@ GP_API gp_status gp_render_frames(gp_ctx *ctx, const gp_gamut *gamut,
  * a viewing other than the print's (one frame at any half angle, a denser sweep): under
  * GP_NORMALIZE_GLOBAL the table was divided by its own largest value, so the gain is
  * normalizer(appearance, t) / normalizer(reference, 0), one exposure for every frame as in the
- * paper's photographs; under GP_NORMALIZE_FRAME each frame keeps its own divisor and the gain
- * is 1. Both tables must come from the same gamut.
+ * paper's photographs; under GP_NORMALIZE_FRAME and GP_NORMALIZE_WHITE each frame keeps its own
+ * divisor and the gain is 1. Both tables must come from the same gamut.
  */
 GP_API double gp_render_gain(const gp_appearance *appearance, int t, const gp_appearance *reference,
                              gp_normalize normalize);

@@ -13,11 +13,25 @@ extern "C" {
 /** How the frames sweep: the light moves (print fixed) or the print turns (light fixed). */
 typedef enum gp_scenario { GP_SCENARIO_LIGHT = 0, GP_SCENARIO_TILT = 1 } gp_scenario;
 
-/** How appearances are scaled into [0, 1]. */
+/**
+ * How appearances are scaled into display units: what a viewer adapts to (docs/seen.md).
+ * Whatever the scale, the display clips at 1 (glare): gp_render_frame, the report's viewer and
+ * the measures all show min(appearance, 1).
+ */
 typedef enum gp_normalize {
-    GP_NORMALIZE_GLOBAL = 0, /**< by the largest value of any sample, frame and channel */
-    GP_NORMALIZE_FRAME = 1   /**< by the largest value of any sample and channel per frame */
+    GP_NORMALIZE_GLOBAL = 0, /**< by the largest value of any sample, frame and channel (the
+                                  paper's: one fixed camera exposure for every frame) */
+    GP_NORMALIZE_FRAME = 1,  /**< by the largest value of any sample and channel per frame */
+    GP_NORMALIZE_WHITE = 2   /**< per frame by the luminance of the gamut's white (the sample
+                                  with the most white ink and no colour ink): the viewer adapts
+                                  to the print's white, and brighter inks (the metal near the
+                                  mirror) clip as glare. The default. */
 } gp_normalize;
+
+/** "global", "frame" or "white"; NULL for any other value. Borrowed (static). */
+GP_API const char *gp_normalize_name(gp_normalize normalize);
+/** The normalization named `name` ("global", "frame", "white") into *out; 0 if none is. */
+GP_API int gp_normalize_parse(const char *name, gp_normalize *out);
 
 /**
  * A viewing. Angles are signed polar angles in degrees in the plane of light, view and normal,
@@ -46,13 +60,13 @@ typedef struct gp_viewing_config {
                                     turns by the frame's half angle. */
     double probe_rotate_deg;   /**< the probe's azimuth offset in degrees (turns the probe
                                     about the zenith) */
-    gp_normalize normalize;    /**< default GP_NORMALIZE_GLOBAL */
+    gp_normalize normalize;    /**< default GP_NORMALIZE_WHITE */
 } gp_viewing_config;
 
 #define GP_VIEWING_INIT                                                                            \
     {                                                                                              \
         sizeof(gp_viewing_config), GP_SCENARIO_LIGHT, 20, 45.0, 45.0, 0.0, 45.0, {1, 1, 1}, 0.01,  \
-            {1, 1, 1}, NULL, 0.0, GP_NORMALIZE_GLOBAL                                              \
+            {1, 1, 1}, NULL, 0.0, GP_NORMALIZE_WHITE                                               \
     }
 
 typedef struct gp_viewing gp_viewing;

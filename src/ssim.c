@@ -1,0 +1,147 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The structural similarity index (Wang, Bovik, Sheikh and Simoncelli, "Image quality
+ * assessment: from error visibility to structural similarity", IEEE TIP 13(4), 2004) with its
+ * Gaussian window, as separable filters of the five local moments: along rows, then along
+ * columns, each loop over the taps outermost so that the inner loop vectorizes.
+ */
+#include "perceptual.h"
+
+#include <math.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#define TAPS (2 * GP__SSIM_RADIUS + 1)
+#define MOMENTS 5
+
+/* Mirror an index into [0, n): d c b a | a b c d (scipy.ndimage's 'reflect'). */
+static int32_t
+mirror(int32_t i, int32_t n)
+{
+    while (i < 0 || i >= n) {
+        if (i < 0)
+            i = -i - 1;
+        if (i >= n)
+            i = 2 * n - i - 1;
+    }
+    return i;
+}
+
+/* Gaussian weights of sigma 1.5 over TAPS taps, summing to 1. */
+static void
+window(float w[TAPS])
+{
+    double sum = 0, v[TAPS];
+    for (int k = 0; k < TAPS; k++) {
+        double d = k - GP__SSIM_RADIUS;
+        v[k] = exp(-0.5 * d * d / (1.5 * 1.5));
+        sum += v[k];
+    }
+    for (int k = 0; k < TAPS; k++)
+        w[k] = (float)(v[k] / sum);
+}
+
+/* Row r's five products, mirrored at both ends (pad samples each side), filtered along the row
+ * into out[m * n + r * width + c]. `buf` holds MOMENTS * (width + 2 pad) floats. */
+static void
+filter_row(const float *x, const float *y, int32_t width, int32_t r, size_t n, const float *w,
+           float *buf, float *out)
+{
+    const int32_t padded = width + 2 * GP__SSIM_RADIUS;
+    float *p[MOMENTS];
+    for (int m = 0; m < MOMENTS; m++)
+        p[m] = buf + (size_t)m * (size_t)padded;
+    const float *xr = x + (size_t)r * (size_t)width, *yr = y + (size_t)r * (size_t)width;
+    for (int32_t c = 0; c < padded; c++) {
+        int32_t j = mirror(c - GP__SSIM_RADIUS, width);
+        float a = xr[j], b = yr[j];
+        p[0][c] = a;
+        p[1][c] = b;
+        p[2][c] = a * a;
+        p[3][c] = b * b;
+        p[4][c] = a * b;
+    }
+    for (int m = 0; m < MOMENTS; m++) {
+        float *o = out + (size_t)m * n + (size_t)r * (size_t)width;
+        for (int32_t c = 0; c < width; c++)
+            o[c] = 0;
+        for (int k = 0; k < TAPS; k++) {
+            const float wk = w[k], *src = p[m] + k;
+            for (int32_t c = 0; c < width; c++)
+                o[c] += wk * src[c];
+        }
+    }
+}
+
+gp_status
+gp__ssim(gp_ctx *ctx, const float *x, const float *y, int32_t width, int32_t height, float *map,
+         double *mean)
+{
+    const size_t n = (size_t)width * (size_t)height;
+    const int threads = gp__threads(ctx);
+    const size_t per_thread = (size_t)MOMENTS * ((size_t)width + 2 * GP__SSIM_RADIUS);
+    float *rows = gp__alloc_array(ctx, n, MOMENTS * sizeof(float));
+    float *bufs = gp__alloc_array(ctx, (size_t)threads, per_thread * sizeof(float));
+    if (!rows || !bufs) {
+        gp__free(ctx, rows);
+        gp__free(ctx, bufs);
+        return ctx->last_status;
+    }
+    float w[TAPS];
+    window(w);
+    const int32_t h = height, wd = width;
+    const float c1 = 0.01f * 0.01f, c2 = 0.03f * 0.03f;
+    const bool crop = width > 2 * GP__SSIM_RADIUS && height > 2 * GP__SSIM_RADIUS;
+    const int32_t pad = crop ? GP__SSIM_RADIUS : 0;
+    double total = 0;
+#pragma omp parallel num_threads(threads) reduction(+ : total)
+    {
+        int me = 0;
+#ifdef _OPENMP
+        me = omp_get_thread_num();
+#endif
+        float *buf = bufs + (size_t)me * per_thread;
+#pragma omp for schedule(static)
+        for (int32_t r = 0; r < h; r++)
+            filter_row(x, y, wd, r, n, w, buf, rows);
+            /* the implicit barrier: every row is filtered before any column is */
+#pragma omp for schedule(static)
+        for (int32_t r = 0; r < h; r++) {
+            float *acc[MOMENTS];
+            for (int m = 0; m < MOMENTS; m++) {
+                acc[m] = buf + (size_t)m * (size_t)wd;
+                for (int32_t c = 0; c < wd; c++)
+                    acc[m][c] = 0;
+            }
+            for (int k = 0; k < TAPS; k++) {
+                size_t src = (size_t)mirror(r + k - GP__SSIM_RADIUS, h) * (size_t)wd;
+                const float wk = w[k];
+                for (int m = 0; m < MOMENTS; m++) {
+                    const float *s = rows + (size_t)m * n + src;
+                    float *a = acc[m];
+                    for (int32_t c = 0; c < wd; c++)
+                        a[c] += wk * s[c];
+                }
+            }
+            float *out = map + (size_t)r * (size_t)wd;
+            for (int32_t c = 0; c < wd; c++) {
+                float ux = acc[0][c], uy = acc[1][c];
+                float vx = acc[2][c] - ux * ux, vy = acc[3][c] - uy * uy;
+                float vxy = acc[4][c] - ux * uy;
+                out[c] = ((2 * ux * uy + c1) * (2 * vxy + c2)) /
+                         ((ux * ux + uy * uy + c1) * (vx + vy + c2));
+            }
+            if (r >= pad && r < h - pad) {
+                double row = 0;
+                for (int32_t c = pad; c < wd - pad; c++)
+                    row += (double)out[c];
+                total += row;
+            }
+        }
+    }
+    gp__free(ctx, rows);
+    gp__free(ctx, bufs);
+    *mean = total / ((double)(wd - 2 * pad) * (double)(h - 2 * pad));
+    return GP_OK;
+}
