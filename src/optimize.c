@@ -14,6 +14,7 @@
 
 #include <float.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #ifdef _OPENMP
@@ -33,6 +34,9 @@
  * any reported error): it ranks inks that Eq. 1 finds nearly equal by how well they keep the
  * image's luminance, so neighbours keep their order (measured, docs/method.md). */
 #define LUMA_WEIGHT 30.0
+/* The sweep's schedule (docs/seen.md): consecutive frames at least this many stops apart, a
+ * margin above the 0.25 stop at which gp_seen counts two exposures as distinct. */
+#define SWEEP_GAP 0.3
 /* Our exposure step's search for the shift of the whole schedule, in stops. */
 #define SHIFT_RANGE 3.0
 #define SHIFT_STEP 0.5
@@ -143,11 +147,40 @@ luma_error(const float *a, const float *y, int dims)
     return e;
 }
 
-/* What the refinement and the rounding minimize: Eq. 1 of one colour plus the luminance error
+/* The display encoding (sRGB) of a linear value in [0, 1] and its derivative. */
+static float
+encode(float v, float *slope)
+{
+    if (!(v > 0.0031308f)) {
+        *slope = v < 0 ? 0 : 12.92f;
+        return v < 0 ? 0 : 12.92f * v;
+    }
+    float p = powf(v, 1.0f / 2.4f);
+    *slope = 1.055f / 2.4f * p / v;
+    return 1.055f * p - 0.055f;
+}
+
+/* The squared error as displayed (sRGB-encoded) of one colour over its frames. */
+static double
+display_error(const float *a, const float *y, int dims)
+{
+    double e = 0;
+    float s;
+    for (int d = 0; d < dims; d++) {
+        double v = (double)encode(a[d], &s) - (double)encode(y[d], &s);
+        e += v * v;
+    }
+    return e;
+}
+
+/* What the refinement and the rounding minimize: for the sweep, the error as displayed (what
+ * the viewer compares, docs/seen.md); otherwise Eq. 1 of one colour plus the luminance error
  * weighted by LUMA_WEIGHT (docs/method.md, "Inversions"). */
 static double
-lm_error(const float *a, const float *y, int dims)
+lm_error(const float *a, const float *y, int dims, bool displayed)
 {
+    if (displayed)
+        return display_error(a, y, dims);
     return gp__sq_error(a, y, dims) + LUMA_WEIGHT * luma_error(a, y, dims);
 }
 
@@ -155,27 +188,46 @@ lm_error(const float *a, const float *y, int dims)
  * unknowns, 3T residuals. Inks on a bound whose gradient points outward are held there
  * (a projected step would only stall against the wall). */
 static void
-refine(const gp__model *m, const float *y, lm_state *st, lm_state *tmp)
+refine(const gp__model *m, const float *y, bool displayed, lm_state *st, lm_state *tmp)
 {
     int dims = m->dims;
     gp__model_eval(m, st->c, st->a, st->jac);
-    st->err = lm_error(st->a, y, dims);
+    st->err = lm_error(st->a, y, dims, displayed);
     double lambda = 1e-4;
+    const bool disp = displayed;
+    float ey[3 * GP__MAX_FRAMES], ea[3 * GP__MAX_FRAMES], slope[3 * GP__MAX_FRAMES];
+    float jd[4 * 3 * GP__MAX_FRAMES];
+    if (disp)
+        for (int d = 0; d < dims; d++)
+            ey[d] = encode(y[d], &slope[d]);
     for (int it = 0; it < LM_ITERATIONS && st->err > 0; it++) {
         double g[4] = {0}, h[16] = {0};
-        for (int i = 0; i < 4; i++) {
-            const float *ji = st->jac + (size_t)i * (size_t)dims;
+        const float *jac = st->jac, *ra = st->a, *ry = y;
+        if (disp) {
+            /* the residuals as displayed: E(a) - E(y), Jacobian E'(a) da/dink */
             for (int d = 0; d < dims; d++)
-                g[i] += (double)ji[d] * ((double)st->a[d] - (double)y[d]);
+                ea[d] = encode(st->a[d], &slope[d]);
+            for (int i = 0; i < 4; i++)
+                for (int d = 0; d < dims; d++)
+                    jd[(size_t)i * (size_t)dims + (size_t)d] =
+                        slope[d] * st->jac[(size_t)i * (size_t)dims + (size_t)d];
+            jac = jd;
+            ra = ea;
+            ry = ey;
+        }
+        for (int i = 0; i < 4; i++) {
+            const float *ji = jac + (size_t)i * (size_t)dims;
+            for (int d = 0; d < dims; d++)
+                g[i] += (double)ji[d] * ((double)ra[d] - (double)ry[d]);
             for (int j = 0; j <= i; j++) {
-                const float *jj = st->jac + (size_t)j * (size_t)dims;
+                const float *jj = jac + (size_t)j * (size_t)dims;
                 double s = 0;
                 for (int d = 0; d < dims; d++)
                     s += (double)ji[d] * (double)jj[d];
                 h[i * 4 + j] = h[j * 4 + i] = s;
             }
         }
-        if (LUMA_WEIGHT > 0) {
+        if (LUMA_WEIGHT > 0 && !disp) {
             /* the luminance residuals, LUMA_WEIGHT * (L(a) - L(y))^2 per frame */
             for (int d = 0; d < dims; d += 3) {
                 double r = luma3(st->a + d) - luma3(y + d), jl[4];
@@ -219,7 +271,7 @@ refine(const gp__model *m, const float *y, lm_state *st, lm_state *tmp)
         if (step < LM_MIN_STEP)
             break;
         gp__model_eval(m, tmp->c, tmp->a, tmp->jac);
-        tmp->err = lm_error(tmp->a, y, dims);
+        tmp->err = lm_error(tmp->a, y, dims, displayed);
         if (tmp->err < st->err) {
             double gain = st->err - tmp->err;
             memcpy(st->c, tmp->c, sizeof st->c);
@@ -240,8 +292,8 @@ refine(const gp__model *m, const float *y, lm_state *st, lm_state *tmp)
 /* The 8-bit ink printed for a continuous optimum: of the up to 16 roundings down or up per
  * channel, the best few by the linearized error are evaluated exactly on the model. */
 static double
-round_ink(const gp__model *m, const float *y, const lm_state *st, uint8_t q[4], float *a,
-          float *scratch)
+round_ink(const gp__model *m, const float *y, bool displayed, const lm_state *st, uint8_t q[4],
+          float *a, float *scratch)
 {
     int dims = m->dims, lo[4], hi[4];
     for (int i = 0; i < 4; i++) {
@@ -288,14 +340,14 @@ round_ink(const gp__model *m, const float *y, const lm_state *st, uint8_t q[4], 
         for (int i = 0; i < 4; i++)
             v[i] = (uint8_t)((cand[k] >> i) & 1 ? hi[i] : lo[i]);
         gp__model_eval_u8(m, v, scratch);
-        double e = lm_error(scratch, y, dims);
+        double e = lm_error(scratch, y, dims, displayed);
         if (e < best) {
             best = e;
             memcpy(q, v, 4);
             memcpy(a, scratch, (size_t)dims * sizeof(float));
         }
     }
-    return gp__sq_error(a, y, dims);
+    return lm_error(a, y, dims, displayed);
 }
 
 /* The sub-grid of at most COARSE_LEVELS levels per channel (ends included) whose samples are
@@ -437,7 +489,7 @@ default_ink_step(gp__job *job)
 {
     const gp__model *m = &job->model;
     int dims = m->dims, M = job->neighbours;
-    bool seed = job->iteration == 0;
+    bool seed = job->iteration == 0, displayed = job->sweep_gap > 0;
     size_t count = job->colors.count;
     double u[GP__MAX_FRAMES];
     for (int t = 0; t < job->frames; t++)
@@ -519,7 +571,7 @@ default_ink_step(gp__job *job)
             best->err = DBL_MAX;
             for (int k = 0; k < ns; k++) {
                 memcpy(cur->c, seeds[k], sizeof cur->c);
-                refine(m, y, cur, tmp);
+                refine(m, y, displayed, cur, tmp);
                 if (cur->err < best->err) {
                     lm_state *sw = best;
                     best = cur;
@@ -527,7 +579,7 @@ default_ink_step(gp__job *job)
                 }
             }
             uint8_t q[4] = {0, 0, 0, 0};
-            round_ink(m, y, best, q, a, scratch);
+            round_ink(m, y, displayed, best, q, a, scratch);
             bool take = seed;
             if (!seed) {
                 /* the group's Eq. 1 with the new ink against the inks its colours had */
@@ -535,8 +587,9 @@ default_ink_step(gp__job *job)
                 for (uint32_t k = (uint32_t)c; k != UINT32_MAX; k = next[k]) {
                     double w = job->colors.weight[k];
                     gp__targets(job->colors.h + (size_t)k * 3, u, job->frames, scratch);
-                    e_new += w * gp__sq_error(a, scratch, dims);
-                    e_old += w * gp__sq_error(job->real + (size_t)k * (size_t)dims, scratch, dims);
+                    e_new += w * lm_error(a, scratch, dims, displayed);
+                    e_old += w * lm_error(job->real + (size_t)k * (size_t)dims, scratch, dims,
+                                          displayed);
                 }
                 take = e_new < e_old;
             }
@@ -580,19 +633,21 @@ isotonic_decreasing(double *v, int n)
 }
 
 /* The schedule with ends (first, last): the interior frames' fitted exposures made monotone
- * (pool-adjacent-violators) and clamped between the ends. */
+ * with consecutive frames at least `gap` stops apart (pool-adjacent-violators on s(t) + gap t,
+ * which must not rise) and clamped between the ends. The ends must be gap (T - 1) apart. */
 static void
-schedule(int frames, const double *fit, double first, double last, double *s)
+schedule(int frames, const double *fit, double first, double last, double gap, double *s)
 {
-    double sign = first >= last ? 1 : -1, lo = first < last ? first : last,
-           hi = first < last ? last : first;
+    double sign = first >= last ? 1 : -1;
+    /* in sign * s + gap * t the schedule must not rise, from sign * first to hi */
+    double top = sign * first, bottom = sign * last + gap * (frames - 1);
     for (int t = 0; t < frames; t++)
-        s[t] = sign * fit[t];
+        s[t] = sign * fit[t] + gap * t;
     if (frames > 2)
         isotonic_decreasing(s + 1, frames - 2);
     for (int t = 0; t < frames; t++) {
-        s[t] *= sign;
-        s[t] = s[t] < lo ? lo : (s[t] > hi ? hi : s[t]);
+        s[t] = s[t] < bottom ? bottom : (s[t] > top ? top : s[t]);
+        s[t] = sign * (s[t] - gap * t);
     }
     s[0] = first;
     s[frames - 1] = last;
@@ -617,6 +672,14 @@ default_exposure_step(gp__job *job)
                                   -GP__EXPOSURE_LIMIT, GP__EXPOSURE_LIMIT);
     }
     double first = job->s[0], last = job->s[frames - 1];
+    if (job->sweep_gap > 0) {
+        /* the sweep: its ends held, every frame its own exposure */
+        double s[GP__MAX_FRAMES];
+        schedule(frames, fit, job->s_init[0], job->s_init[frames - 1], job->sweep_gap, s);
+        if (gp__job_objective(job, s) <= gp__job_objective(job, job->s))
+            memcpy(job->s, s, (size_t)frames * sizeof(double));
+        return;
+    }
     double hi_end = first > last ? first : last, lo_end = first > last ? last : first;
     double s[GP__MAX_FRAMES], best_s[GP__MAX_FRAMES];
     double best = gp__job_objective(job, job->s), best_shift = 0;
@@ -638,7 +701,7 @@ default_exposure_step(gp__job *job)
             if (hi_end + d > GP__EXPOSURE_LIMIT || lo_end + d < -GP__EXPOSURE_LIMIT ||
                 fabs(total) > MAX_SHIFT)
                 continue;
-            schedule(frames, fit, first + d, last + d, s);
+            schedule(frames, fit, first + d, last + d, 0, s);
             double f = gp__job_objective(job, s);
             if (f < best) {
                 best = f;
@@ -753,6 +816,7 @@ gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
     job.frames = job.model.frames;
     job.dims = job.model.dims;
     job.neighbours = cfg.neighbours;
+    job.sweep_gap = cfg.method == GP_METHOD_DEFAULT && cfg.init == GP_INIT_SWEEP ? SWEEP_GAP : 0;
     gp_solution *sol = NULL;
     st = solution_new(ctx, job.frames, cfg.iterations, &sol);
     if (st != GP_OK)
@@ -798,7 +862,7 @@ gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
         double t1 = gp__seconds();
         if (cfg.method == GP_METHOD_PAPER)
             gp__paper_exposure_step(&job);
-        else if (cfg.init != GP_INIT_SWEEP)
+        else
             default_exposure_step(&job);
         double obj = gp__job_objective(&job, job.s);
         double t2 = gp__seconds();
@@ -824,9 +888,12 @@ gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
             break;
         prev_obj = obj;
     }
-    if (st == GP_OK && cfg.method != GP_METHOD_PAPER)
+    /* The order passes trade Eq. 1 for the inversion rate; the sweep's inks are chosen as
+     * displayed, which they would undo (measured: docs/seen.md). */
+    bool order_passes = cfg.method != GP_METHOD_PAPER && job.sweep_gap == 0;
+    if (st == GP_OK && order_passes)
         st = gp__share_inks(&job, best_q, best_s);
-    if (st == GP_OK && cfg.method != GP_METHOD_PAPER)
+    if (st == GP_OK && order_passes)
         st = gp__repair_order(&job, image, best_q, best_s);
     if (st == GP_OK) {
         double t0 = gp__seconds();

@@ -148,7 +148,8 @@ typedef struct gp__job {
     float *coarse;        /* coarse_count * dims: a sub-grid's appearance (ours) */
     uint32_t *coarse_idx; /* its samples */
     size_t coarse_count;
-    int iteration; /* 0-based, of the step running */
+    int iteration;    /* 0-based, of the step running */
+    double sweep_gap; /* > 0: the sweep's schedule, its ends held, frames this far apart */
 } gp__job;
 
 /* Eq. 1 on the colours: sum over colours (weighted by pixels), frames and channels. */

@@ -308,12 +308,13 @@ gp__colors_order(gp_ctx *ctx, const gp__colors *colors, uint32_t **order, size_t
     return GP_OK;
 }
 
-static double
-tunable(const char *name, double v)
-{
-    const char *e = getenv(name);
-    return e ? atof(e) : v;
-}
+/* The sweep's ends: the dark percentile's target in the first frame and the bright one's in the
+ * last (linear), the fewest stops a frame and the most stops in all (measured on the eight
+ * photographs of the test data, docs/seen.md). */
+#define SWEEP_DARK 0.05
+#define SWEEP_LIGHT 0.9
+#define SWEEP_MIN_STEP 0.3
+#define SWEEP_MAX_SPAN 10.0
 
 /* The sweep (docs/seen.md): the dark percentile at SWEEP_DARK in the first frame, the bright one
  * at SWEEP_LIGHT in the last, the span between kept within [SWEEP_MIN_STEP (T - 1),
@@ -322,11 +323,9 @@ tunable(const char *name, double v)
 static void
 sweep_ends(double key, double ylo, double yhi, int frames, double *first, double *last)
 {
-    double dark = tunable("GP_SWEEP_DARK", 0.1), light = tunable("GP_SWEEP_LIGHT", 0.9);
-    double min_step = tunable("GP_SWEEP_MIN_STEP", 0.3), max_span = tunable("GP_SWEEP_MAX", 8);
-    double f = log2(dark * key / ylo), l = log2(light * key / yhi);
+    double f = log2(SWEEP_DARK * key / ylo), l = log2(SWEEP_LIGHT * key / yhi);
     double span = f - l, mid = 0.5 * (f + l);
-    double lo = min_step * (frames - 1), hi = max_span > lo ? max_span : lo;
+    double lo = SWEEP_MIN_STEP * (frames - 1), hi = SWEEP_MAX_SPAN > lo ? SWEEP_MAX_SPAN : lo;
     span = span < lo ? lo : (span > hi ? hi : span);
     *first = mid + 0.5 * span;
     *last = mid - 0.5 * span;
