@@ -135,6 +135,8 @@ cmd_eval(int argc, char **argv)
         st =
             a.gamut ? gp_gamut_load(ctx, a.gamut, &gamut) : gp_gamut_virtual(ctx, NULL, 16, &gamut);
     if (st == GP_OK)
+        st = gp_viewing_fit_gamut(ctx, &a.viewing, gamut);
+    if (st == GP_OK)
         st = gp_viewing_create(ctx, &a.viewing, &viewing);
     if (st == GP_OK && a.exposures && nexp != gp_viewing_frames(viewing)) {
         rc = cli_error(CLI_BAD_INPUT, "%s: %d exposures for %d frames", a.exposures, nexp,

@@ -207,6 +207,8 @@ cmd_print(int argc, char **argv)
         st =
             a.gamut ? gp_gamut_load(ctx, a.gamut, &gamut) : gp_gamut_virtual(ctx, NULL, 16, &gamut);
     if (st == GP_OK)
+        st = gp_viewing_fit_gamut(ctx, &a.viewing, gamut);
+    if (st == GP_OK)
         st = gp_viewing_create(ctx, &a.viewing, &viewing);
     if (st == GP_OK)
         st = gp_appearance_compute(ctx, gamut, viewing, &app);
@@ -229,10 +231,14 @@ cmd_print(int argc, char **argv)
     }
     if (st == GP_OK && !a.common.quiet) {
         const gp_metrics *m = gp_solution_metrics(sol);
+        const gp_seen *seen = &m->seen;
         fprintf(stderr,
-                "glossprint: %s: rmse %.4f, exposure span %.2f of %.2f stops, inversions "
-                "%.4f, %d iterations, %.2f s\n",
-                a.output, m->rmse, m->exposure_span_stops, m->image_range_stops, m->inversion_rate,
+                "glossprint: %s: as seen: coverage %.3f, median SSIM %.3f, median CIEDE2000 %.2f, "
+                "%d distinct exposures of %d frames (%d informative); rmse %.4f, exposure span "
+                "%.2f of %.2f stops, inversions %.4f, %d iterations, %.2f s\n",
+                a.output, seen->coverage, seen->median_ssim, seen->median_de2000,
+                seen->distinct_exposures, m->frames, seen->informative_frames, m->rmse,
+                m->exposure_span_stops, m->image_range_stops, m->inversion_rate,
                 gp_solution_iteration_count(sol), cli_seconds() - t0);
     }
     rc = st == GP_OK ? CLI_OK : cli_fail(ctx, st);

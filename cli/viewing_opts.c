@@ -15,7 +15,9 @@ static const char help[] =
     "  --frames T               number of frames, 1 to 256 (default 20)\n"
     "  --view-angle DEG         light scenario: the view's angle from the normal (default 45)\n"
     "  --separation DEG         tilt scenario: angle between light and view (default 45)\n"
-    "  --half-angle-min DEG     the first frame's half angle (default 0, the mirror)\n"
+    "  --half-angle-min DEG|auto  the first frame's half angle; auto (default, print and\n"
+    "                           eval): from 0 up to where the gamut first shows contrast\n"
+    "                           (nearer the mirror every ink glares brighter than white)\n"
     "  --half-angle-max DEG     the last frame's half angle (default 45)\n"
     "  --light-color R,G,B      the directional light's colour (default 1,1,1)\n"
     "  --ambient-ratio X        ambient radiance / light irradiance (default 0.01)\n"
@@ -101,12 +103,18 @@ cli_viewing_option(gp_viewing_config *c, const char *cmd, const char *name, cons
         break;
     case 4:
     case 5:
+        if (which == 4 && strcmp(value, "auto") == 0) {
+            c->half_angle_min_auto = 1;
+            break;
+        }
         if (!cli_parse_double(value, -89.999, 89.999, &x))
             goto bad;
-        if (which == 4)
+        if (which == 4) {
             c->half_angle_min_deg = x;
-        else
+            c->half_angle_min_auto = 0;
+        } else {
             c->half_angle_max_deg = x;
+        }
         break;
     case 6:
         if (!parse_rgb(value, c->light_rgb))

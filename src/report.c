@@ -163,6 +163,7 @@ write_report(writer *w, const gp_report_source *src, const gp_solution *sol)
         put_number(w, "view_angle_deg", v->view_angle_deg);
         put_number(w, "separation_deg", v->separation_deg);
         put_number(w, "half_angle_min_deg", v->half_angle_min_deg);
+        put_bool(w, "half_angle_min_auto", v->half_angle_min_auto != 0);
         put_number(w, "half_angle_max_deg", v->half_angle_max_deg);
         put_array(w, "light_rgb", v->light_rgb, 3);
         put_number(w, "ambient_ratio", v->ambient_ratio);

@@ -61,15 +61,30 @@ typedef struct gp_viewing_config {
     double probe_rotate_deg;   /**< the probe's azimuth offset in degrees (turns the probe
                                     about the zenith) */
     gp_normalize normalize;    /**< default GP_NORMALIZE_WHITE */
+    int half_angle_min_auto;   /**< 1 (default): gp_viewing_fit_gamut may move the first frame
+                                    to where the gamut first shows contrast; 0: the given
+                                    half_angle_min_deg stands. gp_viewing_create ignores it. */
 } gp_viewing_config;
 
 #define GP_VIEWING_INIT                                                                            \
     {                                                                                              \
         sizeof(gp_viewing_config), GP_SCENARIO_LIGHT, 20, 45.0, 45.0, 0.0, 45.0, {1, 1, 1}, 0.01,  \
-            {1, 1, 1}, NULL, 0.0, GP_NORMALIZE_WHITE                                               \
+            {1, 1, 1}, NULL, 0.0, GP_NORMALIZE_WHITE, 1                                            \
     }
 
 typedef struct gp_viewing gp_viewing;
+
+/**
+ * Fits a viewing to a gamut (docs/seen.md): when config->half_angle_min_auto is set, moves
+ * half_angle_min_deg up to the first half angle (in steps of 0.25 degrees, below
+ * half_angle_max_deg) at which the gamut's darkest sample, seen as gp_normalize WHITE does, is at
+ * most 1/16 of the white. Nearer the mirror every ink glares brighter than the white (the
+ * colour inks' surface reflection follows the metal's sharp lobe), so no frame there can show
+ * an image. Leaves the config as it is when the gamut has contrast from the start or never.
+ * Errors: GP_ERR_INVALID_ARG (a viewing gp_viewing_create refuses), GP_ERR_NOMEM.
+ */
+GP_API gp_status gp_viewing_fit_gamut(gp_ctx *ctx, gp_viewing_config *config,
+                                      const gp_gamut *gamut);
 
 /**
  * Validates a viewing and loads its probe. Settings that make no sense are GP_ERR_INVALID_ARG
