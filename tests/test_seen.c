@@ -1,0 +1,544 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The print as a viewer sees it (issue 8, docs/seen.md): SSIM and CIELAB against scikit-image
+ * (tests/seen_oracle.py, run by Debian's /usr/bin/python3), CIEDE2000 on the 34 pairs of Sharma,
+ * Wu and Dalal 2005, the measures of gp_seen from their definitions, `eval` reproducing
+ * `print`, and the issue's thresholds on full-size photographs.
+ */
+#include "gptest.h"
+#include "optimize_internal.h"
+#include "perceptual.h"
+
+#include <json-c/json.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#define PYTHON "/usr/bin/python3"
+#define SKIMAGE_CIEDE2000                                                                          \
+    "/usr/lib/python3/dist-packages/skimage/color/tests/ciede2000_test_data.txt"
+
+/* Runs tests/seen_oracle.py with `args`; its output goes into out. Skips (fails under CI=true)
+ * when Debian's python or scikit-image is missing. */
+static void
+oracle(const char *args, char *out, size_t cap)
+{
+    if (access(PYTHON, X_OK) != 0)
+        gpt_skip(PYTHON " is missing (apt-get install python3-skimage python3-numpy)");
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd, "%s '%s/tests/seen_oracle.py' %s 2>&1", PYTHON, GP_SOURCE_DIR, args);
+    FILE *p = popen(cmd, "r");
+    GPT_REQUIRE(p);
+    size_t len = fread(out, 1, cap - 1, p);
+    out[len] = '\0';
+    int rc = pclose(p);
+    if (WIFEXITED(rc) && WEXITSTATUS(rc) == 77)
+        gpt_skip(out);
+    if (!WIFEXITED(rc) || WEXITSTATUS(rc) != 0) {
+        gpt_fail_at(__FILE__, __LINE__, "seen_oracle.py %s failed: %s", args, out);
+        gpt_abort();
+    }
+}
+
+static void
+read_exact(const char *path, void *data, size_t size)
+{
+    FILE *fp = fopen(path, "rb");
+    GPT_REQUIRE(fp);
+    size_t got = fread(data, 1, size, fp);
+    char extra;
+    bool more = fread(&extra, 1, 1, fp) == 1;
+    fclose(fp);
+    GPT_CHECK_MSG(got == size && !more, "%s: %zu bytes, expected %zu", path, got, size);
+    GPT_REQUIRE(got == size);
+}
+
+/* The display luminance of `img` at `stops` above its key's 0.18: a greyscale image in [0, 1]. */
+static float *
+display_grey(const gp_image *img, double stops)
+{
+    gp_image_stats st;
+    GPT_OK(gp_image_compute_stats(img, &st));
+    size_t n = (size_t)gp_image_width(img) * (size_t)gp_image_height(img);
+    const float *px = gp_image_pixels_const(img);
+    float *out = malloc(n * sizeof *out);
+    GPT_REQUIRE(out);
+    double u = 0.18 * exp2(stops) / st.key;
+    for (size_t i = 0; i < n; i++) {
+        double y = u * gp_luminance(px + i * 3);
+        out[i] = gp_srgb_encode((float)(y < 1 ? y : 1));
+    }
+    return out;
+}
+
+GP_TEST(ssim_matches_scikit_image)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *photo[2];
+    GPT_OK(gp_image_read(ctx, gpt_data("hdri/city.exr"), &photo[0]));
+    GPT_OK(gp_image_read(ctx, gpt_data("hdri/night.exr"), &photo[1]));
+    /* two exposures of one photograph, two photographs; even, odd, small and under the window */
+    enum { CASES = 4 };
+    static const struct {
+        int a, b, w, h;
+        double sa, sb;
+    } cases[CASES] = {{0, 0, 128, 96, 0.0, 1.5},
+                      {0, 1, 131, 77, 1.0, 2.0},
+                      {1, 1, 13, 11, -1.0, 1.0},
+                      {0, 1, 13, 9, 0.0, 0.0}};
+    float *map[CASES];
+    double mean[CASES];
+    char args[1400], out[4096];
+    int len = snprintf(args, sizeof args, "ssim '%s'", gpt_tmpdir());
+    for (int k = 0; k < CASES; k++) {
+        const int w = cases[k].w, h = cases[k].h;
+        const size_t n = (size_t)w * (size_t)h;
+        gp_image *ia, *ib;
+        GPT_OK(gp_image_resize(ctx, photo[cases[k].a], w, h, &ia));
+        GPT_OK(gp_image_resize(ctx, photo[cases[k].b], w, h, &ib));
+        float *x = display_grey(ia, cases[k].sa), *y = display_grey(ib, cases[k].sb);
+        map[k] = malloc(n * sizeof *map[k]);
+        GPT_REQUIRE(map[k]);
+        GPT_OK(gp__ssim(ctx, x, y, w, h, map[k], &mean[k]));
+        char name[16];
+        snprintf(name, sizeof name, "x%d.f32", k);
+        gpt_write_file(gpt_tmp(name), x, n * sizeof *x);
+        snprintf(name, sizeof name, "y%d.f32", k);
+        gpt_write_file(gpt_tmp(name), y, n * sizeof *y);
+        len += snprintf(args + len, sizeof args - (size_t)len, " %d %d", w, h);
+        free(x);
+        free(y);
+        gp_image_destroy(ia);
+        gp_image_destroy(ib);
+    }
+    oracle(args, out, sizeof out);
+    const char *line = out;
+    for (int k = 0; k < CASES; k++) {
+        const int w = cases[k].w, h = cases[k].h;
+        const size_t n = (size_t)w * (size_t)h;
+        double want = NAN;
+        GPT_REQUIRE(line && sscanf(line, "mean %lf", &want) == 1);
+        line = strchr(line, '\n');
+        line = line ? line + 1 : NULL;
+        float *ref = malloc(n * sizeof *ref);
+        GPT_REQUIRE(ref);
+        char name[16];
+        snprintf(name, sizeof name, "map%d.f32", k);
+        read_exact(gpt_tmp(name), ref, n * sizeof *ref);
+        double worst = 0;
+        size_t at = 0;
+        for (size_t i = 0; i < n; i++)
+            if (!(fabs((double)map[k][i] - (double)ref[i]) <= worst)) {
+                worst = fabs((double)map[k][i] - (double)ref[i]);
+                at = i;
+            }
+        fprintf(stderr, "%dx%d: mean %.6f (skimage %.6f), map off by %.2g at most\n", w, h, mean[k],
+                want, worst);
+        GPT_NEAR(mean[k], want, 1e-3);
+        GPT_CHECK_MSG(worst <= 1e-3, "%dx%d: map[%zu] = %.6f, skimage %.6f", w, h, at,
+                      (double)map[k][at], (double)ref[at]);
+        /* the pair is not trivially alike: the comparison could fail */
+        GPT_CHECK(want < 0.99);
+        free(ref);
+        free(map[k]);
+    }
+    gp_image_destroy(photo[0]);
+    gp_image_destroy(photo[1]);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(ciede2000_sharma_pairs)
+{
+    FILE *fp = fopen(SKIMAGE_CIEDE2000, "r");
+    if (!fp)
+        gpt_skip(SKIMAGE_CIEDE2000 " is missing (apt-get install python3-skimage)");
+    /* columns: pair 1 L1 a1 b1 ap1 cp1 hp1 hbar1 G T SL SC SH RT dE 2 L2 a2 b2 ap2 cp2 hp2 */
+    char line[1024];
+    int pairs = 0;
+    while (fgets(line, sizeof line, fp)) {
+        if (line[0] == '#' || line[0] == '\n')
+            continue;
+        double v[23];
+        int got = 0;
+        char *p = line, *end;
+        while (got < 23 && (v[got] = strtod(p, &end), end != p)) {
+            got++;
+            p = end;
+        }
+        GPT_CHECK_MSG(got == 23, "line %d has %d columns: %s", pairs + 1, got, line);
+        if (got != 23)
+            continue;
+        const double lab1[3] = {v[2], v[3], v[4]}, lab2[3] = {v[17], v[18], v[19]};
+        double de = gp__ciede2000(lab1, lab2);
+        GPT_CHECK_MSG(fabs(de - v[15]) <= 1e-4, "pair %d: dE %.6f, published %.4f", (int)v[0], de,
+                      v[15]);
+        GPT_NEAR(gp__ciede2000(lab2, lab1), de, 1e-12);
+        GPT_CHECK(gp__ciede2000(lab1, lab1) == 0 && gp__ciede2000(lab2, lab2) == 0);
+        pairs++;
+    }
+    fclose(fp);
+    GPT_CHECK_MSG(pairs == 34, "%d pairs read", pairs);
+}
+
+GP_TEST(lab_matches_scikit_image)
+{
+    /* a lattice through black, the dark toe of L*, the middle and white, pseudo-random colours,
+     * and a few out of [0, 1] (clamped first) */
+    enum { LATTICE = 7 * 7 * 7, RANDOM = 150, OUTSIDE = 4, N = LATTICE + RANDOM + OUTSIDE };
+    static const float step[7] = {0.0f, 0.0005f, 0.004f, 0.01f, 0.2f, 0.6f, 1.0f};
+    static float rgb[N][3];
+    static double got[N][3], sk[N][3], iec[N][3];
+    int k = 0;
+    for (int r = 0; r < 7; r++)
+        for (int g = 0; g < 7; g++)
+            for (int b = 0; b < 7; b++, k++) {
+                rgb[k][0] = step[r];
+                rgb[k][1] = step[g];
+                rgb[k][2] = step[b];
+            }
+    srand(8);
+    for (; k < LATTICE + RANDOM; k++)
+        for (int c = 0; c < 3; c++)
+            rgb[k][c] = (float)rand() / (float)RAND_MAX;
+    static const float outside[OUTSIDE][3] = {
+        {1.5f, 0.2f, -0.1f}, {-1, -1, -1}, {2, 2, 2}, {0.3f, 4, 0.5f}};
+    for (int i = 0; i < OUTSIDE; i++, k++)
+        memcpy(rgb[k], outside[i], sizeof rgb[k]);
+    for (int i = 0; i < N; i++)
+        gp__lab_from_linear(rgb[i], got[i]);
+    gpt_write_file(gpt_tmp("rgb.f32"), rgb, sizeof rgb);
+    char args[1200], out[512];
+    snprintf(args, sizeof args, "lab '%s' %d", gpt_tmpdir(), N);
+    oracle(args, out, sizeof out);
+    read_exact(gpt_tmp("lab_sk.f64"), sk, sizeof sk);
+    read_exact(gpt_tmp("lab_iec.f64"), iec, sizeof iec);
+    /* rgb2lab's matrix is rounded to 6 digits from another derivation and its white is
+     * (0.95047, 1, 1.08883), not the sum of its own rows: it differs from IEC 61966-2-1 by up to
+     * 0.014 in a*. So: to 1e-3 against skimage's xyz2lab of the XYZ of the Rec.709 primaries
+     * and D65, and to 0.02 against rgb2lab itself. */
+    double worst_iec = 0, worst_sk = 0;
+    for (int i = 0; i < N; i++)
+        for (int c = 0; c < 3; c++) {
+            double di = fabs(got[i][c] - iec[i][c]), ds = fabs(got[i][c] - sk[i][c]);
+            GPT_CHECK_MSG(di <= 1e-3, "colour %d (%g %g %g) Lab[%d] %.6f, xyz2lab %.6f", i,
+                          (double)rgb[i][0], (double)rgb[i][1], (double)rgb[i][2], c, got[i][c],
+                          iec[i][c]);
+            GPT_CHECK_MSG(ds <= 0.02, "colour %d (%g %g %g) Lab[%d] %.6f, rgb2lab %.6f", i,
+                          (double)rgb[i][0], (double)rgb[i][1], (double)rgb[i][2], c, got[i][c],
+                          sk[i][c]);
+            worst_iec = fmax(worst_iec, di);
+            worst_sk = fmax(worst_sk, ds);
+        }
+    fprintf(stderr, "%d colours: off by %.2g (xyz2lab, IEC matrix), %.2g (rgb2lab)\n", N, worst_iec,
+            worst_sk);
+    /* white is L* 100 and black 0 */
+    GPT_NEAR(got[LATTICE - 1][0], 100, 1e-4);
+    GPT_NEAR(got[0][0], 0, 1e-9);
+}
+
+/* The virtual press (16 levels) and the default viewing fitted to it, as `print` has them. */
+static void
+default_press(gp_ctx *ctx, gp_gamut **g, gp_viewing **v, gp_appearance **a)
+{
+    GPT_OK(gp_gamut_virtual(ctx, NULL, 16, g));
+    gp_viewing_config vc = GP_VIEWING_INIT;
+    GPT_OK(gp_viewing_fit_gamut(ctx, &vc, *g));
+    GPT_OK(gp_viewing_create(ctx, &vc, v));
+    GPT_OK(gp_appearance_compute(ctx, *g, *v, a));
+}
+
+static int
+by_value(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* The medians and counts of gp_seen from its per-frame values. */
+static void
+check_summary(const gp_seen *s, int frames)
+{
+    double ssim[256], de[256];
+    int n = 0;
+    for (int t = 0; t < frames; t++) {
+        GPT_CHECK(s->ssim_per_frame[t] >= -1 && s->ssim_per_frame[t] <= 1 + 1e-6);
+        GPT_CHECK(s->de2000_per_frame[t] >= 0 && s->de2000_per_frame[t] < 120);
+        if (s->informative_per_frame[t]) {
+            ssim[n] = s->ssim_per_frame[t];
+            de[n++] = s->de2000_per_frame[t];
+        }
+    }
+    GPT_CHECK(n == s->informative_frames);
+    GPT_REQUIRE(n > 0);
+    qsort(ssim, (size_t)n, sizeof *ssim, by_value);
+    qsort(de, (size_t)n, sizeof *de, by_value);
+    GPT_NEAR(s->median_ssim, n % 2 ? ssim[n / 2] : 0.5 * (ssim[n / 2 - 1] + ssim[n / 2]), 1e-12);
+    GPT_NEAR(s->median_de2000, n % 2 ? de[n / 2] : 0.5 * (de[n / 2 - 1] + de[n / 2]), 1e-12);
+    GPT_CHECK(s->coverage >= 0 && s->coverage <= 1);
+}
+
+GP_TEST(grey_scores_low_print_high)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img = gpt_real_image(ctx, "courtyard", 128, 64);
+    gp_gamut *g;
+    gp_viewing *v;
+    gp_appearance *a;
+    default_press(ctx, &g, &v, &a);
+    gp_solution *sol;
+    GPT_OK(gp_optimize(ctx, img, g, a, NULL, &sol));
+    const double *s = gp_solution_exposures(sol);
+    gp_inkmap *grey;
+    GPT_OK(gp_inkmap_create(ctx, 128, 64, &grey));
+    uint8_t *d = gp_inkmap_data(grey);
+    for (int i = 0; i < 128 * 64; i++) {
+        d[i * 4] = d[i * 4 + 1] = d[i * 4 + 2] = 128;
+        d[i * 4 + 3] = 255;
+    }
+    gp_metrics mg, mp;
+    GPT_OK(gp_metrics_compute(ctx, img, g, a, grey, s, &mg));
+    GPT_OK(gp_metrics_compute(ctx, img, g, a, gp_solution_inkmap(sol), s, &mp));
+    const gp_seen *sg = &mg.seen, *sp = &mp.seen, *so = &gp_solution_metrics(sol)->seen;
+    fprintf(stderr,
+            "grey: ssim %.3f coverage %.3f de %.2f; print: ssim %.3f coverage %.3f de %.2f\n",
+            sg->median_ssim, sg->coverage, sg->median_de2000, sp->median_ssim, sp->coverage,
+            sp->median_de2000);
+    check_summary(sg, 20);
+    check_summary(sp, 20);
+    /* the same sweep, so the same frames are informative (they depend on the targets alone) */
+    for (int t = 0; t < 20; t++)
+        GPT_CHECK(sg->informative_per_frame[t] == sp->informative_per_frame[t]);
+    GPT_CHECK(sg->median_ssim < 0.5);
+    GPT_CHECK(sg->coverage < 0.3);
+    GPT_CHECK(sp->median_ssim > sg->median_ssim + 0.25);
+    GPT_CHECK(sp->coverage > sg->coverage + 0.4);
+    GPT_CHECK(sp->median_de2000 < sg->median_de2000);
+    /* the optimizer's own measures are those of its ink map */
+    GPT_NEAR(so->median_ssim, sp->median_ssim, 1e-9);
+    GPT_NEAR(so->coverage, sp->coverage, 1e-12);
+    GPT_NEAR(so->median_de2000, sp->median_de2000, 1e-9);
+    gp_inkmap_destroy(grey);
+    gp_solution_destroy(sol);
+    gp_appearance_destroy(a);
+    gp_viewing_destroy(v);
+    gp_gamut_destroy(g);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(scaled_target_scores_perfectly)
+{
+    gp_ctx *ctx = gpt_ctx();
+    enum { W = 96, H = 64, N = W * H, T = 20, DIMS = 3 * T };
+    gp_image *img = gpt_real_image(ctx, "city", W, H);
+    double s[T], key;
+    GPT_OK(gp_exposures_initial(ctx, img, T, GP_INIT_SWEEP, 1.0, s, &key));
+    const float *px = gp_image_pixels_const(img);
+    static uint32_t pix[N];
+    static float real[(size_t)N * DIMS], target[(size_t)N * DIMS];
+    static uint8_t covered[N];
+    for (int i = 0; i < N; i++) {
+        pix[i] = (uint32_t)i;
+        for (int t = 0; t < T; t++) {
+            const float u = (float)(exp2(s[t]) / key);
+            for (int c = 0; c < 3; c++) {
+                float y = u * px[i * 3 + c];
+                target[(size_t)i * DIMS + (size_t)t * 3 + (size_t)c] = y < 1 ? y : 1;
+                /* the print: the target scaled by 1/2, 1/4 or 1/8, a scale per frame */
+                real[(size_t)i * DIMS + (size_t)t * 3 + (size_t)c] =
+                    ldexpf(y < 1 ? y : 1, -(1 + t % 3));
+            }
+        }
+    }
+    /* each frame's informative flag and the coverage, from the definitions (every local SSIM
+     * is 1 here, so a pixel is shown well where its target's display luminance is in [0.1, 0.9]
+     * in some informative frame) */
+    int informative[T], count = 0;
+    for (int t = 0; t < T; t++) {
+        int middle = 0;
+        for (int i = 0; i < N; i++) {
+            float y = gp_srgb_encode((float)gp_luminance(target + (size_t)i * DIMS + t * 3));
+            middle += y > 0.04f && y < 0.96f;
+        }
+        informative[t] = middle >= 0.05 * N;
+        count += informative[t];
+        for (int i = 0; informative[t] && i < N; i++) {
+            float y = gp_srgb_encode((float)gp_luminance(target + (size_t)i * DIMS + t * 3));
+            covered[i] |= y >= 0.1f && y <= 0.9f;
+        }
+    }
+    int well = 0;
+    for (int i = 0; i < N; i++)
+        well += covered[i];
+    GPT_REQUIRE(count >= 10 && well > N / 2);
+    gp_seen seen;
+    GPT_OK(gp__seen_compute(ctx, img, key, s, pix, real, N, T, &seen));
+    for (int t = 0; t < T; t++) {
+        GPT_NEAR(seen.ssim_per_frame[t], 1, 1e-6);
+        GPT_NEAR(seen.de2000_per_frame[t], 0, 1e-6);
+        GPT_NEAR(seen.gain_stops_per_frame[t], 1 + t % 3, 1e-9);
+        GPT_CHECK_MSG(seen.informative_per_frame[t] == informative[t], "frame %d", t);
+    }
+    GPT_CHECK(seen.informative_frames == count);
+    GPT_NEAR(seen.coverage, (double)well / N, 2.0 / N);
+    GPT_NEAR(seen.median_ssim, 1, 1e-6);
+    GPT_NEAR(seen.median_de2000, 0, 1e-6);
+    GPT_CHECK(seen.monotone && seen.distinct_exposures == T);
+    /* adapting never invents clipping: with 5% of the print as bright as white in every frame,
+     * no gain may exceed 1 */
+    for (int i = 0; i < N; i += 20)
+        for (int d = 0; d < DIMS; d++)
+            real[(size_t)i * DIMS + (size_t)d] = 1;
+    GPT_OK(gp__seen_compute(ctx, img, key, s, pix, real, N, T, &seen));
+    for (int t = 0; t < T; t++)
+        GPT_CHECK_MSG(seen.gain_stops_per_frame[t] <= 1e-9, "frame %d: gain %.4f stops", t,
+                      seen.gain_stops_per_frame[t]);
+    GPT_CHECK(seen.median_ssim < 1 - 1e-3);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(distinct_and_monotone)
+{
+    static const struct {
+        int frames;
+        double s[8];
+        int distinct, monotone;
+    } cases[] = {
+        {5, {2, 2, 2, 2, 2}, 1, 0},                        /* constant */
+        {8, {3, 2.7, 2.4, 2.1, 1.8, 1.5, 1.2, 0.9}, 8, 1}, /* falling by 0.3 */
+        {6, {0, 0.2, 0.4, 0.6, 0.8, 1.0}, 1, 1},           /* rising by 0.2: one exposure */
+        {5, {4, 3, 2, 2.5, 1}, 5, 0},                      /* a rise in a fall */
+        {5, {5, 4.9, 4.5, 4.5, 3}, 3, 0},                  /* a tie */
+        {3, {1, 0.75, 0.5}, 3, 1},                         /* exactly 0.25 apart counts */
+        {1, {7}, 1, 1},                                    /* one frame */
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        gp_seen out;
+        memset(&out, 0xff, sizeof out);
+        gp__seen_schedule(cases[k].s, cases[k].frames, &out);
+        GPT_CHECK_MSG(out.distinct_exposures == cases[k].distinct, "case %zu: %d distinct", k,
+                      out.distinct_exposures);
+        GPT_CHECK_MSG(out.monotone == cases[k].monotone, "case %zu: monotone %d", k, out.monotone);
+    }
+}
+
+/* A report's metrics.seen. Owned by root. */
+static json_object *
+seen_of(json_object *root)
+{
+    json_object *m, *s;
+    GPT_REQUIRE(root);
+    GPT_REQUIRE(json_object_object_get_ex(root, "metrics", &m));
+    GPT_REQUIRE(json_object_object_get_ex(m, "seen", &s));
+    return s;
+}
+
+static json_object *
+member(json_object *o, const char *key)
+{
+    json_object *v = NULL;
+    if (!json_object_object_get_ex(o, key, &v)) {
+        gpt_fail_at(__FILE__, __LINE__, "the report has no \"%s\"", key);
+        gpt_abort();
+    }
+    return v;
+}
+
+static double
+number(json_object *o, const char *key)
+{
+    return json_object_get_double(member(o, key));
+}
+
+/* Prints `name` at full size with the defaults into T/name.tif and T/name.json. */
+static json_object *
+print_photo(const char *name)
+{
+    char rel[64], args[4096];
+    snprintf(rel, sizeof rel, "hdri/%s.exr", name);
+    const char *in = gpt_data(rel);
+    char tif[1100], json[1100];
+    snprintf(tif, sizeof tif, "%s/%s.tif", gpt_tmpdir(), name);
+    snprintf(json, sizeof json, "%s/%s.json", gpt_tmpdir(), name);
+    snprintf(args, sizeof args, "print '%s' -o '%s' --report '%s' --quiet", in, tif, json);
+    int rc = gpt_cli(args);
+    GPT_CHECK_MSG(rc == 0, "print %s: %d %s", name, rc, gpt_cli_stderr());
+    GPT_REQUIRE(rc == 0);
+    return json_object_from_file(json);
+}
+
+GP_TEST(eval_reproduces_print)
+{
+    json_object *p = print_photo("sunset");
+    char args[4096];
+    snprintf(args, sizeof args, "eval '%s' --hdr '%s' --exposures '%s' --report '%s' --quiet",
+             gpt_tmp("sunset.tif"), gpt_data("hdri/sunset.exr"), gpt_tmp("sunset.json"),
+             gpt_tmp("e.json"));
+    int rc = gpt_cli(args);
+    GPT_CHECK_MSG(rc == 0, "eval: %d %s", rc, gpt_cli_stderr());
+    GPT_REQUIRE(rc == 0);
+    json_object *e = json_object_from_file(gpt_tmp("e.json"));
+    json_object *sp = seen_of(p), *se = seen_of(e);
+    static const char *const scalars[] = {"median_ssim",        "coverage",
+                                          "median_de2000",      "informative_frames",
+                                          "distinct_exposures", "monotone"};
+    for (size_t k = 0; k < sizeof scalars / sizeof scalars[0]; k++)
+        GPT_CHECK_MSG(fabs(number(sp, scalars[k]) - number(se, scalars[k])) <= 1e-9,
+                      "%s: print %.12g, eval %.12g", scalars[k], number(sp, scalars[k]),
+                      number(se, scalars[k]));
+    static const char *const arrays[] = {"ssim_per_frame", "de2000_per_frame",
+                                         "gain_stops_per_frame", "informative_per_frame"};
+    for (size_t k = 0; k < sizeof arrays / sizeof arrays[0]; k++) {
+        json_object *ap = member(sp, arrays[k]), *ae = member(se, arrays[k]);
+        GPT_REQUIRE(json_object_is_type(ap, json_type_array) &&
+                    json_object_is_type(ae, json_type_array));
+        size_t n = json_object_array_length(ap);
+        GPT_CHECK_MSG(n == 20 && json_object_array_length(ae) == n, "%s: %zu and %zu frames",
+                      arrays[k], n, json_object_array_length(ae));
+        for (size_t t = 0; t < n && t < json_object_array_length(ae); t++) {
+            double a = json_object_get_double(json_object_array_get_idx(ap, t));
+            double b = json_object_get_double(json_object_array_get_idx(ae, t));
+            GPT_CHECK_MSG(fabs(a - b) <= 1e-9, "%s[%zu]: print %.12g, eval %.12g", arrays[k], t, a,
+                          b);
+        }
+    }
+    /* and the print is not trivially scored: informative frames, a real SSIM */
+    GPT_CHECK(number(sp, "informative_frames") >= 1 && number(sp, "median_ssim") > 0.1);
+    json_object_put(p);
+    json_object_put(e);
+}
+
+GP_TEST(thresholds_full_size)
+{
+    /* courtyard, forest and interior are the hardest photographs of the shared data */
+    static const char *const names[] = {"courtyard", "forest", "interior", "city"};
+    for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
+        json_object *root = print_photo(names[k]);
+        json_object *s = seen_of(root);
+        double ssim = number(s, "median_ssim"), cov = number(s, "coverage");
+        double de = number(s, "median_de2000");
+        int distinct = (int)number(s, "distinct_exposures");
+        int informative = (int)number(s, "informative_frames");
+        bool monotone = json_object_get_boolean(member(s, "monotone"));
+        fprintf(stderr,
+                "%s: monotone %d, %d distinct, %d informative, coverage %.3f, ssim %.3f, "
+                "de2000 %.2f\n",
+                names[k], monotone, distinct, informative, cov, ssim, de);
+        GPT_CHECK_MSG(json_object_array_length(member(s, "ssim_per_frame")) == 20, "%s", names[k]);
+        GPT_CHECK_MSG(monotone, "%s: exposures not strictly monotone", names[k]);
+        GPT_CHECK_MSG(distinct >= 16, "%s: %d distinct exposures", names[k], distinct);
+        GPT_CHECK_MSG(informative >= 18, "%s: %d informative frames", names[k], informative);
+        GPT_CHECK_MSG(cov >= 0.90, "%s: coverage %.4f", names[k], cov);
+        GPT_CHECK_MSG(ssim >= 0.80, "%s: median SSIM %.4f", names[k], ssim);
+        GPT_CHECK_MSG(de <= 10, "%s: median CIEDE2000 %.3f", names[k], de);
+        json_object_put(root);
+    }
+}
+
+GP_TEST_MAIN(GPT_CASE(ssim_matches_scikit_image), GPT_CASE(ciede2000_sharma_pairs),
+             GPT_CASE(lab_matches_scikit_image), GPT_CASE(grey_scores_low_print_high),
+             GPT_CASE(scaled_target_scores_perfectly), GPT_CASE(distinct_and_monotone),
+             GPT_CASE(eval_reproduces_print), GPT_CASE(thresholds_full_size))
