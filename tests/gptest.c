@@ -358,6 +358,9 @@ gpt_realize(const gp_gamut *g, const gp_appearance *app, const uint8_t q[4], dou
     for (int j = 0; j < b.count; j++)
         for (int d = 0; d < dims; d++)
             out[d] += (double)b.weight[j] * tab[(size_t)b.index[j] * (size_t)dims + (size_t)d];
+    /* as displayed: clipped at the normalizer's white (glare) */
+    for (int d = 0; d < dims; d++)
+        out[d] = out[d] < 1 ? out[d] : 1;
 }
 
 void

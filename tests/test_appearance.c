@@ -317,8 +317,25 @@ GP_TEST(normalization)
     gp_ctx *ctx = gpt_ctx();
     gp_gamut *g = small_gamut(ctx, true);
     gp_viewing_config c = GP_VIEWING_INIT;
+    /* The default, white: the gamut's white (its last sample) has luminance 1 in every frame,
+     * what brighter samples reach is kept (the display clips it), and the divisor is the
+     * white's own luminance, falling away from the mirror. */
+    GPT_CHECK(c.normalize == GP_NORMALIZE_WHITE);
     gp_appearance *a = compute(ctx, g, &c);
     const float *A = gp_appearance_table(a);
+    float above = 0;
+    for (int t = 0; t < 20; t++) {
+        GPT_NEAR(gp_luminance(A + (15 * 20 + (size_t)t) * 3), 1.0, 1e-6);
+        for (size_t k = 0; k < 16; k++)
+            for (int ch = 0; ch < 3; ch++)
+                above = fmaxf(above, A[(k * 20 + (size_t)t) * 3 + (size_t)ch]);
+    }
+    GPT_CHECK(above > 1.0f);
+    GPT_CHECK(gp_appearance_normalizer(a, 0) > gp_appearance_normalizer(a, 19));
+    gp_appearance_destroy(a);
+    c.normalize = GP_NORMALIZE_GLOBAL;
+    a = compute(ctx, g, &c);
+    A = gp_appearance_table(a);
     float top = 0;
     for (size_t i = 0; i < 16 * 20 * 3; i++)
         top = A[i] > top ? A[i] : top;

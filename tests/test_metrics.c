@@ -245,7 +245,13 @@ GP_TEST(report_round_trip)
     GPT_CHECK(json_object_get_double(rmse) == gp_solution_metrics(s)->rmse);
     GPT_REQUIRE(json_object_object_get_ex(root, "iterations", &iters));
     GPT_CHECK((int)json_object_array_length(iters) == gp_solution_iteration_count(s));
-    GPT_CHECK(strstr(text, "nan") == NULL && strstr(text, "inf") == NULL);
+    /* no non-finite value (as a value: "informative_frames" is a key) */
+    GPT_CHECK(strstr(text, ": nan") == NULL && strstr(text, ": inf") == NULL &&
+              strstr(text, ": -inf") == NULL && strstr(text, "-nan") == NULL);
+    json_object *seen, *ssim;
+    GPT_REQUIRE(json_object_object_get_ex(metrics, "seen", &seen));
+    GPT_REQUIRE(json_object_object_get_ex(seen, "median_ssim", &ssim));
+    GPT_CHECK(json_object_get_double(ssim) == gp_solution_metrics(s)->seen.median_ssim);
     json_object_put(root);
     free(text);
     /* the exposures read back exactly */

@@ -15,28 +15,49 @@
 
 /* A gamut of the virtual press and its table under the default viewing with `frames`. */
 static void
-setup(gp_ctx *ctx, int levels, int frames, gp_gamut **g, gp_appearance **a)
+setup_normalized(gp_ctx *ctx, int levels, int frames, gp_normalize normalize, gp_gamut **g,
+                 gp_appearance **a)
 {
     GPT_OK(gp_gamut_virtual(ctx, NULL, levels, g));
     gp_viewing_config vc = GP_VIEWING_INIT;
     vc.frames = frames;
+    vc.normalize = normalize;
+    if (normalize == GP_NORMALIZE_WHITE)
+        GPT_OK(gp_viewing_fit_gamut(ctx, &vc, *g));
     gp_viewing *v;
     GPT_OK(gp_viewing_create(ctx, &vc, &v));
     GPT_OK(gp_appearance_compute(ctx, *g, v, a));
     gp_viewing_destroy(v);
 }
 
+/* The default viewing, as print makes it: white-adapted, the first frame fitted to the gamut. */
+static void
+setup(gp_ctx *ctx, int levels, int frames, gp_gamut **g, gp_appearance **a)
+{
+    setup_normalized(ctx, levels, frames, GP_NORMALIZE_WHITE, g, a);
+}
+
+/* Either method with its own default start: the sweep for ours, the paper's exposures for the
+ * paper's; `init` >= 0 overrides it. */
 static gp_solution *
-run(gp_ctx *ctx, const gp_image *img, const gp_gamut *g, const gp_appearance *a, gp_method m,
-    int exact, int iterations)
+run_init(gp_ctx *ctx, const gp_image *img, const gp_gamut *g, const gp_appearance *a, gp_method m,
+         int exact, int iterations, int init)
 {
     gp_optimize_config c = GP_OPTIMIZE_INIT;
     c.method = m;
+    c.init = init >= 0 ? (gp_init_rule)init : (m == GP_METHOD_PAPER ? GP_INIT_MINMAX : c.init);
     c.exact = exact;
     c.iterations = iterations;
     gp_solution *s = NULL;
     GPT_OK(gp_optimize(ctx, img, g, a, &c, &s));
     return s;
+}
+
+static gp_solution *
+run(gp_ctx *ctx, const gp_image *img, const gp_gamut *g, const gp_appearance *a, gp_method m,
+    int exact, int iterations)
+{
+    return run_init(ctx, img, g, a, m, exact, iterations, -1);
 }
 
 /* ---- the reference: the paper's method written out pixel by pixel, in double ---- */
@@ -333,16 +354,18 @@ check_beats(const char *name, const gp_solution *ours, const gp_solution *paper)
                   name, mo->inversion_rate, mp->inversion_rate);
 }
 
-GP_TEST(default_beats_paper)
+/* Our method's fitted schedule (--init minmax: the schedule fitted between ends that move
+ * together, inks by Eq. 1) against the paper's, on Eq. 1 and its kin. */
+GP_TEST(fitted_schedule_beats_paper)
 {
     gp_ctx *ctx = gpt_ctx();
     gp_gamut *g;
     gp_appearance *a;
-    setup(ctx, 16, 20, &g, &a);
+    setup_normalized(ctx, 16, 20, GP_NORMALIZE_GLOBAL, &g, &a);
     const char *names[3] = {"city", "forest", "night"};
     for (int i = 0; i < 3; i++) {
         gp_image *img = gpt_real_image(ctx, names[i], 96, 48);
-        gp_solution *ours = run(ctx, img, g, a, GP_METHOD_DEFAULT, 0, 10);
+        gp_solution *ours = run_init(ctx, img, g, a, GP_METHOD_DEFAULT, 0, 10, GP_INIT_MINMAX);
         gp_solution *paper = run(ctx, img, g, a, GP_METHOD_PAPER, 0, 10);
         check_beats(names[i], ours, paper);
         /* our schedule: the initial span kept, the ends within 2 stops of the initial ones,
@@ -375,12 +398,12 @@ GP_TEST(default_beats_paper)
  * gamut and viewing, both methods with their default settings. Ours must have the lower rmse,
  * a span at least as large and an inversion rate no higher on each of three photographs
  * (docs/method.md, "Ours vs the paper's at full size", has all eight). */
-GP_TEST(default_beats_paper_full_size)
+GP_TEST(fitted_schedule_beats_paper_full_size)
 {
     gp_ctx *ctx = gpt_ctx();
     gp_gamut *g;
     gp_appearance *a;
-    setup(ctx, 16, 20, &g, &a);
+    setup_normalized(ctx, 16, 20, GP_NORMALIZE_GLOBAL, &g, &a);
     /* sunrise: its inversion rate was within a fifth of the paper's before the order repair
      * (docs/method.md, "Inversions") */
     const char *names[4] = {"city", "night", "studio", "sunrise"};
@@ -391,6 +414,7 @@ GP_TEST(default_beats_paper_full_size)
         GPT_OK(gp_image_read(ctx, gpt_data(rel), &img));
         gp_solution *ours = NULL, *paper = NULL;
         gp_optimize_config c = GP_OPTIMIZE_INIT;
+        c.init = GP_INIT_MINMAX;
         GPT_OK(gp_optimize(ctx, img, g, a, &c, &ours));
         c.method = GP_METHOD_PAPER;
         GPT_OK(gp_optimize(ctx, img, g, a, &c, &paper));
@@ -417,6 +441,43 @@ GP_TEST(default_beats_paper_full_size)
  * than 5%, the fraction of (pair, frame) whose print luminance order is strictly opposite; a
  * tie in the print is no contradiction. Two pixels, the expected count derived here from the
  * realized luminances of the two inks, frame by frame. */
+/* The sweep (docs/seen.md), ours by default, against the paper's method as written, on the
+ * measures as seen: a higher median SSIM, a coverage no lower, every frame its own exposure. */
+GP_TEST(sweep_beats_paper_as_seen)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_gamut *g;
+    gp_appearance *a;
+    setup(ctx, 16, 20, &g, &a);
+    const char *names[3] = {"city", "forest", "night"};
+    for (int i = 0; i < 3; i++) {
+        gp_image *img = gpt_real_image(ctx, names[i], 256, 128);
+        gp_solution *ours = run(ctx, img, g, a, GP_METHOD_DEFAULT, 0, 10);
+        gp_solution *paper = run(ctx, img, g, a, GP_METHOD_PAPER, 0, 10);
+        const gp_seen *so = &gp_solution_metrics(ours)->seen;
+        const gp_seen *sp = &gp_solution_metrics(paper)->seen;
+        GPT_CHECK_MSG(so->median_ssim > sp->median_ssim, "%s: median SSIM %g vs the paper's %g",
+                      names[i], so->median_ssim, sp->median_ssim);
+        GPT_CHECK_MSG(so->coverage >= sp->coverage, "%s: coverage %g vs the paper's %g", names[i],
+                      so->coverage, sp->coverage);
+        GPT_CHECK(so->monotone && so->distinct_exposures == 20);
+        /* the schedule: the sweep's ends held, frames at least 0.3 stop apart */
+        double s0[20];
+        GPT_OK(gp_exposures_initial(ctx, img, 20, GP_INIT_SWEEP, 1, s0, NULL));
+        const double *e = gp_solution_exposures(ours);
+        GPT_NEAR(e[0], s0[0], 1e-9);
+        GPT_NEAR(e[19], s0[19], 1e-9);
+        for (int t = 1; t < 20; t++)
+            GPT_CHECK(e[t - 1] - e[t] >= 0.3 - 1e-9);
+        gp_solution_destroy(ours);
+        gp_solution_destroy(paper);
+        gp_image_destroy(img);
+    }
+    gp_appearance_destroy(a);
+    gp_gamut_destroy(g);
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST(inversions_strict)
 {
     gp_ctx *ctx = gpt_ctx();
@@ -803,9 +864,10 @@ GP_TEST(allocation_failures)
 }
 
 GP_TEST_MAIN(GPT_CASE(paper_matches_reference), GPT_CASE(nearest_recall),
-             GPT_CASE(default_beats_paper), GPT_CASE(default_beats_paper_full_size),
-             GPT_CASE(inversions_strict), GPT_CASE(fast_matches_exact),
-             GPT_CASE(model_matches_blend), GPT_CASE(exposure_fit_exact), GPT_CASE(odd_black),
-             GPT_CASE(odd_single_pixel), GPT_CASE(odd_constant), GPT_CASE(odd_two_levels),
-             GPT_CASE(odd_one_frame), GPT_CASE(bad_arguments), GPT_CASE(initial_exposures),
-             GPT_CASE(cancel), GPT_CASE(allocation_failures))
+             GPT_CASE(fitted_schedule_beats_paper), GPT_CASE(fitted_schedule_beats_paper_full_size),
+             GPT_CASE(sweep_beats_paper_as_seen), GPT_CASE(inversions_strict),
+             GPT_CASE(fast_matches_exact), GPT_CASE(model_matches_blend),
+             GPT_CASE(exposure_fit_exact), GPT_CASE(odd_black), GPT_CASE(odd_single_pixel),
+             GPT_CASE(odd_constant), GPT_CASE(odd_two_levels), GPT_CASE(odd_one_frame),
+             GPT_CASE(bad_arguments), GPT_CASE(initial_exposures), GPT_CASE(cancel),
+             GPT_CASE(allocation_failures))

@@ -119,7 +119,8 @@ GP_TEST(uniform_inkmap_equals_table)
             for (size_t i = 0; i < 24; i++)
                 for (int ch = 0; ch < 3; ch++)
                     GPT_NEAR(p[i * 3 + (size_t)ch],
-                             A[(ks[n] * (size_t)T + (size_t)t) * 3 + (size_t)ch], 1e-7);
+                             fminf(A[(ks[n] * (size_t)T + (size_t)t) * 3 + (size_t)ch], 1.0f),
+                             1e-7);
             gp_image_destroy(frames[t]);
         }
         gp_inkmap_destroy(m);
@@ -648,8 +649,12 @@ viewer_error(const gp_viewing_config *vc, int *dense)
         for (int t = 0; t < T; t++) {
             float v[3];
             gp__viewer_eval(&vt, &w[k], t * vt.per_frame, v);
+            /* as displayed: both clip at 1 (the glare of the metal near the mirror is far
+             * above it under the white normalization) */
             for (int ch = 0; ch < 3; ch++)
-                worst = fmax(worst, fabs(v[ch] - A[(k * (size_t)T + (size_t)t) * 3 + (size_t)ch]));
+                worst =
+                    fmax(worst, fabs(fmin(v[ch], 1.0) -
+                                     fmin(A[(k * (size_t)T + (size_t)t) * 3 + (size_t)ch], 1.0)));
         }
     for (int t = 0; t < T; t++)
         GPT_NEAR(vt.h0_deg + t * vt.per_frame * vt.step_deg,
