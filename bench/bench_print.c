@@ -46,6 +46,8 @@ run_case(const char *path, int w, int h, gp_method method, int iterations, int t
     gp_viewing_config vc = GP_VIEWING_INIT;
     gp_status st = gp_gamut_virtual(ctx, NULL, 16, &g);
     if (st == GP_OK)
+        st = gp_viewing_fit_gamut(ctx, &vc, g); /* as glossprint print does */
+    if (st == GP_OK)
         st = gp_viewing_create(ctx, &vc, &v);
     if (st == GP_OK)
         st = gp_appearance_compute(ctx, g, v, &a);
@@ -53,6 +55,8 @@ run_case(const char *path, int w, int h, gp_method method, int iterations, int t
     gp_optimize_config oc = GP_OPTIMIZE_INIT;
     oc.method = method;
     oc.iterations = iterations;
+    if (method == GP_METHOD_PAPER)
+        oc.init = GP_INIT_MINMAX; /* the paper as written, as glossprint print --method paper */
     gp_solution *s = NULL;
     if (st == GP_OK)
         st = gp_optimize(ctx, img, g, a, &oc, &s);
@@ -72,10 +76,11 @@ run_case(const char *path, int w, int h, gp_method method, int iterations, int t
     const gp_timing *tm = gp_solution_timing(s);
     const gp_metrics *m = gp_solution_metrics(s);
     printf("| %5.1f MP %5dx%-5d | %-7s | %6.3f | %6.3f | %6.3f | %6.3f | %6.3f | %6.3f | %6.3f | "
-           "%6.3f | %5d | %6.4f | %5.2f | %2d |\n",
+           "%6.3f | %5d | %6.4f | %5.2f | %2d | %5.3f | %5.3f |\n",
            (double)w * h / 1e6, w, h, gp_solution_method(s), t3 - t0, t1 - t0, tm->setup, tm->ink,
            tm->exposure, tm->inkmap, tm->metrics, t3 - t2, (int)(ru.ru_maxrss / 1024), m->rmse,
-           m->exposure_span_stops, gp_solution_iteration_count(s));
+           m->exposure_span_stops, gp_solution_iteration_count(s), m->seen.coverage,
+           m->seen.median_ssim);
     fflush(stdout);
     gp_solution_destroy(s);
     gp_appearance_destroy(a);
@@ -103,8 +108,8 @@ main(int argc, char **argv)
     }
     static const int sizes[4][2] = {{768, 768}, {1224, 816}, {4240, 2832}, {8480, 5664}};
     printf("| size | method | wall s | appearance | setup | ink | exposure | inkmap | metrics | "
-           "write | peak MiB | rmse | span | iters |\n");
-    printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+           "write | peak MiB | rmse | span | iters | coverage | median SSIM |\n");
+    printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     fflush(stdout);
     for (int c = 0; c < (quick ? 1 : 4); c++)
         for (int m = 0; m < 2; m++) {
