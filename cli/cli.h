@@ -19,6 +19,7 @@ int cmd_print(int argc, char **argv);
 int cmd_eval(int argc, char **argv);
 int cmd_render(int argc, char **argv);
 int cmd_report(int argc, char **argv);
+int cmd_separate(int argc, char **argv);
 
 /* Options every subcommand shares. */
 typedef struct cli_common {
@@ -53,5 +54,11 @@ const char *cli_overwritten_input(const char *output, const char *const *inputs,
 void cli_json_string(FILE *fp, const char *s);
 /* True if a and b name the same existing file (so an output would overwrite an input). */
 bool cli_same_file(const char *a, const char *b);
+
+/* Separates an ink map just written to `inks_path` into `job_path` (.pdf or .tif) with the
+ * defaults of `glossprint separate`, and its report beside it (print --separate). Returns the
+ * exit code; errors are printed. */
+int cli_separate_inkmap(gp_ctx *ctx, const gp_inkmap *inkmap, const char *inks_path,
+                        const char *job_path, bool quiet);
 
 #endif /* GP_CLI_H */

@@ -21,6 +21,7 @@ static const char usage_text[] =
     "options:\n"
     "  -o, --output FILE       the ink map (.tif), required\n"
     "  --report FILE           the report JSON (default: beside the ink map, .json)\n"
+    "  --separate JOB.pdf|JOB.tif  also the shop's file, as `glossprint separate` writes it\n"
     "  --gamut FILE.csv        a measured gamut (default: the virtual press, 16 levels)\n"
     "  --method default|paper  ours (default) or the paper's method as written\n"
     "  --iterations N          at most N ink+exposure iterations (default 10)\n"
@@ -36,7 +37,7 @@ static const char usage_text[] =
 
 typedef struct print_args {
     cli_common common;
-    const char *input, *output, *report, *gamut;
+    const char *input, *output, *report, *gamut, *separate;
     gp_viewing_config viewing;
     gp_optimize_config opt;
 } print_args;
@@ -74,6 +75,10 @@ parse_args(int argc, char **argv, print_args *a)
             if (!val)
                 return cli_usage_error(CMD, "--report needs a file");
             a->report = argv[++i];
+        } else if (strcmp(arg, "--separate") == 0) {
+            if (!val)
+                return cli_usage_error(CMD, "--separate needs a .pdf or .tif file");
+            a->separate = argv[++i];
         } else if (strcmp(arg, "--gamut") == 0) {
             if (!val)
                 return cli_usage_error(CMD, "--gamut needs a CSV file");
@@ -228,6 +233,9 @@ cmd_print(int argc, char **argv)
                 gp_solution_iteration_count(sol), cli_seconds() - t0);
     }
     rc = st == GP_OK ? CLI_OK : cli_fail(ctx, st);
+    if (rc == CLI_OK && a.separate)
+        rc = cli_separate_inkmap(ctx, gp_solution_inkmap(sol), a.output, a.separate,
+                                 a.common.quiet);
     gp_solution_destroy(sol);
     gp_appearance_destroy(app);
     gp_viewing_destroy(viewing);

@@ -17,6 +17,7 @@ static const struct {
     {"eval", cmd_eval, "score an ink map against an HDR image"},
     {"render", cmd_render, "simulate how a print looks under moving light"},
     {"report", cmd_report, "write a self-contained HTML report with a live viewer"},
+    {"separate", cmd_separate, "write CMYK + spot white as PDF/X-4 or TIFF for a print shop"},
 };
 
 static void

@@ -152,5 +152,6 @@ GP_API void gp_ctx_clear_error(gp_ctx *ctx);
 #include "glossprint/inkmap.h"
 #include "glossprint/optimize.h"
 #include "glossprint/render.h"
+#include "glossprint/separate.h"
 
 #endif /* GLOSSPRINT_H */

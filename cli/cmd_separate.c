@@ -1,0 +1,291 @@
+/* SPDX-License-Identifier: MIT */
+/* glossprint separate: an ink map as a file a print shop can run, PDF/X-4 or TIFF (issue 10). */
+#include "cli.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define CMD "separate"
+
+static const char usage_text[] =
+    "usage: glossprint separate INKS.tif -o JOB.pdf|JOB.tif [options]\n"
+    "\n"
+    "Converts the ink map's RGB to the press's CMYK through Little CMS and carries the white\n"
+    "ink through as a named spot colour. JOB.pdf is a PDF/X-4 with one DeviceN image (Cyan,\n"
+    "Magenta, Yellow, Black, White) and the press profile as its output intent; JOB.tif is a\n"
+    "separated TIFF with the white as a Photoshop spot channel. Also writes a report JSON with\n"
+    "the transform's parameters and the coverage limit. See docs/press.md.\n"
+    "\n"
+    "options:\n"
+    "  -o, --output FILE        the job (.pdf or .tif), required\n"
+    "  --report FILE            the report JSON (default: beside the job, .json)\n"
+    "  --ink-profile FILE.icc   the ink map's RGB (default: sRGB)\n"
+    "  --press-profile FILE.icc the press's CMYK (default: Ghostscript's default_cmyk.icc,\n"
+    "                           a stand-in: ask the shop for theirs)\n"
+    "  --intent NAME            perceptual, relative (default), saturation or absolute\n"
+    "  --no-bpc                 no black-point compensation (default: on)\n"
+    "  --tac PERCENT            total area coverage limit, 100-400 (default: the profile's)\n"
+    "  --bits 8|16              bits per sample (default 8)\n"
+    "  --dpi N                  pixels per inch of the print (default 700)\n"
+    "  --width-mm MM            the print's width (sets the resolution instead of --dpi)\n"
+    "  --bleed-mm MM            PDF: bleed on each side, edge pixels repeated (default 0)\n"
+    "  --condition NAME         PDF: the output condition (default: the profile's name)\n"
+    "  --white-name NAME        the white's spot name (default White)\n"
+    "  --white-alternate C,M,Y,K  what a RIP that does not know the spot prints, percent\n"
+    "                           (default 0,0,0,0: nothing)\n"
+    "  --silver                 Color-Logic form: a 'CL 4713 SILVER' separation = 1 - white\n"
+    "  --tiff photoshop|multiink  TIFF: the white as a Photoshop spot channel (default) or\n"
+    "                           the TIFF 6 InkSet/InkNames form\n"
+    "  --compression deflate|lzw  TIFF compression (default deflate)\n"
+    "  --title TEXT             PDF: the document's title (default: the job's name)\n"
+    "  --quiet, --threads N     no notes; threads for parallel work\n";
+
+typedef struct separate_args {
+    cli_common common;
+    const char *input, *output, *report;
+    gp_separate_config cfg;
+} separate_args;
+
+static bool
+parse_cmyk(const char *s, double out[4])
+{
+    if (!s)
+        return false;
+    char buf[128];
+    snprintf(buf, sizeof buf, "%s", s);
+    char *save = NULL, *tok = strtok_r(buf, ",", &save);
+    for (int k = 0; k < 4; k++, tok = strtok_r(NULL, ",", &save)) {
+        double v;
+        if (!tok || !cli_parse_double(tok, 0, 100, &v))
+            return false;
+        out[k] = v / 100.0;
+    }
+    return tok == NULL;
+}
+
+static int
+parse_intent(const char *s)
+{
+    static const char *const names[4] = {"perceptual", "relative", "saturation", "absolute"};
+    for (int i = 0; s && i < 4; i++)
+        if (strcmp(s, names[i]) == 0)
+            return i;
+    return -1;
+}
+
+/* Parses one option of the separation at argv[*i]: 1 if it was one, 0 if not, -1 on a usage
+ * error already printed. */
+static int
+parse_option(gp_separate_config *c, int argc, char **argv, int *i)
+{
+    const char *arg = argv[*i], *val = *i + 1 < argc ? argv[*i + 1] : NULL;
+    double d;
+    long n;
+    const char **str = NULL;
+    if (strcmp(arg, "--ink-profile") == 0)
+        str = &c->ink_profile;
+    else if (strcmp(arg, "--press-profile") == 0)
+        str = &c->press_profile;
+    else if (strcmp(arg, "--condition") == 0)
+        str = &c->condition;
+    else if (strcmp(arg, "--white-name") == 0)
+        str = &c->white_name;
+    else if (strcmp(arg, "--title") == 0)
+        str = &c->title;
+    if (str) {
+        if (!val || !*val)
+            return cli_usage_error(CMD, "%s needs a value", arg), -1;
+        *str = val;
+    } else if (strcmp(arg, "--intent") == 0) {
+        if ((c->intent = parse_intent(val)) < 0)
+            return cli_usage_error(CMD,
+                                   "--intent '%s': expected perceptual, relative, saturation "
+                                   "or absolute",
+                                   val ? val : ""),
+                   -1;
+    } else if (strcmp(arg, "--tac") == 0) {
+        if (!cli_parse_double(val, 100, 400, &d))
+            return cli_usage_error(CMD, "--tac '%s': expected a percentage from 100 to 400",
+                                   val ? val : ""),
+                   -1;
+        c->tac_percent = d;
+    } else if (strcmp(arg, "--bits") == 0) {
+        if (!cli_parse_int(val, 8, 16, &n) || (n != 8 && n != 16))
+            return cli_usage_error(CMD, "--bits '%s': expected 8 or 16", val ? val : ""), -1;
+        c->bits = (int)n;
+    } else if (strcmp(arg, "--dpi") == 0) {
+        if (!cli_parse_double(val, 1, 100000, &d))
+            return cli_usage_error(CMD, "--dpi '%s': expected 1 to 100000", val ? val : ""), -1;
+        c->dpi = d;
+    } else if (strcmp(arg, "--width-mm") == 0) {
+        if (!cli_parse_double(val, 0.001, 1e6, &d))
+            return cli_usage_error(CMD, "--width-mm '%s': expected a positive length",
+                                   val ? val : ""),
+                   -1;
+        c->width_mm = d;
+    } else if (strcmp(arg, "--bleed-mm") == 0) {
+        if (!cli_parse_double(val, 0, 100, &d))
+            return cli_usage_error(CMD, "--bleed-mm '%s': expected 0 to 100", val ? val : ""), -1;
+        c->bleed_mm = d;
+    } else if (strcmp(arg, "--white-alternate") == 0) {
+        if (!parse_cmyk(val, c->white_alternate))
+            return cli_usage_error(CMD, "--white-alternate '%s': expected C,M,Y,K in percent",
+                                   val ? val : ""),
+                   -1;
+    } else if (strcmp(arg, "--tiff") == 0) {
+        if (val && strcmp(val, "photoshop") == 0)
+            c->tiff_form = GP_SEPARATE_TIFF_PHOTOSHOP;
+        else if (val && strcmp(val, "multiink") == 0)
+            c->tiff_form = GP_SEPARATE_TIFF_MULTIINK;
+        else
+            return cli_usage_error(CMD, "--tiff '%s': expected photoshop or multiink",
+                                   val ? val : ""),
+                   -1;
+    } else if (strcmp(arg, "--compression") == 0) {
+        if (val && (strcmp(val, "deflate") == 0 || strcmp(val, "lzw") == 0))
+            c->tiff_lzw = strcmp(val, "lzw") == 0;
+        else
+            return cli_usage_error(CMD, "--compression '%s': expected deflate or lzw",
+                                   val ? val : ""),
+                   -1;
+    } else if (strcmp(arg, "--no-bpc") == 0) {
+        c->black_point_compensation = 0;
+        return 1;
+    } else if (strcmp(arg, "--silver") == 0) {
+        c->silver = 1;
+        return 1;
+    } else {
+        return 0;
+    }
+    (*i)++;
+    return 1;
+}
+
+/* Parses the command line; returns -1 to go on, else an exit code. */
+static int
+parse_args(int argc, char **argv, separate_args *a)
+{
+    for (int i = 1; i < argc; i++) {
+        const char *arg = argv[i];
+        int r;
+        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+            fputs(usage_text, stdout);
+            return CLI_OK;
+        }
+        if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0 ||
+            strcmp(arg, "--report") == 0) {
+            if (i + 1 >= argc)
+                return cli_usage_error(CMD, "%s needs a file", arg);
+            *(strcmp(arg, "--report") == 0 ? &a->report : &a->output) = argv[++i];
+        } else if ((r = parse_option(&a->cfg, argc, argv, &i)) != 0) {
+            if (r < 0)
+                return CLI_USAGE;
+        } else if ((r = cli_common_option(&a->common, CMD, argc, argv, &i)) != 0) {
+            if (r < 0)
+                return CLI_USAGE;
+        } else if (arg[0] == '-' && arg[1] != '\0') {
+            return cli_usage_error(CMD, "unknown option '%s'", arg);
+        } else if (!a->input) {
+            a->input = arg;
+        } else {
+            return cli_usage_error(CMD, "unexpected argument '%s'", arg);
+        }
+    }
+    if (!a->input)
+        return cli_usage_error(CMD, "needs an ink map (INKS.tif)");
+    if (!a->output)
+        return cli_usage_error(CMD, "needs -o JOB.pdf or -o JOB.tif");
+    return -1;
+}
+
+/* The report beside the job: JOB.pdf -> JOB.json. NULL for standard output. */
+static char *
+default_report(const char *output)
+{
+    if (strcmp(output, "-") == 0)
+        return NULL;
+    size_t len = strlen(output);
+    const char *dot = strrchr(output, '.'), *slash = strrchr(output, '/');
+    if (dot && (!slash || dot > slash) && dot != output)
+        len = (size_t)(dot - output);
+    char *p = malloc(len + sizeof ".json");
+    if (!p)
+        return NULL;
+    memcpy(p, output, len);
+    memcpy(p + len, ".json", sizeof ".json");
+    return p;
+}
+
+/* Separates (from the file, or from `inkmap` when it is not NULL) and writes the report. */
+static int
+run(gp_ctx *ctx, const char *input, const gp_inkmap *inkmap, const char *output, const char *report,
+    const gp_separate_config *cfg, bool quiet)
+{
+    gp_separation_info info;
+    gp_status st = inkmap ? gp_separate_inkmap(ctx, inkmap, output, cfg, &info)
+                          : gp_separate_file(ctx, input, output, cfg, &info);
+    if (st == GP_OK && report)
+        st = gp_separation_info_write(ctx, &info, input, output, report);
+    if (st != GP_OK)
+        return cli_fail(ctx, st);
+    if (!quiet)
+        fprintf(stderr,
+                "glossprint: %s: %s %dx%d, %.1f x %.1f mm at %.0f dpi, %s, TAC %.0f%% (%llu "
+                "pixels limited, max %.0f%%)\n",
+                output, info.format == GP_SEPARATE_PDF ? "PDF/X-4" : "TIFF", (int)info.width,
+                (int)info.height, info.width_mm, info.height_mm, info.dpi, info.white_name,
+                info.tac_percent, (unsigned long long)info.pixels_limited,
+                info.max_coverage_percent);
+    return CLI_OK;
+}
+
+int
+cli_separate_inkmap(gp_ctx *ctx, const gp_inkmap *inkmap, const char *inks_path,
+                    const char *job_path, bool quiet)
+{
+    gp_separate_config cfg = GP_SEPARATE_INIT;
+    if (cli_overwritten_input(job_path, &inks_path, 1))
+        return cli_usage_error("print", "--separate %s would overwrite the ink map", job_path);
+    char *report = default_report(job_path);
+    const char *taken[2] = {inks_path, job_path};
+    if (report && cli_overwritten_input(report, taken, 2)) {
+        free(report);
+        return cli_usage_error("print", "the separation's report would overwrite %s", inks_path);
+    }
+    int rc = run(ctx, inks_path, inkmap, job_path, report, &cfg, quiet);
+    free(report);
+    return rc;
+}
+
+int
+cmd_separate(int argc, char **argv)
+{
+    separate_args a;
+    memset(&a, 0, sizeof a);
+    a.cfg = (gp_separate_config)GP_SEPARATE_INIT;
+    int rc = parse_args(argc, argv, &a);
+    if (rc >= 0)
+        return rc;
+    char *report = a.report ? NULL : default_report(a.output);
+    const char *report_path = a.report ? a.report : report;
+    const char *inputs[3] = {a.input, a.cfg.ink_profile, a.cfg.press_profile};
+    const char *hit = cli_overwritten_input(a.output, inputs, 3);
+    const char *taken[4] = {a.input, a.cfg.ink_profile, a.cfg.press_profile, a.output};
+    const char *rhit = report_path ? cli_overwritten_input(report_path, taken, 4) : NULL;
+    if (hit || rhit) {
+        free(report);
+        return hit ? cli_usage_error(CMD, "the output %s would overwrite the input %s", a.output,
+                                     hit)
+                   : cli_usage_error(CMD, "the report %s would overwrite %s", report_path, rhit);
+    }
+    gp_ctx *ctx = cli_ctx_create(&a.common);
+    if (!ctx) {
+        free(report);
+        return CLI_IO;
+    }
+    rc = run(ctx, a.input, NULL, a.output, report_path, &a.cfg, a.common.quiet);
+    gp_ctx_destroy(ctx);
+    free(report);
+    return rc;
+}

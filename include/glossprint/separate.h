@@ -1,0 +1,132 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Separation: the ink map's RGB turned into the press's CMYK through Little CMS 2, with the
+ * white ink carried through as a named spot colour, written as a file a print shop can run: a
+ * PDF/X-4 (ISO 15930-7) whose one image is in a DeviceN/NChannel colour space (PDF 1.6,
+ * section 4.5.5), or a separated TIFF (TIFF 6, section 16) whose white is an extra sample named
+ * by Photoshop image resources, or the TIFF 6 InkSet/InkNames form. Both are written strip by
+ * strip: no whole-image buffer. Included by glossprint.h; do not include on its own.
+ */
+#ifndef GLOSSPRINT_SEPARATE_H
+#define GLOSSPRINT_SEPARATE_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** Ghostscript's CMYK profile as Debian 12 installs it (package libgs-common): the press profile
+ * used when none is given. It is a stand-in for the shop's own profile, not a press's. */
+#define GP_SEPARATE_DEFAULT_PRESS_PROFILE "/usr/share/color/icc/ghostscript/default_cmyk.icc"
+
+/** What file a separation writes. */
+typedef enum gp_separate_format {
+    GP_SEPARATE_AUTO = 0, /**< from the output's suffix: .pdf, or .tif/.tiff */
+    GP_SEPARATE_PDF = 1,  /**< PDF/X-4, the image in DeviceN [Cyan Magenta Yellow Black White] */
+    GP_SEPARATE_TIFF = 2  /**< separated TIFF: CMYK and the white as a spot extra sample */
+} gp_separate_format;
+
+/** How a TIFF names its white ink. */
+typedef enum gp_separate_tiff_form {
+    /** InkSet CMYK, the white an unspecified extra sample named and marked as a spot channel by
+     * Photoshop image resources (tag 34377: names 1006 and 1045, DisplayInfo 1077), stored as
+     * Photoshop stores spot channels: 0 is full ink, 255 (65535) none. */
+    GP_SEPARATE_TIFF_PHOTOSHOP = 0,
+    /** InkSet multi-ink with NumberOfInks 5 and InkNames (TIFF 6, section 16); every sample,
+     * the white included, stored 0 = no ink. */
+    GP_SEPARATE_TIFF_MULTIINK = 1
+} gp_separate_tiff_form;
+
+/**
+ * How to separate. Initialize with GP_SEPARATE_INIT, then change fields. Strings are borrowed
+ * for the call.
+ */
+typedef struct gp_separate_config {
+    size_t size;               /**< sizeof(gp_separate_config), set by GP_SEPARATE_INIT */
+    gp_separate_format format; /**< GP_SEPARATE_AUTO: from the output's suffix */
+    const char *ink_profile;   /**< the ink map's RGB; NULL: Little CMS's built-in sRGB */
+    const char *press_profile; /**< the press's CMYK; NULL: GP_SEPARATE_DEFAULT_PRESS_PROFILE */
+    int intent;                /**< ICC rendering intent 0-3; default 1 (relative colorimetric) */
+    int black_point_compensation; /**< 1 (default): on */
+    double tac_percent;           /**< total area coverage limit, 100-400 %; 0: the profile's own
+                                       (cmsDetectTAC) */
+    int bits;                     /**< 8 (default) or 16 bits per sample */
+    double dpi;                   /**< pixels per inch of the print; 0: 700, as the paper printed */
+    double width_mm;              /**< if > 0: the print's width, which sets the resolution */
+    double bleed_mm;              /**< PDF: bleed on each side, edge pixels repeated; 0: none */
+    const char *condition;        /**< PDF: the output condition's name; NULL: the profile's
+                                       description */
+    const char *white_name;       /**< the white's colorant name; NULL: "White" */
+    double white_alternate[4];    /**< the white's CMYK alternate at full tint (0-1 each) */
+    int silver;                   /**< 1: Color-Logic form, a "CL 4713 SILVER" separation holding
+                                       1 - white instead of the white */
+    gp_separate_tiff_form tiff_form; /**< TIFF: how the white is named */
+    int tiff_lzw;                    /**< TIFF: 1 LZW, 0 Deflate (default) */
+    const char *title;               /**< PDF: the document's title; NULL: the output's name */
+} gp_separate_config;
+
+#define GP_SEPARATE_INIT                                                                           \
+    {                                                                                              \
+        sizeof(gp_separate_config), GP_SEPARATE_AUTO, NULL, NULL, 1, 1, 0, 8, 0, 0, 0, NULL, NULL, \
+            {0, 0, 0, 0}, 0, GP_SEPARATE_TIFF_PHOTOSHOP, 0, NULL                                   \
+    }
+
+/**
+ * What a separation did: the transform's parameters (so a chart printed to measure a gamut can
+ * go through the same path) and what the coverage limit changed. Filled by gp_separate_*.
+ */
+typedef struct gp_separation_info {
+    gp_separate_format format;
+    char ink_profile[512];       /**< path, or "*sRGB" for the built-in */
+    char ink_description[256];   /**< the profile's description tag */
+    char press_profile[512];     /**< path */
+    char press_description[256]; /**< the profile's description tag */
+    int press_is_default;        /**< 1: the Ghostscript stand-in */
+    char press_profile_id[33];   /**< MD5 of the press profile (ICC profile ID), hex */
+    int intent;
+    int black_point_compensation;
+    double tac_detected_percent; /**< cmsDetectTAC of the press profile */
+    double tac_percent;          /**< the limit applied */
+    uint64_t pixels;             /**< pixels separated */
+    uint64_t pixels_limited;     /**< pixels whose coverage the limit reduced */
+    double max_coverage_percent; /**< the highest C+M+Y+K written */
+    int bits;
+    int32_t width, height; /**< the image, in pixels (bleed excluded) */
+    double dpi;
+    double width_mm, height_mm; /**< the trimmed print */
+    double bleed_mm;
+    char white_name[64]; /**< the spot colorant as written ("CL 4713 SILVER" with silver) */
+    double white_alternate[4];
+    int silver;
+    gp_separate_tiff_form tiff_form;
+    char condition[256];
+    char document_id[64]; /**< PDF: xmpMM:DocumentID, "uuid:..." */
+} gp_separation_info;
+
+/**
+ * Separates an ink map file (a TIFF of 8- or 16-bit r, g, b, white samples, as gp_inkmap_write
+ * and `glossprint print` write it) into `out_path`, reading it strip by strip. A map without a
+ * white sample, a profile that is not RGB (ink) or CMYK (press), or a broken ICC file fails with
+ * GP_ERR_BAD_INPUT or GP_ERR_UNSUPPORTED naming the file; the output is written atomically, so
+ * a failed call leaves no file. `config` may be NULL for the defaults. `info` may be NULL.
+ * Errors: GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_BAD_INPUT, GP_ERR_UNSUPPORTED, GP_ERR_LIMIT,
+ * GP_ERR_NOMEM.
+ */
+GP_API gp_status gp_separate_file(gp_ctx *ctx, const char *inks_path, const char *out_path,
+                                  const gp_separate_config *config, gp_separation_info *info);
+/** As gp_separate_file, from an ink map in memory (borrowed for the call). */
+GP_API gp_status gp_separate_inkmap(gp_ctx *ctx, const gp_inkmap *inkmap, const char *out_path,
+                                    const gp_separate_config *config, gp_separation_info *info);
+/**
+ * Writes `info` as a JSON object to `path`, atomically: the transform's parameters (profiles,
+ * intent, black-point compensation), the coverage limit and what it changed, and the job's
+ * geometry. Errors: GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_NOMEM.
+ */
+GP_API gp_status gp_separation_info_write(gp_ctx *ctx, const gp_separation_info *info,
+                                          const char *source_path, const char *job_path,
+                                          const char *path);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* GLOSSPRINT_SEPARATE_H */

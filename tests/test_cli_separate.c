@@ -1,0 +1,510 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * glossprint separate end to end, checked by independent Debian tools on a real print of a
+ * ../shared/data photograph: qpdf --check, pdfimages -list (poppler-utils), Ghostscript's
+ * tiffsep device splitting the PDF into plates, and tificc (liblcms2-utils) converting the same
+ * RGB. Each tool missing skips the case (fails under CI=true): scripts/install-deps.sh has them.
+ */
+#include "septest.h"
+#include "internal.h"
+
+#include <lcms2.h>
+
+#include <json-c/json.h>
+#include <stdarg.h>
+#include <sys/wait.h>
+
+#define PRESS GP_SEPARATE_DEFAULT_PRESS_PROFILE
+
+static char out_text[1 << 16];
+
+/* Runs a shell command (printf-style); its output is kept in out_text. Returns the exit code. */
+__attribute__((format(printf, 1, 2))) static int
+sh(const char *fmt, ...)
+{
+    char cmd[8192], path[1200];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(cmd, sizeof cmd, fmt, ap);
+    va_end(ap);
+    snprintf(path, sizeof path, "%s/sh.out", gpt_tmpdir());
+    char full[9600];
+    snprintf(full, sizeof full, "(%s) >'%s' 2>&1 </dev/null", cmd, path);
+    int rc = system(full);
+    size_t n = 0;
+    uint8_t *text = sep_slurp(path, &n);
+    snprintf(out_text, sizeof out_text, "%s", text ? (const char *)text : "");
+    free(text);
+    remove(path);
+    return rc == -1 || !WIFEXITED(rc) ? -1 : WEXITSTATUS(rc);
+}
+
+static void
+need_tool(const char *tool, const char *package)
+{
+    if (sh("command -v %s", tool) != 0) {
+        char why[256];
+        snprintf(why, sizeof why, "%s is missing (apt-get install %s; scripts/install-deps.sh)",
+                 tool, package);
+        gpt_skip(why);
+    }
+    if (!gpt_file_exists(PRESS))
+        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
+}
+
+/* Runs glossprint; fails the case unless it succeeds. */
+__attribute__((format(printf, 1, 2))) static void
+cli_ok(const char *fmt, ...)
+{
+    char args[4096];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(args, sizeof args, fmt, ap);
+    va_end(ap);
+    int rc = gpt_cli(args);
+    GPT_CHECK_MSG(rc == 0, "glossprint %s: exit %d: %s", args, rc, gpt_cli_stderr());
+    GPT_REQUIRE(rc == 0);
+}
+
+/* Splits a PDF into plates with Ghostscript's tiffsep at `dpi`: PREFIX1(NAME).tif. */
+static void
+tiffsep(const char *pdf, const char *prefix, double dpi)
+{
+    int rc = sh("gs -q -dNOPAUSE -dBATCH -dSAFER -sDEVICE=tiffsep -r%g -dNOINTERPOLATE "
+                "-sOutputFile='%s%%d.tif' '%s'",
+                dpi, prefix, pdf);
+    GPT_CHECK_MSG(rc == 0, "gs: %s", out_text);
+    GPT_REQUIRE(rc == 0);
+}
+
+/* The largest difference between plate `name` and sample `k` of `t` (spp 5, 8 bits); -1 if the
+ * plate is missing or of another size. tiffsep writes each plate as a grey image whose 255 is
+ * no ink, so a sample stored 0 = no ink is compared as 255 - v, and one already stored in that
+ * polarity (`stored_inverted`, the Photoshop spot channel) as it is. */
+static int
+plate_diff(const char *prefix, const char *name, const sep_tiff *t, int k, bool stored_inverted,
+           long *differing)
+{
+    char path[1200];
+    snprintf(path, sizeof path, "%s1(%s).tif", prefix, name);
+    if (!gpt_file_exists(path)) {
+        gpt_fail_at(__FILE__, __LINE__, "no plate %s", path);
+        return -1;
+    }
+    sep_tiff p;
+    sep_tiff_read(path, &p);
+    int worst = -1;
+    *differing = 0;
+    if (p.width == t->width && p.height == t->height && p.spp == 1 && p.bits == 8) {
+        worst = 0;
+        size_t n = (size_t)t->width * t->height;
+        for (size_t i = 0; i < n; i++) {
+            int ours = t->px[i * 5 + (size_t)k];
+            if (!stored_inverted)
+                ours = 255 - ours;
+            int d = abs((int)p.px[i] - ours);
+            worst = d > worst ? d : worst;
+            *differing += d > 0;
+        }
+    } else {
+        gpt_fail_at(__FILE__, __LINE__, "plate %s is %ux%u x %u, image %ux%u", path, p.width,
+                    p.height, p.spp, t->width, t->height);
+    }
+    sep_tiff_free(&p);
+    return worst;
+}
+
+GP_TEST(pdf_passes_qpdf_pdfimages_and_tiffsep)
+{
+    need_tool("qpdf", "qpdf");
+    need_tool("pdfimages", "poppler-utils");
+    need_tool("gs", "ghostscript");
+    /* the PDF from print's own hook, the TIFF from separate on the map it wrote */
+    const char *pdf = gpt_tmp("job.pdf");
+    char extra[1200];
+    snprintf(extra, sizeof extra, "--separate '%s'", pdf);
+    const char *inks = sep_real_print(extra);
+    GPT_REQUIRE(gpt_file_exists(pdf));
+    GPT_CHECK(gpt_file_exists(gpt_tmp("job.json")));
+    const char *tif = gpt_tmp("job.tif");
+    cli_ok("separate '%s' -o '%s' --quiet", inks, tif);
+
+    GPT_CHECK_MSG(sh("qpdf --check '%s'", pdf) == 0, "qpdf: %s", out_text);
+    GPT_CHECK_MSG(strstr(out_text, "No syntax or stream encoding errors") != NULL, "%s", out_text);
+    GPT_CHECK_MSG(strstr(out_text, "PDF Version: 1.6") != NULL, "%s", out_text);
+
+    GPT_CHECK(sh("pdfimages -list '%s'", pdf) == 0);
+    /* a header of two lines, then one line per image: page num type width height color comp
+     * bpc ... */
+    int images = 0, width = 0, height = 0, comp = 0, bpc = 0;
+    char color[32] = "";
+    for (char *line = strtok(out_text, "\n"); line; line = strtok(NULL, "\n")) {
+        int page, num;
+        char type[32];
+        if (sscanf(line, "%d %d %31s %d %d %31s %d %d", &page, &num, type, &width, &height, color,
+                   &comp, &bpc) == 8)
+            images++;
+    }
+    GPT_CHECK(images == 1);
+    GPT_CHECK(width == 1024 && height == 512);
+    GPT_CHECK(strcmp(color, "devn") == 0);
+    GPT_CHECK(comp == 5);
+    GPT_CHECK(bpc == 8);
+
+    /* Ghostscript's plates against our TIFF (same transform) and against the ink map itself */
+    char prefix[1100];
+    snprintf(prefix, sizeof prefix, "%s/sep", gpt_tmpdir());
+    tiffsep(pdf, prefix, 700);
+    sep_tiff t, inkmap;
+    sep_tiff_read(tif, &t);
+    sep_tiff_read(inks, &inkmap);
+    GPT_REQUIRE(t.spp == 5 && t.width == 1024 && t.height == 512);
+    const char *names[4] = {"Cyan", "Magenta", "Yellow", "Black"};
+    for (int k = 0; k < 4; k++) {
+        long differing;
+        int d = plate_diff(prefix, names[k], &t, k, false, &differing);
+        fprintf(stderr, "plate %s: max difference %d, %ld pixels differ\n", names[k], d, differing);
+        GPT_CHECK_MSG(d >= 0 && d <= 1, "plate %s differs by %d", names[k], d);
+    }
+    long differing;
+    int d = plate_diff(prefix, "White", &t, 4, true, &differing);
+    fprintf(stderr, "plate White: max difference %d, %ld pixels differ\n", d, differing);
+    GPT_CHECK(d >= 0 && d <= 1);
+    /* the white is the ink map's, unchanged: the TIFF stores 255 - w (Photoshop's polarity) */
+    size_t n = (size_t)t.width * t.height, same = 0, white_pixels = 0;
+    for (size_t i = 0; i < n; i++) {
+        same += t.px[i * 5 + 4] == 255 - inkmap.px[i * 4 + 3];
+        white_pixels += inkmap.px[i * 4 + 3] > 0;
+    }
+    GPT_CHECK(same == n);
+    /* The optimizer puts white on few pixels of this photograph (74 of 524,288 when this was
+     * written, most at 249); the full range of the white is checked on a ramp below. */
+    fprintf(stderr, "%zu pixels carry white ink\n", white_pixels);
+    GPT_CHECK(white_pixels >= 10);
+    sep_tiff_free(&t);
+    sep_tiff_free(&inkmap);
+}
+
+GP_TEST(cmyk_equals_tificc)
+{
+    need_tool("tificc", "liblcms2-utils");
+    const char *inks = sep_real_print(NULL);
+    const char *tif = gpt_tmp("job.tif");
+    cli_ok("separate '%s' -o '%s' --quiet --intent relative", inks, tif);
+    /* the map's RGB alone, as a plain RGB TIFF for tificc (sRGB in, the press profile out) */
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_read(ctx, inks, &m));
+    int32_t w = gp_inkmap_width(m), h = gp_inkmap_height(m);
+    size_t n = (size_t)w * (size_t)h;
+    uint8_t *rgb = malloc(n * 3);
+    GPT_REQUIRE(rgb != NULL);
+    for (size_t i = 0; i < n; i++)
+        memcpy(rgb + i * 3, gp_inkmap_data_const(m) + i * 4, 3);
+    const char *rgb_path = gpt_tmp("rgb.tif");
+    gp__tiff_layout layout = {w, h, 3, 8, 0};
+    GPT_OK(gp__tiff_write(ctx, rgb_path, rgb_path, &layout, rgb));
+    free(rgb);
+    const char *cmyk_path = gpt_tmp("tificc.tif");
+    GPT_CHECK_MSG(sh("tificc -t1 -b -i'*sRGB' -o'%s' '%s' '%s'", PRESS, rgb_path, cmyk_path) == 0,
+                  "tificc: %s", out_text);
+    sep_tiff ref, ours;
+    sep_tiff_read(cmyk_path, &ref);
+    sep_tiff_read(tif, &ours);
+    GPT_REQUIRE(ref.spp == 4 && ref.bits == 8 && ref.photometric == PHOTOMETRIC_SEPARATED);
+    GPT_REQUIRE(ours.width == ref.width && ours.height == ref.height);
+    int worst = 0;
+    long differing = 0;
+    for (size_t i = 0; i < n; i++)
+        for (int k = 0; k < 4; k++) {
+            int d = abs((int)ours.px[i * 5 + (size_t)k] - (int)ref.px[i * 4 + (size_t)k]);
+            worst = d > worst ? d : worst;
+            differing += d > 0;
+        }
+    fprintf(stderr, "tificc: max difference %d, %ld samples of %zu differ\n", worst, differing,
+            n * 4);
+    GPT_CHECK(worst <= 1);
+    sep_tiff_free(&ref);
+    sep_tiff_free(&ours);
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+}
+
+/* Where `needle` is in the file's bytes (which hold NULs in their compressed streams). */
+static const char *pdf_text;
+static size_t pdf_size;
+
+static const char *
+find(const char *needle)
+{
+    size_t n = strlen(needle);
+    for (size_t i = 0; pdf_text && i + n <= pdf_size; i++)
+        if (memcmp(pdf_text + i, needle, n) == 0)
+            return pdf_text + i;
+    return NULL;
+}
+
+/* The box after `key` (dictionaries are written uncompressed). */
+static bool
+pdf_box(const char *key, double box[4])
+{
+    const char *p = find(key);
+    return p &&
+           sscanf(p + strlen(key), " [%lf %lf %lf %lf]", &box[0], &box[1], &box[2], &box[3]) == 4;
+}
+
+GP_TEST(pdf_geometry_output_intent_and_metadata)
+{
+    need_tool("qpdf", "qpdf");
+    need_tool("pdfimages", "poppler-utils");
+    const char *inks = sep_real_print(NULL);
+    const char *pdf = gpt_tmp("job.pdf");
+    /* 300 dpi, 3 mm bleed = ceil(35.43) = 36 pixels each side */
+    cli_ok("separate '%s' -o '%s' --quiet --dpi 300 --bleed-mm 3 --condition 'Indigo on alu' "
+           "--title 'City (test)'",
+           inks, pdf);
+    uint8_t *text = sep_slurp(pdf, &pdf_size);
+    GPT_REQUIRE(text != NULL);
+    pdf_text = (const char *)text;
+    double media[4], trim[4], bleed[4];
+    GPT_REQUIRE(pdf_box("/MediaBox", media));
+    GPT_REQUIRE(pdf_box("/TrimBox", trim));
+    GPT_REQUIRE(pdf_box("/BleedBox", bleed));
+    double bp = 36 / 300.0 * 72;
+    GPT_NEAR(trim[2] - trim[0], 1024 / 300.0 * 72, 1e-3);
+    GPT_NEAR(trim[3] - trim[1], 512 / 300.0 * 72, 1e-3);
+    GPT_NEAR(trim[0], bp, 1e-3);
+    GPT_NEAR(trim[1], bp, 1e-3);
+    for (int k = 0; k < 4; k++)
+        GPT_NEAR(media[k], bleed[k], 1e-9);
+    GPT_NEAR(media[2], (1024 + 72) / 300.0 * 72, 1e-3);
+    GPT_NEAR(media[3], (512 + 72) / 300.0 * 72, 1e-3);
+    GPT_CHECK(find("/GTS_PDFXVersion (PDF/X-4)") != NULL);
+    GPT_CHECK(find("/Trapped /False") != NULL);
+    GPT_CHECK(find("/S /GTS_PDFX /OutputConditionIdentifier (Indigo on alu)") != NULL);
+    GPT_CHECK(find("<pdfxid:GTS_PDFXVersion>PDF/X-4</pdfxid:GTS_PDFXVersion>") != NULL);
+    GPT_CHECK(find("<pdf:Trapped>False</pdf:Trapped>") != NULL);
+    GPT_CHECK(find("<rdf:li xml:lang=\"x-default\">City (test)</rdf:li>") != NULL);
+    GPT_CHECK(find("/Title (City \\(test\\))") != NULL);
+    const char *doc = find("<xmpMM:DocumentID>uuid:");
+    const char *inst = find("<xmpMM:InstanceID>uuid:");
+    GPT_CHECK(doc && inst && strncmp(doc + 23, inst + 23, 36) != 0);
+    GPT_CHECK(find("/Subtype /NChannel") != NULL);
+    GPT_CHECK(find("[/DeviceN [/Cyan /Magenta /Yellow /Black /White] /DeviceCMYK") != NULL);
+    /* the trailer's ID is the document id's bytes */
+    if (doc) {
+        char hex[33] = "";
+        for (int i = 0, j = 0; i < 32; j++)
+            if (doc[23 + j] != '-')
+                hex[i++] = (char)(doc[23 + j] >= 'a' ? doc[23 + j] - 32 : doc[23 + j]);
+        char want[64];
+        snprintf(want, sizeof want, "/ID [<%s>", hex);
+        GPT_CHECK_MSG(find(want) != NULL, "no %s", want);
+    }
+    /* the output intent's profile is the press profile byte for byte */
+    const char *dest = find("/DestOutputProfile ");
+    int obj = 0;
+    GPT_REQUIRE(dest && sscanf(dest, "/DestOutputProfile %d 0 R", &obj) == 1);
+    const char *icc = gpt_tmp("intent.icc");
+    GPT_CHECK(sh("qpdf --show-object=%d --filtered-stream-data '%s' > '%s'", obj, pdf, icc) == 0);
+    GPT_CHECK_MSG(sh("cmp '%s' '%s'", icc, PRESS) == 0, "%s", out_text);
+    free(text);
+    pdf_text = NULL;
+    GPT_CHECK(sh("qpdf --check '%s'", pdf) == 0);
+    GPT_CHECK(sh("pdfimages -list '%s'", pdf) == 0);
+    GPT_CHECK_MSG(strstr(out_text, " 1096   584  devn    5   8") != NULL, "%s", out_text);
+    /* the report has the transform's parameters */
+    json_object *r = json_object_from_file(gpt_tmp("job.json"));
+    GPT_REQUIRE(r != NULL);
+    json_object *tr, *v;
+    GPT_REQUIRE(json_object_object_get_ex(r, "transform", &tr));
+    GPT_CHECK(json_object_object_get_ex(tr, "intent", &v) && json_object_get_int(v) == 1);
+    GPT_CHECK(json_object_object_get_ex(tr, "black_point_compensation", &v) &&
+              json_object_get_boolean(v));
+    GPT_CHECK(json_object_object_get_ex(tr, "press_profile", &v) &&
+              strcmp(json_object_get_string(v), PRESS) == 0);
+    GPT_CHECK(json_object_object_get_ex(tr, "press_profile_is_stand_in", &v) &&
+              json_object_get_boolean(v));
+    json_object_put(r);
+}
+
+GP_TEST(spot_names_silver_and_16_bits)
+{
+    need_tool("gs", "ghostscript");
+    need_tool("qpdf", "qpdf");
+    need_tool("pdfimages", "poppler-utils");
+    /* The real print's inks with every white level 0-255 in it: a ramp along the rows. */
+    const char *real = sep_real_print(NULL);
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_read(ctx, real, &m));
+    int32_t mw = gp_inkmap_width(m), mh = gp_inkmap_height(m);
+    for (int32_t y = 0; y < mh; y++)
+        for (int32_t x = 0; x < mw; x++)
+            gp_inkmap_data(m)[((size_t)y * (size_t)mw + (size_t)x) * 4 + 3] =
+                (uint8_t)((x + y) % 256);
+    const char *inks = gpt_tmp("ramp-inks.tif");
+    GPT_OK(gp_inkmap_write(ctx, m, inks));
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+    sep_tiff map;
+    sep_tiff_read(inks, &map);
+    size_t n = (size_t)map.width * map.height;
+    char prefix[1100];
+
+    /* a renamed white: its own plate under that name */
+    const char *pdf = gpt_tmp("named.pdf");
+    cli_ok("separate '%s' -o '%s' --quiet --white-name 'Opaque White' --white-alternate "
+           "10,0,0,5",
+           inks, pdf);
+    snprintf(prefix, sizeof prefix, "%s/named", gpt_tmpdir());
+    tiffsep(pdf, prefix, 700);
+    char plate[1200];
+    snprintf(plate, sizeof plate, "%s1(Opaque White).tif", prefix);
+    GPT_REQUIRE(gpt_file_exists(plate));
+    sep_tiff p;
+    sep_tiff_read(plate, &p);
+    int worst = 0;
+    for (size_t i = 0; i < n; i++)
+        worst = abs((int)p.px[i] - (255 - (int)map.px[i * 4 + 3])) > worst
+                    ? abs((int)p.px[i] - (255 - (int)map.px[i * 4 + 3]))
+                    : worst;
+    GPT_CHECK_MSG(worst <= 1, "renamed white plate differs by %d", worst);
+    sep_tiff_free(&p);
+
+    /* the Color-Logic form: a CL 4713 SILVER plate holding 1 - white */
+    pdf = gpt_tmp("silver.pdf");
+    cli_ok("separate '%s' -o '%s' --quiet --silver", inks, pdf);
+    uint8_t *text = sep_slurp(pdf, &pdf_size);
+    pdf_text = (const char *)text;
+    GPT_CHECK(find("/CL#204713#20SILVER") != NULL);
+    free(text);
+    pdf_text = NULL;
+    snprintf(prefix, sizeof prefix, "%s/silver", gpt_tmpdir());
+    tiffsep(pdf, prefix, 700);
+    snprintf(plate, sizeof plate, "%s1(CL 4713 SILVER).tif", prefix);
+    GPT_REQUIRE(gpt_file_exists(plate));
+    sep_tiff_read(plate, &p);
+    worst = 0;
+    for (size_t i = 0; i < n; i++) {
+        int d = abs((int)p.px[i] - (int)map.px[i * 4 + 3]); /* 255 - (255 - w) */
+        worst = d > worst ? d : worst;
+    }
+    GPT_CHECK_MSG(worst <= 1, "silver plate differs from 1 - white by %d", worst);
+    sep_tiff_free(&p);
+
+    /* 16 bits: a valid file whose plates match the 16-bit TIFF to one 8-bit level */
+    pdf = gpt_tmp("deep.pdf");
+    const char *tif = gpt_tmp("deep.tif");
+    cli_ok("separate '%s' -o '%s' --quiet --bits 16", inks, pdf);
+    cli_ok("separate '%s' -o '%s' --quiet --bits 16", inks, tif);
+    GPT_CHECK(sh("qpdf --check '%s'", pdf) == 0);
+    GPT_CHECK(sh("pdfimages -list '%s'", pdf) == 0);
+    GPT_CHECK_MSG(strstr(out_text, " 1024   512  devn    5  16") != NULL, "%s", out_text);
+    snprintf(prefix, sizeof prefix, "%s/deep", gpt_tmpdir());
+    tiffsep(pdf, prefix, 700);
+    sep_tiff t;
+    sep_tiff_read(tif, &t);
+    GPT_REQUIRE(t.bits == 16 && t.spp == 5);
+    snprintf(plate, sizeof plate, "%s1(Cyan).tif", prefix);
+    sep_tiff_read(plate, &p);
+    worst = 0;
+    for (size_t i = 0; i < n; i++) {
+        int d = abs((255 - (int)p.px[i]) * 257 - (int)t.px[i * 5]);
+        worst = d > worst ? d : worst;
+    }
+    GPT_CHECK_MSG(worst <= 257 + 128, "16-bit cyan plate differs by %d / 65535", worst);
+    sep_tiff_free(&p);
+    sep_tiff_free(&t);
+    sep_tiff_free(&map);
+}
+
+/* A failing run: exit 2, one line naming `culprit`, no output and no temporary left. */
+static void
+check_refused(const char *args, const char *culprit, const char *reason)
+{
+    int before = gpt_dir_count(gpt_tmpdir());
+    int rc = gpt_cli(args);
+    const char *err = gpt_cli_stderr();
+    GPT_CHECK_MSG(rc == 2, "glossprint %s: exit %d (%s)", args, rc, err);
+    GPT_CHECK_MSG(strstr(err, culprit) != NULL, "'%s' does not name %s", err, culprit);
+    GPT_CHECK_MSG(strstr(err, reason) != NULL, "'%s' does not say '%s'", err, reason);
+    size_t len = strlen(err);
+    GPT_CHECK_MSG(len > 0 && strchr(err, '\n') == err + len - 1, "not one line: %s", err);
+    GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == before);
+}
+
+GP_TEST(bad_input_is_refused)
+{
+    if (!gpt_file_exists(PRESS))
+        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_create(ctx, 16, 8, &m));
+    for (size_t i = 0; i < 16 * 8 * 4; i++)
+        gp_inkmap_data(m)[i] = (uint8_t)(i * 7);
+    const char *inks = gpt_tmp("inks.tif");
+    GPT_OK(gp_inkmap_write(ctx, m, inks));
+    size_t inks_size = 0;
+    uint8_t *inks_before = sep_slurp(inks, &inks_size);
+    /* an RGB profile where the press's CMYK belongs, written by Little CMS */
+    const char *srgb = gpt_tmp("srgb.icc");
+    cmsHPROFILE h = cmsCreate_sRGBProfile();
+    GPT_REQUIRE(h && cmsSaveProfileToFile(h, srgb));
+    cmsCloseProfile(h);
+    const char *junk = gpt_tmp("junk.icc");
+    char garbage[600];
+    for (size_t i = 0; i < sizeof garbage; i++)
+        garbage[i] = (char)(i * 31 + 7);
+    gpt_write_file(junk, garbage, sizeof garbage);
+    /* a real profile cut short */
+    size_t press_size;
+    uint8_t *press = sep_slurp(PRESS, &press_size);
+    GPT_REQUIRE(press && press_size > 4096);
+    const char *cut = gpt_tmp("cut.icc");
+    gpt_write_file(cut, press, 4096);
+    free(press);
+    /* an ink map without white: three samples */
+    const char *rgb = gpt_tmp("rgb.tif");
+    gp__tiff_layout layout = {16, 8, 3, 8, 0};
+    uint8_t px[16 * 8 * 3] = {0};
+    GPT_OK(gp__tiff_write(ctx, rgb, rgb, &layout, px));
+    const char *notiff = gpt_tmp("not.tif");
+    gpt_write_file(notiff, "hello, not a TIFF", 17);
+
+    const char *job = gpt_tmp("job.pdf");
+    char args[4096];
+    snprintf(args, sizeof args, "separate '%s' -o '%s' --press-profile '%s'", inks, job, srgb);
+    check_refused(args, srgb, "must be CMYK");
+    snprintf(args, sizeof args, "separate '%s' -o '%s' --ink-profile '%s'", inks, job, PRESS);
+    check_refused(args, PRESS, "must be RGB");
+    snprintf(args, sizeof args, "separate '%s' -o '%s' --press-profile '%s'", inks, job, junk);
+    check_refused(args, junk, "ICC");
+    snprintf(args, sizeof args, "separate '%s' -o '%s' --press-profile '%s'", inks, job, cut);
+    check_refused(args, cut, "ICC");
+    snprintf(args, sizeof args, "separate '%s' -o '%s'", rgb, job);
+    check_refused(args, rgb, "without white");
+    snprintf(args, sizeof args, "separate '%s' -o '%s'", notiff, gpt_tmp("job.tif"));
+    check_refused(args, notiff, "TIFF");
+    GPT_CHECK(!gpt_file_exists(job));
+    /* the input is untouched */
+    size_t after_size;
+    uint8_t *inks_after = sep_slurp(inks, &after_size);
+    GPT_CHECK(inks_after && after_size == inks_size &&
+              memcmp(inks_before, inks_after, inks_size) == 0);
+    free(inks_before);
+    free(inks_after);
+    /* usage errors: exit 1 */
+    snprintf(args, sizeof args, "separate '%s' -o '%s'", inks, gpt_tmp("job.png"));
+    GPT_CHECK(gpt_cli(args) == 1);
+    snprintf(args, sizeof args, "separate '%s' -o '%s'", inks, inks);
+    GPT_CHECK(gpt_cli(args) == 1);
+    snprintf(args, sizeof args, "separate '%s' -o '%s' --tac 50", inks, job);
+    GPT_CHECK(gpt_cli(args) == 1);
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equals_tificc),
+             GPT_CASE(pdf_geometry_output_intent_and_metadata),
+             GPT_CASE(spot_names_silver_and_16_bits), GPT_CASE(bad_input_is_refused))
