@@ -23,6 +23,7 @@ typedef struct sep_tiff {
     char inknames[256];
     int inknames_len;
     int warnings, errors;
+    char last_warning[256];
 } sep_tiff;
 
 static inline int
@@ -32,9 +33,8 @@ sep_tiff_warn(TIFF *tif, void *user, const char *module, const char *fmt, va_lis
     (void)module;
     sep_tiff *t = user;
     t->warnings++;
-    fprintf(stderr, "libtiff warning: ");
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    vsnprintf(t->last_warning, sizeof t->last_warning, fmt, ap);
+    fprintf(stderr, "libtiff warning: %s\n", t->last_warning);
     return 1;
 }
 
@@ -90,8 +90,6 @@ sep_tiff_read(const char *path, sep_tiff *t)
     const char *names = NULL;
     if (TIFFGetField(tif, TIFFTAG_INKNAMES, &names) && names) {
         /* the tag holds NUL-separated names; libtiff keeps its byte count in the field */
-        const TIFFField *f = TIFFFieldWithTag(tif, TIFFTAG_INKNAMES);
-        (void)f;
         int len = 0;
         for (int k = 0; k < 5 && len < 200; k++)
             len += (int)strlen(names + len) + 1;

@@ -159,6 +159,11 @@ GP_TEST(pdf_passes_qpdf_pdfimages_and_tiffsep)
     sep_tiff_read(tif, &t);
     sep_tiff_read(inks, &inkmap);
     GPT_REQUIRE(t.spp == 5 && t.width == 1024 && t.height == 512);
+    /* the TIFF reads back in libtiff without a warning, its white named as a spot channel */
+    GPT_CHECK(t.warnings == 0 && t.errors == 0);
+    uint32_t len = 0;
+    const uint8_t *name = sep_ps_resource(t.ps, t.ps_size, 1006, &len);
+    GPT_CHECK(name && len == 6 && memcmp(name, "\005White", 6) == 0);
     const char *names[4] = {"Cyan", "Magenta", "Yellow", "Black"};
     for (int k = 0; k < 4; k++) {
         long differing;

@@ -1,0 +1,266 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The separation through the library: the TIFF forms read back by libtiff (tags, ink names,
+ * Photoshop resources, polarity), the coverage limit, bad arguments, and every allocation
+ * failing in turn without a leak or a file left behind.
+ */
+#include "septest.h"
+
+#include <lcms2.h>
+
+#define PRESS GP_SEPARATE_DEFAULT_PRESS_PROFILE
+
+static void
+need_press(void)
+{
+    if (!gpt_file_exists(PRESS))
+        gpt_skip(PRESS " is missing (apt-get install libgs-common; scripts/install-deps.sh)");
+}
+
+/* A map with every ink level: r, g, b along x, white along y, deep shadows in one corner. */
+static gp_inkmap *
+test_map(gp_ctx *ctx, int32_t w, int32_t h)
+{
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_create(ctx, w, h, &m));
+    uint8_t *d = gp_inkmap_data(m);
+    for (int32_t y = 0; y < h; y++)
+        for (int32_t x = 0; x < w; x++) {
+            uint8_t *p = d + ((size_t)y * (size_t)w + (size_t)x) * 4;
+            bool dark = x < w / 4 && y < h / 4;
+            p[0] = dark ? (uint8_t)(x % 8) : (uint8_t)(x * 255 / (w - 1));
+            p[1] = dark ? 0 : (uint8_t)((x * 7 + y * 3) % 256);
+            p[2] = dark ? (uint8_t)(y % 4) : (uint8_t)(255 - x * 255 / (w - 1));
+            p[3] = (uint8_t)(y * 255 / (h - 1));
+        }
+    return m;
+}
+
+static bool
+has_bytes(const uint8_t *hay, size_t n, const void *needle, size_t m)
+{
+    for (size_t i = 0; i + m <= n; i++)
+        if (memcmp(hay + i, needle, m) == 0)
+            return true;
+    return false;
+}
+
+GP_TEST(tiff_forms_read_back)
+{
+    need_press();
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m = test_map(ctx, 64, 32);
+    size_t icc_size;
+    uint8_t *icc = sep_slurp(PRESS, &icc_size);
+    GPT_REQUIRE(icc != NULL);
+    const uint8_t *inks = gp_inkmap_data_const(m);
+    for (int form = 0; form < 2; form++)
+        for (int bits = 8; bits <= 16; bits += 8) {
+            gp_separate_config cfg = GP_SEPARATE_INIT;
+            cfg.tiff_form = form ? GP_SEPARATE_TIFF_MULTIINK : GP_SEPARATE_TIFF_PHOTOSHOP;
+            cfg.bits = bits;
+            cfg.tiff_lzw = form; /* both compressions */
+            cfg.dpi = 360;
+            cfg.white_alternate[0] = 0.25;
+            gp_separation_info info;
+            const char *path = gpt_tmp("job.tif");
+            GPT_OK(gp_separate_inkmap(ctx, m, path, &cfg, &info));
+            sep_tiff t;
+            sep_tiff_read(path, &t);
+            fprintf(stderr, "form %d, %d bits: %d warnings\n", form, bits, t.warnings);
+            GPT_CHECK(t.errors == 0);
+            /* libtiff 4.5 counts at most four colour channels for Separated and warns about a
+             * fifth ink that is not an extra sample: the TIFF 6 multi-ink form draws exactly
+             * that warning, the Photoshop form none (docs/press.md). */
+            if (form)
+                GPT_CHECK(t.warnings == 0 ||
+                          (t.warnings == 1 && strstr(t.last_warning, "Sum of Photometric")));
+            else
+                GPT_CHECK(t.warnings == 0);
+            GPT_CHECK(t.width == 64 && t.height == 32 && t.spp == 5 && t.bits == bits);
+            GPT_CHECK(t.photometric == PHOTOMETRIC_SEPARATED);
+            GPT_NEAR(t.xres, 360, 1e-3);
+            GPT_CHECK(t.icc_size == icc_size && t.icc && memcmp(t.icc, icc, icc_size) == 0);
+            unsigned full = bits == 16 ? 65535u : 255u, scale = bits == 16 ? 257u : 1u;
+            size_t n = 64 * 32, right = 0;
+            for (size_t i = 0; i < n; i++) {
+                unsigned w = inks[i * 4 + 3] * scale, s = t.px[i * 5 + 4];
+                right += form ? s == w : s == full - w;
+            }
+            GPT_CHECK_MSG(right == n, "%zu of %zu white samples right", right, n);
+            if (form) {
+                GPT_CHECK(t.inkset == INKSET_MULTIINK && t.numberofinks == 5);
+                GPT_CHECK(t.extra_count == 0);
+                const char want[] = "Cyan\0Magenta\0Yellow\0Black\0White";
+                GPT_CHECK(t.inknames_len == (int)sizeof want &&
+                          memcmp(t.inknames, want, sizeof want) == 0);
+            } else {
+                GPT_CHECK(t.inkset == INKSET_CMYK);
+                GPT_CHECK(t.extra_count == 1 && t.extra0 == EXTRASAMPLE_UNSPECIFIED);
+                uint32_t len = 0;
+                const uint8_t *names = sep_ps_resource(t.ps, t.ps_size, 1006, &len);
+                GPT_CHECK(names && len == 6 && names[0] == 5 && memcmp(names + 1, "White", 5) == 0);
+                const uint8_t *uni = sep_ps_resource(t.ps, t.ps_size, 1045, &len);
+                GPT_CHECK(uni && len == 4 + 12 && uni[3] == 6 && uni[5] == 'W');
+                const uint8_t *di = sep_ps_resource(t.ps, t.ps_size, 1077, &len);
+                /* version 1, CMYK, colour (25% cyan: 65535 - 16384 = 49151), solidity 100,
+                 * kind 2 (spot) */
+                GPT_REQUIRE(di && len == 4 + 13);
+                GPT_CHECK(di[3] == 1 && di[5] == 2);
+                GPT_CHECK(((unsigned)di[6] << 8 | di[7]) == 49151);
+                GPT_CHECK(((unsigned)di[8] << 8 | di[9]) == 65535);
+                GPT_CHECK(di[15] == 100 && di[16] == 2);
+            }
+            GPT_CHECK(info.pixels == n && info.width == 64 && info.height == 32);
+            GPT_NEAR(info.width_mm, 64 / 360.0 * 25.4, 1e-9);
+            sep_tiff_free(&t);
+        }
+    free(icc);
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(coverage_limit)
+{
+    need_press();
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m = test_map(ctx, 64, 32);
+    cmsHPROFILE h = cmsOpenProfileFromFile(PRESS, "r");
+    GPT_REQUIRE(h != NULL);
+    double detected = cmsDetectTAC(h);
+    cmsCloseProfile(h);
+    const char *path = gpt_tmp("job.tif");
+    gp_separate_config cfg = GP_SEPARATE_INIT;
+    gp_separation_info info;
+    GPT_OK(gp_separate_inkmap(ctx, m, path, &cfg, &info));
+    GPT_NEAR(info.tac_detected_percent, detected, 1e-9);
+    GPT_NEAR(info.tac_percent, detected, 1e-9);
+    GPT_CHECK(detected > 200); /* so that the limit below bites on the shadows */
+    GPT_CHECK(info.max_coverage_percent > 200);
+    uint64_t unlimited = info.pixels_limited;
+    cfg.tac_percent = 200;
+    GPT_OK(gp_separate_inkmap(ctx, m, path, &cfg, &info));
+    GPT_NEAR(info.tac_percent, 200, 1e-12);
+    GPT_CHECK(info.pixels_limited > unlimited);
+    GPT_CHECK(info.max_coverage_percent <= 200);
+    sep_tiff t;
+    sep_tiff_read(path, &t);
+    int most = 0;
+    for (size_t i = 0; i < 64 * 32; i++) {
+        int sum = t.px[i * 5] + t.px[i * 5 + 1] + t.px[i * 5 + 2] + t.px[i * 5 + 3];
+        most = sum > most ? sum : most;
+    }
+    GPT_CHECK_MSG(most <= 510, "coverage %d levels > 200%%", most);
+    GPT_CHECK(most >= 505); /* the limit, not something far below it */
+    sep_tiff_free(&t);
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(bad_arguments)
+{
+    need_press();
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m = test_map(ctx, 8, 8);
+    GPT_CHECK(gp_separate_inkmap(NULL, m, "x.pdf", NULL, NULL) == GP_ERR_INVALID_ARG);
+    GPT_CHECK(gp_separate_inkmap(ctx, NULL, "x.pdf", NULL, NULL) == GP_ERR_INVALID_ARG);
+    GPT_CHECK(gp_separate_file(ctx, NULL, "x.pdf", NULL, NULL) == GP_ERR_INVALID_ARG);
+    const char *job = gpt_tmp("job.pdf");
+    gp_separate_config cfg = GP_SEPARATE_INIT;
+    cfg.size = 8;
+    GPT_CHECK(gp_separate_inkmap(ctx, m, job, &cfg, NULL) == GP_ERR_INVALID_ARG);
+    GPT_CHECK(strstr(gpt_last_message(), "GP_SEPARATE_INIT") != NULL);
+    GPT_CHECK(gp_separate_inkmap(ctx, m, gpt_tmp("job.png"), NULL, NULL) == GP_ERR_INVALID_ARG);
+    cfg = (gp_separate_config)GP_SEPARATE_INIT;
+    cfg.white_name = "a name far too long to fit in the sixty-three bytes a spot name may have";
+    GPT_CHECK(gp_separate_inkmap(ctx, m, job, &cfg, NULL) == GP_ERR_INVALID_ARG);
+    cfg = (gp_separate_config)GP_SEPARATE_INIT;
+    cfg.bits = 12;
+    GPT_CHECK(gp_separate_inkmap(ctx, m, job, &cfg, NULL) == GP_ERR_INVALID_ARG);
+    cfg = (gp_separate_config)GP_SEPARATE_INIT;
+    cfg.press_profile = gpt_tmp("missing.icc");
+    GPT_CHECK(gp_separate_inkmap(ctx, m, job, &cfg, NULL) == GP_ERR_IO);
+    GPT_CHECK(strstr(gpt_last_message(), "missing.icc: cannot open") != NULL);
+    GPT_CHECK(gp_separate_file(ctx, gpt_tmp("missing.tif"), job, NULL, NULL) == GP_ERR_IO);
+    GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == 0);
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+}
+
+/* Every allocation of a separation fails in turn: each run reports NOMEM, leaks nothing and
+ * leaves no file, until one succeeds. */
+static void
+fail_each_allocation(bool pdf, bool from_file)
+{
+    need_press();
+    const char *inks = gpt_tmp("inks.tif");
+    const char *job = gpt_tmp(pdf ? "job.pdf" : "job.tif");
+    gp_separate_config cfg = GP_SEPARATE_INIT;
+    cfg.bleed_mm = 1;
+    bool done = false;
+    for (long n = 1; n < 200 && !done; n++) {
+        /* the map is made before failures start, in the context that is checked for leaks */
+        gp_ctx *ctx = gpt_ctx();
+        gp_inkmap *m = test_map(ctx, 24, 130); /* more than two strips */
+        GPT_OK(gp_inkmap_write(ctx, m, inks));
+        gpt_fail_allocation(n);
+        gp_status st = from_file ? gp_separate_file(ctx, inks, job, &cfg, NULL)
+                                 : gp_separate_inkmap(ctx, m, job, &cfg, NULL);
+        gpt_fail_allocation(0);
+        if (st == GP_OK) {
+            done = true;
+            GPT_CHECK(gpt_file_exists(job));
+        } else {
+            GPT_CHECK_MSG(st == GP_ERR_NOMEM, "allocation %ld: %s: %s", n, gp_status_name(st),
+                          gpt_last_message());
+            GPT_CHECK(!gpt_file_exists(job));
+            GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == 1); /* the ink map alone */
+        }
+        gp_inkmap_destroy(m);
+        gpt_ctx_destroy(ctx);
+    }
+    GPT_CHECK(done);
+}
+
+GP_TEST(allocation_failures_pdf)
+{
+    fail_each_allocation(true, false);
+    remove(gpt_tmp("job.pdf"));
+    fail_each_allocation(true, true);
+}
+
+GP_TEST(allocation_failures_tiff)
+{
+    fail_each_allocation(false, false);
+    remove(gpt_tmp("job.tif"));
+    fail_each_allocation(false, true);
+}
+
+GP_TEST(pdf_is_streamed_with_bleed)
+{
+    need_press();
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m = test_map(ctx, 40, 150);
+    const char *job = gpt_tmp("job.pdf");
+    gp_separate_config cfg = GP_SEPARATE_INIT;
+    cfg.width_mm = 40 * 25.4 / 100; /* 100 dpi */
+    cfg.bleed_mm = 0.5;             /* ceil(1.97) = 2 pixels */
+    gp_separation_info info;
+    GPT_OK(gp_separate_inkmap(ctx, m, job, &cfg, &info));
+    GPT_NEAR(info.dpi, 100, 1e-9);
+    GPT_NEAR(info.bleed_mm, 2 * 25.4 / 100, 1e-9);
+    size_t size;
+    uint8_t *pdf = sep_slurp(job, &size);
+    GPT_REQUIRE(pdf != NULL);
+    GPT_CHECK(size > 1000 && memcmp(pdf, "%PDF-1.6", 8) == 0);
+    const char *w = "/Width 44 /Height 154";
+    GPT_CHECK(has_bytes(pdf, size, w, strlen(w)));
+    GPT_CHECK(has_bytes(pdf, size, "%%EOF\n", 6));
+    free(pdf);
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST_MAIN(GPT_CASE(tiff_forms_read_back), GPT_CASE(coverage_limit), GPT_CASE(bad_arguments),
+             GPT_CASE(allocation_failures_pdf), GPT_CASE(allocation_failures_tiff),
+             GPT_CASE(pdf_is_streamed_with_bleed))
