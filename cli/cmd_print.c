@@ -234,8 +234,8 @@ cmd_print(int argc, char **argv)
     }
     rc = st == GP_OK ? CLI_OK : cli_fail(ctx, st);
     if (rc == CLI_OK && a.separate)
-        rc = cli_separate_inkmap(ctx, gp_solution_inkmap(sol), a.output, a.separate,
-                                 a.common.quiet);
+        rc =
+            cli_separate_inkmap(ctx, gp_solution_inkmap(sol), a.output, a.separate, a.common.quiet);
     gp_solution_destroy(sol);
     gp_appearance_destroy(app);
     gp_viewing_destroy(viewing);

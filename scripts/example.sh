@@ -22,8 +22,8 @@ $gp render out/courtyard-inks.tif -o out/courtyard-sweep.webp \
 $gp render out/courtyard-inks.tif --side-by-side "$in" --frame 0 -o out/courtyard-side-0.png
 $gp render out/courtyard-inks.tif --side-by-side "$in" --frame 10 -o out/courtyard-side-10.png
 # The files a print shop runs: CMYK + spot White as PDF/X-4 and as TIFF (docs/press.md).
-$gp separate out/courtyard-inks.tif -o out/courtyard.pdf
-$gp separate out/courtyard-inks.tif -o out/courtyard.tif
+$gp separate out/courtyard-inks.tif -o out/courtyard.pdf --report out/courtyard-pdf.json
+$gp separate out/courtyard-inks.tif -o out/courtyard.tif --report out/courtyard-tif.json
 # One self-contained HTML report with a live viewer, for the client.
 $gp report out/courtyard-inks.tif --hdr "$in" -o out/courtyard-report.html
 

@@ -233,7 +233,8 @@ write_header_objects(gp__sep_pdf *w)
     const gp__sep_job *job = w->job;
     gp__pdf *pdf = w->pdf;
     gp_separation_info *info = job->info;
-    const char *title = job->cfg->title ? job->cfg->title : job->path;
+    const char *slash = strrchr(job->path, '/');
+    const char *title = job->cfg->title ? job->cfg->title : (slash ? slash + 1 : job->path);
     for (int i = 1; i <= OBJ_COUNT; i++)
         (void)gp__pdf_reserve(pdf);
     write_page(pdf, job, info);
