@@ -8,7 +8,7 @@ packages=(
   build-essential cmake pkg-config clang clang-format libclang-rt-14-dev libomp-dev
   libopenexr-dev openexr libtiff-dev libpng-dev libwebp-dev libjson-c-dev
   pfstools imagemagick
-  liblcms2-dev zlib1g-dev liblcms2-utils qpdf poppler-utils ghostscript libgs-common libtiff-tools
+  liblcms2-dev zlib1g-dev liblcms2-utils qpdf poppler-utils ghostscript libgs-common
 )
 if [ "${GP_WITH_BROWSER:-0}" = 1 ]; then
   packages+=(chromium)
