@@ -27,8 +27,9 @@ void gp__sep_color_close(gp__sep_color *color);
 /* The press profile's bytes, as read from its file. Borrowed. */
 const uint8_t *gp__sep_color_press_icc(const gp__sep_color *color, size_t *size);
 /* Converts n pixels of r, g, b, w (8 bits) into c, m, y, k, s samples of `bits` bits, s = w
- * (or full - w with `silver`), and applies the coverage limit. Adds to the counters of `info`
- * (pixels, pixels_limited, max_coverage_percent). Thread-safe on one transform. */
+ * (or full - w with `silver`), and applies the coverage limit; adds the pixels it limited to
+ * *limited and raises *max_coverage (percent) to the highest C+M+Y+K written. Thread-safe on
+ * one transform (made with cmsFLAGS_NOCACHE) when each thread has its own counters. */
 void gp__sep_color_convert(const gp__sep_color *color, const uint8_t *rgbw, size_t n, void *out,
                            uint64_t *limited, double *max_coverage);
 
