@@ -134,6 +134,55 @@ gp__pdf_string(gp__pdf *pdf, const char *s)
     put(pdf, ")", 1);
 }
 
+/* The next code point of UTF-8 text (U+FFFD for a malformed sequence); moves past it. */
+static unsigned
+next_utf8(const unsigned char **p)
+{
+    const unsigned char *c = *p;
+    int extra = c[0] >= 0xf0 && c[0] < 0xf5 ? 3 : c[0] >= 0xe0 ? 2 : c[0] >= 0xc2 ? 1 : -1;
+    if (c[0] < 0x80) {
+        *p = c + 1;
+        return c[0];
+    }
+    unsigned v = extra == 3 ? c[0] & 0x07u : extra == 2 ? c[0] & 0x0fu : c[0] & 0x1fu;
+    for (int i = 1; extra > 0 && i <= extra; i++) {
+        if ((c[i] & 0xc0) != 0x80) {
+            *p = c + i;
+            return 0xfffd;
+        }
+        v = v << 6 | (c[i] & 0x3fu);
+    }
+    *p = c + (extra > 0 ? extra + 1 : 1);
+    return extra > 0 && v <= 0x10ffff && (v < 0xd800 || v > 0xdfff) ? v : 0xfffd;
+}
+
+void
+gp__pdf_text(gp__pdf *pdf, const char *s)
+{
+    bool ascii = true;
+    for (const unsigned char *c = (const unsigned char *)s; *c; c++)
+        ascii = ascii && *c >= 0x20 && *c < 0x7f;
+    if (ascii) {
+        gp__pdf_string(pdf, s);
+        return;
+    }
+    /* UTF-16BE with its byte order mark (section 3.8.1, "Text Strings") */
+    put(pdf, "<FEFF", 5);
+    for (const unsigned char *c = (const unsigned char *)s; *c;) {
+        unsigned v = next_utf8(&c);
+        char hex[10];
+        if (v >= 0x10000) {
+            v -= 0x10000;
+            snprintf(hex, sizeof hex, "%04X%04X", 0xd800 + (v >> 10), 0xdc00 + (v & 0x3ff));
+            put(pdf, hex, 8);
+        } else {
+            snprintf(hex, sizeof hex, "%04X", v);
+            put(pdf, hex, 4);
+        }
+    }
+    put(pdf, ">", 1);
+}
+
 void
 gp__pdf_name(gp__pdf *pdf, const char *s)
 {

@@ -243,9 +243,9 @@ write_header_objects(gp__sep_pdf *w)
     gp__pdf_printf(pdf, "<< /Type /OutputIntent /S /GTS_PDFX /OutputConditionIdentifier ");
     gp__pdf_string(pdf, info->condition);
     gp__pdf_printf(pdf, " /OutputCondition ");
-    gp__pdf_string(pdf, info->condition);
+    gp__pdf_text(pdf, info->condition);
     gp__pdf_printf(pdf, " /Info ");
-    gp__pdf_string(pdf, info->press_description[0] ? info->press_description : info->condition);
+    gp__pdf_text(pdf, info->press_description[0] ? info->press_description : info->condition);
     gp__pdf_printf(pdf, " /RegistryName (http://www.color.org) /DestOutputProfile %d 0 R >>",
                    OBJ_PROFILE);
     gp__pdf_obj_end(pdf);
@@ -265,7 +265,7 @@ write_header_objects(gp__sep_pdf *w)
         st = write_metadata(pdf, title, xmp_date, info->document_id, instance_id);
     gp__pdf_obj_begin(pdf, OBJ_INFO);
     gp__pdf_printf(pdf, "<< /Title ");
-    gp__pdf_string(pdf, title);
+    gp__pdf_text(pdf, title);
     gp__pdf_printf(pdf,
                    " /Creator (glossprint " GP_VERSION_STRING
                    ") /Producer (glossprint " GP_VERSION_STRING

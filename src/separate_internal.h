@@ -84,6 +84,8 @@ void gp__pdf_obj_end(gp__pdf *pdf);
 void gp__pdf_printf(gp__pdf *pdf, const char *fmt, ...) GP_PRINTF(2, 3);
 /* Writes s as a PDF literal string, escaped (ASCII; other bytes as octal escapes). */
 void gp__pdf_string(gp__pdf *pdf, const char *s);
+/* Writes UTF-8 text as a PDF text string: literal when it is printable ASCII, else UTF-16BE. */
+void gp__pdf_text(gp__pdf *pdf, const char *s);
 /* Writes s as a PDF name, "/" and #xx escapes for anything outside the regular characters. */
 void gp__pdf_name(gp__pdf *pdf, const char *s);
 /* Starts a stream after its dictionary (which must hold /Length): Flate-compressed if `flate`. */

@@ -39,6 +39,17 @@ sh(const char *fmt, ...)
     return rc == -1 || !WIFEXITED(rc) ? -1 : WEXITSTATUS(rc);
 }
 
+/* A path in the case's folder that stays valid for the whole case (gpt_tmp's rotate). */
+static const char *
+tmp_path(const char *name)
+{
+    static char paths[32][1024];
+    static int next;
+    char *p = paths[next++ % 32];
+    snprintf(p, sizeof paths[0], "%s", gpt_tmp(name));
+    return p;
+}
+
 static void
 need_tool(const char *tool, const char *package)
 {
@@ -194,9 +205,7 @@ GP_TEST(cmyk_equals_tificc)
 {
     need_tool("tificc", "liblcms2-utils");
     const char *inks = sep_real_print(NULL);
-    const char *tif = gpt_tmp("job.tif");
-    cli_ok("separate '%s' -o '%s' --quiet --intent relative", inks, tif);
-    /* the map's RGB alone, as a plain RGB TIFF for tificc (sRGB in, the press profile out) */
+    /* the map's RGB alone, as a plain RGB TIFF for tificc */
     gp_ctx *ctx = gpt_ctx();
     gp_inkmap *m;
     GPT_OK(gp_inkmap_read(ctx, inks, &m));
@@ -206,31 +215,59 @@ GP_TEST(cmyk_equals_tificc)
     GPT_REQUIRE(rgb != NULL);
     for (size_t i = 0; i < n; i++)
         memcpy(rgb + i * 3, gp_inkmap_data_const(m) + i * 4, 3);
-    const char *rgb_path = gpt_tmp("rgb.tif");
+    const char *rgb_path = tmp_path("rgb.tif");
     gp__tiff_layout layout = {w, h, 3, 8, 0};
     GPT_OK(gp__tiff_write(ctx, rgb_path, rgb_path, &layout, rgb));
     free(rgb);
-    const char *cmyk_path = gpt_tmp("tificc.tif");
-    GPT_CHECK_MSG(sh("tificc -t1 -b -i'*sRGB' -o'%s' '%s' '%s'", PRESS, rgb_path, cmyk_path) == 0,
-                  "tificc: %s", out_text);
-    sep_tiff ref, ours;
-    sep_tiff_read(cmyk_path, &ref);
-    sep_tiff_read(tif, &ours);
-    GPT_REQUIRE(ref.spp == 4 && ref.bits == 8 && ref.photometric == PHOTOMETRIC_SEPARATED);
-    GPT_REQUIRE(ours.width == ref.width && ours.height == ref.height);
-    int worst = 0;
-    long differing = 0;
-    for (size_t i = 0; i < n; i++)
-        for (int k = 0; k < 4; k++) {
-            int d = abs((int)ours.px[i * 5 + (size_t)k] - (int)ref.px[i * 4 + (size_t)k]);
-            worst = d > worst ? d : worst;
-            differing += d > 0;
-        }
-    fprintf(stderr, "tificc: max difference %d, %ld samples of %zu differ\n", worst, differing,
-            n * 4);
-    GPT_CHECK(worst <= 1);
-    sep_tiff_free(&ref);
-    sep_tiff_free(&ours);
+    /* an sRGB profile file, for --ink-profile */
+    const char *srgb = tmp_path("srgb.icc");
+    cmsHPROFILE sp = cmsCreate_sRGBProfile();
+    GPT_REQUIRE(sp && cmsSaveProfileToFile(sp, srgb));
+    cmsCloseProfile(sp);
+    /* the defaults (with the profile's own coverage limit), then other intents, without
+     * black-point compensation, and an ink profile from a file, with the limit out of the way
+     * so that the transform alone is compared */
+    struct {
+        const char *ours, *tificc;
+    } runs[4] = {
+        {"", "-t1 -b -i'*sRGB'"},
+        {"--intent perceptual --tac 400", "-t0 -b -i'*sRGB'"},
+        {"--intent saturation --no-bpc --tac 400", "-t2 -i'*sRGB'"},
+        {"--intent relative --ink-profile SRGB --tac 400", "-t1 -b -iSRGB"},
+    };
+    for (int r = 0; r < 4; r++) {
+        char ours_args[1200], ref_args[1200];
+        snprintf(ours_args, sizeof ours_args, "%s", runs[r].ours);
+        snprintf(ref_args, sizeof ref_args, "%s", runs[r].tificc);
+        char *at;
+        if ((at = strstr(ours_args, "SRGB")) != NULL)
+            snprintf(at, sizeof ours_args - (size_t)(at - ours_args), "'%s' --tac 400", srgb);
+        if ((at = strstr(ref_args, "SRGB")) != NULL)
+            snprintf(at, sizeof ref_args - (size_t)(at - ref_args), "'%s'", srgb);
+        const char *tif = tmp_path("job.tif");
+        cli_ok("separate '%s' -o '%s' --quiet %s", inks, tif, ours_args);
+        const char *cmyk_path = tmp_path("tificc.tif");
+        GPT_CHECK_MSG(sh("tificc %s -o'%s' '%s' '%s'", ref_args, PRESS, rgb_path, cmyk_path) == 0,
+                      "tificc: %s", out_text);
+        sep_tiff ref, ours;
+        sep_tiff_read(cmyk_path, &ref);
+        sep_tiff_read(tif, &ours);
+        GPT_REQUIRE(ref.spp == 4 && ref.bits == 8 && ref.photometric == PHOTOMETRIC_SEPARATED);
+        GPT_REQUIRE(ours.width == ref.width && ours.height == ref.height);
+        int worst = 0;
+        long differing = 0;
+        for (size_t i = 0; i < n; i++)
+            for (int k = 0; k < 4; k++) {
+                int d = abs((int)ours.px[i * 5 + (size_t)k] - (int)ref.px[i * 4 + (size_t)k]);
+                worst = d > worst ? d : worst;
+                differing += d > 0;
+            }
+        fprintf(stderr, "ours %s / tificc %s: max difference %d, %ld samples of %zu differ\n",
+                ours_args, ref_args, worst, differing, n * 4);
+        GPT_CHECK(worst <= 1);
+        sep_tiff_free(&ref);
+        sep_tiff_free(&ours);
+    }
     gp_inkmap_destroy(m);
     gpt_ctx_destroy(ctx);
 }
@@ -448,16 +485,16 @@ GP_TEST(bad_input_is_refused)
     GPT_OK(gp_inkmap_create(ctx, 16, 8, &m));
     for (size_t i = 0; i < 16 * 8 * 4; i++)
         gp_inkmap_data(m)[i] = (uint8_t)(i * 7);
-    const char *inks = gpt_tmp("inks.tif");
+    const char *inks = tmp_path("inks.tif");
     GPT_OK(gp_inkmap_write(ctx, m, inks));
     size_t inks_size = 0;
     uint8_t *inks_before = sep_slurp(inks, &inks_size);
     /* an RGB profile where the press's CMYK belongs, written by Little CMS */
-    const char *srgb = gpt_tmp("srgb.icc");
+    const char *srgb = tmp_path("srgb.icc");
     cmsHPROFILE h = cmsCreate_sRGBProfile();
     GPT_REQUIRE(h && cmsSaveProfileToFile(h, srgb));
     cmsCloseProfile(h);
-    const char *junk = gpt_tmp("junk.icc");
+    const char *junk = tmp_path("junk.icc");
     char garbage[600];
     for (size_t i = 0; i < sizeof garbage; i++)
         garbage[i] = (char)(i * 31 + 7);
@@ -466,18 +503,33 @@ GP_TEST(bad_input_is_refused)
     size_t press_size;
     uint8_t *press = sep_slurp(PRESS, &press_size);
     GPT_REQUIRE(press && press_size > 4096);
-    const char *cut = gpt_tmp("cut.icc");
+    const char *cut = tmp_path("cut.icc");
     gpt_write_file(cut, press, 4096);
     free(press);
     /* an ink map without white: three samples */
-    const char *rgb = gpt_tmp("rgb.tif");
+    const char *rgb = tmp_path("rgb.tif");
     gp__tiff_layout layout = {16, 8, 3, 8, 0};
     uint8_t px[16 * 8 * 3] = {0};
     GPT_OK(gp__tiff_write(ctx, rgb, rgb, &layout, px));
-    const char *notiff = gpt_tmp("not.tif");
+    /* a real ink map cut in half: its strips end early */
+    gp_inkmap *big;
+    GPT_OK(gp_inkmap_create(ctx, 300, 200, &big));
+    for (size_t i = 0; i < 300 * 200 * 4; i++)
+        gp_inkmap_data(big)[i] = (uint8_t)((i * 2654435761u) >> 13);
+    const char *whole = tmp_path("whole.tif");
+    GPT_OK(gp_inkmap_write(ctx, big, whole));
+    gp_inkmap_destroy(big);
+    size_t whole_size;
+    uint8_t *bytes = sep_slurp(whole, &whole_size);
+    GPT_REQUIRE(bytes && whole_size > 1000);
+    const char *halved = tmp_path("halved.tif");
+    gpt_write_file(halved, bytes, whole_size / 2);
+    free(bytes);
+    remove(whole);
+    const char *notiff = tmp_path("not.tif");
     gpt_write_file(notiff, "hello, not a TIFF", 17);
 
-    const char *job = gpt_tmp("job.pdf");
+    const char *job = tmp_path("job.pdf");
     char args[4096];
     snprintf(args, sizeof args, "separate '%s' -o '%s' --press-profile '%s'", inks, job, srgb);
     check_refused(args, srgb, "must be CMYK");
@@ -489,7 +541,9 @@ GP_TEST(bad_input_is_refused)
     check_refused(args, cut, "ICC");
     snprintf(args, sizeof args, "separate '%s' -o '%s'", rgb, job);
     check_refused(args, rgb, "without white");
-    snprintf(args, sizeof args, "separate '%s' -o '%s'", notiff, gpt_tmp("job.tif"));
+    snprintf(args, sizeof args, "separate '%s' -o '%s'", halved, job);
+    check_refused(args, halved, "TIFF");
+    snprintf(args, sizeof args, "separate '%s' -o '%s'", notiff, tmp_path("job.tif"));
     check_refused(args, notiff, "TIFF");
     GPT_CHECK(!gpt_file_exists(job));
     /* the input is untouched */
@@ -500,7 +554,7 @@ GP_TEST(bad_input_is_refused)
     free(inks_before);
     free(inks_after);
     /* usage errors: exit 1 */
-    snprintf(args, sizeof args, "separate '%s' -o '%s'", inks, gpt_tmp("job.png"));
+    snprintf(args, sizeof args, "separate '%s' -o '%s'", inks, tmp_path("job.png"));
     GPT_CHECK(gpt_cli(args) == 1);
     snprintf(args, sizeof args, "separate '%s' -o '%s'", inks, inks);
     GPT_CHECK(gpt_cli(args) == 1);

@@ -243,8 +243,9 @@ GP_TEST(pdf_is_streamed_with_bleed)
     gp_inkmap *m = test_map(ctx, 40, 150);
     const char *job = gpt_tmp("job.pdf");
     gp_separate_config cfg = GP_SEPARATE_INIT;
-    cfg.width_mm = 40 * 25.4 / 100; /* 100 dpi */
-    cfg.bleed_mm = 0.5;             /* ceil(1.97) = 2 pixels */
+    cfg.width_mm = 40 * 25.4 / 100;                /* 100 dpi */
+    cfg.bleed_mm = 0.5;                            /* ceil(1.97) = 2 pixels */
+    cfg.title = "M\xc3\xbcnchen \xf0\x9f\x8c\x87"; /* a text string beyond ASCII */
     gp_separation_info info;
     GPT_OK(gp_separate_inkmap(ctx, m, job, &cfg, &info));
     GPT_NEAR(info.dpi, 100, 1e-9);
@@ -256,6 +257,10 @@ GP_TEST(pdf_is_streamed_with_bleed)
     const char *w = "/Width 44 /Height 154";
     GPT_CHECK(has_bytes(pdf, size, w, strlen(w)));
     GPT_CHECK(has_bytes(pdf, size, "%%EOF\n", 6));
+    /* UTF-16BE with a BOM, U+1F307 as a surrogate pair; the XMP keeps the UTF-8 */
+    const char *title = "/Title <FEFF004D00FC006E006300680065006E0020D83CDF07>";
+    GPT_CHECK(has_bytes(pdf, size, title, strlen(title)));
+    GPT_CHECK(has_bytes(pdf, size, cfg.title, strlen(cfg.title)));
     free(pdf);
     gp_inkmap_destroy(m);
     gpt_ctx_destroy(ctx);
