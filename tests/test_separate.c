@@ -5,6 +5,7 @@
  * failing in turn without a leak or a file left behind.
  */
 #include "septest.h"
+#include "internal.h"
 
 #include <lcms2.h>
 
@@ -266,6 +267,40 @@ GP_TEST(pdf_is_streamed_with_bleed)
     gpt_ctx_destroy(ctx);
 }
 
+GP_TEST(sixteen_bit_ink_map_reads_as_eight)
+{
+    need_press();
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m = test_map(ctx, 70, 90);
+    const char *eight = gpt_tmp("eight.tif");
+    GPT_OK(gp_inkmap_write(ctx, m, eight));
+    /* the same map as 16-bit samples (v * 257), as other tools write ink maps */
+    size_t n = 70 * 90 * 4;
+    uint16_t *deep = malloc(n * sizeof *deep);
+    GPT_REQUIRE(deep != NULL);
+    for (size_t i = 0; i < n; i++)
+        deep[i] = (uint16_t)(gp_inkmap_data_const(m)[i] * 257u);
+    char sixteen[1024];
+    snprintf(sixteen, sizeof sixteen, "%s", gpt_tmp("sixteen.tif"));
+    gp__tiff_layout layout = {70, 90, 4, 16, 0};
+    GPT_OK(gp__tiff_write(ctx, sixteen, sixteen, &layout, deep));
+    free(deep);
+    char a[1024], b[1024];
+    snprintf(a, sizeof a, "%s", gpt_tmp("a.tif"));
+    snprintf(b, sizeof b, "%s", gpt_tmp("b.tif"));
+    GPT_OK(gp_separate_file(ctx, eight, a, NULL, NULL));
+    GPT_OK(gp_separate_file(ctx, sixteen, b, NULL, NULL));
+    sep_tiff ta, tb;
+    sep_tiff_read(a, &ta);
+    sep_tiff_read(b, &tb);
+    GPT_CHECK(ta.width == tb.width && ta.height == tb.height && ta.spp == tb.spp);
+    GPT_CHECK(memcmp(ta.px, tb.px, (size_t)ta.width * ta.height * ta.spp * sizeof *ta.px) == 0);
+    sep_tiff_free(&ta);
+    sep_tiff_free(&tb);
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST_MAIN(GPT_CASE(tiff_forms_read_back), GPT_CASE(coverage_limit), GPT_CASE(bad_arguments),
              GPT_CASE(allocation_failures_pdf), GPT_CASE(allocation_failures_tiff),
-             GPT_CASE(pdf_is_streamed_with_bleed))
+             GPT_CASE(pdf_is_streamed_with_bleed), GPT_CASE(sixteen_bit_ink_map_reads_as_eight))
