@@ -34,9 +34,6 @@
  * any reported error): it ranks inks that Eq. 1 finds nearly equal by how well they keep the
  * image's luminance, so neighbours keep their order (measured, docs/method.md). */
 #define LUMA_WEIGHT 30.0
-/* The sweep's schedule (docs/seen.md): consecutive frames at least this many stops apart, a
- * margin above the 0.25 stop at which gp_seen counts two exposures as distinct. */
-#define SWEEP_GAP 0.3
 /* Our exposure step's search for the shift of the whole schedule, in stops. */
 #define SHIFT_RANGE 3.0
 #define SHIFT_STEP 0.5
@@ -61,8 +58,36 @@ gp__seconds(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-double
-gp__job_objective(const gp__job *job, const double *s)
+/* The display encoding (sRGB) of a linear value in [0, 1] and its derivative. */
+static float
+encode(float v, float *slope)
+{
+    if (!(v > 0.0031308f)) {
+        *slope = v < 0 ? 0 : 12.92f;
+        return v < 0 ? 0 : 12.92f * v;
+    }
+    float p = powf(v, 1.0f / 2.4f);
+    *slope = 1.055f / 2.4f * p / v;
+    return 1.055f * p - 0.055f;
+}
+
+/* The squared error as displayed (sRGB-encoded) of one colour over its frames. */
+static double
+display_error(const float *a, const float *y, int dims)
+{
+    double e = 0;
+    float s;
+    for (int d = 0; d < dims; d++) {
+        double v = (double)encode(a[d], &s) - (double)encode(y[d], &s);
+        e += v * v;
+    }
+    return e;
+}
+
+/* Eq. 1, or with `displayed` the same sum of squares as displayed (sRGB-encoded): what the
+ * sweep's inks minimize, so what its iterations keep and stop on. */
+static double
+job_objective(const gp__job *job, const double *s, bool displayed)
 {
     const gp__colors *col = &job->colors;
     int frames = job->frames, dims = job->dims;
@@ -76,9 +101,17 @@ gp__job_objective(const gp__job *job, const double *s)
         size_t c = (size_t)ci;
         float y[3 * GP__MAX_FRAMES];
         gp__targets(col->h + c * 3, u, frames, y);
-        total += col->weight[c] * gp__sq_error(job->real + c * (size_t)dims, y, dims);
+        const float *a = job->real + c * (size_t)dims;
+        total +=
+            col->weight[c] * (displayed ? display_error(a, y, dims) : gp__sq_error(a, y, dims));
     }
     return total;
+}
+
+double
+gp__job_objective(const gp__job *job, const double *s)
+{
+    return job_objective(job, s, false);
 }
 
 /* Solves the n x n system (n <= 4) a x = b by Cholesky; false if a is not positive definite. */
@@ -142,32 +175,6 @@ luma_error(const float *a, const float *y, int dims)
     double e = 0;
     for (int d = 0; d < dims; d += 3) {
         double v = luma3(a + d) - luma3(y + d);
-        e += v * v;
-    }
-    return e;
-}
-
-/* The display encoding (sRGB) of a linear value in [0, 1] and its derivative. */
-static float
-encode(float v, float *slope)
-{
-    if (!(v > 0.0031308f)) {
-        *slope = v < 0 ? 0 : 12.92f;
-        return v < 0 ? 0 : 12.92f * v;
-    }
-    float p = powf(v, 1.0f / 2.4f);
-    *slope = 1.055f / 2.4f * p / v;
-    return 1.055f * p - 0.055f;
-}
-
-/* The squared error as displayed (sRGB-encoded) of one colour over its frames. */
-static double
-display_error(const float *a, const float *y, int dims)
-{
-    double e = 0;
-    float s;
-    for (int d = 0; d < dims; d++) {
-        double v = (double)encode(a[d], &s) - (double)encode(y[d], &s);
         e += v * v;
     }
     return e;
@@ -676,7 +683,7 @@ default_exposure_step(gp__job *job)
         /* the sweep: its ends held, every frame its own exposure */
         double s[GP__MAX_FRAMES];
         schedule(frames, fit, job->s_init[0], job->s_init[frames - 1], job->sweep_gap, s);
-        if (gp__job_objective(job, s) <= gp__job_objective(job, job->s))
+        if (job_objective(job, s, true) <= job_objective(job, job->s, true))
             memcpy(job->s, s, (size_t)frames * sizeof(double));
         return;
     }
@@ -816,7 +823,8 @@ gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
     job.frames = job.model.frames;
     job.dims = job.model.dims;
     job.neighbours = cfg.neighbours;
-    job.sweep_gap = cfg.method == GP_METHOD_DEFAULT && cfg.init == GP_INIT_SWEEP ? SWEEP_GAP : 0;
+    job.sweep_gap =
+        cfg.method == GP_METHOD_DEFAULT && cfg.init == GP_INIT_SWEEP ? GP__SWEEP_GAP : 0;
     gp_solution *sol = NULL;
     st = solution_new(ctx, job.frames, cfg.iterations, &sol);
     if (st != GP_OK)
@@ -865,6 +873,8 @@ gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
         else
             default_exposure_step(&job);
         double obj = gp__job_objective(&job, job.s);
+        /* the sweep keeps and stops on what its steps minimize, the error as displayed */
+        double kept = job.sweep_gap > 0 ? job_objective(&job, job.s, true) : obj;
         double t2 = gp__seconds();
         sol->timing.ink += t1 - t0;
         sol->timing.exposure += t2 - t1;
@@ -873,8 +883,8 @@ gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
         memcpy(sol->iter_exposures + (size_t)it * (size_t)job.frames, job.s,
                (size_t)job.frames * sizeof(double));
         sol->iter_count = it + 1;
-        if (obj < best_obj) {
-            best_obj = obj;
+        if (kept < best_obj) {
+            best_obj = kept;
             sol->best = it;
             memcpy(best_q, job.q, count * 4);
             memcpy(best_s, job.s, sizeof best_s);
@@ -884,9 +894,9 @@ gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
             break;
         /* Eq. 1 no longer falls: the paper stops at the first rise; ours (whose steps never
          * raise it) when the fall is negligible */
-        if (cfg.method == GP_METHOD_PAPER ? obj >= prev_obj : obj >= prev_obj * (1 - CONVERGED))
+        if (cfg.method == GP_METHOD_PAPER ? kept >= prev_obj : kept >= prev_obj * (1 - CONVERGED))
             break;
-        prev_obj = obj;
+        prev_obj = kept;
     }
     /* The order passes trade Eq. 1 for the inversion rate; the sweep's inks are chosen as
      * displayed, which they would undo (measured: docs/seen.md). */

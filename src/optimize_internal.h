@@ -13,6 +13,10 @@
  * the larger (DESIGN.md, inversion_rate): metrics.c counts such pairs, optimize.c repairs them. */
 #define GP__ORDER_THRESHOLD 0.05
 #define GP__MAX_NEIGHBOURS 16
+/* The sweep's schedule (docs/seen.md): consecutive frames at least this many stops apart (its
+ * span at least this times T - 1), a margin above the 0.25 stop at which gp_seen counts two
+ * exposures as distinct. */
+#define GP__SWEEP_GAP 0.26
 /* Exposures are kept in [-GP__EXPOSURE_LIMIT, GP__EXPOSURE_LIMIT] stops: beyond it 2^s leaves
  * the range where a target can be told apart from 0 or 1 in float. */
 #define GP__EXPOSURE_LIMIT 100.0

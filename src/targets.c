@@ -313,11 +313,10 @@ gp__colors_order(gp_ctx *ctx, const gp__colors *colors, uint32_t **order, size_t
  * photographs of the test data, docs/seen.md). */
 #define SWEEP_DARK 0.05
 #define SWEEP_LIGHT 0.9
-#define SWEEP_MIN_STEP 0.3
 #define SWEEP_MAX_SPAN 10.0
 
 /* The sweep (docs/seen.md): the dark percentile at SWEEP_DARK in the first frame, the bright one
- * at SWEEP_LIGHT in the last, the span between kept within [SWEEP_MIN_STEP (T - 1),
+ * at SWEEP_LIGHT in the last, the span between kept within [GP__SWEEP_GAP (T - 1),
  * SWEEP_MAX_SPAN] stops about its middle, so that every frame is its own exposure and the press
  * is not asked for more than it can show. */
 static void
@@ -325,7 +324,7 @@ sweep_ends(double key, double ylo, double yhi, int frames, double *first, double
 {
     double f = log2(SWEEP_DARK * key / ylo), l = log2(SWEEP_LIGHT * key / yhi);
     double span = f - l, mid = 0.5 * (f + l);
-    double lo = SWEEP_MIN_STEP * (frames - 1), hi = SWEEP_MAX_SPAN > lo ? SWEEP_MAX_SPAN : lo;
+    double lo = GP__SWEEP_GAP * (frames - 1), hi = SWEEP_MAX_SPAN > lo ? SWEEP_MAX_SPAN : lo;
     span = span < lo ? lo : (span > hi ? hi : span);
     *first = mid + 0.5 * span;
     *last = mid - 0.5 * span;

@@ -461,14 +461,14 @@ GP_TEST(sweep_beats_paper_as_seen)
         GPT_CHECK_MSG(so->coverage >= sp->coverage, "%s: coverage %g vs the paper's %g", names[i],
                       so->coverage, sp->coverage);
         GPT_CHECK(so->monotone && so->distinct_exposures == 20);
-        /* the schedule: the sweep's ends held, frames at least 0.3 stop apart */
+        /* the schedule: the sweep's ends held, frames at least GP__SWEEP_GAP apart */
         double s0[20];
         GPT_OK(gp_exposures_initial(ctx, img, 20, GP_INIT_SWEEP, 1, s0, NULL));
         const double *e = gp_solution_exposures(ours);
         GPT_NEAR(e[0], s0[0], 1e-9);
         GPT_NEAR(e[19], s0[19], 1e-9);
         for (int t = 1; t < 20; t++)
-            GPT_CHECK(e[t - 1] - e[t] >= 0.3 - 1e-9);
+            GPT_CHECK(e[t - 1] - e[t] >= GP__SWEEP_GAP - 1e-9);
         gp_solution_destroy(ours);
         gp_solution_destroy(paper);
         gp_image_destroy(img);
