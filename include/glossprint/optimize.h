@@ -36,11 +36,10 @@ typedef enum gp_init_rule {
     /** As MINMAX with the P-th and (100-P)-th luminance percentiles of the non-zero pixels in
      * place of the extremes: a few hot or noisy pixels no longer set the span. */
     GP_INIT_PERCENTILE = 1,
-    /** The sweep a viewer sees (docs/seen.md), the default: as PERCENTILE (the dark percentile at
-     * 0.05 in the first frame, the bright one at 0.9 in the last), with the span kept between 0.26
-     * stop a frame and 10 stops about its middle, so that every frame shows its own
-     * exposure and none asks the press for more than it shows. Our method then holds this
-     * schedule: its iterations refine the inks. */
+    /** The sweep a viewer sees (docs/seen.md), the default: as PERCENTILE, the dark percentile
+     * at 0.05 in the first frame and the bright one at 0.9 in the last, the span between kept
+     * within [0.26 (T - 1), 10] stops about its middle. Our method then holds the two ends and
+     * fits the frames between, at least 0.26 stop apart: every frame its own exposure. */
     GP_INIT_SWEEP = 2
 } gp_init_rule;
 
