@@ -22,6 +22,21 @@
 gp_status gp__ssim(gp_ctx *ctx, const float *x, const float *y, int32_t width, int32_t height,
                    float *map, double *mean);
 
+/* The working memory of gp__ssim, made once for many images of one size. */
+typedef struct gp__ssim_scratch {
+    int threads;
+    size_t per_thread;
+    float *rows; /* 5 n: the five products filtered along the rows */
+    float *bufs; /* threads * per_thread */
+} gp__ssim_scratch;
+
+gp_status gp__ssim_scratch_create(gp_ctx *ctx, int32_t width, int32_t height,
+                                  gp__ssim_scratch *out);
+void gp__ssim_scratch_free(gp_ctx *ctx, gp__ssim_scratch *scratch);
+/* gp__ssim with scratch of this size: returns the mean. */
+double gp__ssim_with(const gp__ssim_scratch *scratch, const float *x, const float *y, int32_t width,
+                     int32_t height, float *map);
+
 /* CIELAB (D65 white, CIE 15) of linear Rec.709 RGB, clamped into [0, 1] first. */
 void gp__lab_from_linear(const float rgb[3], double lab[3]);
 

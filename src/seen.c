@@ -27,7 +27,7 @@
 /* Consecutive exposures this far apart (stops) count as distinct. */
 #define DISTINCT_STOPS 0.25
 /* The most pixels a frame whose CIEDE2000 is averaged (a regular lattice beyond). */
-#define DE_SAMPLES 131072.0
+#define DE_SAMPLES 32768.0
 /* Adapting may push at most this share of the print's pixels past display white. */
 #define CLIP_SHARE 0.01
 
@@ -74,13 +74,57 @@ clip_luminance(ink_luma *l, size_t inks, size_t pixels)
     return inks ? l[inks - 1].y : 0;
 }
 
-static float
-display_luminance(const float rgb[3])
+/* The sRGB encoding above its linear toe, tabulated on the float's exponent and top 7 mantissa
+ * bits and interpolated linearly in the rest (within an octave a float is linear in its
+ * mantissa): a relative error below 2e-6, against a powf per pixel and frame otherwise. */
+#define ENCODE_LOW_BITS 16
+#define ENCODE_FIRST (0x3B000000u >> ENCODE_LOW_BITS) /* 2^-9, below the toe's 0.0031308 */
+#define ENCODE_LAST (0x3F800000u >> ENCODE_LOW_BITS)  /* 1 */
+#define ENCODE_SIZE (ENCODE_LAST - ENCODE_FIRST + 2)
+
+typedef struct encode_table {
+    float v[ENCODE_SIZE];
+} encode_table;
+
+static uint32_t
+float_bits(float x)
+{
+    uint32_t b;
+    memcpy(&b, &x, sizeof b);
+    return b;
+}
+
+static void
+encode_table_init(encode_table *tab)
+{
+    for (uint32_t i = 0; i < ENCODE_SIZE; i++) {
+        uint32_t b = (ENCODE_FIRST + i) << ENCODE_LOW_BITS;
+        float x;
+        memcpy(&x, &b, sizeof x);
+        tab->v[i] = gp_srgb_encode(x < 1 ? x : 1);
+    }
+}
+
+static inline float
+encode(const encode_table *tab, float x)
+{
+    if (!(x > 0.0031308f))
+        return x > 0 ? 12.92f * x : 0;
+    if (x >= 1)
+        return 1;
+    uint32_t b = float_bits(x), i = (b >> ENCODE_LOW_BITS) - ENCODE_FIRST;
+    float f = (float)(b & ((1u << ENCODE_LOW_BITS) - 1)) * (1.0f / (1u << ENCODE_LOW_BITS));
+    return tab->v[i] + f * (tab->v[i + 1] - tab->v[i]);
+}
+
+static inline float
+display_luminance(const encode_table *tab, const float rgb[3])
 {
     float c[3];
     for (int i = 0; i < 3; i++)
         c[i] = rgb[i] < 0 ? 0 : (rgb[i] > 1 ? 1 : rgb[i]);
-    return gp_srgb_encode((float)gp_luminance(c));
+    /* Rec. 709 luminance, as gp_luminance */
+    return encode(tab, 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2]);
 }
 
 void
@@ -117,8 +161,12 @@ gp__seen_compute(gp_ctx *ctx, const gp_image *image, double key, const double *e
     ink_luma *luma = gp__alloc_array(ctx, inks, sizeof *luma);
     uint32_t *count = gp__calloc_array(ctx, inks, sizeof *count);
     double *ink_lab = gp__alloc_array(ctx, inks, 3 * sizeof(double));
-    gp_status st = GP_OK;
-    if (!yt || !yp || !map || !well || !luma || !count || !ink_lab)
+    float *ink_shown = gp__alloc_array(ctx, inks, sizeof(float));
+    encode_table tab;
+    encode_table_init(&tab);
+    gp__ssim_scratch ssim = {0, 0, NULL, NULL};
+    gp_status st = gp__ssim_scratch_create(ctx, width, height, &ssim);
+    if (st == GP_OK && (!yt || !yp || !map || !well || !luma || !count || !ink_lab || !ink_shown))
         st = ctx->last_status;
     for (size_t i = 0; st == GP_OK && i < n; i++)
         count[pix[i]]++;
@@ -152,11 +200,13 @@ gp__seen_compute(gp_ctx *ctx, const gp_image *image, double key, const double *e
             gain = 1.0 / top;
         out->gain_stops_per_frame[t] = log2(gain);
         const float g = (float)gain;
+        /* the print's display luminance and CIELAB depend on the ink alone */
 #pragma omp parallel for schedule(static) num_threads(threads)
         for (int64_t k = 0; k < ni; k++) {
             const float *a = real + (size_t)k * (size_t)dims + (size_t)t * 3;
             float shown[3] = {g * a[0], g * a[1], g * a[2]};
             gp__lab_from_linear(shown, ink_lab + (size_t)k * 3);
+            ink_shown[k] = display_luminance(&tab, shown);
         }
         double de = 0;
         int64_t middle = 0, de_count = 0;
@@ -164,16 +214,14 @@ gp__seen_compute(gp_ctx *ctx, const gp_image *image, double key, const double *e
         for (int32_t y = 0; y < height; y++) {
             for (int32_t x = 0; x < width; x++) {
                 size_t i = (size_t)y * (size_t)width + (size_t)x;
-                const float *a = real + (size_t)pix[i] * (size_t)dims + (size_t)t * 3;
                 const float *p = rgb + i * 3;
-                float target[3], shown[3];
+                float target[3];
                 for (int c = 0; c < 3; c++) {
                     float v = u * p[c];
                     target[c] = v < 1 ? v : 1;
-                    shown[c] = g * a[c];
                 }
-                yt[i] = display_luminance(target);
-                yp[i] = display_luminance(shown);
+                yt[i] = display_luminance(&tab, target);
+                yp[i] = ink_shown[pix[i]];
                 middle += yt[i] > INFORMATIVE_DARK && yt[i] < INFORMATIVE_LIGHT;
                 if (y % stride || x % stride)
                     continue;
@@ -184,9 +232,7 @@ gp__seen_compute(gp_ctx *ctx, const gp_image *image, double key, const double *e
             }
         }
         out->de2000_per_frame[t] = de_count ? de / (double)de_count : 0;
-        st = gp__ssim(ctx, yt, yp, width, height, map, &out->ssim_per_frame[t]);
-        if (st != GP_OK)
-            break;
+        out->ssim_per_frame[t] = gp__ssim_with(&ssim, yt, yp, width, height, map);
         bool shows = (double)middle >= INFORMATIVE_SHARE * (double)n;
         out->informative_per_frame[t] = shows;
         if (!shows)
@@ -216,5 +262,7 @@ gp__seen_compute(gp_ctx *ctx, const gp_image *image, double key, const double *e
     gp__free(ctx, luma);
     gp__free(ctx, count);
     gp__free(ctx, ink_lab);
+    gp__free(ctx, ink_shown);
+    gp__ssim_scratch_free(ctx, &ssim);
     return st;
 }

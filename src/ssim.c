@@ -62,32 +62,64 @@ filter_row(const float *x, const float *y, int32_t width, int32_t r, size_t n, c
         p[3][c] = b * b;
         p[4][c] = a * b;
     }
+    /* the window is symmetric: taps k and TAPS - 1 - k share a weight */
     for (int m = 0; m < MOMENTS; m++) {
         float *o = out + (size_t)m * n + (size_t)r * (size_t)width;
+        const float wc = w[GP__SSIM_RADIUS], *mid = p[m] + GP__SSIM_RADIUS;
         for (int32_t c = 0; c < width; c++)
-            o[c] = 0;
-        for (int k = 0; k < TAPS; k++) {
-            const float wk = w[k], *src = p[m] + k;
+            o[c] = wc * mid[c];
+        for (int k = 0; k < GP__SSIM_RADIUS; k++) {
+            const float wk = w[k], *lo = p[m] + k, *hi = p[m] + TAPS - 1 - k;
             for (int32_t c = 0; c < width; c++)
-                o[c] += wk * src[c];
+                o[c] += wk * (lo[c] + hi[c]);
         }
     }
+}
+
+gp_status
+gp__ssim_scratch_create(gp_ctx *ctx, int32_t width, int32_t height, gp__ssim_scratch *out)
+{
+    out->threads = gp__threads(ctx);
+    out->per_thread = (size_t)MOMENTS * ((size_t)width + 2 * GP__SSIM_RADIUS);
+    out->rows = gp__alloc_array(ctx, (size_t)width * (size_t)height, MOMENTS * sizeof(float));
+    out->bufs = gp__alloc_array(ctx, (size_t)out->threads, out->per_thread * sizeof(float));
+    if (!out->rows || !out->bufs) {
+        gp__ssim_scratch_free(ctx, out);
+        return ctx->last_status;
+    }
+    return GP_OK;
+}
+
+void
+gp__ssim_scratch_free(gp_ctx *ctx, gp__ssim_scratch *scratch)
+{
+    gp__free(ctx, scratch->rows);
+    gp__free(ctx, scratch->bufs);
+    scratch->rows = NULL;
+    scratch->bufs = NULL;
 }
 
 gp_status
 gp__ssim(gp_ctx *ctx, const float *x, const float *y, int32_t width, int32_t height, float *map,
          double *mean)
 {
+    gp__ssim_scratch scratch;
+    gp_status st = gp__ssim_scratch_create(ctx, width, height, &scratch);
+    if (st != GP_OK)
+        return st;
+    *mean = gp__ssim_with(&scratch, x, y, width, height, map);
+    gp__ssim_scratch_free(ctx, &scratch);
+    return GP_OK;
+}
+
+double
+gp__ssim_with(const gp__ssim_scratch *scratch, const float *x, const float *y, int32_t width,
+              int32_t height, float *map)
+{
     const size_t n = (size_t)width * (size_t)height;
-    const int threads = gp__threads(ctx);
-    const size_t per_thread = (size_t)MOMENTS * ((size_t)width + 2 * GP__SSIM_RADIUS);
-    float *rows = gp__alloc_array(ctx, n, MOMENTS * sizeof(float));
-    float *bufs = gp__alloc_array(ctx, (size_t)threads, per_thread * sizeof(float));
-    if (!rows || !bufs) {
-        gp__free(ctx, rows);
-        gp__free(ctx, bufs);
-        return ctx->last_status;
-    }
+    const int threads = scratch->threads;
+    const size_t per_thread = scratch->per_thread;
+    float *rows = scratch->rows, *bufs = scratch->bufs;
     float w[TAPS];
     window(w);
     const int32_t h = height, wd = width;
@@ -109,19 +141,22 @@ gp__ssim(gp_ctx *ctx, const float *x, const float *y, int32_t width, int32_t hei
 #pragma omp for schedule(static)
         for (int32_t r = 0; r < h; r++) {
             float *acc[MOMENTS];
+            const float wc = w[GP__SSIM_RADIUS];
             for (int m = 0; m < MOMENTS; m++) {
                 acc[m] = buf + (size_t)m * (size_t)wd;
+                const float *s = rows + (size_t)m * n + (size_t)r * (size_t)wd;
                 for (int32_t c = 0; c < wd; c++)
-                    acc[m][c] = 0;
+                    acc[m][c] = wc * s[c];
             }
-            for (int k = 0; k < TAPS; k++) {
-                size_t src = (size_t)mirror(r + k - GP__SSIM_RADIUS, h) * (size_t)wd;
+            for (int k = 0; k < GP__SSIM_RADIUS; k++) {
+                size_t up = (size_t)mirror(r + k - GP__SSIM_RADIUS, h) * (size_t)wd;
+                size_t down = (size_t)mirror(r + GP__SSIM_RADIUS - k, h) * (size_t)wd;
                 const float wk = w[k];
                 for (int m = 0; m < MOMENTS; m++) {
-                    const float *s = rows + (size_t)m * n + src;
+                    const float *su = rows + (size_t)m * n + up, *sd = rows + (size_t)m * n + down;
                     float *a = acc[m];
                     for (int32_t c = 0; c < wd; c++)
-                        a[c] += wk * s[c];
+                        a[c] += wk * (su[c] + sd[c]);
                 }
             }
             float *out = map + (size_t)r * (size_t)wd;
@@ -140,8 +175,5 @@ gp__ssim(gp_ctx *ctx, const float *x, const float *y, int32_t width, int32_t hei
             }
         }
     }
-    gp__free(ctx, rows);
-    gp__free(ctx, bufs);
-    *mean = total / ((double)(wd - 2 * pad) * (double)(h - 2 * pad));
-    return GP_OK;
+    return total / ((double)(wd - 2 * pad) * (double)(h - 2 * pad));
 }
