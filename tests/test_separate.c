@@ -29,9 +29,9 @@ test_map(gp_ctx *ctx, int32_t w, int32_t h)
         for (int32_t x = 0; x < w; x++) {
             uint8_t *p = d + ((size_t)y * (size_t)w + (size_t)x) * 4;
             bool dark = x < w / 4 && y < h / 4;
-            p[0] = dark ? (uint8_t)(x % 8) : (uint8_t)(x * 255 / (w - 1));
-            p[1] = dark ? 0 : (uint8_t)((x * 7 + y * 3) % 256);
-            p[2] = dark ? (uint8_t)(y % 4) : (uint8_t)(255 - x * 255 / (w - 1));
+            p[0] = (uint8_t)(dark ? x % 8 : x * 255 / (w - 1));
+            p[1] = (uint8_t)(dark ? 0 : (x * 7 + y * 3) % 256);
+            p[2] = (uint8_t)(dark ? y % 4 : 255 - x * 255 / (w - 1));
             p[3] = (uint8_t)(y * 255 / (h - 1));
         }
     return m;
