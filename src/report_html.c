@@ -285,6 +285,28 @@ plot_rmse(FILE *fp, const gp_report_html_source *src, const double *angles)
     gp__svg_plot(fp, &p);
 }
 
+/* The headline: SSIM of each frame as seen (docs/seen.md), beside its median. */
+static void
+plot_seen(FILE *fp, const gp_report_html_source *src, const double *angles)
+{
+    const int T = gp_viewing_frames(src->viewing);
+    const gp_seen *seen = &src->metrics->seen;
+    double flat[2] = {seen->median_ssim, seen->median_ssim}, ends[2] = {angles[0], angles[T - 1]};
+    gp__series s[2] = {{"per frame", palette[0], 0, 0, T, angles, seen->ssim_per_frame},
+                       {"median", palette[1], 1, 0, 2, ends, flat}};
+    gp__plot p = {"seen",
+                  "SSIM per frame as a viewer sees it (adapted print vs target)",
+                  "half angle (degrees)",
+                  "SSIM of the display luminance",
+                  0,
+                  0,
+                  0,
+                  1,
+                  2,
+                  s};
+    gp__svg_plot(fp, &p);
+}
+
 static int
 compare_double(const void *a, const void *b)
 {
@@ -556,7 +578,14 @@ static void
 write_measures_table(FILE *fp, const gp_report_html_source *src)
 {
     const gp_metrics *m = src->metrics;
+    const gp_seen *seen = &m->seen;
     fputs("<table>\n", fp);
+    row(fp, "coverage (as seen)", "%.3f of the pixels shown well by some frame", seen->coverage);
+    row(fp, "median SSIM (as seen)", "%.3f over %d informative frames of %d", seen->median_ssim,
+        seen->informative_frames, m->frames);
+    row(fp, "median CIEDE2000 (as seen)", "%.2f", seen->median_de2000);
+    row(fp, "distinct exposures", "%d of %d frames, %s", seen->distinct_exposures, m->frames,
+        seen->monotone ? "strictly monotone" : "not monotone");
     row(fp, "rmse (all pixels, frames, channels)", "%.5f", m->rmse);
     row(fp, "exposure span", "%.2f stops (the image spans %.2f)", m->exposure_span_stops,
         m->image_range_stops);
@@ -889,6 +918,8 @@ write_page(gp_ctx *ctx, FILE *fp, const gp_report_html_source *src, const gp__vi
     fputs("</section>\n<section><h2>Plots</h2><div class=\"plots\">\n", fp);
     if (src->exposures || src->initial_exposures)
         plot_exposures(fp, src, angles);
+    if (src->metrics)
+        plot_seen(fp, src, angles);
     if (src->metrics)
         plot_rmse(fp, src, angles);
     if (npick) {
