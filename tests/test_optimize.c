@@ -437,10 +437,6 @@ GP_TEST(fitted_schedule_beats_paper_full_size)
     gpt_ctx_destroy(ctx);
 }
 
-/* inversion_rate (DESIGN.md): of the 4-neighbour pairs whose HDR luminances differ by more
- * than 5%, the fraction of (pair, frame) whose print luminance order is strictly opposite; a
- * tie in the print is no contradiction. Two pixels, the expected count derived here from the
- * realized luminances of the two inks, frame by frame. */
 /* The sweep (docs/seen.md), ours by default, against the paper's method as written, on the
  * measures as seen: a higher median SSIM, a coverage no lower, every frame its own exposure. */
 GP_TEST(sweep_beats_paper_as_seen)
@@ -478,6 +474,10 @@ GP_TEST(sweep_beats_paper_as_seen)
     gpt_ctx_destroy(ctx);
 }
 
+/* inversion_rate (DESIGN.md): of the 4-neighbour pairs whose HDR luminances differ by more
+ * than 5%, the fraction of (pair, frame) whose print luminance order is strictly opposite; a
+ * tie in the print is no contradiction. Two pixels, the expected count derived here from the
+ * realized luminances of the two inks, frame by frame. */
 GP_TEST(inversions_strict)
 {
     gp_ctx *ctx = gpt_ctx();

@@ -754,9 +754,10 @@ GP_TEST(report_html_self_contained)
     GPT_CHECK(strstr(html, "<canvas id=\"gp-canvas\"") != NULL);
     GPT_CHECK(strstr(html, "id=\"gp-viewer-data\"") != NULL);
     GPT_CHECK(count_of(html, "data:image/png;base64,") == 3);
-    /* exposures, rmse, pixel curves, gamut scatter, gamut curves */
-    GPT_CHECK_MSG(count_of(html, "<svg class=\"plot\"") == 5, "%d plots",
+    /* exposures, SSIM as seen, rmse, pixel curves, gamut scatter, gamut curves */
+    GPT_CHECK_MSG(count_of(html, "<svg class=\"plot\"") == 6, "%d plots",
                   count_of(html, "<svg class=\"plot\""));
+    GPT_CHECK(strstr(html, "median SSIM (as seen)") != NULL);
     /* Nothing is fetched: no external reference of any kind. */
     GPT_CHECK(strstr(html, "<link") == NULL);
     GPT_CHECK(strstr(html, "src=\"http") == NULL && strstr(html, "href=\"http") == NULL);
@@ -1018,7 +1019,7 @@ GP_TEST(cli_report)
     GPT_REQUIRE(gpt_cli(args) == 0);
     char *html = read_text(out);
     GPT_CHECK(strstr(html, "<title>A ramp</title>") != NULL);
-    GPT_CHECK(count_of(html, "<svg class=\"plot\"") == 5);
+    GPT_CHECK(count_of(html, "<svg class=\"plot\"") == 6);
     GPT_CHECK(strstr(html, "Report JSON") != NULL);
     GPT_CHECK(strstr(html, "\"frames\":") != NULL);
     free(html);
