@@ -100,6 +100,19 @@ typedef int (*gp_progress_fn)(void *user, const char *stage, uint64_t done, uint
 typedef void *(*gp_alloc_fn)(void *user, size_t size);
 /** Frees memory from the matching gp_alloc_fn; never called with NULL. */
 typedef void (*gp_free_fn)(void *user, void *ptr);
+/**
+ * Told when the library creates a temporary file (`created` 1) and when it is gone again,
+ * removed or renamed into place (`created` 0), so that a host which may be stopped by a signal
+ * can remove what is left (the glossprint command does). `path` is borrowed for the call.
+ * Called from the thread that called the library, never from a signal handler.
+ */
+typedef void (*gp_temp_fn)(void *user, const char *path, int created);
+
+/** White-point adaptation when a file's chromaticities name another white than D65. */
+typedef enum gp_adaptation {
+    GP_ADAPT_NONE = 0, /**< none: XYZ is kept, as OpenEXR's RGBtoXYZ and XYZtoRGB do (default) */
+    GP_ADAPT_BRADFORD  /**< the Bradford transform from the file's white to D65 */
+} gp_adaptation;
 
 /**
  * What a context is made from. Initialize with GP_CTX_CONFIG_INIT, then change fields: the
@@ -120,11 +133,18 @@ typedef struct gp_ctx_config {
     uint64_t max_alloc_bytes; /**< largest single allocation; 0: 2^36 (64 GiB) */
     uint64_t max_file_bytes;  /**< largest input file read; 0: 2^34 (16 GiB) */
     int32_t threads;          /**< threads for parallel work; 0: OpenMP's default */
+    gp_temp_fn temp;          /**< NULL: temporary files are not reported */
+    void *temp_user;          /**< passed to temp */
+    int32_t fifo_wait_ms;     /**< how long a FIFO input may have nothing to read; 0: 10000 */
+    int32_t adaptation;       /**< a gp_adaptation for files with another white; 0: none */
+    int32_t keep_inputs;      /**< 1: no output may replace a file this context has read: the
+                                   write fails with GP_ERR_INVALID_ARG (the command's rule) */
 } gp_ctx_config;
 
 #define GP_CTX_CONFIG_INIT                                                                         \
     {                                                                                              \
-        sizeof(gp_ctx_config), NULL, NULL, NULL, NULL, NULL, NULL, NULL, 0, 0, 0, 0, 0, 0          \
+        sizeof(gp_ctx_config), NULL, NULL, NULL, NULL, NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL,   \
+            NULL, 0, 0, 0                                                                          \
     }
 
 /**
@@ -141,6 +161,39 @@ GP_API const char *gp_ctx_last_error(const gp_ctx *ctx);
 GP_API gp_status gp_ctx_last_status(const gp_ctx *ctx);
 /** Forgets the last error. */
 GP_API void gp_ctx_clear_error(gp_ctx *ctx);
+/**
+ * Names the file that messages without a file of their own concern (e.g. running out of memory
+ * while optimizing the image IN.exr); NULL or "" for none. Copied. The library sets it itself
+ * for the duration of each call that reads or writes a file.
+ */
+GP_API void gp_ctx_set_subject(gp_ctx *ctx, const char *name);
+/**
+ * Holds back the outputs of this context: from now on each file a call writes is finished
+ * under its temporary name and renamed into place only by gp_ctx_commit_outputs, so that the
+ * outputs of one run appear together or not at all. Writing one path twice while held fails
+ * with GP_ERR_INVALID_ARG.
+ */
+GP_API void gp_ctx_hold_outputs(gp_ctx *ctx);
+/**
+ * Puts every held output in place (rename, or a copy into standard output, a device or a FIFO)
+ * and stops holding. If one cannot be placed, those not yet placed are removed and its error
+ * returned (GP_ERR_IO); the ones placed before it stay, as a rename cannot be undone.
+ */
+GP_API gp_status gp_ctx_commit_outputs(gp_ctx *ctx);
+/** Removes every held output's temporary file and stops holding. gp_ctx_destroy does this. */
+GP_API void gp_ctx_discard_outputs(gp_ctx *ctx);
+/**
+ * Reads a whole input file ("-": standard input) the way the library reads its own: a FIFO with
+ * nothing to read within config.fifo_wait_ms is refused, a directory or socket is refused, a
+ * regular file may be up to config.max_file_bytes and a stream up to `max_stream_bytes` (0: 64
+ * MiB). The file counts as an input of the context, so no output may replace it. `*data` gets a
+ * terminating NUL after `*size` bytes. Errors: GP_ERR_IO, GP_ERR_LIMIT, GP_ERR_BAD_INPUT (empty).
+ * Owned: gp_file_free.
+ */
+GP_API gp_status gp_file_read(gp_ctx *ctx, const char *path, uint64_t max_stream_bytes, char **data,
+                              size_t *size);
+/** Frees what gp_file_read returned. NULL is a no-op. */
+GP_API void gp_file_free(gp_ctx *ctx, char *data);
 
 #ifdef __cplusplus
 }

@@ -1,12 +1,23 @@
 /* SPDX-License-Identifier: MIT */
-/* Atomic output: write beside the target under a temporary name, rename on success. */
+/*
+ * Atomic output: write beside the target under a temporary name, rename on success. Only a
+ * regular file (or nothing) is ever replaced by a rename: standard output, a character device
+ * and a FIFO get the finished bytes copied into them, and anything else is refused. While the
+ * context holds outputs, a finished file waits under its temporary name for the others.
+ */
 #include "internal.h"
 
 #include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
+
+/* How long a FIFO output may have no reader. */
+#define FIFO_READER_WAIT_MS 10000
 
 static bool
 is_stdout(const char *path)
@@ -42,35 +53,112 @@ set_final_mode(int fd, const char *final_path)
     (void)fchmod(fd, mode);
 }
 
+/* Where `path` really writes: a symbolic link is followed to the file it names, so that the
+ * rename replaces that file and leaves the link. Owned (gp__free); NULL on failure (reported). */
+static char *
+resolve_target(gp_ctx *ctx, const char *path)
+{
+    struct stat lsb;
+    if (lstat(path, &lsb) == 0 && S_ISLNK(lsb.st_mode)) {
+        char *real = realpath(path, NULL);
+        if (real) {
+            char *copy = gp__strdup(ctx, real);
+            free(real);
+            return copy;
+        }
+    }
+    return gp__strdup(ctx, path);
+}
+
+/* Whether an existing target may be written, and how: false (reported) if not. */
+static gp_status
+check_target(gp_ctx *ctx, const char *path, bool *stream)
+{
+    *stream = false;
+    struct stat sb;
+    if (stat(path, &sb) != 0)
+        return GP_OK; /* nothing there yet (or unreachable: creating the temporary will say) */
+    if (S_ISDIR(sb.st_mode))
+        return gp__fail(ctx, GP_ERR_IO, path, "is a directory");
+    if (S_ISCHR(sb.st_mode) || S_ISFIFO(sb.st_mode)) {
+        *stream = true;
+        return GP_OK;
+    }
+    if (!S_ISREG(sb.st_mode))
+        return gp__fail(ctx, GP_ERR_IO, path,
+                        "not a regular file, character device or FIFO: refusing to write it");
+    return GP_OK;
+}
+
+static bool
+held_already(const gp_ctx *ctx, const char *final_path)
+{
+    struct stat a, b;
+    bool exists = stat(final_path, &a) == 0;
+    for (size_t i = 0; i < ctx->held_count; i++) {
+        const char *other = ctx->held[i].final_path;
+        if (!other)
+            continue;
+        if (strcmp(other, final_path) == 0)
+            return true;
+        if (exists && stat(other, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino)
+            return true;
+    }
+    return false;
+}
+
 gp_status
 gp__atomic_begin(gp_ctx *ctx, const char *path, gp__atomic *out)
 {
     memset(out, 0, sizeof *out);
-    const char *name = is_stdout(path) ? "/tmp/glossprint-stdout" : path;
-    size_t len = strlen(name), n;
-    if (!gp__size_add(len, sizeof ".tmp-XXXXXX", &n))
-        return gp__fail(ctx, GP_ERR_LIMIT, path, "path too long");
-    out->tmp_path = gp__alloc(ctx, n);
-    if (!out->tmp_path)
-        return ctx->last_status;
-    snprintf(out->tmp_path, n, "%s.tmp-XXXXXX", name);
-    if (!is_stdout(path)) {
-        out->final_path = gp__strdup(ctx, path);
-        if (!out->final_path) {
-            gp__atomic_abort(ctx, out);
+    if (!path[0])
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "an output file name is empty");
+    const bool to_stdout = is_stdout(path);
+    bool stream = to_stdout;
+    gp_status st = to_stdout ? GP_OK : check_target(ctx, path, &stream);
+    if (st != GP_OK)
+        return st;
+    const char *replaced = to_stdout ? NULL : gp__input_replaced_by(ctx, path);
+    if (replaced)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path,
+                        "would overwrite the input %s: choose another output", replaced);
+    if (!to_stdout) {
+        out->final_path = stream ? gp__strdup(ctx, path) : resolve_target(ctx, path);
+        if (!out->final_path)
             return ctx->last_status;
+        if (held_already(ctx, out->final_path)) {
+            gp__atomic_abort(ctx, out);
+            return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "is written twice by one run");
         }
     }
-    int fd = mkstemp(out->tmp_path);
+    /* A stream has no folder of its own to hold the temporary (it may be /dev). */
+    char base[PATH_MAX + 32];
+    if (stream)
+        snprintf(base, sizeof base, "%s/glossprint-out", gp__temp_dir());
+    const char *name = stream ? base : out->final_path;
+    size_t len = strlen(name), n;
+    if (!gp__size_add(len, sizeof ".tmp-XXXXXX", &n) || n > PATH_MAX) {
+        gp__atomic_abort(ctx, out);
+        return gp__fail(ctx, GP_ERR_LIMIT, path, "path too long (%zu bytes, at most %d)", len,
+                        PATH_MAX - (int)sizeof ".tmp-XXXXXX");
+    }
+    out->tmp_path = gp__alloc(ctx, n);
+    if (!out->tmp_path) {
+        gp__atomic_abort(ctx, out);
+        return ctx->last_status;
+    }
+    snprintf(out->tmp_path, n, "%s.tmp-XXXXXX", name);
+    int fd = gp__temp_create(ctx, out->tmp_path);
     if (fd < 0) {
         int e = errno;
         gp__free(ctx, out->tmp_path);
-        gp__free(ctx, out->final_path);
-        memset(out, 0, sizeof *out);
-        return gp__fail(ctx, GP_ERR_IO, path, "cannot create a temporary file beside it: %s",
-                        strerror(e));
+        out->tmp_path = NULL;
+        gp__atomic_abort(ctx, out);
+        return gp__fail(ctx, GP_ERR_IO, path, "cannot create a temporary file %s: %s",
+                        stream ? "in the temporary folder" : "beside it", strerror(e));
     }
-    set_final_mode(fd, out->final_path);
+    out->stream = stream;
+    set_final_mode(fd, stream ? NULL : out->final_path);
     out->fp = fdopen(fd, "wb");
     if (!out->fp) {
         int e = errno;
@@ -81,27 +169,109 @@ gp__atomic_begin(gp_ctx *ctx, const char *path, gp__atomic *out)
     return GP_OK;
 }
 
-static gp_status
-copy_to_stdout(gp_ctx *ctx, const char *tmp_path)
+/* Opens a FIFO or device for writing; a FIFO without a reader is waited for, not hung on. */
+static int
+open_stream(gp_ctx *ctx, const char *path)
 {
-    FILE *in = fopen(tmp_path, "rb");
-    if (!in)
-        return gp__fail(ctx, GP_ERR_IO, "-", "cannot reopen temporary file: %s", strerror(errno));
+    struct timespec pause = {0, 20000000};
+    for (int waited = 0;; waited += 20) {
+        int fd = open(path, O_WRONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+        if (fd >= 0) {
+            int flags = fcntl(fd, F_GETFL);
+            if (flags >= 0)
+                (void)fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+            return fd;
+        }
+        if (errno != ENXIO || waited >= FIFO_READER_WAIT_MS) {
+            int e = errno;
+            gp__fail(ctx, GP_ERR_IO, path, "cannot open for writing: %s",
+                     e == ENXIO ? "a FIFO with no reader" : strerror(e));
+            return -1;
+        }
+        (void)ctx;
+        nanosleep(&pause, NULL);
+    }
+}
+
+static gp_status
+copy_out(gp_ctx *ctx, const char *tmp_path, const char *final_path)
+{
+    const char *shown = final_path ? final_path : "-";
+    int in = open(tmp_path, O_RDONLY | O_CLOEXEC);
+    if (in < 0)
+        return gp__fail(ctx, GP_ERR_IO, shown, "cannot reopen temporary file: %s", strerror(errno));
+    int out = final_path ? open_stream(ctx, final_path) : STDOUT_FILENO;
+    if (out < 0) {
+        close(in);
+        return ctx->last_status;
+    }
     char buf[65536];
-    size_t got;
     gp_status st = GP_OK;
-    while ((got = fread(buf, 1, sizeof buf, in)) > 0)
-        if (fwrite(buf, 1, got, stdout) != got) {
-            st = gp__fail(ctx, GP_ERR_IO, "-", "cannot write to standard output: %s",
-                          strerror(errno));
+    for (;;) {
+        ssize_t got = read(in, buf, sizeof buf);
+        if (got < 0 && errno == EINTR)
+            continue;
+        if (got < 0) {
+            st = gp__fail(ctx, GP_ERR_IO, shown, "cannot read temporary file: %s", strerror(errno));
             break;
         }
-    if (st == GP_OK && ferror(in))
-        st = gp__fail(ctx, GP_ERR_IO, "-", "cannot read temporary file");
-    fclose(in);
-    if (st == GP_OK && fflush(stdout) != 0)
-        st = gp__fail(ctx, GP_ERR_IO, "-", "cannot write to standard output: %s", strerror(errno));
+        if (got == 0)
+            break;
+        for (ssize_t done = 0; st == GP_OK && done < got;) {
+            ssize_t w = write(out, buf + done, (size_t)(got - done));
+            if (w < 0 && errno == EINTR)
+                continue;
+            if (w <= 0)
+                st = gp__fail(ctx, GP_ERR_IO, shown, "cannot write: %s",
+                              w < 0 ? strerror(errno) : "nothing written");
+            else
+                done += w;
+        }
+        if (st != GP_OK)
+            break;
+    }
+    close(in);
+    if (final_path && close(out) != 0 && st == GP_OK)
+        st = gp__fail(ctx, GP_ERR_IO, shown, "cannot write: %s", strerror(errno));
     return st;
+}
+
+gp_status
+gp__output_place(gp_ctx *ctx, const char *tmp_path, const char *final_path, bool stream)
+{
+    gp_status st = GP_OK;
+    if (final_path && !stream) {
+        if (rename(tmp_path, final_path) != 0)
+            st = gp__fail(ctx, GP_ERR_IO, final_path, "cannot rename into place: %s",
+                          strerror(errno));
+        gp__temp_remove(ctx, tmp_path, st != GP_OK);
+        return st;
+    }
+    st = copy_out(ctx, tmp_path, final_path);
+    gp__temp_remove(ctx, tmp_path, true);
+    return st;
+}
+
+/* Keeps a finished output for gp_ctx_commit_outputs; takes the strings on every path. */
+static gp_status
+hold(gp_ctx *ctx, gp__atomic *a)
+{
+    if (ctx->held_count == ctx->held_cap) {
+        size_t cap = ctx->held_cap ? 2 * ctx->held_cap : 8;
+        gp__held *grown = gp__alloc_array(ctx, cap, sizeof *grown);
+        if (!grown) {
+            gp__temp_remove(ctx, a->tmp_path, true);
+            return ctx->last_status;
+        }
+        if (ctx->held_count)
+            memcpy(grown, ctx->held, ctx->held_count * sizeof *grown);
+        gp__free(ctx, ctx->held);
+        ctx->held = grown;
+        ctx->held_cap = cap;
+    }
+    ctx->held[ctx->held_count++] = (gp__held){a->tmp_path, a->final_path, a->stream};
+    a->tmp_path = a->final_path = NULL;
+    return GP_OK;
 }
 
 gp_status
@@ -111,22 +281,18 @@ gp__atomic_commit(gp_ctx *ctx, gp__atomic *a)
     gp_status st = GP_OK;
     if (a->fp) {
         bool bad = ferror(a->fp) != 0;
+        errno = 0;
         if (fclose(a->fp) != 0 || bad)
             st = gp__fail(ctx, GP_ERR_IO, shown, "cannot write: %s",
                           errno ? strerror(errno) : "write error");
         a->fp = NULL;
     }
-    if (st == GP_OK) {
-        if (a->final_path) {
-            if (rename(a->tmp_path, a->final_path) != 0)
-                st = gp__fail(ctx, GP_ERR_IO, shown, "cannot rename into place: %s",
-                              strerror(errno));
-        } else {
-            st = copy_to_stdout(ctx, a->tmp_path);
-        }
-    }
-    if (st != GP_OK || !a->final_path)
-        remove(a->tmp_path);
+    if (st == GP_OK && ctx->holding)
+        st = hold(ctx, a);
+    else if (st == GP_OK)
+        st = gp__output_place(ctx, a->tmp_path, a->final_path, a->stream);
+    else
+        gp__temp_remove(ctx, a->tmp_path, true);
     gp__free(ctx, a->tmp_path);
     gp__free(ctx, a->final_path);
     memset(a, 0, sizeof *a);
@@ -139,7 +305,7 @@ gp__atomic_abort(gp_ctx *ctx, gp__atomic *a)
     if (a->fp)
         fclose(a->fp);
     if (a->tmp_path)
-        remove(a->tmp_path);
+        gp__temp_remove(ctx, a->tmp_path, true);
     gp__free(ctx, a->tmp_path);
     gp__free(ctx, a->final_path);
     memset(a, 0, sizeof *a);

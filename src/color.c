@@ -1,8 +1,10 @@
 /* SPDX-License-Identifier: MIT */
-/* Colour: primaries to XYZ, Bradford adaptation to D65, Rec.709 and the sRGB curve. */
+/* Colour: primaries to XYZ and back as OpenEXR does, optional Bradford adaptation, Rec.709 and
+ * the sRGB curve. */
 #include "internal.h"
 
 #include <math.h>
+#include <string.h>
 
 /* Rec.709 primaries and D65 white, as chromaticities rx ry gx gy bx by wx wy. */
 static const float rec709_chromaticities[8] = {0.64f, 0.33f, 0.30f,   0.60f,
@@ -36,21 +38,23 @@ mul3(double a[3][3], double b[3][3], double out[3][3])
             out[i][j] = a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j];
 }
 
+/* OpenEXR's RGBtoXYZ (ImfChromaticities.cpp): the columns are each primary's (x, y, 1 - x - y),
+ * scaled so that RGB = 1 gives the white at Y = 1. Only the white needs y != 0: the primaries
+ * may lie anywhere, as CIE XYZ's blue (0, 0) and ACES AP0's blue (0.0001, -0.077) do. */
 bool
 gp__rgb_to_xyz_matrix(const float c[8], double m[3][3])
 {
     for (int i = 0; i < 8; i++)
         if (!isfinite(c[i]))
             return false;
-    if (c[1] <= 0 || c[3] <= 0 || c[5] <= 0 || c[7] <= 0)
+    if (!(fabs((double)c[7]) > 1e-9))
         return false;
-    /* Columns: the primaries' XYZ with Y = 1, then scaled so that RGB = 1 gives the white. */
     double p[3][3];
     for (int k = 0; k < 3; k++) {
         double x = c[2 * k], y = c[2 * k + 1];
-        p[0][k] = x / y;
-        p[1][k] = 1.0;
-        p[2][k] = (1.0 - x - y) / y;
+        p[0][k] = x;
+        p[1][k] = y;
+        p[2][k] = 1.0 - x - y;
     }
     double white[3] = {c[6] / c[7], 1.0, (1.0 - c[6] - c[7]) / c[7]};
     double inv[3][3];
@@ -61,6 +65,17 @@ gp__rgb_to_xyz_matrix(const float c[8], double m[3][3])
         for (int r = 0; r < 3; r++)
             m[r][k] = p[r][k] * s;
     }
+    return true;
+}
+
+bool
+gp__rec709_to_rgb_matrix(const float chromaticities[8], double m[3][3])
+{
+    double rec_to_xyz[3][3], to_xyz[3][3], xyz_to_rgb[3][3];
+    if (!gp__rgb_to_xyz_matrix(chromaticities, to_xyz) || !invert3(to_xyz, xyz_to_rgb))
+        return false;
+    gp__rgb_to_xyz_matrix(rec709_chromaticities, rec_to_xyz);
+    mul3(xyz_to_rgb, rec_to_xyz, m);
     return true;
 }
 
@@ -116,8 +131,12 @@ gp__image_convert_primaries(gp_image *image, const char *path, const float chrom
                         (double)chromaticities[6], (double)chromaticities[7]);
     gp__rgb_to_xyz_matrix(rec709_chromaticities, rec_to_xyz);
     invert3(rec_to_xyz, xyz_to_rec);
-    bradford(chromaticities[6], chromaticities[7], rec709_chromaticities[6],
-             rec709_chromaticities[7], adapt);
+    /* OpenEXR converts through XYZ as it is; adapting the white is the user's choice. */
+    if (image->ctx->config.adaptation == GP_ADAPT_BRADFORD && chromaticities[7] > 0)
+        bradford(chromaticities[6], chromaticities[7], rec709_chromaticities[6],
+                 rec709_chromaticities[7], adapt);
+    else
+        memcpy(adapt, (double[3][3]){{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, sizeof adapt);
     mul3(adapt, to_xyz, t);
     mul3(xyz_to_rec, t, m);
     apply_matrix(image, m);

@@ -13,6 +13,7 @@
 #define DEFAULT_MAX_SIDE (INT32_C(1) << 24)
 #define DEFAULT_MAX_ALLOC (UINT64_C(1) << 36)
 #define DEFAULT_MAX_FILE (UINT64_C(1) << 34)
+#define DEFAULT_FIFO_WAIT_MS 10000
 
 static void *
 default_alloc(void *user, size_t size)
@@ -33,8 +34,11 @@ send_message(gp_ctx *ctx, gp_log_level level, gp_status status, const char *path
              va_list ap)
 {
     char text[GP_MESSAGE_MAX];
-    char line[GP_MESSAGE_MAX + 512];
+    char line[2 * GP_MESSAGE_MAX];
     vsnprintf(text, sizeof text, fmt, ap);
+    /* A message with no file of its own (out of memory, a limit) names what the call is about. */
+    if (!path || !path[0])
+        path = ctx->subject;
     if (path && path[0])
         snprintf(line, sizeof line, "%s: %s", path, text);
     else
@@ -176,7 +180,8 @@ gp_ctx_create(const gp_ctx_config *config, gp_ctx **out)
         c.size = sizeof c;
     }
     if ((c.alloc == NULL) != (c.free == NULL) || c.threads < 0 || c.max_width < 0 ||
-        c.max_height < 0)
+        c.max_height < 0 || c.fifo_wait_ms < 0 ||
+        (c.adaptation != GP_ADAPT_NONE && c.adaptation != GP_ADAPT_BRADFORD))
         return GP_ERR_INVALID_ARG;
     if (!c.alloc) {
         c.alloc = default_alloc;
@@ -192,6 +197,8 @@ gp_ctx_create(const gp_ctx_config *config, gp_ctx **out)
         c.max_alloc_bytes = DEFAULT_MAX_ALLOC;
     if (c.max_file_bytes == 0)
         c.max_file_bytes = DEFAULT_MAX_FILE;
+    if (c.fifo_wait_ms == 0)
+        c.fifo_wait_ms = DEFAULT_FIFO_WAIT_MS;
     gp_ctx *ctx = c.alloc(c.alloc_user, sizeof *ctx);
     if (!ctx)
         return GP_ERR_NOMEM;
@@ -204,8 +211,65 @@ gp_ctx_create(const gp_ctx_config *config, gp_ctx **out)
 void
 gp_ctx_destroy(gp_ctx *ctx)
 {
+    if (!ctx)
+        return;
+    gp_ctx_discard_outputs(ctx);
+    for (size_t i = 0; i < ctx->input_count; i++)
+        gp__free(ctx, ctx->inputs[i].path);
+    gp__free(ctx, ctx->inputs);
+    ctx->config.free(ctx->config.alloc_user, ctx);
+}
+
+void
+gp_ctx_set_subject(gp_ctx *ctx, const char *name)
+{
     if (ctx)
-        ctx->config.free(ctx->config.alloc_user, ctx);
+        snprintf(ctx->subject, sizeof ctx->subject, "%s", name ? name : "");
+}
+
+void
+gp_ctx_hold_outputs(gp_ctx *ctx)
+{
+    if (ctx)
+        ctx->holding = true;
+}
+
+static void
+release_held(gp_ctx *ctx, size_t from)
+{
+    for (size_t i = from; i < ctx->held_count; i++) {
+        gp__temp_remove(ctx, ctx->held[i].tmp_path, true);
+        gp__free(ctx, ctx->held[i].tmp_path);
+        gp__free(ctx, ctx->held[i].final_path);
+    }
+    gp__free(ctx, ctx->held);
+    ctx->held = NULL;
+    ctx->held_count = ctx->held_cap = 0;
+    ctx->holding = false;
+}
+
+gp_status
+gp_ctx_commit_outputs(gp_ctx *ctx)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    gp_status st = GP_OK;
+    size_t i = 0;
+    for (; st == GP_OK && i < ctx->held_count; i++) {
+        const gp__held *h = &ctx->held[i];
+        st = gp__output_place(ctx, h->tmp_path, h->final_path, h->stream);
+        gp__free(ctx, h->tmp_path);
+        gp__free(ctx, h->final_path);
+    }
+    release_held(ctx, i);
+    return st;
+}
+
+void
+gp_ctx_discard_outputs(gp_ctx *ctx)
+{
+    if (ctx)
+        release_held(ctx, 0);
 }
 
 const char *

@@ -120,6 +120,11 @@ map_result(exr_result_t rv)
         return GP_ERR_NOMEM;
     case EXR_ERR_FEATURE_NOT_IMPLEMENTED:
         return GP_ERR_UNSUPPORTED;
+    /* Writing (a full disk, a missing folder): the file system failed, not the input. Reading
+     * is from memory, where a short read is a truncated file and stays BAD_INPUT. */
+    case EXR_ERR_FILE_ACCESS:
+    case EXR_ERR_WRITE_IO:
+        return GP_ERR_IO;
     default:
         return GP_ERR_BAD_INPUT;
     }
@@ -317,10 +322,9 @@ decode_rgba_interface(gp_ctx *ctx, const char *path, exr_stream *s, const exr_ta
         exr_finish(&strict);
     if (rv != EXR_ERR_SUCCESS)
         return gp__exr_fail(ctx, path, s, rv, "header not strictly valid, as DWA decoding needs");
-    const char *dir = getenv("TMPDIR");
     char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s/glossprint-exr-XXXXXX", dir && dir[0] ? dir : "/tmp");
-    int fd = mkstemp(tmp);
+    snprintf(tmp, sizeof tmp, "%s/glossprint-exr-XXXXXX", gp__temp_dir());
+    int fd = gp__temp_create(ctx, tmp);
     if (fd < 0)
         return gp__fail(ctx, GP_ERR_IO, path, "cannot create a temporary file for DWA decoding: %s",
                         strerror(errno));
@@ -335,7 +339,7 @@ decode_rgba_interface(gp_ctx *ctx, const char *path, exr_stream *s, const exr_ta
     if (done != s->size)
         close(fd);
     ImfInputFile *in = written ? ImfOpenInputFile(tmp) : NULL;
-    unlink(tmp);
+    gp__temp_remove(ctx, tmp, true);
     if (!written)
         return gp__fail(ctx, GP_ERR_IO, path, "cannot write a temporary file for DWA decoding");
     if (!in)

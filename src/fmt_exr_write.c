@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
-/* OpenEXR output through the library's C core: RGB, half or float, ZIP, with the Rec.709
- * chromaticities, written by path to the atomic writer's temporary file. */
+/* OpenEXR output through the library's C core: RGB, half or float, ZIP, in Rec.709 or any
+ * other primaries (CIE XYZ, ACES AP0) with their chromaticities, written by path to the atomic
+ * writer's temporary file. */
 #include "internal.h"
 #include "exr_stream.h"
 
@@ -51,18 +52,26 @@ write_chunks(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int 
 
 gp_status
 gp__exr_write(gp_ctx *ctx, const gp_image *image, const char *path, const char *tmp_path,
-              double scale, int half)
+              double scale, int half, const float *chromaticities)
 {
+    static const float rec709[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
+    const float *chroma = chromaticities ? chromaticities : rec709;
+    double m[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    if (chromaticities && !gp__rec709_to_rgb_matrix(chromaticities, m))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "degenerate output chromaticities");
     const size_t n = (size_t)image->width * (size_t)image->height * 3;
     const float *rgb = image->rgb;
     float *scaled = NULL;
-    if (scale != 1.0) {
+    if (scale != 1.0 || chromaticities) {
         scaled = gp__alloc_array(ctx, n, sizeof(float));
         if (!scaled)
             return ctx->last_status;
-        const float f = (float)scale;
-        for (size_t i = 0; i < n; i++)
-            scaled[i] = image->rgb[i] * f;
+        for (size_t i = 0; i < n; i += 3) {
+            const float *p = image->rgb + i;
+            for (int k = 0; k < 3; k++)
+                scaled[i + (size_t)k] =
+                    (float)(scale * (m[k][0] * p[0] + m[k][1] * p[1] + m[k][2] * p[2]));
+        }
         rgb = scaled;
     }
     exr_stream s = {NULL, 0, 0, ""};
@@ -82,8 +91,9 @@ gp__exr_write(gp_ctx *ctx, const gp_image *image, const char *path, const char *
     for (int c = 0; c < 3 && rv == EXR_ERR_SUCCESS; c++)
         rv = exr_add_channel(e, part, names[c], type, EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1);
     if (rv == EXR_ERR_SUCCESS) {
-        /* Our pixels are linear Rec.709 (D65); saying so lets readers convert correctly. */
-        exr_attr_chromaticities_t c = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
+        /* The pixels' primaries and white; saying so lets readers convert correctly. */
+        exr_attr_chromaticities_t c = {chroma[0], chroma[1], chroma[2], chroma[3],
+                                       chroma[4], chroma[5], chroma[6], chroma[7]};
         rv = exr_attr_set_chromaticities(e, part, "chromaticities", &c);
     }
     if (rv == EXR_ERR_SUCCESS)

@@ -8,6 +8,7 @@
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 gp_status
 gp_inkmap_create(gp_ctx *ctx, int32_t width, int32_t height, gp_inkmap **out)
@@ -74,14 +75,21 @@ gp_inkmap_read(gp_ctx *ctx, const char *path, gp_inkmap **out)
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_inkmap_read: bad arguments")
                    : GP_ERR_INVALID_ARG;
     *out = NULL;
-    /* libtiff reports a missing file as a format error: tell the two apart first */
-    FILE *probe = fopen(path, "rb");
-    if (!probe)
-        return gp__fail(ctx, GP_ERR_IO, path, "cannot open: %s", strerror(errno));
-    fclose(probe);
+    /* libtiff reports a missing file as a format error, blocks on a FIFO and needs to seek:
+     * open it our way first, which tells these apart and remembers it as an input. */
+    int fd;
+    bool regular;
+    uint64_t bytes;
+    gp_status st = gp__input_open(ctx, path, true, &fd, &regular, &bytes);
+    if (st != GP_OK)
+        return st;
+    close(fd);
     gp__tiff_layout layout;
     uint16_t *px = NULL;
-    gp_status st = gp__tiff_read(ctx, path, &layout, &px);
+    char saved[GP_MESSAGE_MAX / 2];
+    gp__subject_push(ctx, path, saved);
+    st = gp__tiff_read(ctx, path, &layout, &px);
+    gp__subject_restore(ctx, saved);
     if (st != GP_OK)
         return st;
     if (layout.samples != 3 && layout.samples != 4) {
@@ -119,6 +127,12 @@ gp_inkmap_write(gp_ctx *ctx, const gp_inkmap *inkmap, const char *path)
     if (!ctx || !inkmap || !path)
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_inkmap_write: bad arguments")
                    : GP_ERR_INVALID_ARG;
+    /* An ink map is a TIFF whatever the name says: a .png name would be a lie. */
+    gp_format named = gp_format_from_path(path);
+    if (named != GP_FORMAT_UNKNOWN && named != GP_FORMAT_TIFF)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path,
+                        "an ink map is written as TIFF: name it .tif or .tiff, not .%s",
+                        gp_format_name(named));
     gp__atomic a;
     gp_status st = gp__atomic_begin(ctx, path, &a);
     if (st != GP_OK)

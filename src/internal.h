@@ -20,11 +20,32 @@
 
 #define GP_MESSAGE_MAX 1024
 
-/* What a context holds: its configuration with defaults filled in and its last error. */
+/* A regular file this context has read: an output may not replace it. */
+typedef struct gp__input_id {
+    uint64_t dev;
+    uint64_t ino;
+    char *path;
+} gp__input_id;
+
+/* An output written under its temporary name and held until gp_ctx_commit_outputs. */
+typedef struct gp__held {
+    char *tmp_path;   /* the temporary file */
+    char *final_path; /* where it goes; NULL: standard output */
+    bool stream;      /* final_path is a device or FIFO: copied into it, not renamed */
+} gp__held;
+
+/* What a context holds: its configuration with defaults filled in, its last error, the inputs
+ * it has read and the outputs it holds back. */
 struct gp_ctx {
     gp_ctx_config config;
     gp_status last_status;
     char last_error[GP_MESSAGE_MAX];
+    char subject[GP_MESSAGE_MAX / 2]; /* names messages that have no file of their own */
+    gp__input_id *inputs;
+    size_t input_count, input_cap;
+    bool holding; /* gp_ctx_hold_outputs was called: commits wait for gp_ctx_commit_outputs */
+    gp__held *held;
+    size_t held_count, held_cap;
 };
 
 /* ---- messages (ctx.c) ---- */
@@ -75,13 +96,17 @@ gp_status gp__image_new(gp_ctx *ctx, const char *path, int64_t width, int64_t he
 /* Repairs NaN, +Inf and negative samples, counts them in the info and warns once. */
 void gp__image_repair(gp_image *image, const char *path);
 /* Converts pixels from the RGB space of `chromaticities` (rx ry gx gy bx by wx wy) to linear
- * Rec.709 D65 with Bradford adaptation. Returns BAD_INPUT for degenerate primaries. */
+ * Rec.709 through XYZ, as OpenEXR's RGBtoXYZ and XYZtoRGB do: no white-point adaptation unless
+ * the context's config asks for Bradford's. Returns BAD_INPUT for degenerate primaries. */
 gp_status gp__image_convert_primaries(gp_image *image, const char *path,
                                       const float chromaticities[8]);
 /* Converts CIE XYZ pixels to linear Rec.709 (D65). */
 void gp__image_xyz_to_rec709(gp_image *image);
 /* The 3x3 matrix from the RGB space of `chromaticities` to XYZ; false if degenerate. */
 bool gp__rgb_to_xyz_matrix(const float chromaticities[8], double m[3][3]);
+/* The 3x3 matrix from linear Rec.709 to the RGB space of `chromaticities` (the writer's
+ * inverse of gp__image_convert_primaries without adaptation); false if degenerate. */
+bool gp__rec709_to_rgb_matrix(const float chromaticities[8], double m[3][3]);
 
 /* ---- readers: each decodes a whole file held in memory; `path` names it in messages ---- */
 
@@ -95,30 +120,82 @@ gp_status gp__rgbe_decode(gp_ctx *ctx, const char *path, const uint8_t *data, si
 gp_status gp__pfm_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size,
                          gp_image **out);
 
-/* Reads a whole file ("-": standard input) into memory, up to the context's max_file_bytes. */
+/* ---- inputs (input.c) ---- */
+
+/* Largest text input (gamut CSV, JSON, press parameters) read from a stream, which has no size
+ * of its own to check: a regular file is limited by max_file_bytes. */
+#define GP_STREAM_TEXT_MAX (UINT64_C(64) << 20)
+
+/* How much of a stream an image may take, from the bytes read so far (`eof`: there are no
+ * more): GP__BOUND_MORE (read more first), GP__BOUND_KNOWN (*total bytes at most) or
+ * GP__BOUND_NONE (not an image we read: stop reading, the decoder will say why). */
+typedef enum gp__bound { GP__BOUND_MORE, GP__BOUND_KNOWN, GP__BOUND_NONE } gp__bound;
+typedef gp__bound (*gp__bound_fn)(const uint8_t *data, size_t len, bool eof, uint64_t *total);
+
+/* Opens `path` ("-": standard input) for reading without ever blocking in open: a FIFO is
+ * given config.fifo_wait_ms to have something to read. Refuses directories, sockets and, if
+ * `need_seek`, anything but a regular file (GP_ERR_UNSUPPORTED). Records a regular file as an
+ * input of the context if config.keep_inputs asks for it. *fd is the caller's to close; *regular
+ * and *size describe it. */
+gp_status gp__input_open(gp_ctx *ctx, const char *path, bool need_seek, int *fd, bool *regular,
+                         uint64_t *size);
+/* Reads a whole input into memory: a regular file up to max_file_bytes; a stream (standard
+ * input, a FIFO, a device) as far as `bound` allows, or up to `stream_cap` bytes if `bound` is
+ * NULL. A NUL follows the *size bytes. *data is owned by the caller (gp__free). */
+gp_status gp__input_read(gp_ctx *ctx, const char *path, gp__bound_fn bound, uint64_t stream_cap,
+                         uint8_t **data, size_t *size);
+/* Reads a whole text input (gp__input_read without a bound). */
 gp_status gp__file_read_all(gp_ctx *ctx, const char *path, uint8_t **data, size_t *size);
+/* The input of this context that writing `path` would replace, or NULL. Borrowed. */
+const char *gp__input_replaced_by(const gp_ctx *ctx, const char *path);
+/* Creates a temporary file from `templ` (mkstemp's XXXXXX) and tells the context's temp
+ * callback; -1 with errno on failure. */
+int gp__temp_create(gp_ctx *ctx, char *templ);
+/* Removes a temporary file made by gp__temp_create (or renamed away: only tells). */
+void gp__temp_remove(gp_ctx *ctx, const char *path, bool unlink_it);
+/* The folder for temporaries that have no target beside them: $TMPDIR or /tmp. Borrowed. */
+const char *gp__temp_dir(void);
+
+/* ---- image streams (stream_bound.c) ---- */
+
+/* The bound of gp__input_read for an image: its format's header says how large it can be. */
+gp__bound gp__image_stream_bound(const uint8_t *data, size_t len, bool eof, uint64_t *total);
+
+/* Sets the context's subject (see gp_ctx_set_subject) for a call, keeping the old one in
+ * `saved` (GP_MESSAGE_MAX / 2 bytes) for gp__subject_restore. */
+void gp__subject_push(gp_ctx *ctx, const char *path, char *saved);
+void gp__subject_restore(gp_ctx *ctx, const char *saved);
 
 /* ---- atomic output (atomic.c) ---- */
 
 /* A file being written under a temporary name beside its final path. */
 typedef struct gp__atomic {
     char *final_path; /* NULL for standard output */
-    char *tmp_path;   /* the temporary file, in the final path's directory (or /tmp for "-") */
+    char *tmp_path;   /* the temporary file, in the final path's directory (or the temporary
+                         folder for standard output, a device or a FIFO) */
     FILE *fp;         /* open for writing on tmp_path */
+    bool stream;      /* final_path is a character device or FIFO: copied into, never renamed */
 } gp__atomic;
 
-/* Creates the temporary file for `path` ("-": standard output). */
+/* Creates the temporary file for `path` ("-": standard output). Refuses an empty path, a
+ * directory, a socket, a block device, an input this context read, and an output it already
+ * holds. A symbolic link is followed, so the file it names is replaced and the link kept. */
 gp_status gp__atomic_begin(gp_ctx *ctx, const char *path, gp__atomic *out);
-/* Closes the temporary file and renames it into place (or copies it to standard output). On
- * failure the temporary file is removed and the final path is untouched. Always releases. */
+/* Closes the temporary file and renames it into place (or copies it to standard output, a
+ * device or a FIFO), or, while the context holds outputs, keeps it for gp_ctx_commit_outputs.
+ * On failure the temporary file is removed and the final path is untouched. Always releases. */
 gp_status gp__atomic_commit(gp_ctx *ctx, gp__atomic *a);
+/* Moves a finished temporary file to its target: rename, or copy into a device, a FIFO or
+ * standard output (final_path NULL). Removes the temporary file when it is not renamed. */
+gp_status gp__output_place(gp_ctx *ctx, const char *tmp_path, const char *final_path, bool stream);
 /* Closes and removes the temporary file. Safe on a zeroed or released gp__atomic. */
 void gp__atomic_abort(gp_ctx *ctx, gp__atomic *a);
 
 /* ---- writers: each writes to an open FILE (the atomic temporary); `path` names it ---- */
 
+/* `chromaticities`: NULL for Rec.709, else the RGB space the pixels are written in. */
 gp_status gp__exr_write(gp_ctx *ctx, const gp_image *image, const char *path, const char *tmp_path,
-                        double scale, int half);
+                        double scale, int half, const float *chromaticities);
 gp_status gp__rgbe_write(gp_ctx *ctx, const gp_image *image, const char *path, FILE *fp,
                          double scale);
 gp_status gp__pfm_write(gp_ctx *ctx, const gp_image *image, const char *path, FILE *fp,

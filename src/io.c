@@ -47,73 +47,6 @@ gp_format_from_path(const char *path)
 }
 
 gp_status
-gp__file_read_all(gp_ctx *ctx, const char *path, uint8_t **data, size_t *size)
-{
-    *data = NULL;
-    *size = 0;
-    bool from_stdin = strcmp(path, "-") == 0;
-    FILE *fp = from_stdin ? stdin : fopen(path, "rb");
-    if (!fp)
-        return gp__fail(ctx, GP_ERR_IO, path, "cannot open: %s", strerror(errno));
-    struct stat sb;
-    if (fstat(fileno(fp), &sb) == 0 && S_ISDIR(sb.st_mode)) {
-        fclose(fp);
-        return gp__fail(ctx, GP_ERR_IO, path, "is a directory");
-    }
-    size_t cap = 1 << 16, len = 0;
-    if (!from_stdin && S_ISREG(sb.st_mode) && sb.st_size > 0)
-        cap = (size_t)sb.st_size + 1;
-    if ((uint64_t)cap > ctx->config.max_file_bytes + 1) {
-        if (!from_stdin)
-            fclose(fp);
-        return gp__fail(ctx, GP_ERR_LIMIT, path, "file of %llu bytes exceeds the limit of %llu",
-                        (unsigned long long)sb.st_size,
-                        (unsigned long long)ctx->config.max_file_bytes);
-    }
-    uint8_t *buf = gp__alloc(ctx, cap);
-    gp_status st = buf ? GP_OK : ctx->last_status;
-    while (st == GP_OK) {
-        if (len == cap) {
-            size_t ncap;
-            if (!gp__size_mul(cap, 2, &ncap) || (uint64_t)len >= ctx->config.max_file_bytes) {
-                st = gp__fail(ctx, GP_ERR_LIMIT, path, "input exceeds the limit of %llu bytes",
-                              (unsigned long long)ctx->config.max_file_bytes);
-                break;
-            }
-            uint8_t *nbuf = gp__alloc(ctx, ncap);
-            if (!nbuf) {
-                st = ctx->last_status;
-                break;
-            }
-            memcpy(nbuf, buf, len);
-            gp__free(ctx, buf);
-            buf = nbuf;
-            cap = ncap;
-        }
-        size_t got = fread(buf + len, 1, cap - len, fp);
-        len += got;
-        if (got == 0) {
-            if (ferror(fp))
-                st = gp__fail(ctx, GP_ERR_IO, path, "cannot read: %s", strerror(errno));
-            break;
-        }
-    }
-    if (!from_stdin)
-        fclose(fp);
-    if (st != GP_OK) {
-        gp__free(ctx, buf);
-        return st;
-    }
-    if (len == 0) {
-        gp__free(ctx, buf);
-        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "file is empty");
-    }
-    *data = buf;
-    *size = len;
-    return GP_OK;
-}
-
-gp_status
 gp_image_read_memory(gp_ctx *ctx, const char *name, const void *data, size_t size, gp_image **out)
 {
     if (!out)
@@ -148,11 +81,14 @@ gp_image_read(gp_ctx *ctx, const char *path, gp_image **out)
                    : GP_ERR_INVALID_ARG;
     uint8_t *data;
     size_t size;
-    gp_status st = gp__file_read_all(ctx, path, &data, &size);
-    if (st != GP_OK)
-        return st;
-    st = gp_image_read_memory(ctx, path, data, size, out);
-    gp__free(ctx, data);
+    char saved[GP_MESSAGE_MAX / 2];
+    gp__subject_push(ctx, path, saved);
+    gp_status st = gp__input_read(ctx, path, gp__image_stream_bound, 0, &data, &size);
+    if (st == GP_OK) {
+        st = gp_image_read_memory(ctx, path, data, size, out);
+        gp__free(ctx, data);
+    }
+    gp__subject_restore(ctx, saved);
     return st;
 }
 
@@ -185,9 +121,12 @@ gp_image_write(gp_ctx *ctx, const gp_image *image, const char *path,
                    : GP_ERR_INVALID_ARG;
     gp_write_options o = GP_WRITE_OPTIONS_INIT;
     if (options) {
-        if (options->size < sizeof(gp_write_options))
+        /* Read only the fields the caller's struct has: exr_chromaticities came later. */
+        if (options->size < offsetof(gp_write_options, exr_chromaticities) ||
+            options->size > sizeof(gp_write_options))
             return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_write_options: bad size");
-        o = *options;
+        memcpy(&o, options, options->size);
+        o.size = sizeof o;
     }
     gp_format format = o.format != GP_FORMAT_UNKNOWN ? o.format : gp_format_from_path(path);
     if (format == GP_FORMAT_UNKNOWN)
@@ -200,17 +139,26 @@ gp_image_write(gp_ctx *ctx, const gp_image *image, const char *path,
     if (!isfinite(o.exposure_stops) || fabs(o.exposure_stops) > 200)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "exposure %g stops is out of range",
                         o.exposure_stops);
+    if (o.exr_chromaticities && format == GP_FORMAT_OPENEXR) {
+        double m[3][3];
+        if (!gp__rec709_to_rgb_matrix(o.exr_chromaticities, m))
+            return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "degenerate output chromaticities");
+    }
     double scale = exp2(o.exposure_stops);
+    char saved[GP_MESSAGE_MAX / 2];
+    gp__subject_push(ctx, path, saved);
     gp__atomic a;
     gp_status st = gp__atomic_begin(ctx, path, &a);
-    if (st != GP_OK)
+    if (st != GP_OK) {
+        gp__subject_restore(ctx, saved);
         return st;
+    }
     switch (format) {
     case GP_FORMAT_OPENEXR:
         /* The OpenEXR library writes by path, so the stream is closed first. */
         fclose(a.fp);
         a.fp = NULL;
-        st = gp__exr_write(ctx, image, path, a.tmp_path, scale, o.exr_half);
+        st = gp__exr_write(ctx, image, path, a.tmp_path, scale, o.exr_half, o.exr_chromaticities);
         break;
     case GP_FORMAT_RGBE:
         st = gp__rgbe_write(ctx, image, path, a.fp, scale);
@@ -229,9 +177,10 @@ gp_image_write(gp_ctx *ctx, const gp_image *image, const char *path,
     case GP_FORMAT_UNKNOWN:
         break;
     }
-    if (st != GP_OK) {
+    if (st != GP_OK)
         gp__atomic_abort(ctx, &a);
-        return st;
-    }
-    return gp__atomic_commit(ctx, &a);
+    else
+        st = gp__atomic_commit(ctx, &a);
+    gp__subject_restore(ctx, saved);
+    return st;
 }

@@ -151,6 +151,13 @@ gp_ctx *
 gpt_ctx(void)
 {
     gp_ctx_config config = GP_CTX_CONFIG_INIT;
+    return gpt_ctx_from(&config);
+}
+
+gp_ctx *
+gpt_ctx_from(const gp_ctx_config *base)
+{
+    gp_ctx_config config = *base;
     config.alloc = counting_alloc;
     config.free = counting_free;
     config.message = record_message;

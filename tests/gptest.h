@@ -80,6 +80,8 @@ _Noreturn void gpt_abort(void);
 /* A context whose message callback records the last error and warning (see below) and whose
  * allocator counts live blocks; gpt_ctx_destroy fails the case on a leak. */
 gp_ctx *gpt_ctx(void);
+/* As gpt_ctx, with the other fields (limits, adaptation, ...) of `base`. */
+gp_ctx *gpt_ctx_from(const gp_ctx_config *base);
 void gpt_ctx_destroy(gp_ctx *ctx);
 /* Makes the Nth allocation from now on (1-based) of a gpt_ctx fail; 0 disables. */
 void gpt_fail_allocation(long n);

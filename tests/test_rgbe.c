@@ -189,11 +189,15 @@ GP_TEST(real_files)
 }
 
 /* Reads data/radiance/<file> and hdri/<name>.exr; clamp01 for ImageMagick's file, which its
- * non-HDRI build wrote from values clipped to [0, 1]. */
+ * non-HDRI build wrote from values clipped to [0, 1]. ImageMagick also drops the EXR's
+ * chromaticities (Rec.709 Bradford-adapted to D50) and keeps its RGB numbers: those are what
+ * our reader gives when asked to adapt the white back, not OpenEXR's unadapted reading. */
 static void
 check_against_exr(const char *file, const char *name, bool clamp01)
 {
-    gp_ctx *ctx = gpt_ctx();
+    gp_ctx_config config = GP_CTX_CONFIG_INIT;
+    config.adaptation = clamp01 ? GP_ADAPT_BRADFORD : GP_ADAPT_NONE;
+    gp_ctx *ctx = gpt_ctx_from(&config);
     char rel[256];
     gp_image *hdr, *exr;
     snprintf(rel, sizeof rel, "radiance/%s", file);

@@ -54,11 +54,16 @@ typedef struct gp_write_options {
     double exposure_stops; /**< multiply by 2^exposure_stops before writing */
     int bits;              /**< PNG and TIFF: 8 or 16; 0: 8 */
     int exr_half;          /**< OpenEXR: 1 for half channels, 0 for float */
+    /** OpenEXR: NULL for Rec.709, else 8 chromaticities (rx ry gx gy bx by wx wy, e.g. CIE XYZ
+     * as 1,0 0,1 0,0 and white 1/3,1/3, or ACES AP0): the pixels are written in that RGB
+     * space, through XYZ without white adaptation, with the chromaticities attribute. Borrowed
+     * for the call. */
+    const float *exr_chromaticities;
 } gp_write_options;
 
 #define GP_WRITE_OPTIONS_INIT                                                                      \
     {                                                                                              \
-        sizeof(gp_write_options), GP_FORMAT_UNKNOWN, 0.0, 0, 0                                     \
+        sizeof(gp_write_options), GP_FORMAT_UNKNOWN, 0.0, 0, 0, NULL                               \
     }
 
 /**
@@ -84,8 +89,11 @@ GP_API gp_format gp_format_from_path(const char *path);
 
 /**
  * Reads an HDR image from `path` ("-": standard input). The format is recognized by content:
- * OpenEXR, Radiance RGBE, PFM. Pixels are converted to linear Rec.709; NaN, +Inf and negative
- * values are repaired, counted in the info, and reported in one warning.
+ * OpenEXR, Radiance RGBE, PFM. Pixels are converted to linear Rec.709 through XYZ from the
+ * file's chromaticities, with no white adaptation unless config.adaptation asks for it; NaN,
+ * +Inf and negative values are repaired, counted in the info, and reported in one warning.
+ * A stream (standard input, a FIFO, a device) is read no further than its header describes; a
+ * FIFO with nothing to read within config.fifo_wait_ms is refused (GP_ERR_IO).
  * Errors: GP_ERR_IO (cannot open or read), GP_ERR_BAD_INPUT (malformed),
  * GP_ERR_UNSUPPORTED (unknown format: the message lists the supported ones), GP_ERR_LIMIT,
  * GP_ERR_NOMEM. Owned: gp_image_destroy.
@@ -102,7 +110,9 @@ GP_API gp_status gp_image_read_memory(gp_ctx *ctx, const char *name, const void 
 /**
  * Writes an image to `path` ("-": standard output, where options->format must be set). The
  * file is written beside the target under a temporary name and renamed into place, so a failed
- * call leaves no file and the target untouched. `options` may be NULL for the defaults.
+ * call leaves no file and the target untouched; a character device or FIFO is written into,
+ * never replaced, and a directory, socket or block device is refused. An input this context
+ * has read is never overwritten (GP_ERR_INVALID_ARG). `options` may be NULL for the defaults.
  * PNG: the sRGB curve and sRGB chunk, values clamped to [0, 1] after the exposure. TIFF: the
  * sRGB curve, 3 samples, Deflate. OpenEXR: linear, ZIP compression, float or half.
  * RGBE: run-length encoded. PFM: little-endian colour.

@@ -38,7 +38,9 @@ GP_API const uint8_t *gp_inkmap_data_const(const gp_inkmap *inkmap);
 GP_API gp_status gp_inkmap_read(gp_ctx *ctx, const char *path, gp_inkmap **out);
 /**
  * Writes an ink map as an 8-bit, four-sample TIFF (Deflate), atomically: a failed call leaves
- * no file and the target untouched. Errors: GP_ERR_IO, GP_ERR_NOMEM.
+ * no file and the target untouched (see gp_image_write for devices, FIFOs and held outputs).
+ * A path whose extension names another image format (.png, .exr, ...) is refused with
+ * GP_ERR_INVALID_ARG. Errors: GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_NOMEM.
  */
 GP_API gp_status gp_inkmap_write(gp_ctx *ctx, const gp_inkmap *inkmap, const char *path);
 
