@@ -22,16 +22,33 @@ int cmd_report(int argc, char **argv);
 
 /* Options every subcommand shares. */
 typedef struct cli_common {
-    bool quiet;  /* --quiet: no warnings, notes or progress */
-    int threads; /* --threads N; 0: default */
+    bool quiet;       /* --quiet: no warnings, notes or progress */
+    int threads;      /* --threads N; 0: default */
+    bool adapt_white; /* --adapt-white: Bradford from a file's white to D65 */
 } cli_common;
 
 /* A context whose messages go to stderr as "glossprint: ..." lines (warnings and notes unless
- * quiet) and whose progress shows a bar when stderr is a terminal. NULL on failure (reported). */
+ * quiet) and whose progress shows a bar when stderr is a terminal. It holds its outputs until
+ * cli_finish, tracks its temporaries for the signal handlers, refuses to overwrite its inputs
+ * and runs on as many threads as could be started. NULL on failure (reported). */
 gp_ctx *cli_ctx_create(const cli_common *common);
+/* Ends a run: with rc CLI_OK, puts every held output in place (an error is printed and its
+ * exit code returned); otherwise removes them and returns rc. */
+int cli_finish(gp_ctx *ctx, int rc);
+/* Prints "glossprint: message" (a warning or note outside the library). */
+void cli_note(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* The library's temp callback: records the temporaries that exist (signals.c). */
+void cli_temp_event(void *user, const char *path, int created);
+/* Installs the handlers that remove the temporaries on SIGINT, SIGTERM and SIGHUP, and makes a
+ * closed pipe a write error (EPIPE) instead of a silent death by SIGPIPE. */
+void cli_signals_install(void);
+/* Starts `requested` threads (0: OpenMP's default) as far as the system allows, warns unless
+ * quiet when fewer could be started, and returns how many to use (threads.c). */
+int cli_threads_start(int requested, bool quiet);
 /* The exit code for a library status (the one place the mapping lives). */
 int cli_exit_code(gp_status status);
-/* Parses a shared option at argv[*i] (--quiet/-q, --threads N) into `common`: 1 if it was one
+/* Parses a shared option at argv[*i] (--quiet/-q, --threads N, --adapt-white) into `common`: 1 if
+ * it was one
  * (*i moved past its value), 0 if not, -1 on a usage error already printed for `cmd`. */
 int cli_common_option(cli_common *common, const char *cmd, int argc, char **argv, int *i);
 /* Prints the context's last error as one line and returns the status's exit code. */
@@ -49,6 +66,9 @@ bool cli_parse_int(const char *s, long lo, long hi, long *out);
 /* The first of n inputs (NULL entries skipped) that writing `output` would overwrite: the same
  * existing file, or the same path; NULL if none or if `output` is "-". */
 const char *cli_overwritten_input(const char *output, const char *const *inputs, int n);
+/* The absolute path of an existing file (its copy if it cannot be resolved); NULL for "-" or
+ * out of memory. Owned: free. */
+char *cli_absolute(const char *path);
 /* Writes `s` as a JSON string literal, escaped. */
 void cli_json_string(FILE *fp, const char *s);
 /* True if a and b name the same existing file (so an output would overwrite an input). */

@@ -20,8 +20,29 @@ usage(FILE *fp)
             "  --bits 8|16        PNG and TIFF sample depth (default 8)\n"
             "  --half             OpenEXR: half channels instead of float\n"
             "  --format NAME      exr, hdr, pfm, png or tif, overriding the extension\n"
+            "  --primaries NAME   OpenEXR output: rec709 (default), xyz (CIE XYZ) or ap0\n"
+            "                     (ACES), with the chromaticities attribute\n"
+            "  --adapt-white      adapt the input's white point to D65 (Bradford) instead of\n"
+            "                     converting through XYZ as OpenEXR does\n"
             "  --quiet            no warnings\n"
             "  --help             this text\n");
+}
+
+/* Chromaticities by name: CIE XYZ as OpenEXR's own XYZ files declare it, ACES AP0 (SMPTE ST
+ * 2065-1). NULL for an unknown name. */
+static const float *
+parse_primaries(const char *name, bool *known)
+{
+    static const float xyz[8] = {1.0f, 0.0f, 0.0f, 1.0f, 0.0f, 0.0f, 1.0f / 3, 1.0f / 3};
+    static const float ap0[8] = {0.7347f, 0.2653f, 0.0f,     1.0f,
+                                 0.0001f, -0.077f, 0.32168f, 0.33767f};
+    *known = true;
+    if (strcmp(name, "xyz") == 0)
+        return xyz;
+    if (strcmp(name, "ap0") == 0)
+        return ap0;
+    *known = strcmp(name, "rec709") == 0;
+    return NULL;
 }
 
 static gp_format
@@ -40,15 +61,18 @@ cmd_convert(int argc, char **argv)
                                             {"half", no_argument, NULL, 'H'},
                                             {"format", required_argument, NULL, 'f'},
                                             {"quiet", no_argument, NULL, 'q'},
+                                            {"primaries", required_argument, NULL, 'P'},
+                                            {"adapt-white", no_argument, NULL, 'A'},
                                             {"help", no_argument, NULL, 'h'},
                                             {NULL, 0, NULL, 0}};
-    cli_common common = {false, 0};
+    cli_common common = {false, 0, false};
+    bool known;
     gp_write_options wo = GP_WRITE_OPTIONS_INIT;
     long bits = 8;
     int opt;
     optind = 1;
     opterr = 0;
-    while ((opt = getopt_long(argc, argv, "e:b:Hf:qh", options, NULL)) != -1) {
+    while ((opt = getopt_long(argc, argv, "e:b:Hf:qP:Ah", options, NULL)) != -1) {
         switch (opt) {
         case 'e':
             if (!cli_parse_double(optarg, -100, 100, &wo.exposure_stops))
@@ -71,6 +95,15 @@ cmd_convert(int argc, char **argv)
             break;
         case 'q':
             common.quiet = true;
+            break;
+        case 'P':
+            wo.exr_chromaticities = parse_primaries(optarg, &known);
+            if (!known)
+                return cli_usage_error("convert",
+                                       "--primaries must be rec709, xyz or ap0, not '%s'", optarg);
+            break;
+        case 'A':
+            common.adapt_white = true;
             break;
         case 'h':
             usage(stdout);
@@ -101,6 +134,7 @@ cmd_convert(int argc, char **argv)
         gp_image_destroy(img);
     }
     int code = st == GP_OK ? CLI_OK : cli_error(cli_exit_code(st), "%s", gp_ctx_last_error(ctx));
+    code = cli_finish(ctx, code);
     gp_ctx_destroy(ctx);
     return code;
 }

@@ -4,6 +4,7 @@
 #include "viewing_opts.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
@@ -62,7 +63,7 @@ parse_args(int argc, char **argv, eval_args *a)
                             : strcmp(arg, "--gamut") == 0     ? &a->gamut
                                                               : NULL;
         if (slot) {
-            if (!val)
+            if (!val || !*val)
                 return cli_usage_error(CMD, "%s needs a file", arg);
             *slot = argv[++i];
         } else if (strcmp(arg, "--resize") == 0) {
@@ -83,8 +84,8 @@ parse_args(int argc, char **argv, eval_args *a)
     if (!a->hdr)
         return cli_usage_error(CMD, "needs --hdr IN");
     if (a->report) {
-        const char *inputs[4] = {a->inkmap, a->hdr, a->exposures, a->gamut};
-        const char *hit = cli_overwritten_input(a->report, inputs, 4);
+        const char *inputs[5] = {a->inkmap, a->hdr, a->exposures, a->gamut, a->viewing.probe_path};
+        const char *hit = cli_overwritten_input(a->report, inputs, 5);
         if (hit)
             return cli_usage_error(CMD, "the report %s would overwrite the input %s", a->report,
                                    hit);
@@ -147,9 +148,12 @@ cmd_eval(int argc, char **argv)
     const gp_image *scored = resized ? resized : image;
     if (st == GP_OK)
         st = gp_evaluate(ctx, scored, gamut, app, inks, a.exposures ? exposures : NULL, &sol);
+    char *input_abs = NULL;
     if (st == GP_OK) {
+        /* Absolute, so that the report finds the image from any folder. */
+        input_abs = cli_absolute(a.hdr);
         gp_report_source src = GP_REPORT_SOURCE_INIT;
-        src.input_path = a.hdr;
+        src.input_path = input_abs ? input_abs : a.hdr;
         src.image = scored;
         src.gamut_path = a.gamut;
         src.gamut = gamut;
@@ -159,8 +163,10 @@ cmd_eval(int argc, char **argv)
         src.appearance_s = t2 - t1;
         st = gp_report_write(ctx, a.report ? a.report : "-", &src, sol);
     }
+    free(input_abs);
     rc = st == GP_OK ? CLI_OK : cli_fail(ctx, st);
 done:
+    rc = cli_finish(ctx, rc);
     gp_solution_destroy(sol);
     gp_appearance_destroy(app);
     gp_viewing_destroy(viewing);

@@ -32,7 +32,7 @@ static const char usage_text[] =
     "            r,g,b,w,frame,half_angle_deg,R,G,B\n"
     "\n"
     "FILE.csv is a gamut in the CSV format of docs/gamut-csv.md ('-': standard input); an\n"
-    "output of '-' is standard output. Also: --quiet, --threads N.\n"
+    "output of '-' is standard output. Also: --quiet, --threads N, --adapt-white.\n"
     "\n"
     "viewing options:\n";
 
@@ -83,7 +83,7 @@ parse_args(const char *sub, int argc, char **argv, gamut_args *a)
                 continue;
         }
         if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
-            if (!next)
+            if (!next || !*next)
                 return cli_usage_error(CMD, "%s needs a file", arg);
             a->output = next;
             i++;
@@ -128,8 +128,10 @@ parse_args(const char *sub, int argc, char **argv, gamut_args *a)
         return cli_usage_error(CMD, "%s needs a gamut file", sub);
     if (strcmp(sub, "info") != 0 && !a->output)
         return cli_usage_error(CMD, "%s needs -o FILE", sub);
-    if (a->input && a->output && cli_same_file(a->input, a->output))
-        return cli_usage_error(CMD, "the output %s would overwrite the input", a->output);
+    const char *inputs[3] = {a->input, a->params, a->viewing.probe_path};
+    const char *hit = a->output ? cli_overwritten_input(a->output, inputs, 3) : NULL;
+    if (hit)
+        return cli_usage_error(CMD, "the output %s would overwrite the input %s", a->output, hit);
     return -1;
 }
 
@@ -419,7 +421,7 @@ cmd_gamut(int argc, char **argv)
     gp_ctx *ctx = cli_ctx_create(&a.common);
     if (!ctx)
         return CLI_IO;
-    code = run(ctx, &a);
+    code = cli_finish(ctx, run(ctx, &a));
     gp_ctx_destroy(ctx);
     return code;
 }

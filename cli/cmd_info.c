@@ -17,6 +17,8 @@ usage(FILE *fp)
                 "dynamic range in stops.\n\n"
                 "  --json     one JSON object per file, one per line\n"
                 "  --quiet    no warnings\n"
+                "  --adapt-white  adapt a file's white point to D65 (Bradford) instead of\n"
+                "             converting through XYZ as OpenEXR does\n"
                 "  --help     this text\n\n"
                 "Exit codes: 0 all read, 1 usage error, 2 a file is bad, 3 I/O failure (the\n"
                 "worst over all files; every file is still tried).\n");
@@ -88,9 +90,10 @@ cmd_info(int argc, char **argv)
 {
     static const struct option options[] = {{"json", no_argument, NULL, 'j'},
                                             {"quiet", no_argument, NULL, 'q'},
+                                            {"adapt-white", no_argument, NULL, 'A'},
                                             {"help", no_argument, NULL, 'h'},
                                             {NULL, 0, NULL, 0}};
-    cli_common common = {false, 0};
+    cli_common common = {false, 0, false};
     bool json = false;
     int opt;
     optind = 1;
@@ -102,6 +105,9 @@ cmd_info(int argc, char **argv)
             break;
         case 'q':
             common.quiet = true;
+            break;
+        case 'A':
+            common.adapt_white = true;
             break;
         case 'h':
             usage(stdout);
@@ -134,7 +140,7 @@ cmd_info(int argc, char **argv)
         gp_image_destroy(img);
     }
     if (fflush(stdout) != 0)
-        worst = cli_error(CLI_IO, "cannot write to standard output");
+        worst = cli_error(CLI_IO, "-: cannot write to standard output");
     gp_ctx_destroy(ctx);
     return worst;
 }

@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 
 #define CMD "print"
@@ -67,15 +68,15 @@ parse_args(int argc, char **argv, print_args *a)
         if (r == CLI_VIEWING_HANDLED)
             continue;
         if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
-            if (!val)
+            if (!val || !*val)
                 return cli_usage_error(CMD, "%s needs a file", arg);
             a->output = argv[++i];
         } else if (strcmp(arg, "--report") == 0) {
-            if (!val)
+            if (!val || !*val)
                 return cli_usage_error(CMD, "--report needs a file");
             a->report = argv[++i];
         } else if (strcmp(arg, "--gamut") == 0) {
-            if (!val)
+            if (!val || !*val)
                 return cli_usage_error(CMD, "--gamut needs a CSV file");
             a->gamut = argv[++i];
         } else if (strcmp(arg, "--method") == 0) {
@@ -138,18 +139,23 @@ parse_args(int argc, char **argv, print_args *a)
         return cli_usage_error(CMD, "needs an HDR image");
     if (!a->output)
         return cli_usage_error(CMD, "needs -o INKS.tif");
-    const char *inputs[2] = {a->input, a->gamut};
-    const char *hit = cli_overwritten_input(a->output, inputs, 2);
+    const char *inputs[3] = {a->input, a->gamut, a->viewing.probe_path};
+    const char *hit = cli_overwritten_input(a->output, inputs, 3);
     if (hit)
         return cli_usage_error(CMD, "the output %s would overwrite the input %s", a->output, hit);
+    gp_format named = gp_format_from_path(a->output);
+    if (named != GP_FORMAT_UNKNOWN && named != GP_FORMAT_TIFF)
+        return cli_usage_error(CMD, "the ink map is a TIFF: name it .tif, not '%s'", a->output);
     return -1;
 }
 
-/* The report beside the ink map: INKS.tif -> INKS.json. NULL for standard output. */
+/* The report beside the ink map: INKS.tif -> INKS.json. NULL for standard output, a device or
+ * a FIFO, which have no folder of their own to put it in (/dev/null.json). */
 static char *
 default_report(const char *output)
 {
-    if (strcmp(output, "-") == 0)
+    struct stat sb;
+    if (strcmp(output, "-") == 0 || (stat(output, &sb) == 0 && !S_ISREG(sb.st_mode)))
         return NULL;
     size_t len = strlen(output);
     const char *dot = strrchr(output, '.'), *slash = strrchr(output, '/');
@@ -176,8 +182,8 @@ cmd_print(int argc, char **argv)
     char *report = a.report ? NULL : default_report(a.output);
     const char *report_path = a.report ? a.report : report;
     /* Checked once the default report path is known: it may not replace an input or the map. */
-    const char *taken[3] = {a.input, a.gamut, a.output};
-    const char *hit = report_path ? cli_overwritten_input(report_path, taken, 3) : NULL;
+    const char *taken[4] = {a.input, a.gamut, a.output, a.viewing.probe_path};
+    const char *hit = report_path ? cli_overwritten_input(report_path, taken, 4) : NULL;
     if (hit) {
         free(report);
         return cli_usage_error(CMD, "the report %s would overwrite %s", report_path, hit);
@@ -207,9 +213,11 @@ cmd_print(int argc, char **argv)
         st = gp_optimize(ctx, image, gamut, app, &a.opt, &sol);
     if (st == GP_OK)
         st = gp_inkmap_write(ctx, gp_solution_inkmap(sol), a.output);
+    /* Absolute, so that render and report find the image from any folder. */
+    char *input_abs = cli_absolute(a.input);
     if (st == GP_OK && report_path) {
         gp_report_source src = GP_REPORT_SOURCE_INIT;
-        src.input_path = a.input;
+        src.input_path = input_abs ? input_abs : a.input;
         src.image = image;
         src.gamut_path = a.gamut;
         src.gamut = gamut;
@@ -219,7 +227,9 @@ cmd_print(int argc, char **argv)
         src.appearance_s = t2 - t1;
         st = gp_report_write(ctx, report_path, &src, sol);
     }
-    if (st == GP_OK && !a.common.quiet) {
+    free(input_abs);
+    rc = cli_finish(ctx, st == GP_OK ? CLI_OK : cli_fail(ctx, st));
+    if (rc == CLI_OK && !a.common.quiet) {
         const gp_metrics *m = gp_solution_metrics(sol);
         fprintf(stderr,
                 "glossprint: %s: rmse %.4f, exposure span %.2f of %.2f stops, inversions "
@@ -227,7 +237,6 @@ cmd_print(int argc, char **argv)
                 a.output, m->rmse, m->exposure_span_stops, m->image_range_stops, m->inversion_rate,
                 gp_solution_iteration_count(sol), cli_seconds() - t0);
     }
-    rc = st == GP_OK ? CLI_OK : cli_fail(ctx, st);
     gp_solution_destroy(sol);
     gp_appearance_destroy(app);
     gp_viewing_destroy(viewing);

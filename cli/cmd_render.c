@@ -379,6 +379,7 @@ cmd_render(int argc, char **argv)
             gp_image_destroy(f->shown[i]);
         }
     free(f);
+    rc = cli_finish(ctx, rc);
     cli_setup_free(&s);
     gp_ctx_destroy(ctx);
     return rc;

@@ -138,6 +138,7 @@ cmd_report(int argc, char **argv)
     }
     if (st != GP_OK)
         rc = cli_error(cli_exit_code(st), "%s", gp_ctx_last_error(ctx));
+    rc = cli_finish(ctx, rc);
     cli_setup_free(&s);
     gp_ctx_destroy(ctx);
     return rc;

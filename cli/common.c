@@ -71,13 +71,43 @@ cli_ctx_create(const cli_common *common)
     config.message_user = &reporter;
     config.progress = on_progress;
     config.progress_user = &reporter;
-    config.threads = common ? common->threads : 0;
+    config.threads = cli_threads_start(common ? common->threads : 0, reporter.quiet);
+    /* The temporaries are tracked so that a signal removes them (signals.c). */
+    config.temp = cli_temp_event;
+    /* No output of the command may replace one of its inputs, whichever option named it. */
+    config.keep_inputs = 1;
+    config.adaptation = common && common->adapt_white ? GP_ADAPT_BRADFORD : GP_ADAPT_NONE;
     gp_ctx *ctx = NULL;
     if (gp_ctx_create(&config, &ctx) != GP_OK) {
         fprintf(stderr, "glossprint: cannot create a context (out of memory)\n");
         return NULL;
     }
+    /* A run's outputs appear together or not at all: cli_finish commits them. */
+    gp_ctx_hold_outputs(ctx);
     return ctx;
+}
+
+int
+cli_finish(gp_ctx *ctx, int rc)
+{
+    if (rc != CLI_OK) {
+        gp_ctx_discard_outputs(ctx);
+        return rc;
+    }
+    gp_status st = gp_ctx_commit_outputs(ctx);
+    return st == GP_OK ? CLI_OK : cli_fail(ctx, st);
+}
+
+void
+cli_note(const char *fmt, ...)
+{
+    va_list ap;
+    clear_bar();
+    fputs("glossprint: ", stderr);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
 }
 
 int
@@ -185,6 +215,10 @@ cli_common_option(cli_common *common, const char *cmd, int argc, char **argv, in
         common->quiet = true;
         return 1;
     }
+    if (strcmp(arg, "--adapt-white") == 0) {
+        common->adapt_white = true;
+        return 1;
+    }
     if (strcmp(arg, "--threads") != 0)
         return 0;
     long n;
@@ -220,4 +254,19 @@ cli_overwritten_input(const char *output, const char *const *inputs, int n)
         if (inputs[k] && (strcmp(inputs[k], output) == 0 || cli_same_file(inputs[k], output)))
             return inputs[k];
     return NULL;
+}
+
+char *
+cli_absolute(const char *path)
+{
+    if (strcmp(path, "-") == 0)
+        return NULL;
+    char *real = realpath(path, NULL);
+    if (real)
+        return real;
+    size_t n = strlen(path) + 1;
+    char *copy = malloc(n);
+    if (copy)
+        memcpy(copy, path, n);
+    return copy;
 }

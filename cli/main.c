@@ -34,6 +34,7 @@ usage(FILE *fp)
 int
 main(int argc, char **argv)
 {
+    cli_signals_install();
     if (argc < 2) {
         usage(stderr);
         return CLI_USAGE;

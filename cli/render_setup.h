@@ -27,6 +27,7 @@ typedef struct cli_setup_args {
 
 /* Everything loaded; free with cli_setup_free. */
 typedef struct cli_setup {
+    gp_ctx *ctx; /* the context it was loaded with (json_text is its memory) */
     gp_inkmap *inkmap;
     gp_gamut *gamut;
     char gamut_name[1200];
