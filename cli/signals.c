@@ -2,7 +2,8 @@
 /*
  * Signals: the command's temporary files (reported by the library's temp callback) are removed
  * when SIGINT, SIGTERM or SIGHUP ends it, and a closed pipe (SIGPIPE) becomes a write error
- * that is reported and cleaned up like any other instead of a silent death.
+ * that is reported and cleaned up like any other instead of a silent death (and so does a
+ * file-size limit, SIGXFSZ).
  */
 #include "cli.h"
 
@@ -80,4 +81,6 @@ cli_signals_install(void)
         sigaction(fatal_signals[i], &sa, NULL);
     }
     signal(SIGPIPE, SIG_IGN);
+    /* Past RLIMIT_FSIZE a write fails with EFBIG, reported as an I/O error like a full disk. */
+    signal(SIGXFSZ, SIG_IGN);
 }

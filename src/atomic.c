@@ -169,13 +169,15 @@ gp__atomic_begin(gp_ctx *ctx, const char *path, gp__atomic *out)
     return GP_OK;
 }
 
-/* Opens a FIFO or device for writing; a FIFO without a reader is waited for, not hung on. */
-static int
-open_stream(gp_ctx *ctx, const char *path)
+/* A FIFO without a reader is waited for, not hung on. */
+int
+gp__stream_open(gp_ctx *ctx, const char *final_path)
 {
+    if (!final_path)
+        return STDOUT_FILENO;
     struct timespec pause = {0, 20000000};
     for (int waited = 0;; waited += 20) {
-        int fd = open(path, O_WRONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+        int fd = open(final_path, O_WRONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
         if (fd >= 0) {
             int flags = fcntl(fd, F_GETFL);
             if (flags >= 0)
@@ -184,38 +186,30 @@ open_stream(gp_ctx *ctx, const char *path)
         }
         if (errno != ENXIO || waited >= FIFO_READER_WAIT_MS) {
             int e = errno;
-            gp__fail(ctx, GP_ERR_IO, path, "cannot open for writing: %s",
+            gp__fail(ctx, GP_ERR_IO, final_path, "cannot open for writing: %s",
                      e == ENXIO ? "a FIFO with no reader" : strerror(e));
             return -1;
         }
-        (void)ctx;
         nanosleep(&pause, NULL);
     }
 }
 
-static gp_status
-copy_out(gp_ctx *ctx, const char *tmp_path, const char *final_path)
+gp_status
+gp__stream_fill(gp_ctx *ctx, const char *tmp_path, const char *final_path, int out)
 {
     const char *shown = final_path ? final_path : "-";
     int in = open(tmp_path, O_RDONLY | O_CLOEXEC);
-    if (in < 0)
-        return gp__fail(ctx, GP_ERR_IO, shown, "cannot reopen temporary file: %s", strerror(errno));
-    int out = final_path ? open_stream(ctx, final_path) : STDOUT_FILENO;
-    if (out < 0) {
-        close(in);
-        return ctx->last_status;
-    }
-    char buf[65536];
     gp_status st = GP_OK;
-    for (;;) {
+    if (in < 0)
+        st = gp__fail(ctx, GP_ERR_IO, shown, "cannot reopen temporary file: %s", strerror(errno));
+    char buf[65536];
+    while (st == GP_OK) {
         ssize_t got = read(in, buf, sizeof buf);
         if (got < 0 && errno == EINTR)
             continue;
-        if (got < 0) {
+        if (got < 0)
             st = gp__fail(ctx, GP_ERR_IO, shown, "cannot read temporary file: %s", strerror(errno));
-            break;
-        }
-        if (got == 0)
+        if (got <= 0)
             break;
         for (ssize_t done = 0; st == GP_OK && done < got;) {
             ssize_t w = write(out, buf + done, (size_t)(got - done));
@@ -227,28 +221,22 @@ copy_out(gp_ctx *ctx, const char *tmp_path, const char *final_path)
             else
                 done += w;
         }
-        if (st != GP_OK)
-            break;
     }
-    close(in);
+    if (in >= 0)
+        close(in);
     if (final_path && close(out) != 0 && st == GP_OK)
         st = gp__fail(ctx, GP_ERR_IO, shown, "cannot write: %s", strerror(errno));
+    gp__temp_remove(ctx, tmp_path, true);
     return st;
 }
 
 gp_status
-gp__output_place(gp_ctx *ctx, const char *tmp_path, const char *final_path, bool stream)
+gp__output_rename(gp_ctx *ctx, const char *tmp_path, const char *final_path)
 {
     gp_status st = GP_OK;
-    if (final_path && !stream) {
-        if (rename(tmp_path, final_path) != 0)
-            st = gp__fail(ctx, GP_ERR_IO, final_path, "cannot rename into place: %s",
-                          strerror(errno));
-        gp__temp_remove(ctx, tmp_path, st != GP_OK);
-        return st;
-    }
-    st = copy_out(ctx, tmp_path, final_path);
-    gp__temp_remove(ctx, tmp_path, true);
+    if (rename(tmp_path, final_path) != 0)
+        st = gp__fail(ctx, GP_ERR_IO, final_path, "cannot rename into place: %s", strerror(errno));
+    gp__temp_remove(ctx, tmp_path, st != GP_OK);
     return st;
 }
 
@@ -269,7 +257,7 @@ hold(gp_ctx *ctx, gp__atomic *a)
         ctx->held = grown;
         ctx->held_cap = cap;
     }
-    ctx->held[ctx->held_count++] = (gp__held){a->tmp_path, a->final_path, a->stream};
+    ctx->held[ctx->held_count++] = (gp__held){a->tmp_path, a->final_path, a->stream, -1};
     a->tmp_path = a->final_path = NULL;
     return GP_OK;
 }
@@ -289,9 +277,17 @@ gp__atomic_commit(gp_ctx *ctx, gp__atomic *a)
     }
     if (st == GP_OK && ctx->holding)
         st = hold(ctx, a);
-    else if (st == GP_OK)
-        st = gp__output_place(ctx, a->tmp_path, a->final_path, a->stream);
-    else
+    else if (st == GP_OK && a->final_path && !a->stream)
+        st = gp__output_rename(ctx, a->tmp_path, a->final_path);
+    else if (st == GP_OK) {
+        int fd = gp__stream_open(ctx, a->final_path);
+        if (fd < 0) {
+            st = ctx->last_status;
+            gp__temp_remove(ctx, a->tmp_path, true);
+        } else {
+            st = gp__stream_fill(ctx, a->tmp_path, a->final_path, fd);
+        }
+    } else
         gp__temp_remove(ctx, a->tmp_path, true);
     gp__free(ctx, a->tmp_path);
     gp__free(ctx, a->final_path);

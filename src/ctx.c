@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -235,12 +236,16 @@ gp_ctx_hold_outputs(gp_ctx *ctx)
 }
 
 static void
-release_held(gp_ctx *ctx, size_t from)
+release_held(gp_ctx *ctx)
 {
-    for (size_t i = from; i < ctx->held_count; i++) {
-        gp__temp_remove(ctx, ctx->held[i].tmp_path, true);
-        gp__free(ctx, ctx->held[i].tmp_path);
-        gp__free(ctx, ctx->held[i].final_path);
+    for (size_t i = 0; i < ctx->held_count; i++) {
+        gp__held *h = &ctx->held[i];
+        if (h->tmp_path)
+            gp__temp_remove(ctx, h->tmp_path, true);
+        if (h->fd > 2)
+            close(h->fd);
+        gp__free(ctx, h->tmp_path);
+        gp__free(ctx, h->final_path);
     }
     gp__free(ctx, ctx->held);
     ctx->held = NULL;
@@ -248,20 +253,40 @@ release_held(gp_ctx *ctx, size_t from)
     ctx->holding = false;
 }
 
+/* First every device or FIFO is opened (a FIFO may wait for its reader), so that nothing is
+ * in place before all can be; then the renames, the commit itself; then the copies. */
 gp_status
 gp_ctx_commit_outputs(gp_ctx *ctx)
 {
     if (!ctx)
         return GP_ERR_INVALID_ARG;
     gp_status st = GP_OK;
-    size_t i = 0;
-    for (; st == GP_OK && i < ctx->held_count; i++) {
-        const gp__held *h = &ctx->held[i];
-        st = gp__output_place(ctx, h->tmp_path, h->final_path, h->stream);
-        gp__free(ctx, h->tmp_path);
-        gp__free(ctx, h->final_path);
+    for (size_t i = 0; st == GP_OK && i < ctx->held_count; i++) {
+        gp__held *h = &ctx->held[i];
+        if (h->stream || !h->final_path) {
+            h->fd = gp__stream_open(ctx, h->final_path);
+            if (h->fd < 0)
+                st = ctx->last_status;
+        }
     }
-    release_held(ctx, i);
+    for (size_t i = 0; st == GP_OK && i < ctx->held_count; i++) {
+        gp__held *h = &ctx->held[i];
+        if (h->stream || !h->final_path)
+            continue;
+        st = gp__output_rename(ctx, h->tmp_path, h->final_path);
+        gp__free(ctx, h->tmp_path);
+        h->tmp_path = NULL;
+    }
+    for (size_t i = 0; st == GP_OK && i < ctx->held_count; i++) {
+        gp__held *h = &ctx->held[i];
+        if (!h->stream && h->final_path)
+            continue;
+        st = gp__stream_fill(ctx, h->tmp_path, h->final_path, h->fd);
+        h->fd = -1;
+        gp__free(ctx, h->tmp_path);
+        h->tmp_path = NULL;
+    }
+    release_held(ctx);
     return st;
 }
 
@@ -269,7 +294,7 @@ void
 gp_ctx_discard_outputs(gp_ctx *ctx)
 {
     if (ctx)
-        release_held(ctx, 0);
+        release_held(ctx);
 }
 
 const char *

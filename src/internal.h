@@ -32,6 +32,7 @@ typedef struct gp__held {
     char *tmp_path;   /* the temporary file */
     char *final_path; /* where it goes; NULL: standard output */
     bool stream;      /* final_path is a device or FIFO: copied into it, not renamed */
+    int fd;           /* the stream's target, once opened; -1 before */
 } gp__held;
 
 /* What a context holds: its configuration with defaults filled in, its last error, the inputs
@@ -185,9 +186,14 @@ gp_status gp__atomic_begin(gp_ctx *ctx, const char *path, gp__atomic *out);
  * device or a FIFO), or, while the context holds outputs, keeps it for gp_ctx_commit_outputs.
  * On failure the temporary file is removed and the final path is untouched. Always releases. */
 gp_status gp__atomic_commit(gp_ctx *ctx, gp__atomic *a);
-/* Moves a finished temporary file to its target: rename, or copy into a device, a FIFO or
- * standard output (final_path NULL). Removes the temporary file when it is not renamed. */
-gp_status gp__output_place(gp_ctx *ctx, const char *tmp_path, const char *final_path, bool stream);
+/* Opens a device or FIFO output for writing (NULL: standard output), waiting a while for a
+ * FIFO's reader; -1 (reported) on failure. */
+int gp__stream_open(gp_ctx *ctx, const char *final_path);
+/* Copies a finished temporary file into `fd` (from gp__stream_open), closes it unless it is
+ * standard output, and removes the temporary file. */
+gp_status gp__stream_fill(gp_ctx *ctx, const char *tmp_path, const char *final_path, int fd);
+/* Renames a finished temporary file onto its target; removes it if that fails. */
+gp_status gp__output_rename(gp_ctx *ctx, const char *tmp_path, const char *final_path);
 /* Closes and removes the temporary file. Safe on a zeroed or released gp__atomic. */
 void gp__atomic_abort(gp_ctx *ctx, gp__atomic *a);
 

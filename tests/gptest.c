@@ -8,6 +8,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mount.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,6 +22,7 @@ static char last_warning[2048];
 static char tmpdir[512];
 static char *cli_out;
 static char *cli_err;
+static char small_disk[600];
 
 void
 gpt_fail_at(const char *file, int line, const char *fmt, ...)
@@ -59,6 +61,8 @@ remove_tree(const char *dir)
 static void
 cleanup(void)
 {
+    if (small_disk[0])
+        umount(small_disk);
     if (tmpdir[0] && !getenv("GPT_KEEP")) {
         char side[600];
         remove_tree(tmpdir);
@@ -379,4 +383,35 @@ void
 gpt_put_str(gpt_buf *b, const char *s)
 {
     gpt_put(b, s, strlen(s));
+}
+
+const char *
+gpt_small_disk(int kib)
+{
+    if (small_disk[0])
+        return small_disk;
+    char dir[600], opts[64];
+    snprintf(dir, sizeof dir, "%s/disk", gpt_tmpdir());
+    snprintf(opts, sizeof opts, "size=%dk,mode=0755", kib);
+    if (mkdir(dir, 0755) != 0 || mount("tmpfs", dir, "tmpfs", 0, opts) != 0) {
+        fprintf(stderr, "note: no tmpfs could be mounted (%s): RLIMIT_FSIZE instead\n",
+                strerror(errno));
+        return NULL;
+    }
+    snprintf(small_disk, sizeof small_disk, "%s", dir);
+    return small_disk;
+}
+
+int
+gpt_dir_count_matching(const char *dir, const char *part)
+{
+    DIR *d = opendir(dir);
+    int n = 0;
+    struct dirent *e;
+    while (d && (e = readdir(d)) != NULL)
+        if (strstr(e->d_name, part))
+            n++;
+    if (d)
+        closedir(d);
+    return n;
 }

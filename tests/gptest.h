@@ -129,5 +129,10 @@ void gpt_write_file(const char *path, const void *data, size_t size);
 bool gpt_file_exists(const char *path);
 /* The number of entries in a directory, excluding . and .. */
 int gpt_dir_count(const char *dir);
+/* The number of entries of a directory whose name contains `part`. */
+int gpt_dir_count_matching(const char *dir, const char *part);
+/* A tmpfs of `kib` KiB mounted in the case's folder (unmounted at exit), or NULL (with a note)
+ * where mounting is not allowed: the caller then limits file sizes with RLIMIT_FSIZE. */
+const char *gpt_small_disk(int kib);
 
 #endif /* GPTEST_H */
