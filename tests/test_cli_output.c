@@ -1,0 +1,349 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The command's outputs (issue 9, items 1 to 4): a device, FIFO or "-" is written into, never
+ * replaced; no output replaces any input, whichever option named it; the outputs of one run
+ * appear together or not at all (a missing folder, a full disk); and SIGINT, SIGTERM, SIGHUP
+ * and a closed pipe leave no temporary file.
+ */
+#include "gptest.h"
+
+#include <fcntl.h>
+#include <stdarg.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+/* A real photograph shrunk to w x h, as PFM at `name` in the case's folder. Borrowed, and
+ * kept (unlike gpt_tmp's rotating buffers) for the case's life: up to 4 per case. */
+static const char *
+photo(const char *name, const char *photo_name, int w, int h)
+{
+    static char paths[4][1024];
+    static int next;
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img = gpt_real_image(ctx, photo_name, w, h);
+    char *path = paths[next++ % 4];
+    snprintf(path, sizeof paths[0], "%s", gpt_tmp(name));
+    GPT_OK(gp_image_write(ctx, img, path, NULL));
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+    return path;
+}
+
+static void
+stamp(const char *path, struct stat *sb)
+{
+    GPT_REQUIRE(stat(path, sb) == 0);
+}
+
+static bool
+unchanged(const char *path, const struct stat *before)
+{
+    struct stat now;
+    return stat(path, &now) == 0 && now.st_ino == before->st_ino &&
+           now.st_size == before->st_size && now.st_mtim.tv_sec == before->st_mtim.tv_sec &&
+           now.st_mtim.tv_nsec == before->st_mtim.tv_nsec;
+}
+
+static bool
+is_char_device(const char *path)
+{
+    struct stat sb;
+    return lstat(path, &sb) == 0 && S_ISCHR(sb.st_mode);
+}
+
+static int run(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
+static int
+run(const char *fmt, ...)
+{
+    char cmd[8192];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(cmd, sizeof cmd, fmt, ap);
+    va_end(ap);
+    return gpt_cli(cmd);
+}
+
+/* Item 1: /dev/null and /dev/full made with mknod here, never the real ones. */
+GP_TEST(device_is_written_not_replaced)
+{
+    const char *in = photo("in.pfm", "sunset", 32, 16);
+    char null_dev[1024], full_dev[1024];
+    snprintf(null_dev, sizeof null_dev, "%s", gpt_tmp("null"));
+    snprintf(full_dev, sizeof full_dev, "%s", gpt_tmp("full"));
+    GPT_REQUIRE(mknod(null_dev, S_IFCHR | 0666, makedev(1, 3)) == 0);
+    GPT_REQUIRE(mknod(full_dev, S_IFCHR | 0666, makedev(1, 7)) == 0);
+    GPT_CHECK_MSG(run("convert '%s' '%s' --format pfm", in, null_dev) == 0, "%s", gpt_cli_stderr());
+    GPT_CHECK(is_char_device(null_dev));
+    GPT_CHECK_MSG(run("print '%s' -o '%s' --frames 4 --iterations 1 -q", in, null_dev) == 0, "%s",
+                  gpt_cli_stderr());
+    GPT_CHECK(is_char_device(null_dev));
+    GPT_CHECK(!gpt_file_exists(gpt_tmp("null.json"))); /* no report beside a device */
+    /* /dev/full: the write fails, exit 3 naming it, and the node stays */
+    GPT_CHECK(run("convert '%s' '%s' --format exr", in, full_dev) == 3);
+    GPT_CHECK(strstr(gpt_cli_stderr(), full_dev) != NULL);
+    GPT_CHECK(is_char_device(full_dev));
+    GPT_CHECK(run("print '%s' -o '%s' --frames 4 --iterations 1 -q", in, full_dev) == 3);
+    GPT_CHECK(is_char_device(full_dev));
+    /* a directory is refused, with no temporary left in it */
+    GPT_REQUIRE(mkdir(gpt_tmp("dir"), 0755) == 0);
+    GPT_CHECK(run("convert '%s' '%s' --format pfm", in, gpt_tmp("dir")) == 3);
+    GPT_CHECK(strstr(gpt_cli_stderr(), "directory") != NULL);
+    /* 7 = in.pfm, null, full, dir and the harness's own two side files are elsewhere */
+    GPT_CHECK(gpt_dir_count_matching(gpt_tmpdir(), ".tmp-") == 0);
+}
+
+/* Item 1: a FIFO output is written into, with its reader. */
+GP_TEST(fifo_output_is_written_into)
+{
+    const char *in = photo("in.pfm", "sunset", 32, 16);
+    char fifo[1024];
+    snprintf(fifo, sizeof fifo, "%s", gpt_tmp("out.fifo"));
+    GPT_REQUIRE(mkfifo(fifo, 0644) == 0);
+    GPT_CHECK(run("convert '%s' '%s' --format pfm & cat '%s' > '%s'; wait", in, fifo, fifo,
+                  gpt_tmp("copy.pfm")) == 0);
+    struct stat sb;
+    stamp(gpt_tmp("copy.pfm"), &sb);
+    GPT_CHECK(sb.st_size > 32 * 16 * 12);
+    GPT_CHECK(lstat(fifo, &sb) == 0 && S_ISFIFO(sb.st_mode));
+}
+
+/* Item 2: --probe, --report, --json's inputs, render -o, report -o, eval --report and gamut
+ * appearance -o: no output may replace any input. */
+GP_TEST(no_output_replaces_an_input)
+{
+    const char *in = photo("in.pfm", "sunset", 32, 16);
+    char probe[1024], inks[1024], json[1024];
+    snprintf(probe, sizeof probe, "%s", photo("probe.pfm", "city", 64, 32));
+    snprintf(inks, sizeof inks, "%s", gpt_tmp("c.tif"));
+    snprintf(json, sizeof json, "%s", gpt_tmp("c.json"));
+    struct stat p0, i0;
+    stamp(probe, &p0);
+    stamp(in, &i0);
+    const char *tilt = "--scenario tilt --frames 4 --iterations 1 -q";
+    GPT_CHECK(run("print '%s' -o '%s' %s --probe '%s'", in, probe, tilt, probe) == 1);
+    GPT_CHECK(strstr(gpt_cli_stderr(), "overwrite") != NULL);
+    GPT_CHECK(
+        run("print '%s' -o '%s' %s --probe '%s' --report '%s'", in, inks, tilt, probe, probe) == 1);
+    GPT_CHECK(!gpt_file_exists(inks));
+    GPT_CHECK_MSG(run("print '%s' -o '%s' %s --probe '%s'", in, inks, tilt, probe) == 0, "%s",
+                  gpt_cli_stderr());
+    /* render and report take the probe from the report JSON: still an input */
+    GPT_CHECK(run("render '%s' -o '%s' --frame 0", inks, probe) == 1);
+    GPT_CHECK(strstr(gpt_cli_stderr(), probe) != NULL);
+    GPT_CHECK(run("render '%s' -o '%s' --frame 0", inks, json) == 1);
+    GPT_CHECK(run("report '%s' -o '%s'", inks, probe) == 1);
+    GPT_CHECK(run("report '%s' -o '%s'", inks, json) == 1);
+    GPT_CHECK(run("eval '%s' --hdr '%s' %s --probe '%s' --report '%s'", inks, in, tilt, probe,
+                  probe) == 1);
+    GPT_CHECK(run("gamut virtual -o '%s' --levels 2", gpt_tmp("g.csv")) == 0);
+    GPT_CHECK(run("gamut appearance '%s' --scenario tilt --probe '%s' -o '%s'", gpt_tmp("g.csv"),
+                  probe, probe) == 1);
+    GPT_CHECK(run("gamut appearance '%s' -o '%s'", gpt_tmp("g.csv"), gpt_tmp("g.csv")) == 1);
+    /* two outputs of one run on one path */
+    GPT_CHECK(run("render '%s' -o '%s' -o '%s' --frame 0", inks, gpt_tmp("a.png"),
+                  gpt_tmp("a.png")) == 1);
+    GPT_CHECK(unchanged(probe, &p0));
+    GPT_CHECK(unchanged(in, &i0));
+    GPT_CHECK(gpt_dir_count_matching(gpt_tmpdir(), ".tmp-") == 0);
+}
+
+/* Item 3: a report that cannot be written leaves no ink map. */
+GP_TEST(outputs_of_a_run_appear_together)
+{
+    const char *in = photo("in.pfm", "sunset", 32, 16);
+    GPT_CHECK(run("print '%s' -o '%s' --report '%s' --frames 4 --iterations 1 -q", in,
+                  gpt_tmp("y.tif"), gpt_tmp("nodir/y.json")) == 3);
+    GPT_CHECK(strstr(gpt_cli_stderr(), "nodir/y.json") != NULL);
+    GPT_CHECK(!gpt_file_exists(gpt_tmp("y.tif")));
+    /* a frame sequence whose last frame cannot be written leaves the old frames */
+    GPT_CHECK(run("print '%s' -o '%s' --frames 3 --iterations 1 -q", in, gpt_tmp("c.tif")) == 0);
+    GPT_CHECK(run("render '%s' -o '%s'", gpt_tmp("c.tif"), gpt_tmp("f%d.png")) == 0);
+    struct stat f0, f1;
+    stamp(gpt_tmp("f0.png"), &f0);
+    stamp(gpt_tmp("f1.png"), &f1);
+    /* frame 2 cannot replace a folder */
+    GPT_REQUIRE(unlink(gpt_tmp("f2.png")) == 0 && mkdir(gpt_tmp("f2.png"), 0755) == 0);
+    GPT_CHECK(run("render '%s' -o '%s' --auto-exposure", gpt_tmp("c.tif"), gpt_tmp("f%d.png")) ==
+              3);
+    GPT_CHECK(unchanged(gpt_tmp("f0.png"), &f0));
+    GPT_CHECK(unchanged(gpt_tmp("f1.png"), &f1));
+    GPT_CHECK(gpt_dir_count_matching(gpt_tmpdir(), ".tmp-") == 0);
+}
+
+static long
+file_size(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0 ? (long)sb.st_size : -1;
+}
+
+static long
+pages(long bytes)
+{
+    return (bytes + 4095) / 4096;
+}
+
+/* Item 3 on a full disk: a small tmpfs holding the old ink map and report, and room for the
+ * new ink map but not its report. Without tmpfs: RLIMIT_FSIZE below the report's size. */
+GP_TEST(full_disk_leaves_the_old_pair)
+{
+    const char *small = photo("small.pfm", "sunset", 16, 8);
+    const char *big = photo("big.pfm", "city", 96, 48);
+    /* the sizes, measured on the normal disk first */
+    GPT_REQUIRE(run("print '%s' -o '%s' --frames 4 --iterations 1 -q", small, gpt_tmp("o.tif")) ==
+                0);
+    GPT_REQUIRE(run("print '%s' -o '%s' --frames 20 --iterations 1 -q", big, gpt_tmp("n.tif")) ==
+                0);
+    long old_pages = pages(file_size(gpt_tmp("o.tif"))) + pages(file_size(gpt_tmp("o.json")));
+    long new_tif = pages(file_size(gpt_tmp("n.tif"))), new_json = file_size(gpt_tmp("n.json"));
+    /* Exactly the pages of the old pair and the new ink map: the report finds none free. */
+    const char *disk = gpt_small_disk((int)(4 * (old_pages + new_tif)));
+    char inks[1200], json[1200];
+    if (disk) {
+        snprintf(inks, sizeof inks, "%s/c.tif", disk);
+        snprintf(json, sizeof json, "%s/c.json", disk);
+        GPT_REQUIRE(run("print '%s' -o '%s' --frames 4 --iterations 1 -q", small, inks) == 0);
+        struct stat t0, j0;
+        stamp(inks, &t0);
+        stamp(json, &j0);
+        GPT_CHECK(run("print '%s' -o '%s' --frames 20 --iterations 1 -q", big, inks) == 3);
+        GPT_CHECK(strstr(gpt_cli_stderr(), disk) != NULL);
+        GPT_CHECK(unchanged(inks, &t0));
+        GPT_CHECK(unchanged(json, &j0));
+        GPT_CHECK(gpt_dir_count(disk) == 2);
+    }
+    /* RLIMIT_FSIZE: the larger of the new ink map and report exceeds the limit, the other not */
+    snprintf(inks, sizeof inks, "%s", gpt_tmp("r.tif"));
+    GPT_REQUIRE(run("print '%s' -o '%s' --frames 4 --iterations 1 -q", small, inks) == 0);
+    struct stat t1, j1;
+    stamp(inks, &t1);
+    stamp(gpt_tmp("r.json"), &j1);
+    long larger = file_size(gpt_tmp("n.tif")), smaller = new_json;
+    if (smaller > larger) {
+        long t = larger;
+        larger = smaller;
+        smaller = t;
+    }
+    long limit_blocks = (larger - 1) / 512;
+    GPT_REQUIRE(smaller < limit_blocks * 512);
+    char cmd[4096];
+    snprintf(cmd, sizeof cmd, "print '%s' -o '%s' --frames 20 --iterations 1 -q", big, inks);
+    char shell[8192];
+    snprintf(shell, sizeof shell, "ulimit -f %ld; exec '%s' %s 2>'%s'", limit_blocks, GP_CLI_PATH,
+             cmd, gpt_tmp("err.txt"));
+    int rc = system(shell);
+    GPT_CHECK(WIFEXITED(rc) && WEXITSTATUS(rc) == 3);
+    GPT_CHECK(unchanged(inks, &t1));
+    GPT_CHECK(unchanged(gpt_tmp("r.json"), &j1));
+    GPT_CHECK(gpt_dir_count_matching(gpt_tmpdir(), ".tmp-") == 0);
+}
+
+/* Starts the command with default signal dispositions (a shell's background job would ignore
+ * SIGINT), its output and error to /dev/null. */
+static pid_t
+start(char *const argv[])
+{
+    pid_t pid = fork();
+    GPT_REQUIRE(pid >= 0);
+    if (pid == 0) {
+        signal(SIGINT, SIG_DFL);
+        signal(SIGTERM, SIG_DFL);
+        signal(SIGHUP, SIG_DFL);
+        int devnull = open("/dev/null", O_RDWR);
+        dup2(devnull, STDOUT_FILENO);
+        dup2(devnull, STDERR_FILENO);
+        execv(GP_CLI_PATH, argv);
+        _exit(127);
+    }
+    return pid;
+}
+
+static int
+count_temps(const char *dir_a, const char *dir_b)
+{
+    return gpt_dir_count_matching(dir_a, ".tmp-") + gpt_dir_count_matching(dir_b, "glossprint-");
+}
+
+/* Waits until the run holds temporaries (it blocks on a FIFO output with no reader), signals
+ * it, and checks that it died of that signal leaving no temporary and no output. */
+static void
+signal_run(int sig, char *const argv[], const char *dir, const char *tmp)
+{
+    pid_t pid = start(argv);
+    double waited = 0;
+    while (count_temps(dir, tmp) == 0 && waited < 60) {
+        nanosleep(&(struct timespec){0, 10000000}, NULL);
+        waited += 0.01;
+    }
+    GPT_CHECK_MSG(count_temps(dir, tmp) > 0, "no temporary appeared (signal %d)", sig);
+    kill(pid, sig);
+    int status;
+    GPT_REQUIRE(waitpid(pid, &status, 0) == pid);
+    GPT_CHECK_MSG(WIFSIGNALED(status) && WTERMSIG(status) == sig, "status %d", status);
+    GPT_CHECK_MSG(count_temps(dir, tmp) == 0, "temporaries left after signal %d", sig);
+}
+
+/* Item 4: SIGINT, SIGTERM and SIGHUP during print and render. Each run's last output is a FIFO
+ * nobody reads, so the run waits with all its temporaries made: a deterministic moment. */
+GP_TEST(signals_leave_no_temporary)
+{
+    const char *in = photo("in.pfm", "sunset", 64, 32);
+    char dir[1024], tmp[1024], fifo[1100], inks[1100], frames[1100];
+    snprintf(dir, sizeof dir, "%s", gpt_tmp("out"));
+    snprintf(tmp, sizeof tmp, "%s", gpt_tmp("tmp"));
+    GPT_REQUIRE(mkdir(dir, 0755) == 0 && mkdir(tmp, 0755) == 0);
+    setenv("TMPDIR", tmp, 1);
+    snprintf(fifo, sizeof fifo, "%s/nobody.json", dir);
+    GPT_REQUIRE(mkfifo(fifo, 0644) == 0);
+    snprintf(inks, sizeof inks, "%s/c.tif", dir);
+    snprintf(frames, sizeof frames, "%s/f%%d.png", dir);
+    GPT_REQUIRE(run("print '%s' -o '%s' --frames 6 --iterations 1 -q", in, gpt_tmp("c.tif")) == 0);
+    static const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
+    for (int k = 0; k < 3; k++) {
+        char *print_argv[] = {"glossprint", "print", (char *)in,     "-o", inks, "--report", fifo,
+                              "--frames",   "6",     "--iterations", "1",  "-q", NULL};
+        signal_run(sigs[k], print_argv, dir, tmp);
+        GPT_CHECK(!gpt_file_exists(inks));
+        char fifo_png[1100];
+        snprintf(fifo_png, sizeof fifo_png, "%s/nobody.png", dir);
+        if (k == 0)
+            GPT_REQUIRE(mkfifo(fifo_png, 0644) == 0);
+        char *render_argv[] = {"glossprint", "render", (char *)gpt_tmp("c.tif"), "-o", frames, "-o",
+                               fifo_png,     NULL};
+        signal_run(sigs[k], render_argv, dir, tmp);
+        GPT_CHECK(!gpt_file_exists(gpt_tmp("out/f0.png")));
+    }
+    unsetenv("TMPDIR");
+}
+
+/* Item 4: a closed pipe is a write error (exit 3, one line), and the temporary is gone. */
+GP_TEST(closed_pipe_leaves_no_temporary)
+{
+    const char *in = photo("in.pfm", "sunset", 256, 128);
+    char tmp[1024], cmd[8192];
+    snprintf(tmp, sizeof tmp, "%s", gpt_tmp("tmp"));
+    GPT_REQUIRE(mkdir(tmp, 0755) == 0);
+    snprintf(cmd, sizeof cmd,
+             "(TMPDIR='%s' '%s' convert '%s' - --format pfm 2>'%s'; echo $? >'%s') | head -c 10 "
+             ">/dev/null",
+             tmp, GP_CLI_PATH, in, gpt_tmp("err.txt"), gpt_tmp("rc.txt"));
+    GPT_REQUIRE(system(cmd) == 0);
+    FILE *fp = fopen(gpt_tmp("rc.txt"), "r");
+    int rc = -1;
+    GPT_REQUIRE(fp && fscanf(fp, "%d", &rc) == 1);
+    fclose(fp);
+    GPT_CHECK_MSG(rc == 3, "exit %d", rc);
+    GPT_CHECK(gpt_dir_count(tmp) == 0);
+}
+
+GP_TEST_MAIN(GPT_CASE(device_is_written_not_replaced), GPT_CASE(fifo_output_is_written_into),
+             GPT_CASE(no_output_replaces_an_input), GPT_CASE(outputs_of_a_run_appear_together),
+             GPT_CASE(full_disk_leaves_the_old_pair), GPT_CASE(signals_leave_no_temporary),
+             GPT_CASE(closed_pipe_leaves_no_temporary))
