@@ -22,7 +22,8 @@ static const char usage_text[] =
     "       glossprint gamut appearance FILE.csv -o TABLE.csv [viewing]\n"
     "\n"
     "virtual     the virtual press (docs/virtual-press.md): N evenly spaced levels per ink\n"
-    "            (2 to 256, default 16: 65,536 samples); --params FILE sets its physical\n"
+    "            (2 to 32, default 16: 65,536 samples; 32: 1,048,576, a 160 MB CSV); --params\n"
+    "            FILE sets its physical\n"
     "            parameters ('name = value' lines)\n"
     "info        samples, levels per ink and the range of every parameter (--json: as JSON)\n"
     "plot        how every sample looks over the frames: a density of the appearance curves,\n"
@@ -92,8 +93,10 @@ parse_args(const char *sub, int argc, char **argv, gamut_args *a)
                 return CLI_USAGE;
         } else if (strcmp(sub, "virtual") == 0 && strcmp(arg, "--levels") == 0) {
             long n;
-            if (!next || !cli_parse_int(next, 2, 256, &n))
-                return cli_usage_error(CMD, "--levels '%s': expected an integer from 2 to 256",
+            /* 64 levels would be 2^24 samples, a 2.6 GB CSV and a 4 GB appearance table at 20
+             * frames; 256 would be 2^32 samples, 154 GB: no run could use them. */
+            if (!next || !cli_parse_int(next, 2, 32, &n))
+                return cli_usage_error(CMD, "--levels '%s': expected an integer from 2 to 32",
                                        next ? next : "");
             a->levels = (int)n;
             i++;

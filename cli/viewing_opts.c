@@ -149,7 +149,7 @@ bad : {
                                        "degrees in (-90, 90)",
                                        "degrees in (-90, 90)",
                                        "R,G,B (numbers >= 0)",
-                                       "a number >= 0",
+                                       "a number from 0 to 1e6",
                                        "R,G,B (numbers >= 0)",
                                        "a file",
                                        "degrees",

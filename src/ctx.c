@@ -30,20 +30,39 @@ default_free(void *user, void *ptr)
     free(ptr);
 }
 
+/* Copies `path` into out (out_size bytes), cut in the middle to fit `room` characters, so that
+ * a very long name still leaves the reason of the message in place. */
+static void
+fit_path(const char *path, size_t room, char *out, size_t out_size)
+{
+    size_t len = strlen(path);
+    if (room >= out_size)
+        room = out_size - 1;
+    if (len <= room || room < 16) {
+        snprintf(out, out_size, "%.*s", (int)(room < len ? room : len), path);
+        return;
+    }
+    size_t head = (room - 3) / 2, tail = room - 3 - head;
+    snprintf(out, out_size, "%.*s...%s", (int)head, path, path + len - tail);
+}
+
 static void
 send_message(gp_ctx *ctx, gp_log_level level, gp_status status, const char *path, const char *fmt,
              va_list ap)
 {
-    char text[GP_MESSAGE_MAX];
+    char text[GP_MESSAGE_MAX / 2];
+    char shown[GP_MESSAGE_MAX];
     char line[2 * GP_MESSAGE_MAX];
     vsnprintf(text, sizeof text, fmt, ap);
     /* A message with no file of its own (out of memory, a limit) names what the call is about. */
     if (!path || !path[0])
         path = ctx->subject;
-    if (path && path[0])
-        snprintf(line, sizeof line, "%s: %s", path, text);
-    else
+    if (path && path[0]) {
+        fit_path(path, GP_MESSAGE_MAX - 3 - strlen(text), shown, sizeof shown);
+        snprintf(line, sizeof line, "%s: %s", shown, text);
+    } else {
         snprintf(line, sizeof line, "%s", text);
+    }
     /* One line, always: a reason quoted from a file must not break the message in two. */
     for (char *c = line; *c; c++)
         if (*c == '\n' || *c == '\r')

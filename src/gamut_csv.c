@@ -212,7 +212,8 @@ parse_row(gp_ctx *ctx, const char *path, size_t lineno, const char *line, size_t
                             "line %zu: %s = %g is negative (reflectances must be >= 0)", lineno,
                             column_names[col], x);
         }
-        if (col >= 4 && fabs(x) > 3.0e38)
+        /* Below 2^128 - 2^103 a double rounds to a finite float (FLT_MAX itself included). */
+        if (col >= 4 && fabs(x) >= 0x1.ffffffp+127)
             return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "line %zu: %s = %g does not fit a float",
                             lineno, column_names[col], x);
         row->v[col] = x;
@@ -326,6 +327,14 @@ parse(gp_ctx *ctx, const char *path, char *text, size_t size, gp_gamut **out)
     if (st == GP_OK && nrows == 0)
         st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "line %zu: no samples after the header",
                       lineno + 1);
+    bool reflects = false;
+    for (size_t i = 0; i < nrows && !reflects; i++)
+        for (int ch = 4; ch < 10; ch++)
+            reflects = reflects || rows[i].v[ch] > 0;
+    /* Nothing could be printed with it, and no viewing could normalize its appearance. */
+    if (st == GP_OK && !reflects)
+        st = gp__fail(ctx, GP_ERR_BAD_INPUT, path,
+                      "no sample reflects any light (every rd and rs is 0)");
     gp_gamut_levels levels;
     memset(&levels, 0, sizeof levels);
     size_t grid = 1;

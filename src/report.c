@@ -278,11 +278,19 @@ gp_report_read_exposures(gp_ctx *ctx, const char *path, double *exposures, int m
     enum json_tokener_error jerr = json_tokener_get_error(tok);
     size_t consumed = json_tokener_get_parse_end(tok);
     json_tokener_free(tok);
+    size_t trailing = consumed;
+    while (trailing < size && strchr(" \t\r\n", data[trailing]) && data[trailing])
+        trailing++;
     gp__free(ctx, data);
     if (!root || jerr != json_tokener_success) {
         json_object_put(root);
         return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "not JSON: %s at byte %zu",
                         json_tokener_error_desc(jerr), consumed);
+    }
+    if (trailing < size) {
+        json_object_put(root);
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "text after the JSON value at byte %zu",
+                        trailing);
     }
     json_object *arr = root;
     if (json_object_is_type(root, json_type_object) &&
