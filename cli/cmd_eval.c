@@ -105,6 +105,8 @@ cmd_eval(int argc, char **argv)
     gp_ctx *ctx = cli_ctx_create(&a.common);
     if (!ctx)
         return CLI_IO;
+    /* Messages without a file of their own (out of memory while optimizing) name this one. */
+    gp_ctx_set_subject(ctx, a.inkmap);
     gp_image *image = NULL, *resized = NULL;
     gp_inkmap *inks = NULL;
     gp_gamut *gamut = NULL;

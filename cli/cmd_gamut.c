@@ -424,6 +424,7 @@ cmd_gamut(int argc, char **argv)
     gp_ctx *ctx = cli_ctx_create(&a.common);
     if (!ctx)
         return CLI_IO;
+    gp_ctx_set_subject(ctx, a.input ? a.input : a.output);
     code = cli_finish(ctx, run(ctx, &a));
     gp_ctx_destroy(ctx);
     return code;

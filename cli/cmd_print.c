@@ -193,6 +193,8 @@ cmd_print(int argc, char **argv)
         free(report);
         return CLI_IO;
     }
+    /* Messages without a file of their own (out of memory while optimizing) name this one. */
+    gp_ctx_set_subject(ctx, a.input);
     gp_image *image = NULL;
     gp_gamut *gamut = NULL;
     gp_viewing *viewing = NULL;

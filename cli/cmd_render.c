@@ -351,6 +351,8 @@ cmd_render(int argc, char **argv)
     gp_ctx *ctx = cli_ctx_create(&a.common);
     if (!ctx)
         return CLI_IO;
+    /* Messages without a file of their own (out of memory while optimizing) name this one. */
+    gp_ctx_set_subject(ctx, a.setup.inkmap);
     cli_setup s;
     rc = cli_setup_load(ctx, CMD, &a.setup, argc, argv, false, &s);
     if (rc != CLI_OK) {

@@ -64,10 +64,13 @@ cli_threads_start(int requested, bool quiet)
     int err;
     int extra = probe(n - 1, &err);
     if (extra < n - 1) {
+        /* Half of what fitted: the stacks that exhausted the address space would leave the
+         * run itself no memory. */
+        int use = (extra + 1) / 2 > 1 ? (extra + 1) / 2 : 1;
         if (!quiet)
-            cli_note("warning: only %d of %d threads could be started (%s): using %d", extra + 1, n,
-                     strerror(err), extra + 1);
-        n = extra + 1;
+            cli_note("warning: only %d of %d threads could be started (%s): using %d", extra + 1,
+                     n, strerror(err), use);
+        n = use;
     }
     omp_set_num_threads(n);
     int seen = 0;
