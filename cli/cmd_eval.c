@@ -107,6 +107,12 @@ cmd_eval(int argc, char **argv)
         return CLI_IO;
     /* Messages without a file of their own (out of memory while optimizing) name this one. */
     gp_ctx_set_subject(ctx, a.inkmap);
+    /* The report names every file by its absolute path, so render and report find them from
+     * any folder. */
+    char *probe_abs = a.viewing.probe_path ? cli_absolute(a.viewing.probe_path) : NULL;
+    char *gamut_abs = a.gamut ? cli_absolute(a.gamut) : NULL;
+    if (probe_abs)
+        a.viewing.probe_path = probe_abs;
     gp_image *image = NULL, *resized = NULL;
     gp_inkmap *inks = NULL;
     gp_gamut *gamut = NULL;
@@ -157,7 +163,7 @@ cmd_eval(int argc, char **argv)
         gp_report_source src = GP_REPORT_SOURCE_INIT;
         src.input_path = input_abs ? input_abs : a.hdr;
         src.image = scored;
-        src.gamut_path = a.gamut;
+        src.gamut_path = gamut_abs ? gamut_abs : a.gamut;
         src.gamut = gamut;
         src.viewing = viewing;
         src.inkmap_path = a.inkmap;
@@ -176,6 +182,8 @@ done:
     gp_inkmap_destroy(inks);
     gp_image_destroy(resized);
     gp_image_destroy(image);
+    free(probe_abs);
+    free(gamut_abs);
     gp_ctx_destroy(ctx);
     return rc;
 }

@@ -195,6 +195,12 @@ cmd_print(int argc, char **argv)
     }
     /* Messages without a file of their own (out of memory while optimizing) name this one. */
     gp_ctx_set_subject(ctx, a.input);
+    /* The report names every file by its absolute path, so render and report find them from
+     * any folder. */
+    char *probe_abs = a.viewing.probe_path ? cli_absolute(a.viewing.probe_path) : NULL;
+    char *gamut_abs = a.gamut ? cli_absolute(a.gamut) : NULL;
+    if (probe_abs)
+        a.viewing.probe_path = probe_abs;
     gp_image *image = NULL;
     gp_gamut *gamut = NULL;
     gp_viewing *viewing = NULL;
@@ -221,7 +227,7 @@ cmd_print(int argc, char **argv)
         gp_report_source src = GP_REPORT_SOURCE_INIT;
         src.input_path = input_abs ? input_abs : a.input;
         src.image = image;
-        src.gamut_path = a.gamut;
+        src.gamut_path = gamut_abs ? gamut_abs : a.gamut;
         src.gamut = gamut;
         src.viewing = viewing;
         src.inkmap_path = a.output;
@@ -244,6 +250,8 @@ cmd_print(int argc, char **argv)
     gp_viewing_destroy(viewing);
     gp_gamut_destroy(gamut);
     gp_image_destroy(image);
+    free(probe_abs);
+    free(gamut_abs);
     gp_ctx_destroy(ctx);
     free(report);
     return rc;

@@ -68,8 +68,8 @@ cli_threads_start(int requested, bool quiet)
          * run itself no memory. */
         int use = (extra + 1) / 2 > 1 ? (extra + 1) / 2 : 1;
         if (!quiet)
-            cli_note("warning: only %d of %d threads could be started (%s): using %d", extra + 1,
-                     n, strerror(err), use);
+            cli_note("warning: only %d of %d threads could be started (%s): using %d", extra + 1, n,
+                     strerror(err), use);
         n = use;
     }
     omp_set_num_threads(n);

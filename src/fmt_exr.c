@@ -302,6 +302,29 @@ half_to_float(uint16_t h)
  * (with the file's chromaticities), which is why only unlayered part-0 channels qualify: the
  * core has already checked the header and the chunk table, and chosen the same channels.
  */
+/* The C++ library's error text as a status: running out of memory is a resource failure (exit
+ * 3), anything else a bad file. */
+static gp_status
+imf_status(const char *message)
+{
+    return strstr(message, "bad_alloc") || strstr(message, "allocate memory") ? GP_ERR_NOMEM
+                                                                              : GP_ERR_BAD_INPUT;
+}
+
+/* OpenEXR 3.1.5's DWA decoder crashes (SIGSEGV in ScanLineInputFile::readPixels) instead of
+ * throwing when an allocation fails near an address-space limit (measured under ulimit -v
+ * 38-41 MB for a 1024x512 image). So room for its buffers is asked for first: if a block of
+ * several decoded chunks cannot be had now, it is reported as out of memory instead. */
+static bool
+dwa_headroom(int64_t width)
+{
+    size_t chunk = (size_t)(width > 0 ? width : 1) * 256 * 4 * sizeof(float);
+    size_t want = 2 * chunk + ((size_t)4 << 20);
+    void *probe = malloc(want);
+    free(probe);
+    return probe != NULL;
+}
+
 static gp_status
 decode_rgba_interface(gp_ctx *ctx, const char *path, exr_stream *s, const exr_target *t)
 {
@@ -338,12 +361,18 @@ decode_rgba_interface(gp_ctx *ctx, const char *path, exr_stream *s, const exr_ta
     bool written = done == s->size && close(fd) == 0;
     if (done != s->size)
         close(fd);
+    if (written && !dwa_headroom(t->width)) {
+        gp__temp_remove(ctx, tmp, true);
+        return gp__fail(ctx, GP_ERR_NOMEM, path,
+                        "out of memory: no room for the OpenEXR library's DWA decoder");
+    }
     ImfInputFile *in = written ? ImfOpenInputFile(tmp) : NULL;
     gp__temp_remove(ctx, tmp, true);
     if (!written)
         return gp__fail(ctx, GP_ERR_IO, path, "cannot write a temporary file for DWA decoding");
     if (!in)
-        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "OpenEXR (DWA): %s", ImfErrorMessage());
+        return gp__fail(ctx, imf_status(ImfErrorMessage()), path, "OpenEXR (DWA): %s",
+                        ImfErrorMessage());
     size_t n = (size_t)t->width * (size_t)t->height;
     ImfRgba *px = gp__alloc_array(ctx, n, sizeof *px);
     if (!px) {
@@ -356,7 +385,8 @@ decode_rgba_interface(gp_ctx *ctx, const char *path, exr_stream *s, const exr_ta
              ImfInputReadPixels(in, t->min_y, (int)(t->min_y + t->height - 1));
     gp_status st = GP_OK;
     if (!ok)
-        st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "OpenEXR (DWA): %s", ImfErrorMessage());
+        st = gp__fail(ctx, imf_status(ImfErrorMessage()), path, "OpenEXR (DWA): %s",
+                      ImfErrorMessage());
     ImfCloseInputFile(in);
     if (st == GP_OK) {
         uint16_t h[4];
