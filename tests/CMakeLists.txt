@@ -62,3 +62,13 @@ if(GP_CLANG_FORMAT)
   add_test(NAME gp.style.clang_format
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${CMAKE_SOURCE_DIR})
 endif()
+
+# The hostile-case harness (issue 9): hundreds of bad options, damaged files, devices, full
+# disks, signals, concurrent runs and memory limits, each ending as its class must.
+if(GP_SANITIZE)
+  set(GP_HOSTILE_FLAGS --sanitized)
+endif()
+add_test(NAME gp.hostile.cases
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile/run.sh $<TARGET_FILE:glossprint>
+                 ${GP_DATA_DIR} ${GP_HOSTILE_FLAGS})
+set_tests_properties(gp.hostile.cases PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1500)

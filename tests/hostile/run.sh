@@ -1,0 +1,250 @@
+#!/usr/bin/env bash
+# The hostile-case harness (issue 9): what a new user, a damaged file or a hostile system does
+# to the glossprint command. Every case runs under a time limit and must end as its class says:
+# an expected exit code (0 ok, 1 usage, 2 bad input, 3 I/O or resource), never a signal, a hang
+# or a sanitizer report; a failure's error is one line naming a file or option; no temporary
+# file survives (beside the outputs or in $TMPDIR); no input changes.
+# usage: run.sh GLOSSPRINT DATA_DIR [--sanitized]
+set -u
+export G=$1
+DATA=$2
+SANITIZED=${3:-}
+W=$(mktemp -d)
+export TMPDIR=$W/tmp
+mkdir -p "$TMPDIR" "$W/in" "$W/out"
+cleanup() { mountpoint -q "$W/disk" 2>/dev/null && umount "$W/disk"; rm -rf "$W"; }
+trap cleanup EXIT
+
+if [ ! -f "$DATA/radiance/sunset.pfm" ]; then
+  echo "shared data missing at $DATA"
+  [ "${CI:-}" = true ] && exit 1
+  exit 77
+fi
+
+declare -A count ended
+total=0
+failed=0
+
+# A case: CLASS, the exit codes it may end with (e.g. "0 2"), then the shell command ($G is
+# the command). stdin is /dev/null unless the command redirects it.
+hostile() {
+  local class=$1 allowed=$2 cmd=$3
+  # HOSTILE_ONLY=CLASS runs one class, while working on it
+  [ -n "${HOSTILE_ONLY:-}" ] && [ "$HOSTILE_ONLY" != "$class" ] && return 0
+  total=$((total + 1))
+  count[$class]=$(( ${count[$class]:-0} + 1 ))
+  local before after rc
+  before=$(cd "$W/in" && find . -type f -printf '%p %s %T@\n' | sort | md5sum)
+  ( cd "$W/out" && timeout -s KILL 120 bash -c "$cmd" </dev/null >"$W/stdout" 2>"$W/stderr" )
+  rc=$?
+  after=$(cd "$W/in" && find . -type f -printf '%p %s %T@\n' | sort | md5sum)
+  local why=""
+  if [ $rc -ge 124 ]; then why="ended by signal or timeout (status $rc)"; fi
+  if [ -z "$why" ] && ! [[ " $allowed " == *" $rc "* ]]; then why="exit $rc, expected one of: $allowed"; fi
+  if [ -z "$why" ] && grep -q -e "Sanitizer" -e "runtime error" -e "libgomp" "$W/stderr"; then
+    why="sanitizer or library report"
+  fi
+  if [ -z "$why" ] && [ $rc -ne 0 ]; then
+    local errors
+    errors=$(grep -v -e '^glossprint: warning: ' -e '^glossprint: note: ' "$W/stderr" | grep -c .)
+    if [ "$errors" -ne 1 ]; then why="$errors error lines, expected 1"; fi
+    if ! grep -v -e '^glossprint: warning: ' -e '^glossprint: note: ' "$W/stderr" | grep -q '^glossprint'; then
+      why="${why:+$why; }error line does not start with glossprint"
+    fi
+  fi
+  if [ -z "$why" ] && [ -n "$(find "$W" -name '*.tmp-*' -o -name 'glossprint-*' | grep -v "^$W/in/")" ]; then
+    why="temporary left: $(find "$W" -name '*.tmp-*' -o -name 'glossprint-*' | head -1)"
+    find "$W" \( -name '*.tmp-*' -o -name 'glossprint-*' \) -delete
+  fi
+  if [ -z "$why" ] && [ "$before" != "$after" ]; then why="an input changed"; fi
+  local key="$class: exit $rc"
+  ended[$key]=$(( ${ended[$key]:-0} + 1 ))
+  if [ -n "$why" ]; then
+    failed=$((failed + 1))
+    echo "FAIL [$class] $cmd: $why"
+    sed 's/^/    /' "$W/stderr" | head -5
+  fi
+}
+
+# ---- inputs: small real photographs, and damaged copies of them ----
+cp "$DATA/radiance/sunset.pfm" "$W/in/sunset.pfm"
+"$G" convert "$DATA/hdri/courtyard.exr" "$W/in/small.exr" --quiet >/dev/null 2>&1
+"$G" convert "$DATA/radiance/forest.hdr" "$W/in/forest.hdr" --quiet >/dev/null 2>&1
+cp "$DATA/hdri/city.exr" "$W/in/city.exr"
+"$G" print "$W/in/sunset.pfm" -o "$W/in/inks.tif" --frames 4 --iterations 1 -q
+"$G" gamut virtual --levels 2 -o "$W/in/g.csv"
+I=$W/in
+O=$W/out
+
+# 1. bad options: every subcommand, every option with a bad value or none
+for sub in info convert "gamut virtual" "gamut info $I/g.csv" print eval render report; do
+  for opt in --nope -x "--threads 0" "--threads 2000" "--threads x" --threads; do
+    hostile options "1" "\$G $sub $opt"
+  done
+done
+for opt in "--frames 0" "--frames 257" "--frames 1.5" "--view-angle 90" "--separation 180" \
+  "--half-angle-min -90" "--half-angle-max 1e9" "--light-color 1,1" "--light-color -1,1,1" \
+  "--ambient-ratio 1e30" "--ambient-ratio -1" "--ambient-color a,b,c" "--probe ''" \
+  "--probe-rotate nan" "--normalize sideways" "--scenario up" "--method best" \
+  "--iterations 0" "--iterations 1001" "--bin 0" "--bin 3" "--init max" "--percentile 0" \
+  "--percentile 50" "--neighbours 0" "--neighbours 17" "-o ''" "--report ''" "-o $O/ink.png" \
+  "-o $I/sunset.pfm" "--report $I/sunset.pfm" "--gamut ''"; do
+  hostile options "1" "\$G print $I/sunset.pfm -o $O/p.tif $opt"
+done
+for opt in "--frame 256" "--frame -1" "--half-angle 90" "--columns 0" "--tile-width 0" \
+  "--fps 0" "--quality 101" "--diff-max 0" "-o ''" "-o $O/f%d%d.png" "-o $O/x.bmp" \
+  "--contact-sheet $O/x.tif" "-o $I/inks.tif" "-o $I/sunset.pfm --hdr $I/sunset.pfm" \
+  "--frame 0 --half-angle 1"; do
+  hostile options "1" "\$G render $I/inks.tif $opt"
+done
+for opt in "--exposure 1e9" "--bits 12" "--format bmp" "--primaries p3" "--half x"; do
+  hostile options "1" "\$G convert $I/sunset.pfm $O/c.exr $opt"
+done
+for opt in "--levels 1" "--levels 33" "--levels 256" "-o ''" "--params"; do
+  hostile options "1" "\$G gamut virtual -o $O/g.csv $opt"
+done
+
+# 2. damaged and truncated files: info and convert must give 0 or 2, never crash
+for f in sunset.pfm small.exr forest.hdr g.csv inks.tif; do
+  size=$(stat -c %s "$I/$f")
+  for cut in 0 1 2 8 16 64 200 1000 $((size / 3)) $((size / 2)) $((size - 1)); do
+    [ "$cut" -ge "$size" ] && continue
+    head -c "$cut" "$I/$f" >"$I/cut-$cut-$f"
+    # without its last byte a file may still be whole (a CSV's last newline, TIFF padding)
+    want=2
+    [ "$cut" -eq $((size - 1)) ] && want="0 2"
+    case $f in
+      g.csv) hostile damaged "$want" "\$G gamut info $I/cut-$cut-$f" ;;
+      inks.tif) hostile damaged "$want" "\$G render $I/cut-$cut-$f -o $O/r.png --frame 0" ;;
+      *) hostile damaged "$want" "\$G info $I/cut-$cut-$f"
+         hostile damaged "$want" "\$G convert $I/cut-$cut-$f $O/x.pfm" ;;
+    esac
+    rm -f "$I/cut-$cut-$f"
+  done
+  for at in 3 11 40 100 500 2000; do
+    [ "$at" -ge "$size" ] && continue
+    cp "$I/$f" "$I/flip-$f"
+    printf '\xff\x00\x7f' | dd of="$I/flip-$f" bs=1 seek="$at" conv=notrunc status=none
+    case $f in
+      g.csv) hostile damaged "0 2" "\$G gamut info $I/flip-$f" ;;
+      inks.tif) hostile damaged "0 2" "\$G render $I/flip-$f -o $O/r.png --frame 0" ;;
+      *) hostile damaged "0 2" "\$G info $I/flip-$f" ;;
+    esac
+    rm -f "$I/flip-$f"
+  done
+done
+for f in "$DATA"/openexr-images/Damaged/*; do
+  case $f in *.rst) continue ;; esac
+  hostile damaged-exr "0 2 3" "\$G info '$f'"
+done
+printf '[1,2,3,4] trailing' >"$I/exp.json"
+hostile damaged "2" "\$G eval $I/inks.tif --hdr $I/sunset.pfm --frames 4 --exposures $I/exp.json"
+for body in '{"viewing":{"frames":300}}' '{"viewing":{"frames":NaN}}' \
+  '{"gamut":{"levels":[1000,1000,1000,1000]}}' '{"viewing":{"scenario":7}}' '[' '{}x'; do
+  printf '%s' "$body" >"$I/r.json"
+  hostile damaged "2" "\$G render $I/inks.tif --json $I/r.json -o $O/r.png --frame 0"
+done
+rm -f "$I/exp.json" "$I/r.json"
+
+# 3. devices, FIFOs, directories, standard streams (device nodes made here, never the real)
+mknod "$O/null" c 1 3; mknod "$O/full" c 1 7; mknod "$O/zero" c 1 5; mknod "$O/urandom" c 1 9
+mkdir -p "$O/adir"
+for fmt in pfm hdr exr png tif; do
+  hostile devices "0" "\$G convert $I/sunset.pfm $O/null --format $fmt"
+  hostile devices "3" "\$G convert $I/sunset.pfm $O/full --format $fmt"
+  hostile devices "3" "\$G convert $I/sunset.pfm $O/adir --format $fmt"
+  hostile devices "0" "\$G convert $I/sunset.pfm - --format $fmt | cat >/dev/null"
+  hostile devices "3" "\$G convert $I/sunset.pfm - --format $fmt | head -c 10 >/dev/null; exit \${PIPESTATUS[0]}"
+done
+hostile devices "0" "\$G print $I/sunset.pfm -o $O/null --frames 4 --iterations 1 -q && [ -c $O/null ] && [ ! -e $O/null.json ]"
+hostile devices "3" "\$G print $I/sunset.pfm -o $O/full --frames 4 --iterations 1 -q"
+hostile devices "0" "\$G render $I/inks.tif -o $O/null --frame 0 >/dev/null 2>&1; \$G render $I/inks.tif -o $O/r.png --frame 0 -o $O/null.png --frame 0; exit 0"
+for dev in zero urandom; do
+  hostile devices "2" "\$G info $O/$dev"
+  hostile devices "2" "\$G print $O/$dev -o p.tif"
+  hostile devices "2" "\$G gamut info $O/$dev"
+  hostile devices "2" "\$G render $O/$dev -o r.png"
+  hostile devices "2" "\$G info - <$O/$dev"
+done
+hostile devices "3" "\$G info $O/adir"
+hostile devices "0" "\$G info - <$I/sunset.pfm"
+hostile devices "0" "cat $I/small.exr | \$G info -"
+hostile devices "0" "cat $I/forest.hdr | \$G convert - $O/f.pfm"
+hostile devices "0" "(printf 'PF\n4 4\n-1\n'; cat /dev/zero) | \$G info - >/dev/null; exit \${PIPESTATUS[1]}"
+hostile devices "2" "(head -c 3000 $I/city.exr; cat /dev/zero) | \$G info -"
+mkfifo "$O/in.fifo" "$O/out.fifo" "$O/out.png"
+hostile devices "3" "\$G info $O/in.fifo"
+hostile devices "0" "(cat $I/sunset.pfm > $O/in.fifo &) ; \$G info $O/in.fifo"
+hostile devices "0" "\$G convert $I/sunset.pfm $O/out.fifo --format pfm & cat $O/out.fifo >/dev/null; wait \$!"
+rm -f "$O/f.pfm"
+
+# 4. full disks: a 200 KB tmpfs where mount works, else RLIMIT_FSIZE
+disk=""
+if mkdir -p "$W/disk" && mount -t tmpfs -o size=200k tmpfs "$W/disk" 2>/dev/null; then disk=$W/disk; fi
+# Leaves about $1 bytes free on the small disk: fill it up, then give back $1.
+fill() {
+  rm -f "$disk/zz-fill"
+  head -c 1M /dev/zero >"$disk/zz-fill" 2>/dev/null
+  local full
+  full=$(stat -c %s "$disk/zz-fill")
+  rm -f "$disk/zz-fill"
+  head -c $((full > $1 ? full - $1 : 0)) /dev/zero >"$disk/zz-fill"
+}
+for fmt in pfm hdr exr png tif; do
+  if [ -n "$disk" ]; then
+    hostile full-disk "3" "\$G convert $I/sunset.pfm $disk/x.$fmt"
+  fi
+  [ -n "$disk" ] && rm -f "$disk"/x.*
+  hostile full-disk "3" "ulimit -f 20; \$G convert $I/sunset.pfm $O/x.$fmt"
+done
+if [ -n "$disk" ]; then
+  fill 8192
+  hostile full-disk "3" "\$G print $I/city.exr -o $disk/c.tif -q --frames 4 --iterations 1"
+  rm -f "$disk/zz-fill"
+  "$G" print "$I/sunset.pfm" -o "$disk/s.tif" --frames 8 --iterations 1 -q 2>/dev/null
+  "$G" render "$disk/s.tif" -o "$disk/f%03d.png" --frame 0
+  sum=$(md5sum <"$disk/f000.png")
+  # room for one new frame (frame 0's size and a page), not for the second
+  fill $(( $(stat -c %s "$disk/f000.png") + 4096 ))
+  # frame 0 exists from before: after the failure it is the old one, and no other appeared
+  hostile full-disk "3" "\$G render $disk/s.tif -o $disk/f%03d.png --auto-exposure"
+  hostile full-disk "0" "[ \$(ls $disk | grep -c '^f') -eq 1 ] && [ \"\$(md5sum <$disk/f000.png)\" = '$sum' ]"
+  rm -f "$disk/zz-fill"
+fi
+hostile full-disk "3" "ulimit -f 40; \$G print $I/city.exr -o $O/c.tif -q --frames 4 --iterations 1"
+hostile full-disk "3" "ulimit -f 1; \$G report $I/inks.tif -o $O/r.html"
+
+# 5. signals: the run waits on a FIFO output no one reads, holding its temporaries
+set -m
+for sig in INT TERM HUP; do
+  for sub in "print $I/sunset.pfm -o $O/s.tif --report $O/out.fifo --frames 4 --iterations 1 -q" \
+             "render $I/inks.tif -o $O/f%d.png -o $O/out.png"; do
+    hostile signals "0" "set -m; \$G $sub & pid=\$!; for i in \$(seq 500); do [ -n \"\$(ls $O $TMPDIR | grep -e tmp- -e glossprint-)\" ] && break; sleep 0.02; done; kill -$sig \$pid; wait \$pid; st=\$?; [ \$st -gt 128 ] && [ ! -e $O/s.tif ] && [ ! -e $O/f0.png ]"
+  done
+done
+set +m
+
+# 6. concurrent runs to one output: they all succeed and the pair left is consistent
+"$G" convert "$DATA/hdri/night.exr" "$I/night.pfm" -q
+hostile concurrent "0" "for f in sunset night sunset night; do \$G print $I/\$f.pfm -o $O/same.tif --frames 4 --iterations 1 -q & done; wait; \$G eval $O/same.tif --hdr \$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))[\"input\"][\"path\"])' $O/same.json) --frames 4 -q >/dev/null"
+
+# 7. memory limits (not under AddressSanitizer, which cannot run under ulimit -v)
+if [ "$SANITIZED" != "--sanitized" ]; then
+  for v in 30000 45000 60000 90000 150000; do
+    for c in "info $I/city.exr" "convert $I/city.exr $O/m.pfm" \
+             "print $I/city.exr -o $O/m.tif -q --frames 4 --iterations 1" \
+             "print $I/sunset.pfm -o $O/m.tif -q --threads 64 --frames 4 --iterations 1" \
+             "render $I/inks.tif -o $O/m.png --frame 0" "report $I/inks.tif -o $O/m.html" \
+             "gamut plot $I/g.csv -o $O/m.png"; do
+      hostile memory "0 3" "ulimit -v $v; \$G $c"
+    done
+  done
+fi
+
+echo
+echo "hostile cases: $total, failed: $failed"
+for key in $(printf '%s\n' "${!ended[@]}" | sed 's/ /_/g' | sort); do
+  k=${key//_/ }
+  echo "  $k: ${ended[$k]}"
+done
+[ "$failed" -eq 0 ]
