@@ -226,7 +226,7 @@ set +m
 
 # 6. concurrent runs to one output: they all succeed and the pair left is consistent
 "$G" convert "$DATA/hdri/night.exr" "$I/night.pfm" -q
-hostile concurrent "0" "for f in sunset night sunset night; do \$G print $I/\$f.pfm -o $O/same.tif --frames 4 --iterations 1 -q & done; wait; \$G eval $O/same.tif --hdr \$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))[\"input\"][\"path\"])' $O/same.json) --frames 4 -q >/dev/null"
+hostile concurrent "0" "for f in sunset night sunset night; do \$G print $I/\$f.pfm -o $O/same.tif --frames 4 --iterations 1 -q & done; wait; \$G eval $O/same.tif --hdr \$(grep -o '\"path\": *\"[^\"]*\"' $O/same.json | head -1 | sed 's/^\"path\": *\"\\(.*\\)\"\$/\\1/') --frames 4 -q >/dev/null"
 
 # 7. memory limits (not under AddressSanitizer, which cannot run under ulimit -v)
 if [ "$SANITIZED" != "--sanitized" ]; then
