@@ -22,7 +22,8 @@ static const char usage_text[] =
     "       glossprint gamut appearance FILE.csv -o TABLE.csv [viewing]\n"
     "\n"
     "virtual     the virtual press (docs/virtual-press.md): N evenly spaced levels per ink\n"
-    "            (2 to 256, default 16: 65,536 samples); --params FILE sets its physical\n"
+    "            (2 to 32, default 16: 65,536 samples; 32: 1,048,576, a 160 MB CSV); --params\n"
+    "            FILE sets its physical\n"
     "            parameters ('name = value' lines)\n"
     "info        samples, levels per ink and the range of every parameter (--json: as JSON)\n"
     "plot        how every sample looks over the frames: a density of the appearance curves,\n"
@@ -32,7 +33,7 @@ static const char usage_text[] =
     "            r,g,b,w,frame,half_angle_deg,R,G,B\n"
     "\n"
     "FILE.csv is a gamut in the CSV format of docs/gamut-csv.md ('-': standard input); an\n"
-    "output of '-' is standard output. Also: --quiet, --threads N.\n"
+    "output of '-' is standard output. Also: --quiet, --threads N, --adapt-white.\n"
     "\n"
     "viewing options:\n";
 
@@ -83,7 +84,7 @@ parse_args(const char *sub, int argc, char **argv, gamut_args *a)
                 continue;
         }
         if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
-            if (!next)
+            if (!next || !*next)
                 return cli_usage_error(CMD, "%s needs a file", arg);
             a->output = next;
             i++;
@@ -92,8 +93,10 @@ parse_args(const char *sub, int argc, char **argv, gamut_args *a)
                 return CLI_USAGE;
         } else if (strcmp(sub, "virtual") == 0 && strcmp(arg, "--levels") == 0) {
             long n;
-            if (!next || !cli_parse_int(next, 2, 256, &n))
-                return cli_usage_error(CMD, "--levels '%s': expected an integer from 2 to 256",
+            /* 64 levels would be 2^24 samples, a 2.6 GB CSV and a 4 GB appearance table at 20
+             * frames; 256 would be 2^32 samples, 154 GB: no run could use them. */
+            if (!next || !cli_parse_int(next, 2, 32, &n))
+                return cli_usage_error(CMD, "--levels '%s': expected an integer from 2 to 32",
                                        next ? next : "");
             a->levels = (int)n;
             i++;
@@ -128,8 +131,10 @@ parse_args(const char *sub, int argc, char **argv, gamut_args *a)
         return cli_usage_error(CMD, "%s needs a gamut file", sub);
     if (strcmp(sub, "info") != 0 && !a->output)
         return cli_usage_error(CMD, "%s needs -o FILE", sub);
-    if (a->input && a->output && cli_same_file(a->input, a->output))
-        return cli_usage_error(CMD, "the output %s would overwrite the input", a->output);
+    const char *inputs[3] = {a->input, a->params, a->viewing.probe_path};
+    const char *hit = a->output ? cli_overwritten_input(a->output, inputs, 3) : NULL;
+    if (hit)
+        return cli_usage_error(CMD, "the output %s would overwrite the input %s", a->output, hit);
     return -1;
 }
 
@@ -419,7 +424,8 @@ cmd_gamut(int argc, char **argv)
     gp_ctx *ctx = cli_ctx_create(&a.common);
     if (!ctx)
         return CLI_IO;
-    code = run(ctx, &a);
+    gp_ctx_set_subject(ctx, a.input ? a.input : a.output);
+    code = cli_finish(ctx, run(ctx, &a));
     gp_ctx_destroy(ctx);
     return code;
 }

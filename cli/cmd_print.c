@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
 
 #define CMD "print"
@@ -71,11 +72,11 @@ parse_args(int argc, char **argv, print_args *a)
         if (r == CLI_VIEWING_HANDLED)
             continue;
         if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
-            if (!val)
+            if (!val || !*val)
                 return cli_usage_error(CMD, "%s needs a file", arg);
             a->output = argv[++i];
         } else if (strcmp(arg, "--report") == 0) {
-            if (!val)
+            if (!val || !*val)
                 return cli_usage_error(CMD, "--report needs a file");
             a->report = argv[++i];
         } else if (strcmp(arg, "--separate") == 0) {
@@ -83,7 +84,7 @@ parse_args(int argc, char **argv, print_args *a)
                 return cli_usage_error(CMD, "--separate needs a .pdf or .tif file");
             a->separate = argv[++i];
         } else if (strcmp(arg, "--gamut") == 0) {
-            if (!val)
+            if (!val || !*val)
                 return cli_usage_error(CMD, "--gamut needs a CSV file");
             a->gamut = argv[++i];
         } else if (strcmp(arg, "--method") == 0) {
@@ -151,29 +152,14 @@ parse_args(int argc, char **argv, print_args *a)
         return cli_usage_error(CMD, "needs an HDR image");
     if (!a->output)
         return cli_usage_error(CMD, "needs -o INKS.tif");
-    const char *inputs[2] = {a->input, a->gamut};
-    const char *hit = cli_overwritten_input(a->output, inputs, 2);
+    const char *inputs[3] = {a->input, a->gamut, a->viewing.probe_path};
+    const char *hit = cli_overwritten_input(a->output, inputs, 3);
     if (hit)
         return cli_usage_error(CMD, "the output %s would overwrite the input %s", a->output, hit);
+    gp_format named = gp_format_from_path(a->output);
+    if (named != GP_FORMAT_UNKNOWN && named != GP_FORMAT_TIFF)
+        return cli_usage_error(CMD, "the ink map is a TIFF: name it .tif, not '%s'", a->output);
     return -1;
-}
-
-/* The report beside the ink map: INKS.tif -> INKS.json. NULL for standard output. */
-static char *
-default_report(const char *output)
-{
-    if (strcmp(output, "-") == 0)
-        return NULL;
-    size_t len = strlen(output);
-    const char *dot = strrchr(output, '.'), *slash = strrchr(output, '/');
-    if (dot && (!slash || dot > slash) && dot != output)
-        len = (size_t)(dot - output);
-    char *p = malloc(len + sizeof ".json");
-    if (!p)
-        return NULL;
-    memcpy(p, output, len);
-    memcpy(p + len, ".json", sizeof ".json");
-    return p;
 }
 
 int
@@ -186,11 +172,11 @@ cmd_print(int argc, char **argv)
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0)
         return rc;
-    char *report = a.report ? NULL : default_report(a.output);
+    char *report = a.report ? NULL : cli_report_beside(a.output);
     const char *report_path = a.report ? a.report : report;
     /* Checked once the default report path is known: it may not replace an input or the map. */
-    const char *taken[3] = {a.input, a.gamut, a.output};
-    const char *hit = report_path ? cli_overwritten_input(report_path, taken, 3) : NULL;
+    const char *taken[4] = {a.input, a.gamut, a.output, a.viewing.probe_path};
+    const char *hit = report_path ? cli_overwritten_input(report_path, taken, 4) : NULL;
     if (hit) {
         free(report);
         return cli_usage_error(CMD, "the report %s would overwrite %s", report_path, hit);
@@ -200,6 +186,14 @@ cmd_print(int argc, char **argv)
         free(report);
         return CLI_IO;
     }
+    /* Messages without a file of their own (out of memory while optimizing) name this one. */
+    gp_ctx_set_subject(ctx, a.input);
+    /* The report names every file by its absolute path, so render and report find them from
+     * any folder. */
+    char *probe_abs = a.viewing.probe_path ? cli_absolute(a.viewing.probe_path) : NULL;
+    char *gamut_abs = a.gamut ? cli_absolute(a.gamut) : NULL;
+    if (probe_abs)
+        a.viewing.probe_path = probe_abs;
     gp_image *image = NULL;
     gp_gamut *gamut = NULL;
     gp_viewing *viewing = NULL;
@@ -222,11 +216,13 @@ cmd_print(int argc, char **argv)
         st = gp_optimize(ctx, image, gamut, app, &a.opt, &sol);
     if (st == GP_OK)
         st = gp_inkmap_write(ctx, gp_solution_inkmap(sol), a.output);
+    /* Absolute, so that render and report find the image from any folder. */
+    char *input_abs = cli_absolute(a.input);
     if (st == GP_OK && report_path) {
         gp_report_source src = GP_REPORT_SOURCE_INIT;
-        src.input_path = a.input;
+        src.input_path = input_abs ? input_abs : a.input;
         src.image = image;
-        src.gamut_path = a.gamut;
+        src.gamut_path = gamut_abs ? gamut_abs : a.gamut;
         src.gamut = gamut;
         src.viewing = viewing;
         src.inkmap_path = a.output;
@@ -234,7 +230,14 @@ cmd_print(int argc, char **argv)
         src.appearance_s = t2 - t1;
         st = gp_report_write(ctx, report_path, &src, sol);
     }
-    if (st == GP_OK && !a.common.quiet) {
+    free(input_abs);
+    rc = st == GP_OK ? CLI_OK : cli_fail(ctx, st);
+    /* the press's files are outputs of the same run: held and committed with the ink map */
+    if (rc == CLI_OK && a.separate)
+        rc =
+            cli_separate_inkmap(ctx, gp_solution_inkmap(sol), a.output, a.separate, a.common.quiet);
+    rc = cli_finish(ctx, rc);
+    if (rc == CLI_OK && !a.common.quiet) {
         const gp_metrics *m = gp_solution_metrics(sol);
         const gp_seen *seen = &m->seen;
         fprintf(stderr,
@@ -246,15 +249,13 @@ cmd_print(int argc, char **argv)
                 m->exposure_span_stops, m->image_range_stops, m->inversion_rate,
                 gp_solution_iteration_count(sol), cli_seconds() - t0);
     }
-    rc = st == GP_OK ? CLI_OK : cli_fail(ctx, st);
-    if (rc == CLI_OK && a.separate)
-        rc =
-            cli_separate_inkmap(ctx, gp_solution_inkmap(sol), a.output, a.separate, a.common.quiet);
     gp_solution_destroy(sol);
     gp_appearance_destroy(app);
     gp_viewing_destroy(viewing);
     gp_gamut_destroy(gamut);
     gp_image_destroy(image);
+    free(probe_abs);
+    free(gamut_abs);
     gp_ctx_destroy(ctx);
     free(report);
     return rc;

@@ -199,24 +199,6 @@ parse_args(int argc, char **argv, separate_args *a)
     return -1;
 }
 
-/* The report beside the job: JOB.pdf -> JOB.json. NULL for standard output. */
-static char *
-default_report(const char *output)
-{
-    if (strcmp(output, "-") == 0)
-        return NULL;
-    size_t len = strlen(output);
-    const char *dot = strrchr(output, '.'), *slash = strrchr(output, '/');
-    if (dot && (!slash || dot > slash) && dot != output)
-        len = (size_t)(dot - output);
-    char *p = malloc(len + sizeof ".json");
-    if (!p)
-        return NULL;
-    memcpy(p, output, len);
-    memcpy(p + len, ".json", sizeof ".json");
-    return p;
-}
-
 /* Separates (from the file, or from `inkmap` when it is not NULL) and writes the report. */
 static int
 run(gp_ctx *ctx, const char *input, const gp_inkmap *inkmap, const char *output, const char *report,
@@ -247,7 +229,7 @@ cli_separate_inkmap(gp_ctx *ctx, const gp_inkmap *inkmap, const char *inks_path,
     gp_separate_config cfg = GP_SEPARATE_INIT;
     if (cli_overwritten_input(job_path, &inks_path, 1))
         return cli_usage_error("print", "--separate %s would overwrite the ink map", job_path);
-    char *report = default_report(job_path);
+    char *report = cli_report_beside(job_path);
     const char *taken[2] = {inks_path, job_path};
     if (report && cli_overwritten_input(report, taken, 2)) {
         free(report);
@@ -267,7 +249,7 @@ cmd_separate(int argc, char **argv)
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0)
         return rc;
-    char *report = a.report ? NULL : default_report(a.output);
+    char *report = a.report ? NULL : cli_report_beside(a.output);
     const char *report_path = a.report ? a.report : report;
     const char *inputs[3] = {a.input, a.cfg.ink_profile, a.cfg.press_profile};
     const char *hit = cli_overwritten_input(a.output, inputs, 3);
@@ -284,7 +266,7 @@ cmd_separate(int argc, char **argv)
         free(report);
         return CLI_IO;
     }
-    rc = run(ctx, a.input, NULL, a.output, report_path, &a.cfg, a.common.quiet);
+    rc = cli_finish(ctx, run(ctx, a.input, NULL, a.output, report_path, &a.cfg, a.common.quiet));
     gp_ctx_destroy(ctx);
     free(report);
     return rc;

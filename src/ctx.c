@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -13,6 +14,7 @@
 #define DEFAULT_MAX_SIDE (INT32_C(1) << 24)
 #define DEFAULT_MAX_ALLOC (UINT64_C(1) << 36)
 #define DEFAULT_MAX_FILE (UINT64_C(1) << 34)
+#define DEFAULT_FIFO_WAIT_MS 10000
 
 static void *
 default_alloc(void *user, size_t size)
@@ -28,17 +30,39 @@ default_free(void *user, void *ptr)
     free(ptr);
 }
 
+/* Copies `path` into out (out_size bytes), cut in the middle to fit `room` characters, so that
+ * a very long name still leaves the reason of the message in place. */
+static void
+fit_path(const char *path, size_t room, char *out, size_t out_size)
+{
+    size_t len = strlen(path);
+    if (room >= out_size)
+        room = out_size - 1;
+    if (len <= room || room < 16) {
+        snprintf(out, out_size, "%.*s", (int)(room < len ? room : len), path);
+        return;
+    }
+    size_t head = (room - 3) / 2, tail = room - 3 - head;
+    snprintf(out, out_size, "%.*s...%s", (int)head, path, path + len - tail);
+}
+
 static void
 send_message(gp_ctx *ctx, gp_log_level level, gp_status status, const char *path, const char *fmt,
              va_list ap)
 {
-    char text[GP_MESSAGE_MAX];
-    char line[GP_MESSAGE_MAX + 512];
+    char text[GP_MESSAGE_MAX / 2];
+    char shown[GP_MESSAGE_MAX];
+    char line[2 * GP_MESSAGE_MAX];
     vsnprintf(text, sizeof text, fmt, ap);
-    if (path && path[0])
-        snprintf(line, sizeof line, "%s: %s", path, text);
-    else
+    /* A message with no file of its own (out of memory, a limit) names what the call is about. */
+    if (!path || !path[0])
+        path = ctx->subject;
+    if (path && path[0]) {
+        fit_path(path, GP_MESSAGE_MAX - 3 - strlen(text), shown, sizeof shown);
+        snprintf(line, sizeof line, "%s: %s", shown, text);
+    } else {
         snprintf(line, sizeof line, "%s", text);
+    }
     /* One line, always: a reason quoted from a file must not break the message in two. */
     for (char *c = line; *c; c++)
         if (*c == '\n' || *c == '\r')
@@ -176,7 +200,8 @@ gp_ctx_create(const gp_ctx_config *config, gp_ctx **out)
         c.size = sizeof c;
     }
     if ((c.alloc == NULL) != (c.free == NULL) || c.threads < 0 || c.max_width < 0 ||
-        c.max_height < 0)
+        c.max_height < 0 || c.fifo_wait_ms < 0 ||
+        (c.adaptation != GP_ADAPT_NONE && c.adaptation != GP_ADAPT_BRADFORD))
         return GP_ERR_INVALID_ARG;
     if (!c.alloc) {
         c.alloc = default_alloc;
@@ -192,6 +217,8 @@ gp_ctx_create(const gp_ctx_config *config, gp_ctx **out)
         c.max_alloc_bytes = DEFAULT_MAX_ALLOC;
     if (c.max_file_bytes == 0)
         c.max_file_bytes = DEFAULT_MAX_FILE;
+    if (c.fifo_wait_ms == 0)
+        c.fifo_wait_ms = DEFAULT_FIFO_WAIT_MS;
     gp_ctx *ctx = c.alloc(c.alloc_user, sizeof *ctx);
     if (!ctx)
         return GP_ERR_NOMEM;
@@ -204,8 +231,89 @@ gp_ctx_create(const gp_ctx_config *config, gp_ctx **out)
 void
 gp_ctx_destroy(gp_ctx *ctx)
 {
+    if (!ctx)
+        return;
+    gp_ctx_discard_outputs(ctx);
+    for (size_t i = 0; i < ctx->input_count; i++)
+        gp__free(ctx, ctx->inputs[i].path);
+    gp__free(ctx, ctx->inputs);
+    ctx->config.free(ctx->config.alloc_user, ctx);
+}
+
+void
+gp_ctx_set_subject(gp_ctx *ctx, const char *name)
+{
     if (ctx)
-        ctx->config.free(ctx->config.alloc_user, ctx);
+        snprintf(ctx->subject, sizeof ctx->subject, "%s", name ? name : "");
+}
+
+void
+gp_ctx_hold_outputs(gp_ctx *ctx)
+{
+    if (ctx)
+        ctx->holding = true;
+}
+
+static void
+release_held(gp_ctx *ctx)
+{
+    for (size_t i = 0; i < ctx->held_count; i++) {
+        gp__held *h = &ctx->held[i];
+        if (h->tmp_path)
+            gp__temp_remove(ctx, h->tmp_path, true);
+        if (h->fd > 2)
+            close(h->fd);
+        gp__free(ctx, h->tmp_path);
+        gp__free(ctx, h->final_path);
+    }
+    gp__free(ctx, ctx->held);
+    ctx->held = NULL;
+    ctx->held_count = ctx->held_cap = 0;
+    ctx->holding = false;
+}
+
+/* First every device or FIFO is opened (a FIFO may wait for its reader), so that nothing is
+ * in place before all can be; then the renames, the commit itself; then the copies. */
+gp_status
+gp_ctx_commit_outputs(gp_ctx *ctx)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    gp_status st = GP_OK;
+    for (size_t i = 0; st == GP_OK && i < ctx->held_count; i++) {
+        gp__held *h = &ctx->held[i];
+        if (h->stream || !h->final_path) {
+            h->fd = gp__stream_open(ctx, h->final_path);
+            if (h->fd < 0)
+                st = ctx->last_status;
+        }
+    }
+    for (size_t i = 0; st == GP_OK && i < ctx->held_count; i++) {
+        gp__held *h = &ctx->held[i];
+        if (h->stream || !h->final_path)
+            continue;
+        st = gp__output_rename(ctx, h->tmp_path, h->final_path);
+        gp__free(ctx, h->tmp_path);
+        h->tmp_path = NULL;
+    }
+    for (size_t i = 0; st == GP_OK && i < ctx->held_count; i++) {
+        gp__held *h = &ctx->held[i];
+        if (!h->stream && h->final_path)
+            continue;
+        st = gp__stream_fill(ctx, h->tmp_path, h->final_path, h->fd);
+        h->fd = -1;
+        gp__free(ctx, h->tmp_path);
+        h->tmp_path = NULL;
+    }
+    release_held(ctx);
+    return st;
+}
+
+void
+gp_ctx_discard_outputs(gp_ctx *ctx)
+{
+    if (ctx)
+        release_held(ctx);
 }
 
 const char *

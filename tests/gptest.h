@@ -80,6 +80,8 @@ _Noreturn void gpt_abort(void);
 /* A context whose message callback records the last error and warning (see below) and whose
  * allocator counts live blocks; gpt_ctx_destroy fails the case on a leak. */
 gp_ctx *gpt_ctx(void);
+/* As gpt_ctx, with the other fields (limits, adaptation, ...) of `base`. */
+gp_ctx *gpt_ctx_from(const gp_ctx_config *base);
 void gpt_ctx_destroy(gp_ctx *ctx);
 /* Makes the Nth allocation from now on (1-based) of a gpt_ctx fail; 0 disables. */
 void gpt_fail_allocation(long n);
@@ -127,5 +129,10 @@ void gpt_write_file(const char *path, const void *data, size_t size);
 bool gpt_file_exists(const char *path);
 /* The number of entries in a directory, excluding . and .. */
 int gpt_dir_count(const char *dir);
+/* The number of entries of a directory whose name contains `part`. */
+int gpt_dir_count_matching(const char *dir, const char *part);
+/* A tmpfs of `kib` KiB mounted in the case's folder (unmounted at exit), or NULL (with a note)
+ * where mounting is not allowed: the caller then limits file sizes with RLIMIT_FSIZE. */
+const char *gpt_small_disk(int kib);
 
 #endif /* GPTEST_H */
