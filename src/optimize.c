@@ -201,16 +201,15 @@ refine(const gp__model *m, const float *y, bool displayed, lm_state *st, lm_stat
     gp__model_eval(m, st->c, st->a, st->jac);
     st->err = lm_error(st->a, y, dims, displayed);
     double lambda = 1e-4;
-    const bool disp = displayed;
     float ey[3 * GP__MAX_FRAMES], ea[3 * GP__MAX_FRAMES], slope[3 * GP__MAX_FRAMES];
     float jd[4 * 3 * GP__MAX_FRAMES];
-    if (disp)
+    if (displayed)
         for (int d = 0; d < dims; d++)
             ey[d] = encode(y[d], &slope[d]);
     for (int it = 0; it < LM_ITERATIONS && st->err > 0; it++) {
         double g[4] = {0}, h[16] = {0};
         const float *jac = st->jac, *ra = st->a, *ry = y;
-        if (disp) {
+        if (displayed) {
             /* the residuals as displayed: E(a) - E(y), Jacobian E'(a) da/dink */
             for (int d = 0; d < dims; d++)
                 ea[d] = encode(st->a[d], &slope[d]);
@@ -234,7 +233,7 @@ refine(const gp__model *m, const float *y, bool displayed, lm_state *st, lm_stat
                 h[i * 4 + j] = h[j * 4 + i] = s;
             }
         }
-        if (LUMA_WEIGHT > 0 && !disp) {
+        if (LUMA_WEIGHT > 0 && !displayed) {
             /* the luminance residuals, LUMA_WEIGHT * (L(a) - L(y))^2 per frame */
             for (int d = 0; d < dims; d += 3) {
                 double r = luma3(st->a + d) - luma3(y + d), jl[4];
