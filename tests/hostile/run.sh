@@ -184,7 +184,7 @@ if mkdir -p "$W/disk" && mount -t tmpfs -o size=200k tmpfs "$W/disk" 2>/dev/null
 # Leaves about $1 bytes free on the small disk: fill it up, then give back $1.
 fill() {
   rm -f "$disk/zz-fill"
-  head -c 1M /dev/zero >"$disk/zz-fill" 2>/dev/null
+  head -c 16M /dev/zero >"$disk/zz-fill" 2>/dev/null
   local full
   full=$(stat -c %s "$disk/zz-fill")
   rm -f "$disk/zz-fill"
@@ -198,6 +198,8 @@ for fmt in pfm hdr exr png tif; do
   hostile full-disk "3" "ulimit -f 20; \$G convert $I/sunset.pfm $O/x.$fmt"
 done
 if [ -n "$disk" ]; then
+  # room for a whole print of sunset (its ink map is about 300 KB) before the disk is filled
+  mount -o remount,size=4m "$disk"
   fill 8192
   hostile full-disk "3" "\$G print $I/city.exr -o $disk/c.tif -q --frames 4 --iterations 1"
   rm -f "$disk/zz-fill"
