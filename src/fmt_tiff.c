@@ -4,49 +4,7 @@
 #include "internal.h"
 
 #include <string.h>
-#include <tiffio.h>
-
-/* Where libtiff's messages for one open file go. */
-typedef struct tiff_sink {
-    gp_ctx *ctx;
-    const char *path;
-    char reason[512];
-} tiff_sink;
-
-static int
-on_tiff_error(TIFF *tif, void *user, const char *module, const char *fmt, va_list ap)
-{
-    (void)tif;
-    (void)module;
-    tiff_sink *sink = user;
-    if (!sink->reason[0])
-        vsnprintf(sink->reason, sizeof sink->reason, fmt, ap);
-    return 1;
-}
-
-static int
-on_tiff_warning(TIFF *tif, void *user, const char *module, const char *fmt, va_list ap)
-{
-    (void)tif;
-    (void)module;
-    (void)user;
-    (void)fmt;
-    (void)ap;
-    return 1; /* unknown tags and the like: not worth a message */
-}
-
-static TIFF *
-open_tiff(tiff_sink *sink, const char *file, const char *mode)
-{
-    TIFFOpenOptions *opts = TIFFOpenOptionsAlloc();
-    if (!opts)
-        return NULL;
-    TIFFOpenOptionsSetErrorHandlerExtR(opts, on_tiff_error, sink);
-    TIFFOpenOptionsSetWarningHandlerExtR(opts, on_tiff_warning, sink);
-    TIFF *tif = TIFFOpenExt(file, mode, opts);
-    TIFFOpenOptionsFree(opts);
-    return tif;
-}
+#include "tiff_open.h"
 
 gp_status
 gp__tiff_write(gp_ctx *ctx, const char *path, const char *tmp_path, const gp__tiff_layout *layout,
@@ -62,11 +20,10 @@ gp__tiff_write(gp_ctx *ctx, const char *path, const char *tmp_path, const gp__ti
         return gp__fail(ctx, GP_ERR_LIMIT, path, "TIFF: image size overflows");
     /* Classic TIFF offsets are 32-bit; leave room for compression overhead and tags. */
     const char *mode = total > (size_t)3 << 30 ? "w8" : "w";
-    tiff_sink sink = {ctx, path, ""};
-    TIFF *tif = open_tiff(&sink, tmp_path, mode);
+    gp__tiff_messages msg;
+    TIFF *tif = gp__tiff_open(&msg, tmp_path, mode);
     if (!tif)
-        return gp__fail(ctx, GP_ERR_IO, path, "TIFF: cannot create: %s",
-                        sink.reason[0] ? sink.reason : "unknown error");
+        return gp__fail(ctx, GP_ERR_IO, path, "TIFF: cannot create: %s", gp__tiff_reason(&msg));
     uint32_t rows_per_strip = (uint32_t)(65536 / row_bytes > 0 ? 65536 / row_bytes : 1);
     int ok = TIFFSetField(tif, TIFFTAG_IMAGEWIDTH, (uint32_t)layout->width) &&
              TIFFSetField(tif, TIFFTAG_IMAGELENGTH, (uint32_t)layout->height) &&
@@ -102,8 +59,7 @@ gp__tiff_write(gp_ctx *ctx, const char *path, const char *tmp_path, const gp__ti
         ok = TIFFWriteDirectory(tif) == 1;
     TIFFClose(tif);
     if (!ok)
-        return gp__fail(ctx, GP_ERR_IO, path, "TIFF: cannot write: %s",
-                        sink.reason[0] ? sink.reason : "unknown error");
+        return gp__fail(ctx, GP_ERR_IO, path, "TIFF: cannot write: %s", gp__tiff_reason(&msg));
     return GP_OK;
 }
 
@@ -112,11 +68,11 @@ gp__tiff_read(gp_ctx *ctx, const char *path, gp__tiff_layout *layout, uint16_t *
 {
     *pixels = NULL;
     memset(layout, 0, sizeof *layout);
-    tiff_sink sink = {ctx, path, ""};
-    TIFF *tif = open_tiff(&sink, path, "r");
+    gp__tiff_messages msg;
+    TIFF *tif = gp__tiff_open(&msg, path, "r");
     if (!tif)
-        return gp__fail(ctx, sink.reason[0] ? GP_ERR_BAD_INPUT : GP_ERR_IO, path,
-                        "cannot open as TIFF: %s", sink.reason[0] ? sink.reason : "unknown error");
+        return gp__fail(ctx, msg.reason[0] ? GP_ERR_BAD_INPUT : GP_ERR_IO, path,
+                        "cannot open as TIFF: %s", gp__tiff_reason(&msg));
     uint32_t w = 0, h = 0;
     uint16_t spp = 0, bits = 0, planar = PLANARCONFIG_CONTIG, format = SAMPLEFORMAT_UINT;
     TIFFGetField(tif, TIFFTAG_IMAGEWIDTH, &w);
@@ -151,7 +107,7 @@ gp__tiff_read(gp_ctx *ctx, const char *path, gp__tiff_layout *layout, uint16_t *
     for (uint32_t y = 0; st == GP_OK && y < h; y++) {
         if (TIFFReadScanline(tif, row, y, 0) != 1) {
             st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "TIFF: cannot read row %u: %s", y,
-                          sink.reason[0] ? sink.reason : "unknown error");
+                          gp__tiff_reason(&msg));
             break;
         }
         uint16_t *dst = out + (size_t)y * w * spp;

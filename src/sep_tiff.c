@@ -9,7 +9,7 @@
 #include "separate_internal.h"
 
 #include <string.h>
-#include <tiffio.h>
+#include "tiff_open.h"
 
 /* Photoshop image resource IDs (File Formats Specification, table "Image resource IDs"). */
 enum { PS_ALPHA_NAMES = 1006, PS_UNICODE_ALPHA_NAMES = 1045, PS_DISPLAY_INFO = 1077 };
@@ -21,35 +21,12 @@ enum { PS_ALPHA_NAMES = 1006, PS_UNICODE_ALPHA_NAMES = 1045, PS_DISPLAY_INFO = 1
 struct gp__sep_tiff {
     const gp__sep_job *job;
     TIFF *tif;
-    char reason[512];
+    gp__tiff_messages msg;
     int bytes;
     size_t row_bytes;
     uint8_t *row;
     int32_t rows_done;
 };
-
-/* Where libtiff's messages go for this file; warnings are dropped as in fmt_tiff.c. */
-static int
-on_error(TIFF *tif, void *user, const char *module, const char *fmt, va_list ap)
-{
-    (void)tif;
-    (void)module;
-    gp__sep_tiff *w = user;
-    if (!w->reason[0])
-        vsnprintf(w->reason, sizeof w->reason, fmt, ap);
-    return 1;
-}
-
-static int
-on_warning(TIFF *tif, void *user, const char *module, const char *fmt, va_list ap)
-{
-    (void)tif;
-    (void)user;
-    (void)module;
-    (void)fmt;
-    (void)ap;
-    return 1;
-}
 
 /* A big-endian byte writer over a fixed buffer. */
 typedef struct ps_buf {
@@ -193,20 +170,14 @@ gp__sep_tiff_begin(const gp__sep_job *job, gp__sep_tiff **out)
     }
     /* Classic TIFF offsets are 32-bit: past 3 GiB of samples, BigTIFF. */
     const char *mode = total > (size_t)3 << 30 ? "w8" : "w";
-    TIFFOpenOptions *opts = TIFFOpenOptionsAlloc();
-    if (opts) {
-        TIFFOpenOptionsSetErrorHandlerExtR(opts, on_error, w);
-        TIFFOpenOptionsSetWarningHandlerExtR(opts, on_warning, w);
-        w->tif = TIFFOpenExt(job->tmp_path, mode, opts);
-        TIFFOpenOptionsFree(opts);
-    }
+    w->tif = gp__tiff_open(&w->msg, job->tmp_path, mode);
     gp_status st = GP_OK;
     if (!w->tif)
         st = gp__fail(ctx, GP_ERR_IO, job->path, "TIFF: cannot create: %s",
-                      w->reason[0] ? w->reason : "unknown error");
+                      gp__tiff_reason(&w->msg));
     else if (!set_tags(w))
         st = gp__fail(ctx, GP_ERR_IO, job->path, "TIFF: cannot set tags: %s",
-                      w->reason[0] ? w->reason : "unknown error");
+                      gp__tiff_reason(&w->msg));
     if (st != GP_OK) {
         gp__sep_tiff_destroy(w);
         return st;
@@ -234,7 +205,7 @@ gp__sep_tiff_rows(gp__sep_tiff *w, const void *samples, int32_t rows)
             }
         if (TIFFWriteScanline(w->tif, w->row, (uint32_t)w->rows_done, 0) != 1)
             return gp__fail(w->job->ctx, GP_ERR_IO, w->job->path, "TIFF: cannot write row %d: %s",
-                            (int)w->rows_done, w->reason[0] ? w->reason : "unknown error");
+                            (int)w->rows_done, gp__tiff_reason(&w->msg));
     }
     return GP_OK;
 }
@@ -247,7 +218,7 @@ gp__sep_tiff_finish(gp__sep_tiff *w)
     w->tif = NULL;
     if (!ok)
         return gp__fail(w->job->ctx, GP_ERR_IO, w->job->path, "TIFF: cannot write: %s",
-                        w->reason[0] ? w->reason : "unknown error");
+                        gp__tiff_reason(&w->msg));
     return GP_OK;
 }
 

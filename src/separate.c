@@ -10,7 +10,7 @@
 #include <math.h>
 #include <string.h>
 #include <strings.h>
-#include <tiffio.h>
+#include "tiff_open.h"
 #include <time.h>
 #include <unistd.h>
 
@@ -20,33 +20,11 @@ typedef struct sep_source {
     const char *path; /* NULL for a map in memory */
     const gp_inkmap *inkmap;
     TIFF *tif;
-    char reason[512];
+    gp__tiff_messages msg;
     int32_t width, height;
     int bits;
     uint8_t *row; /* one file row */
 } sep_source;
-
-static int
-on_tiff_error(TIFF *tif, void *user, const char *module, const char *fmt, va_list ap)
-{
-    (void)tif;
-    (void)module;
-    sep_source *s = user;
-    if (!s->reason[0])
-        vsnprintf(s->reason, sizeof s->reason, fmt, ap);
-    return 1;
-}
-
-static int
-on_tiff_warning(TIFF *tif, void *user, const char *module, const char *fmt, va_list ap)
-{
-    (void)tif;
-    (void)user;
-    (void)module;
-    (void)fmt;
-    (void)ap;
-    return 1;
-}
 
 /* Opens an ink map TIFF for reading row by row: 8 or 16 bits, four contiguous samples. */
 static gp_status
@@ -57,16 +35,10 @@ source_open_file(sep_source *s)
     if (!probe)
         return gp__fail(ctx, GP_ERR_IO, s->path, "cannot open: %s", strerror(errno));
     fclose(probe);
-    TIFFOpenOptions *opts = TIFFOpenOptionsAlloc();
-    if (!opts)
-        return gp__fail(ctx, GP_ERR_NOMEM, s->path, "libtiff: out of memory");
-    TIFFOpenOptionsSetErrorHandlerExtR(opts, on_tiff_error, s);
-    TIFFOpenOptionsSetWarningHandlerExtR(opts, on_tiff_warning, s);
-    s->tif = TIFFOpenExt(s->path, "r", opts);
-    TIFFOpenOptionsFree(opts);
+    s->tif = gp__tiff_open(&s->msg, s->path, "r");
     if (!s->tif)
         return gp__fail(ctx, GP_ERR_BAD_INPUT, s->path, "cannot open as TIFF: %s",
-                        s->reason[0] ? s->reason : "unknown error");
+                        gp__tiff_reason(&s->msg));
     uint32_t w = 0, h = 0;
     uint16_t spp = 0, bits = 0, planar = PLANARCONFIG_CONTIG, format = SAMPLEFORMAT_UINT;
     TIFFGetField(s->tif, TIFFTAG_IMAGEWIDTH, &w);
@@ -112,7 +84,7 @@ source_read(sep_source *s, int32_t y, int32_t rows, uint8_t *rgbw)
     for (int32_t r = 0; r < rows; r++) {
         if (TIFFReadScanline(s->tif, s->row, (uint32_t)(y + r), 0) != 1)
             return gp__fail(s->ctx, GP_ERR_BAD_INPUT, s->path, "TIFF: cannot read row %d: %s",
-                            (int)(y + r), s->reason[0] ? s->reason : "unknown error");
+                            (int)(y + r), gp__tiff_reason(&s->msg));
         uint8_t *dst = rgbw + (size_t)r * n;
         if (s->bits == 8) {
             memcpy(dst, s->row, n);
