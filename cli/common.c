@@ -98,16 +98,23 @@ cli_finish(gp_ctx *ctx, int rc)
     return st == GP_OK ? CLI_OK : cli_fail(ctx, st);
 }
 
+/* One line "glossprint: ..." on stderr, below any progress bar. */
+static void
+say(const char *fmt, va_list ap)
+{
+    clear_bar();
+    fputs("glossprint: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+}
+
 void
 cli_note(const char *fmt, ...)
 {
     va_list ap;
-    clear_bar();
-    fputs("glossprint: ", stderr);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    say(fmt, ap);
     va_end(ap);
-    fputc('\n', stderr);
 }
 
 int
@@ -144,12 +151,9 @@ int
 cli_error(int code, const char *fmt, ...)
 {
     va_list ap;
-    clear_bar();
-    fputs("glossprint: ", stderr);
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    say(fmt, ap);
     va_end(ap);
-    fputc('\n', stderr);
     return code;
 }
 

@@ -58,9 +58,10 @@ gp__seconds(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* The display encoding (sRGB) of a linear value in [0, 1] and its derivative. */
+/* gp_srgb_encode of a linear value in [0, 1] and its derivative, for the refinement's
+ * Jacobian. */
 static float
-encode(float v, float *slope)
+encode_with_slope(float v, float *slope)
 {
     if (!(v > 0.0031308f)) {
         *slope = v < 0 ? 0 : 12.92f;
@@ -76,9 +77,8 @@ static double
 display_error(const float *a, const float *y, int dims)
 {
     double e = 0;
-    float s;
     for (int d = 0; d < dims; d++) {
-        double v = (double)encode(a[d], &s) - (double)encode(y[d], &s);
+        double v = (double)gp_srgb_encode(a[d]) - (double)gp_srgb_encode(y[d]);
         e += v * v;
     }
     return e;
@@ -205,14 +205,14 @@ refine(const gp__model *m, const float *y, bool displayed, lm_state *st, lm_stat
     float jd[4 * 3 * GP__MAX_FRAMES];
     if (displayed)
         for (int d = 0; d < dims; d++)
-            ey[d] = encode(y[d], &slope[d]);
+            ey[d] = encode_with_slope(y[d], &slope[d]);
     for (int it = 0; it < LM_ITERATIONS && st->err > 0; it++) {
         double g[4] = {0}, h[16] = {0};
         const float *jac = st->jac, *ra = st->a, *ry = y;
         if (displayed) {
             /* the residuals as displayed: E(a) - E(y), Jacobian E'(a) da/dink */
             for (int d = 0; d < dims; d++)
-                ea[d] = encode(st->a[d], &slope[d]);
+                ea[d] = encode_with_slope(st->a[d], &slope[d]);
             for (int i = 0; i < 4; i++)
                 for (int d = 0; d < dims; d++)
                     jd[(size_t)i * (size_t)dims + (size_t)d] =
