@@ -239,6 +239,11 @@ bool gp__ward_sample(double alpha, const double v[3], double u1, double u2, doub
  * lobe * cos(theta_l) over the hemisphere, by n x n stratified importance samples. */
 double gp__ward_lobe_albedo(double alpha, const double v[3], int n);
 
+/* ---- JSON (report.c) ---- */
+
+/* Writes `s` (NULL: "") as a JSON string, quoted and escaped. */
+void gp__json_string(FILE *fp, const char *s);
+
 /* ---- gamut (gamut.c) ---- */
 
 /* The gamut's white: the sample with the highest level of every ink, that is the most white ink

@@ -26,23 +26,29 @@ indent(writer *w)
         fputs("  ", w->fp);
 }
 
+void
+gp__json_string(FILE *fp, const char *s)
+{
+    fputc('"', fp);
+    for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p; p++) {
+        if (*p == '"' || *p == '\\')
+            fprintf(fp, "\\%c", *p);
+        else if (*p == '\n')
+            fputs("\\n", fp);
+        else if (*p == '\t')
+            fputs("\\t", fp);
+        else if (*p < 0x20 || *p == 0x7f)
+            fprintf(fp, "\\u%04x", *p);
+        else
+            fputc(*p, fp);
+    }
+    fputc('"', fp);
+}
+
 static void
 put_string(writer *w, const char *s)
 {
-    fputc('"', w->fp);
-    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-        if (*p == '"' || *p == '\\')
-            fprintf(w->fp, "\\%c", *p);
-        else if (*p == '\n')
-            fputs("\\n", w->fp);
-        else if (*p == '\t')
-            fputs("\\t", w->fp);
-        else if (*p < 0x20 || *p == 0x7f)
-            fprintf(w->fp, "\\u%04x", *p);
-        else
-            fputc(*p, w->fp);
-    }
-    fputc('"', w->fp);
+    gp__json_string(w->fp, s);
 }
 
 /* Starts a value: the comma, the line break and the key (NULL inside an array). */

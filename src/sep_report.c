@@ -9,21 +9,6 @@
 #include <lcms2.h>
 #include <string.h>
 
-static void
-json_string(FILE *fp, const char *s)
-{
-    fputc('"', fp);
-    for (const unsigned char *c = (const unsigned char *)(s ? s : ""); *c; c++) {
-        if (*c == '"' || *c == '\\')
-            fprintf(fp, "\\%c", *c);
-        else if (*c < 0x20)
-            fprintf(fp, "\\u%04x", *c);
-        else
-            fputc(*c, fp);
-    }
-    fputc('"', fp);
-}
-
 static const char *
 intent_name(int intent)
 {
@@ -36,22 +21,22 @@ static void
 write_json(FILE *fp, const gp_separation_info *i, const char *source_path, const char *job_path)
 {
     fprintf(fp, "{\n  \"glossprint\": \"" GP_VERSION_STRING "\",\n  \"job\": ");
-    json_string(fp, job_path);
+    gp__json_string(fp, job_path);
     fprintf(fp, ",\n  \"source\": ");
-    json_string(fp, source_path);
+    gp__json_string(fp, source_path);
     fprintf(fp, ",\n  \"format\": \"%s\",\n", i->format == GP_SEPARATE_PDF ? "pdf/x-4" : "tiff");
     int v = cmsGetEncodedCMMversion();
     fprintf(fp, "  \"transform\": {\n    \"cmm\": \"Little CMS %d.%d\",\n    \"ink_profile\": ",
             v / 1000, v % 1000 / 10);
-    json_string(fp, i->ink_profile);
+    gp__json_string(fp, i->ink_profile);
     fprintf(fp, ",\n    \"ink_profile_description\": ");
-    json_string(fp, i->ink_description);
+    gp__json_string(fp, i->ink_description);
     fprintf(fp, ",\n    \"press_profile\": ");
-    json_string(fp, i->press_profile);
+    gp__json_string(fp, i->press_profile);
     fprintf(fp, ",\n    \"press_profile_description\": ");
-    json_string(fp, i->press_description);
+    gp__json_string(fp, i->press_description);
     fprintf(fp, ",\n    \"press_profile_id\": ");
-    json_string(fp, i->press_profile_id);
+    gp__json_string(fp, i->press_profile_id);
     fprintf(fp, ",\n    \"press_profile_is_stand_in\": %s,\n",
             i->press_is_default ? "true" : "false");
     fprintf(fp, "    \"intent\": %d,\n    \"intent_name\": \"%s\",\n", i->intent,
@@ -66,7 +51,7 @@ write_json(FILE *fp, const gp_separation_info *i, const char *source_path, const
             (unsigned long long)i->pixels, (unsigned long long)i->pixels_limited);
     fprintf(fp, "    \"max_coverage_percent\": %.2f\n  },\n", i->max_coverage_percent);
     fprintf(fp, "  \"spot\": {\n    \"name\": ");
-    json_string(fp, i->white_name);
+    gp__json_string(fp, i->white_name);
     fprintf(fp, ",\n    \"holds\": \"%s\",\n", i->silver ? "1 - white" : "white");
     fprintf(fp, "    \"alternate_cmyk\": [%.4f, %.4f, %.4f, %.4f]", i->white_alternate[0],
             i->white_alternate[1], i->white_alternate[2], i->white_alternate[3]);
@@ -80,9 +65,9 @@ write_json(FILE *fp, const gp_separation_info *i, const char *source_path, const
     fprintf(fp, "    \"bleed_mm\": %.4f\n  }", i->bleed_mm);
     if (i->format == GP_SEPARATE_PDF) {
         fprintf(fp, ",\n  \"output_condition\": ");
-        json_string(fp, i->condition);
+        gp__json_string(fp, i->condition);
         fprintf(fp, ",\n  \"document_id\": ");
-        json_string(fp, i->document_id);
+        gp__json_string(fp, i->document_id);
     }
     fprintf(fp, "\n}\n");
 }
