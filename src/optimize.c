@@ -10,7 +10,7 @@
  * optimize_order.c (docs/method.md, "Inversions"). Also
  * gp_evaluate and the solution's accessors.
  */
-#include "optimize_internal.h"
+#include "stream.h"
 
 #include <float.h>
 #include <math.h>
@@ -86,24 +86,43 @@ display_error(const float *a, const float *y, int dims)
 
 /* Eq. 1, or with `displayed` the same sum of squares as displayed (sRGB-encoded): what the
  * sweep's inks minimize, so what its iterations keep and stop on. */
+/* Colours per block of job_objective: the blocks' sums are added in order, so the objective is
+ * the same bit for bit whatever the threads. */
+#define OBJECTIVE_BLOCK 4096
+
+/* Eq. 1, or with `displayed` the same sum of squares as displayed (sRGB-encoded): what the
+ * sweep's inks minimize, so what its iterations keep and stop on. */
 static double
 job_objective(const gp__job *job, const double *s, bool displayed)
 {
     const gp__colors *col = &job->colors;
     int frames = job->frames, dims = job->dims;
-    double u[GP__MAX_FRAMES], total = 0;
+    double u[GP__MAX_FRAMES], block[256], total = 0;
     for (int t = 0; t < frames; t++)
         u[t] = exp2(s[t]);
-    int64_t count = (int64_t)col->count;
-#pragma omp parallel for schedule(static) reduction(+ : total) num_threads(gp__threads(job->ctx)) \
-    if (count > PARALLEL_MIN)
-    for (int64_t ci = 0; ci < count; ci++) {
-        size_t c = (size_t)ci;
-        float y[3 * GP__MAX_FRAMES];
-        gp__targets(col->h + c * 3, u, frames, y);
-        const float *a = job->real + c * (size_t)dims;
-        total +=
-            col->weight[c] * (displayed ? display_error(a, y, dims) : gp__sq_error(a, y, dims));
+    size_t count = col->count;
+    for (size_t base = 0; base < count; base += 256 * (size_t)OBJECTIVE_BLOCK) {
+        size_t left = count - base;
+        int64_t blocks = (int64_t)((left + OBJECTIVE_BLOCK - 1) / OBJECTIVE_BLOCK);
+        if (blocks > 256)
+            blocks = 256;
+#pragma omp parallel for schedule(dynamic, 1)                                                      \
+    num_threads(gp__threads(job->ctx)) if (count > PARALLEL_MIN)
+        for (int64_t b = 0; b < blocks; b++) {
+            size_t c0 = base + (size_t)b * OBJECTIVE_BLOCK;
+            size_t c1 = c0 + OBJECTIVE_BLOCK < count ? c0 + OBJECTIVE_BLOCK : count;
+            double sum = 0;
+            for (size_t c = c0; c < c1; c++) {
+                float y[3 * GP__MAX_FRAMES];
+                gp__targets(col->h + c * 3, u, frames, y);
+                const float *a = job->real + c * (size_t)dims;
+                sum += col->weight[c] *
+                       (displayed ? display_error(a, y, dims) : gp__sq_error(a, y, dims));
+            }
+            block[b] = sum;
+        }
+        for (int64_t b = 0; b < blocks; b++)
+            total += block[b];
     }
     return total;
 }
@@ -797,14 +816,101 @@ check_config(gp_ctx *ctx, const gp_optimize_config *c)
     return GP_OK;
 }
 
+/* Each colour's printed appearance: the 8-bit ink q[c] through the model. */
+static float *
+colour_appearance(gp_ctx *ctx, const gp__model *m, const uint8_t *q, size_t count)
+{
+    float *real = gp__alloc_array(ctx, count ? count : 1, (size_t)m->dims * sizeof(float));
+    if (!real)
+        return NULL;
+    int64_t n = (int64_t)count;
+#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
+    for (int64_t c = 0; c < n; c++)
+        gp__model_eval_u8(m, q + (size_t)c * 4, real + (size_t)c * (size_t)m->dims);
+    return real;
+}
+
+/* The iterations of gp_optimize on the colour table, from the initial exposures in job: the
+ * printed inks into best_q and the exposures into best_s. */
+static gp_status
+iterate(gp__job *job, const gp_optimize_config *cfg, const gp__pairs *pairs, gp_solution *sol,
+        uint8_t *best_q, double *best_s)
+{
+    gp_ctx *ctx = job->ctx;
+    size_t count = job->colors.count;
+    gp_status st = gp__colors_order(ctx, &job->colors, &job->order, &job->order_n);
+    if (st == GP_OK)
+        st = cfg->method == GP_METHOD_PAPER
+                 ? gp__nn_build(ctx, job->model.table, job->model.samples, job->dims, &job->nn)
+                 : coarse_build(job);
+    if (st == GP_OK) {
+        job->ink = gp__alloc_array(ctx, count, 4 * sizeof(float));
+        job->q = gp__alloc_array(ctx, count, 4);
+        job->real = gp__alloc_array(ctx, count, (size_t)job->dims * sizeof(float));
+        job->scratch = gp__alloc_array(ctx, count, 3 * sizeof(float));
+        if (!job->ink || !job->q || !job->real || !job->scratch)
+            st = ctx->last_status;
+    }
+    memcpy(job->s, job->s_init, sizeof job->s);
+    memcpy(best_s, job->s_init, (size_t)job->frames * sizeof(double));
+    double best_obj = DBL_MAX, prev_obj = DBL_MAX;
+    double norm = 3.0 * (double)job->colors.pixels * (double)job->frames;
+    for (int it = 0; st == GP_OK && it < cfg->iterations; it++) {
+        job->iteration = it;
+        double t0 = gp__seconds();
+        st = cfg->method == GP_METHOD_PAPER ? gp__paper_ink_step(job) : default_ink_step(job);
+        if (st != GP_OK)
+            break;
+        double t1 = gp__seconds();
+        if (cfg->method == GP_METHOD_PAPER)
+            gp__paper_exposure_step(job);
+        else
+            default_exposure_step(job);
+        double obj = gp__job_objective(job, job->s);
+        /* the sweep keeps and stops on what its steps minimize, the error as displayed */
+        double kept = job->sweep_gap > 0 ? job_objective(job, job->s, true) : obj;
+        double t2 = gp__seconds();
+        sol->timing.ink += t1 - t0;
+        sol->timing.exposure += t2 - t1;
+        sol->iter_objective[it] = obj;
+        sol->iter_rmse[it] = sqrt(obj / norm);
+        memcpy(sol->iter_exposures + (size_t)it * (size_t)job->frames, job->s,
+               (size_t)job->frames * sizeof(double));
+        sol->iter_count = it + 1;
+        if (kept < best_obj) {
+            best_obj = kept;
+            sol->best = it;
+            memcpy(best_q, job->q, count * 4);
+            memcpy(best_s, job->s, (size_t)job->frames * sizeof(double));
+        }
+        st = gp__progress(ctx, "optimize", (uint64_t)it + 1, (uint64_t)cfg->iterations);
+        if (st != GP_OK)
+            break;
+        /* Eq. 1 no longer falls: the paper stops at the first rise; ours (whose steps never
+         * raise it) when the fall is negligible */
+        if (cfg->method == GP_METHOD_PAPER ? kept >= prev_obj : kept >= prev_obj * (1 - CONVERGED))
+            break;
+        prev_obj = kept;
+    }
+    /* The order passes trade Eq. 1 for the inversion rate; the sweep's inks are chosen as
+     * displayed, which they would undo (measured: docs/seen.md). */
+    if (st == GP_OK && pairs)
+        st = gp__share_inks(job, best_q, best_s);
+    if (st == GP_OK && pairs)
+        st = gp__repair_order(job, pairs, best_q, best_s);
+    return st;
+}
+
 gp_status
-gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
-            const gp_appearance *appearance, const gp_optimize_config *config, gp_solution **out)
+gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn read, void *read_user,
+                 const gp_gamut *gamut, const gp_appearance *appearance,
+                 const gp_optimize_config *config, gp_write_inks_fn write, void *write_user,
+                 gp_solution **out)
 {
     if (!ctx)
         return GP_ERR_INVALID_ARG;
-    if (!out || !image || !gamut || !appearance)
-        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_optimize: bad arguments");
+    if (!out || !read || !gamut || !appearance || width < 1 || height < 1)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_optimize_rows: bad arguments");
     *out = NULL;
     double t_start = gp__seconds();
     gp_optimize_config cfg = GP_OPTIMIZE_INIT;
@@ -824,109 +930,209 @@ gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
     job.neighbours = cfg.neighbours;
     job.sweep_gap =
         cfg.method == GP_METHOD_DEFAULT && cfg.init == GP_INIT_SWEEP ? GP__SWEEP_GAP : 0;
+    bool order_passes = cfg.method != GP_METHOD_PAPER && job.sweep_gap == 0;
     gp_solution *sol = NULL;
     st = solution_new(ctx, job.frames, cfg.iterations, &sol);
     if (st != GP_OK)
         return st;
+    sol->width = width;
+    sol->height = height;
     sol->method = cfg.method == GP_METHOD_PAPER ? "paper" : "default";
     sol->config = cfg;
-    st = gp_exposures_initial(ctx, image, job.frames, cfg.init, cfg.percentile, job.s_init,
-                              &job.key);
-    if (st == GP_OK)
-        st = gp__colors_build(ctx, image, job.key, cfg.exact ? 0.0 : cfg.bin_stops, &job.colors);
-    if (st == GP_OK)
-        st = gp__colors_order(ctx, &job.colors, &job.order, &job.order_n);
-    if (st == GP_OK)
-        st = cfg.method == GP_METHOD_PAPER
-                 ? gp__nn_build(ctx, job.model.table, job.model.samples, job.dims, &job.nn)
-                 : coarse_build(&job);
-    size_t count = job.colors.count;
-    if (st == GP_OK) {
-        job.ink = gp__alloc_array(ctx, count, 4 * sizeof(float));
-        job.q = gp__alloc_array(ctx, count, 4);
-        job.real = gp__alloc_array(ctx, count, (size_t)job.dims * sizeof(float));
-        job.scratch = gp__alloc_array(ctx, count, 3 * sizeof(float));
-        if (!job.ink || !job.q || !job.real || !job.scratch)
-            st = ctx->last_status;
+    gp__rows rows = {width, height, read, read_user};
+    gp__gathered g;
+    st =
+        gp__gather(ctx, &rows, NULL, cfg.exact ? 0.0 : cfg.bin_stops, order_passes, job.frames, &g);
+    if (st != GP_OK) {
+        gp_solution_destroy(sol);
+        return st;
     }
-    uint8_t *best_q = st == GP_OK ? gp__alloc_array(ctx, count, 4) : NULL;
+    job.key = g.stats.key;
+    gp__exposures_from(ctx, &g.stats, g.hist, g.hist_total, job.frames, cfg.init, cfg.percentile,
+                       job.s_init);
+    st = gp__groups_colors(ctx, g.groups, job.key, &job.colors);
+    size_t count = job.colors.count;
+    uint8_t *best_q = st == GP_OK ? gp__alloc_array(ctx, count ? count : 1, 4) : NULL;
     if (st == GP_OK && !best_q)
         st = ctx->last_status;
-    memcpy(job.s, job.s_init, sizeof job.s);
-    double best_s[GP__MAX_FRAMES];
-    memcpy(best_s, job.s_init, sizeof best_s);
-    double t_setup = gp__seconds();
-    sol->timing.setup = t_setup - t_start;
     sol->key = job.key;
-    double best_obj = DBL_MAX, prev_obj = DBL_MAX;
-    double norm = 3.0 * (double)job.colors.pixels * (double)job.frames;
-    for (int it = 0; st == GP_OK && it < cfg.iterations; it++) {
-        job.iteration = it;
-        double t0 = gp__seconds();
-        st = cfg.method == GP_METHOD_PAPER ? gp__paper_ink_step(&job) : default_ink_step(&job);
-        if (st != GP_OK)
-            break;
-        double t1 = gp__seconds();
-        if (cfg.method == GP_METHOD_PAPER)
-            gp__paper_exposure_step(&job);
-        else
-            default_exposure_step(&job);
-        double obj = gp__job_objective(&job, job.s);
-        /* the sweep keeps and stops on what its steps minimize, the error as displayed */
-        double kept = job.sweep_gap > 0 ? job_objective(&job, job.s, true) : obj;
-        double t2 = gp__seconds();
-        sol->timing.ink += t1 - t0;
-        sol->timing.exposure += t2 - t1;
-        sol->iter_objective[it] = obj;
-        sol->iter_rmse[it] = sqrt(obj / norm);
-        memcpy(sol->iter_exposures + (size_t)it * (size_t)job.frames, job.s,
-               (size_t)job.frames * sizeof(double));
-        sol->iter_count = it + 1;
-        if (kept < best_obj) {
-            best_obj = kept;
-            sol->best = it;
-            memcpy(best_q, job.q, count * 4);
-            memcpy(best_s, job.s, sizeof best_s);
-        }
-        st = gp__progress(ctx, "optimize", (uint64_t)it + 1, (uint64_t)cfg.iterations);
-        if (st != GP_OK)
-            break;
-        /* Eq. 1 no longer falls: the paper stops at the first rise; ours (whose steps never
-         * raise it) when the fall is negligible */
-        if (cfg.method == GP_METHOD_PAPER ? kept >= prev_obj : kept >= prev_obj * (1 - CONVERGED))
-            break;
-        prev_obj = kept;
-    }
-    /* The order passes trade Eq. 1 for the inversion rate; the sweep's inks are chosen as
-     * displayed, which they would undo (measured: docs/seen.md). */
-    bool order_passes = cfg.method != GP_METHOD_PAPER && job.sweep_gap == 0;
-    if (st == GP_OK && order_passes)
-        st = gp__share_inks(&job, best_q, best_s);
-    if (st == GP_OK && order_passes)
-        st = gp__repair_order(&job, image, best_q, best_s);
+    sol->timing.setup = gp__seconds() - t_start;
+    double best_s[GP__MAX_FRAMES];
+    if (st == GP_OK)
+        st = iterate(&job, &cfg, order_passes ? g.pairs : NULL, sol, best_q, best_s);
+    float *real = st == GP_OK ? colour_appearance(ctx, &job.model, best_q, count) : NULL;
+    if (st == GP_OK && !real)
+        st = ctx->last_status;
     if (st == GP_OK) {
-        double t0 = gp__seconds();
-        st = gp_inkmap_create(ctx, image->width, image->height, &sol->inkmap);
-        if (st == GP_OK) {
-            int64_t n = (int64_t)job.colors.pixels;
-            uint8_t *d = sol->inkmap->data;
-            const uint32_t *pix = job.colors.pixel;
-#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
-            for (int64_t i = 0; i < n; i++)
-                memcpy(d + (size_t)i * 4, best_q + (size_t)pix[i] * 4, 4);
-        }
         memcpy(sol->exposures, best_s, (size_t)job.frames * sizeof(double));
-        double t1 = gp__seconds();
-        sol->timing.inkmap = t1 - t0;
+        double t0 = gp__seconds(), write_s = 0;
+        gp__measure_setup ms = {width, height, job.frames, job.key, best_s, &job.colors, real};
+        st = gp__write_pass(ctx, &rows, NULL, g.groups, best_q, write, write_user, &ms,
+                            &sol->metrics, &write_s);
+        sol->metrics.image_range_stops = g.stats.range_stops;
+        sol->timing.inkmap = write_s;
+        sol->timing.metrics = gp__seconds() - t0 - write_s;
     }
+    gp__free(ctx, real);
     gp__free(ctx, best_q);
     job_free(&job);
+    gp__gathered_free(ctx, &g);
+    if (st != GP_OK) {
+        gp_solution_destroy(sol);
+        return st;
+    }
+    sol->timing.total = gp__seconds() - t_start;
+    *out = sol;
+    return GP_OK;
+}
+
+/* Rows of an image in memory. */
+static gp_status
+image_rows(void *user, int32_t y0, int32_t rows, float *rgb)
+{
+    const gp_image *image = user;
+    memcpy(rgb, image->rgb + (size_t)y0 * (size_t)image->width * 3,
+           (size_t)rows * (size_t)image->width * 3 * sizeof(float));
+    return GP_OK;
+}
+
+static gp_status
+inkmap_rows(void *user, int32_t y0, int32_t rows, uint8_t *inks)
+{
+    const gp_inkmap *map = user;
+    memcpy(inks, map->data + (size_t)y0 * (size_t)map->width * 4,
+           (size_t)rows * (size_t)map->width * 4);
+    return GP_OK;
+}
+
+static gp_status
+inkmap_fill(void *user, int32_t y0, int32_t rows, const uint8_t *inks)
+{
+    gp_inkmap *map = user;
+    memcpy(map->data + (size_t)y0 * (size_t)map->width * 4, inks,
+           (size_t)rows * (size_t)map->width * 4);
+    return GP_OK;
+}
+
+gp_status
+gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
+            const gp_appearance *appearance, const gp_optimize_config *config, gp_solution **out)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    if (!out || !image || !gamut || !appearance)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_optimize: bad arguments");
+    *out = NULL;
+    gp_inkmap *map = NULL;
+    gp_status st = gp_inkmap_create(ctx, image->width, image->height, &map);
+    if (st == GP_OK)
+        st = gp_optimize_rows(ctx, image->width, image->height, image_rows, (void *)image, gamut,
+                              appearance, config, inkmap_fill, map, out);
+    if (st != GP_OK) {
+        gp_inkmap_destroy(map);
+        return st;
+    }
+    (*out)->inkmap = map;
+    return GP_OK;
+}
+
+/* The exact least-squares exposure of every frame over the groups (each at its mean colour,
+ * weighted by its pixels) and their printed appearances. */
+static gp_status
+fit_exposures(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
+              double *exposures)
+{
+    uint32_t *order = NULL;
+    size_t order_n = 0, count = colors->count;
+    gp_status st = gp__colors_order(ctx, colors, &order, &order_n);
+    float *a = st == GP_OK ? gp__alloc_array(ctx, count ? count : 1, 3 * sizeof(float)) : NULL;
+    if (st == GP_OK && !a)
+        st = ctx->last_status;
+    for (int t = 0; st == GP_OK && t < frames; t++) {
+        for (size_t c = 0; c < count; c++)
+            for (int ch = 0; ch < 3; ch++)
+                a[c * 3 + (size_t)ch] = real[c * 3 * (size_t)frames + (size_t)t * 3 + (size_t)ch];
+        exposures[t] = gp__exposure_fit(order_n, order, colors->h, colors->weight, a,
+                                        -GP__EXPOSURE_LIMIT, GP__EXPOSURE_LIMIT);
+    }
+    gp__free(ctx, order);
+    gp__free(ctx, a);
+    return st;
+}
+
+gp_status
+gp_evaluate_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn read, void *read_user,
+                 gp_read_inks_fn read_inks, void *inks_user, const gp_gamut *gamut,
+                 const gp_appearance *appearance, const double *exposures, gp_solution **out)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    if (!out || !read || !read_inks || !gamut || !appearance || width < 1 || height < 1)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_evaluate_rows: bad arguments");
+    *out = NULL;
+    double t_start = gp__seconds();
+    gp__model m;
+    gp_status st = gp__model_init(ctx, gamut, appearance, &m);
+    if (st != GP_OK)
+        return st;
+    if (exposures)
+        for (int t = 0; t < m.frames; t++)
+            if (!isfinite(exposures[t]) || fabs(exposures[t]) > GP__EXPOSURE_LIMIT)
+                return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
+                                "exposure of frame %d is %g (limit +-%g stops)", t, exposures[t],
+                                GP__EXPOSURE_LIMIT);
+    gp_solution *sol = NULL;
+    st = solution_new(ctx, m.frames, 0, &sol);
+    if (st != GP_OK)
+        return st;
+    sol->method = "eval";
+    sol->width = width;
+    sol->height = height;
+    gp__rows rows = {width, height, read, read_user};
+    gp__ink_rows inks = {read_inks, inks_user};
+    gp__gathered g;
+    gp_optimize_config defaults = GP_OPTIMIZE_INIT;
+    st = gp__gather(ctx, &rows, &inks, defaults.bin_stops, false, m.frames, &g);
+    if (st != GP_OK) {
+        gp_solution_destroy(sol);
+        return st;
+    }
+    sol->key = g.stats.key;
+    gp__colors colors;
+    st = gp__groups_colors(ctx, g.groups, g.stats.key, &colors);
+    uint8_t *q = NULL;
+    float *real = NULL;
+    if (st == GP_OK) {
+        size_t count = colors.count;
+        q = gp__alloc_array(ctx, count ? count : 1, 4);
+        if (q) {
+            for (size_t c = 0; c < count; c++)
+                memcpy(q + c * 4, gp__groups_ink(g.groups, c), 4);
+            real = colour_appearance(ctx, &m, q, count);
+        }
+        if (!q || !real)
+            st = ctx->last_status;
+    }
+    if (st == GP_OK && exposures) {
+        memcpy(sol->exposures, exposures, (size_t)m.frames * sizeof(double));
+        sol->exposures_given = 1;
+    } else if (st == GP_OK) {
+        st = fit_exposures(ctx, &colors, real, m.frames, sol->exposures);
+    }
+    sol->timing.exposure = gp__seconds() - t_start;
     if (st == GP_OK) {
         double t0 = gp__seconds();
-        st = gp_metrics_compute(ctx, image, gamut, appearance, sol->inkmap, sol->exposures,
-                                &sol->metrics);
+        gp__measure_setup ms = {width,          height,  m.frames, g.stats.key,
+                                sol->exposures, &colors, real};
+        st =
+            gp__write_pass(ctx, &rows, &inks, g.groups, NULL, NULL, NULL, &ms, &sol->metrics, NULL);
+        sol->metrics.image_range_stops = g.stats.range_stops;
         sol->timing.metrics = gp__seconds() - t0;
     }
+    gp__free(ctx, q);
+    gp__free(ctx, real);
+    gp__colors_free(ctx, &colors);
+    gp__gathered_free(ctx, &g);
     if (st != GP_OK) {
         gp_solution_destroy(sol);
         return st;
@@ -946,86 +1152,22 @@ gp_evaluate(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
     if (!out || !image || !gamut || !appearance || !inkmap)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_evaluate: bad arguments");
     *out = NULL;
-    double t_start = gp__seconds();
     if (image->width != inkmap->width || image->height != inkmap->height)
         return gp__fail(
             ctx, GP_ERR_INVALID_ARG, NULL, "the ink map is %dx%d and the image %dx%d: sizes differ",
             (int)inkmap->width, (int)inkmap->height, (int)image->width, (int)image->height);
-    gp__model m;
-    gp_status st = gp__model_init(ctx, gamut, appearance, &m);
-    if (st != GP_OK)
-        return st;
-    gp_solution *sol = NULL;
-    st = solution_new(ctx, m.frames, 0, &sol);
-    if (st != GP_OK)
-        return st;
-    sol->method = "eval";
-    gp_image_stats stats;
-    st = gp_image_compute_stats(image, &stats);
-    if (st != GP_OK) {
-        gp_solution_destroy(sol);
-        return gp__fail(ctx, st, NULL, "cannot compute the image's statistics");
-    }
-    sol->key = stats.key;
-    if (exposures) {
-        for (int t = 0; t < m.frames; t++)
-            if (!isfinite(exposures[t]) || fabs(exposures[t]) > GP__EXPOSURE_LIMIT) {
-                gp_solution_destroy(sol);
-                return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
-                                "exposure of frame %d is %g (limit +-%g stops)", t, exposures[t],
-                                GP__EXPOSURE_LIMIT);
-            }
-        memcpy(sol->exposures, exposures, (size_t)m.frames * sizeof(double));
-        sol->exposures_given = 1;
-    } else {
-        /* the exact fit per frame over every pixel's own ink and colour */
-        size_t n = (size_t)image->width * (size_t)image->height, inks;
-        gp__colors px;
-        memset(&px, 0, sizeof px);
-        px.count = n;
-        px.h = gp__alloc_array(ctx, n, 3 * sizeof(float));
-        float *a = gp__alloc_array(ctx, n, 3 * sizeof(float));
-        uint32_t *pix = NULL, *order = NULL;
-        float *real = NULL;
-        size_t order_n = 0;
-        st = px.h && a ? GP_OK : ctx->last_status;
-        if (st == GP_OK) {
-            for (size_t i = 0; i < 3 * n; i++)
-                px.h[i] = (float)((double)image->rgb[i] / stats.key);
-            st = gp__colors_order(ctx, &px, &order, &order_n);
-        }
-        if (st == GP_OK)
-            st = gp__inkmap_appearance(ctx, &m, inkmap, &pix, &real, &inks);
-        for (int t = 0; st == GP_OK && t < m.frames; t++) {
-            for (size_t i = 0; i < n; i++)
-                for (int ch = 0; ch < 3; ch++)
-                    a[i * 3 + (size_t)ch] =
-                        real[(size_t)pix[i] * (size_t)m.dims + (size_t)t * 3 + (size_t)ch];
-            sol->exposures[t] = gp__exposure_fit(order_n, order, px.h, NULL, a, -GP__EXPOSURE_LIMIT,
-                                                 GP__EXPOSURE_LIMIT);
-        }
-        gp__free(ctx, px.h);
-        gp__free(ctx, a);
-        gp__free(ctx, pix);
-        gp__free(ctx, order);
-        gp__free(ctx, real);
-    }
-    sol->timing.exposure = gp__seconds() - t_start;
-    if (st == GP_OK)
-        st = gp_inkmap_create(ctx, inkmap->width, inkmap->height, &sol->inkmap);
+    gp_inkmap *copy = NULL;
+    gp_status st = gp_inkmap_create(ctx, inkmap->width, inkmap->height, &copy);
     if (st == GP_OK) {
-        memcpy(sol->inkmap->data, inkmap->data, (size_t)inkmap->width * (size_t)inkmap->height * 4);
-        double t0 = gp__seconds();
-        st = gp_metrics_compute(ctx, image, gamut, appearance, sol->inkmap, sol->exposures,
-                                &sol->metrics);
-        sol->timing.metrics = gp__seconds() - t0;
+        memcpy(copy->data, inkmap->data, (size_t)inkmap->width * (size_t)inkmap->height * 4);
+        st = gp_evaluate_rows(ctx, image->width, image->height, image_rows, (void *)image,
+                              inkmap_rows, (void *)inkmap, gamut, appearance, exposures, out);
     }
     if (st != GP_OK) {
-        gp_solution_destroy(sol);
+        gp_inkmap_destroy(copy);
         return st;
     }
-    sol->timing.total = gp__seconds() - t_start;
-    *out = sol;
+    (*out)->inkmap = copy;
     return GP_OK;
 }
 
@@ -1046,6 +1188,18 @@ const gp_inkmap *
 gp_solution_inkmap(const gp_solution *solution)
 {
     return solution->inkmap;
+}
+
+int32_t
+gp_solution_width(const gp_solution *solution)
+{
+    return solution->width;
+}
+
+int32_t
+gp_solution_height(const gp_solution *solution)
+{
+    return solution->height;
 }
 
 int

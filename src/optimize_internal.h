@@ -50,10 +50,6 @@ gp_status gp__model_init(gp_ctx *ctx, const gp_gamut *gamut, const gp_appearance
 void gp__model_eval(const gp__model *model, const float ink[4], float *out, float *jac);
 void gp__model_eval_u8(const gp__model *model, const uint8_t ink[4], float *out);
 
-/* The distinct inks of an ink map and their appearance: pixel[i] indexes real (count * dims). */
-gp_status gp__inkmap_appearance(gp_ctx *ctx, const gp__model *model, const gp_inkmap *inkmap,
-                                uint32_t **pixel, float **real, size_t *count);
-
 /* The exact least-squares exposure of one frame with the clamp (docs/method.md): minimizes
  * sum_i w_i (a_i - min(u h_i, 1))^2 over u = 2^s, s in [smin, smax]. `order` lists the n
  * samples with h > 0 by decreasing h; w may be NULL (all 1). Returns s. */
@@ -62,13 +58,16 @@ double gp__exposure_fit(size_t n, const uint32_t *order, const float *h, const d
 
 /* ---- the print as seen (seen.c) ---- */
 
-/* The measures of gp_seen for an ink map given as pix (pixel -> ink id) and real (inks * 3T:
- * the inks' realized appearances), at exposures s(t), for an image of key `key`. */
-gp_status gp__seen_compute(gp_ctx *ctx, const gp_image *image, double key, const double *exposures,
-                           const uint32_t *pix, const float *real, size_t inks, int frames,
-                           gp_seen *out);
 /* distinct_exposures and monotone of a schedule. */
 void gp__seen_schedule(const double *s, int frames, gp_seen *out);
+
+/* ---- colours adjacent in the image, for the order repair (optimize_order.c) ---- */
+
+typedef struct gp__pairs gp__pairs;
+gp_status gp__pairs_create(gp_ctx *ctx, gp__pairs **out);
+void gp__pairs_destroy(gp__pairs *pairs);
+/* One 4-neighbour pixel pair whose HDR luminances are in a definite order. */
+gp_status gp__pairs_add(gp__pairs *pairs, uint32_t darker, uint32_t brighter);
 
 /* ---- targets and the colour table (targets.c) ---- */
 
@@ -79,15 +78,11 @@ void gp__targets(const float h[3], const double *u, int frames, float *y);
 typedef struct gp__colors {
     size_t count;
     size_t pixels;
-    float *h;        /* count * 3: I_h / key, the mean over the colour's pixels */
-    double *weight;  /* count: pixels per colour */
-    uint32_t *pixel; /* pixels: the colour of each pixel */
+    float *h;       /* count * 3: I_h / key, the mean over the colour's pixels */
+    float *mean;    /* count * 3: the mean itself, I_h (NULL where not needed) */
+    double *weight; /* count: pixels per colour */
 } gp__colors;
 
-/* bin_stops 0: one colour per distinct pixel value (exact); else the cells of a table over
- * log2-RGB, bin_stops wide per channel, each pixel in its nearest cell. */
-gp_status gp__colors_build(gp_ctx *ctx, const gp_image *image, double key, double bin_stops,
-                           gp__colors *out);
 void gp__colors_free(gp_ctx *ctx, gp__colors *colors);
 /* The n samples (colour * 3 + ch) with h > 0 by decreasing h, for gp__exposure_fit. */
 gp_status gp__colors_order(gp_ctx *ctx, const gp__colors *colors, uint32_t **order, size_t *n);
@@ -117,7 +112,8 @@ void gp__eigen_sym(int n, double *a, double *v);
 
 struct gp_solution {
     gp_ctx *ctx;
-    gp_inkmap *inkmap;
+    gp_inkmap *inkmap; /* NULL when the inks went out in rows */
+    int32_t width, height;
     int frames;
     double exposures[GP__MAX_FRAMES];
     double key;
@@ -181,6 +177,6 @@ gp__sq_error(const float *a, const float *y, int dims)
  * costs them little (q: the colours' 8-bit inks, s: the exposures)... */
 gp_status gp__share_inks(gp__job *job, uint8_t *q, const double *s);
 /* ...then a local search keeps the HDR luminance order of image-neighbour colours. */
-gp_status gp__repair_order(gp__job *job, const gp_image *image, uint8_t *q, const double *s);
+gp_status gp__repair_order(gp__job *job, const gp__pairs *pairs, uint8_t *q, const double *s);
 
 #endif /* GP_OPTIMIZE_INTERNAL_H */

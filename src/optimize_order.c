@@ -94,12 +94,14 @@ gp__share_inks(gp__job *job, uint8_t *q, const double *s)
 }
 
 /* Colour pairs adjacent in the image (an open-addressing table): key = darker << 32 | brighter
- * (by the pixels' HDR luminance), value = how many 4-neighbour pixel pairs. */
-typedef struct pair_table {
+ * (by the pixels' HDR luminance), value = how many 4-neighbour pixel pairs. Filled by pass 1
+ * (gather.c) as the rows go by. */
+struct gp__pairs {
+    gp_ctx *ctx;
     uint64_t *key; /* UINT64_MAX: empty */
     uint32_t *n;
     size_t mask, used;
-} pair_table;
+};
 
 static size_t
 pair_hash(uint64_t k)
@@ -109,7 +111,7 @@ pair_hash(uint64_t k)
 }
 
 static gp_status
-pair_table_init(gp_ctx *ctx, pair_table *t, size_t slots)
+pairs_storage(gp_ctx *ctx, gp__pairs *t, size_t slots)
 {
     t->key = gp__alloc_array(ctx, slots, sizeof(uint64_t));
     t->n = gp__alloc_array(ctx, slots, sizeof(uint32_t));
@@ -125,8 +127,36 @@ pair_table_init(gp_ctx *ctx, pair_table *t, size_t slots)
     return GP_OK;
 }
 
+gp_status
+gp__pairs_create(gp_ctx *ctx, gp__pairs **out)
+{
+    *out = NULL;
+    gp__pairs *t = gp__alloc(ctx, sizeof *t);
+    if (!t)
+        return ctx->last_status;
+    memset(t, 0, sizeof *t);
+    t->ctx = ctx;
+    gp_status st = pairs_storage(ctx, t, 1u << 12);
+    if (st != GP_OK) {
+        gp__free(ctx, t);
+        return st;
+    }
+    *out = t;
+    return GP_OK;
+}
+
+void
+gp__pairs_destroy(gp__pairs *t)
+{
+    if (!t)
+        return;
+    gp__free(t->ctx, t->key);
+    gp__free(t->ctx, t->n);
+    gp__free(t->ctx, t);
+}
+
 static void
-pair_table_put(pair_table *t, uint64_t k, uint32_t n)
+pairs_put(gp__pairs *t, uint64_t k, uint32_t n)
 {
     size_t i = pair_hash(k) & t->mask;
     while (t->key[i] != UINT64_MAX && t->key[i] != k)
@@ -139,26 +169,27 @@ pair_table_put(pair_table *t, uint64_t k, uint32_t n)
     t->n[i] += n;
 }
 
-static gp_status
-pair_table_add(gp_ctx *ctx, pair_table *t, uint64_t k)
+gp_status
+gp__pairs_add(gp__pairs *t, uint32_t darker, uint32_t brighter)
 {
+    uint64_t k = (uint64_t)darker << 32 | brighter;
     if ((t->used + 1) * 2 > t->mask + 1) {
-        pair_table g = {0};
+        gp__pairs g = {t->ctx, NULL, NULL, 0, 0};
         size_t slots;
         if (!gp__size_mul(t->mask + 1, 2, &slots))
-            return gp__fail(ctx, GP_ERR_LIMIT, NULL, "too many adjacent colour pairs (%zu)",
+            return gp__fail(t->ctx, GP_ERR_LIMIT, NULL, "too many adjacent colour pairs (%zu)",
                             t->used);
-        gp_status st = pair_table_init(ctx, &g, slots);
+        gp_status st = pairs_storage(t->ctx, &g, slots);
         if (st != GP_OK)
             return st;
         for (size_t i = 0; i <= t->mask; i++)
             if (t->key[i] != UINT64_MAX)
-                pair_table_put(&g, t->key[i], t->n[i]);
-        gp__free(ctx, t->key);
-        gp__free(ctx, t->n);
+                pairs_put(&g, t->key[i], t->n[i]);
+        gp__free(t->ctx, t->key);
+        gp__free(t->ctx, t->n);
         *t = g;
     }
-    pair_table_put(t, k, 1);
+    pairs_put(t, k, 1);
     return GP_OK;
 }
 
@@ -198,47 +229,13 @@ order_cost(const float *l, const order_edge *e, size_t ne, const float *lum, int
  * raised the count twenty-fold: a colour brightened for its darker neighbours inverted against
  * its brighter ones.) */
 gp_status
-gp__repair_order(gp__job *job, const gp_image *image, uint8_t *q, const double *s)
+gp__repair_order(gp__job *job, const gp__pairs *pairs, uint8_t *q, const double *s)
 {
     gp_ctx *ctx = job->ctx;
     size_t count = job->colors.count;
     int frames = job->frames, dims = job->dims;
-    const uint32_t *pix = job->colors.pixel;
-    int32_t width = image->width, height = image->height;
-    pair_table pt = {0};
-    gp_status st = pair_table_init(ctx, &pt, 1u << 12);
-    if (st != GP_OK)
-        return st;
-    double *plum = gp__alloc_array(ctx, (size_t)width, sizeof(double) * 2);
-    if (!plum)
-        st = ctx->last_status;
-    /* pixel luminances of two rows, as inversion_rate computes them */
-    for (int32_t y = 0; st == GP_OK && y < height; y++) {
-        double *cur = plum + (size_t)(y & 1) * (size_t)width;
-        double *nxt = plum + (size_t)((y + 1) & 1) * (size_t)width;
-        if (y == 0)
-            for (int32_t x = 0; x < width; x++)
-                cur[x] = gp_luminance(image->rgb + (size_t)x * 3);
-        if (y + 1 < height)
-            for (int32_t x = 0; x < width; x++)
-                nxt[x] =
-                    gp_luminance(image->rgb + ((size_t)(y + 1) * (size_t)width + (size_t)x) * 3);
-        for (int32_t x = 0; st == GP_OK && x < width; x++) {
-            size_t i = (size_t)y * (size_t)width + (size_t)x;
-            for (int dir = 0; dir < 2 && st == GP_OK; dir++) {
-                if ((dir == 0 && x + 1 >= width) || (dir == 1 && y + 1 >= height))
-                    continue;
-                size_t j = dir == 0 ? i + 1 : i + (size_t)width;
-                double ya = cur[x], yb = dir == 0 ? cur[x + 1] : nxt[x];
-                double big = ya > yb ? ya : yb;
-                if (pix[i] == pix[j] || !(fabs(ya - yb) > GP__ORDER_THRESHOLD * big))
-                    continue;
-                uint32_t d = ya < yb ? pix[i] : pix[j], b = ya < yb ? pix[j] : pix[i];
-                st = pair_table_add(ctx, &pt, (uint64_t)d << 32 | b);
-            }
-        }
-    }
-    gp__free(ctx, plum);
+    const gp__pairs pt = *pairs;
+    gp_status st = GP_OK;
     size_t *start = NULL;
     order_edge *edge = NULL;
     uint32_t *idx = NULL, *tmp = NULL;
@@ -336,8 +333,6 @@ gp__repair_order(gp__job *job, const gp_image *image, uint8_t *q, const double *
             }
         }
     }
-    gp__free(ctx, pt.key);
-    gp__free(ctx, pt.n);
     gp__free(ctx, start);
     gp__free(ctx, edge);
     gp__free(ctx, idx);

@@ -8,6 +8,8 @@
 
 #include "internal.h"
 
+#include <string.h>
+
 /* SSIM's Gaussian window (Wang et al. 2004): sigma 1.5, cut at 3.5 sigma, 11 taps. */
 #define GP__SSIM_RADIUS 5
 
@@ -36,6 +38,57 @@ void gp__ssim_scratch_free(gp_ctx *ctx, gp__ssim_scratch *scratch);
 /* gp__ssim with scratch of this size: returns the mean. */
 double gp__ssim_with(const gp__ssim_scratch *scratch, const float *x, const float *y, int32_t width,
                      int32_t height, float *map);
+
+/* SSIM in rows, for images that come in strips: the window's weights, one row's five products
+ * filtered along the row (out[m * plane + c]; buf holds 5 (width + 2 radius) floats), and the
+ * SSIM map of one row from the filtered rows r - radius .. r + radius (mirrored at the image's
+ * edges; each with its five planes `plane` apart; acc holds 5 width floats). */
+#define GP__SSIM_TAPS (2 * GP__SSIM_RADIUS + 1)
+void gp__ssim_window(float w[GP__SSIM_TAPS]);
+void gp__ssim_filter_row(const float *x, const float *y, int32_t width, const float *w, float *buf,
+                         float *out, size_t plane);
+void gp__ssim_map_row(const float *const rows[GP__SSIM_TAPS], size_t plane, int32_t width,
+                      const float *w, float *acc, float *out);
+
+/* The sRGB encoding above its linear toe, tabulated on the float's exponent and top 7 mantissa
+ * bits and interpolated linearly in the rest (within an octave a float is linear in its
+ * mantissa): a relative error below 2e-6, against a powf per pixel and frame otherwise. */
+#define GP__ENCODE_LOW_BITS 16
+#define GP__ENCODE_FIRST (0x3B000000u >> GP__ENCODE_LOW_BITS) /* 2^-9, below the toe's 0.0031308   \
+                                                               */
+#define GP__ENCODE_LAST (0x3F800000u >> GP__ENCODE_LOW_BITS)  /* 1 */
+#define GP__ENCODE_SIZE (GP__ENCODE_LAST - GP__ENCODE_FIRST + 2)
+
+typedef struct gp__encode_table {
+    float v[GP__ENCODE_SIZE];
+} gp__encode_table;
+
+void gp__encode_table_init(gp__encode_table *tab);
+
+static inline float
+gp__encode(const gp__encode_table *tab, float x)
+{
+    if (!(x > 0.0031308f))
+        return x > 0 ? 12.92f * x : 0;
+    if (x >= 1)
+        return 1;
+    uint32_t b;
+    memcpy(&b, &x, sizeof b);
+    uint32_t i = (b >> GP__ENCODE_LOW_BITS) - GP__ENCODE_FIRST;
+    float f = (float)(b & ((1u << GP__ENCODE_LOW_BITS) - 1)) * (1.0f / (1u << GP__ENCODE_LOW_BITS));
+    return tab->v[i] + f * (tab->v[i + 1] - tab->v[i]);
+}
+
+/* The display luminance of a linear colour: clamped into [0, 1], Rec. 709 luminance (as
+ * gp_luminance), sRGB-encoded. */
+static inline float
+gp__display_luminance(const gp__encode_table *tab, const float rgb[3])
+{
+    float c[3];
+    for (int i = 0; i < 3; i++)
+        c[i] = rgb[i] < 0 ? 0 : (rgb[i] > 1 ? 1 : rgb[i]);
+    return gp__encode(tab, 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2]);
+}
 
 /* CIELAB (D65 white, CIE 15) of linear Rec.709 RGB, clamped into [0, 1] first. */
 void gp__lab_from_linear(const float rgb[3], double lab[3]);

@@ -144,8 +144,8 @@ write_report(writer *w, const gp_report_source *src, const gp_solution *sol)
 
     open_block(w, "input", '{');
     put_text(w, "path", src->input_path);
-    put_int(w, "width", src->image ? gp_image_width(src->image) : sol->inkmap->width);
-    put_int(w, "height", src->image ? gp_image_height(src->image) : sol->inkmap->height);
+    put_int(w, "width", src->image ? gp_image_width(src->image) : gp_solution_width(sol));
+    put_int(w, "height", src->image ? gp_image_height(src->image) : gp_solution_height(sol));
     put_number(w, "key", sol->key);
     put_number(w, "image_range_stops", m->image_range_stops);
     close_block(w, '}');

@@ -28,9 +28,8 @@ mirror(int32_t i, int32_t n)
     return i;
 }
 
-/* Gaussian weights of sigma 1.5 over TAPS taps, summing to 1. */
-static void
-window(float w[TAPS])
+void
+gp__ssim_window(float w[TAPS])
 {
     double sum = 0, v[TAPS];
     for (int k = 0; k < TAPS; k++) {
@@ -42,17 +41,14 @@ window(float w[TAPS])
         w[k] = (float)(v[k] / sum);
 }
 
-/* Row r's five products, mirrored at both ends (pad samples each side), filtered along the row
- * into out[m * n + r * width + c]. `buf` holds MOMENTS * (width + 2 pad) floats. */
-static void
-filter_row(const float *x, const float *y, int32_t width, int32_t r, size_t n, const float *w,
-           float *buf, float *out)
+void
+gp__ssim_filter_row(const float *xr, const float *yr, int32_t width, const float *w, float *buf,
+                    float *out, size_t plane)
 {
     const int32_t padded = width + 2 * GP__SSIM_RADIUS;
     float *p[MOMENTS];
     for (int m = 0; m < MOMENTS; m++)
         p[m] = buf + (size_t)m * (size_t)padded;
-    const float *xr = x + (size_t)r * (size_t)width, *yr = y + (size_t)r * (size_t)width;
     for (int32_t c = 0; c < padded; c++) {
         int32_t j = mirror(c - GP__SSIM_RADIUS, width);
         float a = xr[j], b = yr[j];
@@ -64,7 +60,7 @@ filter_row(const float *x, const float *y, int32_t width, int32_t r, size_t n, c
     }
     /* the window is symmetric: taps k and TAPS - 1 - k share a weight */
     for (int m = 0; m < MOMENTS; m++) {
-        float *o = out + (size_t)m * n + (size_t)r * (size_t)width;
+        float *o = out + (size_t)m * plane;
         const float wc = w[GP__SSIM_RADIUS], *mid = p[m] + GP__SSIM_RADIUS;
         for (int32_t c = 0; c < width; c++)
             o[c] = wc * mid[c];
@@ -73,6 +69,38 @@ filter_row(const float *x, const float *y, int32_t width, int32_t r, size_t n, c
             for (int32_t c = 0; c < width; c++)
                 o[c] += wk * (lo[c] + hi[c]);
         }
+    }
+}
+
+void
+gp__ssim_map_row(const float *const rows[TAPS], size_t plane, int32_t width, const float *w,
+                 float *accbuf, float *out)
+{
+    const float c1 = 0.01f * 0.01f, c2 = 0.03f * 0.03f;
+    float *acc[MOMENTS];
+    const float wc = w[GP__SSIM_RADIUS];
+    for (int m = 0; m < MOMENTS; m++) {
+        acc[m] = accbuf + (size_t)m * (size_t)width;
+        const float *s = rows[GP__SSIM_RADIUS] + (size_t)m * plane;
+        for (int32_t c = 0; c < width; c++)
+            acc[m][c] = wc * s[c];
+    }
+    for (int k = 0; k < GP__SSIM_RADIUS; k++) {
+        const float wk = w[k];
+        for (int m = 0; m < MOMENTS; m++) {
+            const float *su = rows[k] + (size_t)m * plane;
+            const float *sd = rows[TAPS - 1 - k] + (size_t)m * plane;
+            float *a = acc[m];
+            for (int32_t c = 0; c < width; c++)
+                a[c] += wk * (su[c] + sd[c]);
+        }
+    }
+    for (int32_t c = 0; c < width; c++) {
+        float ux = acc[0][c], uy = acc[1][c];
+        float vx = acc[2][c] - ux * ux, vy = acc[3][c] - uy * uy;
+        float vxy = acc[4][c] - ux * uy;
+        out[c] =
+            ((2 * ux * uy + c1) * (2 * vxy + c2)) / ((ux * ux + uy * uy + c1) * (vx + vy + c2));
     }
 }
 
@@ -121,9 +149,8 @@ gp__ssim_with(const gp__ssim_scratch *scratch, const float *x, const float *y, i
     const size_t per_thread = scratch->per_thread;
     float *rows = scratch->rows, *bufs = scratch->bufs;
     float w[TAPS];
-    window(w);
+    gp__ssim_window(w);
     const int32_t h = height, wd = width;
-    const float c1 = 0.01f * 0.01f, c2 = 0.03f * 0.03f;
     const bool crop = width > 2 * GP__SSIM_RADIUS && height > 2 * GP__SSIM_RADIUS;
     const int32_t pad = crop ? GP__SSIM_RADIUS : 0;
     double total = 0;
@@ -136,37 +163,16 @@ gp__ssim_with(const gp__ssim_scratch *scratch, const float *x, const float *y, i
         float *buf = bufs + (size_t)me * per_thread;
 #pragma omp for schedule(static)
         for (int32_t r = 0; r < h; r++)
-            filter_row(x, y, wd, r, n, w, buf, rows);
+            gp__ssim_filter_row(x + (size_t)r * (size_t)wd, y + (size_t)r * (size_t)wd, wd, w, buf,
+                                rows + (size_t)r * (size_t)wd, n);
             /* the implicit barrier: every row is filtered before any column is */
 #pragma omp for schedule(static)
         for (int32_t r = 0; r < h; r++) {
-            float *acc[MOMENTS];
-            const float wc = w[GP__SSIM_RADIUS];
-            for (int m = 0; m < MOMENTS; m++) {
-                acc[m] = buf + (size_t)m * (size_t)wd;
-                const float *s = rows + (size_t)m * n + (size_t)r * (size_t)wd;
-                for (int32_t c = 0; c < wd; c++)
-                    acc[m][c] = wc * s[c];
-            }
-            for (int k = 0; k < GP__SSIM_RADIUS; k++) {
-                size_t up = (size_t)mirror(r + k - GP__SSIM_RADIUS, h) * (size_t)wd;
-                size_t down = (size_t)mirror(r + GP__SSIM_RADIUS - k, h) * (size_t)wd;
-                const float wk = w[k];
-                for (int m = 0; m < MOMENTS; m++) {
-                    const float *su = rows + (size_t)m * n + up, *sd = rows + (size_t)m * n + down;
-                    float *a = acc[m];
-                    for (int32_t c = 0; c < wd; c++)
-                        a[c] += wk * (su[c] + sd[c]);
-                }
-            }
+            const float *around[TAPS];
+            for (int k = 0; k < TAPS; k++)
+                around[k] = rows + (size_t)mirror(r + k - GP__SSIM_RADIUS, h) * (size_t)wd;
             float *out = map + (size_t)r * (size_t)wd;
-            for (int32_t c = 0; c < wd; c++) {
-                float ux = acc[0][c], uy = acc[1][c];
-                float vx = acc[2][c] - ux * ux, vy = acc[3][c] - uy * uy;
-                float vxy = acc[4][c] - ux * uy;
-                out[c] = ((2 * ux * uy + c1) * (2 * vxy + c2)) /
-                         ((ux * ux + uy * uy + c1) * (vx + vy + c2));
-            }
+            gp__ssim_map_row(around, n, wd, w, buf, out);
             if (r >= pad && r < h - pad) {
                 double row = 0;
                 for (int32_t c = pad; c < wd - pad; c++)

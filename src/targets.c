@@ -1,145 +1,13 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Targets (Dong 2012, Eq. 3), the initial exposures (Sec. 3.3, "Initialization") and the colour
- * table the optimization solves on: the target of a pixel depends only on its HDR colour, so its
- * ink does too (DESIGN.md, "Speed"), and the work no longer grows with the pixel count.
+ * Targets (Dong 2012, Eq. 3), the initial exposures (Sec. 3.3, "Initialization") from the
+ * statistics of pass 1, and the colours' samples in order of brightness for the exposure fit.
  */
-#include "optimize_internal.h"
+#include "stream.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-/* Bins of the luminance histogram that finds percentiles without sorting every pixel. */
-#define PERCENTILE_BINS 8192
-/* Pixels whose cell keys are computed in parallel before they go into the hash, in order. */
-#define KEY_BLOCK 65536
-/* The cell key of a zero channel (log2 0 = -inf). */
-#define ZERO_KEY INT32_MIN
-
-/* One slot of the colour hash: a cell key and the colour it became (UINT32_MAX: empty). */
-typedef struct slot {
-    int32_t key[3];
-    uint32_t id;
-} slot;
-
-/* The hash from cell keys to colours, and the colours' running sums. */
-typedef struct table {
-    slot *slots;
-    size_t mask;
-    size_t used;
-    double *sum;   /* capacity * 3 */
-    double *count; /* capacity */
-    size_t capacity;
-} table;
-
-static uint64_t
-hash_key(const int32_t k[3])
-{
-    uint64_t h = (uint64_t)(uint32_t)k[0] * 0x9E3779B97F4A7C15ull;
-    h ^= (uint64_t)(uint32_t)k[1] * 0xC2B2AE3D27D4EB4Full + (h >> 29);
-    h ^= (uint64_t)(uint32_t)k[2] * 0x165667B19E3779F9ull + (h >> 32);
-    return h ^ (h >> 31);
-}
-
-static gp_status
-table_init(gp_ctx *ctx, table *t, size_t slots)
-{
-    memset(t, 0, sizeof *t);
-    t->slots = gp__alloc_array(ctx, slots, sizeof(slot));
-    if (!t->slots)
-        return ctx->last_status;
-    for (size_t i = 0; i < slots; i++)
-        t->slots[i].id = UINT32_MAX;
-    t->mask = slots - 1;
-    t->capacity = slots / 2;
-    t->sum = gp__calloc_array(ctx, t->capacity, 3 * sizeof(double));
-    t->count = gp__calloc_array(ctx, t->capacity, sizeof(double));
-    if (!t->sum || !t->count)
-        return ctx->last_status;
-    return GP_OK;
-}
-
-static void
-table_free(gp_ctx *ctx, table *t)
-{
-    gp__free(ctx, t->slots);
-    gp__free(ctx, t->sum);
-    gp__free(ctx, t->count);
-    memset(t, 0, sizeof *t);
-}
-
-/* Doubles the table, keeping the ids (the colour sums move with them). */
-static gp_status
-table_grow(gp_ctx *ctx, table *t)
-{
-    size_t slots;
-    if (!gp__size_mul(t->mask + 1, 2, &slots) || slots > ((size_t)1 << 33))
-        return gp__fail(ctx, GP_ERR_LIMIT, NULL, "too many distinct colours (%zu)", t->used);
-    table n;
-    gp_status st = table_init(ctx, &n, slots);
-    if (st != GP_OK) {
-        table_free(ctx, &n);
-        return st;
-    }
-    for (size_t i = 0; i <= t->mask; i++) {
-        if (t->slots[i].id == UINT32_MAX)
-            continue;
-        size_t j = (size_t)hash_key(t->slots[i].key) & n.mask;
-        while (n.slots[j].id != UINT32_MAX)
-            j = (j + 1) & n.mask;
-        n.slots[j] = t->slots[i];
-    }
-    memcpy(n.sum, t->sum, t->used * 3 * sizeof(double));
-    memcpy(n.count, t->count, t->used * sizeof(double));
-    n.used = t->used;
-    table_free(ctx, t);
-    *t = n;
-    return GP_OK;
-}
-
-/* The colour of a key, inserting it if new; UINT32_MAX on failure (reported). */
-static uint32_t
-table_find(gp_ctx *ctx, table *t, const int32_t k[3])
-{
-    size_t j = (size_t)hash_key(k) & t->mask;
-    for (;;) {
-        slot *s = &t->slots[j];
-        if (s->id == UINT32_MAX)
-            break;
-        if (s->key[0] == k[0] && s->key[1] == k[1] && s->key[2] == k[2])
-            return s->id;
-        j = (j + 1) & t->mask;
-    }
-    if (t->used + 1 > t->capacity || t->used >= UINT32_MAX - 1) {
-        if (t->used >= UINT32_MAX - 1 || table_grow(ctx, t) != GP_OK) {
-            if (t->used >= UINT32_MAX - 1)
-                gp__fail(ctx, GP_ERR_LIMIT, NULL, "too many distinct colours");
-            return UINT32_MAX;
-        }
-        return table_find(ctx, t, k);
-    }
-    slot *s = &t->slots[j];
-    memcpy(s->key, k, sizeof s->key);
-    s->id = (uint32_t)t->used++;
-    return s->id;
-}
-
-/* The cell of a colour: exact float bits, or the nearest node of the log2 grid. */
-static void
-cell_key(const float rgb[3], double inv_bin, int32_t k[3])
-{
-    for (int c = 0; c < 3; c++) {
-        float v = rgb[c];
-        if (inv_bin == 0) {
-            memcpy(&k[c], &v, sizeof v);
-        } else if (!(v > 0)) {
-            k[c] = ZERO_KEY;
-        } else {
-            k[c] = (int32_t)lrint(log2((double)v) * inv_bin);
-        }
-    }
-}
 
 static int
 cmp_desc(const void *a, const void *b, const float *h)
@@ -182,21 +50,6 @@ sort_desc(uint32_t *idx, uint32_t *tmp, size_t n, const float *h)
     memcpy(idx, tmp, n * sizeof *idx);
 }
 
-/* The luminance below which a fraction p of the non-zero pixels lie, from a log histogram. */
-static double
-luminance_percentile(const uint64_t *hist, uint64_t total, double lo, double hi, double p)
-{
-    uint64_t want = (uint64_t)ceil(p * (double)total), acc = 0;
-    if (want < 1)
-        want = 1;
-    for (int b = 0; b < PERCENTILE_BINS; b++) {
-        acc += hist[b];
-        if (acc >= want)
-            return exp2(lo + (hi - lo) * ((double)b + 0.5) / PERCENTILE_BINS);
-    }
-    return exp2(hi);
-}
-
 void
 gp__targets(const float h[3], const double *u, int frames, float *y)
 {
@@ -207,81 +60,12 @@ gp__targets(const float h[3], const double *u, int frames, float *y)
         }
 }
 
-gp_status
-gp__colors_build(gp_ctx *ctx, const gp_image *image, double key, double bin_stops, gp__colors *out)
-{
-    memset(out, 0, sizeof *out);
-    size_t n = (size_t)image->width * (size_t)image->height;
-    double inv_bin = bin_stops > 0 ? 1.0 / bin_stops : 0.0;
-    /* small first: the fast path has a few thousand colours; the table doubles as needed */
-    size_t slots = 4096;
-    table t;
-    memset(&t, 0, sizeof t);
-    int32_t *keys = gp__alloc_array(ctx, KEY_BLOCK, 3 * sizeof(int32_t));
-    out->pixel = gp__alloc_array(ctx, n, sizeof(uint32_t));
-    gp_status st = keys && out->pixel ? table_init(ctx, &t, slots) : ctx->last_status;
-    if (st != GP_OK) {
-        table_free(ctx, &t);
-        gp__free(ctx, keys);
-        gp__colors_free(ctx, out);
-        return st;
-    }
-    const float *rgb = image->rgb;
-    for (size_t b = 0; b < n && st == GP_OK; b += KEY_BLOCK) {
-        size_t m = n - b < KEY_BLOCK ? n - b : KEY_BLOCK;
-        int64_t mm = (int64_t)m;
-#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
-        for (int64_t i = 0; i < mm; i++)
-            cell_key(rgb + (b + (size_t)i) * 3, inv_bin, keys + i * 3);
-        int32_t last[3] = {0, 0, 0};
-        uint32_t last_id = UINT32_MAX;
-        for (size_t i = 0; i < m; i++) {
-            const int32_t *k = keys + i * 3;
-            uint32_t id = last_id;
-            if (id == UINT32_MAX || k[0] != last[0] || k[1] != last[1] || k[2] != last[2]) {
-                id = table_find(ctx, &t, k);
-                if (id == UINT32_MAX) {
-                    st = ctx->last_status;
-                    break;
-                }
-                memcpy(last, k, sizeof last);
-                last_id = id;
-            }
-            const float *p = rgb + (b + i) * 3;
-            t.sum[(size_t)id * 3 + 0] += p[0];
-            t.sum[(size_t)id * 3 + 1] += p[1];
-            t.sum[(size_t)id * 3 + 2] += p[2];
-            t.count[id] += 1;
-            out->pixel[b + i] = id;
-        }
-    }
-    gp__free(ctx, keys);
-    if (st == GP_OK) {
-        out->count = t.used;
-        out->pixels = n;
-        out->h = gp__alloc_array(ctx, t.used, 3 * sizeof(float));
-        out->weight = gp__alloc_array(ctx, t.used, sizeof(double));
-        st = out->h && out->weight ? GP_OK : ctx->last_status;
-    }
-    if (st == GP_OK) {
-        for (size_t c = 0; c < t.used; c++) {
-            for (int ch = 0; ch < 3; ch++)
-                out->h[c * 3 + (size_t)ch] = (float)(t.sum[c * 3 + (size_t)ch] / t.count[c] / key);
-            out->weight[c] = t.count[c];
-        }
-    }
-    table_free(ctx, &t);
-    if (st != GP_OK)
-        gp__colors_free(ctx, out);
-    return st;
-}
-
 void
 gp__colors_free(gp_ctx *ctx, gp__colors *colors)
 {
     gp__free(ctx, colors->h);
     gp__free(ctx, colors->weight);
-    gp__free(ctx, colors->pixel);
+    gp__free(ctx, colors->mean);
     memset(colors, 0, sizeof *colors);
 }
 
@@ -330,6 +114,45 @@ sweep_ends(double key, double ylo, double yhi, int frames, double *first, double
     *last = mid - 0.5 * span;
 }
 
+void
+gp__exposures_from(gp_ctx *ctx, const gp_image_stats *stats, const uint64_t *hist,
+                   uint64_t hist_total, int frames, gp_init_rule rule, double percentile,
+                   double *exposures)
+{
+    if (!(stats->y_max > 0) || !(stats->y_min_nonzero > 0)) {
+        gp__warn(ctx, NULL, "the image has no pixel above 0: every exposure is 0 stops");
+        for (int t = 0; t < frames; t++)
+            exposures[t] = 0;
+        return;
+    }
+    double ymin = stats->y_min_nonzero, ymax = stats->y_max;
+    if (rule != GP_INIT_MINMAX && ymax > ymin) {
+        double p = percentile / 100.0;
+        double pmin = gp__luma_percentile(hist, hist_total, p);
+        double pmax = gp__luma_percentile(hist, hist_total, 1 - p);
+        if (pmax > pmin) {
+            ymin = pmin > ymin ? pmin : ymin;
+            ymax = pmax < ymax ? pmax : ymax;
+        }
+    }
+    /* Dong 2012, Sec. 3.3: s_min maps the darkest pixel to 0.1, s_max the brightest to 0.9;
+     * frame 0 (the mirror direction, the brightest print) gets s_min, the exposure that shows
+     * the dark end. The ends are held exactly: s(t) = s_min + t / (T - 1) (s_max - s_min)
+     * (the paper's t / T would never reach s_max); one frame gets their mean. */
+    double s_first = log2(0.1 * stats->key / ymin), s_last = log2(0.9 * stats->key / ymax);
+    if (rule == GP_INIT_SWEEP)
+        sweep_ends(stats->key, ymin, ymax, frames, &s_first, &s_last);
+    for (int t = 0; t < frames; t++) {
+        double f = frames > 1 ? (double)t / (double)(frames - 1) : 0.5;
+        double s = s_first + f * (s_last - s_first);
+        if (s > GP__EXPOSURE_LIMIT)
+            s = GP__EXPOSURE_LIMIT;
+        if (s < -GP__EXPOSURE_LIMIT)
+            s = -GP__EXPOSURE_LIMIT;
+        exposures[t] = s;
+    }
+}
+
 gp_status
 gp_exposures_initial(gp_ctx *ctx, const gp_image *image, int frames, gp_init_rule rule,
                      double percentile, double *exposures, double *key)
@@ -346,59 +169,27 @@ gp_exposures_initial(gp_ctx *ctx, const gp_image *image, int frames, gp_init_rul
     if (rule != GP_INIT_MINMAX && !(percentile > 0 && percentile < 50))
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "percentile %g is outside (0, 50)",
                         percentile);
-    gp_image_stats stats;
-    gp_status st = gp_image_compute_stats(image, &stats);
-    if (st != GP_OK)
-        return gp__fail(ctx, st, NULL, "cannot compute the image's statistics");
-    if (key)
-        *key = stats.key;
-    if (!(stats.y_max > 0) || !(stats.y_min_nonzero > 0)) {
-        gp__warn(ctx, NULL, "the image has no pixel above 0: every exposure is 0 stops");
-        for (int t = 0; t < frames; t++)
-            exposures[t] = 0;
-        return GP_OK;
-    }
-    double ymin = stats.y_min_nonzero, ymax = stats.y_max;
-    if (rule != GP_INIT_MINMAX && ymax > ymin) {
-        uint64_t *hist = gp__calloc_array(ctx, PERCENTILE_BINS, sizeof(uint64_t));
-        if (!hist)
-            return ctx->last_status;
-        double lo = log2(ymin), hi = log2(ymax);
-        uint64_t total = 0;
-        size_t n = (size_t)image->width * (size_t)image->height;
-        for (size_t i = 0; i < n; i++) {
-            double y = gp_luminance(image->rgb + i * 3);
-            if (!(y > 0))
-                continue;
-            double f = (log2(y) - lo) / (hi - lo) * PERCENTILE_BINS;
-            int b = f < 0 ? 0 : (f >= PERCENTILE_BINS ? PERCENTILE_BINS - 1 : (int)f);
-            hist[b]++;
+    /* the statistics and histogram of pass 1 (gather.c), so a print's exposures equal these */
+    uint64_t *hist = gp__calloc_array(ctx, GP__LUMA_BINS, sizeof(uint64_t));
+    if (!hist)
+        return ctx->last_status;
+    gp__stats_acc acc;
+    gp__stats_init(&acc);
+    uint64_t total = 0;
+    gp__stats_add_rows(&acc, image->rgb, image->width, image->height);
+    size_t n = (size_t)image->width * (size_t)image->height;
+    for (size_t i = 0; i < n; i++) {
+        double y = gp_luminance(image->rgb + i * 3);
+        if (y > 0) {
+            hist[gp__luma_bin(y)]++;
             total++;
         }
-        double p = percentile / 100.0;
-        double pmin = luminance_percentile(hist, total, lo, hi, p);
-        double pmax = luminance_percentile(hist, total, lo, hi, 1 - p);
-        gp__free(ctx, hist);
-        if (pmax > pmin) {
-            ymin = pmin;
-            ymax = pmax;
-        }
     }
-    /* Dong 2012, Sec. 3.3: s_min maps the darkest pixel to 0.1, s_max the brightest to 0.9;
-     * frame 0 (the mirror direction, the brightest print) gets s_min, the exposure that shows
-     * the dark end. The ends are held exactly: s(t) = s_min + t / (T - 1) (s_max - s_min)
-     * (the paper's t / T would never reach s_max); one frame gets their mean. */
-    double s_first = log2(0.1 * stats.key / ymin), s_last = log2(0.9 * stats.key / ymax);
-    if (rule == GP_INIT_SWEEP)
-        sweep_ends(stats.key, ymin, ymax, frames, &s_first, &s_last);
-    for (int t = 0; t < frames; t++) {
-        double f = frames > 1 ? (double)t / (double)(frames - 1) : 0.5;
-        double s = s_first + f * (s_last - s_first);
-        if (s > GP__EXPOSURE_LIMIT)
-            s = GP__EXPOSURE_LIMIT;
-        if (s < -GP__EXPOSURE_LIMIT)
-            s = -GP__EXPOSURE_LIMIT;
-        exposures[t] = s;
-    }
+    gp_image_stats stats;
+    gp__stats_finish(&acc, &stats);
+    if (key)
+        *key = stats.key;
+    gp__exposures_from(ctx, &stats, hist, total, frames, rule, percentile, exposures);
+    gp__free(ctx, hist);
     return GP_OK;
 }

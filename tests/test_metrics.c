@@ -116,6 +116,13 @@ GP_TEST(evaluate_fit_is_optimal)
 {
     gp_ctx *ctx = gpt_ctx();
     gp_image *img = gpt_real_image(ctx, "sunset", 48, 24);
+    /* The fit is exact over the colour table (every cell at its mean colour): with each pixel
+     * at its cell's centre, 2^(k / 4), every cell holds one colour and the fit is the per-pixel
+     * optimum that the nudges below test. */
+    float *px = gp_image_pixels(img);
+    for (int i = 0; i < 48 * 24 * 3; i++)
+        if (px[i] > 0)
+            px[i] = exp2f(rintf(log2f(px[i]) * 4) / 4);
     gp_gamut *g;
     gp_viewing *v;
     gp_appearance *a;
@@ -143,7 +150,8 @@ GP_TEST(evaluate_fit_is_optimal)
             e[t] += sign * 0.02;
             gp_metrics m;
             GPT_OK(gp_metrics_compute(ctx, img, g, a, gp_solution_inkmap(opt), e, &m));
-            GPT_CHECK(m.rmse_per_frame[t] >= mf->rmse_per_frame[t] - 1e-7);
+            GPT_CHECK_MSG(m.rmse_per_frame[t] >= mf->rmse_per_frame[t] - 1e-7, "%.9f < %.9f",
+                          m.rmse_per_frame[t], mf->rmse_per_frame[t]);
         }
     }
     GPT_CHECK(strcmp(gp_solution_method(fit), "eval") == 0);

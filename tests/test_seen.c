@@ -8,6 +8,7 @@
 #include "gptest.h"
 #include "optimize_internal.h"
 #include "perceptual.h"
+#include "stream.h"
 
 #include <json-c/json.h>
 #include <math.h>
@@ -328,6 +329,49 @@ GP_TEST(grey_scores_low_print_high)
     gpt_ctx_destroy(ctx);
 }
 
+/* The measures of a print given as every pixel's own appearance (real: N * 3T floats), each
+ * pixel its own colour, through pass 2's measures in strips as a print takes them. */
+static gp_status
+measure_pixels(gp_ctx *ctx, const gp_image *img, double key, const double *s, const float *real,
+               int frames, gp_seen *out)
+{
+    int32_t w = gp_image_width(img), h = gp_image_height(img);
+    size_t n = (size_t)w * (size_t)h;
+    const float *px = gp_image_pixels_const(img);
+    gp__colors colors = {n, n, malloc(n * 3 * sizeof(float)), malloc(n * 3 * sizeof(float)),
+                         malloc(n * sizeof(double))};
+    uint32_t *ids = malloc(n * sizeof(uint32_t));
+    GPT_REQUIRE(colors.h && colors.mean && colors.weight && ids);
+    for (size_t i = 0; i < n; i++) {
+        for (int c = 0; c < 3; c++) {
+            colors.h[i * 3 + (size_t)c] = (float)(px[i * 3 + (size_t)c] / key);
+            colors.mean[i * 3 + (size_t)c] = px[i * 3 + (size_t)c];
+        }
+        colors.weight[i] = 1;
+        ids[i] = (uint32_t)i;
+    }
+    gp__measure_setup setup = {w, h, frames, key, s, &colors, real};
+    gp__measure *m;
+    gp_status st = gp__measure_begin(ctx, &setup, &m);
+    int32_t per = gp__strip_rows(w, h, frames);
+    for (int32_t y = 0; st == GP_OK && y < h; y += per) {
+        int32_t rows = h - y < per ? h - y : per;
+        st = gp__measure_rows(m, rows, px + (size_t)y * (size_t)w * 3, ids + (size_t)y * (size_t)w);
+    }
+    gp_metrics metrics;
+    if (st == GP_OK)
+        st = gp__measure_end(m, &metrics);
+    else
+        gp__measure_abort(m);
+    if (st == GP_OK)
+        *out = metrics.seen;
+    free(colors.h);
+    free(colors.mean);
+    free(colors.weight);
+    free(ids);
+    return st;
+}
+
 GP_TEST(scaled_target_scores_perfectly)
 {
     gp_ctx *ctx = gpt_ctx();
@@ -336,11 +380,9 @@ GP_TEST(scaled_target_scores_perfectly)
     double s[T], key;
     GPT_OK(gp_exposures_initial(ctx, img, T, GP_INIT_SWEEP, 1.0, s, &key));
     const float *px = gp_image_pixels_const(img);
-    static uint32_t pix[N];
     static float real[(size_t)N * DIMS], target[(size_t)N * DIMS];
     static uint8_t covered[N];
     for (int i = 0; i < N; i++) {
-        pix[i] = (uint32_t)i;
         for (int t = 0; t < T; t++) {
             const float u = (float)(exp2(s[t]) / key);
             for (int c = 0; c < 3; c++) {
@@ -374,7 +416,7 @@ GP_TEST(scaled_target_scores_perfectly)
         well += covered[i];
     GPT_REQUIRE(count >= 10 && well > N / 2);
     gp_seen seen;
-    GPT_OK(gp__seen_compute(ctx, img, key, s, pix, real, N, T, &seen));
+    GPT_OK(measure_pixels(ctx, img, key, s, real, T, &seen));
     for (int t = 0; t < T; t++) {
         GPT_NEAR(seen.ssim_per_frame[t], 1, 1e-6);
         GPT_NEAR(seen.de2000_per_frame[t], 0, 1e-6);
@@ -391,7 +433,7 @@ GP_TEST(scaled_target_scores_perfectly)
     for (int i = 0; i < N; i += 20)
         for (int d = 0; d < DIMS; d++)
             real[(size_t)i * DIMS + (size_t)d] = 1;
-    GPT_OK(gp__seen_compute(ctx, img, key, s, pix, real, N, T, &seen));
+    GPT_OK(measure_pixels(ctx, img, key, s, real, T, &seen));
     for (int t = 0; t < T; t++)
         GPT_CHECK_MSG(seen.gain_stops_per_frame[t] <= 1e-9, "frame %d: gain %.4f stops", t,
                       seen.gain_stops_per_frame[t]);

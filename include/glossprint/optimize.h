@@ -131,6 +131,40 @@ GP_API gp_status gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut 
                              gp_solution **out);
 
 /**
+ * Where the rows of a streamed print come from and go (gp_optimize_rows, gp_evaluate_rows): rows
+ * [y0, y0 + rows) top to bottom, of linear Rec.709 float RGB (3 floats a pixel) or of inks (4
+ * bytes a pixel: r, g, b, w). Each pass asks for the rows in order, from row 0; a print reads
+ * the image twice. A callback returns GP_OK, or an error it has reported on the context (it is
+ * passed up unchanged). gp_image_reader_read and the ink map reader and writer fit these.
+ */
+typedef gp_status (*gp_read_rows_fn)(void *user, int32_t y0, int32_t rows, float *rgb);
+typedef gp_status (*gp_read_inks_fn)(void *user, int32_t y0, int32_t rows, uint8_t *inks);
+typedef gp_status (*gp_write_inks_fn)(void *user, int32_t y0, int32_t rows, const uint8_t *inks);
+
+/**
+ * gp_optimize for an image of width x height read in rows (docs/speed.md): pass 1 gathers the
+ * image's statistics and colour table, the optimization runs on the table, and pass 2 reads the
+ * rows again, writes the inks through `write` strip by strip and measures the print. Memory is
+ * the table and a few strips, never the image; the result is bit for bit that of gp_optimize
+ * on the same image in memory. The solution holds no ink map (gp_solution_inkmap is NULL).
+ * Errors: those of gp_optimize and of the callbacks; GP_ERR_BAD_INPUT if the second reading
+ * differs from the first.
+ */
+GP_API gp_status gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn read,
+                                  void *read_user, const gp_gamut *gamut,
+                                  const gp_appearance *appearance, const gp_optimize_config *config,
+                                  gp_write_inks_fn write, void *write_user, gp_solution **out);
+
+/**
+ * gp_evaluate for an image and an ink map of width x height read in rows (two passes each).
+ * The solution holds no ink map.
+ */
+GP_API gp_status gp_evaluate_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn read,
+                                  void *read_user, gp_read_inks_fn read_inks, void *inks_user,
+                                  const gp_gamut *gamut, const gp_appearance *appearance,
+                                  const double *exposures, gp_solution **out);
+
+/**
  * Scores an ink map against `image` (same size) under a gamut and appearance table: the
  * exposures are `exposures` (frames values, copied) or, if NULL, fitted to the ink map alone by
  * the exact least-squares fit with the clamp, frame by frame. The solution has no iterations
@@ -142,8 +176,11 @@ GP_API gp_status gp_evaluate(gp_ctx *ctx, const gp_image *image, const gp_gamut 
                              const double *exposures, gp_solution **out);
 
 GP_API void gp_solution_destroy(gp_solution *solution);
-/** The ink map. Borrowed. */
+/** The ink map (NULL for gp_optimize_rows and gp_evaluate_rows). Borrowed. */
 GP_API const gp_inkmap *gp_solution_inkmap(const gp_solution *solution);
+/** The size of the image printed or scored. */
+GP_API int32_t gp_solution_width(const gp_solution *solution);
+GP_API int32_t gp_solution_height(const gp_solution *solution);
 /** The number of frames T. */
 GP_API int gp_solution_frames(const gp_solution *solution);
 /** The final exposures s(t) in stops, T values. Borrowed. */

@@ -1,0 +1,25 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The print as seen (docs/seen.md), the parts that are not per pixel: each frame's adaptation
+ * and whether it shows anything, judged over the colour table before the pixels go by, and the
+ * summary once they have. Private to the library; never installed.
+ */
+#ifndef GP_SEEN_H
+#define GP_SEEN_H
+
+#include "perceptual.h"
+#include "stream.h"
+
+/* Each frame's viewer gain (gain_stops_per_frame) and informative flag, over the colours
+ * (weighted by their pixels, each at its mean colour) and their printed appearances real. */
+gp_status gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
+                         const double *exposures, double key, const gp__encode_table *tab,
+                         gp_seen *out);
+/* Whether a pixel is shown well: its target's display luminance and the local SSIM. */
+bool gp__seen_well(float target_display, float local_ssim);
+/* coverage (covered of pixels), informative_frames, the medians and the schedule's measures,
+ * once ssim_per_frame and de2000_per_frame are in. */
+void gp__seen_finish(const double *exposures, int frames, double covered, double pixels,
+                     gp_seen *out);
+
+#endif /* GP_SEEN_H */
