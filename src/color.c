@@ -100,12 +100,10 @@ bradford(double wx, double wy, double dx, double dy, double out[3][3])
     mul3(binv, t, out);
 }
 
-static void
-apply_matrix(gp_image *image, double m[3][3])
+void
+gp__rgb_apply_matrix(float *p, size_t pixels, const double m[3][3])
 {
-    size_t n = (size_t)image->width * (size_t)image->height;
-    float *p = image->rgb;
-    for (size_t i = 0; i < n; i++) {
+    for (size_t i = 0; i < pixels; i++) {
         double r = p[3 * i], g = p[3 * i + 1], b = p[3 * i + 2];
         for (int k = 0; k < 3; k++)
             p[3 * i + (size_t)k] = (float)(m[k][0] * r + m[k][1] * g + m[k][2] * b);
@@ -113,17 +111,19 @@ apply_matrix(gp_image *image, double m[3][3])
 }
 
 gp_status
-gp__image_convert_primaries(gp_image *image, const char *path, const float chromaticities[8])
+gp__primaries_matrix(gp_ctx *ctx, const char *path, const float chromaticities[8], bool *apply,
+                     double m[3][3])
 {
+    *apply = false;
     bool same = true;
     for (int i = 0; i < 8; i++)
         if (fabsf(chromaticities[i] - rec709_chromaticities[i]) > 1e-4f)
             same = false;
     if (same)
         return GP_OK;
-    double to_xyz[3][3], rec_to_xyz[3][3], xyz_to_rec[3][3], adapt[3][3], t[3][3], m[3][3];
+    double to_xyz[3][3], rec_to_xyz[3][3], xyz_to_rec[3][3], adapt[3][3], t[3][3];
     if (!gp__rgb_to_xyz_matrix(chromaticities, to_xyz))
-        return gp__fail(image->ctx, GP_ERR_BAD_INPUT, path,
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
                         "degenerate chromaticities (%g,%g %g,%g %g,%g white %g,%g)",
                         (double)chromaticities[0], (double)chromaticities[1],
                         (double)chromaticities[2], (double)chromaticities[3],
@@ -132,24 +132,23 @@ gp__image_convert_primaries(gp_image *image, const char *path, const float chrom
     gp__rgb_to_xyz_matrix(rec709_chromaticities, rec_to_xyz);
     invert3(rec_to_xyz, xyz_to_rec);
     /* OpenEXR converts through XYZ as it is; adapting the white is the user's choice. */
-    if (image->ctx->config.adaptation == GP_ADAPT_BRADFORD && chromaticities[7] > 0)
+    if (ctx->config.adaptation == GP_ADAPT_BRADFORD && chromaticities[7] > 0)
         bradford(chromaticities[6], chromaticities[7], rec709_chromaticities[6],
                  rec709_chromaticities[7], adapt);
     else
         memcpy(adapt, (double[3][3]){{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, sizeof adapt);
     mul3(adapt, to_xyz, t);
     mul3(xyz_to_rec, t, m);
-    apply_matrix(image, m);
+    *apply = true;
     return GP_OK;
 }
 
 void
-gp__image_xyz_to_rec709(gp_image *image)
+gp__xyz_matrix(double m[3][3])
 {
-    double rec_to_xyz[3][3], xyz_to_rec[3][3];
+    double rec_to_xyz[3][3];
     gp__rgb_to_xyz_matrix(rec709_chromaticities, rec_to_xyz);
-    invert3(rec_to_xyz, xyz_to_rec);
-    apply_matrix(image, xyz_to_rec);
+    invert3(rec_to_xyz, m);
 }
 
 float

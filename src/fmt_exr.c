@@ -1,28 +1,26 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * OpenEXR through the library's C core (openexr.h): reading a whole file held in memory
- * (scanline and tiled parts, half/float/uint channels, every compression, RGB, luminance/chroma
- * and luminance-only pixels, the chromaticities attribute, the first RGB part or default view
- * of multi-part and multi-view files, the top level of mip- and rip-maps) and writing RGB
- * half or float with ZIP compression (fmt_exr_write.c).
+ * OpenEXR through the library's C core (openexr.h): reading rows of a file in place or in
+ * memory (scanline and tiled parts, half/float/uint channels, every compression, RGB,
+ * luminance/chroma and luminance-only pixels, the chromaticities attribute, the first RGB part
+ * or default view of multi-part and multi-view files, the top level of mip- and rip-maps) and
+ * writing RGB half or float with ZIP compression (fmt_exr_write.c). Which part and channels
+ * are read is chosen in exr_select.c; DWA parts are decoded by exr_dwa.c.
+ *
+ * Rows are decoded a window at a time: the chunks (scanline blocks or rows of tiles, "bands")
+ * that cover the rows asked, in parallel, into a window of a few bands that the next request
+ * reuses when it asks for the rows that follow.
  *
  * The library is never trusted with more than it needs: the chunk table is read and checked
- * against the file's size before the image is allocated, every chunk's geometry is checked
- * before pixels are decoded into our buffers, and the library's own messages go to our context
- * (its default handler prints to stderr).
+ * against the file's size before any pixel buffer is allocated, every chunk's geometry is
+ * checked before pixels are decoded into our buffers, and the library's own messages go to
+ * our context (its default handler prints to stderr).
  */
-#include "internal.h"
 #include "exr_stream.h"
 
-#include <openexr.h>
-/* OpenEXR's C interface to its C++ RGBA reader: the only decoder of DWAA/DWAB in 3.1. */
-#include <ImfCRgbaFile.h>
-
-#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <unistd.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -39,29 +37,47 @@
 #define EXPANSION_SLACK ((uint64_t)1 << 24)
 /* Tile sides the library accepts; real files use 16 to 1024. */
 #define MAX_TILE_SIDE 65536
+/* The rows a window holds at least (more when a band is taller, or to give every thread a
+ * chunk). */
+#define WINDOW_ROWS 64
 
-/* Which channels of which part are read, and how. */
-typedef enum pixel_model { MODEL_RGB, MODEL_YC, MODEL_Y } pixel_model;
-
-typedef struct exr_selection {
-    int part;
-    pixel_model model;
-    int index[3];   /* channel indices: R, G, B or Y, RY, BY (-1: absent) */
-    char layer[64]; /* the prefix before ".R" etc., "" for none */
-} exr_selection;
-
-/* The decoded geometry and the pointers each chunk is decoded into. */
+/* The decoded geometry and where the window's chunks are decoded to. */
 typedef struct exr_target {
     int32_t min_x, min_y;
     int64_t width, height;
     int tiled;
     int32_t tile_w, tile_h;
     int32_t lines_per_chunk;
-    float *rgb;         /* the image: R, G, B interleaved (Y goes into R) */
+    int64_t row0;       /* the data-window row (from 0) of the window's first row */
+    float *rgb;         /* the window: R, G, B interleaved (Y goes into R) */
+    int64_t plane_row0[2]; /* the plane row of each plane's first row in the window */
     float *plane[2];    /* RY and BY samples, planar, for MODEL_YC */
     int32_t plane_w[2]; /* samples per row of each plane */
     int32_t xs[2], ys[2];
 } exr_target;
+
+/* The reader's state: the open library context, the chosen part and its chunk table, and the
+ * window of decoded bands. */
+typedef struct exr_reader {
+    gp_ctx *ctx;
+    const char *path;
+    exr_stream s;
+    exr_context_t e;
+    exr_selection sel;
+    exr_target t;
+    exr_chunk_info_t *infos; /* every chunk of the top level, in band order */
+    int64_t count;
+    int64_t chunks_per_band;
+    int32_t band_h;           /* rows per band: lines per chunk, or the tile height */
+    int64_t nbands;
+    int64_t window_bands;     /* bands a window holds */
+    int64_t wb0, wb1;         /* the bands in the window; wb0 == wb1: none */
+    float *scratch;           /* where skipped channels go, one chunk per thread */
+    size_t scratch_floats;
+    int threads;
+    double weights[3];        /* MODEL_YC: the luminance weights of the file's primaries */
+    gp__exr_dwa *dwa;         /* DWA parts: the C++ reader */
+} exr_reader;
 
 /* ---- library callbacks ---- */
 
@@ -87,24 +103,21 @@ gp__exr_on_error(exr_const_context_t e, exr_result_t code, const char *msg)
     }
 }
 
-static int64_t
-on_read(exr_const_context_t e, void *user, void *buffer, uint64_t sz, uint64_t offset,
+int64_t
+gp__exr_on_read(exr_const_context_t e, void *user, void *buffer, uint64_t sz, uint64_t offset,
         exr_stream_error_func_ptr_t error_cb)
 {
     (void)e;
     (void)error_cb;
     const exr_stream *s = user;
-    if (offset >= s->size)
-        return 0;
-    uint64_t n = (uint64_t)s->size - offset;
-    if (n > sz)
-        n = sz;
-    memcpy(buffer, s->data + offset, (size_t)n);
-    return (int64_t)n;
+    size_t got;
+    if (sz > SIZE_MAX || !gp__source_pread(s->src, offset, buffer, (size_t)sz, &got))
+        return -1;
+    return (int64_t)got;
 }
 
-static int64_t
-on_size(exr_const_context_t e, void *user)
+int64_t
+gp__exr_on_size(exr_const_context_t e, void *user)
 {
     (void)e;
     return (int64_t)((const exr_stream *)user)->size;
@@ -120,8 +133,8 @@ map_result(exr_result_t rv)
         return GP_ERR_NOMEM;
     case EXR_ERR_FEATURE_NOT_IMPLEMENTED:
         return GP_ERR_UNSUPPORTED;
-    /* Writing (a full disk, a missing folder): the file system failed, not the input. Reading
-     * is from memory, where a short read is a truncated file and stays BAD_INPUT. */
+    /* Writing (a full disk, a missing folder): the file system failed, not the input. A short
+     * read is a truncated file and stays BAD_INPUT. */
     case EXR_ERR_FILE_ACCESS:
     case EXR_ERR_WRITE_IO:
         return GP_ERR_IO;
@@ -136,269 +149,6 @@ gp__exr_fail(gp_ctx *ctx, const char *path, exr_stream *s, exr_result_t rv, cons
     const char *why = s->has_error ? s->error : exr_get_default_error_message(rv);
     return gp__fail(ctx, map_result(rv), path, "%s: %s (%s)", doing, why,
                     exr_get_error_code_as_string(rv));
-}
-
-static void
-note_append(gp_image_info *info, const char *text)
-{
-    size_t len = strlen(info->note);
-    snprintf(info->note + len, sizeof info->note - len, "%s%s", len ? "; " : "", text);
-}
-
-static const char *
-compression_name(exr_compression_t c)
-{
-    static const char *const names[] = {"none",  "rle", "zips", "zip",  "piz",
-                                        "pxr24", "b44", "b44a", "dwaa", "dwab"};
-    return (unsigned)c < sizeof names / sizeof names[0] ? names[c] : "unknown";
-}
-
-static const char *
-pixel_type_name(exr_pixel_type_t t)
-{
-    switch (t) {
-    case EXR_PIXEL_UINT:
-        return "uint";
-    case EXR_PIXEL_HALF:
-        return "half";
-    case EXR_PIXEL_FLOAT:
-        return "float";
-    default:
-        return "unknown";
-    }
-}
-
-/* ---- choosing the part and channels ---- */
-
-static int
-find_channel(const exr_attr_chlist_t *ch, const char *layer, const char *name)
-{
-    char full[160];
-    if (layer[0])
-        snprintf(full, sizeof full, "%s.%s", layer, name);
-    else
-        snprintf(full, sizeof full, "%s", name);
-    for (int i = 0; i < ch->num_channels; i++)
-        if (ch->entries[i].name.str && strcmp(ch->entries[i].name.str, full) == 0)
-            return i;
-    return -1;
-}
-
-/* Looks for R,G,B or Y[,RY,BY] under `layer`; true if found. */
-static bool
-select_in_layer(const exr_attr_chlist_t *ch, const char *layer, exr_selection *sel)
-{
-    int r = find_channel(ch, layer, "R"), g = find_channel(ch, layer, "G"),
-        b = find_channel(ch, layer, "B");
-    if (r >= 0 && g >= 0 && b >= 0) {
-        sel->model = MODEL_RGB;
-        sel->index[0] = r;
-        sel->index[1] = g;
-        sel->index[2] = b;
-    } else {
-        int y = find_channel(ch, layer, "Y");
-        if (y < 0 && (r >= 0 || g >= 0 || b >= 0)) {
-            /* Some of R, G, B: the missing ones read as 0, as OpenEXR's RGBA interface does. */
-            sel->model = MODEL_RGB;
-            sel->index[0] = r;
-            sel->index[1] = g;
-            sel->index[2] = b;
-            snprintf(sel->layer, sizeof sel->layer, "%s", layer);
-            return true;
-        }
-        if (y < 0)
-            return false;
-        int ry = find_channel(ch, layer, "RY"), by = find_channel(ch, layer, "BY");
-        sel->model = ry >= 0 && by >= 0 ? MODEL_YC : MODEL_Y;
-        sel->index[0] = y;
-        sel->index[1] = sel->model == MODEL_YC ? ry : -1;
-        sel->index[2] = sel->model == MODEL_YC ? by : -1;
-    }
-    snprintf(sel->layer, sizeof sel->layer, "%s", layer);
-    return true;
-}
-
-/*
- * Chooses the channels of one part: unprefixed R,G,B (or Y), which is also the default view
- * of a multi-view part (OpenEXR's MultiView convention gives the default view's channels no
- * view prefix); else the default view's prefix; else the first layer, in file order, that has
- * them.
- */
-static bool
-select_channels(exr_context_t e, int part, const exr_attr_chlist_t *ch, exr_selection *sel,
-                char *view, size_t view_size)
-{
-    view[0] = '\0';
-    int32_t nviews = 0;
-    const char *views[16];
-    if (exr_attr_get_string_vector(e, part, "multiView", &nviews, NULL) == EXR_ERR_SUCCESS &&
-        nviews > 0 && nviews <= 16 &&
-        exr_attr_get_string_vector(e, part, "multiView", &nviews, views) == EXR_ERR_SUCCESS &&
-        views[0])
-        snprintf(view, view_size, "%s", views[0]);
-    if (select_in_layer(ch, "", sel))
-        return true;
-    if (view[0] && strlen(view) < sizeof sel->layer && select_in_layer(ch, view, sel))
-        return true;
-    for (int i = 0; i < ch->num_channels; i++) {
-        const char *name = ch->entries[i].name.str;
-        const char *dot = name ? strrchr(name, '.') : NULL;
-        if (!dot || dot == name || (size_t)(dot - name) >= sizeof sel->layer)
-            continue;
-        char layer[64];
-        memcpy(layer, name, (size_t)(dot - name));
-        layer[dot - name] = '\0';
-        if (select_in_layer(ch, layer, sel))
-            return true;
-    }
-    return false;
-}
-
-static void
-list_channels(const exr_attr_chlist_t *ch, char *out, size_t size)
-{
-    out[0] = '\0';
-    size_t len = 0;
-    for (int i = 0; i < ch->num_channels && len + 1 < size; i++) {
-        snprintf(out + len, size - len, "%s%s", i ? "," : "",
-                 ch->entries[i].name.str ? ch->entries[i].name.str : "?");
-        len = strlen(out);
-    }
-}
-
-/* ---- decoding DWAA/DWAB ---- */
-
-/* Half to float, exactly (every half is a float). */
-static float
-half_to_float(uint16_t h)
-{
-    uint32_t sign = (uint32_t)(h >> 15) << 31, exp = (h >> 10) & 0x1f, man = h & 0x3ffu;
-    uint32_t bits;
-    if (exp == 0x1f) {
-        bits = sign | 0x7f800000u | (man << 13);
-    } else if (exp != 0) {
-        bits = sign | ((exp + 112) << 23) | (man << 13);
-    } else if (man == 0) {
-        bits = sign;
-    } else {
-        /* Subnormal: normalize the mantissa. */
-        int e = -1;
-        do {
-            e++;
-            man <<= 1;
-        } while (!(man & 0x400u));
-        bits = sign | ((uint32_t)(112 - e) << 23) | ((man & 0x3ffu) << 13);
-    }
-    float f;
-    memcpy(&f, &bits, sizeof f);
-    return f;
-}
-
-/*
- * OpenEXR 3.1's C core has no DWA decoder ("DWA/B decompression not yet implemented in C"), so
- * DWA parts go through the C++ library's RGBA interface. That interface opens files by name
- * only, so the bytes go to a private temporary file, unlinked as soon as it is open. It also
- * returns half values and converts luminance/chroma and luminance-only pixels to RGB itself
- * (with the file's chromaticities), which is why only unlayered part-0 channels qualify: the
- * core has already checked the header and the chunk table, and chosen the same channels.
- */
-/* The C++ library's error text as a status: running out of memory is a resource failure (exit
- * 3), anything else a bad file. */
-static gp_status
-imf_status(const char *message)
-{
-    return strstr(message, "bad_alloc") || strstr(message, "allocate memory") ? GP_ERR_NOMEM
-                                                                              : GP_ERR_BAD_INPUT;
-}
-
-/* OpenEXR 3.1.5's DWA decoder crashes (SIGSEGV in ScanLineInputFile::readPixels) instead of
- * throwing when an allocation fails near an address-space limit (measured under ulimit -v
- * 38-41 MB for a 1024x512 image). So room for its buffers is asked for first: if a block of
- * several decoded chunks cannot be had now, it is reported as out of memory instead. */
-static bool
-dwa_headroom(int64_t width)
-{
-    size_t chunk = (size_t)(width > 0 ? width : 1) * 256 * 4 * sizeof(float);
-    size_t want = 2 * chunk + ((size_t)4 << 20);
-    void *probe = malloc(want);
-    free(probe);
-    return probe != NULL;
-}
-
-static gp_status
-decode_rgba_interface(gp_ctx *ctx, const char *path, exr_stream *s, const exr_target *t)
-{
-    /* The C++ reader trusts headers more than the core does: a fuzzed header that the core
-     * tolerated made it allocate 1.7 GB for a 600-byte file. Only strictly valid headers go. */
-    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.error_handler_fn = gp__exr_on_error;
-    init.user_data = s;
-    init.read_fn = on_read;
-    init.size_fn = on_size;
-    init.max_image_width = ctx->config.max_width;
-    init.max_image_height = ctx->config.max_height;
-    init.flags = EXR_CONTEXT_FLAG_STRICT_HEADER;
-    exr_context_t strict = NULL;
-    s->has_error = 0;
-    exr_result_t rv = exr_start_read(&strict, path, &init);
-    if (strict)
-        exr_finish(&strict);
-    if (rv != EXR_ERR_SUCCESS)
-        return gp__exr_fail(ctx, path, s, rv, "header not strictly valid, as DWA decoding needs");
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s/glossprint-exr-XXXXXX", gp__temp_dir());
-    int fd = gp__temp_create(ctx, tmp);
-    if (fd < 0)
-        return gp__fail(ctx, GP_ERR_IO, path, "cannot create a temporary file for DWA decoding: %s",
-                        strerror(errno));
-    size_t done = 0;
-    while (done < s->size) {
-        ssize_t n = write(fd, s->data + done, s->size - done);
-        if (n <= 0)
-            break;
-        done += (size_t)n;
-    }
-    bool written = done == s->size && close(fd) == 0;
-    if (done != s->size)
-        close(fd);
-    if (written && !dwa_headroom(t->width)) {
-        gp__temp_remove(ctx, tmp, true);
-        return gp__fail(ctx, GP_ERR_NOMEM, path,
-                        "out of memory: no room for the OpenEXR library's DWA decoder");
-    }
-    ImfInputFile *in = written ? ImfOpenInputFile(tmp) : NULL;
-    gp__temp_remove(ctx, tmp, true);
-    if (!written)
-        return gp__fail(ctx, GP_ERR_IO, path, "cannot write a temporary file for DWA decoding");
-    if (!in)
-        return gp__fail(ctx, imf_status(ImfErrorMessage()), path, "OpenEXR (DWA): %s",
-                        ImfErrorMessage());
-    size_t n = (size_t)t->width * (size_t)t->height;
-    ImfRgba *px = gp__alloc_array(ctx, n, sizeof *px);
-    if (!px) {
-        ImfCloseInputFile(in);
-        return ctx->last_status;
-    }
-    /* The frame buffer is addressed in data-window coordinates. */
-    ptrdiff_t origin = (ptrdiff_t)t->min_x + (ptrdiff_t)t->min_y * (ptrdiff_t)t->width;
-    int ok = ImfInputSetFrameBuffer(in, px - origin, 1, (size_t)t->width) &&
-             ImfInputReadPixels(in, t->min_y, (int)(t->min_y + t->height - 1));
-    gp_status st = GP_OK;
-    if (!ok)
-        st = gp__fail(ctx, imf_status(ImfErrorMessage()), path, "OpenEXR (DWA): %s",
-                      ImfErrorMessage());
-    ImfCloseInputFile(in);
-    if (st == GP_OK) {
-        uint16_t h[4];
-#pragma omp parallel for schedule(static) private(h) num_threads(gp__threads(ctx))
-        for (size_t i = 0; i < n; i++) {
-            memcpy(h, &px[i], sizeof h);
-            for (int c = 0; c < 3; c++)
-                t->rgb[i * 3 + (size_t)c] = half_to_float(h[c]);
-        }
-    }
-    gp__free(ctx, px);
-    return st;
 }
 
 /* ---- decoding through the core ---- */
@@ -443,12 +193,13 @@ point_channels(exr_decode_pipeline_t *d, const exr_selection *sel, const exr_tar
             int64_t first = ((int64_t)ci->start_y - t->min_y + t->ys[p] - 1) / t->ys[p];
             c->user_pixel_stride = 4;
             c->user_line_stride = t->plane_w[p] * 4;
-            c->decode_to_ptr = (uint8_t *)(t->plane[p] + (size_t)first * (size_t)t->plane_w[p]);
+            c->decode_to_ptr = (uint8_t *)(t->plane[p] + (size_t)(first - t->plane_row0[p]) *
+                                                             (size_t)t->plane_w[p]);
         } else {
             c->user_pixel_stride = 3 * (int32_t)sizeof(float);
             c->user_line_stride = (int32_t)row;
             c->decode_to_ptr =
-                (uint8_t *)(t->rgb + ((size_t)y0 * (size_t)t->width + (size_t)x0) * 3 +
+                (uint8_t *)(t->rgb + ((size_t)(y0 - t->row0) * (size_t)t->width + (size_t)x0) * 3 +
                             (sel->model == MODEL_RGB ? (size_t)k : 0));
         }
     }
@@ -501,39 +252,35 @@ read_chunk_infos(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, 
                             (long long)t->height);
         if (infos[i].packed_size > s->size)
             return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
-                            "chunk %lld claims %llu bytes, more than the file's %zu", (long long)i,
-                            (unsigned long long)infos[i].packed_size, s->size);
+                            "chunk %lld claims %llu bytes, more than the file's %llu",
+                            (long long)i, (unsigned long long)infos[i].packed_size,
+                            (unsigned long long)s->size);
     }
     return GP_OK;
 }
 
-/* Decodes every chunk, in parallel, each thread with its own pipeline. */
+/* Decodes chunks [first, end) into the window, in parallel, each thread with its own
+ * pipeline. */
 static gp_status
-decode_chunks(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s,
-              const exr_selection *sel, const exr_target *t, const exr_chunk_info_t *infos,
-              int64_t count)
+decode_chunks(exr_reader *x, int64_t first, int64_t end)
 {
+    gp_ctx *ctx = x->ctx;
+    exr_context_t e = x->e;
+    const exr_selection *sel = &x->sel;
+    const exr_target *t = &x->t;
+    const exr_chunk_info_t *infos = x->infos;
+    const int64_t count = x->count;
+    const size_t scratch_floats = x->scratch_floats;
+    float *scratch = x->scratch;
     int64_t failed_chunk = -1;
     exr_result_t failed_rv = EXR_ERR_SUCCESS;
     int part = sel->part;
-    /* Scratch for the channels we skip, one chunk's worth per thread, allocated here because
-     * the context's allocator need not be thread-safe. */
-    size_t scratch_floats = 1;
-    for (int64_t i = 0; i < count; i++) {
-        size_t n = (size_t)infos[i].width * (size_t)infos[i].height;
-        if (n > scratch_floats)
-            scratch_floats = n;
-    }
-    int threads = gp__threads(ctx);
-    float *scratch = gp__alloc_array(ctx, (size_t)threads, scratch_floats * sizeof(float));
-    if (!scratch)
-        return ctx->last_status;
-#pragma omp parallel num_threads(threads)
+#pragma omp parallel num_threads(x->threads)
     {
         exr_decode_pipeline_t d = EXR_DECODE_PIPELINE_INITIALIZER;
         int ready = 0;
 #pragma omp for schedule(dynamic, 1)
-        for (int64_t i = 0; i < count; i++) {
+        for (int64_t i = first; i < end; i++) {
             int64_t stop;
 #pragma omp atomic read
             stop = failed_chunk;
@@ -563,12 +310,11 @@ decode_chunks(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s,
         }
         exr_decoding_destroy(e, &d);
     }
-    gp__free(ctx, scratch);
     if (failed_chunk >= 0) {
         char doing[80];
         snprintf(doing, sizeof doing, "cannot decode chunk %lld of %lld", (long long)failed_chunk,
                  (long long)count);
-        return gp__exr_fail(ctx, path, s, failed_rv, doing);
+        return gp__exr_fail(ctx, x->path, &x->s, failed_rv, doing);
     }
     return GP_OK;
 }
@@ -587,57 +333,6 @@ luminance_weights(const float chroma[8], double w[3])
     double sum = m[1][0] + m[1][1] + m[1][2];
     for (int k = 0; k < 3; k++)
         w[k] = m[1][k] / sum;
-}
-
-/* Linear interpolation of a sampled plane at pixel (x, y) of the data window. */
-static double
-plane_sample(const exr_target *t, int p, int64_t x, int64_t y)
-{
-    int32_t pw = t->plane_w[p];
-    int64_t ph = (t->height - 1) / t->ys[p] + 1, pwn = (t->width - 1) / t->xs[p] + 1;
-    double fx = (double)x / t->xs[p], fy = (double)y / t->ys[p];
-    int64_t ix = (int64_t)fx, iy = (int64_t)fy;
-    double tx = fx - (double)ix, ty = fy - (double)iy;
-    int64_t ix1 = ix + 1 < pwn ? ix + 1 : ix, iy1 = iy + 1 < ph ? iy + 1 : iy;
-    const float *r0 = t->plane[p] + (size_t)iy * (size_t)pw;
-    const float *r1 = t->plane[p] + (size_t)iy1 * (size_t)pw;
-    double top = r0[ix] * (1 - tx) + r0[ix1] * tx;
-    double bot = r1[ix] * (1 - tx) + r1[ix1] * tx;
-    return top * (1 - ty) + bot * ty;
-}
-
-/*
- * Luminance/chroma to RGB, as OpenEXR's RgbaYca does: RY = (R - Y) / Y, BY = (B - Y) / Y, so
- * R = (RY + 1) Y, B = (BY + 1) Y, and G follows from Y = wr R + wg G + wb B. The chroma planes
- * are subsampled; they are interpolated linearly between samples (OpenEXR uses a longer
- * filter; the difference is far below what a print shows).
- */
-static void
-yc_to_rgb(gp_ctx *ctx, const exr_target *t, const float chroma[8])
-{
-    double w[3];
-    luminance_weights(chroma, w);
-#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
-    for (int64_t y = 0; y < t->height; y++) {
-        float *row = t->rgb + (size_t)y * (size_t)t->width * 3;
-        for (int64_t x = 0; x < t->width; x++) {
-            double lum = row[x * 3];
-            double ry = plane_sample(t, 0, x, y), by = plane_sample(t, 1, x, y);
-            double r = (ry + 1) * lum, b = (by + 1) * lum;
-            double g = (lum - r * w[0] - b * w[2]) / w[1];
-            row[x * 3] = (float)r;
-            row[x * 3 + 1] = (float)g;
-            row[x * 3 + 2] = (float)b;
-        }
-    }
-}
-
-static void
-grey_to_rgb(const exr_target *t)
-{
-    size_t n = (size_t)t->width * (size_t)t->height;
-    for (size_t i = 0; i < n; i++)
-        t->rgb[i * 3 + 1] = t->rgb[i * 3 + 2] = t->rgb[i * 3];
 }
 
 /* Checks the sampling of the selected channels and sizes the chroma planes. */
@@ -699,7 +394,7 @@ read_geometry(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int
                  "image is the data window",
                  (int)dw.min.x, (int)dw.min.y, (int)dw.max.x, (int)dw.max.y, (int)disp.min.x,
                  (int)disp.min.y, (int)disp.max.x, (int)disp.max.y);
-        note_append(info, text);
+        gp__exr_note_append(info, text);
     }
     exr_storage_t storage;
     rv = exr_get_storage(e, part, &storage);
@@ -734,7 +429,7 @@ read_geometry(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int
             else
                 snprintf(text, sizeof text, "rip-map with %dx%d levels: read the top level",
                          (int)nlx, (int)nly);
-            note_append(info, text);
+            gp__exr_note_append(info, text);
         }
         *chunks = ((t->width + tw - 1) / tw) * ((t->height + th - 1) / th);
     } else {
@@ -760,225 +455,303 @@ read_geometry(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int
     uint64_t need = (uint64_t)declared * MIN_CHUNK_BYTES;
     if (need > s->size)
         return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
-                        "%d chunks need at least %llu bytes, but the file has %zu (truncated?)",
-                        (int)declared, (unsigned long long)need, s->size);
+                        "%d chunks need at least %llu bytes, but the file has %llu (truncated?)",
+                        (int)declared, (unsigned long long)need, (unsigned long long)s->size);
     return GP_OK;
 }
 
-/* Chromaticities: recorded in the info and returned (Rec.709 when absent). */
-static void
-read_chromaticities(exr_context_t e, int part, gp_image_info *info, float chroma[8])
+/* Linear interpolation of a sampled plane at pixel (x, y) of the data window; the plane rows
+ * it needs are in the window. */
+static double
+plane_sample(const exr_target *t, int p, int64_t x, int64_t y)
 {
-    static const float rec709[8] = {0.64f, 0.33f, 0.30f, 0.60f, 0.15f, 0.06f, 0.3127f, 0.3290f};
-    memcpy(chroma, rec709, sizeof rec709);
-    exr_attr_chromaticities_t c;
-    if (exr_attr_get_chromaticities(e, part, "chromaticities", &c) != EXR_ERR_SUCCESS)
+    int32_t pw = t->plane_w[p];
+    int64_t ph = (t->height - 1) / t->ys[p] + 1, pwn = (t->width - 1) / t->xs[p] + 1;
+    double fx = (double)x / t->xs[p], fy = (double)y / t->ys[p];
+    int64_t ix = (int64_t)fx, iy = (int64_t)fy;
+    double tx = fx - (double)ix, ty = fy - (double)iy;
+    int64_t ix1 = ix + 1 < pwn ? ix + 1 : ix, iy1 = iy + 1 < ph ? iy + 1 : iy;
+    const float *r0 = t->plane[p] + (size_t)(iy - t->plane_row0[p]) * (size_t)pw;
+    const float *r1 = t->plane[p] + (size_t)(iy1 - t->plane_row0[p]) * (size_t)pw;
+    double top = r0[ix] * (1 - tx) + r0[ix1] * tx;
+    double bot = r1[ix] * (1 - tx) + r1[ix1] * tx;
+    return top * (1 - ty) + bot * ty;
+}
+
+/*
+ * Luminance/chroma to RGB for row y of the window, as OpenEXR's RgbaYca does: RY = (R - Y) / Y,
+ * BY = (B - Y) / Y, so R = (RY + 1) Y, B = (BY + 1) Y, and G follows from Y = wr R + wg G + wb B.
+ * The chroma planes are subsampled; they are interpolated linearly between samples (OpenEXR
+ * uses a longer filter; the difference is far below what a print shows).
+ */
+static void
+yc_row(const exr_target *t, const double w[3], int64_t y, float *out)
+{
+    const float *row = t->rgb + (size_t)(y - t->row0) * (size_t)t->width * 3;
+    for (int64_t x = 0; x < t->width; x++) {
+        double lum = row[x * 3];
+        double ry = plane_sample(t, 0, x, y), by = plane_sample(t, 1, x, y);
+        double r = (ry + 1) * lum, b = (by + 1) * lum;
+        double g = (lum - r * w[0] - b * w[2]) / w[1];
+        out[x * 3] = (float)r;
+        out[x * 3 + 1] = (float)g;
+        out[x * 3 + 2] = (float)b;
+    }
+}
+
+/* The rows of the image a window's bands cover. */
+static void
+band_rows(const exr_reader *x, int64_t b0, int64_t b1, int64_t *y0, int64_t *y1)
+{
+    *y0 = b0 * x->band_h;
+    *y1 = b1 * x->band_h < x->t.height ? b1 * x->band_h : x->t.height;
+}
+
+/* The rows of the window that row y needs: itself, and for luminance/chroma the plane rows it
+ * interpolates between. */
+static void
+needed_rows(const exr_reader *x, int64_t y, int64_t *lo, int64_t *hi)
+{
+    *lo = *hi = y;
+    if (x->sel.model != MODEL_YC || x->dwa)
         return;
-    float v[8] = {c.red_x, c.red_y, c.green_x, c.green_y, c.blue_x, c.blue_y, c.white_x, c.white_y};
-    info->has_chromaticities = 1;
-    memcpy(info->chromaticities, v, sizeof v);
-    memcpy(chroma, v, sizeof v);
+    for (int p = 0; p < 2; p++) {
+        int64_t ys = x->t.ys[p], ph = (x->t.height - 1) / ys + 1;
+        int64_t iy = y / ys, iy1 = iy + 1 < ph ? iy + 1 : iy;
+        if (iy * ys < *lo)
+            *lo = iy * ys;
+        if (iy1 * ys > *hi)
+            *hi = iy1 * ys;
+    }
 }
 
-/* Records what was read; notes which part, view or layer when there was a choice. */
+/* Decodes the window of bands from the one holding row `lo` on, covering at least row `hi`. */
+static gp_status
+fill_window(exr_reader *x, int64_t lo, int64_t hi)
+{
+    exr_target *t = &x->t;
+    int64_t b0 = lo / x->band_h, b1 = b0 + x->window_bands;
+    if (b1 <= hi / x->band_h)
+        b1 = hi / x->band_h + 1;
+    if (b1 > x->nbands)
+        b1 = x->nbands;
+    x->wb0 = x->wb1 = 0;
+    int64_t y0, y1;
+    band_rows(x, b0, b1, &y0, &y1);
+    t->row0 = y0;
+    gp_status st;
+    if (x->dwa) {
+        st = gp__exr_dwa_read(x->dwa, x->path, t->min_x, t->min_y, t->width, y0, y1 - y0, t->rgb);
+    } else {
+        /* The first plane row at or after the window's first row: chunks start on sampled
+         * lines, so it is the first the window's chunks hold. */
+        for (int p = 0; p < 2 && x->sel.model == MODEL_YC; p++)
+            t->plane_row0[p] = (y0 + t->ys[p] - 1) / t->ys[p];
+        x->s.has_error = 0;
+        st = decode_chunks(x, b0 * x->chunks_per_band,
+                           b1 * x->chunks_per_band < x->count ? b1 * x->chunks_per_band
+                                                              : x->count);
+    }
+    if (st == GP_OK) {
+        x->wb0 = b0;
+        x->wb1 = b1;
+    }
+    return st;
+}
+
+static gp_status
+exr_read(void *state, int32_t y0, int32_t rows, float *out)
+{
+    exr_reader *x = state;
+    const exr_target *t = &x->t;
+    const size_t row_floats = (size_t)t->width * 3;
+    for (int64_t y = y0; y < (int64_t)y0 + rows;) {
+        int64_t lo, hi, w0, w1;
+        needed_rows(x, y, &lo, &hi);
+        band_rows(x, x->wb0, x->wb1, &w0, &w1);
+        if (x->wb0 == x->wb1 || lo < w0 || hi >= w1) {
+            gp_status st = fill_window(x, lo, hi);
+            if (st != GP_OK)
+                return st;
+            band_rows(x, x->wb0, x->wb1, &w0, &w1);
+        }
+        /* Every row the window can give, from y on. */
+        int64_t end = y;
+        for (; end < (int64_t)y0 + rows; end++) {
+            needed_rows(x, end, &lo, &hi);
+            if (lo < w0 || hi >= w1)
+                break;
+        }
+        float *dst = out + (size_t)(y - y0) * row_floats;
+        const float *src = t->rgb + (size_t)(y - w0) * row_floats;
+        if (x->dwa || x->sel.model == MODEL_RGB) {
+            memcpy(dst, src, (size_t)(end - y) * row_floats * sizeof *dst);
+        } else if (x->sel.model == MODEL_Y) {
+            for (size_t i = 0; i < (size_t)(end - y) * (size_t)t->width; i++)
+                dst[i * 3] = dst[i * 3 + 1] = dst[i * 3 + 2] = src[i * 3];
+        } else {
+#pragma omp parallel for schedule(static) num_threads(x->threads)
+            for (int64_t r = y; r < end; r++)
+                yc_row(t, x->weights, r, out + (size_t)(r - y0) * row_floats);
+        }
+        y = end;
+    }
+    return GP_OK;
+}
+
 static void
-describe(gp_ctx *ctx, const char *path, exr_context_t e, const exr_attr_chlist_t *ch,
-         const exr_selection *sel, int parts, const char *view, gp_image_info *info)
+exr_close(void *state)
 {
-    info->format = GP_FORMAT_OPENEXR;
-    size_t len = 0;
-    info->channels[0] = '\0';
-    const char *types = NULL;
-    bool mixed = false;
-    for (int k = 0; k < 3; k++) {
-        if (sel->index[k] < 0)
-            continue;
-        const exr_attr_chlist_entry_t *c = &ch->entries[sel->index[k]];
-        snprintf(info->channels + len, sizeof info->channels - len, "%s%s", len ? "," : "",
-                 c->name.str);
-        len = strlen(info->channels);
-        const char *tn = pixel_type_name(c->pixel_type);
-        if (types && strcmp(types, tn) != 0)
-            mixed = true;
-        types = tn;
-    }
-    snprintf(info->pixel_type, sizeof info->pixel_type, "%s", mixed ? "mixed" : types);
-    exr_compression_t comp = EXR_COMPRESSION_NONE;
-    exr_get_compression(e, sel->part, &comp);
-    snprintf(info->compression, sizeof info->compression, "%s", compression_name(comp));
-
-    char text[200];
-    text[0] = '\0';
-    if (parts > 1) {
-        const char *name = NULL, *pview = NULL;
-        int32_t n;
-        exr_get_name(e, sel->part, &name);
-        exr_attr_get_string(e, sel->part, "view", &n, &pview);
-        snprintf(text, sizeof text, "read part %d%s%s%s of %d%s%s", sel->part, name ? " '" : "",
-                 name ? name : "", name ? "'" : "", parts, pview ? ", view " : "",
-                 pview ? pview : "");
-    } else if (view[0]) {
-        snprintf(text, sizeof text, "multi-view file: read the default view '%s'", view);
-    }
-    if (sel->model == MODEL_RGB && (sel->index[0] < 0 || sel->index[1] < 0 || sel->index[2] < 0)) {
-        size_t tl = strlen(text);
-        char missing[8] = "";
-        for (int k = 0; k < 3; k++)
-            if (sel->index[k] < 0)
-                snprintf(missing + strlen(missing), sizeof missing - strlen(missing), "%s%c",
-                         missing[0] ? "," : "", "RGB"[k]);
-        snprintf(text + tl, sizeof text - tl, "%sno %s channel: read as 0", tl ? ", " : "",
-                 missing);
-    }
-    if (sel->layer[0] && strcmp(sel->layer, view) != 0) {
-        size_t tl = strlen(text);
-        snprintf(text + tl, sizeof text - tl, "%sread layer '%s'", tl ? ", " : "", sel->layer);
-    }
-    if (text[0]) {
-        note_append(info, text);
-        gp__note(ctx, path, "%s", text);
-    }
+    exr_reader *x = state;
+    gp_ctx *ctx = x->ctx;
+    gp__exr_dwa_close(x->dwa);
+    if (x->e)
+        exr_finish(&x->e);
+    gp__free(ctx, x->infos);
+    gp__free(ctx, x->scratch);
+    gp__free(ctx, x->t.rgb);
+    gp__free(ctx, x->t.plane[0]);
+    gp__free(ctx, x->t.plane[1]);
+    gp__free(ctx, x);
 }
 
-/* Finds the first non-deep part with RGB or Y channels. */
+/* Checks the chunk table against the file: no header may promise far more pixels than its
+ * bytes can hold. */
 static gp_status
-choose_part(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int parts,
-            exr_selection *sel, const exr_attr_chlist_t **chlist, char *view, size_t view_size)
+check_expansion(exr_reader *x)
 {
-    char found[200] = "";
-    int deep = 0;
-    for (int p = 0; p < parts; p++) {
-        exr_storage_t storage;
-        exr_result_t rv = exr_get_storage(e, p, &storage);
-        if (rv != EXR_ERR_SUCCESS)
-            return gp__exr_fail(ctx, path, s, rv, "no storage type");
-        if (storage == EXR_STORAGE_DEEP_SCANLINE || storage == EXR_STORAGE_DEEP_TILED) {
-            deep++;
-            continue;
-        }
-        if (storage != EXR_STORAGE_SCANLINE && storage != EXR_STORAGE_TILED)
-            continue;
-        const exr_attr_chlist_t *ch = NULL;
-        rv = exr_get_channels(e, p, &ch);
-        if (rv != EXR_ERR_SUCCESS || !ch)
-            return gp__exr_fail(ctx, path, s, rv, "no channel list");
-        memset(sel, 0, sizeof *sel);
-        sel->part = p;
-        if (select_channels(e, p, ch, sel, view, view_size)) {
-            *chlist = ch;
-            return GP_OK;
-        }
-        if (!found[0])
-            list_channels(ch, found, sizeof found);
+    uint64_t packed = 0, unpacked = 0;
+    for (int64_t i = 0; i < x->count; i++) {
+        packed += x->infos[i].packed_size;
+        unpacked += x->infos[i].unpacked_size;
     }
-    if (deep == parts)
-        return gp__fail(ctx, GP_ERR_UNSUPPORTED, path,
-                        "deep OpenEXR images are not supported (%d deep part%s)", deep,
-                        deep == 1 ? "" : "s");
-    return gp__fail(ctx, GP_ERR_UNSUPPORTED, path, "no part has R,G,B or Y channels (channels: %s)",
-                    found[0] ? found : "none");
+    const exr_target *t = &x->t;
+    uint64_t image_bytes = (uint64_t)t->width * (uint64_t)t->height * 3 * sizeof(float);
+    uint64_t claim = unpacked > image_bytes ? unpacked : image_bytes;
+    uint64_t allowed = x->s.size * MAX_EXPANSION + EXPANSION_SLACK;
+    if (claim > allowed)
+        return gp__fail(x->ctx, GP_ERR_LIMIT, x->path,
+                        "%lldx%lld pixels would expand %llu stored bytes to %llu, more than "
+                        "%d times the file's %llu bytes",
+                        (long long)t->width, (long long)t->height, (unsigned long long)packed,
+                        (unsigned long long)claim, MAX_EXPANSION, (unsigned long long)x->s.size);
+    return GP_OK;
 }
 
-/* Everything after the header: choose, check, allocate, decode, convert. */
+/* Sizes the window and allocates it, with the scratch for skipped channels (allocated here
+ * because the context's allocator need not be thread-safe). */
 static gp_status
-decode_open(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, gp_image **out)
+alloc_window(exr_reader *x)
 {
+    gp_ctx *ctx = x->ctx;
+    exr_target *t = &x->t;
+    x->threads = gp__threads(ctx);
+    x->chunks_per_band = t->tiled ? (t->width + t->tile_w - 1) / t->tile_w : 1;
+    x->band_h = t->tiled ? t->tile_h : t->lines_per_chunk;
+    x->nbands = (t->height + x->band_h - 1) / x->band_h;
+    int64_t bands = (WINDOW_ROWS + x->band_h - 1) / x->band_h;
+    /* Scanline chunks are decoded one per thread: give every thread one. */
+    if (!t->tiled && !x->dwa && bands < x->threads)
+        bands = x->threads;
+    /* Luminance/chroma rows interpolate with the next plane row, up to ys rows further. */
+    if (x->sel.model == MODEL_YC) {
+        int32_t ys = t->ys[0] > t->ys[1] ? t->ys[0] : t->ys[1];
+        bands += (ys + x->band_h - 1) / x->band_h + 1;
+    }
+    if (bands > x->nbands)
+        bands = x->nbands;
+    x->window_bands = bands;
+    /* fill_window may add bands to reach a row's plane rows; never more than these. */
+    int64_t rows = (bands + 1) * (int64_t)x->band_h;
+    if (rows > t->height + x->band_h)
+        rows = t->height + x->band_h;
+    t->rgb = gp__calloc_array(ctx, (size_t)rows * (size_t)t->width, 3 * sizeof(float));
+    if (!t->rgb)
+        return ctx->last_status;
+    if (x->sel.model == MODEL_YC && !x->dwa) {
+        for (int p = 0; p < 2; p++) {
+            t->plane[p] = gp__calloc_array(ctx, (size_t)(rows / t->ys[p] + 2) *
+                                                    (size_t)t->plane_w[p], sizeof(float));
+            if (!t->plane[p])
+                return ctx->last_status;
+        }
+    }
+    if (x->dwa)
+        return GP_OK;
+    x->scratch_floats = 1;
+    for (int64_t i = 0; i < x->count; i++) {
+        size_t n = (size_t)x->infos[i].width * (size_t)x->infos[i].height;
+        if (n > x->scratch_floats)
+            x->scratch_floats = n;
+    }
+    x->scratch = gp__alloc_array(ctx, (size_t)x->threads, x->scratch_floats * sizeof(float));
+    return x->scratch ? GP_OK : ctx->last_status;
+}
+
+/* Everything after the header: choose, check, describe, and set up the decoding. */
+static gp_status
+setup(exr_reader *x, gp__rows *out)
+{
+    gp_ctx *ctx = x->ctx;
+    const char *path = x->path;
+    exr_context_t e = x->e;
+    exr_stream *s = &x->s;
     int parts = 0;
     exr_result_t rv = exr_get_count(e, &parts);
     if (rv != EXR_ERR_SUCCESS || parts < 1)
         return gp__exr_fail(ctx, path, s, rv ? rv : EXR_ERR_FILE_BAD_HEADER, "no parts");
-    exr_selection sel;
     const exr_attr_chlist_t *ch = NULL;
     char view[64];
-    gp_status st = choose_part(ctx, path, e, s, parts, &sel, &ch, view, sizeof view);
+    gp_status st = gp__exr_choose_part(ctx, path, e, s, parts, &x->sel, &ch, view, sizeof view);
     if (st != GP_OK)
         return st;
-
-    gp_image_info info;
-    memset(&info, 0, sizeof info);
-    exr_target t;
-    memset(&t, 0, sizeof t);
-    int64_t count = 0;
-    st = read_geometry(ctx, path, e, s, sel.part, &t, &count, &info);
+    exr_selection *sel = &x->sel;
+    gp_image_info *info = &out->info;
+    st = read_geometry(ctx, path, e, s, sel->part, &x->t, &x->count, info);
     if (st == GP_OK)
-        st = check_sampling(ctx, path, ch, &sel, &t);
+        st = check_sampling(ctx, path, ch, sel, &x->t);
     if (st != GP_OK)
         return st;
-
-    exr_chunk_info_t *infos = gp__alloc_array(ctx, (size_t)count, sizeof *infos);
-    if (!infos)
+    x->infos = gp__alloc_array(ctx, (size_t)x->count, sizeof *x->infos);
+    if (!x->infos)
         return ctx->last_status;
     s->has_error = 0;
-    st = read_chunk_infos(ctx, path, e, s, sel.part, &t, infos, count);
-    if (st == GP_OK) {
-        uint64_t packed = 0, unpacked = 0;
-        for (int64_t i = 0; i < count; i++) {
-            packed += infos[i].packed_size;
-            unpacked += infos[i].unpacked_size;
-        }
-        uint64_t image_bytes = (uint64_t)t.width * (uint64_t)t.height * 3 * sizeof(float);
-        uint64_t claim = unpacked > image_bytes ? unpacked : image_bytes;
-        uint64_t allowed = (uint64_t)s->size * MAX_EXPANSION + EXPANSION_SLACK;
-        if (claim > allowed)
-            st = gp__fail(ctx, GP_ERR_LIMIT, path,
-                          "%lldx%lld pixels would expand %llu stored bytes to %llu, more than "
-                          "%d times the file's %zu bytes",
-                          (long long)t.width, (long long)t.height, (unsigned long long)packed,
-                          (unsigned long long)claim, MAX_EXPANSION, s->size);
-    }
-    gp_image *img = NULL;
+    st = read_chunk_infos(ctx, path, e, s, sel->part, &x->t, x->infos, x->count);
     if (st == GP_OK)
-        st = gp__image_new(ctx, path, t.width, t.height, &img);
-    if (st == GP_OK && sel.model == MODEL_YC) {
-        for (int p = 0; p < 2 && st == GP_OK; p++) {
-            int64_t rows = t.height / t.ys[p] + 1;
-            t.plane[p] = gp__calloc_array(ctx, (size_t)rows * (size_t)t.plane_w[p], sizeof(float));
-            if (!t.plane[p])
-                st = ctx->last_status;
-        }
-    }
-    exr_compression_t comp = EXR_COMPRESSION_NONE;
-    exr_get_compression(e, sel.part, &comp);
-    bool dwa = comp == EXR_COMPRESSION_DWAA || comp == EXR_COMPRESSION_DWAB;
-    if (st == GP_OK && dwa && (sel.part != 0 || sel.layer[0]))
-        st = gp__fail(ctx, GP_ERR_UNSUPPORTED, path,
-                      "%s in part %d%s%s is not supported by OpenEXR 3.1's C core",
-                      compression_name(comp), sel.part, sel.layer[0] ? ", layer " : "", sel.layer);
-    if (st == GP_OK) {
-        t.rgb = img->rgb;
-        s->has_error = 0;
-        st = dwa ? decode_rgba_interface(ctx, path, s, &t)
-                 : decode_chunks(ctx, path, e, s, &sel, &t, infos, count);
-    }
-    gp__free(ctx, infos);
-    if (st == GP_OK) {
-        float chroma[8];
-        read_chromaticities(e, sel.part, &info, chroma);
-        bool wide = false;
-        for (int k = 0; k < 3; k++)
-            if (sel.index[k] >= 0 && ch->entries[sel.index[k]].pixel_type != EXR_PIXEL_HALF)
-                wide = true;
-        if (dwa && wide)
-            note_append(&info, "float channels read at half precision (DWA keeps lossy "
-                               "channels as half)");
-        else if (sel.model == MODEL_YC)
-            yc_to_rgb(ctx, &t, chroma);
-        else if (sel.model == MODEL_Y)
-            grey_to_rgb(&t);
-        describe(ctx, path, e, ch, &sel, parts, view, &info);
-        img->info = info;
-        if (info.has_chromaticities)
-            st = gp__image_convert_primaries(img, path, chroma);
-    }
-    gp__free(ctx, t.plane[0]);
-    gp__free(ctx, t.plane[1]);
-    if (st != GP_OK) {
-        gp_image_destroy(img);
+        st = check_expansion(x);
+    if (st != GP_OK)
         return st;
+    exr_compression_t comp = EXR_COMPRESSION_NONE;
+    exr_get_compression(e, sel->part, &comp);
+    bool dwa = comp == EXR_COMPRESSION_DWAA || comp == EXR_COMPRESSION_DWAB;
+    if (dwa && (sel->part != 0 || sel->layer[0]))
+        return gp__fail(ctx, GP_ERR_UNSUPPORTED, path,
+                        "%s in part %d%s%s is not supported by OpenEXR 3.1's C core",
+                        gp__exr_compression_name(comp), sel->part, sel->layer[0] ? ", layer " : "",
+                        sel->layer);
+    if (dwa) {
+        st = gp__exr_dwa_open(ctx, path, s, x->t.width, &x->dwa);
+        if (st != GP_OK)
+            return st;
     }
-    gp__image_repair(img, path);
-    *out = img;
-    return GP_OK;
+    float chroma[8];
+    gp__exr_read_chromaticities(e, sel->part, info, chroma);
+    bool wide = false;
+    for (int k = 0; k < 3; k++)
+        if (sel->index[k] >= 0 && ch->entries[sel->index[k]].pixel_type != EXR_PIXEL_HALF)
+            wide = true;
+    if (dwa && wide)
+        gp__exr_note_append(info, "float channels read at half precision (DWA keeps lossy "
+                                  "channels as half)");
+    if (sel->model == MODEL_YC)
+        luminance_weights(chroma, x->weights);
+    gp__exr_describe(ctx, path, e, ch, sel, parts, view, info);
+    if (info->has_chromaticities) {
+        st = gp__primaries_matrix(ctx, path, chroma, &out->convert, out->matrix);
+        if (st != GP_OK)
+            return st;
+    }
+    return alloc_window(x);
 }
 
 static exr_context_initializer_t
@@ -987,8 +760,8 @@ initializer(gp_ctx *ctx, exr_stream *s)
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     init.error_handler_fn = gp__exr_on_error;
     init.user_data = s;
-    init.read_fn = on_read;
-    init.size_fn = on_size;
+    init.read_fn = gp__exr_on_read;
+    init.size_fn = gp__exr_on_size;
     init.max_image_width = ctx->config.max_width;
     init.max_image_height = ctx->config.max_height;
     init.max_tile_width = MAX_TILE_SIDE;
@@ -1005,19 +778,32 @@ gp__exr_sniff(const uint8_t *data, size_t size)
 }
 
 gp_status
-gp__exr_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size, gp_image **out)
+gp__exr_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out)
 {
-    *out = NULL;
-    exr_stream s = {data, size, 0, ""};
-    exr_context_initializer_t init = initializer(ctx, &s);
-    exr_context_t e = NULL;
-    exr_result_t rv = exr_start_read(&e, path, &init);
+    memset(out, 0, sizeof *out);
+    exr_reader *x = gp__alloc(ctx, sizeof *x);
+    if (!x)
+        return ctx->last_status;
+    memset(x, 0, sizeof *x);
+    x->ctx = ctx;
+    x->path = path;
+    x->s.src = src;
+    x->s.size = src->size;
+    exr_context_initializer_t init = initializer(ctx, &x->s);
+    exr_result_t rv = exr_start_read(&x->e, path, &init);
     gp_status st;
     if (rv != EXR_ERR_SUCCESS)
-        st = gp__exr_fail(ctx, path, &s, rv, "not a readable OpenEXR file");
+        st = gp__exr_fail(ctx, path, &x->s, rv, "not a readable OpenEXR file");
     else
-        st = decode_open(ctx, path, e, &s, out);
-    if (e)
-        exr_finish(&e);
-    return st;
+        st = setup(x, out);
+    if (st != GP_OK) {
+        exr_close(x);
+        return st;
+    }
+    out->width = (int32_t)x->t.width;
+    out->height = (int32_t)x->t.height;
+    out->state = x;
+    out->read = exr_read;
+    out->close = exr_close;
+    return GP_OK;
 }

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * PFM, the portable float map: sniffing, decoding a whole file held in memory, and the writer.
+ * PFM, the portable float map: sniffing, reading rows in place (each at its offset), and the
+ * writer.
  *
  * A PFM file is "PF" (three channels) or "Pf" (one), whitespace, the width, whitespace, the
  * height, whitespace, a scale whose sign gives the byte order (negative: little-endian), one
@@ -14,8 +15,9 @@
  * or a file with something appended still reads). One tolerance: a "\r\n" after the scale, as
  * Windows writers leave, when the file's size shows that both bytes are header.
  */
-#include "internal.h"
+#include "image_reader.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -99,11 +101,45 @@ gp__pfm_sniff(const uint8_t *data, size_t size)
     return size >= 3 && data[0] == 'P' && (data[1] == 'F' || data[1] == 'f') && is_space(data[2]);
 }
 
-gp_status
-gp__pfm_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size, gp_image **out)
+/* The most of a file read for its header: comments may make it long, never this long. */
+#define PFM_HEADER_MAX (16u << 20)
+/* The most bytes of rows read at once. */
+#define PFM_BLOCK_BYTES (4u << 20)
+
+/* What the header said, and where the rows are. */
+typedef struct pfm_state {
+    gp_ctx *ctx;
+    const char *path;
+    const gp__source *src;
+    int64_t w, h;
+    int channels;
+    bool little;
+    uint64_t data_off;   /* the first byte of the bottom row */
+    size_t row_bytes;    /* one stored row */
+    uint8_t *block;      /* rows read from a file (NULL in memory) */
+    int64_t block_rows;  /* rows the block holds */
+} pfm_state;
+
+/* True if `data` holds the whole header and the byte after it: the three tokens, the one
+ * whitespace byte that ends them, and one more. */
+static bool
+header_complete(const uint8_t *data, size_t len)
 {
-    *out = NULL;
-    gp__reader r = {data, size, 0};
+    gp__reader r = {data, len, 2};
+    char tok[PFM_TOKEN_MAX + 4];
+    for (int k = 0; k < 3; k++)
+        if (!next_token(&r, tok))
+            return false;
+    return r.pos + 1 < len;
+}
+
+/* Reads the header from the prefix (which holds all of it, or the whole file) and checks it
+ * against the file's size. */
+static gp_status
+read_header(gp_ctx *ctx, const char *path, const uint8_t *data, size_t len, uint64_t size,
+            pfm_state *s)
+{
+    gp__reader r = {data, len, 0};
     const uint8_t *magic = gp__reader_take(&r, 2);
     if (!magic || magic[0] != 'P' || (magic[1] != 'F' && magic[1] != 'f'))
         return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "not a PFM file (no PF or Pf)");
@@ -135,45 +171,143 @@ gp__pfm_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size, 
     if (!gp__size_mul3((size_t)w * (size_t)h, (size_t)channels, 4, &need))
         return gp__fail(ctx, GP_ERR_LIMIT, path, "%lldx%lld pixels overflow memory sizes",
                         (long long)w, (long long)h);
-    if (r.data[r.pos - 1] == '\r' && gp__reader_left(&r) == need + 1 && r.data[r.pos] == '\n')
+    uint64_t left = size - r.pos;
+    if (r.data[r.pos - 1] == '\r' && left == (uint64_t)need + 1 && r.pos < len &&
+        r.data[r.pos] == '\n') {
         r.pos++;
-    size_t left = gp__reader_left(&r);
+        left--;
+    }
     if (left < need)
         return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
-                        "truncated: %lldx%lld pixels need %zu bytes of data, %zu present",
-                        (long long)w, (long long)h, need, left);
-    gp_image *img;
-    st = gp__image_new(ctx, path, w, h, &img);
-    if (st != GP_OK)
-        return st;
-    const bool little = scale < 0;
-    const uint8_t *pix = gp__reader_take(&r, need);
-    const size_t row_bytes = (size_t)w * (size_t)channels * 4;
-#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
-    for (int64_t y = 0; y < h; y++) {
-        /* Rows are stored from the bottom up. */
-        const uint8_t *src = pix + (size_t)(h - 1 - y) * row_bytes;
-        float *dst = img->rgb + (size_t)y * (size_t)w * 3;
+                        "truncated: %lldx%lld pixels need %zu bytes of data, %llu present",
+                        (long long)w, (long long)h, need, (unsigned long long)left);
+    if (left > need)
+        gp__warn(ctx, path, "ignored %llu bytes after the pixel data",
+                 (unsigned long long)(left - need));
+    s->w = w;
+    s->h = h;
+    s->channels = channels;
+    s->little = scale < 0;
+    s->data_off = r.pos;
+    s->row_bytes = (size_t)w * (size_t)channels * 4;
+    return GP_OK;
+}
+
+/* Converts stored rows to float RGB: `src` holds file rows from the bottom up, the first of
+ * them image row y0 + rows - 1. */
+static void
+convert_rows(const pfm_state *s, const uint8_t *src, int64_t rows, float *out)
+{
+    const int64_t w = s->w;
+#pragma omp parallel for schedule(static) num_threads(gp__threads(s->ctx))
+    for (int64_t i = 0; i < rows; i++) {
+        const uint8_t *row = src + (size_t)(rows - 1 - i) * s->row_bytes;
+        float *dst = out + (size_t)i * (size_t)w * 3;
         for (int64_t x = 0; x < w; x++) {
-            if (channels == 3) {
+            if (s->channels == 3) {
                 for (int c = 0; c < 3; c++)
-                    dst[3 * x + c] = load_float(src + 12 * x + 4 * c, little);
+                    dst[3 * x + c] = load_float(row + 12 * x + 4 * c, s->little);
             } else {
-                float v = load_float(src + 4 * x, little);
+                float v = load_float(row + 4 * x, s->little);
                 dst[3 * x] = dst[3 * x + 1] = dst[3 * x + 2] = v;
             }
         }
     }
-    if (gp__reader_left(&r) > 0)
-        gp__warn(ctx, path, "ignored %zu bytes after the pixel data", gp__reader_left(&r));
-    gp_image_info *info = &img->info;
+}
+
+/* Rows are stored from the bottom up: rows [y0, y0 + rows) are one run of the file, read a
+ * block at a time, last block first. */
+static gp_status
+pfm_read(void *state, int32_t y0, int32_t rows, float *out)
+{
+    pfm_state *s = state;
+    for (int64_t done = 0; done < rows;) {
+        int64_t n = rows - done < s->block_rows ? rows - done : s->block_rows;
+        int64_t top = y0 + done, bottom = top + n - 1;
+        uint64_t off = s->data_off + (uint64_t)(s->h - 1 - bottom) * s->row_bytes;
+        size_t bytes = (size_t)n * s->row_bytes;
+        const uint8_t *src;
+        if (s->src->fd < 0) {
+            src = s->src->data + off;
+        } else {
+            size_t got;
+            if (!gp__source_pread(s->src, off, s->block, bytes, &got))
+                return gp__fail(s->ctx, GP_ERR_IO, s->path, "cannot read rows %lld to %lld: %s",
+                                (long long)top, (long long)bottom, strerror(errno));
+            if (got < bytes)
+                return gp__fail(s->ctx, GP_ERR_BAD_INPUT, s->path,
+                                "truncated: rows %lld to %lld end after %zu of %zu bytes (the "
+                                "file shrank?)",
+                                (long long)top, (long long)bottom, got, bytes);
+            src = s->block;
+        }
+        convert_rows(s, src, n, out + (size_t)done * (size_t)s->w * 3);
+        done += n;
+    }
+    return GP_OK;
+}
+
+static void
+pfm_close(void *state)
+{
+    pfm_state *s = state;
+    gp__free(s->ctx, s->block);
+    gp__free(s->ctx, s);
+}
+
+gp_status
+gp__pfm_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out)
+{
+    uint8_t *prefix = NULL;
+    size_t len = 0;
+    gp_status st = GP_OK;
+    for (size_t max = 64u << 10;; max *= 4) {
+        gp__free(ctx, prefix);
+        st = gp__source_prefix(ctx, path, src, max, &prefix, &len);
+        if (st != GP_OK || len == src->size || max >= PFM_HEADER_MAX ||
+            header_complete(prefix, len))
+            break;
+    }
+    pfm_state *s = st == GP_OK ? gp__alloc(ctx, sizeof *s) : NULL;
+    if (st == GP_OK && !s)
+        st = ctx->last_status;
+    if (s) {
+        memset(s, 0, sizeof *s);
+        s->ctx = ctx;
+        s->path = path;
+        s->src = src;
+        st = read_header(ctx, path, prefix, len, src->size, s);
+    }
+    gp__free(ctx, prefix);
+    if (st == GP_OK) {
+        s->block_rows = (int64_t)(PFM_BLOCK_BYTES / s->row_bytes);
+        if (s->block_rows < 1)
+            s->block_rows = 1;
+        if (s->block_rows > s->h)
+            s->block_rows = s->h;
+        if (src->fd >= 0) {
+            s->block = gp__alloc_array(ctx, (size_t)s->block_rows, s->row_bytes);
+            if (!s->block)
+                st = ctx->last_status;
+        }
+    }
+    if (st != GP_OK) {
+        if (s)
+            pfm_close(s);
+        return st;
+    }
+    memset(out, 0, sizeof *out);
+    out->width = (int32_t)s->w;
+    out->height = (int32_t)s->h;
+    gp_image_info *info = &out->info;
     info->format = GP_FORMAT_PFM;
-    snprintf(info->channels, sizeof info->channels, "%s", channels == 3 ? "R,G,B" : "Y");
+    snprintf(info->channels, sizeof info->channels, "%s", s->channels == 3 ? "R,G,B" : "Y");
     snprintf(info->pixel_type, sizeof info->pixel_type, "float32");
     snprintf(info->compression, sizeof info->compression, "none");
-    snprintf(info->note, sizeof info->note, "%s-endian", little ? "little" : "big");
-    gp__image_repair(img, path);
-    *out = img;
+    snprintf(info->note, sizeof info->note, "%s-endian", s->little ? "little" : "big");
+    out->state = s;
+    out->read = pfm_read;
+    out->close = pfm_close;
     return GP_OK;
 }
 

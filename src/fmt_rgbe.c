@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Radiance RGBE (.hdr, .pic): sniffing, decoding a whole file held in memory, and the
- * run-length-encoding writer.
+ * Radiance RGBE (.hdr, .pic): sniffing, decoding scanlines in order from a read-ahead window
+ * over the file, and the run-length-encoding writer.
  *
  * The reader follows Radiance's own (src/common/header.c, resolu.c and color.c of Radiance 5):
  * the header is any number of text lines ended by an empty line, the "#?PROGRAM" magic line is
@@ -14,8 +14,9 @@
  *
  * Scanlines are numbered from 0 in file order in messages; pixels from 0 along the scanline.
  */
-#include "internal.h"
+#include "image_reader.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -50,11 +51,11 @@ typedef struct rgbe_header {
 typedef struct rgbe_decoder {
     gp_ctx *ctx;
     const char *path;
-    gp__reader r;
-    int32_t len;       /* pixels per scanline */
-    int64_t nscan;     /* scanlines in the file */
-    int64_t scanline;  /* the one being decoded */
-    int64_t rle_lines; /* scanlines that used new- or old-style runs */
+    gp__cursor c;
+    int32_t len;      /* pixels per scanline */
+    int64_t nscan;    /* scanlines in the file */
+    int64_t scanline; /* the one being decoded */
+    bool used_runs;   /* the last scanline decoded used new- or old-style runs */
 } rgbe_decoder;
 
 /* Copies at most RGBE_QUOTE_MAX bytes of a line into `out`, replacing what is not printable
@@ -309,6 +310,9 @@ read_header(gp_ctx *ctx, const char *path, gp__reader *r, rgbe_header *h)
 static gp_status
 truncated(rgbe_decoder *d)
 {
+    if (d->c.failed)
+        return gp__fail(d->ctx, GP_ERR_IO, d->path, "cannot read scanline %lld of %lld: %s",
+                        (long long)d->scanline, (long long)d->nscan, strerror(errno));
     return gp__fail(d->ctx, GP_ERR_BAD_INPUT, d->path, "truncated in scanline %lld of %lld",
                     (long long)d->scanline, (long long)d->nscan);
 }
@@ -322,7 +326,7 @@ decode_new_rle(rgbe_decoder *d, uint8_t *out)
     const int32_t len = d->len;
     for (int c = 0; c < 4; c++) {
         for (int32_t j = 0; j < len;) {
-            const uint8_t *code = gp__reader_take(&d->r, 1);
+            const uint8_t *code = gp__cursor_take(&d->c, 1);
             if (!code)
                 return truncated(d);
             int32_t count = *code > 128 ? *code - 128 : *code;
@@ -335,7 +339,7 @@ decode_new_rle(rgbe_decoder *d, uint8_t *out)
                                 "scanline %lld: %s of %d at pixel %d exceeds scanline length %d",
                                 (long long)d->scanline, *code > 128 ? "run" : "literal", (int)count,
                                 (int)j, (int)len);
-            const uint8_t *v = gp__reader_take(&d->r, *code > 128 ? 1 : (size_t)count);
+            const uint8_t *v = gp__cursor_take(&d->c, *code > 128 ? 1 : (size_t)count);
             if (!v)
                 return truncated(d);
             for (int32_t k = 0; k < count; k++, j++)
@@ -354,7 +358,7 @@ decode_old(rgbe_decoder *d, uint8_t *out, bool *used_runs)
     const int32_t len = d->len;
     int shift = 0;
     for (int32_t j = 0; j < len;) {
-        const uint8_t *p = gp__reader_take(&d->r, 4);
+        const uint8_t *p = gp__cursor_take(&d->c, 4);
         if (!p)
             return truncated(d);
         if (p[0] == 1 && p[1] == 1 && p[2] == 1) {
@@ -396,8 +400,8 @@ static gp_status
 decode_scanline(rgbe_decoder *d, uint8_t *out)
 {
     const int32_t len = d->len;
-    if (len >= RGBE_RLE_MIN_LEN && len <= RGBE_RLE_MAX_LEN && gp__reader_left(&d->r) >= 4) {
-        const uint8_t *p = d->r.data + d->r.pos;
+    const uint8_t *p;
+    if (len >= RGBE_RLE_MIN_LEN && len <= RGBE_RLE_MAX_LEN && (p = gp__cursor_peek(&d->c, 4))) {
         /* A flat pixel may begin 2 2 too; its blue byte then has the top bit set. */
         if (p[0] == 2 && p[1] == 2 && !(p[2] & 0x80)) {
             int32_t n = (int32_t)p[2] << 8 | p[3];
@@ -405,16 +409,13 @@ decode_scanline(rgbe_decoder *d, uint8_t *out)
                 return gp__fail(d->ctx, GP_ERR_BAD_INPUT, d->path,
                                 "scanline %lld: run-length scanline of %d pixels, expected %d",
                                 (long long)d->scanline, (int)n, (int)len);
-            gp__reader_take(&d->r, 4);
-            d->rle_lines++;
+            gp__cursor_take(&d->c, 4);
+            d->used_runs = true;
             return decode_new_rle(d, out);
         }
     }
-    bool used_runs = false;
-    gp_status st = decode_old(d, out, &used_runs);
-    if (used_runs)
-        d->rle_lines++;
-    return st;
+    d->used_runs = false;
+    return decode_old(d, out, &d->used_runs);
 }
 
 /* The fewest bytes a scanline of `len` pixels can take: one pixel and, for more, one repeat
@@ -424,45 +425,6 @@ static size_t
 min_scanline_bytes(int32_t len)
 {
     return len > 1 ? 8 : 4;
-}
-
-/* Converts the decoded RGBE bytes, in file order, to float pixels top to bottom, left to right,
- * dividing by the header's exposure and colour correction (Radiance colr_color, and its tools
- * divide by EXPOSURE and COLORCORR to recover the original values). */
-static void
-convert_pixels(gp_ctx *ctx, const rgbe_header *h, const uint8_t *rgbe, gp_image *img)
-{
-    float unit[256];
-    unit[0] = 0.0f;
-    for (int e = 1; e < 256; e++)
-        unit[e] = (float)ldexp(1.0, e - (128 + 8));
-    float mult[3];
-    for (int c = 0; c < 3; c++)
-        mult[c] = (float)(1.0 / (h->exposure * h->colorcorr[c]));
-    const int64_t w = h->xres, hgt = h->yres;
-    const bool ymajor = (h->order & RGBE_YMAJOR) != 0;
-    const bool xdecr = (h->order & RGBE_XDECR) != 0, ydecr = (h->order & RGBE_YDECR) != 0;
-    const int64_t nscan = ymajor ? hgt : w, len = ymajor ? w : hgt;
-    float *dst = img->rgb;
-#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
-    for (int64_t s = 0; s < nscan; s++) {
-        const uint8_t *src = rgbe + (size_t)s * (size_t)len * 4;
-        for (int64_t i = 0; i < len; i++, src += 4) {
-            /* Radiance's y axis points up: a decreasing Y (-Y) starts at the top row. */
-            int64_t x, y;
-            if (ymajor) {
-                y = ydecr ? s : hgt - 1 - s;
-                x = xdecr ? w - 1 - i : i;
-            } else {
-                x = xdecr ? w - 1 - s : s;
-                y = ydecr ? i : hgt - 1 - i;
-            }
-            float *p = dst + ((size_t)y * (size_t)w + (size_t)x) * 3;
-            float u = unit[src[3]];
-            for (int c = 0; c < 3; c++)
-                p[c] = src[3] ? ((float)src[c] + 0.5f) * u * mult[c] : 0.0f;
-        }
-    }
 }
 
 /* Radiance's setcolr: the largest component's frexp exponent is shared, mantissas truncate, so
@@ -553,72 +515,268 @@ gp__rgbe_sniff(const uint8_t *data, size_t size)
     return false;
 }
 
-gp_status
-gp__rgbe_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size, gp_image **out)
+/* The most of a file read for its header. */
+#define RGBE_HEADER_MAX (16u << 20)
+/* The read-ahead window over the scanlines of a file. */
+#define RGBE_WINDOW (1u << 20)
+/* A scanline whose offset is remembered, every this many: going back costs at most as many. */
+#define RGBE_MARK_EVERY 64
+
+/* True if `data` holds the header, its blank line and the resolution string's line. */
+static bool
+header_complete(const uint8_t *data, size_t len)
 {
-    *out = NULL;
-    rgbe_header h;
-    gp__reader r = {data, size, 0};
-    gp_status st = read_header(ctx, path, &r, &h);
-    if (st != GP_OK)
-        return st;
-    st = gp__image_check_size(ctx, path, h.xres, h.yres);
-    if (st != GP_OK)
-        return st;
-    const bool ymajor = (h.order & RGBE_YMAJOR) != 0;
-    rgbe_decoder d = {ctx, path, r, (int32_t)(ymajor ? h.xres : h.yres), ymajor ? h.yres : h.xres,
-                      0,   0};
-    size_t need;
-    if (!gp__size_mul((size_t)d.nscan, min_scanline_bytes(d.len), &need) ||
-        gp__reader_left(&d.r) < need)
-        return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
-                        "truncated: %lld scanlines of %d pixels need at least %zu bytes, %zu "
-                        "remain",
-                        (long long)d.nscan, (int)d.len, need, gp__reader_left(&d.r));
-    gp_image *img;
-    st = gp__image_new(ctx, path, h.xres, h.yres, &img);
-    if (st != GP_OK)
-        return st;
-    uint8_t *rgbe = gp__alloc_array(ctx, (size_t)h.xres * (size_t)h.yres, 4);
-    if (!rgbe) {
-        gp_image_destroy(img);
-        return ctx->last_status;
+    size_t i = 0;
+    for (;;) {
+        const uint8_t *nl = memchr(data + i, '\n', len - i);
+        if (!nl)
+            return false;
+        size_t n = (size_t)(nl - (data + i));
+        bool blank = n == 0 || (n == 1 && data[i] == '\r');
+        i = (size_t)(nl - data) + 1;
+        if (blank)
+            break;
     }
-    /* Scanline boundaries are known only by decoding each in turn, so this part is serial. */
-    size_t scan_bytes = (size_t)d.len * 4;
-    for (d.scanline = 0; d.scanline < d.nscan && st == GP_OK; d.scanline++)
-        st = decode_scanline(&d, rgbe + (size_t)d.scanline * scan_bytes);
+    size_t left = len - i;
+    return left >= 256 || memchr(data + i, '\n', left) != NULL;
+}
+
+/* The reader's state: the header, the scanline decoder, and the offsets of the scanlines it
+ * has passed. */
+typedef struct rgbe_state {
+    rgbe_header h;
+    rgbe_decoder d;
+    gp_image_info *info;   /* the reader's, for the compression once every scanline is seen */
+    uint64_t *marks;       /* marks[k]: offset of scanline k * RGBE_MARK_EVERY */
+    int64_t marks_known;   /* marks[0 .. marks_known) are known */
+    int64_t next;          /* the scanline the cursor is at */
+    int64_t frontier;      /* scanlines 0 .. frontier have each been decoded once */
+    int64_t rle_lines;     /* of those, the ones that used runs */
+    uint8_t *line;         /* one decoded scanline */
+    uint8_t *whole;        /* column-major files: every scanline, decoded once */
+    float unit[256], mult[3];
+} rgbe_state;
+
+/* One RGBE pixel as float: (m + 0.5) * 2^(e - 136), divided by the header's exposure and
+ * colour correction (Radiance colr_color; its tools divide by EXPOSURE and COLORCORR to
+ * recover the original values). */
+static inline void
+to_float(const rgbe_state *s, const uint8_t *src, float *p)
+{
+    float u = s->unit[src[3]];
+    for (int c = 0; c < 3; c++)
+        p[c] = src[3] ? ((float)src[c] + 0.5f) * u * s->mult[c] : 0.0f;
+}
+
+/* Decodes scanline d.scanline at the cursor into s->line, remembering where the scanlines
+ * start and what the first pass found. */
+static gp_status
+next_scanline(rgbe_state *s)
+{
+    rgbe_decoder *d = &s->d;
+    int64_t k = d->scanline;
+    if (k % RGBE_MARK_EVERY == 0 && k / RGBE_MARK_EVERY == s->marks_known)
+        s->marks[s->marks_known++] = gp__cursor_tell(&d->c);
+    gp_status st = decode_scanline(d, s->line);
+    if (st != GP_OK) {
+        s->next = -1; /* the cursor stopped inside the scanline: the next read seeks */
+        return st;
+    }
+    if (k == s->frontier) {
+        s->frontier++;
+        s->rle_lines += d->used_runs;
+        if (s->frontier == d->nscan)
+            snprintf(s->info->compression, sizeof s->info->compression, "%s",
+                     s->rle_lines == d->nscan ? "rle" : (s->rle_lines == 0 ? "flat" : "mixed"));
+    }
+    d->scanline++;
+    s->next = d->scanline;
+    return GP_OK;
+}
+
+/* Puts the cursor at scanline k: from where it is if that is before k, else from the last
+ * remembered scanline at or before k, decoding the ones between. */
+static gp_status
+seek_scanline(rgbe_state *s, int64_t k)
+{
+    rgbe_decoder *d = &s->d;
+    int64_t mark = k / RGBE_MARK_EVERY;
+    if (mark >= s->marks_known)
+        mark = s->marks_known - 1;
+    if (!(s->next <= k && s->next >= mark * RGBE_MARK_EVERY)) {
+        gp__cursor_seek(&d->c, s->marks[mark]);
+        d->scanline = s->next = mark * RGBE_MARK_EVERY;
+    }
+    gp_status st = GP_OK;
+    while (st == GP_OK && d->scanline < k)
+        st = next_scanline(s);
+    return st;
+}
+
+static gp_status
+rgbe_read(void *state, int32_t y0, int32_t rows, float *out)
+{
+    rgbe_state *s = state;
+    const rgbe_header *h = &s->h;
+    const int64_t w = h->xres, hgt = h->yres;
+    const bool xdecr = (h->order & RGBE_XDECR) != 0, ydecr = (h->order & RGBE_YDECR) != 0;
+    gp_status st = GP_OK;
+    if (!(h->order & RGBE_YMAJOR)) {
+        /* Each scanline is a column: every row needs all of them, so they are decoded once. */
+        const size_t len = (size_t)s->d.len;
+        if (s->frontier < s->d.nscan) {
+            st = seek_scanline(s, 0);
+            for (int64_t k = 0; k < s->d.nscan && st == GP_OK; k++) {
+                st = next_scanline(s);
+                if (st == GP_OK)
+                    memcpy(s->whole + (size_t)k * len * 4, s->line, len * 4);
+            }
+        }
+        for (int32_t r = 0; r < rows && st == GP_OK; r++) {
+            int64_t y = y0 + r, i = ydecr ? y : hgt - 1 - y;
+            float *dst = out + (size_t)r * (size_t)w * 3;
+            for (int64_t x = 0; x < w; x++) {
+                int64_t k = xdecr ? w - 1 - x : x;
+                to_float(s, s->whole + ((size_t)k * len + (size_t)i) * 4, dst + x * 3);
+            }
+        }
+        return st;
+    }
+    /* Radiance's y axis points up: a decreasing Y (-Y) starts at the top row. */
+    int64_t first = ydecr ? y0 : hgt - (y0 + rows);
+    st = seek_scanline(s, first);
+    for (int32_t r = 0; r < rows && st == GP_OK; r++) {
+        int64_t k = s->d.scanline;
+        st = next_scanline(s);
+        if (st != GP_OK)
+            break;
+        int64_t y = ydecr ? k : hgt - 1 - k;
+        float *dst = out + (size_t)(y - y0) * (size_t)w * 3;
+        for (int64_t i = 0; i < w; i++) {
+            int64_t x = xdecr ? w - 1 - i : i;
+            to_float(s, s->line + (size_t)i * 4, dst + x * 3);
+        }
+    }
+    return st;
+}
+
+static void
+rgbe_close(void *state)
+{
+    rgbe_state *s = state;
+    gp_ctx *ctx = s->d.ctx;
+    gp__cursor_free(ctx, &s->d.c);
+    gp__free(ctx, s->marks);
+    gp__free(ctx, s->line);
+    gp__free(ctx, s->whole);
+    gp__free(ctx, s);
+}
+
+/* Reads the header, checks it against the file's size and sets up the decoder. */
+static gp_status
+rgbe_setup(gp_ctx *ctx, const char *path, const gp__source *src, rgbe_state *s, gp__rows *out)
+{
+    uint8_t *prefix = NULL;
+    size_t plen = 0;
+    gp_status st = GP_OK;
+    for (size_t max = 64u << 10;; max *= 4) {
+        gp__free(ctx, prefix);
+        st = gp__source_prefix(ctx, path, src, max, &prefix, &plen);
+        if (st != GP_OK || plen == src->size || max >= RGBE_HEADER_MAX ||
+            header_complete(prefix, plen))
+            break;
+    }
+    gp__reader r = {prefix, plen, 0};
+    rgbe_header *h = &s->h;
     if (st == GP_OK)
-        convert_pixels(ctx, &h, rgbe, img);
-    gp__free(ctx, rgbe);
-    if (st == GP_OK && h.xyze) {
+        st = read_header(ctx, path, &r, h);
+    gp__free(ctx, prefix);
+    if (st == GP_OK)
+        st = gp__image_check_size(ctx, path, h->xres, h->yres);
+    if (st != GP_OK)
+        return st;
+    const bool ymajor = (h->order & RGBE_YMAJOR) != 0;
+    rgbe_decoder *d = &s->d;
+    d->ctx = ctx;
+    d->path = path;
+    d->len = (int32_t)(ymajor ? h->xres : h->yres);
+    d->nscan = ymajor ? h->yres : h->xres;
+    uint64_t left = src->size - r.pos;
+    size_t need;
+    if (!gp__size_mul((size_t)d->nscan, min_scanline_bytes(d->len), &need) || left < need)
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
+                        "truncated: %lld scanlines of %d pixels need at least %zu bytes, %llu "
+                        "remain",
+                        (long long)d->nscan, (int)d->len, need, (unsigned long long)left);
+    st = gp__cursor_init(ctx, &d->c, src, r.pos, RGBE_WINDOW);
+    if (st != GP_OK)
+        return st;
+    s->marks = gp__alloc_array(ctx, (size_t)(d->nscan / RGBE_MARK_EVERY + 1), sizeof *s->marks);
+    s->line = s->marks ? gp__alloc_array(ctx, (size_t)d->len, 4) : NULL;
+    if (!s->line)
+        return ctx->last_status;
+    s->marks[0] = r.pos;
+    s->marks_known = 1;
+    if (!ymajor) {
+        s->whole = gp__alloc_array(ctx, (size_t)h->xres * (size_t)h->yres, 4);
+        if (!s->whole)
+            return ctx->last_status;
+    }
+    s->unit[0] = 0.0f;
+    for (int e = 1; e < 256; e++)
+        s->unit[e] = (float)ldexp(1.0, e - (128 + 8));
+    for (int c = 0; c < 3; c++)
+        s->mult[c] = (float)(1.0 / (h->exposure * h->colorcorr[c]));
+    if (h->xyze) {
         /* XYZ as pfstools and ImageMagick read it, relative to D65. (Radiance's own RGB<->XYZ
          * uses an equal-energy white; no writer we know relies on the difference.) */
-        gp__image_xyz_to_rec709(img);
-        if (h.has_primaries)
+        out->convert = true;
+        gp__xyz_matrix(out->matrix);
+        if (h->has_primaries)
             gp__warn(ctx, path, "PRIMARIES ignored: the pixels are CIE XYZ");
-    } else if (st == GP_OK && h.has_primaries) {
-        st = gp__image_convert_primaries(img, path, h.primaries);
+    } else if (h->has_primaries) {
+        st = gp__primaries_matrix(ctx, path, h->primaries, &out->convert, out->matrix);
+        if (st != GP_OK)
+            return st;
     }
+    gp_image_info *info = &out->info;
+    info->format = GP_FORMAT_RGBE;
+    snprintf(info->channels, sizeof info->channels, "%s", h->xyze ? "X,Y,Z" : "R,G,B");
+    snprintf(info->pixel_type, sizeof info->pixel_type, "rgbe");
+    /* Known once every scanline has been decoded; until then, what the first one says. */
+    const uint8_t *p = gp__cursor_peek(&d->c, 4);
+    bool rle = p && p[0] == 2 && p[1] == 2 && !(p[2] & 0x80);
+    snprintf(info->compression, sizeof info->compression, "%s", rle ? "rle" : "flat");
+    if (h->has_primaries && !h->xyze) {
+        info->has_chromaticities = 1;
+        memcpy(info->chromaticities, h->primaries, sizeof h->primaries);
+    }
+    if (h->order != (RGBE_YMAJOR | RGBE_YDECR))
+        snprintf(info->note, sizeof info->note, "resolution string '%s' turned to -Y %lld +X %lld",
+                 h->resolution, (long long)h->yres, (long long)h->xres);
+    s->info = info;
+    return GP_OK;
+}
+
+gp_status
+gp__rgbe_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out)
+{
+    memset(out, 0, sizeof *out);
+    rgbe_state *s = gp__alloc(ctx, sizeof *s);
+    if (!s)
+        return ctx->last_status;
+    memset(s, 0, sizeof *s);
+    s->d.ctx = ctx;
+    gp_status st = rgbe_setup(ctx, path, src, s, out);
     if (st != GP_OK) {
-        gp_image_destroy(img);
+        rgbe_close(s);
         return st;
     }
-    gp_image_info *info = &img->info;
-    info->format = GP_FORMAT_RGBE;
-    snprintf(info->channels, sizeof info->channels, "%s", h.xyze ? "X,Y,Z" : "R,G,B");
-    snprintf(info->pixel_type, sizeof info->pixel_type, "rgbe");
-    snprintf(info->compression, sizeof info->compression, "%s",
-             d.rle_lines == d.nscan ? "rle" : (d.rle_lines == 0 ? "flat" : "mixed"));
-    if (h.has_primaries && !h.xyze) {
-        info->has_chromaticities = 1;
-        memcpy(info->chromaticities, h.primaries, sizeof h.primaries);
-    }
-    if (h.order != (RGBE_YMAJOR | RGBE_YDECR))
-        snprintf(info->note, sizeof info->note, "resolution string '%s' turned to -Y %lld +X %lld",
-                 h.resolution, (long long)h.yres, (long long)h.xres);
-    gp__image_repair(img, path);
-    *out = img;
+    out->width = (int32_t)s->h.xres;
+    out->height = (int32_t)s->h.yres;
+    out->state = s;
+    out->read = rgbe_read;
+    out->close = rgbe_close;
     return GP_OK;
 }
 

@@ -112,36 +112,57 @@ gp_image_get_info(const gp_image *image)
 }
 
 void
-gp__image_repair(gp_image *image, const char *path)
+gp__channel_max(const float *p, size_t pixels, float max[3])
 {
-    size_t n = (size_t)image->width * (size_t)image->height;
-    float *p = image->rgb;
-    float channel_max[3] = {0.0f, 0.0f, 0.0f};
-    uint64_t nan = 0, posinf = 0, negative = 0;
-    for (size_t i = 0; i < n * 3; i++) {
+    for (size_t i = 0; i < pixels * 3; i++) {
         float v = p[i];
-        if (isfinite(v) && v > channel_max[i % 3])
-            channel_max[i % 3] = v;
+        if (isfinite(v) && v > max[i % 3])
+            max[i % 3] = v;
     }
-    for (size_t i = 0; i < n * 3; i++) {
+}
+
+bool
+gp__has_posinf(const float *p, size_t pixels)
+{
+    for (size_t i = 0; i < pixels * 3; i++)
+        if (isinf(p[i]) && p[i] > 0)
+            return true;
+    return false;
+}
+
+void
+gp__repair_samples(float *p, size_t pixels, const float max[3], uint64_t counts[3])
+{
+    for (size_t i = 0; i < pixels * 3; i++) {
         float v = p[i];
         if (isnan(v)) {
             p[i] = 0.0f;
-            nan++;
+            counts[0]++;
         } else if (isinf(v) && v > 0) {
-            p[i] = channel_max[i % 3];
-            posinf++;
+            p[i] = max[i % 3];
+            counts[1]++;
         } else if (v < 0) {
             p[i] = 0.0f;
-            negative++;
+            counts[2]++;
         }
     }
-    image->info.repaired_nan += nan;
-    image->info.repaired_posinf += posinf;
-    image->info.repaired_negative += negative;
-    if (nan || posinf || negative)
+}
+
+void
+gp__image_repair(gp_image *image, const char *path)
+{
+    size_t n = (size_t)image->width * (size_t)image->height;
+    float channel_max[3] = {0.0f, 0.0f, 0.0f};
+    uint64_t counts[3] = {0, 0, 0};
+    gp__channel_max(image->rgb, n, channel_max);
+    gp__repair_samples(image->rgb, n, channel_max, counts);
+    image->info.repaired_nan += counts[0];
+    image->info.repaired_posinf += counts[1];
+    image->info.repaired_negative += counts[2];
+    if (counts[0] || counts[1] || counts[2])
         gp__warn(image->ctx, path, "repaired %llu NaN, %llu +Inf and %llu negative samples",
-                 (unsigned long long)nan, (unsigned long long)posinf, (unsigned long long)negative);
+                 (unsigned long long)counts[0], (unsigned long long)counts[1],
+                 (unsigned long long)counts[2]);
 }
 
 double

@@ -174,11 +174,24 @@ gp__input_read(gp_ctx *ctx, const char *path, gp__bound_fn bound, uint64_t strea
     *data = NULL;
     *size = 0;
     int fd;
-    bool regular, eof = false;
+    bool regular;
     uint64_t file_size;
     gp_status st = gp__input_open(ctx, path, false, &fd, &regular, &file_size);
     if (st != GP_OK)
         return st;
+    st = gp__input_read_fd(ctx, path, fd, regular, file_size, bound, stream_cap, data, size);
+    close(fd);
+    return st;
+}
+
+gp_status
+gp__input_read_fd(gp_ctx *ctx, const char *path, int fd, bool regular, uint64_t file_size,
+                  gp__bound_fn bound, uint64_t stream_cap, uint8_t **data, size_t *size)
+{
+    *data = NULL;
+    *size = 0;
+    bool eof = false;
+    gp_status st = GP_OK;
     char saved[GP_MESSAGE_MAX / 2];
     gp__subject_push(ctx, path, saved);
     const uint64_t max = ctx->config.max_file_bytes;
@@ -230,7 +243,6 @@ gp__input_read(gp_ctx *ctx, const char *path, gp__bound_fn bound, uint64_t strea
         if (step == 0)
             break;
     }
-    close(fd);
     gp__subject_restore(ctx, saved);
     if (st == GP_OK && len == 0)
         st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "file is empty");

@@ -96,30 +96,34 @@ gp_status gp__image_new(gp_ctx *ctx, const char *path, int64_t width, int64_t he
                         gp_image **out);
 /* Repairs NaN, +Inf and negative samples, counts them in the info and warns once. */
 void gp__image_repair(gp_image *image, const char *path);
-/* Converts pixels from the RGB space of `chromaticities` (rx ry gx gy bx by wx wy) to linear
+/* Raises max[c] to the largest finite sample of channel c among `pixels` RGB pixels. */
+void gp__channel_max(const float *p, size_t pixels, float max[3]);
+/* True if some sample is +Inf. */
+bool gp__has_posinf(const float *p, size_t pixels);
+/* Sets NaN and negative samples (and -Inf) to 0 and +Inf to max[c], adding each kind to
+ * counts[0] (NaN), counts[1] (+Inf), counts[2] (negative). */
+void gp__repair_samples(float *p, size_t pixels, const float max[3], uint64_t counts[3]);
+/* The matrix from the RGB space of `chromaticities` (rx ry gx gy bx by wx wy) to linear
  * Rec.709 through XYZ, as OpenEXR's RGBtoXYZ and XYZtoRGB do: no white-point adaptation unless
- * the context's config asks for Bradford's. Returns BAD_INPUT for degenerate primaries. */
-gp_status gp__image_convert_primaries(gp_image *image, const char *path,
-                                      const float chromaticities[8]);
-/* Converts CIE XYZ pixels to linear Rec.709 (D65). */
-void gp__image_xyz_to_rec709(gp_image *image);
+ * the context's config asks for Bradford's. *apply is false for Rec.709 itself (the pixels are
+ * left as they are). Returns BAD_INPUT for degenerate primaries. */
+gp_status gp__primaries_matrix(gp_ctx *ctx, const char *path, const float chromaticities[8],
+                               bool *apply, double m[3][3]);
+/* The matrix from CIE XYZ to linear Rec.709 (D65). */
+void gp__xyz_matrix(double m[3][3]);
+/* Multiplies `pixels` RGB pixels by m, in double, each result rounded to float. */
+void gp__rgb_apply_matrix(float *p, size_t pixels, const double m[3][3]);
 /* The 3x3 matrix from the RGB space of `chromaticities` to XYZ; false if degenerate. */
 bool gp__rgb_to_xyz_matrix(const float chromaticities[8], double m[3][3]);
 /* The 3x3 matrix from linear Rec.709 to the RGB space of `chromaticities` (the writer's
  * inverse of gp__image_convert_primaries without adaptation); false if degenerate. */
 bool gp__rec709_to_rgb_matrix(const float chromaticities[8], double m[3][3]);
 
-/* ---- readers: each decodes a whole file held in memory; `path` names it in messages ---- */
+/* ---- readers: sniffing a file's first bytes (the decoders are in image_reader.h) ---- */
 
 bool gp__exr_sniff(const uint8_t *data, size_t size);
 bool gp__rgbe_sniff(const uint8_t *data, size_t size);
 bool gp__pfm_sniff(const uint8_t *data, size_t size);
-gp_status gp__exr_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size,
-                         gp_image **out);
-gp_status gp__rgbe_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size,
-                          gp_image **out);
-gp_status gp__pfm_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size,
-                         gp_image **out);
 
 /* ---- inputs (input.c) ---- */
 
@@ -145,6 +149,10 @@ gp_status gp__input_open(gp_ctx *ctx, const char *path, bool need_seek, int *fd,
  * NULL. A NUL follows the *size bytes. *data is owned by the caller (gp__free). */
 gp_status gp__input_read(gp_ctx *ctx, const char *path, gp__bound_fn bound, uint64_t stream_cap,
                          uint8_t **data, size_t *size);
+/* As gp__input_read for an input gp__input_open has opened (fd is left open). */
+gp_status gp__input_read_fd(gp_ctx *ctx, const char *path, int fd, bool regular,
+                            uint64_t file_size, gp__bound_fn bound, uint64_t stream_cap,
+                            uint8_t **data, size_t *size);
 /* Reads a whole text input (gp__input_read without a bound). */
 gp_status gp__file_read_all(gp_ctx *ctx, const char *path, uint8_t **data, size_t *size);
 /* The input of this context that writing `path` would replace, or NULL. Borrowed. */

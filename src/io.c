@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* Reading and writing images: whole-file input, sniffing by content, dispatch by format. */
+/* Image formats by name and extension, and writing images (reading is in reader.c). */
 #include "internal.h"
 
 #include <errno.h>
@@ -44,52 +44,6 @@ gp_format_from_path(const char *path)
         if (strcasecmp(dot, table[i].ext) == 0)
             return table[i].format;
     return GP_FORMAT_UNKNOWN;
-}
-
-gp_status
-gp_image_read_memory(gp_ctx *ctx, const char *name, const void *data, size_t size, gp_image **out)
-{
-    if (!out)
-        return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, name, "gp_image_read: out is NULL")
-                   : GP_ERR_INVALID_ARG;
-    *out = NULL;
-    if (!ctx || (!data && size))
-        return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, name, "gp_image_read: data is NULL")
-                   : GP_ERR_INVALID_ARG;
-    const char *path = name ? name : "(memory)";
-    const uint8_t *bytes = data;
-    if (size == 0)
-        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "file is empty");
-    if (gp__exr_sniff(bytes, size))
-        return gp__exr_decode(ctx, path, bytes, size, out);
-    if (gp__pfm_sniff(bytes, size))
-        return gp__pfm_decode(ctx, path, bytes, size, out);
-    if (gp__rgbe_sniff(bytes, size))
-        return gp__rgbe_decode(ctx, path, bytes, size, out);
-    return gp__fail(ctx, GP_ERR_UNSUPPORTED, path,
-                    "unknown image format (supported: OpenEXR .exr, Radiance RGBE .hdr/.pic, "
-                    "PFM .pfm)");
-}
-
-gp_status
-gp_image_read(gp_ctx *ctx, const char *path, gp_image **out)
-{
-    if (out)
-        *out = NULL;
-    if (!ctx || !path || !out)
-        return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_image_read: bad arguments")
-                   : GP_ERR_INVALID_ARG;
-    uint8_t *data;
-    size_t size;
-    char saved[GP_MESSAGE_MAX / 2];
-    gp__subject_push(ctx, path, saved);
-    gp_status st = gp__input_read(ctx, path, gp__image_stream_bound, 0, &data, &size);
-    if (st == GP_OK) {
-        st = gp_image_read_memory(ctx, path, data, size, out);
-        gp__free(ctx, data);
-    }
-    gp__subject_restore(ctx, saved);
-    return st;
 }
 
 static gp_status

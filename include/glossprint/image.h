@@ -108,6 +108,54 @@ GP_API gp_status gp_image_read_memory(gp_ctx *ctx, const char *name, const void 
                                       gp_image **out);
 
 /**
+ * An HDR image read in rows, for images too large to hold whole: a regular file is read in
+ * place, a strip at a time, and the reader holds a few strips' worth of memory, not the image.
+ * Created by gp_image_reader_open or gp_image_reader_open_image; destroyed by
+ * gp_image_reader_close. One reader is used from one thread at a time.
+ */
+typedef struct gp_image_reader gp_image_reader;
+
+/**
+ * Opens an HDR image for reading in rows: the same formats, sniffing, chromaticities and XYZ
+ * handling, repair and errors as gp_image_read (which is this reader asked for every row). A
+ * regular file is read in place, chunk by chunk with pread, never whole in memory; a stream
+ * (standard input "-", a FIFO, a device) is read whole into memory first, as gp_image_read
+ * reads it, and served from there. The header is read and checked here; errors in the pixel
+ * data (a file truncated mid-way) come from gp_image_reader_read. Owned:
+ * gp_image_reader_close.
+ */
+GP_API gp_status gp_image_reader_open(gp_ctx *ctx, const char *path, gp_image_reader **out);
+/**
+ * Serves the rows of an image already in memory, as they are (no repair). `image` is borrowed
+ * and must outlive the reader. Owned: gp_image_reader_close.
+ */
+GP_API gp_status gp_image_reader_open_image(gp_ctx *ctx, const gp_image *image,
+                                            gp_image_reader **out);
+GP_API int32_t gp_image_reader_width(const gp_image_reader *reader);
+GP_API int32_t gp_image_reader_height(const gp_image_reader *reader);
+/**
+ * What the reader found. The repair counts are those of the rows read so far, each row counted
+ * once: those of the whole image once every row has been read (the one repair warning is sent
+ * then). A Radiance file's compression is final at the same point. Borrowed: valid until
+ * gp_image_reader_close.
+ */
+GP_API const gp_image_info *gp_image_reader_info(const gp_image_reader *reader);
+/**
+ * Decodes rows [y0, y0 + rows) into `out` (rows * width * 3 floats, linear Rec.709, rows top
+ * to bottom): bit for bit the values gp_image_read gives for those rows. Rows asked in
+ * increasing order are decoded once each; going back to any earlier row (a second pass from
+ * row 0) works too, at the cost of decoding again from a remembered point. The first request
+ * that meets a +Inf sample decodes the whole image once more to find each channel's largest
+ * finite value, which +Inf becomes. Errors: GP_ERR_INVALID_ARG (rows out of range),
+ * GP_ERR_BAD_INPUT (malformed or truncated pixel data, naming the file), GP_ERR_IO,
+ * GP_ERR_NOMEM.
+ */
+GP_API gp_status gp_image_reader_read(gp_image_reader *reader, int32_t y0, int32_t rows,
+                                      float *out);
+/** Closes a reader. NULL is a no-op. */
+GP_API void gp_image_reader_close(gp_image_reader *reader);
+
+/**
  * Writes an image to `path` ("-": standard output, where options->format must be set). The
  * file is written beside the target under a temporary name and renamed into place, so a failed
  * call leaves no file and the target untouched; a character device or FIFO is written into,
