@@ -258,45 +258,43 @@ pfm_close(void *state)
 gp_status
 gp__pfm_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out)
 {
-    uint8_t *prefix = NULL;
+    memset(out, 0, sizeof *out);
+    uint8_t stack[4096], *owned = NULL;
+    const uint8_t *prefix = NULL;
     size_t len = 0;
     gp_status st = GP_OK;
-    for (size_t max = 64u << 10;; max *= 4) {
-        gp__free(ctx, prefix);
-        st = gp__source_prefix(ctx, path, src, max, &prefix, &len);
+    for (size_t max = sizeof stack;; max *= 4) {
+        st = gp__source_prefix(ctx, path, src, max, stack, sizeof stack, &prefix, &len, &owned);
         if (st != GP_OK || len == src->size || max >= PFM_HEADER_MAX ||
             header_complete(prefix, len))
             break;
     }
-    pfm_state *s = st == GP_OK ? gp__alloc(ctx, sizeof *s) : NULL;
-    if (st == GP_OK && !s)
-        st = ctx->last_status;
-    if (s) {
-        memset(s, 0, sizeof *s);
-        s->ctx = ctx;
-        s->path = path;
-        s->src = src;
-        st = read_header(ctx, path, prefix, len, src->size, s);
-    }
-    gp__free(ctx, prefix);
-    if (st == GP_OK) {
-        s->block_rows = (int64_t)(PFM_BLOCK_BYTES / s->row_bytes);
-        if (s->block_rows < 1)
-            s->block_rows = 1;
-        if (s->block_rows > s->h)
-            s->block_rows = s->h;
-        if (src->fd >= 0) {
-            s->block = gp__alloc_array(ctx, (size_t)s->block_rows, s->row_bytes);
-            if (!s->block)
-                st = ctx->last_status;
+    pfm_state h;
+    memset(&h, 0, sizeof h);
+    if (st == GP_OK)
+        st = read_header(ctx, path, prefix, len, src->size, &h);
+    gp__free(ctx, owned);
+    if (st != GP_OK)
+        return st;
+    h.ctx = ctx;
+    h.path = path;
+    h.src = src;
+    h.block_rows = (int64_t)(PFM_BLOCK_BYTES / h.row_bytes);
+    if (h.block_rows < 1)
+        h.block_rows = 1;
+    if (h.block_rows > h.h)
+        h.block_rows = h.h;
+    pfm_state *s = gp__alloc(ctx, sizeof *s);
+    if (!s)
+        return ctx->last_status;
+    *s = h;
+    if (src->fd >= 0) {
+        s->block = gp__alloc_array(ctx, (size_t)s->block_rows, s->row_bytes);
+        if (!s->block) {
+            pfm_close(s);
+            return ctx->last_status;
         }
     }
-    if (st != GP_OK) {
-        if (s)
-            pfm_close(s);
-        return st;
-    }
-    memset(out, 0, sizeof *out);
     out->width = (int32_t)s->w;
     out->height = (int32_t)s->h;
     gp_image_info *info = &out->info;

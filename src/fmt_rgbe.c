@@ -672,50 +672,64 @@ rgbe_close(void *state)
     gp__free(ctx, s);
 }
 
-/* Reads the header, checks it against the file's size and sets up the decoder. */
+/* Reads the header and checks it against the file's size, allocating nothing: *data_off is
+ * where the scanlines start. */
 static gp_status
-rgbe_setup(gp_ctx *ctx, const char *path, const gp__source *src, rgbe_state *s, gp__rows *out)
+rgbe_header_read(gp_ctx *ctx, const char *path, const gp__source *src, rgbe_header *h,
+                 uint64_t *data_off)
 {
-    uint8_t *prefix = NULL;
+    uint8_t stack[4096], *owned = NULL;
+    const uint8_t *prefix = NULL;
     size_t plen = 0;
     gp_status st = GP_OK;
-    for (size_t max = 64u << 10;; max *= 4) {
-        gp__free(ctx, prefix);
-        st = gp__source_prefix(ctx, path, src, max, &prefix, &plen);
+    for (size_t max = sizeof stack;; max *= 4) {
+        st = gp__source_prefix(ctx, path, src, max, stack, sizeof stack, &prefix, &plen, &owned);
         if (st != GP_OK || plen == src->size || max >= RGBE_HEADER_MAX ||
             header_complete(prefix, plen))
             break;
     }
     gp__reader r = {prefix, plen, 0};
-    rgbe_header *h = &s->h;
     if (st == GP_OK)
         st = read_header(ctx, path, &r, h);
-    gp__free(ctx, prefix);
+    gp__free(ctx, owned);
     if (st == GP_OK)
         st = gp__image_check_size(ctx, path, h->xres, h->yres);
     if (st != GP_OK)
         return st;
+    const bool ymajor = (h->order & RGBE_YMAJOR) != 0;
+    int32_t len = (int32_t)(ymajor ? h->xres : h->yres);
+    int64_t nscan = ymajor ? h->yres : h->xres;
+    uint64_t left = src->size - r.pos;
+    size_t need;
+    if (!gp__size_mul((size_t)nscan, min_scanline_bytes(len), &need) || left < need)
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
+                        "truncated: %lld scanlines of %d pixels need at least %zu bytes, %llu "
+                        "remain",
+                        (long long)nscan, (int)len, need, (unsigned long long)left);
+    *data_off = r.pos;
+    return GP_OK;
+}
+
+/* Sets up the decoder after the header, and says what the header said. */
+static gp_status
+rgbe_setup(gp_ctx *ctx, const char *path, const gp__source *src, uint64_t data_off,
+           rgbe_state *s, gp__rows *out)
+{
+    const rgbe_header *h = &s->h;
     const bool ymajor = (h->order & RGBE_YMAJOR) != 0;
     rgbe_decoder *d = &s->d;
     d->ctx = ctx;
     d->path = path;
     d->len = (int32_t)(ymajor ? h->xres : h->yres);
     d->nscan = ymajor ? h->yres : h->xres;
-    uint64_t left = src->size - r.pos;
-    size_t need;
-    if (!gp__size_mul((size_t)d->nscan, min_scanline_bytes(d->len), &need) || left < need)
-        return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
-                        "truncated: %lld scanlines of %d pixels need at least %zu bytes, %llu "
-                        "remain",
-                        (long long)d->nscan, (int)d->len, need, (unsigned long long)left);
-    st = gp__cursor_init(ctx, &d->c, src, r.pos, RGBE_WINDOW);
+    gp_status st = gp__cursor_init(ctx, &d->c, src, data_off, RGBE_WINDOW);
     if (st != GP_OK)
         return st;
     s->marks = gp__alloc_array(ctx, (size_t)(d->nscan / RGBE_MARK_EVERY + 1), sizeof *s->marks);
     s->line = s->marks ? gp__alloc_array(ctx, (size_t)d->len, 4) : NULL;
     if (!s->line)
         return ctx->last_status;
-    s->marks[0] = r.pos;
+    s->marks[0] = data_off;
     s->marks_known = 1;
     if (!ymajor) {
         s->whole = gp__alloc_array(ctx, (size_t)h->xres * (size_t)h->yres, 4);
@@ -762,12 +776,18 @@ gp_status
 gp__rgbe_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out)
 {
     memset(out, 0, sizeof *out);
+    rgbe_header h;
+    uint64_t data_off;
+    gp_status st = rgbe_header_read(ctx, path, src, &h, &data_off);
+    if (st != GP_OK)
+        return st;
     rgbe_state *s = gp__alloc(ctx, sizeof *s);
     if (!s)
         return ctx->last_status;
     memset(s, 0, sizeof *s);
+    s->h = h;
     s->d.ctx = ctx;
-    gp_status st = rgbe_setup(ctx, path, src, s, out);
+    st = rgbe_setup(ctx, path, src, data_off, s, out);
     if (st != GP_OK) {
         rgbe_close(s);
         return st;

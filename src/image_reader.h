@@ -81,9 +81,12 @@ gp_status gp__exr_open(gp_ctx *ctx, const char *path, const gp__source *src, gp_
 gp_status gp__rgbe_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out);
 gp_status gp__pfm_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out);
 
-/* Reads the first min(size, max) bytes of a source, for a header (the caller asks again with a
- * larger `max` while the header goes on): *data is owned (gp__free), NUL-terminated. */
+/* The first min(size, max) bytes of a source, for a header (the caller asks again with a
+ * larger `max` while the header goes on): in memory the bytes themselves; from a file, read
+ * into `stack` when they fit, else into *owned (gp__free), so that a bad header costs no
+ * allocation. */
 gp_status gp__source_prefix(gp_ctx *ctx, const char *path, const gp__source *src, size_t max,
-                            uint8_t **data, size_t *len);
+                            uint8_t *stack, size_t stack_size, const uint8_t **data, size_t *len,
+                            uint8_t **owned);
 
 #endif /* GP_IMAGE_READER_H */

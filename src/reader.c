@@ -18,7 +18,6 @@
 
 struct gp_image_reader {
     gp_ctx *ctx;
-    char *path;
     gp__source src;
     uint8_t *owned;        /* a stream's bytes, read whole */
     const gp_image *image; /* gp_image_reader_open_image: served as it is */
@@ -29,6 +28,7 @@ struct gp_image_reader {
     uint8_t *counted;      /* one bit per row: its repairs are counted in the info */
     int32_t counted_rows;
     bool warned;           /* the one repair warning was sent (or nothing was repaired) */
+    char path[];           /* for messages */
 };
 
 static gp_status
@@ -63,17 +63,15 @@ dispatch(gp_image_reader *r)
 static gp_image_reader *
 reader_new(gp_ctx *ctx, const char *path)
 {
-    gp_image_reader *r = gp__alloc(ctx, sizeof *r);
+    /* One allocation with the name: a bad header costs nothing more. */
+    size_t n = strlen(path) + 1;
+    gp_image_reader *r = gp__alloc(ctx, sizeof *r + n);
     if (!r)
         return NULL;
     memset(r, 0, sizeof *r);
+    memcpy(r->path, path, n);
     r->ctx = ctx;
     r->src.fd = -1;
-    r->path = gp__strdup(ctx, path);
-    if (!r->path) {
-        gp__free(ctx, r);
-        return NULL;
-    }
     return r;
 }
 
@@ -89,7 +87,6 @@ gp_image_reader_close(gp_image_reader *reader)
         close(reader->src.fd);
     gp__free(ctx, reader->owned);
     gp__free(ctx, reader->counted);
-    gp__free(ctx, reader->path);
     gp__free(ctx, reader);
 }
 

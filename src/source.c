@@ -36,21 +36,26 @@ gp__source_pread(const gp__source *src, uint64_t offset, void *buf, size_t n, si
 
 gp_status
 gp__source_prefix(gp_ctx *ctx, const char *path, const gp__source *src, size_t max,
-                  uint8_t **data, size_t *len)
+                  uint8_t *stack, size_t stack_size, const uint8_t **data, size_t *len,
+                  uint8_t **owned)
 {
-    *data = NULL;
-    *len = 0;
+    gp__free(ctx, *owned);
+    *owned = NULL;
     size_t want = src->size < (uint64_t)max ? (size_t)src->size : max;
-    uint8_t *buf = gp__alloc(ctx, want + 1);
-    if (!buf)
-        return ctx->last_status;
-    size_t got;
-    if (!gp__source_pread(src, 0, buf, want, &got)) {
-        int e = errno;
-        gp__free(ctx, buf);
-        return gp__fail(ctx, GP_ERR_IO, path, "cannot read: %s", strerror(e));
+    if (src->fd < 0) {
+        *data = src->data;
+        *len = want;
+        return GP_OK;
     }
-    buf[got] = '\0';
+    uint8_t *buf = stack;
+    if (want > stack_size) {
+        buf = *owned = gp__alloc(ctx, want);
+        if (!buf)
+            return ctx->last_status;
+    }
+    size_t got;
+    if (!gp__source_pread(src, 0, buf, want, &got))
+        return gp__fail(ctx, GP_ERR_IO, path, "cannot read: %s", strerror(errno));
     *data = buf;
     *len = got;
     return GP_OK;
