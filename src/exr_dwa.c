@@ -110,8 +110,7 @@ gp__exr_dwa_open(gp_ctx *ctx, const char *path, exr_stream *s, int64_t width, gp
         int fd = gp__temp_create(ctx, name);
         if (fd < 0)
             return gp__fail(ctx, GP_ERR_IO, path,
-                            "cannot create a temporary file for DWA decoding: %s",
-                            strerror(errno));
+                            "cannot create a temporary file for DWA decoding: %s", strerror(errno));
         uint64_t done = 0;
         while (done < s->size) {
             ssize_t n = write(fd, s->src->data + done, (size_t)(s->size - done));
@@ -124,8 +123,7 @@ gp__exr_dwa_open(gp_ctx *ctx, const char *path, exr_stream *s, int64_t width, gp
             close(fd);
         if (!written) {
             gp__temp_remove(ctx, name, true);
-            return gp__fail(ctx, GP_ERR_IO, path,
-                            "cannot write a temporary file for DWA decoding");
+            return gp__fail(ctx, GP_ERR_IO, path, "cannot write a temporary file for DWA decoding");
         }
     }
     if (!dwa_headroom(width)) {

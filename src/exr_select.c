@@ -154,7 +154,7 @@ gp__exr_read_chromaticities(exr_context_t e, int part, gp_image_info *info, floa
 /* Records what was read; notes which part, view or layer when there was a choice. */
 void
 gp__exr_describe(gp_ctx *ctx, const char *path, exr_context_t e, const exr_attr_chlist_t *ch,
-         const exr_selection *sel, int parts, const char *view, gp_image_info *info)
+                 const exr_selection *sel, int parts, const char *view, gp_image_info *info)
 {
     info->format = GP_FORMAT_OPENEXR;
     size_t len = 0;
@@ -214,7 +214,8 @@ gp__exr_describe(gp_ctx *ctx, const char *path, exr_context_t e, const exr_attr_
 /* Finds the first non-deep part with RGB or Y channels. */
 gp_status
 gp__exr_choose_part(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int parts,
-            exr_selection *sel, const exr_attr_chlist_t **chlist, char *view, size_t view_size)
+                    exr_selection *sel, const exr_attr_chlist_t **chlist, char *view,
+                    size_t view_size)
 {
     char found[200] = "";
     int deep = 0;

@@ -48,11 +48,11 @@ typedef struct exr_target {
     int tiled;
     int32_t tile_w, tile_h;
     int32_t lines_per_chunk;
-    int64_t row0;       /* the data-window row (from 0) of the window's first row */
-    float *rgb;         /* the window: R, G, B interleaved (Y goes into R) */
+    int64_t row0;          /* the data-window row (from 0) of the window's first row */
+    float *rgb;            /* the window: R, G, B interleaved (Y goes into R) */
     int64_t plane_row0[2]; /* the plane row of each plane's first row in the window */
-    float *plane[2];    /* RY and BY samples, planar, for MODEL_YC */
-    int32_t plane_w[2]; /* samples per row of each plane */
+    float *plane[2];       /* RY and BY samples, planar, for MODEL_YC */
+    int32_t plane_w[2];    /* samples per row of each plane */
     int32_t xs[2], ys[2];
 } exr_target;
 
@@ -68,15 +68,15 @@ typedef struct exr_reader {
     exr_chunk_info_t *infos; /* every chunk of the top level, in band order */
     int64_t count;
     int64_t chunks_per_band;
-    int32_t band_h;           /* rows per band: lines per chunk, or the tile height */
+    int32_t band_h; /* rows per band: lines per chunk, or the tile height */
     int64_t nbands;
-    int64_t window_bands;     /* bands a window holds */
-    int64_t wb0, wb1;         /* the bands in the window; wb0 == wb1: none */
-    float *scratch;           /* where skipped channels go, one chunk per thread */
+    int64_t window_bands; /* bands a window holds */
+    int64_t wb0, wb1;     /* the bands in the window; wb0 == wb1: none */
+    float *scratch;       /* where skipped channels go, one chunk per thread */
     size_t scratch_floats;
     int threads;
-    double weights[3];        /* MODEL_YC: the luminance weights of the file's primaries */
-    gp__exr_dwa *dwa;         /* DWA parts: the C++ reader */
+    double weights[3]; /* MODEL_YC: the luminance weights of the file's primaries */
+    gp__exr_dwa *dwa;  /* DWA parts: the C++ reader */
 } exr_reader;
 
 /* ---- library callbacks ---- */
@@ -105,7 +105,7 @@ gp__exr_on_error(exr_const_context_t e, exr_result_t code, const char *msg)
 
 int64_t
 gp__exr_on_read(exr_const_context_t e, void *user, void *buffer, uint64_t sz, uint64_t offset,
-        exr_stream_error_func_ptr_t error_cb)
+                exr_stream_error_func_ptr_t error_cb)
 {
     (void)e;
     (void)error_cb;
@@ -252,9 +252,8 @@ read_chunk_infos(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, 
                             (long long)t->height);
         if (infos[i].packed_size > s->size)
             return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
-                            "chunk %lld claims %llu bytes, more than the file's %llu",
-                            (long long)i, (unsigned long long)infos[i].packed_size,
-                            (unsigned long long)s->size);
+                            "chunk %lld claims %llu bytes, more than the file's %llu", (long long)i,
+                            (unsigned long long)infos[i].packed_size, (unsigned long long)s->size);
     }
     return GP_OK;
 }
@@ -549,8 +548,7 @@ fill_window(exr_reader *x, int64_t lo, int64_t hi)
             t->plane_row0[p] = (y0 + t->ys[p] - 1) / t->ys[p];
         x->s.has_error = 0;
         st = decode_chunks(x, b0 * x->chunks_per_band,
-                           b1 * x->chunks_per_band < x->count ? b1 * x->chunks_per_band
-                                                              : x->count);
+                           b1 * x->chunks_per_band < x->count ? b1 * x->chunks_per_band : x->count);
     }
     if (st == GP_OK) {
         x->wb0 = b0;
@@ -670,8 +668,8 @@ alloc_window(exr_reader *x)
         return ctx->last_status;
     if (x->sel.model == MODEL_YC && !x->dwa) {
         for (int p = 0; p < 2; p++) {
-            t->plane[p] = gp__calloc_array(ctx, (size_t)(rows / t->ys[p] + 2) *
-                                                    (size_t)t->plane_w[p], sizeof(float));
+            t->plane[p] = gp__calloc_array(
+                ctx, (size_t)(rows / t->ys[p] + 2) * (size_t)t->plane_w[p], sizeof(float));
             if (!t->plane[p])
                 return ctx->last_status;
         }

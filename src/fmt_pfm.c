@@ -114,10 +114,10 @@ typedef struct pfm_state {
     int64_t w, h;
     int channels;
     bool little;
-    uint64_t data_off;   /* the first byte of the bottom row */
-    size_t row_bytes;    /* one stored row */
-    uint8_t *block;      /* rows read from a file (NULL in memory) */
-    int64_t block_rows;  /* rows the block holds */
+    uint64_t data_off;  /* the first byte of the bottom row */
+    size_t row_bytes;   /* one stored row */
+    uint8_t *block;     /* rows read from a file (NULL in memory) */
+    int64_t block_rows; /* rows the block holds */
 } pfm_state;
 
 /* True if `data` holds the whole header and the byte after it: the three tokens, the one

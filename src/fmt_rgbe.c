@@ -546,14 +546,14 @@ header_complete(const uint8_t *data, size_t len)
 typedef struct rgbe_state {
     rgbe_header h;
     rgbe_decoder d;
-    gp_image_info *info;   /* the reader's, for the compression once every scanline is seen */
-    uint64_t *marks;       /* marks[k]: offset of scanline k * RGBE_MARK_EVERY */
-    int64_t marks_known;   /* marks[0 .. marks_known) are known */
-    int64_t next;          /* the scanline the cursor is at */
-    int64_t frontier;      /* scanlines 0 .. frontier have each been decoded once */
-    int64_t rle_lines;     /* of those, the ones that used runs */
-    uint8_t *line;         /* one decoded scanline */
-    uint8_t *whole;        /* column-major files: every scanline, decoded once */
+    gp_image_info *info; /* the reader's, for the compression once every scanline is seen */
+    uint64_t *marks;     /* marks[k]: offset of scanline k * RGBE_MARK_EVERY */
+    int64_t marks_known; /* marks[0 .. marks_known) are known */
+    int64_t next;        /* the scanline the cursor is at */
+    int64_t frontier;    /* scanlines 0 .. frontier have each been decoded once */
+    int64_t rle_lines;   /* of those, the ones that used runs */
+    uint8_t *line;       /* one decoded scanline */
+    uint8_t *whole;      /* column-major files: every scanline, decoded once */
     float unit[256], mult[3];
 } rgbe_state;
 
@@ -712,8 +712,8 @@ rgbe_header_read(gp_ctx *ctx, const char *path, const gp__source *src, rgbe_head
 
 /* Sets up the decoder after the header, and says what the header said. */
 static gp_status
-rgbe_setup(gp_ctx *ctx, const char *path, const gp__source *src, uint64_t data_off,
-           rgbe_state *s, gp__rows *out)
+rgbe_setup(gp_ctx *ctx, const char *path, const gp__source *src, uint64_t data_off, rgbe_state *s,
+           gp__rows *out)
 {
     const rgbe_header *h = &s->h;
     const bool ymajor = (h->order & RGBE_YMAJOR) != 0;

@@ -68,9 +68,9 @@ gp__cursor_take(gp__cursor *c, size_t n)
 typedef struct gp__rows {
     int32_t width, height;
     gp_image_info info;
-    bool convert;         /* apply `matrix` to every pixel (file primaries or XYZ to Rec.709) */
-    double matrix[3][3];  /* the conversion, as gp__color_matrix gives it */
-    void *state;          /* the decoder's */
+    bool convert;        /* apply `matrix` to every pixel (file primaries or XYZ to Rec.709) */
+    double matrix[3][3]; /* the conversion, as gp__color_matrix gives it */
+    void *state;         /* the decoder's */
     gp_status (*read)(void *state, int32_t y0, int32_t rows, float *out);
     void (*close)(void *state);
 } gp__rows;

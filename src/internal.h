@@ -150,9 +150,8 @@ gp_status gp__input_open(gp_ctx *ctx, const char *path, bool need_seek, int *fd,
 gp_status gp__input_read(gp_ctx *ctx, const char *path, gp__bound_fn bound, uint64_t stream_cap,
                          uint8_t **data, size_t *size);
 /* As gp__input_read for an input gp__input_open has opened (fd is left open). */
-gp_status gp__input_read_fd(gp_ctx *ctx, const char *path, int fd, bool regular,
-                            uint64_t file_size, gp__bound_fn bound, uint64_t stream_cap,
-                            uint8_t **data, size_t *size);
+gp_status gp__input_read_fd(gp_ctx *ctx, const char *path, int fd, bool regular, uint64_t file_size,
+                            gp__bound_fn bound, uint64_t stream_cap, uint8_t **data, size_t *size);
 /* Reads a whole text input (gp__input_read without a bound). */
 gp_status gp__file_read_all(gp_ctx *ctx, const char *path, uint8_t **data, size_t *size);
 /* The input of this context that writing `path` would replace, or NULL. Borrowed. */

@@ -22,13 +22,13 @@ struct gp_image_reader {
     uint8_t *owned;        /* a stream's bytes, read whole */
     const gp_image *image; /* gp_image_reader_open_image: served as it is */
     gp__rows rows;
-    bool have_rows;        /* rows.close is to be called */
-    bool have_max;         /* max holds the whole image's channel maxima */
+    bool have_rows; /* rows.close is to be called */
+    bool have_max;  /* max holds the whole image's channel maxima */
     float max[3];
-    uint8_t *counted;      /* one bit per row: its repairs are counted in the info */
+    uint8_t *counted; /* one bit per row: its repairs are counted in the info */
     int32_t counted_rows;
-    bool warned;           /* the one repair warning was sent (or nothing was repaired) */
-    char path[];           /* for messages */
+    bool warned; /* the one repair warning was sent (or nothing was repaired) */
+    char path[]; /* for messages */
 };
 
 static gp_status
@@ -129,8 +129,7 @@ gp_image_reader_open(gp_ctx *ctx, const char *path, gp_image_reader **out)
         if (size > ctx->config.max_file_bytes) {
             close(fd);
             st = gp__fail(ctx, GP_ERR_LIMIT, path, "file of %llu bytes exceeds the limit of %llu",
-                          (unsigned long long)size,
-                          (unsigned long long)ctx->config.max_file_bytes);
+                          (unsigned long long)size, (unsigned long long)ctx->config.max_file_bytes);
         } else {
             gp_image_reader *r = reader_new(ctx, path);
             if (!r) {
@@ -149,8 +148,7 @@ gp_image_reader_open(gp_ctx *ctx, const char *path, gp_image_reader **out)
         /* A stream cannot be read twice: it is read whole, as far as its header allows. */
         uint8_t *data;
         size_t len;
-        st = gp__input_read_fd(ctx, path, fd, false, size, gp__image_stream_bound, 0, &data,
-                               &len);
+        st = gp__input_read_fd(ctx, path, fd, false, size, gp__image_stream_bound, 0, &data, &len);
         close(fd);
         if (st == GP_OK)
             st = open_memory(ctx, path, data, len, data, out);
@@ -262,8 +260,7 @@ repair_rows(gp_image_reader *r, int32_t y0, int32_t rows, float *out)
         r->warned = true;
         if (in->repaired_nan || in->repaired_posinf || in->repaired_negative)
             gp__warn(r->ctx, r->path, "repaired %llu NaN, %llu +Inf and %llu negative samples",
-                     (unsigned long long)in->repaired_nan,
-                     (unsigned long long)in->repaired_posinf,
+                     (unsigned long long)in->repaired_nan, (unsigned long long)in->repaired_posinf,
                      (unsigned long long)in->repaired_negative);
     }
 }

@@ -35,9 +35,8 @@ gp__source_pread(const gp__source *src, uint64_t offset, void *buf, size_t n, si
 }
 
 gp_status
-gp__source_prefix(gp_ctx *ctx, const char *path, const gp__source *src, size_t max,
-                  uint8_t *stack, size_t stack_size, const uint8_t **data, size_t *len,
-                  uint8_t **owned)
+gp__source_prefix(gp_ctx *ctx, const char *path, const gp__source *src, size_t max, uint8_t *stack,
+                  size_t stack_size, const uint8_t **data, size_t *len, uint8_t **owned)
 {
     gp__free(ctx, *owned);
     *owned = NULL;
