@@ -74,6 +74,8 @@ typedef struct exr_reader {
     int64_t wb0, wb1;     /* the bands in the window; wb0 == wb1: none */
     float *scratch;       /* where skipped channels go, one chunk per thread */
     size_t scratch_floats;
+    exr_decode_pipeline_t *pipes; /* one per thread, kept from one request to the next */
+    uint8_t *pipe_ready;          /* pipes[i] is initialized */
     int threads;
     double weights[3]; /* MODEL_YC: the luminance weights of the file's primaries */
     gp__exr_dwa *dwa;  /* DWA parts: the C++ reader */
@@ -258,15 +260,14 @@ read_chunk_infos(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, 
     return GP_OK;
 }
 
-/* Decodes chunks [first, end) into the window, in parallel, each thread with its own
- * pipeline. */
+/* Decodes chunks [first, end) into `t` (the window, or the caller's rows), in parallel, each
+ * thread with its own pipeline. */
 static gp_status
-decode_chunks(exr_reader *x, int64_t first, int64_t end)
+decode_chunks(exr_reader *x, const exr_target *t, int64_t first, int64_t end)
 {
     gp_ctx *ctx = x->ctx;
     exr_context_t e = x->e;
     const exr_selection *sel = &x->sel;
-    const exr_target *t = &x->t;
     const exr_chunk_info_t *infos = x->infos;
     const int64_t count = x->count;
     const size_t scratch_floats = x->scratch_floats;
@@ -276,8 +277,8 @@ decode_chunks(exr_reader *x, int64_t first, int64_t end)
     int part = sel->part;
 #pragma omp parallel num_threads(x->threads)
     {
-        exr_decode_pipeline_t d = EXR_DECODE_PIPELINE_INITIALIZER;
-        int ready = 0;
+        const int me = thread_index();
+        exr_decode_pipeline_t *d = &x->pipes[me];
 #pragma omp for schedule(dynamic, 1)
         for (int64_t i = first; i < end; i++) {
             int64_t stop;
@@ -288,16 +289,15 @@ decode_chunks(exr_reader *x, int64_t first, int64_t end)
             const exr_chunk_info_t *ci = &infos[i];
             int64_t x0, y0;
             chunk_origin(t, ci, &x0, &y0);
-            exr_result_t rv = ready ? exr_decoding_update(e, part, ci, &d)
-                                    : exr_decoding_initialize(e, part, ci, &d);
+            exr_result_t rv = x->pipe_ready[me] ? exr_decoding_update(e, part, ci, d)
+                                                : exr_decoding_initialize(e, part, ci, d);
             if (rv == EXR_ERR_SUCCESS) {
-                ready = 1;
-                point_channels(&d, sel, t, ci, x0, y0,
-                               scratch + (size_t)thread_index() * scratch_floats);
-                rv = exr_decoding_choose_default_routines(e, part, &d);
+                x->pipe_ready[me] = 1;
+                point_channels(d, sel, t, ci, x0, y0, scratch + (size_t)me * scratch_floats);
+                rv = exr_decoding_choose_default_routines(e, part, d);
             }
             if (rv == EXR_ERR_SUCCESS)
-                rv = exr_decoding_run(e, part, &d);
+                rv = exr_decoding_run(e, part, d);
             if (rv != EXR_ERR_SUCCESS) {
 #pragma omp critical(gp_exr_fail)
                 if (failed_chunk < 0) {
@@ -307,9 +307,15 @@ decode_chunks(exr_reader *x, int64_t first, int64_t end)
                 }
             }
         }
-        exr_decoding_destroy(e, &d);
     }
     if (failed_chunk >= 0) {
+        /* A pipeline that failed starts afresh. */
+        for (int i = 0; i < x->threads; i++)
+            if (x->pipe_ready[i]) {
+                exr_decoding_destroy(e, &x->pipes[i]);
+                x->pipes[i] = (exr_decode_pipeline_t)EXR_DECODE_PIPELINE_INITIALIZER;
+                x->pipe_ready[i] = 0;
+            }
         char doing[80];
         snprintf(doing, sizeof doing, "cannot decode chunk %lld of %lld", (long long)failed_chunk,
                  (long long)count);
@@ -547,7 +553,7 @@ fill_window(exr_reader *x, int64_t lo, int64_t hi)
         for (int p = 0; p < 2 && x->sel.model == MODEL_YC; p++)
             t->plane_row0[p] = (y0 + t->ys[p] - 1) / t->ys[p];
         x->s.has_error = 0;
-        st = decode_chunks(x, b0 * x->chunks_per_band,
+        st = decode_chunks(x, t, b0 * x->chunks_per_band,
                            b1 * x->chunks_per_band < x->count ? b1 * x->chunks_per_band : x->count);
     }
     if (st == GP_OK) {
@@ -557,13 +563,13 @@ fill_window(exr_reader *x, int64_t lo, int64_t hi)
     return st;
 }
 
+/* Serves rows [y, end) through the window, decoding it as needed. */
 static gp_status
-exr_read(void *state, int32_t y0, int32_t rows, float *out)
+read_windowed(exr_reader *x, int64_t y0, int64_t y, int64_t stop, float *out)
 {
-    exr_reader *x = state;
     const exr_target *t = &x->t;
     const size_t row_floats = (size_t)t->width * 3;
-    for (int64_t y = y0; y < (int64_t)y0 + rows;) {
+    for (; y < stop;) {
         int64_t lo, hi, w0, w1;
         needed_rows(x, y, &lo, &hi);
         band_rows(x, x->wb0, x->wb1, &w0, &w1);
@@ -575,7 +581,7 @@ exr_read(void *state, int32_t y0, int32_t rows, float *out)
         }
         /* Every row the window can give, from y on. */
         int64_t end = y;
-        for (; end < (int64_t)y0 + rows; end++) {
+        for (; end < stop; end++) {
             needed_rows(x, end, &lo, &hi);
             if (lo < w0 || hi >= w1)
                 break;
@@ -597,12 +603,45 @@ exr_read(void *state, int32_t y0, int32_t rows, float *out)
     return GP_OK;
 }
 
+static gp_status
+exr_read(void *state, int32_t y0, int32_t rows, float *out)
+{
+    exr_reader *x = state;
+    const int64_t y1 = (int64_t)y0 + rows, bh = x->band_h;
+    /* The bands wholly inside the request: decoded straight into the caller's rows, all in one
+     * parallel run, when every channel is there to be written (absent ones must read as 0). */
+    int64_t b0 = (y0 + bh - 1) / bh, b1 = y1 == x->t.height ? x->nbands : y1 / bh;
+    bool direct = !x->dwa && x->sel.model == MODEL_RGB && x->sel.index[0] >= 0 &&
+                  x->sel.index[1] >= 0 && x->sel.index[2] >= 0 && b1 > b0 &&
+                  !(x->wb0 <= b0 && b1 <= x->wb1);
+    if (!direct)
+        return read_windowed(x, y0, y0, y1, out);
+    int64_t d0 = b0 * bh, d1 = b1 * bh < y1 ? b1 * bh : y1;
+    gp_status st = read_windowed(x, y0, y0, d0, out);
+    if (st != GP_OK)
+        return st;
+    exr_target t = x->t;
+    t.rgb = out;
+    t.row0 = y0;
+    x->s.has_error = 0;
+    int64_t c1 = b1 * x->chunks_per_band;
+    st = decode_chunks(x, &t, b0 * x->chunks_per_band, c1 < x->count ? c1 : x->count);
+    if (st != GP_OK)
+        return st;
+    return read_windowed(x, y0, d1, y1, out);
+}
+
 static void
 exr_close(void *state)
 {
     exr_reader *x = state;
     gp_ctx *ctx = x->ctx;
     gp__exr_dwa_close(x->dwa);
+    for (int i = 0; x->pipe_ready && i < x->threads; i++)
+        if (x->pipe_ready[i])
+            exr_decoding_destroy(x->e, &x->pipes[i]);
+    gp__free(ctx, x->pipes);
+    gp__free(ctx, x->pipe_ready);
     if (x->e)
         exr_finish(&x->e);
     gp__free(ctx, x->infos);
@@ -683,7 +722,13 @@ alloc_window(exr_reader *x)
             x->scratch_floats = n;
     }
     x->scratch = gp__alloc_array(ctx, (size_t)x->threads, x->scratch_floats * sizeof(float));
-    return x->scratch ? GP_OK : ctx->last_status;
+    x->pipes = x->scratch ? gp__alloc_array(ctx, (size_t)x->threads, sizeof *x->pipes) : NULL;
+    x->pipe_ready = x->pipes ? gp__calloc_array(ctx, (size_t)x->threads, 1) : NULL;
+    if (!x->pipe_ready)
+        return ctx->last_status;
+    for (int i = 0; i < x->threads; i++)
+        x->pipes[i] = (exr_decode_pipeline_t)EXR_DECODE_PIPELINE_INITIALIZER;
+    return GP_OK;
 }
 
 /* Everything after the header: choose, check, describe, and set up the decoding. */
