@@ -162,6 +162,20 @@ parse_args(int argc, char **argv, print_args *a)
     return -1;
 }
 
+static gp_status
+read_rows(void *reader, int32_t y0, int32_t rows, float *rgb)
+{
+    return gp_image_reader_read(reader, y0, rows, rgb);
+}
+
+static gp_status
+fill_inks(void *inkmap, int32_t y0, int32_t rows, const uint8_t *inks)
+{
+    size_t row = (size_t)gp_inkmap_width(inkmap) * 4;
+    memcpy(gp_inkmap_data(inkmap) + (size_t)y0 * row, inks, (size_t)rows * row);
+    return GP_OK;
+}
+
 int
 cmd_print(int argc, char **argv)
 {
@@ -194,13 +208,15 @@ cmd_print(int argc, char **argv)
     char *gamut_abs = a.gamut ? cli_absolute(a.gamut) : NULL;
     if (probe_abs)
         a.viewing.probe_path = probe_abs;
-    gp_image *image = NULL;
+    gp_image_reader *reader = NULL;
+    gp_inkmap *inks = NULL;
     gp_gamut *gamut = NULL;
     gp_viewing *viewing = NULL;
     gp_appearance *app = NULL;
     gp_solution *sol = NULL;
     double t0 = cli_seconds();
-    gp_status st = gp_image_read(ctx, a.input, &image);
+    /* the image is read in rows, twice (docs/speed.md): never whole in memory */
+    gp_status st = gp_image_reader_open(ctx, a.input, &reader);
     double t1 = cli_seconds();
     if (st == GP_OK)
         st =
@@ -212,16 +228,20 @@ cmd_print(int argc, char **argv)
     if (st == GP_OK)
         st = gp_appearance_compute(ctx, gamut, viewing, &app);
     double t2 = cli_seconds();
+    int32_t width = reader ? gp_image_reader_width(reader) : 0;
+    int32_t height = reader ? gp_image_reader_height(reader) : 0;
     if (st == GP_OK)
-        st = gp_optimize(ctx, image, gamut, app, &a.opt, &sol);
+        st = gp_inkmap_create(ctx, width, height, &inks);
     if (st == GP_OK)
-        st = gp_inkmap_write(ctx, gp_solution_inkmap(sol), a.output);
+        st = gp_optimize_rows(ctx, width, height, read_rows, reader, gamut, app, &a.opt, fill_inks,
+                              inks, &sol);
+    if (st == GP_OK)
+        st = gp_inkmap_write(ctx, inks, a.output);
     /* Absolute, so that render and report find the image from any folder. */
     char *input_abs = cli_absolute(a.input);
     if (st == GP_OK && report_path) {
         gp_report_source src = GP_REPORT_SOURCE_INIT;
         src.input_path = input_abs ? input_abs : a.input;
-        src.image = image;
         src.gamut_path = gamut_abs ? gamut_abs : a.gamut;
         src.gamut = gamut;
         src.viewing = viewing;
@@ -234,8 +254,7 @@ cmd_print(int argc, char **argv)
     rc = st == GP_OK ? CLI_OK : cli_fail(ctx, st);
     /* the press's files are outputs of the same run: held and committed with the ink map */
     if (rc == CLI_OK && a.separate)
-        rc =
-            cli_separate_inkmap(ctx, gp_solution_inkmap(sol), a.output, a.separate, a.common.quiet);
+        rc = cli_separate_inkmap(ctx, inks, a.output, a.separate, a.common.quiet);
     rc = cli_finish(ctx, rc);
     if (rc == CLI_OK && !a.common.quiet) {
         const gp_metrics *m = gp_solution_metrics(sol);
@@ -253,7 +272,8 @@ cmd_print(int argc, char **argv)
     gp_appearance_destroy(app);
     gp_viewing_destroy(viewing);
     gp_gamut_destroy(gamut);
-    gp_image_destroy(image);
+    gp_inkmap_destroy(inks);
+    gp_image_reader_close(reader);
     free(probe_abs);
     free(gamut_abs);
     gp_ctx_destroy(ctx);
