@@ -12,7 +12,7 @@
  * (its default handler prints to stderr).
  */
 #include "internal.h"
-#include "exr_stream.h"
+#include "exr_source.h"
 
 #include <openexr.h>
 /* OpenEXR's C interface to its C++ RGBA reader: the only decoder of DWAA/DWAB in 3.1. */
@@ -71,7 +71,7 @@ gp__exr_on_error(exr_const_context_t e, exr_result_t code, const char *msg)
     void *user = NULL;
     if (!e || exr_get_user_data(e, &user) != EXR_ERR_SUCCESS || !user)
         return;
-    exr_stream *s = user;
+    gp__exr_source *s = user;
     /* Chunks are decoded on several threads, and any of them may report. */
 #pragma omp critical(gp_exr_error)
     {
@@ -93,7 +93,7 @@ on_read(exr_const_context_t e, void *user, void *buffer, uint64_t sz, uint64_t o
 {
     (void)e;
     (void)error_cb;
-    const exr_stream *s = user;
+    const gp__exr_source *s = user;
     if (offset >= s->size)
         return 0;
     uint64_t n = (uint64_t)s->size - offset;
@@ -107,7 +107,7 @@ static int64_t
 on_size(exr_const_context_t e, void *user)
 {
     (void)e;
-    return (int64_t)((const exr_stream *)user)->size;
+    return (int64_t)((const gp__exr_source *)user)->size;
 }
 
 /* ---- messages ---- */
@@ -131,7 +131,7 @@ map_result(exr_result_t rv)
 }
 
 gp_status
-gp__exr_fail(gp_ctx *ctx, const char *path, exr_stream *s, exr_result_t rv, const char *doing)
+gp__exr_fail(gp_ctx *ctx, const char *path, gp__exr_source *s, exr_result_t rv, const char *doing)
 {
     const char *why = s->has_error ? s->error : exr_get_default_error_message(rv);
     return gp__fail(ctx, map_result(rv), path, "%s: %s (%s)", doing, why,
@@ -326,7 +326,7 @@ dwa_headroom(int64_t width)
 }
 
 static gp_status
-decode_rgba_interface(gp_ctx *ctx, const char *path, exr_stream *s, const exr_target *t)
+decode_rgba_interface(gp_ctx *ctx, const char *path, gp__exr_source *s, const exr_target *t)
 {
     /* The C++ reader trusts headers more than the core does: a fuzzed header that the core
      * tolerated made it allocate 1.7 GB for a 600-byte file. Only strictly valid headers go. */
@@ -475,7 +475,7 @@ chunk_origin(const exr_target *t, const exr_chunk_info_t *ci, int64_t *x0, int64
 /* Reads the info of every chunk of level 0, so that the table is read (once, on this thread)
  * and checked before anything is allocated for the pixels. */
 static gp_status
-read_chunk_infos(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int part,
+read_chunk_infos(gp_ctx *ctx, const char *path, exr_context_t e, gp__exr_source *s, int part,
                  const exr_target *t, exr_chunk_info_t *infos, int64_t count)
 {
     int64_t tiles_x = t->tiled ? (t->width + t->tile_w - 1) / t->tile_w : 1;
@@ -509,7 +509,7 @@ read_chunk_infos(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, 
 
 /* Decodes every chunk, in parallel, each thread with its own pipeline. */
 static gp_status
-decode_chunks(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s,
+decode_chunks(gp_ctx *ctx, const char *path, exr_context_t e, gp__exr_source *s,
               const exr_selection *sel, const exr_target *t, const exr_chunk_info_t *infos,
               int64_t count)
 {
@@ -676,7 +676,7 @@ check_sampling(gp_ctx *ctx, const char *path, const exr_attr_chlist_t *ch, const
 
 /* Geometry of the chosen part: data window, tiling, lines per chunk, chunk count. */
 static gp_status
-read_geometry(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int part,
+read_geometry(gp_ctx *ctx, const char *path, exr_context_t e, gp__exr_source *s, int part,
               exr_target *t, int64_t *chunks, gp_image_info *info)
 {
     exr_attr_box2i_t dw, disp;
@@ -842,7 +842,7 @@ describe(gp_ctx *ctx, const char *path, exr_context_t e, const exr_attr_chlist_t
 
 /* Finds the first non-deep part with RGB or Y channels. */
 static gp_status
-choose_part(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int parts,
+choose_part(gp_ctx *ctx, const char *path, exr_context_t e, gp__exr_source *s, int parts,
             exr_selection *sel, const exr_attr_chlist_t **chlist, char *view, size_t view_size)
 {
     char found[200] = "";
@@ -881,7 +881,7 @@ choose_part(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int p
 
 /* Everything after the header: choose, check, allocate, decode, convert. */
 static gp_status
-decode_open(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, gp_image **out)
+decode_open(gp_ctx *ctx, const char *path, exr_context_t e, gp__exr_source *s, gp_image **out)
 {
     int parts = 0;
     exr_result_t rv = exr_get_count(e, &parts);
@@ -982,7 +982,7 @@ decode_open(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, gp_im
 }
 
 static exr_context_initializer_t
-initializer(gp_ctx *ctx, exr_stream *s)
+initializer(gp_ctx *ctx, gp__exr_source *s)
 {
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     init.error_handler_fn = gp__exr_on_error;
@@ -1008,7 +1008,7 @@ gp_status
 gp__exr_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size, gp_image **out)
 {
     *out = NULL;
-    exr_stream s = {data, size, 0, ""};
+    gp__exr_source s = {data, size, 0, ""};
     exr_context_initializer_t init = initializer(ctx, &s);
     exr_context_t e = NULL;
     exr_result_t rv = exr_start_read(&e, path, &init);

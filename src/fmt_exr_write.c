@@ -3,14 +3,14 @@
  * other primaries (CIE XYZ, ACES AP0) with their chromaticities, written by path to the atomic
  * writer's temporary file. */
 #include "internal.h"
-#include "exr_stream.h"
+#include "exr_source.h"
 
 #include <openexr.h>
 
 /* Encodes the scaled image as scanline chunks (single-threaded: the library writes chunks in
  * order unless given a yield function). */
 static gp_status
-write_chunks(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int part,
+write_chunks(gp_ctx *ctx, const char *path, exr_context_t e, gp__exr_source *s, int part,
              const float *rgb, int32_t width, int32_t height)
 {
     int32_t lpc = 1;
@@ -74,7 +74,7 @@ gp__exr_write(gp_ctx *ctx, const gp_image *image, const char *path, const char *
         }
         rgb = scaled;
     }
-    exr_stream s = {NULL, 0, 0, ""};
+    gp__exr_source s = {NULL, 0, 0, ""};
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     init.error_handler_fn = gp__exr_on_error;
     init.user_data = &s;

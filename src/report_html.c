@@ -4,7 +4,7 @@
  * viewer's data as base64 in a JSON block, the viewer's script from src/viewer.js), which a print
  * shop can send to a client. Nothing in it is fetched: no external script, style, font or image.
  */
-#include "render_internal.h"
+#include "report_internal.h"
 #include "viewer_js.h"
 
 #include <math.h>

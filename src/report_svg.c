@@ -4,7 +4,7 @@
  * a legend, used by report_html.c. Text goes through svg_text so that no name can break the
  * markup.
  */
-#include "render_internal.h"
+#include "report_internal.h"
 
 #include <math.h>
 #include <string.h>

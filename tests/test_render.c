@@ -4,7 +4,7 @@
  * tables (viewer.c) and the HTML report (report_html.c), and the render and report commands.
  */
 #include "gptest.h"
-#include "render_internal.h"
+#include "report_internal.h"
 
 #include <stdlib.h>
 #include <string.h>

@@ -4,8 +4,8 @@
  * the tables the report's WebGL viewer evaluates, so that C tests can check them against the
  * appearance table, and the in-memory PNG and base64 helpers of the report.
  */
-#ifndef GP_RENDER_INTERNAL_H
-#define GP_RENDER_INTERNAL_H
+#ifndef GP_REPORT_INTERNAL_H
+#define GP_REPORT_INTERNAL_H
 
 #include "internal.h"
 
@@ -88,4 +88,4 @@ void gp__svg_plot(FILE *fp, const gp__plot *plot);
 /* Writes text escaped for HTML content and attribute values. */
 void gp__html_text(FILE *fp, const char *s);
 
-#endif /* GP_RENDER_INTERNAL_H */
+#endif /* GP_REPORT_INTERNAL_H */
