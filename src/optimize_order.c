@@ -5,6 +5,7 @@
  * over 8-bit inks keeps the HDR luminance order of image-neighbour colours (repair_order).
  * Every move is judged on the printed 8-bit ink.
  */
+#include "index_table.h"
 #include "optimize_internal.h"
 
 #include <math.h>
@@ -21,25 +22,6 @@
 #define REPAIR_TOLERANCE 0.1
 #define REPAIR_STEPS 4
 #define REPAIR_SWEEPS 3
-
-/* Colour indices sorted by increasing key (a merge sort: re-entrant, stable). */
-static void
-sort_by_key(uint32_t *idx, uint32_t *tmp, size_t n, const float *key)
-{
-    if (n < 2)
-        return;
-    size_t m = n / 2;
-    sort_by_key(idx, tmp, m, key);
-    sort_by_key(idx + m, tmp, n - m, key);
-    size_t i = 0, j = m, o = 0;
-    while (i < m && j < n)
-        tmp[o++] = key[idx[j]] < key[idx[i]] ? idx[j++] : idx[i++];
-    while (i < m)
-        tmp[o++] = idx[i++];
-    while (j < n)
-        tmp[o++] = idx[j++];
-    memcpy(idx, tmp, n * sizeof *idx);
-}
 
 /* The final ink sharing (docs/method.md, "Inversions"): in order of HDR luminance, a colour
  * takes the ink of one of the SHARE_WINDOW colours just darker than it when that ink's Eq. 1
@@ -62,7 +44,7 @@ gp__share_inks(gp__job *job, uint8_t *q, const double *s)
             idx[c] = (uint32_t)c;
             key[c] = (float)gp_luminance(job->colors.h + c * 3);
         }
-        sort_by_key(idx, tmp, count, key);
+        gp__sort_indices(idx, tmp, count, key, false);
         for (size_t r = 1; r < count; r++) {
             size_t c = idx[r];
             float y[3 * GP__MAX_FRAMES], a[3 * GP__MAX_FRAMES];
@@ -91,75 +73,6 @@ gp__share_inks(gp__job *job, uint8_t *q, const double *s)
     gp__free(job->ctx, tmp);
     gp__free(job->ctx, key);
     return st;
-}
-
-/* Colour pairs adjacent in the image (an open-addressing table): key = darker << 32 | brighter
- * (by the pixels' HDR luminance), value = how many 4-neighbour pixel pairs. */
-typedef struct pair_table {
-    uint64_t *key; /* UINT64_MAX: empty */
-    uint32_t *n;
-    size_t mask, used;
-} pair_table;
-
-static size_t
-pair_hash(uint64_t k)
-{
-    uint64_t h = k * 0x9E3779B97F4A7C15ull;
-    return (size_t)(h ^ (h >> 31));
-}
-
-static gp_status
-pair_table_init(gp_ctx *ctx, pair_table *t, size_t slots)
-{
-    t->key = gp__alloc_array(ctx, slots, sizeof(uint64_t));
-    t->n = gp__alloc_array(ctx, slots, sizeof(uint32_t));
-    if (!t->key || !t->n) {
-        gp__free(ctx, t->key);
-        gp__free(ctx, t->n);
-        return ctx->last_status;
-    }
-    for (size_t i = 0; i < slots; i++)
-        t->key[i] = UINT64_MAX;
-    t->mask = slots - 1;
-    t->used = 0;
-    return GP_OK;
-}
-
-static void
-pair_table_put(pair_table *t, uint64_t k, uint32_t n)
-{
-    size_t i = pair_hash(k) & t->mask;
-    while (t->key[i] != UINT64_MAX && t->key[i] != k)
-        i = (i + 1) & t->mask;
-    if (t->key[i] == UINT64_MAX) {
-        t->key[i] = k;
-        t->n[i] = 0;
-        t->used++;
-    }
-    t->n[i] += n;
-}
-
-static gp_status
-pair_table_add(gp_ctx *ctx, pair_table *t, uint64_t k)
-{
-    if ((t->used + 1) * 2 > t->mask + 1) {
-        pair_table g = {0};
-        size_t slots;
-        if (!gp__size_mul(t->mask + 1, 2, &slots))
-            return gp__fail(ctx, GP_ERR_LIMIT, NULL, "too many adjacent colour pairs (%zu)",
-                            t->used);
-        gp_status st = pair_table_init(ctx, &g, slots);
-        if (st != GP_OK)
-            return st;
-        for (size_t i = 0; i <= t->mask; i++)
-            if (t->key[i] != UINT64_MAX)
-                pair_table_put(&g, t->key[i], t->n[i]);
-        gp__free(ctx, t->key);
-        gp__free(ctx, t->n);
-        *t = g;
-    }
-    pair_table_put(t, k, 1);
-    return GP_OK;
 }
 
 /* One order relation of a colour: `other` should print darker (sign +1) or brighter (-1). */
@@ -205,8 +118,10 @@ gp__repair_order(gp__job *job, const gp_image *image, uint8_t *q, const double *
     int frames = job->frames, dims = job->dims;
     const uint32_t *pix = job->colors.pixel;
     int32_t width = image->width, height = image->height;
-    pair_table pt = {0};
-    gp_status st = pair_table_init(ctx, &pt, 1u << 12);
+    /* Colour pairs adjacent in the image: key = darker << 32 | brighter (by the pixels' HDR
+     * luminance), value = how many 4-neighbour pixel pairs. */
+    gp__map pt;
+    gp_status st = gp__map_init(ctx, &pt, (size_t)1 << 11);
     if (st != GP_OK)
         return st;
     double *plum = gp__alloc_array(ctx, (size_t)width, sizeof(double) * 2);
@@ -234,7 +149,11 @@ gp__repair_order(gp__job *job, const gp_image *image, uint8_t *q, const double *
                 if (pix[i] == pix[j] || !(fabs(ya - yb) > GP__ORDER_THRESHOLD * big))
                     continue;
                 uint32_t d = ya < yb ? pix[i] : pix[j], b = ya < yb ? pix[j] : pix[i];
-                st = pair_table_add(ctx, &pt, (uint64_t)d << 32 | b);
+                uint32_t *n = gp__map_upsert(ctx, &pt, (uint64_t)d << 32 | b, 0, NULL);
+                if (n)
+                    (*n)++;
+                else
+                    st = ctx->last_status;
             }
         }
     }
@@ -258,17 +177,17 @@ gp__repair_order(gp__job *job, const gp_image *image, uint8_t *q, const double *
     if (st == GP_OK) {
         /* the relations of each colour, both ends of every pair */
         for (size_t i = 0; i <= pt.mask; i++)
-            if (pt.key[i] != UINT64_MAX) {
+            if (pt.key[i] != GP__MAP_EMPTY) {
                 start[(size_t)(pt.key[i] >> 32) + 1]++;
                 start[(size_t)(pt.key[i] & 0xFFFFFFFFu) + 1]++;
             }
         for (size_t c = 0; c < count; c++)
             start[c + 1] += start[c];
         for (size_t i = 0; i <= pt.mask; i++)
-            if (pt.key[i] != UINT64_MAX) {
+            if (pt.key[i] != GP__MAP_EMPTY) {
                 uint32_t d = (uint32_t)(pt.key[i] >> 32), b = (uint32_t)(pt.key[i] & 0xFFFFFFFFu);
-                edge[start[d]++] = (order_edge){b, -1, (double)pt.n[i]};
-                edge[start[b]++] = (order_edge){d, 1, (double)pt.n[i]};
+                edge[start[d]++] = (order_edge){b, -1, (double)pt.value[i]};
+                edge[start[b]++] = (order_edge){d, 1, (double)pt.value[i]};
             }
         for (size_t c = count; c > 0; c--)
             start[c] = start[c - 1];
@@ -281,7 +200,7 @@ gp__repair_order(gp__job *job, const gp_image *image, uint8_t *q, const double *
             for (int t = 0; t < frames; t++)
                 lum[c * (size_t)frames + (size_t)t] = (float)gp_luminance(a + t * 3);
         }
-        sort_by_key(idx, tmp, count, key);
+        gp__sort_indices(idx, tmp, count, key, false);
         memcpy(q0, q, count * 4); /* the tolerance is against the inks before the repair */
         double u[GP__MAX_FRAMES];
         for (int t = 0; t < frames; t++)
@@ -336,8 +255,7 @@ gp__repair_order(gp__job *job, const gp_image *image, uint8_t *q, const double *
             }
         }
     }
-    gp__free(ctx, pt.key);
-    gp__free(ctx, pt.n);
+    gp__map_free(ctx, &pt);
     gp__free(ctx, start);
     gp__free(ctx, edge);
     gp__free(ctx, idx);

@@ -4,6 +4,7 @@
  * viewer's data as base64 in a JSON block, the viewer's script from src/viewer.js), which a print
  * shop can send to a client. Nothing in it is fetched: no external script, style, font or image.
  */
+#include "index_table.h"
 #include "report_internal.h"
 #include "viewer_js.h"
 
@@ -655,30 +656,25 @@ viewer_inks_make(gp_ctx *ctx, const gp_report_html_source *src, int32_t max, vie
     v->width = (w + f - 1) / f;
     v->height = (h + f - 1) / f;
     const size_t npx = (size_t)v->width * (size_t)v->height, K = gp_gamut_sample_count(src->gamut);
-    size_t slots = 64;
-    while (slots < 2 * npx)
-        slots *= 2;
     v->list = gp__alloc_array(ctx, npx, sizeof(uint32_t));
     v->index = gp__alloc_array(ctx, npx, sizeof(uint32_t));
-    uint32_t *keys = gp__alloc_array(ctx, slots, sizeof(uint32_t));
-    uint32_t *ids = gp__alloc_array(ctx, slots, sizeof(uint32_t));
     uint8_t *used = gp__calloc_array(ctx, K, 1);
-    gp_status st = v->list && v->index && keys && ids && used ? GP_OK : ctx->last_status;
+    gp__map ids = {0};
+    gp_status st = v->list && v->index && used ? gp__map_init(ctx, &ids, npx) : ctx->last_status;
     if (st == GP_OK) {
-        for (size_t i = 0; i < slots; i++)
-            ids[i] = UINT32_MAX;
         const uint8_t *inks = gp_inkmap_data_const(src->inkmap);
-        for (size_t i = 0; i < npx; i++) {
+        for (size_t i = 0; i < npx && st == GP_OK; i++) {
             size_t x = i % (size_t)v->width, y = i / (size_t)v->width;
             const uint8_t *c = inks + (y * (size_t)f * (size_t)w + x * (size_t)f) * 4;
             uint32_t key =
                 (uint32_t)c[0] | (uint32_t)c[1] << 8 | (uint32_t)c[2] << 16 | (uint32_t)c[3] << 24;
-            size_t at = (size_t)((key * 2654435761u) & (uint32_t)(slots - 1));
-            while (ids[at] != UINT32_MAX && keys[at] != key)
-                at = (at + 1) & (slots - 1);
-            if (ids[at] == UINT32_MAX) {
-                keys[at] = key;
-                ids[at] = (uint32_t)v->distinct;
+            bool fresh;
+            const uint32_t *id = gp__map_upsert(ctx, &ids, key, (uint32_t)v->distinct, &fresh);
+            if (!id) {
+                st = ctx->last_status;
+                break;
+            }
+            if (fresh) {
                 v->list[v->distinct++] = key;
                 float ink[4] = {c[0], c[1], c[2], c[3]};
                 gp_blend b;
@@ -686,8 +682,10 @@ viewer_inks_make(gp_ctx *ctx, const gp_report_html_source *src, int32_t max, vie
                 for (int j = 0; j < b.count; j++)
                     used[b.index[j]] = 1;
             }
-            v->index[i] = ids[at];
+            v->index[i] = *id;
         }
+    }
+    if (st == GP_OK) {
         for (size_t k = 0; k < K; k++)
             v->used += used[k];
         v->ids = gp__alloc_array(ctx, v->used, sizeof(uint32_t));
@@ -697,8 +695,7 @@ viewer_inks_make(gp_ctx *ctx, const gp_report_html_source *src, int32_t max, vie
             if (used[k])
                 v->ids[n++] = (uint32_t)k;
     }
-    gp__free(ctx, keys);
-    gp__free(ctx, ids);
+    gp__map_free(ctx, &ids);
     gp__free(ctx, used);
     if (st != GP_OK)
         viewer_inks_free(ctx, v);
