@@ -8,7 +8,8 @@
 #include <stdbool.h>
 #include <stdio.h>
 
-/* Exit codes (DESIGN.md): 0 success, 1 usage error, 2 bad input, 3 I/O or resource failure. */
+/* Exit codes (docs/design.md, "Interfaces"): 0 success, 1 usage error, 2 bad input, 3 I/O or
+ * resource failure. */
 enum { CLI_OK = 0, CLI_USAGE = 1, CLI_BAD_INPUT = 2, CLI_IO = 3 };
 
 /* Each subcommand: argv[0] is the subcommand's name. Returns the exit code. */

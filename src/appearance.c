@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * The appearance table A[k][t][ch]: how every gamut sample looks in every frame (Dong 2012,
- * Eq. 2), in the separable form of DESIGN.md "Rendering". Per frame and channel
+ * Eq. 2), in the separable form of docs/design.md, "Rendering". Per frame and channel
  *
  *   I = E cos(theta_l) (rho_d / pi + rho_s lobe(alpha; l, v))      the directional light
  *     + rho_d D(t) / pi + rho_s S(alpha, t)                         the ambient

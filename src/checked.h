@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * Overflow-checked size arithmetic. Every width, stride, count and byte total in the library
- * goes through these: a hostile header must not wrap a size (STYLE.md, section 3).
+ * goes through these: a hostile header must not wrap a size (docs/style.md, item 10).
  */
 #ifndef GP_CHECKED_H
 #define GP_CHECKED_H

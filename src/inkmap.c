@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * The ink map: one 8-bit ink combination (r, g, b, w) per pixel, what the press prints
- * (DESIGN.md, "Formats"), and its TIFF file (four samples, the white ink an extra sample).
+ * (docs/design.md, "Formats"), and its TIFF file (four samples, the white ink an extra sample).
  */
 #include "optimize_internal.h"
 

@@ -288,7 +288,7 @@ void gp__probe_lookup(const gp__probe *probe, const double dir[3], float rgb[3])
 gp_status gp__probe_diffuse(const gp__probe *probe, const double *tilt, int count,
                             double (*out)[3]);
 /* The integral of lobe(alpha; l, v) cos(theta_l) L(l) over the print's hemisphere, v in the
- * print's frame, the print tilted by `tilt` radians: S(alpha, t) of DESIGN.md. */
+ * print's frame, the print tilted by `tilt` radians: S(alpha, t) of docs/design.md, "Rendering". */
 void gp__probe_specular(const gp__probe *probe, double alpha, const double v[3], double tilt,
                         double out[3]);
 
@@ -302,7 +302,7 @@ double gp__viewing_tilt(const gp_viewing *viewing, int t);
 /* ---- a bounds-checked byte reader over a file in memory (fmt_rgbe.c, fmt_pfm.c) ---- */
 
 /* A parser's cursor: it asks for N bytes before fetching them, so no header can make it read
- * past the end of the buffer (STYLE.md, item 12). */
+ * past the end of the buffer (docs/style.md, item 12). */
 typedef struct gp__reader {
     const uint8_t *data;
     size_t size;

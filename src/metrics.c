@@ -2,8 +2,8 @@
 /*
  * What is really printed and how far it is from the target: the realized appearance of any ink
  * (the multilinear blend of the 16 surrounding gamut samples' rows of the appearance table,
- * DESIGN.md "The model"), the exact least-squares exposure fit with the clamp, and the measures
- * of DESIGN.md ("Measures") of an ink map against an HDR image.
+ * docs/design.md, "The model"), the exact least-squares exposure fit with the clamp, and the
+ * measures of docs/design.md ("Measures") of an ink map against an HDR image.
  */
 #include "optimize_internal.h"
 

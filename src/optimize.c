@@ -2,8 +2,8 @@
 /*
  * The optimization driver (Dong 2012, Sec. 3.3: ink step, exposure step, until Eq. 1 no longer
  * falls) and our default method (docs/method.md): a monotone exposure schedule that keeps its
- * initial span, its ends moving only together (DESIGN.md, "Known pitfalls"), each ink seeded by
- * affine (sum-to-one) weights of its M nearest sub-grid samples and refined by box-constrained
+ * initial span, its ends moving only together (docs/design.md, "Known pitfalls"), each ink seeded
+ * by affine (sum-to-one) weights of its M nearest sub-grid samples and refined by box-constrained
  * Levenberg-Marquardt on the realized multilinear model, rounded to the best 8-bit neighbour, and
  * the exact least-squares exposure fit with the clamp; colours with equal targets solved once,
  * the luminance error weighed beside Eq. 1, and, at the end, the order passes of
@@ -543,7 +543,7 @@ default_ink_step(gp__job *job)
                 double z[GP__MAX_NEIGHBOURS], ik[GP__MAX_NEIGHBOURS][4];
                 const float *a1 = m->table + (size_t)idx[0] * (size_t)dims;
                 /* sum-to-one weights: w_1 = 1 - sum z_k, the others z_k, fitted on the
-                 * differences to the nearest sample (DESIGN.md: unconstrained weights scale
+                 * differences to the nearest sample (docs/design.md: unconstrained weights scale
                  * the ink instead of interpolating it) */
                 for (int k = 1; k < found; k++) {
                     const float *ak = m->table + (size_t)idx[k] * (size_t)dims;

@@ -10,7 +10,7 @@
 
 #define GP__MAX_FRAMES 256
 /* Two HDR luminances are in a definite order when they differ by more than this fraction of
- * the larger (DESIGN.md, inversion_rate): metrics.c counts such pairs, optimize.c repairs them. */
+ * the larger (docs/design.md, "Measures"): metrics.c counts such pairs, optimize.c repairs them. */
 #define GP__ORDER_THRESHOLD 0.05
 #define GP__MAX_NEIGHBOURS 16
 /* The sweep's schedule (docs/seen.md): consecutive frames at least this many stops apart (its

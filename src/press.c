@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * The virtual press: a physical model of glossy colour and white inks on a metallic substrate
- * that stands in for a measured gamut (DESIGN.md "The model", docs/virtual-press.md), and the
+ * that stands in for a measured gamut (docs/design.md, "The model"; docs/virtual-press.md), and the
  * "name = value" file that changes its parameters.
  *
  * Per ink c = (r, g, b, w) and colour channel it computes a two-lobe reflectance, the metal's
@@ -250,7 +250,7 @@ static void
 press_ink(const press_model *m, const float ink[4], const double alpha[3], gp_ward *out)
 {
     const gp_press_params *p = &m->p;
-    /* Colour inks: C = 1 - r/255 etc. (DESIGN.md). Densities add (Beer-Lambert), and a
+    /* Colour inks: C = 1 - r/255 etc. (docs/design.md). Densities add (Beer-Lambert), and a
      * reflection density counts both passes, so the two-way transmission is 10^-D. */
     double amount[3] = {1 - ink[0] / 255.0, 1 - ink[1] / 255.0, 1 - ink[2] / 255.0};
     double w = ink[3] / 255.0;

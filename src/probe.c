@@ -2,7 +2,7 @@
 /*
  * Light probes: a lat-long HDR image as the ambient light of a viewing (Dong 2012, Sec. 3.2).
  * Loading and scaling, nearest-pixel look-up, the cosine-weighted integral D(t) and the
- * specular integral S(alpha, t) of the Ward lobe (DESIGN.md "Rendering").
+ * specular integral S(alpha, t) of the Ward lobe (docs/design.md, "Rendering").
  *
  * The probe is piecewise constant over its pixels. S is estimated by stratified importance
  * sampling of the lobe's half vector; the brightest pixels (a sun, a lamp), which a few

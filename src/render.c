@@ -77,7 +77,7 @@ render_into(const gp_gamut *gamut, const gp_appearance *appearance, const gp_ink
             if (!have_last || key != last) {
                 float ink[4] = {c[0], c[1], c[2], c[3]};
                 gp_gamut_blend(gamut, ink, &blend);
-                /* A(c)[t][ch] = sum_j w_j A[k_j][t][ch]: linear in the BRDF (DESIGN.md). */
+                /* A(c)[t][ch] = sum_j w_j A[k_j][t][ch]: linear in the BRDF (docs/design.md). */
                 memset(acc, 0, row_stride * sizeof acc[0]);
                 for (int j = 0; j < blend.count; j++) {
                     const float *row = table + (size_t)blend.index[j] * row_stride;

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The report JSON beside an ink map (issue 4; DESIGN.md, "Formats"): where the solution came
+ * The report JSON beside an ink map (docs/report.md): where the solution came
  * from, every iteration, the exposures, the measures and the timings. Written by a small writer
  * (escaped strings, 17 significant digits so numbers read back exactly, never NaN), read back
  * (the exposures, for glossprint eval --exposures) through json-c.

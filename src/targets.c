@@ -2,7 +2,7 @@
 /*
  * Targets (Dong 2012, Eq. 3), the initial exposures (Sec. 3.3, "Initialization") and the colour
  * table the optimization solves on: the target of a pixel depends only on its HDR colour, so its
- * ink does too (DESIGN.md, "Speed"), and the work no longer grows with the pixel count.
+ * ink does too (docs/design.md, "Speed"), and the work no longer grows with the pixel count.
  */
 #include "optimize_internal.h"
 

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The isotropic Ward BRDF (Ward 1992; DESIGN.md "The model") and the integrals of its specular
- * lobe that the appearance table needs: importance sampling of the half vector and the
+ * The isotropic Ward BRDF (Ward 1992; docs/design.md, "The model") and the integrals of its
+ * specular lobe that the appearance table needs: importance sampling of the half vector and the
  * directional-hemispherical albedo of the lobe.
  */
 #include "internal.h"

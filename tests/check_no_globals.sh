@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The library keeps no global mutable state (STYLE.md, item 5): no object of libglossprint.a
+# The library keeps no global mutable state (docs/style.md, item 5): no object of libglossprint.a
 # may live in a writable data section (.data, .bss, .tdata, .tbss). Tables of pointers land in
 # .data.rel.ro, which is read-only once relocated, and are allowed.
 set -euo pipefail

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The measures (DESIGN.md, "Measures") against a per-pixel computation written here from the
+ * The measures (docs/design.md, "Measures") against a per-pixel computation written here from the
  * definitions, the exposure fit of gp_evaluate, and the report JSON (keys, round trip, errors).
  */
 #include "gptest.h"

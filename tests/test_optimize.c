@@ -474,9 +474,9 @@ GP_TEST(sweep_beats_paper_as_seen)
     gpt_ctx_destroy(ctx);
 }
 
-/* inversion_rate (DESIGN.md): of the 4-neighbour pairs whose HDR luminances differ by more
- * than 5%, the fraction of (pair, frame) whose print luminance order is strictly opposite; a
- * tie in the print is no contradiction. Two pixels, the expected count derived here from the
+/* inversion_rate (docs/design.md, "Measures"): of the 4-neighbour pairs whose HDR luminances differ
+ * by more than 5%, the fraction of (pair, frame) whose print luminance order is strictly opposite;
+ * a tie in the print is no contradiction. Two pixels, the expected count derived here from the
  * realized luminances of the two inks, frame by frame. */
 GP_TEST(inversions_strict)
 {

@@ -65,12 +65,12 @@ typedef struct gp_blend {
 /**
  * The multilinear blend of the 16 samples around `ink` (clamped into the grid). Since the
  * rendering is linear in the BRDF, the appearance of the ink is the same blend of the samples'
- * appearances: a mixture of lobes, never a lobe of mixed parameters (DESIGN.md).
+ * appearances: a mixture of lobes, never a lobe of mixed parameters (docs/design.md, "The model").
  */
 GP_API void gp_gamut_blend(const gp_gamut *gamut, const float ink[4], gp_blend *out);
 
 /**
- * Reads a gamut from the CSV format of DESIGN.md (header
+ * Reads a gamut from the CSV format of docs/gamut-csv.md (header
  * r,g,b,w,rd_r,rd_g,rd_b,rs_r,rs_g,rs_b,alpha_r,alpha_g,alpha_b; "-": standard input). Every
  * defect is reported with its line number. Errors: GP_ERR_IO, GP_ERR_BAD_INPUT, GP_ERR_NOMEM.
  * Owned: gp_gamut_destroy.
@@ -92,7 +92,7 @@ typedef struct gp_press_params {
     double white_alpha;        /**< roughness of white ink's lobe */
 } gp_press_params;
 
-/** Fills `params` with the defaults of DESIGN.md. */
+/** Fills `params` with the defaults of docs/virtual-press.md. */
 GP_API void gp_press_params_default(gp_press_params *params);
 /**
  * Reads "name = value" lines over `params` (filled by gp_press_params_default first; "#"

@@ -49,7 +49,7 @@ typedef struct gp_optimize_config {
     gp_method method;  /**< default GP_METHOD_DEFAULT */
     int iterations;    /**< cap on ink+exposure iterations, 1..1000; default 10 */
     int exact;         /**< 1: solve every distinct pixel colour; 0 (default): a table over
-                            log-RGB with cells of bin_stops (DESIGN.md, "Speed") */
+                            log-RGB with cells of bin_stops (docs/design.md, "Speed") */
     gp_init_rule init; /**< default GP_INIT_SWEEP */
     double percentile; /**< GP_INIT_PERCENTILE's P, in (0, 50); default 1 */
     int neighbours;    /**< M nearest samples, 1..16; default 5 (the paper) */

@@ -5,11 +5,11 @@
  * the self-contained HTML report with its WebGL viewer. Included by glossprint.h; do not include
  * on its own.
  *
- * Rendering is linear in the BRDF (DESIGN.md), so the print's pixel with ink c in frame t is the
- * multilinear blend of c (gp_gamut_blend) applied to the appearance table's rows:
- * A(c)[t][ch] = sum_j w_j A[k_j][t][ch]. A render under any viewing is therefore the appearance
- * table of that viewing (gp_appearance_compute) blended per pixel: the ink really printed, never
- * an intermediate combination.
+ * Rendering is linear in the BRDF (docs/design.md), so the print's pixel with ink c in frame t is
+ * the multilinear blend of c (gp_gamut_blend) applied to the appearance table's rows: A(c)[t][ch] =
+ * sum_j w_j A[k_j][t][ch]. A render under any viewing is therefore the appearance table of that
+ * viewing (gp_appearance_compute) blended per pixel: the ink really printed, never an intermediate
+ * combination.
  */
 #ifndef GLOSSPRINT_RENDER_H
 #define GLOSSPRINT_RENDER_H
