@@ -331,7 +331,7 @@ run_plot(gp_ctx *ctx, const gamut_args *a)
             for (long k = 0; k < n; k++) {
                 const float *row = A + (size_t)k * (size_t)T * 3;
                 /* the curve is drawn straight between the frames' points on the plot's axis */
-                double py[256];
+                double py[GP_MAX_FRAMES];
                 for (int t = 0; t < T; t++)
                     py[t] = plot_y(row[(size_t)t * 3 + (size_t)ch], a->linear, H);
                 int prev = -1;

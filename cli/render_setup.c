@@ -400,7 +400,7 @@ cli_setup_load(gp_ctx *ctx, const char *cmd, const cli_setup_args *a, int argc, 
     const char *exp_path = a->exposures ? a->exposures : s->json_path;
     if (rc == CLI_OK && exp_path) {
         int n = 0;
-        st = gp_report_read_exposures(ctx, exp_path, s->exposures, 256, &n);
+        st = gp_report_read_exposures(ctx, exp_path, s->exposures, GP_MAX_FRAMES, &n);
         if (st != GP_OK)
             rc = failed(ctx, st);
         else if (n != T && !a->exposures)

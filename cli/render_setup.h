@@ -39,9 +39,9 @@ typedef struct cli_setup {
     char *hdr_path;  /* the image read, or NULL */
     gp_image *hdr;   /* at the ink map's size, or NULL */
     double key;      /* the image's key */
-    double exposures[256];
+    double exposures[GP_MAX_FRAMES];
     bool have_exposures;
-    double initial[256];
+    double initial[GP_MAX_FRAMES];
     bool have_initial;
     gp_init_rule init_rule;
     double init_percentile;

@@ -20,7 +20,6 @@
 #endif
 
 #define PI 3.14159265358979323846
-#define MAX_FRAMES 256
 /* Node spacing in log(alpha): S varies slowly enough that linear interpolation over 5% steps
  * is exact to about 0.1% (tests/test_appearance.c checks against brute force). */
 #define LOG_STEP 0.05
@@ -33,23 +32,23 @@ struct gp_appearance {
     size_t samples;
     int frames;
     float *table; /* samples * frames * 3 */
-    double norm[MAX_FRAMES];
+    double norm[GP_MAX_FRAMES];
     /* the frames' geometry and lighting */
-    double l[MAX_FRAMES][3], v[MAX_FRAMES][3];
-    double tilt[MAX_FRAMES];
-    double e_cos[MAX_FRAMES][3];   /* directional irradiance on the print, E cos(theta_l) */
-    double lobe_g[MAX_FRAMES];     /* 1 / (4 pi sqrt(cos ti cos to)) */
-    double lobe_tan2[MAX_FRAMES];  /* tan^2 of the frame's half angle */
-    double diffuse[MAX_FRAMES][3]; /* D(t) */
-    double ambient[3];             /* uniform ambient radiance (no probe) */
-    gp__probe *probe;              /* a copy, or NULL */
+    double l[GP_MAX_FRAMES][3], v[GP_MAX_FRAMES][3];
+    double tilt[GP_MAX_FRAMES];
+    double e_cos[GP_MAX_FRAMES][3];   /* directional irradiance on the print, E cos(theta_l) */
+    double lobe_g[GP_MAX_FRAMES];     /* 1 / (4 pi sqrt(cos ti cos to)) */
+    double lobe_tan2[GP_MAX_FRAMES];  /* tan^2 of the frame's half angle */
+    double diffuse[GP_MAX_FRAMES][3]; /* D(t) */
+    double ambient[3];                /* uniform ambient radiance (no probe) */
+    gp__probe *probe;                 /* a copy, or NULL */
     /* S over alpha: node i at alpha = exp(log_a0 + i * log_step) */
     int nodes;
     double log_a0, log_step;
     double *spec; /* nodes * 3 * frames: S(node, ch, t) */
     /* per channel and frame, what rho_d and the lobe are multiplied by */
-    double coef_d[3][MAX_FRAMES]; /* (E cos(theta_l) + D(t)) / pi */
-    double coef_l[3][MAX_FRAMES]; /* E cos(theta_l) */
+    double coef_d[3][GP_MAX_FRAMES]; /* (E cos(theta_l) + D(t)) / pi */
+    double coef_l[3][GP_MAX_FRAMES]; /* E cos(theta_l) */
 };
 
 /* S(alpha, t) computed directly, for one frame. */
@@ -92,7 +91,7 @@ build_spec_table(gp_ctx *ctx, gp_appearance *a, double alpha_min, double alpha_m
     a->spec = gp__alloc_array(ctx, (size_t)nodes * (size_t)a->frames, 3 * sizeof(double));
     if (!a->spec)
         return ctx->last_status;
-    int source[MAX_FRAMES], distinct = 0, which[MAX_FRAMES];
+    int source[GP_MAX_FRAMES], distinct = 0, which[GP_MAX_FRAMES];
     for (int t = 0; t < a->frames; t++) {
         source[t] = same_ambient_as(a, t);
         if (source[t] == t)
@@ -224,8 +223,8 @@ setup_frames(gp_ctx *ctx, gp_appearance *a, const gp_viewing *viewing)
     } else {
         gp_status st = gp__probe_copy(ctx, probe, &a->probe);
         /* D(t) depends on the tilt only: once per distinct tilt (one in the light scenario). */
-        double tilts[MAX_FRAMES], d[MAX_FRAMES][3];
-        int which[MAX_FRAMES], distinct = 0;
+        double tilts[GP_MAX_FRAMES], d[GP_MAX_FRAMES][3];
+        int which[GP_MAX_FRAMES], distinct = 0;
         for (int t = 0; t < a->frames; t++) {
             int u = 0;
             while (u < distinct && tilts[u] != a->tilt[t])
@@ -292,7 +291,7 @@ gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *view
     }
     const long n = (long)a->samples;
     const int frames = a->frames;
-    double frame_max[MAX_FRAMES];
+    double frame_max[GP_MAX_FRAMES];
     for (int t = 0; t < frames; t++)
         frame_max[t] = 0;
     const int threads = gp__threads(ctx);
@@ -309,7 +308,7 @@ gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *view
         caches[i].m = cache_m + (size_t)i * CACHE_SLOTS * (size_t)frames;
 #pragma omp parallel num_threads(threads)
     {
-        double local[MAX_FRAMES];
+        double local[GP_MAX_FRAMES];
         for (int t = 0; t < frames; t++)
             local[t] = 0;
         int me = 0;
@@ -359,7 +358,7 @@ gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *view
                             t, frame_max[t]);
         }
     }
-    float inv[MAX_FRAMES];
+    float inv[GP_MAX_FRAMES];
     for (int t = 0; t < frames; t++)
         inv[t] = (float)(1.0 / a->norm[t]);
 #pragma omp parallel for schedule(dynamic, 1024) num_threads(gp__threads(ctx))
@@ -427,7 +426,7 @@ gp_appearance_of_ward(const gp_appearance *appearance, const gp_ward *ward, floa
         /* Inside the nodes: the table's interpolation, so a sample gives its own row back.
          * Outside: S computed directly rather than clamped. */
         bool inside = x >= -1e-9 && x <= a->nodes - 1 + 1e-9;
-        double s[MAX_FRAMES];
+        double s[GP_MAX_FRAMES];
         if (!inside)
             for (int t = 0; t < a->frames; t++) {
                 double s3[3];
@@ -435,7 +434,7 @@ gp_appearance_of_ward(const gp_appearance *appearance, const gp_ward *ward, floa
                 s[t] = s3[ch];
             }
         direct = inside ? NULL : s;
-        double m[MAX_FRAMES];
+        double m[GP_MAX_FRAMES];
         spec_frames(a, al, ch, direct, m);
         combine_frames(a, ward->rho_d[ch], ward->rho_s[ch], ch, m, out + ch, 3, NULL);
         for (int t = 0; t < a->frames; t++)

@@ -184,6 +184,18 @@ gp__threads(const gp_ctx *ctx)
 #endif
 }
 
+bool
+gp__options_prefix(void *dst, const void *src, size_t full)
+{
+    size_t given;
+    memcpy(&given, src, sizeof given);
+    if (given <= sizeof given || given > full)
+        return false;
+    memcpy(dst, src, given);
+    memcpy(dst, &full, sizeof full);
+    return true;
+}
+
 gp_status
 gp_ctx_create(const gp_ctx_config *config, gp_ctx **out)
 {

@@ -45,11 +45,10 @@ check_animation(gp_ctx *ctx, const char *path, const gp_image *const *frames, in
     gp_animation_options d = GP_ANIMATION_INIT;
     *o = d;
     if (options) {
-        if (options->size < sizeof *o)
+        if (!gp__options_prefix(o, options, sizeof *o))
             return gp__fail(ctx, GP_ERR_INVALID_ARG, path,
-                            "gp_animation_write: options of size %zu, expected %zu", options->size,
-                            sizeof *o);
-        *o = *options;
+                            "gp_animation_write: options of size %zu, expected up to %zu",
+                            options->size, sizeof *o);
     }
     if (o->frame_ms < 1 || o->frame_ms > 65535 || !(o->quality >= 0 && o->quality <= 100))
         return gp__fail(ctx, GP_ERR_INVALID_ARG, path,

@@ -49,6 +49,16 @@ struct gp_ctx {
     size_t held_count, held_cap;
 };
 
+/* ---- option structs (ctx.c) ---- */
+
+/* Reads a caller's option struct whose first field is its size: copies the prefix that size
+ * covers over `dst` (the library's struct of `full` bytes, holding the defaults) and sets dst's
+ * size to `full`, so that a program built against an older, shorter header keeps working and
+ * gets the defaults for the fields it does not know (docs/style.md, item 8). False, with `dst`
+ * untouched, when the size covers no field after itself or is larger than `full`: the caller
+ * reports it. */
+bool gp__options_prefix(void *dst, const void *src, size_t full);
+
 /* ---- messages (ctx.c) ---- */
 
 /* Formats "path: reason" (or just the reason for a NULL path), stores it as the last error,

@@ -121,12 +121,9 @@ gp_image_write(gp_ctx *ctx, const gp_image *image, const char *path,
                    : GP_ERR_INVALID_ARG;
     gp_write_options o = GP_WRITE_OPTIONS_INIT;
     if (options) {
-        /* Read only the fields the caller's struct has: exr_chromaticities came later. */
-        if (options->size < offsetof(gp_write_options, exr_chromaticities) ||
-            options->size > sizeof(gp_write_options))
-            return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_write_options: bad size");
-        memcpy(&o, options, options->size);
-        o.size = sizeof o;
+        if (!gp__options_prefix(&o, options, sizeof o))
+            return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_write_options: bad size %zu",
+                            options->size);
     }
     gp_format format = o.format != GP_FORMAT_UNKNOWN ? o.format : gp_format_from_path(path);
     if (format == GP_FORMAT_UNKNOWN)

@@ -782,8 +782,6 @@ solution_new(gp_ctx *ctx, int frames, int cap, gp_solution **out)
 static gp_status
 check_config(gp_ctx *ctx, const gp_optimize_config *c)
 {
-    if (c->size < sizeof(gp_optimize_config))
-        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_optimize_config: bad size %zu", c->size);
     if (c->method != GP_METHOD_DEFAULT && c->method != GP_METHOD_PAPER)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "unknown method %d", (int)c->method);
     if (c->iterations < 1 || c->iterations > 1000)
@@ -808,8 +806,9 @@ gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
     *out = NULL;
     double t_start = gp__seconds();
     gp_optimize_config cfg = GP_OPTIMIZE_INIT;
-    if (config)
-        cfg = *config;
+    if (config && !gp__options_prefix(&cfg, config, sizeof cfg))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_optimize_config: bad size %zu",
+                        config->size);
     gp_status st = check_config(ctx, &cfg);
     if (st != GP_OK)
         return st;

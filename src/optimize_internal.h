@@ -8,7 +8,7 @@
 
 #include "internal.h"
 
-#define GP__MAX_FRAMES 256
+#define GP__MAX_FRAMES GP_MAX_FRAMES
 /* Two HDR luminances are in a definite order when they differ by more than this fraction of
  * the larger (docs/design.md, "Measures"): metrics.c counts such pairs, optimize.c repairs them. */
 #define GP__ORDER_THRESHOLD 0.05

@@ -285,11 +285,10 @@ gp_gamut_virtual(gp_ctx *ctx, const gp_press_params *params, int levels, gp_gamu
     gp_press_params p;
     gp_press_params_default(&p);
     if (params) {
-        if (params->size != sizeof(gp_press_params))
+        if (!gp__options_prefix(&p, params, sizeof p))
             return gp__fail(ctx, GP_ERR_INVALID_ARG, "virtual press",
-                            "gp_press_params.size is %zu, expected %zu", params->size,
+                            "gp_press_params.size is %zu, expected up to %zu", params->size,
                             sizeof(gp_press_params));
-        p = *params;
     }
     gp_status st = check_params(ctx, GP_ERR_INVALID_ARG, "virtual press", &p);
     if (st != GP_OK)
@@ -364,9 +363,11 @@ gp_press_params_load(gp_ctx *ctx, const char *path, gp_press_params *params)
     if (!ctx || !path || !params)
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_press_params_load: bad arguments")
                    : GP_ERR_INVALID_ARG;
-    if (params->size != sizeof(gp_press_params))
+    gp_press_params p;
+    gp_press_params_default(&p);
+    if (!gp__options_prefix(&p, params, sizeof p))
         return gp__fail(ctx, GP_ERR_INVALID_ARG, path,
-                        "gp_press_params.size is %zu, expected %zu (fill it with "
+                        "gp_press_params.size is %zu, expected up to %zu (fill it with "
                         "gp_press_params_default first)",
                         params->size, sizeof(gp_press_params));
     uint8_t *data;
@@ -374,7 +375,6 @@ gp_press_params_load(gp_ctx *ctx, const char *path, gp_press_params *params)
     gp_status st = gp__file_read_all(ctx, path, &data, &size);
     if (st != GP_OK)
         return st;
-    gp_press_params p = *params;
     const char *text = (const char *)data;
     size_t pos = 0, lineno = 0;
     while (st == GP_OK && pos < size) {
@@ -471,6 +471,9 @@ gp_press_params_load(gp_ctx *ctx, const char *path, gp_press_params *params)
         st = model_init(ctx, GP_ERR_BAD_INPUT, path, &p, &m);
     if (st != GP_OK)
         return st;
-    *params = p;
+    /* Only the fields the caller's struct has, its size kept. */
+    size_t given = params->size;
+    memcpy(params, &p, given);
+    params->size = given;
     return GP_OK;
 }

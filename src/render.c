@@ -36,9 +36,9 @@ check_render_args(gp_ctx *ctx, const char *fn, const gp_gamut *gamut,
                         "%s: the appearance table has %zu samples but the gamut %zu (a table of "
                         "another gamut)",
                         fn, gp_appearance_samples(appearance), gp_gamut_sample_count(gamut));
-    if (gp_appearance_frames(appearance) < 1 || gp_appearance_frames(appearance) > 256)
-        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "%s: %d frames, expected 1..256", fn,
-                        gp_appearance_frames(appearance));
+    if (gp_appearance_frames(appearance) < 1 || gp_appearance_frames(appearance) > GP_MAX_FRAMES)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "%s: %d frames, expected 1..%d", fn,
+                        gp_appearance_frames(appearance), GP_MAX_FRAMES);
     return GP_OK;
 }
 
@@ -68,7 +68,7 @@ render_into(const gp_gamut *gamut, const gp_appearance *appearance, const gp_ink
         gp_blend blend;
         uint32_t last = 0;
         bool have_last = false;
-        double acc[256 * 3];
+        double acc[GP_MAX_FRAMES * 3];
         for (int32_t x = 0; x < w; x++) {
             size_t p = (size_t)y * (size_t)w + (size_t)x;
             const uint8_t *c = inks + p * 4;
@@ -199,8 +199,8 @@ gp_render_frame(gp_ctx *ctx, const gp_gamut *gamut, const gp_appearance *appeara
     st = gp__image_new(ctx, NULL, gp_inkmap_width(inkmap), gp_inkmap_height(inkmap), &img);
     if (st != GP_OK)
         return st;
-    float *planes[256] = {NULL};
-    double gains[256] = {0};
+    float *planes[GP_MAX_FRAMES] = {NULL};
+    double gains[GP_MAX_FRAMES] = {0};
     planes[t] = img->rgb;
     gains[t] = gain;
     render_into(gamut, appearance, inkmap, gains, planes, gp__threads(ctx));
@@ -226,7 +226,7 @@ gp_render_frames(gp_ctx *ctx, const gp_gamut *gamut, const gp_appearance *appear
             return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
                             "gp_render_frames: gain %g of frame %d is not in [0, %g]", gains[t], t,
                             GAIN_MAX);
-    float *planes[256] = {NULL};
+    float *planes[GP_MAX_FRAMES] = {NULL};
     for (int t = 0; t < count; t++) {
         st =
             gp__image_new(ctx, NULL, gp_inkmap_width(inkmap), gp_inkmap_height(inkmap), &frames[t]);
@@ -321,11 +321,10 @@ gp_render_compose(gp_ctx *ctx, const gp_image *target, const gp_image *print,
     *out = NULL;
     gp_compose_options o = GP_COMPOSE_INIT;
     if (options) {
-        if (options->size < sizeof o)
+        if (!gp__options_prefix(&o, options, sizeof o))
             return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
-                            "gp_render_compose: options of size %zu, expected %zu", options->size,
-                            sizeof o);
-        o = *options;
+                            "gp_render_compose: options of size %zu, expected up to %zu",
+                            options->size, sizeof o);
     }
     if (!target || !print || target->width != print->width || target->height != print->height)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,

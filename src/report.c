@@ -262,8 +262,10 @@ gp_report_write(gp_ctx *ctx, const char *path, const gp_report_source *source,
 {
     if (!ctx)
         return GP_ERR_INVALID_ARG;
-    if (!path || !source || !solution || source->size < sizeof(gp_report_source))
+    gp_report_source full = GP_REPORT_SOURCE_INIT;
+    if (!path || !source || !solution || !gp__options_prefix(&full, source, sizeof full))
         return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_report_write: bad arguments");
+    source = &full;
     gp__atomic a;
     gp_status st = gp__atomic_begin(ctx, path, &a);
     if (st != GP_OK)

@@ -750,7 +750,7 @@ write_viewer_data(gp_ctx *ctx, FILE *fp, const gp_report_html_source *src,
         fputc(']', fp);
     }
     fputc(']', fp);
-    double angles[256];
+    double angles[GP_MAX_FRAMES];
     for (int t = 0; t < T; t++)
         angles[t] = frame_angle(src->viewing, t);
     json_doubles(fp, "viewing_half_angles", angles, (size_t)T);
@@ -829,10 +829,6 @@ static const char style[] =
 static gp_status
 check_source(gp_ctx *ctx, const char *path, const gp_report_html_source *s)
 {
-    if (!s || s->size < sizeof *s)
-        return gp__fail(ctx, GP_ERR_INVALID_ARG, path,
-                        "gp_report_html_write: source of size %zu, expected %zu", s ? s->size : 0,
-                        sizeof *s);
     if (!s->gamut || !s->viewing || !s->appearance || !s->inkmap)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, path,
                         "report: the gamut, the viewing, the appearance table and the ink map "
@@ -867,7 +863,7 @@ static gp_status
 write_page(gp_ctx *ctx, FILE *fp, const gp_report_html_source *src, const gp__viewer_tables *vt)
 {
     const int T = gp_viewing_frames(src->viewing);
-    double angles[256];
+    double angles[GP_MAX_FRAMES];
     for (int t = 0; t < T; t++)
         angles[t] = frame_angle(src->viewing, t);
     const char *title = src->title ? src->title : "glossprint report";
@@ -965,6 +961,12 @@ gp_report_html_write(gp_ctx *ctx, const char *path, const gp_report_html_source 
     if (!ctx || !path)
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_report_html_write: no path")
                    : GP_ERR_INVALID_ARG;
+    gp_report_html_source full = GP_REPORT_HTML_INIT;
+    if (!source || !gp__options_prefix(&full, source, sizeof full))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path,
+                        "gp_report_html_write: source of size %zu, expected up to %zu",
+                        source ? source->size : 0, sizeof full);
+    source = &full;
     gp_status st = check_source(ctx, path, source);
     if (st != GP_OK)
         return st;

@@ -119,11 +119,11 @@ resolve_config(gp_ctx *ctx, const char *out_path, const gp_separate_config *in,
                gp_separate_config *c, gp_separation_info *info)
 {
     gp_separate_config defaults = GP_SEPARATE_INIT;
-    if (in && in->size < sizeof *in)
+    if (in && !gp__options_prefix(&defaults, in, sizeof defaults))
         return gp__fail(ctx, GP_ERR_INVALID_ARG, out_path,
                         "gp_separate_config of %zu bytes: initialize it with GP_SEPARATE_INIT",
                         in->size);
-    *c = in ? *in : defaults;
+    *c = defaults;
     if (c->format == GP_SEPARATE_AUTO) {
         if (has_suffix(out_path, ".pdf"))
             c->format = GP_SEPARATE_PDF;

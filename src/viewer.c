@@ -15,9 +15,6 @@
  * interpolation between dense frames of a Gaussian lobe exp(-h^2/alpha^2) then errs by at most
  * (alpha/8)^2 / 8 * 2/alpha^2 = 0.4% of its peak. */
 #define STEP_PER_ALPHA 0.125
-/* The viewing allows at most this many frames per gp_viewing, so long sweeps go in chunks. */
-#define VIEWING_MAX_FRAMES 256
-
 /* The gamut's smallest and largest roughness over every sample and channel. */
 static void
 alpha_range(const gp_gamut *gamut, double *lo, double *hi)
@@ -219,8 +216,9 @@ gp__viewer_tables_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *
         st = ctx->last_status;
     if (st == GP_OK)
         st = probe_gamut(ctx, alo, ahi, &pg);
-    for (int f0 = 0; st == GP_OK && f0 < out->frames; f0 += VIEWING_MAX_FRAMES) {
-        int n = out->frames - f0 < VIEWING_MAX_FRAMES ? out->frames - f0 : VIEWING_MAX_FRAMES;
+    /* A gp_viewing has at most GP_MAX_FRAMES frames, so a long sweep goes in chunks. */
+    for (int f0 = 0; st == GP_OK && f0 < out->frames; f0 += GP_MAX_FRAMES) {
+        int n = out->frames - f0 < GP_MAX_FRAMES ? out->frames - f0 : GP_MAX_FRAMES;
         st = fill_chunk(ctx, gamut, pg, base, out, f0, n, raw_d, raw_s, fmax);
     }
     if (st == GP_OK) {

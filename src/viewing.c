@@ -9,7 +9,6 @@
 #include <string.h>
 
 #define PI 3.14159265358979323846
-#define MAX_FRAMES 256
 
 struct gp_viewing {
     gp_ctx *ctx;
@@ -17,10 +16,10 @@ struct gp_viewing {
     char *probe_path;
     gp__probe *probe;
     int frames;
-    double half_deg[MAX_FRAMES];
-    double light_deg[MAX_FRAMES]; /* in the print's frame */
-    double view_deg[MAX_FRAMES];
-    double tilt_deg[MAX_FRAMES]; /* how far the print has turned toward the viewer */
+    double half_deg[GP_MAX_FRAMES];
+    double light_deg[GP_MAX_FRAMES]; /* in the print's frame */
+    double view_deg[GP_MAX_FRAMES];
+    double tilt_deg[GP_MAX_FRAMES]; /* how far the print has turned toward the viewer */
 };
 
 static bool
@@ -40,9 +39,9 @@ check_config(gp_ctx *ctx, const gp_viewing_config *c)
     if (c->scenario != GP_SCENARIO_LIGHT && c->scenario != GP_SCENARIO_TILT)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, who, "scenario %d is neither light nor tilt",
                         (int)c->scenario);
-    if (c->frames < 1 || c->frames > MAX_FRAMES)
+    if (c->frames < 1 || c->frames > GP_MAX_FRAMES)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, who, "frames is %d (must be 1 to %d)", c->frames,
-                        MAX_FRAMES);
+                        GP_MAX_FRAMES);
     if (!isfinite(c->half_angle_min_deg) || !isfinite(c->half_angle_max_deg) ||
         fabs(c->half_angle_min_deg) >= 90 || fabs(c->half_angle_max_deg) >= 90)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, who,
@@ -141,10 +140,12 @@ gp_viewing_create(gp_ctx *ctx, const gp_viewing_config *config, gp_viewing **out
     if (!ctx || !config || !out)
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_viewing_create: bad arguments")
                    : GP_ERR_INVALID_ARG;
-    if (config->size != sizeof(gp_viewing_config))
+    gp_viewing_config full = GP_VIEWING_INIT;
+    if (!gp__options_prefix(&full, config, sizeof full))
         return gp__fail(ctx, GP_ERR_INVALID_ARG, "viewing",
-                        "gp_viewing_config.size is %zu, expected %zu (use GP_VIEWING_INIT)",
+                        "gp_viewing_config.size is %zu, expected up to %zu (use GP_VIEWING_INIT)",
                         config->size, sizeof(gp_viewing_config));
+    config = &full;
     gp_status st = check_config(ctx, config);
     if (st != GP_OK)
         return st;

@@ -33,6 +33,10 @@ GP_API const char *gp_normalize_name(gp_normalize normalize);
 /** The normalization named `name` ("global", "frame", "white") into *out; 0 if none is. */
 GP_API int gp_normalize_parse(const char *name, gp_normalize *out);
 
+/** The most frames a viewing may have (gp_viewing_config.frames): arrays of per-frame values,
+ * such as the exposures gp_report_read_exposures reads, need no more. */
+#define GP_MAX_FRAMES 256
+
 /**
  * A viewing. Angles are signed polar angles in degrees in the plane of light, view and normal,
  * from the print's normal, positive on the viewer's side. Initialize with GP_VIEWING_INIT.
@@ -40,7 +44,7 @@ GP_API int gp_normalize_parse(const char *name, gp_normalize *out);
 typedef struct gp_viewing_config {
     size_t size;               /**< sizeof(gp_viewing_config) */
     gp_scenario scenario;      /**< default GP_SCENARIO_LIGHT */
-    int frames;                /**< T, 1..256; default 20 */
+    int frames;                /**< T, 1..GP_MAX_FRAMES; default 20 */
     double view_angle_deg;     /**< light: the view's angle; default 45 */
     double separation_deg;     /**< tilt: angle between light and view; default 45 */
     double half_angle_min_deg; /**< first frame's half angle; default 0 */
