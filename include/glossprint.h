@@ -205,6 +205,7 @@ GP_API void gp_file_free(gp_ctx *ctx, char *data);
 #include "glossprint/inkmap.h"
 #include "glossprint/optimize.h"
 #include "glossprint/render.h"
+#include "glossprint/report.h"
 #include "glossprint/separate.h"
 
 #endif /* GLOSSPRINT_H */

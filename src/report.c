@@ -1,13 +1,12 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * The report JSON beside an ink map (docs/report.md): where the solution came
- * from, every iteration, the exposures, the measures and the timings. Written by a small writer
- * (escaped strings, 17 significant digits so numbers read back exactly, never NaN), read back
- * (the exposures, for glossprint eval --exposures) through json-c.
+ * from, every iteration, the exposures, the measures and the timings, written by a small writer
+ * (escaped strings, 17 significant digits so numbers read back exactly, never NaN). Its reader
+ * is report_read.c.
  */
 #include "optimize_internal.h"
 
-#include <json-c/json.h>
 #include <math.h>
 #include <string.h>
 
@@ -275,78 +274,4 @@ gp_report_write(gp_ctx *ctx, const char *path, const gp_report_source *source,
     w.fp = a.fp;
     write_report(&w, source, solution);
     return gp__atomic_commit(ctx, &a);
-}
-
-gp_status
-gp_report_read_exposures(gp_ctx *ctx, const char *path, double *exposures, int max, int *count)
-{
-    if (!ctx)
-        return GP_ERR_INVALID_ARG;
-    if (!path || !exposures || !count || max < 1)
-        return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_report_read_exposures: bad arguments");
-    *count = 0;
-    uint8_t *data;
-    size_t size;
-    gp_status st = gp__file_read_all(ctx, path, &data, &size);
-    if (st != GP_OK)
-        return st;
-    if (size > INT32_MAX - 1) {
-        gp__free(ctx, data);
-        return gp__fail(ctx, GP_ERR_LIMIT, path, "%zu bytes is too large for a report", size);
-    }
-    json_tokener *tok = json_tokener_new();
-    if (!tok) {
-        gp__free(ctx, data);
-        return gp__fail(ctx, GP_ERR_NOMEM, path, "cannot create a JSON parser");
-    }
-    json_object *root = json_tokener_parse_ex(tok, (const char *)data, (int)size);
-    enum json_tokener_error jerr = json_tokener_get_error(tok);
-    size_t consumed = json_tokener_get_parse_end(tok);
-    json_tokener_free(tok);
-    size_t trailing = consumed;
-    while (trailing < size && strchr(" \t\r\n", data[trailing]) && data[trailing])
-        trailing++;
-    gp__free(ctx, data);
-    if (!root || jerr != json_tokener_success) {
-        json_object_put(root);
-        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "not JSON: %s at byte %zu",
-                        json_tokener_error_desc(jerr), consumed);
-    }
-    if (trailing < size) {
-        json_object_put(root);
-        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "text after the JSON value at byte %zu",
-                        trailing);
-    }
-    json_object *arr = root;
-    if (json_object_is_type(root, json_type_object) &&
-        !json_object_object_get_ex(root, "exposures", &arr)) {
-        json_object_put(root);
-        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "no \"exposures\" array in the report");
-    }
-    if (!json_object_is_type(arr, json_type_array)) {
-        json_object_put(root);
-        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "\"exposures\" is not an array of numbers");
-    }
-    size_t n = json_object_array_length(arr);
-    if (n == 0 || n > (size_t)max) {
-        json_object_put(root);
-        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "%zu exposures (expected 1..%d)", n, max);
-    }
-    for (size_t i = 0; i < n; i++) {
-        json_object *v = json_object_array_get_idx(arr, i);
-        if (!json_object_is_type(v, json_type_double) && !json_object_is_type(v, json_type_int)) {
-            json_object_put(root);
-            return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "exposure %zu is not a number", i);
-        }
-        double d = json_object_get_double(v);
-        if (!isfinite(d) || fabs(d) > GP__EXPOSURE_LIMIT) {
-            json_object_put(root);
-            return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "exposure %zu is %g (limit +-%g stops)", i,
-                            d, GP__EXPOSURE_LIMIT);
-        }
-        exposures[i] = d;
-    }
-    json_object_put(root);
-    *count = (int)n;
-    return GP_OK;
 }

@@ -2,8 +2,8 @@
 /*
  * The optimization (Dong 2012, Sec. 3.3): the exposure of every frame and the ink of every pixel
  * that make the print's realized appearance match the HDR image at those exposures; the measures
- * of any ink map against an HDR image; and the report JSON. Included by glossprint.h; do not
- * include on its own.
+ * of any ink map against an HDR image (the report JSON is in report.h). Included by
+ * glossprint.h; do not include on its own.
  *
  * Every error here is that of the ink that is really printed: the 8-bit ink of the ink map,
  * whose appearance is the multilinear blend of the 16 surrounding gamut samples' appearances
@@ -183,45 +183,6 @@ GP_API gp_status gp_exposures_initial(gp_ctx *ctx, const gp_image *image, int fr
 GP_API gp_status gp_metrics_compute(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
                                     const gp_appearance *appearance, const gp_inkmap *inkmap,
                                     const double *exposures, gp_metrics *out);
-
-/** What the report says about where the solution came from. Initialize with
- * GP_REPORT_SOURCE_INIT. Every pointer is borrowed for the call. */
-typedef struct gp_report_source {
-    size_t size;               /**< sizeof(gp_report_source) */
-    const char *input_path;    /**< the HDR image's path */
-    const gp_image *image;     /**< the image optimized (after any resize) */
-    const char *gamut_path;    /**< the gamut's CSV; NULL: the virtual press */
-    const gp_gamut *gamut;     /**< the gamut */
-    const gp_viewing *viewing; /**< the viewing */
-    const char *inkmap_path;   /**< the ink map written or scored; may be NULL */
-    double read_s;             /**< seconds spent reading inputs (reported under timing_s) */
-    double appearance_s;       /**< seconds spent on the gamut and the appearance table */
-} gp_report_source;
-
-#define GP_REPORT_SOURCE_INIT                                                                      \
-    {                                                                                              \
-        sizeof(gp_report_source), NULL, NULL, NULL, NULL, NULL, NULL, 0.0, 0.0                     \
-    }
-
-/**
- * Writes the report JSON, atomically ("-": standard output). Its top level has exactly the keys
- * input (path, width, height, key, image_range_stops), gamut, viewing, method, iterations
- * (objective, rmse, exposures each), exposures, metrics (rmse, rmse_per_frame,
- * exposure_span_stops, inversion_rate) and timing_s (per stage and total). Numbers are written
- * with 17 significant digits, so they read back exactly; no NaN is ever written.
- * Errors: GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_NOMEM.
- */
-GP_API gp_status gp_report_write(gp_ctx *ctx, const char *path, const gp_report_source *source,
-                                 const gp_solution *solution);
-
-/**
- * Reads exposures from a JSON file: a report's top-level "exposures" array, or a bare array of
- * numbers. Up to `max` values go into `exposures`; *count gets the number found.
- * Errors: GP_ERR_IO, GP_ERR_BAD_INPUT (not JSON, no such array, a non-finite or non-number
- * value, more than max values; the message names the file and what was wrong).
- */
-GP_API gp_status gp_report_read_exposures(gp_ctx *ctx, const char *path, double *exposures, int max,
-                                          int *count);
 
 #ifdef __cplusplus
 }

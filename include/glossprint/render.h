@@ -2,8 +2,8 @@
 /*
  * Seeing the print before it is printed: the simulated appearance of an ink map under any
  * viewing, its comparison with the target exposures, contact sheets, animated WebP previews and
- * the self-contained HTML report with its WebGL viewer. Included by glossprint.h; do not include
- * on its own.
+ * (the self-contained HTML report is in report.h). Included by glossprint.h; do not include on
+ * its own.
  *
  * Rendering is linear in the BRDF (docs/design.md), so the print's pixel with ink c in frame t is
  * the multilinear blend of c (gp_gamut_blend) applied to the appearance table's rows: A(c)[t][ch] =
@@ -151,58 +151,6 @@ typedef struct gp_animation_options {
  */
 GP_API gp_status gp_animation_write(gp_ctx *ctx, const gp_image *const *frames, int count,
                                     const char *path, const gp_animation_options *options);
-
-/* ---------------------------------------------------------------------------------------- */
-/* The HTML report                                                                           */
-/* ---------------------------------------------------------------------------------------- */
-
-/**
- * What goes into the report. Initialize with GP_REPORT_HTML_INIT; every pointer is borrowed for
- * the call and only `gamut`, `viewing`, `appearance` and `inkmap` are required.
- */
-typedef struct gp_report_html_source {
-    size_t size;                     /**< sizeof(gp_report_html_source) */
-    const char *title;               /**< NULL: "glossprint report" */
-    const char *inkmap_path;         /**< shown; may be NULL */
-    const gp_inkmap *inkmap;         /**< the ink map */
-    const char *gamut_name;          /**< e.g. the CSV's path or "virtual press, 16 levels" */
-    const gp_gamut *gamut;           /**< the gamut the ink map was made for */
-    const gp_viewing *viewing;       /**< the print's viewing */
-    const gp_appearance *appearance; /**< of `gamut` under `viewing` */
-    const char *hdr_path;            /**< shown; may be NULL */
-    const gp_image *hdr;             /**< the HDR image at the ink map's size; NULL: no
-                                          thumbnail, targets, errors or pixel curves */
-    double key;                      /**< the HDR image's key (needed with `hdr`) */
-    const double *exposures;         /**< the print's exposures, T values; NULL: none */
-    const double *initial_exposures; /**< the initial schedule, T values; NULL: none */
-    const gp_metrics *metrics;       /**< the measures (gp_metrics_compute); NULL: none */
-    const char *report_json;         /**< the report JSON's text, shown verbatim; NULL: none */
-    int32_t viewer_max;              /**< the viewer's longest side in pixels (nearest-pixel
-                                          subsampling above it); 0: 1024 */
-} gp_report_html_source;
-
-#define GP_REPORT_HTML_INIT                                                                        \
-    {                                                                                              \
-        sizeof(gp_report_html_source), NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, 0.0,  \
-            NULL, NULL, NULL, NULL, 0                                                              \
-    }
-
-/**
- * Writes one self-contained HTML file (everything embedded, nothing fetched): the input as a
- * tone-mapped thumbnail, the ink map's channels (RGB and white) as PNG data URIs, the gamut,
- * the viewing and the measures; inline SVG plots of the exposure schedule (initial and
- * optimized), the rmse per frame, the appearance curves of a few pixels against their targets
- * (Dong 2012, Fig. 5c/f) and the gamut (Fig. 3b); and a WebGL2 viewer that renders the print
- * from the ink map and the gamut as the user drags the light or tilts the print. The viewer's
- * shader evaluates the same model as gp_render_frame: per gamut sample
- * rho_d D(h) + rho_s S(alpha, h) with D and S tabulated by gp_appearance_of_ward over a dense
- * sweep of half angles h (S over log alpha), then the 16-sample multilinear blend of the ink
- * (docs/report.md states the agreement). Written atomically.
- * Errors: GP_ERR_INVALID_ARG (missing or mismatched inputs), GP_ERR_IO, GP_ERR_LIMIT,
- * GP_ERR_NOMEM.
- */
-GP_API gp_status gp_report_html_write(gp_ctx *ctx, const char *path,
-                                      const gp_report_html_source *source);
 
 #ifdef __cplusplus
 }
