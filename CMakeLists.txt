@@ -74,9 +74,10 @@ add_library(glossprint::glossprint ALIAS glossprint_shared)
 file(GLOB GP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.c)
 add_executable(glossprint ${GP_CLI_SOURCES})
 target_compile_options(glossprint PRIVATE ${GP_WARNINGS})
-target_include_directories(glossprint PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
-                           ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-# The command links the static library: it uses a few gp__ helpers (atomic output, TIFF).
+# The command is a plain user of the library: only include/ (from the library's target) and
+# its own folder are on its include path. It links the static library to run without an
+# installed one.
+target_include_directories(glossprint PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 target_link_libraries(glossprint PRIVATE glossprint_static)
 
 install(TARGETS glossprint RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -4,7 +4,6 @@
  * gamut looks over the frames (the paper's Figure 3b), and write its appearance table.
  */
 #include "cli.h"
-#include "internal.h"
 #include "viewing_opts.h"
 
 #include <errno.h>
@@ -57,7 +56,6 @@ typedef struct gamut_args {
     cli_common common;
 } gamut_args;
 
-/* Reports the context's last error as one line and returns its exit code. */
 /* Parses argv[2..] of `glossprint gamut SUB ...`; returns -1 to go on, else an exit code. */
 static int
 parse_args(const char *sub, int argc, char **argv, gamut_args *a)
@@ -155,23 +153,6 @@ run_virtual(gp_ctx *ctx, const gamut_args *a)
     return st == GP_OK ? CLI_OK : cli_fail(ctx, st);
 }
 
-/* Writes s as a JSON string. */
-static void
-json_string(FILE *fp, const char *s)
-{
-    fputc('"', fp);
-    for (; *s; s++) {
-        unsigned char c = (unsigned char)*s;
-        if (c == '"' || c == '\\')
-            fprintf(fp, "\\%c", c);
-        else if (c < 0x20)
-            fprintf(fp, "\\u%04x", c);
-        else
-            fputc(c, fp);
-    }
-    fputc('"', fp);
-}
-
 static int
 run_info(gp_ctx *ctx, const gamut_args *a)
 {
@@ -201,7 +182,7 @@ run_info(gp_ctx *ctx, const gamut_args *a)
     const gp_gamut_levels *lv = gp_gamut_get_levels(g);
     if (a->json) {
         printf("{\"path\": ");
-        json_string(stdout, a->input);
+        cli_json_string(stdout, a->input);
         printf(", \"samples\": %zu, \"levels\": {", n);
         for (int c = 0; c < 4; c++) {
             printf("%s\"%c\": [", c ? ", " : "", inks[c]);
@@ -255,35 +236,8 @@ run_appearance(gp_ctx *ctx, const gamut_args *a)
     gp_viewing *vw;
     gp_appearance *app;
     gp_status st = load_appearance(ctx, a, &g, &vw, &app);
-    gp__atomic out;
-    memset(&out, 0, sizeof out);
     if (st == GP_OK)
-        st = gp__atomic_begin(ctx, a->output, &out);
-    if (st == GP_OK) {
-        FILE *fp = out.fp;
-        static char buf[1 << 16];
-        setvbuf(fp, buf, _IOFBF, sizeof buf);
-        fputs("r,g,b,w,frame,half_angle_deg,R,G,B\n", fp);
-        const float *A = gp_appearance_table(app);
-        const int T = gp_appearance_frames(app);
-        size_t n = gp_appearance_samples(app);
-        for (size_t k = 0; k < n && !ferror(fp); k++) {
-            float ink[4];
-            gp_gamut_sample_ink(g, k, ink);
-            for (int t = 0; t < T; t++) {
-                const float *x = A + (k * (size_t)T + (size_t)t) * 3;
-                fprintf(fp, "%g,%g,%g,%g,%d,%.9g,%.9g,%.9g,%.9g\n", (double)ink[0], (double)ink[1],
-                        (double)ink[2], (double)ink[3], t, gp_viewing_half_angle_deg(vw, t),
-                        (double)x[0], (double)x[1], (double)x[2]);
-            }
-        }
-        if (ferror(fp)) {
-            gp__atomic_abort(ctx, &out);
-            st = gp__fail(ctx, GP_ERR_IO, a->output, "cannot write: %s", strerror(errno));
-        } else {
-            st = gp__atomic_commit(ctx, &out);
-        }
-    }
+        st = gp_appearance_save_csv(ctx, g, vw, app, a->output);
     gp_appearance_destroy(app);
     gp_viewing_destroy(vw);
     gp_gamut_destroy(g);
@@ -316,9 +270,9 @@ run_plot(gp_ctx *ctx, const gamut_args *a)
     uint32_t *hist = NULL;
     gp_image *img = NULL;
     if (st == GP_OK) {
-        hist = gp__calloc_array(ctx, (size_t)W * (size_t)H, 3 * sizeof *hist);
+        hist = calloc((size_t)W * (size_t)H, 3 * sizeof *hist);
         if (!hist)
-            st = gp_ctx_last_status(ctx);
+            st = GP_ERR_NOMEM; /* a failure of the command's own, below */
     }
     if (st == GP_OK) {
         const float *A = gp_appearance_table(app);
@@ -385,10 +339,13 @@ run_plot(gp_ctx *ctx, const gamut_args *a)
         st = gp_image_write(ctx, img, a->output, NULL);
     }
     gp_image_destroy(img);
-    gp__free(ctx, hist);
+    bool no_plot = st == GP_ERR_NOMEM && !hist;
+    free(hist);
     gp_appearance_destroy(app);
     gp_viewing_destroy(vw);
     gp_gamut_destroy(g);
+    if (no_plot)
+        return cli_error(CLI_IO, "%s: out of memory for a %dx%d plot", a->output, W, H);
     return st == GP_OK ? CLI_OK : cli_fail(ctx, st);
 }
 

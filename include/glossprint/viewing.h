@@ -136,6 +136,16 @@ GP_API double gp_appearance_normalizer(const gp_appearance *appearance, int t);
  * roughness <= 0 is NaN. Reads the appearance only: safe from several threads at once.
  */
 GP_API void gp_appearance_of_ward(const gp_appearance *appearance, const gp_ward *ward, float *out);
+/**
+ * Writes the appearance table as CSV, atomically ("-": standard output; docs/gamut-csv.md):
+ * the header r,g,b,w,frame,half_angle_deg,R,G,B, then one row per gamut sample and frame, the
+ * sample's inks, the frame's index and half angle, and its normalized appearance (9
+ * significant digits). `appearance` must be computed from `gamut` under `viewing`.
+ * Errors: GP_ERR_INVALID_ARG (NULL, or a table of another gamut or viewing), GP_ERR_IO.
+ */
+GP_API gp_status gp_appearance_save_csv(gp_ctx *ctx, const gp_gamut *gamut,
+                                        const gp_viewing *viewing, const gp_appearance *appearance,
+                                        const char *path);
 
 #ifdef __cplusplus
 }
