@@ -2,7 +2,6 @@
 /* glossprint convert: HDR in, any format of the image layer out. */
 #include "cli.h"
 
-#include <getopt.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -56,66 +55,52 @@ parse_format(const char *name)
 int
 cmd_convert(int argc, char **argv)
 {
-    static const struct option options[] = {{"exposure", required_argument, NULL, 'e'},
-                                            {"bits", required_argument, NULL, 'b'},
-                                            {"half", no_argument, NULL, 'H'},
-                                            {"format", required_argument, NULL, 'f'},
-                                            {"quiet", no_argument, NULL, 'q'},
-                                            {"primaries", required_argument, NULL, 'P'},
-                                            {"adapt-white", no_argument, NULL, 'A'},
-                                            {"help", no_argument, NULL, 'h'},
-                                            {NULL, 0, NULL, 0}};
     cli_common common = {false, 0, false};
     bool known;
     gp_write_options wo = GP_WRITE_OPTIONS_INIT;
     long bits = 8;
-    int opt;
-    optind = 1;
-    opterr = 0;
-    while ((opt = getopt_long(argc, argv, "e:b:Hf:qP:Ah", options, NULL)) != -1) {
-        switch (opt) {
-        case 'e':
-            if (!cli_parse_double(optarg, -100, 100, &wo.exposure_stops))
+    const char *pos[2] = {NULL, NULL};
+    for (int i = 1; i < argc; i++) {
+        const char *arg = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
+        bool has = val != NULL;
+#define IS(short_name, long_name) (strcmp(arg, short_name) == 0 || strcmp(arg, long_name) == 0)
+        if (IS("-e", "--exposure")) {
+            if (!has || !cli_parse_double(val, -100, 100, &wo.exposure_stops))
                 return cli_usage_error("convert",
                                        "--exposure needs a number of stops in "
                                        "[-100, 100], not '%s'",
-                                       optarg);
-            break;
-        case 'b':
-            if (!cli_parse_int(optarg, 8, 16, &bits) || (bits != 8 && bits != 16))
-                return cli_usage_error("convert", "--bits must be 8 or 16, not '%s'", optarg);
-            break;
-        case 'H':
+                                       has ? val : "");
+            i++;
+        } else if (IS("-b", "--bits")) {
+            if (!has || !cli_parse_int(val, 8, 16, &bits) || (bits != 8 && bits != 16))
+                return cli_usage_error("convert", "--bits must be 8 or 16, not '%s'",
+                                       has ? val : "");
+            i++;
+        } else if (IS("-H", "--half")) {
             wo.exr_half = 1;
-            break;
-        case 'f':
-            wo.format = parse_format(optarg);
+        } else if (IS("-f", "--format")) {
+            wo.format = has ? parse_format(val) : GP_FORMAT_UNKNOWN;
             if (wo.format == GP_FORMAT_UNKNOWN)
-                return cli_usage_error("convert", "unknown --format '%s'", optarg);
-            break;
-        case 'q':
-            common.quiet = true;
-            break;
-        case 'P':
-            wo.exr_chromaticities = parse_primaries(optarg, &known);
-            if (!known)
-                return cli_usage_error("convert",
-                                       "--primaries must be rec709, xyz or ap0, not '%s'", optarg);
-            break;
-        case 'A':
+                return cli_usage_error("convert", "unknown --format '%s'", has ? val : "");
+            i++;
+        } else if (IS("-P", "--primaries")) {
+            wo.exr_chromaticities = has ? parse_primaries(val, &known) : NULL;
+            if (!has || !known)
+                return cli_usage_error(
+                    "convert", "--primaries must be rec709, xyz or ap0, not '%s'", has ? val : "");
+            i++;
+        } else if (strcmp(arg, "-A") == 0) {
             common.adapt_white = true;
-            break;
-        case 'h':
-            usage(stdout);
-            return CLI_OK;
-        default:
-            return cli_usage_error("convert", "unknown option or missing value '%s'",
-                                   argv[optind - 1]);
+        } else {
+            int rc = cli_shared_arg("convert", argc, argv, &i, &common, usage, pos, 2);
+            if (rc >= 0)
+                return rc;
         }
+#undef IS
     }
-    if (argc - optind != 2)
+    if (!pos[1])
         return cli_usage_error("convert", "needs an input and an output");
-    const char *in = argv[optind], *out = argv[optind + 1];
+    const char *in = pos[0], *out = pos[1];
     wo.bits = (int)bits;
     if (wo.format == GP_FORMAT_UNKNOWN && gp_format_from_path(out) == GP_FORMAT_UNKNOWN)
         return cli_usage_error("convert",

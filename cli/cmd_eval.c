@@ -46,12 +46,7 @@ static int
 parse_args(int argc, char **argv, eval_args *a)
 {
     for (int i = 1; i < argc; i++) {
-        int shared;
-        const char *arg = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
-            usage(stdout);
-            return CLI_OK;
-        }
+        const char *arg = argv[i];
         cli_viewing_result r = cli_viewing_parse(&a->viewing, CMD, argc, argv, &i);
         if (r == CLI_VIEWING_ERROR)
             return CLI_USAGE;
@@ -63,20 +58,15 @@ parse_args(int argc, char **argv, eval_args *a)
                             : strcmp(arg, "--gamut") == 0     ? &a->gamut
                                                               : NULL;
         if (slot) {
-            if (!val || !*val)
-                return cli_usage_error(CMD, "%s needs a file", arg);
-            *slot = argv[++i];
+            int rc = cli_option_value(CMD, argc, argv, &i, "a file", slot);
+            if (rc >= 0)
+                return rc;
         } else if (strcmp(arg, "--resize") == 0) {
             a->resize = true;
-        } else if ((shared = cli_common_option(&a->common, CMD, argc, argv, &i)) != 0) {
-            if (shared < 0)
-                return CLI_USAGE;
-        } else if (arg[0] == '-' && arg[1] != '\0') {
-            return cli_usage_error(CMD, "unknown option '%s'", arg);
-        } else if (!a->inkmap) {
-            a->inkmap = arg;
         } else {
-            return cli_usage_error(CMD, "unexpected argument '%s'", arg);
+            int rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, usage, &a->inkmap, 1);
+            if (rc >= 0)
+                return rc;
         }
     }
     if (!a->inkmap)

@@ -67,13 +67,9 @@ parse_args(const char *sub, int argc, char **argv, gamut_args *a)
     a->height = 400;
     bool takes_viewing = strcmp(sub, "plot") == 0 || strcmp(sub, "appearance") == 0;
     for (int i = 2; i < argc; i++) {
-        int shared;
         const char *arg = argv[i];
         const char *next = i + 1 < argc ? argv[i + 1] : NULL;
-        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
-            usage(stdout);
-            return CLI_OK;
-        }
+        int rc;
         if (takes_viewing) {
             cli_viewing_result r = cli_viewing_parse(&a->viewing, CMD, argc, argv, &i);
             if (r == CLI_VIEWING_ERROR)
@@ -82,13 +78,8 @@ parse_args(const char *sub, int argc, char **argv, gamut_args *a)
                 continue;
         }
         if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
-            if (!next || !*next)
-                return cli_usage_error(CMD, "%s needs a file", arg);
-            a->output = next;
-            i++;
-        } else if ((shared = cli_common_option(&a->common, CMD, argc, argv, &i)) != 0) {
-            if (shared < 0)
-                return CLI_USAGE;
+            if ((rc = cli_option_value(CMD, argc, argv, &i, "a file", &a->output)) >= 0)
+                return rc;
         } else if (strcmp(sub, "virtual") == 0 && strcmp(arg, "--levels") == 0) {
             long n;
             /* 64 levels would be 2^24 samples, a 2.6 GB CSV and a 4 GB appearance table at 20
@@ -117,12 +108,10 @@ parse_args(const char *sub, int argc, char **argv, gamut_args *a)
             a->width = w;
             a->height = h;
             i++;
-        } else if (arg[0] == '-' && arg[1] != '\0') {
-            return cli_usage_error(CMD, "unknown option '%s' for '%s'", arg, sub);
-        } else if (!a->input && strcmp(sub, "virtual") != 0) {
-            a->input = arg;
         } else {
-            return cli_usage_error(CMD, "unexpected argument '%s'", arg);
+            int npos = strcmp(sub, "virtual") != 0;
+            if ((rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, usage, &a->input, npos)) >= 0)
+                return rc;
         }
     }
     if (strcmp(sub, "virtual") != 0 && !a->input)

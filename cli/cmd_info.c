@@ -2,8 +2,8 @@
 /* glossprint info: what an HDR file holds and how its luminance is spread. */
 #include "cli.h"
 
-#include <getopt.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 static void
@@ -88,44 +88,38 @@ print_json(const char *path, const gp_image *img, const gp_image_stats *s)
 int
 cmd_info(int argc, char **argv)
 {
-    static const struct option options[] = {{"json", no_argument, NULL, 'j'},
-                                            {"quiet", no_argument, NULL, 'q'},
-                                            {"adapt-white", no_argument, NULL, 'A'},
-                                            {"help", no_argument, NULL, 'h'},
-                                            {NULL, 0, NULL, 0}};
     cli_common common = {false, 0, false};
     bool json = false;
-    int opt;
-    optind = 1;
-    opterr = 0;
-    while ((opt = getopt_long(argc, argv, "jqh", options, NULL)) != -1) {
-        switch (opt) {
-        case 'j':
+    /* every argument that is not an option is a file: they are read in turn */
+    const char **files = calloc((size_t)argc, sizeof *files);
+    if (!files)
+        return cli_error(CLI_IO, "out of memory");
+    int nfiles = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *arg = argv[i];
+        if (strcmp(arg, "-j") == 0 || strcmp(arg, "--json") == 0) {
             json = true;
-            break;
-        case 'q':
-            common.quiet = true;
-            break;
-        case 'A':
-            common.adapt_white = true;
-            break;
-        case 'h':
-            usage(stdout);
-            return CLI_OK;
-        default:
-            return cli_usage_error("info", "unknown option '%s'", argv[optind - 1]);
+        } else {
+            const char *file = NULL;
+            int rc = cli_shared_arg("info", argc, argv, &i, &common, usage, &file, 1);
+            if (rc >= 0) {
+                free(files);
+                return rc;
+            }
+            if (file)
+                files[nfiles++] = file;
         }
     }
-    if (optind >= argc)
-        return cli_usage_error("info", "no file given");
-    gp_ctx *ctx = cli_ctx_create(&common);
-    if (!ctx)
-        return CLI_IO;
+    gp_ctx *ctx = nfiles ? cli_ctx_create(&common) : NULL;
+    if (!ctx) {
+        free(files);
+        return nfiles ? CLI_IO : cli_usage_error("info", "no file given");
+    }
     int worst = CLI_OK;
-    for (int i = optind; i < argc; i++) {
+    for (int i = 0; i < nfiles; i++) {
         gp_image *img;
         gp_image_stats stats;
-        gp_status st = gp_image_read(ctx, argv[i], &img);
+        gp_status st = gp_image_read(ctx, files[i], &img);
         if (st != GP_OK) {
             cli_error(cli_exit_code(st), "%s", gp_ctx_last_error(ctx));
             int code = cli_exit_code(st);
@@ -134,13 +128,14 @@ cmd_info(int argc, char **argv)
         }
         gp_image_compute_stats(img, &stats);
         if (json)
-            print_json(argv[i], img, &stats);
+            print_json(files[i], img, &stats);
         else
-            print_text(argv[i], img, &stats);
+            print_text(files[i], img, &stats);
         gp_image_destroy(img);
     }
     if (fflush(stdout) != 0)
         worst = cli_error(CLI_IO, "-: cannot write to standard output");
     gp_ctx_destroy(ctx);
+    free(files);
     return worst;
 }

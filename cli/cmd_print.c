@@ -58,35 +58,28 @@ parse_args(int argc, char **argv, print_args *a)
 {
     bool init_given = false;
     for (int i = 1; i < argc; i++) {
-        int shared;
         const char *arg = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
         long n;
         double d;
-        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
-            usage(stdout);
-            return CLI_OK;
-        }
+        int rc;
         cli_viewing_result r = cli_viewing_parse(&a->viewing, CMD, argc, argv, &i);
         if (r == CLI_VIEWING_ERROR)
             return CLI_USAGE;
         if (r == CLI_VIEWING_HANDLED)
             continue;
         if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
-            if (!val || !*val)
-                return cli_usage_error(CMD, "%s needs a file", arg);
-            a->output = argv[++i];
+            if ((rc = cli_option_value(CMD, argc, argv, &i, "a file", &a->output)) >= 0)
+                return rc;
         } else if (strcmp(arg, "--report") == 0) {
-            if (!val || !*val)
-                return cli_usage_error(CMD, "--report needs a file");
-            a->report = argv[++i];
+            if ((rc = cli_option_value(CMD, argc, argv, &i, "a file", &a->report)) >= 0)
+                return rc;
         } else if (strcmp(arg, "--separate") == 0) {
             if (!val)
                 return cli_usage_error(CMD, "--separate needs a .pdf or .tif file");
             a->separate = argv[++i];
         } else if (strcmp(arg, "--gamut") == 0) {
-            if (!val || !*val)
-                return cli_usage_error(CMD, "--gamut needs a CSV file");
-            a->gamut = argv[++i];
+            if ((rc = cli_option_value(CMD, argc, argv, &i, "a CSV file", &a->gamut)) >= 0)
+                return rc;
         } else if (strcmp(arg, "--method") == 0) {
             if (val && strcmp(val, "paper") == 0)
                 a->opt.method = GP_METHOD_PAPER;
@@ -134,15 +127,9 @@ parse_args(int argc, char **argv, print_args *a)
                                        val ? val : "");
             a->opt.neighbours = (int)n;
             i++;
-        } else if ((shared = cli_common_option(&a->common, CMD, argc, argv, &i)) != 0) {
-            if (shared < 0)
-                return CLI_USAGE;
-        } else if (arg[0] == '-' && arg[1] != '\0') {
-            return cli_usage_error(CMD, "unknown option '%s'", arg);
-        } else if (!a->input) {
-            a->input = arg;
         } else {
-            return cli_usage_error(CMD, "unexpected argument '%s'", arg);
+            if ((rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, usage, &a->input, 1)) >= 0)
+                return rc;
         }
     }
     /* the paper's method as written starts from the paper's exposures */

@@ -122,30 +122,23 @@ static int
 parse_args(int argc, char **argv, render_args *a)
 {
     for (int i = 1; i < argc; i++) {
-        int shared;
         const char *arg = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
-            usage(stdout);
-            return CLI_OK;
-        }
         int r = cli_setup_parse(&a->setup, CMD, argc, argv, &i);
         if (r < 0)
             return CLI_USAGE;
         if (r > 0)
             continue;
         if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
-            if (!val || !*val)
-                return cli_usage_error(CMD, "%s needs a file", arg);
+            const char *out;
+            if ((r = cli_option_value(CMD, argc, argv, &i, "a file", &out)) >= 0)
+                return r;
             if (a->noutputs == MAX_OUTPUTS)
                 return cli_usage_error(CMD, "at most %d outputs", MAX_OUTPUTS);
-            a->outputs[a->noutputs++] = argv[++i];
+            a->outputs[a->noutputs++] = out;
         } else if (strcmp(arg, "--contact-sheet") == 0 || strcmp(arg, "--side-by-side") == 0) {
-            if (!val || !*val)
-                return cli_usage_error(CMD, "%s needs a file", arg);
-            if (arg[2] == 'c')
-                a->contact = argv[++i];
-            else
-                a->setup.hdr = argv[++i];
+            const char **slot = arg[2] == 'c' ? &a->contact : &a->setup.hdr;
+            if ((r = cli_option_value(CMD, argc, argv, &i, "a file", slot)) >= 0)
+                return r;
         } else if (strcmp(arg, "--frame") == 0) {
             if (!cli_parse_int(val, 0, 255, &a->frame))
                 return cli_usage_error(CMD, "--frame needs a frame number from 0 to 255");
@@ -174,15 +167,10 @@ parse_args(int argc, char **argv, render_args *a)
             a->lossless = true;
         } else if (strcmp(arg, "--auto-exposure") == 0) {
             a->auto_exposure = true;
-        } else if ((shared = cli_common_option(&a->common, CMD, argc, argv, &i)) != 0) {
-            if (shared < 0)
-                return CLI_USAGE;
-        } else if (arg[0] == '-' && arg[1] != '\0') {
-            return cli_usage_error(CMD, "unknown option '%s'", arg);
-        } else if (!a->setup.inkmap) {
-            a->setup.inkmap = arg;
         } else {
-            return cli_usage_error(CMD, "unexpected argument '%s'", arg);
+            int rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, usage, &a->setup.inkmap, 1);
+            if (rc >= 0)
+                return rc;
         }
     }
     if (!a->setup.inkmap)

@@ -51,12 +51,7 @@ static int
 parse_args(int argc, char **argv, report_args *a)
 {
     for (int i = 1; i < argc; i++) {
-        int shared;
         const char *arg = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
-            usage(stdout);
-            return CLI_OK;
-        }
         int r = cli_setup_parse(&a->setup, CMD, argc, argv, &i);
         if (r < 0)
             return CLI_USAGE;
@@ -64,24 +59,18 @@ parse_args(int argc, char **argv, report_args *a)
             continue;
         if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0 || strcmp(arg, "--hdr") == 0 ||
             strcmp(arg, "--title") == 0) {
-            if (!val || !*val)
-                return cli_usage_error(CMD, "%s needs a value", arg);
             const char **slot =
                 arg[2] == 'h' ? &a->setup.hdr : (arg[2] == 't' ? &a->title : &a->output);
-            *slot = argv[++i];
+            if ((r = cli_option_value(CMD, argc, argv, &i, "a value", slot)) >= 0)
+                return r;
         } else if (strcmp(arg, "--viewer-max") == 0) {
             if (!cli_parse_int(val, 16, 8192, &a->viewer_max))
                 return cli_usage_error(CMD, "--viewer-max needs a number from 16 to 8192");
             i++;
-        } else if ((shared = cli_common_option(&a->common, CMD, argc, argv, &i)) != 0) {
-            if (shared < 0)
-                return CLI_USAGE;
-        } else if (arg[0] == '-' && arg[1] != '\0') {
-            return cli_usage_error(CMD, "unknown option '%s'", arg);
-        } else if (!a->setup.inkmap) {
-            a->setup.inkmap = arg;
         } else {
-            return cli_usage_error(CMD, "unexpected argument '%s'", arg);
+            int rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, usage, &a->setup.inkmap, 1);
+            if (rc >= 0)
+                return rc;
         }
     }
     if (!a->setup.inkmap)

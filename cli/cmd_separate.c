@@ -162,6 +162,12 @@ parse_option(gp_separate_config *c, int argc, char **argv, int *i)
     return 1;
 }
 
+static void
+usage(FILE *fp)
+{
+    fputs(usage_text, fp);
+}
+
 /* Parses the command line; returns -1 to go on, else an exit code. */
 static int
 parse_args(int argc, char **argv, separate_args *a)
@@ -169,10 +175,6 @@ parse_args(int argc, char **argv, separate_args *a)
     for (int i = 1; i < argc; i++) {
         const char *arg = argv[i];
         int r;
-        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
-            fputs(usage_text, stdout);
-            return CLI_OK;
-        }
         if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0 ||
             strcmp(arg, "--report") == 0) {
             if (i + 1 >= argc)
@@ -181,15 +183,9 @@ parse_args(int argc, char **argv, separate_args *a)
         } else if ((r = parse_option(&a->cfg, argc, argv, &i)) != 0) {
             if (r < 0)
                 return CLI_USAGE;
-        } else if ((r = cli_common_option(&a->common, CMD, argc, argv, &i)) != 0) {
-            if (r < 0)
-                return CLI_USAGE;
-        } else if (arg[0] == '-' && arg[1] != '\0') {
-            return cli_usage_error(CMD, "unknown option '%s'", arg);
-        } else if (!a->input) {
-            a->input = arg;
-        } else {
-            return cli_usage_error(CMD, "unexpected argument '%s'", arg);
+        } else if ((r = cli_shared_arg(CMD, argc, argv, &i, &a->common, usage, &a->input, 1)) >=
+                   0) {
+            return r;
         }
     }
     if (!a->input)

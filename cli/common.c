@@ -236,6 +236,39 @@ cli_common_option(cli_common *common, const char *cmd, int argc, char **argv, in
 }
 
 int
+cli_shared_arg(const char *cmd, int argc, char **argv, int *i, cli_common *common,
+               void (*usage)(FILE *), const char **pos, int npos)
+{
+    const char *arg = argv[*i];
+    if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
+        usage(stdout);
+        return CLI_OK;
+    }
+    int shared = cli_common_option(common, cmd, argc, argv, i);
+    if (shared != 0)
+        return shared < 0 ? CLI_USAGE : -1;
+    if (arg[0] == '-' && arg[1] != '\0')
+        return cli_usage_error(cmd, "unknown option '%s'", arg);
+    for (int k = 0; k < npos; k++)
+        if (!pos[k]) {
+            pos[k] = arg;
+            return -1;
+        }
+    return cli_usage_error(cmd, "unexpected argument '%s'", arg);
+}
+
+int
+cli_option_value(const char *cmd, int argc, char **argv, int *i, const char *what, const char **out)
+{
+    const char *val = *i + 1 < argc ? argv[*i + 1] : NULL;
+    if (!val || !*val)
+        return cli_usage_error(cmd, "%s needs %s", argv[*i], what);
+    *out = val;
+    (*i)++;
+    return -1;
+}
+
+int
 cli_fail(gp_ctx *ctx, gp_status status)
 {
     return cli_error(cli_exit_code(status), "%s", gp_ctx_last_error(ctx));
