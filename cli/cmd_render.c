@@ -338,17 +338,10 @@ cmd_render(int argc, char **argv)
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0)
         return rc;
-    gp_ctx *ctx = cli_ctx_create(&a.common);
-    if (!ctx)
-        return CLI_IO;
-    /* Messages without a file of their own (out of memory while optimizing) name this one. */
-    gp_ctx_set_subject(ctx, a.setup.inkmap);
     cli_setup s;
-    rc = cli_setup_load(ctx, CMD, &a.setup, argc, argv, false, &s);
-    if (rc != CLI_OK) {
-        gp_ctx_destroy(ctx);
+    gp_ctx *ctx = cli_setup_open(CMD, &a.common, &a.setup, argc, argv, false, &s, &rc);
+    if (!ctx)
         return rc;
-    }
     const int T = gp_viewing_frames(s.viewing);
     frames *f = calloc(1, sizeof *f);
     if (!f) {

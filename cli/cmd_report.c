@@ -92,17 +92,10 @@ cmd_report(int argc, char **argv)
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0)
         return rc;
-    gp_ctx *ctx = cli_ctx_create(&a.common);
-    if (!ctx)
-        return CLI_IO;
-    /* Messages without a file of their own (out of memory while optimizing) name this one. */
-    gp_ctx_set_subject(ctx, a.setup.inkmap);
     cli_setup s;
-    rc = cli_setup_load(ctx, CMD, &a.setup, argc, argv, true, &s);
-    if (rc != CLI_OK) {
-        gp_ctx_destroy(ctx);
+    gp_ctx *ctx = cli_setup_open(CMD, &a.common, &a.setup, argc, argv, true, &s, &rc);
+    if (!ctx)
         return rc;
-    }
     gp_metrics metrics;
     gp_status st = GP_OK;
     if (s.hdr && s.have_exposures)

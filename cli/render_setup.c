@@ -214,6 +214,24 @@ cli_setup_load(gp_ctx *ctx, const char *cmd, const cli_setup_args *a, int argc, 
     return rc;
 }
 
+gp_ctx *
+cli_setup_open(const char *cmd, const cli_common *common, const cli_setup_args *a, int argc,
+               char **argv, bool want_hdr_default, cli_setup *s, int *rc)
+{
+    gp_ctx *ctx = cli_ctx_create(common);
+    *rc = CLI_IO;
+    if (!ctx)
+        return NULL;
+    /* Messages without a file of their own (out of memory while optimizing) name this one. */
+    gp_ctx_set_subject(ctx, a->inkmap);
+    *rc = cli_setup_load(ctx, cmd, a, argc, argv, want_hdr_default, s);
+    if (*rc != CLI_OK) {
+        gp_ctx_destroy(ctx);
+        return NULL;
+    }
+    return ctx;
+}
+
 void
 cli_setup_free(cli_setup *s)
 {

@@ -61,6 +61,13 @@ int cli_setup_parse(cli_setup_args *a, const char *cmd, int argc, char **argv, i
  */
 int cli_setup_load(gp_ctx *ctx, const char *cmd, const cli_setup_args *a, int argc, char **argv,
                    bool want_hdr_default, cli_setup *s);
+/*
+ * What render and report start with: a context (cli_ctx_create) whose messages without a file
+ * of their own name the ink map, and cli_setup_load. NULL with *rc the exit code (printed) on
+ * failure; the caller destroys the context after cli_setup_free.
+ */
+gp_ctx *cli_setup_open(const char *cmd, const cli_common *common, const cli_setup_args *a, int argc,
+                       char **argv, bool want_hdr_default, cli_setup *s, int *rc);
 void cli_setup_free(cli_setup *s);
 
 /* The exposure of the target at any half angle: linear between the viewing's frames. */
