@@ -9,7 +9,7 @@
  * qualify: the core has already checked the header and the chunk table, and chosen the same
  * channels.
  */
-#include "exr_stream.h"
+#include "exr_source.h"
 
 /* OpenEXR's C interface to its C++ RGBA reader: the only decoder of DWAA/DWAB in 3.1. */
 #include <ImfCRgbaFile.h>
@@ -77,7 +77,7 @@ struct gp__exr_dwa {
 };
 
 gp_status
-gp__exr_dwa_open(gp_ctx *ctx, const char *path, exr_stream *s, int64_t width, gp__exr_dwa **out)
+gp__exr_dwa_open(gp_ctx *ctx, const char *path, gp__exr_source *s, int64_t width, gp__exr_dwa **out)
 {
     *out = NULL;
     /* The C++ reader trusts headers more than the core does: a fuzzed header that the core

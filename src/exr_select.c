@@ -4,7 +4,7 @@
  * luminance channels; the default view of a multi-view file; the first layer that has them),
  * and what is said about it: the info's names and the notes on the choice.
  */
-#include "exr_stream.h"
+#include "exr_source.h"
 
 #include <string.h>
 
@@ -213,7 +213,7 @@ gp__exr_describe(gp_ctx *ctx, const char *path, exr_context_t e, const exr_attr_
 
 /* Finds the first non-deep part with RGB or Y channels. */
 gp_status
-gp__exr_choose_part(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int parts,
+gp__exr_choose_part(gp_ctx *ctx, const char *path, exr_context_t e, gp__exr_source *s, int parts,
                     exr_selection *sel, const exr_attr_chlist_t **chlist, char *view,
                     size_t view_size)
 {

@@ -16,7 +16,7 @@
  * checked before pixels are decoded into our buffers, and the library's own messages go to
  * our context (its default handler prints to stderr).
  */
-#include "exr_stream.h"
+#include "exr_source.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -61,7 +61,7 @@ typedef struct exr_target {
 typedef struct exr_reader {
     gp_ctx *ctx;
     const char *path;
-    exr_stream s;
+    gp__exr_source s;
     exr_context_t e;
     exr_selection sel;
     exr_target t;
@@ -89,7 +89,7 @@ gp__exr_on_error(exr_const_context_t e, exr_result_t code, const char *msg)
     void *user = NULL;
     if (!e || exr_get_user_data(e, &user) != EXR_ERR_SUCCESS || !user)
         return;
-    exr_stream *s = user;
+    gp__exr_source *s = user;
     /* Chunks are decoded on several threads, and any of them may report. */
 #pragma omp critical(gp_exr_error)
     {
@@ -111,7 +111,7 @@ gp__exr_on_read(exr_const_context_t e, void *user, void *buffer, uint64_t sz, ui
 {
     (void)e;
     (void)error_cb;
-    const exr_stream *s = user;
+    const gp__exr_source *s = user;
     size_t got;
     if (sz > SIZE_MAX || !gp__source_pread(s->src, offset, buffer, (size_t)sz, &got))
         return -1;
@@ -122,7 +122,7 @@ int64_t
 gp__exr_on_size(exr_const_context_t e, void *user)
 {
     (void)e;
-    return (int64_t)((const exr_stream *)user)->size;
+    return (int64_t)((const gp__exr_source *)user)->size;
 }
 
 /* ---- messages ---- */
@@ -146,7 +146,7 @@ map_result(exr_result_t rv)
 }
 
 gp_status
-gp__exr_fail(gp_ctx *ctx, const char *path, exr_stream *s, exr_result_t rv, const char *doing)
+gp__exr_fail(gp_ctx *ctx, const char *path, gp__exr_source *s, exr_result_t rv, const char *doing)
 {
     const char *why = s->has_error ? s->error : exr_get_default_error_message(rv);
     return gp__fail(ctx, map_result(rv), path, "%s: %s (%s)", doing, why,
@@ -228,7 +228,7 @@ chunk_origin(const exr_target *t, const exr_chunk_info_t *ci, int64_t *x0, int64
 /* Reads the info of every chunk of level 0, so that the table is read (once, on this thread)
  * and checked before anything is allocated for the pixels. */
 static gp_status
-read_chunk_infos(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int part,
+read_chunk_infos(gp_ctx *ctx, const char *path, exr_context_t e, gp__exr_source *s, int part,
                  const exr_target *t, exr_chunk_info_t *infos, int64_t count)
 {
     int64_t tiles_x = t->tiled ? (t->width + t->tile_w - 1) / t->tile_w : 1;
@@ -376,7 +376,7 @@ check_sampling(gp_ctx *ctx, const char *path, const exr_attr_chlist_t *ch, const
 
 /* Geometry of the chosen part: data window, tiling, lines per chunk, chunk count. */
 static gp_status
-read_geometry(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s, int part,
+read_geometry(gp_ctx *ctx, const char *path, exr_context_t e, gp__exr_source *s, int part,
               exr_target *t, int64_t *chunks, gp_image_info *info)
 {
     exr_attr_box2i_t dw, disp;
@@ -738,7 +738,7 @@ setup(exr_reader *x, gp__rows *out)
     gp_ctx *ctx = x->ctx;
     const char *path = x->path;
     exr_context_t e = x->e;
-    exr_stream *s = &x->s;
+    gp__exr_source *s = &x->s;
     int parts = 0;
     exr_result_t rv = exr_get_count(e, &parts);
     if (rv != EXR_ERR_SUCCESS || parts < 1)
@@ -798,7 +798,7 @@ setup(exr_reader *x, gp__rows *out)
 }
 
 static exr_context_initializer_t
-initializer(gp_ctx *ctx, exr_stream *s)
+initializer(gp_ctx *ctx, gp__exr_source *s)
 {
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     init.error_handler_fn = gp__exr_on_error;

@@ -49,6 +49,16 @@ struct gp_ctx {
     size_t held_count, held_cap;
 };
 
+/* ---- option structs (ctx.c) ---- */
+
+/* Reads a caller's option struct whose first field is its size: copies the prefix that size
+ * covers over `dst` (the library's struct of `full` bytes, holding the defaults) and sets dst's
+ * size to `full`, so that a program built against an older, shorter header keeps working and
+ * gets the defaults for the fields it does not know (docs/style.md, item 8). False, with `dst`
+ * untouched, when the size covers no field after itself or is larger than `full`: the caller
+ * reports it. */
+bool gp__options_prefix(void *dst, const void *src, size_t full);
+
 /* ---- messages (ctx.c) ---- */
 
 /* Formats "path: reason" (or just the reason for a NULL path), stores it as the last error,
@@ -295,7 +305,7 @@ void gp__probe_lookup(const gp__probe *probe, const double dir[3], float rgb[3])
 gp_status gp__probe_diffuse(const gp__probe *probe, const double *tilt, int count,
                             double (*out)[3]);
 /* The integral of lobe(alpha; l, v) cos(theta_l) L(l) over the print's hemisphere, v in the
- * print's frame, the print tilted by `tilt` radians: S(alpha, t) of DESIGN.md. */
+ * print's frame, the print tilted by `tilt` radians: S(alpha, t) of docs/design.md, "Rendering". */
 void gp__probe_specular(const gp__probe *probe, double alpha, const double v[3], double tilt,
                         double out[3]);
 
@@ -309,7 +319,7 @@ double gp__viewing_tilt(const gp_viewing *viewing, int t);
 /* ---- a bounds-checked byte reader over a file in memory (fmt_rgbe.c, fmt_pfm.c) ---- */
 
 /* A parser's cursor: it asks for N bytes before fetching them, so no header can make it read
- * past the end of the buffer (STYLE.md, item 12). */
+ * past the end of the buffer (docs/style.md, item 12). */
 typedef struct gp__reader {
     const uint8_t *data;
     size_t size;

@@ -2,8 +2,8 @@
 /*
  * The optimization driver (Dong 2012, Sec. 3.3: ink step, exposure step, until Eq. 1 no longer
  * falls) and our default method (docs/method.md): a monotone exposure schedule that keeps its
- * initial span, its ends moving only together (DESIGN.md, "Known pitfalls"), each ink seeded by
- * affine (sum-to-one) weights of its M nearest sub-grid samples and refined by box-constrained
+ * initial span, its ends moving only together (docs/design.md, "Known pitfalls"), each ink seeded
+ * by affine (sum-to-one) weights of its M nearest sub-grid samples and refined by box-constrained
  * Levenberg-Marquardt on the realized multilinear model, rounded to the best 8-bit neighbour, and
  * the exact least-squares exposure fit with the clamp; colours with equal targets solved once,
  * the luminance error weighed beside Eq. 1, and, at the end, the order passes of
@@ -562,7 +562,7 @@ default_ink_step(gp__job *job)
                 double z[GP__MAX_NEIGHBOURS], ik[GP__MAX_NEIGHBOURS][4];
                 const float *a1 = m->table + (size_t)idx[0] * (size_t)dims;
                 /* sum-to-one weights: w_1 = 1 - sum z_k, the others z_k, fitted on the
-                 * differences to the nearest sample (DESIGN.md: unconstrained weights scale
+                 * differences to the nearest sample (docs/design.md: unconstrained weights scale
                  * the ink instead of interpolating it) */
                 for (int k = 1; k < found; k++) {
                     const float *ak = m->table + (size_t)idx[k] * (size_t)dims;
@@ -801,8 +801,6 @@ solution_new(gp_ctx *ctx, int frames, int cap, gp_solution **out)
 static gp_status
 check_config(gp_ctx *ctx, const gp_optimize_config *c)
 {
-    if (c->size < sizeof(gp_optimize_config))
-        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_optimize_config: bad size %zu", c->size);
     if (c->method != GP_METHOD_DEFAULT && c->method != GP_METHOD_PAPER)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "unknown method %d", (int)c->method);
     if (c->iterations < 1 || c->iterations > 1000)
@@ -914,8 +912,9 @@ gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
     *out = NULL;
     double t_start = gp__seconds();
     gp_optimize_config cfg = GP_OPTIMIZE_INIT;
-    if (config)
-        cfg = *config;
+    if (config && !gp__options_prefix(&cfg, config, sizeof cfg))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_optimize_config: bad size %zu",
+                        config->size);
     gp_status st = check_config(ctx, &cfg);
     if (st != GP_OK)
         return st;

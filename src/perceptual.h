@@ -54,9 +54,10 @@ void gp__ssim_map_row(const float *const rows[GP__SSIM_TAPS], size_t plane, int3
  * bits and interpolated linearly in the rest (within an octave a float is linear in its
  * mantissa): a relative error below 2e-6, against a powf per pixel and frame otherwise. */
 #define GP__ENCODE_LOW_BITS 16
-#define GP__ENCODE_FIRST (0x3B000000u >> GP__ENCODE_LOW_BITS) /* 2^-9, below the toe's 0.0031308   \
-                                                               */
-#define GP__ENCODE_LAST (0x3F800000u >> GP__ENCODE_LOW_BITS)  /* 1 */
+#define GP__ENCODE_FIRST                                                                           \
+    (0x3B000000u >> GP__ENCODE_LOW_BITS)                     /* 2^-9, below the toe's 0.0031308    \
+                                                              */
+#define GP__ENCODE_LAST (0x3F800000u >> GP__ENCODE_LOW_BITS) /* 1 */
 #define GP__ENCODE_SIZE (GP__ENCODE_LAST - GP__ENCODE_FIRST + 2)
 
 typedef struct gp__encode_table {

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * The virtual press: a physical model of glossy colour and white inks on a metallic substrate
- * that stands in for a measured gamut (DESIGN.md "The model", docs/virtual-press.md), and the
+ * that stands in for a measured gamut (docs/design.md, "The model"; docs/virtual-press.md), and the
  * "name = value" file that changes its parameters.
  *
  * Per ink c = (r, g, b, w) and colour channel it computes a two-lobe reflectance, the metal's
@@ -250,7 +250,7 @@ static void
 press_ink(const press_model *m, const float ink[4], const double alpha[3], gp_ward *out)
 {
     const gp_press_params *p = &m->p;
-    /* Colour inks: C = 1 - r/255 etc. (DESIGN.md). Densities add (Beer-Lambert), and a
+    /* Colour inks: C = 1 - r/255 etc. (docs/design.md). Densities add (Beer-Lambert), and a
      * reflection density counts both passes, so the two-way transmission is 10^-D. */
     double amount[3] = {1 - ink[0] / 255.0, 1 - ink[1] / 255.0, 1 - ink[2] / 255.0};
     double w = ink[3] / 255.0;
@@ -285,11 +285,10 @@ gp_gamut_virtual(gp_ctx *ctx, const gp_press_params *params, int levels, gp_gamu
     gp_press_params p;
     gp_press_params_default(&p);
     if (params) {
-        if (params->size != sizeof(gp_press_params))
+        if (!gp__options_prefix(&p, params, sizeof p))
             return gp__fail(ctx, GP_ERR_INVALID_ARG, "virtual press",
-                            "gp_press_params.size is %zu, expected %zu", params->size,
+                            "gp_press_params.size is %zu, expected up to %zu", params->size,
                             sizeof(gp_press_params));
-        p = *params;
     }
     gp_status st = check_params(ctx, GP_ERR_INVALID_ARG, "virtual press", &p);
     if (st != GP_OK)
@@ -364,9 +363,11 @@ gp_press_params_load(gp_ctx *ctx, const char *path, gp_press_params *params)
     if (!ctx || !path || !params)
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_press_params_load: bad arguments")
                    : GP_ERR_INVALID_ARG;
-    if (params->size != sizeof(gp_press_params))
+    gp_press_params p;
+    gp_press_params_default(&p);
+    if (!gp__options_prefix(&p, params, sizeof p))
         return gp__fail(ctx, GP_ERR_INVALID_ARG, path,
-                        "gp_press_params.size is %zu, expected %zu (fill it with "
+                        "gp_press_params.size is %zu, expected up to %zu (fill it with "
                         "gp_press_params_default first)",
                         params->size, sizeof(gp_press_params));
     uint8_t *data;
@@ -374,7 +375,6 @@ gp_press_params_load(gp_ctx *ctx, const char *path, gp_press_params *params)
     gp_status st = gp__file_read_all(ctx, path, &data, &size);
     if (st != GP_OK)
         return st;
-    gp_press_params p = *params;
     const char *text = (const char *)data;
     size_t pos = 0, lineno = 0;
     while (st == GP_OK && pos < size) {
@@ -471,6 +471,9 @@ gp_press_params_load(gp_ctx *ctx, const char *path, gp_press_params *params)
         st = model_init(ctx, GP_ERR_BAD_INPUT, path, &p, &m);
     if (st != GP_OK)
         return st;
-    *params = p;
+    /* Only the fields the caller's struct has, its size kept. */
+    size_t given = params->size;
+    memcpy(params, &p, given);
+    params->size = given;
     return GP_OK;
 }

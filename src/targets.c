@@ -3,52 +3,12 @@
  * Targets (Dong 2012, Eq. 3), the initial exposures (Sec. 3.3, "Initialization") from the
  * statistics of pass 1, and the colours' samples in order of brightness for the exposure fit.
  */
+#include "index_table.h"
 #include "stream.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-static int
-cmp_desc(const void *a, const void *b, const float *h)
-{
-    float x = h[*(const uint32_t *)a], y = h[*(const uint32_t *)b];
-    if (x != y)
-        return x > y ? -1 : 1;
-    uint32_t i = *(const uint32_t *)a, j = *(const uint32_t *)b;
-    return (i > j) - (i < j);
-}
-
-/* qsort has no user pointer in C17; a merge sort of indices keeps this re-entrant. */
-static void
-sort_desc(uint32_t *idx, uint32_t *tmp, size_t n, const float *h)
-{
-    if (n < 2)
-        return;
-    if (n <= 16) {
-        for (size_t i = 1; i < n; i++) {
-            uint32_t v = idx[i];
-            size_t j = i;
-            while (j > 0 && cmp_desc(&idx[j - 1], &v, h) > 0) {
-                idx[j] = idx[j - 1];
-                j--;
-            }
-            idx[j] = v;
-        }
-        return;
-    }
-    size_t m = n / 2;
-    sort_desc(idx, tmp, m, h);
-    sort_desc(idx + m, tmp, n - m, h);
-    size_t i = 0, j = m, o = 0;
-    while (i < m && j < n)
-        tmp[o++] = cmp_desc(&idx[i], &idx[j], h) <= 0 ? idx[i++] : idx[j++];
-    while (i < m)
-        tmp[o++] = idx[i++];
-    while (j < n)
-        tmp[o++] = idx[j++];
-    memcpy(idx, tmp, n * sizeof *idx);
-}
 
 void
 gp__targets(const float h[3], const double *u, int frames, float *y)
@@ -85,7 +45,8 @@ gp__colors_order(gp_ctx *ctx, const gp__colors *colors, uint32_t **order, size_t
     for (size_t i = 0; i < total; i++)
         if (colors->h[i] > 0)
             idx[m++] = (uint32_t)i;
-    sort_desc(idx, tmp, m, colors->h);
+    /* stable: equal values keep increasing indices */
+    gp__sort_indices(idx, tmp, m, colors->h, true);
     gp__free(ctx, tmp);
     *order = idx;
     *n = m;

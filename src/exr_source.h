@@ -2,8 +2,8 @@
 /* What the OpenEXR reader (fmt_exr.c, exr_select.c, exr_dwa.c) and writer (fmt_exr_write.c)
  * share: the state the library's callbacks reach, its messages routed into our context, and
  * the choice of part and channels. */
-#ifndef GP_EXR_STREAM_H
-#define GP_EXR_STREAM_H
+#ifndef GP_EXR_SOURCE_H
+#define GP_EXR_SOURCE_H
 
 #include "image_reader.h"
 
@@ -11,12 +11,12 @@
 
 /* What the library's callbacks reach through its user-data pointer: the bytes (reading), and
  * the first error message it sent since the last reset. */
-typedef struct exr_stream {
+typedef struct gp__exr_source {
     const gp__source *src; /* NULL when writing */
     uint64_t size;
     int has_error;
     char error[512];
-} exr_stream;
+} gp__exr_source;
 
 /* The library's error callback: keeps its first message, made printable, in the stream. */
 void gp__exr_on_error(exr_const_context_t e, exr_result_t code, const char *msg);
@@ -25,7 +25,7 @@ int64_t gp__exr_on_read(exr_const_context_t e, void *user, void *buffer, uint64_
                         uint64_t offset, exr_stream_error_func_ptr_t error_cb);
 int64_t gp__exr_on_size(exr_const_context_t e, void *user);
 /* Reports a failed library call: what we were doing, then the library's own reason. */
-gp_status gp__exr_fail(gp_ctx *ctx, const char *path, exr_stream *s, exr_result_t rv,
+gp_status gp__exr_fail(gp_ctx *ctx, const char *path, gp__exr_source *s, exr_result_t rv,
                        const char *doing);
 
 /* ---- the part and channels read (exr_select.c) ---- */
@@ -42,7 +42,7 @@ typedef struct exr_selection {
 
 /* Finds the first non-deep part with RGB or Y channels; `view` gets its default view's name
  * ("" for none). */
-gp_status gp__exr_choose_part(gp_ctx *ctx, const char *path, exr_context_t e, exr_stream *s,
+gp_status gp__exr_choose_part(gp_ctx *ctx, const char *path, exr_context_t e, gp__exr_source *s,
                               int parts, exr_selection *sel, const exr_attr_chlist_t **chlist,
                               char *view, size_t view_size);
 /* Records what was read in the info; notes which part, view or layer when there was a choice. */
@@ -60,7 +60,7 @@ const char *gp__exr_compression_name(exr_compression_t c);
 typedef struct gp__exr_dwa gp__exr_dwa;
 /* Opens the file for the C++ reader: a regular file in place, memory through a temporary file.
  * `width` sizes the decoder's headroom check. */
-gp_status gp__exr_dwa_open(gp_ctx *ctx, const char *path, exr_stream *s, int64_t width,
+gp_status gp__exr_dwa_open(gp_ctx *ctx, const char *path, gp__exr_source *s, int64_t width,
                            gp__exr_dwa **out);
 /* Decodes rows [y0, y0 + rows) of the data window (from its top, 0-based) into rgb, RGB
  * interleaved, `width` pixels a row; the data window starts at (min_x, min_y). */
@@ -68,4 +68,4 @@ gp_status gp__exr_dwa_read(gp__exr_dwa *dwa, const char *path, int32_t min_x, in
                            int64_t width, int64_t y0, int64_t rows, float *rgb);
 void gp__exr_dwa_close(gp__exr_dwa *dwa);
 
-#endif /* GP_EXR_STREAM_H */
+#endif /* GP_EXR_SOURCE_H */
