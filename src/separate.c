@@ -1,8 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Separation, the driver: checks the configuration, reads the ink map strip by strip (from its
- * TIFF or from memory), converts each strip through the colour transform in parallel and hands
- * it to the PDF or TIFF writer, inside an atomic output (docs/press.md).
+ * Separation, the driver: the separation writer (gp_separation_writer_*), which checks the
+ * configuration, converts the rows it is given through the colour transform in parallel and
+ * hands them to the PDF or TIFF writer inside an atomic output, and its two users: an ink map
+ * TIFF read strip by strip, and a map in memory (docs/press.md).
  */
 #include "separate_internal.h"
 
@@ -14,11 +15,14 @@
 #include <time.h>
 #include <unistd.h>
 
-/* Where the ink map's rows come from: a TIFF read strip by strip, or a map in memory. */
+/* Pixels one thread converts at a time. Rows of a wide map are split and short rows joined, so
+ * that a strip of one row keeps the threads as busy as a strip of many. */
+#define SEP_PIECE_PIXELS 4096
+
+/* An ink map TIFF read strip by strip. */
 typedef struct sep_source {
     gp_ctx *ctx;
-    const char *path; /* NULL for a map in memory */
-    const gp_inkmap *inkmap;
+    const char *path;
     TIFF *tif;
     gp__tiff_messages msg;
     int32_t width, height;
@@ -77,10 +81,6 @@ static gp_status
 source_read(sep_source *s, int32_t y, int32_t rows, uint8_t *rgbw)
 {
     size_t n = (size_t)s->width * 4;
-    if (s->inkmap) {
-        memcpy(rgbw, gp_inkmap_data_const(s->inkmap) + (size_t)y * n, n * (size_t)rows);
-        return GP_OK;
-    }
     for (int32_t r = 0; r < rows; r++) {
         if (TIFFReadScanline(s->tif, s->row, (uint32_t)(y + r), 0) != 1)
             return gp__fail(s->ctx, GP_ERR_BAD_INPUT, s->path, "TIFF: cannot read row %d: %s",
@@ -190,105 +190,6 @@ set_geometry(gp_ctx *ctx, const char *out_path, const gp_separate_config *c, int
     return GP_OK;
 }
 
-/* Converts and writes every strip. */
-static gp_status
-run_strips(gp__sep_job *job, gp__sep_color *color, sep_source *src)
-{
-    gp_ctx *ctx = job->ctx;
-    const int32_t w = job->width, h = job->height;
-    const size_t bytes = (size_t)job->info->bits / 8;
-    uint8_t *rgbw = gp__alloc_array(ctx, (size_t)w * GP_SEP_STRIP_ROWS, 4);
-    uint8_t *out = rgbw ? gp__alloc_array(ctx, (size_t)w * GP_SEP_STRIP_ROWS, 5 * bytes) : NULL;
-    gp__sep_pdf *pdf = NULL;
-    gp__sep_tiff *tif = NULL;
-    gp_status st = out ? GP_OK : ctx->last_status;
-    if (st == GP_OK)
-        st = job->info->format == GP_SEPARATE_PDF ? gp__sep_pdf_begin(job, &pdf)
-                                                  : gp__sep_tiff_begin(job, &tif);
-    uint64_t limited = 0;
-    double most = 0;
-    for (int32_t y = 0; st == GP_OK && y < h; y += GP_SEP_STRIP_ROWS) {
-        int32_t rows = h - y < GP_SEP_STRIP_ROWS ? h - y : GP_SEP_STRIP_ROWS;
-        st = source_read(src, y, rows, rgbw);
-        if (st != GP_OK)
-            break;
-#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))                           \
-    reduction(+ : limited) reduction(max : most)
-        for (int32_t r = 0; r < rows; r++)
-            gp__sep_color_convert(color, rgbw + (size_t)r * (size_t)w * 4, (size_t)w,
-                                  out + (size_t)r * (size_t)w * 5 * bytes, &limited, &most);
-        st = pdf ? gp__sep_pdf_rows(pdf, out, rows) : gp__sep_tiff_rows(tif, out, rows);
-        if (st == GP_OK)
-            st = gp__progress(ctx, "separate", (uint64_t)(y + rows), (uint64_t)h);
-    }
-    if (st == GP_OK)
-        st = pdf ? gp__sep_pdf_finish(pdf) : gp__sep_tiff_finish(tif);
-    gp__sep_pdf_destroy(pdf);
-    gp__sep_tiff_destroy(tif);
-    gp__free(ctx, out);
-    gp__free(ctx, rgbw);
-    job->info->pixels = (uint64_t)w * (uint64_t)h;
-    job->info->pixels_limited = limited;
-    job->info->max_coverage_percent = most;
-    return st;
-}
-
-static gp_status
-separate(gp_ctx *ctx, sep_source *src, const char *out_path, const gp_separate_config *config,
-         gp_separation_info *info)
-{
-    gp_separate_config c;
-    gp_status st = resolve_config(ctx, out_path, config, &c, info);
-    if (st == GP_OK)
-        st = src->path ? source_open_file(src) : GP_OK;
-    gp__sep_job job;
-    memset(&job, 0, sizeof job);
-    if (st == GP_OK)
-        st = set_geometry(ctx, out_path, &c, src->width, src->height, info, &job.bleed_px);
-    gp__sep_color *color = NULL;
-    if (st == GP_OK)
-        st = gp__sep_color_open(ctx, &c, info, &color);
-    if (st != GP_OK)
-        return st;
-    const char *cond = c.condition
-                           ? c.condition
-                           : (info->press_description[0] ? info->press_description : "Custom");
-    snprintf(info->condition, sizeof info->condition, "%s", cond);
-    gp__sep_unique_id(out_path, job.doc_id);
-    gp__sep_uuid(job.doc_id, info->document_id);
-    if (info->format != GP_SEPARATE_PDF)
-        info->document_id[0] = '\0';
-    if (info->press_is_default)
-        gp__note(ctx, info->press_profile,
-                 "press profile: Ghostscript's default CMYK, a stand-in; ask the shop for "
-                 "its press's profile (--press-profile)");
-    gp__atomic a;
-    st = gp__atomic_begin(ctx, out_path, &a);
-    if (st == GP_OK) {
-        job.ctx = ctx;
-        job.path = out_path;
-        job.tmp_path = a.tmp_path;
-        job.cfg = &c;
-        job.info = info;
-        job.icc = gp__sep_color_press_icc(color, &job.icc_size);
-        job.width = src->width;
-        job.height = src->height;
-        if (info->format == GP_SEPARATE_TIFF) {
-            /* libtiff writes by path, so the stream is closed first (as gp_inkmap_write) */
-            fclose(a.fp);
-            a.fp = NULL;
-        }
-        job.fp = a.fp;
-        st = run_strips(&job, color, src);
-        if (st == GP_OK)
-            st = gp__atomic_commit(ctx, &a);
-        else
-            gp__atomic_abort(ctx, &a);
-    }
-    gp__sep_color_close(color);
-    return st;
-}
-
 void
 gp__sep_unique_id(const char *seed, uint8_t id[16])
 {
@@ -322,6 +223,157 @@ gp__sep_uuid(const uint8_t id[16], char out[46])
     *p = '\0';
 }
 
+/* What a separation tracks between its rows: the resolved configuration and the info it fills,
+ * the transform, the atomic output, the format's writer and the counts of the coverage limit. */
+struct gp_separation_writer {
+    gp_ctx *ctx;
+    char *path; /* the final path, copied: the job and the messages name it */
+    gp_separate_config cfg;
+    gp_separation_info info;
+    gp__sep_job job;
+    gp__sep_color *color;
+    gp__atomic atomic;
+    bool started; /* the atomic output exists */
+    gp__sep_pdf *pdf;
+    gp__sep_tiff *tif;
+    uint8_t *out;         /* converted samples of up to strip_rows rows */
+    int32_t strip_rows;   /* rows converted at once */
+    int32_t rows_done;    /* rows written so far */
+    gp_status status;     /* the first failure of a write, kept */
+    uint64_t limited;     /* pixels the coverage limit changed */
+    double most_coverage; /* percent */
+};
+
+/* Frees the writer; an output not yet committed is removed. Safe on a writer in any state. */
+static void
+writer_free(gp_separation_writer *w)
+{
+    gp_ctx *ctx = w->ctx;
+    /* The format's writer closes its handles on the temporary file before it is removed. */
+    gp__sep_pdf_destroy(w->pdf);
+    gp__sep_tiff_destroy(w->tif);
+    if (w->started)
+        gp__atomic_abort(ctx, &w->atomic);
+    gp__sep_color_close(w->color);
+    gp__free(ctx, w->out);
+    gp__free(ctx, w->path);
+    gp__free(ctx, w);
+}
+
+/* Checks the configuration and makes the writer; nothing is opened yet, so that
+ * gp_separate_file reports a bad configuration before a bad input, as it always has. */
+static gp_status
+writer_create(gp_ctx *ctx, const char *out_path, const gp_separate_config *config,
+              gp_separation_writer **out)
+{
+    *out = NULL;
+    gp_separate_config c;
+    gp_separation_info info;
+    gp_status st = resolve_config(ctx, out_path, config, &c, &info);
+    if (st != GP_OK)
+        return st;
+    gp_separation_writer *w = gp__alloc(ctx, sizeof *w);
+    if (!w)
+        return ctx->last_status;
+    memset(w, 0, sizeof *w);
+    w->ctx = ctx;
+    w->cfg = c;
+    w->info = info;
+    w->path = gp__strdup(ctx, out_path);
+    if (!w->path) {
+        writer_free(w);
+        return ctx->last_status;
+    }
+    *out = w;
+    return GP_OK;
+}
+
+/* Opens the transform and the output for a map of width x height and writes the file's head
+ * (the PDF's objects before the image, the TIFF's tags). */
+static gp_status
+writer_start(gp_separation_writer *w, int32_t width, int32_t height)
+{
+    gp_ctx *ctx = w->ctx;
+    gp_separation_info *info = &w->info;
+    gp__sep_job *job = &w->job;
+    gp_status st = set_geometry(ctx, w->path, &w->cfg, width, height, info, &job->bleed_px);
+    if (st == GP_OK)
+        st = gp__sep_color_open(ctx, &w->cfg, info, &w->color);
+    if (st != GP_OK)
+        return st;
+    const gp_separate_config *c = &w->cfg;
+    const char *cond = c->condition
+                           ? c->condition
+                           : (info->press_description[0] ? info->press_description : "Custom");
+    snprintf(info->condition, sizeof info->condition, "%s", cond);
+    gp__sep_unique_id(w->path, job->doc_id);
+    gp__sep_uuid(job->doc_id, info->document_id);
+    if (info->format != GP_SEPARATE_PDF)
+        info->document_id[0] = '\0';
+    if (info->press_is_default)
+        gp__note(ctx, info->press_profile,
+                 "press profile: Ghostscript's default CMYK, a stand-in; ask the shop for "
+                 "its press's profile (--press-profile)");
+    st = gp__atomic_begin(ctx, w->path, &w->atomic);
+    if (st != GP_OK)
+        return st;
+    w->started = true;
+    job->ctx = ctx;
+    job->path = w->path;
+    job->tmp_path = w->atomic.tmp_path;
+    job->cfg = &w->cfg;
+    job->info = info;
+    job->icc = gp__sep_color_press_icc(w->color, &job->icc_size);
+    job->width = width;
+    job->height = height;
+    if (info->format == GP_SEPARATE_TIFF) {
+        /* libtiff writes by path, so the stream is closed first (as gp_inkmap_write) */
+        fclose(w->atomic.fp);
+        w->atomic.fp = NULL;
+    }
+    job->fp = w->atomic.fp;
+    w->strip_rows = height < GP_SEP_STRIP_ROWS ? height : GP_SEP_STRIP_ROWS;
+    w->out =
+        gp__alloc_array(ctx, (size_t)width * (size_t)w->strip_rows, 5 * (size_t)info->bits / 8);
+    if (!w->out)
+        return ctx->last_status;
+    st = info->format == GP_SEPARATE_PDF ? gp__sep_pdf_begin(job, &w->pdf)
+                                         : gp__sep_tiff_begin(job, &w->tif);
+    /* The configuration's strings were the caller's for the call that opened the writer: the
+     * head is written, and what the rest needs of them is copied into `info`. */
+    w->cfg.ink_profile = w->cfg.press_profile = w->cfg.condition = NULL;
+    w->cfg.white_name = w->cfg.title = NULL;
+    return st;
+}
+
+/* Converts `rows` rows (at most strip_rows) and hands them to the format's writer. */
+static gp_status
+write_strip(gp_separation_writer *w, int32_t rows, const uint8_t *rgbw)
+{
+    const size_t n = (size_t)rows * (size_t)w->job.width;
+    const size_t pieces = (n + SEP_PIECE_PIXELS - 1) / SEP_PIECE_PIXELS;
+    const size_t px_bytes = 5 * (size_t)w->info.bits / 8;
+    const gp__sep_color *color = w->color;
+    uint8_t *out = w->out;
+    uint64_t limited = 0;
+    double most = 0;
+    /* Each pixel is converted and limited on its own, so any split gives the same samples. */
+#pragma omp parallel for schedule(static) num_threads(gp__threads(w->ctx))                        \
+    reduction(+ : limited) reduction(max : most)
+    for (size_t p = 0; p < pieces; p++) {
+        size_t first = p * SEP_PIECE_PIXELS;
+        size_t count = n - first < SEP_PIECE_PIXELS ? n - first : SEP_PIECE_PIXELS;
+        gp__sep_color_convert(color, rgbw + first * 4, count, out + first * px_bytes, &limited,
+                              &most);
+    }
+    w->limited += limited;
+    w->most_coverage = most > w->most_coverage ? most : w->most_coverage;
+    gp_status st =
+        w->pdf ? gp__sep_pdf_rows(w->pdf, out, rows) : gp__sep_tiff_rows(w->tif, out, rows);
+    w->rows_done += rows;
+    return st;
+}
+
 gp_status
 gp_separate_file(gp_ctx *ctx, const char *inks_path, const char *out_path,
                  const gp_separate_config *config, gp_separation_info *info)
@@ -329,14 +381,31 @@ gp_separate_file(gp_ctx *ctx, const char *inks_path, const char *out_path,
     if (!ctx || !inks_path || !out_path)
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, out_path, "gp_separate_file: bad arguments")
                    : GP_ERR_INVALID_ARG;
-    gp_separation_info local;
+    gp_separation_writer *w = NULL;
     sep_source src;
     memset(&src, 0, sizeof src);
     src.ctx = ctx;
     src.path = inks_path;
-    gp_status st = separate(ctx, &src, out_path, config, info ? info : &local);
+    uint8_t *rgbw = NULL;
+    gp_status st = writer_create(ctx, out_path, config, &w);
+    if (st == GP_OK)
+        st = source_open_file(&src);
+    if (st == GP_OK)
+        st = writer_start(w, src.width, src.height);
+    if (st == GP_OK) {
+        rgbw = gp__alloc_array(ctx, (size_t)src.width * (size_t)w->strip_rows, 4);
+        st = rgbw ? GP_OK : ctx->last_status;
+    }
+    for (int32_t y = 0; st == GP_OK && y < src.height; y += w->strip_rows) {
+        int32_t rows = src.height - y < w->strip_rows ? src.height - y : w->strip_rows;
+        st = source_read(&src, y, rows, rgbw);
+        if (st == GP_OK)
+            st = gp_separation_writer_write(w, rows, rgbw);
+    }
+    gp__free(ctx, rgbw);
     source_close(&src);
-    return st;
+    gp_status closed = gp_separation_writer_close(w, st == GP_OK, info);
+    return st != GP_OK ? st : closed;
 }
 
 gp_status
@@ -347,12 +416,103 @@ gp_separate_inkmap(gp_ctx *ctx, const gp_inkmap *inkmap, const char *out_path,
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, out_path,
                               "gp_separate_inkmap: bad arguments")
                    : GP_ERR_INVALID_ARG;
-    gp_separation_info local;
-    sep_source src;
-    memset(&src, 0, sizeof src);
-    src.ctx = ctx;
-    src.inkmap = inkmap;
-    src.width = gp_inkmap_width(inkmap);
-    src.height = gp_inkmap_height(inkmap);
-    return separate(ctx, &src, out_path, config, info ? info : &local);
+    gp_separation_writer *w = NULL;
+    int32_t height = gp_inkmap_height(inkmap);
+    gp_status st = writer_create(ctx, out_path, config, &w);
+    if (st == GP_OK)
+        st = writer_start(w, gp_inkmap_width(inkmap), height);
+    if (st == GP_OK)
+        st = gp_separation_writer_write(w, height, gp_inkmap_data_const(inkmap));
+    gp_status closed = gp_separation_writer_close(w, st == GP_OK, info);
+    return st != GP_OK ? st : closed;
+}
+
+gp_status
+gp_separation_writer_open(gp_ctx *ctx, const char *out_path, int32_t width, int32_t height,
+                          const gp_separate_config *config, gp_separation_writer **out)
+{
+    if (out)
+        *out = NULL;
+    if (!ctx || !out_path || !out)
+        return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, out_path,
+                              "gp_separation_writer_open: bad arguments")
+                   : GP_ERR_INVALID_ARG;
+    if (width <= 0 || height <= 0)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, out_path,
+                        "an ink map of %dx%d pixels: both sides must be at least 1", (int)width,
+                        (int)height);
+    gp_status st = gp__image_check_size(ctx, out_path, width, height);
+    gp_separation_writer *w = NULL;
+    if (st == GP_OK)
+        st = writer_create(ctx, out_path, config, &w);
+    if (st == GP_OK)
+        st = writer_start(w, width, height);
+    if (st != GP_OK) {
+        if (w)
+            writer_free(w);
+        return st;
+    }
+    *out = w;
+    return GP_OK;
+}
+
+gp_status
+gp_separation_writer_write(gp_separation_writer *w, int32_t rows, const uint8_t *inks)
+{
+    if (!w)
+        return GP_ERR_INVALID_ARG;
+    if (w->status != GP_OK)
+        return w->status;
+    gp_ctx *ctx = w->ctx;
+    const int32_t h = w->job.height;
+    if (rows < 0 || (rows > 0 && !inks) || rows > h - w->rows_done)
+        return w->status = gp__fail(ctx, GP_ERR_INVALID_ARG, w->path,
+                                    "%d rows of ink map given after %d of %d: %s", (int)rows,
+                                    (int)w->rows_done, (int)h,
+                                    rows < 0 || !inks ? "bad arguments" : "more rows than it has");
+    const size_t row_bytes = (size_t)w->job.width * 4;
+    for (int32_t done = 0; done < rows;) {
+        int32_t n = rows - done < w->strip_rows ? rows - done : w->strip_rows;
+        gp_status st = write_strip(w, n, inks + (size_t)done * row_bytes);
+        if (st == GP_OK)
+            st = gp__progress(ctx, "separate", (uint64_t)w->rows_done, (uint64_t)h);
+        if (st != GP_OK)
+            return w->status = st;
+        done += n;
+    }
+    return GP_OK;
+}
+
+gp_status
+gp_separation_writer_close(gp_separation_writer *w, int commit, gp_separation_info *info)
+{
+    if (!w)
+        return GP_OK;
+    gp_ctx *ctx = w->ctx;
+    gp_status st = GP_OK;
+    if (commit) {
+        st = w->status;
+        if (st == GP_OK && w->rows_done != w->job.height)
+            st = gp__fail(ctx, GP_ERR_INVALID_ARG, w->path,
+                          "finished after %d of the ink map's %d rows", (int)w->rows_done,
+                          (int)w->job.height);
+        if (st == GP_OK)
+            st = w->pdf ? gp__sep_pdf_finish(w->pdf) : gp__sep_tiff_finish(w->tif);
+        gp__sep_pdf_destroy(w->pdf);
+        gp__sep_tiff_destroy(w->tif);
+        w->pdf = NULL;
+        w->tif = NULL;
+        if (st == GP_OK) {
+            w->started = false; /* committed or removed: released either way */
+            st = gp__atomic_commit(ctx, &w->atomic);
+        }
+    }
+    if (st == GP_OK && commit && info) {
+        *info = w->info;
+        info->pixels = (uint64_t)w->job.width * (uint64_t)w->job.height;
+        info->pixels_limited = w->limited;
+        info->max_coverage_percent = w->most_coverage;
+    }
+    writer_free(w);
+    return st;
 }

@@ -116,6 +116,56 @@ GP_API gp_status gp_separate_file(gp_ctx *ctx, const char *inks_path, const char
 /** As gp_separate_file, from an ink map in memory (borrowed for the call). */
 GP_API gp_status gp_separate_inkmap(gp_ctx *ctx, const gp_inkmap *inkmap, const char *out_path,
                                     const gp_separate_config *config, gp_separation_info *info);
+
+/**
+ * A separation fed with the ink map's rows as they are made, so that a caller that produces the
+ * map strip by strip never holds all of it: open, write every row top to bottom in strips of
+ * any height, close. gp_separate_file and gp_separate_inkmap are this writer's users, and the
+ * file it writes is the one they write for the same rows (the same bytes, apart from the PDF's
+ * dates and ids, which differ on every run). Nothing in the separation needs the whole map:
+ * each pixel is converted and limited on its own, the counts of `info` are sums and maxima over
+ * the rows, and the PDF's bottom bleed repeats the last row, which the writer keeps. Not
+ * thread-safe: one thread uses a writer at a time (its conversion runs on the context's
+ * threads).
+ */
+typedef struct gp_separation_writer gp_separation_writer;
+
+/**
+ * Starts the shop's file at `out_path` for an ink map of `width` x `height` pixels: checks the
+ * configuration and the size against the context's limits, opens the profiles and the
+ * transform, and creates the output under a temporary name beside `out_path` (the PDF's header
+ * objects and the TIFF's tags are written now). `config` may be NULL for the defaults; it and
+ * its strings are borrowed for this call only; `out_path` is copied. Errors as
+ * gp_separate_inkmap (GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_BAD_INPUT, GP_ERR_UNSUPPORTED,
+ * GP_ERR_LIMIT, GP_ERR_NOMEM); on failure `*out` is NULL and no file is left. Owned: end it with
+ * gp_separation_writer_close.
+ */
+GP_API gp_status gp_separation_writer_open(gp_ctx *ctx, const char *out_path, int32_t width,
+                                           int32_t height, const gp_separate_config *config,
+                                           gp_separation_writer **out);
+/**
+ * Separates and writes the next `rows` rows of `inks`: rows * width pixels of four 8-bit
+ * samples r, g, b, white (the layout of gp_inkmap_data), borrowed for the call; 0 rows is a
+ * no-op (`inks` may then be NULL). Reports
+ * progress (stage "separate") and honours its cancellation. More rows than the map has left
+ * fail with GP_ERR_INVALID_ARG. After a failure the writer keeps it: later writes return it
+ * again without writing, and close removes the file. Errors: GP_ERR_INVALID_ARG, GP_ERR_IO,
+ * GP_ERR_NOMEM, GP_ERR_CANCELLED.
+ */
+GP_API gp_status gp_separation_writer_write(gp_separation_writer *w, int32_t rows,
+                                            const uint8_t *inks);
+/**
+ * Ends the separation and frees `w` (NULL: nothing to do, GP_OK). With `commit` non-zero, once
+ * every row was written and no write failed, finishes the file and puts it in place atomically
+ * (or holds it, while the context holds outputs, for gp_ctx_commit_outputs) and fills `info`
+ * (may be NULL). Otherwise, or if finishing fails, the temporary file is removed, nothing
+ * appears at the output's path and `info` is untouched; a commit before the last row fails
+ * with GP_ERR_INVALID_ARG, one after a failed write returns that write's status. With `commit`
+ * 0 the call returns GP_OK. Errors: GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_LIMIT, GP_ERR_NOMEM,
+ * or a failed write's status.
+ */
+GP_API gp_status gp_separation_writer_close(gp_separation_writer *w, int commit,
+                                            gp_separation_info *info);
 /**
  * Writes `info` as a JSON object to `path`, atomically: the transform's parameters (profiles,
  * intent, black-point compensation), the coverage limit and what it changed, and the job's
