@@ -79,9 +79,28 @@ void cli_json_string(FILE *fp, const char *s);
 bool cli_same_file(const char *a, const char *b);
 
 /* Separates an ink map just written to `inks_path` into `job_path` (.pdf or .tif) with the
- * defaults of `glossprint separate`, and its report beside it (print --separate). Returns the
- * exit code; errors are printed. */
+ * defaults of `glossprint separate`, and its report beside it (print --separate): the three
+ * calls below with the whole map as one strip. Returns the exit code; errors are printed. */
 int cli_separate_inkmap(gp_ctx *ctx, const gp_inkmap *inkmap, const char *inks_path,
                         const char *job_path, bool quiet);
+
+/* print --separate fed strip by strip, for a print that never holds its whole ink map: begin
+ * once the map's size is known, rows for each strip top to bottom, end once. Each returns an
+ * exit code and prints its own errors, once. The job and its report are outputs of the run,
+ * held by the context like the ink map and committed by cli_finish. */
+typedef struct cli_separation cli_separation;
+/* Checks that neither the job nor its report would overwrite the ink map, and starts the job
+ * for a map of width x height. `inks_path` and `job_path` are borrowed until cli_separate_end
+ * (the report names the ink map as its source). On CLI_OK *out is the job; otherwise NULL. */
+int cli_separate_begin(gp_ctx *ctx, const char *inks_path, const char *job_path, int32_t width,
+                       int32_t height, bool quiet, cli_separation **out);
+/* Separates the next `rows` rows of the map (width * rows pixels of r, g, b, white; borrowed).
+ * After a failure every later call returns the same code without printing it again. */
+int cli_separate_rows(cli_separation *s, int32_t rows, const uint8_t *inks);
+/* With `commit`: finishes the job (every row must have been given), writes its report and says
+ * what was written unless quiet; returns CLI_OK or the error's code. Without `commit` (the run
+ * failed elsewhere) or after a failed strip: removes the job and returns CLI_OK, or that strip's
+ * code. Frees `s`; NULL is CLI_OK. */
+int cli_separate_end(cli_separation *s, bool commit);
 
 #endif /* GP_CLI_H */

@@ -199,34 +199,50 @@ parse_args(int argc, char **argv, separate_args *a)
     return -1;
 }
 
-/* Separates (from the file, or from `inkmap` when it is not NULL) and writes the report. */
-static int
-run(gp_ctx *ctx, const char *input, const gp_inkmap *inkmap, const char *output, const char *report,
-    const gp_separate_config *cfg, bool quiet)
+/* One line on what was written, unless quiet. */
+static void
+say_done(const char *output, const gp_separation_info *info, bool quiet)
 {
-    gp_separation_info info;
-    gp_status st = inkmap ? gp_separate_inkmap(ctx, inkmap, output, cfg, &info)
-                          : gp_separate_file(ctx, input, output, cfg, &info);
-    if (st == GP_OK && report)
-        st = gp_separation_info_write(ctx, &info, input, output, report);
-    if (st != GP_OK)
-        return cli_fail(ctx, st);
     if (!quiet)
         fprintf(stderr,
                 "glossprint: %s: %s %dx%d, %.1f x %.1f mm at %.0f dpi, %s, TAC %.0f%% (%llu "
                 "pixels limited, max %.0f%%)\n",
-                output, info.format == GP_SEPARATE_PDF ? "PDF/X-4" : "TIFF", (int)info.width,
-                (int)info.height, info.width_mm, info.height_mm, info.dpi, info.white_name,
-                info.tac_percent, (unsigned long long)info.pixels_limited,
-                info.max_coverage_percent);
+                output, info->format == GP_SEPARATE_PDF ? "PDF/X-4" : "TIFF", (int)info->width,
+                (int)info->height, info->width_mm, info->height_mm, info->dpi, info->white_name,
+                info->tac_percent, (unsigned long long)info->pixels_limited,
+                info->max_coverage_percent);
+}
+
+/* Separates the ink map file and writes the report. */
+static int
+run(gp_ctx *ctx, const char *input, const char *output, const char *report,
+    const gp_separate_config *cfg, bool quiet)
+{
+    gp_separation_info info;
+    gp_status st = gp_separate_file(ctx, input, output, cfg, &info);
+    if (st == GP_OK && report)
+        st = gp_separation_info_write(ctx, &info, input, output, report);
+    if (st != GP_OK)
+        return cli_fail(ctx, st);
+    say_done(output, &info, quiet);
     return CLI_OK;
 }
 
+/* What print --separate's job tracks between the strips of its ink map. */
+struct cli_separation {
+    gp_ctx *ctx;
+    gp_separation_writer *writer;
+    const char *inks_path, *job_path; /* borrowed from the caller */
+    char *report;                     /* the report beside the job, or NULL */
+    bool quiet;
+    int failed; /* the exit code of a strip that failed (already printed), or CLI_OK */
+};
+
 int
-cli_separate_inkmap(gp_ctx *ctx, const gp_inkmap *inkmap, const char *inks_path,
-                    const char *job_path, bool quiet)
+cli_separate_begin(gp_ctx *ctx, const char *inks_path, const char *job_path, int32_t width,
+                   int32_t height, bool quiet, cli_separation **out)
 {
-    gp_separate_config cfg = GP_SEPARATE_INIT;
+    *out = NULL;
     if (cli_overwritten_input(job_path, &inks_path, 1))
         return cli_usage_error("print", "--separate %s would overwrite the ink map", job_path);
     char *report = cli_report_beside(job_path);
@@ -235,9 +251,70 @@ cli_separate_inkmap(gp_ctx *ctx, const gp_inkmap *inkmap, const char *inks_path,
         free(report);
         return cli_usage_error("print", "the separation's report would overwrite %s", inks_path);
     }
-    int rc = run(ctx, inks_path, inkmap, job_path, report, &cfg, quiet);
-    free(report);
+    cli_separation *s = calloc(1, sizeof *s);
+    if (!s) {
+        free(report);
+        return cli_error(CLI_IO, "%s: out of memory", job_path);
+    }
+    /* print --separate takes the defaults of `glossprint separate` */
+    gp_separate_config cfg = GP_SEPARATE_INIT;
+    gp_status st = gp_separation_writer_open(ctx, job_path, width, height, &cfg, &s->writer);
+    if (st != GP_OK) {
+        free(report);
+        free(s);
+        return cli_fail(ctx, st);
+    }
+    s->ctx = ctx;
+    s->inks_path = inks_path;
+    s->job_path = job_path;
+    s->report = report;
+    s->quiet = quiet;
+    *out = s;
+    return CLI_OK;
+}
+
+int
+cli_separate_rows(cli_separation *s, int32_t rows, const uint8_t *inks)
+{
+    if (s->failed != CLI_OK)
+        return s->failed;
+    gp_status st = gp_separation_writer_write(s->writer, rows, inks);
+    if (st != GP_OK)
+        s->failed = cli_fail(s->ctx, st);
+    return s->failed;
+}
+
+int
+cli_separate_end(cli_separation *s, bool commit)
+{
+    if (!s)
+        return CLI_OK;
+    int rc = s->failed;
+    commit = commit && rc == CLI_OK;
+    gp_separation_info info;
+    gp_status st = gp_separation_writer_close(s->writer, commit, &info);
+    if (commit && st == GP_OK && s->report)
+        st = gp_separation_info_write(s->ctx, &info, s->inks_path, s->job_path, s->report);
+    if (commit && st != GP_OK)
+        rc = cli_fail(s->ctx, st);
+    else if (commit)
+        say_done(s->job_path, &info, s->quiet);
+    free(s->report);
+    free(s);
     return rc;
+}
+
+int
+cli_separate_inkmap(gp_ctx *ctx, const gp_inkmap *inkmap, const char *inks_path,
+                    const char *job_path, bool quiet)
+{
+    cli_separation *s = NULL;
+    int rc = cli_separate_begin(ctx, inks_path, job_path, gp_inkmap_width(inkmap),
+                                gp_inkmap_height(inkmap), quiet, &s);
+    if (rc == CLI_OK)
+        rc = cli_separate_rows(s, gp_inkmap_height(inkmap), gp_inkmap_data_const(inkmap));
+    int ended = cli_separate_end(s, rc == CLI_OK);
+    return rc != CLI_OK ? rc : ended;
 }
 
 int
@@ -266,7 +343,7 @@ cmd_separate(int argc, char **argv)
         free(report);
         return CLI_IO;
     }
-    rc = cli_finish(ctx, run(ctx, a.input, NULL, a.output, report_path, &a.cfg, a.common.quiet));
+    rc = cli_finish(ctx, run(ctx, a.input, a.output, report_path, &a.cfg, a.common.quiet));
     gp_ctx_destroy(ctx);
     free(report);
     return rc;
