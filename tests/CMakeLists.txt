@@ -30,6 +30,13 @@ foreach(src ${GP_TEST_SOURCES})
   endforeach()
 endforeach()
 
+# test_cli_separate_strips drives the command's own functions (cli_separate_begin/rows/end,
+# which print --separate calls per strip), so it is built with the command's sources but main.
+set(GP_CLI_PART_SOURCES ${GP_CLI_SOURCES})
+list(FILTER GP_CLI_PART_SOURCES EXCLUDE REGEX "/cli/main\\.c$")
+target_sources(test_cli_separate_strips PRIVATE ${GP_CLI_PART_SOURCES})
+target_include_directories(test_cli_separate_strips PRIVATE ${CMAKE_SOURCE_DIR}/cli)
+
 # The installed library, used through pkg-config and through find_package(glossprint).
 if(GP_SANITIZE)
   set(GP_CONSUMER_FLAGS "-fsanitize=address,undefined")
