@@ -236,9 +236,12 @@ struct gp_separation_writer {
     bool started; /* the atomic output exists */
     gp__sep_pdf *pdf;
     gp__sep_tiff *tif;
-    uint8_t *out;         /* converted samples of up to strip_rows rows */
-    int32_t strip_rows;   /* rows converted at once */
-    int32_t rows_done;    /* rows written so far */
+    uint8_t *out;       /* converted samples of up to strip_rows rows */
+    int32_t strip_rows; /* rows converted at once */
+    int32_t rows_taken; /* rows given so far */
+    int32_t rows_done;  /* rows converted and written so far */
+    uint8_t *pending;   /* rows given in short strips, kept until strip_rows are there */
+    int32_t pending_rows;
     gp_status status;     /* the first failure of a write, kept */
     uint64_t limited;     /* pixels the coverage limit changed */
     double most_coverage; /* percent */
@@ -256,6 +259,7 @@ writer_free(gp_separation_writer *w)
         gp__atomic_abort(ctx, &w->atomic);
     gp__sep_color_close(w->color);
     gp__free(ctx, w->out);
+    gp__free(ctx, w->pending);
     gp__free(ctx, w->path);
     gp__free(ctx, w);
 }
@@ -346,7 +350,8 @@ writer_start(gp_separation_writer *w, int32_t width, int32_t height)
     return st;
 }
 
-/* Converts `rows` rows (at most strip_rows) and hands them to the format's writer. */
+/* Converts `rows` rows (at most strip_rows), hands them to the format's writer and reports
+ * progress. */
 static gp_status
 write_strip(gp_separation_writer *w, int32_t rows, const uint8_t *rgbw)
 {
@@ -371,6 +376,45 @@ write_strip(gp_separation_writer *w, int32_t rows, const uint8_t *rgbw)
     gp_status st =
         w->pdf ? gp__sep_pdf_rows(w->pdf, out, rows) : gp__sep_tiff_rows(w->tif, out, rows);
     w->rows_done += rows;
+    if (st == GP_OK)
+        st = gp__progress(w->ctx, "separate", (uint64_t)w->rows_done, (uint64_t)w->job.height);
+    return st;
+}
+
+/* Takes the next rows: whole strips (and the map's last rows) are converted straight from the
+ * caller's buffer; shorter strips are gathered first, so that one row at a time keeps the
+ * threads as busy as 64 (one parallel region a row costs more than it converts). */
+static gp_status
+take_rows(gp_separation_writer *w, int32_t rows, const uint8_t *inks)
+{
+    const size_t row_bytes = (size_t)w->job.width * 4;
+    gp_status st = GP_OK;
+    while (st == GP_OK && rows > 0) {
+        int32_t n;
+        if (w->pending_rows == 0 &&
+            (rows >= w->strip_rows || w->rows_taken + rows == w->job.height)) {
+            n = rows < w->strip_rows ? rows : w->strip_rows;
+            w->rows_taken += n;
+            st = write_strip(w, n, inks);
+        } else {
+            if (!w->pending) {
+                w->pending = gp__alloc_array(w->ctx, row_bytes, (size_t)w->strip_rows);
+                if (!w->pending)
+                    return w->ctx->last_status;
+            }
+            n = w->strip_rows - w->pending_rows;
+            n = rows < n ? rows : n;
+            memcpy(w->pending + (size_t)w->pending_rows * row_bytes, inks, (size_t)n * row_bytes);
+            w->pending_rows += n;
+            w->rows_taken += n;
+            if (w->pending_rows == w->strip_rows || w->rows_taken == w->job.height) {
+                st = write_strip(w, w->pending_rows, w->pending);
+                w->pending_rows = 0;
+            }
+        }
+        inks += (size_t)n * row_bytes;
+        rows -= n;
+    }
     return st;
 }
 
@@ -465,22 +509,15 @@ gp_separation_writer_write(gp_separation_writer *w, int32_t rows, const uint8_t 
         return w->status;
     gp_ctx *ctx = w->ctx;
     const int32_t h = w->job.height;
-    if (rows < 0 || (rows > 0 && !inks) || rows > h - w->rows_done)
+    if (rows < 0 || (rows > 0 && !inks) || rows > h - w->rows_taken)
         return w->status = gp__fail(ctx, GP_ERR_INVALID_ARG, w->path,
                                     "%d rows of ink map given after %d of %d: %s", (int)rows,
-                                    (int)w->rows_done, (int)h,
+                                    (int)w->rows_taken, (int)h,
                                     rows < 0 || !inks ? "bad arguments" : "more rows than it has");
-    const size_t row_bytes = (size_t)w->job.width * 4;
-    for (int32_t done = 0; done < rows;) {
-        int32_t n = rows - done < w->strip_rows ? rows - done : w->strip_rows;
-        gp_status st = write_strip(w, n, inks + (size_t)done * row_bytes);
-        if (st == GP_OK)
-            st = gp__progress(ctx, "separate", (uint64_t)w->rows_done, (uint64_t)h);
-        if (st != GP_OK)
-            return w->status = st;
-        done += n;
-    }
-    return GP_OK;
+    gp_status st = take_rows(w, rows, inks);
+    if (st != GP_OK)
+        w->status = st;
+    return st;
 }
 
 gp_status
@@ -492,9 +529,9 @@ gp_separation_writer_close(gp_separation_writer *w, int commit, gp_separation_in
     gp_status st = GP_OK;
     if (commit) {
         st = w->status;
-        if (st == GP_OK && w->rows_done != w->job.height)
+        if (st == GP_OK && w->rows_taken != w->job.height)
             st = gp__fail(ctx, GP_ERR_INVALID_ARG, w->path,
-                          "finished after %d of the ink map's %d rows", (int)w->rows_done,
+                          "finished after %d of the ink map's %d rows", (int)w->rows_taken,
                           (int)w->job.height);
         if (st == GP_OK)
             st = w->pdf ? gp__sep_pdf_finish(w->pdf) : gp__sep_tiff_finish(w->tif);

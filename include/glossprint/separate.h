@@ -145,11 +145,14 @@ GP_API gp_status gp_separation_writer_open(gp_ctx *ctx, const char *out_path, in
                                            gp_separation_writer **out);
 /**
  * Separates and writes the next `rows` rows of `inks`: rows * width pixels of four 8-bit
- * samples r, g, b, white (the layout of gp_inkmap_data), borrowed for the call; 0 rows is a
- * no-op (`inks` may then be NULL). Reports
- * progress (stage "separate") and honours its cancellation. More rows than the map has left
- * fail with GP_ERR_INVALID_ARG. After a failure the writer keeps it: later writes return it
- * again without writing, and close removes the file. Errors: GP_ERR_INVALID_ARG, GP_ERR_IO,
+ * samples r, g, b, white (the layout of gp_inkmap_data), borrowed for the call (copied where
+ * kept); 0 rows is a no-op (`inks` may then be NULL). Rows are converted 64 at a time: rows
+ * given in shorter strips are gathered (copied) until 64 are there or the map is complete, so
+ * that a strip of one row keeps the threads as busy as a long one, and the error of writing
+ * such rows may come from a later call. Reports progress (stage "separate", rows written of
+ * the height) and honours its cancellation. More rows than the map has left fail with
+ * GP_ERR_INVALID_ARG. After a failure the writer keeps it: later writes return it again
+ * without writing, and close removes the file. Errors: GP_ERR_INVALID_ARG, GP_ERR_IO,
  * GP_ERR_NOMEM, GP_ERR_CANCELLED.
  */
 GP_API gp_status gp_separation_writer_write(gp_separation_writer *w, int32_t rows,
