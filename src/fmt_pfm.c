@@ -16,9 +16,11 @@
  */
 #include "internal.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/types.h>
 
 /* Longest header token accepted and quoted. */
 #define PFM_TOKEN_MAX 32
@@ -177,25 +179,78 @@ gp__pfm_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size, 
     return GP_OK;
 }
 
-gp_status
-gp__pfm_write(gp_ctx *ctx, const gp_image *image, const char *path, FILE *fp, double scale)
+/* A PFM file being written: the header is out and each row goes to its place, counted from the
+ * bottom, so rows can come top to bottom without the image being held. */
+struct gp__pfm_out {
+    gp_ctx *ctx;
+    const char *path; /* borrowed */
+    FILE *fp;
+    int32_t width, height;
+    int32_t rows_done;
+    float scale;
+    long header_bytes;
+    uint8_t *row; /* width * 12 */
+};
+
+void
+gp__pfm_out_destroy(gp__pfm_out *p)
 {
-    const int32_t w = image->width, h = image->height;
-    uint8_t *row = gp__alloc_array(ctx, (size_t)w, 12);
-    if (!row)
+    if (!p)
+        return;
+    gp__free(p->ctx, p->row);
+    gp__free(p->ctx, p);
+}
+
+gp_status
+gp__pfm_out_begin(gp_ctx *ctx, const char *path, FILE *fp, int32_t width, int32_t height,
+                  double scale, gp__pfm_out **out)
+{
+    *out = NULL;
+    size_t row_bytes, total;
+    if (!gp__size_mul((size_t)width, 12, &row_bytes) ||
+        !gp__size_mul(row_bytes, (size_t)height, &total) || total > (size_t)INT64_MAX / 2)
+        return gp__fail(ctx, GP_ERR_LIMIT, path, "%dx%d pixels overflow file offsets", (int)width,
+                        (int)height);
+    gp__pfm_out *p = gp__alloc(ctx, sizeof *p);
+    if (!p)
         return ctx->last_status;
-    gp_status st = GP_OK;
-    /* A negative scale says little-endian; 1.0 is the scale every reader assumes anyway. */
-    if (fprintf(fp, "PF\n%d %d\n-1.0\n", (int)w, (int)h) < 0)
-        st = gp__fail(ctx, GP_ERR_IO, path, "cannot write the header");
-    const float s = (float)scale;
-    for (int32_t y = h - 1; y >= 0 && st == GP_OK; y--) {
-        const float *src = image->rgb + (size_t)y * (size_t)w * 3;
-        for (size_t i = 0; i < (size_t)w * 3; i++)
-            store_float_le(src[i] * s, row + 4 * i);
-        if (fwrite(row, 12, (size_t)w, fp) != (size_t)w)
-            st = gp__fail(ctx, GP_ERR_IO, path, "cannot write row %d", (int)y);
+    memset(p, 0, sizeof *p);
+    p->ctx = ctx;
+    p->path = path;
+    p->fp = fp;
+    p->width = width;
+    p->height = height;
+    p->scale = (float)scale;
+    p->row = gp__alloc(ctx, row_bytes);
+    if (!p->row) {
+        gp__pfm_out_destroy(p);
+        return ctx->last_status;
     }
-    gp__free(ctx, row);
-    return st;
+    /* A negative scale says little-endian; 1.0 is the scale every reader assumes anyway. */
+    int n = fprintf(fp, "PF\n%d %d\n-1.0\n", (int)width, (int)height);
+    if (n < 0) {
+        gp__pfm_out_destroy(p);
+        return gp__fail(ctx, GP_ERR_IO, path, "cannot write the header");
+    }
+    p->header_bytes = n;
+    *out = p;
+    return GP_OK;
+}
+
+gp_status
+gp__pfm_out_rows(gp__pfm_out *p, int32_t rows, const float *rgb)
+{
+    const size_t w = (size_t)p->width, row_bytes = w * 12;
+    for (int32_t k = 0; k < rows; k++, p->rows_done++) {
+        const float *src = rgb + (size_t)k * w * 3;
+        for (size_t i = 0; i < w * 3; i++)
+            store_float_le(src[i] * p->scale, p->row + 4 * i);
+        /* Rows are stored from the bottom up: row y is the (height - 1 - y)th of the file. */
+        off_t at =
+            (off_t)p->header_bytes + (off_t)(p->height - 1 - p->rows_done) * (off_t)row_bytes;
+        if (fseeko(p->fp, at, SEEK_SET) != 0 || fwrite(p->row, 12, w, p->fp) != w)
+            return gp__fail(p->ctx, GP_ERR_IO, p->path, "cannot write row %d: %s",
+                            (int)p->rows_done, strerror(errno));
+    }
+    return GP_OK;
 }

@@ -622,46 +622,91 @@ gp__rgbe_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size,
     return GP_OK;
 }
 
-gp_status
-gp__rgbe_write(gp_ctx *ctx, const gp_image *image, const char *path, FILE *fp, double scale)
+/* An RGBE file being written: the header is out; each row is converted and encoded as it
+ * comes. */
+struct gp__rgbe_out {
+    gp_ctx *ctx;
+    const char *path; /* borrowed */
+    FILE *fp;
+    int32_t width;
+    int32_t rows_done;
+    double scale;
+    bool rle;
+    size_t row_bytes;
+    uint8_t *row; /* width * 4: one scanline of RGBE */
+    uint8_t *enc; /* its run-length encoding */
+};
+
+void
+gp__rgbe_out_destroy(gp__rgbe_out *r)
 {
-    const int32_t w = image->width, h = image->height;
-    const bool rle = w >= RGBE_RLE_MIN_LEN && w <= RGBE_RLE_MAX_LEN;
+    if (!r)
+        return;
+    gp__free(r->ctx, r->enc);
+    gp__free(r->ctx, r->row);
+    gp__free(r->ctx, r);
+}
+
+gp_status
+gp__rgbe_out_begin(gp_ctx *ctx, const char *path, FILE *fp, int32_t width, int32_t height,
+                   double scale, gp__rgbe_out **out)
+{
+    *out = NULL;
     /* Worst case per component: a literal count byte for every 128 bytes. */
     size_t row_bytes, enc_bytes;
-    if (!gp__size_mul((size_t)w, 4, &row_bytes) ||
-        !gp__size_add(row_bytes, 4 * ((size_t)w / 128 + 1) + 4, &enc_bytes))
-        return gp__fail(ctx, GP_ERR_LIMIT, path, "width %d is too large", (int)w);
-    uint8_t *row = gp__alloc(ctx, row_bytes);
-    uint8_t *enc = row ? gp__alloc(ctx, enc_bytes) : NULL;
-    if (!enc) {
-        gp__free(ctx, row);
+    if (!gp__size_mul((size_t)width, 4, &row_bytes) ||
+        !gp__size_add(row_bytes, 4 * ((size_t)width / 128 + 1) + 4, &enc_bytes))
+        return gp__fail(ctx, GP_ERR_LIMIT, path, "width %d is too large", (int)width);
+    gp__rgbe_out *r = gp__alloc(ctx, sizeof *r);
+    if (!r)
+        return ctx->last_status;
+    memset(r, 0, sizeof *r);
+    r->ctx = ctx;
+    r->path = path;
+    r->fp = fp;
+    r->width = width;
+    r->scale = scale;
+    r->rle = width >= RGBE_RLE_MIN_LEN && width <= RGBE_RLE_MAX_LEN;
+    r->row_bytes = row_bytes;
+    r->row = gp__alloc(ctx, row_bytes);
+    r->enc = r->row ? gp__alloc(ctx, enc_bytes) : NULL;
+    if (!r->enc) {
+        gp__rgbe_out_destroy(r);
         return ctx->last_status;
     }
-    gp_status st = GP_OK;
     if (fprintf(fp, "#?RADIANCE\nSOFTWARE=glossprint %s\nFORMAT=32-bit_rle_rgbe\n\n-Y %d +X %d\n",
-                gp_version_string(), (int)h, (int)w) < 0)
-        st = gp__fail(ctx, GP_ERR_IO, path, "cannot write the header");
-    for (int32_t y = 0; y < h && st == GP_OK; y++) {
-        const float *src = image->rgb + (size_t)y * (size_t)w * 3;
+                gp_version_string(), (int)height, (int)width) < 0) {
+        gp__rgbe_out_destroy(r);
+        return gp__fail(ctx, GP_ERR_IO, path, "cannot write the header");
+    }
+    *out = r;
+    return GP_OK;
+}
+
+gp_status
+gp__rgbe_out_rows(gp__rgbe_out *r, int32_t rows, const float *rgb)
+{
+    const int32_t w = r->width;
+    for (int32_t k = 0; k < rows; k++, r->rows_done++) {
+        const float *src = rgb + (size_t)k * (size_t)w * 3;
         for (int32_t x = 0; x < w; x++)
-            float_to_rgbe(src + (size_t)x * 3, scale, row + (size_t)x * 4);
-        const uint8_t *bytes = row;
-        size_t n = row_bytes;
-        if (rle) {
+            float_to_rgbe(src + (size_t)x * 3, r->scale, r->row + (size_t)x * 4);
+        const uint8_t *bytes = r->row;
+        size_t n = r->row_bytes;
+        if (r->rle) {
+            uint8_t *enc = r->enc;
             enc[0] = 2;
             enc[1] = 2;
             enc[2] = (uint8_t)(w >> 8);
             enc[3] = (uint8_t)(w & 0xff);
             n = 4;
             for (int c = 0; c < 4; c++)
-                n += encode_component(row, w, c, enc + n);
+                n += encode_component(r->row, w, c, enc + n);
             bytes = enc;
         }
-        if (fwrite(bytes, 1, n, fp) != n)
-            st = gp__fail(ctx, GP_ERR_IO, path, "cannot write scanline %d", (int)y);
+        if (fwrite(bytes, 1, n, r->fp) != n)
+            return gp__fail(r->ctx, GP_ERR_IO, r->path, "cannot write scanline %d",
+                            (int)r->rows_done);
     }
-    gp__free(ctx, enc);
-    gp__free(ctx, row);
-    return st;
+    return GP_OK;
 }

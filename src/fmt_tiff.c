@@ -1,34 +1,41 @@
 /* SPDX-License-Identifier: MIT */
-/* TIFF through libtiff: 8/16-bit RGB or RGB plus one extra sample (the white ink), read and
- * written with per-handle error handlers so libtiff never prints (libtiff >= 4.5). */
+/* TIFF through libtiff: 8/16-bit RGB or RGB plus one extra sample (the white ink), written and
+ * read row by row with per-handle error handlers so libtiff never prints (libtiff >= 4.5). The
+ * whole-image gp__tiff_write and gp__tiff_read are loops over the row functions. */
 #include "internal.h"
 
 #include <string.h>
 #include "tiff_open.h"
 
-gp_status
-gp__tiff_write(gp_ctx *ctx, const char *path, const char *tmp_path, const gp__tiff_layout *layout,
-               const void *pixels)
-{
-    const int spp = layout->samples, bits = layout->bits;
-    if ((spp != 3 && spp != 4) || (bits != 8 && bits != 16) || layout->width <= 0 ||
-        layout->height <= 0)
-        return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "TIFF: unsupported layout");
-    size_t row_bytes, total;
-    if (!gp__size_mul3((size_t)layout->width, (size_t)spp, (size_t)(bits / 8), &row_bytes) ||
-        !gp__size_mul(row_bytes, (size_t)layout->height, &total))
-        return gp__fail(ctx, GP_ERR_LIMIT, path, "TIFF: image size overflows");
-    /* Classic TIFF offsets are 32-bit; leave room for compression overhead and tags. */
-    const char *mode = total > (size_t)3 << 30 ? "w8" : "w";
+/* A TIFF being written: libtiff keeps one strip of rows and compresses it when it is full. */
+struct gp__tiff_out {
+    gp_ctx *ctx;
+    const char *path; /* borrowed: names the output in messages */
+    TIFF *tif;
     gp__tiff_messages msg;
-    TIFF *tif = gp__tiff_open(&msg, tmp_path, mode);
-    if (!tif)
-        return gp__fail(ctx, GP_ERR_IO, path, "TIFF: cannot create: %s", gp__tiff_reason(&msg));
-    uint32_t rows_per_strip = (uint32_t)(65536 / row_bytes > 0 ? 65536 / row_bytes : 1);
+    gp__tiff_layout layout;
+    size_t row_bytes;
+    int32_t rows_done;
+    uint8_t *row; /* libtiff's predictor differences the row in place: it gets a copy */
+};
+
+/* A TIFF being read: libtiff decodes the strip that holds the row asked for. */
+struct gp__tiff_in {
+    gp_ctx *ctx;
+    const char *path; /* borrowed */
+    TIFF *tif;
+    gp__tiff_messages msg;
+    gp__tiff_layout layout;
+    uint8_t *row;
+};
+
+static bool
+set_tags(TIFF *tif, const gp__tiff_layout *layout, uint32_t rows_per_strip)
+{
     int ok = TIFFSetField(tif, TIFFTAG_IMAGEWIDTH, (uint32_t)layout->width) &&
              TIFFSetField(tif, TIFFTAG_IMAGELENGTH, (uint32_t)layout->height) &&
-             TIFFSetField(tif, TIFFTAG_SAMPLESPERPIXEL, (uint16_t)spp) &&
-             TIFFSetField(tif, TIFFTAG_BITSPERSAMPLE, (uint16_t)bits) &&
+             TIFFSetField(tif, TIFFTAG_SAMPLESPERPIXEL, (uint16_t)layout->samples) &&
+             TIFFSetField(tif, TIFFTAG_BITSPERSAMPLE, (uint16_t)layout->bits) &&
              TIFFSetField(tif, TIFFTAG_SAMPLEFORMAT, SAMPLEFORMAT_UINT) &&
              TIFFSetField(tif, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_RGB) &&
              TIFFSetField(tif, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG) &&
@@ -38,49 +45,158 @@ gp__tiff_write(gp_ctx *ctx, const char *path, const char *tmp_path, const gp__ti
              TIFFSetField(tif, TIFFTAG_PREDICTOR, PREDICTOR_HORIZONTAL) &&
              TIFFSetField(tif, TIFFTAG_ROWSPERSTRIP, rows_per_strip) &&
              TIFFSetField(tif, TIFFTAG_SOFTWARE, "glossprint " GP_VERSION_STRING);
-    if (ok && spp == 4) {
+    if (ok && layout->samples == 4) {
         /* The white ink is not alpha: an unspecified extra sample keeps viewers honest. */
         uint16_t extra = EXTRASAMPLE_UNSPECIFIED;
         ok = TIFFSetField(tif, TIFFTAG_EXTRASAMPLES, (uint16_t)1, &extra);
     }
-    /* libtiff's predictor differences the row in place, so it gets a copy, not our pixels. */
-    uint8_t *row = ok ? gp__alloc(ctx, row_bytes) : NULL;
-    if (!row) {
-        TIFFClose(tif);
-        return ok ? ctx->last_status : gp__fail(ctx, GP_ERR_IO, path, "TIFF: cannot set tags");
+    return ok != 0;
+}
+
+gp_status
+gp__tiff_out_begin(gp_ctx *ctx, const char *path, const char *tmp_path,
+                   const gp__tiff_layout *layout, gp__tiff_out **out)
+{
+    *out = NULL;
+    const int spp = layout->samples, bits = layout->bits;
+    if ((spp != 3 && spp != 4) || (bits != 8 && bits != 16) || layout->width <= 0 ||
+        layout->height <= 0)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "TIFF: unsupported layout");
+    size_t row_bytes, total;
+    if (!gp__size_mul3((size_t)layout->width, (size_t)spp, (size_t)(bits / 8), &row_bytes) ||
+        !gp__size_mul(row_bytes, (size_t)layout->height, &total))
+        return gp__fail(ctx, GP_ERR_LIMIT, path, "TIFF: image size overflows");
+    gp__tiff_out *t = gp__alloc(ctx, sizeof *t);
+    if (!t)
+        return ctx->last_status;
+    memset(t, 0, sizeof *t);
+    t->ctx = ctx;
+    t->path = path;
+    t->layout = *layout;
+    t->row_bytes = row_bytes;
+    t->row = gp__alloc(ctx, row_bytes);
+    if (!t->row) {
+        gp__free(ctx, t);
+        return ctx->last_status;
     }
-    const uint8_t *bytes = pixels;
-    for (int32_t y = 0; ok && y < layout->height; y++) {
-        memcpy(row, bytes + (size_t)y * row_bytes, row_bytes);
-        ok = TIFFWriteScanline(tif, row, (uint32_t)y, 0) == 1;
+    /* Classic TIFF offsets are 32-bit; leave room for compression overhead and tags. */
+    const char *mode = total > (size_t)3 << 30 ? "w8" : "w";
+    t->tif = gp__tiff_open(&t->msg, tmp_path, mode);
+    gp_status st = GP_OK;
+    if (!t->tif)
+        st = gp__fail(ctx, GP_ERR_IO, path, "TIFF: cannot create: %s", gp__tiff_reason(&t->msg));
+    else if (!set_tags(t->tif, layout, (uint32_t)(65536 / row_bytes > 0 ? 65536 / row_bytes : 1)))
+        st = gp__fail(ctx, GP_ERR_IO, path, "TIFF: cannot set tags");
+    if (st != GP_OK) {
+        gp__tiff_out_destroy(t);
+        return st;
     }
-    gp__free(ctx, row);
-    if (ok)
-        ok = TIFFWriteDirectory(tif) == 1;
-    TIFFClose(tif);
-    if (!ok)
-        return gp__fail(ctx, GP_ERR_IO, path, "TIFF: cannot write: %s", gp__tiff_reason(&msg));
+    *out = t;
     return GP_OK;
 }
 
 gp_status
-gp__tiff_read(gp_ctx *ctx, const char *path, gp__tiff_layout *layout, uint16_t **pixels)
+gp__tiff_out_rows(gp__tiff_out *t, int32_t rows, const void *pixels)
 {
-    *pixels = NULL;
+    const uint8_t *bytes = pixels;
+    for (int32_t r = 0; r < rows; r++, t->rows_done++) {
+        memcpy(t->row, bytes + (size_t)r * t->row_bytes, t->row_bytes);
+        if (TIFFWriteScanline(t->tif, t->row, (uint32_t)t->rows_done, 0) != 1)
+            return gp__fail(t->ctx, GP_ERR_IO, t->path, "TIFF: cannot write row %d: %s",
+                            (int)t->rows_done, gp__tiff_reason(&t->msg));
+    }
+    return GP_OK;
+}
+
+gp_status
+gp__tiff_out_finish(gp__tiff_out *t)
+{
+    int ok = TIFFWriteDirectory(t->tif) == 1;
+    TIFFClose(t->tif);
+    t->tif = NULL;
+    gp_status st = ok ? GP_OK
+                      : gp__fail(t->ctx, GP_ERR_IO, t->path, "TIFF: cannot write: %s",
+                                 gp__tiff_reason(&t->msg));
+    gp__tiff_out_destroy(t);
+    return st;
+}
+
+void
+gp__tiff_out_destroy(gp__tiff_out *t)
+{
+    if (!t)
+        return;
+    if (t->tif)
+        TIFFClose(t->tif);
+    gp__free(t->ctx, t->row);
+    gp__free(t->ctx, t);
+}
+
+gp_status
+gp__tiff_write(gp_ctx *ctx, const char *path, const char *tmp_path, const gp__tiff_layout *layout,
+               const void *pixels)
+{
+    gp__tiff_out *t;
+    gp_status st = gp__tiff_out_begin(ctx, path, tmp_path, layout, &t);
+    if (st != GP_OK)
+        return st;
+    st = gp__tiff_out_rows(t, layout->height, pixels);
+    if (st != GP_OK) {
+        gp__tiff_out_destroy(t);
+        return st;
+    }
+    return gp__tiff_out_finish(t);
+}
+
+/* Checks that every strip lies inside the file, so that a truncated file is named as such
+ * before any row is decoded instead of failing somewhere in the middle. */
+static gp_status
+check_strips(gp__tiff_in *t, uint64_t file_size)
+{
+    uint32_t n = TIFFNumberOfStrips(t->tif);
+    for (uint32_t s = 0; s < n; s++) {
+        int err = 0;
+        uint64_t off = TIFFGetStrileOffsetWithErr(t->tif, s, &err);
+        uint64_t len = err ? 0 : TIFFGetStrileByteCountWithErr(t->tif, s, &err);
+        if (err)
+            return gp__fail(t->ctx, GP_ERR_BAD_INPUT, t->path,
+                            "TIFF: cannot read the place of strip %u: %s", s,
+                            gp__tiff_reason(&t->msg));
+        if (off > file_size || len > file_size - off)
+            return gp__fail(t->ctx, GP_ERR_BAD_INPUT, t->path,
+                            "truncated: strip %u of %u ends at byte %llu, the file has %llu", s, n,
+                            (unsigned long long)(off + len), (unsigned long long)file_size);
+    }
+    return GP_OK;
+}
+
+gp_status
+gp__tiff_in_open(gp_ctx *ctx, const char *path, uint64_t file_size, gp__tiff_in **out,
+                 gp__tiff_layout *layout)
+{
+    *out = NULL;
     memset(layout, 0, sizeof *layout);
-    gp__tiff_messages msg;
-    TIFF *tif = gp__tiff_open(&msg, path, "r");
-    if (!tif)
-        return gp__fail(ctx, msg.reason[0] ? GP_ERR_BAD_INPUT : GP_ERR_IO, path,
-                        "cannot open as TIFF: %s", gp__tiff_reason(&msg));
+    gp__tiff_in *t = gp__alloc(ctx, sizeof *t);
+    if (!t)
+        return ctx->last_status;
+    memset(t, 0, sizeof *t);
+    t->ctx = ctx;
+    t->path = path;
+    t->tif = gp__tiff_open(&t->msg, path, "r");
+    if (!t->tif) {
+        gp_status st = gp__fail(ctx, t->msg.reason[0] ? GP_ERR_BAD_INPUT : GP_ERR_IO, path,
+                                "cannot open as TIFF: %s", gp__tiff_reason(&t->msg));
+        gp__tiff_in_close(t);
+        return st;
+    }
     uint32_t w = 0, h = 0;
     uint16_t spp = 0, bits = 0, planar = PLANARCONFIG_CONTIG, format = SAMPLEFORMAT_UINT;
-    TIFFGetField(tif, TIFFTAG_IMAGEWIDTH, &w);
-    TIFFGetField(tif, TIFFTAG_IMAGELENGTH, &h);
-    TIFFGetFieldDefaulted(tif, TIFFTAG_SAMPLESPERPIXEL, &spp);
-    TIFFGetFieldDefaulted(tif, TIFFTAG_BITSPERSAMPLE, &bits);
-    TIFFGetFieldDefaulted(tif, TIFFTAG_PLANARCONFIG, &planar);
-    TIFFGetFieldDefaulted(tif, TIFFTAG_SAMPLEFORMAT, &format);
+    TIFFGetField(t->tif, TIFFTAG_IMAGEWIDTH, &w);
+    TIFFGetField(t->tif, TIFFTAG_IMAGELENGTH, &h);
+    TIFFGetFieldDefaulted(t->tif, TIFFTAG_SAMPLESPERPIXEL, &spp);
+    TIFFGetFieldDefaulted(t->tif, TIFFTAG_BITSPERSAMPLE, &bits);
+    TIFFGetFieldDefaulted(t->tif, TIFFTAG_PLANARCONFIG, &planar);
+    TIFFGetFieldDefaulted(t->tif, TIFFTAG_SAMPLEFORMAT, &format);
     gp_status st = GP_OK;
     if ((spp != 3 && spp != 4) || (bits != 8 && bits != 16) || format != SAMPLEFORMAT_UINT ||
         planar != PLANARCONFIG_CONTIG)
@@ -90,45 +206,83 @@ gp__tiff_read(gp_ctx *ctx, const char *path, gp__tiff_layout *layout, uint16_t *
                       spp, bits, format, planar);
     if (st == GP_OK)
         st = gp__image_check_size(ctx, path, w, h);
-    size_t row_bytes = 0, count = 0;
-    if (st == GP_OK &&
-        (!gp__size_mul3(w, spp, (size_t)bits / 8, &row_bytes) || !gp__size_mul3(w, h, spp, &count)))
+    size_t row_bytes = 0;
+    if (st == GP_OK && !gp__size_mul3(w, spp, (size_t)bits / 8, &row_bytes))
         st = gp__fail(ctx, GP_ERR_LIMIT, path, "TIFF: image size overflows");
-    if (st == GP_OK && (tmsize_t)row_bytes != TIFFScanlineSize(tif))
+    if (st == GP_OK && (tmsize_t)row_bytes != TIFFScanlineSize(t->tif))
         st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "TIFF: inconsistent scanline size");
-    uint16_t *out = NULL;
-    uint8_t *row = NULL;
+    if (st == GP_OK && file_size > 0)
+        st = check_strips(t, file_size);
     if (st == GP_OK) {
-        out = gp__alloc_array(ctx, count, sizeof *out);
-        row = out ? gp__alloc(ctx, row_bytes) : NULL;
-        if (!row)
+        t->row = gp__alloc(ctx, row_bytes);
+        if (!t->row)
             st = ctx->last_status;
     }
-    for (uint32_t y = 0; st == GP_OK && y < h; y++) {
-        if (TIFFReadScanline(tif, row, y, 0) != 1) {
-            st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "TIFF: cannot read row %u: %s", y,
-                          gp__tiff_reason(&msg));
+    if (st != GP_OK) {
+        gp__tiff_in_close(t);
+        return st;
+    }
+    t->layout = (gp__tiff_layout){(int32_t)w, (int32_t)h, spp, bits, 0};
+    *layout = t->layout;
+    *out = t;
+    return GP_OK;
+}
+
+gp_status
+gp__tiff_in_row(gp__tiff_in *t, int32_t y, const void **row)
+{
+    *row = NULL;
+    /* libtiff reads a compressed strip from its start: going back restarts the strip. */
+    if (TIFFReadScanline(t->tif, t->row, (uint32_t)y, 0) != 1)
+        return gp__fail(t->ctx, GP_ERR_BAD_INPUT, t->path, "TIFF: cannot read row %d: %s", (int)y,
+                        gp__tiff_reason(&t->msg));
+    *row = t->row;
+    return GP_OK;
+}
+
+void
+gp__tiff_in_close(gp__tiff_in *t)
+{
+    if (!t)
+        return;
+    if (t->tif)
+        TIFFClose(t->tif);
+    gp__free(t->ctx, t->row);
+    gp__free(t->ctx, t);
+}
+
+gp_status
+gp__tiff_read(gp_ctx *ctx, const char *path, gp__tiff_layout *layout, uint16_t **pixels)
+{
+    *pixels = NULL;
+    gp__tiff_in *t;
+    gp_status st = gp__tiff_in_open(ctx, path, 0, &t, layout);
+    if (st != GP_OK)
+        return st;
+    const size_t n = (size_t)layout->width * (size_t)layout->samples;
+    uint16_t *out = gp__alloc_array(ctx, n * (size_t)layout->height, sizeof *out);
+    if (!out)
+        st = ctx->last_status;
+    for (int32_t y = 0; st == GP_OK && y < layout->height; y++) {
+        const void *row;
+        st = gp__tiff_in_row(t, y, &row);
+        if (st != GP_OK)
             break;
-        }
-        uint16_t *dst = out + (size_t)y * w * spp;
-        size_t n = (size_t)w * spp;
-        if (bits == 8) {
+        uint16_t *dst = out + (size_t)y * n;
+        if (layout->bits == 8) {
+            const uint8_t *src = row;
             for (size_t i = 0; i < n; i++)
-                dst[i] = (uint16_t)(row[i] * 257u);
+                dst[i] = (uint16_t)(src[i] * 257u);
         } else {
             memcpy(dst, row, n * 2);
         }
     }
-    TIFFClose(tif);
-    gp__free(ctx, row);
+    gp__tiff_in_close(t);
     if (st != GP_OK) {
         gp__free(ctx, out);
+        memset(layout, 0, sizeof *layout);
         return st;
     }
-    layout->width = (int32_t)w;
-    layout->height = (int32_t)h;
-    layout->samples = spp;
-    layout->bits = bits;
     *pixels = out;
     return GP_OK;
 }

@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * The ink map: one 8-bit ink combination (r, g, b, w) per pixel, what the press prints
- * (DESIGN.md, "Formats"), and its TIFF file (four samples, the white ink an extra sample).
+ * (DESIGN.md, "Formats"), and its TIFF file (four samples, the white ink an extra sample),
+ * written and read strip by strip; the whole-map read and write are loops over those.
  */
 #include "optimize_internal.h"
 
@@ -9,6 +10,25 @@
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
+
+/* An ink map TIFF being written: the atomic temporary and libtiff's row writer on it. */
+struct gp_inkmap_writer {
+    gp_ctx *ctx;
+    char *path; /* copied: names the output in messages */
+    int32_t width, height;
+    int32_t rows_done;
+    gp__atomic a;
+    gp__tiff_out *tiff;
+    gp_status failed; /* GP_OK until a write fails: then only close is left */
+};
+
+/* An ink map TIFF being read row by row. */
+struct gp_inkmap_reader {
+    gp_ctx *ctx;
+    char *path; /* copied */
+    gp__tiff_in *tiff;
+    gp__tiff_layout layout;
+};
 
 gp_status
 gp_inkmap_create(gp_ctx *ctx, int32_t width, int32_t height, gp_inkmap **out)
@@ -68,6 +88,23 @@ gp_inkmap_data_const(const gp_inkmap *inkmap)
     return inkmap ? inkmap->data : NULL;
 }
 
+static void
+free_writer(gp_inkmap_writer *w)
+{
+    gp__tiff_out_destroy(w->tiff);
+    gp__atomic_abort(w->ctx, &w->a);
+    gp__free(w->ctx, w->path);
+    gp__free(w->ctx, w);
+}
+
+static void
+free_reader(gp_inkmap_reader *r)
+{
+    gp__tiff_in_close(r->tiff);
+    gp__free(r->ctx, r->path);
+    gp__free(r->ctx, r);
+}
+
 gp_status
 gp_inkmap_read(gp_ctx *ctx, const char *path, gp_inkmap **out)
 {
@@ -75,48 +112,19 @@ gp_inkmap_read(gp_ctx *ctx, const char *path, gp_inkmap **out)
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_inkmap_read: bad arguments")
                    : GP_ERR_INVALID_ARG;
     *out = NULL;
-    /* libtiff reports a missing file as a format error, blocks on a FIFO and needs to seek:
-     * open it our way first, which tells these apart and remembers it as an input. */
-    int fd;
-    bool regular;
-    uint64_t bytes;
-    gp_status st = gp__input_open(ctx, path, true, &fd, &regular, &bytes);
+    gp_inkmap_reader *r;
+    gp_status st = gp_inkmap_reader_open(ctx, path, &r);
     if (st != GP_OK)
         return st;
-    close(fd);
-    gp__tiff_layout layout;
-    uint16_t *px = NULL;
-    char saved[GP_MESSAGE_MAX / 2];
-    gp__subject_push(ctx, path, saved);
-    st = gp__tiff_read(ctx, path, &layout, &px);
-    gp__subject_restore(ctx, saved);
-    if (st != GP_OK)
-        return st;
-    if (layout.samples != 3 && layout.samples != 4) {
-        gp__free(ctx, px);
-        return gp__fail(ctx, GP_ERR_UNSUPPORTED, path,
-                        "%d samples per pixel: an ink map has 4 (r, g, b, white) or 3",
-                        layout.samples);
-    }
     gp_inkmap *m = NULL;
-    st = gp__image_check_size(ctx, path, layout.width, layout.height);
+    st = gp_inkmap_create(ctx, r->layout.width, r->layout.height, &m);
     if (st == GP_OK)
-        st = gp_inkmap_create(ctx, layout.width, layout.height, &m);
+        st = gp_inkmap_reader_read(r, 0, m->height, m->data);
+    gp_inkmap_reader_close(r);
     if (st != GP_OK) {
-        gp__free(ctx, px);
+        gp_inkmap_destroy(m);
         return st;
     }
-    size_t n = (size_t)layout.width * (size_t)layout.height;
-    int spp = layout.samples;
-    for (size_t i = 0; i < n; i++)
-        for (int c = 0; c < 4; c++) {
-            /* 16-bit files were scaled by 257 from 8 bits: round back to the nearest */
-            unsigned v = c < spp ? px[i * (size_t)spp + (size_t)c] : 0;
-            m->data[i * 4 + (size_t)c] = (uint8_t)((v + 128) / 257);
-        }
-    gp__free(ctx, px);
-    if (spp == 3)
-        gp__note(ctx, path, "3 samples: read as an ink map without white ink (w = 0)");
     *out = m;
     return GP_OK;
 }
@@ -127,24 +135,201 @@ gp_inkmap_write(gp_ctx *ctx, const gp_inkmap *inkmap, const char *path)
     if (!ctx || !inkmap || !path)
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_inkmap_write: bad arguments")
                    : GP_ERR_INVALID_ARG;
+    gp_inkmap_writer *w;
+    gp_status st = gp_inkmap_writer_open(ctx, path, inkmap->width, inkmap->height, &w);
+    if (st != GP_OK)
+        return st;
+    st = gp_inkmap_writer_write(w, inkmap->height, inkmap->data);
+    gp_status closed = gp_inkmap_writer_close(w, st == GP_OK);
+    return st != GP_OK ? st : closed;
+}
+
+gp_status
+gp_inkmap_writer_open(gp_ctx *ctx, const char *path, int32_t width, int32_t height,
+                      gp_inkmap_writer **out)
+{
+    if (out)
+        *out = NULL;
+    if (!ctx || !path || !out)
+        return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_inkmap_writer_open: bad arguments")
+                   : GP_ERR_INVALID_ARG;
     /* An ink map is a TIFF whatever the name says: a .png name would be a lie. */
     gp_format named = gp_format_from_path(path);
     if (named != GP_FORMAT_UNKNOWN && named != GP_FORMAT_TIFF)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, path,
                         "an ink map is written as TIFF: name it .tif or .tiff, not .%s",
                         gp_format_name(named));
-    gp__atomic a;
-    gp_status st = gp__atomic_begin(ctx, path, &a);
-    if (st != GP_OK)
-        return st;
-    /* libtiff writes by path, so the stream is closed first (as gp_image_write does) */
-    fclose(a.fp);
-    a.fp = NULL;
-    gp__tiff_layout layout = {inkmap->width, inkmap->height, 4, 8, 0};
-    st = gp__tiff_write(ctx, path, a.tmp_path, &layout, inkmap->data);
+    if (width <= 0 || height <= 0)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "cannot write an ink map of %dx%d pixels",
+                        (int)width, (int)height);
+    gp_inkmap_writer *w = gp__alloc(ctx, sizeof *w);
+    if (!w)
+        return ctx->last_status;
+    memset(w, 0, sizeof *w);
+    w->ctx = ctx;
+    w->width = width;
+    w->height = height;
+    w->path = gp__strdup(ctx, path);
+    if (!w->path) {
+        gp__free(ctx, w);
+        return ctx->last_status;
+    }
+    gp_status st = gp__atomic_begin(ctx, path, &w->a);
+    if (st == GP_OK) {
+        /* libtiff writes by path, so the stream is closed first (as gp_image_writer does) */
+        fclose(w->a.fp);
+        w->a.fp = NULL;
+        gp__tiff_layout layout = {width, height, 4, 8, 0};
+        st = gp__tiff_out_begin(ctx, w->path, w->a.tmp_path, &layout, &w->tiff);
+    }
     if (st != GP_OK) {
-        gp__atomic_abort(ctx, &a);
+        free_writer(w);
         return st;
     }
-    return gp__atomic_commit(ctx, &a);
+    *out = w;
+    return GP_OK;
+}
+
+gp_status
+gp_inkmap_writer_write(gp_inkmap_writer *writer, int32_t rows, const uint8_t *inks)
+{
+    if (!writer)
+        return GP_ERR_INVALID_ARG;
+    gp_inkmap_writer *w = writer;
+    if (w->failed != GP_OK)
+        return gp__fail(w->ctx, w->failed, w->path, "not written: an earlier write failed");
+    if (rows < 0 || (rows > 0 && !inks) || rows > w->height - w->rows_done)
+        return gp__fail(w->ctx, GP_ERR_INVALID_ARG, w->path,
+                        "gp_inkmap_writer_write: %d rows given, %d of %d left", (int)rows,
+                        (int)(w->height - w->rows_done), (int)w->height);
+    gp_status st = gp__tiff_out_rows(w->tiff, rows, inks);
+    if (st != GP_OK)
+        w->failed = st;
+    else
+        w->rows_done += rows;
+    return st;
+}
+
+gp_status
+gp_inkmap_writer_close(gp_inkmap_writer *writer, int commit)
+{
+    if (!writer)
+        return commit ? GP_ERR_INVALID_ARG : GP_OK;
+    gp_inkmap_writer *w = writer;
+    gp_ctx *ctx = w->ctx;
+    gp_status st = GP_OK;
+    if (commit && w->failed != GP_OK)
+        st = w->failed;
+    else if (commit && w->rows_done < w->height)
+        st = gp__fail(ctx, GP_ERR_INVALID_ARG, w->path,
+                      "closed after %d of %d rows: nothing written", (int)w->rows_done,
+                      (int)w->height);
+    if (commit && st == GP_OK) {
+        st = gp__tiff_out_finish(w->tiff);
+        w->tiff = NULL;
+        if (st == GP_OK)
+            st = gp__atomic_commit(ctx, &w->a);
+    }
+    free_writer(w); /* removes the temporary unless it was committed */
+    return st;
+}
+
+gp_status
+gp_inkmap_reader_open(gp_ctx *ctx, const char *path, gp_inkmap_reader **out)
+{
+    if (out)
+        *out = NULL;
+    if (!ctx || !path || !out)
+        return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_inkmap_reader_open: bad arguments")
+                   : GP_ERR_INVALID_ARG;
+    /* libtiff reports a missing file as a format error, blocks on a FIFO and needs to seek:
+     * open it our way first, which tells these apart and remembers it as an input. */
+    int fd;
+    bool regular;
+    uint64_t bytes;
+    gp_status st = gp__input_open(ctx, path, true, &fd, &regular, &bytes);
+    if (st != GP_OK)
+        return st;
+    close(fd);
+    gp_inkmap_reader *r = gp__alloc(ctx, sizeof *r);
+    if (!r)
+        return ctx->last_status;
+    memset(r, 0, sizeof *r);
+    r->ctx = ctx;
+    r->path = gp__strdup(ctx, path);
+    if (!r->path) {
+        gp__free(ctx, r);
+        return ctx->last_status;
+    }
+    char saved[GP_MESSAGE_MAX / 2];
+    gp__subject_push(ctx, path, saved);
+    st = gp__tiff_in_open(ctx, r->path, bytes, &r->tiff, &r->layout);
+    gp__subject_restore(ctx, saved);
+    if (st != GP_OK) {
+        free_reader(r);
+        return st;
+    }
+    if (r->layout.samples == 3)
+        gp__note(ctx, path, "3 samples: read as an ink map without white ink (w = 0)");
+    *out = r;
+    return GP_OK;
+}
+
+int32_t
+gp_inkmap_reader_width(const gp_inkmap_reader *reader)
+{
+    return reader ? reader->layout.width : 0;
+}
+
+int32_t
+gp_inkmap_reader_height(const gp_inkmap_reader *reader)
+{
+    return reader ? reader->layout.height : 0;
+}
+
+gp_status
+gp_inkmap_reader_read(gp_inkmap_reader *reader, int32_t y0, int32_t rows, uint8_t *inks)
+{
+    if (!reader)
+        return GP_ERR_INVALID_ARG;
+    gp_inkmap_reader *r = reader;
+    const int32_t h = r->layout.height;
+    if (y0 < 0 || rows < 0 || y0 > h || rows > h - y0 || (rows > 0 && !inks))
+        return gp__fail(r->ctx, GP_ERR_INVALID_ARG, r->path,
+                        "gp_inkmap_reader_read: rows %d to %d are outside the map's 0 to %d",
+                        (int)y0, (int)y0 + (int)rows - 1, (int)h - 1);
+    const size_t w = (size_t)r->layout.width;
+    const int spp = r->layout.samples;
+    char saved[GP_MESSAGE_MAX / 2];
+    gp__subject_push(r->ctx, r->path, saved);
+    gp_status st = GP_OK;
+    for (int32_t k = 0; st == GP_OK && k < rows; k++) {
+        const void *row;
+        st = gp__tiff_in_row(r->tiff, y0 + k, &row);
+        if (st != GP_OK)
+            break;
+        uint8_t *dst = inks + (size_t)k * w * 4;
+        if (r->layout.bits == 8 && spp == 4) {
+            memcpy(dst, row, w * 4);
+            continue;
+        }
+        const uint8_t *b8 = row;
+        const uint16_t *b16 = row;
+        for (size_t x = 0; x < w; x++)
+            for (int c = 0; c < 4; c++) {
+                size_t i = x * (size_t)spp + (size_t)c;
+                /* 16-bit files were scaled by 257 from 8 bits: round back to the nearest */
+                unsigned v = c >= spp ? 0 : (r->layout.bits == 8 ? b8[i] : (b16[i] + 128u) / 257u);
+                dst[x * 4 + (size_t)c] = (uint8_t)v;
+            }
+    }
+    gp__subject_restore(r->ctx, saved);
+    return st;
+}
+
+void
+gp_inkmap_reader_close(gp_inkmap_reader *reader)
+{
+    if (reader)
+        free_reader(reader);
 }

@@ -197,15 +197,44 @@ gp_status gp__output_rename(gp_ctx *ctx, const char *tmp_path, const char *final
 /* Closes and removes the temporary file. Safe on a zeroed or released gp__atomic. */
 void gp__atomic_abort(gp_ctx *ctx, gp__atomic *a);
 
-/* ---- writers: each writes to an open FILE (the atomic temporary); `path` names it ---- */
+/* ---- writers, row by row: each begins on the atomic writer's temporary (an open FILE or, for
+ * the libraries that write by path, its name), takes rows top to bottom, and is finished (which
+ * frees it) or destroyed (which leaves the temporary for the caller to remove); `path` names the
+ * output in messages and is borrowed until then ---- */
 
-/* `chromaticities`: NULL for Rec.709, else the RGB space the pixels are written in. */
-gp_status gp__exr_write(gp_ctx *ctx, const gp_image *image, const char *path, const char *tmp_path,
-                        double scale, int half, const float *chromaticities);
-gp_status gp__rgbe_write(gp_ctx *ctx, const gp_image *image, const char *path, FILE *fp,
-                         double scale);
-gp_status gp__pfm_write(gp_ctx *ctx, const gp_image *image, const char *path, FILE *fp,
-                        double scale);
+/* OpenEXR (fmt_exr_write.c): RGB, ZIP, half or float; `chromaticities` NULL for Rec.709, else
+ * the RGB space the pixels are written in. Rows are linear Rec.709, scaled by `scale`. */
+typedef struct gp__exr_out gp__exr_out;
+gp_status gp__exr_out_begin(gp_ctx *ctx, const char *path, const char *tmp_path, int32_t width,
+                            int32_t height, double scale, int half, const float *chromaticities,
+                            gp__exr_out **out);
+gp_status gp__exr_out_rows(gp__exr_out *x, int32_t rows, const float *rgb);
+gp_status gp__exr_out_finish(gp__exr_out *x);
+void gp__exr_out_destroy(gp__exr_out *x);
+
+/* Radiance RGBE (fmt_rgbe.c), run-length encoded where the width allows. */
+typedef struct gp__rgbe_out gp__rgbe_out;
+gp_status gp__rgbe_out_begin(gp_ctx *ctx, const char *path, FILE *fp, int32_t width, int32_t height,
+                             double scale, gp__rgbe_out **out);
+gp_status gp__rgbe_out_rows(gp__rgbe_out *r, int32_t rows, const float *rgb);
+void gp__rgbe_out_destroy(gp__rgbe_out *r);
+
+/* PFM (fmt_pfm.c): rows are stored bottom to top, so each is written at its offset: `fp` must
+ * seek (the atomic temporary always does). */
+typedef struct gp__pfm_out gp__pfm_out;
+gp_status gp__pfm_out_begin(gp_ctx *ctx, const char *path, FILE *fp, int32_t width, int32_t height,
+                            double scale, gp__pfm_out **out);
+gp_status gp__pfm_out_rows(gp__pfm_out *p, int32_t rows, const float *rgb);
+void gp__pfm_out_destroy(gp__pfm_out *p);
+
+/* PNG (fmt_png.c): 8- or 16-bit samples (native byte order), 3 or 4 per pixel, sRGB chunk. */
+typedef struct gp__png_out gp__png_out;
+gp_status gp__png_out_begin(gp_ctx *ctx, const char *path, FILE *fp, int32_t width, int32_t height,
+                            int samples, int bits, gp__png_out **out);
+gp_status gp__png_out_rows(gp__png_out *p, int32_t rows, const void *pixels);
+gp_status gp__png_out_finish(gp__png_out *p);
+void gp__png_out_destroy(gp__png_out *p);
+/* A whole image through the row writer. */
 gp_status gp__png_write(gp_ctx *ctx, const char *path, FILE *fp, int32_t width, int32_t height,
                         int samples, int bits, const void *pixels);
 
@@ -217,10 +246,27 @@ typedef struct gp__tiff_layout {
     int bits;
     int lzw; /* 0: Deflate, 1: LZW */
 } gp__tiff_layout;
+/* TIFF (fmt_tiff.c), written by path to `tmp_path`: strips of about 64 KiB, predictor 2. */
+typedef struct gp__tiff_out gp__tiff_out;
+gp_status gp__tiff_out_begin(gp_ctx *ctx, const char *path, const char *tmp_path,
+                             const gp__tiff_layout *layout, gp__tiff_out **out);
+gp_status gp__tiff_out_rows(gp__tiff_out *t, int32_t rows, const void *pixels);
+gp_status gp__tiff_out_finish(gp__tiff_out *t);
+void gp__tiff_out_destroy(gp__tiff_out *t);
+/* A whole image through the row writer. */
 gp_status gp__tiff_write(gp_ctx *ctx, const char *path, const char *tmp_path,
                          const gp__tiff_layout *layout, const void *pixels);
-/* Reads an 8- or 16-bit, 3- or 4-sample contiguous TIFF as 16-bit samples (8-bit values are
- * scaled by 257). *pixels is owned by the caller (gp__free). */
+
+/* An 8- or 16-bit, 3- or 4-sample contiguous TIFF read row by row (fmt_tiff.c). A `file_size`
+ * other than 0 is checked against every strip, so a truncated file fails at once. */
+typedef struct gp__tiff_in gp__tiff_in;
+gp_status gp__tiff_in_open(gp_ctx *ctx, const char *path, uint64_t file_size, gp__tiff_in **out,
+                           gp__tiff_layout *layout);
+/* Row y as the file stores it (native 16-bit samples). Borrowed until the next call. */
+gp_status gp__tiff_in_row(gp__tiff_in *t, int32_t y, const void **row);
+void gp__tiff_in_close(gp__tiff_in *t);
+/* Reads a whole TIFF as 16-bit samples (8-bit values are scaled by 257). *pixels is owned by
+ * the caller (gp__free). */
 gp_status gp__tiff_read(gp_ctx *ctx, const char *path, gp__tiff_layout *layout, uint16_t **pixels);
 
 /* Encodes linear float RGB (3 per pixel) as sRGB 8- or 16-bit samples after `scale`. */

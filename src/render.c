@@ -26,9 +26,9 @@
 
 static gp_status
 check_render_args(gp_ctx *ctx, const char *fn, const gp_gamut *gamut,
-                  const gp_appearance *appearance, const gp_inkmap *inkmap)
+                  const gp_appearance *appearance, const void *inks)
 {
-    if (!gamut || !appearance || !inkmap)
+    if (!gamut || !appearance || !inks)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "%s: gamut, appearance and ink map needed",
                         fn);
     if (gp_appearance_samples(appearance) != gp_gamut_sample_count(gamut))
@@ -48,20 +48,33 @@ gain_ok(double g)
     return isfinite(g) && g >= 0 && g <= GAIN_MAX;
 }
 
+/* The frame number and the gain of gp_render_frame and gp_render_frame_rows. */
+static gp_status
+check_frame(gp_ctx *ctx, const char *fn, const gp_appearance *appearance, int t, double gain)
+{
+    int frames = gp_appearance_frames(appearance);
+    if (t < 0 || t >= frames)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
+                        "%s: frame %d is outside the viewing's 0..%d", fn, t, frames - 1);
+    if (!gain_ok(gain))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "%s: gain %g is not in [0, %g]", fn, gain,
+                        GAIN_MAX);
+    return GP_OK;
+}
+
 /* ---- rendering ---- */
 
 /*
- * Renders frames [0, T) of the ink map into out[t] (those with out[t] != NULL) with gains[t].
- * Each pixel's blend is found once and reused for every frame and for runs of equal inks.
+ * Renders frames [0, T) of w x h inks (a whole map or a strip of one) into out[t] (those with
+ * out[t] != NULL) with gains[t]. Each pixel's blend is found once and reused for every frame
+ * and for runs of equal inks.
  */
 static void
-render_into(const gp_gamut *gamut, const gp_appearance *appearance, const gp_inkmap *inkmap,
-            const double *gains, float *const *out, int threads)
+render_into(const gp_gamut *gamut, const gp_appearance *appearance, const uint8_t *inks, int32_t w,
+            int32_t h, const double *gains, float *const *out, int threads)
 {
     const int frames = gp_appearance_frames(appearance);
     const float *table = gp_appearance_table(appearance);
-    const int32_t w = gp_inkmap_width(inkmap), h = gp_inkmap_height(inkmap);
-    const uint8_t *inks = gp_inkmap_data_const(inkmap);
     const size_t row_stride = (size_t)frames * 3;
 #pragma omp parallel for schedule(dynamic, 4) num_threads(threads)
     for (int32_t y = 0; y < h; y++) {
@@ -186,15 +199,10 @@ gp_render_frame(gp_ctx *ctx, const gp_gamut *gamut, const gp_appearance *appeara
                    : GP_ERR_INVALID_ARG;
     *out = NULL;
     gp_status st = check_render_args(ctx, "gp_render_frame", gamut, appearance, inkmap);
+    if (st == GP_OK)
+        st = check_frame(ctx, "gp_render_frame", appearance, t, gain);
     if (st != GP_OK)
         return st;
-    int frames = gp_appearance_frames(appearance);
-    if (t < 0 || t >= frames)
-        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
-                        "gp_render_frame: frame %d is outside the viewing's 0..%d", t, frames - 1);
-    if (!gain_ok(gain))
-        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_render_frame: gain %g is not in [0, %g]",
-                        gain, GAIN_MAX);
     gp_image *img;
     st = gp__image_new(ctx, NULL, gp_inkmap_width(inkmap), gp_inkmap_height(inkmap), &img);
     if (st != GP_OK)
@@ -203,8 +211,33 @@ gp_render_frame(gp_ctx *ctx, const gp_gamut *gamut, const gp_appearance *appeara
     double gains[256] = {0};
     planes[t] = img->rgb;
     gains[t] = gain;
-    render_into(gamut, appearance, inkmap, gains, planes, gp__threads(ctx));
+    render_into(gamut, appearance, gp_inkmap_data_const(inkmap), img->width, img->height, gains,
+                planes, gp__threads(ctx));
     *out = img;
+    return GP_OK;
+}
+
+gp_status
+gp_render_frame_rows(gp_ctx *ctx, const gp_gamut *gamut, const gp_appearance *appearance,
+                     int32_t width, int32_t rows, const uint8_t *inks, int t, double gain,
+                     float *rgb)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    gp_status st = check_render_args(ctx, "gp_render_frame_rows", gamut, appearance, inks);
+    if (st == GP_OK)
+        st = check_frame(ctx, "gp_render_frame_rows", appearance, t, gain);
+    if (st != GP_OK)
+        return st;
+    if (width <= 0 || rows <= 0 || !rgb)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
+                        "gp_render_frame_rows: %d x %d pixels into %s", (int)width, (int)rows,
+                        rgb ? "a buffer" : "no buffer");
+    float *planes[256] = {NULL};
+    double gains[256] = {0};
+    planes[t] = rgb;
+    gains[t] = gain;
+    render_into(gamut, appearance, inks, width, rows, gains, planes, gp__threads(ctx));
     return GP_OK;
 }
 
@@ -239,7 +272,8 @@ gp_render_frames(gp_ctx *ctx, const gp_gamut *gamut, const gp_appearance *appear
         }
         planes[t] = frames[t]->rgb;
     }
-    render_into(gamut, appearance, inkmap, gains, planes, gp__threads(ctx));
+    render_into(gamut, appearance, gp_inkmap_data_const(inkmap), gp_inkmap_width(inkmap),
+                gp_inkmap_height(inkmap), gains, planes, gp__threads(ctx));
     return GP_OK;
 }
 

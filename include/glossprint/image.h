@@ -120,6 +120,48 @@ GP_API gp_status gp_image_read_memory(gp_ctx *ctx, const char *name, const void 
 GP_API gp_status gp_image_write(gp_ctx *ctx, const gp_image *image, const char *path,
                                 const gp_write_options *options);
 
+/**
+ * An image file being written strip by strip, rows top to bottom, so that an image larger than
+ * memory can be written as it is made. gp_image_write is this writer given every row at once,
+ * so a file written whole and one written in strips of any heights are the same bytes.
+ * Memory: PNG (libpng deflates row by row), TIFF (one strip of about 64 KiB), Radiance RGBE
+ * (one scanline) and OpenEXR (one chunk of 16 scanlines, ZIP) hold a piece of the image at a
+ * time, whatever the strips given. PFM stores rows bottom to top: each row is written at its
+ * offset in the temporary file that every output is written to first (standard output, a
+ * device or a FIFO gets the finished file copied), so no image is buffered there either.
+ * Animated WebP (gp_animation_write) is not written this way: libwebp encodes whole pictures.
+ * Not thread-safe: one thread at a time per writer, and per context.
+ */
+typedef struct gp_image_writer gp_image_writer;
+
+/**
+ * Starts writing an image of width x height pixels to `path` as gp_image_write would write it:
+ * the format from options->format or the extension, the bits, the exposure and the OpenEXR
+ * half and chromaticities from `options` (NULL: the defaults; borrowed for the call), the same
+ * refusals (a directory, an input of this context, a path already held) and atomicity: nothing
+ * appears at `path` before gp_image_writer_close commits. Errors: GP_ERR_INVALID_ARG (bad
+ * options, a size not > 0), GP_ERR_IO, GP_ERR_LIMIT, GP_ERR_NOMEM. Owned:
+ * gp_image_writer_close (*out is NULL on failure, and nothing is left behind).
+ */
+GP_API gp_status gp_image_writer_open(gp_ctx *ctx, const char *path, int32_t width, int32_t height,
+                                      const gp_write_options *options, gp_image_writer **out);
+/**
+ * Appends the next `rows` rows: rows * width * 3 floats, linear Rec.709 RGB (borrowed for the
+ * call). More rows than are left is GP_ERR_INVALID_ARG and writes nothing. After a failed
+ * write (GP_ERR_IO, GP_ERR_NOMEM) every further write fails and the writer can only be closed.
+ */
+GP_API gp_status gp_image_writer_write(gp_image_writer *writer, int32_t rows, const float *rgb);
+/**
+ * Ends the writer and frees it, whatever happens. With commit != 0 and every row written, the
+ * file is finished and renamed into place (copied into standard output, a device or a FIFO),
+ * or, while the context holds outputs, kept under its temporary name until
+ * gp_ctx_commit_outputs. Otherwise (commit 0, rows missing, an earlier failed write) the
+ * temporary file is removed and the target is untouched. Returns GP_OK for a commit that
+ * succeeded or for commit 0; GP_ERR_INVALID_ARG for a commit with rows missing; the earlier
+ * write's error; or GP_ERR_IO from finishing. NULL: GP_OK for commit 0, else GP_ERR_INVALID_ARG.
+ */
+GP_API gp_status gp_image_writer_close(gp_image_writer *writer, int commit);
+
 /** Luminance statistics of the image (see gp_image_stats). */
 GP_API gp_status gp_image_compute_stats(const gp_image *image, gp_image_stats *out);
 

@@ -36,6 +36,17 @@ GP_API gp_status gp_render_frame(gp_ctx *ctx, const gp_gamut *gamut,
                                  double gain, gp_image **out);
 
 /**
+ * gp_render_frame on a strip of inks, for maps too large to hold: `inks` is rows * width * 4
+ * bytes (r, g, b, w, e.g. from gp_inkmap_reader_read) and `rgb` receives rows * width * 3
+ * floats, the same values gp_render_frame gives those pixels (each pixel depends only on its
+ * own ink). Both are borrowed for the call. Errors: as gp_render_frame, and
+ * GP_ERR_INVALID_ARG for a size not > 0 or NULL buffers. Runs on the context's threads.
+ */
+GP_API gp_status gp_render_frame_rows(gp_ctx *ctx, const gp_gamut *gamut,
+                                      const gp_appearance *appearance, int32_t width, int32_t rows,
+                                      const uint8_t *inks, int t, double gain, float *rgb);
+
+/**
  * Simulates every frame at once (each pixel's blend is found once): `frames` receives
  * gp_appearance_frames(appearance) images, frame t scaled by gains[t] (`gains` NULL: 1).
  * On failure every element of `frames` is NULL. Errors as gp_render_frame. Owned: each image
