@@ -12,6 +12,9 @@
 
 #define CMD "render"
 #define MAX_OUTPUTS 16
+/* A strip of the streamed render holds about this many pixels (4 bytes of inks and 12 of RGB
+ * each): large enough for every thread to have rows, small beside any print. */
+#define STRIP_PIXELS (1 << 20)
 
 static const char usage_text[] =
     "usage: glossprint render INKS.tif -o OUT [-o OUT ...] [options]\n"
@@ -284,6 +287,90 @@ render_frames(gp_ctx *ctx, const render_args *a, const cli_setup *s, frames *f)
     return st;
 }
 
+/* Whether the one frame asked for is rendered strip by strip, with the memory of a few strips
+ * whatever the print's size: one frame (--frame or --half-angle) shown alone in image files.
+ * The composition, the animation, the contact sheet and --auto-exposure (the whole frame's
+ * histogram comes before the first row can be written) keep whole images. */
+static bool
+streams(const render_args *a)
+{
+    if ((a->frame < 0 && !a->has_half_angle) || a->setup.hdr || a->contact || a->auto_exposure)
+        return false;
+    for (int k = 0; k < a->noutputs; k++)
+        if (kind_of(a->outputs[k]) == OUT_WEBP)
+            return false;
+    return true;
+}
+
+/* Reads the ink map, renders frame t with `gain` and writes every output, a strip at a time. */
+static gp_status
+stream_strips(gp_ctx *ctx, const render_args *a, const cli_setup *s, const gp_appearance *ap, int t,
+              double gain, int index)
+{
+    const int32_t w = s->width, h = s->height;
+    int32_t strip = STRIP_PIXELS / w < 1 ? 1 : STRIP_PIXELS / w;
+    strip = strip > h ? h : strip;
+    /* The strip buffers, from the library so that a failure is reported like any other. */
+    gp_inkmap *inks = NULL;
+    gp_image *rgb = NULL;
+    gp_image_writer *writers[MAX_OUTPUTS] = {NULL};
+    gp_status st = gp_inkmap_create(ctx, w, strip, &inks);
+    if (st == GP_OK)
+        st = gp_image_create(ctx, w, strip, &rgb);
+    for (int k = 0; st == GP_OK && k < a->noutputs; k++) {
+        char path[4200];
+        /* A pattern was checked to hold exactly one %d. */
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+        snprintf(path, sizeof path, a->outputs[k], index);
+#pragma GCC diagnostic pop
+        gp_write_options wo = GP_WRITE_OPTIONS_INIT;
+        st =
+            gp_image_writer_open(ctx, kind_of(a->outputs[k]) == OUT_SEQUENCE ? path : a->outputs[k],
+                                 w, h, &wo, &writers[k]);
+    }
+    for (int32_t y0 = 0; st == GP_OK && y0 < h; y0 += strip) {
+        int32_t rows = h - y0 < strip ? h - y0 : strip;
+        st = gp_inkmap_reader_read(s->reader, y0, rows, gp_inkmap_data(inks));
+        if (st == GP_OK)
+            st = gp_render_frame_rows(ctx, s->gamut, ap, w, rows, gp_inkmap_data(inks), t, gain,
+                                      gp_image_pixels(rgb));
+        for (int k = 0; st == GP_OK && k < a->noutputs; k++)
+            st = gp_image_writer_write(writers[k], rows, gp_image_pixels(rgb));
+    }
+    /* All or none: after a failure the others are removed as well. */
+    for (int k = 0; k < a->noutputs; k++) {
+        gp_status closed = gp_image_writer_close(writers[k], st == GP_OK);
+        if (st == GP_OK)
+            st = closed;
+    }
+    gp_inkmap_destroy(inks);
+    gp_image_destroy(rgb);
+    return st;
+}
+
+/* The one frame, streamed: frame --frame of the viewing, or --half-angle on the print's scale. */
+static gp_status
+render_streamed(gp_ctx *ctx, const render_args *a, const cli_setup *s)
+{
+    if (!a->has_half_angle)
+        return stream_strips(ctx, a, s, s->appearance, (int)a->frame, 1.0, (int)a->frame);
+    gp_viewing_config one = s->viewing_config;
+    one.frames = 1;
+    one.half_angle_min_deg = one.half_angle_max_deg = a->half_angle;
+    gp_viewing *vw = NULL;
+    gp_appearance *ap = NULL;
+    gp_status st = gp_viewing_create(ctx, &one, &vw);
+    if (st == GP_OK)
+        st = gp_appearance_compute(ctx, s->gamut, vw, &ap);
+    if (st == GP_OK)
+        st =
+            stream_strips(ctx, a, s, ap, 0, gp_render_gain(ap, 0, s->appearance, one.normalize), 0);
+    gp_appearance_destroy(ap);
+    gp_viewing_destroy(vw);
+    return st;
+}
+
 static const gp_image *
 shown(const frames *f, int i)
 {
@@ -355,6 +442,7 @@ cmd_render(int argc, char **argv)
         return CLI_IO;
     /* Messages without a file of their own (out of memory while optimizing) name this one. */
     gp_ctx_set_subject(ctx, a.setup.inkmap);
+    a.setup.stream_inkmap = streams(&a);
     cli_setup s;
     rc = cli_setup_load(ctx, CMD, &a.setup, argc, argv, false, &s);
     if (rc != CLI_OK) {
@@ -371,9 +459,14 @@ cmd_render(int argc, char **argv)
         if (s.hdr && !s.have_exposures && !a.common.quiet)
             fprintf(stderr, "glossprint: note: no exposures given: the targets use the initial "
                             "schedule\n");
-        gp_status st = render_frames(ctx, &a, &s, f);
-        if (st == GP_OK)
-            st = write_outputs(ctx, &a, f);
+        gp_status st;
+        if (a.setup.stream_inkmap) {
+            st = render_streamed(ctx, &a, &s);
+        } else {
+            st = render_frames(ctx, &a, &s, f);
+            if (st == GP_OK)
+                st = write_outputs(ctx, &a, f);
+        }
         if (st != GP_OK)
             rc = cli_error(cli_exit_code(st), "%s", gp_ctx_last_error(ctx));
     }

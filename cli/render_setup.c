@@ -329,9 +329,12 @@ cli_setup_load(gp_ctx *ctx, const char *cmd, const cli_setup_args *a, int argc, 
     s->viewing_config = (gp_viewing_config)GP_VIEWING_INIT;
     s->init_rule = GP_INIT_MINMAX;
     s->init_percentile = 1.0;
-    gp_status st = gp_inkmap_read(ctx, a->inkmap, &s->inkmap);
+    gp_status st = a->stream_inkmap ? gp_inkmap_reader_open(ctx, a->inkmap, &s->reader)
+                                    : gp_inkmap_read(ctx, a->inkmap, &s->inkmap);
     if (st != GP_OK)
         return failed(ctx, st);
+    s->width = s->reader ? gp_inkmap_reader_width(s->reader) : gp_inkmap_width(s->inkmap);
+    s->height = s->reader ? gp_inkmap_reader_height(s->reader) : gp_inkmap_height(s->inkmap);
     char *beside = a->json ? NULL : json_beside(a->inkmap);
     const char *json = a->json ? a->json : (beside && file_exists(beside) ? beside : NULL);
     char *json_gamut = NULL, *json_input = NULL;
@@ -373,7 +376,7 @@ cli_setup_load(gp_ctx *ctx, const char *cmd, const cli_setup_args *a, int argc, 
     if (rc == CLI_OK && hdr) {
         s->hdr_path = dup_string(hdr);
         st = gp_image_read(ctx, hdr, &image);
-        const int32_t w = gp_inkmap_width(s->inkmap), h = gp_inkmap_height(s->inkmap);
+        const int32_t w = s->width, h = s->height;
         if (st == GP_OK && (gp_image_width(image) != w || gp_image_height(image) != h)) {
             if (a->resize) {
                 st = gp_image_resize(ctx, image, w, h, &s->hdr);
@@ -426,6 +429,7 @@ cli_setup_free(cli_setup *s)
     gp_viewing_destroy(s->viewing);
     gp_gamut_destroy(s->gamut);
     gp_inkmap_destroy(s->inkmap);
+    gp_inkmap_reader_close(s->reader);
     free(s->json_path);
     gp_file_free(s->ctx, s->json_text);
     free(s->hdr_path);

@@ -21,14 +21,17 @@ typedef struct cli_setup_args {
     const char *hdr;       /* --hdr or --side-by-side; NULL: none (report: the JSON's input) */
     const char *exposures; /* --exposures; NULL: the JSON's */
     bool resize;           /* --resize: scale the image to the ink map */
+    bool stream_inkmap;    /* open the ink map for reading in strips instead of reading it */
     int viewing_argc;
     int viewing_argi[CLI_SETUP_MAX_VIEWING_ARGS];
 } cli_setup_args;
 
 /* Everything loaded; free with cli_setup_free. */
 typedef struct cli_setup {
-    gp_ctx *ctx; /* the context it was loaded with (json_text is its memory) */
-    gp_inkmap *inkmap;
+    gp_ctx *ctx;              /* the context it was loaded with (json_text is its memory) */
+    gp_inkmap *inkmap;        /* NULL with stream_inkmap */
+    gp_inkmap_reader *reader; /* with stream_inkmap, else NULL */
+    int32_t width, height;    /* the ink map's */
     gp_gamut *gamut;
     char gamut_name[1200];
     gp_viewing_config viewing_config;

@@ -275,7 +275,11 @@ gp__atomic_commit(gp_ctx *ctx, gp__atomic *a)
                           errno ? strerror(errno) : "write error");
         a->fp = NULL;
     }
-    if (st == GP_OK && ctx->holding)
+    /* Writers open side by side (strip writers) all began before either was held. */
+    if (st == GP_OK && ctx->holding && a->final_path && held_already(ctx, a->final_path)) {
+        st = gp__fail(ctx, GP_ERR_INVALID_ARG, a->final_path, "is written twice by one run");
+        gp__temp_remove(ctx, a->tmp_path, true);
+    } else if (st == GP_OK && ctx->holding)
         st = hold(ctx, a);
     else if (st == GP_OK && a->final_path && !a->stream)
         st = gp__output_rename(ctx, a->tmp_path, a->final_path);
