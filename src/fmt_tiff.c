@@ -26,6 +26,8 @@ struct gp__tiff_in {
     TIFF *tif;
     gp__tiff_messages msg;
     gp__tiff_layout layout;
+    uint32_t rows_per_strip;
+    int32_t next; /* the row libtiff decodes next: a compressed strip is read forward only */
     uint8_t *row;
 };
 
@@ -148,6 +150,29 @@ gp__tiff_write(gp_ctx *ctx, const char *path, const char *tmp_path, const gp__ti
     return gp__tiff_out_finish(t);
 }
 
+/* Where a classic or big TIFF's first directory starts, from its header; 0 if not a TIFF. */
+static uint64_t
+first_directory(const char *path)
+{
+    uint8_t h[16];
+    FILE *fp = fopen(path, "rb");
+    size_t n = fp ? fread(h, 1, sizeof h, fp) : 0;
+    if (fp)
+        fclose(fp);
+    bool le = n >= 8 && h[0] == 'I' && h[1] == 'I', be = n >= 8 && h[0] == 'M' && h[1] == 'M';
+    if (!le && !be)
+        return 0;
+    unsigned version =
+        le ? (unsigned)h[2] | (unsigned)h[3] << 8 : (unsigned)h[3] | (unsigned)h[2] << 8;
+    int bytes = version == 42 ? 4 : (version == 43 && n >= 16 ? 8 : 0);
+    uint64_t at = 0;
+    for (int i = 0; i < bytes; i++) {
+        int k = le ? bytes - 1 - i : i;
+        at = at << 8 | h[(bytes == 4 ? 4 : 8) + k];
+    }
+    return at;
+}
+
 /* Checks that every strip lies inside the file, so that a truncated file is named as such
  * before any row is decoded instead of failing somewhere in the middle. */
 static gp_status
@@ -184,8 +209,15 @@ gp__tiff_in_open(gp_ctx *ctx, const char *path, uint64_t file_size, gp__tiff_in 
     t->path = path;
     t->tif = gp__tiff_open(&t->msg, path, "r");
     if (!t->tif) {
-        gp_status st = gp__fail(ctx, t->msg.reason[0] ? GP_ERR_BAD_INPUT : GP_ERR_IO, path,
-                                "cannot open as TIFF: %s", gp__tiff_reason(&t->msg));
+        /* Our own files keep their directory at the end: cut short, they lose it first. */
+        uint64_t dir = file_size > 0 ? first_directory(path) : 0;
+        gp_status st =
+            dir >= file_size && dir > 0
+                ? gp__fail(ctx, GP_ERR_BAD_INPUT, path,
+                           "truncated: the TIFF directory starts at byte %llu, the file has %llu",
+                           (unsigned long long)dir, (unsigned long long)file_size)
+                : gp__fail(ctx, t->msg.reason[0] ? GP_ERR_BAD_INPUT : GP_ERR_IO, path,
+                           "cannot open as TIFF: %s", gp__tiff_reason(&t->msg));
         gp__tiff_in_close(t);
         return st;
     }
@@ -223,6 +255,9 @@ gp__tiff_in_open(gp_ctx *ctx, const char *path, uint64_t file_size, gp__tiff_in 
         return st;
     }
     t->layout = (gp__tiff_layout){(int32_t)w, (int32_t)h, spp, bits, 0};
+    TIFFGetFieldDefaulted(t->tif, TIFFTAG_ROWSPERSTRIP, &t->rows_per_strip);
+    if (t->rows_per_strip == 0 || t->rows_per_strip > h)
+        t->rows_per_strip = h;
     *layout = t->layout;
     *out = t;
     return GP_OK;
@@ -232,10 +267,22 @@ gp_status
 gp__tiff_in_row(gp__tiff_in *t, int32_t y, const void **row)
 {
     *row = NULL;
-    /* libtiff reads a compressed strip from its start: going back restarts the strip. */
-    if (TIFFReadScanline(t->tif, t->row, (uint32_t)y, 0) != 1)
-        return gp__fail(t->ctx, GP_ERR_BAD_INPUT, t->path, "TIFF: cannot read row %d: %s", (int)y,
-                        gp__tiff_reason(&t->msg));
+    /* libtiff's codecs decode a strip forward only: a row elsewhere than the next one is
+     * reached by decoding from the start of its strip (or from the next row, if that is in the
+     * same strip and before it). */
+    uint32_t from = (uint32_t)y;
+    if (y != t->next) {
+        uint32_t first = (uint32_t)y - (uint32_t)y % t->rows_per_strip;
+        from = t->next > (int32_t)first && t->next < y ? (uint32_t)t->next : first;
+    }
+    for (uint32_t r = from; r <= (uint32_t)y; r++) {
+        if (TIFFReadScanline(t->tif, t->row, r, 0) != 1) {
+            t->next = -1;
+            return gp__fail(t->ctx, GP_ERR_BAD_INPUT, t->path, "TIFF: cannot read row %u: %s", r,
+                            gp__tiff_reason(&t->msg));
+        }
+    }
+    t->next = y + 1;
     *row = t->row;
     return GP_OK;
 }
