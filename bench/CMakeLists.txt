@@ -6,5 +6,7 @@ foreach(src ${GP_BENCH_SOURCES})
   add_executable(${exe} ${src})
   target_include_directories(${exe} PRIVATE ${CMAKE_SOURCE_DIR}/src)
   target_link_libraries(${exe} PRIVATE glossprint_static)
-  target_compile_definitions(${exe} PRIVATE GP_DATA_DIR="${GP_DATA_DIR}")
+  target_compile_definitions(${exe} PRIVATE GP_DATA_DIR="${GP_DATA_DIR}"
+                             GP_CLI_PATH="$<TARGET_FILE:glossprint>")
+  add_dependencies(${exe} glossprint)
 endforeach()

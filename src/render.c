@@ -76,6 +76,16 @@ render_into(const gp_gamut *gamut, const gp_appearance *appearance, const uint8_
     const int frames = gp_appearance_frames(appearance);
     const float *table = gp_appearance_table(appearance);
     const size_t row_stride = (size_t)frames * 3;
+    /* Only the frames asked for are blended: one frame costs 3 sums per sample, not 3 T. */
+    int t_lo = frames, t_hi = -1;
+    for (int t = 0; t < frames; t++)
+        if (out[t]) {
+            t_lo = t < t_lo ? t : t_lo;
+            t_hi = t;
+        }
+    if (t_hi < 0)
+        return;
+    const size_t i_lo = (size_t)t_lo * 3, i_hi = (size_t)(t_hi + 1) * 3;
 #pragma omp parallel for schedule(dynamic, 4) num_threads(threads)
     for (int32_t y = 0; y < h; y++) {
         gp_blend blend;
@@ -91,17 +101,17 @@ render_into(const gp_gamut *gamut, const gp_appearance *appearance, const uint8_
                 float ink[4] = {c[0], c[1], c[2], c[3]};
                 gp_gamut_blend(gamut, ink, &blend);
                 /* A(c)[t][ch] = sum_j w_j A[k_j][t][ch]: linear in the BRDF (DESIGN.md). */
-                memset(acc, 0, row_stride * sizeof acc[0]);
+                memset(acc + i_lo, 0, (i_hi - i_lo) * sizeof acc[0]);
                 for (int j = 0; j < blend.count; j++) {
                     const float *row = table + (size_t)blend.index[j] * row_stride;
                     double wj = blend.weight[j];
-                    for (size_t i = 0; i < row_stride; i++)
+                    for (size_t i = i_lo; i < i_hi; i++)
                         acc[i] += wj * row[i];
                 }
                 last = key;
                 have_last = true;
             }
-            for (int t = 0; t < frames; t++) {
+            for (int t = t_lo; t <= t_hi; t++) {
                 if (!out[t])
                     continue;
                 double g = gains ? gains[t] : 1.0;
