@@ -207,7 +207,9 @@ gp__tiff_in_open(gp_ctx *ctx, const char *path, uint64_t file_size, gp__tiff_in 
     memset(t, 0, sizeof *t);
     t->ctx = ctx;
     t->path = path;
-    t->tif = gp__tiff_open(&t->msg, path, "r");
+    /* "m": read, not mapped: libtiff maps the whole file by default, and every strip read
+     * would then stay resident, so a wall-sized map would take its size in memory. */
+    t->tif = gp__tiff_open(&t->msg, path, "rm");
     if (!t->tif) {
         /* Our own files keep their directory at the end: cut short, they lose it first. */
         uint64_t dir = file_size > 0 ? first_directory(path) : 0;
