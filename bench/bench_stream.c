@@ -1,226 +1,251 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Benchmark of wall-sized prints (issue 11, streaming): for each size (default 48 and 200 MP)
- * an ink map TIFF is made row by row through gp_inkmap_writer under DIR (default /tmp), then one
- * frame of it is rendered to an image file, each way in a child process whose peak RSS
- * (getrusage through wait4) and wall time are printed: `glossprint render INKS -o OUT --frame 10`
- * (strips: gp_inkmap_reader, gp_render_frame_rows, gp_image_writer), and the whole-image path
- * (gp_inkmap_read, gp_render_frame, gp_image_write; --no-whole skips it). Every file is deleted
- * afterwards. The inks vary from pixel to pixel (no runs for the renderer to reuse) over the
- * smooth ramps of a photograph.
+ * Streaming read speed and memory: makes a large synthetic Radiance or OpenEXR file row by row
+ * (never the image in memory), then reads it through gp_image_reader in strips, twice (as a
+ * two-pass print does), printing megapixels per second and the peak resident memory. Each
+ * mode is its own process, so that the peak is the reading's alone.
  *
- * usage: bench_stream [--threads N] [--dir DIR] [--format png|tif|exr|hdr|pfm] [--no-whole]
- *                     [MP ...]
+ *   bench_stream --make-rgbe PATH W H   write a W x H run-length-encoded Radiance file
+ *   bench_stream --make-exr PATH W H    write a W x H half ZIP OpenEXR file (the C core)
+ *   bench_stream PATH [STRIP]           read it twice in strips of STRIP rows (default 64)
+ *   bench_stream --whole PATH           read it with gp_image_read, for comparison
  */
 #include "glossprint.h"
+
+#include <openexr.h>
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
 #include <time.h>
-#include <unistd.h>
-
-#define FRAME 10
 
 static double
 now(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
 }
 
-static long long
-file_size(const char *path)
+static double
+peak_rss_mib(void)
 {
-    struct stat sb;
-    return stat(path, &sb) == 0 ? (long long)sb.st_size : -1;
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return (double)ru.ru_maxrss / 1024.0; /* Linux: KiB */
 }
 
-/* Row y of the test print: ramps in r and g, a pattern in b and w, and one to seven levels of
- * per-pixel noise on every ink, so that neighbouring inks differ. */
+/* A smooth HDR scene over 16 stops with fine noise, so that the codecs see realistic data. */
 static void
-make_row(int32_t w, int32_t h, int32_t y, uint8_t *row)
+scene_row(int32_t w, int32_t h, int32_t y, float *out)
 {
     for (int32_t x = 0; x < w; x++) {
-        uint32_t n = (uint32_t)x * 73856093u ^ (uint32_t)y * 19349663u;
-        n ^= n >> 13;
-        int v[4] = {(int)((int64_t)x * 240 / w), (int)((int64_t)y * 240 / h),
-                    (int)((x / 97 + y / 89) % 2 * 120 + 40), (int)((x + y) / 211 % 3 * 60)};
-        for (int c = 0; c < 4; c++) {
-            int q = v[c] + (int)((n >> (3 * c)) & 7);
-            row[(size_t)x * 4 + (size_t)c] = (uint8_t)(q > 255 ? 255 : q);
-        }
+        double u = (double)x / w, v = (double)y / h;
+        uint32_t k = (uint32_t)x * 2654435761u ^ (uint32_t)y * 40503u;
+        double noise = ((k >> 8) & 0xff) / 255.0 * 0.05;
+        double base = exp2(16.0 * u - 8.0) * (0.5 + 0.5 * v);
+        for (int c = 0; c < 3; c++)
+            out[(size_t)x * 3 + (size_t)c] = (float)(base * (1.0 + 0.2 * c) * (1.0 + noise));
     }
 }
 
-static int
-make_inkmap(gp_ctx *ctx, const char *path, int32_t w, int32_t h)
+/* Radiance's float to RGBE: the largest component's exponent is shared. */
+static void
+to_rgbe(const float *p, uint8_t out[4])
 {
-    uint8_t *row = malloc((size_t)w * 4);
-    gp_inkmap_writer *wr = NULL;
-    gp_status st = row ? gp_inkmap_writer_open(ctx, path, w, h, &wr) : GP_ERR_NOMEM;
-    for (int32_t y = 0; st == GP_OK && y < h; y++) {
-        make_row(w, h, y, row);
-        st = gp_inkmap_writer_write(wr, 1, row);
+    double d = fmax(p[0], fmax(p[1], p[2]));
+    if (d <= 1e-32) {
+        memset(out, 0, 4);
+        return;
     }
-    gp_status closed = gp_inkmap_writer_close(wr, st == GP_OK);
-    free(row);
-    if (st == GP_OK)
-        st = closed;
-    if (st != GP_OK)
-        fprintf(stderr, "bench_stream: %s\n", gp_ctx_last_error(ctx));
-    return st == GP_OK ? 0 : 1;
+    int e;
+    frexp(d, &e);
+    double f = ldexp(1.0, 8 - e);
+    for (int c = 0; c < 3; c++)
+        out[c] = (uint8_t)(p[c] * f);
+    out[3] = (uint8_t)(e + 128);
 }
 
-/* The whole-image path, in the child: what render did for one frame before it streamed. */
 static int
-render_whole(const char *inks, const char *out, int threads)
+make_rgbe(const char *path, int32_t w, int32_t h)
 {
-    gp_ctx_config cc = GP_CTX_CONFIG_INIT;
-    cc.threads = threads;
-    gp_ctx *ctx;
-    if (gp_ctx_create(&cc, &ctx) != GP_OK)
+    FILE *f = fopen(path, "wb");
+    float *row = malloc((size_t)w * 3 * sizeof *row);
+    uint8_t *px = malloc((size_t)w * 4), *enc = malloc((size_t)w * 5 + 16);
+    if (!f || !row || !px || !enc || w < 8 || w > 0x7fff)
         return 1;
-    gp_inkmap *m = NULL;
-    gp_gamut *g = NULL;
-    gp_viewing *v = NULL;
-    gp_appearance *a = NULL;
-    gp_image *img = NULL;
-    gp_viewing_config vc = GP_VIEWING_INIT;
-    gp_status st = gp_inkmap_read(ctx, inks, &m);
-    if (st == GP_OK)
-        st = gp_gamut_virtual(ctx, NULL, 16, &g);
-    if (st == GP_OK)
-        st = gp_viewing_create(ctx, &vc, &v);
-    if (st == GP_OK)
-        st = gp_appearance_compute(ctx, g, v, &a);
-    if (st == GP_OK)
-        st = gp_render_frame(ctx, g, a, m, FRAME, 1.0, &img);
-    if (st == GP_OK)
-        st = gp_image_write(ctx, img, out, NULL);
-    if (st != GP_OK)
-        fprintf(stderr, "bench_stream: %s\n", gp_ctx_last_error(ctx));
-    gp_image_destroy(img);
-    gp_appearance_destroy(a);
-    gp_viewing_destroy(v);
-    gp_gamut_destroy(g);
-    gp_inkmap_destroy(m);
-    gp_ctx_destroy(ctx);
-    return st == GP_OK ? 0 : 1;
+    fprintf(f, "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y %d +X %d\n", (int)h, (int)w);
+    for (int32_t y = 0; y < h; y++) {
+        scene_row(w, h, y, row);
+        for (int32_t x = 0; x < w; x++)
+            to_rgbe(row + (size_t)x * 3, px + (size_t)x * 4);
+        /* New-style run-length scanline: runs of 4 or more equal bytes, literals between. */
+        size_t n = 0;
+        enc[n++] = 2;
+        enc[n++] = 2;
+        enc[n++] = (uint8_t)(w >> 8);
+        enc[n++] = (uint8_t)(w & 0xff);
+        for (int c = 0; c < 4; c++) {
+            int32_t j = 0;
+            while (j < w) {
+                int32_t run = 1;
+                while (j + run < w && run < 127 &&
+                       px[(size_t)(j + run) * 4 + (size_t)c] == px[(size_t)j * 4 + (size_t)c])
+                    run++;
+                if (run >= 4) {
+                    enc[n++] = (uint8_t)(128 + run);
+                    enc[n++] = px[(size_t)j * 4 + (size_t)c];
+                    j += run;
+                    continue;
+                }
+                int32_t lit = w - j < 128 ? w - j : 128;
+                enc[n++] = (uint8_t)lit;
+                for (int32_t k = 0; k < lit; k++)
+                    enc[n++] = px[(size_t)(j + k) * 4 + (size_t)c];
+                j += lit;
+            }
+        }
+        if (fwrite(enc, 1, n, f) != n)
+            return 1;
+    }
+    free(row);
+    free(px);
+    free(enc);
+    return fclose(f) == 0 ? 0 : 1;
 }
 
-/* Runs `argv` (or render_whole when argv is NULL) in a child; its wall time and peak RSS. */
 static int
-measure(char *const argv[], const char *inks, const char *out, int threads, double *seconds,
-        long *peak_kib)
+make_exr(const char *path, int32_t w, int32_t h)
+{
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    exr_context_t e = NULL;
+    int part = 0;
+    exr_result_t rv = exr_start_write(&e, path, EXR_WRITE_FILE_DIRECTLY, &init);
+    if (rv == EXR_ERR_SUCCESS)
+        rv = exr_add_part(e, "rgb", EXR_STORAGE_SCANLINE, &part);
+    if (rv == EXR_ERR_SUCCESS)
+        rv = exr_initialize_required_attr_simple(e, part, w, h, EXR_COMPRESSION_ZIP);
+    static const char *const names[3] = {"B", "G", "R"};
+    for (int c = 0; c < 3 && rv == EXR_ERR_SUCCESS; c++)
+        rv = exr_add_channel(e, part, names[c], EXR_PIXEL_HALF, EXR_PERCEPTUALLY_LOGARITHMIC, 1, 1);
+    if (rv == EXR_ERR_SUCCESS)
+        rv = exr_write_header(e);
+    int32_t lpc = 16;
+    if (rv == EXR_ERR_SUCCESS)
+        rv = exr_get_scanlines_per_chunk(e, part, &lpc);
+    /* One chunk of rows at a time. */
+    float *rows = malloc((size_t)w * (size_t)lpc * 3 * sizeof *rows);
+    if (!rows)
+        return 1;
+    exr_encode_pipeline_t enc = EXR_ENCODE_PIPELINE_INITIALIZER;
+    int ready = 0;
+    for (int32_t y = 0; rv == EXR_ERR_SUCCESS && y < h; y += lpc) {
+        for (int32_t k = 0; k < lpc && y + k < h; k++)
+            scene_row(w, h, y + k, rows + (size_t)k * (size_t)w * 3);
+        exr_chunk_info_t ci;
+        rv = exr_write_scanline_chunk_info(e, part, y, &ci);
+        if (rv == EXR_ERR_SUCCESS)
+            rv = ready ? exr_encoding_update(e, part, &ci, &enc)
+                       : exr_encoding_initialize(e, part, &ci, &enc);
+        if (rv != EXR_ERR_SUCCESS)
+            break;
+        ready = 1;
+        for (int c = 0; c < enc.channel_count; c++) {
+            exr_coding_channel_info_t *ch = &enc.channels[c];
+            int k = ch->channel_name[0] == 'R' ? 0 : ch->channel_name[0] == 'G' ? 1 : 2;
+            ch->user_bytes_per_element = 4;
+            ch->user_data_type = EXR_PIXEL_FLOAT;
+            ch->user_pixel_stride = 3 * (int32_t)sizeof(float);
+            ch->user_line_stride = w * 3 * (int32_t)sizeof(float);
+            ch->encode_from_ptr = (const uint8_t *)(rows + k);
+        }
+        rv = exr_encoding_choose_default_routines(e, part, &enc);
+        if (rv == EXR_ERR_SUCCESS)
+            rv = exr_encoding_run(e, part, &enc);
+    }
+    if (ready)
+        exr_encoding_destroy(e, &enc);
+    free(rows);
+    exr_result_t fin = exr_finish(&e);
+    if (rv != EXR_ERR_SUCCESS || fin != EXR_ERR_SUCCESS) {
+        fprintf(stderr, "%s: %s\n", path, exr_get_default_error_message(rv ? rv : fin));
+        return 1;
+    }
+    return 0;
+}
+
+static int
+read_twice(gp_ctx *ctx, const char *path, int32_t strip)
 {
     double t0 = now();
-    pid_t pid = fork();
-    if (pid < 0)
+    gp_image_reader *r;
+    if (gp_image_reader_open(ctx, path, &r) != GP_OK) {
+        fprintf(stderr, "%s\n", gp_ctx_last_error(ctx));
         return 1;
-    if (pid == 0) {
-        if (argv) {
-            execv(argv[0], argv);
-            _exit(127);
-        }
-        _exit(render_whole(inks, out, threads));
     }
-    int status;
-    struct rusage ru;
-    if (wait4(pid, &status, 0, &ru) != pid)
+    const int32_t w = gp_image_reader_width(r), h = gp_image_reader_height(r);
+    float *buf = malloc((size_t)w * (size_t)strip * 3 * sizeof *buf);
+    if (!buf)
         return 1;
-    *seconds = now() - t0;
-    *peak_kib = ru.ru_maxrss;
-    return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : 1;
+    double mp = (double)w * h / 1e6, sum = 0;
+    for (int pass = 0; pass < 2; pass++) {
+        double p0 = now();
+        for (int32_t y = 0; y < h; y += strip) {
+            int32_t n = h - y < strip ? h - y : strip;
+            if (gp_image_reader_read(r, y, n, buf) != GP_OK) {
+                fprintf(stderr, "%s\n", gp_ctx_last_error(ctx));
+                return 1;
+            }
+            sum += buf[0];
+        }
+        double dt = now() - p0;
+        printf("%s: %dx%d (%.0f MP), pass %d in %d-row strips: %.2f s, %.1f MP/s\n", path, (int)w,
+               (int)h, mp, pass + 1, (int)strip, dt, mp / dt);
+    }
+    gp_image_reader_close(r);
+    free(buf);
+    printf("%s: total %.2f s, peak RSS %.0f MiB (checksum %g)\n", path, now() - t0, peak_rss_mib(),
+           sum);
+    return 0;
+}
+
+static int
+read_whole(gp_ctx *ctx, const char *path)
+{
+    double t0 = now();
+    gp_image *img;
+    if (gp_image_read(ctx, path, &img) != GP_OK) {
+        fprintf(stderr, "%s\n", gp_ctx_last_error(ctx));
+        return 1;
+    }
+    double mp = (double)gp_image_width(img) * gp_image_height(img) / 1e6, dt = now() - t0;
+    printf("%s: gp_image_read %.0f MP: %.2f s, %.1f MP/s, peak RSS %.0f MiB\n", path, mp, dt,
+           mp / dt, peak_rss_mib());
+    gp_image_destroy(img);
+    return 0;
 }
 
 int
 main(int argc, char **argv)
 {
-    const char *dir = "/tmp", *format = "png";
-    int threads = 0, whole = 1;
-    double sizes[8];
-    int nsizes = 0;
-    for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--threads") == 0 && i + 1 < argc)
-            threads = atoi(argv[++i]);
-        else if (strcmp(argv[i], "--dir") == 0 && i + 1 < argc)
-            dir = argv[++i];
-        else if (strcmp(argv[i], "--format") == 0 && i + 1 < argc)
-            format = argv[++i];
-        else if (strcmp(argv[i], "--no-whole") == 0)
-            whole = 0;
-        else if (nsizes < 8 && atof(argv[i]) > 0)
-            sizes[nsizes++] = atof(argv[i]);
-        else {
-            fprintf(stderr, "usage: bench_stream [--threads N] [--dir DIR] [--format EXT] "
-                            "[--no-whole] [MP ...]\n");
-            return 1;
-        }
+    if (argc == 5 && strcmp(argv[1], "--make-rgbe") == 0)
+        return make_rgbe(argv[2], atoi(argv[3]), atoi(argv[4]));
+    if (argc == 5 && strcmp(argv[1], "--make-exr") == 0)
+        return make_exr(argv[2], atoi(argv[3]), atoi(argv[4]));
+    if (argc < 2 || argc > 3) {
+        fprintf(stderr, "usage: bench_stream --make-rgbe|--make-exr PATH W H | [--whole] PATH "
+                        "[STRIP]\n");
+        return 2;
     }
-    if (nsizes == 0) {
-        sizes[0] = 48;
-        sizes[1] = 200;
-        nsizes = 2;
-    }
+    gp_ctx_config cfg = GP_CTX_CONFIG_INIT;
     gp_ctx *ctx;
-    gp_ctx_config cc = GP_CTX_CONFIG_INIT;
-    cc.threads = threads;
-    if (gp_ctx_create(&cc, &ctx) != GP_OK)
+    if (gp_ctx_create(&cfg, &ctx) != GP_OK)
         return 1;
-    char threads_arg[16];
-    snprintf(threads_arg, sizeof threads_arg, "%d", threads > 0 ? threads : 1);
-    printf("bench_stream: frame %d of the default viewing, 16^4 virtual press, %s output, %s "
-           "threads\n",
-           FRAME, format, threads > 0 ? threads_arg : "all");
-    int rc = 0;
-    for (int k = 0; k < nsizes && rc == 0; k++) {
-        /* 4:3, as a wall print */
-        int32_t h = (int32_t)sqrt(sizes[k] * 1e6 * 3.0 / 4.0);
-        int32_t w = (int32_t)(sizes[k] * 1e6 / h + 0.5);
-        double mp = (double)w * (double)h / 1e6;
-        char inks[4200], out[4200];
-        snprintf(inks, sizeof inks, "%s/bench_stream-%d.tif", dir, (int)getpid());
-        snprintf(out, sizeof out, "%s/bench_stream-%d.%s", dir, (int)getpid(), format);
-        double t0 = now();
-        rc = make_inkmap(ctx, inks, w, h);
-        double t_make = now() - t0;
-        if (rc != 0)
-            break;
-        printf("%dx%d (%.1f MP): ink map written row by row in %.1f s (%.1f MP/s, %.0f MB)\n",
-               (int)w, (int)h, mp, t_make, mp / t_make, (double)file_size(inks) / 1e6);
-        char frame_arg[8];
-        snprintf(frame_arg, sizeof frame_arg, "%d", FRAME);
-        char *cli[] = {GP_CLI_PATH, "render",  inks, "-o", out, "--frame",
-                       frame_arg,   "--quiet", NULL, NULL, NULL};
-        if (threads > 0) {
-            cli[8] = "--threads";
-            cli[9] = threads_arg;
-        }
-        double s;
-        long kib;
-        rc = measure(cli, inks, out, threads, &s, &kib);
-        if (rc == 0)
-            printf("  render --frame %d, strips: %6.1f s, %5.2f MP/s, peak RSS %7.1f MB, %s %.0f "
-                   "MB\n",
-                   FRAME, s, mp / s, (double)kib / 1024.0, format, (double)file_size(out) / 1e6);
-        unlink(out);
-        if (rc == 0 && whole) {
-            rc = measure(NULL, inks, out, threads, &s, &kib);
-            if (rc == 0)
-                printf("  whole image (read, gp_render_frame, gp_image_write): %6.1f s, %5.2f "
-                       "MP/s, peak RSS %7.1f MB\n",
-                       s, mp / s, (double)kib / 1024.0);
-            unlink(out);
-        }
-        unlink(inks);
-        fflush(stdout);
-    }
+    int rc = strcmp(argv[1], "--whole") == 0 && argc == 3
+                 ? read_whole(ctx, argv[2])
+                 : read_twice(ctx, argv[1], argc == 3 ? atoi(argv[2]) : 64);
     gp_ctx_destroy(ctx);
     return rc;
 }

@@ -58,35 +58,28 @@ parse_args(int argc, char **argv, print_args *a)
 {
     bool init_given = false;
     for (int i = 1; i < argc; i++) {
-        int shared;
         const char *arg = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
         long n;
         double d;
-        if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
-            usage(stdout);
-            return CLI_OK;
-        }
+        int rc;
         cli_viewing_result r = cli_viewing_parse(&a->viewing, CMD, argc, argv, &i);
         if (r == CLI_VIEWING_ERROR)
             return CLI_USAGE;
         if (r == CLI_VIEWING_HANDLED)
             continue;
         if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
-            if (!val || !*val)
-                return cli_usage_error(CMD, "%s needs a file", arg);
-            a->output = argv[++i];
+            if ((rc = cli_option_value(CMD, argc, argv, &i, "a file", &a->output)) >= 0)
+                return rc;
         } else if (strcmp(arg, "--report") == 0) {
-            if (!val || !*val)
-                return cli_usage_error(CMD, "--report needs a file");
-            a->report = argv[++i];
+            if ((rc = cli_option_value(CMD, argc, argv, &i, "a file", &a->report)) >= 0)
+                return rc;
         } else if (strcmp(arg, "--separate") == 0) {
             if (!val)
                 return cli_usage_error(CMD, "--separate needs a .pdf or .tif file");
             a->separate = argv[++i];
         } else if (strcmp(arg, "--gamut") == 0) {
-            if (!val || !*val)
-                return cli_usage_error(CMD, "--gamut needs a CSV file");
-            a->gamut = argv[++i];
+            if ((rc = cli_option_value(CMD, argc, argv, &i, "a CSV file", &a->gamut)) >= 0)
+                return rc;
         } else if (strcmp(arg, "--method") == 0) {
             if (val && strcmp(val, "paper") == 0)
                 a->opt.method = GP_METHOD_PAPER;
@@ -134,15 +127,9 @@ parse_args(int argc, char **argv, print_args *a)
                                        val ? val : "");
             a->opt.neighbours = (int)n;
             i++;
-        } else if ((shared = cli_common_option(&a->common, CMD, argc, argv, &i)) != 0) {
-            if (shared < 0)
-                return CLI_USAGE;
-        } else if (arg[0] == '-' && arg[1] != '\0') {
-            return cli_usage_error(CMD, "unknown option '%s'", arg);
-        } else if (!a->input) {
-            a->input = arg;
         } else {
-            return cli_usage_error(CMD, "unexpected argument '%s'", arg);
+            if ((rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, usage, &a->input, 1)) >= 0)
+                return rc;
         }
     }
     /* the paper's method as written starts from the paper's exposures */
@@ -160,6 +147,20 @@ parse_args(int argc, char **argv, print_args *a)
     if (named != GP_FORMAT_UNKNOWN && named != GP_FORMAT_TIFF)
         return cli_usage_error(CMD, "the ink map is a TIFF: name it .tif, not '%s'", a->output);
     return -1;
+}
+
+static gp_status
+read_rows(void *reader, int32_t y0, int32_t rows, float *rgb)
+{
+    return gp_image_reader_read(reader, y0, rows, rgb);
+}
+
+static gp_status
+fill_inks(void *inkmap, int32_t y0, int32_t rows, const uint8_t *inks)
+{
+    size_t row = (size_t)gp_inkmap_width(inkmap) * 4;
+    memcpy(gp_inkmap_data(inkmap) + (size_t)y0 * row, inks, (size_t)rows * row);
+    return GP_OK;
 }
 
 int
@@ -194,13 +195,15 @@ cmd_print(int argc, char **argv)
     char *gamut_abs = a.gamut ? cli_absolute(a.gamut) : NULL;
     if (probe_abs)
         a.viewing.probe_path = probe_abs;
-    gp_image *image = NULL;
+    gp_image_reader *reader = NULL;
+    gp_inkmap *inks = NULL;
     gp_gamut *gamut = NULL;
     gp_viewing *viewing = NULL;
     gp_appearance *app = NULL;
     gp_solution *sol = NULL;
     double t0 = cli_seconds();
-    gp_status st = gp_image_read(ctx, a.input, &image);
+    /* the image is read in rows, twice (docs/speed.md): never whole in memory */
+    gp_status st = gp_image_reader_open(ctx, a.input, &reader);
     double t1 = cli_seconds();
     if (st == GP_OK)
         st =
@@ -212,16 +215,20 @@ cmd_print(int argc, char **argv)
     if (st == GP_OK)
         st = gp_appearance_compute(ctx, gamut, viewing, &app);
     double t2 = cli_seconds();
+    int32_t width = reader ? gp_image_reader_width(reader) : 0;
+    int32_t height = reader ? gp_image_reader_height(reader) : 0;
     if (st == GP_OK)
-        st = gp_optimize(ctx, image, gamut, app, &a.opt, &sol);
+        st = gp_inkmap_create(ctx, width, height, &inks);
     if (st == GP_OK)
-        st = gp_inkmap_write(ctx, gp_solution_inkmap(sol), a.output);
+        st = gp_optimize_rows(ctx, width, height, read_rows, reader, gamut, app, &a.opt, fill_inks,
+                              inks, &sol);
+    if (st == GP_OK)
+        st = gp_inkmap_write(ctx, inks, a.output);
     /* Absolute, so that render and report find the image from any folder. */
     char *input_abs = cli_absolute(a.input);
     if (st == GP_OK && report_path) {
         gp_report_source src = GP_REPORT_SOURCE_INIT;
         src.input_path = input_abs ? input_abs : a.input;
-        src.image = image;
         src.gamut_path = gamut_abs ? gamut_abs : a.gamut;
         src.gamut = gamut;
         src.viewing = viewing;
@@ -234,8 +241,7 @@ cmd_print(int argc, char **argv)
     rc = st == GP_OK ? CLI_OK : cli_fail(ctx, st);
     /* the press's files are outputs of the same run: held and committed with the ink map */
     if (rc == CLI_OK && a.separate)
-        rc =
-            cli_separate_inkmap(ctx, gp_solution_inkmap(sol), a.output, a.separate, a.common.quiet);
+        rc = cli_separate_inkmap(ctx, inks, a.output, a.separate, a.common.quiet);
     rc = cli_finish(ctx, rc);
     if (rc == CLI_OK && !a.common.quiet) {
         const gp_metrics *m = gp_solution_metrics(sol);
@@ -253,7 +259,8 @@ cmd_print(int argc, char **argv)
     gp_appearance_destroy(app);
     gp_viewing_destroy(viewing);
     gp_gamut_destroy(gamut);
-    gp_image_destroy(image);
+    gp_inkmap_destroy(inks);
+    gp_image_reader_close(reader);
     free(probe_abs);
     free(gamut_abs);
     gp_ctx_destroy(ctx);

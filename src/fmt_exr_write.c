@@ -3,7 +3,7 @@
  * other primaries (CIE XYZ, ACES AP0) with their chromaticities, written by path to the atomic
  * writer's temporary file one scanline chunk at a time (ZIP: 16 rows), as rows arrive. */
 #include "internal.h"
-#include "exr_stream.h"
+#include "exr_source.h"
 
 #include <openexr.h>
 #include <string.h>
@@ -13,7 +13,7 @@
 struct gp__exr_out {
     gp_ctx *ctx;
     const char *path; /* borrowed */
-    exr_stream s;
+    gp__exr_source s;
     exr_context_t e;
     int part;
     int32_t width, height, lpc;

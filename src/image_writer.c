@@ -40,14 +40,9 @@ resolve_options(gp_ctx *ctx, const char *path, const gp_write_options *options, 
 {
     gp_write_options d = GP_WRITE_OPTIONS_INIT;
     *o = d;
-    if (options) {
-        /* exr_chromaticities came later than the other fields */
-        if (options->size < offsetof(gp_write_options, exr_chromaticities) ||
-            options->size > sizeof(gp_write_options))
-            return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_write_options: bad size");
-        memcpy(o, options, options->size);
-        o->size = sizeof *o;
-    }
+    if (options && !gp__options_prefix(o, options, sizeof *o))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_write_options: bad size %zu",
+                        options->size);
     *format = o->format != GP_FORMAT_UNKNOWN ? o->format : gp_format_from_path(path);
     if (*format == GP_FORMAT_UNKNOWN)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, path,

@@ -49,6 +49,16 @@ struct gp_ctx {
     size_t held_count, held_cap;
 };
 
+/* ---- option structs (ctx.c) ---- */
+
+/* Reads a caller's option struct whose first field is its size: copies the prefix that size
+ * covers over `dst` (the library's struct of `full` bytes, holding the defaults) and sets dst's
+ * size to `full`, so that a program built against an older, shorter header keeps working and
+ * gets the defaults for the fields it does not know (docs/style.md, item 8). False, with `dst`
+ * untouched, when the size covers no field after itself or is larger than `full`: the caller
+ * reports it. */
+bool gp__options_prefix(void *dst, const void *src, size_t full);
+
 /* ---- messages (ctx.c) ---- */
 
 /* Formats "path: reason" (or just the reason for a NULL path), stores it as the last error,
@@ -96,30 +106,34 @@ gp_status gp__image_new(gp_ctx *ctx, const char *path, int64_t width, int64_t he
                         gp_image **out);
 /* Repairs NaN, +Inf and negative samples, counts them in the info and warns once. */
 void gp__image_repair(gp_image *image, const char *path);
-/* Converts pixels from the RGB space of `chromaticities` (rx ry gx gy bx by wx wy) to linear
+/* Raises max[c] to the largest finite sample of channel c among `pixels` RGB pixels. */
+void gp__channel_max(const float *p, size_t pixels, float max[3]);
+/* True if some sample is +Inf. */
+bool gp__has_posinf(const float *p, size_t pixels);
+/* Sets NaN and negative samples (and -Inf) to 0 and +Inf to max[c], adding each kind to
+ * counts[0] (NaN), counts[1] (+Inf), counts[2] (negative). */
+void gp__repair_samples(float *p, size_t pixels, const float max[3], uint64_t counts[3]);
+/* The matrix from the RGB space of `chromaticities` (rx ry gx gy bx by wx wy) to linear
  * Rec.709 through XYZ, as OpenEXR's RGBtoXYZ and XYZtoRGB do: no white-point adaptation unless
- * the context's config asks for Bradford's. Returns BAD_INPUT for degenerate primaries. */
-gp_status gp__image_convert_primaries(gp_image *image, const char *path,
-                                      const float chromaticities[8]);
-/* Converts CIE XYZ pixels to linear Rec.709 (D65). */
-void gp__image_xyz_to_rec709(gp_image *image);
+ * the context's config asks for Bradford's. *apply is false for Rec.709 itself (the pixels are
+ * left as they are). Returns BAD_INPUT for degenerate primaries. */
+gp_status gp__primaries_matrix(gp_ctx *ctx, const char *path, const float chromaticities[8],
+                               bool *apply, double m[3][3]);
+/* The matrix from CIE XYZ to linear Rec.709 (D65). */
+void gp__xyz_matrix(double m[3][3]);
+/* Multiplies `pixels` RGB pixels by m, in double, each result rounded to float. */
+void gp__rgb_apply_matrix(float *p, size_t pixels, const double m[3][3]);
 /* The 3x3 matrix from the RGB space of `chromaticities` to XYZ; false if degenerate. */
 bool gp__rgb_to_xyz_matrix(const float chromaticities[8], double m[3][3]);
 /* The 3x3 matrix from linear Rec.709 to the RGB space of `chromaticities` (the writer's
  * inverse of gp__image_convert_primaries without adaptation); false if degenerate. */
 bool gp__rec709_to_rgb_matrix(const float chromaticities[8], double m[3][3]);
 
-/* ---- readers: each decodes a whole file held in memory; `path` names it in messages ---- */
+/* ---- readers: sniffing a file's first bytes (the decoders are in image_reader.h) ---- */
 
 bool gp__exr_sniff(const uint8_t *data, size_t size);
 bool gp__rgbe_sniff(const uint8_t *data, size_t size);
 bool gp__pfm_sniff(const uint8_t *data, size_t size);
-gp_status gp__exr_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size,
-                         gp_image **out);
-gp_status gp__rgbe_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size,
-                          gp_image **out);
-gp_status gp__pfm_decode(gp_ctx *ctx, const char *path, const uint8_t *data, size_t size,
-                         gp_image **out);
 
 /* ---- inputs (input.c) ---- */
 
@@ -145,6 +159,9 @@ gp_status gp__input_open(gp_ctx *ctx, const char *path, bool need_seek, int *fd,
  * NULL. A NUL follows the *size bytes. *data is owned by the caller (gp__free). */
 gp_status gp__input_read(gp_ctx *ctx, const char *path, gp__bound_fn bound, uint64_t stream_cap,
                          uint8_t **data, size_t *size);
+/* As gp__input_read for an input gp__input_open has opened (fd is left open). */
+gp_status gp__input_read_fd(gp_ctx *ctx, const char *path, int fd, bool regular, uint64_t file_size,
+                            gp__bound_fn bound, uint64_t stream_cap, uint8_t **data, size_t *size);
 /* Reads a whole text input (gp__input_read without a bound). */
 gp_status gp__file_read_all(gp_ctx *ctx, const char *path, uint8_t **data, size_t *size);
 /* The input of this context that writing `path` would replace, or NULL. Borrowed. */
@@ -334,7 +351,7 @@ void gp__probe_lookup(const gp__probe *probe, const double dir[3], float rgb[3])
 gp_status gp__probe_diffuse(const gp__probe *probe, const double *tilt, int count,
                             double (*out)[3]);
 /* The integral of lobe(alpha; l, v) cos(theta_l) L(l) over the print's hemisphere, v in the
- * print's frame, the print tilted by `tilt` radians: S(alpha, t) of DESIGN.md. */
+ * print's frame, the print tilted by `tilt` radians: S(alpha, t) of docs/design.md, "Rendering". */
 void gp__probe_specular(const gp__probe *probe, double alpha, const double v[3], double tilt,
                         double out[3]);
 
@@ -348,7 +365,7 @@ double gp__viewing_tilt(const gp_viewing *viewing, int t);
 /* ---- a bounds-checked byte reader over a file in memory (fmt_rgbe.c, fmt_pfm.c) ---- */
 
 /* A parser's cursor: it asks for N bytes before fetching them, so no header can make it read
- * past the end of the buffer (STYLE.md, item 12). */
+ * past the end of the buffer (docs/style.md, item 12). */
 typedef struct gp__reader {
     const uint8_t *data;
     size_t size;

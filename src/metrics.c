@@ -2,100 +2,14 @@
 /*
  * What is really printed and how far it is from the target: the realized appearance of any ink
  * (the multilinear blend of the 16 surrounding gamut samples' rows of the appearance table,
- * DESIGN.md "The model"), the exact least-squares exposure fit with the clamp, and the measures
- * of DESIGN.md ("Measures") of an ink map against an HDR image.
+ * docs/design.md, "The model"), the exact least-squares exposure fit with the clamp, and the
+ * measures of docs/design.md ("Measures") of an ink map against an HDR image.
  */
 #include "optimize_internal.h"
 
 #include <float.h>
 #include <math.h>
 #include <string.h>
-
-/* The distinct inks of an ink map: ink (packed r | g << 8 | b << 16 | w << 24) -> id. */
-typedef struct ink_table {
-    uint32_t *key;
-    uint32_t *id; /* UINT32_MAX: empty */
-    size_t mask, used;
-    uint32_t *inks; /* used packed inks, by id */
-    size_t capacity;
-} ink_table;
-
-static uint32_t
-pack(const uint8_t *c)
-{
-    return (uint32_t)c[0] | (uint32_t)c[1] << 8 | (uint32_t)c[2] << 16 | (uint32_t)c[3] << 24;
-}
-
-static size_t
-ink_hash(uint32_t k)
-{
-    uint64_t h = (uint64_t)k * 0x9E3779B97F4A7C15ull;
-    return (size_t)(h ^ (h >> 29));
-}
-
-static void
-ink_table_free(gp_ctx *ctx, ink_table *t)
-{
-    gp__free(ctx, t->key);
-    gp__free(ctx, t->id);
-    gp__free(ctx, t->inks);
-    memset(t, 0, sizeof *t);
-}
-
-static gp_status
-ink_table_init(gp_ctx *ctx, ink_table *t, size_t slots)
-{
-    memset(t, 0, sizeof *t);
-    t->key = gp__alloc_array(ctx, slots, sizeof(uint32_t));
-    t->id = gp__alloc_array(ctx, slots, sizeof(uint32_t));
-    t->inks = gp__alloc_array(ctx, slots / 2, sizeof(uint32_t));
-    if (!t->key || !t->id || !t->inks) {
-        ink_table_free(ctx, t);
-        return ctx->last_status;
-    }
-    for (size_t i = 0; i < slots; i++)
-        t->id[i] = UINT32_MAX;
-    t->mask = slots - 1;
-    t->capacity = slots / 2;
-    return GP_OK;
-}
-
-static uint32_t ink_table_find(gp_ctx *ctx, ink_table *t, uint32_t k);
-
-static gp_status
-ink_table_grow(gp_ctx *ctx, ink_table *t)
-{
-    ink_table n;
-    gp_status st = ink_table_init(ctx, &n, (t->mask + 1) * 2);
-    if (st != GP_OK)
-        return st;
-    for (size_t i = 0; i < t->used; i++)
-        ink_table_find(ctx, &n, t->inks[i]);
-    ink_table_free(ctx, t);
-    *t = n;
-    return GP_OK;
-}
-
-/* The id of an ink, inserting it if new; UINT32_MAX on failure (reported). */
-static uint32_t
-ink_table_find(gp_ctx *ctx, ink_table *t, uint32_t k)
-{
-    size_t j = ink_hash(k) & t->mask;
-    while (t->id[j] != UINT32_MAX) {
-        if (t->key[j] == k)
-            return t->id[j];
-        j = (j + 1) & t->mask;
-    }
-    if (t->used + 1 > t->capacity) {
-        if (ink_table_grow(ctx, t) != GP_OK)
-            return UINT32_MAX;
-        return ink_table_find(ctx, t, k);
-    }
-    t->key[j] = k;
-    t->id[j] = (uint32_t)t->used;
-    t->inks[t->used] = k;
-    return (uint32_t)t->used++;
-}
 
 static int
 find_cell(const float *level, int count, float v, float *f, float *df)
@@ -263,59 +177,6 @@ gp__exposure_fit(size_t n, const uint32_t *order, const float *h, const double *
 }
 
 gp_status
-gp__inkmap_appearance(gp_ctx *ctx, const gp__model *m, const gp_inkmap *inkmap, uint32_t **pixel,
-                      float **real, size_t *count)
-{
-    *pixel = NULL;
-    *real = NULL;
-    *count = 0;
-    size_t n = (size_t)inkmap->width * (size_t)inkmap->height;
-    int dims = m->dims;
-    ink_table tab;
-    /* small first: the fast path has a few thousand colours; the table doubles as needed */
-    size_t slots = 4096;
-    uint32_t *pix = gp__alloc_array(ctx, n, sizeof(uint32_t));
-    gp_status st = pix ? ink_table_init(ctx, &tab, slots) : ctx->last_status;
-    if (st != GP_OK) {
-        gp__free(ctx, pix);
-        return st;
-    }
-    uint32_t last_key = 0, last_id = UINT32_MAX;
-    for (size_t i = 0; i < n && st == GP_OK; i++) {
-        uint32_t k = pack(inkmap->data + i * 4);
-        if (last_id == UINT32_MAX || k != last_key) {
-            last_id = ink_table_find(ctx, &tab, k);
-            last_key = k;
-            if (last_id == UINT32_MAX)
-                st = ctx->last_status;
-        }
-        pix[i] = last_id;
-    }
-    size_t inks = tab.used;
-    float *a = st == GP_OK ? gp__alloc_array(ctx, inks, (size_t)dims * sizeof(float)) : NULL;
-    if (st == GP_OK && !a)
-        st = ctx->last_status;
-    if (st != GP_OK) {
-        gp__free(ctx, pix);
-        ink_table_free(ctx, &tab);
-        return st;
-    }
-    int64_t ninks = (int64_t)inks;
-#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
-    for (int64_t i = 0; i < ninks; i++) {
-        uint32_t k = tab.inks[i];
-        uint8_t c[4] = {(uint8_t)(k & 255), (uint8_t)(k >> 8 & 255), (uint8_t)(k >> 16 & 255),
-                        (uint8_t)(k >> 24)};
-        gp__model_eval_u8(m, c, a + (size_t)i * (size_t)dims);
-    }
-    ink_table_free(ctx, &tab);
-    *pixel = pix;
-    *real = a;
-    *count = inks;
-    return GP_OK;
-}
-
-gp_status
 gp_metrics_compute(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
                    const gp_appearance *appearance, const gp_inkmap *inkmap,
                    const double *exposures, gp_metrics *out)
@@ -324,119 +185,12 @@ gp_metrics_compute(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
         return GP_ERR_INVALID_ARG;
     if (!image || !inkmap || !exposures || !out)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_metrics_compute: bad arguments");
-    if (image->width != inkmap->width || image->height != inkmap->height)
-        return gp__fail(
-            ctx, GP_ERR_INVALID_ARG, NULL, "the ink map is %dx%d and the image %dx%d: sizes differ",
-            (int)inkmap->width, (int)inkmap->height, (int)image->width, (int)image->height);
-    gp__model m;
-    gp_status st = gp__model_init(ctx, gamut, appearance, &m);
+    /* one definition of the measures: those of an evaluation at the given exposures */
+    gp_solution *sol = NULL;
+    gp_status st = gp_evaluate(ctx, image, gamut, appearance, inkmap, exposures, &sol);
     if (st != GP_OK)
         return st;
-    int frames = m.frames, dims = m.dims;
-    for (int t = 0; t < frames; t++)
-        if (!isfinite(exposures[t]) || fabs(exposures[t]) > GP__EXPOSURE_LIMIT)
-            return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
-                            "exposure of frame %d is %g (limit +-%g stops)", t, exposures[t],
-                            GP__EXPOSURE_LIMIT);
-    gp_image_stats stats;
-    st = gp_image_compute_stats(image, &stats);
-    if (st != GP_OK)
-        return gp__fail(ctx, st, NULL, "cannot compute the image's statistics");
-    size_t n = (size_t)image->width * (size_t)image->height, inks;
-    uint32_t *pix;
-    float *real;
-    st = gp__inkmap_appearance(ctx, &m, inkmap, &pix, &real, &inks);
-    if (st != GP_OK)
-        return st;
-    float *lum = gp__alloc_array(ctx, inks, (size_t)frames * sizeof(float));
-    if (!lum) {
-        gp__free(ctx, real);
-        gp__free(ctx, pix);
-        return ctx->last_status;
-    }
-    for (size_t i = 0; i < inks; i++)
-        for (int t = 0; t < frames; t++)
-            lum[i * (size_t)frames + (size_t)t] =
-                (float)gp_luminance(real + i * (size_t)dims + (size_t)t * 3);
-
-    double sq[GP__MAX_FRAMES];
-    float uf[GP__MAX_FRAMES];
-    for (int t = 0; t < frames; t++) {
-        uf[t] = (float)(exp2(exposures[t]) / stats.key);
-        sq[t] = 0;
-    }
-    uint64_t pairs = 0, inverted = 0;
-    int32_t width = image->width, height = image->height;
-    const float *rgb = image->rgb;
-#pragma omp parallel num_threads(gp__threads(ctx))
-    {
-        double local[GP__MAX_FRAMES];
-        memset(local, 0, sizeof local);
-        uint64_t lp = 0, li = 0;
-#pragma omp for schedule(static)
-        for (int32_t y = 0; y < height; y++) {
-            for (int32_t x = 0; x < width; x++) {
-                size_t i = (size_t)y * (size_t)width + (size_t)x;
-                const float *p = rgb + i * 3;
-                const float *a = real + (size_t)pix[i] * (size_t)dims;
-                /* in float per pixel (vectorized), summed in double over pixels */
-                for (int t = 0; t < frames; t++) {
-                    float e = 0;
-                    for (int c = 0; c < 3; c++) {
-                        float v = uf[t] * p[c];
-                        float d = a[t * 3 + c] - (v < 1.0f ? v : 1.0f);
-                        e += d * d;
-                    }
-                    local[t] += (double)e;
-                }
-                /* the pairs to the right and below: each 4-neighbour pair once */
-                double ya = gp_luminance(p);
-                const float *la = lum + (size_t)pix[i] * (size_t)frames;
-                for (int dir = 0; dir < 2; dir++) {
-                    if ((dir == 0 && x + 1 >= width) || (dir == 1 && y + 1 >= height))
-                        continue;
-                    size_t j = dir == 0 ? i + 1 : i + (size_t)width;
-                    double yb = gp_luminance(rgb + j * 3);
-                    double big = ya > yb ? ya : yb;
-                    if (!(fabs(ya - yb) > GP__ORDER_THRESHOLD * big))
-                        continue;
-                    lp++;
-                    if (pix[j] == pix[i])
-                        continue;
-                    const float *lb = lum + (size_t)pix[j] * (size_t)frames;
-                    for (int t = 0; t < frames; t++)
-                        if ((ya > yb && la[t] < lb[t]) || (ya < yb && la[t] > lb[t]))
-                            li++;
-                }
-            }
-        }
-#pragma omp critical
-        {
-            for (int t = 0; t < frames; t++)
-                sq[t] += local[t];
-            pairs += lp;
-            inverted += li;
-        }
-    }
-    gp_seen seen;
-    st = gp__seen_compute(ctx, image, stats.key, exposures, pix, real, inks, frames, &seen);
-    gp__free(ctx, real);
-    gp__free(ctx, lum);
-    gp__free(ctx, pix);
-    if (st != GP_OK)
-        return st;
-
-    memset(out, 0, sizeof *out);
-    out->seen = seen;
-    out->frames = frames;
-    double total = 0;
-    for (int t = 0; t < frames; t++) {
-        total += sq[t];
-        out->rmse_per_frame[t] = sqrt(sq[t] / (3.0 * (double)n));
-    }
-    out->rmse = sqrt(total / (3.0 * (double)n * (double)frames));
-    out->exposure_span_stops = exposures[0] - exposures[frames - 1];
-    out->image_range_stops = stats.range_stops;
-    out->inversion_rate = pairs ? (double)inverted / ((double)pairs * (double)frames) : 0.0;
+    *out = sol->metrics;
+    gp_solution_destroy(sol);
     return GP_OK;
 }

@@ -5,6 +5,7 @@
  * over 8-bit inks keeps the HDR luminance order of image-neighbour colours (repair_order).
  * Every move is judged on the printed 8-bit ink.
  */
+#include "index_table.h"
 #include "optimize_internal.h"
 
 #include <math.h>
@@ -21,25 +22,6 @@
 #define REPAIR_TOLERANCE 0.1
 #define REPAIR_STEPS 4
 #define REPAIR_SWEEPS 3
-
-/* Colour indices sorted by increasing key (a merge sort: re-entrant, stable). */
-static void
-sort_by_key(uint32_t *idx, uint32_t *tmp, size_t n, const float *key)
-{
-    if (n < 2)
-        return;
-    size_t m = n / 2;
-    sort_by_key(idx, tmp, m, key);
-    sort_by_key(idx + m, tmp, n - m, key);
-    size_t i = 0, j = m, o = 0;
-    while (i < m && j < n)
-        tmp[o++] = key[idx[j]] < key[idx[i]] ? idx[j++] : idx[i++];
-    while (i < m)
-        tmp[o++] = idx[i++];
-    while (j < n)
-        tmp[o++] = idx[j++];
-    memcpy(idx, tmp, n * sizeof *idx);
-}
 
 /* The final ink sharing (docs/method.md, "Inversions"): in order of HDR luminance, a colour
  * takes the ink of one of the SHARE_WINDOW colours just darker than it when that ink's Eq. 1
@@ -62,7 +44,7 @@ gp__share_inks(gp__job *job, uint8_t *q, const double *s)
             idx[c] = (uint32_t)c;
             key[c] = (float)gp_luminance(job->colors.h + c * 3);
         }
-        sort_by_key(idx, tmp, count, key);
+        gp__sort_indices(idx, tmp, count, key, false);
         for (size_t r = 1; r < count; r++) {
             size_t c = idx[r];
             float y[3 * GP__MAX_FRAMES], a[3 * GP__MAX_FRAMES];
@@ -93,72 +75,47 @@ gp__share_inks(gp__job *job, uint8_t *q, const double *s)
     return st;
 }
 
-/* Colour pairs adjacent in the image (an open-addressing table): key = darker << 32 | brighter
- * (by the pixels' HDR luminance), value = how many 4-neighbour pixel pairs. */
-typedef struct pair_table {
-    uint64_t *key; /* UINT64_MAX: empty */
-    uint32_t *n;
-    size_t mask, used;
-} pair_table;
+/* Colour pairs adjacent in the image: key = darker << 32 | brighter (by the pixels' HDR
+ * luminance), value = how many 4-neighbour pixel pairs. Filled by pass 1 (gather.c) as the rows
+ * go by. */
+struct gp__pairs {
+    gp_ctx *ctx;
+    gp__map map;
+};
 
-static size_t
-pair_hash(uint64_t k)
+gp_status
+gp__pairs_create(gp_ctx *ctx, gp__pairs **out)
 {
-    uint64_t h = k * 0x9E3779B97F4A7C15ull;
-    return (size_t)(h ^ (h >> 31));
-}
-
-static gp_status
-pair_table_init(gp_ctx *ctx, pair_table *t, size_t slots)
-{
-    t->key = gp__alloc_array(ctx, slots, sizeof(uint64_t));
-    t->n = gp__alloc_array(ctx, slots, sizeof(uint32_t));
-    if (!t->key || !t->n) {
-        gp__free(ctx, t->key);
-        gp__free(ctx, t->n);
+    *out = NULL;
+    gp__pairs *t = gp__alloc(ctx, sizeof *t);
+    if (!t)
         return ctx->last_status;
+    t->ctx = ctx;
+    gp_status st = gp__map_init(ctx, &t->map, (size_t)1 << 11);
+    if (st != GP_OK) {
+        gp__free(ctx, t);
+        return st;
     }
-    for (size_t i = 0; i < slots; i++)
-        t->key[i] = UINT64_MAX;
-    t->mask = slots - 1;
-    t->used = 0;
+    *out = t;
     return GP_OK;
 }
 
-static void
-pair_table_put(pair_table *t, uint64_t k, uint32_t n)
+void
+gp__pairs_destroy(gp__pairs *t)
 {
-    size_t i = pair_hash(k) & t->mask;
-    while (t->key[i] != UINT64_MAX && t->key[i] != k)
-        i = (i + 1) & t->mask;
-    if (t->key[i] == UINT64_MAX) {
-        t->key[i] = k;
-        t->n[i] = 0;
-        t->used++;
-    }
-    t->n[i] += n;
+    if (!t)
+        return;
+    gp__map_free(t->ctx, &t->map);
+    gp__free(t->ctx, t);
 }
 
-static gp_status
-pair_table_add(gp_ctx *ctx, pair_table *t, uint64_t k)
+gp_status
+gp__pairs_add(gp__pairs *t, uint32_t darker, uint32_t brighter)
 {
-    if ((t->used + 1) * 2 > t->mask + 1) {
-        pair_table g = {0};
-        size_t slots;
-        if (!gp__size_mul(t->mask + 1, 2, &slots))
-            return gp__fail(ctx, GP_ERR_LIMIT, NULL, "too many adjacent colour pairs (%zu)",
-                            t->used);
-        gp_status st = pair_table_init(ctx, &g, slots);
-        if (st != GP_OK)
-            return st;
-        for (size_t i = 0; i <= t->mask; i++)
-            if (t->key[i] != UINT64_MAX)
-                pair_table_put(&g, t->key[i], t->n[i]);
-        gp__free(ctx, t->key);
-        gp__free(ctx, t->n);
-        *t = g;
-    }
-    pair_table_put(t, k, 1);
+    uint32_t *n = gp__map_upsert(t->ctx, &t->map, (uint64_t)darker << 32 | brighter, 0, NULL);
+    if (!n)
+        return t->ctx->last_status;
+    (*n)++;
     return GP_OK;
 }
 
@@ -198,47 +155,13 @@ order_cost(const float *l, const order_edge *e, size_t ne, const float *lum, int
  * raised the count twenty-fold: a colour brightened for its darker neighbours inverted against
  * its brighter ones.) */
 gp_status
-gp__repair_order(gp__job *job, const gp_image *image, uint8_t *q, const double *s)
+gp__repair_order(gp__job *job, const gp__pairs *pairs, uint8_t *q, const double *s)
 {
     gp_ctx *ctx = job->ctx;
     size_t count = job->colors.count;
     int frames = job->frames, dims = job->dims;
-    const uint32_t *pix = job->colors.pixel;
-    int32_t width = image->width, height = image->height;
-    pair_table pt = {0};
-    gp_status st = pair_table_init(ctx, &pt, 1u << 12);
-    if (st != GP_OK)
-        return st;
-    double *plum = gp__alloc_array(ctx, (size_t)width, sizeof(double) * 2);
-    if (!plum)
-        st = ctx->last_status;
-    /* pixel luminances of two rows, as inversion_rate computes them */
-    for (int32_t y = 0; st == GP_OK && y < height; y++) {
-        double *cur = plum + (size_t)(y & 1) * (size_t)width;
-        double *nxt = plum + (size_t)((y + 1) & 1) * (size_t)width;
-        if (y == 0)
-            for (int32_t x = 0; x < width; x++)
-                cur[x] = gp_luminance(image->rgb + (size_t)x * 3);
-        if (y + 1 < height)
-            for (int32_t x = 0; x < width; x++)
-                nxt[x] =
-                    gp_luminance(image->rgb + ((size_t)(y + 1) * (size_t)width + (size_t)x) * 3);
-        for (int32_t x = 0; st == GP_OK && x < width; x++) {
-            size_t i = (size_t)y * (size_t)width + (size_t)x;
-            for (int dir = 0; dir < 2 && st == GP_OK; dir++) {
-                if ((dir == 0 && x + 1 >= width) || (dir == 1 && y + 1 >= height))
-                    continue;
-                size_t j = dir == 0 ? i + 1 : i + (size_t)width;
-                double ya = cur[x], yb = dir == 0 ? cur[x + 1] : nxt[x];
-                double big = ya > yb ? ya : yb;
-                if (pix[i] == pix[j] || !(fabs(ya - yb) > GP__ORDER_THRESHOLD * big))
-                    continue;
-                uint32_t d = ya < yb ? pix[i] : pix[j], b = ya < yb ? pix[j] : pix[i];
-                st = pair_table_add(ctx, &pt, (uint64_t)d << 32 | b);
-            }
-        }
-    }
-    gp__free(ctx, plum);
+    const gp__map pt = pairs->map;
+    gp_status st = GP_OK;
     size_t *start = NULL;
     order_edge *edge = NULL;
     uint32_t *idx = NULL, *tmp = NULL;
@@ -258,17 +181,17 @@ gp__repair_order(gp__job *job, const gp_image *image, uint8_t *q, const double *
     if (st == GP_OK) {
         /* the relations of each colour, both ends of every pair */
         for (size_t i = 0; i <= pt.mask; i++)
-            if (pt.key[i] != UINT64_MAX) {
+            if (pt.key[i] != GP__MAP_EMPTY) {
                 start[(size_t)(pt.key[i] >> 32) + 1]++;
                 start[(size_t)(pt.key[i] & 0xFFFFFFFFu) + 1]++;
             }
         for (size_t c = 0; c < count; c++)
             start[c + 1] += start[c];
         for (size_t i = 0; i <= pt.mask; i++)
-            if (pt.key[i] != UINT64_MAX) {
+            if (pt.key[i] != GP__MAP_EMPTY) {
                 uint32_t d = (uint32_t)(pt.key[i] >> 32), b = (uint32_t)(pt.key[i] & 0xFFFFFFFFu);
-                edge[start[d]++] = (order_edge){b, -1, (double)pt.n[i]};
-                edge[start[b]++] = (order_edge){d, 1, (double)pt.n[i]};
+                edge[start[d]++] = (order_edge){b, -1, (double)pt.value[i]};
+                edge[start[b]++] = (order_edge){d, 1, (double)pt.value[i]};
             }
         for (size_t c = count; c > 0; c--)
             start[c] = start[c - 1];
@@ -281,7 +204,7 @@ gp__repair_order(gp__job *job, const gp_image *image, uint8_t *q, const double *
             for (int t = 0; t < frames; t++)
                 lum[c * (size_t)frames + (size_t)t] = (float)gp_luminance(a + t * 3);
         }
-        sort_by_key(idx, tmp, count, key);
+        gp__sort_indices(idx, tmp, count, key, false);
         memcpy(q0, q, count * 4); /* the tolerance is against the inks before the repair */
         double u[GP__MAX_FRAMES];
         for (int t = 0; t < frames; t++)
@@ -336,8 +259,6 @@ gp__repair_order(gp__job *job, const gp_image *image, uint8_t *q, const double *
             }
         }
     }
-    gp__free(ctx, pt.key);
-    gp__free(ctx, pt.n);
     gp__free(ctx, start);
     gp__free(ctx, edge);
     gp__free(ctx, idx);

@@ -2,8 +2,8 @@
 /*
  * The optimization (Dong 2012, Sec. 3.3): the exposure of every frame and the ink of every pixel
  * that make the print's realized appearance match the HDR image at those exposures; the measures
- * of any ink map against an HDR image; and the report JSON. Included by glossprint.h; do not
- * include on its own.
+ * of any ink map against an HDR image (the report JSON is in report.h). Included by
+ * glossprint.h; do not include on its own.
  *
  * Every error here is that of the ink that is really printed: the 8-bit ink of the ink map,
  * whose appearance is the multilinear blend of the 16 surrounding gamut samples' appearances
@@ -49,7 +49,7 @@ typedef struct gp_optimize_config {
     gp_method method;  /**< default GP_METHOD_DEFAULT */
     int iterations;    /**< cap on ink+exposure iterations, 1..1000; default 10 */
     int exact;         /**< 1: solve every distinct pixel colour; 0 (default): a table over
-                            log-RGB with cells of bin_stops (DESIGN.md, "Speed") */
+                            log-RGB with cells of bin_stops (docs/design.md, "Speed") */
     gp_init_rule init; /**< default GP_INIT_SWEEP */
     double percentile; /**< GP_INIT_PERCENTILE's P, in (0, 50); default 1 */
     int neighbours;    /**< M nearest samples, 1..16; default 5 (the paper) */
@@ -131,6 +131,40 @@ GP_API gp_status gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut 
                              gp_solution **out);
 
 /**
+ * Where the rows of a streamed print come from and go (gp_optimize_rows, gp_evaluate_rows): rows
+ * [y0, y0 + rows) top to bottom, of linear Rec.709 float RGB (3 floats a pixel) or of inks (4
+ * bytes a pixel: r, g, b, w). Each pass asks for the rows in order, from row 0; a print reads
+ * the image twice. A callback returns GP_OK, or an error it has reported on the context (it is
+ * passed up unchanged). gp_image_reader_read and the ink map reader and writer fit these.
+ */
+typedef gp_status (*gp_read_rows_fn)(void *user, int32_t y0, int32_t rows, float *rgb);
+typedef gp_status (*gp_read_inks_fn)(void *user, int32_t y0, int32_t rows, uint8_t *inks);
+typedef gp_status (*gp_write_inks_fn)(void *user, int32_t y0, int32_t rows, const uint8_t *inks);
+
+/**
+ * gp_optimize for an image of width x height read in rows (docs/speed.md): pass 1 gathers the
+ * image's statistics and colour table, the optimization runs on the table, and pass 2 reads the
+ * rows again, writes the inks through `write` strip by strip and measures the print. Memory is
+ * the table and a few strips, never the image; the result is bit for bit that of gp_optimize
+ * on the same image in memory. The solution holds no ink map (gp_solution_inkmap is NULL).
+ * Errors: those of gp_optimize and of the callbacks; GP_ERR_BAD_INPUT if the second reading
+ * differs from the first.
+ */
+GP_API gp_status gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn read,
+                                  void *read_user, const gp_gamut *gamut,
+                                  const gp_appearance *appearance, const gp_optimize_config *config,
+                                  gp_write_inks_fn write, void *write_user, gp_solution **out);
+
+/**
+ * gp_evaluate for an image and an ink map of width x height read in rows (two passes each).
+ * The solution holds no ink map.
+ */
+GP_API gp_status gp_evaluate_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn read,
+                                  void *read_user, gp_read_inks_fn read_inks, void *inks_user,
+                                  const gp_gamut *gamut, const gp_appearance *appearance,
+                                  const double *exposures, gp_solution **out);
+
+/**
  * Scores an ink map against `image` (same size) under a gamut and appearance table: the
  * exposures are `exposures` (frames values, copied) or, if NULL, fitted to the ink map alone by
  * the exact least-squares fit with the clamp, frame by frame. The solution has no iterations
@@ -142,8 +176,11 @@ GP_API gp_status gp_evaluate(gp_ctx *ctx, const gp_image *image, const gp_gamut 
                              const double *exposures, gp_solution **out);
 
 GP_API void gp_solution_destroy(gp_solution *solution);
-/** The ink map. Borrowed. */
+/** The ink map (NULL for gp_optimize_rows and gp_evaluate_rows). Borrowed. */
 GP_API const gp_inkmap *gp_solution_inkmap(const gp_solution *solution);
+/** The size of the image printed or scored. */
+GP_API int32_t gp_solution_width(const gp_solution *solution);
+GP_API int32_t gp_solution_height(const gp_solution *solution);
 /** The number of frames T. */
 GP_API int gp_solution_frames(const gp_solution *solution);
 /** The final exposures s(t) in stops, T values. Borrowed. */
@@ -183,45 +220,6 @@ GP_API gp_status gp_exposures_initial(gp_ctx *ctx, const gp_image *image, int fr
 GP_API gp_status gp_metrics_compute(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
                                     const gp_appearance *appearance, const gp_inkmap *inkmap,
                                     const double *exposures, gp_metrics *out);
-
-/** What the report says about where the solution came from. Initialize with
- * GP_REPORT_SOURCE_INIT. Every pointer is borrowed for the call. */
-typedef struct gp_report_source {
-    size_t size;               /**< sizeof(gp_report_source) */
-    const char *input_path;    /**< the HDR image's path */
-    const gp_image *image;     /**< the image optimized (after any resize) */
-    const char *gamut_path;    /**< the gamut's CSV; NULL: the virtual press */
-    const gp_gamut *gamut;     /**< the gamut */
-    const gp_viewing *viewing; /**< the viewing */
-    const char *inkmap_path;   /**< the ink map written or scored; may be NULL */
-    double read_s;             /**< seconds spent reading inputs (reported under timing_s) */
-    double appearance_s;       /**< seconds spent on the gamut and the appearance table */
-} gp_report_source;
-
-#define GP_REPORT_SOURCE_INIT                                                                      \
-    {                                                                                              \
-        sizeof(gp_report_source), NULL, NULL, NULL, NULL, NULL, NULL, 0.0, 0.0                     \
-    }
-
-/**
- * Writes the report JSON, atomically ("-": standard output). Its top level has exactly the keys
- * input (path, width, height, key, image_range_stops), gamut, viewing, method, iterations
- * (objective, rmse, exposures each), exposures, metrics (rmse, rmse_per_frame,
- * exposure_span_stops, inversion_rate) and timing_s (per stage and total). Numbers are written
- * with 17 significant digits, so they read back exactly; no NaN is ever written.
- * Errors: GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_NOMEM.
- */
-GP_API gp_status gp_report_write(gp_ctx *ctx, const char *path, const gp_report_source *source,
-                                 const gp_solution *solution);
-
-/**
- * Reads exposures from a JSON file: a report's top-level "exposures" array, or a bare array of
- * numbers. Up to `max` values go into `exposures`; *count gets the number found.
- * Errors: GP_ERR_IO, GP_ERR_BAD_INPUT (not JSON, no such array, a non-finite or non-number
- * value, more than max values; the message names the file and what was wrong).
- */
-GP_API gp_status gp_report_read_exposures(gp_ctx *ctx, const char *path, double *exposures, int max,
-                                          int *count);
 
 #ifdef __cplusplus
 }
