@@ -166,46 +166,66 @@ gp__model_eval(const gp__model *m, const float ink[4], float *out, float *jac)
     size_t base = 0;
     for (int c = 0; c < 4; c++)
         base += (size_t)cell[c] * m->stride[c];
-    memset(out, 0, (size_t)dims * sizeof(float));
-    if (jac)
-        memset(jac, 0, 4 * (size_t)dims * sizeof(float));
+    /* the 16 surrounding rows; corner bit 3 - c is channel c's upper level */
+    const float *row[16];
     for (int corner = 0; corner < 16; corner++) {
-        float w = 1, g[4];
         size_t k = base;
-        for (int c = 0; c < 4; c++) {
-            int bit = (corner >> (3 - c)) & 1;
-            w *= bit ? f[c] : 1 - f[c];
-            k += bit ? m->stride[c] : 0;
-        }
-        if (!jac && w == 0)
-            continue;
-        const float *row = m->table + k * (size_t)dims;
-        for (int d = 0; d < dims; d++)
-            out[d] += w * row[d];
-        if (!jac)
-            continue;
-        for (int c = 0; c < 4; c++) {
-            /* d w / d ink_c: the other three factors times +-1 / (cell width) */
-            float p = (corner >> (3 - c)) & 1 ? df[c] : -df[c];
-            for (int o = 0; o < 4; o++)
-                if (o != c)
-                    p *= (corner >> (3 - o)) & 1 ? f[o] : 1 - f[o];
-            g[c] = p;
-        }
-        for (int c = 0; c < 4; c++) {
-            float *jc = jac + (size_t)c * (size_t)dims;
-            for (int d = 0; d < dims; d++)
-                jc[d] += g[c] * row[d];
-        }
+        for (int c = 0; c < 4; c++)
+            k += (corner >> (3 - c)) & 1 ? m->stride[c] : 0;
+        row[corner] = m->table + k * (size_t)dims;
     }
-    /* The display clips at 1 (glare, docs/seen.md): there the ink's appearance no longer
-     * changes with the ink. */
-    for (int d = 0; d < dims; d++)
-        if (out[d] > 1.0f) {
-            out[d] = 1.0f;
-            for (int c = 0; jac && c < 4; c++)
-                jac[(size_t)c * (size_t)dims + (size_t)d] = 0;
+    /* The blend is separable: per value, lerp along channel 3, then 2, 1, 0 (15 lerps instead of
+     * 16 weighted sums). The derivative along a channel is the difference at its own lerp times
+     * 1 / (cell width), lerped along the channels reduced after it. */
+    float f0 = f[0], f1 = f[1], f2 = f[2], f3 = f[3];
+    if (!jac) {
+        for (int d = 0; d < dims; d++) {
+            float v2[4];
+            for (int j = 0; j < 4; j++) {
+                float a0 = row[4 * j][d] + f3 * (row[4 * j + 1][d] - row[4 * j][d]);
+                float a1 = row[4 * j + 2][d] + f3 * (row[4 * j + 3][d] - row[4 * j + 2][d]);
+                v2[j] = a0 + f2 * (a1 - a0);
+            }
+            float v10 = v2[0] + f1 * (v2[1] - v2[0]), v11 = v2[2] + f1 * (v2[3] - v2[2]);
+            float v = v10 + f0 * (v11 - v10);
+            /* The display clips at 1 (glare, docs/seen.md) */
+            out[d] = v > 1.0f ? 1.0f : v;
         }
+        return;
+    }
+    float *j0 = jac, *j1 = jac + dims, *j2 = jac + 2 * (size_t)dims, *j3 = jac + 3 * (size_t)dims;
+    for (int d = 0; d < dims; d++) {
+        float v3[8], d3[8];
+        for (int j = 0; j < 8; j++) {
+            float lo = row[2 * j][d], diff = row[2 * j + 1][d] - lo;
+            v3[j] = lo + f3 * diff;
+            d3[j] = diff * df[3];
+        }
+        float v2[4], d2[4], e3[4];
+        for (int j = 0; j < 4; j++) {
+            float diff = v3[2 * j + 1] - v3[2 * j];
+            v2[j] = v3[2 * j] + f2 * diff;
+            d2[j] = diff * df[2];
+            e3[j] = d3[2 * j] + f2 * (d3[2 * j + 1] - d3[2 * j]);
+        }
+        float v1[2], d1[2], e2[2], g3[2];
+        for (int j = 0; j < 2; j++) {
+            float diff = v2[2 * j + 1] - v2[2 * j];
+            v1[j] = v2[2 * j] + f1 * diff;
+            d1[j] = diff * df[1];
+            e2[j] = d2[2 * j] + f1 * (d2[2 * j + 1] - d2[2 * j]);
+            g3[j] = e3[2 * j] + f1 * (e3[2 * j + 1] - e3[2 * j]);
+        }
+        float diff = v1[1] - v1[0], v = v1[0] + f0 * diff;
+        /* The display clips at 1 (glare, docs/seen.md): there the ink's appearance no longer
+         * changes with the ink. */
+        bool clip = v > 1.0f;
+        out[d] = clip ? 1.0f : v;
+        j0[d] = clip ? 0.0f : diff * df[0];
+        j1[d] = clip ? 0.0f : d1[0] + f0 * (d1[1] - d1[0]);
+        j2[d] = clip ? 0.0f : e2[0] + f0 * (e2[1] - e2[0]);
+        j3[d] = clip ? 0.0f : g3[0] + f0 * (g3[1] - g3[0]);
+    }
 }
 
 void
@@ -213,6 +233,76 @@ gp__model_eval_u8(const gp__model *m, const uint8_t ink[4], float *out)
 {
     float v[4] = {ink[0], ink[1], ink[2], ink[3]};
     gp__model_eval(m, v, out, NULL);
+}
+
+void
+gp__model_eval_box(const gp__model *m, const int lo[4], const int hi[4], float *out, float *scratch)
+{
+    int dims = m->dims, cell[4];
+    float f[4][2];
+    bool one_cell = true;
+    for (int c = 0; c < 4; c++) {
+        float vl = (float)lo[c], vh = (float)hi[c], df;
+        vl = vl < m->lo[c] ? m->lo[c] : (vl > m->hi[c] ? m->hi[c] : vl);
+        vh = vh < m->lo[c] ? m->lo[c] : (vh > m->hi[c] ? m->hi[c] : vh);
+        cell[c] = find_cell(m->level[c], m->count[c], vl, &f[c][0], &df);
+        const float *lv = m->level[c] + cell[c];
+        if (vh > lv[1])
+            one_cell = false;
+        f[c][1] = (vh - lv[0]) / (lv[1] - lv[0]);
+    }
+    if (!one_cell) {
+        /* the two roundings of a channel straddle a grid level (a gamut whose levels are not
+         * whole inks): each corner on its own */
+        for (int corner = 0; corner < 16; corner++) {
+            uint8_t v[4];
+            for (int c = 0; c < 4; c++)
+                v[c] = (uint8_t)((corner >> c) & 1 ? hi[c] : lo[c]);
+            gp__model_eval_u8(m, v, out + (size_t)corner * (size_t)dims);
+        }
+        return;
+    }
+    size_t base = 0;
+    for (int c = 0; c < 4; c++)
+        base += (size_t)cell[c] * m->stride[c];
+    /* The multilinear blend is separable: reduce one channel at a time, from the last. With
+     * channels 0..n-1 still to reduce, entry (cb << (4 - n)) | qb holds the blend over the
+     * reduced channels, cb the cell corner of channels 0..n-1 (channel n-1 its lowest bit) and
+     * qb which rounding of channels n..3 (channel n its lowest bit). 16 x 8 differences and
+     * 16 x 16 multiply-adds per value, against 16 x 16 x 16 for 16 separate blends. */
+    /* four passes: scratch, out, scratch, out */
+    float *src = out, *dst = scratch;
+    for (int n = 4; n > 0; n--) {
+        int c = n - 1, qn = 1 << (4 - n);
+        float f0 = f[c][0], f1 = f[c][1];
+        for (int cb = 0; cb < 1 << c; cb++)
+            for (int qb = 0; qb < qn; qb++) {
+                const float *a, *b;
+                if (n == 4) {
+                    size_t k = base;
+                    for (int o = 0; o < 3; o++)
+                        k += (cb >> (2 - o)) & 1 ? m->stride[o] : 0;
+                    a = m->table + k * (size_t)dims;
+                    b = m->table + (k + m->stride[3]) * (size_t)dims;
+                } else {
+                    a = src + (size_t)((2 * cb) * qn + qb) * (size_t)dims;
+                    b = src + (size_t)((2 * cb + 1) * qn + qb) * (size_t)dims;
+                }
+                float *d0 = dst + (size_t)(cb * 2 * qn + 2 * qb) * (size_t)dims;
+                float *d1 = d0 + dims;
+                for (int d = 0; d < dims; d++) {
+                    float diff = b[d] - a[d];
+                    d0[d] = a[d] + f0 * diff;
+                    d1[d] = a[d] + f1 * diff;
+                }
+            }
+        float *sw = src;
+        src = dst;
+        dst = sw;
+    }
+    /* the display clips at 1, as in gp__model_eval */
+    for (size_t i = 0; i < 16 * (size_t)dims; i++)
+        out[i] = out[i] > 1.0f ? 1.0f : out[i];
 }
 
 double

@@ -11,6 +11,7 @@
  * gp_evaluate and the solution's accessors.
  */
 #include "optimize_internal.h"
+#include "srgb_table.h"
 
 #include <float.h>
 #include <math.h>
@@ -21,15 +22,17 @@
 #include <omp.h>
 #endif
 
-/* Levenberg-Marquardt: iterations per seed, and the step (ink units) that counts as converged. */
+/* Levenberg-Marquardt: iterations per seed; the step (ink units) that counts as converged; a
+ * rejected step shorter than LM_REJECTED_STEP also ends it (the optimum is within that of the
+ * ink, which is rounded to whole units; what is left is float noise and the kinks of the
+ * multilinear model, on which it would spend its remaining iterations raising lambda); and the
+ * relative fall that no longer counts. */
 #define LM_ITERATIONS 12
-#define LM_MIN_STEP 1e-3
+#define LM_MIN_STEP 0.05
+#define LM_REJECTED_STEP 0.5
+#define LM_MIN_GAIN 1e-6
 /* Our method stops when an iteration lowers Eq. 1 by less than this fraction. */
 #define CONVERGED 1e-3
-/* The 8-bit roundings of a continuous ink that are evaluated exactly (of the 16 around it,
- * ranked by the linearized error): all of them, since the best two by the linearized error
- * left twice the inversions on city.exr (docs/method.md, "Inversions"). */
-#define ROUNDINGS_EXACT 16
 /* The weight of the luminance error beside Eq. 1 in the refinement and the rounding (not in
  * any reported error): it ranks inks that Eq. 1 finds nearly equal by how well they keep the
  * image's luminance, so neighbours keep their order (measured, docs/method.md). */
@@ -58,30 +61,18 @@ gp__seconds(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-/* gp_srgb_encode of a linear value in [0, 1] and its derivative, for the refinement's
- * Jacobian. */
-static float
-encode_with_slope(float v, float *slope)
-{
-    if (!(v > 0.0031308f)) {
-        *slope = v < 0 ? 0 : 12.92f;
-        return v < 0 ? 0 : 12.92f * v;
-    }
-    float p = powf(v, 1.0f / 2.4f);
-    *slope = 1.055f / 2.4f * p / v;
-    return 1.055f * p - 0.055f;
-}
-
-/* The squared error as displayed (sRGB-encoded) of one colour over its frames. */
+/* The squared error as displayed of one colour over its frames: its appearance a encoded here,
+ * its targets ey already encoded (each once per solve, not once per candidate ink). */
 static double
-display_error(const float *a, const float *y, int dims)
+display_error(const gp__srgb_table *tab, const float *a, const float *ey, int dims)
 {
-    double e = 0;
+    float e = 0;
+#pragma omp simd reduction(+ : e)
     for (int d = 0; d < dims; d++) {
-        double v = (double)gp_srgb_encode(a[d]) - (double)gp_srgb_encode(y[d]);
+        float v = gp__srgb_fast(tab, a[d]) - ey[d];
         e += v * v;
     }
-    return e;
+    return (double)e;
 }
 
 /* Eq. 1, or with `displayed` the same sum of squares as displayed (sRGB-encoded): what the
@@ -94,6 +85,9 @@ job_objective(const gp__job *job, const double *s, bool displayed)
     double u[GP__MAX_FRAMES], total = 0;
     for (int t = 0; t < frames; t++)
         u[t] = exp2(s[t]);
+    gp__srgb_table tab;
+    if (displayed)
+        gp__srgb_table_init(&tab);
     int64_t count = (int64_t)col->count;
 #pragma omp parallel for schedule(static) reduction(+ : total) num_threads(gp__threads(job->ctx)) \
     if (count > PARALLEL_MIN)
@@ -102,8 +96,11 @@ job_objective(const gp__job *job, const double *s, bool displayed)
         float y[3 * GP__MAX_FRAMES];
         gp__targets(col->h + c * 3, u, frames, y);
         const float *a = job->real + c * (size_t)dims;
-        total +=
-            col->weight[c] * (displayed ? display_error(a, y, dims) : gp__sq_error(a, y, dims));
+        if (displayed)
+            for (int d = 0; d < dims; d++)
+                y[d] = gp__srgb_fast(&tab, y[d]);
+        total += col->weight[c] *
+                 (displayed ? display_error(&tab, a, y, dims) : gp__sq_error(a, y, dims));
     }
     return total;
 }
@@ -153,8 +150,19 @@ typedef struct lm_state {
     float c[4];
     float a[3 * GP__MAX_FRAMES];
     float jac[4 * 3 * GP__MAX_FRAMES];
+    float r[3 * GP__MAX_FRAMES];     /* as displayed: E(a) - E(y) */
+    float slope[3 * GP__MAX_FRAMES]; /* as displayed: E'(a) */
     double err;
 } lm_state;
+
+/* What one colour is solved for. */
+typedef struct lm_goal {
+    int dims;
+    bool displayed;            /* the error as displayed, else Eq. 1 and the luminance error */
+    const float *y;            /* the targets */
+    const float *ey;           /* displayed: their encoding */
+    const gp__srgb_table *tab; /* displayed: the encoding */
+} lm_goal;
 
 static float
 clampf(float v, float lo, float hi)
@@ -184,56 +192,91 @@ luma_error(const float *a, const float *y, int dims)
  * the viewer compares, docs/seen.md); otherwise Eq. 1 of one colour plus the luminance error
  * weighted by LUMA_WEIGHT (docs/method.md, "Inversions"). */
 static double
-lm_error(const float *a, const float *y, int dims, bool displayed)
+lm_error(const lm_goal *g, const float *a)
 {
-    if (displayed)
-        return display_error(a, y, dims);
-    return gp__sq_error(a, y, dims) + LUMA_WEIGHT * luma_error(a, y, dims);
+    if (g->displayed)
+        return display_error(g->tab, a, g->ey, g->dims);
+    return gp__sq_error(a, g->y, g->dims) + LUMA_WEIGHT * luma_error(a, g->y, g->dims);
 }
 
-/* Box-constrained Levenberg-Marquardt on the realized multilinear model from st->c: 4
- * unknowns, 3T residuals. Inks on a bound whose gradient points outward are held there
- * (a projected step would only stall against the wall). */
+/* st->err for st->a; as displayed also the residuals and the encoding's slopes, which the next
+ * step's Jacobian reuses. */
 static void
-refine(const gp__model *m, const float *y, bool displayed, lm_state *st, lm_state *tmp)
+state_error(const lm_goal *g, lm_state *st)
 {
-    int dims = m->dims;
-    gp__model_eval(m, st->c, st->a, st->jac);
-    st->err = lm_error(st->a, y, dims, displayed);
-    double lambda = 1e-4;
-    float ey[3 * GP__MAX_FRAMES], ea[3 * GP__MAX_FRAMES], slope[3 * GP__MAX_FRAMES];
-    float jd[4 * 3 * GP__MAX_FRAMES];
-    if (displayed)
+    if (!g->displayed) {
+        st->err = lm_error(g, st->a);
+        return;
+    }
+    float e = 0;
+    for (int d = 0; d < g->dims; d++) {
+        float v = gp__srgb_fast_slope(g->tab, st->a[d], &st->slope[d]) - g->ey[d];
+        st->r[d] = v;
+        e += v * v;
+    }
+    st->err = (double)e;
+}
+
+/* The normal equations of 4 unknowns, g = J^T r and h = J^T J, summed in float: 3T <= 768
+ * terms of at most a few units each, far inside float's 24 bits for a step that is clamped
+ * and then rounded to 8 bits. */
+static void
+normal_equations(const float *jac, const float *r, int dims, double g[4], double h[16])
+{
+    for (int i = 0; i < 4; i++) {
+        const float *ji = jac + (size_t)i * (size_t)dims;
+        float gi = 0;
+#pragma omp simd reduction(+ : gi)
         for (int d = 0; d < dims; d++)
-            ey[d] = encode_with_slope(y[d], &slope[d]);
+            gi += ji[d] * r[d];
+        g[i] = (double)gi;
+        for (int j = 0; j <= i; j++) {
+            const float *jj = jac + (size_t)j * (size_t)dims;
+            float sum = 0;
+#pragma omp simd reduction(+ : sum)
+            for (int d = 0; d < dims; d++)
+                sum += ji[d] * jj[d];
+            h[i * 4 + j] = h[j * 4 + i] = (double)sum;
+        }
+    }
+}
+
+/* Box-constrained Levenberg-Marquardt on the realized multilinear model from (*stp)->c: 4
+ * unknowns, 3T residuals. Inks on a bound whose gradient points outward are held there
+ * (a projected step would only stall against the wall). The result is left in *stp; the two
+ * states trade places instead of copying an accepted step. */
+static void
+refine(const gp__model *m, const lm_goal *goal, lm_state **stp, lm_state **tmpp)
+{
+    lm_state *st = *stp, *tmp = *tmpp;
+    int dims = m->dims;
+    const float *y = goal->y;
+    gp__model_eval(m, st->c, st->a, st->jac);
+    state_error(goal, st);
+    double lambda = 1e-4;
+    float jd[4 * 3 * GP__MAX_FRAMES];
     for (int it = 0; it < LM_ITERATIONS && st->err > 0; it++) {
         double g[4] = {0}, h[16] = {0};
-        const float *jac = st->jac, *ra = st->a, *ry = y;
-        if (displayed) {
+        if (goal->displayed) {
             /* the residuals as displayed: E(a) - E(y), Jacobian E'(a) da/dink */
-            for (int d = 0; d < dims; d++)
-                ea[d] = encode_with_slope(st->a[d], &slope[d]);
             for (int i = 0; i < 4; i++)
                 for (int d = 0; d < dims; d++)
                     jd[(size_t)i * (size_t)dims + (size_t)d] =
-                        slope[d] * st->jac[(size_t)i * (size_t)dims + (size_t)d];
-            jac = jd;
-            ra = ea;
-            ry = ey;
-        }
-        for (int i = 0; i < 4; i++) {
-            const float *ji = jac + (size_t)i * (size_t)dims;
-            for (int d = 0; d < dims; d++)
-                g[i] += (double)ji[d] * ((double)ra[d] - (double)ry[d]);
-            for (int j = 0; j <= i; j++) {
-                const float *jj = jac + (size_t)j * (size_t)dims;
-                double s = 0;
+                        st->slope[d] * st->jac[(size_t)i * (size_t)dims + (size_t)d];
+            normal_equations(jd, st->r, dims, g, h);
+        } else {
+            for (int i = 0; i < 4; i++) {
+                const float *ji = st->jac + (size_t)i * (size_t)dims;
                 for (int d = 0; d < dims; d++)
-                    s += (double)ji[d] * (double)jj[d];
-                h[i * 4 + j] = h[j * 4 + i] = s;
+                    g[i] += (double)ji[d] * ((double)st->a[d] - (double)y[d]);
+                for (int j = 0; j <= i; j++) {
+                    const float *jj = st->jac + (size_t)j * (size_t)dims;
+                    double sum = 0;
+                    for (int d = 0; d < dims; d++)
+                        sum += (double)ji[d] * (double)jj[d];
+                    h[i * 4 + j] = h[j * 4 + i] = sum;
+                }
             }
-        }
-        if (LUMA_WEIGHT > 0 && !displayed) {
             /* the luminance residuals, LUMA_WEIGHT * (L(a) - L(y))^2 per frame */
             for (int d = 0; d < dims; d += 3) {
                 double r = luma3(st->a + d) - luma3(y + d), jl[4];
@@ -277,29 +320,32 @@ refine(const gp__model *m, const float *y, bool displayed, lm_state *st, lm_stat
         if (step < LM_MIN_STEP)
             break;
         gp__model_eval(m, tmp->c, tmp->a, tmp->jac);
-        tmp->err = lm_error(tmp->a, y, dims, displayed);
+        state_error(goal, tmp);
         if (tmp->err < st->err) {
             double gain = st->err - tmp->err;
-            memcpy(st->c, tmp->c, sizeof st->c);
-            memcpy(st->a, tmp->a, (size_t)dims * sizeof(float));
-            memcpy(st->jac, tmp->jac, 4 * (size_t)dims * sizeof(float));
-            st->err = tmp->err;
+            lm_state *sw = st;
+            st = tmp;
+            tmp = sw;
             lambda = lambda * 0.2 > 1e-7 ? lambda * 0.2 : 1e-7;
-            if (gain < 1e-9 * (st->err + 1e-12))
+            if (gain < LM_MIN_GAIN * (st->err + 1e-12))
                 break;
         } else {
             lambda *= 8;
-            if (lambda > 1e6)
+            if (lambda > 1e6 || step < LM_REJECTED_STEP)
                 break;
         }
     }
+    *stp = st;
+    *tmpp = tmp;
 }
 
-/* The 8-bit ink printed for a continuous optimum: of the up to 16 roundings down or up per
- * channel, the best few by the linearized error are evaluated exactly on the model. */
+/* The 8-bit ink printed for a continuous optimum: the best of the up to 16 roundings down or
+ * up per channel, each evaluated exactly on the model (all of them: the best two by the
+ * linearized error left twice the inversions on city.exr, docs/method.md "Inversions"), their
+ * appearances from one shared blend. box: 32 * dims floats. Returns the best one's error. */
 static double
-round_ink(const gp__model *m, const float *y, bool displayed, const lm_state *st, uint8_t q[4],
-          float *a, float *scratch)
+round_ink(const gp__model *m, const lm_goal *goal, const lm_state *st, uint8_t q[4], float *a,
+          float *box)
 {
     int dims = m->dims, lo[4], hi[4];
     for (int i = 0; i < 4; i++) {
@@ -308,52 +354,26 @@ round_ink(const gp__model *m, const float *y, bool displayed, const lm_state *st
         lo[i] = f;
         hi[i] = f + 1 <= m->qhi[i] ? f + 1 : f;
     }
-    double pred[16];
-    int cand[16], nc = 0;
+    gp__model_eval_box(m, lo, hi, box, box + 16 * (size_t)dims);
+    double best = DBL_MAX;
+    int best_corner = 0;
     for (int corner = 0; corner < 16; corner++) {
-        int v[4];
         bool dup = false;
-        for (int i = 0; i < 4; i++) {
-            int bit = (corner >> i) & 1;
-            if (bit && hi[i] == lo[i])
+        for (int i = 0; i < 4; i++)
+            if ((corner >> i) & 1 && hi[i] == lo[i])
                 dup = true;
-            v[i] = bit ? hi[i] : lo[i];
-        }
         if (dup)
             continue;
-        double e = 0;
-        float dq[4];
-        for (int i = 0; i < 4; i++)
-            dq[i] = (float)v[i] - st->c[i];
-        for (int d = 0; d < dims; d++) {
-            float r = st->a[d] - y[d];
-            for (int i = 0; i < 4; i++)
-                r += st->jac[(size_t)i * (size_t)dims + (size_t)d] * dq[i];
-            e += (double)r * (double)r;
-        }
-        int j = nc++;
-        while (j > 0 && pred[j - 1] > e) {
-            pred[j] = pred[j - 1];
-            cand[j] = cand[j - 1];
-            j--;
-        }
-        pred[j] = e;
-        cand[j] = corner;
-    }
-    double best = DBL_MAX;
-    for (int k = 0; k < nc && k < ROUNDINGS_EXACT; k++) {
-        uint8_t v[4];
-        for (int i = 0; i < 4; i++)
-            v[i] = (uint8_t)((cand[k] >> i) & 1 ? hi[i] : lo[i]);
-        gp__model_eval_u8(m, v, scratch);
-        double e = lm_error(scratch, y, dims, displayed);
+        double e = lm_error(goal, box + (size_t)corner * (size_t)dims);
         if (e < best) {
             best = e;
-            memcpy(q, v, 4);
-            memcpy(a, scratch, (size_t)dims * sizeof(float));
+            best_corner = corner;
         }
     }
-    return lm_error(a, y, dims, displayed);
+    for (int i = 0; i < 4; i++)
+        q[i] = (uint8_t)((best_corner >> i) & 1 ? hi[i] : lo[i]);
+    memcpy(a, box + (size_t)best_corner * (size_t)dims, (size_t)dims * sizeof(float));
+    return best;
 }
 
 /* The sub-grid of at most COARSE_LEVELS levels per channel (ends included) whose samples are
@@ -392,7 +412,8 @@ coarse_build(gp__job *job)
     return GP_OK;
 }
 
-/* The k nearest sub-grid samples to y by exhaustive search, nearest first. */
+/* The k nearest sub-grid samples to y by exhaustive search, nearest first. A sample's distance
+ * is summed a frame group at a time and given up once it passes the k-th nearest so far. */
 static int
 coarse_nearest(const gp__job *job, const float *y, int k, uint32_t *idx)
 {
@@ -401,9 +422,15 @@ coarse_nearest(const gp__job *job, const float *y, int k, uint32_t *idx)
     for (size_t i = 0; i < job->coarse_count; i++) {
         const float *row = job->coarse + i * (size_t)dims;
         float lim = n < k ? FLT_MAX : d2[n - 1], e = 0;
-        for (int d = 0; d < dims; d++) {
-            float v = row[d] - y[d];
-            e += v * v;
+        for (int d0 = 0; d0 < dims && e < lim; d0 += 24) {
+            int d1 = d0 + 24 < dims ? d0 + 24 : dims;
+            float part = 0;
+#pragma omp simd reduction(+ : part)
+            for (int d = d0; d < d1; d++) {
+                float v = row[d] - y[d];
+                part += v * v;
+            }
+            e += part;
         }
         if (e >= lim)
             continue;
@@ -494,25 +521,30 @@ static gp_status
 default_ink_step(gp__job *job)
 {
     const gp__model *m = &job->model;
-    int dims = m->dims, M = job->neighbours;
+    int dims = m->dims, M = job->neighbours, threads = gp__threads(job->ctx);
     bool seed = job->iteration == 0, displayed = job->sweep_gap > 0;
     size_t count = job->colors.count;
+    /* The exposures the inks were solved for last time: every colour's target is as it was, and
+     * solving again from its own answer would find what it found (the sweep's held schedule
+     * stops here). */
+    if (!seed && memcmp(job->s_inks, job->s, (size_t)job->frames * sizeof(double)) == 0)
+        return GP_OK;
     double u[GP__MAX_FRAMES];
     for (int t = 0; t < job->frames; t++)
         u[t] = exp2(job->s[t]);
-    gp_status st = GP_OK;
-    lm_state *states = gp__alloc_array(job->ctx, (size_t)gp__threads(job->ctx), 3 * sizeof *states);
+    lm_state *states = gp__alloc_array(job->ctx, (size_t)threads, 3 * sizeof *states);
+    float *boxes = gp__alloc_array(job->ctx, (size_t)threads, 32 * (size_t)dims * sizeof(float));
+    gp__srgb_table *tab = gp__alloc(job->ctx, sizeof *tab);
     uint32_t *group = gp__alloc_array(job->ctx, count, sizeof(uint32_t));
     uint32_t *next = gp__alloc_array(job->ctx, count, sizeof(uint32_t));
-    size_t ngroups = states && group && next ? group_targets(job, u, group, next) : SIZE_MAX;
-    if (ngroups == SIZE_MAX) {
-        gp__free(job->ctx, states);
-        gp__free(job->ctx, group);
-        gp__free(job->ctx, next);
-        return job->ctx->last_status;
+    size_t ngroups =
+        states && boxes && tab && group && next ? group_targets(job, u, group, next) : SIZE_MAX;
+    if (ngroups != SIZE_MAX) {
+        gp__srgb_table_init(tab);
+        memcpy(job->s_inks, job->s, (size_t)job->frames * sizeof(double));
     }
-    int64_t gcount = (int64_t)ngroups;
-#pragma omp parallel num_threads(gp__threads(job->ctx))
+    int64_t gcount = ngroups == SIZE_MAX ? 0 : (int64_t)ngroups;
+#pragma omp parallel num_threads(threads) if (gcount > 64)
     {
 #ifdef _OPENMP
         int tid = omp_get_thread_num();
@@ -520,10 +552,11 @@ default_ink_step(gp__job *job)
         int tid = 0;
 #endif
         lm_state *cur = &states[tid * 3], *tmp = &states[tid * 3 + 1], *best = &states[tid * 3 + 2];
+        float *box = boxes + (size_t)tid * 32 * (size_t)dims;
 #pragma omp for schedule(dynamic, 32)
         for (int64_t gi = 0; gi < gcount; gi++) {
             size_t c = group[gi];
-            float y[3 * GP__MAX_FRAMES], a[3 * GP__MAX_FRAMES], scratch[3 * GP__MAX_FRAMES];
+            float y[3 * GP__MAX_FRAMES], ey[3 * GP__MAX_FRAMES], a[3 * GP__MAX_FRAMES];
             double ysum[3 * GP__MAX_FRAMES] = {0}, wsum = 0;
             for (uint32_t k = (uint32_t)c; k != UINT32_MAX; k = next[k]) {
                 double w = job->colors.weight[k];
@@ -534,6 +567,10 @@ default_ink_step(gp__job *job)
             }
             for (int d = 0; d < dims; d++)
                 y[d] = (float)(ysum[d] / wsum);
+            if (displayed)
+                for (int d = 0; d < dims; d++)
+                    ey[d] = gp__srgb_fast(tab, y[d]);
+            lm_goal goal = {dims, displayed, y, ey, tab};
             float seeds[2][4];
             int ns = 0;
             if (seed) {
@@ -577,7 +614,7 @@ default_ink_step(gp__job *job)
             best->err = DBL_MAX;
             for (int k = 0; k < ns; k++) {
                 memcpy(cur->c, seeds[k], sizeof cur->c);
-                refine(m, y, displayed, cur, tmp);
+                refine(m, &goal, &cur, &tmp);
                 if (cur->err < best->err) {
                     lm_state *sw = best;
                     best = cur;
@@ -585,17 +622,24 @@ default_ink_step(gp__job *job)
                 }
             }
             uint8_t q[4] = {0, 0, 0, 0};
-            round_ink(m, y, displayed, best, q, a, scratch);
+            double e_round = round_ink(m, &goal, best, q, a, box);
             bool take = seed;
-            if (!seed) {
+            if (!seed && next[c] == UINT32_MAX) {
+                /* one colour: its target is the group's */
+                take = e_round < lm_error(&goal, job->real + c * (size_t)dims);
+            } else if (!seed) {
                 /* the group's Eq. 1 with the new ink against the inks its colours had */
                 double e_new = 0, e_old = 0;
+                float yk[3 * GP__MAX_FRAMES], eyk[3 * GP__MAX_FRAMES];
+                lm_goal gk = {dims, displayed, yk, eyk, tab};
                 for (uint32_t k = (uint32_t)c; k != UINT32_MAX; k = next[k]) {
                     double w = job->colors.weight[k];
-                    gp__targets(job->colors.h + (size_t)k * 3, u, job->frames, scratch);
-                    e_new += w * lm_error(a, scratch, dims, displayed);
-                    e_old += w * lm_error(job->real + (size_t)k * (size_t)dims, scratch, dims,
-                                          displayed);
+                    gp__targets(job->colors.h + (size_t)k * 3, u, job->frames, yk);
+                    if (displayed)
+                        for (int d = 0; d < dims; d++)
+                            eyk[d] = gp__srgb_fast(tab, yk[d]);
+                    e_new += w * lm_error(&gk, a);
+                    e_old += w * lm_error(&gk, job->real + (size_t)k * (size_t)dims);
                 }
                 take = e_new < e_old;
             }
@@ -608,7 +652,10 @@ default_ink_step(gp__job *job)
             }
         }
     }
+    gp_status st = ngroups == SIZE_MAX ? job->ctx->last_status : GP_OK;
     gp__free(job->ctx, states);
+    gp__free(job->ctx, boxes);
+    gp__free(job->ctx, tab);
     gp__free(job->ctx, group);
     gp__free(job->ctx, next);
     return st;

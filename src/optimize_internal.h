@@ -49,6 +49,11 @@ gp_status gp__model_init(gp_ctx *ctx, const gp_gamut *gamut, const gp_appearance
  * rows, dims floats into out; with jac != NULL also d out / d ink, jac[i * dims + d]. */
 void gp__model_eval(const gp__model *model, const float ink[4], float *out, float *jac);
 void gp__model_eval_u8(const gp__model *model, const uint8_t ink[4], float *out);
+/* The appearances of the 16 8-bit inks with channel c at lo[c] or hi[c] (lo[c] <= hi[c] <=
+ * lo[c] + 1): corner k (channel c at hi where bit c of k is set) in out[k * dims ..], as
+ * gp__model_eval_u8 of each but from one shared blend. scratch: 16 * dims floats. */
+void gp__model_eval_box(const gp__model *model, const int lo[4], const int hi[4], float *out,
+                        float *scratch);
 
 /* The distinct inks of an ink map and their appearance: pixel[i] indexes real (count * dims). */
 gp_status gp__inkmap_appearance(gp_ctx *ctx, const gp__model *model, const gp_inkmap *inkmap,
@@ -143,6 +148,7 @@ typedef struct gp__job {
     double key;
     double s[GP__MAX_FRAMES];      /* current exposures */
     double s_init[GP__MAX_FRAMES]; /* the initial ones */
+    double s_inks[GP__MAX_FRAMES]; /* those the inks were last solved for (ours) */
     float *ink;                    /* colours * 4: continuous inks (ours) */
     uint8_t *q;                    /* colours * 4: the printed inks */
     float *real;                   /* colours * dims: the printed inks' appearance */

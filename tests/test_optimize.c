@@ -7,6 +7,7 @@
  */
 #include "gptest.h"
 #include "optimize_internal.h"
+#include "srgb_table.h"
 
 #include <float.h>
 #include <math.h>
@@ -595,6 +596,89 @@ GP_TEST(model_matches_blend)
     gpt_ctx_destroy(ctx);
 }
 
+/* The optimizer's table-driven sRGB encoding against the formula in double, over every 7th
+ * float from 2^-12 to 1.25, and its edges. */
+GP_TEST(srgb_table_bounded)
+{
+    gp__srgb_table *tab = malloc(sizeof *tab);
+    GPT_REQUIRE(tab != NULL);
+    gp__srgb_table_init(tab);
+    double worst = 0, worst_slope = 0, worst_slope_above = 0;
+    for (uint32_t b = 0x39800000u; b <= 0x3FA00000u; b += 7) {
+        float x, slope;
+        memcpy(&x, &b, sizeof x);
+        double xd = x, exact, dexact;
+        if (xd <= 0.0031308) {
+            exact = 12.92 * xd;
+            dexact = 12.92;
+        } else if (xd >= 1) {
+            exact = 1;
+            dexact = 0;
+        } else {
+            exact = 1.055 * pow(xd, 1 / 2.4) - 0.055;
+            dexact = 1.055 / 2.4 * pow(xd, 1 / 2.4 - 1);
+        }
+        double v = gp__srgb_fast_slope(tab, x, &slope);
+        GPT_CHECK(v == (double)gp__srgb_fast(tab, x));
+        worst = fmax(worst, fabs(v - exact));
+        if (xd >= 1 || xd <= 0.0031308) {
+            GPT_CHECK(slope == (float)dexact);
+        } else {
+            double rel = fabs(slope - dexact) / dexact;
+            worst_slope = fmax(worst_slope, rel);
+            if (xd > 0.0035)
+                worst_slope_above = fmax(worst_slope_above, rel);
+        }
+    }
+    GPT_CHECK_MSG(worst < 2e-6, "worst error %g", worst);
+    GPT_CHECK_MSG(worst_slope < 0.02, "worst slope %g", worst_slope);
+    GPT_CHECK_MSG(worst_slope_above < 0.003, "worst slope above the toe %g", worst_slope_above);
+    /* the edges: clamped as gp_srgb_encode, the toe's slope at 0, none past the ends */
+    float slope = -1;
+    GPT_CHECK(gp__srgb_fast_slope(tab, -0.5f, &slope) == 0.0f && slope == 0.0f);
+    GPT_CHECK(gp__srgb_fast_slope(tab, 0.0f, &slope) == 0.0f && slope == 12.92f);
+    GPT_CHECK(gp__srgb_fast_slope(tab, 1.0f, &slope) == 1.0f && slope == 0.0f);
+    GPT_CHECK(gp__srgb_fast_slope(tab, 7.0f, &slope) == 1.0f && slope == 0.0f);
+    GPT_CHECK(gp__srgb_fast_slope(tab, nanf(""), &slope) == 0.0f && slope == 0.0f);
+    GPT_NEAR(gp__srgb_fast(tab, 0.18f), gp_srgb_encode(0.18f), 2e-6);
+    free(tab);
+}
+
+/* The 16 roundings from one shared blend against each evaluated on its own: on a gamut whose
+ * levels are whole inks (the shared blend) and on one whose are not (the fallback). */
+GP_TEST(model_box_matches_each)
+{
+    gp_ctx *ctx = gpt_ctx();
+    for (int levels = 4; levels <= 5; levels++) {
+        gp_gamut *g;
+        gp_appearance *a;
+        setup(ctx, levels, 3, &g, &a);
+        gp__model m;
+        GPT_OK(gp__model_init(ctx, g, a, &m));
+        float box[32 * 9], one[9];
+        srand(13);
+        for (int trial = 0; trial < 300; trial++) {
+            int lo[4], hi[4];
+            for (int c = 0; c < 4; c++) {
+                lo[c] = trial < 4 ? 255 * (trial & 1) : rand() % 256;
+                hi[c] = lo[c] < 255 ? lo[c] + 1 : lo[c];
+            }
+            gp__model_eval_box(&m, lo, hi, box, box + 16 * 9);
+            for (int k = 0; k < 16; k++) {
+                uint8_t v[4];
+                for (int c = 0; c < 4; c++)
+                    v[c] = (uint8_t)((k >> c) & 1 ? hi[c] : lo[c]);
+                gp__model_eval_u8(&m, v, one);
+                for (int d = 0; d < 9; d++)
+                    GPT_NEAR(box[k * 9 + d], one[d], 2e-6);
+            }
+        }
+        gp_appearance_destroy(a);
+        gp_gamut_destroy(g);
+    }
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST(exposure_fit_exact)
 {
     srand(11);
@@ -867,6 +951,7 @@ GP_TEST_MAIN(GPT_CASE(paper_matches_reference), GPT_CASE(nearest_recall),
              GPT_CASE(fitted_schedule_beats_paper), GPT_CASE(fitted_schedule_beats_paper_full_size),
              GPT_CASE(sweep_beats_paper_as_seen), GPT_CASE(inversions_strict),
              GPT_CASE(fast_matches_exact), GPT_CASE(model_matches_blend),
+             GPT_CASE(srgb_table_bounded), GPT_CASE(model_box_matches_each),
              GPT_CASE(exposure_fit_exact), GPT_CASE(odd_black), GPT_CASE(odd_single_pixel),
              GPT_CASE(odd_constant), GPT_CASE(odd_two_levels), GPT_CASE(odd_one_frame),
              GPT_CASE(bad_arguments), GPT_CASE(initial_exposures), GPT_CASE(cancel),
