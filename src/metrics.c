@@ -154,6 +154,29 @@ gp__model_init(gp_ctx *ctx, const gp_gamut *gamut, const gp_appearance *appearan
     return GP_OK;
 }
 
+/* Values per run of gp__model_eval's blend (its scratch stays on the stack). */
+#define EVAL_BLOCK 32
+
+/* v = a + f (b - a) over n values. */
+static void
+lerp(const float *restrict a, const float *restrict b, float f, float *restrict v, int n)
+{
+    for (int i = 0; i < n; i++)
+        v[i] = a[i] + f * (b[i] - a[i]);
+}
+
+/* As lerp, and g = (b - a) df: the derivative along the channel lerped. */
+static void
+lerp_diff(const float *restrict a, const float *restrict b, float f, float df, float *restrict v,
+          float *restrict g, int n)
+{
+    for (int i = 0; i < n; i++) {
+        float diff = b[i] - a[i];
+        v[i] = a[i] + f * diff;
+        g[i] = diff * df;
+    }
+}
+
 void
 gp__model_eval(const gp__model *m, const float ink[4], float *out, float *jac)
 {
@@ -174,57 +197,53 @@ gp__model_eval(const gp__model *m, const float ink[4], float *out, float *jac)
             k += (corner >> (3 - c)) & 1 ? m->stride[c] : 0;
         row[corner] = m->table + k * (size_t)dims;
     }
-    /* The blend is separable: per value, lerp along channel 3, then 2, 1, 0 (15 lerps instead of
-     * 16 weighted sums). The derivative along a channel is the difference at its own lerp times
-     * 1 / (cell width), lerped along the channels reduced after it. */
+    /* The blend is separable: lerp along channel 3, then 2, 1, 0 (15 lerps instead of 16
+     * weighted sums). The derivative along a channel is the difference at its own lerp times
+     * 1 / (cell width), lerped along the channels reduced after it. Whole runs of values at a
+     * time, so that each step is one plain loop the compiler vectorizes. */
     float f0 = f[0], f1 = f[1], f2 = f[2], f3 = f[3];
-    if (!jac) {
-        for (int d = 0; d < dims; d++) {
-            float v2[4];
-            for (int j = 0; j < 4; j++) {
-                float a0 = row[4 * j][d] + f3 * (row[4 * j + 1][d] - row[4 * j][d]);
-                float a1 = row[4 * j + 2][d] + f3 * (row[4 * j + 3][d] - row[4 * j + 2][d]);
-                v2[j] = a0 + f2 * (a1 - a0);
-            }
-            float v10 = v2[0] + f1 * (v2[1] - v2[0]), v11 = v2[2] + f1 * (v2[3] - v2[2]);
-            float v = v10 + f0 * (v11 - v10);
+    for (int d0 = 0; d0 < dims; d0 += EVAL_BLOCK) {
+        int n = dims - d0 < EVAL_BLOCK ? dims - d0 : EVAL_BLOCK;
+        float v3[8][EVAL_BLOCK], d3[8][EVAL_BLOCK], v2[4][EVAL_BLOCK], d2[4][EVAL_BLOCK];
+        float e3[4][EVAL_BLOCK], v1[2][EVAL_BLOCK], d1[2][EVAL_BLOCK], e2[2][EVAL_BLOCK];
+        float g3[2][EVAL_BLOCK];
+        float *o = out + d0;
+        if (!jac) {
+            for (int j = 0; j < 8; j++)
+                lerp(row[2 * j] + d0, row[2 * j + 1] + d0, f3, v3[j], n);
+            for (int j = 0; j < 4; j++)
+                lerp(v3[2 * j], v3[2 * j + 1], f2, v2[j], n);
+            for (int j = 0; j < 2; j++)
+                lerp(v2[2 * j], v2[2 * j + 1], f1, v1[j], n);
+            lerp(v1[0], v1[1], f0, o, n);
             /* The display clips at 1 (glare, docs/seen.md) */
-            out[d] = v > 1.0f ? 1.0f : v;
+            for (int i = 0; i < n; i++)
+                o[i] = o[i] > 1.0f ? 1.0f : o[i];
+            continue;
         }
-        return;
-    }
-    float *j0 = jac, *j1 = jac + dims, *j2 = jac + 2 * (size_t)dims, *j3 = jac + 3 * (size_t)dims;
-    for (int d = 0; d < dims; d++) {
-        float v3[8], d3[8];
-        for (int j = 0; j < 8; j++) {
-            float lo = row[2 * j][d], diff = row[2 * j + 1][d] - lo;
-            v3[j] = lo + f3 * diff;
-            d3[j] = diff * df[3];
-        }
-        float v2[4], d2[4], e3[4];
+        for (int j = 0; j < 8; j++)
+            lerp_diff(row[2 * j] + d0, row[2 * j + 1] + d0, f3, df[3], v3[j], d3[j], n);
         for (int j = 0; j < 4; j++) {
-            float diff = v3[2 * j + 1] - v3[2 * j];
-            v2[j] = v3[2 * j] + f2 * diff;
-            d2[j] = diff * df[2];
-            e3[j] = d3[2 * j] + f2 * (d3[2 * j + 1] - d3[2 * j]);
+            lerp_diff(v3[2 * j], v3[2 * j + 1], f2, df[2], v2[j], d2[j], n);
+            lerp(d3[2 * j], d3[2 * j + 1], f2, e3[j], n);
         }
-        float v1[2], d1[2], e2[2], g3[2];
         for (int j = 0; j < 2; j++) {
-            float diff = v2[2 * j + 1] - v2[2 * j];
-            v1[j] = v2[2 * j] + f1 * diff;
-            d1[j] = diff * df[1];
-            e2[j] = d2[2 * j] + f1 * (d2[2 * j + 1] - d2[2 * j]);
-            g3[j] = e3[2 * j] + f1 * (e3[2 * j + 1] - e3[2 * j]);
+            lerp_diff(v2[2 * j], v2[2 * j + 1], f1, df[1], v1[j], d1[j], n);
+            lerp(d2[2 * j], d2[2 * j + 1], f1, e2[j], n);
+            lerp(e3[2 * j], e3[2 * j + 1], f1, g3[j], n);
         }
-        float diff = v1[1] - v1[0], v = v1[0] + f0 * diff;
+        float *j0 = jac + d0, *j1 = j0 + dims, *j2 = j1 + dims, *j3 = j2 + dims;
+        lerp_diff(v1[0], v1[1], f0, df[0], o, j0, n);
+        lerp(d1[0], d1[1], f0, j1, n);
+        lerp(e2[0], e2[1], f0, j2, n);
+        lerp(g3[0], g3[1], f0, j3, n);
         /* The display clips at 1 (glare, docs/seen.md): there the ink's appearance no longer
          * changes with the ink. */
-        bool clip = v > 1.0f;
-        out[d] = clip ? 1.0f : v;
-        j0[d] = clip ? 0.0f : diff * df[0];
-        j1[d] = clip ? 0.0f : d1[0] + f0 * (d1[1] - d1[0]);
-        j2[d] = clip ? 0.0f : e2[0] + f0 * (e2[1] - e2[0]);
-        j3[d] = clip ? 0.0f : g3[0] + f0 * (g3[1] - g3[0]);
+        for (int i = 0; i < n; i++)
+            if (o[i] > 1.0f) {
+                o[i] = 1.0f;
+                j0[i] = j1[i] = j2[i] = j3[i] = 0;
+            }
     }
 }
 
@@ -290,6 +309,7 @@ gp__model_eval_box(const gp__model *m, const int lo[4], const int hi[4], float *
                 }
                 float *d0 = dst + (size_t)(cb * 2 * qn + 2 * qb) * (size_t)dims;
                 float *d1 = d0 + dims;
+#pragma omp simd
                 for (int d = 0; d < dims; d++) {
                     float diff = b[d] - a[d];
                     d0[d] = a[d] + f0 * diff;

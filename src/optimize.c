@@ -44,8 +44,11 @@
 /* The ends move at most this far from the initial rule's (stops): the darkest pixel stays at
  * 0.1 / 4 or more in the first frame, the brightest at 0.9 / 4 or more in the last. */
 #define MAX_SHIFT 2.0
-/* Below this many colours a parallel region costs more than it saves. */
-#define PARALLEL_MIN 8192
+/* Below this many colours a parallel region costs more than it saves (each colour is 3T
+ * targets and errors, a few microseconds as displayed). */
+#define PARALLEL_MIN 1024
+/* The exposure step fits this many frames at once at most, each in its own scratch. */
+#define FIT_SHARES 4
 /* Levels per channel of the sub-grid our seeds are searched in (exhaustively). */
 #define COARSE_LEVELS 6
 /* Colours whose targets agree to half this in every frame and channel share one solve and one
@@ -412,25 +415,60 @@ coarse_build(gp__job *job)
     return GP_OK;
 }
 
-/* The k nearest sub-grid samples to y by exhaustive search, nearest first. A sample's distance
- * is summed a frame group at a time and given up once it passes the k-th nearest so far. */
+/* The frame blocks per channel of coarse_project. */
+#define COARSE_PROJ 12
+
+/* The coordinates of an appearance vector on COARSE_PROJ orthonormal vectors: per channel, the
+ * sum over each quarter of the frames divided by the square root of its size. Distances
+ * between projections are lower bounds of the distances between the vectors (Bessel's
+ * inequality), and close ones, since appearances change slowly from frame to frame. */
+static void
+coarse_project(const float *v, int frames, float *p)
+{
+    float sum[COARSE_PROJ] = {0};
+    int n[COARSE_PROJ] = {0};
+    for (int t = 0; t < frames; t++) {
+        int block = t * (COARSE_PROJ / 3) / frames;
+        for (int ch = 0; ch < 3; ch++) {
+            sum[ch * (COARSE_PROJ / 3) + block] += v[t * 3 + ch];
+            n[ch * (COARSE_PROJ / 3) + block]++;
+        }
+    }
+    for (int j = 0; j < COARSE_PROJ; j++)
+        p[j] = n[j] > 0 ? sum[j] / sqrtf((float)n[j]) : 0.0f;
+}
+
+/* The k nearest sub-grid samples to y by exhaustive search, nearest first. proj holds the
+ * samples' coarse_project, coordinate j of sample i at proj[j * coarse_count + i]; a sample
+ * whose projection is already as far as the k-th nearest so far is passed over without its
+ * full distance. */
 static int
-coarse_nearest(const gp__job *job, const float *y, int k, uint32_t *idx)
+coarse_nearest(const gp__job *job, const float *proj, const float *y, int k, uint32_t *idx)
 {
     int dims = job->dims, n = 0;
-    float d2[GP__MAX_NEIGHBOURS];
-    for (size_t i = 0; i < job->coarse_count; i++) {
-        const float *row = job->coarse + i * (size_t)dims;
+    size_t count = job->coarse_count;
+    float d2[GP__MAX_NEIGHBOURS], py[COARSE_PROJ];
+    float bound[COARSE_LEVELS * COARSE_LEVELS * COARSE_LEVELS * COARSE_LEVELS];
+    coarse_project(y, job->frames, py);
+    for (size_t i = 0; i < count; i++)
+        bound[i] = 0;
+    for (int j = 0; j < COARSE_PROJ; j++) {
+        const float *pj = proj + (size_t)j * count;
+        for (size_t i = 0; i < count; i++) {
+            float v = pj[i] - py[j];
+            bound[i] += v * v;
+        }
+    }
+    for (size_t i = 0; i < count; i++) {
         float lim = n < k ? FLT_MAX : d2[n - 1], e = 0;
-        for (int d0 = 0; d0 < dims && e < lim; d0 += 24) {
-            int d1 = d0 + 24 < dims ? d0 + 24 : dims;
-            float part = 0;
-#pragma omp simd reduction(+ : part)
-            for (int d = d0; d < d1; d++) {
-                float v = row[d] - y[d];
-                part += v * v;
-            }
-            e += part;
+        /* (less a margin for the bound's own rounding) */
+        if (bound[i] * (1 - 1e-5f) >= lim)
+            continue;
+        const float *row = job->coarse + i * (size_t)dims;
+#pragma omp simd reduction(+ : e)
+        for (int d = 0; d < dims; d++) {
+            float v = row[d] - y[d];
+            e += v * v;
         }
         if (e >= lim)
             continue;
@@ -529,6 +567,14 @@ default_ink_step(gp__job *job)
      * stops here). */
     if (!seed && memcmp(job->s_inks, job->s, (size_t)job->frames * sizeof(double)) == 0)
         return GP_OK;
+    if (seed && threads > 1 && job->frames > 1 && !job->fit_scratch) {
+        job->fit_shares = threads < FIT_SHARES ? threads : FIT_SHARES;
+        job->fit_shares = job->fit_shares < job->frames ? job->fit_shares : job->frames;
+        job->fit_scratch =
+            gp__alloc_array(job->ctx, (size_t)job->fit_shares, count * 3 * sizeof(float));
+        if (!job->fit_scratch)
+            return job->ctx->last_status;
+    }
     double u[GP__MAX_FRAMES];
     for (int t = 0; t < job->frames; t++)
         u[t] = exp2(job->s[t]);
@@ -537,8 +583,17 @@ default_ink_step(gp__job *job)
     gp__srgb_table *tab = gp__alloc(job->ctx, sizeof *tab);
     uint32_t *group = gp__alloc_array(job->ctx, count, sizeof(uint32_t));
     uint32_t *next = gp__alloc_array(job->ctx, count, sizeof(uint32_t));
-    size_t ngroups =
-        states && boxes && tab && group && next ? group_targets(job, u, group, next) : SIZE_MAX;
+    float *proj =
+        seed ? gp__alloc_array(job->ctx, job->coarse_count, COARSE_PROJ * sizeof(float)) : NULL;
+    size_t ngroups = states && boxes && tab && group && next && (proj || !seed)
+                         ? group_targets(job, u, group, next)
+                         : SIZE_MAX;
+    for (size_t i = 0; proj && i < job->coarse_count; i++) {
+        float p[COARSE_PROJ];
+        coarse_project(job->coarse + i * (size_t)dims, job->frames, p);
+        for (int j = 0; j < COARSE_PROJ; j++)
+            proj[(size_t)j * job->coarse_count + i] = p[j];
+    }
     if (ngroups != SIZE_MAX) {
         gp__srgb_table_init(tab);
         memcpy(job->s_inks, job->s, (size_t)job->frames * sizeof(double));
@@ -575,7 +630,7 @@ default_ink_step(gp__job *job)
             int ns = 0;
             if (seed) {
                 uint32_t idx[GP__MAX_NEIGHBOURS] = {0};
-                int found = coarse_nearest(job, y, M, idx);
+                int found = coarse_nearest(job, proj, y, M, idx);
                 double B[(GP__MAX_NEIGHBOURS - 1) * 3 * GP__MAX_FRAMES], r[3 * GP__MAX_FRAMES];
                 double z[GP__MAX_NEIGHBOURS], ik[GP__MAX_NEIGHBOURS][4];
                 const float *a1 = m->table + (size_t)idx[0] * (size_t)dims;
@@ -656,6 +711,7 @@ default_ink_step(gp__job *job)
     gp__free(job->ctx, states);
     gp__free(job->ctx, boxes);
     gp__free(job->ctx, tab);
+    gp__free(job->ctx, proj);
     gp__free(job->ctx, group);
     gp__free(job->ctx, next);
     return st;
@@ -716,12 +772,20 @@ default_exposure_step(gp__job *job)
     int frames = job->frames, dims = job->dims;
     const gp__colors *col = &job->colors;
     double fit[GP__MAX_FRAMES];
+    /* the frames' fits are independent: with the ink step's shares, several at once */
+    int shares = job->fit_scratch ? job->fit_shares : 1;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(shares) if (shares > 1)
     for (int t = 0; t < frames; t++) {
+#ifdef _OPENMP
+        int share = omp_get_thread_num();
+#else
+        int share = 0;
+#endif
+        float *a = shares > 1 ? job->fit_scratch + (size_t)share * col->count * 3 : job->scratch;
         for (size_t c = 0; c < col->count; c++)
             for (int ch = 0; ch < 3; ch++)
-                job->scratch[c * 3 + (size_t)ch] =
-                    job->real[c * (size_t)dims + (size_t)t * 3 + (size_t)ch];
-        fit[t] = gp__exposure_fit(job->order_n, job->order, col->h, col->weight, job->scratch,
+                a[c * 3 + (size_t)ch] = job->real[c * (size_t)dims + (size_t)t * 3 + (size_t)ch];
+        fit[t] = gp__exposure_fit(job->order_n, job->order, col->h, col->weight, a,
                                   -GP__EXPOSURE_LIMIT, GP__EXPOSURE_LIMIT);
     }
     double first = job->s[0], last = job->s[frames - 1];
@@ -797,6 +861,7 @@ job_free(gp__job *job)
     gp__free(ctx, job->real);
     gp__free(ctx, job->order);
     gp__free(ctx, job->scratch);
+    gp__free(ctx, job->fit_scratch);
     gp__free(ctx, job->coarse);
     gp__free(ctx, job->coarse_idx);
     memset(job, 0, sizeof *job);

@@ -160,6 +160,9 @@ typedef struct gp__job {
     size_t coarse_count;
     int iteration;    /* 0-based, of the step running */
     double sweep_gap; /* > 0: the sweep's schedule, its ends held, frames this far apart */
+    /* fit_shares * colours * 3 floats: the exposure fits of several frames at once (ours) */
+    float *fit_scratch;
+    int fit_shares;
 } gp__job;
 
 /* Eq. 1 on the colours: sum over colours (weighted by pixels), frames and channels. */
