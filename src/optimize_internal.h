@@ -49,6 +49,11 @@ gp_status gp__model_init(gp_ctx *ctx, const gp_gamut *gamut, const gp_appearance
  * rows, dims floats into out; with jac != NULL also d out / d ink, jac[i * dims + d]. */
 void gp__model_eval(const gp__model *model, const float ink[4], float *out, float *jac);
 void gp__model_eval_u8(const gp__model *model, const uint8_t ink[4], float *out);
+/* The appearances of the 16 8-bit inks with channel c at lo[c] or hi[c] (lo[c] <= hi[c] <=
+ * lo[c] + 1): corner k (channel c at hi where bit c of k is set) in out[k * dims ..], as
+ * gp__model_eval_u8 of each but from one shared blend. scratch: 16 * dims floats. */
+void gp__model_eval_box(const gp__model *model, const int lo[4], const int hi[4], float *out,
+                        float *scratch);
 
 /* The exact least-squares exposure of one frame with the clamp (docs/method.md): minimizes
  * sum_i w_i (a_i - min(u h_i, 1))^2 over u = 2^s, s in [smin, smax]. `order` lists the n
@@ -139,6 +144,7 @@ typedef struct gp__job {
     double key;
     double s[GP__MAX_FRAMES];      /* current exposures */
     double s_init[GP__MAX_FRAMES]; /* the initial ones */
+    double s_inks[GP__MAX_FRAMES]; /* those the inks were last solved for (ours) */
     float *ink;                    /* colours * 4: continuous inks (ours) */
     uint8_t *q;                    /* colours * 4: the printed inks */
     float *real;                   /* colours * dims: the printed inks' appearance */
@@ -150,6 +156,9 @@ typedef struct gp__job {
     size_t coarse_count;
     int iteration;    /* 0-based, of the step running */
     double sweep_gap; /* > 0: the sweep's schedule, its ends held, frames this far apart */
+    /* fit_shares * colours * 3 floats: the exposure fits of several frames at once (ours) */
+    float *fit_scratch;
+    int fit_shares;
 } gp__job;
 
 /* Eq. 1 on the colours: sum over colours (weighted by pixels), frames and channels. */
