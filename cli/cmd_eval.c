@@ -83,6 +83,26 @@ parse_args(int argc, char **argv, eval_args *a)
     return -1;
 }
 
+static gp_status
+reader_rows(void *reader, int32_t y0, int32_t rows, float *rgb)
+{
+    return gp_image_reader_read(reader, y0, rows, rgb);
+}
+
+static gp_status
+image_rows(void *image, int32_t y0, int32_t rows, float *rgb)
+{
+    size_t row = (size_t)gp_image_width(image) * 3;
+    memcpy(rgb, gp_image_pixels_const(image) + (size_t)y0 * row, (size_t)rows * row * sizeof *rgb);
+    return GP_OK;
+}
+
+static gp_status
+ink_rows(void *reader, int32_t y0, int32_t rows, uint8_t *inks)
+{
+    return gp_inkmap_reader_read(reader, y0, rows, inks);
+}
+
 int
 cmd_eval(int argc, char **argv)
 {
@@ -103,31 +123,41 @@ cmd_eval(int argc, char **argv)
     char *gamut_abs = a.gamut ? cli_absolute(a.gamut) : NULL;
     if (probe_abs)
         a.viewing.probe_path = probe_abs;
+    gp_image_reader *reader = NULL;
     gp_image *image = NULL, *resized = NULL;
-    gp_inkmap *inks = NULL;
+    gp_inkmap_reader *inks = NULL;
     gp_gamut *gamut = NULL;
     gp_viewing *viewing = NULL;
     gp_appearance *app = NULL;
     gp_solution *sol = NULL;
-    double exposures[256];
+    double exposures[GP_MAX_FRAMES];
     int nexp = 0;
     double t0 = cli_seconds();
-    gp_status st = gp_inkmap_read(ctx, a.inkmap, &inks);
+    /* the ink map and the image are read in rows, twice (docs/speed.md) */
+    gp_status st = gp_inkmap_reader_open(ctx, a.inkmap, &inks);
     if (st == GP_OK)
-        st = gp_image_read(ctx, a.hdr, &image);
+        st = gp_image_reader_open(ctx, a.hdr, &reader);
     if (st == GP_OK && a.exposures)
-        st = gp_report_read_exposures(ctx, a.exposures, exposures, 256, &nexp);
-    if (st == GP_OK && (gp_image_width(image) != gp_inkmap_width(inks) ||
-                        gp_image_height(image) != gp_inkmap_height(inks))) {
+        st = gp_report_read_exposures(ctx, a.exposures, exposures, GP_MAX_FRAMES, &nexp);
+    int32_t width = inks ? gp_inkmap_reader_width(inks) : 0;
+    int32_t height = inks ? gp_inkmap_reader_height(inks) : 0;
+    if (st == GP_OK &&
+        (gp_image_reader_width(reader) != width || gp_image_reader_height(reader) != height)) {
         if (!a.resize) {
             rc = cli_error(CLI_BAD_INPUT,
                            "%s: the ink map is %dx%d and %s is %dx%d: sizes differ (--resize "
                            "scales the image to the ink map)",
-                           a.inkmap, (int)gp_inkmap_width(inks), (int)gp_inkmap_height(inks), a.hdr,
-                           (int)gp_image_width(image), (int)gp_image_height(image));
+                           a.inkmap, (int)width, (int)height, a.hdr,
+                           (int)gp_image_reader_width(reader), (int)gp_image_reader_height(reader));
             goto done;
         }
-        st = gp_image_resize(ctx, image, gp_inkmap_width(inks), gp_inkmap_height(inks), &resized);
+        /* resampling needs the whole image */
+        st = gp_image_create(ctx, gp_image_reader_width(reader), gp_image_reader_height(reader),
+                             &image);
+        if (st == GP_OK)
+            st = gp_image_reader_read(reader, 0, gp_image_height(image), gp_image_pixels(image));
+        if (st == GP_OK)
+            st = gp_image_resize(ctx, image, width, height, &resized);
     }
     double t1 = cli_seconds();
     if (st == GP_OK)
@@ -145,16 +175,16 @@ cmd_eval(int argc, char **argv)
     if (st == GP_OK)
         st = gp_appearance_compute(ctx, gamut, viewing, &app);
     double t2 = cli_seconds();
-    const gp_image *scored = resized ? resized : image;
     if (st == GP_OK)
-        st = gp_evaluate(ctx, scored, gamut, app, inks, a.exposures ? exposures : NULL, &sol);
+        st = gp_evaluate_rows(ctx, width, height, resized ? image_rows : reader_rows,
+                              resized ? (void *)resized : (void *)reader, ink_rows, inks, gamut,
+                              app, a.exposures ? exposures : NULL, &sol);
     char *input_abs = NULL;
     if (st == GP_OK) {
         /* Absolute, so that the report finds the image from any folder. */
         input_abs = cli_absolute(a.hdr);
         gp_report_source src = GP_REPORT_SOURCE_INIT;
         src.input_path = input_abs ? input_abs : a.hdr;
-        src.image = scored;
         src.gamut_path = gamut_abs ? gamut_abs : a.gamut;
         src.gamut = gamut;
         src.viewing = viewing;
@@ -171,7 +201,8 @@ done:
     gp_appearance_destroy(app);
     gp_viewing_destroy(viewing);
     gp_gamut_destroy(gamut);
-    gp_inkmap_destroy(inks);
+    gp_inkmap_reader_close(inks);
+    gp_image_reader_close(reader);
     gp_image_destroy(resized);
     gp_image_destroy(image);
     free(probe_abs);

@@ -155,12 +155,25 @@ read_rows(void *reader, int32_t y0, int32_t rows, float *rgb)
     return gp_image_reader_read(reader, y0, rows, rgb);
 }
 
+/* Where pass 2's inks go: the ink map, and the press's files if asked for. */
+typedef struct print_sink {
+    gp_inkmap_writer *inks;
+    cli_separation *separation;
+    int separate_rc; /* the separation's exit code: it prints its own errors */
+} print_sink;
+
 static gp_status
-fill_inks(void *inkmap, int32_t y0, int32_t rows, const uint8_t *inks)
+write_rows(void *user, int32_t y0, int32_t rows, const uint8_t *inks)
 {
-    size_t row = (size_t)gp_inkmap_width(inkmap) * 4;
-    memcpy(gp_inkmap_data(inkmap) + (size_t)y0 * row, inks, (size_t)rows * row);
-    return GP_OK;
+    (void)y0;
+    print_sink *sink = user;
+    gp_status st = gp_inkmap_writer_write(sink->inks, rows, inks);
+    if (st == GP_OK && sink->separation) {
+        sink->separate_rc = cli_separate_rows(sink->separation, rows, inks);
+        if (sink->separate_rc != CLI_OK)
+            return GP_ERR_IO;
+    }
+    return st;
 }
 
 int
@@ -182,6 +195,19 @@ cmd_print(int argc, char **argv)
         free(report);
         return cli_usage_error(CMD, "the report %s would overwrite %s", report_path, hit);
     }
+    /* INKS.tif and JOB.pdf of one stem would put both reports in INKS.json */
+    char *sep_report = a.separate ? cli_report_beside(a.separate) : NULL;
+    const char *mine[1] = {report_path};
+    bool clash = sep_report && report_path && cli_overwritten_input(sep_report, mine, 1);
+    free(sep_report);
+    if (clash) {
+        rc = cli_usage_error(CMD,
+                             "the separation's report and the print's would both be %s: name the "
+                             "job differently, or the print's report with --report",
+                             report_path);
+        free(report);
+        return rc;
+    }
     gp_ctx *ctx = cli_ctx_create(&a.common);
     if (!ctx) {
         free(report);
@@ -196,7 +222,6 @@ cmd_print(int argc, char **argv)
     if (probe_abs)
         a.viewing.probe_path = probe_abs;
     gp_image_reader *reader = NULL;
-    gp_inkmap *inks = NULL;
     gp_gamut *gamut = NULL;
     gp_viewing *viewing = NULL;
     gp_appearance *app = NULL;
@@ -217,13 +242,21 @@ cmd_print(int argc, char **argv)
     double t2 = cli_seconds();
     int32_t width = reader ? gp_image_reader_width(reader) : 0;
     int32_t height = reader ? gp_image_reader_height(reader) : 0;
+    /* The ink map, and the press's files with it, are written strip by strip as pass 2 makes
+     * them; all are held and committed together by cli_finish. */
+    print_sink sink = {NULL, NULL, CLI_OK};
     if (st == GP_OK)
-        st = gp_inkmap_create(ctx, width, height, &inks);
-    if (st == GP_OK)
-        st = gp_optimize_rows(ctx, width, height, read_rows, reader, gamut, app, &a.opt, fill_inks,
-                              inks, &sol);
-    if (st == GP_OK)
-        st = gp_inkmap_write(ctx, inks, a.output);
+        st = gp_inkmap_writer_open(ctx, a.output, width, height, &sink.inks);
+    if (st == GP_OK && a.separate)
+        sink.separate_rc = cli_separate_begin(ctx, a.output, a.separate, width, height,
+                                              a.common.quiet, &sink.separation);
+    if (st == GP_OK && sink.separate_rc == CLI_OK)
+        st = gp_optimize_rows(ctx, width, height, read_rows, reader, gamut, app, &a.opt, write_rows,
+                              &sink, &sol);
+    bool done = st == GP_OK && sink.separate_rc == CLI_OK;
+    gp_status closed = sink.inks ? gp_inkmap_writer_close(sink.inks, done) : GP_OK;
+    if (st == GP_OK && sink.separate_rc == CLI_OK)
+        st = closed;
     /* Absolute, so that render and report find the image from any folder. */
     char *input_abs = cli_absolute(a.input);
     if (st == GP_OK && report_path) {
@@ -238,10 +271,12 @@ cmd_print(int argc, char **argv)
         st = gp_report_write(ctx, report_path, &src, sol);
     }
     free(input_abs);
-    rc = st == GP_OK ? CLI_OK : cli_fail(ctx, st);
-    /* the press's files are outputs of the same run: held and committed with the ink map */
-    if (rc == CLI_OK && a.separate)
-        rc = cli_separate_inkmap(ctx, inks, a.output, a.separate, a.common.quiet);
+    /* a failed separation has printed its own error */
+    rc = sink.separate_rc != CLI_OK ? sink.separate_rc : (st == GP_OK ? CLI_OK : cli_fail(ctx, st));
+    if (sink.separation) {
+        int sep_rc = cli_separate_end(sink.separation, rc == CLI_OK);
+        rc = rc == CLI_OK ? sep_rc : rc;
+    }
     rc = cli_finish(ctx, rc);
     if (rc == CLI_OK && !a.common.quiet) {
         const gp_metrics *m = gp_solution_metrics(sol);
@@ -259,7 +294,6 @@ cmd_print(int argc, char **argv)
     gp_appearance_destroy(app);
     gp_viewing_destroy(viewing);
     gp_gamut_destroy(gamut);
-    gp_inkmap_destroy(inks);
     gp_image_reader_close(reader);
     free(probe_abs);
     free(gamut_abs);

@@ -564,6 +564,26 @@ GP_TEST(bad_input_is_refused)
     gpt_ctx_destroy(ctx);
 }
 
+/* print -o X.tif --separate X.pdf would put both reports in X.json: refused before anything
+ * is read or written. */
+GP_TEST(print_and_job_reports_must_differ)
+{
+    const char *in = gpt_data("radiance/night.hdr");
+    char args[4096];
+    snprintf(args, sizeof args, "print '%s' -o '%s' --separate '%s' --quiet", in, gpt_tmp("x.tif"),
+             gpt_tmp("x.pdf"));
+    GPT_CHECK(gpt_cli(args) == 1);
+    GPT_CHECK(strstr(gpt_cli_stderr(), "both be") != NULL);
+    GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == 0);
+    /* with the print's report named apart, the same job is made */
+    snprintf(args, sizeof args, "print '%s' -o '%s' --report '%s' --separate '%s' --quiet", in,
+             gpt_tmp("x.tif"), gpt_tmp("print.json"), gpt_tmp("x.pdf"));
+    GPT_CHECK_MSG(gpt_cli(args) == 0, "%s", gpt_cli_stderr());
+    GPT_CHECK(gpt_file_exists(gpt_tmp("x.pdf")) && gpt_file_exists(gpt_tmp("x.json")) &&
+              gpt_file_exists(gpt_tmp("print.json")));
+}
+
 GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equals_tificc),
+             GPT_CASE(print_and_job_reports_must_differ),
              GPT_CASE(pdf_geometry_output_intent_and_metadata),
              GPT_CASE(spot_names_silver_and_16_bits), GPT_CASE(bad_input_is_refused))
