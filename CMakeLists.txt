@@ -11,6 +11,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(GP_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(GP_TSAN "Build with -fsanitize=thread (needs clang and LLVM's OpenMP runtime)" OFF)
 option(GP_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(GP_BUILD_TESTS "Build the tests" ON)
 set(GP_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
@@ -35,6 +36,35 @@ if(GP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
                       -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(GP_TSAN)
+  # ThreadSanitizer sees only what is instrumented. GCC's libgomp is not, so its barriers look
+  # like no synchronisation at all and every parallel region after the first reports races that
+  # are not there. LLVM's runtime (libomp) with its OMPT tool Archer tells TSan what each
+  # barrier, reduction, critical section and task dependence orders; that needs clang.
+  if(GP_SANITIZE)
+    message(FATAL_ERROR "GP_TSAN and GP_SANITIZE cannot be combined: use two build folders")
+  endif()
+  if(NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "GP_TSAN needs clang with LLVM's OpenMP runtime (libomp-dev): "
+                        "configure a fresh build folder with -DCMAKE_C_COMPILER=clang")
+  endif()
+  if(NOT OpenMP_C_LIB_NAMES MATCHES "omp")
+    message(FATAL_ERROR "GP_TSAN: OpenMP resolves to '${OpenMP_C_LIB_NAMES}', not LLVM's libomp "
+                        "(apt-get install libomp-dev)")
+  endif()
+  get_filename_component(GP_OMP_LIBDIR "${OpenMP_omp_LIBRARY}" DIRECTORY)
+  find_library(GP_ARCHER NAMES archer HINTS "${GP_OMP_LIBDIR}" NO_DEFAULT_PATH)
+  find_library(GP_ARCHER NAMES archer)
+  if(NOT GP_ARCHER)
+    message(FATAL_ERROR "GP_TSAN: libarcher.so (LLVM's OpenMP tool for TSan) was not found "
+                        "beside ${OpenMP_omp_LIBRARY} (apt-get install libomp-dev)")
+  endif()
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  # Archer is linked into every program (not only named in OMP_TOOL_LIBRARIES) so that the
+  # command that the tests start, and anything run by hand, is checked the same way: libomp
+  # finds the tool's ompt_start_tool in the process when it starts.
+  add_link_options(-fsanitize=thread LINKER:--no-as-needed ${GP_ARCHER} LINKER:--as-needed)
 endif()
 
 file(GLOB GP_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)

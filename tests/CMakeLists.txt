@@ -72,3 +72,23 @@ add_test(NAME gp.hostile.cases
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/hostile/run.sh $<TARGET_FILE:glossprint>
                  ${GP_DATA_DIR} ${GP_HOSTILE_FLAGS})
 set_tests_properties(gp.hostile.cases PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1500)
+
+# The ThreadSanitizer build (GP_TSAN) checks itself: a deliberate race must be reported, and a
+# race-free program whose threads are ordered only by OpenMP barriers must not be.
+if(GP_TSAN)
+  foreach(exe racy_loop ordered_loops)
+    add_executable(tsan_${exe} ${CMAKE_CURRENT_SOURCE_DIR}/tsan/${exe}.c)
+    target_link_libraries(tsan_${exe} PRIVATE OpenMP::OpenMP_C)
+    target_compile_options(tsan_${exe} PRIVATE ${GP_WARNINGS} -g)
+  endforeach()
+  add_test(NAME gp.tsan.race_reported COMMAND tsan_racy_loop)
+  set_tests_properties(gp.tsan.race_reported PROPERTIES
+    PASS_REGULAR_EXPRESSION "WARNING: ThreadSanitizer: data race.*racy_loop\\.c:[0-9]+")
+  # Archer says when it is active; without it, whether TSan notices the barriers depends on
+  # whether the threads happened to sleep in them (so a clean run alone would prove little).
+  add_test(NAME gp.tsan.barriers_understood COMMAND tsan_ordered_loops)
+  set_tests_properties(gp.tsan.barriers_understood PROPERTIES
+    ENVIRONMENT "ARCHER_OPTIONS=verbose=1"
+    PASS_REGULAR_EXPRESSION "Archer detected OpenMP application with TSan.*ordered_loops: [0-9]+ threads"
+    FAIL_REGULAR_EXPRESSION "ThreadSanitizer|expected")
+endif()
