@@ -260,47 +260,61 @@ read_chunk_infos(gp_ctx *ctx, const char *path, exr_context_t e, gp__exr_source 
     return GP_OK;
 }
 
+/* Decodes chunk i through thread me's pipeline, which is set up on its first chunk. */
+static exr_result_t
+decode_chunk(exr_reader *x, const exr_target *t, int64_t i, int me)
+{
+    const exr_chunk_info_t *ci = &x->infos[i];
+    exr_decode_pipeline_t *d = &x->pipes[me];
+    int part = x->sel.part;
+    int64_t x0, y0;
+    chunk_origin(t, ci, &x0, &y0);
+    exr_result_t rv = x->pipe_ready[me] ? exr_decoding_update(x->e, part, ci, d)
+                                        : exr_decoding_initialize(x->e, part, ci, d);
+    if (rv == EXR_ERR_SUCCESS) {
+        x->pipe_ready[me] = 1;
+        point_channels(d, &x->sel, t, ci, x0, y0, x->scratch + (size_t)me * x->scratch_floats);
+        rv = exr_decoding_choose_default_routines(x->e, part, d);
+    }
+    if (rv == EXR_ERR_SUCCESS)
+        rv = exr_decoding_run(x->e, part, d);
+    return rv;
+}
+
+/* A pipeline that failed starts afresh. */
+static void
+reset_pipes(exr_reader *x)
+{
+    for (int i = 0; i < x->threads; i++)
+        if (x->pipe_ready[i]) {
+            exr_decoding_destroy(x->e, &x->pipes[i]);
+            x->pipes[i] = (exr_decode_pipeline_t)EXR_DECODE_PIPELINE_INITIALIZER;
+            x->pipe_ready[i] = 0;
+        }
+}
+
 /* Decodes chunks [first, end) into `t` (the window, or the caller's rows), in parallel, each
  * thread with its own pipeline. */
 static gp_status
 decode_chunks(exr_reader *x, const exr_target *t, int64_t first, int64_t end)
 {
-    gp_ctx *ctx = x->ctx;
-    exr_context_t e = x->e;
-    const exr_selection *sel = &x->sel;
-    const exr_chunk_info_t *infos = x->infos;
-    const int64_t count = x->count;
-    const size_t scratch_floats = x->scratch_floats;
-    float *scratch = x->scratch;
     int64_t failed_chunk = -1;
     exr_result_t failed_rv = EXR_ERR_SUCCESS;
-    int part = sel->part;
 #pragma omp parallel num_threads(x->threads)
     {
         const int me = thread_index();
-        exr_decode_pipeline_t *d = &x->pipes[me];
 #pragma omp for schedule(dynamic, 1)
         for (int64_t i = first; i < end; i++) {
             int64_t stop;
 #pragma omp atomic read
             stop = failed_chunk;
-            if (stop >= 0)
+            /* Chunks before a failed one still run: the lowest failure is the one reported. */
+            if (stop >= 0 && i > stop)
                 continue;
-            const exr_chunk_info_t *ci = &infos[i];
-            int64_t x0, y0;
-            chunk_origin(t, ci, &x0, &y0);
-            exr_result_t rv = x->pipe_ready[me] ? exr_decoding_update(e, part, ci, d)
-                                                : exr_decoding_initialize(e, part, ci, d);
-            if (rv == EXR_ERR_SUCCESS) {
-                x->pipe_ready[me] = 1;
-                point_channels(d, sel, t, ci, x0, y0, scratch + (size_t)me * scratch_floats);
-                rv = exr_decoding_choose_default_routines(e, part, d);
-            }
-            if (rv == EXR_ERR_SUCCESS)
-                rv = exr_decoding_run(e, part, d);
+            exr_result_t rv = decode_chunk(x, t, i, me);
             if (rv != EXR_ERR_SUCCESS) {
 #pragma omp critical(gp_exr_fail)
-                if (failed_chunk < 0) {
+                if (failed_chunk < 0 || i < failed_chunk) {
                     failed_rv = rv;
 #pragma omp atomic write
                     failed_chunk = i;
@@ -309,17 +323,19 @@ decode_chunks(exr_reader *x, const exr_target *t, int64_t first, int64_t end)
         }
     }
     if (failed_chunk >= 0) {
-        /* A pipeline that failed starts afresh. */
-        for (int i = 0; i < x->threads; i++)
-            if (x->pipe_ready[i]) {
-                exr_decoding_destroy(e, &x->pipes[i]);
-                x->pipes[i] = (exr_decode_pipeline_t)EXR_DECODE_PIPELINE_INITIALIZER;
-                x->pipe_ready[i] = 0;
-            }
+        reset_pipes(x);
+        /* The library's message is of whichever chunk failed first in time, which depends on
+         * the threads; decoding the lowest failed chunk again, alone, gives its own reason, so
+         * that a damaged file reads the same on any number of cores. */
+        x->s.has_error = 0;
+        exr_result_t rv = decode_chunk(x, t, failed_chunk, 0);
+        if (rv != EXR_ERR_SUCCESS)
+            failed_rv = rv;
+        reset_pipes(x);
         char doing[80];
         snprintf(doing, sizeof doing, "cannot decode chunk %lld of %lld", (long long)failed_chunk,
-                 (long long)count);
-        return gp__exr_fail(ctx, x->path, &x->s, failed_rv, doing);
+                 (long long)x->count);
+        return gp__exr_fail(x->ctx, x->path, &x->s, failed_rv, doing);
     }
     return GP_OK;
 }
