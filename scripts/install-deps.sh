@@ -6,6 +6,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config clang clang-format libclang-rt-14-dev libomp-dev
+  llvm # llvm-symbolizer: file and line in ThreadSanitizer's reports (libomp-dev brings Archer)
   libopenexr-dev openexr libtiff-dev libpng-dev libwebp-dev libjson-c-dev
   pfstools imagemagick
   liblcms2-dev zlib1g-dev liblcms2-utils qpdf poppler-utils ghostscript libgs-common
