@@ -44,7 +44,7 @@ elif [ "$mode" = --tsan ]; then
   # slowest cases, whose parallel code the cases kept run on smaller images: the full-size
   # optimisation (over 10 minutes alone), fast_matches_exact, sweep_beats_paper_as_seen and the
   # full-size seen thresholds.
-  select=(-R '^gp\.(tsan|optimize|seen|metrics|appearance|render|separate|gamut|exr|reader|pfm|rgbe|press|cli_print)\.'
+  select=(-R '^gp\.(tsan|optimize|seen|metrics|appearance|render|separate|gamut|exr|reader|stream_print|pfm|rgbe|press|cli_print)\.'
     -E '^gp\.(optimize\.(fitted_schedule_beats_paper_full_size|fast_matches_exact|sweep_beats_paper_as_seen)|seen\.thresholds_full_size)$')
 fi
 [ -n "${GP_DATA_DIR:-}" ] && flags+=(-DGP_DATA_DIR="$GP_DATA_DIR")
