@@ -33,10 +33,12 @@ struct gp__measure {
     float window[GP__SSIM_TAPS];
     gp_seen seen;
     float *yt, *yp; /* frames * ring * width: display luminances of the target and the print */
-    float *filt;    /* (per + 3 RADIUS) rows of one frame's five filtered moments */
-    float *bufs;    /* threads * buf_per */
+    int tasks;      /* threads that take frames in finish_rows: at most the frames */
+    float *filt;    /* tasks * filt_per: (per + 3 RADIUS) rows of a frame's filtered moments */
+    size_t filt_per;
+    float *bufs; /* threads * buf_per */
     size_t buf_per;
-    uint8_t *well;  /* (per + RADIUS) * width */
+    uint8_t *well;  /* tasks * (per + RADIUS) * width */
     double *cur_y;  /* per * width: the rows' HDR luminances */
     double *prev_y; /* width: the row above the current strip */
     uint32_t *prev_ids;
@@ -131,9 +133,14 @@ gp__measure_begin(gp_ctx *ctx, const gp__measure_setup *setup, gp__measure **out
     const size_t per = (size_t)m->per, fin = per + RADIUS;
     m->buf_per =
         (size_t)MOMENTS * (w + 2 * RADIUS) > 6 * w ? (size_t)MOMENTS * (w + 2 * RADIUS) : 6 * w;
-    size_t ring_px, filt_px;
+    /* finish_rows hands whole frames to threads: one parallel region a strip, whose barrier a
+     * thread that lost its core on a busy machine holds up once, not once a frame */
+    m->tasks = m->threads < frames ? m->threads : frames;
+    size_t ring_px, filt_px, well_px;
     bool ok = gp__size_mul(T * (size_t)m->ring, w, &ring_px) &&
-              gp__size_mul((per + 3 * RADIUS) * MOMENTS, w, &filt_px);
+              gp__size_mul((per + 3 * RADIUS) * MOMENTS, w, &m->filt_per) &&
+              gp__size_mul(m->filt_per, (size_t)m->tasks, &filt_px) &&
+              gp__size_mul(fin * (size_t)m->tasks, w, &well_px);
     if (!ok) {
         gp__measure_abort(m);
         return gp__fail(ctx, GP_ERR_LIMIT, NULL, "the image is too wide to measure");
@@ -145,7 +152,7 @@ gp__measure_begin(gp_ctx *ctx, const gp__measure_setup *setup, gp__measure **out
     m->yp = gp__alloc_array(ctx, ring_px, sizeof(float));
     m->filt = gp__alloc_array(ctx, filt_px, sizeof(float));
     m->bufs = gp__alloc_array(ctx, (size_t)m->threads, m->buf_per * sizeof(float));
-    m->well = gp__alloc_array(ctx, fin, w);
+    m->well = gp__alloc_array(ctx, well_px, 1);
     m->cur_y = gp__alloc_array(ctx, per, w * sizeof(double));
     m->prev_y = gp__alloc_array(ctx, w, sizeof(double));
     m->prev_ids = gp__alloc_array(ctx, w, sizeof(uint32_t));
@@ -249,7 +256,8 @@ ingest_row(gp__measure *m, int32_t r, int32_t y, const float *rgb, const uint32_
     m->row_inv[r] = li;
 }
 
-/* SSIM and coverage of rows [f0, f1), whose windows are all in the ring. */
+/* SSIM and coverage of rows [f0, f1), whose windows are all in the ring: the frames shared
+ * among the threads, each with its own filtered rows and coverage flags. */
 static void
 finish_rows(gp__measure *m, int32_t f0, int32_t f1)
 {
@@ -258,25 +266,26 @@ finish_rows(gp__measure *m, int32_t f0, int32_t f1)
     const int32_t hi = f1 + RADIUS < height ? f1 + RADIUS : height;
     const size_t w = (size_t)width, plane = (size_t)(hi - lo) * w, T = (size_t)m->frames;
     const int32_t pad = m->pad, block = f1 - f0;
-    memset(m->well, 0, (size_t)block * w);
-    for (int t = 0; t < m->frames; t++) {
-#pragma omp parallel num_threads(m->threads)
-        {
-            int me = 0;
+    const size_t well_per = (size_t)block * w;
+    memset(m->well, 0, well_per * (size_t)m->tasks);
+#pragma omp parallel num_threads(m->tasks)
+    {
+        int me = 0;
 #ifdef _OPENMP
-            me = omp_get_thread_num();
+        me = omp_get_thread_num();
 #endif
-            float *buf = m->bufs + (size_t)me * m->buf_per;
-#pragma omp for schedule(static)
+        float *buf = m->bufs + (size_t)me * m->buf_per, *map = buf + (size_t)MOMENTS * w;
+        float *filt = m->filt + (size_t)me * m->filt_per;
+        uint8_t *wells = m->well + (size_t)me * well_per;
+#pragma omp for schedule(dynamic, 1)
+        for (int t = 0; t < m->frames; t++) {
             for (int32_t y = lo; y < hi; y++)
                 gp__ssim_filter_row(ring_row(m, m->yt, t, y), ring_row(m, m->yp, t, y), width,
-                                    m->window, buf, m->filt + (size_t)(y - lo) * w, plane);
-#pragma omp for schedule(static)
+                                    m->window, buf, filt + (size_t)(y - lo) * w, plane);
             for (int32_t y = f0; y < f1; y++) {
                 const float *around[GP__SSIM_TAPS];
                 for (int k = 0; k < GP__SSIM_TAPS; k++)
-                    around[k] = m->filt + (size_t)(mirror(y + k - RADIUS, height) - lo) * w;
-                float *map = buf + (size_t)MOMENTS * w;
+                    around[k] = filt + (size_t)(mirror(y + k - RADIUS, height) - lo) * w;
                 gp__ssim_map_row(around, plane, width, m->window, buf, map);
                 double row = 0;
                 if (y >= pad && y < height - pad)
@@ -285,7 +294,7 @@ finish_rows(gp__measure *m, int32_t f0, int32_t f1)
                 m->row_ssim[(size_t)(y - f0) * T + (size_t)t] = row;
                 if (m->seen.informative_per_frame[t]) {
                     const float *yt = ring_row(m, m->yt, t, y);
-                    uint8_t *well = m->well + (size_t)(y - f0) * w;
+                    uint8_t *well = wells + (size_t)(y - f0) * w;
                     for (int32_t x = 0; x < width; x++)
                         well[x] |= gp__seen_well(yt[x], map[x]);
                 }
@@ -294,8 +303,12 @@ finish_rows(gp__measure *m, int32_t f0, int32_t f1)
     }
     for (int32_t r = 0; r < block; r++) {
         uint64_t covered = 0;
-        for (size_t x = 0; x < w; x++)
-            covered += m->well[(size_t)r * w + x];
+        for (size_t x = 0; x < w; x++) {
+            uint8_t any = 0;
+            for (int k = 0; k < m->tasks; k++)
+                any |= m->well[(size_t)k * well_per + (size_t)r * w + x];
+            covered += any;
+        }
         for (size_t t = 0; t < T; t++)
             m->ssim[t] += m->row_ssim[(size_t)r * T + t];
         m->covered += (double)covered;

@@ -19,11 +19,6 @@
 #define INFORMATIVE_SHARE 0.05
 #define INFORMATIVE_DARK 0.04
 #define INFORMATIVE_LIGHT 0.96
-/* A pixel is shown well where its target's display luminance is in [WELL_LO, WELL_HI] and the
- * local SSIM at least WELL_SSIM. */
-#define WELL_LO 0.1
-#define WELL_HI 0.9
-#define WELL_SSIM 0.8
 /* Consecutive exposures this far apart (stops) count as distinct. */
 #define DISTINCT_STOPS 0.25
 /* Adapting may push at most this share of the print's pixels past display white. */
@@ -136,12 +131,6 @@ gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *real, int fra
     }
     gp__free(ctx, luma);
     return GP_OK;
-}
-
-bool
-gp__seen_well(float target_display, float local_ssim)
-{
-    return target_display >= WELL_LO && target_display <= WELL_HI && local_ssim >= WELL_SSIM;
 }
 
 void

@@ -15,8 +15,13 @@
 gp_status gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
                          const double *exposures, double key, const gp__encode_table *tab,
                          gp_seen *out);
-/* Whether a pixel is shown well: its target's display luminance and the local SSIM. */
-bool gp__seen_well(float target_display, float local_ssim);
+/* A pixel is shown well where its target's display luminance is in [0.1, 0.9] and the local
+ * SSIM at least 0.8. */
+static inline bool
+gp__seen_well(float target_display, float local_ssim)
+{
+    return target_display >= 0.1f && target_display <= 0.9f && local_ssim >= 0.8f;
+}
 /* coverage (covered of pixels), informative_frames, the medians and the schedule's measures,
  * once ssim_per_frame and de2000_per_frame are in. */
 void gp__seen_finish(const double *exposures, int frames, double covered, double pixels,
