@@ -32,9 +32,10 @@ struct gp__measure {
     gp__encode_table tab;
     float window[GP__SSIM_TAPS];
     gp_seen seen;
-    float *yt, *yp; /* frames * ring * width: display luminances of the target and the print */
-    int tasks;      /* threads that take frames in finish_rows: at most the frames */
-    float *filt;    /* tasks * filt_per: (per + 3 RADIUS) rows of a frame's filtered moments */
+    float *ring_rgb;    /* ring * width * 3: the last rows' pixels... */
+    uint32_t *ring_ids; /* ring * width: ...and groups, from which SSIM's inputs are remade */
+    int tasks;          /* threads that take frames in finish_rows: at most the frames */
+    float *filt;        /* tasks * filt_per: a frame's filtered moments, TAPS rows rolling */
     size_t filt_per;
     float *bufs; /* threads * buf_per */
     size_t buf_per;
@@ -67,7 +68,7 @@ gp__measure_abort(gp__measure *m)
     if (!m)
         return;
     gp_ctx *ctx = m->ctx;
-    void *owned[] = {m->glum,   m->gshown,   m->glab,    m->yt,        m->yp,       m->filt,
+    void *owned[] = {m->glum,   m->gshown,   m->glab,    m->ring_rgb,  m->ring_ids, m->filt,
                      m->bufs,   m->well,     m->cur_y,   m->prev_y,    m->prev_ids, m->row_sq,
                      m->row_de, m->row_ssim, m->row_den, m->row_pairs, m->row_inv,  m->row_covered};
     for (size_t i = 0; i < sizeof owned / sizeof owned[0]; i++)
@@ -131,14 +132,15 @@ gp__measure_begin(gp_ctx *ctx, const gp__measure_setup *setup, gp__measure **out
     gp__ssim_window(m->window);
     const size_t groups = setup->colors->count, w = (size_t)width, T = (size_t)frames;
     const size_t per = (size_t)m->per, fin = per + RADIUS;
-    m->buf_per =
-        (size_t)MOMENTS * (w + 2 * RADIUS) > 6 * w ? (size_t)MOMENTS * (w + 2 * RADIUS) : 6 * w;
+    /* a thread's scratch: the row filter's padded products, then the column sums (5 w), the
+     * SSIM row, the print's display luminances of a row and the target's of TAPS rows */
+    m->buf_per = (size_t)MOMENTS * (w + 2 * RADIUS) + (7 + GP__SSIM_TAPS) * w;
     /* finish_rows hands whole frames to threads: one parallel region a strip, whose barrier a
      * thread that lost its core on a busy machine holds up once, not once a frame */
     m->tasks = m->threads < frames ? m->threads : frames;
     size_t ring_px, filt_px, well_px;
-    bool ok = gp__size_mul(T * (size_t)m->ring, w, &ring_px) &&
-              gp__size_mul((per + 3 * RADIUS) * MOMENTS, w, &m->filt_per) &&
+    bool ok = gp__size_mul((size_t)m->ring, w, &ring_px) &&
+              gp__size_mul((size_t)GP__SSIM_TAPS * MOMENTS, w, &m->filt_per) &&
               gp__size_mul(m->filt_per, (size_t)m->tasks, &filt_px) &&
               gp__size_mul(fin * (size_t)m->tasks, w, &well_px);
     if (!ok) {
@@ -148,8 +150,8 @@ gp__measure_begin(gp_ctx *ctx, const gp__measure_setup *setup, gp__measure **out
     m->glum = gp__alloc_array(ctx, groups ? groups : 1, T * sizeof(float));
     m->gshown = gp__alloc_array(ctx, groups ? groups : 1, T * sizeof(float));
     m->glab = gp__alloc_array(ctx, groups ? groups : 1, T * 3 * sizeof(float));
-    m->yt = gp__alloc_array(ctx, ring_px, sizeof(float));
-    m->yp = gp__alloc_array(ctx, ring_px, sizeof(float));
+    m->ring_rgb = gp__alloc_array(ctx, ring_px, 3 * sizeof(float));
+    m->ring_ids = gp__alloc_array(ctx, ring_px, sizeof(uint32_t));
     m->filt = gp__alloc_array(ctx, filt_px, sizeof(float));
     m->bufs = gp__alloc_array(ctx, (size_t)m->threads, m->buf_per * sizeof(float));
     m->well = gp__alloc_array(ctx, well_px, 1);
@@ -163,9 +165,10 @@ gp__measure_begin(gp_ctx *ctx, const gp__measure_setup *setup, gp__measure **out
     m->row_pairs = gp__calloc_array(ctx, per, sizeof(uint64_t));
     m->row_inv = gp__calloc_array(ctx, per, sizeof(uint64_t));
     m->row_covered = gp__calloc_array(ctx, fin, sizeof(uint64_t));
-    if (!m->glum || !m->gshown || !m->glab || !m->yt || !m->yp || !m->filt || !m->bufs ||
-        !m->well || !m->cur_y || !m->prev_y || !m->prev_ids || !m->row_sq || !m->row_de ||
-        !m->row_den || !m->row_ssim || !m->row_pairs || !m->row_inv || !m->row_covered) {
+    if (!m->glum || !m->gshown || !m->glab || !m->ring_rgb || !m->ring_ids || !m->filt ||
+        !m->bufs || !m->well || !m->cur_y || !m->prev_y || !m->prev_ids || !m->row_sq ||
+        !m->row_de || !m->row_den || !m->row_ssim || !m->row_pairs || !m->row_inv ||
+        !m->row_covered) {
         gp__measure_abort(m);
         return ctx->last_status;
     }
@@ -180,11 +183,30 @@ gp__measure_begin(gp_ctx *ctx, const gp__measure_setup *setup, gp__measure **out
     return GP_OK;
 }
 
-static float *
-ring_row(const gp__measure *m, float *plane, int t, int32_t y)
+static size_t
+ring_slot(const gp__measure *m, int32_t y)
 {
-    size_t slot = (size_t)t * (size_t)m->ring + (size_t)(y % m->ring);
-    return plane + slot * (size_t)m->width;
+    return (size_t)(y % m->ring) * (size_t)m->width;
+}
+
+/* SSIM's inputs for one row and frame, remade from the ring: the target's display luminance
+ * from the pixels, the print's from their groups. */
+static void
+display_rows(const gp__measure *m, int t, int32_t y, float *yt, float *yp)
+{
+    const size_t slot = ring_slot(m, y), T = (size_t)m->frames;
+    const float *rgb = m->ring_rgb + slot * 3, u = m->u[t];
+    const uint32_t *ids = m->ring_ids + slot;
+    for (int32_t x = 0; x < m->width; x++) {
+        const float *p = rgb + (size_t)x * 3;
+        float target[3];
+        for (int c = 0; c < 3; c++) {
+            float v = u * p[c];
+            target[c] = v < 1.0f ? v : 1.0f;
+        }
+        yt[x] = gp__display_luminance(&m->tab, target);
+        yp[x] = m->gshown[(size_t)ids[x] * T + (size_t)t];
+    }
 }
 
 /* One row's Eq. 1, CIEDE2000 and inversions, and its display luminances into the ring. */
@@ -201,8 +223,9 @@ ingest_row(gp__measure *m, int32_t r, int32_t y, const float *rgb, const uint32_
         sq[t] = de[t] = 0;
         den[t] = 0;
     }
+    memcpy(m->ring_rgb + ring_slot(m, y) * 3, rgb + o * 3, (size_t)width * 3 * sizeof(float));
+    memcpy(m->ring_ids + ring_slot(m, y), ids + o, (size_t)width * sizeof(uint32_t));
     for (int t = 0; t < frames; t++) {
-        float *yt = ring_row(m, m->yt, t, y), *yp = ring_row(m, m->yp, t, y);
         for (int32_t x = 0; x < width; x++) {
             const float *p = rgb + (o + (size_t)x) * 3;
             const uint32_t id = ids[o + (size_t)x];
@@ -215,8 +238,6 @@ ingest_row(gp__measure *m, int32_t r, int32_t y, const float *rgb, const uint32_
                 e += d * d;
             }
             sq[t] += (double)e;
-            yt[x] = gp__display_luminance(&m->tab, target);
-            yp[x] = m->gshown[(size_t)id * T + (size_t)t];
             if (lattice_row && x % m->stride == 0) {
                 double lab[3], ink_lab[3];
                 const float *gl = m->glab + ((size_t)id * T + (size_t)t) * 3;
@@ -263,8 +284,7 @@ finish_rows(gp__measure *m, int32_t f0, int32_t f1)
 {
     const int32_t width = m->width, height = m->height;
     const int32_t lo = f0 - RADIUS > 0 ? f0 - RADIUS : 0;
-    const int32_t hi = f1 + RADIUS < height ? f1 + RADIUS : height;
-    const size_t w = (size_t)width, plane = (size_t)(hi - lo) * w, T = (size_t)m->frames;
+    const size_t w = (size_t)width, T = (size_t)m->frames;
     const int32_t pad = m->pad, block = f1 - f0;
     const size_t well_per = (size_t)block * w;
     memset(m->well, 0, well_per * (size_t)m->tasks);
@@ -274,26 +294,36 @@ finish_rows(gp__measure *m, int32_t f0, int32_t f1)
 #ifdef _OPENMP
         me = omp_get_thread_num();
 #endif
-        float *buf = m->bufs + (size_t)me * m->buf_per, *map = buf + (size_t)MOMENTS * w;
+        float *buf = m->bufs + (size_t)me * m->buf_per;
+        float *acc = buf + (size_t)MOMENTS * (w + 2 * RADIUS), *map = acc + (size_t)MOMENTS * w;
+        float *yp = map + w, *yt_rows = yp + w; /* yt_rows: TAPS rows, rolling as filt */
         float *filt = m->filt + (size_t)me * m->filt_per;
+        const size_t plane = (size_t)GP__SSIM_TAPS * w;
         uint8_t *wells = m->well + (size_t)me * well_per;
 #pragma omp for schedule(dynamic, 1)
         for (int t = 0; t < m->frames; t++) {
-            for (int32_t y = lo; y < hi; y++)
-                gp__ssim_filter_row(ring_row(m, m->yt, t, y), ring_row(m, m->yp, t, y), width,
-                                    m->window, buf, filt + (size_t)(y - lo) * w, plane);
+            /* the filtered rows roll through TAPS slots: row r in slot r % TAPS; every row a
+             * window needs (mirrored at the edges) is within RADIUS of its centre */
+            int32_t filtered = lo;
             for (int32_t y = f0; y < f1; y++) {
+                int32_t need = y + RADIUS < height ? y + RADIUS : height - 1;
+                for (; filtered <= need; filtered++) {
+                    size_t slot = (size_t)(filtered % GP__SSIM_TAPS) * w;
+                    display_rows(m, t, filtered, yt_rows + slot, yp);
+                    gp__ssim_filter_row(yt_rows + slot, yp, width, m->window, buf, filt + slot,
+                                        plane);
+                }
                 const float *around[GP__SSIM_TAPS];
                 for (int k = 0; k < GP__SSIM_TAPS; k++)
-                    around[k] = filt + (size_t)(mirror(y + k - RADIUS, height) - lo) * w;
-                gp__ssim_map_row(around, plane, width, m->window, buf, map);
+                    around[k] = filt + (size_t)(mirror(y + k - RADIUS, height) % GP__SSIM_TAPS) * w;
+                gp__ssim_map_row(around, plane, width, m->window, acc, map);
                 double row = 0;
                 if (y >= pad && y < height - pad)
                     for (int32_t x = pad; x < width - pad; x++)
                         row += (double)map[x];
                 m->row_ssim[(size_t)(y - f0) * T + (size_t)t] = row;
                 if (m->seen.informative_per_frame[t]) {
-                    const float *yt = ring_row(m, m->yt, t, y);
+                    const float *yt = yt_rows + (size_t)(y % GP__SSIM_TAPS) * w;
                     uint8_t *well = wells + (size_t)(y - f0) * w;
                     for (int32_t x = 0; x < width; x++)
                         well[x] |= gp__seen_well(yt[x], map[x]);
