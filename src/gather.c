@@ -8,26 +8,21 @@
  * the rows were split.
  */
 #include "stream.h"
-#include "perceptual.h"
 
 #include <math.h>
 #include <string.h>
 
-/* A strip of float RGB near this many bytes, and the measures' ring of display luminances (two
- * floats a pixel and frame over a strip and the SSIM window's rows on either side) near this. */
-#define STRIP_BYTES ((size_t)4 << 20)
-#define RING_BYTES ((size_t)24 << 20)
-#define STRIP_MIN 16
+/* A strip of float RGB near this many bytes: a pass's buffers (about 60 bytes a pixel of a
+ * strip, with the measures' ring) then stay near the same size whatever the image's width. */
+#define STRIP_BYTES ((size_t)2 << 20)
+#define STRIP_MIN 8
 
 int32_t
 gp__strip_rows(int32_t width, int32_t height, int frames)
 {
+    (void)frames;
     size_t w = (size_t)(width > 0 ? width : 1);
     size_t rows = STRIP_BYTES / (w * 3 * sizeof(float));
-    size_t ring = RING_BYTES / (w * 2 * sizeof(float) * (size_t)(frames > 0 ? frames : 1));
-    ring = ring > 2 * GP__SSIM_RADIUS ? ring - 2 * GP__SSIM_RADIUS : 0;
-    if (ring < rows)
-        rows = ring;
     if (rows < STRIP_MIN)
         rows = STRIP_MIN;
     return rows > (size_t)height ? (height > 0 ? height : 1) : (int32_t)rows;

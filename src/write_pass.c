@@ -6,6 +6,9 @@
 #include "stream.h"
 
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 gp_status
 gp__write_pass(gp_ctx *ctx, const gp__rows *rows, const gp__ink_rows *inks,
@@ -18,11 +21,13 @@ gp__write_pass(gp_ctx *ctx, const gp__rows *rows, const gp__ink_rows *inks,
     const size_t strip = (size_t)per * (size_t)width;
     float *rgb = gp__alloc_array(ctx, strip, 3 * sizeof(float));
     uint8_t *ink = gp__alloc_array(ctx, strip, 4);
-    gp__group_key *keys = gp__alloc_array(ctx, strip, sizeof(gp__group_key));
+    const int threads = gp__threads(ctx);
+    /* a row of keys per thread: the keys of a whole strip would be the pass's largest buffer */
+    gp__group_key *keys =
+        gp__alloc_array(ctx, (size_t)threads * (size_t)width, sizeof(gp__group_key));
     uint32_t *ids = gp__alloc_array(ctx, strip, sizeof(uint32_t));
     gp__measure *m = NULL;
     gp_status st = rgb && ink && keys && ids ? gp__measure_begin(ctx, setup, &m) : ctx->last_status;
-    const int threads = gp__threads(ctx);
     double spent = 0;
     for (int32_t y0 = 0; st == GP_OK && y0 < height; y0 += per) {
         int32_t n_rows = height - y0 < per ? height - y0 : per;
@@ -36,9 +41,13 @@ gp__write_pass(gp_ctx *ctx, const gp__rows *rows, const gp__ink_rows *inks,
 #pragma omp parallel for schedule(static) reduction(+ : missing) num_threads(threads)
         for (int32_t r = 0; r < n_rows; r++) {
             size_t o = (size_t)r * (size_t)width;
-            gp__groups_keys(groups, rgb + o * 3, by_ink ? ink + o * 4 : NULL, (size_t)width,
-                            keys + o);
-            if (!gp__groups_lookup(groups, keys + o, (size_t)width, ids + o)) {
+#ifdef _OPENMP
+            gp__group_key *row = keys + (size_t)omp_get_thread_num() * (size_t)width;
+#else
+            gp__group_key *row = keys;
+#endif
+            gp__groups_keys(groups, rgb + o * 3, by_ink ? ink + o * 4 : NULL, (size_t)width, row);
+            if (!gp__groups_lookup(groups, row, (size_t)width, ids + o)) {
                 missing++;
                 continue;
             }
