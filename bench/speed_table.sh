@@ -2,7 +2,7 @@
 # Issue 11's figures, side by side in one run on this machine:
 #  1. `glossprint print` against pfstmo's Reinhard 02 tone mapping of the same file
 #     (pfsin F | pfstmo_reinhard02 | pfsgamma -g 2.2 | pfsout out.png), whole process, median of
-#     5 runs: wall, CPU (user + system) and peak RSS, and the wall-time ratio;
+#     5 runs (the two alternating): wall, CPU (user + system) and peak RSS, and the wall-time ratio;
 #  2. prints streamed from synthetic 48, 50 and 200 MP Radiance files (bench_stream --make-rgbe,
 #     written row by row under TMP and deleted): wall, throughput and peak RSS.
 #   bench/speed_table.sh [OUT_DIR]    (default out/speed-table; writes OUT_DIR/table.md)
@@ -26,10 +26,8 @@ measure() {
   awk '{ printf "%.3f %.3f %.1f\n", $1, $2 + $3, $4 / 1024 }' "$tmp/time"
 }
 
-# the median (by wall time) of 5 runs
-median5() {
-  for _ in 1 2 3 4 5; do measure "$@"; done | sort -n | sed -n 3p
-}
+# the median (by wall time) of the lines of a file
+median() { sort -n "$1" | sed -n "$(( ($(wc -l < "$1") + 1) / 2 ))p"; }
 
 tonemap() {
   pfsin "$1" | pfstmo_reinhard02 | pfsgamma -g 2.2 | pfsout "$tmp/tm.png"
@@ -37,8 +35,9 @@ tonemap() {
 export -f tonemap
 export tmp
 
-# A resampled 768x768 photograph, as the paper's test size.
-pfsin "$data/hdri/city.exr" | pfssize -x 768 -y 768 | pfsout "$tmp/city-768.exr" 2>/dev/null
+# A resampled 768x768 photograph (the middle 512x512 of city, enlarged), the paper's test size.
+pfsin "$data/hdri/city.exr" 2>/dev/null | pfscut 256 0 767 511 |
+  pfssize -x 768 -y 768 | pfsout "$tmp/city-768.exr"
 
 {
   echo "| file | size | range (stops) | print wall / CPU s | print peak MiB | Reinhard 02 wall / CPU s | Reinhard 02 peak MiB | ratio (wall) |"
@@ -49,8 +48,14 @@ pfsin "$data/hdri/city.exr" | pfssize -x 768 -y 768 | pfsout "$tmp/city-768.exr"
 import json, sys
 i = json.load(sys.stdin)
 print(i["width"], i["height"], "%.1f" % i["range_stops"])')
-    read -r pw pc pm < <(median5 "$gp" print "$f" -o "$tmp/p.tif" --quiet)
-    read -r tw tc tm < <(median5 bash -c 'tonemap "$0"' "$f")
+    # the two alternate, so that both see the same load
+    : > "$tmp/ours"; : > "$tmp/theirs"
+    for _ in 1 2 3 4 5; do
+      measure "$gp" print "$f" -o "$tmp/p.tif" --quiet >> "$tmp/ours"
+      measure bash -c 'tonemap "$0"' "$f" >> "$tmp/theirs"
+    done
+    read -r pw pc pm < <(median "$tmp/ours")
+    read -r tw tc tm < <(median "$tmp/theirs")
     name=$(basename "$f")
     echo "| $name | ${w}x${h} | $range | $pw / $pc | $pm | $tw / $tc | $tm | $(echo "$pw $tw" | awk '{ printf "%.2f", $1 / $2 }') |"
   done
