@@ -10,6 +10,7 @@
  * (1993) in the embedding, and every candidate's exact distance is computed in full: the
  * search is exact (tests/test_optimize.c checks it against brute force on real targets).
  */
+#include "linalg.h"
 #include "optimize_internal.h"
 
 #include <float.h>

@@ -10,6 +10,7 @@
  * optimize_order.c (docs/method.md, "Inversions"). Also
  * gp_evaluate and the solution's accessors.
  */
+#include "linalg.h"
 #include "srgb_table.h"
 #include "stream.h"
 
@@ -129,40 +130,6 @@ double
 gp__job_objective(const gp__job *job, const double *s)
 {
     return job_objective(job, s, false);
-}
-
-/* Solves the n x n system (n <= 4) a x = b by Cholesky; false if a is not positive definite. */
-static bool
-cholesky_solve(int n, double a[16], const double *b, double *x)
-{
-    double l[16] = {0};
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j <= i; j++) {
-            double s = a[i * 4 + j];
-            for (int k = 0; k < j; k++)
-                s -= l[i * 4 + k] * l[j * 4 + k];
-            if (i == j) {
-                if (!(s > 0))
-                    return false;
-                l[i * 4 + i] = sqrt(s);
-            } else {
-                l[i * 4 + j] = s / l[j * 4 + j];
-            }
-        }
-    double z[4];
-    for (int i = 0; i < n; i++) {
-        double s = b[i];
-        for (int k = 0; k < i; k++)
-            s -= l[i * 4 + k] * z[k];
-        z[i] = s / l[i * 4 + i];
-    }
-    for (int i = n - 1; i >= 0; i--) {
-        double s = z[i];
-        for (int k = i + 1; k < n; k++)
-            s -= l[k * 4 + i] * x[k];
-        x[i] = s / l[i * 4 + i];
-    }
-    return true;
 }
 
 /* What one colour's refinement works with (per thread). */
@@ -325,7 +292,7 @@ refine(const gp__model *m, const lm_goal *goal, lm_state **stp, lm_state **tmpp)
                 a[i * 4 + j] = h[free_idx[i] * 4 + free_idx[j]];
             a[i * 4 + i] *= 1 + lambda;
         }
-        if (!cholesky_solve(nf, a, b, x)) {
+        if (!gp__cholesky_solve(nf, a, b, x)) {
             lambda *= 10;
             continue;
         }

@@ -102,17 +102,6 @@ void gp__nn_destroy(gp__nn *nn);
  * returns how many were found (min(k, count)). Thread-safe. */
 int gp__nn_query(const gp__nn *nn, const float *q, int k, uint32_t *idx, double *d2);
 
-/* ---- least squares (optimize_paper.c) ---- */
-
-/* Solves min |B x - y|^2 for n <= 16 columns b_j (each of m floats, column j at B + j * m),
- * through the normal equations and a pseudo-inverse (eigenvalues below 1e-10 of the largest
- * are dropped), so a rank-deficient system (T = 1, equal samples) still gets the
- * minimum-norm solution. */
-void gp__lstsq(int n, int m, const double *B, const double *y, double *x);
-/* The eigen-decomposition of a symmetric n x n matrix (row-major, overwritten: its diagonal
- * ends as the eigenvalues) by cyclic Jacobi rotations; v gets the eigenvectors as columns. */
-void gp__eigen_sym(int n, double *a, double *v);
-
 /* ---- the solution and the iteration (optimize.c) ---- */
 
 struct gp_solution {

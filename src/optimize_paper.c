@@ -4,101 +4,12 @@
  * step (the M nearest gamut samples by appearance over the 3T values, least-squares weights,
  * the weighted ink clamped into the gamut, Eq. 5) and the exposure step (Eq. 7). The ink is
  * then rounded to the 8 bits that are printed, and every error is that of the printed ink.
- * Also the small least-squares solver both methods use.
  */
+#include "linalg.h"
 #include "optimize_internal.h"
 
 #include <math.h>
 #include <string.h>
-
-/* Eigenvalues of the normal matrix below this fraction of the largest are dropped (singular
- * values below 1e-5 of the largest): the 5 nearest samples are often linearly dependent (most
- * pixels of a real photograph on a 6-level gamut give ratios below 1e-15, measured), and then
- * the least-squares weights are the minimum-norm ones. */
-#define PINV_TOLERANCE 1e-10
-#define JACOBI_SWEEPS 60
-
-void
-gp__eigen_sym(int n, double *a, double *v)
-{
-    for (int i = 0; i < n; i++)
-        for (int j = 0; j < n; j++)
-            v[i * n + j] = i == j;
-    for (int sweep = 0; sweep < JACOBI_SWEEPS; sweep++) {
-        double off = 0, diag = 0;
-        for (int i = 0; i < n; i++) {
-            diag += a[i * n + i] * a[i * n + i];
-            for (int j = i + 1; j < n; j++)
-                off += a[i * n + j] * a[i * n + j];
-        }
-        if (off <= 1e-30 * diag || off == 0)
-            break;
-        for (int p = 0; p < n; p++)
-            for (int q = p + 1; q < n; q++) {
-                double apq = a[p * n + q];
-                if (apq == 0)
-                    continue;
-                double theta = (a[q * n + q] - a[p * n + p]) / (2 * apq);
-                double t = (theta >= 0 ? 1 : -1) / (fabs(theta) + sqrt(theta * theta + 1));
-                double c = 1 / sqrt(t * t + 1), s = t * c;
-                for (int k = 0; k < n; k++) {
-                    double akp = a[k * n + p], akq = a[k * n + q];
-                    a[k * n + p] = c * akp - s * akq;
-                    a[k * n + q] = s * akp + c * akq;
-                }
-                for (int k = 0; k < n; k++) {
-                    double apk = a[p * n + k], aqk = a[q * n + k];
-                    a[p * n + k] = c * apk - s * aqk;
-                    a[q * n + k] = s * apk + c * aqk;
-                }
-                for (int k = 0; k < n; k++) {
-                    double vkp = v[k * n + p], vkq = v[k * n + q];
-                    v[k * n + p] = c * vkp - s * vkq;
-                    v[k * n + q] = s * vkp + c * vkq;
-                }
-            }
-    }
-}
-
-void
-gp__lstsq(int n, int m, const double *B, const double *y, double *x)
-{
-    double h[GP__MAX_NEIGHBOURS * GP__MAX_NEIGHBOURS], v[GP__MAX_NEIGHBOURS * GP__MAX_NEIGHBOURS];
-    double g[GP__MAX_NEIGHBOURS];
-    for (int i = 0; i < n; i++) {
-        const double *bi = B + (size_t)i * (size_t)m;
-        double gi = 0;
-        for (int d = 0; d < m; d++)
-            gi += bi[d] * y[d];
-        g[i] = gi;
-        for (int j = i; j < n; j++) {
-            const double *bj = B + (size_t)j * (size_t)m;
-            double s = 0;
-            for (int d = 0; d < m; d++)
-                s += bi[d] * bj[d];
-            h[i * n + j] = h[j * n + i] = s;
-        }
-    }
-    gp__eigen_sym(n, h, v);
-    double lmax = 0;
-    for (int i = 0; i < n; i++)
-        lmax = h[i * n + i] > lmax ? h[i * n + i] : lmax;
-    for (int i = 0; i < n; i++)
-        x[i] = 0;
-    if (!(lmax > 0))
-        return;
-    for (int e = 0; e < n; e++) {
-        double l = h[e * n + e];
-        if (!(l > PINV_TOLERANCE * lmax))
-            continue;
-        double proj = 0;
-        for (int i = 0; i < n; i++)
-            proj += v[i * n + e] * g[i];
-        proj /= l;
-        for (int i = 0; i < n; i++)
-            x[i] += v[i * n + e] * proj;
-    }
-}
 
 /* The ink values of gamut sample k (k = ((ir nG + ig) nB + ib) nW + iw). */
 static void
