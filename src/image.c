@@ -57,6 +57,15 @@ gp__image_new(gp_ctx *ctx, const char *path, int64_t width, int64_t height, gp_i
 }
 
 gp_status
+gp__image_rows(void *image, int32_t y0, int32_t rows, float *rgb)
+{
+    const gp_image *im = image;
+    memcpy(rgb, im->rgb + (size_t)y0 * (size_t)im->width * 3,
+           (size_t)rows * (size_t)im->width * 3 * sizeof(float));
+    return GP_OK;
+}
+
+gp_status
 gp_image_create(gp_ctx *ctx, int32_t width, int32_t height, gp_image **out)
 {
     if (!out)

@@ -4,12 +4,19 @@
  * (docs/design.md, "Formats"), and its TIFF file (four samples, the white ink an extra sample),
  * written and read strip by strip; the whole-map read and write are loops over those.
  */
-#include "optimize_internal.h"
+#include "internal.h"
 
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
+
+struct gp_inkmap {
+    gp_ctx *ctx;
+    int32_t width;
+    int32_t height;
+    uint8_t *data; /* width * height * 4 */
+};
 
 /* An ink map TIFF being written: the atomic temporary and libtiff's row writer on it. */
 struct gp_inkmap_writer {
@@ -86,6 +93,22 @@ const uint8_t *
 gp_inkmap_data_const(const gp_inkmap *inkmap)
 {
     return inkmap ? inkmap->data : NULL;
+}
+
+gp_status
+gp__inkmap_get_rows(void *map, int32_t y0, int32_t rows, uint8_t *inks)
+{
+    const gp_inkmap *m = map;
+    memcpy(inks, m->data + (size_t)y0 * (size_t)m->width * 4, (size_t)rows * (size_t)m->width * 4);
+    return GP_OK;
+}
+
+gp_status
+gp__inkmap_put_rows(void *map, int32_t y0, int32_t rows, const uint8_t *inks)
+{
+    gp_inkmap *m = map;
+    memcpy(m->data + (size_t)y0 * (size_t)m->width * 4, inks, (size_t)rows * (size_t)m->width * 4);
+    return GP_OK;
 }
 
 static void

@@ -19,6 +19,8 @@
 #endif
 
 #define GP_MESSAGE_MAX 1024
+/* The library's own name for the public frame limit (viewing.h). */
+#define GP__MAX_FRAMES GP_MAX_FRAMES
 
 /* A regular file this context has read: an output may not replace it. */
 typedef struct gp__input_id {
@@ -87,6 +89,8 @@ void gp__free(gp_ctx *ctx, void *ptr);
 char *gp__strdup(gp_ctx *ctx, const char *s);
 /* The number of threads to use for parallel work (>= 1). */
 int gp__threads(const gp_ctx *ctx);
+/* Seconds on a monotonic clock, for the timings. */
+double gp__seconds(void);
 
 /* ---- images (image.c) ---- */
 
@@ -98,6 +102,8 @@ struct gp_image {
     gp_image_info info;
 };
 
+/* Rows [y0, y0 + rows) of an image in memory, as a gp_read_rows_fn (image: the gp_image). */
+gp_status gp__image_rows(void *image, int32_t y0, int32_t rows, float *rgb);
 /* Checks width x height against the context's limits; reports GP_ERR_LIMIT or BAD_INPUT
  * naming `path`. */
 gp_status gp__image_check_size(gp_ctx *ctx, const char *path, int64_t width, int64_t height);
@@ -128,6 +134,12 @@ bool gp__rgb_to_xyz_matrix(const float chromaticities[8], double m[3][3]);
 /* The 3x3 matrix from linear Rec.709 to the RGB space of `chromaticities` (the writer's
  * inverse of gp__image_convert_primaries without adaptation); false if degenerate. */
 bool gp__rec709_to_rgb_matrix(const float chromaticities[8], double m[3][3]);
+
+/* ---- ink maps in memory (inkmap.c) ---- */
+
+/* Rows [y0, y0 + rows) of a gp_inkmap, read (a gp_read_inks_fn) or written (a gp_write_inks_fn). */
+gp_status gp__inkmap_get_rows(void *map, int32_t y0, int32_t rows, uint8_t *inks);
+gp_status gp__inkmap_put_rows(void *map, int32_t y0, int32_t rows, const uint8_t *inks);
 
 /* ---- readers: sniffing a file's first bytes (the decoders are in image_reader.h) ---- */
 

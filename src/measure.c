@@ -8,6 +8,7 @@
  * before the rows. Sums are taken per row and then in row order: the result does not depend on
  * how the rows were split nor on the threads.
  */
+#include "order_pairs.h"
 #include "seen.h"
 
 #include <math.h>

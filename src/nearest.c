@@ -11,7 +11,7 @@
  * search is exact (tests/test_optimize.c checks it against brute force on real targets).
  */
 #include "linalg.h"
-#include "optimize_internal.h"
+#include "nearest.h"
 
 #include <float.h>
 #include <math.h>

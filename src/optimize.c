@@ -11,6 +11,7 @@
  * gp_evaluate and the solution's accessors.
  */
 #include "linalg.h"
+#include "optimize_internal.h"
 #include "srgb_table.h"
 #include "stream.h"
 
@@ -18,10 +19,29 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
+
+/* What gp_optimize and gp_evaluate return (the accessors are at the end of this file). */
+struct gp_solution {
+    gp_ctx *ctx;
+    gp_inkmap *inkmap; /* NULL when the inks went out in rows */
+    int32_t width, height;
+    int frames;
+    double exposures[GP__MAX_FRAMES];
+    double key;
+    gp_metrics metrics;
+    gp_timing timing;
+    const char *method;
+    gp_optimize_config config;
+    int exposures_given;
+    int iter_count;
+    int best;
+    double *iter_objective; /* iterations cap */
+    double *iter_rmse;
+    double *iter_exposures; /* cap * frames */
+};
 
 /* Levenberg-Marquardt: iterations per seed; the step (ink units) that counts as converged; a
  * rejected step shorter than LM_REJECTED_STEP also ends it (the optimum is within that of the
@@ -56,14 +76,6 @@
  * ink (docs/method.md, "Inversions"); at most TARGET_STEP / 2 of target error, below the
  * 1/255 of an 8-bit ink step. */
 #define TARGET_STEP (1.0f / 512)
-
-double
-gp__seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* The squared error as displayed of one colour over its frames: its appearance a encoded here,
  * its targets ey already encoded (each once per solve, not once per candidate ink). */
@@ -1062,34 +1074,6 @@ gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
     return GP_OK;
 }
 
-/* Rows of an image in memory. */
-static gp_status
-image_rows(void *user, int32_t y0, int32_t rows, float *rgb)
-{
-    const gp_image *image = user;
-    memcpy(rgb, image->rgb + (size_t)y0 * (size_t)image->width * 3,
-           (size_t)rows * (size_t)image->width * 3 * sizeof(float));
-    return GP_OK;
-}
-
-static gp_status
-inkmap_rows(void *user, int32_t y0, int32_t rows, uint8_t *inks)
-{
-    const gp_inkmap *map = user;
-    memcpy(inks, map->data + (size_t)y0 * (size_t)map->width * 4,
-           (size_t)rows * (size_t)map->width * 4);
-    return GP_OK;
-}
-
-static gp_status
-inkmap_fill(void *user, int32_t y0, int32_t rows, const uint8_t *inks)
-{
-    gp_inkmap *map = user;
-    memcpy(map->data + (size_t)y0 * (size_t)map->width * 4, inks,
-           (size_t)rows * (size_t)map->width * 4);
-    return GP_OK;
-}
-
 gp_status
 gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
             const gp_appearance *appearance, const gp_optimize_config *config, gp_solution **out)
@@ -1102,8 +1086,8 @@ gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
     gp_inkmap *map = NULL;
     gp_status st = gp_inkmap_create(ctx, image->width, image->height, &map);
     if (st == GP_OK)
-        st = gp_optimize_rows(ctx, image->width, image->height, image_rows, (void *)image, gamut,
-                              appearance, config, inkmap_fill, map, out);
+        st = gp_optimize_rows(ctx, image->width, image->height, gp__image_rows, (void *)image,
+                              gamut, appearance, config, gp__inkmap_put_rows, map, out);
     if (st != GP_OK) {
         gp_inkmap_destroy(map);
         return st;
@@ -1228,16 +1212,19 @@ gp_evaluate(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
     if (!out || !image || !gamut || !appearance || !inkmap)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_evaluate: bad arguments");
     *out = NULL;
-    if (image->width != inkmap->width || image->height != inkmap->height)
-        return gp__fail(
-            ctx, GP_ERR_INVALID_ARG, NULL, "the ink map is %dx%d and the image %dx%d: sizes differ",
-            (int)inkmap->width, (int)inkmap->height, (int)image->width, (int)image->height);
+    int32_t width = gp_inkmap_width(inkmap), height = gp_inkmap_height(inkmap);
+    if (image->width != width || image->height != height)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
+                        "the ink map is %dx%d and the image %dx%d: sizes differ", (int)width,
+                        (int)height, (int)image->width, (int)image->height);
     gp_inkmap *copy = NULL;
-    gp_status st = gp_inkmap_create(ctx, inkmap->width, inkmap->height, &copy);
+    gp_status st = gp_inkmap_create(ctx, width, height, &copy);
     if (st == GP_OK) {
-        memcpy(copy->data, inkmap->data, (size_t)inkmap->width * (size_t)inkmap->height * 4);
-        st = gp_evaluate_rows(ctx, image->width, image->height, image_rows, (void *)image,
-                              inkmap_rows, (void *)inkmap, gamut, appearance, exposures, out);
+        memcpy(gp_inkmap_data(copy), gp_inkmap_data_const(inkmap),
+               (size_t)width * (size_t)height * 4);
+        st = gp_evaluate_rows(ctx, image->width, image->height, gp__image_rows, (void *)image,
+                              gp__inkmap_get_rows, (void *)inkmap, gamut, appearance, exposures,
+                              out);
     }
     if (st != GP_OK) {
         gp_inkmap_destroy(copy);

@@ -5,7 +5,7 @@
  * (escaped strings, 17 significant digits so numbers read back exactly, never NaN). Its reader
  * is report_read.c.
  */
-#include "optimize_internal.h"
+#include "internal.h"
 
 #include <math.h>
 #include <string.h>
@@ -134,9 +134,10 @@ put_array(writer *w, const char *key, const double *v, int n)
 static void
 write_report(writer *w, const gp_report_source *src, const gp_solution *sol)
 {
-    const gp_metrics *m = &sol->metrics;
-    const gp_timing *t = &sol->timing;
-    int frames = sol->frames;
+    const gp_metrics *m = gp_solution_metrics(sol);
+    const gp_timing *t = gp_solution_timing(sol);
+    int frames = gp_solution_frames(sol);
+    const char *method = gp_solution_method(sol);
     fputc('{', w->fp);
     w->depth = 1;
     w->comma[1] = false;
@@ -145,7 +146,7 @@ write_report(writer *w, const gp_report_source *src, const gp_solution *sol)
     put_text(w, "path", src->input_path);
     put_int(w, "width", src->image ? gp_image_width(src->image) : gp_solution_width(sol));
     put_int(w, "height", src->image ? gp_image_height(src->image) : gp_solution_height(sol));
-    put_number(w, "key", sol->key);
+    put_number(w, "key", gp_solution_key(sol));
     put_number(w, "image_range_stops", m->image_range_stops);
     close_block(w, '}');
 
@@ -188,33 +189,36 @@ write_report(writer *w, const gp_report_source *src, const gp_solution *sol)
     close_block(w, '}');
 
     open_block(w, "method", '{');
-    put_text(w, "name", sol->method);
-    if (strcmp(sol->method, "eval") == 0) {
-        put_text(w, "exposures", sol->exposures_given ? "given" : "fitted");
+    put_text(w, "name", method);
+    if (strcmp(method, "eval") == 0) {
+        put_text(w, "exposures", gp_solution_exposures_given(sol) ? "given" : "fitted");
         put_text(w, "inkmap", src->inkmap_path);
     } else {
-        const gp_optimize_config *c = &sol->config;
+        const gp_optimize_config *c = gp_solution_config(sol);
         put_bool(w, "exact", c->exact != 0);
         put_number(w, "bin_stops", c->exact ? 0.0 : c->bin_stops);
         put_text(w, "init", c->init == GP_INIT_PERCENTILE ? "percentile" : "minmax");
         put_number(w, "percentile", c->percentile);
         put_int(w, "neighbours", c->neighbours);
         put_int(w, "iterations_cap", c->iterations);
-        put_int(w, "best_iteration", sol->best);
+        put_int(w, "best_iteration", gp_solution_best_iteration(sol));
     }
     close_block(w, '}');
 
     open_block(w, "iterations", '[');
-    for (int i = 0; i < sol->iter_count; i++) {
+    for (int i = 0; i < gp_solution_iteration_count(sol); i++) {
+        gp_iteration it;
+        if (gp_solution_iteration(sol, i, &it) != GP_OK)
+            break;
         open_block(w, NULL, '{');
-        put_number(w, "objective", sol->iter_objective[i]);
-        put_number(w, "rmse", sol->iter_rmse[i]);
-        put_array(w, "exposures", sol->iter_exposures + (size_t)i * (size_t)frames, frames);
+        put_number(w, "objective", it.objective);
+        put_number(w, "rmse", it.rmse);
+        put_array(w, "exposures", it.exposures, frames);
         close_block(w, '}');
     }
     close_block(w, ']');
 
-    put_array(w, "exposures", sol->exposures, frames);
+    put_array(w, "exposures", gp_solution_exposures(sol), frames);
 
     open_block(w, "metrics", '{');
     const gp_seen *seen = &m->seen;

@@ -5,7 +5,7 @@
  * (gp_report_read_exposures). A value that is there must be right; only a missing one keeps
  * its default.
  */
-#include "optimize_internal.h"
+#include "targets.h"
 
 #include <json-c/json.h>
 #include <math.h>

@@ -10,7 +10,8 @@
 #ifndef GP_STREAM_H
 #define GP_STREAM_H
 
-#include "optimize_internal.h"
+#include "order_pairs.h"
+#include "targets.h"
 
 /* Rows of an HDR image, top to bottom: rows [y0, y0 + rows) as linear Rec.709 float RGB. */
 typedef struct gp__rows {
@@ -49,11 +50,6 @@ void gp__stats_finish(const gp__stats_acc *acc, gp_image_stats *out);
 uint32_t gp__luma_bin(double y);
 /* The luminance (the bin's geometric middle) below which a fraction p of the counted pixels lie. */
 double gp__luma_percentile(const uint64_t *hist, uint64_t total, double p);
-
-/* The initial exposures of gp_init_rule from the statistics and the histogram. */
-void gp__exposures_from(gp_ctx *ctx, const gp_image_stats *stats, const uint64_t *hist,
-                        uint64_t hist_total, int frames, gp_init_rule rule, double percentile,
-                        double *exposures);
 
 /* ---- groups: the colour table keyed by cell and ink (groups.c) ---- */
 

@@ -1,11 +1,14 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Targets (Dong 2012, Eq. 3), the initial exposures (Sec. 3.3, "Initialization") from the
- * statistics of pass 1, and the colours' samples in order of brightness for the exposure fit.
+ * Targets (Dong 2012, Eq. 3), the colours' samples in order of brightness and the exact
+ * least-squares exposure fit with the clamp over them (docs/method.md), and the initial
+ * exposures (Sec. 3.3, "Initialization") from the statistics of pass 1.
  */
 #include "index_table.h"
 #include "stream.h"
+#include "targets.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -51,6 +54,53 @@ gp__colors_order(gp_ctx *ctx, const gp__colors *colors, uint32_t **order, size_t
     *order = idx;
     *n = m;
     return GP_OK;
+}
+
+double
+gp__exposure_fit(size_t n, const uint32_t *order, const float *h, const double *w, const float *a,
+                 double smin, double smax)
+{
+    double umin = exp2(smin), umax = exp2(smax);
+    if (n == 0)
+        return smin > 0 ? smin : (smax < 0 ? smax : 0.0);
+    double saa = 0, sah = 0, shh = 0, clamped = 0;
+    for (size_t i = 0; i < n; i++) {
+        uint32_t j = order[i];
+        double wi = w ? w[j / 3] : 1, hi = h[j], ai = a[j];
+        saa += wi * ai * ai;
+        sah += wi * ai * hi;
+        shh += wi * hi * hi;
+    }
+    double best_cost = DBL_MAX, best_u = umin;
+    /* With the k samples of largest h clamped (u h >= 1), the cost is the quadratic
+     * clamped + saa - 2 u sah + u^2 shh on u in [1 / h_(k-1), 1 / h_k]: try each piece's
+     * minimizer, clamped into the piece and the bounds. */
+    for (size_t k = 0; k <= n; k++) {
+        double lo = k == 0 ? 0 : 1.0 / (double)h[order[k - 1]];
+        double hi = k == n ? DBL_MAX : 1.0 / (double)h[order[k]];
+        lo = lo > umin ? lo : umin;
+        hi = hi < umax ? hi : umax;
+        if (lo <= hi) {
+            double u = shh > 0 ? sah / shh : lo;
+            u = u < lo ? lo : (u > hi ? hi : u);
+            double cost = clamped + saa - 2 * u * sah + u * u * shh;
+            if (cost < best_cost) {
+                best_cost = cost;
+                best_u = u;
+            }
+        }
+        if (k < n) {
+            uint32_t j = order[k];
+            double wi = w ? w[j / 3] : 1, hj = h[j], aj = a[j];
+            clamped += wi * (aj - 1) * (aj - 1);
+            saa -= wi * aj * aj;
+            sah -= wi * aj * hj;
+            shh -= wi * hj * hj;
+            if (shh < 0)
+                shh = 0;
+        }
+    }
+    return log2(best_u);
 }
 
 /* The sweep's ends: the dark percentile's target in the first frame and the bright one's in the

@@ -8,6 +8,7 @@
 #include "gptest.h"
 #include "optimize_internal.h"
 #include "perceptual.h"
+#include "seen.h"
 #include "stream.h"
 
 #include <json-c/json.h>
