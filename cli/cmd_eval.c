@@ -133,7 +133,7 @@ cmd_eval(int argc, char **argv)
     double exposures[GP_MAX_FRAMES];
     int nexp = 0;
     double t0 = cli_seconds();
-    /* the ink map and the image are read in rows, twice (docs/speed.md) */
+    /* the ink map and the image are read in rows, twice (docs/design.md, "Two passes") */
     gp_status st = gp_inkmap_reader_open(ctx, a.inkmap, &inks);
     if (st == GP_OK)
         st = gp_image_reader_open(ctx, a.hdr, &reader);

@@ -227,7 +227,7 @@ cmd_print(int argc, char **argv)
     gp_appearance *app = NULL;
     gp_solution *sol = NULL;
     double t0 = cli_seconds();
-    /* the image is read in rows, twice (docs/speed.md): never whole in memory */
+    /* the image is read in rows, twice (docs/design.md, "Two passes"): never whole in memory */
     gp_status st = gp_image_reader_open(ctx, a.input, &reader);
     double t1 = cli_seconds();
     if (st == GP_OK)

@@ -18,7 +18,7 @@
 /* The order repair (repair_order): how much more Eq. 1 (relative) a colour may pay to keep the
  * luminance order of its image neighbours, the 8-bit steps it tries (1, 2, 4, 8 per channel,
  * both ways), how many passes over the colours, and which pixel pairs count (those of
- * inversion_rate, src/metrics.c). Measured: docs/method.md, "Inversions". */
+ * inversion_rate, src/measure.c). Measured: docs/method.md, "Inversions". */
 #define REPAIR_TOLERANCE 0.1
 #define REPAIR_STEPS 4
 #define REPAIR_SWEEPS 3

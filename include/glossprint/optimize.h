@@ -142,12 +142,12 @@ typedef gp_status (*gp_read_inks_fn)(void *user, int32_t y0, int32_t rows, uint8
 typedef gp_status (*gp_write_inks_fn)(void *user, int32_t y0, int32_t rows, const uint8_t *inks);
 
 /**
- * gp_optimize for an image of width x height read in rows (docs/speed.md): pass 1 gathers the
- * image's statistics and colour table, the optimization runs on the table, and pass 2 reads the
- * rows again, writes the inks through `write` strip by strip and measures the print. Memory is
- * the table and a few strips, never the image; the result is bit for bit that of gp_optimize
- * on the same image in memory. The solution holds no ink map (gp_solution_inkmap is NULL).
- * Errors: those of gp_optimize and of the callbacks; GP_ERR_BAD_INPUT if the second reading
+ * gp_optimize for an image of width x height read in rows (docs/design.md, "Two passes"): pass 1
+ * gathers the image's statistics and colour table, the optimization runs on the table, and pass 2
+ * reads the rows again, writes the inks through `write` strip by strip and measures the print.
+ * Memory is the table and a few strips, never the image; the result is bit for bit that of
+ * gp_optimize on the same image in memory. The solution holds no ink map (gp_solution_inkmap is
+ * NULL). Errors: those of gp_optimize and of the callbacks; GP_ERR_BAD_INPUT if the second reading
  * differs from the first.
  */
 GP_API gp_status gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn read,
