@@ -83,26 +83,6 @@ parse_args(int argc, char **argv, eval_args *a)
     return -1;
 }
 
-static gp_status
-reader_rows(void *reader, int32_t y0, int32_t rows, float *rgb)
-{
-    return gp_image_reader_read(reader, y0, rows, rgb);
-}
-
-static gp_status
-image_rows(void *image, int32_t y0, int32_t rows, float *rgb)
-{
-    size_t row = (size_t)gp_image_width(image) * 3;
-    memcpy(rgb, gp_image_pixels_const(image) + (size_t)y0 * row, (size_t)rows * row * sizeof *rgb);
-    return GP_OK;
-}
-
-static gp_status
-ink_rows(void *reader, int32_t y0, int32_t rows, uint8_t *inks)
-{
-    return gp_inkmap_reader_read(reader, y0, rows, inks);
-}
-
 int
 cmd_eval(int argc, char **argv)
 {
@@ -117,18 +97,11 @@ cmd_eval(int argc, char **argv)
         return CLI_IO;
     /* Messages without a file of their own (out of memory while optimizing) name this one. */
     gp_ctx_set_subject(ctx, a.inkmap);
-    /* The report names every file by its absolute path, so render and report find them from
-     * any folder. */
-    char *probe_abs = a.viewing.probe_path ? cli_absolute(a.viewing.probe_path) : NULL;
-    char *gamut_abs = a.gamut ? cli_absolute(a.gamut) : NULL;
-    if (probe_abs)
-        a.viewing.probe_path = probe_abs;
+    cli_press press;
+    cli_press_paths(&press, a.gamut, &a.viewing);
     gp_image_reader *reader = NULL;
     gp_image *image = NULL, *resized = NULL;
     gp_inkmap_reader *inks = NULL;
-    gp_gamut *gamut = NULL;
-    gp_viewing *viewing = NULL;
-    gp_appearance *app = NULL;
     gp_solution *sol = NULL;
     double exposures[GP_MAX_FRAMES];
     int nexp = 0;
@@ -161,52 +134,31 @@ cmd_eval(int argc, char **argv)
     }
     double t1 = cli_seconds();
     if (st == GP_OK)
-        st =
-            a.gamut ? gp_gamut_load(ctx, a.gamut, &gamut) : gp_gamut_virtual(ctx, NULL, 16, &gamut);
-    if (st == GP_OK)
-        st = gp_viewing_fit_gamut(ctx, &a.viewing, gamut);
-    if (st == GP_OK)
-        st = gp_viewing_create(ctx, &a.viewing, &viewing);
-    if (st == GP_OK && a.exposures && nexp != gp_viewing_frames(viewing)) {
+        st = cli_press_open(ctx, &press, a.gamut, &a.viewing);
+    if (st == GP_OK && a.exposures && nexp != gp_viewing_frames(press.viewing)) {
         rc = cli_error(CLI_BAD_INPUT, "%s: %d exposures for %d frames", a.exposures, nexp,
-                       gp_viewing_frames(viewing));
+                       gp_viewing_frames(press.viewing));
         goto done;
     }
     if (st == GP_OK)
-        st = gp_appearance_compute(ctx, gamut, viewing, &app);
+        st = gp_appearance_compute(ctx, press.gamut, press.viewing, &press.appearance);
     double t2 = cli_seconds();
     if (st == GP_OK)
-        st = gp_evaluate_rows(ctx, width, height, resized ? image_rows : reader_rows,
-                              resized ? (void *)resized : (void *)reader, ink_rows, inks, gamut,
-                              app, a.exposures ? exposures : NULL, &sol);
-    char *input_abs = NULL;
-    if (st == GP_OK) {
-        /* Absolute, so that the report finds the image from any folder. */
-        input_abs = cli_absolute(a.hdr);
-        gp_report_source src = GP_REPORT_SOURCE_INIT;
-        src.input_path = input_abs ? input_abs : a.hdr;
-        src.gamut_path = gamut_abs ? gamut_abs : a.gamut;
-        src.gamut = gamut;
-        src.viewing = viewing;
-        src.inkmap_path = a.inkmap;
-        src.read_s = t1 - t0;
-        src.appearance_s = t2 - t1;
-        st = gp_report_write(ctx, a.report ? a.report : "-", &src, sol);
-    }
-    free(input_abs);
+        st = gp_evaluate_rows(ctx, width, height, resized ? cli_image_rows : cli_reader_rows,
+                              resized ? (void *)resized : (void *)reader, cli_ink_rows, inks,
+                              press.gamut, press.appearance, a.exposures ? exposures : NULL, &sol);
+    if (st == GP_OK)
+        st = cli_press_report(ctx, &press, a.report ? a.report : "-", a.hdr, a.gamut, a.inkmap,
+                              t1 - t0, t2 - t1, sol);
     rc = st == GP_OK ? CLI_OK : cli_fail(ctx, st);
 done:
     rc = cli_finish(ctx, rc);
     gp_solution_destroy(sol);
-    gp_appearance_destroy(app);
-    gp_viewing_destroy(viewing);
-    gp_gamut_destroy(gamut);
+    cli_press_close(&press);
     gp_inkmap_reader_close(inks);
     gp_image_reader_close(reader);
     gp_image_destroy(resized);
     gp_image_destroy(image);
-    free(probe_abs);
-    free(gamut_abs);
     gp_ctx_destroy(ctx);
     return rc;
 }

@@ -149,12 +149,6 @@ parse_args(int argc, char **argv, print_args *a)
     return -1;
 }
 
-static gp_status
-read_rows(void *reader, int32_t y0, int32_t rows, float *rgb)
-{
-    return gp_image_reader_read(reader, y0, rows, rgb);
-}
-
 /* Where pass 2's inks go: the ink map, and the press's files if asked for. */
 typedef struct print_sink {
     gp_inkmap_writer *inks;
@@ -215,30 +209,18 @@ cmd_print(int argc, char **argv)
     }
     /* Messages without a file of their own (out of memory while optimizing) name this one. */
     gp_ctx_set_subject(ctx, a.input);
-    /* The report names every file by its absolute path, so render and report find them from
-     * any folder. */
-    char *probe_abs = a.viewing.probe_path ? cli_absolute(a.viewing.probe_path) : NULL;
-    char *gamut_abs = a.gamut ? cli_absolute(a.gamut) : NULL;
-    if (probe_abs)
-        a.viewing.probe_path = probe_abs;
+    cli_press press;
+    cli_press_paths(&press, a.gamut, &a.viewing);
     gp_image_reader *reader = NULL;
-    gp_gamut *gamut = NULL;
-    gp_viewing *viewing = NULL;
-    gp_appearance *app = NULL;
     gp_solution *sol = NULL;
     double t0 = cli_seconds();
     /* the image is read in rows, twice (docs/design.md, "Two passes"): never whole in memory */
     gp_status st = gp_image_reader_open(ctx, a.input, &reader);
     double t1 = cli_seconds();
     if (st == GP_OK)
-        st =
-            a.gamut ? gp_gamut_load(ctx, a.gamut, &gamut) : gp_gamut_virtual(ctx, NULL, 16, &gamut);
+        st = cli_press_open(ctx, &press, a.gamut, &a.viewing);
     if (st == GP_OK)
-        st = gp_viewing_fit_gamut(ctx, &a.viewing, gamut);
-    if (st == GP_OK)
-        st = gp_viewing_create(ctx, &a.viewing, &viewing);
-    if (st == GP_OK)
-        st = gp_appearance_compute(ctx, gamut, viewing, &app);
+        st = gp_appearance_compute(ctx, press.gamut, press.viewing, &press.appearance);
     double t2 = cli_seconds();
     int32_t width = reader ? gp_image_reader_width(reader) : 0;
     int32_t height = reader ? gp_image_reader_height(reader) : 0;
@@ -251,26 +233,15 @@ cmd_print(int argc, char **argv)
         sink.separate_rc = cli_separate_begin(ctx, a.output, a.separate, width, height,
                                               a.common.quiet, &sink.separation);
     if (st == GP_OK && sink.separate_rc == CLI_OK)
-        st = gp_optimize_rows(ctx, width, height, read_rows, reader, gamut, app, &a.opt, write_rows,
-                              &sink, &sol);
+        st = gp_optimize_rows(ctx, width, height, cli_reader_rows, reader, press.gamut,
+                              press.appearance, &a.opt, write_rows, &sink, &sol);
     bool done = st == GP_OK && sink.separate_rc == CLI_OK;
     gp_status closed = sink.inks ? gp_inkmap_writer_close(sink.inks, done) : GP_OK;
     if (st == GP_OK && sink.separate_rc == CLI_OK)
         st = closed;
-    /* Absolute, so that render and report find the image from any folder. */
-    char *input_abs = cli_absolute(a.input);
-    if (st == GP_OK && report_path) {
-        gp_report_source src = GP_REPORT_SOURCE_INIT;
-        src.input_path = input_abs ? input_abs : a.input;
-        src.gamut_path = gamut_abs ? gamut_abs : a.gamut;
-        src.gamut = gamut;
-        src.viewing = viewing;
-        src.inkmap_path = a.output;
-        src.read_s = t1 - t0;
-        src.appearance_s = t2 - t1;
-        st = gp_report_write(ctx, report_path, &src, sol);
-    }
-    free(input_abs);
+    if (st == GP_OK && report_path)
+        st = cli_press_report(ctx, &press, report_path, a.input, a.gamut, a.output, t1 - t0,
+                              t2 - t1, sol);
     /* a failed separation has printed its own error */
     rc = sink.separate_rc != CLI_OK ? sink.separate_rc : (st == GP_OK ? CLI_OK : cli_fail(ctx, st));
     if (sink.separation) {
@@ -291,12 +262,8 @@ cmd_print(int argc, char **argv)
                 gp_solution_iteration_count(sol), cli_seconds() - t0);
     }
     gp_solution_destroy(sol);
-    gp_appearance_destroy(app);
-    gp_viewing_destroy(viewing);
-    gp_gamut_destroy(gamut);
+    cli_press_close(&press);
     gp_image_reader_close(reader);
-    free(probe_abs);
-    free(gamut_abs);
     gp_ctx_destroy(ctx);
     free(report);
     return rc;

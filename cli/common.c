@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: MIT */
-/* Shared by the subcommands: the context with stderr reporting, exit codes, number parsing. */
+/* Shared by the subcommands: the context with stderr reporting, exit codes, number parsing, and
+ * what print and eval set up around the library's passes. */
 #include "cli.h"
 
 #include <errno.h>
@@ -326,4 +327,76 @@ cli_report_beside(const char *output)
     memcpy(p, output, len);
     memcpy(p + len, ".json", sizeof ".json");
     return p;
+}
+
+gp_status
+cli_reader_rows(void *reader, int32_t y0, int32_t rows, float *rgb)
+{
+    return gp_image_reader_read(reader, y0, rows, rgb);
+}
+
+gp_status
+cli_image_rows(void *image, int32_t y0, int32_t rows, float *rgb)
+{
+    size_t row = (size_t)gp_image_width(image) * 3;
+    memcpy(rgb, gp_image_pixels_const(image) + (size_t)y0 * row, (size_t)rows * row * sizeof *rgb);
+    return GP_OK;
+}
+
+gp_status
+cli_ink_rows(void *reader, int32_t y0, int32_t rows, uint8_t *inks)
+{
+    return gp_inkmap_reader_read(reader, y0, rows, inks);
+}
+
+void
+cli_press_paths(cli_press *press, const char *gamut_path, gp_viewing_config *viewing)
+{
+    memset(press, 0, sizeof *press);
+    press->probe_abs = viewing->probe_path ? cli_absolute(viewing->probe_path) : NULL;
+    press->gamut_abs = gamut_path ? cli_absolute(gamut_path) : NULL;
+    if (press->probe_abs)
+        viewing->probe_path = press->probe_abs;
+}
+
+gp_status
+cli_press_open(gp_ctx *ctx, cli_press *press, const char *gamut_path, gp_viewing_config *viewing)
+{
+    gp_status st = gamut_path ? gp_gamut_load(ctx, gamut_path, &press->gamut)
+                              : gp_gamut_virtual(ctx, NULL, 16, &press->gamut);
+    if (st == GP_OK)
+        st = gp_viewing_fit_gamut(ctx, viewing, press->gamut);
+    if (st == GP_OK)
+        st = gp_viewing_create(ctx, viewing, &press->viewing);
+    return st;
+}
+
+gp_status
+cli_press_report(gp_ctx *ctx, const cli_press *press, const char *path, const char *input,
+                 const char *gamut_path, const char *inkmap_path, double read_s,
+                 double appearance_s, const gp_solution *sol)
+{
+    char *input_abs = cli_absolute(input);
+    gp_report_source src = GP_REPORT_SOURCE_INIT;
+    src.input_path = input_abs ? input_abs : input;
+    src.gamut_path = press->gamut_abs ? press->gamut_abs : gamut_path;
+    src.gamut = press->gamut;
+    src.viewing = press->viewing;
+    src.inkmap_path = inkmap_path;
+    src.read_s = read_s;
+    src.appearance_s = appearance_s;
+    gp_status st = gp_report_write(ctx, path, &src, sol);
+    free(input_abs);
+    return st;
+}
+
+void
+cli_press_close(cli_press *press)
+{
+    gp_appearance_destroy(press->appearance);
+    gp_viewing_destroy(press->viewing);
+    gp_gamut_destroy(press->gamut);
+    free(press->probe_abs);
+    free(press->gamut_abs);
+    memset(press, 0, sizeof *press);
 }
