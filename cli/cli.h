@@ -56,16 +56,24 @@ int cli_exit_code(gp_status status);
  * it was one
  * (*i moved past its value), 0 if not, -1 on a usage error already printed for `cmd`. */
 int cli_common_option(cli_common *common, const char *cmd, int argc, char **argv, int *i);
+/* A command's --help: its own text, then the viewing options' (viewing_opts.h) when it takes
+ * them. */
+typedef struct cli_help {
+    const char *text;
+    bool viewing;
+} cli_help;
+/* Prints a command's help to fp. */
+void cli_help_print(const cli_help *help, FILE *fp);
 /*
  * Every command parses its arguments the same way: one loop over argv, each argument tried
  * against the command's own options, then the shared ones (viewing_opts.h, render_setup.h),
- * and last against what all commands share, cli_shared_arg: --help/-h (prints `usage`, returns
+ * and last against what all commands share, cli_shared_arg: --help/-h (prints `help`, returns
  * CLI_OK), --quiet/--threads/--adapt-white (cli_common_option), an unknown option (a usage
  * error), and a positional argument, which goes into the first empty one of pos[0..npos)
  * ("unexpected argument" once all are full). Returns -1 to go on, else the exit code.
  */
 int cli_shared_arg(const char *cmd, int argc, char **argv, int *i, cli_common *common,
-                   void (*usage)(FILE *), const char **pos, int npos);
+                   const cli_help *help, const char **pos, int npos);
 /* The value of the option at argv[*i] into *out, *i moved past it; -1 to go on, or CLI_USAGE
  * after "OPTION needs a `what`" when the value is missing or empty. */
 int cli_option_value(const char *cmd, int argc, char **argv, int *i, const char *what,

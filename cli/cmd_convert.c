@@ -5,27 +5,25 @@
 #include <stdio.h>
 #include <string.h>
 
-static void
-usage(FILE *fp)
-{
-    fprintf(fp,
-            "usage: glossprint convert [options] IN OUT\n\n"
-            "Converts an HDR image (OpenEXR, Radiance RGBE, PFM) to the format OUT's extension\n"
-            "names: .exr (linear), .hdr/.pic (Radiance RGBE, run-length encoded), .pfm,\n"
-            ".png or .tif (sRGB, values above 1 clipped). '-' reads standard input or writes\n"
-            "standard output (then --format is needed). The output is written under a\n"
-            "temporary name and renamed into place, so a failure leaves no file.\n\n"
-            "  --exposure STOPS   multiply by 2^STOPS first (default 0)\n"
-            "  --bits 8|16        PNG and TIFF sample depth (default 8)\n"
-            "  --half             OpenEXR: half channels instead of float\n"
-            "  --format NAME      exr, hdr, pfm, png or tif, overriding the extension\n"
-            "  --primaries NAME   OpenEXR output: rec709 (default), xyz (CIE XYZ) or ap0\n"
-            "                     (ACES), with the chromaticities attribute\n"
-            "  --adapt-white      adapt the input's white point to D65 (Bradford) instead of\n"
-            "                     converting through XYZ as OpenEXR does\n"
-            "  --quiet            no warnings\n"
-            "  --help             this text\n");
-}
+static const char usage_text[] =
+    "usage: glossprint convert [options] IN OUT\n\n"
+    "Converts an HDR image (OpenEXR, Radiance RGBE, PFM) to the format OUT's extension\n"
+    "names: .exr (linear), .hdr/.pic (Radiance RGBE, run-length encoded), .pfm,\n"
+    ".png or .tif (sRGB, values above 1 clipped). '-' reads standard input or writes\n"
+    "standard output (then --format is needed). The output is written under a\n"
+    "temporary name and renamed into place, so a failure leaves no file.\n\n"
+    "  --exposure STOPS   multiply by 2^STOPS first (default 0)\n"
+    "  --bits 8|16        PNG and TIFF sample depth (default 8)\n"
+    "  --half             OpenEXR: half channels instead of float\n"
+    "  --format NAME      exr, hdr, pfm, png or tif, overriding the extension\n"
+    "  --primaries NAME   OpenEXR output: rec709 (default), xyz (CIE XYZ) or ap0\n"
+    "                     (ACES), with the chromaticities attribute\n"
+    "  --adapt-white      adapt the input's white point to D65 (Bradford) instead of\n"
+    "                     converting through XYZ as OpenEXR does\n"
+    "  --quiet            no warnings\n"
+    "  --help             this text\n";
+
+static const cli_help help = {usage_text, false};
 
 /* Chromaticities by name: CIE XYZ as OpenEXR's own XYZ files declare it, ACES AP0 (SMPTE ST
  * 2065-1). NULL for an unknown name. */
@@ -92,7 +90,7 @@ cmd_convert(int argc, char **argv)
         } else if (strcmp(arg, "-A") == 0) {
             common.adapt_white = true;
         } else {
-            int rc = cli_shared_arg("convert", argc, argv, &i, &common, usage, pos, 2);
+            int rc = cli_shared_arg("convert", argc, argv, &i, &common, &help, pos, 2);
             if (rc >= 0)
                 return rc;
         }

@@ -35,12 +35,7 @@ typedef struct eval_args {
     gp_viewing_config viewing;
 } eval_args;
 
-static void
-usage(FILE *fp)
-{
-    fputs(usage_text, fp);
-    fputs(cli_viewing_help(), fp);
-}
+static const cli_help help = {usage_text, true};
 
 static int
 parse_args(int argc, char **argv, eval_args *a)
@@ -64,7 +59,7 @@ parse_args(int argc, char **argv, eval_args *a)
         } else if (strcmp(arg, "--resize") == 0) {
             a->resize = true;
         } else {
-            int rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, usage, &a->inkmap, 1);
+            int rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, &help, &a->inkmap, 1);
             if (rc >= 0)
                 return rc;
         }

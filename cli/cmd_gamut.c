@@ -36,12 +36,7 @@ static const char usage_text[] =
     "\n"
     "viewing options:\n";
 
-static void
-usage(FILE *fp)
-{
-    fputs(usage_text, fp);
-    fputs(cli_viewing_help(), fp);
-}
+static const cli_help help = {usage_text, true};
 
 /* What every gamut subcommand parses. */
 typedef struct gamut_args {
@@ -110,7 +105,7 @@ parse_args(const char *sub, int argc, char **argv, gamut_args *a)
             i++;
         } else {
             int npos = strcmp(sub, "virtual") != 0;
-            if ((rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, usage, &a->input, npos)) >= 0)
+            if ((rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, &help, &a->input, npos)) >= 0)
                 return rc;
         }
     }
@@ -342,12 +337,12 @@ int
 cmd_gamut(int argc, char **argv)
 {
     if (argc < 2) {
-        usage(stderr);
+        cli_help_print(&help, stderr);
         return CLI_USAGE;
     }
     const char *sub = argv[1];
     if (strcmp(sub, "--help") == 0 || strcmp(sub, "-h") == 0 || strcmp(sub, "help") == 0) {
-        usage(stdout);
+        cli_help_print(&help, stdout);
         return CLI_OK;
     }
     int (*run)(gp_ctx *, const gamut_args *) = NULL;

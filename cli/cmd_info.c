@@ -6,23 +6,22 @@
 #include <stdlib.h>
 #include <string.h>
 
-static void
-usage(FILE *fp)
-{
-    fprintf(fp, "usage: glossprint info [--json] [--quiet] FILE...\n\n"
-                "Describes each HDR image (OpenEXR, Radiance RGBE, PFM; '-' reads standard\n"
-                "input): format, size, channels, pixel type, compression, chromaticities,\n"
-                "repaired pixels, and its luminance (Rec.709 Y after conversion to linear\n"
-                "Rec.709): smallest non-zero, largest, key exp(mean(log(1e-5 + Y))) and the\n"
-                "dynamic range in stops.\n\n"
-                "  --json     one JSON object per file, one per line\n"
-                "  --quiet    no warnings\n"
-                "  --adapt-white  adapt a file's white point to D65 (Bradford) instead of\n"
-                "             converting through XYZ as OpenEXR does\n"
-                "  --help     this text\n\n"
-                "Exit codes: 0 all read, 1 usage error, 2 a file is bad, 3 I/O failure (the\n"
-                "worst over all files; every file is still tried).\n");
-}
+static const char usage_text[] =
+    "usage: glossprint info [--json] [--quiet] FILE...\n\n"
+    "Describes each HDR image (OpenEXR, Radiance RGBE, PFM; '-' reads standard\n"
+    "input): format, size, channels, pixel type, compression, chromaticities,\n"
+    "repaired pixels, and its luminance (Rec.709 Y after conversion to linear\n"
+    "Rec.709): smallest non-zero, largest, key exp(mean(log(1e-5 + Y))) and the\n"
+    "dynamic range in stops.\n\n"
+    "  --json     one JSON object per file, one per line\n"
+    "  --quiet    no warnings\n"
+    "  --adapt-white  adapt a file's white point to D65 (Bradford) instead of\n"
+    "             converting through XYZ as OpenEXR does\n"
+    "  --help     this text\n\n"
+    "Exit codes: 0 all read, 1 usage error, 2 a file is bad, 3 I/O failure (the\n"
+    "worst over all files; every file is still tried).\n";
+
+static const cli_help help = {usage_text, false};
 
 static void
 print_text(const char *path, const gp_image *img, const gp_image_stats *s)
@@ -101,7 +100,7 @@ cmd_info(int argc, char **argv)
             json = true;
         } else {
             const char *file = NULL;
-            int rc = cli_shared_arg("info", argc, argv, &i, &common, usage, &file, 1);
+            int rc = cli_shared_arg("info", argc, argv, &i, &common, &help, &file, 1);
             if (rc >= 0) {
                 free(files);
                 return rc;

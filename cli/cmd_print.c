@@ -45,12 +45,7 @@ typedef struct print_args {
     gp_optimize_config opt;
 } print_args;
 
-static void
-usage(FILE *fp)
-{
-    fputs(usage_text, fp);
-    fputs(cli_viewing_help(), fp);
-}
+static const cli_help help = {usage_text, true};
 
 /* Parses the command line; returns -1 to go on, else an exit code. */
 static int
@@ -128,7 +123,7 @@ parse_args(int argc, char **argv, print_args *a)
             a->opt.neighbours = (int)n;
             i++;
         } else {
-            if ((rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, usage, &a->input, 1)) >= 0)
+            if ((rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, &help, &a->input, 1)) >= 0)
                 return rc;
         }
     }

@@ -74,12 +74,7 @@ typedef struct render_args {
     bool lossless, auto_exposure;
 } render_args;
 
-static void
-usage(FILE *fp)
-{
-    fputs(usage_text, fp);
-    fputs(cli_viewing_help(), fp);
-}
+static const cli_help help = {usage_text, true};
 
 /* A frame-sequence pattern has exactly one %d, with an optional zero flag and width. */
 static bool
@@ -172,7 +167,7 @@ parse_args(int argc, char **argv, render_args *a)
         } else if (strcmp(arg, "--auto-exposure") == 0) {
             a->auto_exposure = true;
         } else {
-            int rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, usage, &a->setup.inkmap, 1);
+            int rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, &help, &a->setup.inkmap, 1);
             if (rc >= 0)
                 return rc;
         }

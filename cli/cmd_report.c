@@ -40,12 +40,7 @@ typedef struct report_args {
     long viewer_max;
 } report_args;
 
-static void
-usage(FILE *fp)
-{
-    fputs(usage_text, fp);
-    fputs(cli_viewing_help(), fp);
-}
+static const cli_help help = {usage_text, true};
 
 static int
 parse_args(int argc, char **argv, report_args *a)
@@ -68,7 +63,7 @@ parse_args(int argc, char **argv, report_args *a)
                 return cli_usage_error(CMD, "--viewer-max needs a number from 16 to 8192");
             i++;
         } else {
-            int rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, usage, &a->setup.inkmap, 1);
+            int rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, &help, &a->setup.inkmap, 1);
             if (rc >= 0)
                 return rc;
         }

@@ -162,11 +162,7 @@ parse_option(gp_separate_config *c, int argc, char **argv, int *i)
     return 1;
 }
 
-static void
-usage(FILE *fp)
-{
-    fputs(usage_text, fp);
-}
+static const cli_help help = {usage_text, false};
 
 /* Parses the command line; returns -1 to go on, else an exit code. */
 static int
@@ -183,7 +179,7 @@ parse_args(int argc, char **argv, separate_args *a)
         } else if ((r = parse_option(&a->cfg, argc, argv, &i)) != 0) {
             if (r < 0)
                 return CLI_USAGE;
-        } else if ((r = cli_shared_arg(CMD, argc, argv, &i, &a->common, usage, &a->input, 1)) >=
+        } else if ((r = cli_shared_arg(CMD, argc, argv, &i, &a->common, &help, &a->input, 1)) >=
                    0) {
             return r;
         }

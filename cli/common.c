@@ -2,6 +2,7 @@
 /* Shared by the subcommands: the context with stderr reporting, exit codes, number parsing, and
  * what print and eval set up around the library's passes. */
 #include "cli.h"
+#include "viewing_opts.h"
 
 #include <errno.h>
 #include <math.h>
@@ -236,13 +237,21 @@ cli_common_option(cli_common *common, const char *cmd, int argc, char **argv, in
     return 1;
 }
 
+void
+cli_help_print(const cli_help *help, FILE *fp)
+{
+    fputs(help->text, fp);
+    if (help->viewing)
+        fputs(cli_viewing_help(), fp);
+}
+
 int
 cli_shared_arg(const char *cmd, int argc, char **argv, int *i, cli_common *common,
-               void (*usage)(FILE *), const char **pos, int npos)
+               const cli_help *help, const char **pos, int npos)
 {
     const char *arg = argv[*i];
     if (strcmp(arg, "--help") == 0 || strcmp(arg, "-h") == 0) {
-        usage(stdout);
+        cli_help_print(help, stdout);
         return CLI_OK;
     }
     int shared = cli_common_option(common, cmd, argc, argv, i);
