@@ -10,6 +10,8 @@
 #include "perceptual.h"
 #include "stream.h"
 
+/* distinct_exposures and monotone of a schedule. */
+void gp__seen_schedule(const double *s, int frames, gp_seen *out);
 /* Each frame's viewer gain (gain_stops_per_frame) and informative flag, over the colours
  * (weighted by their pixels, each at its mean colour) and their printed appearances real. */
 gp_status gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
@@ -17,8 +19,6 @@ gp_status gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *rea
                          gp_seen *out);
 /* Whether a pixel is shown well: its target's display luminance and the local SSIM. */
 bool gp__seen_well(float target_display, float local_ssim);
-/* distinct_exposures and monotone of a schedule. */
-void gp__seen_schedule(const double *s, int frames, gp_seen *out);
 /* coverage (covered of pixels), informative_frames, the medians and the schedule's measures,
  * once ssim_per_frame and de2000_per_frame are in. */
 void gp__seen_finish(const double *exposures, int frames, double covered, double pixels,
