@@ -10,7 +10,8 @@
  * (1993) in the embedding, and every candidate's exact distance is computed in full: the
  * search is exact (tests/test_optimize.c checks it against brute force on real targets).
  */
-#include "optimize_internal.h"
+#include "linalg.h"
+#include "nearest.h"
 
 #include <float.h>
 #include <math.h>

@@ -10,6 +10,8 @@
 #include "perceptual.h"
 #include "stream.h"
 
+/* distinct_exposures and monotone of a schedule. */
+void gp__seen_schedule(const double *s, int frames, gp_seen *out);
 /* Each frame's viewer gain (gain_stops_per_frame) and informative flag, over the colours
  * (weighted by their pixels, each at its mean colour) and their printed appearances real. */
 gp_status gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
