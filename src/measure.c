@@ -51,18 +51,6 @@ struct gp__measure {
     uint64_t den[GP__MAX_FRAMES], pairs, inverted;
 };
 
-static int32_t
-mirror(int32_t i, int32_t n)
-{
-    while (i < 0 || i >= n) {
-        if (i < 0)
-            i = -i - 1;
-        if (i >= n)
-            i = 2 * n - i - 1;
-    }
-    return i;
-}
-
 void
 gp__measure_abort(gp__measure *m)
 {
@@ -316,7 +304,9 @@ finish_rows(gp__measure *m, int32_t f0, int32_t f1)
                 }
                 const float *around[GP__SSIM_TAPS];
                 for (int k = 0; k < GP__SSIM_TAPS; k++)
-                    around[k] = filt + (size_t)(mirror(y + k - RADIUS, height) % GP__SSIM_TAPS) * w;
+                    around[k] =
+                        filt +
+                        (size_t)(gp__ssim_mirror(y + k - RADIUS, height) % GP__SSIM_TAPS) * w;
                 gp__ssim_map_row(around, plane, width, m->window, acc, map);
                 double row = 0;
                 if (y >= pad && y < height - pad)

@@ -44,6 +44,9 @@ double gp__ssim_with(const gp__ssim_scratch *scratch, const float *x, const floa
  * SSIM map of one row from the filtered rows r - radius .. r + radius (mirrored at the image's
  * edges; each with its five planes `plane` apart; acc holds 5 width floats). */
 #define GP__SSIM_TAPS (2 * GP__SSIM_RADIUS + 1)
+/* An index mirrored into [0, n): d c b a | a b c d (scipy.ndimage's 'reflect'), as the window
+ * sees the image's edges. */
+int32_t gp__ssim_mirror(int32_t i, int32_t n);
 void gp__ssim_window(float w[GP__SSIM_TAPS]);
 void gp__ssim_filter_row(const float *x, const float *y, int32_t width, const float *w, float *buf,
                          float *out, size_t plane);

@@ -15,9 +15,8 @@
 #define TAPS (2 * GP__SSIM_RADIUS + 1)
 #define MOMENTS 5
 
-/* Mirror an index into [0, n): d c b a | a b c d (scipy.ndimage's 'reflect'). */
-static int32_t
-mirror(int32_t i, int32_t n)
+int32_t
+gp__ssim_mirror(int32_t i, int32_t n)
 {
     while (i < 0 || i >= n) {
         if (i < 0)
@@ -50,7 +49,7 @@ gp__ssim_filter_row(const float *xr, const float *yr, int32_t width, const float
     for (int m = 0; m < MOMENTS; m++)
         p[m] = buf + (size_t)m * (size_t)padded;
     for (int32_t c = 0; c < padded; c++) {
-        int32_t j = mirror(c - GP__SSIM_RADIUS, width);
+        int32_t j = gp__ssim_mirror(c - GP__SSIM_RADIUS, width);
         float a = xr[j], b = yr[j];
         p[0][c] = a;
         p[1][c] = b;
@@ -170,7 +169,7 @@ gp__ssim_with(const gp__ssim_scratch *scratch, const float *x, const float *y, i
         for (int32_t r = 0; r < h; r++) {
             const float *around[TAPS];
             for (int k = 0; k < TAPS; k++)
-                around[k] = rows + (size_t)mirror(r + k - GP__SSIM_RADIUS, h) * (size_t)wd;
+                around[k] = rows + (size_t)gp__ssim_mirror(r + k - GP__SSIM_RADIUS, h) * (size_t)wd;
             float *out = map + (size_t)r * (size_t)wd;
             gp__ssim_map_row(around, n, wd, w, buf, out);
             if (r >= pad && r < h - pad) {

@@ -167,7 +167,8 @@ GP_API gp_status gp_evaluate_rows(gp_ctx *ctx, int32_t width, int32_t height, gp
 /**
  * Scores an ink map against `image` (same size) under a gamut and appearance table: the
  * exposures are `exposures` (frames values, copied) or, if NULL, fitted to the ink map alone by
- * the exact least-squares fit with the clamp, frame by frame. The solution has no iterations
+ * the exact least-squares fit with the clamp, frame by frame, over the pixels grouped by colour
+ * cell (1/4 stop) and ink, each group at its mean (docs/seen.md). The solution has no iterations
  * and a copy of the ink map. Errors: GP_ERR_INVALID_ARG (sizes differ, non-finite exposures),
  * GP_ERR_NOMEM. Owned: gp_solution_destroy.
  */

@@ -20,7 +20,8 @@ extern "C" {
 typedef struct gp_report_source {
     size_t size;               /**< sizeof(gp_report_source) */
     const char *input_path;    /**< the HDR image's path */
-    const gp_image *image;     /**< the image optimized (after any resize) */
+    const gp_image *image;     /**< the image optimized (after any resize); NULL: the
+                                    solution's own size (a print in rows) */
     const char *gamut_path;    /**< the gamut's CSV; NULL: the virtual press */
     const gp_gamut *gamut;     /**< the gamut */
     const gp_viewing *viewing; /**< the viewing */
