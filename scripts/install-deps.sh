@@ -8,7 +8,8 @@ packages=(
   build-essential cmake pkg-config clang clang-format libclang-rt-14-dev libomp-dev
   llvm # llvm-symbolizer: file and line in ThreadSanitizer's reports (libomp-dev brings Archer)
   libopenexr-dev openexr libtiff-dev libpng-dev libwebp-dev libjson-c-dev
-  pfstools imagemagick
+  pfstools pfstmo imagemagick
+  python3-numpy python3-skimage # the oracles of SSIM, CIELAB and CIEDE2000 (tests/test_seen.c)
   liblcms2-dev zlib1g-dev liblcms2-utils qpdf poppler-utils ghostscript libgs-common
 )
 if [ "${GP_WITH_BROWSER:-0}" = 1 ]; then
