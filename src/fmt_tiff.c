@@ -7,7 +7,9 @@
 #include <string.h>
 #include "tiff_open.h"
 
-/* A TIFF being written: libtiff keeps one strip of rows and compresses it when it is full. */
+/* A TIFF being written: the rows of one strip gathered here and handed to libtiff whole, so
+ * that its Deflate goes through libdeflate (which libtiff uses only for a whole strip at once;
+ * row by row it falls back to zlib, several times slower). */
 struct gp__tiff_out {
     gp_ctx *ctx;
     const char *path; /* borrowed: names the output in messages */
@@ -16,7 +18,8 @@ struct gp__tiff_out {
     gp__tiff_layout layout;
     size_t row_bytes;
     int32_t rows_done;
-    uint8_t *row; /* libtiff's predictor differences the row in place: it gets a copy */
+    uint32_t rows_per_strip;
+    uint8_t *row; /* rows_per_strip rows: the strip being gathered */
 };
 
 /* A TIFF being read: libtiff decodes the strip that holds the row asked for. */
@@ -45,6 +48,7 @@ set_tags(TIFF *tif, const gp__tiff_layout *layout, uint32_t rows_per_strip)
              TIFFSetField(tif, TIFFTAG_COMPRESSION,
                           layout->lzw ? COMPRESSION_LZW : COMPRESSION_ADOBE_DEFLATE) &&
              TIFFSetField(tif, TIFFTAG_PREDICTOR, PREDICTOR_HORIZONTAL) &&
+             (layout->lzw || TIFFSetField(tif, TIFFTAG_ZIPQUALITY, 1)) &&
              TIFFSetField(tif, TIFFTAG_ROWSPERSTRIP, rows_per_strip) &&
              TIFFSetField(tif, TIFFTAG_SOFTWARE, "glossprint " GP_VERSION_STRING);
     if (ok && layout->samples == 4) {
@@ -76,7 +80,8 @@ gp__tiff_out_begin(gp_ctx *ctx, const char *path, const char *tmp_path,
     t->path = path;
     t->layout = *layout;
     t->row_bytes = row_bytes;
-    t->row = gp__alloc(ctx, row_bytes);
+    t->rows_per_strip = (uint32_t)(65536 / row_bytes > 0 ? 65536 / row_bytes : 1);
+    t->row = gp__alloc_array(ctx, t->rows_per_strip, row_bytes);
     if (!t->row) {
         gp__free(ctx, t);
         return ctx->last_status;
@@ -87,7 +92,7 @@ gp__tiff_out_begin(gp_ctx *ctx, const char *path, const char *tmp_path,
     gp_status st = GP_OK;
     if (!t->tif)
         st = gp__fail(ctx, GP_ERR_IO, path, "TIFF: cannot create: %s", gp__tiff_reason(&t->msg));
-    else if (!set_tags(t->tif, layout, (uint32_t)(65536 / row_bytes > 0 ? 65536 / row_bytes : 1)))
+    else if (!set_tags(t->tif, layout, t->rows_per_strip))
         st = gp__fail(ctx, GP_ERR_IO, path, "TIFF: cannot set tags");
     if (st != GP_OK) {
         gp__tiff_out_destroy(t);
@@ -101,11 +106,18 @@ gp_status
 gp__tiff_out_rows(gp__tiff_out *t, int32_t rows, const void *pixels)
 {
     const uint8_t *bytes = pixels;
+    const int32_t height = t->layout.height;
     for (int32_t r = 0; r < rows; r++, t->rows_done++) {
-        memcpy(t->row, bytes + (size_t)r * t->row_bytes, t->row_bytes);
-        if (TIFFWriteScanline(t->tif, t->row, (uint32_t)t->rows_done, 0) != 1)
-            return gp__fail(t->ctx, GP_ERR_IO, t->path, "TIFF: cannot write row %d: %s",
-                            (int)t->rows_done, gp__tiff_reason(&t->msg));
+        const uint32_t in_strip = (uint32_t)t->rows_done % t->rows_per_strip;
+        memcpy(t->row + in_strip * t->row_bytes, bytes + (size_t)r * t->row_bytes, t->row_bytes);
+        if (in_strip + 1 < t->rows_per_strip && t->rows_done + 1 < height)
+            continue;
+        const uint32_t strip = (uint32_t)t->rows_done / t->rows_per_strip;
+        const tmsize_t size = (tmsize_t)((in_strip + 1) * t->row_bytes);
+        if (TIFFWriteEncodedStrip(t->tif, strip, t->row, size) != size)
+            return gp__fail(t->ctx, GP_ERR_IO, t->path, "TIFF: cannot write rows %d to %d: %s",
+                            (int)(t->rows_done - (int32_t)in_strip), (int)t->rows_done,
+                            gp__tiff_reason(&t->msg));
     }
     return GP_OK;
 }

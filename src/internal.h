@@ -18,6 +18,17 @@
 #define GP_PRINTF(fmt_index, first_arg)
 #endif
 
+/* The hottest loops (the SSIM filters, the ink model), compiled twice where the compiler can, for
+ * AVX2 and for the baseline, the processor choosing at load time (GCC's and Clang's
+ * target_clones). Without contraction into FMA (ISO C's default in GCC), both give the same
+ * bits. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__) &&                 \
+    !defined(__SANITIZE_THREAD__)
+#define GP__WIDE_VECTORS __attribute__((target_clones("avx2", "default")))
+#else
+#define GP__WIDE_VECTORS
+#endif
+
 #define GP_MESSAGE_MAX 1024
 /* The library's own name for the public frame limit (viewing.h). */
 #define GP__MAX_FRAMES GP_MAX_FRAMES

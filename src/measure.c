@@ -18,7 +18,7 @@
 #endif
 
 /* The most pixels a frame whose CIEDE2000 is averaged (a regular lattice beyond). */
-#define DE_SAMPLES 32768.0
+#define DE_SAMPLES 8192.0
 #define RADIUS GP__SSIM_RADIUS
 #define MOMENTS 5
 
@@ -208,35 +208,46 @@ ingest_row(gp__measure *m, int32_t r, int32_t y, const float *rgb, const uint32_
     double *sq = m->row_sq + (size_t)r * T, *de = m->row_de + (size_t)r * T;
     uint64_t *den = m->row_den + (size_t)r * T;
     const bool lattice_row = y % m->stride == 0;
-    for (int t = 0; t < frames; t++) {
-        sq[t] = de[t] = 0;
-        den[t] = 0;
-    }
     memcpy(m->ring_rgb + ring_slot(m, y) * 3, rgb + o * 3, (size_t)width * 3 * sizeof(float));
     memcpy(m->ring_ids + ring_slot(m, y), ids + o, (size_t)width * sizeof(uint32_t));
-    for (int t = 0; t < frames; t++) {
-        for (int32_t x = 0; x < width; x++) {
-            const float *p = rgb + (o + (size_t)x) * 3;
-            const uint32_t id = ids[o + (size_t)x];
-            const float *a = m->real + (size_t)id * (size_t)dims + (size_t)t * 3;
-            float target[3], e = 0;
+    /* a pixel's appearance in every frame is one run of the group's table: pixels outermost;
+     * each frame's sums still add the pixels in order */
+    double row_sq[GP__MAX_FRAMES] = {0}, row_de[GP__MAX_FRAMES] = {0};
+    uint64_t row_den = 0;
+    for (int32_t x = 0; x < width; x++) {
+        const float *p = rgb + (o + (size_t)x) * 3;
+        const uint32_t id = ids[o + (size_t)x];
+        const float *a = m->real + (size_t)id * (size_t)dims;
+        for (int t = 0; t < frames; t++) {
+            const float u = m->u[t];
+            float e = 0;
             for (int c = 0; c < 3; c++) {
-                float v = m->u[t] * p[c];
-                target[c] = v < 1.0f ? v : 1.0f;
-                float d = a[c] - target[c];
+                float v = u * p[c];
+                float d = a[t * 3 + c] - (v < 1.0f ? v : 1.0f);
                 e += d * d;
             }
-            sq[t] += (double)e;
-            if (lattice_row && x % m->stride == 0) {
-                double lab[3], ink_lab[3];
-                const float *gl = m->glab + ((size_t)id * T + (size_t)t) * 3;
-                for (int c = 0; c < 3; c++)
-                    ink_lab[c] = gl[c];
-                gp__lab_from_linear(target, lab);
-                de[t] += gp__ciede2000(lab, ink_lab);
-                den[t]++;
-            }
+            row_sq[t] += (double)e;
         }
+        if (lattice_row && x % m->stride == 0) {
+            const float *gl = m->glab + (size_t)id * T * 3;
+            for (int t = 0; t < frames; t++) {
+                double lab[3], ink_lab[3];
+                float target[3];
+                for (int c = 0; c < 3; c++) {
+                    float v = m->u[t] * p[c];
+                    target[c] = v < 1.0f ? v : 1.0f;
+                    ink_lab[c] = gl[t * 3 + c];
+                }
+                gp__lab_from_linear(target, lab);
+                row_de[t] += gp__ciede2000(lab, ink_lab);
+            }
+            row_den++;
+        }
+    }
+    for (int t = 0; t < frames; t++) {
+        sq[t] = row_sq[t];
+        de[t] = row_de[t];
+        den[t] = row_den;
     }
     /* the pairs with the right neighbour and with the row above: each 4-neighbour pair once */
     const double *here = m->cur_y + o;

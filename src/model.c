@@ -92,7 +92,7 @@ lerp_diff(const float *restrict a, const float *restrict b, float f, float df, f
     }
 }
 
-void
+GP__WIDE_VECTORS void
 gp__model_eval(const gp__model *m, const float ink[4], float *out, float *jac)
 {
     int dims = m->dims, cell[4];

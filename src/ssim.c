@@ -13,6 +13,9 @@
 #endif
 
 #define TAPS (2 * GP__SSIM_RADIUS + 1)
+#if GP__SSIM_RADIUS != 5
+#error "gp__ssim_map_row names the window's five pairs of rows"
+#endif
 #define MOMENTS 5
 
 int32_t
@@ -40,7 +43,7 @@ gp__ssim_window(float w[TAPS])
         w[k] = (float)(v[k] / sum);
 }
 
-void
+GP__WIDE_VECTORS void
 gp__ssim_filter_row(const float *xr, const float *yr, int32_t width, const float *w, float *buf,
                     float *out, size_t plane)
 {
@@ -48,8 +51,19 @@ gp__ssim_filter_row(const float *xr, const float *yr, int32_t width, const float
     float *p[MOMENTS];
     for (int m = 0; m < MOMENTS; m++)
         p[m] = buf + (size_t)m * (size_t)padded;
-    for (int32_t c = 0; c < padded; c++) {
-        int32_t j = gp__ssim_mirror(c - GP__SSIM_RADIUS, width);
+    /* the row itself in the middle, a loop that vectorizes; mirrored columns at either end */
+    for (int32_t j = 0; j < width; j++) {
+        float a = xr[j], b = yr[j];
+        const int32_t c = j + GP__SSIM_RADIUS;
+        p[0][c] = a;
+        p[1][c] = b;
+        p[2][c] = a * a;
+        p[3][c] = b * b;
+        p[4][c] = a * b;
+    }
+    for (int32_t e = 0; e < 2 * GP__SSIM_RADIUS; e++) {
+        const int32_t c = e < GP__SSIM_RADIUS ? e : width + e;
+        const int32_t j = gp__ssim_mirror(c - GP__SSIM_RADIUS, width);
         float a = xr[j], b = yr[j];
         p[0][c] = a;
         p[1][c] = b;
@@ -57,42 +71,56 @@ gp__ssim_filter_row(const float *xr, const float *yr, int32_t width, const float
         p[3][c] = b * b;
         p[4][c] = a * b;
     }
-    /* the window is symmetric: taps k and TAPS - 1 - k share a weight */
+    /* the window is symmetric: taps k and TAPS - 1 - k share a weight; the taps innermost
+     * (unrolled), so that each output is summed in registers, in the order of the taps */
+    const float wc = w[GP__SSIM_RADIUS];
     for (int m = 0; m < MOMENTS; m++) {
         float *o = out + (size_t)m * plane;
-        const float wc = w[GP__SSIM_RADIUS], *mid = p[m] + GP__SSIM_RADIUS;
-        for (int32_t c = 0; c < width; c++)
-            o[c] = wc * mid[c];
-        for (int k = 0; k < GP__SSIM_RADIUS; k++) {
-            const float wk = w[k], *lo = p[m] + k, *hi = p[m] + TAPS - 1 - k;
-            for (int32_t c = 0; c < width; c++)
-                o[c] += wk * (lo[c] + hi[c]);
+        const float *row = p[m];
+        for (int32_t c = 0; c < width; c++) {
+            float sum = wc * row[c + GP__SSIM_RADIUS];
+            for (int k = 0; k < GP__SSIM_RADIUS; k++)
+                sum += w[k] * (row[c + k] + row[c + TAPS - 1 - k]);
+            o[c] = sum;
         }
     }
 }
 
-void
+/* One moment along the columns: the window's centre row and its five pairs of rows, summed in
+ * the taps' order in registers (as separate restrict pointers the loop vectorizes; an array of
+ * them it does not). */
+GP__WIDE_VECTORS static void
+column_taps(float *restrict out, const float *restrict mid, const float *restrict u0,
+            const float *restrict d0, const float *restrict u1, const float *restrict d1,
+            const float *restrict u2, const float *restrict d2, const float *restrict u3,
+            const float *restrict d3, const float *restrict u4, const float *restrict d4,
+            const float *w, int32_t width)
+{
+    const float wc = w[GP__SSIM_RADIUS], w0 = w[0], w1 = w[1], w2 = w[2], w3 = w[3], w4 = w[4];
+    for (int32_t c = 0; c < width; c++) {
+        float sum = wc * mid[c];
+        sum += w0 * (u0[c] + d0[c]);
+        sum += w1 * (u1[c] + d1[c]);
+        sum += w2 * (u2[c] + d2[c]);
+        sum += w3 * (u3[c] + d3[c]);
+        sum += w4 * (u4[c] + d4[c]);
+        out[c] = sum;
+    }
+}
+
+GP__WIDE_VECTORS void
 gp__ssim_map_row(const float *const rows[TAPS], size_t plane, int32_t width, const float *w,
                  float *accbuf, float *out)
 {
     const float c1 = 0.01f * 0.01f, c2 = 0.03f * 0.03f;
     float *acc[MOMENTS];
-    const float wc = w[GP__SSIM_RADIUS];
     for (int m = 0; m < MOMENTS; m++) {
+        const float *r[TAPS];
+        for (int k = 0; k < TAPS; k++)
+            r[k] = rows[k] + (size_t)m * plane;
         acc[m] = accbuf + (size_t)m * (size_t)width;
-        const float *s = rows[GP__SSIM_RADIUS] + (size_t)m * plane;
-        for (int32_t c = 0; c < width; c++)
-            acc[m][c] = wc * s[c];
-    }
-    for (int k = 0; k < GP__SSIM_RADIUS; k++) {
-        const float wk = w[k];
-        for (int m = 0; m < MOMENTS; m++) {
-            const float *su = rows[k] + (size_t)m * plane;
-            const float *sd = rows[TAPS - 1 - k] + (size_t)m * plane;
-            float *a = acc[m];
-            for (int32_t c = 0; c < width; c++)
-                a[c] += wk * (su[c] + sd[c]);
-        }
+        column_taps(acc[m], r[5], r[0], r[10], r[1], r[9], r[2], r[8], r[3], r[7], r[4], r[6], w,
+                    width);
     }
     for (int32_t c = 0; c < width; c++) {
         float ux = acc[0][c], uy = acc[1][c];
