@@ -22,7 +22,7 @@
  * AVX2 and for the baseline, the processor choosing at load time (GCC's and Clang's
  * target_clones). Without contraction into FMA (ISO C's default in GCC), both give the same
  * bits. */
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__) &&                 \
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__) &&                  \
     !defined(__SANITIZE_THREAD__)
 #define GP__WIDE_VECTORS __attribute__((target_clones("avx2", "default")))
 #else
