@@ -179,22 +179,35 @@ ring_slot(const gp__measure *m, int32_t y)
 }
 
 /* SSIM's inputs for one row and frame, remade from the ring: the target's display luminance
- * from the pixels, the print's from their groups. */
-static void
-display_rows(const gp__measure *m, int t, int32_t y, float *yt, float *yp)
+ * from the pixels, the print's from their groups. gp__display_luminance without branches (the
+ * pixels are never negative, and the encoding's table index is clamped before its select), so
+ * that the loop vectorizes; the same values. */
+GP__WIDE_VECTORS static void
+display_rows(const gp__measure *m, int t, int32_t y, float *restrict yt, float *restrict yp)
 {
     const size_t slot = ring_slot(m, y), T = (size_t)m->frames;
-    const float *rgb = m->ring_rgb + slot * 3, u = m->u[t];
-    const uint32_t *ids = m->ring_ids + slot;
+    const float *restrict rgb = m->ring_rgb + slot * 3, u = m->u[t];
+    const uint32_t *restrict ids = m->ring_ids + slot;
+    const float *restrict shown = m->gshown + t, *restrict v = m->tab.v;
+    const int32_t last = (int32_t)GP__ENCODE_SIZE - 2;
     for (int32_t x = 0; x < m->width; x++) {
         const float *p = rgb + (size_t)x * 3;
-        float target[3];
-        for (int c = 0; c < 3; c++) {
-            float v = u * p[c];
-            target[c] = v < 1.0f ? v : 1.0f;
-        }
-        yt[x] = gp__display_luminance(&m->tab, target);
-        yp[x] = m->gshown[(size_t)ids[x] * T + (size_t)t];
+        float r = u * p[0], g = u * p[1], b = u * p[2];
+        r = r < 1.0f ? r : 1.0f;
+        g = g < 1.0f ? g : 1.0f;
+        b = b < 1.0f ? b : 1.0f;
+        const float lum = 0.2126f * r + 0.7152f * g + 0.0722f * b;
+        uint32_t bits;
+        memcpy(&bits, &lum, sizeof bits);
+        int32_t i = (int32_t)(bits >> GP__ENCODE_LOW_BITS) - (int32_t)GP__ENCODE_FIRST;
+        i = i < 0 ? 0 : (i > last ? last : i);
+        const float f = (float)(int32_t)(bits & ((1u << GP__ENCODE_LOW_BITS) - 1)) *
+                        (1.0f / (1u << GP__ENCODE_LOW_BITS));
+        const float encoded = v[i] + f * (v[i + 1] - v[i]);
+        const float linear = 12.92f * lum; /* both computed: a select, not a branch */
+        const float top = lum >= 1.0f ? 1.0f : encoded;
+        yt[x] = lum > 0.0031308f ? top : linear;
+        yp[x] = shown[(size_t)ids[x] * T];
     }
 }
 

@@ -11,6 +11,9 @@
 #include "seen.h"
 
 #include <math.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 #include <stdlib.h>
 #include <string.h>
 
@@ -98,10 +101,18 @@ gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *real, int fra
 {
     const size_t count = colors->count;
     const int dims = 3 * frames;
-    ink_luma *luma = gp__alloc_array(ctx, count ? count : 1, sizeof *luma);
-    if (!luma)
+    /* the frames are independent: each thread sorts its own copy of the inks' luminances */
+    const int threads = gp__threads(ctx) < frames ? gp__threads(ctx) : frames;
+    ink_luma *lumas = gp__alloc_array(ctx, (count ? count : 1) * (size_t)threads, sizeof *lumas);
+    if (!lumas)
         return ctx->last_status;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
     for (int t = 0; t < frames; t++) {
+#ifdef _OPENMP
+        ink_luma *luma = lumas + (size_t)omp_get_thread_num() * (count ? count : 1);
+#else
+        ink_luma *luma = lumas;
+#endif
         /* the targets as the pixels' own are taken (measure.c): a colour of one pixel is exact */
         const float u = (float)(exp2(exposures[t]) / key);
         /* the viewer's gain: least squares over the colours, capped so that at most
@@ -129,7 +140,7 @@ gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *real, int fra
         out->gain_stops_per_frame[t] = log2(gain);
         out->informative_per_frame[t] = middle >= INFORMATIVE_SHARE * (double)colors->pixels;
     }
-    gp__free(ctx, luma);
+    gp__free(ctx, lumas);
     return GP_OK;
 }
 
