@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The optimization's job, shared by its driver and our method (optimize.c), the paper's method
- * (optimize_paper.c) and the order passes (optimize_order.c). Private to the library; never
+ * The optimization's job, shared by its driver (optimize.c), our method's steps (ink_step.c,
+ * exposure_step.c), the paper's method (optimize_paper.c) and the order passes
+ * (optimize_order.c). Private to the library; never
  * installed.
  */
 #ifndef GP_OPTIMIZE_INTERNAL_H
@@ -12,6 +13,7 @@
 #include "model.h"
 #include "nearest.h"
 #include "order_pairs.h"
+#include "srgb_table.h"
 #include "targets.h"
 
 /* The paper's seed fits its weights to all the neighbours (gp__lstsq). */
@@ -44,8 +46,15 @@ typedef struct gp__job {
     int fit_shares;
 } gp__job;
 
-/* Eq. 1 on the colours: sum over colours (weighted by pixels), frames and channels. */
+/* Eq. 1 on the colours: sum over colours (weighted by pixels), frames and channels; and the
+ * same sum as displayed (sRGB-encoded), what the sweep's inks minimize. */
 double gp__job_objective(const gp__job *job, const double *s);
+double gp__job_objective_displayed(const gp__job *job, const double *s);
+/* Our method (ink_step.c): the sub-grid its seeds are searched in, built once; the ink step. */
+gp_status gp__coarse_build(gp__job *job);
+gp_status gp__ink_step(gp__job *job);
+/* Our exposure step (exposure_step.c). */
+void gp__exposure_step(gp__job *job);
 /* The paper's ink step and its exposure step (Eq. 7). */
 gp_status gp__paper_ink_step(gp__job *job);
 void gp__paper_exposure_step(gp__job *job);
@@ -60,6 +69,20 @@ gp__sq_error(const float *a, const float *y, int dims)
         e += v * v;
     }
     return e;
+}
+
+/* The squared error as displayed of one colour over its frames: its appearance a encoded here,
+ * its targets ey already encoded (each once per solve, not once per candidate ink). */
+static inline double
+gp__display_error(const gp__srgb_table *tab, const float *a, const float *ey, int dims)
+{
+    float e = 0;
+#pragma omp simd reduction(+ : e)
+    for (int d = 0; d < dims; d++) {
+        float v = gp__srgb_fast(tab, a[d]) - ey[d];
+        e += v * v;
+    }
+    return (double)e;
 }
 
 /* optimize_order.c: after the last iteration, colours take a just-darker colour's ink when it
