@@ -244,6 +244,20 @@ iterate(gp__job *job, const gp_optimize_config *cfg, const gp__pairs *pairs, gp_
     return st;
 }
 
+/* The end of gp_optimize_rows and gp_evaluate_rows: the solution to the caller with its total
+ * time, or destroyed on an error. */
+static gp_status
+solution_hand_over(gp_solution *sol, gp_status st, double t_start, gp_solution **out)
+{
+    if (st != GP_OK) {
+        gp_solution_destroy(sol);
+        return st;
+    }
+    sol->timing.total = gp__seconds() - t_start;
+    *out = sol;
+    return GP_OK;
+}
+
 gp_status
 gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn read, void *read_user,
                  const gp_gamut *gamut, const gp_appearance *appearance,
@@ -321,13 +335,7 @@ gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
     gp__free(ctx, best_q);
     job_free(&job);
     gp__gathered_free(ctx, &g);
-    if (st != GP_OK) {
-        gp_solution_destroy(sol);
-        return st;
-    }
-    sol->timing.total = gp__seconds() - t_start;
-    *out = sol;
-    return GP_OK;
+    return solution_hand_over(sol, st, t_start, out);
 }
 
 gp_status
@@ -449,13 +457,7 @@ gp_evaluate_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
     gp__free(ctx, real);
     gp__colors_free(ctx, &colors);
     gp__gathered_free(ctx, &g);
-    if (st != GP_OK) {
-        gp_solution_destroy(sol);
-        return st;
-    }
-    sol->timing.total = gp__seconds() - t_start;
-    *out = sol;
-    return GP_OK;
+    return solution_hand_over(sol, st, t_start, out);
 }
 
 gp_status
