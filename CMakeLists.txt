@@ -71,6 +71,12 @@ file(GLOB GP_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
 add_library(gp_objects OBJECT ${GP_LIB_SOURCES})
 target_compile_options(gp_objects PRIVATE ${GP_WARNINGS} -fvisibility=hidden)
 target_compile_definitions(gp_objects PRIVATE GP_BUILDING_LIBRARY)
+# The per-pixel loops (the measures, the SSIM filters, the ink model): without the
+# floating-point exceptions' order (nothing reads the flags) a clamp becomes a select and its
+# loop vectorizes; the values are the same (src/internal.h, GP__WIDE_VECTORS).
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/measure.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/ssim.c ${CMAKE_CURRENT_SOURCE_DIR}/src/model.c
+  PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 target_include_directories(gp_objects PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -330,6 +330,23 @@ coarse_project(const float *v, int frames, float *p)
         p[j] = n[j] > 0 ? sum[j] / sqrtf((float)n[j]) : 0.0f;
 }
 
+/* Each sample's lower bound on its squared distance to a target projected to py: the squared
+ * distance of the projections (one plain loop per coordinate, which vectorizes). */
+GP__WIDE_VECTORS static void
+coarse_bounds(const float *restrict proj, size_t count, const float *restrict py,
+              float *restrict bound)
+{
+    for (size_t i = 0; i < count; i++)
+        bound[i] = 0;
+    for (int j = 0; j < COARSE_PROJ; j++) {
+        const float *pj = proj + (size_t)j * count;
+        for (size_t i = 0; i < count; i++) {
+            float v = pj[i] - py[j];
+            bound[i] += v * v;
+        }
+    }
+}
+
 /* The k nearest sub-grid samples to y by exhaustive search, nearest first. proj holds the
  * samples' coarse_project, coordinate j of sample i at proj[j * coarse_count + i]; a sample
  * whose projection is already as far as the k-th nearest so far is passed over without its
@@ -342,15 +359,7 @@ coarse_nearest(const gp__job *job, const float *proj, const float *y, int k, uin
     float d2[GP__MAX_NEIGHBOURS], py[COARSE_PROJ];
     float bound[COARSE_LEVELS * COARSE_LEVELS * COARSE_LEVELS * COARSE_LEVELS];
     coarse_project(y, job->frames, py);
-    for (size_t i = 0; i < count; i++)
-        bound[i] = 0;
-    for (int j = 0; j < COARSE_PROJ; j++) {
-        const float *pj = proj + (size_t)j * count;
-        for (size_t i = 0; i < count; i++) {
-            float v = pj[i] - py[j];
-            bound[i] += v * v;
-        }
-    }
+    coarse_bounds(proj, count, py, bound);
     for (size_t i = 0; i < count; i++) {
         float lim = n < k ? FLT_MAX : d2[n - 1], e = 0;
         /* (less a margin for the bound's own rounding) */

@@ -18,10 +18,11 @@
 #define GP_PRINTF(fmt_index, first_arg)
 #endif
 
-/* The hottest loops (the SSIM filters, the ink model), compiled twice where the compiler can, for
- * AVX2 and for the baseline, the processor choosing at load time (GCC's and Clang's
- * target_clones). Without contraction into FMA (ISO C's default in GCC), both give the same
- * bits. */
+/* The hottest loops (the SSIM filters, the display luminances, Eq. 1 per pixel, the ink
+ * model), compiled twice where the compiler can, for AVX2 and for the baseline, the processor
+ * choosing at load time (target_clones). Without contraction into FMA (ISO C's default in GCC)
+ * and without reductions reordered, both give the same bits. Their files are compiled without
+ * trapping math (CMakeLists.txt), so that their clamps vectorize. */
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__) &&                  \
     !defined(__SANITIZE_THREAD__)
 #define GP__WIDE_VECTORS __attribute__((target_clones("avx2", "default")))

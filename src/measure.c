@@ -189,30 +189,34 @@ display_rows(const gp__measure *m, int t, int32_t y, float *restrict yt, float *
     const float *restrict rgb = m->ring_rgb + slot * 3, u = m->u[t];
     const uint32_t *restrict ids = m->ring_ids + slot;
     const float *restrict shown = m->gshown + t, *restrict v = m->tab.v;
-    const int32_t last = (int32_t)GP__ENCODE_SIZE - 2;
-    for (int32_t x = 0; x < m->width; x++) {
-        const float *p = rgb + (size_t)x * 3;
-        float r = u * p[0], g = u * p[1], b = u * p[2];
+    const int32_t width = m->width, last = (int32_t)GP__ENCODE_SIZE - 2;
+    /* three plain loops, each of which vectorizes: the luminance, its encoding, the print's */
+    for (int32_t x = 0; x < width; x++) {
+        float r = u * rgb[3 * x], g = u * rgb[3 * x + 1], b = u * rgb[3 * x + 2];
         r = r < 1.0f ? r : 1.0f;
         g = g < 1.0f ? g : 1.0f;
         b = b < 1.0f ? b : 1.0f;
-        const float lum = 0.2126f * r + 0.7152f * g + 0.0722f * b;
-        uint32_t bits;
+        yt[x] = 0.2126f * r + 0.7152f * g + 0.0722f * b;
+    }
+    for (int32_t x = 0; x < width; x++) {
+        const float lum = yt[x];
+        int32_t bits;
         memcpy(&bits, &lum, sizeof bits);
-        int32_t i = (int32_t)(bits >> GP__ENCODE_LOW_BITS) - (int32_t)GP__ENCODE_FIRST;
+        int32_t i = (bits >> GP__ENCODE_LOW_BITS) - (int32_t)GP__ENCODE_FIRST;
         i = i < 0 ? 0 : (i > last ? last : i);
-        const float f = (float)(int32_t)(bits & ((1u << GP__ENCODE_LOW_BITS) - 1)) *
-                        (1.0f / (1u << GP__ENCODE_LOW_BITS));
+        const float f =
+            (float)(bits & ((1 << GP__ENCODE_LOW_BITS) - 1)) * (1.0f / (1 << GP__ENCODE_LOW_BITS));
         const float encoded = v[i] + f * (v[i + 1] - v[i]);
         const float linear = 12.92f * lum; /* both computed: a select, not a branch */
         const float top = lum >= 1.0f ? 1.0f : encoded;
         yt[x] = lum > 0.0031308f ? top : linear;
-        yp[x] = shown[(size_t)ids[x] * T];
     }
+    for (int32_t x = 0; x < width; x++)
+        yp[x] = shown[(size_t)ids[x] * T];
 }
 
 /* One row's Eq. 1, CIEDE2000 and inversions, and its display luminances into the ring. */
-static void
+GP__WIDE_VECTORS static void
 ingest_row(gp__measure *m, int32_t r, int32_t y, const float *rgb, const uint32_t *ids)
 {
     const int32_t width = m->width;

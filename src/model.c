@@ -169,7 +169,7 @@ gp__model_eval_u8(const gp__model *m, const uint8_t ink[4], float *out)
     gp__model_eval(m, v, out, NULL);
 }
 
-void
+GP__WIDE_VECTORS void
 gp__model_eval_box(const gp__model *m, const int lo[4], const int hi[4], float *out, float *scratch)
 {
     int dims = m->dims, cell[4];
