@@ -81,14 +81,9 @@ gp__exr_dwa_open(gp_ctx *ctx, const char *path, gp__exr_source *s, int64_t width
 {
     *out = NULL;
     /* The C++ reader trusts headers more than the core does: a fuzzed header that the core
-     * tolerated made it allocate 1.7 GB for a 600-byte file. Only strictly valid headers go. */
-    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.error_handler_fn = gp__exr_on_error;
-    init.user_data = s;
-    init.read_fn = gp__exr_on_read;
-    init.size_fn = gp__exr_on_size;
-    init.max_image_width = ctx->config.max_width;
-    init.max_image_height = ctx->config.max_height;
+     * tolerated made it allocate 1.7 GB for a 600-byte file. Only strictly valid headers go.
+     * (Its tile limit is the one the file's first reading passed.) */
+    exr_context_initializer_t init = gp__exr_read_initializer(ctx, s);
     init.flags = EXR_CONTEXT_FLAG_STRICT_HEADER;
     exr_context_t strict = NULL;
     s->has_error = 0;

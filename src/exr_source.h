@@ -20,10 +20,9 @@ typedef struct gp__exr_source {
 
 /* The library's error callback: keeps its first message, made printable, in the stream. */
 void gp__exr_on_error(exr_const_context_t e, exr_result_t code, const char *msg);
-/* The library's read and size callbacks over the stream's source (any thread). */
-int64_t gp__exr_on_read(exr_const_context_t e, void *user, void *buffer, uint64_t sz,
-                        uint64_t offset, exr_stream_error_func_ptr_t error_cb);
-int64_t gp__exr_on_size(exr_const_context_t e, void *user);
+/* How a context reads the file through `s`: our error, read and size callbacks, the
+ * context's image limits and our tile limit. */
+exr_context_initializer_t gp__exr_read_initializer(gp_ctx *ctx, gp__exr_source *s);
 /* Reports a failed library call: what we were doing, then the library's own reason. */
 gp_status gp__exr_fail(gp_ctx *ctx, const char *path, gp__exr_source *s, exr_result_t rv,
                        const char *doing);

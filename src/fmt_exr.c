@@ -105,9 +105,10 @@ gp__exr_on_error(exr_const_context_t e, exr_result_t code, const char *msg)
     }
 }
 
-int64_t
-gp__exr_on_read(exr_const_context_t e, void *user, void *buffer, uint64_t sz, uint64_t offset,
-                exr_stream_error_func_ptr_t error_cb)
+/* The library's read and size callbacks over the stream's source (any thread). */
+static int64_t
+on_read(exr_const_context_t e, void *user, void *buffer, uint64_t sz, uint64_t offset,
+        exr_stream_error_func_ptr_t error_cb)
 {
     (void)e;
     (void)error_cb;
@@ -118,11 +119,26 @@ gp__exr_on_read(exr_const_context_t e, void *user, void *buffer, uint64_t sz, ui
     return (int64_t)got;
 }
 
-int64_t
-gp__exr_on_size(exr_const_context_t e, void *user)
+static int64_t
+on_size(exr_const_context_t e, void *user)
 {
     (void)e;
     return (int64_t)((const gp__exr_source *)user)->size;
+}
+
+exr_context_initializer_t
+gp__exr_read_initializer(gp_ctx *ctx, gp__exr_source *s)
+{
+    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
+    init.error_handler_fn = gp__exr_on_error;
+    init.user_data = s;
+    init.read_fn = on_read;
+    init.size_fn = on_size;
+    init.max_image_width = ctx->config.max_width;
+    init.max_image_height = ctx->config.max_height;
+    init.max_tile_width = MAX_TILE_SIDE;
+    init.max_tile_height = MAX_TILE_SIDE;
+    return init;
 }
 
 /* ---- messages ---- */
@@ -813,21 +829,6 @@ setup(exr_reader *x, gp__rows *out)
     return alloc_window(x);
 }
 
-static exr_context_initializer_t
-initializer(gp_ctx *ctx, gp__exr_source *s)
-{
-    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.error_handler_fn = gp__exr_on_error;
-    init.user_data = s;
-    init.read_fn = gp__exr_on_read;
-    init.size_fn = gp__exr_on_size;
-    init.max_image_width = ctx->config.max_width;
-    init.max_image_height = ctx->config.max_height;
-    init.max_tile_width = MAX_TILE_SIDE;
-    init.max_tile_height = MAX_TILE_SIDE;
-    return init;
-}
-
 /* ---- entry points ---- */
 
 bool
@@ -848,21 +849,13 @@ gp__exr_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out
     x->path = path;
     x->s.src = src;
     x->s.size = src->size;
-    exr_context_initializer_t init = initializer(ctx, &x->s);
+    exr_context_initializer_t init = gp__exr_read_initializer(ctx, &x->s);
     exr_result_t rv = exr_start_read(&x->e, path, &init);
     gp_status st;
     if (rv != EXR_ERR_SUCCESS)
         st = gp__exr_fail(ctx, path, &x->s, rv, "not a readable OpenEXR file");
     else
         st = setup(x, out);
-    if (st != GP_OK) {
-        exr_close(x);
-        return st;
-    }
-    out->width = (int32_t)x->t.width;
-    out->height = (int32_t)x->t.height;
-    out->state = x;
-    out->read = exr_read;
-    out->close = exr_close;
-    return GP_OK;
+    return gp__rows_take(out, st, (int32_t)x->t.width, (int32_t)x->t.height, x, exr_read,
+                         exr_close);
 }

@@ -263,13 +263,8 @@ gp__pfm_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out
     uint8_t stack[4096], *owned = NULL;
     const uint8_t *prefix = NULL;
     size_t len = 0;
-    gp_status st = GP_OK;
-    for (size_t max = sizeof stack;; max *= 4) {
-        st = gp__source_prefix(ctx, path, src, max, stack, sizeof stack, &prefix, &len, &owned);
-        if (st != GP_OK || len == src->size || max >= PFM_HEADER_MAX ||
-            header_complete(prefix, len))
-            break;
-    }
+    gp_status st = gp__source_header(ctx, path, src, PFM_HEADER_MAX, header_complete, stack,
+                                     sizeof stack, &prefix, &len, &owned);
     pfm_state h;
     memset(&h, 0, sizeof h);
     if (st == GP_OK)
@@ -291,23 +286,16 @@ gp__pfm_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out
     *s = h;
     if (src->fd >= 0) {
         s->block = gp__alloc_array(ctx, (size_t)s->block_rows, s->row_bytes);
-        if (!s->block) {
-            pfm_close(s);
-            return ctx->last_status;
-        }
+        if (!s->block)
+            st = ctx->last_status;
     }
-    out->width = (int32_t)s->w;
-    out->height = (int32_t)s->h;
     gp_image_info *info = &out->info;
     info->format = GP_FORMAT_PFM;
     snprintf(info->channels, sizeof info->channels, "%s", s->channels == 3 ? "R,G,B" : "Y");
     snprintf(info->pixel_type, sizeof info->pixel_type, "float32");
     snprintf(info->compression, sizeof info->compression, "none");
     snprintf(info->note, sizeof info->note, "%s-endian", s->little ? "little" : "big");
-    out->state = s;
-    out->read = pfm_read;
-    out->close = pfm_close;
-    return GP_OK;
+    return gp__rows_take(out, st, (int32_t)s->w, (int32_t)s->h, s, pfm_read, pfm_close);
 }
 
 /* A PFM file being written: the header is out and each row goes to its place, counted from the

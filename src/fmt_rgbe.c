@@ -607,13 +607,8 @@ rgbe_header_read(gp_ctx *ctx, const char *path, const gp__source *src, rgbe_head
     uint8_t stack[4096], *owned = NULL;
     const uint8_t *prefix = NULL;
     size_t plen = 0;
-    gp_status st = GP_OK;
-    for (size_t max = sizeof stack;; max *= 4) {
-        st = gp__source_prefix(ctx, path, src, max, stack, sizeof stack, &prefix, &plen, &owned);
-        if (st != GP_OK || plen == src->size || max >= RGBE_HEADER_MAX ||
-            header_complete(prefix, plen))
-            break;
-    }
+    gp_status st = gp__source_header(ctx, path, src, RGBE_HEADER_MAX, header_complete, stack,
+                                     sizeof stack, &prefix, &plen, &owned);
     gp__reader r = {prefix, plen, 0};
     if (st == GP_OK)
         st = read_header(ctx, path, &r, h);
@@ -714,14 +709,5 @@ gp__rgbe_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *ou
     s->h = h;
     s->d.ctx = ctx;
     st = rgbe_setup(ctx, path, src, data_off, s, out);
-    if (st != GP_OK) {
-        rgbe_close(s);
-        return st;
-    }
-    out->width = (int32_t)s->h.xres;
-    out->height = (int32_t)s->h.yres;
-    out->state = s;
-    out->read = rgbe_read;
-    out->close = rgbe_close;
-    return GP_OK;
+    return gp__rows_take(out, st, (int32_t)s->h.xres, (int32_t)s->h.yres, s, rgbe_read, rgbe_close);
 }

@@ -31,28 +31,28 @@ struct gp__tiff_in {
     uint8_t *row;
 };
 
-static bool
-set_tags(TIFF *tif, const gp__tiff_layout *layout, uint32_t rows_per_strip)
+/* Frees what a writer or a reader owns: its libtiff handle (if open), its row and itself. */
+static void
+free_handle(gp_ctx *ctx, TIFF *tif, uint8_t *row, void *handle)
 {
-    int ok = TIFFSetField(tif, TIFFTAG_IMAGEWIDTH, (uint32_t)layout->width) &&
-             TIFFSetField(tif, TIFFTAG_IMAGELENGTH, (uint32_t)layout->height) &&
-             TIFFSetField(tif, TIFFTAG_SAMPLESPERPIXEL, (uint16_t)layout->samples) &&
-             TIFFSetField(tif, TIFFTAG_BITSPERSAMPLE, (uint16_t)layout->bits) &&
-             TIFFSetField(tif, TIFFTAG_SAMPLEFORMAT, SAMPLEFORMAT_UINT) &&
-             TIFFSetField(tif, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_RGB) &&
-             TIFFSetField(tif, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG) &&
-             TIFFSetField(tif, TIFFTAG_ORIENTATION, ORIENTATION_TOPLEFT) &&
-             TIFFSetField(tif, TIFFTAG_COMPRESSION,
-                          layout->lzw ? COMPRESSION_LZW : COMPRESSION_ADOBE_DEFLATE) &&
-             TIFFSetField(tif, TIFFTAG_PREDICTOR, PREDICTOR_HORIZONTAL) &&
-             TIFFSetField(tif, TIFFTAG_ROWSPERSTRIP, rows_per_strip) &&
-             TIFFSetField(tif, TIFFTAG_SOFTWARE, "glossprint " GP_VERSION_STRING);
+    if (tif)
+        TIFFClose(tif);
+    gp__free(ctx, row);
+    gp__free(ctx, handle);
+}
+
+static bool
+set_tags(TIFF *tif, const gp__tiff_layout *layout, size_t row_bytes)
+{
+    bool ok = gp__tiff_set_common_tags(tif, (uint32_t)layout->width, (uint32_t)layout->height,
+                                       (uint16_t)layout->samples, (uint16_t)layout->bits,
+                                       PHOTOMETRIC_RGB, layout->lzw != 0, row_bytes);
     if (ok && layout->samples == 4) {
         /* The white ink is not alpha: an unspecified extra sample keeps viewers honest. */
         uint16_t extra = EXTRASAMPLE_UNSPECIFIED;
         ok = TIFFSetField(tif, TIFFTAG_EXTRASAMPLES, (uint16_t)1, &extra);
     }
-    return ok != 0;
+    return ok;
 }
 
 gp_status
@@ -87,7 +87,7 @@ gp__tiff_out_begin(gp_ctx *ctx, const char *path, const char *tmp_path,
     gp_status st = GP_OK;
     if (!t->tif)
         st = gp__fail(ctx, GP_ERR_IO, path, "TIFF: cannot create: %s", gp__tiff_reason(&t->msg));
-    else if (!set_tags(t->tif, layout, (uint32_t)(65536 / row_bytes > 0 ? 65536 / row_bytes : 1)))
+    else if (!set_tags(t->tif, layout, row_bytes))
         st = gp__fail(ctx, GP_ERR_IO, path, "TIFF: cannot set tags");
     if (st != GP_OK) {
         gp__tiff_out_destroy(t);
@@ -113,12 +113,10 @@ gp__tiff_out_rows(gp__tiff_out *t, int32_t rows, const void *pixels)
 gp_status
 gp__tiff_out_finish(gp__tiff_out *t)
 {
-    int ok = TIFFWriteDirectory(t->tif) == 1;
-    TIFFClose(t->tif);
-    t->tif = NULL;
-    gp_status st = ok ? GP_OK
-                      : gp__fail(t->ctx, GP_ERR_IO, t->path, "TIFF: cannot write: %s",
-                                 gp__tiff_reason(&t->msg));
+    gp_status st = gp__tiff_finish(&t->tif)
+                       ? GP_OK
+                       : gp__fail(t->ctx, GP_ERR_IO, t->path, "TIFF: cannot write: %s",
+                                  gp__tiff_reason(&t->msg));
     gp__tiff_out_destroy(t);
     return st;
 }
@@ -126,12 +124,8 @@ gp__tiff_out_finish(gp__tiff_out *t)
 void
 gp__tiff_out_destroy(gp__tiff_out *t)
 {
-    if (!t)
-        return;
-    if (t->tif)
-        TIFFClose(t->tif);
-    gp__free(t->ctx, t->row);
-    gp__free(t->ctx, t);
+    if (t)
+        free_handle(t->ctx, t->tif, t->row, t);
 }
 
 gp_status
@@ -223,25 +217,19 @@ gp__tiff_in_open(gp_ctx *ctx, const char *path, uint64_t file_size, gp__tiff_in 
         gp__tiff_in_close(t);
         return st;
     }
-    uint32_t w = 0, h = 0;
-    uint16_t spp = 0, bits = 0, planar = PLANARCONFIG_CONTIG, format = SAMPLEFORMAT_UINT;
-    TIFFGetField(t->tif, TIFFTAG_IMAGEWIDTH, &w);
-    TIFFGetField(t->tif, TIFFTAG_IMAGELENGTH, &h);
-    TIFFGetFieldDefaulted(t->tif, TIFFTAG_SAMPLESPERPIXEL, &spp);
-    TIFFGetFieldDefaulted(t->tif, TIFFTAG_BITSPERSAMPLE, &bits);
-    TIFFGetFieldDefaulted(t->tif, TIFFTAG_PLANARCONFIG, &planar);
-    TIFFGetFieldDefaulted(t->tif, TIFFTAG_SAMPLEFORMAT, &format);
+    gp__tiff_fields f;
+    gp__tiff_get_fields(t->tif, &f);
     gp_status st = GP_OK;
-    if ((spp != 3 && spp != 4) || (bits != 8 && bits != 16) || format != SAMPLEFORMAT_UINT ||
-        planar != PLANARCONFIG_CONTIG)
+    if ((f.samples != 3 && f.samples != 4) || (f.bits != 8 && f.bits != 16) ||
+        f.format != SAMPLEFORMAT_UINT || f.planar != PLANARCONFIG_CONTIG)
         st = gp__fail(ctx, GP_ERR_UNSUPPORTED, path,
                       "TIFF with %u samples of %u bits (format %u, planar %u): an ink map "
                       "needs 3 or 4 contiguous unsigned samples of 8 or 16 bits",
-                      spp, bits, format, planar);
+                      f.samples, f.bits, f.format, f.planar);
     if (st == GP_OK)
-        st = gp__image_check_size(ctx, path, w, h);
+        st = gp__image_check_size(ctx, path, f.width, f.height);
     size_t row_bytes = 0;
-    if (st == GP_OK && !gp__size_mul3(w, spp, (size_t)bits / 8, &row_bytes))
+    if (st == GP_OK && !gp__size_mul3(f.width, f.samples, (size_t)f.bits / 8, &row_bytes))
         st = gp__fail(ctx, GP_ERR_LIMIT, path, "TIFF: image size overflows");
     if (st == GP_OK && (tmsize_t)row_bytes != TIFFScanlineSize(t->tif))
         st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "TIFF: inconsistent scanline size");
@@ -256,10 +244,10 @@ gp__tiff_in_open(gp_ctx *ctx, const char *path, uint64_t file_size, gp__tiff_in 
         gp__tiff_in_close(t);
         return st;
     }
-    t->layout = (gp__tiff_layout){(int32_t)w, (int32_t)h, spp, bits, 0};
+    t->layout = (gp__tiff_layout){(int32_t)f.width, (int32_t)f.height, f.samples, f.bits, 0};
     TIFFGetFieldDefaulted(t->tif, TIFFTAG_ROWSPERSTRIP, &t->rows_per_strip);
-    if (t->rows_per_strip == 0 || t->rows_per_strip > h)
-        t->rows_per_strip = h;
+    if (t->rows_per_strip == 0 || t->rows_per_strip > f.height)
+        t->rows_per_strip = f.height;
     *layout = t->layout;
     *out = t;
     return GP_OK;
@@ -292,12 +280,8 @@ gp__tiff_in_row(gp__tiff_in *t, int32_t y, const void **row)
 void
 gp__tiff_in_close(gp__tiff_in *t)
 {
-    if (!t)
-        return;
-    if (t->tif)
-        TIFFClose(t->tif);
-    gp__free(t->ctx, t->row);
-    gp__free(t->ctx, t);
+    if (t)
+        free_handle(t->ctx, t->tif, t->row, t);
 }
 
 gp_status

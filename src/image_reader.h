@@ -75,18 +75,40 @@ typedef struct gp__rows {
     void (*close)(void *state);
 } gp__rows;
 
+/* Ends a decoder's open: when `st` is GP_OK the rows take the image's size, `state` and its
+ * callbacks (from now on `close` frees it); otherwise the state is closed. Returns st. */
+static inline gp_status
+gp__rows_take(gp__rows *out, gp_status st, int32_t width, int32_t height, void *state,
+              gp_status (*read)(void *state, int32_t y0, int32_t rows, float *out),
+              void (*close)(void *state))
+{
+    if (st != GP_OK) {
+        close(state);
+        return st;
+    }
+    out->width = width;
+    out->height = height;
+    out->state = state;
+    out->read = read;
+    out->close = close;
+    return GP_OK;
+}
+
 /* Each decoder reads its header from the source, checks it, and fills *out; the source must
  * outlive the rows. Errors are reported naming `path`. */
 gp_status gp__exr_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out);
 gp_status gp__rgbe_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out);
 gp_status gp__pfm_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out);
 
-/* The first min(size, max) bytes of a source, for a header (the caller asks again with a
- * larger `max` while the header goes on): in memory the bytes themselves; from a file, read
- * into `stack` when they fit, else into *owned (gp__free), so that a bad header costs no
- * allocation. */
-gp_status gp__source_prefix(gp_ctx *ctx, const char *path, const gp__source *src, size_t max,
-                            uint8_t *stack, size_t stack_size, const uint8_t **data, size_t *len,
-                            uint8_t **owned);
+/* Whether data[0 .. len) holds a whole header (a format's own test). */
+typedef bool (*gp__header_complete_fn)(const uint8_t *data, size_t len);
+/* The first bytes of a source, enough for its header: stack_size bytes, then four times more
+ * each time until `complete` finds the header's end, the source ends or `max_header` is
+ * reached (the parser then reports the header that goes on). In memory the bytes themselves;
+ * from a file, read into `stack` when they fit, else into *owned (gp__free; NULL first), so
+ * that a bad header costs no allocation. */
+gp_status gp__source_header(gp_ctx *ctx, const char *path, const gp__source *src, size_t max_header,
+                            gp__header_complete_fn complete, uint8_t *stack, size_t stack_size,
+                            const uint8_t **data, size_t *len, uint8_t **owned);
 
 #endif /* GP_IMAGE_READER_H */

@@ -5,6 +5,7 @@
  * print is written with the memory of a strip. gp_image_write is one strip loop over it.
  */
 #include "internal.h"
+#include "row_sink.h"
 
 #include <math.h>
 #include <string.h>
@@ -12,18 +13,15 @@
 /* sRGB samples are encoded for PNG and TIFF in pieces of about this many bytes. */
 #define ENCODE_PIECE_BYTES (1u << 20)
 
-/* An image file being written: the atomic temporary, the row writer of its format, and how far
- * the rows have come. */
+/* An image file being written: its output (the atomic temporary, how far the rows have come)
+ * and the row writer of its format. */
 struct gp_image_writer {
     gp_ctx *ctx;
-    char *path; /* copied: names the output in messages */
+    gp__row_sink sink;
     gp_format format;
     int32_t width, height;
-    int32_t rows_done;
     int bits;
     double scale;
-    gp__atomic a;
-    gp_status failed; /* GP_OK until a row writer fails: then only close is left */
     gp__exr_out *exr;
     gp__rgbe_out *rgbe;
     gp__pfm_out *pfm;
@@ -67,13 +65,10 @@ static gp_status
 begin_format(gp_image_writer *w, const gp_write_options *o)
 {
     gp_ctx *ctx = w->ctx;
-    const char *path = w->path;
-    gp__atomic *a = &w->a;
+    const char *path = w->sink.path;
+    gp__atomic *a = &w->sink.atomic;
     switch (w->format) {
     case GP_FORMAT_OPENEXR:
-        /* The OpenEXR library writes by path, so the stream is closed first. */
-        fclose(a->fp);
-        a->fp = NULL;
         return gp__exr_out_begin(ctx, path, a->tmp_path, w->width, w->height, w->scale, o->exr_half,
                                  o->exr_chromaticities, &w->exr);
     case GP_FORMAT_RGBE:
@@ -92,9 +87,6 @@ begin_format(gp_image_writer *w, const gp_write_options *o)
             return ctx->last_status;
         if (w->format == GP_FORMAT_PNG)
             return gp__png_out_begin(ctx, path, a->fp, w->width, w->height, 3, w->bits, &w->png);
-        /* libtiff writes by path, too */
-        fclose(a->fp);
-        a->fp = NULL;
         gp__tiff_layout layout = {w->width, w->height, 3, w->bits, 0};
         return gp__tiff_out_begin(ctx, path, a->tmp_path, &layout, &w->tiff);
     }
@@ -120,27 +112,7 @@ write_display(gp_image_writer *w, int32_t rows, const float *rgb)
     return st;
 }
 
-/* Finishes the format's file (its row writer is freed either way). */
-static gp_status
-finish_format(gp_image_writer *w)
-{
-    gp_status st = GP_OK;
-    if (w->exr)
-        st = gp__exr_out_finish(w->exr);
-    else if (w->png)
-        st = gp__png_out_finish(w->png);
-    else if (w->tiff)
-        st = gp__tiff_out_finish(w->tiff);
-    gp__rgbe_out_destroy(w->rgbe);
-    gp__pfm_out_destroy(w->pfm);
-    w->exr = NULL;
-    w->png = NULL;
-    w->tiff = NULL;
-    w->rgbe = NULL;
-    w->pfm = NULL;
-    return st;
-}
-
+/* Frees the format's row writer, leaving its file unfinished. */
 static void
 destroy_format(gp_image_writer *w)
 {
@@ -156,12 +128,30 @@ destroy_format(gp_image_writer *w)
     w->pfm = NULL;
 }
 
+/* Finishes the format's file (its row writer is freed either way). */
+static gp_status
+finish_format(gp_image_writer *w)
+{
+    gp_status st = GP_OK;
+    if (w->exr)
+        st = gp__exr_out_finish(w->exr);
+    else if (w->png)
+        st = gp__png_out_finish(w->png);
+    else if (w->tiff)
+        st = gp__tiff_out_finish(w->tiff);
+    /* finishing freed it; RGBE and PFM have nothing to finish */
+    w->exr = NULL;
+    w->png = NULL;
+    w->tiff = NULL;
+    destroy_format(w);
+    return st;
+}
+
 static void
 free_writer(gp_image_writer *w)
 {
     gp_ctx *ctx = w->ctx;
     gp__free(ctx, w->encoded);
-    gp__free(ctx, w->path);
     gp__free(ctx, w);
 }
 
@@ -188,10 +178,10 @@ gp_image_writer_open(gp_ctx *ctx, const char *path, int32_t width, int32_t heigh
         return ctx->last_status;
     memset(w, 0, sizeof *w);
     w->ctx = ctx;
-    w->path = gp__strdup(ctx, path);
-    if (!w->path) {
+    st = gp__row_sink_init(ctx, path, &w->sink);
+    if (st != GP_OK) {
         gp__free(ctx, w);
-        return ctx->last_status;
+        return st;
     }
     w->format = format;
     w->width = width;
@@ -200,12 +190,14 @@ gp_image_writer_open(gp_ctx *ctx, const char *path, int32_t width, int32_t heigh
     w->scale = exp2(o.exposure_stops);
     char saved[GP_MESSAGE_MAX / 2];
     gp__subject_push(ctx, path, saved);
-    st = gp__atomic_begin(ctx, path, &w->a);
+    /* The OpenEXR library and libtiff write by path. */
+    bool by_path = format == GP_FORMAT_OPENEXR || format == GP_FORMAT_TIFF;
+    st = gp__row_sink_begin(&w->sink, height, by_path);
     if (st == GP_OK)
         st = begin_format(w, &o);
     if (st != GP_OK) {
         destroy_format(w);
-        gp__atomic_abort(ctx, &w->a);
+        gp__row_sink_close(&w->sink, 0, st);
         free_writer(w);
     } else {
         *out = w;
@@ -221,17 +213,11 @@ gp_image_writer_write(gp_image_writer *writer, int32_t rows, const float *rgb)
         return GP_ERR_INVALID_ARG;
     gp_image_writer *w = writer;
     gp_ctx *ctx = w->ctx;
-    if (w->failed != GP_OK)
-        return gp__fail(ctx, w->failed, w->path, "not written: an earlier write failed");
-    if (rows < 0 || (rows > 0 && !rgb) || rows > w->height - w->rows_done)
-        return gp__fail(ctx, GP_ERR_INVALID_ARG, w->path,
-                        "gp_image_writer_write: %d rows given, %d of %d left", (int)rows,
-                        (int)(w->height - w->rows_done), (int)w->height);
-    if (rows == 0)
-        return GP_OK;
+    gp_status st = gp__row_sink_check(&w->sink, "gp_image_writer_write", rows, rgb);
+    if (st != GP_OK || rows == 0)
+        return st;
     char saved[GP_MESSAGE_MAX / 2];
-    gp__subject_push(ctx, w->path, saved);
-    gp_status st = GP_OK;
+    gp__subject_push(ctx, w->sink.path, saved);
     switch (w->format) {
     case GP_FORMAT_OPENEXR:
         st = gp__exr_out_rows(w->exr, rows, rgb);
@@ -250,11 +236,7 @@ gp_image_writer_write(gp_image_writer *writer, int32_t rows, const float *rgb)
         break;
     }
     gp__subject_restore(ctx, saved);
-    if (st != GP_OK)
-        w->failed = st;
-    else
-        w->rows_done += rows;
-    return st;
+    return gp__row_sink_count(&w->sink, rows, st);
 }
 
 gp_status
@@ -265,24 +247,13 @@ gp_image_writer_close(gp_image_writer *writer, int commit)
     gp_image_writer *w = writer;
     gp_ctx *ctx = w->ctx;
     char saved[GP_MESSAGE_MAX / 2];
-    gp__subject_push(ctx, w->path, saved);
-    gp_status st = GP_OK;
-    if (commit && w->failed != GP_OK)
-        st = w->failed;
-    else if (commit && w->rows_done < w->height)
-        st = gp__fail(ctx, GP_ERR_INVALID_ARG, w->path,
-                      "closed after %d of %d rows: nothing written", (int)w->rows_done,
-                      (int)w->height);
-    if (commit && st == GP_OK) {
+    gp__subject_push(ctx, w->sink.path, saved);
+    gp_status st = commit ? gp__row_sink_complete(&w->sink) : GP_OK;
+    if (commit && st == GP_OK)
         st = finish_format(w);
-        if (st == GP_OK)
-            st = gp__atomic_commit(ctx, &w->a);
-        else
-            gp__atomic_abort(ctx, &w->a);
-    } else {
+    else
         destroy_format(w);
-        gp__atomic_abort(ctx, &w->a);
-    }
+    st = gp__row_sink_close(&w->sink, commit, st);
     gp__subject_restore(ctx, saved);
     free_writer(w);
     return st;

@@ -5,6 +5,7 @@
  * written and read strip by strip; the whole-map read and write are loops over those.
  */
 #include "internal.h"
+#include "row_sink.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -18,15 +19,11 @@ struct gp_inkmap {
     uint8_t *data; /* width * height * 4 */
 };
 
-/* An ink map TIFF being written: the atomic temporary and libtiff's row writer on it. */
+/* An ink map TIFF being written: its output (the atomic temporary, the rows so far) and
+ * libtiff's row writer on it. */
 struct gp_inkmap_writer {
-    gp_ctx *ctx;
-    char *path; /* copied: names the output in messages */
-    int32_t width, height;
-    int32_t rows_done;
-    gp__atomic a;
+    gp__row_sink sink;
     gp__tiff_out *tiff;
-    gp_status failed; /* GP_OK until a write fails: then only close is left */
 };
 
 /* An ink map TIFF being read row by row. */
@@ -111,13 +108,16 @@ gp__inkmap_put_rows(void *map, int32_t y0, int32_t rows, const uint8_t *inks)
     return GP_OK;
 }
 
-static void
-free_writer(gp_inkmap_writer *w)
+/* Frees the writer, committing its file when `commit` and `st` is GP_OK (else removing it);
+ * returns st or the commit's failure. */
+static gp_status
+free_writer(gp_inkmap_writer *w, int commit, gp_status st)
 {
+    gp_ctx *ctx = w->sink.ctx;
     gp__tiff_out_destroy(w->tiff);
-    gp__atomic_abort(w->ctx, &w->a);
-    gp__free(w->ctx, w->path);
-    gp__free(w->ctx, w);
+    st = gp__row_sink_close(&w->sink, commit, st);
+    gp__free(ctx, w);
+    return st;
 }
 
 static void
@@ -189,26 +189,15 @@ gp_inkmap_writer_open(gp_ctx *ctx, const char *path, int32_t width, int32_t heig
     if (!w)
         return ctx->last_status;
     memset(w, 0, sizeof *w);
-    w->ctx = ctx;
-    w->width = width;
-    w->height = height;
-    w->path = gp__strdup(ctx, path);
-    if (!w->path) {
-        gp__free(ctx, w);
-        return ctx->last_status;
-    }
-    gp_status st = gp__atomic_begin(ctx, path, &w->a);
+    gp_status st = gp__row_sink_init(ctx, path, &w->sink);
+    if (st == GP_OK)
+        st = gp__row_sink_begin(&w->sink, height, true); /* libtiff writes by path */
     if (st == GP_OK) {
-        /* libtiff writes by path, so the stream is closed first (as gp_image_writer does) */
-        fclose(w->a.fp);
-        w->a.fp = NULL;
         gp__tiff_layout layout = {width, height, 4, 8, 0};
-        st = gp__tiff_out_begin(ctx, w->path, w->a.tmp_path, &layout, &w->tiff);
+        st = gp__tiff_out_begin(ctx, w->sink.path, w->sink.atomic.tmp_path, &layout, &w->tiff);
     }
-    if (st != GP_OK) {
-        free_writer(w);
-        return st;
-    }
+    if (st != GP_OK)
+        return free_writer(w, 0, st);
     *out = w;
     return GP_OK;
 }
@@ -218,19 +207,11 @@ gp_inkmap_writer_write(gp_inkmap_writer *writer, int32_t rows, const uint8_t *in
 {
     if (!writer)
         return GP_ERR_INVALID_ARG;
-    gp_inkmap_writer *w = writer;
-    if (w->failed != GP_OK)
-        return gp__fail(w->ctx, w->failed, w->path, "not written: an earlier write failed");
-    if (rows < 0 || (rows > 0 && !inks) || rows > w->height - w->rows_done)
-        return gp__fail(w->ctx, GP_ERR_INVALID_ARG, w->path,
-                        "gp_inkmap_writer_write: %d rows given, %d of %d left", (int)rows,
-                        (int)(w->height - w->rows_done), (int)w->height);
-    gp_status st = gp__tiff_out_rows(w->tiff, rows, inks);
+    gp__row_sink *s = &writer->sink;
+    gp_status st = gp__row_sink_check(s, "gp_inkmap_writer_write", rows, inks);
     if (st != GP_OK)
-        w->failed = st;
-    else
-        w->rows_done += rows;
-    return st;
+        return st;
+    return gp__row_sink_count(s, rows, gp__tiff_out_rows(writer->tiff, rows, inks));
 }
 
 gp_status
@@ -238,23 +219,12 @@ gp_inkmap_writer_close(gp_inkmap_writer *writer, int commit)
 {
     if (!writer)
         return commit ? GP_ERR_INVALID_ARG : GP_OK;
-    gp_inkmap_writer *w = writer;
-    gp_ctx *ctx = w->ctx;
-    gp_status st = GP_OK;
-    if (commit && w->failed != GP_OK)
-        st = w->failed;
-    else if (commit && w->rows_done < w->height)
-        st = gp__fail(ctx, GP_ERR_INVALID_ARG, w->path,
-                      "closed after %d of %d rows: nothing written", (int)w->rows_done,
-                      (int)w->height);
+    gp_status st = commit ? gp__row_sink_complete(&writer->sink) : GP_OK;
     if (commit && st == GP_OK) {
-        st = gp__tiff_out_finish(w->tiff);
-        w->tiff = NULL;
-        if (st == GP_OK)
-            st = gp__atomic_commit(ctx, &w->a);
+        st = gp__tiff_out_finish(writer->tiff);
+        writer->tiff = NULL;
     }
-    free_writer(w); /* removes the temporary unless it was committed */
-    return st;
+    return free_writer(writer, commit, st);
 }
 
 gp_status

@@ -63,6 +63,22 @@ write_xml_text(gp__pdf *pdf, const char *s)
     }
 }
 
+/* Ends the object's stream, whose length is only known now, and writes that length as the
+ * indirect object `len_obj` its dictionary refers to. */
+static gp_status
+end_stream_with_length(gp__pdf *pdf, int len_obj)
+{
+    uint64_t len = 0;
+    gp_status st = gp__pdf_stream_end(pdf, &len);
+    if (st != GP_OK)
+        return st;
+    gp__pdf_obj_end(pdf);
+    gp__pdf_obj_begin(pdf, len_obj);
+    gp__pdf_printf(pdf, "%llu", (unsigned long long)len);
+    gp__pdf_obj_end(pdf);
+    return GP_OK;
+}
+
 /* The XMP packet PDF/X-4 requires (ISO 15930-7, 6.7.2): kept uncompressed, as the standard
  * asks of a document's metadata stream. Written as one stream of short pieces. */
 static gp_status
@@ -105,13 +121,7 @@ write_metadata(gp__pdf *pdf, const char *title, const char *date, const char *do
                         "<pdfxid:GTS_PDFXVersion>PDF/X-4</pdfxid:GTS_PDFXVersion>\n"
                         "</rdf:Description>\n</rdf:RDF>\n</x:xmpmeta>\n"
                         "<?xpacket end=\"w\"?>");
-    uint64_t len;
-    st = gp__pdf_stream_end(pdf, &len);
-    gp__pdf_obj_end(pdf);
-    gp__pdf_obj_begin(pdf, len_obj);
-    gp__pdf_printf(pdf, "%llu", (unsigned long long)len);
-    gp__pdf_obj_end(pdf);
-    return st;
+    return end_stream_with_length(pdf, len_obj);
 }
 
 /* A stream whose whole content is known: written with a direct /Length. */
@@ -142,14 +152,7 @@ write_profile(gp__pdf *pdf, const gp__sep_job *job)
     gp_status st = gp__pdf_stream_begin(pdf, 1);
     if (st == GP_OK)
         st = gp__pdf_stream_write(pdf, job->icc, job->icc_size);
-    uint64_t len = 0;
-    if (st == GP_OK)
-        st = gp__pdf_stream_end(pdf, &len);
-    gp__pdf_obj_end(pdf);
-    gp__pdf_obj_begin(pdf, len_obj);
-    gp__pdf_printf(pdf, "%llu", (unsigned long long)len);
-    gp__pdf_obj_end(pdf);
-    return st;
+    return st == GP_OK ? end_stream_with_length(pdf, len_obj) : st;
 }
 
 /* The DeviceN space and its functions. A RIP that knows the spot name prints it on its own
@@ -363,15 +366,10 @@ gp__sep_pdf_finish(gp__sep_pdf *w)
     gp_status st = GP_OK;
     for (int32_t c = 0; st == GP_OK && c < w->job->bleed_px; c++)
         st = gp__pdf_stream_write(w->pdf, w->row, w->row_bytes);
-    uint64_t len = 0;
     if (st == GP_OK)
-        st = gp__pdf_stream_end(w->pdf, &len);
+        st = end_stream_with_length(w->pdf, OBJ_IMAGE_LENGTH);
     if (st != GP_OK)
         return st;
-    gp__pdf_obj_end(w->pdf);
-    gp__pdf_obj_begin(w->pdf, OBJ_IMAGE_LENGTH);
-    gp__pdf_printf(w->pdf, "%llu", (unsigned long long)len);
-    gp__pdf_obj_end(w->pdf);
     /* The trailer's first ID is the document's: the bytes of xmpMM:DocumentID. */
     return gp__pdf_finish(w->pdf, OBJ_CATALOG, OBJ_INFO, w->job->doc_id);
 }

@@ -109,23 +109,12 @@ set_tags(gp__sep_tiff *w)
     const gp__sep_job *job = w->job;
     const gp_separation_info *info = job->info;
     TIFF *tif = w->tif;
-    uint32_t rows_per_strip = (uint32_t)(65536 / w->row_bytes > 0 ? 65536 / w->row_bytes : 1);
-    int ok = TIFFSetField(tif, TIFFTAG_IMAGEWIDTH, (uint32_t)job->width) &&
-             TIFFSetField(tif, TIFFTAG_IMAGELENGTH, (uint32_t)job->height) &&
-             TIFFSetField(tif, TIFFTAG_SAMPLESPERPIXEL, (uint16_t)5) &&
-             TIFFSetField(tif, TIFFTAG_BITSPERSAMPLE, (uint16_t)info->bits) &&
-             TIFFSetField(tif, TIFFTAG_SAMPLEFORMAT, SAMPLEFORMAT_UINT) &&
-             TIFFSetField(tif, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_SEPARATED) &&
-             TIFFSetField(tif, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG) &&
-             TIFFSetField(tif, TIFFTAG_ORIENTATION, ORIENTATION_TOPLEFT) &&
-             TIFFSetField(tif, TIFFTAG_COMPRESSION,
-                          job->cfg->tiff_lzw ? COMPRESSION_LZW : COMPRESSION_ADOBE_DEFLATE) &&
-             TIFFSetField(tif, TIFFTAG_PREDICTOR, PREDICTOR_HORIZONTAL) &&
-             TIFFSetField(tif, TIFFTAG_ROWSPERSTRIP, rows_per_strip) &&
+    int ok = gp__tiff_set_common_tags(tif, (uint32_t)job->width, (uint32_t)job->height, 5,
+                                      (uint16_t)info->bits, PHOTOMETRIC_SEPARATED,
+                                      job->cfg->tiff_lzw != 0, w->row_bytes) &&
              TIFFSetField(tif, TIFFTAG_XRESOLUTION, (float)info->dpi) &&
              TIFFSetField(tif, TIFFTAG_YRESOLUTION, (float)info->dpi) &&
              TIFFSetField(tif, TIFFTAG_RESOLUTIONUNIT, RESUNIT_INCH) &&
-             TIFFSetField(tif, TIFFTAG_SOFTWARE, "glossprint " GP_VERSION_STRING) &&
              TIFFSetField(tif, TIFFTAG_ICCPROFILE, (uint32_t)job->icc_size, job->icc);
     if (!ok)
         return 0;
@@ -213,10 +202,7 @@ gp__sep_tiff_rows(gp__sep_tiff *w, const void *samples, int32_t rows)
 gp_status
 gp__sep_tiff_finish(gp__sep_tiff *w)
 {
-    int ok = TIFFWriteDirectory(w->tif) == 1;
-    TIFFClose(w->tif);
-    w->tif = NULL;
-    if (!ok)
+    if (!gp__tiff_finish(&w->tif))
         return gp__fail(w->job->ctx, GP_ERR_IO, w->job->path, "TIFF: cannot write: %s",
                         gp__tiff_reason(&w->msg));
     return GP_OK;

@@ -6,6 +6,7 @@
  * TIFF read strip by strip, and a map in memory (docs/press.md).
  */
 #include "separate_internal.h"
+#include "row_sink.h"
 
 #include <errno.h>
 #include <math.h>
@@ -43,35 +44,29 @@ source_open_file(sep_source *s)
     if (!s->tif)
         return gp__fail(ctx, GP_ERR_BAD_INPUT, s->path, "cannot open as TIFF: %s",
                         gp__tiff_reason(&s->msg));
-    uint32_t w = 0, h = 0;
-    uint16_t spp = 0, bits = 0, planar = PLANARCONFIG_CONTIG, format = SAMPLEFORMAT_UINT;
-    TIFFGetField(s->tif, TIFFTAG_IMAGEWIDTH, &w);
-    TIFFGetField(s->tif, TIFFTAG_IMAGELENGTH, &h);
-    TIFFGetFieldDefaulted(s->tif, TIFFTAG_SAMPLESPERPIXEL, &spp);
-    TIFFGetFieldDefaulted(s->tif, TIFFTAG_BITSPERSAMPLE, &bits);
-    TIFFGetFieldDefaulted(s->tif, TIFFTAG_PLANARCONFIG, &planar);
-    TIFFGetFieldDefaulted(s->tif, TIFFTAG_SAMPLEFORMAT, &format);
-    if (spp == 3)
+    gp__tiff_fields f;
+    gp__tiff_get_fields(s->tif, &f);
+    if (f.samples == 3)
         return gp__fail(ctx, GP_ERR_BAD_INPUT, s->path,
                         "an ink map without white: 3 samples per pixel, separation needs 4 "
                         "(r, g, b and the white ink)");
-    if (spp != 4 || (bits != 8 && bits != 16) || format != SAMPLEFORMAT_UINT ||
-        planar != PLANARCONFIG_CONTIG)
+    if (f.samples != 4 || (f.bits != 8 && f.bits != 16) || f.format != SAMPLEFORMAT_UINT ||
+        f.planar != PLANARCONFIG_CONTIG)
         return gp__fail(ctx, GP_ERR_UNSUPPORTED, s->path,
                         "TIFF with %u samples of %u bits (format %u, planar %u): an ink map has 4 "
                         "contiguous unsigned samples of 8 or 16 bits",
-                        spp, bits, format, planar);
-    gp_status st = gp__image_check_size(ctx, s->path, w, h);
+                        f.samples, f.bits, f.format, f.planar);
+    gp_status st = gp__image_check_size(ctx, s->path, f.width, f.height);
     size_t row_bytes = 0;
-    if (st == GP_OK && !gp__size_mul3(w, 4, (size_t)bits / 8, &row_bytes))
+    if (st == GP_OK && !gp__size_mul3(f.width, 4, (size_t)f.bits / 8, &row_bytes))
         st = gp__fail(ctx, GP_ERR_LIMIT, s->path, "TIFF: row size overflows");
     if (st == GP_OK && (tmsize_t)row_bytes != TIFFScanlineSize(s->tif))
         st = gp__fail(ctx, GP_ERR_BAD_INPUT, s->path, "TIFF: inconsistent scanline size");
     if (st != GP_OK)
         return st;
-    s->width = (int32_t)w;
-    s->height = (int32_t)h;
-    s->bits = bits;
+    s->width = (int32_t)f.width;
+    s->height = (int32_t)f.height;
+    s->bits = f.bits;
     s->row = gp__alloc(ctx, row_bytes);
     return s->row ? GP_OK : ctx->last_status;
 }
@@ -224,25 +219,23 @@ gp__sep_uuid(const uint8_t id[16], char out[46])
 }
 
 /* What a separation tracks between its rows: the resolved configuration and the info it fills,
- * the transform, the atomic output, the format's writer and the counts of the coverage limit. */
+ * the transform, the output (its path, which the job and the messages name, the rows given so
+ * far and the first failure of a write, kept), the format's writer and the counts of the
+ * coverage limit. */
 struct gp_separation_writer {
     gp_ctx *ctx;
-    char *path; /* the final path, copied: the job and the messages name it */
+    gp__row_sink sink;
     gp_separate_config cfg;
     gp_separation_info info;
     gp__sep_job job;
     gp__sep_color *color;
-    gp__atomic atomic;
-    bool started; /* the atomic output exists */
     gp__sep_pdf *pdf;
     gp__sep_tiff *tif;
     uint8_t *out;       /* converted samples of up to strip_rows rows */
     int32_t strip_rows; /* rows converted at once */
-    int32_t rows_taken; /* rows given so far */
     int32_t rows_done;  /* rows converted and written so far */
     uint8_t *pending;   /* rows given in short strips, kept until strip_rows are there */
     int32_t pending_rows;
-    gp_status status;     /* the first failure of a write, kept */
     uint64_t limited;     /* pixels the coverage limit changed */
     double most_coverage; /* percent */
 };
@@ -255,12 +248,10 @@ writer_free(gp_separation_writer *w)
     /* The format's writer closes its handles on the temporary file before it is removed. */
     gp__sep_pdf_destroy(w->pdf);
     gp__sep_tiff_destroy(w->tif);
-    if (w->started)
-        gp__atomic_abort(ctx, &w->atomic);
+    gp__row_sink_close(&w->sink, 0, GP_OK);
     gp__sep_color_close(w->color);
     gp__free(ctx, w->out);
     gp__free(ctx, w->pending);
-    gp__free(ctx, w->path);
     gp__free(ctx, w);
 }
 
@@ -283,10 +274,10 @@ writer_create(gp_ctx *ctx, const char *out_path, const gp_separate_config *confi
     w->ctx = ctx;
     w->cfg = c;
     w->info = info;
-    w->path = gp__strdup(ctx, out_path);
-    if (!w->path) {
+    st = gp__row_sink_init(ctx, out_path, &w->sink);
+    if (st != GP_OK) {
         writer_free(w);
-        return ctx->last_status;
+        return st;
     }
     *out = w;
     return GP_OK;
@@ -300,7 +291,8 @@ writer_start(gp_separation_writer *w, int32_t width, int32_t height)
     gp_ctx *ctx = w->ctx;
     gp_separation_info *info = &w->info;
     gp__sep_job *job = &w->job;
-    gp_status st = set_geometry(ctx, w->path, &w->cfg, width, height, info, &job->bleed_px);
+    const char *path = w->sink.path;
+    gp_status st = set_geometry(ctx, path, &w->cfg, width, height, info, &job->bleed_px);
     if (st == GP_OK)
         st = gp__sep_color_open(ctx, &w->cfg, info, &w->color);
     if (st != GP_OK)
@@ -310,7 +302,7 @@ writer_start(gp_separation_writer *w, int32_t width, int32_t height)
                            ? c->condition
                            : (info->press_description[0] ? info->press_description : "Custom");
     snprintf(info->condition, sizeof info->condition, "%s", cond);
-    gp__sep_unique_id(w->path, job->doc_id);
+    gp__sep_unique_id(path, job->doc_id);
     gp__sep_uuid(job->doc_id, info->document_id);
     if (info->format != GP_SEPARATE_PDF)
         info->document_id[0] = '\0';
@@ -318,24 +310,19 @@ writer_start(gp_separation_writer *w, int32_t width, int32_t height)
         gp__note(ctx, info->press_profile,
                  "press profile: Ghostscript's default CMYK, a stand-in; ask the shop for "
                  "its press's profile (--press-profile)");
-    st = gp__atomic_begin(ctx, w->path, &w->atomic);
+    /* libtiff writes by path */
+    st = gp__row_sink_begin(&w->sink, height, info->format == GP_SEPARATE_TIFF);
     if (st != GP_OK)
         return st;
-    w->started = true;
     job->ctx = ctx;
-    job->path = w->path;
-    job->tmp_path = w->atomic.tmp_path;
+    job->path = path;
+    job->tmp_path = w->sink.atomic.tmp_path;
+    job->fp = w->sink.atomic.fp;
     job->cfg = &w->cfg;
     job->info = info;
     job->icc = gp__sep_color_press_icc(w->color, &job->icc_size);
     job->width = width;
     job->height = height;
-    if (info->format == GP_SEPARATE_TIFF) {
-        /* libtiff writes by path, so the stream is closed first (as gp_inkmap_write) */
-        fclose(w->atomic.fp);
-        w->atomic.fp = NULL;
-    }
-    job->fp = w->atomic.fp;
     w->strip_rows = height < GP_SEP_STRIP_ROWS ? height : GP_SEP_STRIP_ROWS;
     w->out =
         gp__alloc_array(ctx, (size_t)width * (size_t)w->strip_rows, 5 * (size_t)info->bits / 8);
@@ -388,13 +375,13 @@ static gp_status
 take_rows(gp_separation_writer *w, int32_t rows, const uint8_t *inks)
 {
     const size_t row_bytes = (size_t)w->job.width * 4;
+    int32_t taken = w->sink.rows_done; /* the caller counts them once all are taken */
     gp_status st = GP_OK;
     while (st == GP_OK && rows > 0) {
         int32_t n;
-        if (w->pending_rows == 0 &&
-            (rows >= w->strip_rows || w->rows_taken + rows == w->job.height)) {
+        if (w->pending_rows == 0 && (rows >= w->strip_rows || taken + rows == w->job.height)) {
             n = rows < w->strip_rows ? rows : w->strip_rows;
-            w->rows_taken += n;
+            taken += n;
             st = write_strip(w, n, inks);
         } else {
             if (!w->pending) {
@@ -406,8 +393,8 @@ take_rows(gp_separation_writer *w, int32_t rows, const uint8_t *inks)
             n = rows < n ? rows : n;
             memcpy(w->pending + (size_t)w->pending_rows * row_bytes, inks, (size_t)n * row_bytes);
             w->pending_rows += n;
-            w->rows_taken += n;
-            if (w->pending_rows == w->strip_rows || w->rows_taken == w->job.height) {
+            taken += n;
+            if (w->pending_rows == w->strip_rows || taken == w->job.height) {
                 st = write_strip(w, w->pending_rows, w->pending);
                 w->pending_rows = 0;
             }
@@ -505,19 +492,17 @@ gp_separation_writer_write(gp_separation_writer *w, int32_t rows, const uint8_t 
 {
     if (!w)
         return GP_ERR_INVALID_ARG;
-    if (w->status != GP_OK)
-        return w->status;
-    gp_ctx *ctx = w->ctx;
-    const int32_t h = w->job.height;
-    if (rows < 0 || (rows > 0 && !inks) || rows > h - w->rows_taken)
-        return w->status = gp__fail(ctx, GP_ERR_INVALID_ARG, w->path,
+    /* Unlike the image writer's, a bad call ends the writing too, and nothing more is said. */
+    gp__row_sink *s = &w->sink;
+    if (s->failed != GP_OK)
+        return s->failed;
+    const int32_t h = s->height;
+    if (rows < 0 || (rows > 0 && !inks) || rows > h - s->rows_done)
+        return s->failed = gp__fail(w->ctx, GP_ERR_INVALID_ARG, s->path,
                                     "%d rows of ink map given after %d of %d: %s", (int)rows,
-                                    (int)w->rows_taken, (int)h,
+                                    (int)s->rows_done, (int)h,
                                     rows < 0 || !inks ? "bad arguments" : "more rows than it has");
-    gp_status st = take_rows(w, rows, inks);
-    if (st != GP_OK)
-        w->status = st;
-    return st;
+    return gp__row_sink_count(s, rows, take_rows(w, rows, inks));
 }
 
 gp_status
@@ -528,10 +513,10 @@ gp_separation_writer_close(gp_separation_writer *w, int commit, gp_separation_in
     gp_ctx *ctx = w->ctx;
     gp_status st = GP_OK;
     if (commit) {
-        st = w->status;
-        if (st == GP_OK && w->rows_taken != w->job.height)
-            st = gp__fail(ctx, GP_ERR_INVALID_ARG, w->path,
-                          "finished after %d of the ink map's %d rows", (int)w->rows_taken,
+        st = w->sink.failed;
+        if (st == GP_OK && w->sink.rows_done != w->job.height)
+            st = gp__fail(ctx, GP_ERR_INVALID_ARG, w->sink.path,
+                          "finished after %d of the ink map's %d rows", (int)w->sink.rows_done,
                           (int)w->job.height);
         if (st == GP_OK)
             st = w->pdf ? gp__sep_pdf_finish(w->pdf) : gp__sep_tiff_finish(w->tif);
@@ -539,10 +524,7 @@ gp_separation_writer_close(gp_separation_writer *w, int commit, gp_separation_in
         gp__sep_tiff_destroy(w->tif);
         w->pdf = NULL;
         w->tif = NULL;
-        if (st == GP_OK) {
-            w->started = false; /* committed or removed: released either way */
-            st = gp__atomic_commit(ctx, &w->atomic);
-        }
+        st = gp__row_sink_close(&w->sink, commit, st);
     }
     if (st == GP_OK && commit && info) {
         *info = w->info;

@@ -34,9 +34,10 @@ gp__source_pread(const gp__source *src, uint64_t offset, void *buf, size_t n, si
     return true;
 }
 
-gp_status
-gp__source_prefix(gp_ctx *ctx, const char *path, const gp__source *src, size_t max, uint8_t *stack,
-                  size_t stack_size, const uint8_t **data, size_t *len, uint8_t **owned)
+/* The first min(size, max) bytes of a source, as gp__source_header keeps them. */
+static gp_status
+source_prefix(gp_ctx *ctx, const char *path, const gp__source *src, size_t max, uint8_t *stack,
+              size_t stack_size, const uint8_t **data, size_t *len, uint8_t **owned)
 {
     gp__free(ctx, *owned);
     *owned = NULL;
@@ -58,6 +59,19 @@ gp__source_prefix(gp_ctx *ctx, const char *path, const gp__source *src, size_t m
     *data = buf;
     *len = got;
     return GP_OK;
+}
+
+gp_status
+gp__source_header(gp_ctx *ctx, const char *path, const gp__source *src, size_t max_header,
+                  gp__header_complete_fn complete, uint8_t *stack, size_t stack_size,
+                  const uint8_t **data, size_t *len, uint8_t **owned)
+{
+    gp_status st = GP_OK;
+    for (size_t max = stack_size;; max *= 4) {
+        st = source_prefix(ctx, path, src, max, stack, stack_size, data, len, owned);
+        if (st != GP_OK || *len == src->size || max >= max_header || complete(*data, *len))
+            return st;
+    }
 }
 
 gp_status

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
-/* libtiff opened with per-handle message handlers (tiff_open.h). */
+/* libtiff opened with per-handle message handlers, and a file's layout tags (tiff_open.h). */
 #include "tiff_open.h"
+#include "glossprint.h"
 
 #include <stdio.h>
 
@@ -44,4 +45,45 @@ const char *
 gp__tiff_reason(const gp__tiff_messages *msg)
 {
     return msg->reason[0] ? msg->reason : "unknown error";
+}
+
+bool
+gp__tiff_set_common_tags(TIFF *tif, uint32_t width, uint32_t height, uint16_t samples,
+                         uint16_t bits, uint16_t photometric, bool lzw, size_t row_bytes)
+{
+    uint32_t rows_per_strip = (uint32_t)(65536 / row_bytes > 0 ? 65536 / row_bytes : 1);
+    return TIFFSetField(tif, TIFFTAG_IMAGEWIDTH, width) &&
+           TIFFSetField(tif, TIFFTAG_IMAGELENGTH, height) &&
+           TIFFSetField(tif, TIFFTAG_SAMPLESPERPIXEL, samples) &&
+           TIFFSetField(tif, TIFFTAG_BITSPERSAMPLE, bits) &&
+           TIFFSetField(tif, TIFFTAG_SAMPLEFORMAT, SAMPLEFORMAT_UINT) &&
+           TIFFSetField(tif, TIFFTAG_PHOTOMETRIC, photometric) &&
+           TIFFSetField(tif, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG) &&
+           TIFFSetField(tif, TIFFTAG_ORIENTATION, ORIENTATION_TOPLEFT) &&
+           TIFFSetField(tif, TIFFTAG_COMPRESSION,
+                        lzw ? COMPRESSION_LZW : COMPRESSION_ADOBE_DEFLATE) &&
+           TIFFSetField(tif, TIFFTAG_PREDICTOR, PREDICTOR_HORIZONTAL) &&
+           TIFFSetField(tif, TIFFTAG_ROWSPERSTRIP, rows_per_strip) &&
+           TIFFSetField(tif, TIFFTAG_SOFTWARE, "glossprint " GP_VERSION_STRING);
+}
+
+bool
+gp__tiff_finish(TIFF **tif)
+{
+    bool ok = TIFFWriteDirectory(*tif) == 1;
+    TIFFClose(*tif);
+    *tif = NULL;
+    return ok;
+}
+
+void
+gp__tiff_get_fields(TIFF *tif, gp__tiff_fields *f)
+{
+    *f = (gp__tiff_fields){0, 0, 0, 0, PLANARCONFIG_CONTIG, SAMPLEFORMAT_UINT};
+    TIFFGetField(tif, TIFFTAG_IMAGEWIDTH, &f->width);
+    TIFFGetField(tif, TIFFTAG_IMAGELENGTH, &f->height);
+    TIFFGetFieldDefaulted(tif, TIFFTAG_SAMPLESPERPIXEL, &f->samples);
+    TIFFGetFieldDefaulted(tif, TIFFTAG_BITSPERSAMPLE, &f->bits);
+    TIFFGetFieldDefaulted(tif, TIFFTAG_PLANARCONFIG, &f->planar);
+    TIFFGetFieldDefaulted(tif, TIFFTAG_SAMPLEFORMAT, &f->format);
 }
