@@ -41,6 +41,13 @@ free_handle(gp_ctx *ctx, TIFF *tif, uint8_t *row, void *handle)
     gp__free(ctx, handle);
 }
 
+void
+gp__tiff_out_destroy(gp__tiff_out *t)
+{
+    if (t)
+        free_handle(t->ctx, t->tif, t->row, t);
+}
+
 static bool
 set_tags(TIFF *tif, const gp__tiff_layout *layout, size_t row_bytes)
 {
@@ -121,13 +128,6 @@ gp__tiff_out_finish(gp__tiff_out *t)
     return st;
 }
 
-void
-gp__tiff_out_destroy(gp__tiff_out *t)
-{
-    if (t)
-        free_handle(t->ctx, t->tif, t->row, t);
-}
-
 gp_status
 gp__tiff_write(gp_ctx *ctx, const char *path, const char *tmp_path, const gp__tiff_layout *layout,
                const void *pixels)
@@ -187,6 +187,13 @@ check_strips(gp__tiff_in *t, uint64_t file_size)
                             (unsigned long long)(off + len), (unsigned long long)file_size);
     }
     return GP_OK;
+}
+
+void
+gp__tiff_in_close(gp__tiff_in *t)
+{
+    if (t)
+        free_handle(t->ctx, t->tif, t->row, t);
 }
 
 gp_status
@@ -275,13 +282,6 @@ gp__tiff_in_row(gp__tiff_in *t, int32_t y, const void **row)
     t->next = y + 1;
     *row = t->row;
     return GP_OK;
-}
-
-void
-gp__tiff_in_close(gp__tiff_in *t)
-{
-    if (t)
-        free_handle(t->ctx, t->tif, t->row, t);
 }
 
 gp_status
