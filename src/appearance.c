@@ -257,10 +257,9 @@ gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *view
     if (!ctx || !gamut || !viewing || !out)
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_appearance_compute: bad arguments")
                    : GP_ERR_INVALID_ARG;
-    gp_appearance *a = gp__alloc(ctx, sizeof *a);
+    gp_appearance *a = gp__calloc_array(ctx, 1, sizeof *a);
     if (!a)
         return ctx->last_status;
-    memset(a, 0, sizeof *a);
     a->ctx = ctx;
     a->samples = gp_gamut_sample_count(gamut);
     a->frames = gp_viewing_frames(viewing);

@@ -107,20 +107,11 @@ gp__fail(gp_ctx *ctx, gp_status status, const char *path, const char *fmt, ...)
 }
 
 void
-gp__warn(gp_ctx *ctx, const char *path, const char *fmt, ...)
+gp__say(gp_ctx *ctx, gp_log_level level, const char *path, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    send_message(ctx, GP_LOG_WARNING, GP_OK, path, fmt, ap);
-    va_end(ap);
-}
-
-void
-gp__note(gp_ctx *ctx, const char *path, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    send_message(ctx, GP_LOG_INFO, GP_OK, path, fmt, ap);
+    send_message(ctx, level, GP_OK, path, fmt, ap);
     va_end(ap);
 }
 
@@ -177,6 +168,13 @@ gp__free(gp_ctx *ctx, void *ptr)
 {
     if (ptr)
         ctx->config.free(ctx->config.alloc_user, ptr);
+}
+
+void
+gp__free_each(gp_ctx *ctx, void *const *ptrs, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        gp__free(ctx, ptrs[i]);
 }
 
 char *
@@ -244,18 +242,15 @@ gp_ctx_create(const gp_ctx_config *config, gp_ctx **out)
         c.alloc = default_alloc;
         c.free = default_free;
     }
-    if (c.max_pixels == 0)
-        c.max_pixels = DEFAULT_MAX_PIXELS;
-    if (c.max_width == 0)
-        c.max_width = DEFAULT_MAX_SIDE;
-    if (c.max_height == 0)
-        c.max_height = DEFAULT_MAX_SIDE;
-    if (c.max_alloc_bytes == 0)
-        c.max_alloc_bytes = DEFAULT_MAX_ALLOC;
-    if (c.max_file_bytes == 0)
-        c.max_file_bytes = DEFAULT_MAX_FILE;
-    if (c.fifo_wait_ms == 0)
-        c.fifo_wait_ms = DEFAULT_FIFO_WAIT_MS;
+/* a limit left 0 takes its default */
+#define LIMIT_OR_DEFAULT(field, value) c.field = c.field ? c.field : (value)
+    LIMIT_OR_DEFAULT(max_pixels, DEFAULT_MAX_PIXELS);
+    LIMIT_OR_DEFAULT(max_width, DEFAULT_MAX_SIDE);
+    LIMIT_OR_DEFAULT(max_height, DEFAULT_MAX_SIDE);
+    LIMIT_OR_DEFAULT(max_alloc_bytes, DEFAULT_MAX_ALLOC);
+    LIMIT_OR_DEFAULT(max_file_bytes, DEFAULT_MAX_FILE);
+    LIMIT_OR_DEFAULT(fifo_wait_ms, DEFAULT_FIFO_WAIT_MS);
+#undef LIMIT_OR_DEFAULT
     gp_ctx *ctx = c.alloc(c.alloc_user, sizeof *ctx);
     if (!ctx)
         return GP_ERR_NOMEM;

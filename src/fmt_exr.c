@@ -841,10 +841,9 @@ gp_status
 gp__exr_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out)
 {
     memset(out, 0, sizeof *out);
-    exr_reader *x = gp__alloc(ctx, sizeof *x);
+    exr_reader *x = gp__calloc_array(ctx, 1, sizeof *x);
     if (!x)
         return ctx->last_status;
-    memset(x, 0, sizeof *x);
     x->ctx = ctx;
     x->path = path;
     x->s.src = src;

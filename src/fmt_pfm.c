@@ -330,10 +330,9 @@ gp__pfm_out_begin(gp_ctx *ctx, const char *path, FILE *fp, int32_t width, int32_
         !gp__size_mul(row_bytes, (size_t)height, &total) || total > (size_t)INT64_MAX / 2)
         return gp__fail(ctx, GP_ERR_LIMIT, path, "%dx%d pixels overflow file offsets", (int)width,
                         (int)height);
-    gp__pfm_out *p = gp__alloc(ctx, sizeof *p);
+    gp__pfm_out *p = gp__calloc_array(ctx, 1, sizeof *p);
     if (!p)
         return ctx->last_status;
-    memset(p, 0, sizeof *p);
     p->ctx = ctx;
     p->path = path;
     p->fp = fp;

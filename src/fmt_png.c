@@ -69,10 +69,9 @@ gp__png_out_begin(gp_ctx *ctx, const char *path, FILE *fp, int32_t width, int32_
     size_t row_bytes;
     if (!gp__size_mul3((size_t)width, (size_t)samples, (size_t)(bits / 8), &row_bytes))
         return gp__fail(ctx, GP_ERR_LIMIT, path, "PNG: row size overflows");
-    gp__png_out *p = gp__alloc(ctx, sizeof *p);
+    gp__png_out *p = gp__calloc_array(ctx, 1, sizeof *p);
     if (!p)
         return ctx->last_status;
-    memset(p, 0, sizeof *p);
     p->sink.ctx = ctx;
     p->sink.path = path;
     p->row_bytes = row_bytes;

@@ -702,10 +702,9 @@ gp__rgbe_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *ou
     gp_status st = rgbe_header_read(ctx, path, src, &h, &data_off);
     if (st != GP_OK)
         return st;
-    rgbe_state *s = gp__alloc(ctx, sizeof *s);
+    rgbe_state *s = gp__calloc_array(ctx, 1, sizeof *s);
     if (!s)
         return ctx->last_status;
-    memset(s, 0, sizeof *s);
     s->h = h;
     s->d.ctx = ctx;
     st = rgbe_setup(ctx, path, src, data_off, s, out);

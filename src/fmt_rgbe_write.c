@@ -120,10 +120,9 @@ gp__rgbe_out_begin(gp_ctx *ctx, const char *path, FILE *fp, int32_t width, int32
     if (!gp__size_mul((size_t)width, 4, &row_bytes) ||
         !gp__size_add(row_bytes, 4 * ((size_t)width / 128 + 1) + 4, &enc_bytes))
         return gp__fail(ctx, GP_ERR_LIMIT, path, "width %d is too large", (int)width);
-    gp__rgbe_out *r = gp__alloc(ctx, sizeof *r);
+    gp__rgbe_out *r = gp__calloc_array(ctx, 1, sizeof *r);
     if (!r)
         return ctx->last_status;
-    memset(r, 0, sizeof *r);
     r->ctx = ctx;
     r->path = path;
     r->fp = fp;

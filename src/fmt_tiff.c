@@ -78,10 +78,9 @@ gp__tiff_out_begin(gp_ctx *ctx, const char *path, const char *tmp_path,
     if (!gp__size_mul3((size_t)layout->width, (size_t)spp, (size_t)(bits / 8), &row_bytes) ||
         !gp__size_mul(row_bytes, (size_t)layout->height, &total))
         return gp__fail(ctx, GP_ERR_LIMIT, path, "TIFF: image size overflows");
-    gp__tiff_out *t = gp__alloc(ctx, sizeof *t);
+    gp__tiff_out *t = gp__calloc_array(ctx, 1, sizeof *t);
     if (!t)
         return ctx->last_status;
-    memset(t, 0, sizeof *t);
     t->ctx = ctx;
     t->path = path;
     t->layout = *layout;
@@ -213,10 +212,9 @@ gp__tiff_in_open(gp_ctx *ctx, const char *path, uint64_t file_size, gp__tiff_in 
 {
     *out = NULL;
     memset(layout, 0, sizeof *layout);
-    gp__tiff_in *t = gp__alloc(ctx, sizeof *t);
+    gp__tiff_in *t = gp__calloc_array(ctx, 1, sizeof *t);
     if (!t)
         return ctx->last_status;
-    memset(t, 0, sizeof *t);
     t->ctx = ctx;
     t->path = path;
     /* "m": read, not mapped: libtiff maps the whole file by default, and every strip read

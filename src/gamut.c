@@ -54,10 +54,9 @@ gp_gamut_create(gp_ctx *ctx, const gp_gamut_levels *levels, gp_gamut **out)
     for (int c = 0; c < 4; c++)
         if (!gp__size_mul(count, (size_t)levels->count[c], &count))
             return gp__fail(ctx, GP_ERR_LIMIT, "gamut", "too many samples");
-    gp_gamut *g = gp__alloc(ctx, sizeof *g);
+    gp_gamut *g = gp__calloc_array(ctx, 1, sizeof *g);
     if (!g)
         return ctx->last_status;
-    memset(g, 0, sizeof *g);
     g->ctx = ctx;
     g->levels = *levels;
     /* Values past each count are unused; zero them so a copy compares equal. */

@@ -163,14 +163,8 @@ typedef struct strip {
 static void
 strip_free(gp_ctx *ctx, strip *s)
 {
-    gp__free(ctx, s->rgb);
-    gp__free(ctx, s->inks);
-    gp__free(ctx, s->keys);
-    gp__free(ctx, s->bins);
-    gp__free(ctx, s->ids);
-    gp__free(ctx, s->row_stats);
-    gp__free(ctx, s->lum);
-    gp__free(ctx, s->prev_ids);
+    void *owned[] = {s->rgb, s->inks, s->keys, s->bins, s->ids, s->row_stats, s->lum, s->prev_ids};
+    gp__free_each(ctx, owned, sizeof owned / sizeof owned[0]);
 }
 
 static gp_status

@@ -66,10 +66,8 @@ storage(gp_ctx *ctx, size_t slots, gp__groups *g)
 static void
 storage_free(gp_ctx *ctx, gp__groups *g)
 {
-    gp__free(ctx, g->slots);
-    gp__free(ctx, g->sum);
-    gp__free(ctx, g->count);
-    gp__free(ctx, g->ink);
+    void *owned[] = {g->slots, g->sum, g->count, g->ink};
+    gp__free_each(ctx, owned, sizeof owned / sizeof owned[0]);
     g->slots = NULL;
     g->sum = g->count = NULL;
     g->ink = NULL;
@@ -79,10 +77,9 @@ gp_status
 gp__groups_create(gp_ctx *ctx, double bin_stops, gp__groups **out)
 {
     *out = NULL;
-    gp__groups *g = gp__alloc(ctx, sizeof *g);
+    gp__groups *g = gp__calloc_array(ctx, 1, sizeof *g);
     if (!g)
         return ctx->last_status;
-    memset(g, 0, sizeof *g);
     g->ctx = ctx;
     g->inv_bin = bin_stops > 0 ? 1.0 / bin_stops : 0.0;
     /* small first: the table has a few thousand colours; it doubles as needed */

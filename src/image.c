@@ -40,10 +40,9 @@ gp__image_new(gp_ctx *ctx, const char *path, int64_t width, int64_t height, gp_i
     gp_status st = gp__image_check_size(ctx, path, width, height);
     if (st != GP_OK)
         return st;
-    gp_image *img = gp__alloc(ctx, sizeof *img);
+    gp_image *img = gp__calloc_array(ctx, 1, sizeof *img);
     if (!img)
         return ctx->last_status;
-    memset(img, 0, sizeof *img);
     img->ctx = ctx;
     img->width = (int32_t)width;
     img->height = (int32_t)height;

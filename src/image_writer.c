@@ -173,10 +173,9 @@ gp_image_writer_open(gp_ctx *ctx, const char *path, int32_t width, int32_t heigh
     gp_status st = resolve_options(ctx, path, options, &o, &format, &bits);
     if (st != GP_OK)
         return st;
-    gp_image_writer *w = gp__alloc(ctx, sizeof *w);
+    gp_image_writer *w = gp__calloc_array(ctx, 1, sizeof *w);
     if (!w)
         return ctx->last_status;
-    memset(w, 0, sizeof *w);
     w->ctx = ctx;
     st = gp__row_sink_init(ctx, path, &w->sink);
     if (st != GP_OK) {

@@ -185,10 +185,9 @@ gp_inkmap_writer_open(gp_ctx *ctx, const char *path, int32_t width, int32_t heig
     if (width <= 0 || height <= 0)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "cannot write an ink map of %dx%d pixels",
                         (int)width, (int)height);
-    gp_inkmap_writer *w = gp__alloc(ctx, sizeof *w);
+    gp_inkmap_writer *w = gp__calloc_array(ctx, 1, sizeof *w);
     if (!w)
         return ctx->last_status;
-    memset(w, 0, sizeof *w);
     gp_status st = gp__row_sink_init(ctx, path, &w->sink);
     if (st == GP_OK)
         st = gp__row_sink_begin(&w->sink, height, true); /* libtiff writes by path */
@@ -244,10 +243,9 @@ gp_inkmap_reader_open(gp_ctx *ctx, const char *path, gp_inkmap_reader **out)
     if (st != GP_OK)
         return st;
     close(fd);
-    gp_inkmap_reader *r = gp__alloc(ctx, sizeof *r);
+    gp_inkmap_reader *r = gp__calloc_array(ctx, 1, sizeof *r);
     if (!r)
         return ctx->last_status;
-    memset(r, 0, sizeof *r);
     r->ctx = ctx;
     r->path = gp__strdup(ctx, path);
     if (!r->path) {

@@ -79,10 +79,12 @@ bool gp__options_prefix(void *dst, const void *src, size_t full);
  * sends it to the callback and returns `status`, so an error site reports and returns at once. */
 gp_status gp__fail(gp_ctx *ctx, gp_status status, const char *path, const char *fmt, ...)
     GP_PRINTF(4, 5);
-/* Sends a warning "path: reason" to the callback; does not touch the last error. */
-void gp__warn(gp_ctx *ctx, const char *path, const char *fmt, ...) GP_PRINTF(3, 4);
-/* Sends a note "path: reason" to the callback. */
-void gp__note(gp_ctx *ctx, const char *path, const char *fmt, ...) GP_PRINTF(3, 4);
+/* Sends "path: reason" to the callback at `level` (a warning or a note); does not touch the
+ * last error. */
+void gp__say(gp_ctx *ctx, gp_log_level level, const char *path, const char *fmt, ...)
+    GP_PRINTF(4, 5);
+#define gp__warn(ctx, ...) gp__say(ctx, GP_LOG_WARNING, __VA_ARGS__)
+#define gp__note(ctx, ...) gp__say(ctx, GP_LOG_INFO, __VA_ARGS__)
 /* Reports progress; returns GP_ERR_CANCELLED (already reported) if the callback asks to stop. */
 gp_status gp__progress(gp_ctx *ctx, const char *stage, uint64_t done, uint64_t total);
 
@@ -97,6 +99,8 @@ void *gp__alloc_array(gp_ctx *ctx, size_t count, size_t size);
 void *gp__calloc_array(gp_ctx *ctx, size_t count, size_t size);
 /* Frees memory from gp__alloc*; NULL is a no-op. */
 void gp__free(gp_ctx *ctx, void *ptr);
+/* gp__free of each of n pointers: for the structs that own many arrays. */
+void gp__free_each(gp_ctx *ctx, void *const *ptrs, size_t n);
 /* Copies a string into the context's memory; NULL on failure (reported). */
 char *gp__strdup(gp_ctx *ctx, const char *s);
 /* The number of threads to use for parallel work (>= 1). */

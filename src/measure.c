@@ -60,8 +60,7 @@ gp__measure_abort(gp__measure *m)
     void *owned[] = {m->glum,   m->gshown,   m->glab,    m->ring_rgb,  m->ring_ids, m->filt,
                      m->bufs,   m->well,     m->cur_y,   m->prev_y,    m->prev_ids, m->row_sq,
                      m->row_de, m->row_ssim, m->row_den, m->row_pairs, m->row_inv,  m->row_covered};
-    for (size_t i = 0; i < sizeof owned / sizeof owned[0]; i++)
-        gp__free(ctx, owned[i]);
+    gp__free_each(ctx, owned, sizeof owned / sizeof owned[0]);
     gp__free(ctx, m);
 }
 
@@ -93,10 +92,9 @@ gp_status
 gp__measure_begin(gp_ctx *ctx, const gp__measure_setup *setup, gp__measure **out)
 {
     *out = NULL;
-    gp__measure *m = gp__alloc(ctx, sizeof *m);
+    gp__measure *m = gp__calloc_array(ctx, 1, sizeof *m);
     if (!m)
         return ctx->last_status;
-    memset(m, 0, sizeof *m);
     m->ctx = ctx;
     const int32_t width = setup->width, height = setup->height;
     const int frames = setup->frames;

@@ -340,10 +340,9 @@ gp__nn_build(gp_ctx *ctx, const float *points, size_t count, int dims, gp__nn **
     if (count == 0 || count >= UINT32_MAX / 2 || dims < 1 || dims > 3 * GP__MAX_FRAMES)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
                         "nearest-neighbour index: %zu points of %d dimensions", count, dims);
-    gp__nn *nn = gp__alloc(ctx, sizeof *nn);
+    gp__nn *nn = gp__calloc_array(ctx, 1, sizeof *nn);
     if (!nn)
         return ctx->last_status;
-    memset(nn, 0, sizeof *nn);
     nn->ctx = ctx;
     nn->dims = dims;
     nn->edims = (dims < EMBED_PCS ? dims : EMBED_PCS) + 1;

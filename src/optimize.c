@@ -122,10 +122,9 @@ job_free(gp__job *job)
 static gp_status
 solution_new(gp_ctx *ctx, int frames, int cap, gp_solution **out)
 {
-    gp_solution *s = gp__alloc(ctx, sizeof *s);
+    gp_solution *s = gp__calloc_array(ctx, 1, sizeof *s);
     if (!s)
         return ctx->last_status;
-    memset(s, 0, sizeof *s);
     s->ctx = ctx;
     s->frames = frames;
     s->best = -1;

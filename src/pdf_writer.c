@@ -49,10 +49,9 @@ gp_status
 gp__pdf_create(gp_ctx *ctx, const char *path, FILE *fp, gp__pdf **out)
 {
     *out = NULL;
-    gp__pdf *pdf = gp__alloc(ctx, sizeof *pdf);
+    gp__pdf *pdf = gp__calloc_array(ctx, 1, sizeof *pdf);
     if (!pdf)
         return ctx->last_status;
-    memset(pdf, 0, sizeof *pdf);
     pdf->ctx = ctx;
     pdf->path = path;
     pdf->fp = fp;

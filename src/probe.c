@@ -89,10 +89,9 @@ static gp_status
 probe_alloc(gp_ctx *ctx, int32_t width, int32_t height, size_t bright_count, gp__probe **out)
 {
     *out = NULL;
-    gp__probe *p = gp__alloc(ctx, sizeof *p);
+    gp__probe *p = gp__calloc_array(ctx, 1, sizeof *p);
     if (!p)
         return ctx->last_status;
-    memset(p, 0, sizeof *p);
     p->ctx = ctx;
     p->width = width;
     p->height = height;

@@ -638,9 +638,8 @@ typedef struct viewer_inks {
 static void
 viewer_inks_free(gp_ctx *ctx, viewer_inks *v)
 {
-    gp__free(ctx, v->list);
-    gp__free(ctx, v->index);
-    gp__free(ctx, v->ids);
+    void *owned[] = {v->list, v->index, v->ids};
+    gp__free_each(ctx, owned, sizeof owned / sizeof owned[0]);
     memset(v, 0, sizeof *v);
 }
 

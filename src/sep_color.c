@@ -162,10 +162,9 @@ gp__sep_color_open(gp_ctx *ctx, const gp_separate_config *cfg, gp_separation_inf
                    gp__sep_color **out)
 {
     *out = NULL;
-    gp__sep_color *c = gp__alloc(ctx, sizeof *c);
+    gp__sep_color *c = gp__calloc_array(ctx, 1, sizeof *c);
     if (!c)
         return ctx->last_status;
-    memset(c, 0, sizeof *c);
     c->ctx = ctx;
     c->bits = cfg->bits;
     c->silver = cfg->silver;

@@ -284,10 +284,9 @@ gp__sep_pdf_begin(const gp__sep_job *job, gp__sep_pdf **out)
 {
     gp_ctx *ctx = job->ctx;
     *out = NULL;
-    gp__sep_pdf *w = gp__alloc(ctx, sizeof *w);
+    gp__sep_pdf *w = gp__calloc_array(ctx, 1, sizeof *w);
     if (!w)
         return ctx->last_status;
-    memset(w, 0, sizeof *w);
     w->job = job;
     w->bytes = job->info->bits / 8;
     w->padded_w = job->width + 2 * job->bleed_px;

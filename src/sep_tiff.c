@@ -140,10 +140,9 @@ gp__sep_tiff_begin(const gp__sep_job *job, gp__sep_tiff **out)
 {
     gp_ctx *ctx = job->ctx;
     *out = NULL;
-    gp__sep_tiff *w = gp__alloc(ctx, sizeof *w);
+    gp__sep_tiff *w = gp__calloc_array(ctx, 1, sizeof *w);
     if (!w)
         return ctx->last_status;
-    memset(w, 0, sizeof *w);
     w->job = job;
     w->bytes = job->info->bits / 8;
     size_t total;

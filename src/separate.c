@@ -267,10 +267,9 @@ writer_create(gp_ctx *ctx, const char *out_path, const gp_separate_config *confi
     gp_status st = resolve_config(ctx, out_path, config, &c, &info);
     if (st != GP_OK)
         return st;
-    gp_separation_writer *w = gp__alloc(ctx, sizeof *w);
+    gp_separation_writer *w = gp__calloc_array(ctx, 1, sizeof *w);
     if (!w)
         return ctx->last_status;
-    memset(w, 0, sizeof *w);
     w->ctx = ctx;
     w->cfg = c;
     w->info = info;

@@ -149,10 +149,9 @@ gp_viewing_create(gp_ctx *ctx, const gp_viewing_config *config, gp_viewing **out
     gp_status st = check_config(ctx, config);
     if (st != GP_OK)
         return st;
-    gp_viewing *vw = gp__alloc(ctx, sizeof *vw);
+    gp_viewing *vw = gp__calloc_array(ctx, 1, sizeof *vw);
     if (!vw)
         return ctx->last_status;
-    memset(vw, 0, sizeof *vw);
     vw->ctx = ctx;
     vw->config = *config;
     vw->config.probe_path = NULL;
