@@ -45,7 +45,8 @@ void cli_note(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* The library's temp callback: records the temporaries that exist (signals.c). */
 void cli_temp_event(void *user, const char *path, int created);
 /* Installs the handlers that remove the temporaries on SIGINT, SIGTERM and SIGHUP, and makes a
- * closed pipe a write error (EPIPE) instead of a silent death by SIGPIPE. */
+ * closed pipe a write error (EPIPE) instead of a silent death by SIGPIPE. Called first, on the
+ * thread that will run the library: a fatal signal is handled there. */
 void cli_signals_install(void);
 /* Starts `requested` threads (0: OpenMP's default) as far as the system allows, warns unless
  * quiet when fewer could be started, and returns how many to use (threads.c). */

@@ -1,12 +1,13 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * Signals: the command's temporary files (reported by the library's temp callback) are removed
- * when SIGINT, SIGTERM or SIGHUP ends it, and a closed pipe (SIGPIPE) becomes a write error
- * that is reported and cleaned up like any other instead of a silent death (and so does a
- * file-size limit, SIGXFSZ).
+ * when SIGINT, SIGTERM or SIGHUP ends it, by the handler on the thread that runs the library, and a
+ * closed pipe (SIGPIPE) becomes a write error that is reported and cleaned up like any other
+ * instead of a silent death (and so does a file-size limit, SIGXFSZ).
  */
 #include "cli.h"
 
+#include <pthread.h>
 #include <signal.h>
 #include <stdatomic.h>
 #include <stdlib.h>
@@ -16,16 +17,31 @@
 /* Enough for every frame of a held render (16 outputs x 256 frames) and a few more. */
 #define MAX_TEMPS 8192
 
-/* The temporaries that exist now. A handler may run on any thread at any moment, so each slot
- * is one lock-free pointer: a path is copied before it is published and unpublished before it
- * is freed, and the handler only reads slots and calls unlink, which is async-signal-safe. */
+/* The temporaries that exist now. The handler reads them on the library thread, between two
+ * temp events (the library defers the signals over each); each slot is still one lock-free
+ * pointer, a path copied before it is published and unpublished before it is freed, so that no
+ * interleaving shows it half an entry, and the handler only reads slots and calls unlink, which
+ * is async-signal-safe. */
 static _Atomic(char *) temps[MAX_TEMPS];
 
 static const int fatal_signals[] = {SIGINT, SIGTERM, SIGHUP};
 
+/* The thread that runs the library, and so makes and reports every temporary: the library
+ * blocks the fatal signals there from a temporary's creation until it is reported (and from
+ * its removal or rename until that is), so only there does the handler never fall between. */
+static pthread_t library_thread;
+
 static void
 on_fatal_signal(int sig)
 {
+    /* The kernel gives a signal to any thread that does not block it, an OpenMP worker too,
+     * where the handler would race the library thread's next temporary: hand it on, to wait
+     * there until the library lets it in. (pthread_self and pthread_kill are async-signal-safe;
+     * pthread_equal compares two values.) */
+    if (!pthread_equal(pthread_self(), library_thread)) {
+        pthread_kill(library_thread, sig);
+        return;
+    }
     for (size_t i = 0; i < MAX_TEMPS; i++) {
         char *path = atomic_load(&temps[i]);
         if (path)
@@ -67,6 +83,7 @@ cli_temp_event(void *user, const char *path, int created)
 void
 cli_signals_install(void)
 {
+    library_thread = pthread_self();
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sa.sa_handler = on_fatal_signal;

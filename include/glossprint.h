@@ -104,7 +104,11 @@ typedef void (*gp_free_fn)(void *user, void *ptr);
  * Told when the library creates a temporary file (`created` 1) and when it is gone again,
  * removed or renamed into place (`created` 0), so that a host which may be stopped by a signal
  * can remove what is left (the glossprint command does). `path` is borrowed for the call.
- * Called from the thread that called the library, never from a signal handler.
+ * Called from the thread that called the library, never from a signal handler. On that thread
+ * SIGINT, SIGTERM and SIGHUP are blocked from each creation, removal or rename until this call
+ * has been made, so that a handler of theirs which runs on that thread finds every temporary
+ * that exists reported, and none reported that is gone (another thread's handler may not: the
+ * command's hands such a signal to the thread that runs the library).
  */
 typedef void (*gp_temp_fn)(void *user, const char *path, int created);
 

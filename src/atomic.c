@@ -233,10 +233,11 @@ gp__stream_fill(gp_ctx *ctx, const char *tmp_path, const char *final_path, int o
 gp_status
 gp__output_rename(gp_ctx *ctx, const char *tmp_path, const char *final_path)
 {
-    gp_status st = GP_OK;
-    if (rename(tmp_path, final_path) != 0)
-        st = gp__fail(ctx, GP_ERR_IO, final_path, "cannot rename into place: %s", strerror(errno));
-    gp__temp_remove(ctx, tmp_path, st != GP_OK);
+    if (gp__temp_rename(ctx, tmp_path, final_path) == 0)
+        return GP_OK;
+    gp_status st =
+        gp__fail(ctx, GP_ERR_IO, final_path, "cannot rename into place: %s", strerror(errno));
+    gp__temp_remove(ctx, tmp_path, true);
     return st;
 }
 

@@ -9,6 +9,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <poll.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -274,24 +275,74 @@ gp__input_replaced_by(const gp_ctx *ctx, const char *path)
     return NULL;
 }
 
+/* A host that removes the temporaries when SIGINT, SIGTERM or SIGHUP ends it (the glossprint
+ * command does) must never see a file exist unreported, or reported once its name is gone: a
+ * handler there would leave it behind or remove a name no longer its own. So those signals wait,
+ * on this thread, from each change of a temporary until the host is told of it. Nothing is
+ * blocked for a context without a temp callback. */
+static bool
+defer_cleanup_signals(const gp_ctx *ctx, sigset_t *saved)
+{
+    if (!ctx->config.temp)
+        return false;
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGHUP);
+    return pthread_sigmask(SIG_BLOCK, &set, saved) == 0;
+}
+
+/* Ends defer_cleanup_signals: a signal that came meanwhile is delivered now. errno is kept. */
+static void
+deliver_cleanup_signals(bool deferred, const sigset_t *saved)
+{
+    int e = errno;
+    if (deferred)
+        (void)pthread_sigmask(SIG_SETMASK, saved, NULL);
+    errno = e;
+}
+
 int
 gp__temp_create(gp_ctx *ctx, char *templ)
 {
+    sigset_t saved;
+    bool deferred = defer_cleanup_signals(ctx, &saved);
     int fd = mkstemp(templ);
+    int e = errno;
     if (fd >= 0)
         (void)fcntl(fd, F_SETFD, FD_CLOEXEC);
     if (fd >= 0 && ctx->config.temp)
         ctx->config.temp(ctx->config.temp_user, templ, 1);
+    errno = e;
+    deliver_cleanup_signals(deferred, &saved);
     return fd;
 }
 
 void
 gp__temp_remove(gp_ctx *ctx, const char *path, bool unlink_it)
 {
+    sigset_t saved;
+    bool deferred = defer_cleanup_signals(ctx, &saved);
     if (unlink_it)
         unlink(path);
     if (ctx->config.temp)
         ctx->config.temp(ctx->config.temp_user, path, 0);
+    deliver_cleanup_signals(deferred, &saved);
+}
+
+int
+gp__temp_rename(gp_ctx *ctx, const char *tmp_path, const char *final_path)
+{
+    sigset_t saved;
+    bool deferred = defer_cleanup_signals(ctx, &saved);
+    int rc = rename(tmp_path, final_path);
+    int e = errno;
+    if (rc == 0 && ctx->config.temp)
+        ctx->config.temp(ctx->config.temp_user, tmp_path, 0);
+    errno = e;
+    deliver_cleanup_signals(deferred, &saved);
+    return rc;
 }
 
 const char *

@@ -179,10 +179,14 @@ gp_status gp__file_read_all(gp_ctx *ctx, const char *path, uint8_t **data, size_
 /* The input of this context that writing `path` would replace, or NULL. Borrowed. */
 const char *gp__input_replaced_by(const gp_ctx *ctx, const char *path);
 /* Creates a temporary file from `templ` (mkstemp's XXXXXX) and tells the context's temp
- * callback; -1 with errno on failure. */
+ * callback; -1 with errno on failure. SIGINT, SIGTERM and SIGHUP wait on the calling thread
+ * until the callback has been told (so do they in the two below), see gp_temp_fn. */
 int gp__temp_create(gp_ctx *ctx, char *templ);
 /* Removes a temporary file made by gp__temp_create (or renamed away: only tells). */
 void gp__temp_remove(gp_ctx *ctx, const char *path, bool unlink_it);
+/* Renames a temporary file into place and, if it was renamed, tells the callback it is gone;
+ * 0, or -1 with errno (the temporary is still there and still reported). */
+int gp__temp_rename(gp_ctx *ctx, const char *tmp_path, const char *final_path);
 /* The folder for temporaries that have no target beside them: $TMPDIR or /tmp. Borrowed. */
 const char *gp__temp_dir(void);
 

@@ -7,12 +7,14 @@
  */
 #include "gptest.h"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <stdarg.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -271,27 +273,103 @@ count_temps(const char *dir_a, const char *dir_b)
     return gpt_dir_count_matching(dir_a, ".tmp-") + gpt_dir_count_matching(dir_b, "glossprint-");
 }
 
-/* Waits until the run holds temporaries (it blocks on a FIFO output with no reader), signals
- * it, and checks that it died of that signal leaving no temporary and no output. */
+/* Whether the run's main thread (the one that runs the library) is asleep in nanosleep: 1 yes,
+ * 0 no, -1 if /proc cannot tell (no /proc/PID/syscall, or not allowed to read it). */
+static int
+main_thread_in_nanosleep(pid_t pid)
+{
+    char path[64], line[256];
+    snprintf(path, sizeof path, "/proc/%d/syscall", (int)pid);
+    FILE *fp = fopen(path, "r");
+    if (!fp)
+        return -1;
+    bool got = fgets(line, sizeof line, fp) != NULL;
+    fclose(fp);
+    if (!got)
+        return -1;
+    long nr;
+    if (sscanf(line, "%ld", &nr) != 1)
+        return 0; /* "running" */
+#ifdef SYS_nanosleep
+    if (nr == SYS_nanosleep)
+        return 1;
+#endif
+    return nr == SYS_clock_nanosleep;
+}
+
+/* Whether the run has a file open whose name holds `part`. */
+static bool
+holds_open(pid_t pid, const char *part)
+{
+    char dir_path[64];
+    snprintf(dir_path, sizeof dir_path, "/proc/%d/fd", (int)pid);
+    DIR *d = opendir(dir_path);
+    bool found = false;
+    for (struct dirent *e; d && !found && (e = readdir(d));) {
+        char link[384], target[4096];
+        snprintf(link, sizeof link, "%s/%s", dir_path, e->d_name);
+        ssize_t n = readlink(link, target, sizeof target - 1);
+        if (n > 0) {
+            target[n] = '\0';
+            found = strstr(target, part) != NULL;
+        }
+    }
+    if (d)
+        closedir(d);
+    return found;
+}
+
+/* Whether the run waits for its FIFO output's reader with all `expected` temporaries made: they
+ * all exist and the main thread sleeps, which in these runs it does only between its tries to
+ * open that FIFO (every 20 ms, until a reader comes or 10 s pass). Where /proc does not tell
+ * what a thread is doing, holding none of them open (all written and held for the commit) has
+ * to do. */
+static bool
+waits_for_fifo(pid_t pid, const char *dir, const char *tmp, int expected)
+{
+    if (count_temps(dir, tmp) < expected)
+        return false;
+    int sleeping = main_thread_in_nanosleep(pid);
+    if (sleeping >= 0)
+        return sleeping == 1;
+    return !holds_open(pid, ".tmp-");
+}
+
+/* Waits until the run blocks on a FIFO output with no reader, holding all its `expected`
+ * temporaries, signals it, and checks that it died of that signal leaving no temporary and no
+ * output. */
 static void
-signal_run(int sig, char *const argv[], const char *dir, const char *tmp)
+signal_run(int sig, char *const argv[], const char *dir, const char *tmp, int expected)
 {
     pid_t pid = start(argv);
-    double waited = 0;
-    while (count_temps(dir, tmp) == 0 && waited < 60) {
-        nanosleep(&(struct timespec){0, 10000000}, NULL);
-        waited += 0.01;
+    int status = 0;
+    bool exited = false, waiting = false;
+    struct timespec poll_pause = {0, 2000000};
+    /* Polled until it is there, for two minutes at most: a sanitized run on a loaded machine is
+     * slow, and its FIFO waits 10 s for a reader once it is there. */
+    for (int tries = 0;
+         tries < 60000 && !exited && !(waiting = waits_for_fifo(pid, dir, tmp, expected));
+         tries++) {
+        exited = waitpid(pid, &status, WNOHANG) == pid;
+        if (!exited)
+            nanosleep(&poll_pause, NULL);
     }
-    GPT_CHECK_MSG(count_temps(dir, tmp) > 0, "no temporary appeared (signal %d)", sig);
-    kill(pid, sig);
-    int status;
-    GPT_REQUIRE(waitpid(pid, &status, 0) == pid);
+    GPT_CHECK_MSG(waiting, "the run %s before it waited for its FIFO (signal %d, %d temporaries)",
+                  exited ? "ended" : "took too long", sig, count_temps(dir, tmp));
+    if (!exited) {
+        kill(pid, waiting ? sig : SIGKILL);
+        GPT_REQUIRE(waitpid(pid, &status, 0) == pid);
+    }
+    if (!waiting)
+        return;
     GPT_CHECK_MSG(WIFSIGNALED(status) && WTERMSIG(status) == sig, "status %d", status);
     GPT_CHECK_MSG(count_temps(dir, tmp) == 0, "temporaries left after signal %d", sig);
 }
 
 /* Item 4: SIGINT, SIGTERM and SIGHUP during print and render. Each run's last output is a FIFO
- * nobody reads, so the run waits with all its temporaries made: a deterministic moment. */
+ * nobody reads, so the run waits with all its temporaries made: a deterministic moment, which
+ * signal_run sees before it signals (print: the ink map and the report; render: six frames and
+ * the FIFO's PNG). */
 GP_TEST(signals_leave_no_temporary)
 {
     const char *in = photo("in.pfm", "sunset", 64, 32);
@@ -309,7 +387,7 @@ GP_TEST(signals_leave_no_temporary)
     for (int k = 0; k < 3; k++) {
         char *print_argv[] = {"glossprint", "print", (char *)in,     "-o", inks, "--report", fifo,
                               "--frames",   "6",     "--iterations", "1",  "-q", NULL};
-        signal_run(sigs[k], print_argv, dir, tmp);
+        signal_run(sigs[k], print_argv, dir, tmp, 2);
         GPT_CHECK(!gpt_file_exists(inks));
         char fifo_png[1100];
         snprintf(fifo_png, sizeof fifo_png, "%s/nobody.png", dir);
@@ -317,7 +395,7 @@ GP_TEST(signals_leave_no_temporary)
             GPT_REQUIRE(mkfifo(fifo_png, 0644) == 0);
         char *render_argv[] = {"glossprint", "render", (char *)gpt_tmp("c.tif"), "-o", frames, "-o",
                                fifo_png,     NULL};
-        signal_run(sigs[k], render_argv, dir, tmp);
+        signal_run(sigs[k], render_argv, dir, tmp, 7);
         GPT_CHECK(!gpt_file_exists(gpt_tmp("out/f0.png")));
     }
     unsetenv("TMPDIR");
