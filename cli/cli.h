@@ -40,6 +40,9 @@ int cli_finish(gp_ctx *ctx, int rc);
 /* The report JSON beside an output (INKS.tif -> INKS.json); NULL for standard output, a device
  * or a FIFO, or when out of memory. Owned: free. */
 char *cli_report_beside(const char *output);
+/* Where a report JSON goes: `given` (--report), else beside `output` (cli_report_beside), which
+ * *owned then holds (free; NULL otherwise). NULL if neither. */
+const char *cli_report_path(const char *given, const char *output, char **owned);
 /* Prints "glossprint: message" (a warning or note outside the library). */
 void cli_note(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* The library's temp callback: records the temporaries that exist (signals.c). */
@@ -66,12 +69,13 @@ typedef struct cli_help {
 /* Prints a command's help to fp. */
 void cli_help_print(const cli_help *help, FILE *fp);
 /*
- * Every command parses its arguments the same way: one loop over argv, each argument tried
- * against the command's own options, then the shared ones (viewing_opts.h, render_setup.h),
- * and last against what all commands share, cli_shared_arg: --help/-h (prints `help`, returns
- * CLI_OK), --quiet/--threads/--adapt-white (cli_common_option), an unknown option (a usage
- * error), and a positional argument, which goes into the first empty one of pos[0..npos)
- * ("unexpected argument" once all are full). Returns -1 to go on, else the exit code.
+ * Every command parses its arguments the same way: one loop over argv (cli_parse_args; info's
+ * and convert's, which share no option groups, are their own), each argument tried against the
+ * shared options (viewing_opts.h, render_setup.h), then against the command's own, and last
+ * against what all commands share, cli_shared_arg: --help/-h (prints `help`, returns CLI_OK),
+ * --quiet/--threads/--adapt-white (cli_common_option), an unknown option (a usage error), and a
+ * positional argument, which goes into the first empty one of pos[0..npos) ("unexpected
+ * argument" once all are full). Returns -1 to go on, else the exit code.
  */
 int cli_shared_arg(const char *cmd, int argc, char **argv, int *i, cli_common *common,
                    const cli_help *help, const char **pos, int npos);
@@ -79,6 +83,23 @@ int cli_shared_arg(const char *cmd, int argc, char **argv, int *i, cli_common *c
  * after "OPTION needs a `what`" when the value is missing or empty. */
 int cli_option_value(const char *cmd, int argc, char **argv, int *i, const char *what,
                      const char **out);
+
+/* How a command's arguments are parsed, for cli_parse_args. */
+typedef struct cli_args {
+    const char *cmd;
+    /* The shared options tried first: render and report's (render_setup.h, which records the
+     * viewing options; the ink map is then required), else the viewing options into `viewing`;
+     * NULL: none. */
+    struct cli_setup_args *setup;
+    gp_viewing_config *viewing;
+    /* The rest of argv[*i]: the command's own options, then cli_shared_arg. Returns -1 to go on
+     * (*i moved past a value) or the exit code. */
+    int (*own)(void *own_args, int argc, char **argv, int *i);
+    void *own_args;
+} cli_args;
+/* The one argument loop of the commands, over argv[first..argc). Returns -1 to go on, else
+ * the exit code. */
+int cli_parse_args(const cli_args *spec, int argc, char **argv, int first);
 /* Prints the context's last error as one line and returns the status's exit code. */
 int cli_fail(gp_ctx *ctx, gp_status status);
 /* A monotonic clock in seconds, for the timings of reports. */

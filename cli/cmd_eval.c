@@ -37,33 +37,36 @@ typedef struct eval_args {
 
 static const cli_help help = {usage_text, true};
 
+/* eval's own options (cli_args.own), then what every command shares. */
+static int
+own_option(void *args, int argc, char **argv, int *i)
+{
+    eval_args *a = args;
+    const char *arg = argv[*i];
+    const char **slot = strcmp(arg, "--hdr") == 0         ? &a->hdr
+                        : strcmp(arg, "--exposures") == 0 ? &a->exposures
+                        : strcmp(arg, "--report") == 0    ? &a->report
+                        : strcmp(arg, "--gamut") == 0     ? &a->gamut
+                                                          : NULL;
+    if (slot)
+        return cli_option_value(CMD, argc, argv, i, "a file", slot);
+    if (strcmp(arg, "--resize") == 0) {
+        a->resize = true;
+        return -1;
+    }
+    return cli_shared_arg(CMD, argc, argv, i, &a->common, &help, &a->inkmap, 1);
+}
+
+/* Parses the command line into a fresh `a`; returns -1 to go on, else an exit code. */
 static int
 parse_args(int argc, char **argv, eval_args *a)
 {
-    for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i];
-        cli_viewing_result r = cli_viewing_parse(&a->viewing, CMD, argc, argv, &i);
-        if (r == CLI_VIEWING_ERROR)
-            return CLI_USAGE;
-        if (r == CLI_VIEWING_HANDLED)
-            continue;
-        const char **slot = strcmp(arg, "--hdr") == 0         ? &a->hdr
-                            : strcmp(arg, "--exposures") == 0 ? &a->exposures
-                            : strcmp(arg, "--report") == 0    ? &a->report
-                            : strcmp(arg, "--gamut") == 0     ? &a->gamut
-                                                              : NULL;
-        if (slot) {
-            int rc = cli_option_value(CMD, argc, argv, &i, "a file", slot);
-            if (rc >= 0)
-                return rc;
-        } else if (strcmp(arg, "--resize") == 0) {
-            a->resize = true;
-        } else {
-            int rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, &help, &a->inkmap, 1);
-            if (rc >= 0)
-                return rc;
-        }
-    }
+    memset(a, 0, sizeof *a);
+    a->viewing = (gp_viewing_config)GP_VIEWING_INIT;
+    const cli_args spec = {.cmd = CMD, .viewing = &a->viewing, .own = own_option, .own_args = a};
+    int rc = cli_parse_args(&spec, argc, argv, 1);
+    if (rc >= 0)
+        return rc;
     if (!a->inkmap)
         return cli_usage_error(CMD, "needs an ink map");
     if (!a->hdr)
@@ -82,8 +85,6 @@ int
 cmd_eval(int argc, char **argv)
 {
     eval_args a;
-    memset(&a, 0, sizeof a);
-    a.viewing = (gp_viewing_config)GP_VIEWING_INIT;
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0)
         return rc;

@@ -40,6 +40,7 @@ static const cli_help help = {usage_text, true};
 
 /* What every gamut subcommand parses. */
 typedef struct gamut_args {
+    const char *sub; /* virtual, info, plot or appearance */
     const char *input;
     const char *output;
     const char *params;
@@ -51,64 +52,68 @@ typedef struct gamut_args {
     cli_common common;
 } gamut_args;
 
-/* Parses argv[2..] of `glossprint gamut SUB ...`; returns -1 to go on, else an exit code. */
+/* The options of `glossprint gamut SUB` (cli_args.own), then what every command shares. */
+static int
+own_option(void *args, int argc, char **argv, int *i)
+{
+    gamut_args *a = args;
+    const char *sub = a->sub, *arg = argv[*i], *next = *i + 1 < argc ? argv[*i + 1] : NULL;
+    if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
+        return cli_option_value(CMD, argc, argv, i, "a file", &a->output);
+    } else if (strcmp(sub, "virtual") == 0 && strcmp(arg, "--levels") == 0) {
+        long n;
+        /* 64 levels would be 2^24 samples, a 2.6 GB CSV and a 4 GB appearance table at 20
+         * frames; 256 would be 2^32 samples, 154 GB: no run could use them. */
+        if (!next || !cli_parse_int(next, 2, 32, &n))
+            return cli_usage_error(CMD, "--levels '%s': expected an integer from 2 to 32",
+                                   next ? next : "");
+        a->levels = (int)n;
+    } else if (strcmp(sub, "virtual") == 0 && strcmp(arg, "--params") == 0) {
+        if (!next)
+            return cli_usage_error(CMD, "--params needs a file");
+        a->params = next;
+    } else if (strcmp(sub, "info") == 0 && strcmp(arg, "--json") == 0) {
+        a->json = true;
+        return -1;
+    } else if (strcmp(sub, "plot") == 0 && strcmp(arg, "--linear") == 0) {
+        a->linear = true;
+        return -1;
+    } else if (strcmp(sub, "plot") == 0 && strcmp(arg, "--size") == 0) {
+        int w = 0, h = 0;
+        char extra;
+        if (!next || sscanf(next, "%dx%d%c", &w, &h, &extra) != 2 || w < 16 || h < 16 || w > 8192 ||
+            h > 8192)
+            return cli_usage_error(CMD, "--size '%s': expected WxH, 16 to 8192 each",
+                                   next ? next : "");
+        a->width = w;
+        a->height = h;
+    } else {
+        return cli_shared_arg(CMD, argc, argv, i, &a->common, &help, &a->input,
+                              strcmp(sub, "virtual") != 0);
+    }
+    (*i)++; /* past the value */
+    return -1;
+}
+
+/* Parses argv[2..] of `glossprint gamut SUB ...` into a fresh `a`; returns -1 to go on, else an
+ * exit code. */
 static int
 parse_args(const char *sub, int argc, char **argv, gamut_args *a)
 {
-    gp_viewing_config vc = GP_VIEWING_INIT;
-    a->viewing = vc;
+    memset(a, 0, sizeof *a);
+    a->sub = sub;
+    a->viewing = (gp_viewing_config)GP_VIEWING_INIT;
     a->levels = 16;
     a->width = 640;
     a->height = 400;
     bool takes_viewing = strcmp(sub, "plot") == 0 || strcmp(sub, "appearance") == 0;
-    for (int i = 2; i < argc; i++) {
-        const char *arg = argv[i];
-        const char *next = i + 1 < argc ? argv[i + 1] : NULL;
-        int rc;
-        if (takes_viewing) {
-            cli_viewing_result r = cli_viewing_parse(&a->viewing, CMD, argc, argv, &i);
-            if (r == CLI_VIEWING_ERROR)
-                return CLI_USAGE;
-            if (r == CLI_VIEWING_HANDLED)
-                continue;
-        }
-        if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
-            if ((rc = cli_option_value(CMD, argc, argv, &i, "a file", &a->output)) >= 0)
-                return rc;
-        } else if (strcmp(sub, "virtual") == 0 && strcmp(arg, "--levels") == 0) {
-            long n;
-            /* 64 levels would be 2^24 samples, a 2.6 GB CSV and a 4 GB appearance table at 20
-             * frames; 256 would be 2^32 samples, 154 GB: no run could use them. */
-            if (!next || !cli_parse_int(next, 2, 32, &n))
-                return cli_usage_error(CMD, "--levels '%s': expected an integer from 2 to 32",
-                                       next ? next : "");
-            a->levels = (int)n;
-            i++;
-        } else if (strcmp(sub, "virtual") == 0 && strcmp(arg, "--params") == 0) {
-            if (!next)
-                return cli_usage_error(CMD, "--params needs a file");
-            a->params = next;
-            i++;
-        } else if (strcmp(sub, "info") == 0 && strcmp(arg, "--json") == 0) {
-            a->json = true;
-        } else if (strcmp(sub, "plot") == 0 && strcmp(arg, "--linear") == 0) {
-            a->linear = true;
-        } else if (strcmp(sub, "plot") == 0 && strcmp(arg, "--size") == 0) {
-            int w = 0, h = 0;
-            char extra;
-            if (!next || sscanf(next, "%dx%d%c", &w, &h, &extra) != 2 || w < 16 || h < 16 ||
-                w > 8192 || h > 8192)
-                return cli_usage_error(CMD, "--size '%s': expected WxH, 16 to 8192 each",
-                                       next ? next : "");
-            a->width = w;
-            a->height = h;
-            i++;
-        } else {
-            int npos = strcmp(sub, "virtual") != 0;
-            if ((rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, &help, &a->input, npos)) >= 0)
-                return rc;
-        }
-    }
+    const cli_args spec = {.cmd = CMD,
+                           .viewing = takes_viewing ? &a->viewing : NULL,
+                           .own = own_option,
+                           .own_args = a};
+    int rc = cli_parse_args(&spec, argc, argv, 2);
+    if (rc >= 0)
+        return rc;
     if (strcmp(sub, "virtual") != 0 && !a->input)
         return cli_usage_error(CMD, "%s needs a gamut file", sub);
     if (strcmp(sub, "info") != 0 && !a->output)
@@ -197,34 +202,43 @@ run_info(gp_ctx *ctx, const gamut_args *a)
     return CLI_OK;
 }
 
-/* Loads the gamut and computes its appearance under the options' viewing. */
+/* What plot and appearance show: the gamut, the options' viewing and its appearance table. */
+typedef struct gamut_look {
+    gp_gamut *gamut;
+    gp_viewing *viewing;
+    gp_appearance *appearance;
+} gamut_look;
+
+/* Loads the gamut and computes its appearance under the options' viewing; whatever was made is
+ * in `look` for look_free, on failure too. */
 static gp_status
-load_appearance(gp_ctx *ctx, const gamut_args *a, gp_gamut **g, gp_viewing **vw,
-                gp_appearance **app)
+look_load(gp_ctx *ctx, const gamut_args *a, gamut_look *look)
 {
-    *g = NULL;
-    *vw = NULL;
-    *app = NULL;
-    gp_status st = gp_gamut_load(ctx, a->input, g);
+    memset(look, 0, sizeof *look);
+    gp_status st = gp_gamut_load(ctx, a->input, &look->gamut);
     if (st == GP_OK)
-        st = gp_viewing_create(ctx, &a->viewing, vw);
+        st = gp_viewing_create(ctx, &a->viewing, &look->viewing);
     if (st == GP_OK)
-        st = gp_appearance_compute(ctx, *g, *vw, app);
+        st = gp_appearance_compute(ctx, look->gamut, look->viewing, &look->appearance);
     return st;
+}
+
+static void
+look_free(gamut_look *look)
+{
+    gp_appearance_destroy(look->appearance);
+    gp_viewing_destroy(look->viewing);
+    gp_gamut_destroy(look->gamut);
 }
 
 static int
 run_appearance(gp_ctx *ctx, const gamut_args *a)
 {
-    gp_gamut *g;
-    gp_viewing *vw;
-    gp_appearance *app;
-    gp_status st = load_appearance(ctx, a, &g, &vw, &app);
+    gamut_look look;
+    gp_status st = look_load(ctx, a, &look);
     if (st == GP_OK)
-        st = gp_appearance_save_csv(ctx, g, vw, app, a->output);
-    gp_appearance_destroy(app);
-    gp_viewing_destroy(vw);
-    gp_gamut_destroy(g);
+        st = gp_appearance_save_csv(ctx, look.gamut, look.viewing, look.appearance, a->output);
+    look_free(&look);
     return st == GP_OK ? CLI_OK : cli_fail(ctx, st);
 }
 
@@ -246,10 +260,9 @@ plot_y(double v, bool linear, int height)
 static int
 run_plot(gp_ctx *ctx, const gamut_args *a)
 {
-    gp_gamut *g;
-    gp_viewing *vw;
-    gp_appearance *app;
-    gp_status st = load_appearance(ctx, a, &g, &vw, &app);
+    gamut_look look;
+    gp_status st = look_load(ctx, a, &look);
+    const gp_appearance *app = look.appearance;
     const int W = a->width, H = a->height;
     uint32_t *hist = NULL;
     gp_image *img = NULL;
@@ -325,9 +338,7 @@ run_plot(gp_ctx *ctx, const gamut_args *a)
     gp_image_destroy(img);
     bool no_plot = st == GP_ERR_NOMEM && !hist;
     free(hist);
-    gp_appearance_destroy(app);
-    gp_viewing_destroy(vw);
-    gp_gamut_destroy(g);
+    look_free(&look);
     if (no_plot)
         return cli_error(CLI_IO, "%s: out of memory for a %dx%d plot", a->output, W, H);
     return st == GP_OK ? CLI_OK : cli_fail(ctx, st);
@@ -358,7 +369,6 @@ cmd_gamut(int argc, char **argv)
         return cli_usage_error(CMD, "unknown subcommand '%s' (virtual, info, plot, appearance)",
                                sub);
     gamut_args a;
-    memset(&a, 0, sizeof a);
     int code = parse_args(sub, argc, argv, &a);
     if (code >= 0)
         return code;

@@ -41,97 +41,125 @@ static const char usage_text[] =
 typedef struct print_args {
     cli_common common;
     const char *input, *output, *report, *gamut, *separate;
+    bool init_given; /* --init: else --method paper starts from the paper's exposures */
     gp_viewing_config viewing;
     gp_optimize_config opt;
+    const char *report_path; /* --report, or beside the ink map (then report_owned); NULL: none */
+    char *report_owned;
 } print_args;
 
 static const cli_help help = {usage_text, true};
 
-/* Parses the command line; returns -1 to go on, else an exit code. */
+/* print's own options (cli_args.own), then what every command shares. */
+static int
+own_option(void *args, int argc, char **argv, int *i)
+{
+    print_args *a = args;
+    const char *arg = argv[*i], *val = *i + 1 < argc ? argv[*i + 1] : NULL;
+    long n;
+    double d;
+    if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
+        return cli_option_value(CMD, argc, argv, i, "a file", &a->output);
+    } else if (strcmp(arg, "--report") == 0) {
+        return cli_option_value(CMD, argc, argv, i, "a file", &a->report);
+    } else if (strcmp(arg, "--separate") == 0) {
+        if (!val)
+            return cli_usage_error(CMD, "--separate needs a .pdf or .tif file");
+        a->separate = val;
+    } else if (strcmp(arg, "--gamut") == 0) {
+        return cli_option_value(CMD, argc, argv, i, "a CSV file", &a->gamut);
+    } else if (strcmp(arg, "--method") == 0) {
+        if (val && strcmp(val, "paper") == 0)
+            a->opt.method = GP_METHOD_PAPER;
+        else if (val && strcmp(val, "default") == 0)
+            a->opt.method = GP_METHOD_DEFAULT;
+        else
+            return cli_usage_error(CMD, "--method '%s': expected default or paper", val ? val : "");
+    } else if (strcmp(arg, "--iterations") == 0) {
+        if (!cli_parse_int(val, 1, 1000, &n))
+            return cli_usage_error(CMD, "--iterations '%s': expected an integer from 1 to 1000",
+                                   val ? val : "");
+        a->opt.iterations = (int)n;
+    } else if (strcmp(arg, "--exact") == 0) {
+        a->opt.exact = 1;
+        return -1;
+    } else if (strcmp(arg, "--bin") == 0) {
+        if (!cli_parse_double(val, 1e-3, 2, &d))
+            return cli_usage_error(CMD, "--bin '%s': expected stops from 0.001 to 2",
+                                   val ? val : "");
+        a->opt.bin_stops = d;
+    } else if (strcmp(arg, "--init") == 0) {
+        a->init_given = true;
+        if (val && strcmp(val, "sweep") == 0)
+            a->opt.init = GP_INIT_SWEEP;
+        else if (val && strcmp(val, "minmax") == 0)
+            a->opt.init = GP_INIT_MINMAX;
+        else if (val && strcmp(val, "percentile") == 0)
+            a->opt.init = GP_INIT_PERCENTILE;
+        else
+            return cli_usage_error(CMD, "--init '%s': expected sweep, minmax or percentile",
+                                   val ? val : "");
+    } else if (strcmp(arg, "--percentile") == 0) {
+        if (!cli_parse_double(val, 0, 50, &d) || d <= 0 || d >= 50)
+            return cli_usage_error(CMD, "--percentile '%s': expected a number in (0, 50)",
+                                   val ? val : "");
+        a->opt.percentile = d;
+    } else if (strcmp(arg, "--neighbours") == 0 || strcmp(arg, "--neighbors") == 0) {
+        if (!cli_parse_int(val, 1, 16, &n))
+            return cli_usage_error(CMD, "%s '%s': expected an integer from 1 to 16", arg,
+                                   val ? val : "");
+        a->opt.neighbours = (int)n;
+    } else {
+        return cli_shared_arg(CMD, argc, argv, i, &a->common, &help, &a->input, 1);
+    }
+    (*i)++; /* past the value */
+    return -1;
+}
+
+/* The report's path once the ink map's is known: it may not replace an input or the map, nor
+ * be the separation's report. On an exit code, a->report_owned is freed. */
+static int
+check_report(print_args *a)
+{
+    a->report_path = cli_report_path(a->report, a->output, &a->report_owned);
+    const char *taken[4] = {a->input, a->gamut, a->output, a->viewing.probe_path};
+    const char *hit = a->report_path ? cli_overwritten_input(a->report_path, taken, 4) : NULL;
+    int rc = -1;
+    if (hit)
+        rc = cli_usage_error(CMD, "the report %s would overwrite %s", a->report_path, hit);
+    /* INKS.tif and JOB.pdf of one stem would put both reports in INKS.json */
+    char *sep_report = a->separate && rc < 0 ? cli_report_beside(a->separate) : NULL;
+    const char *mine[1] = {a->report_path};
+    if (sep_report && a->report_path && cli_overwritten_input(sep_report, mine, 1))
+        rc = cli_usage_error(CMD,
+                             "the separation's report and the print's would both be %s: name the "
+                             "job differently, or the print's report with --report",
+                             a->report_path);
+    free(sep_report);
+    if (rc >= 0) {
+        free(a->report_owned);
+        a->report_owned = NULL;
+        a->report_path = NULL;
+    }
+    return rc;
+}
+
+/* Parses the command line into a fresh `a`; returns -1 to go on, else an exit code. */
 static int
 parse_args(int argc, char **argv, print_args *a)
 {
-    bool init_given = false;
-    for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-        long n;
-        double d;
-        int rc;
-        cli_viewing_result r = cli_viewing_parse(&a->viewing, CMD, argc, argv, &i);
-        if (r == CLI_VIEWING_ERROR)
-            return CLI_USAGE;
-        if (r == CLI_VIEWING_HANDLED)
-            continue;
-        if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
-            if ((rc = cli_option_value(CMD, argc, argv, &i, "a file", &a->output)) >= 0)
-                return rc;
-        } else if (strcmp(arg, "--report") == 0) {
-            if ((rc = cli_option_value(CMD, argc, argv, &i, "a file", &a->report)) >= 0)
-                return rc;
-        } else if (strcmp(arg, "--separate") == 0) {
-            if (!val)
-                return cli_usage_error(CMD, "--separate needs a .pdf or .tif file");
-            a->separate = argv[++i];
-        } else if (strcmp(arg, "--gamut") == 0) {
-            if ((rc = cli_option_value(CMD, argc, argv, &i, "a CSV file", &a->gamut)) >= 0)
-                return rc;
-        } else if (strcmp(arg, "--method") == 0) {
-            if (val && strcmp(val, "paper") == 0)
-                a->opt.method = GP_METHOD_PAPER;
-            else if (val && strcmp(val, "default") == 0)
-                a->opt.method = GP_METHOD_DEFAULT;
-            else
-                return cli_usage_error(CMD, "--method '%s': expected default or paper",
-                                       val ? val : "");
-            i++;
-        } else if (strcmp(arg, "--iterations") == 0) {
-            if (!cli_parse_int(val, 1, 1000, &n))
-                return cli_usage_error(CMD, "--iterations '%s': expected an integer from 1 to 1000",
-                                       val ? val : "");
-            a->opt.iterations = (int)n;
-            i++;
-        } else if (strcmp(arg, "--exact") == 0) {
-            a->opt.exact = 1;
-        } else if (strcmp(arg, "--bin") == 0) {
-            if (!cli_parse_double(val, 1e-3, 2, &d))
-                return cli_usage_error(CMD, "--bin '%s': expected stops from 0.001 to 2",
-                                       val ? val : "");
-            a->opt.bin_stops = d;
-            i++;
-        } else if (strcmp(arg, "--init") == 0) {
-            init_given = true;
-            if (val && strcmp(val, "sweep") == 0)
-                a->opt.init = GP_INIT_SWEEP;
-            else if (val && strcmp(val, "minmax") == 0)
-                a->opt.init = GP_INIT_MINMAX;
-            else if (val && strcmp(val, "percentile") == 0)
-                a->opt.init = GP_INIT_PERCENTILE;
-            else
-                return cli_usage_error(CMD, "--init '%s': expected sweep, minmax or percentile",
-                                       val ? val : "");
-            i++;
-        } else if (strcmp(arg, "--percentile") == 0) {
-            if (!cli_parse_double(val, 0, 50, &d) || d <= 0 || d >= 50)
-                return cli_usage_error(CMD, "--percentile '%s': expected a number in (0, 50)",
-                                       val ? val : "");
-            a->opt.percentile = d;
-            i++;
-        } else if (strcmp(arg, "--neighbours") == 0 || strcmp(arg, "--neighbors") == 0) {
-            if (!cli_parse_int(val, 1, 16, &n))
-                return cli_usage_error(CMD, "%s '%s': expected an integer from 1 to 16", arg,
-                                       val ? val : "");
-            a->opt.neighbours = (int)n;
-            i++;
-        } else {
-            if ((rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, &help, &a->input, 1)) >= 0)
-                return rc;
-        }
-    }
-    /* the paper's method as written starts from the paper's exposures */
-    if (a->opt.method == GP_METHOD_PAPER && !init_given)
-        a->opt.init = GP_INIT_MINMAX;
+    memset(a, 0, sizeof *a);
+    a->viewing = (gp_viewing_config)GP_VIEWING_INIT;
+    a->opt = (gp_optimize_config)GP_OPTIMIZE_INIT;
+    const cli_args spec = {.cmd = CMD, .viewing = &a->viewing, .own = own_option, .own_args = a};
+    int rc = cli_parse_args(&spec, argc, argv, 1);
+    if (rc >= 0)
+        return rc;
     if (!a->input)
         return cli_usage_error(CMD, "needs an HDR image");
+    /* the paper's method as written starts from the paper's exposures */
+    if (a->opt.method == GP_METHOD_PAPER && !a->init_given)
+        a->opt.init = GP_INIT_MINMAX;
     if (!a->output)
         return cli_usage_error(CMD, "needs -o INKS.tif");
     const char *inputs[3] = {a->input, a->gamut, a->viewing.probe_path};
@@ -141,7 +169,7 @@ parse_args(int argc, char **argv, print_args *a)
     gp_format named = gp_format_from_path(a->output);
     if (named != GP_FORMAT_UNKNOWN && named != GP_FORMAT_TIFF)
         return cli_usage_error(CMD, "the ink map is a TIFF: name it .tif, not '%s'", a->output);
-    return -1;
+    return check_report(a);
 }
 
 /* Where pass 2's inks go: the ink map, and the press's files if asked for. */
@@ -169,37 +197,12 @@ int
 cmd_print(int argc, char **argv)
 {
     print_args a;
-    memset(&a, 0, sizeof a);
-    a.viewing = (gp_viewing_config)GP_VIEWING_INIT;
-    a.opt = (gp_optimize_config)GP_OPTIMIZE_INIT;
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0)
         return rc;
-    char *report = a.report ? NULL : cli_report_beside(a.output);
-    const char *report_path = a.report ? a.report : report;
-    /* Checked once the default report path is known: it may not replace an input or the map. */
-    const char *taken[4] = {a.input, a.gamut, a.output, a.viewing.probe_path};
-    const char *hit = report_path ? cli_overwritten_input(report_path, taken, 4) : NULL;
-    if (hit) {
-        free(report);
-        return cli_usage_error(CMD, "the report %s would overwrite %s", report_path, hit);
-    }
-    /* INKS.tif and JOB.pdf of one stem would put both reports in INKS.json */
-    char *sep_report = a.separate ? cli_report_beside(a.separate) : NULL;
-    const char *mine[1] = {report_path};
-    bool clash = sep_report && report_path && cli_overwritten_input(sep_report, mine, 1);
-    free(sep_report);
-    if (clash) {
-        rc = cli_usage_error(CMD,
-                             "the separation's report and the print's would both be %s: name the "
-                             "job differently, or the print's report with --report",
-                             report_path);
-        free(report);
-        return rc;
-    }
     gp_ctx *ctx = cli_ctx_create(&a.common);
     if (!ctx) {
-        free(report);
+        free(a.report_owned);
         return CLI_IO;
     }
     /* Messages without a file of their own (out of memory while optimizing) name this one. */
@@ -234,8 +237,8 @@ cmd_print(int argc, char **argv)
     gp_status closed = sink.inks ? gp_inkmap_writer_close(sink.inks, done) : GP_OK;
     if (st == GP_OK && sink.separate_rc == CLI_OK)
         st = closed;
-    if (st == GP_OK && report_path)
-        st = cli_press_report(ctx, &press, report_path, a.input, a.gamut, a.output, t1 - t0,
+    if (st == GP_OK && a.report_path)
+        st = cli_press_report(ctx, &press, a.report_path, a.input, a.gamut, a.output, t1 - t0,
                               t2 - t1, sol);
     /* a failed separation has printed its own error */
     rc = sink.separate_rc != CLI_OK ? sink.separate_rc : (st == GP_OK ? CLI_OK : cli_fail(ctx, st));
@@ -260,6 +263,6 @@ cmd_print(int argc, char **argv)
     cli_press_close(&press);
     gp_image_reader_close(reader);
     gp_ctx_destroy(ctx);
-    free(report);
+    free(a.report_owned);
     return rc;
 }

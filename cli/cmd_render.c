@@ -117,63 +117,68 @@ linear_format(gp_format f)
     return f == GP_FORMAT_OPENEXR || f == GP_FORMAT_RGBE || f == GP_FORMAT_PFM;
 }
 
+/* render's own options (cli_args.own), then what every command shares. */
+static int
+own_option(void *args, int argc, char **argv, int *i)
+{
+    render_args *a = args;
+    const char *arg = argv[*i], *val = *i + 1 < argc ? argv[*i + 1] : NULL;
+    if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
+        const char *out;
+        int rc = cli_option_value(CMD, argc, argv, i, "a file", &out);
+        if (rc >= 0)
+            return rc;
+        if (a->noutputs == MAX_OUTPUTS)
+            return cli_usage_error(CMD, "at most %d outputs", MAX_OUTPUTS);
+        a->outputs[a->noutputs++] = out;
+        return -1;
+    } else if (strcmp(arg, "--contact-sheet") == 0 || strcmp(arg, "--side-by-side") == 0) {
+        const char **slot = arg[2] == 'c' ? &a->contact : &a->setup.hdr;
+        return cli_option_value(CMD, argc, argv, i, "a file", slot);
+    } else if (strcmp(arg, "--frame") == 0) {
+        if (!cli_parse_int(val, 0, 255, &a->frame))
+            return cli_usage_error(CMD, "--frame needs a frame number from 0 to 255");
+    } else if (strcmp(arg, "--half-angle") == 0) {
+        if (!cli_parse_double(val, -89.999, 89.999, &a->half_angle))
+            return cli_usage_error(CMD, "--half-angle needs degrees in (-90, 90)");
+        a->has_half_angle = true;
+    } else if (strcmp(arg, "--columns") == 0 || strcmp(arg, "--tile-width") == 0 ||
+               strcmp(arg, "--fps") == 0) {
+        long *slot = arg[2] == 'c' ? &a->columns : (arg[2] == 't' ? &a->tile_width : &a->fps);
+        long hi = arg[2] == 'c' ? 256 : (arg[2] == 't' ? 16384 : 1000);
+        if (!cli_parse_int(val, 1, hi, slot))
+            return cli_usage_error(CMD, "%s needs a number from 1 to %ld", arg, hi);
+    } else if (strcmp(arg, "--quality") == 0) {
+        if (!cli_parse_double(val, 0, 100, &a->quality))
+            return cli_usage_error(CMD, "--quality needs a number from 0 to 100");
+    } else if (strcmp(arg, "--diff-max") == 0) {
+        if (!cli_parse_double(val, 1e-6, 1e6, &a->diff_max))
+            return cli_usage_error(CMD, "--diff-max needs a number > 0");
+    } else if (strcmp(arg, "--lossless") == 0) {
+        a->lossless = true;
+        return -1;
+    } else if (strcmp(arg, "--auto-exposure") == 0) {
+        a->auto_exposure = true;
+        return -1;
+    } else {
+        return cli_shared_arg(CMD, argc, argv, i, &a->common, &help, &a->setup.inkmap, 1);
+    }
+    (*i)++; /* past the value */
+    return -1;
+}
+
+/* Parses the command line into a fresh `a`; returns -1 to go on, else an exit code. */
 static int
 parse_args(int argc, char **argv, render_args *a)
 {
-    for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-        int r = cli_setup_parse(&a->setup, CMD, argc, argv, &i);
-        if (r < 0)
-            return CLI_USAGE;
-        if (r > 0)
-            continue;
-        if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0) {
-            const char *out;
-            if ((r = cli_option_value(CMD, argc, argv, &i, "a file", &out)) >= 0)
-                return r;
-            if (a->noutputs == MAX_OUTPUTS)
-                return cli_usage_error(CMD, "at most %d outputs", MAX_OUTPUTS);
-            a->outputs[a->noutputs++] = out;
-        } else if (strcmp(arg, "--contact-sheet") == 0 || strcmp(arg, "--side-by-side") == 0) {
-            const char **slot = arg[2] == 'c' ? &a->contact : &a->setup.hdr;
-            if ((r = cli_option_value(CMD, argc, argv, &i, "a file", slot)) >= 0)
-                return r;
-        } else if (strcmp(arg, "--frame") == 0) {
-            if (!cli_parse_int(val, 0, 255, &a->frame))
-                return cli_usage_error(CMD, "--frame needs a frame number from 0 to 255");
-            i++;
-        } else if (strcmp(arg, "--half-angle") == 0) {
-            if (!cli_parse_double(val, -89.999, 89.999, &a->half_angle))
-                return cli_usage_error(CMD, "--half-angle needs degrees in (-90, 90)");
-            a->has_half_angle = true;
-            i++;
-        } else if (strcmp(arg, "--columns") == 0 || strcmp(arg, "--tile-width") == 0 ||
-                   strcmp(arg, "--fps") == 0) {
-            long *slot = arg[2] == 'c' ? &a->columns : (arg[2] == 't' ? &a->tile_width : &a->fps);
-            long hi = arg[2] == 'c' ? 256 : (arg[2] == 't' ? 16384 : 1000);
-            if (!cli_parse_int(val, 1, hi, slot))
-                return cli_usage_error(CMD, "%s needs a number from 1 to %ld", arg, hi);
-            i++;
-        } else if (strcmp(arg, "--quality") == 0) {
-            if (!cli_parse_double(val, 0, 100, &a->quality))
-                return cli_usage_error(CMD, "--quality needs a number from 0 to 100");
-            i++;
-        } else if (strcmp(arg, "--diff-max") == 0) {
-            if (!cli_parse_double(val, 1e-6, 1e6, &a->diff_max))
-                return cli_usage_error(CMD, "--diff-max needs a number > 0");
-            i++;
-        } else if (strcmp(arg, "--lossless") == 0) {
-            a->lossless = true;
-        } else if (strcmp(arg, "--auto-exposure") == 0) {
-            a->auto_exposure = true;
-        } else {
-            int rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, &help, &a->setup.inkmap, 1);
-            if (rc >= 0)
-                return rc;
-        }
-    }
-    if (!a->setup.inkmap)
-        return cli_usage_error(CMD, "needs an ink map");
+    memset(a, 0, sizeof *a);
+    a->frame = -1;
+    a->quality = 90;
+    a->diff_max = 0.25;
+    const cli_args spec = {.cmd = CMD, .setup = &a->setup, .own = own_option, .own_args = a};
+    int rc = cli_parse_args(&spec, argc, argv, 1);
+    if (rc >= 0)
+        return rc;
     if (a->noutputs == 0 && !a->contact)
         return cli_usage_error(CMD, "needs an output (-o OUT or --contact-sheet FILE)");
     if (a->frame >= 0 && a->has_half_angle)
@@ -196,9 +201,7 @@ parse_args(int argc, char **argv, render_args *a)
         }
         if (k == a->noutputs && gp_format_from_path(out) != GP_FORMAT_PNG)
             return cli_usage_error(CMD, "the contact sheet '%s' must be a .png", out);
-        const char *inputs[5] = {a->setup.inkmap, a->setup.hdr, a->setup.json, a->setup.gamut,
-                                 a->setup.exposures};
-        if (cli_overwritten_input(out, inputs, 5))
+        if (cli_setup_overwritten(&a->setup, out))
             return cli_usage_error(CMD, "the output '%s' would overwrite an input", out);
     }
     return -1;
@@ -414,10 +417,6 @@ int
 cmd_render(int argc, char **argv)
 {
     render_args a;
-    memset(&a, 0, sizeof a);
-    a.frame = -1;
-    a.quality = 90;
-    a.diff_max = 0.25;
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0)
         return rc;

@@ -42,39 +42,39 @@ typedef struct report_args {
 
 static const cli_help help = {usage_text, true};
 
+/* report's own options (cli_args.own), then what every command shares. */
+static int
+own_option(void *args, int argc, char **argv, int *i)
+{
+    report_args *a = args;
+    const char *arg = argv[*i];
+    if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0 || strcmp(arg, "--hdr") == 0 ||
+        strcmp(arg, "--title") == 0) {
+        const char **slot =
+            arg[2] == 'h' ? &a->setup.hdr : (arg[2] == 't' ? &a->title : &a->output);
+        return cli_option_value(CMD, argc, argv, i, "a value", slot);
+    }
+    if (strcmp(arg, "--viewer-max") == 0) {
+        if (!cli_parse_int(*i + 1 < argc ? argv[*i + 1] : NULL, 16, 8192, &a->viewer_max))
+            return cli_usage_error(CMD, "--viewer-max needs a number from 16 to 8192");
+        (*i)++;
+        return -1;
+    }
+    return cli_shared_arg(CMD, argc, argv, i, &a->common, &help, &a->setup.inkmap, 1);
+}
+
+/* Parses the command line into a fresh `a`; returns -1 to go on, else an exit code. */
 static int
 parse_args(int argc, char **argv, report_args *a)
 {
-    for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i], *val = i + 1 < argc ? argv[i + 1] : NULL;
-        int r = cli_setup_parse(&a->setup, CMD, argc, argv, &i);
-        if (r < 0)
-            return CLI_USAGE;
-        if (r > 0)
-            continue;
-        if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0 || strcmp(arg, "--hdr") == 0 ||
-            strcmp(arg, "--title") == 0) {
-            const char **slot =
-                arg[2] == 'h' ? &a->setup.hdr : (arg[2] == 't' ? &a->title : &a->output);
-            if ((r = cli_option_value(CMD, argc, argv, &i, "a value", slot)) >= 0)
-                return r;
-        } else if (strcmp(arg, "--viewer-max") == 0) {
-            if (!cli_parse_int(val, 16, 8192, &a->viewer_max))
-                return cli_usage_error(CMD, "--viewer-max needs a number from 16 to 8192");
-            i++;
-        } else {
-            int rc = cli_shared_arg(CMD, argc, argv, &i, &a->common, &help, &a->setup.inkmap, 1);
-            if (rc >= 0)
-                return rc;
-        }
-    }
-    if (!a->setup.inkmap)
-        return cli_usage_error(CMD, "needs an ink map");
+    memset(a, 0, sizeof *a);
+    const cli_args spec = {.cmd = CMD, .setup = &a->setup, .own = own_option, .own_args = a};
+    int rc = cli_parse_args(&spec, argc, argv, 1);
+    if (rc >= 0)
+        return rc;
     if (!a->output)
         return cli_usage_error(CMD, "needs -o REPORT.html");
-    const char *inputs[5] = {a->setup.inkmap, a->setup.hdr, a->setup.json, a->setup.gamut,
-                             a->setup.exposures};
-    if (cli_overwritten_input(a->output, inputs, 5))
+    if (cli_setup_overwritten(&a->setup, a->output))
         return cli_usage_error(CMD, "the report '%s' would overwrite an input", a->output);
     return -1;
 }
@@ -83,7 +83,6 @@ int
 cmd_report(int argc, char **argv)
 {
     report_args a;
-    memset(&a, 0, sizeof a);
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0)
         return rc;

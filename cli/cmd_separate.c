@@ -45,6 +45,8 @@ typedef struct separate_args {
     cli_common common;
     const char *input, *output, *report;
     gp_separate_config cfg;
+    const char *report_path; /* --report, or beside the job (then report_owned); NULL: none */
+    char *report_owned;
 } separate_args;
 
 static bool
@@ -164,31 +166,53 @@ parse_option(gp_separate_config *c, int argc, char **argv, int *i)
 
 static const cli_help help = {usage_text, false};
 
-/* Parses the command line; returns -1 to go on, else an exit code. */
+/* separate's own options (cli_args.own): the job, its report and the separation's; then what
+ * every command shares. */
+static int
+own_option(void *args, int argc, char **argv, int *i)
+{
+    separate_args *a = args;
+    const char *arg = argv[*i];
+    if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0 || strcmp(arg, "--report") == 0) {
+        if (*i + 1 >= argc)
+            return cli_usage_error(CMD, "%s needs a file", arg);
+        *(strcmp(arg, "--report") == 0 ? &a->report : &a->output) = argv[++*i];
+        return -1;
+    }
+    int r = parse_option(&a->cfg, argc, argv, i);
+    if (r != 0)
+        return r > 0 ? -1 : CLI_USAGE;
+    return cli_shared_arg(CMD, argc, argv, i, &a->common, &help, &a->input, 1);
+}
+
+/* Parses the command line into a fresh `a`, with the report's path; returns -1 to go on, else
+ * an exit code (a->report_owned then freed). */
 static int
 parse_args(int argc, char **argv, separate_args *a)
 {
-    for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i];
-        int r;
-        if (strcmp(arg, "-o") == 0 || strcmp(arg, "--output") == 0 ||
-            strcmp(arg, "--report") == 0) {
-            if (i + 1 >= argc)
-                return cli_usage_error(CMD, "%s needs a file", arg);
-            *(strcmp(arg, "--report") == 0 ? &a->report : &a->output) = argv[++i];
-        } else if ((r = parse_option(&a->cfg, argc, argv, &i)) != 0) {
-            if (r < 0)
-                return CLI_USAGE;
-        } else if ((r = cli_shared_arg(CMD, argc, argv, &i, &a->common, &help, &a->input, 1)) >=
-                   0) {
-            return r;
-        }
-    }
+    memset(a, 0, sizeof *a);
+    a->cfg = (gp_separate_config)GP_SEPARATE_INIT;
+    const cli_args spec = {.cmd = CMD, .own = own_option, .own_args = a};
+    int rc = cli_parse_args(&spec, argc, argv, 1);
+    if (rc >= 0)
+        return rc;
     if (!a->input)
         return cli_usage_error(CMD, "needs an ink map (INKS.tif)");
     if (!a->output)
         return cli_usage_error(CMD, "needs -o JOB.pdf or -o JOB.tif");
-    return -1;
+    a->report_path = cli_report_path(a->report, a->output, &a->report_owned);
+    const char *inputs[3] = {a->input, a->cfg.ink_profile, a->cfg.press_profile};
+    const char *hit = cli_overwritten_input(a->output, inputs, 3);
+    const char *taken[4] = {a->input, a->cfg.ink_profile, a->cfg.press_profile, a->output};
+    const char *rhit = a->report_path ? cli_overwritten_input(a->report_path, taken, 4) : NULL;
+    if (!hit && !rhit)
+        return -1;
+    rc = hit ? cli_usage_error(CMD, "the output %s would overwrite the input %s", a->output, hit)
+             : cli_usage_error(CMD, "the report %s would overwrite %s", a->report_path, rhit);
+    free(a->report_owned);
+    a->report_owned = NULL;
+    a->report_path = NULL;
+    return rc;
 }
 
 /* One line on what was written, unless quiet. */
@@ -313,30 +337,13 @@ int
 cmd_separate(int argc, char **argv)
 {
     separate_args a;
-    memset(&a, 0, sizeof a);
-    a.cfg = (gp_separate_config)GP_SEPARATE_INIT;
     int rc = parse_args(argc, argv, &a);
     if (rc >= 0)
         return rc;
-    char *report = a.report ? NULL : cli_report_beside(a.output);
-    const char *report_path = a.report ? a.report : report;
-    const char *inputs[3] = {a.input, a.cfg.ink_profile, a.cfg.press_profile};
-    const char *hit = cli_overwritten_input(a.output, inputs, 3);
-    const char *taken[4] = {a.input, a.cfg.ink_profile, a.cfg.press_profile, a.output};
-    const char *rhit = report_path ? cli_overwritten_input(report_path, taken, 4) : NULL;
-    if (hit || rhit) {
-        free(report);
-        return hit ? cli_usage_error(CMD, "the output %s would overwrite the input %s", a.output,
-                                     hit)
-                   : cli_usage_error(CMD, "the report %s would overwrite %s", report_path, rhit);
-    }
     gp_ctx *ctx = cli_ctx_create(&a.common);
-    if (!ctx) {
-        free(report);
-        return CLI_IO;
-    }
-    rc = cli_finish(ctx, run(ctx, a.input, a.output, report_path, &a.cfg, a.common.quiet));
+    rc = ctx ? cli_finish(ctx, run(ctx, a.input, a.output, a.report_path, &a.cfg, a.common.quiet))
+             : CLI_IO;
     gp_ctx_destroy(ctx);
-    free(report);
+    free(a.report_owned);
     return rc;
 }

@@ -2,6 +2,7 @@
 /* Shared by the subcommands: the context with stderr reporting, exit codes, number parsing, and
  * what print and eval set up around the library's passes. */
 #include "cli.h"
+#include "render_setup.h"
 #include "viewing_opts.h"
 
 #include <errno.h>
@@ -279,6 +280,28 @@ cli_option_value(const char *cmd, int argc, char **argv, int *i, const char *wha
 }
 
 int
+cli_parse_args(const cli_args *spec, int argc, char **argv, int first)
+{
+    for (int i = first; i < argc; i++) {
+        int group = 0; /* 1: a shared option, handled; -1: a usage error, printed */
+        if (spec->setup)
+            group = cli_setup_parse(spec->setup, spec->cmd, argc, argv, &i);
+        else if (spec->viewing)
+            group = (int)cli_viewing_parse(spec->viewing, spec->cmd, argc, argv, &i);
+        if (group < 0)
+            return CLI_USAGE;
+        if (group > 0)
+            continue;
+        int rc = spec->own(spec->own_args, argc, argv, &i);
+        if (rc >= 0)
+            return rc;
+    }
+    if (spec->setup && !spec->setup->inkmap)
+        return cli_usage_error(spec->cmd, "needs an ink map");
+    return -1;
+}
+
+int
 cli_fail(gp_ctx *ctx, gp_status status)
 {
     return cli_error(cli_exit_code(status), "%s", gp_ctx_last_error(ctx));
@@ -336,6 +359,13 @@ cli_report_beside(const char *output)
     memcpy(p, output, len);
     memcpy(p + len, ".json", sizeof ".json");
     return p;
+}
+
+const char *
+cli_report_path(const char *given, const char *output, char **owned)
+{
+    *owned = given ? NULL : cli_report_beside(output);
+    return given ? given : *owned;
 }
 
 gp_status

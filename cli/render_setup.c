@@ -83,6 +83,13 @@ cli_setup_parse(cli_setup_args *a, const char *cmd, int argc, char **argv, int *
     return 0;
 }
 
+const char *
+cli_setup_overwritten(const cli_setup_args *a, const char *output)
+{
+    const char *inputs[5] = {a->inkmap, a->hdr, a->json, a->gamut, a->exposures};
+    return cli_overwritten_input(output, inputs, 5);
+}
+
 static int
 failed(gp_ctx *ctx, gp_status st)
 {

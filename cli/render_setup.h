@@ -57,6 +57,9 @@ typedef struct cli_setup {
  * -1 after a usage error.
  */
 int cli_setup_parse(cli_setup_args *a, const char *cmd, int argc, char **argv, int *i);
+/* The input named on the command line (the ink map, the image, the JSON, the gamut, the
+ * exposures) that writing `output` would overwrite, or NULL (cli_overwritten_input). */
+const char *cli_setup_overwritten(const cli_setup_args *a, const char *output);
 
 /*
  * Loads everything for `cmd` with the context `ctx`: `want_hdr_default` takes the JSON's input
