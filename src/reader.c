@@ -15,6 +15,11 @@
 #define SNIFF_BYTES 64
 /* The rows decoded at a time when the whole image must be scanned for its channel maxima. */
 #define SCAN_ROWS 64
+/* An image whose rows take at most this many bytes as floats (2.8 megapixels) is kept as it is
+ * read in order, converted and repaired, and read again from memory: a print's and an
+ * evaluation's second pass do not decode the file twice. A larger one streams, in memory
+ * bounded by its strips. */
+#define KEEP_BYTES ((size_t)32 << 20)
 
 struct gp_image_reader {
     gp_ctx *ctx;
@@ -28,6 +33,8 @@ struct gp_image_reader {
     uint8_t *counted; /* one bit per row: its repairs are counted in the info */
     int32_t counted_rows;
     bool warned; /* the one repair warning was sent (or nothing was repaired) */
+    float *kept; /* the first kept_rows rows as read (KEEP_BYTES), or NULL */
+    int32_t kept_rows;
     char path[]; /* for messages */
 };
 
@@ -87,6 +94,7 @@ gp_image_reader_close(gp_image_reader *reader)
         close(reader->src.fd);
     gp__free(ctx, reader->owned);
     gp__free(ctx, reader->counted);
+    gp__free(ctx, reader->kept);
     gp__free(ctx, reader);
 }
 
@@ -265,6 +273,18 @@ repair_rows(gp_image_reader *r, int32_t y0, int32_t rows, float *out)
     }
 }
 
+/* Before the first rows of a small image are decoded (not all of them at once: that caller
+ * holds the image already), the room to keep them. */
+static gp_status
+keep_begin(gp_image_reader *r, int32_t y0, int32_t rows)
+{
+    const size_t w = (size_t)r->rows.width, h = (size_t)r->rows.height;
+    if (y0 != 0 || r->kept || (size_t)rows == h || w * h > KEEP_BYTES / (3 * sizeof(float)))
+        return GP_OK;
+    r->kept = gp__alloc_array(r->ctx, w * h, 3 * sizeof(float));
+    return r->kept ? GP_OK : r->ctx->last_status;
+}
+
 gp_status
 gp_image_reader_read(gp_image_reader *reader, int32_t y0, int32_t rows, float *out)
 {
@@ -283,9 +303,16 @@ gp_image_reader_read(gp_image_reader *reader, int32_t y0, int32_t rows, float *o
         memcpy(out, reader->image->rgb + (size_t)y0 * w * 3, (size_t)rows * w * 3 * sizeof *out);
         return GP_OK;
     }
+    if (y0 + rows <= reader->kept_rows) {
+        memcpy(out, reader->kept + (size_t)y0 * w * 3, (size_t)rows * w * 3 * sizeof *out);
+        return GP_OK;
+    }
+    gp_status st = keep_begin(reader, y0, rows);
+    if (st != GP_OK)
+        return st;
     char saved[GP_MESSAGE_MAX / 2];
     gp__subject_push(ctx, reader->path, saved);
-    gp_status st = decode_rows(reader, y0, rows, out);
+    st = decode_rows(reader, y0, rows, out);
     if (st == GP_OK && !reader->have_max && gp__has_posinf(out, (size_t)rows * w)) {
         if (y0 == 0 && rows == h) {
             gp__channel_max(out, (size_t)rows * w, reader->max);
@@ -296,6 +323,10 @@ gp_image_reader_read(gp_image_reader *reader, int32_t y0, int32_t rows, float *o
     }
     if (st == GP_OK)
         repair_rows(reader, y0, rows, out);
+    if (st == GP_OK && reader->kept && y0 == reader->kept_rows) {
+        memcpy(reader->kept + (size_t)y0 * w * 3, out, (size_t)rows * w * 3 * sizeof *out);
+        reader->kept_rows += rows;
+    }
     gp__subject_restore(ctx, saved);
     return st;
 }
