@@ -734,7 +734,10 @@ alloc_window(exr_reader *x)
     int64_t rows = (bands + 1) * (int64_t)x->band_h;
     if (rows > t->height + x->band_h)
         rows = t->height + x->band_h;
-    t->rgb = gp__calloc_array(ctx, (size_t)rows * (size_t)t->width, 3 * sizeof(float));
+    /* DWA's window rows are all written (by gp__exr_dwa_read's threads) before any is read;
+     * the core's chunks may leave an absent channel, which must read as 0 */
+    t->rgb = x->dwa ? gp__alloc_array(ctx, (size_t)rows * (size_t)t->width, 3 * sizeof(float))
+                    : gp__calloc_array(ctx, (size_t)rows * (size_t)t->width, 3 * sizeof(float));
     if (!t->rgb)
         return ctx->last_status;
     if (x->sel.model == MODEL_YC && !x->dwa) {

@@ -26,7 +26,7 @@
 #define LM_ITERATIONS 12
 #define LM_MIN_STEP 0.05
 #define LM_REJECTED_STEP 0.5
-#define LM_MIN_GAIN 1e-6
+#define LM_MIN_GAIN 1e-4
 /* The weight of the luminance error beside Eq. 1 in the refinement and the rounding (not in
  * any reported error): it ranks inks that Eq. 1 finds nearly equal by how well they keep the
  * image's luminance, so neighbours keep their order (measured, docs/method.md). */

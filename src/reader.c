@@ -324,7 +324,11 @@ gp_image_reader_read(gp_image_reader *reader, int32_t y0, int32_t rows, float *o
     if (st == GP_OK)
         repair_rows(reader, y0, rows, out);
     if (st == GP_OK && reader->kept && y0 == reader->kept_rows) {
-        memcpy(reader->kept + (size_t)y0 * w * 3, out, (size_t)rows * w * 3 * sizeof *out);
+        /* row by row on the threads: the first touch of the kept rows' pages is shared too */
+        float *kept = reader->kept + (size_t)y0 * w * 3;
+#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
+        for (int32_t y = 0; y < rows; y++)
+            memcpy(kept + (size_t)y * w * 3, out + (size_t)y * w * 3, w * 3 * sizeof *out);
         reader->kept_rows += rows;
     }
     gp__subject_restore(ctx, saved);
