@@ -5,11 +5,11 @@
 #include "internal.h"
 
 #include <string.h>
+#include "tiff_deflate.h"
 #include "tiff_open.h"
 
-/* A TIFF being written: the rows of one strip gathered here and handed to libtiff whole, so
- * that its Deflate goes through libdeflate (which libtiff uses only for a whole strip at once;
- * row by row it falls back to zlib, several times slower). */
+/* A TIFF being written: its rows gathered into whole strips; Deflate's strips are encoded on
+ * the threads (tiff_deflate.c), LZW's handed to libtiff whole. */
 struct gp__tiff_out {
     gp_ctx *ctx;
     const char *path; /* borrowed: names the output in messages */
@@ -19,7 +19,8 @@ struct gp__tiff_out {
     size_t row_bytes;
     int32_t rows_done;
     uint32_t rows_per_strip;
-    uint8_t *row; /* rows_per_strip rows: the strip being gathered */
+    uint8_t *row;                 /* rows_per_strip rows: the strip being gathered */
+    gp__strip_deflater *deflater; /* NULL for LZW */
 };
 
 /* A TIFF being read: libtiff decodes the strip that holds the row asked for. */
@@ -47,8 +48,10 @@ free_handle(gp_ctx *ctx, TIFF *tif, uint8_t *row, void *handle)
 void
 gp__tiff_out_destroy(gp__tiff_out *t)
 {
-    if (t)
-        free_handle(t->ctx, t->tif, t->row, t);
+    if (!t)
+        return;
+    gp__strip_deflater_destroy(t->deflater);
+    free_handle(t->ctx, t->tif, t->row, t);
 }
 
 static bool
@@ -87,9 +90,12 @@ gp__tiff_out_begin(gp_ctx *ctx, const char *path, const char *tmp_path,
     t->row_bytes = row_bytes;
     t->rows_per_strip = gp__tiff_rows_per_strip(row_bytes);
     t->row = gp__alloc_array(ctx, t->rows_per_strip, row_bytes);
-    if (!t->row) {
-        gp__free(ctx, t);
-        return ctx->last_status;
+    gp_status made = t->row ? GP_OK : ctx->last_status;
+    if (made == GP_OK && !layout->lzw)
+        made = gp__strip_deflater_create(ctx, row_bytes, spp, bits, &t->deflater);
+    if (made != GP_OK) {
+        gp__tiff_out_destroy(t);
+        return made;
     }
     /* Classic TIFF offsets are 32-bit; leave room for compression overhead and tags. */
     const char *mode = total > (size_t)3 << 30 ? "w8" : "w";
@@ -107,22 +113,77 @@ gp__tiff_out_begin(gp_ctx *ctx, const char *path, const char *tmp_path,
     return GP_OK;
 }
 
+/* Writes `count` whole strips from strip `first` on: Deflate's on the threads, LZW's through
+ * libtiff. */
+static gp_status
+write_strips(gp__tiff_out *t, uint32_t first, int count, const uint8_t *const *src,
+             const uint32_t *rows)
+{
+    bool written = true;
+    gp_status st = GP_OK;
+    if (t->deflater) {
+        st = gp__strip_deflater_write(t->deflater, t->tif, first, count, src, rows, &written);
+    } else {
+        for (int i = 0; written && i < count; i++) {
+            const tmsize_t size = (tmsize_t)((size_t)rows[i] * t->row_bytes);
+            written =
+                TIFFWriteEncodedStrip(t->tif, first + (uint32_t)i, (void *)src[i], size) == size;
+        }
+    }
+    if (st == GP_OK && !written)
+        st = gp__fail(t->ctx, GP_ERR_IO, t->path, "TIFF: cannot write rows %d on: %s",
+                      (int)(first * t->rows_per_strip), gp__tiff_reason(&t->msg));
+    return st;
+}
+
+/* The strips the rows complete go out together (the pending strip first, then those wholly in
+ * the rows, straight from them); the rows of an incomplete last strip wait in t->row. */
 gp_status
 gp__tiff_out_rows(gp__tiff_out *t, int32_t rows, const void *pixels)
 {
+    enum { BATCH = 64 };
     const uint8_t *bytes = pixels;
     const int32_t height = t->layout.height;
-    for (int32_t r = 0; r < rows; r++, t->rows_done++) {
-        const uint32_t in_strip = (uint32_t)t->rows_done % t->rows_per_strip;
-        memcpy(t->row + in_strip * t->row_bytes, bytes + (size_t)r * t->row_bytes, t->row_bytes);
-        if (in_strip + 1 < t->rows_per_strip && t->rows_done + 1 < height)
-            continue;
-        const uint32_t strip = (uint32_t)t->rows_done / t->rows_per_strip;
-        const tmsize_t size = (tmsize_t)((in_strip + 1) * t->row_bytes);
-        if (TIFFWriteEncodedStrip(t->tif, strip, t->row, size) != size)
-            return gp__fail(t->ctx, GP_ERR_IO, t->path, "TIFF: cannot write rows %d to %d: %s",
-                            (int)(t->rows_done - (int32_t)in_strip), (int)t->rows_done,
-                            gp__tiff_reason(&t->msg));
+    const uint32_t per = t->rows_per_strip;
+    int32_t r = 0;
+    while (r < rows) {
+        const uint8_t *src[BATCH];
+        uint32_t n[BATCH];
+        int count = 0;
+        const uint32_t first = (uint32_t)t->rows_done / per;
+        uint32_t in_strip = (uint32_t)t->rows_done % per;
+        if (in_strip > 0) {
+            /* finish the pending strip */
+            for (; r < rows && in_strip < per && t->rows_done < height; r++, in_strip++) {
+                memcpy(t->row + in_strip * t->row_bytes, bytes + (size_t)r * t->row_bytes,
+                       t->row_bytes);
+                t->rows_done++;
+            }
+            if (in_strip < per && t->rows_done < height)
+                return GP_OK;
+            src[count] = t->row;
+            n[count++] = in_strip;
+        }
+        while (count < BATCH && r < rows) {
+            const uint32_t left = (uint32_t)(height - t->rows_done);
+            const uint32_t want = left < per ? left : per;
+            if ((uint32_t)(rows - r) < want)
+                break;
+            src[count] = bytes + (size_t)r * t->row_bytes;
+            n[count++] = want;
+            r += (int32_t)want;
+            t->rows_done += (int32_t)want;
+        }
+        gp_status st = write_strips(t, first, count, src, n);
+        if (st != GP_OK)
+            return st;
+        if (count < BATCH && r < rows) {
+            /* the start of a strip the rows do not complete */
+            const int32_t tail = rows - r;
+            memcpy(t->row, bytes + (size_t)r * t->row_bytes, (size_t)tail * t->row_bytes);
+            t->rows_done += tail;
+            r = rows;
+        }
     }
     return GP_OK;
 }
