@@ -47,6 +47,9 @@ const char *cli_report_path(const char *given, const char *output, char **owned)
 void cli_note(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* The library's temp callback: records the temporaries that exist (signals.c). */
 void cli_temp_event(void *user, const char *path, int created);
+/* Starts the command again with glibc's malloc asking for transparent huge pages (huge_pages.c),
+ * once; returns where that cannot or should not be done. */
+void cli_huge_pages(char **argv);
 /* Installs the handlers that remove the temporaries on SIGINT, SIGTERM and SIGHUP, and makes a
  * closed pipe a write error (EPIPE) instead of a silent death by SIGPIPE. Called first, on the
  * thread that will run the library: a fatal signal is handled there. */

@@ -35,6 +35,7 @@ usage(FILE *fp)
 int
 main(int argc, char **argv)
 {
+    cli_huge_pages(argv);
     cli_signals_install();
     if (argc < 2) {
         usage(stderr);
