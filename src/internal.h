@@ -20,11 +20,13 @@
 
 /* The hottest loops (the SSIM filters, the display luminances, Eq. 1 per pixel, the ink
  * model), compiled twice where the compiler can, for AVX2 and for the baseline, the processor
- * choosing at load time (target_clones). Without contraction into FMA (ISO C's default in GCC)
- * and without reductions reordered, both give the same bits. Their files are compiled without
- * trapping math (CMakeLists.txt), so that their clamps vectorize. */
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__SANITIZE_ADDRESS__) &&                  \
-    !defined(__SANITIZE_THREAD__)
+ * choosing at load time (GCC's target_clones: Clang 14 does not export a cloned function from
+ * its file, so Clang builds, the ThreadSanitizer one among them, have the baseline only).
+ * Without contraction into FMA (ISO C's default in GCC) and without reductions reordered, both
+ * give the same bits. Their files are compiled without trapping math (CMakeLists.txt), so that
+ * their clamps vectorize. */
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) &&                             \
+    !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 #define GP__WIDE_VECTORS __attribute__((target_clones("avx2", "default")))
 #else
 #define GP__WIDE_VECTORS
