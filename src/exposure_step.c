@@ -97,8 +97,12 @@ gp__exposure_step(gp__job *job)
         /* the sweep: its ends held, every frame its own exposure */
         double s[GP__MAX_FRAMES];
         schedule(frames, fit, job->s_init[0], job->s_init[frames - 1], job->sweep_gap, s);
-        if (gp__job_objective_displayed(job, s) <= gp__job_objective_displayed(job, job->s))
+        double moved = gp__job_objective_displayed(job, s);
+        double stayed = gp__job_objective_displayed(job, job->s);
+        if (moved <= stayed)
             memcpy(job->s, s, (size_t)frames * sizeof(double));
+        job->shown = moved <= stayed ? moved : stayed;
+        job->shown_known = true;
         return;
     }
     double hi_end = first > last ? first : last, lo_end = first > last ? last : first;

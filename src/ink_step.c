@@ -466,7 +466,9 @@ gp__ink_step(gp__job *job)
     /* The exposures the inks were solved for last time: every colour's target is as it was, and
      * solving again from its own answer would find what it found (the sweep's held schedule
      * stops here). */
-    if (!seed && memcmp(job->s_inks, job->s, (size_t)job->frames * sizeof(double)) == 0)
+    job->inks_unchanged =
+        !seed && memcmp(job->s_inks, job->s, (size_t)job->frames * sizeof(double)) == 0;
+    if (job->inks_unchanged)
         return GP_OK;
     if (seed && threads > 1 && job->frames > 1 && !job->fit_scratch) {
         job->fit_shares = threads < FIT_SHARES ? threads : FIT_SHARES;

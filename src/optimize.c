@@ -201,7 +201,9 @@ iterate(gp__job *job, const gp_optimize_config *cfg, const gp__pairs *pairs, gp_
         job->iteration = it;
         double t0 = gp__seconds();
         st = cfg->method == GP_METHOD_PAPER ? gp__paper_ink_step(job) : gp__ink_step(job);
-        if (st != GP_OK)
+        /* the inks are the last iteration's, and so the exposure step would find what it
+         * found: this iteration would repeat the last one, which did not lower Eq. 1 enough */
+        if (st != GP_OK || job->inks_unchanged)
             break;
         double t1 = gp__seconds();
         if (cfg->method == GP_METHOD_PAPER)
@@ -210,7 +212,10 @@ iterate(gp__job *job, const gp_optimize_config *cfg, const gp__pairs *pairs, gp_
             gp__exposure_step(job);
         double obj = gp__job_objective(job, job->s);
         /* the sweep keeps and stops on what its steps minimize, the error as displayed */
-        double kept = job->sweep_gap > 0 ? job_objective(job, job->s, true) : obj;
+        double kept = job->sweep_gap <= 0 ? obj
+                      : job->shown_known  ? job->shown
+                                          : job_objective(job, job->s, true);
+        job->shown_known = false;
         double t2 = gp__seconds();
         sol->timing.ink += t1 - t0;
         sol->timing.exposure += t2 - t1;

@@ -44,6 +44,12 @@ typedef struct gp__job {
     /* fit_shares * colours * 3 floats: the exposure fits of several frames at once (ours) */
     float *fit_scratch;
     int fit_shares;
+    /* set by our ink step when the exposures are those it last solved for: nothing changed */
+    bool inks_unchanged;
+    /* set by our exposure step on the sweep: the error as displayed at the exposures it kept,
+     * which it computed to choose them */
+    bool shown_known;
+    double shown;
 } gp__job;
 
 /* Eq. 1 on the colours: sum over colours (weighted by pixels), frames and channels; and the
