@@ -6,20 +6,40 @@
  * courtyard print's time, measured: bench/RESULTS.md). glibc's malloc asks the kernel for huge
  * pages when its tunable glibc.malloc.hugetlb is 1, which is read only as a process starts: so
  * the command starts itself once more with it set, unless the caller set GLIBC_TUNABLES
- * (theirs is kept) or GLOSSPRINT_SMALL_PAGES. Where the kernel gives huge pages only on
+ * (theirs is kept) or GLOSSPRINT_SMALL_PAGES. Only for inputs of at most SMALL_FILE bytes: a
+ * wall-sized print's memory is its strips, which 2 MiB pages would round up (measured: 200 MP
+ * peaked at 62 MiB instead of 50, no faster). Where the kernel gives huge pages only on
  * request (madvise, Debian's default) this is that request; where it gives none, nothing
  * changes.
  */
 #include "cli.h"
 
+#include <stdbool.h>
+#include <stdint.h>
 #include <stdlib.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
+#define SMALL_FILE ((int64_t)64 << 20)
+
+/* Whether every regular file the arguments name is at most SMALL_FILE bytes. */
+static bool
+inputs_small(char **argv)
+{
+    for (char **a = argv + 1; *a; a++) {
+        struct stat st;
+        if ((*a)[0] != '-' && stat(*a, &st) == 0 && S_ISREG(st.st_mode) &&
+            (int64_t)st.st_size > SMALL_FILE)
+            return false;
+    }
+    return true;
+}
 
 void
 cli_huge_pages(char **argv)
 {
 #if defined(__linux__) && defined(__GLIBC__)
-    if (getenv("GLIBC_TUNABLES") || getenv("GLOSSPRINT_SMALL_PAGES"))
+    if (getenv("GLIBC_TUNABLES") || getenv("GLOSSPRINT_SMALL_PAGES") || !inputs_small(argv))
         return;
     if (setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 0) != 0)
         return;
