@@ -97,22 +97,14 @@ send_message(gp_ctx *ctx, gp_log_level level, gp_status status, const char *path
 }
 
 gp_status
-gp__fail(gp_ctx *ctx, gp_status status, const char *path, const char *fmt, ...)
+gp__message(gp_ctx *ctx, gp_log_level level, gp_status status, const char *path, const char *fmt,
+            ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    send_message(ctx, GP_LOG_ERROR, status, path, fmt, ap);
+    send_message(ctx, level, status, path, fmt, ap);
     va_end(ap);
     return status;
-}
-
-void
-gp__say(gp_ctx *ctx, gp_log_level level, const char *path, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    send_message(ctx, level, GP_OK, path, fmt, ap);
-    va_end(ap);
 }
 
 gp_status

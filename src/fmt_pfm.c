@@ -314,10 +314,10 @@ struct gp__pfm_out {
 void
 gp__pfm_out_destroy(gp__pfm_out *p)
 {
-    if (!p)
-        return;
-    gp__free(p->ctx, p->row);
-    gp__free(p->ctx, p);
+    if (p) {
+        void *owned[] = {p->row, p};
+        gp__free_each(p->ctx, owned, 2);
+    }
 }
 
 gp_status

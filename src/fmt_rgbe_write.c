@@ -103,11 +103,10 @@ struct gp__rgbe_out {
 void
 gp__rgbe_out_destroy(gp__rgbe_out *r)
 {
-    if (!r)
-        return;
-    gp__free(r->ctx, r->enc);
-    gp__free(r->ctx, r->row);
-    gp__free(r->ctx, r);
+    if (r) {
+        void *owned[] = {r->enc, r->row, r};
+        gp__free_each(r->ctx, owned, 3);
+    }
 }
 
 gp_status

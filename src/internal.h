@@ -77,16 +77,15 @@ bool gp__options_prefix(void *dst, const void *src, size_t full);
 
 /* ---- messages (ctx.c) ---- */
 
-/* Formats "path: reason" (or just the reason for a NULL path), stores it as the last error,
- * sends it to the callback and returns `status`, so an error site reports and returns at once. */
-gp_status gp__fail(gp_ctx *ctx, gp_status status, const char *path, const char *fmt, ...)
-    GP_PRINTF(4, 5);
-/* Sends "path: reason" to the callback at `level` (a warning or a note); does not touch the
- * last error. */
-void gp__say(gp_ctx *ctx, gp_log_level level, const char *path, const char *fmt, ...)
-    GP_PRINTF(4, 5);
-#define gp__warn(ctx, ...) gp__say(ctx, GP_LOG_WARNING, __VA_ARGS__)
-#define gp__note(ctx, ...) gp__say(ctx, GP_LOG_INFO, __VA_ARGS__)
+/* Formats "path: reason" (or just the reason for a NULL path) and sends it to the callback at
+ * `level`; an error is also stored as the last error. Returns `status`. */
+gp_status gp__message(gp_ctx *ctx, gp_log_level level, gp_status status, const char *path,
+                      const char *fmt, ...) GP_PRINTF(5, 6);
+/* An error: reported, stored and returned, so an error site reports and returns at once. */
+#define gp__fail(ctx, status, ...) gp__message(ctx, GP_LOG_ERROR, status, __VA_ARGS__)
+/* A warning or a note; the last error is not touched. */
+#define gp__warn(ctx, ...) ((void)gp__message(ctx, GP_LOG_WARNING, GP_OK, __VA_ARGS__))
+#define gp__note(ctx, ...) ((void)gp__message(ctx, GP_LOG_INFO, GP_OK, __VA_ARGS__))
 /* Reports progress; returns GP_ERR_CANCELLED (already reported) if the callback asks to stop. */
 gp_status gp__progress(gp_ctx *ctx, const char *stage, uint64_t done, uint64_t total);
 

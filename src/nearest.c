@@ -385,14 +385,8 @@ gp__nn_destroy(gp__nn *nn)
 {
     if (!nn)
         return;
-    gp_ctx *ctx = nn->ctx;
-    gp__free(ctx, nn->points);
-    gp__free(ctx, nn->ids);
-    gp__free(ctx, nn->nodes);
-    gp__free(ctx, nn->emb);
-    gp__free(ctx, nn->mean);
-    gp__free(ctx, nn->basis);
-    gp__free(ctx, nn);
+    void *owned[] = {nn->points, nn->ids, nn->nodes, nn->emb, nn->mean, nn->basis, nn};
+    gp__free_each(nn->ctx, owned, sizeof owned / sizeof owned[0]);
 }
 
 int

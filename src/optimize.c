@@ -501,12 +501,10 @@ gp_solution_destroy(gp_solution *solution)
 {
     if (!solution)
         return;
-    gp_ctx *ctx = solution->ctx;
     gp_inkmap_destroy(solution->inkmap);
-    gp__free(ctx, solution->iter_objective);
-    gp__free(ctx, solution->iter_rmse);
-    gp__free(ctx, solution->iter_exposures);
-    gp__free(ctx, solution);
+    void *owned[] = {solution->iter_objective, solution->iter_rmse, solution->iter_exposures,
+                     solution};
+    gp__free_each(solution->ctx, owned, sizeof owned / sizeof owned[0]);
 }
 
 const gp_inkmap *

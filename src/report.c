@@ -244,15 +244,16 @@ write_report(writer *w, const gp_report_source *src, const gp_solution *sol)
     put_number(w, "inversion_rate", m->inversion_rate);
     close_block(w, '}');
 
+    const struct {
+        const char *name;
+        double seconds;
+    } stages[] = {{"read", src->read_s},     {"appearance", src->appearance_s},
+                  {"setup", t->setup},       {"ink", t->ink},
+                  {"exposure", t->exposure}, {"inkmap", t->inkmap},
+                  {"metrics", t->metrics},   {"total", src->read_s + src->appearance_s + t->total}};
     open_block(w, "timing_s", '{');
-    put_number(w, "read", src->read_s);
-    put_number(w, "appearance", src->appearance_s);
-    put_number(w, "setup", t->setup);
-    put_number(w, "ink", t->ink);
-    put_number(w, "exposure", t->exposure);
-    put_number(w, "inkmap", t->inkmap);
-    put_number(w, "metrics", t->metrics);
-    put_number(w, "total", src->read_s + src->appearance_s + t->total);
+    for (size_t i = 0; i < sizeof stages / sizeof stages[0]; i++)
+        put_number(w, stages[i].name, stages[i].seconds);
     close_block(w, '}');
 
     w->depth = 0;
