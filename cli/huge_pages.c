@@ -39,13 +39,18 @@ void
 cli_huge_pages(char **argv)
 {
 #if defined(__linux__) && defined(__GLIBC__)
-    if (getenv("GLIBC_TUNABLES") || getenv("GLOSSPRINT_SMALL_PAGES") || !inputs_small(argv))
+    /* GLOSSPRINT_STARTED_AGAIN: once only, even where the loader drops GLIBC_TUNABLES
+     * (a set-user-ID start) */
+    if (getenv("GLIBC_TUNABLES") || getenv("GLOSSPRINT_SMALL_PAGES") ||
+        getenv("GLOSSPRINT_STARTED_AGAIN") || !inputs_small(argv))
         return;
-    if (setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 0) != 0)
+    if (setenv("GLOSSPRINT_STARTED_AGAIN", "1", 1) != 0 ||
+        setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 0) != 0)
         return;
     execv("/proc/self/exe", argv);
     /* no /proc, or the binary is gone: go on as we are, without the tunable */
     unsetenv("GLIBC_TUNABLES");
+    unsetenv("GLOSSPRINT_STARTED_AGAIN");
 #else
     (void)argv;
 #endif

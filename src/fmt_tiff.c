@@ -145,6 +145,9 @@ gp__tiff_out_rows(gp__tiff_out *t, int32_t rows, const void *pixels)
     const uint8_t *bytes = pixels;
     const int32_t height = t->layout.height;
     const uint32_t per = t->rows_per_strip;
+    if (rows < 0 || rows > height - t->rows_done)
+        return gp__fail(t->ctx, GP_ERR_INVALID_ARG, t->path, "TIFF: %d rows after %d of %d",
+                        (int)rows, (int)t->rows_done, (int)height);
     int32_t r = 0;
     while (r < rows) {
         const uint8_t *src[BATCH];
