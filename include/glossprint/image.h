@@ -109,8 +109,8 @@ GP_API gp_status gp_image_read_memory(gp_ctx *ctx, const char *name, const void 
 
 /**
  * An HDR image read in rows, for images too large to hold whole: a regular file is read in
- * place, a strip at a time, and the reader holds a few strips' worth of memory, not the image.
- * Created by gp_image_reader_open or gp_image_reader_open_image; destroyed by
+ * place, a strip at a time, and the reader holds a few strips' worth of memory, not the image
+ * (a small image it keeps, gp_image_reader_read). Created by gp_image_reader_open or gp_image_reader_open_image; destroyed by
  * gp_image_reader_close. One reader is used from one thread at a time.
  */
 typedef struct gp_image_reader gp_image_reader;
@@ -144,7 +144,10 @@ GP_API const gp_image_info *gp_image_reader_info(const gp_image_reader *reader);
  * Decodes rows [y0, y0 + rows) into `out` (rows * width * 3 floats, linear Rec.709, rows top
  * to bottom): bit for bit the values gp_image_read gives for those rows. Rows asked in
  * increasing order are decoded once each; going back to any earlier row (a second pass from
- * row 0) works too, at the cost of decoding again from a remembered point. The first request
+ * row 0) works too, at the cost of decoding again from a remembered point, except for a small
+ * image (at most 32 MiB of float rows, 2.8 megapixels) read from row 0 in order in more than
+ * one request: its rows are kept as they are served and a second pass reads them from memory
+ * (the same values). The first request
  * that meets a +Inf sample decodes the whole image once more to find each channel's largest
  * finite value, which +Inf becomes. Errors: GP_ERR_INVALID_ARG (rows out of range),
  * GP_ERR_BAD_INPUT (malformed or truncated pixel data, naming the file), GP_ERR_IO,
