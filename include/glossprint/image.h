@@ -110,8 +110,9 @@ GP_API gp_status gp_image_read_memory(gp_ctx *ctx, const char *name, const void 
 /**
  * An HDR image read in rows, for images too large to hold whole: a regular file is read in
  * place, a strip at a time, and the reader holds a few strips' worth of memory, not the image
- * (a small image it keeps, gp_image_reader_read). Created by gp_image_reader_open or gp_image_reader_open_image; destroyed by
- * gp_image_reader_close. One reader is used from one thread at a time.
+ * (a small image it keeps, gp_image_reader_read). Created by gp_image_reader_open or
+ * gp_image_reader_open_image; destroyed by gp_image_reader_close. One reader is used from one
+ * thread at a time.
  */
 typedef struct gp_image_reader gp_image_reader;
 
