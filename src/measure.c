@@ -177,37 +177,19 @@ ring_slot(const gp__measure *m, int32_t y)
 }
 
 /* SSIM's inputs for one row and frame, remade from the ring: the target's display luminance
- * from the pixels, the print's from their groups. gp__display_luminance without branches (the
- * pixels are never negative, and the encoding's table index is clamped before its select), so
- * that the loop vectorizes; the same values. */
+ * from the pixels, the print's from their groups. */
 GP__WIDE_VECTORS static void
 display_rows(const gp__measure *m, int t, int32_t y, float *restrict yt, float *restrict yp)
 {
     const size_t slot = ring_slot(m, y), T = (size_t)m->frames;
     const float *restrict rgb = m->ring_rgb + slot * 3, u = m->u[t];
     const uint32_t *restrict ids = m->ring_ids + slot;
-    const float *restrict shown = m->gshown + t, *restrict v = m->tab.v;
-    const int32_t width = m->width, last = (int32_t)GP__ENCODE_SIZE - 2;
-    /* three plain loops, each of which vectorizes: the luminance, its encoding, the print's */
+    const float *restrict shown = m->gshown + t;
+    const int32_t width = m->width;
+    /* a plain loop over the pixels, which vectorizes */
     for (int32_t x = 0; x < width; x++) {
-        float r = u * rgb[3 * x], g = u * rgb[3 * x + 1], b = u * rgb[3 * x + 2];
-        r = r < 1.0f ? r : 1.0f;
-        g = g < 1.0f ? g : 1.0f;
-        b = b < 1.0f ? b : 1.0f;
-        yt[x] = 0.2126f * r + 0.7152f * g + 0.0722f * b;
-    }
-    for (int32_t x = 0; x < width; x++) {
-        const float lum = yt[x];
-        int32_t bits;
-        memcpy(&bits, &lum, sizeof bits);
-        int32_t i = (bits >> GP__ENCODE_LOW_BITS) - (int32_t)GP__ENCODE_FIRST;
-        i = i < 0 ? 0 : (i > last ? last : i);
-        const float f =
-            (float)(bits & ((1 << GP__ENCODE_LOW_BITS) - 1)) * (1.0f / (1 << GP__ENCODE_LOW_BITS));
-        const float encoded = v[i] + f * (v[i + 1] - v[i]);
-        const float linear = 12.92f * lum; /* both computed: a select, not a branch */
-        const float top = lum >= 1.0f ? 1.0f : encoded;
-        yt[x] = lum > 0.0031308f ? top : linear;
+        const float target[3] = {u * rgb[3 * x], u * rgb[3 * x + 1], u * rgb[3 * x + 2]};
+        yt[x] = gp__display_luminance(&m->tab, target);
     }
     for (int32_t x = 0; x < width; x++)
         yp[x] = shown[(size_t)ids[x] * T];

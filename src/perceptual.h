@@ -72,15 +72,18 @@ void gp__encode_table_init(gp__encode_table *tab);
 static inline float
 gp__encode(const gp__encode_table *tab, float x)
 {
-    if (!(x > 0.0031308f))
-        return x > 0 ? 12.92f * x : 0;
-    if (x >= 1)
-        return 1;
-    uint32_t b;
-    memcpy(&b, &x, sizeof b);
-    uint32_t i = (b >> GP__ENCODE_LOW_BITS) - GP__ENCODE_FIRST;
-    float f = (float)(b & ((1u << GP__ENCODE_LOW_BITS) - 1)) * (1.0f / (1u << GP__ENCODE_LOW_BITS));
-    return tab->v[i] + f * (tab->v[i + 1] - tab->v[i]);
+    /* without branches (the table index clamped before it is used, both segments computed and
+     * one selected), so that a loop over pixels vectorizes */
+    int32_t bits;
+    memcpy(&bits, &x, sizeof bits);
+    int32_t i = (bits >> GP__ENCODE_LOW_BITS) - (int32_t)GP__ENCODE_FIRST;
+    i = i < 0 ? 0 : (i > (int32_t)GP__ENCODE_SIZE - 2 ? (int32_t)GP__ENCODE_SIZE - 2 : i);
+    const float f =
+        (float)(bits & ((1 << GP__ENCODE_LOW_BITS) - 1)) * (1.0f / (1 << GP__ENCODE_LOW_BITS));
+    const float node = tab->v[i], next = tab->v[i + 1], linear = 12.92f * x;
+    const float power = x >= 1 ? 1.0f : node + f * (next - node);
+    const float toe = x > 0 ? linear : 0.0f;
+    return x > 0.0031308f ? power : toe;
 }
 
 /* The display luminance of a linear colour: clamped into [0, 1], Rec. 709 luminance (as
