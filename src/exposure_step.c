@@ -102,7 +102,6 @@ gp__exposure_step(gp__job *job)
         if (moved <= stayed)
             memcpy(job->s, s, (size_t)frames * sizeof(double));
         job->shown = moved <= stayed ? moved : stayed;
-        job->shown_known = true;
         return;
     }
     double hi_end = first > last ? first : last, lo_end = first > last ? last : first;

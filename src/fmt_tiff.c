@@ -124,6 +124,8 @@ write_strips(gp__tiff_out *t, uint32_t first, int count, const uint8_t *const *s
     if (t->deflater) {
         st = gp__strip_deflater_write(t->deflater, t->tif, first, count, src, rows, &written);
     } else {
+        /* libtiff differences a strip on its own copy (checked with libtiff 4.5): the rows
+         * stay the caller's */
         for (int i = 0; written && i < count; i++) {
             const tmsize_t size = (tmsize_t)((size_t)rows[i] * t->row_bytes);
             written =

@@ -211,11 +211,9 @@ iterate(gp__job *job, const gp_optimize_config *cfg, const gp__pairs *pairs, gp_
         else
             gp__exposure_step(job);
         double obj = gp__job_objective(job, job->s);
-        /* the sweep keeps and stops on what its steps minimize, the error as displayed */
-        double kept = job->sweep_gap <= 0 ? obj
-                      : job->shown_known  ? job->shown
-                                          : job_objective(job, job->s, true);
-        job->shown_known = false;
+        /* the sweep (ours only) keeps and stops on what its steps minimize, the error as
+         * displayed, which its exposure step has just computed */
+        double kept = job->sweep_gap > 0 ? job->shown : obj;
         double t2 = gp__seconds();
         sol->timing.ink += t1 - t0;
         sol->timing.exposure += t2 - t1;

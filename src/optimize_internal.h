@@ -48,7 +48,6 @@ typedef struct gp__job {
     bool inks_unchanged;
     /* set by our exposure step on the sweep: the error as displayed at the exposures it kept,
      * which it computed to choose them */
-    bool shown_known;
     double shown;
 } gp__job;
 
