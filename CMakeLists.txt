@@ -77,6 +77,7 @@ target_compile_definitions(gp_objects PRIVATE GP_BUILDING_LIBRARY)
 # loop vectorizes; the values are the same (src/internal.h, GP__WIDE_VECTORS).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/measure.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/ssim.c ${CMAKE_CURRENT_SOURCE_DIR}/src/model.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/shown.c
   PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 target_include_directories(gp_objects PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

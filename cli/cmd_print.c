@@ -251,11 +251,13 @@ cmd_print(int argc, char **argv)
         const gp_metrics *m = gp_solution_metrics(sol);
         const gp_seen *seen = &m->seen;
         fprintf(stderr,
-                "glossprint: %s: as seen: coverage %.3f, median SSIM %.3f, median CIEDE2000 %.2f, "
-                "%d distinct exposures of %d frames (%d informative); rmse %.4f, exposure span "
+                "glossprint: %s: shows %d of %d frames at their own exposure (%d distinct, "
+                "%.2f stops); as seen: coverage %.3f, median SSIM %.3f, median CIEDE2000 %.2f, "
+                "%d informative frames, %d distinct in the schedule; rmse %.4f, exposure span "
                 "%.2f of %.2f stops, inversions %.4f, %d iterations, %.2f s\n",
-                a.output, seen->coverage, seen->median_ssim, seen->median_de2000,
-                seen->distinct_exposures, m->frames, seen->informative_frames, m->rmse,
+                a.output, seen->frames_shown, m->frames, seen->shown_distinct,
+                seen->shown_span_stops, seen->coverage, seen->median_ssim, seen->median_de2000,
+                seen->informative_frames, seen->distinct_exposures, m->rmse,
                 m->exposure_span_stops, m->image_range_stops, m->inversion_rate,
                 gp_solution_iteration_count(sol), cli_seconds() - t0);
     }

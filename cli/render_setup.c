@@ -265,14 +265,16 @@ cli_setup_exposure_at(const cli_setup *s, double h)
     const int T = gp_viewing_frames(s->viewing);
     if (T == 1)
         return e[0];
-    double h0 = gp_viewing_half_angle_deg(s->viewing, 0);
-    double h1 = gp_viewing_half_angle_deg(s->viewing, T - 1);
-    double x = (h - h0) / (h1 - h0) * (T - 1);
-    if (x <= 0)
+    /* linear between the two frames around h (the frames need not be evenly spaced) */
+    if (h <= gp_viewing_half_angle_deg(s->viewing, 0))
         return e[0];
-    if (x >= T - 1)
-        return e[T - 1];
-    int i = (int)x;
-    double u = x - i;
-    return e[i] * (1 - u) + e[i + 1] * u;
+    for (int i = 0; i + 1 < T; i++) {
+        double h0 = gp_viewing_half_angle_deg(s->viewing, i);
+        double h1 = gp_viewing_half_angle_deg(s->viewing, i + 1);
+        if (h <= h1) {
+            double u = (h - h0) / (h1 - h0);
+            return e[i] * (1 - u) + e[i + 1] * u;
+        }
+    }
+    return e[T - 1];
 }

@@ -10,6 +10,7 @@
  */
 #include "order_pairs.h"
 #include "seen.h"
+#include "shown.h"
 
 #include <math.h>
 #include <string.h>
@@ -28,11 +29,15 @@ struct gp__measure {
     int frames, threads;
     float u[GP__MAX_FRAMES]; /* 2^s / key, applied to the pixels as they are */
     double s[GP__MAX_FRAMES];
+    double key;
+    bool exhaustive; /* the shown exposures over every candidate (setup) */
     const float *real;
     float *glum, *gshown, *glab; /* per group and frame: luminance, display luminance, CIELAB */
     gp__encode_table tab;
     float window[GP__SSIM_TAPS];
     gp_seen seen;
+    double gain_cap[GP__MAX_FRAMES];
+    gp__shown *shown; /* the small copies for what each frame shows */
     float *ring_rgb;    /* ring * width * 3: the last rows' pixels... */
     uint32_t *ring_ids; /* ring * width: ...and groups, from which SSIM's inputs are remade */
     int tasks;          /* threads that take frames in finish_rows: at most the frames */
@@ -57,6 +62,7 @@ gp__measure_abort(gp__measure *m)
     if (!m)
         return;
     gp_ctx *ctx = m->ctx;
+    gp__shown_abort(m->shown);
     void *owned[] = {m->glum,   m->gshown,   m->glab,    m->ring_rgb,  m->ring_ids, m->filt,
                      m->bufs,   m->well,     m->cur_y,   m->prev_y,    m->prev_ids, m->row_sq,
                      m->row_de, m->row_ssim, m->row_den, m->row_pairs, m->row_inv,  m->row_covered};
@@ -111,6 +117,8 @@ gp__measure_begin(gp_ctx *ctx, const gp__measure_setup *setup, gp__measure **out
     m->stride = 1;
     while (((double)width / m->stride) * ((double)height / m->stride) > DE_SAMPLES)
         m->stride++;
+    m->key = setup->key;
+    m->exhaustive = setup->shown_exhaustive;
     for (int t = 0; t < frames; t++) {
         m->s[t] = setup->exposures[t];
         m->u[t] = (float)(exp2(setup->exposures[t]) / setup->key);
@@ -160,7 +168,9 @@ gp__measure_begin(gp_ctx *ctx, const gp__measure_setup *setup, gp__measure **out
         return ctx->last_status;
     }
     gp_status st = gp__seen_adapt(ctx, setup->colors, setup->real, frames, setup->exposures,
-                                  setup->key, &m->tab, &m->seen);
+                                  setup->key, &m->tab, &m->seen, m->gain_cap);
+    if (st == GP_OK)
+        st = gp__shown_begin(ctx, width, height, frames, setup->real, &m->shown);
     if (st != GP_OK) {
         gp__measure_abort(m);
         return st;
@@ -372,6 +382,7 @@ gp__measure_rows(gp__measure *m, int32_t rows, const float *rgb, const uint32_t 
         m->pairs += m->row_pairs[r];
         m->inverted += m->row_inv[r];
     }
+    gp__shown_rows(m->shown, rows, rgb, ids);
     memcpy(m->prev_y, m->cur_y + (size_t)(rows - 1) * w, w * sizeof(double));
     memcpy(m->prev_ids, ids + (size_t)(rows - 1) * w, w * sizeof(uint32_t));
     m->y_next = y0 + rows;
@@ -412,6 +423,10 @@ gp__measure_end(gp__measure *m, gp_metrics *out)
         m->pairs ? (double)m->inverted / ((double)m->pairs * (double)frames) : 0.0;
     out->exposure_span_stops = m->s[0] - m->s[frames - 1];
     gp__seen_finish(m->s, frames, m->covered, n, seen);
+    const gp__shown_frames what = {m->s, m->key, m->gain_cap, m->exhaustive};
+    gp__shown *shown = m->shown;
+    m->shown = NULL;
+    gp_status st = gp__shown_end(shown, &what, seen);
     gp__measure_abort(m);
-    return GP_OK;
+    return st;
 }

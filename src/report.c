@@ -171,6 +171,12 @@ write_report(writer *w, const gp_report_source *src, const gp_solution *sol)
         put_number(w, "half_angle_min_deg", v->half_angle_min_deg);
         put_bool(w, "half_angle_min_auto", v->half_angle_min_auto != 0);
         put_number(w, "half_angle_max_deg", v->half_angle_max_deg);
+        put_text(w, "half_angles",
+                 v->half_angles_listed ? (v->half_angles_auto ? "auto" : "listed") : "even");
+        if (v->press_changes_to_deg > v->press_changes_from_deg) {
+            double changes[2] = {v->press_changes_from_deg, v->press_changes_to_deg};
+            put_array(w, "press_changes_deg", changes, 2);
+        }
         put_array(w, "light_rgb", v->light_rgb, 3);
         put_number(w, "ambient_ratio", v->ambient_ratio);
         put_array(w, "ambient_rgb", v->ambient_rgb, 3);
@@ -197,7 +203,9 @@ write_report(writer *w, const gp_report_source *src, const gp_solution *sol)
         const gp_optimize_config *c = gp_solution_config(sol);
         put_bool(w, "exact", c->exact != 0);
         put_number(w, "bin_stops", c->exact ? 0.0 : c->bin_stops);
-        put_text(w, "init", c->init == GP_INIT_PERCENTILE ? "percentile" : "minmax");
+        put_text(w, "init", c->init == GP_INIT_PERCENTILE
+                                ? "percentile"
+                                : (c->init == GP_INIT_SWEEP ? "sweep" : "minmax"));
         put_number(w, "percentile", c->percentile);
         put_int(w, "neighbours", c->neighbours);
         put_int(w, "iterations_cap", c->iterations);
@@ -223,6 +231,11 @@ write_report(writer *w, const gp_report_source *src, const gp_solution *sol)
     open_block(w, "metrics", '{');
     const gp_seen *seen = &m->seen;
     open_block(w, "seen", '{');
+    put_int(w, "frames_shown", seen->frames_shown);
+    put_int(w, "shown_distinct", seen->shown_distinct);
+    put_number(w, "shown_span_stops", seen->shown_span_stops);
+    put_array(w, "shown_exposure_per_frame", seen->shown_exposure_per_frame, frames);
+    put_array(w, "shown_ssim_per_frame", seen->shown_ssim_per_frame, frames);
     put_number(w, "median_ssim", seen->median_ssim);
     put_number(w, "median_de2000", seen->median_de2000);
     put_number(w, "coverage", seen->coverage);

@@ -168,24 +168,33 @@ get_choice(const reader *r, json_object *o, const char *key, const char *zero, c
     return GP_OK;
 }
 
+/* An array of n numbers in [lo, hi] (n at most GP_MAX_FRAMES), when the key is there. */
 static gp_status
-get_rgb(const reader *r, json_object *o, const char *key, double out[3])
+get_numbers(const reader *r, json_object *o, const char *key, size_t n, double lo, double hi,
+            const char *why_length, const char *why_value, double *out)
 {
     json_object *v;
     if (!json_object_object_get_ex(o, key, &v))
         return GP_OK;
-    if (!json_object_is_type(v, json_type_array) || json_object_array_length(v) != 3)
-        return reject(r, key, "not an array of 3 numbers");
-    double rgb[3];
-    for (size_t i = 0; i < 3; i++) {
+    if (!json_object_is_type(v, json_type_array) || json_object_array_length(v) != n)
+        return reject(r, key, why_length);
+    double got[GP_MAX_FRAMES];
+    for (size_t i = 0; i < n; i++) {
         json_object *e = json_object_array_get_idx(v, i);
         double x = json_object_get_double(e);
-        if (!is_number(e) || !isfinite(x) || x < 0 || x > 1e30)
-            return reject(r, key, "not an array of 3 finite numbers >= 0");
-        rgb[i] = x;
+        if (!is_number(e) || !isfinite(x) || x < lo || x > hi)
+            return reject(r, key, why_value);
+        got[i] = x;
     }
-    memcpy(out, rgb, sizeof rgb);
+    memcpy(out, got, n * sizeof *out);
     return GP_OK;
+}
+
+static gp_status
+get_rgb(const reader *r, json_object *o, const char *key, double out[3])
+{
+    return get_numbers(r, o, key, 3, 0, 1e30, "not an array of 3 numbers",
+                       "not an array of 3 finite numbers >= 0", out);
 }
 
 static bool
@@ -248,6 +257,19 @@ read_viewing(const reader *r, json_object *vw, gp_report_info *info)
         st = get_number(r, vw, "half_angle_min_deg", -89.999, 89.999, &c->half_angle_min_deg);
     if (st == GP_OK)
         st = get_number(r, vw, "half_angle_max_deg", -89.999, 89.999, &c->half_angle_max_deg);
+    /* the frames where the print was made: a placement fitted to its gamut is not remade */
+    json_object *listed;
+    if (st == GP_OK && json_object_object_get_ex(vw, "half_angles_deg", &listed)) {
+        st = get_numbers(r, vw, "half_angles_deg", (size_t)c->frames, -89.999, 89.999,
+                         "not an array of one half angle per frame",
+                         "not an array of half angles in (-90, 90) degrees", c->half_angles_deg);
+        for (int t = 1; st == GP_OK && t < c->frames; t++)
+            if (!(c->half_angles_deg[t] > c->half_angles_deg[t - 1]))
+                return reject(r, "half_angles_deg", "not strictly rising");
+        c->half_angles_listed = 1;
+        c->half_angles_auto = 0;
+        c->half_angle_min_auto = 0;
+    }
     if (st == GP_OK)
         st = get_rgb(r, vw, "light_rgb", c->light_rgb);
     if (st == GP_OK)
@@ -301,9 +323,18 @@ read_report(const reader *r, json_object *root, gp_report_info *info)
     if (st == GP_OK && (o = section(root, "input")) != NULL)
         st = get_path(r, o, "path", &info->input_path);
     if (st == GP_OK && (o = section(root, "method")) != NULL) {
-        int k = 0;
-        st = get_choice(r, o, "init", "minmax", "percentile", &k);
-        info->init = k ? GP_INIT_PERCENTILE : GP_INIT_MINMAX;
+        const char *t = NULL;
+        st = get_string(r, o, "init", &t);
+        if (st == GP_OK && t) {
+            if (strcmp(t, "sweep") == 0)
+                info->init = GP_INIT_SWEEP;
+            else if (strcmp(t, "percentile") == 0)
+                info->init = GP_INIT_PERCENTILE;
+            else if (strcmp(t, "minmax") == 0)
+                info->init = GP_INIT_MINMAX;
+            else
+                return reject(r, "init", "not one of sweep, minmax and percentile");
+        }
         if (st == GP_OK)
             st = get_number(r, o, "percentile", 1e-9, 49.999999, &info->percentile);
     }

@@ -17,13 +17,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* A frame is informative when at least this share of its target's pixels has a display
- * luminance strictly between DARK and LIGHT. */
-#define INFORMATIVE_SHARE 0.05
-#define INFORMATIVE_DARK 0.04
-#define INFORMATIVE_LIGHT 0.96
-/* Consecutive exposures this far apart (stops) count as distinct. */
-#define DISTINCT_STOPS 0.25
 /* Adapting may push at most this share of the print's pixels past display white. */
 #define CLIP_SHARE 0.01
 
@@ -87,7 +80,7 @@ gp__seen_schedule(const double *s, int frames, gp_seen *out)
     int distinct = 1, up = 0, down = 0;
     for (int t = 0; t + 1 < frames; t++) {
         double d = s[t + 1] - s[t];
-        distinct += fabs(d) >= DISTINCT_STOPS;
+        distinct += fabs(d) >= GP__DISTINCT_STOPS;
         up += d > 0;
         down += d < 0;
     }
@@ -97,7 +90,8 @@ gp__seen_schedule(const double *s, int frames, gp_seen *out)
 
 gp_status
 gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
-               const double *exposures, double key, const gp__encode_table *tab, gp_seen *out)
+               const double *exposures, double key, const gp__encode_table *tab, gp_seen *out,
+               double *gain_cap)
 {
     const size_t count = colors->count;
     const int dims = 3 * frames;
@@ -129,16 +123,17 @@ gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *real, int fra
             pt += w * ((double)a[0] * y[0] + (double)a[1] * y[1] + (double)a[2] * y[2]);
             pp += w * ((double)a[0] * a[0] + (double)a[1] * a[1] + (double)a[2] * a[2]);
             float yt = gp__display_luminance(tab, y);
-            middle += yt > INFORMATIVE_DARK && yt < INFORMATIVE_LIGHT ? w : 0;
+            middle += yt > GP__INFORMATIVE_DARK && yt < GP__INFORMATIVE_LIGHT ? w : 0;
             luma[k].y = (float)gp_luminance(a);
             luma[k].count = w;
         }
         double gain = pp > 0 && pt > 0 ? pt / pp : 1.0;
         double top = clip_luminance(luma, count, (double)colors->pixels);
-        if (top > 0 && gain > 1.0 / top)
-            gain = 1.0 / top;
+        gain_cap[t] = top > 0 ? 1.0 / top : HUGE_VAL;
+        if (gain > gain_cap[t])
+            gain = gain_cap[t];
         out->gain_stops_per_frame[t] = log2(gain);
-        out->informative_per_frame[t] = middle >= INFORMATIVE_SHARE * (double)colors->pixels;
+        out->informative_per_frame[t] = middle >= GP__INFORMATIVE_SHARE * (double)colors->pixels;
     }
     gp__free(ctx, lumas);
     return GP_OK;

@@ -10,13 +10,22 @@
 #include "perceptual.h"
 #include "stream.h"
 
+/* A frame is informative when at least this share of its target's pixels has a display
+ * luminance strictly between DARK and LIGHT. */
+#define GP__INFORMATIVE_SHARE 0.05
+#define GP__INFORMATIVE_DARK 0.04
+#define GP__INFORMATIVE_LIGHT 0.96
+/* Consecutive exposures this far apart (stops) count as distinct. */
+#define GP__DISTINCT_STOPS 0.25
+
 /* distinct_exposures and monotone of a schedule. */
 void gp__seen_schedule(const double *s, int frames, gp_seen *out);
 /* Each frame's viewer gain (gain_stops_per_frame) and informative flag, over the colours
- * (weighted by their pixels, each at its mean colour) and their printed appearances real. */
+ * (weighted by their pixels, each at its mean colour) and their printed appearances real;
+ * gain_cap[t] gets the most gain frame t may have (at most 1% of the print past white). */
 gp_status gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
                          const double *exposures, double key, const gp__encode_table *tab,
-                         gp_seen *out);
+                         gp_seen *out, double *gain_cap);
 /* A pixel is shown well where its target's display luminance is in [0.1, 0.9] and the local
  * SSIM at least 0.8. */
 static inline bool

@@ -111,6 +111,7 @@ typedef struct gp__measure_setup {
     const double *exposures;
     const gp__colors *colors; /* h, weight per group */
     const float *real;        /* count * 3 frames: each group's printed appearance */
+    bool shown_exhaustive;    /* the shown exposures over every candidate (tests) */
 } gp__measure_setup;
 
 gp_status gp__measure_begin(gp_ctx *ctx, const gp__measure_setup *setup, gp__measure **out);

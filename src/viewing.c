@@ -36,6 +36,13 @@ static gp_status
 check_config(gp_ctx *ctx, const gp_viewing_config *c)
 {
     const char *who = "viewing";
+    for (int t = 0; c->half_angles_listed && t < c->frames && t < GP_MAX_FRAMES; t++)
+        if (!isfinite(c->half_angles_deg[t]) || fabs(c->half_angles_deg[t]) >= 90 ||
+            (t > 0 && !(c->half_angles_deg[t] > c->half_angles_deg[t - 1])))
+            return gp__fail(ctx, GP_ERR_INVALID_ARG, who,
+                            "half_angles_deg[%d] = %g: the listed half angles must be finite, "
+                            "within (-90, 90) and strictly rising",
+                            t, c->half_angles_deg[t]);
     if (c->scenario != GP_SCENARIO_LIGHT && c->scenario != GP_SCENARIO_TILT)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, who, "scenario %d is neither light nor tilt",
                         (int)c->scenario);
@@ -88,6 +95,16 @@ check_config(gp_ctx *ctx, const gp_viewing_config *c)
     return GP_OK;
 }
 
+double
+gp__config_half_angle(const gp_viewing_config *c, int t)
+{
+    if (c->half_angles_listed)
+        return c->half_angles_deg[t];
+    return c->frames == 1 ? c->half_angle_min_deg
+                          : c->half_angle_min_deg +
+                                (c->half_angle_max_deg - c->half_angle_min_deg) * t / (c->frames - 1);
+}
+
 /* The frames' geometry (issue 3, "Viewing conditions"), with a check of each frame. */
 static gp_status
 set_frames(gp_ctx *ctx, gp_viewing *vw)
@@ -95,10 +112,7 @@ set_frames(gp_ctx *ctx, gp_viewing *vw)
     const gp_viewing_config *c = &vw->config;
     vw->frames = c->frames;
     for (int t = 0; t < c->frames; t++) {
-        double th = c->frames == 1
-                        ? c->half_angle_min_deg
-                        : c->half_angle_min_deg +
-                              (c->half_angle_max_deg - c->half_angle_min_deg) * t / (c->frames - 1);
+        double th = gp__config_half_angle(c, t);
         double l, v, tilt;
         if (c->scenario == GP_SCENARIO_LIGHT) {
             v = c->view_angle_deg;
@@ -145,6 +159,10 @@ gp_viewing_create(gp_ctx *ctx, const gp_viewing_config *config, gp_viewing **out
         return gp__fail(ctx, GP_ERR_INVALID_ARG, "viewing",
                         "gp_viewing_config.size is %zu, expected up to %zu (use GP_VIEWING_INIT)",
                         config->size, sizeof(gp_viewing_config));
+    if (full.half_angles_listed && full.frames >= 1 && full.frames <= GP_MAX_FRAMES) {
+        full.half_angle_min_deg = full.half_angles_deg[0];
+        full.half_angle_max_deg = full.half_angles_deg[full.frames - 1];
+    }
     config = &full;
     gp_status st = check_config(ctx, config);
     if (st != GP_OK)

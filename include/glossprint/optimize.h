@@ -82,6 +82,19 @@ typedef struct gp_seen {
                                display luminance in [0.1, 0.9] and the local SSIM >= 0.8 */
     double median_ssim;   /**< median of ssim_per_frame over the informative frames (0: none) */
     double median_de2000; /**< the same for de2000_per_frame */
+    /* What the print shows (docs/seen.md): per frame, the exposure whose target the adapted
+     * frame matches best by SSIM, over candidates 1/8 stop apart from 2 stops below the
+     * schedule's range to 2 above (informative targets only), on box-filtered copies of the
+     * image and of the frames at most 128 pixels on their longer side. A print that is one
+     * picture shows one exposure in every frame, whatever its schedule says. */
+    double shown_exposure_per_frame[256]; /**< the exposure frame t shows, stops (its own
+                                               exposure when no candidate is informative) */
+    double shown_ssim_per_frame[256];     /**< that candidate's SSIM (0: none informative) */
+    int frames_shown;         /**< informative frames whose shown exposure is within 0.5 stop
+                                   of their own: the sweep the viewer really sees */
+    double shown_span_stops;  /**< largest minus smallest shown exposure of those frames */
+    int shown_distinct;       /**< 1 + consecutive informative frames whose shown exposures
+                                   differ by at least 0.25 stop */
 } gp_seen;
 
 /** The measures of a print: Eq. 1 and its kin, and the print as seen. */

@@ -68,8 +68,8 @@ typedef struct gp_report_info {
     int gamut_levels;          /**< "gamut.levels" of the virtual press (four equal counts);
                                     16 if the report gives none */
     char *input_path;          /**< "input.path", found as below; NULL if the report has none */
-    gp_init_rule init;         /**< "method.init": GP_INIT_MINMAX (also when absent) or
-                                    GP_INIT_PERCENTILE */
+    gp_init_rule init;         /**< "method.init": GP_INIT_MINMAX (also when absent),
+                                    GP_INIT_PERCENTILE or GP_INIT_SWEEP */
     double percentile;         /**< "method.percentile"; 1 if absent */
     int exposure_count;        /**< how many "exposures"; 0 if the report has none */
     double exposures[GP_MAX_FRAMES]; /**< the print's exposures in stops */

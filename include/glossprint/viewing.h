@@ -68,12 +68,30 @@ typedef struct gp_viewing_config {
     int half_angle_min_auto;   /**< 1 (default): gp_viewing_fit_gamut may move the first frame
                                     to where the gamut first shows contrast; 0: the given
                                     half_angle_min_deg stands. gp_viewing_create ignores it. */
+    int half_angles_auto;      /**< 1 (default): gp_viewing_fit_gamut places the frames where
+                                    the gamut changes (docs/seen.md, "Frames where the press
+                                    changes"): from the first frame (above) to where the gamut
+                                    stops changing, at most half_angle_max_deg, each frame an
+                                    equal share of the change; it fills half_angles_deg. 0:
+                                    frames evenly spaced from half_angle_min_deg to
+                                    half_angle_max_deg, or the given list. gp_viewing_create
+                                    ignores it. */
+    int half_angles_listed;    /**< 1: the frames are at half_angles_deg[0 .. frames), which
+                                    must strictly rise; half_angle_min_deg and
+                                    half_angle_max_deg are then taken from its ends */
+    double half_angles_deg[GP_MAX_FRAMES]; /**< the frames' half angles, when listed */
+    double press_changes_from_deg; /**< set by gp_viewing_fit_gamut: the half angles between
+                                        which the gamut's appearance changes (past the glare
+                                        near the mirror, up to where 97% of its change is
+                                        done), where a print can sweep; 0 and 0 when not
+                                        fitted. Informational: gp_viewing_create ignores them */
+    double press_changes_to_deg;
 } gp_viewing_config;
 
 #define GP_VIEWING_INIT                                                                            \
     {                                                                                              \
         sizeof(gp_viewing_config), GP_SCENARIO_LIGHT, 20, 45.0, 45.0, 0.0, 45.0, {1, 1, 1}, 0.01,  \
-            {1, 1, 1}, NULL, 0.0, GP_NORMALIZE_WHITE, 1                                            \
+            {1, 1, 1}, NULL, 0.0, GP_NORMALIZE_WHITE, 1, 1, 0, {0}, 0.0, 0.0                       \
     }
 
 typedef struct gp_viewing gp_viewing;
@@ -84,8 +102,15 @@ typedef struct gp_viewing gp_viewing;
  * half_angle_max_deg) at which the gamut's darkest sample, seen as gp_normalize WHITE does, is at
  * most 1/16 of the white. Nearer the mirror every ink glares brighter than the white (the
  * colour inks' surface reflection follows the metal's sharp lobe), so no frame there can show
- * an image. Leaves the config as it is when the gamut has contrast from the start or never.
- * Errors: GP_ERR_INVALID_ARG (a viewing gp_viewing_create refuses), GP_ERR_NOMEM.
+ * an image. Leaves it as it is when the gamut has contrast from the start or never.
+ * Then, unless half_angles_listed is set, sets press_changes_from_deg and press_changes_to_deg:
+ * from the first frame's half angle to the one by which 97% of the gamut's change up to
+ * half_angle_max_deg is done, the change of a step being the mean absolute change, in stops, of
+ * the samples' display luminances (relative to the white, clipped at 1 and at 1/256). When
+ * half_angles_auto is also set, lists the frames over that range, each step an equal share of
+ * the change (half_angles_listed, half_angles_deg, and the ends in half_angle_min_deg and
+ * half_angle_max_deg). Errors: GP_ERR_INVALID_ARG (a viewing gp_viewing_create refuses),
+ * GP_ERR_NOMEM.
  */
 GP_API gp_status gp_viewing_fit_gamut(gp_ctx *ctx, gp_viewing_config *config,
                                       const gp_gamut *gamut);

@@ -1,0 +1,46 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The exposure each frame of a print shows (docs/seen.md, "What the print shows"): the
+ * candidate exposure whose target the adapted print matches best by SSIM, on box-filtered
+ * copies of the image and of the print's frames. Private to the library; never installed.
+ */
+#ifndef GP_SHOWN_H
+#define GP_SHOWN_H
+
+#include "internal.h"
+
+/* The small copies' longer side, at most (pixels). */
+#define GP__SHOWN_SIZE 128
+/* The candidates' grid (stops) and how far it reaches past the schedule's range. */
+#define GP__SHOWN_STEP 0.125
+#define GP__SHOWN_REACH 2.0
+/* A frame shows its own exposure when the shown one is at most this far from it (stops). */
+#define GP__SHOWN_TOLERANCE 0.5
+
+typedef struct gp__shown gp__shown;
+
+/* Collects the small copies of a width x height print of `frames` frames whose groups'
+ * appearances are real (groups * 3 frames floats, borrowed until gp__shown_end). */
+gp_status gp__shown_begin(gp_ctx *ctx, int32_t width, int32_t height, int frames,
+                          const float *real, gp__shown **out);
+/* The next `rows` rows (in order from row 0): their pixels (3 floats) and group ids. */
+void gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_t *ids);
+
+/* What the search needs of a frame beside the small copies. */
+typedef struct gp__shown_frames {
+    const double *exposures; /* the schedule */
+    double key;
+    const double *gain_cap; /* per frame: the most gain that clips at most 1% of the print */
+    bool exhaustive;        /* every candidate of the grid, not the coarse-to-fine search */
+} gp__shown_frames;
+
+/* After the last row: shown_exposure_per_frame and shown_ssim_per_frame of every frame (a
+ * frame with no informative candidate: its own exposure and SSIM 0), then frames_shown,
+ * shown_span_stops and shown_distinct over the informative frames out already has. Frees sh. */
+gp_status gp__shown_end(gp__shown *sh, const gp__shown_frames *frames, gp_seen *out);
+void gp__shown_abort(gp__shown *sh);
+
+/* frames_shown, shown_span_stops and shown_distinct from the per-frame values in out. */
+void gp__shown_summary(const double *exposures, int frames, gp_seen *out);
+
+#endif /* GP_SHOWN_H */
