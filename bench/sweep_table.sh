@@ -3,8 +3,9 @@
 # (courtyard is also the bundled data/courtyard.exr) printed by the default method and by the
 # paper's (--method paper), and conventional prints of four pfstmo tone mappings (Reinhard 02,
 # Durand 02, Fattal 02, Mantiuk 06; sRGB, white ink 255 and 0), all seen under the default
-# print's sweep and under the even reference sweep (the paper's initial schedule: the darkest
-# non-zero pixel at 0.1 in the first frame, the brightest at 0.9 in the last, evenly in stops).
+# print's viewing and schedule (and, for the record, under the even reference sweep: the paper's
+# initial schedule, the darkest non-zero pixel at 0.1 in the first frame, the brightest at 0.9
+# in the last, evenly in stops). The table leads with what each frame shows (docs/seen.md).
 #   bench/sweep_table.sh [OUT_DIR]     (default out/sweep-table; writes OUT_DIR/table.md)
 # Needs pfstools, pfstmo and imagemagick (scripts/install-deps.sh installs them) and a built
 # build/glossprint (GP=path overrides).
@@ -38,10 +39,12 @@ print(json.dumps([a + t / (T - 1) * (b - a) for t in range(T)]))' >"$d/even.json
   "$gp" convert "$src" "$d/hdr.pfm" --quiet
   for spec in $tmos; do
     tmo=${spec%%:*}; rest=${spec#*:}; opts=${rest%%:*}; gamma=${rest#*:}
+    # from inside $d: pfstmo_durand02 aborts ("buffer overflow detected") formatting its
+    # progress line when the input's path is long (it did on out/sweep-table/courtyard/hdr.pfm)
     if [ "$gamma" = gamma ]; then
-      pfsin "$d/hdr.pfm" | pfstmo_$tmo $opts | pfsgamma -g 2.2 | pfsout "$d/$tmo.png" 2>/dev/null
+      (cd "$d" && pfsin hdr.pfm | pfstmo_$tmo $opts | pfsgamma -g 2.2 | pfsout "$tmo.png") 2>/dev/null
     else
-      pfsin "$d/hdr.pfm" | pfstmo_$tmo $opts | pfsout "$d/$tmo.png" 2>/dev/null
+      (cd "$d" && pfsin hdr.pfm | pfstmo_$tmo $opts | pfsout "$tmo.png") 2>/dev/null
     fi
     for w in 255 0; do
       alpha=opaque; [ $w = 0 ] && alpha=transparent
@@ -61,29 +64,31 @@ import glob, json, os, sys
 out = sys.argv[1]
 def seen(p):
     return json.load(open(p))["metrics"]["seen"]
-rows = ["| photograph | coverage | median SSIM | median CIEDE2000 | distinct exp. | monotone "
-        "| best conventional, our sweep (cov / SSIM) | best conventional, even sweep (cov / SSIM) "
-        "| paper method (cov / SSIM / CIEDE2000 / distinct) | meets the floors |",
-        "|---|---|---|---|---|---|---|---|---|---|"]
+def min_ssim(s):
+    v = [x for x, i in zip(s["ssim_per_frame"], s["informative_per_frame"]) if i]
+    return min(v) if v else 0.0
+rows = ["| photograph | frames shown | shown distinct | shown span (stops) | median SSIM "
+        "| coverage | median CIEDE2000 | lowest SSIM | best conventional, our sweep (shown / SSIM) "
+        "| paper method (shown / SSIM / coverage) | meets the floors |",
+        "|---|---|---|---|---|---|---|---|---|---|---|"]
 for d in sorted(glob.glob(os.path.join(out, "*/"))):
     name = os.path.basename(d.rstrip("/"))
     ours, paper = seen(d + "default.json"), seen(d + "paper.json")
-    best = {}
-    for sweep in ("ours", "even"):
-        conv = [seen(p) for p in glob.glob(d + "*-w*-%s.json" % sweep)]
-        best[sweep] = (max(c["coverage"] for c in conv), max(c["median_ssim"] for c in conv))
-    beats = all(ours["median_ssim"] > best[s][1] and ours["coverage"] >= best[s][0] - 0.05
-                for s in best)
-    floors = (ours["monotone"] and ours["distinct_exposures"] >= 16 and
-              ours["informative_frames"] >= 18 and ours["coverage"] >= 0.90 and
-              ours["median_ssim"] >= 0.80 and ours["median_de2000"] <= 10 and beats)
-    rows.append("| %s | %.3f | %.3f | %.2f | %d | %s | %.3f / %.3f | %.3f / %.3f "
-                "| %.3f / %.3f / %.2f / %d | %s |" % (
-        name, ours["coverage"], ours["median_ssim"], ours["median_de2000"],
-        ours["distinct_exposures"], "yes" if ours["monotone"] else "no",
-        best["ours"][0], best["ours"][1], best["even"][0], best["even"][1],
-        paper["coverage"], paper["median_ssim"], paper["median_de2000"],
-        paper["distinct_exposures"], "yes" if floors else "no"))
+    conv = [seen(p) for p in glob.glob(d + "*-w*-ours.json")]
+    best_shown = max(c["frames_shown"] for c in conv)
+    best_ssim = max(c["median_ssim"] for c in conv)
+    # issue 17's floors
+    floors = (ours["frames_shown"] >= 14 and ours["shown_distinct"] >= 14 and
+              ours["shown_span_stops"] >= 4 and ours["median_ssim"] >= 0.85 and
+              ours["coverage"] >= 0.90 and ours["median_de2000"] <= 8 and
+              min_ssim(ours) >= 0.70 and ours["frames_shown"] >= best_shown + 8 and
+              ours["median_ssim"] > best_ssim)
+    rows.append("| %s | %d | %d | %.2f | %.3f | %.3f | %.2f | %.3f | %d / %.3f | %d / %.3f / %.3f "
+                "| %s |" % (
+        name, ours["frames_shown"], ours["shown_distinct"], ours["shown_span_stops"],
+        ours["median_ssim"], ours["coverage"], ours["median_de2000"], min_ssim(ours),
+        best_shown, best_ssim, paper["frames_shown"], paper["median_ssim"], paper["coverage"],
+        "yes" if floors else "no"))
 open(os.path.join(out, "table.md"), "w").write("\n".join(rows) + "\n")
 print("\n".join(rows))
 PY

@@ -260,6 +260,16 @@ cmd_print(int argc, char **argv)
                 seen->informative_frames, seen->distinct_exposures, m->rmse,
                 m->exposure_span_stops, m->image_range_stops, m->inversion_rate,
                 gp_solution_iteration_count(sol), cli_seconds() - t0);
+        const gp_viewing_config *vc = gp_viewing_get_config(press.viewing);
+        if (vc->press_changes_to_deg > vc->press_changes_from_deg)
+            fprintf(stderr,
+                    "glossprint: %s: this press changes between half angles of %.2f and %.2f "
+                    "degrees; the sweep is at %.2f to %.2f: tilt the print or move the light "
+                    "through that range (the half angle is half the angle from the mirror "
+                    "direction)\n",
+                    a.output, vc->press_changes_from_deg, vc->press_changes_to_deg,
+                    gp_viewing_half_angle_deg(press.viewing, 0),
+                    gp_viewing_half_angle_deg(press.viewing, m->frames - 1));
     }
     gp_solution_destroy(sol);
     cli_press_close(&press);

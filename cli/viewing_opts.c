@@ -19,6 +19,14 @@ static const char help[] =
     "                           eval): from 0 up to where the gamut first shows contrast\n"
     "                           (nearer the mirror every ink glares brighter than white)\n"
     "  --half-angle-max DEG     the last frame's half angle (default 45)\n"
+    "  --half-angles auto|even|LIST  where the frames are: auto (print and eval's\n"
+    "                           default): where the gamut changes, from the first frame\n"
+    "                           up to at most --half-angle-max, each frame an equal share\n"
+    "                           of the change (docs/seen.md); even: evenly from\n"
+    "                           --half-angle-min to --half-angle-max; or a comma-separated,\n"
+    "                           strictly rising list of degrees, one per frame (sets\n"
+    "                           --frames). --frames, --half-angle-min and --half-angle-max\n"
+    "                           replace a list (or a report's frames) by even spacing\n"
     "  --light-color R,G,B      the directional light's colour (default 1,1,1)\n"
     "  --ambient-ratio X        ambient radiance / light irradiance (default 0.01)\n"
     "  --ambient-color R,G,B    the ambient's colour (default 1,1,1)\n"
@@ -58,13 +66,43 @@ parse_rgb(const char *s, double out[3])
     return *p == '\0';
 }
 
+/* "A,B,C": a strictly rising list of half angles in (-90, 90), one per frame, into c. */
+static bool
+parse_list(const char *s, gp_viewing_config *c)
+{
+    double v[GP_MAX_FRAMES];
+    int n = 0;
+    const char *p = s;
+    for (;;) {
+        char *end;
+        errno = 0;
+        double x = strtod(p, &end);
+        if (end == p || errno || !isfinite(x) || fabs(x) >= 90 || n == GP_MAX_FRAMES ||
+            (n > 0 && !(x > v[n - 1])))
+            return false;
+        v[n++] = x;
+        if (*end == '\0')
+            break;
+        if (*end != ',')
+            return false;
+        p = end + 1;
+    }
+    memcpy(c->half_angles_deg, v, (size_t)n * sizeof(double));
+    c->frames = n;
+    c->half_angles_listed = 1;
+    c->half_angle_min_deg = v[0];
+    c->half_angle_max_deg = v[n - 1];
+    return true;
+}
+
 cli_viewing_result
 cli_viewing_option(gp_viewing_config *c, const char *cmd, const char *name, const char *value)
 {
     static const char *const names[] = {"--scenario",    "--frames",         "--view-angle",
                                         "--separation",  "--half-angle-min", "--half-angle-max",
                                         "--light-color", "--ambient-ratio",  "--ambient-color",
-                                        "--probe",       "--probe-rotate",   "--normalize"};
+                                        "--probe",       "--probe-rotate",   "--normalize",
+                                        "--half-angles"};
     int which = -1;
     for (int i = 0; i < (int)(sizeof names / sizeof names[0]); i++)
         if (strcmp(name, names[i]) == 0)
@@ -90,6 +128,7 @@ cli_viewing_option(gp_viewing_config *c, const char *cmd, const char *name, cons
         if (!cli_parse_int(value, 1, 256, &n))
             goto bad;
         c->frames = (int)n;
+        c->half_angles_listed = 0;
         break;
     case 2:
         if (!cli_parse_double(value, -89.999, 89.999, &x))
@@ -103,6 +142,7 @@ cli_viewing_option(gp_viewing_config *c, const char *cmd, const char *name, cons
         break;
     case 4:
     case 5:
+        c->half_angles_listed = 0;
         if (which == 4 && strcmp(value, "auto") == 0) {
             c->half_angle_min_auto = 1;
             break;
@@ -143,6 +183,17 @@ cli_viewing_option(gp_viewing_config *c, const char *cmd, const char *name, cons
         if (!gp_normalize_parse(value, &c->normalize))
             goto bad;
         break;
+    case 12:
+        if (strcmp(value, "auto") == 0 || strcmp(value, "even") == 0) {
+            c->half_angles_auto = strcmp(value, "auto") == 0;
+            c->half_angles_listed = 0;
+        } else if (parse_list(value, c)) {
+            c->half_angles_auto = 0;
+            c->half_angle_min_auto = 0;
+        } else {
+            goto bad;
+        }
+        break;
     default:
         break;
     }
@@ -159,7 +210,9 @@ bad : {
                                        "R,G,B (numbers >= 0)",
                                        "a file",
                                        "degrees",
-                                       "global or frame"};
+                                       "white, global or frame",
+                                       "auto, even or a rising list of degrees in (-90, 90), "
+                                       "at most 256"};
     cli_usage_error(cmd, "%s '%s': expected %s", name, value, want[which]);
     return CLI_VIEWING_ERROR;
 }

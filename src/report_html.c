@@ -467,7 +467,7 @@ plot_gamut(gp_ctx *ctx, FILE *fp, const gp_report_html_source *src, const gp__vi
     /* The curves: no colour ink (every colour channel at its top level), by white ink. */
     double *hx = curves + (size_t)groups * (size_t)F;
     for (int f = 0; f < F; f++)
-        hx[f] = vt->h0_deg + f * vt->step_deg;
+        hx[f] = vt->half_deg[f];
     for (int g = 0; g < groups; g++) {
         size_t k = ((((size_t)lv->count[0] - 1) * nG + (nG - 1)) * nB + (nB - 1)) * (size_t)nW +
                    (size_t)wl[g];
@@ -736,11 +736,11 @@ write_viewer_data(gp_ctx *ctx, FILE *fp, const gp_report_html_source *src,
     fprintf(fp,
             "<script type=\"application/json\" id=\"gp-viewer-data\">{\"width\":%d,\"height\":%d,"
             "\"subsample\":%d,\"scenario\":\"%s\",\"samples\":%zu,\"frames\":%d,"
-            "\"per_frame\":%d,\"h0\":%.17g,\"step\":%.17g,\"alphas\":%d,\"log_a0\":%.17g,"
+            "\"per_frame\":%d,\"alphas\":%d,\"log_a0\":%.17g,"
             "\"log_step\":%.17g,\"levels\":[",
             v.width, v.height, v.subsample, c->scenario == GP_SCENARIO_TILT ? "tilt" : "light",
-            gp_gamut_sample_count(src->gamut), vt->frames, vt->per_frame, vt->h0_deg, vt->step_deg,
-            vt->alphas, vt->log_a0, vt->log_step);
+            gp_gamut_sample_count(src->gamut), vt->frames, vt->per_frame, vt->alphas, vt->log_a0,
+            vt->log_step);
     const gp_gamut_levels *lv = gp_gamut_get_levels(src->gamut);
     for (int ch = 0; ch < 4; ch++) {
         fputs(ch ? ",[" : "[", fp);
@@ -753,6 +753,7 @@ write_viewer_data(gp_ctx *ctx, FILE *fp, const gp_report_html_source *src,
     for (int t = 0; t < T; t++)
         angles[t] = frame_angle(src->viewing, t);
     json_doubles(fp, "viewing_half_angles", angles, (size_t)T);
+    json_doubles(fp, "dense_half_angles", vt->half_deg, (size_t)vt->frames);
     json_doubles(fp, "light_deg", vt->light_deg, (size_t)vt->frames);
     json_doubles(fp, "view_deg", vt->view_deg, (size_t)vt->frames);
     json_floats(fp, "diffuse", vt->diffuse, (size_t)vt->frames * 3);

@@ -23,9 +23,9 @@
  */
 typedef struct gp__viewer_tables {
     int frames;        /* dense frames, 1..GP__VIEWER_MAX_FRAMES */
-    int per_frame;     /* dense frames per frame of the viewing: frame t is t * per_frame */
-    double h0_deg;     /* half angle of dense frame 0 */
-    double step_deg;   /* between dense frames (0 for one frame) */
+    int per_frame;     /* dense frames per frame of the viewing: frame t is t * per_frame,
+                          the steps between two frames even (the frames need not be) */
+    double *half_deg;  /* frames: each dense frame's half angle, rising */
     int alphas;        /* GP__VIEWER_ALPHAS */
     double log_a0;     /* log(alpha) of node 0 */
     double log_step;   /* between nodes */

@@ -66,42 +66,42 @@ gp__shown_begin(gp_ctx *ctx, int32_t width, int32_t height, int frames, const fl
     return GP_OK;
 }
 
-/* The block row `by` complete: its means into the small copy, the sums cleared. */
+/* Block (bx, by) complete: its means into the small copy, its sums cleared. */
 static void
-flush_row(gp__shown *sh, int32_t by)
+flush_block(gp__shown *sh, int32_t by, int32_t bx)
 {
     const size_t per = 3 + 3 * (size_t)sh->frames;
     const int32_t rows_in = sh->height - by * sh->factor < sh->factor
                                 ? sh->height - by * sh->factor
                                 : sh->factor;
-    for (int32_t bx = 0; bx < sh->sw; bx++) {
-        const int32_t cols_in = sh->width - bx * sh->factor < sh->factor
-                                    ? sh->width - bx * sh->factor
-                                    : sh->factor;
-        const float inv = 1.0f / ((float)rows_in * (float)cols_in);
-        float *a = sh->acc + (size_t)bx * per;
-        float *s = sh->small + ((size_t)by * (size_t)sh->sw + (size_t)bx) * per;
-        for (size_t i = 0; i < per; i++)
-            s[i] = a[i] * inv;
+    const int32_t cols_in = sh->width - bx * sh->factor < sh->factor
+                                ? sh->width - bx * sh->factor
+                                : sh->factor;
+    const float inv = 1.0f / ((float)rows_in * (float)cols_in);
+    float *a = sh->acc + (size_t)bx * per;
+    float *s = sh->small + ((size_t)by * (size_t)sh->sw + (size_t)bx) * per;
+    for (size_t i = 0; i < per; i++) {
+        s[i] = a[i] * inv;
+        a[i] = 0;
     }
-    memset(sh->acc, 0, (size_t)sh->sw * per * sizeof(float));
 }
 
 void
 gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_t *ids)
 {
     const size_t per = 3 + 3 * (size_t)sh->frames, dims = 3 * (size_t)sh->frames;
-    const int32_t f = sh->factor, width = sh->width;
-    for (int32_t r = 0; r < rows; r++) {
-        const int32_t y = sh->y_next + r;
-        const float *row = rgb + (size_t)r * (size_t)width * 3;
-        const uint32_t *row_ids = ids + (size_t)r * (size_t)width;
-        /* each block its own sums, added in column order: the same on any number of threads */
-#pragma omp parallel for schedule(static) num_threads(gp__threads(sh->ctx)) if (width >= 4096)
-        for (int32_t bx = 0; bx < sh->sw; bx++) {
-            float *a = sh->acc + (size_t)bx * per;
-            const int32_t x1 = (bx + 1) * f < width ? (bx + 1) * f : width;
-            for (int32_t x = bx * f; x < x1; x++) {
+    const int32_t f = sh->factor, width = sh->width, y0 = sh->y_next;
+    /* each block its own sums, added in row and then column order, its means written when its
+     * block row is complete: the same on any number of threads */
+#pragma omp parallel for schedule(static) num_threads(gp__threads(sh->ctx))
+    for (int32_t bx = 0; bx < sh->sw; bx++) {
+        float *a = sh->acc + (size_t)bx * per;
+        const int32_t x0 = bx * f, x1 = (bx + 1) * f < width ? (bx + 1) * f : width;
+        for (int32_t r = 0; r < rows; r++) {
+            const int32_t y = y0 + r;
+            const float *row = rgb + (size_t)r * (size_t)width * 3;
+            const uint32_t *row_ids = ids + (size_t)r * (size_t)width;
+            for (int32_t x = x0; x < x1; x++) {
                 const float *p = row + (size_t)x * 3;
                 const float *q = sh->real + (size_t)row_ids[x] * dims;
                 a[0] += p[0];
@@ -110,44 +110,81 @@ gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_t *id
                 for (size_t i = 0; i < dims; i++)
                     a[3 + i] += q[i];
             }
+            if ((y + 1) % f == 0 || y + 1 == sh->height)
+                flush_block(sh, y / f, bx);
         }
-        if ((y + 1) % f == 0 || y + 1 == sh->height)
-            flush_row(sh, y / f);
     }
     sh->y_next += rows;
 }
+
+/* The candidates' targets, the same for every frame: each one's display luminance and its
+ * SSIM reference (filtered mean and mean square), once. */
+typedef struct targets {
+    int count;
+    double first; /* candidate k is first + k GP__SHOWN_STEP stops */
+    bool *informative;
+    float *display; /* count * n */
+    float *ref;     /* count * gp__ssim_reference_floats */
+} targets;
 
 /* A thread's working memory for scoring candidates of one frame. */
 typedef struct scorer {
     const gp__shown *sh;
     const gp__encode_table *tab;
-    gp__ssim_scratch ssim;
-    float *yt, *yp, *map, *target; /* n, n, n and 3 n floats */
+    const targets *tg;
+    float *yp, *work; /* n and gp__ssim_against_floats */
 } scorer;
 
-/* The SSIM of frame t adapted to the target at exposure e; -1 when that target is not
- * informative (too few of its pixels are neither black nor white). */
-GP__WIDE_VECTORS static double
-score(scorer *sc, int t, double e, double key, double gain_cap)
+static double
+exposure_of(const targets *tg, int k)
 {
-    const gp__shown *sh = sc->sh;
+    return tg->first + k * GP__SHOWN_STEP;
+}
+
+/* Candidate k's target (the image at its exposure, clipped at white) into display luminances;
+ * whether it is informative (enough of its pixels neither black nor white). */
+static bool
+target_display(const gp__shown *sh, const gp__encode_table *tab, double e, double key,
+               float *display)
+{
     const size_t n = (size_t)sh->sw * (size_t)sh->sh, per = 3 + 3 * (size_t)sh->frames;
     const float u = (float)(exp2(e) / key);
-    double pt = 0, pp = 0, middle = 0;
+    double middle = 0;
+    for (size_t i = 0; i < n; i++) {
+        const float *p = sh->small + i * per;
+        float y[3];
+        for (int c = 0; c < 3; c++) {
+            float v = u * p[c];
+            y[c] = v < 1.0f ? v : 1.0f;
+        }
+        display[i] = gp__display_luminance(tab, y);
+        middle += display[i] > GP__INFORMATIVE_DARK && display[i] < GP__INFORMATIVE_LIGHT;
+    }
+    return middle >= GP__INFORMATIVE_SHARE * (double)n;
+}
+
+/* The SSIM of frame t adapted to candidate k's target; -1 when that target is not
+ * informative. */
+GP__WIDE_VECTORS static double
+score(scorer *sc, int t, int k, double key, double gain_cap)
+{
+    const gp__shown *sh = sc->sh;
+    const targets *tg = sc->tg;
+    if (!tg->informative[k])
+        return -1;
+    const size_t n = (size_t)sh->sw * (size_t)sh->sh, per = 3 + 3 * (size_t)sh->frames;
+    const float u = (float)(exp2(exposure_of(tg, k)) / key);
+    double pt = 0, pp = 0;
     for (size_t i = 0; i < n; i++) {
         const float *p = sh->small + i * per, *a = p + 3 + (size_t)t * 3;
-        float *y = sc->target + i * 3;
+        float y[3];
         for (int c = 0; c < 3; c++) {
             float v = u * p[c];
             y[c] = v < 1.0f ? v : 1.0f;
         }
         pt += (double)a[0] * y[0] + (double)a[1] * y[1] + (double)a[2] * y[2];
         pp += (double)a[0] * a[0] + (double)a[1] * a[1] + (double)a[2] * a[2];
-        sc->yt[i] = gp__display_luminance(sc->tab, y);
-        middle += sc->yt[i] > GP__INFORMATIVE_DARK && sc->yt[i] < GP__INFORMATIVE_LIGHT;
     }
-    if (middle < GP__INFORMATIVE_SHARE * (double)n)
-        return -1;
     double gain = pp > 0 && pt > 0 ? pt / pp : 1.0;
     gain = gain > gain_cap ? gain_cap : gain;
     const float g = (float)gain;
@@ -156,50 +193,53 @@ score(scorer *sc, int t, double e, double key, double gain_cap)
         const float shown[3] = {g * a[0], g * a[1], g * a[2]};
         sc->yp[i] = gp__display_luminance(sc->tab, shown);
     }
-    return gp__ssim_with(&sc->ssim, sc->yt, sc->yp, sh->sw, sh->sh, sc->map);
+    const size_t rf = gp__ssim_reference_floats(sh->sw, sh->sh);
+    return gp__ssim_against(tg->ref + (size_t)k * rf, tg->display + (size_t)k * n, sc->yp, sh->sw,
+                            sh->sh, sc->work);
 }
 
 /* Candidate k of the grid, scored once: memo holds NAN for candidates not yet scored. */
 static double
-candidate(scorer *sc, double *memo, int k, double first, int t, const gp__shown_frames *fr)
+candidate(scorer *sc, double *memo, int k, int t, const gp__shown_frames *fr)
 {
     if (isnan(memo[k]))
-        memo[k] = score(sc, t, first + k * GP__SHOWN_STEP, fr->key, fr->gain_cap[t]);
+        memo[k] = score(sc, t, k, fr->key, fr->gain_cap[t]);
     return memo[k];
 }
 
-/* The best candidate of frame t: every one, or a grid of every fourth (1/2 stop) and then the
- * neighbours 2 and 1 steps either side of the best. */
+/* The best candidate of frame t: every one, or every fourth (1/2 stop apart) and then every
+ * candidate within 3 of the best two of those (an SSIM over the exposures can have two peaks
+ * closer than 1/2 stop, measured on sunrise's print). */
 static int
-search(scorer *sc, double *memo, int count, double first, int t, const gp__shown_frames *fr)
+search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
 {
     for (int k = 0; k < count; k++)
         memo[k] = NAN;
     const int coarse = fr->exhaustive ? 1 : 4;
-    int best = -1;
-    double best_v = -1;
+    int top[2] = {-1, -1};
+    double top_v[2] = {-1, -1};
     for (int k = 0; k < count; k += coarse) {
-        double v = candidate(sc, memo, k, first, t, fr);
-        if (v > best_v) {
-            best_v = v;
-            best = k;
+        double v = candidate(sc, memo, k, t, fr);
+        if (v > top_v[0]) {
+            top[1] = top[0];
+            top_v[1] = top_v[0];
+            top[0] = k;
+            top_v[0] = v;
+        } else if (v > top_v[1]) {
+            top[1] = k;
+            top_v[1] = v;
         }
     }
-    if (best < 0)
+    if (top[0] < 0)
         return -1;
-    for (int step = coarse / 2; step >= 1; step /= 2) {
-        int centre = best;
-        for (int d = -step; d <= step; d += 2 * step) {
-            int k = centre + d;
+    int best = top[0];
+    for (int i = 0; i < 2 && coarse > 1; i++)
+        for (int k = top[i] - (coarse - 1); top[i] >= 0 && k <= top[i] + coarse - 1; k++) {
             if (k < 0 || k >= count)
                 continue;
-            double v = candidate(sc, memo, k, first, t, fr);
-            if (v > best_v) {
-                best_v = v;
+            if (candidate(sc, memo, k, t, fr) > memo[best])
                 best = k;
-            }
         }
-    }
     return best;
 }
 
@@ -221,28 +261,36 @@ gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
     const int count = (int)ceil((hi + GP__SHOWN_REACH - first) / GP__SHOWN_STEP) + 1;
     const int tasks = gp__threads(ctx) < frames ? gp__threads(ctx) : frames;
     const size_t n = (size_t)sh->sw * (size_t)sh->sh;
+    const size_t rf = gp__ssim_reference_floats(sh->sw, sh->sh);
+    const size_t wf = gp__ssim_against_floats(sh->sw, sh->sh);
+    targets tg = {count, first, NULL, NULL, NULL};
     gp__encode_table *tab = gp__alloc_array(ctx, 1, sizeof *tab);
     scorer *sc = gp__calloc_array(ctx, (size_t)tasks, sizeof *sc);
     double *memo = gp__alloc_array(ctx, (size_t)tasks * (size_t)count, sizeof(double));
-    gp_status st = tab && sc && memo ? GP_OK : ctx->last_status;
-    if (tab)
-        gp__encode_table_init(tab);
-    for (int i = 0; i < tasks && st == GP_OK; i++) {
-        sc[i].sh = sh;
-        sc[i].tab = tab;
-        st = gp__ssim_scratch_create(ctx, sh->sw, sh->sh, &sc[i].ssim);
-        /* one task per frame: each frame's SSIM on its own thread */
-        sc[i].ssim.threads = 1;
-        sc[i].yt = gp__alloc_array(ctx, n, 6 * sizeof(float));
-        if (st == GP_OK && !sc[i].yt)
-            st = ctx->last_status;
-        if (sc[i].yt) {
-            sc[i].yp = sc[i].yt + n;
-            sc[i].map = sc[i].yp + n;
-            sc[i].target = sc[i].map + n;
-        }
-    }
+    float *scratch = gp__alloc_array(ctx, (size_t)tasks, (n + wf) * sizeof(float));
+    tg.informative = gp__alloc_array(ctx, (size_t)count, sizeof(bool));
+    tg.display = gp__alloc_array(ctx, (size_t)count, n * sizeof(float));
+    tg.ref = gp__alloc_array(ctx, (size_t)count, rf * sizeof(float));
+    gp_status st = tab && sc && memo && scratch && tg.informative && tg.display && tg.ref
+                       ? GP_OK
+                       : ctx->last_status;
     if (st == GP_OK) {
+        gp__encode_table_init(tab);
+        for (int i = 0; i < tasks; i++) {
+            sc[i] = (scorer){sh, tab, &tg, scratch + (size_t)i * (n + wf),
+                             scratch + (size_t)i * (n + wf) + n};
+        }
+#pragma omp parallel for schedule(dynamic, 1) num_threads(tasks)
+        for (int k = 0; k < count; k++) {
+            int me = 0;
+#ifdef _OPENMP
+            me = omp_get_thread_num();
+#endif
+            float *display = tg.display + (size_t)k * n;
+            tg.informative[k] = target_display(sh, tab, exposure_of(&tg, k), fr->key, display);
+            if (tg.informative[k])
+                gp__ssim_reference(display, sh->sw, sh->sh, sc[me].work, tg.ref + (size_t)k * rf);
+        }
 #pragma omp parallel for schedule(dynamic, 1) num_threads(tasks)
         for (int t = 0; t < frames; t++) {
             int me = 0;
@@ -250,20 +298,14 @@ gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
             me = omp_get_thread_num();
 #endif
             double *mine = memo + (size_t)me * (size_t)count;
-            int best = search(&sc[me], mine, count, first, t, fr);
-            out->shown_exposure_per_frame[t] =
-                best < 0 ? fr->exposures[t] : first + best * GP__SHOWN_STEP;
+            int best = search(&sc[me], mine, count, t, fr);
+            out->shown_exposure_per_frame[t] = best < 0 ? fr->exposures[t] : exposure_of(&tg, best);
             out->shown_ssim_per_frame[t] = best < 0 ? 0 : mine[best];
         }
         gp__shown_summary(fr->exposures, frames, out);
     }
-    for (int i = 0; sc && i < tasks; i++) {
-        gp__ssim_scratch_free(ctx, &sc[i].ssim);
-        gp__free(ctx, sc[i].yt);
-    }
-    gp__free(ctx, sc);
-    gp__free(ctx, memo);
-    gp__free(ctx, tab);
+    void *owned[] = {tab, sc, memo, scratch, tg.informative, tg.display, tg.ref};
+    gp__free_each(ctx, owned, sizeof owned / sizeof owned[0]);
     gp__shown_abort(sh);
     return st;
 }

@@ -8,6 +8,7 @@
 #include "perceptual.h"
 
 #include <math.h>
+#include <string.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -86,6 +87,18 @@ gp__ssim_filter_row(const float *xr, const float *yr, int32_t width, const float
     }
 }
 
+#define C1 (0.01f * 0.01f)
+#define C2 (0.03f * 0.03f)
+
+/* SSIM at a pixel from its five filtered moments: the means of x and y, of x^2, y^2 and x y. */
+static inline float
+combine(float ux, float uy, float xx, float yy, float xy, float c1, float c2)
+{
+    float vx = xx - ux * ux, vy = yy - uy * uy;
+    float vxy = xy - ux * uy;
+    return ((2 * ux * uy + c1) * (2 * vxy + c2)) / ((ux * ux + uy * uy + c1) * (vx + vy + c2));
+}
+
 /* One moment along the columns: the window's centre row and its five pairs of rows, summed in
  * the taps' order in registers (as separate restrict pointers the loop vectorizes; an array of
  * them it does not). */
@@ -112,7 +125,7 @@ GP__WIDE_VECTORS void
 gp__ssim_map_row(const float *const rows[TAPS], size_t plane, int32_t width, const float *w,
                  float *accbuf, float *out)
 {
-    const float c1 = 0.01f * 0.01f, c2 = 0.03f * 0.03f;
+    const float c1 = C1, c2 = C2;
     float *acc[MOMENTS];
     for (int m = 0; m < MOMENTS; m++) {
         const float *r[TAPS];
@@ -122,13 +135,8 @@ gp__ssim_map_row(const float *const rows[TAPS], size_t plane, int32_t width, con
         column_taps(acc[m], r[5], r[0], r[10], r[1], r[9], r[2], r[8], r[3], r[7], r[4], r[6], w,
                     width);
     }
-    for (int32_t c = 0; c < width; c++) {
-        float ux = acc[0][c], uy = acc[1][c];
-        float vx = acc[2][c] - ux * ux, vy = acc[3][c] - uy * uy;
-        float vxy = acc[4][c] - ux * uy;
-        out[c] =
-            ((2 * ux * uy + c1) * (2 * vxy + c2)) / ((ux * ux + uy * uy + c1) * (vx + vy + c2));
-    }
+    for (int32_t c = 0; c < width; c++)
+        out[c] = combine(acc[0][c], acc[1][c], acc[2][c], acc[3][c], acc[4][c], c1, c2);
 }
 
 gp_status
@@ -209,4 +217,91 @@ gp__ssim_with(const gp__ssim_scratch *scratch, const float *x, const float *y, i
         }
     }
     return total / ((double)(wd - 2 * pad) * (double)(h - 2 * pad));
+}
+
+/* One image filtered by the window along its rows and then its columns, mirrored at the edges,
+ * with the arithmetic of gp__ssim_filter_row and gp__ssim_map_row (the same bits); `row`
+ * holds width + 2 radius floats and `tmp` n. */
+GP__WIDE_VECTORS static void
+filter_plane(const float *in, int32_t width, int32_t height, const float *w, float *row,
+             float *tmp, float *out)
+{
+    const float wc = w[GP__SSIM_RADIUS];
+    for (int32_t r = 0; r < height; r++) {
+        const float *src = in + (size_t)r * (size_t)width;
+        memcpy(row + GP__SSIM_RADIUS, src, (size_t)width * sizeof(float));
+        for (int32_t e = 0; e < 2 * GP__SSIM_RADIUS; e++) {
+            const int32_t c = e < GP__SSIM_RADIUS ? e : width + e;
+            row[c] = src[gp__ssim_mirror(c - GP__SSIM_RADIUS, width)];
+        }
+        float *o = tmp + (size_t)r * (size_t)width;
+        for (int32_t c = 0; c < width; c++) {
+            float sum = wc * row[c + GP__SSIM_RADIUS];
+            for (int k = 0; k < GP__SSIM_RADIUS; k++)
+                sum += w[k] * (row[c + k] + row[c + TAPS - 1 - k]);
+            o[c] = sum;
+        }
+    }
+    for (int32_t r = 0; r < height; r++) {
+        const float *t[TAPS];
+        for (int k = 0; k < TAPS; k++)
+            t[k] = tmp + (size_t)gp__ssim_mirror(r + k - GP__SSIM_RADIUS, height) * (size_t)width;
+        column_taps(out + (size_t)r * (size_t)width, t[5], t[0], t[10], t[1], t[9], t[2], t[8],
+                    t[3], t[7], t[4], t[6], w, width);
+    }
+}
+
+size_t
+gp__ssim_reference_floats(int32_t width, int32_t height)
+{
+    return 2 * (size_t)width * (size_t)height;
+}
+
+size_t
+gp__ssim_against_floats(int32_t width, int32_t height)
+{
+    return 4 * (size_t)width * (size_t)height + (size_t)width + 2 * GP__SSIM_RADIUS;
+}
+
+void
+gp__ssim_reference(const float *x, int32_t width, int32_t height, float *work, float *ref)
+{
+    const size_t n = (size_t)width * (size_t)height;
+    float w[TAPS];
+    gp__ssim_window(w);
+    float *prod = work, *tmp = prod + n, *row = tmp + n;
+    filter_plane(x, width, height, w, row, tmp, ref);
+    for (size_t i = 0; i < n; i++)
+        prod[i] = x[i] * x[i];
+    filter_plane(prod, width, height, w, row, tmp, ref + n);
+}
+
+GP__WIDE_VECTORS double
+gp__ssim_against(const float *ref, const float *x, const float *y, int32_t width, int32_t height,
+                 float *work)
+{
+    const size_t n = (size_t)width * (size_t)height;
+    float w[TAPS];
+    gp__ssim_window(w);
+    float *uy = work, *yy = uy + n, *xy = yy + n, *tmp = xy + n, *row = tmp + n;
+    filter_plane(y, width, height, w, row, tmp, uy);
+    /* the products into the planes not yet filtered, then filtered in place of themselves */
+    for (size_t i = 0; i < n; i++)
+        tmp[i] = y[i] * y[i];
+    filter_plane(tmp, width, height, w, row, xy, yy);
+    for (size_t i = 0; i < n; i++)
+        tmp[i] = x[i] * y[i];
+    filter_plane(tmp, width, height, w, row, tmp, xy);
+    const bool crop = width > 2 * GP__SSIM_RADIUS && height > 2 * GP__SSIM_RADIUS;
+    const int32_t pad = crop ? GP__SSIM_RADIUS : 0;
+    double total = 0;
+    for (int32_t r = pad; r < height - pad; r++) {
+        double sum = 0;
+        for (int32_t c = pad; c < width - pad; c++) {
+            size_t i = (size_t)r * (size_t)width + (size_t)c;
+            sum += (double)combine(ref[i], uy[i], ref[n + i], yy[i], xy[i], C1, C2);
+        }
+        total += sum;
+    }
+    return total / ((double)(width - 2 * pad) * (double)(height - 2 * pad));
 }

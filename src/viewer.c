@@ -84,8 +84,8 @@ fill_chunk(gp_ctx *ctx, const gp_gamut *gamut, const gp_gamut *pg, const gp_view
 {
     gp_viewing_config c = *base;
     c.frames = n;
-    c.half_angle_min_deg = vt->h0_deg + f0 * vt->step_deg;
-    c.half_angle_max_deg = vt->h0_deg + (f0 + n - 1) * vt->step_deg;
+    c.half_angles_listed = 1;
+    memcpy(c.half_angles_deg, vt->half_deg + f0, (size_t)n * sizeof(double));
     /* One normalizer for the chunk: values are taken back to raw anyway. */
     c.normalize = GP_NORMALIZE_GLOBAL;
     gp_viewing *vw = NULL;
@@ -152,22 +152,24 @@ fill_chunk(gp_ctx *ctx, const gp_gamut *gamut, const gp_gamut *pg, const gp_view
     return st;
 }
 
-/* Chooses the dense sweep: every viewing frame on it, steps of at most STEP_PER_ALPHA of the
- * sharpest lobe's width. */
+/* Chooses the dense sweep: every viewing frame on it, the same number of even steps between
+ * each two, of at most STEP_PER_ALPHA of the sharpest lobe's width. */
 static void
 plan_sweep(const gp_viewing *viewing, double alo, gp__viewer_tables *vt)
 {
     const int T = gp_viewing_frames(viewing);
-    vt->h0_deg = gp_viewing_half_angle_deg(viewing, 0);
     if (T == 1) {
         vt->frames = 1;
         vt->per_frame = 1;
-        vt->step_deg = 0;
         return;
     }
-    double span = gp_viewing_half_angle_deg(viewing, T - 1) - vt->h0_deg;
+    double widest = 0;
+    for (int t = 0; t + 1 < T; t++) {
+        double d = gp_viewing_half_angle_deg(viewing, t + 1) - gp_viewing_half_angle_deg(viewing, t);
+        widest = d > widest ? d : widest;
+    }
     double want = alo * STEP_PER_ALPHA * 180 / PI;
-    int m = (int)ceil(span / (T - 1) / want);
+    int m = (int)ceil(widest / want);
     if (m < 1)
         m = 1;
     int mmax = (GP__VIEWER_MAX_FRAMES - 1) / (T - 1);
@@ -175,7 +177,20 @@ plan_sweep(const gp_viewing *viewing, double alo, gp__viewer_tables *vt)
         m = mmax;
     vt->per_frame = m;
     vt->frames = m * (T - 1) + 1;
-    vt->step_deg = span / (vt->frames - 1);
+}
+
+/* The dense frames' half angles, once vt->half_deg holds vt->frames values. */
+static void
+dense_angles(const gp_viewing *viewing, gp__viewer_tables *vt)
+{
+    const int T = gp_viewing_frames(viewing), m = vt->per_frame;
+    for (int f = 0; f < vt->frames; f++) {
+        int t = f / m, i = f % m;
+        double h0 = gp_viewing_half_angle_deg(viewing, t);
+        vt->half_deg[f] =
+            i == 0 ? h0 : h0 + (gp_viewing_half_angle_deg(viewing, t + 1) - h0) * i / m;
+    }
+    (void)T;
 }
 
 gp_status
@@ -207,13 +222,16 @@ gp__viewer_tables_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *
     double *fmax = per_frame ? gp__calloc_array(ctx, F, sizeof(double)) : NULL;
     out->diffuse = gp__alloc_array(ctx, F, 3 * sizeof(float));
     out->spec = gp__alloc_array(ctx, F * A, 3 * sizeof(float));
+    out->half_deg = gp__alloc_array(ctx, F, sizeof(double));
     out->light_deg = gp__alloc_array(ctx, F, sizeof(double));
     out->view_deg = gp__alloc_array(ctx, F, sizeof(double));
     gp_gamut *pg = NULL;
     gp_status st = GP_OK;
     if (!raw_d || !raw_s || (per_frame && !fmax) || !out->diffuse || !out->spec ||
-        !out->light_deg || !out->view_deg)
+        !out->light_deg || !out->view_deg || !out->half_deg)
         st = ctx->last_status;
+    if (st == GP_OK)
+        dense_angles(viewing, out);
     if (st == GP_OK)
         st = probe_gamut(ctx, alo, ahi, &pg);
     /* A gp_viewing has at most GP_MAX_FRAMES frames, so a long sweep goes in chunks. */
@@ -246,6 +264,7 @@ gp__viewer_tables_free(gp_ctx *ctx, gp__viewer_tables *tables)
 {
     gp__free(ctx, tables->diffuse);
     gp__free(ctx, tables->spec);
+    gp__free(ctx, tables->half_deg);
     gp__free(ctx, tables->light_deg);
     gp__free(ctx, tables->view_deg);
     memset(tables, 0, sizeof *tables);

@@ -348,15 +348,20 @@ void main() {
       gl.uniform1i(u.uRowWidth, rowWidth);
     }
 
-    const hMin = d.h0, hMax = d.h0 + (F - 1) * d.step;
+    const dense = d.dense_half_angles, hMin = dense[0], hMax = dense[F - 1];
     const state = { h: hMin, stops: 0, diffuse: new Float32Array(3) };
 
     // D and S at h: linear between the two dense frames around it (exact on a dense frame).
     function tablesAt(h) {
-      let x = d.step > 0 ? (h - d.h0) / d.step : 0;
-      x = Math.min(Math.max(x, 0), F - 1);
-      const f = Math.min(Math.floor(x), Math.max(F - 2, 0));
-      const u = F > 1 ? x - f : 0, f1 = Math.min(f + 1, F - 1);
+      // the dense frames need not be evenly spaced: the last one at or below h
+      let lo = 0, hi = F - 1;
+      while (hi - lo > 1) {
+        const mid = (lo + hi) >> 1;
+        if (dense[mid] <= h) lo = mid; else hi = mid;
+      }
+      const f = Math.min(lo, Math.max(F - 2, 0)), f1 = Math.min(f + 1, F - 1);
+      const span = dense[f1] - dense[f];
+      const u = F > 1 && span > 0 ? Math.min(Math.max((h - dense[f]) / span, 0), 1) : 0;
       for (let ch = 0; ch < 3; ch++)
         state.diffuse[ch] = diffuse[f * 3 + ch] * (1 - u) + diffuse[f1 * 3 + ch] * u;
       for (let i = 0; i < A; i++)

@@ -16,8 +16,12 @@
 #define FIT_STEP_DEG 0.25
 #define FIT_CONTRAST 16.0
 /* The share of the gamut's change (from the first frame to half_angle_max_deg) by which the
- * last frame is placed, and the display luminances below which a sample counts as black. */
+ * press's change counts as done (press_changes_to_deg), the share by which the last frame is
+ * placed (docs/seen.md: past it the print's frames stop following the schedule: courtyard's
+ * showed one exposure from about 8.5 degrees on), and the display luminance below which a
+ * sample counts as black. */
 #define CHANGE_DONE 0.97
+#define CHANGE_PLACED 0.6
 #define CHANGE_FLOOR (1.0 / 256)
 /* The colour inks' levels of the sub-gamut whose change is measured (every white level). */
 #define CHANGE_LEVELS 4
@@ -127,6 +131,16 @@ stops_of(const float *rgb)
     return log2(y);
 }
 
+/* The first step (at least 1) by which the cumulative change reaches `share`. */
+static int
+step_reaching(const double *cum, int steps, double share)
+{
+    int k = 1;
+    while (k < steps - 1 && cum[k] < share)
+        k++;
+    return k;
+}
+
 /* Where the gamut changes, from the first frame to half_angle_max_deg, and the frames placed
  * over it (when half_angles_auto is set). */
 static gp_status
@@ -152,12 +166,11 @@ fit_change(gp_ctx *ctx, gp_viewing_config *config, const gp_gamut *gamut)
             cum[t] = cum[t - 1] + change / (double)n;
         }
         const double total = cum[steps - 1];
-        int last = steps - 1;
-        while (last > 1 && cum[last - 1] >= CHANGE_DONE * total)
-            last--;
+        const int done = step_reaching(cum, steps, CHANGE_DONE * total);
+        const int last = step_reaching(cum, steps, CHANGE_PLACED * total);
         const double angle_last = gp_viewing_half_angle_deg(viewing, last);
         config->press_changes_from_deg = lo;
-        config->press_changes_to_deg = angle_last;
+        config->press_changes_to_deg = gp_viewing_half_angle_deg(viewing, done);
         if (config->half_angles_auto && total > 0) {
             /* frame t at the half angle where the change reaches t / (T - 1) of cum[last],
              * linear between the dense steps */

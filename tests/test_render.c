@@ -657,7 +657,7 @@ viewer_error(const gp_viewing_config *vc, int *dense)
                                      fmin(A[(k * (size_t)T + (size_t)t) * 3 + (size_t)ch], 1.0)));
         }
     for (int t = 0; t < T; t++)
-        GPT_NEAR(vt.h0_deg + t * vt.per_frame * vt.step_deg,
+        GPT_NEAR(vt.half_deg[t * vt.per_frame],
                  gp_viewing_half_angle_deg(f.viewing, t), 1e-9);
     *dense = vt.frames;
     gp__viewer_tables_free(f.ctx, &vt);
@@ -672,6 +672,14 @@ GP_TEST(viewer_tables_match_table)
     double e = viewer_error(&vc, &dense);
     GPT_CHECK_MSG(e < 2e-4, "light: the viewer's model differs by %g", e);
     GPT_CHECK(dense > 100);
+    /* frames placed unevenly, as gp_viewing_fit_gamut places them: each still a dense frame */
+    gp_viewing_config uneven = GP_VIEWING_INIT;
+    const double at[5] = {5, 5.3, 6, 8, 12};
+    uneven.frames = 5;
+    uneven.half_angles_listed = 1;
+    memcpy(uneven.half_angles_deg, at, sizeof at);
+    e = viewer_error(&uneven, &dense);
+    GPT_CHECK_MSG(e < 2e-4 && dense > 4, "uneven: the viewer's model differs by %g", e);
     vc.scenario = GP_SCENARIO_TILT;
     vc.normalize = GP_NORMALIZE_FRAME;
     vc.frames = 7;

@@ -151,6 +151,43 @@ GP_TEST(ssim_matches_scikit_image)
     gpt_ctx_destroy(ctx);
 }
 
+/* SSIM against a reference whose moments are filtered once gives gp__ssim_with's bits. */
+GP_TEST(ssim_against_reference_same_bits)
+{
+    gp_ctx *ctx = gpt_ctx();
+    static const int32_t sizes[][2] = {{128, 64}, {37, 23}, {13, 9}};
+    for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
+        const int32_t w = sizes[k][0], h = sizes[k][1];
+        const size_t n = (size_t)w * (size_t)h;
+        float *x = malloc(n * sizeof(float)), *y = malloc(n * sizeof(float));
+        float *map = malloc(n * sizeof(float));
+        float *ref = malloc(gp__ssim_reference_floats(w, h) * sizeof(float));
+        float *work = malloc(gp__ssim_against_floats(w, h) * sizeof(float));
+        GPT_REQUIRE(x && y && map && ref && work);
+        uint32_t r = 12345u + (uint32_t)k;
+        for (size_t i = 0; i < n; i++) {
+            r = r * 1664525u + 1013904223u;
+            x[i] = (float)(r >> 8) / 16777216.0f;
+            /* y: x blurred and shifted, so the two are alike but not equal */
+            y[i] = 0.7f * x[i] + 0.2f * x[(i + 3) % n] + 0.05f;
+        }
+        gp__ssim_scratch scratch;
+        GPT_OK(gp__ssim_scratch_create(ctx, w, h, &scratch));
+        double want = gp__ssim_with(&scratch, x, y, w, h, map);
+        gp__ssim_scratch_free(ctx, &scratch);
+        gp__ssim_reference(x, w, h, work, ref);
+        double got = gp__ssim_against(ref, x, y, w, h, work);
+        GPT_CHECK_MSG(got == want, "%dx%d: %.17g against %.17g", (int)w, (int)h, got, want);
+        GPT_CHECK(want > 0.1 && want < 0.99);
+        free(x);
+        free(y);
+        free(map);
+        free(ref);
+        free(work);
+    }
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST(ciede2000_sharma_pairs)
 {
     FILE *fp = fopen(SKIMAGE_CIEDE2000, "r");
@@ -317,6 +354,13 @@ GP_TEST(grey_scores_low_print_high)
     GPT_CHECK(sp->median_ssim > sg->median_ssim + 0.25);
     GPT_CHECK(sp->coverage > sg->coverage + 0.4);
     GPT_CHECK(sp->median_de2000 < sg->median_de2000);
+    /* a uniform ink is one picture in every frame: one exposure shown throughout */
+    fprintf(stderr, "grey: %d frames shown, %d distinct; print: %d shown, %d distinct\n",
+            sg->frames_shown, sg->shown_distinct, sp->frames_shown, sp->shown_distinct);
+    GPT_CHECK(sg->shown_distinct == 1);
+    GPT_CHECK(sg->frames_shown <= 3);
+    GPT_CHECK(sp->frames_shown >= sg->frames_shown + 5);
+    GPT_CHECK(sp->shown_distinct >= 5);
     /* the optimizer's own measures are those of its ink map */
     GPT_NEAR(so->median_ssim, sp->median_ssim, 1e-9);
     GPT_NEAR(so->coverage, sp->coverage, 1e-12);
@@ -333,8 +377,8 @@ GP_TEST(grey_scores_low_print_high)
 /* The measures of a print given as every pixel's own appearance (real: N * 3T floats), each
  * pixel its own colour, through pass 2's measures in strips as a print takes them. */
 static gp_status
-measure_pixels(gp_ctx *ctx, const gp_image *img, double key, const double *s, const float *real,
-               int frames, gp_seen *out)
+measure_pixels_with(gp_ctx *ctx, const gp_image *img, double key, const double *s,
+                    const float *real, int frames, bool exhaustive, gp_seen *out)
 {
     int32_t w = gp_image_width(img), h = gp_image_height(img);
     size_t n = (size_t)w * (size_t)h;
@@ -351,7 +395,7 @@ measure_pixels(gp_ctx *ctx, const gp_image *img, double key, const double *s, co
         colors.weight[i] = 1;
         ids[i] = (uint32_t)i;
     }
-    gp__measure_setup setup = {w, h, frames, key, s, &colors, real};
+    gp__measure_setup setup = {w, h, frames, key, s, &colors, real, exhaustive};
     gp__measure *m;
     gp_status st = gp__measure_begin(ctx, &setup, &m);
     int32_t per = gp__strip_rows(w, h, frames);
@@ -371,6 +415,13 @@ measure_pixels(gp_ctx *ctx, const gp_image *img, double key, const double *s, co
     free(colors.weight);
     free(ids);
     return st;
+}
+
+static gp_status
+measure_pixels(gp_ctx *ctx, const gp_image *img, double key, const double *s, const float *real,
+               int frames, gp_seen *out)
+{
+    return measure_pixels_with(ctx, img, key, s, real, frames, false, out);
 }
 
 GP_TEST(scaled_target_scores_perfectly)
@@ -429,6 +480,17 @@ GP_TEST(scaled_target_scores_perfectly)
     GPT_NEAR(seen.median_ssim, 1, 1e-6);
     GPT_NEAR(seen.median_de2000, 0, 1e-6);
     GPT_CHECK(seen.monotone && seen.distinct_exposures == T);
+    /* what each frame shows: its own exposure, to within the candidates' grid (1/8 stop) */
+    for (int t = 0; t < T; t++) {
+        if (!informative[t])
+            continue;
+        GPT_CHECK_MSG(fabs(seen.shown_exposure_per_frame[t] - s[t]) <= 1.0 / 16 + 1e-9,
+                      "frame %d: exposure %.3f, shown %.3f", t, s[t],
+                      seen.shown_exposure_per_frame[t]);
+        GPT_CHECK(seen.shown_ssim_per_frame[t] > 0.99);
+    }
+    GPT_CHECK_MSG(seen.frames_shown == count, "%d of %d frames shown", seen.frames_shown, count);
+    GPT_CHECK(seen.shown_distinct >= count - 1);
     /* adapting never invents clipping: with 5% of the print as bright as white in every frame,
      * no gain may exceed 1 */
     for (int i = 0; i < N; i += 20)
@@ -439,6 +501,114 @@ GP_TEST(scaled_target_scores_perfectly)
         GPT_CHECK_MSG(seen.gain_stops_per_frame[t] <= 1e-9, "frame %d: gain %.4f stops", t,
                       seen.gain_stops_per_frame[t]);
     GPT_CHECK(seen.median_ssim < 1 - 1e-3);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+/* The coarse-to-fine search for what each frame shows finds the whole grid's answer, on the
+ * print of every photograph of the test data (at 256 x 128, whose small copy is 128 x 64 as
+ * a full-size print's is). */
+GP_TEST(shown_search_matches_whole_grid)
+{
+    static const char *const names[] = {"city",  "courtyard", "forest",  "interior",
+                                        "night", "studio",    "sunrise", "sunset"};
+    enum { W = 256, H = 128, N = W * H, T = 20, DIMS = 3 * T };
+    gp_ctx *ctx = gpt_ctx();
+    gp_gamut *g;
+    gp_viewing *v;
+    gp_appearance *a;
+    default_press(ctx, &g, &v, &a);
+    float *real = malloc((size_t)N * DIMS * sizeof(float));
+    GPT_REQUIRE(real);
+    for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
+        gp_image *img = gpt_real_image(ctx, names[k], W, H);
+        gp_solution *sol;
+        GPT_OK(gp_optimize(ctx, img, g, a, NULL, &sol));
+        const uint8_t *q = gp_inkmap_data_const(gp_solution_inkmap(sol));
+        for (int i = 0; i < N; i++) {
+            double d[DIMS];
+            gpt_realize(g, a, q + (size_t)i * 4, d);
+            for (int j = 0; j < DIMS; j++)
+                real[(size_t)i * DIMS + (size_t)j] = (float)d[j];
+        }
+        double s0[T], key;
+        GPT_OK(gp_exposures_initial(ctx, img, T, GP_INIT_SWEEP, 1.0, s0, &key));
+        const double *s = gp_solution_exposures(sol);
+        gp_seen fast, whole;
+        GPT_OK(measure_pixels_with(ctx, img, key, s, real, T, false, &fast));
+        GPT_OK(measure_pixels_with(ctx, img, key, s, real, T, true, &whole));
+        int same = 0;
+        for (int t = 0; t < T; t++) {
+            same += fast.shown_exposure_per_frame[t] == whole.shown_exposure_per_frame[t];
+            GPT_CHECK_MSG(fast.shown_exposure_per_frame[t] == whole.shown_exposure_per_frame[t],
+                          "%s frame %d: the search finds %.3f (SSIM %.5f), the whole grid %.3f "
+                          "(SSIM %.5f)",
+                          names[k], t, fast.shown_exposure_per_frame[t],
+                          fast.shown_ssim_per_frame[t], whole.shown_exposure_per_frame[t],
+                          whole.shown_ssim_per_frame[t]);
+        }
+        fprintf(stderr, "%s: %d of %d frames the same; %d shown, %d distinct\n", names[k], same,
+                T, whole.frames_shown, whole.shown_distinct);
+        GPT_CHECK(fast.frames_shown == whole.frames_shown);
+        gp_solution_destroy(sol);
+        gp_image_destroy(img);
+    }
+    free(real);
+    gp_appearance_destroy(a);
+    gp_viewing_destroy(v);
+    gp_gamut_destroy(g);
+    gpt_ctx_destroy(ctx);
+}
+
+/* A conventional print, the bundled photograph tone mapped by a global operator (Reinhard et
+ * al. 2002's L / (1 + L) at key 0.18) as colour inks over full white, is one picture at every
+ * angle: it shows few exposures under the default viewing and schedule, and the default print
+ * shows many more. */
+GP_TEST(conventional_print_shows_few)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img;
+    GPT_OK(gp_image_read(ctx, GP_SOURCE_DIR "/data/courtyard.exr", &img));
+    const int32_t w = gp_image_width(img), h = gp_image_height(img);
+    gp_gamut *g;
+    gp_viewing *v;
+    gp_appearance *a;
+    default_press(ctx, &g, &v, &a);
+    gp_solution *sol;
+    GPT_OK(gp_optimize(ctx, img, g, a, NULL, &sol));
+    double s0[20], key;
+    GPT_OK(gp_exposures_initial(ctx, img, 20, GP_INIT_SWEEP, 1.0, s0, &key));
+    gp_inkmap *conv;
+    GPT_OK(gp_inkmap_create(ctx, w, h, &conv));
+    uint8_t *d = gp_inkmap_data(conv);
+    const float *px = gp_image_pixels_const(img);
+    for (size_t i = 0; i < (size_t)w * (size_t)h; i++) {
+        double y = gp_luminance(px + i * 3);
+        double l = 0.18 * y / key, scale = y > 0 ? l / (1 + l) / y : 0;
+        for (int c = 0; c < 3; c++) {
+            double x = px[i * 3 + (size_t)c] * scale;
+            x = x < 0 ? 0 : (x > 1 ? 1 : x);
+            d[i * 4 + (size_t)c] = (uint8_t)lround(255 * gp_srgb_encode((float)x));
+        }
+        d[i * 4 + 3] = 255;
+    }
+    gp_metrics mc;
+    GPT_OK(gp_metrics_compute(ctx, img, g, a, conv, gp_solution_exposures(sol), &mc));
+    const gp_seen *sc = &mc.seen, *so = &gp_solution_metrics(sol)->seen;
+    fprintf(stderr,
+            "conventional: %d frames shown, %d distinct, median SSIM %.3f; print: %d shown, %d "
+            "distinct, median SSIM %.3f\n",
+            sc->frames_shown, sc->shown_distinct, sc->median_ssim, so->frames_shown,
+            so->shown_distinct, so->median_ssim);
+    GPT_CHECK(sc->frames_shown <= 6);
+    GPT_CHECK(sc->shown_distinct <= 4);
+    GPT_CHECK(so->frames_shown >= sc->frames_shown + 8);
+    GPT_CHECK(so->median_ssim > sc->median_ssim);
+    gp_inkmap_destroy(conv);
+    gp_solution_destroy(sol);
+    gp_appearance_destroy(a);
+    gp_viewing_destroy(v);
+    gp_gamut_destroy(g);
     gp_image_destroy(img);
     gpt_ctx_destroy(ctx);
 }
@@ -581,7 +751,9 @@ GP_TEST(thresholds_full_size)
     }
 }
 
-GP_TEST_MAIN(GPT_CASE(ssim_matches_scikit_image), GPT_CASE(ciede2000_sharma_pairs),
+GP_TEST_MAIN(GPT_CASE(ssim_matches_scikit_image), GPT_CASE(ssim_against_reference_same_bits),
+             GPT_CASE(ciede2000_sharma_pairs),
              GPT_CASE(lab_matches_scikit_image), GPT_CASE(grey_scores_low_print_high),
              GPT_CASE(scaled_target_scores_perfectly), GPT_CASE(distinct_and_monotone),
-             GPT_CASE(eval_reproduces_print), GPT_CASE(thresholds_full_size))
+             GPT_CASE(eval_reproduces_print), GPT_CASE(thresholds_full_size),
+             GPT_CASE(shown_search_matches_whole_grid), GPT_CASE(conventional_print_shows_few))
