@@ -257,9 +257,9 @@ cmd_print(int argc, char **argv)
                 "%.2f of %.2f stops, inversions %.4f, %d iterations, %.2f s\n",
                 a.output, seen->frames_shown, m->frames, seen->shown_distinct,
                 seen->shown_span_stops, seen->coverage, seen->median_ssim, seen->median_de2000,
-                seen->informative_frames, seen->distinct_exposures, m->rmse,
-                m->exposure_span_stops, m->image_range_stops, m->inversion_rate,
-                gp_solution_iteration_count(sol), cli_seconds() - t0);
+                seen->informative_frames, seen->distinct_exposures, m->rmse, m->exposure_span_stops,
+                m->image_range_stops, m->inversion_rate, gp_solution_iteration_count(sol),
+                cli_seconds() - t0);
         const gp_viewing_config *vc = gp_viewing_get_config(press.viewing);
         if (vc->press_changes_to_deg > vc->press_changes_from_deg)
             fprintf(stderr,

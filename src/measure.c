@@ -37,7 +37,7 @@ struct gp__measure {
     float window[GP__SSIM_TAPS];
     gp_seen seen;
     double gain_cap[GP__MAX_FRAMES];
-    gp__shown *shown; /* the small copies for what each frame shows */
+    gp__shown *shown;   /* the small copies for what each frame shows */
     float *ring_rgb;    /* ring * width * 3: the last rows' pixels... */
     uint32_t *ring_ids; /* ring * width: ...and groups, from which SSIM's inputs are remade */
     int tasks;          /* threads that take frames in finish_rows: at most the frames */

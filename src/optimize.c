@@ -326,7 +326,8 @@ gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
     if (st == GP_OK) {
         memcpy(sol->exposures, best_s, (size_t)job.frames * sizeof(double));
         double t0 = gp__seconds(), write_s = 0;
-        gp__measure_setup ms = {width, height, job.frames, job.key, best_s, &job.colors, real, false};
+        gp__measure_setup ms = {width,  height,      job.frames, job.key,
+                                best_s, &job.colors, real,       false};
         st = gp__write_pass(ctx, &rows, NULL, g.groups, best_q, write, write_user, &ms,
                             &sol->metrics, &write_s);
         sol->metrics.image_range_stops = g.stats.range_stops;
@@ -449,7 +450,7 @@ gp_evaluate_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
     if (st == GP_OK) {
         double t0 = gp__seconds();
         gp__measure_setup ms = {width,          height,  m.frames, g.stats.key,
-                                sol->exposures, &colors, real,   false};
+                                sol->exposures, &colors, real,     false};
         st =
             gp__write_pass(ctx, &rows, &inks, g.groups, NULL, NULL, NULL, &ms, &sol->metrics, NULL);
         sol->metrics.image_range_stops = g.stats.range_stops;

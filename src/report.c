@@ -203,9 +203,9 @@ write_report(writer *w, const gp_report_source *src, const gp_solution *sol)
         const gp_optimize_config *c = gp_solution_config(sol);
         put_bool(w, "exact", c->exact != 0);
         put_number(w, "bin_stops", c->exact ? 0.0 : c->bin_stops);
-        put_text(w, "init", c->init == GP_INIT_PERCENTILE
-                                ? "percentile"
-                                : (c->init == GP_INIT_SWEEP ? "sweep" : "minmax"));
+        put_text(w, "init",
+                 c->init == GP_INIT_PERCENTILE ? "percentile"
+                                               : (c->init == GP_INIT_SWEEP ? "sweep" : "minmax"));
         put_number(w, "percentile", c->percentile);
         put_int(w, "neighbours", c->neighbours);
         put_int(w, "iterations_cap", c->iterations);

@@ -71,12 +71,10 @@ static void
 flush_block(gp__shown *sh, int32_t by, int32_t bx)
 {
     const size_t per = 3 + 3 * (size_t)sh->frames;
-    const int32_t rows_in = sh->height - by * sh->factor < sh->factor
-                                ? sh->height - by * sh->factor
-                                : sh->factor;
-    const int32_t cols_in = sh->width - bx * sh->factor < sh->factor
-                                ? sh->width - bx * sh->factor
-                                : sh->factor;
+    const int32_t rows_in =
+        sh->height - by * sh->factor < sh->factor ? sh->height - by * sh->factor : sh->factor;
+    const int32_t cols_in =
+        sh->width - bx * sh->factor < sh->factor ? sh->width - bx * sh->factor : sh->factor;
     const float inv = 1.0f / ((float)rows_in * (float)cols_in);
     float *a = sh->acc + (size_t)bx * per;
     float *s = sh->small + ((size_t)by * (size_t)sh->sw + (size_t)bx) * per;

@@ -21,8 +21,8 @@ typedef struct gp__shown gp__shown;
 
 /* Collects the small copies of a width x height print of `frames` frames whose groups'
  * appearances are real (groups * 3 frames floats, borrowed until gp__shown_end). */
-gp_status gp__shown_begin(gp_ctx *ctx, int32_t width, int32_t height, int frames,
-                          const float *real, gp__shown **out);
+gp_status gp__shown_begin(gp_ctx *ctx, int32_t width, int32_t height, int frames, const float *real,
+                          gp__shown **out);
 /* The next `rows` rows (in order from row 0): their pixels (3 floats) and group ids. */
 void gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_t *ids);
 

@@ -223,8 +223,8 @@ gp__ssim_with(const gp__ssim_scratch *scratch, const float *x, const float *y, i
  * with the arithmetic of gp__ssim_filter_row and gp__ssim_map_row (the same bits); `row`
  * holds width + 2 radius floats and `tmp` n. */
 GP__WIDE_VECTORS static void
-filter_plane(const float *in, int32_t width, int32_t height, const float *w, float *row,
-             float *tmp, float *out)
+filter_plane(const float *in, int32_t width, int32_t height, const float *w, float *row, float *tmp,
+             float *out)
 {
     const float wc = w[GP__SSIM_RADIUS];
     for (int32_t r = 0; r < height; r++) {

@@ -165,7 +165,8 @@ plan_sweep(const gp_viewing *viewing, double alo, gp__viewer_tables *vt)
     }
     double widest = 0;
     for (int t = 0; t + 1 < T; t++) {
-        double d = gp_viewing_half_angle_deg(viewing, t + 1) - gp_viewing_half_angle_deg(viewing, t);
+        double d =
+            gp_viewing_half_angle_deg(viewing, t + 1) - gp_viewing_half_angle_deg(viewing, t);
         widest = d > widest ? d : widest;
     }
     double want = alo * STEP_PER_ALPHA * 180 / PI;

@@ -100,9 +100,10 @@ gp__config_half_angle(const gp_viewing_config *c, int t)
 {
     if (c->half_angles_listed)
         return c->half_angles_deg[t];
-    return c->frames == 1 ? c->half_angle_min_deg
-                          : c->half_angle_min_deg +
-                                (c->half_angle_max_deg - c->half_angle_min_deg) * t / (c->frames - 1);
+    return c->frames == 1
+               ? c->half_angle_min_deg
+               : c->half_angle_min_deg +
+                     (c->half_angle_max_deg - c->half_angle_min_deg) * t / (c->frames - 1);
 }
 
 /* The frames' geometry (issue 3, "Viewing conditions"), with a check of each frame. */

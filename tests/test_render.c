@@ -657,8 +657,7 @@ viewer_error(const gp_viewing_config *vc, int *dense)
                                      fmin(A[(k * (size_t)T + (size_t)t) * 3 + (size_t)ch], 1.0)));
         }
     for (int t = 0; t < T; t++)
-        GPT_NEAR(vt.half_deg[t * vt.per_frame],
-                 gp_viewing_half_angle_deg(f.viewing, t), 1e-9);
+        GPT_NEAR(vt.half_deg[t * vt.per_frame], gp_viewing_half_angle_deg(f.viewing, t), 1e-9);
     *dense = vt.frames;
     gp__viewer_tables_free(f.ctx, &vt);
     teardown(&f);

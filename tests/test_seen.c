@@ -547,8 +547,8 @@ GP_TEST(shown_search_matches_whole_grid)
                           fast.shown_ssim_per_frame[t], whole.shown_exposure_per_frame[t],
                           whole.shown_ssim_per_frame[t]);
         }
-        fprintf(stderr, "%s: %d of %d frames the same; %d shown, %d distinct\n", names[k], same,
-                T, whole.frames_shown, whole.shown_distinct);
+        fprintf(stderr, "%s: %d of %d frames the same; %d shown, %d distinct\n", names[k], same, T,
+                whole.frames_shown, whole.shown_distinct);
         GPT_CHECK(fast.frames_shown == whole.frames_shown);
         gp_solution_destroy(sol);
         gp_image_destroy(img);
@@ -752,8 +752,8 @@ GP_TEST(thresholds_full_size)
 }
 
 GP_TEST_MAIN(GPT_CASE(ssim_matches_scikit_image), GPT_CASE(ssim_against_reference_same_bits),
-             GPT_CASE(ciede2000_sharma_pairs),
-             GPT_CASE(lab_matches_scikit_image), GPT_CASE(grey_scores_low_print_high),
-             GPT_CASE(scaled_target_scores_perfectly), GPT_CASE(distinct_and_monotone),
-             GPT_CASE(eval_reproduces_print), GPT_CASE(thresholds_full_size),
-             GPT_CASE(shown_search_matches_whole_grid), GPT_CASE(conventional_print_shows_few))
+             GPT_CASE(ciede2000_sharma_pairs), GPT_CASE(lab_matches_scikit_image),
+             GPT_CASE(grey_scores_low_print_high), GPT_CASE(scaled_target_scores_perfectly),
+             GPT_CASE(distinct_and_monotone), GPT_CASE(eval_reproduces_print),
+             GPT_CASE(thresholds_full_size), GPT_CASE(shown_search_matches_whole_grid),
+             GPT_CASE(conventional_print_shows_few))

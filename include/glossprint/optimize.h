@@ -90,11 +90,11 @@ typedef struct gp_seen {
     double shown_exposure_per_frame[256]; /**< the exposure frame t shows, stops (its own
                                                exposure when no candidate is informative) */
     double shown_ssim_per_frame[256];     /**< that candidate's SSIM (0: none informative) */
-    int frames_shown;         /**< informative frames whose shown exposure is within 0.5 stop
-                                   of their own: the sweep the viewer really sees */
-    double shown_span_stops;  /**< largest minus smallest shown exposure of those frames */
-    int shown_distinct;       /**< 1 + consecutive informative frames whose shown exposures
-                                   differ by at least 0.25 stop */
+    int frames_shown;        /**< informative frames whose shown exposure is within 0.5 stop
+                                  of their own: the sweep the viewer really sees */
+    double shown_span_stops; /**< largest minus smallest shown exposure of those frames */
+    int shown_distinct;      /**< 1 + consecutive informative frames whose shown exposures
+                                  differ by at least 0.25 stop */
 } gp_seen;
 
 /** The measures of a print: Eq. 1 and its kin, and the print as seen. */

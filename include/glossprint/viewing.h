@@ -80,11 +80,11 @@ typedef struct gp_viewing_config {
                                     must strictly rise; half_angle_min_deg and
                                     half_angle_max_deg are then taken from its ends */
     double half_angles_deg[GP_MAX_FRAMES]; /**< the frames' half angles, when listed */
-    double press_changes_from_deg; /**< set by gp_viewing_fit_gamut: the half angles between
-                                        which the gamut's appearance changes (past the glare
-                                        near the mirror, up to where 97% of its change is
-                                        done), where a print can sweep; 0 and 0 when not
-                                        fitted. Informational: gp_viewing_create ignores them */
+    double press_changes_from_deg;         /**< set by gp_viewing_fit_gamut: the half angles between
+                                                which the gamut's appearance changes (past the glare
+                                                near the mirror, up to where 97% of its change is
+                                                done), where a print can sweep; 0 and 0 when not
+                                                fitted. Informational: gp_viewing_create ignores them */
     double press_changes_to_deg;
 } gp_viewing_config;
 
