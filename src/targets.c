@@ -106,11 +106,12 @@ gp__exposure_fit(size_t n, const uint32_t *order, const float *h, const double *
 /* The sweep's ends: the dark percentile's target in the first frame and the bright one's in the
  * last (linear), the fewest stops a frame and the most stops in all (measured on the eight
  * photographs of the test data, docs/seen.md: with the frames placed where the press changes,
- * the virtual press shows at most about 5 stops; a 10-stop request left courtyard's last frames
- * all showing its darkest reach, 6 let 17 of 20 frames show their own exposure). */
+ * the virtual press shows about 4 to 5 stops; of courtyard's 20 frames 15 showed their own
+ * exposure under a 10-stop cap (6.74 stops asked), 17 under 6 and 19 under 5.5, the other
+ * photographs asking for less than 5.5 anyway). */
 #define SWEEP_DARK 0.05
 #define SWEEP_LIGHT 0.9
-#define SWEEP_MAX_SPAN 6.0
+#define SWEEP_MAX_SPAN 5.5
 
 /* The sweep (docs/seen.md): the dark percentile at SWEEP_DARK in the first frame, the bright one
  * at SWEEP_LIGHT in the last, the span between kept within [GP__SWEEP_GAP (T - 1),
