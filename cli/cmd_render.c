@@ -227,6 +227,7 @@ render_frames(gp_ctx *ctx, const render_args *a, const cli_setup *s, frames *f)
         gp_viewing_config one = s->viewing_config;
         one.frames = 1;
         one.half_angle_min_deg = one.half_angle_max_deg = a->half_angle;
+        one.half_angles_listed = 0;
         gp_viewing *vw = NULL;
         gp_appearance *ap = NULL;
         st = gp_viewing_create(ctx, &one, &vw);
@@ -345,6 +346,7 @@ render_streamed(gp_ctx *ctx, const render_args *a, const cli_setup *s)
     gp_viewing_config one = s->viewing_config;
     one.frames = 1;
     one.half_angle_min_deg = one.half_angle_max_deg = a->half_angle;
+    one.half_angles_listed = 0;
     gp_viewing *vw = NULL;
     gp_appearance *ap = NULL;
     gp_status st = gp_viewing_create(ctx, &one, &vw);

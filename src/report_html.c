@@ -244,10 +244,14 @@ static void
 plot_exposures(FILE *fp, const gp_report_html_source *src, const double *angles)
 {
     const int T = gp_viewing_frames(src->viewing);
-    gp__series s[2];
+    gp__series s[3];
     int n = 0;
     if (src->exposures)
         s[n++] = (gp__series){"optimized", palette[0], 0, 0, T, angles, src->exposures};
+    if (src->metrics)
+        s[n++] =
+            (gp__series){"shown (what each frame looks like)",       palette[2], 0, 0, T, angles,
+                         src->metrics->seen.shown_exposure_per_frame};
     if (src->initial_exposures)
         s[n++] = (gp__series){"initial", palette[1], 1, 0, T, angles, src->initial_exposures};
     gp__plot p = {"exposures",
@@ -581,11 +585,15 @@ write_measures_table(FILE *fp, const gp_report_html_source *src)
     const gp_metrics *m = src->metrics;
     const gp_seen *seen = &m->seen;
     fputs("<table>\n", fp);
+    row(fp, "frames shown",
+        "%d of %d frames show their own exposure (within 0.5 stop); %d "
+        "distinct, over %.2f stops",
+        seen->frames_shown, m->frames, seen->shown_distinct, seen->shown_span_stops);
     row(fp, "coverage (as seen)", "%.3f of the pixels shown well by some frame", seen->coverage);
     row(fp, "median SSIM (as seen)", "%.3f over %d informative frames of %d", seen->median_ssim,
         seen->informative_frames, m->frames);
     row(fp, "median CIEDE2000 (as seen)", "%.2f", seen->median_de2000);
-    row(fp, "distinct exposures", "%d of %d frames, %s", seen->distinct_exposures, m->frames,
+    row(fp, "distinct exposures asked", "%d of %d frames, %s", seen->distinct_exposures, m->frames,
         seen->monotone ? "strictly monotone" : "not monotone");
     row(fp, "rmse (all pixels, frames, channels)", "%.5f", m->rmse);
     row(fp, "exposure span", "%.2f stops (the image spans %.2f)", m->exposure_span_stops,

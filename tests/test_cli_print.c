@@ -154,4 +154,127 @@ GP_TEST(errors)
     GPT_CHECK(strstr(gpt_cli_stderr(), "nope.tif") != NULL);
 }
 
-GP_TEST_MAIN(GPT_CASE(print_and_eval), GPT_CASE(refuses_to_overwrite_input), GPT_CASE(errors))
+/* The report's element `key` of array `name` in section `section`. */
+static double
+get_element(json_object *root, const char *section, const char *name, size_t i)
+{
+    json_object *s, *a;
+    GPT_REQUIRE(json_object_object_get_ex(root, section, &s));
+    GPT_REQUIRE(json_object_object_get_ex(s, name, &a));
+    GPT_REQUIRE(json_object_is_type(a, json_type_array) && i < json_object_array_length(a));
+    return json_object_get_double(json_object_array_get_idx(a, i));
+}
+
+static const char *
+get_text(json_object *root, const char *section, const char *key)
+{
+    json_object *s, *v;
+    GPT_REQUIRE(json_object_object_get_ex(root, section, &s));
+    GPT_REQUIRE(json_object_object_get_ex(s, key, &v));
+    return json_object_get_string(v);
+}
+
+static char *
+read_all(const char *path, size_t *n)
+{
+    FILE *fp = fopen(path, "rb");
+    GPT_REQUIRE(fp != NULL);
+    GPT_REQUIRE(fseek(fp, 0, SEEK_END) == 0);
+    long size = ftell(fp);
+    GPT_REQUIRE(size >= 0 && fseek(fp, 0, SEEK_SET) == 0);
+    char *data = malloc((size_t)size + 1);
+    GPT_REQUIRE(data != NULL);
+    *n = fread(data, 1, (size_t)size, fp);
+    fclose(fp);
+    return data;
+}
+
+static bool
+same_file(const char *a, const char *b)
+{
+    size_t na, nb;
+    char *x = read_all(a, &na), *y = read_all(b, &nb);
+    bool same = na == nb && memcmp(x, y, na) == 0;
+    free(x);
+    free(y);
+    return same;
+}
+
+/* Runs the command, which must succeed. */
+static void
+run_ok(const char *cmd)
+{
+    int rc = gpt_cli(cmd);
+    GPT_CHECK_MSG(rc == 0, "%s: %d %s", cmd, rc, gpt_cli_stderr());
+    GPT_REQUIRE(rc == 0);
+}
+
+/* The frames where the press changes: print places them and says so, the report lists them,
+ * render and eval take them from it, and a listed placement is the user's. */
+GP_TEST(frames_where_the_press_changes)
+{
+    const char *in = small_hdr("courtyard", 64, 32);
+    char cmd[4096];
+    const char *inks = gpt_tmp("inks.tif"), *report = gpt_tmp("inks.json");
+    snprintf(cmd, sizeof cmd, "print '%s' -o '%s'", in, inks);
+    run_ok(cmd);
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "frames at their own exposure") != NULL, "%s",
+                  gpt_cli_stderr());
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "this press changes between half angles of 5.00") !=
+                      NULL,
+                  "%s", gpt_cli_stderr());
+    json_object *r = load_json(report);
+    GPT_CHECK(strcmp(get_text(r, "viewing", "half_angles"), "auto") == 0);
+    GPT_CHECK(strcmp(get_text(r, "method", "init"), "sweep") == 0);
+    const double h0 = get_element(r, "viewing", "half_angles_deg", 0);
+    const double h5 = get_element(r, "viewing", "half_angles_deg", 5);
+    const double h19 = get_element(r, "viewing", "half_angles_deg", 19);
+    GPT_NEAR(h0, 5.0, 1e-9);
+    GPT_CHECK(h19 < 12 && h19 > h5 && h5 > h0);
+    GPT_CHECK(get_element(r, "viewing", "press_changes_deg", 1) > h19);
+    /* render finds frame 5 where the report put it */
+    snprintf(cmd, sizeof cmd, "render '%s' --frame 5 -o '%s'", inks, gpt_tmp("f5.pfm"));
+    run_ok(cmd);
+    snprintf(cmd, sizeof cmd, "render '%s' --half-angle %.17g -o '%s'", inks, h5,
+             gpt_tmp("h5.pfm"));
+    run_ok(cmd);
+    GPT_CHECK(same_file(gpt_tmp("f5.pfm"), gpt_tmp("h5.pfm")));
+    /* eval with the report's exposures measures the same frames */
+    snprintf(cmd, sizeof cmd, "eval '%s' --hdr '%s' --exposures '%s' --report '%s' --quiet", inks,
+             in, report, gpt_tmp("e.json"));
+    run_ok(cmd);
+    json_object *e = load_json(gpt_tmp("e.json"));
+    for (size_t t = 0; t < 20; t++)
+        GPT_NEAR(get_element(e, "viewing", "half_angles_deg", t),
+                 get_element(r, "viewing", "half_angles_deg", t), 1e-12);
+    json_object_put(e);
+    json_object_put(r);
+    /* a list of the user's */
+    snprintf(cmd, sizeof cmd, "print '%s' -o '%s' --half-angles 5,6,8.5 --quiet", in, inks);
+    run_ok(cmd);
+    r = load_json(report);
+    GPT_CHECK(get_number(r, "viewing", "frames") == 3);
+    GPT_CHECK(strcmp(get_text(r, "viewing", "half_angles"), "listed") == 0);
+    GPT_NEAR(get_element(r, "viewing", "half_angles_deg", 1), 6, 1e-12);
+    GPT_NEAR(get_element(r, "viewing", "half_angles_deg", 2), 8.5, 1e-12);
+    json_object_put(r);
+    /* even frames, as before */
+    snprintf(cmd, sizeof cmd, "print '%s' -o '%s' --half-angles even --frames 4 --quiet", in, inks);
+    run_ok(cmd);
+    r = load_json(report);
+    GPT_CHECK(strcmp(get_text(r, "viewing", "half_angles"), "even") == 0);
+    GPT_NEAR(get_element(r, "viewing", "half_angles_deg", 1), 5 + 40.0 / 3, 1e-9);
+    json_object_put(r);
+    /* lists that are not one */
+    static const char *const bad[] = {"5,4", "5,,6", "5,x", "90", "", "auto,5"};
+    for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+        snprintf(cmd, sizeof cmd, "print '%s' -o '%s' --half-angles '%s' --quiet", in,
+                 gpt_tmp("bad.tif"), bad[k]);
+        GPT_CHECK_MSG(gpt_cli(cmd) == 1, "--half-angles '%s'", bad[k]);
+        GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "--half-angles") != NULL, "%s", gpt_cli_stderr());
+        GPT_CHECK(!gpt_file_exists(gpt_tmp("bad.tif")));
+    }
+}
+
+GP_TEST_MAIN(GPT_CASE(print_and_eval), GPT_CASE(refuses_to_overwrite_input), GPT_CASE(errors),
+             GPT_CASE(frames_where_the_press_changes))

@@ -207,5 +207,81 @@ GP_TEST(probe_path_copied)
     gpt_ctx_destroy(ctx);
 }
 
+/* Listed half angles: the frames are where the list says, its ends are the min and max, and a
+ * list that does not strictly rise is refused naming the entry. */
+GP_TEST(listed_half_angles)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_viewing_config c = GP_VIEWING_INIT;
+    const double at[4] = {2, 3.5, 7, 20};
+    c.frames = 4;
+    c.half_angles_listed = 1;
+    memcpy(c.half_angles_deg, at, sizeof at);
+    gp_viewing *vw;
+    GPT_OK(gp_viewing_create(ctx, &c, &vw));
+    for (int t = 0; t < 4; t++) {
+        double l, v;
+        GPT_NEAR(gp_viewing_half_angle_deg(vw, t), at[t], 1e-12);
+        gp_viewing_angles_deg(vw, t, &l, &v);
+        GPT_NEAR(l, 2 * at[t] - 45, 1e-12);
+    }
+    GPT_NEAR(gp_viewing_get_config(vw)->half_angle_min_deg, 2, 1e-12);
+    GPT_NEAR(gp_viewing_get_config(vw)->half_angle_max_deg, 20, 1e-12);
+    gp_viewing_destroy(vw);
+    gpt_ctx_destroy(ctx);
+    c.half_angles_deg[2] = 3.5;
+    expect_invalid(&c, "half_angles_deg[2]", "strictly rising");
+    c.half_angles_deg[2] = NAN;
+    expect_invalid(&c, "half_angles_deg[2]", NULL);
+}
+
+/* Fitted to the virtual press, the frames start where its darkest ink falls to 1/16 of the
+ * white, rise strictly, end at most at half_angle_max_deg, and are densest where the gamut
+ * changes fastest (near the first frame); the press's range reaches beyond the last frame. */
+GP_TEST(frames_placed_where_the_press_changes)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_gamut *g;
+    GPT_OK(gp_gamut_virtual(ctx, NULL, 16, &g));
+    gp_viewing_config c = GP_VIEWING_INIT;
+    GPT_OK(gp_viewing_fit_gamut(ctx, &c, g));
+    GPT_CHECK(c.half_angles_listed == 1);
+    GPT_NEAR(c.half_angles_deg[0], 5.0, 1e-9);
+    for (int t = 1; t < c.frames; t++)
+        GPT_CHECK_MSG(c.half_angles_deg[t] > c.half_angles_deg[t - 1], "frame %d", t);
+    const double last = c.half_angles_deg[c.frames - 1];
+    fprintf(stderr, "frames %.2f to %.2f; the press changes from %.2f to %.2f\n",
+            c.half_angles_deg[0], last, c.press_changes_from_deg, c.press_changes_to_deg);
+    GPT_CHECK(last > 6 && last < 12);
+    GPT_NEAR(c.half_angle_max_deg, last, 1e-12);
+    GPT_NEAR(c.press_changes_from_deg, 5.0, 1e-9);
+    GPT_CHECK(c.press_changes_to_deg > 12 && c.press_changes_to_deg < 25);
+    /* steps grow away from the mirror, where the gamut changes more slowly */
+    GPT_CHECK(c.half_angles_deg[c.frames - 1] - c.half_angles_deg[c.frames - 2] >
+              2 * (c.half_angles_deg[1] - c.half_angles_deg[0]));
+    gp_viewing *vw;
+    GPT_OK(gp_viewing_create(ctx, &c, &vw));
+    GPT_NEAR(gp_viewing_half_angle_deg(vw, 7), c.half_angles_deg[7], 1e-12);
+    gp_viewing_destroy(vw);
+    /* a given list, or even frames, stand */
+    gp_viewing_config even = GP_VIEWING_INIT;
+    even.half_angles_auto = 0;
+    GPT_OK(gp_viewing_fit_gamut(ctx, &even, g));
+    GPT_CHECK(even.half_angles_listed == 0);
+    GPT_NEAR(even.half_angle_min_deg, 5.0, 1e-9);
+    GPT_NEAR(even.half_angle_max_deg, 45, 1e-12);
+    gp_viewing_config again = c;
+    GPT_OK(gp_viewing_fit_gamut(ctx, &again, g));
+    GPT_CHECK(memcmp(again.half_angles_deg, c.half_angles_deg, sizeof c.half_angles_deg) == 0);
+    /* a lower max ends the frames there */
+    gp_viewing_config low = GP_VIEWING_INIT;
+    low.half_angle_max_deg = 6;
+    GPT_OK(gp_viewing_fit_gamut(ctx, &low, g));
+    GPT_CHECK(low.half_angles_listed == 1 && low.half_angles_deg[low.frames - 1] <= 6 + 1e-9);
+    gp_gamut_destroy(g);
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST_MAIN(GPT_CASE(light_scenario), GPT_CASE(tilt_scenario), GPT_CASE(bad_settings),
-             GPT_CASE(probe_errors), GPT_CASE(probe_path_copied))
+             GPT_CASE(probe_errors), GPT_CASE(probe_path_copied), GPT_CASE(listed_half_angles),
+             GPT_CASE(frames_placed_where_the_press_changes))
