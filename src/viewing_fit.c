@@ -12,9 +12,13 @@
 #include <math.h>
 #include <string.h>
 
-/* The half-angle steps searched (degrees) and the contrast (white / darkest) that counts. */
+/* The half-angle steps searched (degrees) and the contrast (white / darkest) that counts: 7
+ * puts the virtual press's first frame at 4.5 degrees. Measured over the eight photographs of
+ * the test data (docs/seen.md): the frames that showed their own exposure numbered 87 from
+ * 5.0 degrees (contrast 16), 117 from 4.75, 122 from 4.5, 105 from 4.25 and 97 from 4.0, where
+ * the first frames were veiled (lowest SSIM 0.77 to 0.82 on three photographs). */
 #define FIT_STEP_DEG 0.25
-#define FIT_CONTRAST 16.0
+#define FIT_CONTRAST 7.0
 /* The share of the gamut's change (from the first frame to half_angle_max_deg) by which the
  * press's change counts as done (press_changes_to_deg), the share by which the last frame is
  * placed (docs/seen.md: past it the print's frames stop following the schedule: courtyard's

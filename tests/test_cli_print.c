@@ -220,7 +220,7 @@ GP_TEST(frames_where_the_press_changes)
     run_ok(cmd);
     GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "frames at their own exposure") != NULL, "%s",
                   gpt_cli_stderr());
-    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "this press changes between half angles of 5.00") !=
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "this press changes between half angles of 4.50") !=
                       NULL,
                   "%s", gpt_cli_stderr());
     json_object *r = load_json(report);
@@ -229,7 +229,7 @@ GP_TEST(frames_where_the_press_changes)
     const double h0 = get_element(r, "viewing", "half_angles_deg", 0);
     const double h5 = get_element(r, "viewing", "half_angles_deg", 5);
     const double h19 = get_element(r, "viewing", "half_angles_deg", 19);
-    GPT_NEAR(h0, 5.0, 1e-9);
+    GPT_NEAR(h0, 4.5, 1e-9);
     GPT_CHECK(h19 < 12 && h19 > h5 && h5 > h0);
     GPT_CHECK(get_element(r, "viewing", "press_changes_deg", 1) > h19);
     /* render finds frame 5 where the report put it */
@@ -263,7 +263,7 @@ GP_TEST(frames_where_the_press_changes)
     run_ok(cmd);
     r = load_json(report);
     GPT_CHECK(strcmp(get_text(r, "viewing", "half_angles"), "even") == 0);
-    GPT_NEAR(get_element(r, "viewing", "half_angles_deg", 1), 5 + 40.0 / 3, 1e-9);
+    GPT_NEAR(get_element(r, "viewing", "half_angles_deg", 1), 4.5 + 40.5 / 3, 1e-9);
     json_object_put(r);
     /* lists that are not one */
     static const char *const bad[] = {"5,4", "5,,6", "5,x", "90", "", "auto,5"};

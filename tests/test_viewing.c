@@ -236,8 +236,8 @@ GP_TEST(listed_half_angles)
 }
 
 /* Fitted to the virtual press, the frames start where its darkest ink falls to 1/16 of the
- * white, rise strictly, end at most at half_angle_max_deg, and are densest where the gamut
- * changes fastest (near the first frame); the press's range reaches beyond the last frame. */
+ * white (4.5 degrees), rise strictly, end at most at half_angle_max_deg, and are densest where the
+ * gamut changes fastest (near the first frame); the press's range reaches beyond the last frame. */
 GP_TEST(frames_placed_where_the_press_changes)
 {
     gp_ctx *ctx = gpt_ctx();
@@ -246,7 +246,7 @@ GP_TEST(frames_placed_where_the_press_changes)
     gp_viewing_config c = GP_VIEWING_INIT;
     GPT_OK(gp_viewing_fit_gamut(ctx, &c, g));
     GPT_CHECK(c.half_angles_listed == 1);
-    GPT_NEAR(c.half_angles_deg[0], 5.0, 1e-9);
+    GPT_NEAR(c.half_angles_deg[0], 4.5, 1e-9);
     for (int t = 1; t < c.frames; t++)
         GPT_CHECK_MSG(c.half_angles_deg[t] > c.half_angles_deg[t - 1], "frame %d", t);
     const double last = c.half_angles_deg[c.frames - 1];
@@ -254,7 +254,7 @@ GP_TEST(frames_placed_where_the_press_changes)
             c.half_angles_deg[0], last, c.press_changes_from_deg, c.press_changes_to_deg);
     GPT_CHECK(last > 6 && last < 12);
     GPT_NEAR(c.half_angle_max_deg, last, 1e-12);
-    GPT_NEAR(c.press_changes_from_deg, 5.0, 1e-9);
+    GPT_NEAR(c.press_changes_from_deg, 4.5, 1e-9);
     GPT_CHECK(c.press_changes_to_deg > 12 && c.press_changes_to_deg < 25);
     /* steps grow away from the mirror, where the gamut changes more slowly */
     GPT_CHECK(c.half_angles_deg[c.frames - 1] - c.half_angles_deg[c.frames - 2] >
@@ -268,7 +268,7 @@ GP_TEST(frames_placed_where_the_press_changes)
     even.half_angles_auto = 0;
     GPT_OK(gp_viewing_fit_gamut(ctx, &even, g));
     GPT_CHECK(even.half_angles_listed == 0);
-    GPT_NEAR(even.half_angle_min_deg, 5.0, 1e-9);
+    GPT_NEAR(even.half_angle_min_deg, 4.5, 1e-9);
     GPT_NEAR(even.half_angle_max_deg, 45, 1e-12);
     gp_viewing_config again = c;
     GPT_OK(gp_viewing_fit_gamut(ctx, &again, g));

@@ -100,7 +100,7 @@ typedef struct gp_viewing gp_viewing;
  * Fits a viewing to a gamut (docs/seen.md): when config->half_angle_min_auto is set, moves
  * half_angle_min_deg up to the first half angle (in steps of 0.25 degrees, below
  * half_angle_max_deg) at which the gamut's darkest sample, seen as gp_normalize WHITE does, is at
- * most 1/16 of the white. Nearer the mirror every ink glares brighter than the white (the
+ * most 1/7 of the white (4.5 degrees for the virtual press). Nearer the mirror every ink glares brighter than the white (the
  * colour inks' surface reflection follows the metal's sharp lobe), so no frame there can show
  * an image. Leaves it as it is when the gamut has contrast from the start or never.
  * Then, unless half_angles_listed is set, sets press_changes_from_deg and press_changes_to_deg:
