@@ -100,14 +100,14 @@ typedef struct gp_viewing gp_viewing;
  * Fits a viewing to a gamut (docs/seen.md): when config->half_angle_min_auto is set, moves
  * half_angle_min_deg up to the first half angle (in steps of 0.25 degrees, below
  * half_angle_max_deg) at which the gamut's darkest sample, seen as gp_normalize WHITE does, is at
- * most 1/7 of the white (4.5 degrees for the virtual press). Nearer the mirror every ink glares brighter than the white (the
- * colour inks' surface reflection follows the metal's sharp lobe), so no frame there can show
- * an image. Leaves it as it is when the gamut has contrast from the start or never.
- * Then, unless half_angles_listed is set, sets press_changes_from_deg and press_changes_to_deg:
- * from the first frame's half angle to the one by which 97% of the gamut's change up to
- * half_angle_max_deg is done, the change of a step being the mean absolute change, in stops, of
- * the samples' display luminances (relative to the white, clipped at 1 and at 1/256). When
- * half_angles_auto is also set, lists the frames over that range, each step an equal share of
+ * most 1/7 of the white (4.5 degrees for the virtual press). Nearer the mirror every ink glares
+ * brighter than the white (the colour inks' surface reflection follows the metal's sharp lobe), so
+ * no frame there can show an image. Leaves it as it is when the gamut has contrast from the start
+ * or never. Then, unless half_angles_listed is set, sets press_changes_from_deg and
+ * press_changes_to_deg: from the first frame's half angle to the one by which 97% of the gamut's
+ * change up to half_angle_max_deg is done, the change of a step being the mean absolute change, in
+ * stops, of the samples' display luminances (relative to the white, clipped at 1 and at 1/256).
+ * When half_angles_auto is also set, lists the frames over that range, each step an equal share of
  * the change (half_angles_listed, half_angles_deg, and the ends in half_angle_min_deg and
  * half_angle_max_deg). Errors: GP_ERR_INVALID_ARG (a viewing gp_viewing_create refuses),
  * GP_ERR_NOMEM.
