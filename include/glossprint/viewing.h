@@ -70,9 +70,10 @@ typedef struct gp_viewing_config {
                                     half_angle_min_deg stands. gp_viewing_create ignores it. */
     int half_angles_auto;      /**< 1 (default): gp_viewing_fit_gamut places the frames where
                                     the gamut changes (docs/seen.md, "Frames where the press
-                                    changes"): from the first frame (above) to where the gamut
-                                    stops changing, at most half_angle_max_deg, each frame an
-                                    equal share of the change; it fills half_angles_deg. 0:
+                                    changes"): from the first frame (above) to where 60% of the
+                                    gamut's change is done, at most half_angle_max_deg, each
+                                    frame an equal share of the change; it fills
+                                    half_angles_deg. 0:
                                     frames evenly spaced from half_angle_min_deg to
                                     half_angle_max_deg, or the given list. gp_viewing_create
                                     ignores it. */
@@ -107,10 +108,11 @@ typedef struct gp_viewing gp_viewing;
  * press_changes_to_deg: from the first frame's half angle to the one by which 97% of the gamut's
  * change up to half_angle_max_deg is done, the change of a step being the mean absolute change, in
  * stops, of the samples' display luminances (relative to the white, clipped at 1 and at 1/256).
- * When half_angles_auto is also set, lists the frames over that range, each step an equal share of
- * the change (half_angles_listed, half_angles_deg, and the ends in half_angle_min_deg and
- * half_angle_max_deg). Errors: GP_ERR_INVALID_ARG (a viewing gp_viewing_create refuses),
- * GP_ERR_NOMEM.
+ * When half_angles_auto is also set, lists the frames from the first frame's half angle to the one
+ * by which 60% of that change is done (past it a print's frames stop following its schedule),
+ * each step an equal share of the change (half_angles_listed, half_angles_deg, and the ends in
+ * half_angle_min_deg and half_angle_max_deg). Errors: GP_ERR_INVALID_ARG (a viewing
+ * gp_viewing_create refuses), GP_ERR_NOMEM.
  */
 GP_API gp_status gp_viewing_fit_gamut(gp_ctx *ctx, gp_viewing_config *config,
                                       const gp_gamut *gamut);
