@@ -69,7 +69,7 @@ def min_ssim(s):
     return min(v) if v else 0.0
 rows = ["| photograph | frames shown | shown distinct | shown span (stops) | median SSIM "
         "| coverage | median CIEDE2000 | lowest SSIM | best conventional, our sweep (shown / SSIM) "
-        "| paper method (shown / SSIM / coverage) | meets the floors |",
+        "| paper method (shown / distinct / SSIM / coverage) | meets the floors |",
         "|---|---|---|---|---|---|---|---|---|---|---|"]
 for d in sorted(glob.glob(os.path.join(out, "*/"))):
     name = os.path.basename(d.rstrip("/"))
@@ -83,11 +83,12 @@ for d in sorted(glob.glob(os.path.join(out, "*/"))):
               ours["coverage"] >= 0.90 and ours["median_de2000"] <= 8 and
               min_ssim(ours) >= 0.70 and ours["frames_shown"] >= best_shown + 8 and
               ours["median_ssim"] > best_ssim)
-    rows.append("| %s | %d | %d | %.2f | %.3f | %.3f | %.2f | %.3f | %d / %.3f | %d / %.3f / %.3f "
-                "| %s |" % (
+    rows.append("| %s | %d | %d | %.2f | %.3f | %.3f | %.2f | %.3f | %d / %.3f "
+                "| %d / %d / %.3f / %.3f | %s |" % (
         name, ours["frames_shown"], ours["shown_distinct"], ours["shown_span_stops"],
         ours["median_ssim"], ours["coverage"], ours["median_de2000"], min_ssim(ours),
-        best_shown, best_ssim, paper["frames_shown"], paper["median_ssim"], paper["coverage"],
+        best_shown, best_ssim, paper["frames_shown"], paper["shown_distinct"],
+        paper["median_ssim"], paper["coverage"],
         "yes" if floors else "no"))
 open(os.path.join(out, "table.md"), "w").write("\n".join(rows) + "\n")
 print("\n".join(rows))
