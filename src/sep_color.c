@@ -116,6 +116,53 @@ profile_id(cmsHPROFILE h, char out[33])
         snprintf(out + 2 * i, 3, "%02x", id[i]);
 }
 
+static const char *const intent_names[4] = {"perceptual", "relative colorimetric", "saturation",
+                                            "absolute colorimetric"};
+
+/* Names the table Little CMS takes from `h` for `intent` (cmsio1.c, _cmsReadInputLUT and
+ * _cmsReadOutputLUT): the floating-point D2Bx/B2Dx tag first, then the intent's A2Bx/B2Ax
+ * (absolute colorimetric reads the colorimetric table, x = 1), and where the profile has
+ * neither, the perceptual table A2B0/B2A0, which is what tificc -t1 uses for a profile with
+ * A2B0/B2A0 only (Ghostscript's ps_cmyk.icc). A matrix/TRC profile has no table. A fallback
+ * is said in a note, since the colours then come from another intent's table than the one
+ * asked for; a profile with no usable table at all is refused. */
+static gp_status
+pick_table(gp__sep_color *c, cmsHPROFILE h, const char *path, int intent, bool input, char out[8])
+{
+    static const char *const fl[2][4] = {{"B2D0", "B2D1", "B2D2", "B2D3"},
+                                         {"D2B0", "D2B1", "D2B2", "D2B3"}};
+    static const char *const lut[2][4] = {{"B2A0", "B2A1", "B2A2", "B2A1"},
+                                          {"A2B0", "A2B1", "A2B2", "A2B1"}};
+    const int d = input ? 1 : 0;
+    const char *want = NULL;
+    for (int pass = 0; pass < 2 && !want; pass++) {
+        const char *cand = pass == 0 ? fl[d][intent] : lut[d][intent];
+        if (cmsIsTag(h, (cmsTagSignature)((uint32_t)cand[0] << 24 | (uint32_t)cand[1] << 16 |
+                                          (uint32_t)cand[2] << 8 | (uint32_t)cand[3])))
+            want = cand;
+    }
+    if (want) {
+        snprintf(out, 8, "%s", want);
+        return GP_OK;
+    }
+    const char *base = lut[d][0];
+    if (cmsIsTag(h, input ? cmsSigAToB0Tag : cmsSigBToA0Tag)) {
+        snprintf(out, 8, "%s", base);
+        gp__note(c->ctx, path,
+                 "the profile has no %s table for %s: Little CMS uses its perceptual table %s, "
+                 "as tificc does",
+                 lut[d][intent], intent_names[intent], base);
+        return GP_OK;
+    }
+    if (cmsIsMatrixShaper(h)) {
+        snprintf(out, 8, "matrix");
+        return GP_OK;
+    }
+    return gp__fail(c->ctx, GP_ERR_UNSUPPORTED, path,
+                    "the %s profile has no table Little CMS can use for %s (no %s, no %s)",
+                    input ? "ink" : "press", intent_names[intent], lut[d][intent], base);
+}
+
 static gp_status
 open_all(gp__sep_color *c, const gp_separate_config *cfg, gp_separation_info *info)
 {
@@ -142,11 +189,12 @@ open_all(gp__sep_color *c, const gp_separate_config *cfg, gp_separation_info *in
     st = open_profile(c, press, "press's CMYK", &c->press_icc, &c->press_icc_size, &c->out);
     if (st == GP_OK)
         st = check_space(c, c->out, press, cmsSigCmykData, "press");
-    if (st == GP_OK &&
-        !cmsIsIntentSupported(c->out, (cmsUInt32Number)cfg->intent, LCMS_USED_AS_OUTPUT))
-        st = gp__fail(ctx, GP_ERR_UNSUPPORTED, press,
-                      "the press profile cannot be used as an output for rendering intent %d",
-                      cfg->intent);
+    if (st == GP_OK)
+        st = pick_table(c, c->out, press, cfg->intent, false, info->press_table);
+    if (st == GP_OK && c->in && cfg->ink_profile)
+        st = pick_table(c, c->in, cfg->ink_profile, cfg->intent, true, info->ink_table);
+    else if (st == GP_OK)
+        snprintf(info->ink_table, sizeof info->ink_table, "matrix");
     if (st != GP_OK)
         return st;
     snprintf(info->press_profile, sizeof info->press_profile, "%s", press);

@@ -39,6 +39,11 @@ write_json(FILE *fp, const gp_separation_info *i, const char *source_path, const
     gp__json_string(fp, i->press_profile_id);
     fprintf(fp, ",\n    \"press_profile_is_stand_in\": %s,\n",
             i->press_is_default ? "true" : "false");
+    fprintf(fp, "    \"press_table\": ");
+    gp__json_string(fp, i->press_table);
+    fprintf(fp, ",\n    \"ink_table\": ");
+    gp__json_string(fp, i->ink_table);
+    fprintf(fp, ",\n");
     fprintf(fp, "    \"intent\": %d,\n    \"intent_name\": \"%s\",\n", i->intent,
             intent_name(i->intent));
     fprintf(fp, "    \"black_point_compensation\": %s,\n",

@@ -201,6 +201,89 @@ GP_TEST(pdf_passes_qpdf_pdfimages_and_tiffsep)
     sep_tiff_free(&inkmap);
 }
 
+/* The map's RGB alone, as a plain RGB TIFF for tificc; returns its path. */
+static const char *
+rgb_of_inkmap(const char *inks)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_read(ctx, inks, &m));
+    int32_t w = gp_inkmap_width(m), h = gp_inkmap_height(m);
+    size_t n = (size_t)w * (size_t)h;
+    uint8_t *rgb = malloc(n * 3);
+    GPT_REQUIRE(rgb != NULL);
+    for (size_t i = 0; i < n; i++)
+        memcpy(rgb + i * 3, gp_inkmap_data_const(m) + i * 4, 3);
+    const char *rgb_path = tmp_path("rgb.tif");
+    gp__tiff_layout layout = {w, h, 3, 8, 0};
+    GPT_OK(gp__tiff_write(ctx, rgb_path, rgb_path, &layout, rgb));
+    free(rgb);
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+    return rgb_path;
+}
+
+/* The largest difference between the CMYK of our TIFF and of tificc's. */
+static int
+cmyk_diff(const char *ours_path, const char *ref_path)
+{
+    sep_tiff ref, ours;
+    sep_tiff_read(ref_path, &ref);
+    sep_tiff_read(ours_path, &ours);
+    GPT_REQUIRE(ref.spp == 4 && ref.bits == 8 && ref.photometric == PHOTOMETRIC_SEPARATED);
+    GPT_REQUIRE(ours.width == ref.width && ours.height == ref.height && ours.spp == 5);
+    size_t n = (size_t)ref.width * ref.height;
+    int worst = 0;
+    for (size_t i = 0; i < n; i++)
+        for (int k = 0; k < 4; k++) {
+            int d = abs((int)ours.px[i * 5 + (size_t)k] - (int)ref.px[i * 4 + (size_t)k]);
+            worst = d > worst ? d : worst;
+        }
+    sep_tiff_free(&ref);
+    sep_tiff_free(&ours);
+    return worst;
+}
+
+/* Ghostscript's ps_cmyk.icc has A2B0/B2A0 only, as many shop profiles do: under the default
+ * (relative colorimetric) intent Little CMS takes B2A0, and so does tificc -t1; separate does
+ * the same and says which table it used, in a note and in the report. */
+GP_TEST(profile_with_only_perceptual_tables_is_used_as_lcms_does)
+{
+    need_tool("tificc", "liblcms2-utils");
+    const char *ps = "/usr/share/color/icc/ghostscript/ps_cmyk.icc";
+    if (!gpt_file_exists(ps))
+        gpt_skip("ps_cmyk.icc is missing (apt-get install libgs-common)");
+    const char *inks = sep_real_print(NULL);
+    const char *rgb_path = rgb_of_inkmap(inks);
+    const char *tif = tmp_path("shop.tif");
+    char args[4096];
+    snprintf(args, sizeof args, "separate '%s' -o '%s' --press-profile '%s' --tac 400", inks, tif,
+             ps);
+    int rc = gpt_cli(args);
+    GPT_CHECK_MSG(rc == 0, "exit %d: %s", rc, gpt_cli_stderr());
+    GPT_REQUIRE(rc == 0);
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "no B2A1 table") != NULL &&
+                      strstr(gpt_cli_stderr(), "B2A0") != NULL,
+                  "no note on the table: %s", gpt_cli_stderr());
+    json_object *r = json_object_from_file(gpt_tmp("shop.json"));
+    GPT_REQUIRE(r != NULL);
+    json_object *tr, *v;
+    GPT_REQUIRE(json_object_object_get_ex(r, "transform", &tr));
+    GPT_CHECK(json_object_object_get_ex(tr, "press_table", &v) &&
+              strcmp(json_object_get_string(v), "B2A0") == 0);
+    json_object_put(r);
+    const char *ref = tmp_path("tificc.tif");
+    GPT_CHECK_MSG(sh("tificc -t1 -b -i'*sRGB' -o'%s' '%s' '%s'", ps, rgb_path, ref) == 0,
+                  "tificc: %s", out_text);
+    int worst = cmyk_diff(tif, ref);
+    fprintf(stderr, "ps_cmyk.icc, relative: max difference from tificc %d\n", worst);
+    GPT_CHECK(worst <= 1);
+    /* default_cmyk.icc has the intent's own table: no note */
+    snprintf(args, sizeof args, "separate '%s' -o '%s'", inks, tif);
+    GPT_CHECK(gpt_cli(args) == 0);
+    GPT_CHECK(strstr(gpt_cli_stderr(), "table") == NULL);
+}
+
 GP_TEST(cmyk_equals_tificc)
 {
     need_tool("tificc", "liblcms2-utils");
@@ -584,6 +667,7 @@ GP_TEST(print_and_job_reports_must_differ)
 }
 
 GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equals_tificc),
+             GPT_CASE(profile_with_only_perceptual_tables_is_used_as_lcms_does),
              GPT_CASE(print_and_job_reports_must_differ),
              GPT_CASE(pdf_geometry_output_intent_and_metadata),
              GPT_CASE(spot_names_silver_and_16_bits), GPT_CASE(bad_input_is_refused))

@@ -100,6 +100,12 @@ typedef struct gp_separation_info {
     gp_separate_tiff_form tiff_form;
     char condition[256];
     char document_id[64]; /**< PDF: xmpMM:DocumentID, "uuid:..." */
+    /** The press profile's table Little CMS used: "B2A1" (the intent's own), "B2A0" (the
+     * perceptual table, for a profile without the intent's: a note says so), "B2D1" ... */
+    char press_table[8];
+    char ink_table[8];        /**< the same for the ink profile ("A2B0", ...; "matrix") */
+    int condition_registered; /**< PDF: 1 if `condition` is a characterization in the ICC's
+                                   registry (FOGRA39, GRACoL2013, ...): RegistryName written */
 } gp_separation_info;
 
 /**
