@@ -28,7 +28,8 @@ enum {
     OBJ_PROFILE,
     OBJ_METADATA,
     OBJ_INFO,
-    OBJ_COUNT = OBJ_INFO
+    OBJ_EXTGSTATE,
+    OBJ_COUNT = OBJ_EXTGSTATE
 };
 
 /* What a PDF job tracks while its image streams out. */
@@ -171,7 +172,17 @@ write_colorspace(gp__pdf *pdf, const gp_separation_info *info)
                    "/Colorants << ",
                    OBJ_TINT);
     gp__pdf_name(pdf, info->white_name);
-    gp__pdf_printf(pdf, " %d 0 R >> >>]", OBJ_SPOT_SEPARATION);
+    gp__pdf_printf(pdf, " %d 0 R >>\n", OBJ_SPOT_SEPARATION);
+    /* MixingHints (PDF 1.6, 4.5.5, "DeviceN Mixing Hints"): the spot is laid down first, under
+     * the process inks (PrintingOrder lists every colorant, in press order), and it is opaque
+     * (solidity 1: it hides what is under it) where the process inks are transparent (0), so
+     * a viewer that blends by the hints instead of the tint transform shows the CMYK over an
+     * opaque base. */
+    gp__pdf_printf(pdf, "/MixingHints << /PrintingOrder [");
+    gp__pdf_name(pdf, info->white_name);
+    gp__pdf_printf(pdf, " /Cyan /Magenta /Yellow /Black]\n/Solidities << ");
+    gp__pdf_name(pdf, info->white_name);
+    gp__pdf_printf(pdf, " 1 /Cyan 0 /Magenta 0 /Yellow 0 /Black 0 /Default 0 >> >> >>]");
     gp__pdf_obj_end(pdf);
 
     /* Type 4 (PostScript calculator, section 3.9.4; it has no min): in c m y k s, out
@@ -222,11 +233,21 @@ write_page(gp__pdf *pdf, const gp__sep_job *job, const gp_separation_info *info)
                    "<< /Type /Page /Parent %d 0 R\n/MediaBox [0 0 %.4f %.4f] /BleedBox [0 0 %.4f "
                    "%.4f]\n/TrimBox [%.4f %.4f %.4f %.4f]\n",
                    OBJ_PAGES, mw, mh, mw, mh, bp, bp, bp + tw, bp + th);
-    gp__pdf_printf(pdf, "/Resources << /XObject << /Im0 %d 0 R >> >> /Contents %d 0 R >>",
-                   OBJ_IMAGE, OBJ_CONTENTS);
+    gp__pdf_printf(pdf,
+                   "/Resources << /XObject << /Im0 %d 0 R >> /ExtGState << /GS0 %d 0 R >> >> "
+                   "/Contents %d 0 R >>",
+                   OBJ_IMAGE, OBJ_EXTGSTATE, OBJ_CONTENTS);
+    gp__pdf_obj_end(pdf);
+    /* Overprint on, for stroking and filling, in the nonzero mode (PDF 1.6, 4.5.6
+     * "Overprint Control"): the image paints its five colorants and leaves any other plate
+     * alone, and where the job is placed on a sheet over other work a zero CMYK does not knock
+     * out what is beneath. The white and the CMYK of one pixel are one object's components, so
+     * nothing of the job knocks out its own white. */
+    gp__pdf_obj_begin(pdf, OBJ_EXTGSTATE);
+    gp__pdf_printf(pdf, "<< /Type /ExtGState /OP true /op true /OPM 1 >>");
     gp__pdf_obj_end(pdf);
     char content[160];
-    snprintf(content, sizeof content, "q %.4f 0 0 %.4f 0 0 cm /Im0 Do Q\n", mw, mh);
+    snprintf(content, sizeof content, "q /GS0 gs %.4f 0 0 %.4f 0 0 cm /Im0 Do Q\n", mw, mh);
     (void)write_small_stream(pdf, OBJ_CONTENTS, "", content, strlen(content));
 }
 
@@ -249,8 +270,11 @@ write_header_objects(gp__sep_pdf *w)
     gp__pdf_text(pdf, info->condition);
     gp__pdf_printf(pdf, " /Info ");
     gp__pdf_text(pdf, info->press_description[0] ? info->press_description : info->condition);
-    gp__pdf_printf(pdf, " /RegistryName (http://www.color.org) /DestOutputProfile %d 0 R >>",
-                   OBJ_PROFILE);
+    /* RegistryName only for a characterization the ICC's registry lists: a name such as the
+     * profile's description is not in it, and a preflight would look it up there. */
+    if (info->condition_registered)
+        gp__pdf_printf(pdf, " /RegistryName (http://www.color.org)");
+    gp__pdf_printf(pdf, " /DestOutputProfile %d 0 R >>", OBJ_PROFILE);
     gp__pdf_obj_end(pdf);
     gp_status st = write_profile(pdf, job);
     /* Dates in UTC, as XMP (ISO 8601) and as PDF dates (section 3.8.3). */

@@ -71,6 +71,8 @@ write_json(FILE *fp, const gp_separation_info *i, const char *source_path, const
     if (i->format == GP_SEPARATE_PDF) {
         fprintf(fp, ",\n  \"output_condition\": ");
         gp__json_string(fp, i->condition);
+        fprintf(fp, ",\n  \"output_condition_registered\": %s",
+                i->condition_registered ? "true" : "false");
         fprintf(fp, ",\n  \"document_id\": ");
         gp__json_string(fp, i->document_id);
     }

@@ -218,6 +218,30 @@ gp__sep_uuid(const uint8_t id[16], char out[46])
     *p = '\0';
 }
 
+/* The registered name of `name` if it is a characterization in the ICC's registry of printing
+ * conditions (color.org, "Characterization data": the reference names an output intent's
+ * OutputConditionIdentifier takes with RegistryName http://www.color.org), matched without
+ * regard to case; NULL otherwise. The list holds the common offset, newsprint and gravure
+ * conditions; a name missing from it is written without RegistryName, the safe side. */
+static const char *
+registered_condition(const char *name)
+{
+    static const char *const names[] = {
+        "FOGRA27",       "FOGRA28",       "FOGRA29",          "FOGRA30",
+        "FOGRA39",       "FOGRA40",       "FOGRA45",          "FOGRA47",
+        "FOGRA51",       "FOGRA52",       "FOGRA53",          "GRACoL2006_Coated1",
+        "GRACoL2013",    "GRACoL2013UNC", "SWOP2006_Coated3", "SWOP2006_Coated5",
+        "SWOP2013C3",    "SWOP2013C5",    "CGATS TR 001",     "CGATS TR 003",
+        "CGATS TR 005",  "CGATS TR 006",  "CGATS21_CRPC1",    "CGATS21_CRPC2",
+        "CGATS21_CRPC3", "CGATS21_CRPC4", "CGATS21_CRPC5",    "CGATS21_CRPC6",
+        "CGATS21_CRPC7", "JC200103",      "JCN2002",          "JCW2003",
+        "IFRA26",        "IFRA30",        "SNAP2007"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (strcasecmp(name, names[i]) == 0)
+            return names[i];
+    return NULL;
+}
+
 /* What a separation tracks between its rows: the resolved configuration and the info it fills,
  * the transform, the output (its path, which the job and the messages name, the rows given so
  * far and the first failure of a write, kept), the format's writer and the counts of the
@@ -300,7 +324,9 @@ writer_start(gp_separation_writer *w, int32_t width, int32_t height)
     const char *cond = c->condition
                            ? c->condition
                            : (info->press_description[0] ? info->press_description : "Custom");
-    snprintf(info->condition, sizeof info->condition, "%s", cond);
+    const char *registered = registered_condition(cond);
+    snprintf(info->condition, sizeof info->condition, "%s", registered ? registered : cond);
+    info->condition_registered = registered != NULL;
     gp__sep_unique_id(path, job->doc_id);
     gp__sep_uuid(job->doc_id, info->document_id);
     if (info->format != GP_SEPARATE_PDF)

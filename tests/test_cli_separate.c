@@ -284,6 +284,97 @@ GP_TEST(profile_with_only_perceptual_tables_is_used_as_lcms_does)
     GPT_CHECK(strstr(gpt_cli_stderr(), "table") == NULL);
 }
 
+/* Runs tests/pdf_oracle.py (pikepdf) on `pdf` and returns what it read (json_object_put it);
+ * skips when pikepdf is missing. */
+static json_object *
+pikepdf_facts(const char *pdf)
+{
+    int rc = sh("/usr/bin/python3 '%s/tests/pdf_oracle.py' facts '%s'", GP_SOURCE_DIR, pdf);
+    if (rc == 77)
+        gpt_skip("pikepdf is missing (apt-get install python3-pikepdf; scripts/install-deps.sh)");
+    GPT_CHECK_MSG(rc == 0, "pdf_oracle.py: %s", out_text);
+    json_object *j = json_tokener_parse(out_text);
+    GPT_REQUIRE(j != NULL);
+    return j;
+}
+
+static const char *
+jstr(json_object *j, const char *key)
+{
+    json_object *v;
+    return json_object_object_get_ex(j, key, &v) && json_object_is_type(v, json_type_string)
+               ? json_object_get_string(v)
+               : NULL;
+}
+
+/* Whether the JSON array `key` of j holds exactly the names `want` (NULL-terminated). */
+static bool
+jnames(json_object *j, const char *key, const char *const *want)
+{
+    json_object *a;
+    if (!json_object_object_get_ex(j, key, &a) || !json_object_is_type(a, json_type_array))
+        return false;
+    size_t n = 0;
+    for (; want[n]; n++)
+        if (n >= json_object_array_length(a) ||
+            strcmp(json_object_get_string(json_object_array_get_idx(a, n)), want[n]) != 0)
+            return false;
+    return n == json_object_array_length(a);
+}
+
+/* The white's place and opacity (NChannel MixingHints), the overprint settings and the output
+ * intent's registry, as pikepdf reads them. */
+GP_TEST(pdf_states_white_first_overprint_and_registry)
+{
+    need_tool("qpdf", "qpdf");
+    const char *inks = sep_real_print(NULL);
+    const char *pdf = tmp_path("job.pdf");
+    cli_ok("separate '%s' -o '%s' --quiet", inks, pdf);
+    json_object *f = pikepdf_facts(pdf);
+    const char *order[] = {"/White", "/Cyan", "/Magenta", "/Yellow", "/Black", NULL};
+    GPT_CHECK_MSG(jnames(f, "printing_order", order), "%s", json_object_to_json_string(f));
+    GPT_CHECK(jstr(f, "subtype") && strcmp(jstr(f, "subtype"), "/NChannel") == 0);
+    json_object *sol, *v, *op;
+    GPT_REQUIRE(json_object_object_get_ex(f, "solidities", &sol) &&
+                json_object_is_type(sol, json_type_object));
+    GPT_CHECK(json_object_object_get_ex(sol, "/White", &v) && json_object_get_double(v) == 1.0);
+    const char *process[] = {"/Cyan", "/Magenta", "/Yellow", "/Black"};
+    for (int k = 0; k < 4; k++)
+        GPT_CHECK(json_object_object_get_ex(sol, process[k], &v) &&
+                  json_object_get_double(v) == 0.0);
+    GPT_REQUIRE(json_object_object_get_ex(f, "overprint", &op) &&
+                json_object_is_type(op, json_type_object));
+    GPT_CHECK(json_object_object_get_ex(op, "/OP", &v) && json_object_get_boolean(v));
+    GPT_CHECK(json_object_object_get_ex(op, "/op", &v) && json_object_get_boolean(v));
+    GPT_CHECK(json_object_object_get_ex(op, "/OPM", &v) && json_object_get_int(v) == 1);
+    /* the default condition is the profile's description, in no registry: no RegistryName */
+    GPT_CHECK(jstr(f, "condition") &&
+              strcmp(jstr(f, "condition"), "Artifex CMYK SWOP Profile") == 0);
+    GPT_CHECK(json_object_object_get_ex(f, "registry", &v) && v == NULL);
+    GPT_CHECK(jstr(f, "intent_s") && strcmp(jstr(f, "intent_s"), "/GTS_PDFX") == 0);
+    json_object_put(f);
+    json_object *r = json_object_from_file(gpt_tmp("job.json"));
+    GPT_REQUIRE(r != NULL);
+    GPT_CHECK(json_object_object_get_ex(r, "output_condition_registered", &v) &&
+              !json_object_get_boolean(v));
+    json_object_put(r);
+
+    /* a registered condition, in any case: its registered name and the ICC's registry */
+    cli_ok("separate '%s' -o '%s' --quiet --condition gracol2013 --white-name W1", inks, pdf);
+    f = pikepdf_facts(pdf);
+    GPT_CHECK(jstr(f, "condition") && strcmp(jstr(f, "condition"), "GRACoL2013") == 0);
+    GPT_CHECK(jstr(f, "registry") && strcmp(jstr(f, "registry"), "http://www.color.org") == 0);
+    const char *order_w1[] = {"/W1", "/Cyan", "/Magenta", "/Yellow", "/Black", NULL};
+    GPT_CHECK_MSG(jnames(f, "printing_order", order_w1), "%s", json_object_to_json_string(f));
+    json_object_put(f);
+    /* a shop's own name is no registered condition */
+    cli_ok("separate '%s' -o '%s' --quiet --condition 'Indigo 7K, alu'", inks, pdf);
+    f = pikepdf_facts(pdf);
+    GPT_CHECK(json_object_object_get_ex(f, "registry", &v) && v == NULL);
+    json_object_put(f);
+    GPT_CHECK_MSG(sh("qpdf --check '%s'", pdf) == 0, "%s", out_text);
+}
+
 GP_TEST(cmyk_equals_tificc)
 {
     need_tool("tificc", "liblcms2-utils");
@@ -435,6 +526,19 @@ GP_TEST(pdf_geometry_output_intent_and_metadata)
     GPT_CHECK_MSG(sh("cmp '%s' '%s'", icc, PRESS) == 0, "%s", out_text);
     free(text);
     pdf_text = NULL;
+    /* the same boxes as pikepdf reads them */
+    json_object *f = pikepdf_facts(pdf);
+    const char *keys[3] = {"media", "bleed", "trim"};
+    double want[3][4] = {{0, 0, media[2], media[3]},
+                         {0, 0, media[2], media[3]},
+                         {bp, bp, bp + 1024 / 300.0 * 72, bp + 512 / 300.0 * 72}};
+    for (int b = 0; b < 3; b++) {
+        json_object *a;
+        GPT_REQUIRE(json_object_object_get_ex(f, keys[b], &a) && json_object_array_length(a) == 4);
+        for (size_t k = 0; k < 4; k++)
+            GPT_NEAR(json_object_get_double(json_object_array_get_idx(a, k)), want[b][k], 1e-3);
+    }
+    json_object_put(f);
     GPT_CHECK(sh("qpdf --check '%s'", pdf) == 0);
     GPT_CHECK(sh("pdfimages -list '%s'", pdf) == 0);
     GPT_CHECK_MSG(strstr(out_text, " 1096   584  devn    5   8") != NULL, "%s", out_text);
@@ -668,6 +772,7 @@ GP_TEST(print_and_job_reports_must_differ)
 
 GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equals_tificc),
              GPT_CASE(profile_with_only_perceptual_tables_is_used_as_lcms_does),
+             GPT_CASE(pdf_states_white_first_overprint_and_registry),
              GPT_CASE(print_and_job_reports_must_differ),
              GPT_CASE(pdf_geometry_output_intent_and_metadata),
              GPT_CASE(spot_names_silver_and_16_bits), GPT_CASE(bad_input_is_refused))
