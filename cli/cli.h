@@ -171,6 +171,10 @@ int cli_separate_inkmap(gp_ctx *ctx, const gp_inkmap *inkmap, const char *inks_p
  * exit code and prints its own errors, once. The job and its report are outputs of the run,
  * held by the context like the ink map and committed by cli_finish. */
 typedef struct cli_separation cli_separation;
+/* The report beside a separation's job, named with the job's format so that JOB.pdf and
+ * JOB.tif of one stem keep theirs apart: JOB.pdf -> JOB-pdf.json, JOB.tif -> JOB-tif.json
+ * (malloc'd; NULL where cli_report_beside gives none). */
+char *cli_job_report_beside(const char *job_path);
 /* Checks that neither the job nor its report would overwrite the ink map, and starts the job
  * for a map of width x height. `inks_path` and `job_path` are borrowed until cli_separate_end
  * (the report names the ink map as its source). On CLI_OK *out is the job; otherwise NULL. */

@@ -127,8 +127,8 @@ check_report(print_args *a)
     int rc = -1;
     if (hit)
         rc = cli_usage_error(CMD, "the report %s would overwrite %s", a->report_path, hit);
-    /* INKS.tif and JOB.pdf of one stem would put both reports in INKS.json */
-    char *sep_report = a->separate && rc < 0 ? cli_report_beside(a->separate) : NULL;
+    /* the separation's report (JOB-pdf.json) may not be the print's (--report) */
+    char *sep_report = a->separate && rc < 0 ? cli_job_report_beside(a->separate) : NULL;
     const char *mine[1] = {a->report_path};
     if (sep_report && a->report_path && cli_overwritten_input(sep_report, mine, 1))
         rc = cli_usage_error(CMD,

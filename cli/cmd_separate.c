@@ -19,7 +19,8 @@ static const char usage_text[] =
     "\n"
     "options:\n"
     "  -o, --output FILE        the job (.pdf or .tif), required\n"
-    "  --report FILE            the report JSON (default: beside the job, .json)\n"
+    "  --report FILE            the report JSON (default: beside the job, JOB.pdf ->\n"
+    "                           JOB-pdf.json, JOB.tif -> JOB-tif.json)\n"
     "  --ink-profile FILE.icc   the ink map's RGB (default: sRGB)\n"
     "  --press-profile FILE.icc the press's CMYK (default: Ghostscript's default_cmyk.icc,\n"
     "                           a stand-in: ask the shop for theirs)\n"
@@ -48,6 +49,27 @@ typedef struct separate_args {
     const char *report_path; /* --report, or beside the job (then report_owned); NULL: none */
     char *report_owned;
 } separate_args;
+
+char *
+cli_job_report_beside(const char *job_path)
+{
+    char *stem = cli_report_beside(job_path);
+    if (!stem)
+        return NULL;
+    const char *dot = strrchr(job_path, '.'), *slash = strrchr(job_path, '/');
+    if (!dot || (slash && dot < slash) || dot == job_path || !dot[1])
+        return stem;
+    size_t n = strlen(stem) - strlen(".json"), m = strlen(dot + 1);
+    char *p = malloc(n + 1 + m + sizeof ".json");
+    if (p) {
+        memcpy(p, stem, n);
+        p[n] = '-';
+        memcpy(p + n + 1, dot + 1, m);
+        memcpy(p + n + 1 + m, ".json", sizeof ".json");
+    }
+    free(stem);
+    return p;
+}
 
 static bool
 parse_cmyk(const char *s, double out[4])
@@ -200,7 +222,8 @@ parse_args(int argc, char **argv, separate_args *a)
         return cli_usage_error(CMD, "needs an ink map (INKS.tif)");
     if (!a->output)
         return cli_usage_error(CMD, "needs -o JOB.pdf or -o JOB.tif");
-    a->report_path = cli_report_path(a->report, a->output, &a->report_owned);
+    a->report_owned = a->report ? NULL : cli_job_report_beside(a->output);
+    a->report_path = a->report ? a->report : a->report_owned;
     const char *inputs[3] = {a->input, a->cfg.ink_profile, a->cfg.press_profile};
     const char *hit = cli_overwritten_input(a->output, inputs, 3);
     const char *taken[4] = {a->input, a->cfg.ink_profile, a->cfg.press_profile, a->output};
@@ -261,7 +284,7 @@ cli_separate_begin(gp_ctx *ctx, const char *inks_path, const char *job_path, int
     *out = NULL;
     if (cli_overwritten_input(job_path, &inks_path, 1))
         return cli_usage_error("print", "--separate %s would overwrite the ink map", job_path);
-    char *report = cli_report_beside(job_path);
+    char *report = cli_job_report_beside(job_path);
     const char *taken[2] = {inks_path, job_path};
     if (report && cli_overwritten_input(report, taken, 2)) {
         free(report);

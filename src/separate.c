@@ -20,6 +20,10 @@
  * that a strip of one row keeps the threads as busy as a strip of many. */
 #define SEP_PIECE_PIXELS 4096
 
+/* The resolution below which a print's pixels show on a press (a warning says so): the usual
+ * floor for photographs in offset and digital print. */
+#define SEP_PRESS_DPI 300
+
 /* An ink map TIFF read strip by strip. */
 typedef struct sep_source {
     gp_ctx *ctx;
@@ -170,9 +174,21 @@ set_geometry(gp_ctx *ctx, const char *out_path, const gp_separate_config *c, int
         return gp__fail(ctx, GP_ERR_INVALID_ARG, out_path,
                         "a print %.3f mm wide makes %.3f pixels per inch (1 to 100000)",
                         c->width_mm, dpi);
+    if (dpi < SEP_PRESS_DPI)
+        gp__warn(ctx, out_path,
+                 "%d pixels over %.1f mm is %.0f dpi, below the %d dpi a press prints at: the "
+                 "pixels will show (at most %.1f mm wide for %d dpi)",
+                 (int)w, (double)w / dpi * 25.4, dpi, SEP_PRESS_DPI,
+                 (double)w * 25.4 / SEP_PRESS_DPI, SEP_PRESS_DPI);
     double b = c->bleed_mm > 0 ? ceil(c->bleed_mm / 25.4 * dpi - 1e-9) : 0;
-    if (c->format != GP_SEPARATE_PDF)
-        b = 0; /* a TIFF has no page: the shop sets its bleed on the press */
+    if (c->format != GP_SEPARATE_PDF && b > 0) {
+        /* a TIFF has no page: the shop sets its bleed on the press */
+        gp__warn(ctx, out_path,
+                 "a bleed of %.2f mm is for a PDF: a TIFF has no page, so none is added (ask "
+                 "the shop to set it, or write a PDF)",
+                 c->bleed_mm);
+        b = 0;
+    }
     if (b > 1e6 || (double)w + 2 * b > 2e9 || (double)h + 2 * b > 2e9)
         return gp__fail(ctx, GP_ERR_LIMIT, out_path, "bleed of %.0f pixels is too large", b);
     *bleed_px = (int32_t)b;

@@ -136,7 +136,7 @@ GP_TEST(pdf_passes_qpdf_pdfimages_and_tiffsep)
     snprintf(extra, sizeof extra, "--separate '%s'", pdf);
     const char *inks = sep_real_print(extra);
     GPT_REQUIRE(gpt_file_exists(pdf));
-    GPT_CHECK(gpt_file_exists(gpt_tmp("job.json")));
+    GPT_CHECK(gpt_file_exists(gpt_tmp("job-pdf.json")));
     const char *tif = gpt_tmp("job.tif");
     cli_ok("separate '%s' -o '%s' --quiet", inks, tif);
 
@@ -265,7 +265,7 @@ GP_TEST(profile_with_only_perceptual_tables_is_used_as_lcms_does)
     GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "no B2A1 table") != NULL &&
                       strstr(gpt_cli_stderr(), "B2A0") != NULL,
                   "no note on the table: %s", gpt_cli_stderr());
-    json_object *r = json_object_from_file(gpt_tmp("shop.json"));
+    json_object *r = json_object_from_file(gpt_tmp("shop-tif.json"));
     GPT_REQUIRE(r != NULL);
     json_object *tr, *v;
     GPT_REQUIRE(json_object_object_get_ex(r, "transform", &tr));
@@ -353,7 +353,7 @@ GP_TEST(pdf_states_white_first_overprint_and_registry)
     GPT_CHECK(json_object_object_get_ex(f, "registry", &v) && v == NULL);
     GPT_CHECK(jstr(f, "intent_s") && strcmp(jstr(f, "intent_s"), "/GTS_PDFX") == 0);
     json_object_put(f);
-    json_object *r = json_object_from_file(gpt_tmp("job.json"));
+    json_object *r = json_object_from_file(gpt_tmp("job-pdf.json"));
     GPT_REQUIRE(r != NULL);
     GPT_CHECK(json_object_object_get_ex(r, "output_condition_registered", &v) &&
               !json_object_get_boolean(v));
@@ -543,7 +543,7 @@ GP_TEST(pdf_geometry_output_intent_and_metadata)
     GPT_CHECK(sh("pdfimages -list '%s'", pdf) == 0);
     GPT_CHECK_MSG(strstr(out_text, " 1096   584  devn    5   8") != NULL, "%s", out_text);
     /* the report has the transform's parameters */
-    json_object *r = json_object_from_file(gpt_tmp("job.json"));
+    json_object *r = json_object_from_file(gpt_tmp("job-pdf.json"));
     GPT_REQUIRE(r != NULL);
     json_object *tr, *v;
     GPT_REQUIRE(json_object_object_get_ex(r, "transform", &tr));
@@ -751,28 +751,93 @@ GP_TEST(bad_input_is_refused)
     gpt_ctx_destroy(ctx);
 }
 
-/* print -o X.tif --separate X.pdf would put both reports in X.json: refused before anything
- * is read or written. */
+/* print -o X.tif --separate X.pdf puts the print's report in X.json and the job's in
+ * X-pdf.json; a --report that names the job's report is refused before anything is written. */
 GP_TEST(print_and_job_reports_must_differ)
 {
     const char *in = gpt_data("radiance/night.hdr");
     char args[4096];
-    snprintf(args, sizeof args, "print '%s' -o '%s' --separate '%s' --quiet", in, gpt_tmp("x.tif"),
-             gpt_tmp("x.pdf"));
+    snprintf(args, sizeof args, "print '%s' -o '%s' --report '%s' --separate '%s' --quiet", in,
+             gpt_tmp("x.tif"), gpt_tmp("x-pdf.json"), gpt_tmp("x.pdf"));
     GPT_CHECK(gpt_cli(args) == 1);
     GPT_CHECK(strstr(gpt_cli_stderr(), "both be") != NULL);
     GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == 0);
-    /* with the print's report named apart, the same job is made */
-    snprintf(args, sizeof args, "print '%s' -o '%s' --report '%s' --separate '%s' --quiet", in,
-             gpt_tmp("x.tif"), gpt_tmp("print.json"), gpt_tmp("x.pdf"));
+    snprintf(args, sizeof args, "print '%s' -o '%s' --separate '%s' --quiet", in, gpt_tmp("x.tif"),
+             gpt_tmp("x.pdf"));
     GPT_CHECK_MSG(gpt_cli(args) == 0, "%s", gpt_cli_stderr());
-    GPT_CHECK(gpt_file_exists(gpt_tmp("x.pdf")) && gpt_file_exists(gpt_tmp("x.json")) &&
-              gpt_file_exists(gpt_tmp("print.json")));
+    GPT_CHECK(gpt_file_exists(gpt_tmp("x.pdf")) && gpt_file_exists(gpt_tmp("x-pdf.json")) &&
+              gpt_file_exists(gpt_tmp("x.json")));
+}
+
+/* The report's "format", or "" */
+static const char *
+report_format(const char *path, char *buf, size_t n)
+{
+    buf[0] = '\0';
+    json_object *r = json_object_from_file(path), *v;
+    if (r && json_object_object_get_ex(r, "format", &v))
+        snprintf(buf, n, "%s", json_object_get_string(v));
+    json_object_put(r);
+    return buf;
+}
+
+/* The docs' own example, a PDF and a TIFF of one stem, keeps both reports; a bleed on a TIFF
+ * and a print too wide for its pixels are said, with the figures. */
+GP_TEST(same_stem_jobs_keep_their_reports_and_traps_are_said)
+{
+    if (!gpt_file_exists(PRESS))
+        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
+    const char *inks = sep_real_print(NULL);
+    cli_ok("separate '%s' -o '%s' --quiet", inks, gpt_tmp("photo.pdf"));
+    cli_ok("separate '%s' -o '%s' --quiet", inks, gpt_tmp("photo.tif"));
+    char buf[64];
+    GPT_CHECK(strcmp(report_format(gpt_tmp("photo-pdf.json"), buf, sizeof buf), "pdf/x-4") == 0);
+    GPT_CHECK(strcmp(report_format(gpt_tmp("photo-tif.json"), buf, sizeof buf), "tiff") == 0);
+    GPT_CHECK(!gpt_file_exists(gpt_tmp("photo.json")));
+    /* the default 700 dpi: nothing to say */
+    GPT_CHECK(strstr(gpt_cli_stderr(), "warning") == NULL);
+    /* a bleed on a TIFF: said, and none added */
+    cli_ok("separate '%s' -o '%s' --bleed-mm 3", inks, gpt_tmp("photo.tif"));
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "warning") &&
+                      strstr(gpt_cli_stderr(), "bleed of 3.00 mm is for a PDF"),
+                  "%s", gpt_cli_stderr());
+    json_object *r = json_object_from_file(gpt_tmp("photo-tif.json")), *g, *v;
+    GPT_REQUIRE(r && json_object_object_get_ex(r, "geometry", &g));
+    GPT_CHECK(json_object_object_get_ex(g, "bleed_mm", &v) && json_object_get_double(v) == 0);
+    json_object_put(r);
+    sep_tiff t;
+    sep_tiff_read(gpt_tmp("photo.tif"), &t);
+    GPT_CHECK(t.width == 1024 && t.height == 512);
+    sep_tiff_free(&t);
+    /* 1024 pixels over 200 mm: 130 dpi, under the press's 300 */
+    cli_ok("separate '%s' -o '%s' --width-mm 200", inks, gpt_tmp("photo.pdf"));
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "is 130 dpi, below the 300 dpi") &&
+                      strstr(gpt_cli_stderr(), "86.7 mm"),
+                  "%s", gpt_cli_stderr());
+    cli_ok("separate '%s' -o '%s' --dpi 300", inks, gpt_tmp("photo.pdf"));
+    GPT_CHECK(strstr(gpt_cli_stderr(), "dpi, below") == NULL);
+}
+
+/* What docs/press.md says of ImageMagick: both TIFF forms open as CMYK plus an alpha channel,
+ * the white taken for opacity. */
+GP_TEST(imagemagick_takes_the_white_for_alpha)
+{
+    need_tool("identify", "imagemagick");
+    const char *inks = sep_real_print(NULL);
+    const char *forms[2] = {"photoshop", "multiink"};
+    for (int f = 0; f < 2; f++) {
+        const char *tif = tmp_path("form.tif");
+        cli_ok("separate '%s' -o '%s' --quiet --tiff %s", inks, tif, forms[f]);
+        GPT_CHECK(sh("identify -format '%%[channels] %%A\\n' '%s' 2>/dev/null", tif) == 0);
+        GPT_CHECK_MSG(strncmp(out_text, "cmyka True", 10) == 0, "%s: %s", forms[f], out_text);
+    }
 }
 
 GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equals_tificc),
              GPT_CASE(profile_with_only_perceptual_tables_is_used_as_lcms_does),
              GPT_CASE(pdf_states_white_first_overprint_and_registry),
              GPT_CASE(print_and_job_reports_must_differ),
+             GPT_CASE(same_stem_jobs_keep_their_reports_and_traps_are_said),
+             GPT_CASE(imagemagick_takes_the_white_for_alpha),
              GPT_CASE(pdf_geometry_output_intent_and_metadata),
              GPT_CASE(spot_names_silver_and_16_bits), GPT_CASE(bad_input_is_refused))

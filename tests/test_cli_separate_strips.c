@@ -86,7 +86,7 @@ GP_TEST(strips_give_the_job_of_the_whole_map)
     GPT_REQUIRE(mkdir(whole_dir, 0700) == 0);
     snprintf(whole, sizeof whole, "%s/job.tif", whole_dir);
     snprintf(job, sizeof job, "%s", gpt_tmp("job.tif"));
-    snprintf(report, sizeof report, "%s", gpt_tmp("job.json"));
+    snprintf(report, sizeof report, "%s", gpt_tmp("job-tif.json"));
     gp_ctx_hold_outputs(ctx);
     GPT_CHECK(cli_separate_inkmap(ctx, m, inks, whole, true) == CLI_OK);
 
@@ -161,7 +161,7 @@ GP_TEST(a_failed_strip_is_printed_once_and_leaves_nothing)
     capture_begin(&c);
     int same = cli_separate_begin(ctx, inks, inks, 20, 30, false, &s);
     GPT_CHECK(s == NULL);
-    int report = cli_separate_begin(ctx, gpt_tmp("job.json"), job, 20, 30, false, &s);
+    int report = cli_separate_begin(ctx, gpt_tmp("job-pdf.json"), job, 20, 30, false, &s);
     said = capture_end(&c);
     GPT_CHECK(same == CLI_USAGE && report == CLI_USAGE && s == NULL);
     GPT_CHECK_MSG(strstr(said, "would overwrite the ink map") &&
