@@ -44,7 +44,10 @@ source_open_file(sep_source *s)
     if (!probe)
         return gp__fail(ctx, GP_ERR_IO, s->path, "cannot open: %s", strerror(errno));
     fclose(probe);
-    s->tif = gp__tiff_open(&s->msg, s->path, "r");
+    /* "m": read, not mapped. libtiff maps a file opened read-only whole, and the mapping's
+     * pages count in the resident size as the strips are read: a 48 MP map of 106 MB peaked
+     * at 115 MiB, where the separation itself holds a few MB (bench/RESULTS.md). */
+    s->tif = gp__tiff_open(&s->msg, s->path, "rm");
     if (!s->tif)
         return gp__fail(ctx, GP_ERR_BAD_INPUT, s->path, "cannot open as TIFF: %s",
                         gp__tiff_reason(&s->msg));

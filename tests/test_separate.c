@@ -301,6 +301,57 @@ GP_TEST(sixteen_bit_ink_map_reads_as_eight)
     gpt_ctx_destroy(ctx);
 }
 
-GP_TEST_MAIN(GPT_CASE(tiff_forms_read_back), GPT_CASE(coverage_limit), GPT_CASE(bad_arguments),
-             GPT_CASE(allocation_failures_pdf), GPT_CASE(allocation_failures_tiff),
-             GPT_CASE(pdf_is_streamed_with_bleed), GPT_CASE(sixteen_bit_ink_map_reads_as_eight))
+/* What the progress callback saw: how often it ran, and whether the input was mapped. */
+typedef struct map_watch {
+    const char *name;
+    int calls, mapped;
+} map_watch;
+
+static int
+watch_maps(void *user, const char *stage, uint64_t done, uint64_t total)
+{
+    (void)stage;
+    (void)done;
+    (void)total;
+    map_watch *w = user;
+    w->calls++;
+    FILE *fp = fopen("/proc/self/maps", "r");
+    char line[4096];
+    while (fp && fgets(line, sizeof line, fp))
+        w->mapped += strstr(line, w->name) != NULL;
+    if (fp)
+        fclose(fp);
+    return 0;
+}
+
+/* The ink map TIFF is read strip by strip, never mapped whole: libtiff maps a file opened "r"
+ * into memory, which made a 48 MP job's resident size the input's size (issue 20). */
+GP_TEST(input_tiff_is_read_not_mapped)
+{
+    need_press();
+    if (!gpt_file_exists("/proc/self/maps"))
+        gpt_skip("no /proc/self/maps");
+    map_watch watch = {"unmapped-inks.tif", 0, 0};
+    gp_ctx_config config = GP_CTX_CONFIG_INIT;
+    config.progress = watch_maps;
+    config.progress_user = &watch;
+    gp_ctx *ctx = gpt_ctx_from(&config);
+    gp_inkmap *m = test_map(ctx, 256, 640);
+    const char *inks = gpt_tmp("unmapped-inks.tif");
+    GPT_OK(gp_inkmap_write(ctx, m, inks));
+    gp_inkmap_destroy(m);
+    const char *formats[2] = {"job.tif", "job.pdf"};
+    for (int f = 0; f < 2; f++) {
+        watch.calls = watch.mapped = 0;
+        GPT_OK(gp_separate_file(ctx, inks, gpt_tmp(formats[f]), NULL, NULL));
+        GPT_CHECK(watch.calls >= 1);
+        GPT_CHECK_MSG(watch.mapped == 0, "%s: the input was mapped at %d of %d progress calls",
+                      formats[f], watch.mapped, watch.calls);
+    }
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST_MAIN(GPT_CASE(input_tiff_is_read_not_mapped), GPT_CASE(tiff_forms_read_back),
+             GPT_CASE(coverage_limit), GPT_CASE(bad_arguments), GPT_CASE(allocation_failures_pdf),
+             GPT_CASE(allocation_failures_tiff), GPT_CASE(pdf_is_streamed_with_bleed),
+             GPT_CASE(sixteen_bit_ink_map_reads_as_eight))
