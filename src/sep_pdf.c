@@ -41,6 +41,7 @@ struct gp__sep_pdf {
     size_t row_bytes;
     uint8_t *row; /* one padded row, big-endian; after the last row, still that row */
     int32_t rows_done;
+    gp__sep_flate *flate; /* the image's stream, compressed on the threads */
 };
 
 static double
@@ -322,6 +323,8 @@ gp__sep_pdf_begin(const gp__sep_job *job, gp__sep_pdf **out)
         st = w->row ? GP_OK : ctx->last_status;
     }
     if (st == GP_OK)
+        st = gp__sep_flate_create(ctx, w->row_bytes, &w->flate);
+    if (st == GP_OK)
         st = gp__pdf_create(ctx, job->path, job->fp, &w->pdf);
     if (st == GP_OK)
         st = write_header_objects(w);
@@ -333,8 +336,11 @@ gp__sep_pdf_begin(const gp__sep_job *job, gp__sep_pdf **out)
                        "%d 0 R >>",
                        (int)w->padded_w, (int)(job->height + 2 * job->bleed_px), OBJ_COLORSPACE,
                        job->info->bits, OBJ_IMAGE_LENGTH);
-        st = gp__pdf_stream_begin(w->pdf, 1);
+        /* the stream's bytes are the Flate encoder's own (sep_flate.c) */
+        st = gp__pdf_stream_begin(w->pdf, 0);
     }
+    if (st == GP_OK)
+        st = gp__sep_flate_begin(w->flate, w->pdf);
     if (st != GP_OK) {
         gp__sep_pdf_destroy(w);
         return st;
@@ -375,7 +381,7 @@ gp__sep_pdf_rows(gp__sep_pdf *w, const void *samples, int32_t rows)
         pad_row(w, src + (size_t)r * in_row);
         int copies = w->rows_done == 0 ? 1 + (int)w->job->bleed_px : 1;
         for (int c = 0; c < copies; c++) {
-            gp_status st = gp__pdf_stream_write(w->pdf, w->row, w->row_bytes);
+            gp_status st = gp__sep_flate_row(w->flate, w->pdf, w->row);
             if (st != GP_OK)
                 return st;
         }
@@ -388,7 +394,9 @@ gp__sep_pdf_finish(gp__sep_pdf *w)
 {
     gp_status st = GP_OK;
     for (int32_t c = 0; st == GP_OK && c < w->job->bleed_px; c++)
-        st = gp__pdf_stream_write(w->pdf, w->row, w->row_bytes);
+        st = gp__sep_flate_row(w->flate, w->pdf, w->row);
+    if (st == GP_OK)
+        st = gp__sep_flate_finish(w->flate, w->pdf);
     if (st == GP_OK)
         st = end_stream_with_length(w->pdf, OBJ_IMAGE_LENGTH);
     if (st != GP_OK)
@@ -403,6 +411,7 @@ gp__sep_pdf_destroy(gp__sep_pdf *w)
     if (!w)
         return;
     gp__pdf_destroy(w->pdf);
+    gp__sep_flate_destroy(w->flate);
     gp__free(w->job->ctx, w->row);
     gp__free(w->job->ctx, w);
 }

@@ -96,6 +96,19 @@ gp_status gp__pdf_stream_end(gp__pdf *pdf, uint64_t *length);
 /* Writes the cross-reference table and the trailer (/Root, /Info, /ID from 16 bytes). */
 gp_status gp__pdf_finish(gp__pdf *pdf, int root, int info, const uint8_t id[16]);
 
+/* ---- the image's Flate stream on the threads (sep_flate.c) ---- */
+
+typedef struct gp__sep_flate gp__sep_flate;
+/* For rows of `row_bytes` bytes, compressed on the context's threads into one zlib stream. */
+gp_status gp__sep_flate_create(gp_ctx *ctx, size_t row_bytes, gp__sep_flate **out);
+void gp__sep_flate_destroy(gp__sep_flate *f);
+/* Writes the zlib header into pdf's open (unfiltered) stream. */
+gp_status gp__sep_flate_begin(gp__sep_flate *f, gp__pdf *pdf);
+/* Takes one row (copied); every so many rows, encodes them and writes them to the stream. */
+gp_status gp__sep_flate_row(gp__sep_flate *f, gp__pdf *pdf, const uint8_t *row);
+/* Encodes the rows left and ends the zlib stream (final block, Adler-32). */
+gp_status gp__sep_flate_finish(gp__sep_flate *f, gp__pdf *pdf);
+
 /* ---- shared helpers (separate.c) ---- */
 
 /* 16 bytes that name this job: a hash of the clock, the process and `seed`. Not secret. */

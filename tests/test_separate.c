@@ -8,6 +8,7 @@
 #include "internal.h"
 
 #include <lcms2.h>
+#include <zlib.h>
 
 #define PRESS GP_SEPARATE_DEFAULT_PRESS_PROFILE
 
@@ -351,7 +352,83 @@ GP_TEST(input_tiff_is_read_not_mapped)
     gpt_ctx_destroy(ctx);
 }
 
-GP_TEST_MAIN(GPT_CASE(input_tiff_is_read_not_mapped), GPT_CASE(tiff_forms_read_back),
+/* The PDF's image stream, and its size (the file's bytes in `file`, malloc'd). */
+static const uint8_t *
+image_stream(const char *path, uint8_t **file, size_t *len)
+{
+    size_t n = 0;
+    *file = sep_slurp(path, &n);
+    GPT_REQUIRE(*file != NULL);
+    const char *text = (const char *)*file;
+    const char *dict = NULL;
+    for (size_t i = 0; i + 16 < n && !dict; i++)
+        if (memcmp(text + i, "/Subtype /Image", 15) == 0)
+            dict = text + i;
+    GPT_REQUIRE(dict != NULL);
+    const char *start = strstr(dict, "stream\n");
+    GPT_REQUIRE(start != NULL);
+    start += 7;
+    const char *end = NULL;
+    for (const char *p = start; p + 10 <= text + n && !end; p++)
+        if (memcmp(p, "\nendstream", 10) == 0)
+            end = p;
+    GPT_REQUIRE(end != NULL);
+    *len = (size_t)(end - start);
+    return (const uint8_t *)start;
+}
+
+/* The image's Flate stream is made of pieces deflated on their own (each ends with a sync
+ * flush, the empty stored block 00 00 ff ff) and joined into one zlib stream that inflates to
+ * the samples; the same bytes on 1 and on 2 threads. */
+GP_TEST(pdf_image_is_deflated_in_pieces_on_the_threads)
+{
+    need_press();
+    const int32_t w = 1000, h = 1000; /* rows of 5000 bytes: about 105 rows a piece */
+    uint8_t *streams[2] = {NULL, NULL};
+    size_t lens[2] = {0, 0};
+    uint8_t *files[2] = {NULL, NULL};
+    for (int t = 0; t < 2; t++) {
+        gp_ctx_config config = GP_CTX_CONFIG_INIT;
+        config.threads = t + 1;
+        gp_ctx *ctx = gpt_ctx_from(&config);
+        gp_inkmap *m = test_map(ctx, w, h);
+        const char *pdf = gpt_tmp(t ? "two.pdf" : "one.pdf");
+        GPT_OK(gp_separate_inkmap(ctx, m, pdf, NULL, NULL));
+        if (t == 0) {
+            /* the samples, from a TIFF of the same job whose every sample is 0 = no ink */
+            gp_separate_config c = GP_SEPARATE_INIT;
+            c.tiff_form = GP_SEPARATE_TIFF_MULTIINK;
+            GPT_OK(gp_separate_inkmap(ctx, m, gpt_tmp("ref.tif"), &c, NULL));
+        }
+        streams[t] = (uint8_t *)(uintptr_t)image_stream(pdf, &files[t], &lens[t]);
+        gp_inkmap_destroy(m);
+        gpt_ctx_destroy(ctx);
+    }
+    GPT_CHECK(lens[0] == lens[1] && memcmp(streams[0], streams[1], lens[0]) == 0);
+    size_t flushes = 0;
+    for (size_t i = 0; i + 4 <= lens[0]; i++)
+        flushes += memcmp(streams[0] + i, "\0\0\xff\xff", 4) == 0;
+    fprintf(stderr, "%zu bytes, %zu sync flushes\n", lens[0], flushes);
+    GPT_CHECK(flushes >= 9);
+    uLongf out_len = (uLongf)w * (uLongf)h * 5;
+    uint8_t *samples = malloc(out_len);
+    GPT_REQUIRE(samples != NULL);
+    GPT_CHECK(uncompress(samples, &out_len, streams[0], (uLong)lens[0]) == Z_OK);
+    GPT_CHECK(out_len == (uLongf)w * (uLongf)h * 5);
+    sep_tiff ref;
+    sep_tiff_read(gpt_tmp("ref.tif"), &ref);
+    size_t differ = 0;
+    for (size_t i = 0; i < out_len && ref.px; i++)
+        differ += samples[i] != ref.px[i];
+    GPT_CHECK_MSG(differ == 0, "%zu samples differ from the TIFF's", differ);
+    sep_tiff_free(&ref);
+    free(samples);
+    free(files[0]);
+    free(files[1]);
+}
+
+GP_TEST_MAIN(GPT_CASE(pdf_image_is_deflated_in_pieces_on_the_threads),
+             GPT_CASE(input_tiff_is_read_not_mapped), GPT_CASE(tiff_forms_read_back),
              GPT_CASE(coverage_limit), GPT_CASE(bad_arguments), GPT_CASE(allocation_failures_pdf),
              GPT_CASE(allocation_failures_tiff), GPT_CASE(pdf_is_streamed_with_bleed),
              GPT_CASE(sixteen_bit_ink_map_reads_as_eight))
