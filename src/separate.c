@@ -20,6 +20,10 @@
  * that a strip of one row keeps the threads as busy as a strip of many. */
 #define SEP_PIECE_PIXELS 4096
 
+/* The resolution below which a print's pixels show on a press (a warning says so): the usual
+ * floor for photographs in offset and digital print. */
+#define SEP_PRESS_DPI 300
+
 /* An ink map TIFF read strip by strip. */
 typedef struct sep_source {
     gp_ctx *ctx;
@@ -40,7 +44,10 @@ source_open_file(sep_source *s)
     if (!probe)
         return gp__fail(ctx, GP_ERR_IO, s->path, "cannot open: %s", strerror(errno));
     fclose(probe);
-    s->tif = gp__tiff_open(&s->msg, s->path, "r");
+    /* "m": read, not mapped. libtiff maps a file opened read-only whole, and the mapping's
+     * pages count in the resident size as the strips are read: a 48 MP map of 106 MB peaked
+     * at 115 MiB, where the separation itself holds a few MB (bench/RESULTS.md). */
+    s->tif = gp__tiff_open(&s->msg, s->path, "rm");
     if (!s->tif)
         return gp__fail(ctx, GP_ERR_BAD_INPUT, s->path, "cannot open as TIFF: %s",
                         gp__tiff_reason(&s->msg));
@@ -170,9 +177,21 @@ set_geometry(gp_ctx *ctx, const char *out_path, const gp_separate_config *c, int
         return gp__fail(ctx, GP_ERR_INVALID_ARG, out_path,
                         "a print %.3f mm wide makes %.3f pixels per inch (1 to 100000)",
                         c->width_mm, dpi);
+    if (dpi < SEP_PRESS_DPI)
+        gp__warn(ctx, out_path,
+                 "%d pixels over %.1f mm is %.0f dpi, below the %d dpi a press prints at: the "
+                 "pixels will show (at most %.1f mm wide for %d dpi)",
+                 (int)w, (double)w / dpi * 25.4, dpi, SEP_PRESS_DPI,
+                 (double)w * 25.4 / SEP_PRESS_DPI, SEP_PRESS_DPI);
     double b = c->bleed_mm > 0 ? ceil(c->bleed_mm / 25.4 * dpi - 1e-9) : 0;
-    if (c->format != GP_SEPARATE_PDF)
-        b = 0; /* a TIFF has no page: the shop sets its bleed on the press */
+    if (c->format != GP_SEPARATE_PDF && b > 0) {
+        /* a TIFF has no page: the shop sets its bleed on the press */
+        gp__warn(ctx, out_path,
+                 "a bleed of %.2f mm is for a PDF: a TIFF has no page, so none is added (ask "
+                 "the shop to set it, or write a PDF)",
+                 c->bleed_mm);
+        b = 0;
+    }
     if (b > 1e6 || (double)w + 2 * b > 2e9 || (double)h + 2 * b > 2e9)
         return gp__fail(ctx, GP_ERR_LIMIT, out_path, "bleed of %.0f pixels is too large", b);
     *bleed_px = (int32_t)b;
@@ -216,6 +235,30 @@ gp__sep_uuid(const uint8_t id[16], char out[46])
             *p++ = '-';
     }
     *p = '\0';
+}
+
+/* The registered name of `name` if it is a characterization in the ICC's registry of printing
+ * conditions (color.org, "Characterization data": the reference names an output intent's
+ * OutputConditionIdentifier takes with RegistryName http://www.color.org), matched without
+ * regard to case; NULL otherwise. The list holds the common offset, newsprint and gravure
+ * conditions; a name missing from it is written without RegistryName, the safe side. */
+static const char *
+registered_condition(const char *name)
+{
+    static const char *const names[] = {
+        "FOGRA27",       "FOGRA28",       "FOGRA29",          "FOGRA30",
+        "FOGRA39",       "FOGRA40",       "FOGRA45",          "FOGRA47",
+        "FOGRA51",       "FOGRA52",       "FOGRA53",          "GRACoL2006_Coated1",
+        "GRACoL2013",    "GRACoL2013UNC", "SWOP2006_Coated3", "SWOP2006_Coated5",
+        "SWOP2013C3",    "SWOP2013C5",    "CGATS TR 001",     "CGATS TR 003",
+        "CGATS TR 005",  "CGATS TR 006",  "CGATS21_CRPC1",    "CGATS21_CRPC2",
+        "CGATS21_CRPC3", "CGATS21_CRPC4", "CGATS21_CRPC5",    "CGATS21_CRPC6",
+        "CGATS21_CRPC7", "JC200103",      "JCN2002",          "JCW2003",
+        "IFRA26",        "IFRA30",        "SNAP2007"};
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++)
+        if (strcasecmp(name, names[i]) == 0)
+            return names[i];
+    return NULL;
 }
 
 /* What a separation tracks between its rows: the resolved configuration and the info it fills,
@@ -300,7 +343,9 @@ writer_start(gp_separation_writer *w, int32_t width, int32_t height)
     const char *cond = c->condition
                            ? c->condition
                            : (info->press_description[0] ? info->press_description : "Custom");
-    snprintf(info->condition, sizeof info->condition, "%s", cond);
+    const char *registered = registered_condition(cond);
+    snprintf(info->condition, sizeof info->condition, "%s", registered ? registered : cond);
+    info->condition_registered = registered != NULL;
     gp__sep_unique_id(path, job->doc_id);
     gp__sep_uuid(job->doc_id, info->document_id);
     if (info->format != GP_SEPARATE_PDF)

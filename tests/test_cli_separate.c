@@ -136,7 +136,7 @@ GP_TEST(pdf_passes_qpdf_pdfimages_and_tiffsep)
     snprintf(extra, sizeof extra, "--separate '%s'", pdf);
     const char *inks = sep_real_print(extra);
     GPT_REQUIRE(gpt_file_exists(pdf));
-    GPT_CHECK(gpt_file_exists(gpt_tmp("job.json")));
+    GPT_CHECK(gpt_file_exists(gpt_tmp("job-pdf.json")));
     const char *tif = gpt_tmp("job.tif");
     cli_ok("separate '%s' -o '%s' --quiet", inks, tif);
 
@@ -199,6 +199,180 @@ GP_TEST(pdf_passes_qpdf_pdfimages_and_tiffsep)
     GPT_CHECK(white_pixels >= 10);
     sep_tiff_free(&t);
     sep_tiff_free(&inkmap);
+}
+
+/* The map's RGB alone, as a plain RGB TIFF for tificc; returns its path. */
+static const char *
+rgb_of_inkmap(const char *inks)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_read(ctx, inks, &m));
+    int32_t w = gp_inkmap_width(m), h = gp_inkmap_height(m);
+    size_t n = (size_t)w * (size_t)h;
+    uint8_t *rgb = malloc(n * 3);
+    GPT_REQUIRE(rgb != NULL);
+    for (size_t i = 0; i < n; i++)
+        memcpy(rgb + i * 3, gp_inkmap_data_const(m) + i * 4, 3);
+    const char *rgb_path = tmp_path("rgb.tif");
+    gp__tiff_layout layout = {w, h, 3, 8, 0};
+    GPT_OK(gp__tiff_write(ctx, rgb_path, rgb_path, &layout, rgb));
+    free(rgb);
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+    return rgb_path;
+}
+
+/* The largest difference between the CMYK of our TIFF and of tificc's. */
+static int
+cmyk_diff(const char *ours_path, const char *ref_path)
+{
+    sep_tiff ref, ours;
+    sep_tiff_read(ref_path, &ref);
+    sep_tiff_read(ours_path, &ours);
+    GPT_REQUIRE(ref.spp == 4 && ref.bits == 8 && ref.photometric == PHOTOMETRIC_SEPARATED);
+    GPT_REQUIRE(ours.width == ref.width && ours.height == ref.height && ours.spp == 5);
+    size_t n = (size_t)ref.width * ref.height;
+    int worst = 0;
+    for (size_t i = 0; i < n; i++)
+        for (int k = 0; k < 4; k++) {
+            int d = abs((int)ours.px[i * 5 + (size_t)k] - (int)ref.px[i * 4 + (size_t)k]);
+            worst = d > worst ? d : worst;
+        }
+    sep_tiff_free(&ref);
+    sep_tiff_free(&ours);
+    return worst;
+}
+
+/* Ghostscript's ps_cmyk.icc has A2B0/B2A0 only, as many shop profiles do: under the default
+ * (relative colorimetric) intent Little CMS takes B2A0, and so does tificc -t1; separate does
+ * the same and says which table it used, in a note and in the report. */
+GP_TEST(profile_with_only_perceptual_tables_is_used_as_lcms_does)
+{
+    need_tool("tificc", "liblcms2-utils");
+    const char *ps = "/usr/share/color/icc/ghostscript/ps_cmyk.icc";
+    if (!gpt_file_exists(ps))
+        gpt_skip("ps_cmyk.icc is missing (apt-get install libgs-common)");
+    const char *inks = sep_real_print(NULL);
+    const char *rgb_path = rgb_of_inkmap(inks);
+    const char *tif = tmp_path("shop.tif");
+    char args[4096];
+    snprintf(args, sizeof args, "separate '%s' -o '%s' --press-profile '%s' --tac 400", inks, tif,
+             ps);
+    int rc = gpt_cli(args);
+    GPT_CHECK_MSG(rc == 0, "exit %d: %s", rc, gpt_cli_stderr());
+    GPT_REQUIRE(rc == 0);
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "no B2A1 table") != NULL &&
+                      strstr(gpt_cli_stderr(), "B2A0") != NULL,
+                  "no note on the table: %s", gpt_cli_stderr());
+    json_object *r = json_object_from_file(gpt_tmp("shop-tif.json"));
+    GPT_REQUIRE(r != NULL);
+    json_object *tr, *v;
+    GPT_REQUIRE(json_object_object_get_ex(r, "transform", &tr));
+    GPT_CHECK(json_object_object_get_ex(tr, "press_table", &v) &&
+              strcmp(json_object_get_string(v), "B2A0") == 0);
+    json_object_put(r);
+    const char *ref = tmp_path("tificc.tif");
+    GPT_CHECK_MSG(sh("tificc -t1 -b -i'*sRGB' -o'%s' '%s' '%s'", ps, rgb_path, ref) == 0,
+                  "tificc: %s", out_text);
+    int worst = cmyk_diff(tif, ref);
+    fprintf(stderr, "ps_cmyk.icc, relative: max difference from tificc %d\n", worst);
+    GPT_CHECK(worst <= 1);
+    /* default_cmyk.icc has the intent's own table: no note */
+    snprintf(args, sizeof args, "separate '%s' -o '%s'", inks, tif);
+    GPT_CHECK(gpt_cli(args) == 0);
+    GPT_CHECK(strstr(gpt_cli_stderr(), "table") == NULL);
+}
+
+/* Runs tests/pdf_oracle.py (pikepdf) on `pdf` and returns what it read (json_object_put it);
+ * skips when pikepdf is missing. */
+static json_object *
+pikepdf_facts(const char *pdf)
+{
+    int rc = sh("/usr/bin/python3 '%s/tests/pdf_oracle.py' facts '%s'", GP_SOURCE_DIR, pdf);
+    if (rc == 77)
+        gpt_skip("pikepdf is missing (apt-get install python3-pikepdf; scripts/install-deps.sh)");
+    GPT_CHECK_MSG(rc == 0, "pdf_oracle.py: %s", out_text);
+    json_object *j = json_tokener_parse(out_text);
+    GPT_REQUIRE(j != NULL);
+    return j;
+}
+
+static const char *
+jstr(json_object *j, const char *key)
+{
+    json_object *v;
+    return json_object_object_get_ex(j, key, &v) && json_object_is_type(v, json_type_string)
+               ? json_object_get_string(v)
+               : NULL;
+}
+
+/* Whether the JSON array `key` of j holds exactly the names `want` (NULL-terminated). */
+static bool
+jnames(json_object *j, const char *key, const char *const *want)
+{
+    json_object *a;
+    if (!json_object_object_get_ex(j, key, &a) || !json_object_is_type(a, json_type_array))
+        return false;
+    size_t n = 0;
+    for (; want[n]; n++)
+        if (n >= json_object_array_length(a) ||
+            strcmp(json_object_get_string(json_object_array_get_idx(a, n)), want[n]) != 0)
+            return false;
+    return n == json_object_array_length(a);
+}
+
+/* The white's place and opacity (NChannel MixingHints), the overprint settings and the output
+ * intent's registry, as pikepdf reads them. */
+GP_TEST(pdf_states_white_first_overprint_and_registry)
+{
+    need_tool("qpdf", "qpdf");
+    const char *inks = sep_real_print(NULL);
+    const char *pdf = tmp_path("job.pdf");
+    cli_ok("separate '%s' -o '%s' --quiet", inks, pdf);
+    json_object *f = pikepdf_facts(pdf);
+    const char *order[] = {"/White", "/Cyan", "/Magenta", "/Yellow", "/Black", NULL};
+    GPT_CHECK_MSG(jnames(f, "printing_order", order), "%s", json_object_to_json_string(f));
+    GPT_CHECK(jstr(f, "subtype") && strcmp(jstr(f, "subtype"), "/NChannel") == 0);
+    json_object *sol, *v, *op;
+    GPT_REQUIRE(json_object_object_get_ex(f, "solidities", &sol) &&
+                json_object_is_type(sol, json_type_object));
+    GPT_CHECK(json_object_object_get_ex(sol, "/White", &v) && json_object_get_double(v) == 1.0);
+    const char *process[] = {"/Cyan", "/Magenta", "/Yellow", "/Black"};
+    for (int k = 0; k < 4; k++)
+        GPT_CHECK(json_object_object_get_ex(sol, process[k], &v) &&
+                  json_object_get_double(v) == 0.0);
+    GPT_REQUIRE(json_object_object_get_ex(f, "overprint", &op) &&
+                json_object_is_type(op, json_type_object));
+    GPT_CHECK(json_object_object_get_ex(op, "/OP", &v) && json_object_get_boolean(v));
+    GPT_CHECK(json_object_object_get_ex(op, "/op", &v) && json_object_get_boolean(v));
+    GPT_CHECK(json_object_object_get_ex(op, "/OPM", &v) && json_object_get_int(v) == 1);
+    /* the default condition is the profile's description, in no registry: no RegistryName */
+    GPT_CHECK(jstr(f, "condition") &&
+              strcmp(jstr(f, "condition"), "Artifex CMYK SWOP Profile") == 0);
+    GPT_CHECK(json_object_object_get_ex(f, "registry", &v) && v == NULL);
+    GPT_CHECK(jstr(f, "intent_s") && strcmp(jstr(f, "intent_s"), "/GTS_PDFX") == 0);
+    json_object_put(f);
+    json_object *r = json_object_from_file(gpt_tmp("job-pdf.json"));
+    GPT_REQUIRE(r != NULL);
+    GPT_CHECK(json_object_object_get_ex(r, "output_condition_registered", &v) &&
+              !json_object_get_boolean(v));
+    json_object_put(r);
+
+    /* a registered condition, in any case: its registered name and the ICC's registry */
+    cli_ok("separate '%s' -o '%s' --quiet --condition gracol2013 --white-name W1", inks, pdf);
+    f = pikepdf_facts(pdf);
+    GPT_CHECK(jstr(f, "condition") && strcmp(jstr(f, "condition"), "GRACoL2013") == 0);
+    GPT_CHECK(jstr(f, "registry") && strcmp(jstr(f, "registry"), "http://www.color.org") == 0);
+    const char *order_w1[] = {"/W1", "/Cyan", "/Magenta", "/Yellow", "/Black", NULL};
+    GPT_CHECK_MSG(jnames(f, "printing_order", order_w1), "%s", json_object_to_json_string(f));
+    json_object_put(f);
+    /* a shop's own name is no registered condition */
+    cli_ok("separate '%s' -o '%s' --quiet --condition 'Indigo 7K, alu'", inks, pdf);
+    f = pikepdf_facts(pdf);
+    GPT_CHECK(json_object_object_get_ex(f, "registry", &v) && v == NULL);
+    json_object_put(f);
+    GPT_CHECK_MSG(sh("qpdf --check '%s'", pdf) == 0, "%s", out_text);
 }
 
 GP_TEST(cmyk_equals_tificc)
@@ -352,11 +526,24 @@ GP_TEST(pdf_geometry_output_intent_and_metadata)
     GPT_CHECK_MSG(sh("cmp '%s' '%s'", icc, PRESS) == 0, "%s", out_text);
     free(text);
     pdf_text = NULL;
+    /* the same boxes as pikepdf reads them */
+    json_object *f = pikepdf_facts(pdf);
+    const char *keys[3] = {"media", "bleed", "trim"};
+    double want[3][4] = {{0, 0, media[2], media[3]},
+                         {0, 0, media[2], media[3]},
+                         {bp, bp, bp + 1024 / 300.0 * 72, bp + 512 / 300.0 * 72}};
+    for (int b = 0; b < 3; b++) {
+        json_object *a;
+        GPT_REQUIRE(json_object_object_get_ex(f, keys[b], &a) && json_object_array_length(a) == 4);
+        for (size_t k = 0; k < 4; k++)
+            GPT_NEAR(json_object_get_double(json_object_array_get_idx(a, k)), want[b][k], 1e-3);
+    }
+    json_object_put(f);
     GPT_CHECK(sh("qpdf --check '%s'", pdf) == 0);
     GPT_CHECK(sh("pdfimages -list '%s'", pdf) == 0);
     GPT_CHECK_MSG(strstr(out_text, " 1096   584  devn    5   8") != NULL, "%s", out_text);
     /* the report has the transform's parameters */
-    json_object *r = json_object_from_file(gpt_tmp("job.json"));
+    json_object *r = json_object_from_file(gpt_tmp("job-pdf.json"));
     GPT_REQUIRE(r != NULL);
     json_object *tr, *v;
     GPT_REQUIRE(json_object_object_get_ex(r, "transform", &tr));
@@ -564,26 +751,93 @@ GP_TEST(bad_input_is_refused)
     gpt_ctx_destroy(ctx);
 }
 
-/* print -o X.tif --separate X.pdf would put both reports in X.json: refused before anything
- * is read or written. */
+/* print -o X.tif --separate X.pdf puts the print's report in X.json and the job's in
+ * X-pdf.json; a --report that names the job's report is refused before anything is written. */
 GP_TEST(print_and_job_reports_must_differ)
 {
     const char *in = gpt_data("radiance/night.hdr");
     char args[4096];
-    snprintf(args, sizeof args, "print '%s' -o '%s' --separate '%s' --quiet", in, gpt_tmp("x.tif"),
-             gpt_tmp("x.pdf"));
+    snprintf(args, sizeof args, "print '%s' -o '%s' --report '%s' --separate '%s' --quiet", in,
+             gpt_tmp("x.tif"), gpt_tmp("x-pdf.json"), gpt_tmp("x.pdf"));
     GPT_CHECK(gpt_cli(args) == 1);
     GPT_CHECK(strstr(gpt_cli_stderr(), "both be") != NULL);
     GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == 0);
-    /* with the print's report named apart, the same job is made */
-    snprintf(args, sizeof args, "print '%s' -o '%s' --report '%s' --separate '%s' --quiet", in,
-             gpt_tmp("x.tif"), gpt_tmp("print.json"), gpt_tmp("x.pdf"));
+    snprintf(args, sizeof args, "print '%s' -o '%s' --separate '%s' --quiet", in, gpt_tmp("x.tif"),
+             gpt_tmp("x.pdf"));
     GPT_CHECK_MSG(gpt_cli(args) == 0, "%s", gpt_cli_stderr());
-    GPT_CHECK(gpt_file_exists(gpt_tmp("x.pdf")) && gpt_file_exists(gpt_tmp("x.json")) &&
-              gpt_file_exists(gpt_tmp("print.json")));
+    GPT_CHECK(gpt_file_exists(gpt_tmp("x.pdf")) && gpt_file_exists(gpt_tmp("x-pdf.json")) &&
+              gpt_file_exists(gpt_tmp("x.json")));
+}
+
+/* The report's "format", or "" */
+static const char *
+report_format(const char *path, char *buf, size_t n)
+{
+    buf[0] = '\0';
+    json_object *r = json_object_from_file(path), *v;
+    if (r && json_object_object_get_ex(r, "format", &v))
+        snprintf(buf, n, "%s", json_object_get_string(v));
+    json_object_put(r);
+    return buf;
+}
+
+/* The docs' own example, a PDF and a TIFF of one stem, keeps both reports; a bleed on a TIFF
+ * and a print too wide for its pixels are said, with the figures. */
+GP_TEST(same_stem_jobs_keep_their_reports_and_traps_are_said)
+{
+    if (!gpt_file_exists(PRESS))
+        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
+    const char *inks = sep_real_print(NULL);
+    cli_ok("separate '%s' -o '%s' --quiet", inks, gpt_tmp("photo.pdf"));
+    cli_ok("separate '%s' -o '%s' --quiet", inks, gpt_tmp("photo.tif"));
+    char buf[64];
+    GPT_CHECK(strcmp(report_format(gpt_tmp("photo-pdf.json"), buf, sizeof buf), "pdf/x-4") == 0);
+    GPT_CHECK(strcmp(report_format(gpt_tmp("photo-tif.json"), buf, sizeof buf), "tiff") == 0);
+    GPT_CHECK(!gpt_file_exists(gpt_tmp("photo.json")));
+    /* the default 700 dpi: nothing to say */
+    GPT_CHECK(strstr(gpt_cli_stderr(), "warning") == NULL);
+    /* a bleed on a TIFF: said, and none added */
+    cli_ok("separate '%s' -o '%s' --bleed-mm 3", inks, gpt_tmp("photo.tif"));
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "warning") &&
+                      strstr(gpt_cli_stderr(), "bleed of 3.00 mm is for a PDF"),
+                  "%s", gpt_cli_stderr());
+    json_object *r = json_object_from_file(gpt_tmp("photo-tif.json")), *g, *v;
+    GPT_REQUIRE(r && json_object_object_get_ex(r, "geometry", &g));
+    GPT_CHECK(json_object_object_get_ex(g, "bleed_mm", &v) && json_object_get_double(v) == 0);
+    json_object_put(r);
+    sep_tiff t;
+    sep_tiff_read(gpt_tmp("photo.tif"), &t);
+    GPT_CHECK(t.width == 1024 && t.height == 512);
+    sep_tiff_free(&t);
+    /* 1024 pixels over 200 mm: 130 dpi, under the press's 300 */
+    cli_ok("separate '%s' -o '%s' --width-mm 200", inks, gpt_tmp("photo.pdf"));
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "is 130 dpi, below the 300 dpi") &&
+                      strstr(gpt_cli_stderr(), "86.7 mm"),
+                  "%s", gpt_cli_stderr());
+    cli_ok("separate '%s' -o '%s' --dpi 300", inks, gpt_tmp("photo.pdf"));
+    GPT_CHECK(strstr(gpt_cli_stderr(), "dpi, below") == NULL);
+}
+
+/* What docs/press.md says of ImageMagick: both TIFF forms open as CMYK plus an alpha channel,
+ * the white taken for opacity. */
+GP_TEST(imagemagick_takes_the_white_for_alpha)
+{
+    need_tool("identify", "imagemagick");
+    const char *inks = sep_real_print(NULL);
+    const char *forms[2] = {"photoshop", "multiink"};
+    for (int f = 0; f < 2; f++) {
+        const char *tif = tmp_path("form.tif");
+        cli_ok("separate '%s' -o '%s' --quiet --tiff %s", inks, tif, forms[f]);
+        GPT_CHECK(sh("identify -format '%%[channels] %%A\\n' '%s' 2>/dev/null", tif) == 0);
+        GPT_CHECK_MSG(strncmp(out_text, "cmyka True", 10) == 0, "%s: %s", forms[f], out_text);
+    }
 }
 
 GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equals_tificc),
+             GPT_CASE(profile_with_only_perceptual_tables_is_used_as_lcms_does),
+             GPT_CASE(pdf_states_white_first_overprint_and_registry),
              GPT_CASE(print_and_job_reports_must_differ),
+             GPT_CASE(same_stem_jobs_keep_their_reports_and_traps_are_said),
+             GPT_CASE(imagemagick_takes_the_white_for_alpha),
              GPT_CASE(pdf_geometry_output_intent_and_metadata),
              GPT_CASE(spot_names_silver_and_16_bits), GPT_CASE(bad_input_is_refused))
