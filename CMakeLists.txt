@@ -29,6 +29,8 @@ pkg_check_modules(JSONC REQUIRED IMPORTED_TARGET json-c)
 pkg_check_modules(LCMS2 REQUIRED IMPORTED_TARGET lcms2)
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+# SHA-256 of the ink map, recorded in its report so that a reader can tell a pair apart (issue 19).
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 
 # POSIX functions (mkstemp, fdopen, strcasecmp) under -std=c17.
 add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
@@ -82,7 +84,7 @@ target_include_directories(gp_objects PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set(GP_DEPS OpenEXR::OpenEXRCore OpenEXR::OpenEXR PkgConfig::TIFF PkgConfig::PNG PkgConfig::WEBP PkgConfig::JSONC
-    PkgConfig::LCMS2 PkgConfig::ZLIB PkgConfig::DEFLATE OpenMP::OpenMP_C m)
+    PkgConfig::LCMS2 PkgConfig::ZLIB PkgConfig::DEFLATE PkgConfig::NETTLE OpenMP::OpenMP_C m)
 target_link_libraries(gp_objects PUBLIC ${GP_DEPS})
 # The report's WebGL viewer (src/viewer.js) is compiled into the library as a C array.
 set(GP_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)

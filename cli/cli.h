@@ -160,6 +160,17 @@ gp_status cli_press_report(gp_ctx *ctx, const cli_press *press, const char *path
 /* Frees what `press` holds; an empty one is a no-op. */
 void cli_press_close(cli_press *press);
 
+/* Whether the report `json` (read into `info`) and the ink map `inkmap` belong together: a
+ * report records its map's SHA-256, and one that describes this map (found beside it, or
+ * naming the same file) with another digest is of another run (a SIGKILL or a crash between two
+ * renames of a commit, or a file copied over one of them). CLI_OK, or CLI_BAD_INPUT printed. A
+ * report without a digest, and a map read from a stream, pass. */
+int cli_check_pair(gp_ctx *ctx, const char *inkmap, const char *json, const gp_report_info *info,
+                   bool beside);
+/* cli_check_pair for the report beside the ink map (INKS.json), if there is one that reads as
+ * a report; for commands that do not otherwise read it (separate). */
+int cli_check_report_beside(gp_ctx *ctx, const char *inkmap);
+
 /* Separates an ink map just written to `inks_path` into `job_path` (.pdf or .tif) with the
  * defaults of `glossprint separate`, and its report beside it (print --separate): the three
  * calls below with the whole map as one strip. Returns the exit code; errors are printed. */

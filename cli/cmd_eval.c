@@ -108,6 +108,21 @@ cmd_eval(int argc, char **argv)
         st = gp_image_reader_open(ctx, a.hdr, &reader);
     if (st == GP_OK && a.exposures)
         st = gp_report_read_exposures(ctx, a.exposures, exposures, GP_MAX_FRAMES, &nexp);
+    if (st == GP_OK && a.exposures) {
+        /* the map's own report must be of the same run (a bare array of exposures is no
+         * report) */
+        gp_report_info info = GP_REPORT_INFO_INIT;
+        int paired = CLI_OK;
+        if (gp_report_read(ctx, a.exposures, &info) == GP_OK)
+            paired = cli_check_pair(ctx, a.inkmap, a.exposures, &info, false);
+        else
+            gp_ctx_clear_error(ctx);
+        gp_report_info_clear(ctx, &info);
+        if (paired != CLI_OK) {
+            rc = paired;
+            goto done;
+        }
+    }
     int32_t width = inks ? gp_inkmap_reader_width(inks) : 0;
     int32_t height = inks ? gp_inkmap_reader_height(inks) : 0;
     if (st == GP_OK &&

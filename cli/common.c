@@ -422,6 +422,13 @@ cli_press_report(gp_ctx *ctx, const cli_press *press, const char *path, const ch
     src.gamut = press->gamut;
     src.viewing = press->viewing;
     src.inkmap_path = inkmap_path;
+    /* The digest of the map as this run leaves it (held, not yet committed); a map read from a
+     * stream has none, and its report then records only the path. */
+    char sha[GP_SHA256_HEX_SIZE];
+    if (inkmap_path && gp_file_sha256(ctx, inkmap_path, sha) == GP_OK)
+        src.inkmap_sha256 = sha;
+    else
+        gp_ctx_clear_error(ctx);
     src.read_s = read_s;
     src.appearance_s = appearance_s;
     gp_status st = gp_report_write(ctx, path, &src, sol);
@@ -438,4 +445,45 @@ cli_press_close(cli_press *press)
     free(press->probe_abs);
     free(press->gamut_abs);
     memset(press, 0, sizeof *press);
+}
+
+int
+cli_check_pair(gp_ctx *ctx, const char *inkmap, const char *json, const gp_report_info *info,
+               bool beside)
+{
+    if (!info->inkmap_sha256[0] || strcmp(inkmap, "-") == 0)
+        return CLI_OK; /* a report from before digests, or a map that cannot be read twice */
+    if (!beside && !(info->inkmap_path && cli_same_file(info->inkmap_path, inkmap)))
+        return CLI_OK; /* the report of another map, named on purpose */
+    char sha[GP_SHA256_HEX_SIZE];
+    if (gp_file_sha256(ctx, inkmap, sha) != GP_OK) {
+        gp_ctx_clear_error(ctx);
+        return CLI_OK; /* a FIFO or device: read once, by the command */
+    }
+    if (strcmp(sha, info->inkmap_sha256) == 0)
+        return CLI_OK;
+    return cli_error(CLI_BAD_INPUT,
+                     "%s: describes another ink map than %s (its sha256 %.12s..., the map's "
+                     "%.12s...): the two were not written by one run (print again, or name the "
+                     "map's own report)",
+                     json, inkmap, info->inkmap_sha256, sha);
+}
+
+int
+cli_check_report_beside(gp_ctx *ctx, const char *inkmap)
+{
+    char *json = cli_report_beside(inkmap);
+    struct stat sb;
+    int rc = CLI_OK;
+    if (json && stat(json, &sb) == 0 && S_ISREG(sb.st_mode)) {
+        gp_report_info info = GP_REPORT_INFO_INIT;
+        /* a file there that is no report of a print is not this command's business */
+        if (gp_report_read(ctx, json, &info) == GP_OK)
+            rc = cli_check_pair(ctx, inkmap, json, &info, true);
+        else
+            gp_ctx_clear_error(ctx);
+        gp_report_info_clear(ctx, &info);
+    }
+    free(json);
+    return rc;
 }

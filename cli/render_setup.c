@@ -140,6 +140,8 @@ cli_setup_load(gp_ctx *ctx, const char *cmd, const cli_setup_args *a, int argc, 
     if (json) {
         s->json_path = dup_string(json);
         rc = load_json(ctx, json, s, &info);
+        if (rc == CLI_OK)
+            rc = cli_check_pair(ctx, a->inkmap, json, &info, a->json == NULL);
     }
     const char *json_gamut = info.gamut_path, *json_input = info.input_path;
     const int json_levels = info.gamut_levels;

@@ -186,6 +186,17 @@ GP_API void gp_ctx_hold_outputs(gp_ctx *ctx);
 GP_API gp_status gp_ctx_commit_outputs(gp_ctx *ctx);
 /** Removes every held output's temporary file and stops holding. gp_ctx_destroy does this. */
 GP_API void gp_ctx_discard_outputs(gp_ctx *ctx);
+/** The size of a SHA-256 digest written as lowercase hexadecimal, with its terminating NUL. */
+#define GP_SHA256_HEX_SIZE 65
+/**
+ * The SHA-256 digest of a file's bytes, as 64 lowercase hexadecimal digits and a NUL, into
+ * `hex`: of the output this context holds for `path` ("-": standard output) if it holds one
+ * (written, not yet committed: what gp_ctx_commit_outputs will put there), else of the regular
+ * file at `path`. A report records its ink map's digest this way, so that a reader can tell
+ * whether an ink map and a report were written by one run. A stream is never read.
+ * Errors: GP_ERR_INVALID_ARG, GP_ERR_IO (missing, unreadable, or not a regular file).
+ */
+GP_API gp_status gp_file_sha256(gp_ctx *ctx, const char *path, char hex[GP_SHA256_HEX_SIZE]);
 /**
  * Reads a whole input file ("-": standard input) the way the library reads its own: a FIFO with
  * nothing to read within config.fifo_wait_ms is refused, a directory or socket is refused, a

@@ -10,7 +10,7 @@ packages=(
   libopenexr-dev openexr libtiff-dev libpng-dev libwebp-dev libjson-c-dev
   pfstools pfstmo imagemagick
   python3-numpy python3-skimage # the oracles of SSIM, CIELAB and CIEDE2000 (tests/test_seen.c)
-  liblcms2-dev zlib1g-dev libdeflate-dev liblcms2-utils qpdf poppler-utils ghostscript libgs-common
+  liblcms2-dev zlib1g-dev libdeflate-dev nettle-dev liblcms2-utils qpdf poppler-utils ghostscript libgs-common
 )
 if [ "${GP_WITH_BROWSER:-0}" = 1 ]; then
   packages+=(chromium)

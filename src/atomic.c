@@ -12,6 +12,7 @@
 #include <limits.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
@@ -310,4 +311,93 @@ gp__atomic_abort(gp_ctx *ctx, gp__atomic *a)
     gp__free(ctx, a->tmp_path);
     gp__free(ctx, a->final_path);
     memset(a, 0, sizeof *a);
+}
+
+const char *
+gp__held_temp(const gp_ctx *ctx, const char *path)
+{
+    char real[PATH_MAX];
+    struct stat lsb;
+    const char *target = path;
+    if (!is_stdout(path) && lstat(path, &lsb) == 0 && S_ISLNK(lsb.st_mode) && realpath(path, real))
+        target = real;
+    for (size_t i = 0; i < ctx->held_count; i++) {
+        const gp__held *h = &ctx->held[i];
+        if (!h->tmp_path)
+            continue;
+        if (h->final_path ? strcmp(h->final_path, target) == 0 : is_stdout(path))
+            return h->tmp_path;
+    }
+    return NULL;
+}
+
+/* The folder part of `path` into `dir` (size PATH_MAX): "." for a bare name. */
+static void
+folder_of(const char *path, char *dir)
+{
+    const char *slash = strrchr(path, '/');
+    if (!slash)
+        snprintf(dir, PATH_MAX, ".");
+    else if (slash == path)
+        snprintf(dir, PATH_MAX, "/");
+    else
+        snprintf(dir, PATH_MAX, "%.*s", (int)(slash - path), path);
+}
+
+void
+gp__commit_lock(const gp_ctx *ctx, gp__commit_locks *locks)
+{
+    struct {
+        int fd;
+        dev_t dev;
+        ino_t ino;
+    } found[sizeof locks->fd / sizeof locks->fd[0]];
+    size_t n = 0;
+    const size_t cap = sizeof found / sizeof found[0];
+    char dir[PATH_MAX];
+    for (size_t i = 0; i < ctx->held_count && n < cap; i++) {
+        const gp__held *h = &ctx->held[i];
+        if (h->stream || !h->final_path)
+            continue;
+        folder_of(h->final_path, dir);
+        int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+        struct stat sb;
+        if (fd < 0)
+            continue; /* the rename into it will fail and say why */
+        bool seen = fstat(fd, &sb) != 0;
+        for (size_t k = 0; !seen && k < n; k++)
+            seen = found[k].dev == sb.st_dev && found[k].ino == sb.st_ino;
+        if (seen) {
+            close(fd);
+            continue;
+        }
+        /* insertion in (device, inode) order: every process locks two folders in one order */
+        size_t at = n++;
+        while (at > 0 && (found[at - 1].dev > sb.st_dev ||
+                          (found[at - 1].dev == sb.st_dev && found[at - 1].ino > sb.st_ino))) {
+            found[at] = found[at - 1];
+            at--;
+        }
+        found[at].fd = fd;
+        found[at].dev = sb.st_dev;
+        found[at].ino = sb.st_ino;
+    }
+    locks->count = 0;
+    for (size_t k = 0; k < n; k++) {
+        int rc;
+        do
+            rc = flock(found[k].fd, LOCK_EX);
+        while (rc != 0 && errno == EINTR);
+        /* unlocked where flock is not supported (ENOLCK, EOPNOTSUPP): no worse than before */
+        locks->fd[locks->count++] = found[k].fd;
+    }
+}
+
+void
+gp__commit_unlock(gp__commit_locks *locks)
+{
+    /* closing the descriptor releases its lock */
+    for (size_t k = locks->count; k > 0; k--)
+        close(locks->fd[k - 1]);
+    locks->count = 0;
 }

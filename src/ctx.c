@@ -312,6 +312,19 @@ gp_ctx_commit_outputs(gp_ctx *ctx)
                 st = ctx->last_status;
         }
     }
+    /* The renames are one step: another run committing the same outputs waits for the folders'
+     * locks, and a SIGINT, SIGTERM or SIGHUP that comes meanwhile is held until the last rename
+     * is done (the command's handler would otherwise end it between two, the new ink map beside
+     * the old report). Only SIGKILL or a crash can still stop it between two renames, which the
+     * report's record of the ink map's digest lets a reader see. */
+    gp__commit_locks locks = {{0}, 0};
+    sigset_t saved;
+    sigemptyset(&saved);
+    bool signals_held = false;
+    if (st == GP_OK) {
+        gp__commit_lock(ctx, &locks);
+        signals_held = gp__signals_hold(ctx, &saved);
+    }
     for (size_t i = 0; st == GP_OK && i < ctx->held_count; i++) {
         gp__held *h = &ctx->held[i];
         if (h->stream || !h->final_path)
@@ -320,6 +333,8 @@ gp_ctx_commit_outputs(gp_ctx *ctx)
         gp__free(ctx, h->tmp_path);
         h->tmp_path = NULL;
     }
+    gp__signals_deliver(signals_held, &saved);
+    gp__commit_unlock(&locks);
     for (size_t i = 0; st == GP_OK && i < ctx->held_count; i++) {
         gp__held *h = &ctx->held[i];
         if (!h->stream && h->final_path)

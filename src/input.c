@@ -280,8 +280,8 @@ gp__input_replaced_by(const gp_ctx *ctx, const char *path)
  * handler there would leave it behind or remove a name no longer its own. So those signals wait,
  * on this thread, from each change of a temporary until the host is told of it. Nothing is
  * blocked for a context without a temp callback. */
-static bool
-defer_cleanup_signals(const gp_ctx *ctx, sigset_t *saved)
+bool
+gp__signals_hold(const gp_ctx *ctx, sigset_t *saved)
 {
     if (!ctx->config.temp)
         return false;
@@ -293,9 +293,9 @@ defer_cleanup_signals(const gp_ctx *ctx, sigset_t *saved)
     return pthread_sigmask(SIG_BLOCK, &set, saved) == 0;
 }
 
-/* Ends defer_cleanup_signals: a signal that came meanwhile is delivered now. errno is kept. */
-static void
-deliver_cleanup_signals(bool deferred, const sigset_t *saved)
+/* Ends gp__signals_hold: a signal that came meanwhile is delivered now. errno is kept. */
+void
+gp__signals_deliver(bool deferred, const sigset_t *saved)
 {
     int e = errno;
     if (deferred)
@@ -307,7 +307,7 @@ int
 gp__temp_create(gp_ctx *ctx, char *templ)
 {
     sigset_t saved;
-    bool deferred = defer_cleanup_signals(ctx, &saved);
+    bool deferred = gp__signals_hold(ctx, &saved);
     int fd = mkstemp(templ);
     int e = errno;
     if (fd >= 0)
@@ -315,7 +315,7 @@ gp__temp_create(gp_ctx *ctx, char *templ)
     if (fd >= 0 && ctx->config.temp)
         ctx->config.temp(ctx->config.temp_user, templ, 1);
     errno = e;
-    deliver_cleanup_signals(deferred, &saved);
+    gp__signals_deliver(deferred, &saved);
     return fd;
 }
 
@@ -323,25 +323,25 @@ void
 gp__temp_remove(gp_ctx *ctx, const char *path, bool unlink_it)
 {
     sigset_t saved;
-    bool deferred = defer_cleanup_signals(ctx, &saved);
+    bool deferred = gp__signals_hold(ctx, &saved);
     if (unlink_it)
         unlink(path);
     if (ctx->config.temp)
         ctx->config.temp(ctx->config.temp_user, path, 0);
-    deliver_cleanup_signals(deferred, &saved);
+    gp__signals_deliver(deferred, &saved);
 }
 
 int
 gp__temp_rename(gp_ctx *ctx, const char *tmp_path, const char *final_path)
 {
     sigset_t saved;
-    bool deferred = defer_cleanup_signals(ctx, &saved);
+    bool deferred = gp__signals_hold(ctx, &saved);
     int rc = rename(tmp_path, final_path);
     int e = errno;
     if (rc == 0 && ctx->config.temp)
         ctx->config.temp(ctx->config.temp_user, tmp_path, 0);
     errno = e;
-    deliver_cleanup_signals(deferred, &saved);
+    gp__signals_deliver(deferred, &saved);
     return rc;
 }
 

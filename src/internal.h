@@ -9,6 +9,7 @@
 #include "glossprint.h"
 #include "checked.h"
 
+#include <signal.h>
 #include <stdbool.h>
 #include <stdio.h>
 
@@ -204,6 +205,11 @@ void gp__temp_remove(gp_ctx *ctx, const char *path, bool unlink_it);
 /* Renames a temporary file into place and, if it was renamed, tells the callback it is gone;
  * 0, or -1 with errno (the temporary is still there and still reported). */
 int gp__temp_rename(gp_ctx *ctx, const char *tmp_path, const char *final_path);
+/* Holds SIGINT, SIGTERM and SIGHUP on the calling thread (a context with a temp callback
+ * only), keeping the old mask in `saved`; true if they were held. gp__signals_deliver ends it
+ * (a signal that came meanwhile arrives then), keeping errno. */
+bool gp__signals_hold(const gp_ctx *ctx, sigset_t *saved);
+void gp__signals_deliver(bool held, const sigset_t *saved);
 /* The folder for temporaries that have no target beside them: $TMPDIR or /tmp. Borrowed. */
 const char *gp__temp_dir(void);
 
@@ -246,6 +252,20 @@ gp_status gp__stream_fill(gp_ctx *ctx, const char *tmp_path, const char *final_p
 gp_status gp__output_rename(gp_ctx *ctx, const char *tmp_path, const char *final_path);
 /* Closes and removes the temporary file. Safe on a zeroed or released gp__atomic. */
 void gp__atomic_abort(gp_ctx *ctx, gp__atomic *a);
+/* The temporary of the output this context holds for `path` ("-": standard output), or NULL
+ * if it holds none. Borrowed. */
+const char *gp__held_temp(const gp_ctx *ctx, const char *path);
+/* The folders the renames of a commit write into, each locked (flock) for the commit. */
+typedef struct gp__commit_locks {
+    int fd[16];
+    size_t count;
+} gp__commit_locks;
+/* Locks the folder of every held output that is renamed into place, in one order (device,
+ * inode) for every process, so that two runs writing the same outputs commit one after the
+ * other, never interleaved. Best effort: a folder that cannot be opened or locked (a file
+ * system without flock) is left unlocked, and past 16 folders the rest are. */
+void gp__commit_lock(const gp_ctx *ctx, gp__commit_locks *locks);
+void gp__commit_unlock(gp__commit_locks *locks);
 
 /* ---- writers, row by row: each begins on the atomic writer's temporary (an open FILE or, for
  * the libraries that write by path, its name), takes rows top to bottom, and is finished (which

@@ -150,6 +150,14 @@ write_report(writer *w, const gp_report_source *src, const gp_solution *sol)
     put_number(w, "image_range_stops", m->image_range_stops);
     close_block(w, '}');
 
+    /* What a reader checks the ink map against: a map and a report of two runs differ here. */
+    if (src->inkmap_path || src->inkmap_sha256) {
+        open_block(w, "inkmap", '{');
+        put_text(w, "path", src->inkmap_path);
+        put_text(w, "sha256", src->inkmap_sha256);
+        close_block(w, '}');
+    }
+
     open_block(w, "gamut", '{');
     put_text(w, "source", src->gamut_path ? "csv" : "virtual press");
     put_text(w, "path", src->gamut_path);

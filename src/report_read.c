@@ -307,6 +307,18 @@ read_report(const reader *r, json_object *root, gp_report_info *info)
         if (st == GP_OK)
             st = get_number(r, o, "percentile", 1e-9, 49.999999, &info->percentile);
     }
+    if (st == GP_OK && (o = section(root, "inkmap")) != NULL) {
+        st = get_path(r, o, "path", &info->inkmap_path);
+        const char *d = NULL;
+        if (st == GP_OK)
+            st = get_string(r, o, "sha256", &d);
+        if (st == GP_OK && d) {
+            size_t n = strspn(d, "0123456789abcdef");
+            if (n != GP_SHA256_HEX_SIZE - 1 || d[n])
+                return reject(r, "inkmap.sha256", "not 64 lowercase hexadecimal digits");
+            memcpy(info->inkmap_sha256, d, GP_SHA256_HEX_SIZE);
+        }
+    }
     if (st == GP_OK && json_object_object_get_ex(root, "exposures", &o))
         st = read_exposure_array(r->ctx, r->path, o, info->exposures, GP_MAX_FRAMES,
                                  &info->exposure_count);
@@ -318,8 +330,8 @@ read_report(const reader *r, json_object *root, gp_report_info *info)
 static void
 clear_paths(gp_ctx *ctx, gp_report_info *info, size_t size, bool inside)
 {
-    char **paths[3] = {&info->probe_path, &info->gamut_path, &info->input_path};
-    for (int i = 0; i < 3; i++) {
+    char **paths[4] = {&info->probe_path, &info->gamut_path, &info->input_path, &info->inkmap_path};
+    for (int i = 0; i < 4; i++) {
         size_t end = (size_t)((char *)paths[i] - (char *)info) + sizeof(char *);
         if ((end <= size) == inside) {
             gp__free(ctx, *paths[i]);

@@ -421,7 +421,138 @@ GP_TEST(closed_pipe_leaves_no_temporary)
     GPT_CHECK(gpt_dir_count(tmp) == 0);
 }
 
+/* ---- issue 19, item 1: outputs that are really written together ---- */
+
+/* Skips the case where strace cannot trace (no strace, or ptrace refused). */
+static void
+need_strace(void)
+{
+    if (system("strace -qq -o /dev/null true >/dev/null 2>&1") != 0)
+        gpt_skip("strace cannot trace here");
+}
+
+/* Runs `glossprint ARGS` under strace with `inject` on rename (e.g. "signal=SIGTERM:when=1");
+ * returns the shell's status of it (128 + signal for a death by one). */
+static int
+traced(const char *inject, const char *args)
+{
+    char cmd[8192];
+    snprintf(cmd, sizeof cmd,
+             "strace -f -qq -o /dev/null -e trace=rename -e inject=rename:%s '%s' %s "
+             ">/dev/null 2>&1",
+             inject, GP_CLI_PATH, args);
+    int st = system(cmd);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* Whether the report records the digest of the ink map beside it. */
+static bool
+pair_matches(const char *inks, const char *json)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_report_info info = GP_REPORT_INFO_INIT;
+    char sha[GP_SHA256_HEX_SIZE];
+    bool ok = gp_report_read(ctx, json, &info) == GP_OK &&
+              gp_file_sha256(ctx, inks, sha) == GP_OK && strcmp(sha, info.inkmap_sha256) == 0;
+    gp_report_info_clear(ctx, &info);
+    gpt_ctx_destroy(ctx);
+    return ok;
+}
+
+/* SIGTERM injected at each rename of a commit (print: map and report; print --separate: map,
+ * report, job and its report) ends the run once every rename is done: never the new map with the
+ * old report. The old and new prints are of two photographs of two sizes. */
+GP_TEST(signal_at_each_rename_keeps_the_pair)
+{
+    need_strace();
+    const char *old_in = photo("old.pfm", "sunset", 32, 16);
+    const char *new_in = photo("new.pfm", "city", 48, 24);
+    char inks[1024], json[1024], job[1024], job_json[1024];
+    snprintf(inks, sizeof inks, "%s", gpt_tmp("p.tif"));
+    snprintf(json, sizeof json, "%s", gpt_tmp("p.json"));
+    snprintf(job, sizeof job, "%s", gpt_tmp("job.pdf"));
+    snprintf(job_json, sizeof job_json, "%s", gpt_tmp("job.json"));
+    for (int k = 1; k <= 4; k++) {
+        const bool sep = k > 2;
+        GPT_REQUIRE(run("print '%s' -o '%s' --frames 4 --iterations 1 -q %s%s%s", old_in, inks,
+                        sep ? "--separate '" : "", sep ? job : "", sep ? "'" : "") == 0);
+        struct stat job_before;
+        if (sep)
+            stamp(job, &job_before);
+        char inject[64], args[4096];
+        snprintf(inject, sizeof inject, "signal=SIGTERM:when=%d", k);
+        snprintf(args, sizeof args, "print '%s' -o '%s' --frames 4 --iterations 1 -q %s%s%s",
+                 new_in, inks, sep ? "--separate '" : "", sep ? job : "", sep ? "'" : "");
+        int rc = traced(inject, args);
+        GPT_CHECK_MSG(rc == 128 + SIGTERM, "rename %d: exit %d", k, rc);
+        GPT_CHECK_MSG(pair_matches(inks, json), "rename %d: the map and its report differ", k);
+        /* all four are the new run's: the job was replaced too */
+        if (sep)
+            GPT_CHECK_MSG(!unchanged(job, &job_before), "rename %d: the old job stayed", k);
+        GPT_CHECK(run("render '%s' -o '%s' -q", inks, gpt_tmp("f%d.png")) == 0);
+        GPT_CHECK(gpt_dir_count_matching(gpt_tmpdir(), ".tmp-") == 0);
+    }
+}
+
+/* SIGKILL cannot be held: between two renames it leaves the new map beside the old report (and
+ * a temporary). Every reader sees it from the digest and refuses the pair, naming the report. */
+GP_TEST(sigkill_between_renames_is_detected)
+{
+    need_strace();
+    const char *old_in = photo("old.pfm", "sunset", 32, 16);
+    const char *new_in = photo("new.pfm", "city", 48, 24);
+    char inks[1024], json[1024], args[4096];
+    snprintf(inks, sizeof inks, "%s", gpt_tmp("p.tif"));
+    snprintf(json, sizeof json, "%s", gpt_tmp("p.json"));
+    GPT_REQUIRE(run("print '%s' -o '%s' --frames 4 --iterations 1 -q", old_in, inks) == 0);
+    snprintf(args, sizeof args, "print '%s' -o '%s' --frames 4 --iterations 1 -q", new_in, inks);
+    GPT_REQUIRE(traced("signal=SIGKILL:when=2", args) == 128 + SIGKILL);
+    GPT_REQUIRE(!pair_matches(inks, json));
+    const char *readers[4] = {"render '%s' -o '%s'", "report '%s' -o '%s'", NULL,
+                              "separate '%s' -o '%s'"};
+    const char *outs[4] = {gpt_tmp("f%d.png"), gpt_tmp("r.html"), NULL, gpt_tmp("job.pdf")};
+    for (int i = 0; i < 4; i++) {
+        int rc = i == 2 ? run("eval '%s' --hdr '%s' --exposures '%s'", inks, new_in, json)
+                        : run(readers[i], inks, outs[i]);
+        GPT_CHECK_MSG(rc == 2, "reader %d: exit %d", i, rc);
+        GPT_CHECK_MSG(strstr(gpt_cli_stderr(), json) &&
+                          strstr(gpt_cli_stderr(), "not written by one run"),
+                      "reader %d: %s", i, gpt_cli_stderr());
+    }
+    GPT_CHECK(!gpt_file_exists(gpt_tmp("r.html")) && !gpt_file_exists(gpt_tmp("job.pdf")));
+}
+
+/* Two prints of two photographs to one name: the first is held for 2 s after its first rename
+ * (strace), the second starts then and commits while it waits. Without a lock the second's pair
+ * landed in between, and the first's report then came over it. */
+GP_TEST(concurrent_prints_of_two_images_leave_a_pair)
+{
+    need_strace();
+    const char *a_in = photo("a.pfm", "sunset", 32, 16);
+    const char *b_in = photo("b.pfm", "city", 48, 24);
+    char inks[1024], json[1024], cmd[8192];
+    snprintf(inks, sizeof inks, "%s", gpt_tmp("p.tif"));
+    snprintf(json, sizeof json, "%s", gpt_tmp("p.json"));
+    GPT_REQUIRE(run("print '%s' -o '%s' --frames 4 --iterations 1 -q", a_in, inks) == 0);
+    struct stat before;
+    stamp(inks, &before);
+    snprintf(
+        cmd, sizeof cmd,
+        "strace -f -qq -o /dev/null -e trace=rename -e inject=rename:delay_exit=2000000:when=1 "
+        "'%s' print '%s' -o '%s' --frames 4 --iterations 1 -q & "
+        "while [ \"$(stat -c %%i '%s')\" = %llu ]; do sleep 0.01; done; "
+        "'%s' print '%s' -o '%s' --frames 4 --iterations 1 -q; b=$?; wait $!; a=$?; "
+        "[ $a = 0 ] && [ $b = 0 ]",
+        GP_CLI_PATH, a_in, inks, inks, (unsigned long long)before.st_ino, GP_CLI_PATH, b_in, inks);
+    GPT_CHECK(system(cmd) == 0);
+    GPT_CHECK_MSG(pair_matches(inks, json), "the map and the report are of two runs");
+    GPT_CHECK(run("render '%s' -o '%s' -q", inks, gpt_tmp("f%d.png")) == 0);
+}
+
 GP_TEST_MAIN(GPT_CASE(device_is_written_not_replaced), GPT_CASE(fifo_output_is_written_into),
              GPT_CASE(no_output_replaces_an_input), GPT_CASE(outputs_of_a_run_appear_together),
              GPT_CASE(full_disk_leaves_the_old_pair), GPT_CASE(signals_leave_no_temporary),
-             GPT_CASE(closed_pipe_leaves_no_temporary))
+             GPT_CASE(closed_pipe_leaves_no_temporary),
+             GPT_CASE(signal_at_each_rename_keeps_the_pair),
+             GPT_CASE(sigkill_between_renames_is_detected),
+             GPT_CASE(concurrent_prints_of_two_images_leave_a_pair))

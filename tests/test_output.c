@@ -3,10 +3,16 @@
 #include "gptest.h"
 #include "internal.h"
 
+#include <fcntl.h>
 #include <png.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/file.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
 
 static gp_image *
 gradient(gp_ctx *ctx, int32_t w, int32_t h)
@@ -214,6 +220,129 @@ GP_TEST(write_options_checked)
     gpt_ctx_destroy(ctx);
 }
 
+/* Issue 19, item 1: a commit's renames, the signal raised at the k-th. */
+static volatile sig_atomic_t renames_done, renames_at_signal, raise_at;
+
+static void
+count_renames(void *user, const char *path, int created)
+{
+    (void)user;
+    (void)path;
+    /* a temporary gone during the commit is one renamed into place */
+    if (!created && ++renames_done == raise_at)
+        raise(SIGTERM);
+}
+
+static void
+on_term(int sig)
+{
+    (void)sig;
+    renames_at_signal = renames_done;
+}
+
+/* A SIGTERM that comes at any rename of a commit waits until the last is done: the outputs are
+ * all old or all new for the command's handler (which removes what is left and dies). */
+GP_TEST(commit_holds_signals_over_every_rename)
+{
+    struct sigaction sa, old;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_term;
+    sigemptyset(&sa.sa_mask);
+    GPT_REQUIRE(sigaction(SIGTERM, &sa, &old) == 0);
+    gp_ctx_config config = GP_CTX_CONFIG_INIT;
+    config.temp = count_renames;
+    static const char *const names[3] = {"a.pfm", "b.pfm", "c.pfm"};
+    for (int k = 1; k <= 3; k++) {
+        gp_ctx *ctx = gpt_ctx_from(&config);
+        gp_image *img = gradient(ctx, 3, 2);
+        gp_ctx_hold_outputs(ctx);
+        for (int i = 0; i < 3; i++)
+            GPT_OK(gp_image_write(ctx, img, gpt_tmp(names[i]), NULL));
+        renames_done = 0;
+        renames_at_signal = -1;
+        raise_at = k;
+        GPT_OK(gp_ctx_commit_outputs(ctx));
+        GPT_CHECK_MSG(renames_at_signal == 3, "signal raised at rename %d came after %d of 3", k,
+                      (int)renames_at_signal);
+        for (int i = 0; i < 3; i++)
+            GPT_CHECK(gpt_file_exists(gpt_tmp(names[i])));
+        raise_at = 0;
+        gp_image_destroy(img);
+        gpt_ctx_destroy(ctx);
+    }
+    sigaction(SIGTERM, &old, NULL);
+}
+
+/* Two runs committing into one folder take turns: while another holds the folder's lock, a
+ * commit waits with its outputs under their temporary names. */
+GP_TEST(commit_waits_for_the_folder_lock)
+{
+    const char *dir = gpt_tmpdir();
+    const char *path = gpt_tmp("locked.pfm");
+    int lock = open(dir, O_RDONLY | O_DIRECTORY);
+    GPT_REQUIRE(lock >= 0 && flock(lock, LOCK_EX) == 0);
+    fflush(NULL);
+    pid_t pid = fork();
+    GPT_REQUIRE(pid >= 0);
+    if (pid == 0) {
+        close(lock); /* the lock is the parent's: a copy of its descriptor would hold it too */
+        gp_ctx_config config = GP_CTX_CONFIG_INIT;
+        gp_ctx *ctx = NULL;
+        if (gp_ctx_create(&config, &ctx) != GP_OK)
+            _exit(2);
+        gp_image *img = NULL;
+        if (gp_image_create(ctx, 2, 2, &img) != GP_OK)
+            _exit(2);
+        gp_ctx_hold_outputs(ctx);
+        if (gp_image_write(ctx, img, path, NULL) != GP_OK)
+            _exit(2);
+        _exit(gp_ctx_commit_outputs(ctx) == GP_OK ? 0 : 3);
+    }
+    struct timespec pause = {0, 20000000};
+    for (int i = 0; i < 25; i++) /* half a second: ample for the child to reach its commit */
+        nanosleep(&pause, NULL);
+    GPT_CHECK_MSG(!gpt_file_exists(path), "committed while another held the folder's lock");
+    GPT_CHECK(gpt_dir_count_matching(dir, "locked.pfm.tmp-") == 1);
+    close(lock);
+    int status = 0;
+    GPT_REQUIRE(waitpid(pid, &status, 0) == pid);
+    GPT_CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    GPT_CHECK(gpt_file_exists(path));
+    GPT_CHECK(gpt_dir_count_matching(dir, ".tmp-") == 0);
+}
+
+/* The digest a report records: SHA-256 of the bytes, of a held output before it is in place. */
+GP_TEST(file_sha256)
+{
+    gp_ctx *ctx = gpt_ctx();
+    char hex[GP_SHA256_HEX_SIZE];
+    const char *abc = gpt_tmp("abc.txt");
+    gpt_write_file(abc, "abc", 3);
+    GPT_OK(gp_file_sha256(ctx, abc, hex));
+    GPT_CHECK_MSG(strcmp(hex, "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad") ==
+                      0,
+                  "%s", hex);
+    /* a held output: its temporary's digest, the same once in place */
+    gp_image *img = gradient(ctx, 5, 3);
+    const char *path = gpt_tmp("held.pfm");
+    gp_ctx_hold_outputs(ctx);
+    GPT_OK(gp_image_write(ctx, img, path, NULL));
+    GPT_CHECK(!gpt_file_exists(path));
+    char held[GP_SHA256_HEX_SIZE];
+    GPT_OK(gp_file_sha256(ctx, path, held));
+    GPT_OK(gp_ctx_commit_outputs(ctx));
+    GPT_OK(gp_file_sha256(ctx, path, hex));
+    GPT_CHECK(strcmp(hex, held) == 0 && strlen(hex) == 64);
+    /* missing, or not a regular file: an I/O error naming it */
+    GPT_CHECK(gp_file_sha256(ctx, gpt_tmp("missing"), hex) == GP_ERR_IO);
+    GPT_CHECK(strstr(gp_ctx_last_error(ctx), "missing") != NULL);
+    GPT_CHECK(gp_file_sha256(ctx, gpt_tmpdir(), hex) == GP_ERR_IO);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST_MAIN(GPT_CASE(png_8bit), GPT_CASE(png_16bit_has_srgb_chunk), GPT_CASE(tiff_roundtrip),
              GPT_CASE(tiff_read_rejects_non_tiff), GPT_CASE(write_failure_leaves_nothing),
-             GPT_CASE(write_options_checked), GPT_CASE(written_file_mode))
+             GPT_CASE(write_options_checked), GPT_CASE(written_file_mode),
+             GPT_CASE(commit_holds_signals_over_every_rename),
+             GPT_CASE(commit_waits_for_the_folder_lock), GPT_CASE(file_sha256))

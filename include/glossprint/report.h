@@ -28,18 +28,20 @@ typedef struct gp_report_source {
     const char *inkmap_path;   /**< the ink map written or scored; may be NULL */
     double read_s;             /**< seconds spent reading inputs (reported under timing_s) */
     double appearance_s;       /**< seconds spent on the gamut and the appearance table */
+    const char *inkmap_sha256; /**< the ink map's SHA-256 (gp_file_sha256); NULL: none */
 } gp_report_source;
 
 #define GP_REPORT_SOURCE_INIT                                                                      \
     {                                                                                              \
-        sizeof(gp_report_source), NULL, NULL, NULL, NULL, NULL, NULL, 0.0, 0.0                     \
+        sizeof(gp_report_source), NULL, NULL, NULL, NULL, NULL, NULL, 0.0, 0.0, NULL               \
     }
 
 /**
  * Writes the report JSON, atomically ("-": standard output). Its top level has exactly the keys
  * input (path, width, height, key, image_range_stops), gamut, viewing, method, iterations
  * (objective, rmse, exposures each), exposures, metrics (rmse, rmse_per_frame,
- * exposure_span_stops, inversion_rate) and timing_s (per stage and total). Numbers are written
+ * exposure_span_stops, inversion_rate) and timing_s (per stage and total), and after input the
+ * key inkmap (path, sha256) when the source names the ink map or its digest. Numbers are written
  * with 17 significant digits, so they read back exactly; no NaN is ever written.
  * Errors: GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_NOMEM.
  */
@@ -73,11 +75,15 @@ typedef struct gp_report_info {
     double percentile;         /**< "method.percentile"; 1 if absent */
     int exposure_count;        /**< how many "exposures"; 0 if the report has none */
     double exposures[GP_MAX_FRAMES]; /**< the print's exposures in stops */
+    char *inkmap_path; /**< "inkmap.path", found as below; NULL if the report has none */
+    char inkmap_sha256[GP_SHA256_HEX_SIZE]; /**< "inkmap.sha256" (64 lowercase hexadecimal
+                                                 digits); "" if the report has none */
 } gp_report_info;
 
 #define GP_REPORT_INFO_INIT                                                                        \
     {                                                                                              \
         sizeof(gp_report_info), GP_VIEWING_INIT, NULL, NULL, 16, NULL, GP_INIT_MINMAX, 1.0, 0,     \
+            {0}, NULL,                                                                             \
         {                                                                                          \
             0                                                                                      \
         }                                                                                          \
