@@ -205,10 +205,19 @@ parse_args(int argc, char **argv, separate_args *a)
     const char *hit = cli_overwritten_input(a->output, inputs, 3);
     const char *taken[4] = {a->input, a->cfg.ink_profile, a->cfg.press_profile, a->output};
     const char *rhit = a->report_path ? cli_overwritten_input(a->report_path, taken, 4) : NULL;
-    if (!hit && !rhit)
+    /* INKS.tif -o INKS.pdf: both reports would be INKS.json (print --separate refuses it too) */
+    char *inks_report = hit || rhit ? NULL : cli_report_beside(a->input);
+    const char *mine[1] = {a->report_path};
+    bool clash = inks_report && a->report_path && cli_overwritten_input(inks_report, mine, 1);
+    free(inks_report);
+    if (!hit && !rhit && !clash)
         return -1;
-    rc = hit ? cli_usage_error(CMD, "the output %s would overwrite the input %s", a->output, hit)
-             : cli_usage_error(CMD, "the report %s would overwrite %s", a->report_path, rhit);
+    rc = hit    ? cli_usage_error(CMD, "the output %s would overwrite the input %s", a->output, hit)
+         : rhit ? cli_usage_error(CMD, "the report %s would overwrite %s", a->report_path, rhit)
+                : cli_usage_error(CMD,
+                                  "the separation's report %s would replace the ink map's report: "
+                                  "name the job differently, or its report with --report",
+                                  a->report_path);
     free(a->report_owned);
     a->report_owned = NULL;
     a->report_path = NULL;

@@ -12,6 +12,7 @@
 
 #include <json-c/json.h>
 #include <stdarg.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #define PRESS GP_SEPARATE_DEFAULT_PRESS_PROFILE
@@ -583,7 +584,36 @@ GP_TEST(print_and_job_reports_must_differ)
               gpt_file_exists(gpt_tmp("print.json")));
 }
 
+/* Issue 19, item 2: separate X.tif -o X.pdf would replace the print's X.json with its own:
+ * refused as print --separate refuses it, the print's report untouched. */
+GP_TEST(separate_keeps_the_print_report)
+{
+    const char *in = gpt_data("radiance/night.hdr");
+    char args[4096];
+    snprintf(args, sizeof args, "print '%s' -o '%s' --frames 4 --iterations 1 --quiet", in,
+             gpt_tmp("x.tif"));
+    GPT_REQUIRE(gpt_cli(args) == 0);
+    struct stat before, after;
+    GPT_REQUIRE(stat(gpt_tmp("x.json"), &before) == 0);
+    snprintf(args, sizeof args, "separate '%s' -o '%s' --quiet", gpt_tmp("x.tif"),
+             gpt_tmp("x.pdf"));
+    GPT_CHECK(gpt_cli(args) == 1);
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "ink map's report") != NULL, "%s", gpt_cli_stderr());
+    GPT_CHECK(!gpt_file_exists(gpt_tmp("x.pdf")));
+    GPT_CHECK(stat(gpt_tmp("x.json"), &after) == 0 && after.st_ino == before.st_ino &&
+              after.st_mtim.tv_nsec == before.st_mtim.tv_nsec);
+    /* render still reads the pair */
+    snprintf(args, sizeof args, "render '%s' -o '%s' --quiet", gpt_tmp("x.tif"),
+             gpt_tmp("f%d.png"));
+    GPT_CHECK_MSG(gpt_cli(args) == 0, "%s", gpt_cli_stderr());
+    /* with the job's report named apart, the job is made */
+    snprintf(args, sizeof args, "separate '%s' -o '%s' --report '%s' --quiet", gpt_tmp("x.tif"),
+             gpt_tmp("x.pdf"), gpt_tmp("job.json"));
+    GPT_CHECK_MSG(gpt_cli(args) == 0, "%s", gpt_cli_stderr());
+    GPT_CHECK(gpt_file_exists(gpt_tmp("x.pdf")) && gpt_file_exists(gpt_tmp("job.json")));
+}
+
 GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equals_tificc),
-             GPT_CASE(print_and_job_reports_must_differ),
+             GPT_CASE(print_and_job_reports_must_differ), GPT_CASE(separate_keeps_the_print_report),
              GPT_CASE(pdf_geometry_output_intent_and_metadata),
              GPT_CASE(spot_names_silver_and_16_bits), GPT_CASE(bad_input_is_refused))
