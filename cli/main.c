@@ -2,8 +2,11 @@
 /* The glossprint command: finds the subcommand and runs it. */
 #include "cli.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 static const struct {
     const char *name;
@@ -32,9 +35,31 @@ usage(FILE *fp)
                 "Exit codes: 0 success, 1 usage error, 2 bad input, 3 I/O or resource failure.\n");
 }
 
+/* Started with standard input, output or error closed, the first file the command opens would get
+ * that descriptor, and a warning meant for stderr would be written into an output (a PDF that
+ * qpdf then calls damaged). Each closed one is opened on /dev/null, in order, so that it takes
+ * that number; where even that fails, the command stops before it writes anything. */
+static bool
+standard_streams_open(void)
+{
+    for (int fd = 0; fd <= 2; fd++) {
+        if (fcntl(fd, F_GETFD) != -1 || errno != EBADF)
+            continue;
+        int got = open("/dev/null", fd == 0 ? O_RDONLY : O_WRONLY);
+        if (got != fd) {
+            if (got >= 0)
+                close(got);
+            return false;
+        }
+    }
+    return true;
+}
+
 int
 main(int argc, char **argv)
 {
+    if (!standard_streams_open())
+        return CLI_IO;
     cli_huge_pages(argv);
     cli_signals_install();
     if (argc < 2) {

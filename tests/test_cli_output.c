@@ -549,10 +549,31 @@ GP_TEST(concurrent_prints_of_two_images_leave_a_pair)
     GPT_CHECK(run("render '%s' -o '%s' -q", inks, gpt_tmp("f%d.png")) == 0);
 }
 
+/* Issue 19, item 3: started with stdin, stdout and stderr closed, print --separate's messages go
+ * nowhere instead of into its outputs: the PDF passes qpdf and the pair renders. */
+GP_TEST(closed_standard_streams_stay_out_of_outputs)
+{
+    if (system("qpdf --version >/dev/null 2>&1") != 0)
+        gpt_skip("qpdf is not installed");
+    /* this file has pixels to repair: a warning comes while the PDF is being written */
+    const char *in = gpt_data("radiance/sunset.pfm");
+    char cmd[8192];
+    /* not quiet: the run warns and says what it wrote, on the stderr it does not have */
+    snprintf(cmd, sizeof cmd,
+             "'%s' print '%s' -o '%s' --separate '%s' --frames 4 --iterations 1 <&- >&- 2>&-",
+             GP_CLI_PATH, in, gpt_tmp("c.tif"), gpt_tmp("job.pdf"));
+    int st = system(cmd);
+    GPT_CHECK_MSG(WIFEXITED(st) && WEXITSTATUS(st) == 0, "status %d", st);
+    snprintf(cmd, sizeof cmd, "qpdf --check '%s' >/dev/null 2>&1", gpt_tmp("job.pdf"));
+    GPT_CHECK_MSG(system(cmd) == 0, "qpdf finds %s damaged", gpt_tmp("job.pdf"));
+    GPT_CHECK(run("render '%s' -o '%s' -q", gpt_tmp("c.tif"), gpt_tmp("f%d.png")) == 0);
+}
+
 GP_TEST_MAIN(GPT_CASE(device_is_written_not_replaced), GPT_CASE(fifo_output_is_written_into),
              GPT_CASE(no_output_replaces_an_input), GPT_CASE(outputs_of_a_run_appear_together),
              GPT_CASE(full_disk_leaves_the_old_pair), GPT_CASE(signals_leave_no_temporary),
              GPT_CASE(closed_pipe_leaves_no_temporary),
              GPT_CASE(signal_at_each_rename_keeps_the_pair),
              GPT_CASE(sigkill_between_renames_is_detected),
-             GPT_CASE(concurrent_prints_of_two_images_leave_a_pair))
+             GPT_CASE(concurrent_prints_of_two_images_leave_a_pair),
+             GPT_CASE(closed_standard_streams_stay_out_of_outputs))
