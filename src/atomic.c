@@ -26,31 +26,38 @@ is_stdout(const char *path)
     return strcmp(path, "-") == 0;
 }
 
-/* The process's umask, read without changing it: umask(2) can only be read by setting it,
- * which would race with other threads of a host program. Linux reports it in /proc. */
+/* The process's umask, read without changing it where Linux reports it in /proc: umask(2) can
+ * only be read by setting it, which would race with other threads of a host program that create
+ * files. Without a readable /proc that is still better than ignoring the umask (an output came
+ * out 0644 under umask 077), so it is read by setting it back at once. */
 static mode_t
 current_umask(void)
 {
     FILE *fp = fopen("/proc/self/status", "r");
-    unsigned int mask = 022;
+    unsigned int mask = 0;
+    bool found = false;
     char line[256];
-    while (fp && fgets(line, sizeof line, fp))
-        if (sscanf(line, "Umask: %o", &mask) == 1)
-            break;
+    while (fp && !found && fgets(line, sizeof line, fp))
+        found = sscanf(line, "Umask: %o", &mask) == 1;
     if (fp)
         fclose(fp);
-    return (mode_t)mask;
+    if (found)
+        return (mode_t)(mask & 0777);
+    mode_t old = umask(077);
+    umask(old);
+    return old;
 }
 
-/* mkstemp makes the file 0600; give it the mode a plainly created file would have, or the mode
- * of the file it replaces. */
+/* mkstemp makes the file 0600; give it the mode a plainly created file would have, or the
+ * permissions of the file it replaces, without its set-user-ID, set-group-ID and sticky bits
+ * (as cp and install drop them: a replaced program's privileges must not pass to our output). */
 static void
 set_final_mode(int fd, const char *final_path)
 {
     struct stat sb;
     mode_t mode = (mode_t)(0666 & ~current_umask());
     if (final_path && stat(final_path, &sb) == 0)
-        mode = sb.st_mode & 07777;
+        mode = sb.st_mode & 0777;
     (void)fchmod(fd, mode);
 }
 

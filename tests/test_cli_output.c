@@ -569,6 +569,24 @@ GP_TEST(closed_standard_streams_stay_out_of_outputs)
     GPT_CHECK(run("render '%s' -o '%s' -q", gpt_tmp("c.tif"), gpt_tmp("f%d.png")) == 0);
 }
 
+/* Issue 19, item 7: without a readable /proc (a tmpfs over it, in a mount namespace of its own)
+ * the umask still applies: under umask 077 an output is 0600, not 0644. */
+GP_TEST(umask_applies_without_proc)
+{
+    if (system("unshare -m sh -c 'mount -t tmpfs none /proc' >/dev/null 2>&1") != 0)
+        gpt_skip("cannot mount over /proc in a mount namespace here");
+    const char *in = photo("in.pfm", "sunset", 8, 4);
+    char cmd[8192];
+    snprintf(cmd, sizeof cmd,
+             "unshare -m sh -c \"mount -t tmpfs none /proc && umask 077 && '%s' convert '%s' '%s' "
+             "&& test ! -r /proc/self/status\"",
+             GP_CLI_PATH, in, gpt_tmp("out.pfm"));
+    GPT_REQUIRE(system(cmd) == 0);
+    struct stat sb;
+    GPT_REQUIRE(stat(gpt_tmp("out.pfm"), &sb) == 0);
+    GPT_CHECK_MSG((sb.st_mode & 0777) == 0600, "mode %o", (unsigned)(sb.st_mode & 0777));
+}
+
 GP_TEST_MAIN(GPT_CASE(device_is_written_not_replaced), GPT_CASE(fifo_output_is_written_into),
              GPT_CASE(no_output_replaces_an_input), GPT_CASE(outputs_of_a_run_appear_together),
              GPT_CASE(full_disk_leaves_the_old_pair), GPT_CASE(signals_leave_no_temporary),
@@ -576,4 +594,5 @@ GP_TEST_MAIN(GPT_CASE(device_is_written_not_replaced), GPT_CASE(fifo_output_is_w
              GPT_CASE(signal_at_each_rename_keeps_the_pair),
              GPT_CASE(sigkill_between_renames_is_detected),
              GPT_CASE(concurrent_prints_of_two_images_leave_a_pair),
-             GPT_CASE(closed_standard_streams_stay_out_of_outputs))
+             GPT_CASE(closed_standard_streams_stay_out_of_outputs),
+             GPT_CASE(umask_applies_without_proc))

@@ -341,8 +341,30 @@ GP_TEST(file_sha256)
     gpt_ctx_destroy(ctx);
 }
 
+/* Issue 19, item 7: a replaced file's set-user-ID, set-group-ID and sticky bits are not carried
+ * over to the output (cp and install drop them too); its permissions are. */
+GP_TEST(replaced_file_loses_setuid)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img = gradient(ctx, 2, 2);
+    const char *path = gpt_tmp("s.pfm");
+    static const mode_t modes[3] = {04755, 02750, 06711};
+    for (int i = 0; i < 3; i++) {
+        gpt_write_file(path, "old", 3);
+        GPT_REQUIRE(chmod(path, modes[i]) == 0);
+        GPT_OK(gp_image_write(ctx, img, path, NULL));
+        struct stat sb;
+        GPT_REQUIRE(stat(path, &sb) == 0);
+        GPT_CHECK_MSG((sb.st_mode & 07777) == (modes[i] & 0777), "%o replaced: %o", modes[i],
+                      (unsigned)(sb.st_mode & 07777));
+    }
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST_MAIN(GPT_CASE(png_8bit), GPT_CASE(png_16bit_has_srgb_chunk), GPT_CASE(tiff_roundtrip),
              GPT_CASE(tiff_read_rejects_non_tiff), GPT_CASE(write_failure_leaves_nothing),
              GPT_CASE(write_options_checked), GPT_CASE(written_file_mode),
              GPT_CASE(commit_holds_signals_over_every_rename),
-             GPT_CASE(commit_waits_for_the_folder_lock), GPT_CASE(file_sha256))
+             GPT_CASE(commit_waits_for_the_folder_lock), GPT_CASE(file_sha256),
+             GPT_CASE(replaced_file_loses_setuid))
