@@ -587,6 +587,62 @@ GP_TEST(umask_applies_without_proc)
     GPT_CHECK_MSG((sb.st_mode & 0777) == 0600, "mode %o", (unsigned)(sb.st_mode & 0777));
 }
 
+/* Issue 19, item 6: the huge-page restart runs this program only. Started by the loader
+ * (`ld.so glossprint ...`), /proc/self/exe is the loader: the old restart printed the loader's
+ * version, and with an argument ./probe ran ./probe. Started plainly it still restarts once. */
+GP_TEST(restart_runs_only_this_program)
+{
+    static const char *const loaders[] = {"/lib64/ld-linux-x86-64.so.2",
+                                          "/lib/ld-linux-aarch64.so.1", "/lib/ld-linux.so.2"};
+    const char *loader = NULL;
+    for (size_t i = 0; i < sizeof loaders / sizeof loaders[0] && !loader; i++)
+        if (access(loaders[i], X_OK) == 0)
+            loader = loaders[i];
+    if (!loader)
+        gpt_skip("no dynamic loader at a known path");
+    const char *env = "env -u GLIBC_TUNABLES -u GLOSSPRINT_SMALL_PAGES -u GLOSSPRINT_STARTED_AGAIN";
+    char cmd[8192];
+    snprintf(cmd, sizeof cmd, "%s '%s' '%s' --version >'%s' 2>&1", env, loader, GP_CLI_PATH,
+             gpt_tmp("version.txt"));
+    GPT_CHECK(system(cmd) == 0);
+    FILE *fp = fopen(gpt_tmp("version.txt"), "r");
+    char line[256] = "";
+    GPT_REQUIRE(fp);
+    GPT_CHECK(fgets(line, sizeof line, fp) != NULL);
+    fclose(fp);
+    GPT_CHECK_MSG(strncmp(line, "glossprint ", 11) == 0, "printed: %s", line);
+    /* a program named as the argument is never run */
+    const char *probe = gpt_tmp("probe");
+    char script[2048];
+    snprintf(script, sizeof script, "#!/bin/sh\ntouch '%s'\n", gpt_tmp("ran"));
+    gpt_write_file(probe, script, strlen(script));
+    GPT_REQUIRE(chmod(probe, 0755) == 0);
+    snprintf(cmd, sizeof cmd, "cd '%s' && %s '%s' '%s' info ./probe >/dev/null 2>&1", gpt_tmpdir(),
+             env, loader, GP_CLI_PATH);
+    int st = system(cmd);
+    GPT_CHECK_MSG(WIFEXITED(st) && WEXITSTATUS(st) == 2, "status %d", st);
+    GPT_CHECK(!gpt_file_exists(gpt_tmp("ran")));
+    if (system("strace -qq -o /dev/null true >/dev/null 2>&1") != 0)
+        return;
+    /* plainly started: one restart (two execs); by the loader: none */
+    for (int by_loader = 0; by_loader < 2; by_loader++) {
+        snprintf(cmd, sizeof cmd,
+                 "%s strace -f -qq -o '%s' -e trace=execve,execveat %s%s%s '%s' --version "
+                 ">/dev/null 2>&1",
+                 env, gpt_tmp("trace.txt"), by_loader ? "'" : "", by_loader ? loader : "",
+                 by_loader ? "'" : "", GP_CLI_PATH);
+        GPT_REQUIRE(system(cmd) == 0);
+        fp = fopen(gpt_tmp("trace.txt"), "r");
+        GPT_REQUIRE(fp);
+        int execs = 0;
+        while (fgets(line, sizeof line, fp))
+            execs += strstr(line, "execve") != NULL;
+        fclose(fp);
+        GPT_CHECK_MSG(execs == (by_loader ? 1 : 2), "%s: %d execs", by_loader ? "loader" : "plain",
+                      execs);
+    }
+}
+
 GP_TEST_MAIN(GPT_CASE(device_is_written_not_replaced), GPT_CASE(fifo_output_is_written_into),
              GPT_CASE(no_output_replaces_an_input), GPT_CASE(outputs_of_a_run_appear_together),
              GPT_CASE(full_disk_leaves_the_old_pair), GPT_CASE(signals_leave_no_temporary),
@@ -595,4 +651,4 @@ GP_TEST_MAIN(GPT_CASE(device_is_written_not_replaced), GPT_CASE(fifo_output_is_w
              GPT_CASE(sigkill_between_renames_is_detected),
              GPT_CASE(concurrent_prints_of_two_images_leave_a_pair),
              GPT_CASE(closed_standard_streams_stay_out_of_outputs),
-             GPT_CASE(umask_applies_without_proc))
+             GPT_CASE(umask_applies_without_proc), GPT_CASE(restart_runs_only_this_program))
