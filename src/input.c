@@ -207,7 +207,7 @@ gp__input_read_fd(gp_ctx *ctx, const char *path, int fd, bool regular, uint64_t 
     size_t len = 0, cap = 0;
     /* known: the limit is final; strict: reaching past it is an error (a file or text is too
      * large), not the end of an image whose header says where it ends. */
-    bool known = regular || !bound, strict = known;
+    bool known = regular || !bound, strict = known, grow = false;
     size_t step =
         regular && file_size > 0 && file_size < SIZE_MAX - 1 ? (size_t)file_size + 1 : FIRST_READ;
     while (st == GP_OK && !eof) {
@@ -222,8 +222,11 @@ gp__input_read_fd(gp_ctx *ctx, const char *path, int fd, bool regular, uint64_t 
         st = reserve(ctx, &buf, len, &cap, want);
         if (st == GP_OK && !fill(fd, buf, &len, want, &eof))
             st = gp__fail(ctx, GP_ERR_IO, path, "cannot read: %s", strerror(errno));
-        if (st != GP_OK || known)
+        if (st != GP_OK || known) {
+            if (grow)
+                step = len; /* doubling: never far ahead of the bytes that came */
             continue;
+        }
         uint64_t total = 0;
         gp__bound b = bound(buf, len, eof, &total);
         if (b == GP__BOUND_NONE)
@@ -243,6 +246,12 @@ gp__input_read_fd(gp_ctx *ctx, const char *path, int fd, bool regular, uint64_t 
         step = total > len ? (size_t)(total - len) : 0;
         if (step == 0)
             break;
+        /* A header alone must not allocate the image it declares (PF 30000 30000 took 10 GiB
+         * before a pixel came): the buffer grows as the bytes really arrive, at most doubling,
+         * so a stream that ends early costs what it sent. */
+        grow = true;
+        if (step > len)
+            step = len;
     }
     gp__subject_restore(ctx, saved);
     if (st == GP_OK && len == 0)

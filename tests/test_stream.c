@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 /* Strip heights for the writers and readers: odd, one row, and more than a chunk. */
@@ -698,11 +699,48 @@ GP_TEST(cli_render_frame_streams)
     gpt_ctx_destroy(ctx);
 }
 
-GP_TEST_MAIN(GPT_CASE(tiff_strips_equal_whole), GPT_CASE(png_strips_equal_whole),
-             GPT_CASE(exr_strips_equal_whole), GPT_CASE(rgbe_strips_equal_whole),
-             GPT_CASE(pfm_strips_equal_whole), GPT_CASE(strips_read_back),
-             GPT_CASE(inkmap_strips_equal_whole), GPT_CASE(inkmap_reader_deep_and_rgb),
-             GPT_CASE(uncommitted_writer_leaves_nothing), GPT_CASE(failed_write_leaves_nothing),
-             GPT_CASE(held_writer_waits_for_commit), GPT_CASE(truncated_inkmap_fails),
-             GPT_CASE(damaged_strip_fails_on_read), GPT_CASE(allocation_failures),
-             GPT_CASE(render_rows_equal_render_frame), GPT_CASE(cli_render_frame_streams))
+/* Issue 19, item 5: a stream's header alone does not allocate the image it declares. A pipe
+ * says PF 30000 x 30000 (10.8 GB of floats) and sends 1 MiB: under a 64 MiB allocation cap the
+ * read takes what came and finds it short (bad input), where it used to ask for it all. */
+GP_TEST(stream_header_allocates_only_what_arrives)
+{
+    int fds[2];
+    GPT_REQUIRE(pipe(fds) == 0);
+    fflush(NULL);
+    pid_t pid = fork();
+    GPT_REQUIRE(pid >= 0);
+    if (pid == 0) {
+        close(fds[0]);
+        static const char header[] = "PF\n30000 30000\n-1\n";
+        static char zeros[65536];
+        bool ok = write(fds[1], header, sizeof header - 1) == (ssize_t)(sizeof header - 1);
+        for (int i = 0; ok && i < 16; i++)
+            ok = write(fds[1], zeros, sizeof zeros) == (ssize_t)sizeof zeros;
+        _exit(ok ? 0 : 1);
+    }
+    close(fds[1]);
+    gp_ctx_config config = GP_CTX_CONFIG_INIT;
+    config.max_alloc_bytes = (uint64_t)64 << 20;
+    gp_ctx *ctx = gpt_ctx_from(&config);
+    char path[64];
+    snprintf(path, sizeof path, "/dev/fd/%d", fds[0]);
+    gp_image *img = NULL;
+    gp_status st = gp_image_read(ctx, path, &img);
+    GPT_CHECK_MSG(st == GP_ERR_BAD_INPUT, "%s: %s", gp_status_name(st), gpt_last_message());
+    GPT_CHECK(img == NULL);
+    close(fds[0]);
+    int status = 0;
+    GPT_REQUIRE(waitpid(pid, &status, 0) == pid);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST_MAIN(GPT_CASE(stream_header_allocates_only_what_arrives), GPT_CASE(tiff_strips_equal_whole),
+             GPT_CASE(png_strips_equal_whole), GPT_CASE(exr_strips_equal_whole),
+             GPT_CASE(rgbe_strips_equal_whole), GPT_CASE(pfm_strips_equal_whole),
+             GPT_CASE(strips_read_back), GPT_CASE(inkmap_strips_equal_whole),
+             GPT_CASE(inkmap_reader_deep_and_rgb), GPT_CASE(uncommitted_writer_leaves_nothing),
+             GPT_CASE(failed_write_leaves_nothing), GPT_CASE(held_writer_waits_for_commit),
+             GPT_CASE(truncated_inkmap_fails), GPT_CASE(damaged_strip_fails_on_read),
+             GPT_CASE(allocation_failures), GPT_CASE(render_rows_equal_render_frame),
+             GPT_CASE(cli_render_frame_streams))
