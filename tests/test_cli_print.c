@@ -56,7 +56,18 @@ GP_TEST(print_and_eval)
     const char *report = gpt_tmp("inks.json");
     GPT_REQUIRE(gpt_file_exists(report));
     json_object *r = load_json(report);
-    GPT_CHECK(json_object_object_length(r) == 8);
+    /* the eight sections and the ink map it describes, with the map's digest (issue 19) */
+    GPT_CHECK(json_object_object_length(r) == 9);
+    json_object *im, *sha;
+    GPT_REQUIRE(json_object_object_get_ex(r, "inkmap", &im));
+    GPT_REQUIRE(json_object_object_get_ex(im, "sha256", &sha));
+    {
+        gp_ctx *c = gpt_ctx();
+        char hex[GP_SHA256_HEX_SIZE];
+        GPT_OK(gp_file_sha256(c, inks, hex));
+        GPT_CHECK(strcmp(json_object_get_string(sha), hex) == 0);
+        gpt_ctx_destroy(c);
+    }
     double rmse = get_number(r, "metrics", "rmse");
     double inv = get_number(r, "metrics", "inversion_rate");
     GPT_CHECK(rmse > 0 && rmse < 1);
