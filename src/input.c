@@ -207,7 +207,7 @@ gp__input_read_fd(gp_ctx *ctx, const char *path, int fd, bool regular, uint64_t 
     size_t len = 0, cap = 0;
     /* known: the limit is final; strict: reaching past it is an error (a file or text is too
      * large), not the end of an image whose header says where it ends. */
-    bool known = regular || !bound, strict = known;
+    bool known = regular || !bound, strict = known, grow = false;
     size_t step =
         regular && file_size > 0 && file_size < SIZE_MAX - 1 ? (size_t)file_size + 1 : FIRST_READ;
     while (st == GP_OK && !eof) {
@@ -222,8 +222,11 @@ gp__input_read_fd(gp_ctx *ctx, const char *path, int fd, bool regular, uint64_t 
         st = reserve(ctx, &buf, len, &cap, want);
         if (st == GP_OK && !fill(fd, buf, &len, want, &eof))
             st = gp__fail(ctx, GP_ERR_IO, path, "cannot read: %s", strerror(errno));
-        if (st != GP_OK || known)
+        if (st != GP_OK || known) {
+            if (grow)
+                step = len; /* doubling: never far ahead of the bytes that came */
             continue;
+        }
         uint64_t total = 0;
         gp__bound b = bound(buf, len, eof, &total);
         if (b == GP__BOUND_NONE)
@@ -243,6 +246,12 @@ gp__input_read_fd(gp_ctx *ctx, const char *path, int fd, bool regular, uint64_t 
         step = total > len ? (size_t)(total - len) : 0;
         if (step == 0)
             break;
+        /* A header alone must not allocate the image it declares (PF 30000 30000 took 10 GiB
+         * before a pixel came): the buffer grows as the bytes really arrive, at most doubling,
+         * so a stream that ends early costs what it sent. */
+        grow = true;
+        if (step > len)
+            step = len;
     }
     gp__subject_restore(ctx, saved);
     if (st == GP_OK && len == 0)
@@ -280,8 +289,8 @@ gp__input_replaced_by(const gp_ctx *ctx, const char *path)
  * handler there would leave it behind or remove a name no longer its own. So those signals wait,
  * on this thread, from each change of a temporary until the host is told of it. Nothing is
  * blocked for a context without a temp callback. */
-static bool
-defer_cleanup_signals(const gp_ctx *ctx, sigset_t *saved)
+bool
+gp__signals_hold(const gp_ctx *ctx, sigset_t *saved)
 {
     if (!ctx->config.temp)
         return false;
@@ -293,9 +302,9 @@ defer_cleanup_signals(const gp_ctx *ctx, sigset_t *saved)
     return pthread_sigmask(SIG_BLOCK, &set, saved) == 0;
 }
 
-/* Ends defer_cleanup_signals: a signal that came meanwhile is delivered now. errno is kept. */
-static void
-deliver_cleanup_signals(bool deferred, const sigset_t *saved)
+/* Ends gp__signals_hold: a signal that came meanwhile is delivered now. errno is kept. */
+void
+gp__signals_deliver(bool deferred, const sigset_t *saved)
 {
     int e = errno;
     if (deferred)
@@ -307,7 +316,7 @@ int
 gp__temp_create(gp_ctx *ctx, char *templ)
 {
     sigset_t saved;
-    bool deferred = defer_cleanup_signals(ctx, &saved);
+    bool deferred = gp__signals_hold(ctx, &saved);
     int fd = mkstemp(templ);
     int e = errno;
     if (fd >= 0)
@@ -315,7 +324,7 @@ gp__temp_create(gp_ctx *ctx, char *templ)
     if (fd >= 0 && ctx->config.temp)
         ctx->config.temp(ctx->config.temp_user, templ, 1);
     errno = e;
-    deliver_cleanup_signals(deferred, &saved);
+    gp__signals_deliver(deferred, &saved);
     return fd;
 }
 
@@ -323,25 +332,25 @@ void
 gp__temp_remove(gp_ctx *ctx, const char *path, bool unlink_it)
 {
     sigset_t saved;
-    bool deferred = defer_cleanup_signals(ctx, &saved);
+    bool deferred = gp__signals_hold(ctx, &saved);
     if (unlink_it)
         unlink(path);
     if (ctx->config.temp)
         ctx->config.temp(ctx->config.temp_user, path, 0);
-    deliver_cleanup_signals(deferred, &saved);
+    gp__signals_deliver(deferred, &saved);
 }
 
 int
 gp__temp_rename(gp_ctx *ctx, const char *tmp_path, const char *final_path)
 {
     sigset_t saved;
-    bool deferred = defer_cleanup_signals(ctx, &saved);
+    bool deferred = gp__signals_hold(ctx, &saved);
     int rc = rename(tmp_path, final_path);
     int e = errno;
     if (rc == 0 && ctx->config.temp)
         ctx->config.temp(ctx->config.temp_user, tmp_path, 0);
     errno = e;
-    deliver_cleanup_signals(deferred, &saved);
+    gp__signals_deliver(deferred, &saved);
     return rc;
 }
 

@@ -12,6 +12,7 @@
 
 #include <json-c/json.h>
 #include <stdarg.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #define PRESS GP_SEPARATE_DEFAULT_PRESS_PROFILE
@@ -833,11 +834,44 @@ GP_TEST(imagemagick_takes_the_white_for_alpha)
     }
 }
 
+/* Issue 19, item 2: separate X.tif -o X.pdf would replace the print's X.json with its own:
+ * refused as print --separate refuses it, the print's report untouched. */
+GP_TEST(separate_keeps_the_print_report)
+{
+    const char *in = gpt_data("radiance/night.hdr");
+    char args[4096];
+    snprintf(args, sizeof args, "print '%s' -o '%s' --frames 4 --iterations 1 --quiet", in,
+             gpt_tmp("x.tif"));
+    GPT_REQUIRE(gpt_cli(args) == 0);
+    struct stat before, after;
+    GPT_REQUIRE(stat(gpt_tmp("x.json"), &before) == 0);
+    /* the job's report named as the print's: refused, nothing written */
+    snprintf(args, sizeof args, "separate '%s' -o '%s' --report '%s' --quiet", gpt_tmp("x.tif"),
+             gpt_tmp("x.pdf"), gpt_tmp("x.json"));
+    GPT_CHECK(gpt_cli(args) == 1);
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "ink map's report") != NULL, "%s", gpt_cli_stderr());
+    GPT_CHECK(!gpt_file_exists(gpt_tmp("x.pdf")));
+    GPT_CHECK(stat(gpt_tmp("x.json"), &after) == 0 && after.st_ino == before.st_ino &&
+              after.st_mtim.tv_nsec == before.st_mtim.tv_nsec);
+    /* by default the job's report is x-pdf.json: the print's stays */
+    snprintf(args, sizeof args, "separate '%s' -o '%s' --quiet", gpt_tmp("x.tif"),
+             gpt_tmp("x.pdf"));
+    GPT_CHECK_MSG(gpt_cli(args) == 0, "%s", gpt_cli_stderr());
+    GPT_CHECK(gpt_file_exists(gpt_tmp("x.pdf")) && gpt_file_exists(gpt_tmp("x-pdf.json")));
+    GPT_CHECK(stat(gpt_tmp("x.json"), &after) == 0 && after.st_ino == before.st_ino &&
+              after.st_mtim.tv_nsec == before.st_mtim.tv_nsec);
+    /* render still reads the pair */
+    snprintf(args, sizeof args, "render '%s' -o '%s' --quiet", gpt_tmp("x.tif"),
+             gpt_tmp("f%d.png"));
+    GPT_CHECK_MSG(gpt_cli(args) == 0, "%s", gpt_cli_stderr());
+}
+
 GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equals_tificc),
              GPT_CASE(profile_with_only_perceptual_tables_is_used_as_lcms_does),
              GPT_CASE(pdf_states_white_first_overprint_and_registry),
              GPT_CASE(print_and_job_reports_must_differ),
              GPT_CASE(same_stem_jobs_keep_their_reports_and_traps_are_said),
              GPT_CASE(imagemagick_takes_the_white_for_alpha),
+             GPT_CASE(separate_keeps_the_print_report),
              GPT_CASE(pdf_geometry_output_intent_and_metadata),
              GPT_CASE(spot_names_silver_and_16_bits), GPT_CASE(bad_input_is_refused))
