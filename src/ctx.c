@@ -258,6 +258,8 @@ gp_ctx_destroy(gp_ctx *ctx)
     if (!ctx)
         return;
     gp_ctx_discard_outputs(ctx);
+    gp_image_destroy(ctx->probe_image);
+    gp__free(ctx, ctx->probe_path);
     for (size_t i = 0; i < ctx->input_count; i++)
         gp__free(ctx, ctx->inputs[i].path);
     gp__free(ctx, ctx->inputs);
@@ -374,4 +376,29 @@ gp_ctx_clear_error(gp_ctx *ctx)
         ctx->last_status = GP_OK;
         ctx->last_error[0] = '\0';
     }
+}
+
+gp_status
+gp__ctx_probe_image(gp_ctx *ctx, const char *path, const gp_image **out)
+{
+    *out = NULL;
+    if (ctx->probe_image && strcmp(ctx->probe_path, path) == 0) {
+        *out = ctx->probe_image;
+        return GP_OK;
+    }
+    char *copy = gp__strdup(ctx, path);
+    if (!copy)
+        return ctx->last_status;
+    gp_image *img;
+    gp_status st = gp_image_read(ctx, path, &img);
+    if (st != GP_OK) {
+        gp__free(ctx, copy);
+        return st;
+    }
+    gp_image_destroy(ctx->probe_image);
+    gp__free(ctx, ctx->probe_path);
+    ctx->probe_image = img;
+    ctx->probe_path = copy;
+    *out = img;
+    return GP_OK;
 }

@@ -64,7 +64,15 @@ struct gp_ctx {
     bool holding; /* gp_ctx_hold_outputs was called: commits wait for gp_ctx_commit_outputs */
     gp__held *held;
     size_t held_count, held_cap;
+    /* The last light probe read, by its path: a viewing's probe is read once however many
+     * viewings name it (fitting a viewing makes several; "-" can be read only once) */
+    char *probe_path;
+    gp_image *probe_image;
 };
+
+/* The light probe image at `path`, read once per context and kept until the context goes or
+ * another probe is read. Borrowed. */
+gp_status gp__ctx_probe_image(gp_ctx *ctx, const char *path, const gp_image **out);
 
 /* ---- option structs (ctx.c) ---- */
 

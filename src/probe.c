@@ -135,13 +135,12 @@ gp__probe_load(gp_ctx *ctx, const char *path, double rotate_deg, const double sc
                gp__probe **out)
 {
     *out = NULL;
-    gp_image *img;
-    gp_status st = gp_image_read(ctx, path, &img);
+    const gp_image *img;
+    gp_status st = gp__ctx_probe_image(ctx, path, &img);
     if (st != GP_OK)
         return st;
     int32_t w = gp_image_width(img), h = gp_image_height(img);
     if (w != 2 * h || h < 2) {
-        gp_image_destroy(img);
         return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
                         "probe is %dx%d; a lat-long probe is twice as wide as it is high (and "
                         "at least 4x2)",
@@ -152,7 +151,6 @@ gp__probe_load(gp_ctx *ctx, const char *path, double rotate_deg, const double sc
     /* The threshold of the bright pixels: the luminance of the BRIGHT_MAX-th brightest. */
     float *lum = gp__alloc_array(ctx, n, sizeof(float));
     if (!lum) {
-        gp_image_destroy(img);
         return ctx->last_status;
     }
     for (size_t i = 0; i < n; i++)
@@ -171,7 +169,6 @@ gp__probe_load(gp_ctx *ctx, const char *path, double rotate_deg, const double sc
     gp__probe *p;
     st = probe_alloc(ctx, w, h, bright, &p);
     if (st != GP_OK) {
-        gp_image_destroy(img);
         return st;
     }
     p->rotate = rotate_deg * PI / 180;
@@ -186,7 +183,6 @@ gp__probe_load(gp_ctx *ctx, const char *path, double rotate_deg, const double sc
     }
     mean /= 4 * PI;
     if (!(mean > 0) || !isfinite(mean)) {
-        gp_image_destroy(img);
         gp__probe_destroy(p);
         return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "probe is black (mean luminance %g)", mean);
     }
@@ -211,7 +207,6 @@ gp__probe_load(gp_ctx *ctx, const char *path, double rotate_deg, const double sc
         }
     }
     p->bright_count = b;
-    gp_image_destroy(img);
     *out = p;
     return GP_OK;
 }

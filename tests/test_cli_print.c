@@ -225,8 +225,10 @@ run_ok(const char *cmd)
 GP_TEST(frames_where_the_press_changes)
 {
     const char *in = small_hdr("courtyard", 64, 32);
-    char cmd[4096];
-    const char *inks = gpt_tmp("inks.tif"), *report = gpt_tmp("inks.json");
+    char cmd[4096], inks[1024], report[1024];
+    /* copies: gpt_tmp's buffers rotate */
+    snprintf(inks, sizeof inks, "%s", gpt_tmp("inks.tif"));
+    snprintf(report, sizeof report, "%s", gpt_tmp("inks.json"));
     snprintf(cmd, sizeof cmd, "print '%s' -o '%s'", in, inks);
     run_ok(cmd);
     GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "frames at their own exposure") != NULL, "%s",
@@ -275,6 +277,17 @@ GP_TEST(frames_where_the_press_changes)
     r = load_json(report);
     GPT_CHECK(strcmp(get_text(r, "viewing", "half_angles"), "even") == 0);
     GPT_NEAR(get_element(r, "viewing", "half_angles_deg", 1), 4.5 + 40.5 / 3, 1e-9);
+    json_object_put(r);
+    /* a probe on standard input, a pipe, is read once, however many viewings the fit makes
+     * (it was read twice: "-: file is empty") */
+    const char *fifo = gpt_tmp("probe.fifo");
+    GPT_REQUIRE(mkfifo(fifo, 0600) == 0);
+    snprintf(cmd, sizeof cmd, "cat '%s' > '%s' &", gpt_data("hdri/courtyard.exr"), fifo);
+    GPT_REQUIRE(system(cmd) == 0);
+    snprintf(cmd, sizeof cmd, "print '%s' -o '%s' --probe - --quiet < '%s'", in, inks, fifo);
+    run_ok(cmd);
+    r = load_json(report);
+    GPT_CHECK(strcmp(get_text(r, "viewing", "half_angles"), "auto") == 0);
     json_object_put(r);
     /* lists that are not one */
     static const char *const bad[] = {"5,4", "5,,6", "5,x", "90", "", "auto,5"};

@@ -593,8 +593,11 @@ GP_TEST(model_matches_blend)
             mc[c] = mid;
             float o2[12], j2[48];
             gp__model_eval(&m, mc, o2, j2);
+            /* except where the step crosses the glare's clip at 1, which has no derivative
+             * (near the mirror, where the fitted first frame is, it falls inside cells) */
             for (int d = 0; d < 12; d++)
-                GPT_NEAR(j2[c * 12 + d], oh[d] - ol[d], 1e-4);
+                if ((ol[d] < 1.0f) == (oh[d] < 1.0f))
+                    GPT_NEAR(j2[c * 12 + d], oh[d] - ol[d], 1e-4);
         }
     }
     gp_appearance_destroy(a);
