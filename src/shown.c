@@ -118,6 +118,7 @@ gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_t *id
 /* The candidates' targets, the same for every frame: each one's display luminance and its
  * SSIM reference (filtered mean and mean square), once. */
 typedef struct targets {
+    const float *image; /* 3 n: the small image's pixels in a row */
     int count;
     double first; /* candidate k is first + k GP__SHOWN_STEP stops */
     bool *informative;
@@ -131,6 +132,8 @@ typedef struct scorer {
     const gp__encode_table *tab;
     const targets *tg;
     float *yp, *work; /* n and gp__ssim_against_floats */
+    float *frame;     /* 3 n: the frame being searched, its pixels in a row */
+    double pp;        /* its sum of squares, for the gain */
 } scorer;
 
 static double
@@ -170,25 +173,26 @@ score(scorer *sc, int t, int k, double key, double gain_cap)
     const targets *tg = sc->tg;
     if (!tg->informative[k])
         return -1;
-    const size_t n = (size_t)sh->sw * (size_t)sh->sh, per = 3 + 3 * (size_t)sh->frames;
+    (void)t;
+    const size_t n = (size_t)sh->sw * (size_t)sh->sh, w = (size_t)sh->sw;
     const float u = (float)(exp2(exposure_of(tg, k)) / key);
-    double pt = 0, pp = 0;
-    for (size_t i = 0; i < n; i++) {
-        const float *p = sh->small + i * per, *a = p + 3 + (size_t)t * 3;
-        float y[3];
-        for (int c = 0; c < 3; c++) {
-            float v = u * p[c];
-            y[c] = v < 1.0f ? v : 1.0f;
+    const float *restrict img = tg->image, *restrict a = sc->frame;
+    /* the target's products with the frame, a row at a time in float (a plain loop), the rows
+     * in double */
+    double pt = 0;
+    for (size_t r = 0; r < n / w; r++) {
+        float row = 0;
+        for (size_t j = r * w * 3; j < (r + 1) * w * 3; j++) {
+            float v = u * img[j];
+            row += a[j] * (v < 1.0f ? v : 1.0f);
         }
-        pt += (double)a[0] * y[0] + (double)a[1] * y[1] + (double)a[2] * y[2];
-        pp += (double)a[0] * a[0] + (double)a[1] * a[1] + (double)a[2] * a[2];
+        pt += (double)row;
     }
-    double gain = pp > 0 && pt > 0 ? pt / pp : 1.0;
+    double gain = sc->pp > 0 && pt > 0 ? pt / sc->pp : 1.0;
     gain = gain > gain_cap ? gain_cap : gain;
     const float g = (float)gain;
     for (size_t i = 0; i < n; i++) {
-        const float *a = sh->small + i * per + 3 + (size_t)t * 3;
-        const float shown[3] = {g * a[0], g * a[1], g * a[2]};
+        const float shown[3] = {g * a[3 * i], g * a[3 * i + 1], g * a[3 * i + 2]};
         sc->yp[i] = gp__display_luminance(sc->tab, shown);
     }
     const size_t rf = gp__ssim_reference_floats(sh->sw, sh->sh);
@@ -205,14 +209,24 @@ candidate(scorer *sc, double *memo, int k, int t, const gp__shown_frames *fr)
     return memo[k];
 }
 
-/* The best candidate of frame t: every one, or every fourth (1/2 stop apart) and then every
- * candidate within 3 of the best two of those (an SSIM over the exposures can have two peaks
- * closer than 1/2 stop, measured on sunrise's print). */
+/* The best candidate of frame t: every one, or every fourth (1/2 stop apart) and then, about
+ * each of the best two of those, the candidates 2 either side and 1 either side of the better
+ * (an SSIM over the exposures can have two peaks closer than 1/2 stop: refining only the best
+ * coarse one missed the whole grid's answer on sunrise's print). */
 static int
 search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
 {
     for (int k = 0; k < count; k++)
         memo[k] = NAN;
+    const gp__shown *sh = sc->sh;
+    const size_t n = (size_t)sh->sw * (size_t)sh->sh, per = 3 + 3 * (size_t)sh->frames;
+    sc->pp = 0;
+    for (size_t i = 0; i < n; i++)
+        for (int c = 0; c < 3; c++) {
+            const float x = sh->small[i * per + 3 + (size_t)t * 3 + (size_t)c];
+            sc->frame[i * 3 + (size_t)c] = x;
+            sc->pp += (double)x * x;
+        }
     const int coarse = fr->exhaustive ? 1 : 4;
     int top[2] = {-1, -1};
     double top_v[2] = {-1, -1};
@@ -231,13 +245,18 @@ search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
     if (top[0] < 0)
         return -1;
     int best = top[0];
-    for (int i = 0; i < 2 && coarse > 1; i++)
-        for (int k = top[i] - (coarse - 1); top[i] >= 0 && k <= top[i] + coarse - 1; k++) {
-            if (k < 0 || k >= count)
-                continue;
-            if (candidate(sc, memo, k, t, fr) > memo[best])
-                best = k;
+    for (int i = 0; i < 2 && coarse > 1 && top[i] >= 0; i++) {
+        /* halving steps about each peak: 2 either side, then 1 about the better */
+        int at = top[i];
+        for (int step = coarse / 2; step >= 1; step /= 2) {
+            const int centre = at;
+            for (int k = centre - step; k <= centre + step; k += 2 * step)
+                if (k >= 0 && k < count && candidate(sc, memo, k, t, fr) > memo[at])
+                    at = k;
         }
+        if (memo[at] > memo[best])
+            best = at;
+    }
     return best;
 }
 
@@ -261,22 +280,27 @@ gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
     const size_t n = (size_t)sh->sw * (size_t)sh->sh;
     const size_t rf = gp__ssim_reference_floats(sh->sw, sh->sh);
     const size_t wf = gp__ssim_against_floats(sh->sw, sh->sh);
-    targets tg = {count, first, NULL, NULL, NULL};
+    targets tg = {NULL, count, first, NULL, NULL, NULL};
     gp__encode_table *tab = gp__alloc_array(ctx, 1, sizeof *tab);
     scorer *sc = gp__calloc_array(ctx, (size_t)tasks, sizeof *sc);
     double *memo = gp__alloc_array(ctx, (size_t)tasks * (size_t)count, sizeof(double));
-    float *scratch = gp__alloc_array(ctx, (size_t)tasks, (n + wf) * sizeof(float));
+    float *scratch = gp__alloc_array(ctx, (size_t)tasks, (4 * n + wf) * sizeof(float));
+    float *image = gp__alloc_array(ctx, n, 3 * sizeof(float));
     tg.informative = gp__alloc_array(ctx, (size_t)count, sizeof(bool));
     tg.display = gp__alloc_array(ctx, (size_t)count, n * sizeof(float));
     tg.ref = gp__alloc_array(ctx, (size_t)count, rf * sizeof(float));
-    gp_status st = tab && sc && memo && scratch && tg.informative && tg.display && tg.ref
+    gp_status st = tab && sc && memo && scratch && image && tg.informative && tg.display && tg.ref
                        ? GP_OK
                        : ctx->last_status;
     if (st == GP_OK) {
         gp__encode_table_init(tab);
+        const size_t per = 3 + 3 * (size_t)frames;
+        for (size_t i = 0; i < n; i++)
+            memcpy(image + i * 3, sh->small + i * per, 3 * sizeof(float));
+        tg.image = image;
         for (int i = 0; i < tasks; i++) {
-            sc[i] = (scorer){sh, tab, &tg, scratch + (size_t)i * (n + wf),
-                             scratch + (size_t)i * (n + wf) + n};
+            float *mine = scratch + (size_t)i * (4 * n + wf);
+            sc[i] = (scorer){sh, tab, &tg, mine, mine + n, mine + n + wf, 0};
         }
 #pragma omp parallel for schedule(dynamic, 1) num_threads(tasks)
         for (int k = 0; k < count; k++) {
@@ -302,7 +326,7 @@ gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
         }
         gp__shown_summary(fr->exposures, frames, out);
     }
-    void *owned[] = {tab, sc, memo, scratch, tg.informative, tg.display, tg.ref};
+    void *owned[] = {tab, sc, memo, scratch, image, tg.informative, tg.display, tg.ref};
     gp__free_each(ctx, owned, sizeof owned / sizeof owned[0]);
     gp__shown_abort(sh);
     return st;
