@@ -209,10 +209,11 @@ candidate(scorer *sc, double *memo, int k, int t, const gp__shown_frames *fr)
     return memo[k];
 }
 
-/* The best candidate of frame t: every one, or every fourth (1/2 stop apart) and then, about
- * each of the best two of those, the candidates 2 either side and 1 either side of the better
- * (an SSIM over the exposures can have two peaks closer than 1/2 stop: refining only the best
- * coarse one missed the whole grid's answer on sunrise's print). */
+/* The best candidate of frame t: every one, or every eighth (1 stop apart) and then, about each
+ * of the best two of those, halving steps: the candidates 4 either side, then 2 and 1 either
+ * side of the better so far (an SSIM over the exposures can have two peaks closer than 1/2
+ * stop: refining only the best coarse one missed the whole grid's answer on sunrise's print;
+ * scanning a copy of half the size first missed it on city's, in three frames). */
 static int
 search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
 {
@@ -227,7 +228,7 @@ search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
             sc->frame[i * 3 + (size_t)c] = x;
             sc->pp += (double)x * x;
         }
-    const int coarse = fr->exhaustive ? 1 : 4;
+    const int coarse = fr->exhaustive ? 1 : 8;
     int top[2] = {-1, -1};
     double top_v[2] = {-1, -1};
     for (int k = 0; k < count; k += coarse) {
@@ -246,7 +247,7 @@ search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
         return -1;
     int best = top[0];
     for (int i = 0; i < 2 && coarse > 1 && top[i] >= 0; i++) {
-        /* halving steps about each peak: 2 either side, then 1 about the better */
+        /* halving steps about each peak */
         int at = top[i];
         for (int step = coarse / 2; step >= 1; step /= 2) {
             const int centre = at;

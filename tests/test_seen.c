@@ -168,9 +168,10 @@ GP_TEST(ssim_against_reference_same_bits)
         for (size_t i = 0; i < n; i++) {
             r = r * 1664525u + 1013904223u;
             x[i] = (float)(r >> 8) / 16777216.0f;
-            /* y: x blurred and shifted, so the two are alike but not equal */
-            y[i] = 0.7f * x[i] + 0.2f * x[(i + 3) % n] + 0.05f;
         }
+        /* y: x blurred and shifted, so the two are alike but not equal */
+        for (size_t i = 0; i < n; i++)
+            y[i] = 0.7f * x[i] + 0.2f * x[(i + 3) % n] + 0.05f;
         gp__ssim_scratch scratch;
         GPT_OK(gp__ssim_scratch_create(ctx, w, h, &scratch));
         double want = gp__ssim_with(&scratch, x, y, w, h, map);
