@@ -28,6 +28,9 @@ if [ "$mode" = --sanitize ]; then
   flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DGP_SANITIZE=ON)
   export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=1
   export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+  # The one case a sanitized program cannot run: without a readable /proc the sanitizers'
+  # runtime fails at exit whatever its options; the Release run covers it.
+  select=(-E '^gp\.cli_output\.umask_applies_without_proc$')
 elif [ "$mode" = --tsan ]; then
   build=build-tsan
   flags=(-DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGP_TSAN=ON)

@@ -423,12 +423,25 @@ GP_TEST(closed_pipe_leaves_no_temporary)
 
 /* ---- issue 19, item 1: outputs that are really written together ---- */
 
+/* The sanitizer build's leak check cannot run under ptrace (strace) nor without /proc
+ * ("LeakSanitizer has encountered a fatal error"): the commands these cases start run without
+ * it; the rest of the sanitizers stay. */
+static void
+no_leak_check(void)
+{
+    const char *old = getenv("ASAN_OPTIONS");
+    char opts[1024];
+    snprintf(opts, sizeof opts, "%s%sdetect_leaks=0", old ? old : "", old && *old ? ":" : "");
+    setenv("ASAN_OPTIONS", opts, 1);
+}
+
 /* Skips the case where strace cannot trace (no strace, or ptrace refused). */
 static void
 need_strace(void)
 {
     if (system("strace -qq -o /dev/null true >/dev/null 2>&1") != 0)
         gpt_skip("strace cannot trace here");
+    no_leak_check();
 }
 
 /* Runs `glossprint ARGS` under strace with `inject` on rename (e.g. "signal=SIGTERM:when=1");
@@ -573,6 +586,11 @@ GP_TEST(closed_standard_streams_stay_out_of_outputs)
  * the umask still applies: under umask 077 an output is 0600, not 0644. */
 GP_TEST(umask_applies_without_proc)
 {
+#ifdef __SANITIZE_ADDRESS__
+    /* the sanitizers' runtime reads /proc at exit ("LeakSanitizer has encountered a fatal
+     * error" even with detect_leaks=0): the Release build runs this case */
+    gpt_skip("a sanitizer build cannot run without /proc");
+#endif
     if (system("unshare -m sh -c 'mount -t tmpfs none /proc' >/dev/null 2>&1") != 0)
         gpt_skip("cannot mount over /proc in a mount namespace here");
     const char *in = photo("in.pfm", "sunset", 8, 4);
@@ -624,6 +642,7 @@ GP_TEST(restart_runs_only_this_program)
     GPT_CHECK(!gpt_file_exists(gpt_tmp("ran")));
     if (system("strace -qq -o /dev/null true >/dev/null 2>&1") != 0)
         return;
+    no_leak_check();
     /* plainly started: one restart (two execs); by the loader: none */
     for (int by_loader = 0; by_loader < 2; by_loader++) {
         snprintf(cmd, sizeof cmd,
