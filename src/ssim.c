@@ -260,7 +260,11 @@ gp__ssim_reference_floats(int32_t width, int32_t height)
 size_t
 gp__ssim_against_floats(int32_t width, int32_t height)
 {
-    return 4 * (size_t)width * (size_t)height + (size_t)width + 2 * GP__SSIM_RADIUS;
+    /* the reference's work too: the products, a plane and a padded row */
+    const size_t n = (size_t)width * (size_t)height, w = (size_t)width;
+    const size_t against = 3 * n + 3 * w + 3 * (w + 2 * GP__SSIM_RADIUS);
+    const size_t reference = 2 * n + w + 2 * GP__SSIM_RADIUS;
+    return against > reference ? against : reference;
 }
 
 void
@@ -276,31 +280,71 @@ gp__ssim_reference(const float *x, int32_t width, int32_t height, float *work, f
     filter_plane(prod, width, height, w, row, tmp, ref + n);
 }
 
+/* One row of y's three moments against x (y, y^2 and x y) filtered along the row, into
+ * out[m * plane + c], with the arithmetic of gp__ssim_filter_row (the same bits); buf holds
+ * 3 (width + 2 radius) floats. */
+GP__WIDE_VECTORS static void
+filter_row3(const float *xr, const float *yr, int32_t width, const float *w, float *buf, float *out,
+            size_t plane)
+{
+    const int32_t padded = width + 2 * GP__SSIM_RADIUS;
+    float *p[3] = {buf, buf + padded, buf + 2 * (size_t)padded};
+    for (int32_t j = 0; j < width; j++) {
+        const int32_t c = j + GP__SSIM_RADIUS;
+        p[0][c] = yr[j];
+        p[1][c] = yr[j] * yr[j];
+        p[2][c] = xr[j] * yr[j];
+    }
+    for (int32_t e = 0; e < 2 * GP__SSIM_RADIUS; e++) {
+        const int32_t c = e < GP__SSIM_RADIUS ? e : width + e;
+        const int32_t j = gp__ssim_mirror(c - GP__SSIM_RADIUS, width);
+        p[0][c] = yr[j];
+        p[1][c] = yr[j] * yr[j];
+        p[2][c] = xr[j] * yr[j];
+    }
+    const float wc = w[GP__SSIM_RADIUS];
+    for (int m = 0; m < 3; m++) {
+        float *o = out + (size_t)m * plane;
+        const float *row = p[m];
+        for (int32_t c = 0; c < width; c++) {
+            float sum = wc * row[c + GP__SSIM_RADIUS];
+            for (int k = 0; k < GP__SSIM_RADIUS; k++)
+                sum += w[k] * (row[c + k] + row[c + TAPS - 1 - k]);
+            o[c] = sum;
+        }
+    }
+}
+
 GP__WIDE_VECTORS double
 gp__ssim_against(const float *ref, const float *x, const float *y, int32_t width, int32_t height,
                  float *work)
 {
-    const size_t n = (size_t)width * (size_t)height;
+    const size_t n = (size_t)width * (size_t)height, wd = (size_t)width;
     float w[TAPS];
     gp__ssim_window(w);
-    float *uy = work, *yy = uy + n, *xy = yy + n, *tmp = xy + n, *row = tmp + n;
-    filter_plane(y, width, height, w, row, tmp, uy);
-    /* the products into the planes not yet filtered, then filtered in place of themselves */
-    for (size_t i = 0; i < n; i++)
-        tmp[i] = y[i] * y[i];
-    filter_plane(tmp, width, height, w, row, xy, yy);
-    for (size_t i = 0; i < n; i++)
-        tmp[i] = x[i] * y[i];
-    filter_plane(tmp, width, height, w, row, tmp, xy);
+    /* the three moments filtered along the rows (3 n), then a row at a time along the columns
+     * (3 width) and combined with the reference's */
+    float *rows = work, *acc = rows + 3 * n, *buf = acc + 3 * wd;
+    for (int32_t r = 0; r < height; r++)
+        filter_row3(x + (size_t)r * wd, y + (size_t)r * wd, width, w, buf, rows + (size_t)r * wd,
+                    n);
     const bool crop = width > 2 * GP__SSIM_RADIUS && height > 2 * GP__SSIM_RADIUS;
     const int32_t pad = crop ? GP__SSIM_RADIUS : 0;
     double total = 0;
     for (int32_t r = pad; r < height - pad; r++) {
-        double sum = 0;
-        for (int32_t c = pad; c < width - pad; c++) {
-            size_t i = (size_t)r * (size_t)width + (size_t)c;
-            sum += (double)combine(ref[i], uy[i], ref[n + i], yy[i], xy[i], C1, C2);
+        for (int m = 0; m < 3; m++) {
+            const float *t[TAPS];
+            for (int k = 0; k < TAPS; k++)
+                t[k] = rows + (size_t)m * n +
+                       (size_t)gp__ssim_mirror(r + k - GP__SSIM_RADIUS, height) * wd;
+            column_taps(acc + (size_t)m * wd, t[5], t[0], t[10], t[1], t[9], t[2], t[8], t[3], t[7],
+                        t[4], t[6], w, width);
         }
+        const float *ux = ref + (size_t)r * wd, *xx = ref + n + (size_t)r * wd;
+        double sum = 0;
+        for (int32_t c = pad; c < width - pad; c++)
+            sum += (double)combine(ux[c], acc[c], xx[c], acc[wd + (size_t)c],
+                                   acc[2 * wd + (size_t)c], C1, C2);
         total += sum;
     }
     return total / ((double)(width - 2 * pad) * (double)(height - 2 * pad));
