@@ -14,8 +14,8 @@
 
 /* The half-angle steps searched (degrees) and the contrast (white / darkest) that counts: 7
  * puts the virtual press's first frame at 4.5 degrees. Measured over the eight photographs of
- * the test data (docs/seen.md): the frames that showed their own exposure numbered 87 from
- * 5.0 degrees (contrast 16), 117 from 4.75, 122 from 4.5, 105 from 4.25 and 97 from 4.0, where
+ * the test data (docs/seen.md): the frames that showed their own exposure numbered 93 from
+ * 5.0 degrees (contrast 16), 117 from 4.75, 122 from 4.5, 103 from 4.25 and 103 from 4.0, where
  * the first frames were veiled (lowest SSIM 0.77 to 0.82 on three photographs). */
 #define FIT_STEP_DEG 0.25
 #define FIT_CONTRAST 7.0
