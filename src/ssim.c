@@ -44,6 +44,21 @@ gp__ssim_window(float w[TAPS])
         w[k] = (float)(v[k] / sum);
 }
 
+/* One padded row (width + 2 radius values, mirrored at its ends) filtered by the window. The
+ * window is symmetric: taps k and TAPS - 1 - k share a weight; the taps innermost (unrolled), so
+ * that each output is summed in registers, in the order of the taps. */
+static inline void
+row_taps(const float *row, int32_t width, const float *w, float *o)
+{
+    const float wc = w[GP__SSIM_RADIUS];
+    for (int32_t c = 0; c < width; c++) {
+        float sum = wc * row[c + GP__SSIM_RADIUS];
+        for (int k = 0; k < GP__SSIM_RADIUS; k++)
+            sum += w[k] * (row[c + k] + row[c + TAPS - 1 - k]);
+        o[c] = sum;
+    }
+}
+
 GP__WIDE_VECTORS void
 gp__ssim_filter_row(const float *xr, const float *yr, int32_t width, const float *w, float *buf,
                     float *out, size_t plane)
@@ -72,19 +87,8 @@ gp__ssim_filter_row(const float *xr, const float *yr, int32_t width, const float
         p[3][c] = b * b;
         p[4][c] = a * b;
     }
-    /* the window is symmetric: taps k and TAPS - 1 - k share a weight; the taps innermost
-     * (unrolled), so that each output is summed in registers, in the order of the taps */
-    const float wc = w[GP__SSIM_RADIUS];
-    for (int m = 0; m < MOMENTS; m++) {
-        float *o = out + (size_t)m * plane;
-        const float *row = p[m];
-        for (int32_t c = 0; c < width; c++) {
-            float sum = wc * row[c + GP__SSIM_RADIUS];
-            for (int k = 0; k < GP__SSIM_RADIUS; k++)
-                sum += w[k] * (row[c + k] + row[c + TAPS - 1 - k]);
-            o[c] = sum;
-        }
-    }
+    for (int m = 0; m < MOMENTS; m++)
+        row_taps(p[m], width, w, out + (size_t)m * plane);
 }
 
 #define C1 (0.01f * 0.01f)
@@ -226,7 +230,6 @@ GP__WIDE_VECTORS static void
 filter_plane(const float *in, int32_t width, int32_t height, const float *w, float *row, float *tmp,
              float *out)
 {
-    const float wc = w[GP__SSIM_RADIUS];
     for (int32_t r = 0; r < height; r++) {
         const float *src = in + (size_t)r * (size_t)width;
         memcpy(row + GP__SSIM_RADIUS, src, (size_t)width * sizeof(float));
@@ -234,13 +237,7 @@ filter_plane(const float *in, int32_t width, int32_t height, const float *w, flo
             const int32_t c = e < GP__SSIM_RADIUS ? e : width + e;
             row[c] = src[gp__ssim_mirror(c - GP__SSIM_RADIUS, width)];
         }
-        float *o = tmp + (size_t)r * (size_t)width;
-        for (int32_t c = 0; c < width; c++) {
-            float sum = wc * row[c + GP__SSIM_RADIUS];
-            for (int k = 0; k < GP__SSIM_RADIUS; k++)
-                sum += w[k] * (row[c + k] + row[c + TAPS - 1 - k]);
-            o[c] = sum;
-        }
+        row_taps(row, width, w, tmp + (size_t)r * (size_t)width);
     }
     for (int32_t r = 0; r < height; r++) {
         const float *t[TAPS];
@@ -302,17 +299,8 @@ filter_row3(const float *xr, const float *yr, int32_t width, const float *w, flo
         p[1][c] = yr[j] * yr[j];
         p[2][c] = xr[j] * yr[j];
     }
-    const float wc = w[GP__SSIM_RADIUS];
-    for (int m = 0; m < 3; m++) {
-        float *o = out + (size_t)m * plane;
-        const float *row = p[m];
-        for (int32_t c = 0; c < width; c++) {
-            float sum = wc * row[c + GP__SSIM_RADIUS];
-            for (int k = 0; k < GP__SSIM_RADIUS; k++)
-                sum += w[k] * (row[c + k] + row[c + TAPS - 1 - k]);
-            o[c] = sum;
-        }
-    }
+    for (int m = 0; m < 3; m++)
+        row_taps(p[m], width, w, out + (size_t)m * plane);
 }
 
 GP__WIDE_VECTORS double
