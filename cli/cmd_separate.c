@@ -40,6 +40,10 @@ static const char usage_text[] =
     "                           the TIFF 6 InkSet/InkNames form\n"
     "  --compression deflate|lzw  TIFF compression (default deflate)\n"
     "  --title TEXT             PDF: the document's title (default: the job's name)\n"
+    "  --proof FILE.png         also an sRGB proof: the CMYK back through the press profile\n"
+    "                           (relative colorimetric, absolute under --intent absolute),\n"
+    "                           over the white where it is printed and a metal grey where\n"
+    "                           it is not\n"
     "  --quiet, --threads N     no notes; threads for parallel work\n";
 
 typedef struct separate_args {
@@ -117,6 +121,8 @@ parse_option(gp_separate_config *c, int argc, char **argv, int *i)
         str = &c->white_name;
     else if (strcmp(arg, "--title") == 0)
         str = &c->title;
+    else if (strcmp(arg, "--proof") == 0)
+        str = &c->proof;
     if (str) {
         if (!val || !*val)
             return cli_usage_error(CMD, "%s needs a value", arg), -1;
@@ -228,6 +234,16 @@ parse_args(int argc, char **argv, separate_args *a)
     const char *hit = cli_overwritten_input(a->output, inputs, 3);
     const char *taken[4] = {a->input, a->cfg.ink_profile, a->cfg.press_profile, a->output};
     const char *rhit = a->report_path ? cli_overwritten_input(a->report_path, taken, 4) : NULL;
+    const char *proof_taken[5] = {a->input, a->cfg.ink_profile, a->cfg.press_profile, a->output,
+                                  a->report_path};
+    const char *phit =
+        a->cfg.proof && !hit && !rhit ? cli_overwritten_input(a->cfg.proof, proof_taken, 5) : NULL;
+    if (phit) {
+        free(a->report_owned);
+        a->report_owned = NULL;
+        a->report_path = NULL;
+        return cli_usage_error(CMD, "the proof %s would overwrite %s", a->cfg.proof, phit);
+    }
     /* INKS.tif -o INKS.pdf: both reports would be INKS.json (print --separate refuses it too) */
     char *inks_report = hit || rhit ? NULL : cli_report_beside(a->input);
     const char *mine[1] = {a->report_path};

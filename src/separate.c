@@ -155,6 +155,8 @@ resolve_config(gp_ctx *ctx, const char *out_path, const gp_separate_config *in,
         return gp__fail(ctx, GP_ERR_INVALID_ARG, out_path,
                         "the white's name must be 1 to %zu printable ASCII characters",
                         sizeof info->white_name - 1);
+    if (c->proof && !has_suffix(c->proof, ".png"))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, c->proof, "the proof is a PNG: name it with .png");
     memset(info, 0, sizeof *info);
     info->format = c->format;
     info->bits = c->bits;
@@ -274,10 +276,11 @@ struct gp_separation_writer {
     gp__sep_color *color;
     gp__sep_pdf *pdf;
     gp__sep_tiff *tif;
-    uint8_t *out;       /* converted samples of up to strip_rows rows */
-    int32_t strip_rows; /* rows converted at once */
-    int32_t rows_done;  /* rows converted and written so far */
-    uint8_t *pending;   /* rows given in short strips, kept until strip_rows are there */
+    gp__sep_proof *proof; /* NULL without one */
+    uint8_t *out;         /* converted samples of up to strip_rows rows */
+    int32_t strip_rows;   /* rows converted at once */
+    int32_t rows_done;    /* rows converted and written so far */
+    uint8_t *pending;     /* rows given in short strips, kept until strip_rows are there */
     int32_t pending_rows;
     uint64_t limited;     /* pixels the coverage limit changed */
     double most_coverage; /* percent */
@@ -292,6 +295,7 @@ writer_free(gp_separation_writer *w)
     gp__sep_pdf_destroy(w->pdf);
     gp__sep_tiff_destroy(w->tif);
     gp__row_sink_close(&w->sink, 0, GP_OK);
+    gp__sep_proof_close(w->proof);
     gp__sep_color_close(w->color);
     gp__free(ctx, w->out);
     gp__free(ctx, w->pending);
@@ -374,10 +378,13 @@ writer_start(gp_separation_writer *w, int32_t width, int32_t height)
         return ctx->last_status;
     st = info->format == GP_SEPARATE_PDF ? gp__sep_pdf_begin(job, &w->pdf)
                                          : gp__sep_tiff_begin(job, &w->tif);
+    if (st == GP_OK && c->proof)
+        st = gp__sep_proof_begin(ctx, c->proof, job->icc, job->icc_size, c->intent, info->bits,
+                                 width, height, w->strip_rows, &w->proof);
     /* The configuration's strings were the caller's for the call that opened the writer: the
      * head is written, and what the rest needs of them is copied into `info`. */
     w->cfg.ink_profile = w->cfg.press_profile = w->cfg.condition = NULL;
-    w->cfg.white_name = w->cfg.title = NULL;
+    w->cfg.white_name = w->cfg.title = w->cfg.proof = NULL;
     return st;
 }
 
@@ -390,6 +397,7 @@ write_strip(gp_separation_writer *w, int32_t rows, const uint8_t *rgbw)
     const size_t pieces = (n + SEP_PIECE_PIXELS - 1) / SEP_PIECE_PIXELS;
     const size_t px_bytes = 5 * (size_t)w->info.bits / 8;
     const gp__sep_color *color = w->color;
+    const gp__sep_proof *proof = w->proof;
     uint8_t *out = w->out;
     uint64_t limited = 0;
     double most = 0;
@@ -401,11 +409,15 @@ write_strip(gp_separation_writer *w, int32_t rows, const uint8_t *rgbw)
         size_t count = n - first < SEP_PIECE_PIXELS ? n - first : SEP_PIECE_PIXELS;
         gp__sep_color_convert(color, rgbw + first * 4, count, out + first * px_bytes, &limited,
                               &most);
+        if (proof)
+            gp__sep_proof_convert(proof, out + first * px_bytes, rgbw + first * 4, count, first);
     }
     w->limited += limited;
     w->most_coverage = most > w->most_coverage ? most : w->most_coverage;
     gp_status st =
         w->pdf ? gp__sep_pdf_rows(w->pdf, out, rows) : gp__sep_tiff_rows(w->tif, out, rows);
+    if (st == GP_OK && w->proof)
+        st = gp__sep_proof_rows(w->proof, rows);
     w->rows_done += rows;
     if (st == GP_OK)
         st = gp__progress(w->ctx, "separate", (uint64_t)w->rows_done, (uint64_t)w->job.height);
@@ -568,7 +580,14 @@ gp_separation_writer_close(gp_separation_writer *w, int commit, gp_separation_in
         gp__sep_tiff_destroy(w->tif);
         w->pdf = NULL;
         w->tif = NULL;
+        /* The proof is finished before the job is committed and committed after it, so a
+         * proof is never left without its job; a context that holds outputs (the command
+         * does) commits both together. */
+        if (st == GP_OK && w->proof)
+            st = gp__sep_proof_finish(w->proof);
         st = gp__row_sink_close(&w->sink, commit, st);
+        if (st == GP_OK && w->proof)
+            st = gp__sep_proof_commit(w->proof);
     }
     if (st == GP_OK && commit && info) {
         *info = w->info;

@@ -11,6 +11,8 @@
 #include <lcms2.h>
 
 #include <json-c/json.h>
+#include <math.h>
+#include <png.h>
 #include <stdarg.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -866,6 +868,168 @@ GP_TEST(separate_keeps_the_print_report)
     GPT_CHECK_MSG(gpt_cli(args) == 0, "%s", gpt_cli_stderr());
 }
 
+/* Reads an 8-bit RGB PNG with libpng's simplified reader; free() the pixels. */
+static uint8_t *
+read_png_rgb(const char *path, uint32_t *w, uint32_t *h)
+{
+    png_image image;
+    memset(&image, 0, sizeof image);
+    image.version = PNG_IMAGE_VERSION;
+    GPT_REQUIRE(png_image_begin_read_from_file(&image, path));
+    GPT_CHECK(!(image.format & PNG_FORMAT_FLAG_LINEAR) && !(image.format & PNG_FORMAT_FLAG_ALPHA));
+    *w = image.width;
+    *h = image.height;
+    image.format = PNG_FORMAT_RGB;
+    uint8_t *px = malloc(PNG_IMAGE_SIZE(image));
+    GPT_REQUIRE(px != NULL);
+    GPT_REQUIRE(png_image_finish_read(&image, NULL, px, 0, NULL));
+    return px;
+}
+
+/* IEC 61966-2-1, in double precision (the proof's own table is made in float). */
+static double
+srgb_to_linear(double v)
+{
+    return v <= 0.04045 ? v / 12.92 : pow((v + 0.055) / 1.055, 2.4);
+}
+
+static double
+linear_to_srgb(double l)
+{
+    return l <= 0.0031308 ? l * 12.92 : 1.055 * pow(l, 1 / 2.4) - 0.055;
+}
+
+/* The proof as docs/press.md states it, computed here: the CMYK of the TIFF taken to sRGB by
+ * tificc (relative colorimetric, no black-point compensation), each colour level v then laid
+ * over the base b = w + (1 - w) * 0.2 (w the white's coverage): encode(decode(v) * b). The real
+ * print's white is replaced by a ramp along the rows so that every coverage is tried. */
+GP_TEST(proof_equals_tificc_over_white_and_metal)
+{
+    need_tool("tificc", "liblcms2-utils");
+    const char *real = sep_real_print(NULL);
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_read(ctx, real, &m));
+    int32_t mw = gp_inkmap_width(m), mh = gp_inkmap_height(m);
+    for (int32_t y = 0; y < mh; y++)
+        for (int32_t x = 0; x < mw; x++)
+            gp_inkmap_data(m)[((size_t)y * (size_t)mw + (size_t)x) * 4 + 3] =
+                (uint8_t)((x + 3 * y) % 256);
+    const char *inks = gpt_tmp("ramp-inks.tif");
+    GPT_OK(gp_inkmap_write(ctx, m, inks));
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+
+    const char *tif = tmp_path("job.tif"), *pdf = tmp_path("job.pdf");
+    const char *proof_tif = tmp_path("proof-tif.png"), *proof_pdf = tmp_path("proof-pdf.png");
+    cli_ok("separate '%s' -o '%s' --quiet --proof '%s'", inks, tif, proof_tif);
+    cli_ok("separate '%s' -o '%s' --quiet --proof '%s'", inks, pdf, proof_pdf);
+    const char *ref_path = tmp_path("tificc-srgb.tif");
+    GPT_CHECK_MSG(sh("tificc -t1 -i'%s' -o'*sRGB' '%s' '%s'", PRESS, tif, ref_path) == 0,
+                  "tificc: %s", out_text);
+    sep_tiff ref, map;
+    sep_tiff_read(ref_path, &ref);
+    sep_tiff_read(inks, &map);
+    GPT_REQUIRE(ref.bits == 8 && ref.spp >= 3 && ref.photometric == PHOTOMETRIC_RGB);
+    GPT_REQUIRE(ref.width == map.width && ref.height == map.height);
+    uint32_t w, h, w2, h2;
+    uint8_t *ours = read_png_rgb(proof_tif, &w, &h);
+    uint8_t *ours_pdf = read_png_rgb(proof_pdf, &w2, &h2);
+    GPT_REQUIRE(w == ref.width && h == ref.height && w2 == w && h2 == h);
+    size_t n = (size_t)w * h;
+    GPT_CHECK(memcmp(ours, ours_pdf, n * 3) == 0); /* the same proof for either job */
+    int worst = 0;
+    long differing = 0;
+    double bare = 0, covered = 0; /* the mean level where the white is none and full */
+    long n_bare = 0, n_covered = 0;
+    for (size_t i = 0; i < n; i++) {
+        double cover = map.px[i * 4 + 3] / 255.0, base = cover + (1 - cover) * 0.2;
+        for (int k = 0; k < 3; k++) {
+            double v = ref.px[i * ref.spp + (size_t)k] / 255.0;
+            int want = (int)lround(linear_to_srgb(srgb_to_linear(v) * base) * 255);
+            int got = ours[i * 3 + (size_t)k];
+            int d = abs(got - want);
+            worst = d > worst ? d : worst;
+            differing += d > 0;
+        }
+        if (map.px[i * 4 + 3] == 0) {
+            bare += ours[i * 3 + 1];
+            n_bare++;
+        } else if (map.px[i * 4 + 3] == 255) {
+            covered += ours[i * 3 + 1];
+            n_covered++;
+        }
+    }
+    fprintf(stderr, "proof against tificc: max difference %d, %ld samples of %zu differ\n", worst,
+            differing, n * 3);
+    GPT_CHECK(worst <= 1);
+    GPT_REQUIRE(n_bare > 100 && n_covered > 100);
+    fprintf(stderr, "mean green level: %.1f over bare metal, %.1f over full white\n",
+            bare / (double)n_bare, covered / (double)n_covered);
+    GPT_CHECK(covered / (double)n_covered > bare / (double)n_bare + 40);
+    free(ours);
+    free(ours_pdf);
+    sep_tiff_free(&ref);
+    sep_tiff_free(&map);
+}
+
+/* The white shows: the same colour over full white and over bare metal, side by side. */
+GP_TEST(proof_shows_the_white_over_the_metal)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_create(ctx, 64, 16, &m));
+    for (size_t i = 0; i < 64 * 16; i++) {
+        uint8_t *px = gp_inkmap_data(m) + i * 4;
+        px[0] = px[1] = px[2] = 255; /* no CMYK at all: the base alone */
+        px[3] = i % 64 < 32 ? 0 : 255;
+    }
+    const char *inks = gpt_tmp("half-inks.tif");
+    GPT_OK(gp_inkmap_write(ctx, m, inks));
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+    const char *proof = tmp_path("half.png");
+    cli_ok("separate '%s' -o '%s' --quiet --dpi 300 --proof '%s'", inks, tmp_path("half.pdf"),
+           proof);
+    uint32_t w, h;
+    uint8_t *px = read_png_rgb(proof, &w, &h);
+    GPT_REQUIRE(w == 64 && h == 16);
+    for (uint32_t y = 0; y < h; y++)
+        for (int k = 0; k < 3; k++) {
+            int metal = px[((size_t)y * w + 0) * 3 + (size_t)k];
+            int white = px[((size_t)y * w + 63) * 3 + (size_t)k];
+            /* relative colorimetric: the paper (full white) is sRGB white, the metal 0.2 of it */
+            GPT_CHECK_MSG(white == 255 && metal == 124, "row %u: white %d, metal %d", y, white,
+                          metal);
+        }
+    free(px);
+}
+
+/* A proof that cannot be written leaves neither it nor the job; a bad name is refused first. */
+GP_TEST(proof_failures_leave_nothing)
+{
+    const char *inks = sep_real_print(NULL);
+    char args[4096];
+    const char *pdf = tmp_path("nojob.pdf");
+    snprintf(args, sizeof args, "separate '%s' -o '%s' --proof '%s'", inks, pdf,
+             tmp_path("proof.jpg"));
+    GPT_CHECK(gpt_cli(args) == 1);
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "proof.jpg") && strstr(gpt_cli_stderr(), ".png"), "%s",
+                  gpt_cli_stderr());
+    snprintf(args, sizeof args, "separate '%s' -o '%s' --proof '%s/no/such/dir/p.png'", inks, pdf,
+             gpt_tmpdir());
+    int rc = gpt_cli(args);
+    GPT_CHECK_MSG(rc == 3 && strstr(gpt_cli_stderr(), "p.png"), "exit %d: %s", rc,
+                  gpt_cli_stderr());
+    GPT_CHECK(!gpt_file_exists(pdf) && !gpt_file_exists(tmp_path("nojob-pdf.json")));
+    snprintf(args, sizeof args, "separate '%s' -o '%s' --proof '%s'", inks, pdf, pdf);
+    GPT_CHECK(gpt_cli(args) == 1);
+    GPT_CHECK(!gpt_file_exists(pdf));
+    snprintf(args, sizeof args, "separate '%s' -o '%s' --proof '%s'", inks, pdf, inks);
+    GPT_CHECK(gpt_cli(args) == 1);
+    GPT_CHECK(!gpt_file_exists(pdf));
+}
+
 GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equals_tificc),
              GPT_CASE(profile_with_only_perceptual_tables_is_used_as_lcms_does),
              GPT_CASE(pdf_states_white_first_overprint_and_registry),
@@ -874,4 +1038,6 @@ GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equa
              GPT_CASE(imagemagick_takes_the_white_for_alpha),
              GPT_CASE(separate_keeps_the_print_report),
              GPT_CASE(pdf_geometry_output_intent_and_metadata),
-             GPT_CASE(spot_names_silver_and_16_bits), GPT_CASE(bad_input_is_refused))
+             GPT_CASE(spot_names_silver_and_16_bits), GPT_CASE(bad_input_is_refused),
+             GPT_CASE(proof_equals_tificc_over_white_and_metal),
+             GPT_CASE(proof_shows_the_white_over_the_metal), GPT_CASE(proof_failures_leave_nothing))

@@ -400,7 +400,95 @@ GP_TEST(allocation_failures)
     }
 }
 
+/* The proof (config.proof): the same PNG whether the rows come whole, from the file or in
+ * strips, and whatever the job's white form (the proof takes the white from the ink map, not
+ * from the fifth sample, which silver inverts); 16-bit samples give one too.
+ * Cancelled or with any allocation failing, neither the job nor the proof is left. */
+GP_TEST(proof_in_strips_cancelled_and_allocations_failing)
+{
+    need_press();
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m = ramp_map(ctx, 301, 140);
+    char inks[1024], p_whole[1024], p_file[1024], p_strips[1024], p_silver[1024], p_16[1024];
+    snprintf(inks, sizeof inks, "%s", gpt_tmp("inks.tif"));
+    snprintf(p_whole, sizeof p_whole, "%s", gpt_tmp("whole.png"));
+    snprintf(p_file, sizeof p_file, "%s", gpt_tmp("file.png"));
+    snprintf(p_strips, sizeof p_strips, "%s", gpt_tmp("strips.png"));
+    snprintf(p_silver, sizeof p_silver, "%s", gpt_tmp("silver.png"));
+    snprintf(p_16, sizeof p_16, "%s", gpt_tmp("sixteen.png"));
+    GPT_OK(gp_inkmap_write(ctx, m, inks));
+    gp_separate_config cfg = GP_SEPARATE_INIT;
+    cfg.proof = p_whole;
+    GPT_OK(gp_separate_inkmap(ctx, m, gpt_tmp("whole.pdf"), &cfg, NULL));
+    cfg.proof = p_file;
+    GPT_OK(gp_separate_file(ctx, inks, gpt_tmp("file.tif"), &cfg, NULL));
+    cfg.proof = p_strips;
+    GPT_OK(write_in_strips(ctx, m, gpt_tmp("strips.tif"), &cfg, NULL));
+    cfg.proof = p_silver;
+    cfg.silver = 1;
+    cfg.tiff_form = GP_SEPARATE_TIFF_MULTIINK;
+    GPT_OK(write_in_strips(ctx, m, gpt_tmp("silver.tif"), &cfg, NULL));
+    cfg.proof = p_16;
+    cfg.silver = 0;
+    cfg.bits = 16;
+    GPT_OK(write_in_strips(ctx, m, gpt_tmp("sixteen.pdf"), &cfg, NULL));
+    size_t n0 = 0, n1 = 0, n2 = 0, n3 = 0, n4 = 0;
+    uint8_t *a = sep_slurp(p_whole, &n0), *b = sep_slurp(p_file, &n1),
+            *c = sep_slurp(p_strips, &n2), *d = sep_slurp(p_silver, &n3), *e = sep_slurp(p_16, &n4);
+    GPT_REQUIRE(a && b && c && d && e && n0 > 1000);
+    GPT_CHECK(n0 == n1 && memcmp(a, b, n0) == 0);
+    GPT_CHECK(n0 == n2 && memcmp(a, c, n0) == 0);
+    GPT_CHECK(n0 == n3 && memcmp(a, d, n0) == 0);
+    GPT_CHECK(n4 > 1000 && memcmp(a, e, 8) == 0); /* a PNG too */
+    free(a);
+    free(b);
+    free(c);
+    free(d);
+    free(e);
+    GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == 11); /* inks, 5 jobs, 5 proofs */
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+
+    /* cancelled at the second progress call */
+    int calls = 0;
+    gp_ctx_config config = GP_CTX_CONFIG_INIT;
+    config.progress = cancel_second;
+    config.progress_user = &calls;
+    ctx = gpt_ctx_from(&config);
+    m = ramp_map(ctx, 30, 200);
+    gp_separate_config pc = GP_SEPARATE_INIT;
+    char proof[1024]; /* gpt_tmp's buffers are reused */
+    snprintf(proof, sizeof proof, "%s", gpt_tmp("proof.png"));
+    pc.proof = proof;
+    GPT_CHECK(write_in_strips(ctx, m, gpt_tmp("job.tif"), &pc, NULL) == GP_ERR_CANCELLED);
+    GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == 11);
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+
+    /* every allocation failing in turn */
+    bool done = false;
+    for (long n = 1; n < 300 && !done; n++) {
+        ctx = gpt_ctx();
+        m = ramp_map(ctx, 24, 150);
+        gpt_fail_allocation(n);
+        gp_status st = write_in_strips(ctx, m, gpt_tmp("job.pdf"), &pc, NULL);
+        gpt_fail_allocation(0);
+        if (st == GP_OK) {
+            done = true;
+            GPT_CHECK(gpt_file_exists(gpt_tmp("job.pdf")) && gpt_file_exists(gpt_tmp("proof.png")));
+        } else {
+            GPT_CHECK_MSG(st == GP_ERR_NOMEM, "allocation %ld: %s: %s", n, gp_status_name(st),
+                          gpt_last_message());
+            GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == 11);
+        }
+        gp_inkmap_destroy(m);
+        gpt_ctx_destroy(ctx);
+    }
+    GPT_CHECK(done);
+}
+
 GP_TEST_MAIN(GPT_CASE(strips_give_the_same_tiff), GPT_CASE(strips_give_the_same_pdf),
              GPT_CASE(abort_leaves_no_file), GPT_CASE(held_context_keeps_the_file_until_commit),
              GPT_CASE(bad_arguments), GPT_CASE(cancelled_by_progress),
-             GPT_CASE(allocation_failures))
+             GPT_CASE(allocation_failures),
+             GPT_CASE(proof_in_strips_cancelled_and_allocations_failing))

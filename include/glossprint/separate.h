@@ -62,12 +62,19 @@ typedef struct gp_separate_config {
     gp_separate_tiff_form tiff_form; /**< TIFF: how the white is named */
     int tiff_lzw;                    /**< TIFF: 1 LZW, 0 Deflate (default) */
     const char *title;               /**< PDF: the document's title; NULL: the output's name */
+    /** If not NULL: also write an 8-bit sRGB PNG proof here (the name must end in .png): the
+     * CMYK written, taken back to sRGB through the press profile by Little CMS (relative
+     * colorimetric, or absolute under an absolute intent; no black-point compensation), laid
+     * over the white where it has full coverage and over a metal grey where it has none, mixed
+     * by coverage (docs/press.md, "The proof"). Committed just after the job (together while
+     * the context holds outputs); a job that fails leaves no proof. */
+    const char *proof;
 } gp_separate_config;
 
 #define GP_SEPARATE_INIT                                                                           \
     {                                                                                              \
         sizeof(gp_separate_config), GP_SEPARATE_AUTO, NULL, NULL, 1, 1, 0, 8, 0, 0, 0, NULL, NULL, \
-            {0, 0, 0, 0}, 0, GP_SEPARATE_TIFF_PHOTOSHOP, 0, NULL                                   \
+            {0, 0, 0, 0}, 0, GP_SEPARATE_TIFF_PHOTOSHOP, 0, NULL, NULL                             \
     }
 
 /**
