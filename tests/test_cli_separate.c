@@ -899,34 +899,24 @@ linear_to_srgb(double l)
     return l <= 0.0031308 ? l * 12.92 : 1.055 * pow(l, 1 / 2.4) - 0.055;
 }
 
-/* The proof as docs/press.md states it, computed here: the CMYK of the TIFF taken to sRGB by
- * tificc (relative colorimetric, no black-point compensation), each colour level v then laid
- * over the base b = w + (1 - w) * 0.2 (w the white's coverage): encode(decode(v) * b). The real
- * print's white is replaced by a ramp along the rows so that every coverage is tried. */
-GP_TEST(proof_equals_tificc_over_white_and_metal)
+/* The proof of `inks` made with `args`, against the proof as docs/press.md states it, computed
+ * here: the CMYK of the job's TIFF taken to sRGB by tificc with `tificc_intent` (no black-point
+ * compensation), each colour level v then laid over the base b = w + (1 - w) * 0.2 (w the
+ * white's coverage): encode(decode(v) * b). The PDF job's proof must be the same. Returns the
+ * largest difference; *bare and *covered get the mean green level where the white is none and
+ * full (-1 where no pixel is). */
+static int
+proof_against_tificc(const char *inks, const char *args, int tificc_intent, double *bare,
+                     double *covered)
 {
-    need_tool("tificc", "liblcms2-utils");
-    const char *real = sep_real_print(NULL);
-    gp_ctx *ctx = gpt_ctx();
-    gp_inkmap *m;
-    GPT_OK(gp_inkmap_read(ctx, real, &m));
-    int32_t mw = gp_inkmap_width(m), mh = gp_inkmap_height(m);
-    for (int32_t y = 0; y < mh; y++)
-        for (int32_t x = 0; x < mw; x++)
-            gp_inkmap_data(m)[((size_t)y * (size_t)mw + (size_t)x) * 4 + 3] =
-                (uint8_t)((x + 3 * y) % 256);
-    const char *inks = gpt_tmp("ramp-inks.tif");
-    GPT_OK(gp_inkmap_write(ctx, m, inks));
-    gp_inkmap_destroy(m);
-    gpt_ctx_destroy(ctx);
-
     const char *tif = tmp_path("job.tif"), *pdf = tmp_path("job.pdf");
     const char *proof_tif = tmp_path("proof-tif.png"), *proof_pdf = tmp_path("proof-pdf.png");
-    cli_ok("separate '%s' -o '%s' --quiet --proof '%s'", inks, tif, proof_tif);
-    cli_ok("separate '%s' -o '%s' --quiet --proof '%s'", inks, pdf, proof_pdf);
+    cli_ok("separate '%s' -o '%s' --quiet --proof '%s' %s", inks, tif, proof_tif, args);
+    cli_ok("separate '%s' -o '%s' --quiet --proof '%s' %s", inks, pdf, proof_pdf, args);
     const char *ref_path = tmp_path("tificc-srgb.tif");
-    GPT_CHECK_MSG(sh("tificc -t1 -i'%s' -o'*sRGB' '%s' '%s'", PRESS, tif, ref_path) == 0,
-                  "tificc: %s", out_text);
+    GPT_CHECK_MSG(
+        sh("tificc -t%d -i'%s' -o'*sRGB' '%s' '%s'", tificc_intent, PRESS, tif, ref_path) == 0,
+        "tificc: %s", out_text);
     sep_tiff ref, map;
     sep_tiff_read(ref_path, &ref);
     sep_tiff_read(inks, &map);
@@ -939,38 +929,65 @@ GP_TEST(proof_equals_tificc_over_white_and_metal)
     size_t n = (size_t)w * h;
     GPT_CHECK(memcmp(ours, ours_pdf, n * 3) == 0); /* the same proof for either job */
     int worst = 0;
-    long differing = 0;
-    double bare = 0, covered = 0; /* the mean level where the white is none and full */
-    long n_bare = 0, n_covered = 0;
+    long differing = 0, n_bare = 0, n_covered = 0;
+    double sum_bare = 0, sum_covered = 0;
     for (size_t i = 0; i < n; i++) {
         double cover = map.px[i * 4 + 3] / 255.0, base = cover + (1 - cover) * 0.2;
         for (int k = 0; k < 3; k++) {
             double v = ref.px[i * ref.spp + (size_t)k] / 255.0;
             int want = (int)lround(linear_to_srgb(srgb_to_linear(v) * base) * 255);
-            int got = ours[i * 3 + (size_t)k];
-            int d = abs(got - want);
+            int d = abs((int)ours[i * 3 + (size_t)k] - want);
             worst = d > worst ? d : worst;
             differing += d > 0;
         }
         if (map.px[i * 4 + 3] == 0) {
-            bare += ours[i * 3 + 1];
+            sum_bare += ours[i * 3 + 1];
             n_bare++;
         } else if (map.px[i * 4 + 3] == 255) {
-            covered += ours[i * 3 + 1];
+            sum_covered += ours[i * 3 + 1];
             n_covered++;
         }
     }
-    fprintf(stderr, "proof against tificc: max difference %d, %ld samples of %zu differ\n", worst,
-            differing, n * 3);
-    GPT_CHECK(worst <= 1);
-    GPT_REQUIRE(n_bare > 100 && n_covered > 100);
-    fprintf(stderr, "mean green level: %.1f over bare metal, %.1f over full white\n",
-            bare / (double)n_bare, covered / (double)n_covered);
-    GPT_CHECK(covered / (double)n_covered > bare / (double)n_bare + 40);
+    *bare = n_bare ? sum_bare / (double)n_bare : -1;
+    *covered = n_covered ? sum_covered / (double)n_covered : -1;
+    fprintf(stderr,
+            "proof %s against tificc -t%d: max difference %d, %ld samples of %zu differ; mean "
+            "green %.1f over bare metal (%ld pixels), %.1f over full white (%ld)\n",
+            args, tificc_intent, worst, differing, n * 3, *bare, n_bare, *covered, n_covered);
     free(ours);
     free(ours_pdf);
     sep_tiff_free(&ref);
     sep_tiff_free(&map);
+    return worst;
+}
+
+/* The proof of a real print, equal within one level to tificc and the formula: the print as it
+ * is, then with its white replaced by a ramp along the rows so that every coverage is tried,
+ * under the default intent, absolute colorimetric (its own intent) and perceptual (relative
+ * colorimetric, docs/press.md). */
+GP_TEST(proof_equals_tificc_over_white_and_metal)
+{
+    need_tool("tificc", "liblcms2-utils");
+    const char *real = sep_real_print(NULL);
+    double bare, covered;
+    GPT_CHECK(proof_against_tificc(real, "", 1, &bare, &covered) <= 1);
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_read(ctx, real, &m));
+    int32_t mw = gp_inkmap_width(m), mh = gp_inkmap_height(m);
+    for (int32_t y = 0; y < mh; y++)
+        for (int32_t x = 0; x < mw; x++)
+            gp_inkmap_data(m)[((size_t)y * (size_t)mw + (size_t)x) * 4 + 3] =
+                (uint8_t)((x + 3 * y) % 256);
+    const char *inks = tmp_path("ramp-inks.tif");
+    GPT_OK(gp_inkmap_write(ctx, m, inks));
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+    GPT_CHECK(proof_against_tificc(inks, "", 1, &bare, &covered) <= 1);
+    /* the white shows: the same photograph is far lighter where the white is full */
+    GPT_CHECK(bare >= 0 && covered > bare + 40);
+    GPT_CHECK(proof_against_tificc(inks, "--intent absolute", 3, &bare, &covered) <= 1);
+    GPT_CHECK(proof_against_tificc(inks, "--intent perceptual", 1, &bare, &covered) <= 1);
 }
 
 /* The white shows: the same colour over full white and over bare metal, side by side. */
