@@ -98,6 +98,14 @@ gp__png_out_begin(gp_ctx *ctx, const char *path, FILE *fp, int32_t width, int32_
     return GP_OK;
 }
 
+void
+gp__png_out_set_filter(gp__png_out *p, int filter, int level)
+{
+    /* Both take effect at the first row: libpng starts its deflate stream there. */
+    png_set_filter(p->png, PNG_FILTER_TYPE_BASE, filter);
+    png_set_compression_level(p->png, level);
+}
+
 gp_status
 gp__png_out_rows(gp__png_out *p, int32_t rows, const void *pixels)
 {

@@ -309,6 +309,9 @@ void gp__pfm_out_destroy(gp__pfm_out *p);
 typedef struct gp__png_out gp__png_out;
 gp_status gp__png_out_begin(gp_ctx *ctx, const char *path, FILE *fp, int32_t width, int32_t height,
                             int samples, int bits, gp__png_out **out);
+/* Before the first row: libpng's filters (PNG_FILTER_* bits) and zlib level for this file,
+ * instead of libpng's defaults (every filter tried on each row, level 6). */
+void gp__png_out_set_filter(gp__png_out *p, int filter, int level);
 gp_status gp__png_out_rows(gp__png_out *p, int32_t rows, const void *pixels);
 gp_status gp__png_out_finish(gp__png_out *p);
 void gp__png_out_destroy(gp__png_out *p);

@@ -11,6 +11,7 @@
 
 #include <lcms2.h>
 #include <math.h>
+#include <png.h>
 #include <string.h>
 
 /* Where Little CMS's messages for the proof go: its own context, so nothing is global. */
@@ -138,6 +139,11 @@ gp__sep_proof_begin(gp_ctx *ctx, const char *path, const uint8_t *icc, size_t ic
     }
     if (st == GP_OK)
         st = gp__png_out_begin(ctx, p->sink.path, p->sink.atomic.fp, width, height, 3, 8, &p->png);
+    /* The Sub filter alone, not libpng's five tried on every row: on a 48 MP proof of tiled
+     * prints 1 s less CPU (5.3-5.7 s against 6.3-6.9 s for the whole job) and 3.5% smaller;
+     * on city's print 7% smaller. */
+    if (st == GP_OK)
+        gp__png_out_set_filter(p->png, PNG_FILTER_SUB, 6);
     if (st != GP_OK) {
         gp__sep_proof_close(p);
         return st;
