@@ -7,6 +7,8 @@
  */
 #include "septest.h"
 
+#include <zlib.h>
+
 #define PRESS GP_SEPARATE_DEFAULT_PRESS_PROFILE
 
 /* Strip heights the writer is fed, in turn: one row, odd heights, and heights on both sides of
@@ -400,6 +402,41 @@ GP_TEST(allocation_failures)
     }
 }
 
+/* The filter type of every row of an 8-bit RGB PNG (IDAT chunks joined and inflated): the
+ * one type all rows share, or -1 if they differ or the file cannot be read. */
+static int
+png_row_filter(const char *path, uint32_t width, uint32_t height)
+{
+    size_t n = 0;
+    uint8_t *f = sep_slurp(path, &n);
+    GPT_REQUIRE(f && n > 8);
+    size_t idat_n = 0;
+    uint8_t *idat = malloc(n);
+    GPT_REQUIRE(idat != NULL);
+    for (size_t at = 8; at + 12 <= n;) {
+        uint32_t len = (uint32_t)f[at] << 24 | (uint32_t)f[at + 1] << 16 |
+                       (uint32_t)f[at + 2] << 8 | f[at + 3];
+        if (at + 12 + len > n)
+            break;
+        if (memcmp(f + at + 4, "IDAT", 4) == 0) {
+            memcpy(idat + idat_n, f + at + 8, len);
+            idat_n += len;
+        }
+        at += 12 + len;
+    }
+    size_t row = (size_t)width * 3 + 1, raw_n = row * height;
+    uint8_t *raw = malloc(raw_n);
+    GPT_REQUIRE(raw != NULL);
+    uLongf got = (uLongf)raw_n;
+    int filter = uncompress(raw, &got, idat, (uLong)idat_n) == Z_OK && got == raw_n ? raw[0] : -1;
+    for (uint32_t y = 0; filter >= 0 && y < height; y++)
+        filter = raw[(size_t)y * row] == filter ? filter : -1;
+    free(raw);
+    free(idat);
+    free(f);
+    return filter;
+}
+
 /* The proof (config.proof): the same PNG whether the rows come whole, from the file or in
  * strips, and whatever the job's white form (the proof takes the white from the ink map, not
  * from the fifth sample, which silver inverts); 16-bit samples give one too.
@@ -440,6 +477,8 @@ GP_TEST(proof_in_strips_cancelled_and_allocations_failing)
     GPT_CHECK(n0 == n2 && memcmp(a, c, n0) == 0);
     GPT_CHECK(n0 == n3 && memcmp(a, d, n0) == 0);
     GPT_CHECK(n4 > 1000 && memcmp(a, e, 8) == 0); /* a PNG too */
+    /* libpng's Sub filter on every row (1), not its heuristic among all five */
+    GPT_CHECK(png_row_filter(p_strips, 301, 140) == 1);
     free(a);
     free(b);
     free(c);
