@@ -24,6 +24,12 @@
  * bench/RESULTS.md), small enough that the encoder's buffers stay a few MB. */
 #define PIECE_BYTES (512u * 1024u)
 
+/* zlib's fastest level, the effort the TIFF's strips get from libdeflate (tiff_deflate.c). On
+ * the realistic 48 MP map (bench/RESULTS.md) level 6 took 7.8-8.8 s of CPU for the PDF job
+ * against the TIFF's 4.4 s; level 1 takes 4.4 s and makes the stream 10.5% larger (60.8 MB
+ * against 55.0 MB), still 23% smaller than the TIFF (79.2 MB). Level 4 was 5.9 s and 1.3%. */
+#define FLATE_LEVEL 1
+
 /* One thread's deflater. */
 typedef struct flate_lane {
     z_stream z;
@@ -84,7 +90,7 @@ gp__sep_flate_create(gp_ctx *ctx, size_t row_bytes, gp__sep_flate **out)
     for (int i = 0; st == GP_OK && i < f->lanes; i++) {
         flate_lane *l = &f->lane[i];
         /* raw deflate (negative window bits): the header and check are written here */
-        if (deflateInit2(&l->z, 6, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+        if (deflateInit2(&l->z, FLATE_LEVEL, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
             st = gp__fail(ctx, GP_ERR_NOMEM, NULL, "zlib: cannot start a stream");
         else
             l->live = true;
@@ -172,9 +178,9 @@ encode_batch(gp__sep_flate *f, gp__pdf *pdf)
 gp_status
 gp__sep_flate_begin(gp__sep_flate *f, gp__pdf *pdf)
 {
-    /* CMF 0x78: deflate, a 32 KB window; FLG 0x9c: the default level, no dictionary, and
-     * the check bits that make 0x789c a multiple of 31 (RFC 1950, 2.2) */
-    static const uint8_t header[2] = {0x78, 0x9c};
+    /* CMF 0x78: deflate, a 32 KB window; FLG 0x01: FLEVEL 0 (the fastest), no dictionary,
+     * and the check bits that make 0x7801 a multiple of 31 (RFC 1950, 2.2) */
+    static const uint8_t header[2] = {0x78, 0x01};
     (void)f;
     return gp__pdf_stream_write(pdf, header, 2);
 }

@@ -421,6 +421,30 @@ GP_TEST(pdf_image_is_deflated_in_pieces_on_the_threads)
     for (size_t i = 0; i < out_len && ref.px; i++)
         differ += samples[i] != ref.px[i];
     GPT_CHECK_MSG(differ == 0, "%zu samples differ from the TIFF's", differ);
+    /* The stream is zlib's fastest level (as the TIFF's libdeflate level 1): the header says
+     * FLEVEL 0 and every piece of 105 rows (512 KiB) is what deflate level 1 makes of it. */
+    GPT_CHECK(lens[0] > 8 && streams[0][0] == 0x78 && streams[0][1] == 0x01);
+    size_t at = 2, piece = (size_t)w * 5 * 105;
+    uint8_t *mine = malloc(piece + 1024);
+    GPT_REQUIRE(mine != NULL);
+    for (size_t first = 0; first < out_len && at <= lens[0]; first += piece) {
+        size_t n = out_len - first < piece ? out_len - first : piece;
+        z_stream z;
+        memset(&z, 0, sizeof z);
+        GPT_REQUIRE(deflateInit2(&z, 1, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) == Z_OK);
+        z.next_in = samples + first;
+        z.avail_in = (uInt)n;
+        z.next_out = mine;
+        z.avail_out = (uInt)(piece + 1024);
+        GPT_CHECK(deflate(&z, Z_SYNC_FLUSH) == Z_OK && z.avail_in == 0);
+        size_t made = piece + 1024 - z.avail_out;
+        deflateEnd(&z);
+        GPT_CHECK_MSG(at + made <= lens[0] && memcmp(streams[0] + at, mine, made) == 0,
+                      "the piece at row %zu is not deflate level 1's", first / ((size_t)w * 5));
+        at += made;
+    }
+    GPT_CHECK(at + 6 == lens[0]); /* the empty final block and the Adler-32 */
+    free(mine);
     sep_tiff_free(&ref);
     free(samples);
     free(files[0]);
