@@ -526,8 +526,79 @@ GP_TEST(proof_in_strips_cancelled_and_allocations_failing)
     GPT_CHECK(done);
 }
 
+/* What the sized allocator below tracks: the bytes held now and at most. */
+typedef struct held_bytes {
+    size_t now, peak;
+} held_bytes;
+
+static void *
+sized_alloc(void *user, size_t size)
+{
+    held_bytes *h = user;
+    size_t *p = malloc(size + 16);
+    if (!p)
+        return NULL;
+    p[0] = size;
+    h->now += size;
+    h->peak = h->now > h->peak ? h->now : h->peak;
+    return (uint8_t *)p + 16;
+}
+
+static void
+sized_free(void *user, void *ptr)
+{
+    held_bytes *h = user;
+    size_t *p = (size_t *)(void *)((uint8_t *)ptr - 16);
+    h->now -= p[0];
+    free(p);
+}
+
+/* The most bytes the library holds while it separates a map `w` wide and `h` high, with a
+ * proof, fed 64 rows at a time from one strip. */
+static size_t
+peak_bytes_with_proof(int32_t w, int32_t h, const uint8_t *strip)
+{
+    held_bytes held = {0, 0};
+    gp_ctx_config config = GP_CTX_CONFIG_INIT;
+    config.alloc = sized_alloc;
+    config.free = sized_free;
+    config.alloc_user = &held;
+    gp_ctx *ctx = NULL;
+    GPT_OK(gp_ctx_create(&config, &ctx));
+    char proof[1024];
+    snprintf(proof, sizeof proof, "%s", gpt_tmp("tall.png"));
+    gp_separate_config cfg = GP_SEPARATE_INIT;
+    cfg.proof = proof;
+    gp_separation_writer *sw = NULL;
+    GPT_OK(gp_separation_writer_open(ctx, gpt_tmp("tall.pdf"), w, h, &cfg, &sw));
+    for (int32_t y = 0; y < h; y += 64)
+        GPT_OK(gp_separation_writer_write(sw, h - y < 64 ? h - y : 64, strip));
+    GPT_OK(gp_separation_writer_close(sw, 1, NULL));
+    gp_ctx_destroy(ctx);
+    GPT_CHECK(held.now == 0);
+    return held.peak;
+}
+
+/* The job and its proof hold the same memory whatever the map's height: strips, never the
+ * image (a 48 MP job with its proof peaks under 19 MiB, bench/RESULTS.md). */
+GP_TEST(proof_memory_does_not_grow_with_the_height)
+{
+    need_press();
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m = ramp_map(ctx, 2000, 64);
+    size_t low = peak_bytes_with_proof(2000, 64, gp_inkmap_data_const(m));
+    size_t tall = peak_bytes_with_proof(2000, 64 * 40, gp_inkmap_data_const(m));
+    fprintf(stderr, "peak held: %zu bytes for 64 rows, %zu for 2560\n", low, tall);
+    GPT_CHECK(tall == low);
+    /* the proof's strip and table: 64 rows of 2000 sRGB pixels and 64 KiB */
+    GPT_CHECK(low < 8u << 20);
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST_MAIN(GPT_CASE(strips_give_the_same_tiff), GPT_CASE(strips_give_the_same_pdf),
              GPT_CASE(abort_leaves_no_file), GPT_CASE(held_context_keeps_the_file_until_commit),
              GPT_CASE(bad_arguments), GPT_CASE(cancelled_by_progress),
              GPT_CASE(allocation_failures),
-             GPT_CASE(proof_in_strips_cancelled_and_allocations_failing))
+             GPT_CASE(proof_in_strips_cancelled_and_allocations_failing),
+             GPT_CASE(proof_memory_does_not_grow_with_the_height))
