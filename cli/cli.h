@@ -186,11 +186,13 @@ typedef struct cli_separation cli_separation;
  * JOB.tif of one stem keep theirs apart: JOB.pdf -> JOB-pdf.json, JOB.tif -> JOB-tif.json
  * (malloc'd; NULL where cli_report_beside gives none). */
 char *cli_job_report_beside(const char *job_path);
-/* Checks that neither the job nor its report would overwrite the ink map, and starts the job
- * for a map of width x height. `inks_path` and `job_path` are borrowed until cli_separate_end
- * (the report names the ink map as its source). On CLI_OK *out is the job; otherwise NULL. */
-int cli_separate_begin(gp_ctx *ctx, const char *inks_path, const char *job_path, int32_t width,
-                       int32_t height, bool quiet, cli_separation **out);
+/* Checks that neither the job, its report nor its proof would overwrite the ink map (or each
+ * other), and starts the job for a map of width x height, with a proof PNG at `proof` unless
+ * NULL (borrowed for the call). `inks_path` and `job_path` are borrowed until
+ * cli_separate_end (the report names the ink map as its source). On CLI_OK *out is the job;
+ * otherwise NULL. */
+int cli_separate_begin(gp_ctx *ctx, const char *inks_path, const char *job_path, const char *proof,
+                       int32_t width, int32_t height, bool quiet, cli_separation **out);
 /* Separates the next `rows` rows of the map (width * rows pixels of r, g, b, white; borrowed).
  * After a failure every later call returns the same code without printing it again. */
 int cli_separate_rows(cli_separation *s, int32_t rows, const uint8_t *inks);

@@ -23,6 +23,8 @@ static const char usage_text[] =
     "  -o, --output FILE       the ink map (.tif), required\n"
     "  --report FILE           the report JSON (default: beside the ink map, .json)\n"
     "  --separate JOB.pdf|JOB.tif  also the shop's file, as `glossprint separate` writes it\n"
+    "  --proof PROOF.png       with --separate: also the job's sRGB proof, as `glossprint\n"
+    "                          separate --proof` writes it\n"
     "  --gamut FILE.csv        a measured gamut (default: the virtual press, 16 levels)\n"
     "  --method default|paper  ours (default) or the paper's method as written\n"
     "  --iterations N          at most N ink+exposure iterations (default 10)\n"
@@ -40,7 +42,7 @@ static const char usage_text[] =
 
 typedef struct print_args {
     cli_common common;
-    const char *input, *output, *report, *gamut, *separate;
+    const char *input, *output, *report, *gamut, *separate, *proof;
     bool init_given; /* --init: else --method paper starts from the paper's exposures */
     gp_viewing_config viewing;
     gp_optimize_config opt;
@@ -66,6 +68,8 @@ own_option(void *args, int argc, char **argv, int *i)
         if (!val)
             return cli_usage_error(CMD, "--separate needs a .pdf or .tif file");
         a->separate = val;
+    } else if (strcmp(arg, "--proof") == 0) {
+        return cli_option_value(CMD, argc, argv, i, "a .png file", &a->proof);
     } else if (strcmp(arg, "--gamut") == 0) {
         return cli_option_value(CMD, argc, argv, i, "a CSV file", &a->gamut);
     } else if (strcmp(arg, "--method") == 0) {
@@ -166,6 +170,12 @@ parse_args(int argc, char **argv, print_args *a)
     const char *hit = cli_overwritten_input(a->output, inputs, 3);
     if (hit)
         return cli_usage_error(CMD, "the output %s would overwrite the input %s", a->output, hit);
+    if (a->proof && !a->separate)
+        return cli_usage_error(CMD, "--proof is the separation's: it needs --separate JOB.pdf");
+    const char *proof_taken[4] = {a->input, a->gamut, a->viewing.probe_path, a->report};
+    hit = a->proof ? cli_overwritten_input(a->proof, proof_taken, 4) : NULL;
+    if (hit)
+        return cli_usage_error(CMD, "the proof %s would overwrite %s", a->proof, hit);
     gp_format named = gp_format_from_path(a->output);
     if (named != GP_FORMAT_UNKNOWN && named != GP_FORMAT_TIFF)
         return cli_usage_error(CMD, "the ink map is a TIFF: name it .tif, not '%s'", a->output);
@@ -228,7 +238,7 @@ cmd_print(int argc, char **argv)
     if (st == GP_OK)
         st = gp_inkmap_writer_open(ctx, a.output, width, height, &sink.inks);
     if (st == GP_OK && a.separate)
-        sink.separate_rc = cli_separate_begin(ctx, a.output, a.separate, width, height,
+        sink.separate_rc = cli_separate_begin(ctx, a.output, a.separate, a.proof, width, height,
                                               a.common.quiet, &sink.separation);
     if (st == GP_OK && sink.separate_rc == CLI_OK)
         st = gp_optimize_rows(ctx, width, height, cli_reader_rows, reader, press.gamut,

@@ -306,17 +306,22 @@ struct cli_separation {
 };
 
 int
-cli_separate_begin(gp_ctx *ctx, const char *inks_path, const char *job_path, int32_t width,
-                   int32_t height, bool quiet, cli_separation **out)
+cli_separate_begin(gp_ctx *ctx, const char *inks_path, const char *job_path, const char *proof,
+                   int32_t width, int32_t height, bool quiet, cli_separation **out)
 {
     *out = NULL;
     if (cli_overwritten_input(job_path, &inks_path, 1))
         return cli_usage_error("print", "--separate %s would overwrite the ink map", job_path);
     char *report = cli_job_report_beside(job_path);
-    const char *taken[2] = {inks_path, job_path};
+    const char *taken[3] = {inks_path, job_path, report};
     if (report && cli_overwritten_input(report, taken, 2)) {
         free(report);
         return cli_usage_error("print", "the separation's report would overwrite %s", inks_path);
+    }
+    const char *proof_hit = proof ? cli_overwritten_input(proof, taken, 3) : NULL;
+    if (proof_hit) {
+        free(report);
+        return cli_usage_error("print", "the proof %s would overwrite %s", proof, proof_hit);
     }
     cli_separation *s = calloc(1, sizeof *s);
     if (!s) {
@@ -325,6 +330,7 @@ cli_separate_begin(gp_ctx *ctx, const char *inks_path, const char *job_path, int
     }
     /* print --separate takes the defaults of `glossprint separate` */
     gp_separate_config cfg = GP_SEPARATE_INIT;
+    cfg.proof = proof;
     gp_status st = gp_separation_writer_open(ctx, job_path, width, height, &cfg, &s->writer);
     if (st != GP_OK) {
         free(report);
@@ -376,7 +382,7 @@ cli_separate_inkmap(gp_ctx *ctx, const gp_inkmap *inkmap, const char *inks_path,
                     const char *job_path, bool quiet)
 {
     cli_separation *s = NULL;
-    int rc = cli_separate_begin(ctx, inks_path, job_path, gp_inkmap_width(inkmap),
+    int rc = cli_separate_begin(ctx, inks_path, job_path, NULL, gp_inkmap_width(inkmap),
                                 gp_inkmap_height(inkmap), quiet, &s);
     if (rc == CLI_OK)
         rc = cli_separate_rows(s, gp_inkmap_height(inkmap), gp_inkmap_data_const(inkmap));

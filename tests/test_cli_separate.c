@@ -1047,6 +1047,31 @@ GP_TEST(proof_failures_leave_nothing)
     GPT_CHECK(!gpt_file_exists(pdf));
 }
 
+/* print --separate JOB --proof PROOF.png writes the proof separate writes from the same map; the
+ * option needs --separate. */
+GP_TEST(print_separate_writes_the_same_proof)
+{
+    char extra[2400];
+    const char *pdf = tmp_path("job.pdf"), *from_print = tmp_path("print-proof.png");
+    snprintf(extra, sizeof extra, "--separate '%s' --proof '%s'", pdf, from_print);
+    const char *inks = sep_real_print(extra);
+    GPT_REQUIRE(gpt_file_exists(pdf) && gpt_file_exists(from_print));
+    const char *from_separate = tmp_path("separate-proof.png");
+    cli_ok("separate '%s' -o '%s' --quiet --proof '%s'", inks, tmp_path("again.tif"),
+           from_separate);
+    size_t na = 0, nb = 0;
+    uint8_t *a = sep_slurp(from_print, &na), *b = sep_slurp(from_separate, &nb);
+    GPT_CHECK(a && b && na == nb && na > 1000 && memcmp(a, b, na) == 0);
+    free(a);
+    free(b);
+    char args[4096];
+    snprintf(args, sizeof args, "print '%s' -o '%s' --quiet --proof '%s'",
+             gpt_data("hdri/city.exr"), tmp_path("alone.tif"), tmp_path("alone.png"));
+    GPT_CHECK(gpt_cli(args) == 1);
+    GPT_CHECK(strstr(gpt_cli_stderr(), "--separate") != NULL);
+    GPT_CHECK(!gpt_file_exists(tmp_path("alone.tif")) && !gpt_file_exists(tmp_path("alone.png")));
+}
+
 GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equals_tificc),
              GPT_CASE(profile_with_only_perceptual_tables_is_used_as_lcms_does),
              GPT_CASE(pdf_states_white_first_overprint_and_registry),
@@ -1057,4 +1082,5 @@ GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equa
              GPT_CASE(pdf_geometry_output_intent_and_metadata),
              GPT_CASE(spot_names_silver_and_16_bits), GPT_CASE(bad_input_is_refused),
              GPT_CASE(proof_equals_tificc_over_white_and_metal),
-             GPT_CASE(proof_shows_the_white_over_the_metal), GPT_CASE(proof_failures_leave_nothing))
+             GPT_CASE(proof_shows_the_white_over_the_metal), GPT_CASE(proof_failures_leave_nothing),
+             GPT_CASE(print_separate_writes_the_same_proof))
