@@ -63,6 +63,16 @@ fill_over(uint8_t *over)
     }
 }
 
+/* The intent of the proof's transform: the separation's when it is colorimetric, relative
+ * colorimetric otherwise (a profile's perceptual and saturation A2B tables are renderings, not
+ * predictions of the printed colour). */
+static int
+proof_intent(int intent)
+{
+    return intent == INTENT_ABSOLUTE_COLORIMETRIC ? INTENT_ABSOLUTE_COLORIMETRIC
+                                                  : INTENT_RELATIVE_COLORIMETRIC;
+}
+
 void
 gp__sep_proof_close(gp__sep_proof *p)
 {
@@ -82,16 +92,6 @@ gp__sep_proof_close(gp__sep_proof *p)
     gp__free(ctx, p->rows);
     gp__free(ctx, p->over);
     gp__free(ctx, p);
-}
-
-/* The intent of the proof's transform: the separation's when it is colorimetric, relative
- * colorimetric otherwise (a profile's perceptual and saturation A2B tables are renderings, not
- * predictions of the printed colour). */
-static int
-proof_intent(int intent)
-{
-    return intent == INTENT_ABSOLUTE_COLORIMETRIC ? INTENT_ABSOLUTE_COLORIMETRIC
-                                                  : INTENT_RELATIVE_COLORIMETRIC;
 }
 
 gp_status
