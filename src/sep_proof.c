@@ -66,8 +66,8 @@ fill_over(uint8_t *over)
 /* The intent of the proof's transform: the separation's when it is colorimetric, relative
  * colorimetric otherwise (a profile's perceptual and saturation A2B tables are renderings, not
  * predictions of the printed colour). */
-static int
-proof_intent(int intent)
+int
+gp__sep_proof_intent(int intent)
 {
     return intent == INTENT_ABSOLUTE_COLORIMETRIC ? INTENT_ABSOLUTE_COLORIMETRIC
                                                   : INTENT_RELATIVE_COLORIMETRIC;
@@ -126,7 +126,8 @@ gp__sep_proof_begin(gp_ctx *ctx, const char *path, const uint8_t *icc, size_t ic
             COLORSPACE_SH(PT_CMYK) | EXTRA_SH(1) | CHANNELS_SH(4) | BYTES_SH(bits == 16 ? 2u : 1u);
         if (p->press && p->srgb)
             p->xf = cmsCreateTransformTHR(p->lcms, p->press, in_fmt, p->srgb, TYPE_RGB_8,
-                                          (cmsUInt32Number)proof_intent(intent), cmsFLAGS_NOCACHE);
+                                          (cmsUInt32Number)gp__sep_proof_intent(intent),
+                                          cmsFLAGS_NOCACHE);
         if (!p->xf)
             st = gp__fail(ctx, GP_ERR_UNSUPPORTED, path,
                           "Little CMS cannot make the proof's transform from the press profile "

@@ -68,6 +68,16 @@ write_json(FILE *fp, const gp_separation_info *i, const char *source_path, const
     fprintf(fp, "    \"dpi\": %.4f,\n    \"width_mm\": %.4f,\n    \"height_mm\": %.4f,\n", i->dpi,
             i->width_mm, i->height_mm);
     fprintf(fp, "    \"bleed_mm\": %.4f\n  }", i->bleed_mm);
+    if (i->proof[0]) {
+        fprintf(fp, ",\n  \"proof\": {\n    \"path\": ");
+        gp__json_string(fp, i->proof);
+        fprintf(fp,
+                ",\n    \"transform\": \"press profile to sRGB\",\n    \"intent\": %d,\n    "
+                "\"intent_name\": \"%s\",\n    \"black_point_compensation\": false,\n",
+                i->proof_intent, intent_name(i->proof_intent));
+        fprintf(fp, "    \"metal\": %.4f,\n    \"base\": \"w + (1 - w) * metal, linear\"\n  }",
+                i->proof_metal);
+    }
     if (i->format == GP_SEPARATE_PDF) {
         fprintf(fp, ",\n  \"output_condition\": ");
         gp__json_string(fp, i->condition);

@@ -164,6 +164,11 @@ resolve_config(gp_ctx *ctx, const char *out_path, const gp_separate_config *in,
     info->tiff_form = c->tiff_form;
     snprintf(info->white_name, sizeof info->white_name, "%s", name);
     memcpy(info->white_alternate, c->white_alternate, sizeof info->white_alternate);
+    if (c->proof) {
+        snprintf(info->proof, sizeof info->proof, "%s", c->proof);
+        info->proof_intent = gp__sep_proof_intent(c->intent);
+        info->proof_metal = GP_SEP_PROOF_METAL;
+    }
     return GP_OK;
 }
 

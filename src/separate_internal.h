@@ -117,6 +117,8 @@ gp_status gp__sep_flate_finish(gp__sep_flate *f, gp__pdf *pdf);
 #define GP_SEP_PROOF_METAL 0.2
 
 typedef struct gp__sep_proof gp__sep_proof;
+/* The intent of the proof's transform for a separation made with `intent`. */
+int gp__sep_proof_intent(int intent);
 /* Starts the proof PNG at `path` (atomic) for a job of width x height pixels whose samples
  * have `bits` bits, converted `strip_rows` rows at a time, with the transform from the press
  * profile `icc` (borrowed for the call) to sRGB under the separation's `intent`. */

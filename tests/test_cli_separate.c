@@ -913,6 +913,15 @@ proof_against_tificc(const char *inks, const char *args, int tificc_intent, doub
     const char *proof_tif = tmp_path("proof-tif.png"), *proof_pdf = tmp_path("proof-pdf.png");
     cli_ok("separate '%s' -o '%s' --quiet --proof '%s' %s", inks, tif, proof_tif, args);
     cli_ok("separate '%s' -o '%s' --quiet --proof '%s' %s", inks, pdf, proof_pdf, args);
+    /* the report says how the proof was made */
+    json_object *r = json_object_from_file(gpt_tmp("job-tif.json")), *pr, *jv;
+    GPT_REQUIRE(r != NULL);
+    GPT_REQUIRE(json_object_object_get_ex(r, "proof", &pr));
+    GPT_CHECK(jstr(pr, "path") && strcmp(jstr(pr, "path"), proof_tif) == 0);
+    GPT_CHECK(json_object_object_get_ex(pr, "intent", &jv) &&
+              json_object_get_int(jv) == tificc_intent);
+    GPT_CHECK(json_object_object_get_ex(pr, "metal", &jv) && json_object_get_double(jv) == 0.2);
+    json_object_put(r);
     const char *ref_path = tmp_path("tificc-srgb.tif");
     GPT_CHECK_MSG(
         sh("tificc -t%d -i'%s' -o'*sRGB' '%s' '%s'", tificc_intent, PRESS, tif, ref_path) == 0,

@@ -113,6 +113,11 @@ typedef struct gp_separation_info {
     char ink_table[8];        /**< the same for the ink profile ("A2B0", ...; "matrix") */
     int condition_registered; /**< PDF: 1 if `condition` is a characterization in the ICC's
                                    registry (FOGRA39, GRACoL2013, ...): RegistryName written */
+    char proof[512];    /**< the proof PNG's path (gp_separate_config.proof); "" without one */
+    int proof_intent;   /**< the intent of the proof's transform: 1, or 3 under an absolute
+                             separation (no black-point compensation) */
+    double proof_metal; /**< the bare metal's reflectance in the proof, linear, relative to the
+                             white's (0.2) */
 } gp_separation_info;
 
 /**
