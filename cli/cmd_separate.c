@@ -40,6 +40,10 @@ static const char usage_text[] =
     "                           the TIFF 6 InkSet/InkNames form\n"
     "  --compression deflate|lzw  TIFF compression (default deflate)\n"
     "  --title TEXT             PDF: the document's title (default: the job's name)\n"
+    "  --proof FILE.png         also an sRGB proof: the CMYK back through the press profile\n"
+    "                           (relative colorimetric, absolute under --intent absolute),\n"
+    "                           over the white where it is printed and a metal grey where\n"
+    "                           it is not\n"
     "  --quiet, --threads N     no notes; threads for parallel work\n";
 
 typedef struct separate_args {
@@ -117,6 +121,8 @@ parse_option(gp_separate_config *c, int argc, char **argv, int *i)
         str = &c->white_name;
     else if (strcmp(arg, "--title") == 0)
         str = &c->title;
+    else if (strcmp(arg, "--proof") == 0)
+        str = &c->proof;
     if (str) {
         if (!val || !*val)
             return cli_usage_error(CMD, "%s needs a value", arg), -1;
@@ -228,6 +234,16 @@ parse_args(int argc, char **argv, separate_args *a)
     const char *hit = cli_overwritten_input(a->output, inputs, 3);
     const char *taken[4] = {a->input, a->cfg.ink_profile, a->cfg.press_profile, a->output};
     const char *rhit = a->report_path ? cli_overwritten_input(a->report_path, taken, 4) : NULL;
+    const char *proof_taken[5] = {a->input, a->cfg.ink_profile, a->cfg.press_profile, a->output,
+                                  a->report_path};
+    const char *phit =
+        a->cfg.proof && !hit && !rhit ? cli_overwritten_input(a->cfg.proof, proof_taken, 5) : NULL;
+    if (phit) {
+        free(a->report_owned);
+        a->report_owned = NULL;
+        a->report_path = NULL;
+        return cli_usage_error(CMD, "the proof %s would overwrite %s", a->cfg.proof, phit);
+    }
     /* INKS.tif -o INKS.pdf: both reports would be INKS.json (print --separate refuses it too) */
     char *inks_report = hit || rhit ? NULL : cli_report_beside(a->input);
     const char *mine[1] = {a->report_path};
@@ -290,17 +306,22 @@ struct cli_separation {
 };
 
 int
-cli_separate_begin(gp_ctx *ctx, const char *inks_path, const char *job_path, int32_t width,
-                   int32_t height, bool quiet, cli_separation **out)
+cli_separate_begin(gp_ctx *ctx, const char *inks_path, const char *job_path, const char *proof,
+                   int32_t width, int32_t height, bool quiet, cli_separation **out)
 {
     *out = NULL;
     if (cli_overwritten_input(job_path, &inks_path, 1))
         return cli_usage_error("print", "--separate %s would overwrite the ink map", job_path);
     char *report = cli_job_report_beside(job_path);
-    const char *taken[2] = {inks_path, job_path};
+    const char *taken[3] = {inks_path, job_path, report};
     if (report && cli_overwritten_input(report, taken, 2)) {
         free(report);
         return cli_usage_error("print", "the separation's report would overwrite %s", inks_path);
+    }
+    const char *proof_hit = proof ? cli_overwritten_input(proof, taken, 3) : NULL;
+    if (proof_hit) {
+        free(report);
+        return cli_usage_error("print", "the proof %s would overwrite %s", proof, proof_hit);
     }
     cli_separation *s = calloc(1, sizeof *s);
     if (!s) {
@@ -309,6 +330,7 @@ cli_separate_begin(gp_ctx *ctx, const char *inks_path, const char *job_path, int
     }
     /* print --separate takes the defaults of `glossprint separate` */
     gp_separate_config cfg = GP_SEPARATE_INIT;
+    cfg.proof = proof;
     gp_status st = gp_separation_writer_open(ctx, job_path, width, height, &cfg, &s->writer);
     if (st != GP_OK) {
         free(report);
@@ -360,7 +382,7 @@ cli_separate_inkmap(gp_ctx *ctx, const gp_inkmap *inkmap, const char *inks_path,
                     const char *job_path, bool quiet)
 {
     cli_separation *s = NULL;
-    int rc = cli_separate_begin(ctx, inks_path, job_path, gp_inkmap_width(inkmap),
+    int rc = cli_separate_begin(ctx, inks_path, job_path, NULL, gp_inkmap_width(inkmap),
                                 gp_inkmap_height(inkmap), quiet, &s);
     if (rc == CLI_OK)
         rc = cli_separate_rows(s, gp_inkmap_height(inkmap), gp_inkmap_data_const(inkmap));

@@ -7,6 +7,8 @@
  */
 #include "septest.h"
 
+#include <zlib.h>
+
 #define PRESS GP_SEPARATE_DEFAULT_PRESS_PROFILE
 
 /* Strip heights the writer is fed, in turn: one row, odd heights, and heights on both sides of
@@ -400,7 +402,203 @@ GP_TEST(allocation_failures)
     }
 }
 
+/* The filter type of every row of an 8-bit RGB PNG (IDAT chunks joined and inflated): the
+ * one type all rows share, or -1 if they differ or the file cannot be read. */
+static int
+png_row_filter(const char *path, uint32_t width, uint32_t height)
+{
+    size_t n = 0;
+    uint8_t *f = sep_slurp(path, &n);
+    GPT_REQUIRE(f && n > 8);
+    size_t idat_n = 0;
+    uint8_t *idat = malloc(n);
+    GPT_REQUIRE(idat != NULL);
+    for (size_t at = 8; at + 12 <= n;) {
+        uint32_t len = (uint32_t)f[at] << 24 | (uint32_t)f[at + 1] << 16 |
+                       (uint32_t)f[at + 2] << 8 | f[at + 3];
+        if (at + 12 + len > n)
+            break;
+        if (memcmp(f + at + 4, "IDAT", 4) == 0) {
+            memcpy(idat + idat_n, f + at + 8, len);
+            idat_n += len;
+        }
+        at += 12 + len;
+    }
+    size_t row = (size_t)width * 3 + 1, raw_n = row * height;
+    uint8_t *raw = malloc(raw_n);
+    GPT_REQUIRE(raw != NULL);
+    uLongf got = (uLongf)raw_n;
+    int filter = uncompress(raw, &got, idat, (uLong)idat_n) == Z_OK && got == raw_n ? raw[0] : -1;
+    for (uint32_t y = 0; filter >= 0 && y < height; y++)
+        filter = raw[(size_t)y * row] == filter ? filter : -1;
+    free(raw);
+    free(idat);
+    free(f);
+    return filter;
+}
+
+/* The proof (config.proof): the same PNG whether the rows come whole, from the file or in
+ * strips, and whatever the job's white form (the proof takes the white from the ink map, not
+ * from the fifth sample, which silver inverts); 16-bit samples give one too.
+ * Cancelled or with any allocation failing, neither the job nor the proof is left. */
+GP_TEST(proof_in_strips_cancelled_and_allocations_failing)
+{
+    need_press();
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m = ramp_map(ctx, 301, 140);
+    char inks[1024], p_whole[1024], p_file[1024], p_strips[1024], p_silver[1024], p_16[1024];
+    snprintf(inks, sizeof inks, "%s", gpt_tmp("inks.tif"));
+    snprintf(p_whole, sizeof p_whole, "%s", gpt_tmp("whole.png"));
+    snprintf(p_file, sizeof p_file, "%s", gpt_tmp("file.png"));
+    snprintf(p_strips, sizeof p_strips, "%s", gpt_tmp("strips.png"));
+    snprintf(p_silver, sizeof p_silver, "%s", gpt_tmp("silver.png"));
+    snprintf(p_16, sizeof p_16, "%s", gpt_tmp("sixteen.png"));
+    GPT_OK(gp_inkmap_write(ctx, m, inks));
+    gp_separate_config cfg = GP_SEPARATE_INIT;
+    cfg.proof = p_whole;
+    GPT_OK(gp_separate_inkmap(ctx, m, gpt_tmp("whole.pdf"), &cfg, NULL));
+    cfg.proof = p_file;
+    GPT_OK(gp_separate_file(ctx, inks, gpt_tmp("file.tif"), &cfg, NULL));
+    cfg.proof = p_strips;
+    GPT_OK(write_in_strips(ctx, m, gpt_tmp("strips.tif"), &cfg, NULL));
+    cfg.proof = p_silver;
+    cfg.silver = 1;
+    cfg.tiff_form = GP_SEPARATE_TIFF_MULTIINK;
+    GPT_OK(write_in_strips(ctx, m, gpt_tmp("silver.tif"), &cfg, NULL));
+    cfg.proof = p_16;
+    cfg.silver = 0;
+    cfg.bits = 16;
+    GPT_OK(write_in_strips(ctx, m, gpt_tmp("sixteen.pdf"), &cfg, NULL));
+    size_t n0 = 0, n1 = 0, n2 = 0, n3 = 0, n4 = 0;
+    uint8_t *a = sep_slurp(p_whole, &n0), *b = sep_slurp(p_file, &n1),
+            *c = sep_slurp(p_strips, &n2), *d = sep_slurp(p_silver, &n3), *e = sep_slurp(p_16, &n4);
+    GPT_REQUIRE(a && b && c && d && e && n0 > 1000);
+    GPT_CHECK(n0 == n1 && memcmp(a, b, n0) == 0);
+    GPT_CHECK(n0 == n2 && memcmp(a, c, n0) == 0);
+    GPT_CHECK(n0 == n3 && memcmp(a, d, n0) == 0);
+    GPT_CHECK(n4 > 1000 && memcmp(a, e, 8) == 0); /* a PNG too */
+    /* libpng's Sub filter on every row (1), not its heuristic among all five */
+    GPT_CHECK(png_row_filter(p_strips, 301, 140) == 1);
+    free(a);
+    free(b);
+    free(c);
+    free(d);
+    free(e);
+    GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == 11); /* inks, 5 jobs, 5 proofs */
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+
+    /* cancelled at the second progress call */
+    int calls = 0;
+    gp_ctx_config config = GP_CTX_CONFIG_INIT;
+    config.progress = cancel_second;
+    config.progress_user = &calls;
+    ctx = gpt_ctx_from(&config);
+    m = ramp_map(ctx, 30, 200);
+    gp_separate_config pc = GP_SEPARATE_INIT;
+    char proof[1024]; /* gpt_tmp's buffers are reused */
+    snprintf(proof, sizeof proof, "%s", gpt_tmp("proof.png"));
+    pc.proof = proof;
+    GPT_CHECK(write_in_strips(ctx, m, gpt_tmp("job.tif"), &pc, NULL) == GP_ERR_CANCELLED);
+    GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == 11);
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+
+    /* every allocation failing in turn */
+    bool done = false;
+    for (long n = 1; n < 300 && !done; n++) {
+        ctx = gpt_ctx();
+        m = ramp_map(ctx, 24, 150);
+        gpt_fail_allocation(n);
+        gp_status st = write_in_strips(ctx, m, gpt_tmp("job.pdf"), &pc, NULL);
+        gpt_fail_allocation(0);
+        if (st == GP_OK) {
+            done = true;
+            GPT_CHECK(gpt_file_exists(gpt_tmp("job.pdf")) && gpt_file_exists(gpt_tmp("proof.png")));
+        } else {
+            GPT_CHECK_MSG(st == GP_ERR_NOMEM, "allocation %ld: %s: %s", n, gp_status_name(st),
+                          gpt_last_message());
+            GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == 11);
+        }
+        gp_inkmap_destroy(m);
+        gpt_ctx_destroy(ctx);
+    }
+    GPT_CHECK(done);
+}
+
+/* What the sized allocator below tracks: the bytes held now and at most. */
+typedef struct held_bytes {
+    size_t now, peak;
+} held_bytes;
+
+static void *
+sized_alloc(void *user, size_t size)
+{
+    held_bytes *h = user;
+    size_t *p = malloc(size + 16);
+    if (!p)
+        return NULL;
+    p[0] = size;
+    h->now += size;
+    h->peak = h->now > h->peak ? h->now : h->peak;
+    return (uint8_t *)p + 16;
+}
+
+static void
+sized_free(void *user, void *ptr)
+{
+    held_bytes *h = user;
+    size_t *p = (size_t *)(void *)((uint8_t *)ptr - 16);
+    h->now -= p[0];
+    free(p);
+}
+
+/* The most bytes the library holds while it separates a map `w` wide and `h` high, with a
+ * proof, fed 64 rows at a time from one strip. */
+static size_t
+peak_bytes_with_proof(int32_t w, int32_t h, const uint8_t *strip)
+{
+    held_bytes held = {0, 0};
+    gp_ctx_config config = GP_CTX_CONFIG_INIT;
+    config.alloc = sized_alloc;
+    config.free = sized_free;
+    config.alloc_user = &held;
+    gp_ctx *ctx = NULL;
+    GPT_OK(gp_ctx_create(&config, &ctx));
+    char proof[1024];
+    snprintf(proof, sizeof proof, "%s", gpt_tmp("tall.png"));
+    gp_separate_config cfg = GP_SEPARATE_INIT;
+    cfg.proof = proof;
+    gp_separation_writer *sw = NULL;
+    GPT_OK(gp_separation_writer_open(ctx, gpt_tmp("tall.pdf"), w, h, &cfg, &sw));
+    for (int32_t y = 0; y < h; y += 64)
+        GPT_OK(gp_separation_writer_write(sw, h - y < 64 ? h - y : 64, strip));
+    GPT_OK(gp_separation_writer_close(sw, 1, NULL));
+    gp_ctx_destroy(ctx);
+    GPT_CHECK(held.now == 0);
+    return held.peak;
+}
+
+/* The job and its proof hold the same memory whatever the map's height: strips, never the
+ * image (a 48 MP job with its proof peaks under 19 MiB, bench/RESULTS.md). */
+GP_TEST(proof_memory_does_not_grow_with_the_height)
+{
+    need_press();
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m = ramp_map(ctx, 2000, 64);
+    size_t low = peak_bytes_with_proof(2000, 64, gp_inkmap_data_const(m));
+    size_t tall = peak_bytes_with_proof(2000, 64 * 40, gp_inkmap_data_const(m));
+    fprintf(stderr, "peak held: %zu bytes for 64 rows, %zu for 2560\n", low, tall);
+    GPT_CHECK(tall == low);
+    /* the proof's strip and table: 64 rows of 2000 sRGB pixels and 64 KiB */
+    GPT_CHECK(low < 8u << 20);
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST_MAIN(GPT_CASE(strips_give_the_same_tiff), GPT_CASE(strips_give_the_same_pdf),
              GPT_CASE(abort_leaves_no_file), GPT_CASE(held_context_keeps_the_file_until_commit),
              GPT_CASE(bad_arguments), GPT_CASE(cancelled_by_progress),
-             GPT_CASE(allocation_failures))
+             GPT_CASE(allocation_failures),
+             GPT_CASE(proof_in_strips_cancelled_and_allocations_failing),
+             GPT_CASE(proof_memory_does_not_grow_with_the_height))
