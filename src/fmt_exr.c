@@ -309,6 +309,29 @@ reset_pipes(exr_reader *x)
         }
 }
 
+/*
+ * Whether the memory a chunk's decoding needs could be had now. OpenEXR 3.1's Huffman decoder
+ * (PIZ) answers EXR_ERR_OUT_OF_MEMORY when the bit count in a chunk runs past the chunk's
+ * bytes (internal_huf.c), which is damaged data, not a short memory. What a chunk's decoding
+ * allocates is bounded by its sizes: its packed and unpacked bytes, the same again for the
+ * wavelet's planes, and the Huffman tables (well under DECODE_SPARE). When that much can be
+ * allocated right after the failure, the memory was there and the chunk is damaged.
+ */
+#define DECODE_SPARE ((uint64_t)8 << 20)
+
+static bool
+memory_was_there(gp_ctx *ctx, const exr_chunk_info_t *ci)
+{
+    uint64_t need = ci->packed_size + 2 * ci->unpacked_size + DECODE_SPARE;
+    if (need > SIZE_MAX || need > ctx->config.max_alloc_bytes)
+        return false;
+    void *p = ctx->config.alloc(ctx->config.alloc_user, (size_t)need);
+    if (!p)
+        return false;
+    ctx->config.free(ctx->config.alloc_user, p);
+    return true;
+}
+
 /* Decodes chunks [first, end) into `t` (the window, or the caller's rows), in parallel, each
  * thread with its own pipeline. */
 static gp_status
@@ -348,6 +371,12 @@ decode_chunks(exr_reader *x, const exr_target *t, int64_t first, int64_t end)
         if (rv != EXR_ERR_SUCCESS)
             failed_rv = rv;
         reset_pipes(x);
+        if (failed_rv == EXR_ERR_OUT_OF_MEMORY && memory_was_there(x->ctx, &x->infos[failed_chunk]))
+            return gp__fail(x->ctx, GP_ERR_BAD_INPUT, x->path,
+                            "cannot decode chunk %lld of %lld: damaged data (the decoder "
+                            "said %s, but the memory it needs is free)",
+                            (long long)failed_chunk, (long long)x->count,
+                            exr_get_error_code_as_string(failed_rv));
         char doing[80];
         snprintf(doing, sizeof doing, "cannot decode chunk %lld of %lld", (long long)failed_chunk,
                  (long long)x->count);

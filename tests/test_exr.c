@@ -772,10 +772,49 @@ GP_TEST(damaged_files)
     gpt_ctx_destroy(ctx);
 }
 
+/* Issue 19 item 8: OpenEXR 3.1 calls much damaged PIZ data "out of memory"; bytes overwritten
+ * all over the pixels of a PIZ file are bad input (or read), never NOMEM, while memory is
+ * plentiful, and the message names the file. */
+GP_TEST(damaged_piz_is_bad_input_not_memory)
+{
+    gp_ctx *ctx = gpt_ctx();
+    uint8_t *data;
+    size_t size;
+    GPT_OK(gp__file_read_all(ctx, gpt_data("openexr-images/TestImages/stripes.exr"), &data, &size));
+    static const uint8_t patterns[3][4] = {
+        {0xff, 0xff, 0xff, 0x7f}, {0, 0, 0, 0}, {0xff, 0, 0x7f, 0}};
+    int read = 0, rejected = 0;
+    for (size_t at = 300; at + 4 <= size; at += 37)
+        for (int k = 0; k < 3; k++) {
+            uint8_t saved[4];
+            memcpy(saved, data + at, 4);
+            memcpy(data + at, patterns[k], 4);
+            gp_image *img = NULL;
+            gp_ctx_clear_error(ctx);
+            gp_status st = gp_image_read_memory(ctx, "piz.exr", data, size, &img);
+            memcpy(data + at, saved, 4);
+            if (st == GP_OK) {
+                gp_image_destroy(img);
+                read++;
+                continue;
+            }
+            rejected++;
+            GPT_CHECK_MSG(st == GP_ERR_BAD_INPUT || st == GP_ERR_UNSUPPORTED, "at %zu: %s: %s", at,
+                          gp_status_name(st), gp_ctx_last_error(ctx));
+            GPT_CHECK_MSG(strncmp(gp_ctx_last_error(ctx), "piz.exr: ", 9) == 0, "%s",
+                          gp_ctx_last_error(ctx));
+        }
+    printf("overwritten PIZ data: read %d, rejected %d\n", read, rejected);
+    GPT_CHECK(rejected > 20);
+    gp__free(ctx, data);
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST_MAIN(GPT_CASE(read_hdri), GPT_CASE(read_scanlines), GPT_CASE(read_testimages),
              GPT_CASE(read_chromaticities), GPT_CASE(chromaticities_yc_agree),
              GPT_CASE(wide_float_range), GPT_CASE(all_half_values), GPT_CASE(candle_glass_alpha),
              GPT_CASE(every_compression), GPT_CASE(tiled_levels), GPT_CASE(luminance_chroma),
              GPT_CASE(data_window), GPT_CASE(multi_part), GPT_CASE(multi_view),
              GPT_CASE(roundtrip_float), GPT_CASE(roundtrip_half), GPT_CASE(truncated),
-             GPT_CASE(limits), GPT_CASE(allocation_failures), GPT_CASE(damaged_files))
+             GPT_CASE(limits), GPT_CASE(allocation_failures), GPT_CASE(damaged_files),
+             GPT_CASE(damaged_piz_is_bad_input_not_memory))

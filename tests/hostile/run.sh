@@ -135,8 +135,22 @@ for f in sunset.pfm small.exr forest.hdr g.csv inks.tif; do
 done
 for f in "$DATA"/openexr-images/Damaged/*; do
   case $f in *.rst) continue ;; esac
-  hostile damaged-exr "0 2 3" "\$G info '$f'"
+  hostile damaged-exr "0 2" "\$G info '$f'"
 done
+# PIZ data overwritten (issue 19 item 8): OpenEXR calls much of it "out of memory", which is
+# damaged input, exit 2, while memory is plentiful
+piz=$DATA/openexr-images/TestImages/stripes.exr
+if [ -f "$piz" ]; then
+  size=$(stat -c %s "$piz")
+  for at in $(seq 300 61 $((size - 4))); do
+    for pat in '\xff\xff\xff\x7f' '\x00\x00\x00\x00'; do
+      cp "$piz" "$I/piz.exr"
+      printf "$pat" | dd of="$I/piz.exr" bs=1 seek="$at" conv=notrunc status=none
+      hostile damaged-piz "0 2" "\$G info $I/piz.exr"
+    done
+  done
+  rm -f "$I/piz.exr"
+fi
 printf '[1,2,3,4] trailing' >"$I/exp.json"
 hostile damaged "2" "\$G eval $I/inks.tif --hdr $I/sunset.pfm --frames 4 --exposures $I/exp.json"
 for body in '{"viewing":{"frames":300}}' '{"viewing":{"frames":NaN}}' \
