@@ -155,6 +155,19 @@ resolve_config(gp_ctx *ctx, const char *out_path, const gp_separate_config *in,
         return gp__fail(ctx, GP_ERR_INVALID_ARG, out_path,
                         "the white's name must be 1 to %zu printable ASCII characters",
                         sizeof info->white_name - 1);
+    /* The DeviceN array and the TIFF's InkNames hold the white beside the four process
+     * colorants: a second Cyan is ambiguous, and PDF reserves All (every plate) and None (no
+     * plate: the white would never print) (ISO 32000-1, 8.6.6.4 and 8.6.6.5). Refused without
+     * regard to case, as a RIP may match names so. */
+    static const char *const reserved[] = {"All", "None", "Cyan", "Magenta", "Yellow", "Black"};
+    for (size_t i = 0; i < sizeof reserved / sizeof reserved[0]; i++)
+        if (strcasecmp(name, reserved[i]) == 0)
+            return gp__fail(ctx, GP_ERR_INVALID_ARG, out_path,
+                            i < 2 ? "the white's name '%s' is reserved by PDF (All, None): "
+                                    "choose another"
+                                  : "the white's name '%s' repeats a process colorant (Cyan, "
+                                    "Magenta, Yellow, Black): choose another",
+                            name);
     memset(info, 0, sizeof *info);
     info->format = c->format;
     info->bits = c->bits;

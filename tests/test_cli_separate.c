@@ -752,6 +752,47 @@ GP_TEST(bad_input_is_refused)
     gpt_ctx_destroy(ctx);
 }
 
+/* Issue 19 item 9: a white named All or None (reserved by PDF: every plate, no plate) or after
+ * a process colorant (a second Cyan in the DeviceN array) is a usage error, exit 1, one line
+ * naming the name, and nothing is written, for the PDF and the TIFF alike. */
+GP_TEST(white_name_reserved_or_process_is_refused)
+{
+    if (!gpt_file_exists(PRESS))
+        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_create(ctx, 8, 4, &m));
+    for (size_t i = 0; i < 8 * 4 * 4; i++)
+        gp_inkmap_data(m)[i] = (uint8_t)(i * 11);
+    const char *inks = tmp_path("inks.tif");
+    GPT_OK(gp_inkmap_write(ctx, m, inks));
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+    const char *names[] = {"All", "None", "Cyan", "Magenta", "Yellow", "Black", "black", "NONE"};
+    const char *jobs[] = {"job.pdf", "job.tif"};
+    char args[4096];
+    for (size_t j = 0; j < 2; j++)
+        for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+            const char *job = tmp_path(jobs[j]);
+            snprintf(args, sizeof args, "separate '%s' -o '%s' --quiet --white-name '%s'", inks,
+                     job, names[i]);
+            int before = gpt_dir_count(gpt_tmpdir());
+            int rc = gpt_cli(args);
+            const char *err = gpt_cli_stderr();
+            char quoted[64];
+            snprintf(quoted, sizeof quoted, "'%s'", names[i]);
+            GPT_CHECK_MSG(rc == 1, "glossprint %s: exit %d (%s)", args, rc, err);
+            GPT_CHECK_MSG(strstr(err, quoted) && strstr(err, job), "'%s' does not name %s", err,
+                          quoted);
+            size_t len = strlen(err);
+            GPT_CHECK_MSG(len > 0 && strchr(err, '\n') == err + len - 1, "not one line: %s", err);
+            GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == before);
+            GPT_CHECK(!gpt_file_exists(job));
+        }
+    /* a name that only contains one of them is a name of its own */
+    cli_ok("separate '%s' -o '%s' --quiet --white-name 'Cyan White'", inks, tmp_path("ok.pdf"));
+}
+
 /* print -o X.tif --separate X.pdf puts the print's report in X.json and the job's in
  * X-pdf.json; a --report that names the job's report is refused before anything is written. */
 GP_TEST(print_and_job_reports_must_differ)
@@ -874,4 +915,5 @@ GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equa
              GPT_CASE(imagemagick_takes_the_white_for_alpha),
              GPT_CASE(separate_keeps_the_print_report),
              GPT_CASE(pdf_geometry_output_intent_and_metadata),
-             GPT_CASE(spot_names_silver_and_16_bits), GPT_CASE(bad_input_is_refused))
+             GPT_CASE(spot_names_silver_and_16_bits), GPT_CASE(bad_input_is_refused),
+             GPT_CASE(white_name_reserved_or_process_is_refused))

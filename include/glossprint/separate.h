@@ -55,10 +55,11 @@ typedef struct gp_separate_config {
     double bleed_mm;              /**< PDF: bleed on each side, edge pixels repeated; 0: none */
     const char *condition;        /**< PDF: the output condition's name; NULL: the profile's
                                        description */
-    const char *white_name;       /**< the white's colorant name; NULL: "White" */
-    double white_alternate[4];    /**< the white's CMYK alternate at full tint (0-1 each) */
-    int silver;                   /**< 1: Color-Logic form, a "CL 4713 SILVER" separation holding
-                                       1 - white instead of the white */
+    const char *white_name;    /**< the white's colorant name; NULL: "White"; not All, None, Cyan,
+                                  Magenta, Yellow or Black (any case) */
+    double white_alternate[4]; /**< the white's CMYK alternate at full tint (0-1 each) */
+    int silver;                /**< 1: Color-Logic form, a "CL 4713 SILVER" separation holding
+                                    1 - white instead of the white */
     gp_separate_tiff_form tiff_form; /**< TIFF: how the white is named */
     int tiff_lzw;                    /**< TIFF: 1 LZW, 0 Deflate (default) */
     const char *title;               /**< PDF: the document's title; NULL: the output's name */
