@@ -24,6 +24,11 @@
  * floor for photographs in offset and digital print. */
 #define SEP_PRESS_DPI 300
 
+/* The largest page side PDF allows, in default user-space units (1/72 inch): ISO 32000-1,
+ * Annex C.2, 14,400 units, 200 inches (5080 mm). Larger pages need UserUnit, which PDF/X-4
+ * readers need not honour. */
+#define SEP_PDF_MAX_UNITS 14400
+
 /* An ink map TIFF read strip by strip. */
 typedef struct sep_source {
     gp_ctx *ctx;
@@ -207,6 +212,28 @@ set_geometry(gp_ctx *ctx, const char *out_path, const gp_separate_config *c, int
     }
     if (b > 1e6 || (double)w + 2 * b > 2e9 || (double)h + 2 * b > 2e9)
         return gp__fail(ctx, GP_ERR_LIMIT, out_path, "bleed of %.0f pixels is too large", b);
+    /* The page, bleed included, is checked before anything is written. */
+    double page_w = ((double)w + 2 * b) / dpi * 72, page_h = ((double)h + 2 * b) / dpi * 72;
+    /* a page of 14,400 units, the limit itself, is allowed (a dpi such as 1.28 is not exact) */
+    const double most = SEP_PDF_MAX_UNITS * (1 + 1e-9);
+    if (c->format == GP_SEPARATE_PDF && (page_w > most || page_h > most))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, out_path,
+                        "a page of %.0f x %.0f units (%.1f x %.1f mm at %g dpi, bleed included) "
+                        "is past PDF's limit of %d units a side (%.0f mm): raise the dpi, or lower "
+                        "the width or the bleed",
+                        page_w, page_h, page_w / 72 * 25.4, page_h / 72 * 25.4, dpi,
+                        SEP_PDF_MAX_UNITS, SEP_PDF_MAX_UNITS / 72.0 * 25.4);
+    /* The plates, bleed included, are an image of the job's size: the context's limits hold
+     * for it as for any image it reads. */
+    const gp_ctx_config *lim = &ctx->config;
+    int64_t pw = (int64_t)w + 2 * (int64_t)b, ph = (int64_t)h + 2 * (int64_t)b;
+    if (pw > lim->max_width || ph > lim->max_height ||
+        (uint64_t)pw * (uint64_t)ph > lim->max_pixels)
+        return gp__fail(ctx, GP_ERR_LIMIT, out_path,
+                        "the plates are %lldx%lld pixels with a bleed of %lld, past the limits "
+                        "of %d wide, %d high, %llu pixels",
+                        (long long)pw, (long long)ph, (long long)b, (int)lim->max_width,
+                        (int)lim->max_height, (unsigned long long)lim->max_pixels);
     *bleed_px = (int32_t)b;
     info->width = w;
     info->height = h;

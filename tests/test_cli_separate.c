@@ -793,6 +793,40 @@ GP_TEST(white_name_reserved_or_process_is_refused)
     cli_ok("separate '%s' -o '%s' --quiet --white-name 'Cyan White'", inks, tmp_path("ok.pdf"));
 }
 
+/* Issue 19 item 4, the issue's commands: a 788,000-pixel-square page (--bleed-mm 100 at
+ * --dpi 100000) is past the context's pixel limit, exit 2, and a 256-pixel map at --dpi 1
+ * (18,432 units) is past PDF's 14,400, exit 1; both at once, with one line and no file. */
+GP_TEST(page_past_the_pdf_or_pixel_limits_is_refused_at_once)
+{
+    if (!gpt_file_exists(PRESS))
+        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_create(ctx, 256, 8, &m));
+    for (size_t i = 0; i < 256 * 8 * 4; i++)
+        gp_inkmap_data(m)[i] = (uint8_t)(i * 13);
+    const char *inks = tmp_path("inks.tif");
+    GPT_OK(gp_inkmap_write(ctx, m, inks));
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+    const char *job = tmp_path("job.pdf");
+    const char *opts[2] = {"--bleed-mm 100 --dpi 100000", "--dpi 1"};
+    const int want[2] = {2, 1};
+    const char *says[2] = {"pixels", "14400 units"};
+    char args[4096];
+    for (int k = 0; k < 2; k++) {
+        snprintf(args, sizeof args, "separate '%s' -o '%s' --quiet %s", inks, job, opts[k]);
+        int before = gpt_dir_count(gpt_tmpdir());
+        int rc = gpt_cli_timed(60, args);
+        const char *err = gpt_cli_stderr();
+        GPT_CHECK_MSG(rc == want[k], "glossprint %s: exit %d (%s)", args, rc, err);
+        GPT_CHECK_MSG(strstr(err, job) && strstr(err, says[k]), "'%s' does not say %s", err,
+                      says[k]);
+        GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == before);
+        GPT_CHECK(!gpt_file_exists(job));
+    }
+}
+
 /* print -o X.tif --separate X.pdf puts the print's report in X.json and the job's in
  * X-pdf.json; a --report that names the job's report is refused before anything is written. */
 GP_TEST(print_and_job_reports_must_differ)
@@ -916,4 +950,5 @@ GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equa
              GPT_CASE(separate_keeps_the_print_report),
              GPT_CASE(pdf_geometry_output_intent_and_metadata),
              GPT_CASE(spot_names_silver_and_16_bits), GPT_CASE(bad_input_is_refused),
-             GPT_CASE(white_name_reserved_or_process_is_refused))
+             GPT_CASE(white_name_reserved_or_process_is_refused),
+             GPT_CASE(page_past_the_pdf_or_pixel_limits_is_refused_at_once))

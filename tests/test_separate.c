@@ -427,8 +427,53 @@ GP_TEST(pdf_image_is_deflated_in_pieces_on_the_threads)
     free(files[1]);
 }
 
+/* Issue 19 item 4: a page past PDF's 14,400 units a side (ISO 32000-1, Annex C) and plates,
+ * bleed included, past the context's limits are refused before anything is written, from a
+ * file and from memory alike; a page just inside the limit is written. */
+GP_TEST(page_and_plates_past_the_limits_are_refused)
+{
+    need_press();
+    gp_ctx_config base = GP_CTX_CONFIG_INIT;
+    base.max_pixels = 100000;
+    gp_ctx *ctx = gpt_ctx_from(&base);
+    gp_inkmap *m = test_map(ctx, 256, 8);
+    const char *inks = gpt_tmp("inks.tif");
+    GPT_OK(gp_inkmap_write(ctx, m, inks));
+    const char *job = gpt_tmp("job.pdf");
+    for (int from_file = 0; from_file < 2; from_file++) {
+        /* 256 pixels at 1 dpi: 18,432 units */
+        gp_separate_config cfg = GP_SEPARATE_INIT;
+        cfg.dpi = 1;
+        gp_status st = from_file ? gp_separate_file(ctx, inks, job, &cfg, NULL)
+                                 : gp_separate_inkmap(ctx, m, job, &cfg, NULL);
+        GPT_CHECK_MSG(st == GP_ERR_INVALID_ARG, "%s: %s", gp_status_name(st), gpt_last_message());
+        GPT_CHECK_MSG(strstr(gpt_last_message(), "job.pdf: ") &&
+                          strstr(gpt_last_message(), "14400 units"),
+                      "%s", gpt_last_message());
+        GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == 1);
+        /* a bleed of 100 mm at 700 dpi: 2757 pixels each side, 8026 x 5522 plates */
+        cfg = (gp_separate_config)GP_SEPARATE_INIT;
+        cfg.bleed_mm = 100;
+        st = from_file ? gp_separate_file(ctx, inks, job, &cfg, NULL)
+                       : gp_separate_inkmap(ctx, m, job, &cfg, NULL);
+        GPT_CHECK_MSG(st == GP_ERR_LIMIT, "%s: %s", gp_status_name(st), gpt_last_message());
+        GPT_CHECK_MSG(strstr(gpt_last_message(), "100000 pixels"), "%s", gpt_last_message());
+        GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == 1);
+        /* 256 pixels at 1.28 dpi: 14,400 units, the limit itself */
+        cfg = (gp_separate_config)GP_SEPARATE_INIT;
+        cfg.dpi = 1.28;
+        st = from_file ? gp_separate_file(ctx, inks, job, &cfg, NULL)
+                       : gp_separate_inkmap(ctx, m, job, &cfg, NULL);
+        GPT_CHECK_MSG(st == GP_OK, "%s: %s", gp_status_name(st), gpt_last_message());
+        GPT_CHECK(remove(job) == 0);
+    }
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST_MAIN(GPT_CASE(pdf_image_is_deflated_in_pieces_on_the_threads),
              GPT_CASE(input_tiff_is_read_not_mapped), GPT_CASE(tiff_forms_read_back),
              GPT_CASE(coverage_limit), GPT_CASE(bad_arguments), GPT_CASE(allocation_failures_pdf),
              GPT_CASE(allocation_failures_tiff), GPT_CASE(pdf_is_streamed_with_bleed),
-             GPT_CASE(sixteen_bit_ink_map_reads_as_eight))
+             GPT_CASE(sixteen_bit_ink_map_reads_as_eight),
+             GPT_CASE(page_and_plates_past_the_limits_are_refused))
