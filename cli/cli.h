@@ -45,6 +45,9 @@ char *cli_report_beside(const char *output);
 const char *cli_report_path(const char *given, const char *output, char **owned);
 /* Prints "glossprint: message" (a warning or note outside the library). */
 void cli_note(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* One line on stderr, formatted, its control bytes written as \xHH (a file name may hold an
+ * ESC or a newline), and a newline. */
+void cli_line(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* The library's temp callback: records the temporaries that exist (signals.c). */
 void cli_temp_event(void *user, const char *path, int created);
 /* Starts the command again with glibc's malloc asking for transparent huge pages (huge_pages.c),
@@ -171,9 +174,13 @@ int cli_check_pair(gp_ctx *ctx, const char *inkmap, const char *json, const gp_r
  * a report; for commands that do not otherwise read it (separate). */
 int cli_check_report_beside(gp_ctx *ctx, const char *inkmap);
 
+/* The most a line on a written job takes (cli_separate_end). */
+#define CLI_DONE_LINE 1024
+
 /* Separates an ink map just written to `inks_path` into `job_path` (.pdf or .tif) with the
  * defaults of `glossprint separate`, and its report beside it (print --separate): the three
- * calls below with the whole map as one strip. Returns the exit code; errors are printed. */
+ * calls below with the whole map as one strip. Returns the exit code; errors are printed, the
+ * line on what was written is not (the caller's commit comes first). */
 int cli_separate_inkmap(gp_ctx *ctx, const gp_inkmap *inkmap, const char *inks_path,
                         const char *job_path, bool quiet);
 
@@ -194,10 +201,11 @@ int cli_separate_begin(gp_ctx *ctx, const char *inks_path, const char *job_path,
 /* Separates the next `rows` rows of the map (width * rows pixels of r, g, b, white; borrowed).
  * After a failure every later call returns the same code without printing it again. */
 int cli_separate_rows(cli_separation *s, int32_t rows, const uint8_t *inks);
-/* With `commit`: finishes the job (every row must have been given), writes its report and says
- * what was written unless quiet; returns CLI_OK or the error's code. Without `commit` (the run
- * failed elsewhere) or after a failed strip: removes the job and returns CLI_OK, or that strip's
- * code. Frees `s`; NULL is CLI_OK. */
-int cli_separate_end(cli_separation *s, bool commit);
+/* With `commit`: finishes the job (every row must have been given), writes its report and puts
+ * in `done` the line that says what was written ("" when quiet), for the caller to print once
+ * cli_finish has put the outputs in place; returns CLI_OK or the error's code. Without `commit`
+ * (the run failed elsewhere) or after a failed strip: removes the job and returns CLI_OK, or
+ * that strip's code. `done` is "" unless the job was written. Frees `s`; NULL is CLI_OK. */
+int cli_separate_end(cli_separation *s, bool commit, char done[CLI_DONE_LINE]);
 
 #endif /* GP_CLI_H */

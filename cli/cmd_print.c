@@ -63,7 +63,7 @@ own_option(void *args, int argc, char **argv, int *i)
     } else if (strcmp(arg, "--report") == 0) {
         return cli_option_value(CMD, argc, argv, i, "a file", &a->report);
     } else if (strcmp(arg, "--separate") == 0) {
-        if (!val)
+        if (!val || !*val)
             return cli_usage_error(CMD, "--separate needs a .pdf or .tif file");
         a->separate = val;
     } else if (strcmp(arg, "--gamut") == 0) {
@@ -242,34 +242,35 @@ cmd_print(int argc, char **argv)
                               t2 - t1, sol);
     /* a failed separation has printed its own error */
     rc = sink.separate_rc != CLI_OK ? sink.separate_rc : (st == GP_OK ? CLI_OK : cli_fail(ctx, st));
+    char sep_done[CLI_DONE_LINE] = "";
     if (sink.separation) {
-        int sep_rc = cli_separate_end(sink.separation, rc == CLI_OK);
+        int sep_rc = cli_separate_end(sink.separation, rc == CLI_OK, sep_done);
         rc = rc == CLI_OK ? sep_rc : rc;
     }
     rc = cli_finish(ctx, rc);
+    if (rc == CLI_OK && sep_done[0])
+        cli_line("%s", sep_done);
     if (rc == CLI_OK && !a.common.quiet) {
         const gp_metrics *m = gp_solution_metrics(sol);
         const gp_seen *seen = &m->seen;
-        fprintf(stderr,
-                "glossprint: %s: shows %d of %d frames at their own exposure (%d distinct, "
-                "%.2f stops); as seen: coverage %.3f, median SSIM %.3f, median CIEDE2000 %.2f, "
-                "%d informative frames, %d distinct in the schedule; rmse %.4f, exposure span "
-                "%.2f of %.2f stops, inversions %.4f, %d iterations, %.2f s\n",
-                a.output, seen->frames_shown, m->frames, seen->shown_distinct,
-                seen->shown_span_stops, seen->coverage, seen->median_ssim, seen->median_de2000,
-                seen->informative_frames, seen->distinct_exposures, m->rmse, m->exposure_span_stops,
-                m->image_range_stops, m->inversion_rate, gp_solution_iteration_count(sol),
-                cli_seconds() - t0);
+        cli_line("glossprint: %s: shows %d of %d frames at their own exposure (%d distinct, "
+                 "%.2f stops); as seen: coverage %.3f, median SSIM %.3f, median CIEDE2000 %.2f, "
+                 "%d informative frames, %d distinct in the schedule; rmse %.4f, exposure span "
+                 "%.2f of %.2f stops, inversions %.4f, %d iterations, %.2f s",
+                 a.output, seen->frames_shown, m->frames, seen->shown_distinct,
+                 seen->shown_span_stops, seen->coverage, seen->median_ssim, seen->median_de2000,
+                 seen->informative_frames, seen->distinct_exposures, m->rmse,
+                 m->exposure_span_stops, m->image_range_stops, m->inversion_rate,
+                 gp_solution_iteration_count(sol), cli_seconds() - t0);
         const gp_viewing_config *vc = gp_viewing_get_config(press.viewing);
         if (vc->press_changes_to_deg > vc->press_changes_from_deg)
-            fprintf(stderr,
-                    "glossprint: %s: this press changes between half angles of %.2f and %.2f "
-                    "degrees; the sweep is at %.2f to %.2f: tilt the print or move the light "
-                    "through that range (the half angle is half the angle from the mirror "
-                    "direction)\n",
-                    a.output, vc->press_changes_from_deg, vc->press_changes_to_deg,
-                    gp_viewing_half_angle_deg(press.viewing, 0),
-                    gp_viewing_half_angle_deg(press.viewing, m->frames - 1));
+            cli_line("glossprint: %s: this press changes between half angles of %.2f and %.2f "
+                     "degrees; the sweep is at %.2f to %.2f: tilt the print or move the light "
+                     "through that range (the half angle is half the angle from the mirror "
+                     "direction)",
+                     a.output, vc->press_changes_from_deg, vc->press_changes_to_deg,
+                     gp_viewing_half_angle_deg(press.viewing, 0),
+                     gp_viewing_half_angle_deg(press.viewing, m->frames - 1));
     }
     gp_solution_destroy(sol);
     cli_press_close(&press);

@@ -247,24 +247,26 @@ parse_args(int argc, char **argv, separate_args *a)
     return rc;
 }
 
-/* One line on what was written, unless quiet. */
+/* The line on what was written, "" when quiet: kept until the outputs are in place (a commit
+ * that fails must not follow a line that says the job was written). */
 static void
-say_done(const char *output, const gp_separation_info *info, bool quiet)
+done_line(char *line, size_t n, const char *output, const gp_separation_info *info, bool quiet)
 {
+    line[0] = '\0';
     if (!quiet)
-        fprintf(stderr,
-                "glossprint: %s: %s %dx%d, %.1f x %.1f mm at %.0f dpi, %s, TAC %.0f%% (%llu "
-                "pixels limited, max %.0f%%)\n",
-                output, info->format == GP_SEPARATE_PDF ? "PDF/X-4" : "TIFF", (int)info->width,
-                (int)info->height, info->width_mm, info->height_mm, info->dpi, info->white_name,
-                info->tac_percent, (unsigned long long)info->pixels_limited,
-                info->max_coverage_percent);
+        snprintf(line, n,
+                 "glossprint: %s: %s %dx%d, %.1f x %.1f mm at %.0f dpi, %s, TAC %.0f%% (%llu "
+                 "pixels limited, max %.0f%%)",
+                 output, info->format == GP_SEPARATE_PDF ? "PDF/X-4" : "TIFF", (int)info->width,
+                 (int)info->height, info->width_mm, info->height_mm, info->dpi, info->white_name,
+                 info->tac_percent, (unsigned long long)info->pixels_limited,
+                 info->max_coverage_percent);
 }
 
 /* Separates the ink map file and writes the report. */
 static int
 run(gp_ctx *ctx, const char *input, const char *output, const char *report,
-    const gp_separate_config *cfg, bool quiet)
+    const gp_separate_config *cfg, bool quiet, char done[CLI_DONE_LINE])
 {
     gp_separation_info info;
     int rc = cli_check_report_beside(ctx, input);
@@ -275,7 +277,7 @@ run(gp_ctx *ctx, const char *input, const char *output, const char *report,
         st = gp_separation_info_write(ctx, &info, input, output, report);
     if (st != GP_OK)
         return cli_fail(ctx, st);
-    say_done(output, &info, quiet);
+    done_line(done, CLI_DONE_LINE, output, &info, quiet);
     return CLI_OK;
 }
 
@@ -336,8 +338,9 @@ cli_separate_rows(cli_separation *s, int32_t rows, const uint8_t *inks)
 }
 
 int
-cli_separate_end(cli_separation *s, bool commit)
+cli_separate_end(cli_separation *s, bool commit, char done[CLI_DONE_LINE])
 {
+    done[0] = '\0';
     if (!s)
         return CLI_OK;
     int rc = s->failed;
@@ -349,7 +352,7 @@ cli_separate_end(cli_separation *s, bool commit)
     if (commit && st != GP_OK)
         rc = cli_fail(s->ctx, st);
     else if (commit)
-        say_done(s->job_path, &info, s->quiet);
+        done_line(done, CLI_DONE_LINE, s->job_path, &info, s->quiet);
     free(s->report);
     free(s);
     return rc;
@@ -364,7 +367,8 @@ cli_separate_inkmap(gp_ctx *ctx, const gp_inkmap *inkmap, const char *inks_path,
                                 gp_inkmap_height(inkmap), quiet, &s);
     if (rc == CLI_OK)
         rc = cli_separate_rows(s, gp_inkmap_height(inkmap), gp_inkmap_data_const(inkmap));
-    int ended = cli_separate_end(s, rc == CLI_OK);
+    char done[CLI_DONE_LINE];
+    int ended = cli_separate_end(s, rc == CLI_OK, done);
     return rc != CLI_OK ? rc : ended;
 }
 
@@ -376,8 +380,12 @@ cmd_separate(int argc, char **argv)
     if (rc >= 0)
         return rc;
     gp_ctx *ctx = cli_ctx_create(&a.common);
-    rc = ctx ? cli_finish(ctx, run(ctx, a.input, a.output, a.report_path, &a.cfg, a.common.quiet))
+    char done[CLI_DONE_LINE] = "";
+    rc = ctx ? cli_finish(ctx,
+                          run(ctx, a.input, a.output, a.report_path, &a.cfg, a.common.quiet, done))
              : CLI_IO;
+    if (rc == CLI_OK && done[0])
+        cli_line("%s", done);
     gp_ctx_destroy(ctx);
     free(a.report_owned);
     return rc;

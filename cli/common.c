@@ -34,6 +34,31 @@ clear_bar(void)
     }
 }
 
+/* Writes one line to stderr: the text with its control bytes (ESC, BEL, a newline, ..., DEL) as
+ * \xHH, then a newline. A file name may hold any byte: raw, an ESC is a command to the
+ * terminal and a newline breaks the one-line message. */
+static void
+put_line(const char *text)
+{
+    for (const unsigned char *c = (const unsigned char *)text; *c; c++)
+        if (*c < 0x20 || *c == 0x7f)
+            fprintf(stderr, "\\x%02x", *c);
+        else
+            fputc(*c, stderr);
+    fputc('\n', stderr);
+}
+
+void
+cli_line(const char *fmt, ...)
+{
+    char text[16384];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(text, sizeof text, fmt, ap);
+    va_end(ap);
+    put_line(text);
+}
+
 static void
 on_message(void *user, gp_log_level level, gp_status status, const char *message)
 {
@@ -46,7 +71,7 @@ on_message(void *user, gp_log_level level, gp_status status, const char *message
         level == GP_LOG_ERROR ? "" : (level == GP_LOG_WARNING ? "warning: " : "note: ");
     /* Errors are printed by the subcommand once it gives up, so that each is one line. */
     if (level != GP_LOG_ERROR)
-        fprintf(stderr, "glossprint: %s%s\n", prefix, message);
+        cli_line("glossprint: %s%s", prefix, message);
 }
 
 static int
@@ -106,9 +131,9 @@ static void
 say(const char *fmt, va_list ap)
 {
     clear_bar();
-    fputs("glossprint: ", stderr);
-    vfprintf(stderr, fmt, ap);
-    fputc('\n', stderr);
+    char text[16384];
+    vsnprintf(text, sizeof text, fmt, ap);
+    cli_line("glossprint: %s", text);
 }
 
 void
@@ -142,11 +167,11 @@ cli_usage_error(const char *cmd, const char *fmt, ...)
 {
     va_list ap;
     clear_bar();
-    fprintf(stderr, "glossprint %s: ", cmd);
+    char text[16384];
     va_start(ap, fmt);
-    vfprintf(stderr, fmt, ap);
+    vsnprintf(text, sizeof text, fmt, ap);
     va_end(ap);
-    fprintf(stderr, " (see 'glossprint %s --help')\n", cmd);
+    cli_line("glossprint %s: %s (see 'glossprint %s --help')", cmd, text, cmd);
     return CLI_USAGE;
 }
 

@@ -78,6 +78,6 @@ main(int argc, char **argv)
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         if (strcmp(argv[1], commands[i].name) == 0)
             return commands[i].run(argc - 1, argv + 1);
-    fprintf(stderr, "glossprint: unknown command '%s' (see 'glossprint --help')\n", argv[1]);
+    cli_line("glossprint: unknown command '%s' (see 'glossprint --help')", argv[1]);
     return CLI_USAGE;
 }

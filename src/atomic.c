@@ -19,6 +19,9 @@
 
 /* How long a FIFO output may have no reader. */
 #define FIFO_READER_WAIT_MS 10000
+/* The longest file name a temporary may have: NAME_MAX of Linux's file systems (ext4, xfs,
+ * btrfs, tmpfs). */
+#define TEMP_NAME_MAX 255
 
 static bool
 is_stdout(const char *path)
@@ -74,6 +77,17 @@ resolve_target(gp_ctx *ctx, const char *path)
             free(real);
             return copy;
         }
+        /* A link to nothing or a loop of links: the rename would replace the link itself with
+         * a regular file, and only regular files are ever replaced. */
+        int e = errno;
+        const char *why = e == ELOOP    ? "that loops"
+                          : e == ENOENT ? "to a missing file"
+                                        : "that cannot be followed";
+        gp__fail(ctx, GP_ERR_IO, path,
+                 "is a symbolic link %s (%s): refusing to replace the link with a file (write to "
+                 "the file it should name, or remove the link)",
+                 why, strerror(e));
+        return NULL;
     }
     return gp__strdup(ctx, path);
 }
@@ -147,15 +161,23 @@ gp__atomic_begin(gp_ctx *ctx, const char *path, gp__atomic *out)
     size_t len = strlen(name), n;
     if (!gp__size_add(len, sizeof ".tmp-XXXXXX", &n) || n > PATH_MAX) {
         gp__atomic_abort(ctx, out);
-        return gp__fail(ctx, GP_ERR_LIMIT, path, "path too long (%zu bytes, at most %d)", len,
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "path too long (%zu bytes, at most %d)", len,
                         PATH_MAX - (int)sizeof ".tmp-XXXXXX");
     }
+    /* The temporary's name keeps within a file name's 255 bytes (NAME_MAX on Linux's file
+     * systems): a legal name of 245 bytes and more is cut before its suffix. */
+    const char *slash = strrchr(name, '/');
+    size_t dir_len = slash ? (size_t)(slash - name) + 1 : 0;
+    size_t keep = len - dir_len;
+    if (keep + sizeof ".tmp-XXXXXX" - 1 > TEMP_NAME_MAX)
+        keep = TEMP_NAME_MAX - (sizeof ".tmp-XXXXXX" - 1);
     out->tmp_path = gp__alloc(ctx, n);
     if (!out->tmp_path) {
         gp__atomic_abort(ctx, out);
         return ctx->last_status;
     }
-    snprintf(out->tmp_path, n, "%s.tmp-XXXXXX", name);
+    snprintf(out->tmp_path, n, "%.*s%.*s.tmp-XXXXXX", (int)dir_len, name, (int)keep,
+             name + dir_len);
     int fd = gp__temp_create(ctx, out->tmp_path);
     if (fd < 0) {
         int e = errno;

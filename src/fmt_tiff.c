@@ -308,6 +308,11 @@ gp__tiff_in_open(gp_ctx *ctx, const char *path, uint64_t file_size, gp__tiff_in 
                       "TIFF with %u samples of %u bits (format %u, planar %u): an ink map "
                       "needs 3 or 4 contiguous unsigned samples of 8 or 16 bits",
                       f.samples, f.bits, f.format, f.planar);
+    /* Four samples are also a CMYK image's: the photometric interpretation tells them apart. */
+    const char *model = st == GP_OK ? gp__tiff_not_rgb(&f) : NULL;
+    if (model)
+        st = gp__fail(ctx, GP_ERR_UNSUPPORTED, path,
+                      "the TIFF is %s: an ink map is RGB with the white as an extra sample", model);
     if (st == GP_OK)
         st = gp__image_check_size(ctx, path, f.width, f.height);
     size_t row_bytes = 0;

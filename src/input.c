@@ -108,7 +108,11 @@ gp__input_open(gp_ctx *ctx, const char *path, bool need_seek, int *fd, bool *reg
         st = gp__fail(ctx, GP_ERR_IO, path, "is a socket");
     else if (need_seek && !S_ISREG(sb.st_mode))
         st = gp__fail(ctx, GP_ERR_UNSUPPORTED, path,
-                      "not a regular file: this format is read by seeking");
+                      "is %s, not a regular file: this format is read by seeking",
+                      S_ISFIFO(sb.st_mode)  ? (from_stdin ? "a pipe" : "a FIFO")
+                      : S_ISCHR(sb.st_mode) ? "a character device"
+                      : S_ISBLK(sb.st_mode) ? "a block device"
+                                            : "another kind of file");
     else if (S_ISFIFO(sb.st_mode) && !from_stdin)
         st = wait_for_writer(ctx, path, f);
     if (st == GP_OK && !from_stdin) {

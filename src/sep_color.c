@@ -205,6 +205,43 @@ open_all(gp__sep_color *c, const gp_separate_config *cfg, gp_separation_info *in
     return GP_OK;
 }
 
+/* Whether `h` links to Lab for `intent`, in the direction given (Little CMS reads a profile's
+ * tags only when a transform needs them, so this is where a damaged table shows). */
+static bool
+links_to_lab(gp__sep_color *c, cmsHPROFILE h, bool from_h, cmsUInt32Number fmt, int intent)
+{
+    cmsHPROFILE lab = cmsCreateLab4ProfileTHR(c->lcms, NULL);
+    if (!lab)
+        return true; /* no answer: blame no one for it */
+    cmsHTRANSFORM xf = from_h ? cmsCreateTransformTHR(c->lcms, h, fmt, lab, TYPE_Lab_DBL,
+                                                      (cmsUInt32Number)intent, cmsFLAGS_NOCACHE)
+                              : cmsCreateTransformTHR(c->lcms, lab, TYPE_Lab_DBL, h, fmt,
+                                                      (cmsUInt32Number)intent, cmsFLAGS_NOCACHE);
+    cmsCloseProfile(lab);
+    if (xf)
+        cmsDeleteTransform(xf);
+    return xf != NULL;
+}
+
+/* The transform could not be made: blames the profile that does not link on its own (a damaged
+ * ink profile used to be reported as the press profile's fault), or both when each does. */
+static gp_status
+transform_failed(gp__sep_color *c, const gp_separate_config *cfg)
+{
+    char reason[sizeof c->sink.reason];
+    snprintf(reason, sizeof reason, "%s", lcms_reason(c, "unknown reason"));
+    const char *press = cfg->press_profile ? cfg->press_profile : GP_SEPARATE_DEFAULT_PRESS_PROFILE;
+    if (cfg->ink_profile && !links_to_lab(c, c->in, true, TYPE_RGB_8, cfg->intent))
+        return gp__fail(c->ctx, GP_ERR_UNSUPPORTED, cfg->ink_profile,
+                        "the ink profile cannot be used (Little CMS: %s)", reason);
+    if (!links_to_lab(c, c->out, false, TYPE_CMYK_8, cfg->intent) || !cfg->ink_profile)
+        return gp__fail(c->ctx, GP_ERR_UNSUPPORTED, press,
+                        "the press profile cannot be used (Little CMS: %s)", reason);
+    return gp__fail(c->ctx, GP_ERR_UNSUPPORTED, cfg->ink_profile,
+                    "Little CMS cannot link the ink profile to the press profile %s: %s", press,
+                    reason);
+}
+
 gp_status
 gp__sep_color_open(gp_ctx *ctx, const gp_separate_config *cfg, gp_separation_info *info,
                    gp__sep_color **out)
@@ -244,9 +281,7 @@ gp__sep_color_open(gp_ctx *ctx, const gp_separate_config *cfg, gp_separation_inf
         c->xf = cmsCreateTransformTHR(c->lcms, c->in, in_fmt, c->out, out_fmt,
                                       (cmsUInt32Number)cfg->intent, flags);
         if (!c->xf)
-            st = gp__fail(ctx, GP_ERR_UNSUPPORTED, info->press_profile,
-                          "Little CMS cannot make the transform: %s",
-                          lcms_reason(c, "unknown reason"));
+            st = transform_failed(c, cfg);
     }
     if (st != GP_OK) {
         gp__sep_color_close(c);

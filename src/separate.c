@@ -68,6 +68,12 @@ source_open_file(sep_source *s)
                         "TIFF with %u samples of %u bits (format %u, planar %u): an ink map has 4 "
                         "contiguous unsigned samples of 8 or 16 bits",
                         f.samples, f.bits, f.format, f.planar);
+    /* Four samples are also a CMYK image's: the photometric interpretation tells them apart. */
+    const char *model = gp__tiff_not_rgb(&f);
+    if (model)
+        return gp__fail(ctx, GP_ERR_UNSUPPORTED, s->path,
+                        "the TIFF is %s: an ink map is RGB with the white as an extra sample",
+                        model);
     gp_status st = gp__image_check_size(ctx, s->path, f.width, f.height);
     size_t row_bytes = 0;
     if (st == GP_OK && !gp__size_mul3(f.width, 4, (size_t)f.bits / 8, &row_bytes))

@@ -86,11 +86,36 @@ gp__tiff_finish(TIFF **tif)
 void
 gp__tiff_get_fields(TIFF *tif, gp__tiff_fields *f)
 {
-    *f = (gp__tiff_fields){0, 0, 0, 0, PLANARCONFIG_CONTIG, SAMPLEFORMAT_UINT};
+    *f = (gp__tiff_fields){0, 0, 0, 0, PLANARCONFIG_CONTIG, SAMPLEFORMAT_UINT, PHOTOMETRIC_RGB};
+    TIFFGetField(tif, TIFFTAG_PHOTOMETRIC, &f->photometric);
     TIFFGetField(tif, TIFFTAG_IMAGEWIDTH, &f->width);
     TIFFGetField(tif, TIFFTAG_IMAGELENGTH, &f->height);
     TIFFGetFieldDefaulted(tif, TIFFTAG_SAMPLESPERPIXEL, &f->samples);
     TIFFGetFieldDefaulted(tif, TIFFTAG_BITSPERSAMPLE, &f->bits);
     TIFFGetFieldDefaulted(tif, TIFFTAG_PLANARCONFIG, &f->planar);
     TIFFGetFieldDefaulted(tif, TIFFTAG_SAMPLEFORMAT, &f->format);
+}
+
+const char *
+gp__tiff_not_rgb(const gp__tiff_fields *f)
+{
+    switch (f->photometric) {
+    case PHOTOMETRIC_RGB:
+        return NULL;
+    case PHOTOMETRIC_SEPARATED:
+        return "CMYK (photometric interpretation 5, separated)";
+    case PHOTOMETRIC_MINISBLACK:
+    case PHOTOMETRIC_MINISWHITE:
+        return "greyscale (photometric interpretation 0 or 1)";
+    case PHOTOMETRIC_PALETTE:
+        return "a palette image (photometric interpretation 3)";
+    case PHOTOMETRIC_YCBCR:
+        return "YCbCr (photometric interpretation 6)";
+    case PHOTOMETRIC_CIELAB:
+    case PHOTOMETRIC_ICCLAB:
+    case PHOTOMETRIC_ITULAB:
+        return "Lab (photometric interpretation 8, 9 or 10)";
+    default:
+        return "not RGB (an unusual photometric interpretation)";
+    }
 }

@@ -35,7 +35,12 @@ bool gp__tiff_finish(TIFF **tif);
 typedef struct gp__tiff_fields {
     uint32_t width, height;                 /* 0 when the tag is missing */
     uint16_t samples, bits, planar, format; /* libtiff's defaults when missing */
+    uint16_t photometric;                   /* PHOTOMETRIC_RGB when missing */
 } gp__tiff_fields;
+
+/* NULL if the fields are an ink map's colour model (RGB, or no photometric tag); else what the
+ * photometric interpretation says the file is ("CMYK", "greyscale", ...), for a message. */
+const char *gp__tiff_not_rgb(const gp__tiff_fields *f);
 
 /* Reads the fields of the open file's current directory. */
 void gp__tiff_get_fields(TIFF *tif, gp__tiff_fields *f);

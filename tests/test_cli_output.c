@@ -662,6 +662,162 @@ GP_TEST(restart_runs_only_this_program)
     }
 }
 
+/* ---- issue 19, items 10 and 11: messages, long names, links ---- */
+
+/* Item 10: a separation whose commit fails (a rename refused, injected with strace) prints the
+ * error alone, never first the line that says the job was written, for separate and for print
+ * --separate. */
+GP_TEST(failed_commit_prints_no_summary)
+{
+    need_strace();
+    const char *in = photo("in.pfm", "sunset", 32, 16);
+    char inks[1024], job[1024], err[1024];
+    snprintf(inks, sizeof inks, "%s", gpt_tmp("p.tif"));
+    snprintf(job, sizeof job, "%s", gpt_tmp("job.pdf"));
+    snprintf(err, sizeof err, "%s", gpt_tmp("err.txt"));
+    GPT_REQUIRE(run("print '%s' -o '%s' --frames 4 --iterations 1 -q", in, inks) == 0);
+    const char *commands[2][2] = {{"separate", ""}, {"print", "--frames 4 --iterations 1"}};
+    for (int k = 0; k < 2; k++) {
+        char cmd[8192];
+        if (k == 0)
+            snprintf(cmd, sizeof cmd,
+                     "strace -f -qq -o /dev/null -e trace=rename -e inject=rename:error=EIO:when=1 "
+                     "'%s' separate '%s' -o '%s' 2>'%s'",
+                     GP_CLI_PATH, inks, job, err);
+        else
+            snprintf(cmd, sizeof cmd,
+                     "strace -f -qq -o /dev/null -e trace=rename -e inject=rename:error=EIO:when=3 "
+                     "'%s' print '%s' -o '%s' %s --separate '%s' 2>'%s'",
+                     GP_CLI_PATH, in, inks, commands[k][1], job, err);
+        int st = system(cmd);
+        int rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+        FILE *fp = fopen(err, "rb");
+        GPT_REQUIRE(fp);
+        char text[8192];
+        size_t n = fread(text, 1, sizeof text - 1, fp);
+        fclose(fp);
+        text[n] = '\0';
+        GPT_CHECK_MSG(rc == 3, "%s: exit %d: %s", commands[k][0], rc, text);
+        GPT_CHECK_MSG(strstr(text, "cannot rename") != NULL, "%s: %s", commands[k][0], text);
+        GPT_CHECK_MSG(strstr(text, "PDF/X-4") == NULL, "%s printed a summary first: %s",
+                      commands[k][0], text);
+        GPT_CHECK(!gpt_file_exists(job));
+    }
+}
+
+/* Item 10: --separate "" is a usage error about --separate, not about the input image. */
+GP_TEST(empty_separate_names_the_option)
+{
+    const char *in = photo("in.pfm", "sunset", 32, 16);
+    int rc =
+        run("print '%s' -o '%s' --frames 4 --iterations 1 -q --separate ''", in, gpt_tmp("p.tif"));
+    GPT_CHECK_MSG(rc == 1, "exit %d: %s", rc, gpt_cli_stderr());
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "--separate") && !strstr(gpt_cli_stderr(), "in.pfm"),
+                  "%s", gpt_cli_stderr());
+}
+
+/* Item 10: ESC, BEL and other control bytes of a file name reach the terminal as \xHH, in the
+ * library's messages and the command's own. */
+GP_TEST(control_bytes_in_names_are_escaped)
+{
+    char name[1024];
+    snprintf(name, sizeof name, "%s", gpt_tmp("a\033[31mb\007c.pfm"));
+    int rc = run("info '%s'", name);
+    const char *err = gpt_cli_stderr();
+    GPT_CHECK_MSG(rc == 3, "exit %d", rc);
+    GPT_CHECK_MSG(strstr(err, "a\\x1b[31mb\\x07c.pfm") != NULL, "%s", err);
+    GPT_CHECK(strchr(err, '\033') == NULL && strchr(err, '\007') == NULL);
+    const char *in = photo("in.pfm", "sunset", 8, 4);
+    rc = run("convert '%s' '%s'", in, gpt_tmp("x\033y.bmpx"));
+    err = gpt_cli_stderr();
+    GPT_CHECK_MSG(rc == 1, "exit %d", rc);
+    GPT_CHECK_MSG(strstr(err, "x\\x1by.bmpx") != NULL && strchr(err, '\033') == NULL, "%s", err);
+}
+
+/* Item 10: a file name that is not UTF-8 is written into the report as U+FFFD, so that the
+ * report stays JSON (RFC 8259 text is UTF-8). */
+GP_TEST(invalid_utf8_name_in_report_is_escaped)
+{
+    const char *in = photo("in.pfm", "sunset", 16, 8);
+    char inks[1024], json[1024];
+    snprintf(inks, sizeof inks, "%s", gpt_tmp("x\377\303\251y.tif"));
+    snprintf(json, sizeof json, "%s", gpt_tmp("x\377\303\251y.json"));
+    int rc = run("print '%s' -o '%s' --frames 4 --iterations 1 -q", in, inks);
+    GPT_REQUIRE(rc == 0);
+    FILE *fp = fopen(json, "rb");
+    GPT_REQUIRE(fp);
+    static char text[1 << 20];
+    size_t n = fread(text, 1, sizeof text - 1, fp);
+    fclose(fp);
+    text[n] = '\0';
+    GPT_CHECK(memchr(text, 0377, n) == NULL);
+    GPT_CHECK_MSG(strstr(text, "x\\ufffd\303\251y.tif") != NULL, "no escaped name in %s", json);
+    /* and it still reads as the ink map's report */
+    rc = run("render '%s' -o '%s' --frame 0 -q", inks, gpt_tmp("f.png"));
+    GPT_CHECK_MSG(rc == 0, "render: exit %d: %s", rc, gpt_cli_stderr());
+}
+
+/* Item 10: an output path too long for the system is a usage error (exit 1). */
+GP_TEST(overlong_output_path_is_usage)
+{
+    const char *in = photo("in.pfm", "sunset", 8, 4);
+    static char name[6000];
+    size_t n = (size_t)snprintf(name, sizeof name, "%s/", gpt_tmpdir());
+    memset(name + n, 'a', 5000);
+    snprintf(name + n + 5000, sizeof name - n - 5000, ".pfm");
+    int rc = run("convert '%s' '%s'", in, name);
+    GPT_CHECK_MSG(rc == 1, "exit %d: %s", rc, gpt_cli_stderr());
+    GPT_CHECK(strstr(gpt_cli_stderr(), "too long") != NULL);
+}
+
+/* Item 10: report of a FIFO says it is one (it is read by seeking), not that it is missing. */
+GP_TEST(fifo_input_is_named_as_such)
+{
+    const char *fifo = gpt_tmp("in.fifo");
+    GPT_REQUIRE(mkfifo(fifo, 0600) == 0);
+    int rc = run("report '%s' -o '%s'", fifo, gpt_tmp("r.html"));
+    GPT_CHECK_MSG(rc == 2, "exit %d: %s", rc, gpt_cli_stderr());
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "in.fifo: is a FIFO") != NULL, "%s", gpt_cli_stderr());
+}
+
+/* Item 11: a legal file name of 245 bytes is written: its temporary's name stays within 255. */
+GP_TEST(long_legal_name_is_written)
+{
+    const char *in = photo("in.pfm", "sunset", 8, 4);
+    char base[300];
+    memset(base, 'b', 241);
+    snprintf(base + 241, sizeof base - 241, ".pfm");
+    char path[2048];
+    snprintf(path, sizeof path, "%s", gpt_tmp(base));
+    int rc = run("convert '%s' '%s' -q", in, path);
+    GPT_CHECK_MSG(rc == 0, "exit %d: %s", rc, gpt_cli_stderr());
+    GPT_CHECK(gpt_file_exists(path));
+    GPT_CHECK(gpt_dir_count_matching(gpt_tmpdir(), ".tmp-") == 0);
+}
+
+/* Item 11: only regular files are replaced: a dangling or looping symbolic link as the output
+ * is refused (exit 3) and stays a link. */
+GP_TEST(dangling_or_looping_link_output_is_refused)
+{
+    const char *in = photo("in.pfm", "sunset", 8, 4);
+    char dangling[1024], loop1[1024], loop2[1024];
+    snprintf(dangling, sizeof dangling, "%s", gpt_tmp("dangling.pfm"));
+    snprintf(loop1, sizeof loop1, "%s", gpt_tmp("loop1.pfm"));
+    snprintf(loop2, sizeof loop2, "%s", gpt_tmp("loop2.pfm"));
+    GPT_REQUIRE(symlink("missing/x.pfm", dangling) == 0);
+    GPT_REQUIRE(symlink("loop2.pfm", loop1) == 0 && symlink("loop1.pfm", loop2) == 0);
+    const char *links[2] = {dangling, loop1};
+    const char *says[2] = {"symbolic link to a missing file", "symbolic link that loops"};
+    for (int k = 0; k < 2; k++) {
+        int rc = run("convert '%s' '%s' -q", in, links[k]);
+        GPT_CHECK_MSG(rc == 3, "exit %d: %s", rc, gpt_cli_stderr());
+        GPT_CHECK_MSG(strstr(gpt_cli_stderr(), says[k]) != NULL, "%s", gpt_cli_stderr());
+        struct stat sb;
+        GPT_CHECK(lstat(links[k], &sb) == 0 && S_ISLNK(sb.st_mode));
+    }
+    GPT_CHECK(gpt_dir_count_matching(gpt_tmpdir(), ".tmp-") == 0);
+}
+
 GP_TEST_MAIN(GPT_CASE(device_is_written_not_replaced), GPT_CASE(fifo_output_is_written_into),
              GPT_CASE(no_output_replaces_an_input), GPT_CASE(outputs_of_a_run_appear_together),
              GPT_CASE(full_disk_leaves_the_old_pair), GPT_CASE(signals_leave_no_temporary),
@@ -670,4 +826,10 @@ GP_TEST_MAIN(GPT_CASE(device_is_written_not_replaced), GPT_CASE(fifo_output_is_w
              GPT_CASE(sigkill_between_renames_is_detected),
              GPT_CASE(concurrent_prints_of_two_images_leave_a_pair),
              GPT_CASE(closed_standard_streams_stay_out_of_outputs),
-             GPT_CASE(umask_applies_without_proc), GPT_CASE(restart_runs_only_this_program))
+             GPT_CASE(umask_applies_without_proc), GPT_CASE(restart_runs_only_this_program),
+             GPT_CASE(failed_commit_prints_no_summary), GPT_CASE(empty_separate_names_the_option),
+             GPT_CASE(control_bytes_in_names_are_escaped),
+             GPT_CASE(invalid_utf8_name_in_report_is_escaped),
+             GPT_CASE(overlong_output_path_is_usage), GPT_CASE(fifo_input_is_named_as_such),
+             GPT_CASE(long_legal_name_is_written),
+             GPT_CASE(dangling_or_looping_link_output_is_refused))

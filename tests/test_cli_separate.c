@@ -827,6 +827,82 @@ GP_TEST(page_past_the_pdf_or_pixel_limits_is_refused_at_once)
     }
 }
 
+/* Issue 19 item 10: an RGB ink profile with a damaged tone curve opens, but Little CMS cannot
+ * link it: the message names the ink profile, not the press profile. */
+GP_TEST(damaged_ink_profile_is_blamed)
+{
+    if (!gpt_file_exists(PRESS))
+        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_create(ctx, 8, 4, &m));
+    const char *inks = tmp_path("inks.tif");
+    GPT_OK(gp_inkmap_write(ctx, m, inks));
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+    /* sRGB from Little CMS, the type of its rTRC tag overwritten */
+    cmsHPROFILE h = cmsCreate_sRGBProfile();
+    cmsUInt32Number size = 0;
+    GPT_REQUIRE(h && cmsSaveProfileToMem(h, NULL, &size) && size > 200);
+    uint8_t *icc = malloc(size);
+    GPT_REQUIRE(icc && cmsSaveProfileToMem(h, icc, &size));
+    cmsCloseProfile(h);
+    uint32_t tags =
+        (uint32_t)icc[128] << 24 | (uint32_t)icc[129] << 16 | (uint32_t)icc[130] << 8 | icc[131];
+    bool hit = false;
+    for (uint32_t t = 0; t < tags && 132 + 12 * (t + 1) <= size; t++) {
+        const uint8_t *e = icc + 132 + 12 * t;
+        if (memcmp(e, "rTRC", 4) != 0)
+            continue;
+        uint32_t at = (uint32_t)e[4] << 24 | (uint32_t)e[5] << 16 | (uint32_t)e[6] << 8 | e[7];
+        GPT_REQUIRE(at + 4 <= size);
+        memset(icc + at, 0xff, 4);
+        hit = true;
+    }
+    GPT_REQUIRE(hit);
+    const char *bad = tmp_path("bad-rgb.icc");
+    gpt_write_file(bad, icc, size);
+    free(icc);
+    char args[4096];
+    snprintf(args, sizeof args, "separate '%s' -o '%s' --ink-profile '%s'", inks,
+             tmp_path("job.pdf"), bad);
+    int rc = gpt_cli(args);
+    const char *err = gpt_cli_stderr();
+    GPT_CHECK_MSG(rc == 2, "exit %d: %s", rc, err);
+    GPT_CHECK_MSG(strstr(err, "bad-rgb.icc: the ink profile") != NULL && !strstr(err, PRESS), "%s",
+                  err);
+}
+
+/* Issue 19 item 11: a CMYK TIFF has four samples too, but it is no ink map: separate and render
+ * refuse it by its photometric interpretation. */
+GP_TEST(cmyk_tiff_is_not_an_ink_map)
+{
+    if (!gpt_file_exists(PRESS))
+        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
+    const char *cmyk = tmp_path("cmyk.tif");
+    TIFF *tif = TIFFOpen(cmyk, "w");
+    GPT_REQUIRE(tif);
+    TIFFSetField(tif, TIFFTAG_IMAGEWIDTH, 8u);
+    TIFFSetField(tif, TIFFTAG_IMAGELENGTH, 4u);
+    TIFFSetField(tif, TIFFTAG_SAMPLESPERPIXEL, 4);
+    TIFFSetField(tif, TIFFTAG_BITSPERSAMPLE, 8);
+    TIFFSetField(tif, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_SEPARATED);
+    TIFFSetField(tif, TIFFTAG_INKSET, INKSET_CMYK);
+    TIFFSetField(tif, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
+    TIFFSetField(tif, TIFFTAG_ROWSPERSTRIP, 4u);
+    uint8_t row[8 * 4];
+    for (size_t i = 0; i < sizeof row; i++)
+        row[i] = (uint8_t)(i * 9);
+    for (uint32_t y = 0; y < 4; y++)
+        GPT_REQUIRE(TIFFWriteScanline(tif, row, y, 0) == 1);
+    TIFFClose(tif);
+    char args[4096];
+    snprintf(args, sizeof args, "separate '%s' -o '%s'", cmyk, tmp_path("job.pdf"));
+    check_refused(args, cmyk, "CMYK");
+    snprintf(args, sizeof args, "render '%s' -o '%s' --frame 0", cmyk, tmp_path("f.png"));
+    check_refused(args, cmyk, "CMYK");
+}
+
 /* print -o X.tif --separate X.pdf puts the print's report in X.json and the job's in
  * X-pdf.json; a --report that names the job's report is refused before anything is written. */
 GP_TEST(print_and_job_reports_must_differ)
@@ -951,4 +1027,5 @@ GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equa
              GPT_CASE(pdf_geometry_output_intent_and_metadata),
              GPT_CASE(spot_names_silver_and_16_bits), GPT_CASE(bad_input_is_refused),
              GPT_CASE(white_name_reserved_or_process_is_refused),
-             GPT_CASE(page_past_the_pdf_or_pixel_limits_is_refused_at_once))
+             GPT_CASE(page_past_the_pdf_or_pixel_limits_is_refused_at_once),
+             GPT_CASE(damaged_ink_profile_is_blamed), GPT_CASE(cmyk_tiff_is_not_an_ink_map))

@@ -98,11 +98,13 @@ GP_TEST(strips_give_the_job_of_the_whole_map)
         GPT_CHECK(cli_separate_rows(s, heights[k], data + (size_t)y * 97 * 4) == CLI_OK);
     capture c;
     capture_begin(&c);
-    int rc = cli_separate_end(s, true);
+    char done[CLI_DONE_LINE];
+    int rc = cli_separate_end(s, true, done);
     const char *said = capture_end(&c);
     GPT_CHECK(rc == CLI_OK);
-    GPT_CHECK_MSG(strstr(said, "job.tif: TIFF 97x150") != NULL && count_lines(said) == 1, "%s",
-                  said);
+    /* the line on the job is the caller's to print once the outputs are in place */
+    GPT_CHECK_MSG(said[0] == '\0', "%s", said);
+    GPT_CHECK_MSG(strstr(done, "job.tif: TIFF 97x150") != NULL && !strchr(done, '\n'), "%s", done);
     /* held with the run's other outputs until the run commits */
     GPT_CHECK(!gpt_file_exists(job) && !gpt_file_exists(report));
     GPT_OK(gp_ctx_commit_outputs(ctx));
@@ -136,7 +138,8 @@ GP_TEST(a_failed_strip_is_printed_once_and_leaves_nothing)
     capture_begin(&c);
     int first = cli_separate_rows(s, 11, data); /* one row too many */
     int again = cli_separate_rows(s, 10, data);
-    int ended = cli_separate_end(s, true);
+    char done[CLI_DONE_LINE];
+    int ended = cli_separate_end(s, true, done);
     const char *said = capture_end(&c);
     GPT_CHECK(first == CLI_USAGE && again == CLI_USAGE && ended == CLI_USAGE);
     GPT_CHECK_MSG(count_lines(said) == 1 && strstr(said, "job.pdf: ") &&
@@ -150,10 +153,10 @@ GP_TEST(a_failed_strip_is_printed_once_and_leaves_nothing)
     GPT_CHECK(cli_separate_begin(ctx, inks, job, 20, 30, false, &s) == CLI_OK);
     GPT_CHECK(cli_separate_rows(s, 7, data) == CLI_OK);
     capture_begin(&c);
-    ended = cli_separate_end(s, false);
+    ended = cli_separate_end(s, false, done);
     said = capture_end(&c);
-    GPT_CHECK(ended == CLI_OK && said[0] == '\0');
-    GPT_CHECK(cli_separate_end(NULL, true) == CLI_OK);
+    GPT_CHECK(ended == CLI_OK && said[0] == '\0' && done[0] == '\0');
+    GPT_CHECK(cli_separate_end(NULL, true, done) == CLI_OK);
     GPT_OK(gp_ctx_commit_outputs(ctx));
     GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == 0);
 
