@@ -232,13 +232,19 @@ gp__input_read_fd(gp_ctx *ctx, const char *path, int fd, bool regular, uint64_t 
             continue;
         }
         uint64_t total = 0;
-        gp__bound b = bound(buf, len, eof, &total);
+        int64_t dims[2] = {0, 0};
+        gp__bound b = bound(buf, len, eof, &total, dims);
         if (b == GP__BOUND_NONE)
             break;
         if (b == GP__BOUND_MORE) {
             step = len; /* the header goes on: read as much again */
             continue;
         }
+        /* The context's image limits, before any pixel is read, as a regular file's header
+         * meets them in its decoder. */
+        if (dims[0] > 0 && dims[1] > 0 &&
+            (st = gp__image_check_size(ctx, path, dims[0], dims[1])) != GP_OK)
+            break;
         if (total > max) {
             st = gp__fail(ctx, GP_ERR_LIMIT, path,
                           "its header describes %llu bytes, over the limit of %llu",

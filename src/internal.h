@@ -180,10 +180,12 @@ bool gp__pfm_sniff(const uint8_t *data, size_t size);
 #define GP_STREAM_TEXT_MAX (UINT64_C(64) << 20)
 
 /* How much of a stream an image may take, from the bytes read so far (`eof`: there are no
- * more): GP__BOUND_MORE (read more first), GP__BOUND_KNOWN (*total bytes at most) or
- * GP__BOUND_NONE (not an image we read: stop reading, the decoder will say why). */
+ * more): GP__BOUND_MORE (read more first), GP__BOUND_KNOWN (*total bytes at most, and in dims
+ * the width and height the header declares, {0, 0} where it declares none) or GP__BOUND_NONE
+ * (not an image we read: stop reading, the decoder will say why). */
 typedef enum gp__bound { GP__BOUND_MORE, GP__BOUND_KNOWN, GP__BOUND_NONE } gp__bound;
-typedef gp__bound (*gp__bound_fn)(const uint8_t *data, size_t len, bool eof, uint64_t *total);
+typedef gp__bound (*gp__bound_fn)(const uint8_t *data, size_t len, bool eof, uint64_t *total,
+                                  int64_t dims[2]);
 
 /* Opens `path` ("-": standard input) for reading without ever blocking in open: a FIFO is
  * given config.fifo_wait_ms to have something to read. Refuses directories, sockets and, if
@@ -224,7 +226,8 @@ const char *gp__temp_dir(void);
 /* ---- image streams (stream_bound.c) ---- */
 
 /* The bound of gp__input_read for an image: its format's header says how large it can be. */
-gp__bound gp__image_stream_bound(const uint8_t *data, size_t len, bool eof, uint64_t *total);
+gp__bound gp__image_stream_bound(const uint8_t *data, size_t len, bool eof, uint64_t *total,
+                                 int64_t dims[2]);
 
 /* Sets the context's subject (see gp_ctx_set_subject) for a call, keeping the old one in
  * `saved` (GP_MESSAGE_MAX / 2 bytes) for gp__subject_restore. */

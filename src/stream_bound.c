@@ -47,7 +47,7 @@ token(const uint8_t *data, size_t len, size_t *pos, char *out, size_t out_size)
 }
 
 static gp__bound
-pfm_bound(const uint8_t *data, size_t len, bool eof, uint64_t *total)
+pfm_bound(const uint8_t *data, size_t len, bool eof, uint64_t *total, int64_t dims[2])
 {
     size_t pos = 2;
     char w[32], h[32], scale[64];
@@ -63,12 +63,14 @@ pfm_bound(const uint8_t *data, size_t len, bool eof, uint64_t *total)
         return GP__BOUND_NONE;
     /* One whitespace byte ends the header; the samples follow. */
     *total = (uint64_t)pos + 1 + width * height * (data[1] == 'F' ? 3u : 1u) * 4u;
+    dims[0] = (int64_t)width;
+    dims[1] = (int64_t)height;
     return GP__BOUND_KNOWN;
 }
 
 /* Radiance: the header ends at an empty line; the resolution line gives height and width. */
 static gp__bound
-rgbe_bound(const uint8_t *data, size_t len, bool eof, uint64_t *total)
+rgbe_bound(const uint8_t *data, size_t len, bool eof, uint64_t *total, int64_t dims[2])
 {
     const uint8_t *blank = NULL;
     for (size_t i = 0; i + 1 < len; i++)
@@ -94,6 +96,10 @@ rgbe_bound(const uint8_t *data, size_t len, bool eof, uint64_t *total)
     /* A scanline at worst: its 4-byte marker, then per channel a count byte per 128 bytes. */
     const uint64_t header = (uint64_t)(nl + 1 - data);
     *total = header + first * (16 + second * 5) + SLACK;
+    /* "-Y H +X W" is the usual order; an X first is a transposed image, X still the width */
+    const bool y_first = a1 == 'Y' || a1 == 'y';
+    dims[0] = (int64_t)(y_first ? second : first);
+    dims[1] = (int64_t)(y_first ? first : second);
     return GP__BOUND_KNOWN;
 }
 
@@ -132,7 +138,7 @@ quiet(exr_const_context_t e, exr_result_t code, const char *msg)
 
 /* The bytes every part's pixels take unpacked, by the header's windows and channels. */
 static uint64_t
-exr_pixel_bytes(exr_context_t e, int parts)
+exr_pixel_bytes(exr_context_t e, int parts, int64_t dims[2])
 {
     uint64_t sum = 0;
     for (int part = 0; part < parts; part++) {
@@ -145,6 +151,9 @@ exr_pixel_bytes(exr_context_t e, int parts)
             return UINT64_MAX;
         uint64_t w = (uint64_t)((int64_t)dw.max.x - dw.min.x + 1);
         uint64_t h = (uint64_t)((int64_t)dw.max.y - dw.min.y + 1);
+        /* the widest and the tallest part: any may be the one read */
+        dims[0] = (int64_t)w > dims[0] ? (int64_t)w : dims[0];
+        dims[1] = (int64_t)h > dims[1] ? (int64_t)h : dims[1];
         uint64_t bytes = 0;
         for (int c = 0; c < ch->num_channels; c++)
             bytes += (ch->entries[c].pixel_type == EXR_PIXEL_HALF ? 2u : 4u);
@@ -160,7 +169,7 @@ exr_pixel_bytes(exr_context_t e, int parts)
 }
 
 static gp__bound
-exr_bound(const uint8_t *data, size_t len, bool eof, uint64_t *total)
+exr_bound(const uint8_t *data, size_t len, bool eof, uint64_t *total, int64_t dims[2])
 {
     partial p = {data, len, false};
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
@@ -179,7 +188,7 @@ exr_bound(const uint8_t *data, size_t len, bool eof, uint64_t *total)
                 if (exr_get_chunk_count(e, part, &n) == EXR_ERR_SUCCESS && n > 0)
                     chunks += (uint64_t)n;
             }
-            pixels = exr_pixel_bytes(e, parts);
+            pixels = exr_pixel_bytes(e, parts, dims);
         }
         /* Each chunk: its offset-table entry and a leader of at most 28 bytes (deep, tiled). */
         uint64_t packed = pixels > UINT64_MAX / 2 ? UINT64_MAX : pixels * 2;
@@ -195,13 +204,14 @@ exr_bound(const uint8_t *data, size_t len, bool eof, uint64_t *total)
 }
 
 gp__bound
-gp__image_stream_bound(const uint8_t *data, size_t len, bool eof, uint64_t *total)
+gp__image_stream_bound(const uint8_t *data, size_t len, bool eof, uint64_t *total, int64_t dims[2])
 {
+    dims[0] = dims[1] = 0;
     if (gp__exr_sniff(data, len))
-        return exr_bound(data, len, eof, total);
+        return exr_bound(data, len, eof, total, dims);
     if (gp__pfm_sniff(data, len))
-        return pfm_bound(data, len, eof, total);
+        return pfm_bound(data, len, eof, total, dims);
     if (gp__rgbe_sniff(data, len))
-        return rgbe_bound(data, len, eof, total);
+        return rgbe_bound(data, len, eof, total, dims);
     return len < 16 && !eof ? GP__BOUND_MORE : GP__BOUND_NONE;
 }

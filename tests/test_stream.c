@@ -9,6 +9,7 @@
 #include "internal.h"
 #include "tiff_open.h"
 
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -735,6 +736,56 @@ GP_TEST(stream_header_allocates_only_what_arrives)
     gpt_ctx_destroy(ctx);
 }
 
+/* Issue 19, item 5's rest: a stream's header meets the context's image limits (width, height,
+ * pixels) before any pixel is read, as a regular file's does. A pipe declares 20000 x 20000
+ * (within the default limits, 4.8 GB of floats) and goes on sending zeros; under a limit of
+ * 10^6 pixels the read stops at the header with the limit's message and the writer is told
+ * (EPIPE) after a few MiB at most, where the read used to take the stream up to the
+ * allocation cap. */
+GP_TEST(stream_header_meets_the_image_limits)
+{
+    static const char *const headers[] = {
+        "PF\n20000 20000\n-1\n", "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 20000 +X 20000\n"};
+    for (int k = 0; k < 2; k++) {
+        int fds[2];
+        GPT_REQUIRE(pipe(fds) == 0);
+        fflush(NULL);
+        pid_t pid = fork();
+        GPT_REQUIRE(pid >= 0);
+        if (pid == 0) {
+            signal(SIGPIPE, SIG_IGN);
+            close(fds[0]);
+            static char zeros[65536];
+            size_t n = strlen(headers[k]);
+            bool ok = write(fds[1], headers[k], n) == (ssize_t)n;
+            long sent = 0;
+            while (ok && sent < 4096) /* 256 MiB at most */
+                ok = write(fds[1], zeros, sizeof zeros) == (ssize_t)sizeof zeros && ++sent;
+            _exit(sent < 64 ? 0 : 1); /* stopped within 4 MiB */
+        }
+        close(fds[1]);
+        gp_ctx_config config = GP_CTX_CONFIG_INIT;
+        config.max_alloc_bytes = (uint64_t)64 << 20;
+        config.max_pixels = 1000000;
+        gp_ctx *ctx = gpt_ctx_from(&config);
+        char path[64];
+        snprintf(path, sizeof path, "/dev/fd/%d", fds[0]);
+        gp_image *img = NULL;
+        gp_status st = gp_image_read(ctx, path, &img);
+        GPT_CHECK_MSG(st == GP_ERR_LIMIT, "%s: %s", gp_status_name(st), gpt_last_message());
+        GPT_CHECK_MSG(strstr(gpt_last_message(), "20000x20000 is 400000000 pixels, more than the "
+                                                 "limit of 1000000") != NULL,
+                      "%s", gpt_last_message());
+        GPT_CHECK(img == NULL);
+        close(fds[0]);
+        int status = 0;
+        GPT_REQUIRE(waitpid(pid, &status, 0) == pid);
+        GPT_CHECK_MSG(WIFEXITED(status) && WEXITSTATUS(status) == 0,
+                      "header %d: the writer sent more than 4 MiB", k);
+        gpt_ctx_destroy(ctx);
+    }
+}
+
 GP_TEST_MAIN(GPT_CASE(stream_header_allocates_only_what_arrives), GPT_CASE(tiff_strips_equal_whole),
              GPT_CASE(png_strips_equal_whole), GPT_CASE(exr_strips_equal_whole),
              GPT_CASE(rgbe_strips_equal_whole), GPT_CASE(pfm_strips_equal_whole),
@@ -743,4 +794,4 @@ GP_TEST_MAIN(GPT_CASE(stream_header_allocates_only_what_arrives), GPT_CASE(tiff_
              GPT_CASE(failed_write_leaves_nothing), GPT_CASE(held_writer_waits_for_commit),
              GPT_CASE(truncated_inkmap_fails), GPT_CASE(damaged_strip_fails_on_read),
              GPT_CASE(allocation_failures), GPT_CASE(render_rows_equal_render_frame),
-             GPT_CASE(cli_render_frame_streams))
+             GPT_CASE(cli_render_frame_streams), GPT_CASE(stream_header_meets_the_image_limits))
