@@ -75,11 +75,46 @@ open_profile(gp__sep_color *c, const char *path, const char *kind, uint8_t **byt
         return gp__fail(c->ctx, GP_ERR_BAD_INPUT, path,
                         "broken ICC profile: its header says %u bytes, the file has %zu", declared,
                         *size);
+    /* The tag table and every tag it lists lie inside the profile (ICC.1:2010, 7.3): Little
+     * CMS reads a tag only when asked, and the profile is embedded in the job whole, so one
+     * that points past its end would otherwise go to the press. */
+    const uint8_t *b = *bytes;
+    uint32_t tags =
+        (uint32_t)b[128] << 24 | (uint32_t)b[129] << 16 | (uint32_t)b[130] << 8 | b[131];
+    if ((uint64_t)tags * 12 + 132 > declared)
+        return gp__fail(c->ctx, GP_ERR_BAD_INPUT, path,
+                        "broken ICC profile: a table of %u tags does not fit in its %u bytes", tags,
+                        declared);
+    for (uint32_t t = 0; t < tags; t++) {
+        const uint8_t *e = b + 132 + 12 * (size_t)t;
+        uint32_t at = (uint32_t)e[4] << 24 | (uint32_t)e[5] << 16 | (uint32_t)e[6] << 8 | e[7];
+        uint32_t len = (uint32_t)e[8] << 24 | (uint32_t)e[9] << 16 | (uint32_t)e[10] << 8 | e[11];
+        if ((uint64_t)at + len > declared || at < 132) {
+            char sig[5];
+            for (int i = 0; i < 4; i++)
+                sig[i] = e[i] >= 0x20 && e[i] < 0x7f ? (char)e[i] : '?';
+            sig[4] = '\0';
+            return gp__fail(c->ctx, GP_ERR_BAD_INPUT, path,
+                            "broken ICC profile: tag '%s' (%u bytes at byte %u) lies outside its "
+                            "%u bytes",
+                            sig, len, at, declared);
+        }
+    }
     c->sink.reason[0] = '\0';
     *out = cmsOpenProfileFromMemTHR(c->lcms, *bytes, (cmsUInt32Number)*size);
     if (!*out)
         return gp__fail(c->ctx, GP_ERR_BAD_INPUT, path, "not a usable ICC profile for the %s: %s",
                         kind, lcms_reason(c, "Little CMS cannot read it"));
+    /* The description names the profile in the job and its report: a damaged one is refused
+     * rather than left out. */
+    if (cmsIsTag(*out, cmsSigProfileDescriptionTag) &&
+        !cmsReadTag(*out, cmsSigProfileDescriptionTag)) {
+        cmsCloseProfile(*out);
+        *out = NULL;
+        return gp__fail(c->ctx, GP_ERR_BAD_INPUT, path,
+                        "broken ICC profile: its description tag cannot be read (%s)",
+                        lcms_reason(c, "Little CMS cannot read it"));
+    }
     return GP_OK;
 }
 

@@ -873,6 +873,57 @@ GP_TEST(damaged_ink_profile_is_blamed)
                   err);
 }
 
+/* Issue 19 item 11: a press profile is embedded in the job whole, so one whose tag table points
+ * past its end, or whose description cannot be read, is refused (exit 2, naming it), where it
+ * was embedded silently. */
+GP_TEST(press_profile_with_broken_tags_is_refused)
+{
+    if (!gpt_file_exists(PRESS))
+        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_create(ctx, 8, 4, &m));
+    const char *inks = tmp_path("inks.tif");
+    GPT_OK(gp_inkmap_write(ctx, m, inks));
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+    size_t size = 0;
+    uint8_t *icc = sep_slurp(PRESS, &size);
+    GPT_REQUIRE(icc && size > 200);
+    uint32_t tags =
+        (uint32_t)icc[128] << 24 | (uint32_t)icc[129] << 16 | (uint32_t)icc[130] << 8 | icc[131];
+    GPT_REQUIRE(tags > 1 && 132 + 12 * (size_t)tags <= size);
+    char args[4096];
+    for (int k = 0; k < 2; k++) {
+        uint8_t *copy = malloc(size);
+        GPT_REQUIRE(copy);
+        memcpy(copy, icc, size);
+        bool hit = false;
+        for (uint32_t t = 0; t < tags; t++) {
+            uint8_t *e = copy + 132 + 12 * (size_t)t;
+            uint32_t at = (uint32_t)e[4] << 24 | (uint32_t)e[5] << 16 | (uint32_t)e[6] << 8 | e[7];
+            if (k == 0 && t == tags - 1) {
+                /* the last tag's data moved past the end */
+                uint32_t past = (uint32_t)size + 100;
+                for (int i = 0; i < 4; i++)
+                    e[4 + i] = (uint8_t)(past >> (24 - 8 * i));
+                hit = true;
+            } else if (k == 1 && memcmp(e, "desc", 4) == 0 && at + 4 <= size) {
+                memset(copy + at, 0xff, 4); /* the description's type: no type at all */
+                hit = true;
+            }
+        }
+        GPT_REQUIRE(hit);
+        const char *bad = tmp_path(k == 0 ? "past-end.icc" : "bad-desc.icc");
+        gpt_write_file(bad, copy, size);
+        free(copy);
+        snprintf(args, sizeof args, "separate '%s' -o '%s' --press-profile '%s'", inks,
+                 tmp_path("job.pdf"), bad);
+        check_refused(args, bad, k == 0 ? "lies outside" : "description");
+    }
+    free(icc);
+}
+
 /* Issue 19 item 11: a CMYK TIFF has four samples too, but it is no ink map: separate and render
  * refuse it by its photometric interpretation. */
 GP_TEST(cmyk_tiff_is_not_an_ink_map)
@@ -1028,4 +1079,5 @@ GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equa
              GPT_CASE(spot_names_silver_and_16_bits), GPT_CASE(bad_input_is_refused),
              GPT_CASE(white_name_reserved_or_process_is_refused),
              GPT_CASE(page_past_the_pdf_or_pixel_limits_is_refused_at_once),
-             GPT_CASE(damaged_ink_profile_is_blamed), GPT_CASE(cmyk_tiff_is_not_an_ink_map))
+             GPT_CASE(damaged_ink_profile_is_blamed), GPT_CASE(cmyk_tiff_is_not_an_ink_map),
+             GPT_CASE(press_profile_with_broken_tags_is_refused))

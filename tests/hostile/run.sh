@@ -244,7 +244,26 @@ set +m
 "$G" convert "$DATA/hdri/night.exr" "$I/night.pfm" -q
 hostile concurrent "0" "for f in sunset night sunset night; do \$G print $I/\$f.pfm -o $O/same.tif --frames 4 --iterations 1 -q & done; wait; \$G eval $O/same.tif --hdr \$(grep -o '\"path\": *\"[^\"]*\"' $O/same.json | head -1 | sed 's/^\"path\": *\"\\(.*\\)\"\$/\\1/') --frames 4 -q >/dev/null"
 
-# 7. memory limits (not under AddressSanitizer, which cannot run under ulimit -v)
+# 7. separate's settings and odd outputs (issue 19, items 4, 9 and 11)
+for name in All None Cyan Magenta Yellow Black cyan; do
+  hostile separate "1" "\$G separate $I/inks.tif -o $O/j.pdf --white-name $name"
+done
+hostile separate "2" "\$G separate $I/inks.tif -o $O/j.pdf --bleed-mm 100 --dpi 100000"
+hostile separate "1" "\$G separate $I/inks.tif -o $O/j.pdf --dpi 1"
+ln -s missing/x.pfm "$O/dangling.pfm"
+ln -s loop2.pfm "$O/loop1.pfm"
+ln -s loop1.pfm "$O/loop2.pfm"
+for link in dangling loop1; do
+  hostile odd-paths "3" "\$G convert $I/sunset.pfm $O/$link.pfm"
+  hostile odd-paths "0" "[ -L $O/$link.pfm ]"
+done
+rm -f "$O/dangling.pfm" "$O/loop1.pfm" "$O/loop2.pfm"
+long=$(printf 'b%.0s' $(seq 241)).pfm
+hostile odd-paths "0" "\$G convert $I/sunset.pfm $O/$long -q && [ -f $O/$long ]"
+rm -f "$O/$long"
+hostile odd-paths "1" "\$G convert $I/sunset.pfm $O/$(printf 'a%.0s' $(seq 5000)).pfm"
+
+# 8. memory limits (not under AddressSanitizer, which cannot run under ulimit -v)
 if [ "$SANITIZED" != "--sanitized" ]; then
   for v in 30000 45000 60000 90000 150000; do
     for c in "info $I/city.exr" "convert $I/city.exr $O/m.pfm" \
