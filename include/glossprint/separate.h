@@ -113,8 +113,12 @@ typedef struct gp_separation_info {
  * Separates an ink map file (a TIFF of 8- or 16-bit r, g, b, white samples, as gp_inkmap_write
  * and `glossprint print` write it) into `out_path`, reading it strip by strip. A map without a
  * white sample, a profile that is not RGB (ink) or CMYK (press), or a broken ICC file fails with
- * GP_ERR_BAD_INPUT or GP_ERR_UNSUPPORTED naming the file; the output is written atomically, so
- * a failed call leaves no file. `config` may be NULL for the defaults. `info` may be NULL.
+ * GP_ERR_BAD_INPUT or GP_ERR_UNSUPPORTED naming the file; so does a TIFF that is not RGB (a
+ * CMYK TIFF), and a profile whose tags lie outside it or whose description cannot be read.
+ * Before anything is written, a PDF page past 14,400 units (200 inches) a side, bleed included
+ * (ISO 32000-1, Annex C), fails with GP_ERR_INVALID_ARG, and plates, bleed included, past the
+ * context's width, height or pixel limits with GP_ERR_LIMIT. The output is written atomically,
+ * so a failed call leaves no file. `config` may be NULL for the defaults. `info` may be NULL.
  * Errors: GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_BAD_INPUT, GP_ERR_UNSUPPORTED, GP_ERR_LIMIT,
  * GP_ERR_NOMEM.
  */
