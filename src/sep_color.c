@@ -75,11 +75,46 @@ open_profile(gp__sep_color *c, const char *path, const char *kind, uint8_t **byt
         return gp__fail(c->ctx, GP_ERR_BAD_INPUT, path,
                         "broken ICC profile: its header says %u bytes, the file has %zu", declared,
                         *size);
+    /* The tag table and every tag it lists lie inside the profile (ICC.1:2010, 7.3): Little
+     * CMS reads a tag only when asked, and the profile is embedded in the job whole, so one
+     * that points past its end would otherwise go to the press. */
+    const uint8_t *b = *bytes;
+    uint32_t tags =
+        (uint32_t)b[128] << 24 | (uint32_t)b[129] << 16 | (uint32_t)b[130] << 8 | b[131];
+    if ((uint64_t)tags * 12 + 132 > declared)
+        return gp__fail(c->ctx, GP_ERR_BAD_INPUT, path,
+                        "broken ICC profile: a table of %u tags does not fit in its %u bytes", tags,
+                        declared);
+    for (uint32_t t = 0; t < tags; t++) {
+        const uint8_t *e = b + 132 + 12 * (size_t)t;
+        uint32_t at = (uint32_t)e[4] << 24 | (uint32_t)e[5] << 16 | (uint32_t)e[6] << 8 | e[7];
+        uint32_t len = (uint32_t)e[8] << 24 | (uint32_t)e[9] << 16 | (uint32_t)e[10] << 8 | e[11];
+        if ((uint64_t)at + len > declared || at < 132) {
+            char sig[5];
+            for (int i = 0; i < 4; i++)
+                sig[i] = e[i] >= 0x20 && e[i] < 0x7f ? (char)e[i] : '?';
+            sig[4] = '\0';
+            return gp__fail(c->ctx, GP_ERR_BAD_INPUT, path,
+                            "broken ICC profile: tag '%s' (%u bytes at byte %u) lies outside its "
+                            "%u bytes",
+                            sig, len, at, declared);
+        }
+    }
     c->sink.reason[0] = '\0';
     *out = cmsOpenProfileFromMemTHR(c->lcms, *bytes, (cmsUInt32Number)*size);
     if (!*out)
         return gp__fail(c->ctx, GP_ERR_BAD_INPUT, path, "not a usable ICC profile for the %s: %s",
                         kind, lcms_reason(c, "Little CMS cannot read it"));
+    /* The description names the profile in the job and its report: a damaged one is refused
+     * rather than left out. */
+    if (cmsIsTag(*out, cmsSigProfileDescriptionTag) &&
+        !cmsReadTag(*out, cmsSigProfileDescriptionTag)) {
+        cmsCloseProfile(*out);
+        *out = NULL;
+        return gp__fail(c->ctx, GP_ERR_BAD_INPUT, path,
+                        "broken ICC profile: its description tag cannot be read (%s)",
+                        lcms_reason(c, "Little CMS cannot read it"));
+    }
     return GP_OK;
 }
 
@@ -205,6 +240,43 @@ open_all(gp__sep_color *c, const gp_separate_config *cfg, gp_separation_info *in
     return GP_OK;
 }
 
+/* Whether `h` links to Lab for `intent`, in the direction given (Little CMS reads a profile's
+ * tags only when a transform needs them, so this is where a damaged table shows). */
+static bool
+links_to_lab(gp__sep_color *c, cmsHPROFILE h, bool from_h, cmsUInt32Number fmt, int intent)
+{
+    cmsHPROFILE lab = cmsCreateLab4ProfileTHR(c->lcms, NULL);
+    if (!lab)
+        return true; /* no answer: blame no one for it */
+    cmsHTRANSFORM xf = from_h ? cmsCreateTransformTHR(c->lcms, h, fmt, lab, TYPE_Lab_DBL,
+                                                      (cmsUInt32Number)intent, cmsFLAGS_NOCACHE)
+                              : cmsCreateTransformTHR(c->lcms, lab, TYPE_Lab_DBL, h, fmt,
+                                                      (cmsUInt32Number)intent, cmsFLAGS_NOCACHE);
+    cmsCloseProfile(lab);
+    if (xf)
+        cmsDeleteTransform(xf);
+    return xf != NULL;
+}
+
+/* The transform could not be made: blames the profile that does not link on its own (a damaged
+ * ink profile used to be reported as the press profile's fault), or both when each does. */
+static gp_status
+transform_failed(gp__sep_color *c, const gp_separate_config *cfg)
+{
+    char reason[sizeof c->sink.reason];
+    snprintf(reason, sizeof reason, "%s", lcms_reason(c, "unknown reason"));
+    const char *press = cfg->press_profile ? cfg->press_profile : GP_SEPARATE_DEFAULT_PRESS_PROFILE;
+    if (cfg->ink_profile && !links_to_lab(c, c->in, true, TYPE_RGB_8, cfg->intent))
+        return gp__fail(c->ctx, GP_ERR_UNSUPPORTED, cfg->ink_profile,
+                        "the ink profile cannot be used (Little CMS: %s)", reason);
+    if (!links_to_lab(c, c->out, false, TYPE_CMYK_8, cfg->intent) || !cfg->ink_profile)
+        return gp__fail(c->ctx, GP_ERR_UNSUPPORTED, press,
+                        "the press profile cannot be used (Little CMS: %s)", reason);
+    return gp__fail(c->ctx, GP_ERR_UNSUPPORTED, cfg->ink_profile,
+                    "Little CMS cannot link the ink profile to the press profile %s: %s", press,
+                    reason);
+}
+
 gp_status
 gp__sep_color_open(gp_ctx *ctx, const gp_separate_config *cfg, gp_separation_info *info,
                    gp__sep_color **out)
@@ -244,9 +316,7 @@ gp__sep_color_open(gp_ctx *ctx, const gp_separate_config *cfg, gp_separation_inf
         c->xf = cmsCreateTransformTHR(c->lcms, c->in, in_fmt, c->out, out_fmt,
                                       (cmsUInt32Number)cfg->intent, flags);
         if (!c->xf)
-            st = gp__fail(ctx, GP_ERR_UNSUPPORTED, info->press_profile,
-                          "Little CMS cannot make the transform: %s",
-                          lcms_reason(c, "unknown reason"));
+            st = transform_failed(c, cfg);
     }
     if (st != GP_OK) {
         gp__sep_color_close(c);

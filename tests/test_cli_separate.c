@@ -754,6 +754,208 @@ GP_TEST(bad_input_is_refused)
     gpt_ctx_destroy(ctx);
 }
 
+/* Issue 19 item 9: a white named All or None (reserved by PDF: every plate, no plate) or after
+ * a process colorant (a second Cyan in the DeviceN array) is a usage error, exit 1, one line
+ * naming the name, and nothing is written, for the PDF and the TIFF alike. */
+GP_TEST(white_name_reserved_or_process_is_refused)
+{
+    if (!gpt_file_exists(PRESS))
+        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_create(ctx, 8, 4, &m));
+    for (size_t i = 0; i < 8 * 4 * 4; i++)
+        gp_inkmap_data(m)[i] = (uint8_t)(i * 11);
+    const char *inks = tmp_path("inks.tif");
+    GPT_OK(gp_inkmap_write(ctx, m, inks));
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+    const char *names[] = {"All", "None", "Cyan", "Magenta", "Yellow", "Black", "black", "NONE"};
+    const char *jobs[] = {"job.pdf", "job.tif"};
+    char args[4096];
+    for (size_t j = 0; j < 2; j++)
+        for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+            const char *job = tmp_path(jobs[j]);
+            snprintf(args, sizeof args, "separate '%s' -o '%s' --quiet --white-name '%s'", inks,
+                     job, names[i]);
+            int before = gpt_dir_count(gpt_tmpdir());
+            int rc = gpt_cli(args);
+            const char *err = gpt_cli_stderr();
+            char quoted[64];
+            snprintf(quoted, sizeof quoted, "'%s'", names[i]);
+            GPT_CHECK_MSG(rc == 1, "glossprint %s: exit %d (%s)", args, rc, err);
+            GPT_CHECK_MSG(strstr(err, quoted) && strstr(err, job), "'%s' does not name %s", err,
+                          quoted);
+            size_t len = strlen(err);
+            GPT_CHECK_MSG(len > 0 && strchr(err, '\n') == err + len - 1, "not one line: %s", err);
+            GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == before);
+            GPT_CHECK(!gpt_file_exists(job));
+        }
+    /* a name that only contains one of them is a name of its own */
+    cli_ok("separate '%s' -o '%s' --quiet --white-name 'Cyan White'", inks, tmp_path("ok.pdf"));
+}
+
+/* Issue 19 item 4, the issue's commands: a 788,000-pixel-square page (--bleed-mm 100 at
+ * --dpi 100000) is past the context's pixel limit, exit 2, and a 256-pixel map at --dpi 1
+ * (18,432 units) is past PDF's 14,400, exit 1; both at once, with one line and no file. */
+GP_TEST(page_past_the_pdf_or_pixel_limits_is_refused_at_once)
+{
+    if (!gpt_file_exists(PRESS))
+        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_create(ctx, 256, 8, &m));
+    for (size_t i = 0; i < 256 * 8 * 4; i++)
+        gp_inkmap_data(m)[i] = (uint8_t)(i * 13);
+    const char *inks = tmp_path("inks.tif");
+    GPT_OK(gp_inkmap_write(ctx, m, inks));
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+    const char *job = tmp_path("job.pdf");
+    const char *opts[2] = {"--bleed-mm 100 --dpi 100000", "--dpi 1"};
+    const int want[2] = {2, 1};
+    const char *says[2] = {"pixels", "14400 units"};
+    char args[4096];
+    for (int k = 0; k < 2; k++) {
+        snprintf(args, sizeof args, "separate '%s' -o '%s' --quiet %s", inks, job, opts[k]);
+        int before = gpt_dir_count(gpt_tmpdir());
+        int rc = gpt_cli_timed(60, args);
+        const char *err = gpt_cli_stderr();
+        GPT_CHECK_MSG(rc == want[k], "glossprint %s: exit %d (%s)", args, rc, err);
+        GPT_CHECK_MSG(strstr(err, job) && strstr(err, says[k]), "'%s' does not say %s", err,
+                      says[k]);
+        GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == before);
+        GPT_CHECK(!gpt_file_exists(job));
+    }
+}
+
+/* Issue 19 item 10: an RGB ink profile with a damaged tone curve opens, but Little CMS cannot
+ * link it: the message names the ink profile, not the press profile. */
+GP_TEST(damaged_ink_profile_is_blamed)
+{
+    if (!gpt_file_exists(PRESS))
+        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_create(ctx, 8, 4, &m));
+    const char *inks = tmp_path("inks.tif");
+    GPT_OK(gp_inkmap_write(ctx, m, inks));
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+    /* sRGB from Little CMS, the type of its rTRC tag overwritten */
+    cmsHPROFILE h = cmsCreate_sRGBProfile();
+    cmsUInt32Number size = 0;
+    GPT_REQUIRE(h && cmsSaveProfileToMem(h, NULL, &size) && size > 200);
+    uint8_t *icc = malloc(size);
+    GPT_REQUIRE(icc && cmsSaveProfileToMem(h, icc, &size));
+    cmsCloseProfile(h);
+    uint32_t tags =
+        (uint32_t)icc[128] << 24 | (uint32_t)icc[129] << 16 | (uint32_t)icc[130] << 8 | icc[131];
+    bool hit = false;
+    for (uint32_t t = 0; t < tags && 132 + 12 * (t + 1) <= size; t++) {
+        const uint8_t *e = icc + 132 + 12 * t;
+        if (memcmp(e, "rTRC", 4) != 0)
+            continue;
+        uint32_t at = (uint32_t)e[4] << 24 | (uint32_t)e[5] << 16 | (uint32_t)e[6] << 8 | e[7];
+        GPT_REQUIRE(at + 4 <= size);
+        memset(icc + at, 0xff, 4);
+        hit = true;
+    }
+    GPT_REQUIRE(hit);
+    const char *bad = tmp_path("bad-rgb.icc");
+    gpt_write_file(bad, icc, size);
+    free(icc);
+    char args[4096];
+    snprintf(args, sizeof args, "separate '%s' -o '%s' --ink-profile '%s'", inks,
+             tmp_path("job.pdf"), bad);
+    int rc = gpt_cli(args);
+    const char *err = gpt_cli_stderr();
+    GPT_CHECK_MSG(rc == 2, "exit %d: %s", rc, err);
+    GPT_CHECK_MSG(strstr(err, "bad-rgb.icc: the ink profile") != NULL && !strstr(err, PRESS), "%s",
+                  err);
+}
+
+/* Issue 19 item 11: a press profile is embedded in the job whole, so one whose tag table points
+ * past its end, or whose description cannot be read, is refused (exit 2, naming it), where it
+ * was embedded silently. */
+GP_TEST(press_profile_with_broken_tags_is_refused)
+{
+    if (!gpt_file_exists(PRESS))
+        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_create(ctx, 8, 4, &m));
+    const char *inks = tmp_path("inks.tif");
+    GPT_OK(gp_inkmap_write(ctx, m, inks));
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+    size_t size = 0;
+    uint8_t *icc = sep_slurp(PRESS, &size);
+    GPT_REQUIRE(icc && size > 200);
+    uint32_t tags =
+        (uint32_t)icc[128] << 24 | (uint32_t)icc[129] << 16 | (uint32_t)icc[130] << 8 | icc[131];
+    GPT_REQUIRE(tags > 1 && 132 + 12 * (size_t)tags <= size);
+    char args[4096];
+    for (int k = 0; k < 2; k++) {
+        uint8_t *copy = malloc(size);
+        GPT_REQUIRE(copy);
+        memcpy(copy, icc, size);
+        bool hit = false;
+        for (uint32_t t = 0; t < tags; t++) {
+            uint8_t *e = copy + 132 + 12 * (size_t)t;
+            uint32_t at = (uint32_t)e[4] << 24 | (uint32_t)e[5] << 16 | (uint32_t)e[6] << 8 | e[7];
+            if (k == 0 && t == tags - 1) {
+                /* the last tag's data moved past the end */
+                uint32_t past = (uint32_t)size + 100;
+                for (int i = 0; i < 4; i++)
+                    e[4 + i] = (uint8_t)(past >> (24 - 8 * i));
+                hit = true;
+            } else if (k == 1 && memcmp(e, "desc", 4) == 0 && at + 4 <= size) {
+                memset(copy + at, 0xff, 4); /* the description's type: no type at all */
+                hit = true;
+            }
+        }
+        GPT_REQUIRE(hit);
+        const char *bad = tmp_path(k == 0 ? "past-end.icc" : "bad-desc.icc");
+        gpt_write_file(bad, copy, size);
+        free(copy);
+        snprintf(args, sizeof args, "separate '%s' -o '%s' --press-profile '%s'", inks,
+                 tmp_path("job.pdf"), bad);
+        check_refused(args, bad, k == 0 ? "lies outside" : "description");
+    }
+    free(icc);
+}
+
+/* Issue 19 item 11: a CMYK TIFF has four samples too, but it is no ink map: separate and render
+ * refuse it by its photometric interpretation. */
+GP_TEST(cmyk_tiff_is_not_an_ink_map)
+{
+    if (!gpt_file_exists(PRESS))
+        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
+    const char *cmyk = tmp_path("cmyk.tif");
+    TIFF *tif = TIFFOpen(cmyk, "w");
+    GPT_REQUIRE(tif);
+    TIFFSetField(tif, TIFFTAG_IMAGEWIDTH, 8u);
+    TIFFSetField(tif, TIFFTAG_IMAGELENGTH, 4u);
+    TIFFSetField(tif, TIFFTAG_SAMPLESPERPIXEL, 4);
+    TIFFSetField(tif, TIFFTAG_BITSPERSAMPLE, 8);
+    TIFFSetField(tif, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_SEPARATED);
+    TIFFSetField(tif, TIFFTAG_INKSET, INKSET_CMYK);
+    TIFFSetField(tif, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
+    TIFFSetField(tif, TIFFTAG_ROWSPERSTRIP, 4u);
+    uint8_t row[8 * 4];
+    for (size_t i = 0; i < sizeof row; i++)
+        row[i] = (uint8_t)(i * 9);
+    for (uint32_t y = 0; y < 4; y++)
+        GPT_REQUIRE(TIFFWriteScanline(tif, row, y, 0) == 1);
+    TIFFClose(tif);
+    char args[4096];
+    snprintf(args, sizeof args, "separate '%s' -o '%s'", cmyk, tmp_path("job.pdf"));
+    check_refused(args, cmyk, "CMYK");
+    snprintf(args, sizeof args, "render '%s' -o '%s' --frame 0", cmyk, tmp_path("f.png"));
+    check_refused(args, cmyk, "CMYK");
+}
+
 /* print -o X.tif --separate X.pdf puts the print's report in X.json and the job's in
  * X-pdf.json; a --report that names the job's report is refused before anything is written. */
 GP_TEST(print_and_job_reports_must_differ)
@@ -1092,4 +1294,8 @@ GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equa
              GPT_CASE(spot_names_silver_and_16_bits), GPT_CASE(bad_input_is_refused),
              GPT_CASE(proof_equals_tificc_over_white_and_metal),
              GPT_CASE(proof_shows_the_white_over_the_metal), GPT_CASE(proof_failures_leave_nothing),
-             GPT_CASE(print_separate_writes_the_same_proof))
+             GPT_CASE(print_separate_writes_the_same_proof),
+             GPT_CASE(white_name_reserved_or_process_is_refused),
+             GPT_CASE(page_past_the_pdf_or_pixel_limits_is_refused_at_once),
+             GPT_CASE(damaged_ink_profile_is_blamed), GPT_CASE(cmyk_tiff_is_not_an_ink_map),
+             GPT_CASE(press_profile_with_broken_tags_is_refused))
