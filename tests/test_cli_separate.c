@@ -128,6 +128,25 @@ plate_diff(const char *prefix, const char *name, const sep_tiff *t, int k, bool 
     return worst;
 }
 
+/* A w x h ink map whose samples are i * step (mod 256), written to the case's `name`; the
+ * press profile must be there (the cases that use it separate the map). Borrowed path. */
+static const char *
+pattern_inks(const char *name, int32_t w, int32_t h, unsigned step)
+{
+    if (!gpt_file_exists(PRESS))
+        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
+    gp_ctx *ctx = gpt_ctx();
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_create(ctx, w, h, &m));
+    for (size_t i = 0; i < (size_t)w * (size_t)h * 4; i++)
+        gp_inkmap_data(m)[i] = (uint8_t)(i * step);
+    const char *path = tmp_path(name);
+    GPT_OK(gp_inkmap_write(ctx, m, path));
+    gp_inkmap_destroy(m);
+    gpt_ctx_destroy(ctx);
+    return path;
+}
+
 GP_TEST(pdf_passes_qpdf_pdfimages_and_tiffsep)
 {
     need_tool("qpdf", "qpdf");
@@ -759,17 +778,7 @@ GP_TEST(bad_input_is_refused)
  * naming the name, and nothing is written, for the PDF and the TIFF alike. */
 GP_TEST(white_name_reserved_or_process_is_refused)
 {
-    if (!gpt_file_exists(PRESS))
-        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
-    gp_ctx *ctx = gpt_ctx();
-    gp_inkmap *m;
-    GPT_OK(gp_inkmap_create(ctx, 8, 4, &m));
-    for (size_t i = 0; i < 8 * 4 * 4; i++)
-        gp_inkmap_data(m)[i] = (uint8_t)(i * 11);
-    const char *inks = tmp_path("inks.tif");
-    GPT_OK(gp_inkmap_write(ctx, m, inks));
-    gp_inkmap_destroy(m);
-    gpt_ctx_destroy(ctx);
+    const char *inks = pattern_inks("inks.tif", 8, 4, 11u);
     const char *names[] = {"All", "None", "Cyan", "Magenta", "Yellow", "Black", "black", "NONE"};
     const char *jobs[] = {"job.pdf", "job.tif"};
     char args[4096];
@@ -800,17 +809,7 @@ GP_TEST(white_name_reserved_or_process_is_refused)
  * (18,432 units) is past PDF's 14,400, exit 1; both at once, with one line and no file. */
 GP_TEST(page_past_the_pdf_or_pixel_limits_is_refused_at_once)
 {
-    if (!gpt_file_exists(PRESS))
-        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
-    gp_ctx *ctx = gpt_ctx();
-    gp_inkmap *m;
-    GPT_OK(gp_inkmap_create(ctx, 256, 8, &m));
-    for (size_t i = 0; i < 256 * 8 * 4; i++)
-        gp_inkmap_data(m)[i] = (uint8_t)(i * 13);
-    const char *inks = tmp_path("inks.tif");
-    GPT_OK(gp_inkmap_write(ctx, m, inks));
-    gp_inkmap_destroy(m);
-    gpt_ctx_destroy(ctx);
+    const char *inks = pattern_inks("inks.tif", 256, 8, 13u);
     const char *job = tmp_path("job.pdf");
     const char *opts[2] = {"--bleed-mm 100 --dpi 100000", "--dpi 1"};
     const int want[2] = {2, 1};
@@ -833,15 +832,7 @@ GP_TEST(page_past_the_pdf_or_pixel_limits_is_refused_at_once)
  * link it: the message names the ink profile, not the press profile. */
 GP_TEST(damaged_ink_profile_is_blamed)
 {
-    if (!gpt_file_exists(PRESS))
-        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
-    gp_ctx *ctx = gpt_ctx();
-    gp_inkmap *m;
-    GPT_OK(gp_inkmap_create(ctx, 8, 4, &m));
-    const char *inks = tmp_path("inks.tif");
-    GPT_OK(gp_inkmap_write(ctx, m, inks));
-    gp_inkmap_destroy(m);
-    gpt_ctx_destroy(ctx);
+    const char *inks = pattern_inks("inks.tif", 8, 4, 0u);
     /* sRGB from Little CMS, the type of its rTRC tag overwritten */
     cmsHPROFILE h = cmsCreate_sRGBProfile();
     cmsUInt32Number size = 0;
@@ -880,15 +871,7 @@ GP_TEST(damaged_ink_profile_is_blamed)
  * was embedded silently. */
 GP_TEST(press_profile_with_broken_tags_is_refused)
 {
-    if (!gpt_file_exists(PRESS))
-        gpt_skip(PRESS " is missing (apt-get install libgs-common)");
-    gp_ctx *ctx = gpt_ctx();
-    gp_inkmap *m;
-    GPT_OK(gp_inkmap_create(ctx, 8, 4, &m));
-    const char *inks = tmp_path("inks.tif");
-    GPT_OK(gp_inkmap_write(ctx, m, inks));
-    gp_inkmap_destroy(m);
-    gpt_ctx_destroy(ctx);
+    const char *inks = pattern_inks("inks.tif", 8, 4, 0u);
     size_t size = 0;
     uint8_t *icc = sep_slurp(PRESS, &size);
     GPT_REQUIRE(icc && size > 200);
