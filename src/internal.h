@@ -426,8 +426,6 @@ void gp__probe_specular(const gp__probe *probe, double alpha, const double v[3],
 
 /* The viewing's probe (NULL if none). Borrowed. */
 const gp__probe *gp__viewing_probe(const gp_viewing *viewing);
-/* Frame t's half angle as a config gives it: listed, or evenly spaced from min to max. */
-double gp__config_half_angle(const gp_viewing_config *config, int t);
 /* How far the print has turned in frame t (radians; 0 in the light scenario). */
 double gp__viewing_tilt(const gp_viewing *viewing, int t);
 

@@ -13,7 +13,6 @@
 #include "shown.h"
 
 #include <math.h>
-#include <string.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -25,7 +24,8 @@ struct gp__shown {
     const float *real;
     int32_t y_next;
     float *acc;   /* sw * (3 + 3 frames): the block row being summed, image then frames */
-    float *small; /* sw * sh * (3 + 3 frames): the blocks' means, per pixel image then frames */
+    float *small; /* (1 + frames) planes of sw * sh * 3: the blocks' means, the image's plane
+                     and then each frame's, so a candidate or a frame is one run of memory */
 };
 
 void
@@ -77,11 +77,19 @@ flush_block(gp__shown *sh, int32_t by, int32_t bx)
         sh->width - bx * sh->factor < sh->factor ? sh->width - bx * sh->factor : sh->factor;
     const float inv = 1.0f / ((float)rows_in * (float)cols_in);
     float *a = sh->acc + (size_t)bx * per;
-    float *s = sh->small + ((size_t)by * (size_t)sh->sw + (size_t)bx) * per;
+    const size_t n = (size_t)sh->sw * (size_t)sh->sh;
+    float *s = sh->small + ((size_t)by * (size_t)sh->sw + (size_t)bx) * 3;
     for (size_t i = 0; i < per; i++) {
-        s[i] = a[i] * inv;
+        s[(i / 3) * 3 * n + i % 3] = a[i] * inv;
         a[i] = 0;
     }
+}
+
+/* The small copy's plane: 0 the image, 1 + t frame t; 3 floats a pixel. */
+static const float *
+plane(const gp__shown *sh, int p)
+{
+    return sh->small + (size_t)p * 3 * (size_t)sh->sw * (size_t)sh->sh;
 }
 
 void
@@ -118,7 +126,6 @@ gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_t *id
 /* The candidates' targets, the same for every frame: each one's display luminance and its
  * SSIM reference (filtered mean and mean square), once. */
 typedef struct targets {
-    const float *image; /* 3 n: the small image's pixels in a row */
     int count;
     double first; /* candidate k is first + k GP__SHOWN_STEP stops */
     bool *informative;
@@ -131,9 +138,9 @@ typedef struct scorer {
     const gp__shown *sh;
     const gp__encode_table *tab;
     const targets *tg;
-    float *yp, *work; /* n and gp__ssim_against_floats */
-    float *frame;     /* 3 n: the frame being searched, its pixels in a row */
-    double pp;        /* its sum of squares, for the gain */
+    float *yp, *work;   /* n and gp__ssim_against_floats */
+    const float *frame; /* the frame being searched (its plane) */
+    double pp;          /* its sum of squares, for the gain */
 } scorer;
 
 static double
@@ -148,11 +155,12 @@ static bool
 target_display(const gp__shown *sh, const gp__encode_table *tab, double e, double key,
                float *display)
 {
-    const size_t n = (size_t)sh->sw * (size_t)sh->sh, per = 3 + 3 * (size_t)sh->frames;
+    const size_t n = (size_t)sh->sw * (size_t)sh->sh;
     const float u = (float)(exp2(e) / key);
+    const float *img = plane(sh, 0);
     double middle = 0;
     for (size_t i = 0; i < n; i++) {
-        const float *p = sh->small + i * per;
+        const float *p = img + i * 3;
         float y[3];
         for (int c = 0; c < 3; c++) {
             float v = u * p[c];
@@ -167,16 +175,15 @@ target_display(const gp__shown *sh, const gp__encode_table *tab, double e, doubl
 /* The SSIM of frame t adapted to candidate k's target; -1 when that target is not
  * informative. */
 GP__WIDE_VECTORS static double
-score(scorer *sc, int t, int k, double key, double gain_cap)
+score(scorer *sc, int k, double key, double gain_cap)
 {
     const gp__shown *sh = sc->sh;
     const targets *tg = sc->tg;
     if (!tg->informative[k])
         return -1;
-    (void)t;
     const size_t n = (size_t)sh->sw * (size_t)sh->sh, w = (size_t)sh->sw;
     const float u = (float)(exp2(exposure_of(tg, k)) / key);
-    const float *restrict img = tg->image, *restrict a = sc->frame;
+    const float *restrict img = plane(sh, 0), *restrict a = sc->frame;
     /* the target's products with the frame, a row at a time in float (a plain loop), the rows
      * in double */
     double pt = 0;
@@ -205,7 +212,7 @@ static double
 candidate(scorer *sc, double *memo, int k, int t, const gp__shown_frames *fr)
 {
     if (isnan(memo[k]))
-        memo[k] = score(sc, t, k, fr->key, fr->gain_cap[t]);
+        memo[k] = score(sc, k, fr->key, fr->gain_cap[t]);
     return memo[k];
 }
 
@@ -220,14 +227,11 @@ search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
     for (int k = 0; k < count; k++)
         memo[k] = NAN;
     const gp__shown *sh = sc->sh;
-    const size_t n = (size_t)sh->sw * (size_t)sh->sh, per = 3 + 3 * (size_t)sh->frames;
+    const size_t n = (size_t)sh->sw * (size_t)sh->sh;
+    sc->frame = plane(sh, 1 + t);
     sc->pp = 0;
-    for (size_t i = 0; i < n; i++)
-        for (int c = 0; c < 3; c++) {
-            const float x = sh->small[i * per + 3 + (size_t)t * 3 + (size_t)c];
-            sc->frame[i * 3 + (size_t)c] = x;
-            sc->pp += (double)x * x;
-        }
+    for (size_t j = 0; j < 3 * n; j++)
+        sc->pp += (double)sc->frame[j] * sc->frame[j];
     const int coarse = fr->exhaustive ? 1 : 8;
     int top[2] = {-1, -1};
     double top_v[2] = {-1, -1};
@@ -261,6 +265,30 @@ search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
     return best;
 }
 
+/* frames_shown, shown_span_stops and shown_distinct from the per-frame values in out. */
+static void
+shown_summary(const double *exposures, int frames, gp_seen *out)
+{
+    int shown = 0, distinct = 1;
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (int t = 0; t < frames; t++) {
+        if (!out->informative_per_frame[t])
+            continue;
+        const double e = out->shown_exposure_per_frame[t];
+        if (fabs(e - exposures[t]) <= GP__SHOWN_TOLERANCE) {
+            shown++;
+            lo = e < lo ? e : lo;
+            hi = e > hi ? e : hi;
+        }
+        if (t > 0 && out->informative_per_frame[t - 1] &&
+            fabs(e - out->shown_exposure_per_frame[t - 1]) >= GP__DISTINCT_STOPS)
+            distinct++;
+    }
+    out->frames_shown = shown;
+    out->shown_span_stops = shown ? hi - lo : 0;
+    out->shown_distinct = distinct;
+}
+
 gp_status
 gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
 {
@@ -281,27 +309,22 @@ gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
     const size_t n = (size_t)sh->sw * (size_t)sh->sh;
     const size_t rf = gp__ssim_reference_floats(sh->sw, sh->sh);
     const size_t wf = gp__ssim_against_floats(sh->sw, sh->sh);
-    targets tg = {NULL, count, first, NULL, NULL, NULL};
+    targets tg = {count, first, NULL, NULL, NULL};
     gp__encode_table *tab = gp__alloc_array(ctx, 1, sizeof *tab);
     scorer *sc = gp__calloc_array(ctx, (size_t)tasks, sizeof *sc);
     double *memo = gp__alloc_array(ctx, (size_t)tasks * (size_t)count, sizeof(double));
-    float *scratch = gp__alloc_array(ctx, (size_t)tasks, (4 * n + wf) * sizeof(float));
-    float *image = gp__alloc_array(ctx, n, 3 * sizeof(float));
+    float *scratch = gp__alloc_array(ctx, (size_t)tasks, (n + wf) * sizeof(float));
     tg.informative = gp__alloc_array(ctx, (size_t)count, sizeof(bool));
     tg.display = gp__alloc_array(ctx, (size_t)count, n * sizeof(float));
     tg.ref = gp__alloc_array(ctx, (size_t)count, rf * sizeof(float));
-    gp_status st = tab && sc && memo && scratch && image && tg.informative && tg.display && tg.ref
+    gp_status st = tab && sc && memo && scratch && tg.informative && tg.display && tg.ref
                        ? GP_OK
                        : ctx->last_status;
     if (st == GP_OK) {
         gp__encode_table_init(tab);
-        const size_t per = 3 + 3 * (size_t)frames;
-        for (size_t i = 0; i < n; i++)
-            memcpy(image + i * 3, sh->small + i * per, 3 * sizeof(float));
-        tg.image = image;
         for (int i = 0; i < tasks; i++) {
-            float *mine = scratch + (size_t)i * (4 * n + wf);
-            sc[i] = (scorer){sh, tab, &tg, mine, mine + n, mine + n + wf, 0};
+            float *mine = scratch + (size_t)i * (n + wf);
+            sc[i] = (scorer){sh, tab, &tg, mine, mine + n, NULL, 0};
         }
 #pragma omp parallel for schedule(dynamic, 1) num_threads(tasks)
         for (int k = 0; k < count; k++) {
@@ -325,33 +348,10 @@ gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
             out->shown_exposure_per_frame[t] = best < 0 ? fr->exposures[t] : exposure_of(&tg, best);
             out->shown_ssim_per_frame[t] = best < 0 ? 0 : mine[best];
         }
-        gp__shown_summary(fr->exposures, frames, out);
+        shown_summary(fr->exposures, frames, out);
     }
-    void *owned[] = {tab, sc, memo, scratch, image, tg.informative, tg.display, tg.ref};
+    void *owned[] = {tab, sc, memo, scratch, tg.informative, tg.display, tg.ref};
     gp__free_each(ctx, owned, sizeof owned / sizeof owned[0]);
     gp__shown_abort(sh);
     return st;
-}
-
-void
-gp__shown_summary(const double *exposures, int frames, gp_seen *out)
-{
-    int shown = 0, distinct = 1;
-    double lo = HUGE_VAL, hi = -HUGE_VAL;
-    for (int t = 0; t < frames; t++) {
-        if (!out->informative_per_frame[t])
-            continue;
-        const double e = out->shown_exposure_per_frame[t];
-        if (fabs(e - exposures[t]) <= GP__SHOWN_TOLERANCE) {
-            shown++;
-            lo = e < lo ? e : lo;
-            hi = e > hi ? e : hi;
-        }
-        if (t > 0 && out->informative_per_frame[t - 1] &&
-            fabs(e - out->shown_exposure_per_frame[t - 1]) >= GP__DISTINCT_STOPS)
-            distinct++;
-    }
-    out->frames_shown = shown;
-    out->shown_span_stops = shown ? hi - lo : 0;
-    out->shown_distinct = distinct;
 }

@@ -40,7 +40,4 @@ typedef struct gp__shown_frames {
 gp_status gp__shown_end(gp__shown *sh, const gp__shown_frames *frames, gp_seen *out);
 void gp__shown_abort(gp__shown *sh);
 
-/* frames_shown, shown_span_stops and shown_distinct from the per-frame values in out. */
-void gp__shown_summary(const double *exposures, int frames, gp_seen *out);
-
 #endif /* GP_SHOWN_H */

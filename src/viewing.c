@@ -95,8 +95,9 @@ check_config(gp_ctx *ctx, const gp_viewing_config *c)
     return GP_OK;
 }
 
-double
-gp__config_half_angle(const gp_viewing_config *c, int t)
+/* Frame t's half angle as a config gives it: listed, or evenly spaced from min to max. */
+static double
+config_half_angle(const gp_viewing_config *c, int t)
 {
     if (c->half_angles_listed)
         return c->half_angles_deg[t];
@@ -113,7 +114,7 @@ set_frames(gp_ctx *ctx, gp_viewing *vw)
     const gp_viewing_config *c = &vw->config;
     vw->frames = c->frames;
     for (int t = 0; t < c->frames; t++) {
-        double th = gp__config_half_angle(c, t);
+        double th = config_half_angle(c, t);
         double l, v, tilt;
         if (c->scenario == GP_SCENARIO_LIGHT) {
             v = c->view_angle_deg;
