@@ -44,26 +44,36 @@ cli_viewing_help(void)
     return help;
 }
 
+/* Parses "A,B,..." (finite numbers, comma-separated, at most `max`) into out; the count, or 0
+ * if it is not such a list. */
+static int
+parse_numbers(const char *s, int max, double *out)
+{
+    int n = 0;
+    for (const char *p = s;; n++) {
+        char *end;
+        errno = 0;
+        double x = strtod(p, &end);
+        if (end == p || errno || !isfinite(x) || n == max)
+            return 0;
+        out[n] = x;
+        if (*end == '\0')
+            return n + 1;
+        if (*end != ',')
+            return 0;
+        p = end + 1;
+    }
+}
+
 /* Parses "R,G,B" (three finite numbers >= 0). */
 static bool
 parse_rgb(const char *s, double out[3])
 {
-    const char *p = s;
-    for (int i = 0; i < 3; i++) {
-        char *end;
-        errno = 0;
-        double v = strtod(p, &end);
-        if (end == p || errno || !isfinite(v) || v < 0)
-            return false;
-        out[i] = v;
-        p = end;
-        if (i < 2) {
-            if (*p != ',')
-                return false;
-            p++;
-        }
-    }
-    return *p == '\0';
+    double v[3];
+    if (parse_numbers(s, 3, v) != 3 || v[0] < 0 || v[1] < 0 || v[2] < 0)
+        return false;
+    memcpy(out, v, sizeof v);
+    return true;
 }
 
 /* "A,B,C": a strictly rising list of half angles in (-90, 90), one per frame, into c. */
@@ -71,22 +81,12 @@ static bool
 parse_list(const char *s, gp_viewing_config *c)
 {
     double v[GP_MAX_FRAMES];
-    int n = 0;
-    const char *p = s;
-    for (;;) {
-        char *end;
-        errno = 0;
-        double x = strtod(p, &end);
-        if (end == p || errno || !isfinite(x) || fabs(x) >= 90 || n == GP_MAX_FRAMES ||
-            (n > 0 && !(x > v[n - 1])))
+    int n = parse_numbers(s, GP_MAX_FRAMES, v);
+    for (int t = 0; t < n; t++)
+        if (fabs(v[t]) >= 90 || (t > 0 && !(v[t] > v[t - 1])))
             return false;
-        v[n++] = x;
-        if (*end == '\0')
-            break;
-        if (*end != ',')
-            return false;
-        p = end + 1;
-    }
+    if (n == 0)
+        return false;
     memcpy(c->half_angles_deg, v, (size_t)n * sizeof(double));
     c->frames = n;
     c->half_angles_listed = 1;

@@ -184,14 +184,13 @@ plan_sweep(const gp_viewing *viewing, double alo, gp__viewer_tables *vt)
 static void
 dense_angles(const gp_viewing *viewing, gp__viewer_tables *vt)
 {
-    const int T = gp_viewing_frames(viewing), m = vt->per_frame;
+    const int m = vt->per_frame;
     for (int f = 0; f < vt->frames; f++) {
         int t = f / m, i = f % m;
         double h0 = gp_viewing_half_angle_deg(viewing, t);
         vt->half_deg[f] =
             i == 0 ? h0 : h0 + (gp_viewing_half_angle_deg(viewing, t + 1) - h0) * i / m;
     }
-    (void)T;
 }
 
 gp_status
