@@ -3,12 +3,11 @@
  * Our method's ink step (docs/method.md): colours with equal targets grouped and solved once,
  * each group's ink seeded by affine (sum-to-one) weights of its M nearest sub-grid samples,
  * refined by box-constrained Levenberg-Marquardt on the realized multilinear model with the
- * luminance error weighed beside Eq. 1 (or as displayed, for the sweep), and rounded to the best
- * of its 16 8-bit neighbours; never worse for the group than the inks its colours had.
+ * luminance error weighed beside Eq. 1, and rounded to the best of its 16 8-bit neighbours;
+ * never worse for the group than the inks its colours had.
  */
 #include "linalg.h"
 #include "optimize_internal.h"
-#include "srgb_table.h"
 
 #include <float.h>
 #include <math.h>
@@ -45,18 +44,13 @@ typedef struct lm_state {
     float c[4];
     float a[3 * GP__MAX_FRAMES];
     float jac[4 * 3 * GP__MAX_FRAMES];
-    float r[3 * GP__MAX_FRAMES];     /* as displayed: E(a) - E(y) */
-    float slope[3 * GP__MAX_FRAMES]; /* as displayed: E'(a) */
     double err;
 } lm_state;
 
 /* What one colour is solved for. */
 typedef struct lm_goal {
     int dims;
-    bool displayed;            /* the error as displayed, else Eq. 1 and the luminance error */
-    const float *y;            /* the targets */
-    const float *ey;           /* displayed: their encoding */
-    const gp__srgb_table *tab; /* displayed: the encoding */
+    const float *y; /* the targets */
 } lm_goal;
 
 static float
@@ -83,57 +77,13 @@ luma_error(const float *a, const float *y, int dims)
     return e;
 }
 
-/* What the refinement and the rounding minimize: for the sweep, the error as displayed (what
- * the viewer compares, docs/seen.md); otherwise Eq. 1 of one colour plus the luminance error
- * weighted by LUMA_WEIGHT (docs/method.md, "Inversions"). */
+/* What the refinement and the rounding minimize: Eq. 1 of one colour plus the luminance error
+ * weighted by LUMA_WEIGHT (docs/method.md, "Inversions"), for the sweep too (docs/seen.md: the
+ * error as displayed showed fewer frames at their own exposure). */
 static double
 lm_error(const lm_goal *g, const float *a)
 {
-    if (g->displayed)
-        return gp__display_error(g->tab, a, g->ey, g->dims);
     return gp__sq_error(a, g->y, g->dims) + LUMA_WEIGHT * luma_error(a, g->y, g->dims);
-}
-
-/* st->err for st->a; as displayed also the residuals and the encoding's slopes, which the next
- * step's Jacobian reuses. */
-static void
-state_error(const lm_goal *g, lm_state *st)
-{
-    if (!g->displayed) {
-        st->err = lm_error(g, st->a);
-        return;
-    }
-    float e = 0;
-    for (int d = 0; d < g->dims; d++) {
-        float v = gp__srgb_fast_slope(g->tab, st->a[d], &st->slope[d]) - g->ey[d];
-        st->r[d] = v;
-        e += v * v;
-    }
-    st->err = (double)e;
-}
-
-/* The normal equations of 4 unknowns, g = J^T r and h = J^T J, summed in float: 3T <= 768
- * terms of at most a few units each, far inside float's 24 bits for a step that is clamped
- * and then rounded to 8 bits. */
-static void
-normal_equations(const float *jac, const float *r, int dims, double g[4], double h[16])
-{
-    for (int i = 0; i < 4; i++) {
-        const float *ji = jac + (size_t)i * (size_t)dims;
-        float gi = 0;
-#pragma omp simd reduction(+ : gi)
-        for (int d = 0; d < dims; d++)
-            gi += ji[d] * r[d];
-        g[i] = (double)gi;
-        for (int j = 0; j <= i; j++) {
-            const float *jj = jac + (size_t)j * (size_t)dims;
-            float sum = 0;
-#pragma omp simd reduction(+ : sum)
-            for (int d = 0; d < dims; d++)
-                sum += ji[d] * jj[d];
-            h[i * 4 + j] = h[j * 4 + i] = (double)sum;
-        }
-    }
 }
 
 /* Box-constrained Levenberg-Marquardt on the realized multilinear model from (*stp)->c: 4
@@ -147,41 +97,31 @@ refine(const gp__model *m, const lm_goal *goal, lm_state **stp, lm_state **tmpp)
     int dims = m->dims;
     const float *y = goal->y;
     gp__model_eval(m, st->c, st->a, st->jac);
-    state_error(goal, st);
+    st->err = lm_error(goal, st->a);
     double lambda = 1e-4;
-    float jd[4 * 3 * GP__MAX_FRAMES];
     for (int it = 0; it < LM_ITERATIONS && st->err > 0; it++) {
         double g[4] = {0}, h[16] = {0};
-        if (goal->displayed) {
-            /* the residuals as displayed: E(a) - E(y), Jacobian E'(a) da/dink */
-            for (int i = 0; i < 4; i++)
+        for (int i = 0; i < 4; i++) {
+            const float *ji = st->jac + (size_t)i * (size_t)dims;
+            for (int d = 0; d < dims; d++)
+                g[i] += (double)ji[d] * ((double)st->a[d] - (double)y[d]);
+            for (int j = 0; j <= i; j++) {
+                const float *jj = st->jac + (size_t)j * (size_t)dims;
+                double sum = 0;
                 for (int d = 0; d < dims; d++)
-                    jd[(size_t)i * (size_t)dims + (size_t)d] =
-                        st->slope[d] * st->jac[(size_t)i * (size_t)dims + (size_t)d];
-            normal_equations(jd, st->r, dims, g, h);
-        } else {
-            for (int i = 0; i < 4; i++) {
-                const float *ji = st->jac + (size_t)i * (size_t)dims;
-                for (int d = 0; d < dims; d++)
-                    g[i] += (double)ji[d] * ((double)st->a[d] - (double)y[d]);
-                for (int j = 0; j <= i; j++) {
-                    const float *jj = st->jac + (size_t)j * (size_t)dims;
-                    double sum = 0;
-                    for (int d = 0; d < dims; d++)
-                        sum += (double)ji[d] * (double)jj[d];
-                    h[i * 4 + j] = h[j * 4 + i] = sum;
-                }
+                    sum += (double)ji[d] * (double)jj[d];
+                h[i * 4 + j] = h[j * 4 + i] = sum;
             }
-            /* the luminance residuals, LUMA_WEIGHT * (L(a) - L(y))^2 per frame */
-            for (int d = 0; d < dims; d += 3) {
-                double r = luma3(st->a + d) - luma3(y + d), jl[4];
-                for (int i = 0; i < 4; i++)
-                    jl[i] = luma3(st->jac + (size_t)i * (size_t)dims + (size_t)d);
-                for (int i = 0; i < 4; i++) {
-                    g[i] += LUMA_WEIGHT * jl[i] * r;
-                    for (int j = 0; j < 4; j++)
-                        h[i * 4 + j] += LUMA_WEIGHT * jl[i] * jl[j];
-                }
+        }
+        /* the luminance residuals, LUMA_WEIGHT * (L(a) - L(y))^2 per frame */
+        for (int d = 0; d < dims; d += 3) {
+            double r = luma3(st->a + d) - luma3(y + d), jl[4];
+            for (int i = 0; i < 4; i++)
+                jl[i] = luma3(st->jac + (size_t)i * (size_t)dims + (size_t)d);
+            for (int i = 0; i < 4; i++) {
+                g[i] += LUMA_WEIGHT * jl[i] * r;
+                for (int j = 0; j < 4; j++)
+                    h[i * 4 + j] += LUMA_WEIGHT * jl[i] * jl[j];
             }
         }
         int free_idx[4], nf = 0;
@@ -215,7 +155,7 @@ refine(const gp__model *m, const lm_goal *goal, lm_state **stp, lm_state **tmpp)
         if (step < LM_MIN_STEP)
             break;
         gp__model_eval(m, tmp->c, tmp->a, tmp->jac);
-        state_error(goal, tmp);
+        tmp->err = lm_error(goal, tmp->a);
         if (tmp->err < st->err) {
             double gain = st->err - tmp->err;
             lm_state *sw = st;
@@ -461,7 +401,7 @@ gp__ink_step(gp__job *job)
 {
     const gp__model *m = &job->model;
     int dims = m->dims, M = job->neighbours, threads = gp__threads(job->ctx);
-    bool seed = job->iteration == 0, displayed = job->sweep_gap > 0;
+    bool seed = job->iteration == 0;
     size_t count = job->colors.count;
     /* The exposures the inks were solved for last time: every colour's target is as it was, and
      * solving again from its own answer would find what it found (the sweep's held schedule
@@ -483,12 +423,11 @@ gp__ink_step(gp__job *job)
         u[t] = exp2(job->s[t]);
     lm_state *states = gp__alloc_array(job->ctx, (size_t)threads, 3 * sizeof *states);
     float *boxes = gp__alloc_array(job->ctx, (size_t)threads, 32 * (size_t)dims * sizeof(float));
-    gp__srgb_table *tab = gp__alloc(job->ctx, sizeof *tab);
     uint32_t *group = gp__alloc_array(job->ctx, count, sizeof(uint32_t));
     uint32_t *next = gp__alloc_array(job->ctx, count, sizeof(uint32_t));
     float *proj =
         seed ? gp__alloc_array(job->ctx, job->coarse_count, COARSE_PROJ * sizeof(float)) : NULL;
-    size_t ngroups = states && boxes && tab && group && next && (proj || !seed)
+    size_t ngroups = states && boxes && group && next && (proj || !seed)
                          ? group_targets(job, u, group, next)
                          : SIZE_MAX;
     for (size_t i = 0; proj && i < job->coarse_count; i++) {
@@ -497,10 +436,8 @@ gp__ink_step(gp__job *job)
         for (int j = 0; j < COARSE_PROJ; j++)
             proj[(size_t)j * job->coarse_count + i] = p[j];
     }
-    if (ngroups != SIZE_MAX) {
-        gp__srgb_table_init(tab);
+    if (ngroups != SIZE_MAX)
         memcpy(job->s_inks, job->s, (size_t)job->frames * sizeof(double));
-    }
     int64_t gcount = ngroups == SIZE_MAX ? 0 : (int64_t)ngroups;
 #pragma omp parallel num_threads(threads) if (gcount > 64)
     {
@@ -514,7 +451,7 @@ gp__ink_step(gp__job *job)
 #pragma omp for schedule(dynamic, 32)
         for (int64_t gi = 0; gi < gcount; gi++) {
             size_t c = group[gi];
-            float y[3 * GP__MAX_FRAMES], ey[3 * GP__MAX_FRAMES], a[3 * GP__MAX_FRAMES];
+            float y[3 * GP__MAX_FRAMES], a[3 * GP__MAX_FRAMES];
             double ysum[3 * GP__MAX_FRAMES] = {0}, wsum = 0;
             for (uint32_t k = (uint32_t)c; k != UINT32_MAX; k = next[k]) {
                 double w = job->colors.weight[k];
@@ -525,10 +462,7 @@ gp__ink_step(gp__job *job)
             }
             for (int d = 0; d < dims; d++)
                 y[d] = (float)(ysum[d] / wsum);
-            if (displayed)
-                for (int d = 0; d < dims; d++)
-                    ey[d] = gp__srgb_fast(tab, y[d]);
-            lm_goal goal = {dims, displayed, y, ey, tab};
+            lm_goal goal = {dims, y};
             float seeds[2][4];
             int ns = 0;
             if (seed) {
@@ -588,14 +522,11 @@ gp__ink_step(gp__job *job)
             } else if (!seed) {
                 /* the group's Eq. 1 with the new ink against the inks its colours had */
                 double e_new = 0, e_old = 0;
-                float yk[3 * GP__MAX_FRAMES], eyk[3 * GP__MAX_FRAMES];
-                lm_goal gk = {dims, displayed, yk, eyk, tab};
+                float yk[3 * GP__MAX_FRAMES];
+                lm_goal gk = {dims, yk};
                 for (uint32_t k = (uint32_t)c; k != UINT32_MAX; k = next[k]) {
                     double w = job->colors.weight[k];
                     gp__targets(job->colors.h + (size_t)k * 3, u, job->frames, yk);
-                    if (displayed)
-                        for (int d = 0; d < dims; d++)
-                            eyk[d] = gp__srgb_fast(tab, yk[d]);
                     e_new += w * lm_error(&gk, a);
                     e_old += w * lm_error(&gk, job->real + (size_t)k * (size_t)dims);
                 }
@@ -613,7 +544,6 @@ gp__ink_step(gp__job *job)
     gp_status st = ngroups == SIZE_MAX ? job->ctx->last_status : GP_OK;
     gp__free(job->ctx, states);
     gp__free(job->ctx, boxes);
-    gp__free(job->ctx, tab);
     gp__free(job->ctx, proj);
     gp__free(job->ctx, group);
     gp__free(job->ctx, next);

@@ -216,11 +216,13 @@ candidate(scorer *sc, double *memo, int k, int t, const gp__shown_frames *fr)
     return memo[k];
 }
 
-/* The best candidate of frame t: every one, or every eighth (1 stop apart) and then, about each
- * of the best two of those, halving steps: the candidates 4 either side, then 2 and 1 either
- * side of the better so far (an SSIM over the exposures can have two peaks closer than 1/2
- * stop: refining only the best coarse one missed the whole grid's answer on sunrise's print;
- * scanning a copy of half the size first missed it on city's, in three frames). */
+/* The best candidate of frame t: every one, or every fourth (1/2 stop apart) and then every
+ * candidate between the coarse neighbours of the best two peaks of those (coarse candidates at
+ * least as good as their coarse neighbours). An SSIM over the exposures can have two peaks
+ * 1/4 stop apart with a dip between (halving steps about the best coarse candidate, 1 stop
+ * apart, missed the whole grid's answer on sunrise's print, and about a 1/2 stop grid on
+ * city's), or two peaks 2 stops apart whose coarse samples all lean to one (the best two coarse
+ * values, both beside the lower peak, missed the higher one in a frame of studio's print). */
 static int
 search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
 {
@@ -232,11 +234,17 @@ search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
     sc->pp = 0;
     for (size_t j = 0; j < 3 * n; j++)
         sc->pp += (double)sc->frame[j] * sc->frame[j];
-    const int coarse = fr->exhaustive ? 1 : 8;
+    const int coarse = fr->exhaustive ? 1 : 4;
+    for (int k = 0; k < count; k += coarse)
+        candidate(sc, memo, k, t, fr);
     int top[2] = {-1, -1};
     double top_v[2] = {-1, -1};
     for (int k = 0; k < count; k += coarse) {
-        double v = candidate(sc, memo, k, t, fr);
+        const double v = memo[k];
+        const bool peak =
+            (k < coarse || v >= memo[k - coarse]) && (k + coarse >= count || v >= memo[k + coarse]);
+        if (!peak || v < 0)
+            continue;
         if (v > top_v[0]) {
             top[1] = top[0];
             top_v[1] = top_v[0];
@@ -250,18 +258,11 @@ search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
     if (top[0] < 0)
         return -1;
     int best = top[0];
-    for (int i = 0; i < 2 && coarse > 1 && top[i] >= 0; i++) {
-        /* halving steps about each peak */
-        int at = top[i];
-        for (int step = coarse / 2; step >= 1; step /= 2) {
-            const int centre = at;
-            for (int k = centre - step; k <= centre + step; k += 2 * step)
-                if (k >= 0 && k < count && candidate(sc, memo, k, t, fr) > memo[at])
-                    at = k;
-        }
-        if (memo[at] > memo[best])
-            best = at;
-    }
+    for (int i = 0; i < 2 && top[i] >= 0; i++)
+        /* every candidate between a peak's coarse neighbours */
+        for (int k = top[i] - coarse + 1; k < top[i] + coarse; k++)
+            if (k >= 0 && k < count && candidate(sc, memo, k, t, fr) > memo[best])
+                best = k;
     return best;
 }
 

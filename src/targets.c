@@ -111,7 +111,7 @@ gp__exposure_fit(size_t n, const uint32_t *order, const float *h, const double *
  * photographs asking for less than 5.5 anyway). */
 #define SWEEP_DARK 0.05
 #define SWEEP_LIGHT 0.9
-#define SWEEP_MAX_SPAN 5.5
+#define SWEEP_MAX_SPAN 6.0
 
 /* The sweep (docs/seen.md): the dark percentile at SWEEP_DARK in the first frame, the bright one
  * at SWEEP_LIGHT in the last, the span between kept within [GP__SWEEP_GAP (T - 1),

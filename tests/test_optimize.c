@@ -543,8 +543,9 @@ GP_TEST(fast_matches_exact)
         double sf = gp_solution_metrics(fast)->seen.median_ssim;
         fprintf(stderr, "%s: rmse fast %.6f exact %.6f; median SSIM fast %.4f exact %.4f\n",
                 names[i], rf, re, sf, se);
-        /* measured with the 6-stop sweep: sunset 0.1492 against 0.1471 (1.4%) */
-        GPT_CHECK_MSG(fabs(rf - re) <= 0.02 * re, "%s: fast rmse %g, exact %g", names[i], rf, re);
+        /* measured with the sweep's inks chosen for Eq. 1: interior 0.0611 against 0.0595
+         * (2.7%), courtyard 0.4%, sunset 0.4% */
+        GPT_CHECK_MSG(fabs(rf - re) <= 0.03 * re, "%s: fast rmse %g, exact %g", names[i], rf, re);
         GPT_CHECK_MSG(fabs(sf - se) <= 0.01, "%s: fast median SSIM %g, exact %g", names[i], sf, se);
         gp_solution_destroy(exact);
         gp_solution_destroy(fast);

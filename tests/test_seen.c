@@ -739,16 +739,17 @@ lowest_informative_ssim(json_object *s)
 
 GP_TEST(thresholds_full_size)
 {
-    /* Issue 17's floors, on the photographs whose default print meets them (docs/seen.md); on
-     * the others, the floors of what they reach today, so that a change that loses the sweep
-     * fails here too */
+    /* The sweep's floors (docs/seen.md: 14 of 20 frames at their own exposure, 14 distinct, 4
+     * stops), on the photographs whose default print meets them; on the others, the floors of
+     * what they reach now, so that a change that loses the sweep fails here too */
     static const struct {
         const char *name;
         int shown, distinct;
         double span, coverage;
     } cases[] = {{"courtyard", 14, 14, 4.0, 0.90}, {"studio", 14, 14, 4.0, 0.90},
-                 {"sunrise", 14, 14, 4.0, 0.90},   {"forest", 14, 10, 3.5, 0.90},
-                 {"interior", 8, 6, 2.5, 0.85},    {"city", 7, 7, 2.0, 0.90}};
+                 {"sunrise", 14, 14, 4.0, 0.90},   {"forest", 14, 14, 4.0, 0.90},
+                 {"city", 12, 11, 4.0, 0.90},      {"interior", 10, 8, 3.5, 0.90},
+                 {"night", 14, 9, 3.5, 0.90},      {"sunset", 9, 5, 2.5, 0.90}};
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         const char *name = cases[k].name;
         json_object *root = print_photo(name);
