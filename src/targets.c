@@ -106,9 +106,10 @@ gp__exposure_fit(size_t n, const uint32_t *order, const float *h, const double *
 /* The sweep's ends: the dark percentile's target in the first frame and the bright one's in the
  * last (linear), the fewest stops a frame and the most stops in all (measured on the eight
  * photographs of the test data, docs/seen.md: with the frames placed where the press changes,
- * the virtual press shows about 4 to 5 stops; of courtyard's 20 frames 15 showed their own
- * exposure under a 10-stop cap (6.74 stops asked), 17 under 6 and 19 under 5.5, the other
- * photographs asking for less than 5.5 anyway). */
+ * the virtual press shows about 4 to 6 stops; courtyard asks for 6.74 and shows 20 of its 20
+ * frames at their own exposure under a 6-stop cap, 19 under 6.5 or 7; interior, which asks
+ * for more, 12 under 6, 11 under 6.5, 13 under 7 with median CIEDE2000 rising from 5.8 to
+ * 7.2; the others ask for less than 5 and get the floor of GP__SWEEP_GAP a frame). */
 #define SWEEP_DARK 0.05
 #define SWEEP_LIGHT 0.9
 #define SWEEP_MAX_SPAN 6.0
