@@ -31,6 +31,10 @@ pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 # SHA-256 of the ink map, recorded in its report so that a reader can tell a pair apart (issue 19).
 pkg_check_modules(MD REQUIRED IMPORTED_TARGET libmd)
+# The calibration chart's markers: AprilTag 3 (BSD-2-Clause). Its image functions are in
+# libapriltag-utils, which apriltag.pc does not name.
+pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
+find_library(GP_APRILTAG_UTILS NAMES apriltag-utils HINTS ${APRILTAG_LIBRARY_DIRS} REQUIRED)
 
 # POSIX functions (mkstemp, fdopen, strcasecmp) under -std=c17.
 add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
@@ -85,7 +89,7 @@ target_include_directories(gp_objects PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set(GP_DEPS OpenEXR::OpenEXRCore OpenEXR::OpenEXR PkgConfig::TIFF PkgConfig::PNG PkgConfig::WEBP PkgConfig::JSONC
-    PkgConfig::LCMS2 PkgConfig::ZLIB PkgConfig::DEFLATE PkgConfig::MD OpenMP::OpenMP_C m)
+    PkgConfig::LCMS2 PkgConfig::ZLIB PkgConfig::DEFLATE PkgConfig::MD PkgConfig::APRILTAG ${GP_APRILTAG_UTILS} OpenMP::OpenMP_C m)
 target_link_libraries(gp_objects PUBLIC ${GP_DEPS})
 # The report's WebGL viewer (src/viewer.js) is compiled into the library as a C array.
 set(GP_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)

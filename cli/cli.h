@@ -21,6 +21,7 @@ int cmd_eval(int argc, char **argv);
 int cmd_render(int argc, char **argv);
 int cmd_report(int argc, char **argv);
 int cmd_separate(int argc, char **argv);
+int cmd_chart(int argc, char **argv);
 
 /* Options every subcommand shares. */
 typedef struct cli_common {
@@ -178,11 +179,12 @@ int cli_check_report_beside(gp_ctx *ctx, const char *inkmap);
 #define CLI_DONE_LINE 1024
 
 /* Separates an ink map just written to `inks_path` into `job_path` (.pdf or .tif) with the
- * defaults of `glossprint separate`, and its report beside it (print --separate): the three
+ * defaults of `glossprint separate` at `dpi` (0: its default), and its report beside it (print
+ * --separate, chart --separate): the three
  * calls below with the whole map as one strip. Returns the exit code; errors are printed, the
  * line on what was written is not (the caller's commit comes first). */
 int cli_separate_inkmap(gp_ctx *ctx, const gp_inkmap *inkmap, const char *inks_path,
-                        const char *job_path, bool quiet);
+                        const char *job_path, double dpi, bool quiet);
 
 /* print --separate fed strip by strip, for a print that never holds its whole ink map: begin
  * once the map's size is known, rows for each strip top to bottom, end once. Each returns an
@@ -199,7 +201,7 @@ char *cli_job_report_beside(const char *job_path);
  * cli_separate_end (the report names the ink map as its source). On CLI_OK *out is the job;
  * otherwise NULL. */
 int cli_separate_begin(gp_ctx *ctx, const char *inks_path, const char *job_path, const char *proof,
-                       int32_t width, int32_t height, bool quiet, cli_separation **out);
+                       int32_t width, int32_t height, double dpi, bool quiet, cli_separation **out);
 /* Separates the next `rows` rows of the map (width * rows pixels of r, g, b, white; borrowed).
  * After a failure every later call returns the same code without printing it again. */
 int cli_separate_rows(cli_separation *s, int32_t rows, const uint8_t *inks);

@@ -238,7 +238,7 @@ cmd_print(int argc, char **argv)
     if (st == GP_OK)
         st = gp_inkmap_writer_open(ctx, a.output, width, height, &sink.inks);
     if (st == GP_OK && a.separate)
-        sink.separate_rc = cli_separate_begin(ctx, a.output, a.separate, a.proof, width, height,
+        sink.separate_rc = cli_separate_begin(ctx, a.output, a.separate, a.proof, width, height, 0,
                                               a.common.quiet, &sink.separation);
     if (st == GP_OK && sink.separate_rc == CLI_OK)
         st = gp_optimize_rows(ctx, width, height, cli_reader_rows, reader, press.gamut,

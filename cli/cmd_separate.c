@@ -309,7 +309,7 @@ struct cli_separation {
 
 int
 cli_separate_begin(gp_ctx *ctx, const char *inks_path, const char *job_path, const char *proof,
-                   int32_t width, int32_t height, bool quiet, cli_separation **out)
+                   int32_t width, int32_t height, double dpi, bool quiet, cli_separation **out)
 {
     *out = NULL;
     if (cli_overwritten_input(job_path, &inks_path, 1))
@@ -333,6 +333,7 @@ cli_separate_begin(gp_ctx *ctx, const char *inks_path, const char *job_path, con
     /* print --separate takes the defaults of `glossprint separate` */
     gp_separate_config cfg = GP_SEPARATE_INIT;
     cfg.proof = proof;
+    cfg.dpi = dpi;
     gp_status st = gp_separation_writer_open(ctx, job_path, width, height, &cfg, &s->writer);
     if (st != GP_OK) {
         free(report);
@@ -382,11 +383,11 @@ cli_separate_end(cli_separation *s, bool commit, char done[CLI_DONE_LINE])
 
 int
 cli_separate_inkmap(gp_ctx *ctx, const gp_inkmap *inkmap, const char *inks_path,
-                    const char *job_path, bool quiet)
+                    const char *job_path, double dpi, bool quiet)
 {
     cli_separation *s = NULL;
     int rc = cli_separate_begin(ctx, inks_path, job_path, NULL, gp_inkmap_width(inkmap),
-                                gp_inkmap_height(inkmap), quiet, &s);
+                                gp_inkmap_height(inkmap), dpi, quiet, &s);
     if (rc == CLI_OK)
         rc = cli_separate_rows(s, gp_inkmap_height(inkmap), gp_inkmap_data_const(inkmap));
     char done[CLI_DONE_LINE];

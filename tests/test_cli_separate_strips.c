@@ -88,10 +88,10 @@ GP_TEST(strips_give_the_job_of_the_whole_map)
     snprintf(job, sizeof job, "%s", gpt_tmp("job.tif"));
     snprintf(report, sizeof report, "%s", gpt_tmp("job-tif.json"));
     gp_ctx_hold_outputs(ctx);
-    GPT_CHECK(cli_separate_inkmap(ctx, m, inks, whole, true) == CLI_OK);
+    GPT_CHECK(cli_separate_inkmap(ctx, m, inks, whole, 0, true) == CLI_OK);
 
     cli_separation *s = NULL;
-    GPT_CHECK(cli_separate_begin(ctx, inks, job, NULL, 97, 150, false, &s) == CLI_OK && s);
+    GPT_CHECK(cli_separate_begin(ctx, inks, job, NULL, 97, 150, 0, false, &s) == CLI_OK && s);
     const int32_t heights[] = {5, 1, 70, 33, 41};
     const uint8_t *data = gp_inkmap_data_const(m);
     for (int32_t y = 0, k = 0; y < 150; y += heights[k++])
@@ -132,7 +132,7 @@ GP_TEST(a_failed_strip_is_printed_once_and_leaves_nothing)
     snprintf(job, sizeof job, "%s", gpt_tmp("job.pdf"));
     gp_ctx_hold_outputs(ctx);
     cli_separation *s = NULL;
-    GPT_CHECK(cli_separate_begin(ctx, inks, job, NULL, 20, 30, true, &s) == CLI_OK);
+    GPT_CHECK(cli_separate_begin(ctx, inks, job, NULL, 20, 30, 0, true, &s) == CLI_OK);
     GPT_CHECK(cli_separate_rows(s, 20, data) == CLI_OK);
     capture c;
     capture_begin(&c);
@@ -150,7 +150,7 @@ GP_TEST(a_failed_strip_is_printed_once_and_leaves_nothing)
 
     /* the run failed elsewhere: the job goes, quietly */
     gp_ctx_hold_outputs(ctx);
-    GPT_CHECK(cli_separate_begin(ctx, inks, job, NULL, 20, 30, false, &s) == CLI_OK);
+    GPT_CHECK(cli_separate_begin(ctx, inks, job, NULL, 20, 30, 0, false, &s) == CLI_OK);
     GPT_CHECK(cli_separate_rows(s, 7, data) == CLI_OK);
     capture_begin(&c);
     ended = cli_separate_end(s, false, done);
@@ -162,9 +162,9 @@ GP_TEST(a_failed_strip_is_printed_once_and_leaves_nothing)
 
     /* the job may not replace the ink map, nor its report the ink map */
     capture_begin(&c);
-    int same = cli_separate_begin(ctx, inks, inks, NULL, 20, 30, false, &s);
+    int same = cli_separate_begin(ctx, inks, inks, NULL, 20, 30, 0, false, &s);
     GPT_CHECK(s == NULL);
-    int report = cli_separate_begin(ctx, gpt_tmp("job-pdf.json"), job, NULL, 20, 30, false, &s);
+    int report = cli_separate_begin(ctx, gpt_tmp("job-pdf.json"), job, NULL, 20, 30, 0, false, &s);
     said = capture_end(&c);
     GPT_CHECK(same == CLI_USAGE && report == CLI_USAGE && s == NULL);
     GPT_CHECK_MSG(strstr(said, "would overwrite the ink map") &&
