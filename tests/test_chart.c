@@ -7,6 +7,7 @@
  */
 #include "gptest.h"
 #include "internal.h"
+#include "septest.h"
 
 #include <apriltag/apriltag.h>
 #include <apriltag/common/image_u8.h>
@@ -311,8 +312,8 @@ GP_TEST(bad_configurations)
 
 GP_TEST(command)
 {
-    char args[1024];
-    const char *out = gpt_tmp("chart.tif");
+    char args[2048], out[512];
+    snprintf(out, sizeof out, "%s", gpt_tmp("chart.tif"));
     snprintf(args, sizeof args,
              "chart -o %s --levels 5 --patch-px 8 --dpi 300 --sheet 40x30 --marker-mm 6 "
              "--separate %s",
@@ -340,10 +341,29 @@ GP_TEST(command)
     gp_inkmap_destroy(written);
     gp_inkmap_destroy(made);
     gp_chart_destroy(chart);
-    gpt_ctx_destroy(ctx);
     /* qpdf, the oracle of every press file here, finds the chart's PDF sound */
     snprintf(args, sizeof args, "qpdf --check %s >/dev/null 2>&1", gpt_tmp("chart.pdf"));
     GPT_CHECK(system(args) == 0);
+    /* and Ghostscript's plates: the White plate is the chart's white ink, pixel for pixel */
+    snprintf(args, sizeof args,
+             "gs -q -dNOPAUSE -dBATCH -dSAFER -sDEVICE=tiffsep -r300 -dNOINTERPOLATE "
+             "-sOutputFile='%s%%d.tif' '%s' >/dev/null 2>&1",
+             gpt_tmp("plate"), gpt_tmp("chart.pdf"));
+    GPT_CHECK(system(args) == 0);
+    sep_tiff plate;
+    sep_tiff_read(gpt_tmp("plate1(White).tif"), &plate);
+    gp_inkmap *page;
+    GPT_OK(gp_inkmap_read(ctx, out, &page));
+    const int32_t w = gp_inkmap_width(page), h = gp_inkmap_height(page);
+    GPT_REQUIRE(plate.width == (uint32_t)w && plate.height == (uint32_t)h && plate.spp == 1 &&
+                plate.bits == 8);
+    long differing = 0;
+    for (size_t i = 0; i < (size_t)w * (size_t)h; i++)
+        differing += plate.px[i] != 255 - gp_inkmap_data_const(page)[i * 4 + 3];
+    GPT_CHECK_MSG(differing == 0, "%ld pixels of the White plate differ", differing);
+    sep_tiff_free(&plate);
+    gp_inkmap_destroy(page);
+    gpt_ctx_destroy(ctx);
     /* usage errors: exit 1, one line naming the option */
     GPT_CHECK(gpt_cli("chart -o x.tif --levels 17") == 1);
     GPT_CHECK(strstr(gpt_cli_stderr(), "--levels") != NULL);
