@@ -10,6 +10,8 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <limits.h>
+#include <poll.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/file.h>
@@ -19,6 +21,13 @@
 
 /* How long a FIFO output may have no reader. */
 #define FIFO_READER_WAIT_MS 10000
+/* How long a stream's reader may take nothing while a held SIGINT, SIGTERM or SIGHUP waits for
+ * the copy to end: past it the copy is given up, so that a reader that stopped reading cannot
+ * make the command deaf to everything but SIGKILL. */
+#define STALLED_READER_MS 1000
+/* The most a stream is given at once: a pipe that polls writable takes PIPE_BUF bytes (Linux's
+ * pipe_poll: a free page) without blocking, so the copy is never stuck in one write. */
+#define STREAM_CHUNK 4096
 /* The longest file name a temporary may have: NAME_MAX of Linux's file systems (ext4, xfs,
  * btrfs, tmpfs). */
 #define TEMP_NAME_MAX 255
@@ -224,6 +233,51 @@ gp__stream_open(gp_ctx *ctx, const char *final_path)
     }
 }
 
+/* Whether SIGINT, SIGTERM or SIGHUP waits, held, for this thread. */
+static bool
+stop_pending(void)
+{
+    sigset_t pending;
+    if (sigpending(&pending) != 0)
+        return false;
+    return sigismember(&pending, SIGINT) == 1 || sigismember(&pending, SIGTERM) == 1 ||
+           sigismember(&pending, SIGHUP) == 1;
+}
+
+/* Writes `n` bytes into a stream. A commit holds the signals over its copies, as over its
+ * renames; each write waits (poll) until the stream can take a chunk, and a reader that takes
+ * nothing for STALLED_READER_MS while a signal is held ends the copy with GP_ERR_CANCELLED. */
+static gp_status
+stream_write(gp_ctx *ctx, const char *shown, int out, const uint8_t *buf, size_t n)
+{
+    int idle_ms = 0;
+    for (size_t done = 0; done < n;) {
+        struct pollfd p = {out, POLLOUT, 0};
+        int ready = poll(&p, 1, 100);
+        if (ready < 0 && errno != EINTR)
+            return gp__fail(ctx, GP_ERR_IO, shown, "cannot write: %s", strerror(errno));
+        if (ready <= 0) {
+            idle_ms += ready == 0 ? 100 : 0;
+            if (idle_ms >= STALLED_READER_MS && stop_pending())
+                return gp__fail(ctx, GP_ERR_CANCELLED, shown,
+                                "its reader took nothing for %d ms while a signal asked to stop: "
+                                "the copy was ended at %zu of %zu bytes",
+                                idle_ms, done, n);
+            continue;
+        }
+        size_t len = n - done < STREAM_CHUNK ? n - done : STREAM_CHUNK;
+        ssize_t w = write(out, buf + done, len);
+        if (w < 0 && (errno == EINTR || errno == EAGAIN))
+            continue;
+        if (w <= 0)
+            return gp__fail(ctx, GP_ERR_IO, shown, "cannot write: %s",
+                            w < 0 ? strerror(errno) : "nothing written");
+        done += (size_t)w;
+        idle_ms = 0;
+    }
+    return GP_OK;
+}
+
 gp_status
 gp__stream_fill(gp_ctx *ctx, const char *tmp_path, const char *final_path, int out)
 {
@@ -232,7 +286,7 @@ gp__stream_fill(gp_ctx *ctx, const char *tmp_path, const char *final_path, int o
     gp_status st = GP_OK;
     if (in < 0)
         st = gp__fail(ctx, GP_ERR_IO, shown, "cannot reopen temporary file: %s", strerror(errno));
-    char buf[65536];
+    uint8_t buf[65536];
     while (st == GP_OK) {
         ssize_t got = read(in, buf, sizeof buf);
         if (got < 0 && errno == EINTR)
@@ -241,16 +295,7 @@ gp__stream_fill(gp_ctx *ctx, const char *tmp_path, const char *final_path, int o
             st = gp__fail(ctx, GP_ERR_IO, shown, "cannot read temporary file: %s", strerror(errno));
         if (got <= 0)
             break;
-        for (ssize_t done = 0; st == GP_OK && done < got;) {
-            ssize_t w = write(out, buf + done, (size_t)(got - done));
-            if (w < 0 && errno == EINTR)
-                continue;
-            if (w <= 0)
-                st = gp__fail(ctx, GP_ERR_IO, shown, "cannot write: %s",
-                              w < 0 ? strerror(errno) : "nothing written");
-            else
-                done += w;
-        }
+        st = stream_write(ctx, shown, out, buf, (size_t)got);
     }
     if (in >= 0)
         close(in);
@@ -374,12 +419,13 @@ folder_of(const char *path, char *dir)
 }
 
 void
-gp__commit_lock(const gp_ctx *ctx, gp__commit_locks *locks)
+gp__commit_lock(gp_ctx *ctx, gp__commit_locks *locks)
 {
     struct {
         int fd;
         dev_t dev;
         ino_t ino;
+        const char *output; /* the first held output in the folder, to name it */
     } found[sizeof locks->fd / sizeof locks->fd[0]];
     size_t n = 0;
     const size_t cap = sizeof found / sizeof found[0];
@@ -410,6 +456,7 @@ gp__commit_lock(const gp_ctx *ctx, gp__commit_locks *locks)
         found[at].fd = fd;
         found[at].dev = sb.st_dev;
         found[at].ino = sb.st_ino;
+        found[at].output = h->final_path;
     }
     locks->count = 0;
     for (size_t k = 0; k < n; k++) {
@@ -417,7 +464,15 @@ gp__commit_lock(const gp_ctx *ctx, gp__commit_locks *locks)
         do
             rc = flock(found[k].fd, LOCK_EX);
         while (rc != 0 && errno == EINTR);
-        /* unlocked where flock is not supported (ENOLCK, EOPNOTSUPP): no worse than before */
+        /* A file system without flock (some FUSE and network ones: ENOLCK, EOPNOTSUPP, ENOSYS)
+         * leaves the folder unlocked: the commit goes on, as it did before locks, and says so,
+         * since two runs committing there at once may then leave a pair of two runs (which the
+         * readers still refuse by its digest). */
+        if (rc != 0)
+            gp__warn(ctx, found[k].output,
+                     "its folder cannot be locked (flock: %s): runs that commit into it at the "
+                     "same time are not kept apart",
+                     strerror(errno));
         locks->fd[locks->count++] = found[k].fd;
     }
 }

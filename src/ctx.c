@@ -299,7 +299,8 @@ release_held(gp_ctx *ctx)
 }
 
 /* First every device or FIFO is opened (a FIFO may wait for its reader), so that nothing is
- * in place before all can be; then the renames, the commit itself; then the copies. */
+ * in place before all can be; then the renames, the commit itself; then the copies, still under
+ * the held signals (a signal in a copy would otherwise end it half written, after the renames). */
 gp_status
 gp_ctx_commit_outputs(gp_ctx *ctx)
 {
@@ -335,8 +336,10 @@ gp_ctx_commit_outputs(gp_ctx *ctx)
         gp__free(ctx, h->tmp_path);
         h->tmp_path = NULL;
     }
-    gp__signals_deliver(signals_held, &saved);
     gp__commit_unlock(&locks);
+    /* The copies come after the renames and the folders' locks (a FIFO's reader may be slow),
+     * but before the signals are let in: a reader that takes nothing for a second while one
+     * waits ends the copy (gp__stream_fill), so the command still stops. */
     for (size_t i = 0; st == GP_OK && i < ctx->held_count; i++) {
         gp__held *h = &ctx->held[i];
         if (!h->stream && h->final_path)
@@ -347,6 +350,7 @@ gp_ctx_commit_outputs(gp_ctx *ctx)
         h->tmp_path = NULL;
     }
     release_held(ctx);
+    gp__signals_deliver(signals_held, &saved);
     return st;
 }
 

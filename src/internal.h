@@ -257,7 +257,8 @@ gp_status gp__atomic_commit(gp_ctx *ctx, gp__atomic *a);
  * FIFO's reader; -1 (reported) on failure. */
 int gp__stream_open(gp_ctx *ctx, const char *final_path);
 /* Copies a finished temporary file into `fd` (from gp__stream_open), closes it unless it is
- * standard output, and removes the temporary file. */
+ * standard output, and removes the temporary file. A reader that takes nothing for a second
+ * while SIGINT, SIGTERM or SIGHUP is held ends the copy (GP_ERR_CANCELLED). */
 gp_status gp__stream_fill(gp_ctx *ctx, const char *tmp_path, const char *final_path, int fd);
 /* Renames a finished temporary file onto its target; removes it if that fails. */
 gp_status gp__output_rename(gp_ctx *ctx, const char *tmp_path, const char *final_path);
@@ -274,8 +275,9 @@ typedef struct gp__commit_locks {
 /* Locks the folder of every held output that is renamed into place, in one order (device,
  * inode) for every process, so that two runs writing the same outputs commit one after the
  * other, never interleaved. Best effort: a folder that cannot be opened or locked (a file
- * system without flock) is left unlocked, and past 16 folders the rest are. */
-void gp__commit_lock(const gp_ctx *ctx, gp__commit_locks *locks);
+ * system without flock) is left unlocked, the latter with a warning, and past 16 folders the
+ * rest are. */
+void gp__commit_lock(gp_ctx *ctx, gp__commit_locks *locks);
 void gp__commit_unlock(gp__commit_locks *locks);
 
 /* ---- writers, row by row: each begins on the atomic writer's temporary (an open FILE or, for

@@ -8,6 +8,7 @@
 
 #include <lcms2.h>
 #include <string.h>
+#include <sys/stat.h>
 
 static const char *
 intent_name(int intent)
@@ -17,11 +18,33 @@ intent_name(int intent)
     return intent >= 0 && intent < 4 ? names[intent] : "unknown";
 }
 
+/* The SHA-256 of an output as this run leaves it (held and not yet committed: a stream's bytes
+ * too; or in place) into `hex`; "" for one that cannot be read again (standard output or a FIFO
+ * already written). That case is tested first so that no error reaches the context's callback. */
 static void
-write_json(FILE *fp, const gp_separation_info *i, const char *source_path, const char *job_path)
+output_digest(gp_ctx *ctx, const char *path, char hex[GP_SHA256_HEX_SIZE])
+{
+    struct stat sb;
+    hex[0] = '\0';
+    if (!path || !path[0] ||
+        (!gp__held_temp(ctx, path) && (stat(path, &sb) != 0 || !S_ISREG(sb.st_mode))))
+        return;
+    if (gp_file_sha256(ctx, path, hex) != GP_OK) {
+        hex[0] = '\0';
+        gp_ctx_clear_error(ctx);
+    }
+}
+
+static void
+write_json(FILE *fp, const gp_separation_info *i, const char *source_path, const char *job_path,
+           const char *job_sha256, const char *proof_sha256)
 {
     fprintf(fp, "{\n  \"glossprint\": \"" GP_VERSION_STRING "\",\n  \"job\": ");
     gp__json_string(fp, job_path);
+    /* A reader checks that the job beside the report is the one this run wrote: a SIGKILL or a
+     * power cut between the commit's renames can leave one new and the other old. */
+    if (job_sha256[0])
+        fprintf(fp, ",\n  \"job_sha256\": \"%s\"", job_sha256);
     fprintf(fp, ",\n  \"source\": ");
     gp__json_string(fp, source_path);
     fprintf(fp, ",\n  \"format\": \"%s\",\n", i->format == GP_SEPARATE_PDF ? "pdf/x-4" : "tiff");
@@ -71,6 +94,8 @@ write_json(FILE *fp, const gp_separation_info *i, const char *source_path, const
     if (i->proof[0]) {
         fprintf(fp, ",\n  \"proof\": {\n    \"path\": ");
         gp__json_string(fp, i->proof);
+        if (proof_sha256[0])
+            fprintf(fp, ",\n    \"sha256\": \"%s\"", proof_sha256);
         fprintf(fp,
                 ",\n    \"transform\": \"press profile to sRGB\",\n    \"intent\": %d,\n    "
                 "\"intent_name\": \"%s\",\n    \"black_point_compensation\": false,\n",
@@ -97,10 +122,13 @@ gp_separation_info_write(gp_ctx *ctx, const gp_separation_info *info, const char
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, path,
                               "gp_separation_info_write: bad arguments")
                    : GP_ERR_INVALID_ARG;
+    char job_sha256[GP_SHA256_HEX_SIZE], proof_sha256[GP_SHA256_HEX_SIZE];
+    output_digest(ctx, job_path, job_sha256);
+    output_digest(ctx, info->proof[0] ? info->proof : NULL, proof_sha256);
     gp__atomic a;
     gp_status st = gp__atomic_begin(ctx, path, &a);
     if (st != GP_OK)
         return st;
-    write_json(a.fp, info, source_path, job_path);
+    write_json(a.fp, info, source_path, job_path, job_sha256, proof_sha256);
     return gp__atomic_commit(ctx, &a);
 }

@@ -562,6 +562,68 @@ GP_TEST(concurrent_prints_of_two_images_leave_a_pair)
     GPT_CHECK(run("render '%s' -o '%s' -q", inks, gpt_tmp("f%d.png")) == 0);
 }
 
+/* Issue 19: a device or FIFO output is copied after the commit's renames, still under its held
+ * signals: SIGTERM at the copy's first write (strace, on the FIFO alone) ends the run once the
+ * reader has every byte (before, it had the first 64 KiB). A reader that takes nothing while a
+ * signal waits does not keep the command alive: it ends within a few seconds. */
+GP_TEST(signal_in_a_stream_copy_waits_for_its_end)
+{
+    need_strace();
+    const char *in = photo("in.pfm", "city", 128, 64); /* 98 KiB of PFM: more than one pipe */
+    char fifo[1024], ref[1024], got[1024], cmd[8192];
+    snprintf(fifo, sizeof fifo, "%s", gpt_tmp("out.fifo"));
+    snprintf(ref, sizeof ref, "%s", gpt_tmp("ref.pfm"));
+    snprintf(got, sizeof got, "%s", gpt_tmp("got.pfm"));
+    GPT_REQUIRE(mkfifo(fifo, 0644) == 0);
+    GPT_REQUIRE(run("convert '%s' '%s' --format pfm", in, ref) == 0);
+    snprintf(cmd, sizeof cmd,
+             "cat '%s' > '%s' & strace -f -qq -o /dev/null -P '%s' -e trace=write -e "
+             "inject=write:signal=SIGTERM:when=1 '%s' convert '%s' '%s' --format pfm "
+             ">/dev/null 2>&1; rc=$?; wait; exit $rc",
+             fifo, got, fifo, GP_CLI_PATH, in, fifo);
+    int st = system(cmd);
+    GPT_CHECK_MSG(WIFEXITED(st) && WEXITSTATUS(st) == 128 + SIGTERM, "exit %d",
+                  WIFEXITED(st) ? WEXITSTATUS(st) : -1);
+    struct stat a, b;
+    stamp(ref, &a);
+    stamp(got, &b);
+    GPT_CHECK_MSG(a.st_size == b.st_size && a.st_size > 65536, "the reader had %lld of %lld bytes",
+                  (long long)b.st_size, (long long)a.st_size);
+    /* a reader that opens the FIFO and never reads: SIGTERM still ends the run, with no
+     * temporary left (the stream's is in $TMPDIR, here the case's folder) */
+    snprintf(cmd, sizeof cmd,
+             "TMPDIR='%s' '%s' convert '%s' '%s' --format pfm 2>/dev/null & pid=$!; exec 3<'%s'; "
+             "sleep 0.5; "
+             "t0=$(date +%%s); kill -TERM $pid; wait $pid; rc=$?; t1=$(date +%%s); exec 3<&-; "
+             "[ $rc = %d ] && [ $((t1 - t0)) -le 4 ]",
+             gpt_tmpdir(), GP_CLI_PATH, in, fifo, fifo, 128 + SIGTERM);
+    GPT_CHECK(system(cmd) == 0);
+    GPT_CHECK(gpt_dir_count_matching(gpt_tmpdir(), ".tmp-") == 0);
+}
+
+/* Issue 19: where the file system has no flock (forced here: strace makes every flock fail with
+ * ENOLCK, as an NFS mount without its lock daemon does) the commit goes on unlocked and says so,
+ * naming the folder. */
+GP_TEST(folder_that_cannot_be_locked_is_said)
+{
+    need_strace();
+    const char *in = photo("in.pfm", "sunset", 32, 16);
+    char err[1024], cmd[8192];
+    snprintf(err, sizeof err, "%s", gpt_tmp("err.txt"));
+    snprintf(cmd, sizeof cmd,
+             "strace -f -qq -o /dev/null -e trace=flock -e inject=flock:error=ENOLCK '%s' print "
+             "'%s' -o '%s' --frames 4 --iterations 1 2>'%s' >/dev/null || exit 10; grep -q "
+             "'^glossprint: warning: .*cannot be locked (flock: No locks available)' '%s' || exit "
+             "11; grep -qF '%s: its folder' '%s' || exit 12",
+             GP_CLI_PATH, in, gpt_tmp("p.tif"), err, err, gpt_tmp("p.tif"), err);
+    int st = system(cmd);
+    GPT_CHECK_MSG(WIFEXITED(st) && WEXITSTATUS(st) == 0, "status %d", WEXITSTATUS(st));
+    GPT_CHECK(pair_matches(gpt_tmp("p.tif"), gpt_tmp("p.json")));
+    /* where flock works, nothing is said */
+    GPT_CHECK(run("print '%s' -o '%s' --frames 4 --iterations 1", in, gpt_tmp("p.tif")) == 0);
+    GPT_CHECK(strstr(gpt_cli_stderr(), "locked") == NULL);
+}
+
 /* Issue 19, item 3: started with stdin, stdout and stderr closed, print --separate's messages go
  * nowhere instead of into its outputs: the PDF passes qpdf and the pair renders. */
 GP_TEST(closed_standard_streams_stay_out_of_outputs)
@@ -825,6 +887,8 @@ GP_TEST_MAIN(GPT_CASE(device_is_written_not_replaced), GPT_CASE(fifo_output_is_w
              GPT_CASE(signal_at_each_rename_keeps_the_pair),
              GPT_CASE(sigkill_between_renames_is_detected),
              GPT_CASE(concurrent_prints_of_two_images_leave_a_pair),
+             GPT_CASE(signal_in_a_stream_copy_waits_for_its_end),
+             GPT_CASE(folder_that_cannot_be_locked_is_said),
              GPT_CASE(closed_standard_streams_stay_out_of_outputs),
              GPT_CASE(umask_applies_without_proc), GPT_CASE(restart_runs_only_this_program),
              GPT_CASE(failed_commit_prints_no_summary), GPT_CASE(empty_separate_names_the_option),

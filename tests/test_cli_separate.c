@@ -1266,6 +1266,78 @@ GP_TEST(print_separate_writes_the_same_proof)
     GPT_CHECK(!gpt_file_exists(tmp_path("alone.tif")) && !gpt_file_exists(tmp_path("alone.png")));
 }
 
+/* A string member of the report (`section` NULL: at the top), or "" */
+static const char *
+report_text(const char *path, const char *section, const char *key, char *buf, size_t n)
+{
+    buf[0] = '\0';
+    json_object *r = json_object_from_file(path), *o = r, *v;
+    if (r && section && !json_object_object_get_ex(r, section, &o))
+        o = NULL;
+    if (o && json_object_object_get_ex(o, key, &v))
+        snprintf(buf, n, "%s", json_object_get_string(v));
+    json_object_put(r);
+    return buf;
+}
+
+/* Whether `json`'s digests name the job and the proof beside it. */
+static bool
+job_pair_matches(const char *json, const char *job, const char *proof)
+{
+    gp_ctx *ctx = gpt_ctx();
+    char want[GP_SHA256_HEX_SIZE], got[GP_SHA256_HEX_SIZE], buf[128];
+    bool ok = gp_file_sha256(ctx, job, got) == GP_OK &&
+              strcmp(report_text(json, NULL, "job_sha256", buf, sizeof buf), got) == 0;
+    if (ok && proof)
+        ok = gp_file_sha256(ctx, proof, want) == GP_OK &&
+             strcmp(report_text(json, "proof", "sha256", buf, sizeof buf), want) == 0;
+    gpt_ctx_destroy(ctx);
+    return ok;
+}
+
+/* Issue 19: separate's report records the SHA-256 of the job and of its proof (sha256sum's), so
+ * that a SIGKILL between the commit's renames, which no handler can hold, is seen: at each rename
+ * but the last it leaves a job, proof and report that do not all match. A FIFO job has none. */
+GP_TEST(job_report_records_the_digests)
+{
+    need_tool("sha256sum", "coreutils");
+    need_tool("strace", "strace");
+    const char *a = sep_real_print(NULL), *b = pattern_inks("b.tif", 96, 48, 7);
+    const char *job = tmp_path("job.pdf"), *proof = tmp_path("job.png"),
+               *json = tmp_path("job-pdf.json");
+    cli_ok("separate '%s' -o '%s' --proof '%s' --quiet", a, job, proof);
+    char buf[128];
+    GPT_CHECK(sh("sha256sum '%s'", job) == 0);
+    GPT_CHECK_MSG(strncmp(out_text, report_text(json, NULL, "job_sha256", buf, sizeof buf), 64) ==
+                          0 &&
+                      strlen(buf) == 64,
+                  "sha256sum %.64s, report %s", out_text, buf);
+    GPT_CHECK(job_pair_matches(json, job, proof));
+    /* ptrace and LeakSanitizer do not mix: the traced runs go without the leak check */
+    setenv("ASAN_OPTIONS", "detect_leaks=0", 1);
+    /* a signal injected at a syscall comes as it is entered: SIGKILL at rename k leaves the
+     * renames before it done (job, proof, report: at 2 and 3 a mixed set) */
+    for (int k = 2; k <= 3; k++) {
+        cli_ok("separate '%s' -o '%s' --proof '%s' --quiet", a, job, proof);
+        int rc = sh("strace -f -qq -o /dev/null -e trace=rename -e "
+                    "inject=rename:signal=SIGKILL:when=%d '%s' separate '%s' -o '%s' --proof '%s' "
+                    "--quiet",
+                    k, GP_CLI_PATH, b, job, proof);
+        GPT_CHECK_MSG(rc == 128 + 9, "rename %d: exit %d", k, rc);
+        GPT_CHECK_MSG(!job_pair_matches(json, job, proof), "rename %d: a mixed set looks whole", k);
+        sh("rm -f '%s'/*.tmp-*", gpt_tmpdir());
+    }
+    cli_ok("separate '%s' -o '%s' --proof '%s' --quiet", b, job, proof);
+    GPT_CHECK(job_pair_matches(json, job, proof));
+    /* a job written into a FIFO: the digest of the bytes its reader got */
+    const char *fifo = tmp_path("fifo-job.pdf"), *got = tmp_path("got.pdf");
+    GPT_REQUIRE(mkfifo(fifo, 0644) == 0);
+    GPT_CHECK(sh("'%s' separate '%s' -o '%s' --report '%s' --quiet & timeout 60 cat '%s' >'%s'; "
+                 "wait $!",
+                 GP_CLI_PATH, a, fifo, tmp_path("fifo.json"), fifo, got) == 0);
+    GPT_CHECK(job_pair_matches(tmp_path("fifo.json"), got, NULL));
+}
+
 GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equals_tificc),
              GPT_CASE(profile_with_only_perceptual_tables_is_used_as_lcms_does),
              GPT_CASE(pdf_states_white_first_overprint_and_registry),
@@ -1281,4 +1353,5 @@ GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equa
              GPT_CASE(white_name_reserved_or_process_is_refused),
              GPT_CASE(page_past_the_pdf_or_pixel_limits_is_refused_at_once),
              GPT_CASE(damaged_ink_profile_is_blamed), GPT_CASE(cmyk_tiff_is_not_an_ink_map),
-             GPT_CASE(press_profile_with_broken_tags_is_refused))
+             GPT_CASE(press_profile_with_broken_tags_is_refused),
+             GPT_CASE(job_report_records_the_digests))

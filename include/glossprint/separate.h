@@ -194,8 +194,12 @@ GP_API gp_status gp_separation_writer_close(gp_separation_writer *w, int commit,
                                             gp_separation_info *info);
 /**
  * Writes `info` as a JSON object to `path`, atomically: the transform's parameters (profiles,
- * intent, black-point compensation), the coverage limit and what it changed, and the job's
- * geometry. Errors: GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_NOMEM.
+ * intent, black-point compensation), the coverage limit and what it changed, the job's
+ * geometry, and the SHA-256 of the job at `job_path` ("job_sha256") and of its proof
+ * ("proof.sha256") as this context leaves them (held, or in place; a held FIFO or standard
+ * output: the bytes it will be given; none for one already written), so that a reader can tell
+ * a job and a report of two runs apart. Errors:
+ * GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_NOMEM.
  */
 GP_API gp_status gp_separation_info_write(gp_ctx *ctx, const gp_separation_info *info,
                                           const char *source_path, const char *job_path,

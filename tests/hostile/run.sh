@@ -276,6 +276,92 @@ if [ "$SANITIZED" != "--sanitized" ]; then
   done
 fi
 
+# 9. signals at each rename of a commit (issue 19): SIGTERM injected with strace as rename K of
+# a commit is entered is held until the last rename (and the copies into streams) is done, so
+# the outputs left are all the new run's: a print's pair renders, a job's report holds the job's
+# digest, a frame set is the new set. SIGKILL cannot be held: a mixed set is left, and every
+# reader refuses it. Then two runs of two images writing one name at once (class concurrent).
+if strace -qq -o /dev/null true 2>/dev/null; then
+  # LeakSanitizer cannot run under ptrace
+  [ "$SANITIZED" = "--sanitized" ] && export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
+  "$G" print "$I/small.exr" -o "$I/inks2.tif" --frames 4 --iterations 1 -q
+  # how many renames `glossprint ARGS` makes when nothing stops it
+  renames() {
+    strace -f -qq -o "$W/renames.log" -e trace=rename "$G" "$@" >/dev/null 2>&1
+    grep -c 'rename(' "$W/renames.log"
+  }
+  # a print's ink map and report belong together (a reader of the pair accepts it)
+  pair_ok() { "$G" render "$1" -o "$W/check.png" --frame 0 -q && rm -f "$W/check.png"; }
+  # a job's report records the job's SHA-256, and the proof's if it has one
+  job_ok() {
+    [ "$(sha256sum <"$1" | cut -c1-64)" = "$(grep -o '"job_sha256": "[0-9a-f]*"' "$2" | cut -d'"' -f4)" ]
+  }
+  # SIGTERM (or another signal) as rename K is entered: `inject SIG K ARGS...`
+  inject() {
+    local sig=$1 k=$2
+    shift 2
+    # in a subshell, whose stderr takes the shell's "Killed"
+    (strace -f -qq -o /dev/null -e trace=rename -e "inject=rename:signal=$sig:when=$k" "$G" "$@" \
+      >/dev/null 2>&1; exit $?) 2>/dev/null
+  }
+  export -f pair_ok job_ok inject
+  export W
+  P="print $I/small.exr -o $O/sp.tif --frames 4 --iterations 1 -q"
+  old_p="\$G print $I/sunset.pfm -o $O/sp.tif --frames 4 --iterations 1 -q"
+  n=$(renames $P)
+  for k in $(seq 1 "$n"); do
+    hostile signals-commit "0" "$old_p && { inject SIGTERM $k $P; [ \$? = 143 ]; } && pair_ok $O/sp.tif"
+  done
+  S="separate $I/inks2.tif -o $O/sj.pdf --proof $O/sj.png -q"
+  old_s="\$G separate $I/inks.tif -o $O/sj.pdf --proof $O/sj.png -q"
+  n=$(renames $S)
+  for k in $(seq 1 "$n"); do
+    hostile signals-commit "0" "$old_s && { inject SIGTERM $k $S; [ \$? = 143 ]; } && job_ok $O/sj.pdf $O/sj-pdf.json"
+  done
+  PS="$P --separate $O/sj.pdf"
+  old_ps="$old_p --separate $O/sj.pdf"
+  n=$(renames $PS)
+  for k in $(seq 1 "$n"); do
+    hostile signals-commit "0" "$old_ps && { inject SIGTERM $k $PS; [ \$? = 143 ]; } && pair_ok $O/sp.tif && job_ok $O/sj.pdf $O/sj-pdf.json"
+  done
+  # a frame set: the new map's frames, as a run that nothing stopped writes them
+  mkdir -p "$W/ref"
+  "$G" render "$I/inks2.tif" -o "$W/ref/f%d.png" -q
+  R="render $I/inks2.tif -o $O/sf%d.png -q"
+  n=$(renames $R)
+  for k in $(seq 1 "$n"); do
+    hostile signals-commit "0" "\$G render $I/inks.tif -o $O/sf%d.png -q && { inject SIGTERM $k $R; [ \$? = 143 ]; } && for f in $W/ref/f*.png; do cmp -s \$f $O/s\$(basename \$f) || exit 1; done"
+  done
+  # a stream is copied after the renames, still under the held signals: SIGTERM at the copy's
+  # first write into a FIFO ends the run once its reader has every byte
+  "$G" convert "$I/sunset.pfm" "$W/sc-ref.pfm" -q
+  mkfifo "$O/sc.fifo"
+  hostile signals-commit "0" "cat $O/sc.fifo > $W/sc.pfm & (strace -f -qq -o /dev/null -P $O/sc.fifo -e trace=write -e inject=write:signal=SIGTERM:when=1 \$G convert $I/sunset.pfm $O/sc.fifo --format pfm >/dev/null 2>&1; exit \$?) 2>/dev/null; rc=\$?; wait; [ \$rc = 143 ] && cmp -s $W/sc.pfm $W/sc-ref.pfm"
+  rm -f "$O/sc.fifo" "$W/sc.pfm" "$W/sc-ref.pfm"
+  # SIGKILL between two renames: a mixed set, temporaries left (removed here), every reader refuses
+  for k in 2; do
+    hostile signals-commit "2" "$old_p && { inject SIGKILL $k $P; [ \$? = 137 ]; } && rm -f $O/*.tmp-* && \$G render $O/sp.tif -o $O/sk.png --frame 0 2>&1 | grep -q 'not written by one run' && \$G render $O/sp.tif -o $O/sk.png --frame 0"
+  done
+  for k in 2 3; do
+    hostile signals-commit "0" "$old_s && { inject SIGKILL $k $S; [ \$? = 137 ]; } && rm -f $O/*.tmp-* && ! job_ok $O/sj.pdf $O/sj-pdf.json"
+  done
+  rm -f "$O"/sp.* "$O"/sj* "$O"/sf*.png
+
+  # two prints of two images of two sizes to one name: the first held 2 s after its first rename
+  # (strace), the second commits then. Afterwards the pair belongs together, or a reader refuses
+  # it; with the folder lock it belongs together.
+  "$G" print "$I/sunset.pfm" -o "$O/same2.tif" --frames 4 --iterations 1 -q
+  hostile concurrent "0" "ino=\$(stat -c %i $O/same2.tif); strace -f -qq -o /dev/null -e trace=rename -e inject=rename:delay_exit=2000000:when=1 \$G print $I/sunset.pfm -o $O/same2.tif --frames 4 --iterations 1 -q & while [ \"\$(stat -c %i $O/same2.tif)\" = \$ino ]; do sleep 0.01; done; \$G print $I/small.exr -o $O/same2.tif --frames 4 --iterations 1 -q; b=\$?; wait \$!; [ \$? = 0 ] && [ \$b = 0 ] && pair_ok $O/same2.tif"
+  # four at once, unforced: whatever order they commit in, the pair is whole or refused
+  hostile concurrent "0 2" "for f in sunset.pfm small.exr sunset.pfm small.exr; do \$G print $I/\$f -o $O/same2.tif --frames 4 --iterations 1 -q & done; wait; \$G render $O/same2.tif -o $O/c.png --frame 0 -q"
+  rm -f "$O"/same2.* "$O/c.png"
+
+  # a file system without flock (forced: every flock fails with ENOLCK): the commit is made,
+  # and a warning says the folder is not locked
+  hostile concurrent "0" "strace -f -qq -o /dev/null -e trace=flock -e inject=flock:error=ENOLCK \$G print $I/sunset.pfm -o $O/nl.tif --frames 4 --iterations 1 2>&1 >/dev/null | grep -q 'warning: .*its folder cannot be locked'"
+  rm -f "$O"/nl.*
+fi
+
 echo
 echo "hostile cases: $total, failed: $failed"
 for key in $(printf '%s\n' "${!ended[@]}" | sed 's/ /_/g' | sort); do
