@@ -40,6 +40,8 @@ static const char usage_text[] =
     "                           the TIFF 6 InkSet/InkNames form\n"
     "  --compression deflate|lzw  TIFF compression (default deflate)\n"
     "  --title TEXT             PDF: the document's title (default: the job's name)\n"
+    "  --slug                   PDF: a 12.7 mm slug below the bleed, outside the trim: the\n"
+    "                           job, press profile, ink limit, white and date\n"
     "  --proof FILE.png         also an sRGB proof: the CMYK back through the press profile\n"
     "                           (relative colorimetric, absolute under --intent absolute),\n"
     "                           over the white where it is printed and a metal grey where\n"
@@ -184,6 +186,9 @@ parse_option(gp_separate_config *c, int argc, char **argv, int *i)
         return 1;
     } else if (strcmp(arg, "--silver") == 0) {
         c->silver = 1;
+        return 1;
+    } else if (strcmp(arg, "--slug") == 0) {
+        c->slug = 1;
         return 1;
     } else {
         return 0;

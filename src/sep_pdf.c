@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * The separation as a PDF/X-4 (ISO 15930-7:2010): one page at the print's physical size
- * (MediaBox = BleedBox, TrimBox inside it by the bleed), one image XObject in
+ * (MediaBox = BleedBox, TrimBox inside it by the bleed; with a slug, sep_slug.c, the MediaBox
+ * also holds a strip below the BleedBox), one image XObject in
  *   [/DeviceN [/Cyan /Magenta /Yellow /Black /White] /DeviceCMYK tint << /Subtype /NChannel >>]
  * (PDF 1.6, sections 4.5.5 and 4.5.5's NChannel attributes), an OutputIntent /GTS_PDFX with the
  * press profile embedded byte for byte, and the Info dictionary and XMP metadata PDF/X-4 asks
@@ -214,13 +215,17 @@ write_colorspace(gp__pdf *pdf, const gp_separation_info *info)
     gp__pdf_obj_end(pdf);
 }
 
-static void
-write_page(gp__pdf *pdf, const gp__sep_job *job, const gp_separation_info *info)
+/* The page: with a slug (`font` its font's object, else 0) the MediaBox has the slug's strip
+ * below the BleedBox, and the image and boxes stand on it. */
+static gp_status
+write_page(gp__pdf *pdf, const gp__sep_job *job, const gp_separation_info *info, int font,
+           const char *title, const char *date)
 {
     double dpi = info->dpi;
     int32_t b = job->bleed_px;
     double mw = pt(job->width + 2 * b, dpi), mh = pt(job->height + 2 * b, dpi), bp = pt(b, dpi);
     double tw = pt(job->width, dpi), th = pt(job->height, dpi);
+    double sl = font ? info->slug_mm / 25.4 * 72 : 0;
     gp__pdf_obj_begin(pdf, OBJ_CATALOG);
     gp__pdf_printf(pdf,
                    "<< /Type /Catalog /Pages %d 0 R /Metadata %d 0 R /OutputIntents [%d 0 R] >>",
@@ -231,13 +236,14 @@ write_page(gp__pdf *pdf, const gp__sep_job *job, const gp_separation_info *info)
     gp__pdf_obj_end(pdf);
     gp__pdf_obj_begin(pdf, OBJ_PAGE);
     gp__pdf_printf(pdf,
-                   "<< /Type /Page /Parent %d 0 R\n/MediaBox [0 0 %.4f %.4f] /BleedBox [0 0 %.4f "
-                   "%.4f]\n/TrimBox [%.4f %.4f %.4f %.4f]\n",
-                   OBJ_PAGES, mw, mh, mw, mh, bp, bp, bp + tw, bp + th);
-    gp__pdf_printf(pdf,
-                   "/Resources << /XObject << /Im0 %d 0 R >> /ExtGState << /GS0 %d 0 R >> >> "
-                   "/Contents %d 0 R >>",
-                   OBJ_IMAGE, OBJ_EXTGSTATE, OBJ_CONTENTS);
+                   "<< /Type /Page /Parent %d 0 R\n/MediaBox [0 0 %.4f %.4f] /BleedBox [0 %.4f "
+                   "%.4f %.4f]\n/TrimBox [%.4f %.4f %.4f %.4f]\n",
+                   OBJ_PAGES, mw, mh + sl, sl, mw, mh + sl, bp, bp + sl, bp + tw, bp + th + sl);
+    gp__pdf_printf(pdf, "/Resources << /XObject << /Im0 %d 0 R >> /ExtGState << /GS0 %d 0 R >> ",
+                   OBJ_IMAGE, OBJ_EXTGSTATE);
+    if (font)
+        gp__pdf_printf(pdf, "/Font << /F0 %d 0 R >> ", font);
+    gp__pdf_printf(pdf, ">> /Contents %d 0 R >>", OBJ_CONTENTS);
     gp__pdf_obj_end(pdf);
     /* Overprint on, for stroking and filling, in the nonzero mode (PDF 1.6, 4.5.6
      * "Overprint Control"): the image paints its five colorants and leaves any other plate
@@ -247,9 +253,17 @@ write_page(gp__pdf *pdf, const gp__sep_job *job, const gp_separation_info *info)
     gp__pdf_obj_begin(pdf, OBJ_EXTGSTATE);
     gp__pdf_printf(pdf, "<< /Type /ExtGState /OP true /op true /OPM 1 >>");
     gp__pdf_obj_end(pdf);
-    char content[160];
-    snprintf(content, sizeof content, "q /GS0 gs %.4f 0 0 %.4f 0 0 cm /Im0 Do Q\n", mw, mh);
-    (void)write_small_stream(pdf, OBJ_CONTENTS, "", content, strlen(content));
+    char content[4096];
+    size_t n = (size_t)snprintf(content, sizeof content,
+                                "q /GS0 gs %.4f 0 0 %.4f 0 %.4f cm /Im0 Do Q\n", mw, mh, sl);
+    if (font) {
+        size_t more = gp__sep_slug_text(info, title, date, mw, content + n, sizeof content - n);
+        if (!more)
+            return gp__fail(job->ctx, GP_ERR_LIMIT, job->path, "PDF: the slug's text is too long");
+        n += more;
+    }
+    gp_status st = write_small_stream(pdf, OBJ_CONTENTS, "", content, n);
+    return st == GP_OK && font ? gp__sep_slug_font(pdf, font) : st;
 }
 
 static gp_status
@@ -262,7 +276,16 @@ write_header_objects(gp__sep_pdf *w)
     const char *title = job->cfg->title ? job->cfg->title : (slash ? slash + 1 : job->path);
     for (int i = 1; i <= OBJ_COUNT; i++)
         (void)gp__pdf_reserve(pdf);
-    write_page(pdf, job, info);
+    /* Dates in UTC, as XMP (ISO 8601), as PDF dates (section 3.8.3) and in the slug. */
+    time_t now = time(NULL);
+    struct tm tm;
+    gmtime_r(&now, &tm);
+    char xmp_date[32], pdf_date[32], slug_date[32];
+    strftime(xmp_date, sizeof xmp_date, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    strftime(pdf_date, sizeof pdf_date, "D:%Y%m%d%H%M%SZ", &tm);
+    strftime(slug_date, sizeof slug_date, "%Y-%m-%d %H:%M:%S UTC", &tm);
+    int font = info->slug_mm > 0 ? gp__pdf_reserve(pdf) : 0;
+    gp_status st = write_page(pdf, job, info, font, title, slug_date);
     write_colorspace(pdf, info);
     gp__pdf_obj_begin(pdf, OBJ_OUTPUT_INTENT);
     gp__pdf_printf(pdf, "<< /Type /OutputIntent /S /GTS_PDFX /OutputConditionIdentifier ");
@@ -277,14 +300,8 @@ write_header_objects(gp__sep_pdf *w)
         gp__pdf_printf(pdf, " /RegistryName (http://www.color.org)");
     gp__pdf_printf(pdf, " /DestOutputProfile %d 0 R >>", OBJ_PROFILE);
     gp__pdf_obj_end(pdf);
-    gp_status st = write_profile(pdf, job);
-    /* Dates in UTC, as XMP (ISO 8601) and as PDF dates (section 3.8.3). */
-    time_t now = time(NULL);
-    struct tm tm;
-    gmtime_r(&now, &tm);
-    char xmp_date[32], pdf_date[32];
-    strftime(xmp_date, sizeof xmp_date, "%Y-%m-%dT%H:%M:%SZ", &tm);
-    strftime(pdf_date, sizeof pdf_date, "D:%Y%m%d%H%M%SZ", &tm);
+    if (st == GP_OK)
+        st = write_profile(pdf, job);
     uint8_t instance[16];
     char instance_id[46];
     gp__sep_unique_id(info->document_id, instance);

@@ -144,7 +144,7 @@ gp__sep_proof_begin(gp_ctx *ctx, const char *path, const uint8_t *icc, size_t ic
      * prints 1 s less CPU (5.3-5.7 s against 6.3-6.9 s for the whole job) and 3.5% smaller;
      * on city's print 7% smaller. */
     if (st == GP_OK)
-        gp__png_out_set_filter(p->png, PNG_FILTER_SUB, 6);
+        gp__png_out_set_filter(p->png, PNG_FILTER_SUB, 1);
     if (st != GP_OK) {
         gp__sep_proof_close(p);
         return st;

@@ -90,7 +90,10 @@ write_json(FILE *fp, const gp_separation_info *i, const char *source_path, const
             (int)i->width, (int)i->height);
     fprintf(fp, "    \"dpi\": %.4f,\n    \"width_mm\": %.4f,\n    \"height_mm\": %.4f,\n", i->dpi,
             i->width_mm, i->height_mm);
-    fprintf(fp, "    \"bleed_mm\": %.4f\n  }", i->bleed_mm);
+    fprintf(fp, "    \"bleed_mm\": %.4f", i->bleed_mm);
+    if (i->format == GP_SEPARATE_PDF)
+        fprintf(fp, ",\n    \"slug_mm\": %.4f", i->slug_mm);
+    fprintf(fp, "\n  }");
     if (i->proof[0]) {
         fprintf(fp, ",\n  \"proof\": {\n    \"path\": ");
         gp__json_string(fp, i->proof);

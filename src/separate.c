@@ -223,15 +223,21 @@ set_geometry(gp_ctx *ctx, const char *out_path, const gp_separate_config *c, int
                  c->bleed_mm);
         b = 0;
     }
+    const bool slug = c->slug && c->format == GP_SEPARATE_PDF;
+    if (c->slug && !slug)
+        gp__warn(ctx, out_path,
+                 "a slug is for a PDF: a TIFF has no page outside the trim, so none is added");
     if (b > 1e6 || (double)w + 2 * b > 2e9 || (double)h + 2 * b > 2e9)
         return gp__fail(ctx, GP_ERR_LIMIT, out_path, "bleed of %.0f pixels is too large", b);
     /* The page, bleed included, is checked before anything is written. */
-    double page_w = ((double)w + 2 * b) / dpi * 72, page_h = ((double)h + 2 * b) / dpi * 72;
+    double page_w = ((double)w + 2 * b) / dpi * 72,
+           page_h = ((double)h + 2 * b) / dpi * 72 + (slug ? GP_SEPARATE_SLUG_MM / 25.4 * 72 : 0);
     /* a page of 14,400 units, the limit itself, is allowed (a dpi such as 1.28 is not exact) */
     const double most = SEP_PDF_MAX_UNITS * (1 + 1e-9);
     if (c->format == GP_SEPARATE_PDF && (page_w > most || page_h > most))
         return gp__fail(ctx, GP_ERR_INVALID_ARG, out_path,
-                        "a page of %.0f x %.0f units (%.1f x %.1f mm at %g dpi, bleed included) "
+                        "a page of %.0f x %.0f units (%.1f x %.1f mm at %g dpi, bleed and slug "
+                        "included) "
                         "is past PDF's limit of %d units a side (%.0f mm): raise the dpi, or lower "
                         "the width or the bleed",
                         page_w, page_h, page_w / 72 * 25.4, page_h / 72 * 25.4, dpi,
@@ -254,6 +260,7 @@ set_geometry(gp_ctx *ctx, const char *out_path, const gp_separate_config *c, int
     info->width_mm = (double)w / dpi * 25.4;
     info->height_mm = (double)h / dpi * 25.4;
     info->bleed_mm = b / dpi * 25.4;
+    info->slug_mm = slug ? GP_SEPARATE_SLUG_MM : 0;
     return GP_OK;
 }
 

@@ -70,7 +70,7 @@ void gp__sep_tiff_destroy(gp__sep_tiff *w);
 /* ---- a small PDF object writer on zlib (pdf_writer.c) ---- */
 
 /* The most objects a job's PDF has. */
-#define GP_PDF_MAX_OBJECTS 32
+#define GP_PDF_MAX_OBJECTS 128 /* the job's 15, and the slug's font: 71 glyphs, 2 more */
 
 typedef struct gp__pdf gp__pdf;
 gp_status gp__pdf_create(gp_ctx *ctx, const char *path, FILE *fp, gp__pdf **out);
@@ -95,6 +95,16 @@ gp_status gp__pdf_stream_write(gp__pdf *pdf, const void *data, size_t n);
 gp_status gp__pdf_stream_end(gp__pdf *pdf, uint64_t *length);
 /* Writes the cross-reference table and the trailer (/Root, /Info, /ID from 16 bytes). */
 gp_status gp__pdf_finish(gp__pdf *pdf, int root, int info, const uint8_t id[16]);
+
+/* ---- the slug (sep_slug.c) ---- */
+
+/* Writes the slug's Type 3 font as object `font` (reserved), with its glyphs' objects. */
+gp_status gp__sep_slug_font(gp__pdf *pdf, int font);
+/* The slug's content (font /F0) into `ops`: five lines of the job's title, profile and
+ * condition, ink limit, white and `date`, sized to fit `page_w` points, in the bottom
+ * GP_SEPARATE_SLUG_MM of the page. Its length; 0 if `cap` is too small. */
+size_t gp__sep_slug_text(const gp_separation_info *info, const char *title, const char *date,
+                         double page_w, char *ops, size_t cap);
 
 /* ---- the image's Flate stream on the threads (sep_flate.c) ---- */
 

@@ -16,6 +16,7 @@
 #include <stdarg.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 
 #define PRESS GP_SEPARATE_DEFAULT_PRESS_PROFILE
 
@@ -1338,6 +1339,75 @@ GP_TEST(job_report_records_the_digests)
     GPT_CHECK(job_pair_matches(tmp_path("fifo.json"), got, NULL));
 }
 
+/* Issue 20, item 5: --slug puts the job's title, press profile, ink limit, white name and date
+ * in a strip below the bleed. qpdf finds the file sound, Ghostscript renders it, pdftotext reads
+ * the five lines back (the font is the file's own, Type 3) and places every word in the strip:
+ * outside the BleedBox and the TrimBox, which stand on it. A TIFF has no slug and says so. */
+GP_TEST(slug_says_the_job_outside_the_trim)
+{
+    need_tool("qpdf", "qpdf");
+    need_tool("pdftotext", "poppler-utils");
+    need_tool("gs", "ghostscript");
+    const char *inks = sep_real_print(NULL), *pdf = tmp_path("slug.pdf");
+    cli_ok("separate '%s' -o '%s' --quiet --dpi 100 --bleed-mm 2 --slug", inks, pdf);
+    GPT_CHECK_MSG(sh("qpdf --check '%s'", pdf) == 0, "%s", out_text);
+    GPT_CHECK_MSG(sh("gs -q -dNOPAUSE -dBATCH -dSAFER -sDEVICE=nullpage '%s'", pdf) == 0 &&
+                      out_text[0] == 0,
+                  "%s", out_text);
+    char tac[64], want[256], buf[256];
+    json_object *r = json_object_from_file(tmp_path("slug-pdf.json")), *o, *v;
+    GPT_REQUIRE(r && json_object_object_get_ex(r, "tac", &o) &&
+                json_object_object_get_ex(o, "limit_percent", &v));
+    snprintf(tac, sizeof tac, "Ink limit: %.0f%% total area coverage", json_object_get_double(v));
+    GPT_CHECK(json_object_object_get_ex(r, "geometry", &o) &&
+              json_object_object_get_ex(o, "slug_mm", &v) &&
+              fabs(json_object_get_double(v) - GP_SEPARATE_SLUG_MM) < 1e-9);
+    json_object_put(r);
+    time_t now = time(NULL);
+    struct tm tm;
+    gmtime_r(&now, &tm);
+    char today[32];
+    strftime(today, sizeof today, "Date: %Y-%m-%d ", &tm);
+    GPT_CHECK(sh("pdftotext -layout '%s' -", pdf) == 0);
+    snprintf(want, sizeof want, "Press profile: %s",
+             report_text(tmp_path("slug-pdf.json"), "transform", "press_profile_description", buf,
+                         sizeof buf));
+    const char *lines[5] = {"Job: slug.pdf", want, tac, "White: White (spot colour", today};
+    for (int i = 0; i < 5; i++)
+        GPT_CHECK_MSG(strstr(out_text, lines[i]), "no '%s' in: %s", lines[i], out_text);
+    /* the boxes: the slug's 36 points below the BleedBox, the TrimBox inside that */
+    char *text = (char *)sep_slurp(pdf, &pdf_size);
+    pdf_text = text;
+    GPT_REQUIRE(text);
+    double media[4], bleed[4], trim[4], slug = GP_SEPARATE_SLUG_MM / 25.4 * 72;
+    GPT_REQUIRE(pdf_box("/MediaBox", media) && pdf_box("/BleedBox", bleed) &&
+                pdf_box("/TrimBox", trim));
+    pdf_text = NULL;
+    free(text);
+    GPT_CHECK(media[1] == 0 && fabs(bleed[1] - slug) < 1e-3 && bleed[3] == media[3] &&
+              bleed[2] == media[2] && trim[1] > bleed[1] && trim[3] < bleed[3]);
+    /* every word in the strip: pdftotext -bbox measures y down from the top of the MediaBox */
+    GPT_CHECK(sh("pdftotext -bbox '%s' -", pdf) == 0);
+    int words = 0, inside = 0;
+    for (const char *w = strstr(out_text, "<word "); w; w = strstr(w + 1, "<word ")) {
+        double x0, y0, x1, y1;
+        if (sscanf(w, "<word xMin=\"%lf\" yMin=\"%lf\" xMax=\"%lf\" yMax=\"%lf\"", &x0, &y0, &x1,
+                   &y1) != 4)
+            continue;
+        words++;
+        inside += y0 >= media[3] - slug - 1e-3 && y1 <= media[3] && x1 <= media[2];
+    }
+    GPT_CHECK_MSG(words >= 20 && inside == words, "%d words, %d in the slug", words, inside);
+    /* without --slug: no text at all; a TIFF: said, and nothing added */
+    cli_ok("separate '%s' -o '%s' --quiet --dpi 100", inks, pdf);
+    GPT_CHECK(sh("pdftotext '%s' -", pdf) == 0);
+    GPT_CHECK_MSG(strspn(out_text, " \n\f") == strlen(out_text), "%s", out_text);
+    cli_ok("separate '%s' -o '%s' --slug", inks, tmp_path("slug.tif"));
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "warning") &&
+                      strstr(gpt_cli_stderr(), "a slug is for a PDF"),
+                  "%s", gpt_cli_stderr());
+}
+
 GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equals_tificc),
              GPT_CASE(profile_with_only_perceptual_tables_is_used_as_lcms_does),
              GPT_CASE(pdf_states_white_first_overprint_and_registry),
@@ -1354,4 +1424,4 @@ GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equa
              GPT_CASE(page_past_the_pdf_or_pixel_limits_is_refused_at_once),
              GPT_CASE(damaged_ink_profile_is_blamed), GPT_CASE(cmyk_tiff_is_not_an_ink_map),
              GPT_CASE(press_profile_with_broken_tags_is_refused),
-             GPT_CASE(job_report_records_the_digests))
+             GPT_CASE(job_report_records_the_digests), GPT_CASE(slug_says_the_job_outside_the_trim))

@@ -70,12 +70,20 @@ typedef struct gp_separate_config {
      * by coverage (docs/press.md, "The proof"). Committed just after the job (together while
      * the context holds outputs); a job that fails leaves no proof. */
     const char *proof;
+    /** PDF: 1 adds a slug below the bleed, outside the TrimBox and BleedBox (the MediaBox grows
+     * by GP_SEPARATE_SLUG_MM): the job's title, press profile and condition, ink limit, white
+     * name and date in black, in a font drawn in the file (Type 3), so the job stays PDF/X-4.
+     * 0 (default): none. A TIFF has no page: ignored there, with a warning. */
+    int slug;
 } gp_separate_config;
+
+/** The slug's height (gp_separate_config.slug), in millimetres: half an inch. */
+#define GP_SEPARATE_SLUG_MM 12.7
 
 #define GP_SEPARATE_INIT                                                                           \
     {                                                                                              \
         sizeof(gp_separate_config), GP_SEPARATE_AUTO, NULL, NULL, 1, 1, 0, 8, 0, 0, 0, NULL, NULL, \
-            {0, 0, 0, 0}, 0, GP_SEPARATE_TIFF_PHOTOSHOP, 0, NULL, NULL                             \
+            {0, 0, 0, 0}, 0, GP_SEPARATE_TIFF_PHOTOSHOP, 0, NULL, NULL, 0                          \
     }
 
 /**
@@ -119,6 +127,8 @@ typedef struct gp_separation_info {
                              separation (no black-point compensation) */
     double proof_metal; /**< the bare metal's reflectance in the proof, linear, relative to the
                              white's (0.2) */
+    double slug_mm;     /**< PDF: the slug's height below the bleed (GP_SEPARATE_SLUG_MM); 0:
+                             none */
 } gp_separation_info;
 
 /**
