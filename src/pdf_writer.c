@@ -270,6 +270,21 @@ gp__pdf_stream_end(gp__pdf *pdf, uint64_t *length)
 }
 
 gp_status
+gp__pdf_small_stream(gp__pdf *pdf, int num, const char *dict, const void *data, size_t n)
+{
+    gp__pdf_obj_begin(pdf, num);
+    gp__pdf_printf(pdf, "<< %s /Length %zu >>", dict, n);
+    gp_status st = gp__pdf_stream_begin(pdf, 0);
+    if (st == GP_OK)
+        st = gp__pdf_stream_write(pdf, data, n);
+    uint64_t len;
+    if (st == GP_OK)
+        st = gp__pdf_stream_end(pdf, &len);
+    gp__pdf_obj_end(pdf);
+    return st;
+}
+
+gp_status
 gp__pdf_finish(gp__pdf *pdf, int root, int info, const uint8_t id[16])
 {
     for (int i = 1; i <= pdf->objects; i++)

@@ -127,22 +127,6 @@ write_metadata(gp__pdf *pdf, const char *title, const char *date, const char *do
     return end_stream_with_length(pdf, len_obj);
 }
 
-/* A stream whose whole content is known: written with a direct /Length. */
-static gp_status
-write_small_stream(gp__pdf *pdf, int num, const char *dict, const void *data, size_t n)
-{
-    gp__pdf_obj_begin(pdf, num);
-    gp__pdf_printf(pdf, "<< %s /Length %zu >>", dict, n);
-    gp_status st = gp__pdf_stream_begin(pdf, 0);
-    if (st == GP_OK)
-        st = gp__pdf_stream_write(pdf, data, n);
-    uint64_t len;
-    if (st == GP_OK)
-        st = gp__pdf_stream_end(pdf, &len);
-    gp__pdf_obj_end(pdf);
-    return st;
-}
-
 /* The ICC profile as the output intent's DestOutputProfile, Flate-compressed: decoded, it is
  * the profile file byte for byte. */
 static gp_status
@@ -200,7 +184,7 @@ write_colorspace(gp__pdf *pdf, const gp_separation_info *info)
     char dict[128];
     snprintf(dict, sizeof dict,
              "/FunctionType 4 /Domain [0 1 0 1 0 1 0 1 0 1] /Range [0 1 0 1 0 1 0 1]");
-    (void)write_small_stream(pdf, OBJ_TINT, dict, code, strlen(code));
+    (void)gp__pdf_small_stream(pdf, OBJ_TINT, dict, code, strlen(code));
 
     gp__pdf_obj_begin(pdf, OBJ_SPOT_SEPARATION);
     gp__pdf_printf(pdf, "[/Separation ");
@@ -262,7 +246,7 @@ write_page(gp__pdf *pdf, const gp__sep_job *job, const gp_separation_info *info,
             return gp__fail(job->ctx, GP_ERR_LIMIT, job->path, "PDF: the slug's text is too long");
         n += more;
     }
-    gp_status st = write_small_stream(pdf, OBJ_CONTENTS, "", content, n);
+    gp_status st = gp__pdf_small_stream(pdf, OBJ_CONTENTS, "", content, n);
     return st == GP_OK && font ? gp__sep_slug_font(pdf, font) : st;
 }
 

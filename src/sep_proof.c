@@ -142,7 +142,9 @@ gp__sep_proof_begin(gp_ctx *ctx, const char *path, const uint8_t *icc, size_t ic
         st = gp__png_out_begin(ctx, p->sink.path, p->sink.atomic.fp, width, height, 3, 8, &p->png);
     /* The Sub filter alone, not libpng's five tried on every row: on a 48 MP proof of tiled
      * prints 1 s less CPU (5.3-5.7 s against 6.3-6.9 s for the whole job) and 3.5% smaller;
-     * on city's print 7% smaller. */
+     * on city's print 7% smaller. zlib's level 1, the job's own: on the realistic 48 MP map
+     * (bench/RESULTS.md) the proof took about 1.4 s less CPU than at level 6 for a PNG 10.6%
+     * larger (56.6 MB against 51.1 MB); a proof is looked at, not archived. */
     if (st == GP_OK)
         gp__png_out_set_filter(p->png, PNG_FILTER_SUB, 1);
     if (st != GP_OK) {

@@ -176,16 +176,7 @@ write_glyph(gp__pdf *pdf, int num, int code)
     }
     if (!first)
         n += (size_t)snprintf(ops + n, sizeof ops - n, "S\n");
-    gp__pdf_obj_begin(pdf, num);
-    gp__pdf_printf(pdf, "<< /Length %zu >>", n);
-    gp_status st = gp__pdf_stream_begin(pdf, 0);
-    if (st == GP_OK)
-        st = gp__pdf_stream_write(pdf, ops, n);
-    uint64_t len;
-    if (st == GP_OK)
-        st = gp__pdf_stream_end(pdf, &len);
-    gp__pdf_obj_end(pdf);
-    return st;
+    return gp__pdf_small_stream(pdf, num, "", ops, n);
 }
 
 gp_status

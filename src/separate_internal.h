@@ -93,6 +93,9 @@ gp_status gp__pdf_stream_begin(gp__pdf *pdf, int flate);
 gp_status gp__pdf_stream_write(gp__pdf *pdf, const void *data, size_t n);
 /* Ends the stream; *length is its length in the file. */
 gp_status gp__pdf_stream_end(gp__pdf *pdf, uint64_t *length);
+/* Writes object `num` as a stream whose whole content is known, unfiltered, with a direct
+ * /Length after the other entries of `dict` (may be ""). */
+gp_status gp__pdf_small_stream(gp__pdf *pdf, int num, const char *dict, const void *data, size_t n);
 /* Writes the cross-reference table and the trailer (/Root, /Info, /ID from 16 bytes). */
 gp_status gp__pdf_finish(gp__pdf *pdf, int root, int info, const uint8_t id[16]);
 

@@ -306,32 +306,27 @@ if strace -qq -o /dev/null true 2>/dev/null; then
   }
   export -f pair_ok job_ok inject
   export W
+  # SIGTERM at each rename of the commit of `glossprint ARGS`, each time after OLD wrote the
+  # old set: then CHECK must hold (what is left is the new set, whole)
+  at_each_rename() {
+    local old=$1 args=$2 check=$3 k
+    for k in $(seq 1 "$(renames $args)"); do
+      hostile signals-commit "0" "$old && { inject SIGTERM $k $args; [ \$? = 143 ]; } && $check"
+    done
+  }
   P="print $I/small.exr -o $O/sp.tif --frames 4 --iterations 1 -q"
   old_p="\$G print $I/sunset.pfm -o $O/sp.tif --frames 4 --iterations 1 -q"
-  n=$(renames $P)
-  for k in $(seq 1 "$n"); do
-    hostile signals-commit "0" "$old_p && { inject SIGTERM $k $P; [ \$? = 143 ]; } && pair_ok $O/sp.tif"
-  done
+  at_each_rename "$old_p" "$P" "pair_ok $O/sp.tif"
   S="separate $I/inks2.tif -o $O/sj.pdf --proof $O/sj.png -q"
   old_s="\$G separate $I/inks.tif -o $O/sj.pdf --proof $O/sj.png -q"
-  n=$(renames $S)
-  for k in $(seq 1 "$n"); do
-    hostile signals-commit "0" "$old_s && { inject SIGTERM $k $S; [ \$? = 143 ]; } && job_ok $O/sj.pdf $O/sj-pdf.json"
-  done
-  PS="$P --separate $O/sj.pdf"
-  old_ps="$old_p --separate $O/sj.pdf"
-  n=$(renames $PS)
-  for k in $(seq 1 "$n"); do
-    hostile signals-commit "0" "$old_ps && { inject SIGTERM $k $PS; [ \$? = 143 ]; } && pair_ok $O/sp.tif && job_ok $O/sj.pdf $O/sj-pdf.json"
-  done
+  at_each_rename "$old_s" "$S" "job_ok $O/sj.pdf $O/sj-pdf.json"
+  at_each_rename "$old_p --separate $O/sj.pdf" "$P --separate $O/sj.pdf" \
+    "pair_ok $O/sp.tif && job_ok $O/sj.pdf $O/sj-pdf.json"
   # a frame set: the new map's frames, as a run that nothing stopped writes them
   mkdir -p "$W/ref"
   "$G" render "$I/inks2.tif" -o "$W/ref/f%d.png" -q
-  R="render $I/inks2.tif -o $O/sf%d.png -q"
-  n=$(renames $R)
-  for k in $(seq 1 "$n"); do
-    hostile signals-commit "0" "\$G render $I/inks.tif -o $O/sf%d.png -q && { inject SIGTERM $k $R; [ \$? = 143 ]; } && for f in $W/ref/f*.png; do cmp -s \$f $O/s\$(basename \$f) || exit 1; done"
-  done
+  at_each_rename "\$G render $I/inks.tif -o $O/sf%d.png -q" "render $I/inks2.tif -o $O/sf%d.png -q" \
+    "for f in $W/ref/f*.png; do cmp -s \$f $O/s\$(basename \$f) || exit 1; done"
   # a stream is copied after the renames, still under the held signals: SIGTERM at the copy's
   # first write into a FIFO ends the run once its reader has every byte
   "$G" convert "$I/sunset.pfm" "$W/sc-ref.pfm" -q
