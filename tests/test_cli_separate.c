@@ -16,6 +16,7 @@
 #include <stdarg.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 
 #define PRESS GP_SEPARATE_DEFAULT_PRESS_PROFILE
 
@@ -1266,6 +1267,147 @@ GP_TEST(print_separate_writes_the_same_proof)
     GPT_CHECK(!gpt_file_exists(tmp_path("alone.tif")) && !gpt_file_exists(tmp_path("alone.png")));
 }
 
+/* A string member of the report (`section` NULL: at the top), or "" */
+static const char *
+report_text(const char *path, const char *section, const char *key, char *buf, size_t n)
+{
+    buf[0] = '\0';
+    json_object *r = json_object_from_file(path), *o = r, *v;
+    if (r && section && !json_object_object_get_ex(r, section, &o))
+        o = NULL;
+    if (o && json_object_object_get_ex(o, key, &v))
+        snprintf(buf, n, "%s", json_object_get_string(v));
+    json_object_put(r);
+    return buf;
+}
+
+/* Whether `json`'s digests name the job and the proof beside it. */
+static bool
+job_pair_matches(const char *json, const char *job, const char *proof)
+{
+    gp_ctx *ctx = gpt_ctx();
+    char want[GP_SHA256_HEX_SIZE], got[GP_SHA256_HEX_SIZE], buf[128];
+    bool ok = gp_file_sha256(ctx, job, got) == GP_OK &&
+              strcmp(report_text(json, NULL, "job_sha256", buf, sizeof buf), got) == 0;
+    if (ok && proof)
+        ok = gp_file_sha256(ctx, proof, want) == GP_OK &&
+             strcmp(report_text(json, "proof", "sha256", buf, sizeof buf), want) == 0;
+    gpt_ctx_destroy(ctx);
+    return ok;
+}
+
+/* Issue 19: separate's report records the SHA-256 of the job and of its proof (sha256sum's), so
+ * that a SIGKILL between the commit's renames, which no handler can hold, is seen: at each rename
+ * but the last it leaves a job, proof and report that do not all match. A FIFO job has none. */
+GP_TEST(job_report_records_the_digests)
+{
+    need_tool("sha256sum", "coreutils");
+    need_tool("strace", "strace");
+    const char *a = sep_real_print(NULL), *b = pattern_inks("b.tif", 96, 48, 7);
+    const char *job = tmp_path("job.pdf"), *proof = tmp_path("job.png"),
+               *json = tmp_path("job-pdf.json");
+    cli_ok("separate '%s' -o '%s' --proof '%s' --quiet", a, job, proof);
+    char buf[128];
+    GPT_CHECK(sh("sha256sum '%s'", job) == 0);
+    GPT_CHECK_MSG(strncmp(out_text, report_text(json, NULL, "job_sha256", buf, sizeof buf), 64) ==
+                          0 &&
+                      strlen(buf) == 64,
+                  "sha256sum %.64s, report %s", out_text, buf);
+    GPT_CHECK(job_pair_matches(json, job, proof));
+    /* ptrace and LeakSanitizer do not mix: the traced runs go without the leak check */
+    setenv("ASAN_OPTIONS", "detect_leaks=0", 1);
+    /* a signal injected at a syscall comes as it is entered: SIGKILL at rename k leaves the
+     * renames before it done (job, proof, report: at 2 and 3 a mixed set) */
+    for (int k = 2; k <= 3; k++) {
+        cli_ok("separate '%s' -o '%s' --proof '%s' --quiet", a, job, proof);
+        int rc = sh("strace -f -qq -o /dev/null -e trace=rename -e "
+                    "inject=rename:signal=SIGKILL:when=%d '%s' separate '%s' -o '%s' --proof '%s' "
+                    "--quiet",
+                    k, GP_CLI_PATH, b, job, proof);
+        GPT_CHECK_MSG(rc == 128 + 9, "rename %d: exit %d", k, rc);
+        GPT_CHECK_MSG(!job_pair_matches(json, job, proof), "rename %d: a mixed set looks whole", k);
+        sh("rm -f '%s'/*.tmp-*", gpt_tmpdir());
+    }
+    cli_ok("separate '%s' -o '%s' --proof '%s' --quiet", b, job, proof);
+    GPT_CHECK(job_pair_matches(json, job, proof));
+    /* a job written into a FIFO: the digest of the bytes its reader got */
+    const char *fifo = tmp_path("fifo-job.pdf"), *got = tmp_path("got.pdf");
+    GPT_REQUIRE(mkfifo(fifo, 0644) == 0);
+    GPT_CHECK(sh("'%s' separate '%s' -o '%s' --report '%s' --quiet & timeout 60 cat '%s' >'%s'; "
+                 "wait $!",
+                 GP_CLI_PATH, a, fifo, tmp_path("fifo.json"), fifo, got) == 0);
+    GPT_CHECK(job_pair_matches(tmp_path("fifo.json"), got, NULL));
+}
+
+/* Issue 20, item 5: --slug puts the job's title, press profile, ink limit, white name and date
+ * in a strip below the bleed. qpdf finds the file sound, Ghostscript renders it, pdftotext reads
+ * the five lines back (the font is the file's own, Type 3) and places every word in the strip:
+ * outside the BleedBox and the TrimBox, which stand on it. A TIFF has no slug and says so. */
+GP_TEST(slug_says_the_job_outside_the_trim)
+{
+    need_tool("qpdf", "qpdf");
+    need_tool("pdftotext", "poppler-utils");
+    need_tool("gs", "ghostscript");
+    const char *inks = sep_real_print(NULL), *pdf = tmp_path("slug.pdf");
+    cli_ok("separate '%s' -o '%s' --quiet --dpi 100 --bleed-mm 2 --slug", inks, pdf);
+    GPT_CHECK_MSG(sh("qpdf --check '%s'", pdf) == 0, "%s", out_text);
+    GPT_CHECK_MSG(sh("gs -q -dNOPAUSE -dBATCH -dSAFER -sDEVICE=nullpage '%s'", pdf) == 0 &&
+                      out_text[0] == 0,
+                  "%s", out_text);
+    char tac[64], want[256], buf[256];
+    json_object *r = json_object_from_file(tmp_path("slug-pdf.json")), *o, *v;
+    GPT_REQUIRE(r && json_object_object_get_ex(r, "tac", &o) &&
+                json_object_object_get_ex(o, "limit_percent", &v));
+    snprintf(tac, sizeof tac, "Ink limit: %.0f%% total area coverage", json_object_get_double(v));
+    GPT_CHECK(json_object_object_get_ex(r, "geometry", &o) &&
+              json_object_object_get_ex(o, "slug_mm", &v) &&
+              fabs(json_object_get_double(v) - GP_SEPARATE_SLUG_MM) < 1e-9);
+    json_object_put(r);
+    time_t now = time(NULL);
+    struct tm tm;
+    gmtime_r(&now, &tm);
+    char today[32];
+    strftime(today, sizeof today, "Date: %Y-%m-%d ", &tm);
+    GPT_CHECK(sh("pdftotext -layout '%s' -", pdf) == 0);
+    snprintf(want, sizeof want, "Press profile: %s",
+             report_text(tmp_path("slug-pdf.json"), "transform", "press_profile_description", buf,
+                         sizeof buf));
+    const char *lines[5] = {"Job: slug.pdf", want, tac, "White: White (spot colour", today};
+    for (int i = 0; i < 5; i++)
+        GPT_CHECK_MSG(strstr(out_text, lines[i]), "no '%s' in: %s", lines[i], out_text);
+    /* the boxes: the slug's 36 points below the BleedBox, the TrimBox inside that */
+    char *text = (char *)sep_slurp(pdf, &pdf_size);
+    pdf_text = text;
+    GPT_REQUIRE(text);
+    double media[4], bleed[4], trim[4], slug = GP_SEPARATE_SLUG_MM / 25.4 * 72;
+    GPT_REQUIRE(pdf_box("/MediaBox", media) && pdf_box("/BleedBox", bleed) &&
+                pdf_box("/TrimBox", trim));
+    pdf_text = NULL;
+    free(text);
+    GPT_CHECK(media[1] == 0 && fabs(bleed[1] - slug) < 1e-3 && bleed[3] == media[3] &&
+              bleed[2] == media[2] && trim[1] > bleed[1] && trim[3] < bleed[3]);
+    /* every word in the strip: pdftotext -bbox measures y down from the top of the MediaBox */
+    GPT_CHECK(sh("pdftotext -bbox '%s' -", pdf) == 0);
+    int words = 0, inside = 0;
+    for (const char *w = strstr(out_text, "<word "); w; w = strstr(w + 1, "<word ")) {
+        double x0, y0, x1, y1;
+        if (sscanf(w, "<word xMin=\"%lf\" yMin=\"%lf\" xMax=\"%lf\" yMax=\"%lf\"", &x0, &y0, &x1,
+                   &y1) != 4)
+            continue;
+        words++;
+        inside += y0 >= media[3] - slug - 1e-3 && y1 <= media[3] && x1 <= media[2];
+    }
+    GPT_CHECK_MSG(words >= 20 && inside == words, "%d words, %d in the slug", words, inside);
+    /* without --slug: no text at all; a TIFF: said, and nothing added */
+    cli_ok("separate '%s' -o '%s' --quiet --dpi 100", inks, pdf);
+    GPT_CHECK(sh("pdftotext '%s' -", pdf) == 0);
+    GPT_CHECK_MSG(strspn(out_text, " \n\f") == strlen(out_text), "%s", out_text);
+    cli_ok("separate '%s' -o '%s' --slug", inks, tmp_path("slug.tif"));
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "warning") &&
+                      strstr(gpt_cli_stderr(), "a slug is for a PDF"),
+                  "%s", gpt_cli_stderr());
+}
+
 GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equals_tificc),
              GPT_CASE(profile_with_only_perceptual_tables_is_used_as_lcms_does),
              GPT_CASE(pdf_states_white_first_overprint_and_registry),
@@ -1281,4 +1423,5 @@ GP_TEST_MAIN(GPT_CASE(pdf_passes_qpdf_pdfimages_and_tiffsep), GPT_CASE(cmyk_equa
              GPT_CASE(white_name_reserved_or_process_is_refused),
              GPT_CASE(page_past_the_pdf_or_pixel_limits_is_refused_at_once),
              GPT_CASE(damaged_ink_profile_is_blamed), GPT_CASE(cmyk_tiff_is_not_an_ink_map),
-             GPT_CASE(press_profile_with_broken_tags_is_refused))
+             GPT_CASE(press_profile_with_broken_tags_is_refused),
+             GPT_CASE(job_report_records_the_digests), GPT_CASE(slug_says_the_job_outside_the_trim))
