@@ -70,16 +70,18 @@ if(GP_TSAN)
   add_link_options(-fsanitize=thread LINKER:--no-as-needed ${GP_ARCHER} LINKER:--as-needed)
 endif()
 
-file(GLOB GP_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
+# src/ has one folder per stage of the pipeline (docs/design.md); its files include each
+# other by their path below src/.
+file(GLOB_RECURSE GP_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
 add_library(gp_objects OBJECT ${GP_LIB_SOURCES})
 target_compile_options(gp_objects PRIVATE ${GP_WARNINGS} -fvisibility=hidden)
 target_compile_definitions(gp_objects PRIVATE GP_BUILDING_LIBRARY)
 # The per-pixel loops (the measures, the SSIM filters, the ink model): without the
 # floating-point exceptions' order (nothing reads the flags) a clamp becomes a select and its
 # loop vectorizes; the values are the same (src/internal.h, GP__WIDE_VECTORS).
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/measure.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/ssim.c ${CMAKE_CURRENT_SOURCE_DIR}/src/model.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/shown.c
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/measure/measure.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/measure/ssim.c ${CMAKE_CURRENT_SOURCE_DIR}/src/optimize/model.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/measure/shown.c
   PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 target_include_directories(gp_objects PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -87,15 +89,17 @@ target_include_directories(gp_objects PUBLIC
 set(GP_DEPS OpenEXR::OpenEXRCore OpenEXR::OpenEXR PkgConfig::TIFF PkgConfig::PNG PkgConfig::WEBP PkgConfig::JSONC
     PkgConfig::LCMS2 PkgConfig::ZLIB PkgConfig::DEFLATE PkgConfig::MD OpenMP::OpenMP_C m)
 target_link_libraries(gp_objects PUBLIC ${GP_DEPS})
-# The report's WebGL viewer (src/viewer.js) is compiled into the library as a C array.
+# The report's WebGL viewer (src/report/webgl_viewer.js) is compiled into the library as a C
+# array.
 set(GP_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
-add_custom_command(OUTPUT ${GP_GEN_DIR}/viewer_js.h
-  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/src/viewer.js
-          -DOUT=${GP_GEN_DIR}/viewer_js.h -DNAME=viewer_js
+add_custom_command(OUTPUT ${GP_GEN_DIR}/webgl_viewer_js.h
+  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/src/report/webgl_viewer.js
+          -DOUT=${GP_GEN_DIR}/webgl_viewer_js.h -DNAME=webgl_viewer_js
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/viewer.js ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/report/webgl_viewer.js
+          ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
   COMMENT "Embedding the report's viewer")
-target_sources(gp_objects PRIVATE ${GP_GEN_DIR}/viewer_js.h)
+target_sources(gp_objects PRIVATE ${GP_GEN_DIR}/webgl_viewer_js.h)
 target_include_directories(gp_objects PRIVATE ${GP_GEN_DIR})
 
 add_library(glossprint_static STATIC $<TARGET_OBJECTS:gp_objects>)

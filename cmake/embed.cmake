@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # Turns a text file into a C header holding it as a NUL-terminated char array, so that source
-# files such as src/viewer.js stay readable and are still compiled into the library:
-#   cmake -DIN=src/viewer.js -DOUT=generated/viewer_js.h -DNAME=viewer_js -P cmake/embed.cmake
+# files such as src/report/webgl_viewer.js stay readable and are still compiled into the library:
+#   cmake -DIN=src/report/webgl_viewer.js -DOUT=generated/viewer_js.h -DNAME=viewer_js -P cmake/embed.cmake
 file(READ "${IN}" hex HEX)
 string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," body "${hex}")
 # A line break after every 32 bytes keeps the generated header readable in a diff or a debugger.

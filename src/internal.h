@@ -167,7 +167,7 @@ bool gp__rec709_to_rgb_matrix(const float chromaticities[8], double m[3][3]);
 gp_status gp__inkmap_get_rows(void *map, int32_t y0, int32_t rows, uint8_t *inks);
 gp_status gp__inkmap_put_rows(void *map, int32_t y0, int32_t rows, const uint8_t *inks);
 
-/* ---- readers: sniffing a file's first bytes (the decoders are in image_reader.h) ---- */
+/* ---- readers: sniffing a file's first bytes (the decoders are in decoder.h) ---- */
 
 bool gp__exr_sniff(const uint8_t *data, size_t size);
 bool gp__rgbe_sniff(const uint8_t *data, size_t size);

@@ -6,8 +6,8 @@
  * gp_gamut_blend, the exposure fit against a dense scan, odd inputs and failures.
  */
 #include "gptest.h"
-#include "optimize_internal.h"
-#include "srgb_table.h"
+#include "optimize/job.h"
+#include "optimize/srgb_table.h"
 
 #include <float.h>
 #include <math.h>

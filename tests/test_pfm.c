@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The PFM reader and writer (src/fmt_pfm.c): the shared file against its OpenEXR original,
+ * The PFM reader and writer (src/formats/fmt_pfm.c): the shared file against its OpenEXR original,
  * both byte orders, grey maps, row order, the trailing-bytes policy, repairs, and round trips
  * through our writer and through pfstools.
  */

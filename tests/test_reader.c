@@ -1,8 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The row reader (src/reader.c and the decoders' row functions): every real file of the shared
- * data read in strips of odd heights, in two passes and backwards, against gp_image_read bit
- * for bit; the orientations of Radiance files; truncated files and files cut short after
+ * The row reader (src/formats/image_reader.c and the decoders' row functions): every real file of
+ * the shared data read in strips of odd heights, in two passes and backwards, against gp_image_read
+ * bit for bit; the orientations of Radiance files; truncated files and files cut short after
  * opening; a stream; an image in memory; bad arguments.
  */
 #include "gptest.h"

@@ -1,10 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * The simulated print (render.c), its compositions, the animated WebP (fmt_webp.c), the viewer's
- * tables (viewer.c) and the HTML report (report_html.c), and the render and report commands.
+ * tables (webgl_tables.c) and the HTML report (report_html.c), and the render and report commands.
  */
 #include "gptest.h"
-#include "report_internal.h"
+#include "report/report_internal.h"
 
 #include <stdlib.h>
 #include <string.h>

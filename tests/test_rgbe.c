@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The Radiance RGBE reader and writer (src/fmt_rgbe.c): the shared real files, agreement with
- * the OpenEXR originals and with pfstools and ImageMagick, every orientation, old and new RLE,
+ * The Radiance RGBE reader and writer (src/formats/fmt_rgbe.c): the shared real files, agreement
+ * with the OpenEXR originals and with pfstools and ImageMagick, every orientation, old and new RLE,
  * XYZE, EXPOSURE, COLORCORR, PRIMARIES, real-world header lines, and writer round trips.
  * Small files are built by hand here, byte by byte, with their expected pixels.
  */

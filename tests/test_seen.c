@@ -6,10 +6,10 @@
  * `print`, and the issue's thresholds on full-size photographs.
  */
 #include "gptest.h"
-#include "optimize_internal.h"
-#include "perceptual.h"
-#include "seen.h"
-#include "stream.h"
+#include "optimize/job.h"
+#include "measure/perceptual.h"
+#include "measure/seen.h"
+#include "passes/passes.h"
 
 #include <json-c/json.h>
 #include <math.h>

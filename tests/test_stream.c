@@ -7,7 +7,7 @@
  */
 #include "gptest.h"
 #include "internal.h"
-#include "tiff_open.h"
+#include "formats/tiff_open.h"
 
 #include <signal.h>
 #include <stdlib.h>

@@ -1,0 +1,159 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The measures of a print as a viewer sees it (docs/seen.md): frame by frame, the simulated
+ * print after the viewer adapts to it (one gain per frame, the least-squares one, capped so that
+ * adapting never clips more than 1% of the print), against the frame's target (Dong 2012,
+ * Eq. 3), both as displayed (sRGB encoding of the clamped linear values). This file holds what
+ * is not per pixel: the gain and which frames show anything, judged over the colour table (each
+ * colour at its mean, weighted by its pixels: the gain is then exact but for the few colours
+ * whose cell straddles white), and the summary. The pixels' measures are in measure.c.
+ */
+#include "measure/seen.h"
+
+#include <math.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+#include <stdlib.h>
+#include <string.h>
+
+/* Adapting may push at most this share of the print's pixels past display white. */
+#define CLIP_SHARE 0.01
+
+typedef struct ink_luma {
+    float y;
+    double count;
+} ink_luma;
+
+static int
+by_luma(const void *a, const void *b)
+{
+    float x = ((const ink_luma *)a)->y, y = ((const ink_luma *)b)->y;
+    return (x > y) - (x < y);
+}
+
+static int
+by_value(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double
+median(double *v, int n)
+{
+    if (n == 0)
+        return 0;
+    qsort(v, (size_t)n, sizeof *v, by_value);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* The luminance below which all but CLIP_SHARE of the pixels lie, over the inks' luminances
+ * (sorted in place) weighted by their pixel counts. */
+static double
+clip_luminance(ink_luma *l, size_t inks, double pixels)
+{
+    qsort(l, inks, sizeof *l, by_luma);
+    double need = (1.0 - CLIP_SHARE) * pixels, seen = 0;
+    for (size_t i = 0; i < inks; i++) {
+        seen += l[i].count;
+        if (seen >= need)
+            return l[i].y;
+    }
+    return inks ? l[inks - 1].y : 0;
+}
+
+void
+gp__encode_table_init(gp__encode_table *tab)
+{
+    for (uint32_t i = 0; i < GP__ENCODE_SIZE; i++) {
+        uint32_t b = (GP__ENCODE_FIRST + i) << GP__ENCODE_LOW_BITS;
+        float x;
+        memcpy(&x, &b, sizeof x);
+        tab->v[i] = gp_srgb_encode(x < 1 ? x : 1);
+    }
+}
+
+void
+gp__seen_schedule(const double *s, int frames, gp_seen *out)
+{
+    int distinct = 1, up = 0, down = 0;
+    for (int t = 0; t + 1 < frames; t++) {
+        double d = s[t + 1] - s[t];
+        distinct += fabs(d) >= GP__DISTINCT_STOPS;
+        up += d > 0;
+        down += d < 0;
+    }
+    out->distinct_exposures = distinct;
+    out->monotone = frames < 2 || up == frames - 1 || down == frames - 1;
+}
+
+gp_status
+gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
+               const double *exposures, double key, const gp__encode_table *tab, gp_seen *out,
+               double *gain_cap)
+{
+    const size_t count = colors->count;
+    const int dims = 3 * frames;
+    /* the frames are independent: each thread sorts its own copy of the inks' luminances */
+    const int threads = gp__threads(ctx) < frames ? gp__threads(ctx) : frames;
+    ink_luma *lumas = gp__alloc_array(ctx, (count ? count : 1) * (size_t)threads, sizeof *lumas);
+    if (!lumas)
+        return ctx->last_status;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (int t = 0; t < frames; t++) {
+#ifdef _OPENMP
+        ink_luma *luma = lumas + (size_t)omp_get_thread_num() * (count ? count : 1);
+#else
+        ink_luma *luma = lumas;
+#endif
+        /* the targets as the pixels' own are taken (measure.c): a colour of one pixel is exact */
+        const float u = (float)(exp2(exposures[t]) / key);
+        /* the viewer's gain: least squares over the colours, capped so that at most
+         * CLIP_SHARE pass white */
+        double pt = 0, pp = 0, middle = 0;
+        for (size_t k = 0; k < count; k++) {
+            const float *a = real + k * (size_t)dims + (size_t)t * 3;
+            float y[3];
+            for (int c = 0; c < 3; c++) {
+                float v = u * colors->mean[k * 3 + (size_t)c];
+                y[c] = v < 1.0f ? v : 1.0f;
+            }
+            double w = colors->weight[k];
+            pt += w * ((double)a[0] * y[0] + (double)a[1] * y[1] + (double)a[2] * y[2]);
+            pp += w * ((double)a[0] * a[0] + (double)a[1] * a[1] + (double)a[2] * a[2]);
+            float yt = gp__display_luminance(tab, y);
+            middle += yt > GP__INFORMATIVE_DARK && yt < GP__INFORMATIVE_LIGHT ? w : 0;
+            luma[k].y = (float)gp_luminance(a);
+            luma[k].count = w;
+        }
+        double gain = pp > 0 && pt > 0 ? pt / pp : 1.0;
+        double top = clip_luminance(luma, count, (double)colors->pixels);
+        gain_cap[t] = top > 0 ? 1.0 / top : HUGE_VAL;
+        if (gain > gain_cap[t])
+            gain = gain_cap[t];
+        out->gain_stops_per_frame[t] = log2(gain);
+        out->informative_per_frame[t] = middle >= GP__INFORMATIVE_SHARE * (double)colors->pixels;
+    }
+    gp__free(ctx, lumas);
+    return GP_OK;
+}
+
+void
+gp__seen_finish(const double *exposures, int frames, double covered, double pixels, gp_seen *out)
+{
+    double ssim_inf[GP__MAX_FRAMES], de_inf[GP__MAX_FRAMES];
+    int informative = 0;
+    for (int t = 0; t < frames; t++) {
+        if (!out->informative_per_frame[t])
+            continue;
+        ssim_inf[informative] = out->ssim_per_frame[t];
+        de_inf[informative] = out->de2000_per_frame[t];
+        informative++;
+    }
+    out->coverage = pixels > 0 ? covered / pixels : 0;
+    out->informative_frames = informative;
+    out->median_ssim = median(ssim_inf, informative);
+    out->median_de2000 = median(de_inf, informative);
+    gp__seen_schedule(exposures, frames, out);
+}

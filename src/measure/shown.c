@@ -1,0 +1,357 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * What each frame of a print shows (docs/seen.md): a print that is one picture shows one
+ * exposure in every frame, whatever its schedule says. For every candidate exposure e on a
+ * grid GP__SHOWN_STEP apart, the frame is adapted to the target at e (the viewer's capped
+ * least-squares gain, measured against that target) and scored by SSIM of the display
+ * luminance; the shown exposure is the best e. Computed on box-filtered copies at most
+ * GP__SHOWN_SIZE pixels on their longer side: the linear image and the linear frames are
+ * averaged (the photograph and the print seen from further away), so the measure costs the
+ * same at any size.
+ */
+#include "measure/seen.h"
+#include "measure/shown.h"
+
+#include <math.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+struct gp__shown {
+    gp_ctx *ctx;
+    int32_t width, height, factor, sw, sh;
+    int frames;
+    const float *real;
+    int32_t y_next;
+    float *acc;   /* sw * (3 + 3 frames): the block row being summed, image then frames */
+    float *small; /* (1 + frames) planes of sw * sh * 3: the blocks' means, the image's plane
+                     and then each frame's, so a candidate or a frame is one run of memory */
+};
+
+void
+gp__shown_abort(gp__shown *sh)
+{
+    if (!sh)
+        return;
+    gp__free(sh->ctx, sh->acc);
+    gp__free(sh->ctx, sh->small);
+    gp__free(sh->ctx, sh);
+}
+
+gp_status
+gp__shown_begin(gp_ctx *ctx, int32_t width, int32_t height, int frames, const float *real,
+                gp__shown **out)
+{
+    *out = NULL;
+    gp__shown *sh = gp__calloc_array(ctx, 1, sizeof *sh);
+    if (!sh)
+        return ctx->last_status;
+    sh->ctx = ctx;
+    sh->width = width;
+    sh->height = height;
+    sh->frames = frames;
+    sh->real = real;
+    int32_t longer = width > height ? width : height;
+    sh->factor = (longer + GP__SHOWN_SIZE - 1) / GP__SHOWN_SIZE;
+    sh->sw = (width + sh->factor - 1) / sh->factor;
+    sh->sh = (height + sh->factor - 1) / sh->factor;
+    const size_t per = 3 + 3 * (size_t)frames;
+    sh->acc = gp__calloc_array(ctx, (size_t)sh->sw, per * sizeof(float));
+    sh->small = gp__alloc_array(ctx, (size_t)sh->sw * (size_t)sh->sh, per * sizeof(float));
+    if (!sh->acc || !sh->small) {
+        gp__shown_abort(sh);
+        return ctx->last_status;
+    }
+    *out = sh;
+    return GP_OK;
+}
+
+/* Block (bx, by) complete: its means into the small copy, its sums cleared. */
+static void
+flush_block(gp__shown *sh, int32_t by, int32_t bx)
+{
+    const size_t per = 3 + 3 * (size_t)sh->frames;
+    const int32_t rows_in =
+        sh->height - by * sh->factor < sh->factor ? sh->height - by * sh->factor : sh->factor;
+    const int32_t cols_in =
+        sh->width - bx * sh->factor < sh->factor ? sh->width - bx * sh->factor : sh->factor;
+    const float inv = 1.0f / ((float)rows_in * (float)cols_in);
+    float *a = sh->acc + (size_t)bx * per;
+    const size_t n = (size_t)sh->sw * (size_t)sh->sh;
+    float *s = sh->small + ((size_t)by * (size_t)sh->sw + (size_t)bx) * 3;
+    for (size_t i = 0; i < per; i++) {
+        s[(i / 3) * 3 * n + i % 3] = a[i] * inv;
+        a[i] = 0;
+    }
+}
+
+/* The small copy's plane: 0 the image, 1 + t frame t; 3 floats a pixel. */
+static const float *
+plane(const gp__shown *sh, int p)
+{
+    return sh->small + (size_t)p * 3 * (size_t)sh->sw * (size_t)sh->sh;
+}
+
+void
+gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_t *ids)
+{
+    const size_t per = 3 + 3 * (size_t)sh->frames, dims = 3 * (size_t)sh->frames;
+    const int32_t f = sh->factor, width = sh->width, y0 = sh->y_next;
+    /* each block its own sums, added in row and then column order, its means written when its
+     * block row is complete: the same on any number of threads */
+#pragma omp parallel for schedule(static) num_threads(gp__threads(sh->ctx))
+    for (int32_t bx = 0; bx < sh->sw; bx++) {
+        float *a = sh->acc + (size_t)bx * per;
+        const int32_t x0 = bx * f, x1 = (bx + 1) * f < width ? (bx + 1) * f : width;
+        for (int32_t r = 0; r < rows; r++) {
+            const int32_t y = y0 + r;
+            const float *row = rgb + (size_t)r * (size_t)width * 3;
+            const uint32_t *row_ids = ids + (size_t)r * (size_t)width;
+            for (int32_t x = x0; x < x1; x++) {
+                const float *p = row + (size_t)x * 3;
+                const float *q = sh->real + (size_t)row_ids[x] * dims;
+                a[0] += p[0];
+                a[1] += p[1];
+                a[2] += p[2];
+                for (size_t i = 0; i < dims; i++)
+                    a[3 + i] += q[i];
+            }
+            if ((y + 1) % f == 0 || y + 1 == sh->height)
+                flush_block(sh, y / f, bx);
+        }
+    }
+    sh->y_next += rows;
+}
+
+/* The candidates' targets, the same for every frame: each one's display luminance and its
+ * SSIM reference (filtered mean and mean square), once. */
+typedef struct targets {
+    int count;
+    double first; /* candidate k is first + k GP__SHOWN_STEP stops */
+    bool *informative;
+    float *display; /* count * n */
+    float *ref;     /* count * gp__ssim_reference_floats */
+} targets;
+
+/* A thread's working memory for scoring candidates of one frame. */
+typedef struct scorer {
+    const gp__shown *sh;
+    const gp__encode_table *tab;
+    const targets *tg;
+    float *yp, *work;   /* n and gp__ssim_against_floats */
+    const float *frame; /* the frame being searched (its plane) */
+    double pp;          /* its sum of squares, for the gain */
+} scorer;
+
+static double
+exposure_of(const targets *tg, int k)
+{
+    return tg->first + k * GP__SHOWN_STEP;
+}
+
+/* Candidate k's target (the image at its exposure, clipped at white) into display luminances;
+ * whether it is informative (enough of its pixels neither black nor white). */
+static bool
+target_display(const gp__shown *sh, const gp__encode_table *tab, double e, double key,
+               float *display)
+{
+    const size_t n = (size_t)sh->sw * (size_t)sh->sh;
+    const float u = (float)(exp2(e) / key);
+    const float *img = plane(sh, 0);
+    double middle = 0;
+    for (size_t i = 0; i < n; i++) {
+        const float *p = img + i * 3;
+        float y[3];
+        for (int c = 0; c < 3; c++) {
+            float v = u * p[c];
+            y[c] = v < 1.0f ? v : 1.0f;
+        }
+        display[i] = gp__display_luminance(tab, y);
+        middle += display[i] > GP__INFORMATIVE_DARK && display[i] < GP__INFORMATIVE_LIGHT;
+    }
+    return middle >= GP__INFORMATIVE_SHARE * (double)n;
+}
+
+/* The SSIM of frame t adapted to candidate k's target; -1 when that target is not
+ * informative. */
+GP__WIDE_VECTORS static double
+score(scorer *sc, int k, double key, double gain_cap)
+{
+    const gp__shown *sh = sc->sh;
+    const targets *tg = sc->tg;
+    if (!tg->informative[k])
+        return -1;
+    const size_t n = (size_t)sh->sw * (size_t)sh->sh, w = (size_t)sh->sw;
+    const float u = (float)(exp2(exposure_of(tg, k)) / key);
+    const float *restrict img = plane(sh, 0), *restrict a = sc->frame;
+    /* the target's products with the frame, a row at a time in float (a plain loop), the rows
+     * in double */
+    double pt = 0;
+    for (size_t r = 0; r < n / w; r++) {
+        float row = 0;
+        for (size_t j = r * w * 3; j < (r + 1) * w * 3; j++) {
+            float v = u * img[j];
+            row += a[j] * (v < 1.0f ? v : 1.0f);
+        }
+        pt += (double)row;
+    }
+    double gain = sc->pp > 0 && pt > 0 ? pt / sc->pp : 1.0;
+    gain = gain > gain_cap ? gain_cap : gain;
+    const float g = (float)gain;
+    for (size_t i = 0; i < n; i++) {
+        const float shown[3] = {g * a[3 * i], g * a[3 * i + 1], g * a[3 * i + 2]};
+        sc->yp[i] = gp__display_luminance(sc->tab, shown);
+    }
+    const size_t rf = gp__ssim_reference_floats(sh->sw, sh->sh);
+    return gp__ssim_against(tg->ref + (size_t)k * rf, tg->display + (size_t)k * n, sc->yp, sh->sw,
+                            sh->sh, sc->work);
+}
+
+/* Candidate k of the grid, scored once: memo holds NAN for candidates not yet scored. */
+static double
+candidate(scorer *sc, double *memo, int k, int t, const gp__shown_frames *fr)
+{
+    if (isnan(memo[k]))
+        memo[k] = score(sc, k, fr->key, fr->gain_cap[t]);
+    return memo[k];
+}
+
+/* The best candidate of frame t: every one, or every eighth (1 stop apart) and then, about each
+ * of the best two of those, halving steps: the candidates 4 either side, then 2 and 1 either
+ * side of the better so far (an SSIM over the exposures can have two peaks closer than 1/2
+ * stop: refining only the best coarse one missed the whole grid's answer on sunrise's print;
+ * scanning a copy of half the size first missed it on city's, in three frames). */
+static int
+search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
+{
+    for (int k = 0; k < count; k++)
+        memo[k] = NAN;
+    const gp__shown *sh = sc->sh;
+    const size_t n = (size_t)sh->sw * (size_t)sh->sh;
+    sc->frame = plane(sh, 1 + t);
+    sc->pp = 0;
+    for (size_t j = 0; j < 3 * n; j++)
+        sc->pp += (double)sc->frame[j] * sc->frame[j];
+    const int coarse = fr->exhaustive ? 1 : 8;
+    int top[2] = {-1, -1};
+    double top_v[2] = {-1, -1};
+    for (int k = 0; k < count; k += coarse) {
+        double v = candidate(sc, memo, k, t, fr);
+        if (v > top_v[0]) {
+            top[1] = top[0];
+            top_v[1] = top_v[0];
+            top[0] = k;
+            top_v[0] = v;
+        } else if (v > top_v[1]) {
+            top[1] = k;
+            top_v[1] = v;
+        }
+    }
+    if (top[0] < 0)
+        return -1;
+    int best = top[0];
+    for (int i = 0; i < 2 && coarse > 1 && top[i] >= 0; i++) {
+        /* halving steps about each peak */
+        int at = top[i];
+        for (int step = coarse / 2; step >= 1; step /= 2) {
+            const int centre = at;
+            for (int k = centre - step; k <= centre + step; k += 2 * step)
+                if (k >= 0 && k < count && candidate(sc, memo, k, t, fr) > memo[at])
+                    at = k;
+        }
+        if (memo[at] > memo[best])
+            best = at;
+    }
+    return best;
+}
+
+/* frames_shown, shown_span_stops and shown_distinct from the per-frame values in out. */
+static void
+shown_summary(const double *exposures, int frames, gp_seen *out)
+{
+    int shown = 0, distinct = 1;
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (int t = 0; t < frames; t++) {
+        if (!out->informative_per_frame[t])
+            continue;
+        const double e = out->shown_exposure_per_frame[t];
+        if (fabs(e - exposures[t]) <= GP__SHOWN_TOLERANCE) {
+            shown++;
+            lo = e < lo ? e : lo;
+            hi = e > hi ? e : hi;
+        }
+        if (t > 0 && out->informative_per_frame[t - 1] &&
+            fabs(e - out->shown_exposure_per_frame[t - 1]) >= GP__DISTINCT_STOPS)
+            distinct++;
+    }
+    out->frames_shown = shown;
+    out->shown_span_stops = shown ? hi - lo : 0;
+    out->shown_distinct = distinct;
+}
+
+gp_status
+gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
+{
+    gp_ctx *ctx = sh->ctx;
+    const int frames = sh->frames;
+    if (sh->y_next != sh->height) {
+        gp__shown_abort(sh);
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp__shown_end: rows missing");
+    }
+    double lo = fr->exposures[0], hi = fr->exposures[0];
+    for (int t = 1; t < frames; t++) {
+        lo = fr->exposures[t] < lo ? fr->exposures[t] : lo;
+        hi = fr->exposures[t] > hi ? fr->exposures[t] : hi;
+    }
+    const double first = floor((lo - GP__SHOWN_REACH) / GP__SHOWN_STEP) * GP__SHOWN_STEP;
+    const int count = (int)ceil((hi + GP__SHOWN_REACH - first) / GP__SHOWN_STEP) + 1;
+    const int tasks = gp__threads(ctx) < frames ? gp__threads(ctx) : frames;
+    const size_t n = (size_t)sh->sw * (size_t)sh->sh;
+    const size_t rf = gp__ssim_reference_floats(sh->sw, sh->sh);
+    const size_t wf = gp__ssim_against_floats(sh->sw, sh->sh);
+    targets tg = {count, first, NULL, NULL, NULL};
+    gp__encode_table *tab = gp__alloc_array(ctx, 1, sizeof *tab);
+    scorer *sc = gp__calloc_array(ctx, (size_t)tasks, sizeof *sc);
+    double *memo = gp__alloc_array(ctx, (size_t)tasks * (size_t)count, sizeof(double));
+    float *scratch = gp__alloc_array(ctx, (size_t)tasks, (n + wf) * sizeof(float));
+    tg.informative = gp__alloc_array(ctx, (size_t)count, sizeof(bool));
+    tg.display = gp__alloc_array(ctx, (size_t)count, n * sizeof(float));
+    tg.ref = gp__alloc_array(ctx, (size_t)count, rf * sizeof(float));
+    gp_status st = tab && sc && memo && scratch && tg.informative && tg.display && tg.ref
+                       ? GP_OK
+                       : ctx->last_status;
+    if (st == GP_OK) {
+        gp__encode_table_init(tab);
+        for (int i = 0; i < tasks; i++) {
+            float *mine = scratch + (size_t)i * (n + wf);
+            sc[i] = (scorer){sh, tab, &tg, mine, mine + n, NULL, 0};
+        }
+#pragma omp parallel for schedule(dynamic, 1) num_threads(tasks)
+        for (int k = 0; k < count; k++) {
+            int me = 0;
+#ifdef _OPENMP
+            me = omp_get_thread_num();
+#endif
+            float *display = tg.display + (size_t)k * n;
+            tg.informative[k] = target_display(sh, tab, exposure_of(&tg, k), fr->key, display);
+            if (tg.informative[k])
+                gp__ssim_reference(display, sh->sw, sh->sh, sc[me].work, tg.ref + (size_t)k * rf);
+        }
+#pragma omp parallel for schedule(dynamic, 1) num_threads(tasks)
+        for (int t = 0; t < frames; t++) {
+            int me = 0;
+#ifdef _OPENMP
+            me = omp_get_thread_num();
+#endif
+            double *mine = memo + (size_t)me * (size_t)count;
+            int best = search(&sc[me], mine, count, t, fr);
+            out->shown_exposure_per_frame[t] = best < 0 ? fr->exposures[t] : exposure_of(&tg, best);
+            out->shown_ssim_per_frame[t] = best < 0 ? 0 : mine[best];
+        }
+        shown_summary(fr->exposures, frames, out);
+    }
+    void *owned[] = {tab, sc, memo, scratch, tg.informative, tg.display, tg.ref};
+    gp__free_each(ctx, owned, sizeof owned / sizeof owned[0]);
+    gp__shown_abort(sh);
+    return st;
+}

@@ -1,0 +1,25 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The measures of docs/design.md ("Measures") of an ink map against an HDR image in memory:
+ * those of an evaluation at the given exposures (the passes of passes.h).
+ */
+#include "internal.h"
+
+gp_status
+gp_metrics_compute(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
+                   const gp_appearance *appearance, const gp_inkmap *inkmap,
+                   const double *exposures, gp_metrics *out)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    if (!image || !inkmap || !exposures || !out)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_metrics_compute: bad arguments");
+    /* one definition of the measures: those of an evaluation at the given exposures */
+    gp_solution *sol = NULL;
+    gp_status st = gp_evaluate(ctx, image, gamut, appearance, inkmap, exposures, &sol);
+    if (st != GP_OK)
+        return st;
+    *out = *gp_solution_metrics(sol);
+    gp_solution_destroy(sol);
+    return GP_OK;
+}

@@ -1,0 +1,597 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The optimization driver (Dong 2012, Sec. 3.3: ink step, exposure step, until Eq. 1 no longer
+ * falls), its objective, the two passes over the rows (passes.h), gp_evaluate and the
+ * solution's accessors. Our method's steps are in ink_step.c and exposure_step.c, the paper's in
+ * optimize_paper.c, the order passes that end ours in optimize_order.c.
+ */
+#include "optimize/linalg.h"
+#include "optimize/job.h"
+#include "optimize/srgb_table.h"
+#include "passes/passes.h"
+
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+/* What gp_optimize and gp_evaluate return (the accessors are at the end of this file). */
+struct gp_solution {
+    gp_ctx *ctx;
+    gp_inkmap *inkmap; /* NULL when the inks went out in rows */
+    int32_t width, height;
+    int frames;
+    double exposures[GP__MAX_FRAMES];
+    double key;
+    gp_metrics metrics;
+    gp_timing timing;
+    const char *method;
+    gp_optimize_config config;
+    int exposures_given;
+    int iter_count;
+    int best;
+    double *iter_objective; /* iterations cap */
+    double *iter_rmse;
+    double *iter_exposures; /* cap * frames */
+};
+
+/* Our method stops when an iteration lowers Eq. 1 by less than this fraction. */
+#define CONVERGED 1e-3
+/* Below this many colours a parallel region costs more than it saves (each colour is 3T
+ * targets and errors, a few microseconds as displayed). */
+#define PARALLEL_MIN 1024
+/* Colours per block of job_objective: the blocks' sums are added in order, so the objective is
+ * the same bit for bit whatever the threads. */
+#define OBJECTIVE_BLOCK 1024
+
+/* Eq. 1, or with `displayed` the same sum of squares as displayed (sRGB-encoded): what the
+ * sweep's inks minimize, so what its iterations keep and stop on. */
+static double
+job_objective(const gp__job *job, const double *s, bool displayed)
+{
+    const gp__colors *col = &job->colors;
+    int frames = job->frames, dims = job->dims;
+    double u[GP__MAX_FRAMES], block[256], total = 0;
+    for (int t = 0; t < frames; t++)
+        u[t] = exp2(s[t]);
+    gp__srgb_table tab;
+    if (displayed)
+        gp__srgb_table_init(&tab);
+    size_t count = col->count;
+    for (size_t base = 0; base < count; base += 256 * (size_t)OBJECTIVE_BLOCK) {
+        size_t left = count - base;
+        int64_t blocks = (int64_t)((left + OBJECTIVE_BLOCK - 1) / OBJECTIVE_BLOCK);
+        if (blocks > 256)
+            blocks = 256;
+#pragma omp parallel for schedule(dynamic, 1)                                                      \
+    num_threads(gp__threads(job->ctx)) if (count > PARALLEL_MIN)
+        for (int64_t b = 0; b < blocks; b++) {
+            size_t c0 = base + (size_t)b * OBJECTIVE_BLOCK;
+            size_t c1 = c0 + OBJECTIVE_BLOCK < count ? c0 + OBJECTIVE_BLOCK : count;
+            double sum = 0;
+            for (size_t c = c0; c < c1; c++) {
+                float y[3 * GP__MAX_FRAMES];
+                gp__targets(col->h + c * 3, u, frames, y);
+                const float *a = job->real + c * (size_t)dims;
+                if (displayed)
+                    for (int d = 0; d < dims; d++)
+                        y[d] = gp__srgb_fast(&tab, y[d]);
+                sum += col->weight[c] *
+                       (displayed ? gp__display_error(&tab, a, y, dims) : gp__sq_error(a, y, dims));
+            }
+            block[b] = sum;
+        }
+        for (int64_t b = 0; b < blocks; b++)
+            total += block[b];
+    }
+    return total;
+}
+
+double
+gp__job_objective(const gp__job *job, const double *s)
+{
+    return job_objective(job, s, false);
+}
+
+double
+gp__job_objective_displayed(const gp__job *job, const double *s)
+{
+    return job_objective(job, s, true);
+}
+
+static void
+job_free(gp__job *job)
+{
+    gp_ctx *ctx = job->ctx;
+    gp__colors_free(ctx, &job->colors);
+    gp__nn_destroy(job->nn);
+    gp__free(ctx, job->ink);
+    gp__free(ctx, job->q);
+    gp__free(ctx, job->real);
+    gp__free(ctx, job->order);
+    gp__free(ctx, job->scratch);
+    gp__free(ctx, job->fit_scratch);
+    gp__free(ctx, job->coarse);
+    gp__free(ctx, job->coarse_idx);
+    memset(job, 0, sizeof *job);
+}
+
+static gp_status
+solution_new(gp_ctx *ctx, int frames, int cap, gp_solution **out)
+{
+    gp_solution *s = gp__calloc_array(ctx, 1, sizeof *s);
+    if (!s)
+        return ctx->last_status;
+    s->ctx = ctx;
+    s->frames = frames;
+    s->best = -1;
+    s->config = (gp_optimize_config)GP_OPTIMIZE_INIT;
+    if (cap > 0) {
+        s->iter_objective = gp__alloc_array(ctx, (size_t)cap, sizeof(double));
+        s->iter_rmse = gp__alloc_array(ctx, (size_t)cap, sizeof(double));
+        s->iter_exposures = gp__alloc_array(ctx, (size_t)cap, (size_t)frames * sizeof(double));
+        if (!s->iter_objective || !s->iter_rmse || !s->iter_exposures) {
+            gp_solution_destroy(s);
+            return ctx->last_status;
+        }
+    }
+    *out = s;
+    return GP_OK;
+}
+
+static gp_status
+check_config(gp_ctx *ctx, const gp_optimize_config *c)
+{
+    if (c->method != GP_METHOD_DEFAULT && c->method != GP_METHOD_PAPER)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "unknown method %d", (int)c->method);
+    if (c->iterations < 1 || c->iterations > 1000)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "iterations %d (limit 1..1000)",
+                        c->iterations);
+    if (c->neighbours < 1 || c->neighbours > GP__MAX_NEIGHBOURS)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "neighbours %d (limit 1..%d)", c->neighbours,
+                        GP__MAX_NEIGHBOURS);
+    if (!c->exact && !(c->bin_stops > 0 && c->bin_stops <= 2))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "bin_stops %g (limit (0, 2])", c->bin_stops);
+    return GP_OK;
+}
+
+/* Each colour's printed appearance: the 8-bit ink q[c] through the model. */
+static float *
+colour_appearance(gp_ctx *ctx, const gp__model *m, const uint8_t *q, size_t count)
+{
+    float *real = gp__alloc_array(ctx, count ? count : 1, (size_t)m->dims * sizeof(float));
+    if (!real)
+        return NULL;
+    int64_t n = (int64_t)count;
+#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
+    for (int64_t c = 0; c < n; c++)
+        gp__model_eval_u8(m, q + (size_t)c * 4, real + (size_t)c * (size_t)m->dims);
+    return real;
+}
+
+/* The iterations of gp_optimize on the colour table, from the initial exposures in job: the
+ * printed inks into best_q and the exposures into best_s. */
+static gp_status
+iterate(gp__job *job, const gp_optimize_config *cfg, const gp__pairs *pairs, gp_solution *sol,
+        uint8_t *best_q, double *best_s)
+{
+    gp_ctx *ctx = job->ctx;
+    size_t count = job->colors.count;
+    gp_status st = gp__colors_order(ctx, &job->colors, &job->order, &job->order_n);
+    if (st == GP_OK)
+        st = cfg->method == GP_METHOD_PAPER
+                 ? gp__nn_build(ctx, job->model.table, job->model.samples, job->dims, &job->nn)
+                 : gp__coarse_build(job);
+    if (st == GP_OK) {
+        job->ink = gp__alloc_array(ctx, count, 4 * sizeof(float));
+        job->q = gp__alloc_array(ctx, count, 4);
+        job->real = gp__alloc_array(ctx, count, (size_t)job->dims * sizeof(float));
+        job->scratch = gp__alloc_array(ctx, count, 3 * sizeof(float));
+        if (!job->ink || !job->q || !job->real || !job->scratch)
+            st = ctx->last_status;
+    }
+    memcpy(job->s, job->s_init, sizeof job->s);
+    memcpy(best_s, job->s_init, (size_t)job->frames * sizeof(double));
+    double best_obj = DBL_MAX, prev_obj = DBL_MAX;
+    double norm = 3.0 * (double)job->colors.pixels * (double)job->frames;
+    for (int it = 0; st == GP_OK && it < cfg->iterations; it++) {
+        job->iteration = it;
+        double t0 = gp__seconds();
+        st = cfg->method == GP_METHOD_PAPER ? gp__paper_ink_step(job) : gp__ink_step(job);
+        /* the inks are the last iteration's, and so the exposure step would find what it
+         * found: this iteration would repeat the last one, which did not lower Eq. 1 enough */
+        if (st != GP_OK || job->inks_unchanged)
+            break;
+        double t1 = gp__seconds();
+        if (cfg->method == GP_METHOD_PAPER)
+            gp__paper_exposure_step(job);
+        else
+            gp__exposure_step(job);
+        double obj = gp__job_objective(job, job->s);
+        /* the sweep (ours only) keeps and stops on what its steps minimize, the error as
+         * displayed, which its exposure step has just computed */
+        double kept = job->sweep_gap > 0 ? job->shown : obj;
+        double t2 = gp__seconds();
+        sol->timing.ink += t1 - t0;
+        sol->timing.exposure += t2 - t1;
+        sol->iter_objective[it] = obj;
+        sol->iter_rmse[it] = sqrt(obj / norm);
+        memcpy(sol->iter_exposures + (size_t)it * (size_t)job->frames, job->s,
+               (size_t)job->frames * sizeof(double));
+        sol->iter_count = it + 1;
+        if (kept < best_obj) {
+            best_obj = kept;
+            sol->best = it;
+            memcpy(best_q, job->q, count * 4);
+            memcpy(best_s, job->s, (size_t)job->frames * sizeof(double));
+        }
+        st = gp__progress(ctx, "optimize", (uint64_t)it + 1, (uint64_t)cfg->iterations);
+        if (st != GP_OK)
+            break;
+        /* Eq. 1 no longer falls: the paper stops at the first rise; ours (whose steps never
+         * raise it) when the fall is negligible */
+        if (cfg->method == GP_METHOD_PAPER ? kept >= prev_obj : kept >= prev_obj * (1 - CONVERGED))
+            break;
+        prev_obj = kept;
+    }
+    /* The order passes trade Eq. 1 for the inversion rate; the sweep's inks are chosen as
+     * displayed, which they would undo (measured: docs/seen.md). */
+    if (st == GP_OK && pairs)
+        st = gp__share_inks(job, best_q, best_s);
+    if (st == GP_OK && pairs)
+        st = gp__repair_order(job, pairs, best_q, best_s);
+    return st;
+}
+
+/* The end of gp_optimize_rows and gp_evaluate_rows: the solution to the caller with its total
+ * time, or destroyed on an error. */
+static gp_status
+solution_hand_over(gp_solution *sol, gp_status st, double t_start, gp_solution **out)
+{
+    if (st != GP_OK) {
+        gp_solution_destroy(sol);
+        return st;
+    }
+    sol->timing.total = gp__seconds() - t_start;
+    *out = sol;
+    return GP_OK;
+}
+
+gp_status
+gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn read, void *read_user,
+                 const gp_gamut *gamut, const gp_appearance *appearance,
+                 const gp_optimize_config *config, gp_write_inks_fn write, void *write_user,
+                 gp_solution **out)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    if (!out || !read || !gamut || !appearance || width < 1 || height < 1)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_optimize_rows: bad arguments");
+    *out = NULL;
+    double t_start = gp__seconds();
+    gp_optimize_config cfg = GP_OPTIMIZE_INIT;
+    if (config && !gp__options_prefix(&cfg, config, sizeof cfg))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_optimize_config: bad size %zu",
+                        config->size);
+    gp_status st = check_config(ctx, &cfg);
+    if (st != GP_OK)
+        return st;
+    gp__job job;
+    memset(&job, 0, sizeof job);
+    job.ctx = ctx;
+    st = gp__model_init(ctx, gamut, appearance, &job.model);
+    if (st != GP_OK)
+        return st;
+    job.frames = job.model.frames;
+    job.dims = job.model.dims;
+    job.neighbours = cfg.neighbours;
+    job.sweep_gap =
+        cfg.method == GP_METHOD_DEFAULT && cfg.init == GP_INIT_SWEEP ? GP__SWEEP_GAP : 0;
+    bool order_passes = cfg.method != GP_METHOD_PAPER && job.sweep_gap == 0;
+    gp_solution *sol = NULL;
+    st = solution_new(ctx, job.frames, cfg.iterations, &sol);
+    if (st != GP_OK)
+        return st;
+    sol->width = width;
+    sol->height = height;
+    sol->method = cfg.method == GP_METHOD_PAPER ? "paper" : "default";
+    sol->config = cfg;
+    gp__rows rows = {width, height, read, read_user};
+    gp__gathered g;
+    st =
+        gp__gather(ctx, &rows, NULL, cfg.exact ? 0.0 : cfg.bin_stops, order_passes, job.frames, &g);
+    if (st != GP_OK) {
+        gp_solution_destroy(sol);
+        return st;
+    }
+    job.key = g.stats.key;
+    gp__exposures_from(ctx, &g.stats, g.hist, g.hist_total, job.frames, cfg.init, cfg.percentile,
+                       job.s_init);
+    st = gp__groups_colors(ctx, g.groups, job.key, &job.colors);
+    size_t count = job.colors.count;
+    uint8_t *best_q = st == GP_OK ? gp__alloc_array(ctx, count ? count : 1, 4) : NULL;
+    if (st == GP_OK && !best_q)
+        st = ctx->last_status;
+    sol->key = job.key;
+    sol->timing.setup = gp__seconds() - t_start;
+    double best_s[GP__MAX_FRAMES];
+    if (st == GP_OK)
+        st = iterate(&job, &cfg, order_passes ? g.pairs : NULL, sol, best_q, best_s);
+    float *real = st == GP_OK ? colour_appearance(ctx, &job.model, best_q, count) : NULL;
+    if (st == GP_OK && !real)
+        st = ctx->last_status;
+    if (st == GP_OK) {
+        memcpy(sol->exposures, best_s, (size_t)job.frames * sizeof(double));
+        double t0 = gp__seconds(), write_s = 0;
+        gp__measure_setup ms = {width,  height,      job.frames, job.key,
+                                best_s, &job.colors, real,       false};
+        st = gp__write_pass(ctx, &rows, NULL, g.groups, best_q, write, write_user, &ms,
+                            &sol->metrics, &write_s);
+        sol->metrics.image_range_stops = g.stats.range_stops;
+        sol->timing.inkmap = write_s;
+        sol->timing.metrics = gp__seconds() - t0 - write_s;
+    }
+    gp__free(ctx, real);
+    gp__free(ctx, best_q);
+    job_free(&job);
+    gp__gathered_free(ctx, &g);
+    return solution_hand_over(sol, st, t_start, out);
+}
+
+gp_status
+gp_optimize(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
+            const gp_appearance *appearance, const gp_optimize_config *config, gp_solution **out)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    if (!out || !image || !gamut || !appearance)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_optimize: bad arguments");
+    *out = NULL;
+    gp_inkmap *map = NULL;
+    gp_status st = gp_inkmap_create(ctx, image->width, image->height, &map);
+    if (st == GP_OK)
+        st = gp_optimize_rows(ctx, image->width, image->height, gp__image_rows, (void *)image,
+                              gamut, appearance, config, gp__inkmap_put_rows, map, out);
+    if (st != GP_OK) {
+        gp_inkmap_destroy(map);
+        return st;
+    }
+    (*out)->inkmap = map;
+    return GP_OK;
+}
+
+/* The exact least-squares exposure of every frame over the groups (each at its mean colour,
+ * weighted by its pixels) and their printed appearances. */
+static gp_status
+fit_exposures(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
+              double *exposures)
+{
+    uint32_t *order = NULL;
+    size_t order_n = 0, count = colors->count;
+    gp_status st = gp__colors_order(ctx, colors, &order, &order_n);
+    float *a = st == GP_OK ? gp__alloc_array(ctx, count ? count : 1, 3 * sizeof(float)) : NULL;
+    if (st == GP_OK && !a)
+        st = ctx->last_status;
+    for (int t = 0; st == GP_OK && t < frames; t++) {
+        for (size_t c = 0; c < count; c++)
+            for (int ch = 0; ch < 3; ch++)
+                a[c * 3 + (size_t)ch] = real[c * 3 * (size_t)frames + (size_t)t * 3 + (size_t)ch];
+        exposures[t] = gp__exposure_fit(order_n, order, colors->h, colors->weight, a,
+                                        -GP__EXPOSURE_LIMIT, GP__EXPOSURE_LIMIT);
+    }
+    gp__free(ctx, order);
+    gp__free(ctx, a);
+    return st;
+}
+
+gp_status
+gp_evaluate_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn read, void *read_user,
+                 gp_read_inks_fn read_inks, void *inks_user, const gp_gamut *gamut,
+                 const gp_appearance *appearance, const double *exposures, gp_solution **out)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    if (!out || !read || !read_inks || !gamut || !appearance || width < 1 || height < 1)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_evaluate_rows: bad arguments");
+    *out = NULL;
+    double t_start = gp__seconds();
+    gp__model m;
+    gp_status st = gp__model_init(ctx, gamut, appearance, &m);
+    if (st != GP_OK)
+        return st;
+    if (exposures)
+        for (int t = 0; t < m.frames; t++)
+            if (!isfinite(exposures[t]) || fabs(exposures[t]) > GP__EXPOSURE_LIMIT)
+                return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
+                                "exposure of frame %d is %g (limit +-%g stops)", t, exposures[t],
+                                GP__EXPOSURE_LIMIT);
+    gp_solution *sol = NULL;
+    st = solution_new(ctx, m.frames, 0, &sol);
+    if (st != GP_OK)
+        return st;
+    sol->method = "eval";
+    sol->width = width;
+    sol->height = height;
+    gp__rows rows = {width, height, read, read_user};
+    gp__ink_rows inks = {read_inks, inks_user};
+    gp__gathered g;
+    gp_optimize_config defaults = GP_OPTIMIZE_INIT;
+    st = gp__gather(ctx, &rows, &inks, defaults.bin_stops, false, m.frames, &g);
+    if (st != GP_OK) {
+        gp_solution_destroy(sol);
+        return st;
+    }
+    sol->key = g.stats.key;
+    gp__colors colors;
+    st = gp__groups_colors(ctx, g.groups, g.stats.key, &colors);
+    uint8_t *q = NULL;
+    float *real = NULL;
+    if (st == GP_OK) {
+        size_t count = colors.count;
+        q = gp__alloc_array(ctx, count ? count : 1, 4);
+        if (q) {
+            for (size_t c = 0; c < count; c++)
+                memcpy(q + c * 4, gp__groups_ink(g.groups, c), 4);
+            real = colour_appearance(ctx, &m, q, count);
+        }
+        if (!q || !real)
+            st = ctx->last_status;
+    }
+    if (st == GP_OK && exposures) {
+        memcpy(sol->exposures, exposures, (size_t)m.frames * sizeof(double));
+        sol->exposures_given = 1;
+    } else if (st == GP_OK) {
+        st = fit_exposures(ctx, &colors, real, m.frames, sol->exposures);
+    }
+    sol->timing.exposure = gp__seconds() - t_start;
+    if (st == GP_OK) {
+        double t0 = gp__seconds();
+        gp__measure_setup ms = {width,          height,  m.frames, g.stats.key,
+                                sol->exposures, &colors, real,     false};
+        st =
+            gp__write_pass(ctx, &rows, &inks, g.groups, NULL, NULL, NULL, &ms, &sol->metrics, NULL);
+        sol->metrics.image_range_stops = g.stats.range_stops;
+        sol->timing.metrics = gp__seconds() - t0;
+    }
+    gp__free(ctx, q);
+    gp__free(ctx, real);
+    gp__colors_free(ctx, &colors);
+    gp__gathered_free(ctx, &g);
+    return solution_hand_over(sol, st, t_start, out);
+}
+
+gp_status
+gp_evaluate(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
+            const gp_appearance *appearance, const gp_inkmap *inkmap, const double *exposures,
+            gp_solution **out)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    if (!out || !image || !gamut || !appearance || !inkmap)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_evaluate: bad arguments");
+    *out = NULL;
+    int32_t width = gp_inkmap_width(inkmap), height = gp_inkmap_height(inkmap);
+    if (image->width != width || image->height != height)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
+                        "the ink map is %dx%d and the image %dx%d: sizes differ", (int)width,
+                        (int)height, (int)image->width, (int)image->height);
+    gp_inkmap *copy = NULL;
+    gp_status st = gp_inkmap_create(ctx, width, height, &copy);
+    if (st == GP_OK) {
+        memcpy(gp_inkmap_data(copy), gp_inkmap_data_const(inkmap),
+               (size_t)width * (size_t)height * 4);
+        st = gp_evaluate_rows(ctx, image->width, image->height, gp__image_rows, (void *)image,
+                              gp__inkmap_get_rows, (void *)inkmap, gamut, appearance, exposures,
+                              out);
+    }
+    if (st != GP_OK) {
+        gp_inkmap_destroy(copy);
+        return st;
+    }
+    (*out)->inkmap = copy;
+    return GP_OK;
+}
+
+void
+gp_solution_destroy(gp_solution *solution)
+{
+    if (!solution)
+        return;
+    gp_inkmap_destroy(solution->inkmap);
+    void *owned[] = {solution->iter_objective, solution->iter_rmse, solution->iter_exposures,
+                     solution};
+    gp__free_each(solution->ctx, owned, sizeof owned / sizeof owned[0]);
+}
+
+const gp_inkmap *
+gp_solution_inkmap(const gp_solution *solution)
+{
+    return solution->inkmap;
+}
+
+int32_t
+gp_solution_width(const gp_solution *solution)
+{
+    return solution->width;
+}
+
+int32_t
+gp_solution_height(const gp_solution *solution)
+{
+    return solution->height;
+}
+
+int
+gp_solution_frames(const gp_solution *solution)
+{
+    return solution->frames;
+}
+
+const double *
+gp_solution_exposures(const gp_solution *solution)
+{
+    return solution->exposures;
+}
+
+double
+gp_solution_key(const gp_solution *solution)
+{
+    return solution->key;
+}
+
+const gp_metrics *
+gp_solution_metrics(const gp_solution *solution)
+{
+    return &solution->metrics;
+}
+
+const gp_timing *
+gp_solution_timing(const gp_solution *solution)
+{
+    return &solution->timing;
+}
+
+const char *
+gp_solution_method(const gp_solution *solution)
+{
+    return solution->method;
+}
+
+const gp_optimize_config *
+gp_solution_config(const gp_solution *solution)
+{
+    return &solution->config;
+}
+
+int
+gp_solution_exposures_given(const gp_solution *solution)
+{
+    return solution->exposures_given;
+}
+
+int
+gp_solution_iteration_count(const gp_solution *solution)
+{
+    return solution->iter_count;
+}
+
+gp_status
+gp_solution_iteration(const gp_solution *solution, int i, gp_iteration *out)
+{
+    if (i < 0 || i >= solution->iter_count)
+        return gp__fail(solution->ctx, GP_ERR_INVALID_ARG, NULL,
+                        "iteration %d of %d does not exist", i, solution->iter_count);
+    out->objective = solution->iter_objective[i];
+    out->rmse = solution->iter_rmse[i];
+    out->exposures = solution->iter_exposures + (size_t)i * (size_t)solution->frames;
+    return GP_OK;
+}
+
+int
+gp_solution_best_iteration(const gp_solution *solution)
+{
+    return solution->best;
+}

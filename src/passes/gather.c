@@ -1,0 +1,264 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Pass 1 of a print or an evaluation: every row read once for the image's statistics (the key
+ * of Dong 2012, Eq. 3, and the range), the luminance histogram the initial exposures' percentiles
+ * come from, the colour table, and for the order repair the colours that are neighbours in the
+ * image. Per-pixel work runs in parallel over the rows of a strip; everything that is summed or
+ * numbered is then taken in row order, so the result does not depend on the threads or on how
+ * the rows were split.
+ */
+#include "passes/passes.h"
+
+#include <math.h>
+#include <string.h>
+
+/* A strip of float RGB near this many bytes: a pass's buffers (about 60 bytes a pixel of a
+ * strip, with the measures' ring) then stay near the same size whatever the image's width. */
+#define STRIP_BYTES ((size_t)2 << 20)
+#define STRIP_MIN 8
+
+int32_t
+gp__strip_rows(int32_t width, int32_t height, int frames)
+{
+    (void)frames;
+    size_t w = (size_t)(width > 0 ? width : 1);
+    size_t rows = STRIP_BYTES / (w * 3 * sizeof(float));
+    if (rows < STRIP_MIN)
+        rows = STRIP_MIN;
+    return rows > (size_t)height ? (height > 0 ? height : 1) : (int32_t)rows;
+}
+
+void
+gp__stats_init(gp__stats_acc *acc)
+{
+    memset(acc, 0, sizeof *acc);
+    acc->ymin = HUGE_VAL;
+}
+
+/* One row's sums, alone, so rows can be summed in parallel and combined in order. */
+static void
+stats_row(const float *p, int32_t width, gp__stats_acc *row)
+{
+    gp__stats_init(row);
+    for (int32_t x = 0; x < width; x++, p += 3) {
+        double y = gp_luminance(p);
+        row->log_sum += log(1e-5 + (y > 0 ? y : 0));
+        if (y > row->ymax)
+            row->ymax = y;
+        if (y > 0 && y < row->ymin)
+            row->ymin = y;
+        for (int c = 0; c < 3; c++)
+            row->sum[c] += p[c];
+    }
+    row->pixels = (uint64_t)width;
+}
+
+static void
+stats_merge(gp__stats_acc *acc, const gp__stats_acc *row)
+{
+    acc->log_sum += row->log_sum;
+    acc->ymax = row->ymax > acc->ymax ? row->ymax : acc->ymax;
+    acc->ymin = row->ymin < acc->ymin ? row->ymin : acc->ymin;
+    for (int c = 0; c < 3; c++)
+        acc->sum[c] += row->sum[c];
+    acc->pixels += row->pixels;
+}
+
+void
+gp__stats_add_rows(gp__stats_acc *acc, const float *rgb, int32_t width, int32_t rows)
+{
+    for (int32_t r = 0; r < rows; r++) {
+        gp__stats_acc row;
+        stats_row(rgb + (size_t)r * (size_t)width * 3, width, &row);
+        stats_merge(acc, &row);
+    }
+}
+
+void
+gp__stats_finish(const gp__stats_acc *acc, gp_image_stats *out)
+{
+    double n = acc->pixels ? (double)acc->pixels : 1;
+    out->key = exp(acc->log_sum / n);
+    out->y_max = acc->ymax;
+    out->y_min_nonzero = acc->ymin == HUGE_VAL ? 0 : acc->ymin;
+    out->range_stops = acc->ymin == HUGE_VAL ? 0 : log2(acc->ymax / acc->ymin);
+    for (int c = 0; c < 3; c++)
+        out->mean_rgb[c] = acc->sum[c] / n;
+}
+
+uint32_t
+gp__luma_bin(double y)
+{
+    float f = (float)y;
+    uint32_t b;
+    memcpy(&b, &f, sizeof b);
+    /* positive floats order as their bits; the top 18 of the 31 keep 10 mantissa bits */
+    return (b & 0x7FFFFFFFu) >> 13;
+}
+
+double
+gp__luma_percentile(const uint64_t *hist, uint64_t total, double p)
+{
+    uint64_t want = (uint64_t)ceil(p * (double)total), acc = 0;
+    if (want < 1)
+        want = 1;
+    for (uint32_t b = 0; b < GP__LUMA_BINS; b++) {
+        acc += hist[b];
+        if (acc >= want) {
+            uint32_t lo = b << 13, hi = ((b + 1) << 13) - 1;
+            float flo, fhi;
+            memcpy(&flo, &lo, sizeof flo);
+            memcpy(&fhi, &hi, sizeof fhi);
+            return sqrt((double)flo * (double)fhi);
+        }
+    }
+    return 0;
+}
+
+void
+gp__gathered_free(gp_ctx *ctx, gp__gathered *g)
+{
+    gp__free(ctx, g->hist);
+    gp__groups_destroy(g->groups);
+    gp__pairs_destroy(g->pairs);
+    memset(g, 0, sizeof *g);
+}
+
+/* The order repair's relations of one row: its pixels against their right neighbours and
+ * against the row above (prev, NULL for the first row). */
+static gp_status
+row_pairs(gp__pairs *pairs, const double *lum, const uint32_t *ids, const double *prev_lum,
+          const uint32_t *prev_ids, int32_t width)
+{
+    for (int32_t x = 0; x < width; x++) {
+        for (int dir = 0; dir < 2; dir++) {
+            if ((dir == 0 && x + 1 >= width) || (dir == 1 && !prev_lum))
+                continue;
+            /* the pair (above, here) or (here, right) */
+            double ya = dir == 0 ? lum[x] : prev_lum[x], yb = dir == 0 ? lum[x + 1] : lum[x];
+            uint32_t ia = dir == 0 ? ids[x] : prev_ids[x], ib = dir == 0 ? ids[x + 1] : ids[x];
+            double big = ya > yb ? ya : yb;
+            if (ia == ib || !(fabs(ya - yb) > GP__ORDER_THRESHOLD * big))
+                continue;
+            gp_status st = gp__pairs_add(pairs, ya < yb ? ia : ib, ya < yb ? ib : ia);
+            if (st != GP_OK)
+                return st;
+        }
+    }
+    return GP_OK;
+}
+
+/* The buffers of one strip. */
+typedef struct strip {
+    int32_t rows;
+    float *rgb;
+    uint8_t *inks;
+    gp__group_key *keys;
+    uint32_t *bins, *ids;
+    gp__stats_acc *row_stats;
+    double *lum; /* rows + 1 rows of luminances (the last row of the previous strip first) */
+    uint32_t *prev_ids;
+} strip;
+
+static void
+strip_free(gp_ctx *ctx, strip *s)
+{
+    void *owned[] = {s->rgb, s->inks, s->keys, s->bins, s->ids, s->row_stats, s->lum, s->prev_ids};
+    gp__free_each(ctx, owned, sizeof owned / sizeof owned[0]);
+}
+
+static gp_status
+strip_alloc(gp_ctx *ctx, int32_t width, int32_t rows, bool inks, bool pairs, strip *s)
+{
+    memset(s, 0, sizeof *s);
+    size_t n = (size_t)width * (size_t)rows;
+    s->rows = rows;
+    s->rgb = gp__alloc_array(ctx, n, 3 * sizeof(float));
+    s->inks = inks ? gp__alloc_array(ctx, n, 4) : NULL;
+    s->keys = gp__alloc_array(ctx, n, sizeof(gp__group_key));
+    s->bins = gp__alloc_array(ctx, n, sizeof(uint32_t));
+    s->ids = gp__alloc_array(ctx, n, sizeof(uint32_t));
+    s->row_stats = gp__alloc_array(ctx, (size_t)rows, sizeof(gp__stats_acc));
+    s->lum = pairs ? gp__alloc_array(ctx, n + (size_t)width, sizeof(double)) : NULL;
+    s->prev_ids = pairs ? gp__alloc_array(ctx, (size_t)width, sizeof(uint32_t)) : NULL;
+    if (!s->rgb || (inks && !s->inks) || !s->keys || !s->bins || !s->ids || !s->row_stats ||
+        (pairs && (!s->lum || !s->prev_ids))) {
+        strip_free(ctx, s);
+        return ctx->last_status;
+    }
+    return GP_OK;
+}
+
+gp_status
+gp__gather(gp_ctx *ctx, const gp__rows *rows, const gp__ink_rows *inks, double bin_stops,
+           bool want_pairs, int frames, gp__gathered *out)
+{
+    memset(out, 0, sizeof *out);
+    const int32_t width = rows->width, height = rows->height;
+    const int32_t per = gp__strip_rows(width, height, frames);
+    const bool by_ink = inks && inks->read;
+    strip s;
+    gp_status st = strip_alloc(ctx, width, per, by_ink, want_pairs, &s);
+    if (st != GP_OK)
+        return st;
+    out->hist = gp__calloc_array(ctx, GP__LUMA_BINS, sizeof(uint64_t));
+    st = out->hist ? gp__groups_create(ctx, bin_stops, &out->groups) : ctx->last_status;
+    if (st == GP_OK && want_pairs)
+        st = gp__pairs_create(ctx, &out->pairs);
+    gp__stats_acc acc;
+    gp__stats_init(&acc);
+    const int threads = gp__threads(ctx);
+    for (int32_t y0 = 0; st == GP_OK && y0 < height; y0 += per) {
+        int32_t n_rows = height - y0 < per ? height - y0 : per;
+        st = rows->read(rows->user, y0, n_rows, s.rgb);
+        if (st == GP_OK && by_ink)
+            st = inks->read(inks->user, y0, n_rows, s.inks);
+        if (st != GP_OK)
+            break;
+        double *lum = s.lum ? s.lum + (size_t)width : NULL;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+        for (int32_t r = 0; r < n_rows; r++) {
+            size_t o = (size_t)r * (size_t)width;
+            const float *p = s.rgb + o * 3;
+            stats_row(p, width, &s.row_stats[r]);
+            gp__groups_keys(out->groups, p, by_ink ? s.inks + o * 4 : NULL, (size_t)width,
+                            s.keys + o);
+            for (int32_t x = 0; x < width; x++) {
+                double y = gp_luminance(p + (size_t)x * 3);
+                s.bins[o + (size_t)x] = y > 0 ? gp__luma_bin(y) : UINT32_MAX;
+                if (lum)
+                    lum[o + (size_t)x] = y;
+            }
+        }
+        for (int32_t r = 0; r < n_rows; r++)
+            stats_merge(&acc, &s.row_stats[r]);
+        size_t n = (size_t)n_rows * (size_t)width;
+        for (size_t i = 0; i < n; i++)
+            if (s.bins[i] != UINT32_MAX) {
+                out->hist[s.bins[i]]++;
+                out->hist_total++;
+            }
+        st = gp__groups_insert(out->groups, s.keys, s.rgb, n, s.ids);
+        for (int32_t r = 0; st == GP_OK && want_pairs && r < n_rows; r++) {
+            const double *here = lum + (size_t)r * (size_t)width;
+            const uint32_t *ids = s.ids + (size_t)r * (size_t)width;
+            bool first = y0 + r == 0;
+            const uint32_t *above = r == 0 ? s.prev_ids : ids - width;
+            st = row_pairs(out->pairs, here, ids, first ? NULL : here - width, above, width);
+        }
+        if (st == GP_OK && want_pairs) {
+            /* the strip's last row is the next one's row above */
+            memcpy(s.lum, lum + n - (size_t)width, (size_t)width * sizeof(double));
+            memcpy(s.prev_ids, s.ids + n - (size_t)width, (size_t)width * sizeof(uint32_t));
+        }
+        if (st == GP_OK)
+            st = gp__progress(ctx, "read", (uint64_t)(y0 + n_rows), (uint64_t)height);
+    }
+    strip_free(ctx, &s);
+    if (st != GP_OK) {
+        gp__gathered_free(ctx, out);
+        return st;
+    }
+    gp__stats_finish(&acc, &out->stats);
+    return GP_OK;
+}
