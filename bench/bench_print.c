@@ -8,6 +8,7 @@
  * usage: bench_print [--quick] [--iterations N] [--threads N] [IMAGE]
  */
 #include "glossprint.h"
+#include "image/image.h"
 
 #include <stdio.h>
 #include <stdlib.h>

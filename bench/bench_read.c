@@ -7,6 +7,7 @@
  *   bench_read --make PATH W H    write a W x H float ZIP test image (gp_image_write)
  */
 #include "glossprint.h"
+#include "image/image.h"
 
 #include <math.h>
 #include <stdio.h>

@@ -10,6 +10,7 @@
  * usage: bench_render [--repeat N] [--threads N] [IMAGE]
  */
 #include "glossprint.h"
+#include "image/image.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -13,6 +13,7 @@
  *                     [MP ...]
  */
 #include "glossprint.h"
+#include "image/image.h"
 
 #include <math.h>
 #include <stdio.h>

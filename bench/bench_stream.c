@@ -11,6 +11,7 @@
  *   bench_stream --whole PATH           read it with gp_image_read, for comparison
  */
 #include "glossprint.h"
+#include "image/image.h"
 
 #include <openexr.h>
 

@@ -2,6 +2,7 @@
 /* libFuzzer target for the gamut CSV parser (gamut_csv.c), through gp__gamut_parse: every
  * input must give a gamut or a clear error, never a crash, a leak or a huge allocation. */
 #include "internal.h"
+#include "appearance/gamut_csv.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

@@ -7,6 +7,7 @@
 #define GP_FUZZ_IMAGE_H
 
 #include "glossprint.h"
+#include "image/image.h"
 
 #include <stddef.h>
 #include <stdint.h>

@@ -2,6 +2,7 @@
 /* libFuzzer target for the PFM reader (fmt_pfm.c). */
 #include "fuzz_image.h"
 #include "internal.h"
+#include "formats/fmt_exr.h"
 
 int
 LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

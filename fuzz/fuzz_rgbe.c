@@ -2,6 +2,8 @@
 /* libFuzzer target for the Radiance RGBE reader (fmt_rgbe.c). */
 #include "fuzz_image.h"
 #include "internal.h"
+#include "formats/fmt_exr.h"
+#include "formats/fmt_pfm.h"
 
 int
 LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* The test harness (see gptest.h). Test code may keep globals; the library may not. */
 #include "gptest.h"
+#include "image/image.h"
 
 #include <dirent.h>
 #include <errno.h>

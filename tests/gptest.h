@@ -7,6 +7,7 @@
 #define GPTEST_H
 
 #include "glossprint.h"
+#include "image/image.h"
 
 #include <stdbool.h>
 #include <stddef.h>

@@ -4,6 +4,8 @@
  * and gp_appearance_of_ward. */
 #include "gptest.h"
 #include "internal.h"
+#include "appearance/viewing.h"
+#include "image/image.h"
 
 #include <math.h>
 #include <stdlib.h>

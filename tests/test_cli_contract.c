@@ -4,6 +4,7 @@
  * 3 I/O or resource; every error one line naming the file and the reason.
  */
 #include "gptest.h"
+#include "image/image.h"
 
 #include <stdarg.h>
 #include <stdlib.h>

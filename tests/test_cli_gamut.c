@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* glossprint gamut: exit codes, outputs, one-line errors, and no partial file on failure. */
 #include "gptest.h"
+#include "image/image.h"
 
 #include <stdarg.h>
 #include <stdio.h>

@@ -6,6 +6,7 @@
  * and a closed pipe leave no temporary file.
  */
 #include "gptest.h"
+#include "image/image.h"
 
 #include <dirent.h>
 #include <fcntl.h>

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* glossprint print and eval end to end: outputs, the report, eval reproducing print, errors. */
 #include "gptest.h"
+#include "image/image.h"
 
 #include <json-c/json.h>
 #include <math.h>

@@ -5,6 +5,7 @@
  * AP0's included, and no white adaptation unless the context asks for Bradford's.
  */
 #include "gptest.h"
+#include "image/image.h"
 
 #include <math.h>
 #include <string.h>

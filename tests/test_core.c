@@ -2,6 +2,8 @@
 /* The context, status codes, allocation limits and messages. */
 #include "gptest.h"
 #include "internal.h"
+#include "image/color.h"
+#include "image/image.h"
 
 #include <math.h>
 #include <string.h>

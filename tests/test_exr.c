@@ -6,6 +6,8 @@
  */
 #include "gptest.h"
 #include "internal.h"
+#include "core/input.h"
+#include "image/image.h"
 
 #include <openexr.h>
 

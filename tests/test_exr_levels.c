@@ -2,6 +2,7 @@
 /* Multi-resolution OpenEXR files read at their top level: mip- and rip-mapped copies of a real
  * photograph, made by OpenEXR's own exrmaketiled, give the scanline original's pixels. */
 #include "gptest.h"
+#include "image/image.h"
 
 #include <stdlib.h>
 #include <string.h>

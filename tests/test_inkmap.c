@@ -2,6 +2,7 @@
 /* The ink map: creation limits, the TIFF round trip, 3-sample and 16-bit files, failures. */
 #include "gptest.h"
 #include "internal.h"
+#include "formats/fmt_tiff.h"
 
 #include <stdlib.h>
 #include <string.h>

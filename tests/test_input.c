@@ -5,6 +5,7 @@
  * refused after a wait instead of hanging in open, and a format read by seeking refuses them.
  */
 #include "gptest.h"
+#include "image/image.h"
 
 #include <stdlib.h>
 #include <string.h>

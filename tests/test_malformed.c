@@ -9,6 +9,7 @@
  */
 #include "gptest.h"
 #include "internal.h"
+#include "image/image.h"
 
 #include <stdarg.h>
 #include <stdio.h>

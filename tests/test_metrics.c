@@ -4,6 +4,7 @@
  * definitions, the exposure fit of gp_evaluate, and the report JSON (keys, round trip, errors).
  */
 #include "gptest.h"
+#include "image/image.h"
 
 #include <json-c/json.h>
 #include <math.h>

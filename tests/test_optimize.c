@@ -8,6 +8,10 @@
 #include "gptest.h"
 #include "optimize/job.h"
 #include "optimize/srgb_table.h"
+#include "optimize/model.h"
+#include "optimize/nearest.h"
+#include "optimize/targets.h"
+#include "image/image.h"
 
 #include <float.h>
 #include <math.h>

@@ -7,6 +7,7 @@
  * size ending before it makes the call ignore it.
  */
 #include "gptest.h"
+#include "image/image.h"
 
 #include <stdlib.h>
 #include <string.h>

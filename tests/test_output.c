@@ -2,6 +2,8 @@
 /* PNG and TIFF output, the sRGB encoding, and atomic writes that leave nothing on failure. */
 #include "gptest.h"
 #include "internal.h"
+#include "formats/fmt_tiff.h"
+#include "image/image.h"
 
 #include <fcntl.h>
 #include <png.h>

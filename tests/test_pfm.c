@@ -6,6 +6,7 @@
  */
 #include "gptest.h"
 #include "internal.h"
+#include "image/image.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -4,7 +4,9 @@
  * tables (webgl_tables.c) and the HTML report (report_html.c), and the render and report commands.
  */
 #include "gptest.h"
-#include "report/report_internal.h"
+#include "image/color.h"
+#include "report/webgl_tables.h"
+#include "image/image.h"
 
 #include <stdlib.h>
 #include <string.h>

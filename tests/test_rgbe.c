@@ -7,6 +7,7 @@
  */
 #include "gptest.h"
 #include "internal.h"
+#include "image/image.h"
 
 #include <dirent.h>
 #include <math.h>

@@ -7,9 +7,13 @@
  */
 #include "gptest.h"
 #include "optimize/job.h"
-#include "measure/perceptual.h"
 #include "measure/seen.h"
-#include "passes/passes.h"
+#include "measure/ciede2000.h"
+#include "measure/measure.h"
+#include "measure/ssim.h"
+#include "optimize/targets.h"
+#include "passes/gather.h"
+#include "image/image.h"
 
 #include <json-c/json.h>
 #include <math.h>

@@ -6,6 +6,7 @@
  */
 #include "septest.h"
 #include "internal.h"
+#include "formats/fmt_tiff.h"
 
 #include <lcms2.h>
 #include <zlib.h>

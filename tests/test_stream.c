@@ -8,6 +8,8 @@
 #include "gptest.h"
 #include "internal.h"
 #include "formats/tiff_open.h"
+#include "formats/fmt_tiff.h"
+#include "image/image.h"
 
 #include <signal.h>
 #include <stdlib.h>

@@ -7,6 +7,7 @@
  * two passes is refused.
  */
 #include "gptest.h"
+#include "image/image.h"
 
 #include <stdlib.h>
 #include <string.h>

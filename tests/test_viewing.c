@@ -3,6 +3,9 @@
  * sense, named with its frame. */
 #include "gptest.h"
 #include "internal.h"
+#include "appearance/probe.h"
+#include "appearance/viewing.h"
+#include "image/image.h"
 
 #include <math.h>
 #include <string.h>

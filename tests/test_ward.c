@@ -3,6 +3,7 @@
  * importance-sampling integrator against an independent quadrature. */
 #include "gptest.h"
 #include "internal.h"
+#include "appearance/ward.h"
 
 #include <math.h>
 #include <string.h>

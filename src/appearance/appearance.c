@@ -12,6 +12,10 @@
  * interpolated, so the table costs one exponential per sample, frame and channel.
  */
 #include "internal.h"
+#include "appearance/gamut.h"
+#include "appearance/probe.h"
+#include "appearance/viewing.h"
+#include "appearance/ward.h"
 
 #include <math.h>
 #include <string.h>

@@ -2,6 +2,7 @@
 /* The appearance table as CSV (gp_appearance_save_csv): one row per gamut sample and frame, for
  * a spreadsheet or a plot of how every ink looks over the sweep. */
 #include "internal.h"
+#include "core/atomic.h"
 
 #include <errno.h>
 #include <string.h>

@@ -4,6 +4,8 @@
  * (Dong 2012, Sec. 3.1), and the multilinear blend that gives the BRDF of any ink inside it.
  */
 #include "internal.h"
+#include "appearance/gamut.h"
+#include "checked.h"
 
 #include <math.h>
 #include <string.h>

@@ -4,6 +4,10 @@
  * then one row per ink sample. Every defect is reported with its line number.
  */
 #include "internal.h"
+#include "appearance/gamut_csv.h"
+#include "checked.h"
+#include "core/atomic.h"
+#include "core/input.h"
 
 #include <errno.h>
 #include <math.h>

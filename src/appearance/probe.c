@@ -10,6 +10,8 @@
  * summed exactly, pixel by pixel, for every lobe wider than a few pixels.
  */
 #include "internal.h"
+#include "appearance/probe.h"
+#include "image/image.h"
 
 #include <math.h>
 #include <stdlib.h>

@@ -4,6 +4,8 @@
  * lighting, and the checks that name the setting and the frame that make no sense.
  */
 #include "internal.h"
+#include "appearance/probe.h"
+#include "appearance/viewing.h"
 
 #include <math.h>
 #include <string.h>

@@ -9,6 +9,7 @@
  * fits one Ward lobe to it, as Dong 2012 (Sec. 3.1) fitted one to each measured swatch.
  */
 #include "internal.h"
+#include "core/input.h"
 
 #include <errno.h>
 #include <math.h>

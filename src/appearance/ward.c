@@ -5,6 +5,7 @@
  * directional-hemispherical albedo of the lobe.
  */
 #include "internal.h"
+#include "appearance/ward.h"
 
 #include <math.h>
 

@@ -6,6 +6,9 @@
  * context holds outputs, a finished file waits under its temporary name for the others.
  */
 #include "internal.h"
+#include "checked.h"
+#include "core/atomic.h"
+#include "core/input.h"
 
 #include <errno.h>
 #include <fcntl.h>

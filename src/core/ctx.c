@@ -1,6 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /* The context: configuration, allocator, messages and progress. The only state there is. */
 #include "internal.h"
+#include "checked.h"
+#include "core/atomic.h"
+#include "core/input.h"
+#include "image/image.h"
 
 #include <stdarg.h>
 #include <stdlib.h>

@@ -5,6 +5,7 @@
  * libmd (the BSD systems' message digests, BSD and ISC licensed) computes it.
  */
 #include "internal.h"
+#include "core/atomic.h"
 
 #include <errno.h>
 #include <fcntl.h>

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* The hash table from 64-bit keys to 32-bit values and the stable index sort (index_table.h). */
 #include "core/index_table.h"
+#include "checked.h"
 
 #include <string.h>
 

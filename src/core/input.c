@@ -5,6 +5,9 @@
  * files every output and some decoders make, reported to the host.
  */
 #include "internal.h"
+#include "checked.h"
+#include "core/input.h"
+#include "image/image.h"
 
 #include <errno.h>
 #include <fcntl.h>

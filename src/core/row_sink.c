@@ -2,6 +2,7 @@
 /* A strip writer's output: path, atomic temporary, rows counted, commit or removal
  * (row_sink.h). */
 #include "core/row_sink.h"
+#include "core/atomic.h"
 
 gp_status
 gp__row_sink_init(gp_ctx *ctx, const char *path, gp__row_sink *s)

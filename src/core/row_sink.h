@@ -9,6 +9,7 @@
 #define GP_ROW_SINK_H
 
 #include "internal.h"
+#include "core/atomic.h"
 
 /* An output written row by row into an atomic temporary. Zeroed before gp__row_sink_init. */
 typedef struct gp__row_sink {

@@ -10,6 +10,7 @@
  * channels.
  */
 #include "formats/exr_source.h"
+#include "core/input.h"
 
 /* OpenEXR's C interface to its C++ RGBA reader: the only decoder of DWAA/DWAB in 3.1. */
 #include <ImfCRgbaFile.h>

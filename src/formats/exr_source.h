@@ -6,6 +6,7 @@
 #define GP_EXR_SOURCE_H
 
 #include "formats/decoder.h"
+#include "formats/source.h"
 
 #include <openexr.h>
 

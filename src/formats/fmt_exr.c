@@ -17,6 +17,11 @@
  * our context (its default handler prints to stderr).
  */
 #include "formats/exr_source.h"
+#include "formats/decoder.h"
+#include "formats/fmt_exr.h"
+#include "formats/source.h"
+#include "image/color.h"
+#include "image/image.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -797,7 +802,7 @@ alloc_window(exr_reader *x)
 
 /* Everything after the header: choose, check, describe, and set up the decoding. */
 static gp_status
-setup(exr_reader *x, gp__rows *out)
+setup(exr_reader *x, gp__decoder *out)
 {
     gp_ctx *ctx = x->ctx;
     const char *path = x->path;
@@ -870,7 +875,7 @@ gp__exr_sniff(const uint8_t *data, size_t size)
 }
 
 gp_status
-gp__exr_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out)
+gp__exr_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__decoder *out)
 {
     memset(out, 0, sizeof *out);
     exr_reader *x = gp__calloc_array(ctx, 1, sizeof *x);
@@ -887,6 +892,6 @@ gp__exr_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out
         st = gp__exr_fail(ctx, path, &x->s, rv, "not a readable OpenEXR file");
     else
         st = setup(x, out);
-    return gp__rows_take(out, st, (int32_t)x->t.width, (int32_t)x->t.height, x, exr_read,
-                         exr_close);
+    return gp__decoder_take(out, st, (int32_t)x->t.width, (int32_t)x->t.height, x, exr_read,
+                            exr_close);
 }

@@ -4,6 +4,8 @@
  * writer's temporary file one scanline chunk at a time (ZIP: 16 rows), as rows arrive. */
 #include "internal.h"
 #include "formats/exr_source.h"
+#include "formats/fmt_exr.h"
+#include "image/color.h"
 
 #include <openexr.h>
 #include <string.h>

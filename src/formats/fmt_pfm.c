@@ -16,6 +16,11 @@
  * Windows writers leave, when the file's size shows that both bytes are header.
  */
 #include "formats/decoder.h"
+#include "checked.h"
+#include "formats/bytes.h"
+#include "formats/fmt_pfm.h"
+#include "formats/source.h"
+#include "image/image.h"
 
 #include <errno.h>
 #include <math.h>
@@ -36,18 +41,18 @@ is_space(uint8_t c)
  * data. ImageMagick writes the comment it keeps from its input ("#?RADIANCE" for a .hdr) as a
  * Netpbm-style "#" line in the header, and reads such lines itself. */
 static bool
-next_token(gp__reader *r, char tok[PFM_TOKEN_MAX + 4])
+next_token(gp__bytes *r, char tok[PFM_TOKEN_MAX + 4])
 {
-    while (gp__reader_left(r) > 0 && (is_space(r->data[r->pos]) || r->data[r->pos] == '#')) {
+    while (gp__bytes_left(r) > 0 && (is_space(r->data[r->pos]) || r->data[r->pos] == '#')) {
         if (r->data[r->pos] == '#') {
-            const uint8_t *nl = memchr(r->data + r->pos, '\n', gp__reader_left(r));
+            const uint8_t *nl = memchr(r->data + r->pos, '\n', gp__bytes_left(r));
             r->pos = nl ? (size_t)(nl - r->data) : r->size;
         } else {
             r->pos++;
         }
     }
     size_t n = 0;
-    while (gp__reader_left(r) > 0 && !is_space(r->data[r->pos])) {
+    while (gp__bytes_left(r) > 0 && !is_space(r->data[r->pos])) {
         uint8_t c = r->data[r->pos++];
         if (n < PFM_TOKEN_MAX)
             tok[n] = (c >= 0x20 && c < 0x7f) ? (char)c : '?';
@@ -126,7 +131,7 @@ typedef struct pfm_state {
 static bool
 header_complete(const uint8_t *data, size_t len)
 {
-    gp__reader r = {data, len, 2};
+    gp__bytes r = {data, len, 2};
     char tok[PFM_TOKEN_MAX + 4];
     for (int k = 0; k < 3; k++)
         if (!next_token(&r, tok))
@@ -140,8 +145,8 @@ static gp_status
 read_header(gp_ctx *ctx, const char *path, const uint8_t *data, size_t len, uint64_t size,
             pfm_state *s)
 {
-    gp__reader r = {data, len, 0};
-    const uint8_t *magic = gp__reader_take(&r, 2);
+    gp__bytes r = {data, len, 0};
+    const uint8_t *magic = gp__bytes_take(&r, 2);
     if (!magic || magic[0] != 'P' || (magic[1] != 'F' && magic[1] != 'f'))
         return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "not a PFM file (no PF or Pf)");
     const int channels = magic[1] == 'F' ? 3 : 1;
@@ -163,7 +168,7 @@ read_header(gp_ctx *ctx, const char *path, const uint8_t *data, size_t len, uint
         return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
                         "bad scale '%s' (a finite non-zero number is needed)", tok[2]);
     /* The token ended at one whitespace byte (or the end); the pixels start right after it. */
-    if (!gp__reader_take(&r, 1))
+    if (!gp__bytes_take(&r, 1))
         return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "truncated after the header: no pixel data");
     gp_status st = gp__image_check_size(ctx, path, w, h);
     if (st != GP_OK)
@@ -257,7 +262,7 @@ pfm_close(void *state)
 }
 
 gp_status
-gp__pfm_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out)
+gp__pfm_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__decoder *out)
 {
     memset(out, 0, sizeof *out);
     uint8_t stack[4096], *owned = NULL;
@@ -295,7 +300,7 @@ gp__pfm_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out
     snprintf(info->pixel_type, sizeof info->pixel_type, "float32");
     snprintf(info->compression, sizeof info->compression, "none");
     snprintf(info->note, sizeof info->note, "%s-endian", s->little ? "little" : "big");
-    return gp__rows_take(out, st, (int32_t)s->w, (int32_t)s->h, s, pfm_read, pfm_close);
+    return gp__decoder_take(out, st, (int32_t)s->w, (int32_t)s->h, s, pfm_read, pfm_close);
 }
 
 /* A PFM file being written: the header is out and each row goes to its place, counted from the

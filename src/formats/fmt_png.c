@@ -2,6 +2,8 @@
 /* PNG output through libpng, row by row: 8 or 16 bits, sRGB-encoded samples with the sRGB chunk.
  * libpng deflates as rows arrive and keeps only the previous row for its filters. */
 #include "internal.h"
+#include "checked.h"
+#include "formats/fmt_png.h"
 
 #include <png.h>
 #include <setjmp.h>

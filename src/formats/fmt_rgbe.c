@@ -15,6 +15,12 @@
  * Scanlines are numbered from 0 in file order in messages; pixels from 0 along the scanline.
  */
 #include "formats/decoder.h"
+#include "checked.h"
+#include "formats/bytes.h"
+#include "formats/fmt_rgbe.h"
+#include "formats/source.h"
+#include "image/color.h"
+#include "image/image.h"
 
 #include <errno.h>
 #include <math.h>
@@ -243,7 +249,7 @@ header_line(gp_ctx *ctx, const char *path, const uint8_t *s, size_t n, int line,
 
 /* Reads the header and the resolution string; leaves r->pos at the first pixel byte. */
 static gp_status
-read_header(gp_ctx *ctx, const char *path, gp__reader *r, rgbe_header *h)
+read_header(gp_ctx *ctx, const char *path, gp__bytes *r, rgbe_header *h)
 {
     memset(h, 0, sizeof *h);
     h->exposure = 1.0;
@@ -251,14 +257,14 @@ read_header(gp_ctx *ctx, const char *path, gp__reader *r, rgbe_header *h)
     char quoted[RGBE_QUOTE_MAX + 8];
     for (int line = 1;; line++) {
         const uint8_t *s = r->data + r->pos;
-        size_t left = gp__reader_left(r);
+        size_t left = gp__bytes_left(r);
         const uint8_t *nl = memchr(s, '\n', left);
         if (!nl)
             return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
                             "truncated in the header at line %d: no blank line after the header",
                             line);
         size_t n = (size_t)(nl - s);
-        gp__reader_take(r, n + 1);
+        gp__bytes_take(r, n + 1);
         if (n > 0 && s[n - 1] == '\r')
             n--;
         if (n == 0)
@@ -284,7 +290,7 @@ read_header(gp_ctx *ctx, const char *path, gp__reader *r, rgbe_header *h)
             return st;
     }
     const uint8_t *s = r->data + r->pos;
-    size_t left = gp__reader_left(r);
+    size_t left = gp__bytes_left(r);
     if (left == 0)
         return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
                         "truncated after the header: no resolution string");
@@ -301,7 +307,7 @@ read_header(gp_ctx *ctx, const char *path, gp__reader *r, rgbe_header *h)
     if (h->xres == 0 || h->yres == 0)
         return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "bad resolution string '%s': zero %s",
                         h->resolution, h->xres == 0 ? "width" : "height");
-    gp__reader_take(r, n + 1);
+    gp__bytes_take(r, n + 1);
     return GP_OK;
 }
 
@@ -609,7 +615,7 @@ rgbe_header_read(gp_ctx *ctx, const char *path, const gp__source *src, rgbe_head
     size_t plen = 0;
     gp_status st = gp__source_header(ctx, path, src, RGBE_HEADER_MAX, header_complete, stack,
                                      sizeof stack, &prefix, &plen, &owned);
-    gp__reader r = {prefix, plen, 0};
+    gp__bytes r = {prefix, plen, 0};
     if (st == GP_OK)
         st = read_header(ctx, path, &r, h);
     gp__free(ctx, owned);
@@ -634,7 +640,7 @@ rgbe_header_read(gp_ctx *ctx, const char *path, const gp__source *src, rgbe_head
 /* Sets up the decoder after the header, and says what the header said. */
 static gp_status
 rgbe_setup(gp_ctx *ctx, const char *path, const gp__source *src, uint64_t data_off, rgbe_state *s,
-           gp__rows *out)
+           gp__decoder *out)
 {
     const rgbe_header *h = &s->h;
     const bool ymajor = (h->order & RGBE_YMAJOR) != 0;
@@ -694,7 +700,7 @@ rgbe_setup(gp_ctx *ctx, const char *path, const gp__source *src, uint64_t data_o
 }
 
 gp_status
-gp__rgbe_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *out)
+gp__rgbe_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__decoder *out)
 {
     memset(out, 0, sizeof *out);
     rgbe_header h;
@@ -708,5 +714,6 @@ gp__rgbe_open(gp_ctx *ctx, const char *path, const gp__source *src, gp__rows *ou
     s->h = h;
     s->d.ctx = ctx;
     st = rgbe_setup(ctx, path, src, data_off, s, out);
-    return gp__rows_take(out, st, (int32_t)s->h.xres, (int32_t)s->h.yres, s, rgbe_read, rgbe_close);
+    return gp__decoder_take(out, st, (int32_t)s->h.xres, (int32_t)s->h.yres, s, rgbe_read,
+                            rgbe_close);
 }

@@ -2,6 +2,8 @@
 /* The Radiance RGBE writer: Radiance's own float-to-RGBE rounding and its run-length encoding
  * (color.c of Radiance 5), scanlines from the top (-Y N +X M), each encoded as it comes. */
 #include "internal.h"
+#include "checked.h"
+#include "formats/fmt_rgbe.h"
 
 #include <math.h>
 #include <string.h>

@@ -7,6 +7,9 @@
 #include <string.h>
 #include "formats/tiff_deflate.h"
 #include "formats/tiff_open.h"
+#include "checked.h"
+#include "formats/fmt_tiff.h"
+#include "image/image.h"
 
 /* A TIFF being written: its rows gathered into whole strips; Deflate's strips are encoded on
  * the threads (tiff_deflate.c), LZW's handed to libtiff whole. */

@@ -4,6 +4,9 @@
  * sRGB, optionally swept forth and back, and the assembled file is written atomically.
  */
 #include "internal.h"
+#include "core/atomic.h"
+#include "image/color.h"
+#include "image/image.h"
 
 #include <math.h>
 #include <string.h>

@@ -2,6 +2,7 @@
 /* Image formats by name and extension, and writing a whole image through the strip writer
  * (image_writer.c); reading is in image_reader.c. */
 #include "internal.h"
+#include "image/image.h"
 
 #include <errno.h>
 #include <string.h>

@@ -6,6 +6,14 @@
  * image (gp_image_read) is the same reader asked for every row at once.
  */
 #include "formats/decoder.h"
+#include "core/input.h"
+#include "formats/fmt_exr.h"
+#include "formats/fmt_pfm.h"
+#include "formats/fmt_rgbe.h"
+#include "formats/source.h"
+#include "formats/stream_bound.h"
+#include "image/color.h"
+#include "image/image.h"
 
 #include <errno.h>
 #include <string.h>
@@ -26,7 +34,7 @@ struct gp_image_reader {
     gp__source src;
     uint8_t *owned;        /* a stream's bytes, read whole */
     const gp_image *image; /* gp_image_reader_open_image: served as it is */
-    gp__rows rows;
+    gp__decoder rows;
     bool have_rows; /* rows.close is to be called */
     bool have_max;  /* max holds the whole image's channel maxima */
     float max[3];

@@ -6,6 +6,15 @@
  */
 #include "internal.h"
 #include "core/row_sink.h"
+#include "checked.h"
+#include "core/atomic.h"
+#include "core/input.h"
+#include "formats/fmt_exr.h"
+#include "formats/fmt_pfm.h"
+#include "formats/fmt_png.h"
+#include "formats/fmt_rgbe.h"
+#include "formats/fmt_tiff.h"
+#include "image/color.h"
 
 #include <math.h>
 #include <string.h>

@@ -6,6 +6,11 @@
  * library itself) its data windows and channels.
  */
 #include "internal.h"
+#include "core/input.h"
+#include "formats/fmt_exr.h"
+#include "formats/fmt_pfm.h"
+#include "formats/fmt_rgbe.h"
+#include "formats/stream_bound.h"
 
 #include <openexr.h>
 #include <stdlib.h>

@@ -5,6 +5,7 @@
  * pixel, by its difference to the same sample of the pixel before, modulo 2^bits.
  */
 #include "formats/tiff_deflate.h"
+#include "checked.h"
 
 #include <libdeflate.h>
 #include <string.h>

@@ -2,6 +2,7 @@
 /* Colour: primaries to XYZ and back as OpenEXR does, optional Bradford adaptation, Rec.709 and
  * the sRGB curve. */
 #include "internal.h"
+#include "image/color.h"
 
 #include <math.h>
 #include <string.h>

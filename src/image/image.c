@@ -1,6 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /* The image: creation under limits, repair of non-finite pixels, statistics, resizing. */
 #include "internal.h"
+#include "checked.h"
+#include "image/image.h"
 
 #include <float.h>
 #include <math.h>

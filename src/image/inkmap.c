@@ -6,6 +6,10 @@
  */
 #include "internal.h"
 #include "core/row_sink.h"
+#include "core/input.h"
+#include "formats/fmt_tiff.h"
+#include "image/image.h"
+#include "image/inkmap.h"
 
 #include <errno.h>
 #include <stdio.h>

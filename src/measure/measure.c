@@ -11,6 +11,12 @@
 #include "passes/pairs.h"
 #include "measure/seen.h"
 #include "measure/shown.h"
+#include "checked.h"
+#include "measure/ciede2000.h"
+#include "measure/display_encode.h"
+#include "measure/measure.h"
+#include "measure/ssim.h"
+#include "passes/gather.h"
 
 #include <math.h>
 #include <string.h>

@@ -9,6 +9,8 @@
  * whose cell straddles white), and the summary. The pixels' measures are in measure.c.
  */
 #include "measure/seen.h"
+#include "measure/display_encode.h"
+#include "optimize/targets.h"
 
 #include <math.h>
 #ifdef _OPENMP
@@ -61,17 +63,6 @@ clip_luminance(ink_luma *l, size_t inks, double pixels)
             return l[i].y;
     }
     return inks ? l[inks - 1].y : 0;
-}
-
-void
-gp__encode_table_init(gp__encode_table *tab)
-{
-    for (uint32_t i = 0; i < GP__ENCODE_SIZE; i++) {
-        uint32_t b = (GP__ENCODE_FIRST + i) << GP__ENCODE_LOW_BITS;
-        float x;
-        memcpy(&x, &b, sizeof x);
-        tab->v[i] = gp_srgb_encode(x < 1 ? x : 1);
-    }
 }
 
 void

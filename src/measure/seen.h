@@ -6,9 +6,8 @@
  */
 #ifndef GP_SEEN_H
 #define GP_SEEN_H
-
-#include "measure/perceptual.h"
-#include "passes/passes.h"
+#include "measure/display_encode.h"
+#include "optimize/targets.h"
 
 /* A frame is informative when at least this share of its target's pixels has a display
  * luminance strictly between DARK and LIGHT. */

@@ -11,6 +11,8 @@
  */
 #include "measure/seen.h"
 #include "measure/shown.h"
+#include "measure/display_encode.h"
+#include "measure/ssim.h"
 
 #include <math.h>
 #ifdef _OPENMP

@@ -4,6 +4,7 @@
  * those of an evaluation at the given exposures (the passes of passes.h).
  */
 #include "internal.h"
+#include "image/image.h"
 
 gp_status
 gp_metrics_compute(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,

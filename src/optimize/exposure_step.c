@@ -6,6 +6,8 @@
  * by the shift that lowers Eq. 1 most (docs/design.md, "Known pitfalls").
  */
 #include "optimize/job.h"
+#include "optimize/exposure_step.h"
+#include "optimize/targets.h"
 
 #include <float.h>
 #include <math.h>

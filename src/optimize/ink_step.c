@@ -9,6 +9,10 @@
 #include "optimize/linalg.h"
 #include "optimize/job.h"
 #include "optimize/srgb_table.h"
+#include "optimize/ink_step.h"
+#include "optimize/model.h"
+#include "optimize/nearest.h"
+#include "optimize/targets.h"
 
 #include <float.h>
 #include <math.h>

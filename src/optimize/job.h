@@ -1,12 +1,11 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The optimization's job, shared by its driver (optimize.c), our method's steps (ink_step.c,
+ * The optimization's job: what the driver (optimize.c), our method's steps (ink_step.c,
  * exposure_step.c), the paper's method (optimize_paper.c) and the order passes
- * (optimize_order.c). Private to the library; never
- * installed.
+ * (optimize_order.c) work on, and Eq. 1 on it.
  */
-#ifndef GP_OPTIMIZE_INTERNAL_H
-#define GP_OPTIMIZE_INTERNAL_H
+#ifndef GP_OPTIMIZE_JOB_H
+#define GP_OPTIMIZE_JOB_H
 
 #include "internal.h"
 #include "optimize/linalg.h"
@@ -55,14 +54,6 @@ typedef struct gp__job {
  * same sum as displayed (sRGB-encoded), what the sweep's inks minimize. */
 double gp__job_objective(const gp__job *job, const double *s);
 double gp__job_objective_displayed(const gp__job *job, const double *s);
-/* Our method (ink_step.c): the sub-grid its seeds are searched in, built once; the ink step. */
-gp_status gp__coarse_build(gp__job *job);
-gp_status gp__ink_step(gp__job *job);
-/* Our exposure step (exposure_step.c). */
-void gp__exposure_step(gp__job *job);
-/* The paper's ink step and its exposure step (Eq. 7). */
-gp_status gp__paper_ink_step(gp__job *job);
-void gp__paper_exposure_step(gp__job *job);
 
 /* The squared distance of two appearance vectors of `dims` values (Eq. 1 of one colour). */
 static inline double
@@ -90,10 +81,4 @@ gp__display_error(const gp__srgb_table *tab, const float *a, const float *ey, in
     return (double)e;
 }
 
-/* optimize_order.c: after the last iteration, colours take a just-darker colour's ink when it
- * costs them little (q: the colours' 8-bit inks, s: the exposures)... */
-gp_status gp__share_inks(gp__job *job, uint8_t *q, const double *s);
-/* ...then a local search keeps the HDR luminance order of image-neighbour colours. */
-gp_status gp__repair_order(gp__job *job, const gp__pairs *pairs, uint8_t *q, const double *s);
-
-#endif /* GP_OPTIMIZE_INTERNAL_H */
+#endif /* GP_OPTIMIZE_JOB_H */

@@ -8,7 +8,20 @@
 #include "optimize/linalg.h"
 #include "optimize/job.h"
 #include "optimize/srgb_table.h"
-#include "passes/passes.h"
+#include "image/image.h"
+#include "image/inkmap.h"
+#include "measure/measure.h"
+#include "optimize/exposure_step.h"
+#include "optimize/ink_step.h"
+#include "optimize/model.h"
+#include "optimize/nearest.h"
+#include "optimize/optimize_order.h"
+#include "optimize/optimize_paper.h"
+#include "optimize/targets.h"
+#include "passes/gather.h"
+#include "passes/groups.h"
+#include "passes/pairs.h"
+#include "passes/write_pass.h"
 
 #include <float.h>
 #include <math.h>
@@ -299,7 +312,7 @@ gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
     sol->height = height;
     sol->method = cfg.method == GP_METHOD_PAPER ? "paper" : "default";
     sol->config = cfg;
-    gp__rows rows = {width, height, read, read_user};
+    gp__row_source rows = {width, height, read, read_user};
     gp__gathered g;
     st =
         gp__gather(ctx, &rows, NULL, cfg.exact ? 0.0 : cfg.bin_stops, order_passes, job.frames, &g);
@@ -415,8 +428,8 @@ gp_evaluate_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
     sol->method = "eval";
     sol->width = width;
     sol->height = height;
-    gp__rows rows = {width, height, read, read_user};
-    gp__ink_rows inks = {read_inks, inks_user};
+    gp__row_source rows = {width, height, read, read_user};
+    gp__ink_source inks = {read_inks, inks_user};
     gp__gathered g;
     gp_optimize_config defaults = GP_OPTIMIZE_INIT;
     st = gp__gather(ctx, &rows, &inks, defaults.bin_stops, false, m.frames, &g);

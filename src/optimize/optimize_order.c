@@ -7,6 +7,10 @@
  */
 #include "core/index_table.h"
 #include "optimize/job.h"
+#include "optimize/model.h"
+#include "optimize/optimize_order.h"
+#include "optimize/targets.h"
+#include "passes/pairs.h"
 
 #include <math.h>
 #include <string.h>

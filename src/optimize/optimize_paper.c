@@ -7,6 +7,10 @@
  */
 #include "optimize/linalg.h"
 #include "optimize/job.h"
+#include "optimize/model.h"
+#include "optimize/nearest.h"
+#include "optimize/optimize_paper.h"
+#include "optimize/targets.h"
 
 #include <math.h>
 #include <string.h>

@@ -5,8 +5,9 @@
  * exposures (Sec. 3.3, "Initialization") from the statistics of pass 1.
  */
 #include "core/index_table.h"
-#include "passes/passes.h"
 #include "optimize/targets.h"
+#include "passes/gather.h"
+#include "image/image.h"
 
 #include <float.h>
 #include <math.h>

@@ -1,4 +1,7 @@
 /* SPDX-License-Identifier: MIT */
+#include "passes/gather.h"
+#include "passes/groups.h"
+#include "passes/pairs.h"
 /*
  * Pass 1 of a print or an evaluation: every row read once for the image's statistics (the key
  * of Dong 2012, Eq. 3, and the range), the luminance histogram the initial exposures' percentiles
@@ -7,7 +10,6 @@
  * numbered is then taken in row order, so the result does not depend on the threads or on how
  * the rows were split.
  */
-#include "passes/passes.h"
 
 #include <math.h>
 #include <string.h>
@@ -190,7 +192,7 @@ strip_alloc(gp_ctx *ctx, int32_t width, int32_t rows, bool inks, bool pairs, str
 }
 
 gp_status
-gp__gather(gp_ctx *ctx, const gp__rows *rows, const gp__ink_rows *inks, double bin_stops,
+gp__gather(gp_ctx *ctx, const gp__row_source *rows, const gp__ink_source *inks, double bin_stops,
            bool want_pairs, int frames, gp__gathered *out)
 {
     memset(out, 0, sizeof *out);

@@ -4,8 +4,8 @@
  * (gather.c) collects for the order repair (optimize_order.c) and what the inversion rate
  * (measure.c) counts. Private to the library; never installed.
  */
-#ifndef GP_ORDER_PAIRS_H
-#define GP_ORDER_PAIRS_H
+#ifndef GP_PASSES_PAIRS_H
+#define GP_PASSES_PAIRS_H
 
 #include "internal.h"
 
@@ -20,4 +20,4 @@ void gp__pairs_destroy(gp__pairs *pairs);
 /* One 4-neighbour pixel pair whose HDR luminances are in a definite order. */
 gp_status gp__pairs_add(gp__pairs *pairs, uint32_t darker, uint32_t brighter);
 
-#endif /* GP_ORDER_PAIRS_H */
+#endif /* GP_PASSES_PAIRS_H */

@@ -1,9 +1,12 @@
 /* SPDX-License-Identifier: MIT */
+#include "measure/measure.h"
+#include "passes/gather.h"
+#include "passes/groups.h"
+#include "passes/write_pass.h"
 /*
  * Pass 2 of a print or an evaluation: the rows again, each pixel's group found from its colour
  * (and ink), the print's inks sent on to the caller strip by strip, and the measures taken.
  */
-#include "passes/passes.h"
 
 #include <string.h>
 #ifdef _OPENMP
@@ -11,7 +14,7 @@
 #endif
 
 gp_status
-gp__write_pass(gp_ctx *ctx, const gp__rows *rows, const gp__ink_rows *inks,
+gp__write_pass(gp_ctx *ctx, const gp__row_source *rows, const gp__ink_source *inks,
                const gp__groups *groups, const uint8_t *q, gp_write_inks_fn write, void *user,
                const gp__measure_setup *setup, gp_metrics *out, double *write_s)
 {

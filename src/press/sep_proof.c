@@ -6,8 +6,9 @@
  * coverage, a metal grey where it has none, mixed by coverage in linear light (docs/press.md,
  * "The proof"). Written strip by strip through the PNG row writer.
  */
-#include "press/separate_internal.h"
 #include "core/row_sink.h"
+#include "formats/fmt_png.h"
+#include "press/sep_proof.h"
 
 #include <lcms2.h>
 #include <math.h>

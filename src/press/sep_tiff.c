@@ -6,10 +6,12 @@
  * resources in tag 34377; Adobe Photoshop File Formats Specification, "Image Resource Blocks",
  * IDs 1006, 1045 and 1077) or by the TIFF 6 InkSet multi-ink form with InkNames.
  */
-#include "press/separate_internal.h"
 
 #include <string.h>
 #include "formats/tiff_open.h"
+#include "checked.h"
+#include "press/sep_tiff.h"
+#include "press/separate.h"
 
 /* Photoshop image resource IDs (File Formats Specification, table "Image resource IDs"). */
 enum { PS_ALPHA_NAMES = 1006, PS_UNICODE_ALPHA_NAMES = 1045, PS_DISPLAY_INFO = 1077 };

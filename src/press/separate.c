@@ -5,7 +5,6 @@
  * hands them to the PDF or TIFF writer inside an atomic output, and its two users: an ink map
  * TIFF read strip by strip, and a map in memory (docs/press.md).
  */
-#include "press/separate_internal.h"
 #include "core/row_sink.h"
 
 #include <errno.h>
@@ -13,6 +12,13 @@
 #include <string.h>
 #include <strings.h>
 #include "formats/tiff_open.h"
+#include "checked.h"
+#include "image/image.h"
+#include "press/sep_color.h"
+#include "press/sep_pdf.h"
+#include "press/sep_proof.h"
+#include "press/sep_tiff.h"
+#include "press/separate.h"
 #include <time.h>
 #include <unistd.h>
 

@@ -5,6 +5,7 @@
  * difference and scale bar, contact sheets, and the small bitmap font that labels them.
  */
 #include "internal.h"
+#include "image/image.h"
 
 #include <math.h>
 #include <string.h>

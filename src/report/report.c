@@ -6,6 +6,8 @@
  * is report_read.c.
  */
 #include "internal.h"
+#include "core/atomic.h"
+#include "report/report.h"
 
 #include <math.h>
 #include <string.h>

@@ -6,8 +6,15 @@
  * font or image.
  */
 #include "core/index_table.h"
-#include "report/report_internal.h"
 #include "webgl_viewer_js.h"
+#include "checked.h"
+#include "core/atomic.h"
+#include "formats/fmt_png.h"
+#include "image/color.h"
+#include "report/report_html.h"
+#include "report/report_svg.h"
+#include "report/webgl_tables.h"
+#include "image/image.h"
 
 #include <math.h>
 #include <stdarg.h>

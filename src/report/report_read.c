@@ -6,6 +6,8 @@
  * its default.
  */
 #include "optimize/targets.h"
+#include "checked.h"
+#include "core/input.h"
 
 #include <json-c/json.h>
 #include <math.h>

@@ -1,10 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Image measures as a person sees them: SSIM (Wang, Bovik, Sheikh and Simoncelli 2004) and
- * CIEDE2000 (Sharma, Wu and Dalal 2005) on CIELAB. Private to the library; never installed.
+ * SSIM (ssim.c, Wang et al. 2004) with its Gaussian window, whole and in rows.
  */
-#ifndef GP_PERCEPTUAL_H
-#define GP_PERCEPTUAL_H
+#ifndef GP_MEASURE_SSIM_H
+#define GP_MEASURE_SSIM_H
 
 #include "internal.h"
 
@@ -35,6 +34,7 @@ typedef struct gp__ssim_scratch {
 gp_status gp__ssim_scratch_create(gp_ctx *ctx, int32_t width, int32_t height,
                                   gp__ssim_scratch *out);
 void gp__ssim_scratch_free(gp_ctx *ctx, gp__ssim_scratch *scratch);
+
 /* gp__ssim with scratch of this size: returns the mean. */
 double gp__ssim_with(const gp__ssim_scratch *scratch, const float *x, const float *y, int32_t width,
                      int32_t height, float *map);
@@ -54,6 +54,7 @@ double gp__ssim_against(const float *ref, const float *x, const float *y, int32_
  * SSIM map of one row from the filtered rows r - radius .. r + radius (mirrored at the image's
  * edges; each with its five planes `plane` apart; acc holds 5 width floats). */
 #define GP__SSIM_TAPS (2 * GP__SSIM_RADIUS + 1)
+
 /* An index mirrored into [0, n): d c b a | a b c d (scipy.ndimage's 'reflect'), as the window
  * sees the image's edges. */
 int32_t gp__ssim_mirror(int32_t i, int32_t n);
@@ -63,54 +64,4 @@ void gp__ssim_filter_row(const float *x, const float *y, int32_t width, const fl
 void gp__ssim_map_row(const float *const rows[GP__SSIM_TAPS], size_t plane, int32_t width,
                       const float *w, float *acc, float *out);
 
-/* The sRGB encoding above its linear toe, tabulated on the float's exponent and top 7 mantissa
- * bits and interpolated linearly in the rest (within an octave a float is linear in its
- * mantissa): a relative error below 2e-6, against a powf per pixel and frame otherwise. */
-#define GP__ENCODE_LOW_BITS 16
-#define GP__ENCODE_FIRST                                                                           \
-    (0x3B000000u >> GP__ENCODE_LOW_BITS)                     /* 2^-9, below the toe's 0.0031308    \
-                                                              */
-#define GP__ENCODE_LAST (0x3F800000u >> GP__ENCODE_LOW_BITS) /* 1 */
-#define GP__ENCODE_SIZE (GP__ENCODE_LAST - GP__ENCODE_FIRST + 2)
-
-typedef struct gp__encode_table {
-    float v[GP__ENCODE_SIZE];
-} gp__encode_table;
-
-void gp__encode_table_init(gp__encode_table *tab);
-
-static inline float
-gp__encode(const gp__encode_table *tab, float x)
-{
-    /* without branches (the table index clamped before it is used, both segments computed and
-     * one selected), so that a loop over pixels vectorizes */
-    int32_t bits;
-    memcpy(&bits, &x, sizeof bits);
-    int32_t i = (bits >> GP__ENCODE_LOW_BITS) - (int32_t)GP__ENCODE_FIRST;
-    i = i < 0 ? 0 : (i > (int32_t)GP__ENCODE_SIZE - 2 ? (int32_t)GP__ENCODE_SIZE - 2 : i);
-    const float f =
-        (float)(bits & ((1 << GP__ENCODE_LOW_BITS) - 1)) * (1.0f / (1 << GP__ENCODE_LOW_BITS));
-    const float node = tab->v[i], next = tab->v[i + 1], linear = 12.92f * x;
-    const float power = x >= 1 ? 1.0f : node + f * (next - node);
-    const float toe = x > 0 ? linear : 0.0f;
-    return x > 0.0031308f ? power : toe;
-}
-
-/* The display luminance of a linear colour: clamped into [0, 1], Rec. 709 luminance (as
- * gp_luminance), sRGB-encoded. */
-static inline float
-gp__display_luminance(const gp__encode_table *tab, const float rgb[3])
-{
-    float c[3];
-    for (int i = 0; i < 3; i++)
-        c[i] = rgb[i] < 0 ? 0 : (rgb[i] > 1 ? 1 : rgb[i]);
-    return gp__encode(tab, 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2]);
-}
-
-/* CIELAB (D65 white, CIE 15) of linear Rec.709 RGB, clamped into [0, 1] first. */
-void gp__lab_from_linear(const float rgb[3], double lab[3]);
-
-/* The CIEDE2000 colour difference of two CIELAB colours (kL = kC = kH = 1). */
-double gp__ciede2000(const double lab1[3], const double lab2[3]);
-
-#endif /* GP_PERCEPTUAL_H */
+#endif /* GP_MEASURE_SSIM_H */

@@ -1,0 +1,34 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Pass 2's measures as the rows go by (measure.c).
+ */
+#ifndef GP_MEASURE_MEASURE_H
+#define GP_MEASURE_MEASURE_H
+
+#include "internal.h"
+#include "optimize/targets.h"
+
+typedef struct gp__measure gp__measure;
+
+/* What the measures need before the rows: the groups' colours and their inks' appearances
+ * (count * 3 frames floats), the exposures and the key. */
+typedef struct gp__measure_setup {
+    int32_t width, height;
+    int frames;
+    double key;
+    const double *exposures;
+    const gp__colors *colors; /* h, weight per group */
+    const float *real;        /* count * 3 frames: each group's printed appearance */
+    bool shown_exhaustive;    /* the shown exposures over every candidate (tests) */
+} gp__measure_setup;
+
+gp_status gp__measure_begin(gp_ctx *ctx, const gp__measure_setup *setup, gp__measure **out);
+
+/* The next `rows` rows: their pixels and their group ids. */
+gp_status gp__measure_rows(gp__measure *m, int32_t rows, const float *rgb, const uint32_t *ids);
+
+/* After the last row: the measures (image_range_stops is the caller's); frees m. */
+gp_status gp__measure_end(gp__measure *m, gp_metrics *out);
+void gp__measure_abort(gp__measure *m);
+
+#endif /* GP_MEASURE_MEASURE_H */

@@ -1,0 +1,66 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Pass 1 (gather.c): the rows a pass reads, the strip height, the image's statistics and luminance
+ * histogram, and what pass 1 finds.
+ */
+#ifndef GP_PASSES_GATHER_H
+#define GP_PASSES_GATHER_H
+
+#include "internal.h"
+#include "passes/groups.h"
+#include "passes/pairs.h"
+
+/* Rows of an HDR image, top to bottom: rows [y0, y0 + rows) as linear Rec.709 float RGB. */
+typedef struct gp__row_source {
+    int32_t width, height;
+    gp_read_rows_fn read;
+    void *user;
+} gp__row_source;
+
+/* Rows of an ink map, top to bottom (NULL read: none). */
+typedef struct gp__ink_source {
+    gp_read_inks_fn read;
+    void *user;
+} gp__ink_source;
+
+/* The rows a strip holds: as many as keep a strip of float RGB near STRIP_BYTES, at least
+ * GP__STRIP_MIN; the same for every path, so the passes do not depend on where rows come from. */
+int32_t gp__strip_rows(int32_t width, int32_t height, int frames);
+
+/* Running sums of gp_image_stats, per row and then in row order, so the result does not
+ * depend on how the rows were split. */
+typedef struct gp__stats_acc {
+    double log_sum, ymax, ymin, sum[3];
+    uint64_t pixels;
+} gp__stats_acc;
+
+void gp__stats_init(gp__stats_acc *acc);
+void gp__stats_add_rows(gp__stats_acc *acc, const float *rgb, int32_t width, int32_t rows);
+void gp__stats_finish(const gp__stats_acc *acc, gp_image_stats *out);
+
+/* The luminance histogram the percentiles come from: one bin per 2^-10 relative step of a
+ * float's value (the top bits of its IEEE representation), so no logarithm per pixel and no
+ * range known in advance. */
+#define GP__LUMA_BINS (1u << 18)
+
+uint32_t gp__luma_bin(double y);
+
+/* The luminance (the bin's geometric middle) below which a fraction p of the counted pixels lie. */
+double gp__luma_percentile(const uint64_t *hist, uint64_t total, double p);
+
+/* What pass 1 found. */
+typedef struct gp__gathered {
+    gp_image_stats stats;
+    uint64_t *hist; /* GP__LUMA_BINS counts of the non-zero luminances */
+    uint64_t hist_total;
+    gp__groups *groups;
+    gp__pairs *pairs; /* the adjacent colour pairs, if asked */
+} gp__gathered;
+
+/* Reads every row once: statistics, histogram, groups (by ink if inks.read), and with
+ * want_pairs the 4-neighbour colour pairs of the order repair. */
+gp_status gp__gather(gp_ctx *ctx, const gp__row_source *rows, const gp__ink_source *inks,
+                     double bin_stops, bool want_pairs, int frames, gp__gathered *out);
+void gp__gathered_free(gp_ctx *ctx, gp__gathered *g);
+
+#endif /* GP_PASSES_GATHER_H */
