@@ -16,14 +16,6 @@
 
 #define MAX_RUNS 101
 
-static double
-now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
 static int
 compare(const void *a, const void *b)
 {
@@ -51,19 +43,19 @@ static int
 time_table(gp_ctx *ctx, const gp_gamut *g, const gp_viewing_config *c, const char *what, int n)
 {
     double t[MAX_RUNS];
-    double t0 = now();
+    double t0 = gp_clock_seconds();
     gp_viewing *vw;
     if (gp_viewing_create(ctx, c, &vw) != GP_OK)
         return fail(ctx);
-    double load = now() - t0;
+    double load = gp_clock_seconds() - t0;
     if (c->probe_path)
         printf("%-44s %8.1f ms\n", "  (loading and preparing the probe)", 1e3 * load);
     for (int i = 0; i < n; i++) {
         gp_appearance *a;
-        double s = now();
+        double s = gp_clock_seconds();
         if (gp_appearance_compute(ctx, g, vw, &a) != GP_OK)
             return fail(ctx);
-        t[i] = now() - s;
+        t[i] = gp_clock_seconds() - s;
         gp_appearance_destroy(a);
     }
     report(what, t, n);
@@ -85,10 +77,10 @@ main(int argc, char **argv)
     gp_gamut *g = NULL;
     for (int i = 0; i < n; i++) {
         gp_gamut_destroy(g);
-        double s = now();
+        double s = gp_clock_seconds();
         if (gp_gamut_virtual(ctx, NULL, 16, &g) != GP_OK)
             return fail(ctx);
-        t[i] = now() - s;
+        t[i] = gp_clock_seconds() - s;
     }
     printf("%zu samples x 20 frames\n", gp_gamut_sample_count(g));
     report("virtual press, 16 levels", t, n);

@@ -18,14 +18,6 @@
 #include <time.h>
 #include <unistd.h>
 
-static double
-now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static int
 run_case(const char *path, int w, int h, gp_method method, int iterations, int threads)
 {
@@ -40,7 +32,7 @@ run_case(const char *path, int w, int h, gp_method method, int iterations, int t
         return 1;
     }
     gp_image_destroy(src);
-    double t0 = now();
+    double t0 = gp_clock_seconds();
     gp_gamut *g;
     gp_viewing *v;
     gp_appearance *a;
@@ -52,7 +44,7 @@ run_case(const char *path, int w, int h, gp_method method, int iterations, int t
         st = gp_viewing_create(ctx, &vc, &v);
     if (st == GP_OK)
         st = gp_appearance_compute(ctx, g, v, &a);
-    double t1 = now();
+    double t1 = gp_clock_seconds();
     gp_optimize_config oc = GP_OPTIMIZE_INIT;
     oc.method = method;
     oc.iterations = iterations;
@@ -61,12 +53,12 @@ run_case(const char *path, int w, int h, gp_method method, int iterations, int t
     gp_solution *s = NULL;
     if (st == GP_OK)
         st = gp_optimize(ctx, img, g, a, &oc, &s);
-    double t2 = now();
+    double t2 = gp_clock_seconds();
     char out[64];
     snprintf(out, sizeof out, "/tmp/bench_print_%d.tif", (int)getpid());
     if (st == GP_OK)
         st = gp_inkmap_write(ctx, gp_solution_inkmap(s), out);
-    double t3 = now();
+    double t3 = gp_clock_seconds();
     if (st != GP_OK) {
         fprintf(stderr, "bench_print: %s\n", gp_ctx_last_error(ctx));
         return 1;

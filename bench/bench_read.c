@@ -15,14 +15,6 @@
 #include <string.h>
 #include <time.h>
 
-static double
-now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
 static int
 compare(const void *a, const void *b)
 {
@@ -86,14 +78,14 @@ main(int argc, char **argv)
     double mp = 0;
     for (int i = 0; i < n; i++) {
         gp_image *img;
-        double t0 = now();
+        double t0 = gp_clock_seconds();
         if (gp_image_read(ctx, argv[1], &img) != GP_OK) {
             fprintf(stderr, "%s\n", gp_ctx_last_error(ctx));
             free(t);
             gp_ctx_destroy(ctx);
             return 1;
         }
-        t[i] = now() - t0;
+        t[i] = gp_clock_seconds() - t0;
         mp = (double)gp_image_width(img) * gp_image_height(img) / 1e6;
         gp_image_destroy(img);
     }

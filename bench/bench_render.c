@@ -19,14 +19,6 @@
 #include <time.h>
 #include <unistd.h>
 
-static double
-now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static long
 file_size(const char *path)
 {
@@ -88,9 +80,9 @@ main(int argc, char **argv)
     long webp_lossy = 0, webp_lossless = 0, html_bytes = 0;
     for (int r = 0; r < repeat; r++) {
         gp_image *frames[256], *one, *shown[256];
-        double t0 = now();
+        double t0 = gp_clock_seconds();
         CHECK(gp_render_frames(ctx, g, a, inks, NULL, frames));
-        double t1 = now();
+        double t1 = gp_clock_seconds();
         gp_viewing_config c1 = vc;
         c1.frames = 1;
         c1.half_angle_min_deg = c1.half_angle_max_deg = 3.3;
@@ -99,7 +91,7 @@ main(int argc, char **argv)
         CHECK(gp_viewing_create(ctx, &c1, &v1));
         CHECK(gp_appearance_compute(ctx, g, v1, &a1));
         CHECK(gp_render_frame(ctx, g, a1, inks, 0, gp_render_gain(a1, 0, a, vc.normalize), &one));
-        double t2 = now();
+        double t2 = gp_clock_seconds();
         for (int t = 0; t < T; t++) {
             gp_image *target;
             CHECK(gp_render_target(ctx, img, gp_solution_key(sol), gp_solution_exposures(sol)[t],
@@ -107,15 +99,15 @@ main(int argc, char **argv)
             CHECK(gp_render_compose(ctx, target, frames[t], NULL, &shown[t]));
             gp_image_destroy(target);
         }
-        double t3 = now();
+        double t3 = gp_clock_seconds();
         gp_animation_options ao = GP_ANIMATION_INIT;
         CHECK(gp_animation_write(ctx, (const gp_image *const *)frames, T, webp, &ao));
         webp_lossy = file_size(webp);
-        double t4 = now();
+        double t4 = gp_clock_seconds();
         ao.lossless = 1;
         CHECK(gp_animation_write(ctx, (const gp_image *const *)frames, T, webp, &ao));
         webp_lossless = file_size(webp);
-        double t5 = now();
+        double t5 = gp_clock_seconds();
         gp_report_html_source src = GP_REPORT_HTML_INIT;
         src.inkmap = inks;
         src.gamut = g;
@@ -127,7 +119,7 @@ main(int argc, char **argv)
         src.metrics = gp_solution_metrics(sol);
         CHECK(gp_report_html_write(ctx, html, &src));
         html_bytes = file_size(html);
-        double t6 = now();
+        double t6 = gp_clock_seconds();
         double d[6] = {t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4, t6 - t5};
         for (int s = 0; s < 6; s++)
             best[s] = d[s] < best[s] ? d[s] : best[s];

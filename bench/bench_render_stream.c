@@ -27,14 +27,6 @@
 
 #define FRAME 10
 
-static double
-now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static long long
 file_size(const char *path)
 {
@@ -120,7 +112,7 @@ static int
 measure(char *const argv[], const char *inks, const char *out, int threads, double *seconds,
         long *peak_kib)
 {
-    double t0 = now();
+    double t0 = gp_clock_seconds();
     pid_t pid = fork();
     if (pid < 0)
         return 1;
@@ -135,7 +127,7 @@ measure(char *const argv[], const char *inks, const char *out, int threads, doub
     struct rusage ru;
     if (wait4(pid, &status, 0, &ru) != pid)
         return 1;
-    *seconds = now() - t0;
+    *seconds = gp_clock_seconds() - t0;
     *peak_kib = ru.ru_maxrss;
     return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? 0 : 1;
 }
@@ -189,9 +181,9 @@ main(int argc, char **argv)
         char inks[4200], out[4200];
         snprintf(inks, sizeof inks, "%s/bench_render_stream-%d.tif", dir, (int)getpid());
         snprintf(out, sizeof out, "%s/bench_render_stream-%d.%s", dir, (int)getpid(), format);
-        double t0 = now();
+        double t0 = gp_clock_seconds();
         rc = make_inkmap(ctx, inks, w, h);
-        double t_make = now() - t0;
+        double t_make = gp_clock_seconds() - t0;
         if (rc != 0)
             break;
         printf("%dx%d (%.1f MP): ink map written row by row in %.1f s (%.1f MP/s, %.0f MB)\n",

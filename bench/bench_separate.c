@@ -20,14 +20,6 @@
 #include <time.h>
 #include <unistd.h>
 
-static double
-now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* Writes a width x height ink map that repeats `tile`, row by row. */
 static int
 make_map(const char *out, uint32_t w, uint32_t h, const char *tile_path)
@@ -78,9 +70,9 @@ run_case(const char *inks, const char *out, int bits)
     gp_separate_config cfg = GP_SEPARATE_INIT;
     cfg.bits = bits;
     gp_separation_info info;
-    double t0 = now();
+    double t0 = gp_clock_seconds();
     gp_status st = gp_separate_file(ctx, inks, out, &cfg, &info);
-    double t1 = now();
+    double t1 = gp_clock_seconds();
     if (st != GP_OK) {
         fprintf(stderr, "bench_separate: %s\n", gp_ctx_last_error(ctx));
         return 1;

@@ -23,14 +23,6 @@
 #include <time.h>
 
 static double
-now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
-}
-
-static double
 peak_rss_mib(void)
 {
     struct rusage ru;
@@ -180,7 +172,7 @@ make_exr(const char *path, int32_t w, int32_t h)
 static int
 read_twice(gp_ctx *ctx, const char *path, int32_t strip)
 {
-    double t0 = now();
+    double t0 = gp_clock_seconds();
     gp_image_reader *r;
     if (gp_image_reader_open(ctx, path, &r) != GP_OK) {
         fprintf(stderr, "%s\n", gp_ctx_last_error(ctx));
@@ -192,7 +184,7 @@ read_twice(gp_ctx *ctx, const char *path, int32_t strip)
         return 1;
     double mp = (double)w * h / 1e6, sum = 0;
     for (int pass = 0; pass < 2; pass++) {
-        double p0 = now();
+        double p0 = gp_clock_seconds();
         for (int32_t y = 0; y < h; y += strip) {
             int32_t n = h - y < strip ? h - y : strip;
             if (gp_image_reader_read(r, y, n, buf) != GP_OK) {
@@ -201,27 +193,28 @@ read_twice(gp_ctx *ctx, const char *path, int32_t strip)
             }
             sum += buf[0];
         }
-        double dt = now() - p0;
+        double dt = gp_clock_seconds() - p0;
         printf("%s: %dx%d (%.0f MP), pass %d in %d-row strips: %.2f s, %.1f MP/s\n", path, (int)w,
                (int)h, mp, pass + 1, (int)strip, dt, mp / dt);
     }
     gp_image_reader_close(r);
     free(buf);
-    printf("%s: total %.2f s, peak RSS %.0f MiB (checksum %g)\n", path, now() - t0, peak_rss_mib(),
-           sum);
+    printf("%s: total %.2f s, peak RSS %.0f MiB (checksum %g)\n", path, gp_clock_seconds() - t0,
+           peak_rss_mib(), sum);
     return 0;
 }
 
 static int
 read_whole(gp_ctx *ctx, const char *path)
 {
-    double t0 = now();
+    double t0 = gp_clock_seconds();
     gp_image *img;
     if (gp_image_read(ctx, path, &img) != GP_OK) {
         fprintf(stderr, "%s\n", gp_ctx_last_error(ctx));
         return 1;
     }
-    double mp = (double)gp_image_width(img) * gp_image_height(img) / 1e6, dt = now() - t0;
+    double mp = (double)gp_image_width(img) * gp_image_height(img) / 1e6,
+           dt = gp_clock_seconds() - t0;
     printf("%s: gp_image_read %.0f MP: %.2f s, %.1f MP/s, peak RSS %.0f MiB\n", path, mp, dt,
            mp / dt, peak_rss_mib());
     gp_image_destroy(img);

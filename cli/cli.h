@@ -108,8 +108,6 @@ typedef struct cli_args {
 int cli_parse_args(const cli_args *spec, int argc, char **argv, int first);
 /* Prints the context's last error as one line and returns the status's exit code. */
 int cli_fail(gp_ctx *ctx, gp_status status);
-/* A monotonic clock in seconds, for the timings of reports. */
-double cli_seconds(void);
 /* Prints "glossprint CMD: message" and a hint to use --help; returns CLI_USAGE. */
 int cli_usage_error(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* Prints "glossprint: message" for an error outside the library and returns `code`. */

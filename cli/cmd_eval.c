@@ -101,7 +101,7 @@ cmd_eval(int argc, char **argv)
     gp_solution *sol = NULL;
     double exposures[GP_MAX_FRAMES];
     int nexp = 0;
-    double t0 = cli_seconds();
+    double t0 = gp_clock_seconds();
     /* the ink map and the image are read in rows, twice (docs/design.md, "Two passes") */
     gp_status st = gp_inkmap_reader_open(ctx, a.inkmap, &inks);
     if (st == GP_OK)
@@ -143,7 +143,7 @@ cmd_eval(int argc, char **argv)
         if (st == GP_OK)
             st = gp_image_resize(ctx, image, width, height, &resized);
     }
-    double t1 = cli_seconds();
+    double t1 = gp_clock_seconds();
     if (st == GP_OK)
         st = cli_press_open(ctx, &press, a.gamut, &a.viewing);
     if (st == GP_OK && a.exposures && nexp != gp_viewing_frames(press.viewing)) {
@@ -153,7 +153,7 @@ cmd_eval(int argc, char **argv)
     }
     if (st == GP_OK)
         st = gp_appearance_compute(ctx, press.gamut, press.viewing, &press.appearance);
-    double t2 = cli_seconds();
+    double t2 = gp_clock_seconds();
     if (st == GP_OK)
         st = gp_evaluate_rows(ctx, width, height, resized ? cli_image_rows : cli_reader_rows,
                               resized ? (void *)resized : (void *)reader, cli_ink_rows, inks,

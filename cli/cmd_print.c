@@ -221,15 +221,15 @@ cmd_print(int argc, char **argv)
     cli_press_paths(&press, a.gamut, &a.viewing);
     gp_image_reader *reader = NULL;
     gp_solution *sol = NULL;
-    double t0 = cli_seconds();
+    double t0 = gp_clock_seconds();
     /* the image is read in rows, twice (docs/design.md, "Two passes"): never whole in memory */
     gp_status st = gp_image_reader_open(ctx, a.input, &reader);
-    double t1 = cli_seconds();
+    double t1 = gp_clock_seconds();
     if (st == GP_OK)
         st = cli_press_open(ctx, &press, a.gamut, &a.viewing);
     if (st == GP_OK)
         st = gp_appearance_compute(ctx, press.gamut, press.viewing, &press.appearance);
-    double t2 = cli_seconds();
+    double t2 = gp_clock_seconds();
     int32_t width = reader ? gp_image_reader_width(reader) : 0;
     int32_t height = reader ? gp_image_reader_height(reader) : 0;
     /* The ink map, and the press's files with it, are written strip by strip as pass 2 makes
@@ -271,7 +271,7 @@ cmd_print(int argc, char **argv)
                  seen->shown_span_stops, seen->coverage, seen->median_ssim, seen->median_de2000,
                  seen->informative_frames, seen->distinct_exposures, m->rmse,
                  m->exposure_span_stops, m->image_range_stops, m->inversion_rate,
-                 gp_solution_iteration_count(sol), cli_seconds() - t0);
+                 gp_solution_iteration_count(sol), gp_clock_seconds() - t0);
         const gp_viewing_config *vc = gp_viewing_get_config(press.viewing);
         if (vc->press_changes_to_deg > vc->press_changes_from_deg)
             cli_line("glossprint: %s: this press changes between half angles of %.2f and %.2f "

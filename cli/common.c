@@ -332,14 +332,6 @@ cli_fail(gp_ctx *ctx, gp_status status)
     return cli_error(cli_exit_code(status), "%s", gp_ctx_last_error(ctx));
 }
 
-double
-cli_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 const char *
 cli_overwritten_input(const char *output, const char *const *inputs, int n)
 {

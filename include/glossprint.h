@@ -41,6 +41,9 @@ extern "C" {
 GP_API int gp_version(void);
 /** The version of the linked library as a string such as "0.1.0". Borrowed (static). */
 GP_API const char *gp_version_string(void);
+/** Seconds on a monotonic clock (CLOCK_MONOTONIC), the one the reports' timings are taken
+ * with, so that a host's own timings compare with them. Thread-safe. */
+GP_API double gp_clock_seconds(void);
 
 /* ---------------------------------------------------------------------------------------- */
 /* Status codes                                                                              */

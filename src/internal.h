@@ -128,7 +128,4 @@ char *gp__strdup(gp_ctx *ctx, const char *s);
 /* The number of threads to use for parallel work (>= 1). */
 int gp__threads(const gp_ctx *ctx);
 
-/* Seconds on a monotonic clock, for the timings. */
-double gp__seconds(void);
-
 #endif /* GP_INTERNAL_H */

@@ -14,14 +14,6 @@
 #include <time.h>
 #include <unistd.h>
 
-static double
-now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 /* Runs a shell line (the command is $G), killed after `seconds`; its exit code, -1 if killed. */
 static int
 shell(int seconds, const char *line)
@@ -57,10 +49,11 @@ GP_TEST(endless_device_refused_at_once)
     };
     static const int want[] = {2, 2, 2, 2, 2};
     for (size_t i = 0; i < sizeof lines / sizeof lines[0]; i++) {
-        double t0 = now();
+        double t0 = gp_clock_seconds();
         int rc = shell(60, lines[i]);
         GPT_CHECK_MSG(rc == want[i], "%s: exit %d: %s", lines[i], rc, slurp(gpt_tmp("err.txt")));
-        GPT_CHECK_MSG(now() - t0 < 20, "%s took %.1f s", lines[i], now() - t0);
+        GPT_CHECK_MSG(gp_clock_seconds() - t0 < 20, "%s took %.1f s", lines[i],
+                      gp_clock_seconds() - t0);
         GPT_CHECK(strchr(slurp(gpt_tmp("err.txt")), '\n') ==
                   strrchr(slurp(gpt_tmp("err.txt")), '\n'));
     }
@@ -94,30 +87,30 @@ GP_TEST(fifo_without_writer_refused)
     config.fifo_wait_ms = 300;
     gp_ctx *ctx = gpt_ctx_from(&config);
     gp_image *img = NULL;
-    double t0 = now();
+    double t0 = gp_clock_seconds();
     GPT_CHECK(gp_image_read(ctx, fifo, &img) == GP_ERR_IO);
-    GPT_CHECK(now() - t0 < 5);
+    GPT_CHECK(gp_clock_seconds() - t0 < 5);
     GPT_CHECK(strstr(gpt_last_message(), fifo) != NULL);
     GPT_CHECK(strstr(gpt_last_message(), "FIFO") != NULL);
     gp_gamut *g = NULL;
     GPT_CHECK(gp_gamut_load(ctx, fifo, &g) == GP_ERR_IO);
     /* TIFF is read by seeking: refused without waiting */
     gp_inkmap *m = NULL;
-    t0 = now();
+    t0 = gp_clock_seconds();
     GPT_CHECK(gp_inkmap_read(ctx, fifo, &m) == GP_ERR_UNSUPPORTED);
-    GPT_CHECK(now() - t0 < 1);
+    GPT_CHECK(gp_clock_seconds() - t0 < 1);
     char *text = NULL;
     size_t size = 0;
     GPT_CHECK(gp_file_read(ctx, fifo, 0, &text, &size) == GP_ERR_IO);
     gpt_ctx_destroy(ctx);
     /* the command, with its default wait */
-    t0 = now();
+    t0 = gp_clock_seconds();
     GPT_CHECK(gpt_cli_timed(60, fifo) == 1); /* no subcommand: usage, does not open it */
     char args[2048];
     snprintf(args, sizeof args, "info '%s'", fifo);
     GPT_CHECK(gpt_cli_timed(60, args) == 3);
     GPT_CHECK(strstr(gpt_cli_stderr(), fifo) != NULL);
-    GPT_CHECK(now() - t0 < 30);
+    GPT_CHECK(gp_clock_seconds() - t0 < 30);
 }
 
 /* A FIFO whose writer comes is read like a file. */

@@ -196,7 +196,7 @@ gp__threads(const gp_ctx *ctx)
 }
 
 double
-gp__seconds(void)
+gp_clock_seconds(void)
 {
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);

@@ -24,24 +24,16 @@
 /* The most a stream's header may take before its format's bound is known. */
 #define MAX_HEADER (16u << 20)
 
-static double
-now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
-}
-
 /* A FIFO opened without blocking reads as empty until a writer comes: wait for one to have
  * something to say (or to close), up to the context's limit. */
 static gp_status
 wait_for_writer(gp_ctx *ctx, const char *path, int fd)
 {
     const int limit = ctx->config.fifo_wait_ms;
-    const double end = now_ms() + limit;
+    const double end = 1e3 * gp_clock_seconds() + limit;
     for (;;) {
         struct pollfd p = {fd, POLLIN, 0};
-        double left = end - now_ms();
+        double left = end - 1e3 * gp_clock_seconds();
         if (left <= 0)
             return gp__fail(ctx, GP_ERR_IO, path,
                             "a FIFO with nothing to read after %d ms (no writer?)", limit);

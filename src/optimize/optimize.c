@@ -212,13 +212,13 @@ iterate(gp__job *job, const gp_optimize_config *cfg, const gp__pairs *pairs, gp_
     double norm = 3.0 * (double)job->colors.pixels * (double)job->frames;
     for (int it = 0; st == GP_OK && it < cfg->iterations; it++) {
         job->iteration = it;
-        double t0 = gp__seconds();
+        double t0 = gp_clock_seconds();
         st = cfg->method == GP_METHOD_PAPER ? gp__paper_ink_step(job) : gp__ink_step(job);
         /* the inks are the last iteration's, and so the exposure step would find what it
          * found: this iteration would repeat the last one, which did not lower Eq. 1 enough */
         if (st != GP_OK || job->inks_unchanged)
             break;
-        double t1 = gp__seconds();
+        double t1 = gp_clock_seconds();
         if (cfg->method == GP_METHOD_PAPER)
             gp__paper_exposure_step(job);
         else
@@ -227,7 +227,7 @@ iterate(gp__job *job, const gp_optimize_config *cfg, const gp__pairs *pairs, gp_
         /* the sweep (ours only) keeps and stops on what its steps minimize, the error as
          * displayed, which its exposure step has just computed */
         double kept = job->sweep_gap > 0 ? job->shown : obj;
-        double t2 = gp__seconds();
+        double t2 = gp_clock_seconds();
         sol->timing.ink += t1 - t0;
         sol->timing.exposure += t2 - t1;
         sol->iter_objective[it] = obj;
@@ -268,7 +268,7 @@ solution_hand_over(gp_solution *sol, gp_status st, double t_start, gp_solution *
         gp_solution_destroy(sol);
         return st;
     }
-    sol->timing.total = gp__seconds() - t_start;
+    sol->timing.total = gp_clock_seconds() - t_start;
     *out = sol;
     return GP_OK;
 }
@@ -284,7 +284,7 @@ gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
     if (!out || !read || !gamut || !appearance || width < 1 || height < 1)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_optimize_rows: bad arguments");
     *out = NULL;
-    double t_start = gp__seconds();
+    double t_start = gp_clock_seconds();
     gp_optimize_config cfg = GP_OPTIMIZE_INIT;
     if (config && !gp__options_prefix(&cfg, config, sizeof cfg))
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_optimize_config: bad size %zu",
@@ -329,7 +329,7 @@ gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
     if (st == GP_OK && !best_q)
         st = ctx->last_status;
     sol->key = job.key;
-    sol->timing.setup = gp__seconds() - t_start;
+    sol->timing.setup = gp_clock_seconds() - t_start;
     double best_s[GP__MAX_FRAMES];
     if (st == GP_OK)
         st = iterate(&job, &cfg, order_passes ? g.pairs : NULL, sol, best_q, best_s);
@@ -338,14 +338,14 @@ gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
         st = ctx->last_status;
     if (st == GP_OK) {
         memcpy(sol->exposures, best_s, (size_t)job.frames * sizeof(double));
-        double t0 = gp__seconds(), write_s = 0;
+        double t0 = gp_clock_seconds(), write_s = 0;
         gp__measure_setup ms = {width,  height,      job.frames, job.key,
                                 best_s, &job.colors, real,       false};
         st = gp__write_pass(ctx, &rows, NULL, g.groups, best_q, write, write_user, &ms,
                             &sol->metrics, &write_s);
         sol->metrics.image_range_stops = g.stats.range_stops;
         sol->timing.inkmap = write_s;
-        sol->timing.metrics = gp__seconds() - t0 - write_s;
+        sol->timing.metrics = gp_clock_seconds() - t0 - write_s;
     }
     gp__free(ctx, real);
     gp__free(ctx, best_q);
@@ -410,7 +410,7 @@ gp_evaluate_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
     if (!out || !read || !read_inks || !gamut || !appearance || width < 1 || height < 1)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_evaluate_rows: bad arguments");
     *out = NULL;
-    double t_start = gp__seconds();
+    double t_start = gp_clock_seconds();
     gp__model m;
     gp_status st = gp__model_init(ctx, gamut, appearance, &m);
     if (st != GP_OK)
@@ -459,15 +459,15 @@ gp_evaluate_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
     } else if (st == GP_OK) {
         st = fit_exposures(ctx, &colors, real, m.frames, sol->exposures);
     }
-    sol->timing.exposure = gp__seconds() - t_start;
+    sol->timing.exposure = gp_clock_seconds() - t_start;
     if (st == GP_OK) {
-        double t0 = gp__seconds();
+        double t0 = gp_clock_seconds();
         gp__measure_setup ms = {width,          height,  m.frames, g.stats.key,
                                 sol->exposures, &colors, real,     false};
         st =
             gp__write_pass(ctx, &rows, &inks, g.groups, NULL, NULL, NULL, &ms, &sol->metrics, NULL);
         sol->metrics.image_range_stops = g.stats.range_stops;
-        sol->timing.metrics = gp__seconds() - t0;
+        sol->timing.metrics = gp_clock_seconds() - t0;
     }
     gp__free(ctx, q);
     gp__free(ctx, real);

@@ -39,7 +39,7 @@ gp__write_pass(gp_ctx *ctx, const gp__row_source *rows, const gp__ink_source *in
             st = inks->read(inks->user, y0, n_rows, ink);
         if (st != GP_OK)
             break;
-        double t0 = gp__seconds();
+        double t0 = gp_clock_seconds();
         int missing = 0;
 #pragma omp parallel for schedule(static) reduction(+ : missing) num_threads(threads)
         for (int32_t r = 0; r < n_rows; r++) {
@@ -67,7 +67,7 @@ gp__write_pass(gp_ctx *ctx, const gp__row_source *rows, const gp__ink_source *in
         }
         if (write)
             st = write(user, y0, n_rows, ink);
-        spent += gp__seconds() - t0;
+        spent += gp_clock_seconds() - t0;
         if (st == GP_OK)
             st = gp__measure_rows(m, n_rows, rgb, ids);
         if (st == GP_OK)
