@@ -1,6 +1,11 @@
 /* SPDX-License-Identifier: MIT */
 /* glossprint convert: HDR in, any format of the image layer out. */
 #include "cli.h"
+#include "arg_loop.h"
+#include "context.h"
+#include "messages.h"
+#include "numbers.h"
+#include "paths.h"
 
 #include <stdio.h>
 #include <string.h>

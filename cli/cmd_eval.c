@@ -2,6 +2,14 @@
 /* glossprint eval: score any ink map against an HDR image under a gamut and a viewing. */
 #include "cli.h"
 #include "viewing_opts.h"
+#include "arg_loop.h"
+#include "context.h"
+#include "messages.h"
+#include "options.h"
+#include "paths.h"
+#include "press_setup.h"
+#include "report_pair.h"
+#include "rows.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -5,6 +5,13 @@
  */
 #include "cli.h"
 #include "viewing_opts.h"
+#include "arg_loop.h"
+#include "context.h"
+#include "json_string.h"
+#include "messages.h"
+#include "numbers.h"
+#include "options.h"
+#include "paths.h"
 
 #include <errno.h>
 #include <math.h>

@@ -1,6 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /* glossprint info: what an HDR file holds and how its luminance is spread. */
 #include "cli.h"
+#include "arg_loop.h"
+#include "context.h"
+#include "json_string.h"
+#include "messages.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -2,6 +2,15 @@
 /* glossprint print: optimize the ink map that prints an HDR image (issue 4). */
 #include "cli.h"
 #include "viewing_opts.h"
+#include "arg_loop.h"
+#include "cmd_separate.h"
+#include "context.h"
+#include "messages.h"
+#include "numbers.h"
+#include "options.h"
+#include "paths.h"
+#include "press_setup.h"
+#include "rows.h"
 
 #include <stdio.h>
 #include <stdlib.h>

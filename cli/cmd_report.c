@@ -4,6 +4,11 @@
 #include "cli.h"
 #include "render_setup.h"
 #include "viewing_opts.h"
+#include "arg_loop.h"
+#include "context.h"
+#include "messages.h"
+#include "numbers.h"
+#include "options.h"
 
 #include <stdio.h>
 #include <string.h>

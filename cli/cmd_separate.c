@@ -1,6 +1,13 @@
 /* SPDX-License-Identifier: MIT */
 /* glossprint separate: an ink map as a file a print shop can run, PDF/X-4 or TIFF (issue 10). */
 #include "cli.h"
+#include "arg_loop.h"
+#include "cmd_separate.h"
+#include "context.h"
+#include "messages.h"
+#include "numbers.h"
+#include "paths.h"
+#include "report_pair.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -20,6 +20,7 @@
  * under valgrind (its preload is in LD_PRELOAD), where the restart would leave the tool, never.
  */
 #include "cli.h"
+#include "huge_pages.h"
 
 #include <fcntl.h>
 #include <inttypes.h>

@@ -1,6 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 /* The glossprint command: finds the subcommand and runs it. */
 #include "cli.h"
+#include "huge_pages.h"
+#include "messages.h"
+#include "signals.h"
 
 #include <errno.h>
 #include <fcntl.h>

@@ -6,6 +6,10 @@
  */
 #include "render_setup.h"
 #include "viewing_opts.h"
+#include "context.h"
+#include "messages.h"
+#include "paths.h"
+#include "report_pair.h"
 
 #include <errno.h>
 #include <math.h>

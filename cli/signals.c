@@ -6,6 +6,7 @@
  * instead of a silent death (and so does a file-size limit, SIGXFSZ).
  */
 #include "cli.h"
+#include "signals.h"
 
 #include <pthread.h>
 #include <signal.h>

@@ -6,6 +6,8 @@
  * pool at once, under the same conditions, so that later parallel regions reuse it.
  */
 #include "cli.h"
+#include "messages.h"
+#include "threads.h"
 
 #include <errno.h>
 #include <omp.h>

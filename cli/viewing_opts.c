@@ -3,6 +3,8 @@
 #include "viewing_opts.h"
 
 #include "cli.h"
+#include "messages.h"
+#include "numbers.h"
 
 #include <errno.h>
 #include <math.h>

@@ -7,6 +7,7 @@
  */
 #include "cli.h"
 #include "septest.h"
+#include "cmd_separate.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
