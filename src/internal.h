@@ -73,10 +73,6 @@ struct gp_ctx {
     gp_image *probe_image;
 };
 
-/* The light probe image at `path`, read once per context and kept until the context goes or
- * another probe is read. Borrowed. */
-gp_status gp__ctx_probe_image(gp_ctx *ctx, const char *path, const gp_image **out);
-
 /* ---- option structs (ctx.c) ---- */
 
 /* Reads a caller's option struct whose first field is its size: copies the prefix that size

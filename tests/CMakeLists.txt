@@ -45,6 +45,23 @@ add_test(NAME gp.install.consumers
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${CMAKE_BINARY_DIR}
                  "${GP_CONSUMER_FLAGS}")
 
+# No call cycle between the library's files, nor between the command's: the file-level graph
+# is read from the objects' defined and undefined symbols (nm). The check must also fail on two
+# objects that call each other, or a pass would prove nothing.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(GP_CYCLE_CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_call_cycles.py
+    --nm ${CMAKE_NM})
+add_test(NAME gp.core.no_call_cycles COMMAND ${GP_CYCLE_CHECK} $<TARGET_OBJECTS:gp_objects>
+         COMMAND_EXPAND_LISTS)
+add_test(NAME gp.cli.no_call_cycles COMMAND ${GP_CYCLE_CHECK} $<TARGET_OBJECTS:glossprint>
+         COMMAND_EXPAND_LISTS)
+add_library(gp_cycle_sample OBJECT call_cycles/ping.c call_cycles/pong.c)
+target_compile_options(gp_cycle_sample PRIVATE ${GP_WARNINGS})
+add_test(NAME gp.core.call_cycle_detected
+         COMMAND ${GP_CYCLE_CHECK} $<TARGET_OBJECTS:gp_cycle_sample> COMMAND_EXPAND_LISTS)
+set_tests_properties(gp.core.call_cycle_detected PROPERTIES
+  PASS_REGULAR_EXPRESSION "call cycle among: .*ping\\.c, .*pong\\.c")
+
 # No global mutable state in the library.
 add_test(NAME gp.core.no_global_state
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_no_globals.sh

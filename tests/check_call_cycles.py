@@ -12,22 +12,25 @@ import subprocess
 import sys
 
 
-def symbols(nm, path):
-    """(defined, undefined) external symbol names of one object file."""
-    out = subprocess.run([nm, "-P", path], check=True, capture_output=True, text=True).stdout
-    defined, undefined = set(), set()
+def symbols(nm, paths):
+    """{path: (defined, undefined)} external symbol names of each object file (one nm run)."""
+    out = subprocess.run([nm, "-P", "-A"] + list(paths), check=True, capture_output=True,
+                         text=True).stdout
+    found = {path: (set(), set()) for path in paths}
     for line in out.splitlines():
-        fields = line.split()
-        if len(fields) < 2:
+        path, _, rest = line.rpartition(": ")
+        fields = rest.split()
+        if path not in found or len(fields) < 2:
             continue
         name, kind = fields[0], fields[1]
+        defined, undefined = found[path]
         if kind == "U":
             undefined.add(name)
         elif kind.isupper() or kind in ("i", "u"):  # global, GNU ifunc, unique global
             # A target_clones function's clones (name.avx2.0, name.default.1) and its resolver
             # are one function of one file.
             defined.add(name.split(".")[0])
-    return defined, undefined
+    return found
 
 
 def module_name(path):
@@ -44,9 +47,8 @@ def graph(nm, objects):
     """The call graph: each module to the set of modules it takes a symbol from."""
     owner = {}
     wanted = {}
-    for obj in objects:
+    for obj, (defined, undefined) in symbols(nm, objects).items():
         mod = module_name(obj)
-        defined, undefined = symbols(nm, obj)
         for name in defined:
             owner[name] = mod
         wanted[mod] = undefined

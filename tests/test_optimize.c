@@ -6,7 +6,6 @@
  * gp_gamut_blend, the exposure fit against a dense scan, odd inputs and failures.
  */
 #include "gptest.h"
-#include "optimize/job.h"
 #include "optimize/srgb_table.h"
 #include "optimize/model.h"
 #include "optimize/nearest.h"

@@ -6,14 +6,13 @@
  * `print`, and the issue's thresholds on full-size photographs.
  */
 #include "gptest.h"
-#include "optimize/job.h"
 #include "measure/seen.h"
 #include "measure/ciede2000.h"
 #include "measure/measure.h"
 #include "measure/ssim.h"
-#include "optimize/targets.h"
 #include "passes/gather.h"
 #include "image/image.h"
+#include "passes/colors.h"
 
 #include <json-c/json.h>
 #include <math.h>

@@ -17,6 +17,31 @@
 #include <stdlib.h>
 #include <string.h>
 
+gp_status
+gp__probe_image_cached(gp_ctx *ctx, const char *path, const gp_image **out)
+{
+    *out = NULL;
+    if (ctx->probe_image && strcmp(ctx->probe_path, path) == 0) {
+        *out = ctx->probe_image;
+        return GP_OK;
+    }
+    char *copy = gp__strdup(ctx, path);
+    if (!copy)
+        return ctx->last_status;
+    gp_image *img;
+    gp_status st = gp_image_read(ctx, path, &img);
+    if (st != GP_OK) {
+        gp__free(ctx, copy);
+        return st;
+    }
+    gp_image_destroy(ctx->probe_image);
+    gp__free(ctx, ctx->probe_path);
+    ctx->probe_image = img;
+    ctx->probe_path = copy;
+    *out = img;
+    return GP_OK;
+}
+
 #define PI 3.14159265358979323846
 
 /* At most this many bright pixels are summed exactly (a cost per lobe and frame). */
@@ -138,7 +163,7 @@ gp__probe_load(gp_ctx *ctx, const char *path, double rotate_deg, const double sc
 {
     *out = NULL;
     const gp_image *img;
-    gp_status st = gp__ctx_probe_image(ctx, path, &img);
+    gp_status st = gp__probe_image_cached(ctx, path, &img);
     if (st != GP_OK)
         return st;
     int32_t w = gp_image_width(img), h = gp_image_height(img);

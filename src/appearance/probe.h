@@ -6,6 +6,7 @@
 #define GP_APPEARANCE_PROBE_H
 
 #include "internal.h"
+#include "image/image.h"
 
 #include <signal.h>
 #include <stdbool.h>
@@ -26,6 +27,10 @@ typedef struct gp__probe {
     double rotate_turns; /* the same in turns */
     double *row_cos;     /* height + 1: cos of each row's upper edge's polar angle */
 } gp__probe;
+
+/* The light probe image at `path`, read once per context and kept until the context goes or
+ * another probe is read. Borrowed. */
+gp_status gp__probe_image_cached(gp_ctx *ctx, const char *path, const gp_image **out);
 
 /* Reads a probe (any format of gp_image_read, 2:1), rotates it by rotate_deg in azimuth and
  * scales it so that its mean luminance over the sphere is 1, times scale[ch]. */

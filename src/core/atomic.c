@@ -433,3 +433,87 @@ gp__commit_unlock(gp__commit_locks *locks)
         close(locks->fd[k - 1]);
     locks->count = 0;
 }
+
+void
+gp_ctx_hold_outputs(gp_ctx *ctx)
+{
+    if (ctx)
+        ctx->holding = true;
+}
+
+static void
+release_held(gp_ctx *ctx)
+{
+    for (size_t i = 0; i < ctx->held_count; i++) {
+        gp__held *h = &ctx->held[i];
+        if (h->tmp_path)
+            gp__temp_remove(ctx, h->tmp_path, true);
+        if (h->fd > 2)
+            close(h->fd);
+        gp__free(ctx, h->tmp_path);
+        gp__free(ctx, h->final_path);
+    }
+    gp__free(ctx, ctx->held);
+    ctx->held = NULL;
+    ctx->held_count = ctx->held_cap = 0;
+    ctx->holding = false;
+}
+
+/* First every device or FIFO is opened (a FIFO may wait for its reader), so that nothing is
+ * in place before all can be; then the renames, the commit itself; then the copies. */
+gp_status
+gp_ctx_commit_outputs(gp_ctx *ctx)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    gp_status st = GP_OK;
+    for (size_t i = 0; st == GP_OK && i < ctx->held_count; i++) {
+        gp__held *h = &ctx->held[i];
+        if (h->stream || !h->final_path) {
+            h->fd = gp__stream_open(ctx, h->final_path);
+            if (h->fd < 0)
+                st = ctx->last_status;
+        }
+    }
+    /* The renames are one step: another run committing the same outputs waits for the folders'
+     * locks, and a SIGINT, SIGTERM or SIGHUP that comes meanwhile is held until the last rename
+     * is done (the command's handler would otherwise end it between two, the new ink map beside
+     * the old report). Only SIGKILL or a crash can still stop it between two renames, which the
+     * report's record of the ink map's digest lets a reader see. */
+    gp__commit_locks locks = {{0}, 0};
+    sigset_t saved;
+    sigemptyset(&saved);
+    bool signals_held = false;
+    if (st == GP_OK) {
+        gp__commit_lock(ctx, &locks);
+        signals_held = gp__signals_hold(ctx, &saved);
+    }
+    for (size_t i = 0; st == GP_OK && i < ctx->held_count; i++) {
+        gp__held *h = &ctx->held[i];
+        if (h->stream || !h->final_path)
+            continue;
+        st = gp__output_rename(ctx, h->tmp_path, h->final_path);
+        gp__free(ctx, h->tmp_path);
+        h->tmp_path = NULL;
+    }
+    gp__signals_deliver(signals_held, &saved);
+    gp__commit_unlock(&locks);
+    for (size_t i = 0; st == GP_OK && i < ctx->held_count; i++) {
+        gp__held *h = &ctx->held[i];
+        if (!h->stream && h->final_path)
+            continue;
+        st = gp__stream_fill(ctx, h->tmp_path, h->final_path, h->fd);
+        h->fd = -1;
+        gp__free(ctx, h->tmp_path);
+        h->tmp_path = NULL;
+    }
+    release_held(ctx);
+    return st;
+}
+
+void
+gp_ctx_discard_outputs(gp_ctx *ctx)
+{
+    if (ctx)
+        release_held(ctx);
+}

@@ -2,9 +2,6 @@
 /* The context: configuration, allocator, messages and progress. The only state there is. */
 #include "internal.h"
 #include "checked.h"
-#include "core/atomic.h"
-#include "core/input.h"
-#include "image/image.h"
 
 #include <stdarg.h>
 #include <stdlib.h>
@@ -257,108 +254,10 @@ gp_ctx_create(const gp_ctx_config *config, gp_ctx **out)
 }
 
 void
-gp_ctx_destroy(gp_ctx *ctx)
-{
-    if (!ctx)
-        return;
-    gp_ctx_discard_outputs(ctx);
-    gp_image_destroy(ctx->probe_image);
-    gp__free(ctx, ctx->probe_path);
-    for (size_t i = 0; i < ctx->input_count; i++)
-        gp__free(ctx, ctx->inputs[i].path);
-    gp__free(ctx, ctx->inputs);
-    ctx->config.free(ctx->config.alloc_user, ctx);
-}
-
-void
 gp_ctx_set_subject(gp_ctx *ctx, const char *name)
 {
     if (ctx)
         snprintf(ctx->subject, sizeof ctx->subject, "%s", name ? name : "");
-}
-
-void
-gp_ctx_hold_outputs(gp_ctx *ctx)
-{
-    if (ctx)
-        ctx->holding = true;
-}
-
-static void
-release_held(gp_ctx *ctx)
-{
-    for (size_t i = 0; i < ctx->held_count; i++) {
-        gp__held *h = &ctx->held[i];
-        if (h->tmp_path)
-            gp__temp_remove(ctx, h->tmp_path, true);
-        if (h->fd > 2)
-            close(h->fd);
-        gp__free(ctx, h->tmp_path);
-        gp__free(ctx, h->final_path);
-    }
-    gp__free(ctx, ctx->held);
-    ctx->held = NULL;
-    ctx->held_count = ctx->held_cap = 0;
-    ctx->holding = false;
-}
-
-/* First every device or FIFO is opened (a FIFO may wait for its reader), so that nothing is
- * in place before all can be; then the renames, the commit itself; then the copies. */
-gp_status
-gp_ctx_commit_outputs(gp_ctx *ctx)
-{
-    if (!ctx)
-        return GP_ERR_INVALID_ARG;
-    gp_status st = GP_OK;
-    for (size_t i = 0; st == GP_OK && i < ctx->held_count; i++) {
-        gp__held *h = &ctx->held[i];
-        if (h->stream || !h->final_path) {
-            h->fd = gp__stream_open(ctx, h->final_path);
-            if (h->fd < 0)
-                st = ctx->last_status;
-        }
-    }
-    /* The renames are one step: another run committing the same outputs waits for the folders'
-     * locks, and a SIGINT, SIGTERM or SIGHUP that comes meanwhile is held until the last rename
-     * is done (the command's handler would otherwise end it between two, the new ink map beside
-     * the old report). Only SIGKILL or a crash can still stop it between two renames, which the
-     * report's record of the ink map's digest lets a reader see. */
-    gp__commit_locks locks = {{0}, 0};
-    sigset_t saved;
-    sigemptyset(&saved);
-    bool signals_held = false;
-    if (st == GP_OK) {
-        gp__commit_lock(ctx, &locks);
-        signals_held = gp__signals_hold(ctx, &saved);
-    }
-    for (size_t i = 0; st == GP_OK && i < ctx->held_count; i++) {
-        gp__held *h = &ctx->held[i];
-        if (h->stream || !h->final_path)
-            continue;
-        st = gp__output_rename(ctx, h->tmp_path, h->final_path);
-        gp__free(ctx, h->tmp_path);
-        h->tmp_path = NULL;
-    }
-    gp__signals_deliver(signals_held, &saved);
-    gp__commit_unlock(&locks);
-    for (size_t i = 0; st == GP_OK && i < ctx->held_count; i++) {
-        gp__held *h = &ctx->held[i];
-        if (!h->stream && h->final_path)
-            continue;
-        st = gp__stream_fill(ctx, h->tmp_path, h->final_path, h->fd);
-        h->fd = -1;
-        gp__free(ctx, h->tmp_path);
-        h->tmp_path = NULL;
-    }
-    release_held(ctx);
-    return st;
-}
-
-void
-gp_ctx_discard_outputs(gp_ctx *ctx)
-{
-    if (ctx)
-        release_held(ctx);
 }
 
 const char *
@@ -380,29 +279,4 @@ gp_ctx_clear_error(gp_ctx *ctx)
         ctx->last_status = GP_OK;
         ctx->last_error[0] = '\0';
     }
-}
-
-gp_status
-gp__ctx_probe_image(gp_ctx *ctx, const char *path, const gp_image **out)
-{
-    *out = NULL;
-    if (ctx->probe_image && strcmp(ctx->probe_path, path) == 0) {
-        *out = ctx->probe_image;
-        return GP_OK;
-    }
-    char *copy = gp__strdup(ctx, path);
-    if (!copy)
-        return ctx->last_status;
-    gp_image *img;
-    gp_status st = gp_image_read(ctx, path, &img);
-    if (st != GP_OK) {
-        gp__free(ctx, copy);
-        return st;
-    }
-    gp_image_destroy(ctx->probe_image);
-    gp__free(ctx, ctx->probe_path);
-    ctx->probe_image = img;
-    ctx->probe_path = copy;
-    *out = img;
-    return GP_OK;
 }

@@ -11,6 +11,7 @@
  */
 #include "formats/exr_source.h"
 #include "core/input.h"
+#include "formats/exr_dwa.h"
 
 /* OpenEXR's C interface to its C++ RGBA reader: the only decoder of DWAA/DWAB in 3.1. */
 #include <ImfCRgbaFile.h>

@@ -5,6 +5,7 @@
  * and what is said about it: the info's names and the notes on the choice.
  */
 #include "formats/exr_source.h"
+#include "formats/exr_select.h"
 
 #include <string.h>
 

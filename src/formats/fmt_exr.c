@@ -22,6 +22,8 @@
 #include "formats/source.h"
 #include "image/color.h"
 #include "image/image.h"
+#include "formats/exr_dwa.h"
+#include "formats/exr_select.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -40,8 +42,6 @@
 #define MAX_EXPANSION 4096
 /* Decoded bytes always allowed, whatever the file size (a small constant-colour image). */
 #define EXPANSION_SLACK ((uint64_t)1 << 24)
-/* Tile sides the library accepts; real files use 16 to 1024. */
-#define MAX_TILE_SIDE 65536
 /* The rows a window holds at least (more when a band is taller, or to give every thread a
  * chunk). */
 #define WINDOW_ROWS 64
@@ -85,94 +85,6 @@ typedef struct exr_reader {
     double weights[3]; /* MODEL_YC: the luminance weights of the file's primaries */
     gp__exr_dwa *dwa;  /* DWA parts: the C++ reader */
 } exr_reader;
-
-/* ---- library callbacks ---- */
-
-void
-gp__exr_on_error(exr_const_context_t e, exr_result_t code, const char *msg)
-{
-    void *user = NULL;
-    if (!e || exr_get_user_data(e, &user) != EXR_ERR_SUCCESS || !user)
-        return;
-    gp__exr_source *s = user;
-    /* Chunks are decoded on several threads, and any of them may report. */
-#pragma omp critical(gp_exr_error)
-    {
-        if (!s->has_error) {
-            snprintf(s->error, sizeof s->error, "%s",
-                     msg ? msg : exr_get_default_error_message(code));
-            /* The library quotes names from the file; a damaged one holds any bytes. */
-            for (char *c = s->error; *c; c++)
-                if ((unsigned char)*c < 0x20 || (unsigned char)*c >= 0x7f)
-                    *c = '?';
-            s->has_error = 1;
-        }
-    }
-}
-
-/* The library's read and size callbacks over the stream's source (any thread). */
-static int64_t
-on_read(exr_const_context_t e, void *user, void *buffer, uint64_t sz, uint64_t offset,
-        exr_stream_error_func_ptr_t error_cb)
-{
-    (void)e;
-    (void)error_cb;
-    const gp__exr_source *s = user;
-    size_t got;
-    if (sz > SIZE_MAX || !gp__source_pread(s->src, offset, buffer, (size_t)sz, &got))
-        return -1;
-    return (int64_t)got;
-}
-
-static int64_t
-on_size(exr_const_context_t e, void *user)
-{
-    (void)e;
-    return (int64_t)((const gp__exr_source *)user)->size;
-}
-
-exr_context_initializer_t
-gp__exr_read_initializer(gp_ctx *ctx, gp__exr_source *s)
-{
-    exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
-    init.error_handler_fn = gp__exr_on_error;
-    init.user_data = s;
-    init.read_fn = on_read;
-    init.size_fn = on_size;
-    init.max_image_width = ctx->config.max_width;
-    init.max_image_height = ctx->config.max_height;
-    init.max_tile_width = MAX_TILE_SIDE;
-    init.max_tile_height = MAX_TILE_SIDE;
-    return init;
-}
-
-/* ---- messages ---- */
-
-static gp_status
-map_result(exr_result_t rv)
-{
-    switch (rv) {
-    case EXR_ERR_OUT_OF_MEMORY:
-        return GP_ERR_NOMEM;
-    case EXR_ERR_FEATURE_NOT_IMPLEMENTED:
-        return GP_ERR_UNSUPPORTED;
-    /* Writing (a full disk, a missing folder): the file system failed, not the input. A short
-     * read is a truncated file and stays BAD_INPUT. */
-    case EXR_ERR_FILE_ACCESS:
-    case EXR_ERR_WRITE_IO:
-        return GP_ERR_IO;
-    default:
-        return GP_ERR_BAD_INPUT;
-    }
-}
-
-gp_status
-gp__exr_fail(gp_ctx *ctx, const char *path, gp__exr_source *s, exr_result_t rv, const char *doing)
-{
-    const char *why = s->has_error ? s->error : exr_get_default_error_message(rv);
-    return gp__fail(ctx, map_result(rv), path, "%s: %s (%s)", doing, why,
-                    exr_get_error_code_as_string(rv));
-}
 
 /* ---- decoding through the core ---- */
 
@@ -484,8 +396,8 @@ read_geometry(gp_ctx *ctx, const char *path, exr_context_t e, gp__exr_source *s,
             rv = exr_get_tile_levels(e, part, &nlx, &nly);
         if (rv != EXR_ERR_SUCCESS)
             return gp__exr_fail(ctx, path, s, rv, "bad tile description");
-        if (tw == 0 || th == 0 || tw > MAX_TILE_SIDE || th > MAX_TILE_SIDE || lw != t->width ||
-            lh != t->height)
+        if (tw == 0 || th == 0 || tw > GP__EXR_MAX_TILE_SIDE || th > GP__EXR_MAX_TILE_SIDE ||
+            lw != t->width || lh != t->height)
             return gp__fail(ctx, GP_ERR_BAD_INPUT, path,
                             "tiles of %ux%u over a %dx%d top level do not fit the %lldx%lld data "
                             "window",

@@ -1,8 +1,7 @@
 /* SPDX-License-Identifier: MIT */
-/* Image formats by name and extension, and writing a whole image through the strip writer
- * (image_writer.c); reading is in image_reader.c. */
+/* Image formats by name and extension, for the reader (image_reader.c) and the writer
+ * (image_writer.c). */
 #include "internal.h"
-#include "image/image.h"
 
 #include <errno.h>
 #include <string.h>
@@ -46,21 +45,4 @@ gp_format_from_path(const char *path)
         if (strcasecmp(dot, table[i].ext) == 0)
             return table[i].format;
     return GP_FORMAT_UNKNOWN;
-}
-
-gp_status
-gp_image_write(gp_ctx *ctx, const gp_image *image, const char *path,
-               const gp_write_options *options)
-{
-    if (!ctx || !image || !path)
-        return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_image_write: bad arguments")
-                   : GP_ERR_INVALID_ARG;
-    /* One path for whole images and strips: the writer takes every row at once. */
-    gp_image_writer *w;
-    gp_status st = gp_image_writer_open(ctx, path, image->width, image->height, options, &w);
-    if (st != GP_OK)
-        return st;
-    st = gp_image_writer_write(w, image->height, image->rgb);
-    gp_status closed = gp_image_writer_close(w, st == GP_OK);
-    return st != GP_OK ? st : closed;
 }

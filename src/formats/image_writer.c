@@ -15,6 +15,7 @@
 #include "formats/fmt_rgbe.h"
 #include "formats/fmt_tiff.h"
 #include "image/color.h"
+#include "image/image.h"
 
 #include <math.h>
 #include <string.h>
@@ -265,4 +266,21 @@ gp_image_writer_close(gp_image_writer *writer, int commit)
     gp__subject_restore(ctx, saved);
     free_writer(w);
     return st;
+}
+
+gp_status
+gp_image_write(gp_ctx *ctx, const gp_image *image, const char *path,
+               const gp_write_options *options)
+{
+    if (!ctx || !image || !path)
+        return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_image_write: bad arguments")
+                   : GP_ERR_INVALID_ARG;
+    /* One path for whole images and strips: the writer takes every row at once. */
+    gp_image_writer *w;
+    gp_status st = gp_image_writer_open(ctx, path, image->width, image->height, options, &w);
+    if (st != GP_OK)
+        return st;
+    st = gp_image_writer_write(w, image->height, image->rgb);
+    gp_status closed = gp_image_writer_close(w, st == GP_OK);
+    return st != GP_OK ? st : closed;
 }

@@ -1,7 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /* The bytes of an input, read in place from a regular file with pread or from memory, and a
  * cursor with a read-ahead window over them (decoder.h). */
-#include "formats/decoder.h"
 #include "formats/source.h"
 
 #include <errno.h>

@@ -181,33 +181,6 @@ gp_luminance(const float rgb[3])
     return 0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2];
 }
 
-gp_status
-gp_image_compute_stats(const gp_image *image, gp_image_stats *out)
-{
-    if (!image || !out)
-        return GP_ERR_INVALID_ARG;
-    size_t n = (size_t)image->width * (size_t)image->height;
-    double log_sum = 0, ymax = 0, ymin = HUGE_VAL, sum[3] = {0, 0, 0};
-    const float *p = image->rgb;
-    for (size_t i = 0; i < n; i++) {
-        double y = gp_luminance(p + 3 * i);
-        log_sum += log(1e-5 + (y > 0 ? y : 0));
-        if (y > ymax)
-            ymax = y;
-        if (y > 0 && y < ymin)
-            ymin = y;
-        for (int c = 0; c < 3; c++)
-            sum[c] += p[3 * i + (size_t)c];
-    }
-    out->key = exp(log_sum / (double)n);
-    out->y_max = ymax;
-    out->y_min_nonzero = ymin == HUGE_VAL ? 0 : ymin;
-    out->range_stops = ymin == HUGE_VAL ? 0 : log2(ymax / ymin);
-    for (int c = 0; c < 3; c++)
-        out->mean_rgb[c] = sum[c] / (double)n;
-    return GP_OK;
-}
-
 /* Area-average weight of source interval [a, b) against destination cell edges. */
 static void
 resize_axis(int32_t src_n, int32_t dst_n, int32_t i, double *lo, double *hi)

@@ -1,11 +1,11 @@
 /* SPDX-License-Identifier: MIT */
-#include "measure/ciede2000.h"
 /*
  * CIELAB of linear Rec.709 RGB (CIE 15:2004, D65 white) and the CIEDE2000 colour difference, as
  * written in Sharma, Wu and Dalal, "The CIEDE2000 color-difference formula: implementation
  * notes, supplementary test data, and mathematical observations", Color Research and
  * Application 30(1), 2005 (equations 2-22 there; kL = kC = kH = 1).
  */
+#include "measure/ciede2000.h"
 
 #include <math.h>
 

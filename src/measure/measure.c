@@ -8,7 +8,6 @@
  * before the rows. Sums are taken per row and then in row order: the result does not depend on
  * how the rows were split nor on the threads.
  */
-#include "passes/pairs.h"
 #include "measure/seen.h"
 #include "measure/shown.h"
 #include "checked.h"

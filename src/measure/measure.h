@@ -6,7 +6,12 @@
 #define GP_MEASURE_MEASURE_H
 
 #include "internal.h"
-#include "optimize/targets.h"
+#include "passes/colors.h"
+
+/* Two HDR luminances are in a definite order when they differ by more than this fraction of
+ * the larger (docs/design.md, "Measures"): the inversion rate (measure.c) counts
+ * the pixel pairs it contradicts, pass 1 (gather.c) collects them for the order repair. */
+#define GP__ORDER_THRESHOLD 0.05
 
 typedef struct gp__measure gp__measure;
 

@@ -1,11 +1,11 @@
 /* SPDX-License-Identifier: MIT */
-#include "measure/ssim.h"
 /*
  * The structural similarity index (Wang, Bovik, Sheikh and Simoncelli, "Image quality
  * assessment: from error visibility to structural similarity", IEEE TIP 13(4), 2004) with its
  * Gaussian window, as separable filters of the five local moments: along rows, then along
  * columns, each loop over the taps outermost so that the inner loop vectorizes.
  */
+#include "measure/ssim.h"
 
 #include <math.h>
 #include <string.h>

@@ -11,9 +11,8 @@
 #include "optimize/linalg.h"
 #include "optimize/model.h"
 #include "optimize/nearest.h"
-#include "passes/pairs.h"
 #include "optimize/srgb_table.h"
-#include "optimize/targets.h"
+#include "passes/colors.h"
 
 /* The paper's seed fits its weights to all the neighbours (gp__lstsq). */
 _Static_assert(GP__MAX_NEIGHBOURS <= GP__LSTSQ_MAX, "the neighbours exceed gp__lstsq's columns");

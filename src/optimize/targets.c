@@ -4,10 +4,9 @@
  * least-squares exposure fit with the clamp over them (docs/method.md), and the initial
  * exposures (Sec. 3.3, "Initialization") from the statistics of pass 1.
  */
-#include "core/index_table.h"
 #include "optimize/targets.h"
-#include "passes/gather.h"
 #include "image/image.h"
+#include "image/image_stats.h"
 
 #include <float.h>
 #include <math.h>
@@ -22,39 +21,6 @@ gp__targets(const float h[3], const double *u, int frames, float *y)
             double v = u[t] * (double)h[c];
             y[t * 3 + c] = (float)(v < 1 ? v : 1);
         }
-}
-
-void
-gp__colors_free(gp_ctx *ctx, gp__colors *colors)
-{
-    gp__free(ctx, colors->h);
-    gp__free(ctx, colors->weight);
-    gp__free(ctx, colors->mean);
-    memset(colors, 0, sizeof *colors);
-}
-
-gp_status
-gp__colors_order(gp_ctx *ctx, const gp__colors *colors, uint32_t **order, size_t *n)
-{
-    *order = NULL;
-    *n = 0;
-    size_t total = colors->count * 3, m = 0;
-    uint32_t *idx = gp__alloc_array(ctx, total, sizeof(uint32_t));
-    uint32_t *tmp = gp__alloc_array(ctx, total, sizeof(uint32_t));
-    if (!idx || !tmp) {
-        gp__free(ctx, idx);
-        gp__free(ctx, tmp);
-        return ctx->last_status;
-    }
-    for (size_t i = 0; i < total; i++)
-        if (colors->h[i] > 0)
-            idx[m++] = (uint32_t)i;
-    /* stable: equal values keep increasing indices */
-    gp__sort_indices(idx, tmp, m, colors->h, true);
-    gp__free(ctx, tmp);
-    *order = idx;
-    *n = m;
-    return GP_OK;
 }
 
 double

@@ -19,19 +19,6 @@
 /* The targets of Eq. 3 for one colour: y[t * 3 + ch] = min(u[t] h[ch], 1), h = I_h / key. */
 void gp__targets(const float h[3], const double *u, int frames, float *y);
 
-/* The colours the optimization solves: each pixel maps to one. */
-typedef struct gp__colors {
-    size_t count;
-    size_t pixels;
-    float *h;       /* count * 3: I_h / key, the mean over the colour's pixels */
-    float *mean;    /* count * 3: the mean itself, I_h (NULL where not needed) */
-    double *weight; /* count: pixels per colour */
-} gp__colors;
-
-void gp__colors_free(gp_ctx *ctx, gp__colors *colors);
-/* The n samples (colour * 3 + ch) with h > 0 by decreasing h, for gp__exposure_fit. */
-gp_status gp__colors_order(gp_ctx *ctx, const gp__colors *colors, uint32_t **order, size_t *n);
-
 /* The initial exposures of gp_init_rule from pass 1's statistics and luminance histogram
  * (hist: GP__LUMA_BINS counts, passes.h). */
 void gp__exposures_from(gp_ctx *ctx, const gp_image_stats *stats, const uint64_t *hist,

@@ -1,7 +1,4 @@
 /* SPDX-License-Identifier: MIT */
-#include "passes/gather.h"
-#include "passes/groups.h"
-#include "passes/pairs.h"
 /*
  * Pass 1 of a print or an evaluation: every row read once for the image's statistics (the key
  * of Dong 2012, Eq. 3, and the range), the luminance histogram the initial exposures' percentiles
@@ -10,6 +7,11 @@
  * numbered is then taken in row order, so the result does not depend on the threads or on how
  * the rows were split.
  */
+#include "passes/gather.h"
+#include "passes/groups.h"
+#include "passes/pairs.h"
+#include "measure/measure.h"
+#include "image/image_stats.h"
 
 #include <math.h>
 #include <string.h>
@@ -28,93 +30,6 @@ gp__strip_rows(int32_t width, int32_t height, int frames)
     if (rows < STRIP_MIN)
         rows = STRIP_MIN;
     return rows > (size_t)height ? (height > 0 ? height : 1) : (int32_t)rows;
-}
-
-void
-gp__stats_init(gp__stats_acc *acc)
-{
-    memset(acc, 0, sizeof *acc);
-    acc->ymin = HUGE_VAL;
-}
-
-/* One row's sums, alone, so rows can be summed in parallel and combined in order. */
-static void
-stats_row(const float *p, int32_t width, gp__stats_acc *row)
-{
-    gp__stats_init(row);
-    for (int32_t x = 0; x < width; x++, p += 3) {
-        double y = gp_luminance(p);
-        row->log_sum += log(1e-5 + (y > 0 ? y : 0));
-        if (y > row->ymax)
-            row->ymax = y;
-        if (y > 0 && y < row->ymin)
-            row->ymin = y;
-        for (int c = 0; c < 3; c++)
-            row->sum[c] += p[c];
-    }
-    row->pixels = (uint64_t)width;
-}
-
-static void
-stats_merge(gp__stats_acc *acc, const gp__stats_acc *row)
-{
-    acc->log_sum += row->log_sum;
-    acc->ymax = row->ymax > acc->ymax ? row->ymax : acc->ymax;
-    acc->ymin = row->ymin < acc->ymin ? row->ymin : acc->ymin;
-    for (int c = 0; c < 3; c++)
-        acc->sum[c] += row->sum[c];
-    acc->pixels += row->pixels;
-}
-
-void
-gp__stats_add_rows(gp__stats_acc *acc, const float *rgb, int32_t width, int32_t rows)
-{
-    for (int32_t r = 0; r < rows; r++) {
-        gp__stats_acc row;
-        stats_row(rgb + (size_t)r * (size_t)width * 3, width, &row);
-        stats_merge(acc, &row);
-    }
-}
-
-void
-gp__stats_finish(const gp__stats_acc *acc, gp_image_stats *out)
-{
-    double n = acc->pixels ? (double)acc->pixels : 1;
-    out->key = exp(acc->log_sum / n);
-    out->y_max = acc->ymax;
-    out->y_min_nonzero = acc->ymin == HUGE_VAL ? 0 : acc->ymin;
-    out->range_stops = acc->ymin == HUGE_VAL ? 0 : log2(acc->ymax / acc->ymin);
-    for (int c = 0; c < 3; c++)
-        out->mean_rgb[c] = acc->sum[c] / n;
-}
-
-uint32_t
-gp__luma_bin(double y)
-{
-    float f = (float)y;
-    uint32_t b;
-    memcpy(&b, &f, sizeof b);
-    /* positive floats order as their bits; the top 18 of the 31 keep 10 mantissa bits */
-    return (b & 0x7FFFFFFFu) >> 13;
-}
-
-double
-gp__luma_percentile(const uint64_t *hist, uint64_t total, double p)
-{
-    uint64_t want = (uint64_t)ceil(p * (double)total), acc = 0;
-    if (want < 1)
-        want = 1;
-    for (uint32_t b = 0; b < GP__LUMA_BINS; b++) {
-        acc += hist[b];
-        if (acc >= want) {
-            uint32_t lo = b << 13, hi = ((b + 1) << 13) - 1;
-            float flo, fhi;
-            memcpy(&flo, &lo, sizeof flo);
-            memcpy(&fhi, &hi, sizeof fhi);
-            return sqrt((double)flo * (double)fhi);
-        }
-    }
-    return 0;
 }
 
 void
@@ -222,7 +137,7 @@ gp__gather(gp_ctx *ctx, const gp__row_source *rows, const gp__ink_source *inks, 
         for (int32_t r = 0; r < n_rows; r++) {
             size_t o = (size_t)r * (size_t)width;
             const float *p = s.rgb + o * 3;
-            stats_row(p, width, &s.row_stats[r]);
+            gp__stats_row(p, width, &s.row_stats[r]);
             gp__groups_keys(out->groups, p, by_ink ? s.inks + o * 4 : NULL, (size_t)width,
                             s.keys + o);
             for (int32_t x = 0; x < width; x++) {
@@ -233,7 +148,7 @@ gp__gather(gp_ctx *ctx, const gp__row_source *rows, const gp__ink_source *inks, 
             }
         }
         for (int32_t r = 0; r < n_rows; r++)
-            stats_merge(&acc, &s.row_stats[r]);
+            gp__stats_merge(&acc, &s.row_stats[r]);
         size_t n = (size_t)n_rows * (size_t)width;
         for (size_t i = 0; i < n; i++)
             if (s.bins[i] != UINT32_MAX) {

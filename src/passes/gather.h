@@ -27,27 +27,6 @@ typedef struct gp__ink_source {
  * GP__STRIP_MIN; the same for every path, so the passes do not depend on where rows come from. */
 int32_t gp__strip_rows(int32_t width, int32_t height, int frames);
 
-/* Running sums of gp_image_stats, per row and then in row order, so the result does not
- * depend on how the rows were split. */
-typedef struct gp__stats_acc {
-    double log_sum, ymax, ymin, sum[3];
-    uint64_t pixels;
-} gp__stats_acc;
-
-void gp__stats_init(gp__stats_acc *acc);
-void gp__stats_add_rows(gp__stats_acc *acc, const float *rgb, int32_t width, int32_t rows);
-void gp__stats_finish(const gp__stats_acc *acc, gp_image_stats *out);
-
-/* The luminance histogram the percentiles come from: one bin per 2^-10 relative step of a
- * float's value (the top bits of its IEEE representation), so no logarithm per pixel and no
- * range known in advance. */
-#define GP__LUMA_BINS (1u << 18)
-
-uint32_t gp__luma_bin(double y);
-
-/* The luminance (the bin's geometric middle) below which a fraction p of the counted pixels lie. */
-double gp__luma_percentile(const uint64_t *hist, uint64_t total, double p);
-
 /* What pass 1 found. */
 typedef struct gp__gathered {
     gp_image_stats stats;

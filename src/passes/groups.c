@@ -1,7 +1,4 @@
 /* SPDX-License-Identifier: MIT */
-#include "checked.h"
-#include "optimize/targets.h"
-#include "passes/groups.h"
 /*
  * The colour table (Dong 2012, Sec. 3.3, solved per colour rather than per pixel: a pixel's
  * target depends only on its HDR colour): pixels grouped by their cell of a log2-RGB grid,
@@ -9,6 +6,9 @@
  * evaluation of any ink map groups each cell's pixels by the ink they have. Groups are numbered
  * in the order their first pixel comes, so a table does not depend on how the rows were split.
  */
+#include "checked.h"
+#include "passes/groups.h"
+#include "passes/colors.h"
 
 #include <math.h>
 #include <string.h>

@@ -1,12 +1,12 @@
 /* SPDX-License-Identifier: MIT */
-#include "measure/measure.h"
-#include "passes/gather.h"
-#include "passes/groups.h"
-#include "passes/write_pass.h"
 /*
  * Pass 2 of a print or an evaluation: the rows again, each pixel's group found from its colour
  * (and ink), the print's inks sent on to the caller strip by strip, and the measures taken.
  */
+#include "measure/measure.h"
+#include "passes/gather.h"
+#include "passes/groups.h"
+#include "passes/write_pass.h"
 
 #include <string.h>
 #ifdef _OPENMP

@@ -1,10 +1,10 @@
 /* SPDX-License-Identifier: MIT */
-#include "press/pdf_writer.h"
 /*
  * A small PDF writer on zlib: numbered objects, streams compressed with Flate as they are
  * written (so an image goes out strip by strip), the cross-reference table and the trailer
  * (PDF 1.6, sections 3.4 and 3.3.3). No Debian C library writes DeviceN images streamed.
  */
+#include "press/pdf_writer.h"
 
 #include <errno.h>
 #include <stdarg.h>

@@ -1,11 +1,11 @@
 /* SPDX-License-Identifier: MIT */
-#include "core/input.h"
-#include "press/sep_color.h"
 /*
  * The separation's colour: the ink map's RGB to the press's CMYK through Little CMS 2, the
  * white ink carried through as lcms2's extra channel (cmsFLAGS_COPY_ALPHA), and the total area
  * coverage limit, detected from the press profile with cmsDetectTAC unless given.
  */
+#include "core/input.h"
+#include "press/sep_color.h"
 
 #include <lcms2.h>
 #include <math.h>

@@ -1,7 +1,4 @@
 /* SPDX-License-Identifier: MIT */
-#include "checked.h"
-#include "press/pdf_writer.h"
-#include "press/sep_flate.h"
 /*
  * The PDF image's Flate stream, made on the threads: rows are cut into pieces of a fixed
  * number of rows; each piece is deflated by zlib on its own, with no history
@@ -16,6 +13,9 @@
  * best of None/Sub/Up/Paeth per row made the stream 36% larger than none, and Sub, Up or
  * Paeth alone 43-72% larger (bench/RESULTS.md): it does not pay here.
  */
+#include "checked.h"
+#include "press/pdf_writer.h"
+#include "press/sep_flate.h"
 
 #include <omp.h>
 #include <string.h>

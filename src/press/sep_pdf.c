@@ -1,9 +1,4 @@
 /* SPDX-License-Identifier: MIT */
-#include "checked.h"
-#include "press/pdf_writer.h"
-#include "press/sep_flate.h"
-#include "press/sep_pdf.h"
-#include "press/separate.h"
 /*
  * The separation as a PDF/X-4 (ISO 15930-7:2010): one page at the print's physical size
  * (MediaBox = BleedBox, TrimBox inside it by the bleed), one image XObject in
@@ -12,6 +7,12 @@
  * press profile embedded byte for byte, and the Info dictionary and XMP metadata PDF/X-4 asks
  * for (GTS_PDFXVersion, Trapped, document and instance ids).
  */
+#include "checked.h"
+#include "press/pdf_writer.h"
+#include "press/sep_flate.h"
+#include "press/sep_pdf.h"
+#include "press/separate.h"
+#include "press/job_id.h"
 
 #include <string.h>
 #include <time.h>

@@ -1,11 +1,11 @@
 /* SPDX-License-Identifier: MIT */
-#include "core/atomic.h"
-#include "report/report.h"
 /*
  * The separation's JSON: the transform's parameters (profiles, intent, black-point
  * compensation), the coverage limit and what it changed, and the job's geometry, so that a
  * chart printed to measure a gamut can go through the same path.
  */
+#include "core/atomic.h"
+#include "report/report.h"
 
 #include <lcms2.h>
 #include <string.h>

@@ -26,10 +26,4 @@ typedef struct gp__sep_job {
     uint8_t doc_id[16];    /* the document's id (PDF trailer, XMP) */
 } gp__sep_job;
 
-/* 16 bytes that name this job: a hash of the clock, the process and `seed`. Not secret. */
-void gp__sep_unique_id(const char *seed, uint8_t id[16]);
-
-/* Writes "uuid:xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx" (46 bytes with the terminator). */
-void gp__sep_uuid(const uint8_t id[16], char out[46]);
-
 #endif /* GP_PRESS_SEPARATE_H */

@@ -1,10 +1,10 @@
 /* SPDX-License-Identifier: MIT */
-#include "report/report_svg.h"
 /*
  * The report's plots as inline SVG: a small line and scatter plotter with axes, "nice" ticks and
  * a legend, used by report_html.c. Text goes through svg_text so that no name can break the
  * markup.
  */
+#include "report/report_svg.h"
 
 #include <math.h>
 #include <string.h>

@@ -1,12 +1,12 @@
 /* SPDX-License-Identifier: MIT */
-#include "appearance/gamut.h"
-#include "report/webgl_tables.h"
 /*
  * The tables of the report's WebGL viewer: the diffuse and specular responses D(h) and
  * S(alpha, h) of the print's viewing on a dense sweep of half angles, divided by the
  * normalizer of the print's render, so that the shader's rho_d D + rho_s S per gamut sample,
  * blended per pixel, is gp_render_frame at any half angle (report_internal.h).
  */
+#include "appearance/gamut.h"
+#include "report/webgl_tables.h"
 
 #include <math.h>
 #include <string.h>
