@@ -25,11 +25,11 @@ pkg_check_modules(TIFF REQUIRED IMPORTED_TARGET libtiff-4)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(WEBP REQUIRED IMPORTED_TARGET libwebp libwebpmux libwebpdemux)
 pkg_check_modules(JSONC REQUIRED IMPORTED_TARGET json-c)
-# Separation (issue 10): Little CMS 2 for the colour, zlib for the PDF writer.
+# Separation: Little CMS 2 for the colour, zlib for the PDF writer.
 pkg_check_modules(LCMS2 REQUIRED IMPORTED_TARGET lcms2)
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
-# SHA-256 of the ink map, recorded in its report so that a reader can tell a pair apart (issue 19).
+# SHA-256 of the ink map, recorded in its report so that a reader can tell a pair apart.
 pkg_check_modules(MD REQUIRED IMPORTED_TARGET libmd)
 
 # POSIX functions (mkstemp, fdopen, strcasecmp) under -std=c17.

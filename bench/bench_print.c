@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Benchmark of the optimization end to end (issue 4): a real photograph (hdri/city.exr)
+ * Benchmark of the optimization end to end: a real photograph (hdri/city.exr)
  * resampled to 768x768 (the paper's case), 1, 12 and 48 megapixels, the 16^4 virtual press,
  * T = 20, both methods. Each case runs in its own process so that its peak memory is its own.
  * Prints one line per case: wall time, time per stage, peak RSS (getrusage).

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Benchmark of seeing the print (issue 5): the bundled photograph (data/courtyard.exr, read from
+ * Benchmark of seeing the print: the bundled photograph (data/courtyard.exr, read from
  * the shared data, or the
  * image given) printed by gp_optimize on the 16^4 virtual press, T = 20, then every frame
  * rendered, one frame at any half angle (its own appearance table included), the side-by-side

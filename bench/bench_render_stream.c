@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Benchmark of wall-sized prints (issue 11, streaming): for each size (default 48 and 200 MP)
+ * Benchmark of wall-sized prints (streaming): for each size (default 48 and 200 MP)
  * an ink map TIFF is made row by row through gp_inkmap_writer under DIR (default /tmp), then one
  * frame of it is rendered to an image file, each way in a child process whose peak RSS
  * (getrusage through wait4) and wall time are printed: `glossprint render INKS -o OUT --frame 10`

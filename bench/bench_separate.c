@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Benchmark of the separation (issue 10): memory and speed of gp_separate_file on a large ink
+ * Benchmark of the separation: memory and speed of gp_separate_file on a large ink
  * map, to PDF/X-4 and to TIFF, 8 and 16 bits. Each case runs in its own process, so its peak
  * RSS (wait4) is its own. The map is made strip by strip by tiling a real print (a small ink
  * map TIFF, e.g. `glossprint print ../shared/data/hdri/city.exr -o city.tif`), so making it

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # One line a photograph of ../shared/data/hdri: what the default print (or the print with the
-# options given) shows, as issue 17 measures it (docs/seen.md): frames shown at their own
+# options given) shows, as docs/seen.md measures it: frames shown at their own
 # exposure, shown distinct, shown span, median SSIM, coverage, median CIEDE2000, the lowest SSIM
 # of an informative frame, and the schedule's ends. The studies of bench/RESULTS.md ("What each
 # frame shows") are runs of it with other options, e.g. --half-angle-min 4.75.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 11's figures, side by side in one run on this machine:
+# The speed table's figures, side by side in one run on this machine:
 #  1. `glossprint print` against pfstmo's Reinhard 02 tone mapping of the same file
 #     (pfsin F | pfstmo_reinhard02 | pfsgamma -g 2.2 | pfsout out.png), whole process, median of
 #     5 runs (the two alternating): wall, CPU (user + system) and peak RSS, and the wall-time ratio;

@@ -77,7 +77,7 @@ for d in sorted(glob.glob(os.path.join(out, "*/"))):
     conv = [seen(p) for p in glob.glob(d + "*-w*-ours.json")]
     best_shown = max(c["frames_shown"] for c in conv)
     best_ssim = max(c["median_ssim"] for c in conv)
-    # issue 17's floors
+    # the floors (README, "Meets the floors")
     floors = (ours["frames_shown"] >= 14 and ours["shown_distinct"] >= 14 and
               ours["shown_span_stops"] >= 4 and ours["median_ssim"] >= 0.85 and
               ours["coverage"] >= 0.90 and ours["median_de2000"] <= 8 and

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* glossprint print: optimize the ink map that prints an HDR image (issue 4). */
+/* glossprint print: optimize the ink map that prints an HDR image (Dong 2012, section 3.3). */
 #include "cli.h"
 #include "viewing_opts.h"
 #include "arg_loop.h"

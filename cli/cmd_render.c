@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /* glossprint render: the simulated print as images, a frame sequence, an animated WebP or a
- * contact sheet, alone or side by side with the target exposures (issue 5). */
+ * contact sheet, alone or side by side with the target exposures. */
 #include "cli.h"
 #include "render_setup.h"
 #include "viewing_opts.h"

@@ -1,6 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* glossprint report: one self-contained HTML file about a print, with a live WebGL viewer
- * (issue 5). */
+/* glossprint report: one self-contained HTML file about a print, with a live WebGL viewer. */
 #include "cli.h"
 #include "render_setup.h"
 #include "viewing_opts.h"

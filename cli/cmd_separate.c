@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: MIT */
-/* glossprint separate: an ink map as a file a print shop can run, PDF/X-4 or TIFF (issue 10). */
+/* glossprint separate: an ink map as a file a print shop can run, PDF/X-4 or TIFF (docs/press.md).
+ */
 #include "cli.h"
 #include "arg_loop.h"
 #include "cmd_separate.h"

@@ -87,7 +87,7 @@ if(GP_CLANG_FORMAT)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${CMAKE_SOURCE_DIR})
 endif()
 
-# The hostile-case harness (issue 9): hundreds of bad options, damaged files, devices, full
+# The hostile-case harness: hundreds of bad options, damaged files, devices, full
 # disks, signals, concurrent runs and memory limits, each ending as its class must.
 if(GP_SANITIZE)
   set(GP_HOSTILE_FLAGS --sanitized)

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The exit-code and message contract everywhere (issue 9, item 6): 0 ok, 1 usage, 2 bad input,
+ * The exit-code and message contract everywhere: 0 ok, 1 usage, 2 bad input,
  * 3 I/O or resource; every error one line naming the file and the reason.
  */
 #include "gptest.h"

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The command's outputs (issue 9, items 1 to 4): a device, FIFO or "-" is written into, never
+ * The command's outputs: a device, FIFO or "-" is written into, never
  * replaced; no output replaces any input, whichever option named it; the outputs of one run
  * appear together or not at all (a missing folder, a full disk); and SIGINT, SIGTERM, SIGHUP
  * and a closed pipe leave no temporary file.
@@ -422,7 +422,7 @@ GP_TEST(closed_pipe_leaves_no_temporary)
     GPT_CHECK(gpt_dir_count(tmp) == 0);
 }
 
-/* ---- issue 19, item 1: outputs that are really written together ---- */
+/* ---- outputs that are really written together ---- */
 
 /* The sanitizer build's leak check cannot run under ptrace (strace) nor without /proc
  * ("LeakSanitizer has encountered a fatal error"): the commands these cases start run without
@@ -563,7 +563,7 @@ GP_TEST(concurrent_prints_of_two_images_leave_a_pair)
     GPT_CHECK(run("render '%s' -o '%s' -q", inks, gpt_tmp("f%d.png")) == 0);
 }
 
-/* Issue 19, item 3: started with stdin, stdout and stderr closed, print --separate's messages go
+/* Started with stdin, stdout and stderr closed, print --separate's messages go
  * nowhere instead of into its outputs: the PDF passes qpdf and the pair renders. */
 GP_TEST(closed_standard_streams_stay_out_of_outputs)
 {
@@ -583,7 +583,7 @@ GP_TEST(closed_standard_streams_stay_out_of_outputs)
     GPT_CHECK(run("render '%s' -o '%s' -q", gpt_tmp("c.tif"), gpt_tmp("f%d.png")) == 0);
 }
 
-/* Issue 19, item 7: without a readable /proc (a tmpfs over it, in a mount namespace of its own)
+/* Without a readable /proc (a tmpfs over it, in a mount namespace of its own)
  * the umask still applies: under umask 077 an output is 0600, not 0644. */
 GP_TEST(umask_applies_without_proc)
 {
@@ -606,7 +606,7 @@ GP_TEST(umask_applies_without_proc)
     GPT_CHECK_MSG((sb.st_mode & 0777) == 0600, "mode %o", (unsigned)(sb.st_mode & 0777));
 }
 
-/* Issue 19, item 6: the huge-page restart runs this program only. Started by the loader
+/* The huge-page restart runs this program only. Started by the loader
  * (`ld.so glossprint ...`), /proc/self/exe is the loader: the old restart printed the loader's
  * version, and with an argument ./probe ran ./probe. Started plainly it still restarts once. */
 GP_TEST(restart_runs_only_this_program)
@@ -663,7 +663,7 @@ GP_TEST(restart_runs_only_this_program)
     }
 }
 
-/* ---- issue 19, items 10 and 11: messages, long names, links ---- */
+/* ---- messages, long names, links ---- */
 
 /* Item 10: a separation whose commit fails (a rename refused, injected with strace) prints the
  * error alone, never first the line that says the job was written, for separate and for print

@@ -57,7 +57,7 @@ GP_TEST(print_and_eval)
     const char *report = gpt_tmp("inks.json");
     GPT_REQUIRE(gpt_file_exists(report));
     json_object *r = load_json(report);
-    /* the eight sections and the ink map it describes, with the map's digest (issue 19) */
+    /* the eight sections and the ink map it describes, with the map's digest */
     GPT_CHECK(json_object_object_length(r) == 9);
     json_object *im, *sha;
     GPT_REQUIRE(json_object_object_get_ex(r, "inkmap", &im));

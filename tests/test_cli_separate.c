@@ -774,7 +774,7 @@ GP_TEST(bad_input_is_refused)
     gpt_ctx_destroy(ctx);
 }
 
-/* Issue 19 item 9: a white named All or None (reserved by PDF: every plate, no plate) or after
+/* A white named All or None (reserved by PDF: every plate, no plate) or after
  * a process colorant (a second Cyan in the DeviceN array) is a usage error, exit 1, one line
  * naming the name, and nothing is written, for the PDF and the TIFF alike. */
 GP_TEST(white_name_reserved_or_process_is_refused)
@@ -805,7 +805,7 @@ GP_TEST(white_name_reserved_or_process_is_refused)
     cli_ok("separate '%s' -o '%s' --quiet --white-name 'Cyan White'", inks, tmp_path("ok.pdf"));
 }
 
-/* Issue 19 item 4, the issue's commands: a 788,000-pixel-square page (--bleed-mm 100 at
+/* A 788,000-pixel-square page (--bleed-mm 100 at
  * --dpi 100000) is past the context's pixel limit, exit 2, and a 256-pixel map at --dpi 1
  * (18,432 units) is past PDF's 14,400, exit 1; both at once, with one line and no file. */
 GP_TEST(page_past_the_pdf_or_pixel_limits_is_refused_at_once)
@@ -829,7 +829,7 @@ GP_TEST(page_past_the_pdf_or_pixel_limits_is_refused_at_once)
     }
 }
 
-/* Issue 19 item 10: an RGB ink profile with a damaged tone curve opens, but Little CMS cannot
+/* An RGB ink profile with a damaged tone curve opens, but Little CMS cannot
  * link it: the message names the ink profile, not the press profile. */
 GP_TEST(damaged_ink_profile_is_blamed)
 {
@@ -867,7 +867,7 @@ GP_TEST(damaged_ink_profile_is_blamed)
                   err);
 }
 
-/* Issue 19 item 11: a press profile is embedded in the job whole, so one whose tag table points
+/* A press profile is embedded in the job whole, so one whose tag table points
  * past its end, or whose description cannot be read, is refused (exit 2, naming it), where it
  * was embedded silently. */
 GP_TEST(press_profile_with_broken_tags_is_refused)
@@ -910,7 +910,7 @@ GP_TEST(press_profile_with_broken_tags_is_refused)
     free(icc);
 }
 
-/* Issue 19 item 11: a CMYK TIFF has four samples too, but it is no ink map: separate and render
+/* A CMYK TIFF has four samples too, but it is no ink map: separate and render
  * refuse it by its photometric interpretation. */
 GP_TEST(cmyk_tiff_is_not_an_ink_map)
 {
@@ -1022,7 +1022,7 @@ GP_TEST(imagemagick_takes_the_white_for_alpha)
     }
 }
 
-/* Issue 19, item 2: separate X.tif -o X.pdf would replace the print's X.json with its own:
+/* Separate X.tif -o X.pdf would replace the print's X.json with its own:
  * refused as print --separate refuses it, the print's report untouched. */
 GP_TEST(separate_keeps_the_print_report)
 {

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Colour (issue 9, item 7): a file's chromaticities are converted through XYZ as OpenEXR's
+ * Colour: a file's chromaticities are converted through XYZ as OpenEXR's
  * RGBtoXYZ and XYZtoRGB do (ImfChromaticities.cpp), with any primaries, CIE XYZ's and ACES
  * AP0's included, and no white adaptation unless the context asks for Bradford's.
  */

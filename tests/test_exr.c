@@ -774,7 +774,7 @@ GP_TEST(damaged_files)
     gpt_ctx_destroy(ctx);
 }
 
-/* Issue 19 item 8: OpenEXR 3.1 calls much damaged PIZ data "out of memory"; bytes overwritten
+/* OpenEXR 3.1 calls much damaged PIZ data "out of memory"; bytes overwritten
  * all over the pixels of a PIZ file are bad input (or read), never NOMEM, while memory is
  * plentiful, and the message names the file. */
 GP_TEST(damaged_piz_is_bad_input_not_memory)

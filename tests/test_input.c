@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Inputs that are not regular files (issue 9, item 5): a stream is read no further than its
+ * Inputs that are not regular files: a stream is read no further than its
  * format's header describes (and text no further than a small cap), a FIFO with no writer is
  * refused after a wait instead of hanging in open, and a format read by seeking refuses them.
  */

@@ -344,7 +344,7 @@ GP_TEST(nearest_recall)
     gpt_ctx_destroy(ctx);
 }
 
-/* The issue's criterion: ours has the lower rmse, a span at least as large and an inversion
+/* The criterion of ours: ours has the lower rmse, a span at least as large and an inversion
  * rate no higher than the paper's method on the same image, gamut and viewing. */
 static void
 check_beats(const char *name, const gp_solution *ours, const gp_solution *paper)
@@ -397,7 +397,7 @@ GP_TEST(fitted_schedule_beats_paper)
     gpt_ctx_destroy(ctx);
 }
 
-/* The issue's criterion where it is judged: full-size photographs (no resampling, which
+/* The criterion where it is judged: full-size photographs (no resampling, which
  * smooths the image and changes which neighbours differ by more than 5%), the CLI's default
  * gamut and viewing, both methods with their default settings. Ours must have the lower rmse,
  * a span at least as large and an inversion rate no higher on each of three photographs

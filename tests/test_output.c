@@ -222,7 +222,7 @@ GP_TEST(write_options_checked)
     gpt_ctx_destroy(ctx);
 }
 
-/* Issue 19, item 1: a commit's renames, the signal raised at the k-th. */
+/* A commit's renames, the signal raised at the k-th. */
 static volatile sig_atomic_t renames_done, renames_at_signal, raise_at;
 
 static void
@@ -343,7 +343,7 @@ GP_TEST(file_sha256)
     gpt_ctx_destroy(ctx);
 }
 
-/* Issue 19, item 7: a replaced file's set-user-ID, set-group-ID and sticky bits are not carried
+/* A replaced file's set-user-ID, set-group-ID and sticky bits are not carried
  * over to the output (cp and install drop them too); its permissions are. */
 GP_TEST(replaced_file_loses_setuid)
 {

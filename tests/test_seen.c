@@ -1,9 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The print as a viewer sees it (issue 8, docs/seen.md): SSIM and CIELAB against scikit-image
+ * The print as a viewer sees it (docs/seen.md): SSIM and CIELAB against scikit-image
  * (tests/seen_oracle.py, run by Debian's /usr/bin/python3), CIEDE2000 on the 34 pairs of Sharma,
  * Wu and Dalal 2005, the measures of gp_seen from their definitions, `eval` reproducing
- * `print`, and the issue's thresholds on full-size photographs.
+ * `print`, and the thresholds of docs/seen.md on full-size photographs.
  */
 #include "gptest.h"
 #include "measure/seen.h"
@@ -742,9 +742,9 @@ lowest_informative_ssim(json_object *s)
 
 GP_TEST(thresholds_full_size)
 {
-    /* Issue 17's floors, on the photographs whose default print meets them (docs/seen.md); on
-     * the others, the floors of what they reach today, so that a change that loses the sweep
-     * fails here too */
+    /* The floors (README, "Meets the floors"), on the photographs whose default print meets them
+     * (docs/seen.md); on the others, the floors of what they reach today, so that a change that
+     * loses the sweep fails here too */
     static const struct {
         const char *name;
         int shown, distinct;

@@ -327,7 +327,7 @@ watch_maps(void *user, const char *stage, uint64_t done, uint64_t total)
 }
 
 /* The ink map TIFF is read strip by strip, never mapped whole: libtiff maps a file opened "r"
- * into memory, which made a 48 MP job's resident size the input's size (issue 20). */
+ * into memory, which made a 48 MP job's resident size the input's size. */
 GP_TEST(input_tiff_is_read_not_mapped)
 {
     need_press();
@@ -452,7 +452,7 @@ GP_TEST(pdf_image_is_deflated_in_pieces_on_the_threads)
     free(files[1]);
 }
 
-/* Issue 19 item 4: a page past PDF's 14,400 units a side (ISO 32000-1, Annex C) and plates,
+/* A page past PDF's 14,400 units a side (ISO 32000-1, Annex C) and plates,
  * bleed included, past the context's limits are refused before anything is written, from a
  * file and from memory alike; a page just inside the limit is written. */
 GP_TEST(page_and_plates_past_the_limits_are_refused)

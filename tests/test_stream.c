@@ -702,7 +702,7 @@ GP_TEST(cli_render_frame_streams)
     gpt_ctx_destroy(ctx);
 }
 
-/* Issue 19, item 5: a stream's header alone does not allocate the image it declares. A pipe
+/* A stream's header alone does not allocate the image it declares. A pipe
  * says PF 30000 x 30000 (10.8 GB of floats) and sends 1 MiB: under a 64 MiB allocation cap the
  * read takes what came and finds it short (bad input), where it used to ask for it all. */
 GP_TEST(stream_header_allocates_only_what_arrives)
@@ -738,7 +738,7 @@ GP_TEST(stream_header_allocates_only_what_arrives)
     gpt_ctx_destroy(ctx);
 }
 
-/* Issue 19, item 5's rest: a stream's header meets the context's image limits (width, height,
+/* A stream's header meets the context's image limits (width, height,
  * pixels) before any pixel is read, as a regular file's does. A pipe declares 20000 x 20000
  * (within the default limits, 4.8 GB of floats) and goes on sending zeros; under a limit of
  * 10^6 pixels the read stops at the header with the limit's message and the writer is told

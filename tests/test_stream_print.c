@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Prints in rows (issue 11, docs/design.md): a print streamed from the file in
+ * Prints in rows (docs/design.md): a print streamed from the file in
  * strips equals the print of the image in memory bit for bit (inks, exposures,
  * every measure), whatever the threads; an evaluation in rows equals one in
  * memory and reproduces the print's measures; an input that changes between the

@@ -109,7 +109,7 @@ config_half_angle(const gp_viewing_config *c, int t)
                      (c->half_angle_max_deg - c->half_angle_min_deg) * t / (c->frames - 1);
 }
 
-/* The frames' geometry (issue 3, "Viewing conditions"), with a check of each frame. */
+/* The frames' geometry (docs/design.md, "The model": viewing), with a check of each frame. */
 static gp_status
 set_frames(gp_ctx *ctx, gp_viewing *vw)
 {

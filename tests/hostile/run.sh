@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The hostile-case harness (issue 9): what a new user, a damaged file or a hostile system does
+# The hostile-case harness: what a new user, a damaged file or a hostile system does
 # to the glossprint command. Every case runs under a time limit and must end as its class says:
 # an expected exit code (0 ok, 1 usage, 2 bad input, 3 I/O or resource), never a signal, a hang
 # or a sanitizer report; a failure's error is one line naming a file or option; no temporary
@@ -137,7 +137,7 @@ for f in "$DATA"/openexr-images/Damaged/*; do
   case $f in *.rst) continue ;; esac
   hostile damaged-exr "0 2" "\$G info '$f'"
 done
-# PIZ data overwritten (issue 19 item 8): OpenEXR calls much of it "out of memory", which is
+# PIZ data overwritten: OpenEXR calls much of it "out of memory", which is
 # damaged input, exit 2, while memory is plentiful
 piz=$DATA/openexr-images/TestImages/stripes.exr
 if [ -f "$piz" ]; then
@@ -244,7 +244,7 @@ set +m
 "$G" convert "$DATA/hdri/night.exr" "$I/night.pfm" -q
 hostile concurrent "0" "for f in sunset night sunset night; do \$G print $I/\$f.pfm -o $O/same.tif --frames 4 --iterations 1 -q & done; wait; \$G eval $O/same.tif --hdr \$(grep -o '\"path\": *\"[^\"]*\"' $O/same.json | head -1 | sed 's/^\"path\": *\"\\(.*\\)\"\$/\\1/') --frames 4 -q >/dev/null"
 
-# 7. separate's settings and odd outputs (issue 19, items 4, 9 and 11)
+# 7. separate's settings and odd outputs
 for name in All None Cyan Magenta Yellow Black cyan; do
   hostile separate "1" "\$G separate $I/inks.tif -o $O/j.pdf --white-name $name"
 done
