@@ -88,7 +88,7 @@ target_include_directories(gp_objects PUBLIC
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set(GP_DEPS OpenEXR::OpenEXRCore OpenEXR::OpenEXR PkgConfig::TIFF PkgConfig::PNG PkgConfig::WEBP PkgConfig::JSONC
     PkgConfig::LCMS2 PkgConfig::ZLIB PkgConfig::DEFLATE PkgConfig::MD OpenMP::OpenMP_C m)
-target_link_libraries(gp_objects PUBLIC ${GP_DEPS})
+target_link_libraries(gp_objects PRIVATE ${GP_DEPS})
 # The report's WebGL viewer (src/report/webgl_viewer.js) is compiled into the library as a C
 # array.
 set(GP_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -109,10 +109,20 @@ foreach(t glossprint_static glossprint_shared)
   target_include_directories(${t} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(${t} PUBLIC ${GP_DEPS})
+  # The libraries' users need only include/: the dependencies are the library's business (a
+  # static library's users still link them, which CMake passes on as link-only).
+  target_link_libraries(${t} PRIVATE ${GP_DEPS})
 endforeach()
-set_target_properties(glossprint_shared PROPERTIES VERSION ${PROJECT_VERSION}
-                      SOVERSION ${PROJECT_VERSION_MAJOR})
+# The ABI's version, apart from the release's (GP_VERSION_*): raise GP_SOVERSION when a change
+# breaks a program linked against the previous library (docs/design.md, "The ABI"), and rename
+# the version node in src/glossprint.map with it.
+set(GP_SOVERSION 1)
+set_target_properties(glossprint_shared PROPERTIES VERSION ${GP_SOVERSION}.${PROJECT_VERSION_MINOR}.${PROJECT_VERSION_PATCH}
+                      SOVERSION ${GP_SOVERSION})
+target_link_options(glossprint_shared PRIVATE
+  LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/glossprint.map)
+set_property(TARGET glossprint_shared APPEND PROPERTY LINK_DEPENDS
+             ${CMAKE_CURRENT_SOURCE_DIR}/src/glossprint.map)
 add_library(glossprint::glossprint ALIAS glossprint_shared)
 
 file(GLOB GP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.c)
@@ -122,7 +132,8 @@ target_compile_options(glossprint PRIVATE ${GP_WARNINGS})
 # its own folder are on its include path. It links the static library to run without an
 # installed one.
 target_include_directories(glossprint PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(glossprint PRIVATE glossprint_static)
+# It starts its threads with OpenMP itself (cli/threads.c, cmd_gamut.c).
+target_link_libraries(glossprint PRIVATE glossprint_static OpenMP::OpenMP_C)
 
 install(TARGETS glossprint RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS glossprint_static glossprint_shared EXPORT glossprintTargets

@@ -5,7 +5,8 @@ foreach(src ${GP_BENCH_SOURCES})
   get_filename_component(exe ${src} NAME_WE)
   add_executable(${exe} ${src})
   target_include_directories(${exe} PRIVATE ${CMAKE_SOURCE_DIR}/src)
-  target_link_libraries(${exe} PRIVATE glossprint_static)
+  # src/ headers name the dependencies' own (openexr.h, tiffio.h).
+  target_link_libraries(${exe} PRIVATE glossprint_static ${GP_DEPS})
   target_compile_definitions(${exe} PRIVATE GP_DATA_DIR="${GP_DATA_DIR}"
                              GP_CLI_PATH="$<TARGET_FILE:glossprint>")
   add_dependencies(${exe} glossprint)

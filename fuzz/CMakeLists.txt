@@ -20,5 +20,6 @@ foreach(src ${GP_FUZZ_SOURCES})
              COMMAND ${exe} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${parser})
   endif()
   target_include_directories(${exe} PRIVATE ${CMAKE_SOURCE_DIR}/src)
-  target_link_libraries(${exe} PRIVATE glossprint_static)
+  # src/ headers name the dependencies' own (openexr.h, tiffio.h).
+  target_link_libraries(${exe} PRIVATE glossprint_static ${GP_DEPS})
 endforeach()

@@ -4,7 +4,8 @@
 add_library(gp_testlib STATIC gptest.c)
 target_include_directories(gp_testlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(gp_testlib PUBLIC glossprint_static)
+# The tests reach into src/, whose headers name the dependencies' own (openexr.h, tiffio.h).
+target_link_libraries(gp_testlib PUBLIC glossprint_static ${GP_DEPS})
 target_compile_options(gp_testlib PRIVATE ${GP_WARNINGS})
 target_compile_definitions(gp_testlib PUBLIC
   GP_DATA_DIR="${GP_DATA_DIR}"
@@ -61,6 +62,18 @@ add_test(NAME gp.core.call_cycle_detected
          COMMAND ${GP_CYCLE_CHECK} $<TARGET_OBJECTS:gp_cycle_sample> COMMAND_EXPAND_LISTS)
 set_tests_properties(gp.core.call_cycle_detected PROPERTIES
   PASS_REGULAR_EXPRESSION "call cycle among: .*ping\\.c, .*pong\\.c")
+
+# The shared library exports the public gp_* functions and nothing else, under its soname.
+add_test(NAME gp.core.exports_only_api
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:glossprint_shared>
+                 $<TARGET_SONAME_FILE_NAME:glossprint_shared>)
+# ... and the check fails on a library that exports other names.
+add_library(gp_export_sample SHARED call_cycles/ping.c call_cycles/pong.c)
+add_test(NAME gp.core.exports_check_detects
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh
+                 $<TARGET_FILE:gp_export_sample> none)
+set_tests_properties(gp.core.exports_check_detects PROPERTIES
+  PASS_REGULAR_EXPRESSION "exports what is not API:.*cycle_sample_ping")
 
 # No global mutable state in the library.
 add_test(NAME gp.core.no_global_state
