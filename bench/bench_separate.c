@@ -69,7 +69,7 @@ run_case(const char *inks, const char *out, int bits)
         return 1;
     gp_separate_config cfg = GP_SEPARATE_INIT;
     cfg.bits = bits;
-    gp_separation_info info;
+    gp_separation_info info = GP_SEPARATION_INFO_INIT;
     double t0 = gp_clock_seconds();
     gp_status st = gp_separate_file(ctx, inks, out, &cfg, &info);
     double t1 = gp_clock_seconds();

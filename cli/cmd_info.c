@@ -121,7 +121,7 @@ cmd_info(int argc, char **argv)
     int worst = CLI_OK;
     for (int i = 0; i < nfiles; i++) {
         gp_image *img;
-        gp_image_stats stats;
+        gp_image_stats stats = GP_IMAGE_STATS_INIT;
         gp_status st = gp_image_read(ctx, files[i], &img);
         if (st != GP_OK) {
             cli_error(cli_exit_code(st), "%s", gp_ctx_last_error(ctx));

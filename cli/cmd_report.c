@@ -94,7 +94,7 @@ cmd_report(int argc, char **argv)
     gp_ctx *ctx = cli_setup_open(CMD, &a.common, &a.setup, argc, argv, true, &s, &rc);
     if (!ctx)
         return rc;
-    gp_metrics metrics;
+    gp_metrics metrics = GP_METRICS_INIT;
     gp_status st = GP_OK;
     if (s.hdr && s.have_exposures)
         st = gp_metrics_compute(ctx, s.hdr, s.gamut, s.appearance, s.inkmap, s.exposures, &metrics);

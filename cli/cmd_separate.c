@@ -292,7 +292,7 @@ static int
 run(gp_ctx *ctx, const char *input, const char *output, const char *report,
     const gp_separate_config *cfg, bool quiet, char done[CLI_DONE_LINE])
 {
-    gp_separation_info info;
+    gp_separation_info info = GP_SEPARATION_INFO_INIT;
     int rc = cli_check_report_beside(ctx, input);
     if (rc != CLI_OK)
         return rc;
@@ -375,7 +375,7 @@ cli_separate_end(cli_separation *s, bool commit, char done[CLI_DONE_LINE])
         return CLI_OK;
     int rc = s->failed;
     commit = commit && rc == CLI_OK;
-    gp_separation_info info;
+    gp_separation_info info = GP_SEPARATION_INFO_INIT;
     gp_status st = gp_separation_writer_close(s->writer, commit, &info);
     if (commit && st == GP_OK && s->report)
         st = gp_separation_info_write(s->ctx, &info, s->inks_path, s->job_path, s->report);

@@ -110,7 +110,6 @@ load_json(gp_ctx *ctx, const char *path, cli_setup *s, gp_report_info *info)
         st = gp_report_read(ctx, path, info);
     if (st != GP_OK)
         return failed(ctx, st);
-    s->viewing_config = info->viewing;
     if (info->probe_path) {
         s->probe_path = dup_string(info->probe_path);
         if (!s->probe_path)
@@ -140,6 +139,7 @@ cli_setup_load(gp_ctx *ctx, const char *cmd, const cli_setup_args *a, int argc, 
     char *beside = a->json ? NULL : json_beside(a->inkmap);
     const char *json = a->json ? a->json : (beside && file_exists(beside) ? beside : NULL);
     gp_report_info info = GP_REPORT_INFO_INIT;
+    info.viewing = &s->viewing_config; /* the report's viewing, over GP_VIEWING_INIT */
     int rc = CLI_OK;
     if (json) {
         s->json_path = dup_string(json);

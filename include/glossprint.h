@@ -150,9 +150,14 @@ typedef struct gp_ctx_config {
 
 #define GP_CTX_CONFIG_INIT                                                                         \
     {                                                                                              \
-        sizeof(gp_ctx_config), NULL, NULL, NULL, NULL, NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL,   \
-            NULL, 0, 0, 0                                                                          \
+        .size = sizeof(gp_ctx_config)                                                              \
     }
+
+/** The versioned form of GP_CTX_CONFIG_INIT, for a language without C's initializers or a program
+ * that wants the library's defaults: sets the first `size` bytes of *x to the defaults
+ * and its size to `size`. Pass sizeof *x, the layout the program was built with.
+ * GP_ERR_INVALID_ARG for NULL or a size that covers no field or exceeds this library's. */
+GP_API gp_status gp_ctx_config_init(gp_ctx_config *x, size_t size);
 
 /**
  * Creates a context. `config` may be NULL for the defaults; it is copied.

@@ -83,6 +83,14 @@ struct gp_ctx {
  * reports it. */
 bool gp__options_prefix(void *dst, const void *src, size_t full);
 
+/* An output struct whose first field is its size (gp_metrics, gp_image_stats, ...): true if the
+ * caller's `given` size covers a field after itself and no more than the library's `full`. */
+bool gp__output_size_ok(size_t given, size_t full);
+/* Copies the prefix of the library's full struct `src` that the caller's struct `dst` covers
+ * (its size, checked by gp__output_size_ok) into it, keeping the caller's size, so that a
+ * program built against an older, shorter header gets the fields it knows. */
+void gp__output_copy(void *dst, const void *src);
+
 /* ---- messages (ctx.c) ---- */
 
 /* Formats "path: reason" (or just the reason for a NULL path) and sends it to the callback at

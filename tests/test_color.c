@@ -104,7 +104,7 @@ GP_TEST(chromaticities_folder_decodes_alike)
     gp_image *rgb = NULL, *yc = NULL;
     GPT_OK(gp_image_read(ctx, gpt_data("openexr-images/Chromaticities/Rec709.exr"), &rgb));
     GPT_OK(gp_image_read(ctx, gpt_data("openexr-images/Chromaticities/Rec709_YC.exr"), &yc));
-    gp_image_stats a, b;
+    gp_image_stats a = GP_IMAGE_STATS_INIT, b = GP_IMAGE_STATS_INIT;
     GPT_OK(gp_image_compute_stats(rgb, &a));
     GPT_OK(gp_image_compute_stats(yc, &b));
     for (int c = 0; c < 3; c++)

@@ -6,6 +6,7 @@
 #include "image/image.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 GP_TEST(status_names)
@@ -102,7 +103,7 @@ GP_TEST(repair_and_stats)
     GPT_CHECK(p[3] == 0 && p[4] == 4 && p[5] == 0);
     GPT_CHECK_MSG(strstr(gpt_last_warning(), "x.exr: repaired 1 NaN") != NULL, "%s",
                   gpt_last_warning());
-    gp_image_stats s;
+    gp_image_stats s = GP_IMAGE_STATS_INIT;
     GPT_OK(gp_image_compute_stats(img, &s));
     GPT_NEAR(s.y_max, 0.2126 * 0.5 + 0.7152 * 4, 1e-6);
     GPT_NEAR(s.y_min_nonzero, 0.2126 * 1 + 0.7152 * 2 + 0.0722 * 3, 1e-6);
@@ -152,7 +153,68 @@ GP_TEST(resize)
     gpt_ctx_destroy(ctx);
 }
 
+/* Output structs grow by their size: the library fills only the fields the caller's struct has,
+ * and refuses a struct whose size was never set. */
+GP_TEST(output_struct_sizes)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img;
+    GPT_OK(gp_image_create(ctx, 2, 1, &img));
+    float *p = gp_image_pixels(img);
+    const float v[6] = {1, 2, 3, 4, 5, 6};
+    memcpy(p, v, sizeof v);
+    gp_image_stats full = GP_IMAGE_STATS_INIT;
+    GPT_OK(gp_image_compute_stats(img, &full));
+    gp_image_stats older = GP_IMAGE_STATS_INIT;
+    older.size = offsetof(gp_image_stats, range_stops);
+    older.range_stops = -7;
+    GPT_OK(gp_image_compute_stats(img, &older));
+    GPT_CHECK(older.size == offsetof(gp_image_stats, range_stops));
+    GPT_CHECK(older.key == full.key && older.y_min_nonzero == full.y_min_nonzero);
+    GPT_CHECK(older.range_stops == -7); /* past the caller's size: untouched */
+    gp_image_stats unset;
+    memset(&unset, 0, sizeof unset);
+    GPT_CHECK(gp_image_compute_stats(img, &unset) == GP_ERR_INVALID_ARG);
+    unset.size = sizeof unset + 8; /* a newer header than this library */
+    GPT_CHECK(gp_image_compute_stats(img, &unset) == GP_ERR_INVALID_ARG);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+/* The versioned initializers give the macros' defaults for the size the program passes. */
+GP_TEST(versioned_initializers)
+{
+    gp_optimize_config macro = GP_OPTIMIZE_INIT, fn;
+    memset(&fn, 0x5a, sizeof fn);
+    GPT_OK(gp_optimize_config_init(&fn, sizeof fn));
+    GPT_CHECK(fn.size == macro.size && fn.method == macro.method &&
+              fn.iterations == macro.iterations && fn.exact == macro.exact &&
+              fn.init == macro.init && fn.percentile == macro.percentile &&
+              fn.neighbours == macro.neighbours && fn.bin_stops == macro.bin_stops);
+    gp_viewing_config vm = GP_VIEWING_INIT, vf;
+    GPT_OK(gp_viewing_config_init(&vf, sizeof vf));
+    GPT_CHECK(vf.frames == vm.frames && vf.half_angle_max_deg == vm.half_angle_max_deg &&
+              vf.light_rgb[2] == vm.light_rgb[2] && vf.normalize == vm.normalize &&
+              vf.half_angles_auto == vm.half_angles_auto && vf.probe_path == NULL);
+    /* an older program's shorter struct: its prefix, and nothing past it */
+    gp_separate_config sc;
+    memset(&sc, 0x5a, sizeof sc);
+    GPT_OK(gp_separate_config_init(&sc, offsetof(gp_separate_config, bits)));
+    GPT_CHECK(sc.size == offsetof(gp_separate_config, bits) && sc.intent == 1);
+    GPT_CHECK(sc.bits == 0x5a5a5a5a);
+    gp_press_params pp, pd;
+    gp_press_params_default(&pd);
+    GPT_OK(gp_press_params_init(&pp, sizeof pp));
+    GPT_CHECK(pp.white_alpha == pd.white_alpha && pp.size == sizeof pp);
+    GPT_CHECK(gp_metrics_init(NULL, sizeof(gp_metrics)) == GP_ERR_INVALID_ARG);
+    gp_metrics m;
+    GPT_CHECK(gp_metrics_init(&m, sizeof(size_t)) == GP_ERR_INVALID_ARG);
+    GPT_CHECK(gp_metrics_init(&m, sizeof m + 1) == GP_ERR_INVALID_ARG);
+    GPT_OK(gp_metrics_init(&m, sizeof m));
+    GPT_CHECK(m.size == sizeof m && m.frames == 0);
+}
+
 GP_TEST_MAIN(GPT_CASE(status_names), GPT_CASE(version), GPT_CASE(ctx_config),
              GPT_CASE(fail_message), GPT_CASE(alloc_limits), GPT_CASE(image_limits),
              GPT_CASE(repair_and_stats), GPT_CASE(srgb_curve), GPT_CASE(primaries_identity),
-             GPT_CASE(resize))
+             GPT_CASE(resize), GPT_CASE(output_struct_sizes), GPT_CASE(versioned_initializers))

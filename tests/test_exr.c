@@ -252,7 +252,7 @@ GP_TEST(read_hdri)
         const gp_image_info *info = gp_image_get_info(img);
         GPT_CHECK_MSG(strcmp(info->compression, "dwab") == 0, "%s", info->compression);
         GPT_CHECK(strcmp(info->channels, "R,G,B") == 0);
-        gp_image_stats st;
+        gp_image_stats st = GP_IMAGE_STATS_INIT;
         check_plausible(img, path, &st);
         /* Real HDR photographs: bright sources far above 1, keys of ordinary scenes. */
         GPT_CHECK_MSG(st.y_max > 20 && st.key > 1e-3 && st.key < 2 && st.range_stops > 10,
@@ -279,7 +279,7 @@ read_folder(const char *folder, int expect)
         char path[2048];
         snprintf(path, sizeof path, "%s/%s", dir, ent->d_name);
         gp_image *img = read_ok(ctx, path);
-        gp_image_stats st;
+        gp_image_stats st = GP_IMAGE_STATS_INIT;
         check_plausible(img, path, &st);
         GPT_CHECK(gp_image_width(img) >= 100 && gp_image_height(img) >= 50);
         gp_image_destroy(img);
@@ -316,7 +316,7 @@ GP_TEST(chromaticities_yc_agree)
     GPT_CHECK(strcmp(gp_image_get_info(a)->channels, "R,G,B") == 0);
     GPT_CHECK(strcmp(gp_image_get_info(b)->channels, "Y,RY,BY") == 0);
     GPT_REQUIRE(gp_image_width(a) == gp_image_width(b) && gp_image_height(a) == gp_image_height(b));
-    gp_image_stats sa, sb;
+    gp_image_stats sa = GP_IMAGE_STATS_INIT, sb = GP_IMAGE_STATS_INIT;
     GPT_OK(gp_image_compute_stats(a, &sa));
     GPT_OK(gp_image_compute_stats(b, &sb));
     GPT_NEAR(sb.key / sa.key, 1.0, 0.01);

@@ -51,9 +51,9 @@ GP_TEST(measures_match_definition)
     setup(ctx, 5, 6, &g, &v, &a);
     gp_inkmap *m = random_inks(ctx, 40, 20, 3);
     double s[6] = {3.5, 2, 0.5, -1, -2.5, -4};
-    gp_metrics got;
+    gp_metrics got = GP_METRICS_INIT;
     GPT_OK(gp_metrics_compute(ctx, img, g, a, m, s, &got));
-    gp_image_stats st;
+    gp_image_stats st = GP_IMAGE_STATS_INIT;
     GPT_OK(gp_image_compute_stats(img, &st));
     const float *px = gp_image_pixels_const(img);
     const uint8_t *q = gp_inkmap_data_const(m);
@@ -149,7 +149,7 @@ GP_TEST(evaluate_fit_is_optimal)
             double e[5];
             memcpy(e, gp_solution_exposures(fit), sizeof e);
             e[t] += sign * 0.02;
-            gp_metrics m;
+            gp_metrics m = GP_METRICS_INIT;
             GPT_OK(gp_metrics_compute(ctx, img, g, a, gp_solution_inkmap(opt), e, &m));
             GPT_CHECK_MSG(m.rmse_per_frame[t] >= mf->rmse_per_frame[t] - 1e-7, "%.9f < %.9f",
                           m.rmse_per_frame[t], mf->rmse_per_frame[t]);
@@ -183,7 +183,7 @@ GP_TEST(sizes_differ)
     GPT_CHECK(s == NULL);
     GPT_CHECK(strstr(gp_ctx_last_error(ctx), "sizes differ") != NULL);
     double e[4] = {0, 0, 0, 0};
-    gp_metrics mm;
+    gp_metrics mm = GP_METRICS_INIT;
     GPT_CHECK(gp_metrics_compute(ctx, img, g, a, m, e, &mm) == GP_ERR_INVALID_ARG);
     gp_inkmap_destroy(m);
     GPT_OK(gp_inkmap_create(ctx, 4, 3, &m));

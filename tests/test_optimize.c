@@ -145,7 +145,7 @@ paper_reference(const gp_image *img, const gp_gamut *g, const gp_appearance *app
     const gp_gamut_levels *lv = gp_gamut_get_levels(g);
     size_t n = (size_t)gp_image_width(img) * (size_t)gp_image_height(img);
     const float *px = gp_image_pixels_const(img);
-    gp_image_stats st;
+    gp_image_stats st = GP_IMAGE_STATS_INIT;
     GPT_OK(gp_image_compute_stats(img, &st));
     double key = st.key, s[GP__MAX_FRAMES], best_s[GP__MAX_FRAMES];
     double s_min = log2(0.1 * key / st.y_min_nonzero), s_max = log2(0.9 * key / st.y_max);
@@ -383,7 +383,7 @@ GP_TEST(fitted_schedule_beats_paper)
             GPT_CHECK(e[t] <= e[t - 1]);
         /* Eq. 1 never rises under our steps */
         for (int k = 1; k < gp_solution_iteration_count(ours); k++) {
-            gp_iteration p, c;
+            gp_iteration p = GP_ITERATION_INIT, c = GP_ITERATION_INIT;
             GPT_OK(gp_solution_iteration(ours, k - 1, &p));
             GPT_OK(gp_solution_iteration(ours, k, &c));
             GPT_CHECK(c.objective <= p.objective);

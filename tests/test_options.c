@@ -202,11 +202,13 @@ GP_TEST(report_sources)
 
     /* the reader fills only the fields the caller's struct has */
     gp_report_info info = GP_REPORT_INFO_INIT;
+    gp_viewing_config viewing = GP_VIEWING_INIT;
+    info.viewing = &viewing;
     info.exposure_count = -7;
     info.size = SIZE_BEFORE(gp_report_info, exposure_count);
     GPT_OK(gp_report_read(s.ctx, json, &info));
     GPT_CHECK(info.exposure_count == -7);
-    GPT_CHECK(info.viewing.frames == 3);
+    GPT_CHECK(viewing.frames == 3);
     GPT_CHECK(info.size == SIZE_BEFORE(gp_report_info, exposure_count));
     gp_report_info_clear(s.ctx, &info);
     info = (gp_report_info)GP_REPORT_INFO_INIT;

@@ -177,7 +177,7 @@ GP_TEST(real_files)
             /* ImageMagick's all-zero PRIMARIES line means none. */
             GPT_CHECK(info->has_chromaticities == 0);
         }
-        gp_image_stats s;
+        gp_image_stats s = GP_IMAGE_STATS_INIT;
         GPT_OK(gp_image_compute_stats(img, &s));
         GPT_CHECK_MSG(s.y_max > 0.5 && s.key > 0.01 && s.key < s.y_max, "%s: key %g max %g",
                       e->d_name, s.key, s.y_max);

@@ -64,7 +64,7 @@ read_exact(const char *path, void *data, size_t size)
 static float *
 display_grey(const gp_image *img, double stops)
 {
-    gp_image_stats st;
+    gp_image_stats st = GP_IMAGE_STATS_INIT;
     GPT_OK(gp_image_compute_stats(img, &st));
     size_t n = (size_t)gp_image_width(img) * (size_t)gp_image_height(img);
     const float *px = gp_image_pixels_const(img);
@@ -340,7 +340,7 @@ GP_TEST(grey_scores_low_print_high)
         d[i * 4] = d[i * 4 + 1] = d[i * 4 + 2] = 128;
         d[i * 4 + 3] = 255;
     }
-    gp_metrics mg, mp;
+    gp_metrics mg = GP_METRICS_INIT, mp = GP_METRICS_INIT;
     GPT_OK(gp_metrics_compute(ctx, img, g, a, grey, s, &mg));
     GPT_OK(gp_metrics_compute(ctx, img, g, a, gp_solution_inkmap(sol), s, &mp));
     const gp_seen *sg = &mg.seen, *sp = &mp.seen, *so = &gp_solution_metrics(sol)->seen;
@@ -407,7 +407,7 @@ measure_pixels_with(gp_ctx *ctx, const gp_image *img, double key, const double *
         int32_t rows = h - y < per ? h - y : per;
         st = gp__measure_rows(m, rows, px + (size_t)y * (size_t)w * 3, ids + (size_t)y * (size_t)w);
     }
-    gp_metrics metrics;
+    gp_metrics metrics = GP_METRICS_INIT;
     if (st == GP_OK)
         st = gp__measure_end(m, &metrics);
     else
@@ -596,7 +596,7 @@ GP_TEST(conventional_print_shows_few)
         }
         d[i * 4 + 3] = 255;
     }
-    gp_metrics mc;
+    gp_metrics mc = GP_METRICS_INIT;
     GPT_OK(gp_metrics_compute(ctx, img, g, a, conv, gp_solution_exposures(sol), &mc));
     const gp_seen *sc = &mc.seen, *so = &gp_solution_metrics(sol)->seen;
     fprintf(stderr,

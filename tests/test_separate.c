@@ -65,7 +65,7 @@ GP_TEST(tiff_forms_read_back)
             cfg.tiff_lzw = form; /* both compressions */
             cfg.dpi = 360;
             cfg.white_alternate[0] = 0.25;
-            gp_separation_info info;
+            gp_separation_info info = GP_SEPARATION_INFO_INIT;
             const char *path = gpt_tmp("job.tif");
             GPT_OK(gp_separate_inkmap(ctx, m, path, &cfg, &info));
             sep_tiff t;
@@ -134,7 +134,7 @@ GP_TEST(coverage_limit)
     cmsCloseProfile(h);
     const char *path = gpt_tmp("job.tif");
     gp_separate_config cfg = GP_SEPARATE_INIT;
-    gp_separation_info info;
+    gp_separation_info info = GP_SEPARATION_INFO_INIT;
     GPT_OK(gp_separate_inkmap(ctx, m, path, &cfg, &info));
     GPT_NEAR(info.tac_detected_percent, detected, 1e-9);
     GPT_NEAR(info.tac_percent, detected, 1e-9);
@@ -249,7 +249,7 @@ GP_TEST(pdf_is_streamed_with_bleed)
     cfg.width_mm = 40 * 25.4 / 100;                /* 100 dpi */
     cfg.bleed_mm = 0.5;                            /* ceil(1.97) = 2 pixels */
     cfg.title = "M\xc3\xbcnchen \xf0\x9f\x8c\x87"; /* a text string beyond ASCII */
-    gp_separation_info info;
+    gp_separation_info info = GP_SEPARATION_INFO_INIT;
     GPT_OK(gp_separate_inkmap(ctx, m, job, &cfg, &info));
     GPT_NEAR(info.dpi, 100, 1e-9);
     GPT_NEAR(info.bleed_mm, 2 * 25.4 / 100, 1e-9);

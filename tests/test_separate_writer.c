@@ -143,7 +143,8 @@ check_three_ways(const gp_separate_config *cfg, const char *suffix)
     snprintf(file, sizeof file, "%s%s", gpt_tmp("file"), suffix);
     snprintf(strips, sizeof strips, "%s%s", gpt_tmp("strips"), suffix);
     GPT_OK(gp_inkmap_write(ctx, m, inks));
-    gp_separation_info iw, iff, is;
+    gp_separation_info iw = GP_SEPARATION_INFO_INIT, iff = GP_SEPARATION_INFO_INIT,
+                       is = GP_SEPARATION_INFO_INIT;
     GPT_OK(gp_separate_inkmap(ctx, m, whole, cfg, &iw));
     GPT_OK(gp_separate_file(ctx, inks, file, cfg, &iff));
     GPT_OK(write_in_strips(ctx, m, strips, cfg, &is));
@@ -231,8 +232,9 @@ GP_TEST(abort_leaves_no_file)
         GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == 1);
 
         /* committed one row short: refused, and nothing replaced */
-        gp_separation_info info;
+        gp_separation_info info = GP_SEPARATION_INFO_INIT;
         memset(&info, 0x5a, sizeof info);
+        info.size = sizeof info;
         GPT_OK(gp_separation_writer_open(ctx, job, 40, 100, NULL, &w));
         GPT_OK(gp_separation_writer_write(w, 99, inks));
         GPT_CHECK(gp_separation_writer_close(w, 1, &info) == GP_ERR_INVALID_ARG);
@@ -272,7 +274,7 @@ GP_TEST(held_context_keeps_the_file_until_commit)
     GPT_OK(gp_separate_inkmap(ctx, m, whole, NULL, NULL));
 
     gp_ctx_hold_outputs(ctx);
-    gp_separation_info info;
+    gp_separation_info info = GP_SEPARATION_INFO_INIT;
     GPT_OK(write_in_strips(ctx, m, job, NULL, &info));
     GPT_CHECK(info.pixels == 50 * 90);
     GPT_CHECK(!gpt_file_exists(job));

@@ -94,6 +94,10 @@ typedef struct gp_press_params {
 
 /** Fills `params` with the defaults of docs/virtual-press.md. */
 GP_API void gp_press_params_default(gp_press_params *params);
+/** The versioned form of gp_press_params_default: the first `size` bytes of *x get the
+ * defaults and its size is `size`; pass sizeof *x. GP_ERR_INVALID_ARG for NULL or a size that
+ * covers no field or exceeds this library's. */
+GP_API gp_status gp_press_params_init(gp_press_params *x, size_t size);
 /**
  * Reads "name = value" lines over `params` (filled by gp_press_params_default first; "#"
  * starts a comment; three-valued parameters take one or three numbers), as docs/virtual-press.md

@@ -40,12 +40,23 @@ typedef struct gp_image_info {
 
 /** Summary statistics of an image's luminance Y = Rec.709 weights of linear RGB. */
 typedef struct gp_image_stats {
+    size_t size;          /**< sizeof(gp_image_stats), set by GP_IMAGE_STATS_INIT */
     double key;           /**< exp(mean(log(1e-5 + Y))) over all pixels (Dong 2012, Sec. 3.3) */
     double y_max;         /**< largest Y */
     double y_min_nonzero; /**< smallest Y > 0; 0 if none */
     double range_stops;   /**< log2(y_max / y_min_nonzero); 0 if no pixel is > 0 */
     double mean_rgb[3];   /**< mean of each channel */
 } gp_image_stats;
+
+#define GP_IMAGE_STATS_INIT                                                                        \
+    {                                                                                              \
+        .size = sizeof(gp_image_stats)                                                             \
+    }
+
+/** The versioned form of GP_IMAGE_STATS_INIT: sets the first `size` bytes of *x to the
+ * defaults and its size to `size`; pass sizeof *x. GP_ERR_INVALID_ARG for NULL or a size
+ * that covers no field or exceeds this library's. */
+GP_API gp_status gp_image_stats_init(gp_image_stats *x, size_t size);
 
 /** Options for gp_image_write. Initialize with GP_WRITE_OPTIONS_INIT. */
 typedef struct gp_write_options {
@@ -63,8 +74,14 @@ typedef struct gp_write_options {
 
 #define GP_WRITE_OPTIONS_INIT                                                                      \
     {                                                                                              \
-        sizeof(gp_write_options), GP_FORMAT_UNKNOWN, 0.0, 0, 0, NULL                               \
+        .size = sizeof(gp_write_options), .format = GP_FORMAT_UNKNOWN                              \
     }
+
+/** The versioned form of GP_WRITE_OPTIONS_INIT, for a language without C's initializers or a
+ * program that wants the library's defaults: sets the first `size` bytes of *x to the defaults and
+ * its size to `size`. Pass sizeof *x, the layout the program was built with. GP_ERR_INVALID_ARG for
+ * NULL or a size that covers no field or exceeds this library's. */
+GP_API gp_status gp_write_options_init(gp_write_options *x, size_t size);
 
 /**
  * Creates a black image of width x height pixels. Checks the size against the context's limits
@@ -214,7 +231,8 @@ GP_API gp_status gp_image_writer_write(gp_image_writer *writer, int32_t rows, co
  */
 GP_API gp_status gp_image_writer_close(gp_image_writer *writer, int commit);
 
-/** Luminance statistics of the image (see gp_image_stats). */
+/** Luminance statistics of the image (see gp_image_stats): the fields `out`'s size covers
+ * (GP_IMAGE_STATS_INIT). Errors: GP_ERR_INVALID_ARG. */
 GP_API gp_status gp_image_compute_stats(const gp_image *image, gp_image_stats *out);
 
 /** The Rec.709 luminance of a linear RGB colour. */

@@ -58,8 +58,15 @@ typedef struct gp_optimize_config {
 
 #define GP_OPTIMIZE_INIT                                                                           \
     {                                                                                              \
-        sizeof(gp_optimize_config), GP_METHOD_DEFAULT, 10, 0, GP_INIT_SWEEP, 1.0, 5, 0.25          \
+        .size = sizeof(gp_optimize_config), .method = GP_METHOD_DEFAULT, .iterations = 10,         \
+        .init = GP_INIT_SWEEP, .percentile = 1.0, .neighbours = 5, .bin_stops = 0.25               \
     }
+
+/** The versioned form of GP_OPTIMIZE_INIT, for a language without C's initializers or a program
+ * that wants the library's defaults: sets the first `size` bytes of *x to the defaults
+ * and its size to `size`. Pass sizeof *x, the layout the program was built with.
+ * GP_ERR_INVALID_ARG for NULL or a size that covers no field or exceeds this library's. */
+GP_API gp_status gp_optimize_config_init(gp_optimize_config *x, size_t size);
 
 /**
  * The print as a viewer sees it, frame by frame (docs/seen.md). Each frame's simulated print is
@@ -99,6 +106,7 @@ typedef struct gp_seen {
 
 /** The measures of a print: Eq. 1 and its kin, and the print as seen. */
 typedef struct gp_metrics {
+    size_t size;                /**< sizeof(gp_metrics), set by GP_METRICS_INIT */
     int frames;                 /**< T */
     double rmse;                /**< over all pixels, frames and channels (Eq. 1 as RMS) */
     double rmse_per_frame[256]; /**< the same per frame, [0, frames) */
@@ -109,6 +117,16 @@ typedef struct gp_metrics {
                                      over all frames, as a fraction of those pairs */
     gp_seen seen;               /**< the print as a viewer sees it: the headline measures */
 } gp_metrics;
+
+#define GP_METRICS_INIT                                                                            \
+    {                                                                                              \
+        .size = sizeof(gp_metrics)                                                                 \
+    }
+
+/** The versioned form of GP_METRICS_INIT: sets the first `size` bytes of *x to the
+ * defaults and its size to `size`; pass sizeof *x. GP_ERR_INVALID_ARG for NULL or a size
+ * that covers no field or exceeds this library's. */
+GP_API gp_status gp_metrics_init(gp_metrics *x, size_t size);
 
 /** Wall-clock seconds of the stages of gp_optimize or gp_evaluate. */
 typedef struct gp_timing {
@@ -122,11 +140,22 @@ typedef struct gp_timing {
 
 /** One iteration of the optimization, after its ink and exposure steps. */
 typedef struct gp_iteration {
+    size_t size;             /**< sizeof(gp_iteration), set by GP_ITERATION_INIT */
     double objective;        /**< Eq. 1: the sum of squared errors over pixels, frames and
                                   channels (on the colour table's cells in the fast path) */
     double rmse;             /**< sqrt(objective / (pixels * frames * 3)) */
     const double *exposures; /**< frames values, in stops. Borrowed from the solution. */
 } gp_iteration;
+
+#define GP_ITERATION_INIT                                                                          \
+    {                                                                                              \
+        .size = sizeof(gp_iteration)                                                               \
+    }
+
+/** The versioned form of GP_ITERATION_INIT: sets the first `size` bytes of *x to the
+ * defaults and its size to `size`; pass sizeof *x. GP_ERR_INVALID_ARG for NULL or a size
+ * that covers no field or exceeds this library's. */
+GP_API gp_status gp_iteration_init(gp_iteration *x, size_t size);
 
 /** The result of gp_optimize or gp_evaluate: an ink map, exposures, measures. */
 typedef struct gp_solution gp_solution;
@@ -213,7 +242,8 @@ GP_API const gp_optimize_config *gp_solution_config(const gp_solution *solution)
 GP_API int gp_solution_exposures_given(const gp_solution *solution);
 /** The number of iterations run (0 for gp_evaluate). */
 GP_API int gp_solution_iteration_count(const gp_solution *solution);
-/** Iteration i, 0-based; GP_ERR_INVALID_ARG if out of range. */
+/** Iteration i, 0-based, into the fields `out`'s size covers (GP_ITERATION_INIT);
+ * GP_ERR_INVALID_ARG if out of range. */
 GP_API gp_status gp_solution_iteration(const gp_solution *solution, int i, gp_iteration *out);
 /** The index of the iteration whose state was kept (the lowest objective); -1 if none. */
 GP_API int gp_solution_best_iteration(const gp_solution *solution);
@@ -229,7 +259,8 @@ GP_API gp_status gp_exposures_initial(gp_ctx *ctx, const gp_image *image, int fr
 
 /**
  * The measures of an ink map against `image` at the given exposures (gp_solution_metrics of
- * gp_evaluate holds the same). Errors: GP_ERR_INVALID_ARG, GP_ERR_NOMEM.
+ * gp_evaluate holds the same), into the fields `out`'s size covers (GP_METRICS_INIT).
+ * Errors: GP_ERR_INVALID_ARG, GP_ERR_NOMEM.
  */
 GP_API gp_status gp_metrics_compute(gp_ctx *ctx, const gp_image *image, const gp_gamut *gamut,
                                     const gp_appearance *appearance, const gp_inkmap *inkmap,

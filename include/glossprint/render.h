@@ -98,8 +98,14 @@ typedef struct gp_compose_options {
 
 #define GP_COMPOSE_INIT                                                                            \
     {                                                                                              \
-        sizeof(gp_compose_options), 0.25, 0.0                                                      \
+        .size = sizeof(gp_compose_options), .diff_max = 0.25                                       \
     }
+
+/** The versioned form of GP_COMPOSE_INIT, for a language without C's initializers or a program
+ * that wants the library's defaults: sets the first `size` bytes of *x to the defaults
+ * and its size to `size`. Pass sizeof *x, the layout the program was built with.
+ * GP_ERR_INVALID_ARG for NULL or a size that covers no field or exceeds this library's. */
+GP_API gp_status gp_compose_options_init(gp_compose_options *x, size_t size);
 
 /**
  * Composes one frame side by side: the target exposure, the simulated print, and their
@@ -146,8 +152,14 @@ typedef struct gp_animation_options {
 
 #define GP_ANIMATION_INIT                                                                          \
     {                                                                                              \
-        sizeof(gp_animation_options), 100, 1, 0, 90.0f, NULL                                       \
+        .size = sizeof(gp_animation_options), .frame_ms = 100, .sweep = 1, .quality = 90.0f        \
     }
+
+/** The versioned form of GP_ANIMATION_INIT, for a language without C's initializers or a program
+ * that wants the library's defaults: sets the first `size` bytes of *x to the defaults
+ * and its size to `size`. Pass sizeof *x, the layout the program was built with.
+ * GP_ERR_INVALID_ARG for NULL or a size that covers no field or exceeds this library's. */
+GP_API gp_status gp_animation_options_init(gp_animation_options *x, size_t size);
 
 /**
  * Writes linear frames (all of one size) as an animated WebP through libwebp's animation

@@ -33,8 +33,14 @@ typedef struct gp_report_source {
 
 #define GP_REPORT_SOURCE_INIT                                                                      \
     {                                                                                              \
-        sizeof(gp_report_source), NULL, NULL, NULL, NULL, NULL, NULL, 0.0, 0.0, NULL               \
+        .size = sizeof(gp_report_source)                                                           \
     }
+
+/** The versioned form of GP_REPORT_SOURCE_INIT, for a language without C's initializers or a
+ * program that wants the library's defaults: sets the first `size` bytes of *x to the defaults and
+ * its size to `size`. Pass sizeof *x, the layout the program was built with. GP_ERR_INVALID_ARG for
+ * NULL or a size that covers no field or exceeds this library's. */
+GP_API gp_status gp_report_source_init(gp_report_source *x, size_t size);
 
 /**
  * Writes the report JSON, atomically ("-": standard output). Its top level has exactly the keys
@@ -62,18 +68,21 @@ GP_API gp_status gp_report_read_exposures(gp_ctx *ctx, const char *path, double 
  * Initialize with GP_REPORT_INFO_INIT; free what it holds with gp_report_info_clear.
  */
 typedef struct gp_report_info {
-    size_t size;               /**< sizeof(gp_report_info), set by GP_REPORT_INFO_INIT */
-    gp_viewing_config viewing; /**< "viewing" over GP_VIEWING_INIT: a field the report lacks
-                                    keeps its default; viewing.probe_path is probe_path */
-    char *probe_path;          /**< the viewing's light probe, found as below; NULL: none */
-    char *gamut_path;          /**< "gamut.path", found as below; NULL: the virtual press */
-    int gamut_levels;          /**< "gamut.levels" of the virtual press (four equal counts);
-                                    16 if the report gives none */
-    char *input_path;          /**< "input.path", found as below; NULL if the report has none */
-    gp_init_rule init;         /**< "method.init": GP_INIT_MINMAX (also when absent),
-                                    GP_INIT_PERCENTILE or GP_INIT_SWEEP */
-    double percentile;         /**< "method.percentile"; 1 if absent */
-    int exposure_count;        /**< how many "exposures"; 0 if the report has none */
+    size_t size;                /**< sizeof(gp_report_info), set by GP_REPORT_INFO_INIT */
+    gp_viewing_config *viewing; /**< where "viewing" goes (NULL: nowhere), over GP_VIEWING_INIT:
+                                     a field the report lacks keeps its default. Borrowed; the
+                                     fields its own size covers are written, and its probe_path
+                                     is probe_path. Held by pointer so that each struct grows on
+                                     its own. */
+    char *probe_path;           /**< the viewing's light probe, found as below; NULL: none */
+    char *gamut_path;           /**< "gamut.path", found as below; NULL: the virtual press */
+    int gamut_levels;           /**< "gamut.levels" of the virtual press (four equal counts);
+                                     16 if the report gives none */
+    char *input_path;           /**< "input.path", found as below; NULL if the report has none */
+    gp_init_rule init;          /**< "method.init": GP_INIT_MINMAX (also when absent),
+                                     GP_INIT_PERCENTILE or GP_INIT_SWEEP */
+    double percentile;          /**< "method.percentile"; 1 if absent */
+    int exposure_count;         /**< how many "exposures"; 0 if the report has none */
     double exposures[GP_MAX_FRAMES]; /**< the print's exposures in stops */
     char *inkmap_path; /**< "inkmap.path", found as below; NULL if the report has none */
     char inkmap_sha256[GP_SHA256_HEX_SIZE]; /**< "inkmap.sha256" (64 lowercase hexadecimal
@@ -82,12 +91,15 @@ typedef struct gp_report_info {
 
 #define GP_REPORT_INFO_INIT                                                                        \
     {                                                                                              \
-        sizeof(gp_report_info), GP_VIEWING_INIT, NULL, NULL, 16, NULL, GP_INIT_MINMAX, 1.0, 0,     \
-            {0}, NULL,                                                                             \
-        {                                                                                          \
-            0                                                                                      \
-        }                                                                                          \
+        .size = sizeof(gp_report_info), .gamut_levels = 16, .init = GP_INIT_MINMAX,                \
+        .percentile = 1.0                                                                          \
     }
+
+/** The versioned form of GP_REPORT_INFO_INIT, for a language without C's initializers or a program
+ * that wants the library's defaults: sets the first `size` bytes of *x to the defaults
+ * and its size to `size`. Pass sizeof *x, the layout the program was built with.
+ * GP_ERR_INVALID_ARG for NULL or a size that covers no field or exceeds this library's. */
+GP_API gp_status gp_report_info_init(gp_report_info *x, size_t size);
 
 /**
  * Reads a report JSON (gp_report_write's; "-": standard input): its viewing, gamut, input,
@@ -134,9 +146,14 @@ typedef struct gp_report_html_source {
 
 #define GP_REPORT_HTML_INIT                                                                        \
     {                                                                                              \
-        sizeof(gp_report_html_source), NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL, 0.0,  \
-            NULL, NULL, NULL, NULL, 0                                                              \
+        .size = sizeof(gp_report_html_source)                                                      \
     }
+
+/** The versioned form of GP_REPORT_HTML_INIT, for a language without C's initializers or a program
+ * that wants the library's defaults: sets the first `size` bytes of *x to the defaults
+ * and its size to `size`. Pass sizeof *x, the layout the program was built with.
+ * GP_ERR_INVALID_ARG for NULL or a size that covers no field or exceeds this library's. */
+GP_API gp_status gp_report_html_source_init(gp_report_html_source *x, size_t size);
 
 /**
  * Writes one self-contained HTML file (everything embedded, nothing fetched): the input as a

@@ -74,15 +74,23 @@ typedef struct gp_separate_config {
 
 #define GP_SEPARATE_INIT                                                                           \
     {                                                                                              \
-        sizeof(gp_separate_config), GP_SEPARATE_AUTO, NULL, NULL, 1, 1, 0, 8, 0, 0, 0, NULL, NULL, \
-            {0, 0, 0, 0}, 0, GP_SEPARATE_TIFF_PHOTOSHOP, 0, NULL, NULL                             \
+        .size = sizeof(gp_separate_config), .format = GP_SEPARATE_AUTO, .intent = 1,               \
+        .black_point_compensation = 1, .bits = 8, .tiff_form = GP_SEPARATE_TIFF_PHOTOSHOP          \
     }
+
+/** The versioned form of GP_SEPARATE_INIT, for a language without C's initializers or a program
+ * that wants the library's defaults: sets the first `size` bytes of *x to the defaults
+ * and its size to `size`. Pass sizeof *x, the layout the program was built with.
+ * GP_ERR_INVALID_ARG for NULL or a size that covers no field or exceeds this library's. */
+GP_API gp_status gp_separate_config_init(gp_separate_config *x, size_t size);
 
 /**
  * What a separation did: the transform's parameters (so a chart printed to measure a gamut can
  * go through the same path) and what the coverage limit changed. Filled by gp_separate_*.
  */
 typedef struct gp_separation_info {
+    size_t size; /**< sizeof(gp_separation_info), set by GP_SEPARATION_INFO_INIT: the library
+                      fills the fields it covers */
     gp_separate_format format;
     char ink_profile[512];       /**< path, or "*sRGB" for the built-in */
     char ink_description[256];   /**< the profile's description tag */
@@ -120,6 +128,16 @@ typedef struct gp_separation_info {
     double proof_metal; /**< the bare metal's reflectance in the proof, linear, relative to the
                              white's (0.2) */
 } gp_separation_info;
+
+#define GP_SEPARATION_INFO_INIT                                                                    \
+    {                                                                                              \
+        .size = sizeof(gp_separation_info)                                                         \
+    }
+
+/** The versioned form of GP_SEPARATION_INFO_INIT: sets the first `size` bytes of *x to the
+ * defaults and its size to `size`; pass sizeof *x. GP_ERR_INVALID_ARG for NULL or a size
+ * that covers no field or exceeds this library's. */
+GP_API gp_status gp_separation_info_init(gp_separation_info *x, size_t size);
 
 /**
  * Separates an ink map file (a TIFF of 8- or 16-bit r, g, b, white samples, as gp_inkmap_write

@@ -91,9 +91,17 @@ typedef struct gp_viewing_config {
 
 #define GP_VIEWING_INIT                                                                            \
     {                                                                                              \
-        sizeof(gp_viewing_config), GP_SCENARIO_LIGHT, 20, 45.0, 45.0, 0.0, 45.0, {1, 1, 1}, 0.01,  \
-            {1, 1, 1}, NULL, 0.0, GP_NORMALIZE_WHITE, 1, 1, 0, {0}, 0.0, 0.0                       \
+        .size = sizeof(gp_viewing_config), .scenario = GP_SCENARIO_LIGHT, .frames = 20,            \
+        .view_angle_deg = 45.0, .separation_deg = 45.0, .half_angle_max_deg = 45.0,                \
+        .light_rgb = {1, 1, 1}, .ambient_ratio = 0.01, .ambient_rgb = {1, 1, 1},                   \
+        .normalize = GP_NORMALIZE_WHITE, .half_angle_min_auto = 1, .half_angles_auto = 1           \
     }
+
+/** The versioned form of GP_VIEWING_INIT, for a language without C's initializers or a program
+ * that wants the library's defaults: sets the first `size` bytes of *x to the defaults
+ * and its size to `size`. Pass sizeof *x, the layout the program was built with.
+ * GP_ERR_INVALID_ARG for NULL or a size that covers no field or exceeds this library's. */
+GP_API gp_status gp_viewing_config_init(gp_viewing_config *x, size_t size);
 
 typedef struct gp_viewing gp_viewing;
 

@@ -212,6 +212,21 @@ gp__options_prefix(void *dst, const void *src, size_t full)
     return true;
 }
 
+bool
+gp__output_size_ok(size_t given, size_t full)
+{
+    return given > sizeof given && given <= full;
+}
+
+void
+gp__output_copy(void *dst, const void *src)
+{
+    size_t given;
+    memcpy(&given, dst, sizeof given);
+    memcpy(dst, src, given);
+    memcpy(dst, &given, sizeof given);
+}
+
 gp_status
 gp_ctx_create(const gp_ctx_config *config, gp_ctx **out)
 {

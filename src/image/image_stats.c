@@ -111,7 +111,7 @@ gp__luma_percentile(const uint64_t *hist, uint64_t total, double p)
 gp_status
 gp_image_compute_stats(const gp_image *image, gp_image_stats *out)
 {
-    if (!image || !out)
+    if (!image || !out || !gp__output_size_ok(out->size, sizeof *out))
         return GP_ERR_INVALID_ARG;
     gp__stats_acc acc;
     gp__stats_init(&acc);
@@ -119,6 +119,8 @@ gp_image_compute_stats(const gp_image *image, gp_image_stats *out)
     for (size_t i = 0; i < n; i++)
         add_pixel(&acc, image->rgb + 3 * i);
     acc.pixels = (uint64_t)n;
-    gp__stats_finish(&acc, out);
+    gp_image_stats full = GP_IMAGE_STATS_INIT;
+    gp__stats_finish(&acc, &full);
+    gp__output_copy(out, &full);
     return GP_OK;
 }

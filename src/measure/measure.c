@@ -413,6 +413,7 @@ gp__measure_end(gp__measure *m, gp_metrics *out)
     const double n = (double)m->width * (double)m->height;
     const double inner = (double)(m->width - 2 * m->pad) * (double)(m->height - 2 * m->pad);
     memset(out, 0, sizeof *out);
+    out->size = sizeof *out;
     out->frames = frames;
     gp_seen *seen = &out->seen;
     *seen = m->seen;

@@ -78,6 +78,7 @@ solution_new(gp_ctx *ctx, int frames, int cap, gp_solution **out)
     s->ctx = ctx;
     s->frames = frames;
     s->best = -1;
+    s->metrics.size = sizeof s->metrics;
     s->config = (gp_optimize_config)GP_OPTIMIZE_INIT;
     if (cap > 0) {
         s->iter_objective = gp__alloc_array(ctx, (size_t)cap, sizeof(double));
@@ -534,9 +535,15 @@ gp_solution_iteration(const gp_solution *solution, int i, gp_iteration *out)
     if (i < 0 || i >= solution->iter_count)
         return gp__fail(solution->ctx, GP_ERR_INVALID_ARG, NULL,
                         "iteration %d of %d does not exist", i, solution->iter_count);
-    out->objective = solution->iter_objective[i];
-    out->rmse = solution->iter_rmse[i];
-    out->exposures = solution->iter_exposures + (size_t)i * (size_t)solution->frames;
+    if (!out || !gp__output_size_ok(out->size, sizeof *out))
+        return gp__fail(solution->ctx, GP_ERR_INVALID_ARG, NULL,
+                        "gp_solution_iteration: bad arguments (initialize the iteration with "
+                        "GP_ITERATION_INIT)");
+    gp_iteration full = GP_ITERATION_INIT;
+    full.objective = solution->iter_objective[i];
+    full.rmse = solution->iter_rmse[i];
+    full.exposures = solution->iter_exposures + (size_t)i * (size_t)solution->frames;
+    gp__output_copy(out, &full);
     return GP_OK;
 }
 

@@ -98,10 +98,17 @@ gp_separation_info_write(gp_ctx *ctx, const gp_separation_info *info, const char
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, path,
                               "gp_separation_info_write: bad arguments")
                    : GP_ERR_INVALID_ARG;
+    if (!gp__output_size_ok(info->size, sizeof *info))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path,
+                        "gp_separation_info_write: bad arguments (initialize the info with "
+                        "GP_SEPARATION_INFO_INIT)");
+    /* What the caller's struct lacks (built against an older header) is written as zero. */
+    gp_separation_info full = GP_SEPARATION_INFO_INIT;
+    memcpy(&full, info, info->size);
     gp__atomic a;
     gp_status st = gp__atomic_begin(ctx, path, &a);
     if (st != GP_OK)
         return st;
-    write_json(a.fp, info, source_path, job_path);
+    write_json(a.fp, &full, source_path, job_path);
     return gp__atomic_commit(ctx, &a);
 }

@@ -189,6 +189,7 @@ resolve_config(gp_ctx *ctx, const char *out_path, const gp_separate_config *in,
                                     "Magenta, Yellow, Black): choose another",
                             name);
     memset(info, 0, sizeof *info);
+    info->size = sizeof *info;
     info->format = c->format;
     info->bits = c->bits;
     info->silver = c->silver != 0;
@@ -486,6 +487,14 @@ take_rows(gp_separation_writer *w, int32_t rows, const uint8_t *inks)
     return st;
 }
 
+/* A separation info whose size is not one of a gp_separation_info. */
+static gp_status
+bad_info(gp_ctx *ctx, const char *path, const char *call)
+{
+    return gp__fail(ctx, GP_ERR_INVALID_ARG, path,
+                    "%s: bad arguments (initialize the info with GP_SEPARATION_INFO_INIT)", call);
+}
+
 gp_status
 gp_separate_file(gp_ctx *ctx, const char *inks_path, const char *out_path,
                  const gp_separate_config *config, gp_separation_info *info)
@@ -493,6 +502,8 @@ gp_separate_file(gp_ctx *ctx, const char *inks_path, const char *out_path,
     if (!ctx || !inks_path || !out_path)
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, out_path, "gp_separate_file: bad arguments")
                    : GP_ERR_INVALID_ARG;
+    if (info && !gp__output_size_ok(info->size, sizeof *info))
+        return bad_info(ctx, out_path, "gp_separate_file");
     gp_separation_writer *w = NULL;
     sep_source src;
     memset(&src, 0, sizeof src);
@@ -528,6 +539,8 @@ gp_separate_inkmap(gp_ctx *ctx, const gp_inkmap *inkmap, const char *out_path,
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, out_path,
                               "gp_separate_inkmap: bad arguments")
                    : GP_ERR_INVALID_ARG;
+    if (info && !gp__output_size_ok(info->size, sizeof *info))
+        return bad_info(ctx, out_path, "gp_separate_inkmap");
     gp_separation_writer *w = NULL;
     int32_t height = gp_inkmap_height(inkmap);
     gp_status st = writer_create(ctx, out_path, config, &w);
@@ -593,6 +606,10 @@ gp_separation_writer_close(gp_separation_writer *w, int commit, gp_separation_in
         return GP_OK;
     gp_ctx *ctx = w->ctx;
     gp_status st = GP_OK;
+    if (commit && info && !gp__output_size_ok(info->size, sizeof *info)) {
+        st = bad_info(ctx, w->sink.path, "gp_separation_writer_close");
+        commit = 0;
+    }
     if (commit) {
         st = w->sink.failed;
         if (st == GP_OK && w->sink.rows_done != w->job.height)
@@ -615,10 +632,12 @@ gp_separation_writer_close(gp_separation_writer *w, int commit, gp_separation_in
             st = gp__sep_proof_commit(w->proof);
     }
     if (st == GP_OK && commit && info) {
-        *info = w->info;
-        info->pixels = (uint64_t)w->job.width * (uint64_t)w->job.height;
-        info->pixels_limited = w->limited;
-        info->max_coverage_percent = w->most_coverage;
+        gp_separation_info full = w->info;
+        full.size = sizeof full;
+        full.pixels = (uint64_t)w->job.width * (uint64_t)w->job.height;
+        full.pixels_limited = w->limited;
+        full.max_coverage_percent = w->most_coverage;
+        gp__output_copy(info, &full);
     }
     writer_free(w);
     return st;

@@ -262,7 +262,7 @@ write_report(writer *w, const gp_report_source *src, const gp_solution *sol)
 
     open_block(w, "iterations", '[');
     for (int i = 0; i < gp_solution_iteration_count(sol); i++) {
-        gp_iteration it;
+        gp_iteration it = GP_ITERATION_INIT;
         if (gp_solution_iteration(sol, i, &it) != GP_OK)
             break;
         open_block(w, NULL, '{');

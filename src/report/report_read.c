@@ -238,7 +238,7 @@ get_path(const reader *r, json_object *o, const char *key, char **out)
 static gp_status
 read_viewing(const reader *r, json_object *vw, gp_report_info *info)
 {
-    gp_viewing_config *c = &info->viewing;
+    gp_viewing_config *c = info->viewing;
     int k = -1;
     double frames = -1;
     gp_status st = get_choice(r, vw, "scenario", "light", "tilt", &k);
@@ -380,11 +380,20 @@ gp_report_read(gp_ctx *ctx, const char *path, gp_report_info *info)
         return GP_ERR_INVALID_ARG;
     /* An output struct: the caller's size says how many of its fields to fill. */
     size_t given = info ? info->size : 0;
-    if (!path || given <= sizeof given || given > sizeof(gp_report_info))
+    if (!path || !gp__output_size_ok(given, sizeof(gp_report_info)))
         return gp__fail(ctx, GP_ERR_INVALID_ARG, path,
                         "gp_report_read: bad arguments (initialize the info with "
                         "GP_REPORT_INFO_INIT)");
+    /* The caller's viewing, if its struct has room for the pointer and gives one. */
+    gp_viewing_config *viewing =
+        given >= offsetof(gp_report_info, viewing) + sizeof info->viewing ? info->viewing : NULL;
+    if (viewing && !gp__output_size_ok(viewing->size, sizeof *viewing))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path,
+                        "gp_report_read: bad arguments (initialize the info's viewing with "
+                        "GP_VIEWING_INIT)");
     gp_report_info full = GP_REPORT_INFO_INIT;
+    gp_viewing_config full_viewing = GP_VIEWING_INIT;
+    full.viewing = &full_viewing;
     parsed p;
     gp_status st = parse_file(ctx, path, &p);
     if (st != GP_OK)
@@ -406,7 +415,11 @@ gp_report_read(gp_ctx *ctx, const char *path, gp_report_info *info)
     }
     /* The paths the caller's struct has no room for are not handed over. */
     clear_paths(ctx, &full, given, false);
-    full.viewing.probe_path = full.probe_path;
+    if (viewing) {
+        full_viewing.probe_path = full.probe_path;
+        gp__output_copy(viewing, &full_viewing);
+    }
+    full.viewing = viewing;
     memcpy(info, &full, given);
     info->size = given;
     return GP_OK;
@@ -419,8 +432,9 @@ gp_report_info_clear(gp_ctx *ctx, gp_report_info *info)
         return;
     size_t size = info->size < sizeof *info ? info->size : sizeof *info;
     clear_paths(ctx, info, size, true);
-    if (offsetof(gp_report_info, viewing) + sizeof info->viewing <= size)
-        info->viewing.probe_path = NULL;
+    if (offsetof(gp_report_info, viewing) + sizeof info->viewing <= size && info->viewing &&
+        info->viewing->size >= offsetof(gp_viewing_config, probe_path) + sizeof(char *))
+        info->viewing->probe_path = NULL;
 }
 
 /* ---- the exposures only ---- */
