@@ -68,9 +68,12 @@ struct gp_ctx {
     gp__held *held;
     size_t held_count, held_cap;
     /* The last light probe read, by its path: a viewing's probe is read once however many
-     * viewings name it (fitting a viewing makes several; "-" can be read only once) */
+     * viewings name it (fitting a viewing makes several; "-" can be read only once). Kept by
+     * probe.c, which leaves the function that frees it, so that the context calls no module
+     * above it. */
     char *probe_path;
-    gp_image *probe_image;
+    void *probe_image;
+    void (*probe_image_free)(void *image);
 };
 
 /* ---- option structs (ctx.c) ---- */
@@ -90,6 +93,12 @@ bool gp__output_size_ok(size_t given, size_t full);
  * (its size, checked by gp__output_size_ok) into it, keeping the caller's size, so that a
  * program built against an older, shorter header gets the fields it knows. */
 void gp__output_copy(void *dst, const void *src);
+
+/* ---- limits (ctx.c) ---- */
+
+/* Checks an image of width x height against the context's limits (sides, pixels, and its float
+ * RGB bytes); reports GP_ERR_LIMIT or BAD_INPUT naming `path`. */
+gp_status gp__ctx_check_image(gp_ctx *ctx, const char *path, int64_t width, int64_t height);
 
 /* ---- messages (ctx.c) ---- */
 

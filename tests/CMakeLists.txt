@@ -52,7 +52,11 @@ add_test(NAME gp.install.consumers
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(GP_CYCLE_CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_call_cycles.py
     --nm ${CMAKE_NM})
-add_test(NAME gp.core.no_call_cycles COMMAND ${GP_CYCLE_CHECK} $<TARGET_OBJECTS:gp_objects>
+# The library's folders are layers too (docs/design.md, "The pipeline"): none calls a later one.
+add_test(NAME gp.core.no_call_cycles
+         COMMAND ${GP_CYCLE_CHECK}
+                 --layers core,image,formats,appearance,measure,passes,optimize,render,report,press
+                 $<TARGET_OBJECTS:gp_objects>
          COMMAND_EXPAND_LISTS)
 add_test(NAME gp.cli.no_call_cycles COMMAND ${GP_CYCLE_CHECK} $<TARGET_OBJECTS:glossprint>
          COMMAND_EXPAND_LISTS)

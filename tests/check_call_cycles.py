@@ -4,7 +4,9 @@
 
 An edge a.o -> b.o means a.o leaves undefined a symbol that b.o defines (a call, or a use of
 its data). The graph is read from `nm` alone, so it sees what the linker sees, macros and
-inline functions aside. Usage: check_call_cycles.py [--nm NM] OBJECT...  (exit 1 on a cycle).
+inline functions aside. With --layers A,B,C the objects' folders (src/A/...) are layers from
+the bottom up, and a call from one layer to a later one fails too.
+Usage: check_call_cycles.py [--nm NM] [--layers A,B,...] OBJECT...  (exit 1 on a failure).
 """
 import argparse
 import os
@@ -61,6 +63,12 @@ def graph(nm, objects):
     return edges
 
 
+def layer_of(mod, order):
+    """The rank of a module's folder (src/measure/ssim.c -> measure), None outside the layers."""
+    parts = mod.split("/")
+    return order.get(parts[1]) if len(parts) > 2 and parts[0] == "src" else None
+
+
 def cycles(edges):
     """The strongly connected components of more than one module (Tarjan, iterative)."""
     index, low, on_stack, stack, found = {}, {}, set(), [], []
@@ -110,6 +118,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--nm", default=os.environ.get("NM", "nm"))
     parser.add_argument("--graph", action="store_true", help="print every edge")
+    parser.add_argument("--layers", help="folders from the bottom up, comma-separated")
     parser.add_argument("objects", nargs="+")
     args = parser.parse_args()
     edges = graph(args.nm, args.objects)
@@ -124,9 +133,20 @@ def main():
         for mod in component:
             for target in sorted(edges[mod] & inside):
                 print(f"  {mod} -> {target}")
-    if found:
+    inverted = []
+    if args.layers:
+        order = {name: rank for rank, name in enumerate(args.layers.split(","))}
+        for mod in sorted(edges):
+            for target in sorted(edges[mod]):
+                low, high = layer_of(mod, order), layer_of(target, order)
+                if low is not None and high is not None and high > low:
+                    inverted.append(f"{mod} -> {target}")
+        for edge in inverted:
+            print("call to a later layer: " + edge)
+    if found or inverted:
         return 1
-    print(f"no call cycle among {len(edges)} object files")
+    print(f"no call cycle among {len(edges)} object files" +
+          (f", none to a later layer of {args.layers}" if args.layers else ""))
     return 0
 
 

@@ -10,9 +10,8 @@
 #include "measure/ciede2000.h"
 #include "measure/measure.h"
 #include "measure/ssim.h"
-#include "passes/gather.h"
 #include "image/image.h"
-#include "passes/colors.h"
+#include "image/colors.h"
 
 #include <json-c/json.h>
 #include <math.h>

@@ -17,6 +17,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* How the context frees the probe image it keeps (gp_ctx_destroy). */
+static void
+free_probe_image(void *image)
+{
+    gp_image_destroy(image);
+}
+
 gp_status
 gp__probe_image_cached(gp_ctx *ctx, const char *path, const gp_image **out)
 {
@@ -34,9 +41,11 @@ gp__probe_image_cached(gp_ctx *ctx, const char *path, const gp_image **out)
         gp__free(ctx, copy);
         return st;
     }
-    gp_image_destroy(ctx->probe_image);
+    if (ctx->probe_image)
+        ctx->probe_image_free(ctx->probe_image);
     gp__free(ctx, ctx->probe_path);
     ctx->probe_image = img;
+    ctx->probe_image_free = free_probe_image;
     ctx->probe_path = copy;
     *out = img;
     return GP_OK;

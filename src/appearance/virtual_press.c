@@ -56,6 +56,18 @@ gp_press_params_default(gp_press_params *params)
     params->white_alpha = 0.2;
 }
 
+gp_status
+gp_press_params_init(gp_press_params *x, size_t size)
+{
+    if (!x || size <= sizeof(size_t) || size > sizeof *x)
+        return GP_ERR_INVALID_ARG;
+    gp_press_params defaults;
+    gp_press_params_default(&defaults);
+    memcpy(x, &defaults, size);
+    x->size = size;
+    return GP_OK;
+}
+
 /* Kubelka-Munk reflectance of a layer of scattering power sx and K/S = q over a background of
  * reflectance rg (Kubelka 1948, the hyperbolic solution). */
 static double

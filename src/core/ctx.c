@@ -228,6 +228,33 @@ gp__output_copy(void *dst, const void *src)
 }
 
 gp_status
+gp__ctx_check_image(gp_ctx *ctx, const char *path, int64_t width, int64_t height)
+{
+    const gp_ctx_config *c = &ctx->config;
+    if (width <= 0 || height <= 0)
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "invalid image size %lldx%lld",
+                        (long long)width, (long long)height);
+    if (width > c->max_width)
+        return gp__fail(ctx, GP_ERR_LIMIT, path, "width %lld exceeds the limit of %d",
+                        (long long)width, (int)c->max_width);
+    if (height > c->max_height)
+        return gp__fail(ctx, GP_ERR_LIMIT, path, "height %lld exceeds the limit of %d",
+                        (long long)height, (int)c->max_height);
+    /* Both sides are below 2^31, so the product fits in 64 bits. */
+    uint64_t pixels = (uint64_t)width * (uint64_t)height;
+    if (pixels > c->max_pixels)
+        return gp__fail(ctx, GP_ERR_LIMIT, path,
+                        "%lldx%lld is %llu pixels, more than the limit of %llu", (long long)width,
+                        (long long)height, (unsigned long long)pixels,
+                        (unsigned long long)c->max_pixels);
+    size_t bytes;
+    if (!gp__size_mul3((size_t)width, (size_t)height, 3 * sizeof(float), &bytes))
+        return gp__fail(ctx, GP_ERR_LIMIT, path, "%lldx%lld pixels overflow memory sizes",
+                        (long long)width, (long long)height);
+    return GP_OK;
+}
+
+gp_status
 gp_ctx_create(const gp_ctx_config *config, gp_ctx **out)
 {
     if (!out)

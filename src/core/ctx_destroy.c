@@ -10,7 +10,8 @@ gp_ctx_destroy(gp_ctx *ctx)
     if (!ctx)
         return;
     gp_ctx_discard_outputs(ctx);
-    gp_image_destroy(ctx->probe_image);
+    if (ctx->probe_image)
+        ctx->probe_image_free(ctx->probe_image);
     gp__free(ctx, ctx->probe_path);
     for (size_t i = 0; i < ctx->input_count; i++)
         gp__free(ctx, ctx->inputs[i].path);

@@ -7,7 +7,6 @@
 #include "internal.h"
 #include "checked.h"
 #include "core/input.h"
-#include "image/image.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -238,7 +237,7 @@ gp__input_read_fd(gp_ctx *ctx, const char *path, int fd, bool regular, uint64_t 
         /* The context's image limits, before any pixel is read, as a regular file's header
          * meets them in its decoder. */
         if (dims[0] > 0 && dims[1] > 0 &&
-            (st = gp__image_check_size(ctx, path, dims[0], dims[1])) != GP_OK)
+            (st = gp__ctx_check_image(ctx, path, dims[0], dims[1])) != GP_OK)
             break;
         if (total > max) {
             st = gp__fail(ctx, GP_ERR_LIMIT, path,

@@ -41,11 +41,3 @@ GP__STRUCT_INIT(gp_report_html_source, GP_REPORT_HTML_INIT)
 GP__STRUCT_INIT(gp_separate_config, GP_SEPARATE_INIT)
 GP__STRUCT_INIT(gp_separation_info, GP_SEPARATION_INFO_INIT)
 GP__STRUCT_INIT(gp_viewing_config, GP_VIEWING_INIT)
-
-gp_status
-gp_press_params_init(gp_press_params *x, size_t size)
-{
-    gp_press_params defaults;
-    gp_press_params_default(&defaults);
-    return init_prefix(x, size, &defaults, sizeof defaults);
-}

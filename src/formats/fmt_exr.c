@@ -21,7 +21,6 @@
 #include "formats/fmt_exr.h"
 #include "formats/source.h"
 #include "image/color.h"
-#include "image/image.h"
 #include "formats/exr_dwa.h"
 #include "formats/exr_select.h"
 
@@ -365,7 +364,7 @@ read_geometry(gp_ctx *ctx, const char *path, exr_context_t e, gp__exr_source *s,
     t->min_y = dw.min.y;
     t->width = (int64_t)dw.max.x - dw.min.x + 1;
     t->height = (int64_t)dw.max.y - dw.min.y + 1;
-    gp_status st = gp__image_check_size(ctx, path, t->width, t->height);
+    gp_status st = gp__ctx_check_image(ctx, path, t->width, t->height);
     if (st != GP_OK)
         return st;
     if (exr_get_display_window(e, part, &disp) == EXR_ERR_SUCCESS &&

@@ -20,7 +20,6 @@
 #include "formats/bytes.h"
 #include "formats/fmt_pfm.h"
 #include "formats/source.h"
-#include "image/image.h"
 
 #include <errno.h>
 #include <math.h>
@@ -170,7 +169,7 @@ read_header(gp_ctx *ctx, const char *path, const uint8_t *data, size_t len, uint
     /* The token ended at one whitespace byte (or the end); the pixels start right after it. */
     if (!gp__bytes_take(&r, 1))
         return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "truncated after the header: no pixel data");
-    gp_status st = gp__image_check_size(ctx, path, w, h);
+    gp_status st = gp__ctx_check_image(ctx, path, w, h);
     if (st != GP_OK)
         return st;
     size_t need;

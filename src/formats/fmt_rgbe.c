@@ -20,7 +20,6 @@
 #include "formats/fmt_rgbe.h"
 #include "formats/source.h"
 #include "image/color.h"
-#include "image/image.h"
 
 #include <errno.h>
 #include <math.h>
@@ -620,7 +619,7 @@ rgbe_header_read(gp_ctx *ctx, const char *path, const gp__source *src, rgbe_head
         st = read_header(ctx, path, &r, h);
     gp__free(ctx, owned);
     if (st == GP_OK)
-        st = gp__image_check_size(ctx, path, h->xres, h->yres);
+        st = gp__ctx_check_image(ctx, path, h->xres, h->yres);
     if (st != GP_OK)
         return st;
     const bool ymajor = (h->order & RGBE_YMAJOR) != 0;

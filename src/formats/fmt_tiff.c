@@ -9,7 +9,6 @@
 #include "formats/tiff_open.h"
 #include "checked.h"
 #include "formats/fmt_tiff.h"
-#include "image/image.h"
 
 /* A TIFF being written: its rows gathered into whole strips; Deflate's strips are encoded on
  * the threads (tiff_deflate.c), LZW's handed to libtiff whole. */
@@ -317,7 +316,7 @@ gp__tiff_in_open(gp_ctx *ctx, const char *path, uint64_t file_size, gp__tiff_in 
         st = gp__fail(ctx, GP_ERR_UNSUPPORTED, path,
                       "the TIFF is %s: an ink map is RGB with the white as an extra sample", model);
     if (st == GP_OK)
-        st = gp__image_check_size(ctx, path, f.width, f.height);
+        st = gp__ctx_check_image(ctx, path, f.width, f.height);
     size_t row_bytes = 0;
     if (st == GP_OK && !gp__size_mul3(f.width, f.samples, (size_t)f.bits / 8, &row_bytes))
         st = gp__fail(ctx, GP_ERR_LIMIT, path, "TIFF: image size overflows");

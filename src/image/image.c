@@ -9,37 +9,10 @@
 #include <string.h>
 
 gp_status
-gp__image_check_size(gp_ctx *ctx, const char *path, int64_t width, int64_t height)
-{
-    const gp_ctx_config *c = &ctx->config;
-    if (width <= 0 || height <= 0)
-        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "invalid image size %lldx%lld",
-                        (long long)width, (long long)height);
-    if (width > c->max_width)
-        return gp__fail(ctx, GP_ERR_LIMIT, path, "width %lld exceeds the limit of %d",
-                        (long long)width, (int)c->max_width);
-    if (height > c->max_height)
-        return gp__fail(ctx, GP_ERR_LIMIT, path, "height %lld exceeds the limit of %d",
-                        (long long)height, (int)c->max_height);
-    /* Both sides are below 2^31, so the product fits in 64 bits. */
-    uint64_t pixels = (uint64_t)width * (uint64_t)height;
-    if (pixels > c->max_pixels)
-        return gp__fail(ctx, GP_ERR_LIMIT, path,
-                        "%lldx%lld is %llu pixels, more than the limit of %llu", (long long)width,
-                        (long long)height, (unsigned long long)pixels,
-                        (unsigned long long)c->max_pixels);
-    size_t bytes;
-    if (!gp__size_mul3((size_t)width, (size_t)height, 3 * sizeof(float), &bytes))
-        return gp__fail(ctx, GP_ERR_LIMIT, path, "%lldx%lld pixels overflow memory sizes",
-                        (long long)width, (long long)height);
-    return GP_OK;
-}
-
-gp_status
 gp__image_new(gp_ctx *ctx, const char *path, int64_t width, int64_t height, gp_image **out)
 {
     *out = NULL;
-    gp_status st = gp__image_check_size(ctx, path, width, height);
+    gp_status st = gp__ctx_check_image(ctx, path, width, height);
     if (st != GP_OK)
         return st;
     gp_image *img = gp__calloc_array(ctx, 1, sizeof *img);
@@ -246,4 +219,20 @@ gp_image_resize(gp_ctx *ctx, const gp_image *src, int32_t width, int32_t height,
     }
     *out = dst;
     return GP_OK;
+}
+
+/* A strip of float RGB near this many bytes: a pass's buffers (about 60 bytes a pixel of a
+ * strip, with the measures' ring) then stay near the same size whatever the image's width. */
+#define STRIP_BYTES ((size_t)2 << 20)
+#define STRIP_MIN 8
+
+int32_t
+gp__strip_rows(int32_t width, int32_t height, int frames)
+{
+    (void)frames;
+    size_t w = (size_t)(width > 0 ? width : 1);
+    size_t rows = STRIP_BYTES / (w * 3 * sizeof(float));
+    if (rows < STRIP_MIN)
+        rows = STRIP_MIN;
+    return rows > (size_t)height ? (height > 0 ? height : 1) : (int32_t)rows;
 }

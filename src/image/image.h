@@ -23,10 +23,6 @@ struct gp_image {
 /* Rows [y0, y0 + rows) of an image in memory, as a gp_read_rows_fn (image: the gp_image). */
 gp_status gp__image_rows(void *image, int32_t y0, int32_t rows, float *rgb);
 
-/* Checks width x height against the context's limits; reports GP_ERR_LIMIT or BAD_INPUT
- * naming `path`. */
-gp_status gp__image_check_size(gp_ctx *ctx, const char *path, int64_t width, int64_t height);
-
 /* As gp_image_create, with `path` named in any error. */
 gp_status gp__image_new(gp_ctx *ctx, const char *path, int64_t width, int64_t height,
                         gp_image **out);
@@ -43,5 +39,9 @@ bool gp__has_posinf(const float *p, size_t pixels);
 /* Sets NaN and negative samples (and -Inf) to 0 and +Inf to max[c], adding each kind to
  * counts[0] (NaN), counts[1] (+Inf), counts[2] (negative). */
 void gp__repair_samples(float *p, size_t pixels, const float max[3], uint64_t counts[3]);
+
+/* The rows a strip holds: as many as keep a strip of float RGB near STRIP_BYTES (image.c), at least
+ * STRIP_MIN; the same for every path, so the passes do not depend on where rows come from. */
+int32_t gp__strip_rows(int32_t width, int32_t height, int frames);
 
 #endif /* GP_IMAGE_IMAGE_H */

@@ -15,7 +15,7 @@
 #include "measure/display_encode.h"
 #include "measure/measure.h"
 #include "measure/ssim.h"
-#include "passes/gather.h"
+#include "image/image.h"
 
 #include <math.h>
 #include <string.h>

@@ -6,7 +6,7 @@
 #define GP_MEASURE_MEASURE_H
 
 #include "internal.h"
-#include "passes/colors.h"
+#include "image/colors.h"
 
 /* Two HDR luminances are in a definite order when they differ by more than this fraction of
  * the larger (docs/design.md, "Measures"): the inversion rate (measure.c) counts

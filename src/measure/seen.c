@@ -10,7 +10,7 @@
  */
 #include "measure/seen.h"
 #include "measure/display_encode.h"
-#include "passes/colors.h"
+#include "image/colors.h"
 
 #include <math.h>
 #ifdef _OPENMP

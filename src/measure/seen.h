@@ -7,7 +7,7 @@
 #ifndef GP_SEEN_H
 #define GP_SEEN_H
 #include "measure/display_encode.h"
-#include "passes/colors.h"
+#include "image/colors.h"
 
 /* A frame is informative when at least this share of its target's pixels has a display
  * luminance strictly between DARK and LIGHT. */

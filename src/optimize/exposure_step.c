@@ -8,7 +8,7 @@
 #include "optimize/job.h"
 #include "optimize/exposure_step.h"
 #include "optimize/targets.h"
-#include "passes/colors.h"
+#include "image/colors.h"
 
 #include <float.h>
 #include <math.h>

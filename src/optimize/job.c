@@ -4,7 +4,7 @@
 #include "optimize/job.h"
 #include "optimize/srgb_table.h"
 #include "optimize/targets.h"
-#include "passes/colors.h"
+#include "image/colors.h"
 
 #include <math.h>
 

@@ -12,7 +12,7 @@
 #include "optimize/model.h"
 #include "optimize/nearest.h"
 #include "optimize/srgb_table.h"
-#include "passes/colors.h"
+#include "image/colors.h"
 
 /* The paper's seed fits its weights to all the neighbours (gp__lstsq). */
 _Static_assert(GP__MAX_NEIGHBOURS <= GP__LSTSQ_MAX, "the neighbours exceed gp__lstsq's columns");

@@ -7,7 +7,7 @@
  */
 #include "optimize/job.h"
 #include "image/image.h"
-#include "image/inkmap.h"
+#include "formats/inkmap.h"
 #include "measure/measure.h"
 #include "optimize/exposure_step.h"
 #include "optimize/ink_step.h"
@@ -20,7 +20,7 @@
 #include "passes/groups.h"
 #include "passes/pairs.h"
 #include "passes/write_pass.h"
-#include "passes/colors.h"
+#include "image/colors.h"
 
 #include <float.h>
 #include <math.h>

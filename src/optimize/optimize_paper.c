@@ -11,7 +11,7 @@
 #include "optimize/nearest.h"
 #include "optimize/optimize_paper.h"
 #include "optimize/targets.h"
-#include "passes/colors.h"
+#include "image/colors.h"
 
 #include <math.h>
 #include <string.h>

@@ -12,25 +12,10 @@
 #include "passes/pairs.h"
 #include "measure/measure.h"
 #include "image/image_stats.h"
+#include "image/image.h"
 
 #include <math.h>
 #include <string.h>
-
-/* A strip of float RGB near this many bytes: a pass's buffers (about 60 bytes a pixel of a
- * strip, with the measures' ring) then stay near the same size whatever the image's width. */
-#define STRIP_BYTES ((size_t)2 << 20)
-#define STRIP_MIN 8
-
-int32_t
-gp__strip_rows(int32_t width, int32_t height, int frames)
-{
-    (void)frames;
-    size_t w = (size_t)(width > 0 ? width : 1);
-    size_t rows = STRIP_BYTES / (w * 3 * sizeof(float));
-    if (rows < STRIP_MIN)
-        rows = STRIP_MIN;
-    return rows > (size_t)height ? (height > 0 ? height : 1) : (int32_t)rows;
-}
 
 void
 gp__gathered_free(gp_ctx *ctx, gp__gathered *g)

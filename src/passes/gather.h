@@ -23,10 +23,6 @@ typedef struct gp__ink_source {
     void *user;
 } gp__ink_source;
 
-/* The rows a strip holds: as many as keep a strip of float RGB near STRIP_BYTES, at least
- * GP__STRIP_MIN; the same for every path, so the passes do not depend on where rows come from. */
-int32_t gp__strip_rows(int32_t width, int32_t height, int frames);
-
 /* What pass 1 found. */
 typedef struct gp__gathered {
     gp_image_stats stats;

@@ -8,7 +8,7 @@
  */
 #include "checked.h"
 #include "passes/groups.h"
-#include "passes/colors.h"
+#include "image/colors.h"
 
 #include <math.h>
 #include <string.h>

@@ -6,7 +6,7 @@
 #define GP_PASSES_GROUPS_H
 
 #include "internal.h"
-#include "passes/colors.h"
+#include "image/colors.h"
 
 /* A hash from (log2-RGB cell, ink) to a group id, with each group's running sums. The print's
  * colours are groups with ink 0; an evaluation groups the pixels of a cell by their ink. */

@@ -7,6 +7,7 @@
 #include "passes/gather.h"
 #include "passes/groups.h"
 #include "passes/write_pass.h"
+#include "image/image.h"
 
 #include <string.h>
 #ifdef _OPENMP

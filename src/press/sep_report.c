@@ -5,7 +5,7 @@
  * chart printed to measure a gamut can go through the same path.
  */
 #include "core/atomic.h"
-#include "report/report.h"
+#include "core/json_string.h"
 
 #include <lcms2.h>
 #include <string.h>

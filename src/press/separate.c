@@ -13,7 +13,6 @@
 #include <strings.h>
 #include "formats/tiff_open.h"
 #include "checked.h"
-#include "image/image.h"
 #include "press/sep_color.h"
 #include "press/sep_pdf.h"
 #include "press/sep_proof.h"
@@ -81,7 +80,7 @@ source_open_file(sep_source *s)
         return gp__fail(ctx, GP_ERR_UNSUPPORTED, s->path,
                         "the TIFF is %s: an ink map is RGB with the white as an extra sample",
                         model);
-    gp_status st = gp__image_check_size(ctx, s->path, f.width, f.height);
+    gp_status st = gp__ctx_check_image(ctx, s->path, f.width, f.height);
     size_t row_bytes = 0;
     if (st == GP_OK && !gp__size_mul3(f.width, 4, (size_t)f.bits / 8, &row_bytes))
         st = gp__fail(ctx, GP_ERR_LIMIT, s->path, "TIFF: row size overflows");
@@ -566,7 +565,7 @@ gp_separation_writer_open(gp_ctx *ctx, const char *out_path, int32_t width, int3
         return gp__fail(ctx, GP_ERR_INVALID_ARG, out_path,
                         "an ink map of %dx%d pixels: both sides must be at least 1", (int)width,
                         (int)height);
-    gp_status st = gp__image_check_size(ctx, out_path, width, height);
+    gp_status st = gp__ctx_check_image(ctx, out_path, width, height);
     gp_separation_writer *w = NULL;
     if (st == GP_OK)
         st = writer_create(ctx, out_path, config, &w);

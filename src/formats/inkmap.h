@@ -2,8 +2,8 @@
 /*
  * Ink maps in memory (inkmap.c): their rows as the passes' read and write callbacks.
  */
-#ifndef GP_IMAGE_INKMAP_H
-#define GP_IMAGE_INKMAP_H
+#ifndef GP_FORMATS_INKMAP_H
+#define GP_FORMATS_INKMAP_H
 
 #include "internal.h"
 
@@ -15,4 +15,4 @@
 gp_status gp__inkmap_get_rows(void *map, int32_t y0, int32_t rows, uint8_t *inks);
 gp_status gp__inkmap_put_rows(void *map, int32_t y0, int32_t rows, const uint8_t *inks);
 
-#endif /* GP_IMAGE_INKMAP_H */
+#endif /* GP_FORMATS_INKMAP_H */

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* The colour table the optimizer and the measures work on: each group's mean colour over the
  * image's key and its pixel count (groups.c fills it). */
-#include "passes/colors.h"
+#include "image/colors.h"
 
 #include "core/index_table.h"
 

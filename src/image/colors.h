@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* The colour table (colors.c): what the optimizer and the measures work on instead of pixels. */
-#ifndef GP_PASSES_COLORS_H
-#define GP_PASSES_COLORS_H
+#ifndef GP_IMAGE_COLORS_H
+#define GP_IMAGE_COLORS_H
 
 #include "internal.h"
 
@@ -18,4 +18,4 @@ void gp__colors_free(gp_ctx *ctx, gp__colors *colors);
 /* The n samples (colour * 3 + ch) with h > 0 by decreasing h, for gp__exposure_fit. */
 gp_status gp__colors_order(gp_ctx *ctx, const gp__colors *colors, uint32_t **order, size_t *n);
 
-#endif /* GP_PASSES_COLORS_H */
+#endif /* GP_IMAGE_COLORS_H */

@@ -8,8 +8,7 @@
 #include "core/row_sink.h"
 #include "core/input.h"
 #include "formats/fmt_tiff.h"
-#include "image/image.h"
-#include "image/inkmap.h"
+#include "formats/inkmap.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -45,7 +44,7 @@ gp_inkmap_create(gp_ctx *ctx, int32_t width, int32_t height, gp_inkmap **out)
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_inkmap_create: bad arguments")
                    : GP_ERR_INVALID_ARG;
     *out = NULL;
-    gp_status st = gp__image_check_size(ctx, NULL, width, height);
+    gp_status st = gp__ctx_check_image(ctx, NULL, width, height);
     if (st != GP_OK)
         return st;
     gp_inkmap *m = gp__alloc(ctx, sizeof *m);
