@@ -148,7 +148,8 @@ GP_API gp_status gp_separation_info_init(gp_separation_info *x, size_t size);
  * Before anything is written, a PDF page past 14,400 units (200 inches) a side, bleed included
  * (ISO 32000-1, Annex C), fails with GP_ERR_INVALID_ARG, and plates, bleed included, past the
  * context's width, height or pixel limits with GP_ERR_LIMIT. The output is written atomically,
- * so a failed call leaves no file. `config` may be NULL for the defaults. `info` may be NULL.
+ * so a failed call leaves no file. `config` may be NULL for the defaults. `info` may be NULL;
+ * otherwise it is initialized with GP_SEPARATION_INFO_INIT and gets the fields its size covers.
  * Errors: GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_BAD_INPUT, GP_ERR_UNSUPPORTED, GP_ERR_LIMIT,
  * GP_ERR_NOMEM.
  */
