@@ -25,11 +25,11 @@ pkg_check_modules(TIFF REQUIRED IMPORTED_TARGET libtiff-4)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(WEBP REQUIRED IMPORTED_TARGET libwebp libwebpmux libwebpdemux)
 pkg_check_modules(JSONC REQUIRED IMPORTED_TARGET json-c)
-# Separation (issue 10): Little CMS 2 for the colour, zlib for the PDF writer.
+# Separation: Little CMS 2 for the colour, zlib for the PDF writer.
 pkg_check_modules(LCMS2 REQUIRED IMPORTED_TARGET lcms2)
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
-# SHA-256 of the ink map, recorded in its report so that a reader can tell a pair apart (issue 19).
+# SHA-256 of the ink map, recorded in its report so that a reader can tell a pair apart.
 pkg_check_modules(MD REQUIRED IMPORTED_TARGET libmd)
 # The calibration chart's markers: AprilTag 3 (BSD-2-Clause). Its image functions are in
 # libapriltag-utils, which apriltag.pc does not name.
@@ -74,32 +74,37 @@ if(GP_TSAN)
   add_link_options(-fsanitize=thread LINKER:--no-as-needed ${GP_ARCHER} LINKER:--as-needed)
 endif()
 
-file(GLOB GP_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
+# src/ has one folder per stage of the pipeline (docs/design.md); its files include each
+# other by their path below src/.
+file(GLOB_RECURSE GP_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
 add_library(gp_objects OBJECT ${GP_LIB_SOURCES})
 target_compile_options(gp_objects PRIVATE ${GP_WARNINGS} -fvisibility=hidden)
 target_compile_definitions(gp_objects PRIVATE GP_BUILDING_LIBRARY)
 # The per-pixel loops (the measures, the SSIM filters, the ink model): without the
 # floating-point exceptions' order (nothing reads the flags) a clamp becomes a select and its
 # loop vectorizes; the values are the same (src/internal.h, GP__WIDE_VECTORS).
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/measure.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/ssim.c ${CMAKE_CURRENT_SOURCE_DIR}/src/model.c
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/shown.c
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/measure/measure.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/measure/ssim.c ${CMAKE_CURRENT_SOURCE_DIR}/src/optimize/model.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/measure/shown.c
   PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 target_include_directories(gp_objects PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set(GP_DEPS OpenEXR::OpenEXRCore OpenEXR::OpenEXR PkgConfig::TIFF PkgConfig::PNG PkgConfig::WEBP PkgConfig::JSONC
-    PkgConfig::LCMS2 PkgConfig::ZLIB PkgConfig::DEFLATE PkgConfig::MD PkgConfig::APRILTAG ${GP_APRILTAG_UTILS} OpenMP::OpenMP_C m)
-target_link_libraries(gp_objects PUBLIC ${GP_DEPS})
-# The report's WebGL viewer (src/viewer.js) is compiled into the library as a C array.
+    PkgConfig::LCMS2 PkgConfig::ZLIB PkgConfig::DEFLATE PkgConfig::MD PkgConfig::APRILTAG
+    ${GP_APRILTAG_UTILS} OpenMP::OpenMP_C m)
+target_link_libraries(gp_objects PRIVATE ${GP_DEPS})
+# The report's WebGL viewer (src/report/webgl_viewer.js) is compiled into the library as a C
+# array.
 set(GP_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
-add_custom_command(OUTPUT ${GP_GEN_DIR}/viewer_js.h
-  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/src/viewer.js
-          -DOUT=${GP_GEN_DIR}/viewer_js.h -DNAME=viewer_js
+add_custom_command(OUTPUT ${GP_GEN_DIR}/webgl_viewer_js.h
+  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_CURRENT_SOURCE_DIR}/src/report/webgl_viewer.js
+          -DOUT=${GP_GEN_DIR}/webgl_viewer_js.h -DNAME=webgl_viewer_js
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/viewer.js ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/report/webgl_viewer.js
+          ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed.cmake
   COMMENT "Embedding the report's viewer")
-target_sources(gp_objects PRIVATE ${GP_GEN_DIR}/viewer_js.h)
+target_sources(gp_objects PRIVATE ${GP_GEN_DIR}/webgl_viewer_js.h)
 target_include_directories(gp_objects PRIVATE ${GP_GEN_DIR})
 
 add_library(glossprint_static STATIC $<TARGET_OBJECTS:gp_objects>)
@@ -109,10 +114,20 @@ foreach(t glossprint_static glossprint_shared)
   target_include_directories(${t} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(${t} PUBLIC ${GP_DEPS})
+  # The libraries' users need only include/: the dependencies are the library's business (a
+  # static library's users still link them, which CMake passes on as link-only).
+  target_link_libraries(${t} PRIVATE ${GP_DEPS})
 endforeach()
-set_target_properties(glossprint_shared PROPERTIES VERSION ${PROJECT_VERSION}
-                      SOVERSION ${PROJECT_VERSION_MAJOR})
+# The ABI's version, apart from the release's (GP_VERSION_*): raise GP_SOVERSION when a change
+# breaks a program linked against the previous library (docs/design.md, "The ABI"), and rename
+# the version node in src/glossprint.map with it.
+set(GP_SOVERSION 1)
+set_target_properties(glossprint_shared PROPERTIES VERSION ${GP_SOVERSION}.${PROJECT_VERSION_MINOR}.${PROJECT_VERSION_PATCH}
+                      SOVERSION ${GP_SOVERSION})
+target_link_options(glossprint_shared PRIVATE
+  LINKER:--version-script=${CMAKE_CURRENT_SOURCE_DIR}/src/glossprint.map)
+set_property(TARGET glossprint_shared APPEND PROPERTY LINK_DEPENDS
+             ${CMAKE_CURRENT_SOURCE_DIR}/src/glossprint.map)
 add_library(glossprint::glossprint ALIAS glossprint_shared)
 
 file(GLOB GP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.c)
@@ -122,7 +137,8 @@ target_compile_options(glossprint PRIVATE ${GP_WARNINGS})
 # its own folder are on its include path. It links the static library to run without an
 # installed one.
 target_include_directories(glossprint PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(glossprint PRIVATE glossprint_static)
+# It starts its threads with OpenMP itself (cli/threads.c, cmd_gamut.c).
+target_link_libraries(glossprint PRIVATE glossprint_static OpenMP::OpenMP_C)
 
 install(TARGETS glossprint RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS glossprint_static glossprint_shared EXPORT glossprintTargets

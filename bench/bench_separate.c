@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Benchmark of the separation (issue 10): memory and speed of gp_separate_file on a large ink
+ * Benchmark of the separation: memory and speed of gp_separate_file on a large ink
  * map, to PDF/X-4 and to TIFF, 8 and 16 bits. Each case runs in its own process, so its peak
  * RSS (wait4) is its own. The map is made strip by strip by tiling a real print (a small ink
  * map TIFF, e.g. `glossprint print ../shared/data/hdri/city.exr -o city.tif`), so making it
@@ -19,14 +19,6 @@
 #include <tiffio.h>
 #include <time.h>
 #include <unistd.h>
-
-static double
-now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 /* Writes a width x height ink map that repeats `tile`, row by row. */
 static int
@@ -77,10 +69,10 @@ run_case(const char *inks, const char *out, int bits)
         return 1;
     gp_separate_config cfg = GP_SEPARATE_INIT;
     cfg.bits = bits;
-    gp_separation_info info;
-    double t0 = now();
+    gp_separation_info info = GP_SEPARATION_INFO_INIT;
+    double t0 = gp_clock_seconds();
     gp_status st = gp_separate_file(ctx, inks, out, &cfg, &info);
-    double t1 = now();
+    double t1 = gp_clock_seconds();
     if (st != GP_OK) {
         fprintf(stderr, "bench_separate: %s\n", gp_ctx_last_error(ctx));
         return 1;

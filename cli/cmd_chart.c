@@ -2,6 +2,13 @@
 /* glossprint chart: the calibration chart's pages as ink maps, its layout JSON and, on request,
  * its press files (docs/calibration.md). */
 #include "cli.h"
+#include "arg_loop.h"
+#include "cmd_separate.h"
+#include "context.h"
+#include "messages.h"
+#include "numbers.h"
+#include "options.h"
+#include "paths.h"
 
 #include <stdio.h>
 #include <stdlib.h>

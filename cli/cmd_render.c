@@ -1,9 +1,14 @@
 /* SPDX-License-Identifier: MIT */
 /* glossprint render: the simulated print as images, a frame sequence, an animated WebP or a
- * contact sheet, alone or side by side with the target exposures (issue 5). */
+ * contact sheet, alone or side by side with the target exposures. */
 #include "cli.h"
 #include "render_setup.h"
 #include "viewing_opts.h"
+#include "arg_loop.h"
+#include "context.h"
+#include "messages.h"
+#include "numbers.h"
+#include "options.h"
 
 #include <stdio.h>
 #include <stdlib.h>

@@ -1,6 +1,14 @@
 /* SPDX-License-Identifier: MIT */
-/* glossprint separate: an ink map as a file a print shop can run, PDF/X-4 or TIFF (issue 10). */
+/* glossprint separate: an ink map as a file a print shop can run, PDF/X-4 or TIFF (docs/press.md).
+ */
 #include "cli.h"
+#include "arg_loop.h"
+#include "cmd_separate.h"
+#include "context.h"
+#include "messages.h"
+#include "numbers.h"
+#include "paths.h"
+#include "report_pair.h"
 
 #include <stdio.h>
 #include <stdlib.h>
@@ -289,7 +297,7 @@ static int
 run(gp_ctx *ctx, const char *input, const char *output, const char *report,
     const gp_separate_config *cfg, bool quiet, char done[CLI_DONE_LINE])
 {
-    gp_separation_info info;
+    gp_separation_info info = GP_SEPARATION_INFO_INIT;
     int rc = cli_check_report_beside(ctx, input);
     if (rc != CLI_OK)
         return rc;
@@ -373,7 +381,7 @@ cli_separate_end(cli_separation *s, bool commit, char done[CLI_DONE_LINE])
         return CLI_OK;
     int rc = s->failed;
     commit = commit && rc == CLI_OK;
-    gp_separation_info info;
+    gp_separation_info info = GP_SEPARATION_INFO_INIT;
     gp_status st = gp_separation_writer_close(s->writer, commit, &info);
     if (commit && st == GP_OK && s->report)
         st = gp_separation_info_write(s->ctx, &info, s->inks_path, s->job_path, s->report);

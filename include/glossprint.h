@@ -41,6 +41,9 @@ extern "C" {
 GP_API int gp_version(void);
 /** The version of the linked library as a string such as "0.1.0". Borrowed (static). */
 GP_API const char *gp_version_string(void);
+/** Seconds on a monotonic clock (CLOCK_MONOTONIC), the one the reports' timings are taken
+ * with, so that a host's own timings compare with them. Thread-safe. */
+GP_API double gp_clock_seconds(void);
 
 /* ---------------------------------------------------------------------------------------- */
 /* Status codes                                                                              */
@@ -147,9 +150,14 @@ typedef struct gp_ctx_config {
 
 #define GP_CTX_CONFIG_INIT                                                                         \
     {                                                                                              \
-        sizeof(gp_ctx_config), NULL, NULL, NULL, NULL, NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL,   \
-            NULL, 0, 0, 0                                                                          \
+        .size = sizeof(gp_ctx_config)                                                              \
     }
+
+/** The versioned form of GP_CTX_CONFIG_INIT, for a language without C's initializers or a program
+ * that wants the library's defaults: sets the first `size` bytes of *x to the defaults
+ * and its size to `size`. Pass sizeof *x, the layout the program was built with.
+ * GP_ERR_INVALID_ARG for NULL or a size that covers no field or exceeds this library's. */
+GP_API gp_status gp_ctx_config_init(gp_ctx_config *x, size_t size);
 
 /**
  * Creates a context. `config` may be NULL for the defaults; it is copied.

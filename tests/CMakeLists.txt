@@ -4,7 +4,8 @@
 add_library(gp_testlib STATIC gptest.c)
 target_include_directories(gp_testlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
                            ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(gp_testlib PUBLIC glossprint_static)
+# The tests reach into src/, whose headers name the dependencies' own (openexr.h, tiffio.h).
+target_link_libraries(gp_testlib PUBLIC glossprint_static ${GP_DEPS})
 target_compile_options(gp_testlib PRIVATE ${GP_WARNINGS})
 target_compile_definitions(gp_testlib PUBLIC
   GP_DATA_DIR="${GP_DATA_DIR}"
@@ -45,6 +46,39 @@ add_test(NAME gp.install.consumers
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check_install.sh ${CMAKE_BINARY_DIR}
                  "${GP_CONSUMER_FLAGS}")
 
+# No call cycle between the library's files, nor between the command's: the file-level graph
+# is read from the objects' defined and undefined symbols (nm). The check must also fail on two
+# objects that call each other, or a pass would prove nothing.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(GP_CYCLE_CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_call_cycles.py
+    --nm ${CMAKE_NM})
+# The library's folders are layers too (docs/design.md, "The pipeline"): none calls a later one.
+add_test(NAME gp.core.no_call_cycles
+         COMMAND ${GP_CYCLE_CHECK}
+                 --layers core,image,formats,appearance,measure,passes,optimize,render,report,press,calibration
+                 $<TARGET_OBJECTS:gp_objects>
+         COMMAND_EXPAND_LISTS)
+add_test(NAME gp.cli.no_call_cycles COMMAND ${GP_CYCLE_CHECK} $<TARGET_OBJECTS:glossprint>
+         COMMAND_EXPAND_LISTS)
+add_library(gp_cycle_sample OBJECT call_cycles/ping.c call_cycles/pong.c)
+target_compile_options(gp_cycle_sample PRIVATE ${GP_WARNINGS})
+add_test(NAME gp.core.call_cycle_detected
+         COMMAND ${GP_CYCLE_CHECK} $<TARGET_OBJECTS:gp_cycle_sample> COMMAND_EXPAND_LISTS)
+set_tests_properties(gp.core.call_cycle_detected PROPERTIES
+  PASS_REGULAR_EXPRESSION "call cycle among: .*ping\\.c, .*pong\\.c")
+
+# The shared library exports the public gp_* functions and nothing else, under its soname.
+add_test(NAME gp.core.exports_only_api
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:glossprint_shared>
+                 $<TARGET_SONAME_FILE_NAME:glossprint_shared>)
+# ... and the check fails on a library that exports other names.
+add_library(gp_export_sample SHARED call_cycles/ping.c call_cycles/pong.c)
+add_test(NAME gp.core.exports_check_detects
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh
+                 $<TARGET_FILE:gp_export_sample> none)
+set_tests_properties(gp.core.exports_check_detects PROPERTIES
+  PASS_REGULAR_EXPRESSION "exports what is not API:.*cycle_sample_ping")
+
 # No global mutable state in the library.
 add_test(NAME gp.core.no_global_state
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_no_globals.sh
@@ -70,7 +104,7 @@ if(GP_CLANG_FORMAT)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh ${CMAKE_SOURCE_DIR})
 endif()
 
-# The hostile-case harness (issue 9): hundreds of bad options, damaged files, devices, full
+# The hostile-case harness: hundreds of bad options, damaged files, devices, full
 # disks, signals, concurrent runs and memory limits, each ending as its class must.
 if(GP_SANITIZE)
   set(GP_HOSTILE_FLAGS --sanitized)

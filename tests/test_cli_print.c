@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* glossprint print and eval end to end: outputs, the report, eval reproducing print, errors. */
 #include "gptest.h"
+#include "image/image.h"
 
 #include <json-c/json.h>
 #include <math.h>
@@ -56,7 +57,7 @@ GP_TEST(print_and_eval)
     const char *report = gpt_tmp("inks.json");
     GPT_REQUIRE(gpt_file_exists(report));
     json_object *r = load_json(report);
-    /* the eight sections and the ink map it describes, with the map's digest (issue 19) */
+    /* the eight sections and the ink map it describes, with the map's digest */
     GPT_CHECK(json_object_object_length(r) == 9);
     json_object *im, *sha;
     GPT_REQUIRE(json_object_object_get_ex(r, "inkmap", &im));

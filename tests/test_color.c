@@ -1,10 +1,11 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Colour (issue 9, item 7): a file's chromaticities are converted through XYZ as OpenEXR's
+ * Colour: a file's chromaticities are converted through XYZ as OpenEXR's
  * RGBtoXYZ and XYZtoRGB do (ImfChromaticities.cpp), with any primaries, CIE XYZ's and ACES
  * AP0's included, and no white adaptation unless the context asks for Bradford's.
  */
 #include "gptest.h"
+#include "image/image.h"
 
 #include <math.h>
 #include <string.h>
@@ -103,7 +104,7 @@ GP_TEST(chromaticities_folder_decodes_alike)
     gp_image *rgb = NULL, *yc = NULL;
     GPT_OK(gp_image_read(ctx, gpt_data("openexr-images/Chromaticities/Rec709.exr"), &rgb));
     GPT_OK(gp_image_read(ctx, gpt_data("openexr-images/Chromaticities/Rec709_YC.exr"), &yc));
-    gp_image_stats a, b;
+    gp_image_stats a = GP_IMAGE_STATS_INIT, b = GP_IMAGE_STATS_INIT;
     GPT_OK(gp_image_compute_stats(rgb, &a));
     GPT_OK(gp_image_compute_stats(yc, &b));
     for (int c = 0; c < 3; c++)

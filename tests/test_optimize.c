@@ -6,8 +6,11 @@
  * gp_gamut_blend, the exposure fit against a dense scan, odd inputs and failures.
  */
 #include "gptest.h"
-#include "optimize_internal.h"
-#include "srgb_table.h"
+#include "optimize/srgb_table.h"
+#include "optimize/model.h"
+#include "optimize/nearest.h"
+#include "optimize/targets.h"
+#include "image/image.h"
 
 #include <float.h>
 #include <math.h>
@@ -142,7 +145,7 @@ paper_reference(const gp_image *img, const gp_gamut *g, const gp_appearance *app
     const gp_gamut_levels *lv = gp_gamut_get_levels(g);
     size_t n = (size_t)gp_image_width(img) * (size_t)gp_image_height(img);
     const float *px = gp_image_pixels_const(img);
-    gp_image_stats st;
+    gp_image_stats st = GP_IMAGE_STATS_INIT;
     GPT_OK(gp_image_compute_stats(img, &st));
     double key = st.key, s[GP__MAX_FRAMES], best_s[GP__MAX_FRAMES];
     double s_min = log2(0.1 * key / st.y_min_nonzero), s_max = log2(0.9 * key / st.y_max);
@@ -341,7 +344,7 @@ GP_TEST(nearest_recall)
     gpt_ctx_destroy(ctx);
 }
 
-/* The issue's criterion: ours has the lower rmse, a span at least as large and an inversion
+/* The criterion of ours: ours has the lower rmse, a span at least as large and an inversion
  * rate no higher than the paper's method on the same image, gamut and viewing. */
 static void
 check_beats(const char *name, const gp_solution *ours, const gp_solution *paper)
@@ -380,7 +383,7 @@ GP_TEST(fitted_schedule_beats_paper)
             GPT_CHECK(e[t] <= e[t - 1]);
         /* Eq. 1 never rises under our steps */
         for (int k = 1; k < gp_solution_iteration_count(ours); k++) {
-            gp_iteration p, c;
+            gp_iteration p = GP_ITERATION_INIT, c = GP_ITERATION_INIT;
             GPT_OK(gp_solution_iteration(ours, k - 1, &p));
             GPT_OK(gp_solution_iteration(ours, k, &c));
             GPT_CHECK(c.objective <= p.objective);
@@ -394,7 +397,7 @@ GP_TEST(fitted_schedule_beats_paper)
     gpt_ctx_destroy(ctx);
 }
 
-/* The issue's criterion where it is judged: full-size photographs (no resampling, which
+/* The criterion where it is judged: full-size photographs (no resampling, which
  * smooths the image and changes which neighbours differ by more than 5%), the CLI's default
  * gamut and viewing, both methods with their default settings. Ours must have the lower rmse,
  * a span at least as large and an inversion rate no higher on each of three photographs

@@ -1,10 +1,12 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * The simulated print (render.c), its compositions, the animated WebP (fmt_webp.c), the viewer's
- * tables (viewer.c) and the HTML report (report_html.c), and the render and report commands.
+ * tables (webgl_tables.c) and the HTML report (report_html.c), and the render and report commands.
  */
 #include "gptest.h"
-#include "report_internal.h"
+#include "image/color.h"
+#include "report/webgl_tables.h"
+#include "image/image.h"
 
 #include <stdlib.h>
 #include <string.h>

@@ -1,12 +1,13 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The Radiance RGBE reader and writer (src/fmt_rgbe.c): the shared real files, agreement with
- * the OpenEXR originals and with pfstools and ImageMagick, every orientation, old and new RLE,
+ * The Radiance RGBE reader and writer (src/formats/fmt_rgbe.c): the shared real files, agreement
+ * with the OpenEXR originals and with pfstools and ImageMagick, every orientation, old and new RLE,
  * XYZE, EXPOSURE, COLORCORR, PRIMARIES, real-world header lines, and writer round trips.
  * Small files are built by hand here, byte by byte, with their expected pixels.
  */
 #include "gptest.h"
 #include "internal.h"
+#include "image/image.h"
 
 #include <dirent.h>
 #include <math.h>
@@ -176,7 +177,7 @@ GP_TEST(real_files)
             /* ImageMagick's all-zero PRIMARIES line means none. */
             GPT_CHECK(info->has_chromaticities == 0);
         }
-        gp_image_stats s;
+        gp_image_stats s = GP_IMAGE_STATS_INIT;
         GPT_OK(gp_image_compute_stats(img, &s));
         GPT_CHECK_MSG(s.y_max > 0.5 && s.key > 0.01 && s.key < s.y_max, "%s: key %g max %g",
                       e->d_name, s.key, s.y_max);

@@ -6,6 +6,7 @@
  */
 #include "septest.h"
 #include "internal.h"
+#include "formats/fmt_tiff.h"
 
 #include <lcms2.h>
 #include <zlib.h>
@@ -64,7 +65,7 @@ GP_TEST(tiff_forms_read_back)
             cfg.tiff_lzw = form; /* both compressions */
             cfg.dpi = 360;
             cfg.white_alternate[0] = 0.25;
-            gp_separation_info info;
+            gp_separation_info info = GP_SEPARATION_INFO_INIT;
             const char *path = gpt_tmp("job.tif");
             GPT_OK(gp_separate_inkmap(ctx, m, path, &cfg, &info));
             sep_tiff t;
@@ -133,7 +134,7 @@ GP_TEST(coverage_limit)
     cmsCloseProfile(h);
     const char *path = gpt_tmp("job.tif");
     gp_separate_config cfg = GP_SEPARATE_INIT;
-    gp_separation_info info;
+    gp_separation_info info = GP_SEPARATION_INFO_INIT;
     GPT_OK(gp_separate_inkmap(ctx, m, path, &cfg, &info));
     GPT_NEAR(info.tac_detected_percent, detected, 1e-9);
     GPT_NEAR(info.tac_percent, detected, 1e-9);
@@ -248,7 +249,7 @@ GP_TEST(pdf_is_streamed_with_bleed)
     cfg.width_mm = 40 * 25.4 / 100;                /* 100 dpi */
     cfg.bleed_mm = 0.5;                            /* ceil(1.97) = 2 pixels */
     cfg.title = "M\xc3\xbcnchen \xf0\x9f\x8c\x87"; /* a text string beyond ASCII */
-    gp_separation_info info;
+    gp_separation_info info = GP_SEPARATION_INFO_INIT;
     GPT_OK(gp_separate_inkmap(ctx, m, job, &cfg, &info));
     GPT_NEAR(info.dpi, 100, 1e-9);
     GPT_NEAR(info.bleed_mm, 2 * 25.4 / 100, 1e-9);
@@ -326,7 +327,7 @@ watch_maps(void *user, const char *stage, uint64_t done, uint64_t total)
 }
 
 /* The ink map TIFF is read strip by strip, never mapped whole: libtiff maps a file opened "r"
- * into memory, which made a 48 MP job's resident size the input's size (issue 20). */
+ * into memory, which made a 48 MP job's resident size the input's size. */
 GP_TEST(input_tiff_is_read_not_mapped)
 {
     need_press();
@@ -451,7 +452,7 @@ GP_TEST(pdf_image_is_deflated_in_pieces_on_the_threads)
     free(files[1]);
 }
 
-/* Issue 19 item 4: a page past PDF's 14,400 units a side (ISO 32000-1, Annex C) and plates,
+/* A page past PDF's 14,400 units a side (ISO 32000-1, Annex C) and plates,
  * bleed included, past the context's limits are refused before anything is written, from a
  * file and from memory alike; a page just inside the limit is written. */
 GP_TEST(page_and_plates_past_the_limits_are_refused)

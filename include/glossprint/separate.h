@@ -82,15 +82,23 @@ typedef struct gp_separate_config {
 
 #define GP_SEPARATE_INIT                                                                           \
     {                                                                                              \
-        sizeof(gp_separate_config), GP_SEPARATE_AUTO, NULL, NULL, 1, 1, 0, 8, 0, 0, 0, NULL, NULL, \
-            {0, 0, 0, 0}, 0, GP_SEPARATE_TIFF_PHOTOSHOP, 0, NULL, NULL, 0                          \
+        .size = sizeof(gp_separate_config), .format = GP_SEPARATE_AUTO, .intent = 1,               \
+        .black_point_compensation = 1, .bits = 8, .tiff_form = GP_SEPARATE_TIFF_PHOTOSHOP          \
     }
+
+/** The versioned form of GP_SEPARATE_INIT, for a language without C's initializers or a program
+ * that wants the library's defaults: sets the first `size` bytes of *x to the defaults
+ * and its size to `size`. Pass sizeof *x, the layout the program was built with.
+ * GP_ERR_INVALID_ARG for NULL or a size that covers no field or exceeds this library's. */
+GP_API gp_status gp_separate_config_init(gp_separate_config *x, size_t size);
 
 /**
  * What a separation did: the transform's parameters (so a chart printed to measure a gamut can
  * go through the same path) and what the coverage limit changed. Filled by gp_separate_*.
  */
 typedef struct gp_separation_info {
+    size_t size; /**< sizeof(gp_separation_info), set by GP_SEPARATION_INFO_INIT: the library
+                      fills the fields it covers */
     gp_separate_format format;
     char ink_profile[512];       /**< path, or "*sRGB" for the built-in */
     char ink_description[256];   /**< the profile's description tag */
@@ -131,6 +139,16 @@ typedef struct gp_separation_info {
                              none */
 } gp_separation_info;
 
+#define GP_SEPARATION_INFO_INIT                                                                    \
+    {                                                                                              \
+        .size = sizeof(gp_separation_info)                                                         \
+    }
+
+/** The versioned form of GP_SEPARATION_INFO_INIT: sets the first `size` bytes of *x to the
+ * defaults and its size to `size`; pass sizeof *x. GP_ERR_INVALID_ARG for NULL or a size
+ * that covers no field or exceeds this library's. */
+GP_API gp_status gp_separation_info_init(gp_separation_info *x, size_t size);
+
 /**
  * Separates an ink map file (a TIFF of 8- or 16-bit r, g, b, white samples, as gp_inkmap_write
  * and `glossprint print` write it) into `out_path`, reading it strip by strip. A map without a
@@ -140,7 +158,8 @@ typedef struct gp_separation_info {
  * Before anything is written, a PDF page past 14,400 units (200 inches) a side, bleed included
  * (ISO 32000-1, Annex C), fails with GP_ERR_INVALID_ARG, and plates, bleed included, past the
  * context's width, height or pixel limits with GP_ERR_LIMIT. The output is written atomically,
- * so a failed call leaves no file. `config` may be NULL for the defaults. `info` may be NULL.
+ * so a failed call leaves no file. `config` may be NULL for the defaults. `info` may be NULL;
+ * otherwise it is initialized with GP_SEPARATION_INFO_INIT and gets the fields its size covers.
  * Errors: GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_BAD_INPUT, GP_ERR_UNSUPPORTED, GP_ERR_LIMIT,
  * GP_ERR_NOMEM.
  */
