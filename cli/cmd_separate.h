@@ -33,8 +33,7 @@ char *cli_job_report_beside(const char *job_path);
  * cli_separate_end (the report names the ink map as its source). On CLI_OK *out is the job;
  * otherwise NULL. */
 int cli_separate_begin(gp_ctx *ctx, const char *inks_path, const char *job_path, const char *proof,
-                       int32_t width, int32_t height, double dpi, bool quiet,
-                       cli_separation **out);
+                       int32_t width, int32_t height, double dpi, bool quiet, cli_separation **out);
 
 /* Separates the next `rows` rows of the map (width * rows pixels of r, g, b, white; borrowed).
  * After a failure every later call returns the same code without printing it again. */
