@@ -31,6 +31,10 @@ pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 # SHA-256 of the ink map, recorded in its report so that a reader can tell a pair apart (issue 19).
 pkg_check_modules(MD REQUIRED IMPORTED_TARGET libmd)
+# The calibration fit (issue 21): MINPACK's lmder (cminpack, BSD-style) for the Ward fits and
+# AprilTag 3 (BSD-2) for the chart's markers. Private: nothing of theirs is in our headers.
+pkg_check_modules(CMINPACK REQUIRED IMPORTED_TARGET cminpack)
+pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
 
 # POSIX functions (mkstemp, fdopen, strcasecmp) under -std=c17.
 add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
@@ -87,6 +91,7 @@ target_include_directories(gp_objects PUBLIC
 set(GP_DEPS OpenEXR::OpenEXRCore OpenEXR::OpenEXR PkgConfig::TIFF PkgConfig::PNG PkgConfig::WEBP PkgConfig::JSONC
     PkgConfig::LCMS2 PkgConfig::ZLIB PkgConfig::DEFLATE PkgConfig::MD OpenMP::OpenMP_C m)
 target_link_libraries(gp_objects PUBLIC ${GP_DEPS})
+target_link_libraries(gp_objects PRIVATE PkgConfig::CMINPACK PkgConfig::APRILTAG)
 # The report's WebGL viewer (src/viewer.js) is compiled into the library as a C array.
 set(GP_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_custom_command(OUTPUT ${GP_GEN_DIR}/viewer_js.h
@@ -106,6 +111,7 @@ foreach(t glossprint_static glossprint_shared)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${t} PUBLIC ${GP_DEPS})
+  target_link_libraries(${t} PRIVATE PkgConfig::CMINPACK PkgConfig::APRILTAG)
 endforeach()
 set_target_properties(glossprint_shared PROPERTIES VERSION ${PROJECT_VERSION}
                       SOVERSION ${PROJECT_VERSION_MAJOR})

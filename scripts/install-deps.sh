@@ -11,6 +11,7 @@ packages=(
   pfstools pfstmo imagemagick
   python3-numpy python3-skimage # the oracles of SSIM, CIELAB and CIEDE2000 (tests/test_seen.c)
   liblcms2-dev zlib1g-dev libdeflate-dev libmd-dev liblcms2-utils qpdf poppler-utils ghostscript libgs-common
+  libcminpack-dev libapriltag-dev # the calibration fit: MINPACK's lmder (BSD-style), AprilTag 3 (BSD-2)
   python3-pikepdf # the oracle of the PDF's MixingHints, boxes and samples (tests/pdf_oracle.py; MPL-2.0)
 )
 if [ "${GP_WITH_BROWSER:-0}" = 1 ]; then
