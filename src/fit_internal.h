@@ -8,6 +8,7 @@
 #define GP_FIT_INTERNAL_H
 
 #include "internal.h"
+#include "glossprint/chart.h"
 
 #include <stdbool.h>
 
@@ -63,5 +64,101 @@ gp_status gp__fit_scales(gp_ctx *ctx, const gp__fit_geom *geom, int photos,
                          const gp__fit_reference_obs *white, const gp__fit_reference_obs *metal,
                          const char *const *names, double *scale, gp_ward *white_out,
                          gp_ward *metal_out);
+
+/* ---- homographies and markers (fit_markers.c) ---- */
+
+/* Photo coordinates are pixel edges, as the chart's page coordinates are: pixel (i, j) spans
+ * [i, i + 1) x [j, j + 1), its centre at (i + 0.5, j + 0.5). h is row-major, (u, v, 1) ~ h (x,
+ * y, 1). */
+
+/* Maps (x, y) through h; false at the line at infinity. */
+bool gp__homography_apply(const double h[9], double x, double y, double *u, double *v);
+/* The inverse of h; false if h is singular. */
+bool gp__homography_invert(const double h[9], double inv[9]);
+/* The homography taking src[i] to dst[i] (n >= 4) in least squares, by the normalized DLT;
+ * false if the points are degenerate. */
+bool gp__homography_fit(size_t n, const double (*src)[2], const double (*dst)[2], double h[9]);
+
+/* One page's markers (borrowed from its chart). */
+typedef struct gp__fit_page_markers {
+    const gp_chart_marker *markers;
+    size_t count;
+} gp__fit_page_markers;
+
+/* Where a photo shows the chart. */
+typedef struct gp__fit_pose {
+    int page;            /* the page whose markers the photo shows (most of its found ids) */
+    int markers;         /* of them found */
+    int markers_on_page; /* on the page */
+    double h[9];         /* page pixels to photo pixels */
+    double rms_px;       /* the markers' corners' reprojection error, photo pixels */
+} gp__fit_pose;
+
+/* Finds the markers of any of `page_count` pages in a photo and the homography from that
+ * page to the photo. Errors: GP_ERR_BAD_INPUT (fewer than min_markers found, naming `name`),
+ * GP_ERR_NOMEM. */
+gp_status gp__fit_find_markers(gp_ctx *ctx, const gp_image *photo, const char *name,
+                               const gp__fit_page_markers *pages, int page_count, int min_markers,
+                               gp__fit_pose *pose);
+
+/* ---- the patch sampler (fit_sample.c) ---- */
+
+/* What gp__fit_sample measured over one rectangle of the page. */
+typedef struct gp__fit_sample {
+    double mean[3];    /* the robust mean per channel (the trimmed mean) */
+    double stderr_[3]; /* its standard error */
+    int used;          /* pixels averaged */
+    int clipped;       /* pixels left out as clipped or saturated */
+} gp__fit_sample;
+
+/* Scratch for gp__fit_sample, one per thread: capacity pixels of three channels. */
+typedef struct gp__fit_scratch {
+    double *v[3];
+    size_t capacity;
+} gp__fit_scratch;
+
+/* The fraction of each side of a patch that is sampled, centred (away from its edges, where
+ * the print's registration and the camera's blur mix neighbours). */
+#define GP__FIT_INNER 0.6
+/* The fraction of the sorted samples dropped at each end before the mean. */
+#define GP__FIT_TRIM 0.1
+
+/* Samples the photo over the page rectangle [x0, x1) x [y0, y1) (page pixels) through the
+ * homography h (page to photo): every photo pixel whose centre maps inside it, at most
+ * scratch->capacity (a regular subset beyond), less those with a channel at or above
+ * clip_level, and their per-channel trimmed means. No allocation: thread-safe. */
+void gp__fit_sample_rect(const gp_image *photo, const double h[9], const double h_inv[9], double x0,
+                         double y0, double x1, double y1, double clip_level,
+                         gp__fit_scratch *scratch, gp__fit_sample *out);
+/* The level at which a photo counts as clipped: just under its largest value in any channel
+ * (a merged HDR file holds its saturated pixels at its largest value). */
+double gp__fit_clip_level(const gp_image *photo);
+
+/* ---- synthetic photographs (fit_synth.c), for the tests and the round-trip bench ---- */
+
+/* One synthetic photograph. */
+typedef struct gp__synth_config {
+    double light[3], view[3]; /* unit directions to the light and the camera, print frame */
+    double h[9];              /* page pixels to photo pixels */
+    int32_t width, height;    /* the photo */
+    double exposure;          /* the photo's scale on radiance per unit irradiance */
+    double photons;           /* photon noise: variance value / photons (0: none) */
+    double read_noise;        /* its standard deviation, in the photo's units */
+    double clip_fraction;     /* pixels held at the photo's clip value */
+    double blur_px;           /* a Gaussian blur's sigma in photo pixels (0: none) */
+    double background;        /* radiance outside the page */
+    uint64_t seed;            /* the noise's */
+    int supersample;          /* samples per pixel side, 1 to 8 */
+} gp__synth_config;
+
+/* The homography of a pinhole camera looking at the page's centre from 3 diagonals away,
+ * the page turned by rotate_deg in its plane and tilted by tilt_deg about its x axis, filling
+ * `fill` of the photo's shorter side at no tilt. */
+void gp__synth_camera(int32_t page_w, int32_t page_h, int32_t photo_w, int32_t photo_h,
+                      double tilt_deg, double rotate_deg, double fill, double h[9]);
+/* Renders a photograph of `page` printed with `truth`. Errors: GP_ERR_INVALID_ARG, GP_ERR_LIMIT,
+ * GP_ERR_NOMEM. Owned: gp_image_destroy. */
+gp_status gp__synth_photo(gp_ctx *ctx, const gp_gamut *truth, const gp_inkmap *page,
+                          const gp__synth_config *cfg, gp_image **out);
 
 #endif /* GP_FIT_INTERNAL_H */

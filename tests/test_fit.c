@@ -5,6 +5,7 @@
 #include "gptest.h"
 #include "fit_internal.h"
 
+#include <apriltag/tag36h11.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -179,5 +180,259 @@ GP_TEST(scales_recovered)
     gpt_ctx_destroy(ctx);
 }
 
+/* ---- synthetic photographs, markers, sampling ---- */
+
+/* A small page drawn here (the chart's own drawer is tested in test_chart.c): white ink, a
+ * tag36h11 marker of `cell` px cells in each corner (ids 0..3, black ink on white ink, the
+ * quiet zone white), and a 4 x 4 grid of 20 px patches of distinct inks in the middle. */
+#define PAGE 320
+#define CELL 6
+static gp_inkmap *
+small_page(gp_ctx *ctx, gp_chart_marker markers[4])
+{
+    gp_inkmap *m;
+    GPT_OK(gp_inkmap_create(ctx, PAGE, PAGE, &m));
+    uint8_t *d = gp_inkmap_data(m);
+    for (size_t i = 0; i < (size_t)PAGE * PAGE; i++)
+        d[i * 4] = d[i * 4 + 1] = d[i * 4 + 2] = d[i * 4 + 3] = 255;
+    apriltag_family_t *tf = tag36h11_create();
+    int32_t at[4][2] = {{8, 8},
+                        {PAGE - 8 - 10 * CELL, 8},
+                        {8, PAGE - 8 - 10 * CELL},
+                        {PAGE - 8 - 10 * CELL, PAGE - 8 - 10 * CELL}};
+    for (int id = 0; id < 4; id++) {
+        bool cellv[10][10];
+        for (int cy = 0; cy < 10; cy++)
+            for (int cx = 0; cx < 10; cx++)
+                cellv[cy][cx] = cx == 0 || cy == 0 || cx == 9 || cy == 9; /* quiet zone */
+        for (uint32_t i = 0; i < tf->nbits; i++)
+            if (tf->codes[id] >> (tf->nbits - 1 - i) & 1)
+                cellv[tf->bit_y[i] + 1][tf->bit_x[i] + 1] = true;
+        for (int y = 0; y < 10 * CELL; y++)
+            for (int x = 0; x < 10 * CELL; x++)
+                if (!cellv[y / CELL][x / CELL]) {
+                    uint8_t *q = d + ((size_t)(at[id][1] + y) * PAGE + (size_t)(at[id][0] + x)) * 4;
+                    q[0] = q[1] = q[2] = 0;
+                }
+        gp_chart_marker *mk = &markers[id];
+        mk->id = id;
+        mk->x = at[id][0];
+        mk->y = at[id][1];
+        mk->cell_px = CELL;
+        double c = CELL, x = mk->x, y = mk->y;
+        double corners[4][2] = {
+            {x + c, y + 9 * c}, {x + 9 * c, y + 9 * c}, {x + 9 * c, y + c}, {x + c, y + c}};
+        memcpy(mk->corners, corners, sizeof corners);
+    }
+    tag36h11_destroy(tf);
+    for (int k = 0; k < 16; k++) {
+        int32_t x0 = 120 + (k % 4) * 20, y0 = 120 + (k / 4) * 20;
+        for (int y = y0; y < y0 + 20; y++)
+            for (int x = x0; x < x0 + 20; x++) {
+                uint8_t *q = d + ((size_t)y * PAGE + (size_t)x) * 4;
+                q[0] = (uint8_t)(85 * (k % 4));
+                q[1] = (uint8_t)(85 * (k / 4));
+                q[2] = 255;
+                q[3] = (uint8_t)(k % 2 ? 255 : 0);
+            }
+    }
+    return m;
+}
+
+/* A photo's defaults: the light scenario at half angle 10 degrees, a mild perspective. */
+static gp__synth_config
+photo_config(void)
+{
+    gp__synth_config c;
+    memset(&c, 0, sizeof c);
+    gp__fit_geom g;
+    light_geometry(10, &g, c.light, c.view);
+    c.width = c.height = 560;
+    gp__synth_camera(PAGE, PAGE, c.width, c.height, 20, 10, 0.8, c.h);
+    c.exposure = 1;
+    c.photons = 1e5;
+    c.read_noise = 1e-4;
+    c.supersample = 2;
+    c.seed = 7;
+    return c;
+}
+
+/* The largest distance between the page's points mapped by two homographies. */
+static double
+homography_distance(const double a[9], const double b[9])
+{
+    double worst = 0;
+    for (int j = 0; j <= 4; j++)
+        for (int i = 0; i <= 4; i++) {
+            double x = PAGE * i / 4.0, y = PAGE * j / 4.0, ua, va, ub, vb;
+            GPT_REQUIRE(gp__homography_apply(a, x, y, &ua, &va));
+            GPT_REQUIRE(gp__homography_apply(b, x, y, &ub, &vb));
+            worst = fmax(worst, hypot(ua - ub, va - vb));
+        }
+    return worst;
+}
+
+GP_TEST(homography_fit_exact)
+{
+    double h[9], src[8][2], dst[8][2], fit[9];
+    gp__synth_camera(PAGE, PAGE, 500, 400, 40, 25, 0.7, h);
+    for (int i = 0; i < 8; i++) {
+        src[i][0] = 37.0 * i;
+        src[i][1] = 300 - 23.0 * i * (i % 3);
+        GPT_REQUIRE(gp__homography_apply(h, src[i][0], src[i][1], &dst[i][0], &dst[i][1]));
+    }
+    GPT_REQUIRE(gp__homography_fit(8, (const double(*)[2])src, (const double(*)[2])dst, fit));
+    GPT_CHECK(homography_distance(h, fit) < 1e-6);
+    double inv[9], back[9];
+    GPT_REQUIRE(gp__homography_invert(h, inv));
+    GPT_REQUIRE(gp__homography_invert(inv, back));
+    GPT_CHECK(homography_distance(h, back) < 1e-6);
+    /* Collinear points give none. */
+    for (int i = 0; i < 8; i++)
+        src[i][1] = 5;
+    GPT_CHECK(!gp__homography_fit(8, (const double(*)[2])src, (const double(*)[2])dst, fit) ||
+              homography_distance(h, fit) > 1);
+}
+
+/* Detects the markers of a photo made with `c` and checks the homography against the true one
+ * to within tol photo pixels. */
+static void
+check_detection(gp_ctx *ctx, const gp_gamut *truth, const gp_inkmap *page,
+                const gp_chart_marker markers[4], const gp__synth_config *c, double tol)
+{
+    gp_image *photo;
+    GPT_OK(gp__synth_photo(ctx, truth, page, c, &photo));
+    gp__fit_page_markers pm = {markers, 4};
+    gp__fit_pose pose;
+    GPT_OK(gp__fit_find_markers(ctx, photo, "photo.exr", &pm, 1, 3, &pose));
+    GPT_CHECK(pose.page == 0);
+    GPT_CHECK_MSG(pose.markers == 4, "%d markers", pose.markers);
+    double err = homography_distance(pose.h, c->h);
+    GPT_CHECK_MSG(err < tol, "homography off by %.3f px (rms %.3f)", err, pose.rms_px);
+    gp_image_destroy(photo);
+}
+
+GP_TEST(markers_survive)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_gamut *truth;
+    GPT_OK(gp_gamut_virtual(ctx, NULL, 4, &truth));
+    gp_chart_marker markers[4];
+    gp_inkmap *page = small_page(ctx, markers);
+    gp__synth_config c = photo_config();
+    /* Straight on, one photo pixel per page pixel: the corners' convention (pixel edges). */
+    double one[9] = {1, 0, 40, 0, 1, 40, 0, 0, 1};
+    memcpy(c.h, one, sizeof one);
+    c.supersample = 4;
+    check_detection(ctx, truth, page, markers, &c, 0.25);
+    c.supersample = 2;
+    gp__synth_camera(PAGE, PAGE, c.width, c.height, 20, 10, 0.8, c.h);
+    check_detection(ctx, truth, page, markers, &c, 0.5);
+    /* Rotation. */
+    gp__synth_camera(PAGE, PAGE, c.width, c.height, 0, 75, 0.7, c.h);
+    check_detection(ctx, truth, page, markers, &c, 0.5);
+    /* Perspective of 45 degrees, turned. */
+    gp__synth_camera(PAGE, PAGE, c.width, c.height, 45, -30, 0.8, c.h);
+    check_detection(ctx, truth, page, markers, &c, 0.7);
+    /* Blur of 2 px (sigma), the markers' cells about 10 px wide as a camera framing the chart
+     * sees them (a 24 MP frame over an A4 page: 15 px). */
+    gp__synth_config wide = c;
+    wide.width = wide.height = 800;
+    wide.blur_px = 2;
+    gp__synth_camera(PAGE, PAGE, wide.width, wide.height, 30, 15, 0.9, wide.h);
+    check_detection(ctx, truth, page, markers, &wide, 0.7);
+    /* Four times the exposure, then a quarter, with clipped pixels. */
+    c.exposure = 4;
+    c.clip_fraction = 0.01;
+    check_detection(ctx, truth, page, markers, &c, 0.7);
+    c.exposure = 0.25;
+    check_detection(ctx, truth, page, markers, &c, 0.7);
+    /* Near the mirror: the bare metal around the page glints. */
+    gp__fit_geom g;
+    light_geometry(0.5, &g, c.light, c.view);
+    check_detection(ctx, truth, page, markers, &c, 0.7);
+    gp_inkmap_destroy(page);
+    gp_gamut_destroy(truth);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(markers_refuse_other_photo)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_chart_marker markers[4];
+    gp_inkmap *page = small_page(ctx, markers);
+    gp_image *photo;
+    GPT_OK(gp_image_create(ctx, 300, 200, &photo));
+    float *px = gp_image_pixels(photo);
+    for (int y = 0; y < 200; y++)
+        for (int x = 0; x < 300; x++)
+            for (int c = 0; c < 3; c++)
+                px[((size_t)y * 300 + (size_t)x) * 3 + (size_t)c] =
+                    (float)(0.5 + 0.4 * sin(x * 0.05 + c) * cos(y * 0.07));
+    gp__fit_page_markers pm = {markers, 4};
+    gp__fit_pose pose;
+    GPT_CHECK(gp__fit_find_markers(ctx, photo, "holiday.exr", &pm, 1, 3, &pose) ==
+              GP_ERR_BAD_INPUT);
+    GPT_CHECK(strstr(gpt_last_message(), "holiday.exr") != NULL);
+    GPT_CHECK(strstr(gpt_last_message(), "0 of the chart's markers found") != NULL);
+    gp_image_destroy(photo);
+    gp_inkmap_destroy(page);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST(sample_patch)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_gamut *truth;
+    GPT_OK(gp_gamut_virtual(ctx, NULL, 4, &truth));
+    gp_chart_marker markers[4];
+    gp_inkmap *page = small_page(ctx, markers);
+    gp__synth_config c = photo_config();
+    c.exposure = 3;
+    c.clip_fraction = 0.01;
+    c.blur_px = 0.7;
+    gp_image *photo;
+    GPT_OK(gp__synth_photo(ctx, truth, page, &c, &photo));
+    double inv[9];
+    GPT_REQUIRE(gp__homography_invert(c.h, inv));
+    double buf[3][4096];
+    gp__fit_scratch scratch = {{buf[0], buf[1], buf[2]}, 4096};
+    double clip = gp__fit_clip_level(photo);
+    int clipped = 0;
+    for (int k = 0; k < 16; k++) {
+        double x0 = 120 + (k % 4) * 20, y0 = 120 + (k / 4) * 20, m = 0.2 * 20;
+        gp__fit_sample s;
+        gp__fit_sample_rect(photo, c.h, inv, x0 + m, y0 + m, x0 + 20 - m, y0 + 20 - m, clip,
+                            &scratch, &s);
+        GPT_CHECK(s.used > 50);
+        clipped += s.clipped;
+        uint8_t ink[4] = {(uint8_t)(85 * (k % 4)), (uint8_t)(85 * (k / 4)), 255,
+                          (uint8_t)(k % 2 ? 255 : 0)};
+        float f[4] = {ink[0], ink[1], ink[2], ink[3]};
+        gp_blend b;
+        gp_gamut_blend(truth, f, &b);
+        for (int ch = 0; ch < 3; ch++) {
+            double want = 0;
+            for (int j = 0; j < b.count; j++)
+                want += b.weight[j] * gp_ward_eval(&gp_gamut_samples_const(truth)[b.index[j]], ch,
+                                                   c.light, c.view);
+            want *= c.exposure * c.light[2];
+            /* Within 4 standard errors, and the standard error honest (under 1%). */
+            GPT_CHECK_MSG(fabs(s.mean[ch] - want) < 4 * s.stderr_[ch] + 1e-3 * want,
+                          "patch %d ch %d: %g against %g (se %g)", k, ch, s.mean[ch], want,
+                          s.stderr_[ch]);
+            GPT_CHECK(s.stderr_[ch] < 0.01 * want + 1e-4);
+        }
+    }
+    /* 1% of about 16 x 100 pixels are clipped and left out. */
+    GPT_CHECK_MSG(clipped >= 4 && clipped <= 50, "%d clipped", clipped);
+    gp_image_destroy(photo);
+    gp_inkmap_destroy(page);
+    gp_gamut_destroy(truth);
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST_MAIN(GPT_CASE(geometry_matches_ward_eval), GPT_CASE(channel_exact), GPT_CASE(channel_noisy),
-             GPT_CASE(channel_too_few), GPT_CASE(scales_recovered))
+             GPT_CASE(channel_too_few), GPT_CASE(scales_recovered), GPT_CASE(homography_fit_exact),
+             GPT_CASE(markers_survive), GPT_CASE(markers_refuse_other_photo),
+             GPT_CASE(sample_patch))

@@ -1,0 +1,228 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Synthetic photographs of a chart page for the fit's tests and its round-trip bench: the page's
+ * ink map on a "true" gamut, lit by a distant light and seen by a distant camera (per pixel the
+ * multilinear blend of its ink's Ward BRDFs times cos(theta_i)), through a camera homography
+ * (perspective), blurred, with an exposure, photon and read noise and a fraction of clipped
+ * pixels. Private: not a simulation of a real camera, only of what the fit must survive.
+ */
+#include "fit_internal.h"
+
+#include <math.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+/* The per-thread cache of inks' radiances (direct-mapped; a chart has a few hundred inks per
+ * row of patches). */
+#define CACHE_SIZE 1024
+
+/* One cached ink's radiance. */
+typedef struct cache_entry {
+    uint32_t key; /* the ink's four bytes, with bit 32 unused: valid is separate */
+    bool valid;
+    float rgb[3];
+} cache_entry;
+
+/* splitmix64: a counter-based generator, so each pixel's noise depends on its position alone,
+ * not on the threads. */
+static uint64_t
+mix64(uint64_t x)
+{
+    x += 0x9E3779B97F4A7C15ULL;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+    return x ^ (x >> 31);
+}
+
+static double
+uniform01(uint64_t key)
+{
+    return ((double)(mix64(key) >> 11) + 0.5) / 9007199254740992.0;
+}
+
+/* A standard normal deviate from two counters (Box-Muller). */
+static double
+normal(uint64_t key)
+{
+    double u1 = uniform01(key * 2 + 1), u2 = uniform01(key * 2 + 2);
+    return sqrt(-2.0 * log(u1)) * cos(2.0 * PI * u2);
+}
+
+/* The radiance per unit irradiance of an ink under the photo's light and camera. */
+static void
+ink_radiance(const gp_gamut *truth, const uint8_t ink[4], const double l[3], const double v[3],
+             float rgb[3])
+{
+    float f[4] = {ink[0], ink[1], ink[2], ink[3]};
+    gp_blend b;
+    gp_gamut_blend(truth, f, &b);
+    const gp_ward *s = gp_gamut_samples_const(truth);
+    double sum[3] = {0, 0, 0};
+    for (int k = 0; k < b.count; k++)
+        for (int c = 0; c < 3; c++)
+            sum[c] += b.weight[k] * gp_ward_eval(&s[b.index[k]], c, l, v);
+    for (int c = 0; c < 3; c++)
+        rgb[c] = (float)(sum[c] * (l[2] > 0 ? l[2] : 0));
+}
+
+/* A separable Gaussian blur of sigma pixels (cut at 3 sigma, edges clamped), in place. */
+static gp_status
+blur(gp_ctx *ctx, gp_image *im, double sigma)
+{
+    int radius = (int)ceil(3.0 * sigma);
+    if (radius < 1)
+        return GP_OK;
+    if (radius > 64)
+        radius = 64;
+    double k[129], ksum = 0;
+    for (int i = -radius; i <= radius; i++)
+        ksum += k[i + radius] = exp(-0.5 * i * i / (sigma * sigma));
+    for (int i = 0; i <= 2 * radius; i++)
+        k[i] /= ksum;
+    int32_t w = im->width, h = im->height;
+    size_t n = (size_t)w * (size_t)h * 3;
+    float *tmp = gp__alloc_array(ctx, n, sizeof *tmp);
+    if (!tmp)
+        return gp__fail(ctx, GP_ERR_NOMEM, NULL, "no memory for the synthetic photo's blur");
+        /* Horizontal into tmp, vertical back. */
+#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
+    for (int32_t y = 0; y < h; y++)
+        for (int32_t x = 0; x < w; x++)
+            for (int c = 0; c < 3; c++) {
+                double acc = 0;
+                for (int i = -radius; i <= radius; i++) {
+                    int32_t xx = x + i < 0 ? 0 : x + i >= w ? w - 1 : x + i;
+                    acc += k[i + radius] *
+                           im->rgb[((size_t)y * (size_t)w + (size_t)xx) * 3 + (size_t)c];
+                }
+                tmp[((size_t)y * (size_t)w + (size_t)x) * 3 + (size_t)c] = (float)acc;
+            }
+#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
+    for (int32_t y = 0; y < h; y++)
+        for (int32_t x = 0; x < w; x++)
+            for (int c = 0; c < 3; c++) {
+                double acc = 0;
+                for (int i = -radius; i <= radius; i++) {
+                    int32_t yy = y + i < 0 ? 0 : y + i >= h ? h - 1 : y + i;
+                    acc +=
+                        k[i + radius] * tmp[((size_t)yy * (size_t)w + (size_t)x) * 3 + (size_t)c];
+                }
+                im->rgb[((size_t)y * (size_t)w + (size_t)x) * 3 + (size_t)c] = (float)acc;
+            }
+    gp__free(ctx, tmp);
+    return GP_OK;
+}
+
+void
+gp__synth_camera(int32_t page_w, int32_t page_h, int32_t photo_w, int32_t photo_h, double tilt_deg,
+                 double rotate_deg, double fill, double h[9])
+{
+    /* A pinhole at distance D = 3 page diagonals, the page centred, turned by rotate_deg in its
+     * plane and tilted by tilt_deg about its horizontal axis: H = K [r1 r2 t] T. */
+    double diag = hypot(page_w, page_h), dist = 3.0 * diag;
+    double f = fill * dist * (photo_w < photo_h ? photo_w : photo_h) / diag;
+    double cr = cos(rotate_deg * PI / 180), sr = sin(rotate_deg * PI / 180);
+    double ct = cos(tilt_deg * PI / 180), st = sin(tilt_deg * PI / 180);
+    /* R = Rx(tilt) Rz(rotate): columns 1 and 2 (the page's x and y). */
+    double r1[3] = {cr, ct * sr, st * sr}, r2[3] = {-sr, ct * cr, st * cr};
+    double t[3] = {0, 0, dist};
+    double m[9] = {f * r1[0] + 0.5 * photo_w * r1[2],
+                   f * r2[0] + 0.5 * photo_w * r2[2],
+                   f * t[0] + 0.5 * photo_w * t[2],
+                   f * r1[1] + 0.5 * photo_h * r1[2],
+                   f * r2[1] + 0.5 * photo_h * r2[2],
+                   f * t[1] + 0.5 * photo_h * t[2],
+                   r1[2],
+                   r2[2],
+                   t[2]};
+    /* T: page pixels to centred page units. */
+    double cx = 0.5 * page_w, cy = 0.5 * page_h;
+    for (int r = 0; r < 3; r++) {
+        double a = m[r * 3], b = m[r * 3 + 1], c = m[r * 3 + 2];
+        h[r * 3] = a;
+        h[r * 3 + 1] = b;
+        h[r * 3 + 2] = c - a * cx - b * cy;
+    }
+    double s = 1.0 / h[8];
+    for (int i = 0; i < 9; i++)
+        h[i] *= s;
+}
+
+gp_status
+gp__synth_photo(gp_ctx *ctx, const gp_gamut *truth, const gp_inkmap *page,
+                const gp__synth_config *cfg, gp_image **out)
+{
+    *out = NULL;
+    double inv[9];
+    if (!truth || !page || !cfg || cfg->supersample < 1 || cfg->supersample > 8 ||
+        !gp__homography_invert(cfg->h, inv))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp__synth_photo: bad arguments");
+    gp_image *im;
+    gp_status st = gp_image_create(ctx, cfg->width, cfg->height, &im);
+    if (st != GP_OK)
+        return st;
+    int32_t pw = gp_inkmap_width(page), ph = gp_inkmap_height(page);
+    const uint8_t *ink = gp_inkmap_data_const(page);
+    int ss = cfg->supersample;
+    int32_t w = cfg->width, h = cfg->height;
+#pragma omp parallel num_threads(gp__threads(ctx))
+    {
+        cache_entry cache[CACHE_SIZE];
+        memset(cache, 0, sizeof cache);
+#pragma omp for schedule(dynamic, 8)
+        for (int32_t y = 0; y < h; y++) {
+            for (int32_t x = 0; x < w; x++) {
+                double acc[3] = {0, 0, 0};
+                for (int b = 0; b < ss; b++)
+                    for (int a = 0; a < ss; a++) {
+                        double u = x + (a + 0.5) / ss, v = y + (b + 0.5) / ss, px, py;
+                        if (!gp__homography_apply(inv, u, v, &px, &py) || !(px >= 0) ||
+                            !(py >= 0) || !(px < pw) || !(py < ph)) {
+                            for (int c = 0; c < 3; c++)
+                                acc[c] += cfg->background;
+                            continue;
+                        }
+                        size_t at = ((size_t)(int32_t)py * (size_t)pw + (size_t)(int32_t)px) * 4;
+                        const uint8_t *q = ink + at;
+                        uint32_t key = (uint32_t)q[0] | (uint32_t)q[1] << 8 | (uint32_t)q[2] << 16 |
+                                       (uint32_t)q[3] << 24;
+                        cache_entry *e = &cache[mix64(key) % CACHE_SIZE];
+                        if (!e->valid || e->key != key) {
+                            e->key = key;
+                            e->valid = true;
+                            ink_radiance(truth, q, cfg->light, cfg->view, e->rgb);
+                        }
+                        for (int c = 0; c < 3; c++)
+                            acc[c] += e->rgb[c];
+                    }
+                float *o = im->rgb + ((size_t)y * (size_t)w + (size_t)x) * 3;
+                for (int c = 0; c < 3; c++)
+                    o[c] = (float)(acc[c] / (ss * ss));
+            }
+        }
+    }
+    if (cfg->blur_px > 0 && (st = blur(ctx, im, cfg->blur_px)) != GP_OK) {
+        gp_image_destroy(im);
+        return st;
+    }
+    /* Exposure and noise: photon noise of variance value / photons, read noise. */
+    size_t n = (size_t)w * (size_t)h;
+    float mx = 0;
+    for (size_t i = 0; i < n * 3; i++) {
+        double val = cfg->exposure * im->rgb[i];
+        double var = cfg->read_noise * cfg->read_noise +
+                     (cfg->photons > 0 && val > 0 ? val / cfg->photons : 0.0);
+        val += sqrt(var) * normal(cfg->seed * 0x100000001B3ULL + i);
+        im->rgb[i] = (float)(val > 0 ? val : 0);
+        if (im->rgb[i] > mx)
+            mx = im->rgb[i];
+    }
+    /* Clipped pixels: a camera's saturated sites, held at the file's largest value. */
+    float clip = 1.25f * (mx > 0 ? mx : 1.0f);
+    for (size_t i = 0; i < n && cfg->clip_fraction > 0; i++)
+        if (uniform01(~cfg->seed * 0x9E3779B97F4A7C15ULL + i) < cfg->clip_fraction)
+            for (int c = 0; c < 3; c++)
+                im->rgb[i * 3 + (size_t)c] = clip;
+    *out = im;
+    return GP_OK;
+}
