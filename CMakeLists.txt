@@ -35,6 +35,9 @@ pkg_check_modules(MD REQUIRED IMPORTED_TARGET libmd)
 # AprilTag 3 (BSD-2) for the chart's markers. Private: nothing of theirs is in our headers.
 pkg_check_modules(CMINPACK REQUIRED IMPORTED_TARGET cminpack)
 pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
+# image_u8_* (the chart draws its markers with apriltag_to_image) are in libapriltag-utils,
+# which apriltag.pc does not list.
+find_library(GP_APRILTAG_UTILS apriltag-utils REQUIRED)
 
 # POSIX functions (mkstemp, fdopen, strcasecmp) under -std=c17.
 add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
@@ -91,7 +94,7 @@ target_include_directories(gp_objects PUBLIC
 set(GP_DEPS OpenEXR::OpenEXRCore OpenEXR::OpenEXR PkgConfig::TIFF PkgConfig::PNG PkgConfig::WEBP PkgConfig::JSONC
     PkgConfig::LCMS2 PkgConfig::ZLIB PkgConfig::DEFLATE PkgConfig::MD OpenMP::OpenMP_C m)
 target_link_libraries(gp_objects PUBLIC ${GP_DEPS})
-target_link_libraries(gp_objects PRIVATE PkgConfig::CMINPACK PkgConfig::APRILTAG)
+target_link_libraries(gp_objects PRIVATE PkgConfig::CMINPACK PkgConfig::APRILTAG ${GP_APRILTAG_UTILS})
 # The report's WebGL viewer (src/viewer.js) is compiled into the library as a C array.
 set(GP_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_custom_command(OUTPUT ${GP_GEN_DIR}/viewer_js.h
@@ -111,7 +114,7 @@ foreach(t glossprint_static glossprint_shared)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${t} PUBLIC ${GP_DEPS})
-  target_link_libraries(${t} PRIVATE PkgConfig::CMINPACK PkgConfig::APRILTAG)
+  target_link_libraries(${t} PRIVATE PkgConfig::CMINPACK PkgConfig::APRILTAG ${GP_APRILTAG_UTILS})
 endforeach()
 set_target_properties(glossprint_shared PROPERTIES VERSION ${PROJECT_VERSION}
                       SOVERSION ${PROJECT_VERSION_MAJOR})

@@ -21,6 +21,7 @@ int cmd_eval(int argc, char **argv);
 int cmd_render(int argc, char **argv);
 int cmd_report(int argc, char **argv);
 int cmd_separate(int argc, char **argv);
+int cmd_fit(int argc, char **argv);
 
 /* Options every subcommand shares. */
 typedef struct cli_common {

@@ -21,6 +21,7 @@ static const struct {
     {"render", cmd_render, "simulate how a print looks under moving light"},
     {"report", cmd_report, "write a self-contained HTML report with a live viewer"},
     {"separate", cmd_separate, "write CMYK + spot white as PDF/X-4 or TIFF for a print shop"},
+    {"fit", cmd_fit, "fit a gamut to photographs of a printed chart"},
 };
 
 static void

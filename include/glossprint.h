@@ -222,5 +222,7 @@ GP_API void gp_file_free(gp_ctx *ctx, char *data);
 #include "glossprint/render.h"
 #include "glossprint/report.h"
 #include "glossprint/separate.h"
+#include "glossprint/chart.h"
+#include "glossprint/fit.h"
 
 #endif /* GLOSSPRINT_H */

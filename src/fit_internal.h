@@ -8,12 +8,11 @@
 #define GP_FIT_INTERNAL_H
 
 #include "internal.h"
-#include "glossprint/chart.h"
 
 #include <stdbool.h>
 
 /* The most photographs one fit takes (the per-channel fits keep their scratch on the stack). */
-#define GP__FIT_MAX_PHOTOS 64
+#define GP__FIT_MAX_PHOTOS GP_FIT_MAX_PHOTOS
 
 /* ---- geometry and the Ward fits (fit_ward.c) ---- */
 
@@ -160,5 +159,60 @@ void gp__synth_camera(int32_t page_w, int32_t page_h, int32_t photo_w, int32_t p
  * GP_ERR_NOMEM. Owned: gp_image_destroy. */
 gp_status gp__synth_photo(gp_ctx *ctx, const gp_gamut *truth, const gp_inkmap *page,
                           const gp__synth_config *cfg, gp_image **out);
+
+/* A set of synthetic photographs of every page of a chart: the light scenario at the given
+ * half angles, the camera at view_deg. */
+typedef struct gp__synth_set {
+    int photos;             /* per page */
+    const double *half_deg; /* photos half angles */
+    double view_deg;        /* the camera's angle (the light scenario's view) */
+    double tilt_fraction;   /* the homography's tilt is this fraction of view_deg (1: true) */
+    double scale;           /* photo pixels per page pixel, about */
+    double photons;         /* photon noise at exposure 1 (see gp__synth_config) */
+    double read_noise;      /* at exposure 1 */
+    double clip_fraction;
+    double blur_px;
+    int supersample;
+    int half_float; /* 1: the EXR files in half floats */
+    uint64_t seed;
+} gp__synth_set;
+
+/* Writes DIR/photo-PAGE-NN.exr for each page and photo (exposures 2^-2 to 2^2, each camera
+ * turned a little) and DIR/geometry.json. Errors: GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_NOMEM. */
+gp_status gp__synth_chart_photos(gp_ctx *ctx, const gp_chart *chart, const gp_gamut *truth,
+                                 const gp__synth_set *set, const char *dir);
+/* The appearance error of `fit` against `truth` (the same grid) under the default viewing
+ * (GP_VIEWING_INIT): per sample, the norm of the difference of its normalized appearances over
+ * frames and channels relative to the truth's norm; its median, 95th percentile and largest. */
+gp_status gp__fit_compare(gp_ctx *ctx, const gp_gamut *truth, const gp_gamut *fit, double *median,
+                          double *p95, double *worst);
+
+/* ---- the result (fit.c; its report in fit_report.c) ---- */
+
+/* What the fit knows of one photo. */
+typedef struct gp__fit_photo_info {
+    char *path;
+    double light[3], view[3]; /* unit */
+    double half_deg;          /* the half vector's angle from the normal */
+    int page, markers, markers_on_page;
+    double rms_px;    /* the markers' reprojection error */
+    double scale;     /* the exposure scale, in the gamut's unit */
+    uint64_t clipped; /* pixels left out */
+    size_t patches;   /* patches sampled */
+} gp__fit_photo_info;
+
+struct gp_fit_result {
+    gp_ctx *ctx;
+    gp_gamut *gamut;
+    gp_fit_config config;
+    int photos;
+    size_t combinations;
+    gp__fit_photo_info *info; /* photos */
+    float *mean, *se;         /* photos x combinations x 3 samples; freed after the fit */
+    float *residual;          /* per combination */
+    uint16_t *used;           /* per combination: the fewest photos any channel used */
+    gp_ward white, metal;     /* the references' fits, in the gamut's unit */
+    uint64_t clipped;
+};
 
 #endif /* GP_FIT_INTERNAL_H */

@@ -15,9 +15,9 @@
 #include <math.h>
 #include <string.h>
 
-/* The tone map's ends: the photo's luminance percentiles that become 0 and 255. */
+/* The tone map's low end: the photo's luminance percentile that becomes 0 (the high end:
+ * tone_drop_stops below). */
 #define TONE_LOW_PERCENTILE 0.01
-#define TONE_HIGH_PERCENTILE 0.995
 /* A detection's decision margin below this is taken for noise (the synthetic photos' real
  * markers score 28 to 40 on the grey copy, blurred or near the mirror). */
 #define MIN_DECISION_MARGIN 15.0f
@@ -143,21 +143,21 @@ gp__homography_fit(size_t n, const double (*src)[2], const double (*dst)[2], dou
 
 /* ---- the markers ---- */
 
-/* The 8-bit copy: log luminance between two percentiles (a linear map would leave the markers
- * of a photo far from the mirror in the bottom few grey levels next to a glinting metal). */
-static gp_status
-tone_map(gp_ctx *ctx, const gp_image *photo, const char *name, uint8_t **out)
+/* The high ends the grey copy is tried with, in stops below the photo's 99.5th luminance
+ * percentile: the brightest first, then lower ones, which saturate a glinting metal. AprilTag
+ * thresholds each pixel halfway between the darkest and brightest of its neighbourhood, so a
+ * mirror-bright foil beside a marker's one-cell quiet zone puts both of the marker's inks below
+ * the threshold (measured on the synthetic photos at the mirror: no marker found with the top
+ * at the 99.5th percentile, all of them 6 stops lower, where the white ink is). */
+#define TONE_HIGH_PERCENTILE 0.995
+static const double tone_drop_stops[] = {0, 3, 5, 6.5, 8};
+
+/* The photo's luminance histogram over log2 bins; the count of positive pixels. */
+static size_t
+luminance_histogram(const gp_image *photo, uint32_t *hist)
 {
-    size_t n = (size_t)photo->width * (size_t)photo->height;
-    uint8_t *gray = gp__alloc(ctx, n);
-    uint32_t *hist = gp__calloc_array(ctx, TONE_BINS, sizeof *hist);
-    if (!gray || !hist) {
-        gp__free(ctx, gray);
-        gp__free(ctx, hist);
-        return gp__fail(ctx, GP_ERR_NOMEM, name, "no memory for the markers' grey copy");
-    }
+    size_t n = (size_t)photo->width * (size_t)photo->height, positive = 0;
     const double bin_scale = TONE_BINS / (TONE_LOG_MAX - TONE_LOG_MIN);
-    size_t positive = 0;
     for (size_t i = 0; i < n; i++) {
         double y = gp_luminance(photo->rgb + 3 * i);
         if (!(y > 0))
@@ -167,6 +167,19 @@ tone_map(gp_ctx *ctx, const gp_image *photo, const char *name, uint8_t **out)
         hist[bin]++;
         positive++;
     }
+    return positive;
+}
+
+/* The 8-bit copy: log luminance from `drop` stops below the 99.5th percentile down by at most
+ * TONE_MAX_STOPS (a linear map would leave the markers of a photo far from the mirror in the bottom
+ * few grey levels), then a 3 x 3 median, which removes clipped pixels and single-pixel noise that
+ * break a marker's bits where its cells are a few pixels wide. */
+static void
+tone_map(gp_ctx *ctx, const gp_image *photo, const uint32_t *hist, size_t positive, double drop,
+         uint8_t *gray, uint8_t *med)
+{
+    size_t n = (size_t)photo->width * (size_t)photo->height;
+    const double bin_scale = TONE_BINS / (TONE_LOG_MAX - TONE_LOG_MIN);
     double lo = 0, hi = 1;
     if (positive > 0) {
         size_t want_lo = (size_t)((double)positive * TONE_LOW_PERCENTILE);
@@ -186,23 +199,16 @@ tone_map(gp_ctx *ctx, const gp_image *photo, const char *name, uint8_t **out)
             }
         }
     }
+    hi -= drop;
     if (lo < hi - TONE_MAX_STOPS)
         lo = hi - TONE_MAX_STOPS;
     if (!(hi > lo + 1e-6))
-        hi = lo + 1.0;
+        lo = hi - 1.0;
     for (size_t i = 0; i < n; i++) {
         double y = gp_luminance(photo->rgb + 3 * i);
         double t = y > 0 ? (log2(y) - lo) / (hi - lo) : 0.0;
         t = t < 0 ? 0 : t > 1 ? 1 : t;
         gray[i] = (uint8_t)lrint(255.0 * t);
-    }
-    gp__free(ctx, hist);
-    /* A 3 x 3 median removes clipped pixels and single-pixel noise, which break a marker's
-     * bits where its cells are a few pixels wide. */
-    uint8_t *med = gp__alloc(ctx, n);
-    if (!med) {
-        gp__free(ctx, gray);
-        return gp__fail(ctx, GP_ERR_NOMEM, name, "no memory for the markers' grey copy");
     }
     int32_t w = photo->width, h = photo->height;
 #pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
@@ -224,46 +230,14 @@ tone_map(gp_ctx *ctx, const gp_image *photo, const char *name, uint8_t **out)
                 }
             med[(size_t)y * (size_t)w + (size_t)x] = v[4];
         }
-    gp__free(ctx, gray);
-    *out = med;
-    return GP_OK;
 }
 
-gp_status
-gp__fit_find_markers(gp_ctx *ctx, const gp_image *photo, const char *name,
-                     const gp__fit_page_markers *pages, int page_count, int min_markers,
-                     gp__fit_pose *pose)
+/* The corners of one attempt's detections of the page most of them belong to: src (the page's)
+ * and dst (the photo's), 4 per marker, at most `cap` markers; the page and the count out. */
+static int
+collect(zarray_t *found, const gp__fit_page_markers *pages, int page_count, size_t cap,
+        double (*src)[2], double (*dst)[2], int *page_out)
 {
-    memset(pose, 0, sizeof *pose);
-    pose->page = -1;
-    if (photo->width > INT32_MAX / 2 || photo->height < 1)
-        return gp__fail(ctx, GP_ERR_INVALID_ARG, name, "photo too large for the marker detector");
-    uint8_t *gray = NULL;
-    gp_status st = tone_map(ctx, photo, name, &gray);
-    if (st != GP_OK)
-        return st;
-    /* libapriltag allocates with malloc and keeps its own worker pool; its image needs no
-     * allocation of ours (the struct is filled here, so libapriltag-utils is not needed). */
-    image_u8_t im = {
-        .width = photo->width, .height = photo->height, .stride = photo->width, .buf = gray};
-    apriltag_family_t *family = tag36h11_create();
-    apriltag_detector_t *det = apriltag_detector_create();
-    if (!family || !det) {
-        if (det)
-            apriltag_detector_destroy(det);
-        if (family)
-            tag36h11_destroy(family);
-        gp__free(ctx, gray);
-        return gp__fail(ctx, GP_ERR_NOMEM, name, "the AprilTag detector could not be made");
-    }
-    apriltag_detector_add_family_bits(det, family, 1);
-    det->quad_decimate = 1.0f;
-    det->quad_sigma = 0.0f;
-    det->refine_edges = true;
-    det->nthreads = gp__threads(ctx);
-    zarray_t *found = apriltag_detector_detect(det, &im);
-
-    /* Each detection of a known id: its page's votes and its corners. */
     int votes[64] = {0};
     int n_found = found ? zarray_size(found) : 0;
     for (int i = 0; i < n_found; i++) {
@@ -280,68 +254,115 @@ gp__fit_find_markers(gp_ctx *ctx, const gp_image *photo, const char *name,
     for (int p = 1; p < page_count && p < 64; p++)
         if (votes[p] > votes[page])
             page = p;
-    double(*src)[2] = NULL, (*dst)[2] = NULL;
-    size_t npts = 0;
-    int markers = votes[page];
-    if (markers > 0) {
-        src = gp__alloc_array(ctx, (size_t)markers * 4, sizeof *src);
-        dst = gp__alloc_array(ctx, (size_t)markers * 4, sizeof *dst);
-    }
-    if (markers > 0 && (!src || !dst)) {
-        st = gp__fail(ctx, GP_ERR_NOMEM, name, "no memory for the markers' corners");
-    } else {
-        for (int i = 0; i < n_found && markers > 0; i++) {
-            apriltag_detection_t *d;
-            zarray_get(found, i, &d);
-            if (d->decision_margin < MIN_DECISION_MARGIN)
+    size_t m = 0;
+    for (int i = 0; i < n_found; i++) {
+        apriltag_detection_t *d;
+        zarray_get(found, i, &d);
+        if (d->decision_margin < MIN_DECISION_MARGIN)
+            continue;
+        for (size_t k = 0; k < pages[page].count && m < cap; k++) {
+            const gp_chart_marker *mk = &pages[page].markers[k];
+            if (mk->id != d->id)
                 continue;
-            for (size_t k = 0; k < pages[page].count; k++) {
-                const gp_chart_marker *m = &pages[page].markers[k];
-                if (m->id != d->id || npts + 4 > (size_t)markers * 4)
-                    continue;
-                for (int c = 0; c < 4; c++) {
-                    src[npts][0] = m->corners[c][0];
-                    src[npts][1] = m->corners[c][1];
-                    dst[npts][0] = d->p[c][0] + CORNER_OFFSET;
-                    dst[npts][1] = d->p[c][1] + CORNER_OFFSET;
-                    npts++;
-                }
+            for (int c = 0; c < 4; c++) {
+                src[m * 4 + (size_t)c][0] = mk->corners[c][0];
+                src[m * 4 + (size_t)c][1] = mk->corners[c][1];
+                dst[m * 4 + (size_t)c][0] = d->p[c][0] + CORNER_OFFSET;
+                dst[m * 4 + (size_t)c][1] = d->p[c][1] + CORNER_OFFSET;
             }
+            m++;
+            break;
         }
     }
-    if (found)
-        apriltag_detections_destroy(found);
-    apriltag_detector_destroy(det);
-    tag36h11_destroy(family);
+    *page_out = page;
+    return (int)m;
+}
+
+gp_status
+gp__fit_find_markers(gp_ctx *ctx, const gp_image *photo, const char *name,
+                     const gp__fit_page_markers *pages, int page_count, int min_markers,
+                     gp__fit_pose *pose)
+{
+    memset(pose, 0, sizeof *pose);
+    pose->page = -1;
+    if (photo->width > INT32_MAX / 2 || photo->height < 1 || page_count < 1)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, name, "gp__fit_find_markers: bad arguments");
+    size_t n = (size_t)photo->width * (size_t)photo->height, cap = 0;
+    for (int p = 0; p < page_count; p++)
+        cap = pages[p].count > cap ? pages[p].count : cap;
+    uint8_t *gray = gp__alloc(ctx, n), *med = gp__alloc(ctx, n);
+    uint32_t *hist = gp__calloc_array(ctx, TONE_BINS, sizeof *hist);
+    if (cap == 0)
+        cap = 1;
+    /* The best attempt's corners (page, photo), then the current attempt's. */
+    double(*src)[2] = gp__alloc_array(ctx, 16 * cap, sizeof *src);
+    double(*dst)[2] = src ? src + 4 * cap : NULL;
+    double(*try_src)[2] = src ? src + 8 * cap : NULL, (*try_dst)[2] = src ? src + 12 * cap : NULL;
+    /* libapriltag allocates with malloc and keeps its own worker pool; its image needs no
+     * allocation of ours. */
+    apriltag_family_t *family = tag36h11_create();
+    apriltag_detector_t *det = apriltag_detector_create();
+    gp_status st = GP_OK;
+    if (!gray || !med || !hist || !src)
+        st = gp__fail(ctx, GP_ERR_NOMEM, name, "no memory for the markers' grey copy");
+    else if (!family || !det)
+        st = gp__fail(ctx, GP_ERR_NOMEM, name, "the AprilTag detector could not be made");
+    int best = 0;
+    if (st == GP_OK) {
+        apriltag_detector_add_family_bits(det, family, 1);
+        det->quad_decimate = 1.0f;
+        det->quad_sigma = 0.0f;
+        det->refine_edges = true;
+        det->nthreads = gp__threads(ctx);
+        size_t positive = luminance_histogram(photo, hist);
+        image_u8_t im = {
+            .width = photo->width, .height = photo->height, .stride = photo->width, .buf = med};
+        for (size_t t = 0; t < sizeof tone_drop_stops / sizeof tone_drop_stops[0]; t++) {
+            tone_map(ctx, photo, hist, positive, tone_drop_stops[t], gray, med);
+            zarray_t *found = apriltag_detector_detect(det, &im);
+            int page, m = collect(found, pages, page_count, cap, try_src, try_dst, &page);
+            if (found)
+                apriltag_detections_destroy(found);
+            if (m > best) {
+                best = m;
+                pose->page = page;
+                memcpy(src, try_src, (size_t)m * 4 * sizeof *src);
+                memcpy(dst, try_dst, (size_t)m * 4 * sizeof *dst);
+            }
+            if (best > 0 && (size_t)best == pages[pose->page].count)
+                break;
+        }
+    }
+    if (det)
+        apriltag_detector_destroy(det);
+    if (family)
+        tag36h11_destroy(family);
     gp__free(ctx, gray);
-    if (st != GP_OK) {
-        gp__free(ctx, src);
-        gp__free(ctx, dst);
-        return st;
+    gp__free(ctx, med);
+    gp__free(ctx, hist);
+    if (st == GP_OK) {
+        pose->markers = best;
+        pose->markers_on_page = pose->page >= 0 ? (int)pages[pose->page].count : 0;
+        if (best < min_markers)
+            st = gp__fail(ctx, GP_ERR_BAD_INPUT, name,
+                          "%d of the chart's markers found, %d needed (is this a photograph of "
+                          "the chart, in focus, with the markers in view?)",
+                          best, min_markers);
     }
-    pose->page = page;
-    pose->markers = (int)(npts / 4);
-    pose->markers_on_page = (int)pages[page].count;
-    if (pose->markers < min_markers) {
-        gp__free(ctx, src);
-        gp__free(ctx, dst);
-        return gp__fail(ctx, GP_ERR_BAD_INPUT, name,
-                        "%d of the chart's markers found, %d needed (is this a photograph of "
-                        "the chart, in focus, with the markers in view?)",
-                        pose->markers, min_markers);
-    }
-    bool ok = gp__homography_fit(npts, (const double(*)[2])src, (const double(*)[2])dst, pose->h);
-    double sum = 0;
-    for (size_t i = 0; ok && i < npts; i++) {
-        double u, v;
-        ok = gp__homography_apply(pose->h, src[i][0], src[i][1], &u, &v);
-        sum += (u - dst[i][0]) * (u - dst[i][0]) + (v - dst[i][1]) * (v - dst[i][1]);
+    size_t npts = (size_t)best * 4;
+    if (st == GP_OK &&
+        !gp__homography_fit(npts, (const double(*)[2])src, (const double(*)[2])dst, pose->h))
+        st = gp__fail(ctx, GP_ERR_BAD_INPUT, name,
+                      "the %d markers found give no homography (all in a line?)", best);
+    if (st == GP_OK) {
+        double sum = 0;
+        for (size_t i = 0; i < npts; i++) {
+            double u = 0, v = 0;
+            (void)gp__homography_apply(pose->h, src[i][0], src[i][1], &u, &v);
+            sum += (u - dst[i][0]) * (u - dst[i][0]) + (v - dst[i][1]) * (v - dst[i][1]);
+        }
+        pose->rms_px = sqrt(sum / (double)npts);
     }
     gp__free(ctx, src);
-    gp__free(ctx, dst);
-    if (!ok)
-        return gp__fail(ctx, GP_ERR_BAD_INPUT, name,
-                        "the %d markers found give no homography (all in a line?)", pose->markers);
-    pose->rms_px = sqrt(sum / (double)npts);
-    return GP_OK;
+    return st;
 }

@@ -9,6 +9,8 @@
 #include "fit_internal.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #define PI 3.14159265358979323846
@@ -225,4 +227,141 @@ gp__synth_photo(gp_ctx *ctx, const gp_gamut *truth, const gp_inkmap *page,
                 im->rgb[i * 3 + (size_t)c] = clip;
     *out = im;
     return GP_OK;
+}
+
+/* A direction at signed polar angle theta (degrees) in the x-z plane. */
+static void
+polar(double theta_deg, double d[3])
+{
+    d[0] = sin(theta_deg * PI / 180);
+    d[1] = 0;
+    d[2] = cos(theta_deg * PI / 180);
+}
+
+/* Writes one entry of the geometry file: even photos by scenario and half angle, odd ones by
+ * their directions, so that both forms are read. */
+static void
+geometry_entry(FILE *fp, const char *file, int i, double half_deg, double view_deg,
+               const double l[3], const double v[3], bool last)
+{
+    if (i % 2 == 0)
+        fprintf(fp,
+                "    {\"file\": \"%s\", \"scenario\": \"light\", \"half_angle_deg\": %.17g, "
+                "\"view_angle_deg\": %.17g}%s\n",
+                file, half_deg, view_deg, last ? "" : ",");
+    else
+        fprintf(fp,
+                "    {\"file\": \"%s\", \"light\": [%.17g, %.17g, %.17g], \"camera\": [%.17g, "
+                "%.17g, %.17g]}%s\n",
+                file, l[0], l[1], l[2], v[0], v[1], v[2], last ? "" : ",");
+}
+
+gp_status
+gp__synth_chart_photos(gp_ctx *ctx, const gp_chart *chart, const gp_gamut *truth,
+                       const gp__synth_set *set, const char *dir)
+{
+    if (!chart || !truth || !set || !dir || set->photos < 1 || set->photos > GP__FIT_MAX_PHOTOS)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, dir, "gp__synth_chart_photos: bad arguments");
+    char path[4096];
+    int pages = gp_chart_pages(chart);
+    snprintf(path, sizeof path, "%s/geometry.json", dir);
+    FILE *geo = fopen(path, "w");
+    if (!geo)
+        return gp__fail(ctx, GP_ERR_IO, path, "cannot create");
+    fprintf(geo, "{\n  \"photos\": [\n");
+    gp_status st = GP_OK;
+    for (int page = 0; page < pages && st == GP_OK; page++) {
+        gp_inkmap *map = NULL;
+        if ((st = gp_chart_page_inkmap(ctx, chart, page, &map)) != GP_OK)
+            break;
+        int32_t pw = gp_inkmap_width(map), ph = gp_inkmap_height(map);
+        for (int i = 0; i < set->photos && st == GP_OK; i++) {
+            uint64_t key = set->seed * 1000003u + (uint64_t)page * 1000u + (uint64_t)i;
+            gp__synth_config c;
+            memset(&c, 0, sizeof c);
+            double h = set->half_deg[i];
+            polar(set->view_deg, c.view);
+            polar(2 * h - set->view_deg, c.light);
+            c.width = (int32_t)lrint(pw * set->scale * 1.15);
+            c.height = (int32_t)lrint(ph * set->scale * 1.15);
+            /* The camera where the geometry says it is (tilted by the view angle), turned a
+             * little differently in each photo. */
+            double turn = 8.0 * (uniform01(key * 7 + 1) - 0.5);
+            gp__synth_camera(pw, ph, c.width, c.height, set->view_deg * set->tilt_fraction, turn,
+                             0.85, c.h);
+            c.exposure = exp2(4.0 * (uniform01(key * 7 + 2) - 0.5));
+            c.photons = set->photons / c.exposure;
+            c.read_noise = set->read_noise * c.exposure;
+            c.clip_fraction = set->clip_fraction;
+            c.blur_px = set->blur_px;
+            c.supersample = set->supersample;
+            c.seed = key;
+            gp_image *photo = NULL;
+            if ((st = gp__synth_photo(ctx, truth, map, &c, &photo)) != GP_OK)
+                break;
+            char file[64];
+            snprintf(file, sizeof file, "photo-%d-%02d.exr", page + 1, i);
+            snprintf(path, sizeof path, "%s/%s", dir, file);
+            gp_write_options wo = GP_WRITE_OPTIONS_INIT;
+            wo.exr_half = set->half_float;
+            st = gp_image_write(ctx, photo, path, &wo);
+            gp_image_destroy(photo);
+            geometry_entry(geo, file, i, h, set->view_deg, c.light, c.view,
+                           page == pages - 1 && i == set->photos - 1);
+        }
+        gp_inkmap_destroy(map);
+    }
+    fprintf(geo, "  ]\n}\n");
+    if (fclose(geo) != 0 && st == GP_OK)
+        st = gp__fail(ctx, GP_ERR_IO, dir, "cannot write geometry.json");
+    return st;
+}
+
+/* qsort's order of doubles. */
+static int
+cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+gp_status
+gp__fit_compare(gp_ctx *ctx, const gp_gamut *truth, const gp_gamut *fit, double *median,
+                double *p95, double *worst)
+{
+    size_t n = gp_gamut_sample_count(truth);
+    if (gp_gamut_sample_count(fit) != n)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp__fit_compare: %zu samples against %zu",
+                        gp_gamut_sample_count(fit), n);
+    gp_viewing_config vc = GP_VIEWING_INIT;
+    gp_viewing *viewing = NULL;
+    gp_appearance *at = NULL, *af = NULL;
+    double *err = gp__alloc_array(ctx, n, sizeof *err);
+    gp_status st = err ? gp_viewing_create(ctx, &vc, &viewing) : GP_ERR_NOMEM;
+    if (st == GP_OK)
+        st = gp_appearance_compute(ctx, truth, viewing, &at);
+    if (st == GP_OK)
+        st = gp_appearance_compute(ctx, fit, viewing, &af);
+    if (st == GP_OK) {
+        size_t row = (size_t)gp_appearance_frames(at) * 3;
+        const float *ta = gp_appearance_table(at), *fa = gp_appearance_table(af);
+        for (size_t k = 0; k < n; k++) {
+            double num = 0, den = 0;
+            for (size_t j = 0; j < row; j++) {
+                double d = (double)fa[k * row + j] - (double)ta[k * row + j];
+                num += d * d;
+                den += (double)ta[k * row + j] * ta[k * row + j];
+            }
+            err[k] = den > 0 ? sqrt(num / den) : 0;
+        }
+        qsort(err, n, sizeof *err, cmp_double);
+        *median = err[n / 2];
+        *p95 = err[(size_t)(0.95 * (double)(n - 1))];
+        *worst = err[n - 1];
+    }
+    gp_appearance_destroy(at);
+    gp_appearance_destroy(af);
+    gp_viewing_destroy(viewing);
+    gp__free(ctx, err);
+    return st;
 }

@@ -1,0 +1,103 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The calibration round trip's two private steps (bench/calibration_roundtrip.sh): synthetic
+ * photographs of a chart printed on a "true" gamut, and the recovered gamut's appearance error
+ * against the truth under the default viewing.
+ *
+ *   bench_calibration photos CHART.json TRUE.csv OUT_DIR [--photos N] [--scale S] [--half]
+ *   bench_calibration compare TRUE.csv FIT.csv
+ */
+#include "fit_internal.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Half angles of the photographs (degrees): dense near the mirror, as docs/calibration.md
+ * advises; the first N are used. */
+static const double halves[] = {0,  0.6, 1.3, 2.1, 3,  4.2, 5.6, 7.5, 10,
+                                14, 20,  28,  38,  45, 0.3, 1.7, 2.6, 6.5};
+
+static int
+usage(void)
+{
+    fprintf(stderr, "usage: bench_calibration photos CHART.json TRUE.csv OUT_DIR [--photos N] "
+                    "[--scale S] [--half]\n"
+                    "       bench_calibration compare TRUE.csv FIT.csv\n");
+    return 1;
+}
+
+static int
+fail(gp_ctx *ctx)
+{
+    fprintf(stderr, "bench_calibration: %s\n", gp_ctx_last_error(ctx));
+    gp_ctx_destroy(ctx);
+    return 2;
+}
+
+int
+main(int argc, char **argv)
+{
+    if (argc < 4)
+        return usage();
+    gp_ctx *ctx;
+    gp_ctx_config cc = GP_CTX_CONFIG_INIT;
+    if (gp_ctx_create(&cc, &ctx) != GP_OK)
+        return 3;
+    if (strcmp(argv[1], "photos") == 0 && argc >= 5) {
+        gp__synth_set set;
+        memset(&set, 0, sizeof set);
+        set.photos = 13;
+        set.half_deg = halves;
+        set.view_deg = 45;
+        set.tilt_fraction = 1;
+        set.scale = 1.1;
+        set.photons = 2e5;
+        set.read_noise = 1e-4;
+        set.clip_fraction = 0.01;
+        set.supersample = 2;
+        set.seed = 2012;
+        for (int i = 5; i < argc; i++) {
+            if (strcmp(argv[i], "--photos") == 0 && i + 1 < argc)
+                set.photos = atoi(argv[++i]);
+            else if (strcmp(argv[i], "--scale") == 0 && i + 1 < argc)
+                set.scale = atof(argv[++i]);
+            else if (strcmp(argv[i], "--half") == 0)
+                set.half_float = 1;
+            else
+                return usage();
+        }
+        if (set.photos < 6 || set.photos > (int)(sizeof halves / sizeof halves[0]))
+            return usage();
+        gp_chart *chart = NULL;
+        gp_gamut *truth = NULL;
+        gp_status st = gp_chart_layout_read(ctx, argv[2], &chart);
+        if (st == GP_OK)
+            st = gp_gamut_load(ctx, argv[3], &truth);
+        if (st == GP_OK)
+            st = gp__synth_chart_photos(ctx, chart, truth, &set, argv[4]);
+        gp_chart_destroy(chart);
+        gp_gamut_destroy(truth);
+        if (st != GP_OK)
+            return fail(ctx);
+    } else if (strcmp(argv[1], "compare") == 0) {
+        gp_gamut *truth = NULL, *fit = NULL;
+        double median = 0, p95 = 0, worst = 0;
+        gp_status st = gp_gamut_load(ctx, argv[2], &truth);
+        if (st == GP_OK)
+            st = gp_gamut_load(ctx, argv[3], &fit);
+        if (st == GP_OK)
+            st = gp__fit_compare(ctx, truth, fit, &median, &p95, &worst);
+        gp_gamut_destroy(truth);
+        gp_gamut_destroy(fit);
+        if (st != GP_OK)
+            return fail(ctx);
+        printf("median relative %.2f%%\n95th percentile %.2f%%\nworst %.2f%%\n", 100 * median,
+               100 * p95, 100 * worst);
+    } else {
+        gp_ctx_destroy(ctx);
+        return usage();
+    }
+    gp_ctx_destroy(ctx);
+    return 0;
+}

@@ -1,0 +1,108 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The calibration fit (docs/calibration.md): photographs of a printed chart (gp_chart) under
+ * known light and camera directions, fitted back into a gamut, one isotropic Ward lobe per
+ * combination and channel as Dong et al. (2012, Sec. 3.1) fitted their measured swatches.
+ * Included by glossprint.h; do not include on its own.
+ *
+ * The print's frame: x along the page's rows (to the right as the chart is drawn), y up the
+ * page, z out of the print. Directions are unit vectors (any length is normalized) from the
+ * print toward the light and toward the camera, both far enough that one direction holds for
+ * the whole chart (a distant rig).
+ *
+ * Thread safety: a gp_fit_result is immutable; gp_fit_run uses the context's threads.
+ */
+#ifndef GLOSSPRINT_FIT_H
+#define GLOSSPRINT_FIT_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/** The most photographs one fit takes. */
+#define GP_FIT_MAX_PHOTOS 64
+
+/** One photograph and its geometry. */
+typedef struct gp_fit_photo {
+    const char *path; /**< a linear HDR image (OpenEXR, Radiance, PFM). Borrowed. */
+    double light[3];  /**< toward the light, print frame */
+    double view[3];   /**< toward the camera, print frame */
+} gp_fit_photo;
+
+/** How to fit. Initialize with GP_FIT_INIT, then change fields. */
+typedef struct gp_fit_config {
+    size_t size;           /**< sizeof(gp_fit_config), set by GP_FIT_INIT */
+    int min_markers;       /**< markers a photo must show (default 3) */
+    int min_photos;        /**< photographs of every page (default 6) */
+    double mirror_deg;     /**< at least two photos of a page within this half angle
+                                (default 5: the metal's lobe is a few degrees wide) */
+    double max_clipped;    /**< a patch with a larger fraction of its pixels clipped is
+                                refused (default 0.5) */
+    double white_rho_d;    /**< the unit of the gamut: the white reference's mean rho_d
+                                (default 0.7, the virtual press's). Any unit gives the
+                                same appearance under every gp_normalize. */
+    double relative_floor; /**< a floor on each observation's relative error, for what
+                                the noise does not show (default 0.003) */
+} gp_fit_config;
+
+#define GP_FIT_INIT                                                                                \
+    {                                                                                              \
+        sizeof(gp_fit_config), 3, 6, 5.0, 0.5, 0.7, 0.003                                          \
+    }
+
+/** Sets *config to the defaults of GP_FIT_INIT. */
+GP_API void gp_fit_config_init(gp_fit_config *config);
+
+/** A fit's gamut and what its report says. */
+typedef struct gp_fit_result gp_fit_result;
+
+/**
+ * Reads a geometry file (docs/calibration.md, "The geometry file") and gives each of the
+ * `count` photo paths its directions: an entry matches a photo by its "file" (the path as
+ * given, or its last component). Each entry has "light" and "camera" (3 numbers each), or a
+ * "scenario" ("light": the camera at "view_angle_deg", default 45, the light moved; "tilt":
+ * light and camera "separation_deg" apart, default 45, the print turned) and "half_angle_deg".
+ * out[i].path = paths[i]. Errors: GP_ERR_IO, GP_ERR_BAD_INPUT (not JSON, a bad entry, a photo
+ * without an entry, each naming the file and the entry), GP_ERR_NOMEM.
+ */
+GP_API gp_status gp_fit_geometry_read(gp_ctx *ctx, const char *path, const char *const *paths,
+                                      int count, gp_fit_photo *out);
+
+/**
+ * Fits the chart's gamut to the photographs: each photo's markers give its page and
+ * homography, each patch's inner 60% is sampled (trimmed mean; clipped pixels left out and
+ * counted), the photos' exposures are tied together on the white and metal reference blocks,
+ * and each combination's channels get (rho_d, rho_s, alpha) by MINPACK's lmder. Errors:
+ * GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_BAD_INPUT (a photo with too few markers, saturated
+ * patches, too few photos or half angles for a page, each naming the photo or page), GP_ERR_NOMEM,
+ * GP_ERR_CANCELLED (progress "fit"). Owned: gp_fit_result_destroy.
+ */
+GP_API gp_status gp_fit_run(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos,
+                            int count, const gp_fit_config *config, gp_fit_result **out);
+/** Destroys a result. NULL is a no-op. */
+GP_API void gp_fit_result_destroy(gp_fit_result *result);
+
+/** The fitted gamut, on the chart's levels. Borrowed. */
+GP_API const gp_gamut *gp_fit_result_gamut(const gp_fit_result *result);
+/** Combination k's residual: the root mean square over its channels and photos of the
+ * residuals in units of their standard errors (about 1 when the model fits to the noise). */
+GP_API double gp_fit_result_residual(const gp_fit_result *result, size_t k);
+/** Photo i's exposure scale (relative to the first photo's, in the gamut's unit). */
+GP_API double gp_fit_result_scale(const gp_fit_result *result, int i);
+/** The pixels left out of the samples as clipped, over all photos. */
+GP_API uint64_t gp_fit_result_clipped(const gp_fit_result *result);
+
+/**
+ * Writes the fit report JSON (docs/calibration.md, "The fit report"): per photo its page,
+ * markers, half angle, exposure scale and clipped samples; the half angles covered; the
+ * residual per combination; the references' fits; and `layout_path`'s recorded separation
+ * (NULL: none recorded). Atomic. Errors: GP_ERR_IO, GP_ERR_BAD_INPUT (the layout), GP_ERR_NOMEM.
+ */
+GP_API gp_status gp_fit_report_write(gp_ctx *ctx, const gp_fit_result *result,
+                                     const char *layout_path, const char *path);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* GLOSSPRINT_FIT_H */

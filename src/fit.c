@@ -1,0 +1,500 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The calibration fit's driver (gp_fit_run): each photograph read, placed by its markers and
+ * sampled (the reference blocks and its page's patches), the exposures tied together on the
+ * references, and every combination's Ward lobes fitted in parallel; and the result's accessors.
+ * The geometry file and the report are in fit_report.c.
+ */
+#include "fit_internal.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#define PI 3.14159265358979323846
+
+/* The border of a reference block left unsampled on each side, as a fraction of its side. */
+#define REFERENCE_INSET 0.2
+/* Pixels per patch the sampler takes at most (a regular subset beyond). */
+#define SCRATCH_PIXELS 8192
+/* A photo whose markers' corners miss their fit by more than this (photo pixels, rms) shows
+ * markers that disagree: a marker of another chart, or a page that is not flat. */
+#define MAX_MARKER_RMS_PX 2.0
+/* Fewer sampled pixels than this make no patch sample. */
+#define MIN_PATCH_PIXELS 4
+/* Saturated patches a message names before "and N more". */
+#define NAMED_PATCHES 4
+
+/* Normalizes a direction; false for a zero or non-finite one. */
+static bool
+unit(const double in[3], double out[3])
+{
+    double n = sqrt(in[0] * in[0] + in[1] * in[1] + in[2] * in[2]);
+    if (!(n > 0) || !isfinite(n))
+        return false;
+    for (int i = 0; i < 3; i++)
+        out[i] = in[i] / n;
+    return true;
+}
+
+/* The text "r=R g=G b=B w=W" of combination k. */
+static void
+ink_text(const gp_chart *chart, size_t k, char *buf, size_t size)
+{
+    uint8_t ink[4];
+    gp_chart_combination_ink(chart, k, ink);
+    snprintf(buf, size, "r=%d g=%d b=%d w=%d", ink[0], ink[1], ink[2], ink[3]);
+}
+
+/* Adds one block's sample into a running reference sample of its kind. */
+static void
+add_reference(const gp__fit_sample *s, double sum[3], double var[3], int *used)
+{
+    if (s->used < MIN_PATCH_PIXELS)
+        return;
+    for (int c = 0; c < 3; c++) {
+        sum[c] += s->used * s->mean[c];
+        var[c] += (double)s->used * s->used * s->stderr_[c] * s->stderr_[c];
+    }
+    *used += s->used;
+}
+
+/* What sampling one photo needs beyond the photo. */
+typedef struct sample_job {
+    gp_ctx *ctx;
+    const gp_chart *chart;
+    const gp_fit_config *cfg;
+    size_t combinations;
+    float *mean, *se;            /* combinations x 3, this photo's */
+    double *ref_y[2], *ref_s[2]; /* photos x 3 */
+    gp__fit_scratch *scratch;    /* one per thread */
+    int threads;
+} sample_job;
+
+/* Samples one photo's references and patches; names its saturated patches. */
+static gp_status
+sample_photo(sample_job *job, const gp_image *photo, const char *name, int index,
+             const gp__fit_pose *pose, gp__fit_photo_info *info)
+{
+    const gp_chart *chart = job->chart;
+    double inv[9];
+    if (!gp__homography_invert(pose->h, inv))
+        return gp__fail(job->ctx, GP_ERR_BAD_INPUT, name, "the markers give a singular homography");
+    double clip = gp__fit_clip_level(photo);
+
+    /* References. */
+    size_t nref;
+    const gp_chart_reference *refs = gp_chart_page_references(chart, pose->page, &nref);
+    double sum[2][3] = {{0}}, var[2][3] = {{0}};
+    int used[2] = {0, 0};
+    for (size_t r = 0; r < nref; r++) {
+        const gp_chart_reference *b = &refs[r];
+        double ix = REFERENCE_INSET * b->width, iy = REFERENCE_INSET * b->height;
+        gp__fit_sample s;
+        gp__fit_sample_rect(photo, pose->h, inv, b->x + ix, b->y + iy, b->x + b->width - ix,
+                            b->y + b->height - iy, clip, &job->scratch[0], &s);
+        int kind = b->kind == GP_CHART_METAL ? 1 : 0;
+        add_reference(&s, sum[kind], var[kind], &used[kind]);
+        info->clipped += (uint64_t)s.clipped;
+    }
+    for (int kind = 0; kind < 2; kind++)
+        for (int c = 0; c < 3; c++) {
+            size_t at = (size_t)index * 3 + (size_t)c;
+            job->ref_y[kind][at] = used[kind] > 0 ? sum[kind][c] / used[kind] : NAN;
+            job->ref_s[kind][at] = used[kind] > 0 ? sqrt(var[kind][c]) / used[kind] : INFINITY;
+        }
+
+    /* Patches, in parallel: each thread its scratch. */
+    const gp_chart_grid *grid = gp_chart_page_grid(chart, pose->page);
+    const gp_chart_config *cc = gp_chart_get_config(chart);
+    double margin = 0.5 * (1.0 - GP__FIT_INNER) * cc->patch_px;
+    size_t saturated = 0, first_bad[NAMED_PATCHES] = {0};
+    uint64_t clipped = 0, sampled = 0;
+    long count = (long)grid->count;
+#pragma omp parallel for schedule(dynamic, 16) num_threads(job->threads)                          \
+    reduction(+ : clipped, sampled)
+    for (long j = 0; j < count; j++) {
+        int tid = 0;
+#ifdef _OPENMP
+        tid = omp_get_thread_num();
+#endif
+        size_t k = grid->first + (size_t)j;
+        int page;
+        int32_t x, y;
+        gp_chart_combination_place(chart, k, &page, &x, &y);
+        gp__fit_sample s;
+        gp__fit_sample_rect(photo, pose->h, inv, x + margin, y + margin, x + cc->patch_px - margin,
+                            y + cc->patch_px - margin, clip, &job->scratch[tid], &s);
+        clipped += (uint64_t)s.clipped;
+        float *m = job->mean + k * 3, *e = job->se + k * 3;
+        bool bad = s.clipped > job->cfg->max_clipped * (s.used + s.clipped);
+        if (s.used >= MIN_PATCH_PIXELS && !bad) {
+            sampled++;
+            for (int c = 0; c < 3; c++) {
+                m[c] = (float)s.mean[c];
+                e[c] = (float)s.stderr_[c];
+            }
+        }
+        if (bad) {
+#pragma omp critical(gp_fit_saturated)
+            {
+                if (saturated < NAMED_PATCHES)
+                    first_bad[saturated] = k;
+                saturated++;
+            }
+        }
+    }
+    info->clipped += clipped;
+    info->patches = sampled;
+    if (saturated > 0) {
+        char inks[NAMED_PATCHES][48];
+        size_t named = saturated < NAMED_PATCHES ? saturated : NAMED_PATCHES;
+        for (size_t i = 0; i < named; i++)
+            ink_text(chart, first_bad[i], inks[i], sizeof inks[i]);
+        return gp__fail(
+            job->ctx, GP_ERR_BAD_INPUT, name,
+            "%zu patches saturate (more than %.0f%% of their pixels clipped): %s%s%s%s%s%s%s "
+            "(an 8-bit or clipped photo near the mirror: merge a shorter exposure into it)",
+            saturated, 100.0 * job->cfg->max_clipped, inks[0], named > 1 ? ", " : "",
+            named > 1 ? inks[1] : "", named > 2 ? ", " : "", named > 2 ? inks[2] : "",
+            named > 3 ? ", " : "", named > 3 ? inks[3] : "");
+    }
+    return GP_OK;
+}
+
+/* Checks that every page has enough photos, and enough near the mirror. */
+static gp_status
+check_coverage(gp_ctx *ctx, const gp_chart *chart, const gp_fit_config *cfg,
+               const gp__fit_photo_info *info, int count)
+{
+    int pages = gp_chart_pages(chart);
+    for (int p = 0; p < pages; p++) {
+        int n = 0, near = 0;
+        for (int i = 0; i < count; i++)
+            if (info[i].page == p) {
+                n++;
+                near += info[i].half_deg <= cfg->mirror_deg;
+            }
+        if (n < cfg->min_photos)
+            return gp__fail(ctx, GP_ERR_BAD_INPUT, NULL,
+                            "page %d of the chart is in %d photographs, %d needed: %d more, at "
+                            "half angles spread from 0 to 45 degrees, most within 10 of the "
+                            "mirror",
+                            p + 1, n, cfg->min_photos, cfg->min_photos - n);
+        if (near < 2)
+            return gp__fail(ctx, GP_ERR_BAD_INPUT, NULL,
+                            "page %d of the chart is in %d photographs within %g degrees of the "
+                            "mirror (half angle), 2 needed: %d more there (the metal's lobe is a "
+                            "few degrees wide)",
+                            p + 1, near, cfg->mirror_deg, 2 - near);
+    }
+    return GP_OK;
+}
+
+/* Fits every combination's channels; residual[k] and used[k] out. */
+static gp_status
+fit_combinations(gp_ctx *ctx, const gp_chart *chart, const gp_fit_config *cfg, int count,
+                 const gp__fit_geom *geom, const double *scale, const float *mean, const float *se,
+                 gp_ward *samples, float *residual, uint16_t *used)
+{
+    size_t combos = gp_chart_combinations(chart);
+    long n = (long)combos;
+    long failed = -1;
+#pragma omp parallel for schedule(dynamic, 64) num_threads(gp__threads(ctx))
+    for (long kk = 0; kk < n; kk++) {
+        size_t k = (size_t)kk;
+        double ss = 0;
+        int nobs = 0, least = count;
+        for (int c = 0; c < 3; c++) {
+            double y[GP__FIT_MAX_PHOTOS], sigma[GP__FIT_MAX_PHOTOS];
+            for (int p = 0; p < count; p++) {
+                size_t at = ((size_t)p * combos + k) * 3 + (size_t)c;
+                double m = mean[at], e = se[at];
+                if (!isfinite(m)) {
+                    y[p] = 0;
+                    sigma[p] = INFINITY;
+                    continue;
+                }
+                y[p] = m / scale[p];
+                sigma[p] =
+                    sqrt(e * e + cfg->relative_floor * cfg->relative_floor * m * m) / scale[p];
+                if (!(sigma[p] > 0))
+                    sigma[p] = 1e-30 + 1e-9 * fabs(y[p]);
+            }
+            gp__ward_channel_fit f;
+            if (!gp__ward_fit_channel(geom, y, sigma, count, &f)) {
+#pragma omp critical(gp_fit_failed)
+                if (failed < 0 || kk < failed)
+                    failed = kk;
+                f.rho_d = f.rho_s = 0;
+                f.alpha = 0.1;
+            }
+            samples[k].rho_d[c] = (float)f.rho_d;
+            samples[k].rho_s[c] = (float)f.rho_s;
+            samples[k].alpha[c] = (float)f.alpha;
+            ss += f.rms * f.rms * f.used;
+            nobs += f.used;
+            least = f.used < least ? f.used : least;
+        }
+        residual[k] = (float)(nobs > 0 ? sqrt(ss / nobs) : 0);
+        used[k] = (uint16_t)least;
+    }
+    if (failed >= 0) {
+        char ink[48];
+        ink_text(chart, (size_t)failed, ink, sizeof ink);
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, NULL,
+                        "combination %s was sampled in fewer than 3 photographs (is the patch "
+                        "out of frame or covered in some of them?)",
+                        ink);
+    }
+    return GP_OK;
+}
+
+/* Reads, places and samples every photo. */
+static gp_status
+sample_all(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos, int count,
+           const gp_fit_config *cfg, gp_fit_result *r, sample_job *job)
+{
+    int pages = gp_chart_pages(chart);
+    gp__fit_page_markers *pm = gp__alloc_array(ctx, (size_t)pages, sizeof *pm);
+    if (!pm)
+        return GP_ERR_NOMEM;
+    for (int p = 0; p < pages; p++)
+        pm[p].markers = gp_chart_page_markers(chart, p, &pm[p].count);
+    gp_status st = GP_OK;
+    for (int i = 0; i < count && st == GP_OK; i++) {
+        gp__fit_photo_info *info = &r->info[i];
+        if ((st = gp__progress(ctx, "fit", (uint64_t)i, (uint64_t)count + 1)) != GP_OK)
+            break;
+        gp_image *photo = NULL;
+        if ((st = gp_image_read(ctx, photos[i].path, &photo)) != GP_OK)
+            break;
+        gp__fit_pose pose;
+        st = gp__fit_find_markers(ctx, photo, photos[i].path, pm, pages, cfg->min_markers, &pose);
+        if (st == GP_OK && pose.rms_px > MAX_MARKER_RMS_PX)
+            st = gp__fail(ctx, GP_ERR_BAD_INPUT, photos[i].path,
+                          "the %d markers found disagree by %.1f px rms (at most %.1f): markers "
+                          "of another chart, or a page that is not flat?",
+                          pose.markers, pose.rms_px, MAX_MARKER_RMS_PX);
+        if (st == GP_OK) {
+            info->page = pose.page;
+            info->markers = pose.markers;
+            info->markers_on_page = pose.markers_on_page;
+            info->rms_px = pose.rms_px;
+            size_t off = (size_t)i * job->combinations * 3;
+            job->mean = r->mean + off;
+            job->se = r->se + off;
+            st = sample_photo(job, photo, photos[i].path, i, &pose, info);
+        }
+        gp_image_destroy(photo);
+    }
+    gp__free(ctx, pm);
+    return st;
+}
+
+void
+gp_fit_config_init(gp_fit_config *config)
+{
+    if (config) {
+        gp_fit_config d = GP_FIT_INIT;
+        *config = d;
+    }
+}
+
+gp_status
+gp_fit_run(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos, int count,
+           const gp_fit_config *config, gp_fit_result **out)
+{
+    if (out)
+        *out = NULL;
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    if (!chart || !photos || !out)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_fit_run: bad arguments");
+    if (count < 1 || count > GP_FIT_MAX_PHOTOS)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_fit_run: %d photographs (1 to %d)",
+                        count, GP_FIT_MAX_PHOTOS);
+    gp_fit_config cfg = GP_FIT_INIT;
+    if (config && !gp__options_prefix(&cfg, config, sizeof cfg))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_fit_run: config size %zu", config->size);
+    if (cfg.min_markers < 1 || cfg.min_photos < 3 || !(cfg.max_clipped >= 0) ||
+        !(cfg.white_rho_d > 0) || !(cfg.relative_floor >= 0) || !(cfg.mirror_deg > 0))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_fit_run: a config field out of range");
+
+    size_t combos = gp_chart_combinations(chart), obs_count;
+    if (!gp__size_mul3((size_t)count, combos, 3, &obs_count))
+        return gp__fail(ctx, GP_ERR_LIMIT, NULL, "fit: too many observations");
+    gp_fit_result *r = gp__calloc_array(ctx, 1, sizeof *r);
+    if (!r)
+        return GP_ERR_NOMEM;
+    r->ctx = ctx;
+    r->photos = count;
+    r->combinations = combos;
+    r->config = cfg;
+    int threads = gp__threads(ctx);
+    gp__fit_scratch *scratch = gp__calloc_array(ctx, (size_t)threads, sizeof *scratch);
+    double *refs = gp__alloc_array(ctx, (size_t)count * 12, sizeof *refs);
+    double *scale = gp__alloc_array(ctx, (size_t)count, sizeof *scale);
+    gp__fit_geom *geom = gp__alloc_array(ctx, (size_t)count, sizeof *geom);
+    r->info = gp__calloc_array(ctx, (size_t)count, sizeof *r->info);
+    r->mean = gp__alloc_array(ctx, obs_count, sizeof *r->mean);
+    r->se = gp__alloc_array(ctx, obs_count, sizeof *r->se);
+    r->residual = gp__alloc_array(ctx, combos, sizeof *r->residual);
+    r->used = gp__alloc_array(ctx, combos, sizeof *r->used);
+    gp_status st = GP_OK;
+    if (!scratch || !refs || !scale || !geom || !r->info || !r->mean || !r->se || !r->residual ||
+        !r->used) {
+        st = GP_ERR_NOMEM;
+        goto done;
+    }
+    for (int t = 0; t < threads; t++) {
+        for (int c = 0; c < 3; c++)
+            if (!(scratch[t].v[c] = gp__alloc_array(ctx, SCRATCH_PIXELS, sizeof(double)))) {
+                st = GP_ERR_NOMEM;
+                goto done;
+            }
+        scratch[t].capacity = SCRATCH_PIXELS;
+    }
+    for (size_t i = 0; i < obs_count; i++)
+        r->mean[i] = r->se[i] = NAN;
+    for (int i = 0; i < count; i++) {
+        gp__fit_photo_info *info = &r->info[i];
+        info->page = -1;
+        if (!(info->path = gp__strdup(ctx, photos[i].path))) {
+            st = GP_ERR_NOMEM;
+            goto done;
+        }
+        if (!unit(photos[i].light, info->light) || !unit(photos[i].view, info->view) ||
+            !gp__fit_geom_from(info->light, info->view, &geom[i])) {
+            st = gp__fail(ctx, GP_ERR_BAD_INPUT, photos[i].path,
+                          "the light or the camera is not above the print (z must be > 0)");
+            goto done;
+        }
+        info->half_deg = atan(sqrt(geom[i].tan2)) * 180.0 / PI;
+    }
+
+    sample_job job = {ctx,
+                      chart,
+                      &cfg,
+                      combos,
+                      NULL,
+                      NULL,
+                      {refs, refs + 3 * (size_t)count},
+                      {refs + 6 * (size_t)count, refs + 9 * (size_t)count},
+                      scratch,
+                      threads};
+    if ((st = sample_all(ctx, chart, photos, count, &cfg, r, &job)) != GP_OK)
+        goto done;
+    if ((st = check_coverage(ctx, chart, &cfg, r->info, count)) != GP_OK)
+        goto done;
+
+    const char *names[GP_FIT_MAX_PHOTOS];
+    for (int i = 0; i < count; i++)
+        names[i] = photos[i].path;
+    gp__fit_reference_obs white = {job.ref_y[0], job.ref_s[0]};
+    gp__fit_reference_obs metal = {job.ref_y[1], job.ref_s[1]};
+    if ((st = gp__fit_scales(ctx, geom, count, &white, &metal, names, scale, &r->white,
+                             &r->metal)) != GP_OK)
+        goto done;
+
+    /* The gamut's unit: the white reference's mean rho_d becomes cfg.white_rho_d. A common
+     * scale of every albedo scales every appearance and its normalizer alike, so this changes
+     * no normalized appearance (gp_normalize); it only makes the file readable. */
+    double wd = (r->white.rho_d[0] + r->white.rho_d[1] + r->white.rho_d[2]) / 3.0;
+    double u = wd > 0 ? cfg.white_rho_d / wd : 1.0;
+    for (int i = 0; i < count; i++)
+        scale[i] /= u;
+    for (int c = 0; c < 3; c++) {
+        r->white.rho_d[c] = (float)(r->white.rho_d[c] * u);
+        r->white.rho_s[c] = (float)(r->white.rho_s[c] * u);
+        r->metal.rho_d[c] = (float)(r->metal.rho_d[c] * u);
+        r->metal.rho_s[c] = (float)(r->metal.rho_s[c] * u);
+    }
+    for (int i = 0; i < count; i++)
+        r->info[i].scale = scale[i];
+
+    gp_gamut_levels levels;
+    memset(&levels, 0, sizeof levels);
+    int nl = gp_chart_levels(chart);
+    for (int c = 0; c < 4; c++) {
+        levels.count[c] = nl;
+        for (int i = 0; i < nl; i++)
+            levels.value[c][i] = gp_chart_level_value(chart, i);
+    }
+    if ((st = gp_gamut_create(ctx, &levels, &r->gamut)) != GP_OK)
+        goto done;
+    if ((st = gp__progress(ctx, "fit", (uint64_t)count, (uint64_t)count + 1)) != GP_OK)
+        goto done;
+    st = fit_combinations(ctx, chart, &cfg, count, geom, scale, r->mean, r->se,
+                          gp_gamut_samples(r->gamut), r->residual, r->used);
+    for (int i = 0; i < count; i++)
+        r->clipped += r->info[i].clipped;
+    if (st == GP_OK)
+        st = gp__progress(ctx, "fit", (uint64_t)count + 1, (uint64_t)count + 1);
+done:
+    if (scratch)
+        for (int t = 0; t < threads; t++)
+            for (int c = 0; c < 3; c++)
+                gp__free(ctx, scratch[t].v[c]);
+    gp__free(ctx, scratch);
+    gp__free(ctx, refs);
+    gp__free(ctx, scale);
+    gp__free(ctx, geom);
+    if (st != GP_OK) {
+        if (st == GP_ERR_NOMEM && !*gp_ctx_last_error(ctx))
+            gp__fail(ctx, GP_ERR_NOMEM, NULL, "fit: out of memory");
+        gp_fit_result_destroy(r);
+        return st;
+    }
+    /* The samples are the report's no more: free them now. */
+    gp__free(ctx, r->mean);
+    gp__free(ctx, r->se);
+    r->mean = r->se = NULL;
+    *out = r;
+    return GP_OK;
+}
+
+void
+gp_fit_result_destroy(gp_fit_result *r)
+{
+    if (!r)
+        return;
+    gp_ctx *ctx = r->ctx;
+    if (r->info)
+        for (int i = 0; i < r->photos; i++)
+            gp__free(ctx, r->info[i].path);
+    gp__free(ctx, r->info);
+    gp__free(ctx, r->mean);
+    gp__free(ctx, r->se);
+    gp__free(ctx, r->residual);
+    gp__free(ctx, r->used);
+    gp_gamut_destroy(r->gamut);
+    gp__free(ctx, r);
+}
+
+const gp_gamut *
+gp_fit_result_gamut(const gp_fit_result *r)
+{
+    return r ? r->gamut : NULL;
+}
+
+double
+gp_fit_result_residual(const gp_fit_result *r, size_t k)
+{
+    return r && k < r->combinations ? r->residual[k] : NAN;
+}
+
+double
+gp_fit_result_scale(const gp_fit_result *r, int i)
+{
+    return r && i >= 0 && i < r->photos ? r->info[i].scale : NAN;
+}
+
+uint64_t
+gp_fit_result_clipped(const gp_fit_result *r)
+{
+    return r ? r->clipped : 0;
+}

@@ -1,0 +1,339 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The fit's files (docs/calibration.md): the geometry file that gives each photograph its light
+ * and camera directions (gp_fit_geometry_read, through json-c) and the fit report JSON
+ * (gp_fit_report_write), which copies the chart layout's recorded separation.
+ */
+#include "fit_internal.h"
+
+#include <json-c/json.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PI 3.14159265358979323846
+
+/* Parses a JSON file whole; NULL with the failure reported. */
+static gp_status
+parse_json(gp_ctx *ctx, const char *path, const char *what, json_object **out)
+{
+    *out = NULL;
+    uint8_t *data;
+    size_t size;
+    gp_status st = gp__file_read_all(ctx, path, &data, &size);
+    if (st != GP_OK)
+        return st;
+    if (size > INT32_MAX - 1) {
+        gp__free(ctx, data);
+        return gp__fail(ctx, GP_ERR_LIMIT, path, "%zu bytes is too large for a %s", size, what);
+    }
+    json_tokener *tok = json_tokener_new();
+    if (!tok) {
+        gp__free(ctx, data);
+        return gp__fail(ctx, GP_ERR_NOMEM, path, "cannot create a JSON parser");
+    }
+    json_object *root = json_tokener_parse_ex(tok, (const char *)data, (int)size);
+    enum json_tokener_error err = json_tokener_get_error(tok);
+    json_tokener_free(tok);
+    gp__free(ctx, data);
+    if (err != json_tokener_success || !json_object_is_type(root, json_type_object)) {
+        json_object_put(root);
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "not a %s (%s)", what,
+                        err != json_tokener_success ? json_tokener_error_desc(err)
+                                                    : "not a JSON object");
+    }
+    *out = root;
+    return GP_OK;
+}
+
+static bool
+is_number(json_object *v)
+{
+    return json_object_is_type(v, json_type_double) || json_object_is_type(v, json_type_int);
+}
+
+/* A direction of 3 finite numbers with z > 0. */
+static bool
+get_direction(json_object *v, double d[3])
+{
+    if (!json_object_is_type(v, json_type_array) || json_object_array_length(v) != 3)
+        return false;
+    for (size_t i = 0; i < 3; i++) {
+        json_object *x = json_object_array_get_idx(v, i);
+        if (!is_number(x) || !isfinite(d[i] = json_object_get_double(x)))
+            return false;
+    }
+    return d[2] > 0;
+}
+
+/* An optional number at `key` in [lo, hi], *out kept when absent; false if bad. */
+static bool
+get_number(json_object *o, const char *key, double lo, double hi, double *out)
+{
+    json_object *v;
+    if (!json_object_object_get_ex(o, key, &v))
+        return true;
+    if (!is_number(v))
+        return false;
+    double x = json_object_get_double(v);
+    if (!isfinite(x) || x < lo || x > hi)
+        return false;
+    *out = x;
+    return true;
+}
+
+/* The last component of a path. */
+static const char *
+base_name(const char *path)
+{
+    const char *s = strrchr(path, '/');
+    return s ? s + 1 : path;
+}
+
+/* A direction at signed polar angle theta (degrees) in the x-z plane, as the viewing's. */
+static void
+polar(double theta_deg, double d[3])
+{
+    d[0] = sin(theta_deg * PI / 180);
+    d[1] = 0;
+    d[2] = cos(theta_deg * PI / 180);
+}
+
+/* One entry's directions; the reason into why on failure. */
+static bool
+entry_directions(json_object *e, double light[3], double view[3], const char **why)
+{
+    json_object *l, *c, *sc;
+    if (json_object_object_get_ex(e, "light", &l) || json_object_object_get_ex(e, "camera", &c)) {
+        if (!json_object_object_get_ex(e, "light", &l) || !get_direction(l, light)) {
+            *why = "\"light\" is not 3 numbers with z > 0";
+            return false;
+        }
+        if (!json_object_object_get_ex(e, "camera", &c) || !get_direction(c, view)) {
+            *why = "\"camera\" is not 3 numbers with z > 0";
+            return false;
+        }
+        return true;
+    }
+    if (!json_object_object_get_ex(e, "scenario", &sc) ||
+        !json_object_is_type(sc, json_type_string)) {
+        *why = "neither \"light\" and \"camera\" nor a \"scenario\"";
+        return false;
+    }
+    double h = NAN;
+    json_object *hv;
+    if (!json_object_object_get_ex(e, "half_angle_deg", &hv) ||
+        !get_number(e, "half_angle_deg", 0, 80, &h) || !isfinite(h)) {
+        *why = "\"half_angle_deg\" missing or outside 0-80";
+        return false;
+    }
+    const char *name = json_object_get_string(sc);
+    /* The viewing's geometry (src/viewing.c, set_frames). */
+    if (strcmp(name, "light") == 0) {
+        double v = 45;
+        if (!get_number(e, "view_angle_deg", 0, 89, &v)) {
+            *why = "\"view_angle_deg\" outside 0-89";
+            return false;
+        }
+        polar(v, view);
+        polar(2 * h - v, light);
+    } else if (strcmp(name, "tilt") == 0) {
+        double s = 45;
+        if (!get_number(e, "separation_deg", 0, 170, &s)) {
+            *why = "\"separation_deg\" outside 0-170";
+            return false;
+        }
+        polar(s / 2 - h, view);
+        polar(-(s / 2 + h), light);
+    } else {
+        *why = "\"scenario\" is neither \"light\" nor \"tilt\"";
+        return false;
+    }
+    if (!(light[2] > 1e-6) || !(view[2] > 1e-6)) {
+        *why = "the half angle puts the light or the camera below the print";
+        return false;
+    }
+    return true;
+}
+
+gp_status
+gp_fit_geometry_read(gp_ctx *ctx, const char *path, const char *const *paths, int count,
+                     gp_fit_photo *out)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    if (!path || !paths || !out || count < 1)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_fit_geometry_read: bad arguments");
+    json_object *root;
+    gp_status st = parse_json(ctx, path, "geometry file", &root);
+    if (st != GP_OK)
+        return st;
+    json_object *list;
+    if (!json_object_object_get_ex(root, "photos", &list) ||
+        !json_object_is_type(list, json_type_array)) {
+        json_object_put(root);
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "no \"photos\" array");
+    }
+    size_t n = json_object_array_length(list);
+    for (int i = 0; i < count && st == GP_OK; i++) {
+        out[i].path = paths[i];
+        size_t found = n;
+        for (size_t j = 0; j < n && found == n; j++) {
+            json_object *e = json_object_array_get_idx(list, j), *f;
+            if (!json_object_is_type(e, json_type_object) ||
+                !json_object_object_get_ex(e, "file", &f) ||
+                !json_object_is_type(f, json_type_string)) {
+                st = gp__fail(ctx, GP_ERR_BAD_INPUT, path,
+                              "photos[%zu]: not an object with a \"file\" string", j);
+                break;
+            }
+            const char *file = json_object_get_string(f);
+            if (strcmp(file, paths[i]) == 0 || strcmp(base_name(file), base_name(paths[i])) == 0)
+                found = j;
+        }
+        if (st != GP_OK)
+            break;
+        if (found == n) {
+            st = gp__fail(ctx, GP_ERR_BAD_INPUT, path,
+                          "no entry for the photograph '%s' (the geometry file does not match "
+                          "the photos)",
+                          paths[i]);
+            break;
+        }
+        const char *why = "";
+        if (!entry_directions(json_object_array_get_idx(list, found), out[i].light, out[i].view,
+                              &why))
+            st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "photos[%zu] ('%s'): %s", found,
+                          base_name(paths[i]), why);
+    }
+    json_object_put(root);
+    return st;
+}
+
+/* ---- the report ---- */
+
+static int
+cmp_float(const void *a, const void *b)
+{
+    float x = *(const float *)a, y = *(const float *)b;
+    return (x > y) - (x < y);
+}
+
+static int
+cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static void
+write_ward(FILE *fp, const gp_ward *w)
+{
+    fprintf(fp,
+            "{\"rho_d\": [%.6g, %.6g, %.6g], \"rho_s\": [%.6g, %.6g, %.6g], "
+            "\"alpha\": [%.6g, %.6g, %.6g]}",
+            (double)w->rho_d[0], (double)w->rho_d[1], (double)w->rho_d[2], (double)w->rho_s[0],
+            (double)w->rho_s[1], (double)w->rho_s[2], (double)w->alpha[0], (double)w->alpha[1],
+            (double)w->alpha[2]);
+}
+
+static void
+write_report(FILE *fp, const gp_fit_result *r, const char *layout_path, json_object *separation,
+             const float *sorted, const double *halves)
+{
+    size_t K = r->combinations;
+    const gp_gamut_levels *lv = gp_gamut_get_levels(r->gamut);
+    fprintf(fp, "{\n  \"format\": \"glossprint fit report\",\n  \"version\": 1,\n");
+    fprintf(fp, "  \"layout\": ");
+    if (layout_path)
+        gp__json_string(fp, layout_path);
+    else
+        fprintf(fp, "null");
+    fprintf(fp, ",\n  \"levels\": %d,\n  \"combinations\": %zu,\n", lv->count[0], K);
+    fprintf(fp, "  \"separation\": %s,\n",
+            separation ? json_object_to_json_string_ext(separation, JSON_C_TO_STRING_PLAIN)
+                       : "null");
+    fprintf(fp, "  \"photos_used\": %d,\n  \"samples_clipped\": %llu,\n", r->photos,
+            (unsigned long long)r->clipped);
+    fprintf(fp, "  \"half_angles_deg\": [");
+    for (int i = 0; i < r->photos; i++)
+        fprintf(fp, "%s%.3f", i ? ", " : "", halves[i]);
+    fprintf(fp, "],\n  \"photos\": [\n");
+    for (int i = 0; i < r->photos; i++) {
+        const gp__fit_photo_info *p = &r->info[i];
+        fprintf(fp, "    {\"file\": ");
+        gp__json_string(fp, p->path);
+        fprintf(fp,
+                ", \"page\": %d, \"markers_found\": %d, \"markers_on_page\": %d, "
+                "\"marker_rms_px\": %.3f, \"light\": [%.6f, %.6f, %.6f], \"camera\": [%.6f, "
+                "%.6f, %.6f], \"half_angle_deg\": %.3f, \"exposure_scale\": %.6g, "
+                "\"patches_sampled\": %zu, \"samples_clipped\": %llu}%s\n",
+                p->page + 1, p->markers, p->markers_on_page, p->rms_px, p->light[0], p->light[1],
+                p->light[2], p->view[0], p->view[1], p->view[2], p->half_deg, p->scale, p->patches,
+                (unsigned long long)p->clipped, i + 1 < r->photos ? "," : "");
+    }
+    fprintf(fp, "  ],\n  \"references\": {\"white\": ");
+    write_ward(fp, &r->white);
+    fprintf(fp, ", \"metal\": ");
+    write_ward(fp, &r->metal);
+    fprintf(fp, "},\n  \"unit\": {\"white_rho_d\": %.6g},\n", r->config.white_rho_d);
+    size_t worst = 0;
+    for (size_t k = 1; k < K; k++)
+        if (r->residual[k] > r->residual[worst])
+            worst = k;
+    float ink[4];
+    gp_gamut_sample_ink(r->gamut, worst, ink);
+    fprintf(fp,
+            "  \"residual\": {\"median\": %.4g, \"p95\": %.4g, \"max\": %.4g, \"worst_ink\": "
+            "[%g, %g, %g, %g]},\n",
+            (double)sorted[K / 2], (double)sorted[(size_t)(0.95 * (double)(K - 1))],
+            (double)sorted[K - 1], (double)ink[0], (double)ink[1], (double)ink[2], (double)ink[3]);
+    fprintf(fp, "  \"residual_per_combination\": [");
+    for (size_t k = 0; k < K; k++)
+        fprintf(fp, "%s%.4g", k ? (k % 16 ? ", " : ",\n    ") : "\n    ", (double)r->residual[k]);
+    fprintf(fp, "\n  ],\n  \"photos_per_combination\": [");
+    for (size_t k = 0; k < K; k++)
+        fprintf(fp, "%s%u", k ? (k % 32 ? ", " : ",\n    ") : "\n    ", (unsigned)r->used[k]);
+    fprintf(fp, "\n  ]\n}\n");
+}
+
+gp_status
+gp_fit_report_write(gp_ctx *ctx, const gp_fit_result *r, const char *layout_path, const char *path)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    if (!r || !path)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_fit_report_write: bad arguments");
+    json_object *layout = NULL, *separation = NULL;
+    if (layout_path) {
+        gp_status st = parse_json(ctx, layout_path, "chart layout", &layout);
+        if (st != GP_OK)
+            return st;
+        if (json_object_object_get_ex(layout, "separation", &separation) &&
+            json_object_is_type(separation, json_type_null))
+            separation = NULL;
+    }
+    float *sorted = gp__alloc_array(ctx, r->combinations, sizeof *sorted);
+    double *halves = gp__alloc_array(ctx, (size_t)r->photos, sizeof *halves);
+    if (!sorted || !halves) {
+        gp__free(ctx, sorted);
+        gp__free(ctx, halves);
+        json_object_put(layout);
+        return GP_ERR_NOMEM;
+    }
+    memcpy(sorted, r->residual, r->combinations * sizeof *sorted);
+    qsort(sorted, r->combinations, sizeof *sorted, cmp_float);
+    for (int i = 0; i < r->photos; i++)
+        halves[i] = r->info[i].half_deg;
+    qsort(halves, (size_t)r->photos, sizeof *halves, cmp_double);
+    gp__atomic a;
+    gp_status st = gp__atomic_begin(ctx, path, &a);
+    if (st == GP_OK) {
+        write_report(a.fp, r, layout_path, separation, sorted, halves);
+        st = gp__atomic_commit(ctx, &a);
+    }
+    gp__free(ctx, sorted);
+    gp__free(ctx, halves);
+    json_object_put(layout);
+    return st;
+}
