@@ -131,8 +131,10 @@ run(gp_ctx *ctx, const fit_args *a)
     if (st == GP_OK)
         st = gp_fit_geometry_read(ctx, a->geometry, a->photos, n, photos);
     gp_fit_result *result = NULL;
+    gp_fit_config config = a->config;
+    config.layout_name = a->layout;
     if (st == GP_OK)
-        st = gp_fit_run(ctx, chart, photos, n, &a->config, &result);
+        st = gp_fit_run(ctx, chart, photos, n, &config, &result);
     if (st == GP_OK)
         st = gp_gamut_save(ctx, gp_fit_result_gamut(result), a->output);
     char *owned = NULL;

@@ -25,6 +25,10 @@
 #define MAX_MARKER_RMS_PX 2.0
 /* Fewer sampled pixels than this make no patch sample. */
 #define MIN_PATCH_PIXELS 4
+/* How far the chart's own patches of the reference inks may be from the reference blocks
+ * (relative, in the sum of the channels) before the layout is taken for another chart's: the
+ * blocks and the patches are the same ink, so only noise and a patch's smaller sample apart. */
+#define LAYOUT_TOLERANCE 0.15
 /* Saturated patches a message names before "and N more". */
 #define NAMED_PATCHES 4
 
@@ -141,8 +145,15 @@ sample_photo(sample_job *job, const gp_image *photo, const char *name, int index
         if (bad) {
 #pragma omp critical(gp_fit_saturated)
             {
-                if (saturated < NAMED_PATCHES)
-                    first_bad[saturated] = k;
+                /* The first patches in the chart's order, whatever the threads' order. */
+                size_t at = saturated < NAMED_PATCHES ? saturated : NAMED_PATCHES;
+                while (at > 0 && first_bad[at - 1] > k) {
+                    if (at < NAMED_PATCHES)
+                        first_bad[at] = first_bad[at - 1];
+                    at--;
+                }
+                if (at < NAMED_PATCHES)
+                    first_bad[at] = k;
                 saturated++;
             }
         }
@@ -190,6 +201,48 @@ check_coverage(gp_ctx *ctx, const gp_chart *chart, const gp_fit_config *cfg,
                             "mirror (half angle), 2 needed: %d more there (the metal's lobe is a "
                             "few degrees wide)",
                             p + 1, near, cfg->mirror_deg, 2 - near);
+    }
+    return GP_OK;
+}
+
+/* Checks that the layout is the photographed chart's: its patches of full white ink and of
+ * bare metal must look like the reference blocks of the same inks in most photos (a layout of
+ * another chart samples other inks there, and nothing else would show it: each patch is still
+ * uniform, and fits a lobe). */
+static gp_status
+check_layout(gp_ctx *ctx, const gp_chart *chart, const char *layout_name, int count,
+             const float *mean, const double *const ref_y[2])
+{
+    size_t combos = gp_chart_combinations(chart);
+    int top = gp_chart_levels(chart) - 1;
+    size_t kw =
+        (((size_t)top * (size_t)(top + 1) + (size_t)top) * (size_t)(top + 1) + (size_t)top) *
+            (size_t)(top + 1) +
+        (size_t)top;
+    size_t km = kw - (size_t)top;
+    const size_t ks[2] = {kw, km};
+    static const char *const what[2] = {"full white ink (r=255 g=255 b=255 w=255)",
+                                        "bare metal (r=255 g=255 b=255 w=0)"};
+    for (int kind = 0; kind < 2; kind++) {
+        int seen = 0, off = 0;
+        double worst = 0;
+        for (int p = 0; p < count; p++) {
+            const float *m = mean + ((size_t)p * combos + ks[kind]) * 3;
+            const double *r = ref_y[kind] + (size_t)p * 3;
+            double pm = (double)m[0] + m[1] + m[2], pr = r[0] + r[1] + r[2];
+            if (!isfinite(pm) || !isfinite(pr) || !(pr > 0))
+                continue;
+            seen++;
+            double rel = fabs(pm / pr - 1.0);
+            worst = rel > worst ? rel : worst;
+            off += rel > LAYOUT_TOLERANCE;
+        }
+        if (seen > 0 && 2 * off > seen)
+            return gp__fail(ctx, GP_ERR_BAD_INPUT, layout_name,
+                            "the chart's patch of %s does not look like its reference blocks in "
+                            "%d of %d photographs (up to %.0f%% off): is this the layout of the "
+                            "chart photographed?",
+                            what[kind], off, seen, 100 * worst);
     }
     return GP_OK;
 }
@@ -389,6 +442,9 @@ gp_fit_run(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos, int c
     if ((st = sample_all(ctx, chart, photos, count, &cfg, r, &job)) != GP_OK)
         goto done;
     if ((st = check_coverage(ctx, chart, &cfg, r->info, count)) != GP_OK)
+        goto done;
+    if ((st = check_layout(ctx, chart, cfg.layout_name, count, r->mean,
+                           (const double *const *)job.ref_y)) != GP_OK)
         goto done;
 
     const char *names[GP_FIT_MAX_PHOTOS];

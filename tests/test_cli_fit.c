@@ -169,4 +169,100 @@ GP_TEST(noise_free_recovers_truth)
     gpt_ctx_destroy(ctx);
 }
 
-GP_TEST_MAIN(GPT_CASE(round_trip), GPT_CASE(noise_free_recovers_truth))
+/* The bad inputs: one line naming the file and the reason, exit code 2, no output left. */
+static void
+check_refused(const char *args, const char *file, const char *reason)
+{
+    int rc = gpt_cli(args);
+    GPT_CHECK_MSG(rc == 2, "exit %d: %s", rc, gpt_cli_stderr());
+    GPT_CHECK_MSG(one_line(gpt_cli_stderr()), "%s", gpt_cli_stderr());
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), file) != NULL, "%s", gpt_cli_stderr());
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), reason) != NULL, "%s", gpt_cli_stderr());
+    GPT_CHECK(!gpt_file_exists(gpt_tmp("fit.csv")));
+}
+
+GP_TEST(bad_inputs)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_gamut *truth;
+    gp_chart *chart;
+    const char *dir = make_shoot(ctx, &truth, &chart, NPHOTOS, 0.01);
+    static char args[16384], photos[8192];
+    snprintf(photos, sizeof photos, "%s", photo_args(dir, NPHOTOS));
+    char geometry[1024], layout[1024], out[1024];
+    snprintf(geometry, sizeof geometry, "%s", gpt_tmp("geometry.json"));
+    snprintf(layout, sizeof layout, "%s", gpt_tmp("chart.json"));
+    snprintf(out, sizeof out, "%s", gpt_tmp("fit.csv"));
+
+    /* Fewer photos than a page needs: how many more, and where. */
+    snprintf(args, sizeof args, "fit %s --geometry '%s' --layout '%s' -o '%s'", photo_args(dir, 4),
+             geometry, layout, out);
+    check_refused(args, "fit.csv", "page 1 of the chart is in 4 photographs, 6 needed: 2 more");
+
+    /* A photograph of something else, named. */
+    gp_image *other;
+    GPT_OK(gp_image_create(ctx, 200, 150, &other));
+    float *px = gp_image_pixels(other);
+    for (size_t i = 0; i < (size_t)200 * 150 * 3; i++)
+        px[i] = (float)(0.2 + 0.1 * sin((double)i * 0.01));
+    GPT_OK(gp_image_write(ctx, other, gpt_tmp("holiday.exr"), NULL));
+    gp_image_destroy(other);
+    snprintf(args, sizeof args, "fit %s '%s' --geometry '%s' --layout '%s' -o '%s'", photos,
+             gpt_tmp("holiday.exr"), geometry, layout, out);
+    /* (Its geometry entry is missing: the geometry file is checked first.) */
+    check_refused(args, "geometry.json", "no entry for the photograph");
+    char geo2[1024];
+    snprintf(geo2, sizeof geo2, "%s", gpt_tmp("geometry2.json"));
+    static const char holiday_geo[] = "{\"photos\": [{\"file\": \"holiday.exr\", \"scenario\": "
+                                      "\"light\", \"half_angle_deg\": 3}]}";
+    gpt_write_file(geo2, holiday_geo, sizeof holiday_geo - 1);
+    snprintf(args, sizeof args, "fit '%s' --geometry '%s' --layout '%s' -o '%s'",
+             gpt_tmp("holiday.exr"), geo2, layout, out);
+    check_refused(args, "holiday.exr", "0 of the chart's markers found, 3 needed");
+
+    /* A geometry entry that is not one. */
+    static const char bad_geo[] = "{\"photos\": [{\"file\": \"holiday.exr\", \"light\": [0, 1]}]}";
+    gpt_write_file(geo2, bad_geo, sizeof bad_geo - 1);
+    check_refused(args, "geometry2.json", "\"light\" is not 3 numbers with z > 0");
+
+    /* The layout of another chart (3 levels on the same sheet: the same markers). */
+    gp_chart_config c3 = *gp_chart_get_config(chart);
+    c3.levels = 3;
+    gp_chart *other_chart;
+    GPT_OK(gp_chart_create(ctx, &c3, &other_chart));
+    GPT_OK(gp_chart_layout_write(ctx, other_chart, NULL, NULL, gpt_tmp("chart3.json")));
+    gp_chart_destroy(other_chart);
+    snprintf(args, sizeof args, "fit %s --geometry '%s' --layout '%s' -o '%s'", photos, geometry,
+             gpt_tmp("chart3.json"), out);
+    check_refused(args, "chart3.json", "is this the layout of the chart photographed?");
+
+    /* A clipped photo at the mirror: the saturated patches are named. */
+    gp_image *mirror;
+    char first[1024];
+    snprintf(first, sizeof first, "%s/photo-1-00.exr", dir);
+    GPT_OK(gp_image_read(ctx, first, &mirror));
+    px = gp_image_pixels(mirror);
+    size_t n = (size_t)gp_image_width(mirror) * (size_t)gp_image_height(mirror) * 3;
+    float top = 0;
+    for (size_t i = 0; i < n; i++)
+        top = px[i] > top ? px[i] : top;
+    for (size_t i = 0; i < n; i++)
+        px[i] = px[i] > 0.05f * top ? 0.05f * top : px[i];
+    GPT_OK(gp_image_write(ctx, mirror, first, NULL));
+    gp_image_destroy(mirror);
+    snprintf(args, sizeof args, "fit %s --geometry '%s' --layout '%s' -o '%s'", photos, geometry,
+             layout, out);
+    check_refused(args, "photo-1-00.exr", "patches saturate");
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), ": r=0 g=0 b=170 w=0, r=0 g=0 b=255 w=0, ") != NULL,
+                  "%s", gpt_cli_stderr());
+
+    /* Usage errors: exit 1. */
+    GPT_CHECK(run("fit --geometry '%s' -o '%s'", geometry, out) == 1);
+    GPT_CHECK(run("fit %s -o '%s'", photos, out) == 1);
+    GPT_CHECK(run("fit %s --geometry '%s'", photos, geometry) == 1);
+    gp_gamut_destroy(truth);
+    gp_chart_destroy(chart);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST_MAIN(GPT_CASE(round_trip), GPT_CASE(noise_free_recovers_truth), GPT_CASE(bad_inputs))

@@ -31,23 +31,24 @@ typedef struct gp_fit_photo {
 
 /** How to fit. Initialize with GP_FIT_INIT, then change fields. */
 typedef struct gp_fit_config {
-    size_t size;           /**< sizeof(gp_fit_config), set by GP_FIT_INIT */
-    int min_markers;       /**< markers a photo must show (default 3) */
-    int min_photos;        /**< photographs of every page (default 6) */
-    double mirror_deg;     /**< at least two photos of a page within this half angle
-                                (default 5: the metal's lobe is a few degrees wide) */
-    double max_clipped;    /**< a patch with a larger fraction of its pixels clipped is
-                                refused (default 0.5) */
-    double white_rho_d;    /**< the unit of the gamut: the white reference's mean rho_d
-                                (default 0.7, the virtual press's). Any unit gives the
-                                same appearance under every gp_normalize. */
-    double relative_floor; /**< a floor on each observation's relative error, for what
-                                the noise does not show (default 0.003) */
+    size_t size;             /**< sizeof(gp_fit_config), set by GP_FIT_INIT */
+    int min_markers;         /**< markers a photo must show (default 3) */
+    int min_photos;          /**< photographs of every page (default 6) */
+    double mirror_deg;       /**< at least two photos of a page within this half angle
+                                  (default 5: the metal's lobe is a few degrees wide) */
+    double max_clipped;      /**< a patch with a larger fraction of its pixels clipped is
+                                  refused (default 0.5) */
+    double white_rho_d;      /**< the unit of the gamut: the white reference's mean rho_d
+                                  (default 0.7, the virtual press's). Any unit gives the
+                                  same appearance under every gp_normalize. */
+    double relative_floor;   /**< a floor on each observation's relative error, for what
+                                  the noise does not show (default 0.003) */
+    const char *layout_name; /**< names the chart's layout in messages (borrowed; NULL: none) */
 } gp_fit_config;
 
 #define GP_FIT_INIT                                                                                \
     {                                                                                              \
-        sizeof(gp_fit_config), 3, 6, 5.0, 0.5, 0.7, 0.003                                          \
+        sizeof(gp_fit_config), 3, 6, 5.0, 0.5, 0.7, 0.003, NULL                                    \
     }
 
 /** Sets *config to the defaults of GP_FIT_INIT. */
@@ -74,7 +75,8 @@ GP_API gp_status gp_fit_geometry_read(gp_ctx *ctx, const char *path, const char 
  * counted), the photos' exposures are tied together on the white and metal reference blocks,
  * and each combination's channels get (rho_d, rho_s, alpha) by MINPACK's lmder. Errors:
  * GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_BAD_INPUT (a photo with too few markers, saturated
- * patches, too few photos or half angles for a page, each naming the photo or page), GP_ERR_NOMEM,
+ * patches, too few photos or half angles for a page, each naming the photo or page; a layout
+ * whose white and metal patches do not look like its reference blocks), GP_ERR_NOMEM,
  * GP_ERR_CANCELLED (progress "fit"). Owned: gp_fit_result_destroy.
  */
 GP_API gp_status gp_fit_run(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos,
