@@ -187,6 +187,12 @@ gp_status gp__synth_chart_photos(gp_ctx *ctx, const gp_chart *chart, const gp_ga
 gp_status gp__fit_compare(gp_ctx *ctx, const gp_gamut *truth, const gp_gamut *fit, double *median,
                           double *p95, double *worst);
 
+/* ---- the geometry file (fit_report.c) ---- */
+
+/* gp_fit_geometry_read on a file in memory (`name` in messages), for the fuzz target. */
+gp_status gp__fit_geometry_parse(gp_ctx *ctx, const char *name, const uint8_t *data, size_t size,
+                                 const char *const *paths, int count, gp_fit_photo *out);
+
 /* ---- the result (fit.c; its report in fit_report.c) ---- */
 
 /* What the fit knows of one photo. */

@@ -13,7 +13,31 @@
 
 #define PI 3.14159265358979323846
 
-/* Parses a JSON file whole; NULL with the failure reported. */
+/* Parses JSON text into an object; the failure reported naming `path`. */
+static gp_status
+parse_json_memory(gp_ctx *ctx, const char *path, const char *what, const uint8_t *data, size_t size,
+                  json_object **out)
+{
+    *out = NULL;
+    if (size > INT32_MAX - 1)
+        return gp__fail(ctx, GP_ERR_LIMIT, path, "%zu bytes is too large for a %s", size, what);
+    json_tokener *tok = json_tokener_new();
+    if (!tok)
+        return gp__fail(ctx, GP_ERR_NOMEM, path, "cannot create a JSON parser");
+    json_object *root = json_tokener_parse_ex(tok, (const char *)data, (int)size);
+    enum json_tokener_error err = json_tokener_get_error(tok);
+    json_tokener_free(tok);
+    if (err != json_tokener_success || !json_object_is_type(root, json_type_object)) {
+        json_object_put(root);
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "not a %s (%s)", what,
+                        err != json_tokener_success ? json_tokener_error_desc(err)
+                                                    : "not a JSON object");
+    }
+    *out = root;
+    return GP_OK;
+}
+
+/* Parses a JSON file whole. */
 static gp_status
 parse_json(gp_ctx *ctx, const char *path, const char *what, json_object **out)
 {
@@ -23,27 +47,9 @@ parse_json(gp_ctx *ctx, const char *path, const char *what, json_object **out)
     gp_status st = gp__file_read_all(ctx, path, &data, &size);
     if (st != GP_OK)
         return st;
-    if (size > INT32_MAX - 1) {
-        gp__free(ctx, data);
-        return gp__fail(ctx, GP_ERR_LIMIT, path, "%zu bytes is too large for a %s", size, what);
-    }
-    json_tokener *tok = json_tokener_new();
-    if (!tok) {
-        gp__free(ctx, data);
-        return gp__fail(ctx, GP_ERR_NOMEM, path, "cannot create a JSON parser");
-    }
-    json_object *root = json_tokener_parse_ex(tok, (const char *)data, (int)size);
-    enum json_tokener_error err = json_tokener_get_error(tok);
-    json_tokener_free(tok);
+    st = parse_json_memory(ctx, path, what, data, size, out);
     gp__free(ctx, data);
-    if (err != json_tokener_success || !json_object_is_type(root, json_type_object)) {
-        json_object_put(root);
-        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "not a %s (%s)", what,
-                        err != json_tokener_success ? json_tokener_error_desc(err)
-                                                    : "not a JSON object");
-    }
-    *out = root;
-    return GP_OK;
+    return st;
 }
 
 static bool
@@ -156,18 +162,12 @@ entry_directions(json_object *e, double light[3], double view[3], const char **w
     return true;
 }
 
-gp_status
-gp_fit_geometry_read(gp_ctx *ctx, const char *path, const char *const *paths, int count,
-                     gp_fit_photo *out)
+/* Each photo's directions from the parsed geometry file (consumed). */
+static gp_status
+geometry_entries(gp_ctx *ctx, const char *path, json_object *root, const char *const *paths,
+                 int count, gp_fit_photo *out)
 {
-    if (!ctx)
-        return GP_ERR_INVALID_ARG;
-    if (!path || !paths || !out || count < 1)
-        return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_fit_geometry_read: bad arguments");
-    json_object *root;
-    gp_status st = parse_json(ctx, path, "geometry file", &root);
-    if (st != GP_OK)
-        return st;
+    gp_status st = GP_OK;
     json_object *list;
     if (!json_object_object_get_ex(root, "photos", &list) ||
         !json_object_is_type(list, json_type_array)) {
@@ -208,6 +208,28 @@ gp_fit_geometry_read(gp_ctx *ctx, const char *path, const char *const *paths, in
     }
     json_object_put(root);
     return st;
+}
+
+gp_status
+gp__fit_geometry_parse(gp_ctx *ctx, const char *name, const uint8_t *data, size_t size,
+                       const char *const *paths, int count, gp_fit_photo *out)
+{
+    json_object *root;
+    gp_status st = parse_json_memory(ctx, name, "geometry file", data, size, &root);
+    return st == GP_OK ? geometry_entries(ctx, name, root, paths, count, out) : st;
+}
+
+gp_status
+gp_fit_geometry_read(gp_ctx *ctx, const char *path, const char *const *paths, int count,
+                     gp_fit_photo *out)
+{
+    if (!ctx)
+        return GP_ERR_INVALID_ARG;
+    if (!path || !paths || !out || count < 1)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_fit_geometry_read: bad arguments");
+    json_object *root;
+    gp_status st = parse_json(ctx, path, "geometry file", &root);
+    return st == GP_OK ? geometry_entries(ctx, path, root, paths, count, out) : st;
 }
 
 /* ---- the report ---- */

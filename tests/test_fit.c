@@ -432,7 +432,54 @@ GP_TEST(sample_patch)
     gpt_ctx_destroy(ctx);
 }
 
+GP_TEST(geometry_file)
+{
+    gp_ctx *ctx = gpt_ctx();
+    static const char text[] =
+        "{\"photos\": [{\"file\": \"dir/a.exr\", \"scenario\": \"light\", \"half_angle_deg\": 5},"
+        " {\"file\": \"b.exr\", \"scenario\": \"tilt\", \"half_angle_deg\": 7,"
+        " \"separation_deg\": 40},"
+        " {\"file\": \"c.exr\", \"light\": [0, 0, 2], \"camera\": [1, 0, 1]}]}";
+    gpt_write_file(gpt_tmp("geo.json"), text, sizeof text - 1);
+    const char *paths[3] = {"shots/a.exr", "b.exr", "c.exr"};
+    gp_fit_photo ph[3];
+    GPT_OK(gp_fit_geometry_read(ctx, gpt_tmp("geo.json"), paths, 3, ph));
+    /* The scenarios as the viewing makes them (gp_viewing_angles_deg). */
+    static const gp_scenario sc[2] = {GP_SCENARIO_LIGHT, GP_SCENARIO_TILT};
+    static const double half[2] = {5, 7};
+    for (int i = 0; i < 2; i++) {
+        gp_viewing_config vc = GP_VIEWING_INIT;
+        vc.scenario = sc[i];
+        vc.separation_deg = 40;
+        vc.frames = 1;
+        vc.half_angles_listed = 1;
+        vc.half_angles_deg[0] = half[i];
+        gp_viewing *vw;
+        GPT_OK(gp_viewing_create(ctx, &vc, &vw));
+        double tl, tv;
+        gp_viewing_angles_deg(vw, 0, &tl, &tv);
+        GPT_NEAR(atan2(ph[i].light[0], ph[i].light[2]) * 180 / PI, tl, 1e-9);
+        GPT_NEAR(atan2(ph[i].view[0], ph[i].view[2]) * 180 / PI, tv, 1e-9);
+        gp_viewing_destroy(vw);
+    }
+    GPT_CHECK(ph[2].light[2] == 2 && ph[2].view[0] == 1);
+    /* A photo without an entry is named, with the file. */
+    const char *more[2] = {"a.exr", "d.exr"};
+    GPT_CHECK(gp_fit_geometry_read(ctx, gpt_tmp("geo.json"), more, 2, ph) == GP_ERR_BAD_INPUT);
+    GPT_CHECK(strstr(gpt_last_message(), "geo.json: no entry for the photograph 'd.exr'") != NULL);
+    /* Allocation failures: each refused cleanly, no leak. */
+    for (long n = 1; n < 20; n++) {
+        gpt_fail_allocation(n);
+        gp_status st = gp_fit_geometry_read(ctx, gpt_tmp("geo.json"), paths, 3, ph);
+        gpt_fail_allocation(0);
+        GPT_CHECK(st == GP_OK || st == GP_ERR_NOMEM);
+        if (st == GP_OK)
+            break;
+    }
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST_MAIN(GPT_CASE(geometry_matches_ward_eval), GPT_CASE(channel_exact), GPT_CASE(channel_noisy),
              GPT_CASE(channel_too_few), GPT_CASE(scales_recovered), GPT_CASE(homography_fit_exact),
              GPT_CASE(markers_survive), GPT_CASE(markers_refuse_other_photo),
-             GPT_CASE(sample_patch))
+             GPT_CASE(sample_patch), GPT_CASE(geometry_file))
