@@ -46,17 +46,7 @@ main(int argc, char **argv)
         return 3;
     if (strcmp(argv[1], "photos") == 0 && argc >= 5) {
         gp__synth_set set;
-        memset(&set, 0, sizeof set);
-        set.photos = 13;
-        set.half_deg = halves;
-        set.view_deg = 45;
-        set.tilt_fraction = 1;
-        set.scale = 1.1;
-        set.photons = 2e5;
-        set.read_noise = 1e-4;
-        set.clip_fraction = 0.01;
-        set.supersample = 2;
-        set.seed = 2012;
+        gp__synth_set_default(&set, halves, 13);
         for (int i = 5; i < argc; i++) {
             if (strcmp(argv[i], "--photos") == 0 && i + 1 < argc)
                 set.photos = atoi(argv[++i]);

@@ -129,6 +129,8 @@ typedef struct gp__fit_scratch {
 void gp__fit_sample_rect(const gp_image *photo, const double h[9], const double h_inv[9], double x0,
                          double y0, double x1, double y1, double clip_level,
                          gp__fit_scratch *scratch, gp__fit_sample *out);
+/* qsort's order of doubles (NaN last is not needed: none are sorted). */
+int gp__fit_cmp_double(const void *a, const void *b);
 /* The level at which a photo counts as clipped: just under its largest value in any channel
  * (a merged HDR file holds its saturated pixels at its largest value). */
 double gp__fit_clip_level(const gp_image *photo);
@@ -177,6 +179,11 @@ typedef struct gp__synth_set {
     uint64_t seed;
 } gp__synth_set;
 
+/* The set the round trips use (docs/calibration.md, "Accuracy"): `photos` of the half angles
+ * `half_deg`, the camera at 45 degrees through a true perspective at 1.1 photo pixels per page
+ * pixel, photon noise of 2e5 photo-electrons at exposure 1 and read noise 1e-4, 1% of the pixels
+ * clipped, 2 x 2 samples per pixel, float files. */
+void gp__synth_set_default(gp__synth_set *set, const double *half_deg, int photos);
 /* Writes DIR/photo-PAGE-NN.exr for each page and photo (exposures 2^-2 to 2^2, each camera
  * turned a little) and DIR/geometry.json. Errors: GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_NOMEM. */
 gp_status gp__synth_chart_photos(gp_ctx *ctx, const gp_chart *chart, const gp_gamut *truth,

@@ -241,13 +241,6 @@ cmp_float(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static int
-cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 static void
 write_ward(FILE *fp, const gp_ward *w)
 {
@@ -347,7 +340,7 @@ gp_fit_report_write(gp_ctx *ctx, const gp_fit_result *r, const char *layout_path
     qsort(sorted, r->combinations, sizeof *sorted, cmp_float);
     for (int i = 0; i < r->photos; i++)
         halves[i] = r->info[i].half_deg;
-    qsort(halves, (size_t)r->photos, sizeof *halves, cmp_double);
+    qsort(halves, (size_t)r->photos, sizeof *halves, gp__fit_cmp_double);
     gp__atomic a;
     gp_status st = gp__atomic_begin(ctx, path, &a);
     if (st == GP_OK) {

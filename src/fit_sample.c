@@ -9,9 +9,8 @@
 #include <math.h>
 #include <stdlib.h>
 
-/* qsort's order of doubles. */
-static int
-cmp_double(const void *a, const void *b)
+int
+gp__fit_cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
@@ -22,7 +21,7 @@ cmp_double(const void *a, const void *b)
 static void
 trimmed(double *v, size_t n, double *mean, double *se)
 {
-    qsort(v, n, sizeof *v, cmp_double);
+    qsort(v, n, sizeof *v, gp__fit_cmp_double);
     size_t cut = (size_t)((double)n * GP__FIT_TRIM);
     if (2 * cut >= n)
         cut = 0;

@@ -67,7 +67,28 @@ ink_radiance(const gp_gamut *truth, const uint8_t ink[4], const double l[3], con
         rgb[c] = (float)(sum[c] * (l[2] > 0 ? l[2] : 0));
 }
 
-/* A separable Gaussian blur of sigma pixels (cut at 3 sigma, edges clamped), in place. */
+/* One pass of a Gaussian blur along x (step 1) or y: from `in` into `out`, edges clamped. */
+static void
+blur_pass(gp_ctx *ctx, const float *in, float *out, int32_t w, int32_t h, bool along_x,
+          const double *k, int radius)
+{
+#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
+    for (int32_t y = 0; y < h; y++)
+        for (int32_t x = 0; x < w; x++)
+            for (int c = 0; c < 3; c++) {
+                double acc = 0;
+                for (int i = -radius; i <= radius; i++) {
+                    int32_t q = (along_x ? x : y) + i, end = along_x ? w : h;
+                    q = q < 0 ? 0 : q >= end ? end - 1 : q;
+                    size_t at = along_x ? (size_t)y * (size_t)w + (size_t)q
+                                        : (size_t)q * (size_t)w + (size_t)x;
+                    acc += k[i + radius] * in[at * 3 + (size_t)c];
+                }
+                out[((size_t)y * (size_t)w + (size_t)x) * 3 + (size_t)c] = (float)acc;
+            }
+}
+
+/* A separable Gaussian blur of sigma pixels (cut at 3 sigma), in place. */
 static gp_status
 blur(gp_ctx *ctx, gp_image *im, double sigma)
 {
@@ -81,36 +102,12 @@ blur(gp_ctx *ctx, gp_image *im, double sigma)
         ksum += k[i + radius] = exp(-0.5 * i * i / (sigma * sigma));
     for (int i = 0; i <= 2 * radius; i++)
         k[i] /= ksum;
-    int32_t w = im->width, h = im->height;
-    size_t n = (size_t)w * (size_t)h * 3;
+    size_t n = (size_t)im->width * (size_t)im->height * 3;
     float *tmp = gp__alloc_array(ctx, n, sizeof *tmp);
     if (!tmp)
         return gp__fail(ctx, GP_ERR_NOMEM, NULL, "no memory for the synthetic photo's blur");
-        /* Horizontal into tmp, vertical back. */
-#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
-    for (int32_t y = 0; y < h; y++)
-        for (int32_t x = 0; x < w; x++)
-            for (int c = 0; c < 3; c++) {
-                double acc = 0;
-                for (int i = -radius; i <= radius; i++) {
-                    int32_t xx = x + i < 0 ? 0 : x + i >= w ? w - 1 : x + i;
-                    acc += k[i + radius] *
-                           im->rgb[((size_t)y * (size_t)w + (size_t)xx) * 3 + (size_t)c];
-                }
-                tmp[((size_t)y * (size_t)w + (size_t)x) * 3 + (size_t)c] = (float)acc;
-            }
-#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
-    for (int32_t y = 0; y < h; y++)
-        for (int32_t x = 0; x < w; x++)
-            for (int c = 0; c < 3; c++) {
-                double acc = 0;
-                for (int i = -radius; i <= radius; i++) {
-                    int32_t yy = y + i < 0 ? 0 : y + i >= h ? h - 1 : y + i;
-                    acc +=
-                        k[i + radius] * tmp[((size_t)yy * (size_t)w + (size_t)x) * 3 + (size_t)c];
-                }
-                im->rgb[((size_t)y * (size_t)w + (size_t)x) * 3 + (size_t)c] = (float)acc;
-            }
+    blur_pass(ctx, im->rgb, tmp, im->width, im->height, true, k, radius);
+    blur_pass(ctx, tmp, im->rgb, im->width, im->height, false, k, radius);
     gp__free(ctx, tmp);
     return GP_OK;
 }
@@ -256,6 +253,22 @@ geometry_entry(FILE *fp, const char *file, int i, double half_deg, double view_d
                 file, l[0], l[1], l[2], v[0], v[1], v[2], last ? "" : ",");
 }
 
+void
+gp__synth_set_default(gp__synth_set *set, const double *half_deg, int photos)
+{
+    memset(set, 0, sizeof *set);
+    set->photos = photos;
+    set->half_deg = half_deg;
+    set->view_deg = 45;
+    set->tilt_fraction = 1;
+    set->scale = 1.1;
+    set->photons = 2e5;
+    set->read_noise = 1e-4;
+    set->clip_fraction = 0.01;
+    set->supersample = 2;
+    set->seed = 2012;
+}
+
 gp_status
 gp__synth_chart_photos(gp_ctx *ctx, const gp_chart *chart, const gp_gamut *truth,
                        const gp__synth_set *set, const char *dir)
@@ -317,14 +330,6 @@ gp__synth_chart_photos(gp_ctx *ctx, const gp_chart *chart, const gp_gamut *truth
     return st;
 }
 
-/* qsort's order of doubles. */
-static int
-cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
-
 gp_status
 gp__fit_compare(gp_ctx *ctx, const gp_gamut *truth, const gp_gamut *fit, double *median,
                 double *p95, double *worst)
@@ -354,7 +359,7 @@ gp__fit_compare(gp_ctx *ctx, const gp_gamut *truth, const gp_gamut *fit, double 
             }
             err[k] = den > 0 ? sqrt(num / den) : 0;
         }
-        qsort(err, n, sizeof *err, cmp_double);
+        qsort(err, n, sizeof *err, gp__fit_cmp_double);
         *median = err[n / 2];
         *p95 = err[(size_t)(0.95 * (double)(n - 1))];
         *worst = err[n - 1];

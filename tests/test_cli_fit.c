@@ -41,10 +41,12 @@ static const char true_params[] = "substrate_alpha = 0.06\n"
 static const double halves[] = {0, 0.6, 1.3, 2.1, 3, 4.2, 5.6, 7.5, 10, 14, 20, 28, 38};
 #define NPHOTOS ((int)(sizeof halves / sizeof halves[0]))
 
-/* A small chart (4 levels, 12 px patches on a 64 mm sheet at 254 dpi), its layout, the true
- * gamut, and its photographs in the case's folder; returns the folder. */
+/* A small chart (4 levels, 12 px patches on a 64 mm sheet at 254 dpi), its layout, the
+ * true gamut (the default press's where `default_press`, else true_params's), and its
+ * photographs in the case's folder (next to no noise and no clipping where `clean`); returns
+ * the folder. */
 static const char *
-make_shoot(gp_ctx *ctx, gp_gamut **truth_out, gp_chart **chart_out, int photos, double clip)
+make_shoot(gp_ctx *ctx, gp_gamut **truth_out, gp_chart **chart_out, bool default_press, bool clean)
 {
     const char *dir = gpt_tmpdir();
     gp_chart_config cc = GP_CHART_INIT;
@@ -59,21 +61,20 @@ make_shoot(gp_ctx *ctx, gp_gamut **truth_out, gp_chart **chart_out, int photos, 
     gpt_write_file(gpt_tmp("true.params"), true_params, sizeof true_params - 1);
     gp_press_params pp;
     gp_press_params_default(&pp);
-    GPT_OK(gp_press_params_load(ctx, gpt_tmp("true.params"), &pp));
+    if (!default_press)
+        GPT_OK(gp_press_params_load(ctx, gpt_tmp("true.params"), &pp));
     gp_gamut *truth;
     GPT_OK(gp_gamut_virtual(ctx, &pp, 4, &truth));
     gp__synth_set set;
-    memset(&set, 0, sizeof set);
-    set.photos = photos;
-    set.half_deg = halves;
-    set.view_deg = 45;
-    set.tilt_fraction = 1;
-    set.scale = 1.1;
-    set.photons = 2e5;
-    set.read_noise = 1e-4;
-    set.clip_fraction = clip;
-    set.supersample = 2;
-    set.seed = 2012;
+    gp__synth_set_default(&set, halves, NPHOTOS);
+    if (clean) {
+        /* A uniform patch at the photo's largest value counts as clipped, as a saturated one
+         * does: a trace of noise keeps the bare metal's pixels apart. */
+        set.photons = 1e8;
+        set.read_noise = 1e-9;
+        set.clip_fraction = 0;
+        set.supersample = 1;
+    }
     GPT_OK(gp__synth_chart_photos(ctx, chart, truth, &set, dir));
     *truth_out = truth;
     *chart_out = chart;
@@ -97,7 +98,7 @@ GP_TEST(round_trip)
     gp_ctx *ctx = gpt_ctx();
     gp_gamut *truth;
     gp_chart *chart;
-    const char *dir = make_shoot(ctx, &truth, &chart, NPHOTOS, 0.01);
+    const char *dir = make_shoot(ctx, &truth, &chart, false, false);
     int rc = run("fit %s --geometry '%s' --layout '%s' -o '%s' --report '%s'",
                  photo_args(dir, NPHOTOS), gpt_tmp("geometry.json"), gpt_tmp("chart.json"),
                  gpt_tmp("fit.csv"), gpt_tmp("fit.json"));
@@ -128,33 +129,12 @@ GP_TEST(round_trip)
 
 GP_TEST(noise_free_recovers_truth)
 {
-    /* No clipping and next to no noise (a uniform patch at the photo's largest value would
-     * count as clipped, as a saturated one does): the fit gives the true gamut's appearance
-     * back to 1e-3. */
+    /* No clipping and next to no noise: the fit gives the true gamut's appearance back to
+     * 1e-3. */
     gp_ctx *ctx = gpt_ctx();
-    const char *dir = gpt_tmpdir();
-    gp_chart_config cc = GP_CHART_INIT;
-    cc.levels = 4;
-    cc.patch_px = 12;
-    cc.dpi = 254;
-    cc.sheet_w_mm = cc.sheet_h_mm = 64;
-    gp_chart *chart;
-    GPT_OK(gp_chart_create(ctx, &cc, &chart));
-    GPT_OK(gp_chart_layout_write(ctx, chart, NULL, NULL, gpt_tmp("chart.json")));
     gp_gamut *truth;
-    GPT_OK(gp_gamut_virtual(ctx, NULL, 4, &truth));
-    gp__synth_set set;
-    memset(&set, 0, sizeof set);
-    set.photos = NPHOTOS;
-    set.half_deg = halves;
-    set.view_deg = 45;
-    set.tilt_fraction = 1;
-    set.scale = 1.1;
-    set.photons = 1e8;
-    set.read_noise = 1e-9;
-    set.supersample = 1;
-    set.seed = 1;
-    GPT_OK(gp__synth_chart_photos(ctx, chart, truth, &set, dir));
+    gp_chart *chart;
+    const char *dir = make_shoot(ctx, &truth, &chart, true, true);
     int rc = run("fit %s --geometry '%s' --layout '%s' -o '%s'", photo_args(dir, NPHOTOS),
                  gpt_tmp("geometry.json"), gpt_tmp("chart.json"), gpt_tmp("fit.csv"));
     GPT_REQUIRE(rc == 0 || (fprintf(stderr, "%s", gpt_cli_stderr()), false));
@@ -186,7 +166,7 @@ GP_TEST(bad_inputs)
     gp_ctx *ctx = gpt_ctx();
     gp_gamut *truth;
     gp_chart *chart;
-    const char *dir = make_shoot(ctx, &truth, &chart, NPHOTOS, 0.01);
+    const char *dir = make_shoot(ctx, &truth, &chart, false, false);
     static char args[16384], photos[8192];
     snprintf(photos, sizeof photos, "%s", photo_args(dir, NPHOTOS));
     char geometry[1024], layout[1024], out[1024];

@@ -257,6 +257,14 @@ photo_config(void)
     return c;
 }
 
+/* The virtual press's 4-level gamut and the small page: what the photo cases start from. */
+static gp_inkmap *
+fixture(gp_ctx *ctx, gp_gamut **truth, gp_chart_marker markers[4])
+{
+    GPT_OK(gp_gamut_virtual(ctx, NULL, 4, truth));
+    return small_page(ctx, markers);
+}
+
 /* The largest distance between the page's points mapped by two homographies. */
 static double
 homography_distance(const double a[9], const double b[9])
@@ -316,9 +324,8 @@ GP_TEST(markers_survive)
 {
     gp_ctx *ctx = gpt_ctx();
     gp_gamut *truth;
-    GPT_OK(gp_gamut_virtual(ctx, NULL, 4, &truth));
     gp_chart_marker markers[4];
-    gp_inkmap *page = small_page(ctx, markers);
+    gp_inkmap *page = fixture(ctx, &truth, markers);
     gp__synth_config c = photo_config();
     /* Straight on, one photo pixel per page pixel: the corners' convention (pixel edges). */
     double one[9] = {1, 0, 40, 0, 1, 40, 0, 0, 1};
@@ -384,9 +391,8 @@ GP_TEST(sample_patch)
 {
     gp_ctx *ctx = gpt_ctx();
     gp_gamut *truth;
-    GPT_OK(gp_gamut_virtual(ctx, NULL, 4, &truth));
     gp_chart_marker markers[4];
-    gp_inkmap *page = small_page(ctx, markers);
+    gp_inkmap *page = fixture(ctx, &truth, markers);
     gp__synth_config c = photo_config();
     c.exposure = 3;
     c.clip_fraction = 0.01;
