@@ -31,13 +31,13 @@ pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 # SHA-256 of the ink map, recorded in its report so that a reader can tell a pair apart (issue 19).
 pkg_check_modules(MD REQUIRED IMPORTED_TARGET libmd)
-# The calibration fit (issue 21): MINPACK's lmder (cminpack, BSD-style) for the Ward fits and
-# AprilTag 3 (BSD-2) for the chart's markers. Private: nothing of theirs is in our headers.
-pkg_check_modules(CMINPACK REQUIRED IMPORTED_TARGET cminpack)
+# The calibration chart's markers: AprilTag 3 (BSD-2-Clause). Its image functions are in
+# libapriltag-utils, which apriltag.pc does not name.
 pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
-# image_u8_* (the chart draws its markers with apriltag_to_image) are in libapriltag-utils,
-# which apriltag.pc does not list.
-find_library(GP_APRILTAG_UTILS apriltag-utils REQUIRED)
+find_library(GP_APRILTAG_UTILS NAMES apriltag-utils HINTS ${APRILTAG_LIBRARY_DIRS} REQUIRED)
+# The calibration fit's least squares: MINPACK's lmder (cminpack, BSD-style licence), private
+# to the library (nothing of it is in our headers).
+pkg_check_modules(CMINPACK REQUIRED IMPORTED_TARGET cminpack)
 
 # POSIX functions (mkstemp, fdopen, strcasecmp) under -std=c17.
 add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
@@ -92,9 +92,9 @@ target_include_directories(gp_objects PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set(GP_DEPS OpenEXR::OpenEXRCore OpenEXR::OpenEXR PkgConfig::TIFF PkgConfig::PNG PkgConfig::WEBP PkgConfig::JSONC
-    PkgConfig::LCMS2 PkgConfig::ZLIB PkgConfig::DEFLATE PkgConfig::MD OpenMP::OpenMP_C m)
+    PkgConfig::LCMS2 PkgConfig::ZLIB PkgConfig::DEFLATE PkgConfig::MD PkgConfig::APRILTAG ${GP_APRILTAG_UTILS} OpenMP::OpenMP_C m)
 target_link_libraries(gp_objects PUBLIC ${GP_DEPS})
-target_link_libraries(gp_objects PRIVATE PkgConfig::CMINPACK PkgConfig::APRILTAG ${GP_APRILTAG_UTILS})
+target_link_libraries(gp_objects PRIVATE PkgConfig::CMINPACK)
 # The report's WebGL viewer (src/viewer.js) is compiled into the library as a C array.
 set(GP_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_custom_command(OUTPUT ${GP_GEN_DIR}/viewer_js.h
@@ -114,7 +114,7 @@ foreach(t glossprint_static glossprint_shared)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${t} PUBLIC ${GP_DEPS})
-  target_link_libraries(${t} PRIVATE PkgConfig::CMINPACK PkgConfig::APRILTAG ${GP_APRILTAG_UTILS})
+  target_link_libraries(${t} PRIVATE PkgConfig::CMINPACK)
 endforeach()
 set_target_properties(glossprint_shared PROPERTIES VERSION ${PROJECT_VERSION}
                       SOVERSION ${PROJECT_VERSION_MAJOR})

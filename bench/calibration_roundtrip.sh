@@ -28,10 +28,10 @@ PARAMS
 
 # The chart: 10 px patches at 300 dpi keep all 65,536 combinations on one A4 page.
 "$gp" chart --quiet -o "$out/chart.tif" --levels "$levels" --patch-px 10 --dpi 300
-"$bench" photos "$out/chart.json" "$out/true.csv" "$out" --photos 13 --scale 1.0 --half
+"$bench" photos "$out/chart-layout.json" "$out/true.csv" "$out" --photos 13 --scale 1.0 --half
 
 start=$(date +%s.%N)
-"$gp" fit "$out"/photo-*.exr --geometry "$out/geometry.json" --layout "$out/chart.json" \
+"$gp" fit "$out"/photo-*.exr --geometry "$out/geometry.json" --layout "$out/chart-layout.json" \
   -o "$out/fit.csv" --report "$out/fit.json"
 end=$(date +%s.%N)
 echo "fit: $(echo "$end - $start" | bc) s"

@@ -12,8 +12,8 @@
 #define CMD "fit"
 
 static const char usage_text[] =
-    "usage: glossprint fit PHOTO... --geometry GEOM.json -o GAMUT.csv [--layout CHART.json]\n"
-    "                      [--report FIT.json]\n"
+    "usage: glossprint fit PHOTO... --geometry GEOM.json -o GAMUT.csv\n"
+    "                      [--layout CHART-layout.json] [--report FIT.json]\n"
     "\n"
     "Fits a gamut (docs/gamut-csv.md) to photographs of a chart printed from `glossprint\n"
     "chart`: one isotropic Ward lobe per ink combination and colour channel "
