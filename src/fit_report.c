@@ -201,8 +201,13 @@ geometry_entries(gp_ctx *ctx, const char *path, json_object *root, const char *c
             break;
         }
         const char *why = "";
-        if (!entry_directions(json_object_array_get_idx(list, found), out[i].light, out[i].view,
-                              &why))
+        json_object *entry = json_object_array_get_idx(list, found), *focal;
+        if (json_object_object_get_ex(entry, "focal_length_mm", &focal))
+            gp__warn(ctx, path,
+                     "photos[%zu] ('%s'): focal_length_mm is not used yet: the fit takes one "
+                     "camera direction for the whole chart (a distant camera)",
+                     found, base_name(paths[i]));
+        if (!entry_directions(entry, out[i].light, out[i].view, &why))
             st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "photos[%zu] ('%s'): %s", found,
                           base_name(paths[i]), why);
     }

@@ -445,7 +445,8 @@ GP_TEST(geometry_file)
         "{\"photos\": [{\"file\": \"dir/a.exr\", \"scenario\": \"light\", \"half_angle_deg\": 5},"
         " {\"file\": \"b.exr\", \"scenario\": \"tilt\", \"half_angle_deg\": 7,"
         " \"separation_deg\": 40},"
-        " {\"file\": \"c.exr\", \"light\": [0, 0, 2], \"camera\": [1, 0, 1]}]}";
+        " {\"file\": \"c.exr\", \"light\": [0, 0, 2], \"camera\": [1, 0, 1],"
+        " \"focal_length_mm\": 50}]}";
     gpt_write_file(gpt_tmp("geo.json"), text, sizeof text - 1);
     const char *paths[3] = {"shots/a.exr", "b.exr", "c.exr"};
     gp_fit_photo ph[3];
@@ -469,6 +470,8 @@ GP_TEST(geometry_file)
         gp_viewing_destroy(vw);
     }
     GPT_CHECK(ph[2].light[2] == 2 && ph[2].view[0] == 1);
+    /* A focal length is not used yet, and the user is told. */
+    GPT_CHECK(strstr(gpt_last_warning(), "focal_length_mm is not used yet") != NULL);
     /* A photo without an entry is named, with the file. */
     const char *more[2] = {"a.exr", "d.exr"};
     GPT_CHECK(gp_fit_geometry_read(ctx, gpt_tmp("geo.json"), more, 2, ph) == GP_ERR_BAD_INPUT);
