@@ -6,11 +6,17 @@
 # recovered appearance's error under the default viewing against the truth's:
 #   median relative N%
 #   95th percentile N%
-# (the issue's targets: 3% and 10%). Needs about 1 GB in OUT_DIR (the photos are half-float EXR).
+# (the issue's targets: 3% and 10%). Then, with the shared photographs at hand, a print of
+# hdri/courtyard.exr optimized on the fitted gamut and one optimized on the truth, both seen on
+# the true press (eval --gamut true.csv, each with its own exposures):
+#   print on the fit: median SSIM S, frames shown F (on the truth: S', F')
+# (the issue's targets: within 0.01 median SSIM and 1 frame shown). Needs about 600 MB in
+# OUT_DIR (the photos are half-float EXR) and 4 minutes on two cores.
 #   bench/calibration_roundtrip.sh OUT_DIR [LEVELS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 gp=${GP:-build/glossprint}
+data=${GP_DATA_DIR:-../shared/data}
 bench=${GP_BENCH:-build/bench/bench_calibration}
 out=${1:?usage: bench/calibration_roundtrip.sh OUT_DIR [LEVELS]}
 levels=${2:-16}
@@ -36,3 +42,17 @@ start=$(date +%s.%N)
 end=$(date +%s.%N)
 echo "fit: $(echo "$end - $start" | bc) s"
 "$bench" compare "$out/true.csv" "$out/fit.csv"
+
+img="$data/hdri/courtyard.exr"
+[ -f "$img" ] || { echo "no $img: the print comparison is skipped"; exit 0; }
+for g in true fit; do
+  "$gp" print "$img" -o "$out/$g-inks.tif" --gamut "$out/$g.csv" --quiet
+  "$gp" eval "$out/$g-inks.tif" --hdr "$img" --gamut "$out/true.csv" \
+    --exposures "$out/$g-inks.json" --report "$out/$g-eval.json" --quiet
+done
+python3 - "$out/fit-eval.json" "$out/true-eval.json" <<'PY'
+import json, sys
+f, t = (json.load(open(p))["metrics"]["seen"] for p in sys.argv[1:3])
+print("print on the fit: median SSIM %.4f, frames shown %d (on the truth: %.4f, %d)"
+      % (f["median_ssim"], f["frames_shown"], t["median_ssim"], t["frames_shown"]))
+PY
