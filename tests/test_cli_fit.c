@@ -41,33 +41,41 @@ static const char true_params[] = "substrate_alpha = 0.06\n"
 static const double halves[] = {0, 0.6, 1.3, 2.1, 3, 4.2, 5.6, 7.5, 10, 14, 20, 28, 38};
 #define NPHOTOS ((int)(sizeof halves / sizeof halves[0]))
 
-/* A small chart (4 levels, 12 px patches on a 64 mm sheet at 254 dpi), its layout, the
- * true gamut (the default press's where `default_press`, else true_params's), and its
- * photographs in the case's folder (next to no noise and no clipping where `clean`); returns
- * the folder. */
+/* What a case photographs. */
+typedef struct shoot {
+    bool default_press; /* the default press's gamut, else true_params's */
+    bool clean;         /* next to no noise, no clipping */
+    double sheet_mm;    /* the square sheet (64: one page; 45: two) */
+    const double *half; /* the photos' half angles, per page */
+    int photos;
+} shoot;
+
+static const shoot NOISY = {false, false, 64, halves, NPHOTOS};
+
+/* A small chart (4 levels, 12 px patches at 254 dpi), its layout, the true gamut and its
+ * photographs in the case's folder; returns the folder. */
 static const char *
-make_shoot(gp_ctx *ctx, gp_gamut **truth_out, gp_chart **chart_out, bool default_press, bool clean)
+make_shoot(gp_ctx *ctx, gp_gamut **truth_out, gp_chart **chart_out, const shoot *sh)
 {
     const char *dir = gpt_tmpdir();
     gp_chart_config cc = GP_CHART_INIT;
     cc.levels = 4;
     cc.patch_px = 12;
     cc.dpi = 254;
-    cc.sheet_w_mm = cc.sheet_h_mm = 64;
+    cc.sheet_w_mm = cc.sheet_h_mm = sh->sheet_mm;
     gp_chart *chart;
     GPT_OK(gp_chart_create(ctx, &cc, &chart));
-    GPT_REQUIRE(gp_chart_pages(chart) == 1);
     GPT_OK(gp_chart_layout_write(ctx, chart, NULL, NULL, gpt_tmp("chart.json")));
     gpt_write_file(gpt_tmp("true.params"), true_params, sizeof true_params - 1);
     gp_press_params pp;
     gp_press_params_default(&pp);
-    if (!default_press)
+    if (!sh->default_press)
         GPT_OK(gp_press_params_load(ctx, gpt_tmp("true.params"), &pp));
     gp_gamut *truth;
     GPT_OK(gp_gamut_virtual(ctx, &pp, 4, &truth));
     gp__synth_set set;
-    gp__synth_set_default(&set, halves, NPHOTOS);
-    if (clean) {
+    gp__synth_set_default(&set, sh->half, sh->photos);
+    if (sh->clean) {
         /* A uniform patch at the photo's largest value counts as clipped, as a saturated one
          * does: a trace of noise keeps the bare metal's pixels apart. */
         set.photons = 1e8;
@@ -81,15 +89,17 @@ make_shoot(gp_ctx *ctx, gp_gamut **truth_out, gp_chart **chart_out, bool default
     return dir;
 }
 
-/* The photos' arguments: "DIR/photo-1-00.exr DIR/photo-1-01.exr ...". */
+/* The photos' arguments: "DIR/photo-1-00.exr DIR/photo-1-01.exr ..." for pages `first` to
+ * `last`. Borrowed: valid until the next call. */
 static const char *
-photo_args(const char *dir, int photos)
+photo_args(const char *dir, int first, int last, int photos)
 {
     static char buf[8192];
     size_t len = 0;
-    for (int i = 0; i < photos; i++)
-        len += (size_t)snprintf(buf + len, sizeof buf - len, "%s'%s/photo-1-%02d.exr'",
-                                i ? " " : "", dir, i);
+    for (int p = first; p <= last; p++)
+        for (int i = 0; i < photos; i++)
+            len += (size_t)snprintf(buf + len, sizeof buf - len, "%s'%s/photo-%d-%02d.exr'",
+                                    len ? " " : "", dir, p, i);
     return buf;
 }
 
@@ -98,9 +108,9 @@ GP_TEST(round_trip)
     gp_ctx *ctx = gpt_ctx();
     gp_gamut *truth;
     gp_chart *chart;
-    const char *dir = make_shoot(ctx, &truth, &chart, false, false);
+    const char *dir = make_shoot(ctx, &truth, &chart, &NOISY);
     int rc = run("fit %s --geometry '%s' --layout '%s' -o '%s' --report '%s'",
-                 photo_args(dir, NPHOTOS), gpt_tmp("geometry.json"), gpt_tmp("chart.json"),
+                 photo_args(dir, 1, 1, NPHOTOS), gpt_tmp("geometry.json"), gpt_tmp("chart.json"),
                  gpt_tmp("fit.csv"), gpt_tmp("fit.json"));
     GPT_REQUIRE(rc == 0 || (fprintf(stderr, "%s", gpt_cli_stderr()), false));
     gp_gamut *fit;
@@ -134,8 +144,9 @@ GP_TEST(noise_free_recovers_truth)
     gp_ctx *ctx = gpt_ctx();
     gp_gamut *truth;
     gp_chart *chart;
-    const char *dir = make_shoot(ctx, &truth, &chart, true, true);
-    int rc = run("fit %s --geometry '%s' --layout '%s' -o '%s'", photo_args(dir, NPHOTOS),
+    const shoot clean = {true, true, 64, halves, NPHOTOS};
+    const char *dir = make_shoot(ctx, &truth, &chart, &clean);
+    int rc = run("fit %s --geometry '%s' --layout '%s' -o '%s'", photo_args(dir, 1, 1, NPHOTOS),
                  gpt_tmp("geometry.json"), gpt_tmp("chart.json"), gpt_tmp("fit.csv"));
     GPT_REQUIRE(rc == 0 || (fprintf(stderr, "%s", gpt_cli_stderr()), false));
     gp_gamut *fit;
@@ -166,17 +177,17 @@ GP_TEST(bad_inputs)
     gp_ctx *ctx = gpt_ctx();
     gp_gamut *truth;
     gp_chart *chart;
-    const char *dir = make_shoot(ctx, &truth, &chart, false, false);
+    const char *dir = make_shoot(ctx, &truth, &chart, &NOISY);
     static char args[16384], photos[8192];
-    snprintf(photos, sizeof photos, "%s", photo_args(dir, NPHOTOS));
+    snprintf(photos, sizeof photos, "%s", photo_args(dir, 1, 1, NPHOTOS));
     char geometry[1024], layout[1024], out[1024];
     snprintf(geometry, sizeof geometry, "%s", gpt_tmp("geometry.json"));
     snprintf(layout, sizeof layout, "%s", gpt_tmp("chart.json"));
     snprintf(out, sizeof out, "%s", gpt_tmp("fit.csv"));
 
     /* Fewer photos than a page needs: how many more, and where. */
-    snprintf(args, sizeof args, "fit %s --geometry '%s' --layout '%s' -o '%s'", photo_args(dir, 4),
-             geometry, layout, out);
+    snprintf(args, sizeof args, "fit %s --geometry '%s' --layout '%s' -o '%s'",
+             photo_args(dir, 1, 1, 4), geometry, layout, out);
     check_refused(args, "fit.csv", "page 1 of the chart is in 4 photographs, 6 needed: 2 more");
 
     /* A photograph of something else, named. */
@@ -245,4 +256,46 @@ GP_TEST(bad_inputs)
     gpt_ctx_destroy(ctx);
 }
 
-GP_TEST_MAIN(GPT_CASE(round_trip), GPT_CASE(noise_free_recovers_truth), GPT_CASE(bad_inputs))
+GP_TEST(two_pages)
+{
+    /* A chart on two pages, 7 photos of each: every photo's page is found from its markers,
+     * and every combination is fitted from its own page's photos. */
+    gp_ctx *ctx = gpt_ctx();
+    gp_gamut *truth;
+    gp_chart *chart;
+    static const double seven[] = {0, 0.8, 2, 4, 8, 16, 30};
+    const shoot sh = {false, false, 45, seven, 7};
+    const char *dir = make_shoot(ctx, &truth, &chart, &sh);
+    GPT_REQUIRE(gp_chart_pages(chart) == 2);
+    int rc = run("fit %s --geometry '%s' --layout '%s' -o '%s' --report '%s'",
+                 photo_args(dir, 1, 2, 7), gpt_tmp("geometry.json"), gpt_tmp("chart.json"),
+                 gpt_tmp("fit.csv"), gpt_tmp("fit.json"));
+    GPT_REQUIRE(rc == 0 || (fprintf(stderr, "%s", gpt_cli_stderr()), false));
+    gp_gamut *fit;
+    GPT_OK(gp_gamut_load(ctx, gpt_tmp("fit.csv"), &fit));
+    double median, p95, worst;
+    GPT_OK(gp__fit_compare(ctx, truth, fit, &median, &p95, &worst));
+    GPT_CHECK_MSG(median < 0.03 && p95 < 0.10, "median %.4f, 95th percentile %.4f", median, p95);
+    char *json;
+    size_t size;
+    GPT_OK(gp_file_read(ctx, gpt_tmp("fit.json"), 0, &json, &size));
+    GPT_CHECK(strstr(json, "photo-2-06.exr\", \"page\": 2,") != NULL);
+    GPT_CHECK(strstr(json, "photo-1-06.exr\", \"page\": 1,") != NULL);
+    gp_file_free(ctx, json);
+    /* Page 2's photos alone leave page 1 without any. */
+    char args[8192];
+    snprintf(args, sizeof args, "fit %s --geometry '%s' --layout '%s' -o '%s'",
+             photo_args(dir, 2, 2, 7), gpt_tmp("geometry.json"), gpt_tmp("chart.json"),
+             gpt_tmp("fit2.csv"));
+    GPT_CHECK(gpt_cli(args) == 2);
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "page 1 of the chart is in 0 photographs, 6 needed") !=
+                      NULL,
+                  "%s", gpt_cli_stderr());
+    gp_gamut_destroy(fit);
+    gp_gamut_destroy(truth);
+    gp_chart_destroy(chart);
+    gpt_ctx_destroy(ctx);
+}
+
+GP_TEST_MAIN(GPT_CASE(round_trip), GPT_CASE(noise_free_recovers_truth), GPT_CASE(bad_inputs),
+             GPT_CASE(two_pages))
