@@ -14,7 +14,7 @@ static int run(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 static int
 run(const char *fmt, ...)
 {
-    char args[8192];
+    static char args[16384];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(args, sizeof args, fmt, ap);
@@ -283,7 +283,7 @@ GP_TEST(two_pages)
     GPT_CHECK(strstr(json, "photo-1-06.exr\", \"page\": 1,") != NULL);
     gp_file_free(ctx, json);
     /* Page 2's photos alone leave page 1 without any. */
-    char args[8192];
+    static char args[16384];
     snprintf(args, sizeof args, "fit %s --geometry '%s' --layout '%s' -o '%s'",
              photo_args(dir, 2, 2, 7), gpt_tmp("geometry.json"), gpt_tmp("chart.json"),
              gpt_tmp("fit2.csv"));
