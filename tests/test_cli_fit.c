@@ -297,5 +297,52 @@ GP_TEST(two_pages)
     gpt_ctx_destroy(ctx);
 }
 
+GP_TEST(allocation_failures)
+{
+    /* gp_fit_run and the report with the Nth allocation failing, N spread over all a run
+     * makes: each ends with GP_ERR_NOMEM (or GP_ERR_LIMIT), reported, and leaks nothing. */
+    gp_ctx *ctx = gpt_ctx();
+    gp_gamut *truth;
+    gp_chart *chart;
+    static const double seven[] = {0, 0.8, 2, 4, 8, 16, 30};
+    const shoot sh = {false, false, 64, seven, 7};
+    const char *dir = make_shoot(ctx, &truth, &chart, &sh);
+    const char *paths[7];
+    char names[7][1024];
+    for (int i = 0; i < 7; i++) {
+        snprintf(names[i], sizeof names[i], "%s/photo-1-%02d.exr", dir, i);
+        paths[i] = names[i];
+    }
+    gp_fit_photo photos[7];
+    GPT_OK(gp_fit_geometry_read(ctx, gpt_tmp("geometry.json"), paths, 7, photos));
+    long before = gpt_allocation_count();
+    gp_fit_result *r;
+    GPT_OK(gp_fit_run(ctx, chart, photos, 7, NULL, &r));
+    GPT_OK(gp_fit_report_write(ctx, r, gpt_tmp("chart.json"), gpt_tmp("fit.json")));
+    gp_fit_result_destroy(r);
+    long total = gpt_allocation_count() - before;
+    GPT_REQUIRE(total > 10);
+    printf("%ld allocations in a fit and its report\n", total);
+    long step = total / 12 > 1 ? total / 12 : 1;
+    for (long n = 1; n <= total; n += step) {
+        gpt_fail_allocation(n);
+        gp_status st = gp_fit_run(ctx, chart, photos, 7, NULL, &r);
+        if (st == GP_OK) {
+            st = gp_fit_report_write(ctx, r, gpt_tmp("chart.json"), gpt_tmp("fit.json"));
+            gp_fit_result_destroy(r);
+        } else {
+            GPT_CHECK(r == NULL);
+        }
+        gpt_fail_allocation(0);
+        GPT_CHECK_MSG(st == GP_ERR_NOMEM || st == GP_ERR_LIMIT, "allocation %ld of %ld: %s", n,
+                      total, gp_status_name(st));
+        GPT_CHECK(*gp_ctx_last_error(ctx) != '\0');
+        gp_ctx_clear_error(ctx);
+    }
+    gp_gamut_destroy(truth);
+    gp_chart_destroy(chart);
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST_MAIN(GPT_CASE(round_trip), GPT_CASE(noise_free_recovers_truth), GPT_CASE(bad_inputs),
-             GPT_CASE(two_pages))
+             GPT_CASE(two_pages), GPT_CASE(allocation_failures))
