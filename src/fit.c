@@ -101,7 +101,10 @@ sample_photo(sample_job *job, const gp_image *photo, const char *name, int index
         gp__fit_sample_rect(photo, pose->h, inv, b->x + ix, b->y + iy, b->x + b->width - ix,
                             b->y + b->height - iy, clip, &job->scratch[0], &s);
         int kind = b->kind == GP_CHART_METAL ? 1 : 0;
-        add_reference(&s, sum[kind], var[kind], &used[kind]);
+        /* A block that saturates is left out, as a patch would be: what is left of it is its
+         * darker part. */
+        if (!(s.clipped > job->cfg->max_clipped * (s.used + s.clipped)))
+            add_reference(&s, sum[kind], var[kind], &used[kind]);
         info->clipped += (uint64_t)s.clipped;
     }
     for (int kind = 0; kind < 2; kind++)

@@ -37,7 +37,9 @@ typedef struct gp_fit_config {
     double mirror_deg;       /**< at least two photos of a page within this half angle
                                   (default 5: the metal's lobe is a few degrees wide) */
     double max_clipped;      /**< a patch with a larger fraction of its pixels clipped is
-                                  refused (default 0.5) */
+                                  refused, a reference block left out (default 0.2: what
+                                  is left of a saturating patch is its darker part, while
+                                  a few clipped pixels, hot or dust, are only left out) */
     double white_rho_d;      /**< the unit of the gamut: the white reference's mean rho_d
                                   (default 0.7, the virtual press's). Any unit gives the
                                   same appearance under every gp_normalize. */
@@ -48,7 +50,7 @@ typedef struct gp_fit_config {
 
 #define GP_FIT_INIT                                                                                \
     {                                                                                              \
-        sizeof(gp_fit_config), 3, 6, 5.0, 0.5, 0.7, 0.003, NULL                                    \
+        sizeof(gp_fit_config), 3, 6, 5.0, 0.2, 0.7, 0.003, NULL                                    \
     }
 
 /** Sets *config to the defaults of GP_FIT_INIT. */
