@@ -26,6 +26,9 @@ typedef struct gp__fit_geom {
 /* The geometry of unit directions l (to the light) and v (to the camera) about the normal
  * (0, 0, 1); false when either is at or below the surface. */
 bool gp__fit_geom_from(const double l[3], const double v[3], gp__fit_geom *out);
+/* The unit direction at signed polar angle theta (degrees) in the x-z plane, as the viewing's
+ * angles are (src/viewing.c). */
+void gp__fit_polar(double theta_deg, double d[3]);
 /* The model's value a rho_d + b rho_s lobe for one channel's parameters. */
 double gp__fit_geom_eval(const gp__fit_geom *g, double rho_d, double rho_s, double alpha);
 

@@ -11,7 +11,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
 
 /* Parses JSON text into an object; the failure reported naming `path`. */
 static gp_status
@@ -96,15 +95,6 @@ base_name(const char *path)
     return s ? s + 1 : path;
 }
 
-/* A direction at signed polar angle theta (degrees) in the x-z plane, as the viewing's. */
-static void
-polar(double theta_deg, double d[3])
-{
-    d[0] = sin(theta_deg * PI / 180);
-    d[1] = 0;
-    d[2] = cos(theta_deg * PI / 180);
-}
-
 /* One entry's directions; the reason into why on failure. */
 static bool
 entry_directions(json_object *e, double light[3], double view[3], const char **why)
@@ -141,16 +131,16 @@ entry_directions(json_object *e, double light[3], double view[3], const char **w
             *why = "\"view_angle_deg\" outside 0-89";
             return false;
         }
-        polar(v, view);
-        polar(2 * h - v, light);
+        gp__fit_polar(v, view);
+        gp__fit_polar(2 * h - v, light);
     } else if (strcmp(name, "tilt") == 0) {
         double s = 45;
         if (!get_number(e, "separation_deg", 0, 170, &s)) {
             *why = "\"separation_deg\" outside 0-170";
             return false;
         }
-        polar(s / 2 - h, view);
-        polar(-(s / 2 + h), light);
+        gp__fit_polar(s / 2 - h, view);
+        gp__fit_polar(-(s / 2 + h), light);
     } else {
         *why = "\"scenario\" is neither \"light\" nor \"tilt\"";
         return false;

@@ -226,15 +226,6 @@ gp__synth_photo(gp_ctx *ctx, const gp_gamut *truth, const gp_inkmap *page,
     return GP_OK;
 }
 
-/* A direction at signed polar angle theta (degrees) in the x-z plane. */
-static void
-polar(double theta_deg, double d[3])
-{
-    d[0] = sin(theta_deg * PI / 180);
-    d[1] = 0;
-    d[2] = cos(theta_deg * PI / 180);
-}
-
 /* Writes one entry of the geometry file: even photos by scenario and half angle, odd ones by
  * their directions, so that both forms are read. */
 static void
@@ -293,8 +284,8 @@ gp__synth_chart_photos(gp_ctx *ctx, const gp_chart *chart, const gp_gamut *truth
             gp__synth_config c;
             memset(&c, 0, sizeof c);
             double h = set->half_deg[i];
-            polar(set->view_deg, c.view);
-            polar(2 * h - set->view_deg, c.light);
+            gp__fit_polar(set->view_deg, c.view);
+            gp__fit_polar(2 * h - set->view_deg, c.light);
             c.width = (int32_t)lrint(pw * set->scale * 1.15);
             c.height = (int32_t)lrint(ph * set->scale * 1.15);
             /* The camera where the geometry says it is (tilted by the view angle), turned a

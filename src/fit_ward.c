@@ -39,6 +39,14 @@ gp__fit_geom_from(const double l[3], const double v[3], gp__fit_geom *out)
     return true;
 }
 
+void
+gp__fit_polar(double theta_deg, double d[3])
+{
+    d[0] = sin(theta_deg * PI / 180);
+    d[1] = 0;
+    d[2] = cos(theta_deg * PI / 180);
+}
+
 double
 gp__fit_geom_eval(const gp__fit_geom *g, double rho_d, double rho_s, double alpha)
 {

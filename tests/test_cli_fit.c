@@ -50,7 +50,12 @@ typedef struct shoot {
     int photos;
 } shoot;
 
+/* Seven photos a page, the fewest the cases that need many runs get by with. */
+static const double seven[] = {0, 0.8, 2, 4, 8, 16, 30};
+
 static const shoot NOISY = {false, false, 64, halves, NPHOTOS};
+static const shoot SEVEN = {false, false, 64, seven, 7};
+static const shoot TWO_PAGES = {false, false, 45, seven, 7};
 
 /* A small chart (4 levels, 12 px patches at 254 dpi), its layout, the true gamut and its
  * photographs in the case's folder; returns the folder. */
@@ -263,9 +268,7 @@ GP_TEST(two_pages)
     gp_ctx *ctx = gpt_ctx();
     gp_gamut *truth;
     gp_chart *chart;
-    static const double seven[] = {0, 0.8, 2, 4, 8, 16, 30};
-    const shoot sh = {false, false, 45, seven, 7};
-    const char *dir = make_shoot(ctx, &truth, &chart, &sh);
+    const char *dir = make_shoot(ctx, &truth, &chart, &TWO_PAGES);
     GPT_REQUIRE(gp_chart_pages(chart) == 2);
     int rc = run("fit %s --geometry '%s' --layout '%s' -o '%s' --report '%s'",
                  photo_args(dir, 1, 2, 7), gpt_tmp("geometry.json"), gpt_tmp("chart.json"),
@@ -304,9 +307,7 @@ GP_TEST(allocation_failures)
     gp_ctx *ctx = gpt_ctx();
     gp_gamut *truth;
     gp_chart *chart;
-    static const double seven[] = {0, 0.8, 2, 4, 8, 16, 30};
-    const shoot sh = {false, false, 64, seven, 7};
-    const char *dir = make_shoot(ctx, &truth, &chart, &sh);
+    const char *dir = make_shoot(ctx, &truth, &chart, &SEVEN);
     const char *paths[7];
     char names[7][1024];
     for (int i = 0; i < 7; i++) {
