@@ -11,7 +11,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-
 /* Parses JSON text into an object; the failure reported naming `path`. */
 static gp_status
 parse_json_memory(gp_ctx *ctx, const char *path, const char *what, const uint8_t *data, size_t size,
