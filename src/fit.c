@@ -25,6 +25,9 @@
 #define MAX_MARKER_RMS_PX 2.0
 /* Fewer sampled pixels than this make no patch sample. */
 #define MIN_PATCH_PIXELS 4
+/* The fraction of the clip level above which the unclipped rest of a partly clipped patch
+ * shows that the patch itself saturates (saturates()). */
+#define SATURATED_LEVEL 0.5
 /* How far the chart's own patches of the reference inks may be from the reference blocks
  * (relative, in the sum of the channels) before the layout is taken for another chart's: the
  * blocks and the patches are the same ink, so only noise and a patch's smaller sample apart. */
@@ -66,6 +69,26 @@ add_reference(const gp__fit_sample *s, double sum[3], double var[3], int *used)
     *used += s->used;
 }
 
+/* Whether a sample saturates: more than `max_clipped` of its pixels clipped, and the rest
+ * above SATURATED_LEVEL of the clip level in some channel. Hot pixels and dust fall on patches
+ * of any brightness, and where a patch has few pixels inside its inner part (a 10 px patch seen
+ * at 45 degrees has about 10) a few of them are a large fraction: a dim patch with clipped
+ * pixels is not saturating. (Measured on the 16-level bench's mirror photo, 1% of whose pixels
+ * are clipped at random: a fraction of 0.2 alone refused 114 patches, 0.2 with the level still
+ * one bright metal patch, 0.5 with the level none.) */
+static bool
+saturates(const gp__fit_sample *s, double max_clipped, double clip)
+{
+    if (!(s->clipped > max_clipped * (s->used + s->clipped)))
+        return false;
+    if (s->used == 0)
+        return true;
+    for (int c = 0; c < 3; c++)
+        if (s->mean[c] > SATURATED_LEVEL * clip)
+            return true;
+    return false;
+}
+
 /* What sampling one photo needs beyond the photo. */
 typedef struct sample_job {
     gp_ctx *ctx;
@@ -103,7 +126,7 @@ sample_photo(sample_job *job, const gp_image *photo, const char *name, int index
         int kind = b->kind == GP_CHART_METAL ? 1 : 0;
         /* A block that saturates is left out, as a patch would be: what is left of it is its
          * darker part. */
-        if (!(s.clipped > job->cfg->max_clipped * (s.used + s.clipped)))
+        if (!saturates(&s, job->cfg->max_clipped, clip))
             add_reference(&s, sum[kind], var[kind], &used[kind]);
         info->clipped += (uint64_t)s.clipped;
     }
@@ -137,7 +160,7 @@ sample_photo(sample_job *job, const gp_image *photo, const char *name, int index
                             y + cc->patch_px - margin, clip, &job->scratch[tid], &s);
         clipped += (uint64_t)s.clipped;
         float *m = job->mean + k * 3, *e = job->se + k * 3;
-        bool bad = s.clipped > job->cfg->max_clipped * (s.used + s.clipped);
+        bool bad = saturates(&s, job->cfg->max_clipped, clip);
         if (s.used >= MIN_PATCH_PIXELS && !bad) {
             sampled++;
             for (int c = 0; c < 3; c++) {

@@ -36,10 +36,13 @@ typedef struct gp_fit_config {
     int min_photos;          /**< photographs of every page (default 6) */
     double mirror_deg;       /**< at least two photos of a page within this half angle
                                   (default 5: the metal's lobe is a few degrees wide) */
-    double max_clipped;      /**< a patch with a larger fraction of its pixels clipped is
-                                  refused, a reference block left out (default 0.2: what
-                                  is left of a saturating patch is its darker part, while
-                                  a few clipped pixels, hot or dust, are only left out) */
+    double max_clipped;      /**< a patch with a larger fraction of its pixels clipped,
+                                  the rest above half the clip level, saturates: the photo
+                                  is refused (a reference block is left out). Default 0.5:
+                                  a patch saturates as a whole in a merged HDR file, while
+                                  hot pixels fall anywhere, and a patch seen at 45 degrees
+                                  may have only about 10 pixels inside (2 of them clipped
+                                  at random would be 20%) */
     double white_rho_d;      /**< the unit of the gamut: the white reference's mean rho_d
                                   (default 0.7, the virtual press's). Any unit gives the
                                   same appearance under every gp_normalize. */
@@ -50,7 +53,7 @@ typedef struct gp_fit_config {
 
 #define GP_FIT_INIT                                                                                \
     {                                                                                              \
-        sizeof(gp_fit_config), 3, 6, 5.0, 0.2, 0.7, 0.003, NULL                                    \
+        sizeof(gp_fit_config), 3, 6, 5.0, 0.5, 0.7, 0.003, NULL                                    \
     }
 
 /** Sets *config to the defaults of GP_FIT_INIT. */
