@@ -35,6 +35,9 @@ pkg_check_modules(MD REQUIRED IMPORTED_TARGET libmd)
 # libapriltag-utils, which apriltag.pc does not name.
 pkg_check_modules(APRILTAG REQUIRED IMPORTED_TARGET apriltag)
 find_library(GP_APRILTAG_UTILS NAMES apriltag-utils HINTS ${APRILTAG_LIBRARY_DIRS} REQUIRED)
+# The calibration fit's least squares: MINPACK's lmder (cminpack, BSD-style licence), private
+# to the library (nothing of it is in our headers).
+pkg_check_modules(CMINPACK REQUIRED IMPORTED_TARGET cminpack)
 
 # POSIX functions (mkstemp, fdopen, strcasecmp) under -std=c17.
 add_compile_definitions(_POSIX_C_SOURCE=200809L _DEFAULT_SOURCE)
@@ -92,7 +95,7 @@ target_include_directories(gp_objects PUBLIC
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set(GP_DEPS OpenEXR::OpenEXRCore OpenEXR::OpenEXR PkgConfig::TIFF PkgConfig::PNG PkgConfig::WEBP PkgConfig::JSONC
     PkgConfig::LCMS2 PkgConfig::ZLIB PkgConfig::DEFLATE PkgConfig::MD PkgConfig::APRILTAG
-    ${GP_APRILTAG_UTILS} OpenMP::OpenMP_C m)
+    ${GP_APRILTAG_UTILS} PkgConfig::CMINPACK OpenMP::OpenMP_C m)
 target_link_libraries(gp_objects PRIVATE ${GP_DEPS})
 # The report's WebGL viewer (src/report/webgl_viewer.js) is compiled into the library as a C
 # array.

@@ -25,6 +25,7 @@ static const struct {
     {"report", cmd_report, "write a self-contained HTML report with a live viewer"},
     {"separate", cmd_separate, "write CMYK + spot white as PDF/X-4 or TIFF for a print shop"},
     {"chart", cmd_chart, "write the calibration chart that measures a press's inks"},
+    {"fit", cmd_fit, "fit a gamut to photographs of a printed chart"},
 };
 
 static void

@@ -231,5 +231,6 @@ GP_API void gp_file_free(gp_ctx *ctx, char *data);
 #include "glossprint/report.h"
 #include "glossprint/separate.h"
 #include "glossprint/chart.h"
+#include "glossprint/fit.h"
 
 #endif /* GLOSSPRINT_H */
