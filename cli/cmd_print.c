@@ -246,9 +246,14 @@ cmd_print(int argc, char **argv)
     print_sink sink = {NULL, NULL, CLI_OK};
     if (st == GP_OK)
         st = gp_inkmap_writer_open(ctx, a.output, width, height, &sink.inks);
-    if (st == GP_OK && a.separate)
+    if (st == GP_OK && a.separate) {
+        /* print --separate takes separate's defaults: a measured gamut's chart should have too */
+        gp_separate_config job = GP_SEPARATE_INIT;
+        if (a.gamut)
+            (void)gp_fit_separation_check(ctx, a.gamut, &job);
         sink.separate_rc = cli_separate_begin(ctx, a.output, a.separate, a.proof, width, height, 0,
                                               a.common.quiet, &sink.separation);
+    }
     if (st == GP_OK && sink.separate_rc == CLI_OK)
         st = gp_optimize_rows(ctx, width, height, cli_reader_rows, reader, press.gamut,
                               press.appearance, &a.opt, write_rows, &sink, &sol);

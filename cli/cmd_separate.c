@@ -301,6 +301,7 @@ run(gp_ctx *ctx, const char *input, const char *output, const char *report,
     int rc = cli_check_report_beside(ctx, input);
     if (rc != CLI_OK)
         return rc;
+    cli_check_gamut_separation(ctx, input, cfg);
     gp_status st = gp_separate_file(ctx, input, output, cfg, &info);
     if (st == GP_OK && report)
         st = gp_separation_info_write(ctx, &info, input, output, report);

@@ -49,3 +49,18 @@ cli_check_report_beside(gp_ctx *ctx, const char *inkmap)
     free(json);
     return rc;
 }
+
+void
+cli_check_gamut_separation(gp_ctx *ctx, const char *inkmap, const gp_separate_config *job)
+{
+    char *json = cli_report_beside(inkmap);
+    struct stat sb;
+    if (json && stat(json, &sb) == 0 && S_ISREG(sb.st_mode)) {
+        gp_report_info info = GP_REPORT_INFO_INIT;
+        if (gp_report_read(ctx, json, &info) == GP_OK && info.gamut_path)
+            (void)gp_fit_separation_check(ctx, info.gamut_path, job);
+        gp_ctx_clear_error(ctx);
+        gp_report_info_clear(ctx, &info);
+    }
+    free(json);
+}

@@ -18,4 +18,9 @@ int cli_check_pair(gp_ctx *ctx, const char *inkmap, const char *json, const gp_r
  * a report; for commands that do not otherwise read it (separate). */
 int cli_check_report_beside(gp_ctx *ctx, const char *inkmap);
 
+/* Warns (gp_fit_separation_check) when the gamut the report beside the ink map names was
+ * measured on a chart separated with other settings than `job`; nothing without such a report
+ * or gamut. */
+void cli_check_gamut_separation(gp_ctx *ctx, const char *inkmap, const gp_separate_config *job);
+
 #endif /* GP_CLI_REPORT_PAIR_H */

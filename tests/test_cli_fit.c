@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 static int run(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 
@@ -345,5 +346,57 @@ GP_TEST(allocation_failures)
     gpt_ctx_destroy(ctx);
 }
 
-GP_TEST_MAIN(GPT_CASE(round_trip), GPT_CASE(noise_free_recovers_truth), GPT_CASE(bad_inputs),
-             GPT_CASE(two_pages), GPT_CASE(allocation_failures))
+/* A job separated with other settings than the chart its gamut was measured on is warned of,
+ * by print --separate and by separate, naming each setting that differs; the chart's own
+ * settings and a gamut without a fit report are not. */
+GP_TEST(separation_unlike_the_charts_is_warned)
+{
+    if (!gpt_file_exists(GP_SEPARATE_DEFAULT_PRESS_PROFILE))
+        gpt_skip(GP_SEPARATE_DEFAULT_PRESS_PROFILE " is missing (apt-get install libgs-common)");
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img = gpt_real_image(ctx, "sunset", 32, 16);
+    char in[512], gamut[512], fit[512], inks[512], job[512];
+    snprintf(in, sizeof in, "%s", gpt_tmp("in.pfm"));
+    snprintf(gamut, sizeof gamut, "%s", gpt_tmp("press.csv"));
+    snprintf(fit, sizeof fit, "%s", gpt_tmp("press.json"));
+    snprintf(inks, sizeof inks, "%s", gpt_tmp("p.tif"));
+    snprintf(job, sizeof job, "%s", gpt_tmp("j.pdf"));
+    GPT_OK(gp_image_write(ctx, img, in, NULL));
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+    GPT_REQUIRE(run("gamut virtual -o '%s' --levels 2 -q", gamut) == 0);
+    static const char other[] =
+        "{\"separation\": {\"press_profile\": \"/srv/shop/other.icc\", \"ink_profile\": "
+        "\"sRGB (built in)\", \"intent\": 0, \"black_point_compensation\": true, "
+        "\"tac_percent\": 0, \"bits\": 8, \"dpi\": 700, \"white_name\": \"White\"}}";
+    gpt_write_file(fit, other, sizeof other - 1);
+    GPT_CHECK(run("print '%s' -o '%s' --gamut '%s' --separate '%s' --frames 4 --iterations 1", in,
+                  inks, gamut, job) == 0);
+    const char *err = gpt_cli_stderr();
+    GPT_CHECK_MSG(strstr(err, "measured on a chart separated with other settings") &&
+                      strstr(err, "press profile /srv/shop/other.icc") &&
+                      strstr(err, "intent 0 (this job: 1)") && !strstr(err, "black-point"),
+                  "%s", err);
+    GPT_CHECK(run("separate '%s' -o '%s' --intent perceptual", inks, gpt_tmp("s.pdf")) == 0);
+    err = gpt_cli_stderr();
+    GPT_CHECK_MSG(strstr(err, "press profile /srv/shop/other.icc") && !strstr(err, "intent"), "%s",
+                  err);
+    /* the chart's own settings: nothing said */
+    static const char same[] =
+        "{\"separation\": {\"press_profile\": \"" GP_SEPARATE_DEFAULT_PRESS_PROFILE
+        "\", \"ink_profile\": \"sRGB (built in)\", \"intent\": 1, "
+        "\"black_point_compensation\": true, \"tac_percent\": 0, \"bits\": 8, \"dpi\": "
+        "700, \"white_name\": \"White\"}}";
+    gpt_write_file(fit, same, sizeof same - 1);
+    GPT_CHECK(run("separate '%s' -o '%s'", inks, gpt_tmp("s.pdf")) == 0);
+    GPT_CHECK_MSG(!strstr(gpt_cli_stderr(), "other settings"), "%s", gpt_cli_stderr());
+    /* a gamut without a fit report (measured elsewhere): nothing said */
+    GPT_REQUIRE(unlink(fit) == 0);
+    GPT_CHECK(run("print '%s' -o '%s' --gamut '%s' --separate '%s' --frames 4 --iterations 1", in,
+                  inks, gamut, job) == 0);
+    GPT_CHECK_MSG(!strstr(gpt_cli_stderr(), "other settings"), "%s", gpt_cli_stderr());
+}
+
+GP_TEST_MAIN(GPT_CASE(separation_unlike_the_charts_is_warned), GPT_CASE(round_trip),
+             GPT_CASE(noise_free_recovers_truth), GPT_CASE(bad_inputs), GPT_CASE(two_pages),
+             GPT_CASE(allocation_failures))

@@ -108,6 +108,18 @@ GP_API uint64_t gp_fit_result_clipped(const gp_fit_result *result);
 GP_API gp_status gp_fit_report_write(gp_ctx *ctx, const gp_fit_result *result,
                                      const char *layout_path, const char *path);
 
+/**
+ * Warns when a job is separated with other settings than the chart its gamut was measured on:
+ * reads the fit report beside `gamut_path` (GAMUT.csv -> GAMUT.json, as `glossprint fit` writes
+ * it) and, where it records the chart's separation (`glossprint chart --separate`), compares
+ * the press profile, ink profile, white's name, intent, black-point compensation and ink limit
+ * with `job`'s, and sends one warning naming every difference. Returns how many differ; 0
+ * without a fit report or a recorded separation (a gamut measured elsewhere), which is said
+ * nowhere. Never fails.
+ */
+GP_API int gp_fit_separation_check(gp_ctx *ctx, const char *gamut_path,
+                                   const gp_separate_config *job);
+
 #ifdef __cplusplus
 }
 #endif

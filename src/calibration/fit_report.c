@@ -13,6 +13,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 /* Parses JSON text into an object; the failure reported naming `path`. */
 static gp_status
@@ -348,4 +349,91 @@ gp_fit_report_write(gp_ctx *ctx, const gp_fit_result *r, const char *layout_path
     gp__free(ctx, halves);
     json_object_put(layout);
     return st;
+}
+
+/* ---- a job's separation against the chart's ---- */
+
+/* The fit report beside a gamut, as `glossprint fit` names it (GAMUT.csv -> GAMUT.json).
+ * Owned: gp__free; NULL when out of memory (reported). */
+static char *
+report_beside(gp_ctx *ctx, const char *gamut_path)
+{
+    const char *slash = strrchr(gamut_path, '/'), *dot = strrchr(gamut_path, '.');
+    size_t stem =
+        dot && (!slash || dot > slash + 1) ? (size_t)(dot - gamut_path) : strlen(gamut_path);
+    char *p = gp__alloc(ctx, stem + sizeof ".json");
+    if (p) {
+        memcpy(p, gamut_path, stem);
+        memcpy(p + stem, ".json", sizeof ".json");
+    }
+    return p;
+}
+
+/* Appends "name recorded / job's" to `out` when they differ; counts it. */
+static void
+differs(char *out, size_t cap, int *count, const char *name, const char *chart, const char *job)
+{
+    if (strcmp(chart, job) == 0)
+        return;
+    size_t n = strlen(out);
+    snprintf(out + n, cap - n, "%s%s %s (this job: %s)", *count ? ", " : "", name, chart, job);
+    (*count)++;
+}
+
+int
+gp_fit_separation_check(gp_ctx *ctx, const char *gamut_path, const gp_separate_config *job)
+{
+    if (!ctx || !gamut_path || !job)
+        return 0;
+    char *path = report_beside(ctx, gamut_path);
+    if (!path)
+        return 0;
+    json_object *root = NULL, *sep = NULL;
+    int count = 0;
+    if (access(path, R_OK) == 0 && parse_json(ctx, path, "fit report", &root) == GP_OK &&
+        json_object_object_get_ex(root, "separation", &sep) &&
+        json_object_is_type(sep, json_type_object)) {
+        json_object *v;
+        char chart[512], mine[512], why[2048] = "";
+        const struct {
+            const char *key, *name, *job;
+        } texts[] = {
+            {"press_profile", "press profile",
+             job->press_profile ? job->press_profile : GP_SEPARATE_DEFAULT_PRESS_PROFILE},
+            {"ink_profile", "ink profile", job->ink_profile ? job->ink_profile : "sRGB (built in)"},
+            {"white_name", "white", job->white_name ? job->white_name : "White"},
+        };
+        for (size_t i = 0; i < sizeof texts / sizeof texts[0]; i++)
+            if (json_object_object_get_ex(sep, texts[i].key, &v) &&
+                json_object_is_type(v, json_type_string))
+                differs(why, sizeof why, &count, texts[i].name, json_object_get_string(v),
+                        texts[i].job);
+        const struct {
+            const char *key, *name;
+            double job;
+        } numbers[] = {
+            {"intent", "intent", job->intent},
+            {"black_point_compensation", "black-point compensation", job->black_point_compensation},
+            {"tac_percent", "ink limit (%, 0: the profile's)", job->tac_percent},
+        };
+        for (size_t i = 0; i < sizeof numbers / sizeof numbers[0]; i++) {
+            if (!json_object_object_get_ex(sep, numbers[i].key, &v))
+                continue;
+            double c = json_object_is_type(v, json_type_boolean) ? json_object_get_boolean(v)
+                                                                 : json_object_get_double(v);
+            snprintf(chart, sizeof chart, "%g", c);
+            snprintf(mine, sizeof mine, "%g", numbers[i].job);
+            differs(why, sizeof why, &count, numbers[i].name, chart, mine);
+        }
+        if (count)
+            gp__warn(ctx, gamut_path,
+                     "the gamut was measured on a chart separated with other settings: %s; the "
+                     "press will not print this job as the gamut predicts (docs/calibration.md)",
+                     why);
+    } else {
+        gp_ctx_clear_error(ctx);
+    }
+    json_object_put(root);
+    gp__free(ctx, path);
+    return count;
 }
