@@ -50,8 +50,13 @@ struct gp_solution {
     double *iter_exposures; /* cap * frames */
 };
 
-/* Our method stops when an iteration lowers Eq. 1 by less than this fraction. */
+/* Our method stops when an iteration lowers Eq. 1 by less than this fraction; on the sweep,
+ * when it lowers the error as displayed by less than SWEEP_CONVERGED (its inks minimize Eq. 1,
+ * its schedule the error as displayed: past the second or third iteration they trade small
+ * amounts, courtyard's median SSIM 0.9447 after 2 iterations and 0.9446 after 10, in twice
+ * the time; docs/seen.md). */
 #define CONVERGED 1e-3
+#define SWEEP_CONVERGED 1e-2
 static void
 job_free(gp__job *job)
 {
@@ -184,12 +189,13 @@ iterate(gp__job *job, const gp_optimize_config *cfg, const gp__pairs *pairs, gp_
             break;
         /* Eq. 1 no longer falls: the paper stops at the first rise; ours (whose steps never
          * raise it) when the fall is negligible */
-        if (cfg->method == GP_METHOD_PAPER ? kept >= prev_obj : kept >= prev_obj * (1 - CONVERGED))
+        const double converged = job->sweep_gap > 0 ? SWEEP_CONVERGED : CONVERGED;
+        if (cfg->method == GP_METHOD_PAPER ? kept >= prev_obj : kept >= prev_obj * (1 - converged))
             break;
         prev_obj = kept;
     }
-    /* The order passes trade Eq. 1 for the inversion rate; the sweep's inks are chosen as
-     * displayed, which they would undo (measured: docs/seen.md). */
+    /* The order passes trade Eq. 1 for the inversion rate; on the sweep they show fewer frames
+     * at their own exposure (measured: docs/seen.md), so it goes without them. */
     if (st == GP_OK && pairs)
         st = gp__share_inks(job, best_q, best_s);
     if (st == GP_OK && pairs)
