@@ -508,6 +508,45 @@ GP_TEST(scaled_target_scores_perfectly)
     gpt_ctx_destroy(ctx);
 }
 
+/* A case built to fool the shown exposure: a print that is one picture, the target at the
+ * schedule's middle exposure e0 (on the candidates' grid) of a photograph whose highlights are held
+ * below white there, in every frame. Every darker candidate's target is then the same picture
+ * scaled, and with a gain free to fall SSIM scored them all 1 (the search then found the grid's
+ * darkest end); the viewer, adapted to the print's white, sees e0 in every frame. */
+GP_TEST(one_picture_shows_one_exposure)
+{
+    gp_ctx *ctx = gpt_ctx();
+    enum { W = 96, H = 64, N = W * H, T = 20, DIMS = 3 * T };
+    gp_image *img = gpt_real_image(ctx, "city", W, H);
+    double s[T], key;
+    GPT_OK(gp_exposures_initial(ctx, img, T, GP_INIT_SWEEP, 1.0, s, &key));
+    const double e0 = round(s[T / 2] * 8) / 8; /* on the candidates' grid */
+    const float u0 = (float)(exp2(e0) / key), top = 0.9f / u0;
+    float *px = gp_image_pixels(img);
+    static float real[(size_t)N * DIMS];
+    for (int i = 0; i < N; i++)
+        for (int c = 0; c < 3; c++) {
+            px[i * 3 + c] = px[i * 3 + c] < top ? px[i * 3 + c] : top;
+            for (int t = 0; t < T; t++)
+                real[(size_t)i * DIMS + (size_t)t * 3 + (size_t)c] = u0 * px[i * 3 + c];
+        }
+    gp_seen seen;
+    GPT_OK(measure_pixels(ctx, img, key, s, real, T, &seen));
+    GPT_REQUIRE(seen.informative_per_frame[T / 2]);
+    for (int t = 0; t < T; t++) {
+        if (!seen.informative_per_frame[t])
+            continue;
+        GPT_CHECK_MSG(fabs(seen.shown_exposure_per_frame[t] - e0) <= 1.0 / 16 + 1e-9,
+                      "frame %d: shown %.3f, the print is the target at %.3f", t,
+                      seen.shown_exposure_per_frame[t], e0);
+    }
+    GPT_CHECK_MSG(seen.shown_distinct == 1, "shown_distinct %d", seen.shown_distinct);
+    GPT_CHECK_MSG(seen.frames_shown <= 4, "%d frames shown", seen.frames_shown);
+    GPT_NEAR(seen.shown_ssim_per_frame[T / 2], 1, 1e-5);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
 /* The coarse-to-fine search for what each frame shows finds the whole grid's answer, on the
  * print of every photograph of the test data (at 256 x 128, whose small copy is 128 x 64 as
  * a full-size print's is). */
@@ -782,6 +821,6 @@ GP_TEST(thresholds_full_size)
 GP_TEST_MAIN(GPT_CASE(ssim_matches_scikit_image), GPT_CASE(ssim_against_reference_same_bits),
              GPT_CASE(ciede2000_sharma_pairs), GPT_CASE(lab_matches_scikit_image),
              GPT_CASE(grey_scores_low_print_high), GPT_CASE(scaled_target_scores_perfectly),
-             GPT_CASE(distinct_and_monotone), GPT_CASE(eval_reproduces_print),
-             GPT_CASE(thresholds_full_size), GPT_CASE(shown_search_matches_whole_grid),
-             GPT_CASE(conventional_print_shows_few))
+             GPT_CASE(one_picture_shows_one_exposure), GPT_CASE(distinct_and_monotone),
+             GPT_CASE(eval_reproduces_print), GPT_CASE(thresholds_full_size),
+             GPT_CASE(shown_search_matches_whole_grid), GPT_CASE(conventional_print_shows_few))

@@ -121,8 +121,7 @@ gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *real, int fra
         double gain = pp > 0 && pt > 0 ? pt / pp : 1.0;
         double top = clip_luminance(luma, count, (double)colors->pixels);
         gain_cap[t] = top > 0 ? 1.0 / top : HUGE_VAL;
-        if (gain > gain_cap[t])
-            gain = gain_cap[t];
+        gain = gp__viewer_gain(gain, gain_cap[t]);
         out->gain_stops_per_frame[t] = log2(gain);
         out->informative_per_frame[t] = middle >= GP__INFORMATIVE_SHARE * (double)colors->pixels;
     }

@@ -17,6 +17,20 @@
 /* Consecutive exposures this far apart (stops) count as distinct. */
 #define GP__DISTINCT_STOPS 0.25
 
+/* The viewer's gain from the least-squares gain of a frame against a target and the frame's
+ * cap (the gain that takes its brightest 1% to white): at most the cap, so that adapting never
+ * invents clipping, and at least the smaller of 1 and the cap. A viewer adapted to the print's
+ * white, or to its glare where the glare is brighter, never sees the print darker than that:
+ * without the floor a frame's gain fell by 3-4 stops to match a dark target, and SSIM, blind
+ * to a scale where nothing clips, scored a bright frame as showing the grid's darkest
+ * exposure (docs/seen.md). */
+static inline double
+gp__viewer_gain(double least_squares, double cap)
+{
+    const double floor = cap < 1 ? cap : 1;
+    return least_squares > cap ? cap : (least_squares < floor ? floor : least_squares);
+}
+
 /* distinct_exposures and monotone of a schedule. */
 void gp__seen_schedule(const double *s, int frames, gp_seen *out);
 /* Each frame's viewer gain (gain_stops_per_frame) and informative flag, over the colours

@@ -198,7 +198,7 @@ score(scorer *sc, int k, double key, double gain_cap)
         pt += (double)row;
     }
     double gain = sc->pp > 0 && pt > 0 ? pt / sc->pp : 1.0;
-    gain = gain > gain_cap ? gain_cap : gain;
+    gain = gp__viewer_gain(gain, gain_cap);
     const float g = (float)gain;
     for (size_t i = 0; i < n; i++) {
         const float shown[3] = {g * a[3 * i], g * a[3 * i + 1], g * a[3 * i + 2]};
