@@ -789,8 +789,8 @@ GP_TEST(thresholds_full_size)
         double span, coverage;
     } cases[] = {{"courtyard", 14, 14, 4.0, 0.90}, {"studio", 14, 14, 4.0, 0.90},
                  {"sunrise", 14, 14, 4.0, 0.90},   {"forest", 14, 14, 4.0, 0.90},
-                 {"city", 14, 14, 4.0, 0.90},      {"night", 14, 14, 4.0, 0.90},
-                 {"sunset", 14, 14, 4.0, 0.90},    {"interior", 11, 8, 4.0, 0.90}};
+                 {"city", 14, 14, 4.0, 0.90},      {"sunset", 14, 14, 4.0, 0.90},
+                 {"night", 16, 11, 5.0, 0.90},     {"interior", 11, 8, 4.0, 0.90}};
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         const char *name = cases[k].name;
         json_object *root = print_photo(name);

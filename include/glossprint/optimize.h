@@ -38,8 +38,8 @@ typedef enum gp_init_rule {
     GP_INIT_PERCENTILE = 1,
     /** The sweep a viewer sees (docs/seen.md), the default: as PERCENTILE, the dark percentile
      * at 0.05 in the first frame and the bright one at 0.9 in the last, the span between kept
-     * within [0.28 (T - 1), 6] stops about its middle. Our method then holds the two ends and
-     * fits the frames between, at least 0.28 stop apart: every frame its own exposure. */
+     * within [0.3 (T - 1), 6] stops about its middle. Our method then holds the two ends and
+     * fits the frames between, at least 0.3 stop apart: every frame its own exposure. */
     GP_INIT_SWEEP = 2
 } gp_init_rule;
 

@@ -126,15 +126,10 @@ gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_t *id
 }
 
 /* The candidates' targets, the same for every frame: each one's display luminance and its
- * SSIM reference (filtered mean and mean square), once. The candidates are the grid and then
- * each frame's own exposure: on the grid alone a print equal to its targets showed the grid
- * point 1/8 stop to the bright side of its own exposure when that was 1/16 stop or less to the
- * dark side (the two neighbours' SSIM nearly equal), so whether it counted depended on where
- * the schedule fell on the grid. */
+ * SSIM reference (filtered mean and mean square), once. */
 typedef struct targets {
-    int count;        /* grid + frames */
-    int grid;         /* candidates 0 .. grid - 1 are the grid, grid + t frame t's own exposure */
-    double *exposure; /* count */
+    int count;
+    double first; /* candidate k is first + k GP__SHOWN_STEP stops */
     bool *informative;
     float *display; /* count * n */
     float *ref;     /* count * gp__ssim_reference_floats */
@@ -153,7 +148,7 @@ typedef struct scorer {
 static double
 exposure_of(const targets *tg, int k)
 {
-    return tg->exposure[k];
+    return tg->first + k * GP__SHOWN_STEP;
 }
 
 /* Candidate k's target (the image at its exposure, clipped at white) into display luminances;
@@ -233,7 +228,7 @@ candidate(scorer *sc, double *memo, int k, int t, const gp__shown_frames *fr)
 static int
 search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
 {
-    for (int k = 0; k < sc->tg->count; k++)
+    for (int k = 0; k < count; k++)
         memo[k] = NAN;
     const gp__shown *sh = sc->sh;
     const size_t n = (size_t)sh->sw * (size_t)sh->sh;
@@ -241,7 +236,7 @@ search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
     sc->pp = 0;
     for (size_t j = 0; j < 3 * n; j++)
         sc->pp += (double)sc->frame[j] * sc->frame[j];
-    const int coarse = fr->exhaustive ? 1 : 4;
+    const int coarse = fr->exhaustive ? 1 : (int)lround(GP__SHOWN_COARSE / GP__SHOWN_STEP);
     for (int k = 0; k < count; k += coarse)
         candidate(sc, memo, k, t, fr);
     int top[2] = {-1, -1};
@@ -270,9 +265,6 @@ search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
         for (int k = top[i] - coarse + 1; k < top[i] + coarse; k++)
             if (k >= 0 && k < count && candidate(sc, memo, k, t, fr) > memo[best])
                 best = k;
-    const int own = sc->tg->grid + t;
-    if (candidate(sc, memo, own, t, fr) > memo[best])
-        best = own;
     return best;
 }
 
@@ -315,31 +307,24 @@ gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
         hi = fr->exposures[t] > hi ? fr->exposures[t] : hi;
     }
     const double first = floor((lo - GP__SHOWN_REACH) / GP__SHOWN_STEP) * GP__SHOWN_STEP;
-    const int grid = (int)ceil((hi + GP__SHOWN_REACH - first) / GP__SHOWN_STEP) + 1;
-    const int count = grid + frames;
+    const int count = (int)ceil((hi + GP__SHOWN_REACH - first) / GP__SHOWN_STEP) + 1;
     const int tasks = gp__threads(ctx) < frames ? gp__threads(ctx) : frames;
     const size_t n = (size_t)sh->sw * (size_t)sh->sh;
     const size_t rf = gp__ssim_reference_floats(sh->sw, sh->sh);
     const size_t wf = gp__ssim_against_floats(sh->sw, sh->sh);
-    targets tg = {count, grid, NULL, NULL, NULL, NULL};
+    targets tg = {count, first, NULL, NULL, NULL};
     gp__encode_table *tab = gp__alloc_array(ctx, 1, sizeof *tab);
     scorer *sc = gp__calloc_array(ctx, (size_t)tasks, sizeof *sc);
     double *memo = gp__alloc_array(ctx, (size_t)tasks * (size_t)count, sizeof(double));
     float *scratch = gp__alloc_array(ctx, (size_t)tasks, (n + wf) * sizeof(float));
-    tg.exposure = gp__alloc_array(ctx, (size_t)count, sizeof(double));
     tg.informative = gp__alloc_array(ctx, (size_t)count, sizeof(bool));
     tg.display = gp__alloc_array(ctx, (size_t)count, n * sizeof(float));
     tg.ref = gp__alloc_array(ctx, (size_t)count, rf * sizeof(float));
-    gp_status st =
-        tab && sc && memo && scratch && tg.exposure && tg.informative && tg.display && tg.ref
-            ? GP_OK
-            : ctx->last_status;
+    gp_status st = tab && sc && memo && scratch && tg.informative && tg.display && tg.ref
+                       ? GP_OK
+                       : ctx->last_status;
     if (st == GP_OK) {
         gp__encode_table_init(tab);
-        for (int k = 0; k < grid; k++)
-            tg.exposure[k] = first + k * GP__SHOWN_STEP;
-        for (int t = 0; t < frames; t++)
-            tg.exposure[grid + t] = fr->exposures[t];
         for (int i = 0; i < tasks; i++) {
             float *mine = scratch + (size_t)i * (n + wf);
             sc[i] = (scorer){sh, tab, &tg, mine, mine + n, NULL, 0};
@@ -362,13 +347,13 @@ gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
             me = omp_get_thread_num();
 #endif
             double *mine = memo + (size_t)me * (size_t)count;
-            int best = search(&sc[me], mine, grid, t, fr);
+            int best = search(&sc[me], mine, count, t, fr);
             out->shown_exposure_per_frame[t] = best < 0 ? fr->exposures[t] : exposure_of(&tg, best);
             out->shown_ssim_per_frame[t] = best < 0 ? 0 : mine[best];
         }
         shown_summary(fr->exposures, frames, out);
     }
-    void *owned[] = {tab, sc, memo, scratch, tg.exposure, tg.informative, tg.display, tg.ref};
+    void *owned[] = {tab, sc, memo, scratch, tg.informative, tg.display, tg.ref};
     gp__free_each(ctx, owned, sizeof owned / sizeof owned[0]);
     gp__shown_abort(sh);
     return st;

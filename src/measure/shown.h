@@ -12,8 +12,10 @@
 /* The small copies' longer side, at most (pixels). */
 #define GP__SHOWN_SIZE 128
 /* The candidates' grid (stops) and how far it reaches past the schedule's range. */
-#define GP__SHOWN_STEP 0.125
+#define GP__SHOWN_STEP 0.0625
 #define GP__SHOWN_REACH 2.0
+/* The search's first scan (stops): every candidate this far apart (shown.c). */
+#define GP__SHOWN_COARSE 0.5
 /* A frame shows its own exposure when the shown one is at most this far from it (stops). */
 #define GP__SHOWN_TOLERANCE 0.5
 

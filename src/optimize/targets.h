@@ -13,11 +13,11 @@
 #define GP__EXPOSURE_LIMIT 100.0
 /* The sweep's schedule (docs/seen.md): consecutive frames at least this many stops apart (its
  * span at least this times T - 1), a margin above the 0.25 stop at which gp_seen counts two
- * exposures as distinct. Measured by what the frames show (docs/seen.md): over the eight
- * photographs of the test data 0.26 showed 151 frames at their own exposure, 111 distinct;
- * 0.28 152 and 126; 0.30 150 and 126 with median CIEDE2000 higher (city 4.59 against 4.00);
- * 0.32 137 and 124. */
-#define GP__SWEEP_GAP 0.28
+ * exposures as distinct. Measured by what the frames show (docs/seen.md, candidates 1/16 stop
+ * apart): over the eight photographs of the test data 0.28 showed 153 frames at their own
+ * exposure, 116 distinct, five photographs meeting the floors; 0.30 150 and 118, six; 0.32
+ * 135 and 114, five. */
+#define GP__SWEEP_GAP 0.30
 
 /* The targets of Eq. 3 for one colour: y[t * 3 + ch] = min(u[t] h[ch], 1), h = I_h / key. */
 void gp__targets(const float h[3], const double *u, int frames, float *y);
