@@ -427,13 +427,21 @@ measure_pixels(gp_ctx *ctx, const gp_image *img, double key, const double *s, co
     return measure_pixels_with(ctx, img, key, s, real, frames, false, out);
 }
 
+/* The city photograph at width x height and its sweep's schedule of `frames` frames. */
+static gp_image *
+city_with_sweep(gp_ctx *ctx, int width, int height, int frames, double *s, double *key)
+{
+    gp_image *img = gpt_real_image(ctx, "city", width, height);
+    GPT_OK(gp_exposures_initial(ctx, img, frames, GP_INIT_SWEEP, 1.0, s, key));
+    return img;
+}
+
 GP_TEST(scaled_target_scores_perfectly)
 {
     gp_ctx *ctx = gpt_ctx();
     enum { W = 96, H = 64, N = W * H, T = 20, DIMS = 3 * T };
-    gp_image *img = gpt_real_image(ctx, "city", W, H);
     double s[T], key;
-    GPT_OK(gp_exposures_initial(ctx, img, T, GP_INIT_SWEEP, 1.0, s, &key));
+    gp_image *img = city_with_sweep(ctx, W, H, T, s, &key);
     const float *px = gp_image_pixels_const(img);
     static float real[(size_t)N * DIMS], target[(size_t)N * DIMS];
     static uint8_t covered[N];
@@ -517,9 +525,8 @@ GP_TEST(one_picture_shows_one_exposure)
 {
     gp_ctx *ctx = gpt_ctx();
     enum { W = 96, H = 64, N = W * H, T = 20, DIMS = 3 * T };
-    gp_image *img = gpt_real_image(ctx, "city", W, H);
     double s[T], key;
-    GPT_OK(gp_exposures_initial(ctx, img, T, GP_INIT_SWEEP, 1.0, s, &key));
+    gp_image *img = city_with_sweep(ctx, W, H, T, s, &key);
     const double e0 = round(s[T / 2] * 8) / 8; /* on the candidates' grid */
     const float u0 = (float)(exp2(e0) / key), top = 0.9f / u0;
     float *px = gp_image_pixels(img);
