@@ -25,10 +25,12 @@ pkg_check_modules(TIFF REQUIRED IMPORTED_TARGET libtiff-4)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(WEBP REQUIRED IMPORTED_TARGET libwebp libwebpmux libwebpdemux)
 pkg_check_modules(JSONC REQUIRED IMPORTED_TARGET json-c)
-# Separation: Little CMS 2 for the colour, zlib for the PDF writer.
+# Separation: Little CMS 2 for the colour, zlib for the PDF writer, libdeflate for the TIFF's
+# strips, ISA-L's igzip (BSD-3-Clause) for the PDF image's pieces (src/press/sep_flate.c).
 pkg_check_modules(LCMS2 REQUIRED IMPORTED_TARGET lcms2)
 pkg_check_modules(ZLIB REQUIRED IMPORTED_TARGET zlib)
 pkg_check_modules(DEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+pkg_check_modules(ISAL REQUIRED IMPORTED_TARGET libisal)
 # SHA-256 of the ink map, recorded in its report so that a reader can tell a pair apart.
 pkg_check_modules(MD REQUIRED IMPORTED_TARGET libmd)
 # The calibration chart's markers: AprilTag 3 (BSD-2-Clause). Its image functions are in
@@ -94,7 +96,7 @@ target_include_directories(gp_objects PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set(GP_DEPS OpenEXR::OpenEXRCore OpenEXR::OpenEXR PkgConfig::TIFF PkgConfig::PNG PkgConfig::WEBP PkgConfig::JSONC
-    PkgConfig::LCMS2 PkgConfig::ZLIB PkgConfig::DEFLATE PkgConfig::MD PkgConfig::APRILTAG
+    PkgConfig::LCMS2 PkgConfig::ZLIB PkgConfig::DEFLATE PkgConfig::ISAL PkgConfig::MD PkgConfig::APRILTAG
     ${GP_APRILTAG_UTILS} PkgConfig::CMINPACK OpenMP::OpenMP_C m)
 target_link_libraries(gp_objects PRIVATE ${GP_DEPS})
 # The report's WebGL viewer (src/report/webgl_viewer.js) is compiled into the library as a C

@@ -11,6 +11,7 @@ packages=(
   pfstools pfstmo imagemagick
   python3-numpy python3-skimage # the oracles of SSIM, CIELAB and CIEDE2000 (tests/test_seen.c)
   liblcms2-dev zlib1g-dev libdeflate-dev libmd-dev liblcms2-utils qpdf poppler-utils ghostscript libgs-common
+  libisal-dev # the PDF image's deflate: ISA-L's igzip, which ends a piece with a sync flush (BSD-3-Clause)
   libapriltag-dev # the calibration chart's markers (AprilTag 3, BSD-2-Clause)
   libcminpack-dev # the calibration fit's least squares: MINPACK's lmder (cminpack, BSD-style)
   python3-pikepdf # the oracle of the PDF's MixingHints, boxes and samples (tests/pdf_oracle.py; MPL-2.0)

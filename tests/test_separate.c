@@ -8,6 +8,7 @@
 #include "internal.h"
 #include "formats/fmt_tiff.h"
 
+#include <isa-l/igzip_lib.h>
 #include <lcms2.h>
 #include <zlib.h>
 
@@ -381,7 +382,7 @@ image_stream(const char *path, uint8_t **file, size_t *len)
 /* The image's Flate stream is made of pieces deflated on their own (each ends with a sync
  * flush, the empty stored block 00 00 ff ff) and joined into one zlib stream that inflates to
  * the samples; the same bytes on 1 and on 2 threads. */
-GP_TEST(pdf_image_is_deflated_in_pieces_on_the_threads)
+GP_TEST(pdf_image_is_deflated_in_pieces_by_igzip)
 {
     need_press();
     const int32_t w = 1000, h = 1000; /* rows of 5000 bytes: about 105 rows a piece */
@@ -422,28 +423,44 @@ GP_TEST(pdf_image_is_deflated_in_pieces_on_the_threads)
     for (size_t i = 0; i < out_len && ref.px; i++)
         differ += samples[i] != ref.px[i];
     GPT_CHECK_MSG(differ == 0, "%zu samples differ from the TIFF's", differ);
-    /* The stream is zlib's fastest level (as the TIFF's libdeflate level 1): the header says
-     * FLEVEL 0 and every piece of 105 rows (512 KiB) is what deflate level 1 makes of it. */
+    /* The pieces are igzip's level 1 (ISA-L, src/press/sep_flate.c), not zlib's, which took
+     * the PDF job more CPU than the TIFF's libdeflate: the header says FLEVEL 0 and every
+     * piece of 105 rows (512 KiB) is what igzip level 1 makes of it, started afresh and ended
+     * by a sync flush. */
     GPT_CHECK(lens[0] > 8 && streams[0][0] == 0x78 && streams[0][1] == 0x01);
     size_t at = 2, piece = (size_t)w * 5 * 105;
-    uint8_t *mine = malloc(piece + 1024);
-    GPT_REQUIRE(mine != NULL);
+    size_t room = piece + piece / 8 + 1024;
+    uint8_t *mine = malloc(room);
+    uint8_t *level_buf = malloc(ISAL_DEF_LVL1_DEFAULT);
+    GPT_REQUIRE(mine != NULL && level_buf != NULL);
+    size_t pieces = 0, pieces_equal = 0;
     for (size_t first = 0; first < out_len && at <= lens[0]; first += piece) {
         size_t n = out_len - first < piece ? out_len - first : piece;
-        z_stream z;
-        memset(&z, 0, sizeof z);
-        GPT_REQUIRE(deflateInit2(&z, 1, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) == Z_OK);
+        struct isal_zstream z;
+        isal_deflate_init(&z);
+        z.level = 1;
+        z.level_buf = level_buf;
+        z.level_buf_size = ISAL_DEF_LVL1_DEFAULT;
+        z.gzip_flag = IGZIP_DEFLATE;
+        z.flush = SYNC_FLUSH;
         z.next_in = samples + first;
-        z.avail_in = (uInt)n;
+        z.avail_in = (uint32_t)n;
         z.next_out = mine;
-        z.avail_out = (uInt)(piece + 1024);
-        GPT_CHECK(deflate(&z, Z_SYNC_FLUSH) == Z_OK && z.avail_in == 0);
-        size_t made = piece + 1024 - z.avail_out;
-        deflateEnd(&z);
-        GPT_CHECK_MSG(at + made <= lens[0] && memcmp(streams[0] + at, mine, made) == 0,
-                      "the piece at row %zu is not deflate level 1's", first / ((size_t)w * 5));
+        z.avail_out = (uint32_t)room;
+        GPT_CHECK(isal_deflate(&z) == COMP_OK && z.avail_in == 0);
+        size_t made = room - z.avail_out;
+        pieces++;
+        bool equal = at + made <= lens[0] && memcmp(streams[0] + at, mine, made) == 0;
+        pieces_equal += equal;
+        GPT_CHECK_MSG(equal, "the piece at row %zu is not igzip level 1's",
+                      first / ((size_t)w * 5));
         at += made;
+        if (!equal)
+            break;
     }
+    GPT_CHECK_MSG(pieces == 10 && pieces_equal == pieces, "%zu of %zu pieces are igzip's",
+                  pieces_equal, pieces);
+    free(level_buf);
     GPT_CHECK(at + 6 == lens[0]); /* the empty final block and the Adler-32 */
     free(mine);
     sep_tiff_free(&ref);
@@ -496,7 +513,7 @@ GP_TEST(page_and_plates_past_the_limits_are_refused)
     gpt_ctx_destroy(ctx);
 }
 
-GP_TEST_MAIN(GPT_CASE(pdf_image_is_deflated_in_pieces_on_the_threads),
+GP_TEST_MAIN(GPT_CASE(pdf_image_is_deflated_in_pieces_by_igzip),
              GPT_CASE(input_tiff_is_read_not_mapped), GPT_CASE(tiff_forms_read_back),
              GPT_CASE(coverage_limit), GPT_CASE(bad_arguments), GPT_CASE(allocation_failures_pdf),
              GPT_CASE(allocation_failures_tiff), GPT_CASE(pdf_is_streamed_with_bleed),

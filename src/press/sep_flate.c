@@ -1,13 +1,34 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * The PDF image's Flate stream, made on the threads: rows are cut into pieces of a fixed
- * number of rows; each piece is deflated by zlib on its own, with no history
- * from the piece before, and ended with a sync flush, so that it ends on a byte boundary with
- * no final block. Joined in order, after the two-byte zlib header and before an empty final
- * block and the Adler-32 of the whole (adler32_combine over the pieces), the pieces are one
- * valid zlib stream (RFC 1950, RFC 1951) that any inflater reads as one; this is how pigz
- * makes its streams. The pieces depend on the rows alone, never on the thread count, so the
- * file is the same on any number of threads.
+ * number of rows; each piece is deflated on its own, with no history from the piece before,
+ * and ended with a sync flush, so that it ends on a byte boundary with no final block. Joined
+ * in order, after the two-byte zlib header and before an empty final block and the Adler-32 of
+ * the whole (adler32_combine over the pieces), the pieces are one valid zlib stream (RFC 1950,
+ * RFC 1951) that any inflater reads as one; this is how pigz makes its streams. The pieces
+ * depend on the rows alone, never on the thread count, so the file is the same on any number
+ * of threads.
+ *
+ * The deflater is ISA-L's igzip at its level 1 (Intel's Intelligent Storage Acceleration
+ * Library, Debian's libisal, BSD-3-Clause), not zlib: it makes a sync flush as zlib does, which
+ * libdeflate (1.14, Debian 12) cannot (its every output ends with a final block), and on the
+ * realistic 48 MP map (bench/RESULTS.md) it deflates the job's 240 MB of rows in about a third
+ * of zlib level 1's CPU (0.65 s against 2.0 s, less than libdeflate level 1's 1.1 s) into a
+ * stream 2.4% smaller than zlib's (64.7 MB against 66.3 MB). That brings the PDF job on one
+ * thread under the TIFF's CPU.
+ *
+ * Why one image in one stream rather than a band of image XObjects each deflated whole by
+ * libdeflate (libdeflate_zlib_compress, 1.1 s, a stream 3.4% smaller still): a shop's RIP and
+ * preflight see one image as the designer made it. Images placed edge to edge are each
+ * rendered on their own: where a band's edge falls inside a device pixel, rounding can leave a
+ * hairline between two bands or paint one twice, and in a viewer's anti-aliased render the
+ * seams show; over a white underbase on metal a hairline gap prints as bare metal. A preflight
+ * would also list several images where the designer placed one. One image in one stream
+ * raises none of those questions.
+ *
+ * The bytes of a piece are igzip's, which can differ with the ISA-L version and the code path
+ * it picks for the CPU (as zlib's may with its version); what the stream inflates to never
+ * does, and on one machine the file is the same on any thread count.
  *
  * No PNG predictor (PDF 1.6, 3.3.3): on the CMYK of real ink maps, whose levels repeat, the
  * best of None/Sub/Up/Paeth per row made the stream 36% larger than none, and Sub, Up or
@@ -17,6 +38,7 @@
 #include "press/pdf_writer.h"
 #include "press/sep_flate.h"
 
+#include <isa-l/igzip_lib.h>
 #include <omp.h>
 #include <string.h>
 #include <zlib.h>
@@ -26,16 +48,17 @@
  * bench/RESULTS.md), small enough that the encoder's buffers stay a few MB. */
 #define PIECE_BYTES (512u * 1024u)
 
-/* zlib's fastest level, the effort the TIFF's strips get from libdeflate (tiff_deflate.c). On
- * the realistic 48 MP map (bench/RESULTS.md) level 6 took 7.8-8.8 s of CPU for the PDF job
- * against the TIFF's 4.4 s; level 1 takes 4.4 s and makes the stream 10.5% larger (60.8 MB
- * against 55.0 MB), still 23% smaller than the TIFF (79.2 MB). Level 4 was 5.9 s and 1.3%. */
+/* igzip's level 1, its fastest with Huffman codes made for each block (level 0 has one fixed
+ * table: 19% larger on the realistic map); the TIFF's strips get libdeflate's fastest
+ * (tiff_deflate.c). Level 2 was 0.4% smaller and 3% slower, level 3 larger and 1.5 times
+ * slower (bench/RESULTS.md). */
 #define FLATE_LEVEL 1
+#define FLATE_LEVEL_BUF ISAL_DEF_LVL1_DEFAULT
 
-/* One thread's deflater. */
+/* One thread's deflater and its level buffer (igzip's hash table and tokens). */
 typedef struct flate_lane {
-    z_stream z;
-    bool live;
+    struct isal_zstream z;
+    uint8_t *level_buf;
 } flate_lane;
 
 /* What the encoder tracks: the rows gathered since the last batch, each piece's output, and
@@ -51,7 +74,7 @@ struct gp__sep_flate {
     flate_lane *lane;
     uint8_t **piece_out;
     size_t *piece_len, piece_cap;
-    uLong *piece_adler;
+    uint32_t *piece_adler;
     uLong adler;
 };
 
@@ -64,7 +87,7 @@ gp__sep_flate_create(gp_ctx *ctx, size_t row_bytes, gp__sep_flate **out)
         return ctx->last_status;
     f->ctx = ctx;
     f->row_bytes = row_bytes;
-    f->adler = adler32(0L, Z_NULL, 0);
+    f->adler = 1; /* the Adler-32 of nothing (RFC 1950, 8.2) */
     f->lanes = gp__threads(ctx) < 1 ? 1 : gp__threads(ctx);
     /* a batch is a piece for each thread, and a multiple of the piece, so that the pieces are
      * the same rows on any number of threads */
@@ -77,6 +100,10 @@ gp__sep_flate_create(gp_ctx *ctx, size_t row_bytes, gp__sep_flate **out)
                        ? GP_OK
                        : gp__fail(ctx, GP_ERR_LIMIT, NULL,
                                   "PDF: rows of %zu bytes are too long to compress", row_bytes);
+    /* A piece's output: igzip writes stored blocks where its codes would be larger (560,051
+     * bytes for 560,000 random ones, the sync flush included), so an eighth more is room to
+     * spare; a piece that still did not fit fails the job rather than the file. */
+    f->piece_cap = piece + piece / 8 + 1024;
     if (st == GP_OK) {
         f->rows = gp__alloc_array(ctx, (size_t)f->capacity, row_bytes);
         f->lane = gp__calloc_array(ctx, (size_t)f->lanes, sizeof *f->lane);
@@ -86,19 +113,10 @@ gp__sep_flate_create(gp_ctx *ctx, size_t row_bytes, gp__sep_flate **out)
         if (!f->rows || !f->lane || !f->piece_out || !f->piece_len || !f->piece_adler)
             st = ctx->last_status;
     }
-    /* a piece's output is at most deflateBound of its input, plus the sync flush's 5 bytes
-     * (and 5 more should zlib end its last block on a boundary); deflateBound needs a
-     * stream, so the lanes start first */
     for (int i = 0; st == GP_OK && i < f->lanes; i++) {
-        flate_lane *l = &f->lane[i];
-        /* raw deflate (negative window bits): the header and check are written here */
-        if (deflateInit2(&l->z, FLATE_LEVEL, Z_DEFLATED, -15, 8, Z_DEFAULT_STRATEGY) != Z_OK)
-            st = gp__fail(ctx, GP_ERR_NOMEM, NULL, "zlib: cannot start a stream");
-        else
-            l->live = true;
+        f->lane[i].level_buf = gp__alloc(ctx, FLATE_LEVEL_BUF);
+        st = f->lane[i].level_buf ? GP_OK : ctx->last_status;
     }
-    if (st == GP_OK)
-        f->piece_cap = deflateBound(&f->lane[0].z, (uLong)piece) + 16;
     for (int p = 0; st == GP_OK && p < pieces; p++) {
         f->piece_out[p] = gp__alloc(ctx, f->piece_cap);
         st = f->piece_out[p] ? GP_OK : ctx->last_status;
@@ -119,8 +137,7 @@ gp__sep_flate_destroy(gp__sep_flate *f)
     gp_ctx *ctx = f->ctx;
     int pieces = f->lanes;
     for (int i = 0; f->lane && i < f->lanes; i++)
-        if (f->lane[i].live)
-            deflateEnd(&f->lane[i].z);
+        gp__free(ctx, f->lane[i].level_buf);
     for (int p = 0; f->piece_out && p < pieces; p++)
         gp__free(ctx, f->piece_out[p]);
     gp__free(ctx, f->lane);
@@ -131,24 +148,32 @@ gp__sep_flate_destroy(gp__sep_flate *f)
     gp__free(ctx, f);
 }
 
-/* Deflates piece p of the batch on lane l; false if zlib failed. */
+/* Deflates piece p of the batch on lane l; false if igzip failed or the piece did not fit. */
 static bool
 encode_piece(gp__sep_flate *f, flate_lane *l, int p)
 {
     int32_t first = p * f->piece_rows;
     int32_t rows = f->count - first < f->piece_rows ? f->count - first : f->piece_rows;
     const uint8_t *in = f->rows + (size_t)first * f->row_bytes;
-    uInt n = (uInt)((size_t)rows * f->row_bytes);
-    f->piece_adler[p] = adler32(adler32(0L, Z_NULL, 0), in, n);
-    if (deflateReset(&l->z) != Z_OK)
-        return false;
-    l->z.next_in = (Bytef *)(uintptr_t)in;
-    l->z.avail_in = n;
-    l->z.next_out = f->piece_out[p];
-    l->z.avail_out = (uInt)f->piece_cap;
-    int rc = deflate(&l->z, Z_SYNC_FLUSH);
-    f->piece_len[p] = f->piece_cap - l->z.avail_out;
-    return rc == Z_OK && l->z.avail_in == 0 && l->z.avail_out > 0;
+    uint32_t n = (uint32_t)((size_t)rows * f->row_bytes);
+    f->piece_adler[p] = isal_adler32(1, in, n);
+    /* a fresh stream each piece: no history from the piece before, whatever the lane did */
+    struct isal_zstream *z = &l->z;
+    isal_deflate_init(z);
+    z->level = FLATE_LEVEL;
+    z->level_buf = l->level_buf;
+    z->level_buf_size = FLATE_LEVEL_BUF;
+    z->gzip_flag = IGZIP_DEFLATE; /* raw deflate: the header and check are written here */
+    z->flush = SYNC_FLUSH;
+    z->end_of_stream = 0;
+    z->next_in = (uint8_t *)(uintptr_t)in;
+    z->avail_in = n;
+    z->next_out = f->piece_out[p];
+    z->avail_out = (uint32_t)f->piece_cap;
+    int rc = isal_deflate(z);
+    f->piece_len[p] = f->piece_cap - z->avail_out;
+    return rc == COMP_OK && z->avail_in == 0 && z->avail_out > 0 &&
+           z->internal_state.state == ZSTATE_NEW_HDR;
 }
 
 /* Encodes the gathered rows on the threads and writes them into the PDF's open stream. */
@@ -164,13 +189,13 @@ encode_batch(gp__sep_flate *f, gp__pdf *pdf)
     for (int p = 0; p < pieces; p++)
         failed += !encode_piece(f, &f->lane[omp_get_thread_num()], p);
     if (failed)
-        return gp__fail(f->ctx, GP_ERR_IO, NULL, "zlib: deflate failed");
+        return gp__fail(f->ctx, GP_ERR_IO, NULL, "igzip: deflate failed");
     gp_status st = GP_OK;
     for (int p = 0; st == GP_OK && p < pieces; p++) {
         int32_t rows = f->count - p * f->piece_rows < f->piece_rows ? f->count - p * f->piece_rows
                                                                     : f->piece_rows;
         uLong len = (uLong)rows * (uLong)f->row_bytes;
-        f->adler = adler32_combine(f->adler, f->piece_adler[p], (z_off_t)len);
+        f->adler = adler32_combine(f->adler, (uLong)f->piece_adler[p], (z_off_t)len);
         st = gp__pdf_stream_write(pdf, f->piece_out[p], f->piece_len[p]);
     }
     f->count = 0;
