@@ -39,6 +39,7 @@
 #include "press/sep_flate.h"
 
 #include <isa-l/igzip_lib.h>
+#include <libdeflate.h>
 #include <omp.h>
 #include <string.h>
 #include <zlib.h>
@@ -156,7 +157,9 @@ encode_piece(gp__sep_flate *f, flate_lane *l, int p)
     int32_t rows = f->count - first < f->piece_rows ? f->count - first : f->piece_rows;
     const uint8_t *in = f->rows + (size_t)first * f->row_bytes;
     uint32_t n = (uint32_t)((size_t)rows * f->row_bytes);
-    f->piece_adler[p] = isal_adler32(1, in, n);
+    /* libdeflate's Adler-32 is the fastest of the three at hand: 6 ms for the 48 MP job's
+     * 240 MB, ISA-L's 21 ms, zlib's 75 ms (bench_flate) */
+    f->piece_adler[p] = libdeflate_adler32(1, in, n);
     /* a fresh stream each piece: no history from the piece before, whatever the lane did */
     struct isal_zstream *z = &l->z;
     isal_deflate_init(z);
