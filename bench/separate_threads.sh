@@ -34,7 +34,17 @@ for r in $(seq 1 "$rounds"); do
   done
   echo "round $r: load average $(cut -d' ' -f1-3 /proc/loadavg)" >&2
 done
-cmp -s "$out/job-1.pdf" "$out/job-2.pdf" || echo "separate_threads: PDF differs by thread count" >&2
+# the image streams of the two PDFs (the files differ in their dates, ids and titles)
+python3 - "$out/job-1.pdf" "$out/job-2.pdf" >&2 <<'PY'
+import sys
+def image(path):
+    d = open(path, "rb").read()
+    s = d.index(b"stream\n", d.index(b"/Subtype /Image")) + 7
+    return d[s:d.index(b"\nendstream", s)]
+same = image(sys.argv[1]) == image(sys.argv[2])
+print("separate_threads: the PDF's image stream is", "the same" if same else "NOT the same",
+      "on 1 and 2 threads")
+PY
 
 echo "| job | threads | wall (median) | CPU user+sys (median) | peak RSS (median) | file |"
 echo "|---|---|---|---|---|---|"

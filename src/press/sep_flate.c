@@ -12,19 +12,21 @@
  * The deflater is ISA-L's igzip at its level 1 (Intel's Intelligent Storage Acceleration
  * Library, Debian's libisal, BSD-3-Clause), not zlib: it makes a sync flush as zlib does, which
  * libdeflate (1.14, Debian 12) cannot (its every output ends with a final block), and on the
- * realistic 48 MP map (bench/RESULTS.md) it deflates the job's 240 MB of rows in about a third
- * of zlib level 1's CPU (0.65 s against 2.0 s, less than libdeflate level 1's 1.1 s) into a
- * stream 2.4% smaller than zlib's (64.7 MB against 66.3 MB). That brings the PDF job on one
- * thread under the TIFF's CPU.
+ * realistic 48 MP map (bench/RESULTS.md, bench_flate) it deflates the job's 240 MB of rows in
+ * 0.39 s of CPU, against zlib level 1's 1.8 s and libdeflate level 1's 0.86 s, into a stream
+ * 2.4% smaller than zlib's (64.7 MB against 66.3 MB). That brings the PDF job on one
+ * thread under the TIFF's CPU. Around zlib there was too little to save: the Adler-32 was 75
+ * ms of the 0.4-0.5 s the PDF took over the TIFF, and zlib's other strategies were no faster
+ * (Z_FILTERED) or made the stream 2.8 times larger (Z_RLE).
  *
  * Why one image in one stream rather than a band of image XObjects each deflated whole by
- * libdeflate (libdeflate_zlib_compress, 1.1 s, a stream 3.4% smaller still): a shop's RIP and
- * preflight see one image as the designer made it. Images placed edge to edge are each
- * rendered on their own: where a band's edge falls inside a device pixel, rounding can leave a
- * hairline between two bands or paint one twice, and in a viewer's anti-aliased render the
- * seams show; over a white underbase on metal a hairline gap prints as bare metal. A preflight
- * would also list several images where the designer placed one. One image in one stream
- * raises none of those questions.
+ * libdeflate (libdeflate_zlib_compress: 0.86 s, a stream 3.4% smaller than igzip's): a shop's RIP
+ * and preflight see one image as the designer made it. Images placed edge to edge are each rendered
+ * on their own: where a band's edge falls inside a device pixel, rounding can leave a hairline
+ * between two bands or paint one twice, and in a viewer's anti-aliased render the seams show; over
+ * a white underbase on metal a hairline gap prints as bare metal. A preflight would also list
+ * several images where the designer placed one. One image in one stream raises none of those
+ * questions.
  *
  * The bytes of a piece are igzip's, which can differ with the ISA-L version and the code path
  * it picks for the CPU (as zlib's may with its version); what the stream inflates to never
