@@ -20,13 +20,11 @@
  * (Z_FILTERED) or made the stream 2.8 times larger (Z_RLE).
  *
  * Why one image in one stream rather than a band of image XObjects each deflated whole by
- * libdeflate (libdeflate_zlib_compress: 0.86 s, a stream 3.4% smaller than igzip's): a shop's RIP
- * and preflight see one image as the designer made it. Images placed edge to edge are each rendered
- * on their own: where a band's edge falls inside a device pixel, rounding can leave a hairline
- * between two bands or paint one twice, and in a viewer's anti-aliased render the seams show; over
- * a white underbase on metal a hairline gap prints as bare metal. A preflight would also list
- * several images where the designer placed one. One image in one stream raises none of those
- * questions.
+ * libdeflate (libdeflate_zlib_compress, no sync flush needed): igzip is faster still (0.39 s
+ * against 0.86 s) for a stream 3.4% larger, and one image is what the designer placed and the
+ * shop's preflight expects. Adobe's viewers smooth each image's edges on screen, known to draw
+ * hairlines between abutting images; Ghostscript and Poppler showed no seam between bands
+ * (bench/RESULTS.md), but one image leaves no edge to ask about.
  *
  * The bytes of a piece are igzip's, which can differ with the ISA-L version and the code path
  * it picks for the CPU (as zlib's may with its version); what the stream inflates to never
