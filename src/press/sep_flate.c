@@ -103,9 +103,10 @@ gp__sep_flate_create(gp_ctx *ctx, size_t row_bytes, gp__sep_flate **out)
                                   "PDF: rows of %zu bytes are too long to compress", row_bytes);
     /* A piece's output: igzip writes stored blocks where its codes would be larger (560,051
      * bytes for 560,000 random ones, the sync flush included), so an eighth more is room to
-     * spare; a piece that still did not fit fails the job rather than the file. */
-    f->piece_cap = piece + piece / 8 + 1024;
+     * spare; a piece that still did not fit fails the job rather than the file. Under 2^30
+     * bytes a piece, this cannot wrap. */
     if (st == GP_OK) {
+        f->piece_cap = piece + piece / 8 + 1024;
         f->rows = gp__alloc_array(ctx, (size_t)f->capacity, row_bytes);
         f->lane = gp__calloc_array(ctx, (size_t)f->lanes, sizeof *f->lane);
         f->piece_out = gp__calloc_array(ctx, (size_t)pieces, sizeof *f->piece_out);
