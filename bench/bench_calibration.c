@@ -5,7 +5,14 @@
  * against the truth under the default viewing.
  *
  *   bench_calibration photos CHART.json TRUE.csv OUT_DIR [--photos N] [--scale S] [--half]
+ *                     [--close D]
  *   bench_calibration compare TRUE.csv FIT.csv
+ *   bench_calibration unchecked CHART.json TRUE.csv GEOM.json PHOTO...
+ *
+ * `--close D` puts the camera at D page diagonals, each pixel seen from its own direction (and
+ * writes geometry-distant.json beside geometry.json: the same photos without the focal
+ * length). `unchecked` fits the photos without the layout check, which refuses a close
+ * camera's photos fitted as a distant rig's, and prints the error against the truth.
  */
 #include "calibration/fit_internal.h"
 
@@ -22,8 +29,9 @@ static int
 usage(void)
 {
     fprintf(stderr, "usage: bench_calibration photos CHART.json TRUE.csv OUT_DIR [--photos N] "
-                    "[--scale S] [--half]\n"
-                    "       bench_calibration compare TRUE.csv FIT.csv\n");
+                    "[--scale S] [--half] [--close D]\n"
+                    "       bench_calibration compare TRUE.csv FIT.csv\n"
+                    "       bench_calibration unchecked CHART.json TRUE.csv GEOM.json PHOTO...\n");
     return 1;
 }
 
@@ -54,6 +62,8 @@ main(int argc, char **argv)
                 set.scale = atof(argv[++i]);
             else if (strcmp(argv[i], "--half") == 0)
                 set.half_float = 1;
+            else if (strcmp(argv[i], "--close") == 0 && i + 1 < argc)
+                set.distance = atof(argv[++i]);
             else
                 return usage();
         }
@@ -80,6 +90,33 @@ main(int argc, char **argv)
             st = gp__fit_compare(ctx, truth, fit, &median, &p95, &worst);
         gp_gamut_destroy(truth);
         gp_gamut_destroy(fit);
+        if (st != GP_OK)
+            return fail(ctx);
+        printf("median relative %.2f%%\n95th percentile %.2f%%\nworst %.2f%%\n", 100 * median,
+               100 * p95, 100 * worst);
+    } else if (strcmp(argv[1], "unchecked") == 0 && argc >= 6) {
+        int n = argc - 5;
+        if (n > GP_FIT_MAX_PHOTOS) {
+            gp_ctx_destroy(ctx);
+            return usage();
+        }
+        gp_chart *chart = NULL;
+        gp_gamut *truth = NULL;
+        gp_fit_result *result = NULL;
+        gp_fit_photo photos[GP_FIT_MAX_PHOTOS];
+        double median = 0, p95 = 0, worst = 0;
+        gp_status st = gp_chart_layout_read(ctx, argv[2], &chart);
+        if (st == GP_OK)
+            st = gp_gamut_load(ctx, argv[3], &truth);
+        if (st == GP_OK)
+            st = gp_fit_geometry_read(ctx, argv[4], (const char *const *)argv + 5, n, photos);
+        if (st == GP_OK)
+            st = gp__fit_run(ctx, chart, photos, n, NULL, false, &result);
+        if (st == GP_OK)
+            st = gp__fit_compare(ctx, truth, gp_fit_result_gamut(result), &median, &p95, &worst);
+        gp_fit_result_destroy(result);
+        gp_chart_destroy(chart);
+        gp_gamut_destroy(truth);
         if (st != GP_OK)
             return fail(ctx);
         printf("median relative %.2f%%\n95th percentile %.2f%%\nworst %.2f%%\n", 100 * median,

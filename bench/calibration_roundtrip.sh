@@ -12,14 +12,23 @@
 #   print on the fit: median SSIM S, frames shown F (on the truth: S', F')
 # (the issue's targets: within 0.01 median SSIM and 1 frame shown). Needs about 600 MB in
 # OUT_DIR (the photos are half-float EXR) and 4 minutes on two cores.
-#   bench/calibration_roundtrip.sh OUT_DIR [LEVELS]
+#   bench/calibration_roundtrip.sh OUT_DIR [LEVELS] [--close D]
+# --close D: the camera at D page diagonals (1.37: an A4 chart from 50 cm), each pixel seen from
+# its own direction, the geometry file giving its focal length; after the fit with the pose,
+# the same photos are fitted as a distant rig (geometry-distant.json): `fit` refuses them (the
+# layout check), so they are fitted without that check and its error printed as
+#   as a distant rig: median relative N% ...
 set -euo pipefail
 cd "$(dirname "$0")/.."
 gp=${GP:-build/glossprint}
 data=${GP_DATA_DIR:-../shared/data}
 bench=${GP_BENCH:-build/bench/bench_calibration}
-out=${1:?usage: bench/calibration_roundtrip.sh OUT_DIR [LEVELS]}
+out=${1:?usage: bench/calibration_roundtrip.sh OUT_DIR [LEVELS] [--close D]}
 levels=${2:-16}
+close=()
+if [ "${3:-}" = --close ]; then
+  close=(--close "${4:?--close needs a distance in page diagonals}")
+fi
 mkdir -p "$out"
 
 # The true press: a rougher metal, a rougher and greyer white than the default.
@@ -34,7 +43,8 @@ PARAMS
 
 # The chart: 10 px patches at 300 dpi keep all 65,536 combinations on one A4 page.
 "$gp" chart --quiet -o "$out/chart.tif" --levels "$levels" --patch-px 10 --dpi 300
-"$bench" photos "$out/chart-layout.json" "$out/true.csv" "$out" --photos 13 --scale 1.0 --half
+"$bench" photos "$out/chart-layout.json" "$out/true.csv" "$out" --photos 13 --scale 1.0 --half \
+  "${close[@]}"
 
 start=$(date +%s.%N)
 "$gp" fit "$out"/photo-*.exr --geometry "$out/geometry.json" --layout "$out/chart-layout.json" \
@@ -42,6 +52,18 @@ start=$(date +%s.%N)
 end=$(date +%s.%N)
 echo "fit: $(echo "$end - $start" | bc) s"
 "$bench" compare "$out/true.csv" "$out/fit.csv"
+if [ ${#close[@]} -gt 0 ]; then
+  if "$gp" fit "$out"/photo-*.exr --geometry "$out/geometry-distant.json" \
+    --layout "$out/chart-layout.json" -o "$out/fit-distant.csv" --quiet 2> "$out/distant.err"; then
+    echo "as a distant rig, fit accepts them:"
+    "$bench" compare "$out/true.csv" "$out/fit-distant.csv"
+  else
+    echo "as a distant rig, fit refuses them: $(cat "$out/distant.err")"
+    echo "as a distant rig, fitted without the layout check:"
+    "$bench" unchecked "$out/chart-layout.json" "$out/true.csv" "$out/geometry-distant.json" \
+      "$out"/photo-*.exr
+  fi
+fi
 
 img="$data/hdri/courtyard.exr"
 [ -f "$img" ] || { echo "no $img: the print comparison is skipped"; exit 0; }

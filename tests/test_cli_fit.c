@@ -49,14 +49,17 @@ typedef struct shoot {
     double sheet_mm;    /* the square sheet (64: one page; 45: two) */
     const double *half; /* the photos' half angles, per page */
     int photos;
+    double distance; /* a close camera at this many page diagonals (0: a distant one) */
 } shoot;
 
 /* Seven photos a page, the fewest the cases that need many runs get by with. */
 static const double seven[] = {0, 0.8, 2, 4, 8, 16, 30};
 
-static const shoot NOISY = {false, false, 64, halves, NPHOTOS};
-static const shoot SEVEN = {false, false, 64, seven, 7};
-static const shoot TWO_PAGES = {false, false, 45, seven, 7};
+static const shoot NOISY = {false, false, 64, halves, NPHOTOS, 0};
+static const shoot SEVEN = {false, false, 64, seven, 7, 0};
+static const shoot TWO_PAGES = {false, false, 45, seven, 7, 0};
+/* An A4 chart shot from 50 cm is 1.37 of its diagonals away. */
+static const shoot CLOSE = {false, false, 64, halves, NPHOTOS, 1.3};
 
 /* A small chart (4 levels, 12 px patches at 254 dpi), its layout, the true gamut and its
  * photographs in the case's folder; returns the folder. */
@@ -81,6 +84,7 @@ make_shoot(gp_ctx *ctx, gp_gamut **truth_out, gp_chart **chart_out, const shoot 
     GPT_OK(gp_gamut_virtual(ctx, &pp, 4, &truth));
     gp__synth_set set;
     gp__synth_set_default(&set, sh->half, sh->photos);
+    set.distance = sh->distance;
     if (sh->clean) {
         /* A uniform patch at the photo's largest value counts as clipped, as a saturated one
          * does: a trace of noise keeps the bare metal's pixels apart. */
@@ -143,6 +147,100 @@ GP_TEST(round_trip)
     gpt_ctx_destroy(ctx);
 }
 
+static void check_refused(const char *args, const char *file, const char *reason);
+
+/* Fits the photos of `dir` with the geometry file `geo`; the appearance error against the
+ * truth out. */
+static void
+fit_and_compare(gp_ctx *ctx, const gp_gamut *truth, const char *dir, const char *geo,
+                const char *label, double *median, double *p95)
+{
+    int rc = run("fit %s --geometry '%s' --layout '%s' -o '%s' --report '%s'",
+                 photo_args(dir, 1, 1, NPHOTOS), geo, gpt_tmp("chart.json"), gpt_tmp("fit.csv"),
+                 gpt_tmp("fit.json"));
+    GPT_REQUIRE(rc == 0 || (fprintf(stderr, "%s", gpt_cli_stderr()), false));
+    gp_gamut *fit;
+    GPT_OK(gp_gamut_load(ctx, gpt_tmp("fit.csv"), &fit));
+    double worst;
+    GPT_OK(gp__fit_compare(ctx, truth, fit, median, p95, &worst));
+    printf("%s: median relative %.2f%%, 95th percentile %.2f%%, worst %.2f%%\n", label,
+           100 * *median, 100 * *p95, 100 * worst);
+    gp_gamut_destroy(fit);
+}
+
+GP_TEST(close_camera)
+{
+    /* A camera at 1.3 page diagonals sees the view direction change by about 20 degrees across
+     * the page: with the focal length the pose gives each patch its own, and the fit meets the
+     * issue's targets; the same photos taken for a distant rig's are measurably worse. */
+    gp_ctx *ctx = gpt_ctx();
+    gp_gamut *truth;
+    gp_chart *chart;
+    const char *dir = make_shoot(ctx, &truth, &chart, &CLOSE);
+    double median, p95, far_median, far_p95;
+    fit_and_compare(ctx, truth, dir, gpt_tmp("geometry.json"), "close camera, its pose", &median,
+                    &p95);
+    GPT_CHECK_MSG(median < 0.03, "median %.4f", median);
+    GPT_CHECK_MSG(p95 < 0.10, "95th percentile %.4f", p95);
+    char *json;
+    size_t size;
+    GPT_OK(gp_file_read(ctx, gpt_tmp("fit.json"), 0, &json, &size));
+    GPT_CHECK(strstr(json, "\"view_model\": \"pose\"") != NULL);
+    GPT_CHECK(strstr(json, "\"view_model\": \"distant\"") == NULL);
+    GPT_CHECK(strstr(json, "\"half_angle_range_deg\": [") != NULL);
+    gp_file_free(ctx, json);
+    /* A camera direction that the pose contradicts (the first photo's set 25 degrees off) is
+     * refused, naming the photo. */
+    char *geo;
+    GPT_OK(gp_file_read(ctx, gpt_tmp("geometry.json"), 0, &geo, &size));
+    char *cam = strstr(geo, "\"camera\": [");
+    GPT_REQUIRE(cam != NULL);
+    char *end = strchr(cam, ']');
+    GPT_REQUIRE(end != NULL);
+    char wrong[16384];
+    snprintf(wrong, sizeof wrong, "%.*s\"camera\": [0.34202, 0, 0.93969%s", (int)(cam - geo), geo,
+             end);
+    gp_file_free(ctx, geo);
+    gpt_write_file(gpt_tmp("geometry-wrong.json"), wrong, strlen(wrong));
+    char args[16384];
+    snprintf(args, sizeof args, "fit %s --geometry '%s' --layout '%s' -o '%s'",
+             photo_args(dir, 1, 1, NPHOTOS), gpt_tmp("geometry-wrong.json"), gpt_tmp("chart.json"),
+             gpt_tmp("fit.csv"));
+    remove(gpt_tmp("fit.csv"));
+    check_refused(args, "photo-1-00.exr", "degrees from the geometry file's camera direction");
+    /* As a distant rig, the metal's patch and its blocks, seen from directions apart, look
+     * unlike: the command refuses the layout, and says why it may be. */
+    snprintf(args, sizeof args, "fit %s --geometry '%s' --layout '%s' -o '%s'",
+             photo_args(dir, 1, 1, NPHOTOS), gpt_tmp("geometry-distant.json"),
+             gpt_tmp("chart.json"), gpt_tmp("fit.csv"));
+    remove(gpt_tmp("fit.csv"));
+    check_refused(args, "chart.json", "do the photos need their focal length");
+    /* Fitted anyway, without that check: measurably worse. */
+    const char *paths[NPHOTOS];
+    char names[NPHOTOS][64];
+    for (int i = 0; i < NPHOTOS; i++) {
+        snprintf(names[i], sizeof names[i], "%s/photo-1-%02d.exr", dir, i);
+        paths[i] = names[i];
+    }
+    gp_fit_photo photos[NPHOTOS];
+    GPT_OK(gp_fit_geometry_read(ctx, gpt_tmp("geometry-distant.json"), paths, NPHOTOS, photos));
+    gp_fit_config config = GP_FIT_INIT;
+    gp_fit_result *result;
+    GPT_OK(gp__fit_run(ctx, chart, photos, NPHOTOS, &config, false, &result));
+    double worst;
+    GPT_OK(gp__fit_compare(ctx, truth, gp_fit_result_gamut(result), &far_median, &far_p95, &worst));
+    printf("close camera, fitted as a distant rig: median relative %.2f%%, 95th percentile "
+           "%.2f%%, worst %.2f%%\n",
+           100 * far_median, 100 * far_p95, 100 * worst);
+    gp_fit_result_destroy(result);
+    GPT_CHECK_MSG(far_p95 > 1.5 * p95 && far_median > median,
+                  "distant rig: median %.4f, 95th %.4f; pose: %.4f, %.4f", far_median, far_p95,
+                  median, p95);
+    gp_gamut_destroy(truth);
+    gp_chart_destroy(chart);
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST(noise_free_recovers_truth)
 {
     /* No clipping and next to no noise: the fit gives the true gamut's appearance back to
@@ -150,7 +248,7 @@ GP_TEST(noise_free_recovers_truth)
     gp_ctx *ctx = gpt_ctx();
     gp_gamut *truth;
     gp_chart *chart;
-    const shoot clean = {true, true, 64, halves, NPHOTOS};
+    const shoot clean = {true, true, 64, halves, NPHOTOS, 0};
     const char *dir = make_shoot(ctx, &truth, &chart, &clean);
     int rc = run("fit %s --geometry '%s' --layout '%s' -o '%s'", photo_args(dir, 1, 1, NPHOTOS),
                  gpt_tmp("geometry.json"), gpt_tmp("chart.json"), gpt_tmp("fit.csv"));
@@ -231,7 +329,7 @@ GP_TEST(bad_inputs)
     gp_chart_destroy(other_chart);
     snprintf(args, sizeof args, "fit %s --geometry '%s' --layout '%s' -o '%s'", photos, geometry,
              gpt_tmp("chart3.json"), out);
-    check_refused(args, "chart3.json", "is this the layout of the chart photographed?");
+    check_refused(args, "chart3.json", "is this the layout of the chart photographed");
 
     /* A clipped photo at the mirror: the saturated patches are named. */
     gp_image *mirror;
@@ -398,5 +496,5 @@ GP_TEST(separation_unlike_the_charts_is_warned)
 }
 
 GP_TEST_MAIN(GPT_CASE(separation_unlike_the_charts_is_warned), GPT_CASE(round_trip),
-             GPT_CASE(noise_free_recovers_truth), GPT_CASE(bad_inputs), GPT_CASE(two_pages),
-             GPT_CASE(allocation_failures))
+             GPT_CASE(close_camera), GPT_CASE(noise_free_recovers_truth), GPT_CASE(bad_inputs),
+             GPT_CASE(two_pages), GPT_CASE(allocation_failures))

@@ -159,7 +159,7 @@ GP_TEST(scales_recovered)
     gp__fit_reference_obs w = {yw, sw}, m = {ym, sm};
     double scale[NH];
     gp_ward wf, mf;
-    GPT_OK(gp__fit_scales(ctx, g, NH, &w, &m, NULL, scale, &wf, &mf));
+    GPT_OK(gp__fit_scales(ctx, g, NH, &w, &m, NULL, 0, NULL, scale, &wf, &mf));
     /* 0.2% noise on the references: the scales within 3%, the references' parameters within
      * 3% (noise-free data give them to 1e-3: NOISE=0). */
     double tol = NOISE > 0 ? 0.03 : 1e-3;
@@ -175,7 +175,8 @@ GP_TEST(scales_recovered)
     const char *names[NH];
     for (int p = 0; p < NH; p++)
         names[p] = p == 1 ? "second.exr" : "other.exr";
-    GPT_CHECK(gp__fit_scales(ctx, g, NH, &w, &m, names, scale, &wf, &mf) == GP_ERR_BAD_INPUT);
+    GPT_CHECK(gp__fit_scales(ctx, g, NH, &w, &m, NULL, 0, names, scale, &wf, &mf) ==
+              GP_ERR_BAD_INPUT);
     GPT_CHECK(strstr(gpt_last_message(), "second.exr") != NULL);
     gpt_ctx_destroy(ctx);
 }
@@ -300,6 +301,49 @@ GP_TEST(homography_fit_exact)
         src[i][1] = 5;
     GPT_CHECK(!gp__homography_fit(8, (const double(*)[2])src, (const double(*)[2])dst, fit) ||
               homography_distance(h, fit) > 1);
+}
+
+/* A close camera's pose comes back from its homography: the centre exactly from the exact
+ * homography, and within a fraction of a degree from one fitted to corners off by 0.3 px. */
+GP_TEST(pose_from_homography)
+{
+    static const double views[][3] = {{0.7071, 0, 0.7071}, {-0.3, 0.2, 0.93}, {0, 0, 1}};
+    for (size_t i = 0; i < sizeof views / sizeof views[0]; i++) {
+        double h[9], cam[3], f, c[3];
+        gp__synth_camera_at(PAGE, 450, 600, 500, views[i], 1.3, 7.0 * (double)i - 4, 0.7, h, cam,
+                            &f);
+        GPT_REQUIRE(gp__fit_pose_from_homography(h, f, 300, 250, c));
+        /* The page's frame: y and z turned over against the print's. */
+        GPT_NEAR(c[0], cam[0], 1e-6 * PAGE);
+        GPT_NEAR(c[1], -cam[1], 1e-6 * PAGE);
+        GPT_NEAR(c[2], -cam[2], 1e-6 * PAGE);
+        /* The camera where it was put: 1.3 diagonals along the view from the centre. */
+        double d[3] = {cam[0] - 0.5 * PAGE, cam[1] + 225, cam[2]};
+        double n = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]), vn = 0;
+        for (int k = 0; k < 3; k++)
+            vn += views[i][k] * views[i][k];
+        GPT_NEAR(n, 1.3 * hypot(PAGE, 450), 1e-6 * PAGE);
+        for (int k = 0; k < 3; k++)
+            GPT_NEAR(d[k] / n, views[i][k] / sqrt(vn), 1e-9);
+        /* Noisy corners: 16 points off by up to 0.3 px. */
+        double src[16][2], dst[16][2], fit[9];
+        for (int k = 0; k < 16; k++) {
+            src[k][0] = 20 + 93.0 * (k % 4);
+            src[k][1] = 20 + 136.0 * (k / 4);
+            GPT_REQUIRE(gp__homography_apply(h, src[k][0], src[k][1], &dst[k][0], &dst[k][1]));
+            dst[k][0] += 0.3 * sin(1.7 * k + (double)i);
+            dst[k][1] += 0.3 * cos(2.3 * k);
+        }
+        GPT_REQUIRE(gp__homography_fit(16, (const double(*)[2])src, (const double(*)[2])dst, fit));
+        GPT_REQUIRE(gp__fit_pose_from_homography(fit, f, 300, 250, c));
+        double e[3] = {c[0] - 0.5 * PAGE, -c[1] + 225, -c[2]};
+        double en = sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+        double dot = (e[0] * d[0] + e[1] * d[1] + e[2] * d[2]) / (en * n);
+        GPT_CHECK_MSG(acos(fmin(dot, 1.0)) * 180 / PI < 0.5, "view %zu off by %.3f degrees", i,
+                      acos(fmin(dot, 1.0)) * 180 / PI);
+    }
+    double h[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, c[3];
+    GPT_CHECK(!gp__fit_pose_from_homography(h, 0, 0, 0, c));
 }
 
 /* Detects the markers of a photo made with `c` and checks the homography against the true one
@@ -446,11 +490,13 @@ GP_TEST(geometry_file)
         " {\"file\": \"b.exr\", \"scenario\": \"tilt\", \"half_angle_deg\": 7,"
         " \"separation_deg\": 40},"
         " {\"file\": \"c.exr\", \"light\": [0, 0, 2], \"camera\": [1, 0, 1],"
-        " \"focal_length_mm\": 50}]}";
+        " \"focal_length_mm\": 50, \"sensor_width_mm\": 23.5},"
+        " {\"file\": \"e.exr\", \"scenario\": \"light\", \"half_angle_deg\": 5,"
+        " \"focal_length_px\": 4100}]}";
     gpt_write_file(gpt_tmp("geo.json"), text, sizeof text - 1);
-    const char *paths[3] = {"shots/a.exr", "b.exr", "c.exr"};
-    gp_fit_photo ph[3];
-    GPT_OK(gp_fit_geometry_read(ctx, gpt_tmp("geo.json"), paths, 3, ph));
+    const char *paths[4] = {"shots/a.exr", "b.exr", "c.exr", "e.exr"};
+    gp_fit_photo ph[4];
+    GPT_OK(gp_fit_geometry_read(ctx, gpt_tmp("geo.json"), paths, 4, ph));
     /* The scenarios as the viewing makes them (gp_viewing_angles_deg). */
     static const gp_scenario sc[2] = {GP_SCENARIO_LIGHT, GP_SCENARIO_TILT};
     static const double half[2] = {5, 7};
@@ -470,8 +516,31 @@ GP_TEST(geometry_file)
         gp_viewing_destroy(vw);
     }
     GPT_CHECK(ph[2].light[2] == 2 && ph[2].view[0] == 1);
-    /* A focal length is not used yet, and the user is told. */
-    GPT_CHECK(strstr(gpt_last_warning(), "focal_length_mm is not used yet") != NULL);
+    /* The focal lengths: none (a distant camera), in mm with the sensor, in pixels. */
+    GPT_CHECK(ph[0].focal_px == 0 && ph[0].focal_mm == 0 && ph[0].sensor_mm == 0);
+    GPT_CHECK(ph[2].focal_mm == 50 && ph[2].sensor_mm == 23.5 && ph[2].focal_px == 0);
+    GPT_CHECK(ph[3].focal_px == 4100 && ph[3].focal_mm == 0);
+    /* A focal length in mm without the sensor's width, or in both units, is refused. */
+    static const struct {
+        const char *entry, *why;
+    } bad[] = {
+        {"\"focal_length_mm\": 50", "needs \"sensor_width_mm\""},
+        {"\"focal_length_mm\": 50, \"sensor_width_mm\": 36, \"focal_length_px\": 900", "give one"},
+        {"\"focal_length_px\": -3", "outside 1-1e7"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        char doc[512];
+        int len = snprintf(doc, sizeof doc,
+                           "{\"photos\": [{\"file\": \"a.exr\", \"scenario\": \"light\", "
+                           "\"half_angle_deg\": 5, %s}]}",
+                           bad[i].entry);
+        gpt_write_file(gpt_tmp("bad.json"), doc, (size_t)len);
+        const char *one[1] = {"a.exr"};
+        GPT_CHECK(gp_fit_geometry_read(ctx, gpt_tmp("bad.json"), one, 1, ph) == GP_ERR_BAD_INPUT);
+        GPT_CHECK_MSG(strstr(gpt_last_message(), "photos[0] ('a.exr')") != NULL &&
+                          strstr(gpt_last_message(), bad[i].why) != NULL,
+                      "%s", gpt_last_message());
+    }
     /* A photo without an entry is named, with the file. */
     const char *more[2] = {"a.exr", "d.exr"};
     GPT_CHECK(gp_fit_geometry_read(ctx, gpt_tmp("geo.json"), more, 2, ph) == GP_ERR_BAD_INPUT);
@@ -479,7 +548,7 @@ GP_TEST(geometry_file)
     /* Allocation failures: each refused cleanly, no leak. */
     for (long n = 1; n < 20; n++) {
         gpt_fail_allocation(n);
-        gp_status st = gp_fit_geometry_read(ctx, gpt_tmp("geo.json"), paths, 3, ph);
+        gp_status st = gp_fit_geometry_read(ctx, gpt_tmp("geo.json"), paths, 4, ph);
         gpt_fail_allocation(0);
         GPT_CHECK(st == GP_OK || st == GP_ERR_NOMEM);
         if (st == GP_OK)
@@ -490,5 +559,5 @@ GP_TEST(geometry_file)
 
 GP_TEST_MAIN(GPT_CASE(geometry_matches_ward_eval), GPT_CASE(channel_exact), GPT_CASE(channel_noisy),
              GPT_CASE(channel_too_few), GPT_CASE(scales_recovered), GPT_CASE(homography_fit_exact),
-             GPT_CASE(markers_survive), GPT_CASE(markers_refuse_other_photo),
-             GPT_CASE(sample_patch), GPT_CASE(geometry_file))
+             GPT_CASE(pose_from_homography), GPT_CASE(markers_survive),
+             GPT_CASE(markers_refuse_other_photo), GPT_CASE(sample_patch), GPT_CASE(geometry_file))

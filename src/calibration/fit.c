@@ -34,6 +34,10 @@
 #define LAYOUT_TOLERANCE 0.15
 /* Saturated patches a message names before "and N more". */
 #define NAMED_PATCHES 4
+/* A pose whose camera is closer than this many page diagonals or farther than this many
+ * times is not a camera photographing the chart (a wrong focal length, off by its units). */
+#define POSE_MIN_DIAGONALS 0.2
+#define POSE_MAX_DIAGONALS 1000.0
 
 /* Normalizes a direction; false for a zero or non-finite one. */
 static bool
@@ -99,7 +103,51 @@ typedef struct sample_job {
     double *ref_y[2], *ref_s[2]; /* photos x 3 */
     gp__fit_scratch *scratch;    /* one per thread */
     int threads;
+    gp__fit_block_obs *blocks; /* every photo's reference blocks, one by one */
+    size_t nblocks, block_cap;
+    gp__fit_geom *geom; /* per photo: the seed's geometry of its references */
 } sample_job;
+
+/* A close photo's references for the seed of the exposures (gp__fit_scales): its white and
+ * metal means over all blocks would mix half angles that a sharp metal sees as different as
+ * light and dark, so the seed takes one white block and the metal block beside it (the ring
+ * alternates them), the pair nearest the page's centre with both usable, seen from their
+ * midpoint. The joint solve then takes every block at its own geometry. */
+static void
+close_seed(sample_job *job, const gp__fit_photo_info *info, int index, size_t first, size_t last,
+           const gp_chart_reference *refs, int32_t pw, int32_t ph)
+{
+    double best = INFINITY;
+    size_t wb = 0, mb = 0;
+    for (size_t a = first; a < last; a++) {
+        const gp__fit_block_obs *w = &job->blocks[a];
+        if (w->kind != 0 || !(w->sigma[1] > 0) || !isfinite(w->sigma[1]))
+            continue;
+        for (size_t b = a > first ? a - 1 : a; b < last && b <= a + 1; b++) {
+            const gp__fit_block_obs *m = &job->blocks[b];
+            if (m->kind != 1 || !(m->sigma[1] > 0) || !isfinite(m->sigma[1]))
+                continue;
+            const gp_chart_reference *rw = &refs[a - first], *rm = &refs[b - first];
+            double x = 0.5 * (rw->x + 0.5 * rw->width + rm->x + 0.5 * rm->width);
+            double y = 0.5 * (rw->y + 0.5 * rw->height + rm->y + 0.5 * rm->height);
+            double d = hypot(x - 0.5 * pw, y - 0.5 * ph);
+            gp__fit_geom g;
+            if (d < best && gp__fit_geom_at(info, x, y, &g)) {
+                best = d;
+                wb = a;
+                mb = b;
+                job->geom[index] = g;
+            }
+        }
+    }
+    for (int kind = 0; kind < 2; kind++)
+        for (int c = 0; c < 3; c++) {
+            size_t at = (size_t)index * 3 + (size_t)c;
+            const gp__fit_block_obs *o = &job->blocks[kind == 0 ? wb : mb];
+            job->ref_y[kind][at] = isfinite(best) ? o->y[c] : NAN;
+            job->ref_s[kind][at] = isfinite(best) ? o->sigma[c] : INFINITY;
+        }
+}
 
 /* Samples one photo's references and patches; names its saturated patches. */
 static gp_status
@@ -117,6 +165,8 @@ sample_photo(sample_job *job, const gp_image *photo, const char *name, int index
     const gp_chart_reference *refs = gp_chart_page_references(chart, pose->page, &nref);
     double sum[2][3] = {{0}}, var[2][3] = {{0}};
     int used[2] = {0, 0};
+    if (job->nblocks + nref > job->block_cap)
+        return gp__fail(job->ctx, GP_ERR_INVALID_ARG, name, "fit: reference blocks over count");
     for (size_t r = 0; r < nref; r++) {
         const gp_chart_reference *b = &refs[r];
         double ix = REFERENCE_INSET * b->width, iy = REFERENCE_INSET * b->height;
@@ -126,9 +176,21 @@ sample_photo(sample_job *job, const gp_image *photo, const char *name, int index
         int kind = b->kind == GP_CHART_METAL ? 1 : 0;
         /* A block that saturates is left out, as a patch would be: what is left of it is its
          * darker part. */
-        if (!saturates(&s, job->cfg->max_clipped, clip))
+        bool ok = !saturates(&s, job->cfg->max_clipped, clip);
+        if (ok)
             add_reference(&s, sum[kind], var[kind], &used[kind]);
         info->clipped += (uint64_t)s.clipped;
+        if (job->nblocks < job->block_cap) {
+            gp__fit_block_obs *o = &job->blocks[job->nblocks++];
+            o->kind = kind;
+            o->photo = index;
+            ok = ok && s.used >= MIN_PATCH_PIXELS &&
+                 gp__fit_geom_at(info, b->x + 0.5 * b->width, b->y + 0.5 * b->height, &o->geom);
+            for (int c = 0; c < 3; c++) {
+                o->y[c] = ok ? s.mean[c] : NAN;
+                o->sigma[c] = ok ? s.stderr_[c] : INFINITY;
+            }
+        }
     }
     for (int kind = 0; kind < 2; kind++)
         for (int c = 0; c < 3; c++) {
@@ -136,6 +198,11 @@ sample_photo(sample_job *job, const gp_image *photo, const char *name, int index
             job->ref_y[kind][at] = used[kind] > 0 ? sum[kind][c] / used[kind] : NAN;
             job->ref_s[kind][at] = used[kind] > 0 ? sqrt(var[kind][c]) / used[kind] : INFINITY;
         }
+    if (info->close) {
+        int32_t pw, ph;
+        gp_chart_page_size(chart, pose->page, &pw, &ph);
+        close_seed(job, info, index, job->nblocks - nref, job->nblocks, refs, pw, ph);
+    }
 
     /* Patches, in parallel: each thread its scratch. */
     const gp_chart_grid *grid = gp_chart_page_grid(chart, pose->page);
@@ -186,6 +253,21 @@ sample_photo(sample_job *job, const gp_image *photo, const char *name, int index
     }
     info->clipped += clipped;
     info->patches = sampled;
+    if (info->close) {
+        info->half_range[0] = INFINITY;
+        info->half_range[1] = 0;
+        for (size_t j = 0; j < grid->count; j++) {
+            int page;
+            int32_t x, y;
+            gp_chart_combination_place(chart, grid->first + j, &page, &x, &y);
+            gp__fit_geom g;
+            if (gp__fit_geom_at(info, x + 0.5 * cc->patch_px, y + 0.5 * cc->patch_px, &g)) {
+                double hd = atan(sqrt(g.tan2)) * 180.0 / PI;
+                info->half_range[0] = fmin(info->half_range[0], hd);
+                info->half_range[1] = fmax(info->half_range[1], hd);
+            }
+        }
+    }
     if (saturated > 0) {
         char inks[NAMED_PATCHES][48];
         size_t named = saturated < NAMED_PATCHES ? saturated : NAMED_PATCHES;
@@ -237,7 +319,7 @@ check_coverage(gp_ctx *ctx, const gp_chart *chart, const gp_fit_config *cfg,
  * uniform, and fits a lobe). */
 static gp_status
 check_layout(gp_ctx *ctx, const gp_chart *chart, const char *layout_name, int count,
-             const float *mean, const double *const ref_y[2])
+             const gp__fit_photo_info *info, const float *mean, const double *const ref_y[2])
 {
     size_t combos = gp_chart_combinations(chart);
     int top = gp_chart_levels(chart) - 1;
@@ -253,6 +335,11 @@ check_layout(gp_ctx *ctx, const gp_chart *chart, const char *layout_name, int co
         int seen = 0, off = 0;
         double worst = 0;
         for (int p = 0; p < count; p++) {
+            /* A close camera sees the metal's patch and its blocks at half angles apart by
+             * more than the metal's lobe: only its white is compared (the white's lobe is
+             * broad, and its blocks' mean within a few percent of its patch). */
+            if (kind == 1 && info[p].close)
+                continue;
             const float *m = mean + ((size_t)p * combos + ks[kind]) * 3;
             const double *r = ref_y[kind] + (size_t)p * 3;
             double pm = (double)m[0] + m[1] + m[2], pr = r[0] + r[1] + r[2];
@@ -267,7 +354,8 @@ check_layout(gp_ctx *ctx, const gp_chart *chart, const char *layout_name, int co
             return gp__fail(ctx, GP_ERR_BAD_INPUT, layout_name,
                             "the chart's patch of %s does not look like its reference blocks in "
                             "%d of %d photographs (up to %.0f%% off): is this the layout of the "
-                            "chart photographed?",
+                            "chart photographed (or, shot from close, do the photos need their "
+                            "focal length)?",
                             what[kind], off, seen, 100 * worst);
     }
     return GP_OK;
@@ -276,10 +364,11 @@ check_layout(gp_ctx *ctx, const gp_chart *chart, const char *layout_name, int co
 /* Fits every combination's channels; residual[k] and used[k] out. */
 static gp_status
 fit_combinations(gp_ctx *ctx, const gp_chart *chart, const gp_fit_config *cfg, int count,
-                 const gp__fit_geom *geom, const double *scale, const float *mean, const float *se,
-                 gp_ward *samples, float *residual, uint16_t *used)
+                 const gp__fit_photo_info *info, const double *scale, const float *mean,
+                 const float *se, gp_ward *samples, float *residual, uint16_t *used)
 {
     size_t combos = gp_chart_combinations(chart);
+    double half_patch = 0.5 * gp_chart_get_config(chart)->patch_px;
     long n = (long)combos;
     long failed = -1;
 #pragma omp parallel for schedule(dynamic, 64) num_threads(gp__threads(ctx))
@@ -287,12 +376,21 @@ fit_combinations(gp_ctx *ctx, const gp_chart *chart, const gp_fit_config *cfg, i
         size_t k = (size_t)kk;
         double ss = 0;
         int nobs = 0, least = count;
+        /* Each photo's geometry at this patch's centre: one for all patches from a distant
+         * camera, the patch's own from a close one. */
+        gp__fit_geom geom[GP__FIT_MAX_PHOTOS];
+        int page;
+        int32_t px, py;
+        gp_chart_combination_place(chart, k, &page, &px, &py);
+        bool seen[GP__FIT_MAX_PHOTOS];
+        for (int p = 0; p < count; p++)
+            seen[p] = gp__fit_geom_at(&info[p], px + half_patch, py + half_patch, &geom[p]);
         for (int c = 0; c < 3; c++) {
             double y[GP__FIT_MAX_PHOTOS], sigma[GP__FIT_MAX_PHOTOS];
             for (int p = 0; p < count; p++) {
                 size_t at = ((size_t)p * combos + k) * 3 + (size_t)c;
                 double m = mean[at], e = se[at];
-                if (!isfinite(m)) {
+                if (!isfinite(m) || !seen[p]) {
                     y[p] = 0;
                     sigma[p] = INFINITY;
                     continue;
@@ -332,6 +430,59 @@ fit_combinations(gp_ctx *ctx, const gp_chart *chart, const gp_fit_config *cfg, i
     return GP_OK;
 }
 
+/* A photo with a focal length: its camera's pose from the markers' homography, checked
+ * against the geometry file's camera direction, and its view model made close. */
+static gp_status
+place_camera(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *ph, const gp_image *photo,
+             const gp__fit_pose *pose, const gp_fit_config *cfg, gp__fit_photo_info *info,
+             gp__fit_geom *geom)
+{
+    double f = ph->focal_px > 0 ? ph->focal_px : ph->focal_mm / ph->sensor_mm * photo->width;
+    double c[3];
+    if (!gp__fit_pose_from_homography(pose->h, f, 0.5 * photo->width, 0.5 * photo->height, c))
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, ph->path,
+                        "the markers and the focal length (%g px) give no camera pose", f);
+    int32_t pw, ph_px;
+    gp_chart_page_size(chart, pose->page, &pw, &ph_px);
+    double diag = hypot(pw, ph_px);
+    /* The print's frame: the page's y and z turned over. */
+    double cam[3] = {c[0], -c[1], -c[2]};
+    double d[3] = {cam[0] - 0.5 * pw, cam[1] + 0.5 * ph_px, cam[2]};
+    double dist = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    if (!(cam[2] > 0) || !(dist > POSE_MIN_DIAGONALS * diag) || !(dist < POSE_MAX_DIAGONALS * diag))
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, ph->path,
+                        "with a focal length of %.1f px the markers put the camera %s %.3g page "
+                        "diagonals from the chart: is the focal length right (in mm with the "
+                        "sensor's width, or in the photo's pixels)?",
+                        f, cam[2] > 0 ? "at" : "behind the print,", dist / diag);
+    double v[3] = {d[0] / dist, d[1] / dist, d[2] / dist};
+    double dot = v[0] * info->given[0] + v[1] * info->given[1] + v[2] * info->given[2];
+    double off = acos(dot > 1 ? 1 : dot < -1 ? -1 : dot) * 180.0 / PI;
+    if (off > cfg->pose_tolerance_deg)
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, ph->path,
+                        "the markers put the camera %.1f degrees from the geometry file's camera "
+                        "direction (%.1f against %.1f degrees from the normal; at most %g): is the "
+                        "focal length (%.1f px) right, and the entry this photo's?",
+                        off, acos(v[2]) * 180.0 / PI, acos(info->given[2]) * 180.0 / PI,
+                        cfg->pose_tolerance_deg, f);
+    info->close = true;
+    info->page_w = pw;
+    info->page_h = ph_px;
+    info->focal_px = f;
+    info->pose_deg = off;
+    memcpy(info->camera, cam, sizeof cam);
+    memcpy(info->view, v, sizeof v);
+    /* The photo's half angle: its patches' centre's, which a user aims the light at. */
+    const gp_chart_grid *grid = gp_chart_page_grid(chart, pose->page);
+    double patch = gp_chart_get_config(chart)->patch_px;
+    if (!gp__fit_geom_at(info, grid->x + 0.5 * patch * grid->columns,
+                         grid->y + 0.5 * patch * grid->rows, geom))
+        return gp__fail(ctx, GP_ERR_BAD_INPUT, ph->path,
+                        "the light or the camera is not above the print (z must be > 0)");
+    info->half_deg = atan(sqrt(geom->tan2)) * 180.0 / PI;
+    return GP_OK;
+}
+
 /* Reads, places and samples every photo. */
 static gp_status
 sample_all(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos, int count,
@@ -358,6 +509,8 @@ sample_all(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos, int c
                           "the %d markers found disagree by %.1f px rms (at most %.1f): markers "
                           "of another chart, or a page that is not flat?",
                           pose.markers, pose.rms_px, MAX_MARKER_RMS_PX);
+        if (st == GP_OK && (photos[i].focal_px > 0 || photos[i].focal_mm > 0))
+            st = place_camera(ctx, chart, &photos[i], photo, &pose, cfg, info, &job->geom[i]);
         if (st == GP_OK) {
             info->page = pose.page;
             info->markers = pose.markers;
@@ -384,8 +537,8 @@ gp_fit_config_init(gp_fit_config *config)
 }
 
 gp_status
-gp_fit_run(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos, int count,
-           const gp_fit_config *config, gp_fit_result **out)
+gp__fit_run(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos, int count,
+            const gp_fit_config *config, bool layout_checked, gp_fit_result **out)
 {
     if (out)
         *out = NULL;
@@ -400,11 +553,28 @@ gp_fit_run(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos, int c
     if (config && !gp__options_prefix(&cfg, config, sizeof cfg))
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_fit_run: config size %zu", config->size);
     if (cfg.min_markers < 1 || cfg.min_photos < 3 || !(cfg.max_clipped >= 0) ||
-        !(cfg.white_rho_d > 0) || !(cfg.relative_floor >= 0) || !(cfg.mirror_deg > 0))
+        !(cfg.white_rho_d > 0) || !(cfg.relative_floor >= 0) || !(cfg.mirror_deg > 0) ||
+        !(cfg.pose_tolerance_deg > 0))
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_fit_run: a config field out of range");
 
-    size_t combos = gp_chart_combinations(chart), obs_count;
-    if (!gp__size_mul3((size_t)count, combos, 3, &obs_count))
+    for (int i = 0; i < count; i++) {
+        const gp_fit_photo *p = &photos[i];
+        bool mm = p->focal_mm > 0 || p->sensor_mm > 0;
+        if (!(p->focal_px >= 0) || !(p->focal_mm >= 0) || !(p->sensor_mm >= 0) ||
+            (p->focal_px > 0 && mm) || (mm && !(p->focal_mm > 0 && p->sensor_mm > 0)) ||
+            !isfinite(p->focal_px + p->focal_mm + p->sensor_mm))
+            return gp__fail(ctx, GP_ERR_INVALID_ARG, p->path,
+                            "gp_fit_run: a focal length in pixels, or in mm with the sensor's "
+                            "width, or none");
+    }
+    size_t combos = gp_chart_combinations(chart), obs_count, max_refs = 0, block_cap;
+    for (int p = 0; p < gp_chart_pages(chart); p++) {
+        size_t nref;
+        (void)gp_chart_page_references(chart, p, &nref);
+        max_refs = nref > max_refs ? nref : max_refs;
+    }
+    if (!gp__size_mul3((size_t)count, combos, 3, &obs_count) ||
+        !gp__size_mul((size_t)count, max_refs + 1, &block_cap))
         return gp__fail(ctx, GP_ERR_LIMIT, NULL, "fit: too many observations");
     gp_fit_result *r = gp__calloc_array(ctx, 1, sizeof *r);
     if (!r)
@@ -423,9 +593,11 @@ gp_fit_run(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos, int c
     r->se = gp__alloc_array(ctx, obs_count, sizeof *r->se);
     r->residual = gp__alloc_array(ctx, combos, sizeof *r->residual);
     r->used = gp__alloc_array(ctx, combos, sizeof *r->used);
+    gp__fit_block_obs *blocks = gp__alloc_array(ctx, block_cap, sizeof *blocks);
+    r->mm_per_px = 25.4 / gp_chart_get_config(chart)->dpi;
     gp_status st = GP_OK;
     if (!scratch || !refs || !scale || !geom || !r->info || !r->mean || !r->se || !r->residual ||
-        !r->used) {
+        !r->used || !blocks) {
         st = GP_ERR_NOMEM;
         goto done;
     }
@@ -452,6 +624,7 @@ gp_fit_run(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos, int c
                           "the light or the camera is not above the print (z must be > 0)");
             goto done;
         }
+        memcpy(info->given, info->view, sizeof info->given);
         info->half_deg = atan(sqrt(geom[i].tan2)) * 180.0 / PI;
     }
 
@@ -464,13 +637,17 @@ gp_fit_run(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos, int c
                       {refs, refs + 3 * (size_t)count},
                       {refs + 6 * (size_t)count, refs + 9 * (size_t)count},
                       scratch,
-                      threads};
+                      threads,
+                      blocks,
+                      0,
+                      block_cap,
+                      geom};
     if ((st = sample_all(ctx, chart, photos, count, &cfg, r, &job)) != GP_OK)
         goto done;
     if ((st = check_coverage(ctx, chart, &cfg, r->info, count)) != GP_OK)
         goto done;
-    if ((st = check_layout(ctx, chart, cfg.layout_name, count, r->mean,
-                           (const double *const *)job.ref_y)) != GP_OK)
+    if (layout_checked && (st = check_layout(ctx, chart, cfg.layout_name, count, r->info, r->mean,
+                                             (const double *const *)job.ref_y)) != GP_OK)
         goto done;
 
     const char *names[GP_FIT_MAX_PHOTOS];
@@ -478,8 +655,13 @@ gp_fit_run(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos, int c
         names[i] = photos[i].path;
     gp__fit_reference_obs white = {job.ref_y[0], job.ref_s[0]};
     gp__fit_reference_obs metal = {job.ref_y[1], job.ref_s[1]};
-    if ((st = gp__fit_scales(ctx, geom, count, &white, &metal, names, scale, &r->white,
-                             &r->metal)) != GP_OK)
+    /* A distant camera sees every block of a kind alike, and their means are the references'
+     * observations; a close one sees each block from its own direction. */
+    bool any_close = false;
+    for (int i = 0; i < count; i++)
+        any_close = any_close || r->info[i].close;
+    if ((st = gp__fit_scales(ctx, geom, count, &white, &metal, blocks, any_close ? job.nblocks : 0,
+                             names, scale, &r->white, &r->metal)) != GP_OK)
         goto done;
 
     /* The gamut's unit: the white reference's mean rho_d becomes cfg.white_rho_d. A common
@@ -510,7 +692,7 @@ gp_fit_run(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos, int c
         goto done;
     if ((st = gp__progress(ctx, "fit", (uint64_t)count, (uint64_t)count + 1)) != GP_OK)
         goto done;
-    st = fit_combinations(ctx, chart, &cfg, count, geom, scale, r->mean, r->se,
+    st = fit_combinations(ctx, chart, &cfg, count, r->info, scale, r->mean, r->se,
                           gp_gamut_samples(r->gamut), r->residual, r->used);
     for (int i = 0; i < count; i++)
         r->clipped += r->info[i].clipped;
@@ -525,6 +707,7 @@ done:
     gp__free(ctx, refs);
     gp__free(ctx, scale);
     gp__free(ctx, geom);
+    gp__free(ctx, blocks);
     if (st != GP_OK) {
         if (st == GP_ERR_NOMEM && !*gp_ctx_last_error(ctx))
             gp__fail(ctx, GP_ERR_NOMEM, NULL, "fit: out of memory");
@@ -537,6 +720,13 @@ done:
     r->mean = r->se = NULL;
     *out = r;
     return GP_OK;
+}
+
+gp_status
+gp_fit_run(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos, int count,
+           const gp_fit_config *config, gp_fit_result **out)
+{
+    return gp__fit_run(ctx, chart, photos, count, config, true, out);
 }
 
 void

@@ -54,19 +54,30 @@ typedef struct gp__fit_reference_obs {
     const double *y, *sigma;
 } gp__fit_reference_obs;
 
+/* One reference block seen in one photo, with its own geometry (a close camera sees each
+ * block from its own direction). */
+typedef struct gp__fit_block_obs {
+    int kind;  /* 0: white ink, 1: bare metal */
+    int photo; /* its index */
+    gp__fit_geom geom;
+    double y[3], sigma[3]; /* per channel; sigma not finite: not seen */
+} gp__fit_block_obs;
+
 /*
  * The photographs' exposure scales, anchored on the reference blocks: the white ink's and the
  * bare metal's Ward parameters (per channel) and one scale per photo other than the first
  * (whose scale is 1) fitted jointly by lmder, so that y = scale[p] * model. The white alone
  * would not do: a scale per photo can bend any one lobe into another, but not two lobes of
- * different roughness at once (docs/calibration.md, "Exposures"). scale[0 .. photos) out.
+ * different roughness at once (docs/calibration.md, "Exposures"). The seed is fitted to
+ * `white` and `metal` seen at geom[p]; the joint solve to them too, or, when nblocks > 0, to
+ * the blocks one by one, each at its own geometry. scale[0 .. photos) out.
  * Errors: GP_ERR_BAD_INPUT (a photo sees neither reference; `names` names it),
  * GP_ERR_NOMEM.
  */
 gp_status gp__fit_scales(gp_ctx *ctx, const gp__fit_geom *geom, int photos,
                          const gp__fit_reference_obs *white, const gp__fit_reference_obs *metal,
-                         const char *const *names, double *scale, gp_ward *white_out,
-                         gp_ward *metal_out);
+                         const gp__fit_block_obs *blocks, size_t nblocks, const char *const *names,
+                         double *scale, gp_ward *white_out, gp_ward *metal_out);
 
 /* ---- homographies and markers (fit_markers.c) ---- */
 
@@ -96,6 +107,15 @@ typedef struct gp__fit_pose {
     double h[9];         /* page pixels to photo pixels */
     double rms_px;       /* the markers' corners' reprojection error, photo pixels */
 } gp__fit_pose;
+
+/* A planar pose from a homography (Zhang 2000, Sec. 3.1): with K = [f 0 cx; 0 f cy; 0 0 1]
+ * (f, cx, cy in photo pixels; cx, cy the photo's centre in pixel-edge coordinates), K^-1 h =
+ * s [r1 r2 t], s taken so that r1 and r2 are unit on average and the page lies in front of the
+ * camera; r1 and r2 orthonormalized symmetrically. The camera's centre -R^T t out, in page
+ * pixels in the page's frame (x along its rows, y down its columns, z into the print: a camera
+ * in front of the print has centre[2] < 0). False if h is degenerate. */
+bool gp__fit_pose_from_homography(const double h[9], double f, double cx, double cy,
+                                  double centre[3]);
 
 /* Finds the markers of any of `page_count` pages in a photo and the homography from that
  * page to the photo. Errors: GP_ERR_BAD_INPUT (fewer than min_markers found, naming `name`),
@@ -144,6 +164,8 @@ double gp__fit_clip_level(const gp_image *photo);
 /* One synthetic photograph. */
 typedef struct gp__synth_config {
     double light[3], view[3]; /* unit directions to the light and the camera, print frame */
+    bool close;               /* view ignored: each point seen from camera (a close camera) */
+    double camera[3];         /* the camera's centre, print frame in page pixels: (x, -y, z) */
     double h[9];              /* page pixels to photo pixels */
     int32_t width, height;    /* the photo */
     double exposure;          /* the photo's scale on radiance per unit irradiance */
@@ -161,6 +183,15 @@ typedef struct gp__synth_config {
  * `fill` of the photo's shorter side at no tilt. */
 void gp__synth_camera(int32_t page_w, int32_t page_h, int32_t photo_w, int32_t photo_h,
                       double tilt_deg, double rotate_deg, double fill, double h[9]);
+/* A pinhole camera at `distance` page diagonals from the page's centre in the unit direction
+ * `view` (print frame), looking at the centre, turned by roll_deg about its axis, its focal
+ * length such that the page's diagonal spans `fill` of the photo's shorter side as seen
+ * straight on from that distance: the homography h (page pixels to photo pixels), the camera's
+ * centre (print frame, page pixels; see gp__synth_config) and the focal length in photo pixels
+ * out. */
+void gp__synth_camera_at(int32_t page_w, int32_t page_h, int32_t photo_w, int32_t photo_h,
+                         const double view[3], double distance, double roll_deg, double fill,
+                         double h[9], double camera[3], double *focal_px);
 /* Renders a photograph of `page` printed with `truth`. Errors: GP_ERR_INVALID_ARG, GP_ERR_LIMIT,
  * GP_ERR_NOMEM. Owned: gp_image_destroy. */
 gp_status gp__synth_photo(gp_ctx *ctx, const gp_gamut *truth, const gp_inkmap *page,
@@ -181,6 +212,10 @@ typedef struct gp__synth_set {
     int supersample;
     int half_float; /* 1: the EXR files in half floats */
     uint64_t seed;
+    double distance; /* a close camera at this many page diagonals (0: a distant camera); the
+                        geometry file gives its focal length, in mm with a 36 mm sensor in the
+                        even photos, in pixels in the odd ones, and geometry-distant.json the
+                        same photos without it */
 } gp__synth_set;
 
 /* The set the round trips use (docs/calibration.md, "Accuracy"): `photos` of the half angles
@@ -189,7 +224,8 @@ typedef struct gp__synth_set {
  * clipped, 2 x 2 samples per pixel, float files. */
 void gp__synth_set_default(gp__synth_set *set, const double *half_deg, int photos);
 /* Writes DIR/photo-PAGE-NN.exr for each page and photo (exposures 2^-2 to 2^2, each camera
- * turned a little) and DIR/geometry.json. Errors: GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_NOMEM. */
+ * turned a little) and DIR/geometry.json (with a close camera, DIR/geometry-distant.json too).
+ * Errors: GP_ERR_INVALID_ARG, GP_ERR_IO, GP_ERR_NOMEM. */
 gp_status gp__synth_chart_photos(gp_ctx *ctx, const gp_chart *chart, const gp_gamut *truth,
                                  const gp__synth_set *set, const char *dir);
 /* The appearance error of `fit` against `truth` (the same grid) under the default viewing
@@ -209,8 +245,15 @@ gp_status gp__fit_geometry_parse(gp_ctx *ctx, const char *name, const uint8_t *d
 /* What the fit knows of one photo. */
 typedef struct gp__fit_photo_info {
     char *path;
-    double light[3], view[3]; /* unit */
-    double half_deg;          /* the half vector's angle from the normal */
+    double light[3], view[3]; /* unit; view from the chart's centre (the pose's, if close) */
+    bool close;               /* the view model: the pose's camera, else a distant one */
+    double given[3];          /* the geometry file's camera direction (unit) */
+    double camera[3];         /* close: the camera's centre, print frame (x, -y, -z) in page px */
+    double focal_px;          /* close: the focal length used */
+    double pose_deg;          /* close: degrees between the pose's direction and `given` */
+    double half_range[2];     /* close: the least and largest half angle over the patches */
+    int32_t page_w, page_h;   /* close: its page's size in pixels */
+    double half_deg;          /* the half vector's angle from the normal (at the centre) */
     int page, markers, markers_on_page;
     double rms_px;    /* the markers' reprojection error */
     double scale;     /* the exposure scale, in the gamut's unit */
@@ -230,6 +273,18 @@ struct gp_fit_result {
     uint16_t *used;           /* per combination: the fewest photos any channel used */
     gp_ward white, metal;     /* the references' fits, in the gamut's unit */
     uint64_t clipped;
+    double mm_per_px; /* the chart's page pixel in mm */
 };
+
+/* gp_fit_run, with the check that the layout's white and metal patches look like its
+ * reference blocks left out when !layout_checked (for the test that measures how much worse a
+ * close camera's photos fit as a distant rig's, which that check refuses). */
+gp_status gp__fit_run(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos, int count,
+                      const gp_fit_config *config, bool layout_checked, gp_fit_result **out);
+
+/* One observation's geometry for photo `info` at page point (x, y) (page pixels): the photo's
+ * light, and its camera's direction (a distant camera) or the direction from the point to the
+ * camera's centre (a close one). False if either is at or below the print. */
+bool gp__fit_geom_at(const gp__fit_photo_info *info, double x, double y, gp__fit_geom *out);
 
 #endif /* GP_FIT_INTERNAL_H */

@@ -4,7 +4,7 @@
  * 8-bit tone-mapped copy of the linear photo, and the homography from the page's pixels to the
  * photo's by a normalized DLT over every found marker's four corners (Hartley and Zisserman
  * 2004, Alg. 4.2). Also the small homography helpers the sampler and the synthetic photographs
- * share.
+ * share, and the camera's pose from a homography and a focal length.
  */
 #include "calibration/fit_internal.h"
 
@@ -139,6 +139,70 @@ gp__homography_fit(size_t n, const double (*src)[2], const double (*dst)[2], dou
         finite = finite && isfinite(h[a]);
     }
     return finite;
+}
+
+bool
+gp__fit_pose_from_homography(const double h[9], double f, double cx, double cy, double centre[3])
+{
+    if (!(f > 0) || !isfinite(f))
+        return false;
+    /* M = K^-1 h, column by column: K^-1 (u, v, w) = ((u - cx w) / f, (v - cy w) / f, w). */
+    double m[3][3];
+    for (int c = 0; c < 3; c++) {
+        double u = h[c], v = h[3 + c], w = h[6 + c];
+        m[c][0] = (u - cx * w) / f;
+        m[c][1] = (v - cy * w) / f;
+        m[c][2] = w;
+    }
+    double n1 = sqrt(m[0][0] * m[0][0] + m[0][1] * m[0][1] + m[0][2] * m[0][2]);
+    double n2 = sqrt(m[1][0] * m[1][0] + m[1][1] * m[1][1] + m[1][2] * m[1][2]);
+    if (!(n1 > 0) || !(n2 > 0) || !isfinite(n1 + n2))
+        return false;
+    /* The page in front of the camera: t's depth positive. */
+    double s = 2.0 / (n1 + n2);
+    if (m[2][2] < 0)
+        s = -s;
+    double r1[3], r2[3], t[3];
+    for (int i = 0; i < 3; i++) {
+        r1[i] = s * m[0][i];
+        r2[i] = s * m[1][i];
+        t[i] = s * m[2][i];
+    }
+    /* An orthonormal pair near r1 and r2 and symmetric in them (the noise of the corners makes
+     * them neither unit nor orthogonal): their bisector a and difference b, b made orthogonal
+     * to a, and the pair at 45 degrees on either side of a. */
+    double a[3], b[3], na = 0, ab = 0, nb = 0;
+    for (int i = 0; i < 3; i++) {
+        a[i] = r1[i] + r2[i];
+        na += a[i] * a[i];
+    }
+    na = sqrt(na);
+    if (!(na > 0))
+        return false;
+    for (int i = 0; i < 3; i++) {
+        a[i] /= na;
+        b[i] = r1[i] - r2[i];
+        ab += a[i] * b[i];
+    }
+    for (int i = 0; i < 3; i++) {
+        b[i] -= ab * a[i];
+        nb += b[i] * b[i];
+    }
+    nb = sqrt(nb);
+    if (!(nb > 0))
+        return false;
+    na = 1;
+    for (int i = 0; i < 3; i++) {
+        r1[i] = (a[i] / na + b[i] / nb) / sqrt(2.0);
+        r2[i] = (a[i] / na - b[i] / nb) / sqrt(2.0);
+    }
+    double r3[3] = {r1[1] * r2[2] - r1[2] * r2[1], r1[2] * r2[0] - r1[0] * r2[2],
+                    r1[0] * r2[1] - r1[1] * r2[0]};
+    /* centre = -R^T t, the columns of R being r1, r2, r3. */
+    centre[0] = -(r1[0] * t[0] + r1[1] * t[1] + r1[2] * t[2]);
+    centre[1] = -(r2[0] * t[0] + r2[1] * t[1] + r2[2] * t[2]);
+    centre[2] = -(r3[0] * t[0] + r3[1] * t[1] + r3[2] * t[2]);
+    return isfinite(centre[0]) && isfinite(centre[1]) && isfinite(centre[2]);
 }
 
 /* ---- the markers ---- */

@@ -155,6 +155,39 @@ entry_directions(json_object *e, double light[3], double view[3], const char **w
     return true;
 }
 
+/* One entry's optional focal length: "focal_length_px", or "focal_length_mm" with
+ * "sensor_width_mm"; the reason into why on failure. */
+static bool
+entry_focal(json_object *e, gp_fit_photo *out, const char **why)
+{
+    json_object *v;
+    out->focal_px = out->focal_mm = out->sensor_mm = 0;
+    bool px = json_object_object_get_ex(e, "focal_length_px", &v);
+    bool mm = json_object_object_get_ex(e, "focal_length_mm", &v);
+    bool sensor = json_object_object_get_ex(e, "sensor_width_mm", &v);
+    if (px && (mm || sensor)) {
+        *why = "\"focal_length_px\" and \"focal_length_mm\": give one";
+        return false;
+    }
+    if (px &&
+        (!get_number(e, "focal_length_px", 1, 1e7, &out->focal_px) || !(out->focal_px >= 1))) {
+        *why = "\"focal_length_px\" outside 1-1e7";
+        return false;
+    }
+    if (mm != sensor) {
+        *why = "\"focal_length_mm\" needs \"sensor_width_mm\" (the sensor's width, which the "
+               "photo's full width spans) and the other way round";
+        return false;
+    }
+    if (mm && (!get_number(e, "focal_length_mm", 1, 5000, &out->focal_mm) ||
+               !get_number(e, "sensor_width_mm", 1, 500, &out->sensor_mm) ||
+               !(out->focal_mm >= 1) || !(out->sensor_mm >= 1))) {
+        *why = "\"focal_length_mm\" outside 1-5000 or \"sensor_width_mm\" outside 1-500";
+        return false;
+    }
+    return true;
+}
+
 /* Each photo's directions from the parsed geometry file (consumed). */
 static gp_status
 geometry_entries(gp_ctx *ctx, const char *path, json_object *root, const char *const *paths,
@@ -194,13 +227,9 @@ geometry_entries(gp_ctx *ctx, const char *path, json_object *root, const char *c
             break;
         }
         const char *why = "";
-        json_object *entry = json_object_array_get_idx(list, found), *focal;
-        if (json_object_object_get_ex(entry, "focal_length_mm", &focal))
-            gp__warn(ctx, path,
-                     "photos[%zu] ('%s'): focal_length_mm is not used yet: the fit takes one "
-                     "camera direction for the whole chart (a distant camera)",
-                     found, base_name(paths[i]));
-        if (!entry_directions(entry, out[i].light, out[i].view, &why))
+        json_object *entry = json_object_array_get_idx(list, found);
+        if (!entry_directions(entry, out[i].light, out[i].view, &why) ||
+            !entry_focal(entry, &out[i], &why))
             st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "photos[%zu] ('%s'): %s", found,
                           base_name(paths[i]), why);
     }
@@ -278,12 +307,29 @@ write_report(FILE *fp, const gp_fit_result *r, const char *layout_path, json_obj
         gp__json_string(fp, p->path);
         fprintf(fp,
                 ", \"page\": %d, \"markers_found\": %d, \"markers_on_page\": %d, "
-                "\"marker_rms_px\": %.3f, \"light\": [%.6f, %.6f, %.6f], \"camera\": [%.6f, "
-                "%.6f, %.6f], \"half_angle_deg\": %.3f, \"exposure_scale\": %.6g, "
-                "\"patches_sampled\": %zu, \"samples_clipped\": %llu}%s\n",
-                p->page + 1, p->markers, p->markers_on_page, p->rms_px, p->light[0], p->light[1],
-                p->light[2], p->view[0], p->view[1], p->view[2], p->half_deg, p->scale, p->patches,
-                (unsigned long long)p->clipped, i + 1 < r->photos ? "," : "");
+                "\"marker_rms_px\": %.3f, \"view_model\": \"%s\", \"light\": [%.6f, %.6f, "
+                "%.6f], \"camera\": [%.6f, %.6f, %.6f], ",
+                p->page + 1, p->markers, p->markers_on_page, p->rms_px,
+                p->close ? "pose" : "distant", p->light[0], p->light[1], p->light[2], p->view[0],
+                p->view[1], p->view[2]);
+        if (p->close) {
+            /* From the page's centre, in mm. */
+            double c[3] = {(p->camera[0] - 0.5 * p->page_w) * r->mm_per_px,
+                           (p->camera[1] + 0.5 * p->page_h) * r->mm_per_px,
+                           p->camera[2] * r->mm_per_px};
+            fprintf(fp,
+                    "\"camera_given\": [%.6f, %.6f, %.6f], \"pose_off_deg\": %.2f, "
+                    "\"focal_length_px\": %.1f, \"camera_mm\": [%.1f, %.1f, %.1f], "
+                    "\"distance_mm\": %.1f, \"half_angle_range_deg\": [%.3f, %.3f], ",
+                    p->given[0], p->given[1], p->given[2], p->pose_deg, p->focal_px, c[0], c[1],
+                    c[2], sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]), p->half_range[0],
+                    p->half_range[1]);
+        }
+        fprintf(fp,
+                "\"half_angle_deg\": %.3f, \"exposure_scale\": %.6g, \"patches_sampled\": %zu, "
+                "\"samples_clipped\": %llu}%s\n",
+                p->half_deg, p->scale, p->patches, (unsigned long long)p->clipped,
+                i + 1 < r->photos ? "," : "");
     }
     fprintf(fp, "  ],\n  \"references\": {\"white\": ");
     write_ward(fp, &r->white);

@@ -1,10 +1,11 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * Synthetic photographs of a chart page for the fit's tests and its round-trip bench: the page's
- * ink map on a "true" gamut, lit by a distant light and seen by a distant camera (per pixel the
- * multilinear blend of its ink's Ward BRDFs times cos(theta_i)), through a camera homography
- * (perspective), blurred, with an exposure, photon and read noise and a fraction of clipped
- * pixels. Private: not a simulation of a real camera, only of what the fit must survive.
+ * ink map on a "true" gamut, lit by a distant light and seen by a distant camera or a close
+ * one, which sees each point from its own direction (per pixel the multilinear blend of its
+ * ink's Ward BRDFs times cos(theta_i)), through a camera homography (perspective), blurred, with an
+ * exposure, photon and read noise and a fraction of clipped pixels. Private: not a simulation of a
+ * real camera, only of what the fit must survive.
  */
 #include "calibration/fit_internal.h"
 
@@ -18,11 +19,13 @@
  * row of patches). */
 #define CACHE_SIZE 1024
 
-/* One cached ink's radiance. */
+/* One cached ink's radiance (a distant camera), or its blend (a close one, which sees each
+ * point from its own direction). */
 typedef struct cache_entry {
     uint32_t key; /* the ink's four bytes, with bit 32 unused: valid is separate */
     bool valid;
     float rgb[3];
+    gp_blend blend;
 } cache_entry;
 
 /* splitmix64: a counter-based generator, so each pixel's noise depends on its position alone,
@@ -65,6 +68,21 @@ ink_radiance(const gp_gamut *truth, const uint8_t ink[4], const double l[3], con
             sum[c] += b.weight[k] * gp_ward_eval(&s[b.index[k]], c, l, v);
     for (int c = 0; c < 3; c++)
         rgb[c] = (float)(sum[c] * (l[2] > 0 ? l[2] : 0));
+}
+
+/* The radiance per unit irradiance of a blend under light l, seen from v. */
+static void
+blend_radiance(const gp_gamut *truth, const gp_blend *b, const double l[3], const double v[3],
+               double rgb[3])
+{
+    const gp_ward *s = gp_gamut_samples_const(truth);
+    rgb[0] = rgb[1] = rgb[2] = 0;
+    for (int k = 0; k < b->count; k++)
+        if (b->weight[k] != 0)
+            for (int c = 0; c < 3; c++)
+                rgb[c] += b->weight[k] * gp_ward_eval(&s[b->index[k]], c, l, v);
+    for (int c = 0; c < 3; c++)
+        rgb[c] *= l[2] > 0 ? l[2] : 0;
 }
 
 /* One pass of a Gaussian blur along x (step 1) or y: from `in` into `out`, edges clamped. */
@@ -147,6 +165,55 @@ gp__synth_camera(int32_t page_w, int32_t page_h, int32_t photo_w, int32_t photo_
         h[i] *= s;
 }
 
+void
+gp__synth_camera_at(int32_t page_w, int32_t page_h, int32_t photo_w, int32_t photo_h,
+                    const double view[3], double distance, double roll_deg, double fill,
+                    double h[9], double camera[3], double *focal_px)
+{
+    /* In the page's frame (x along its rows, y down its columns, z into the print): the camera
+     * at C = centre + D v' (v' the view turned over: (vx, -vy, -vz)), its axis z_c toward the
+     * centre, its y_c the page's y made orthogonal to z_c, x_c = y_c x z_c, then turned by the
+     * roll about z_c. R's rows are x_c, y_c, z_c; t = -R C; H = K [r1 r2 t]. */
+    double diag = hypot(page_w, page_h), dist = distance * diag;
+    double n = sqrt(view[0] * view[0] + view[1] * view[1] + view[2] * view[2]);
+    double vp[3] = {view[0] / n, -view[1] / n, -view[2] / n};
+    double C[3] = {0.5 * page_w + dist * vp[0], 0.5 * page_h + dist * vp[1], dist * vp[2]};
+    double z[3] = {-vp[0], -vp[1], -vp[2]};
+    double y[3] = {-z[1] * z[0], 1.0 - z[1] * z[1], -z[1] * z[2]}, ny = 0;
+    for (int i = 0; i < 3; i++)
+        ny += y[i] * y[i];
+    ny = sqrt(ny);
+    for (int i = 0; i < 3; i++)
+        y[i] /= ny;
+    double x[3] = {y[1] * z[2] - y[2] * z[1], y[2] * z[0] - y[0] * z[2], y[0] * z[1] - y[1] * z[0]};
+    double cr = cos(roll_deg * PI / 180), sr = sin(roll_deg * PI / 180), xr[3], yr[3];
+    for (int i = 0; i < 3; i++) {
+        xr[i] = cr * x[i] + sr * y[i];
+        yr[i] = -sr * x[i] + cr * y[i];
+    }
+    const double *R[3] = {xr, yr, z};
+    double t[3];
+    for (int r = 0; r < 3; r++)
+        t[r] = -(R[r][0] * C[0] + R[r][1] * C[1] + R[r][2] * C[2]);
+    double f = fill * dist * (photo_w < photo_h ? photo_w : photo_h) / diag;
+    double cx = 0.5 * photo_w, cy = 0.5 * photo_h;
+    /* Columns of [r1 r2 t]: r1 = R e_x, r2 = R e_y. */
+    double col[3][3] = {
+        {R[0][0], R[1][0], R[2][0]}, {R[0][1], R[1][1], R[2][1]}, {t[0], t[1], t[2]}};
+    for (int c = 0; c < 3; c++) {
+        h[c] = f * col[c][0] + cx * col[c][2];
+        h[3 + c] = f * col[c][1] + cy * col[c][2];
+        h[6 + c] = col[c][2];
+    }
+    double s = 1.0 / h[8];
+    for (int i = 0; i < 9; i++)
+        h[i] *= s;
+    camera[0] = C[0];
+    camera[1] = -C[1];
+    camera[2] = -C[2];
+    *focal_px = f;
+}
+
 gp_status
 gp__synth_photo(gp_ctx *ctx, const gp_gamut *truth, const gp_inkmap *page,
                 const gp__synth_config *cfg, gp_image **out)
@@ -189,10 +256,28 @@ gp__synth_photo(gp_ctx *ctx, const gp_gamut *truth, const gp_inkmap *page,
                         if (!e->valid || e->key != key) {
                             e->key = key;
                             e->valid = true;
-                            ink_radiance(truth, q, cfg->light, cfg->view, e->rgb);
+                            if (cfg->close) {
+                                float f[4] = {q[0], q[1], q[2], q[3]};
+                                gp_gamut_blend(truth, f, &e->blend);
+                            } else {
+                                ink_radiance(truth, q, cfg->light, cfg->view, e->rgb);
+                            }
                         }
-                        for (int c = 0; c < 3; c++)
-                            acc[c] += e->rgb[c];
+                        if (cfg->close) {
+                            /* This point's own view: toward the camera's centre. */
+                            double d[3] = {cfg->camera[0] - px, cfg->camera[1] + py,
+                                           cfg->camera[2]},
+                                   rgb[3];
+                            double dn = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+                            for (int c = 0; c < 3; c++)
+                                d[c] /= dn;
+                            blend_radiance(truth, &e->blend, cfg->light, d, rgb);
+                            for (int c = 0; c < 3; c++)
+                                acc[c] += rgb[c];
+                        } else {
+                            for (int c = 0; c < 3; c++)
+                                acc[c] += e->rgb[c];
+                        }
                     }
                 float *o = im->rgb + ((size_t)y * (size_t)w + (size_t)x) * 3;
                 for (int c = 0; c < 3; c++)
@@ -226,22 +311,34 @@ gp__synth_photo(gp_ctx *ctx, const gp_gamut *truth, const gp_inkmap *page,
     return GP_OK;
 }
 
+/* The sensor width the close camera's even entries give (a full-frame camera's). */
+#define SYNTH_SENSOR_MM 36.0
+
 /* Writes one entry of the geometry file: even photos by scenario and half angle, odd ones by
- * their directions, so that both forms are read. */
+ * their directions, so that both forms are read (a close camera's all by their directions: its
+ * light is not the scenario's); with focal_px > 0, the focal length too (in mm on a full-frame
+ * sensor in the even ones, in pixels in the odd ones). */
 static void
 geometry_entry(FILE *fp, const char *file, int i, double half_deg, double view_deg,
-               const double l[3], const double v[3], bool last)
+               const double l[3], const double v[3], bool close, double focal_px, int32_t width,
+               bool last)
 {
-    if (i % 2 == 0)
+    if (i % 2 == 0 && !close)
         fprintf(fp,
                 "    {\"file\": \"%s\", \"scenario\": \"light\", \"half_angle_deg\": %.17g, "
-                "\"view_angle_deg\": %.17g}%s\n",
-                file, half_deg, view_deg, last ? "" : ",");
+                "\"view_angle_deg\": %.17g",
+                file, half_deg, view_deg);
     else
         fprintf(fp,
                 "    {\"file\": \"%s\", \"light\": [%.17g, %.17g, %.17g], \"camera\": [%.17g, "
-                "%.17g, %.17g]}%s\n",
-                file, l[0], l[1], l[2], v[0], v[1], v[2], last ? "" : ",");
+                "%.17g, %.17g]",
+                file, l[0], l[1], l[2], v[0], v[1], v[2]);
+    if (focal_px > 0 && i % 2 == 0)
+        fprintf(fp, ", \"focal_length_mm\": %.17g, \"sensor_width_mm\": %g",
+                focal_px * SYNTH_SENSOR_MM / width, SYNTH_SENSOR_MM);
+    else if (focal_px > 0)
+        fprintf(fp, ", \"focal_length_px\": %.17g", focal_px);
+    fprintf(fp, "}%s\n", last ? "" : ",");
 }
 
 void
@@ -269,9 +366,17 @@ gp__synth_chart_photos(gp_ctx *ctx, const gp_chart *chart, const gp_gamut *truth
     char path[4096];
     int pages = gp_chart_pages(chart);
     snprintf(path, sizeof path, "%s/geometry.json", dir);
-    FILE *geo = fopen(path, "w");
+    FILE *geo = fopen(path, "w"), *far = NULL;
     if (!geo)
         return gp__fail(ctx, GP_ERR_IO, path, "cannot create");
+    if (set->distance > 0) {
+        snprintf(path, sizeof path, "%s/geometry-distant.json", dir);
+        if (!(far = fopen(path, "w"))) {
+            fclose(geo);
+            return gp__fail(ctx, GP_ERR_IO, path, "cannot create");
+        }
+        fprintf(far, "{\n  \"photos\": [\n");
+    }
     fprintf(geo, "{\n  \"photos\": [\n");
     gp_status st = GP_OK;
     for (int page = 0; page < pages && st == GP_OK; page++) {
@@ -290,9 +395,30 @@ gp__synth_chart_photos(gp_ctx *ctx, const gp_chart *chart, const gp_gamut *truth
             c.height = (int32_t)lrint(ph * set->scale * 1.15);
             /* The camera where the geometry says it is (tilted by the view angle), turned a
              * little differently in each photo. */
-            double turn = 8.0 * (uniform01(key * 7 + 1) - 0.5);
-            gp__synth_camera(pw, ph, c.width, c.height, set->view_deg * set->tilt_fraction, turn,
-                             0.85, c.h);
+            double turn = 8.0 * (uniform01(key * 7 + 1) - 0.5), focal = 0;
+            if (set->distance > 0) {
+                /* A close camera, where the geometry says it is, seeing each point from its
+                 * own direction; the page's near side nearer, so less of the frame filled. */
+                gp__synth_camera_at(pw, ph, c.width, c.height, c.view, set->distance, turn, 0.7,
+                                    c.h, c.camera, &focal);
+                c.close = true;
+                /* The light where the patches' centre sees half angle h (as a user aims it at
+                 * the middle of the patches, not at the page's): in the plane of the normal and
+                 * that centre's view, at 2 h less the view's polar angle. */
+                const gp_chart_grid *grid = gp_chart_page_grid(chart, page);
+                double patch = gp_chart_get_config(chart)->patch_px;
+                double gx = grid->x + 0.5 * patch * grid->columns;
+                double gy = grid->y + 0.5 * patch * grid->rows;
+                double d[3] = {c.camera[0] - gx, c.camera[1] + gy, c.camera[2]};
+                double theta = atan2(hypot(d[0], d[1]), d[2]), phi = atan2(d[1], d[0]);
+                double tl = 2 * h * PI / 180 - theta;
+                c.light[0] = sin(tl) * cos(phi);
+                c.light[1] = sin(tl) * sin(phi);
+                c.light[2] = cos(tl);
+            } else {
+                gp__synth_camera(pw, ph, c.width, c.height, set->view_deg * set->tilt_fraction,
+                                 turn, 0.85, c.h);
+            }
             c.exposure = exp2(4.0 * (uniform01(key * 7 + 2) - 0.5));
             c.photons = set->photons / c.exposure;
             c.read_noise = set->read_noise * c.exposure;
@@ -310,14 +436,23 @@ gp__synth_chart_photos(gp_ctx *ctx, const gp_chart *chart, const gp_gamut *truth
             wo.exr_half = set->half_float;
             st = gp_image_write(ctx, photo, path, &wo);
             gp_image_destroy(photo);
-            geometry_entry(geo, file, i, h, set->view_deg, c.light, c.view,
-                           page == pages - 1 && i == set->photos - 1);
+            bool last = page == pages - 1 && i == set->photos - 1;
+            geometry_entry(geo, file, i, h, set->view_deg, c.light, c.view, c.close, focal, c.width,
+                           last);
+            if (far)
+                geometry_entry(far, file, i, h, set->view_deg, c.light, c.view, true, 0, c.width,
+                               last);
         }
         gp_inkmap_destroy(map);
     }
     fprintf(geo, "  ]\n}\n");
     if (fclose(geo) != 0 && st == GP_OK)
         st = gp__fail(ctx, GP_ERR_IO, dir, "cannot write geometry.json");
+    if (far) {
+        fprintf(far, "  ]\n}\n");
+        if (fclose(far) != 0 && st == GP_OK)
+            st = gp__fail(ctx, GP_ERR_IO, dir, "cannot write geometry-distant.json");
+    }
     return st;
 }
 

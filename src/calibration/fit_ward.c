@@ -39,6 +39,20 @@ gp__fit_geom_from(const double l[3], const double v[3], gp__fit_geom *out)
     return true;
 }
 
+bool
+gp__fit_geom_at(const gp__fit_photo_info *info, double x, double y, gp__fit_geom *out)
+{
+    if (!info->close)
+        return gp__fit_geom_from(info->light, info->view, out);
+    double v[3] = {info->camera[0] - x, info->camera[1] + y, info->camera[2]};
+    double n = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (!(n > 0))
+        return false;
+    for (int i = 0; i < 3; i++)
+        v[i] /= n;
+    return gp__fit_geom_from(info->light, v, out);
+}
+
 void
 gp__fit_polar(double theta_deg, double d[3])
 {
@@ -208,12 +222,12 @@ gp__ward_fit_channel(const gp__fit_geom *g, const double *y, const double *sigma
 typedef struct scale_obs {
     int kind, photo, ch;
     double y, w; /* w = 1 / sigma */
+    const gp__fit_geom *g;
 } scale_obs;
 
 /* The joint problem: x = 2 references x 3 channels x (ln rho_d, ln rho_s, ln alpha), then
  * ln scale of photos 1 .. photos - 1. */
 typedef struct scale_job {
-    const gp__fit_geom *geom;
     const scale_obs *obs;
     int photos;
 } scale_job;
@@ -227,7 +241,7 @@ scale_fcn(void *p, int m, int n, const double *x, double *fvec, double *fjac, in
             memset(fjac + (size_t)j * (size_t)ldfjac, 0, (size_t)m * sizeof *fjac);
     for (int i = 0; i < m; i++) {
         const scale_obs *o = &job->obs[i];
-        const gp__fit_geom *g = &job->geom[o->photo];
+        const gp__fit_geom *g = o->g;
         int base = (o->kind * 3 + o->ch) * 3;
         double d = exp(x[base]), s = exp(x[base + 1]), alpha = exp(x[base + 2]);
         double a2 = alpha * alpha, e = exp(-g->tan2 / a2) / a2;
@@ -400,10 +414,18 @@ seed_scales(const gp__fit_geom *geom, int photos, const gp__fit_reference_obs *r
     return true;
 }
 
+/* Whether block b's channel ch is usable. */
+static bool
+block_usable(const gp__fit_block_obs *b, int ch)
+{
+    return b->sigma[ch] > 0 && isfinite(b->sigma[ch]) && isfinite(b->y[ch]) && b->photo >= 0;
+}
+
 gp_status
 gp__fit_scales(gp_ctx *ctx, const gp__fit_geom *geom, int photos,
                const gp__fit_reference_obs *white, const gp__fit_reference_obs *metal,
-               const char *const *names, double *scale, gp_ward *white_out, gp_ward *metal_out)
+               const gp__fit_block_obs *blocks, size_t nblocks, const char *const *names,
+               double *scale, gp_ward *white_out, gp_ward *metal_out)
 {
     if (photos < 1 || photos > GP__FIT_MAX_PHOTOS)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "fit: %d photographs (1 to %d)", photos,
@@ -430,13 +452,19 @@ gp__fit_scales(gp_ctx *ctx, const gp__fit_geom *geom, int photos,
 
     /* The joint solve. */
     size_t m = 0;
-    for (int kind = 0; kind < 2; kind++)
-        for (int p = 0; p < photos; p++)
-            for (int ch = 0; ch < 3; ch++) {
-                double s = refs[kind]->sigma[p * 3 + ch];
-                if (s > 0 && isfinite(s) && isfinite(refs[kind]->y[p * 3 + ch]))
-                    m++;
-            }
+    if (nblocks > 0) {
+        for (size_t b = 0; b < nblocks; b++)
+            for (int ch = 0; ch < 3; ch++)
+                m += blocks[b].photo < photos && block_usable(&blocks[b], ch);
+    } else {
+        for (int kind = 0; kind < 2; kind++)
+            for (int p = 0; p < photos; p++)
+                for (int ch = 0; ch < 3; ch++) {
+                    double s = refs[kind]->sigma[p * 3 + ch];
+                    if (s > 0 && isfinite(s) && isfinite(refs[kind]->y[p * 3 + ch]))
+                        m++;
+                }
+    }
     int n = 18 + photos - 1;
     size_t fjac_count;
     scale_obs *obs = gp__alloc_array(ctx, m ? m : 1, sizeof *obs);
@@ -455,13 +483,22 @@ gp__fit_scales(gp_ctx *ctx, const gp__fit_geom *geom, int photos,
         goto done;
     }
     size_t i = 0;
-    for (int kind = 0; kind < 2; kind++)
-        for (int p = 0; p < photos; p++)
-            for (int ch = 0; ch < 3; ch++) {
-                double s = refs[kind]->sigma[p * 3 + ch], y = refs[kind]->y[p * 3 + ch];
-                if (s > 0 && isfinite(s) && isfinite(y))
-                    obs[i++] = (scale_obs){kind, p, ch, y, 1.0 / s};
-            }
+    if (nblocks > 0) {
+        for (size_t b = 0; b < nblocks; b++)
+            for (int ch = 0; ch < 3; ch++)
+                if (blocks[b].photo < photos && block_usable(&blocks[b], ch))
+                    obs[i++] =
+                        (scale_obs){blocks[b].kind != 0,       blocks[b].photo, ch, blocks[b].y[ch],
+                                    1.0 / blocks[b].sigma[ch], &blocks[b].geom};
+    } else {
+        for (int kind = 0; kind < 2; kind++)
+            for (int p = 0; p < photos; p++)
+                for (int ch = 0; ch < 3; ch++) {
+                    double s = refs[kind]->sigma[p * 3 + ch], y = refs[kind]->y[p * 3 + ch];
+                    if (s > 0 && isfinite(s) && isfinite(y))
+                        obs[i++] = (scale_obs){kind, p, ch, y, 1.0 / s, &geom[p]};
+                }
+    }
     for (int kind = 0; kind < 2; kind++)
         for (int ch = 0; ch < 3; ch++) {
             int base = (kind * 3 + ch) * 3;
@@ -472,7 +509,7 @@ gp__fit_scales(gp_ctx *ctx, const gp__fit_geom *geom, int photos,
     for (int p = 1; p < photos; p++)
         x[18 + p - 1] = log(scale[p]);
     if ((size_t)n <= m && m <= (size_t)INT32_MAX && lwa <= (size_t)INT32_MAX) {
-        scale_job job = {geom, obs, photos};
+        scale_job job = {obs, photos};
         (void)lmder1(scale_fcn, &job, (int)m, n, x, fvec, fjac, (int)m, LM_TOL, ipvt, wa, (int)lwa);
         bool finite = true;
         for (int j = 0; j < n; j++)
