@@ -9,9 +9,10 @@
  *   bench_calibration compare TRUE.csv FIT.csv
  *   bench_calibration unchecked CHART.json TRUE.csv GEOM.json PHOTO...
  *
- * `--close D` puts the camera at D page diagonals, each pixel seen from its own direction (and
- * writes geometry-distant.json beside geometry.json: the same photos without the focal
- * length). `unchecked` fits the photos without the layout check, which refuses a close
+ * `--close D` puts the camera at D page diagonals, each pixel seen from its own direction, the
+ * near-mirror photos aimed at the grid's four quarters in turn (close_halves; --photos up to
+ * 24), and writes geometry-distant.json beside geometry.json: the same photos without the
+ * focal length. `unchecked` fits the photos without the layout check, which refuses a close
  * camera's photos fitted as a distant rig's, and prints the error against the truth.
  */
 #include "calibration/fit_internal.h"
@@ -24,6 +25,10 @@
  * advises; the first N are used. */
 static const double halves[] = {0,  0.6, 1.3, 2.1, 3,  4.2, 5.6, 7.5, 10,
                                 14, 20,  28,  38,  45, 0.3, 1.7, 2.6, 6.5};
+/* A close camera's (--close): its mirror is a spot on the chart, so the near ones come four
+ * times, aimed in turn at the grid's four quarters (gp__synth_set.spot_spread). */
+static const double close_halves[] = {0, 0, 0, 0, 0.8, 0.8, 0.8, 0.8, 1.8, 1.8, 1.8, 1.8,
+                                      3, 3, 3, 3, 4.2, 5.6, 7.5, 10,  14,  20,  28,  38};
 
 static int
 usage(void)
@@ -62,12 +67,16 @@ main(int argc, char **argv)
                 set.scale = atof(argv[++i]);
             else if (strcmp(argv[i], "--half") == 0)
                 set.half_float = 1;
-            else if (strcmp(argv[i], "--close") == 0 && i + 1 < argc)
+            else if (strcmp(argv[i], "--close") == 0 && i + 1 < argc) {
                 set.distance = atof(argv[++i]);
-            else
+                set.half_deg = close_halves;
+                set.spot_spread = 0.25;
+            } else
                 return usage();
         }
-        if (set.photos < 6 || set.photos > (int)(sizeof halves / sizeof halves[0]))
+        int most = set.distance > 0 ? (int)(sizeof close_halves / sizeof close_halves[0])
+                                    : (int)(sizeof halves / sizeof halves[0]);
+        if (set.photos < 6 || set.photos > most)
             return usage();
         gp_chart *chart = NULL;
         gp_gamut *truth = NULL;

@@ -14,7 +14,9 @@
 # OUT_DIR (the photos are half-float EXR) and 4 minutes on two cores.
 #   bench/calibration_roundtrip.sh OUT_DIR [LEVELS] [--close D]
 # --close D: the camera at D page diagonals (1.37: an A4 chart from 50 cm), each pixel seen from
-# its own direction, the geometry file giving its focal length; after the fit with the pose,
+# its own direction, the geometry file giving its focal length, 24 photos (the mirror is a spot
+# on the chart: the 16 near it are aimed at the grid's quarters in turn); after the fit with the
+# pose,
 # the same photos are fitted as a distant rig (geometry-distant.json): `fit` refuses them (the
 # layout check), so they are fitted without that check and its error printed as
 #   as a distant rig: median relative N% ...
@@ -26,8 +28,10 @@ bench=${GP_BENCH:-build/bench/bench_calibration}
 out=${1:?usage: bench/calibration_roundtrip.sh OUT_DIR [LEVELS] [--close D]}
 levels=${2:-16}
 close=()
+photos=13
 if [ "${3:-}" = --close ]; then
   close=(--close "${4:?--close needs a distance in page diagonals}")
+  photos=24
 fi
 mkdir -p "$out"
 
@@ -43,7 +47,7 @@ PARAMS
 
 # The chart: 10 px patches at 300 dpi keep all 65,536 combinations on one A4 page.
 "$gp" chart --quiet -o "$out/chart.tif" --levels "$levels" --patch-px 10 --dpi 300
-"$bench" photos "$out/chart-layout.json" "$out/true.csv" "$out" --photos 13 --scale 1.0 --half \
+"$bench" photos "$out/chart-layout.json" "$out/true.csv" "$out" --photos "$photos" --scale 1.0 --half \
   "${close[@]}"
 
 start=$(date +%s.%N)

@@ -270,6 +270,21 @@ gpt_cli(const char *args)
 }
 
 int
+gpt_clif(const char *fmt, ...)
+{
+    static char args[16384];
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(args, sizeof args, fmt, ap);
+    va_end(ap);
+    if (n < 0 || (size_t)n >= sizeof args) {
+        fprintf(stderr, "gpt_clif: the command is longer than %zu bytes\n", sizeof args);
+        abort();
+    }
+    return gpt_cli(args);
+}
+
+int
 gpt_cli_timed(int seconds, const char *args)
 {
     char out_path[1100], err_path[1100];

@@ -109,6 +109,8 @@ const char *gpt_tmp(const char *name);
 /* Runs the glossprint command with `args` (a shell-quoted string) and returns its exit code;
  * its standard output and error are kept in the buffers returned below. */
 int gpt_cli(const char *args);
+/* gpt_cli on the arguments printf formats from `fmt` (at most 16 KiB; longer aborts). */
+int gpt_clif(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 /* As gpt_cli, killed after `seconds` (0: no limit); a killed run returns -1. */
 int gpt_cli_timed(int seconds, const char *args);
 const char *gpt_cli_stdout(void);

@@ -24,8 +24,8 @@ small_chart(gp_ctx *ctx)
     c.levels = 5;
     c.patch_px = 8;
     c.dpi = 300;
-    c.sheet_w_mm = 40;
-    c.sheet_h_mm = 30;
+    c.sheet_w_mm = 48;
+    c.sheet_h_mm = 36;
     c.marker_mm = 6;
     gp_chart *chart;
     GPT_OK(gp_chart_create(ctx, &c, &chart));
@@ -294,8 +294,8 @@ GP_TEST(bad_configurations)
     GPT_CHECK(strstr(gpt_last_message(), "cannot hold") != NULL);
     /* more pages than tag36h11 has ids for */
     c = (gp_chart_config)GP_CHART_INIT;
-    c.sheet_w_mm = 40;
-    c.sheet_h_mm = 40;
+    c.sheet_w_mm = 36;
+    c.sheet_h_mm = 36;
     c.marker_mm = 4;
     GPT_CHECK(gp_chart_create(ctx, &c, &chart) == GP_ERR_INVALID_ARG);
     GPT_CHECK(strstr(gpt_last_message(), "ids of tag36h11") != NULL);
@@ -315,7 +315,7 @@ GP_TEST(command)
     char args[2048], out[512];
     snprintf(out, sizeof out, "%s", gpt_tmp("chart.tif"));
     snprintf(args, sizeof args,
-             "chart -o %s --levels 5 --patch-px 8 --dpi 300 --sheet 40x30 --marker-mm 6 "
+             "chart -o %s --levels 5 --patch-px 8 --dpi 300 --sheet 48x36 --marker-mm 6 "
              "--separate %s",
              out, gpt_tmp("chart.pdf"));
     GPT_CHECK_MSG(gpt_cli(args) == 0, "%s", gpt_cli_stderr());

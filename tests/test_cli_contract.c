@@ -6,7 +6,6 @@
 #include "gptest.h"
 #include "image/image.h"
 
-#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -23,19 +22,6 @@
 #ifndef UNDER_ASAN
 #define UNDER_ASAN 0
 #endif
-
-static int run(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-
-static int
-run(const char *fmt, ...)
-{
-    char cmd[16384];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(cmd, sizeof cmd, fmt, ap);
-    va_end(ap);
-    return gpt_cli(cmd);
-}
 
 /* Runs the command under a shell prefix (ulimit ...); its exit code, stderr in err.txt. */
 static int
@@ -141,8 +127,8 @@ GP_TEST(out_of_memory_names_the_file)
     const char *hdr = gpt_data("hdri/city.exr");
     char inks[1024];
     snprintf(inks, sizeof inks, "%s", gpt_tmp("c.tif"));
-    GPT_REQUIRE(run("print '%s' -o '%s' -q --frames 8 --iterations 1", hdr, inks) == 0);
-    GPT_REQUIRE(run("gamut virtual -o '%s'", gpt_tmp("g.csv")) == 0);
+    GPT_REQUIRE(gpt_clif("print '%s' -o '%s' -q --frames 8 --iterations 1", hdr, inks) == 0);
+    GPT_REQUIRE(gpt_clif("gamut virtual -o '%s'", gpt_tmp("g.csv")) == 0);
     char cmds[8][4096];
     snprintf(cmds[0], 4096, "info '%s'", hdr);
     snprintf(cmds[1], 4096, "convert '%s' '%s'", hdr, gpt_tmp("x.pfm"));
@@ -174,14 +160,14 @@ GP_TEST(out_of_memory_names_the_file)
 GP_TEST(empty_output_name_is_a_usage_error)
 {
     const char *in = small_input();
-    GPT_CHECK(run("print '%s' -o ''", in) == 1);
+    GPT_CHECK(gpt_clif("print '%s' -o ''", in) == 1);
     GPT_CHECK(strstr(gpt_cli_stderr(), "-o") != NULL);
-    GPT_CHECK(run("print '%s' -o x.tif --report ''", in) == 1);
-    GPT_CHECK(run("convert '%s' ''", in) == 1);
-    GPT_CHECK(run("gamut virtual -o ''") == 1);
-    GPT_CHECK(run("render x.tif -o ''") == 1);
-    GPT_CHECK(run("report x.tif -o ''") == 1);
-    GPT_CHECK(run("eval x.tif --hdr '%s' --report ''", in) == 1);
+    GPT_CHECK(gpt_clif("print '%s' -o x.tif --report ''", in) == 1);
+    GPT_CHECK(gpt_clif("convert '%s' ''", in) == 1);
+    GPT_CHECK(gpt_clif("gamut virtual -o ''") == 1);
+    GPT_CHECK(gpt_clif("render x.tif -o ''") == 1);
+    GPT_CHECK(gpt_clif("report x.tif -o ''") == 1);
+    GPT_CHECK(gpt_clif("eval x.tif --hdr '%s' --report ''", in) == 1);
     GPT_CHECK(strstr(gpt_cli_stderr(), "rename") == NULL);
     gp_ctx *ctx = gpt_ctx();
     gp_image *img = NULL;
@@ -196,12 +182,12 @@ GP_TEST(empty_output_name_is_a_usage_error)
 /* gamut virtual's --levels: the help's range is what works. */
 GP_TEST(virtual_levels_as_the_help_says)
 {
-    GPT_CHECK(run("gamut --help") == 0);
+    GPT_CHECK(gpt_clif("gamut --help") == 0);
     GPT_CHECK(strstr(gpt_cli_stdout(), "2 to 32") != NULL);
-    GPT_CHECK(run("gamut virtual --levels 256 -o '%s'", gpt_tmp("g.csv")) == 1);
+    GPT_CHECK(gpt_clif("gamut virtual --levels 256 -o '%s'", gpt_tmp("g.csv")) == 1);
     GPT_CHECK(strstr(gpt_cli_stderr(), "2 to 32") != NULL);
-    GPT_CHECK(run("gamut virtual --levels 33 -o '%s'", gpt_tmp("g.csv")) == 1);
-    GPT_CHECK(run("gamut virtual --levels 2 -o '%s'", gpt_tmp("g.csv")) == 0);
+    GPT_CHECK(gpt_clif("gamut virtual --levels 33 -o '%s'", gpt_tmp("g.csv")) == 1);
+    GPT_CHECK(gpt_clif("gamut virtual --levels 2 -o '%s'", gpt_tmp("g.csv")) == 0);
     GPT_CHECK(!gpt_file_exists(gpt_tmp("nothing")));
 }
 
@@ -216,8 +202,8 @@ GP_TEST(zero_gamut_is_bad_input_naming_it)
         fprintf(fp, "%d,%d,%d,%d,0,0,0,0,0,0,0.1,0.1,0.1\n", (k & 1) * 255, (k >> 1 & 1) * 255,
                 (k >> 2 & 1) * 255, (k >> 3 & 1) * 255);
     fclose(fp);
-    GPT_CHECK(run("print '%s' --gamut '%s' -o '%s'", in, gpt_tmp("zero.csv"), gpt_tmp("z.tif")) ==
-              2);
+    GPT_CHECK(gpt_clif("print '%s' --gamut '%s' -o '%s'", in, gpt_tmp("zero.csv"),
+                       gpt_tmp("z.tif")) == 2);
     GPT_CHECK(strstr(gpt_cli_stderr(), "zero.csv") != NULL && one_line(gpt_cli_stderr()));
 }
 
@@ -246,13 +232,14 @@ GP_TEST(gamut_float_at_flt_max_accepted)
 GP_TEST(messages_say_the_real_limit_and_reason)
 {
     const char *in = small_input();
-    GPT_CHECK(run("print '%s' -o x.tif --ambient-ratio 1e30", in) == 1);
+    GPT_CHECK(gpt_clif("print '%s' -o x.tif --ambient-ratio 1e30", in) == 1);
     GPT_CHECK(strstr(gpt_cli_stderr(), "1e6") != NULL);
-    GPT_REQUIRE(run("print '%s' -o '%s' --frames 2 --iterations 1 -q", in, gpt_tmp("c.tif")) == 0);
+    GPT_REQUIRE(gpt_clif("print '%s' -o '%s' --frames 2 --iterations 1 -q", in, gpt_tmp("c.tif")) ==
+                0);
     char name[3000];
     memset(name, 'x', sizeof name - 8);
     memcpy(name + sizeof name - 8, "f%d.png", 8);
-    GPT_CHECK(run("render '%s' -o '%s/%s'", gpt_tmp("c.tif"), gpt_tmpdir(), name) == 3);
+    GPT_CHECK(gpt_clif("render '%s' -o '%s/%s'", gpt_tmp("c.tif"), gpt_tmpdir(), name) == 3);
     GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "too long") != NULL, "%s", gpt_cli_stderr());
     GPT_CHECK(one_line(gpt_cli_stderr()));
 }
@@ -261,21 +248,23 @@ GP_TEST(messages_say_the_real_limit_and_reason)
 GP_TEST(text_after_exposures_refused)
 {
     const char *in = small_input();
-    GPT_REQUIRE(run("print '%s' -o '%s' --frames 3 --iterations 1 -q", in, gpt_tmp("c.tif")) == 0);
+    GPT_REQUIRE(gpt_clif("print '%s' -o '%s' --frames 3 --iterations 1 -q", in, gpt_tmp("c.tif")) ==
+                0);
     gpt_write_file(gpt_tmp("e.json"), "[1, 2, 3] garbage", 17);
-    GPT_CHECK(run("eval '%s' --hdr '%s' --frames 3 --exposures '%s'", gpt_tmp("c.tif"), in,
-                  gpt_tmp("e.json")) == 2);
+    GPT_CHECK(gpt_clif("eval '%s' --hdr '%s' --frames 3 --exposures '%s'", gpt_tmp("c.tif"), in,
+                       gpt_tmp("e.json")) == 2);
     GPT_CHECK(strstr(gpt_cli_stderr(), "e.json") != NULL);
     gpt_write_file(gpt_tmp("e.json"), "[1, 2, 3]\n", 10);
-    GPT_CHECK(run("eval '%s' --hdr '%s' --frames 3 --exposures '%s' -q", gpt_tmp("c.tif"), in,
-                  gpt_tmp("e.json")) == 0);
+    GPT_CHECK(gpt_clif("eval '%s' --hdr '%s' --frames 3 --exposures '%s' -q", gpt_tmp("c.tif"), in,
+                       gpt_tmp("e.json")) == 0);
 }
 
 /* A report JSON value out of range is bad input naming the file and key, not a default. */
 GP_TEST(report_json_values_checked)
 {
     const char *in = small_input();
-    GPT_REQUIRE(run("print '%s' -o '%s' --frames 3 --iterations 1 -q", in, gpt_tmp("c.tif")) == 0);
+    GPT_REQUIRE(gpt_clif("print '%s' -o '%s' --frames 3 --iterations 1 -q", in, gpt_tmp("c.tif")) ==
+                0);
     static const char *const bodies[] = {
         "{\"viewing\": {\"frames\": 300}}",
         "{\"viewing\": {\"frames\": NaN}}",
@@ -289,8 +278,8 @@ GP_TEST(report_json_values_checked)
                                        "levels", "percentile", "after"};
     for (size_t k = 0; k < sizeof bodies / sizeof bodies[0]; k++) {
         gpt_write_file(gpt_tmp("bad.json"), bodies[k], strlen(bodies[k]));
-        GPT_CHECK(run("render '%s' --json '%s' -o '%s' --frame 0", gpt_tmp("c.tif"),
-                      gpt_tmp("bad.json"), gpt_tmp("r.png")) == 2);
+        GPT_CHECK(gpt_clif("render '%s' --json '%s' -o '%s' --frame 0", gpt_tmp("c.tif"),
+                           gpt_tmp("bad.json"), gpt_tmp("r.png")) == 2);
         GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "bad.json") && strstr(gpt_cli_stderr(), keys[k]),
                       "%s: %s", bodies[k], gpt_cli_stderr());
         GPT_CHECK(!gpt_file_exists(gpt_tmp("r.png")));
@@ -326,7 +315,7 @@ GP_TEST(report_finds_the_input_from_another_folder)
 GP_TEST(inkmap_named_png_refused)
 {
     const char *in = small_input();
-    GPT_CHECK(run("print '%s' -o '%s'", in, gpt_tmp("ink.png")) == 1);
+    GPT_CHECK(gpt_clif("print '%s' -o '%s'", in, gpt_tmp("ink.png")) == 1);
     GPT_CHECK(!gpt_file_exists(gpt_tmp("ink.png")));
     gp_ctx *ctx = gpt_ctx();
     gp_inkmap *m = NULL;

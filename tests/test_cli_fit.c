@@ -4,24 +4,10 @@
 #include "gptest.h"
 #include "calibration/fit_internal.h"
 
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
-
-static int run(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-
-static int
-run(const char *fmt, ...)
-{
-    static char args[16384];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(args, sizeof args, fmt, ap);
-    va_end(ap);
-    return gpt_cli(args);
-}
 
 /* The error output is exactly one line. */
 static bool
@@ -119,9 +105,9 @@ GP_TEST(round_trip)
     gp_gamut *truth;
     gp_chart *chart;
     const char *dir = make_shoot(ctx, &truth, &chart, &NOISY);
-    int rc = run("fit %s --geometry '%s' --layout '%s' -o '%s' --report '%s'",
-                 photo_args(dir, 1, 1, NPHOTOS), gpt_tmp("geometry.json"), gpt_tmp("chart.json"),
-                 gpt_tmp("fit.csv"), gpt_tmp("fit.json"));
+    int rc = gpt_clif("fit %s --geometry '%s' --layout '%s' -o '%s' --report '%s'",
+                      photo_args(dir, 1, 1, NPHOTOS), gpt_tmp("geometry.json"),
+                      gpt_tmp("chart.json"), gpt_tmp("fit.csv"), gpt_tmp("fit.json"));
     GPT_REQUIRE(rc == 0 || (fprintf(stderr, "%s", gpt_cli_stderr()), false));
     gp_gamut *fit;
     GPT_OK(gp_gamut_load(ctx, gpt_tmp("fit.csv"), &fit));
@@ -155,9 +141,9 @@ static void
 fit_and_compare(gp_ctx *ctx, const gp_gamut *truth, const char *dir, const char *geo,
                 const char *label, double *median, double *p95)
 {
-    int rc = run("fit %s --geometry '%s' --layout '%s' -o '%s' --report '%s'",
-                 photo_args(dir, 1, 1, NPHOTOS), geo, gpt_tmp("chart.json"), gpt_tmp("fit.csv"),
-                 gpt_tmp("fit.json"));
+    int rc = gpt_clif("fit %s --geometry '%s' --layout '%s' -o '%s' --report '%s'",
+                      photo_args(dir, 1, 1, NPHOTOS), geo, gpt_tmp("chart.json"),
+                      gpt_tmp("fit.csv"), gpt_tmp("fit.json"));
     GPT_REQUIRE(rc == 0 || (fprintf(stderr, "%s", gpt_cli_stderr()), false));
     gp_gamut *fit;
     GPT_OK(gp_gamut_load(ctx, gpt_tmp("fit.csv"), &fit));
@@ -250,7 +236,8 @@ GP_TEST(noise_free_recovers_truth)
     gp_chart *chart;
     const shoot clean = {true, true, 64, halves, NPHOTOS, 0};
     const char *dir = make_shoot(ctx, &truth, &chart, &clean);
-    int rc = run("fit %s --geometry '%s' --layout '%s' -o '%s'", photo_args(dir, 1, 1, NPHOTOS),
+    int rc =
+        gpt_clif("fit %s --geometry '%s' --layout '%s' -o '%s'", photo_args(dir, 1, 1, NPHOTOS),
                  gpt_tmp("geometry.json"), gpt_tmp("chart.json"), gpt_tmp("fit.csv"));
     GPT_REQUIRE(rc == 0 || (fprintf(stderr, "%s", gpt_cli_stderr()), false));
     gp_gamut *fit;
@@ -352,9 +339,9 @@ GP_TEST(bad_inputs)
                   "%s", gpt_cli_stderr());
 
     /* Usage errors: exit 1. */
-    GPT_CHECK(run("fit --geometry '%s' -o '%s'", geometry, out) == 1);
-    GPT_CHECK(run("fit %s -o '%s'", photos, out) == 1);
-    GPT_CHECK(run("fit %s --geometry '%s'", photos, geometry) == 1);
+    GPT_CHECK(gpt_clif("fit --geometry '%s' -o '%s'", geometry, out) == 1);
+    GPT_CHECK(gpt_clif("fit %s -o '%s'", photos, out) == 1);
+    GPT_CHECK(gpt_clif("fit %s --geometry '%s'", photos, geometry) == 1);
     gp_gamut_destroy(truth);
     gp_chart_destroy(chart);
     gpt_ctx_destroy(ctx);
@@ -369,9 +356,9 @@ GP_TEST(two_pages)
     gp_chart *chart;
     const char *dir = make_shoot(ctx, &truth, &chart, &TWO_PAGES);
     GPT_REQUIRE(gp_chart_pages(chart) == 2);
-    int rc = run("fit %s --geometry '%s' --layout '%s' -o '%s' --report '%s'",
-                 photo_args(dir, 1, 2, 7), gpt_tmp("geometry.json"), gpt_tmp("chart.json"),
-                 gpt_tmp("fit.csv"), gpt_tmp("fit.json"));
+    int rc = gpt_clif("fit %s --geometry '%s' --layout '%s' -o '%s' --report '%s'",
+                      photo_args(dir, 1, 2, 7), gpt_tmp("geometry.json"), gpt_tmp("chart.json"),
+                      gpt_tmp("fit.csv"), gpt_tmp("fit.json"));
     GPT_REQUIRE(rc == 0 || (fprintf(stderr, "%s", gpt_cli_stderr()), false));
     gp_gamut *fit;
     GPT_OK(gp_gamut_load(ctx, gpt_tmp("fit.csv"), &fit));
@@ -462,20 +449,20 @@ GP_TEST(separation_unlike_the_charts_is_warned)
     GPT_OK(gp_image_write(ctx, img, in, NULL));
     gp_image_destroy(img);
     gpt_ctx_destroy(ctx);
-    GPT_REQUIRE(run("gamut virtual -o '%s' --levels 2 -q", gamut) == 0);
+    GPT_REQUIRE(gpt_clif("gamut virtual -o '%s' --levels 2 -q", gamut) == 0);
     static const char other[] =
         "{\"separation\": {\"press_profile\": \"/srv/shop/other.icc\", \"ink_profile\": "
         "\"sRGB (built in)\", \"intent\": 0, \"black_point_compensation\": true, "
         "\"tac_percent\": 0, \"bits\": 8, \"dpi\": 700, \"white_name\": \"White\"}}";
     gpt_write_file(fit, other, sizeof other - 1);
-    GPT_CHECK(run("print '%s' -o '%s' --gamut '%s' --separate '%s' --frames 4 --iterations 1", in,
-                  inks, gamut, job) == 0);
+    GPT_CHECK(gpt_clif("print '%s' -o '%s' --gamut '%s' --separate '%s' --frames 4 --iterations 1",
+                       in, inks, gamut, job) == 0);
     const char *err = gpt_cli_stderr();
     GPT_CHECK_MSG(strstr(err, "measured on a chart separated with other settings") &&
                       strstr(err, "press profile /srv/shop/other.icc") &&
                       strstr(err, "intent 0 (this job: 1)") && !strstr(err, "black-point"),
                   "%s", err);
-    GPT_CHECK(run("separate '%s' -o '%s' --intent perceptual", inks, gpt_tmp("s.pdf")) == 0);
+    GPT_CHECK(gpt_clif("separate '%s' -o '%s' --intent perceptual", inks, gpt_tmp("s.pdf")) == 0);
     err = gpt_cli_stderr();
     GPT_CHECK_MSG(strstr(err, "press profile /srv/shop/other.icc") && !strstr(err, "intent"), "%s",
                   err);
@@ -486,12 +473,12 @@ GP_TEST(separation_unlike_the_charts_is_warned)
         "\"black_point_compensation\": true, \"tac_percent\": 0, \"bits\": 8, \"dpi\": "
         "700, \"white_name\": \"White\"}}";
     gpt_write_file(fit, same, sizeof same - 1);
-    GPT_CHECK(run("separate '%s' -o '%s'", inks, gpt_tmp("s.pdf")) == 0);
+    GPT_CHECK(gpt_clif("separate '%s' -o '%s'", inks, gpt_tmp("s.pdf")) == 0);
     GPT_CHECK_MSG(!strstr(gpt_cli_stderr(), "other settings"), "%s", gpt_cli_stderr());
     /* a gamut without a fit report (measured elsewhere): nothing said */
     GPT_REQUIRE(unlink(fit) == 0);
-    GPT_CHECK(run("print '%s' -o '%s' --gamut '%s' --separate '%s' --frames 4 --iterations 1", in,
-                  inks, gamut, job) == 0);
+    GPT_CHECK(gpt_clif("print '%s' -o '%s' --gamut '%s' --separate '%s' --frames 4 --iterations 1",
+                       in, inks, gamut, job) == 0);
     GPT_CHECK_MSG(!strstr(gpt_cli_stderr(), "other settings"), "%s", gpt_cli_stderr());
 }
 

@@ -3,23 +3,9 @@
 #include "gptest.h"
 #include "image/image.h"
 
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static int run(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-
-static int
-run(const char *fmt, ...)
-{
-    char args[4096];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(args, sizeof args, fmt, ap);
-    va_end(ap);
-    return gpt_cli(args);
-}
 
 /* The error output is exactly one line. */
 static bool
@@ -44,43 +30,43 @@ count_lines(const char *path)
 
 GP_TEST(help)
 {
-    GPT_CHECK(run("gamut --help") == 0);
+    GPT_CHECK(gpt_clif("gamut --help") == 0);
     GPT_CHECK(strstr(gpt_cli_stdout(), "usage: glossprint gamut virtual") != NULL);
     GPT_CHECK(strstr(gpt_cli_stdout(), "--probe-rotate") != NULL);
-    GPT_CHECK(run("gamut plot --help") == 0);
-    GPT_CHECK(run("gamut") == 1);
-    GPT_CHECK(run("gamut bogus") == 1);
+    GPT_CHECK(gpt_clif("gamut plot --help") == 0);
+    GPT_CHECK(gpt_clif("gamut") == 1);
+    GPT_CHECK(gpt_clif("gamut bogus") == 1);
     GPT_CHECK(strstr(gpt_cli_stderr(), "unknown subcommand 'bogus'") != NULL);
 }
 
 GP_TEST(virtual_and_info)
 {
     const char *csv = gpt_tmp("v3.csv");
-    GPT_CHECK(run("gamut virtual -o '%s' --levels 3", csv) == 0);
+    GPT_CHECK(gpt_clif("gamut virtual -o '%s' --levels 3", csv) == 0);
     GPT_REQUIRE(gpt_file_exists(csv));
     GPT_CHECK(count_lines(csv) == 1 + 81);
-    GPT_CHECK(run("gamut info '%s'", csv) == 0);
+    GPT_CHECK(gpt_clif("gamut info '%s'", csv) == 0);
     GPT_CHECK(strstr(gpt_cli_stdout(), "81 samples, 3 x 3 x 3 x 3 levels") != NULL);
     GPT_CHECK(strstr(gpt_cli_stdout(), "alpha_r") != NULL);
-    GPT_CHECK(run("gamut info '%s' --json", csv) == 0);
+    GPT_CHECK(gpt_clif("gamut info '%s' --json", csv) == 0);
     GPT_CHECK(strstr(gpt_cli_stdout(), "\"samples\": 81") != NULL);
     GPT_CHECK(strstr(gpt_cli_stdout(), "\"w\": [0, 127.5, 255]") != NULL);
     /* from standard input */
-    GPT_CHECK(run("gamut info - < '%s'", csv) == 0);
+    GPT_CHECK(gpt_clif("gamut info - < '%s'", csv) == 0);
     GPT_CHECK(strstr(gpt_cli_stdout(), "81 samples") != NULL);
     /* usage errors */
-    GPT_CHECK(run("gamut virtual --levels 3") == 1);
-    GPT_CHECK(run("gamut virtual -o '%s' --levels 1", gpt_tmp("x.csv")) == 1);
+    GPT_CHECK(gpt_clif("gamut virtual --levels 3") == 1);
+    GPT_CHECK(gpt_clif("gamut virtual -o '%s' --levels 1", gpt_tmp("x.csv")) == 1);
     GPT_CHECK(strstr(gpt_cli_stderr(), "--levels '1'") != NULL);
-    GPT_CHECK(run("gamut info") == 1);
-    GPT_CHECK(run("gamut info '%s' --frobnicate", csv) == 1);
+    GPT_CHECK(gpt_clif("gamut info") == 1);
+    GPT_CHECK(gpt_clif("gamut info '%s' --frobnicate", csv) == 1);
     /* I/O and bad input */
-    GPT_CHECK(run("gamut info '%s'", gpt_tmp("missing.csv")) == 3);
+    GPT_CHECK(gpt_clif("gamut info '%s'", gpt_tmp("missing.csv")) == 3);
     GPT_CHECK(one_line(gpt_cli_stderr()));
     const char *bad = gpt_tmp("bad.csv");
     const char *text = "r,g,b,w,rd_r,rd_g,rd_b,rs_r,rs_g,rs_b,alpha_r,alpha_g\n";
     gpt_write_file(bad, text, strlen(text));
-    GPT_CHECK(run("gamut info '%s'", bad) == 2);
+    GPT_CHECK(gpt_clif("gamut info '%s'", bad) == 2);
     GPT_CHECK(strstr(gpt_cli_stderr(), "bad.csv: line 1: missing column 'alpha_b'") != NULL);
     GPT_CHECK(one_line(gpt_cli_stderr()));
 }
@@ -92,25 +78,26 @@ GP_TEST(params_failure_leaves_nothing)
     gpt_write_file(params, text, strlen(text));
     int before = gpt_dir_count(gpt_tmpdir());
     const char *csv = gpt_tmp("never.csv");
-    GPT_CHECK(run("gamut virtual -o '%s' --levels 2 --params '%s'", csv, params) == 2);
+    GPT_CHECK(gpt_clif("gamut virtual -o '%s' --levels 2 --params '%s'", csv, params) == 2);
     GPT_CHECK(strstr(gpt_cli_stderr(), "press.txt: line 2: unknown parameter 'glitter'") != NULL);
     GPT_CHECK(one_line(gpt_cli_stderr()));
     GPT_CHECK(!gpt_file_exists(csv));
     GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == before);
     text = "white_alpha = 0.3\n";
     gpt_write_file(params, text, strlen(text));
-    GPT_CHECK(run("gamut virtual -o '%s' --levels 2 --params '%s'", csv, params) == 0);
+    GPT_CHECK(gpt_clif("gamut virtual -o '%s' --levels 2 --params '%s'", csv, params) == 0);
     GPT_CHECK(gpt_file_exists(csv));
 }
 
 GP_TEST(appearance_table)
 {
     const char *csv = gpt_tmp("v2.csv");
-    GPT_REQUIRE(run("gamut virtual -o '%s' --levels 2", csv) == 0);
+    GPT_REQUIRE(gpt_clif("gamut virtual -o '%s' --levels 2", csv) == 0);
     const char *table = gpt_tmp("table.csv");
-    GPT_CHECK(run("gamut appearance '%s' -o '%s' --frames 4 --scenario tilt --ambient-ratio 0.05 "
-                  "--light-color 1,0.9,0.8 --normalize frame",
-                  csv, table) == 0);
+    GPT_CHECK(
+        gpt_clif("gamut appearance '%s' -o '%s' --frames 4 --scenario tilt --ambient-ratio 0.05 "
+                 "--light-color 1,0.9,0.8 --normalize frame",
+                 csv, table) == 0);
     GPT_REQUIRE(gpt_file_exists(table));
     GPT_CHECK(count_lines(table) == 1 + 16 * 4);
     FILE *fp = fopen(table, "r");
@@ -137,33 +124,33 @@ GP_TEST(appearance_table)
         GPT_NEAR(top[t], 1.0, 1e-6);
     /* a bad setting: exit 1, one line naming the setting and frame, no file */
     const char *never = gpt_tmp("never_table.csv");
-    GPT_CHECK(
-        run("gamut appearance '%s' -o '%s' --view-angle 10 --half-angle-max 60", csv, never) == 1);
+    GPT_CHECK(gpt_clif("gamut appearance '%s' -o '%s' --view-angle 10 --half-angle-max 60", csv,
+                       never) == 1);
     GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "frame 16") != NULL, "%s", gpt_cli_stderr());
     GPT_CHECK(strstr(gpt_cli_stderr(), "view_angle_deg 10") != NULL);
     GPT_CHECK(one_line(gpt_cli_stderr()));
     GPT_CHECK(!gpt_file_exists(never));
-    GPT_CHECK(run("gamut appearance '%s' -o '%s' --frames 0", csv, never) == 1);
+    GPT_CHECK(gpt_clif("gamut appearance '%s' -o '%s' --frames 0", csv, never) == 1);
     GPT_CHECK(strstr(gpt_cli_stderr(), "--frames '0'") != NULL);
-    GPT_CHECK(run("gamut appearance '%s' -o '%s' --light-color 1,1", csv, never) == 1);
-    GPT_CHECK(run("gamut appearance '%s' -o '%s' --scenario spin", csv, never) == 1);
-    GPT_CHECK(
-        run("gamut appearance '%s' -o '%s' --probe '%s'", csv, never, gpt_tmp("noprobe.exr")) == 3);
+    GPT_CHECK(gpt_clif("gamut appearance '%s' -o '%s' --light-color 1,1", csv, never) == 1);
+    GPT_CHECK(gpt_clif("gamut appearance '%s' -o '%s' --scenario spin", csv, never) == 1);
+    GPT_CHECK(gpt_clif("gamut appearance '%s' -o '%s' --probe '%s'", csv, never,
+                       gpt_tmp("noprobe.exr")) == 3);
     GPT_CHECK(!gpt_file_exists(never));
     /* to standard output, --frames=2 form */
-    GPT_CHECK(run("gamut appearance '%s' -o - --frames=2", csv) == 0);
+    GPT_CHECK(gpt_clif("gamut appearance '%s' -o - --frames=2", csv) == 0);
     GPT_CHECK(strncmp(gpt_cli_stdout(), "r,g,b,w,frame,half_angle_deg,R,G,B\n", 35) == 0);
 }
 
 GP_TEST(plot)
 {
     const char *csv = gpt_tmp("v2p.csv");
-    GPT_REQUIRE(run("gamut virtual -o '%s' --levels 2", csv) == 0);
+    GPT_REQUIRE(gpt_clif("gamut virtual -o '%s' --levels 2", csv) == 0);
     const char *png = gpt_tmp("plot.png");
-    GPT_CHECK(run("gamut plot '%s' -o '%s' --size 64x32", csv, png) == 0);
+    GPT_CHECK(gpt_clif("gamut plot '%s' -o '%s' --size 64x32", csv, png) == 0);
     GPT_CHECK(gpt_file_exists(png));
     const char *pfm = gpt_tmp("plot.pfm");
-    GPT_CHECK(run("gamut plot '%s' -o '%s' --size 40x20 --linear --frames 5", csv, pfm) == 0);
+    GPT_CHECK(gpt_clif("gamut plot '%s' -o '%s' --size 40x20 --linear --frames 5", csv, pfm) == 0);
     gp_ctx *ctx = gpt_ctx();
     gp_image *img;
     GPT_OK(gp_image_read(ctx, pfm, &img));
@@ -174,11 +161,11 @@ GP_TEST(plot)
     GPT_CHECK(sum > 0);
     gp_image_destroy(img);
     gpt_ctx_destroy(ctx);
-    GPT_CHECK(run("gamut plot '%s' -o '%s' --size 4x4", csv, png) == 1);
-    GPT_CHECK(run("gamut plot '%s'", csv) == 1);
+    GPT_CHECK(gpt_clif("gamut plot '%s' -o '%s' --size 4x4", csv, png) == 1);
+    GPT_CHECK(gpt_clif("gamut plot '%s'", csv) == 1);
     const char *never = gpt_tmp("never.png");
-    GPT_CHECK(run("gamut plot '%s' -o '%s' --half-angle-min 30 --half-angle-max 10", csv, never) ==
-              1);
+    GPT_CHECK(gpt_clif("gamut plot '%s' -o '%s' --half-angle-min 30 --half-angle-max 10", csv,
+                       never) == 1);
     GPT_CHECK(!gpt_file_exists(never));
 }
 
@@ -186,10 +173,10 @@ GP_TEST(probe_plot)
 {
     const char *probe = gpt_data("hdri/studio.exr");
     const char *csv = gpt_tmp("v2q.csv");
-    GPT_REQUIRE(run("gamut virtual -o '%s' --levels 2", csv) == 0);
+    GPT_REQUIRE(gpt_clif("gamut virtual -o '%s' --levels 2", csv) == 0);
     const char *table = gpt_tmp("probe_table.csv");
-    GPT_CHECK(run("gamut appearance '%s' -o '%s' --probe '%s' --probe-rotate 45 --frames 3", csv,
-                  table, probe) == 0);
+    GPT_CHECK(gpt_clif("gamut appearance '%s' -o '%s' --probe '%s' --probe-rotate 45 --frames 3",
+                       csv, table, probe) == 0);
     GPT_CHECK(count_lines(table) == 1 + 16 * 3);
 }
 

@@ -10,7 +10,6 @@
 
 #include <dirent.h>
 #include <fcntl.h>
-#include <stdarg.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -60,19 +59,6 @@ is_char_device(const char *path)
     return lstat(path, &sb) == 0 && S_ISCHR(sb.st_mode);
 }
 
-static int run(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-
-static int
-run(const char *fmt, ...)
-{
-    char cmd[8192];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(cmd, sizeof cmd, fmt, ap);
-    va_end(ap);
-    return gpt_cli(cmd);
-}
-
 /* Item 1: /dev/null and /dev/full made with mknod here, never the real ones. */
 GP_TEST(device_is_written_not_replaced)
 {
@@ -82,21 +68,22 @@ GP_TEST(device_is_written_not_replaced)
     snprintf(full_dev, sizeof full_dev, "%s", gpt_tmp("full"));
     GPT_REQUIRE(mknod(null_dev, S_IFCHR | 0666, makedev(1, 3)) == 0);
     GPT_REQUIRE(mknod(full_dev, S_IFCHR | 0666, makedev(1, 7)) == 0);
-    GPT_CHECK_MSG(run("convert '%s' '%s' --format pfm", in, null_dev) == 0, "%s", gpt_cli_stderr());
-    GPT_CHECK(is_char_device(null_dev));
-    GPT_CHECK_MSG(run("print '%s' -o '%s' --frames 4 --iterations 1 -q", in, null_dev) == 0, "%s",
+    GPT_CHECK_MSG(gpt_clif("convert '%s' '%s' --format pfm", in, null_dev) == 0, "%s",
                   gpt_cli_stderr());
+    GPT_CHECK(is_char_device(null_dev));
+    GPT_CHECK_MSG(gpt_clif("print '%s' -o '%s' --frames 4 --iterations 1 -q", in, null_dev) == 0,
+                  "%s", gpt_cli_stderr());
     GPT_CHECK(is_char_device(null_dev));
     GPT_CHECK(!gpt_file_exists(gpt_tmp("null.json"))); /* no report beside a device */
     /* /dev/full: the write fails, exit 3 naming it, and the node stays */
-    GPT_CHECK(run("convert '%s' '%s' --format exr", in, full_dev) == 3);
+    GPT_CHECK(gpt_clif("convert '%s' '%s' --format exr", in, full_dev) == 3);
     GPT_CHECK(strstr(gpt_cli_stderr(), full_dev) != NULL);
     GPT_CHECK(is_char_device(full_dev));
-    GPT_CHECK(run("print '%s' -o '%s' --frames 4 --iterations 1 -q", in, full_dev) == 3);
+    GPT_CHECK(gpt_clif("print '%s' -o '%s' --frames 4 --iterations 1 -q", in, full_dev) == 3);
     GPT_CHECK(is_char_device(full_dev));
     /* a directory is refused, with no temporary left in it */
     GPT_REQUIRE(mkdir(gpt_tmp("dir"), 0755) == 0);
-    GPT_CHECK(run("convert '%s' '%s' --format pfm", in, gpt_tmp("dir")) == 3);
+    GPT_CHECK(gpt_clif("convert '%s' '%s' --format pfm", in, gpt_tmp("dir")) == 3);
     GPT_CHECK(strstr(gpt_cli_stderr(), "directory") != NULL);
     /* 7 = in.pfm, null, full, dir and the harness's own two side files are elsewhere */
     GPT_CHECK(gpt_dir_count_matching(gpt_tmpdir(), ".tmp-") == 0);
@@ -109,8 +96,8 @@ GP_TEST(fifo_output_is_written_into)
     char fifo[1024];
     snprintf(fifo, sizeof fifo, "%s", gpt_tmp("out.fifo"));
     GPT_REQUIRE(mkfifo(fifo, 0644) == 0);
-    GPT_CHECK(run("convert '%s' '%s' --format pfm & cat '%s' > '%s'; wait", in, fifo, fifo,
-                  gpt_tmp("copy.pfm")) == 0);
+    GPT_CHECK(gpt_clif("convert '%s' '%s' --format pfm & cat '%s' > '%s'; wait", in, fifo, fifo,
+                       gpt_tmp("copy.pfm")) == 0);
     struct stat sb;
     stamp(gpt_tmp("copy.pfm"), &sb);
     GPT_CHECK(sb.st_size > 32 * 16 * 12);
@@ -130,28 +117,28 @@ GP_TEST(no_output_replaces_an_input)
     stamp(probe, &p0);
     stamp(in, &i0);
     const char *tilt = "--scenario tilt --frames 4 --iterations 1 -q";
-    GPT_CHECK(run("print '%s' -o '%s' %s --probe '%s'", in, probe, tilt, probe) == 1);
+    GPT_CHECK(gpt_clif("print '%s' -o '%s' %s --probe '%s'", in, probe, tilt, probe) == 1);
     GPT_CHECK(strstr(gpt_cli_stderr(), "overwrite") != NULL);
-    GPT_CHECK(
-        run("print '%s' -o '%s' %s --probe '%s' --report '%s'", in, inks, tilt, probe, probe) == 1);
+    GPT_CHECK(gpt_clif("print '%s' -o '%s' %s --probe '%s' --report '%s'", in, inks, tilt, probe,
+                       probe) == 1);
     GPT_CHECK(!gpt_file_exists(inks));
-    GPT_CHECK_MSG(run("print '%s' -o '%s' %s --probe '%s'", in, inks, tilt, probe) == 0, "%s",
+    GPT_CHECK_MSG(gpt_clif("print '%s' -o '%s' %s --probe '%s'", in, inks, tilt, probe) == 0, "%s",
                   gpt_cli_stderr());
     /* render and report take the probe from the report JSON: still an input */
-    GPT_CHECK(run("render '%s' -o '%s' --frame 0", inks, probe) == 1);
+    GPT_CHECK(gpt_clif("render '%s' -o '%s' --frame 0", inks, probe) == 1);
     GPT_CHECK(strstr(gpt_cli_stderr(), probe) != NULL);
-    GPT_CHECK(run("render '%s' -o '%s' --frame 0", inks, json) == 1);
-    GPT_CHECK(run("report '%s' -o '%s'", inks, probe) == 1);
-    GPT_CHECK(run("report '%s' -o '%s'", inks, json) == 1);
-    GPT_CHECK(run("eval '%s' --hdr '%s' %s --probe '%s' --report '%s'", inks, in, tilt, probe,
-                  probe) == 1);
-    GPT_CHECK(run("gamut virtual -o '%s' --levels 2", gpt_tmp("g.csv")) == 0);
-    GPT_CHECK(run("gamut appearance '%s' --scenario tilt --probe '%s' -o '%s'", gpt_tmp("g.csv"),
-                  probe, probe) == 1);
-    GPT_CHECK(run("gamut appearance '%s' -o '%s'", gpt_tmp("g.csv"), gpt_tmp("g.csv")) == 1);
+    GPT_CHECK(gpt_clif("render '%s' -o '%s' --frame 0", inks, json) == 1);
+    GPT_CHECK(gpt_clif("report '%s' -o '%s'", inks, probe) == 1);
+    GPT_CHECK(gpt_clif("report '%s' -o '%s'", inks, json) == 1);
+    GPT_CHECK(gpt_clif("eval '%s' --hdr '%s' %s --probe '%s' --report '%s'", inks, in, tilt, probe,
+                       probe) == 1);
+    GPT_CHECK(gpt_clif("gamut virtual -o '%s' --levels 2", gpt_tmp("g.csv")) == 0);
+    GPT_CHECK(gpt_clif("gamut appearance '%s' --scenario tilt --probe '%s' -o '%s'",
+                       gpt_tmp("g.csv"), probe, probe) == 1);
+    GPT_CHECK(gpt_clif("gamut appearance '%s' -o '%s'", gpt_tmp("g.csv"), gpt_tmp("g.csv")) == 1);
     /* two outputs of one run on one path */
-    GPT_CHECK(run("render '%s' -o '%s' -o '%s' --frame 0", inks, gpt_tmp("a.png"),
-                  gpt_tmp("a.png")) == 1);
+    GPT_CHECK(gpt_clif("render '%s' -o '%s' -o '%s' --frame 0", inks, gpt_tmp("a.png"),
+                       gpt_tmp("a.png")) == 1);
     GPT_CHECK(unchanged(probe, &p0));
     GPT_CHECK(unchanged(in, &i0));
     GPT_CHECK(gpt_dir_count_matching(gpt_tmpdir(), ".tmp-") == 0);
@@ -161,20 +148,21 @@ GP_TEST(no_output_replaces_an_input)
 GP_TEST(outputs_of_a_run_appear_together)
 {
     const char *in = photo("in.pfm", "sunset", 32, 16);
-    GPT_CHECK(run("print '%s' -o '%s' --report '%s' --frames 4 --iterations 1 -q", in,
-                  gpt_tmp("y.tif"), gpt_tmp("nodir/y.json")) == 3);
+    GPT_CHECK(gpt_clif("print '%s' -o '%s' --report '%s' --frames 4 --iterations 1 -q", in,
+                       gpt_tmp("y.tif"), gpt_tmp("nodir/y.json")) == 3);
     GPT_CHECK(strstr(gpt_cli_stderr(), "nodir/y.json") != NULL);
     GPT_CHECK(!gpt_file_exists(gpt_tmp("y.tif")));
     /* a frame sequence whose last frame cannot be written leaves the old frames */
-    GPT_CHECK(run("print '%s' -o '%s' --frames 3 --iterations 1 -q", in, gpt_tmp("c.tif")) == 0);
-    GPT_CHECK(run("render '%s' -o '%s'", gpt_tmp("c.tif"), gpt_tmp("f%d.png")) == 0);
+    GPT_CHECK(gpt_clif("print '%s' -o '%s' --frames 3 --iterations 1 -q", in, gpt_tmp("c.tif")) ==
+              0);
+    GPT_CHECK(gpt_clif("render '%s' -o '%s'", gpt_tmp("c.tif"), gpt_tmp("f%d.png")) == 0);
     struct stat f0, f1;
     stamp(gpt_tmp("f0.png"), &f0);
     stamp(gpt_tmp("f1.png"), &f1);
     /* frame 2 cannot replace a folder */
     GPT_REQUIRE(unlink(gpt_tmp("f2.png")) == 0 && mkdir(gpt_tmp("f2.png"), 0755) == 0);
-    GPT_CHECK(run("render '%s' -o '%s' --auto-exposure", gpt_tmp("c.tif"), gpt_tmp("f%d.png")) ==
-              3);
+    GPT_CHECK(
+        gpt_clif("render '%s' -o '%s' --auto-exposure", gpt_tmp("c.tif"), gpt_tmp("f%d.png")) == 3);
     GPT_CHECK(unchanged(gpt_tmp("f0.png"), &f0));
     GPT_CHECK(unchanged(gpt_tmp("f1.png"), &f1));
     GPT_CHECK(gpt_dir_count_matching(gpt_tmpdir(), ".tmp-") == 0);
@@ -200,10 +188,10 @@ GP_TEST(full_disk_leaves_the_old_pair)
     const char *small = photo("small.pfm", "sunset", 16, 8);
     const char *big = photo("big.pfm", "city", 96, 48);
     /* the sizes, measured on the normal disk first */
-    GPT_REQUIRE(run("print '%s' -o '%s' --frames 4 --iterations 1 -q", small, gpt_tmp("o.tif")) ==
-                0);
-    GPT_REQUIRE(run("print '%s' -o '%s' --frames 20 --iterations 1 -q", big, gpt_tmp("n.tif")) ==
-                0);
+    GPT_REQUIRE(
+        gpt_clif("print '%s' -o '%s' --frames 4 --iterations 1 -q", small, gpt_tmp("o.tif")) == 0);
+    GPT_REQUIRE(
+        gpt_clif("print '%s' -o '%s' --frames 20 --iterations 1 -q", big, gpt_tmp("n.tif")) == 0);
     long old_pages = pages(file_size(gpt_tmp("o.tif"))) + pages(file_size(gpt_tmp("o.json")));
     long new_tif = pages(file_size(gpt_tmp("n.tif"))), new_json = file_size(gpt_tmp("n.json"));
     /* Exactly the pages of the old pair and the new ink map: the report finds none free. */
@@ -212,11 +200,11 @@ GP_TEST(full_disk_leaves_the_old_pair)
     if (disk) {
         snprintf(inks, sizeof inks, "%s/c.tif", disk);
         snprintf(json, sizeof json, "%s/c.json", disk);
-        GPT_REQUIRE(run("print '%s' -o '%s' --frames 4 --iterations 1 -q", small, inks) == 0);
+        GPT_REQUIRE(gpt_clif("print '%s' -o '%s' --frames 4 --iterations 1 -q", small, inks) == 0);
         struct stat t0, j0;
         stamp(inks, &t0);
         stamp(json, &j0);
-        GPT_CHECK(run("print '%s' -o '%s' --frames 20 --iterations 1 -q", big, inks) == 3);
+        GPT_CHECK(gpt_clif("print '%s' -o '%s' --frames 20 --iterations 1 -q", big, inks) == 3);
         GPT_CHECK(strstr(gpt_cli_stderr(), disk) != NULL);
         GPT_CHECK(unchanged(inks, &t0));
         GPT_CHECK(unchanged(json, &j0));
@@ -224,7 +212,7 @@ GP_TEST(full_disk_leaves_the_old_pair)
     }
     /* RLIMIT_FSIZE: the larger of the new ink map and report exceeds the limit, the other not */
     snprintf(inks, sizeof inks, "%s", gpt_tmp("r.tif"));
-    GPT_REQUIRE(run("print '%s' -o '%s' --frames 4 --iterations 1 -q", small, inks) == 0);
+    GPT_REQUIRE(gpt_clif("print '%s' -o '%s' --frames 4 --iterations 1 -q", small, inks) == 0);
     struct stat t1, j1;
     stamp(inks, &t1);
     stamp(gpt_tmp("r.json"), &j1);
@@ -383,7 +371,8 @@ GP_TEST(signals_leave_no_temporary)
     GPT_REQUIRE(mkfifo(fifo, 0644) == 0);
     snprintf(inks, sizeof inks, "%s/c.tif", dir);
     snprintf(frames, sizeof frames, "%s/f%%d.png", dir);
-    GPT_REQUIRE(run("print '%s' -o '%s' --frames 6 --iterations 1 -q", in, gpt_tmp("c.tif")) == 0);
+    GPT_REQUIRE(gpt_clif("print '%s' -o '%s' --frames 6 --iterations 1 -q", in, gpt_tmp("c.tif")) ==
+                0);
     static const int sigs[] = {SIGINT, SIGTERM, SIGHUP};
     for (int k = 0; k < 3; k++) {
         char *print_argv[] = {"glossprint", "print", (char *)in,     "-o", inks, "--report", fifo,
@@ -488,8 +477,8 @@ GP_TEST(signal_at_each_rename_keeps_the_pair)
     snprintf(job_json, sizeof job_json, "%s", gpt_tmp("job.json"));
     for (int k = 1; k <= 4; k++) {
         const bool sep = k > 2;
-        GPT_REQUIRE(run("print '%s' -o '%s' --frames 4 --iterations 1 -q %s%s%s", old_in, inks,
-                        sep ? "--separate '" : "", sep ? job : "", sep ? "'" : "") == 0);
+        GPT_REQUIRE(gpt_clif("print '%s' -o '%s' --frames 4 --iterations 1 -q %s%s%s", old_in, inks,
+                             sep ? "--separate '" : "", sep ? job : "", sep ? "'" : "") == 0);
         struct stat job_before;
         if (sep)
             stamp(job, &job_before);
@@ -503,7 +492,7 @@ GP_TEST(signal_at_each_rename_keeps_the_pair)
         /* all four are the new run's: the job was replaced too */
         if (sep)
             GPT_CHECK_MSG(!unchanged(job, &job_before), "rename %d: the old job stayed", k);
-        GPT_CHECK(run("render '%s' -o '%s' -q", inks, gpt_tmp("f%d.png")) == 0);
+        GPT_CHECK(gpt_clif("render '%s' -o '%s' -q", inks, gpt_tmp("f%d.png")) == 0);
         GPT_CHECK(gpt_dir_count_matching(gpt_tmpdir(), ".tmp-") == 0);
     }
 }
@@ -518,7 +507,7 @@ GP_TEST(sigkill_between_renames_is_detected)
     char inks[1024], json[1024], args[4096];
     snprintf(inks, sizeof inks, "%s", gpt_tmp("p.tif"));
     snprintf(json, sizeof json, "%s", gpt_tmp("p.json"));
-    GPT_REQUIRE(run("print '%s' -o '%s' --frames 4 --iterations 1 -q", old_in, inks) == 0);
+    GPT_REQUIRE(gpt_clif("print '%s' -o '%s' --frames 4 --iterations 1 -q", old_in, inks) == 0);
     snprintf(args, sizeof args, "print '%s' -o '%s' --frames 4 --iterations 1 -q", new_in, inks);
     GPT_REQUIRE(traced("signal=SIGKILL:when=2", args) == 128 + SIGKILL);
     GPT_REQUIRE(!pair_matches(inks, json));
@@ -526,8 +515,8 @@ GP_TEST(sigkill_between_renames_is_detected)
                               "separate '%s' -o '%s'"};
     const char *outs[4] = {gpt_tmp("f%d.png"), gpt_tmp("r.html"), NULL, gpt_tmp("job.pdf")};
     for (int i = 0; i < 4; i++) {
-        int rc = i == 2 ? run("eval '%s' --hdr '%s' --exposures '%s'", inks, new_in, json)
-                        : run(readers[i], inks, outs[i]);
+        int rc = i == 2 ? gpt_clif("eval '%s' --hdr '%s' --exposures '%s'", inks, new_in, json)
+                        : gpt_clif(readers[i], inks, outs[i]);
         GPT_CHECK_MSG(rc == 2, "reader %d: exit %d", i, rc);
         GPT_CHECK_MSG(strstr(gpt_cli_stderr(), json) &&
                           strstr(gpt_cli_stderr(), "not written by one run"),
@@ -547,7 +536,7 @@ GP_TEST(concurrent_prints_of_two_images_leave_a_pair)
     char inks[1024], json[1024], cmd[8192];
     snprintf(inks, sizeof inks, "%s", gpt_tmp("p.tif"));
     snprintf(json, sizeof json, "%s", gpt_tmp("p.json"));
-    GPT_REQUIRE(run("print '%s' -o '%s' --frames 4 --iterations 1 -q", a_in, inks) == 0);
+    GPT_REQUIRE(gpt_clif("print '%s' -o '%s' --frames 4 --iterations 1 -q", a_in, inks) == 0);
     struct stat before;
     stamp(inks, &before);
     snprintf(
@@ -560,7 +549,7 @@ GP_TEST(concurrent_prints_of_two_images_leave_a_pair)
         GP_CLI_PATH, a_in, inks, inks, (unsigned long long)before.st_ino, GP_CLI_PATH, b_in, inks);
     GPT_CHECK(system(cmd) == 0);
     GPT_CHECK_MSG(pair_matches(inks, json), "the map and the report are of two runs");
-    GPT_CHECK(run("render '%s' -o '%s' -q", inks, gpt_tmp("f%d.png")) == 0);
+    GPT_CHECK(gpt_clif("render '%s' -o '%s' -q", inks, gpt_tmp("f%d.png")) == 0);
 }
 
 /* A device or FIFO output is copied after the commit's renames, still under its held
@@ -576,7 +565,7 @@ GP_TEST(signal_in_a_stream_copy_waits_for_its_end)
     snprintf(ref, sizeof ref, "%s", gpt_tmp("ref.pfm"));
     snprintf(got, sizeof got, "%s", gpt_tmp("got.pfm"));
     GPT_REQUIRE(mkfifo(fifo, 0644) == 0);
-    GPT_REQUIRE(run("convert '%s' '%s' --format pfm", in, ref) == 0);
+    GPT_REQUIRE(gpt_clif("convert '%s' '%s' --format pfm", in, ref) == 0);
     snprintf(cmd, sizeof cmd,
              "cat '%s' > '%s' & strace -f -qq -o /dev/null -P '%s' -e trace=write -e "
              "inject=write:signal=SIGTERM:when=1 '%s' convert '%s' '%s' --format pfm "
@@ -621,7 +610,7 @@ GP_TEST(folder_that_cannot_be_locked_is_said)
     GPT_CHECK_MSG(WIFEXITED(st) && WEXITSTATUS(st) == 0, "status %d", WEXITSTATUS(st));
     GPT_CHECK(pair_matches(gpt_tmp("p.tif"), gpt_tmp("p.json")));
     /* where flock works, nothing is said */
-    GPT_CHECK(run("print '%s' -o '%s' --frames 4 --iterations 1", in, gpt_tmp("p.tif")) == 0);
+    GPT_CHECK(gpt_clif("print '%s' -o '%s' --frames 4 --iterations 1", in, gpt_tmp("p.tif")) == 0);
     GPT_CHECK(strstr(gpt_cli_stderr(), "locked") == NULL);
 }
 
@@ -642,7 +631,7 @@ GP_TEST(closed_standard_streams_stay_out_of_outputs)
     GPT_CHECK_MSG(WIFEXITED(st) && WEXITSTATUS(st) == 0, "status %d", st);
     snprintf(cmd, sizeof cmd, "qpdf --check '%s' >/dev/null 2>&1", gpt_tmp("job.pdf"));
     GPT_CHECK_MSG(system(cmd) == 0, "qpdf finds %s damaged", gpt_tmp("job.pdf"));
-    GPT_CHECK(run("render '%s' -o '%s' -q", gpt_tmp("c.tif"), gpt_tmp("f%d.png")) == 0);
+    GPT_CHECK(gpt_clif("render '%s' -o '%s' -q", gpt_tmp("c.tif"), gpt_tmp("f%d.png")) == 0);
 }
 
 /* Without a readable /proc (a tmpfs over it, in a mount namespace of its own)
@@ -738,7 +727,7 @@ GP_TEST(failed_commit_prints_no_summary)
     snprintf(inks, sizeof inks, "%s", gpt_tmp("p.tif"));
     snprintf(job, sizeof job, "%s", gpt_tmp("job.pdf"));
     snprintf(err, sizeof err, "%s", gpt_tmp("err.txt"));
-    GPT_REQUIRE(run("print '%s' -o '%s' --frames 4 --iterations 1 -q", in, inks) == 0);
+    GPT_REQUIRE(gpt_clif("print '%s' -o '%s' --frames 4 --iterations 1 -q", in, inks) == 0);
     const char *commands[2][2] = {{"separate", ""}, {"print", "--frames 4 --iterations 1"}};
     for (int k = 0; k < 2; k++) {
         char cmd[8192];
@@ -772,8 +761,8 @@ GP_TEST(failed_commit_prints_no_summary)
 GP_TEST(empty_separate_names_the_option)
 {
     const char *in = photo("in.pfm", "sunset", 32, 16);
-    int rc =
-        run("print '%s' -o '%s' --frames 4 --iterations 1 -q --separate ''", in, gpt_tmp("p.tif"));
+    int rc = gpt_clif("print '%s' -o '%s' --frames 4 --iterations 1 -q --separate ''", in,
+                      gpt_tmp("p.tif"));
     GPT_CHECK_MSG(rc == 1, "exit %d: %s", rc, gpt_cli_stderr());
     GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "--separate") && !strstr(gpt_cli_stderr(), "in.pfm"),
                   "%s", gpt_cli_stderr());
@@ -785,13 +774,13 @@ GP_TEST(control_bytes_in_names_are_escaped)
 {
     char name[1024];
     snprintf(name, sizeof name, "%s", gpt_tmp("a\033[31mb\007c.pfm"));
-    int rc = run("info '%s'", name);
+    int rc = gpt_clif("info '%s'", name);
     const char *err = gpt_cli_stderr();
     GPT_CHECK_MSG(rc == 3, "exit %d", rc);
     GPT_CHECK_MSG(strstr(err, "a\\x1b[31mb\\x07c.pfm") != NULL, "%s", err);
     GPT_CHECK(strchr(err, '\033') == NULL && strchr(err, '\007') == NULL);
     const char *in = photo("in.pfm", "sunset", 8, 4);
-    rc = run("convert '%s' '%s'", in, gpt_tmp("x\033y.bmpx"));
+    rc = gpt_clif("convert '%s' '%s'", in, gpt_tmp("x\033y.bmpx"));
     err = gpt_cli_stderr();
     GPT_CHECK_MSG(rc == 1, "exit %d", rc);
     GPT_CHECK_MSG(strstr(err, "x\\x1by.bmpx") != NULL && strchr(err, '\033') == NULL, "%s", err);
@@ -805,7 +794,7 @@ GP_TEST(invalid_utf8_name_in_report_is_escaped)
     char inks[1024], json[1024];
     snprintf(inks, sizeof inks, "%s", gpt_tmp("x\377\303\251y.tif"));
     snprintf(json, sizeof json, "%s", gpt_tmp("x\377\303\251y.json"));
-    int rc = run("print '%s' -o '%s' --frames 4 --iterations 1 -q", in, inks);
+    int rc = gpt_clif("print '%s' -o '%s' --frames 4 --iterations 1 -q", in, inks);
     GPT_REQUIRE(rc == 0);
     FILE *fp = fopen(json, "rb");
     GPT_REQUIRE(fp);
@@ -816,7 +805,7 @@ GP_TEST(invalid_utf8_name_in_report_is_escaped)
     GPT_CHECK(memchr(text, 0377, n) == NULL);
     GPT_CHECK_MSG(strstr(text, "x\\ufffd\303\251y.tif") != NULL, "no escaped name in %s", json);
     /* and it still reads as the ink map's report */
-    rc = run("render '%s' -o '%s' --frame 0 -q", inks, gpt_tmp("f.png"));
+    rc = gpt_clif("render '%s' -o '%s' --frame 0 -q", inks, gpt_tmp("f.png"));
     GPT_CHECK_MSG(rc == 0, "render: exit %d: %s", rc, gpt_cli_stderr());
 }
 
@@ -828,7 +817,7 @@ GP_TEST(overlong_output_path_is_usage)
     size_t n = (size_t)snprintf(name, sizeof name, "%s/", gpt_tmpdir());
     memset(name + n, 'a', 5000);
     snprintf(name + n + 5000, sizeof name - n - 5000, ".pfm");
-    int rc = run("convert '%s' '%s'", in, name);
+    int rc = gpt_clif("convert '%s' '%s'", in, name);
     GPT_CHECK_MSG(rc == 1, "exit %d: %s", rc, gpt_cli_stderr());
     GPT_CHECK(strstr(gpt_cli_stderr(), "too long") != NULL);
 }
@@ -838,7 +827,7 @@ GP_TEST(fifo_input_is_named_as_such)
 {
     const char *fifo = gpt_tmp("in.fifo");
     GPT_REQUIRE(mkfifo(fifo, 0600) == 0);
-    int rc = run("report '%s' -o '%s'", fifo, gpt_tmp("r.html"));
+    int rc = gpt_clif("report '%s' -o '%s'", fifo, gpt_tmp("r.html"));
     GPT_CHECK_MSG(rc == 2, "exit %d: %s", rc, gpt_cli_stderr());
     GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "in.fifo: is a FIFO") != NULL, "%s", gpt_cli_stderr());
 }
@@ -852,7 +841,7 @@ GP_TEST(long_legal_name_is_written)
     snprintf(base + 241, sizeof base - 241, ".pfm");
     char path[2048];
     snprintf(path, sizeof path, "%s", gpt_tmp(base));
-    int rc = run("convert '%s' '%s' -q", in, path);
+    int rc = gpt_clif("convert '%s' '%s' -q", in, path);
     GPT_CHECK_MSG(rc == 0, "exit %d: %s", rc, gpt_cli_stderr());
     GPT_CHECK(gpt_file_exists(path));
     GPT_CHECK(gpt_dir_count_matching(gpt_tmpdir(), ".tmp-") == 0);
@@ -872,7 +861,7 @@ GP_TEST(dangling_or_looping_link_output_is_refused)
     const char *links[2] = {dangling, loop1};
     const char *says[2] = {"symbolic link to a missing file", "symbolic link that loops"};
     for (int k = 0; k < 2; k++) {
-        int rc = run("convert '%s' '%s' -q", in, links[k]);
+        int rc = gpt_clif("convert '%s' '%s' -q", in, links[k]);
         GPT_CHECK_MSG(rc == 3, "exit %d: %s", rc, gpt_cli_stderr());
         GPT_CHECK_MSG(strstr(gpt_cli_stderr(), says[k]) != NULL, "%s", gpt_cli_stderr());
         struct stat sb;

@@ -37,7 +37,8 @@ typedef struct gp_chart_config {
     double sheet_w_mm; /**< the sheet (default A4 portrait: 210 x 297 mm) */
     double sheet_h_mm;
     double margin_mm; /**< bare metal around each page's frame (default 3) */
-    double marker_mm; /**< a marker's side, its white quiet zone included (default 8) */
+    double marker_mm; /**< a marker's side, its white quiet zone included (default 8); its ring
+                           slot is 1.2 times that, a cell more of white ink around it */
 } gp_chart_config;
 
 #define GP_CHART_INIT                                                                              \

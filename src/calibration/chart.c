@@ -2,10 +2,10 @@
 /*
  * The calibration chart's layout and its pages as ink maps (include/glossprint/chart.h,
  * docs/calibration.md). Each page is a ring of square slots inside a bare-metal margin: AprilTag
- * markers at the corners and at every third slot between, full-white and bare-metal reference
- * blocks in the other slots, so that markers and references are spread over the whole page (a
- * camera sees the light fall off across it); the patches fill the inside, one cell of bare metal
- * away from the ring.
+ * markers (each in a 2-cell surround of white ink) at the corners and at every third slot between,
+ * full-white and bare-metal reference blocks in the other slots, so that markers and references are
+ * spread over the whole page (a camera sees the light fall off across it); the patches fill the
+ * inside, one cell of bare metal away from the ring.
  */
 #include "calibration/chart_internal.h"
 
@@ -18,6 +18,14 @@
 /* tag36h11: 10 x 10 cells with the white quiet zone, 587 ids */
 #define MARKER_CELLS 10
 #define MARKER_IDS 587
+/* A ring slot's side in marker cells: the marker and one more cell of white ink around it, so
+ * that 2 cells of white part its black border from the bare metal. AprilTag thresholds each
+ * pixel between the darkest and brightest of its neighbourhood; a one-cell quiet zone next to a
+ * metal glinting at the mirror put the marker's white and black both below that threshold (the
+ * fit retried its grey copy at lower tops to find them). */
+#define SLOT_CELLS 12
+/* The white cells between a slot's edge and its marker's quiet zone. */
+#define SURROUND_CELLS ((SLOT_CELLS - MARKER_CELLS) / 2)
 /* every MARKER_EVERY-th slot of the ring is a marker (and each corner) */
 #define MARKER_EVERY 3
 
@@ -115,11 +123,14 @@ layout_ring(const gp__chart_geometry *g, int first_id, gp_chart_marker *markers,
                 gp_chart_marker *m = &markers[nm];
                 const double c = g->cell_px;
                 m->id = first_id + (int)nm;
-                m->x = x;
-                m->y = y;
+                m->x = x + SURROUND_CELLS * g->cell_px;
+                m->y = y + SURROUND_CELLS * g->cell_px;
                 m->cell_px = g->cell_px;
-                const double corners[4][2] = {
-                    {x + c, y + 9 * c}, {x + 9 * c, y + 9 * c}, {x + 9 * c, y + c}, {x + c, y + c}};
+                const double mx = m->x, my = m->y;
+                const double corners[4][2] = {{mx + c, my + 9 * c},
+                                              {mx + 9 * c, my + 9 * c},
+                                              {mx + 9 * c, my + c},
+                                              {mx + c, my + c}};
                 memcpy(m->corners, corners, sizeof corners);
             }
             nm++;
@@ -147,7 +158,7 @@ geometry_of(gp_ctx *ctx, const gp_chart_config *c, gp__chart_geometry *g)
     g->cell_px = mm_to_px(c->marker_mm / MARKER_CELLS, c->dpi);
     if (g->cell_px < 1)
         g->cell_px = 1;
-    g->slot_px = MARKER_CELLS * g->cell_px;
+    g->slot_px = SLOT_CELLS * g->cell_px;
     g->nx = (g->width - 2 * margin) / g->slot_px;
     g->ny = (g->height - 2 * margin) / g->slot_px;
     if (g->nx < 3 || g->ny < 3)
@@ -181,6 +192,7 @@ gp_chart_destroy(gp_chart *chart)
     gp__free(ctx, chart->grids);
     gp__free(ctx, chart->markers);
     gp__free(ctx, chart->refs);
+    gp__free(ctx, chart->separation);
     gp__free(ctx, chart);
 }
 
@@ -367,6 +379,9 @@ gp_chart_page_inkmap(gp_ctx *ctx, const gp_chart *chart, int page, gp_inkmap **o
             st = gp__fail(ctx, GP_ERR_NOMEM, NULL, "cannot draw marker %d", markers[i].id);
         } else {
             const int32_t c = markers[i].cell_px;
+            /* The surround: the whole slot white ink, the marker inside it. */
+            fill(data, g->width, markers[i].x - SURROUND_CELLS * c,
+                 markers[i].y - SURROUND_CELLS * c, SLOT_CELLS * c, SLOT_CELLS * c, INK_WHITE);
             for (int32_t v = 0; v < MARKER_CELLS; v++)
                 for (int32_t u = 0; u < MARKER_CELLS; u++) {
                     const bool white = tag->buf[v * tag->stride + u] != 0;

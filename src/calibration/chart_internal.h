@@ -8,8 +8,9 @@
 
 /* A page's geometry, the same on every page: pixels. */
 typedef struct gp__chart_geometry {
-    int32_t width, height;     /* the sheet */
-    int32_t cell_px, slot_px;  /* a marker cell; a slot of the ring (a marker's side) */
+    int32_t width, height; /* the sheet */
+    int32_t cell_px,
+        slot_px; /* a marker cell; a slot of the ring (12 cells: a marker and its white surround) */
     int32_t nx, ny;            /* the ring's slots across and down */
     int32_t frame_x, frame_y;  /* the ring's top-left pixel */
     int32_t grid_x, grid_y;    /* the patches' top-left pixel */
@@ -26,6 +27,11 @@ struct gp_chart {
     gp_chart_grid *grids;     /* one per page */
     gp_chart_marker *markers; /* markers_per_page per page */
     gp_chart_reference *refs; /* refs_per_page per page */
+    char *separation;         /* the separation a layout read back recorded, as JSON (NULL:
+                                 none, or a chart made by gp_chart_create) */
 };
+
+/* The separation the chart's layout recorded, as one line of JSON; NULL: none. Borrowed. */
+const char *gp__chart_separation(const gp_chart *chart);
 
 #endif

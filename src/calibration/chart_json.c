@@ -7,7 +7,7 @@
  */
 #include "calibration/chart_internal.h"
 #include "core/atomic.h"
-#include "core/input.h"
+#include "core/json_file.h"
 #include "core/json_string.h"
 
 #include <json-c/json.h>
@@ -15,7 +15,8 @@
 #include <string.h>
 
 #define LAYOUT_FORMAT "glossprint chart layout"
-#define LAYOUT_VERSION 1
+/* 2: the markers' slots are 12 cells, a 2-cell white surround (version 1's were 10). */
+#define LAYOUT_VERSION 2
 
 static const char *
 kind_name(gp_chart_reference_kind kind)
@@ -213,30 +214,10 @@ gp_chart_layout_read(gp_ctx *ctx, const char *path, gp_chart **out)
     if (!path || !out)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_chart_layout_read: bad arguments");
     *out = NULL;
-    uint8_t *data;
-    size_t size;
-    gp_status st = gp__file_read_all(ctx, path, &data, &size);
+    json_object *root;
+    gp_status st = gp__json_read_file(ctx, path, "a chart layout", false, &root);
     if (st != GP_OK)
         return st;
-    if (size > INT32_MAX - 1) {
-        gp__free(ctx, data);
-        return gp__fail(ctx, GP_ERR_LIMIT, path, "%zu bytes is too large for a chart layout", size);
-    }
-    json_tokener *tok = json_tokener_new();
-    if (!tok) {
-        gp__free(ctx, data);
-        return gp__fail(ctx, GP_ERR_NOMEM, path, "cannot create a JSON parser");
-    }
-    json_object *root = json_tokener_parse_ex(tok, (const char *)data, (int)size);
-    enum json_tokener_error err = json_tokener_get_error(tok);
-    json_tokener_free(tok);
-    gp__free(ctx, data);
-    if (err != json_tokener_success || !json_object_is_type(root, json_type_object)) {
-        json_object_put(root);
-        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "not a chart layout: %s",
-                        err != json_tokener_success ? json_tokener_error_desc(err)
-                                                    : "not a JSON object");
-    }
     json_object *format, *pages;
     int64_t version;
     gp_chart_config cfg = GP_CHART_INIT;
@@ -246,8 +227,12 @@ gp_chart_layout_read(gp_ctx *ctx, const char *path, gp_chart **out)
         st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "not a chart layout (no \"format\": \"%s\")",
                       LAYOUT_FORMAT);
     } else if (version != LAYOUT_VERSION) {
-        st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "chart layout version %lld, this build reads %d",
-                      (long long)version, LAYOUT_VERSION);
+        st = gp__fail(ctx, GP_ERR_BAD_INPUT, path,
+                      "chart layout version %lld, this build reads %d%s", (long long)version,
+                      LAYOUT_VERSION,
+                      version == 1 ? " (version 1 charts put a one-cell quiet zone around each "
+                                     "marker: make and print the chart again)"
+                                   : "");
     } else if (!read_config(root, &cfg)) {
         st = gp__fail(ctx, GP_ERR_BAD_INPUT, path,
                       "the chart layout's \"config\" is missing a field or has a wrong one");
@@ -276,6 +261,13 @@ gp_chart_layout_read(gp_ctx *ctx, const char *path, gp_chart **out)
                                   p + 1);
         }
     }
+    /* The separation the chart was printed through, kept for the fit's report. */
+    json_object *sep;
+    if (st == GP_OK && json_object_object_get_ex(root, "separation", &sep) &&
+        json_object_is_type(sep, json_type_object) &&
+        !(chart->separation =
+              gp__strdup(ctx, json_object_to_json_string_ext(sep, JSON_C_TO_STRING_PLAIN))))
+        st = gp__fail(ctx, GP_ERR_NOMEM, path, "no memory for the chart layout's separation");
     json_object_put(root);
     if (st != GP_OK) {
         gp_chart_destroy(chart);
@@ -283,4 +275,10 @@ gp_chart_layout_read(gp_ctx *ctx, const char *path, gp_chart **out)
     }
     *out = chart;
     return GP_OK;
+}
+
+const char *
+gp__chart_separation(const gp_chart *chart)
+{
+    return chart ? chart->separation : NULL;
 }

@@ -6,6 +6,7 @@
  * The geometry file and the report are in fit_report.c.
  */
 #include "calibration/fit_internal.h"
+#include "calibration/chart_internal.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -184,6 +185,8 @@ sample_photo(sample_job *job, const gp_image *photo, const char *name, int index
             gp__fit_block_obs *o = &job->blocks[job->nblocks++];
             o->kind = kind;
             o->photo = index;
+            o->at[0] = b->x + 0.5 * b->width;
+            o->at[1] = b->y + 0.5 * b->height;
             ok = ok && s.used >= MIN_PATCH_PIXELS &&
                  gp__fit_geom_at(info, b->x + 0.5 * b->width, b->y + 0.5 * b->height, &o->geom);
             for (int c = 0; c < 3; c++) {
@@ -309,6 +312,42 @@ check_coverage(gp_ctx *ctx, const gp_chart *chart, const gp_fit_config *cfg,
                             "mirror (half angle), 2 needed: %d more there (the metal's lobe is a "
                             "few degrees wide)",
                             p + 1, near, cfg->mirror_deg, 2 - near);
+        /* A close camera sees each patch at its own half angle: a photo's mirror is a spot on
+         * the chart, and every patch needs two photos whose spot is on it. */
+        const gp_chart_grid *grid = gp_chart_page_grid(chart, p);
+        double half_patch = 0.5 * gp_chart_get_config(chart)->patch_px;
+        size_t short_of = 0, first = 0;
+        for (size_t j = 0; j < grid->count; j++) {
+            int page;
+            int32_t x, y;
+            gp_chart_combination_place(chart, grid->first + j, &page, &x, &y);
+            int here = 0;
+            for (int i = 0; i < count; i++) {
+                if (info[i].page != p)
+                    continue;
+                gp__fit_geom g;
+                bool near_here = info[i].half_deg <= cfg->mirror_deg;
+                if (info[i].close)
+                    near_here = gp__fit_geom_at(&info[i], x + half_patch, y + half_patch, &g) &&
+                                atan(sqrt(g.tan2)) * 180.0 / PI <= cfg->mirror_deg;
+                here += near_here;
+            }
+            if (here < 2 && short_of++ == 0)
+                first = grid->first + j;
+        }
+        if (short_of > 0) {
+            int page;
+            int32_t x, y;
+            gp_chart_combination_place(chart, first, &page, &x, &y);
+            double mm = 25.4 / gp_chart_get_config(chart)->dpi;
+            return gp__fail(ctx, GP_ERR_BAD_INPUT, NULL,
+                            "page %d of the chart: %zu patches (the first at %.0f, %.0f mm from "
+                            "its top left) are within %g degrees of the mirror in fewer than 2 "
+                            "photographs: a close camera sees the mirror as a spot on the chart; "
+                            "shoot more with the lamp's reflection on them",
+                            p + 1, short_of, (x + half_patch) * mm, (y + half_patch) * mm,
+                            cfg->mirror_deg);
+        }
     }
     return GP_OK;
 }
@@ -319,7 +358,8 @@ check_coverage(gp_ctx *ctx, const gp_chart *chart, const gp_fit_config *cfg,
  * uniform, and fits a lobe). */
 static gp_status
 check_layout(gp_ctx *ctx, const gp_chart *chart, const char *layout_name, int count,
-             const gp__fit_photo_info *info, const float *mean, const double *const ref_y[2])
+             const gp__fit_photo_info *info, const float *mean, const double *const ref_y[2],
+             const gp__fit_block_obs *blocks, size_t nblocks)
 {
     size_t combos = gp_chart_combinations(chart);
     int top = gp_chart_levels(chart) - 1;
@@ -336,12 +376,30 @@ check_layout(gp_ctx *ctx, const gp_chart *chart, const char *layout_name, int co
         double worst = 0;
         for (int p = 0; p < count; p++) {
             /* A close camera sees the metal's patch and its blocks at half angles apart by
-             * more than the metal's lobe: only its white is compared (the white's lobe is
-             * broad, and its blocks' mean within a few percent of its patch). */
+             * more than the metal's lobe: only its white is compared, with the white block
+             * nearest the patch (across an A4 page the white's own lobe, broad as it is,
+             * brightens a quarter from one end to the other). */
             if (kind == 1 && info[p].close)
                 continue;
             const float *m = mean + ((size_t)p * combos + ks[kind]) * 3;
             const double *r = ref_y[kind] + (size_t)p * 3;
+            if (info[p].close) {
+                int page;
+                int32_t x, y;
+                gp_chart_combination_place(chart, ks[kind], &page, &x, &y);
+                double best = INFINITY;
+                r = NULL;
+                for (size_t b = 0; b < nblocks; b++) {
+                    const gp__fit_block_obs *o = &blocks[b];
+                    double d = hypot(o->at[0] - x, o->at[1] - y);
+                    if (o->photo == p && o->kind == kind && isfinite(o->y[0]) && d < best) {
+                        best = d;
+                        r = o->y;
+                    }
+                }
+                if (!r)
+                    continue;
+            }
             double pm = (double)m[0] + m[1] + m[2], pr = r[0] + r[1] + r[2];
             if (!isfinite(pm) || !isfinite(pr) || !(pr > 0))
                 continue;
@@ -595,9 +653,11 @@ gp__fit_run(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos, int 
     r->used = gp__alloc_array(ctx, combos, sizeof *r->used);
     gp__fit_block_obs *blocks = gp__alloc_array(ctx, block_cap, sizeof *blocks);
     r->mm_per_px = 25.4 / gp_chart_get_config(chart)->dpi;
+    const char *sep = gp__chart_separation(chart);
+    bool sep_ok = !sep || (r->separation = gp__strdup(ctx, sep)) != NULL;
     gp_status st = GP_OK;
     if (!scratch || !refs || !scale || !geom || !r->info || !r->mean || !r->se || !r->residual ||
-        !r->used || !blocks) {
+        !r->used || !blocks || !sep_ok) {
         st = GP_ERR_NOMEM;
         goto done;
     }
@@ -646,8 +706,9 @@ gp__fit_run(gp_ctx *ctx, const gp_chart *chart, const gp_fit_photo *photos, int 
         goto done;
     if ((st = check_coverage(ctx, chart, &cfg, r->info, count)) != GP_OK)
         goto done;
-    if (layout_checked && (st = check_layout(ctx, chart, cfg.layout_name, count, r->info, r->mean,
-                                             (const double *const *)job.ref_y)) != GP_OK)
+    if (layout_checked &&
+        (st = check_layout(ctx, chart, cfg.layout_name, count, r->info, r->mean,
+                           (const double *const *)job.ref_y, blocks, job.nblocks)) != GP_OK)
         goto done;
 
     const char *names[GP_FIT_MAX_PHOTOS];
@@ -743,6 +804,7 @@ gp_fit_result_destroy(gp_fit_result *r)
     gp__free(ctx, r->se);
     gp__free(ctx, r->residual);
     gp__free(ctx, r->used);
+    gp__free(ctx, r->separation);
     gp_gamut_destroy(r->gamut);
     gp__free(ctx, r);
 }

@@ -57,8 +57,9 @@ typedef struct gp__fit_reference_obs {
 /* One reference block seen in one photo, with its own geometry (a close camera sees each
  * block from its own direction). */
 typedef struct gp__fit_block_obs {
-    int kind;  /* 0: white ink, 1: bare metal */
-    int photo; /* its index */
+    int kind;     /* 0: white ink, 1: bare metal */
+    int photo;    /* its index */
+    double at[2]; /* its centre, page pixels */
     gp__fit_geom geom;
     double y[3], sigma[3]; /* per channel; sigma not finite: not seen */
 } gp__fit_block_obs;
@@ -185,8 +186,8 @@ void gp__synth_camera(int32_t page_w, int32_t page_h, int32_t photo_w, int32_t p
                       double tilt_deg, double rotate_deg, double fill, double h[9]);
 /* A pinhole camera at `distance` page diagonals from the page's centre in the unit direction
  * `view` (print frame), looking at the centre, turned by roll_deg about its axis, its focal
- * length such that the page's diagonal spans `fill` of the photo's shorter side as seen
- * straight on from that distance: the homography h (page pixels to photo pixels), the camera's
+ * length such that the page's corner farthest from the photo's centre is `fill` of the way to
+ * the photo's edge: the homography h (page pixels to photo pixels), the camera's
  * centre (print frame, page pixels; see gp__synth_config) and the focal length in photo pixels
  * out. */
 void gp__synth_camera_at(int32_t page_w, int32_t page_h, int32_t photo_w, int32_t photo_h,
@@ -212,10 +213,14 @@ typedef struct gp__synth_set {
     int supersample;
     int half_float; /* 1: the EXR files in half floats */
     uint64_t seed;
-    double distance; /* a close camera at this many page diagonals (0: a distant camera); the
-                        geometry file gives its focal length, in mm with a 36 mm sensor in the
-                        even photos, in pixels in the odd ones, and geometry-distant.json the
-                        same photos without it */
+    double distance;    /* a close camera at this many page diagonals (0: a distant camera); the
+                           geometry file gives its focal length, in mm with a 36 mm sensor in the
+                           even photos, in pixels in the odd ones, and geometry-distant.json the
+                           same photos without it */
+    double spot_spread; /* a close camera's photo i puts its half angle at the point this
+                           fraction of the grid's width and height from the grid's centre,
+                           toward the corner (i % 2 ? right : left, i % 4 >= 2 ? down : up);
+                           0: at the centre */
 } gp__synth_set;
 
 /* The set the round trips use (docs/calibration.md, "Accuracy"): `photos` of the half angles
@@ -274,6 +279,7 @@ struct gp_fit_result {
     gp_ward white, metal;     /* the references' fits, in the gamut's unit */
     uint64_t clipped;
     double mm_per_px; /* the chart's page pixel in mm */
+    char *separation; /* the chart's recorded separation, JSON (NULL: none) */
 };
 
 /* gp_fit_run, with the check that the layout's white and metal patches look like its

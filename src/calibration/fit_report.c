@@ -2,11 +2,12 @@
 /*
  * The fit's files (docs/calibration.md): the geometry file that gives each photograph its light
  * and camera directions (gp_fit_geometry_read, through json-c) and the fit report JSON
- * (gp_fit_report_write), which copies the chart layout's recorded separation.
+ * (gp_fit_report_write), which copies the separation the chart's layout recorded.
  */
 #include "calibration/fit_internal.h"
 #include "core/atomic.h"
 #include "core/input.h"
+#include "core/json_file.h"
 #include "core/json_string.h"
 
 #include <json-c/json.h>
@@ -14,45 +15,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
-
-/* Parses JSON text into an object; the failure reported naming `path`. */
-static gp_status
-parse_json_memory(gp_ctx *ctx, const char *path, const char *what, const uint8_t *data, size_t size,
-                  json_object **out)
-{
-    *out = NULL;
-    if (size > INT32_MAX - 1)
-        return gp__fail(ctx, GP_ERR_LIMIT, path, "%zu bytes is too large for a %s", size, what);
-    json_tokener *tok = json_tokener_new();
-    if (!tok)
-        return gp__fail(ctx, GP_ERR_NOMEM, path, "cannot create a JSON parser");
-    json_object *root = json_tokener_parse_ex(tok, (const char *)data, (int)size);
-    enum json_tokener_error err = json_tokener_get_error(tok);
-    json_tokener_free(tok);
-    if (err != json_tokener_success || !json_object_is_type(root, json_type_object)) {
-        json_object_put(root);
-        return gp__fail(ctx, GP_ERR_BAD_INPUT, path, "not a %s (%s)", what,
-                        err != json_tokener_success ? json_tokener_error_desc(err)
-                                                    : "not a JSON object");
-    }
-    *out = root;
-    return GP_OK;
-}
-
-/* Parses a JSON file whole. */
-static gp_status
-parse_json(gp_ctx *ctx, const char *path, const char *what, json_object **out)
-{
-    *out = NULL;
-    uint8_t *data;
-    size_t size;
-    gp_status st = gp__file_read_all(ctx, path, &data, &size);
-    if (st != GP_OK)
-        return st;
-    st = parse_json_memory(ctx, path, what, data, size, out);
-    gp__free(ctx, data);
-    return st;
-}
 
 static bool
 is_number(json_object *v)
@@ -242,7 +204,7 @@ gp__fit_geometry_parse(gp_ctx *ctx, const char *name, const uint8_t *data, size_
                        const char *const *paths, int count, gp_fit_photo *out)
 {
     json_object *root;
-    gp_status st = parse_json_memory(ctx, name, "geometry file", data, size, &root);
+    gp_status st = gp__json_parse(ctx, name, "a geometry file", data, size, false, &root);
     return st == GP_OK ? geometry_entries(ctx, name, root, paths, count, out) : st;
 }
 
@@ -255,7 +217,7 @@ gp_fit_geometry_read(gp_ctx *ctx, const char *path, const char *const *paths, in
     if (!path || !paths || !out || count < 1)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_fit_geometry_read: bad arguments");
     json_object *root;
-    gp_status st = parse_json(ctx, path, "geometry file", &root);
+    gp_status st = gp__json_read_file(ctx, path, "a geometry file", false, &root);
     return st == GP_OK ? geometry_entries(ctx, path, root, paths, count, out) : st;
 }
 
@@ -280,8 +242,8 @@ write_ward(FILE *fp, const gp_ward *w)
 }
 
 static void
-write_report(FILE *fp, const gp_fit_result *r, const char *layout_path, json_object *separation,
-             const float *sorted, const double *halves)
+write_report(FILE *fp, const gp_fit_result *r, const char *layout_path, const float *sorted,
+             const double *halves)
 {
     size_t K = r->combinations;
     const gp_gamut_levels *lv = gp_gamut_get_levels(r->gamut);
@@ -292,9 +254,7 @@ write_report(FILE *fp, const gp_fit_result *r, const char *layout_path, json_obj
     else
         fprintf(fp, "null");
     fprintf(fp, ",\n  \"levels\": %d,\n  \"combinations\": %zu,\n", lv->count[0], K);
-    fprintf(fp, "  \"separation\": %s,\n",
-            separation ? json_object_to_json_string_ext(separation, JSON_C_TO_STRING_PLAIN)
-                       : "null");
+    fprintf(fp, "  \"separation\": %s,\n", r->separation ? r->separation : "null");
     fprintf(fp, "  \"photos_used\": %d,\n  \"samples_clipped\": %llu,\n", r->photos,
             (unsigned long long)r->clipped);
     fprintf(fp, "  \"half_angles_deg\": [");
@@ -363,21 +323,11 @@ gp_fit_report_write(gp_ctx *ctx, const gp_fit_result *r, const char *layout_path
         return GP_ERR_INVALID_ARG;
     if (!r || !path)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_fit_report_write: bad arguments");
-    json_object *layout = NULL, *separation = NULL;
-    if (layout_path) {
-        gp_status st = parse_json(ctx, layout_path, "chart layout", &layout);
-        if (st != GP_OK)
-            return st;
-        if (json_object_object_get_ex(layout, "separation", &separation) &&
-            json_object_is_type(separation, json_type_null))
-            separation = NULL;
-    }
     float *sorted = gp__alloc_array(ctx, r->combinations, sizeof *sorted);
     double *halves = gp__alloc_array(ctx, (size_t)r->photos, sizeof *halves);
     if (!sorted || !halves) {
         gp__free(ctx, sorted);
         gp__free(ctx, halves);
-        json_object_put(layout);
         return GP_ERR_NOMEM;
     }
     memcpy(sorted, r->residual, r->combinations * sizeof *sorted);
@@ -388,12 +338,11 @@ gp_fit_report_write(gp_ctx *ctx, const gp_fit_result *r, const char *layout_path
     gp__atomic a;
     gp_status st = gp__atomic_begin(ctx, path, &a);
     if (st == GP_OK) {
-        write_report(a.fp, r, layout_path, separation, sorted, halves);
+        write_report(a.fp, r, layout_path, sorted, halves);
         st = gp__atomic_commit(ctx, &a);
     }
     gp__free(ctx, sorted);
     gp__free(ctx, halves);
-    json_object_put(layout);
     return st;
 }
 
@@ -436,7 +385,8 @@ gp_fit_separation_check(gp_ctx *ctx, const char *gamut_path, const gp_separate_c
         return 0;
     json_object *root = NULL, *sep = NULL;
     int count = 0;
-    if (access(path, R_OK) == 0 && parse_json(ctx, path, "fit report", &root) == GP_OK &&
+    if (access(path, R_OK) == 0 &&
+        gp__json_read_file(ctx, path, "a fit report", false, &root) == GP_OK &&
         json_object_object_get_ex(root, "separation", &sep) &&
         json_object_is_type(sep, json_type_object)) {
         json_object *v;

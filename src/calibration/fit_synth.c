@@ -195,7 +195,17 @@ gp__synth_camera_at(int32_t page_w, int32_t page_h, int32_t photo_w, int32_t pho
     double t[3];
     for (int r = 0; r < 3; r++)
         t[r] = -(R[r][0] * C[0] + R[r][1] * C[1] + R[r][2] * C[2]);
-    double f = fill * dist * (photo_w < photo_h ? photo_w : photo_h) / diag;
+    /* The focal length that puts the page's farthest corner from the photo's centre `fill` of
+     * the way to the photo's edge (the near side of a close page is larger than its far one). */
+    double reach = 0;
+    for (int k = 0; k < 4; k++) {
+        double P[3] = {k % 2 ? page_w : 0, k / 2 ? page_h : 0, 0}, q[3];
+        for (int r = 0; r < 3; r++)
+            q[r] = R[r][0] * P[0] + R[r][1] * P[1] + t[r];
+        reach = fmax(
+            reach, fmax(fabs(q[0] / q[2]) / (0.5 * photo_w), fabs(q[1] / q[2]) / (0.5 * photo_h)));
+    }
+    double f = fill / reach;
     double cx = 0.5 * photo_w, cy = 0.5 * photo_h;
     /* Columns of [r1 r2 t]: r1 = R e_x, r2 = R e_y. */
     double col[3][3] = {
@@ -398,8 +408,8 @@ gp__synth_chart_photos(gp_ctx *ctx, const gp_chart *chart, const gp_gamut *truth
             double turn = 8.0 * (uniform01(key * 7 + 1) - 0.5), focal = 0;
             if (set->distance > 0) {
                 /* A close camera, where the geometry says it is, seeing each point from its
-                 * own direction; the page's near side nearer, so less of the frame filled. */
-                gp__synth_camera_at(pw, ph, c.width, c.height, c.view, set->distance, turn, 0.7,
+                 * own direction, the page filling the frame. */
+                gp__synth_camera_at(pw, ph, c.width, c.height, c.view, set->distance, turn, 0.95,
                                     c.h, c.camera, &focal);
                 c.close = true;
                 /* The light where the patches' centre sees half angle h (as a user aims it at
@@ -407,8 +417,11 @@ gp__synth_chart_photos(gp_ctx *ctx, const gp_chart *chart, const gp_gamut *truth
                  * that centre's view, at 2 h less the view's polar angle. */
                 const gp_chart_grid *grid = gp_chart_page_grid(chart, page);
                 double patch = gp_chart_get_config(chart)->patch_px;
-                double gx = grid->x + 0.5 * patch * grid->columns;
-                double gy = grid->y + 0.5 * patch * grid->rows;
+                /* With a spread, the photos aim in turn at the centres of the grid's four
+                 * quarters (a close camera's mirror is a spot on the chart). */
+                double sx = i % 2 ? 1 : -1, sy = i % 4 >= 2 ? 1 : -1;
+                double gx = grid->x + (0.5 + set->spot_spread * sx) * patch * grid->columns;
+                double gy = grid->y + (0.5 + set->spot_spread * sy) * patch * grid->rows;
                 double d[3] = {c.camera[0] - gx, c.camera[1] + gy, c.camera[2]};
                 double theta = atan2(hypot(d[0], d[1]), d[2]), phi = atan2(d[1], d[0]);
                 double tl = 2 * h * PI / 180 - theta;

@@ -8,53 +8,12 @@
 #include "optimize/targets.h"
 #include "checked.h"
 #include "core/input.h"
+#include "core/json_file.h"
 
 #include <json-c/json.h>
 #include <math.h>
 #include <string.h>
 #include <sys/stat.h>
-
-/* The parse of a whole file: the root, or why there is none. */
-typedef struct parsed {
-    json_object *root;           /* NULL if the text is not JSON */
-    enum json_tokener_error err; /* json-c's reason */
-    size_t end;                  /* where the value ended */
-    size_t trailing;             /* the first byte after it that is not white space, or size */
-    size_t size;
-} parsed;
-
-/* Reads and parses `path`; *p says how it went (the caller words the complaint). */
-static gp_status
-parse_file(gp_ctx *ctx, const char *path, parsed *p)
-{
-    memset(p, 0, sizeof *p);
-    uint8_t *data;
-    gp_status st = gp__file_read_all(ctx, path, &data, &p->size);
-    if (st != GP_OK)
-        return st;
-    if (p->size > INT32_MAX - 1) {
-        gp__free(ctx, data);
-        return gp__fail(ctx, GP_ERR_LIMIT, path, "%zu bytes is too large for a report", p->size);
-    }
-    json_tokener *tok = json_tokener_new();
-    if (!tok) {
-        gp__free(ctx, data);
-        return gp__fail(ctx, GP_ERR_NOMEM, path, "cannot create a JSON parser");
-    }
-    p->root = json_tokener_parse_ex(tok, (const char *)data, (int)p->size);
-    p->err = json_tokener_get_error(tok);
-    p->end = json_tokener_get_parse_end(tok);
-    json_tokener_free(tok);
-    p->trailing = p->end;
-    while (p->trailing < p->size && data[p->trailing] && strchr(" \t\r\n", data[p->trailing]))
-        p->trailing++;
-    gp__free(ctx, data);
-    if (p->err != json_tokener_success) {
-        json_object_put(p->root);
-        p->root = NULL;
-    }
-    return GP_OK;
-}
 
 static bool
 is_number(json_object *v)
@@ -394,21 +353,13 @@ gp_report_read(gp_ctx *ctx, const char *path, gp_report_info *info)
     gp_report_info full = GP_REPORT_INFO_INIT;
     gp_viewing_config full_viewing = GP_VIEWING_INIT;
     full.viewing = &full_viewing;
-    parsed p;
-    gp_status st = parse_file(ctx, path, &p);
+    json_object *root;
+    gp_status st = gp__json_read_file(ctx, path, "a report JSON", false, &root);
     if (st != GP_OK)
         return st;
-    if (!p.root || !json_object_is_type(p.root, json_type_object))
-        st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "not a report JSON (%s)",
-                      p.root ? "not an object" : json_tokener_error_desc(p.err));
-    else if (p.trailing < p.size)
-        st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "text after the JSON object at byte %zu",
-                      p.trailing);
-    if (st == GP_OK) {
-        reader r = {ctx, path};
-        st = read_report(&r, p.root, &full);
-    }
-    json_object_put(p.root);
+    reader r = {ctx, path};
+    st = read_report(&r, root, &full);
+    json_object_put(root);
     if (st != GP_OK) {
         clear_paths(ctx, &full, 0, false);
         return st;
@@ -447,22 +398,16 @@ gp_report_read_exposures(gp_ctx *ctx, const char *path, double *exposures, int m
     if (!path || !exposures || !count || max < 1)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, path, "gp_report_read_exposures: bad arguments");
     *count = 0;
-    parsed p;
-    gp_status st = parse_file(ctx, path, &p);
+    json_object *root;
+    gp_status st = gp__json_read_file(ctx, path, "JSON", true, &root);
     if (st != GP_OK)
         return st;
-    json_object *arr = p.root;
-    if (!p.root)
-        st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "not JSON: %s at byte %zu",
-                      json_tokener_error_desc(p.err), p.end);
-    else if (p.trailing < p.size)
-        st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "text after the JSON value at byte %zu",
-                      p.trailing);
-    else if (json_object_is_type(p.root, json_type_object) &&
-             !json_object_object_get_ex(p.root, "exposures", &arr))
+    json_object *arr = root;
+    if (json_object_is_type(root, json_type_object) &&
+        !json_object_object_get_ex(root, "exposures", &arr))
         st = gp__fail(ctx, GP_ERR_BAD_INPUT, path, "no \"exposures\" array in the report");
     if (st == GP_OK)
         st = read_exposure_array(ctx, path, arr, exposures, max, count);
-    json_object_put(p.root);
+    json_object_put(root);
     return st;
 }
