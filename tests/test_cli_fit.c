@@ -212,6 +212,17 @@ GP_TEST(close_camera)
     GPT_OK(gp_fit_geometry_read(ctx, gpt_tmp("geometry-distant.json"), paths, NPHOTOS, photos));
     gp_fit_config config = GP_FIT_INIT;
     gp_fit_result *result;
+    /* With the pose, the mirror is a spot on the chart: asked for 2 photos within 1 degree of
+     * it, the patches at the chart's ends have fewer, and the page's are named. */
+    gp_fit_photo posed[NPHOTOS];
+    GPT_OK(gp_fit_geometry_read(ctx, gpt_tmp("geometry.json"), paths, NPHOTOS, posed));
+    config.mirror_deg = 1.0;
+    GPT_CHECK(gp_fit_run(ctx, chart, posed, NPHOTOS, &config, &result) == GP_ERR_BAD_INPUT);
+    GPT_CHECK_MSG(strstr(gpt_last_message(), "patches (the first at") != NULL &&
+                      strstr(gpt_last_message(), "within 1 degrees of the mirror in fewer than 2 "
+                                                 "photographs") != NULL,
+                  "%s", gpt_last_message());
+    config.mirror_deg = 5.0;
     GPT_OK(gp__fit_run(ctx, chart, photos, NPHOTOS, &config, false, &result));
     double worst;
     GPT_OK(gp__fit_compare(ctx, truth, gp_fit_result_gamut(result), &far_median, &far_p95, &worst));
