@@ -10,10 +10,10 @@
  *   bench_calibration unchecked CHART.json TRUE.csv GEOM.json PHOTO...
  *
  * `--close D` puts the camera at D page diagonals, each pixel seen from its own direction, the
- * near-mirror photos aimed at the grid's four quarters in turn (close_halves; --photos up to
- * 24), and writes geometry-distant.json beside geometry.json: the same photos without the
- * focal length. `unchecked` fits the photos without the layout check, which refuses a close
- * camera's photos fitted as a distant rig's, and prints the error against the truth.
+ * near-mirror photos aimed in turn toward the grid's corners and at its centre (close_halves;
+ * --photos up to 24), and writes geometry-distant.json beside geometry.json: the same photos
+ * without the focal length. `unchecked` fits the photos without the layout check, which refuses a
+ * close camera's photos fitted as a distant rig's, and prints the error against the truth.
  */
 #include "calibration/fit_internal.h"
 
@@ -25,10 +25,11 @@
  * advises; the first N are used. */
 static const double halves[] = {0,  0.6, 1.3, 2.1, 3,  4.2, 5.6, 7.5, 10,
                                 14, 20,  28,  38,  45, 0.3, 1.7, 2.6, 6.5};
-/* A close camera's (--close): its mirror is a spot on the chart, so the near ones come four
- * times, aimed in turn at the grid's four quarters (gp__synth_set.spot_spread). */
-static const double close_halves[] = {0, 0, 0, 0, 0.8, 0.8, 0.8, 0.8, 1.8, 1.8, 1.8, 1.8,
-                                      3, 3, 3, 3, 4.2, 5.6, 7.5, 10,  14,  20,  28,  38};
+/* A close camera's (--close): its mirror is a spot on the chart, so the near ones come five
+ * times, aimed in turn toward the grid's corners and at its centre (gp__synth_set.spot_spread
+ * 0.3: every patch then has at least 2 photos within 5 degrees of its mirror). */
+static const double close_halves[] = {0,   0,   0,   0, 0,   0.8, 0.8, 0.8, 0.8, 0.8, 1.8, 1.8,
+                                      1.8, 1.8, 1.8, 3, 4.2, 5.6, 7.5, 10,  14,  20,  28,  38};
 
 static int
 usage(void)
@@ -70,7 +71,7 @@ main(int argc, char **argv)
             else if (strcmp(argv[i], "--close") == 0 && i + 1 < argc) {
                 set.distance = atof(argv[++i]);
                 set.half_deg = close_halves;
-                set.spot_spread = 0.25;
+                set.spot_spread = 0.3;
             } else
                 return usage();
         }

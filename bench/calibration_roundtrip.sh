@@ -15,8 +15,8 @@
 #   bench/calibration_roundtrip.sh OUT_DIR [LEVELS] [--close D]
 # --close D: the camera at D page diagonals (1.37: an A4 chart from 50 cm), each pixel seen from
 # its own direction, the geometry file giving its focal length, 24 photos (the mirror is a spot
-# on the chart: the 16 near it are aimed at the grid's quarters in turn); after the fit with the
-# pose,
+# on the chart: the 15 near it are aimed in turn toward the grid's corners and at its centre);
+# after the fit with the pose,
 # the same photos are fitted as a distant rig (geometry-distant.json): `fit` refuses them (the
 # layout check), so they are fitted without that check and its error printed as
 #   as a distant rig: median relative N% ...

@@ -219,8 +219,8 @@ typedef struct gp__synth_set {
                            same photos without it */
     double spot_spread; /* a close camera's photo i puts its half angle at the point this
                            fraction of the grid's width and height from the grid's centre,
-                           toward the corner (i % 2 ? right : left, i % 4 >= 2 ? down : up);
-                           0: at the centre */
+                           toward a corner (i % 5 = 0, 1, 2, 3: top left, top right, bottom
+                           left, bottom right), or at the centre (i % 5 = 4, or 0 here) */
 } gp__synth_set;
 
 /* The set the round trips use (docs/calibration.md, "Accuracy"): `photos` of the half angles

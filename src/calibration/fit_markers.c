@@ -212,7 +212,9 @@ gp__fit_pose_from_homography(const double h[9], double f, double cx, double cy, 
  * thresholds each pixel halfway between the darkest and brightest of its neighbourhood, so a
  * mirror-bright foil beside a marker's one-cell quiet zone puts both of the marker's inks below
  * the threshold (measured on the synthetic photos at the mirror: no marker found with the top
- * at the 99.5th percentile, all of them 6 stops lower, where the white ink is). */
+ * at the 99.5th percentile, all of them 6 stops lower, where the white ink is). The chart now
+ * gives each marker a 2-cell white surround (chart.c, SLOT_CELLS); the lower tops stay for the
+ * glare of a real lamp and for photos cropped or blurred beyond the synthetic ones. */
 #define TONE_HIGH_PERCENTILE 0.995
 static const double tone_drop_stops[] = {0, 3, 5, 6.5, 8};
 

@@ -417,9 +417,10 @@ gp__synth_chart_photos(gp_ctx *ctx, const gp_chart *chart, const gp_gamut *truth
                  * that centre's view, at 2 h less the view's polar angle. */
                 const gp_chart_grid *grid = gp_chart_page_grid(chart, page);
                 double patch = gp_chart_get_config(chart)->patch_px;
-                /* With a spread, the photos aim in turn at the centres of the grid's four
-                 * quarters (a close camera's mirror is a spot on the chart). */
-                double sx = i % 2 ? 1 : -1, sy = i % 4 >= 2 ? 1 : -1;
+                /* With a spread, the photos aim in turn at four points toward the grid's
+                 * corners and at its centre (a close camera's mirror is a spot on the chart). */
+                double sx = i % 5 == 4 ? 0 : i % 5 % 2 ? 1 : -1;
+                double sy = i % 5 == 4 ? 0 : i % 5 >= 2 ? 1 : -1;
                 double gx = grid->x + (0.5 + set->spot_spread * sx) * patch * grid->columns;
                 double gy = grid->y + (0.5 + set->spot_spread * sy) * patch * grid->rows;
                 double d[3] = {c.camera[0] - gx, c.camera[1] + gy, c.camera[2]};
