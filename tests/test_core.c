@@ -2,6 +2,7 @@
 /* The context, status codes, allocation limits and messages. */
 #include "gptest.h"
 #include "internal.h"
+#include "core/json_file.h"
 #include "image/color.h"
 #include "image/image.h"
 
@@ -214,7 +215,53 @@ GP_TEST(versioned_initializers)
     GPT_CHECK(m.size == sizeof m && m.frames == 0);
 }
 
+/* The one JSON reader (src/core/json_file.c): an object comes back; each failure is one line
+ * naming the file and what it is not; allocation failures are clean. */
+GP_TEST(json_object_read)
+{
+    gp_ctx *ctx = gpt_ctx();
+    json_object *o;
+    static const char good[] = "{\"a\": [1, 2]}\n \t\r\n";
+    gpt_write_file(gpt_tmp("good.json"), good, sizeof good - 1);
+    GPT_OK(gp__json_read_file(ctx, gpt_tmp("good.json"), "a layout", false, &o));
+    GPT_CHECK(json_object_is_type(o, json_type_object));
+    json_object_put(o);
+    static const struct {
+        const char *text, *why;
+        bool any;
+    } bad[] = {
+        {"{\"a\": 1} {\"b\": 2}", "text after the JSON value at byte 9", false},
+        {"[1, 2]", "not a layout (not a JSON object)", false},
+        {"{\"a\": ", "not a layout (", false},
+        {"[1, 2] x", "text after the JSON value at byte 7", true},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        GPT_CHECK(gp__json_parse(ctx, "x/bad.json", "a layout", (const uint8_t *)bad[i].text,
+                                 strlen(bad[i].text), bad[i].any, &o) == GP_ERR_BAD_INPUT);
+        GPT_CHECK(o == NULL);
+        GPT_CHECK_MSG(strstr(gpt_last_message(), "x/bad.json") != NULL &&
+                          strstr(gpt_last_message(), bad[i].why) != NULL,
+                      "%s -> %s", bad[i].text, gpt_last_message());
+    }
+    GPT_OK(gp__json_parse(ctx, "v.json", "JSON", (const uint8_t *)"[1]", 3, true, &o));
+    GPT_CHECK(json_object_is_type(o, json_type_array));
+    json_object_put(o);
+    GPT_CHECK(gp__json_read_file(ctx, gpt_tmp("missing.json"), "a layout", false, &o) == GP_ERR_IO);
+    GPT_CHECK(strstr(gpt_last_message(), "missing.json") != NULL);
+    for (long n = 1; n < 10; n++) {
+        gpt_fail_allocation(n);
+        gp_status st = gp__json_read_file(ctx, gpt_tmp("good.json"), "a layout", false, &o);
+        gpt_fail_allocation(0);
+        GPT_CHECK(st == GP_OK || st == GP_ERR_NOMEM);
+        json_object_put(o);
+        if (st == GP_OK)
+            break;
+    }
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST_MAIN(GPT_CASE(status_names), GPT_CASE(version), GPT_CASE(ctx_config),
              GPT_CASE(fail_message), GPT_CASE(alloc_limits), GPT_CASE(image_limits),
              GPT_CASE(repair_and_stats), GPT_CASE(srgb_curve), GPT_CASE(primaries_identity),
-             GPT_CASE(resize), GPT_CASE(output_struct_sizes), GPT_CASE(versioned_initializers))
+             GPT_CASE(resize), GPT_CASE(output_struct_sizes), GPT_CASE(versioned_initializers),
+             GPT_CASE(json_object_read))
