@@ -4,24 +4,10 @@
 #include "gptest.h"
 #include "calibration/fit_internal.h"
 
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
-
-static int run(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
-
-static int
-run(const char *fmt, ...)
-{
-    static char args[16384];
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(args, sizeof args, fmt, ap);
-    va_end(ap);
-    return gpt_cli(args);
-}
 
 /* The error output is exactly one line. */
 static bool
@@ -49,14 +35,17 @@ typedef struct shoot {
     double sheet_mm;    /* the square sheet (64: one page; 45: two) */
     const double *half; /* the photos' half angles, per page */
     int photos;
+    double distance; /* a close camera at this many page diagonals (0: a distant one) */
 } shoot;
 
 /* Seven photos a page, the fewest the cases that need many runs get by with. */
 static const double seven[] = {0, 0.8, 2, 4, 8, 16, 30};
 
-static const shoot NOISY = {false, false, 64, halves, NPHOTOS};
-static const shoot SEVEN = {false, false, 64, seven, 7};
-static const shoot TWO_PAGES = {false, false, 45, seven, 7};
+static const shoot NOISY = {false, false, 64, halves, NPHOTOS, 0};
+static const shoot SEVEN = {false, false, 64, seven, 7, 0};
+static const shoot TWO_PAGES = {false, false, 45, seven, 7, 0};
+/* An A4 chart shot from 50 cm is 1.37 of its diagonals away. */
+static const shoot CLOSE = {false, false, 64, halves, NPHOTOS, 1.3};
 
 /* A small chart (4 levels, 12 px patches at 254 dpi), its layout, the true gamut and its
  * photographs in the case's folder; returns the folder. */
@@ -81,6 +70,7 @@ make_shoot(gp_ctx *ctx, gp_gamut **truth_out, gp_chart **chart_out, const shoot 
     GPT_OK(gp_gamut_virtual(ctx, &pp, 4, &truth));
     gp__synth_set set;
     gp__synth_set_default(&set, sh->half, sh->photos);
+    set.distance = sh->distance;
     if (sh->clean) {
         /* A uniform patch at the photo's largest value counts as clipped, as a saturated one
          * does: a trace of noise keeps the bare metal's pixels apart. */
@@ -115,9 +105,9 @@ GP_TEST(round_trip)
     gp_gamut *truth;
     gp_chart *chart;
     const char *dir = make_shoot(ctx, &truth, &chart, &NOISY);
-    int rc = run("fit %s --geometry '%s' --layout '%s' -o '%s' --report '%s'",
-                 photo_args(dir, 1, 1, NPHOTOS), gpt_tmp("geometry.json"), gpt_tmp("chart.json"),
-                 gpt_tmp("fit.csv"), gpt_tmp("fit.json"));
+    int rc = gpt_clif("fit %s --geometry '%s' --layout '%s' -o '%s' --report '%s'",
+                      photo_args(dir, 1, 1, NPHOTOS), gpt_tmp("geometry.json"),
+                      gpt_tmp("chart.json"), gpt_tmp("fit.csv"), gpt_tmp("fit.json"));
     GPT_REQUIRE(rc == 0 || (fprintf(stderr, "%s", gpt_cli_stderr()), false));
     gp_gamut *fit;
     GPT_OK(gp_gamut_load(ctx, gpt_tmp("fit.csv"), &fit));
@@ -143,6 +133,111 @@ GP_TEST(round_trip)
     gpt_ctx_destroy(ctx);
 }
 
+static void check_refused(const char *args, const char *file, const char *reason);
+
+/* Fits the photos of `dir` with the geometry file `geo`; the appearance error against the
+ * truth out. */
+static void
+fit_and_compare(gp_ctx *ctx, const gp_gamut *truth, const char *dir, const char *geo,
+                const char *label, double *median, double *p95)
+{
+    int rc = gpt_clif("fit %s --geometry '%s' --layout '%s' -o '%s' --report '%s'",
+                      photo_args(dir, 1, 1, NPHOTOS), geo, gpt_tmp("chart.json"),
+                      gpt_tmp("fit.csv"), gpt_tmp("fit.json"));
+    GPT_REQUIRE(rc == 0 || (fprintf(stderr, "%s", gpt_cli_stderr()), false));
+    gp_gamut *fit;
+    GPT_OK(gp_gamut_load(ctx, gpt_tmp("fit.csv"), &fit));
+    double worst;
+    GPT_OK(gp__fit_compare(ctx, truth, fit, median, p95, &worst));
+    printf("%s: median relative %.2f%%, 95th percentile %.2f%%, worst %.2f%%\n", label,
+           100 * *median, 100 * *p95, 100 * worst);
+    gp_gamut_destroy(fit);
+}
+
+GP_TEST(close_camera)
+{
+    /* A camera at 1.3 page diagonals sees the view direction change by about 20 degrees across
+     * the page: with the focal length the pose gives each patch its own, and the fit meets the
+     * issue's targets; the same photos taken for a distant rig's are measurably worse. */
+    gp_ctx *ctx = gpt_ctx();
+    gp_gamut *truth;
+    gp_chart *chart;
+    const char *dir = make_shoot(ctx, &truth, &chart, &CLOSE);
+    double median, p95, far_median, far_p95;
+    fit_and_compare(ctx, truth, dir, gpt_tmp("geometry.json"), "close camera, its pose", &median,
+                    &p95);
+    GPT_CHECK_MSG(median < 0.03, "median %.4f", median);
+    GPT_CHECK_MSG(p95 < 0.10, "95th percentile %.4f", p95);
+    char *json;
+    size_t size;
+    GPT_OK(gp_file_read(ctx, gpt_tmp("fit.json"), 0, &json, &size));
+    GPT_CHECK(strstr(json, "\"view_model\": \"pose\"") != NULL);
+    GPT_CHECK(strstr(json, "\"view_model\": \"distant\"") == NULL);
+    GPT_CHECK(strstr(json, "\"half_angle_range_deg\": [") != NULL);
+    gp_file_free(ctx, json);
+    /* A camera direction that the pose contradicts (the first photo's set 25 degrees off) is
+     * refused, naming the photo. */
+    char *geo;
+    GPT_OK(gp_file_read(ctx, gpt_tmp("geometry.json"), 0, &geo, &size));
+    char *cam = strstr(geo, "\"camera\": [");
+    GPT_REQUIRE(cam != NULL);
+    char *end = strchr(cam, ']');
+    GPT_REQUIRE(end != NULL);
+    char wrong[16384];
+    snprintf(wrong, sizeof wrong, "%.*s\"camera\": [0.34202, 0, 0.93969%s", (int)(cam - geo), geo,
+             end);
+    gp_file_free(ctx, geo);
+    gpt_write_file(gpt_tmp("geometry-wrong.json"), wrong, strlen(wrong));
+    char args[16384];
+    snprintf(args, sizeof args, "fit %s --geometry '%s' --layout '%s' -o '%s'",
+             photo_args(dir, 1, 1, NPHOTOS), gpt_tmp("geometry-wrong.json"), gpt_tmp("chart.json"),
+             gpt_tmp("fit.csv"));
+    remove(gpt_tmp("fit.csv"));
+    check_refused(args, "photo-1-00.exr", "degrees from the geometry file's camera direction");
+    /* As a distant rig, the metal's patch and its blocks, seen from directions apart, look
+     * unlike: the command refuses the layout, and says why it may be. */
+    snprintf(args, sizeof args, "fit %s --geometry '%s' --layout '%s' -o '%s'",
+             photo_args(dir, 1, 1, NPHOTOS), gpt_tmp("geometry-distant.json"),
+             gpt_tmp("chart.json"), gpt_tmp("fit.csv"));
+    remove(gpt_tmp("fit.csv"));
+    check_refused(args, "chart.json", "do the photos need their focal length");
+    /* Fitted anyway, without that check: measurably worse. */
+    const char *paths[NPHOTOS];
+    char names[NPHOTOS][64];
+    for (int i = 0; i < NPHOTOS; i++) {
+        snprintf(names[i], sizeof names[i], "%s/photo-1-%02d.exr", dir, i);
+        paths[i] = names[i];
+    }
+    gp_fit_photo photos[NPHOTOS];
+    GPT_OK(gp_fit_geometry_read(ctx, gpt_tmp("geometry-distant.json"), paths, NPHOTOS, photos));
+    gp_fit_config config = GP_FIT_INIT;
+    gp_fit_result *result;
+    /* With the pose, the mirror is a spot on the chart: asked for 2 photos within 1 degree of
+     * it, the patches at the chart's ends have fewer, and the page's are named. */
+    gp_fit_photo posed[NPHOTOS];
+    GPT_OK(gp_fit_geometry_read(ctx, gpt_tmp("geometry.json"), paths, NPHOTOS, posed));
+    config.mirror_deg = 1.0;
+    GPT_CHECK(gp_fit_run(ctx, chart, posed, NPHOTOS, &config, &result) == GP_ERR_BAD_INPUT);
+    GPT_CHECK_MSG(strstr(gpt_last_message(), "patches (the first at") != NULL &&
+                      strstr(gpt_last_message(), "within 1 degrees of the mirror in fewer than 2 "
+                                                 "photographs") != NULL,
+                  "%s", gpt_last_message());
+    config.mirror_deg = 5.0;
+    GPT_OK(gp__fit_run(ctx, chart, photos, NPHOTOS, &config, false, &result));
+    double worst;
+    GPT_OK(gp__fit_compare(ctx, truth, gp_fit_result_gamut(result), &far_median, &far_p95, &worst));
+    printf("close camera, fitted as a distant rig: median relative %.2f%%, 95th percentile "
+           "%.2f%%, worst %.2f%%\n",
+           100 * far_median, 100 * far_p95, 100 * worst);
+    gp_fit_result_destroy(result);
+    GPT_CHECK_MSG(far_p95 > 1.5 * p95 && far_median > median,
+                  "distant rig: median %.4f, 95th %.4f; pose: %.4f, %.4f", far_median, far_p95,
+                  median, p95);
+    gp_gamut_destroy(truth);
+    gp_chart_destroy(chart);
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST(noise_free_recovers_truth)
 {
     /* No clipping and next to no noise: the fit gives the true gamut's appearance back to
@@ -150,9 +245,10 @@ GP_TEST(noise_free_recovers_truth)
     gp_ctx *ctx = gpt_ctx();
     gp_gamut *truth;
     gp_chart *chart;
-    const shoot clean = {true, true, 64, halves, NPHOTOS};
+    const shoot clean = {true, true, 64, halves, NPHOTOS, 0};
     const char *dir = make_shoot(ctx, &truth, &chart, &clean);
-    int rc = run("fit %s --geometry '%s' --layout '%s' -o '%s'", photo_args(dir, 1, 1, NPHOTOS),
+    int rc =
+        gpt_clif("fit %s --geometry '%s' --layout '%s' -o '%s'", photo_args(dir, 1, 1, NPHOTOS),
                  gpt_tmp("geometry.json"), gpt_tmp("chart.json"), gpt_tmp("fit.csv"));
     GPT_REQUIRE(rc == 0 || (fprintf(stderr, "%s", gpt_cli_stderr()), false));
     gp_gamut *fit;
@@ -231,7 +327,7 @@ GP_TEST(bad_inputs)
     gp_chart_destroy(other_chart);
     snprintf(args, sizeof args, "fit %s --geometry '%s' --layout '%s' -o '%s'", photos, geometry,
              gpt_tmp("chart3.json"), out);
-    check_refused(args, "chart3.json", "is this the layout of the chart photographed?");
+    check_refused(args, "chart3.json", "is this the layout of the chart photographed");
 
     /* A clipped photo at the mirror: the saturated patches are named. */
     gp_image *mirror;
@@ -254,9 +350,9 @@ GP_TEST(bad_inputs)
                   "%s", gpt_cli_stderr());
 
     /* Usage errors: exit 1. */
-    GPT_CHECK(run("fit --geometry '%s' -o '%s'", geometry, out) == 1);
-    GPT_CHECK(run("fit %s -o '%s'", photos, out) == 1);
-    GPT_CHECK(run("fit %s --geometry '%s'", photos, geometry) == 1);
+    GPT_CHECK(gpt_clif("fit --geometry '%s' -o '%s'", geometry, out) == 1);
+    GPT_CHECK(gpt_clif("fit %s -o '%s'", photos, out) == 1);
+    GPT_CHECK(gpt_clif("fit %s --geometry '%s'", photos, geometry) == 1);
     gp_gamut_destroy(truth);
     gp_chart_destroy(chart);
     gpt_ctx_destroy(ctx);
@@ -271,9 +367,9 @@ GP_TEST(two_pages)
     gp_chart *chart;
     const char *dir = make_shoot(ctx, &truth, &chart, &TWO_PAGES);
     GPT_REQUIRE(gp_chart_pages(chart) == 2);
-    int rc = run("fit %s --geometry '%s' --layout '%s' -o '%s' --report '%s'",
-                 photo_args(dir, 1, 2, 7), gpt_tmp("geometry.json"), gpt_tmp("chart.json"),
-                 gpt_tmp("fit.csv"), gpt_tmp("fit.json"));
+    int rc = gpt_clif("fit %s --geometry '%s' --layout '%s' -o '%s' --report '%s'",
+                      photo_args(dir, 1, 2, 7), gpt_tmp("geometry.json"), gpt_tmp("chart.json"),
+                      gpt_tmp("fit.csv"), gpt_tmp("fit.json"));
     GPT_REQUIRE(rc == 0 || (fprintf(stderr, "%s", gpt_cli_stderr()), false));
     gp_gamut *fit;
     GPT_OK(gp_gamut_load(ctx, gpt_tmp("fit.csv"), &fit));
@@ -364,20 +460,20 @@ GP_TEST(separation_unlike_the_charts_is_warned)
     GPT_OK(gp_image_write(ctx, img, in, NULL));
     gp_image_destroy(img);
     gpt_ctx_destroy(ctx);
-    GPT_REQUIRE(run("gamut virtual -o '%s' --levels 2 -q", gamut) == 0);
+    GPT_REQUIRE(gpt_clif("gamut virtual -o '%s' --levels 2 -q", gamut) == 0);
     static const char other[] =
         "{\"separation\": {\"press_profile\": \"/srv/shop/other.icc\", \"ink_profile\": "
         "\"sRGB (built in)\", \"intent\": 0, \"black_point_compensation\": true, "
         "\"tac_percent\": 0, \"bits\": 8, \"dpi\": 700, \"white_name\": \"White\"}}";
     gpt_write_file(fit, other, sizeof other - 1);
-    GPT_CHECK(run("print '%s' -o '%s' --gamut '%s' --separate '%s' --frames 4 --iterations 1", in,
-                  inks, gamut, job) == 0);
+    GPT_CHECK(gpt_clif("print '%s' -o '%s' --gamut '%s' --separate '%s' --frames 4 --iterations 1",
+                       in, inks, gamut, job) == 0);
     const char *err = gpt_cli_stderr();
     GPT_CHECK_MSG(strstr(err, "measured on a chart separated with other settings") &&
                       strstr(err, "press profile /srv/shop/other.icc") &&
                       strstr(err, "intent 0 (this job: 1)") && !strstr(err, "black-point"),
                   "%s", err);
-    GPT_CHECK(run("separate '%s' -o '%s' --intent perceptual", inks, gpt_tmp("s.pdf")) == 0);
+    GPT_CHECK(gpt_clif("separate '%s' -o '%s' --intent perceptual", inks, gpt_tmp("s.pdf")) == 0);
     err = gpt_cli_stderr();
     GPT_CHECK_MSG(strstr(err, "press profile /srv/shop/other.icc") && !strstr(err, "intent"), "%s",
                   err);
@@ -388,15 +484,15 @@ GP_TEST(separation_unlike_the_charts_is_warned)
         "\"black_point_compensation\": true, \"tac_percent\": 0, \"bits\": 8, \"dpi\": "
         "700, \"white_name\": \"White\"}}";
     gpt_write_file(fit, same, sizeof same - 1);
-    GPT_CHECK(run("separate '%s' -o '%s'", inks, gpt_tmp("s.pdf")) == 0);
+    GPT_CHECK(gpt_clif("separate '%s' -o '%s'", inks, gpt_tmp("s.pdf")) == 0);
     GPT_CHECK_MSG(!strstr(gpt_cli_stderr(), "other settings"), "%s", gpt_cli_stderr());
     /* a gamut without a fit report (measured elsewhere): nothing said */
     GPT_REQUIRE(unlink(fit) == 0);
-    GPT_CHECK(run("print '%s' -o '%s' --gamut '%s' --separate '%s' --frames 4 --iterations 1", in,
-                  inks, gamut, job) == 0);
+    GPT_CHECK(gpt_clif("print '%s' -o '%s' --gamut '%s' --separate '%s' --frames 4 --iterations 1",
+                       in, inks, gamut, job) == 0);
     GPT_CHECK_MSG(!strstr(gpt_cli_stderr(), "other settings"), "%s", gpt_cli_stderr());
 }
 
 GP_TEST_MAIN(GPT_CASE(separation_unlike_the_charts_is_warned), GPT_CASE(round_trip),
-             GPT_CASE(noise_free_recovers_truth), GPT_CASE(bad_inputs), GPT_CASE(two_pages),
-             GPT_CASE(allocation_failures))
+             GPT_CASE(close_camera), GPT_CASE(noise_free_recovers_truth), GPT_CASE(bad_inputs),
+             GPT_CASE(two_pages), GPT_CASE(allocation_failures))
