@@ -135,22 +135,6 @@ own_arg(void *user, int argc, char **argv, int *i)
     return cli_shared_arg(CMD, argc, argv, i, &a->common, &help, NULL, 0);
 }
 
-/* `path` with `insert` before its extension and the extension replaced by `ext` (NULL: kept).
- * Owned: free; NULL when out of memory. */
-static char *
-renamed(const char *path, const char *insert, const char *ext)
-{
-    const char *slash = strrchr(path, '/'), *dot = strrchr(path, '.');
-    if (!dot || (slash && dot < slash) || dot == path || (slash && dot == slash + 1))
-        dot = path + strlen(path);
-    const char *tail = ext ? ext : dot;
-    size_t len = (size_t)(dot - path) + strlen(insert) + strlen(tail) + 1;
-    char *s = malloc(len);
-    if (s)
-        snprintf(s, len, "%.*s%s%s", (int)(dot - path), path, insert, tail);
-    return s;
-}
-
 /* Page p's name: the first page's as given, page p + 1 > 1 with "-pN" before the extension.
  * Owned: free; NULL when out of memory. */
 static char *
@@ -159,7 +143,7 @@ page_name(const char *first, int p)
     char insert[16] = "";
     if (p > 0)
         snprintf(insert, sizeof insert, "-p%d", p + 1);
-    return renamed(first, insert, NULL);
+    return cli_path_renamed(first, insert, NULL);
 }
 
 static void
@@ -259,7 +243,7 @@ cmd_chart(int argc, char **argv)
         return cli_usage_error(CMD, "needs -o CHART.tif");
     if (strcmp(a.output, "-") == 0)
         return cli_usage_error(CMD, "the chart's pages go to files, not to standard output");
-    char *owned = a.layout ? NULL : renamed(a.output, "-layout", ".json");
+    char *owned = a.layout ? NULL : cli_path_renamed(a.output, "-layout", ".json");
     const char *layout = a.layout ? a.layout : owned;
     if (!layout)
         return cli_error(CLI_IO, "%s: out of memory", a.output);

@@ -67,21 +67,19 @@ typedef struct separate_args {
 char *
 cli_job_report_beside(const char *job_path)
 {
-    char *stem = cli_report_beside(job_path);
-    if (!stem)
-        return NULL;
-    const char *dot = strrchr(job_path, '.'), *slash = strrchr(job_path, '/');
-    if (!dot || (slash && dot < slash) || dot == job_path || !dot[1])
-        return stem;
-    size_t n = strlen(stem) - strlen(".json"), m = strlen(dot + 1);
-    char *p = malloc(n + 1 + m + sizeof ".json");
-    if (p) {
-        memcpy(p, stem, n);
-        p[n] = '-';
-        memcpy(p + n + 1, dot + 1, m);
-        memcpy(p + n + 1 + m, ".json", sizeof ".json");
+    char *plain = cli_report_beside(job_path);
+    const char *dot = cli_path_extension(job_path);
+    if (!plain || !dot[0] || !dot[1])
+        return plain;
+    free(plain);
+    /* JOB.pdf -> JOB-pdf.json: the job's extension, its dot a dash, before the report's */
+    size_t n = strlen(dot) + 1;
+    char *insert = malloc(n), *p = NULL;
+    if (insert) {
+        snprintf(insert, n, "-%s", dot + 1);
+        p = cli_path_renamed(job_path, insert, ".json");
     }
-    free(stem);
+    free(insert);
     return p;
 }
 

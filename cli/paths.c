@@ -3,6 +3,7 @@
  * beside its output. */
 #include "paths.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -44,6 +45,26 @@ cli_absolute(const char *path)
     return copy;
 }
 
+const char *
+cli_path_extension(const char *path)
+{
+    const char *slash = strrchr(path, '/'), *dot = strrchr(path, '.');
+    const char *name = slash ? slash + 1 : path;
+    return dot && dot > name ? dot : path + strlen(path);
+}
+
+char *
+cli_path_renamed(const char *path, const char *insert, const char *ext)
+{
+    const char *dot = cli_path_extension(path);
+    const char *tail = ext ? ext : dot;
+    size_t len = (size_t)(dot - path) + strlen(insert) + strlen(tail) + 1;
+    char *s = malloc(len);
+    if (s)
+        snprintf(s, len, "%.*s%s%s", (int)(dot - path), path, insert, tail);
+    return s;
+}
+
 /* The report beside an output: INKS.tif -> INKS.json, JOB.pdf -> JOB.json. NULL for standard
  * output, a device or a FIFO, which have no folder of their own to put it in (/dev/null.json). */
 char *
@@ -52,16 +73,7 @@ cli_report_beside(const char *output)
     struct stat sb;
     if (strcmp(output, "-") == 0 || (stat(output, &sb) == 0 && !S_ISREG(sb.st_mode)))
         return NULL;
-    size_t len = strlen(output);
-    const char *dot = strrchr(output, '.'), *slash = strrchr(output, '/');
-    if (dot && (!slash || dot > slash) && dot != output)
-        len = (size_t)(dot - output);
-    char *p = malloc(len + sizeof ".json");
-    if (!p)
-        return NULL;
-    memcpy(p, output, len);
-    memcpy(p + len, ".json", sizeof ".json");
-    return p;
+    return cli_path_renamed(output, "", ".json");
 }
 
 const char *

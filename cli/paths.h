@@ -6,6 +6,14 @@
 
 #include "cli.h"
 
+/* Where `path`'s extension starts: its file name's last dot, unless the name starts with it (a
+ * hidden file's name has no extension); else the end of `path`. */
+const char *cli_path_extension(const char *path);
+
+/* `path` with `insert` before its extension and the extension replaced by `ext` (NULL: kept):
+ * CHART.tif, "-p2" -> CHART-p2.tif. Owned: free; NULL when out of memory. */
+char *cli_path_renamed(const char *path, const char *insert, const char *ext);
+
 /* The report JSON beside an output (INKS.tif -> INKS.json); NULL for standard output, a device
  * or a FIFO, or when out of memory. Owned: free. */
 char *cli_report_beside(const char *output);
