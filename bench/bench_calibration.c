@@ -49,6 +49,18 @@ fail(gp_ctx *ctx)
     return 2;
 }
 
+/* The fitted gamut's appearance against the truth's, as calibration_roundtrip.sh reads it. */
+static gp_status
+print_comparison(gp_ctx *ctx, const gp_gamut *truth, const gp_gamut *fit)
+{
+    double median = 0, p95 = 0, worst = 0;
+    gp_status st = gp__fit_compare(ctx, truth, fit, &median, &p95, &worst);
+    if (st == GP_OK)
+        printf("median relative %.2f%%\n95th percentile %.2f%%\nworst %.2f%%\n", 100 * median,
+               100 * p95, 100 * worst);
+    return st;
+}
+
 int
 main(int argc, char **argv)
 {
@@ -92,18 +104,15 @@ main(int argc, char **argv)
             return fail(ctx);
     } else if (strcmp(argv[1], "compare") == 0) {
         gp_gamut *truth = NULL, *fit = NULL;
-        double median = 0, p95 = 0, worst = 0;
         gp_status st = gp_gamut_load(ctx, argv[2], &truth);
         if (st == GP_OK)
             st = gp_gamut_load(ctx, argv[3], &fit);
         if (st == GP_OK)
-            st = gp__fit_compare(ctx, truth, fit, &median, &p95, &worst);
+            st = print_comparison(ctx, truth, fit);
         gp_gamut_destroy(truth);
         gp_gamut_destroy(fit);
         if (st != GP_OK)
             return fail(ctx);
-        printf("median relative %.2f%%\n95th percentile %.2f%%\nworst %.2f%%\n", 100 * median,
-               100 * p95, 100 * worst);
     } else if (strcmp(argv[1], "unchecked") == 0 && argc >= 6) {
         int n = argc - 5;
         if (n > GP_FIT_MAX_PHOTOS) {
@@ -114,7 +123,6 @@ main(int argc, char **argv)
         gp_gamut *truth = NULL;
         gp_fit_result *result = NULL;
         gp_fit_photo photos[GP_FIT_MAX_PHOTOS];
-        double median = 0, p95 = 0, worst = 0;
         gp_status st = gp_chart_layout_read(ctx, argv[2], &chart);
         if (st == GP_OK)
             st = gp_gamut_load(ctx, argv[3], &truth);
@@ -123,14 +131,12 @@ main(int argc, char **argv)
         if (st == GP_OK)
             st = gp__fit_run(ctx, chart, photos, n, NULL, false, &result);
         if (st == GP_OK)
-            st = gp__fit_compare(ctx, truth, gp_fit_result_gamut(result), &median, &p95, &worst);
+            st = print_comparison(ctx, truth, gp_fit_result_gamut(result));
         gp_fit_result_destroy(result);
         gp_chart_destroy(chart);
         gp_gamut_destroy(truth);
         if (st != GP_OK)
             return fail(ctx);
-        printf("median relative %.2f%%\n95th percentile %.2f%%\nworst %.2f%%\n", 100 * median,
-               100 * p95, 100 * worst);
     } else {
         gp_ctx_destroy(ctx);
         return usage();
