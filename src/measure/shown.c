@@ -218,7 +218,7 @@ candidate(scorer *sc, double *memo, int k, int t, const gp__shown_frames *fr)
     return memo[k];
 }
 
-/* The best candidate of frame t: every one, or every fourth (1/2 stop apart) and then every
+/* The best candidate of frame t: every one, or those GP__SHOWN_COARSE apart and then every
  * candidate between the coarse neighbours of the best two peaks of those (coarse candidates at
  * least as good as their coarse neighbours). An SSIM over the exposures can have two peaks
  * 1/4 stop apart with a dip between (halving steps about the best coarse candidate, 1 stop
