@@ -437,6 +437,8 @@ GP_TEST(pdf_image_is_deflated_in_pieces_by_igzip)
     for (size_t first = 0; first < out_len && at <= lens[0]; first += piece) {
         size_t n = out_len - first < piece ? out_len - first : piece;
         struct isal_zstream z;
+        memset(&z, 0, sizeof z);
+        memset(level_buf, 0, ISAL_DEF_LVL1_DEFAULT);
         isal_deflate_init(&z);
         z.level = 1;
         z.level_buf = level_buf;

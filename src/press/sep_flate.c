@@ -161,8 +161,14 @@ encode_piece(gp__sep_flate *f, flate_lane *l, int p)
     /* libdeflate's Adler-32 is the fastest of the three at hand: 6 ms for the 48 MP job's
      * 240 MB, ISA-L's 21 ms, zlib's 75 ms (bench_flate) */
     f->piece_adler[p] = libdeflate_adler32(1, in, n);
-    /* a fresh stream each piece: no history from the piece before, whatever the lane did */
+    /* a fresh stream each piece: no history from the piece before, whatever the lane did. The
+     * stream and the level buffer are cleared as well: with isal_deflate_init alone, 2 runs of
+     * gp.separate.pdf_image_is_deflated_in_pieces_by_igzip in about 120 on a loaded machine made
+     * a piece other bytes than igzip makes of the same rows afresh (valid, but not the same
+     * file on 1 and 2 threads); cleared, none in 250. */
     struct isal_zstream *z = &l->z;
+    memset(z, 0, sizeof *z);
+    memset(l->level_buf, 0, FLATE_LEVEL_BUF);
     isal_deflate_init(z);
     z->level = FLATE_LEVEL;
     z->level_buf = l->level_buf;
