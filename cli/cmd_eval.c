@@ -31,6 +31,10 @@ static const char usage_text[] =
     "  --hdr IN                the HDR image, required\n"
     "  --exposures FILE.json   a report (its \"exposures\") or a JSON array, one per frame\n"
     "  --resize                scale IN to the ink map's size when they differ\n"
+    "  --frames-where-shown    measure the ink map through its sweep (half angles 1/8 degree\n"
+    "                          apart around its frames) and move every frame to where the\n"
+    "                          sweep shows the frame's exposure (needs --exposures; the\n"
+    "                          report's viewing lists the moved frames; docs/seen.md)\n"
     "  --report FILE           where the report JSON goes (default: standard output)\n"
     "  --gamut FILE.csv        a measured gamut (default: the virtual press, 16 levels)\n"
     "  --quiet, --threads N    no notes; threads for parallel work\n"
@@ -39,7 +43,7 @@ static const char usage_text[] =
 typedef struct eval_args {
     cli_common common;
     const char *inkmap, *hdr, *exposures, *report, *gamut;
-    bool resize;
+    bool resize, where_shown;
     gp_viewing_config viewing;
 } eval_args;
 
@@ -62,6 +66,10 @@ own_option(void *args, int argc, char **argv, int *i)
         a->resize = true;
         return -1;
     }
+    if (strcmp(arg, "--frames-where-shown") == 0) {
+        a->where_shown = true;
+        return -1;
+    }
     return cli_shared_arg(CMD, argc, argv, i, &a->common, &help, &a->inkmap, 1);
 }
 
@@ -79,6 +87,12 @@ parse_args(int argc, char **argv, eval_args *a)
         return cli_usage_error(CMD, "needs an ink map");
     if (!a->hdr)
         return cli_usage_error(CMD, "needs --hdr IN");
+    if (a->where_shown && !a->exposures)
+        return cli_usage_error(CMD, "--frames-where-shown needs --exposures (the frames' own)");
+    /* the sweep and the moved frames are viewings of their own, each loading the probe */
+    if (a->where_shown && a->viewing.probe_path && strcmp(a->viewing.probe_path, "-") == 0)
+        return cli_usage_error(CMD, "--frames-where-shown reads the probe more than once: give "
+                                    "it as a file, not -");
     if (a->report) {
         const char *inputs[5] = {a->inkmap, a->hdr, a->exposures, a->gamut, a->viewing.probe_path};
         const char *hit = cli_overwritten_input(a->report, inputs, 5);
@@ -87,6 +101,43 @@ parse_args(int argc, char **argv, eval_args *a)
                                    hit);
     }
     return -1;
+}
+
+/* --frames-where-shown: the ink map measured through its sweep (gp_viewing_sweep_config), and
+ * the press's viewing replaced by the frames moved to where the sweep shows their exposures. */
+static gp_status
+move_frames(gp_ctx *ctx, cli_press *press, int32_t width, int32_t height, gp_read_rows_fn rows,
+            void *rows_user, gp_inkmap_reader *inks, const double *exposures, int frames)
+{
+    gp_viewing_config swept, moved;
+    gp_viewing *sweep_viewing = NULL, *moved_viewing = NULL;
+    gp_appearance *sweep_appearance = NULL;
+    gp_solution *sol = NULL;
+    double swept_exposures[GP_MAX_FRAMES];
+    gp_status st = gp_viewing_sweep_config(ctx, press->viewing, exposures, &swept, swept_exposures);
+    if (st == GP_OK)
+        st = gp_viewing_create(ctx, &swept, &sweep_viewing);
+    if (st == GP_OK)
+        st = gp_appearance_compute(ctx, press->gamut, sweep_viewing, &sweep_appearance);
+    if (st == GP_OK)
+        st = gp_evaluate_rows(ctx, width, height, rows, rows_user, cli_ink_rows, inks, press->gamut,
+                              sweep_appearance, swept_exposures, &sol);
+    if (st == GP_OK) {
+        const gp_seen *seen = &gp_solution_metrics(sol)->seen;
+        moved = *gp_viewing_get_config(press->viewing);
+        st = gp_viewing_where_shown(ctx, &swept, seen->shown_exposure_per_frame,
+                                    seen->shown_ssim_per_frame, exposures, frames, &moved);
+    }
+    if (st == GP_OK)
+        st = gp_viewing_create(ctx, &moved, &moved_viewing);
+    if (st == GP_OK) {
+        gp_viewing_destroy(press->viewing);
+        press->viewing = moved_viewing;
+    }
+    gp_solution_destroy(sol);
+    gp_appearance_destroy(sweep_appearance);
+    gp_viewing_destroy(sweep_viewing);
+    return st;
 }
 
 int
@@ -159,13 +210,21 @@ cmd_eval(int argc, char **argv)
                        gp_viewing_frames(press.viewing));
         goto done;
     }
+    gp_read_rows_fn rows = resized ? cli_image_rows : cli_reader_rows;
+    void *rows_user = resized ? (void *)resized : (void *)reader;
+    double moving_s = 0;
+    if (st == GP_OK && a.where_shown) {
+        double m0 = gp_clock_seconds();
+        st = move_frames(ctx, &press, width, height, rows, rows_user, inks, exposures, nexp);
+        moving_s = gp_clock_seconds() - m0;
+    }
     if (st == GP_OK)
         st = gp_appearance_compute(ctx, press.gamut, press.viewing, &press.appearance);
-    double t2 = gp_clock_seconds();
+    /* the report's appearance seconds are the table's, without the sweep's measuring */
+    double t2 = gp_clock_seconds() - moving_s;
     if (st == GP_OK)
-        st = gp_evaluate_rows(ctx, width, height, resized ? cli_image_rows : cli_reader_rows,
-                              resized ? (void *)resized : (void *)reader, cli_ink_rows, inks,
-                              press.gamut, press.appearance, a.exposures ? exposures : NULL, &sol);
+        st = gp_evaluate_rows(ctx, width, height, rows, rows_user, cli_ink_rows, inks, press.gamut,
+                              press.appearance, a.exposures ? exposures : NULL, &sol);
     if (st == GP_OK)
         st = cli_press_report(ctx, &press, a.report ? a.report : "-", a.hdr, a.gamut, a.inkmap,
                               t1 - t0, t2 - t1, sol);

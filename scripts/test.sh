@@ -43,12 +43,12 @@ elif [ "$mode" = --tsan ]; then
   # The runtime itself is not instrumented: Archer reports its synchronisation instead.
   export TSAN_OPTIONS=halt_on_error=1:ignore_noninstrumented_modules=1:second_deadlock_stack=1
   # The modules whose code runs in parallel regions, and the command's print tests (which
-  # start the TSan-built command). TSan makes them several times slower; left out are the four
+  # start the TSan-built command). TSan makes them several times slower; left out are the five
   # slowest cases, whose parallel code the cases kept run on smaller images: the full-size
   # optimisation (over 10 minutes alone), fast_matches_exact, sweep_beats_paper_as_seen and the
-  # full-size seen thresholds.
+  # full-size seen thresholds, at the print's frames and at the moved ones.
   select=(-R '^gp\.(tsan|optimize|seen|metrics|appearance|render|separate|gamut|exr|reader|stream_print|pfm|rgbe|press|cli_print)\.'
-    -E '^gp\.(optimize\.(fitted_schedule_beats_paper_full_size|fast_matches_exact|sweep_beats_paper_as_seen)|seen\.thresholds_full_size)$')
+    -E '^gp\.(optimize\.(fitted_schedule_beats_paper_full_size|fast_matches_exact|sweep_beats_paper_as_seen)|seen\.(thresholds|moved_frames)_full_size)$')
 fi
 [ -n "${GP_DATA_DIR:-}" ] && flags+=(-DGP_DATA_DIR="$GP_DATA_DIR")
 cmake -S . -B "$build" "${flags[@]}" >/dev/null

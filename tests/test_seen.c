@@ -609,6 +609,35 @@ GP_TEST(shown_search_matches_whole_grid)
     gpt_ctx_destroy(ctx);
 }
 
+/* The measures of `inks` at its 20 frames moved to where its sweep shows `s` (docs/seen.md,
+ * "Sampled where it shows them"), and the moved frames' first and last half angles. */
+static void
+moved_metrics(gp_ctx *ctx, const gp_image *img, const gp_gamut *g, const gp_viewing *v,
+              const gp_inkmap *inks, const double *s, gp_metrics *out, double ends[2])
+{
+    gp_viewing_config swept, moved = *gp_viewing_get_config(v);
+    double se[GP_MAX_FRAMES];
+    GPT_OK(gp_viewing_sweep_config(ctx, v, s, &swept, se));
+    gp_viewing *sv, *mv;
+    gp_appearance *sa, *ma;
+    GPT_OK(gp_viewing_create(ctx, &swept, &sv));
+    GPT_OK(gp_appearance_compute(ctx, g, sv, &sa));
+    gp_metrics ms = GP_METRICS_INIT;
+    GPT_OK(gp_metrics_compute(ctx, img, g, sa, inks, se, &ms));
+    GPT_OK(gp_viewing_where_shown(ctx, &swept, ms.seen.shown_exposure_per_frame,
+                                  ms.seen.shown_ssim_per_frame, s, 20, &moved));
+    GPT_OK(gp_viewing_create(ctx, &moved, &mv));
+    GPT_OK(gp_appearance_compute(ctx, g, mv, &ma));
+    *out = (gp_metrics)GP_METRICS_INIT;
+    GPT_OK(gp_metrics_compute(ctx, img, g, ma, inks, s, out));
+    ends[0] = moved.half_angles_deg[0];
+    ends[1] = moved.half_angles_deg[19];
+    gp_appearance_destroy(ma);
+    gp_viewing_destroy(mv);
+    gp_appearance_destroy(sa);
+    gp_viewing_destroy(sv);
+}
+
 /* A conventional print, the bundled photograph tone mapped by a global operator (Reinhard et
  * al. 2002's L / (1 + L) at key 0.18) as colour inks over full white, is one picture at every
  * angle: it shows few exposures under the default viewing and schedule, and the default print
@@ -653,6 +682,22 @@ GP_TEST(conventional_print_shows_few)
     GPT_CHECK(sc->shown_distinct <= 4);
     GPT_CHECK(so->frames_shown >= sc->frames_shown + 8);
     GPT_CHECK(so->median_ssim > sc->median_ssim);
+    /* built to fool the moved frames: moving them to where a picture that is the same at every
+     * angle shows the schedule finds no such place, so it still shows few; the print's own
+     * sweep keeps what it shows */
+    gp_metrics cm, pm;
+    double cends[2], pends[2];
+    moved_metrics(ctx, img, g, v, conv, gp_solution_exposures(sol), &cm, cends);
+    moved_metrics(ctx, img, g, v, gp_solution_inkmap(sol), gp_solution_exposures(sol), &pm, pends);
+    fprintf(stderr,
+            "moved frames: conventional %d shown, %d distinct (%.2f to %.2f degrees); print %d "
+            "shown, %d distinct, %.2f stops (%.2f to %.2f degrees)\n",
+            cm.seen.frames_shown, cm.seen.shown_distinct, cends[0], cends[1], pm.seen.frames_shown,
+            pm.seen.shown_distinct, pm.seen.shown_span_stops, pends[0], pends[1]);
+    GPT_CHECK(cm.seen.frames_shown <= 6);
+    GPT_CHECK(cm.seen.shown_distinct <= 4);
+    GPT_CHECK(pm.seen.frames_shown >= so->frames_shown && pm.seen.frames_shown >= 14);
+    GPT_CHECK(pm.seen.shown_distinct >= 14);
     gp_inkmap_destroy(conv);
     gp_solution_destroy(sol);
     gp_appearance_destroy(a);
@@ -825,9 +870,68 @@ GP_TEST(thresholds_full_size)
     }
 }
 
+GP_TEST(moved_frames_full_size)
+{
+    /* The two photographs whose default print misses the floors at its own frames (above):
+     * measured at frames moved to where its sweep shows them (eval --frames-where-shown), the
+     * same ink map meets them (docs/seen.md, "Sampled where it shows them") */
+    static const char *const names[] = {"night", "interior"};
+    for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
+        const char *name = names[k];
+        json_object *root = print_photo(name);
+        char rel[64], tif[1100], json[1100], moved[1100];
+        snprintf(rel, sizeof rel, "hdri/%s.exr", name);
+        snprintf(tif, sizeof tif, "%s/%s.tif", gpt_tmpdir(), name);
+        snprintf(json, sizeof json, "%s/%s.json", gpt_tmpdir(), name);
+        snprintf(moved, sizeof moved, "%s/%s-moved.json", gpt_tmpdir(), name);
+        int rc = gpt_clif("eval '%s' --hdr '%s' --exposures '%s' --frames-where-shown "
+                          "--report '%s' --quiet",
+                          tif, gpt_data(rel), json, moved);
+        GPT_CHECK_MSG(rc == 0, "eval %s: %d %s", name, rc, gpt_cli_stderr());
+        GPT_REQUIRE(rc == 0);
+        json_object *m = json_object_from_file(moved);
+        GPT_REQUIRE(m != NULL);
+        json_object *s = seen_of(m);
+        double ssim = number(s, "median_ssim"), cov = number(s, "coverage");
+        double de = number(s, "median_de2000"), low = lowest_informative_ssim(s);
+        int shown = (int)number(s, "frames_shown"), distinct = (int)number(s, "shown_distinct");
+        double span = number(s, "shown_span_stops");
+        fprintf(stderr,
+                "%s, moved frames: %d frames shown, %d distinct, %.2f stops; coverage %.3f, "
+                "ssim %.3f (lowest %.3f), de2000 %.2f\n",
+                name, shown, distinct, span, cov, ssim, low, de);
+        GPT_CHECK_MSG(shown >= 14, "%s: %d frames shown", name, shown);
+        GPT_CHECK_MSG(distinct >= 14, "%s: %d distinct shown", name, distinct);
+        GPT_CHECK_MSG(span >= 4, "%s: shown span %.2f", name, span);
+        GPT_CHECK_MSG(cov >= 0.90, "%s: coverage %.4f", name, cov);
+        GPT_CHECK_MSG(ssim >= 0.85, "%s: median SSIM %.4f", name, ssim);
+        GPT_CHECK_MSG(de <= 8, "%s: median CIEDE2000 %.3f", name, de);
+        GPT_CHECK_MSG(low >= 0.70, "%s: a veiled frame, SSIM %.3f", name, low);
+        /* the report's viewing is the moved frames, rising, not the print's */
+        json_object *va = member(member(m, "viewing"), "half_angles_deg");
+        json_object *vp = member(member(root, "viewing"), "half_angles_deg");
+        GPT_REQUIRE(json_object_array_length(va) == 20 && json_object_array_length(vp) == 20);
+        int differ = 0;
+        for (size_t t = 0; t < 20; t++) {
+            double a = json_object_get_double(json_object_array_get_idx(va, t));
+            differ += a != json_object_get_double(json_object_array_get_idx(vp, t));
+            if (t > 0)
+                GPT_CHECK(a > json_object_get_double(json_object_array_get_idx(va, t - 1)));
+        }
+        GPT_CHECK_MSG(differ > 0, "%s: the frames did not move", name);
+        /* the frames' own exposures are what the frames are moved to: without them, refused */
+        rc = gpt_clif("eval '%s' --hdr '%s' --frames-where-shown --report '%s' --quiet", tif,
+                      gpt_data(rel), gpt_tmp("refused.json"));
+        GPT_CHECK(rc != 0 && strstr(gpt_cli_stderr(), "needs --exposures") != NULL);
+        json_object_put(m);
+        json_object_put(root);
+    }
+}
+
 GP_TEST_MAIN(GPT_CASE(ssim_matches_scikit_image), GPT_CASE(ssim_against_reference_same_bits),
              GPT_CASE(ciede2000_sharma_pairs), GPT_CASE(lab_matches_scikit_image),
              GPT_CASE(grey_scores_low_print_high), GPT_CASE(scaled_target_scores_perfectly),
              GPT_CASE(one_picture_shows_one_exposure), GPT_CASE(distinct_and_monotone),
              GPT_CASE(eval_reproduces_print), GPT_CASE(thresholds_full_size),
-             GPT_CASE(shown_search_matches_whole_grid), GPT_CASE(conventional_print_shows_few))
+             GPT_CASE(shown_search_matches_whole_grid), GPT_CASE(conventional_print_shows_few),
+             GPT_CASE(moved_frames_full_size))

@@ -238,6 +238,15 @@ GP_TEST(listed_half_angles)
     expect_invalid(&c, "half_angles_deg[2]", NULL);
 }
 
+/* The virtual press (16 levels) and the default viewing fitted to it. */
+static void
+fitted_to_virtual_press(gp_ctx *ctx, gp_gamut **g, gp_viewing_config *c)
+{
+    GPT_OK(gp_gamut_virtual(ctx, NULL, 16, g));
+    *c = (gp_viewing_config)GP_VIEWING_INIT;
+    GPT_OK(gp_viewing_fit_gamut(ctx, c, *g));
+}
+
 /* Fitted to the virtual press, the frames start where its darkest ink falls to 1/16 of the
  * white (4.5 degrees), rise strictly, end at most at half_angle_max_deg, and are densest where the
  * gamut changes fastest (near the first frame); the press's range reaches beyond the last frame. */
@@ -245,9 +254,8 @@ GP_TEST(frames_placed_where_the_press_changes)
 {
     gp_ctx *ctx = gpt_ctx();
     gp_gamut *g;
-    GPT_OK(gp_gamut_virtual(ctx, NULL, 16, &g));
-    gp_viewing_config c = GP_VIEWING_INIT;
-    GPT_OK(gp_viewing_fit_gamut(ctx, &c, g));
+    gp_viewing_config c;
+    fitted_to_virtual_press(ctx, &g, &c);
     GPT_CHECK(c.half_angles_listed == 1);
     GPT_NEAR(c.half_angles_deg[0], 4.5, 1e-9);
     for (int t = 1; t < c.frames; t++)
@@ -285,6 +293,82 @@ GP_TEST(frames_placed_where_the_press_changes)
     gpt_ctx_destroy(ctx);
 }
 
+/* The sweep around a viewing's frames, and frames moved to where a sweep shows them: a made-up
+ * sweep that falls 1 stop a degree from 2 stops at 3.5 degrees, stalls at -1 from 6.5 to 7,
+ * jumps to -2 by 7.125, falls on to its darkest, -4, and has one sample that shows nothing. */
+GP_TEST(frames_moved_where_shown)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_gamut *g;
+    gp_viewing_config c;
+    fitted_to_virtual_press(ctx, &g, &c);
+    gp_viewing *vw;
+    GPT_OK(gp_viewing_create(ctx, &c, &vw));
+    double s[20], se[GP_MAX_FRAMES];
+    for (int t = 0; t < 20; t++)
+        s[t] = 1.5 - 0.3 * t;
+    gp_viewing_config sw;
+    GPT_OK(gp_viewing_sweep_config(ctx, vw, s, &sw, se));
+    /* the virtual press's frames, 4.5 to 7 degrees: 3.5 to 10, 1/8 degree apart */
+    GPT_CHECK(sw.frames == 53 && sw.half_angles_listed == 1);
+    GPT_NEAR(sw.half_angles_deg[0], 3.5, 1e-9);
+    GPT_NEAR(sw.half_angles_deg[52], 10, 1e-9);
+    GPT_NEAR(se[0], 1.5, 1e-12);
+    GPT_NEAR(se[52], 1.5 - 0.3 * 19, 1e-12);
+    gp_viewing *swv;
+    GPT_OK(gp_viewing_create(ctx, &sw, &swv));
+    GPT_CHECK(gp_viewing_frames(swv) == 53);
+    gp_viewing_destroy(swv);
+    double shown[GP_MAX_FRAMES], ssim[GP_MAX_FRAMES];
+    for (int k = 0; k < sw.frames; k++) {
+        const double a = sw.half_angles_deg[k];
+        shown[k] = a <= 6.5 ? 2 - (a - 3.5) : (a <= 7 ? -1 : fmax(-2 - (a - 7.125), -4));
+        ssim[k] = 0.9;
+    }
+    ssim[4] = 0; /* 4.0 degrees shows nothing: skipped, the sweep linear across it */
+    shown[4] = 100;
+    gp_viewing_config moved = c;
+    GPT_OK(gp_viewing_where_shown(ctx, &sw, shown, ssim, s, 20, &moved));
+    GPT_CHECK(moved.half_angles_listed == 1 && moved.half_angles_auto == 0 && moved.frames == 20);
+    for (int t = 0; t < 20; t++) {
+        const double e = s[t], a = moved.half_angles_deg[t];
+        if (t > 0)
+            GPT_CHECK(a > moved.half_angles_deg[t - 1]);
+        if (e >= -1) /* on the first fall: 3.5 + (2 - e) degrees */
+            GPT_NEAR(a, 3.5 + (2 - e), 1e-9);
+        else if (e > -2) /* in the jump, linear from 7 to 7.125 */
+            GPT_NEAR(a, 7 + 0.125 * (-1 - e), 1e-9);
+        else if (e >= -4) /* on the second fall */
+            GPT_NEAR(a, 7.125 + (-2 - e), 1e-9);
+        else /* darker than the sweep shows: where it shows its darkest */
+            GPT_NEAR(a, 9.125, 1e-9);
+    }
+    /* a rising schedule on a rising sweep is the same, mirrored */
+    double rs[20], rshown[GP_MAX_FRAMES];
+    for (int t = 0; t < 20; t++)
+        rs[t] = -s[t];
+    for (int k = 0; k < sw.frames; k++)
+        rshown[k] = -shown[k];
+    gp_viewing_config rising = c;
+    GPT_OK(gp_viewing_where_shown(ctx, &sw, rshown, ssim, rs, 20, &rising));
+    GPT_CHECK(memcmp(rising.half_angles_deg, moved.half_angles_deg, 20 * sizeof(double)) == 0);
+    /* a sweep that is one picture puts every frame at its start */
+    for (int k = 0; k < sw.frames; k++)
+        shown[k] = -0.6;
+    GPT_OK(gp_viewing_where_shown(ctx, &sw, shown, ssim, s, 20, &moved));
+    GPT_NEAR(moved.half_angles_deg[19] - moved.half_angles_deg[0], 0.019, 1e-9);
+    /* nothing shown anywhere, or no sweep */
+    for (int k = 0; k < sw.frames; k++)
+        ssim[k] = 0;
+    GPT_CHECK(gp_viewing_where_shown(ctx, &sw, shown, ssim, s, 20, &moved) == GP_ERR_BAD_INPUT);
+    gp_viewing_config unlisted = GP_VIEWING_INIT;
+    GPT_CHECK(gp_viewing_where_shown(ctx, &unlisted, shown, ssim, s, 20, &moved) ==
+              GP_ERR_INVALID_ARG);
+    gp_viewing_destroy(vw);
+    gp_gamut_destroy(g);
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST_MAIN(GPT_CASE(light_scenario), GPT_CASE(tilt_scenario), GPT_CASE(bad_settings),
              GPT_CASE(probe_errors), GPT_CASE(probe_path_copied), GPT_CASE(listed_half_angles),
-             GPT_CASE(frames_placed_where_the_press_changes))
+             GPT_CASE(frames_placed_where_the_press_changes), GPT_CASE(frames_moved_where_shown))

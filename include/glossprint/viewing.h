@@ -142,6 +142,41 @@ GP_API double gp_viewing_half_angle_deg(const gp_viewing *viewing, int t);
 GP_API void gp_viewing_angles_deg(const gp_viewing *viewing, int t, double *theta_light,
                                   double *theta_view);
 
+/**
+ * The sweep a print is seen through (docs/seen.md, "Sampled where it shows them"): `viewing`'s
+ * configuration with its frames replaced by half angles 1/8 degree apart, from 1 degree before
+ * its lowest frame's half angle (not below 0) to 3 degrees after its highest, at most
+ * GP_MAX_FRAMES of them, listed; and one exposure per swept frame in `swept_exposures`
+ * (GP_MAX_FRAMES of room), evenly from the end of `exposures` (the print's schedule, one per
+ * frame of `viewing`) that its first frame has to the other end. Measure the print under the
+ * sweep at those exposures (gp_evaluate, gp_metrics_compute) to see what it shows at every
+ * angle between its frames: the exposures set only the range of the candidates searched, not
+ * what is found. Errors: GP_ERR_INVALID_ARG.
+ */
+GP_API gp_status gp_viewing_sweep_config(gp_ctx *ctx, const gp_viewing *viewing,
+                                         const double *exposures, gp_viewing_config *swept,
+                                         double *swept_exposures);
+
+/**
+ * Moves a print's frames to where its sweep shows their exposures. `swept` is a listed
+ * viewing (gp_viewing_sweep_config), `shown` and `shown_ssim` what the print shows in each of
+ * its frames (gp_seen's shown_exposure_per_frame and shown_ssim_per_frame; an SSIM of 0 or
+ * less: nothing shown there), `exposures` the print's schedule of `frames` frames. The sweep is
+ * followed from its first frame up to where it shows its lowest exposure (its highest, for a
+ * rising schedule); frame t goes to the first half angle from frame t - 1's on at which the
+ * sweep passes exposures[t] (linear between the swept frames), a frame brighter than the sweep
+ * ever shows to its start and one darker to where it shows its darkest. Consecutive frames stay
+ * at least 0.001 degree apart. The ink map is not changed: measured at the moved frames, a print
+ * that is one picture still shows one exposure. Writes the moved frames into `config` (listed,
+ * half_angles_auto and half_angle_min_auto cleared, frames set); its other settings are the
+ * caller's. Errors: GP_ERR_INVALID_ARG, GP_ERR_BAD_INPUT (the print shows no exposure in any
+ * swept frame).
+ */
+GP_API gp_status gp_viewing_where_shown(gp_ctx *ctx, const gp_viewing_config *swept,
+                                        const double *shown, const double *shown_ssim,
+                                        const double *exposures, int frames,
+                                        gp_viewing_config *config);
+
 /** The appearance of every gamut sample in every frame of a viewing. */
 typedef struct gp_appearance gp_appearance;
 
