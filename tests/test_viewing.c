@@ -319,6 +319,19 @@ GP_TEST(frames_moved_where_shown)
     GPT_OK(gp_viewing_create(ctx, &sw, &swv));
     GPT_CHECK(gp_viewing_frames(swv) == 53);
     gp_viewing_destroy(swv);
+    /* frames near the mirror: the sweep starts at it, not across it */
+    gp_viewing_config near = GP_VIEWING_INIT;
+    near.half_angles_auto = near.half_angle_min_auto = 0;
+    near.half_angle_min_deg = 0.5;
+    near.half_angle_max_deg = 2;
+    gp_viewing *nv;
+    GPT_OK(gp_viewing_create(ctx, &near, &nv));
+    gp_viewing_config nsw;
+    GPT_OK(gp_viewing_sweep_config(ctx, nv, s, &nsw, se));
+    GPT_CHECK(nsw.frames == 41);
+    GPT_NEAR(nsw.half_angles_deg[0], 0, 1e-12);
+    GPT_NEAR(nsw.half_angles_deg[40], 5, 1e-9);
+    gp_viewing_destroy(nv);
     double shown[GP_MAX_FRAMES], ssim[GP_MAX_FRAMES];
     for (int k = 0; k < sw.frames; k++) {
         const double a = sw.half_angles_deg[k];

@@ -145,7 +145,8 @@ GP_API void gp_viewing_angles_deg(const gp_viewing *viewing, int t, double *thet
 /**
  * The sweep a print is seen through (docs/seen.md, "Sampled where it shows them"): `viewing`'s
  * configuration with its frames replaced by half angles 1/8 degree apart, from 1 degree before
- * its lowest frame's half angle (not below 0) to 3 degrees after its highest, at most
+ * its lowest frame's half angle (not across 0, the mirror direction, from frames at 0 or above;
+ * not beyond 89 degrees either way) to 3 degrees after its highest, at most
  * GP_MAX_FRAMES of them, listed; and one exposure per swept frame in `swept_exposures`
  * (GP_MAX_FRAMES of room), evenly from the end of `exposures` (the print's schedule, one per
  * frame of `viewing`) that its first frame has to the other end. Measure the print under the

@@ -17,6 +17,8 @@
 #define SWEEP_STEP_DEG 0.125
 #define SWEEP_BEFORE_DEG 1.0
 #define SWEEP_AFTER_DEG 3.0
+/* A half angle's bound (a viewing's are within (-90, 90)). */
+#define SWEEP_LIMIT_DEG 89.0
 /* Consecutive moved frames at least this far apart (a listed viewing must rise strictly). */
 #define MOVED_MIN_STEP_DEG 1e-3
 
@@ -45,9 +47,11 @@ gp_viewing_sweep_config(gp_ctx *ctx, const gp_viewing *viewing, const double *ex
         lo = a < lo ? a : lo;
         hi = a > hi ? a : hi;
     }
-    lo = lo - SWEEP_BEFORE_DEG > 0 ? lo - SWEEP_BEFORE_DEG : 0;
-    hi += SWEEP_AFTER_DEG;
-    int steps = (int)floor((hi - lo) / SWEEP_STEP_DEG + 1e-9) + 1;
+    /* not through the mirror direction (0) from frames on one side of it, nor to the horizon */
+    const double floor_deg = lo >= 0 ? 0 : -SWEEP_LIMIT_DEG;
+    lo = lo - SWEEP_BEFORE_DEG > floor_deg ? lo - SWEEP_BEFORE_DEG : floor_deg;
+    hi = hi + SWEEP_AFTER_DEG < SWEEP_LIMIT_DEG ? hi + SWEEP_AFTER_DEG : SWEEP_LIMIT_DEG;
+    int steps = hi > lo ? (int)floor((hi - lo) / SWEEP_STEP_DEG + 1e-9) + 1 : 1;
     steps = steps > GP_MAX_FRAMES ? GP_MAX_FRAMES : steps;
     *swept = *gp_viewing_get_config(viewing);
     swept->frames = steps;
