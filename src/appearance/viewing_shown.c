@@ -22,6 +22,18 @@
 /* Consecutive moved frames at least this far apart (a listed viewing must rise strictly). */
 #define MOVED_MIN_STEP_DEG 1e-3
 
+/* `config` made a listed viewing of `frames` frames at its half_angles_deg, as written. */
+static void
+list_frames(gp_viewing_config *config, int frames)
+{
+    config->frames = frames;
+    config->half_angle_min_auto = 0;
+    config->half_angles_auto = 0;
+    config->half_angles_listed = 1;
+    config->half_angle_min_deg = config->half_angles_deg[0];
+    config->half_angle_max_deg = config->half_angles_deg[frames - 1];
+}
+
 gp_status
 gp_viewing_sweep_config(gp_ctx *ctx, const gp_viewing *viewing, const double *exposures,
                         gp_viewing_config *swept, double *swept_exposures)
@@ -31,16 +43,14 @@ gp_viewing_sweep_config(gp_ctx *ctx, const gp_viewing *viewing, const double *ex
     if (!viewing || !exposures || !swept || !swept_exposures)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_viewing_sweep_config: bad arguments");
     const int frames = gp_viewing_frames(viewing);
-    double first = exposures[0], last = exposures[0];
+    double highest = exposures[0], lowest = exposures[0];
     for (int t = 1; t < frames; t++) {
-        first = exposures[t] > first ? exposures[t] : first;
-        last = exposures[t] < last ? exposures[t] : last;
+        highest = exposures[t] > highest ? exposures[t] : highest;
+        lowest = exposures[t] < lowest ? exposures[t] : lowest;
     }
-    if (exposures[0] < exposures[frames - 1]) {
-        const double swap = first;
-        first = last;
-        last = swap;
-    }
+    /* the swept exposures run the way the schedule does */
+    const bool falling = exposures[0] >= exposures[frames - 1];
+    const double first = falling ? highest : lowest, last = falling ? lowest : highest;
     double lo = gp_viewing_half_angle_deg(viewing, 0), hi = lo;
     for (int t = 1; t < frames; t++) {
         const double a = gp_viewing_half_angle_deg(viewing, t);
@@ -54,16 +64,11 @@ gp_viewing_sweep_config(gp_ctx *ctx, const gp_viewing *viewing, const double *ex
     int steps = hi > lo ? (int)floor((hi - lo) / SWEEP_STEP_DEG + 1e-9) + 1 : 1;
     steps = steps > GP_MAX_FRAMES ? GP_MAX_FRAMES : steps;
     *swept = *gp_viewing_get_config(viewing);
-    swept->frames = steps;
-    swept->half_angle_min_auto = 0;
-    swept->half_angles_auto = 0;
-    swept->half_angles_listed = 1;
     for (int k = 0; k < steps; k++) {
         swept->half_angles_deg[k] = lo + k * SWEEP_STEP_DEG;
         swept_exposures[k] = steps > 1 ? first + (last - first) * k / (steps - 1) : first;
     }
-    swept->half_angle_min_deg = lo;
-    swept->half_angle_max_deg = swept->half_angles_deg[steps - 1];
+    list_frames(swept, steps);
     return GP_OK;
 }
 
@@ -124,11 +129,6 @@ gp_viewing_where_shown(gp_ctx *ctx, const gp_viewing_config *swept, const double
         config->half_angles_deg[t] = theta;
         prev = theta;
     }
-    config->frames = frames;
-    config->half_angle_min_auto = 0;
-    config->half_angles_auto = 0;
-    config->half_angles_listed = 1;
-    config->half_angle_min_deg = config->half_angles_deg[0];
-    config->half_angle_max_deg = config->half_angles_deg[frames - 1];
+    list_frames(config, frames);
     return GP_OK;
 }
