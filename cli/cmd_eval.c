@@ -110,7 +110,7 @@ move_frames(gp_ctx *ctx, cli_press *press, int32_t width, int32_t height, gp_rea
             void *rows_user, gp_inkmap_reader *inks, const double *exposures, int frames)
 {
     gp_viewing_config swept, moved;
-    gp_viewing *sweep_viewing = NULL, *moved_viewing = NULL;
+    gp_viewing *sweep_viewing = NULL;
     gp_appearance *sweep_appearance = NULL;
     gp_solution *sol = NULL;
     double swept_exposures[GP_MAX_FRAMES];
@@ -129,11 +129,7 @@ move_frames(gp_ctx *ctx, cli_press *press, int32_t width, int32_t height, gp_rea
                                     seen->shown_ssim_per_frame, exposures, frames, &moved);
     }
     if (st == GP_OK)
-        st = gp_viewing_create(ctx, &moved, &moved_viewing);
-    if (st == GP_OK) {
-        gp_viewing_destroy(press->viewing);
-        press->viewing = moved_viewing;
-    }
+        st = cli_press_view_at(ctx, press, &moved);
     gp_solution_destroy(sol);
     gp_appearance_destroy(sweep_appearance);
     gp_viewing_destroy(sweep_viewing);

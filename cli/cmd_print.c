@@ -46,6 +46,10 @@ static const char usage_text[] =
     "                          percentiles of the luminance\n"
     "  --percentile P          the sweep and percentile rules' P, 0 < P < 50 (default 1)\n"
     "  --neighbours M          nearest gamut samples per ink (default 5)\n"
+    "  --keep-frames           measure and report the frames where the viewing places them\n"
+    "                          (default, with --half-angles auto and our method: moved, the\n"
+    "                          inks chosen, to where the print shows each frame's exposure;\n"
+    "                          docs/seen.md)\n"
     "  --quiet, --threads N    no progress or notes; threads for parallel work\n"
     "viewing options:\n";
 
@@ -53,6 +57,7 @@ typedef struct print_args {
     cli_common common;
     const char *input, *output, *report, *gamut, *separate, *proof;
     bool init_given; /* --init: else --method paper starts from the paper's exposures */
+    bool keep_frames; /* --keep-frames */
     gp_viewing_config viewing;
     gp_optimize_config opt;
     const char *report_path; /* --report, or beside the ink map (then report_owned); NULL: none */
@@ -93,6 +98,9 @@ own_option(void *args, int argc, char **argv, int *i)
             return cli_usage_error(CMD, "--iterations '%s': expected an integer from 1 to 1000",
                                    val ? val : "");
         a->opt.iterations = (int)n;
+    } else if (strcmp(arg, "--keep-frames") == 0) {
+        a->keep_frames = true;
+        return -1;
     } else if (strcmp(arg, "--exact") == 0) {
         a->opt.exact = 1;
         return -1;
@@ -254,9 +262,15 @@ cmd_print(int argc, char **argv)
         sink.separate_rc = cli_separate_begin(ctx, a.output, a.separate, a.proof, width, height, 0,
                                               a.common.quiet, &sink.separation);
     }
+    /* the frames placed from the gamut move to where this print shows them */
+    if (st == GP_OK && !a.keep_frames && a.opt.method == GP_METHOD_DEFAULT &&
+        a.viewing.half_angles_auto)
+        a.opt.move_frames = press.viewing;
     if (st == GP_OK && sink.separate_rc == CLI_OK)
         st = gp_optimize_rows(ctx, width, height, cli_reader_rows, reader, press.gamut,
                               press.appearance, &a.opt, write_rows, &sink, &sol);
+    if (st == GP_OK && gp_solution_moved_viewing(sol))
+        st = cli_press_view_at(ctx, &press, gp_solution_moved_viewing(sol));
     bool done = st == GP_OK && sink.separate_rc == CLI_OK;
     gp_status closed = sink.inks ? gp_inkmap_writer_close(sink.inks, done) : GP_OK;
     if (st == GP_OK && sink.separate_rc == CLI_OK)

@@ -30,6 +30,21 @@ cli_press_open(gp_ctx *ctx, cli_press *press, const char *gamut_path, gp_viewing
 }
 
 gp_status
+cli_press_view_at(gp_ctx *ctx, cli_press *press, const gp_viewing_config *config)
+{
+    gp_viewing *viewing = NULL;
+    gp_status st = gp_viewing_create(ctx, config, &viewing);
+    if (st != GP_OK)
+        return st;
+    gp_viewing_destroy(press->viewing);
+    press->viewing = viewing;
+    /* the appearance table was the old frames' */
+    gp_appearance_destroy(press->appearance);
+    press->appearance = NULL;
+    return GP_OK;
+}
+
+gp_status
 cli_press_report(gp_ctx *ctx, const cli_press *press, const char *path, const char *input,
                  const char *gamut_path, const char *inkmap_path, double read_s,
                  double appearance_s, const gp_solution *sol)

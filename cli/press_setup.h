@@ -25,6 +25,10 @@ void cli_press_paths(cli_press *press, const char *gamut_path, gp_viewing_config
 gp_status cli_press_open(gp_ctx *ctx, cli_press *press, const char *gamut_path,
                          gp_viewing_config *viewing);
 
+/* The press seen at the viewing `config` instead (a print's frames moved to where it shows
+ * them): its viewing replaced, its appearance table (the old frames') dropped. */
+gp_status cli_press_view_at(gp_ctx *ctx, cli_press *press, const gp_viewing_config *config);
+
 /* Writes the report JSON of `sol` to `path` ("-": standard output): the input by its absolute
  * path, the gamut, the viewing, the ink map's path and the seconds spent reading and on the
  * appearance table. */

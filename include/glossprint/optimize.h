@@ -54,6 +54,12 @@ typedef struct gp_optimize_config {
     double percentile; /**< GP_INIT_PERCENTILE's P, in (0, 50); default 1 */
     int neighbours;    /**< M nearest samples, 1..16; default 5 (the paper) */
     double bin_stops;  /**< the table's cell width in stops per channel, (0, 2]; default 1/4 */
+    /** NULL (default), or the viewing `appearance` was computed for: then, the inks chosen,
+     * the frames move to where the print's sweep shows each frame's exposure (docs/seen.md,
+     * "Sampled where it shows them"), the sweep measured on a grid of pixels kept in pass 1,
+     * and the inks are measured at the moved frames (gp_solution_moved_viewing). Borrowed for
+     * the call. */
+    const gp_viewing *move_frames;
 } gp_optimize_config;
 
 #define GP_OPTIMIZE_INIT                                                                           \
@@ -136,6 +142,7 @@ typedef struct gp_timing {
     double inkmap;   /**< filling the ink map from the solved colours */
     double metrics;  /**< the final measures on every pixel */
     double total;    /**< the whole call */
+    double frames;   /**< moving the frames to where the print shows them (move_frames) */
 } gp_timing;
 
 /** One iteration of the optimization, after its ink and exposure steps. */
@@ -232,6 +239,10 @@ GP_API const double *gp_solution_exposures(const gp_solution *solution);
 GP_API double gp_solution_key(const gp_solution *solution);
 /** The measures of the final ink map. Borrowed. */
 GP_API const gp_metrics *gp_solution_metrics(const gp_solution *solution);
+/** The viewing whose frames the print was measured at when gp_optimize_config.move_frames was
+ * set (its frames listed where the print shows them, frames_where_shown 1), else NULL.
+ * Borrowed. */
+GP_API const gp_viewing_config *gp_solution_moved_viewing(const gp_solution *solution);
 /** The stage timings. Borrowed. */
 GP_API const gp_timing *gp_solution_timing(const gp_solution *solution);
 /** The method's name: "default", "paper" or "eval". Borrowed (static). */

@@ -87,6 +87,10 @@ typedef struct gp_viewing_config {
                                                 done), where a print can sweep; 0 and 0 when not
                                                 fitted. Informational: gp_viewing_create ignores them */
     double press_changes_to_deg;
+    int frames_where_shown; /**< 1: the listed frames are where a print shows its schedule,
+                                 moved there after its inks were chosen (gp_viewing_where_shown,
+                                 a print with gp_optimize_config.move_frames). Informational:
+                                 gp_viewing_create ignores it */
 } gp_viewing_config;
 
 #define GP_VIEWING_INIT                                                                            \

@@ -40,6 +40,13 @@ gp__shown_abort(gp__shown *sh)
     gp__free(sh->ctx, sh);
 }
 
+int32_t
+gp__shown_factor(int32_t width, int32_t height)
+{
+    const int32_t longer = width > height ? width : height;
+    return (longer + GP__SHOWN_SIZE - 1) / GP__SHOWN_SIZE;
+}
+
 gp_status
 gp__shown_begin(gp_ctx *ctx, int32_t width, int32_t height, int frames, const float *real,
                 gp__shown **out)
@@ -53,8 +60,7 @@ gp__shown_begin(gp_ctx *ctx, int32_t width, int32_t height, int frames, const fl
     sh->height = height;
     sh->frames = frames;
     sh->real = real;
-    int32_t longer = width > height ? width : height;
-    sh->factor = (longer + GP__SHOWN_SIZE - 1) / GP__SHOWN_SIZE;
+    sh->factor = gp__shown_factor(width, height);
     sh->sw = (width + sh->factor - 1) / sh->factor;
     sh->sh = (height + sh->factor - 1) / sh->factor;
     const size_t per = 3 + 3 * (size_t)frames;
@@ -123,6 +129,13 @@ gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_t *id
         }
     }
     sh->y_next += rows;
+}
+
+float *
+gp__shown_copies(gp__shown *sh)
+{
+    sh->y_next = sh->height;
+    return sh->small;
 }
 
 /* The candidates' targets, the same for every frame: each one's display luminance and its
@@ -306,8 +319,8 @@ gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
         lo = fr->exposures[t] < lo ? fr->exposures[t] : lo;
         hi = fr->exposures[t] > hi ? fr->exposures[t] : hi;
     }
-    const double first = floor((lo - GP__SHOWN_REACH) / GP__SHOWN_STEP) * GP__SHOWN_STEP;
-    const int count = (int)ceil((hi + GP__SHOWN_REACH - first) / GP__SHOWN_STEP) + 1;
+    const double first = floor((lo - fr->reach) / GP__SHOWN_STEP) * GP__SHOWN_STEP;
+    const int count = (int)ceil((hi + fr->reach - first) / GP__SHOWN_STEP) + 1;
     const int tasks = gp__threads(ctx) < frames ? gp__threads(ctx) : frames;
     const size_t n = (size_t)sh->sw * (size_t)sh->sh;
     const size_t rf = gp__ssim_reference_floats(sh->sw, sh->sh);

@@ -21,12 +21,19 @@
 
 typedef struct gp__shown gp__shown;
 
+/* The side in pixels of the blocks the small copies of a width x height image average. */
+int32_t gp__shown_factor(int32_t width, int32_t height);
+
 /* Collects the small copies of a width x height print of `frames` frames whose groups'
  * appearances are real (groups * 3 frames floats, borrowed until gp__shown_end). */
 gp_status gp__shown_begin(gp_ctx *ctx, int32_t width, int32_t height, int frames, const float *real,
                           gp__shown **out);
 /* The next `rows` rows (in order from row 0): their pixels (3 floats) and group ids. */
 void gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_t *ids);
+/* Instead of the rows, the small copies made by the caller (sh begun with real NULL): 1 +
+ * frames planes, the image's and then each frame's, of gp__shown_factor's blocks, row by row,
+ * 3 floats each, to fill before gp__shown_end. */
+float *gp__shown_copies(gp__shown *sh);
 
 /* What the search needs of a frame beside the small copies. */
 typedef struct gp__shown_frames {
@@ -34,6 +41,8 @@ typedef struct gp__shown_frames {
     double key;
     const double *gain_cap; /* per frame: the most gain that clips at most 1% of the print */
     bool exhaustive;        /* every candidate of the grid, not the coarse-to-fine search */
+    double reach;           /* the candidates: the schedule's range widened by this each way
+                               (the measure's is GP__SHOWN_REACH) */
 } gp__shown_frames;
 
 /* After the last row: shown_exposure_per_frame and shown_ssim_per_frame of every frame (a

@@ -10,6 +10,7 @@
 #include "formats/inkmap.h"
 #include "measure/measure.h"
 #include "optimize/exposure_step.h"
+#include "optimize/frames_moved.h"
 #include "optimize/ink_step.h"
 #include "optimize/model.h"
 #include "optimize/nearest.h"
@@ -48,6 +49,8 @@ struct gp_solution {
     double *iter_objective; /* iterations cap */
     double *iter_rmse;
     double *iter_exposures; /* cap * frames */
+    bool moved;             /* the frames were moved (config.move_frames) to moved_viewing's */
+    gp_viewing_config moved_viewing;
 };
 
 /* Our method stops when an iteration lowers Eq. 1 by less than this fraction; on the sweep,
@@ -217,6 +220,31 @@ solution_hand_over(gp_solution *sol, gp_status st, double t_start, gp_solution *
     return GP_OK;
 }
 
+/* The inks chosen: the frames moved to where the print shows each one's exposure
+ * (frames_moved.c), and the colours' appearances at the moved frames into *real. */
+static gp_status
+move_frames(gp_ctx *ctx, const gp_gamut *gamut, const gp_optimize_config *cfg,
+            const gp__gathered *g, const gp__job *job, const uint8_t *best_q, const double *best_s,
+            gp_solution *sol, float **real)
+{
+    double t0 = gp_clock_seconds();
+    if (gp_viewing_frames(cfg->move_frames) != job->frames)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
+                        "gp_optimize_config.move_frames: %d frames, the appearance table %d",
+                        gp_viewing_frames(cfg->move_frames), job->frames);
+    gp_status st = gp__frames_where_shown(ctx, gamut, cfg->move_frames, best_s, job->key,
+                                          &job->colors, best_q, &g->samples, &sol->moved_viewing);
+    const size_t count = job->colors.count;
+    if (st == GP_OK) {
+        *real = gp__alloc_array(ctx, count ? count : 1, (size_t)job->dims * sizeof(float));
+        st = *real ? gp__inks_seen(ctx, gamut, &sol->moved_viewing, best_q, NULL, count, *real)
+                   : ctx->last_status;
+    }
+    sol->moved = st == GP_OK;
+    sol->timing.frames = gp_clock_seconds() - t0;
+    return st;
+}
+
 gp_status
 gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn read, void *read_user,
                  const gp_gamut *gamut, const gp_appearance *appearance,
@@ -256,10 +284,12 @@ gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
     sol->height = height;
     sol->method = cfg.method == GP_METHOD_PAPER ? "paper" : "default";
     sol->config = cfg;
+    sol->config.move_frames = NULL; /* borrowed for the call only */
     gp__row_source rows = {width, height, read, read_user};
     gp__gathered g;
-    st =
-        gp__gather(ctx, &rows, NULL, cfg.exact ? 0.0 : cfg.bin_stops, order_passes, job.frames, &g);
+    const int32_t samples = cfg.move_frames ? GP__FRAMES_MOVED_SAMPLES : 0;
+    st = gp__gather(ctx, &rows, NULL, cfg.exact ? 0.0 : cfg.bin_stops, order_passes, samples,
+                    job.frames, &g);
     if (st != GP_OK) {
         gp_solution_destroy(sol);
         return st;
@@ -277,8 +307,10 @@ gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
     double best_s[GP__MAX_FRAMES];
     if (st == GP_OK)
         st = iterate(&job, &cfg, order_passes ? g.pairs : NULL, sol, best_q, best_s);
-    float *real = st == GP_OK ? colour_appearance(ctx, &job.model, best_q, count) : NULL;
-    if (st == GP_OK && !real)
+    float *real = NULL;
+    if (st == GP_OK && cfg.move_frames)
+        st = move_frames(ctx, gamut, &cfg, &g, &job, best_q, best_s, sol, &real);
+    else if (st == GP_OK && !(real = colour_appearance(ctx, &job.model, best_q, count)))
         st = ctx->last_status;
     if (st == GP_OK) {
         memcpy(sol->exposures, best_s, (size_t)job.frames * sizeof(double));
@@ -376,7 +408,7 @@ gp_evaluate_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
     gp__ink_source inks = {read_inks, inks_user};
     gp__gathered g;
     gp_optimize_config defaults = GP_OPTIMIZE_INIT;
-    st = gp__gather(ctx, &rows, &inks, defaults.bin_stops, false, m.frames, &g);
+    st = gp__gather(ctx, &rows, &inks, defaults.bin_stops, false, 0, m.frames, &g);
     if (st != GP_OK) {
         gp_solution_destroy(sol);
         return st;
@@ -503,6 +535,12 @@ const gp_metrics *
 gp_solution_metrics(const gp_solution *solution)
 {
     return &solution->metrics;
+}
+
+const gp_viewing_config *
+gp_solution_moved_viewing(const gp_solution *solution)
+{
+    return solution->moved ? &solution->moved_viewing : NULL;
 }
 
 const gp_timing *

@@ -11,6 +11,7 @@
 #include "passes/groups.h"
 #include "passes/pairs.h"
 #include "measure/measure.h"
+#include "measure/shown.h"
 #include "image/image_stats.h"
 #include "image/image.h"
 
@@ -23,6 +24,8 @@ gp__gathered_free(gp_ctx *ctx, gp__gathered *g)
     gp__free(ctx, g->hist);
     gp__groups_destroy(g->groups);
     gp__pairs_destroy(g->pairs);
+    gp__free(ctx, g->samples.image);
+    gp__free(ctx, g->samples.ids);
     memset(g, 0, sizeof *g);
 }
 
@@ -48,6 +51,67 @@ row_pairs(gp__pairs *pairs, const double *lum, const uint32_t *ids, const double
         }
     }
     return GP_OK;
+}
+
+static gp_status
+samples_alloc(gp_ctx *ctx, int32_t width, int32_t height, int32_t most, gp__samples *s)
+{
+    s->width = width;
+    s->height = height;
+    s->factor = gp__shown_factor(width, height);
+    s->step = (s->factor + most - 1) / most;
+    s->per = (s->factor + s->step - 1) / s->step;
+    s->bw = (width + s->factor - 1) / s->factor;
+    s->bh = (height + s->factor - 1) / s->factor;
+    const size_t blocks = (size_t)s->bw * (size_t)s->bh, per = (size_t)s->per;
+    s->image = gp__calloc_array(ctx, blocks, 3 * sizeof(double));
+    s->ids = gp__alloc_array(ctx, blocks, per * per * sizeof(uint32_t));
+    if (!s->image || !s->ids)
+        return ctx->last_status;
+    memset(s->ids, 0xff, blocks * per * per * sizeof(uint32_t));
+    return GP_OK;
+}
+
+/* Row y's pixels into the blocks' sums and, on a row of samples, its samples' groups. */
+static void
+samples_row(gp__samples *s, int32_t width, int32_t y, const float *rgb, const uint32_t *ids)
+{
+    const int32_t f = s->factor, by = y / f, dy = y % f - s->step / 2;
+    const bool sampled = dy >= 0 && dy % s->step == 0;
+    double *sum = s->image + (size_t)by * (size_t)s->bw * 3;
+    const size_t across = (size_t)s->bw * (size_t)s->per;
+    uint32_t *row =
+        sampled ? s->ids + ((size_t)by * (size_t)s->per + (size_t)(dy / s->step)) * across : NULL;
+    for (int32_t bx = 0; bx < s->bw; bx++) {
+        const int32_t x0 = bx * f, x1 = x0 + f < width ? x0 + f : width;
+        double a[3] = {0, 0, 0};
+        for (int32_t x = x0; x < x1; x++)
+            for (int c = 0; c < 3; c++)
+                a[c] += rgb[(size_t)x * 3 + (size_t)c];
+        for (int c = 0; c < 3; c++)
+            sum[(size_t)bx * 3 + (size_t)c] += a[c];
+        for (int32_t k = 0; row && k < s->per; k++) {
+            const int32_t x = x0 + k * s->step + s->step / 2;
+            if (x < x1)
+                row[(size_t)bx * (size_t)s->per + (size_t)k] = ids[x];
+        }
+    }
+}
+
+/* The blocks' sums into means. */
+static void
+samples_finish(gp__samples *s, int32_t width, int32_t height)
+{
+    for (int32_t by = 0; by < s->bh; by++)
+        for (int32_t bx = 0; bx < s->bw; bx++) {
+            const int32_t rows = height - by * s->factor < s->factor ? height - by * s->factor
+                                                                   : s->factor;
+            const int32_t cols = width - bx * s->factor < s->factor ? width - bx * s->factor
+                                                                  : s->factor;
+            double *sum = s->image + ((size_t)by * (size_t)s->bw + (size_t)bx) * 3;
+            for (int c = 0; c < 3; c++)
+                sum[c] /= (double)rows * (double)cols;
+        }
 }
 
 /* The buffers of one strip. */
@@ -93,7 +157,7 @@ strip_alloc(gp_ctx *ctx, int32_t width, int32_t rows, bool inks, bool pairs, str
 
 gp_status
 gp__gather(gp_ctx *ctx, const gp__row_source *rows, const gp__ink_source *inks, double bin_stops,
-           bool want_pairs, int frames, gp__gathered *out)
+           bool want_pairs, int32_t samples_per, int frames, gp__gathered *out)
 {
     memset(out, 0, sizeof *out);
     const int32_t width = rows->width, height = rows->height;
@@ -107,6 +171,8 @@ gp__gather(gp_ctx *ctx, const gp__row_source *rows, const gp__ink_source *inks, 
     st = out->hist ? gp__groups_create(ctx, bin_stops, &out->groups) : ctx->last_status;
     if (st == GP_OK && want_pairs)
         st = gp__pairs_create(ctx, &out->pairs);
+    if (st == GP_OK && samples_per > 0)
+        st = samples_alloc(ctx, width, height, samples_per, &out->samples);
     gp__stats_acc acc;
     gp__stats_init(&acc);
     const int threads = gp__threads(ctx);
@@ -141,6 +207,9 @@ gp__gather(gp_ctx *ctx, const gp__row_source *rows, const gp__ink_source *inks, 
                 out->hist_total++;
             }
         st = gp__groups_insert(out->groups, s.keys, s.rgb, n, s.ids);
+        for (int32_t r = 0; st == GP_OK && samples_per > 0 && r < n_rows; r++)
+            samples_row(&out->samples, width, y0 + r, s.rgb + (size_t)r * (size_t)width * 3,
+                        s.ids + (size_t)r * (size_t)width);
         for (int32_t r = 0; st == GP_OK && want_pairs && r < n_rows; r++) {
             const double *here = lum + (size_t)r * (size_t)width;
             const uint32_t *ids = s.ids + (size_t)r * (size_t)width;
@@ -162,5 +231,7 @@ gp__gather(gp_ctx *ctx, const gp__row_source *rows, const gp__ink_source *inks, 
         return st;
     }
     gp__stats_finish(&acc, &out->stats);
+    if (samples_per > 0)
+        samples_finish(&out->samples, width, height);
     return GP_OK;
 }

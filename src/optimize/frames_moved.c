@@ -1,0 +1,210 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Frames where the print shows them, found inside the print (docs/seen.md, "Sampled where it
+ * shows them"). A viewer turning the print sees every angle between its frames; measured
+ * densely, the sweep of a print covers its schedule where its frames may not (a frame can sit
+ * where the sweep stalls, the sweep can reach past the last frame). So once the inks are
+ * chosen, and before pass 2 writes and measures them, the frames move to where the sweep shows
+ * each frame's own exposure. The sweep is measured on the shown measure's small copies, made
+ * from what pass 1 kept: the image's block means, and the print's from the groups of up to
+ * GP__FRAMES_MOVED_SAMPLES x GP__FRAMES_MOVED_SAMPLES pixels of each block (every pixel on the
+ * test photographs). Every measure of the report is then taken at the moved frames on every
+ * pixel, as before.
+ */
+#include "optimize/frames_moved.h"
+#include "optimize/model.h"
+#include "measure/display_encode.h"
+#include "measure/seen.h"
+#include "measure/shown.h"
+
+#include <string.h>
+
+/* The gamut's appearance table is made for at most this many frames at once: the virtual
+ * press's (16^4 samples) is then 6.3 MB, where the sweep's 53 frames at once would be 42 MB. */
+#define CHUNK_FRAMES 8
+
+/* The sweep's candidates reach this far past the schedule's range (the measure's reach, 2
+ * stops, placed the frames of the eight test photographs the same; bench/RESULTS.md). */
+#define SWEEP_REACH 0.5
+
+/* The samples' groups, numbered in the order they first appear (compact[i] for sample i,
+ * UINT32_MAX where no pixel is; group[k] the k-th one's colour), each with its mean colour and
+ * how many samples it has, and (filled by the caller) its printed appearance in every frame. */
+typedef struct sampled_groups {
+    gp__colors colors;
+    uint32_t *compact;
+    float *real;
+} sampled_groups;
+
+static void
+sampled_free(gp_ctx *ctx, sampled_groups *g)
+{
+    gp__colors_free(ctx, &g->colors);
+    gp__free(ctx, g->compact);
+    gp__free(ctx, g->real);
+}
+
+static gp_status
+sampled_groups_of(gp_ctx *ctx, const gp__samples *s, const gp__colors *colors, uint32_t **group,
+                  sampled_groups *out)
+{
+    memset(out, 0, sizeof *out);
+    const size_t n = (size_t)s->bw * (size_t)s->bh * (size_t)s->per * (size_t)s->per;
+    uint32_t *index = gp__alloc_array(ctx, colors->count ? colors->count : 1, sizeof(uint32_t));
+    *group = gp__alloc_array(ctx, n, sizeof(uint32_t));
+    out->compact = gp__alloc_array(ctx, n, sizeof(uint32_t));
+    gp_status st = index && *group && out->compact ? GP_OK : ctx->last_status;
+    size_t used = 0, pixels = 0;
+    if (st == GP_OK) {
+        memset(index, 0xff, colors->count * sizeof(uint32_t));
+        for (size_t i = 0; i < n; i++) {
+            const uint32_t id = s->ids[i];
+            out->compact[i] = UINT32_MAX;
+            if (id == UINT32_MAX)
+                continue;
+            if (index[id] == UINT32_MAX) {
+                index[id] = (uint32_t)used;
+                (*group)[used++] = id;
+            }
+            out->compact[i] = index[id];
+            pixels++;
+        }
+        out->colors.count = used;
+        out->colors.pixels = pixels;
+        out->colors.mean = gp__alloc_array(ctx, used ? used : 1, 3 * sizeof(float));
+        out->colors.weight = gp__calloc_array(ctx, used ? used : 1, sizeof(double));
+        if (!out->colors.mean || !out->colors.weight)
+            st = ctx->last_status;
+    }
+    if (st == GP_OK) {
+        for (size_t i = 0; i < n; i++)
+            if (out->compact[i] != UINT32_MAX)
+                out->colors.weight[out->compact[i]] += 1;
+        for (size_t c = 0; c < used; c++)
+            memcpy(out->colors.mean + c * 3, colors->mean + (size_t)(*group)[c] * 3,
+                   3 * sizeof(float));
+    }
+    gp__free(ctx, index);
+    if (st != GP_OK)
+        sampled_free(ctx, out);
+    return st;
+}
+
+/* The small copies: the image's block means, and in each of `frames` frames the mean of the
+ * block's samples as printed. */
+static void
+fill_copies(gp_ctx *ctx, const gp__samples *s, const sampled_groups *g, int frames, float *copies)
+{
+    const size_t blocks = (size_t)s->bw * (size_t)s->bh, dims = 3 * (size_t)frames;
+    const size_t per = (size_t)s->per, across = (size_t)s->bw * per;
+    const int64_t count = (int64_t)blocks;
+#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
+    for (int64_t b = 0; b < count; b++) {
+        const size_t bx = (size_t)b % (size_t)s->bw, by = (size_t)b / (size_t)s->bw;
+        /* the block's frames summed together, then each into its plane */
+        float sum[3 * GP_MAX_FRAMES] = {0};
+        int taken = 0;
+        for (size_t j = 0; j < per; j++)
+            for (size_t i = 0; i < per; i++) {
+                const uint32_t k = g->compact[(by * per + j) * across + bx * per + i];
+                if (k == UINT32_MAX)
+                    continue;
+                const float *a = g->real + (size_t)k * dims;
+                for (size_t d = 0; d < dims; d++)
+                    sum[d] += a[d];
+                taken++;
+            }
+        const float inv = taken ? 1.0f / (float)taken : 0.0f;
+        for (int c = 0; c < 3; c++)
+            copies[(size_t)b * 3 + (size_t)c] = (float)s->image[(size_t)b * 3 + (size_t)c];
+        for (size_t d = 0; d < dims; d++)
+            copies[(1 + d / 3) * 3 * blocks + (size_t)b * 3 + d % 3] = sum[d] * inv;
+    }
+}
+
+gp_status
+gp__inks_seen(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing_config *config,
+              const uint8_t *q, const uint32_t *group, size_t count, float *real)
+{
+    const int frames = config->frames;
+    const size_t dims = 3 * (size_t)frames;
+    /* one fixed exposure for every frame: the largest value over all of them */
+    const int chunk = config->normalize == GP_NORMALIZE_GLOBAL ? frames : CHUNK_FRAMES;
+    gp_status st = GP_OK;
+    for (int f0 = 0; st == GP_OK && f0 < frames; f0 += chunk) {
+        const int n = frames - f0 < chunk ? frames - f0 : chunk;
+        gp_viewing_config part = *config;
+        part.frames = n;
+        memmove(part.half_angles_deg, config->half_angles_deg + f0, (size_t)n * sizeof(double));
+        gp_viewing *viewing = NULL;
+        gp_appearance *appearance = NULL;
+        gp__model m;
+        st = gp_viewing_create(ctx, &part, &viewing);
+        if (st == GP_OK)
+            st = gp_appearance_compute(ctx, gamut, viewing, &appearance);
+        if (st == GP_OK)
+            st = gp__model_init(ctx, gamut, appearance, &m);
+        const int64_t inks = st == GP_OK ? (int64_t)count : 0;
+#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
+        for (int64_t c = 0; c < inks; c++) {
+            const size_t id = group ? group[c] : (size_t)c;
+            float seen[3 * GP_MAX_FRAMES];
+            gp__model_eval_u8(&m, q + id * 4, seen);
+            memcpy(real + (size_t)c * dims + (size_t)f0 * 3, seen, (size_t)m.dims * sizeof(float));
+        }
+        gp_appearance_destroy(appearance);
+        gp_viewing_destroy(viewing);
+    }
+    return st;
+}
+
+gp_status
+gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing,
+                       const double *exposures, double key, const gp__colors *colors,
+                       const uint8_t *q, const gp__samples *samples, gp_viewing_config *moved)
+{
+    gp_viewing_config swept;
+    double swept_exposures[GP_MAX_FRAMES], gain_cap[GP_MAX_FRAMES];
+    sampled_groups sg;
+    memset(&sg, 0, sizeof sg);
+    uint32_t *group = NULL;
+    gp_seen *seen = gp__calloc_array(ctx, 1, sizeof *seen);
+    gp__encode_table *tab = gp__alloc_array(ctx, 1, sizeof *tab);
+    gp_status st = seen && tab ? GP_OK : ctx->last_status;
+    if (st == GP_OK)
+        st = gp_viewing_sweep_config(ctx, viewing, exposures, &swept, swept_exposures);
+    if (st == GP_OK)
+        st = sampled_groups_of(ctx, samples, colors, &group, &sg);
+    if (st == GP_OK) {
+        sg.real = gp__alloc_array(ctx, sg.colors.count ? sg.colors.count : 1,
+                                  3 * (size_t)swept.frames * sizeof(float));
+        st = sg.real ? gp__inks_seen(ctx, gamut, &swept, q, group, sg.colors.count, sg.real)
+                     : ctx->last_status;
+    }
+    if (st == GP_OK) {
+        gp__encode_table_init(tab);
+        st = gp__seen_adapt(ctx, &sg.colors, sg.real, swept.frames, swept_exposures, key, tab,
+                            seen, gain_cap);
+    }
+    gp__shown *sh = NULL;
+    if (st == GP_OK)
+        st = gp__shown_begin(ctx, samples->width, samples->height, swept.frames, NULL, &sh);
+    if (st == GP_OK) {
+        fill_copies(ctx, samples, &sg, swept.frames, gp__shown_copies(sh));
+        const gp__shown_frames what = {swept_exposures, key, gain_cap, false, SWEEP_REACH};
+        st = gp__shown_end(sh, &what, seen);
+    }
+    if (st == GP_OK) {
+        *moved = *gp_viewing_get_config(viewing);
+        st = gp_viewing_where_shown(ctx, &swept, seen->shown_exposure_per_frame,
+                                    seen->shown_ssim_per_frame, exposures,
+                                    gp_viewing_frames(viewing), moved);
+    }
+    if (st == GP_OK)
+        moved->frames_where_shown = 1;
+    sampled_free(ctx, &sg);
+    gp__free(ctx, group);
+    gp__free(ctx, seen);
+    gp__free(ctx, tab);
+    return st;
+}

@@ -1,0 +1,32 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * A print's frames moved, its inks chosen, to where its sweep shows each frame's exposure
+ * (frames_moved.c).
+ */
+#ifndef GP_OPTIMIZE_FRAMES_MOVED_H
+#define GP_OPTIMIZE_FRAMES_MOVED_H
+
+#include "internal.h"
+#include "image/colors.h"
+#include "passes/gather.h"
+
+/* The samples pass 1 keeps for the sweep: at most this many pixels per side of each block of
+ * the shown measure's small copies, so every pixel on images up to 1024 pixels on their
+ * longer side (bench/RESULTS.md, "Frames moved inside the print"). */
+#define GP__FRAMES_MOVED_SAMPLES 8
+
+/* The frames of `viewing` (at the schedule `exposures`) moved to where the print of inks q (4
+ * bytes per colour of `colors`, key `key`) shows each frame's exposure, measured on `samples`
+ * through gp_viewing_sweep_config's sweep, into `moved` (gp_viewing_where_shown). */
+gp_status gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing,
+                                 const double *exposures, double key, const gp__colors *colors,
+                                 const uint8_t *q, const gp__samples *samples,
+                                 gp_viewing_config *moved);
+
+/* The appearance in every frame of the listed viewing `config` of the 8-bit inks q[group[c]]
+ * (group NULL: q[c]), c < count, into real (count * 3 frames floats), through the gamut's
+ * table made for a few frames at a time. */
+gp_status gp__inks_seen(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing_config *config,
+                        const uint8_t *q, const uint32_t *group, size_t count, float *real);
+
+#endif /* GP_OPTIMIZE_FRAMES_MOVED_H */
