@@ -28,13 +28,6 @@ typedef struct ink_luma {
 } ink_luma;
 
 static int
-by_luma(const void *a, const void *b)
-{
-    float x = ((const ink_luma *)a)->y, y = ((const ink_luma *)b)->y;
-    return (x > y) - (x < y);
-}
-
-static int
 by_value(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -50,19 +43,52 @@ median(double *v, int n)
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+static void
+swap_luma(ink_luma *a, ink_luma *b)
+{
+    ink_luma t = *a;
+    *a = *b;
+    *b = t;
+}
+
 /* The luminance below which all but CLIP_SHARE of the pixels lie, over the inks' luminances
- * (sorted in place) weighted by their pixel counts. */
+ * weighted by their pixel counts: the first ink, in order of luminance, at which the counts so
+ * far reach (1 - CLIP_SHARE) pixels. Found by selection (l is reordered), not by sorting: the
+ * counts are whole numbers, so their sums, and the ink found, are those of the sorted scan. */
 static double
 clip_luminance(ink_luma *l, size_t inks, double pixels)
 {
-    qsort(l, inks, sizeof *l, by_luma);
-    double need = (1.0 - CLIP_SHARE) * pixels, seen = 0;
-    for (size_t i = 0; i < inks; i++) {
-        seen += l[i].count;
-        if (seen >= need)
-            return l[i].y;
+    if (inks == 0)
+        return 0;
+    double need = (1.0 - CLIP_SHARE) * pixels;
+    size_t lo = 0, hi = inks;
+    while (hi - lo > 1) {
+        /* three ways about the middle ink's luminance: [lo, lt) below, [lt, gt) equal,
+         * [gt, hi) above */
+        const float pivot = l[lo + (hi - lo) / 2].y;
+        size_t lt = lo, i = lo, gt = hi;
+        double below = 0, equal = 0;
+        while (i < gt) {
+            if (l[i].y < pivot) {
+                below += l[i].count;
+                swap_luma(&l[lt++], &l[i++]);
+            } else if (l[i].y > pivot) {
+                swap_luma(&l[i], &l[--gt]);
+            } else {
+                equal += l[i].count;
+                i++;
+            }
+        }
+        if (need <= below && lt > lo) {
+            hi = lt;
+        } else if (need <= below + equal || gt == hi) {
+            return pivot;
+        } else {
+            need -= below + equal;
+            lo = gt;
+        }
     }
-    return inks ? l[inks - 1].y : 0;
+    return l[lo].y;
 }
 
 void

@@ -19,6 +19,9 @@
 #include <omp.h>
 #endif
 
+/* Frames searched together when the search may stop early. */
+#define STOP_BATCH 8
+
 struct gp__shown {
     gp_ctx *ctx;
     int32_t width, height, factor, sw, sh;
@@ -273,11 +276,26 @@ search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
     if (top[0] < 0)
         return -1;
     int best = top[0];
-    for (int i = 0; i < 2 && top[i] >= 0; i++)
+    for (int i = 0; i < 2 && top[i] >= 0; i++) {
+        if (fr->halving) {
+            /* about the peak by halving steps: the sweep's, not the measure's (above) */
+            int at = top[i];
+            for (int half = coarse / 2; half >= 1; half /= 2) {
+                int here = at;
+                for (int k = at - half; k <= at + half; k += 2 * half)
+                    if (k >= 0 && k < count && candidate(sc, memo, k, t, fr) > memo[here])
+                        here = k;
+                at = here;
+            }
+            if (memo[at] > memo[best])
+                best = at;
+            continue;
+        }
         /* every candidate between a peak's coarse neighbours */
         for (int k = top[i] - coarse + 1; k < top[i] + coarse; k++)
             if (k >= 0 && k < count && candidate(sc, memo, k, t, fr) > memo[best])
                 best = k;
+    }
     return best;
 }
 
@@ -353,16 +371,33 @@ gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
             if (tg.informative[k])
                 gp__ssim_reference(display, sh->sw, sh->sh, sc[me].work, tg.ref + (size_t)k * rf);
         }
+        /* the frames in batches, in order, when the search may stop early; else at once */
+        const int batch = fr->stop ? (tasks > STOP_BATCH ? tasks : STOP_BATCH) : frames;
+        const double sign = fr->exposures[0] >= fr->exposures[frames - 1] ? 1 : -1;
+        bool stopped = false;
+        for (int t0 = 0; t0 < frames; t0 += batch) {
+            const int t1 = stopped ? t0 : (t0 + batch < frames ? t0 + batch : frames);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(tasks)
-        for (int t = 0; t < frames; t++) {
-            int me = 0;
+            for (int t = t0; t < t1; t++) {
+                int me = 0;
 #ifdef _OPENMP
-            me = omp_get_thread_num();
+                me = omp_get_thread_num();
 #endif
-            double *mine = memo + (size_t)me * (size_t)count;
-            int best = search(&sc[me], mine, count, t, fr);
-            out->shown_exposure_per_frame[t] = best < 0 ? fr->exposures[t] : exposure_of(&tg, best);
-            out->shown_ssim_per_frame[t] = best < 0 ? 0 : mine[best];
+                double *mine = memo + (size_t)me * (size_t)count;
+                int best = search(&sc[me], mine, count, t, fr);
+                out->shown_exposure_per_frame[t] =
+                    best < 0 ? fr->exposures[t] : exposure_of(&tg, best);
+                out->shown_ssim_per_frame[t] = best < 0 ? 0 : mine[best];
+            }
+            for (int t = t1; t < (stopped ? frames : t1); t++) {
+                out->shown_exposure_per_frame[t] = fr->exposures[t];
+                out->shown_ssim_per_frame[t] = 0;
+            }
+            for (int t = t0; t < t1 && fr->stop; t++)
+                stopped |= out->shown_ssim_per_frame[t] > 0 &&
+                           sign * out->shown_exposure_per_frame[t] <= sign * fr->stop_at;
+            if (stopped)
+                break;
         }
         shown_summary(fr->exposures, frames, out);
     }

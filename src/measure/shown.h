@@ -43,6 +43,13 @@ typedef struct gp__shown_frames {
     bool exhaustive;        /* every candidate of the grid, not the coarse-to-fine search */
     double reach;           /* the candidates: the schedule's range widened by this each way
                                (the measure's is GP__SHOWN_REACH) */
+    bool halving;           /* about each peak by halving steps, not every candidate near it
+                               (the sweep's, frames_moved.c) */
+    bool stop;              /* the frames searched in order, a few at a time, until one shows
+                               stop_at or past it (in the direction the schedule runs): the
+                               frames after those are not searched (their own exposure, SSIM
+                               0), and frames_shown and the rest count only those searched */
+    double stop_at;
 } gp__shown_frames;
 
 /* After the last row: shown_exposure_per_frame and shown_ssim_per_frame of every frame (a

@@ -191,7 +191,10 @@ gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *vie
         st = gp__shown_begin(ctx, samples->width, samples->height, swept.frames, NULL, &sh);
     if (st == GP_OK) {
         fill_copies(ctx, samples, &sg, swept.frames, gp__shown_copies(sh));
-        const gp__shown_frames what = {swept_exposures, key, gain_cap, false, SWEEP_REACH};
+        /* past the schedule's last exposure the sweep decides no frame's place */
+        const double last = exposures[gp_viewing_frames(viewing) - 1];
+        const gp__shown_frames what = {swept_exposures, key, gain_cap, false, SWEEP_REACH,
+                                       true,            true, last};
         st = gp__shown_end(sh, &what, seen);
     }
     if (st == GP_OK) {
