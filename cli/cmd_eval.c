@@ -29,7 +29,9 @@ static const char usage_text[] =
     "\n"
     "options:\n"
     "  --hdr IN                the HDR image, required\n"
-    "  --exposures FILE.json   a report (its \"exposures\") or a JSON array, one per frame\n"
+    "  --exposures FILE.json   a report (its \"exposures\", and its frames when print moved\n"
+    "                          them to where it shows them, unless --half-angles is given)\n"
+    "                          or a JSON array, one per frame\n"
     "  --resize                scale IN to the ink map's size when they differ\n"
     "  --frames-where-shown    measure the ink map through its sweep (half angles 1/8 degree\n"
     "                          apart around its frames) and move every frame to where the\n"
@@ -167,11 +169,18 @@ cmd_eval(int argc, char **argv)
         /* the map's own report must be of the same run (a bare array of exposures is no
          * report) */
         gp_report_info info = GP_REPORT_INFO_INIT;
+        gp_viewing_config printed = GP_VIEWING_INIT;
+        info.viewing = &printed;
         int paired = CLI_OK;
         if (gp_report_read(ctx, a.exposures, &info) == GP_OK)
             paired = cli_check_pair(ctx, a.inkmap, a.exposures, &info, false);
         else
             gp_ctx_clear_error(ctx);
+        /* a print whose frames moved to where it shows its exposures is measured there, unless
+         * the frames are given */
+        if (paired == CLI_OK && printed.frames_where_shown && a.viewing.half_angles_auto &&
+            printed.frames == nexp && a.viewing.frames == nexp)
+            cli_viewing_where_shown(&a.viewing, &printed);
         gp_report_info_clear(ctx, &info);
         if (paired != CLI_OK) {
             rc = paired;

@@ -56,7 +56,7 @@ static const char usage_text[] =
 typedef struct print_args {
     cli_common common;
     const char *input, *output, *report, *gamut, *separate, *proof;
-    bool init_given; /* --init: else --method paper starts from the paper's exposures */
+    bool init_given;  /* --init: else --method paper starts from the paper's exposures */
     bool keep_frames; /* --keep-frames */
     gp_viewing_config viewing;
     gp_optimize_config opt;

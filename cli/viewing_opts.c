@@ -240,3 +240,15 @@ cli_viewing_parse(gp_viewing_config *config, const char *cmd, int argc, char **a
         (*i)++;
     return r;
 }
+
+void
+cli_viewing_where_shown(gp_viewing_config *config, const gp_viewing_config *printed)
+{
+    config->frames = printed->frames;
+    memcpy(config->half_angles_deg, printed->half_angles_deg,
+           (size_t)printed->frames * sizeof(double));
+    config->half_angles_listed = 1;
+    config->half_angles_auto = 0;
+    config->half_angle_min_auto = 0;
+    config->frames_where_shown = 1;
+}

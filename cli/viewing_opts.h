@@ -30,4 +30,8 @@ cli_viewing_result cli_viewing_parse(gp_viewing_config *config, const char *cmd,
 /* The options' help text, one line each, indented by two spaces. Borrowed (static). */
 const char *cli_viewing_help(void);
 
+/* `config` at the frames of `printed`, a print's viewing whose frames moved to where the print
+ * shows them (its frames and their half angles, listed; the rest of config stays). */
+void cli_viewing_where_shown(gp_viewing_config *config, const gp_viewing_config *printed);
+
 #endif /* GP_CLI_VIEWING_OPTS_H */

@@ -338,6 +338,35 @@ gpt_write_file(const char *path, const void *data, size_t size)
     fclose(fp);
 }
 
+/* The whole file at `path` (malloc'd, *n bytes); fails the case if it cannot be read. */
+static unsigned char *
+file_bytes(const char *path, size_t *n)
+{
+    FILE *fp = fopen(path, "rb");
+    GPT_REQUIRE(fp != NULL);
+    GPT_REQUIRE(fseek(fp, 0, SEEK_END) == 0);
+    long size = ftell(fp);
+    GPT_REQUIRE(size >= 0 && fseek(fp, 0, SEEK_SET) == 0);
+    unsigned char *data = malloc((size_t)size + 1);
+    GPT_REQUIRE(data != NULL);
+    *n = fread(data, 1, (size_t)size, fp);
+    fclose(fp);
+    return data;
+}
+
+bool
+gpt_same_file(const char *a, const char *b)
+{
+    size_t na, nb;
+    unsigned char *x = file_bytes(a, &na), *y = file_bytes(b, &nb);
+    bool same = na == nb && memcmp(x, y, na) == 0;
+    if (!same)
+        fprintf(stderr, "%s (%zu bytes) and %s (%zu bytes) differ\n", a, na, b, nb);
+    free(x);
+    free(y);
+    return same;
+}
+
 bool
 gpt_file_exists(const char *path)
 {

@@ -130,6 +130,9 @@ void gpt_put_str(gpt_buf *b, const char *s);
 void gpt_write_file(const char *path, const void *data, size_t size);
 /* True if the file exists. */
 bool gpt_file_exists(const char *path);
+/* True if the two files hold the same bytes (else says how they differ); fails the case if
+ * one cannot be read. */
+bool gpt_same_file(const char *a, const char *b);
 /* The number of entries in a directory, excluding . and .. */
 int gpt_dir_count(const char *dir);
 /* The number of entries of a directory whose name contains `part`. */

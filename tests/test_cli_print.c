@@ -186,32 +186,6 @@ get_text(json_object *root, const char *section, const char *key)
     return json_object_get_string(v);
 }
 
-static char *
-read_all(const char *path, size_t *n)
-{
-    FILE *fp = fopen(path, "rb");
-    GPT_REQUIRE(fp != NULL);
-    GPT_REQUIRE(fseek(fp, 0, SEEK_END) == 0);
-    long size = ftell(fp);
-    GPT_REQUIRE(size >= 0 && fseek(fp, 0, SEEK_SET) == 0);
-    char *data = malloc((size_t)size + 1);
-    GPT_REQUIRE(data != NULL);
-    *n = fread(data, 1, (size_t)size, fp);
-    fclose(fp);
-    return data;
-}
-
-static bool
-same_file(const char *a, const char *b)
-{
-    size_t na, nb;
-    char *x = read_all(a, &na), *y = read_all(b, &nb);
-    bool same = na == nb && memcmp(x, y, na) == 0;
-    free(x);
-    free(y);
-    return same;
-}
-
 /* Runs the command, which must succeed. */
 static void
 run_ok(const char *cmd)
@@ -221,8 +195,9 @@ run_ok(const char *cmd)
     GPT_REQUIRE(rc == 0);
 }
 
-/* The frames where the press changes: print places them and says so, the report lists them,
- * render and eval take them from it, and a listed placement is the user's. */
+/* The frames where the press changes: print places them, moves them to where the print shows
+ * them and says so, the report lists them, render and eval take them from it, and a listed
+ * placement is the user's. */
 GP_TEST(frames_where_the_press_changes)
 {
     const char *in = small_hdr("courtyard", 64, 32);
@@ -238,21 +213,34 @@ GP_TEST(frames_where_the_press_changes)
                       NULL,
                   "%s", gpt_cli_stderr());
     json_object *r = load_json(report);
-    GPT_CHECK(strcmp(get_text(r, "viewing", "half_angles"), "auto") == 0);
+    /* placed from the gamut, then moved to where the print shows each exposure: within the
+     * sweep, 1 degree before the placed frames (4.5 to 7) to 3 after */
+    GPT_CHECK(strcmp(get_text(r, "viewing", "half_angles"), "where shown") == 0);
     GPT_CHECK(strcmp(get_text(r, "method", "init"), "sweep") == 0);
     const double h0 = get_element(r, "viewing", "half_angles_deg", 0);
     const double h5 = get_element(r, "viewing", "half_angles_deg", 5);
     const double h19 = get_element(r, "viewing", "half_angles_deg", 19);
-    GPT_NEAR(h0, 4.5, 1e-9);
-    GPT_CHECK(h19 < 12 && h19 > h5 && h5 > h0);
+    GPT_CHECK_MSG(h0 >= 3.5 && h0 < 5.5, "%g", h0);
+    GPT_CHECK_MSG(h19 <= 10 && h19 > h5 && h5 > h0, "%g %g", h5, h19);
     GPT_CHECK(get_element(r, "viewing", "press_changes_deg", 1) > h19);
+    /* --keep-frames: the placed frames, and the very same inks */
+    char kept[1024];
+    snprintf(kept, sizeof kept, "%s", gpt_tmp("kept.tif"));
+    snprintf(cmd, sizeof cmd, "print '%s' -o '%s' --keep-frames --quiet", in, kept);
+    run_ok(cmd);
+    GPT_CHECK(gpt_same_file(kept, inks));
+    json_object *kj = load_json(gpt_tmp("kept.json"));
+    GPT_CHECK(strcmp(get_text(kj, "viewing", "half_angles"), "auto") == 0);
+    GPT_NEAR(get_element(kj, "viewing", "half_angles_deg", 0), 4.5, 1e-9);
+    GPT_NEAR(get_element(kj, "viewing", "half_angles_deg", 19), 7, 1e-9);
+    json_object_put(kj);
     /* render finds frame 5 where the report put it */
     snprintf(cmd, sizeof cmd, "render '%s' --frame 5 -o '%s'", inks, gpt_tmp("f5.pfm"));
     run_ok(cmd);
     snprintf(cmd, sizeof cmd, "render '%s' --half-angle %.17g -o '%s'", inks, h5,
              gpt_tmp("h5.pfm"));
     run_ok(cmd);
-    GPT_CHECK(same_file(gpt_tmp("f5.pfm"), gpt_tmp("h5.pfm")));
+    GPT_CHECK(gpt_same_file(gpt_tmp("f5.pfm"), gpt_tmp("h5.pfm")));
     /* eval with the report's exposures measures the same frames */
     snprintf(cmd, sizeof cmd, "eval '%s' --hdr '%s' --exposures '%s' --report '%s' --quiet", inks,
              in, report, gpt_tmp("e.json"));
@@ -288,7 +276,7 @@ GP_TEST(frames_where_the_press_changes)
     snprintf(cmd, sizeof cmd, "print '%s' -o '%s' --probe - --quiet < '%s'", in, inks, fifo);
     run_ok(cmd);
     r = load_json(report);
-    GPT_CHECK(strcmp(get_text(r, "viewing", "half_angles"), "auto") == 0);
+    GPT_CHECK(strcmp(get_text(r, "viewing", "half_angles"), "where shown") == 0);
     json_object_put(r);
     /* lists that are not one */
     static const char *const bad[] = {"5,4", "5,,6", "5,x", "90", "", "auto,5"};

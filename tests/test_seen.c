@@ -640,7 +640,7 @@ moved_metrics(gp_ctx *ctx, const gp_image *img, const gp_gamut *g, const gp_view
 
 /* A conventional print, the bundled photograph tone mapped by a global operator (Reinhard et
  * al. 2002's L / (1 + L) at key 0.18) as colour inks over full white, is one picture at every
- * angle: it shows few exposures under the default viewing and schedule, and the default print
+ * angle: it shows few exposures under the print's viewing and schedule, and the default print
  * shows many more. */
 GP_TEST(conventional_print_shows_few)
 {
@@ -652,8 +652,16 @@ GP_TEST(conventional_print_shows_few)
     gp_viewing *v;
     gp_appearance *a;
     default_press(ctx, &g, &v, &a);
+    gp_optimize_config oc = GP_OPTIMIZE_INIT;
+    oc.move_frames = v;
     gp_solution *sol;
-    GPT_OK(gp_optimize(ctx, img, g, a, NULL, &sol));
+    GPT_OK(gp_optimize(ctx, img, g, a, &oc, &sol));
+    const gp_viewing_config *printed = gp_solution_moved_viewing(sol);
+    GPT_REQUIRE(printed != NULL);
+    gp_viewing *pv;
+    gp_appearance *pa;
+    GPT_OK(gp_viewing_create(ctx, printed, &pv));
+    GPT_OK(gp_appearance_compute(ctx, g, pv, &pa));
     double s0[20], key;
     GPT_OK(gp_exposures_initial(ctx, img, 20, GP_INIT_SWEEP, 1.0, s0, &key));
     gp_inkmap *conv;
@@ -670,36 +678,110 @@ GP_TEST(conventional_print_shows_few)
         }
         d[i * 4 + 3] = 255;
     }
-    gp_metrics mc = GP_METRICS_INIT;
-    GPT_OK(gp_metrics_compute(ctx, img, g, a, conv, gp_solution_exposures(sol), &mc));
-    const gp_seen *sc = &mc.seen, *so = &gp_solution_metrics(sol)->seen;
-    fprintf(stderr,
-            "conventional: %d frames shown, %d distinct, median SSIM %.3f; print: %d shown, %d "
-            "distinct, median SSIM %.3f\n",
-            sc->frames_shown, sc->shown_distinct, sc->median_ssim, so->frames_shown,
-            so->shown_distinct, so->median_ssim);
-    GPT_CHECK(sc->frames_shown <= 6);
-    GPT_CHECK(sc->shown_distinct <= 4);
-    GPT_CHECK(so->frames_shown >= sc->frames_shown + 8);
-    GPT_CHECK(so->median_ssim > sc->median_ssim);
-    /* built to fool the moved frames: moving them to where a picture that is the same at every
-     * angle shows the schedule finds no such place, so it still shows few; the print's own
-     * sweep keeps what it shows */
-    gp_metrics cm, pm;
-    double cends[2], pends[2];
-    moved_metrics(ctx, img, g, v, conv, gp_solution_exposures(sol), &cm, cends);
-    moved_metrics(ctx, img, g, v, gp_solution_inkmap(sol), gp_solution_exposures(sol), &pm, pends);
-    fprintf(stderr,
-            "moved frames: conventional %d shown, %d distinct (%.2f to %.2f degrees); print %d "
-            "shown, %d distinct, %.2f stops (%.2f to %.2f degrees)\n",
-            cm.seen.frames_shown, cm.seen.shown_distinct, cends[0], cends[1], pm.seen.frames_shown,
-            pm.seen.shown_distinct, pm.seen.shown_span_stops, pends[0], pends[1]);
-    GPT_CHECK(cm.seen.frames_shown <= 6);
-    GPT_CHECK(cm.seen.shown_distinct <= 4);
-    GPT_CHECK(pm.seen.frames_shown >= so->frames_shown && pm.seen.frames_shown >= 14);
-    GPT_CHECK(pm.seen.shown_distinct >= 14);
+    const double *s = gp_solution_exposures(sol);
+    /* at the print's frames (where the print shows its schedule), at the frames placed from
+     * the gamut, and, built to fool the moved frames, at its own frames moved to where it
+     * shows the schedule: a picture the same at every angle has no such place */
+    gp_metrics at_print = GP_METRICS_INIT, at_placed = GP_METRICS_INIT, at_own;
+    double ends[2];
+    GPT_OK(gp_metrics_compute(ctx, img, g, pa, conv, s, &at_print));
+    GPT_OK(gp_metrics_compute(ctx, img, g, a, conv, s, &at_placed));
+    moved_metrics(ctx, img, g, v, conv, s, &at_own, ends);
+    const gp_seen *so = &gp_solution_metrics(sol)->seen;
+    const gp_seen *conventional[] = {&at_print.seen, &at_placed.seen, &at_own.seen};
+    static const char *const where[] = {"the print's frames", "the placed frames",
+                                        "its own moved frames"};
+    for (int k = 0; k < 3; k++) {
+        const gp_seen *sc = conventional[k];
+        fprintf(stderr,
+                "conventional at %s: %d frames shown, %d distinct, median SSIM %.3f; print: %d "
+                "shown, %d distinct, median SSIM %.3f\n",
+                where[k], sc->frames_shown, sc->shown_distinct, sc->median_ssim, so->frames_shown,
+                so->shown_distinct, so->median_ssim);
+        GPT_CHECK_MSG(sc->frames_shown <= 6, "%s", where[k]);
+        GPT_CHECK_MSG(sc->shown_distinct <= 4, "%s", where[k]);
+        GPT_CHECK_MSG(so->frames_shown >= sc->frames_shown + 8, "%s", where[k]);
+        GPT_CHECK_MSG(so->median_ssim > sc->median_ssim, "%s", where[k]);
+    }
+    GPT_CHECK(so->frames_shown >= 14 && so->shown_distinct >= 14);
     gp_inkmap_destroy(conv);
+    gp_appearance_destroy(pa);
+    gp_viewing_destroy(pv);
     gp_solution_destroy(sol);
+    gp_appearance_destroy(a);
+    gp_viewing_destroy(v);
+    gp_gamut_destroy(g);
+    gp_image_destroy(img);
+    gpt_ctx_destroy(ctx);
+}
+
+/* gp_optimize_config.move_frames: the same inks and exposures as without, the frames moved to
+ * where the print shows them (listed, rising, within the sweep), and the print measured there
+ * as gp_metrics_compute measures its ink map at those frames. */
+GP_TEST(print_moves_frames)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_image *img;
+    GPT_OK(gp_image_read(ctx, GP_SOURCE_DIR "/data/courtyard.exr", &img));
+    gp_gamut *g;
+    gp_viewing *v;
+    gp_appearance *a;
+    default_press(ctx, &g, &v, &a);
+    gp_solution *placed, *moved;
+    GPT_OK(gp_optimize(ctx, img, g, a, NULL, &placed));
+    GPT_CHECK(gp_solution_moved_viewing(placed) == NULL);
+    gp_optimize_config oc = GP_OPTIMIZE_INIT;
+    oc.move_frames = v;
+    GPT_OK(gp_optimize(ctx, img, g, a, &oc, &moved));
+    GPT_CHECK(gp_solution_config(moved)->move_frames == NULL);
+    const size_t bytes = (size_t)gp_image_width(img) * (size_t)gp_image_height(img) * 4;
+    GPT_CHECK(memcmp(gp_inkmap_data_const(gp_solution_inkmap(placed)),
+                     gp_inkmap_data_const(gp_solution_inkmap(moved)), bytes) == 0);
+    const double *s = gp_solution_exposures(moved);
+    for (int t = 0; t < 20; t++)
+        GPT_CHECK(s[t] == gp_solution_exposures(placed)[t]);
+    const gp_viewing_config *mc = gp_solution_moved_viewing(moved);
+    GPT_REQUIRE(mc != NULL);
+    GPT_CHECK(mc->frames == 20 && mc->half_angles_listed && mc->frames_where_shown);
+    int differ = 0;
+    for (int t = 0; t < 20; t++) {
+        const double at = mc->half_angles_deg[t], was = gp_viewing_half_angle_deg(v, t);
+        GPT_CHECK_MSG(at >= gp_viewing_half_angle_deg(v, 0) - 1 - 1e-9 &&
+                          at <= gp_viewing_half_angle_deg(v, 19) + 3 + 1e-9,
+                      "frame %d at %g", t, at);
+        GPT_CHECK(t == 0 || at > mc->half_angles_deg[t - 1]);
+        differ += fabs(at - was) > 1e-6;
+    }
+    GPT_CHECK(differ > 0);
+    gp_viewing *mv;
+    gp_appearance *ma;
+    GPT_OK(gp_viewing_create(ctx, mc, &mv));
+    GPT_OK(gp_appearance_compute(ctx, g, mv, &ma));
+    gp_metrics m = GP_METRICS_INIT;
+    GPT_OK(gp_metrics_compute(ctx, img, g, ma, gp_solution_inkmap(moved), s, &m));
+    const gp_seen *got = &gp_solution_metrics(moved)->seen;
+    GPT_NEAR(got->median_ssim, m.seen.median_ssim, 1e-9);
+    GPT_NEAR(got->coverage, m.seen.coverage, 1e-9);
+    GPT_NEAR(got->median_de2000, m.seen.median_de2000, 1e-9);
+    GPT_CHECK(got->frames_shown == m.seen.frames_shown);
+    GPT_CHECK(got->shown_distinct == m.seen.shown_distinct);
+    for (int t = 0; t < 20; t++)
+        GPT_CHECK(got->shown_exposure_per_frame[t] == m.seen.shown_exposure_per_frame[t]);
+    /* a viewing of another number of frames than the table's */
+    gp_viewing_config three = GP_VIEWING_INIT;
+    three.frames = 3;
+    gp_viewing *v3;
+    GPT_OK(gp_viewing_create(ctx, &three, &v3));
+    oc.move_frames = v3;
+    gp_solution *bad = NULL;
+    GPT_CHECK(gp_optimize(ctx, img, g, a, &oc, &bad) == GP_ERR_INVALID_ARG);
+    GPT_CHECK(bad == NULL);
+    GPT_CHECK(strstr(gp_ctx_last_error(ctx), "move_frames") != NULL);
+    gp_viewing_destroy(v3);
+    gp_appearance_destroy(ma);
+    gp_viewing_destroy(mv);
+    gp_solution_destroy(moved);
+    gp_solution_destroy(placed);
     gp_appearance_destroy(a);
     gp_viewing_destroy(v);
     gp_gamut_destroy(g);
@@ -833,8 +915,8 @@ lowest_informative_ssim(json_object *s)
 GP_TEST(thresholds_full_size)
 {
     /* The sweep's floors (docs/seen.md: 14 of 20 frames at their own exposure, 14 distinct, 4
-     * stops), on the photographs whose default print meets them; on the others, the floors of
-     * what they reach now, so that a change that loses the sweep fails here too */
+     * stops) on every photograph, the print measured at its frames moved to where it shows
+     * them (at the frames placed from the gamut, night and interior missed: 18 / 13, 12 / 9) */
     static const struct {
         const char *name;
         int shown, distinct;
@@ -842,7 +924,7 @@ GP_TEST(thresholds_full_size)
     } cases[] = {{"courtyard", 14, 14, 4.0, 0.90}, {"studio", 14, 14, 4.0, 0.90},
                  {"sunrise", 14, 14, 4.0, 0.90},   {"forest", 14, 14, 4.0, 0.90},
                  {"city", 14, 14, 4.0, 0.90},      {"sunset", 14, 14, 4.0, 0.90},
-                 {"night", 16, 11, 5.0, 0.90},     {"interior", 11, 8, 4.0, 0.90}};
+                 {"night", 14, 14, 4.0, 0.90},     {"interior", 14, 14, 4.0, 0.90}};
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
         const char *name = cases[k].name;
         json_object *root = print_photo(name);
@@ -872,57 +954,55 @@ GP_TEST(thresholds_full_size)
 
 GP_TEST(moved_frames_full_size)
 {
-    /* The two photographs whose default print misses the floors at its own frames (above):
-     * measured at frames moved to where its sweep shows them (eval --frames-where-shown), the
-     * same ink map meets them (docs/seen.md, "Sampled where it shows them") */
-    static const char *const names[] = {"night", "interior"};
+    /* print's sweep, on pass 1's samples with the sweep's quicker search, moves the frames
+     * where eval --frames-where-shown's, measured on every pixel of the same ink map printed at
+     * the placed frames (--keep-frames), moves them: within one step of the sweep (1/8 degree;
+     * night and interior exactly, sunset 0.11 degree at most, measured) */
+    static const char *const names[] = {"night", "interior", "sunset"};
     for (size_t k = 0; k < sizeof names / sizeof names[0]; k++) {
         const char *name = names[k];
         json_object *root = print_photo(name);
-        char rel[64], tif[1100], json[1100], moved[1100];
+        char rel[64], tif[1100], kept[1100], kept_json[1100], moved[1100];
         snprintf(rel, sizeof rel, "hdri/%s.exr", name);
         snprintf(tif, sizeof tif, "%s/%s.tif", gpt_tmpdir(), name);
-        snprintf(json, sizeof json, "%s/%s.json", gpt_tmpdir(), name);
+        snprintf(kept, sizeof kept, "%s/%s-kept.tif", gpt_tmpdir(), name);
+        snprintf(kept_json, sizeof kept_json, "%s/%s-kept.json", gpt_tmpdir(), name);
         snprintf(moved, sizeof moved, "%s/%s-moved.json", gpt_tmpdir(), name);
-        int rc = gpt_clif("eval '%s' --hdr '%s' --exposures '%s' --frames-where-shown "
-                          "--report '%s' --quiet",
-                          tif, gpt_data(rel), json, moved);
+        int rc = gpt_clif("print '%s' -o '%s' --keep-frames --quiet", gpt_data(rel), kept);
+        GPT_REQUIRE(rc == 0);
+        /* moving the frames leaves the inks as they were */
+        GPT_CHECK_MSG(gpt_same_file(tif, kept), "%s: the inks differ", name);
+        rc = gpt_clif("eval '%s' --hdr '%s' --exposures '%s' --frames-where-shown "
+                      "--report '%s' --quiet",
+                      kept, gpt_data(rel), kept_json, moved);
         GPT_CHECK_MSG(rc == 0, "eval %s: %d %s", name, rc, gpt_cli_stderr());
         GPT_REQUIRE(rc == 0);
-        json_object *m = json_object_from_file(moved);
-        GPT_REQUIRE(m != NULL);
-        json_object *s = seen_of(m);
-        double ssim = number(s, "median_ssim"), cov = number(s, "coverage");
-        double de = number(s, "median_de2000"), low = lowest_informative_ssim(s);
-        int shown = (int)number(s, "frames_shown"), distinct = (int)number(s, "shown_distinct");
-        double span = number(s, "shown_span_stops");
-        fprintf(stderr,
-                "%s, moved frames: %d frames shown, %d distinct, %.2f stops; coverage %.3f, "
-                "ssim %.3f (lowest %.3f), de2000 %.2f\n",
-                name, shown, distinct, span, cov, ssim, low, de);
-        GPT_CHECK_MSG(shown >= 14, "%s: %d frames shown", name, shown);
-        GPT_CHECK_MSG(distinct >= 14, "%s: %d distinct shown", name, distinct);
-        GPT_CHECK_MSG(span >= 4, "%s: shown span %.2f", name, span);
-        GPT_CHECK_MSG(cov >= 0.90, "%s: coverage %.4f", name, cov);
-        GPT_CHECK_MSG(ssim >= 0.85, "%s: median SSIM %.4f", name, ssim);
-        GPT_CHECK_MSG(de <= 8, "%s: median CIEDE2000 %.3f", name, de);
-        GPT_CHECK_MSG(low >= 0.70, "%s: a veiled frame, SSIM %.3f", name, low);
-        /* the report's viewing is the moved frames, rising, not the print's */
+        json_object *m = json_object_from_file(moved), *kj = json_object_from_file(kept_json);
+        GPT_REQUIRE(m != NULL && kj != NULL);
         json_object *va = member(member(m, "viewing"), "half_angles_deg");
         json_object *vp = member(member(root, "viewing"), "half_angles_deg");
+        json_object *vk = member(member(kj, "viewing"), "half_angles_deg");
         GPT_REQUIRE(json_object_array_length(va) == 20 && json_object_array_length(vp) == 20);
+        double worst = 0;
         int differ = 0;
         for (size_t t = 0; t < 20; t++) {
             double a = json_object_get_double(json_object_array_get_idx(va, t));
-            differ += a != json_object_get_double(json_object_array_get_idx(vp, t));
+            double b = json_object_get_double(json_object_array_get_idx(vp, t));
+            worst = fmax(worst, fabs(a - b));
+            differ += b != json_object_get_double(json_object_array_get_idx(vk, t));
             if (t > 0)
-                GPT_CHECK(a > json_object_get_double(json_object_array_get_idx(va, t - 1)));
+                GPT_CHECK(b > json_object_get_double(json_object_array_get_idx(vp, t - 1)));
         }
+        fprintf(stderr, "%s: print's moved frames within %.3f degree of eval's\n", name, worst);
+        GPT_CHECK_MSG(worst <= 0.125, "%s: %.3f degree", name, worst);
         GPT_CHECK_MSG(differ > 0, "%s: the frames did not move", name);
+        GPT_CHECK(strcmp(json_object_get_string(member(member(root, "viewing"), "half_angles")),
+                         "where shown") == 0);
         /* the frames' own exposures are what the frames are moved to: without them, refused */
         rc = gpt_clif("eval '%s' --hdr '%s' --frames-where-shown --report '%s' --quiet", tif,
                       gpt_data(rel), gpt_tmp("refused.json"));
         GPT_CHECK(rc != 0 && strstr(gpt_cli_stderr(), "needs --exposures") != NULL);
+        json_object_put(kj);
         json_object_put(m);
         json_object_put(root);
     }
@@ -934,4 +1014,4 @@ GP_TEST_MAIN(GPT_CASE(ssim_matches_scikit_image), GPT_CASE(ssim_against_referenc
              GPT_CASE(one_picture_shows_one_exposure), GPT_CASE(distinct_and_monotone),
              GPT_CASE(eval_reproduces_print), GPT_CASE(thresholds_full_size),
              GPT_CASE(shown_search_matches_whole_grid), GPT_CASE(conventional_print_shows_few),
-             GPT_CASE(moved_frames_full_size))
+             GPT_CASE(moved_frames_full_size), GPT_CASE(print_moves_frames))

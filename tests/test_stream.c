@@ -56,20 +56,6 @@ slurp(const char *path, size_t *size)
     return d;
 }
 
-/* The two files hold the same bytes. */
-static bool
-same_file(const char *a, const char *b)
-{
-    size_t na, nb;
-    uint8_t *da = slurp(a, &na), *db = slurp(b, &nb);
-    bool same = na == nb && memcmp(da, db, na) == 0;
-    if (!same)
-        fprintf(stderr, "%s (%zu bytes) and %s (%zu bytes) differ\n", a, na, b, nb);
-    free(da);
-    free(db);
-    return same;
-}
-
 /* Writes `img` through a writer in strips of the heights above, starting at heights[first]. */
 static void
 write_in_strips(gp_ctx *ctx, const gp_image *img, const char *path, const gp_write_options *o,
@@ -110,7 +96,8 @@ check_format(const char *name, gp_format format, int bits, int half, const float
     for (int first = 0; first < 3; first++) {
         const char *ps = gpt_tmp(strips);
         write_in_strips(ctx, img, ps, &o, first);
-        GPT_CHECK_MSG(same_file(pw, ps), "%s, strips from height %d", name, (int)heights[first]);
+        GPT_CHECK_MSG(gpt_same_file(pw, ps), "%s, strips from height %d", name,
+                      (int)heights[first]);
     }
     /* nothing but the two files: no temporary stayed */
     GPT_CHECK(gpt_dir_count(gpt_tmpdir()) == before + 2);
@@ -201,7 +188,7 @@ GP_TEST(inkmap_strips_equal_whole)
         y += n;
     }
     GPT_OK(gp_inkmap_writer_close(wr, 1));
-    GPT_CHECK(same_file(pw, ps));
+    GPT_CHECK(gpt_same_file(pw, ps));
     gp_inkmap_reader *r;
     GPT_OK(gp_inkmap_reader_open(ctx, ps, &r));
     GPT_CHECK(gp_inkmap_reader_width(r) == w && gp_inkmap_reader_height(r) == h);
@@ -385,7 +372,7 @@ GP_TEST(held_writer_waits_for_commit)
         GPT_CHECK(gpt_dir_count_matching(gpt_tmpdir(), ".tmp-") == 2);
         if (commit) {
             GPT_OK(gp_ctx_commit_outputs(ctx));
-            GPT_CHECK(same_file(ref, p) && same_file(ref_inks, pi));
+            GPT_CHECK(gpt_same_file(ref, p) && gpt_same_file(ref_inks, pi));
             unlink(p);
             unlink(pi);
         } else {
@@ -657,7 +644,7 @@ GP_TEST(cli_render_frame_streams)
         snprintf(lib, sizeof lib, "lib.%s", exts[i]);
         const char *pl = gpt_tmp(lib);
         GPT_OK(gp_image_write(ctx, ref, pl, NULL));
-        GPT_CHECK_MSG(same_file(gpt_tmp(name), pl), "%s", exts[i]);
+        GPT_CHECK_MSG(gpt_same_file(gpt_tmp(name), pl), "%s", exts[i]);
     }
     /* the PFM read back is the render itself, pixel for pixel */
     gp_image *back;
@@ -679,7 +666,7 @@ GP_TEST(cli_render_frame_streams)
     snprintf(args, sizeof args, "render '%s' --half-angle 4.5 -o '%s'", inks,
              gpt_tmp("cli-half.pfm"));
     GPT_CHECK_MSG(gpt_cli(args) == 0, "%s", gpt_cli_stderr());
-    GPT_CHECK(same_file(gpt_tmp("cli-half.pfm"), gpt_tmp("lib-half.pfm")));
+    GPT_CHECK(gpt_same_file(gpt_tmp("cli-half.pfm"), gpt_tmp("lib-half.pfm")));
     /* a damaged ink map: exit 2, one line naming it, no output */
     char cut[1024];
     snprintf(cut, sizeof cut, "%s", gpt_tmp("cut.tif"));

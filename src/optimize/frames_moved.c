@@ -29,11 +29,10 @@
 
 /* The samples' groups, numbered in the order they first appear (compact[i] for sample i,
  * UINT32_MAX where no pixel is; group[k] the k-th one's colour), each with its mean colour and
- * how many samples it has, and (filled by the caller) its printed appearance in every frame. */
+ * how many samples it has. */
 typedef struct sampled_groups {
     gp__colors colors;
     uint32_t *compact;
-    float *real;
 } sampled_groups;
 
 static void
@@ -41,7 +40,6 @@ sampled_free(gp_ctx *ctx, sampled_groups *g)
 {
     gp__colors_free(ctx, &g->colors);
     gp__free(ctx, g->compact);
-    gp__free(ctx, g->real);
 }
 
 static gp_status
@@ -90,12 +88,14 @@ sampled_groups_of(gp_ctx *ctx, const gp__samples *s, const gp__colors *colors, u
     return st;
 }
 
-/* The small copies: the image's block means, and in each of `frames` frames the mean of the
- * block's samples as printed. */
+/* The small copies: the image's block means (plane 0), and frames [f0, f0 + n) (planes 1 + f0
+ * on) as the mean of each block's samples printed, from their groups' appearances real (3 n a
+ * group). */
 static void
-fill_copies(gp_ctx *ctx, const gp__samples *s, const sampled_groups *g, int frames, float *copies)
+fill_copies(gp_ctx *ctx, const gp__samples *s, const sampled_groups *g, const float *real, int f0,
+            int n, float *copies)
 {
-    const size_t blocks = (size_t)s->bw * (size_t)s->bh, dims = 3 * (size_t)frames;
+    const size_t blocks = (size_t)s->bw * (size_t)s->bh, dims = 3 * (size_t)n;
     const size_t per = (size_t)s->per, across = (size_t)s->bw * per;
     const int64_t count = (int64_t)blocks;
 #pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
@@ -109,7 +109,7 @@ fill_copies(gp_ctx *ctx, const gp__samples *s, const sampled_groups *g, int fram
                 const uint32_t k = g->compact[(by * per + j) * across + bx * per + i];
                 if (k == UINT32_MAX)
                     continue;
-                const float *a = g->real + (size_t)k * dims;
+                const float *a = real + (size_t)k * dims;
                 for (size_t d = 0; d < dims; d++)
                     sum[d] += a[d];
                 taken++;
@@ -118,43 +118,95 @@ fill_copies(gp_ctx *ctx, const gp__samples *s, const sampled_groups *g, int fram
         for (int c = 0; c < 3; c++)
             copies[(size_t)b * 3 + (size_t)c] = (float)s->image[(size_t)b * 3 + (size_t)c];
         for (size_t d = 0; d < dims; d++)
-            copies[(1 + d / 3) * 3 * blocks + (size_t)b * 3 + d % 3] = sum[d] * inv;
+            copies[(1 + (size_t)f0 + d / 3) * 3 * blocks + (size_t)b * 3 + d % 3] = sum[d] * inv;
     }
 }
 
-gp_status
-gp__inks_seen(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing_config *config,
-              const uint8_t *q, const uint32_t *group, size_t count, float *real)
+/* The frames of `config` a gamut's table is made for at once (all of them when normalized
+ * globally: one fixed exposure for every frame, by the largest value over all). */
+static int
+frames_at_once(const gp_viewing_config *config)
 {
-    const int frames = config->frames;
-    const size_t dims = 3 * (size_t)frames;
-    /* one fixed exposure for every frame: the largest value over all of them */
-    const int chunk = config->normalize == GP_NORMALIZE_GLOBAL ? frames : CHUNK_FRAMES;
+    return config->normalize == GP_NORMALIZE_GLOBAL ? config->frames : CHUNK_FRAMES;
+}
+
+/* The appearance in frames [f0, f0 + n) of the listed viewing `config` of the inks
+ * q[group[c]] (group NULL: q[c]), c < count, into real + c * stride (3 n floats each). */
+static gp_status
+inks_seen_part(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing_config *config, int f0, int n,
+               const uint8_t *q, const uint32_t *group, size_t count, float *real, size_t stride)
+{
+    gp_viewing_config part = *config;
+    part.frames = n;
+    memmove(part.half_angles_deg, config->half_angles_deg + f0, (size_t)n * sizeof(double));
+    gp_viewing *viewing = NULL;
+    gp_appearance *appearance = NULL;
+    gp__model m;
+    gp_status st = gp_viewing_create(ctx, &part, &viewing);
+    if (st == GP_OK)
+        st = gp_appearance_compute(ctx, gamut, viewing, &appearance);
+    if (st == GP_OK)
+        st = gp__model_init(ctx, gamut, appearance, &m);
+    const int64_t inks = st == GP_OK ? (int64_t)count : 0;
+#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
+    for (int64_t c = 0; c < inks; c++) {
+        const size_t id = group ? group[c] : (size_t)c;
+        float seen[3 * GP_MAX_FRAMES];
+        gp__model_eval_u8(&m, q + id * 4, seen);
+        memcpy(real + (size_t)c * stride, seen, 3 * (size_t)n * sizeof(float));
+    }
+    gp_appearance_destroy(appearance);
+    gp_viewing_destroy(viewing);
+    return st;
+}
+
+gp_status
+gp__inks_seen(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing_config *config, const uint8_t *q,
+              const uint32_t *group, size_t count, float *real)
+{
+    const int frames = config->frames, chunk = frames_at_once(config);
     gp_status st = GP_OK;
     for (int f0 = 0; st == GP_OK && f0 < frames; f0 += chunk) {
         const int n = frames - f0 < chunk ? frames - f0 : chunk;
-        gp_viewing_config part = *config;
-        part.frames = n;
-        memmove(part.half_angles_deg, config->half_angles_deg + f0, (size_t)n * sizeof(double));
-        gp_viewing *viewing = NULL;
-        gp_appearance *appearance = NULL;
-        gp__model m;
-        st = gp_viewing_create(ctx, &part, &viewing);
-        if (st == GP_OK)
-            st = gp_appearance_compute(ctx, gamut, viewing, &appearance);
-        if (st == GP_OK)
-            st = gp__model_init(ctx, gamut, appearance, &m);
-        const int64_t inks = st == GP_OK ? (int64_t)count : 0;
-#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
-        for (int64_t c = 0; c < inks; c++) {
-            const size_t id = group ? group[c] : (size_t)c;
-            float seen[3 * GP_MAX_FRAMES];
-            gp__model_eval_u8(&m, q + id * 4, seen);
-            memcpy(real + (size_t)c * dims + (size_t)f0 * 3, seen, (size_t)m.dims * sizeof(float));
-        }
-        gp_appearance_destroy(appearance);
-        gp_viewing_destroy(viewing);
+        st = inks_seen_part(ctx, gamut, config, f0, n, q, group, count, real + (size_t)f0 * 3,
+                            3 * (size_t)frames);
     }
+    return st;
+}
+
+/* The sweep's small copies, its frames' informative flags and gains (seen) and gain caps, a
+ * few frames at a time: the samples' groups' appearances are held for those frames only. */
+static gp_status
+sweep_copies(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing_config *swept,
+             const double *swept_exposures, double key, const uint8_t *q,
+             const gp__samples *samples, const sampled_groups *sg, const uint32_t *group,
+             float *copies, gp_seen *seen, double *gain_cap)
+{
+    const int frames = swept->frames, chunk = frames_at_once(swept);
+    const size_t used = sg->colors.count;
+    float *real = gp__alloc_array(ctx, used ? used : 1, 3 * (size_t)chunk * sizeof(float));
+    gp_seen *part = gp__calloc_array(ctx, 1, sizeof *part);
+    gp__encode_table *tab = gp__alloc_array(ctx, 1, sizeof *tab);
+    gp_status st = real && part && tab ? GP_OK : ctx->last_status;
+    if (st == GP_OK)
+        gp__encode_table_init(tab);
+    for (int f0 = 0; st == GP_OK && f0 < frames; f0 += chunk) {
+        const int n = frames - f0 < chunk ? frames - f0 : chunk;
+        st = inks_seen_part(ctx, gamut, swept, f0, n, q, group, used, real, 3 * (size_t)n);
+        if (st == GP_OK)
+            st = gp__seen_adapt(ctx, &sg->colors, real, n, swept_exposures + f0, key, tab, part,
+                                gain_cap + f0);
+        if (st != GP_OK)
+            break;
+        for (int t = 0; t < n; t++) {
+            seen->informative_per_frame[f0 + t] = part->informative_per_frame[t];
+            seen->gain_stops_per_frame[f0 + t] = part->gain_stops_per_frame[t];
+        }
+        fill_copies(ctx, samples, sg, real, f0, n, copies);
+    }
+    gp__free(ctx, real);
+    gp__free(ctx, part);
+    gp__free(ctx, tab);
     return st;
 }
 
@@ -168,35 +220,27 @@ gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *vie
     sampled_groups sg;
     memset(&sg, 0, sizeof sg);
     uint32_t *group = NULL;
+    gp__shown *sh = NULL;
     gp_seen *seen = gp__calloc_array(ctx, 1, sizeof *seen);
-    gp__encode_table *tab = gp__alloc_array(ctx, 1, sizeof *tab);
-    gp_status st = seen && tab ? GP_OK : ctx->last_status;
+    gp_status st = seen ? GP_OK : ctx->last_status;
     if (st == GP_OK)
         st = gp_viewing_sweep_config(ctx, viewing, exposures, &swept, swept_exposures);
     if (st == GP_OK)
         st = sampled_groups_of(ctx, samples, colors, &group, &sg);
-    if (st == GP_OK) {
-        sg.real = gp__alloc_array(ctx, sg.colors.count ? sg.colors.count : 1,
-                                  3 * (size_t)swept.frames * sizeof(float));
-        st = sg.real ? gp__inks_seen(ctx, gamut, &swept, q, group, sg.colors.count, sg.real)
-                     : ctx->last_status;
-    }
-    if (st == GP_OK) {
-        gp__encode_table_init(tab);
-        st = gp__seen_adapt(ctx, &sg.colors, sg.real, swept.frames, swept_exposures, key, tab,
-                            seen, gain_cap);
-    }
-    gp__shown *sh = NULL;
     if (st == GP_OK)
         st = gp__shown_begin(ctx, samples->width, samples->height, swept.frames, NULL, &sh);
+    if (st == GP_OK)
+        st = sweep_copies(ctx, gamut, &swept, swept_exposures, key, q, samples, &sg, group,
+                          gp__shown_copies(sh), seen, gain_cap);
     if (st == GP_OK) {
-        fill_copies(ctx, samples, &sg, swept.frames, gp__shown_copies(sh));
         /* past the schedule's last exposure the sweep decides no frame's place */
         const double last = exposures[gp_viewing_frames(viewing) - 1];
-        const gp__shown_frames what = {swept_exposures, key, gain_cap, false, SWEEP_REACH,
-                                       true,            true, last};
+        const gp__shown_frames what = {swept_exposures, key,  gain_cap, false,
+                                       SWEEP_REACH,     true, true,     last};
         st = gp__shown_end(sh, &what, seen);
+        sh = NULL;
     }
+    gp__shown_abort(sh);
     if (st == GP_OK) {
         *moved = *gp_viewing_get_config(viewing);
         st = gp_viewing_where_shown(ctx, &swept, seen->shown_exposure_per_frame,
@@ -208,6 +252,5 @@ gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *vie
     sampled_free(ctx, &sg);
     gp__free(ctx, group);
     gp__free(ctx, seen);
-    gp__free(ctx, tab);
     return st;
 }

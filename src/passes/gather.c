@@ -104,10 +104,10 @@ samples_finish(gp__samples *s, int32_t width, int32_t height)
 {
     for (int32_t by = 0; by < s->bh; by++)
         for (int32_t bx = 0; bx < s->bw; bx++) {
-            const int32_t rows = height - by * s->factor < s->factor ? height - by * s->factor
-                                                                   : s->factor;
-            const int32_t cols = width - bx * s->factor < s->factor ? width - bx * s->factor
-                                                                  : s->factor;
+            const int32_t rows =
+                height - by * s->factor < s->factor ? height - by * s->factor : s->factor;
+            const int32_t cols =
+                width - bx * s->factor < s->factor ? width - bx * s->factor : s->factor;
             double *sum = s->image + ((size_t)by * (size_t)s->bw + (size_t)bx) * 3;
             for (int c = 0; c < 3; c++)
                 sum[c] /= (double)rows * (double)cols;

@@ -162,10 +162,11 @@ write_report(writer *w, const gp_report_source *src, const gp_solution *sol)
         put_number(w, "half_angle_min_deg", v->half_angle_min_deg);
         put_bool(w, "half_angle_min_auto", v->half_angle_min_auto != 0);
         put_number(w, "half_angle_max_deg", v->half_angle_max_deg);
-        put_text(w, "half_angles",
-                 v->frames_where_shown
-                     ? "where shown"
-                     : (v->half_angles_listed ? (v->half_angles_auto ? "auto" : "listed") : "even"));
+        put_text(
+            w, "half_angles",
+            v->frames_where_shown
+                ? "where shown"
+                : (v->half_angles_listed ? (v->half_angles_auto ? "auto" : "listed") : "even"));
         if (v->press_changes_to_deg > v->press_changes_from_deg) {
             double changes[2] = {v->press_changes_from_deg, v->press_changes_to_deg};
             put_array(w, "press_changes_deg", changes, 2);
@@ -253,10 +254,14 @@ write_report(writer *w, const gp_report_source *src, const gp_solution *sol)
     const struct {
         const char *name;
         double seconds;
-    } stages[] = {{"read", src->read_s},     {"appearance", src->appearance_s},
-                  {"setup", t->setup},       {"ink", t->ink},
-                  {"exposure", t->exposure}, {"inkmap", t->inkmap},
-                  {"metrics", t->metrics},   {"frames", t->frames},
+    } stages[] = {{"read", src->read_s},
+                  {"appearance", src->appearance_s},
+                  {"setup", t->setup},
+                  {"ink", t->ink},
+                  {"exposure", t->exposure},
+                  {"inkmap", t->inkmap},
+                  {"metrics", t->metrics},
+                  {"frames", t->frames},
                   {"total", src->read_s + src->appearance_s + t->total}};
     open_block(w, "timing_s", '{');
     for (size_t i = 0; i < sizeof stages / sizeof stages[0]; i++)

@@ -12,6 +12,7 @@
 
 #include <json-c/json.h>
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 #include <sys/stat.h>
 
@@ -231,6 +232,16 @@ read_viewing(const reader *r, json_object *vw, gp_report_info *info)
         c->half_angles_auto = 0;
         c->half_angle_min_auto = 0;
     }
+    /* how the frames were placed: moved to where the print shows them, or not */
+    const char *placed = NULL;
+    if (st == GP_OK)
+        st = get_string(r, vw, "half_angles", &placed);
+    if (st == GP_OK && placed && strcmp(placed, "where shown") != 0 &&
+        strcmp(placed, "auto") != 0 && strcmp(placed, "listed") != 0 && strcmp(placed, "even") != 0)
+        return reject(r, "half_angles", "not one of where shown, auto, listed or even");
+    if (st == GP_OK && placed && c->half_angles_listed &&
+        c->size >= offsetof(gp_viewing_config, frames_where_shown) + sizeof(int))
+        c->frames_where_shown = strcmp(placed, "where shown") == 0;
     if (st == GP_OK)
         st = get_rgb(r, vw, "light_rgb", c->light_rgb);
     if (st == GP_OK)
