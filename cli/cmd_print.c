@@ -309,6 +309,10 @@ cmd_print(int argc, char **argv)
                      a.output, vc->press_changes_from_deg, vc->press_changes_to_deg,
                      gp_viewing_half_angle_deg(press.viewing, 0),
                      gp_viewing_half_angle_deg(press.viewing, m->frames - 1));
+        if (vc->frames_where_shown && vc->shown_reach_stops[0] >= vc->shown_reach_stops[1])
+            cli_line("glossprint: %s: turned through its sweep, this print shows exposures from "
+                     "%+.2f to %+.2f stops; each frame is where it shows that frame's exposure",
+                     a.output, vc->shown_reach_stops[0], vc->shown_reach_stops[1]);
     }
     gp_solution_destroy(sol);
     cli_press_close(&press);

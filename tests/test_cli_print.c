@@ -223,6 +223,10 @@ GP_TEST(frames_where_the_press_changes)
     GPT_CHECK_MSG(h0 >= 3.5 && h0 < 5.5, "%g", h0);
     GPT_CHECK_MSG(h19 <= 10 && h19 > h5 && h5 > h0, "%g %g", h5, h19);
     GPT_CHECK(get_element(r, "viewing", "press_changes_deg", 1) > h19);
+    GPT_CHECK(get_element(r, "viewing", "shown_reach_stops", 0) >
+              get_element(r, "viewing", "shown_reach_stops", 1));
+    GPT_CHECK_MSG(strstr(gpt_cli_stderr(), "this print shows exposures from") != NULL, "%s",
+                  gpt_cli_stderr());
     /* --keep-frames: the placed frames, and the very same inks */
     char kept[1024];
     snprintf(kept, sizeof kept, "%s", gpt_tmp("kept.tif"));

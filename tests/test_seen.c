@@ -753,6 +753,12 @@ GP_TEST(print_moves_frames)
         differ += fabs(at - was) > 1e-6;
     }
     GPT_CHECK(differ > 0);
+    /* the sweep's reach: from about the first frame's exposure down past the last's, where the
+     * sweep stops (courtyard's sweep passes it) */
+    fprintf(stderr, "reach %.3f to %.3f stops, schedule %.3f to %.3f\n", mc->shown_reach_stops[0],
+            mc->shown_reach_stops[1], s[0], s[19]);
+    GPT_CHECK(mc->shown_reach_stops[1] <= s[19]);
+    GPT_CHECK(mc->shown_reach_stops[0] >= s[0] - 0.5);
     gp_viewing *mv;
     gp_appearance *ma;
     GPT_OK(gp_viewing_create(ctx, mc, &mv));

@@ -87,10 +87,15 @@ typedef struct gp_viewing_config {
                                                 done), where a print can sweep; 0 and 0 when not
                                                 fitted. Informational: gp_viewing_create ignores them */
     double press_changes_to_deg;
-    int frames_where_shown; /**< 1: the listed frames are where a print shows its schedule,
-                                 moved there after its inks were chosen (gp_viewing_where_shown,
-                                 a print with gp_optimize_config.move_frames). Informational:
-                                 gp_viewing_create ignores it */
+    int frames_where_shown;      /**< 1: the listed frames are where a print shows its schedule,
+                                      moved there after its inks were chosen (gp_viewing_where_shown,
+                                      a print with gp_optimize_config.move_frames). Informational:
+                                      gp_viewing_create ignores it */
+    double shown_reach_stops[2]; /**< with frames_where_shown, set by a print with
+                                      gp_optimize_config.move_frames: the brightest and the
+                                      darkest exposure its sweep shows (measured from the
+                                      sweep's start until it shows the schedule's last
+                                      exposure or past it). Informational */
 } gp_viewing_config;
 
 #define GP_VIEWING_INIT                                                                            \

@@ -17,6 +17,7 @@
 #include "measure/seen.h"
 #include "measure/shown.h"
 
+#include <math.h>
 #include <string.h>
 
 /* The gamut's appearance table is made for at most this many frames at once: the virtual
@@ -210,6 +211,19 @@ sweep_copies(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing_config *swept,
     return st;
 }
 
+/* The brightest and the darkest exposure the swept frames searched show. */
+static void
+shown_reach(const gp_seen *seen, int frames, double reach[2])
+{
+    reach[0] = -HUGE_VAL;
+    reach[1] = HUGE_VAL;
+    for (int k = 0; k < frames; k++)
+        if (seen->shown_ssim_per_frame[k] > 0) {
+            reach[0] = fmax(reach[0], seen->shown_exposure_per_frame[k]);
+            reach[1] = fmin(reach[1], seen->shown_exposure_per_frame[k]);
+        }
+}
+
 gp_status
 gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing,
                        const double *exposures, double key, const gp__colors *colors,
@@ -247,8 +261,10 @@ gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *vie
                                     seen->shown_ssim_per_frame, exposures,
                                     gp_viewing_frames(viewing), moved);
     }
-    if (st == GP_OK)
+    if (st == GP_OK) {
         moved->frames_where_shown = 1;
+        shown_reach(seen, swept.frames, moved->shown_reach_stops);
+    }
     sampled_free(ctx, &sg);
     gp__free(ctx, group);
     gp__free(ctx, seen);

@@ -167,6 +167,8 @@ write_report(writer *w, const gp_report_source *src, const gp_solution *sol)
             v->frames_where_shown
                 ? "where shown"
                 : (v->half_angles_listed ? (v->half_angles_auto ? "auto" : "listed") : "even"));
+        if (v->frames_where_shown && v->shown_reach_stops[0] >= v->shown_reach_stops[1])
+            put_array(w, "shown_reach_stops", v->shown_reach_stops, 2);
         if (v->press_changes_to_deg > v->press_changes_from_deg) {
             double changes[2] = {v->press_changes_from_deg, v->press_changes_to_deg};
             put_array(w, "press_changes_deg", changes, 2);
