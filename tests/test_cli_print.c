@@ -282,6 +282,23 @@ GP_TEST(frames_where_the_press_changes)
     r = load_json(report);
     GPT_CHECK(strcmp(get_text(r, "viewing", "half_angles"), "where shown") == 0);
     json_object_put(r);
+    /* a black image shows no exposure at any angle: its print keeps the placed frames */
+    {
+        gp_ctx *c = gpt_ctx();
+        gp_image *black;
+        GPT_OK(gp_image_create(c, 32, 16, &black));
+        memset(gp_image_pixels(black), 0, 32 * 16 * 3 * sizeof(float));
+        GPT_OK(gp_image_write(c, black, gpt_tmp("black.pfm"), NULL));
+        gp_image_destroy(black);
+        gpt_ctx_destroy(c);
+    }
+    snprintf(cmd, sizeof cmd, "print '%s' -o '%s' --quiet", gpt_tmp("black.pfm"),
+             gpt_tmp("black.tif"));
+    run_ok(cmd);
+    r = load_json(gpt_tmp("black.json"));
+    GPT_CHECK(strcmp(get_text(r, "viewing", "half_angles"), "auto") == 0);
+    GPT_NEAR(get_element(r, "viewing", "half_angles_deg", 0), 4.5, 1e-9);
+    json_object_put(r);
     /* lists that are not one */
     static const char *const bad[] = {"5,4", "5,,6", "5,x", "90", "", "auto,5"};
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {

@@ -48,7 +48,7 @@ typedef struct gp__shown_frames {
     bool stop;              /* the frames searched in order, a few at a time, until one shows
                                stop_at or past it (in the direction the schedule runs): the
                                frames after those are not searched (their own exposure, SSIM
-                               0), and frames_shown and the rest count only those searched */
+                               0; frames_shown and the other counts then mean nothing) */
     double stop_at;
 } gp__shown_frames;
 

@@ -230,7 +230,7 @@ gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *vie
                        const uint8_t *q, const gp__samples *samples, gp_viewing_config *moved)
 {
     gp_viewing_config swept;
-    double swept_exposures[GP_MAX_FRAMES], gain_cap[GP_MAX_FRAMES];
+    double swept_exposures[GP_MAX_FRAMES], gain_cap[GP_MAX_FRAMES], reach[2] = {0, 1};
     sampled_groups sg;
     memset(&sg, 0, sizeof sg);
     uint32_t *group = NULL;
@@ -255,15 +255,18 @@ gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *vie
         sh = NULL;
     }
     gp__shown_abort(sh);
-    if (st == GP_OK) {
-        *moved = *gp_viewing_get_config(viewing);
+    if (st == GP_OK)
+        shown_reach(seen, swept.frames, reach);
+    *moved = *gp_viewing_get_config(viewing);
+    /* a print that shows no exposure anywhere (a black image: no target is informative) keeps
+     * the placed frames */
+    if (st == GP_OK && reach[0] >= reach[1])
         st = gp_viewing_where_shown(ctx, &swept, seen->shown_exposure_per_frame,
                                     seen->shown_ssim_per_frame, exposures,
                                     gp_viewing_frames(viewing), moved);
-    }
-    if (st == GP_OK) {
+    if (st == GP_OK && reach[0] >= reach[1]) {
         moved->frames_where_shown = 1;
-        shown_reach(seen, swept.frames, moved->shown_reach_stops);
+        memcpy(moved->shown_reach_stops, reach, sizeof reach);
     }
     sampled_free(ctx, &sg);
     gp__free(ctx, group);

@@ -17,7 +17,9 @@
 
 /* The frames of `viewing` (at the schedule `exposures`) moved to where the print of inks q (4
  * bytes per colour of `colors`, key `key`) shows each frame's exposure, measured on `samples`
- * through gp_viewing_sweep_config's sweep, into `moved` (gp_viewing_where_shown). */
+ * through gp_viewing_sweep_config's sweep, into `moved` (gp_viewing_where_shown;
+ * frames_where_shown set). A print that shows no exposure anywhere gets its viewing's frames
+ * (frames_where_shown 0). */
 gp_status gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing,
                                  const double *exposures, double key, const gp__colors *colors,
                                  const uint8_t *q, const gp__samples *samples,

@@ -221,7 +221,8 @@ solution_hand_over(gp_solution *sol, gp_status st, double t_start, gp_solution *
 }
 
 /* The inks chosen: the frames moved to where the print shows each one's exposure
- * (frames_moved.c), and the colours' appearances at the moved frames into *real. */
+ * (frames_moved.c), and the colours' appearances at the moved frames into *real (left NULL
+ * where the print shows no exposure anywhere and the frames stay). */
 static gp_status
 move_frames(gp_ctx *ctx, const gp_gamut *gamut, const gp_optimize_config *cfg,
             const gp__gathered *g, const gp__job *job, const uint8_t *best_q, const double *best_s,
@@ -235,12 +236,13 @@ move_frames(gp_ctx *ctx, const gp_gamut *gamut, const gp_optimize_config *cfg,
     gp_status st = gp__frames_where_shown(ctx, gamut, cfg->move_frames, best_s, job->key,
                                           &job->colors, best_q, &g->samples, &sol->moved_viewing);
     const size_t count = job->colors.count;
-    if (st == GP_OK) {
+    sol->moved = st == GP_OK && sol->moved_viewing.frames_where_shown;
+    if (sol->moved) {
         *real = gp__alloc_array(ctx, count ? count : 1, (size_t)job->dims * sizeof(float));
         st = *real ? gp__inks_seen(ctx, gamut, &sol->moved_viewing, best_q, NULL, count, *real)
                    : ctx->last_status;
+        sol->moved = st == GP_OK;
     }
-    sol->moved = st == GP_OK;
     sol->timing.frames = gp_clock_seconds() - t0;
     return st;
 }
@@ -310,7 +312,7 @@ gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
     float *real = NULL;
     if (st == GP_OK && cfg.move_frames)
         st = move_frames(ctx, gamut, &cfg, &g, &job, best_q, best_s, sol, &real);
-    else if (st == GP_OK && !(real = colour_appearance(ctx, &job.model, best_q, count)))
+    if (st == GP_OK && !real && !(real = colour_appearance(ctx, &job.model, best_q, count)))
         st = ctx->last_status;
     if (st == GP_OK) {
         memcpy(sol->exposures, best_s, (size_t)job.frames * sizeof(double));
