@@ -4,6 +4,7 @@
  * and gp_appearance_of_ward. */
 #include "gptest.h"
 #include "internal.h"
+#include "appearance/gamut.h"
 #include "appearance/viewing.h"
 #include "image/image.h"
 
@@ -426,6 +427,54 @@ GP_TEST(allocation_failures)
     gpt_ctx_destroy(ctx);
 }
 
+/* The table for some samples only: those rows, and the white's, bit for bit the whole table's,
+ * the others 0; under another normalization than the white's, the whole table. */
+GP_TEST(some_samples_only)
+{
+    gp_ctx *ctx = gpt_ctx();
+    gp_gamut *g;
+    GPT_OK(gp_gamut_virtual(ctx, NULL, 6, &g));
+    const size_t n = gp_gamut_sample_count(g), white = gp__gamut_white_sample(g);
+    uint8_t *needed = calloc(n, 1);
+    GPT_REQUIRE(needed != NULL);
+    for (size_t k = 3; k < n; k += 97)
+        needed[k] = 1;
+    for (int normalize = 0; normalize < 3; normalize++) {
+        gp_viewing_config vc = GP_VIEWING_INIT;
+        vc.frames = 5;
+        vc.half_angle_min_deg = 4;
+        vc.half_angle_max_deg = 12;
+        vc.normalize = (gp_normalize)normalize;
+        gp_viewing *v;
+        GPT_OK(gp_viewing_create(ctx, &vc, &v));
+        gp_appearance *all, *some;
+        GPT_OK(gp_appearance_compute(ctx, g, v, &all));
+        GPT_OK(gp__appearance_compute_some(ctx, g, v, needed, &some));
+        const float *ta = gp_appearance_table(all), *ts = gp_appearance_table(some);
+        const bool masked = vc.normalize == GP_NORMALIZE_WHITE;
+        size_t same = 0, zero = 0;
+        for (size_t k = 0; k < n; k++) {
+            const bool kept = !masked || needed[k] || k == white;
+            for (size_t d = 0; d < 15; d++) {
+                const float want = kept ? ta[k * 15 + d] : 0.0f;
+                same += ts[k * 15 + d] == want;
+                zero += !kept && ts[k * 15 + d] == 0.0f;
+            }
+        }
+        GPT_CHECK_MSG(same == n * 15, "normalize %d: %zu of %zu values", normalize, same, n * 15);
+        GPT_CHECK(masked ? zero > 0 : zero == 0);
+        for (int t = 0; t < 5; t++)
+            GPT_CHECK(gp_appearance_normalizer(some, t) == gp_appearance_normalizer(all, t));
+        gp_appearance_destroy(all);
+        gp_appearance_destroy(some);
+        gp_viewing_destroy(v);
+    }
+    free(needed);
+    gp_gamut_destroy(g);
+    gpt_ctx_destroy(ctx);
+}
+
 GP_TEST_MAIN(GPT_CASE(closed_form_diffuse), GPT_CASE(closed_form_specular),
              GPT_CASE(light_and_tilt_agree), GPT_CASE(probe_vs_monte_carlo),
-             GPT_CASE(normalization), GPT_CASE(of_ward), GPT_CASE(allocation_failures))
+             GPT_CASE(normalization), GPT_CASE(of_ward), GPT_CASE(allocation_failures),
+             GPT_CASE(some_samples_only))

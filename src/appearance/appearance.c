@@ -256,6 +256,13 @@ gp_status
 gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing,
                       gp_appearance **out)
 {
+    return gp__appearance_compute_some(ctx, gamut, viewing, NULL, out);
+}
+
+gp_status
+gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing,
+                            const uint8_t *needed, gp_appearance **out)
+{
     if (out)
         *out = NULL;
     if (!ctx || !gamut || !viewing || !out)
@@ -280,11 +287,17 @@ gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *view
             amin = x < amin ? x : amin;
             amax = x > amax ? x : amax;
         }
+    const gp_viewing_config *c = gp_viewing_get_config(viewing);
+    if (c->normalize != GP_NORMALIZE_WHITE)
+        needed = NULL;
+    const size_t white_k = gp__gamut_white_sample(gamut);
     gp_status st = setup_frames(ctx, a, viewing);
     if (st == GP_OK)
         st = build_spec_table(ctx, a, amin, amax);
     if (st == GP_OK) {
-        a->table = gp__alloc_array(ctx, a->samples, (size_t)a->frames * 3 * sizeof(float));
+        /* rows not computed are 0 */
+        a->table = needed ? gp__calloc_array(ctx, a->samples, (size_t)a->frames * 3 * sizeof(float))
+                          : gp__alloc_array(ctx, a->samples, (size_t)a->frames * 3 * sizeof(float));
         if (!a->table)
             st = ctx->last_status;
     }
@@ -323,6 +336,8 @@ gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *view
          * not hold up the others. */
 #pragma omp for schedule(dynamic, 1024)
         for (long k = 0; k < n; k++) {
+            if (needed && !needed[k] && (size_t)k != white_k)
+                continue;
             float *row = a->table + (size_t)k * (size_t)frames * 3;
             for (int ch = 0; ch < 3; ch++)
                 combine_frames(a, w[k].rho_d[ch], w[k].rho_s[ch], ch,
@@ -340,8 +355,7 @@ gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *view
     double global = 0;
     for (int t = 0; t < frames; t++)
         global = frame_max[t] > global ? frame_max[t] : global;
-    const gp_viewing_config *c = gp_viewing_get_config(viewing);
-    const float *white = a->table + gp__gamut_white_sample(gamut) * (size_t)frames * 3;
+    const float *white = a->table + white_k * (size_t)frames * 3;
     for (int t = 0; t < frames; t++) {
         a->norm[t] = c->normalize == GP_NORMALIZE_FRAME ? frame_max[t] : global;
         if (c->normalize == GP_NORMALIZE_WHITE)

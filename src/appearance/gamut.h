@@ -15,4 +15,10 @@
  * and no colour ink (r = g = b at their top: C = M = Y = 0). Levels rise, so it is the last. */
 size_t gp__gamut_white_sample(const gp_gamut *gamut);
 
+/* gp_appearance_compute for the samples with needed[k] set only (and the white, which the
+ * default normalization divides by): the other rows are 0. needed NULL, or a normalization
+ * other than GP_NORMALIZE_WHITE (by the largest value of every sample), computes every row. */
+gp_status gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing,
+                                      const uint8_t *needed, gp_appearance **out);
+
 #endif /* GP_APPEARANCE_GAMUT_H */

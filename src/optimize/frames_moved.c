@@ -13,6 +13,7 @@
  */
 #include "optimize/frames_moved.h"
 #include "optimize/model.h"
+#include "appearance/gamut.h"
 #include "measure/display_encode.h"
 #include "measure/seen.h"
 #include "measure/shown.h"
@@ -131,11 +132,25 @@ frames_at_once(const gp_viewing_config *config)
     return config->normalize == GP_NORMALIZE_GLOBAL ? config->frames : CHUNK_FRAMES;
 }
 
+/* The gamut's samples the inks q[group[c]] (group NULL: q[c]), c < count, blend, by the grid of
+ * model `grid`: one byte a sample, 1 where needed. */
+static uint8_t *
+samples_needed(gp_ctx *ctx, const gp__model *grid, const uint8_t *q, const uint32_t *group,
+               size_t count)
+{
+    uint8_t *needed = gp__calloc_array(ctx, grid->samples, 1);
+    for (size_t c = 0; needed && c < count; c++)
+        gp__model_mark_u8(grid, q + (group ? group[c] : c) * 4, needed);
+    return needed;
+}
+
 /* The appearance in frames [f0, f0 + n) of the listed viewing `config` of the inks
- * q[group[c]] (group NULL: q[c]), c < count, into real + c * stride (3 n floats each). */
+ * q[group[c]] (group NULL: q[c]), c < count, into real + c * stride (3 n floats each), the
+ * gamut's table made for the `needed` samples only. */
 static gp_status
 inks_seen_part(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing_config *config, int f0, int n,
-               const uint8_t *q, const uint32_t *group, size_t count, float *real, size_t stride)
+               const uint8_t *needed, const uint8_t *q, const uint32_t *group, size_t count,
+               float *real, size_t stride)
 {
     gp_viewing_config part = *config;
     part.frames = n;
@@ -145,7 +160,7 @@ inks_seen_part(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing_config *conf
     gp__model m;
     gp_status st = gp_viewing_create(ctx, &part, &viewing);
     if (st == GP_OK)
-        st = gp_appearance_compute(ctx, gamut, viewing, &appearance);
+        st = gp__appearance_compute_some(ctx, gamut, viewing, needed, &appearance);
     if (st == GP_OK)
         st = gp__model_init(ctx, gamut, appearance, &m);
     const int64_t inks = st == GP_OK ? (int64_t)count : 0;
@@ -162,38 +177,41 @@ inks_seen_part(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing_config *conf
 }
 
 gp_status
-gp__inks_seen(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing_config *config, const uint8_t *q,
-              const uint32_t *group, size_t count, float *real)
+gp__inks_seen(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid,
+              const gp_viewing_config *config, const uint8_t *q, size_t count, float *real)
 {
     const int frames = config->frames, chunk = frames_at_once(config);
-    gp_status st = GP_OK;
+    uint8_t *needed = samples_needed(ctx, grid, q, NULL, count);
+    gp_status st = needed ? GP_OK : ctx->last_status;
     for (int f0 = 0; st == GP_OK && f0 < frames; f0 += chunk) {
         const int n = frames - f0 < chunk ? frames - f0 : chunk;
-        st = inks_seen_part(ctx, gamut, config, f0, n, q, group, count, real + (size_t)f0 * 3,
-                            3 * (size_t)frames);
+        st = inks_seen_part(ctx, gamut, config, f0, n, needed, q, NULL, count,
+                            real + (size_t)f0 * 3, 3 * (size_t)frames);
     }
+    gp__free(ctx, needed);
     return st;
 }
 
 /* The sweep's small copies, its frames' informative flags and gains (seen) and gain caps, a
  * few frames at a time: the samples' groups' appearances are held for those frames only. */
 static gp_status
-sweep_copies(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing_config *swept,
-             const double *swept_exposures, double key, const uint8_t *q,
-             const gp__samples *samples, const sampled_groups *sg, const uint32_t *group,
-             float *copies, gp_seen *seen, double *gain_cap)
+sweep_copies(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid,
+             const gp_viewing_config *swept, const double *swept_exposures, double key,
+             const uint8_t *q, const gp__samples *samples, const sampled_groups *sg,
+             const uint32_t *group, float *copies, gp_seen *seen, double *gain_cap)
 {
     const int frames = swept->frames, chunk = frames_at_once(swept);
     const size_t used = sg->colors.count;
     float *real = gp__alloc_array(ctx, used ? used : 1, 3 * (size_t)chunk * sizeof(float));
     gp_seen *part = gp__calloc_array(ctx, 1, sizeof *part);
     gp__encode_table *tab = gp__alloc_array(ctx, 1, sizeof *tab);
-    gp_status st = real && part && tab ? GP_OK : ctx->last_status;
+    uint8_t *needed = samples_needed(ctx, grid, q, group, used);
+    gp_status st = real && part && tab && needed ? GP_OK : ctx->last_status;
     if (st == GP_OK)
         gp__encode_table_init(tab);
     for (int f0 = 0; st == GP_OK && f0 < frames; f0 += chunk) {
         const int n = frames - f0 < chunk ? frames - f0 : chunk;
-        st = inks_seen_part(ctx, gamut, swept, f0, n, q, group, used, real, 3 * (size_t)n);
+        st = inks_seen_part(ctx, gamut, swept, f0, n, needed, q, group, used, real, 3 * (size_t)n);
         if (st == GP_OK)
             st = gp__seen_adapt(ctx, &sg->colors, real, n, swept_exposures + f0, key, tab, part,
                                 gain_cap + f0);
@@ -208,6 +226,7 @@ sweep_copies(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing_config *swept,
     gp__free(ctx, real);
     gp__free(ctx, part);
     gp__free(ctx, tab);
+    gp__free(ctx, needed);
     return st;
 }
 
@@ -225,9 +244,10 @@ shown_reach(const gp_seen *seen, int frames, double reach[2])
 }
 
 gp_status
-gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing,
-                       const double *exposures, double key, const gp__colors *colors,
-                       const uint8_t *q, const gp__samples *samples, gp_viewing_config *moved)
+gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid,
+                       const gp_viewing *viewing, const double *exposures, double key,
+                       const gp__colors *colors, const uint8_t *q, const gp__samples *samples,
+                       gp_viewing_config *moved)
 {
     gp_viewing_config swept;
     double swept_exposures[GP_MAX_FRAMES], gain_cap[GP_MAX_FRAMES], reach[2] = {0, 1};
@@ -244,7 +264,7 @@ gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *vie
     if (st == GP_OK)
         st = gp__shown_begin(ctx, samples->width, samples->height, swept.frames, NULL, &sh);
     if (st == GP_OK)
-        st = sweep_copies(ctx, gamut, &swept, swept_exposures, key, q, samples, &sg, group,
+        st = sweep_copies(ctx, gamut, grid, &swept, swept_exposures, key, q, samples, &sg, group,
                           gp__shown_copies(sh), seen, gain_cap);
     if (st == GP_OK) {
         /* past the schedule's last exposure the sweep decides no frame's place */

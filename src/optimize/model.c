@@ -92,11 +92,12 @@ lerp_diff(const float *restrict a, const float *restrict b, float f, float df, f
     }
 }
 
-GP__WIDE_VECTORS void
-gp__model_eval(const gp__model *m, const float ink[4], float *out, float *jac)
+/* The 16 samples surrounding an ink (clamped to the grid), corner bit 3 - c channel c's upper
+ * level, and where the ink lies in its cell along each channel (f, df as find_cell's). */
+static void
+cell_corners(const gp__model *m, const float ink[4], size_t sample[16], float f[4], float df[4])
 {
-    int dims = m->dims, cell[4];
-    float f[4], df[4];
+    int cell[4];
     for (int c = 0; c < 4; c++) {
         float v = ink[c] < m->lo[c] ? m->lo[c] : (ink[c] > m->hi[c] ? m->hi[c] : ink[c]);
         cell[c] = find_cell(m->level[c], m->count[c], v, &f[c], &df[c]);
@@ -104,14 +105,36 @@ gp__model_eval(const gp__model *m, const float ink[4], float *out, float *jac)
     size_t base = 0;
     for (int c = 0; c < 4; c++)
         base += (size_t)cell[c] * m->stride[c];
-    /* the 16 surrounding rows; corner bit 3 - c is channel c's upper level */
-    const float *row[16];
     for (int corner = 0; corner < 16; corner++) {
         size_t k = base;
         for (int c = 0; c < 4; c++)
             k += (corner >> (3 - c)) & 1 ? m->stride[c] : 0;
-        row[corner] = m->table + k * (size_t)dims;
+        sample[corner] = k;
     }
+}
+
+void
+gp__model_mark_u8(const gp__model *m, const uint8_t ink[4], uint8_t *needed)
+{
+    const float v[4] = {ink[0], ink[1], ink[2], ink[3]};
+    size_t sample[16];
+    float f[4], df[4];
+    cell_corners(m, v, sample, f, df);
+    for (int corner = 0; corner < 16; corner++)
+        needed[sample[corner]] = 1;
+}
+
+GP__WIDE_VECTORS void
+gp__model_eval(const gp__model *m, const float ink[4], float *out, float *jac)
+{
+    int dims = m->dims;
+    float f[4], df[4];
+    size_t sample[16];
+    cell_corners(m, ink, sample, f, df);
+    /* the 16 surrounding rows */
+    const float *row[16];
+    for (int corner = 0; corner < 16; corner++)
+        row[corner] = m->table + sample[corner] * (size_t)dims;
     /* The blend is separable: lerp along channel 3, then 2, 1, 0 (15 lerps instead of 16
      * weighted sums). The derivative along a channel is the difference at its own lerp times
      * 1 / (cell width), lerped along the channels reduced after it. Whole runs of values at a

@@ -29,6 +29,9 @@ gp_status gp__model_init(gp_ctx *ctx, const gp_gamut *gamut, const gp_appearance
  * rows, dims floats into out; with jac != NULL also d out / d ink, jac[i * dims + d]. */
 void gp__model_eval(const gp__model *model, const float ink[4], float *out, float *jac);
 void gp__model_eval_u8(const gp__model *model, const uint8_t ink[4], float *out);
+/* Sets needed[k] (one byte per gamut sample) for the 16 samples gp__model_eval_u8 blends for
+ * the ink: the rows of the table it reads. The table may be absent (model->table unused). */
+void gp__model_mark_u8(const gp__model *model, const uint8_t ink[4], uint8_t *needed);
 /* The appearances of the 16 8-bit inks with channel c at lo[c] or hi[c] (lo[c] <= hi[c] <=
  * lo[c] + 1): corner k (channel c at hi where bit c of k is set) in out[k * dims ..], as
  * gp__model_eval_u8 of each but from one shared blend. scratch: 16 * dims floats. */
