@@ -374,9 +374,9 @@ gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
         /* the frames in batches, in order, when the search may stop early; else at once */
         const int batch = fr->stop ? (tasks > STOP_BATCH ? tasks : STOP_BATCH) : frames;
         const double sign = fr->exposures[0] >= fr->exposures[frames - 1] ? 1 : -1;
-        bool stopped = false;
-        for (int t0 = 0; t0 < frames; t0 += batch) {
-            const int t1 = stopped ? t0 : (t0 + batch < frames ? t0 + batch : frames);
+        int searched = frames;
+        for (int t0 = 0; t0 < searched; t0 += batch) {
+            const int t1 = t0 + batch < frames ? t0 + batch : frames;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(tasks)
             for (int t = t0; t < t1; t++) {
                 int me = 0;
@@ -389,15 +389,15 @@ gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
                     best < 0 ? fr->exposures[t] : exposure_of(&tg, best);
                 out->shown_ssim_per_frame[t] = best < 0 ? 0 : mine[best];
             }
-            for (int t = t1; t < (stopped ? frames : t1); t++) {
-                out->shown_exposure_per_frame[t] = fr->exposures[t];
-                out->shown_ssim_per_frame[t] = 0;
-            }
             for (int t = t0; t < t1 && fr->stop; t++)
-                stopped |= out->shown_ssim_per_frame[t] > 0 &&
-                           sign * out->shown_exposure_per_frame[t] <= sign * fr->stop_at;
-            if (stopped)
-                break;
+                if (out->shown_ssim_per_frame[t] > 0 &&
+                    sign * out->shown_exposure_per_frame[t] <= sign * fr->stop_at)
+                    searched = t1;
+        }
+        /* the frames not searched: their own exposure, SSIM 0 */
+        for (int t = searched; t < frames; t++) {
+            out->shown_exposure_per_frame[t] = fr->exposures[t];
+            out->shown_ssim_per_frame[t] = 0;
         }
         shown_summary(fr->exposures, frames, out);
     }

@@ -230,8 +230,9 @@ sweep_copies(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid,
     return st;
 }
 
-/* The brightest and the darkest exposure the swept frames searched show. */
-static void
+/* The brightest and the darkest exposure the swept frames searched show; false if none shows
+ * any. */
+static bool
 shown_reach(const gp_seen *seen, int frames, double reach[2])
 {
     reach[0] = -HUGE_VAL;
@@ -241,6 +242,7 @@ shown_reach(const gp_seen *seen, int frames, double reach[2])
             reach[0] = fmax(reach[0], seen->shown_exposure_per_frame[k]);
             reach[1] = fmin(reach[1], seen->shown_exposure_per_frame[k]);
         }
+    return reach[0] >= reach[1];
 }
 
 gp_status
@@ -250,7 +252,7 @@ gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid
                        gp_viewing_config *moved)
 {
     gp_viewing_config swept;
-    double swept_exposures[GP_MAX_FRAMES], gain_cap[GP_MAX_FRAMES], reach[2] = {0, 1};
+    double swept_exposures[GP_MAX_FRAMES], gain_cap[GP_MAX_FRAMES], reach[2];
     sampled_groups sg;
     memset(&sg, 0, sizeof sg);
     uint32_t *group = NULL;
@@ -275,16 +277,15 @@ gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid
         sh = NULL;
     }
     gp__shown_abort(sh);
-    if (st == GP_OK)
-        shown_reach(seen, swept.frames, reach);
     *moved = *gp_viewing_get_config(viewing);
     /* a print that shows no exposure anywhere (a black image: no target is informative) keeps
      * the placed frames */
-    if (st == GP_OK && reach[0] >= reach[1])
+    const bool shows = st == GP_OK && shown_reach(seen, swept.frames, reach);
+    if (shows)
         st = gp_viewing_where_shown(ctx, &swept, seen->shown_exposure_per_frame,
                                     seen->shown_ssim_per_frame, exposures,
                                     gp_viewing_frames(viewing), moved);
-    if (st == GP_OK && reach[0] >= reach[1]) {
+    if (shows && st == GP_OK) {
         moved->frames_where_shown = 1;
         memcpy(moved->shown_reach_stops, reach, sizeof reach);
     }
