@@ -34,7 +34,7 @@
  * how many samples it has. */
 typedef struct sampled_groups {
     gp__colors colors;
-    uint32_t *compact;
+    uint32_t *compact, *group;
 } sampled_groups;
 
 static void
@@ -42,18 +42,18 @@ sampled_free(gp_ctx *ctx, sampled_groups *g)
 {
     gp__colors_free(ctx, &g->colors);
     gp__free(ctx, g->compact);
+    gp__free(ctx, g->group);
 }
 
 static gp_status
-sampled_groups_of(gp_ctx *ctx, const gp__samples *s, const gp__colors *colors, uint32_t **group,
-                  sampled_groups *out)
+sampled_groups_of(gp_ctx *ctx, const gp__samples *s, const gp__colors *colors, sampled_groups *out)
 {
     memset(out, 0, sizeof *out);
     const size_t n = (size_t)s->bw * (size_t)s->bh * (size_t)s->per * (size_t)s->per;
     uint32_t *index = gp__alloc_array(ctx, colors->count ? colors->count : 1, sizeof(uint32_t));
-    *group = gp__alloc_array(ctx, n, sizeof(uint32_t));
+    out->group = gp__alloc_array(ctx, n, sizeof(uint32_t));
     out->compact = gp__alloc_array(ctx, n, sizeof(uint32_t));
-    gp_status st = index && *group && out->compact ? GP_OK : ctx->last_status;
+    gp_status st = index && out->group && out->compact ? GP_OK : ctx->last_status;
     size_t used = 0, pixels = 0;
     if (st == GP_OK) {
         memset(index, 0xff, colors->count * sizeof(uint32_t));
@@ -64,7 +64,7 @@ sampled_groups_of(gp_ctx *ctx, const gp__samples *s, const gp__colors *colors, u
                 continue;
             if (index[id] == UINT32_MAX) {
                 index[id] = (uint32_t)used;
-                (*group)[used++] = id;
+                out->group[used++] = id;
             }
             out->compact[i] = index[id];
             pixels++;
@@ -81,7 +81,7 @@ sampled_groups_of(gp_ctx *ctx, const gp__samples *s, const gp__colors *colors, u
             if (out->compact[i] != UINT32_MAX)
                 out->colors.weight[out->compact[i]] += 1;
         for (size_t c = 0; c < used; c++)
-            memcpy(out->colors.mean + c * 3, colors->mean + (size_t)(*group)[c] * 3,
+            memcpy(out->colors.mean + c * 3, colors->mean + (size_t)out->group[c] * 3,
                    3 * sizeof(float));
     }
     gp__free(ctx, index);
@@ -197,21 +197,22 @@ gp__inks_seen(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid,
 static gp_status
 sweep_copies(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid,
              const gp_viewing_config *swept, const double *swept_exposures, double key,
-             const uint8_t *q, const gp__samples *samples, const sampled_groups *sg,
-             const uint32_t *group, float *copies, gp_seen *seen, double *gain_cap)
+             const uint8_t *q, const gp__samples *samples, const sampled_groups *sg, float *copies,
+             gp_seen *seen, double *gain_cap)
 {
     const int frames = swept->frames, chunk = frames_at_once(swept);
     const size_t used = sg->colors.count;
     float *real = gp__alloc_array(ctx, used ? used : 1, 3 * (size_t)chunk * sizeof(float));
     gp_seen *part = gp__calloc_array(ctx, 1, sizeof *part);
     gp__encode_table *tab = gp__alloc_array(ctx, 1, sizeof *tab);
-    uint8_t *needed = samples_needed(ctx, grid, q, group, used);
+    uint8_t *needed = samples_needed(ctx, grid, q, sg->group, used);
     gp_status st = real && part && tab && needed ? GP_OK : ctx->last_status;
     if (st == GP_OK)
         gp__encode_table_init(tab);
     for (int f0 = 0; st == GP_OK && f0 < frames; f0 += chunk) {
         const int n = frames - f0 < chunk ? frames - f0 : chunk;
-        st = inks_seen_part(ctx, gamut, swept, f0, n, needed, q, group, used, real, 3 * (size_t)n);
+        st = inks_seen_part(ctx, gamut, swept, f0, n, needed, q, sg->group, used, real,
+                            3 * (size_t)n);
         if (st == GP_OK)
             st = gp__seen_adapt(ctx, &sg->colors, real, n, swept_exposures + f0, key, tab, part,
                                 gain_cap + f0);
@@ -255,18 +256,17 @@ gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid
     double swept_exposures[GP_MAX_FRAMES], gain_cap[GP_MAX_FRAMES], reach[2];
     sampled_groups sg;
     memset(&sg, 0, sizeof sg);
-    uint32_t *group = NULL;
     gp__shown *sh = NULL;
     gp_seen *seen = gp__calloc_array(ctx, 1, sizeof *seen);
     gp_status st = seen ? GP_OK : ctx->last_status;
     if (st == GP_OK)
         st = gp_viewing_sweep_config(ctx, viewing, exposures, &swept, swept_exposures);
     if (st == GP_OK)
-        st = sampled_groups_of(ctx, samples, colors, &group, &sg);
+        st = sampled_groups_of(ctx, samples, colors, &sg);
     if (st == GP_OK)
         st = gp__shown_begin(ctx, samples->width, samples->height, swept.frames, NULL, &sh);
     if (st == GP_OK)
-        st = sweep_copies(ctx, gamut, grid, &swept, swept_exposures, key, q, samples, &sg, group,
+        st = sweep_copies(ctx, gamut, grid, &swept, swept_exposures, key, q, samples, &sg,
                           gp__shown_copies(sh), seen, gain_cap);
     if (st == GP_OK) {
         /* past the schedule's last exposure the sweep decides no frame's place */
@@ -290,7 +290,6 @@ gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid
         memcpy(moved->shown_reach_stops, reach, sizeof reach);
     }
     sampled_free(ctx, &sg);
-    gp__free(ctx, group);
     gp__free(ctx, seen);
     return st;
 }
