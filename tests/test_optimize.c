@@ -935,11 +935,18 @@ GP_TEST(allocation_failures)
     gp_gamut *g;
     gp_appearance *a;
     setup(ctx, 3, 4, &g, &a);
-    for (int m = 0; m < 2; m++) {
+    /* the viewing of the table, for ours with the frames moved to where the print shows them */
+    gp_viewing_config vc = GP_VIEWING_INIT;
+    vc.frames = 4;
+    GPT_OK(gp_viewing_fit_gamut(ctx, &vc, g));
+    gp_viewing *v;
+    GPT_OK(gp_viewing_create(ctx, &vc, &v));
+    for (int m = 0; m < 3; m++) {
         bool done = false;
-        for (long n = 1; n < 500 && !done; n++) {
+        for (long n = 1; n < 2000 && !done; n++) {
             gp_optimize_config c = GP_OPTIMIZE_INIT;
-            c.method = m ? GP_METHOD_PAPER : GP_METHOD_DEFAULT;
+            c.method = m == 1 ? GP_METHOD_PAPER : GP_METHOD_DEFAULT;
+            c.move_frames = m == 2 ? v : NULL;
             gp_solution *s = NULL;
             gpt_fail_allocation(n);
             gp_status st = gp_optimize(ctx, img, g, a, &c, &s);
@@ -954,6 +961,7 @@ GP_TEST(allocation_failures)
         }
         GPT_CHECK(done);
     }
+    gp_viewing_destroy(v);
     gp_appearance_destroy(a);
     gp_gamut_destroy(g);
     gp_image_destroy(img);

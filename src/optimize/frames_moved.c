@@ -43,6 +43,7 @@ sampled_free(gp_ctx *ctx, sampled_groups *g)
     gp__colors_free(ctx, &g->colors);
     gp__free(ctx, g->compact);
     gp__free(ctx, g->group);
+    memset(g, 0, sizeof *g);
 }
 
 static gp_status
