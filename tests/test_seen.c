@@ -153,8 +153,8 @@ GP_TEST(ssim_matches_scikit_image)
     gpt_ctx_destroy(ctx);
 }
 
-/* SSIM against a reference whose moments are filtered once gives gp__ssim_with's bits. */
-GP_TEST(ssim_against_reference_same_bits)
+/* SSIM between two images whose own moments are filtered once gives gp__ssim_with's bits. */
+GP_TEST(ssim_between_references_same_bits)
 {
     gp_ctx *ctx = gpt_ctx();
     static const int32_t sizes[][2] = {{128, 64}, {37, 23}, {13, 9}};
@@ -164,8 +164,9 @@ GP_TEST(ssim_against_reference_same_bits)
         float *x = malloc(n * sizeof(float)), *y = malloc(n * sizeof(float));
         float *map = malloc(n * sizeof(float));
         float *ref = malloc(gp__ssim_reference_floats(w, h) * sizeof(float));
-        float *work = malloc(gp__ssim_against_floats(w, h) * sizeof(float));
-        GPT_REQUIRE(x && y && map && ref && work);
+        float *yref = malloc(gp__ssim_reference_floats(w, h) * sizeof(float));
+        float *work = malloc(gp__ssim_between_floats(w, h) * sizeof(float));
+        GPT_REQUIRE(x && y && map && ref && yref && work);
         uint32_t r = 12345u + (uint32_t)k;
         for (size_t i = 0; i < n; i++) {
             r = r * 1664525u + 1013904223u;
@@ -179,13 +180,15 @@ GP_TEST(ssim_against_reference_same_bits)
         double want = gp__ssim_with(&scratch, x, y, w, h, map);
         gp__ssim_scratch_free(ctx, &scratch);
         gp__ssim_reference(x, w, h, work, ref);
-        double got = gp__ssim_against(ref, x, y, w, h, work);
+        gp__ssim_reference(y, w, h, work, yref);
+        double got = gp__ssim_between(ref, x, yref, y, w, h, work);
         GPT_CHECK_MSG(got == want, "%dx%d: %.17g against %.17g", (int)w, (int)h, got, want);
         GPT_CHECK(want > 0.1 && want < 0.99);
         free(x);
         free(y);
         free(map);
         free(ref);
+        free(yref);
         free(work);
     }
     gpt_ctx_destroy(ctx);
@@ -1014,7 +1017,7 @@ GP_TEST(moved_frames_full_size)
     }
 }
 
-GP_TEST_MAIN(GPT_CASE(ssim_matches_scikit_image), GPT_CASE(ssim_against_reference_same_bits),
+GP_TEST_MAIN(GPT_CASE(ssim_matches_scikit_image), GPT_CASE(ssim_between_references_same_bits),
              GPT_CASE(ciede2000_sharma_pairs), GPT_CASE(lab_matches_scikit_image),
              GPT_CASE(grey_scores_low_print_high), GPT_CASE(scaled_target_scores_perfectly),
              GPT_CASE(one_picture_shows_one_exposure), GPT_CASE(distinct_and_monotone),

@@ -151,12 +151,27 @@ typedef struct targets {
     float *ref;     /* count * gp__ssim_reference_floats */
 } targets;
 
+/* The frame being searched adapted by one gain: its display luminance (n) and SSIM reference
+ * (gp__ssim_reference_floats). Nearly every candidate's gain is the frame's cap or its floor
+ * (the print's least-squares gain against a brighter or darker target is clamped), so the
+ * frame is adapted once for each, and only the product with each target is filtered. */
+typedef struct adapted {
+    bool held;
+    float gain;
+    float *display, *ref;
+} adapted;
+
+/* The adapted frames a scorer holds: at the frame's gain cap, at its floor, and the last other
+ * gain. */
+enum { AT_CAP, AT_FLOOR, AT_OTHER, ADAPTED_HELD };
+
 /* A thread's working memory for scoring candidates of one frame. */
 typedef struct scorer {
     const gp__shown *sh;
     const gp__encode_table *tab;
     const targets *tg;
-    float *yp, *work;   /* n and gp__ssim_against_floats */
+    float *work; /* gp__ssim_between_floats */
+    adapted adapted[ADAPTED_HELD];
     const float *frame; /* the frame being searched (its plane) */
     double pp;          /* its sum of squares, for the gain */
 } scorer;
@@ -213,16 +228,24 @@ score(scorer *sc, int k, double key, double gain_cap)
         }
         pt += (double)row;
     }
-    double gain = sc->pp > 0 && pt > 0 ? pt / sc->pp : 1.0;
-    gain = gp__viewer_gain(gain, gain_cap);
+    const double least_squares = sc->pp > 0 && pt > 0 ? pt / sc->pp : 1.0;
+    const double gain = gp__viewer_gain(least_squares, gain_cap);
+    adapted *ad = &sc->adapted[gain == gain_cap        ? AT_CAP
+                               : gain == least_squares ? AT_OTHER
+                                                       : AT_FLOOR];
     const float g = (float)gain;
-    for (size_t i = 0; i < n; i++) {
-        const float shown[3] = {g * a[3 * i], g * a[3 * i + 1], g * a[3 * i + 2]};
-        sc->yp[i] = gp__display_luminance(sc->tab, shown);
+    if (!ad->held || ad->gain != g) {
+        for (size_t i = 0; i < n; i++) {
+            const float shown[3] = {g * a[3 * i], g * a[3 * i + 1], g * a[3 * i + 2]};
+            ad->display[i] = gp__display_luminance(sc->tab, shown);
+        }
+        gp__ssim_reference(ad->display, sh->sw, sh->sh, sc->work, ad->ref);
+        ad->held = true;
+        ad->gain = g;
     }
     const size_t rf = gp__ssim_reference_floats(sh->sw, sh->sh);
-    return gp__ssim_against(tg->ref + (size_t)k * rf, tg->display + (size_t)k * n, sc->yp, sh->sw,
-                            sh->sh, sc->work);
+    return gp__ssim_between(tg->ref + (size_t)k * rf, tg->display + (size_t)k * n, ad->ref,
+                            ad->display, sh->sw, sh->sh, sc->work);
 }
 
 /* Candidate k of the grid, scored once: memo holds NAN for candidates not yet scored. */
@@ -249,6 +272,8 @@ search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
     const gp__shown *sh = sc->sh;
     const size_t n = (size_t)sh->sw * (size_t)sh->sh;
     sc->frame = plane(sh, 1 + t);
+    for (int i = 0; i < ADAPTED_HELD; i++)
+        sc->adapted[i].held = false;
     sc->pp = 0;
     for (size_t j = 0; j < 3 * n; j++)
         sc->pp += (double)sc->frame[j] * sc->frame[j];
@@ -342,12 +367,13 @@ gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
     const int tasks = gp__threads(ctx) < frames ? gp__threads(ctx) : frames;
     const size_t n = (size_t)sh->sw * (size_t)sh->sh;
     const size_t rf = gp__ssim_reference_floats(sh->sw, sh->sh);
-    const size_t wf = gp__ssim_against_floats(sh->sw, sh->sh);
+    const size_t wf = gp__ssim_between_floats(sh->sw, sh->sh);
+    const size_t per_task = wf + ADAPTED_HELD * (n + rf);
     targets tg = {count, first, NULL, NULL, NULL};
     gp__encode_table *tab = gp__alloc_array(ctx, 1, sizeof *tab);
     scorer *sc = gp__calloc_array(ctx, (size_t)tasks, sizeof *sc);
     double *memo = gp__alloc_array(ctx, (size_t)tasks * (size_t)count, sizeof(double));
-    float *scratch = gp__alloc_array(ctx, (size_t)tasks, (n + wf) * sizeof(float));
+    float *scratch = gp__alloc_array(ctx, (size_t)tasks, per_task * sizeof(float));
     tg.informative = gp__alloc_array(ctx, (size_t)count, sizeof(bool));
     tg.display = gp__alloc_array(ctx, (size_t)count, n * sizeof(float));
     tg.ref = gp__alloc_array(ctx, (size_t)count, rf * sizeof(float));
@@ -357,8 +383,12 @@ gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
     if (st == GP_OK) {
         gp__encode_table_init(tab);
         for (int i = 0; i < tasks; i++) {
-            float *mine = scratch + (size_t)i * (n + wf);
-            sc[i] = (scorer){sh, tab, &tg, mine, mine + n, NULL, 0};
+            float *mine = scratch + (size_t)i * per_task;
+            sc[i] = (scorer){.sh = sh, .tab = tab, .tg = &tg, .work = mine};
+            for (int j = 0; j < ADAPTED_HELD; j++) {
+                float *at = mine + wf + (size_t)j * (n + rf);
+                sc[i].adapted[j] = (adapted){false, 0, at, at + n};
+            }
         }
 #pragma omp parallel for schedule(dynamic, 1) num_threads(tasks)
         for (int k = 0; k < count; k++) {

@@ -223,12 +223,10 @@ gp__ssim_with(const gp__ssim_scratch *scratch, const float *x, const float *y, i
     return total / ((double)(wd - 2 * pad) * (double)(h - 2 * pad));
 }
 
-/* One image filtered by the window along its rows and then its columns, mirrored at the edges,
- * with the arithmetic of gp__ssim_filter_row and gp__ssim_map_row (the same bits); `row`
- * holds width + 2 radius floats and `tmp` n. */
+/* One image filtered by the window along its rows into tmp, mirrored at the edges, with the
+ * arithmetic of gp__ssim_filter_row (the same bits); `row` holds width + 2 radius floats. */
 GP__WIDE_VECTORS static void
-filter_plane(const float *in, int32_t width, int32_t height, const float *w, float *row, float *tmp,
-             float *out)
+filter_rows(const float *in, int32_t width, int32_t height, const float *w, float *row, float *tmp)
 {
     for (int32_t r = 0; r < height; r++) {
         const float *src = in + (size_t)r * (size_t)width;
@@ -239,13 +237,18 @@ filter_plane(const float *in, int32_t width, int32_t height, const float *w, flo
         }
         row_taps(row, width, w, tmp + (size_t)r * (size_t)width);
     }
-    for (int32_t r = 0; r < height; r++) {
-        const float *t[TAPS];
-        for (int k = 0; k < TAPS; k++)
-            t[k] = tmp + (size_t)gp__ssim_mirror(r + k - GP__SSIM_RADIUS, height) * (size_t)width;
-        column_taps(out + (size_t)r * (size_t)width, t[5], t[0], t[10], t[1], t[9], t[2], t[8],
-                    t[3], t[7], t[4], t[6], w, width);
-    }
+}
+
+/* Row r of rows filtered along the rows (filter_rows), filtered along the columns, with the
+ * arithmetic of gp__ssim_map_row (the same bits). */
+static void
+filter_column_row(const float *rows, int32_t width, int32_t height, int32_t r, const float *w,
+                  float *out)
+{
+    const float *t[TAPS];
+    for (int k = 0; k < TAPS; k++)
+        t[k] = rows + (size_t)gp__ssim_mirror(r + k - GP__SSIM_RADIUS, height) * (size_t)width;
+    column_taps(out, t[5], t[0], t[10], t[1], t[9], t[2], t[8], t[3], t[7], t[4], t[6], w, width);
 }
 
 size_t
@@ -255,13 +258,12 @@ gp__ssim_reference_floats(int32_t width, int32_t height)
 }
 
 size_t
-gp__ssim_against_floats(int32_t width, int32_t height)
+gp__ssim_between_floats(int32_t width, int32_t height)
 {
-    /* the reference's work too: the products, a plane and a padded row */
+    /* the products, their rows filtered, a padded row and a row filtered along the columns;
+     * the reference's work is the first three */
     const size_t n = (size_t)width * (size_t)height, w = (size_t)width;
-    const size_t against = 3 * n + 3 * w + 3 * (w + 2 * GP__SSIM_RADIUS);
-    const size_t reference = 2 * n + w + 2 * GP__SSIM_RADIUS;
-    return against > reference ? against : reference;
+    return 2 * n + 2 * w + 2 * GP__SSIM_RADIUS;
 }
 
 void
@@ -271,68 +273,40 @@ gp__ssim_reference(const float *x, int32_t width, int32_t height, float *work, f
     float w[TAPS];
     gp__ssim_window(w);
     float *prod = work, *tmp = prod + n, *row = tmp + n;
-    filter_plane(x, width, height, w, row, tmp, ref);
-    for (size_t i = 0; i < n; i++)
-        prod[i] = x[i] * x[i];
-    filter_plane(prod, width, height, w, row, tmp, ref + n);
-}
-
-/* One row of y's three moments against x (y, y^2 and x y) filtered along the row, into
- * out[m * plane + c], with the arithmetic of gp__ssim_filter_row (the same bits); buf holds
- * 3 (width + 2 radius) floats. */
-GP__WIDE_VECTORS static void
-filter_row3(const float *xr, const float *yr, int32_t width, const float *w, float *buf, float *out,
-            size_t plane)
-{
-    const int32_t padded = width + 2 * GP__SSIM_RADIUS;
-    float *p[3] = {buf, buf + padded, buf + 2 * (size_t)padded};
-    for (int32_t j = 0; j < width; j++) {
-        const int32_t c = j + GP__SSIM_RADIUS;
-        p[0][c] = yr[j];
-        p[1][c] = yr[j] * yr[j];
-        p[2][c] = xr[j] * yr[j];
+    for (int i = 0; i < 2; i++) {
+        if (i == 1)
+            for (size_t j = 0; j < n; j++)
+                prod[j] = x[j] * x[j];
+        filter_rows(i == 0 ? x : prod, width, height, w, row, tmp);
+        for (int32_t r = 0; r < height; r++)
+            filter_column_row(tmp, width, height, r, w,
+                              ref + (size_t)i * n + (size_t)r * (size_t)width);
     }
-    for (int32_t e = 0; e < 2 * GP__SSIM_RADIUS; e++) {
-        const int32_t c = e < GP__SSIM_RADIUS ? e : width + e;
-        const int32_t j = gp__ssim_mirror(c - GP__SSIM_RADIUS, width);
-        p[0][c] = yr[j];
-        p[1][c] = yr[j] * yr[j];
-        p[2][c] = xr[j] * yr[j];
-    }
-    for (int m = 0; m < 3; m++)
-        row_taps(p[m], width, w, out + (size_t)m * plane);
 }
 
 GP__WIDE_VECTORS double
-gp__ssim_against(const float *ref, const float *x, const float *y, int32_t width, int32_t height,
-                 float *work)
+gp__ssim_between(const float *xref, const float *x, const float *yref, const float *y,
+                 int32_t width, int32_t height, float *work)
 {
     const size_t n = (size_t)width * (size_t)height, wd = (size_t)width;
     float w[TAPS];
     gp__ssim_window(w);
-    /* the three moments filtered along the rows (3 n), then a row at a time along the columns
-     * (3 width) and combined with the reference's */
-    float *rows = work, *acc = rows + 3 * n, *buf = acc + 3 * wd;
-    for (int32_t r = 0; r < height; r++)
-        filter_row3(x + (size_t)r * wd, y + (size_t)r * wd, width, w, buf, rows + (size_t)r * wd,
-                    n);
+    /* the one moment the two do not have alone, x y, filtered along the rows, then a row at a
+     * time along the columns and combined with the references' */
+    float *prod = work, *tmp = prod + n, *row = tmp + n, *acc = row + wd + 2 * GP__SSIM_RADIUS;
+    for (size_t i = 0; i < n; i++)
+        prod[i] = x[i] * y[i];
+    filter_rows(prod, width, height, w, row, tmp);
     const bool crop = width > 2 * GP__SSIM_RADIUS && height > 2 * GP__SSIM_RADIUS;
     const int32_t pad = crop ? GP__SSIM_RADIUS : 0;
     double total = 0;
     for (int32_t r = pad; r < height - pad; r++) {
-        for (int m = 0; m < 3; m++) {
-            const float *t[TAPS];
-            for (int k = 0; k < TAPS; k++)
-                t[k] = rows + (size_t)m * n +
-                       (size_t)gp__ssim_mirror(r + k - GP__SSIM_RADIUS, height) * wd;
-            column_taps(acc + (size_t)m * wd, t[5], t[0], t[10], t[1], t[9], t[2], t[8], t[3], t[7],
-                        t[4], t[6], w, width);
-        }
-        const float *ux = ref + (size_t)r * wd, *xx = ref + n + (size_t)r * wd;
+        filter_column_row(tmp, width, height, r, w, acc);
+        const size_t at = (size_t)r * wd;
+        const float *ux = xref + at, *xx = xref + n + at, *uy = yref + at, *yy = yref + n + at;
         double sum = 0;
         for (int32_t c = pad; c < width - pad; c++)
-            sum += (double)combine(ux[c], acc[c], xx[c], acc[wd + (size_t)c],
-                                   acc[2 * wd + (size_t)c], C1, C2);
+            sum += (double)combine(ux[c], uy[c], xx[c], yy[c], acc[c], C1, C2);
         total += sum;
     }
     return total / ((double)(width - 2 * pad) * (double)(height - 2 * pad));

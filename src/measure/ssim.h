@@ -39,15 +39,16 @@ void gp__ssim_scratch_free(gp_ctx *ctx, gp__ssim_scratch *scratch);
 double gp__ssim_with(const gp__ssim_scratch *scratch, const float *x, const float *y, int32_t width,
                      int32_t height, float *map);
 
-/* SSIM of many images y against one x: x's filtered mean and mean square once
- * (gp__ssim_reference, into ref of gp__ssim_reference_floats; work of gp__ssim_against_floats),
- * then each y (gp__ssim_against: the mean of the map as gp__ssim_with gives it, the same
- * bits). Single-threaded: for many small images on many threads. */
+/* SSIM of many pairs from few images: each image's filtered mean and mean square once
+ * (gp__ssim_reference, into ref of gp__ssim_reference_floats), then each pair x, y
+ * (gp__ssim_between, which filters only their product: the mean of the map as gp__ssim_with
+ * gives it, the same bits). work holds gp__ssim_between_floats for either. Single-threaded:
+ * for many small images on many threads. */
 size_t gp__ssim_reference_floats(int32_t width, int32_t height);
-size_t gp__ssim_against_floats(int32_t width, int32_t height);
+size_t gp__ssim_between_floats(int32_t width, int32_t height);
 void gp__ssim_reference(const float *x, int32_t width, int32_t height, float *work, float *ref);
-double gp__ssim_against(const float *ref, const float *x, const float *y, int32_t width,
-                        int32_t height, float *work);
+double gp__ssim_between(const float *xref, const float *x, const float *yref, const float *y,
+                        int32_t width, int32_t height, float *work);
 
 /* SSIM in rows, for images that come in strips: the window's weights, one row's five products
  * filtered along the row (out[m * plane + c]; buf holds 5 (width + 2 radius) floats), and the
