@@ -19,6 +19,8 @@
 #include <omp.h>
 #endif
 
+/* The sums a candidate's products with a frame are added in side by side (one AVX2 vector). */
+#define LANES 8
 /* Frames searched together when the search may stop early. */
 #define STOP_BATCH 8
 
@@ -205,6 +207,31 @@ target_display(const gp__shown *sh, const gp__encode_table *tab, double e, doubl
     return middle >= GP__INFORMATIVE_SHARE * (double)n;
 }
 
+/* The sum over a row of a frame's values a times its target's, the image's values img at scale
+ * u clipped at white, in LANES sums side by side: with one sum each addition waits for the one
+ * before (the shown search of courtyard's print took 0.049 s on one thread with one sum, 0.035 s
+ * with these; bench/RESULTS.md). Not inlined: inside the loop over the rows GCC 12 vectorizes
+ * across the rows instead, with a shuffle for every value. */
+GP__WIDE_VECTORS __attribute__((noinline)) static float
+row_products(const float *restrict img, const float *restrict a, size_t count, float u)
+{
+    float lane[LANES] = {0};
+    size_t j = 0;
+    for (; j + LANES <= count; j += LANES)
+        for (size_t l = 0; l < LANES; l++) {
+            const float v = u * img[j + l];
+            lane[l] += a[j + l] * (v < 1.0f ? v : 1.0f);
+        }
+    for (; j < count; j++) {
+        const float v = u * img[j];
+        lane[0] += a[j] * (v < 1.0f ? v : 1.0f);
+    }
+    float sum = 0;
+    for (size_t l = 0; l < LANES; l++)
+        sum += lane[l];
+    return sum;
+}
+
 /* The SSIM of frame t adapted to candidate k's target; -1 when that target is not
  * informative. */
 GP__WIDE_VECTORS static double
@@ -217,17 +244,10 @@ score(scorer *sc, int k, double key, double gain_cap)
     const size_t n = (size_t)sh->sw * (size_t)sh->sh, w = (size_t)sh->sw;
     const float u = (float)(exp2(exposure_of(tg, k)) / key);
     const float *restrict img = plane(sh, 0), *restrict a = sc->frame;
-    /* the target's products with the frame, a row at a time in float (a plain loop), the rows
-     * in double */
+    /* the target's products with the frame, a row at a time in float, the rows in double */
     double pt = 0;
-    for (size_t r = 0; r < n / w; r++) {
-        float row = 0;
-        for (size_t j = r * w * 3; j < (r + 1) * w * 3; j++) {
-            float v = u * img[j];
-            row += a[j] * (v < 1.0f ? v : 1.0f);
-        }
-        pt += (double)row;
-    }
+    for (size_t r = 0; r < n / w; r++)
+        pt += (double)row_products(img + r * w * 3, a + r * w * 3, w * 3, u);
     const double least_squares = sc->pp > 0 && pt > 0 ? pt / sc->pp : 1.0;
     const double gain = gp__viewer_gain(least_squares, gain_cap);
     adapted *ad = &sc->adapted[gain == gain_cap        ? AT_CAP
@@ -244,8 +264,13 @@ score(scorer *sc, int k, double key, double gain_cap)
         ad->gain = g;
     }
     const size_t rf = gp__ssim_reference_floats(sh->sw, sh->sh);
-    return gp__ssim_between(tg->ref + (size_t)k * rf, tg->display + (size_t)k * n, ad->ref,
-                            ad->display, sh->sw, sh->sh, sc->work);
+    const double ssim = gp__ssim_between(tg->ref + (size_t)k * rf, tg->display + (size_t)k * n,
+                                         ad->ref, ad->display, sh->sw, sh->sh, sc->work);
+    /* SSIM is at most 1; a print that matches several candidates (a target scaled within the
+     * gain cap) scores them 1 give or take the float rounding of its variances, up to 1 + 5e-7
+     * measured, which would pick among them by rounding. At 1 they tie, and the search keeps
+     * the first, the darkest: the one that needs the least gain. */
+    return ssim < 1 ? ssim : 1;
 }
 
 /* Candidate k of the grid, scored once: memo holds NAN for candidates not yet scored. */

@@ -143,6 +143,26 @@ gp__ssim_map_row(const float *const rows[TAPS], size_t plane, int32_t width, con
         out[c] = combine(acc[0][c], acc[1][c], acc[2][c], acc[3][c], acc[4][c], c1, c2);
 }
 
+/* The sum of a row of the map in double, in SUM_LANES sums side by side: with one sum each
+ * addition waits for the one before (the shown search of courtyard's print took 0.035 s on
+ * one thread with one sum, 0.021 s with these; bench/RESULTS.md). */
+#define SUM_LANES 8
+GP__WIDE_VECTORS static double
+row_sum(const float *v, int32_t count)
+{
+    double lane[SUM_LANES] = {0};
+    int32_t c = 0;
+    for (; c + SUM_LANES <= count; c += SUM_LANES)
+        for (int l = 0; l < SUM_LANES; l++)
+            lane[l] += (double)v[c + l];
+    for (; c < count; c++)
+        lane[0] += (double)v[c];
+    double sum = 0;
+    for (int l = 0; l < SUM_LANES; l++)
+        sum += lane[l];
+    return sum;
+}
+
 gp_status
 gp__ssim_scratch_create(gp_ctx *ctx, int32_t width, int32_t height, gp__ssim_scratch *out)
 {
@@ -212,12 +232,8 @@ gp__ssim_with(const gp__ssim_scratch *scratch, const float *x, const float *y, i
                 around[k] = rows + (size_t)gp__ssim_mirror(r + k - GP__SSIM_RADIUS, h) * (size_t)wd;
             float *out = map + (size_t)r * (size_t)wd;
             gp__ssim_map_row(around, n, wd, w, buf, out);
-            if (r >= pad && r < h - pad) {
-                double row = 0;
-                for (int32_t c = pad; c < wd - pad; c++)
-                    row += (double)out[c];
-                total += row;
-            }
+            if (r >= pad && r < h - pad)
+                total += row_sum(out + pad, wd - 2 * pad);
         }
     }
     return total / ((double)(wd - 2 * pad) * (double)(h - 2 * pad));
@@ -304,10 +320,9 @@ gp__ssim_between(const float *xref, const float *x, const float *yref, const flo
         filter_column_row(tmp, width, height, r, w, acc);
         const size_t at = (size_t)r * wd;
         const float *ux = xref + at, *xx = xref + n + at, *uy = yref + at, *yy = yref + n + at;
-        double sum = 0;
         for (int32_t c = pad; c < width - pad; c++)
-            sum += (double)combine(ux[c], uy[c], xx[c], yy[c], acc[c], C1, C2);
-        total += sum;
+            acc[c] = combine(ux[c], uy[c], xx[c], yy[c], acc[c], C1, C2);
+        total += row_sum(acc + pad, width - 2 * pad);
     }
     return total / ((double)(width - 2 * pad) * (double)(height - 2 * pad));
 }
