@@ -428,7 +428,8 @@ GP_TEST(allocation_failures)
 }
 
 /* The table for some samples only: those rows, and the white's, bit for bit the whole table's,
- * the others 0; under another normalization than the white's, the whole table. */
+ * the others 0; under another normalization than the white's, the whole table. The same when
+ * the table is made again into one made before, for other frames, as many (5) and fewer (3). */
 GP_TEST(some_samples_only)
 {
     gp_ctx *ctx = gpt_ctx();
@@ -440,34 +441,52 @@ GP_TEST(some_samples_only)
     for (size_t k = 3; k < n; k += 97)
         needed[k] = 1;
     for (int normalize = 0; normalize < 3; normalize++) {
+        gp_appearance *some = NULL;
+        static const struct {
+            int frames;
+            double lo, hi;
+        } views[] = {{5, 4, 12}, {5, 6, 20}, {3, 5, 9}};
+        for (size_t i = 0; i < sizeof views / sizeof views[0]; i++) {
+            const int frames = views[i].frames;
+            const size_t dims = 3 * (size_t)frames;
+            gp_viewing_config vc = GP_VIEWING_INIT;
+            vc.frames = frames;
+            vc.half_angle_min_deg = views[i].lo;
+            vc.half_angle_max_deg = views[i].hi;
+            vc.normalize = (gp_normalize)normalize;
+            gp_viewing *v;
+            GPT_OK(gp_viewing_create(ctx, &vc, &v));
+            gp_appearance *all;
+            GPT_OK(gp_appearance_compute(ctx, g, v, &all));
+            GPT_OK(gp__appearance_compute_some(ctx, g, v, needed, &some));
+            GPT_CHECK(gp_appearance_frames(some) == frames);
+            const float *ta = gp_appearance_table(all), *ts = gp_appearance_table(some);
+            const bool masked = vc.normalize == GP_NORMALIZE_WHITE;
+            size_t same = 0, zero = 0;
+            for (size_t k = 0; k < n; k++) {
+                const bool kept = !masked || needed[k] || k == white;
+                for (size_t d = 0; d < dims; d++) {
+                    const float want = kept ? ta[k * dims + d] : 0.0f;
+                    same += ts[k * dims + d] == want;
+                    zero += !kept && ts[k * dims + d] == 0.0f;
+                }
+            }
+            GPT_CHECK_MSG(same == n * dims, "normalize %d, viewing %zu: %zu of %zu values",
+                          normalize, i, same, n * dims);
+            GPT_CHECK(masked ? zero > 0 : zero == 0);
+            for (int t = 0; t < frames; t++)
+                GPT_CHECK(gp_appearance_normalizer(some, t) == gp_appearance_normalizer(all, t));
+            gp_appearance_destroy(all);
+            gp_viewing_destroy(v);
+        }
+        /* more frames than the table was made for: refused */
         gp_viewing_config vc = GP_VIEWING_INIT;
-        vc.frames = 5;
-        vc.half_angle_min_deg = 4;
-        vc.half_angle_max_deg = 12;
-        vc.normalize = (gp_normalize)normalize;
+        vc.frames = 6;
         gp_viewing *v;
         GPT_OK(gp_viewing_create(ctx, &vc, &v));
-        gp_appearance *all, *some;
-        GPT_OK(gp_appearance_compute(ctx, g, v, &all));
-        GPT_OK(gp__appearance_compute_some(ctx, g, v, needed, &some));
-        const float *ta = gp_appearance_table(all), *ts = gp_appearance_table(some);
-        const bool masked = vc.normalize == GP_NORMALIZE_WHITE;
-        size_t same = 0, zero = 0;
-        for (size_t k = 0; k < n; k++) {
-            const bool kept = !masked || needed[k] || k == white;
-            for (size_t d = 0; d < 15; d++) {
-                const float want = kept ? ta[k * 15 + d] : 0.0f;
-                same += ts[k * 15 + d] == want;
-                zero += !kept && ts[k * 15 + d] == 0.0f;
-            }
-        }
-        GPT_CHECK_MSG(same == n * 15, "normalize %d: %zu of %zu values", normalize, same, n * 15);
-        GPT_CHECK(masked ? zero > 0 : zero == 0);
-        for (int t = 0; t < 5; t++)
-            GPT_CHECK(gp_appearance_normalizer(some, t) == gp_appearance_normalizer(all, t));
-        gp_appearance_destroy(all);
-        gp_appearance_destroy(some);
+        GPT_CHECK(gp__appearance_compute_some(ctx, g, v, needed, &some) == GP_ERR_INVALID_ARG);
         gp_viewing_destroy(v);
+        gp_appearance_destroy(some);
     }
     free(needed);
     gp_gamut_destroy(g);

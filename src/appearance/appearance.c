@@ -34,8 +34,8 @@
 struct gp_appearance {
     gp_ctx *ctx;
     size_t samples;
-    int frames;
-    float *table; /* samples * frames * 3 */
+    int frames, capacity; /* the table has room for capacity frames */
+    float *table;         /* samples * frames * 3 */
     double norm[GP_MAX_FRAMES];
     /* the frames' geometry and lighting */
     double l[GP_MAX_FRAMES][3], v[GP_MAX_FRAMES][3];
@@ -256,34 +256,71 @@ gp_status
 gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing,
                       gp_appearance **out)
 {
-    return gp__appearance_compute_some(ctx, gamut, viewing, NULL, out);
+    if (out)
+        *out = NULL;
+    gp_status st = gp__appearance_compute_some(ctx, gamut, viewing, NULL, out);
+    if (st != GP_OK && out) {
+        gp_appearance_destroy(*out);
+        *out = NULL;
+    }
+    return st;
+}
+
+/* *out's table for the frames of `viewing`: a new one, or the one it has when it has room
+ * (its rows not needed are then 0 as the call that made it left them, unless the frames'
+ * count changes and the table is cleared); its frames' geometry and lobe table anew. */
+static gp_status
+appearance_for(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing, bool some,
+               gp_appearance **out)
+{
+    gp_appearance *a = *out;
+    const int frames = gp_viewing_frames(viewing);
+    if (a && (a->samples != gp_gamut_sample_count(gamut) || frames > a->capacity))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
+                        "gp__appearance_compute_some: a table of %zu samples and %d frames "
+                        "for %zu and %d",
+                        a->samples, a->capacity, gp_gamut_sample_count(gamut), frames);
+    if (!a) {
+        a = gp__calloc_array(ctx, 1, sizeof *a);
+        if (!a)
+            return ctx->last_status;
+        a->ctx = ctx;
+        a->samples = gp_gamut_sample_count(gamut);
+        a->capacity = frames;
+        /* rows not computed are 0 */
+        a->table = some ? gp__calloc_array(ctx, a->samples, (size_t)frames * 3 * sizeof(float))
+                        : gp__alloc_array(ctx, a->samples, (size_t)frames * 3 * sizeof(float));
+        *out = a;
+        if (!a->table)
+            return ctx->last_status;
+    } else {
+        if (frames != a->frames)
+            memset(a->table, 0, a->samples * (size_t)a->capacity * 3 * sizeof(float));
+        gp__free(ctx, a->spec);
+        a->spec = NULL;
+        gp__probe_destroy(a->probe);
+        a->probe = NULL;
+    }
+    a->frames = frames;
+    return GP_OK;
 }
 
 gp_status
 gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing,
-                            const uint8_t *needed, gp_appearance **out)
+                            const uint8_t *needed, gp_appearance **inout)
 {
-    if (out)
-        *out = NULL;
-    if (!ctx || !gamut || !viewing || !out)
+    if (!ctx || !gamut || !viewing || !inout)
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_appearance_compute: bad arguments")
                    : GP_ERR_INVALID_ARG;
-    gp_appearance *a = gp__calloc_array(ctx, 1, sizeof *a);
-    if (!a)
-        return ctx->last_status;
-    a->ctx = ctx;
-    a->samples = gp_gamut_sample_count(gamut);
-    a->frames = gp_viewing_frames(viewing);
     const gp_ward *w = gp_gamut_samples_const(gamut);
+    const size_t samples = gp_gamut_sample_count(gamut);
     double amin = HUGE_VAL, amax = 0;
-    for (size_t k = 0; k < a->samples; k++)
+    for (size_t k = 0; k < samples; k++)
         for (int ch = 0; ch < 3; ch++) {
             double x = w[k].alpha[ch];
-            if (!(x > 0) || !isfinite(x)) {
-                gp_appearance_destroy(a);
+            if (!(x > 0) || !isfinite(x))
                 return gp__fail(ctx, GP_ERR_INVALID_ARG, "gamut",
                                 "sample %zu has roughness %g (must be > 0)", k, x);
-            }
             amin = x < amin ? x : amin;
             amax = x > amax ? x : amax;
         }
@@ -291,20 +328,14 @@ gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing
     if (c->normalize != GP_NORMALIZE_WHITE)
         needed = NULL;
     const size_t white_k = gp__gamut_white_sample(gamut);
-    gp_status st = setup_frames(ctx, a, viewing);
+    gp_status st = appearance_for(ctx, gamut, viewing, needed != NULL, inout);
+    gp_appearance *a = *inout;
+    if (st == GP_OK)
+        st = setup_frames(ctx, a, viewing);
     if (st == GP_OK)
         st = build_spec_table(ctx, a, amin, amax);
-    if (st == GP_OK) {
-        /* rows not computed are 0 */
-        a->table = needed ? gp__calloc_array(ctx, a->samples, (size_t)a->frames * 3 * sizeof(float))
-                          : gp__alloc_array(ctx, a->samples, (size_t)a->frames * 3 * sizeof(float));
-        if (!a->table)
-            st = ctx->last_status;
-    }
-    if (st != GP_OK) {
-        gp_appearance_destroy(a);
+    if (st != GP_OK)
         return st;
-    }
     const long n = (long)a->samples;
     const int frames = a->frames;
     double frame_max[GP_MAX_FRAMES];
@@ -317,7 +348,6 @@ gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing
                              : NULL;
     if (!cache_m) {
         gp__free(ctx, caches);
-        gp_appearance_destroy(a);
         return ctx->last_status;
     }
     for (int i = 0; i < threads; i++)
@@ -360,32 +390,30 @@ gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing
         a->norm[t] = c->normalize == GP_NORMALIZE_FRAME ? frame_max[t] : global;
         if (c->normalize == GP_NORMALIZE_WHITE)
             a->norm[t] = gp_luminance(white + t * 3);
-        if (!isfinite(a->norm[t])) {
-            gp_appearance_destroy(a);
+        if (!isfinite(a->norm[t]))
             return gp__fail(ctx, GP_ERR_INVALID_ARG, "gamut",
                             "frame %d: a sample's appearance is not finite (a roughness of %g is "
                             "too sharp for floating point)",
                             t, amin);
-        }
-        if (!(a->norm[t] > 0)) {
-            gp_appearance_destroy(a);
+        if (!(a->norm[t] > 0))
             return gp__fail(ctx, GP_ERR_INVALID_ARG, "viewing",
                             "frame %d: no gamut sample reflects any light (largest value %g), so "
                             "the table cannot be normalized",
                             t, frame_max[t]);
-        }
     }
     float inv[GP_MAX_FRAMES];
     for (int t = 0; t < frames; t++)
         inv[t] = (float)(1.0 / a->norm[t]);
 #pragma omp parallel for schedule(dynamic, 1024) num_threads(gp__threads(ctx))
     for (long k = 0; k < n; k++) {
+        /* the rows not computed are 0, and stay so untouched */
+        if (needed && !needed[k] && (size_t)k != white_k)
+            continue;
         float *row = a->table + (size_t)k * (size_t)frames * 3;
         for (int t = 0; t < frames; t++)
             for (int ch = 0; ch < 3; ch++)
                 row[t * 3 + ch] *= inv[t];
     }
-    *out = a;
     return GP_OK;
 }
 

@@ -17,8 +17,12 @@ size_t gp__gamut_white_sample(const gp_gamut *gamut);
 
 /* gp_appearance_compute for the samples with needed[k] set only (and the white, which the
  * default normalization divides by): the other rows are 0. needed NULL, or a normalization
- * other than GP_NORMALIZE_WHITE (by the largest value of every sample), computes every row. */
+ * other than GP_NORMALIZE_WHITE (by the largest value of every sample), computes every row.
+ * *inout NULL: into a new table; else into the table of *inout, made by this function for the
+ * same gamut, needed samples and at least as many frames (a few frames at a time, the table
+ * made once: its memory is touched once). On failure *inout, new or not, is the caller's to
+ * destroy. */
 gp_status gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing,
-                                      const uint8_t *needed, gp_appearance **out);
+                                      const uint8_t *needed, gp_appearance **inout);
 
 #endif /* GP_APPEARANCE_GAMUT_H */

@@ -21,8 +21,7 @@
 
 /* The sums a candidate's products with a frame are added in side by side (one AVX2 vector). */
 #define LANES 8
-/* Frames searched together when the search may stop early. */
-#define STOP_BATCH 8
+typedef struct gp__shown_search_state gp__shown_search_state;
 
 struct gp__shown {
     gp_ctx *ctx;
@@ -33,13 +32,17 @@ struct gp__shown {
     float *acc;   /* sw * (3 + 3 frames): the block row being summed, image then frames */
     float *small; /* (1 + frames) planes of sw * sh * 3: the blocks' means, the image's plane
                      and then each frame's, so a candidate or a frame is one run of memory */
+    gp__shown_search_state *search; /* from the first frame searched */
 };
+
+static void search_free(gp_ctx *ctx, gp__shown_search_state *ss);
 
 void
 gp__shown_abort(gp__shown *sh)
 {
     if (!sh)
         return;
+    search_free(sh->ctx, sh->search);
     gp__free(sh->ctx, sh->acc);
     gp__free(sh->ctx, sh->small);
     gp__free(sh->ctx, sh);
@@ -373,15 +376,36 @@ shown_summary(const double *exposures, int frames, gp_seen *out)
     out->shown_distinct = distinct;
 }
 
-gp_status
-gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
+/* The search's working memory, made at its first frame. */
+struct gp__shown_search_state {
+    targets tg;
+    int tasks;
+    gp__encode_table *tab;
+    scorer *sc;
+    double *memo;   /* tasks * count */
+    float *scratch; /* tasks * (gp__ssim_between_floats + ADAPTED_HELD adapted frames) */
+    bool *searched; /* frames */
+};
+
+static void
+search_free(gp_ctx *ctx, gp__shown_search_state *ss)
+{
+    if (!ss)
+        return;
+    void *owned[] = {ss->tab,        ss->sc,       ss->memo,
+                     ss->scratch,    ss->searched, ss->tg.informative,
+                     ss->tg.display, ss->tg.ref,   ss};
+    gp__free_each(ctx, owned, sizeof owned / sizeof owned[0]);
+}
+
+/* The search's memory, and the candidates' targets, for the schedule and reach of fr. */
+static gp_status
+search_begin(gp__shown *sh, const gp__shown_frames *fr)
 {
     gp_ctx *ctx = sh->ctx;
     const int frames = sh->frames;
-    if (sh->y_next != sh->height) {
-        gp__shown_abort(sh);
-        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp__shown_end: rows missing");
-    }
+    if (sh->y_next != sh->height)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp__shown_search: rows missing");
     double lo = fr->exposures[0], hi = fr->exposures[0];
     for (int t = 1; t < frames; t++) {
         lo = fr->exposures[t] < lo ? fr->exposures[t] : lo;
@@ -394,70 +418,96 @@ gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
     const size_t rf = gp__ssim_reference_floats(sh->sw, sh->sh);
     const size_t wf = gp__ssim_between_floats(sh->sw, sh->sh);
     const size_t per_task = wf + ADAPTED_HELD * (n + rf);
-    targets tg = {count, first, NULL, NULL, NULL};
-    gp__encode_table *tab = gp__alloc_array(ctx, 1, sizeof *tab);
-    scorer *sc = gp__calloc_array(ctx, (size_t)tasks, sizeof *sc);
-    double *memo = gp__alloc_array(ctx, (size_t)tasks * (size_t)count, sizeof(double));
-    float *scratch = gp__alloc_array(ctx, (size_t)tasks, per_task * sizeof(float));
-    tg.informative = gp__alloc_array(ctx, (size_t)count, sizeof(bool));
-    tg.display = gp__alloc_array(ctx, (size_t)count, n * sizeof(float));
-    tg.ref = gp__alloc_array(ctx, (size_t)count, rf * sizeof(float));
-    gp_status st = tab && sc && memo && scratch && tg.informative && tg.display && tg.ref
-                       ? GP_OK
-                       : ctx->last_status;
-    if (st == GP_OK) {
-        gp__encode_table_init(tab);
-        for (int i = 0; i < tasks; i++) {
-            float *mine = scratch + (size_t)i * per_task;
-            sc[i] = (scorer){.sh = sh, .tab = tab, .tg = &tg, .work = mine};
-            for (int j = 0; j < ADAPTED_HELD; j++) {
-                float *at = mine + wf + (size_t)j * (n + rf);
-                sc[i].adapted[j] = (adapted){false, 0, at, at + n};
-            }
+    gp__shown_search_state *ss = gp__calloc_array(ctx, 1, sizeof *ss);
+    if (!ss)
+        return ctx->last_status;
+    sh->search = ss;
+    ss->tasks = tasks;
+    ss->tg = (targets){count, first, NULL, NULL, NULL};
+    ss->tab = gp__alloc_array(ctx, 1, sizeof *ss->tab);
+    ss->sc = gp__calloc_array(ctx, (size_t)tasks, sizeof *ss->sc);
+    ss->memo = gp__alloc_array(ctx, (size_t)tasks * (size_t)count, sizeof(double));
+    ss->scratch = gp__alloc_array(ctx, (size_t)tasks, per_task * sizeof(float));
+    ss->searched = gp__calloc_array(ctx, (size_t)frames, sizeof(bool));
+    ss->tg.informative = gp__alloc_array(ctx, (size_t)count, sizeof(bool));
+    ss->tg.display = gp__alloc_array(ctx, (size_t)count, n * sizeof(float));
+    ss->tg.ref = gp__alloc_array(ctx, (size_t)count, rf * sizeof(float));
+    if (!ss->tab || !ss->sc || !ss->memo || !ss->scratch || !ss->searched || !ss->tg.informative ||
+        !ss->tg.display || !ss->tg.ref)
+        return ctx->last_status;
+    gp__encode_table_init(ss->tab);
+    for (int i = 0; i < tasks; i++) {
+        float *mine = ss->scratch + (size_t)i * per_task;
+        ss->sc[i] = (scorer){.sh = sh, .tab = ss->tab, .tg = &ss->tg, .work = mine};
+        for (int j = 0; j < ADAPTED_HELD; j++) {
+            float *at = mine + wf + (size_t)j * (n + rf);
+            ss->sc[i].adapted[j] = (adapted){false, 0, at, at + n};
         }
+    }
+    targets *tg = &ss->tg;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(tasks)
-        for (int k = 0; k < count; k++) {
-            int me = 0;
+    for (int k = 0; k < count; k++) {
+        int me = 0;
 #ifdef _OPENMP
-            me = omp_get_thread_num();
+        me = omp_get_thread_num();
 #endif
-            float *display = tg.display + (size_t)k * n;
-            tg.informative[k] = target_display(sh, tab, exposure_of(&tg, k), fr->key, display);
-            if (tg.informative[k])
-                gp__ssim_reference(display, sh->sw, sh->sh, sc[me].work, tg.ref + (size_t)k * rf);
-        }
-        /* the frames in batches, in order, when the search may stop early; else at once */
-        const int batch = fr->stop ? (tasks > STOP_BATCH ? tasks : STOP_BATCH) : frames;
-        const double sign = fr->exposures[0] >= fr->exposures[frames - 1] ? 1 : -1;
-        int searched = frames;
-        for (int t0 = 0; t0 < searched; t0 += batch) {
-            const int t1 = t0 + batch < frames ? t0 + batch : frames;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(tasks)
-            for (int t = t0; t < t1; t++) {
-                int me = 0;
+        float *display = tg->display + (size_t)k * n;
+        tg->informative[k] = target_display(sh, ss->tab, exposure_of(tg, k), fr->key, display);
+        if (tg->informative[k])
+            gp__ssim_reference(display, sh->sw, sh->sh, ss->sc[me].work, tg->ref + (size_t)k * rf);
+    }
+    return GP_OK;
+}
+
+gp_status
+gp__shown_search(gp__shown *sh, const gp__shown_frames *fr, int t0, int t1, gp_seen *out)
+{
+    if (t0 < 0 || t1 > sh->frames || t0 > t1)
+        return gp__fail(sh->ctx, GP_ERR_INVALID_ARG, NULL,
+                        "gp__shown_search: frames %d to %d of %d", t0, t1, sh->frames);
+    gp_status st = sh->search ? GP_OK : search_begin(sh, fr);
+    if (st != GP_OK)
+        return st;
+    gp__shown_search_state *ss = sh->search;
+    const int count = ss->tg.count;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(ss->tasks)
+    for (int t = t0; t < t1; t++) {
+        int me = 0;
 #ifdef _OPENMP
-                me = omp_get_thread_num();
+        me = omp_get_thread_num();
 #endif
-                double *mine = memo + (size_t)me * (size_t)count;
-                int best = search(&sc[me], mine, count, t, fr);
-                out->shown_exposure_per_frame[t] =
-                    best < 0 ? fr->exposures[t] : exposure_of(&tg, best);
-                out->shown_ssim_per_frame[t] = best < 0 ? 0 : mine[best];
-            }
-            for (int t = t0; t < t1 && fr->stop; t++)
-                if (out->shown_ssim_per_frame[t] > 0 &&
-                    sign * out->shown_exposure_per_frame[t] <= sign * fr->stop_at)
-                    searched = t1;
-        }
-        /* the frames not searched: their own exposure, SSIM 0 */
-        for (int t = searched; t < frames; t++) {
+        double *mine = ss->memo + (size_t)me * (size_t)count;
+        int best = search(&ss->sc[me], mine, count, t, fr);
+        out->shown_exposure_per_frame[t] = best < 0 ? fr->exposures[t] : exposure_of(&ss->tg, best);
+        out->shown_ssim_per_frame[t] = best < 0 ? 0 : mine[best];
+        ss->searched[t] = true;
+    }
+    return GP_OK;
+}
+
+gp_status
+gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
+{
+    const int frames = sh->frames;
+    gp_status st = sh->search ? GP_OK : search_begin(sh, fr);
+    /* the frames not searched yet: searched now, or with searched_only their own exposure and
+     * SSIM 0 */
+    for (int t0 = 0; st == GP_OK && t0 < frames;) {
+        while (t0 < frames && sh->search->searched[t0])
+            t0++;
+        int t1 = t0;
+        while (t1 < frames && !sh->search->searched[t1])
+            t1++;
+        if (t0 < t1 && !fr->searched_only)
+            st = gp__shown_search(sh, fr, t0, t1, out);
+        for (int t = t0; fr->searched_only && t < t1; t++) {
             out->shown_exposure_per_frame[t] = fr->exposures[t];
             out->shown_ssim_per_frame[t] = 0;
         }
-        shown_summary(fr->exposures, frames, out);
+        t0 = t1;
     }
-    void *owned[] = {tab, sc, memo, scratch, tg.informative, tg.display, tg.ref};
-    gp__free_each(ctx, owned, sizeof owned / sizeof owned[0]);
+    if (st == GP_OK)
+        shown_summary(fr->exposures, frames, out);
     gp__shown_abort(sh);
     return st;
 }

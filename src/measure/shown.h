@@ -45,16 +45,21 @@ typedef struct gp__shown_frames {
                                (the measure's is GP__SHOWN_REACH) */
     bool halving;           /* about each peak by halving steps, not every candidate near it
                                (the sweep's, frames_moved.c) */
-    bool stop;              /* the frames searched in order, a few at a time, until one shows
-                               stop_at or past it (in the direction the schedule runs): the
-                               frames after those are not searched (their own exposure, SSIM
-                               0; frames_shown and the other counts then mean nothing) */
-    double stop_at;
+    bool searched_only;     /* at the end, the frames not searched by gp__shown_search keep
+                               their own exposure and SSIM 0 (frames_shown and the other counts
+                               then mean nothing), instead of being searched */
 } gp__shown_frames;
 
-/* After the last row: shown_exposure_per_frame and shown_ssim_per_frame of every frame (a
- * frame with no informative candidate: its own exposure and SSIM 0), then frames_shown,
- * shown_span_stops and shown_distinct over the informative frames out already has. Frees sh. */
+/* After the last row, frames [t0, t1): shown_exposure_per_frame and shown_ssim_per_frame (a
+ * frame with no informative candidate: its own exposure and SSIM 0). The candidates' targets
+ * are made at the first call, for `frames`' schedule and reach: every call and gp__shown_end
+ * get the same. So a caller can fill the copies of a few frames at a time, search them, and
+ * stop where it has what it needs. */
+gp_status gp__shown_search(gp__shown *sh, const gp__shown_frames *frames, int t0, int t1,
+                           gp_seen *out);
+/* After the last row: the same for every frame not searched yet (see searched_only), then
+ * frames_shown, shown_span_stops and shown_distinct over the informative frames out already
+ * has. Frees sh. */
 gp_status gp__shown_end(gp__shown *sh, const gp__shown_frames *frames, gp_seen *out);
 void gp__shown_abort(gp__shown *sh);
 

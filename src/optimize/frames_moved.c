@@ -29,63 +29,113 @@
  * stops, placed the frames of the eight test photographs the same; bench/RESULTS.md). */
 #define SWEEP_REACH 0.5
 
-/* The samples' groups, numbered in the order they first appear (compact[i] for sample i,
- * UINT32_MAX where no pixel is; group[k] the k-th one's colour), each with its mean colour and
- * how many samples it has. */
+/* The samples' groups, numbered in the order they first appear (group[k] the k-th one's colour),
+ * each with its mean colour and how many samples it has; and each block's groups, once each with
+ * how many of its samples it has: block b's are entries [start[b], start[b + 1]). A block of
+ * a smooth region has a few groups for its up to 64 samples, so that the small copies sum a few
+ * appearances a block instead of one a sample. */
 typedef struct sampled_groups {
     gp__colors colors;
-    uint32_t *compact, *group;
+    uint32_t *group;
+    uint32_t *start;         /* blocks + 1 */
+    uint32_t *entry_group;   /* entries: the group (its number here) */
+    float *entry_count;      /* entries: its samples in the block */
+    uint32_t *entry_samples; /* blocks: the samples with a group, for the block's mean */
 } sampled_groups;
 
 static void
 sampled_free(gp_ctx *ctx, sampled_groups *g)
 {
     gp__colors_free(ctx, &g->colors);
-    gp__free(ctx, g->compact);
-    gp__free(ctx, g->group);
+    void *owned[] = {g->group, g->start, g->entry_group, g->entry_count, g->entry_samples};
+    gp__free_each(ctx, owned, sizeof owned / sizeof owned[0]);
     memset(g, 0, sizeof *g);
+}
+
+/* Block b's distinct group numbers (index: a colour's group number, UINT32_MAX for one not
+ * numbered yet, numbered here in order from *used), once each with its count of samples, into
+ * ids and counts; returns how many. */
+static size_t
+block_groups(const gp__samples *s, size_t b, uint32_t *index, uint32_t *group, size_t *used,
+             uint32_t *ids, uint32_t *counts)
+{
+    const size_t per = (size_t)s->per, across = (size_t)s->bw * per;
+    const size_t bx = b % (size_t)s->bw, by = b / (size_t)s->bw;
+    size_t distinct = 0;
+    for (size_t j = 0; j < per; j++)
+        for (size_t i = 0; i < per; i++) {
+            const uint32_t id = s->ids[(by * per + j) * across + bx * per + i];
+            if (id == UINT32_MAX)
+                continue;
+            if (index[id] == UINT32_MAX) {
+                index[id] = (uint32_t)*used;
+                group[(*used)++] = id;
+            }
+            const uint32_t k = index[id];
+            size_t e = 0;
+            while (e < distinct && ids[e] != k)
+                e++;
+            if (e == distinct) {
+                ids[distinct] = k;
+                counts[distinct++] = 0;
+            }
+            counts[e]++;
+        }
+    return distinct;
 }
 
 static gp_status
 sampled_groups_of(gp_ctx *ctx, const gp__samples *s, const gp__colors *colors, sampled_groups *out)
 {
     memset(out, 0, sizeof *out);
-    const size_t n = (size_t)s->bw * (size_t)s->bh * (size_t)s->per * (size_t)s->per;
+    const size_t blocks = (size_t)s->bw * (size_t)s->bh;
+    const size_t per_block = (size_t)s->per * (size_t)s->per;
     uint32_t *index = gp__alloc_array(ctx, colors->count ? colors->count : 1, sizeof(uint32_t));
-    out->group = gp__alloc_array(ctx, n, sizeof(uint32_t));
-    out->compact = gp__alloc_array(ctx, n, sizeof(uint32_t));
-    gp_status st = index && out->group && out->compact ? GP_OK : ctx->last_status;
-    size_t used = 0, pixels = 0;
+    uint32_t *ids = gp__alloc_array(ctx, per_block, sizeof(uint32_t));
+    uint32_t *counts = gp__alloc_array(ctx, per_block, sizeof(uint32_t));
+    out->group = gp__alloc_array(ctx, colors->count ? colors->count : 1, sizeof(uint32_t));
+    out->start = gp__alloc_array(ctx, blocks + 1, sizeof(uint32_t));
+    out->entry_samples = gp__alloc_array(ctx, blocks ? blocks : 1, sizeof(uint32_t));
+    gp_status st = index && ids && counts && out->group && out->start && out->entry_samples
+                       ? GP_OK
+                       : ctx->last_status;
+    size_t used = 0, entries = 0, pixels = 0;
+    /* first the entries counted and the groups numbered, then the entries written */
     if (st == GP_OK) {
         memset(index, 0xff, colors->count * sizeof(uint32_t));
-        for (size_t i = 0; i < n; i++) {
-            const uint32_t id = s->ids[i];
-            out->compact[i] = UINT32_MAX;
-            if (id == UINT32_MAX)
-                continue;
-            if (index[id] == UINT32_MAX) {
-                index[id] = (uint32_t)used;
-                out->group[used++] = id;
-            }
-            out->compact[i] = index[id];
-            pixels++;
+        for (size_t b = 0; b < blocks; b++) {
+            out->start[b] = (uint32_t)entries;
+            entries += block_groups(s, b, index, out->group, &used, ids, counts);
         }
+        out->start[blocks] = (uint32_t)entries;
         out->colors.count = used;
-        out->colors.pixels = pixels;
         out->colors.mean = gp__alloc_array(ctx, used ? used : 1, 3 * sizeof(float));
         out->colors.weight = gp__calloc_array(ctx, used ? used : 1, sizeof(double));
-        if (!out->colors.mean || !out->colors.weight)
+        out->entry_group = gp__alloc_array(ctx, entries ? entries : 1, sizeof(uint32_t));
+        out->entry_count = gp__alloc_array(ctx, entries ? entries : 1, sizeof(float));
+        if (!out->colors.mean || !out->colors.weight || !out->entry_group || !out->entry_count)
             st = ctx->last_status;
     }
     if (st == GP_OK) {
-        for (size_t i = 0; i < n; i++)
-            if (out->compact[i] != UINT32_MAX)
-                out->colors.weight[out->compact[i]] += 1;
+        for (size_t b = 0; b < blocks; b++) {
+            const size_t distinct = block_groups(s, b, index, out->group, &used, ids, counts);
+            uint32_t taken = 0;
+            for (size_t e = 0; e < distinct; e++) {
+                out->entry_group[out->start[b] + e] = ids[e];
+                out->entry_count[out->start[b] + e] = (float)counts[e];
+                out->colors.weight[ids[e]] += counts[e];
+                taken += counts[e];
+            }
+            out->entry_samples[b] = taken;
+            pixels += taken;
+        }
+        out->colors.pixels = pixels;
         for (size_t c = 0; c < used; c++)
             memcpy(out->colors.mean + c * 3, colors->mean + (size_t)out->group[c] * 3,
                    3 * sizeof(float));
     }
-    gp__free(ctx, index);
+    void *scratch[] = {index, ids, counts};
+    gp__free_each(ctx, scratch, sizeof scratch / sizeof scratch[0]);
     if (st != GP_OK)
         sampled_free(ctx, out);
     return st;
@@ -99,24 +149,17 @@ fill_copies(gp_ctx *ctx, const gp__samples *s, const sampled_groups *g, const fl
             int n, float *copies)
 {
     const size_t blocks = (size_t)s->bw * (size_t)s->bh, dims = 3 * (size_t)n;
-    const size_t per = (size_t)s->per, across = (size_t)s->bw * per;
     const int64_t count = (int64_t)blocks;
 #pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
     for (int64_t b = 0; b < count; b++) {
-        const size_t bx = (size_t)b % (size_t)s->bw, by = (size_t)b / (size_t)s->bw;
         /* the block's frames summed together, then each into its plane */
         float sum[3 * GP_MAX_FRAMES] = {0};
-        int taken = 0;
-        for (size_t j = 0; j < per; j++)
-            for (size_t i = 0; i < per; i++) {
-                const uint32_t k = g->compact[(by * per + j) * across + bx * per + i];
-                if (k == UINT32_MAX)
-                    continue;
-                const float *a = real + (size_t)k * dims;
-                for (size_t d = 0; d < dims; d++)
-                    sum[d] += a[d];
-                taken++;
-            }
+        for (uint32_t e = g->start[b]; e < g->start[b + 1]; e++) {
+            const float *a = real + (size_t)g->entry_group[e] * dims, times = g->entry_count[e];
+            for (size_t d = 0; d < dims; d++)
+                sum[d] += times * a[d];
+        }
+        const uint32_t taken = g->entry_samples[b];
         const float inv = taken ? 1.0f / (float)taken : 0.0f;
         for (int c = 0; c < 3; c++)
             copies[(size_t)b * 3 + (size_t)c] = (float)s->image[(size_t)b * 3 + (size_t)c];
@@ -147,23 +190,23 @@ samples_needed(gp_ctx *ctx, const gp__model *grid, const uint8_t *q, const uint3
 
 /* The appearance in frames [f0, f0 + n) of the listed viewing `config` of the inks
  * q[group[c]] (group NULL: q[c]), c < count, into real + c * stride (3 n floats each), the
- * gamut's table made for the `needed` samples only. */
+ * gamut's table made for the `needed` samples only, in *held (NULL the first time: made for
+ * n frames, then reused for as many or fewer; the caller destroys it). */
 static gp_status
 inks_seen_part(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing_config *config, int f0, int n,
                const uint8_t *needed, const uint8_t *q, const uint32_t *group, size_t count,
-               float *real, size_t stride)
+               float *real, size_t stride, gp_appearance **held)
 {
     gp_viewing_config part = *config;
     part.frames = n;
     memmove(part.half_angles_deg, config->half_angles_deg + f0, (size_t)n * sizeof(double));
     gp_viewing *viewing = NULL;
-    gp_appearance *appearance = NULL;
     gp__model m;
     gp_status st = gp_viewing_create(ctx, &part, &viewing);
     if (st == GP_OK)
-        st = gp__appearance_compute_some(ctx, gamut, viewing, needed, &appearance);
+        st = gp__appearance_compute_some(ctx, gamut, viewing, needed, held);
     if (st == GP_OK)
-        st = gp__model_init(ctx, gamut, appearance, &m);
+        st = gp__model_init(ctx, gamut, *held, &m);
     const int64_t inks = st == GP_OK ? (int64_t)count : 0;
 #pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
     for (int64_t c = 0; c < inks; c++) {
@@ -172,7 +215,6 @@ inks_seen_part(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing_config *conf
         gp__model_eval_u8(&m, q + id * 4, seen);
         memcpy(real + (size_t)c * stride, seen, 3 * (size_t)n * sizeof(float));
     }
-    gp_appearance_destroy(appearance);
     gp_viewing_destroy(viewing);
     return st;
 }
@@ -183,37 +225,50 @@ gp__inks_seen(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid,
 {
     const int frames = config->frames, chunk = frames_at_once(config);
     uint8_t *needed = samples_needed(ctx, grid, q, NULL, count);
+    gp_appearance *held = NULL;
     gp_status st = needed ? GP_OK : ctx->last_status;
     for (int f0 = 0; st == GP_OK && f0 < frames; f0 += chunk) {
         const int n = frames - f0 < chunk ? frames - f0 : chunk;
         st = inks_seen_part(ctx, gamut, config, f0, n, needed, q, NULL, count,
-                            real + (size_t)f0 * 3, 3 * (size_t)frames);
+                            real + (size_t)f0 * 3, 3 * (size_t)frames, &held);
     }
+    gp_appearance_destroy(held);
     gp__free(ctx, needed);
     return st;
 }
 
-/* The sweep's small copies, its frames' informative flags and gains (seen) and gain caps, a
- * few frames at a time: the samples' groups' appearances are held for those frames only. */
+/* The sweep measured a few frames at a time (the samples' groups' appearances held for those
+ * frames only): their small copies, informative flags, gains (seen) and gain caps, then what
+ * each shows, in order until a frame shows the schedule's last exposure or past it (in the way
+ * the schedule runs): past that the sweep decides no frame's place, and the frames after are
+ * neither made nor searched. */
 static gp_status
-sweep_copies(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid,
-             const gp_viewing_config *swept, const double *swept_exposures, double key,
-             const uint8_t *q, const gp__samples *samples, const sampled_groups *sg, float *copies,
-             gp_seen *seen, double *gain_cap)
+sweep_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid,
+            const gp_viewing_config *swept, const double *swept_exposures, double key, double last,
+            const uint8_t *q, const gp__samples *samples, const sampled_groups *sg, gp_seen *seen)
 {
     const int frames = swept->frames, chunk = frames_at_once(swept);
     const size_t used = sg->colors.count;
+    double gain_cap[GP_MAX_FRAMES] = {0};
+    const gp__shown_frames what = {swept_exposures, key, gain_cap, false, SWEEP_REACH, true, true};
+    const double sign = swept_exposures[0] >= swept_exposures[frames - 1] ? 1 : -1;
+    gp__shown *sh = NULL;
+    gp_appearance *held = NULL;
     float *real = gp__alloc_array(ctx, used ? used : 1, 3 * (size_t)chunk * sizeof(float));
     gp_seen *part = gp__calloc_array(ctx, 1, sizeof *part);
     gp__encode_table *tab = gp__alloc_array(ctx, 1, sizeof *tab);
     uint8_t *needed = samples_needed(ctx, grid, q, sg->group, used);
     gp_status st = real && part && tab && needed ? GP_OK : ctx->last_status;
     if (st == GP_OK)
+        st = gp__shown_begin(ctx, samples->width, samples->height, frames, NULL, &sh);
+    if (st == GP_OK)
         gp__encode_table_init(tab);
-    for (int f0 = 0; st == GP_OK && f0 < frames; f0 += chunk) {
+    float *copies = st == GP_OK ? gp__shown_copies(sh) : NULL;
+    bool passed = false;
+    for (int f0 = 0; st == GP_OK && f0 < frames && !passed; f0 += chunk) {
         const int n = frames - f0 < chunk ? frames - f0 : chunk;
         st = inks_seen_part(ctx, gamut, swept, f0, n, needed, q, sg->group, used, real,
-                            3 * (size_t)n);
+                            3 * (size_t)n, &held);
         if (st == GP_OK)
             st = gp__seen_adapt(ctx, &sg->colors, real, n, swept_exposures + f0, key, tab, part,
                                 gain_cap + f0);
@@ -224,7 +279,17 @@ sweep_copies(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid,
             seen->gain_stops_per_frame[f0 + t] = part->gain_stops_per_frame[t];
         }
         fill_copies(ctx, samples, sg, real, f0, n, copies);
+        st = gp__shown_search(sh, &what, f0, f0 + n, seen);
+        for (int t = f0; st == GP_OK && t < f0 + n; t++)
+            passed = passed || (seen->shown_ssim_per_frame[t] > 0 &&
+                                sign * seen->shown_exposure_per_frame[t] <= sign * last);
     }
+    if (st == GP_OK) {
+        st = gp__shown_end(sh, &what, seen);
+        sh = NULL;
+    }
+    gp__shown_abort(sh);
+    gp_appearance_destroy(held);
     gp__free(ctx, real);
     gp__free(ctx, part);
     gp__free(ctx, tab);
@@ -254,10 +319,9 @@ gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid
                        gp_viewing_config *moved)
 {
     gp_viewing_config swept;
-    double swept_exposures[GP_MAX_FRAMES], gain_cap[GP_MAX_FRAMES], reach[2];
+    double swept_exposures[GP_MAX_FRAMES], reach[2];
     sampled_groups sg;
     memset(&sg, 0, sizeof sg);
-    gp__shown *sh = NULL;
     gp_seen *seen = gp__calloc_array(ctx, 1, sizeof *seen);
     gp_status st = seen ? GP_OK : ctx->last_status;
     if (st == GP_OK)
@@ -265,19 +329,8 @@ gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid
     if (st == GP_OK)
         st = sampled_groups_of(ctx, samples, colors, &sg);
     if (st == GP_OK)
-        st = gp__shown_begin(ctx, samples->width, samples->height, swept.frames, NULL, &sh);
-    if (st == GP_OK)
-        st = sweep_copies(ctx, gamut, grid, &swept, swept_exposures, key, q, samples, &sg,
-                          gp__shown_copies(sh), seen, gain_cap);
-    if (st == GP_OK) {
-        /* past the schedule's last exposure the sweep decides no frame's place */
-        const double last = exposures[gp_viewing_frames(viewing) - 1];
-        const gp__shown_frames what = {swept_exposures, key,  gain_cap, false,
-                                       SWEEP_REACH,     true, true,     last};
-        st = gp__shown_end(sh, &what, seen);
-        sh = NULL;
-    }
-    gp__shown_abort(sh);
+        st = sweep_shown(ctx, gamut, grid, &swept, swept_exposures, key,
+                         exposures[gp_viewing_frames(viewing) - 1], q, samples, &sg, seen);
     *moved = *gp_viewing_get_config(viewing);
     /* a print that shows no exposure anywhere (a black image: no target is informative) keeps
      * the placed frames */
