@@ -52,89 +52,70 @@ sampled_free(gp_ctx *ctx, sampled_groups *g)
     memset(g, 0, sizeof *g);
 }
 
-/* Block b's distinct group numbers (index: a colour's group number, UINT32_MAX for one not
- * numbered yet, numbered here in order from *used), once each with its count of samples, into
- * ids and counts; returns how many. */
-static size_t
-block_groups(const gp__samples *s, size_t b, uint32_t *index, uint32_t *group, size_t *used,
-             uint32_t *ids, uint32_t *counts)
-{
-    const size_t per = (size_t)s->per, across = (size_t)s->bw * per;
-    const size_t bx = b % (size_t)s->bw, by = b / (size_t)s->bw;
-    size_t distinct = 0;
-    for (size_t j = 0; j < per; j++)
-        for (size_t i = 0; i < per; i++) {
-            const uint32_t id = s->ids[(by * per + j) * across + bx * per + i];
-            if (id == UINT32_MAX)
-                continue;
-            if (index[id] == UINT32_MAX) {
-                index[id] = (uint32_t)*used;
-                group[(*used)++] = id;
-            }
-            const uint32_t k = index[id];
-            size_t e = 0;
-            while (e < distinct && ids[e] != k)
-                e++;
-            if (e == distinct) {
-                ids[distinct] = k;
-                counts[distinct++] = 0;
-            }
-            counts[e]++;
-        }
-    return distinct;
-}
-
 static gp_status
 sampled_groups_of(gp_ctx *ctx, const gp__samples *s, const gp__colors *colors, sampled_groups *out)
 {
     memset(out, 0, sizeof *out);
-    const size_t blocks = (size_t)s->bw * (size_t)s->bh;
-    const size_t per_block = (size_t)s->per * (size_t)s->per;
-    uint32_t *index = gp__alloc_array(ctx, colors->count ? colors->count : 1, sizeof(uint32_t));
-    uint32_t *ids = gp__alloc_array(ctx, per_block, sizeof(uint32_t));
-    uint32_t *counts = gp__alloc_array(ctx, per_block, sizeof(uint32_t));
-    out->group = gp__alloc_array(ctx, colors->count ? colors->count : 1, sizeof(uint32_t));
+    const size_t blocks = (size_t)s->bw * (size_t)s->bh, per = (size_t)s->per;
+    const size_t samples = blocks * per * per, groups = colors->count ? colors->count : 1;
+    const size_t across = (size_t)s->bw * per;
+    /* index: a colour's group number here (UINT32_MAX: none yet); a group's entry in the block
+     * being read is entry[k] when block_of[k] is that block */
+    uint32_t *index = gp__alloc_array(ctx, groups, sizeof(uint32_t));
+    uint32_t *block_of = gp__alloc_array(ctx, groups, sizeof(uint32_t));
+    uint32_t *entry = gp__alloc_array(ctx, groups, sizeof(uint32_t));
+    out->group = gp__alloc_array(ctx, groups, sizeof(uint32_t));
     out->start = gp__alloc_array(ctx, blocks + 1, sizeof(uint32_t));
     out->entry_samples = gp__alloc_array(ctx, blocks ? blocks : 1, sizeof(uint32_t));
-    gp_status st = index && ids && counts && out->group && out->start && out->entry_samples
+    /* at most one entry a sample; the pages past the entries written are never touched */
+    out->entry_group = gp__alloc_array(ctx, samples ? samples : 1, sizeof(uint32_t));
+    out->entry_count = gp__alloc_array(ctx, samples ? samples : 1, sizeof(float));
+    out->colors.mean = gp__alloc_array(ctx, groups, 3 * sizeof(float));
+    out->colors.weight = gp__calloc_array(ctx, groups, sizeof(double));
+    gp_status st = index && block_of && entry && out->group && out->start && out->entry_samples &&
+                           out->entry_group && out->entry_count && out->colors.mean &&
+                           out->colors.weight
                        ? GP_OK
                        : ctx->last_status;
     size_t used = 0, entries = 0, pixels = 0;
-    /* first the entries counted and the groups numbered, then the entries written */
     if (st == GP_OK) {
-        memset(index, 0xff, colors->count * sizeof(uint32_t));
+        memset(index, 0xff, groups * sizeof(uint32_t));
+        memset(block_of, 0xff, groups * sizeof(uint32_t));
         for (size_t b = 0; b < blocks; b++) {
+            const size_t bx = b % (size_t)s->bw, by = b / (size_t)s->bw;
             out->start[b] = (uint32_t)entries;
-            entries += block_groups(s, b, index, out->group, &used, ids, counts);
-        }
-        out->start[blocks] = (uint32_t)entries;
-        out->colors.count = used;
-        out->colors.mean = gp__alloc_array(ctx, used ? used : 1, 3 * sizeof(float));
-        out->colors.weight = gp__calloc_array(ctx, used ? used : 1, sizeof(double));
-        out->entry_group = gp__alloc_array(ctx, entries ? entries : 1, sizeof(uint32_t));
-        out->entry_count = gp__alloc_array(ctx, entries ? entries : 1, sizeof(float));
-        if (!out->colors.mean || !out->colors.weight || !out->entry_group || !out->entry_count)
-            st = ctx->last_status;
-    }
-    if (st == GP_OK) {
-        for (size_t b = 0; b < blocks; b++) {
-            const size_t distinct = block_groups(s, b, index, out->group, &used, ids, counts);
             uint32_t taken = 0;
-            for (size_t e = 0; e < distinct; e++) {
-                out->entry_group[out->start[b] + e] = ids[e];
-                out->entry_count[out->start[b] + e] = (float)counts[e];
-                out->colors.weight[ids[e]] += counts[e];
-                taken += counts[e];
-            }
+            for (size_t j = 0; j < per; j++)
+                for (size_t i = 0; i < per; i++) {
+                    const uint32_t id = s->ids[(by * per + j) * across + bx * per + i];
+                    if (id == UINT32_MAX)
+                        continue;
+                    if (index[id] == UINT32_MAX) {
+                        index[id] = (uint32_t)used;
+                        out->group[used++] = id;
+                    }
+                    const uint32_t k = index[id];
+                    if (block_of[k] != (uint32_t)b) {
+                        block_of[k] = (uint32_t)b;
+                        entry[k] = (uint32_t)entries;
+                        out->entry_group[entries] = k;
+                        out->entry_count[entries++] = 0;
+                    }
+                    out->entry_count[entry[k]] += 1;
+                    out->colors.weight[k] += 1;
+                    taken++;
+                }
             out->entry_samples[b] = taken;
             pixels += taken;
         }
+        out->start[blocks] = (uint32_t)entries;
+        out->colors.count = used;
         out->colors.pixels = pixels;
         for (size_t c = 0; c < used; c++)
             memcpy(out->colors.mean + c * 3, colors->mean + (size_t)out->group[c] * 3,
                    3 * sizeof(float));
     }
-    void *scratch[] = {index, ids, counts};
+    void *scratch[] = {index, block_of, entry};
     gp__free_each(ctx, scratch, sizeof scratch / sizeof scratch[0]);
     if (st != GP_OK)
         sampled_free(ctx, out);
