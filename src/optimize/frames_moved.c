@@ -157,26 +157,34 @@ frames_at_once(const gp_viewing_config *config)
     return config->normalize == GP_NORMALIZE_GLOBAL ? config->frames : CHUNK_FRAMES;
 }
 
-/* The gamut's samples the inks q[group[c]] (group NULL: q[c]), c < count, blend, by the grid of
- * model `grid`: one byte a sample, 1 where needed. */
-static uint8_t *
-samples_needed(gp_ctx *ctx, const gp__model *grid, const uint8_t *q, const uint32_t *group,
-               size_t count)
+gp_status
+gp__inks_table_init(gp_ctx *ctx, const gp__model *grid, const uint8_t *q, size_t count,
+                    gp__inks_table *out)
 {
-    uint8_t *needed = gp__calloc_array(ctx, grid->samples, 1);
-    for (size_t c = 0; needed && c < count; c++)
-        gp__model_mark_u8(grid, q + (group ? group[c] : c) * 4, needed);
-    return needed;
+    memset(out, 0, sizeof *out);
+    out->needed = gp__calloc_array(ctx, grid->samples, 1);
+    if (!out->needed)
+        return ctx->last_status;
+    for (size_t c = 0; c < count; c++)
+        gp__model_mark_u8(grid, q + c * 4, out->needed);
+    return GP_OK;
+}
+
+void
+gp__inks_table_free(gp_ctx *ctx, gp__inks_table *table)
+{
+    gp__free(ctx, table->needed);
+    gp_appearance_destroy(table->held);
+    memset(table, 0, sizeof *table);
 }
 
 /* The appearance in frames [f0, f0 + n) of the listed viewing `config` of the inks
- * q[group[c]] (group NULL: q[c]), c < count, into real + c * stride (3 n floats each), the
- * gamut's table made for the `needed` samples only, in *held (NULL the first time: made for
- * n frames, then reused for as many or fewer; the caller destroys it). */
+ * q[group[c]] (group NULL: q[c]), c < count, into real + c * stride (3 n floats each), through
+ * `table`. */
 static gp_status
-inks_seen_part(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing_config *config, int f0, int n,
-               const uint8_t *needed, const uint8_t *q, const uint32_t *group, size_t count,
-               float *real, size_t stride, gp_appearance **held)
+inks_seen_part(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table,
+               const gp_viewing_config *config, int f0, int n, const uint8_t *q,
+               const uint32_t *group, size_t count, float *real, size_t stride)
 {
     gp_viewing_config part = *config;
     part.frames = n;
@@ -185,9 +193,9 @@ inks_seen_part(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing_config *conf
     gp__model m;
     gp_status st = gp_viewing_create(ctx, &part, &viewing);
     if (st == GP_OK)
-        st = gp__appearance_compute_some(ctx, gamut, viewing, needed, held);
+        st = gp__appearance_compute_some(ctx, gamut, viewing, table->needed, &table->held);
     if (st == GP_OK)
-        st = gp__model_init(ctx, gamut, *held, &m);
+        st = gp__model_init(ctx, gamut, table->held, &m);
     const int64_t inks = st == GP_OK ? (int64_t)count : 0;
 #pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
     for (int64_t c = 0; c < inks; c++) {
@@ -201,20 +209,16 @@ inks_seen_part(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing_config *conf
 }
 
 gp_status
-gp__inks_seen(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid,
+gp__inks_seen(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table,
               const gp_viewing_config *config, const uint8_t *q, size_t count, float *real)
 {
     const int frames = config->frames, chunk = frames_at_once(config);
-    uint8_t *needed = samples_needed(ctx, grid, q, NULL, count);
-    gp_appearance *held = NULL;
-    gp_status st = needed ? GP_OK : ctx->last_status;
+    gp_status st = GP_OK;
     for (int f0 = 0; st == GP_OK && f0 < frames; f0 += chunk) {
         const int n = frames - f0 < chunk ? frames - f0 : chunk;
-        st = inks_seen_part(ctx, gamut, config, f0, n, needed, q, NULL, count,
-                            real + (size_t)f0 * 3, 3 * (size_t)frames, &held);
+        st = inks_seen_part(ctx, gamut, table, config, f0, n, q, NULL, count, real + (size_t)f0 * 3,
+                            3 * (size_t)frames);
     }
-    gp_appearance_destroy(held);
-    gp__free(ctx, needed);
     return st;
 }
 
@@ -224,7 +228,7 @@ gp__inks_seen(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid,
  * the schedule runs): past that the sweep decides no frame's place, and the frames after are
  * neither made nor searched. */
 static gp_status
-sweep_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid,
+sweep_shown(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table,
             const gp_viewing_config *swept, const double *swept_exposures, double key, double last,
             const uint8_t *q, const gp__samples *samples, const sampled_groups *sg, gp_seen *seen)
 {
@@ -234,12 +238,10 @@ sweep_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid,
     const gp__shown_frames what = {swept_exposures, key, gain_cap, false, SWEEP_REACH, true, true};
     const double sign = swept_exposures[0] >= swept_exposures[frames - 1] ? 1 : -1;
     gp__shown *sh = NULL;
-    gp_appearance *held = NULL;
     float *real = gp__alloc_array(ctx, used ? used : 1, 3 * (size_t)chunk * sizeof(float));
     gp_seen *part = gp__calloc_array(ctx, 1, sizeof *part);
     gp__encode_table *tab = gp__alloc_array(ctx, 1, sizeof *tab);
-    uint8_t *needed = samples_needed(ctx, grid, q, sg->group, used);
-    gp_status st = real && part && tab && needed ? GP_OK : ctx->last_status;
+    gp_status st = real && part && tab ? GP_OK : ctx->last_status;
     if (st == GP_OK)
         st = gp__shown_begin(ctx, samples->width, samples->height, frames, NULL, &sh);
     if (st == GP_OK)
@@ -248,8 +250,8 @@ sweep_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid,
     bool passed = false;
     for (int f0 = 0; st == GP_OK && f0 < frames && !passed; f0 += chunk) {
         const int n = frames - f0 < chunk ? frames - f0 : chunk;
-        st = inks_seen_part(ctx, gamut, swept, f0, n, needed, q, sg->group, used, real,
-                            3 * (size_t)n, &held);
+        st = inks_seen_part(ctx, gamut, table, swept, f0, n, q, sg->group, used, real,
+                            3 * (size_t)n);
         if (st == GP_OK)
             st = gp__seen_adapt(ctx, &sg->colors, real, n, swept_exposures + f0, key, tab, part,
                                 gain_cap + f0);
@@ -270,11 +272,9 @@ sweep_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid,
         sh = NULL;
     }
     gp__shown_abort(sh);
-    gp_appearance_destroy(held);
     gp__free(ctx, real);
     gp__free(ctx, part);
     gp__free(ctx, tab);
-    gp__free(ctx, needed);
     return st;
 }
 
@@ -294,7 +294,7 @@ shown_reach(const gp_seen *seen, int frames, double reach[2])
 }
 
 gp_status
-gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid,
+gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table,
                        const gp_viewing *viewing, const double *exposures, double key,
                        const gp__colors *colors, const uint8_t *q, const gp__samples *samples,
                        gp_viewing_config *moved)
@@ -310,7 +310,7 @@ gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, const gp__model *grid
     if (st == GP_OK)
         st = sampled_groups_of(ctx, samples, colors, &sg);
     if (st == GP_OK)
-        st = sweep_shown(ctx, gamut, grid, &swept, swept_exposures, key,
+        st = sweep_shown(ctx, gamut, table, &swept, swept_exposures, key,
                          exposures[gp_viewing_frames(viewing) - 1], q, samples, &sg, seen);
     *moved = *gp_viewing_get_config(viewing);
     /* a print that shows no exposure anywhere (a black image: no target is informative) keeps

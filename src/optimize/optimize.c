@@ -233,18 +233,20 @@ move_frames(gp_ctx *ctx, const gp_gamut *gamut, const gp_optimize_config *cfg,
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
                         "gp_optimize_config.move_frames: %d frames, the appearance table %d",
                         gp_viewing_frames(cfg->move_frames), job->frames);
-    gp_status st =
-        gp__frames_where_shown(ctx, gamut, &job->model, cfg->move_frames, best_s, job->key,
-                               &job->colors, best_q, &g->samples, &sol->moved_viewing);
     const size_t count = job->colors.count;
+    gp__inks_table table;
+    gp_status st = gp__inks_table_init(ctx, &job->model, best_q, count, &table);
+    if (st == GP_OK)
+        st = gp__frames_where_shown(ctx, gamut, &table, cfg->move_frames, best_s, job->key,
+                                    &job->colors, best_q, &g->samples, &sol->moved_viewing);
     sol->moved = st == GP_OK && sol->moved_viewing.frames_where_shown;
     if (sol->moved) {
         *real = gp__alloc_array(ctx, count ? count : 1, (size_t)job->dims * sizeof(float));
-        st = *real
-                 ? gp__inks_seen(ctx, gamut, &job->model, &sol->moved_viewing, best_q, count, *real)
-                 : ctx->last_status;
+        st = *real ? gp__inks_seen(ctx, gamut, &table, &sol->moved_viewing, best_q, count, *real)
+                   : ctx->last_status;
         sol->moved = st == GP_OK;
     }
+    gp__inks_table_free(ctx, &table);
     sol->timing.frames = gp_clock_seconds() - t0;
     return st;
 }
