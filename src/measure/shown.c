@@ -151,9 +151,17 @@ gp__shown_copies(gp__shown *sh)
 typedef struct targets {
     int count;
     double first; /* candidate k is first + k GP__SHOWN_STEP stops */
+    double key;
     bool *informative;
     float *display; /* count * n */
     float *ref;     /* count * gp__ssim_reference_floats */
+    /* made when a search first asks for one (the search asks for about three in four of the
+     * measure's candidates: courtyard 119 of 162): ready[k] once candidate k's are, written
+     * under its lock */
+    int *ready;
+#ifdef _OPENMP
+    omp_lock_t *locks;
+#endif
 } targets;
 
 /* The frame being searched adapted by one gain: its display luminance (n) and SSIM reference
@@ -174,7 +182,7 @@ enum { AT_CAP, AT_FLOOR, AT_OTHER, ADAPTED_HELD };
 typedef struct scorer {
     const gp__shown *sh;
     const gp__encode_table *tab;
-    const targets *tg;
+    targets *tg;
     float *work; /* gp__ssim_between_floats */
     adapted adapted[ADAPTED_HELD];
     const float *frame; /* the frame being searched (its plane) */
@@ -235,6 +243,31 @@ row_products(const float *restrict img, const float *restrict a, size_t count, f
     return sum;
 }
 
+/* Candidate k's target made if no search has made it yet (sc->work as scratch). */
+static void
+target_ready(scorer *sc, int k)
+{
+    targets *tg = sc->tg;
+    if (__atomic_load_n(&tg->ready[k], __ATOMIC_ACQUIRE))
+        return;
+#ifdef _OPENMP
+    omp_set_lock(&tg->locks[k]);
+#endif
+    if (!tg->ready[k]) {
+        const gp__shown *sh = sc->sh;
+        const size_t n = (size_t)sh->sw * (size_t)sh->sh;
+        float *display = tg->display + (size_t)k * n;
+        tg->informative[k] = target_display(sh, sc->tab, exposure_of(tg, k), tg->key, display);
+        if (tg->informative[k])
+            gp__ssim_reference(display, sh->sw, sh->sh, sc->work,
+                               tg->ref + (size_t)k * gp__ssim_reference_floats(sh->sw, sh->sh));
+        __atomic_store_n(&tg->ready[k], 1, __ATOMIC_RELEASE);
+    }
+#ifdef _OPENMP
+    omp_unset_lock(&tg->locks[k]);
+#endif
+}
+
 /* The SSIM of frame t adapted to candidate k's target; -1 when that target is not
  * informative. */
 GP__WIDE_VECTORS static double
@@ -242,6 +275,7 @@ score(scorer *sc, int k, double key, double gain_cap)
 {
     const gp__shown *sh = sc->sh;
     const targets *tg = sc->tg;
+    target_ready(sc, k);
     if (!tg->informative[k])
         return -1;
     const size_t n = (size_t)sh->sw * (size_t)sh->sh, w = (size_t)sh->sw;
@@ -392,13 +426,18 @@ search_free(gp_ctx *ctx, gp__shown_search_state *ss)
 {
     if (!ss)
         return;
-    void *owned[] = {ss->tab,        ss->sc,       ss->memo,
-                     ss->scratch,    ss->searched, ss->tg.informative,
-                     ss->tg.display, ss->tg.ref,   ss};
+#ifdef _OPENMP
+    for (int k = 0; ss->tg.locks && k < ss->tg.count; k++)
+        omp_destroy_lock(&ss->tg.locks[k]);
+    gp__free(ctx, ss->tg.locks);
+#endif
+    void *owned[] = {
+        ss->tab,        ss->sc,     ss->memo,     ss->scratch, ss->searched, ss->tg.informative,
+        ss->tg.display, ss->tg.ref, ss->tg.ready, ss};
     gp__free_each(ctx, owned, sizeof owned / sizeof owned[0]);
 }
 
-/* The search's memory, and the candidates' targets, for the schedule and reach of fr. */
+/* The search's memory, for the candidates of the schedule and reach of fr. */
 static gp_status
 search_begin(gp__shown *sh, const gp__shown_frames *fr)
 {
@@ -423,7 +462,7 @@ search_begin(gp__shown *sh, const gp__shown_frames *fr)
         return ctx->last_status;
     sh->search = ss;
     ss->tasks = tasks;
-    ss->tg = (targets){count, first, NULL, NULL, NULL};
+    ss->tg = (targets){.count = count, .first = first, .key = fr->key};
     ss->tab = gp__alloc_array(ctx, 1, sizeof *ss->tab);
     ss->sc = gp__calloc_array(ctx, (size_t)tasks, sizeof *ss->sc);
     ss->memo = gp__alloc_array(ctx, (size_t)tasks * (size_t)count, sizeof(double));
@@ -432,9 +471,18 @@ search_begin(gp__shown *sh, const gp__shown_frames *fr)
     ss->tg.informative = gp__alloc_array(ctx, (size_t)count, sizeof(bool));
     ss->tg.display = gp__alloc_array(ctx, (size_t)count, n * sizeof(float));
     ss->tg.ref = gp__alloc_array(ctx, (size_t)count, rf * sizeof(float));
+    ss->tg.ready = gp__calloc_array(ctx, (size_t)count, sizeof(int));
     if (!ss->tab || !ss->sc || !ss->memo || !ss->scratch || !ss->searched || !ss->tg.informative ||
-        !ss->tg.display || !ss->tg.ref)
+        !ss->tg.display || !ss->tg.ref || !ss->tg.ready)
         return ctx->last_status;
+#ifdef _OPENMP
+    omp_lock_t *locks = gp__alloc_array(ctx, (size_t)count, sizeof(omp_lock_t));
+    if (!locks)
+        return ctx->last_status;
+    for (int k = 0; k < count; k++)
+        omp_init_lock(&locks[k]);
+    ss->tg.locks = locks;
+#endif
     gp__encode_table_init(ss->tab);
     for (int i = 0; i < tasks; i++) {
         float *mine = ss->scratch + (size_t)i * per_task;
@@ -443,18 +491,6 @@ search_begin(gp__shown *sh, const gp__shown_frames *fr)
             float *at = mine + wf + (size_t)j * (n + rf);
             ss->sc[i].adapted[j] = (adapted){false, 0, at, at + n};
         }
-    }
-    targets *tg = &ss->tg;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(tasks)
-    for (int k = 0; k < count; k++) {
-        int me = 0;
-#ifdef _OPENMP
-        me = omp_get_thread_num();
-#endif
-        float *display = tg->display + (size_t)k * n;
-        tg->informative[k] = target_display(sh, ss->tab, exposure_of(tg, k), fr->key, display);
-        if (tg->informative[k])
-            gp__ssim_reference(display, sh->sw, sh->sh, ss->sc[me].work, tg->ref + (size_t)k * rf);
     }
     return GP_OK;
 }
