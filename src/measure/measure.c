@@ -429,8 +429,8 @@ gp__measure_end(gp__measure *m, gp_metrics *out)
         m->pairs ? (double)m->inverted / ((double)m->pairs * (double)frames) : 0.0;
     out->exposure_span_stops = m->s[0] - m->s[frames - 1];
     gp__seen_finish(m->s, frames, m->covered, n, seen);
-    const gp__shown_frames what = {m->s,  m->key, m->gain_cap, m->exhaustive, GP__SHOWN_REACH,
-                                   true, false};
+    const gp__shown_frames what = {m->s,          m->key,          m->gain_cap,
+                                   m->exhaustive, GP__SHOWN_REACH, false};
     gp__shown *shown = m->shown;
     m->shown = NULL;
     gp_status st = gp__shown_end(shown, &what, seen);

@@ -306,7 +306,7 @@ score(scorer *sc, int k, double key, double gain_cap)
     /* SSIM is at most 1; a print that matches several candidates (a target scaled within the
      * gain cap) scores them 1 give or take the float rounding of its variances, up to 1 + 5e-7
      * measured, which would pick among them by rounding. At 1 they tie, and the search keeps
-     * the first, the darkest: the one that needs the least gain. */
+     * the first of them it meets. */
     return ssim < 1 ? ssim : 1;
 }
 
@@ -319,13 +319,16 @@ candidate(scorer *sc, double *memo, int k, int t, const gp__shown_frames *fr)
     return memo[k];
 }
 
-/* The best candidate of frame t: every one, or those GP__SHOWN_COARSE apart and then every
- * candidate between the coarse neighbours of the best two peaks of those (coarse candidates at
- * least as good as their coarse neighbours). An SSIM over the exposures can have two peaks
- * 1/4 stop apart with a dip between (halving steps about the best coarse candidate, 1 stop
- * apart, missed the whole grid's answer on sunrise's print, and about a 1/2 stop grid on
- * city's), or two peaks 2 stops apart whose coarse samples all lean to one (the best two coarse
- * values, both beside the lower peak, missed the higher one in a frame of studio's print). */
+/* The best candidate of frame t: every one, or those GP__SHOWN_COARSE apart and then, about
+ * each of the best two peaks of those (coarse candidates at least as good as their coarse
+ * neighbours), halving steps. An SSIM over the exposures can have two peaks 1/4 stop apart
+ * with a dip between (halving steps about the best coarse candidate only, 1 stop apart, missed
+ * the whole grid's answer on sunrise's print, and about a 1/2 stop grid on city's), or two
+ * peaks 2 stops apart whose coarse samples all lean to one (the best two coarse values, both
+ * beside the lower peak, missed the higher one in a frame of studio's print). This search
+ * finds the whole grid's answer in every frame of the eight test photographs
+ * (gp.seen.shown_search_matches_whole_grid), as did scoring every candidate between the
+ * peaks' coarse neighbours, which took a quarter longer on courtyard's print (bench/RESULTS.md). */
 static int
 search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
 {
@@ -364,24 +367,16 @@ search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
         return -1;
     int best = top[0];
     for (int i = 0; i < 2 && top[i] >= 0; i++) {
-        if (fr->halving) {
-            /* about the peak by halving steps: the sweep's, not the measure's (above) */
-            int at = top[i];
-            for (int half = coarse / 2; half >= 1; half /= 2) {
-                int here = at;
-                for (int k = at - half; k <= at + half; k += 2 * half)
-                    if (k >= 0 && k < count && candidate(sc, memo, k, t, fr) > memo[here])
-                        here = k;
-                at = here;
-            }
-            if (memo[at] > memo[best])
-                best = at;
-            continue;
+        int at = top[i];
+        for (int half = coarse / 2; half >= 1; half /= 2) {
+            int here = at;
+            for (int k = at - half; k <= at + half; k += 2 * half)
+                if (k >= 0 && k < count && candidate(sc, memo, k, t, fr) > memo[here])
+                    here = k;
+            at = here;
         }
-        /* every candidate between a peak's coarse neighbours */
-        for (int k = top[i] - coarse + 1; k < top[i] + coarse; k++)
-            if (k >= 0 && k < count && candidate(sc, memo, k, t, fr) > memo[best])
-                best = k;
+        if (memo[at] > memo[best])
+            best = at;
     }
     return best;
 }

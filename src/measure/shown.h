@@ -43,8 +43,6 @@ typedef struct gp__shown_frames {
     bool exhaustive;        /* every candidate of the grid, not the coarse-to-fine search */
     double reach;           /* the candidates: the schedule's range widened by this each way
                                (the measure's is GP__SHOWN_REACH) */
-    bool halving;           /* about each peak by halving steps, not every candidate near it
-                               (the sweep's, frames_moved.c) */
     bool searched_only;     /* at the end, the frames not searched by gp__shown_search keep
                                their own exposure and SSIM 0 (frames_shown and the other counts
                                then mean nothing), instead of being searched */

@@ -235,7 +235,7 @@ sweep_shown(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table,
     const int frames = swept->frames, chunk = frames_at_once(swept);
     const size_t used = sg->colors.count;
     double gain_cap[GP_MAX_FRAMES] = {0};
-    const gp__shown_frames what = {swept_exposures, key, gain_cap, false, SWEEP_REACH, true, true};
+    const gp__shown_frames what = {swept_exposures, key, gain_cap, false, SWEEP_REACH, true};
     const double sign = swept_exposures[0] >= swept_exposures[frames - 1] ? 1 : -1;
     gp__shown *sh = NULL;
     float *real = gp__alloc_array(ctx, used ? used : 1, 3 * (size_t)chunk * sizeof(float));
