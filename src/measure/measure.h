@@ -7,6 +7,7 @@
 
 #include "internal.h"
 #include "image/colors.h"
+#include "measure/shown.h"
 
 /* Two HDR luminances are in a definite order when they differ by more than this fraction of
  * the larger (docs/design.md, "Measures"): the inversion rate (measure.c) counts
@@ -22,9 +23,11 @@ typedef struct gp__measure_setup {
     int frames;
     double key;
     const double *exposures;
-    const gp__colors *colors; /* h, weight per group */
-    const float *real;        /* count * 3 frames: each group's printed appearance */
-    bool shown_exhaustive;    /* the shown exposures over every candidate (tests) */
+    const gp__colors *colors;         /* h, weight per group */
+    const float *real;                /* count * 3 frames: each group's printed appearance */
+    bool shown_exhaustive;            /* the shown exposures over every candidate (tests) */
+    gp__shown_targets *shown_targets; /* the candidates' targets to take where they serve
+                                         (gp__shown_use_targets), or NULL; borrowed */
 } gp__measure_setup;
 
 gp_status gp__measure_begin(gp_ctx *ctx, const gp__measure_setup *setup, gp__measure **out);

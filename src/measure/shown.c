@@ -13,6 +13,7 @@
 #include "measure/shown.h"
 #include "measure/display_encode.h"
 #include "measure/ssim.h"
+#include "image/block_means.h"
 
 #include <math.h>
 #ifdef _OPENMP
@@ -29,10 +30,12 @@ struct gp__shown {
     int frames;
     const float *real;
     int32_t y_next;
-    float *acc;   /* sw * (3 + 3 frames): the block row being summed, image then frames */
-    float *small; /* (1 + frames) planes of sw * sh * 3: the blocks' means, the image's plane
-                     and then each frame's, so a candidate or a frame is one run of memory */
+    double *image; /* sw * sh * 3: the image's blocks' sums (block_means.c, as pass 1's) */
+    float *acc;    /* sw * 3 frames: the frames' sums over the block row being summed */
+    float *small;  /* (1 + frames) planes of sw * sh * 3: the blocks' means, the image's plane
+                      and then each frame's, so a candidate or a frame is one run of memory */
     gp__shown_search_state *search; /* from the first frame searched */
+    gp__shown_targets *shared;      /* given, borrowed (gp__shown_use_targets) */
 };
 
 static void search_free(gp_ctx *ctx, gp__shown_search_state *ss);
@@ -43,6 +46,7 @@ gp__shown_abort(gp__shown *sh)
     if (!sh)
         return;
     search_free(sh->ctx, sh->search);
+    gp__free(sh->ctx, sh->image);
     gp__free(sh->ctx, sh->acc);
     gp__free(sh->ctx, sh->small);
     gp__free(sh->ctx, sh);
@@ -71,10 +75,11 @@ gp__shown_begin(gp_ctx *ctx, int32_t width, int32_t height, int frames, const fl
     sh->factor = gp__shown_factor(width, height);
     sh->sw = (width + sh->factor - 1) / sh->factor;
     sh->sh = (height + sh->factor - 1) / sh->factor;
-    const size_t per = 3 + 3 * (size_t)frames;
-    sh->acc = gp__calloc_array(ctx, (size_t)sh->sw, per * sizeof(float));
-    sh->small = gp__alloc_array(ctx, (size_t)sh->sw * (size_t)sh->sh, per * sizeof(float));
-    if (!sh->acc || !sh->small) {
+    const size_t blocks = (size_t)sh->sw * (size_t)sh->sh;
+    sh->image = gp__calloc_array(ctx, blocks, 3 * sizeof(double));
+    sh->acc = gp__calloc_array(ctx, (size_t)sh->sw, 3 * (size_t)frames * sizeof(float));
+    sh->small = gp__alloc_array(ctx, blocks, 3 * (1 + (size_t)frames) * sizeof(float));
+    if (!sh->image || !sh->acc || !sh->small) {
         gp__shown_abort(sh);
         return ctx->last_status;
     }
@@ -82,11 +87,11 @@ gp__shown_begin(gp_ctx *ctx, int32_t width, int32_t height, int frames, const fl
     return GP_OK;
 }
 
-/* Block (bx, by) complete: its means into the small copy, its sums cleared. */
+/* Block (bx, by) complete: its frames' means into the small copy, its sums cleared. */
 static void
 flush_block(gp__shown *sh, int32_t by, int32_t bx)
 {
-    const size_t per = 3 + 3 * (size_t)sh->frames;
+    const size_t per = 3 * (size_t)sh->frames;
     const int32_t rows_in =
         sh->height - by * sh->factor < sh->factor ? sh->height - by * sh->factor : sh->factor;
     const int32_t cols_in =
@@ -96,7 +101,7 @@ flush_block(gp__shown *sh, int32_t by, int32_t bx)
     const size_t n = (size_t)sh->sw * (size_t)sh->sh;
     float *s = sh->small + ((size_t)by * (size_t)sh->sw + (size_t)bx) * 3;
     for (size_t i = 0; i < per; i++) {
-        s[(i / 3) * 3 * n + i % 3] = a[i] * inv;
+        s[(1 + i / 3) * 3 * n + i % 3] = a[i] * inv;
         a[i] = 0;
     }
 }
@@ -111,32 +116,36 @@ plane(const gp__shown *sh, int p)
 void
 gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_t *ids)
 {
-    const size_t per = 3 + 3 * (size_t)sh->frames, dims = 3 * (size_t)sh->frames;
+    const size_t dims = 3 * (size_t)sh->frames;
     const int32_t f = sh->factor, width = sh->width, y0 = sh->y_next;
-    /* each block its own sums, added in row and then column order, its means written when its
-     * block row is complete: the same on any number of threads */
+    for (int32_t r = 0; r < rows; r++)
+        gp__block_sums_add_row(rgb + (size_t)r * (size_t)width * 3, width, f,
+                               sh->image + (size_t)((y0 + r) / f) * (size_t)sh->sw * 3);
+        /* each block its own sums, added in row and then column order, its means written when its
+         * block row is complete: the same on any number of threads */
 #pragma omp parallel for schedule(static) num_threads(gp__threads(sh->ctx))
     for (int32_t bx = 0; bx < sh->sw; bx++) {
-        float *a = sh->acc + (size_t)bx * per;
+        float *a = sh->acc + (size_t)bx * dims;
         const int32_t x0 = bx * f, x1 = (bx + 1) * f < width ? (bx + 1) * f : width;
         for (int32_t r = 0; r < rows; r++) {
             const int32_t y = y0 + r;
-            const float *row = rgb + (size_t)r * (size_t)width * 3;
             const uint32_t *row_ids = ids + (size_t)r * (size_t)width;
             for (int32_t x = x0; x < x1; x++) {
-                const float *p = row + (size_t)x * 3;
                 const float *q = sh->real + (size_t)row_ids[x] * dims;
-                a[0] += p[0];
-                a[1] += p[1];
-                a[2] += p[2];
                 for (size_t i = 0; i < dims; i++)
-                    a[3 + i] += q[i];
+                    a[i] += q[i];
             }
             if ((y + 1) % f == 0 || y + 1 == sh->height)
                 flush_block(sh, y / f, bx);
         }
     }
     sh->y_next += rows;
+    if (sh->y_next == sh->height) {
+        const size_t blocks = (size_t)sh->sw * (size_t)sh->sh;
+        gp__block_sums_to_means(sh->image, width, sh->height, f);
+        for (size_t i = 0; i < 3 * blocks; i++)
+            sh->small[i] = (float)sh->image[i];
+    }
 }
 
 float *
@@ -147,22 +156,27 @@ gp__shown_copies(gp__shown *sh)
 }
 
 /* The candidates' targets, the same for every frame: each one's display luminance and its
- * SSIM reference (filtered mean and mean square), once. */
-typedef struct targets {
+ * SSIM reference (filtered mean and mean square), made once, from the image's small copy. */
+struct gp__shown_targets {
+    gp_ctx *ctx;
     int count;
     double first; /* candidate k is first + k GP__SHOWN_STEP stops */
     double key;
+    int32_t sw, sh;
+    float *image; /* sw * sh * 3: the image's small copy they are of */
+    gp__encode_table *tab;
     bool *informative;
     float *display; /* count * n */
     float *ref;     /* count * gp__ssim_reference_floats */
     /* made when a search first asks for one (the search asks for about three in four of the
-     * measure's candidates: courtyard 119 of 162): ready[k] once candidate k's are, written
+     * measure's candidates: courtyard 101 of 162): ready[k] once candidate k's are, written
      * under its lock */
     int *ready;
 #ifdef _OPENMP
     omp_lock_t *locks;
 #endif
-} targets;
+};
+typedef gp__shown_targets targets;
 
 /* The frame being searched adapted by one gain: its display luminance (n) and SSIM reference
  * (gp__ssim_reference_floats). Nearly every candidate's gain is the frame's cap or its floor
@@ -183,6 +197,7 @@ typedef struct scorer {
     const gp__shown *sh;
     const gp__encode_table *tab;
     targets *tg;
+    int offset;  /* the search's candidate k is tg's k + offset */
     float *work; /* gp__ssim_between_floats */
     adapted adapted[ADAPTED_HELD];
     const float *frame; /* the frame being searched (its plane) */
@@ -196,15 +211,16 @@ exposure_of(const targets *tg, int k)
 }
 
 /* Candidate k's target (the image at its exposure, clipped at white) into display luminances;
- * whether it is informative (enough of its pixels neither black nor white). */
-static bool
-target_display(const gp__shown *sh, const gp__encode_table *tab, double e, double key,
-               float *display)
+ * whether it is informative (enough of its pixels neither black nor white). The pixels in the
+ * middle counted in an integer: a double's count made each addition wait for the one before. */
+GP__WIDE_VECTORS static bool
+target_display(const targets *tg, double e, float *restrict display)
 {
-    const size_t n = (size_t)sh->sw * (size_t)sh->sh;
-    const float u = (float)(exp2(e) / key);
-    const float *img = plane(sh, 0);
-    double middle = 0;
+    const size_t n = (size_t)tg->sw * (size_t)tg->sh;
+    const float u = (float)(exp2(e) / tg->key);
+    const gp__encode_table *tab = tg->tab;
+    const float *restrict img = tg->image;
+    uint32_t middle = 0;
     for (size_t i = 0; i < n; i++) {
         const float *p = img + i * 3;
         float y[3];
@@ -212,10 +228,11 @@ target_display(const gp__shown *sh, const gp__encode_table *tab, double e, doubl
             float v = u * p[c];
             y[c] = v < 1.0f ? v : 1.0f;
         }
-        display[i] = gp__display_luminance(tab, y);
-        middle += display[i] > GP__INFORMATIVE_DARK && display[i] < GP__INFORMATIVE_LIGHT;
+        const float d = gp__display_luminance(tab, y);
+        display[i] = d;
+        middle += d > GP__INFORMATIVE_DARK && d < GP__INFORMATIVE_LIGHT;
     }
-    return middle >= GP__INFORMATIVE_SHARE * (double)n;
+    return (double)middle >= GP__INFORMATIVE_SHARE * (double)n;
 }
 
 /* The sum over a row of a frame's values a times its target's, the image's values img at scale
@@ -243,24 +260,22 @@ row_products(const float *restrict img, const float *restrict a, size_t count, f
     return sum;
 }
 
-/* Candidate k's target made if no search has made it yet (sc->work as scratch). */
+/* Target k of tg made if no search has made it yet (work: gp__ssim_between_floats). */
 static void
-target_ready(scorer *sc, int k)
+target_ready(targets *tg, int k, float *work)
 {
-    targets *tg = sc->tg;
     if (__atomic_load_n(&tg->ready[k], __ATOMIC_ACQUIRE))
         return;
 #ifdef _OPENMP
     omp_set_lock(&tg->locks[k]);
 #endif
     if (!tg->ready[k]) {
-        const gp__shown *sh = sc->sh;
-        const size_t n = (size_t)sh->sw * (size_t)sh->sh;
+        const size_t n = (size_t)tg->sw * (size_t)tg->sh;
         float *display = tg->display + (size_t)k * n;
-        tg->informative[k] = target_display(sh, sc->tab, exposure_of(tg, k), tg->key, display);
+        tg->informative[k] = target_display(tg, exposure_of(tg, k), display);
         if (tg->informative[k])
-            gp__ssim_reference(display, sh->sw, sh->sh, sc->work,
-                               tg->ref + (size_t)k * gp__ssim_reference_floats(sh->sw, sh->sh));
+            gp__ssim_reference(display, tg->sw, tg->sh, work,
+                               tg->ref + (size_t)k * gp__ssim_reference_floats(tg->sw, tg->sh));
         __atomic_store_n(&tg->ready[k], 1, __ATOMIC_RELEASE);
     }
 #ifdef _OPENMP
@@ -274,8 +289,9 @@ GP__WIDE_VECTORS static double
 score(scorer *sc, int k, double key, double gain_cap)
 {
     const gp__shown *sh = sc->sh;
-    const targets *tg = sc->tg;
-    target_ready(sc, k);
+    targets *tg = sc->tg;
+    k += sc->offset;
+    target_ready(tg, k, sc->work);
     if (!tg->informative[k])
         return -1;
     const size_t n = (size_t)sh->sw * (size_t)sh->sh, w = (size_t)sh->sw;
@@ -405,9 +421,88 @@ shown_summary(const double *exposures, int frames, gp_seen *out)
     out->shown_distinct = distinct;
 }
 
+void
+gp__shown_targets_destroy(gp__shown_targets *tg)
+{
+    if (!tg)
+        return;
+#ifdef _OPENMP
+    for (int k = 0; tg->locks && k < tg->count; k++)
+        omp_destroy_lock(&tg->locks[k]);
+    gp__free(tg->ctx, tg->locks);
+#endif
+    void *owned[] = {tg->image, tg->tab, tg->informative, tg->display, tg->ref, tg->ready, tg};
+    gp__free_each(tg->ctx, owned, sizeof owned / sizeof owned[0]);
+}
+
+/* The first candidate and the number of them for the schedule `exposures` widened by reach. */
+static void
+grid_of(const double *exposures, int frames, double reach, double *first, int *count)
+{
+    double lo = exposures[0], hi = exposures[0];
+    for (int t = 1; t < frames; t++) {
+        lo = exposures[t] < lo ? exposures[t] : lo;
+        hi = exposures[t] > hi ? exposures[t] : hi;
+    }
+    *first = floor((lo - reach) / GP__SHOWN_STEP) * GP__SHOWN_STEP;
+    *count = (int)ceil((hi + reach - *first) / GP__SHOWN_STEP) + 1;
+}
+
+gp_status
+gp__shown_targets_create(gp__shown *sh, const double *exposures, int frames, double reach,
+                         double key, gp__shown_targets **out)
+{
+    gp_ctx *ctx = sh->ctx;
+    *out = NULL;
+    if (sh->y_next != sh->height || frames < 1)
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp__shown_targets_create: no image yet");
+    gp__shown_targets *tg = gp__calloc_array(ctx, 1, sizeof *tg);
+    if (!tg)
+        return ctx->last_status;
+    tg->ctx = ctx;
+    tg->key = key;
+    tg->sw = sh->sw;
+    tg->sh = sh->sh;
+    grid_of(exposures, frames, reach, &tg->first, &tg->count);
+    const size_t n = (size_t)sh->sw * (size_t)sh->sh, count = (size_t)tg->count;
+    tg->image = gp__alloc_array(ctx, n, 3 * sizeof(float));
+    tg->tab = gp__alloc_array(ctx, 1, sizeof *tg->tab);
+    tg->informative = gp__alloc_array(ctx, count, sizeof(bool));
+    tg->display = gp__alloc_array(ctx, count, n * sizeof(float));
+    tg->ref =
+        gp__alloc_array(ctx, count, gp__ssim_reference_floats(sh->sw, sh->sh) * sizeof(float));
+    tg->ready = gp__calloc_array(ctx, count, sizeof(int));
+#ifdef _OPENMP
+    omp_lock_t *locks = gp__alloc_array(ctx, count, sizeof(omp_lock_t));
+    for (size_t k = 0; locks && k < count; k++)
+        omp_init_lock(&locks[k]);
+    tg->locks = locks;
+    const bool locked = locks != NULL;
+#else
+    const bool locked = true;
+#endif
+    if (!tg->image || !tg->tab || !tg->informative || !tg->display || !tg->ref || !tg->ready ||
+        !locked) {
+        gp__shown_targets_destroy(tg);
+        return ctx->last_status;
+    }
+    memcpy(tg->image, plane(sh, 0), n * 3 * sizeof(float));
+    gp__encode_table_init(tg->tab);
+    *out = tg;
+    return GP_OK;
+}
+
+void
+gp__shown_use_targets(gp__shown *sh, gp__shown_targets *given)
+{
+    sh->shared = given;
+}
+
 /* The search's working memory, made at its first frame. */
 struct gp__shown_search_state {
-    targets tg;
+    targets *tg;
+    bool own;          /* tg made for this search, not given (gp__shown_use_targets) */
+    int count, offset; /* the search's candidates: tg's [offset, offset + count) */
     int tasks;
     gp__encode_table *tab;
     scorer *sc;
@@ -421,18 +516,30 @@ search_free(gp_ctx *ctx, gp__shown_search_state *ss)
 {
     if (!ss)
         return;
-#ifdef _OPENMP
-    for (int k = 0; ss->tg.locks && k < ss->tg.count; k++)
-        omp_destroy_lock(&ss->tg.locks[k]);
-    gp__free(ctx, ss->tg.locks);
-#endif
-    void *owned[] = {
-        ss->tab,        ss->sc,     ss->memo,     ss->scratch, ss->searched, ss->tg.informative,
-        ss->tg.display, ss->tg.ref, ss->tg.ready, ss};
+    if (ss->own)
+        gp__shown_targets_destroy(ss->tg);
+    void *owned[] = {ss->tab, ss->sc, ss->memo, ss->scratch, ss->searched, ss};
     gp__free_each(ctx, owned, sizeof owned / sizeof owned[0]);
 }
 
-/* The search's memory, for the candidates of the schedule and reach of fr. */
+/* Whether the given targets serve a search of sh for candidates [first, first + count) at key:
+ * of the same image to the bit, with those candidates among theirs (*offset: where). */
+static bool
+targets_serve(const gp__shown *sh, const targets *tg, double first, int count, double key,
+              int *offset)
+{
+    if (!tg || tg->sw != sh->sw || tg->sh != sh->sh || tg->key != key)
+        return false;
+    const double steps = (first - tg->first) / GP__SHOWN_STEP;
+    *offset = (int)lround(steps);
+    if ((double)*offset != steps || *offset < 0 || *offset + count > tg->count)
+        return false;
+    const size_t n = (size_t)sh->sw * (size_t)sh->sh;
+    return memcmp(tg->image, plane(sh, 0), n * 3 * sizeof(float)) == 0;
+}
+
+/* The search's memory, and its candidates' targets (given or its own), for the schedule and
+ * reach of fr. */
 static gp_status
 search_begin(gp__shown *sh, const gp__shown_frames *fr)
 {
@@ -440,13 +547,9 @@ search_begin(gp__shown *sh, const gp__shown_frames *fr)
     const int frames = sh->frames;
     if (sh->y_next != sh->height)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp__shown_search: rows missing");
-    double lo = fr->exposures[0], hi = fr->exposures[0];
-    for (int t = 1; t < frames; t++) {
-        lo = fr->exposures[t] < lo ? fr->exposures[t] : lo;
-        hi = fr->exposures[t] > hi ? fr->exposures[t] : hi;
-    }
-    const double first = floor((lo - fr->reach) / GP__SHOWN_STEP) * GP__SHOWN_STEP;
-    const int count = (int)ceil((hi + fr->reach - first) / GP__SHOWN_STEP) + 1;
+    double first;
+    int count;
+    grid_of(fr->exposures, frames, fr->reach, &first, &count);
     const int tasks = gp__threads(ctx) < frames ? gp__threads(ctx) : frames;
     const size_t n = (size_t)sh->sw * (size_t)sh->sh;
     const size_t rf = gp__ssim_reference_floats(sh->sw, sh->sh);
@@ -457,31 +560,29 @@ search_begin(gp__shown *sh, const gp__shown_frames *fr)
         return ctx->last_status;
     sh->search = ss;
     ss->tasks = tasks;
-    ss->tg = (targets){.count = count, .first = first, .key = fr->key};
+    ss->count = count;
+    if (targets_serve(sh, sh->shared, first, count, fr->key, &ss->offset)) {
+        ss->tg = sh->shared;
+    } else {
+        ss->own = true;
+        ss->offset = 0;
+        gp_status st =
+            gp__shown_targets_create(sh, fr->exposures, frames, fr->reach, fr->key, &ss->tg);
+        if (st != GP_OK)
+            return st;
+    }
     ss->tab = gp__alloc_array(ctx, 1, sizeof *ss->tab);
     ss->sc = gp__calloc_array(ctx, (size_t)tasks, sizeof *ss->sc);
     ss->memo = gp__alloc_array(ctx, (size_t)tasks * (size_t)count, sizeof(double));
     ss->scratch = gp__alloc_array(ctx, (size_t)tasks, per_task * sizeof(float));
     ss->searched = gp__calloc_array(ctx, (size_t)frames, sizeof(bool));
-    ss->tg.informative = gp__alloc_array(ctx, (size_t)count, sizeof(bool));
-    ss->tg.display = gp__alloc_array(ctx, (size_t)count, n * sizeof(float));
-    ss->tg.ref = gp__alloc_array(ctx, (size_t)count, rf * sizeof(float));
-    ss->tg.ready = gp__calloc_array(ctx, (size_t)count, sizeof(int));
-    if (!ss->tab || !ss->sc || !ss->memo || !ss->scratch || !ss->searched || !ss->tg.informative ||
-        !ss->tg.display || !ss->tg.ref || !ss->tg.ready)
+    if (!ss->tab || !ss->sc || !ss->memo || !ss->scratch || !ss->searched)
         return ctx->last_status;
-#ifdef _OPENMP
-    omp_lock_t *locks = gp__alloc_array(ctx, (size_t)count, sizeof(omp_lock_t));
-    if (!locks)
-        return ctx->last_status;
-    for (int k = 0; k < count; k++)
-        omp_init_lock(&locks[k]);
-    ss->tg.locks = locks;
-#endif
     gp__encode_table_init(ss->tab);
     for (int i = 0; i < tasks; i++) {
         float *mine = ss->scratch + (size_t)i * per_task;
-        ss->sc[i] = (scorer){.sh = sh, .tab = ss->tab, .tg = &ss->tg, .work = mine};
+        ss->sc[i] =
+            (scorer){.sh = sh, .tab = ss->tab, .tg = ss->tg, .offset = ss->offset, .work = mine};
         for (int j = 0; j < ADAPTED_HELD; j++) {
             float *at = mine + wf + (size_t)j * (n + rf);
             ss->sc[i].adapted[j] = (adapted){false, 0, at, at + n};
@@ -500,7 +601,7 @@ gp__shown_search(gp__shown *sh, const gp__shown_frames *fr, int t0, int t1, gp_s
     if (st != GP_OK)
         return st;
     gp__shown_search_state *ss = sh->search;
-    const int count = ss->tg.count;
+    const int count = ss->count;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(ss->tasks)
     for (int t = t0; t < t1; t++) {
         int me = 0;
@@ -509,7 +610,8 @@ gp__shown_search(gp__shown *sh, const gp__shown_frames *fr, int t0, int t1, gp_s
 #endif
         double *mine = ss->memo + (size_t)me * (size_t)count;
         int best = search(&ss->sc[me], mine, count, t, fr);
-        out->shown_exposure_per_frame[t] = best < 0 ? fr->exposures[t] : exposure_of(&ss->tg, best);
+        out->shown_exposure_per_frame[t] =
+            best < 0 ? fr->exposures[t] : exposure_of(ss->tg, best + ss->offset);
         out->shown_ssim_per_frame[t] = best < 0 ? 0 : mine[best];
         ss->searched[t] = true;
     }

@@ -48,6 +48,19 @@ typedef struct gp__shown_frames {
                                then mean nothing), instead of being searched */
 } gp__shown_frames;
 
+/* The candidates' targets a search makes as it asks for them, which can serve more than one
+ * search: made for the schedule `exposures` (frames) widened by `reach`, from sh's image copy
+ * (after its last row, or once the caller filled it) at `key`. */
+typedef struct gp__shown_targets gp__shown_targets;
+gp_status gp__shown_targets_create(gp__shown *sh, const double *exposures, int frames, double reach,
+                                   double key, gp__shown_targets **out);
+void gp__shown_targets_destroy(gp__shown_targets *targets);
+/* sh's search takes its candidates' targets from `targets` (borrowed until gp__shown_end or
+ * gp__shown_abort) where those are of the same image copy to the bit, at the same key, and have
+ * every candidate of its grid; else it makes its own. The sweep's targets serve the measure of
+ * pass 2 so (frames_moved.c): both copies of the image are pass 1's block means. */
+void gp__shown_use_targets(gp__shown *sh, gp__shown_targets *given);
+
 /* After the last row, frames [t0, t1): shown_exposure_per_frame and shown_ssim_per_frame (a
  * frame with no informative candidate: its own exposure and SSIM 0). The candidates' targets
  * are made at the first call, for `frames`' schedule and reach: every call and gp__shown_end

@@ -226,12 +226,15 @@ gp__inks_seen(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table,
  * frames only): their small copies, informative flags, gains (seen) and gain caps, then what
  * each shows, in order until a frame shows the schedule's last exposure or past it (in the way
  * the schedule runs): past that the sweep decides no frame's place, and the frames after are
- * neither made nor searched. */
+ * neither made nor searched. The candidates' targets are made for the measure of the schedule
+ * `exposures` (its frames `frames_of`), a wider grid than the sweep's, into *targets. */
 static gp_status
 sweep_shown(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table,
-            const gp_viewing_config *swept, const double *swept_exposures, double key, double last,
-            const uint8_t *q, const gp__samples *samples, const sampled_groups *sg, gp_seen *seen)
+            const gp_viewing_config *swept, const double *swept_exposures, double key,
+            const double *exposures, int frames_of, const uint8_t *q, const gp__samples *samples,
+            const sampled_groups *sg, gp_seen *seen, gp__shown_targets **targets)
 {
+    const double last = exposures[frames_of - 1];
     const int frames = swept->frames, chunk = frames_at_once(swept);
     const size_t used = sg->colors.count;
     double gain_cap[GP_MAX_FRAMES] = {0};
@@ -262,6 +265,12 @@ sweep_shown(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table,
             seen->gain_stops_per_frame[f0 + t] = part->gain_stops_per_frame[t];
         }
         fill_copies(ctx, samples, sg, real, f0, n, copies);
+        if (!*targets) {
+            st = gp__shown_targets_create(sh, exposures, frames_of, GP__SHOWN_REACH, key, targets);
+            if (st != GP_OK)
+                break;
+            gp__shown_use_targets(sh, *targets);
+        }
         st = gp__shown_search(sh, &what, f0, f0 + n, seen);
         for (int t = f0; st == GP_OK && t < f0 + n; t++)
             passed = passed || (seen->shown_ssim_per_frame[t] > 0 &&
@@ -297,8 +306,9 @@ gp_status
 gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table,
                        const gp_viewing *viewing, const double *exposures, double key,
                        const gp__colors *colors, const uint8_t *q, const gp__samples *samples,
-                       gp_viewing_config *moved)
+                       gp_viewing_config *moved, gp__shown_targets **targets)
 {
+    *targets = NULL;
     gp_viewing_config swept;
     double swept_exposures[GP_MAX_FRAMES], reach[2];
     sampled_groups sg;
@@ -310,8 +320,8 @@ gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table
     if (st == GP_OK)
         st = sampled_groups_of(ctx, samples, colors, &sg);
     if (st == GP_OK)
-        st = sweep_shown(ctx, gamut, table, &swept, swept_exposures, key,
-                         exposures[gp_viewing_frames(viewing) - 1], q, samples, &sg, seen);
+        st = sweep_shown(ctx, gamut, table, &swept, swept_exposures, key, exposures,
+                         gp_viewing_frames(viewing), q, samples, &sg, seen, targets);
     *moved = *gp_viewing_get_config(viewing);
     /* a print that shows no exposure anywhere (a black image: no target is informative) keeps
      * the placed frames */

@@ -10,6 +10,7 @@
 #include "image/colors.h"
 #include "optimize/model.h"
 #include "passes/gather.h"
+#include "measure/shown.h"
 
 /* The samples pass 1 keeps for the sweep: at most this many pixels per side of each block of
  * the shown measure's small copies, so every pixel on images up to 1024 pixels on their
@@ -33,11 +34,14 @@ void gp__inks_table_free(gp_ctx *ctx, gp__inks_table *table);
  * bytes per colour of `colors`, key `key`) shows each frame's exposure, measured on `samples`
  * through gp_viewing_sweep_config's sweep, into `moved` (gp_viewing_where_shown;
  * frames_where_shown set). A print that shows no exposure anywhere gets its viewing's frames
- * (frames_where_shown 0). `table`: for the inks q. */
+ * (frames_where_shown 0). `table`: for the inks q. *targets gets the candidates' targets the
+ * sweep made, for the shown measure of `exposures` (GP__SHOWN_REACH), to give pass 2's
+ * measure (gp__measure_setup.shown_targets; the caller destroys them), or NULL. */
 gp_status gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table,
                                  const gp_viewing *viewing, const double *exposures, double key,
                                  const gp__colors *colors, const uint8_t *q,
-                                 const gp__samples *samples, gp_viewing_config *moved);
+                                 const gp__samples *samples, gp_viewing_config *moved,
+                                 gp__shown_targets **targets);
 
 /* The appearance in every frame of the listed viewing `config` of the 8-bit inks q[c], c <
  * count (those `table` is for), into real (count * 3 frames floats). */

@@ -12,6 +12,7 @@
 #include "passes/pairs.h"
 #include "measure/measure.h"
 #include "measure/shown.h"
+#include "image/block_means.h"
 #include "image/image_stats.h"
 #include "image/image.h"
 
@@ -77,41 +78,19 @@ static void
 samples_row(gp__samples *s, int32_t width, int32_t y, const float *rgb, const uint32_t *ids)
 {
     const int32_t f = s->factor, by = y / f, dy = y % f - s->step / 2;
-    const bool sampled = dy >= 0 && dy % s->step == 0;
-    double *sum = s->image + (size_t)by * (size_t)s->bw * 3;
+    gp__block_sums_add_row(rgb, width, f, s->image + (size_t)by * (size_t)s->bw * 3);
+    if (dy < 0 || dy % s->step != 0)
+        return;
     const size_t across = (size_t)s->bw * (size_t)s->per;
-    uint32_t *row =
-        sampled ? s->ids + ((size_t)by * (size_t)s->per + (size_t)(dy / s->step)) * across : NULL;
+    uint32_t *row = s->ids + ((size_t)by * (size_t)s->per + (size_t)(dy / s->step)) * across;
     for (int32_t bx = 0; bx < s->bw; bx++) {
         const int32_t x0 = bx * f, x1 = x0 + f < width ? x0 + f : width;
-        double a[3] = {0, 0, 0};
-        for (int32_t x = x0; x < x1; x++)
-            for (int c = 0; c < 3; c++)
-                a[c] += rgb[(size_t)x * 3 + (size_t)c];
-        for (int c = 0; c < 3; c++)
-            sum[(size_t)bx * 3 + (size_t)c] += a[c];
-        for (int32_t k = 0; row && k < s->per; k++) {
+        for (int32_t k = 0; k < s->per; k++) {
             const int32_t x = x0 + k * s->step + s->step / 2;
             if (x < x1)
                 row[(size_t)bx * (size_t)s->per + (size_t)k] = ids[x];
         }
     }
-}
-
-/* The blocks' sums into means. */
-static void
-samples_finish(gp__samples *s, int32_t width, int32_t height)
-{
-    for (int32_t by = 0; by < s->bh; by++)
-        for (int32_t bx = 0; bx < s->bw; bx++) {
-            const int32_t rows =
-                height - by * s->factor < s->factor ? height - by * s->factor : s->factor;
-            const int32_t cols =
-                width - bx * s->factor < s->factor ? width - bx * s->factor : s->factor;
-            double *sum = s->image + ((size_t)by * (size_t)s->bw + (size_t)bx) * 3;
-            for (int c = 0; c < 3; c++)
-                sum[c] /= (double)rows * (double)cols;
-        }
 }
 
 /* The buffers of one strip. */
@@ -232,6 +211,6 @@ gp__gather(gp_ctx *ctx, const gp__row_source *rows, const gp__ink_source *inks, 
     }
     gp__stats_finish(&acc, &out->stats);
     if (samples_per > 0)
-        samples_finish(&out->samples, width, height);
+        gp__block_sums_to_means(out->samples.image, width, height, out->samples.factor);
     return GP_OK;
 }
