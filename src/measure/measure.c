@@ -175,7 +175,7 @@ gp__measure_begin(gp_ctx *ctx, const gp__measure_setup *setup, gp__measure **out
     gp_status st = gp__seen_adapt(ctx, setup->colors, setup->real, frames, setup->exposures,
                                   setup->key, &m->tab, &m->seen, m->gain_cap);
     if (st == GP_OK)
-        st = gp__shown_begin(ctx, width, height, frames, setup->real, &m->shown);
+        st = gp__shown_begin(ctx, width, height, frames, frames, setup->real, &m->shown);
     if (st == GP_OK)
         gp__shown_use_targets(m->shown, setup->shown_targets);
     if (st != GP_OK) {

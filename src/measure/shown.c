@@ -27,7 +27,7 @@ typedef struct gp__shown_search_state gp__shown_search_state;
 struct gp__shown {
     gp_ctx *ctx;
     int32_t width, height, factor, sw, sh;
-    int frames;
+    int frames, held;
     const float *real;
     int32_t y_next;
     double *image; /* sw * sh * 3: the image's blocks' sums (block_means.c, as pass 1's) */
@@ -60,10 +60,13 @@ gp__shown_factor(int32_t width, int32_t height)
 }
 
 gp_status
-gp__shown_begin(gp_ctx *ctx, int32_t width, int32_t height, int frames, const float *real,
+gp__shown_begin(gp_ctx *ctx, int32_t width, int32_t height, int frames, int held, const float *real,
                 gp__shown **out)
 {
     *out = NULL;
+    if (frames < 1 || held < 1 || held > frames || (real && held != frames))
+        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp__shown_begin: %d frames, %d held",
+                        frames, held);
     gp__shown *sh = gp__calloc_array(ctx, 1, sizeof *sh);
     if (!sh)
         return ctx->last_status;
@@ -71,6 +74,7 @@ gp__shown_begin(gp_ctx *ctx, int32_t width, int32_t height, int frames, const fl
     sh->width = width;
     sh->height = height;
     sh->frames = frames;
+    sh->held = held;
     sh->real = real;
     sh->factor = gp__shown_factor(width, height);
     sh->sw = (width + sh->factor - 1) / sh->factor;
@@ -78,7 +82,7 @@ gp__shown_begin(gp_ctx *ctx, int32_t width, int32_t height, int frames, const fl
     const size_t blocks = (size_t)sh->sw * (size_t)sh->sh;
     sh->image = gp__calloc_array(ctx, blocks, 3 * sizeof(double));
     sh->acc = gp__calloc_array(ctx, (size_t)sh->sw, 3 * (size_t)frames * sizeof(float));
-    sh->small = gp__alloc_array(ctx, blocks, 3 * (1 + (size_t)frames) * sizeof(float));
+    sh->small = gp__alloc_array(ctx, blocks, 3 * (1 + (size_t)held) * sizeof(float));
     if (!sh->image || !sh->acc || !sh->small) {
         gp__shown_abort(sh);
         return ctx->last_status;
@@ -149,10 +153,16 @@ gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_t *id
 }
 
 float *
-gp__shown_copies(gp__shown *sh)
+gp__shown_image_copy(gp__shown *sh)
 {
     sh->y_next = sh->height;
     return sh->small;
+}
+
+float *
+gp__shown_frame_copy(gp__shown *sh, int t)
+{
+    return sh->small + (size_t)(1 + t % sh->held) * 3 * (size_t)sh->sw * (size_t)sh->sh;
 }
 
 /* The candidates' targets, the same for every frame: each one's display luminance and its
@@ -352,7 +362,7 @@ search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
         memo[k] = NAN;
     const gp__shown *sh = sc->sh;
     const size_t n = (size_t)sh->sw * (size_t)sh->sh;
-    sc->frame = plane(sh, 1 + t);
+    sc->frame = plane(sh, 1 + t % sh->held);
     for (int i = 0; i < ADAPTED_HELD; i++)
         sc->adapted[i].held = false;
     sc->pp = 0;

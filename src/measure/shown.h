@@ -25,15 +25,18 @@ typedef struct gp__shown gp__shown;
 int32_t gp__shown_factor(int32_t width, int32_t height);
 
 /* Collects the small copies of a width x height print of `frames` frames whose groups'
- * appearances are real (groups * 3 frames floats, borrowed until gp__shown_end). */
-gp_status gp__shown_begin(gp_ctx *ctx, int32_t width, int32_t height, int frames, const float *real,
-                          gp__shown **out);
+ * appearances are real (groups * 3 frames floats, borrowed until gp__shown_end), holding
+ * `held` frames' copies at once: `frames`, or with real NULL (the caller makes the copies)
+ * fewer, frame t in the place of frame t - held (each frame searched before the one `held`
+ * after it is made). */
+gp_status gp__shown_begin(gp_ctx *ctx, int32_t width, int32_t height, int frames, int held,
+                          const float *real, gp__shown **out);
 /* The next `rows` rows (in order from row 0): their pixels (3 floats) and group ids. */
 void gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_t *ids);
-/* Instead of the rows, the small copies made by the caller (sh begun with real NULL): 1 +
- * frames planes, the image's and then each frame's, of gp__shown_factor's blocks, row by row,
- * 3 floats each, to fill before gp__shown_end. */
-float *gp__shown_copies(gp__shown *sh);
+/* Instead of the rows, the small copies made by the caller (sh begun with real NULL), each
+ * gp__shown_factor's blocks row by row, 3 floats each: the image's, and frame t's. */
+float *gp__shown_image_copy(gp__shown *sh);
+float *gp__shown_frame_copy(gp__shown *sh, int t);
 
 /* What the search needs of a frame beside the small copies. */
 typedef struct gp__shown_frames {

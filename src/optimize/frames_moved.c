@@ -122,15 +122,17 @@ sampled_groups_of(gp_ctx *ctx, const gp__samples *s, const gp__colors *colors, s
     return st;
 }
 
-/* The small copies: the image's block means (plane 0), and frames [f0, f0 + n) (planes 1 + f0
- * on) as the mean of each block's samples printed, from their groups' appearances real (3 n a
- * group). */
+/* The small copies: the image's block means, and frames [f0, f0 + n) as the mean of each
+ * block's samples printed, from their groups' appearances real (3 n a group). */
 static void
 fill_copies(gp_ctx *ctx, const gp__samples *s, const sampled_groups *g, const float *real, int f0,
-            int n, float *copies)
+            int n, gp__shown *sh)
 {
     const size_t blocks = (size_t)s->bw * (size_t)s->bh, dims = 3 * (size_t)n;
     const int64_t count = (int64_t)blocks;
+    float *image = gp__shown_image_copy(sh), *frame[GP_MAX_FRAMES];
+    for (int t = 0; t < n; t++)
+        frame[t] = gp__shown_frame_copy(sh, f0 + t);
 #pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
     for (int64_t b = 0; b < count; b++) {
         /* the block's frames summed together, then each into its plane */
@@ -143,9 +145,9 @@ fill_copies(gp_ctx *ctx, const gp__samples *s, const sampled_groups *g, const fl
         const uint32_t taken = g->entry_samples[b];
         const float inv = taken ? 1.0f / (float)taken : 0.0f;
         for (int c = 0; c < 3; c++)
-            copies[(size_t)b * 3 + (size_t)c] = (float)s->image[(size_t)b * 3 + (size_t)c];
+            image[(size_t)b * 3 + (size_t)c] = (float)s->image[(size_t)b * 3 + (size_t)c];
         for (size_t d = 0; d < dims; d++)
-            copies[(1 + (size_t)f0 + d / 3) * 3 * blocks + (size_t)b * 3 + d % 3] = sum[d] * inv;
+            frame[d / 3][(size_t)b * 3 + d % 3] = sum[d] * inv;
     }
 }
 
@@ -246,10 +248,10 @@ sweep_shown(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table,
     gp__encode_table *tab = gp__alloc_array(ctx, 1, sizeof *tab);
     gp_status st = real && part && tab ? GP_OK : ctx->last_status;
     if (st == GP_OK)
-        st = gp__shown_begin(ctx, samples->width, samples->height, frames, NULL, &sh);
+        st = gp__shown_begin(ctx, samples->width, samples->height, frames,
+                             chunk < frames ? chunk : frames, NULL, &sh);
     if (st == GP_OK)
         gp__encode_table_init(tab);
-    float *copies = st == GP_OK ? gp__shown_copies(sh) : NULL;
     bool passed = false;
     for (int f0 = 0; st == GP_OK && f0 < frames && !passed; f0 += chunk) {
         const int n = frames - f0 < chunk ? frames - f0 : chunk;
@@ -264,7 +266,7 @@ sweep_shown(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table,
             seen->informative_per_frame[f0 + t] = part->informative_per_frame[t];
             seen->gain_stops_per_frame[f0 + t] = part->gain_stops_per_frame[t];
         }
-        fill_copies(ctx, samples, sg, real, f0, n, copies);
+        fill_copies(ctx, samples, sg, real, f0, n, sh);
         if (!*targets) {
             st = gp__shown_targets_create(sh, exposures, frames_of, GP__SHOWN_REACH, key, targets);
             if (st != GP_OK)
