@@ -428,8 +428,9 @@ GP_TEST(allocation_failures)
 }
 
 /* The table for some samples only: those rows, and the white's, bit for bit the whole table's,
- * the others 0; under another normalization than the white's, the whole table. The same when
- * the table is made again into one made before, for other frames, as many (5) and fewer (3). */
+ * the others absent; under another normalization than the white's, the whole table. The same
+ * when the table is made again into one made before, for other frames, as many (5) and fewer
+ * (3). */
 GP_TEST(some_samples_only)
 {
     gp_ctx *ctx = gpt_ctx();
@@ -461,19 +462,25 @@ GP_TEST(some_samples_only)
             GPT_OK(gp__appearance_compute_some(ctx, g, v, needed, &some));
             GPT_CHECK(gp_appearance_frames(some) == frames);
             const float *ta = gp_appearance_table(all), *ts = gp_appearance_table(some);
+            const uint32_t *rows = gp__appearance_rows(some);
             const bool masked = vc.normalize == GP_NORMALIZE_WHITE;
-            size_t same = 0, zero = 0;
+            GPT_CHECK(masked ? rows != NULL : rows == NULL);
+            size_t same = 0, want = 0, absent = 0, missing = 0;
             for (size_t k = 0; k < n; k++) {
                 const bool kept = !masked || needed[k] || k == white;
-                for (size_t d = 0; d < dims; d++) {
-                    const float want = kept ? ta[k * dims + d] : 0.0f;
-                    same += ts[k * dims + d] == want;
-                    zero += !kept && ts[k * dims + d] == 0.0f;
-                }
+                const size_t r = rows ? rows[k] : k;
+                absent += !kept && r == UINT32_MAX;
+                missing += kept && r == UINT32_MAX;
+                if (!kept || r == UINT32_MAX)
+                    continue;
+                want += dims;
+                for (size_t d = 0; d < dims; d++)
+                    same += ts[r * dims + d] == ta[k * dims + d];
             }
-            GPT_CHECK_MSG(same == n * dims, "normalize %d, viewing %zu: %zu of %zu values",
-                          normalize, i, same, n * dims);
-            GPT_CHECK(masked ? zero > 0 : zero == 0);
+            GPT_CHECK_MSG(same == want, "normalize %d, viewing %zu: %zu of %zu values", normalize,
+                          i, same, want);
+            GPT_CHECK(missing == 0);
+            GPT_CHECK(masked ? absent > 0 && want < n * dims : want == n * dims);
             for (int t = 0; t < frames; t++)
                 GPT_CHECK(gp_appearance_normalizer(some, t) == gp_appearance_normalizer(all, t));
             gp_appearance_destroy(all);

@@ -35,7 +35,9 @@ struct gp_appearance {
     gp_ctx *ctx;
     size_t samples;
     int frames, capacity; /* the table has room for capacity frames */
-    float *table;         /* samples * frames * 3 */
+    float *table;         /* rows * frames * 3 */
+    size_t rows;          /* samples, or with row_of the samples computed */
+    uint32_t *row_of;     /* NULL, or each sample's row (UINT32_MAX: none) */
     double norm[GP_MAX_FRAMES];
     /* the frames' geometry and lighting */
     double l[GP_MAX_FRAMES][3], v[GP_MAX_FRAMES][3];
@@ -266,36 +268,55 @@ gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *view
     return st;
 }
 
-/* *out's table for the frames of `viewing`: a new one, or the one it has when it has room
- * (its rows not needed are then 0 as the call that made it left them, unless the frames'
- * count changes and the table is cleared); its frames' geometry and lobe table anew. */
+/* The rows of the samples needed[k] set and the white's, numbered in order (row_of NULL: every
+ * sample's); their count. */
+static size_t
+rows_of(const uint8_t *needed, size_t samples, size_t white_k, uint32_t *row_of)
+{
+    size_t rows = 0;
+    for (size_t k = 0; k < samples; k++) {
+        const bool kept = !needed || needed[k] || k == white_k;
+        if (row_of)
+            row_of[k] = kept ? (uint32_t)rows : UINT32_MAX;
+        rows += kept;
+    }
+    return rows;
+}
+
+/* *out's table for the frames of `viewing`: a new one, or the one it has when it has room (of
+ * the same samples); its frames' geometry and lobe table anew. With `needed`, the table holds
+ * the rows of the samples needed and the white's only (row_of). */
 static gp_status
-appearance_for(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing, bool some,
-               gp_appearance **out)
+appearance_for(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing, const uint8_t *needed,
+               size_t white_k, gp_appearance **out)
 {
     gp_appearance *a = *out;
     const int frames = gp_viewing_frames(viewing);
-    if (a && (a->samples != gp_gamut_sample_count(gamut) || frames > a->capacity))
+    const size_t samples = gp_gamut_sample_count(gamut);
+    if (a && (a->samples != samples || frames > a->capacity || !needed != !a->row_of ||
+              rows_of(needed, samples, white_k, NULL) != a->rows))
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
-                        "gp__appearance_compute_some: a table of %zu samples and %d frames "
-                        "for %zu and %d",
-                        a->samples, a->capacity, gp_gamut_sample_count(gamut), frames);
+                        "gp__appearance_compute_some: a table of %zu samples (%zu rows) and %d "
+                        "frames for %zu and %d",
+                        a->samples, a->rows, a->capacity, samples, frames);
     if (!a) {
         a = gp__calloc_array(ctx, 1, sizeof *a);
         if (!a)
             return ctx->last_status;
-        a->ctx = ctx;
-        a->samples = gp_gamut_sample_count(gamut);
-        a->capacity = frames;
-        /* rows not computed are 0 */
-        a->table = some ? gp__calloc_array(ctx, a->samples, (size_t)frames * 3 * sizeof(float))
-                        : gp__alloc_array(ctx, a->samples, (size_t)frames * 3 * sizeof(float));
         *out = a;
+        a->ctx = ctx;
+        a->samples = samples;
+        a->capacity = frames;
+        if (needed) {
+            a->row_of = gp__alloc_array(ctx, samples, sizeof(uint32_t));
+            if (!a->row_of)
+                return ctx->last_status;
+        }
+        a->rows = rows_of(needed, samples, white_k, a->row_of);
+        a->table = gp__alloc_array(ctx, a->rows, (size_t)frames * 3 * sizeof(float));
         if (!a->table)
             return ctx->last_status;
     } else {
-        if (frames != a->frames)
-            memset(a->table, 0, a->samples * (size_t)a->capacity * 3 * sizeof(float));
         gp__free(ctx, a->spec);
         a->spec = NULL;
         gp__probe_destroy(a->probe);
@@ -328,7 +349,7 @@ gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing
     if (c->normalize != GP_NORMALIZE_WHITE)
         needed = NULL;
     const size_t white_k = gp__gamut_white_sample(gamut);
-    gp_status st = appearance_for(ctx, gamut, viewing, needed != NULL, inout);
+    gp_status st = appearance_for(ctx, gamut, viewing, needed, white_k, inout);
     gp_appearance *a = *inout;
     if (st == GP_OK)
         st = setup_frames(ctx, a, viewing);
@@ -366,9 +387,10 @@ gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing
          * not hold up the others. */
 #pragma omp for schedule(dynamic, 1024)
         for (long k = 0; k < n; k++) {
-            if (needed && !needed[k] && (size_t)k != white_k)
+            const size_t r = a->row_of ? a->row_of[k] : (size_t)k;
+            if (r == UINT32_MAX)
                 continue;
-            float *row = a->table + (size_t)k * (size_t)frames * 3;
+            float *row = a->table + r * (size_t)frames * 3;
             for (int ch = 0; ch < 3; ch++)
                 combine_frames(a, w[k].rho_d[ch], w[k].rho_s[ch], ch,
                                cached_spec(a, cache, w[k].alpha[ch], ch), row + ch, 3, local);
@@ -385,7 +407,7 @@ gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing
     double global = 0;
     for (int t = 0; t < frames; t++)
         global = frame_max[t] > global ? frame_max[t] : global;
-    const float *white = a->table + white_k * (size_t)frames * 3;
+    const float *white = a->table + (a->row_of ? a->row_of[white_k] : white_k) * (size_t)frames * 3;
     for (int t = 0; t < frames; t++) {
         a->norm[t] = c->normalize == GP_NORMALIZE_FRAME ? frame_max[t] : global;
         if (c->normalize == GP_NORMALIZE_WHITE)
@@ -404,12 +426,10 @@ gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing
     float inv[GP_MAX_FRAMES];
     for (int t = 0; t < frames; t++)
         inv[t] = (float)(1.0 / a->norm[t]);
+    const long rows = (long)a->rows;
 #pragma omp parallel for schedule(dynamic, 1024) num_threads(gp__threads(ctx))
-    for (long k = 0; k < n; k++) {
-        /* the rows not computed are 0, and stay so untouched */
-        if (needed && !needed[k] && (size_t)k != white_k)
-            continue;
-        float *row = a->table + (size_t)k * (size_t)frames * 3;
+    for (long r = 0; r < rows; r++) {
+        float *row = a->table + (size_t)r * (size_t)frames * 3;
         for (int t = 0; t < frames; t++)
             for (int ch = 0; ch < 3; ch++)
                 row[t * 3 + ch] *= inv[t];
@@ -424,6 +444,7 @@ gp_appearance_destroy(gp_appearance *appearance)
         return;
     gp_ctx *ctx = appearance->ctx;
     gp__free(ctx, appearance->table);
+    gp__free(ctx, appearance->row_of);
     gp__free(ctx, appearance->spec);
     gp__probe_destroy(appearance->probe);
     gp__free(ctx, appearance);
@@ -445,6 +466,12 @@ const float *
 gp_appearance_table(const gp_appearance *appearance)
 {
     return appearance->table;
+}
+
+const uint32_t *
+gp__appearance_rows(const gp_appearance *appearance)
+{
+    return appearance->row_of;
 }
 
 double

@@ -6,6 +6,7 @@
  * inks for the refinement and a shared blend of the 16 roundings of a continuous ink.
  */
 #include "optimize/model.h"
+#include "appearance/gamut.h"
 
 #include <math.h>
 #include <string.h>
@@ -47,6 +48,7 @@ gp__model_init(gp_ctx *ctx, const gp_gamut *gamut, const gp_appearance *appearan
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "%d frames (limit 1..%d)", frames,
                         GP__MAX_FRAMES);
     model->table = gp_appearance_table(appearance);
+    model->row_of = gp__appearance_rows(appearance);
     model->samples = samples;
     model->frames = frames;
     model->dims = 3 * frames;
@@ -134,7 +136,8 @@ gp__model_eval(const gp__model *m, const float ink[4], float *out, float *jac)
     /* the 16 surrounding rows */
     const float *row[16];
     for (int corner = 0; corner < 16; corner++)
-        row[corner] = m->table + sample[corner] * (size_t)dims;
+        row[corner] =
+            m->table + (m->row_of ? m->row_of[sample[corner]] : sample[corner]) * (size_t)dims;
     /* The blend is separable: lerp along channel 3, then 2, 1, 0 (15 lerps instead of 16
      * weighted sums). The derivative along a channel is the difference at its own lerp times
      * 1 / (cell width), lerped along the channels reduced after it. Whole runs of values at a
@@ -208,9 +211,9 @@ gp__model_eval_box(const gp__model *m, const int lo[4], const int hi[4], float *
             one_cell = false;
         f[c][1] = (vh - lv[0]) / (lv[1] - lv[0]);
     }
-    if (!one_cell) {
+    if (!one_cell || m->row_of) {
         /* the two roundings of a channel straddle a grid level (a gamut whose levels are not
-         * whole inks): each corner on its own */
+         * whole inks), or the table has some samples' rows only: each corner on its own */
         for (int corner = 0; corner < 16; corner++) {
             uint8_t v[4];
             for (int c = 0; c < 4; c++)

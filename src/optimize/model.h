@@ -10,7 +10,9 @@
 
 /* An appearance table over its gamut's grid: how any ink, between samples too, looks. */
 typedef struct gp__model {
-    const float *table; /* samples * dims, index k * dims + t * 3 + ch */
+    const float *table;     /* rows * dims: sample k's row r at r * dims + t * 3 + ch */
+    const uint32_t *row_of; /* sample k's row r (only the rows of some samples: appearance's
+                               gp__appearance_rows), or NULL: r = k */
     size_t samples;
     int frames;
     int dims; /* 3 T */
