@@ -220,6 +220,24 @@ exposure_of(const targets *tg, int k)
     return tg->first + k * GP__SHOWN_STEP;
 }
 
+/* gp__display_luminance of n colours (3 floats each) scaled by u, into out: the luminances,
+ * then their encoding, two loops that vectorize (one loop of both did not). */
+GP__WIDE_VECTORS static void
+display_scaled(const gp__encode_table *tab, const float *restrict rgb, size_t n, float u,
+               float *restrict out)
+{
+    for (size_t i = 0; i < n; i++) {
+        float c[3];
+        for (int k = 0; k < 3; k++) {
+            const float v = u * rgb[i * 3 + (size_t)k];
+            c[k] = v < 0 ? 0 : (v > 1 ? 1 : v);
+        }
+        out[i] = 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
+    }
+    for (size_t i = 0; i < n; i++)
+        out[i] = gp__encode(tab, out[i]);
+}
+
 /* Candidate k's target (the image at its exposure, clipped at white) into display luminances;
  * whether it is informative (enough of its pixels neither black nor white). The pixels in the
  * middle counted in an integer: a double's count made each addition wait for the one before. */
@@ -227,21 +245,10 @@ GP__WIDE_VECTORS static bool
 target_display(const targets *tg, double e, float *restrict display)
 {
     const size_t n = (size_t)tg->sw * (size_t)tg->sh;
-    const float u = (float)(exp2(e) / tg->key);
-    const gp__encode_table *tab = tg->tab;
-    const float *restrict img = tg->image;
+    display_scaled(tg->tab, tg->image, n, (float)(exp2(e) / tg->key), display);
     uint32_t middle = 0;
-    for (size_t i = 0; i < n; i++) {
-        const float *p = img + i * 3;
-        float y[3];
-        for (int c = 0; c < 3; c++) {
-            float v = u * p[c];
-            y[c] = v < 1.0f ? v : 1.0f;
-        }
-        const float d = gp__display_luminance(tab, y);
-        display[i] = d;
-        middle += d > GP__INFORMATIVE_DARK && d < GP__INFORMATIVE_LIGHT;
-    }
+    for (size_t i = 0; i < n; i++)
+        middle += display[i] > GP__INFORMATIVE_DARK && display[i] < GP__INFORMATIVE_LIGHT;
     return (double)middle >= GP__INFORMATIVE_SHARE * (double)n;
 }
 
@@ -318,10 +325,7 @@ score(scorer *sc, int k, double key, double gain_cap)
                                                        : AT_FLOOR];
     const float g = (float)gain;
     if (!ad->held || ad->gain != g) {
-        for (size_t i = 0; i < n; i++) {
-            const float shown[3] = {g * a[3 * i], g * a[3 * i + 1], g * a[3 * i + 2]};
-            ad->display[i] = gp__display_luminance(sc->tab, shown);
-        }
+        display_scaled(sc->tab, a, n, g, ad->display);
         gp__ssim_reference(ad->display, sh->sw, sh->sh, sc->work, ad->ref);
         ad->held = true;
         ad->gain = g;

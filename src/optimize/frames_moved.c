@@ -122,6 +122,23 @@ sampled_groups_of(gp_ctx *ctx, const gp__samples *s, const gp__colors *colors, s
     return st;
 }
 
+/* Block b's samples printed, summed by group: each group's appearance (dims floats of real)
+ * times its count, into sum. Its own function for the wide vectors (an OpenMP loop's body is
+ * not cloned): on courtyard the copies took 7 ms a print on one thread before. */
+GP__WIDE_VECTORS static void
+block_sum(const sampled_groups *g, const float *restrict real, size_t dims, size_t b,
+          float *restrict sum)
+{
+    for (size_t d = 0; d < dims; d++)
+        sum[d] = 0;
+    for (uint32_t e = g->start[b]; e < g->start[b + 1]; e++) {
+        const float *restrict a = real + (size_t)g->entry_group[e] * dims;
+        const float times = g->entry_count[e];
+        for (size_t d = 0; d < dims; d++)
+            sum[d] += times * a[d];
+    }
+}
+
 /* The small copies: the image's block means, and frames [f0, f0 + n) as the mean of each
  * block's samples printed, from their groups' appearances real (3 n a group). */
 static void
@@ -136,12 +153,8 @@ fill_copies(gp_ctx *ctx, const gp__samples *s, const sampled_groups *g, const fl
 #pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
     for (int64_t b = 0; b < count; b++) {
         /* the block's frames summed together, then each into its plane */
-        float sum[3 * GP_MAX_FRAMES] = {0};
-        for (uint32_t e = g->start[b]; e < g->start[b + 1]; e++) {
-            const float *a = real + (size_t)g->entry_group[e] * dims, times = g->entry_count[e];
-            for (size_t d = 0; d < dims; d++)
-                sum[d] += times * a[d];
-        }
+        float sum[3 * GP_MAX_FRAMES];
+        block_sum(g, real, dims, (size_t)b, sum);
         const uint32_t taken = g->entry_samples[b];
         const float inv = taken ? 1.0f / (float)taken : 0.0f;
         for (int c = 0; c < 3; c++)
