@@ -28,6 +28,8 @@ struct gp__shown {
     gp_ctx *ctx;
     int32_t width, height, factor, sw, sh;
     int frames, held;
+    int *slot_of;  /* frames: the place of each frame's copy (with held < frames, taken in turn) */
+    int next_slot; /* the place the next frame's copy takes */
     const float *real;
     int32_t y_next;
     double *image; /* sw * sh * 3: the image's blocks' sums (block_means.c, as pass 1's) */
@@ -46,6 +48,7 @@ gp__shown_abort(gp__shown *sh)
     if (!sh)
         return;
     search_free(sh->ctx, sh->search);
+    gp__free(sh->ctx, sh->slot_of);
     gp__free(sh->ctx, sh->image);
     gp__free(sh->ctx, sh->acc);
     gp__free(sh->ctx, sh->small);
@@ -83,10 +86,13 @@ gp__shown_begin(gp_ctx *ctx, int32_t width, int32_t height, int frames, int held
     sh->image = gp__calloc_array(ctx, blocks, 3 * sizeof(double));
     sh->acc = gp__calloc_array(ctx, (size_t)sh->sw, 3 * (size_t)frames * sizeof(float));
     sh->small = gp__alloc_array(ctx, blocks, 3 * (1 + (size_t)held) * sizeof(float));
-    if (!sh->image || !sh->acc || !sh->small) {
+    sh->slot_of = gp__alloc_array(ctx, (size_t)frames, sizeof(int));
+    if (!sh->image || !sh->acc || !sh->small || !sh->slot_of) {
         gp__shown_abort(sh);
         return ctx->last_status;
     }
+    for (int t = 0; t < frames; t++)
+        sh->slot_of[t] = t < held ? t : 0;
     *out = sh;
     return GP_OK;
 }
@@ -162,7 +168,9 @@ gp__shown_image_copy(gp__shown *sh)
 float *
 gp__shown_frame_copy(gp__shown *sh, int t)
 {
-    return sh->small + (size_t)(1 + t % sh->held) * 3 * (size_t)sh->sw * (size_t)sh->sh;
+    const int slot = sh->held == sh->frames ? t : sh->next_slot++ % sh->held;
+    sh->slot_of[t] = slot;
+    return sh->small + (size_t)(1 + slot) * 3 * (size_t)sh->sw * (size_t)sh->sh;
 }
 
 /* The candidates' targets, the same for every frame: each one's display luminance and its
@@ -366,7 +374,7 @@ search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
         memo[k] = NAN;
     const gp__shown *sh = sc->sh;
     const size_t n = (size_t)sh->sw * (size_t)sh->sh;
-    sc->frame = plane(sh, 1 + t % sh->held);
+    sc->frame = plane(sh, 1 + sh->slot_of[t]);
     for (int i = 0; i < ADAPTED_HELD; i++)
         sc->adapted[i].held = false;
     sc->pp = 0;
@@ -606,18 +614,20 @@ search_begin(gp__shown *sh, const gp__shown_frames *fr)
 }
 
 gp_status
-gp__shown_search(gp__shown *sh, const gp__shown_frames *fr, int t0, int t1, gp_seen *out)
+gp__shown_search(gp__shown *sh, const gp__shown_frames *fr, const int *which, int n, gp_seen *out)
 {
-    if (t0 < 0 || t1 > sh->frames || t0 > t1)
-        return gp__fail(sh->ctx, GP_ERR_INVALID_ARG, NULL,
-                        "gp__shown_search: frames %d to %d of %d", t0, t1, sh->frames);
+    for (int i = 0; i < n; i++)
+        if (which[i] < 0 || which[i] >= sh->frames)
+            return gp__fail(sh->ctx, GP_ERR_INVALID_ARG, NULL, "gp__shown_search: frame %d of %d",
+                            which[i], sh->frames);
     gp_status st = sh->search ? GP_OK : search_begin(sh, fr);
     if (st != GP_OK)
         return st;
     gp__shown_search_state *ss = sh->search;
     const int count = ss->count;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(ss->tasks)
-    for (int t = t0; t < t1; t++) {
+    for (int i = 0; i < n; i++) {
+        const int t = which[i];
         int me = 0;
 #ifdef _OPENMP
         me = omp_get_thread_num();
@@ -639,20 +649,18 @@ gp__shown_end(gp__shown *sh, const gp__shown_frames *fr, gp_seen *out)
     gp_status st = sh->search ? GP_OK : search_begin(sh, fr);
     /* the frames not searched yet: searched now, or with searched_only their own exposure and
      * SSIM 0 */
-    for (int t0 = 0; st == GP_OK && t0 < frames;) {
-        while (t0 < frames && sh->search->searched[t0])
-            t0++;
-        int t1 = t0;
-        while (t1 < frames && !sh->search->searched[t1])
-            t1++;
-        if (t0 < t1 && !fr->searched_only)
-            st = gp__shown_search(sh, fr, t0, t1, out);
-        for (int t = t0; fr->searched_only && t < t1; t++) {
+    int which[GP__MAX_FRAMES], n = 0;
+    for (int t = 0; st == GP_OK && t < frames; t++) {
+        if (sh->search->searched[t])
+            continue;
+        which[n++] = t;
+        if (fr->searched_only) {
             out->shown_exposure_per_frame[t] = fr->exposures[t];
             out->shown_ssim_per_frame[t] = 0;
         }
-        t0 = t1;
     }
+    if (st == GP_OK && n > 0 && !fr->searched_only)
+        st = gp__shown_search(sh, fr, which, n, out);
     if (st == GP_OK)
         shown_summary(fr->exposures, frames, out);
     gp__shown_abort(sh);

@@ -27,14 +27,15 @@ int32_t gp__shown_factor(int32_t width, int32_t height);
 /* Collects the small copies of a width x height print of `frames` frames whose groups'
  * appearances are real (groups * 3 frames floats, borrowed until gp__shown_end), holding
  * `held` frames' copies at once: `frames`, or with real NULL (the caller makes the copies)
- * fewer, frame t in the place of frame t - held (each frame searched before the one `held`
- * after it is made). */
+ * fewer (gp__shown_frame_copy; each frame searched before `held` more are made). */
 gp_status gp__shown_begin(gp_ctx *ctx, int32_t width, int32_t height, int frames, int held,
                           const float *real, gp__shown **out);
 /* The next `rows` rows (in order from row 0): their pixels (3 floats) and group ids. */
 void gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_t *ids);
 /* Instead of the rows, the small copies made by the caller (sh begun with real NULL), each
- * gp__shown_factor's blocks row by row, 3 floats each: the image's, and frame t's. */
+ * gp__shown_factor's blocks row by row, 3 floats each: the image's, and frame t's (with fewer
+ * held than frames, each frame's takes the place of the one `held` frames before it, in the
+ * order they are asked for). */
 float *gp__shown_image_copy(gp__shown *sh);
 float *gp__shown_frame_copy(gp__shown *sh, int t);
 
@@ -64,12 +65,12 @@ void gp__shown_targets_destroy(gp__shown_targets *targets);
  * pass 2 so (frames_moved.c): both copies of the image are pass 1's block means. */
 void gp__shown_use_targets(gp__shown *sh, gp__shown_targets *given);
 
-/* After the last row, frames [t0, t1): shown_exposure_per_frame and shown_ssim_per_frame (a
- * frame with no informative candidate: its own exposure and SSIM 0). The candidates' targets
- * are made at the first call, for `frames`' schedule and reach: every call and gp__shown_end
- * get the same. So a caller can fill the copies of a few frames at a time, search them, and
- * stop where it has what it needs. */
-gp_status gp__shown_search(gp__shown *sh, const gp__shown_frames *frames, int t0, int t1,
+/* After the last row, the frames which[0 .. n): shown_exposure_per_frame and
+ * shown_ssim_per_frame (a frame with no informative candidate: its own exposure and SSIM 0).
+ * The candidates' targets are made at the first call, for `frames`' schedule and reach: every
+ * call and gp__shown_end get the same. So a caller can make the copies of a few frames at a
+ * time, in any order, search them, and stop where it has what it needs. */
+gp_status gp__shown_search(gp__shown *sh, const gp__shown_frames *frames, const int *which, int n,
                            gp_seen *out);
 /* After the last row: the same for every frame not searched yet (see searched_only), then
  * frames_shown, shown_span_stops and shown_distinct over the informative frames out already

@@ -25,6 +25,9 @@
  * press's (16^4 samples) is then 6.3 MB, where the sweep's 53 frames at once would be 42 MB. */
 #define CHUNK_FRAMES 8
 
+/* The frames the sweep searches at a time before it looks whether it may stop. */
+#define STOP_BATCH 2
+
 /* The sweep's candidates reach this far past the schedule's range (the measure's reach, 2
  * stops, placed the frames of the eight test photographs the same; bench/RESULTS.md). */
 #define SWEEP_REACH 0.5
@@ -139,17 +142,17 @@ block_sum(const sampled_groups *g, const float *restrict real, size_t dims, size
     }
 }
 
-/* The small copies: the image's block means, and frames [f0, f0 + n) as the mean of each
+/* The small copies: the image's block means, and frames which[0 .. n) as the mean of each
  * block's samples printed, from their groups' appearances real (3 n a group). */
 static void
-fill_copies(gp_ctx *ctx, const gp__samples *s, const sampled_groups *g, const float *real, int f0,
-            int n, gp__shown *sh)
+fill_copies(gp_ctx *ctx, const gp__samples *s, const sampled_groups *g, const float *real,
+            const int *which, int n, gp__shown *sh)
 {
     const size_t blocks = (size_t)s->bw * (size_t)s->bh, dims = 3 * (size_t)n;
     const int64_t count = (int64_t)blocks;
     float *image = gp__shown_image_copy(sh), *frame[GP_MAX_FRAMES];
     for (int t = 0; t < n; t++)
-        frame[t] = gp__shown_frame_copy(sh, f0 + t);
+        frame[t] = gp__shown_frame_copy(sh, which[t]);
 #pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
     for (int64_t b = 0; b < count; b++) {
         /* the block's frames summed together, then each into its plane */
@@ -237,68 +240,146 @@ gp__inks_seen(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table,
     return st;
 }
 
-/* The sweep measured a few frames at a time (the samples' groups' appearances held for those
- * frames only): their small copies, informative flags, gains (seen) and gain caps, then what
- * each shows, in order until a frame shows the schedule's last exposure or past it (in the way
+/* What the sweep measures with: the swept viewing and its exposures, and what every part of it
+ * shares. */
+typedef struct sweep {
+    const gp_gamut *gamut;
+    gp__inks_table *table;
+    const gp_viewing_config *swept;
+    const double *swept_exposures;
+    const uint8_t *q;
+    const gp__samples *samples;
+    const sampled_groups *sg;
+    gp__shown_frames what;
+    double gain_cap[GP_MAX_FRAMES];
+    float *real; /* the chunk's groups' appearances */
+    gp_seen *part;
+    gp__encode_table *tab;
+    gp__shown *sh;
+} sweep;
+
+/* The swept frames which[0 .. m), a chunk at a time (the samples' groups' appearances held for
+ * those frames only): their small copies, informative flags, gains (seen) and gain caps, then
+ * what each shows; with `last` set, in order until a frame shows *last or past it (in the way
  * the schedule runs): past that the sweep decides no frame's place, and the frames after are
- * neither made nor searched. The candidates' targets are made for the measure of the schedule
- * `exposures` (its frames `frames_of`), a wider grid than the sweep's, into *targets. */
+ * neither made nor searched (*m gets how many were). */
 static gp_status
-sweep_shown(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table,
-            const gp_viewing_config *swept, const double *swept_exposures, double key,
-            const double *exposures, int frames_of, const uint8_t *q, const gp__samples *samples,
-            const sampled_groups *sg, gp_seen *seen, gp__shown_targets **targets)
+sweep_part(gp_ctx *ctx, sweep *sw, const int *which, int *m, const double *last, gp_seen *seen)
 {
-    const double last = exposures[frames_of - 1];
+    const gp_viewing_config *swept = sw->swept;
     const int frames = swept->frames, chunk = frames_at_once(swept);
-    const size_t used = sg->colors.count;
-    double gain_cap[GP_MAX_FRAMES] = {0};
-    const gp__shown_frames what = {swept_exposures, key, gain_cap, false, SWEEP_REACH, true};
-    const double sign = swept_exposures[0] >= swept_exposures[frames - 1] ? 1 : -1;
-    gp__shown *sh = NULL;
-    float *real = gp__alloc_array(ctx, used ? used : 1, 3 * (size_t)chunk * sizeof(float));
-    gp_seen *part = gp__calloc_array(ctx, 1, sizeof *part);
-    gp__encode_table *tab = gp__alloc_array(ctx, 1, sizeof *tab);
-    gp_status st = real && part && tab ? GP_OK : ctx->last_status;
-    if (st == GP_OK)
-        st = gp__shown_begin(ctx, samples->width, samples->height, frames,
-                             chunk < frames ? chunk : frames, NULL, &sh);
-    if (st == GP_OK)
-        gp__encode_table_init(tab);
+    const size_t used = sw->sg->colors.count;
+    const double sign = sw->swept_exposures[0] >= sw->swept_exposures[frames - 1] ? 1 : -1;
+    gp_status st = GP_OK;
     bool passed = false;
-    for (int f0 = 0; st == GP_OK && f0 < frames && !passed; f0 += chunk) {
-        const int n = frames - f0 < chunk ? frames - f0 : chunk;
-        st = inks_seen_part(ctx, gamut, table, swept, f0, n, q, sg->group, used, real,
-                            3 * (size_t)n);
+    int done = 0;
+    for (int i0 = 0; st == GP_OK && i0 < *m && !passed; i0 += chunk) {
+        const int n = *m - i0 < chunk ? *m - i0 : chunk;
+        gp_viewing_config part = *swept;
+        double exposures[GP_MAX_FRAMES], cap[GP_MAX_FRAMES];
+        for (int i = 0; i < n; i++) {
+            part.half_angles_deg[i] = swept->half_angles_deg[which[i0 + i]];
+            exposures[i] = sw->swept_exposures[which[i0 + i]];
+        }
+        part.frames = n;
+        st = inks_seen_part(ctx, sw->gamut, sw->table, &part, 0, n, sw->q, sw->sg->group, used,
+                            sw->real, 3 * (size_t)n);
         if (st == GP_OK)
-            st = gp__seen_adapt(ctx, &sg->colors, real, n, swept_exposures + f0, key, tab, part,
-                                gain_cap + f0);
+            st = gp__seen_adapt(ctx, &sw->sg->colors, sw->real, n, exposures, sw->what.key, sw->tab,
+                                sw->part, cap);
         if (st != GP_OK)
             break;
-        for (int t = 0; t < n; t++) {
-            seen->informative_per_frame[f0 + t] = part->informative_per_frame[t];
-            seen->gain_stops_per_frame[f0 + t] = part->gain_stops_per_frame[t];
+        for (int i = 0; i < n; i++) {
+            const int t = which[i0 + i];
+            seen->informative_per_frame[t] = sw->part->informative_per_frame[i];
+            seen->gain_stops_per_frame[t] = sw->part->gain_stops_per_frame[i];
+            sw->gain_cap[t] = cap[i];
         }
-        fill_copies(ctx, samples, sg, real, f0, n, sh);
-        if (!*targets) {
-            st = gp__shown_targets_create(sh, exposures, frames_of, GP__SHOWN_REACH, key, targets);
-            if (st != GP_OK)
-                break;
-            gp__shown_use_targets(sh, *targets);
+        fill_copies(ctx, sw->samples, sw->sg, sw->real, which + i0, n, sw->sh);
+        /* searched STOP_BATCH at a time when the sweep may stop within the chunk (the same
+         * frames searched on any number of threads) */
+        const int batch = last ? STOP_BATCH : n;
+        for (int j0 = 0; st == GP_OK && j0 < n && !passed; j0 += batch) {
+            const int b = n - j0 < batch ? n - j0 : batch;
+            st = gp__shown_search(sw->sh, &sw->what, which + i0 + j0, b, seen);
+            for (int i = j0; st == GP_OK && last && i < j0 + b; i++) {
+                const int t = which[i0 + i];
+                passed = passed || (seen->shown_ssim_per_frame[t] > 0 &&
+                                    sign * seen->shown_exposure_per_frame[t] <= sign * *last);
+            }
+            done = i0 + j0 + b;
         }
-        st = gp__shown_search(sh, &what, f0, f0 + n, seen);
-        for (int t = f0; st == GP_OK && t < f0 + n; t++)
-            passed = passed || (seen->shown_ssim_per_frame[t] > 0 &&
-                                sign * seen->shown_exposure_per_frame[t] <= sign * last);
     }
+    *m = done;
+    return st;
+}
+
+/* The sweep measured coarse to fine: every other swept frame, in order until one shows the
+ * schedule's last exposure or past it; then the frames between two of those whose exposures
+ * some frame of the schedule lies between (where a frame will move to), or where either shows
+ * none. The other frames between are not made: where the sweep does not cross a frame's
+ * exposure from one to the next, it places no frame there. The candidates' targets are made
+ * for the measure of the schedule `exposures` (frames_of), a wider grid than the sweep's,
+ * into *targets. */
+static gp_status
+sweep_shown(gp_ctx *ctx, sweep *sw, const double *exposures, int frames_of, gp_seen *seen,
+            gp__shown_targets **targets)
+{
+    const int frames = sw->swept->frames, chunk = frames_at_once(sw->swept);
+    const size_t used = sw->sg->colors.count;
+    sw->real = gp__alloc_array(ctx, used ? used : 1, 3 * (size_t)chunk * sizeof(float));
+    sw->part = gp__calloc_array(ctx, 1, sizeof *sw->part);
+    sw->tab = gp__alloc_array(ctx, 1, sizeof *sw->tab);
+    gp_status st = sw->real && sw->part && sw->tab ? GP_OK : ctx->last_status;
+    if (st == GP_OK)
+        st = gp__shown_begin(ctx, sw->samples->width, sw->samples->height, frames,
+                             chunk < frames ? chunk : frames, NULL, &sw->sh);
     if (st == GP_OK) {
-        st = gp__shown_end(sh, &what, seen);
-        sh = NULL;
+        gp__encode_table_init(sw->tab);
+        /* the image's copy, for the targets: the same in every chunk */
+        fill_copies(ctx, sw->samples, sw->sg, sw->real, NULL, 0, sw->sh);
+        st = gp__shown_targets_create(sw->sh, exposures, frames_of, GP__SHOWN_REACH, sw->what.key,
+                                      targets);
     }
-    gp__shown_abort(sh);
-    gp__free(ctx, real);
-    gp__free(ctx, part);
-    gp__free(ctx, tab);
+    if (st == GP_OK)
+        gp__shown_use_targets(sw->sh, *targets);
+    int coarse[GP_MAX_FRAMES], fine[GP_MAX_FRAMES], m = 0, f = 0;
+    for (int t = 0; t < frames; t += 2)
+        coarse[m++] = t;
+    if (st == GP_OK)
+        st = sweep_part(ctx, sw, coarse, &m, &exposures[frames_of - 1], seen);
+    /* where the sweep shows its darkest (the first such), and the frames beyond its reach go */
+    const double sign = exposures[0] >= exposures[frames_of - 1] ? 1 : -1;
+    int darkest = -1;
+    for (int i = 0; i < m; i++) {
+        const int k = coarse[i];
+        if (seen->shown_ssim_per_frame[k] > 0 &&
+            (darkest < 0 || sign * seen->shown_exposure_per_frame[k] <
+                                sign * seen->shown_exposure_per_frame[darkest]))
+            darkest = k;
+    }
+    for (int i = 0; st == GP_OK && i + 1 < m; i++) {
+        const int k = coarse[i];
+        const double a = seen->shown_exposure_per_frame[k],
+                     b = seen->shown_exposure_per_frame[k + 2];
+        bool between =
+            !(seen->shown_ssim_per_frame[k] > 0 && seen->shown_ssim_per_frame[k + 2] > 0) ||
+            k == darkest || k + 2 == darkest;
+        for (int t = 0; t < frames_of && !between; t++)
+            between = (exposures[t] - a) * (exposures[t] - b) <= 0;
+        if (between)
+            fine[f++] = k + 1;
+    }
+    if (st == GP_OK && f > 0)
+        st = sweep_part(ctx, sw, fine, &f, NULL, seen);
+    if (st == GP_OK) {
+        st = gp__shown_end(sw->sh, &sw->what, seen);
+        sw->sh = NULL;
+    }
+    gp__shown_abort(sw->sh);
+    gp__free(ctx, sw->real);
+    gp__free(ctx, sw->part);
+    gp__free(ctx, sw->tab);
     return st;
 }
 
@@ -334,9 +415,16 @@ gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table
         st = gp_viewing_sweep_config(ctx, viewing, exposures, &swept, swept_exposures);
     if (st == GP_OK)
         st = sampled_groups_of(ctx, samples, colors, &sg);
+    sweep sw = {.gamut = gamut,
+                .table = table,
+                .swept = &swept,
+                .swept_exposures = swept_exposures,
+                .q = q,
+                .samples = samples,
+                .sg = &sg};
+    sw.what = (gp__shown_frames){swept_exposures, key, sw.gain_cap, false, SWEEP_REACH, true};
     if (st == GP_OK)
-        st = sweep_shown(ctx, gamut, table, &swept, swept_exposures, key, exposures,
-                         gp_viewing_frames(viewing), q, samples, &sg, seen, targets);
+        st = sweep_shown(ctx, &sw, exposures, gp_viewing_frames(viewing), seen, targets);
     *moved = *gp_viewing_get_config(viewing);
     /* a print that shows no exposure anywhere (a black image: no target is informative) keeps
      * the placed frames */
