@@ -157,16 +157,22 @@ fit_change(gp_ctx *ctx, gp_viewing_config *config, const gp_gamut *gamut)
     gp_status st =
         dense_appearance(ctx, config, gamut, CHANGE_LEVELS, lo, steps, &viewing, &appearance);
     double *cum = st == GP_OK ? gp__calloc_array(ctx, (size_t)steps, sizeof *cum) : NULL;
-    if (st == GP_OK && !cum)
+    const size_t n = st == GP_OK ? gp_appearance_samples(appearance) : 0, T = (size_t)steps;
+    /* each sample's stops at the step before, so that each is computed once */
+    double *before = st == GP_OK ? gp__alloc_array(ctx, n ? n : 1, sizeof *before) : NULL;
+    if (st == GP_OK && (!cum || !before))
         st = ctx->last_status;
     if (st == GP_OK) {
         const float *table = gp_appearance_table(appearance);
-        const size_t n = gp_appearance_samples(appearance), T = (size_t)steps;
+        for (size_t k = 0; k < n; k++)
+            before[k] = stops_of(table + k * T * 3);
         for (int t = 1; t < steps; t++) {
             double change = 0;
-            for (size_t k = 0; k < n; k++)
-                change += fabs(stops_of(table + (k * T + (size_t)t) * 3) -
-                               stops_of(table + (k * T + (size_t)t - 1) * 3));
+            for (size_t k = 0; k < n; k++) {
+                const double now = stops_of(table + (k * T + (size_t)t) * 3);
+                change += fabs(now - before[k]);
+                before[k] = now;
+            }
             cum[t] = cum[t - 1] + change / (double)n;
         }
         const double total = cum[steps - 1];
@@ -202,6 +208,7 @@ fit_change(gp_ctx *ctx, gp_viewing_config *config, const gp_gamut *gamut)
         }
     }
     gp__free(ctx, cum);
+    gp__free(ctx, before);
     gp_appearance_destroy(appearance);
     gp_viewing_destroy(viewing);
     return st;
