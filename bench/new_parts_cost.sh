@@ -16,7 +16,7 @@ rounds=${3:-3}
 tmp=${TMP:-/tmp}/gp-new-parts-$$
 trap 'git worktree remove --force "$tmp/tree" >/dev/null 2>&1 || true; rm -rf "$tmp"' EXIT
 mkdir -p "$tmp"
-git worktree add --detach "$tmp/tree" HEAD >/dev/null
+git worktree add --detach "$tmp/tree" HEAD >/dev/null 2>&1
 (cd "$tmp/tree" && git apply bench/skip_shown.patch) ||
     { echo "new_parts_cost: bench/skip_shown.patch does not apply to HEAD" >&2; exit 1; }
 cmake -S "$tmp/tree" -B "$tmp/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
@@ -47,6 +47,11 @@ for r in $(seq "$rounds"); do
       wall "$gp" print "$img" -o "$tmp/b.tif" --quiet --threads "$th" >> "$tmp/b"
     done
     a=$(median "$tmp/a"); b=$(median "$tmp/b")
-    echo "round $r, $th thread(s): without $a s, with $b s, added $(echo "scale=1; 100 * ($b - $a + $fit) / ($a - $fit)" | bc)%"
+    share=$(echo "scale=4; 100 * ($b - $a + $fit) / ($a - $fit)" | bc)
+    echo "$share" >> "$tmp/share$th"
+    printf 'round %d, %d thread(s): without %.3f s, with %.3f s, added %.1f%%\n' "$r" "$th" "$a" "$b" "$share"
   done
+done
+for th in 1 2; do
+  printf '%d thread(s): the median of the rounds %.1f%%\n' "$th" "$(median "$tmp/share$th")"
 done
