@@ -11,6 +11,7 @@
  */
 #include "measure/seen.h"
 #include "measure/shown.h"
+#include "measure/shown_targets.h"
 #include "measure/display_encode.h"
 #include "measure/ssim.h"
 #include "image/block_means.h"
@@ -23,6 +24,7 @@
 /* The sums a candidate's products with a frame are added in side by side (one AVX2 vector). */
 #define LANES 8
 typedef struct gp__shown_search_state gp__shown_search_state;
+typedef gp__shown_targets targets;
 
 struct gp__shown {
     gp_ctx *ctx;
@@ -173,29 +175,6 @@ gp__shown_frame_copy(gp__shown *sh, int t)
     return sh->small + (size_t)(1 + slot) * 3 * (size_t)sh->sw * (size_t)sh->sh;
 }
 
-/* The candidates' targets, the same for every frame: each one's display luminance and its
- * SSIM reference (filtered mean and mean square), made once, from the image's small copy. */
-struct gp__shown_targets {
-    gp_ctx *ctx;
-    int count;
-    double first; /* candidate k is first + k GP__SHOWN_STEP stops */
-    double key;
-    int32_t sw, sh;
-    float *image; /* sw * sh * 3: the image's small copy they are of */
-    gp__encode_table *tab;
-    bool *informative;
-    float *display; /* count * n */
-    float *ref;     /* count * gp__ssim_reference_floats */
-    /* made when a search first asks for one (the search asks for about three in four of the
-     * measure's candidates: courtyard 101 of 162): ready[k] once candidate k's are, written
-     * under its lock */
-    int *ready;
-#ifdef _OPENMP
-    omp_lock_t *locks;
-#endif
-};
-typedef gp__shown_targets targets;
-
 /* The frame being searched adapted by one gain: its display luminance (n) and SSIM reference
  * (gp__ssim_reference_floats). Nearly every candidate's gain is the frame's cap or its floor
  * (the print's least-squares gain against a brighter or darker target is clamped), so the
@@ -222,44 +201,6 @@ typedef struct scorer {
     double pp;          /* its sum of squares, for the gain */
 } scorer;
 
-static double
-exposure_of(const targets *tg, int k)
-{
-    return tg->first + k * GP__SHOWN_STEP;
-}
-
-/* gp__display_luminance of n colours (3 floats each) scaled by u, into out: the luminances,
- * then their encoding, two loops that vectorize (one loop of both did not). */
-GP__WIDE_VECTORS static void
-display_scaled(const gp__encode_table *tab, const float *restrict rgb, size_t n, float u,
-               float *restrict out)
-{
-    for (size_t i = 0; i < n; i++) {
-        float c[3];
-        for (int k = 0; k < 3; k++) {
-            const float v = u * rgb[i * 3 + (size_t)k];
-            c[k] = v < 0 ? 0 : (v > 1 ? 1 : v);
-        }
-        out[i] = 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
-    }
-    for (size_t i = 0; i < n; i++)
-        out[i] = gp__encode(tab, out[i]);
-}
-
-/* Candidate k's target (the image at its exposure, clipped at white) into display luminances;
- * whether it is informative (enough of its pixels neither black nor white). The pixels in the
- * middle counted in an integer: a double's count made each addition wait for the one before. */
-GP__WIDE_VECTORS static bool
-target_display(const targets *tg, double e, float *restrict display)
-{
-    const size_t n = (size_t)tg->sw * (size_t)tg->sh;
-    display_scaled(tg->tab, tg->image, n, (float)(exp2(e) / tg->key), display);
-    uint32_t middle = 0;
-    for (size_t i = 0; i < n; i++)
-        middle += display[i] > GP__INFORMATIVE_DARK && display[i] < GP__INFORMATIVE_LIGHT;
-    return (double)middle >= GP__INFORMATIVE_SHARE * (double)n;
-}
-
 /* The sum over a row of a frame's values a times its target's, the image's values img at scale
  * u clipped at white, in LANES sums side by side: with one sum each addition waits for the one
  * before (the shown search of courtyard's print took 0.049 s on one thread with one sum, 0.035 s
@@ -285,29 +226,6 @@ row_products(const float *restrict img, const float *restrict a, size_t count, f
     return sum;
 }
 
-/* Target k of tg made if no search has made it yet (work: gp__ssim_between_floats). */
-static void
-target_ready(targets *tg, int k, float *work)
-{
-    if (__atomic_load_n(&tg->ready[k], __ATOMIC_ACQUIRE))
-        return;
-#ifdef _OPENMP
-    omp_set_lock(&tg->locks[k]);
-#endif
-    if (!tg->ready[k]) {
-        const size_t n = (size_t)tg->sw * (size_t)tg->sh;
-        float *display = tg->display + (size_t)k * n;
-        tg->informative[k] = target_display(tg, exposure_of(tg, k), display);
-        if (tg->informative[k])
-            gp__ssim_reference(display, tg->sw, tg->sh, work,
-                               tg->ref + (size_t)k * gp__ssim_reference_floats(tg->sw, tg->sh));
-        __atomic_store_n(&tg->ready[k], 1, __ATOMIC_RELEASE);
-    }
-#ifdef _OPENMP
-    omp_unset_lock(&tg->locks[k]);
-#endif
-}
-
 /* The SSIM of frame t adapted to candidate k's target; -1 when that target is not
  * informative. */
 GP__WIDE_VECTORS static double
@@ -316,11 +234,11 @@ score(scorer *sc, int k, double key, double gain_cap)
     const gp__shown *sh = sc->sh;
     targets *tg = sc->tg;
     k += sc->offset;
-    target_ready(tg, k, sc->work);
+    gp__shown_target_ready(tg, k, sc->work);
     if (!tg->informative[k])
         return -1;
     const size_t n = (size_t)sh->sw * (size_t)sh->sh, w = (size_t)sh->sw;
-    const float u = (float)(exp2(exposure_of(tg, k)) / key);
+    const float u = (float)(exp2(gp__shown_targets_exposure(tg, k)) / key);
     const float *restrict img = plane(sh, 0), *restrict a = sc->frame;
     /* the target's products with the frame, a row at a time in float, the rows in double */
     double pt = 0;
@@ -333,7 +251,7 @@ score(scorer *sc, int k, double key, double gain_cap)
                                                        : AT_FLOOR];
     const float g = (float)gain;
     if (!ad->held || ad->gain != g) {
-        display_scaled(sc->tab, a, n, g, ad->display);
+        gp__shown_display_scaled(sc->tab, a, n, g, ad->display);
         gp__ssim_reference(ad->display, sh->sw, sh->sh, sc->work, ad->ref);
         ad->held = true;
         ad->gain = g;
@@ -443,75 +361,16 @@ shown_summary(const double *exposures, int frames, gp_seen *out)
     out->shown_distinct = distinct;
 }
 
-void
-gp__shown_targets_destroy(gp__shown_targets *tg)
-{
-    if (!tg)
-        return;
-#ifdef _OPENMP
-    for (int k = 0; tg->locks && k < tg->count; k++)
-        omp_destroy_lock(&tg->locks[k]);
-    gp__free(tg->ctx, tg->locks);
-#endif
-    void *owned[] = {tg->image, tg->tab, tg->informative, tg->display, tg->ref, tg->ready, tg};
-    gp__free_each(tg->ctx, owned, sizeof owned / sizeof owned[0]);
-}
-
-/* The first candidate and the number of them for the schedule `exposures` widened by reach. */
-static void
-grid_of(const double *exposures, int frames, double reach, double *first, int *count)
-{
-    double lo = exposures[0], hi = exposures[0];
-    for (int t = 1; t < frames; t++) {
-        lo = exposures[t] < lo ? exposures[t] : lo;
-        hi = exposures[t] > hi ? exposures[t] : hi;
-    }
-    *first = floor((lo - reach) / GP__SHOWN_STEP) * GP__SHOWN_STEP;
-    *count = (int)ceil((hi + reach - *first) / GP__SHOWN_STEP) + 1;
-}
-
 gp_status
 gp__shown_targets_create(gp__shown *sh, const double *exposures, int frames, double reach,
                          double key, gp__shown_targets **out)
 {
-    gp_ctx *ctx = sh->ctx;
     *out = NULL;
-    if (sh->y_next != sh->height || frames < 1)
-        return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp__shown_targets_create: no image yet");
-    gp__shown_targets *tg = gp__calloc_array(ctx, 1, sizeof *tg);
-    if (!tg)
-        return ctx->last_status;
-    tg->ctx = ctx;
-    tg->key = key;
-    tg->sw = sh->sw;
-    tg->sh = sh->sh;
-    grid_of(exposures, frames, reach, &tg->first, &tg->count);
-    const size_t n = (size_t)sh->sw * (size_t)sh->sh, count = (size_t)tg->count;
-    tg->image = gp__alloc_array(ctx, n, 3 * sizeof(float));
-    tg->tab = gp__alloc_array(ctx, 1, sizeof *tg->tab);
-    tg->informative = gp__alloc_array(ctx, count, sizeof(bool));
-    tg->display = gp__alloc_array(ctx, count, n * sizeof(float));
-    tg->ref =
-        gp__alloc_array(ctx, count, gp__ssim_reference_floats(sh->sw, sh->sh) * sizeof(float));
-    tg->ready = gp__calloc_array(ctx, count, sizeof(int));
-#ifdef _OPENMP
-    omp_lock_t *locks = gp__alloc_array(ctx, count, sizeof(omp_lock_t));
-    for (size_t k = 0; locks && k < count; k++)
-        omp_init_lock(&locks[k]);
-    tg->locks = locks;
-    const bool locked = locks != NULL;
-#else
-    const bool locked = true;
-#endif
-    if (!tg->image || !tg->tab || !tg->informative || !tg->display || !tg->ref || !tg->ready ||
-        !locked) {
-        gp__shown_targets_destroy(tg);
-        return ctx->last_status;
-    }
-    memcpy(tg->image, plane(sh, 0), n * 3 * sizeof(float));
-    gp__encode_table_init(tg->tab);
-    *out = tg;
-    return GP_OK;
+    if (sh->y_next != sh->height)
+        return gp__fail(sh->ctx, GP_ERR_INVALID_ARG, NULL,
+                        "gp__shown_targets_create: no image yet");
+    return gp__shown_targets_make(sh->ctx, plane(sh, 0), sh->sw, sh->sh, exposures, frames, reach,
+                                  key, out);
 }
 
 void
@@ -544,22 +403,6 @@ search_free(gp_ctx *ctx, gp__shown_search_state *ss)
     gp__free_each(ctx, owned, sizeof owned / sizeof owned[0]);
 }
 
-/* Whether the given targets serve a search of sh for candidates [first, first + count) at key:
- * of the same image to the bit, with those candidates among theirs (*offset: where). */
-static bool
-targets_serve(const gp__shown *sh, const targets *tg, double first, int count, double key,
-              int *offset)
-{
-    if (!tg || tg->sw != sh->sw || tg->sh != sh->sh || tg->key != key)
-        return false;
-    const double steps = (first - tg->first) / GP__SHOWN_STEP;
-    *offset = (int)lround(steps);
-    if ((double)*offset != steps || *offset < 0 || *offset + count > tg->count)
-        return false;
-    const size_t n = (size_t)sh->sw * (size_t)sh->sh;
-    return memcmp(tg->image, plane(sh, 0), n * 3 * sizeof(float)) == 0;
-}
-
 /* The search's memory, and its candidates' targets (given or its own), for the schedule and
  * reach of fr. */
 static gp_status
@@ -571,7 +414,7 @@ search_begin(gp__shown *sh, const gp__shown_frames *fr)
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp__shown_search: rows missing");
     double first;
     int count;
-    grid_of(fr->exposures, frames, fr->reach, &first, &count);
+    gp__shown_grid(fr->exposures, frames, fr->reach, &first, &count);
     const int tasks = gp__threads(ctx) < frames ? gp__threads(ctx) : frames;
     const size_t n = (size_t)sh->sw * (size_t)sh->sh;
     const size_t rf = gp__ssim_reference_floats(sh->sw, sh->sh);
@@ -583,7 +426,8 @@ search_begin(gp__shown *sh, const gp__shown_frames *fr)
     sh->search = ss;
     ss->tasks = tasks;
     ss->count = count;
-    if (targets_serve(sh, sh->shared, first, count, fr->key, &ss->offset)) {
+    if (gp__shown_targets_serve(sh->shared, plane(sh, 0), sh->sw, sh->sh, first, count, fr->key,
+                                &ss->offset)) {
         ss->tg = sh->shared;
     } else {
         ss->own = true;
@@ -635,7 +479,7 @@ gp__shown_search(gp__shown *sh, const gp__shown_frames *fr, const int *which, in
         double *mine = ss->memo + (size_t)me * (size_t)count;
         int best = search(&ss->sc[me], mine, count, t, fr);
         out->shown_exposure_per_frame[t] =
-            best < 0 ? fr->exposures[t] : exposure_of(ss->tg, best + ss->offset);
+            best < 0 ? fr->exposures[t] : gp__shown_targets_exposure(ss->tg, best + ss->offset);
         out->shown_ssim_per_frame[t] = best < 0 ? 0 : mine[best];
         ss->searched[t] = true;
     }

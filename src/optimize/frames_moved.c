@@ -22,7 +22,8 @@
 #include <string.h>
 
 /* The gamut's appearance table is made for at most this many frames at once: the virtual
- * press's (16^4 samples) is then 6.3 MB, where the sweep's 53 frames at once would be 42 MB. */
+ * press's (16^4 samples) is then at most 6.3 MB, where the sweep's 53 frames at once would be
+ * 42 MB (and it holds the rows of the samples the inks blend only: 0.7 MB for courtyard's). */
 #define CHUNK_FRAMES 8
 
 /* The frames the sweep searches at a time before it looks whether it may stop. */
