@@ -125,10 +125,32 @@ plane(const gp__shown *sh, int p)
     return sh->small + (size_t)p * 3 * (size_t)sh->sw * (size_t)sh->sh;
 }
 
+/* Block column bx of the rows [y0, y0 + rows): each pixel's appearances (by its group id) added
+ * to the block's sums, its means written when its block row is complete. Its own function for
+ * the wide vectors (an OpenMP loop's body is not cloned). */
+GP__WIDE_VECTORS static void
+block_column(gp__shown *sh, int32_t bx, int32_t y0, int32_t rows, const uint32_t *ids)
+{
+    const size_t dims = 3 * (size_t)sh->frames;
+    const int32_t f = sh->factor, width = sh->width;
+    float *restrict a = sh->acc + (size_t)bx * dims;
+    const int32_t x0 = bx * f, x1 = (bx + 1) * f < width ? (bx + 1) * f : width;
+    for (int32_t r = 0; r < rows; r++) {
+        const int32_t y = y0 + r;
+        const uint32_t *row_ids = ids + (size_t)r * (size_t)width;
+        for (int32_t x = x0; x < x1; x++) {
+            const float *restrict q = sh->real + (size_t)row_ids[x] * dims;
+            for (size_t i = 0; i < dims; i++)
+                a[i] += q[i];
+        }
+        if ((y + 1) % f == 0 || y + 1 == sh->height)
+            flush_block(sh, y / f, bx);
+    }
+}
+
 void
 gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_t *ids)
 {
-    const size_t dims = 3 * (size_t)sh->frames;
     const int32_t f = sh->factor, width = sh->width, y0 = sh->y_next;
     for (int32_t r = 0; r < rows; r++)
         gp__block_sums_add_row(rgb + (size_t)r * (size_t)width * 3, width, f,
@@ -136,21 +158,8 @@ gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_t *id
         /* each block its own sums, added in row and then column order, its means written when its
          * block row is complete: the same on any number of threads */
 #pragma omp parallel for schedule(static) num_threads(gp__threads(sh->ctx))
-    for (int32_t bx = 0; bx < sh->sw; bx++) {
-        float *a = sh->acc + (size_t)bx * dims;
-        const int32_t x0 = bx * f, x1 = (bx + 1) * f < width ? (bx + 1) * f : width;
-        for (int32_t r = 0; r < rows; r++) {
-            const int32_t y = y0 + r;
-            const uint32_t *row_ids = ids + (size_t)r * (size_t)width;
-            for (int32_t x = x0; x < x1; x++) {
-                const float *q = sh->real + (size_t)row_ids[x] * dims;
-                for (size_t i = 0; i < dims; i++)
-                    a[i] += q[i];
-            }
-            if ((y + 1) % f == 0 || y + 1 == sh->height)
-                flush_block(sh, y / f, bx);
-        }
-    }
+    for (int32_t bx = 0; bx < sh->sw; bx++)
+        block_column(sh, bx, y0, rows, ids);
     sh->y_next += rows;
     if (sh->y_next == sh->height) {
         const size_t blocks = (size_t)sh->sw * (size_t)sh->sh;
