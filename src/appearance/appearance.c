@@ -52,6 +52,12 @@ struct gp_appearance {
     int nodes;
     double log_a0, log_step;
     double *spec; /* nodes * 3 * frames: S(node, ch, t) */
+    /* S of one frame's ambient geometry kept from the table made before into this one (a few
+     * frames at a time: the sweep's frames share their view, so S is the same in every chunk),
+     * for a table of the same nodes and ambient light and no probe */
+    double *kept; /* nodes * 3, or NULL */
+    double kept_v[3], kept_tilt, kept_ambient[3], kept_a0, kept_step;
+    int kept_nodes;
     /* per channel and frame, what rho_d and the lobe are multiplied by */
     double coef_d[3][GP_MAX_FRAMES]; /* (E cos(theta_l) + D(t)) / pi */
     double coef_l[3][GP_MAX_FRAMES]; /* E cos(theta_l) */
@@ -98,9 +104,19 @@ build_spec_table(gp_ctx *ctx, gp_appearance *a, double alpha_min, double alpha_m
     if (!a->spec)
         return ctx->last_status;
     int source[GP_MAX_FRAMES], distinct = 0, which[GP_MAX_FRAMES];
+    const bool keeps = !a->probe && a->kept && a->kept_nodes == nodes && a->kept_a0 == lo &&
+                       a->kept_step == a->log_step &&
+                       memcmp(a->kept_ambient, a->ambient, sizeof a->ambient) == 0;
     for (int t = 0; t < a->frames; t++) {
         source[t] = same_ambient_as(a, t);
-        if (source[t] == t)
+        const bool kept = keeps && a->tilt[t] == a->kept_tilt && a->v[t][0] == a->kept_v[0] &&
+                          a->v[t][2] == a->kept_v[2];
+        if (source[t] == t && kept)
+            for (int i = 0; i < nodes; i++)
+                for (int ch = 0; ch < 3; ch++)
+                    a->spec[((size_t)i * 3 + (size_t)ch) * (size_t)a->frames + (size_t)t] =
+                        a->kept[(size_t)i * 3 + (size_t)ch];
+        else if (source[t] == t)
             which[distinct++] = t;
     }
     const long jobs = (long)nodes * distinct;
@@ -118,6 +134,23 @@ build_spec_table(gp_ctx *ctx, gp_appearance *a, double alpha_min, double alpha_m
             for (int t = 0; t < a->frames; t++)
                 row[t] = row[source[t]];
         }
+    /* frame 0's S kept for the next table made into this one */
+    if (!a->probe) {
+        gp__free(ctx, a->kept);
+        a->kept = gp__alloc_array(ctx, (size_t)nodes, 3 * sizeof(double));
+        if (!a->kept)
+            return ctx->last_status;
+        for (int i = 0; i < nodes; i++)
+            for (int ch = 0; ch < 3; ch++)
+                a->kept[(size_t)i * 3 + (size_t)ch] =
+                    a->spec[((size_t)i * 3 + (size_t)ch) * (size_t)a->frames];
+        memcpy(a->kept_v, a->v[0], sizeof a->kept_v);
+        memcpy(a->kept_ambient, a->ambient, sizeof a->kept_ambient);
+        a->kept_tilt = a->tilt[0];
+        a->kept_nodes = nodes;
+        a->kept_a0 = lo;
+        a->kept_step = a->log_step;
+    }
     return GP_OK;
 }
 
@@ -446,6 +479,7 @@ gp_appearance_destroy(gp_appearance *appearance)
     gp__free(ctx, appearance->table);
     gp__free(ctx, appearance->row_of);
     gp__free(ctx, appearance->spec);
+    gp__free(ctx, appearance->kept);
     gp__probe_destroy(appearance->probe);
     gp__free(ctx, appearance);
 }
