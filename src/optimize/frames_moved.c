@@ -315,13 +315,13 @@ sweep_part(gp_ctx *ctx, sweep *sw, const int *which, int *m, const double *last,
     return st;
 }
 
-/* The sweep measured coarse to fine: every other swept frame, in order until one shows the
- * schedule's last exposure or past it; then the frames between two of those whose exposures
- * some frame of the schedule lies between (where a frame will move to), or where either shows
- * none. The other frames between are not made: where the sweep does not cross a frame's
- * exposure from one to the next, it places no frame there. The candidates' targets are made
- * for the measure of the schedule `exposures` (frames_of), a wider grid than the sweep's,
- * into *targets. */
+/* The sweep measured coarse to fine: every other swept frame (and the last), in order until one
+ * shows the schedule's last exposure or past it; then the frames between two of those whose
+ * exposures some frame of the schedule lies between (where a frame will move to), or where
+ * either shows none, or beside the darkest (where the frames past the sweep's reach go). The
+ * other frames between are not made: where the sweep does not cross a frame's exposure from one
+ * to the next, it places no frame there. The candidates' targets are made for the measure of
+ * the schedule `exposures` (frames_of), a wider grid than the sweep's, into *targets. */
 static gp_status
 sweep_shown(gp_ctx *ctx, sweep *sw, const double *exposures, int frames_of, gp_seen *seen,
             gp__shown_targets **targets)
@@ -347,6 +347,8 @@ sweep_shown(gp_ctx *ctx, sweep *sw, const double *exposures, int frames_of, gp_s
     int coarse[GP_MAX_FRAMES], fine[GP_MAX_FRAMES], m = 0, f = 0;
     for (int t = 0; t < frames; t += 2)
         coarse[m++] = t;
+    if ((frames - 1) % 2)
+        coarse[m++] = frames - 1;
     if (st == GP_OK)
         st = sweep_part(ctx, sw, coarse, &m, &exposures[frames_of - 1], seen);
     /* where the sweep shows its darkest (the first such), and the frames beyond its reach go */
@@ -360,12 +362,12 @@ sweep_shown(gp_ctx *ctx, sweep *sw, const double *exposures, int frames_of, gp_s
             darkest = k;
     }
     for (int i = 0; st == GP_OK && i + 1 < m; i++) {
-        const int k = coarse[i];
-        const double a = seen->shown_exposure_per_frame[k],
-                     b = seen->shown_exposure_per_frame[k + 2];
-        bool between =
-            !(seen->shown_ssim_per_frame[k] > 0 && seen->shown_ssim_per_frame[k + 2] > 0) ||
-            k == darkest || k + 2 == darkest;
+        const int k = coarse[i], k2 = coarse[i + 1];
+        if (k2 - k < 2)
+            continue;
+        const double a = seen->shown_exposure_per_frame[k], b = seen->shown_exposure_per_frame[k2];
+        bool between = !(seen->shown_ssim_per_frame[k] > 0 && seen->shown_ssim_per_frame[k2] > 0) ||
+                       k == darkest || k2 == darkest;
         for (int t = 0; t < frames_of && !between; t++)
             between = (exposures[t] - a) * (exposures[t] - b) <= 0;
         if (between)
