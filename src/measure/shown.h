@@ -59,7 +59,7 @@ typedef struct gp__shown_targets gp__shown_targets;
 gp_status gp__shown_targets_create(gp__shown *sh, const double *exposures, int frames, double reach,
                                    double key, gp__shown_targets **out);
 void gp__shown_targets_destroy(gp__shown_targets *targets);
-/* sh's search takes its candidates' targets from `targets` (borrowed until gp__shown_end or
+/* sh's search takes its candidates' targets from `given` (borrowed until gp__shown_end or
  * gp__shown_abort) where those are of the same image copy to the bit, at the same key, and have
  * every candidate of its grid; else it makes its own. The sweep's targets serve the measure of
  * pass 2 so (frames_moved.c): both copies of the image are pass 1's block means. */
@@ -67,9 +67,10 @@ void gp__shown_use_targets(gp__shown *sh, gp__shown_targets *given);
 
 /* After the last row, the frames which[0 .. n): shown_exposure_per_frame and
  * shown_ssim_per_frame (a frame with no informative candidate: its own exposure and SSIM 0).
- * The candidates' targets are made at the first call, for `frames`' schedule and reach: every
- * call and gp__shown_end get the same. So a caller can make the copies of a few frames at a
- * time, in any order, search them, and stop where it has what it needs. */
+ * The search's memory is made at the first call, and its candidates' targets as it asks for
+ * them, for `frames`' schedule and reach: every call and gp__shown_end get the same. So a caller
+ * can make the copies of a few frames at a time, in any order, search them, and stop where it has
+ * what it needs. */
 gp_status gp__shown_search(gp__shown *sh, const gp__shown_frames *frames, const int *which, int n,
                            gp_seen *out);
 /* After the last row: the same for every frame not searched yet (see searched_only), then
