@@ -29,6 +29,11 @@
 /* The frames the sweep searches at a time before it looks whether it may stop. */
 #define STOP_BATCH 2
 
+/* The sweep stops too once a frame shows this much brighter (stops) than its darkest so far:
+ * it has turned back, and past its darkest it places no frame (interior's turns back from
+ * -2.1 to -0.9 stops at 9 degrees, never reaching the schedule's last exposure, -2.6). */
+#define TURNED_BACK 1.0
+
 /* The sweep's candidates reach this far past the schedule's range (the measure's reach, 2
  * stops, placed the frames of the eight test photographs the same; bench/RESULTS.md). */
 #define SWEEP_REACH 0.5
@@ -262,8 +267,9 @@ typedef struct sweep {
 /* The swept frames which[0 .. m), a chunk at a time (the samples' groups' appearances held for
  * those frames only): their small copies, informative flags, gains (seen) and gain caps, then
  * what each shows; with `last` set, in order until a frame shows *last or past it (in the way
- * the schedule runs): past that the sweep decides no frame's place, and the frames after are
- * neither made nor searched (*m gets how many were). */
+ * the schedule runs), or TURNED_BACK from the darkest shown before: past that the sweep decides
+ * no frame's place, and the frames after are neither made nor searched (*m gets how many
+ * were). */
 static gp_status
 sweep_part(gp_ctx *ctx, sweep *sw, const int *which, int *m, const double *last, gp_seen *seen)
 {
@@ -274,6 +280,7 @@ sweep_part(gp_ctx *ctx, sweep *sw, const int *which, int *m, const double *last,
     gp_status st = GP_OK;
     bool passed = false;
     int done = 0;
+    double darkest = HUGE_VAL; /* sign * the darkest exposure shown so far */
     for (int i0 = 0; st == GP_OK && i0 < *m && !passed; i0 += chunk) {
         const int n = *m - i0 < chunk ? *m - i0 : chunk;
         gp_viewing_config part = *swept;
@@ -305,8 +312,11 @@ sweep_part(gp_ctx *ctx, sweep *sw, const int *which, int *m, const double *last,
             st = gp__shown_search(sw->sh, &sw->what, which + i0 + j0, b, seen);
             for (int i = j0; st == GP_OK && last && i < j0 + b; i++) {
                 const int t = which[i0 + i];
-                passed = passed || (seen->shown_ssim_per_frame[t] > 0 &&
-                                    sign * seen->shown_exposure_per_frame[t] <= sign * *last);
+                if (!(seen->shown_ssim_per_frame[t] > 0))
+                    continue;
+                const double e = sign * seen->shown_exposure_per_frame[t];
+                passed = passed || e <= sign * *last || e >= darkest + TURNED_BACK;
+                darkest = e < darkest ? e : darkest;
             }
             done = i0 + j0 + b;
         }
