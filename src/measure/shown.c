@@ -275,6 +275,13 @@ score(scorer *sc, int k, double key, double gain_cap)
     return ssim < 1 ? ssim : 1;
 }
 
+/* The candidates the search scans first are this many apart (1: every one). */
+static int
+coarse_step(const gp__shown_frames *fr)
+{
+    return fr->exhaustive ? 1 : (int)lround(GP__SHOWN_COARSE / GP__SHOWN_STEP);
+}
+
 /* Candidate k of the grid, scored once: memo holds NAN for candidates not yet scored. */
 static double
 candidate(scorer *sc, double *memo, int k, int t, const gp__shown_frames *fr)
@@ -307,7 +314,7 @@ search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
     sc->pp = 0;
     for (size_t j = 0; j < 3 * n; j++)
         sc->pp += (double)sc->frame[j] * sc->frame[j];
-    const int coarse = fr->exhaustive ? 1 : (int)lround(GP__SHOWN_COARSE / GP__SHOWN_STEP);
+    const int coarse = coarse_step(fr);
     for (int k = 0; k < count; k += coarse)
         candidate(sc, memo, k, t, fr);
     int top[2] = {-1, -1};
@@ -462,6 +469,17 @@ search_begin(gp__shown *sh, const gp__shown_frames *fr)
             float *at = mine + wf + (size_t)j * (n + rf);
             ss->sc[i].adapted[j] = (adapted){false, 0, at, at + n};
         }
+    }
+    /* every search scans the coarse candidates first, in the same order: made here side by
+     * side, they are not made by one thread while the others wait on its lock */
+    const int coarse = coarse_step(fr);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(tasks)
+    for (int k = 0; k < count; k += coarse) {
+        int me = 0;
+#ifdef _OPENMP
+        me = omp_get_thread_num();
+#endif
+        gp__shown_target_ready(ss->tg, k + ss->offset, ss->sc[me].work);
     }
     return GP_OK;
 }
