@@ -66,9 +66,12 @@ cli_threads_start(int requested, bool quiet)
     int err;
     int extra = probe(n - 1, &err);
     if (extra < n - 1) {
-        /* Half of what fitted: the stacks that exhausted the address space would leave the
-         * run itself no memory. */
-        int use = (extra + 1) / 2 > 1 ? (extra + 1) / 2 : 1;
+        /* A quarter of what fitted: the stacks that exhausted the address space would leave
+         * the run itself no memory, and libgomp starts threads again later in the run (it
+         * ended some and started others mid-print, traced with strace) and ends the process
+         * when it cannot. Under `ulimit -v 150000`, a print of sunset on --threads 64 so
+         * failed in 6 of 80 runs with half of what fitted, and in none of 30 with a quarter. */
+        int use = (extra + 1) / 4 > 1 ? (extra + 1) / 4 : 1;
         if (!quiet)
             cli_note("warning: only %d of %d threads could be started (%s): using %d", extra + 1, n,
                      strerror(err), use);
