@@ -70,7 +70,7 @@ cli_threads_start(int requested, bool quiet)
          * the run itself no memory, and libgomp starts threads again later in the run (it
          * ended some and started others mid-print, traced with strace) and ends the process
          * when it cannot. Under `ulimit -v 150000`, a print of sunset on --threads 64 so
-         * failed in 6 of 80 runs with half of what fitted, and in none of 30 with a quarter. */
+         * failed in 6 of 80 runs with half of what fitted, and in none of 50 with a quarter. */
         int use = (extra + 1) / 4 > 1 ? (extra + 1) / 4 : 1;
         if (!quiet)
             cli_note("warning: only %d of %d threads could be started (%s): using %d", extra + 1, n,
