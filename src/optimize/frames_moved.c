@@ -148,15 +148,24 @@ block_sum(const sampled_groups *g, const float *restrict real, size_t dims, size
     }
 }
 
-/* The small copies: the image's block means, and frames which[0 .. n) as the mean of each
- * block's samples printed, from their groups' appearances real (3 n a group). */
+/* The image's small copy: its block means, once for every frame. */
+static void
+fill_image_copy(const gp__samples *s, gp__shown *sh)
+{
+    float *image = gp__shown_image_copy(sh);
+    for (size_t i = 0; i < 3 * (size_t)s->bw * (size_t)s->bh; i++)
+        image[i] = (float)s->image[i];
+}
+
+/* The small copies of frames which[0 .. n): each block's samples printed, their mean, from
+ * their groups' appearances real (3 n a group). */
 static void
 fill_copies(gp_ctx *ctx, const gp__samples *s, const sampled_groups *g, const float *real,
             const int *which, int n, gp__shown *sh)
 {
     const size_t blocks = (size_t)s->bw * (size_t)s->bh, dims = 3 * (size_t)n;
     const int64_t count = (int64_t)blocks;
-    float *image = gp__shown_image_copy(sh), *frame[GP_MAX_FRAMES];
+    float *frame[GP_MAX_FRAMES];
     for (int t = 0; t < n; t++)
         frame[t] = gp__shown_frame_copy(sh, which[t]);
 #pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
@@ -166,8 +175,6 @@ fill_copies(gp_ctx *ctx, const gp__samples *s, const sampled_groups *g, const fl
         block_sum(g, real, dims, (size_t)b, sum);
         const uint32_t taken = g->entry_samples[b];
         const float inv = taken ? 1.0f / (float)taken : 0.0f;
-        for (int c = 0; c < 3; c++)
-            image[(size_t)b * 3 + (size_t)c] = (float)s->image[(size_t)b * 3 + (size_t)c];
         for (size_t d = 0; d < dims; d++)
             frame[d / 3][(size_t)b * 3 + d % 3] = sum[d] * inv;
     }
@@ -347,8 +354,7 @@ sweep_shown(gp_ctx *ctx, sweep *sw, const double *exposures, int frames_of, gp_s
                              chunk < frames ? chunk : frames, NULL, &sw->sh);
     if (st == GP_OK) {
         gp__encode_table_init(sw->tab);
-        /* the image's copy, for the targets: the same in every chunk */
-        fill_copies(ctx, sw->samples, sw->sg, sw->real, NULL, 0, sw->sh);
+        fill_image_copy(sw->samples, sw->sh);
         st = gp__shown_targets_create(sw->sh, exposures, frames_of, GP__SHOWN_REACH, sw->what.key,
                                       targets);
     }
