@@ -91,6 +91,7 @@ target_compile_definitions(gp_objects PRIVATE GP_BUILDING_LIBRARY)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/measure/measure.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/measure/ssim.c ${CMAKE_CURRENT_SOURCE_DIR}/src/optimize/model.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/measure/shown.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/measure/shown_targets.c
   PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 target_include_directories(gp_objects PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

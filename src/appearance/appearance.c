@@ -34,10 +34,13 @@
 struct gp_appearance {
     gp_ctx *ctx;
     size_t samples;
-    int frames, capacity; /* the table has room for capacity frames */
-    float *table;         /* rows * frames * 3 */
-    size_t rows;          /* samples, or with row_of the samples computed */
-    uint32_t *row_of;     /* NULL, or each sample's row (UINT32_MAX: none) */
+    int frames, capacity;        /* the table has room for capacity frames */
+    float *table;                /* rows * frames * 3 */
+    size_t rows;                 /* samples, or with row_of the samples computed */
+    uint32_t *row_of;            /* NULL, or each sample's row (UINT32_MAX: none) */
+    uint32_t *sample_of;         /* with row_of: each row's sample */
+    const uint8_t *needed;       /* the samples needed the rows were chosen by (row_of) */
+    double alpha_min, alpha_max; /* the gamut's roughness, over every sample and channel */
     double norm[GP_MAX_FRAMES];
     /* the frames' geometry and lighting */
     double l[GP_MAX_FRAMES][3], v[GP_MAX_FRAMES][3];
@@ -302,23 +305,47 @@ gp_appearance_compute(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *view
 }
 
 /* The rows of the samples needed[k] set and the white's, numbered in order (row_of NULL: every
- * sample's); their count. */
+ * sample's), and each row's sample (sample_of, with row_of); their count. */
 static size_t
-rows_of(const uint8_t *needed, size_t samples, size_t white_k, uint32_t *row_of)
+rows_of(const uint8_t *needed, size_t samples, size_t white_k, uint32_t *row_of,
+        uint32_t *sample_of)
 {
     size_t rows = 0;
     for (size_t k = 0; k < samples; k++) {
         const bool kept = !needed || needed[k] || k == white_k;
         if (row_of)
             row_of[k] = kept ? (uint32_t)rows : UINT32_MAX;
+        if (row_of && kept)
+            sample_of[rows] = (uint32_t)k;
         rows += kept;
     }
     return rows;
 }
 
-/* *out's table for the frames of `viewing`: a new one, or the one it has when it has room (of
- * the same samples); its frames' geometry and lobe table anew. With `needed`, the table holds
- * the rows of the samples needed and the white's only (row_of). */
+/* The gamut's range of roughness, every sample's checked (> 0 and finite). */
+static gp_status
+alpha_range(gp_ctx *ctx, const gp_gamut *gamut, double *amin, double *amax)
+{
+    const gp_ward *w = gp_gamut_samples_const(gamut);
+    const size_t samples = gp_gamut_sample_count(gamut);
+    *amin = HUGE_VAL;
+    *amax = 0;
+    for (size_t k = 0; k < samples; k++)
+        for (int ch = 0; ch < 3; ch++) {
+            double x = w[k].alpha[ch];
+            if (!(x > 0) || !isfinite(x))
+                return gp__fail(ctx, GP_ERR_INVALID_ARG, "gamut",
+                                "sample %zu has roughness %g (must be > 0)", k, x);
+            *amin = x < *amin ? x : *amin;
+            *amax = x > *amax ? x : *amax;
+        }
+    return GP_OK;
+}
+
+/* *out's table for the frames of `viewing`: a new one (the gamut's roughness checked), or the
+ * one it has when it has room (of the same samples; the gamut's roughness as it was then); its
+ * frames' geometry and lobe table anew. With `needed`, the table holds the rows of the samples
+ * needed and the white's only (row_of). */
 static gp_status
 appearance_for(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing, const uint8_t *needed,
                size_t white_k, gp_appearance **out)
@@ -326,13 +353,18 @@ appearance_for(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing, co
     gp_appearance *a = *out;
     const int frames = gp_viewing_frames(viewing);
     const size_t samples = gp_gamut_sample_count(gamut);
+    /* the same needed samples: the same array (its rows counted again otherwise) */
     if (a && (a->samples != samples || frames > a->capacity || !needed != !a->row_of ||
-              rows_of(needed, samples, white_k, NULL) != a->rows))
+              (needed != a->needed && rows_of(needed, samples, white_k, NULL, NULL) != a->rows)))
         return gp__fail(ctx, GP_ERR_INVALID_ARG, NULL,
                         "gp__appearance_compute_some: a table of %zu samples (%zu rows) and %d "
                         "frames for %zu and %d",
                         a->samples, a->rows, a->capacity, samples, frames);
     if (!a) {
+        double amin, amax;
+        gp_status st = alpha_range(ctx, gamut, &amin, &amax);
+        if (st != GP_OK)
+            return st;
         a = gp__calloc_array(ctx, 1, sizeof *a);
         if (!a)
             return ctx->last_status;
@@ -340,12 +372,16 @@ appearance_for(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing, co
         a->ctx = ctx;
         a->samples = samples;
         a->capacity = frames;
+        a->alpha_min = amin;
+        a->alpha_max = amax;
+        a->needed = needed;
         if (needed) {
             a->row_of = gp__alloc_array(ctx, samples, sizeof(uint32_t));
-            if (!a->row_of)
+            a->sample_of = gp__alloc_array(ctx, samples, sizeof(uint32_t));
+            if (!a->row_of || !a->sample_of)
                 return ctx->last_status;
         }
-        a->rows = rows_of(needed, samples, white_k, a->row_of);
+        a->rows = rows_of(needed, samples, white_k, a->row_of, a->sample_of);
         a->table = gp__alloc_array(ctx, a->rows, (size_t)frames * 3 * sizeof(float));
         if (!a->table)
             return ctx->last_status;
@@ -367,17 +403,6 @@ gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing
         return ctx ? gp__fail(ctx, GP_ERR_INVALID_ARG, NULL, "gp_appearance_compute: bad arguments")
                    : GP_ERR_INVALID_ARG;
     const gp_ward *w = gp_gamut_samples_const(gamut);
-    const size_t samples = gp_gamut_sample_count(gamut);
-    double amin = HUGE_VAL, amax = 0;
-    for (size_t k = 0; k < samples; k++)
-        for (int ch = 0; ch < 3; ch++) {
-            double x = w[k].alpha[ch];
-            if (!(x > 0) || !isfinite(x))
-                return gp__fail(ctx, GP_ERR_INVALID_ARG, "gamut",
-                                "sample %zu has roughness %g (must be > 0)", k, x);
-            amin = x < amin ? x : amin;
-            amax = x > amax ? x : amax;
-        }
     const gp_viewing_config *c = gp_viewing_get_config(viewing);
     if (c->normalize != GP_NORMALIZE_WHITE)
         needed = NULL;
@@ -387,10 +412,10 @@ gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing
     if (st == GP_OK)
         st = setup_frames(ctx, a, viewing);
     if (st == GP_OK)
-        st = build_spec_table(ctx, a, amin, amax);
+        st = build_spec_table(ctx, a, a->alpha_min, a->alpha_max);
     if (st != GP_OK)
         return st;
-    const long n = (long)a->samples;
+    const long rows = (long)a->rows;
     const int frames = a->frames;
     double frame_max[GP_MAX_FRAMES];
     for (int t = 0; t < frames; t++)
@@ -419,11 +444,9 @@ gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing
         /* Chunks rather than halves: on a shared machine a thread that loses its core does
          * not hold up the others. */
 #pragma omp for schedule(dynamic, 1024)
-        for (long k = 0; k < n; k++) {
-            const size_t r = a->row_of ? a->row_of[k] : (size_t)k;
-            if (r == UINT32_MAX)
-                continue;
-            float *row = a->table + r * (size_t)frames * 3;
+        for (long r = 0; r < rows; r++) {
+            const size_t k = a->sample_of ? a->sample_of[r] : (size_t)r;
+            float *row = a->table + (size_t)r * (size_t)frames * 3;
             for (int ch = 0; ch < 3; ch++)
                 combine_frames(a, w[k].rho_d[ch], w[k].rho_s[ch], ch,
                                cached_spec(a, cache, w[k].alpha[ch], ch), row + ch, 3, local);
@@ -449,7 +472,7 @@ gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing
             return gp__fail(ctx, GP_ERR_INVALID_ARG, "gamut",
                             "frame %d: a sample's appearance is not finite (a roughness of %g is "
                             "too sharp for floating point)",
-                            t, amin);
+                            t, a->alpha_min);
         if (!(a->norm[t] > 0))
             return gp__fail(ctx, GP_ERR_INVALID_ARG, "viewing",
                             "frame %d: no gamut sample reflects any light (largest value %g), so "
@@ -459,7 +482,6 @@ gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing
     float inv[GP_MAX_FRAMES];
     for (int t = 0; t < frames; t++)
         inv[t] = (float)(1.0 / a->norm[t]);
-    const long rows = (long)a->rows;
 #pragma omp parallel for schedule(dynamic, 1024) num_threads(gp__threads(ctx))
     for (long r = 0; r < rows; r++) {
         float *row = a->table + (size_t)r * (size_t)frames * 3;
@@ -478,6 +500,7 @@ gp_appearance_destroy(gp_appearance *appearance)
     gp_ctx *ctx = appearance->ctx;
     gp__free(ctx, appearance->table);
     gp__free(ctx, appearance->row_of);
+    gp__free(ctx, appearance->sample_of);
     gp__free(ctx, appearance->spec);
     gp__free(ctx, appearance->kept);
     gp__probe_destroy(appearance->probe);

@@ -20,8 +20,9 @@ size_t gp__gamut_white_sample(const gp_gamut *gamut);
  * gp__appearance_rows(...)[k] (the virtual press's print of courtyard needs 7,209 of 65,536).
  * needed NULL, or a normalization other than GP_NORMALIZE_WHITE (by the largest value of
  * every sample), computes every row, in the sample's order. *inout NULL: into a new table;
- * else into the table of *inout, made by this function for the same gamut, needed samples and
- * at least as many frames (a few frames at a time, the table made once: its memory is touched
+ * else into the table of *inout, made by this function for the same gamut (unchanged since: its
+ * roughness is checked, and its range found, when the table is made), needed samples and at
+ * least as many frames (a few frames at a time, the table made once: its memory is touched
  * once). On failure *inout, new or not, is the caller's to destroy. */
 gp_status gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing *viewing,
                                       const uint8_t *needed, gp_appearance **inout);

@@ -105,14 +105,57 @@ gp__seen_schedule(const double *s, int frames, gp_seen *out)
     out->monotone = frames < 2 || up == frames - 1 || down == frames - 1;
 }
 
-gp_status
-gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
-               const double *exposures, double key, const gp__encode_table *tab, gp_seen *out,
-               double *gain_cap)
+/* Frame t's gain cap: the gain that takes the luminance below which all but CLIP_SHARE of the
+ * print's pixels lie to white, over the colours' printed appearances real (luma: the colours'
+ * room, reordered). */
+static double
+frame_gain_cap(const gp__colors *colors, const float *real, int frames, int t, ink_luma *luma)
+{
+    const size_t count = colors->count, dims = 3 * (size_t)frames;
+    for (size_t k = 0; k < count; k++) {
+        luma[k].y = (float)gp_luminance(real + k * dims + (size_t)t * 3);
+        luma[k].count = colors->weight[k];
+    }
+    const double top = clip_luminance(luma, count, (double)colors->pixels);
+    return top > 0 ? 1.0 / top : HUGE_VAL;
+}
+
+/* Frame t's viewer gain (least squares over the colours, capped by gain_cap) and informative
+ * flag, into out. */
+static void
+frame_adapt(const gp__colors *colors, const float *real, int frames, int t, double exposure,
+            double key, const gp__encode_table *tab, double gain_cap, gp_seen *out)
+{
+    const size_t count = colors->count, dims = 3 * (size_t)frames;
+    /* the targets as the pixels' own are taken (measure.c): a colour of one pixel is exact */
+    const float u = (float)(exp2(exposure) / key);
+    double pt = 0, pp = 0, middle = 0;
+    for (size_t k = 0; k < count; k++) {
+        const float *a = real + k * dims + (size_t)t * 3;
+        float y[3];
+        for (int c = 0; c < 3; c++) {
+            float v = u * colors->mean[k * 3 + (size_t)c];
+            y[c] = v < 1.0f ? v : 1.0f;
+        }
+        double w = colors->weight[k];
+        pt += w * ((double)a[0] * y[0] + (double)a[1] * y[1] + (double)a[2] * y[2]);
+        pp += w * ((double)a[0] * a[0] + (double)a[1] * a[1] + (double)a[2] * a[2]);
+        float yt = gp__display_luminance(tab, y);
+        middle += yt > GP__INFORMATIVE_DARK && yt < GP__INFORMATIVE_LIGHT ? w : 0;
+    }
+    const double gain = gp__viewer_gain(pp > 0 && pt > 0 ? pt / pp : 1.0, gain_cap);
+    out->gain_stops_per_frame[t] = log2(gain);
+    out->informative_per_frame[t] = middle >= GP__INFORMATIVE_SHARE * (double)colors->pixels;
+}
+
+/* gp__seen_adapt, or with out NULL the gain caps only. */
+static gp_status
+adapt_frames(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
+             const double *exposures, double key, const gp__encode_table *tab, gp_seen *out,
+             double *gain_cap)
 {
     const size_t count = colors->count;
-    const int dims = 3 * frames;
-    /* the frames are independent: each thread sorts its own copy of the inks' luminances */
+    /* the frames are independent: each thread reorders its own copy of the inks' luminances */
     const int threads = gp__threads(ctx) < frames ? gp__threads(ctx) : frames;
     ink_luma *lumas = gp__alloc_array(ctx, (count ? count : 1) * (size_t)threads, sizeof *lumas);
     if (!lumas)
@@ -124,35 +167,27 @@ gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *real, int fra
 #else
         ink_luma *luma = lumas;
 #endif
-        /* the targets as the pixels' own are taken (measure.c): a colour of one pixel is exact */
-        const float u = (float)(exp2(exposures[t]) / key);
-        /* the viewer's gain: least squares over the colours, capped so that at most
-         * CLIP_SHARE pass white */
-        double pt = 0, pp = 0, middle = 0;
-        for (size_t k = 0; k < count; k++) {
-            const float *a = real + k * (size_t)dims + (size_t)t * 3;
-            float y[3];
-            for (int c = 0; c < 3; c++) {
-                float v = u * colors->mean[k * 3 + (size_t)c];
-                y[c] = v < 1.0f ? v : 1.0f;
-            }
-            double w = colors->weight[k];
-            pt += w * ((double)a[0] * y[0] + (double)a[1] * y[1] + (double)a[2] * y[2]);
-            pp += w * ((double)a[0] * a[0] + (double)a[1] * a[1] + (double)a[2] * a[2]);
-            float yt = gp__display_luminance(tab, y);
-            middle += yt > GP__INFORMATIVE_DARK && yt < GP__INFORMATIVE_LIGHT ? w : 0;
-            luma[k].y = (float)gp_luminance(a);
-            luma[k].count = w;
-        }
-        double gain = pp > 0 && pt > 0 ? pt / pp : 1.0;
-        double top = clip_luminance(luma, count, (double)colors->pixels);
-        gain_cap[t] = top > 0 ? 1.0 / top : HUGE_VAL;
-        gain = gp__viewer_gain(gain, gain_cap[t]);
-        out->gain_stops_per_frame[t] = log2(gain);
-        out->informative_per_frame[t] = middle >= GP__INFORMATIVE_SHARE * (double)colors->pixels;
+        gain_cap[t] = frame_gain_cap(colors, real, frames, t, luma);
+        if (out)
+            frame_adapt(colors, real, frames, t, exposures[t], key, tab, gain_cap[t], out);
     }
     gp__free(ctx, lumas);
     return GP_OK;
+}
+
+gp_status
+gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
+               const double *exposures, double key, const gp__encode_table *tab, gp_seen *out,
+               double *gain_cap)
+{
+    return adapt_frames(ctx, colors, real, frames, exposures, key, tab, out, gain_cap);
+}
+
+gp_status
+gp__seen_gain_caps(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
+                   double *gain_cap)
+{
+    return adapt_frames(ctx, colors, real, frames, NULL, 0, NULL, NULL, gain_cap);
 }
 
 void

@@ -39,6 +39,10 @@ void gp__seen_schedule(const double *s, int frames, gp_seen *out);
 gp_status gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
                          const double *exposures, double key, const gp__encode_table *tab,
                          gp_seen *out, double *gain_cap);
+/* gain_cap[t] of gp__seen_adapt alone: what the shown measure adapts a frame by (where the
+ * frames are not measured, only searched for what they show). */
+gp_status gp__seen_gain_caps(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
+                             double *gain_cap);
 /* A pixel is shown well where its target's display luminance is in [0.1, 0.9] and the local
  * SSIM at least 0.8. */
 static inline bool

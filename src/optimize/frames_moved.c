@@ -14,7 +14,6 @@
 #include "optimize/frames_moved.h"
 #include "optimize/model.h"
 #include "appearance/gamut.h"
-#include "measure/display_encode.h"
 #include "measure/seen.h"
 #include "measure/shown.h"
 
@@ -266,17 +265,14 @@ typedef struct sweep {
     gp__shown_frames what;
     double gain_cap[GP_MAX_FRAMES];
     float *real; /* the chunk's groups' appearances */
-    gp_seen *part;
-    gp__encode_table *tab;
     gp__shown *sh;
 } sweep;
 
 /* The swept frames which[0 .. m), a chunk at a time (the samples' groups' appearances held for
- * those frames only): their small copies, informative flags, gains (seen) and gain caps, then
- * what each shows; with `last` set, in order until a frame shows *last or past it (in the way
- * the schedule runs), or TURNED_BACK from the darkest shown before: past that the sweep decides
- * no frame's place, and the frames after are neither made nor searched (*m gets how many
- * were). */
+ * those frames only): their small copies and gain caps, then what each shows (seen); with
+ * `last` set, in order until a frame shows *last or past it (in the way the schedule runs), or
+ * TURNED_BACK from the darkest shown before: past that the sweep decides no frame's place, and
+ * the frames after are neither made nor searched (*m gets how many were). */
 static gp_status
 sweep_part(gp_ctx *ctx, sweep *sw, const int *which, int *m, const double *last, gp_seen *seen)
 {
@@ -291,25 +287,18 @@ sweep_part(gp_ctx *ctx, sweep *sw, const int *which, int *m, const double *last,
     for (int i0 = 0; st == GP_OK && i0 < *m && !passed; i0 += chunk) {
         const int n = *m - i0 < chunk ? *m - i0 : chunk;
         gp_viewing_config part = *swept;
-        double exposures[GP_MAX_FRAMES], cap[GP_MAX_FRAMES];
-        for (int i = 0; i < n; i++) {
+        double cap[GP_MAX_FRAMES];
+        for (int i = 0; i < n; i++)
             part.half_angles_deg[i] = swept->half_angles_deg[which[i0 + i]];
-            exposures[i] = sw->swept_exposures[which[i0 + i]];
-        }
         part.frames = n;
         st = inks_seen_part(ctx, sw->gamut, sw->table, &part, 0, n, sw->q, sw->sg->group, used,
                             sw->real, 3 * (size_t)n);
         if (st == GP_OK)
-            st = gp__seen_adapt(ctx, &sw->sg->colors, sw->real, n, exposures, sw->what.key, sw->tab,
-                                sw->part, cap);
+            st = gp__seen_gain_caps(ctx, &sw->sg->colors, sw->real, n, cap);
         if (st != GP_OK)
             break;
-        for (int i = 0; i < n; i++) {
-            const int t = which[i0 + i];
-            seen->informative_per_frame[t] = sw->part->informative_per_frame[i];
-            seen->gain_stops_per_frame[t] = sw->part->gain_stops_per_frame[i];
-            sw->gain_cap[t] = cap[i];
-        }
+        for (int i = 0; i < n; i++)
+            sw->gain_cap[which[i0 + i]] = cap[i];
         fill_copies(ctx, sw->samples, sw->sg, sw->real, which + i0, n, sw->sh);
         /* searched STOP_BATCH at a time when the sweep may stop within the chunk (the same
          * frames searched on any number of threads) */
@@ -346,14 +335,11 @@ sweep_shown(gp_ctx *ctx, sweep *sw, const double *exposures, int frames_of, gp_s
     const int frames = sw->swept->frames, chunk = frames_at_once(sw->swept);
     const size_t used = sw->sg->colors.count;
     sw->real = gp__alloc_array(ctx, used ? used : 1, 3 * (size_t)chunk * sizeof(float));
-    sw->part = gp__calloc_array(ctx, 1, sizeof *sw->part);
-    sw->tab = gp__alloc_array(ctx, 1, sizeof *sw->tab);
-    gp_status st = sw->real && sw->part && sw->tab ? GP_OK : ctx->last_status;
+    gp_status st = sw->real ? GP_OK : ctx->last_status;
     if (st == GP_OK)
         st = gp__shown_begin(ctx, sw->samples->width, sw->samples->height, frames,
                              chunk < frames ? chunk : frames, NULL, &sw->sh);
     if (st == GP_OK) {
-        gp__encode_table_init(sw->tab);
         fill_image_copy(sw->samples, sw->sh);
         st = gp__shown_targets_create(sw->sh, exposures, frames_of, GP__SHOWN_REACH, sw->what.key,
                                       targets);
@@ -397,8 +383,6 @@ sweep_shown(gp_ctx *ctx, sweep *sw, const double *exposures, int frames_of, gp_s
     }
     gp__shown_abort(sw->sh);
     gp__free(ctx, sw->real);
-    gp__free(ctx, sw->part);
-    gp__free(ctx, sw->tab);
     return st;
 }
 
