@@ -35,6 +35,15 @@
 #define GP__WIDE_VECTORS
 #endif
 
+/* For a loop over runs whose inner loop is to vectorize: GCC's -O3 unrolls the outer loop and
+ * jams two runs into one inner loop, which it does not vectorize (the sweep's copies took 3.7
+ * ms of interior's print on one thread jammed, 2.1 ms not). */
+#if defined(__GNUC__) && !defined(__clang__)
+#define GP__NO_UNROLL_AND_JAM __attribute__((optimize("no-loop-unroll-and-jam")))
+#else
+#define GP__NO_UNROLL_AND_JAM
+#endif
+
 #define GP_MESSAGE_MAX 1024
 
 /* The library's own name for the public frame limit (viewing.h). */

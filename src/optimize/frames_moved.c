@@ -133,7 +133,7 @@ sampled_groups_of(gp_ctx *ctx, const gp__samples *s, const gp__colors *colors, s
 /* Block b's samples printed, summed by group: each group's appearance (dims floats of real)
  * times its count, into sum. Its own function for the wide vectors (an OpenMP loop's body is
  * not cloned): on courtyard the copies took 7 ms a print on one thread before. */
-GP__WIDE_VECTORS static void
+GP__WIDE_VECTORS GP__NO_UNROLL_AND_JAM static void
 block_sum(const sampled_groups *g, const float *restrict real, size_t dims, size_t b,
           float *restrict sum)
 {
