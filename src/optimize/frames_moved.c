@@ -21,9 +21,11 @@
 #include <string.h>
 
 /* The gamut's appearance table is made for at most this many frames at once: the virtual
- * press's (16^4 samples) is then at most 6.3 MB, where the sweep's 53 frames at once would be
- * 42 MB (and it holds the rows of the samples the inks blend only: 0.7 MB for courtyard's). */
-#define CHUNK_FRAMES 8
+ * press's (16^4 samples) is then at most 12.6 MB, where the sweep's 53 frames at once would be
+ * 42 MB (and it holds the rows of the samples the inks blend only: 1.4 MB for courtyard's).
+ * Interior's print took 1.6 ms less on two threads with 16 than with 8 (each chunk's table,
+ * and each ink's cell in it, found once for twice the frames). */
+#define CHUNK_FRAMES 16
 
 /* The frames the sweep searches at a time before it looks whether it may stop. */
 #define STOP_BATCH 2
@@ -36,6 +38,9 @@
 /* The sweep's candidates reach this far past the schedule's range (the measure's reach, 2
  * stops, placed the frames of the eight test photographs the same; bench/RESULTS.md). */
 #define SWEEP_REACH 0.5
+
+/* The most parts the samples' groups are found in side by side. */
+#define GROUP_PARTS 8
 
 /* The samples' groups, numbered in the order they first appear (group[k] the k-th one's colour),
  * each with its mean colour and how many samples it has; and each block's groups, once each with
@@ -60,18 +65,55 @@ sampled_free(gp_ctx *ctx, sampled_groups *g)
     memset(g, 0, sizeof *g);
 }
 
+/* Blocks [b0, b1) of the samples: each block's colours, once each in the order they first
+ * appear with how many of its samples have it, as entries from entries[0] on (start[b] each
+ * block's first, entry_group the colour); the samples with a colour (entry_samples). block_of
+ * and entry_of (a colour each) are the part's own: a colour's entry in the block being read is
+ * entry_of[c] when block_of[c] is that block. The entries' count. */
+static size_t
+part_entries(const gp__samples *s, size_t b0, size_t b1, uint32_t *block_of, uint32_t *entry_of,
+             uint32_t base, sampled_groups *out)
+{
+    const size_t per = (size_t)s->per, across = (size_t)s->bw * per;
+    uint32_t *entry_colour = out->entry_group + base;
+    float *entry_count = out->entry_count + base;
+    uint32_t entries = 0;
+    for (size_t b = b0; b < b1; b++) {
+        const size_t bx = b % (size_t)s->bw, by = b / (size_t)s->bw;
+        out->start[b] = entries;
+        uint32_t taken = 0;
+        for (size_t j = 0; j < per; j++)
+            for (size_t i = 0; i < per; i++) {
+                const uint32_t id = s->ids[(by * per + j) * across + bx * per + i];
+                if (id == UINT32_MAX)
+                    continue;
+                if (block_of[id] != (uint32_t)b) {
+                    block_of[id] = (uint32_t)b;
+                    entry_of[id] = entries;
+                    entry_colour[entries] = id;
+                    entry_count[entries++] = 0;
+                }
+                entry_count[entry_of[id]] += 1;
+                taken++;
+            }
+        out->entry_samples[b] = taken;
+    }
+    return entries;
+}
+
 static gp_status
 sampled_groups_of(gp_ctx *ctx, const gp__samples *s, const gp__colors *colors, sampled_groups *out)
 {
     memset(out, 0, sizeof *out);
     const size_t blocks = (size_t)s->bw * (size_t)s->bh, per = (size_t)s->per;
     const size_t samples = blocks * per * per, groups = colors->count ? colors->count : 1;
-    const size_t across = (size_t)s->bw * per;
-    /* index: a colour's group number here (UINT32_MAX: none yet); a group's entry in the block
-     * being read is entry[k] when block_of[k] is that block */
+    /* the blocks in parts read side by side, each part's entries from its first block's first
+     * sample on (at most a sample each), then moved together and numbered in order: the same
+     * groups on any number of threads */
+    int parts = gp__threads(ctx) < GROUP_PARTS ? gp__threads(ctx) : GROUP_PARTS;
+    parts = blocks >= (size_t)parts ? parts : 1;
+    uint32_t *stamps = gp__alloc_array(ctx, (size_t)parts * 2, groups * sizeof(uint32_t));
     uint32_t *index = gp__alloc_array(ctx, groups, sizeof(uint32_t));
-    uint32_t *block_of = gp__alloc_array(ctx, groups, sizeof(uint32_t));
-    uint32_t *entry = gp__alloc_array(ctx, groups, sizeof(uint32_t));
     out->group = gp__alloc_array(ctx, groups, sizeof(uint32_t));
     out->start = gp__alloc_array(ctx, blocks + 1, sizeof(uint32_t));
     out->entry_samples = gp__alloc_array(ctx, blocks ? blocks : 1, sizeof(uint32_t));
@@ -80,50 +122,58 @@ sampled_groups_of(gp_ctx *ctx, const gp__samples *s, const gp__colors *colors, s
     out->entry_count = gp__alloc_array(ctx, samples ? samples : 1, sizeof(float));
     out->colors.mean = gp__alloc_array(ctx, groups, 3 * sizeof(float));
     out->colors.weight = gp__calloc_array(ctx, groups, sizeof(double));
-    gp_status st = index && block_of && entry && out->group && out->start && out->entry_samples &&
+    gp_status st = stamps && index && out->group && out->start && out->entry_samples &&
                            out->entry_group && out->entry_count && out->colors.mean &&
                            out->colors.weight
                        ? GP_OK
                        : ctx->last_status;
+    size_t counted[GROUP_PARTS];
+    if (st == GP_OK) {
+        memset(stamps, 0xff, (size_t)parts * 2 * groups * sizeof(uint32_t));
+#pragma omp parallel for schedule(static, 1) num_threads(parts)
+        for (int p = 0; p < parts; p++) {
+            const size_t b0 = blocks * (size_t)p / (size_t)parts;
+            const size_t b1 = blocks * (size_t)(p + 1) / (size_t)parts;
+            uint32_t *block_of = stamps + (size_t)p * 2 * groups;
+            counted[p] = part_entries(s, b0, b1, block_of, block_of + groups,
+                                      (uint32_t)(b0 * per * per), out);
+        }
+    }
     size_t used = 0, entries = 0, pixels = 0;
     if (st == GP_OK) {
         memset(index, 0xff, groups * sizeof(uint32_t));
-        memset(block_of, 0xff, groups * sizeof(uint32_t));
-        for (size_t b = 0; b < blocks; b++) {
-            const size_t bx = b % (size_t)s->bw, by = b / (size_t)s->bw;
-            out->start[b] = (uint32_t)entries;
-            uint32_t taken = 0;
-            for (size_t j = 0; j < per; j++)
-                for (size_t i = 0; i < per; i++) {
-                    const uint32_t id = s->ids[(by * per + j) * across + bx * per + i];
-                    if (id == UINT32_MAX)
-                        continue;
-                    if (index[id] == UINT32_MAX) {
-                        index[id] = (uint32_t)used;
-                        out->group[used++] = id;
-                    }
-                    const uint32_t k = index[id];
-                    if (block_of[k] != (uint32_t)b) {
-                        block_of[k] = (uint32_t)b;
-                        entry[k] = (uint32_t)entries;
-                        out->entry_group[entries] = k;
-                        out->entry_count[entries++] = 0;
-                    }
-                    out->entry_count[entry[k]] += 1;
-                    out->colors.weight[k] += 1;
-                    taken++;
-                }
-            out->entry_samples[b] = taken;
-            pixels += taken;
+        for (int p = 0; p < parts; p++) {
+            const size_t b0 = blocks * (size_t)p / (size_t)parts;
+            const size_t b1 = blocks * (size_t)(p + 1) / (size_t)parts;
+            const size_t from = b0 * per * per;
+            memmove(out->entry_group + entries, out->entry_group + from,
+                    counted[p] * sizeof(uint32_t));
+            memmove(out->entry_count + entries, out->entry_count + from,
+                    counted[p] * sizeof(float));
+            for (size_t b = b0; b < b1; b++) {
+                out->start[b] += (uint32_t)entries;
+                pixels += out->entry_samples[b];
+            }
+            entries += counted[p];
         }
         out->start[blocks] = (uint32_t)entries;
+        /* the groups numbered in the order they first appear */
+        for (size_t e = 0; e < entries; e++) {
+            const uint32_t id = out->entry_group[e];
+            if (index[id] == UINT32_MAX) {
+                index[id] = (uint32_t)used;
+                out->group[used++] = id;
+            }
+            out->entry_group[e] = index[id];
+            out->colors.weight[index[id]] += out->entry_count[e];
+        }
         out->colors.count = used;
         out->colors.pixels = pixels;
         for (size_t c = 0; c < used; c++)
             memcpy(out->colors.mean + c * 3, colors->mean + (size_t)out->group[c] * 3,
                    3 * sizeof(float));
     }
-    void *scratch[] = {index, block_of, entry};
+    void *scratch[] = {stamps, index};
     gp__free_each(ctx, scratch, sizeof scratch / sizeof scratch[0]);
     if (st != GP_OK)
         sampled_free(ctx, out);
