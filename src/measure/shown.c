@@ -16,6 +16,7 @@
 #include "measure/ssim.h"
 #include "image/block_means.h"
 
+#include <limits.h>
 #include <math.h>
 #ifdef _OPENMP
 #include <omp.h>
@@ -208,7 +209,15 @@ typedef struct scorer {
     adapted adapted[ADAPTED_HELD];
     const float *frame; /* the frame being searched (its plane) */
     double pp;          /* its sum of squares, for the gain */
+    /* the candidates whose gain is the frame's cap: k >= cap_from; its floor: k <= floor_to
+     * (known_gain) */
+    int cap_from, floor_to;
 } scorer;
+
+/* How far past its cap (or short of its floor) a candidate's least-squares gain must be for the
+ * candidates beyond it to take the cap (the floor) without their own: far more than the float
+ * sums' rounding, so that they take the gain their own sums would give. */
+#define GAIN_MARGIN 1e-3
 
 /* The sum over a row of a frame's values a times its target's, the image's values img at scale
  * u clipped at white, in LANES sums side by side: with one sum each addition waits for the one
@@ -247,17 +256,30 @@ score(scorer *sc, int k, double key, double gain_cap)
     if (!tg->informative[k])
         return -1;
     const size_t n = (size_t)sh->sw * (size_t)sh->sh, w = (size_t)sh->sw;
-    const float u = (float)(exp2(gp__shown_targets_exposure(tg, k)) / key);
-    const float *restrict img = plane(sh, 0), *restrict a = sc->frame;
-    /* the target's products with the frame, a row at a time in float, the rows in double */
-    double pt = 0;
-    for (size_t r = 0; r < n / w; r++)
-        pt += (double)row_products(img + r * w * 3, a + r * w * 3, w * 3, u);
-    const double least_squares = sc->pp > 0 && pt > 0 ? pt / sc->pp : 1.0;
-    const double gain = gp__viewer_gain(least_squares, gain_cap);
-    adapted *ad = &sc->adapted[gain == gain_cap        ? AT_CAP
-                               : gain == least_squares ? AT_OTHER
-                                                       : AT_FLOOR];
+    const float *restrict a = sc->frame;
+    const double floor = gain_cap < 1 ? gain_cap : 1;
+    double gain = k >= sc->cap_from ? gain_cap : floor;
+    int slot = k >= sc->cap_from || gain == gain_cap ? AT_CAP : AT_FLOOR;
+    if (k < sc->cap_from && k > sc->floor_to) {
+        /* The target's products with the frame, a row at a time in float, the rows in double.
+         * They grow with the exposure (the frame and the image are at least 0, and the target
+         * is the image scaled, clipped at white), and so does the least-squares gain: past a
+         * candidate whose gain is clamped with room, every candidate's is clamped the same way
+         * (the gains of 810 of the sweep's 826 candidates on courtyard's print are clamped). */
+        const float u = (float)(exp2(gp__shown_targets_exposure(tg, k)) / key);
+        const float *restrict img = plane(sh, 0);
+        double pt = 0;
+        for (size_t r = 0; r < n / w; r++)
+            pt += (double)row_products(img + r * w * 3, a + r * w * 3, w * 3, u);
+        const double least_squares = sc->pp > 0 && pt > 0 ? pt / sc->pp : 1.0;
+        gain = gp__viewer_gain(least_squares, gain_cap);
+        slot = gain == gain_cap ? AT_CAP : gain == least_squares ? AT_OTHER : AT_FLOOR;
+        if (least_squares >= gain_cap * (1 + GAIN_MARGIN))
+            sc->cap_from = k;
+        else if (pt > 0 && least_squares <= floor * (1 - GAIN_MARGIN))
+            sc->floor_to = k;
+    }
+    adapted *ad = &sc->adapted[slot];
     const float g = (float)gain;
     if (!ad->held || ad->gain != g) {
         gp__shown_display_scaled(sc->tab, a, n, g, ad->display);
@@ -311,6 +333,8 @@ search(scorer *sc, double *memo, int count, int t, const gp__shown_frames *fr)
     sc->frame = plane(sh, 1 + sh->slot_of[t]);
     for (int i = 0; i < ADAPTED_HELD; i++)
         sc->adapted[i].held = false;
+    sc->cap_from = INT_MAX;
+    sc->floor_to = INT_MIN;
     sc->pp = 0;
     for (size_t j = 0; j < 3 * n; j++)
         sc->pp += (double)sc->frame[j] * sc->frame[j];
