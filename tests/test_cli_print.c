@@ -310,5 +310,47 @@ GP_TEST(frames_where_the_press_changes)
     }
 }
 
+/* Element i of the array `name` of the report's metrics.seen. */
+static double
+seen_element(json_object *root, const char *name, size_t i)
+{
+    json_object *metrics, *seen, *a;
+    GPT_REQUIRE(json_object_object_get_ex(root, "metrics", &metrics));
+    GPT_REQUIRE(json_object_object_get_ex(metrics, "seen", &seen));
+    GPT_REQUIRE(json_object_object_get_ex(seen, name, &a));
+    GPT_REQUIRE(json_object_is_type(a, json_type_array) && i < json_object_array_length(a));
+    return json_object_get_double(json_object_array_get_idx(a, i));
+}
+
+/* What print's report says each frame shows is what eval measures of its ink map: print makes
+ * the moved frames' small copies from the sweep's groups of pixels where its samples are every
+ * pixel (blocks of 3 x 3 here), eval from the pixels of its pass, in another order. */
+GP_TEST(print_shows_what_eval_measures)
+{
+    const char *in = small_hdr("courtyard", 384, 192);
+    const char *inks = gpt_tmp("inks.tif"), *report = gpt_tmp("inks.json");
+    char cmd[4096];
+    snprintf(cmd, sizeof cmd, "print '%s' -o '%s' --quiet", in, inks);
+    run_ok(cmd);
+    snprintf(cmd, sizeof cmd, "eval '%s' --hdr '%s' --exposures '%s' --report '%s'", inks, in,
+             report, gpt_tmp("e.json"));
+    run_ok(cmd);
+    json_object *r = load_json(report), *e = load_json(gpt_tmp("e.json"));
+    GPT_CHECK(strcmp(get_text(r, "viewing", "half_angles"), "where shown") == 0);
+    int shown = 0;
+    for (size_t t = 0; t < 20; t++) {
+        const double want = seen_element(e, "shown_exposure_per_frame", t);
+        GPT_CHECK_MSG(seen_element(r, "shown_exposure_per_frame", t) == want,
+                      "frame %zu: print says %g, eval %g", t,
+                      seen_element(r, "shown_exposure_per_frame", t), want);
+        const double ssim = seen_element(e, "shown_ssim_per_frame", t);
+        GPT_NEAR(seen_element(r, "shown_ssim_per_frame", t), ssim, 1e-5);
+        shown += ssim > 0.5;
+    }
+    GPT_CHECK(shown == 20);
+    json_object_put(e);
+    json_object_put(r);
+}
+
 GP_TEST_MAIN(GPT_CASE(print_and_eval), GPT_CASE(refuses_to_overwrite_input), GPT_CASE(errors),
-             GPT_CASE(frames_where_the_press_changes))
+             GPT_CASE(frames_where_the_press_changes), GPT_CASE(print_shows_what_eval_measures))

@@ -401,7 +401,7 @@ measure_pixels_with(gp_ctx *ctx, const gp_image *img, double key, const double *
         colors.weight[i] = 1;
         ids[i] = (uint32_t)i;
     }
-    gp__measure_setup setup = {w, h, frames, key, s, &colors, real, exhaustive, NULL};
+    gp__measure_setup setup = {w, h, frames, key, s, &colors, real, exhaustive, NULL, NULL};
     gp__measure *m;
     gp_status st = gp__measure_begin(ctx, &setup, &m);
     int32_t per = gp__strip_rows(w, h, frames);

@@ -178,6 +178,8 @@ gp__measure_begin(gp_ctx *ctx, const gp__measure_setup *setup, gp__measure **out
         st = gp__shown_begin(ctx, width, height, frames, frames, setup->real, &m->shown);
     if (st == GP_OK)
         gp__shown_use_targets(m->shown, setup->shown_targets);
+    if (st == GP_OK && setup->shown_frames)
+        st = gp__shown_use_frames(m->shown, setup->shown_frames);
     if (st != GP_OK) {
         gp__measure_abort(m);
         return st;

@@ -28,6 +28,8 @@ typedef struct gp__measure_setup {
     bool shown_exhaustive;            /* the shown exposures over every candidate (tests) */
     gp__shown_targets *shown_targets; /* the candidates' targets to take where they serve
                                          (gp__shown_use_targets), or NULL; borrowed */
+    const float *shown_frames;        /* the image's and the frames' small copies made before
+                                         the rows (gp__shown_use_frames), or NULL; borrowed */
 } gp__measure_setup;
 
 gp_status gp__measure_begin(gp_ctx *ctx, const gp__measure_setup *setup, gp__measure **out);

@@ -35,10 +35,12 @@ struct gp__shown {
     int next_slot; /* the place the next frame's copy takes */
     const float *real;
     int32_t y_next;
-    double *image; /* sw * sh * 3: the image's blocks' sums (block_means.c, as pass 1's) */
-    float *acc;    /* sw * 3 frames: the frames' sums over the block row being summed */
-    float *small;  /* (1 + frames) planes of sw * sh * 3: the blocks' means, the image's plane
-                      and then each frame's, so a candidate or a frame is one run of memory */
+    double *image;      /* sw * sh * 3: the image's blocks' sums (block_means.c, as pass 1's) */
+    float *acc;         /* sw * 3 frames: the frames' sums over the block row being summed */
+    float *small;       /* (1 + frames) planes of sw * sh * 3: the blocks' means, the image's plane
+                           and then each frame's, so a candidate or a frame is one run of memory */
+    const float *given; /* or every plane given (gp__shown_use_frames; small, acc and image are
+                           then not used) */
     gp__shown_search_state *search; /* from the first frame searched */
     gp__shown_targets *shared;      /* given, borrowed (gp__shown_use_targets) */
 };
@@ -123,7 +125,7 @@ flush_block(gp__shown *sh, int32_t by, int32_t bx)
 static const float *
 plane(const gp__shown *sh, int p)
 {
-    return sh->small + (size_t)p * 3 * (size_t)sh->sw * (size_t)sh->sh;
+    return (sh->given ? sh->given : sh->small) + (size_t)p * 3 * (size_t)sh->sw * (size_t)sh->sh;
 }
 
 /* Block column bx of the rows [y0, y0 + rows): each pixel's appearances (by its group id) added
@@ -152,6 +154,10 @@ block_column(gp__shown *sh, int32_t bx, int32_t y0, int32_t rows, const uint32_t
 void
 gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_t *ids)
 {
+    if (sh->given) {
+        sh->y_next += rows;
+        return;
+    }
     const int32_t f = sh->factor, width = sh->width, y0 = sh->y_next;
     for (int32_t r = 0; r < rows; r++)
         gp__block_sums_add_row(rgb + (size_t)r * (size_t)width * 3, width, f,
@@ -168,6 +174,16 @@ gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_t *id
         for (size_t i = 0; i < 3 * blocks; i++)
             sh->small[i] = (float)sh->image[i];
     }
+}
+
+gp_status
+gp__shown_use_frames(gp__shown *sh, const float *planes)
+{
+    if (!sh->real || sh->held != sh->frames || sh->y_next > 0)
+        return gp__fail(sh->ctx, GP_ERR_INVALID_ARG, NULL,
+                        "gp__shown_use_frames: not every frame held, or rows given already");
+    sh->given = planes;
+    return GP_OK;
 }
 
 float *

@@ -38,6 +38,10 @@ void gp__shown_rows(gp__shown *sh, int32_t rows, const float *rgb, const uint32_
  * order they are asked for). */
 float *gp__shown_image_copy(gp__shown *sh);
 float *gp__shown_frame_copy(gp__shown *sh, int t);
+/* With every frame held (sh begun with real), before any row: the small copies from `planes`
+ * (1 + frames of them, the image's and then each frame's, in the layout above; borrowed until
+ * gp__shown_end or gp__shown_abort) instead of from the rows, which are then only counted. */
+gp_status gp__shown_use_frames(gp__shown *sh, const float *planes);
 
 /* What the search needs of a frame beside the small copies. */
 typedef struct gp__shown_frames {

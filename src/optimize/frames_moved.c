@@ -47,8 +47,9 @@
  * how many of its samples it has: block b's are entries [start[b], start[b + 1]). A block of
  * a smooth region has a few groups for its up to 64 samples, so that the small copies sum a few
  * appearances a block instead of one a sample. */
-typedef struct sampled_groups {
+typedef struct gp__sampled_groups {
     gp__colors colors;
+    size_t blocks;
     uint32_t *group;
     uint32_t *start;         /* blocks + 1 */
     uint32_t *entry_group;   /* entries: the group (its number here) */
@@ -107,6 +108,7 @@ sampled_groups_of(gp_ctx *ctx, const gp__samples *s, const gp__colors *colors, s
     memset(out, 0, sizeof *out);
     const size_t blocks = (size_t)s->bw * (size_t)s->bh, per = (size_t)s->per;
     const size_t samples = blocks * per * per, groups = colors->count ? colors->count : 1;
+    out->blocks = blocks;
     /* the blocks in parts read side by side, each part's entries from its first block's first
      * sample on (at most a sample each), then moved together and numbered in order: the same
      * groups on any number of threads */
@@ -180,53 +182,62 @@ sampled_groups_of(gp_ctx *ctx, const gp__samples *s, const gp__colors *colors, s
     return st;
 }
 
-/* Block b's samples printed, summed by group: each group's appearance (dims floats of real)
- * times its count, into sum. Its own function for the wide vectors (an OpenMP loop's body is
- * not cloned): on courtyard the copies took 7 ms a print on one thread before. */
+/* Block b's samples printed, summed by group: each group's appearance (dims floats of real,
+ * by its number here, or with by_colour by its colour) times its count, into sum. Its own
+ * function for the wide vectors (an OpenMP loop's body is not cloned): on courtyard the copies
+ * took 7 ms a print on one thread before. */
 GP__WIDE_VECTORS GP__NO_UNROLL_AND_JAM static void
-block_sum(const sampled_groups *g, const float *restrict real, size_t dims, size_t b,
-          float *restrict sum)
+block_sum(const sampled_groups *g, const float *restrict real, bool by_colour, size_t dims,
+          size_t b, float *restrict sum)
 {
     for (size_t d = 0; d < dims; d++)
         sum[d] = 0;
     for (uint32_t e = g->start[b]; e < g->start[b + 1]; e++) {
-        const float *restrict a = real + (size_t)g->entry_group[e] * dims;
+        const uint32_t k = g->entry_group[e];
+        const float *restrict a = real + (size_t)(by_colour ? g->group[k] : k) * dims;
         const float times = g->entry_count[e];
         for (size_t d = 0; d < dims; d++)
             sum[d] += times * a[d];
     }
 }
 
-/* The image's small copy: its block means, once for every frame. */
+/* The image's small copy, its block means (pass 1's, as pass 2 sums them), into image. */
 static void
-fill_image_copy(const gp__samples *s, gp__shown *sh)
+fill_image(const gp__samples *s, float *image)
 {
-    float *image = gp__shown_image_copy(sh);
     for (size_t i = 0; i < 3 * (size_t)s->bw * (size_t)s->bh; i++)
         image[i] = (float)s->image[i];
 }
 
-/* The small copies of frames which[0 .. n): each block's samples printed, their mean, from
- * their groups' appearances real (3 n a group). */
+/* The small copies of n frames into frame[0 .. n): each block's samples printed, their mean,
+ * from their groups' appearances real (3 n floats a group, or with by_colour a colour). */
 static void
-fill_copies(gp_ctx *ctx, const gp__samples *s, const sampled_groups *g, const float *real,
-            const int *which, int n, gp__shown *sh)
+fill_planes(gp_ctx *ctx, const sampled_groups *g, const float *real, bool by_colour, int n,
+            float *const *frame)
 {
-    const size_t blocks = (size_t)s->bw * (size_t)s->bh, dims = 3 * (size_t)n;
-    const int64_t count = (int64_t)blocks;
-    float *frame[GP_MAX_FRAMES];
-    for (int t = 0; t < n; t++)
-        frame[t] = gp__shown_frame_copy(sh, which[t]);
+    const size_t dims = 3 * (size_t)n;
+    const int64_t count = (int64_t)g->blocks;
 #pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
     for (int64_t b = 0; b < count; b++) {
         /* the block's frames summed together, then each into its plane */
         float sum[3 * GP_MAX_FRAMES];
-        block_sum(g, real, dims, (size_t)b, sum);
+        block_sum(g, real, by_colour, dims, (size_t)b, sum);
         const uint32_t taken = g->entry_samples[b];
         const float inv = taken ? 1.0f / (float)taken : 0.0f;
         for (size_t d = 0; d < dims; d++)
             frame[d / 3][(size_t)b * 3 + d % 3] = sum[d] * inv;
     }
+}
+
+/* The small copies of the swept frames which[0 .. n), from their groups' appearances real. */
+static void
+fill_copies(gp_ctx *ctx, const sampled_groups *g, const float *real, const int *which, int n,
+            gp__shown *sh)
+{
+    float *frame[GP_MAX_FRAMES];
+    for (int t = 0; t < n; t++)
+        frame[t] = gp__shown_frame_copy(sh, which[t]);
+    fill_planes(ctx, g, real, false, n, frame);
 }
 
 /* The frames of `config` a gamut's table is made for at once (all of them when normalized
@@ -349,7 +360,7 @@ sweep_part(gp_ctx *ctx, sweep *sw, const int *which, int *m, const double *last,
             break;
         for (int i = 0; i < n; i++)
             sw->gain_cap[which[i0 + i]] = cap[i];
-        fill_copies(ctx, sw->samples, sw->sg, sw->real, which + i0, n, sw->sh);
+        fill_copies(ctx, sw->sg, sw->real, which + i0, n, sw->sh);
         /* searched STOP_BATCH at a time when the sweep may stop within the chunk (the same
          * frames searched on any number of threads) */
         const int batch = last ? STOP_BATCH : n;
@@ -390,7 +401,7 @@ sweep_shown(gp_ctx *ctx, sweep *sw, const double *exposures, int frames_of, gp_s
         st = gp__shown_begin(ctx, sw->samples->width, sw->samples->height, frames,
                              chunk < frames ? chunk : frames, NULL, &sw->sh);
     if (st == GP_OK) {
-        fill_image_copy(sw->samples, sw->sh);
+        fill_image(sw->samples, gp__shown_image_copy(sw->sh));
         st = gp__shown_targets_create(sw->sh, exposures, frames_of, GP__SHOWN_REACH, sw->what.key,
                                       targets);
     }
@@ -455,9 +466,9 @@ gp_status
 gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table,
                        const gp_viewing *viewing, const double *exposures, double key,
                        const gp__colors *colors, const uint8_t *q, const gp__samples *samples,
-                       gp_viewing_config *moved, gp__shown_targets **targets)
+                       gp_viewing_config *moved, gp__sweep_left *left)
 {
-    *targets = NULL;
+    memset(left, 0, sizeof *left);
     gp_viewing_config swept;
     double swept_exposures[GP_MAX_FRAMES], reach[2];
     sampled_groups sg;
@@ -477,7 +488,7 @@ gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table
                 .sg = &sg};
     sw.what = (gp__shown_frames){swept_exposures, key, sw.gain_cap, false, SWEEP_REACH, true};
     if (st == GP_OK)
-        st = sweep_shown(ctx, &sw, exposures, gp_viewing_frames(viewing), seen, targets);
+        st = sweep_shown(ctx, &sw, exposures, gp_viewing_frames(viewing), seen, &left->targets);
     *moved = *gp_viewing_get_config(viewing);
     /* a print that shows no exposure anywhere (a black image: no target is informative) keeps
      * the placed frames */
@@ -490,7 +501,46 @@ gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_table *table
         moved->frames_where_shown = 1;
         memcpy(moved->shown_reach_stops, reach, sizeof reach);
     }
-    sampled_free(ctx, &sg);
+    /* where the samples are every pixel, the moved frames' copies are made from their groups */
+    if (shows && st == GP_OK && samples->step == 1) {
+        left->groups = gp__alloc_array(ctx, 1, sizeof *left->groups);
+        st = left->groups ? GP_OK : ctx->last_status;
+    }
+    if (left->groups)
+        *left->groups = sg;
+    else
+        sampled_free(ctx, &sg);
     gp__free(ctx, seen);
     return st;
+}
+
+void
+gp__sweep_left_free(gp_ctx *ctx, gp__sweep_left *left)
+{
+    gp__shown_targets_destroy(left->targets);
+    if (left->groups)
+        sampled_free(ctx, left->groups);
+    gp__free(ctx, left->groups);
+    memset(left, 0, sizeof *left);
+}
+
+gp_status
+gp__moved_copies(gp_ctx *ctx, const gp__sweep_left *left, const gp__samples *samples,
+                 const float *real, int frames, float **out)
+{
+    *out = NULL;
+    const sampled_groups *g = left->groups;
+    if (!g)
+        return GP_OK;
+    const size_t plane = 3 * (g->blocks ? g->blocks : 1);
+    float *planes = gp__alloc_array(ctx, 1 + (size_t)frames, plane * sizeof(float));
+    if (!planes)
+        return ctx->last_status;
+    float *frame[GP_MAX_FRAMES];
+    for (int t = 0; t < frames; t++)
+        frame[t] = planes + (size_t)(1 + t) * plane;
+    fill_image(samples, planes);
+    fill_planes(ctx, g, real, true, frames, frame);
+    *out = planes;
+    return GP_OK;
 }

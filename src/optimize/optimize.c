@@ -222,11 +222,13 @@ solution_hand_over(gp_solution *sol, gp_status st, double t_start, gp_solution *
 
 /* The inks chosen: the frames moved to where the print shows each one's exposure
  * (frames_moved.c), and the colours' appearances at the moved frames into *real (left NULL
- * where the print shows no exposure anywhere and the frames stay). */
+ * where the print shows no exposure anywhere and the frames stay); what the sweep leaves for
+ * pass 2's shown measure into *left, and where it can, the moved frames' small copies into
+ * *copies (else NULL: pass 2 makes them from its pixels). */
 static gp_status
 move_frames(gp_ctx *ctx, const gp_gamut *gamut, const gp_optimize_config *cfg,
             const gp__gathered *g, const gp__job *job, const uint8_t *best_q, const double *best_s,
-            gp_solution *sol, float **real, gp__shown_targets **targets)
+            gp_solution *sol, float **real, gp__sweep_left *left, float **copies)
 {
     double t0 = gp_clock_seconds();
     if (gp_viewing_frames(cfg->move_frames) != job->frames)
@@ -237,14 +239,15 @@ move_frames(gp_ctx *ctx, const gp_gamut *gamut, const gp_optimize_config *cfg,
     gp__inks_table table;
     gp_status st = gp__inks_table_init(ctx, &job->model, best_q, count, &table);
     if (st == GP_OK)
-        st =
-            gp__frames_where_shown(ctx, gamut, &table, cfg->move_frames, best_s, job->key,
-                                   &job->colors, best_q, &g->samples, &sol->moved_viewing, targets);
+        st = gp__frames_where_shown(ctx, gamut, &table, cfg->move_frames, best_s, job->key,
+                                    &job->colors, best_q, &g->samples, &sol->moved_viewing, left);
     sol->moved = st == GP_OK && sol->moved_viewing.frames_where_shown;
     if (sol->moved) {
         *real = gp__alloc_array(ctx, count ? count : 1, (size_t)job->dims * sizeof(float));
         st = *real ? gp__inks_seen(ctx, gamut, &table, &sol->moved_viewing, best_q, count, *real)
                    : ctx->last_status;
+        if (st == GP_OK)
+            st = gp__moved_copies(ctx, left, &g->samples, *real, job->frames, copies);
         sol->moved = st == GP_OK;
     }
     gp__inks_table_free(ctx, &table);
@@ -314,24 +317,25 @@ gp_optimize_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
     double best_s[GP__MAX_FRAMES];
     if (st == GP_OK)
         st = iterate(&job, &cfg, order_passes ? g.pairs : NULL, sol, best_q, best_s);
-    float *real = NULL;
-    gp__shown_targets *targets = NULL;
+    float *real = NULL, *copies = NULL;
+    gp__sweep_left left = {NULL, NULL};
     if (st == GP_OK && cfg.move_frames)
-        st = move_frames(ctx, gamut, &cfg, &g, &job, best_q, best_s, sol, &real, &targets);
+        st = move_frames(ctx, gamut, &cfg, &g, &job, best_q, best_s, sol, &real, &left, &copies);
     if (st == GP_OK && !real && !(real = colour_appearance(ctx, &job.model, best_q, count)))
         st = ctx->last_status;
     if (st == GP_OK) {
         memcpy(sol->exposures, best_s, (size_t)job.frames * sizeof(double));
         double t0 = gp_clock_seconds(), write_s = 0;
-        gp__measure_setup ms = {width,       height, job.frames, job.key, best_s,
-                                &job.colors, real,   false,      targets};
+        gp__measure_setup ms = {width,       height, job.frames, job.key,      best_s,
+                                &job.colors, real,   false,      left.targets, copies};
         st = gp__write_pass(ctx, &rows, NULL, g.groups, best_q, write, write_user, &ms,
                             &sol->metrics, &write_s);
         sol->metrics.image_range_stops = g.stats.range_stops;
         sol->timing.inkmap = write_s;
         sol->timing.metrics = gp_clock_seconds() - t0 - write_s;
     }
-    gp__shown_targets_destroy(targets);
+    gp__sweep_left_free(ctx, &left);
+    gp__free(ctx, copies);
     gp__free(ctx, real);
     gp__free(ctx, best_q);
     job_free(&job);
@@ -448,7 +452,7 @@ gp_evaluate_rows(gp_ctx *ctx, int32_t width, int32_t height, gp_read_rows_fn rea
     if (st == GP_OK) {
         double t0 = gp_clock_seconds();
         gp__measure_setup ms = {width,   height, m.frames, g.stats.key, sol->exposures,
-                                &colors, real,   false,    NULL};
+                                &colors, real,   false,    NULL,        NULL};
         st =
             gp__write_pass(ctx, &rows, &inks, g.groups, NULL, NULL, NULL, &ms, &sol->metrics, NULL);
         sol->metrics.image_range_stops = g.stats.range_stops;
