@@ -303,9 +303,9 @@ score(scorer *sc, int k, double key, double gain_cap)
         ad->held = true;
         ad->gain = g;
     }
-    const size_t rf = gp__ssim_reference_floats(sh->sw, sh->sh);
-    const double ssim = gp__ssim_between(tg->ref + (size_t)k * rf, tg->display + (size_t)k * n,
-                                         ad->ref, ad->display, sh->sw, sh->sh, sc->work);
+    const double ssim =
+        gp__ssim_between(gp__shown_target_ref(tg, k), gp__shown_target_display(tg, k), ad->ref,
+                         ad->display, sh->sw, sh->sh, sc->work);
     /* SSIM is at most 1; a print that matches several candidates (a target scaled within the
      * gain cap) scores them 1 give or take the float rounding of its variances, up to 1 + 5e-7
      * measured, which would pick among them by rounding. At 1 they tie, and the search keeps

@@ -47,11 +47,11 @@ gp__shown_target_ready(gp__shown_targets *tg, int k, float *work)
 #endif
     if (!tg->ready[k]) {
         const size_t n = (size_t)tg->sw * (size_t)tg->sh;
-        float *display = tg->display + (size_t)k * n;
+        tg->slot[k] = __atomic_fetch_add(&tg->slots_taken, 1, __ATOMIC_RELAXED);
+        float *display = tg->store + (size_t)tg->slot[k] * tg->per_slot;
         tg->informative[k] = target_display(tg, gp__shown_targets_exposure(tg, k), display);
         if (tg->informative[k])
-            gp__ssim_reference(display, tg->sw, tg->sh, work,
-                               tg->ref + (size_t)k * gp__ssim_reference_floats(tg->sw, tg->sh));
+            gp__ssim_reference(display, tg->sw, tg->sh, work, display + n);
         __atomic_store_n(&tg->ready[k], 1, __ATOMIC_RELEASE);
     }
 #ifdef _OPENMP
@@ -69,7 +69,7 @@ gp__shown_targets_destroy(gp__shown_targets *tg)
         omp_destroy_lock(&tg->locks[k]);
     gp__free(tg->ctx, tg->locks);
 #endif
-    void *owned[] = {tg->image, tg->tab, tg->informative, tg->display, tg->ref, tg->ready, tg};
+    void *owned[] = {tg->image, tg->tab, tg->informative, tg->store, tg->slot, tg->ready, tg};
     gp__free_each(tg->ctx, owned, sizeof owned / sizeof owned[0]);
 }
 
@@ -105,8 +105,9 @@ gp__shown_targets_make(gp_ctx *ctx, const float *image, int32_t sw, int32_t sh,
     tg->image = gp__alloc_array(ctx, n, 3 * sizeof(float));
     tg->tab = gp__alloc_array(ctx, 1, sizeof *tg->tab);
     tg->informative = gp__alloc_array(ctx, count, sizeof(bool));
-    tg->display = gp__alloc_array(ctx, count, n * sizeof(float));
-    tg->ref = gp__alloc_array(ctx, count, gp__ssim_reference_floats(sw, sh) * sizeof(float));
+    tg->per_slot = n + gp__ssim_reference_floats(sw, sh);
+    tg->store = gp__alloc_array(ctx, count, tg->per_slot * sizeof(float));
+    tg->slot = gp__alloc_array(ctx, count, sizeof(int));
     tg->ready = gp__calloc_array(ctx, count, sizeof(int));
 #ifdef _OPENMP
     omp_lock_t *locks = gp__alloc_array(ctx, count, sizeof(omp_lock_t));
@@ -117,7 +118,7 @@ gp__shown_targets_make(gp_ctx *ctx, const float *image, int32_t sw, int32_t sh,
 #else
     const bool locked = true;
 #endif
-    if (!tg->image || !tg->tab || !tg->informative || !tg->display || !tg->ref || !tg->ready ||
+    if (!tg->image || !tg->tab || !tg->informative || !tg->store || !tg->slot || !tg->ready ||
         !locked) {
         gp__shown_targets_destroy(tg);
         return ctx->last_status;

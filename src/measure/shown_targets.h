@@ -25,12 +25,16 @@ struct gp__shown_targets {
     float *image; /* sw * sh * 3: the image's small copy they are of */
     gp__encode_table *tab;
     bool *informative;
-    float *display; /* count * n */
-    float *ref;     /* count * gp__ssim_reference_floats */
-    /* made when a search first asks for one (the search asks for about three in four of the
-     * measure's candidates: courtyard 101 of 162): ready[k] once candidate k's are, written
-     * under its lock */
+    /* made when a search first asks for one (the search asks for about half of the measure's
+     * candidates: interior's print 90 of 162): ready[k] once candidate k's are, written under
+     * its lock, into the next of the slots, in the order they are made (the memory touched is
+     * that of the targets made) */
     int *ready;
+    int *slot;       /* count: candidate k's slot */
+    int slots_taken; /* taken in turn, atomically */
+    size_t per_slot; /* n + gp__ssim_reference_floats: the display luminances, then the
+                        reference */
+    float *store;    /* count slots */
 #ifdef _OPENMP
     omp_lock_t *locks;
 #endif
@@ -40,6 +44,19 @@ static inline double
 gp__shown_targets_exposure(const gp__shown_targets *tg, int k)
 {
     return tg->first + k * GP__SHOWN_STEP;
+}
+
+/* Candidate k's display luminances (sw * sh), and their SSIM reference, once it is ready. */
+static inline const float *
+gp__shown_target_display(const gp__shown_targets *tg, int k)
+{
+    return tg->store + (size_t)tg->slot[k] * tg->per_slot;
+}
+
+static inline const float *
+gp__shown_target_ref(const gp__shown_targets *tg, int k)
+{
+    return gp__shown_target_display(tg, k) + (size_t)tg->sw * (size_t)tg->sh;
 }
 
 /* The first candidate and the number of them for the schedule `exposures` widened by reach. */
