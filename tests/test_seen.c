@@ -8,6 +8,7 @@
 #include "gptest.h"
 #include "measure/seen.h"
 #include "measure/ciede2000.h"
+#include "measure/display_encode.h"
 #include "measure/measure.h"
 #include "measure/ssim.h"
 #include "image/image.h"
@@ -151,6 +152,37 @@ GP_TEST(ssim_matches_scikit_image)
     gp_image_destroy(photo[0]);
     gp_image_destroy(photo[1]);
     gpt_ctx_destroy(ctx);
+}
+
+/* The display encoding of a run of values (gathered 8 at a time where the processor can) gives
+ * gp__encode's bits, value by value: floats over [2^-10, 2), 2^16 an octave (512 in each of
+ * the table's cells), and the edges (zero, negatives, the toe's knee, 1, past 1, infinities,
+ * NaN). */
+GP_TEST(encode_run_same_bits)
+{
+    gp__encode_table tab;
+    gp__encode_table_init(&tab);
+    enum { EDGES = 13 };
+    const size_t n = EDGES + (11u << 16);
+    float *v = malloc(n * sizeof(float)), *want = malloc(n * sizeof(float));
+    GPT_REQUIRE(v && want);
+    const float edges[EDGES] = {0.0f,      -0.0f,     -1.0f, 1e-40f,   0.0031308f, 0.0031309f, 1.0f,
+                                0.999999f, 1.000001f, 7.5f,  INFINITY, -INFINITY,  NAN};
+    memcpy(v, edges, sizeof edges);
+    for (size_t i = EDGES; i < n; i++) {
+        const uint32_t bits = 0x3A800000u + ((uint32_t)(i - EDGES) << 7);
+        memcpy(&v[i], &bits, sizeof bits);
+    }
+    for (size_t i = 0; i < n; i++)
+        want[i] = gp__encode(&tab, v[i]);
+    /* an odd length, so that the run ends with values one at a time */
+    gp__encode_run(&tab, v, n);
+    size_t differ = 0;
+    for (size_t i = 0; i < n; i++)
+        differ += memcmp(&v[i], &want[i], sizeof(float)) != 0;
+    GPT_CHECK_MSG(differ == 0, "%zu of %zu values differ", differ, n);
+    free(v);
+    free(want);
 }
 
 /* SSIM between two images whose own moments are filtered once gives gp__ssim_with's bits. */
@@ -1018,9 +1050,10 @@ GP_TEST(moved_frames_full_size)
 }
 
 GP_TEST_MAIN(GPT_CASE(ssim_matches_scikit_image), GPT_CASE(ssim_between_references_same_bits),
-             GPT_CASE(ciede2000_sharma_pairs), GPT_CASE(lab_matches_scikit_image),
-             GPT_CASE(grey_scores_low_print_high), GPT_CASE(scaled_target_scores_perfectly),
-             GPT_CASE(one_picture_shows_one_exposure), GPT_CASE(distinct_and_monotone),
-             GPT_CASE(eval_reproduces_print), GPT_CASE(thresholds_full_size),
-             GPT_CASE(shown_search_matches_whole_grid), GPT_CASE(conventional_print_shows_few),
-             GPT_CASE(moved_frames_full_size), GPT_CASE(print_moves_frames))
+             GPT_CASE(encode_run_same_bits), GPT_CASE(ciede2000_sharma_pairs),
+             GPT_CASE(lab_matches_scikit_image), GPT_CASE(grey_scores_low_print_high),
+             GPT_CASE(scaled_target_scores_perfectly), GPT_CASE(one_picture_shows_one_exposure),
+             GPT_CASE(distinct_and_monotone), GPT_CASE(eval_reproduces_print),
+             GPT_CASE(thresholds_full_size), GPT_CASE(shown_search_matches_whole_grid),
+             GPT_CASE(conventional_print_shows_few), GPT_CASE(moved_frames_full_size),
+             GPT_CASE(print_moves_frames))

@@ -42,6 +42,9 @@ gp__encode(const gp__encode_table *tab, float x)
     return x > 0.0031308f ? power : toe;
 }
 
+/* gp__encode of v[0 .. n), in place: the same bits, faster where the processor gathers. */
+void gp__encode_run(const gp__encode_table *tab, float *v, size_t n);
+
 /* The display luminance of a linear colour: clamped into [0, 1], Rec. 709 luminance (as
  * gp_luminance), sRGB-encoded. */
 static inline float

@@ -6,7 +6,7 @@
 #include <math.h>
 #include <string.h>
 
-/* The luminances, then their encoding: two loops that vectorize (one loop of both did not). */
+/* The luminances, a loop that vectorizes, then their encoding. */
 GP__WIDE_VECTORS void
 gp__shown_display_scaled(const gp__encode_table *tab, const float *restrict rgb, size_t n, float u,
                          float *restrict out)
@@ -19,8 +19,7 @@ gp__shown_display_scaled(const gp__encode_table *tab, const float *restrict rgb,
         }
         out[i] = 0.2126f * c[0] + 0.7152f * c[1] + 0.0722f * c[2];
     }
-    for (size_t i = 0; i < n; i++)
-        out[i] = gp__encode(tab, out[i]);
+    gp__encode_run(tab, out, n);
 }
 
 /* Candidate k's target (the image at its exposure, clipped at white) into display luminances;
