@@ -158,21 +158,21 @@ fit_change(gp_ctx *ctx, gp_viewing_config *config, const gp_gamut *gamut)
         dense_appearance(ctx, config, gamut, CHANGE_LEVELS, lo, steps, &viewing, &appearance);
     double *cum = st == GP_OK ? gp__calloc_array(ctx, (size_t)steps, sizeof *cum) : NULL;
     const size_t n = st == GP_OK ? gp_appearance_samples(appearance) : 0, T = (size_t)steps;
-    /* each sample's stops at the step before, so that each is computed once */
-    double *before = st == GP_OK ? gp__alloc_array(ctx, n ? n : 1, sizeof *before) : NULL;
-    if (st == GP_OK && (!cum || !before))
+    /* every sample's stops at every step, once each and side by side (a logarithm each: 1.3 ms
+     * of the virtual press's fit on one thread), then each step's change in the samples' order */
+    double *stops = st == GP_OK ? gp__alloc_array(ctx, (n ? n : 1) * T, sizeof *stops) : NULL;
+    if (st == GP_OK && (!cum || !stops))
         st = ctx->last_status;
     if (st == GP_OK) {
         const float *table = gp_appearance_table(appearance);
-        for (size_t k = 0; k < n; k++)
-            before[k] = stops_of(table + k * T * 3);
+        const int64_t all = (int64_t)(n * T);
+#pragma omp parallel for schedule(static) num_threads(gp__threads(ctx))
+        for (int64_t i = 0; i < all; i++)
+            stops[i] = stops_of(table + (size_t)i * 3);
         for (int t = 1; t < steps; t++) {
             double change = 0;
-            for (size_t k = 0; k < n; k++) {
-                const double now = stops_of(table + (k * T + (size_t)t) * 3);
-                change += fabs(now - before[k]);
-                before[k] = now;
-            }
+            for (size_t k = 0; k < n; k++)
+                change += fabs(stops[k * T + (size_t)t] - stops[k * T + (size_t)t - 1]);
             cum[t] = cum[t - 1] + change / (double)n;
         }
         const double total = cum[steps - 1];
@@ -208,7 +208,7 @@ fit_change(gp_ctx *ctx, gp_viewing_config *config, const gp_gamut *gamut)
         }
     }
     gp__free(ctx, cum);
-    gp__free(ctx, before);
+    gp__free(ctx, stops);
     gp_appearance_destroy(appearance);
     gp_viewing_destroy(viewing);
     return st;
