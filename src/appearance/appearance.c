@@ -431,6 +431,8 @@ gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing
     }
     for (int i = 0; i < threads; i++)
         caches[i].m = cache_m + (size_t)i * CACHE_SLOTS * (size_t)frames;
+    const long per_thread = rows / (8L * threads);
+    const long chunk = per_thread > 1024 ? 1024 : (per_thread < 16 ? 16 : per_thread);
 #pragma omp parallel num_threads(threads)
     {
         double local[GP_MAX_FRAMES];
@@ -442,8 +444,9 @@ gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing
 #endif
         spec_cache *cache = &caches[me < threads ? me : 0];
         /* Chunks rather than halves: on a shared machine a thread that loses its core does
-         * not hold up the others. */
-#pragma omp for schedule(dynamic, 1024)
+         * not hold up the others; at least 8 a thread (the viewing fit's tables have 128 and
+         * 1,024 rows, which one chunk of 1,024 left to one thread). */
+#pragma omp for schedule(dynamic, chunk)
         for (long r = 0; r < rows; r++) {
             const size_t k = a->sample_of ? a->sample_of[r] : (size_t)r;
             float *row = a->table + (size_t)r * (size_t)frames * 3;
@@ -482,7 +485,7 @@ gp__appearance_compute_some(gp_ctx *ctx, const gp_gamut *gamut, const gp_viewing
     float inv[GP_MAX_FRAMES];
     for (int t = 0; t < frames; t++)
         inv[t] = (float)(1.0 / a->norm[t]);
-#pragma omp parallel for schedule(dynamic, 1024) num_threads(gp__threads(ctx))
+#pragma omp parallel for schedule(dynamic, chunk) num_threads(gp__threads(ctx))
     for (long r = 0; r < rows; r++) {
         float *row = a->table + (size_t)r * (size_t)frames * 3;
         for (int t = 0; t < frames; t++)
