@@ -225,8 +225,8 @@ typedef struct scorer {
     adapted adapted[ADAPTED_HELD];
     const float *frame; /* the frame being searched (its plane) */
     double pp;          /* its sum of squares, for the gain */
-    /* the candidates whose gain is the frame's cap: k >= cap_from; its floor: k <= floor_to
-     * (known_gain) */
+    /* the candidates whose gain is known to be the frame's cap, k >= cap_from, and its floor,
+     * k <= floor_to (GAIN_MARGIN) */
     int cap_from, floor_to;
 } scorer;
 
