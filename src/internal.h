@@ -30,6 +30,7 @@
  * their clamps vectorize. */
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) &&                             \
     !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+#define GP__AVX2_PATHS 1 /* also the code written for AVX2 alone (display_encode.c) */
 #define GP__WIDE_VECTORS __attribute__((target_clones("avx2", "default")))
 #else
 #define GP__WIDE_VECTORS

@@ -19,10 +19,8 @@ gp__encode_table_init(gp__encode_table *tab)
 /* The gathers of AVX2 where the compiler and the processor have them (GCC 12 loads each table
  * value on its own in its vectorized loop, and in a function cloned for AVX2 does not vectorize
  * the loop at all: 12 us for the 8,192 luminances of a small copy, 4 us with the gathers). */
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) &&                             \
-    !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+#ifdef GP__AVX2_PATHS
 #include <immintrin.h>
-#define GP__ENCODE_GATHERS 1
 
 /* gp__encode of v[0 .. n) in place, 8 at a time, with its arithmetic (the same bits). */
 __attribute__((target("avx2"))) static void
@@ -57,7 +55,7 @@ encode_run_avx2(const gp__encode_table *tab, float *v, size_t n)
 void
 gp__encode_run(const gp__encode_table *tab, float *v, size_t n)
 {
-#ifdef GP__ENCODE_GATHERS
+#ifdef GP__AVX2_PATHS
     if (__builtin_cpu_supports("avx2")) {
         encode_run_avx2(tab, v, n);
         return;

@@ -148,11 +148,11 @@ frame_adapt(const gp__colors *colors, const float *real, int frames, int t, doub
     out->informative_per_frame[t] = middle >= GP__INFORMATIVE_SHARE * (double)colors->pixels;
 }
 
-/* gp__seen_adapt, or with out NULL the gain caps only. */
-static gp_status
-adapt_frames(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
-             const double *exposures, double key, const gp__encode_table *tab, gp_seen *out,
-             double *gain_cap)
+/* With out NULL, the gain caps only (gp__seen_gain_caps). */
+gp_status
+gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
+               const double *exposures, double key, const gp__encode_table *tab, gp_seen *out,
+               double *gain_cap)
 {
     const size_t count = colors->count;
     /* the frames are independent: each thread reorders its own copy of the inks' luminances */
@@ -176,18 +176,10 @@ adapt_frames(gp_ctx *ctx, const gp__colors *colors, const float *real, int frame
 }
 
 gp_status
-gp__seen_adapt(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
-               const double *exposures, double key, const gp__encode_table *tab, gp_seen *out,
-               double *gain_cap)
-{
-    return adapt_frames(ctx, colors, real, frames, exposures, key, tab, out, gain_cap);
-}
-
-gp_status
 gp__seen_gain_caps(gp_ctx *ctx, const gp__colors *colors, const float *real, int frames,
                    double *gain_cap)
 {
-    return adapt_frames(ctx, colors, real, frames, NULL, 0, NULL, NULL, gain_cap);
+    return gp__seen_adapt(ctx, colors, real, frames, NULL, 0, NULL, NULL, gain_cap);
 }
 
 void

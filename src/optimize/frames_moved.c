@@ -336,8 +336,8 @@ gp__sweep_left_free(gp_ctx *ctx, gp__sweep_left *left)
 }
 
 gp_status
-gp__moved_copies(gp_ctx *ctx, const gp__sweep_left *left, const gp__samples *samples,
-                 const float *real, int frames, float **out)
+gp__moved_copies(gp_ctx *ctx, gp__sweep_left *left, const gp__samples *samples, const float *real,
+                 int frames, float **out)
 {
     *out = NULL;
     const gp__sampled_groups *g = left->groups;
@@ -353,5 +353,9 @@ gp__moved_copies(gp_ctx *ctx, const gp__sweep_left *left, const gp__samples *sam
     gp__sampled_image(samples, planes);
     gp__sampled_copies(ctx, g, real, true, frames, frame);
     *out = planes;
+    /* the copies are all that pass 2 needs of the groups: not held through it */
+    gp__sampled_groups_free(ctx, left->groups);
+    gp__free(ctx, left->groups);
+    left->groups = NULL;
     return GP_OK;
 }

@@ -60,8 +60,8 @@ gp_status gp__frames_where_shown(gp_ctx *ctx, const gp_gamut *gamut, gp__inks_ta
  * groups. The image's is pass 2's to the bit (both are pass 1's block means); each frame's
  * block mean is that of its pixels as pass 2 would sum them, in another order (the same to
  * float rounding: shown_ssim moves by at most 2.2e-6 on the eight test photographs, the shown
- * exposures not at all). */
-gp_status gp__moved_copies(gp_ctx *ctx, const gp__sweep_left *left, const gp__samples *samples,
+ * exposures not at all). The groups are then freed (left->groups NULL). */
+gp_status gp__moved_copies(gp_ctx *ctx, gp__sweep_left *left, const gp__samples *samples,
                            const float *real, int frames, float **out);
 
 /* The appearance in every frame of the listed viewing `config` of the 8-bit inks q[c], c <
